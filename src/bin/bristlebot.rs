@@ -1,0 +1,113 @@
+//! Command-line front end: `bristlebot point` (JSON) and `bristlebot curve` (CSV).
+
+use bristlebot::cli::{help, parse, Command};
+use bristlebot::collocation::PeriodicOrbit;
+use bristlebot::groups::Groups;
+use bristlebot::point::{evaluate_point, PointReport};
+use bristlebot::shooting::periodic_orbit_shooting;
+use bristlebot::sweep::frequency_sweep;
+use bristlebot::Drive;
+use serde_json::{json, Value};
+use std::io::Write;
+use std::process::ExitCode;
+
+/// RK4 steps per period for `point --check`.
+const CHECK_STEPS: usize = 20_000;
+
+fn fail(message: &str) -> ExitCode {
+    eprintln!("bristlebot: {message}");
+    ExitCode::from(2)
+}
+
+fn csv_number(v: Option<f64>) -> String {
+    v.map(|x| x.to_string()).unwrap_or_default()
+}
+
+fn orbit_json(orbit: &PeriodicOrbit) -> Value {
+    json!({
+        "tau": orbit.tau, "theta": orbit.theta, "p": orbit.p, "w": orbit.w, "n": orbit.n,
+        "harmonics": orbit.harmonics, "spectral_tail": orbit.spectral_tail,
+    })
+}
+
+fn curve_csv(rows: &[PointReport]) -> String {
+    let mut out = String::from(
+        "f_hz,eta,amplitude_mm,w_star,w_star_loaded,mean_w,mean_velocity_mm_s,\
+         w_star_velocity_mm_s,w_star_loaded_velocity_mm_s,n_min,contact,status\n",
+    );
+    for r in rows {
+        out.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            r.f_hz,
+            r.eta,
+            r.amplitude_mm,
+            r.w_star,
+            r.w_star_loaded,
+            csv_number(r.full.mean_w),
+            csv_number(r.full.mean_velocity_mm_s),
+            r.w_star_velocity_mm_s,
+            r.w_star_loaded_velocity_mm_s,
+            csv_number(r.full.n_min),
+            r.full.contact,
+            r.full.status,
+        ));
+    }
+    out
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let command = match parse(&args) {
+        Ok(c) => c,
+        Err(e) => return fail(&e.to_string()),
+    };
+    let text = match command {
+        Command::Help => help(),
+        Command::Point {
+            bot,
+            freq_hz,
+            amplitude,
+            check,
+            orbit,
+        } => {
+            let drive = Drive { freq_hz, amplitude };
+            let (report, solved) = match evaluate_point(&bot, &drive, None) {
+                Ok(r) => r,
+                Err(e) => return fail(&e.to_string()),
+            };
+            let mut value = match serde_json::to_value(&report) {
+                Ok(v) => v,
+                Err(e) => return fail(&format!("internal error: {e}")),
+            };
+            if orbit {
+                value["orbit"] = solved.as_ref().map(orbit_json).unwrap_or(Value::Null);
+            }
+            if check {
+                let g = Groups::new(&bot, freq_hz, report.eta);
+                value["check"] = match periodic_orbit_shooting(&g, CHECK_STEPS) {
+                    Ok(s) => json!({
+                        "method": "shooting, RK4", "steps_per_period": CHECK_STEPS,
+                        "mean_w": s.mean_w, "n_min": s.n_min, "residual": s.residual,
+                        "iterations": s.iterations,
+                    }),
+                    Err(e) => json!({ "method": "shooting, RK4", "error": e.to_string() }),
+                };
+            }
+            format!("{value:#}\n")
+        }
+        Command::Curve {
+            bot,
+            amplitude,
+            frequencies,
+        } => match frequency_sweep(&bot, amplitude, &frequencies) {
+            Ok(rows) => curve_csv(&rows),
+            Err(e) => return fail(&e.to_string()),
+        },
+    };
+    let mut stdout = std::io::stdout().lock();
+    if stdout.write_all(text.as_bytes()).and_then(|_| stdout.flush()).is_err() {
+        // A closed pipe (e.g. `| head`) is not an error worth a backtrace.
+        return ExitCode::from(1);
+    }
+    ExitCode::SUCCESS
+}

@@ -1,0 +1,28 @@
+//! bristlebot: locomotion of a bristle bot on a vertically vibrating shaker.
+//!
+//! A pure solver core (no browser types) for the model of Cicconofri, Becker, Noselli,
+//! DeSimone and Zimmermann, "The inversion of motion of bristle bots: analytical and
+//! experimental analysis": the paper's asymptotic mean velocity w* and inversion frequency
+//! ([`asymptotic`]), the linearisation about the loaded equilibrium that holds at finite eps
+//! ([`loaded`]), and the full nonlinear model's periodic orbit ([`collocation`], checked
+//! against [`shooting`]). The only browser-facing module is [`wasm`].
+
+pub mod asymptotic;
+pub mod cli;
+pub mod collocation;
+pub mod complex;
+pub mod error;
+pub mod fourier;
+pub mod groups;
+pub mod loaded;
+pub mod lu;
+pub mod model;
+pub mod params;
+pub mod point;
+pub mod rk4;
+pub mod shooting;
+pub mod sweep;
+pub mod wasm;
+
+pub use error::{ParamError, SolveError};
+pub use params::{Amplitude, BotParams, Drive};

@@ -1,0 +1,113 @@
+//! The full nonlinear model (paper, system "norm") as an explicit ODE right-hand side.
+
+use crate::groups::Groups;
+
+/// Constants of the right-hand side, precomputed once from the groups.
+#[derive(Debug, Clone, Copy)]
+pub struct Model {
+    pub alpha: f64,
+    pub sigma: f64,
+    pub chi: f64,
+    pub epsilon: f64,
+    pub xi: f64,
+    pub lambda: f64,
+    pub gamma: f64,
+    pub eta: f64,
+    /// kappa = eps gamma chi / sigma, the coefficient of the centripetal term.
+    pub kappa: f64,
+}
+
+/// Point values of the model's algebraic quantities and their partial derivatives with
+/// respect to (theta, p, w), as needed by Newton's method.
+#[derive(Debug, Clone, Copy)]
+pub struct Local {
+    /// S(theta) = sin(alpha + eps theta) / sigma.
+    pub s: f64,
+    /// dS/dtheta.
+    pub s_theta: f64,
+    /// C(theta) = cos(alpha + eps theta) / chi.
+    pub c: f64,
+    /// dC/dtheta.
+    pub c_theta: f64,
+    /// Slip velocity u = w + p C.
+    pub u: f64,
+    /// Denominator of n: S - xi u C (must stay positive).
+    pub den: f64,
+    /// Normal force n = theta / den.
+    pub n: f64,
+    pub n_theta: f64,
+    pub n_p: f64,
+    pub n_w: f64,
+}
+
+impl Model {
+    pub fn new(g: &Groups) -> Self {
+        let (sigma, chi) = g.alpha.sin_cos();
+        Model {
+            alpha: g.alpha,
+            sigma,
+            chi,
+            epsilon: g.epsilon,
+            xi: g.xi,
+            lambda: g.lambda,
+            gamma: g.gamma,
+            eta: g.eta,
+            kappa: g.epsilon * g.gamma * chi / sigma,
+        }
+    }
+
+    /// The algebraic third equation of "norm" solved for n (MODEL.md, "The full model"):
+    ///
+    ///   theta = n S(theta) - xi n u C(theta),  u = w + p C(theta)
+    ///   =>  n = theta / (S(theta) - xi u C(theta))
+    ///
+    /// with S(theta) = sin(alpha + eps theta)/sigma, C(theta) = cos(alpha + eps theta)/chi,
+    /// p = dtheta/dtau; all dimensionless. Also returns the partial derivatives of n.
+    #[inline]
+    pub fn local(&self, theta: f64, p: f64, w: f64) -> Local {
+        let (sa, ca) = (self.alpha + self.epsilon * theta).sin_cos();
+        let s = sa / self.sigma;
+        let c = ca / self.chi;
+        let s_theta = self.epsilon * ca / self.sigma;
+        let c_theta = -self.epsilon * sa / self.chi;
+        let u = w + p * c;
+        let den = s - self.xi * u * c;
+        let n = theta / den;
+        let u_theta = p * c_theta;
+        let den_theta = s_theta - self.xi * (u_theta * c + u * c_theta);
+        let den_p = -self.xi * c * c;
+        let den_w = -self.xi * c;
+        let q = n / den;
+        Local {
+            s,
+            s_theta,
+            c,
+            c_theta,
+            u,
+            den,
+            n,
+            n_theta: 1.0 / den - q * den_theta,
+            n_p: -q * den_p,
+            n_w: -q * den_w,
+        }
+    }
+
+    /// Right-hand side of "norm" (Cicconofri et al.) as an explicit ODE in tau = Omega t for
+    /// y = (theta, p, w), p = dtheta/dtau (MODEL.md, "The full model as an explicit ODE"):
+    ///
+    ///   dtheta/dtau = p
+    ///   dp/dtau = -(n - 1 + eta sin(tau) + kappa p² C(theta)) / (gamma S(theta))
+    ///   dw/dtau = -lambda n u
+    ///
+    /// with n from [`Model::local`], kappa = eps gamma chi / sigma; all dimensionless.
+    #[inline]
+    pub fn rhs(&self, tau: f64, y: [f64; 3]) -> [f64; 3] {
+        let [theta, p, w] = y;
+        let l = self.local(theta, p, w);
+        [
+            p,
+            -(l.n - 1.0 + self.eta * tau.sin() + self.kappa * p * p * l.c) / (self.gamma * l.s),
+            -self.lambda * l.n * l.u,
+        ]
+    }
+}

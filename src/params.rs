@@ -1,0 +1,286 @@
+//! Physical parameters of the bot and the shaker, their documented ranges, and validation.
+
+use crate::error::ParamError;
+use serde::Serialize;
+use std::f64::consts::FRAC_PI_2;
+
+/// One user-facing parameter: its name (as in the CLI flag and the error messages), unit,
+/// allowed range and the paper's prototype value. Ranges are inclusive and in UI units.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct ParamSpec {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub min: f64,
+    pub max: f64,
+    pub default: f64,
+    pub meaning: &'static str,
+}
+
+impl ParamSpec {
+    /// Check that `value` is finite and inside `[min, max]`.
+    pub fn check(&self, value: f64) -> Result<f64, ParamError> {
+        if !value.is_finite() {
+            return Err(ParamError::NotFinite {
+                name: self.name,
+                value,
+            });
+        }
+        if value < self.min || value > self.max {
+            return Err(ParamError::OutOfRange {
+                name: self.name,
+                value,
+                min: self.min,
+                max: self.max,
+                unit: self.unit,
+            });
+        }
+        Ok(value)
+    }
+}
+
+/// Body mass M [g]. Paper prototype: 10.5 g.
+pub const MASS: ParamSpec = ParamSpec {
+    name: "mass",
+    unit: "g",
+    min: 0.01,
+    max: 10_000.0,
+    default: 10.5,
+    meaning: "body mass M",
+};
+/// Bristle free length L [mm]. Paper prototype: 8 mm.
+pub const LENGTH: ParamSpec = ParamSpec {
+    name: "length",
+    unit: "mm",
+    min: 0.01,
+    max: 1_000.0,
+    default: 8.0,
+    meaning: "bristle free length L",
+};
+/// Friction coefficient mu in F = -mu N dP/dt [s/m]. Paper prototype: 5.
+pub const FRICTION: ParamSpec = ParamSpec {
+    name: "friction",
+    unit: "s/m",
+    min: 1e-3,
+    max: 1e4,
+    default: 5.0,
+    meaning: "friction coefficient mu (F = -mu N dP/dt)",
+};
+/// Total rotational stiffness of the bristles k [mN·m/rad]. Paper prototype: 3.5 mN·m.
+pub const STIFFNESS: ParamSpec = ParamSpec {
+    name: "stiffness",
+    unit: "mN·m",
+    min: 1e-3,
+    max: 1e5,
+    default: 3.5,
+    meaning: "total rotational bristle stiffness k",
+};
+/// Unloaded bristle inclination from the vertical alpha [deg]. Paper prototype: 35.2 deg.
+pub const ANGLE: ParamSpec = ParamSpec {
+    name: "angle",
+    unit: "deg",
+    min: 0.5,
+    max: 89.0,
+    default: 35.2,
+    meaning: "unloaded bristle inclination alpha from the vertical",
+};
+/// Gravitational acceleration g [m/s²]. Default 9.81.
+pub const GRAVITY: ParamSpec = ParamSpec {
+    name: "gravity",
+    unit: "m/s²",
+    min: 0.01,
+    max: 1_000.0,
+    default: 9.81,
+    meaning: "gravitational acceleration g",
+};
+/// Shaker frequency f [Hz].
+pub const FREQUENCY: ParamSpec = ParamSpec {
+    name: "frequency",
+    unit: "Hz",
+    min: 0.1,
+    max: 2_000.0,
+    default: 14.0,
+    meaning: "shaker frequency f",
+};
+/// Dimensionless shaker acceleration eta = A Omega² / g.
+pub const ETA: ParamSpec = ParamSpec {
+    name: "eta",
+    unit: "",
+    min: -5.0,
+    max: 5.0,
+    default: 0.1,
+    meaning: "dimensionless shaker acceleration eta = A (2 pi f)^2 / g",
+};
+/// Shaker amplitude A [mm] (vertical motion A sin(Omega t)).
+pub const AMPLITUDE: ParamSpec = ParamSpec {
+    name: "amplitude",
+    unit: "mm",
+    min: -1_000.0,
+    max: 1_000.0,
+    default: 0.127,
+    meaning: "shaker amplitude A (motion A sin(2 pi f t))",
+};
+
+/// Every user-facing parameter spec, in display order.
+pub const ALL_SPECS: [ParamSpec; 9] = [
+    STIFFNESS, ANGLE, FREQUENCY, MASS, LENGTH, FRICTION, GRAVITY, ETA, AMPLITUDE,
+];
+
+/// The bot: body and bristles, in SI units inside the code.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BotParams {
+    /// Body mass M [kg].
+    pub mass_kg: f64,
+    /// Bristle free length L [m].
+    pub length_m: f64,
+    /// Friction coefficient mu [s/m], tangential force F = -mu N dP/dt.
+    pub mu: f64,
+    /// Total rotational stiffness of the bristles k [N·m/rad].
+    pub stiffness_nm: f64,
+    /// Unloaded bristle inclination from the vertical alpha [rad].
+    pub alpha_rad: f64,
+    /// Gravitational acceleration g [m/s²].
+    pub gravity: f64,
+}
+
+impl Default for BotParams {
+    /// The paper's prototype: M = 10.5 g, L = 8 mm, mu = 5, k = 3.5e-3 N·m,
+    /// alpha = 35.2°, g = 9.81 m/s² (Cicconofri et al., caption of Fig. 2).
+    fn default() -> Self {
+        BotParams {
+            mass_kg: MASS.default * 1e-3,
+            length_m: LENGTH.default * 1e-3,
+            mu: FRICTION.default,
+            stiffness_nm: STIFFNESS.default * 1e-3,
+            alpha_rad: ANGLE.default.to_radians(),
+            gravity: GRAVITY.default,
+        }
+    }
+}
+
+impl BotParams {
+    /// Build from UI units (g, mm, s/m, mN·m, deg, m/s²) and validate.
+    pub fn from_ui(
+        mass_g: f64,
+        length_mm: f64,
+        mu: f64,
+        stiffness_mnm: f64,
+        alpha_deg: f64,
+        gravity: f64,
+    ) -> Result<Self, ParamError> {
+        let bot = BotParams {
+            mass_kg: MASS.check(mass_g)? * 1e-3,
+            length_m: LENGTH.check(length_mm)? * 1e-3,
+            mu: FRICTION.check(mu)?,
+            stiffness_nm: STIFFNESS.check(stiffness_mnm)? * 1e-3,
+            alpha_rad: ANGLE.check(alpha_deg)?.to_radians(),
+            gravity: GRAVITY.check(gravity)?,
+        };
+        bot.validate()?;
+        Ok(bot)
+    }
+
+    /// Validate every field against its range (in UI units) and check that a stable loaded
+    /// equilibrium exists (see [`crate::loaded::loaded_equilibrium`]).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        MASS.check(self.mass_kg * 1e3)?;
+        LENGTH.check(self.length_m * 1e3)?;
+        FRICTION.check(self.mu)?;
+        STIFFNESS.check(self.stiffness_nm * 1e3)?;
+        ANGLE.check(self.alpha_rad.to_degrees())?;
+        GRAVITY.check(self.gravity)?;
+        let min_stiffness = self.collapse_stiffness_nm();
+        if self.stiffness_nm <= min_stiffness * (1.0 + COLLAPSE_MARGIN) {
+            return Err(ParamError::BristlesCollapse {
+                stiffness_nm: self.stiffness_nm,
+                min_stiffness_nm: min_stiffness * (1.0 + COLLAPSE_MARGIN),
+            });
+        }
+        Ok(())
+    }
+
+    /// The stiffness below which the bristles collapse:
+    ///
+    ///   k_c = M g L / (pi/2 - alpha)   [N·m/rad]
+    ///
+    /// g(phi) = k phi - M g L sin(alpha + phi) is convex on [0, pi/2 - alpha] and negative at
+    /// phi = 0, so the loaded equilibrium k phi_e = M g L sin(alpha + phi_e) (MODEL.md,
+    /// "Static (loaded) equilibrium") has a root there, which is then automatically stable
+    /// (g'(phi_e) > 0), exactly when g(pi/2 - alpha) > 0, i.e. k > k_c.
+    pub fn collapse_stiffness_nm(&self) -> f64 {
+        self.mass_kg * self.gravity * self.length_m / (FRAC_PI_2 - self.alpha_rad)
+    }
+}
+
+/// Bots within this relative margin of the collapse stiffness are rejected too: there the
+/// loaded bristle lies almost flat, the linearisation's restoring stiffness
+/// k - M g L cos(alpha_e) is nearly zero and every model in this crate is ill-conditioned.
+pub const COLLAPSE_MARGIN: f64 = 1e-3;
+
+/// How the shaker's amplitude is held: as the dimensionless acceleration eta = A Omega²/g,
+/// or as the displacement amplitude A. Both are real ways to run a shaker; in a frequency
+/// sweep the held quantity stays fixed and the other follows.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum Amplitude {
+    /// eta = A Omega² / g (dimensionless).
+    Eta(f64),
+    /// A [mm].
+    ShakerMm(f64),
+}
+
+impl Amplitude {
+    /// Validate the given value against its own range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        match *self {
+            Amplitude::Eta(e) => ETA.check(e).map(|_| ()),
+            Amplitude::ShakerMm(a) => AMPLITUDE.check(a).map(|_| ()),
+        }
+    }
+
+    /// eta at frequency `freq_hz`: eta = A (2 pi f)² / g; validated against eta's range.
+    pub fn eta_at(&self, freq_hz: f64, gravity: f64) -> Result<f64, ParamError> {
+        match *self {
+            Amplitude::Eta(e) => ETA.check(e),
+            Amplitude::ShakerMm(a_mm) => {
+                AMPLITUDE.check(a_mm)?;
+                let omega = 2.0 * std::f64::consts::PI * freq_hz;
+                let eta = a_mm * 1e-3 * omega * omega / gravity;
+                if !(ETA.min..=ETA.max).contains(&eta) {
+                    return Err(ParamError::Amplitude(format!(
+                        "amplitude = {a_mm} mm at {freq_hz} Hz gives eta = A (2 pi f)^2 / g = \
+                         {eta:.6}, out of range: eta must lie in {} to {}",
+                        ETA.min, ETA.max
+                    )));
+                }
+                Ok(eta)
+            }
+        }
+    }
+
+    /// A [mm] at frequency `freq_hz`: A = eta g / (2 pi f)².
+    pub fn amplitude_mm_at(&self, freq_hz: f64, gravity: f64) -> f64 {
+        match *self {
+            Amplitude::Eta(e) => {
+                let omega = 2.0 * std::f64::consts::PI * freq_hz;
+                e * gravity / (omega * omega) * 1e3
+            }
+            Amplitude::ShakerMm(a) => a,
+        }
+    }
+}
+
+/// The operating point: shaker frequency and amplitude.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Drive {
+    /// Shaker frequency f [Hz], Omega = 2 pi f.
+    pub freq_hz: f64,
+    /// Shaker amplitude, held as eta or as A.
+    pub amplitude: Amplitude,
+}
+
+impl Drive {
+    /// Validate the frequency and amplitude; returns eta.
+    pub fn eta(&self, bot: &BotParams) -> Result<f64, ParamError> {
+        FREQUENCY.check(self.freq_hz)?;
+        self.amplitude.eta_at(self.freq_hz, bot.gravity)
+    }
+}

@@ -1,0 +1,174 @@
+//! All three models at one operating point, as one serialisable report.
+
+use crate::asymptotic::{inversion_frequency, w_star};
+use crate::collocation::{periodic_orbit, PeriodicOrbit};
+use crate::error::{ParamError, SolveError};
+use crate::groups::{velocity_scale_mm_s, Groups};
+use crate::loaded::{inversion_frequency_loaded, loaded_equilibrium, w_star_loaded};
+use crate::params::{BotParams, Drive};
+use serde::Serialize;
+
+/// Outcome of the full nonlinear model at one point. `mean_w` and `mean_velocity_mm_s` are
+/// `None` unless the orbit stays in contact; `n_min` is the orbit's minimum of n when an
+/// orbit was found (it may be <= 0: that is what "contact lost" means).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FullModel {
+    /// "ok", "contact_lost" or "not_converged".
+    pub status: &'static str,
+    pub mean_w: Option<f64>,
+    pub mean_velocity_mm_s: Option<f64>,
+    pub n_min: Option<f64>,
+    pub contact: bool,
+    pub residual: Option<f64>,
+    pub iterations: usize,
+    pub harmonics: usize,
+    /// Human-readable explanation when status is not "ok".
+    pub message: Option<String>,
+}
+
+impl FullModel {
+    /// Summarise a solver outcome; `velocity_scale` converts w to mm/s.
+    pub fn from_result(result: &Result<PeriodicOrbit, SolveError>, velocity_scale: f64) -> Self {
+        match result {
+            Ok(o) => FullModel {
+                status: "ok",
+                mean_w: Some(o.mean_w),
+                mean_velocity_mm_s: Some(o.mean_w * velocity_scale),
+                n_min: Some(o.n_min),
+                contact: true,
+                residual: Some(o.residual),
+                iterations: o.iterations,
+                harmonics: o.harmonics,
+                message: None,
+            },
+            Err(e) => {
+                let (status, n_min, iterations, harmonics, residual) = match e {
+                    SolveError::ContactLost { n_min, .. } => ("contact_lost", *n_min, 0, 0, None),
+                    SolveError::NotConverged {
+                        residual,
+                        iterations,
+                        harmonics,
+                    } => (
+                        "not_converged",
+                        None,
+                        *iterations,
+                        *harmonics,
+                        residual.is_finite().then_some(*residual),
+                    ),
+                    SolveError::Param(_) => ("invalid", None, 0, 0, None),
+                };
+                FullModel {
+                    status,
+                    mean_w: None,
+                    mean_velocity_mm_s: None,
+                    n_min,
+                    contact: false,
+                    residual,
+                    iterations,
+                    harmonics,
+                    message: Some(e.to_string()),
+                }
+            }
+        }
+    }
+}
+
+/// Quantities that depend on the bot only, not on the drive.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BotSummary {
+    /// Paper's inversion frequency [Hz] (eq. "inver").
+    pub f_inv_hz: f64,
+    /// Loaded-equilibrium inversion frequency [Hz].
+    pub f_inv_loaded_hz: f64,
+    /// Loaded bristle angle alpha_e = alpha + phi_e [deg].
+    pub loaded_angle_deg: f64,
+    /// eps = M g L sin(alpha) / k.
+    pub epsilon: f64,
+}
+
+impl BotSummary {
+    pub fn new(bot: &BotParams) -> Result<Self, ParamError> {
+        bot.validate()?;
+        let eq = loaded_equilibrium(bot)?;
+        Ok(BotSummary {
+            f_inv_hz: inversion_frequency(bot),
+            f_inv_loaded_hz: inversion_frequency_loaded(bot)?,
+            loaded_angle_deg: eq.alpha_e.to_degrees(),
+            epsilon: Groups::new(bot, 1.0, 0.0).epsilon,
+        })
+    }
+}
+
+/// Everything known at one operating point: groups, the paper's and the loaded
+/// linearisation's mean velocities, and the full model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PointReport {
+    pub f_hz: f64,
+    pub eta: f64,
+    pub amplitude_mm: f64,
+    pub epsilon: f64,
+    pub xi: f64,
+    pub lambda: f64,
+    pub gamma: f64,
+    pub f_inv_hz: f64,
+    pub f_inv_loaded_hz: f64,
+    pub loaded_angle_deg: f64,
+    /// Paper's w* (eq. "meanv"); <w> ~ eta² w* as eps -> 0.
+    pub w_star: f64,
+    /// Loaded linearisation's w*_loaded; <w> ~ eta² w*_loaded at finite eps.
+    pub w_star_loaded: f64,
+    /// eta² w* in mm/s: the paper's prediction of the mean speed.
+    pub w_star_velocity_mm_s: f64,
+    /// eta² w*_loaded in mm/s.
+    pub w_star_loaded_velocity_mm_s: f64,
+    pub full: FullModel,
+}
+
+/// Evaluate all three models at one point. `guess` seeds the full model's Newton method
+/// (a neighbouring orbit in a sweep). Returns the report and the orbit, if one in contact
+/// was found.
+pub fn evaluate_point(
+    bot: &BotParams,
+    drive: &Drive,
+    guess: Option<&PeriodicOrbit>,
+) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
+    let summary = BotSummary::new(bot)?;
+    evaluate_point_with(bot, &summary, drive, guess)
+}
+
+/// As [`evaluate_point`], with the bot's summary already computed (sweeps).
+pub fn evaluate_point_with(
+    bot: &BotParams,
+    summary: &BotSummary,
+    drive: &Drive,
+    guess: Option<&PeriodicOrbit>,
+) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
+    let eta = drive.eta(bot)?;
+    let g = Groups::new(bot, drive.freq_hz, eta);
+    let scale = velocity_scale_mm_s(bot, drive.freq_hz);
+    let ws = w_star(&g);
+    let wsl = w_star_loaded(&g).ok_or(ParamError::BristlesCollapse {
+        stiffness_nm: bot.stiffness_nm,
+        min_stiffness_nm: bot.collapse_stiffness_nm(),
+    })?;
+    let result = periodic_orbit(&g, guess);
+    let full = FullModel::from_result(&result, scale);
+    let report = PointReport {
+        f_hz: drive.freq_hz,
+        eta,
+        amplitude_mm: drive.amplitude.amplitude_mm_at(drive.freq_hz, bot.gravity),
+        epsilon: g.epsilon,
+        xi: g.xi,
+        lambda: g.lambda,
+        gamma: g.gamma,
+        f_inv_hz: summary.f_inv_hz,
+        f_inv_loaded_hz: summary.f_inv_loaded_hz,
+        loaded_angle_deg: summary.loaded_angle_deg,
+        w_star: ws,
+        w_star_loaded: wsl,
+        w_star_velocity_mm_s: eta * eta * ws * scale,
+        w_star_loaded_velocity_mm_s: eta * eta * wsl * scale,
+        full,
+    };
+    Ok((report, result.ok()))
+}

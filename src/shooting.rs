@@ -1,0 +1,118 @@
+//! Periodic orbit by single shooting: Newton on the one-period map of a fixed-step RK4 integration.
+//!
+//! A second, independent method for the full model's periodic solution: it integrates the
+//! ODE [`Model::rhs`] in time instead of balancing harmonics, so agreement with
+//! [`crate::collocation`] checks both. Slower and only fourth-order accurate; used by the
+//! tests and by `bristlebot point --check`.
+
+use crate::error::SolveError;
+use crate::groups::Groups;
+use crate::loaded::loaded_first_order;
+use crate::lu::solve_in_place;
+use crate::model::Model;
+use crate::rk4;
+use std::f64::consts::TAU;
+
+/// Result of shooting.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShootingOrbit {
+    /// Periodic initial state (theta, p, w) at tau = 0.
+    pub y0: [f64; 3],
+    /// Period mean <w> from the RK4 quadrature of w.
+    pub mean_w: f64,
+    /// Smallest n over the steps, refined by a parabola through the three smallest samples.
+    pub n_min: f64,
+    /// |y(2 pi) - y(0)|_inf at the returned state.
+    pub residual: f64,
+    pub iterations: usize,
+}
+
+/// One period from `y0` with `steps` RK4 steps; returns (y(2 pi), <w>, n_min).
+pub fn one_period(m: &Model, y0: [f64; 3], steps: usize) -> ([f64; 3], f64, f64) {
+    let h = TAU / steps as f64;
+    let f = |t: f64, y: &[f64; 4]| {
+        let d = m.rhs(t, [y[0], y[1], y[2]]);
+        [d[0], d[1], d[2], y[2]]
+    };
+    let mut samples = Vec::with_capacity(steps + 1);
+    let y = rk4::integrate(f, 0.0, [y0[0], y0[1], y0[2], 0.0], h, steps, |_, y| {
+        samples.push(m.local(y[0], y[1], y[2]).n)
+    });
+    let (i_min, _) = samples[..steps]
+        .iter()
+        .enumerate()
+        .fold((0, f64::INFINITY), |best, (i, &v)| if v < best.1 { (i, v) } else { best });
+    let at = |i: isize| samples[i.rem_euclid(steps as isize) as usize];
+    let (a, b, c) = (at(i_min as isize - 1), at(i_min as isize), at(i_min as isize + 1));
+    let curvature = a - 2.0 * b + c;
+    let n_min = if curvature > 0.0 {
+        b - (c - a).powi(2) / (8.0 * curvature)
+    } else {
+        b
+    };
+    ([y[0], y[1], y[2]], y[3] / TAU, n_min)
+}
+
+/// Shooting for the periodic orbit with `steps` RK4 steps per period, starting from the
+/// loaded-equilibrium linear solution. The 3x3 Jacobian of y0 -> y(2 pi) - y0 comes from
+/// central differences.
+pub fn periodic_orbit_shooting(g: &Groups, steps: usize) -> Result<ShootingOrbit, SolveError> {
+    let fo = loaded_first_order(g).ok_or(SolveError::NotConverged {
+        residual: f64::INFINITY,
+        iterations: 0,
+        harmonics: 0,
+    })?;
+    let m = Model::new(g);
+    // theta1(0) = Re(Th), theta1'(0) = Re(i Th) = -Im(Th), w1(0) = Re(W).
+    let mut y = [
+        fo.equilibrium.theta_e + g.eta * fo.theta.re,
+        -g.eta * fo.theta.im,
+        g.eta * fo.w.re,
+    ];
+    let map = |y: [f64; 3]| {
+        let (end, _, _) = one_period(&m, y, steps);
+        [end[0] - y[0], end[1] - y[1], end[2] - y[2]]
+    };
+    for iteration in 1..=30 {
+        let r = map(y);
+        let res = r.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        if !res.is_finite() {
+            break;
+        }
+        let mut jac = [0.0; 9];
+        for col in 0..3 {
+            let delta = 1e-6 * (1.0 + y[col].abs());
+            let (mut plus, mut minus) = (y, y);
+            plus[col] += delta;
+            minus[col] -= delta;
+            let (rp, rm) = (map(plus), map(minus));
+            for row in 0..3 {
+                jac[row * 3 + col] = (rp[row] - rm[row]) / (2.0 * delta);
+            }
+        }
+        let mut dy = [-r[0], -r[1], -r[2]];
+        if !solve_in_place(&mut jac, &mut dy, 3) {
+            break;
+        }
+        for i in 0..3 {
+            y[i] += dy[i];
+        }
+        let step = dy.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        if step <= 1e-12 * (1.0 + y[0].abs()) {
+            let (end, mean_w, n_min) = one_period(&m, y, steps);
+            let residual = (0..3).fold(0.0_f64, |a, i| a.max((end[i] - y[i]).abs()));
+            return Ok(ShootingOrbit {
+                y0: y,
+                mean_w,
+                n_min,
+                residual,
+                iterations: iteration,
+            });
+        }
+    }
+    Err(SolveError::NotConverged {
+        residual: f64::INFINITY,
+        iterations: 30,
+        harmonics: 0,
+    })
+}
