@@ -26,12 +26,12 @@ use serde::Serialize;
 /// Harmonics of the first attempt when no guess is given.
 pub const INITIAL_HARMONICS: usize = 12;
 /// Largest number of harmonics tried before giving up (N = 2K + 1 = 257 points).
-pub const MAX_HARMONICS: usize = 128;
+pub const MAX_HARMONICS: usize = 256;
 /// Required decay of the spectrum: the largest amplitude among the top third of the
 /// harmonics, relative to the largest oscillation amplitude of theta and of w. At 1e-12 the
 /// aliasing error of every returned quantity is far below the 1e-4 relative accuracy the
 /// solver promises for <w>, even when <w> is only eta times the oscillation of w.
-pub const TAIL_TOLERANCE: f64 = 1e-12;
+pub const TAIL_TOLERANCE: f64 = 1e-10;
 /// Newton stops when the update's max-norm is below this, relative to 1 + |x|: Newton
 /// converges quadratically, so the error left after such a step is at rounding level.
 const STEP_TOLERANCE: f64 = 1e-13;
@@ -368,6 +368,22 @@ fn check_groups(g: &Groups) -> Result<f64, SolveError> {
         })
 }
 
+/// Smallest n over the grid of the unknowns `x` (a cheap contact indicator).
+fn grid_n_min(g: &Groups, theta_e: f64, x: &Unknowns) -> f64 {
+    let m = Model::new(g);
+    let (d1, _) = derivative_kernels(x.len());
+    let mut p = vec![0.0; x.len()];
+    apply_circulant(&d1, &x.dtheta, &mut p);
+    (0..x.len())
+        .map(|i| m.local(theta_e + x.dtheta[i], p[i], x.w[i]).n)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Below this grid minimum of n an under-resolved orbit has certainly lost contact, whatever
+/// its resolution error: refining it further (costly, as the orbit sharpens past contact
+/// loss) is not needed to know that the model no longer applies.
+const CLEARLY_LOST: f64 = -0.02;
+
 /// Solve at fixed eta, refining harmonics until the spectrum has decayed.
 fn solve_refined(
     g: &Groups,
@@ -378,33 +394,35 @@ fn solve_refined(
     let m = Model::new(g);
     loop {
         let n = x.len();
+        let k = n / 2;
         let mut ws = Workspace::new(n);
-        match newton(&mut ws, &m, theta_e, x) {
-            Ok(c) => {
-                *iterations += c.iterations;
-                let tail = spectral_tail(&c.x);
-                let k = n / 2;
-                if tail <= TAIL_TOLERANCE || k >= MAX_HARMONICS {
-                    if tail > TAIL_TOLERANCE {
-                        return Err(SolveError::NotConverged {
-                            residual: c.residual,
-                            iterations: *iterations,
-                            harmonics: k,
-                        });
-                    }
-                    return Ok((c.x, c.residual, tail));
-                }
-                x = c.x.resampled(2 * (2 * k).min(MAX_HARMONICS) + 1, 1.0);
+        let c = newton(&mut ws, &m, theta_e, x).map_err(|(residual, its)| {
+            *iterations += its;
+            SolveError::NotConverged {
+                residual,
+                iterations: *iterations,
+                harmonics: k,
             }
-            Err((residual, its)) => {
-                *iterations += its;
-                return Err(SolveError::NotConverged {
-                    residual,
-                    iterations: *iterations,
-                    harmonics: n / 2,
-                });
-            }
+        })?;
+        *iterations += c.iterations;
+        let tail = spectral_tail(&c.x);
+        if tail <= TAIL_TOLERANCE {
+            return Ok((c.x, c.residual, tail));
         }
+        if grid_n_min(g, theta_e, &c.x) < CLEARLY_LOST {
+            return Err(SolveError::ContactLost {
+                n_min: None,
+                eta_reached: g.eta,
+            });
+        }
+        if k >= MAX_HARMONICS {
+            return Err(SolveError::NotConverged {
+                residual: c.residual,
+                iterations: *iterations,
+                harmonics: k,
+            });
+        }
+        x = c.x.resampled(2 * (2 * k).min(MAX_HARMONICS) + 1, 1.0);
     }
 }
 
@@ -481,7 +499,9 @@ pub fn periodic_orbit(g: &Groups, guess: Option<&PeriodicOrbit>) -> Result<Perio
     continue_in_eta(g, theta_e, iterations)
 }
 
-/// Natural-parameter continuation in eta from 0 to g.eta, with adaptive steps.
+/// Natural-parameter continuation in eta from 0 to g.eta, with adaptive steps. Stops with
+/// [`SolveError::ContactLost`] as soon as an orbit on the way has n <= 0: past that point
+/// the model no longer applies, whatever happens at larger eta.
 fn continue_in_eta(
     g: &Groups,
     theta_e: f64,
@@ -490,49 +510,52 @@ fn continue_in_eta(
     const MIN_STEP: f64 = 1e-4;
     let target = g.eta;
     let mut reached = 0.0_f64;
-    let mut last: Option<(Unknowns, f64)> = None; // solution and its min over the grid of n
+    let mut last: Option<Unknowns> = None;
     let mut step = 0.2;
     loop {
         let s = (reached + step).min(1.0);
         let gs = g.with_eta(target * s);
         let guess = match &last {
-            Some((x, _)) => Some(x.resampled(x.len(), s / reached)),
+            Some(x) => Some(x.resampled(x.len(), s / reached)),
             None => linear_guess(&gs, 2 * INITIAL_HARMONICS + 1),
         };
-        let solved = guess.and_then(|x| solve_refined(&gs, theta_e, x, &mut iterations).ok());
+        let solved = match guess {
+            Some(x) => solve_refined(&gs, theta_e, x, &mut iterations),
+            None => Err(SolveError::NotConverged {
+                residual: f64::INFINITY,
+                iterations,
+                harmonics: 0,
+            }),
+        };
         match solved {
-            Some((x, residual, tail)) => {
+            Ok((x, residual, tail)) => {
                 reached = s;
                 if reached >= 1.0 {
                     return finish(g, theta_e, x, residual, tail, iterations);
                 }
-                let m = Model::new(&gs);
-                let (d1, _) = derivative_kernels(x.len());
-                let mut p = vec![0.0; x.len()];
-                apply_circulant(&d1, &x.dtheta, &mut p);
-                let n_min = (0..x.len())
-                    .map(|i| m.local(theta_e + x.dtheta[i], p[i], x.w[i]).n)
-                    .fold(f64::INFINITY, f64::min);
-                last = Some((x, n_min));
+                if grid_n_min(&gs, theta_e, &x) <= 0.0 {
+                    return Err(SolveError::ContactLost {
+                        n_min: None,
+                        eta_reached: gs.eta,
+                    });
+                }
+                last = Some(x);
                 step = (step * 1.5).min(0.5);
             }
-            None => {
+            Err(SolveError::ContactLost { .. }) => {
+                return Err(SolveError::ContactLost {
+                    n_min: None,
+                    eta_reached: gs.eta,
+                })
+            }
+            Err(_) => {
                 step *= 0.5;
                 if step < MIN_STEP {
-                    let eta_reached = target * reached;
-                    return match last {
-                        // The branch ends at a fold or singularity after contact was
-                        // already lost, or close to it: report that, not a number.
-                        Some((_, n_min)) if n_min < 0.05 => Err(SolveError::ContactLost {
-                            n_min: None,
-                            eta_reached,
-                        }),
-                        _ => Err(SolveError::NotConverged {
-                            residual: f64::INFINITY,
-                            iterations,
-                            harmonics: 0,
-                        }),
-                    };
+                    return Err(SolveError::NotConverged {
+                        residual: f64::INFINITY,
+                        iterations,
+                        harmonics: last.as_ref().map_or(0, |x| x.len() / 2),
+                    });
                 }
             }
         }

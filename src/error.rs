@@ -76,8 +76,9 @@ pub enum SolveError {
     Param(ParamError),
     /// The periodic orbit leaves the model's domain: the normal force n drops to zero or
     /// below (the bot hops), or the bristle-tip force balance becomes singular.
-    /// `n_min` is the orbit's minimum of n where the orbit itself still exists, and
-    /// `eta_reached` the largest amplitude for which an orbit in contact was found.
+    /// `n_min` is the orbit's minimum of n where that orbit was solved; otherwise the
+    /// branch of orbits followed up from eta = 0 already lost contact at `eta_reached`
+    /// (below the requested amplitude), where the model stops applying.
     ContactLost { n_min: Option<f64>, eta_reached: f64 },
     /// Newton's method on the periodic-orbit equations did not converge.
     NotConverged {
@@ -99,8 +100,8 @@ impl fmt::Display for SolveError {
                 ),
                 None => write!(
                     f,
-                    "contact lost: no periodic orbit in permanent contact beyond eta = \
-                     {eta_reached:.6}; the bot would hop"
+                    "contact lost: the periodic orbit already loses contact (n <= 0) at \
+                     eta = {eta_reached:.6}, below the requested amplitude; the bot would hop"
                 ),
             },
             SolveError::NotConverged {

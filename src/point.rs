@@ -22,6 +22,9 @@ pub struct FullModel {
     pub residual: Option<f64>,
     pub iterations: usize,
     pub harmonics: usize,
+    /// How n_min was obtained: "collocation", "shooting" (RK4, for orbits past contact
+    /// loss that collocation does not resolve; see [`shooting_n_min`]) or none.
+    pub n_min_method: Option<&'static str>,
     /// Human-readable explanation when status is not "ok".
     pub message: Option<String>,
 }
@@ -39,6 +42,7 @@ impl FullModel {
                 residual: Some(o.residual),
                 iterations: o.iterations,
                 harmonics: o.harmonics,
+                n_min_method: Some("collocation"),
                 message: None,
             },
             Err(e) => {
@@ -66,9 +70,35 @@ impl FullModel {
                     residual,
                     iterations,
                     harmonics,
+                    n_min_method: n_min.map(|_| "collocation"),
                     message: Some(e.to_string()),
                 }
             }
+        }
+    }
+}
+
+/// RK4 steps per period for [`shooting_n_min`]: the step is then 3e-4 in tau, and RK4's
+/// error (h⁴) is far below the 1e-4 to which n_min is reported.
+pub const SHOOTING_STEPS: usize = 20_000;
+
+/// n_min of an orbit past contact loss, by RK4 shooting ([`crate::shooting`]). Past contact
+/// loss the orbit sharpens and Fourier collocation would need many harmonics to resolve
+/// it; the model no longer applies there, so this is only a diagnostic (how far n goes
+/// below zero). Costs tens of milliseconds natively; `None` if shooting does not converge.
+pub fn shooting_n_min(g: &Groups) -> Option<f64> {
+    crate::shooting::periodic_orbit_shooting_continued(g, SHOOTING_STEPS)
+        .ok()
+        .map(|s| s.n_min)
+}
+
+/// Fill in a missing n_min of a contact-lost report by shooting (CLI point reports).
+pub fn complete_contact_lost_n_min(report: &mut PointReport, bot: &BotParams) {
+    if report.full.status == "contact_lost" && report.full.n_min.is_none() {
+        let g = Groups::new(bot, report.f_hz, report.eta);
+        if let Some(n_min) = shooting_n_min(&g) {
+            report.full.n_min = Some(n_min);
+            report.full.n_min_method = Some("shooting");
         }
     }
 }

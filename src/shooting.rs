@@ -62,13 +62,56 @@ pub fn periodic_orbit_shooting(g: &Groups, steps: usize) -> Result<ShootingOrbit
         iterations: 0,
         harmonics: 0,
     })?;
-    let m = Model::new(g);
     // theta1(0) = Re(Th), theta1'(0) = Re(i Th) = -Im(Th), w1(0) = Re(W).
-    let mut y = [
+    let start = [
         fo.equilibrium.theta_e + g.eta * fo.theta.re,
         -g.eta * fo.theta.im,
         g.eta * fo.w.re,
     ];
+    shoot_from(g, steps, start)
+}
+
+/// Shooting continued in eta: solves at a rising sequence of amplitudes up to g.eta, each
+/// from the previous orbit, halving the step on failure. For strongly nonlinear orbits (past
+/// contact loss) that Newton cannot reach from the linear guess.
+pub fn periodic_orbit_shooting_continued(
+    g: &Groups,
+    steps: usize,
+) -> Result<ShootingOrbit, SolveError> {
+    if let Ok(o) = periodic_orbit_shooting(g, steps) {
+        return Ok(o);
+    }
+    let mut reached = 0.0_f64;
+    let mut step = 0.25;
+    let mut last: Option<ShootingOrbit> = None;
+    while step >= 1.0 / 64.0 {
+        let s = (reached + step).min(1.0);
+        let gs = g.with_eta(g.eta * s);
+        let attempt = match &last {
+            Some(o) => shoot_from(&gs, steps, o.y0),
+            None => periodic_orbit_shooting(&gs, steps),
+        };
+        match attempt {
+            Ok(o) if s >= 1.0 => return Ok(o),
+            Ok(o) => {
+                reached = s;
+                last = Some(o);
+                step = (step * 1.5).min(0.25);
+            }
+            Err(_) => step *= 0.5,
+        }
+    }
+    Err(SolveError::NotConverged {
+        residual: f64::INFINITY,
+        iterations: 0,
+        harmonics: 0,
+    })
+}
+
+/// Newton on y0 -> y(2 pi) - y0 from `start`.
+pub fn shoot_from(g: &Groups, steps: usize, start: [f64; 3]) -> Result<ShootingOrbit, SolveError> {
+    let m = Model::new(g);
+    let mut y = start;
     let map = |y: [f64; 3]| {
         let (end, _, _) = one_period(&m, y, steps);
         [end[0] - y[0], end[1] - y[1], end[2] - y[2]]

@@ -3,7 +3,7 @@
 use bristlebot::cli::{help, parse, Command};
 use bristlebot::collocation::PeriodicOrbit;
 use bristlebot::groups::Groups;
-use bristlebot::point::{evaluate_point, PointReport};
+use bristlebot::point::{complete_contact_lost_n_min, evaluate_point, PointReport};
 use bristlebot::shooting::periodic_orbit_shooting;
 use bristlebot::sweep::frequency_sweep;
 use bristlebot::Drive;
@@ -71,10 +71,11 @@ fn main() -> ExitCode {
             orbit,
         } => {
             let drive = Drive { freq_hz, amplitude };
-            let (report, solved) = match evaluate_point(&bot, &drive, None) {
+            let (mut report, solved) = match evaluate_point(&bot, &drive, None) {
                 Ok(r) => r,
                 Err(e) => return fail(&e.to_string()),
             };
+            complete_contact_lost_n_min(&mut report, &bot);
             let mut value = match serde_json::to_value(&report) {
                 Ok(v) => v,
                 Err(e) => return fail(&format!("internal error: {e}")),
