@@ -84,21 +84,57 @@ struct Flag {
 }
 
 const BOT_FLAGS: [Flag; 9] = [
-    Flag { flag: "--mass-g", spec: Some(MASS) },
-    Flag { flag: "--length-mm", spec: Some(LENGTH) },
-    Flag { flag: "--mu", spec: Some(FRICTION) },
-    Flag { flag: "--stiffness-mnm", spec: Some(STIFFNESS) },
-    Flag { flag: "--alpha-deg", spec: Some(ANGLE) },
-    Flag { flag: "--gravity", spec: Some(GRAVITY) },
-    Flag { flag: "--freq-hz", spec: Some(FREQUENCY) },
-    Flag { flag: "--eta", spec: Some(ETA) },
-    Flag { flag: "--amplitude-mm", spec: Some(AMPLITUDE) },
+    Flag {
+        flag: "--mass-g",
+        spec: Some(MASS),
+    },
+    Flag {
+        flag: "--length-mm",
+        spec: Some(LENGTH),
+    },
+    Flag {
+        flag: "--mu",
+        spec: Some(FRICTION),
+    },
+    Flag {
+        flag: "--stiffness-mnm",
+        spec: Some(STIFFNESS),
+    },
+    Flag {
+        flag: "--alpha-deg",
+        spec: Some(ANGLE),
+    },
+    Flag {
+        flag: "--gravity",
+        spec: Some(GRAVITY),
+    },
+    Flag {
+        flag: "--freq-hz",
+        spec: Some(FREQUENCY),
+    },
+    Flag {
+        flag: "--eta",
+        spec: Some(ETA),
+    },
+    Flag {
+        flag: "--amplitude-mm",
+        spec: Some(AMPLITUDE),
+    },
 ];
 
 const CURVE_FLAGS: [Flag; 3] = [
-    Flag { flag: "--f-min-hz", spec: None },
-    Flag { flag: "--f-max-hz", spec: None },
-    Flag { flag: "--points", spec: None },
+    Flag {
+        flag: "--f-min-hz",
+        spec: None,
+    },
+    Flag {
+        flag: "--f-max-hz",
+        spec: None,
+    },
+    Flag {
+        flag: "--points",
+        spec: None,
+    },
 ];
 
 /// The help text: every flag with its unit, range and default.
@@ -123,7 +159,6 @@ pub fn help() -> String {
         if let Some(spec) = f.spec {
             let default = match spec.name {
                 "eta" | "amplitude" => "one of --eta / --amplitude-mm is required".to_string(),
-                "frequency" => format!("default {}", spec.default),
                 _ => format!("default {}", spec.default),
             };
             let unit = if spec.unit.is_empty() {
@@ -159,10 +194,12 @@ pub fn help() -> String {
 }
 
 fn parse_number(flag: &str, text: &str) -> Result<f64, CliError> {
-    text.trim().parse::<f64>().map_err(|_| CliError::NotANumber {
-        flag: flag.to_string(),
-        text: text.to_string(),
-    })
+    text.trim()
+        .parse::<f64>()
+        .map_err(|_| CliError::NotANumber {
+            flag: flag.to_string(),
+            text: text.to_string(),
+        })
 }
 
 /// Parse the arguments after the program name.
@@ -266,7 +303,8 @@ pub fn parse<S: AsRef<str>>(args: &[S]) -> Result<Command, CliError> {
                 flag: "--freq-hz (use --f-min-hz/--f-max-hz)".into(),
             });
         }
-        let need = |flag: &'static str| get(flag).ok_or_else(|| CliError::MissingValue(flag.into()));
+        let need =
+            |flag: &'static str| get(flag).ok_or_else(|| CliError::MissingValue(flag.into()));
         let f_min = need("--f-min-hz")?;
         let f_max = need("--f-max-hz")?;
         let points = need("--points")?;
@@ -282,15 +320,16 @@ pub fn parse<S: AsRef<str>>(args: &[S]) -> Result<Command, CliError> {
                 },
             });
         }
-        let frequencies =
-            linear_frequencies(f_min, f_max, points as usize).map_err(|error| CliError::Invalid {
-                flag: if f_min < FREQUENCY.min || f_min > FREQUENCY.max || !f_min.is_finite() {
+        let frequencies = linear_frequencies(f_min, f_max, points as usize).map_err(|error| {
+            CliError::Invalid {
+                flag: if !(FREQUENCY.min..=FREQUENCY.max).contains(&f_min) {
                     "--f-min-hz".into()
                 } else {
                     "--f-max-hz".into()
                 },
                 error,
-            })?;
+            }
+        })?;
         // Each frequency's eta must be in range too (fixed A raises eta as f²).
         for &f in &frequencies {
             amplitude

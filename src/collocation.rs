@@ -172,7 +172,8 @@ impl Workspace {
             if !(l.den > 0.0) || !l.n.is_finite() {
                 return None;
             }
-            let r1 = m.gamma * l.s * q + m.kappa * p * p * l.c + l.n - 1.0 + m.eta * self.sin_tau[i];
+            let r1 =
+                m.gamma * l.s * q + m.kappa * p * p * l.c + l.n - 1.0 + m.eta * self.sin_tau[i];
             let r2 = self.dw[i] + m.lambda * l.n * l.u;
             if !(r1.is_finite() && r2.is_finite()) {
                 return None;
@@ -478,7 +479,10 @@ fn finish(
 /// from zero. Errors: invalid groups; [`SolveError::ContactLost`] when the orbit's n falls
 /// to zero or below, or the branch of orbits in contact ends before the requested eta;
 /// [`SolveError::NotConverged`] otherwise.
-pub fn periodic_orbit(g: &Groups, guess: Option<&PeriodicOrbit>) -> Result<PeriodicOrbit, SolveError> {
+pub fn periodic_orbit(
+    g: &Groups,
+    guess: Option<&PeriodicOrbit>,
+) -> Result<PeriodicOrbit, SolveError> {
     let theta_e = check_groups(g)?;
     let mut iterations = 0;
     let start = guess

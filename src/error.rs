@@ -79,7 +79,10 @@ pub enum SolveError {
     /// `n_min` is the orbit's minimum of n where that orbit was solved; otherwise the
     /// branch of orbits followed up from eta = 0 already lost contact at `eta_reached`
     /// (below the requested amplitude), where the model stops applying.
-    ContactLost { n_min: Option<f64>, eta_reached: f64 },
+    ContactLost {
+        n_min: Option<f64>,
+        eta_reached: f64,
+    },
     /// Newton's method on the periodic-orbit equations did not converge.
     NotConverged {
         residual: f64,

@@ -7,6 +7,10 @@
 //! ([`loaded`]), and the full nonlinear model's periodic orbit ([`collocation`], checked
 //! against [`shooting`]). The only browser-facing module is [`wasm`].
 
+// `!(x > 0.0)` is used on purpose throughout: unlike `x <= 0.0` it is also true for NaN,
+// which is how every check here rejects NaN along with out-of-range values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod asymptotic;
 pub mod cli;
 pub mod collocation;

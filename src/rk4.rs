@@ -47,7 +47,14 @@ mod tests {
     fn converges_at_fourth_order() {
         let exact = (-1.0_f64).exp();
         let err = |steps: usize| {
-            let y = integrate(|_, y: &[f64; 1]| [-y[0]], 0.0, [1.0], 1.0 / steps as f64, steps, |_, _| {});
+            let y = integrate(
+                |_, y: &[f64; 1]| [-y[0]],
+                0.0,
+                [1.0],
+                1.0 / steps as f64,
+                steps,
+                |_, _| {},
+            );
             (y[0] - exact).abs()
         };
         let ratio = err(20) / err(40);

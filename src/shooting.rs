@@ -38,12 +38,20 @@ pub fn one_period(m: &Model, y0: [f64; 3], steps: usize) -> ([f64; 3], f64, f64)
     let y = rk4::integrate(f, 0.0, [y0[0], y0[1], y0[2], 0.0], h, steps, |_, y| {
         samples.push(m.local(y[0], y[1], y[2]).n)
     });
-    let (i_min, _) = samples[..steps]
-        .iter()
-        .enumerate()
-        .fold((0, f64::INFINITY), |best, (i, &v)| if v < best.1 { (i, v) } else { best });
+    let (i_min, _) =
+        samples[..steps]
+            .iter()
+            .enumerate()
+            .fold(
+                (0, f64::INFINITY),
+                |best, (i, &v)| if v < best.1 { (i, v) } else { best },
+            );
     let at = |i: isize| samples[i.rem_euclid(steps as isize) as usize];
-    let (a, b, c) = (at(i_min as isize - 1), at(i_min as isize), at(i_min as isize + 1));
+    let (a, b, c) = (
+        at(i_min as isize - 1),
+        at(i_min as isize),
+        at(i_min as isize + 1),
+    );
     let curvature = a - 2.0 * b + c;
     let n_min = if curvature > 0.0 {
         b - (c - a).powi(2) / (8.0 * curvature)

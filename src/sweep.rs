@@ -6,7 +6,11 @@ use crate::params::{Amplitude, BotParams, Drive, FREQUENCY};
 use crate::point::{evaluate_point_with, BotSummary, PointReport};
 
 /// `points` frequencies evenly spaced from `f_min_hz` to `f_max_hz` inclusive.
-pub fn linear_frequencies(f_min_hz: f64, f_max_hz: f64, points: usize) -> Result<Vec<f64>, ParamError> {
+pub fn linear_frequencies(
+    f_min_hz: f64,
+    f_max_hz: f64,
+    points: usize,
+) -> Result<Vec<f64>, ParamError> {
     FREQUENCY.check(f_min_hz)?;
     FREQUENCY.check(f_max_hz)?;
     if !(f_max_hz > f_min_hz) {
@@ -29,7 +33,13 @@ pub fn linear_frequencies(f_min_hz: f64, f_max_hz: f64, points: usize) -> Result
     }
     let step = (f_max_hz - f_min_hz) / (points - 1) as f64;
     Ok((0..points)
-        .map(|i| if i + 1 == points { f_max_hz } else { f_min_hz + step * i as f64 })
+        .map(|i| {
+            if i + 1 == points {
+                f_max_hz
+            } else {
+                f_min_hz + step * i as f64
+            }
+        })
         .collect())
 }
 

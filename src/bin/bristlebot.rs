@@ -106,7 +106,11 @@ fn main() -> ExitCode {
         },
     };
     let mut stdout = std::io::stdout().lock();
-    if stdout.write_all(text.as_bytes()).and_then(|_| stdout.flush()).is_err() {
+    if stdout
+        .write_all(text.as_bytes())
+        .and_then(|_| stdout.flush())
+        .is_err()
+    {
         // A closed pipe (e.g. `| head`) is not an error worth a backtrace.
         return ExitCode::from(1);
     }
