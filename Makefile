@@ -1,0 +1,23 @@
+# bristlebot explorer. Each target installs what is missing first (scripts/setup.sh).
+PORT ?= 8000
+
+.PHONY: serve build test bench clean
+
+## Build the explorer and serve it on http://127.0.0.1:$(PORT)
+serve: build
+	@echo "serving www/ on http://127.0.0.1:$(PORT) (Ctrl-C to stop)"
+	python3 -m http.server $(PORT) --bind 127.0.0.1 --directory www
+
+## Build www/ into a self-contained static site (copy the folder to any web host)
+build:
+	bash scripts/setup.sh build
+	bash scripts/build-web.sh
+	cargo build --release --bin bristlebot
+
+## Run every test: fmt, clippy -D warnings, native tests, wasm build, browser tests
+test:
+	bash scripts/check.sh
+
+clean:
+	cargo clean
+	rm -rf www/pkg tests/e2e/artifacts

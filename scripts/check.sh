@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Every test, in the order CI runs them: format, lints, native tests, wasm build, browser
+# tests (wasm-bindgen-test in headless Chromium, then the end-to-end suite). Installs what
+# is missing first. `make test` and `.ci/run` both run exactly this.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n\033[1m== %s\033[0m\n' "$*"; }
+
+step "setup"
+bash scripts/setup.sh test
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+
+step "clippy (native and wasm32, warnings denied)"
+cargo clippy --all-targets -- -D warnings
+cargo clippy --lib --target wasm32-unknown-unknown -- -D warnings
+
+step "native tests"
+cargo test --release
+
+step "wasm build into www/"
+bash scripts/build-web.sh
+
+step "wasm-bindgen-test in headless Chromium"
+CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
+  cargo test --target wasm32-unknown-unknown --test wasm_boundary
+
+step "end-to-end tests (playwright-core, headless Chromium)"
+node --test --test-concurrency=1 tests/e2e/
