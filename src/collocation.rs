@@ -37,7 +37,11 @@ pub const TAIL_TOLERANCE: f64 = 1e-10;
 const STEP_TOLERANCE: f64 = 1e-13;
 /// Largest residual accepted for a converged orbit (max-norm of R1, R2).
 pub const RESIDUAL_TOLERANCE: f64 = 1e-9;
-const MAX_NEWTON_ITERATIONS: usize = 40;
+/// Newton from a guess inside its basin converges quadratically in a handful of steps; more
+/// than this means the guess is outside it, and continuation is the better use of time.
+const MAX_NEWTON_ITERATIONS: usize = 20;
+/// Give up when this many consecutive iterations each fail to halve the residual.
+const MAX_SLOW_ITERATIONS: usize = 5;
 const MAX_LINE_SEARCH_HALVINGS: usize = 12;
 
 /// A periodic orbit of the full model in permanent contact, sampled on its collocation grid.
@@ -231,6 +235,7 @@ fn newton(
     let mut step_rhs = vec![0.0; 2 * n];
     let mut trial = x.clone();
     let mut previous_step = f64::INFINITY;
+    let mut slow = 0;
     for iteration in 1..=MAX_NEWTON_ITERATIONS {
         for (s, r) in step_rhs.iter_mut().zip(&ws.residual) {
             *s = -r;
@@ -267,6 +272,10 @@ fn newton(
             return Err((res, iteration));
         };
         std::mem::swap(&mut x, &mut trial);
+        slow = if new_res > 0.5 * res { slow + 1 } else { 0 };
+        if slow >= MAX_SLOW_ITERATIONS {
+            return Err((new_res, iteration));
+        }
         res = new_res;
         let scale = 1.0 + x.max_abs();
         let tiny_step = t == 1.0 && step <= STEP_TOLERANCE * scale;
@@ -492,7 +501,9 @@ pub fn periodic_orbit(
                 dtheta: o.theta.iter().map(|t| t - o.theta_e).collect(),
                 w: o.w.clone(),
             };
-            x.resampled(x.len(), g.eta / o.groups.eta)
+            // Start coarse: Newton iterations at the guess's full resolution are costly, and
+            // the refinement loop returns to it in one or two iterations per level.
+            x.resampled(2 * INITIAL_HARMONICS + 1, g.eta / o.groups.eta)
         })
         .or_else(|| linear_guess(g, 2 * INITIAL_HARMONICS + 1));
     if let Some(x) = start {
@@ -520,7 +531,7 @@ fn continue_in_eta(
         let s = (reached + step).min(1.0);
         let gs = g.with_eta(target * s);
         let guess = match &last {
-            Some(x) => Some(x.resampled(x.len(), s / reached)),
+            Some(x) => Some(x.resampled(2 * INITIAL_HARMONICS + 1, s / reached)),
             None => linear_guess(&gs, 2 * INITIAL_HARMONICS + 1),
         };
         let solved = match guess {
