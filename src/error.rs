@@ -2,6 +2,17 @@
 
 use std::fmt;
 
+/// A number as a person would write it: plain for ordinary magnitudes, exponent notation
+/// for huge or tiny ones (so 1e308 is not printed with 309 digits).
+pub fn num(v: f64) -> String {
+    let a = v.abs();
+    if v.is_finite() && a != 0.0 && !(1e-4..1e7).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 /// A physical parameter that failed validation, or a set of parameters that has no valid
 /// model (the bristles collapse under the body's weight).
 #[derive(Debug, Clone, PartialEq)]
@@ -32,7 +43,7 @@ impl fmt::Display for ParamError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ParamError::NotFinite { name, value } => {
-                write!(f, "{name} = {value} is not a finite number")
+                write!(f, "{name} = {} is not a finite number", num(*value))
             }
             ParamError::OutOfRange {
                 name,
@@ -48,7 +59,10 @@ impl fmt::Display for ParamError {
                 };
                 write!(
                     f,
-                    "{name} = {value}{unit} is out of range: allowed {min} to {max}{unit}"
+                    "{name} = {}{unit} is out of range: allowed {} to {}{unit}",
+                    num(*value),
+                    num(*min),
+                    num(*max)
                 )
             }
             ParamError::BristlesCollapse {
@@ -57,9 +71,9 @@ impl fmt::Display for ParamError {
             } => write!(
                 f,
                 "stiffness = {} mN·m is too soft: the bristles collapse under the body's weight \
-                 (no stable loaded equilibrium); it must exceed M g L / (pi/2 - alpha) = {} mN·m \
+                 (no stable loaded equilibrium); it must exceed M g L / (pi/2 - alpha) = {:.4} mN·m \
                  for this mass, length, angle and gravity",
-                stiffness_nm * 1e3,
+                num(stiffness_nm * 1e3),
                 min_stiffness_nm * 1e3
             ),
             ParamError::Amplitude(msg) => write!(f, "{msg}"),

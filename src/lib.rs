@@ -11,11 +11,14 @@
 // which is how every check here rejects NaN along with out-of-range values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod animation;
 pub mod asymptotic;
+pub mod chart;
 pub mod cli;
 pub mod collocation;
 pub mod complex;
 pub mod error;
+pub mod explorer;
 pub mod fourier;
 pub mod groups;
 pub mod loaded;
@@ -23,6 +26,7 @@ pub mod lu;
 pub mod model;
 pub mod params;
 pub mod point;
+pub mod query;
 pub mod rk4;
 pub mod shooting;
 pub mod sweep;

@@ -25,7 +25,7 @@ test("the page shows f_inv and f_inv_loaded computed by the wasm solver", async 
   // Same Rust code compiled twice; the closed forms agree to rounding.
   assert.ok(relClose(fInv, native.f_inv_hz, 1e-12), `${fInv} vs ${native.f_inv_hz}`);
   assert.ok(relClose(fInvLoaded, native.f_inv_loaded_hz, 1e-12), `${fInvLoaded} vs ${native.f_inv_loaded_hz}`);
-  assert.match(await page.textContent("#f-inv"), /14\.056 Hz/);
+  assert.match(await page.textContent("#f-inv"), /14\.06 Hz/);
   await page.screenshot({ path: join(artifacts, "pipeline.png"), fullPage: true });
   assert.deepEqual(problems, [], "console or page errors");
   assert.deepEqual(foreign, [], "requests to other origins");

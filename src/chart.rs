@@ -1,0 +1,506 @@
+//! The mean-velocity chart w(f), drawn with plotters on any backend (canvas in the page, SVG natively).
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use serde::Serialize;
+use std::fmt;
+
+/// Which quantity the y axis shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Units {
+    /// The paper's normalised mean velocity <w>.
+    Normalised,
+    /// Dimensional mean speed [mm/s].
+    MmPerS,
+}
+
+impl Units {
+    pub fn axis_title(self) -> &'static str {
+        match self {
+            Units::Normalised => "normalised mean velocity <w>",
+            Units::MmPerS => "mean speed (mm/s)",
+        }
+    }
+}
+
+/// What the full model gave at one frequency of the sweep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FullSample {
+    /// Mean velocity in the chart's units.
+    Value(f64),
+    /// The orbit loses contact: the model does not apply.
+    ContactLost,
+    /// Newton's method did not converge.
+    Failed,
+}
+
+/// Everything the chart shows, in the chart's units.
+#[derive(Debug, Clone)]
+pub struct ChartData {
+    pub f_min_hz: f64,
+    pub f_max_hz: f64,
+    pub units: Units,
+    /// (f, paper's eta² w*) on a dense grid.
+    pub paper: Vec<(f64, f64)>,
+    /// (f, eta² w*_loaded) on the same grid.
+    pub loaded: Vec<(f64, f64)>,
+    /// Full-model samples computed so far, in frequency order.
+    pub full: Vec<(f64, FullSample)>,
+    /// Number of full-model frequencies in the finished sweep.
+    pub full_total: usize,
+    pub f_inv_hz: f64,
+    pub f_inv_loaded_hz: f64,
+    pub f_current_hz: f64,
+    /// Frequency bands to shade as the paper's experimental finding: (from, to, label).
+    pub bands: Vec<(f64, f64, &'static str)>,
+}
+
+/// Pixel scale and colour scheme.
+#[derive(Debug, Clone, Copy)]
+pub struct ChartStyle {
+    /// Device pixels per CSS pixel (sharp text and lines on high-DPI screens).
+    pub scale: f64,
+    pub dark: bool,
+}
+
+/// Where the plot landed, so a pointer position can be turned into a frequency.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PlotGeometry {
+    /// Left and right edge of the plotting area [device px].
+    pub x_px: (i32, i32),
+    /// Top and bottom edge [device px].
+    pub y_px: (i32, i32),
+    pub f_min_hz: f64,
+    pub f_max_hz: f64,
+    pub y_min: f64,
+    pub y_max: f64,
+}
+
+impl PlotGeometry {
+    /// Frequency under the device-pixel column `x`, if inside the plot.
+    pub fn frequency_at(&self, x: f64) -> Option<f64> {
+        let (l, r) = (self.x_px.0 as f64, self.x_px.1 as f64);
+        if !(x >= l && x <= r) || r <= l {
+            return None;
+        }
+        Some(self.f_min_hz + (x - l) / (r - l) * (self.f_max_hz - self.f_min_hz))
+    }
+}
+
+/// A drawing failure, with the backend's message.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartError(pub String);
+
+impl fmt::Display for ChartError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "chart drawing failed: {}", self.0)
+    }
+}
+
+impl std::error::Error for ChartError {}
+
+fn fail<E: fmt::Debug>(e: E) -> ChartError {
+    ChartError(format!("{e:?}"))
+}
+
+/// Colours, chosen from the Okabe-Ito palette (distinguishable with colour-blindness).
+pub struct Palette {
+    pub background: RGBColor,
+    pub text: RGBColor,
+    pub grid: RGBColor,
+    pub paper: RGBColor,
+    pub loaded: RGBColor,
+    pub full: RGBColor,
+    pub lost: RGBColor,
+    pub current: RGBColor,
+    pub band_forward: RGBColor,
+    pub band_backward: RGBColor,
+}
+
+impl Palette {
+    pub fn new(dark: bool) -> Self {
+        if dark {
+            Palette {
+                background: RGBColor(0x16, 0x18, 0x1d),
+                text: RGBColor(0xe8, 0xe8, 0xe8),
+                grid: RGBColor(0x3a, 0x3e, 0x47),
+                paper: RGBColor(0xf0, 0xb0, 0x30),
+                loaded: RGBColor(0x56, 0xb4, 0xe9),
+                full: RGBColor(0xf5, 0xf5, 0xf5),
+                lost: RGBColor(0xff, 0x6e, 0x40),
+                current: RGBColor(0x2e, 0xd3, 0xa0),
+                band_forward: RGBColor(0x2e, 0xd3, 0xa0),
+                band_backward: RGBColor(0xcc, 0x79, 0xa7),
+            }
+        } else {
+            Palette {
+                background: RGBColor(0xff, 0xff, 0xff),
+                text: RGBColor(0x1a, 0x1a, 0x1a),
+                grid: RGBColor(0xdd, 0xdd, 0xdd),
+                paper: RGBColor(0xb0, 0x6c, 0x00),
+                loaded: RGBColor(0x00, 0x5a, 0x9c),
+                full: RGBColor(0x11, 0x11, 0x11),
+                lost: RGBColor(0xd5, 0x5e, 0x00),
+                current: RGBColor(0x00, 0x7a, 0x5a),
+                band_forward: RGBColor(0x00, 0x9e, 0x73),
+                band_backward: RGBColor(0xcc, 0x79, 0xa7),
+            }
+        }
+    }
+}
+
+enum LegendMark {
+    Line(RGBColor),
+    Dashed(RGBColor),
+    Block(RGBColor),
+}
+
+/// Y range covering every finite value and zero, padded by 8%.
+fn y_range(data: &ChartData) -> (f64, f64) {
+    let values = data
+        .paper
+        .iter()
+        .chain(data.loaded.iter())
+        .map(|p| p.1)
+        .chain(data.full.iter().filter_map(|(_, s)| match s {
+            FullSample::Value(v) => Some(*v),
+            _ => None,
+        }))
+        .filter(|v| v.is_finite());
+    let (lo, hi) = values.fold((0.0_f64, 0.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    if hi - lo <= f64::MIN_POSITIVE * 1e10 {
+        return (-1.0, 1.0);
+    }
+    let pad = 0.08 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+/// Spans of the full sweep that lost contact, widened to midway to the neighbours.
+pub fn lost_spans(full: &[(f64, FullSample)]) -> Vec<(f64, f64)> {
+    let mut spans: Vec<(f64, f64)> = Vec::new();
+    for (i, (f, s)) in full.iter().enumerate() {
+        if *s != FullSample::ContactLost {
+            continue;
+        }
+        let left = if i > 0 { 0.5 * (full[i - 1].0 + f) } else { *f };
+        let right = full.get(i + 1).map_or(*f, |n| 0.5 * (n.0 + f));
+        match spans.last_mut() {
+            Some(last) if (last.1 - left).abs() <= 1e-12 * left.abs().max(1.0) => last.1 = right,
+            _ => spans.push((left, right)),
+        }
+    }
+    spans
+}
+
+fn format_hz(f: f64) -> String {
+    format!("{f:.2} Hz")
+}
+
+/// Draw the chart onto `area`, filling it. Returns the plot geometry for pointer read-outs.
+pub fn draw_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    data: &ChartData,
+    style: &ChartStyle,
+) -> Result<PlotGeometry, ChartError> {
+    let s = style.scale.clamp(0.5, 8.0);
+    let px = |v: f64| (v * s).round() as i32;
+    let pal = Palette::new(style.dark);
+    let font = |size: f64| ("sans-serif", size * s).into_font();
+    area.fill(&pal.background).map_err(fail)?;
+    let (y_min, y_max) = y_range(data);
+    let (f_min, f_max) = (data.f_min_hz, data.f_max_hz);
+    let mut chart = ChartBuilder::on(area)
+        .margin(px(12.0))
+        .margin_right(px(18.0))
+        .x_label_area_size(px(44.0))
+        .y_label_area_size(px(70.0))
+        .build_cartesian_2d(f_min..f_max, y_min..y_max)
+        .map_err(fail)?;
+    chart
+        .configure_mesh()
+        .x_desc("shaker frequency f (Hz)")
+        .y_desc(data.units.axis_title())
+        .label_style(font(13.0).color(&pal.text))
+        .axis_desc_style(font(14.0).color(&pal.text))
+        .axis_style(pal.text.stroke_width(px(1.0).max(1) as u32))
+        .bold_line_style(pal.grid.stroke_width(px(1.0).max(1) as u32))
+        .light_line_style(pal.background)
+        .x_labels(10)
+        .y_labels(8)
+        .y_label_formatter(&|v| {
+            // Ticks are multiples of a round step; rounding noise near zero shows as 0.
+            if v.abs() <= 1e-9 * (y_max - y_min) {
+                "0".to_string()
+            } else if v.abs() >= 1e-2 {
+                format!("{v:.3}")
+            } else {
+                format!("{v:.1e}")
+            }
+        })
+        .draw()
+        .map_err(fail)?;
+
+    let thin = px(1.0).max(1) as u32;
+    // The paper's experimental finding, as bands behind everything else.
+    for (from, to, label) in &data.bands {
+        let (a, b) = (from.max(f_min), to.min(f_max));
+        if b <= a {
+            continue;
+        }
+        let colour = if label.contains("forward") {
+            pal.band_forward
+        } else {
+            pal.band_backward
+        };
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(a, y_min), (b, y_max)],
+                colour.mix(0.10).filled(),
+            )))
+            .map_err(fail)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                label.to_string(),
+                (a, y_min),
+                font(11.0)
+                    .color(&colour)
+                    .pos(plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Left,
+                        plotters::style::text_anchor::VPos::Bottom,
+                    )),
+            )))
+            .map_err(fail)?;
+    }
+    // Contact lost: shaded, and labelled in the legend.
+    let spans = lost_spans(&data.full);
+    chart
+        .draw_series(
+            spans.iter().map(|(a, b)| {
+                Rectangle::new([(*a, y_min), (*b, y_max)], pal.lost.mix(0.18).filled())
+            }),
+        )
+        .map_err(fail)?;
+
+    // Zero line.
+    chart
+        .draw_series(LineSeries::new(
+            [(f_min, 0.0), (f_max, 0.0)],
+            pal.text.mix(0.6).stroke_width(thin),
+        ))
+        .map_err(fail)?;
+
+    // Inversion-frequency markers with their values.
+    let markers = [
+        (data.f_inv_hz, pal.paper, "f_inv (paper)", 0.96),
+        (data.f_inv_loaded_hz, pal.loaded, "f_inv,loaded", 0.88),
+    ];
+    for (f, colour, name, height) in markers {
+        if !(f > f_min && f < f_max) {
+            continue;
+        }
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(f, y_min), (f, y_max)],
+                px(6.0),
+                px(4.0),
+                colour.stroke_width(px(1.5) as u32),
+            ))
+            .map_err(fail)?;
+        let anchor_left = f < f_min + 0.7 * (f_max - f_min);
+        let pos = plotters::style::text_anchor::Pos::new(
+            if anchor_left {
+                plotters::style::text_anchor::HPos::Left
+            } else {
+                plotters::style::text_anchor::HPos::Right
+            },
+            plotters::style::text_anchor::VPos::Center,
+        );
+        let dx = (f_max - f_min) * 0.012 * if anchor_left { 1.0 } else { -1.0 };
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!("{name} = {}", format_hz(f)),
+                (f + dx, y_min + height * (y_max - y_min)),
+                font(12.0).color(&colour).pos(pos),
+            )))
+            .map_err(fail)?;
+    }
+
+    // The three models.
+    chart
+        .draw_series(DashedLineSeries::new(
+            data.paper.iter().copied().filter(|p| p.1.is_finite()),
+            px(7.0),
+            px(4.0),
+            pal.paper.stroke_width(px(2.0) as u32),
+        ))
+        .map_err(fail)?;
+    chart
+        .draw_series(LineSeries::new(
+            data.loaded.iter().copied().filter(|p| p.1.is_finite()),
+            pal.loaded.stroke_width(px(2.0) as u32),
+        ))
+        .map_err(fail)?;
+    // Full model: a line broken wherever there is no valid value.
+    let mut segments: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for (f, sample) in &data.full {
+        match sample {
+            FullSample::Value(v) if v.is_finite() => {
+                if let Some(seg) = segments.last_mut() {
+                    seg.push((*f, *v));
+                }
+            }
+            _ => {
+                if segments.last().is_some_and(|seg| !seg.is_empty()) {
+                    segments.push(Vec::new());
+                }
+            }
+        }
+    }
+    let full_width = px(2.5) as u32;
+    for seg in &segments {
+        if seg.len() == 1 {
+            chart
+                .draw_series(std::iter::once(Circle::new(
+                    seg[0],
+                    px(2.5),
+                    pal.full.filled(),
+                )))
+                .map_err(fail)?;
+        }
+    }
+    chart
+        .draw_series(
+            segments
+                .iter()
+                .filter(|seg| seg.len() > 1)
+                .map(|seg| PathElement::new(seg.clone(), pal.full.stroke_width(full_width))),
+        )
+        .map_err(fail)?;
+
+    // Current frequency.
+    let fc = data.f_current_hz;
+    if fc >= f_min && fc <= f_max {
+        chart
+            .draw_series(LineSeries::new(
+                [(fc, y_min), (fc, y_max)],
+                pal.current.stroke_width(px(2.0) as u32),
+            ))
+            .map_err(fail)?;
+        let anchor_left = fc < f_min + 0.8 * (f_max - f_min);
+        let dx = (f_max - f_min) * 0.006 * if anchor_left { 1.0 } else { -1.0 };
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!("f = {}", format_hz(fc)),
+                (fc + dx, y_min + 0.05 * (y_max - y_min)),
+                font(12.0)
+                    .color(&pal.current)
+                    .pos(plotters::style::text_anchor::Pos::new(
+                        if anchor_left {
+                            plotters::style::text_anchor::HPos::Left
+                        } else {
+                            plotters::style::text_anchor::HPos::Right
+                        },
+                        plotters::style::text_anchor::VPos::Center,
+                    )),
+            )))
+            .map_err(fail)?;
+    }
+
+    if data.full.len() < data.full_total {
+        let pct = 100 * data.full.len() / data.full_total.max(1);
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!("full model: computing… {pct}%"),
+                (
+                    f_min + 0.01 * (f_max - f_min),
+                    y_max - 0.02 * (y_max - y_min),
+                ),
+                font(13.0).color(&pal.text),
+            )))
+            .map_err(fail)?;
+    }
+
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    // Legend, drawn by hand: plotters' own legend measures text through the page DOM.
+    let entries = [
+        (
+            LegendMark::Dashed(pal.paper),
+            "paper's asymptotic formula, eta² w*",
+        ),
+        (
+            LegendMark::Line(pal.loaded),
+            "loaded-equilibrium linearisation, eta² w*_loaded",
+        ),
+        (LegendMark::Line(pal.full), "full nonlinear model, <w>"),
+        (
+            LegendMark::Block(pal.lost),
+            "full model: contact lost (bot hops)",
+        ),
+    ];
+    let label_font = font(12.0).color(&pal.text);
+    let mut text_w = 0;
+    for (_, label) in &entries {
+        text_w = text_w.max(area.estimate_text_size(label, &label_font).map_err(fail)?.0 as i32);
+    }
+    let (pad, mark_w, row_h) = (px(6.0), px(22.0), px(17.0));
+    let box_w = pad * 3 + mark_w + text_w;
+    let box_h = pad * 2 + row_h * entries.len() as i32;
+    let x0 = (xr.end - box_w - px(6.0)).max(xr.start);
+    let y0 = yr.start + px(6.0);
+    area.draw(&Rectangle::new(
+        [(x0, y0), (x0 + box_w, y0 + box_h)],
+        pal.background.mix(0.88).filled(),
+    ))
+    .map_err(fail)?;
+    area.draw(&Rectangle::new(
+        [(x0, y0), (x0 + box_w, y0 + box_h)],
+        pal.grid.stroke_width(thin),
+    ))
+    .map_err(fail)?;
+    for (i, (mark, label)) in entries.iter().enumerate() {
+        let cy = y0 + pad + row_h * i as i32 + row_h / 2;
+        let (mx0, mx1) = (x0 + pad, x0 + pad + mark_w);
+        match mark {
+            LegendMark::Line(c) => area
+                .draw(&PathElement::new(
+                    vec![(mx0, cy), (mx1, cy)],
+                    c.stroke_width(px(2.5) as u32),
+                ))
+                .map_err(fail)?,
+            LegendMark::Dashed(c) => {
+                for k in 0..3 {
+                    let a = mx0 + k * mark_w / 3;
+                    area.draw(&PathElement::new(
+                        vec![(a, cy), (a + mark_w / 5, cy)],
+                        c.stroke_width(px(2.0) as u32),
+                    ))
+                    .map_err(fail)?;
+                }
+            }
+            LegendMark::Block(c) => area
+                .draw(&Rectangle::new(
+                    [(mx0, cy - px(5.0)), (mx1, cy + px(5.0))],
+                    c.mix(0.35).filled(),
+                ))
+                .map_err(fail)?,
+        }
+        area.draw(&Text::new(
+            label.to_string(),
+            (mx1 + pad, cy),
+            label_font.pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Left,
+                plotters::style::text_anchor::VPos::Center,
+            )),
+        ))
+        .map_err(fail)?;
+    }
+    area.present().map_err(fail)?;
+    Ok(PlotGeometry {
+        x_px: (xr.start, xr.end),
+        y_px: (yr.start, yr.end),
+        f_min_hz: f_min,
+        f_max_hz: f_max,
+        y_min,
+        y_max,
+    })
+}

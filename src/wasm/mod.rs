@@ -1,0 +1,254 @@
+//! The browser boundary: every `#[wasm_bindgen]` export lives here; errors become `JsValue` only here.
+//!
+//! The page holds one opaque [`Explorer`] handle. Small results cross as numbers or short
+//! JSON strings; orbits and curves stay inside and are drawn straight onto the canvases.
+
+use crate::animation::{draw_scene, Overlay};
+use crate::chart::{draw_chart, PlotGeometry, Units};
+use crate::explorer::{AmplitudeMode, Session, Settings};
+use crate::params::ALL_SPECS;
+use crate::point::BotSummary;
+use crate::query::{parse_query, to_query};
+use crate::BotParams;
+use plotters::prelude::IntoDrawingArea;
+use wasm_bindgen::prelude::*;
+use web_sys::HtmlCanvasElement;
+
+mod measured_canvas;
+use measured_canvas::MeasuredCanvas;
+
+fn js_error(e: impl std::fmt::Display) -> JsValue {
+    JsValue::from_str(&e.to_string())
+}
+
+fn to_json<T: serde::Serialize>(value: &T) -> String {
+    serde_json::to_string(value).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
+}
+
+/// Inversion frequencies of a bot given in UI units (g, mm, s/m, mN·m, deg, m/s²), as a
+/// two-element array [f_inv_hz, f_inv_loaded_hz]. Bad input throws a message naming the
+/// parameter, its value and the allowed range.
+#[wasm_bindgen(js_name = inversionFrequencies)]
+pub fn inversion_frequencies(
+    mass_g: f64,
+    length_mm: f64,
+    mu: f64,
+    stiffness_mnm: f64,
+    alpha_deg: f64,
+    gravity: f64,
+) -> Result<Vec<f64>, JsValue> {
+    let bot = BotParams::from_ui(mass_g, length_mm, mu, stiffness_mnm, alpha_deg, gravity)
+        .map_err(js_error)?;
+    let s = BotSummary::new(&bot).map_err(js_error)?;
+    Ok(vec![s.f_inv_hz, s.f_inv_loaded_hz])
+}
+
+/// Every parameter's name, unit, range, default and meaning, as JSON (for the controls).
+#[wasm_bindgen(js_name = parameterSpecs)]
+pub fn parameter_specs() -> String {
+    to_json(&ALL_SPECS)
+}
+
+/// The explorer's state: settings, read-outs, curves, the bot's motion.
+#[wasm_bindgen]
+pub struct Explorer {
+    session: Session,
+    geometry: Option<PlotGeometry>,
+}
+
+#[wasm_bindgen]
+impl Explorer {
+    /// The paper's prototype with the default drive.
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Result<Explorer, JsValue> {
+        Ok(Explorer {
+            session: Session::new(Settings::default()).map_err(js_error)?,
+            geometry: None,
+        })
+    }
+
+    /// Apply a URL query (untrusted). Returns a JSON array of warnings, one per ignored or
+    /// invalid value; those settings keep their defaults.
+    #[wasm_bindgen(js_name = loadQuery)]
+    pub fn load_query(&mut self, query: &str) -> String {
+        let (settings, mut warnings) = parse_query(query);
+        match Session::new(settings) {
+            Ok(s) => self.session = s,
+            Err(e) => warnings.push(format!("{e}; using the defaults")),
+        }
+        self.geometry = None;
+        to_json(&warnings)
+    }
+
+    /// The current settings as a query string (without '?').
+    pub fn query(&self) -> String {
+        to_query(self.session.settings())
+    }
+
+    /// The current settings as JSON (UI units).
+    #[wasm_bindgen(js_name = settingsJson)]
+    pub fn settings_json(&self) -> String {
+        to_json(self.session.settings())
+    }
+
+    /// Set one setting by its URL key (k, alpha, f, M, L, mu, eta, A, g, fmin, fmax).
+    /// Invalid values throw a message naming the parameter and its range; the explorer
+    /// then keeps its previous, valid state.
+    pub fn set(&mut self, key: &str, value: f64) -> Result<(), JsValue> {
+        let mut settings = self.session.settings().clone();
+        if !settings.set(key, value) {
+            return Err(js_error(format!("unknown setting '{key}'")));
+        }
+        self.session = Session::new(settings).map_err(js_error)?;
+        Ok(())
+    }
+
+    /// Hold "eta" or "A" fixed when the frequency changes and along the sweep.
+    #[wasm_bindgen(js_name = setMode)]
+    pub fn set_mode(&mut self, mode: &str) -> Result<(), JsValue> {
+        let mut settings = self.session.settings().clone();
+        settings.set_mode(match mode {
+            "eta" => AmplitudeMode::Eta,
+            "A" => AmplitudeMode::ShakerMm,
+            other => return Err(js_error(format!("mode '{other}' is not 'eta' or 'A'"))),
+        });
+        self.session = Session::new(settings).map_err(js_error)?;
+        Ok(())
+    }
+
+    /// Chart units: "w" (normalised <w>) or "mm" (mm/s).
+    #[wasm_bindgen(js_name = setUnits)]
+    pub fn set_units(&mut self, units: &str) -> Result<(), JsValue> {
+        let mut settings = self.session.settings().clone();
+        settings.units = match units {
+            "w" => Units::Normalised,
+            "mm" => Units::MmPerS,
+            other => return Err(js_error(format!("units '{other}' are not 'w' or 'mm'"))),
+        };
+        self.session = Session::new(settings).map_err(js_error)?;
+        Ok(())
+    }
+
+    /// Back to the paper's prototype and the default drive.
+    pub fn reset(&mut self) -> Result<(), JsValue> {
+        *self = Explorer::new()?;
+        Ok(())
+    }
+
+    /// The read-outs at the current frequency, as JSON.
+    pub fn readouts(&self) -> String {
+        to_json(self.session.readouts())
+    }
+
+    /// Solve the next frequency of the full-model curve; false when it is complete.
+    pub fn advance(&mut self) -> bool {
+        self.session.advance()
+    }
+
+    /// Fraction of the full-model curve computed, 0 to 1.
+    pub fn progress(&self) -> f64 {
+        let (done, total) = self.session.progress();
+        if total == 0 {
+            1.0
+        } else {
+            done as f64 / total as f64
+        }
+    }
+
+    /// Draw the chart onto `canvas` (its width/height are device pixels; `scale` is the
+    /// device-pixel ratio, so text and lines keep their CSS size).
+    #[wasm_bindgen(js_name = drawChart)]
+    pub fn draw_chart(
+        &mut self,
+        canvas: HtmlCanvasElement,
+        scale: f64,
+        dark: bool,
+    ) -> Result<(), JsValue> {
+        let backend = MeasuredCanvas::new(canvas)
+            .ok_or_else(|| js_error("the chart canvas has no 2D context"))?;
+        let area = backend.into_drawing_area();
+        let style = crate::chart::ChartStyle { scale, dark };
+        let geometry = draw_chart(&area, &self.session.chart_data(), &style).map_err(js_error)?;
+        self.geometry = Some(geometry);
+        Ok(())
+    }
+
+    /// The curves' values under device-pixel column `x` of the chart, as JSON, or "null"
+    /// outside the plot.
+    pub fn hover(&self, x: f64) -> String {
+        let values = self
+            .geometry
+            .and_then(|g| g.frequency_at(x))
+            .and_then(|f| self.session.values_at(f));
+        to_json(&values)
+    }
+
+    /// Plot-area geometry of the last chart drawn, as JSON (device pixels).
+    #[wasm_bindgen(js_name = plotGeometry)]
+    pub fn plot_geometry(&self) -> String {
+        to_json(&self.geometry)
+    }
+
+    /// The exaggeration that shows a bristle swing of about 8 degrees at the current state.
+    #[wasm_bindgen(js_name = suggestedExaggeration)]
+    pub fn suggested_exaggeration(&self) -> f64 {
+        self.session
+            .motion()
+            .suggested_exaggeration(8f64.to_radians())
+    }
+
+    /// Draw the bot at animation time `t` seconds, time slowed `slow_motion` times and
+    /// displacements multiplied by `exaggeration`.
+    #[allow(clippy::too_many_arguments)]
+    #[wasm_bindgen(js_name = drawBot)]
+    pub fn draw_bot(
+        &self,
+        canvas: HtmlCanvasElement,
+        t: f64,
+        slow_motion: f64,
+        exaggeration: f64,
+        playing: bool,
+        scale: f64,
+        dark: bool,
+    ) -> Result<(), JsValue> {
+        let backend = MeasuredCanvas::new(canvas)
+            .ok_or_else(|| js_error("the bot canvas has no 2D context"))?;
+        let area = backend.into_drawing_area();
+        let motion = self.session.motion();
+        let slow = if slow_motion.is_finite() && slow_motion >= 1.0 {
+            slow_motion
+        } else {
+            1.0
+        };
+        let exaggeration = if exaggeration.is_finite() && exaggeration >= 1.0 {
+            exaggeration
+        } else {
+            1.0
+        };
+        let scene = motion.scene(t / slow, exaggeration);
+        let readouts = self.session.readouts();
+        let direction = readouts.point.full.mean_velocity_mm_s.map(|v| {
+            (
+                if v >= 0.0 { 1 } else { -1 },
+                format!(
+                    "{} at {} mm/s",
+                    readouts.direction,
+                    crate::explorer::speak_speed(v)
+                ),
+            )
+        });
+        let message = (!motion.contact).then(|| {
+            "Contact lost: at these settings the bot would hop off the shaker.\n\
+             The permanent-contact model does not apply, so no motion is shown."
+                .to_string()
+        });
+        let overlay = Overlay {
+            slow_motion: slow,
+            exaggeration,
+            direction,
+            message,
+            playing,
+        };
+        draw_scene(&area, &scene, &overlay, scale, dark).map_err(js_error)
+    }
+}

@@ -1,0 +1,159 @@
+//! The explorer's pure core: URL state, the session's curves and read-outs, the chart
+//! (rendered natively to SVG) and the animation's geometry.
+
+use bristlebot::animation::{BotMotion, TRACK_MM};
+use bristlebot::chart::{draw_chart, ChartStyle, FullSample};
+use bristlebot::collocation::periodic_orbit;
+use bristlebot::explorer::{AmplitudeMode, Session, Settings, FULL_CURVE_POINTS};
+use bristlebot::groups::{velocity_scale_mm_s, Groups};
+use bristlebot::query::{parse_query, to_query};
+use plotters::prelude::*;
+
+#[test]
+fn query_round_trips_and_reports_bad_values() {
+    let (s, warnings) = parse_query("?k=5.2&alpha=28&f=17.5&M=14&L=9.5&mu=3.3&eta=0.15&units=w");
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!((s.stiffness_mnm, s.alpha_deg, s.freq_hz), (5.2, 28.0, 17.5));
+    let (again, w2) = parse_query(&to_query(&s));
+    assert!(w2.is_empty());
+    assert_eq!(again, s);
+
+    let (s, warnings) = parse_query("A=0.08&f=12");
+    assert_eq!(s.mode, AmplitudeMode::ShakerMm);
+    assert_eq!(s.amplitude_mm, 0.08);
+    assert!(warnings.is_empty());
+
+    let hostile = "k=NaN&alpha=Infinity&f=-3&M=1e308&L=&mu=%3Cimg%20src%3Dx%20onerror%3Dalert(1)%3E&k=4&zz=1&eta=0.1&A=0.2";
+    let (s, warnings) = parse_query(hostile);
+    assert_eq!(
+        s,
+        Settings::default(),
+        "every bad value falls back to its default"
+    );
+    let all = warnings.join("\n");
+    for needle in [
+        "stiffness = NaN is not a finite number",
+        "angle = inf is not a finite number",
+        "frequency = -3 Hz is out of range",
+        "mass = 1e308 g is out of range",
+        "L = '' is not a number",
+        "mu = '<img src=x onerror=alert(1)>' is not a number",
+        "'k' is given more than once",
+        "unknown URL parameter 'zz'",
+        "both eta and A are given",
+    ] {
+        assert!(all.contains(needle), "{needle:?} not in\n{all}");
+    }
+    // A 10 kB value is quoted briefly.
+    let long = format!("k={}", "9".repeat(10_000));
+    let (_, warnings) = parse_query(&long);
+    assert!(warnings[0].len() < 200, "{}", warnings[0]);
+    // Collapse is a combination error: reported, that setting falls back.
+    let (s, warnings) = parse_query("k=0.6");
+    assert_eq!(s.stiffness_mnm, 3.5);
+    assert!(warnings[0].contains("collapse"), "{warnings:?}");
+}
+
+#[test]
+fn session_curves_and_readouts() {
+    let mut session = Session::new(Settings::default()).unwrap();
+    let r = session.readouts();
+    assert_eq!(r.direction, "backward");
+    assert_eq!(r.sentence, "At 21 Hz this bot moves backward at 0.13 mm/s.");
+    while session.advance() {}
+    assert!(session.is_complete());
+    let data = session.chart_data();
+    assert_eq!(data.full.len(), FULL_CURVE_POINTS);
+    assert_eq!(data.paper.len(), data.loaded.len());
+    // Each full sample is the library's orbit for that frequency, in mm/s.
+    let bot = *session.bot();
+    for &(f, sample) in data.full.iter().step_by(37) {
+        let o = periodic_orbit(&Groups::new(&bot, f, 0.1), None).unwrap();
+        let FullSample::Value(v) = sample else {
+            panic!("{f} Hz lost contact at eta 0.1")
+        };
+        let expected = o.mean_w * velocity_scale_mm_s(&bot, f);
+        assert!(
+            (v - expected).abs() <= 1e-9 * expected.abs(),
+            "{f}: {v} vs {expected}"
+        );
+        // the hover value at a sample frequency is the sample itself
+        let hover = session.values_at(f).unwrap();
+        assert!((hover.full.unwrap() - v).abs() <= 1e-12 * v.abs().max(1e-300));
+    }
+    assert!(session.values_at(0.5).is_none(), "outside the chart range");
+}
+
+#[test]
+fn chart_renders_natively_to_svg() {
+    let mut session = Session::new(Settings::default()).unwrap();
+    while session.advance() {}
+    let mut svg = String::new();
+    {
+        let area = SVGBackend::with_string(&mut svg, (900, 500)).into_drawing_area();
+        let g = draw_chart(
+            &area,
+            &session.chart_data(),
+            &ChartStyle {
+                scale: 1.0,
+                dark: false,
+            },
+        )
+        .unwrap();
+        assert!(g.x_px.0 < g.x_px.1 && g.y_px.0 < g.y_px.1);
+        assert!(g.y_min < 0.0 && g.y_max > 0.0, "the curve crosses zero");
+        let f = g.frequency_at(0.5 * (g.x_px.0 + g.x_px.1) as f64).unwrap();
+        assert!((f - 30.5).abs() < 0.5, "middle of 1-60 Hz: {f}");
+    }
+    for text in [
+        "shaker frequency f (Hz)",
+        "mean speed (mm/s)",
+        "f_inv (paper) = 14.06 Hz",
+        "f_inv,loaded = 14.74 Hz",
+        "f = 21.00 Hz",
+        "full nonlinear model",
+    ] {
+        assert!(svg.contains(text), "{text:?} missing from the SVG");
+    }
+}
+
+/// Bristle tips stay on the shaker surface at every phase, and after one period the body
+/// has moved by exaggeration x mean speed x period (the drift), exactly.
+#[test]
+fn animation_geometry_follows_the_orbit() {
+    let session = Session::new(Settings::default()).unwrap();
+    let bot = *session.bot();
+    let f = 21.0;
+    let orbit = periodic_orbit(&Groups::new(&bot, f, 0.1), None).unwrap();
+    let scale = velocity_scale_mm_s(&bot, f);
+    let amplitude_mm = session.readouts().point.amplitude_mm;
+    let motion = BotMotion::new(&bot, f, amplitude_mm, Some(&orbit), scale);
+    let e = 30.0;
+    let period = 1.0 / f;
+    for i in 0..20 {
+        let t = 0.37 + period * i as f64 / 20.0;
+        let s = motion.scene(t, e);
+        for (attach, tip) in s.bristles {
+            assert!((tip.y - s.surface_y).abs() < 1e-9, "tip off the surface");
+            let length = (tip - attach).length();
+            assert!((length - 8.0).abs() < 1e-9, "bristle length {length}");
+        }
+        let a = motion.scene(t + period, e);
+        let drift = (a.body_centre.x - s.body_centre.x).rem_euclid(TRACK_MM);
+        let expected = (e * orbit.mean_w * scale * period).rem_euclid(TRACK_MM);
+        assert!(
+            (drift - expected).abs() < 1e-9,
+            "drift {drift} vs {expected}"
+        );
+        assert!(
+            (a.body_centre.y - s.body_centre.y).abs() < 1e-9,
+            "periodic height"
+        );
+    }
+    // Without an orbit (contact lost) nothing drifts.
+    let still = BotMotion::new(&bot, f, amplitude_mm, None, scale);
+    assert_eq!(
+        still.scene(0.1, e).body_centre.x,
+        still.scene(2.3, e).body_centre.x
+    );
+}
