@@ -25,7 +25,7 @@ if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$wasm_bindge
   cargo install wasm-bindgen-cli --version "$wasm_bindgen_version"
 fi
 
-if [ ! -x node_modules/.bin/wasm-opt ] || { [ "$want" = test ] && [ ! -d node_modules/playwright-core ]; }; then
+if [ ! -x node_modules/.bin/wasm-opt ] || { [ "$want" = test ] && { [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/axe-core ]; }; }; then
   if ! command -v npm >/dev/null 2>&1; then
     say "installing Node.js and npm"
     apt-get update -qq && apt-get install -y -qq nodejs npm

@@ -192,12 +192,17 @@ pub fn draw_scene<DB: DrawingBackend>(
     let (w, h) = area.dim_in_pixel();
     let (w, h) = (w as f64, h as f64);
     let s = scale.clamp(0.5, 8.0);
-    // mm -> device px: the track fills the width; the shaker surface rests 20 mm above the
-    // bottom edge (the page sizes this canvas to about 60 mm of height).
-    let k = w / TRACK_MM;
+    // mm -> device px: the track fills the width, or, on a short canvas, 60 mm fill the
+    // height and the track is centred; the shaker surface rests 20 mm above the bottom.
+    let k = (w / TRACK_MM).min(h / 60.0);
+    let x_offset = 0.5 * (w - TRACK_MM * k);
     let rest_y = h - 20.0 * k;
-    let to_px =
-        |p: DVec2| -> (i32, i32) { ((p.x * k).round() as i32, (rest_y - p.y * k).round() as i32) };
+    let to_px = |p: DVec2| -> (i32, i32) {
+        (
+            (x_offset + p.x * k).round() as i32,
+            (rest_y - p.y * k).round() as i32,
+        )
+    };
     let font = |size: f64| ("sans-serif", size * s).into_font();
     area.fill(&pal.background).map_err(fail)?;
 
@@ -295,8 +300,9 @@ pub fn draw_scene<DB: DrawingBackend>(
     ))
     .map_err(fail)?;
     if let Some((sign, label)) = &overlay.direction {
-        let y = (0.16 * h).round() as i32;
-        let cx = (0.5 * w).round() as i32;
+        // Top right, clear of the overlay text and (mostly) of the body.
+        let y = (26.0 * s).max(0.16 * h).round() as i32;
+        let cx = (w - 0.14 * w.min(900.0 * s)).round() as i32;
         let len = (0.12 * w) as i32;
         let dir = if *sign >= 0 { 1 } else { -1 };
         let tip = cx + dir * len / 2;

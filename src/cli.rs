@@ -18,6 +18,8 @@ pub enum Command {
         check: bool,
         /// Include the orbit samples.
         orbit: bool,
+        /// Also compute the largest eta that keeps contact at this frequency.
+        contact_limit: bool,
     },
     Curve {
         bot: BotParams,
@@ -178,6 +180,7 @@ pub fn help() -> String {
          \x20 {:<17} number of evenly spaced frequencies; 2 to {}\n\
          \x20 {:<17} point only: also solve by RK4 shooting and report it under \"check\"\n\
          \x20 {:<17} point only: include the orbit samples (tau, theta, p, w, n) under \"orbit\"\n\
+         \x20 {:<17} point only: also find the largest eta (and A) that keeps contact at this f\n\
          \n\
          Exit status: 0 on success, 2 on bad input (one line on stderr).\n",
         "--f-min-hz",
@@ -189,6 +192,7 @@ pub fn help() -> String {
         MAX_SWEEP_POINTS,
         "--check",
         "--orbit",
+        "--contact-limit",
     ));
     s
 }
@@ -217,18 +221,18 @@ pub fn parse<S: AsRef<str>>(args: &[S]) -> Result<Command, CliError> {
         other => return Err(CliError::UnknownCommand(other.to_string())),
     };
     let mut values: Vec<(&'static str, f64)> = Vec::new();
-    let (mut check, mut orbit) = (false, false);
+    let (mut check, mut orbit, mut contact_limit) = (false, false, false);
     let mut i = 1;
     while i < args.len() {
         let arg = args[i];
         if matches!(arg, "--help" | "-h") {
             return Ok(Command::Help);
         }
-        if !is_curve && (arg == "--check" || arg == "--orbit") {
-            if arg == "--check" {
-                check = true;
-            } else {
-                orbit = true;
+        if !is_curve && matches!(arg, "--check" | "--orbit" | "--contact-limit") {
+            match arg {
+                "--check" => check = true,
+                "--orbit" => orbit = true,
+                _ => contact_limit = true,
             }
             i += 1;
             continue;
@@ -358,6 +362,7 @@ pub fn parse<S: AsRef<str>>(args: &[S]) -> Result<Command, CliError> {
             amplitude,
             check,
             orbit,
+            contact_limit,
         })
     }
 }

@@ -444,6 +444,7 @@ fn finish(
     residual: f64,
     tail: f64,
     iterations: usize,
+    contact: Contact,
 ) -> Result<PeriodicOrbit, SolveError> {
     let n_points = x.len();
     let m = Model::new(g);
@@ -456,7 +457,7 @@ fn finish(
         .collect();
     let (tau_n_min, n_min) = Series::from_samples(&n).minimum(8);
     let mean_w = x.w.iter().sum::<f64>() / n_points as f64;
-    if !(n_min > 0.0) {
+    if !(n_min > 0.0) && contact == Contact::Required {
         return Err(SolveError::ContactLost {
             n_min: Some(n_min),
             eta_reached: g.eta,
@@ -492,6 +493,31 @@ pub fn periodic_orbit(
     g: &Groups,
     guess: Option<&PeriodicOrbit>,
 ) -> Result<PeriodicOrbit, SolveError> {
+    solve(g, guess, Contact::Required)
+}
+
+/// As [`periodic_orbit`], but an orbit whose n dips to zero or below is returned too (its
+/// `n_min` is then <= 0). Such an orbit is outside the model's validity; it is what the
+/// time-series panel shows past contact loss and what the contact-limit search brackets.
+/// Orbits far past contact loss that would need very many harmonics are still errors.
+pub fn periodic_orbit_allowing_contact_loss(
+    g: &Groups,
+    guess: Option<&PeriodicOrbit>,
+) -> Result<PeriodicOrbit, SolveError> {
+    solve(g, guess, Contact::MayBeLost)
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Contact {
+    Required,
+    MayBeLost,
+}
+
+fn solve(
+    g: &Groups,
+    guess: Option<&PeriodicOrbit>,
+    contact: Contact,
+) -> Result<PeriodicOrbit, SolveError> {
     let theta_e = check_groups(g)?;
     let mut iterations = 0;
     let start = guess
@@ -508,10 +534,10 @@ pub fn periodic_orbit(
         .or_else(|| linear_guess(g, 2 * INITIAL_HARMONICS + 1));
     if let Some(x) = start {
         if let Ok((x, residual, tail)) = solve_refined(g, theta_e, x, &mut iterations) {
-            return finish(g, theta_e, x, residual, tail, iterations);
+            return finish(g, theta_e, x, residual, tail, iterations, contact);
         }
     }
-    continue_in_eta(g, theta_e, iterations)
+    continue_in_eta(g, theta_e, iterations, contact)
 }
 
 /// Natural-parameter continuation in eta from 0 to g.eta, with adaptive steps. Stops with
@@ -521,6 +547,7 @@ fn continue_in_eta(
     g: &Groups,
     theta_e: f64,
     mut iterations: usize,
+    contact: Contact,
 ) -> Result<PeriodicOrbit, SolveError> {
     const MIN_STEP: f64 = 1e-4;
     let target = g.eta;
@@ -546,9 +573,9 @@ fn continue_in_eta(
             Ok((x, residual, tail)) => {
                 reached = s;
                 if reached >= 1.0 {
-                    return finish(g, theta_e, x, residual, tail, iterations);
+                    return finish(g, theta_e, x, residual, tail, iterations, contact);
                 }
-                if grid_n_min(&gs, theta_e, &x) <= 0.0 {
+                if contact == Contact::Required && grid_n_min(&gs, theta_e, &x) <= 0.0 {
                     return Err(SolveError::ContactLost {
                         n_min: None,
                         eta_reached: gs.eta,

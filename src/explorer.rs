@@ -6,8 +6,11 @@
 
 use crate::animation::BotMotion;
 use crate::asymptotic::w_star;
+use crate::chart::contact_limit::ContactLimitData;
+use crate::chart::time_series::TimeSeries;
 use crate::chart::{ChartData, FullSample, Units};
-use crate::collocation::PeriodicOrbit;
+use crate::collocation::{periodic_orbit_allowing_contact_loss, PeriodicOrbit};
+use crate::contact::linear_contact_limit;
 use crate::error::ParamError;
 use crate::groups::{velocity_scale_mm_s, Groups};
 use crate::loaded::w_star_loaded;
@@ -20,6 +23,10 @@ use std::f64::consts::TAU;
 
 /// Frequencies of the full-model sweep shown on the chart.
 pub const FULL_CURVE_POINTS: usize = 256;
+/// Frequencies of the full model's contact-limit curve (each costs a root search).
+pub const CONTACT_LIMIT_POINTS: usize = 30;
+/// Samples of the time-series panel over one period.
+pub const TIME_SERIES_POINTS: usize = 241;
 /// Frequencies of the closed-form curves (cheap, so dense).
 pub const CLOSED_FORM_POINTS: usize = 600;
 /// The paper's experimental finding (Sec. 3.2): forward below 10 Hz, backward above 18 Hz.
@@ -271,7 +278,10 @@ pub struct Session {
     summary: BotSummary,
     readouts: Readouts,
     orbit: Option<PeriodicOrbit>,
+    /// The orbit past contact loss, when it exists (for the time-series panel only).
+    lost_orbit: Option<PeriodicOrbit>,
     motion: BotMotion,
+    contact_samples: Vec<(f64, Option<f64>)>,
     paper: Vec<(f64, f64)>,
     loaded: Vec<(f64, f64)>,
     job: SweepJob,
@@ -319,7 +329,18 @@ impl Session {
             }
         }
         let job = SweepJob::new(&bot, amplitude, grid(FULL_CURVE_POINTS))?;
+        let lost_orbit = if orbit.is_none() {
+            periodic_orbit_allowing_contact_loss(
+                &Groups::new(&bot, settings.freq_hz, point.eta),
+                None,
+            )
+            .ok()
+        } else {
+            None
+        };
         Ok(Session {
+            lost_orbit,
+            contact_samples: Vec::new(),
             readouts: Readouts::new(point),
             settings,
             bot,
@@ -412,6 +433,139 @@ impl Session {
             f_current_hz: self.settings.freq_hz,
             bands: EXPERIMENT_BANDS.to_vec(),
         }
+    }
+
+    /// One period of the current orbit in physical units (also past contact loss, when
+    /// that orbit exists), or None.
+    pub fn time_series(&self) -> Option<TimeSeries> {
+        let o = self.orbit.as_ref().or(self.lost_orbit.as_ref())?;
+        let [theta, _, w, n] = o.series();
+        let f = self.settings.freq_hz;
+        let scale = velocity_scale_mm_s(&self.bot, f);
+        let eps = o.groups.epsilon;
+        let m = TIME_SERIES_POINTS;
+        let taus: Vec<f64> = (0..m).map(|j| TAU * j as f64 / (m - 1) as f64).collect();
+        Some(TimeSeries {
+            t_ms: taus.iter().map(|t| t / (TAU * f) * 1e3).collect(),
+            phi_deg: taus
+                .iter()
+                .map(|&t| (eps * theta.eval(t)).to_degrees())
+                .collect(),
+            n: taus.iter().map(|&t| n.eval(t)).collect(),
+            velocity_mm_s: taus.iter().map(|&t| scale * w.eval(t)).collect(),
+            mean_velocity_mm_s: scale * o.mean_w,
+            contact: o.n_min > 0.0,
+            f_hz: f,
+        })
+    }
+
+    /// Frequencies at which the page asks for the full model's contact limit.
+    pub fn contact_frequencies(&self) -> Vec<f64> {
+        let (f0, f1) = (self.settings.f_min_hz, self.settings.f_max_hz);
+        let n = CONTACT_LIMIT_POINTS;
+        (0..n)
+            .map(|i| f0 + (f1 - f0) * i as f64 / (n - 1) as f64)
+            .collect()
+    }
+
+    /// Record a contact limit computed elsewhere (a worker) for frequency `f`.
+    pub fn push_contact_limit(&mut self, f: f64, eta_max: Option<f64>) {
+        if f.is_finite() && eta_max.is_none_or(|e| e.is_finite() && e >= 0.0) {
+            self.contact_samples.push((f, eta_max));
+            self.contact_samples.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+    }
+
+    pub fn contact_limit_data(&self) -> ContactLimitData {
+        let (f0, f1) = (self.settings.f_min_hz, self.settings.f_max_hz);
+        let n = 300;
+        let amplitude = self.settings.amplitude();
+        let mut linear = Vec::with_capacity(n);
+        let mut drive = Vec::with_capacity(n);
+        for i in 0..n {
+            let f = f0 + (f1 - f0) * i as f64 / (n - 1) as f64;
+            let g = Groups::new(&self.bot, f, 0.0);
+            if let Some(l) = linear_contact_limit(&g) {
+                linear.push((f, l));
+            }
+            let eta = match amplitude {
+                Amplitude::Eta(e) => e,
+                Amplitude::ShakerMm(a) => eta_from_a(a, f, self.bot.gravity),
+            };
+            drive.push((f, eta.abs()));
+        }
+        ContactLimitData {
+            f_min_hz: f0,
+            f_max_hz: f1,
+            linear,
+            full: self.contact_samples.clone(),
+            full_total: CONTACT_LIMIT_POINTS,
+            drive,
+            f_current_hz: self.settings.freq_hz,
+        }
+    }
+
+    /// The three models' curves as CSV, with a header naming units and parameters.
+    pub fn curves_csv(&self) -> String {
+        let s = &self.settings;
+        let mut out = format!(
+            "# bristlebot explorer export: mean velocity of a bristle bot against shaker frequency\n\
+             # parameters: k = {} mN·m, alpha = {} deg, M = {} g, L = {} mm, mu = {} s/m, g = {} m/s², {}\n\
+             # f_inv = {} Hz (paper), f_inv_loaded = {} Hz\n\
+             # columns: f_hz [Hz], eta [1], amplitude_mm [mm], w_star [1, paper's coefficient], \
+             w_star_loaded [1], mean_w [1, full model <w>], paper_mm_s [mm/s, eta² w* scaled], \
+             loaded_mm_s [mm/s], full_mm_s [mm/s], n_min [1], contact, status\n",
+            s.stiffness_mnm,
+            s.alpha_deg,
+            s.mass_g,
+            s.length_mm,
+            s.mu,
+            s.gravity,
+            match s.mode {
+                AmplitudeMode::Eta => format!("eta = {} held fixed", s.eta),
+                AmplitudeMode::ShakerMm => format!("A = {} mm held fixed", s.amplitude_mm),
+            },
+            self.summary.f_inv_hz,
+            self.summary.f_inv_loaded_hz,
+        );
+        out.push_str("f_hz,eta,amplitude_mm,w_star,w_star_loaded,mean_w,paper_mm_s,loaded_mm_s,full_mm_s,n_min,contact,status\n");
+        let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+        for r in self.job.reports() {
+            out.push_str(&format!(
+                "{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                r.f_hz,
+                r.eta,
+                r.amplitude_mm,
+                r.w_star,
+                r.w_star_loaded,
+                opt(r.full.mean_w),
+                r.w_star_velocity_mm_s,
+                r.w_star_loaded_velocity_mm_s,
+                opt(r.full.mean_velocity_mm_s),
+                opt(r.full.n_min),
+                r.full.contact,
+                r.full.status
+            ));
+        }
+        out
+    }
+
+    /// Settings, read-outs and the URL query as one JSON document.
+    pub fn state_json(&self) -> String {
+        #[derive(Serialize)]
+        struct State<'a> {
+            tool: &'static str,
+            query: String,
+            settings: &'a Settings,
+            readouts: &'a Readouts,
+        }
+        serde_json::to_string_pretty(&State {
+            tool: "bristlebot explorer",
+            query: crate::query::to_query(&self.settings),
+            settings: &self.settings,
+            readouts: &self.readouts,
+        })
+        .unwrap_or_default()
     }
 
     /// The curves' values at frequency `f` in the chart's units.

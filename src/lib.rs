@@ -17,6 +17,7 @@ pub mod chart;
 pub mod cli;
 pub mod collocation;
 pub mod complex;
+pub mod contact;
 pub mod error;
 pub mod explorer;
 pub mod fourier;

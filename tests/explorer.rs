@@ -97,6 +97,7 @@ fn chart_renders_natively_to_svg() {
             &ChartStyle {
                 scale: 1.0,
                 dark: false,
+                compact: false,
             },
         )
         .unwrap();

@@ -356,3 +356,29 @@ fn orbit_samples_follow_the_ode() {
         assert!((m.local(y[0], y[1], y[2]).n - o.n[j]).abs() < 1e-9);
     }
 }
+
+/// The contact limit is where n_min crosses zero: just below it RK4 shooting (a method the
+/// search does not use) finds an orbit with small positive n_min, just above a negative one.
+#[test]
+fn contact_limit_is_where_n_min_crosses_zero() {
+    use bristlebot::contact::{contact_limit, ETA_TOLERANCE};
+    // 0.1% either side of a root bracketed to 1e-6: n_min changes by about 1e-3 * eta * |dn/deta|.
+    const SIDE: f64 = 1e-3;
+    for f in [7.0, 14.0, 21.0] {
+        let g = Groups::new(&BotParams::default(), f, 0.0);
+        let limit = contact_limit(&g, ETA_TOLERANCE).unwrap();
+        let eta = limit.eta_max.unwrap();
+        let below = periodic_orbit_shooting(&g.with_eta(eta * (1.0 - SIDE)), 8000).unwrap();
+        let above = periodic_orbit_shooting(&g.with_eta(eta * (1.0 + SIDE)), 8000).unwrap();
+        assert!(
+            below.n_min > 0.0 && below.n_min < 0.01,
+            "{f} Hz below: {}",
+            below.n_min
+        );
+        assert!(
+            above.n_min < 0.0 && above.n_min > -0.01,
+            "{f} Hz above: {}",
+            above.n_min
+        );
+    }
+}

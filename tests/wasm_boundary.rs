@@ -57,7 +57,9 @@ fn the_chart_and_the_bot_are_drawn_on_canvases() {
     let mut explorer = Explorer::new().unwrap();
     while explorer.advance() {}
     let chart = canvas(800, 450);
-    explorer.draw_chart(chart.clone(), 1.0, false).unwrap();
+    explorer
+        .draw_chart(chart.clone(), 1.0, false, false)
+        .unwrap();
     let drawn = drawn_pixels(&chart);
     // Axes, three curves, markers, legend: thousands of pixels, far from blank.
     assert!(drawn > 5_000, "only {drawn} chart pixels drawn");

@@ -28,6 +28,17 @@ let lastFrame = null;
 let chartDirty = true;
 let botDirty = true;
 let urlTimer = null;
+let tsDirty = true;
+let contactDirty = true;
+let contactWorker = null;
+let contactKey = "";
+let contactGeneration = 0;
+let contactTimer = null;
+let contactSamples = []; // [f, eta_max or NaN] from the worker, for the current bot
+let liveTimer = null;
+let lastAnnounced = "";
+const page = new URLSearchParams(location.search);
+const EMBED = page.get("embed") === "1";
 
 function showBanner(text) {
   const el = $("error-banner");
@@ -114,7 +125,9 @@ function changed(except) {
   $("chart").dataset.state = "computing";
   chartDirty = true;
   botDirty = true;
+  tsDirty = true;
   renderReadouts();
+  scheduleContactLimits();
   if ($("exaggeration-auto").checked) {
     const e = explorer.suggestedExaggeration();
     $("exaggeration").value = String(e);
@@ -191,6 +204,15 @@ function bindControls() {
     fieldError("range", "");
     changed();
   });
+  $("step").addEventListener("click", () => {
+    // One eighth of a shaker period of animation time at the current slow motion.
+    const s = JSON.parse(explorer.settingsJson());
+    animTime += Number($("slowmo").value) / s.freq_hz / 8;
+    botDirty = true;
+  });
+  matchMedia("(prefers-color-scheme: dark)").addEventListener("change", () => {
+    chartDirty = botDirty = tsDirty = contactDirty = true;
+  });
   $("play").addEventListener("click", () => {
     playing = !playing;
     $("play").textContent = playing ? "Pause" : "Play";
@@ -244,9 +266,156 @@ function renderReadouts() {
   setOut("direction", r.direction.replace(" ", "-"), r.direction);
   setOut("eta-readout", r.eta, fmt(r.eta, 4));
   setOut("amplitude-readout", r.amplitude_mm, `${fmt(r.amplitude_mm, 4)} mm`);
+  $("eps-readout").textContent = r.epsilon.toPrecision(3);
+  $("alpha-e-readout").textContent = r.loaded_angle_deg.toFixed(2);
+  announce(full.status === "ok"
+    ? `Moving ${r.direction} at ${fmt(Math.abs(full.mean_velocity_mm_s), 2)} millimetres per second at ${trim(r.f_hz)} hertz.`
+    : `Contact lost at ${trim(r.f_hz)} hertz: the bot would hop.`);
   if (full.n_min === null) setOut("n-min", null, full.status === "contact_lost" ? "≤ 0 (contact lost)" : "–");
   else setOut("n-min", full.n_min, fmt(full.n_min, 4));
   $("sentence").textContent = r.sentence;
+}
+
+/** Tell screen-reader users about the direction and speed, once they settle. */
+function announce(text) {
+  clearTimeout(liveTimer);
+  liveTimer = setTimeout(() => {
+    if (text !== lastAnnounced) {
+      $("live").textContent = text;
+      lastAnnounced = text;
+    }
+  }, 600);
+}
+
+// ---- contact limit (worker) ----------------------------------------------------------------
+
+function scheduleContactLimits() {
+  // The contact limit depends on the bot and the chart range, not on f or the amplitude.
+  const q = new URLSearchParams(explorer.query());
+  for (const k of ["f", "eta", "A", "units"]) q.delete(k);
+  const key = q.toString();
+  contactDirty = true;
+  if (key === contactKey) {
+    explorerRefillContact();
+    return;
+  }
+  contactKey = key;
+  contactSamples = [];
+  $("contact-chart").dataset.state = "computing";
+  clearTimeout(contactTimer);
+  contactTimer = setTimeout(startContactWorker, 300);
+}
+
+
+function explorerRefillContact() {
+  for (const [f, e] of contactSamples) explorer.pushContactLimit(f, e);
+}
+
+function startContactWorker() {
+  if (EMBED) return;
+  contactWorker?.terminate();
+  contactGeneration += 1;
+  const generation = contactGeneration;
+  const frequencies = JSON.parse(explorer.contactFrequencies());
+  $("contact-status").textContent = `computing 0 of ${frequencies.length}…`;
+  try {
+    contactWorker = new Worker(new URL("contact-worker.js", import.meta.url), { type: "module" });
+  } catch (err) {
+    $("contact-status").textContent = `not available: ${err}`;
+    return;
+  }
+  contactWorker.onmessage = (e) => {
+    const m = e.data;
+    if (m.generation !== contactGeneration) return;
+    if (m.done) {
+      $("contact-status").textContent = "ready";
+      $("contact-chart").dataset.state = "ready";
+      return;
+    }
+    if (m.error) return;
+    const eta = m.eta_max === null ? NaN : m.eta_max;
+    contactSamples.push([m.f_hz, eta]);
+    explorer.pushContactLimit(m.f_hz, eta);
+    $("contact-status").textContent = `computing ${contactSamples.length} of ${frequencies.length}…`;
+    contactDirty = true;
+  };
+  contactWorker.onerror = (e) => {
+    $("contact-status").textContent = `the background computation failed: ${e.message ?? e}`;
+  };
+  contactWorker.postMessage({ generation, query: explorer.query(), frequencies });
+}
+
+// ---- presets, sharing, export --------------------------------------------------------------
+
+function bindPresets() {
+  for (const b of document.querySelectorAll(".preset")) {
+    b.addEventListener("click", () => {
+      const warnings = JSON.parse(explorer.loadQuery(b.dataset.query));
+      showMessages(warnings);
+      for (const [id] of CONTROLS) fieldError(id, "");
+      $("preset-note").textContent = b.dataset.note;
+      changed();
+    });
+  }
+}
+
+function shareUrl(embed) {
+  const base = `${location.origin}${location.pathname}?${explorer.query()}`;
+  return embed ? `${base}&embed=1` : base;
+}
+
+async function copyText(text, what) {
+  const out = $("share-output");
+  out.value = text;
+  try {
+    await navigator.clipboard.writeText(text);
+    $("share-status").textContent = `${what} copied to the clipboard.`;
+  } catch {
+    out.focus();
+    out.select();
+    $("share-status").textContent = `${what} is in the box above: press Ctrl+C (or Cmd+C) to copy it.`;
+  }
+}
+
+function download(name, blob) {
+  const a = document.createElement("a");
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 10000);
+}
+
+function bindShare() {
+  $("copy-link").addEventListener("click", () => copyText(shareUrl(false), "The link"));
+  $("copy-embed").addEventListener("click", () => {
+    const code = `<iframe src="${shareUrl(true)}" width="640" height="480" title="bristlebot explorer" loading="lazy"></iframe>`;
+    copyText(code, "The embed code");
+  });
+  $("export-csv").addEventListener("click", () => {
+    download("bristlebot-curves.csv", new Blob([explorer.curvesCsv()], { type: "text/csv" }));
+  });
+  $("export-json").addEventListener("click", () => {
+    download("bristlebot-state.json", new Blob([explorer.stateJson()], { type: "application/json" }));
+  });
+  for (const [button, canvas, name] of [["export-chart-png", "chart", "bristlebot-chart.png"], ["export-bot-png", "bot", "bristlebot-bot.png"]]) {
+    $(button).addEventListener("click", () => {
+      $(canvas).toBlob((blob) => blob && download(name, blob), "image/png");
+    });
+  }
+}
+
+function applyLayoutOptions() {
+  if (EMBED) document.body.classList.add("embed");
+  const wanted = page.get("controls") ?? (EMBED ? "k,alpha,f" : null);
+  if (wanted === null) return;
+  const keys = new Set(wanted.split(",").map((k) => k.trim()));
+  for (const el of document.querySelectorAll(".control[data-key]")) {
+    el.hidden = !keys.has(el.dataset.key);
+  }
+  document.querySelector("fieldset.amplitude").hidden = !keys.has("eta") && !keys.has("A");
+  document.querySelector("details.more").hidden = !keys.has("g") && !keys.has("fmin") && !keys.has("fmax");
 }
 
 // ---- canvases ------------------------------------------------------------------------------
@@ -269,16 +438,35 @@ function sizeCanvas(canvas, aspect, minH, maxH) {
 
 function drawChart() {
   const canvas = $("chart");
-  sizeCanvas(canvas, 0.55, 300, 560);
-  explorer.drawChart(canvas, window.devicePixelRatio || 1, isDark());
+  if (EMBED) sizeCanvas(canvas, 0.31, 140, 260);
+  else sizeCanvas(canvas, 0.55, 300, 560);
+  const compact = canvas.clientWidth < 560;
+  explorer.drawChart(canvas, (window.devicePixelRatio || 1) * (EMBED || compact ? 0.8 : 1), isDark(), compact);
   chartDirty = false;
 }
 
 function drawBot() {
   const canvas = $("bot");
-  sizeCanvas(canvas, 0.4, 170, 460);
+  if (EMBED) sizeCanvas(canvas, 0.18, 90, 200);
+  else sizeCanvas(canvas, 0.4, 170, 460);
   explorer.drawBot(canvas, animTime, Number($("slowmo").value), Number($("exaggeration").value), playing, window.devicePixelRatio || 1, isDark());
   botDirty = false;
+}
+
+function drawPanels() {
+  if (EMBED) return;
+  if (tsDirty) {
+    const c = $("timeseries");
+    sizeCanvas(c, 0.5, 260, 440);
+    explorer.drawTimeSeries(c, window.devicePixelRatio || 1, isDark());
+    tsDirty = false;
+  }
+  if (contactDirty) {
+    const c = $("contact-chart");
+    sizeCanvas(c, 0.4, 220, 380);
+    explorer.drawContactChart(c, window.devicePixelRatio || 1, isDark());
+    contactDirty = false;
+  }
 }
 
 function bindHover() {
@@ -337,6 +525,7 @@ function frame(now) {
       botDirty = true;
     }
     if (botDirty) drawBot();
+    drawPanels();
   } catch (err) {
     showBanner(`Something went wrong while drawing: ${err}. The controls still work; try another value.`);
   }
@@ -351,16 +540,21 @@ async function main() {
     showBanner(`The solver could not start: ${err}`);
     return;
   }
+  applyLayoutOptions();
   showMessages(JSON.parse(explorer.loadQuery(location.search)));
   bindControls();
+  bindPresets();
+  bindShare();
   bindHover();
   $("play").textContent = playing ? "Pause" : "Play";
   $("play").setAttribute("aria-pressed", String(playing));
   changed();
   new ResizeObserver(() => {
-    chartDirty = true;
-    botDirty = true;
-  }).observe($("chart-wrap"));
+    chartDirty = botDirty = tsDirty = contactDirty = true;
+  }).observe(document.querySelector(".results"));
+  if ("serviceWorker" in navigator && !EMBED) {
+    navigator.serviceWorker.register(new URL("sw.js", import.meta.url)).catch(() => {});
+  }
   requestAnimationFrame(frame);
 }
 

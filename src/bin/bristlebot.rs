@@ -6,7 +6,7 @@ use bristlebot::groups::Groups;
 use bristlebot::point::{complete_contact_lost_n_min, evaluate_point, PointReport};
 use bristlebot::shooting::periodic_orbit_shooting;
 use bristlebot::sweep::frequency_sweep;
-use bristlebot::Drive;
+use bristlebot::{Amplitude, Drive};
 use serde_json::{json, Value};
 use std::io::Write;
 use std::process::ExitCode;
@@ -69,6 +69,7 @@ fn main() -> ExitCode {
             amplitude,
             check,
             orbit,
+            contact_limit,
         } => {
             let drive = Drive { freq_hz, amplitude };
             let (mut report, solved) = match evaluate_point(&bot, &drive, None) {
@@ -82,6 +83,21 @@ fn main() -> ExitCode {
             };
             if orbit {
                 value["orbit"] = solved.as_ref().map(orbit_json).unwrap_or(Value::Null);
+            }
+            if contact_limit {
+                let g = Groups::new(&bot, freq_hz, report.eta);
+                value["contact_limit"] = match bristlebot::contact::contact_limit(
+                    &g,
+                    bristlebot::contact::ETA_TOLERANCE,
+                ) {
+                    Ok(c) => json!({
+                        "eta_max": c.eta_max,
+                        "amplitude_max_mm": c.eta_max.map(|e| Amplitude::Eta(e).amplitude_mm_at(freq_hz, bot.gravity)),
+                        "eta_linear": c.eta_linear,
+                        "evaluations": c.evaluations,
+                    }),
+                    Err(e) => json!({ "error": e.to_string() }),
+                };
             }
             if check {
                 let g = Groups::new(&bot, freq_hz, report.eta);

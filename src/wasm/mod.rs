@@ -49,6 +49,33 @@ pub fn parameter_specs() -> String {
     to_json(&ALL_SPECS)
 }
 
+/// The full model's contact limit (largest eta keeping contact) at `f_hz` for the settings
+/// in `query` (as produced by `Explorer.query()`), as JSON {f_hz, eta_max, eta_linear,
+/// evaluations}; eta_max is null when contact holds up to eta = 5. Meant for a Web Worker:
+/// one call can take a large fraction of a second.
+#[wasm_bindgen(js_name = contactLimitFor)]
+pub fn contact_limit_for(query: &str, f_hz: f64) -> Result<String, JsValue> {
+    let (settings, _) = parse_query(query);
+    let bot = settings.validate().map_err(js_error)?;
+    crate::params::FREQUENCY.check(f_hz).map_err(js_error)?;
+    let g = crate::groups::Groups::new(&bot, f_hz, 0.0);
+    let limit =
+        crate::contact::contact_limit(&g, crate::contact::DISPLAY_TOLERANCE).map_err(js_error)?;
+    #[derive(serde::Serialize)]
+    struct Out {
+        f_hz: f64,
+        eta_max: Option<f64>,
+        eta_linear: f64,
+        evaluations: usize,
+    }
+    Ok(to_json(&Out {
+        f_hz,
+        eta_max: limit.eta_max,
+        eta_linear: limit.eta_linear,
+        evaluations: limit.evaluations,
+    }))
+}
+
 /// The explorer's state: settings, read-outs, curves, the bot's motion.
 #[wasm_bindgen]
 pub struct Explorer {
@@ -163,11 +190,16 @@ impl Explorer {
         canvas: HtmlCanvasElement,
         scale: f64,
         dark: bool,
+        compact: bool,
     ) -> Result<(), JsValue> {
         let backend = MeasuredCanvas::new(canvas)
             .ok_or_else(|| js_error("the chart canvas has no 2D context"))?;
         let area = backend.into_drawing_area();
-        let style = crate::chart::ChartStyle { scale, dark };
+        let style = crate::chart::ChartStyle {
+            scale,
+            dark,
+            compact,
+        };
         let geometry = draw_chart(&area, &self.session.chart_data(), &style).map_err(js_error)?;
         self.geometry = Some(geometry);
         Ok(())
@@ -187,6 +219,79 @@ impl Explorer {
     #[wasm_bindgen(js_name = plotGeometry)]
     pub fn plot_geometry(&self) -> String {
         to_json(&self.geometry)
+    }
+
+    /// Draw one period of the orbit (phi, n, velocity) onto `canvas`.
+    #[wasm_bindgen(js_name = drawTimeSeries)]
+    pub fn draw_time_series(
+        &self,
+        canvas: HtmlCanvasElement,
+        scale: f64,
+        dark: bool,
+    ) -> Result<(), JsValue> {
+        let backend = MeasuredCanvas::new(canvas)
+            .ok_or_else(|| js_error("the time-series canvas has no 2D context"))?;
+        let area = backend.into_drawing_area();
+        let style = crate::chart::ChartStyle {
+            scale,
+            dark,
+            compact: false,
+        };
+        crate::chart::time_series::draw_time_series(
+            &area,
+            self.session.time_series().as_ref(),
+            &style,
+        )
+        .map_err(js_error)
+    }
+
+    /// Frequencies (JSON array) at which the page should compute contact limits.
+    #[wasm_bindgen(js_name = contactFrequencies)]
+    pub fn contact_frequencies(&self) -> String {
+        to_json(&self.session.contact_frequencies())
+    }
+
+    /// Record a contact limit from the worker; `eta_max` NaN means "holds up to eta = 5".
+    #[wasm_bindgen(js_name = pushContactLimit)]
+    pub fn push_contact_limit(&mut self, f_hz: f64, eta_max: f64) {
+        self.session
+            .push_contact_limit(f_hz, eta_max.is_finite().then_some(eta_max));
+    }
+
+    /// Draw the contact-limit chart onto `canvas`.
+    #[wasm_bindgen(js_name = drawContactChart)]
+    pub fn draw_contact_chart(
+        &self,
+        canvas: HtmlCanvasElement,
+        scale: f64,
+        dark: bool,
+    ) -> Result<(), JsValue> {
+        let backend = MeasuredCanvas::new(canvas)
+            .ok_or_else(|| js_error("the contact-limit canvas has no 2D context"))?;
+        let area = backend.into_drawing_area();
+        let style = crate::chart::ChartStyle {
+            scale,
+            dark,
+            compact: false,
+        };
+        crate::chart::contact_limit::draw_contact_limit(
+            &area,
+            &self.session.contact_limit_data(),
+            &style,
+        )
+        .map_err(js_error)
+    }
+
+    /// The curves computed so far as CSV (header with units and parameters).
+    #[wasm_bindgen(js_name = curvesCsv)]
+    pub fn curves_csv(&self) -> String {
+        self.session.curves_csv()
+    }
+
+    /// Settings and read-outs as JSON.
+    #[wasm_bindgen(js_name = stateJson)]
+    pub fn state_json(&self) -> String {
+        self.session.state_json()
     }
 
     /// The exaggeration that shows a bristle swing of about 8 degrees at the current state.

@@ -25,13 +25,26 @@ const TYPES = {
   ".svg": "image/svg+xml",
 };
 
-/** Serve `dir` on 127.0.0.1 at a free port. Records every request path. */
-export async function serve(dir = www) {
+/**
+ * Serve `dir` on 127.0.0.1 at a free port, under the URL path `prefix` (e.g. "/sub/path"),
+ * or serve the HTML string `page` at "/" (for a host page on another origin). Records
+ * every request path.
+ */
+export async function serve(dir = www, { prefix = "", page = null } = {}) {
   const requests = [];
   const server = createServer(async (req, res) => {
     const url = new URL(req.url, "http://localhost");
     requests.push(url.pathname);
-    let path = normalize(join(dir, decodeURIComponent(url.pathname)));
+    if (page !== null) {
+      res.writeHead(200, { "content-type": "text/html; charset=utf-8" });
+      res.end(page);
+      return;
+    }
+    if (!url.pathname.startsWith(prefix + "/")) {
+      res.writeHead(404).end("not found");
+      return;
+    }
+    let path = normalize(join(dir, decodeURIComponent(url.pathname.slice(prefix.length))));
     if (!path.startsWith(dir)) {
       res.writeHead(403).end();
       return;
@@ -48,6 +61,11 @@ export async function serve(dir = www) {
   await new Promise((ok) => server.listen(0, "127.0.0.1", ok));
   const { port } = server.address();
   return { origin: `http://127.0.0.1:${port}`, requests, close: () => server.close() };
+}
+
+/** The axe-core source, for injection into a page (contexts need bypassCSP for that). */
+export async function axeSource() {
+  return readFile(join(root, "node_modules", "axe-core", "axe.min.js"), "utf8");
 }
 
 export const CHROMIUM_ARGS = [

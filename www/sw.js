@@ -1,0 +1,33 @@
+// Service worker: keeps the explorer working offline once it has been loaded. Network
+// first (so a new build is picked up), the cached copy when the network is unavailable.
+// Only same-origin GET requests are handled; nothing is ever fetched from elsewhere.
+const CACHE = "bristlebot-v1";
+const SHELL = ["./", "index.html", "app.js", "style.css", "contact-worker.js", "pkg/bristlebot.js", "pkg/bristlebot_bg.wasm"];
+
+self.addEventListener("install", (event) => {
+  event.waitUntil(caches.open(CACHE).then((c) => c.addAll(SHELL)).then(() => self.skipWaiting()));
+});
+
+self.addEventListener("activate", (event) => {
+  event.waitUntil(
+    caches.keys()
+      .then((keys) => Promise.all(keys.filter((k) => k !== CACHE).map((k) => caches.delete(k))))
+      .then(() => self.clients.claim()),
+  );
+});
+
+self.addEventListener("fetch", (event) => {
+  const url = new URL(event.request.url);
+  if (event.request.method !== "GET" || url.origin !== self.location.origin) return;
+  event.respondWith(
+    fetch(event.request)
+      .then((response) => {
+        if (response.ok) {
+          const copy = response.clone();
+          caches.open(CACHE).then((c) => c.put(event.request, copy));
+        }
+        return response;
+      })
+      .catch(() => caches.match(event.request, { ignoreSearch: true })),
+  );
+});
