@@ -21,7 +21,7 @@ pub const NUMERIC_KEYS: [(&str, ParamSpec); 11] = [
 ];
 
 /// Keys that other parts of the page read (layout options); accepted without a warning.
-pub const PAGE_KEYS: [&str; 2] = ["embed", "controls"];
+pub const PAGE_KEYS: [&str; 3] = ["embed", "controls", "debug"];
 
 /// Longest piece of a user's value quoted back in a warning.
 const QUOTE_MAX: usize = 40;

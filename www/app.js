@@ -1,7 +1,7 @@
 // The explorer page: binds the controls to the wasm Explorer handle, keeps the URL in step,
 // spreads the full-model sweep over animation frames, and runs the bot animation.
 // Everything numeric comes from the Rust solver; this file only moves values around.
-import init, { Explorer } from "./pkg/bristlebot.js";
+import init, { Explorer, lastPanic, debugPanic } from "./pkg/bristlebot.js";
 
 const $ = (id) => document.getElementById(id);
 
@@ -37,6 +37,8 @@ let contactTimer = null;
 let contactSamples = []; // [f, eta_max or NaN] from the worker, for the current bot
 let liveTimer = null;
 let lastAnnounced = "";
+let lastGoodQuery = "";
+let wasmExports = null;
 const page = new URLSearchParams(location.search);
 const EMBED = page.get("embed") === "1";
 
@@ -44,6 +46,42 @@ function showBanner(text) {
   const el = $("error-banner");
   el.textContent = text;
   el.hidden = !text;
+}
+
+/**
+ * A failure that is not a validation message: a Rust panic (a WebAssembly.RuntimeError) or
+ * a JS bug. Show the banner, start a fresh solver with the last good settings, carry on.
+ */
+function recover(err) {
+  const panic = err instanceof WebAssembly.RuntimeError ? lastPanic()?.replace(/\s+/g, " ") : null;
+  const what = panic ? `the solver stopped with an internal error (${panic})` : `something went wrong (${err})`;
+  showBanner(`Sorry: ${what}. It has been restarted with your last valid settings; the rest of the page keeps working.`);
+  try {
+    explorer = new Explorer();
+    explorer.loadQuery(lastGoodQuery);
+    fullDone = false;
+    contactKey = "";
+    changed();
+  } catch (again) {
+    showBanner(`The solver could not be restarted (${again}); please reload the page.`);
+  }
+}
+
+/** Validation errors from Rust arrive as strings; anything else is a failure. */
+function isValidationError(err) {
+  return typeof err === "string";
+}
+
+/** Wrap an event handler so that a failure shows the banner and restarts the solver. */
+function guarded(handler) {
+  return (...args) => {
+    try {
+      return handler(...args);
+    } catch (err) {
+      if (isValidationError(err)) showBanner(err);
+      else recover(err);
+    }
+  };
 }
 
 function showMessages(list) {
@@ -113,7 +151,7 @@ function scheduleUrl() {
   clearTimeout(urlTimer);
   urlTimer = setTimeout(() => {
     const embed = new URLSearchParams(location.search);
-    const extra = ["embed", "controls"].filter((k) => embed.has(k)).map((k) => `&${k}=${encodeURIComponent(embed.get(k))}`).join("");
+    const extra = ["embed", "controls", "debug"].filter((k) => embed.has(k)).map((k) => `&${k}=${encodeURIComponent(embed.get(k))}`).join("");
     history.replaceState(null, "", `${location.pathname}?${explorer.query()}${extra}`);
   }, 250);
 }
@@ -127,6 +165,7 @@ function changed(except) {
   botDirty = true;
   tsDirty = true;
   renderReadouts();
+  lastGoodQuery = explorer.query();
   scheduleContactLimits();
   if ($("exaggeration-auto").checked) {
     const e = explorer.suggestedExaggeration();
@@ -142,7 +181,8 @@ function apply(key, value, id) {
     fieldError(id.replace(/-value$/, ""), "");
     changed(id);
   } catch (err) {
-    fieldError(id.replace(/-value$/, ""), String(err));
+    if (isValidationError(err)) fieldError(id.replace(/-value$/, ""), err);
+    else recover(err);
   }
 }
 
@@ -177,7 +217,8 @@ function bindControls() {
         fieldError("range", "");
         changed(id);
       } catch (err) {
-        fieldError("range", String(err));
+        if (isValidationError(err)) fieldError("range", err);
+        else recover(err);
       }
     });
   }
@@ -187,29 +228,31 @@ function bindControls() {
         explorer.setMode(e.target.value);
         changed();
       } catch (err) {
-        fieldError("eta", String(err));
+        if (!isValidationError(err)) return recover(err);
+        fieldError("eta", err);
         syncControls();
       }
     });
   }
   for (const r of document.querySelectorAll('input[name="units"]')) {
-    r.addEventListener("change", (e) => {
+    r.addEventListener("change", guarded((e) => {
       explorer.setUnits(e.target.value);
       changed();
-    });
+    }));
   }
-  $("reset").addEventListener("click", () => {
+  $("reset").addEventListener("click", guarded(() => {
     explorer.reset();
     for (const [id] of CONTROLS) fieldError(id, "");
     fieldError("range", "");
+    showBanner("");
     changed();
-  });
-  $("step").addEventListener("click", () => {
+  }));
+  $("step").addEventListener("click", guarded(() => {
     // One eighth of a shaker period of animation time at the current slow motion.
     const s = JSON.parse(explorer.settingsJson());
     animTime += Number($("slowmo").value) / s.freq_hz / 8;
     botDirty = true;
-  });
+  }));
   matchMedia("(prefers-color-scheme: dark)").addEventListener("change", () => {
     chartDirty = botDirty = tsDirty = contactDirty = true;
   });
@@ -349,13 +392,13 @@ function startContactWorker() {
 
 function bindPresets() {
   for (const b of document.querySelectorAll(".preset")) {
-    b.addEventListener("click", () => {
+    b.addEventListener("click", guarded(() => {
       const warnings = JSON.parse(explorer.loadQuery(b.dataset.query));
       showMessages(warnings);
       for (const [id] of CONTROLS) fieldError(id, "");
       $("preset-note").textContent = b.dataset.note;
       changed();
-    });
+    }));
   }
 }
 
@@ -393,12 +436,12 @@ function bindShare() {
     const code = `<iframe src="${shareUrl(true)}" width="640" height="480" title="bristlebot explorer" loading="lazy"></iframe>`;
     copyText(code, "The embed code");
   });
-  $("export-csv").addEventListener("click", () => {
+  $("export-csv").addEventListener("click", guarded(() => {
     download("bristlebot-curves.csv", new Blob([explorer.curvesCsv()], { type: "text/csv" }));
-  });
-  $("export-json").addEventListener("click", () => {
+  }));
+  $("export-json").addEventListener("click", guarded(() => {
     download("bristlebot-state.json", new Blob([explorer.stateJson()], { type: "application/json" }));
-  });
+  }));
   for (const [button, canvas, name] of [["export-chart-png", "chart", "bristlebot-chart.png"], ["export-bot-png", "bot", "bristlebot-bot.png"]]) {
     $(button).addEventListener("click", () => {
       $(canvas).toBlob((blob) => blob && download(name, blob), "image/png");
@@ -473,7 +516,7 @@ function bindHover() {
   const canvas = $("chart");
   const line = $("hover-line");
   const box = $("hover-readout");
-  canvas.addEventListener("pointermove", (e) => {
+  canvas.addEventListener("pointermove", guarded((e) => {
     const rect = canvas.getBoundingClientRect();
     const dpr = window.devicePixelRatio || 1;
     const v = JSON.parse(explorer.hover((e.clientX - rect.left) * dpr));
@@ -498,7 +541,7 @@ function bindHover() {
     line.style.left = `${x}px`;
     box.style.left = `${Math.min(x + 12, rect.width - 170)}px`;
     line.hidden = box.hidden = false;
-  });
+  }));
   canvas.addEventListener("pointerleave", () => {
     line.hidden = box.hidden = true;
   });
@@ -527,20 +570,34 @@ function frame(now) {
     if (botDirty) drawBot();
     drawPanels();
   } catch (err) {
-    showBanner(`Something went wrong while drawing: ${err}. The controls still work; try another value.`);
+    recover(err);
   }
   requestAnimationFrame(frame);
 }
 
 async function main() {
   try {
-    await init();
+    wasmExports = await init();
     explorer = new Explorer();
   } catch (err) {
     showBanner(`The solver could not start: ${err}`);
     return;
   }
   applyLayoutOptions();
+  if (page.get("debug") === "1") {
+    // Test hook: trigger a Rust panic through the same guard the controls use.
+    window.bristlebotDebug = {
+      explorer: () => explorer,
+      wasmMemoryBytes: () => wasmExports.memory.buffer.byteLength,
+      panic: () => {
+        try {
+          debugPanic();
+        } catch (err) {
+          recover(err);
+        }
+      },
+    };
+  }
   showMessages(JSON.parse(explorer.loadQuery(location.search)));
   bindControls();
   bindPresets();

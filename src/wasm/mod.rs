@@ -17,6 +17,35 @@ use web_sys::HtmlCanvasElement;
 mod measured_canvas;
 use measured_canvas::MeasuredCanvas;
 
+/// The message of the last Rust panic, kept by the hook installed in [`Explorer::new`]. A
+/// panic aborts the call with a `WebAssembly.RuntimeError`; the page then reads this
+/// message for its error banner and starts a fresh `Explorer`.
+static LAST_PANIC: std::sync::Mutex<Option<String>> = std::sync::Mutex::new(None);
+
+fn install_panic_hook() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        std::panic::set_hook(Box::new(|info| {
+            if let Ok(mut last) = LAST_PANIC.lock() {
+                *last = Some(info.to_string());
+            }
+        }));
+    });
+}
+
+/// The message of the last panic inside the solver, if any.
+#[wasm_bindgen(js_name = lastPanic)]
+pub fn last_panic() -> Option<String> {
+    LAST_PANIC.lock().ok().and_then(|m| m.clone())
+}
+
+/// Test hook: panic on purpose, so the end-to-end tests can check that the page shows its
+/// error banner and keeps working (used only with `?debug=1`).
+#[wasm_bindgen(js_name = debugPanic)]
+pub fn debug_panic() {
+    panic!("deliberate panic from the debug hook")
+}
+
 fn js_error(e: impl std::fmt::Display) -> JsValue {
     JsValue::from_str(&e.to_string())
 }
@@ -88,6 +117,7 @@ impl Explorer {
     /// The paper's prototype with the default drive.
     #[wasm_bindgen(constructor)]
     pub fn new() -> Result<Explorer, JsValue> {
+        install_panic_hook();
         Ok(Explorer {
             session: Session::new(Settings::default()).map_err(js_error)?,
             geometry: None,
