@@ -24,7 +24,7 @@ use crate::model::Model;
 use serde::Serialize;
 
 /// Harmonics of the first attempt when no guess is given.
-pub const INITIAL_HARMONICS: usize = 12;
+pub const INITIAL_HARMONICS: usize = 8;
 /// Largest number of harmonics tried before giving up (N = 2K + 1 = 257 points).
 pub const MAX_HARMONICS: usize = 256;
 /// Required decay of the spectrum: the largest amplitude among the top third of the
@@ -32,9 +32,16 @@ pub const MAX_HARMONICS: usize = 256;
 /// aliasing error of every returned quantity is far below the 1e-4 relative accuracy the
 /// solver promises for <w>, even when <w> is only eta times the oscillation of w.
 pub const TAIL_TOLERANCE: f64 = 1e-10;
-/// Newton stops when the update's max-norm is below this, relative to 1 + |x|: Newton
-/// converges quadratically, so the error left after such a step is at rounding level.
-const STEP_TOLERANCE: f64 = 1e-13;
+/// A looser tail for interactive sweeps: the relative error it leaves in <w> is about
+/// tail / eta (the harmonics of w are O(eta) and <w> is O(eta²)), so 1e-8 keeps <w> to
+/// 1e-6 relative for eta >= 0.01; below that the spectrum decays like eta^k and the tail
+/// is far smaller anyway. Checked against the reference accuracy by the benchmarks and by
+/// `tests/full_model.rs`.
+pub const INTERACTIVE_TAIL_TOLERANCE: f64 = 1e-8;
+/// Newton stops when a full step's max-norm is below this, relative to 1 + |x|: Newton
+/// converges quadratically, so the error left after such a step is of order its square,
+/// 1e-20, far below rounding.
+const STEP_TOLERANCE: f64 = 1e-10;
 /// Largest residual accepted for a converged orbit (max-norm of R1, R2).
 pub const RESIDUAL_TOLERANCE: f64 = 1e-9;
 /// Newton from a guess inside its basin converges quadratically in a handful of steps; more
@@ -378,12 +385,44 @@ fn check_groups(g: &Groups) -> Result<f64, SolveError> {
         })
 }
 
+/// The next number of harmonics to try: about 1.5 times more (a multiple of 4), since the
+/// cost of a level grows as K³ and the spectrum usually needs only a little more.
+fn next_harmonics(k: usize) -> usize {
+    (k.div_ceil(2) * 3).next_multiple_of(4).clamp(k + 4, MAX_HARMONICS)
+}
+
+thread_local! {
+    /// Workspaces by grid size, reused across solves (kernels and buffers are the costly
+    /// part of a small solve).
+    static WORKSPACES: std::cell::RefCell<Vec<Workspace>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+fn take_workspace(n: usize) -> Workspace {
+    WORKSPACES
+        .with(|w| {
+            let mut w = w.borrow_mut();
+            w.iter().position(|ws| ws.n == n).map(|i| w.swap_remove(i))
+        })
+        .unwrap_or_else(|| Workspace::new(n))
+}
+
+fn give_back_workspace(ws: Workspace) {
+    WORKSPACES.with(|w| {
+        let mut w = w.borrow_mut();
+        if w.len() >= 12 {
+            w.remove(0);
+        }
+        w.push(ws);
+    });
+}
+
 /// Smallest n over the grid of the unknowns `x` (a cheap contact indicator).
 fn grid_n_min(g: &Groups, theta_e: f64, x: &Unknowns) -> f64 {
     let m = Model::new(g);
-    let (d1, _) = derivative_kernels(x.len());
+    let ws = take_workspace(x.len());
     let mut p = vec![0.0; x.len()];
-    apply_circulant(&d1, &x.dtheta, &mut p);
+    apply_circulant(&ws.d1, &x.dtheta, &mut p);
+    give_back_workspace(ws);
     (0..x.len())
         .map(|i| m.local(theta_e + x.dtheta[i], p[i], x.w[i]).n)
         .fold(f64::INFINITY, f64::min)
@@ -400,13 +439,16 @@ fn solve_refined(
     theta_e: f64,
     mut x: Unknowns,
     iterations: &mut usize,
+    tail_tolerance: f64,
 ) -> Result<(Unknowns, f64, f64), SolveError> {
     let m = Model::new(g);
     loop {
         let n = x.len();
         let k = n / 2;
-        let mut ws = Workspace::new(n);
-        let c = newton(&mut ws, &m, theta_e, x).map_err(|(residual, its)| {
+        let mut ws = take_workspace(n);
+        let result = newton(&mut ws, &m, theta_e, x);
+        give_back_workspace(ws);
+        let c = result.map_err(|(residual, its)| {
             *iterations += its;
             SolveError::NotConverged {
                 residual,
@@ -416,7 +458,7 @@ fn solve_refined(
         })?;
         *iterations += c.iterations;
         let tail = spectral_tail(&c.x);
-        if tail <= TAIL_TOLERANCE {
+        if tail <= tail_tolerance {
             return Ok((c.x, c.residual, tail));
         }
         if grid_n_min(g, theta_e, &c.x) < CLEARLY_LOST {
@@ -432,7 +474,7 @@ fn solve_refined(
                 harmonics: k,
             });
         }
-        x = c.x.resampled(2 * (2 * k).min(MAX_HARMONICS) + 1, 1.0);
+        x = c.x.resampled(2 * next_harmonics(k) + 1, 1.0);
     }
 }
 
@@ -448,14 +490,15 @@ fn finish(
 ) -> Result<PeriodicOrbit, SolveError> {
     let n_points = x.len();
     let m = Model::new(g);
-    let (d1, _) = derivative_kernels(n_points);
+    let ws = take_workspace(n_points);
     let mut p = vec![0.0; n_points];
-    apply_circulant(&d1, &x.dtheta, &mut p);
+    apply_circulant(&ws.d1, &x.dtheta, &mut p);
+    give_back_workspace(ws);
     let theta: Vec<f64> = x.dtheta.iter().map(|d| theta_e + d).collect();
     let n: Vec<f64> = (0..n_points)
         .map(|i| m.local(theta[i], p[i], x.w[i]).n)
         .collect();
-    let (tau_n_min, n_min) = Series::from_samples(&n).minimum(8);
+    let (tau_n_min, n_min) = Series::from_samples(&n).minimum(4);
     let mean_w = x.w.iter().sum::<f64>() / n_points as f64;
     if !(n_min > 0.0) && contact == Contact::Required {
         return Err(SolveError::ContactLost {
@@ -493,7 +536,17 @@ pub fn periodic_orbit(
     g: &Groups,
     guess: Option<&PeriodicOrbit>,
 ) -> Result<PeriodicOrbit, SolveError> {
-    solve(g, guess, Contact::Required)
+    solve(g, guess, Contact::Required, TAIL_TOLERANCE)
+}
+
+/// As [`periodic_orbit`] with a chosen spectral tail tolerance (for example
+/// [`INTERACTIVE_TAIL_TOLERANCE`] for live sweeps).
+pub fn periodic_orbit_with_tolerance(
+    g: &Groups,
+    guess: Option<&PeriodicOrbit>,
+    tail_tolerance: f64,
+) -> Result<PeriodicOrbit, SolveError> {
+    solve(g, guess, Contact::Required, tail_tolerance)
 }
 
 /// As [`periodic_orbit`], but an orbit whose n dips to zero or below is returned too (its
@@ -504,7 +557,7 @@ pub fn periodic_orbit_allowing_contact_loss(
     g: &Groups,
     guess: Option<&PeriodicOrbit>,
 ) -> Result<PeriodicOrbit, SolveError> {
-    solve(g, guess, Contact::MayBeLost)
+    solve(g, guess, Contact::MayBeLost, INTERACTIVE_TAIL_TOLERANCE)
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -517,6 +570,7 @@ fn solve(
     g: &Groups,
     guess: Option<&PeriodicOrbit>,
     contact: Contact,
+    tail_tolerance: f64,
 ) -> Result<PeriodicOrbit, SolveError> {
     let theta_e = check_groups(g)?;
     let mut iterations = 0;
@@ -533,11 +587,13 @@ fn solve(
         })
         .or_else(|| linear_guess(g, 2 * INITIAL_HARMONICS + 1));
     if let Some(x) = start {
-        if let Ok((x, residual, tail)) = solve_refined(g, theta_e, x, &mut iterations) {
+        if let Ok((x, residual, tail)) =
+            solve_refined(g, theta_e, x, &mut iterations, tail_tolerance)
+        {
             return finish(g, theta_e, x, residual, tail, iterations, contact);
         }
     }
-    continue_in_eta(g, theta_e, iterations, contact)
+    continue_in_eta(g, theta_e, iterations, contact, tail_tolerance)
 }
 
 /// Natural-parameter continuation in eta from 0 to g.eta, with adaptive steps. Stops with
@@ -548,6 +604,7 @@ fn continue_in_eta(
     theta_e: f64,
     mut iterations: usize,
     contact: Contact,
+    tail_tolerance: f64,
 ) -> Result<PeriodicOrbit, SolveError> {
     const MIN_STEP: f64 = 1e-4;
     let target = g.eta;
@@ -562,7 +619,7 @@ fn continue_in_eta(
             None => linear_guess(&gs, 2 * INITIAL_HARMONICS + 1),
         };
         let solved = match guess {
-            Some(x) => solve_refined(&gs, theta_e, x, &mut iterations),
+            Some(x) => solve_refined(&gs, theta_e, x, &mut iterations, tail_tolerance),
             None => Err(SolveError::NotConverged {
                 residual: f64::INFINITY,
                 iterations,

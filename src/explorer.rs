@@ -328,7 +328,7 @@ impl Session {
                 loaded.push((f, eta * eta * wl * unit));
             }
         }
-        let job = SweepJob::new(&bot, amplitude, grid(FULL_CURVE_POINTS))?;
+        let job = SweepJob::new(&bot, amplitude, grid(FULL_CURVE_POINTS))?.interactive();
         let lost_orbit = if orbit.is_none() {
             periodic_orbit_allowing_contact_loss(
                 &Groups::new(&bot, settings.freq_hz, point.eta),

@@ -74,10 +74,16 @@ impl Series {
         a[0] = values.iter().sum::<f64>() / n as f64;
         for k in 1..=k_max {
             let (mut sa, mut sb) = (0.0, 0.0);
-            for (j, v) in values.iter().enumerate() {
-                let (s, c) = (h * ((k * j) % n) as f64).sin_cos();
+            // (cos, sin) of k tau_j by rotation from j = 0: one sin_cos per harmonic
+            // instead of one per sample; the rounding drift over N <= 513 steps is ~1e-14.
+            let (step_s, step_c) = (h * k as f64).sin_cos();
+            let (mut c, mut s) = (1.0_f64, 0.0_f64);
+            for v in values {
                 sa += v * c;
                 sb += v * s;
+                let next_c = c * step_c - s * step_s;
+                s = s * step_c + c * step_s;
+                c = next_c;
             }
             a[k] = 2.0 * sa / n as f64;
             b[k] = 2.0 * sb / n as f64;
