@@ -1,7 +1,7 @@
 # bristlebot explorer. Each target installs what is missing first (scripts/setup.sh).
 PORT ?= 8000
 
-.PHONY: serve build test bench clean
+.PHONY: serve build test bench bench-web clean
 
 ## Build the explorer and serve it on http://127.0.0.1:$(PORT)
 serve: build
@@ -17,6 +17,16 @@ build:
 ## Run every test: fmt, clippy -D warnings, native tests, wasm build, browser tests
 test:
 	bash scripts/check.sh
+
+## Native benchmarks (criterion): orbits, sweeps, closed forms, chart redraw
+bench:
+	cargo bench --bench solver
+
+## Browser benchmark (headless Chromium): prints one JSON line of timings and sizes
+bench-web:
+	bash scripts/setup.sh test
+	bash scripts/build-web.sh
+	node tests/bench/web.mjs
 
 clean:
 	cargo clean

@@ -550,6 +550,7 @@ function bindHover() {
 // ---- the frame loop ----------------------------------------------------------------------
 
 function frame(now) {
+  const frameStart = performance.now();
   try {
     if (!fullDone) {
       const start = performance.now();
@@ -559,7 +560,11 @@ function frame(now) {
       chartDirty = true;
       const pct = Math.round(explorer.progress() * 100);
       $("chart-status").textContent = fullDone ? "full model: ready" : `computing the full model… ${pct}%`;
-      if (fullDone) $("chart").dataset.state = "ready";
+      if (fullDone) {
+        $("chart").dataset.state = "ready";
+        // For the benchmark: time from navigation to the first complete chart.
+        window.__firstFullChartMs ??= performance.now();
+      }
     }
     if (chartDirty) drawChart();
     if (playing) {
@@ -572,6 +577,7 @@ function frame(now) {
   } catch (err) {
     recover(err);
   }
+  window.__lastFrameWorkMs = performance.now() - frameStart;
   requestAnimationFrame(frame);
 }
 
