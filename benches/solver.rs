@@ -18,9 +18,10 @@ fn orbits(c: &mut Criterion) {
     let bot = BotParams::default();
     for f in [3.0, 14.0, 45.0] {
         let g = Groups::new(&bot, f, 0.1);
-        c.bench_function(&format!("orbit from the linear guess, {f} Hz, eta 0.1"), |b| {
-            b.iter(|| periodic_orbit(black_box(&g), None).unwrap().mean_w)
-        });
+        c.bench_function(
+            &format!("orbit from the linear guess, {f} Hz, eta 0.1"),
+            |b| b.iter(|| periodic_orbit(black_box(&g), None).unwrap().mean_w),
+        );
     }
 }
 
@@ -35,20 +36,33 @@ fn sweeps(c: &mut Criterion) {
         job.into_reports()
     };
     let reference = run(SweepJob::new(&bot, Amplitude::Eta(0.1), freqs.clone()).unwrap());
-    let fast = run(SweepJob::new(&bot, Amplitude::Eta(0.1), freqs.clone()).unwrap().interactive());
+    let fast = run(SweepJob::new(&bot, Amplitude::Eta(0.1), freqs.clone())
+        .unwrap()
+        .interactive());
     let worst = reference
         .iter()
         .zip(&fast)
         .filter_map(|(a, b)| Some(((a.full.mean_w? - b.full.mean_w?) / a.full.mean_w?).abs()))
         .fold(0.0_f64, f64::max);
     assert!(worst < 1e-6, "interactive sweep off by {worst:e}");
-    println!("interactive 256-point sweep: worst relative difference from the reference {worst:.2e}");
-    c.bench_function("full-model sweep, 256 points 1-60 Hz, eta 0.1 (interactive)", |b| {
-        b.iter(|| run(SweepJob::new(&bot, Amplitude::Eta(0.1), freqs.clone()).unwrap().interactive()).len())
-    });
-    c.bench_function("full-model sweep, 256 points 1-60 Hz, eta 0.1 (reference)", |b| {
-        b.iter(|| run(SweepJob::new(&bot, Amplitude::Eta(0.1), freqs.clone()).unwrap()).len())
-    });
+    println!(
+        "interactive 256-point sweep: worst relative difference from the reference {worst:.2e}"
+    );
+    c.bench_function(
+        "full-model sweep, 256 points 1-60 Hz, eta 0.1 (interactive)",
+        |b| {
+            b.iter(|| {
+                run(SweepJob::new(&bot, Amplitude::Eta(0.1), freqs.clone())
+                    .unwrap()
+                    .interactive())
+                .len()
+            })
+        },
+    );
+    c.bench_function(
+        "full-model sweep, 256 points 1-60 Hz, eta 0.1 (reference)",
+        |b| b.iter(|| run(SweepJob::new(&bot, Amplitude::Eta(0.1), freqs.clone()).unwrap()).len()),
+    );
     c.bench_function("closed-form sweeps w* and w*_loaded, 256 points", |b| {
         b.iter(|| {
             freqs
@@ -66,17 +80,24 @@ fn chart(c: &mut Criterion) {
     let mut session = Session::new(Settings::default()).unwrap();
     while session.advance() {}
     let data = session.chart_data();
-    let style = ChartStyle { scale: 1.0, dark: false, compact: false };
-    c.bench_function("chart redraw into an in-memory SVG backend (900x500)", |b| {
-        b.iter(|| {
-            let mut svg = String::with_capacity(200_000);
-            {
-                let area = SVGBackend::with_string(&mut svg, (900, 500)).into_drawing_area();
-                draw_chart(&area, &data, &style).unwrap();
-            }
-            svg.len()
-        })
-    });
+    let style = ChartStyle {
+        scale: 1.0,
+        dark: false,
+        compact: false,
+    };
+    c.bench_function(
+        "chart redraw into an in-memory SVG backend (900x500)",
+        |b| {
+            b.iter(|| {
+                let mut svg = String::with_capacity(200_000);
+                {
+                    let area = SVGBackend::with_string(&mut svg, (900, 500)).into_drawing_area();
+                    draw_chart(&area, &data, &style).unwrap();
+                }
+                svg.len()
+            })
+        },
+    );
 }
 
 criterion_group! {

@@ -388,7 +388,9 @@ fn check_groups(g: &Groups) -> Result<f64, SolveError> {
 /// The next number of harmonics to try: about 1.5 times more (a multiple of 4), since the
 /// cost of a level grows as K³ and the spectrum usually needs only a little more.
 fn next_harmonics(k: usize) -> usize {
-    (k.div_ceil(2) * 3).next_multiple_of(4).clamp(k + 4, MAX_HARMONICS)
+    (k.div_ceil(2) * 3)
+        .next_multiple_of(4)
+        .clamp(k + 4, MAX_HARMONICS)
 }
 
 thread_local! {
