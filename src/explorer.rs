@@ -338,6 +338,12 @@ impl Session {
         } else {
             None
         };
+        let mut point = point;
+        if let (Some(lost), None) = (&lost_orbit, point.full.n_min) {
+            // Past contact loss the orbit still tells how far n would dip below zero.
+            point.full.n_min = Some(lost.n_min);
+            point.full.n_min_method = Some("collocation");
+        }
         Ok(Session {
             lost_orbit,
             contact_samples: Vec::new(),

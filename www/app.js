@@ -315,7 +315,7 @@ function renderReadouts() {
     ? `Moving ${r.direction} at ${fmt(Math.abs(full.mean_velocity_mm_s), 2)} millimetres per second at ${trim(r.f_hz)} hertz.`
     : `Contact lost at ${trim(r.f_hz)} hertz: the bot would hop.`);
   if (full.n_min === null) setOut("n-min", null, full.status === "contact_lost" ? "≤ 0 (contact lost)" : "–");
-  else setOut("n-min", full.n_min, fmt(full.n_min, 4));
+  else setOut("n-min", full.n_min, full.status === "contact_lost" ? `${fmt(full.n_min, 4)} (contact lost)` : fmt(full.n_min, 4));
   $("sentence").textContent = r.sentence;
 }
 
