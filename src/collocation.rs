@@ -574,6 +574,16 @@ fn solve(
     contact: Contact,
     tail_tolerance: f64,
 ) -> Result<PeriodicOrbit, SolveError> {
+    solve_inner(g, guess, contact, tail_tolerance, false)
+}
+
+fn solve_inner(
+    g: &Groups,
+    guess: Option<&PeriodicOrbit>,
+    contact: Contact,
+    tail_tolerance: f64,
+    mirrored: bool,
+) -> Result<PeriodicOrbit, SolveError> {
     let theta_e = check_groups(g)?;
     let mut iterations = 0;
     let start = guess
@@ -595,7 +605,44 @@ fn solve(
             return finish(g, theta_e, x, residual, tail, iterations, contact);
         }
     }
-    continue_in_eta(g, theta_e, iterations, contact, tail_tolerance)
+    let direct = continue_in_eta(g, theta_e, iterations, contact, tail_tolerance);
+    match direct {
+        Err(SolveError::NotConverged { .. }) if g.eta != 0.0 && !mirrored => {
+            mirror(g, theta_e, contact, tail_tolerance).unwrap_or(direct)
+        }
+        other => other,
+    }
+}
+
+/// The orbit for -eta shifted by half a period is the orbit for eta (tau -> tau + pi maps
+/// sin(tau) to -sin(tau) and leaves the rest of "norm" unchanged). When Newton cannot reach
+/// the orbit for eta along its own path, try the mirrored problem, shift its solution, and
+/// polish it with Newton at eta (one iteration if the symmetry holds, as it must).
+fn mirror(
+    g: &Groups,
+    theta_e: f64,
+    contact: Contact,
+    tail_tolerance: f64,
+) -> Option<Result<PeriodicOrbit, SolveError>> {
+    let other = solve_inner(&g.with_eta(-g.eta), None, contact, tail_tolerance, true).ok()?;
+    let n = other.tau.len();
+    let shift = |v: &[f64]| -> Vec<f64> {
+        let series = Series::from_samples(v);
+        grid(n)
+            .into_iter()
+            .map(|t| series.eval(t + std::f64::consts::PI))
+            .collect()
+    };
+    let x = Unknowns {
+        dtheta: shift(&other.theta)
+            .into_iter()
+            .map(|t| t - theta_e)
+            .collect(),
+        w: shift(&other.w),
+    };
+    let mut iterations = other.iterations;
+    let (x, residual, tail) = solve_refined(g, theta_e, x, &mut iterations, tail_tolerance).ok()?;
+    Some(finish(g, theta_e, x, residual, tail, iterations, contact))
 }
 
 /// Natural-parameter continuation in eta from 0 to g.eta, with adaptive steps. Stops with

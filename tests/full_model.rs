@@ -382,3 +382,30 @@ fn contact_limit_is_where_n_min_crosses_zero() {
         );
     }
 }
+
+/// Found by tests/robustness.rs: a light, weakly damped bot (lambda ~ 0.006) at 0.9 Hz where
+/// Newton's path reached the orbit for +eta but not for -eta. The solver now falls back on
+/// the half-period symmetry, so both are found and agree.
+#[test]
+fn weakly_damped_low_frequency_orbit_is_found_for_both_signs_of_eta() {
+    let bot = BotParams {
+        mass_kg: 0.001,
+        length_m: 0.086_750_698_277_137_88,
+        mu: 0.012_822_844_544_903_842,
+        stiffness_nm: 0.000_587_436_388_602_159_8,
+        alpha_rad: 0.142_299_996_993_551_23,
+        gravity: 2.815_357_393_665_476,
+    };
+    let g = Groups::new(&bot, 0.915_530_741_264_801_3, 0.209_370_387_745_954_57);
+    let plus = periodic_orbit(&g, None).unwrap();
+    let minus = periodic_orbit(&g.with_eta(-g.eta), None).unwrap();
+    assert!((plus.mean_w - minus.mean_w).abs() < 1e-9 * plus.mean_w.abs());
+    // and the orbit for +eta is independently periodic under RK4 shooting
+    let s = periodic_orbit_shooting(&g, 8000).unwrap();
+    assert!(
+        (s.mean_w - plus.mean_w).abs() < 1e-6 * plus.mean_w.abs(),
+        "{} vs {}",
+        s.mean_w,
+        plus.mean_w
+    );
+}

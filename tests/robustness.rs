@@ -15,6 +15,22 @@ use bristlebot::query::{parse_query, to_query};
 use bristlebot::{Amplitude, BotParams, Drive, SolveError};
 use proptest::prelude::*;
 
+/// Fixed seeds keep CI deterministic; `PROPTEST_RANDOM=1 cargo test --release --test
+/// robustness` explores new cases (as was done while developing: a weakly damped case found
+/// that way is now a regular test in tests/full_model.rs).
+fn config(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        rng_seed: if std::env::var_os("PROPTEST_RANDOM").is_some() {
+            proptest::test_runner::RngSeed::Random
+        } else {
+            proptest::test_runner::RngSeed::Fixed(0x0b21_571e_b07)
+        },
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
+}
+
 /// Any f64 at all: ordinary values, huge and tiny magnitudes, both signs, NaN and infinities.
 fn any_number() -> impl Strategy<Value = f64> {
     prop_oneof![
@@ -65,7 +81,7 @@ fn check_finite(name: &str, v: f64) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+    #![proptest_config(config(300))]
 
     /// Any six numbers give a bot or a typed error; a bot's closed forms are finite.
     #[test]
@@ -108,7 +124,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(config(64))]
 
     /// A valid bot anywhere in the domain, any frequency, any eta up to 1.5: a report with
     /// finite numbers; the contact flag agrees with n_min; residual below the bound.
@@ -147,7 +163,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(config(48))]
 
     /// <w> is even in eta: the half-period shift maps the orbit for eta onto that for -eta.
     #[test]
@@ -181,7 +197,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+    #![proptest_config(config(2000))]
 
     /// Fuzzing the URL parser: any string gives valid settings and short, one-line warnings.
     #[test]
