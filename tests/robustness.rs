@@ -24,7 +24,7 @@ fn config(cases: u32) -> ProptestConfig {
         rng_seed: if std::env::var_os("PROPTEST_RANDOM").is_some() {
             proptest::test_runner::RngSeed::Random
         } else {
-            proptest::test_runner::RngSeed::Fixed(0x0b21_571e_b07)
+            proptest::test_runner::RngSeed::Fixed(0x00b2_1571_eb07)
         },
         failure_persistence: None,
         ..ProptestConfig::default()
