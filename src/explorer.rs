@@ -518,9 +518,10 @@ impl Session {
             "# bristlebot explorer export: mean velocity of a bristle bot against shaker frequency\n\
              # parameters: k = {} mN·m, alpha = {} deg, M = {} g, L = {} mm, mu = {} s/m, g = {} m/s², {}\n\
              # f_inv = {} Hz (paper), f_inv_loaded = {} Hz\n\
-             # columns: f_hz [Hz], eta [1], amplitude_mm [mm], w_star [1, paper's coefficient], \
-             w_star_loaded [1], mean_w [1, full model <w>], paper_mm_s [mm/s, eta² w* scaled], \
-             loaded_mm_s [mm/s], full_mm_s [mm/s], n_min [1], contact, status\n",
+             # columns: f_hz [Hz], eta [1], amplitude_mm [mm], w_star and w_star_loaded [1, the \
+             coefficients of eta²], mean_w [1, full model <w>], mean_velocity_mm_s [mm/s, full \
+             model], w_star_velocity_mm_s and w_star_loaded_velocity_mm_s [mm/s, eta² w* and \
+             eta² w*_loaded scaled], n_min [1], contact, status\n",
             s.stiffness_mnm,
             s.alpha_deg,
             s.mass_g,
@@ -534,24 +535,11 @@ impl Session {
             self.summary.f_inv_hz,
             self.summary.f_inv_loaded_hz,
         );
-        out.push_str("f_hz,eta,amplitude_mm,w_star,w_star_loaded,mean_w,paper_mm_s,loaded_mm_s,full_mm_s,n_min,contact,status\n");
-        let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+        out.push_str(crate::point::CSV_HEADER);
+        out.push('\n');
         for r in self.job.reports() {
-            out.push_str(&format!(
-                "{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                r.f_hz,
-                r.eta,
-                r.amplitude_mm,
-                r.w_star,
-                r.w_star_loaded,
-                opt(r.full.mean_w),
-                r.w_star_velocity_mm_s,
-                r.w_star_loaded_velocity_mm_s,
-                opt(r.full.mean_velocity_mm_s),
-                opt(r.full.n_min),
-                r.full.contact,
-                r.full.status
-            ));
+            out.push_str(&r.csv_row());
+            out.push('\n');
         }
         out
     }

@@ -214,3 +214,30 @@ pub fn evaluate_point_with_tolerance(
     };
     Ok((report, result.ok()))
 }
+
+/// Column names of [`PointReport::csv_row`] (the CLI's `curve` output and the page's export).
+pub const CSV_HEADER: &str =
+    "f_hz,eta,amplitude_mm,w_star,w_star_loaded,mean_w,mean_velocity_mm_s,\
+     w_star_velocity_mm_s,w_star_loaded_velocity_mm_s,n_min,contact,status";
+
+impl PointReport {
+    /// One CSV row in the order of [`CSV_HEADER`]; values without a number are empty.
+    pub fn csv_row(&self) -> String {
+        let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+        format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            self.f_hz,
+            self.eta,
+            self.amplitude_mm,
+            self.w_star,
+            self.w_star_loaded,
+            opt(self.full.mean_w),
+            opt(self.full.mean_velocity_mm_s),
+            self.w_star_velocity_mm_s,
+            self.w_star_loaded_velocity_mm_s,
+            opt(self.full.n_min),
+            self.full.contact,
+            self.full.status
+        )
+    }
+}

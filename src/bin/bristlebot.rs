@@ -3,7 +3,7 @@
 use bristlebot::cli::{help, parse, Command};
 use bristlebot::collocation::PeriodicOrbit;
 use bristlebot::groups::Groups;
-use bristlebot::point::{complete_contact_lost_n_min, evaluate_point, PointReport};
+use bristlebot::point::{complete_contact_lost_n_min, evaluate_point, PointReport, CSV_HEADER};
 use bristlebot::shooting::periodic_orbit_shooting;
 use bristlebot::sweep::frequency_sweep;
 use bristlebot::{Amplitude, Drive};
@@ -19,10 +19,6 @@ fn fail(message: &str) -> ExitCode {
     ExitCode::from(2)
 }
 
-fn csv_number(v: Option<f64>) -> String {
-    v.map(|x| x.to_string()).unwrap_or_default()
-}
-
 fn orbit_json(orbit: &PeriodicOrbit) -> Value {
     json!({
         "tau": orbit.tau, "theta": orbit.theta, "p": orbit.p, "w": orbit.w, "n": orbit.n,
@@ -31,26 +27,10 @@ fn orbit_json(orbit: &PeriodicOrbit) -> Value {
 }
 
 fn curve_csv(rows: &[PointReport]) -> String {
-    let mut out = String::from(
-        "f_hz,eta,amplitude_mm,w_star,w_star_loaded,mean_w,mean_velocity_mm_s,\
-         w_star_velocity_mm_s,w_star_loaded_velocity_mm_s,n_min,contact,status\n",
-    );
+    let mut out = format!("{CSV_HEADER}\n");
     for r in rows {
-        out.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{}\n",
-            r.f_hz,
-            r.eta,
-            r.amplitude_mm,
-            r.w_star,
-            r.w_star_loaded,
-            csv_number(r.full.mean_w),
-            csv_number(r.full.mean_velocity_mm_s),
-            r.w_star_velocity_mm_s,
-            r.w_star_loaded_velocity_mm_s,
-            csv_number(r.full.n_min),
-            r.full.contact,
-            r.full.status,
-        ));
+        out.push_str(&r.csv_row());
+        out.push('\n');
     }
     out
 }

@@ -10,7 +10,8 @@ use crate::params::ALL_SPECS;
 use crate::point::BotSummary;
 use crate::query::{parse_query, to_query};
 use crate::BotParams;
-use plotters::prelude::IntoDrawingArea;
+use plotters::coord::Shift;
+use plotters::prelude::{DrawingArea, IntoDrawingArea};
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
@@ -44,6 +45,16 @@ pub fn last_panic() -> Option<String> {
 #[wasm_bindgen(js_name = debugPanic)]
 pub fn debug_panic() {
     panic!("deliberate panic from the debug hook")
+}
+
+/// A drawing area on `canvas`, measuring text with the canvas itself.
+fn canvas_area(
+    canvas: HtmlCanvasElement,
+    what: &str,
+) -> Result<DrawingArea<MeasuredCanvas, Shift>, JsValue> {
+    MeasuredCanvas::new(canvas)
+        .map(|b| b.into_drawing_area())
+        .ok_or_else(|| js_error(format!("the {what} canvas has no 2D context")))
 }
 
 fn js_error(e: impl std::fmt::Display) -> JsValue {
@@ -222,9 +233,7 @@ impl Explorer {
         dark: bool,
         compact: bool,
     ) -> Result<(), JsValue> {
-        let backend = MeasuredCanvas::new(canvas)
-            .ok_or_else(|| js_error("the chart canvas has no 2D context"))?;
-        let area = backend.into_drawing_area();
+        let area = canvas_area(canvas, "chart")?;
         let style = crate::chart::ChartStyle {
             scale,
             dark,
@@ -259,9 +268,7 @@ impl Explorer {
         scale: f64,
         dark: bool,
     ) -> Result<(), JsValue> {
-        let backend = MeasuredCanvas::new(canvas)
-            .ok_or_else(|| js_error("the time-series canvas has no 2D context"))?;
-        let area = backend.into_drawing_area();
+        let area = canvas_area(canvas, "time-series")?;
         let style = crate::chart::ChartStyle {
             scale,
             dark,
@@ -296,9 +303,7 @@ impl Explorer {
         scale: f64,
         dark: bool,
     ) -> Result<(), JsValue> {
-        let backend = MeasuredCanvas::new(canvas)
-            .ok_or_else(|| js_error("the contact-limit canvas has no 2D context"))?;
-        let area = backend.into_drawing_area();
+        let area = canvas_area(canvas, "contact-limit")?;
         let style = crate::chart::ChartStyle {
             scale,
             dark,
@@ -346,9 +351,7 @@ impl Explorer {
         scale: f64,
         dark: bool,
     ) -> Result<(), JsValue> {
-        let backend = MeasuredCanvas::new(canvas)
-            .ok_or_else(|| js_error("the bot canvas has no 2D context"))?;
-        let area = backend.into_drawing_area();
+        let area = canvas_area(canvas, "bot")?;
         let motion = self.session.motion();
         let slow = if slow_motion.is_finite() && slow_motion >= 1.0 {
             slow_motion

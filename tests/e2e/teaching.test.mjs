@@ -154,7 +154,7 @@ test("exports: CSV with units and parameters, JSON state, PNG images", async () 
   const lines = csv.trim().split("\n");
   assert.match(lines[0], /^# bristlebot explorer export/);
   assert.match(csv, /# parameters: k = 3\.5 mN·m, alpha = 35\.2 deg, M = 10\.5 g, L = 8 mm, mu = 5 s\/m, g = 9\.81 m\/s², eta = 0\.12 held fixed/);
-  assert.match(csv, /full_mm_s \[mm\/s\]/);
+  assert.match(csv, /mean_velocity_mm_s \[mm\/s, full/);
   const header = lines.find((l) => l.startsWith("f_hz,"));
   const rows = lines.filter((l) => /^\d/.test(l));
   assert.equal(rows.length, 256);
