@@ -204,7 +204,8 @@ test("units toggle and hover read-out", async () => {
   await page.waitForFunction(() => document.getElementById("chart").dataset.state === "ready");
   await page.waitForTimeout(100);
   assert.notEqual(await chartPixels(page), before);
-  assert.match(new URL(page.url()).search + (await page.evaluate(() => location.search)), /units=w/);
+  // the URL follows (history.replaceState, debounced by 250 ms)
+  await page.waitForFunction(() => /units=w/.test(location.search), null, { timeout: 5000 });
   const box = await page.locator("#chart").boundingBox();
   await page.mouse.move(box.x + box.width * 0.5, box.y + box.height * 0.5);
   await page.waitForSelector("#hover-readout:not([hidden])");
