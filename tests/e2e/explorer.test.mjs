@@ -230,3 +230,19 @@ test("an invalid typed value shows an error naming the parameter and keeps the l
   assert.deepEqual(problems, []);
   await context.close();
 });
+
+test("sharp on high-DPI screens: canvases carry device pixels", async () => {
+  const ctx = await openPage(browser, server.origin, { viewport: { width: 1200, height: 1200 }, deviceScaleFactor: 2 });
+  await ctx.page.goto(`${server.origin}/`);
+  await ctx.page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
+  for (const id of ["chart", "bot"]) {
+    const [w, cssW] = await ctx.page.evaluate((id) => {
+      const c = document.getElementById(id);
+      return [c.width, c.getBoundingClientRect().width];
+    }, id);
+    assert.ok(Math.abs(w - 2 * cssW) <= 2, `#${id}: ${w} device px for ${cssW} CSS px`);
+  }
+  await ctx.page.locator("#chart").screenshot({ path: join(artifacts, "explorer-chart-2x.png") });
+  assert.deepEqual(ctx.problems, []);
+  await ctx.context.close();
+});
