@@ -6,6 +6,9 @@ cd "$(dirname "$0")/.."
 
 want=${1:-build}
 say() { printf '\033[1msetup:\033[0m %s\n' "$*"; }
+# apt-get needs root; use sudo when not root (CI and the dev machines run as root).
+SUDO=""
+[ "$(id -u)" = 0 ] || SUDO="sudo"
 
 # The wasm-bindgen CLI must match the library version pinned in Cargo.toml/Cargo.lock.
 wasm_bindgen_version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
@@ -28,7 +31,7 @@ fi
 if [ ! -x node_modules/.bin/wasm-opt ] || { [ "$want" = test ] && { [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/axe-core ]; }; }; then
   if ! command -v npm >/dev/null 2>&1; then
     say "installing Node.js and npm"
-    apt-get update -qq && apt-get install -y -qq nodejs npm
+    $SUDO apt-get update -qq && $SUDO apt-get install -y -qq nodejs npm
   fi
   say "installing the pinned npm tools (npm ci)"
   npm ci --no-audit --no-fund
@@ -37,8 +40,8 @@ fi
 if [ "$want" = test ]; then
   if ! command -v chromium >/dev/null 2>&1 || ! command -v chromedriver >/dev/null 2>&1; then
     say "installing Chromium and ChromeDriver for the browser tests"
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver
+    $SUDO apt-get update -qq
+    $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver
   fi
   if ! rustup component list --installed 2>/dev/null | grep -q '^clippy'; then
     rustup component add clippy

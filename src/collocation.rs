@@ -11,7 +11,7 @@
 //!   R2 = w' + lambda n (w + theta' C) = 0
 //!
 //! Newton's method with a dense LU and a backtracking line search solves them; the number
-//! of harmonics K is doubled until the spectrum's top third is below [`TAIL_TOLERANCE`]
+//! of harmonics K grows by about 1.5x until the spectrum's top third is below [`TAIL_TOLERANCE`]
 //! (spectral convergence, so the trapezoidal mean <w> is exact to that level). If Newton
 //! fails from the given guess, the amplitude eta is continued up from zero.
 
@@ -25,10 +25,10 @@ use serde::Serialize;
 
 /// Harmonics of the first attempt when no guess is given.
 pub const INITIAL_HARMONICS: usize = 8;
-/// Largest number of harmonics tried before giving up (N = 2K + 1 = 257 points).
+/// Largest number of harmonics tried before giving up (N = 2K + 1 = 513 points).
 pub const MAX_HARMONICS: usize = 256;
 /// Required decay of the spectrum: the largest amplitude among the top third of the
-/// harmonics, relative to the largest oscillation amplitude of theta and of w. At 1e-12 the
+/// harmonics, relative to the largest oscillation amplitude of theta and of w. At 1e-10 the
 /// aliasing error of every returned quantity is far below the 1e-4 relative accuracy the
 /// solver promises for <w>, even when <w> is only eta times the oscillation of w.
 pub const TAIL_TOLERANCE: f64 = 1e-10;
@@ -306,14 +306,19 @@ fn newton(
 }
 
 /// Relative size of the top third of the spectrum of dtheta and w.
+/// Harmonic amplitudes below this (absolute; theta and w are O(1) at most) are rounding
+/// noise. Without this floor a tiny or zero eta, whose oscillation is itself at rounding
+/// level, would never look converged.
+const ROUNDING_FLOOR: f64 = 1e-14;
+
 fn spectral_tail(x: &Unknowns) -> f64 {
     let mut worst = 0.0_f64;
     for v in [&x.dtheta, &x.w] {
         let s = Series::from_samples(v);
         let k = s.degree();
-        let scale = s.oscillation_amplitude();
-        if scale > 0.0 {
-            worst = worst.max(s.tail_amplitude(2 * k / 3 + 1) / scale);
+        let tail = s.tail_amplitude(2 * k / 3 + 1);
+        if tail > ROUNDING_FLOOR {
+            worst = worst.max(tail / s.oscillation_amplitude().max(ROUNDING_FLOOR));
         }
     }
     worst

@@ -22,7 +22,8 @@ const MAX_EVALUATIONS: usize = 40;
 /// Contact limit at one frequency.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ContactLimit {
-    /// Largest eta with n > 0 on the whole orbit; None if contact holds up to eta = 5.
+    /// The eta where n_min reaches zero (midpoint of the final bracket, whose relative
+    /// width is the requested tolerance); None if contact holds up to eta = 5.
     pub eta_max: Option<f64>,
     /// The loaded linearisation's estimate 1 / |N| (infinite if N = 0).
     pub eta_linear: f64,

@@ -181,8 +181,12 @@ impl Settings {
             self.gravity,
         )?;
         FREQUENCY.check(self.freq_hz)?;
+        // The solver needs eta in range whichever is held; A is checked only when it is the
+        // held quantity (at 0.1 Hz a modest eta means metres of travel, which is fine).
         ETA.check(self.eta)?;
-        AMPLITUDE.check(self.amplitude_mm)?;
+        if self.mode == AmplitudeMode::ShakerMm {
+            AMPLITUDE.check(self.amplitude_mm)?;
+        }
         let range = ParamSpec {
             name: "f-min",
             ..FREQUENCY
@@ -329,7 +333,7 @@ impl Session {
             }
         }
         let job = SweepJob::new(&bot, amplitude, grid(FULL_CURVE_POINTS))?.interactive();
-        let lost_orbit = if orbit.is_none() {
+        let lost_orbit = if orbit.is_none() && point.full.status == "contact_lost" {
             periodic_orbit_allowing_contact_loss(
                 &Groups::new(&bot, settings.freq_hz, point.eta),
                 None,
@@ -477,6 +481,8 @@ impl Session {
     /// Record a contact limit computed elsewhere (a worker) for frequency `f`.
     pub fn push_contact_limit(&mut self, f: f64, eta_max: Option<f64>) {
         if f.is_finite() && eta_max.is_none_or(|e| e.is_finite() && e >= 0.0) {
+            // One sample per frequency: a repeated report replaces the earlier one.
+            self.contact_samples.retain(|(g, _)| *g != f);
             self.contact_samples.push((f, eta_max));
             self.contact_samples.sort_by(|a, b| a.0.total_cmp(&b.0));
         }

@@ -23,6 +23,10 @@ pub const NUMERIC_KEYS: [(&str, ParamSpec); 11] = [
 /// Keys that other parts of the page read (layout options); accepted without a warning.
 pub const PAGE_KEYS: [&str; 3] = ["embed", "controls", "debug"];
 
+/// At most this many key=value pairs are read (the page has fewer than 20 keys); a longer
+/// query is cut with a warning, so a crafted link cannot flood the page with messages.
+pub const MAX_PAIRS: usize = 64;
+
 /// Longest piece of a user's value quoted back in a warning.
 const QUOTE_MAX: usize = 40;
 
@@ -80,21 +84,26 @@ pub fn parse_query(query: &str) -> (Settings, Vec<String>) {
     let mut settings = Settings::default();
     let mut warnings = Vec::new();
     let query = query.strip_prefix('?').unwrap_or(query);
-    let mut seen: Vec<String> = Vec::new();
+    let mut seen = std::collections::HashSet::new();
     let mut values: Vec<(&'static str, f64)> = Vec::new();
     let mut units: Option<Units> = None;
-    for pair in query.split('&').filter(|p| !p.is_empty()) {
+    for (index, pair) in query.split('&').filter(|p| !p.is_empty()).enumerate() {
+        if index >= MAX_PAIRS {
+            warnings.push(format!(
+                "the link has more than {MAX_PAIRS} parameters; the rest are ignored"
+            ));
+            break;
+        }
         let (raw_key, raw_value) = pair.split_once('=').unwrap_or((pair, ""));
         let key = decode_component(raw_key);
         let value = decode_component(raw_value);
-        if seen.contains(&key) {
+        if !seen.insert(key.clone()) {
             warnings.push(format!(
                 "{} is given more than once; the first value is used",
                 quote(&key)
             ));
             continue;
         }
-        seen.push(key.clone());
         if PAGE_KEYS.contains(&key.as_str()) {
             continue;
         }
@@ -141,7 +150,17 @@ pub fn parse_query(query: &str) -> (Settings, Vec<String>) {
     if has(&values, "A") {
         settings.mode = AmplitudeMode::ShakerMm;
     }
-    // Apply one by one, so one bad combination does not discard the others.
+    // A link written by `to_query` is valid as a whole even where a single value would not
+    // be on top of the defaults (k below the default bot's collapse stiffness with a light
+    // bot, fmin above the default fmax): apply everything, validate once.
+    let mut all = settings.clone();
+    for (name, v) in &values {
+        all.set(name, *v);
+    }
+    if all.validate().is_ok() {
+        return (all, warnings);
+    }
+    // Otherwise apply one by one, so one bad combination does not discard the others.
     for (name, v) in values {
         let before = settings.clone();
         settings.set(name, v);

@@ -18,6 +18,22 @@ fn query_round_trips_and_reports_bad_values() {
     assert!(w2.is_empty());
     assert_eq!(again, s);
 
+    // Links valid as a whole are taken whole, whatever the order of their keys.
+    for q in [
+        "k=0.5&M=1",
+        "fmin=80&fmax=200&f=100",
+        "f=200&A=0.001",
+        "f=0.1&eta=0.1",
+    ] {
+        let (s, warnings) = parse_query(q);
+        assert!(warnings.is_empty(), "{q}: {warnings:?}");
+        let (again, w2) = parse_query(&to_query(&s));
+        assert!(
+            w2.is_empty() && again == s,
+            "{q} does not round-trip: {w2:?}"
+        );
+    }
+
     let (s, warnings) = parse_query("A=0.08&f=12");
     assert_eq!(s.mode, AmplitudeMode::ShakerMm);
     assert_eq!(s.amplitude_mm, 0.08);

@@ -409,3 +409,24 @@ fn weakly_damped_low_frequency_orbit_is_found_for_both_signs_of_eta() {
         plus.mean_w
     );
 }
+
+/// Found in review: with eta = 0 (or tiny) the oscillation itself is rounding noise, and a
+/// purely relative spectral tail never looked converged. The orbit is then the loaded
+/// equilibrium: <w> = 0 to rounding (the true eta² w*_loaded is below 1e-18 here, under
+/// the ~1e-16 rounding level of the samples of w) and n = 1 (theta_e / S(theta_e) = 1).
+#[test]
+fn zero_and_tiny_amplitude_give_the_resting_bot() {
+    for k in [3.0, 3.5, 12.0] {
+        let bot = BotParams::from_ui(10.5, 8.0, 5.0, k, 35.2, 9.81).unwrap();
+        for eta in [0.0, 1e-12, -1e-9] {
+            let o = periodic_orbit(&Groups::new(&bot, 14.0, eta), None).unwrap();
+            assert!(o.mean_w.abs() < 1e-15, "k {k} eta {eta}: {}", o.mean_w);
+            assert!((o.n_min - 1.0).abs() < 1e-8, "n_min {}", o.n_min);
+            assert!(
+                o.harmonics <= 12,
+                "no refinement needed: K = {}",
+                o.harmonics
+            );
+        }
+    }
+}

@@ -52,7 +52,15 @@ function showBanner(text) {
  * A failure that is not a validation message: a Rust panic (a WebAssembly.RuntimeError) or
  * a JS bug. Show the banner, start a fresh solver with the last good settings, carry on.
  */
+let recoveries = [];
 function recover(err) {
+  const now = performance.now();
+  recoveries = recoveries.filter((t) => now - t < 5000);
+  recoveries.push(now);
+  if (recoveries.length > 3) {
+    showBanner(`The solver keeps failing (${err}); please reload the page.`);
+    return;
+  }
   const panic = err instanceof WebAssembly.RuntimeError ? lastPanic()?.replace(/\s+/g, " ") : null;
   const what = panic ? `the solver stopped with an internal error (${panic})` : `something went wrong (${err})`;
   showBanner(`Sorry: ${what}. It has been restarted with your last valid settings; the rest of the page keeps working.`);
@@ -313,7 +321,9 @@ function renderReadouts() {
   $("alpha-e-readout").textContent = r.loaded_angle_deg.toFixed(2);
   announce(full.status === "ok"
     ? `Moving ${r.direction} at ${fmt(Math.abs(full.mean_velocity_mm_s), 2)} millimetres per second at ${trim(r.f_hz)} hertz.`
-    : `Contact lost at ${trim(r.f_hz)} hertz: the bot would hop.`);
+    : full.status === "contact_lost"
+      ? `Contact lost at ${trim(r.f_hz)} hertz: the bot would hop.`
+      : `At ${trim(r.f_hz)} hertz the full model found no periodic motion.`);
   if (full.n_min === null) setOut("n-min", null, full.status === "contact_lost" ? "≤ 0 (contact lost)" : "–");
   else setOut("n-min", full.n_min, full.status === "contact_lost" ? `${fmt(full.n_min, 4)} (contact lost)` : fmt(full.n_min, 4));
   $("sentence").textContent = r.sentence;
@@ -344,6 +354,10 @@ function scheduleContactLimits() {
   }
   contactKey = key;
   contactSamples = [];
+  // Results still arriving from the old worker belong to the old bot: drop them now.
+  contactGeneration += 1;
+  contactWorker?.terminate();
+  contactWorker = null;
   $("contact-chart").dataset.state = "computing";
   clearTimeout(contactTimer);
   contactTimer = setTimeout(startContactWorker, 300);

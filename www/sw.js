@@ -1,7 +1,7 @@
 // Service worker: keeps the explorer working offline once it has been loaded. Network
 // first (so a new build is picked up), the cached copy when the network is unavailable.
 // Only same-origin GET requests are handled; nothing is ever fetched from elsewhere.
-const CACHE = "bristlebot-v1";
+const CACHE = "bristlebot-v2";
 const SHELL = ["./", "index.html", "app.js", "style.css", "contact-worker.js", "pkg/bristlebot.js", "pkg/bristlebot_bg.wasm"];
 
 self.addEventListener("install", (event) => {
@@ -16,18 +16,23 @@ self.addEventListener("activate", (event) => {
   );
 });
 
+// The app-shell files by their URL without query, relative to this worker's scope.
+const shellUrls = new Set(SHELL.map((p) => new URL(p, self.registration.scope).href));
+
 self.addEventListener("fetch", (event) => {
   const url = new URL(event.request.url);
   if (event.request.method !== "GET" || url.origin !== self.location.origin) return;
+  const key = url.origin + url.pathname;
+  if (!shellUrls.has(key)) return; // only the app shell is cached; everything else as usual
   event.respondWith(
     fetch(event.request)
       .then((response) => {
         if (response.ok) {
           const copy = response.clone();
-          caches.open(CACHE).then((c) => c.put(event.request, copy));
+          caches.open(CACHE).then((c) => c.put(key, copy));
         }
         return response;
       })
-      .catch(() => caches.match(event.request, { ignoreSearch: true })),
+      .catch(async () => (await caches.match(key)) ?? Response.error()),
   );
 });

@@ -118,7 +118,7 @@ pub fn draw_time_series<DB: DrawingBackend>(
                 )))
                 .map_err(fail)?;
         }
-        if i == 2 {
+        if i == 2 && ts.contact {
             chart
                 .draw_series(DashedLineSeries::new(
                     [
@@ -137,6 +137,20 @@ pub fn draw_time_series<DB: DrawingBackend>(
                 colour.stroke_width(px(2.0) as u32),
             ))
             .map_err(fail)?;
+    }
+    if !ts.contact {
+        let (w, _) = area.dim_in_pixel();
+        area.draw(&Text::new(
+            "Contact lost: n < 0 on part of this orbit, so the model does not apply here (shown for reference, no drift claimed)",
+            ((w / 2) as i32, px(2.0)),
+            font(12.0)
+                .color(&pal.lost)
+                .pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Center,
+                    plotters::style::text_anchor::VPos::Top,
+                )),
+        ))
+        .map_err(fail)?;
     }
     area.present().map_err(fail)?;
     Ok(())

@@ -34,10 +34,11 @@ fn install_panic_hook() {
     });
 }
 
-/// The message of the last panic inside the solver, if any.
+/// The message of the last panic inside the solver, if any; reading it clears it, so a
+/// later failure of another kind is not reported with an old message.
 #[wasm_bindgen(js_name = lastPanic)]
 pub fn last_panic() -> Option<String> {
-    LAST_PANIC.lock().ok().and_then(|m| m.clone())
+    LAST_PANIC.lock().ok().and_then(|mut m| m.take())
 }
 
 /// Test hook: panic on purpose, so the end-to-end tests can check that the page shows its
@@ -95,7 +96,10 @@ pub fn parameter_specs() -> String {
 /// one call can take a large fraction of a second.
 #[wasm_bindgen(js_name = contactLimitFor)]
 pub fn contact_limit_for(query: &str, f_hz: f64) -> Result<String, JsValue> {
-    let (settings, _) = parse_query(query);
+    let (settings, warnings) = parse_query(query);
+    if let Some(first) = warnings.first() {
+        return Err(js_error(first));
+    }
     let bot = settings.validate().map_err(js_error)?;
     crate::params::FREQUENCY.check(f_hz).map_err(js_error)?;
     let g = crate::groups::Groups::new(&bot, f_hz, 0.0);
