@@ -2,9 +2,10 @@
 //! loaded linearisation (dense) and the full model (computed progressively), with the
 //! current drive eta(f) for comparison.
 
-use super::{fail, ChartError, ChartStyle, Palette};
+use super::{anchor, fail, ChartError, ChartStyle, Palette};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
 
 #[derive(Debug, Clone)]
 pub struct ContactLimitData {
@@ -115,10 +116,7 @@ pub fn draw_contact_limit<DB: DrawingBackend>(
             (x + px(24.0), y),
             font(12.0)
                 .color(&pal.text)
-                .pos(plotters::style::text_anchor::Pos::new(
-                    plotters::style::text_anchor::HPos::Left,
-                    plotters::style::text_anchor::VPos::Center,
-                )),
+                .pos(anchor(HPos::Left, VPos::Center)),
         ))
         .map_err(fail)?;
     }

@@ -74,6 +74,14 @@ impl fmt::Display for ChartError {
 
 impl std::error::Error for ChartError {}
 
+/// A text anchor (where a label's reference point sits on the label).
+pub(crate) fn anchor(
+    h: plotters::style::text_anchor::HPos,
+    v: plotters::style::text_anchor::VPos,
+) -> plotters::style::text_anchor::Pos {
+    plotters::style::text_anchor::Pos::new(h, v)
+}
+
 pub(crate) fn fail<E: fmt::Debug>(e: E) -> ChartError {
     ChartError(format!("{e:?}"))
 }

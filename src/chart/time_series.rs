@@ -1,9 +1,10 @@
 //! One period of the full model's orbit: bristle angle phi(t), normal force n(t) with the
 //! contact limit n = 0, and the body's horizontal velocity, stacked over a shared time axis.
 
-use super::{fail, ChartError, ChartStyle, Palette};
+use super::{anchor, fail, ChartError, ChartStyle, Palette};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
 
 /// Samples of one period, in physical units.
 #[derive(Debug, Clone)]
@@ -111,10 +112,7 @@ pub fn draw_time_series<DB: DrawingBackend>(
                     (0.01 * period_ms, 0.0),
                     font(11.0)
                         .color(&pal.lost)
-                        .pos(plotters::style::text_anchor::Pos::new(
-                            plotters::style::text_anchor::HPos::Left,
-                            plotters::style::text_anchor::VPos::Bottom,
-                        )),
+                        .pos(anchor(HPos::Left, VPos::Bottom)),
                 )))
                 .map_err(fail)?;
         }
@@ -145,10 +143,7 @@ pub fn draw_time_series<DB: DrawingBackend>(
             ((w / 2) as i32, px(2.0)),
             font(12.0)
                 .color(&pal.lost)
-                .pos(plotters::style::text_anchor::Pos::new(
-                    plotters::style::text_anchor::HPos::Center,
-                    plotters::style::text_anchor::VPos::Top,
-                )),
+                .pos(anchor(HPos::Center, VPos::Top)),
         ))
         .map_err(fail)?;
     }

@@ -1,8 +1,9 @@
 //! The mean-velocity chart w(f): the paper's curve, the loaded linearisation, the full model.
 
-use super::{fail, ChartError, ChartStyle, Palette, PlotGeometry, Units};
+use super::{anchor, fail, ChartError, ChartStyle, Palette, PlotGeometry, Units};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FullSample {
@@ -151,10 +152,7 @@ pub fn draw_chart<DB: DrawingBackend>(
                 (a, y_min),
                 font(11.0)
                     .color(&colour)
-                    .pos(plotters::style::text_anchor::Pos::new(
-                        plotters::style::text_anchor::HPos::Left,
-                        plotters::style::text_anchor::VPos::Bottom,
-                    )),
+                    .pos(anchor(HPos::Left, VPos::Bottom)),
             )))
             .map_err(fail)?;
     }
@@ -194,13 +192,9 @@ pub fn draw_chart<DB: DrawingBackend>(
             ))
             .map_err(fail)?;
         let anchor_left = f < f_min + 0.7 * (f_max - f_min);
-        let pos = plotters::style::text_anchor::Pos::new(
-            if anchor_left {
-                plotters::style::text_anchor::HPos::Left
-            } else {
-                plotters::style::text_anchor::HPos::Right
-            },
-            plotters::style::text_anchor::VPos::Center,
+        let pos = Pos::new(
+            if anchor_left { HPos::Left } else { HPos::Right },
+            VPos::Center,
         );
         let dx = (f_max - f_min) * 0.012 * if anchor_left { 1.0 } else { -1.0 };
         chart
@@ -279,16 +273,10 @@ pub fn draw_chart<DB: DrawingBackend>(
             .draw_series(std::iter::once(Text::new(
                 format!("f = {}", format_hz(fc)),
                 (fc + dx, y_min + 0.05 * (y_max - y_min)),
-                font(12.0)
-                    .color(&pal.current)
-                    .pos(plotters::style::text_anchor::Pos::new(
-                        if anchor_left {
-                            plotters::style::text_anchor::HPos::Left
-                        } else {
-                            plotters::style::text_anchor::HPos::Right
-                        },
-                        plotters::style::text_anchor::VPos::Center,
-                    )),
+                font(12.0).color(&pal.current).pos(Pos::new(
+                    if anchor_left { HPos::Left } else { HPos::Right },
+                    VPos::Center,
+                )),
             )))
             .map_err(fail)?;
     }
@@ -375,10 +363,7 @@ pub fn draw_chart<DB: DrawingBackend>(
         area.draw(&Text::new(
             label.to_string(),
             (mx1 + pad, cy),
-            label_font.pos(plotters::style::text_anchor::Pos::new(
-                plotters::style::text_anchor::HPos::Left,
-                plotters::style::text_anchor::VPos::Center,
-            )),
+            label_font.pos(anchor(HPos::Left, VPos::Center)),
         ))
         .map_err(fail)?;
     }
