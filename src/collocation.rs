@@ -392,10 +392,10 @@ fn check_groups(g: &Groups) -> Result<f64, SolveError> {
 
 /// The next number of harmonics to try: about 1.5 times more (a multiple of 4), since the
 /// cost of a level grows as K³ and the spectrum usually needs only a little more.
-fn next_harmonics(k: usize) -> usize {
+fn next_harmonics(k: usize, max: usize) -> usize {
     (k.div_ceil(2) * 3)
         .next_multiple_of(4)
-        .clamp(k + 4, MAX_HARMONICS)
+        .clamp(k + 4, max.max(k + 4))
 }
 
 thread_local! {
@@ -446,7 +446,7 @@ fn solve_refined(
     theta_e: f64,
     mut x: Unknowns,
     iterations: &mut usize,
-    tail_tolerance: f64,
+    effort: Effort,
 ) -> Result<(Unknowns, f64, f64), SolveError> {
     let m = Model::new(g);
     loop {
@@ -465,7 +465,7 @@ fn solve_refined(
         })?;
         *iterations += c.iterations;
         let tail = spectral_tail(&c.x);
-        if tail <= tail_tolerance {
+        if tail <= effort.tail {
             return Ok((c.x, c.residual, tail));
         }
         if grid_n_min(g, theta_e, &c.x) < CLEARLY_LOST {
@@ -474,14 +474,15 @@ fn solve_refined(
                 eta_reached: g.eta,
             });
         }
-        if k >= MAX_HARMONICS {
+        if k >= effort.max_harmonics {
             return Err(SolveError::NotConverged {
                 residual: c.residual,
                 iterations: *iterations,
                 harmonics: k,
             });
         }
-        x = c.x.resampled(2 * next_harmonics(k) + 1, 1.0);
+        x =
+            c.x.resampled(2 * next_harmonics(k, effort.max_harmonics) + 1, 1.0);
     }
 }
 
@@ -543,7 +544,7 @@ pub fn periodic_orbit(
     g: &Groups,
     guess: Option<&PeriodicOrbit>,
 ) -> Result<PeriodicOrbit, SolveError> {
-    solve(g, guess, Contact::Required, TAIL_TOLERANCE)
+    solve(g, guess, Contact::Required, Effort::REFERENCE)
 }
 
 /// As [`periodic_orbit`] with a chosen spectral tail tolerance (for example
@@ -553,7 +554,68 @@ pub fn periodic_orbit_with_tolerance(
     guess: Option<&PeriodicOrbit>,
     tail_tolerance: f64,
 ) -> Result<PeriodicOrbit, SolveError> {
-    solve(g, guess, Contact::Required, tail_tolerance)
+    let effort = Effort {
+        tail: tail_tolerance,
+        ..Effort::REFERENCE
+    };
+    solve(g, guess, Contact::Required, effort)
+}
+
+/// As [`periodic_orbit`] within a bounded effort (see [`Effort::INTERACTIVE`]): for the
+/// page, where a crafted link must not keep the main thread busy for seconds.
+pub fn periodic_orbit_bounded(
+    g: &Groups,
+    guess: Option<&PeriodicOrbit>,
+    effort: Effort,
+) -> Result<PeriodicOrbit, SolveError> {
+    solve(g, guess, Contact::Required, effort)
+}
+
+/// How hard the solver may try: the spectral tail to reach, the most harmonics, and the
+/// most Newton iterations over all levels and continuation steps of one solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Effort {
+    pub tail: f64,
+    pub max_harmonics: usize,
+    pub max_iterations: usize,
+    /// Try the half-period mirror problem when the direct path fails (doubles the cost of
+    /// a failure, so the page does without it).
+    pub use_symmetry: bool,
+}
+
+impl Effort {
+    /// CLI and tests: reference accuracy, up to 256 harmonics, practically unbounded.
+    pub const REFERENCE: Effort = Effort {
+        tail: TAIL_TOLERANCE,
+        max_harmonics: MAX_HARMONICS,
+        max_iterations: 100_000,
+        use_symmetry: true,
+    };
+    /// The page: interactive accuracy, at most 64 harmonics (a 258x258 Newton matrix, about
+    /// 10 ms per iteration in wasm) and 120 Newton iterations (ordinary points need 3 to 30),
+    /// so that no single solve blocks the page for long; beyond that the point is reported
+    /// as not converged.
+    pub const INTERACTIVE: Effort = Effort {
+        tail: INTERACTIVE_TAIL_TOLERANCE,
+        max_harmonics: 64,
+        max_iterations: 120,
+        use_symmetry: false,
+    };
+    /// Root searches on n_min (the contact limit, run in a worker): interactive tail, but
+    /// the full harmonic budget, since orbits near n = 0 can need many harmonics and a
+    /// give-up must not be mistaken for contact loss.
+    pub const CONTACT_SEARCH: Effort = Effort {
+        tail: INTERACTIVE_TAIL_TOLERANCE,
+        max_harmonics: MAX_HARMONICS,
+        max_iterations: 100_000,
+        use_symmetry: false,
+    };
+    /// The page's current point: reference accuracy (its read-outs are compared with the
+    /// CLI) within the interactive bounds.
+    pub const INTERACTIVE_REFERENCE: Effort = Effort {
+        tail: TAIL_TOLERANCE,
+        ..Effort::INTERACTIVE
+    };
 }
 
 /// As [`periodic_orbit`], but an orbit whose n dips to zero or below is returned too (its
@@ -563,8 +625,9 @@ pub fn periodic_orbit_with_tolerance(
 pub fn periodic_orbit_allowing_contact_loss(
     g: &Groups,
     guess: Option<&PeriodicOrbit>,
+    effort: Effort,
 ) -> Result<PeriodicOrbit, SolveError> {
-    solve(g, guess, Contact::MayBeLost, INTERACTIVE_TAIL_TOLERANCE)
+    solve(g, guess, Contact::MayBeLost, effort)
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -577,16 +640,16 @@ fn solve(
     g: &Groups,
     guess: Option<&PeriodicOrbit>,
     contact: Contact,
-    tail_tolerance: f64,
+    effort: Effort,
 ) -> Result<PeriodicOrbit, SolveError> {
-    solve_inner(g, guess, contact, tail_tolerance, false)
+    solve_inner(g, guess, contact, effort, false)
 }
 
 fn solve_inner(
     g: &Groups,
     guess: Option<&PeriodicOrbit>,
     contact: Contact,
-    tail_tolerance: f64,
+    effort: Effort,
     mirrored: bool,
 ) -> Result<PeriodicOrbit, SolveError> {
     let theta_e = check_groups(g)?;
@@ -604,16 +667,16 @@ fn solve_inner(
         })
         .or_else(|| linear_guess(g, 2 * INITIAL_HARMONICS + 1));
     if let Some(x) = start {
-        if let Ok((x, residual, tail)) =
-            solve_refined(g, theta_e, x, &mut iterations, tail_tolerance)
-        {
+        if let Ok((x, residual, tail)) = solve_refined(g, theta_e, x, &mut iterations, effort) {
             return finish(g, theta_e, x, residual, tail, iterations, contact);
         }
     }
-    let direct = continue_in_eta(g, theta_e, iterations, contact, tail_tolerance);
+    let direct = continue_in_eta(g, theta_e, iterations, contact, effort);
     match direct {
-        Err(SolveError::NotConverged { .. }) if g.eta != 0.0 && !mirrored => {
-            mirror(g, theta_e, contact, tail_tolerance).unwrap_or(direct)
+        Err(SolveError::NotConverged { .. })
+            if g.eta != 0.0 && !mirrored && effort.use_symmetry =>
+        {
+            mirror(g, theta_e, contact, effort).unwrap_or(direct)
         }
         other => other,
     }
@@ -627,9 +690,9 @@ fn mirror(
     g: &Groups,
     theta_e: f64,
     contact: Contact,
-    tail_tolerance: f64,
+    effort: Effort,
 ) -> Option<Result<PeriodicOrbit, SolveError>> {
-    let other = solve_inner(&g.with_eta(-g.eta), None, contact, tail_tolerance, true).ok()?;
+    let other = solve_inner(&g.with_eta(-g.eta), None, contact, effort, true).ok()?;
     let n = other.tau.len();
     let shift = |v: &[f64]| -> Vec<f64> {
         let series = Series::from_samples(v);
@@ -646,7 +709,7 @@ fn mirror(
         w: shift(&other.w),
     };
     let mut iterations = other.iterations;
-    let (x, residual, tail) = solve_refined(g, theta_e, x, &mut iterations, tail_tolerance).ok()?;
+    let (x, residual, tail) = solve_refined(g, theta_e, x, &mut iterations, effort).ok()?;
     Some(finish(g, theta_e, x, residual, tail, iterations, contact))
 }
 
@@ -658,7 +721,7 @@ fn continue_in_eta(
     theta_e: f64,
     mut iterations: usize,
     contact: Contact,
-    tail_tolerance: f64,
+    effort: Effort,
 ) -> Result<PeriodicOrbit, SolveError> {
     const MIN_STEP: f64 = 1e-4;
     let target = g.eta;
@@ -666,6 +729,13 @@ fn continue_in_eta(
     let mut last: Option<Unknowns> = None;
     let mut step = 0.2;
     loop {
+        if iterations > effort.max_iterations {
+            return Err(SolveError::NotConverged {
+                residual: f64::INFINITY,
+                iterations,
+                harmonics: last.as_ref().map_or(0, |x| x.len() / 2),
+            });
+        }
         let s = (reached + step).min(1.0);
         let gs = g.with_eta(target * s);
         let guess = match &last {
@@ -673,7 +743,7 @@ fn continue_in_eta(
             None => linear_guess(&gs, 2 * INITIAL_HARMONICS + 1),
         };
         let solved = match guess {
-            Some(x) => solve_refined(&gs, theta_e, x, &mut iterations, tail_tolerance),
+            Some(x) => solve_refined(&gs, theta_e, x, &mut iterations, effort),
             None => Err(SolveError::NotConverged {
                 residual: f64::INFINITY,
                 iterations,

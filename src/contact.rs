@@ -6,7 +6,7 @@
 //! root is bracketed from there and refined by the Illinois variant of regula falsi
 //! (bisection where the upper end has no orbit).
 
-use crate::collocation::{periodic_orbit_allowing_contact_loss, PeriodicOrbit};
+use crate::collocation::{periodic_orbit_allowing_contact_loss, Effort, PeriodicOrbit};
 use crate::error::SolveError;
 use crate::groups::Groups;
 use crate::loaded::loaded_first_order;
@@ -125,7 +125,11 @@ fn n_min_at(
     evaluations: &mut usize,
 ) -> Option<f64> {
     *evaluations += 1;
-    match periodic_orbit_allowing_contact_loss(&g.with_eta(eta), guess.as_ref()) {
+    match periodic_orbit_allowing_contact_loss(
+        &g.with_eta(eta),
+        guess.as_ref(),
+        Effort::CONTACT_SEARCH,
+    ) {
         Ok(o) => {
             let n = o.n_min;
             if n > 0.0 {

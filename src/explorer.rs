@@ -9,6 +9,7 @@ use crate::asymptotic::w_star;
 use crate::chart::contact_limit::ContactLimitData;
 use crate::chart::time_series::TimeSeries;
 use crate::chart::{ChartData, FullSample, Units};
+use crate::collocation::Effort;
 use crate::collocation::{periodic_orbit_allowing_contact_loss, PeriodicOrbit};
 use crate::contact::linear_contact_limit;
 use crate::error::ParamError;
@@ -16,7 +17,7 @@ use crate::groups::{velocity_scale_mm_s, Groups};
 use crate::loaded::w_star_loaded;
 use crate::params::{Amplitude, BotParams, Drive, ParamSpec, AMPLITUDE, ETA, FREQUENCY};
 use crate::params::{ANGLE, FRICTION, GRAVITY, LENGTH, MASS, STIFFNESS};
-use crate::point::{evaluate_point_with, BotSummary, PointReport};
+use crate::point::{evaluate_point_with_effort, BotSummary, PointReport};
 use crate::sweep::SweepJob;
 use serde::Serialize;
 use std::f64::consts::TAU;
@@ -304,7 +305,13 @@ impl Session {
             freq_hz: settings.freq_hz,
             amplitude,
         };
-        let (point, orbit) = evaluate_point_with(&bot, &summary, &drive, None)?;
+        let (point, orbit) = evaluate_point_with_effort(
+            &bot,
+            &summary,
+            &drive,
+            None,
+            Effort::INTERACTIVE_REFERENCE,
+        )?;
         let motion = BotMotion::new(
             &bot,
             settings.freq_hz,
@@ -337,6 +344,7 @@ impl Session {
             periodic_orbit_allowing_contact_loss(
                 &Groups::new(&bot, settings.freq_hz, point.eta),
                 None,
+                Effort::INTERACTIVE,
             )
             .ok()
         } else {

@@ -1,7 +1,7 @@
 //! All three models at one operating point, as one serialisable report.
 
 use crate::asymptotic::{inversion_frequency, w_star};
-use crate::collocation::{periodic_orbit_with_tolerance, PeriodicOrbit, TAIL_TOLERANCE};
+use crate::collocation::{periodic_orbit_bounded, Effort, PeriodicOrbit};
 use crate::error::{ParamError, SolveError};
 use crate::groups::{velocity_scale_mm_s, Groups};
 use crate::loaded::{inversion_frequency_loaded, loaded_equilibrium, w_star_loaded};
@@ -173,17 +173,16 @@ pub fn evaluate_point_with(
     drive: &Drive,
     guess: Option<&PeriodicOrbit>,
 ) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
-    evaluate_point_with_tolerance(bot, summary, drive, guess, TAIL_TOLERANCE)
+    evaluate_point_with_effort(bot, summary, drive, guess, Effort::REFERENCE)
 }
 
-/// As [`evaluate_point_with`], with the full model's spectral tail tolerance chosen
-/// (see [`crate::collocation::INTERACTIVE_TAIL_TOLERANCE`]).
-pub fn evaluate_point_with_tolerance(
+/// As [`evaluate_point_with`], with the full model's effort chosen (see [`Effort`]).
+pub fn evaluate_point_with_effort(
     bot: &BotParams,
     summary: &BotSummary,
     drive: &Drive,
     guess: Option<&PeriodicOrbit>,
-    tail_tolerance: f64,
+    effort: Effort,
 ) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
     let eta = drive.eta(bot)?;
     let g = Groups::new(bot, drive.freq_hz, eta);
@@ -193,7 +192,7 @@ pub fn evaluate_point_with_tolerance(
         stiffness_nm: bot.stiffness_nm,
         min_stiffness_nm: bot.collapse_stiffness_nm(),
     })?;
-    let result = periodic_orbit_with_tolerance(&g, guess, tail_tolerance);
+    let result = periodic_orbit_bounded(&g, guess, effort);
     let full = FullModel::from_result(&result, scale);
     let report = PointReport {
         f_hz: drive.freq_hz,

@@ -1,9 +1,9 @@
 //! Frequency sweep of all three models, each full-model orbit seeding the next.
 
-use crate::collocation::{PeriodicOrbit, INTERACTIVE_TAIL_TOLERANCE, TAIL_TOLERANCE};
+use crate::collocation::{Effort, PeriodicOrbit};
 use crate::error::ParamError;
 use crate::params::{Amplitude, BotParams, Drive, FREQUENCY};
-use crate::point::{evaluate_point_with_tolerance, BotSummary, PointReport};
+use crate::point::{evaluate_point_with_effort, BotSummary, PointReport};
 
 /// Largest number of frequencies in one sweep.
 pub const MAX_SWEEP_POINTS: usize = 100_000;
@@ -58,7 +58,7 @@ pub struct SweepJob {
     frequencies: Vec<f64>,
     previous: Option<PeriodicOrbit>,
     reports: Vec<PointReport>,
-    tail_tolerance: f64,
+    effort: Effort,
 }
 
 impl SweepJob {
@@ -81,14 +81,14 @@ impl SweepJob {
             reports: Vec::with_capacity(frequencies.len()),
             frequencies,
             previous: None,
-            tail_tolerance: TAIL_TOLERANCE,
+            effort: Effort::REFERENCE,
         })
     }
 
-    /// The same sweep at interactive accuracy ([`INTERACTIVE_TAIL_TOLERANCE`]: <w> to
-    /// about 1e-6 relative), for live charts.
+    /// The same sweep at interactive accuracy and bounded effort ([`Effort::INTERACTIVE`]:
+    /// <w> to about 1e-6 relative), for live charts.
     pub fn interactive(mut self) -> Self {
-        self.tail_tolerance = INTERACTIVE_TAIL_TOLERANCE;
+        self.effort = Effort::INTERACTIVE;
         self
     }
 
@@ -101,12 +101,12 @@ impl SweepJob {
             freq_hz,
             amplitude: self.amplitude,
         };
-        match evaluate_point_with_tolerance(
+        match evaluate_point_with_effort(
             &self.bot,
             &self.summary,
             &drive,
             self.previous.as_ref(),
-            self.tail_tolerance,
+            self.effort,
         ) {
             Ok((report, orbit)) => {
                 self.previous = orbit;
