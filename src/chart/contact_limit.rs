@@ -2,7 +2,7 @@
 //! loaded linearisation (dense) and the full model (computed progressively), with the
 //! current drive eta(f) for comparison.
 
-use super::{anchor, fail, ChartError, ChartStyle, Palette};
+use super::{anchor, fail, ChartError, ChartStyle, Pen};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
@@ -26,10 +26,8 @@ pub fn draw_contact_limit<DB: DrawingBackend>(
     data: &ContactLimitData,
     style: &ChartStyle,
 ) -> Result<(), ChartError> {
-    let s = style.scale.clamp(0.5, 8.0);
-    let px = |v: f64| (v * s).round() as i32;
-    let pal = Palette::new(style.dark);
-    let font = |size: f64| ("sans-serif", size * s).into_font();
+    let pen = Pen::new(style);
+    let (px, font, pal) = (|v: f64| pen.px(v), |size: f64| pen.font(size), pen.pal);
     area.fill(&pal.background).map_err(fail)?;
     let top = data
         .linear

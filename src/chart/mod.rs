@@ -74,6 +74,31 @@ impl fmt::Display for ChartError {
 
 impl std::error::Error for ChartError {}
 
+/// Device-pixel scale, palette and fonts, shared by every chart.
+pub(crate) struct Pen {
+    scale: f64,
+    pub pal: Palette,
+}
+
+impl Pen {
+    pub fn new(style: &ChartStyle) -> Self {
+        Pen {
+            scale: style.scale.clamp(0.5, 8.0),
+            pal: Palette::new(style.dark),
+        }
+    }
+
+    /// CSS pixels to device pixels.
+    pub fn px(&self, v: f64) -> i32 {
+        (v * self.scale).round() as i32
+    }
+
+    /// The sans-serif font at `size` CSS pixels.
+    pub fn font(&self, size: f64) -> FontDesc<'static> {
+        ("sans-serif", size * self.scale).into_font()
+    }
+}
+
 /// A text anchor (where a label's reference point sits on the label).
 pub(crate) fn anchor(
     h: plotters::style::text_anchor::HPos,
@@ -87,6 +112,7 @@ pub(crate) fn fail<E: fmt::Debug>(e: E) -> ChartError {
 }
 
 /// Colours, chosen from the Okabe-Ito palette (distinguishable with colour-blindness).
+#[derive(Debug, Clone, Copy)]
 pub struct Palette {
     pub background: RGBColor,
     pub text: RGBColor,

@@ -1,7 +1,7 @@
 //! One period of the full model's orbit: bristle angle phi(t), normal force n(t) with the
 //! contact limit n = 0, and the body's horizontal velocity, stacked over a shared time axis.
 
-use super::{anchor, fail, ChartError, ChartStyle, Palette};
+use super::{anchor, fail, ChartError, ChartStyle, Pen};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
@@ -39,10 +39,8 @@ pub fn draw_time_series<DB: DrawingBackend>(
     series: Option<&TimeSeries>,
     style: &ChartStyle,
 ) -> Result<(), ChartError> {
-    let s = style.scale.clamp(0.5, 8.0);
-    let px = |v: f64| (v * s).round() as i32;
-    let pal = Palette::new(style.dark);
-    let font = |size: f64| ("sans-serif", size * s).into_font();
+    let pen = Pen::new(style);
+    let (px, font, pal) = (|v: f64| pen.px(v), |size: f64| pen.font(size), pen.pal);
     area.fill(&pal.background).map_err(fail)?;
     let Some(ts) = series else {
         let (w, h) = area.dim_in_pixel();

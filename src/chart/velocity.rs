@@ -1,6 +1,6 @@
 //! The mean-velocity chart w(f): the paper's curve, the loaded linearisation, the full model.
 
-use super::{anchor, fail, ChartError, ChartStyle, Palette, PlotGeometry, Units};
+use super::{anchor, fail, ChartError, ChartStyle, Pen, PlotGeometry, Units};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -90,10 +90,8 @@ pub fn draw_chart<DB: DrawingBackend>(
     data: &ChartData,
     style: &ChartStyle,
 ) -> Result<PlotGeometry, ChartError> {
-    let s = style.scale.clamp(0.5, 8.0);
-    let px = |v: f64| (v * s).round() as i32;
-    let pal = Palette::new(style.dark);
-    let font = |size: f64| ("sans-serif", size * s).into_font();
+    let pen = Pen::new(style);
+    let (px, font, pal) = (|v: f64| pen.px(v), |size: f64| pen.font(size), pen.pal);
     area.fill(&pal.background).map_err(fail)?;
     let (y_min, y_max) = y_range(data);
     let (f_min, f_max) = (data.f_min_hz, data.f_max_hz);
