@@ -547,20 +547,6 @@ pub fn periodic_orbit(
     solve(g, guess, Contact::Required, Effort::REFERENCE)
 }
 
-/// As [`periodic_orbit`] with a chosen spectral tail tolerance (for example
-/// [`INTERACTIVE_TAIL_TOLERANCE`] for live sweeps).
-pub fn periodic_orbit_with_tolerance(
-    g: &Groups,
-    guess: Option<&PeriodicOrbit>,
-    tail_tolerance: f64,
-) -> Result<PeriodicOrbit, SolveError> {
-    let effort = Effort {
-        tail: tail_tolerance,
-        ..Effort::REFERENCE
-    };
-    solve(g, guess, Contact::Required, effort)
-}
-
 /// As [`periodic_orbit`] within a bounded effort (see [`Effort::INTERACTIVE`]): for the
 /// page, where a crafted link must not keep the main thread busy for seconds.
 pub fn periodic_orbit_bounded(
