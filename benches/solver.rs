@@ -2,13 +2,13 @@
 //! forms, and one chart redraw into an in-memory (SVG string) plotters backend.
 //! Run: `cargo bench` (or `make bench`). Figures are recorded in BENCHMARKS.md.
 
-use bristlebot::asymptotic::w_star;
-use bristlebot::chart::{draw_chart, ChartStyle};
-use bristlebot::collocation::periodic_orbit;
+use bristlebot::draw::{draw_chart, ChartStyle};
 use bristlebot::explorer::{Session, Settings};
-use bristlebot::groups::Groups;
-use bristlebot::loaded::w_star_loaded;
-use bristlebot::sweep::{linear_frequencies, SweepJob};
+use bristlebot::model::asymptotic::w_star;
+use bristlebot::model::groups::Groups;
+use bristlebot::model::loaded::w_star_loaded;
+use bristlebot::orbit::collocation::periodic_orbit;
+use bristlebot::report::sweep::{linear_frequencies, SweepJob};
 use bristlebot::{Amplitude, BotParams};
 use criterion::{criterion_group, criterion_main, Criterion};
 use plotters::prelude::*;

@@ -1,6 +1,6 @@
 //! Native timing of the interactive 256-point sweep (1-60 Hz, eta 0.1, the paper's
 //! prototype) as one JSON line, for the wasm/native ratio printed by `make bench-web`.
-use bristlebot::sweep::{linear_frequencies, SweepJob};
+use bristlebot::report::sweep::{linear_frequencies, SweepJob};
 use bristlebot::{Amplitude, BotParams};
 use std::time::Instant;
 

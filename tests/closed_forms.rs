@@ -1,12 +1,12 @@
 //! Closed forms: the paper's f_inv, w* and first-order coefficients, the loaded equilibrium,
 //! w*_loaded and f_inv_loaded, and parameter validation.
 
-use bristlebot::asymptotic::{first_order, inversion_frequency, w_star};
-use bristlebot::complex::Complex;
-use bristlebot::groups::Groups;
-use bristlebot::loaded::{
+use bristlebot::model::asymptotic::{first_order, inversion_frequency, w_star};
+use bristlebot::model::groups::Groups;
+use bristlebot::model::loaded::{
     inversion_frequency_loaded, loaded_equilibrium, loaded_first_order, w_star_loaded,
 };
+use bristlebot::model::Complex;
 use bristlebot::{BotParams, ParamError};
 
 /// Closed forms evaluated in f64: a handful of operations, so agreement to 1e-12 relative

@@ -1,12 +1,12 @@
 //! The explorer's pure core: URL state, the session's curves and read-outs, the chart
 //! (rendered natively to SVG) and the animation's geometry.
 
-use bristlebot::animation::{BotMotion, TRACK_MM};
-use bristlebot::chart::{draw_chart, ChartStyle, FullSample};
-use bristlebot::collocation::periodic_orbit;
+use bristlebot::draw::animation::{BotMotion, TRACK_MM};
+use bristlebot::draw::{draw_chart, ChartStyle, FullSample};
+use bristlebot::explorer::query::{parse_query, to_query};
 use bristlebot::explorer::{AmplitudeMode, Session, Settings, FULL_CURVE_POINTS};
-use bristlebot::groups::{velocity_scale_mm_s, Groups};
-use bristlebot::query::{parse_query, to_query};
+use bristlebot::model::groups::{velocity_scale_mm_s, Groups};
+use bristlebot::orbit::collocation::periodic_orbit;
 use plotters::prelude::*;
 
 #[test]

@@ -1,15 +1,15 @@
 //! The full nonlinear model's periodic orbit: against an independent SciPy computation,
 //! against the asymptotic limits, against RK4 shooting, and in the contact-loss regime.
 
-use bristlebot::asymptotic::w_star;
-use bristlebot::collocation::{periodic_orbit, RESIDUAL_TOLERANCE};
-use bristlebot::groups::Groups;
-use bristlebot::loaded::w_star_loaded;
-use bristlebot::model::Model;
-use bristlebot::point::shooting_n_min;
-use bristlebot::rk4;
-use bristlebot::shooting::{one_period, periodic_orbit_shooting};
-use bristlebot::sweep::{frequency_sweep, linear_frequencies};
+use bristlebot::model::asymptotic::w_star;
+use bristlebot::model::groups::Groups;
+use bristlebot::model::loaded::w_star_loaded;
+use bristlebot::model::rhs::Model;
+use bristlebot::orbit::collocation::{periodic_orbit, RESIDUAL_TOLERANCE};
+use bristlebot::orbit::shooting::rk4_integrate;
+use bristlebot::orbit::shooting::{one_period, periodic_orbit_shooting};
+use bristlebot::report::point::shooting_n_min;
+use bristlebot::report::sweep::{frequency_sweep, linear_frequencies};
 use bristlebot::{Amplitude, BotParams, SolveError};
 use std::f64::consts::TAU;
 
@@ -340,7 +340,7 @@ fn orbit_samples_follow_the_ode() {
     let steps_per_sample = 200;
     let h = TAU / (n * steps_per_sample) as f64;
     let mut samples = Vec::new();
-    rk4::integrate(
+    rk4_integrate(
         |t, y: &[f64; 3]| m.rhs(t, *y),
         0.0,
         [o.theta[0], o.p[0], o.w[0]],
@@ -361,7 +361,7 @@ fn orbit_samples_follow_the_ode() {
 /// search does not use) finds an orbit with small positive n_min, just above a negative one.
 #[test]
 fn contact_limit_is_where_n_min_crosses_zero() {
-    use bristlebot::contact::{contact_limit, ETA_TOLERANCE};
+    use bristlebot::orbit::contact_limit::{contact_limit, ETA_TOLERANCE};
     // 0.1% either side of a root bracketed to 1e-6: n_min changes by about 1e-3 * eta * |dn/deta|.
     const SIDE: f64 = 1e-3;
     for f in [7.0, 14.0, 21.0] {

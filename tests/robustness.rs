@@ -5,13 +5,13 @@
 //! string without panicking. (A cargo-fuzz target would need a nightly toolchain, which the
 //! CI machines do not have, so the parsers are fuzzed here with proptest's arbitrary strings.)
 
-use bristlebot::asymptotic::{inversion_frequency, w_star};
 use bristlebot::cli;
-use bristlebot::collocation::{periodic_orbit, RESIDUAL_TOLERANCE};
-use bristlebot::groups::Groups;
-use bristlebot::loaded::{inversion_frequency_loaded, loaded_equilibrium, w_star_loaded};
-use bristlebot::point::evaluate_point;
-use bristlebot::query::{parse_query, to_query};
+use bristlebot::explorer::query::{parse_query, to_query};
+use bristlebot::model::asymptotic::{inversion_frequency, w_star};
+use bristlebot::model::groups::Groups;
+use bristlebot::model::loaded::{inversion_frequency_loaded, loaded_equilibrium, w_star_loaded};
+use bristlebot::orbit::collocation::{periodic_orbit, RESIDUAL_TOLERANCE};
+use bristlebot::report::point::evaluate_point;
 use bristlebot::{Amplitude, BotParams, Drive, SolveError};
 use proptest::prelude::*;
 

@@ -1,11 +1,13 @@
 //! Command-line front end: `bristlebot point` (JSON) and `bristlebot curve` (CSV).
 
 use bristlebot::cli::{help, parse, Command};
-use bristlebot::collocation::PeriodicOrbit;
-use bristlebot::groups::Groups;
-use bristlebot::point::{complete_contact_lost_n_min, evaluate_point, PointReport, CSV_HEADER};
-use bristlebot::shooting::periodic_orbit_shooting;
-use bristlebot::sweep::frequency_sweep;
+use bristlebot::model::groups::Groups;
+use bristlebot::orbit::collocation::PeriodicOrbit;
+use bristlebot::orbit::shooting::periodic_orbit_shooting;
+use bristlebot::report::point::{
+    complete_contact_lost_n_min, evaluate_point, PointReport, CSV_HEADER,
+};
+use bristlebot::report::sweep::frequency_sweep;
 use bristlebot::{Amplitude, Drive};
 use serde_json::{json, Value};
 use std::io::Write;
@@ -66,9 +68,9 @@ fn main() -> ExitCode {
             }
             if contact_limit {
                 let g = Groups::new(&bot, freq_hz, report.eta);
-                value["contact_limit"] = match bristlebot::contact::contact_limit(
+                value["contact_limit"] = match bristlebot::orbit::contact_limit::contact_limit(
                     &g,
-                    bristlebot::contact::ETA_TOLERANCE,
+                    bristlebot::orbit::contact_limit::ETA_TOLERANCE,
                 ) {
                     Ok(c) => json!({
                         "eta_max": c.eta_max,

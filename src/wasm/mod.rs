@@ -3,12 +3,12 @@
 //! The page holds one opaque [`Explorer`] handle. Small results cross as numbers or short
 //! JSON strings; orbits and curves stay inside and are drawn straight onto the canvases.
 
-use crate::animation::{draw_scene, Overlay};
-use crate::chart::{draw_chart, PlotGeometry, Units};
+use crate::draw::animation::{draw_scene, Overlay};
+use crate::draw::{draw_chart, PlotGeometry, Units};
+use crate::explorer::query::{parse_query, to_query};
 use crate::explorer::{AmplitudeMode, Session, Settings};
-use crate::params::ALL_SPECS;
-use crate::point::BotSummary;
-use crate::query::{parse_query, to_query};
+use crate::model::params::ALL_SPECS;
+use crate::report::point::BotSummary;
 use crate::BotParams;
 use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, IntoDrawingArea};
@@ -101,10 +101,15 @@ pub fn contact_limit_for(query: &str, f_hz: f64) -> Result<String, JsValue> {
         return Err(js_error(first));
     }
     let bot = settings.validate().map_err(js_error)?;
-    crate::params::FREQUENCY.check(f_hz).map_err(js_error)?;
-    let g = crate::groups::Groups::new(&bot, f_hz, 0.0);
-    let limit =
-        crate::contact::contact_limit(&g, crate::contact::DISPLAY_TOLERANCE).map_err(js_error)?;
+    crate::model::params::FREQUENCY
+        .check(f_hz)
+        .map_err(js_error)?;
+    let g = crate::model::groups::Groups::new(&bot, f_hz, 0.0);
+    let limit = crate::orbit::contact_limit::contact_limit(
+        &g,
+        crate::orbit::contact_limit::DISPLAY_TOLERANCE,
+    )
+    .map_err(js_error)?;
     #[derive(serde::Serialize)]
     struct Out {
         f_hz: f64,
@@ -238,7 +243,7 @@ impl Explorer {
         compact: bool,
     ) -> Result<(), JsValue> {
         let area = canvas_area(canvas, "chart")?;
-        let style = crate::chart::ChartStyle {
+        let style = crate::draw::ChartStyle {
             scale,
             dark,
             compact,
@@ -273,12 +278,12 @@ impl Explorer {
         dark: bool,
     ) -> Result<(), JsValue> {
         let area = canvas_area(canvas, "time-series")?;
-        let style = crate::chart::ChartStyle {
+        let style = crate::draw::ChartStyle {
             scale,
             dark,
             compact: false,
         };
-        crate::chart::time_series::draw_time_series(
+        crate::draw::time_series::draw_time_series(
             &area,
             self.session.time_series().as_ref(),
             &style,
@@ -308,12 +313,12 @@ impl Explorer {
         dark: bool,
     ) -> Result<(), JsValue> {
         let area = canvas_area(canvas, "contact-limit")?;
-        let style = crate::chart::ChartStyle {
+        let style = crate::draw::ChartStyle {
             scale,
             dark,
             compact: false,
         };
-        crate::chart::contact_limit::draw_contact_limit(
+        crate::draw::contact_limit::draw_contact_limit(
             &area,
             &self.session.contact_limit_data(),
             &style,

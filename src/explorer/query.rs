@@ -1,9 +1,9 @@
 //! The explorer's settings as a URL query string, both ways; parsing treats the URL as untrusted.
 
-use crate::chart::Units;
 use crate::explorer::{AmplitudeMode, Settings};
-use crate::params::{ParamSpec, AMPLITUDE, ANGLE, ETA, FREQUENCY, FRICTION, GRAVITY};
-use crate::params::{LENGTH, MASS, STIFFNESS};
+use crate::model::params::{ParamSpec, AMPLITUDE, ANGLE, ETA, FREQUENCY, FRICTION, GRAVITY};
+use crate::model::params::{LENGTH, MASS, STIFFNESS};
+use crate::report::Units;
 
 /// URL keys of the numeric settings, their specs, and how to read/write them.
 pub const NUMERIC_KEYS: [(&str, ParamSpec); 11] = [

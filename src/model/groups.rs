@@ -1,6 +1,6 @@
 //! The dimensionless groups of the model (paper, eq. "xilambda" and the line above it).
 
-use crate::params::BotParams;
+use crate::model::params::BotParams;
 use serde::Serialize;
 use std::f64::consts::PI;
 

@@ -2,15 +2,17 @@
 //!
 //! A second, independent method for the full model's periodic solution: it integrates the
 //! ODE [`Model::rhs`] in time instead of balancing harmonics, so agreement with
-//! [`crate::collocation`] checks both. Slower and only fourth-order accurate; used by the
+//! [`crate::orbit::collocation`] checks both. Slower and only fourth-order accurate; used by the
 //! tests and by `bristlebot point --check`.
 
 use crate::error::SolveError;
-use crate::groups::Groups;
-use crate::loaded::loaded_first_order;
-use crate::lu::solve_in_place;
-use crate::model::Model;
-use crate::rk4;
+use crate::model::groups::Groups;
+use crate::model::loaded::loaded_first_order;
+use crate::model::rhs::Model;
+use crate::numerics::lu::solve_in_place;
+use crate::numerics::rk4;
+/// The classical RK4 integrator the shooting method uses, for independent checks.
+pub use crate::numerics::rk4::integrate as rk4_integrate;
 use std::f64::consts::TAU;
 
 /// Result of shooting.

@@ -1,9 +1,9 @@
 //! Linearisation about the loaded equilibrium (finite eps): alpha_e, w*_loaded, f_inv_loaded.
 
-use crate::complex::Complex;
 use crate::error::ParamError;
-use crate::groups::Groups;
-use crate::params::BotParams;
+use crate::model::groups::Groups;
+use crate::model::params::BotParams;
+use crate::numerics::complex::Complex;
 use serde::Serialize;
 use std::f64::consts::{FRAC_PI_2, PI};
 

@@ -180,7 +180,7 @@ impl BotParams {
     }
 
     /// Validate every field against its range (in UI units) and check that a stable loaded
-    /// equilibrium exists (see [`crate::loaded::loaded_equilibrium`]).
+    /// equilibrium exists (see [`crate::model::loaded::loaded_equilibrium`]).
     pub fn validate(&self) -> Result<(), ParamError> {
         MASS.check(self.mass_kg * 1e3)?;
         LENGTH.check(self.length_m * 1e3)?;

@@ -1,7 +1,7 @@
 //! The paper's asymptotic solution (eps -> 0, then eta -> 0): first-order coefficients, w*, f_inv.
 
-use crate::groups::Groups;
-use crate::params::BotParams;
+use crate::model::groups::Groups;
+use crate::model::params::BotParams;
 use serde::Serialize;
 use std::f64::consts::PI;
 

@@ -1,32 +1,17 @@
 //! Charts drawn with plotters on any backend (canvas in the page, SVG natively): one module
 //! per plot, sharing units, style, palette and errors from here.
 
+pub mod animation;
 pub mod contact_limit;
 pub mod time_series;
 pub mod velocity;
 
+pub use crate::report::Units;
 pub use velocity::{draw_chart, lost_spans, ChartData, FullSample};
 
 use plotters::prelude::*;
 use serde::Serialize;
 use std::fmt;
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-pub enum Units {
-    /// The paper's normalised mean velocity <w>.
-    Normalised,
-    /// Dimensional mean speed [mm/s].
-    MmPerS,
-}
-
-impl Units {
-    pub fn axis_title(self) -> &'static str {
-        match self {
-            Units::Normalised => "normalised mean velocity <w>",
-            Units::MmPerS => "mean speed (mm/s)",
-        }
-    }
-}
 
 /// What the full model gave at one frequency of the sweep.
 #[derive(Debug, Clone, Copy)]

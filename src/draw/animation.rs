@@ -9,9 +9,9 @@
 //! loaded angle, body oscillation and drift) is multiplied by one exaggeration factor, and
 //! time runs slowed by a slow-motion factor; both are drawn on the canvas.
 
-use crate::collocation::PeriodicOrbit;
-use crate::fourier::Series;
-use crate::params::BotParams;
+use crate::model::params::BotParams;
+use crate::numerics::fourier::Series;
+use crate::orbit::collocation::PeriodicOrbit;
 use glam::DVec2;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -79,7 +79,7 @@ impl BotMotion {
     ) -> Self {
         let epsilon =
             bot.mass_kg * bot.gravity * bot.length_m * bot.alpha_rad.sin() / bot.stiffness_nm;
-        let phi_e = crate::loaded::loaded_equilibrium(bot).map_or(0.0, |e| e.phi_e);
+        let phi_e = crate::model::loaded::loaded_equilibrium(bot).map_or(0.0, |e| e.phi_e);
         let (theta, w_integral, mean_w) = match orbit {
             Some(o) => {
                 let w = Series::from_samples(&o.w);
@@ -188,7 +188,7 @@ pub fn draw_scene<DB: DrawingBackend>(
     dark: bool,
 ) -> Result<(), String> {
     let fail = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{e:?}");
-    let pal = crate::chart::Palette::new(dark);
+    let pal = crate::draw::Palette::new(dark);
     let (w, h) = area.dim_in_pixel();
     let (w, h) = (w as f64, h as f64);
     let s = scale.clamp(0.5, 8.0);

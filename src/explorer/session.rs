@@ -4,21 +4,23 @@
 //! read-outs, the closed-form curves, a full-model sweep that advances one frequency at a
 //! time (so the page stays responsive), the chart data and the bot's motion.
 
-use crate::animation::BotMotion;
-use crate::asymptotic::w_star;
-use crate::chart::contact_limit::ContactLimitData;
-use crate::chart::time_series::TimeSeries;
-use crate::chart::{ChartData, FullSample, Units};
-use crate::collocation::Effort;
-use crate::collocation::{periodic_orbit_allowing_contact_loss, PeriodicOrbit};
-use crate::contact::linear_contact_limit;
+use super::readouts::{HoverValues, Readouts};
+use super::settings::{eta_from_a, AmplitudeMode, Settings};
+use crate::draw::animation::BotMotion;
+use crate::draw::contact_limit::ContactLimitData;
+use crate::draw::time_series::TimeSeries;
+use crate::draw::{ChartData, FullSample};
 use crate::error::ParamError;
-use crate::groups::{velocity_scale_mm_s, Groups};
-use crate::loaded::w_star_loaded;
-use crate::params::{Amplitude, BotParams, Drive, ParamSpec, AMPLITUDE, ETA, FREQUENCY};
-use crate::params::{ANGLE, FRICTION, GRAVITY, LENGTH, MASS, STIFFNESS};
-use crate::point::{evaluate_point_with_effort, BotSummary, PointReport};
-use crate::sweep::SweepJob;
+use crate::model::asymptotic::w_star;
+use crate::model::groups::{velocity_scale_mm_s, Groups};
+use crate::model::loaded::w_star_loaded;
+use crate::model::params::{Amplitude, BotParams, Drive};
+use crate::orbit::collocation::Effort;
+use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, PeriodicOrbit};
+use crate::orbit::contact_limit::linear_contact_limit;
+use crate::report::point::{evaluate_point_with_effort, BotSummary, PointReport};
+use crate::report::sweep::SweepJob;
+use crate::report::Units;
 use serde::Serialize;
 use std::f64::consts::TAU;
 
@@ -35,245 +37,6 @@ pub const EXPERIMENT_BANDS: [(f64, f64, &str); 2] = [
     (0.0, 10.0, "experiment: forward"),
     (18.0, f64::INFINITY, "experiment: backward"),
 ];
-
-/// Which amplitude is held fixed when the frequency changes and along the sweep.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-pub enum AmplitudeMode {
-    Eta,
-    ShakerMm,
-}
-
-/// What the user set, in UI units. `eta` and `amplitude_mm` are kept consistent at
-/// `freq_hz`; `mode` says which one is held.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Settings {
-    pub stiffness_mnm: f64,
-    pub alpha_deg: f64,
-    pub freq_hz: f64,
-    pub mass_g: f64,
-    pub length_mm: f64,
-    pub mu: f64,
-    pub gravity: f64,
-    pub eta: f64,
-    pub amplitude_mm: f64,
-    pub mode: AmplitudeMode,
-    pub f_min_hz: f64,
-    pub f_max_hz: f64,
-    pub units: Units,
-}
-
-/// Default shaker frequency: the paper's second filmed run (Sec. 3.3).
-pub const DEFAULT_FREQ_HZ: f64 = 21.0;
-/// Default eta: small enough for the linear theories, large enough to see the motion.
-pub const DEFAULT_ETA: f64 = 0.1;
-
-impl Default for Settings {
-    /// The paper's prototype at 21 Hz with eta = 0.1, chart over 1-60 Hz in mm/s.
-    fn default() -> Self {
-        let mut s = Settings {
-            stiffness_mnm: STIFFNESS.default,
-            alpha_deg: ANGLE.default,
-            freq_hz: DEFAULT_FREQ_HZ,
-            mass_g: MASS.default,
-            length_mm: LENGTH.default,
-            mu: FRICTION.default,
-            gravity: GRAVITY.default,
-            eta: DEFAULT_ETA,
-            amplitude_mm: 0.0,
-            mode: AmplitudeMode::Eta,
-            f_min_hz: 1.0,
-            f_max_hz: 60.0,
-            units: Units::MmPerS,
-        };
-        s.sync_amplitudes();
-        s
-    }
-}
-
-fn eta_from_a(a_mm: f64, f_hz: f64, g: f64) -> f64 {
-    a_mm * 1e-3 * (TAU * f_hz).powi(2) / g
-}
-
-fn a_from_eta(eta: f64, f_hz: f64, g: f64) -> f64 {
-    eta * g / (TAU * f_hz).powi(2) * 1e3
-}
-
-impl Settings {
-    /// Re-derive the amplitude that is not held.
-    fn sync_amplitudes(&mut self) {
-        match self.mode {
-            AmplitudeMode::Eta => {
-                self.amplitude_mm = a_from_eta(self.eta, self.freq_hz, self.gravity)
-            }
-            AmplitudeMode::ShakerMm => {
-                self.eta = eta_from_a(self.amplitude_mm, self.freq_hz, self.gravity)
-            }
-        }
-    }
-
-    /// Value of a setting by its URL key.
-    pub fn get(&self, key: &str) -> Option<f64> {
-        Some(match key {
-            "k" => self.stiffness_mnm,
-            "alpha" => self.alpha_deg,
-            "f" => self.freq_hz,
-            "M" => self.mass_g,
-            "L" => self.length_mm,
-            "mu" => self.mu,
-            "eta" => self.eta,
-            "A" => self.amplitude_mm,
-            "g" => self.gravity,
-            "fmin" => self.f_min_hz,
-            "fmax" => self.f_max_hz,
-            _ => return None,
-        })
-    }
-
-    /// Set a setting by its URL key (no validation; see [`Settings::validate`]). Setting eta
-    /// or A updates the other at the current frequency; changing f or g keeps the held one.
-    /// Returns false for an unknown key.
-    pub fn set(&mut self, key: &str, value: f64) -> bool {
-        match key {
-            "k" => self.stiffness_mnm = value,
-            "alpha" => self.alpha_deg = value,
-            "f" => self.freq_hz = value,
-            "M" => self.mass_g = value,
-            "L" => self.length_mm = value,
-            "mu" => self.mu = value,
-            "g" => self.gravity = value,
-            "fmin" => self.f_min_hz = value,
-            "fmax" => self.f_max_hz = value,
-            "eta" => {
-                self.eta = value;
-                self.amplitude_mm = a_from_eta(value, self.freq_hz, self.gravity);
-                return true;
-            }
-            "A" => {
-                self.amplitude_mm = value;
-                self.eta = eta_from_a(value, self.freq_hz, self.gravity);
-                return true;
-            }
-            _ => return false,
-        }
-        self.sync_amplitudes();
-        true
-    }
-
-    pub fn set_mode(&mut self, mode: AmplitudeMode) {
-        self.mode = mode;
-    }
-
-    /// The held amplitude.
-    pub fn amplitude(&self) -> Amplitude {
-        match self.mode {
-            AmplitudeMode::Eta => Amplitude::Eta(self.eta),
-            AmplitudeMode::ShakerMm => Amplitude::ShakerMm(self.amplitude_mm),
-        }
-    }
-
-    /// Check every value and the combination (collapse, eta range); returns the bot.
-    pub fn validate(&self) -> Result<BotParams, ParamError> {
-        let bot = BotParams::from_ui(
-            self.mass_g,
-            self.length_mm,
-            self.mu,
-            self.stiffness_mnm,
-            self.alpha_deg,
-            self.gravity,
-        )?;
-        FREQUENCY.check(self.freq_hz)?;
-        // The solver needs eta in range whichever is held; A is checked only when it is the
-        // held quantity (at 0.1 Hz a modest eta means metres of travel, which is fine).
-        ETA.check(self.eta)?;
-        if self.mode == AmplitudeMode::ShakerMm {
-            AMPLITUDE.check(self.amplitude_mm)?;
-        }
-        let range = ParamSpec {
-            name: "f-min",
-            ..FREQUENCY
-        };
-        range.check(self.f_min_hz)?;
-        ParamSpec {
-            name: "f-max",
-            min: self.f_min_hz + 0.1,
-            ..FREQUENCY
-        }
-        .check(self.f_max_hz)?;
-        Ok(bot)
-    }
-}
-
-/// The read-outs next to the chart.
-#[derive(Debug, Clone, Serialize)]
-pub struct Readouts {
-    #[serde(flatten)]
-    pub point: PointReport,
-    /// "forward", "backward" or "contact lost" / "not converged".
-    pub direction: &'static str,
-    /// A plain-language summary such as "At 21 Hz this bot moves backward at 0.13 mm/s."
-    pub sentence: String,
-}
-
-/// Values under the pointer on the chart, in the chart's units.
-#[derive(Debug, Clone, Serialize)]
-pub struct HoverValues {
-    pub f_hz: f64,
-    pub paper: f64,
-    pub loaded: f64,
-    /// Linear interpolation between computed full-model samples; None where contact is
-    /// lost, not yet computed, or not converged.
-    pub full: Option<f64>,
-    pub full_status: &'static str,
-    pub units: Units,
-}
-
-/// Format a speed with two significant digits (at least two decimals), as people say it.
-pub fn speak_speed(v: f64) -> String {
-    let a = v.abs();
-    if a >= 0.1 || a == 0.0 {
-        format!("{a:.2}")
-    } else {
-        let digits = (1 - a.log10().floor() as i32).clamp(2, 12) as usize;
-        format!("{a:.digits$}")
-    }
-}
-
-fn format_freq(f: f64) -> String {
-    let s = format!("{f:.2}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
-}
-
-impl Readouts {
-    fn new(point: PointReport) -> Self {
-        let f = format_freq(point.f_hz);
-        let (direction, sentence) = match (point.full.status, point.full.mean_velocity_mm_s) {
-            ("ok", Some(v)) => {
-                let dir = if v >= 0.0 { "forward" } else { "backward" };
-                (
-                    dir,
-                    format!("At {f} Hz this bot moves {dir} at {} mm/s.", speak_speed(v)),
-                )
-            }
-            ("contact_lost", _) => (
-                "contact lost",
-                format!(
-                    "At {f} Hz and eta = {:.3} this bot loses contact with the shaker (it would \
-                     hop): the permanent-contact model does not apply.",
-                    point.eta
-                ),
-            ),
-            _ => (
-                "not converged",
-                format!("At {f} Hz the full model's periodic orbit was not found."),
-            ),
-        };
-        Readouts {
-            point,
-            direction,
-            sentence,
-        }
-    }
-}
 
 /// Valid settings turned into everything the page shows.
 #[derive(Debug, Clone)]
@@ -549,7 +312,7 @@ impl Session {
             self.summary.f_inv_hz,
             self.summary.f_inv_loaded_hz,
         );
-        out.push_str(crate::point::CSV_HEADER);
+        out.push_str(crate::report::point::CSV_HEADER);
         out.push('\n');
         for r in self.job.reports() {
             out.push_str(&r.csv_row());
@@ -569,7 +332,7 @@ impl Session {
         }
         serde_json::to_string_pretty(&State {
             tool: "bristlebot explorer",
-            query: crate::query::to_query(&self.settings),
+            query: crate::explorer::query::to_query(&self.settings),
             settings: &self.settings,
             readouts: &self.readouts,
         })
@@ -612,31 +375,5 @@ impl Session {
             full_status,
             units: self.settings.units,
         })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn speeds_are_spoken_with_two_significant_digits() {
-        assert_eq!(speak_speed(-0.1282), "0.13");
-        assert_eq!(speak_speed(0.0123), "0.012");
-        assert_eq!(speak_speed(2.345), "2.35");
-        assert_eq!(speak_speed(0.000456), "0.00046");
-    }
-
-    #[test]
-    fn holding_a_keeps_a_when_f_changes() {
-        let mut s = Settings::default();
-        s.set_mode(AmplitudeMode::ShakerMm);
-        let a = s.amplitude_mm;
-        s.set("f", 30.0);
-        assert_eq!(s.amplitude_mm, a);
-        assert!((s.eta - eta_from_a(a, 30.0, 9.81)).abs() < 1e-15);
-        s.set_mode(AmplitudeMode::Eta);
-        s.set("f", 10.0);
-        assert!((s.amplitude_mm - a_from_eta(s.eta, 10.0, 9.81)).abs() < 1e-15);
     }
 }

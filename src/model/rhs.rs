@@ -1,6 +1,6 @@
 //! The full nonlinear model (paper, system "norm") as an explicit ODE right-hand side.
 
-use crate::groups::Groups;
+use crate::model::groups::Groups;
 
 /// Constants of the right-hand side, precomputed once from the groups.
 #[derive(Debug, Clone, Copy)]

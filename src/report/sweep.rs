@@ -1,9 +1,9 @@
 //! Frequency sweep of all three models, each full-model orbit seeding the next.
 
-use crate::collocation::{Effort, PeriodicOrbit};
 use crate::error::ParamError;
-use crate::params::{Amplitude, BotParams, Drive, FREQUENCY};
-use crate::point::{evaluate_point_with_effort, BotSummary, PointReport};
+use crate::model::params::{Amplitude, BotParams, Drive, FREQUENCY};
+use crate::orbit::collocation::{Effort, PeriodicOrbit};
+use crate::report::point::{evaluate_point_with_effort, BotSummary, PointReport};
 
 /// Largest number of frequencies in one sweep.
 pub const MAX_SWEEP_POINTS: usize = 100_000;

@@ -1,11 +1,11 @@
 //! All three models at one operating point, as one serialisable report.
 
-use crate::asymptotic::{inversion_frequency, w_star};
-use crate::collocation::{periodic_orbit_bounded, Effort, PeriodicOrbit};
 use crate::error::{ParamError, SolveError};
-use crate::groups::{velocity_scale_mm_s, Groups};
-use crate::loaded::{inversion_frequency_loaded, loaded_equilibrium, w_star_loaded};
-use crate::params::{BotParams, Drive};
+use crate::model::asymptotic::{inversion_frequency, w_star};
+use crate::model::groups::{velocity_scale_mm_s, Groups};
+use crate::model::loaded::{inversion_frequency_loaded, loaded_equilibrium, w_star_loaded};
+use crate::model::params::{BotParams, Drive};
+use crate::orbit::collocation::{periodic_orbit_bounded, Effort, PeriodicOrbit};
 use serde::Serialize;
 
 /// Outcome of the full nonlinear model at one point. `mean_w` and `mean_velocity_mm_s` are
@@ -82,12 +82,12 @@ impl FullModel {
 /// error (h⁴) is far below the 1e-4 to which n_min is reported.
 pub const SHOOTING_STEPS: usize = 20_000;
 
-/// n_min of an orbit past contact loss, by RK4 shooting ([`crate::shooting`]). Past contact
+/// n_min of an orbit past contact loss, by RK4 shooting ([`crate::orbit::shooting`]). Past contact
 /// loss the orbit sharpens and Fourier collocation would need many harmonics to resolve
 /// it; the model no longer applies there, so this is only a diagnostic (how far n goes
 /// below zero). Costs tens of milliseconds natively; `None` if shooting does not converge.
 pub fn shooting_n_min(g: &Groups) -> Option<f64> {
-    crate::shooting::periodic_orbit_shooting_continued(g, SHOOTING_STEPS)
+    crate::orbit::shooting::periodic_orbit_shooting_continued(g, SHOOTING_STEPS)
         .ok()
         .map(|s| s.n_min)
 }

@@ -6,11 +6,11 @@
 //! root is bracketed from there and refined by the Illinois variant of regula falsi
 //! (bisection where the upper end has no orbit).
 
-use crate::collocation::{periodic_orbit_allowing_contact_loss, Effort, PeriodicOrbit};
 use crate::error::SolveError;
-use crate::groups::Groups;
-use crate::loaded::loaded_first_order;
-use crate::params::ETA;
+use crate::model::groups::Groups;
+use crate::model::loaded::loaded_first_order;
+use crate::model::params::ETA;
+use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort, PeriodicOrbit};
 use serde::Serialize;
 
 /// Relative width of the final bracket on eta, for the CLI-grade answer.

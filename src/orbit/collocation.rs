@@ -16,11 +16,11 @@
 //! fails from the given guess, the amplitude eta is continued up from zero.
 
 use crate::error::{ParamError, SolveError};
-use crate::fourier::{apply_circulant, derivative_kernels, grid, Series};
-use crate::groups::Groups;
-use crate::loaded::{loaded_equilibrium_groups, loaded_first_order};
-use crate::lu::solve_in_place;
-use crate::model::Model;
+use crate::model::groups::Groups;
+use crate::model::loaded::{loaded_equilibrium_groups, loaded_first_order};
+use crate::model::rhs::Model;
+use crate::numerics::fourier::{apply_circulant, derivative_kernels, grid, Series};
+use crate::numerics::lu::solve_in_place;
 use serde::Serialize;
 
 /// Harmonics of the first attempt when no guess is given.
@@ -330,7 +330,7 @@ fn linear_guess(g: &Groups, n: usize) -> Option<Unknowns> {
     let fo = loaded_first_order(g)?;
     let mean = -0.5 * (fo.n * fo.u.conj()).re;
     let tau = grid(n);
-    let re = |c: crate::complex::Complex, t: f64| c.re * t.cos() - c.im * t.sin();
+    let re = |c: crate::numerics::complex::Complex, t: f64| c.re * t.cos() - c.im * t.sin();
     Some(Unknowns {
         dtheta: tau.iter().map(|&t| g.eta * re(fo.theta, t)).collect(),
         w: tau

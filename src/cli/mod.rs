@@ -1,9 +1,9 @@
 //! Command-line argument parsing into validated parameters (pure: no I/O, no exit).
 
 use crate::error::ParamError;
-use crate::params::{Amplitude, BotParams, ParamSpec, AMPLITUDE, ANGLE, ETA, FREQUENCY};
-use crate::params::{FRICTION, GRAVITY, LENGTH, MASS, STIFFNESS};
-use crate::sweep::{linear_frequencies, MAX_SWEEP_POINTS};
+use crate::model::params::{Amplitude, BotParams, ParamSpec, AMPLITUDE, ANGLE, ETA, FREQUENCY};
+use crate::model::params::{FRICTION, GRAVITY, LENGTH, MASS, STIFFNESS};
+use crate::report::sweep::{linear_frequencies, MAX_SWEEP_POINTS};
 use std::fmt;
 
 /// What the user asked for.

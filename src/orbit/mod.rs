@@ -1,0 +1,11 @@
+//! The full model's periodic orbit: Fourier collocation with Newton's method (the solver),
+//! RK4 shooting (the independent cross-check), the solver's effort budget, and the largest
+//! shaking amplitude that keeps contact.
+
+pub mod collocation;
+pub mod contact_limit;
+pub mod shooting;
+
+pub use collocation::{periodic_orbit, periodic_orbit_bounded, Effort, PeriodicOrbit};
+pub use contact_limit::{contact_limit, linear_contact_limit, ContactLimit};
+pub use shooting::{periodic_orbit_shooting, ShootingOrbit};

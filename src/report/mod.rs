@@ -1,0 +1,10 @@
+//! What a user asks for, assembled from the models: all three at one operating point, and
+//! frequency sweeps with continuation.
+
+pub mod point;
+pub mod sweep;
+pub mod units;
+
+pub use point::{evaluate_point, BotSummary, FullModel, PointReport};
+pub use sweep::{frequency_sweep, linear_frequencies, SweepJob};
+pub use units::Units;
