@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every test, in the order CI runs them: format, lints, native tests, wasm build, browser
+# Every test, in the order CI runs them: format, lints, docs, native tests, wasm build, browser
 # tests (wasm-bindgen-test in headless Chromium, then the end-to-end suite). Installs what
 # is missing first. `make test` and `.ci/run` both run exactly this.
 set -euo pipefail
@@ -16,6 +16,9 @@ cargo fmt --all -- --check
 step "clippy (native and wasm32, warnings denied)"
 cargo clippy --all-targets -- -D warnings
 cargo clippy --lib --target wasm32-unknown-unknown -- -D warnings
+
+step "cargo doc (warnings denied)"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --lib
 
 step "native tests"
 cargo test --release
