@@ -15,7 +15,8 @@
 //! - [`cli`]: command-line parsing;
 //! - `wasm` (wasm32 only): the one browser-facing module.
 //!
-//! The equations are stated in `docs/MODEL.md`.
+//! The equations are stated in `docs/MODEL.md`, the way they are solved in its section
+//! "Numerical method".
 
 // `!(x > 0.0)` is used on purpose throughout: unlike `x <= 0.0` it is also true for NaN,
 // which is how every check here rejects NaN along with out-of-range values.

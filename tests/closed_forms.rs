@@ -125,8 +125,8 @@ fn paper_first_order_coefficients_solve_the_first_order_system() {
     }
 }
 
-/// The harmonic-balance amplitudes satisfy the loaded first-order system of MODEL.md
-/// exactly (complex residuals of the three equations).
+/// The harmonic-balance amplitudes satisfy the loaded first-order system (docs/MODEL.md,
+/// "First-order system" and "Harmonic balance") exactly (complex residuals of the three equations).
 #[test]
 fn loaded_first_order_amplitudes_solve_their_system() {
     for bot in bots() {

@@ -177,7 +177,8 @@ fn physical_eps_reproduces_w_star_loaded_not_w_star() {
             rel < EXTRAPOLATED,
             "{f} Hz: {extrapolated} vs {wsl} (rel {rel:e})"
         );
-        // MODEL.md: at eta = 0.02 the full model matches w*_loaded to about 1e-3.
+        // docs/MODEL.md, "Checks made by the tests": at eta = 0.02 the full model matches
+        // w*_loaded to about 1e-3.
         let at_002 = m(0.02);
         assert!((at_002 - wsl).abs() / wsl.abs() < 2e-3);
         if f >= 8.0 {

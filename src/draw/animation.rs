@@ -1,11 +1,11 @@
 //! The animated bot on its shaker: geometry from the full model's periodic orbit (glam), drawn with plotters.
 //!
-//! Geometry (MODEL.md, "Geometry for drawing"), in the lab frame, x to the right, y up, mm:
+//! Geometry (docs/MODEL.md, "Drawing geometry"), in the lab frame, x to the right, y up, mm:
 //! the shaker surface is at A sin(Omega t); each bristle's tip P touches it and its
 //! attachment point sits L cos(alpha + phi) above it and L sin(alpha + phi) behind the tip,
 //! so the tips point to +x, the "forward" direction (positive w). The body's horizontal
-//! position is X(t) = eps L chi (<w> Omega t + W(tau)) with W the periodic antiderivative of
-//! w - <w>. Real motions are tiny, so every displacement (shaker, bristle swing about the
+//! position is X(t) = eps L chi (`<w>` Omega t + W(tau)) with W the periodic antiderivative
+//! of w - `<w>`. Real motions are tiny, so every displacement (shaker, bristle swing about the
 //! loaded angle, body oscillation and drift) is multiplied by one exaggeration factor, and
 //! time runs slowed by a slow-motion factor; both are drawn on the canvas.
 

@@ -18,8 +18,8 @@ pub struct LoadedEquilibrium {
     pub theta_e: f64,
 }
 
-/// Loaded equilibrium from the dimensionless groups (MODEL.md, "Static (loaded)
-/// equilibrium"): the smallest root phi_e in (0, pi/2 - alpha) of
+/// Loaded equilibrium from the dimensionless groups (docs/MODEL.md, "Static equilibrium"):
+/// the smallest root phi_e in (0, pi/2 - alpha) of
 ///
 ///   h(phi) = phi sin(alpha) / eps - sin(alpha + phi) = 0
 ///
@@ -61,7 +61,7 @@ pub fn loaded_equilibrium_groups(alpha: f64, epsilon: f64) -> Option<LoadedEquil
 }
 
 /// Loaded equilibrium of a physical bot: k phi_e = M g L sin(alpha + phi_e)
-/// (MODEL.md, "Static (loaded) equilibrium"), phi_e [rad].
+/// (docs/MODEL.md, "Static equilibrium"), phi_e (rad).
 pub fn loaded_equilibrium(bot: &BotParams) -> Result<LoadedEquilibrium, ParamError> {
     let eps = bot.mass_kg * bot.gravity * bot.length_m * bot.alpha_rad.sin() / bot.stiffness_nm;
     loaded_equilibrium_groups(bot.alpha_rad, eps).ok_or(ParamError::BristlesCollapse {
@@ -82,7 +82,8 @@ pub struct LoadedFirstOrder {
     pub u: Complex,
 }
 
-/// First-order harmonic balance about theta_e (MODEL.md, "Beyond the paper"). With
+/// First-order harmonic balance about theta_e (docs/MODEL.md, "First-order system" and
+/// "Harmonic balance"). With
 /// S_e = sin(alpha_e)/sigma, C_e = cos(alpha_e)/chi, E = eps cos(alpha_e)/sigma the system
 ///
 ///   -gamma S_e theta1'' = n1 + sin(tau)
@@ -117,22 +118,24 @@ pub fn loaded_first_order(g: &Groups) -> Option<LoadedFirstOrder> {
     })
 }
 
-/// Mean velocity of the loaded-equilibrium linearisation (MODEL.md, "Beyond the paper"):
+/// Mean velocity of the loaded-equilibrium linearisation (docs/MODEL.md, "Loaded mean
+/// velocity"):
 ///
-///   w*_loaded = <w2> = -<n1 (w1 + C_e theta1')> = -(1/2) Re(N conj(U))
+///   w*_loaded = `<w2>` = -`<n1 (w1 + C_e theta1')>` = -(1/2) Re(N conj(U))
 ///
-/// so that <w> = eta² w*_loaded + O(eta⁴) at finite eps. Dimensionless; NaN-free for valid
+/// so that `<w>` = eta² w*_loaded + O(eta⁴) at finite eps. Dimensionless; NaN-free for valid
 /// groups, `None` when the bristles collapse.
 pub fn w_star_loaded(g: &Groups) -> Option<f64> {
     let fo = loaded_first_order(g)?;
     Some(-0.5 * (fo.n * fo.u.conj()).re)
 }
 
-/// Inversion frequency of the loaded linearisation (MODEL.md, "Beyond the paper"):
+/// Inversion frequency of the loaded linearisation (docs/MODEL.md, "Loaded inversion
+/// frequency"):
 ///
-///   f_inv,loaded = (1 / 2 pi) sqrt((k - M g L cos alpha_e) / M) / (L cos alpha_e)   [Hz]
+///   f_inv,loaded = (1 / 2 pi) sqrt((k - M g L cos alpha_e) / M) / (L cos alpha_e)   (Hz)
 ///
-/// with k [N·m/rad], M [kg], g [m/s²], L [m] and alpha_e the loaded angle.
+/// with k (N·m/rad), M (kg), g (m/s²), L (m) and alpha_e the loaded angle.
 pub fn inversion_frequency_loaded(bot: &BotParams) -> Result<f64, ParamError> {
     let eq = loaded_equilibrium(bot)?;
     let cos_e = eq.alpha_e.cos();

@@ -2,7 +2,8 @@
 //! result, the loaded-equilibrium linearisation and the full model's right-hand side.
 //!
 //! Everything here is closed form or a plain function; the periodic orbit itself is solved
-//! in [`crate::orbit`]. The equations are those of `docs/MODEL.md`.
+//! in [`crate::orbit`]. The equations are those of `docs/MODEL.md`, sections "Parameters and
+//! units" to "Contact condition".
 
 pub mod asymptotic;
 pub mod groups;

@@ -203,8 +203,8 @@ impl BotParams {
     ///   k_c = M g L / (pi/2 - alpha)   [N·m/rad]
     ///
     /// g(phi) = k phi - M g L sin(alpha + phi) is convex on [0, pi/2 - alpha] and negative at
-    /// phi = 0, so the loaded equilibrium k phi_e = M g L sin(alpha + phi_e) (MODEL.md,
-    /// "Static (loaded) equilibrium") has a root there, which is then automatically stable
+    /// phi = 0, so the loaded equilibrium k phi_e = M g L sin(alpha + phi_e) (docs/MODEL.md,
+    /// "Collapse condition") has a root there, which is then automatically stable
     /// (g'(phi_e) > 0), exactly when g(pi/2 - alpha) > 0, i.e. k > k_c.
     pub fn collapse_stiffness_nm(&self) -> f64 {
         self.mass_kg * self.gravity * self.length_m / (FRAC_PI_2 - self.alpha_rad)

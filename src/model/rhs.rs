@@ -56,7 +56,8 @@ impl Model {
         }
     }
 
-    /// The algebraic third equation of "norm" solved for n (MODEL.md, "The full model"):
+    /// The algebraic third equation of "norm" solved for n (docs/MODEL.md, "The full model as
+    /// an explicit ODE"):
     ///
     ///   theta = n S(theta) - xi n u C(theta),  u = w + p C(theta)
     ///   =>  n = theta / (S(theta) - xi u C(theta))
@@ -93,7 +94,7 @@ impl Model {
     }
 
     /// Right-hand side of "norm" (Cicconofri et al.) as an explicit ODE in tau = Omega t for
-    /// y = (theta, p, w), p = dtheta/dtau (MODEL.md, "The full model as an explicit ODE"):
+    /// y = (theta, p, w), p = dtheta/dtau (docs/MODEL.md, "The full model as an explicit ODE"):
     ///
     ///   dtheta/dtau = p
     ///   dp/dtau = -(n - 1 + eta sin(tau) + kappa p² C(theta)) / (gamma S(theta))

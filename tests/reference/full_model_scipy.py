@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Independent reference values for tests/full_model.rs.
 
-Solves the full model (paper, system "norm"; MODEL.md) for its periodic orbit by a method
+Solves the full model (paper, system "norm"; docs/MODEL.md, "The full model as an
+explicit ODE") for its periodic orbit by a method
 that shares no code with the crate: SciPy's DOP853 (rtol 1e-12, atol 1e-14) for the
 one-period map and scipy.optimize.fsolve on y(2 pi) - y(0) = 0, with the mean of w from an
 augmented quadrature state and n_min from the dense output minimised by Brent's method.
