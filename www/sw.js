@@ -1,8 +1,12 @@
 // Service worker: keeps the explorer working offline once it has been loaded. Network
 // first (so a new build is picked up), the cached copy when the network is unavailable.
 // Only same-origin GET requests are handled; nothing is ever fetched from elsewhere.
-const CACHE = "bristlebot-v2";
-const SHELL = ["./", "index.html", "app.js", "style.css", "contact-worker.js", "pkg/bristlebot.js", "pkg/bristlebot_bg.wasm"];
+const CACHE = "bristlebot-v3";
+const SHELL = [
+  "./", "index.html", "style.css", "contact-worker.js",
+  "js/main.js", "js/state.js", "js/solver.js", "js/controls.js", "js/readouts.js", "js/charts.js", "js/share.js",
+  "pkg/bristlebot.js", "pkg/bristlebot_bg.wasm",
+];
 
 self.addEventListener("install", (event) => {
   event.waitUntil(caches.open(CACHE).then((c) => c.addAll(SHELL)).then(() => self.skipWaiting()));
@@ -16,7 +20,9 @@ self.addEventListener("activate", (event) => {
   );
 });
 
-// The app-shell files by their URL without query, relative to this worker's scope.
+// The app-shell files by their URL without query, relative to this worker's scope. A request
+// is matched by origin and path only, so the fresh copies of the wasm-bindgen glue that a
+// solver restart imports ("pkg/bristlebot.js?instance=2", ...) are the cached glue offline.
 const shellUrls = new Set(SHELL.map((p) => new URL(p, self.registration.scope).href));
 
 self.addEventListener("fetch", (event) => {

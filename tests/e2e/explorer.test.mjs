@@ -1,30 +1,19 @@
 // End-to-end tests of the explorer page in headless Chromium: read-outs against the native
 // solver, slider drags, URL state, the animation, and no console or page errors.
-import { test, before, after } from "node:test";
+import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
-import { serve, launch, openPage, nativePoint, artifacts } from "./harness.mjs";
+import { useBrowser, nativePoint, artifacts } from "./harness.mjs";
 
 // The wasm build and the native CLI run the same Rust code, but wasm's libm differs from
 // glibc's in the last bits of sin/cos; after Newton's method the orbits agree to ~1e-12,
 // so 1e-9 relative is a safe bound that still catches any real mismatch.
 const SAME_CODE = 1e-9;
 
-let server, browser;
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  server?.close();
-});
+const env = useBrowser();
 
-async function open(query = "", viewport = { width: 1280, height: 1500 }) {
-  const ctx = await openPage(browser, server.origin, { viewport });
-  await ctx.page.goto(`${server.origin}/${query}`);
-  await ctx.page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
-  return ctx;
+function open(query = "", viewport = { width: 1280, height: 1500 }) {
+  return env.open(query, { viewport });
 }
 
 async function value(page, id) {
@@ -232,9 +221,7 @@ test("an invalid typed value shows an error naming the parameter and keeps the l
 });
 
 test("sharp on high-DPI screens: canvases carry device pixels", async () => {
-  const ctx = await openPage(browser, server.origin, { viewport: { width: 1200, height: 1200 }, deviceScaleFactor: 2 });
-  await ctx.page.goto(`${server.origin}/`);
-  await ctx.page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
+  const ctx = await env.open("", { viewport: { width: 1200, height: 1200 }, deviceScaleFactor: 2 });
   for (const id of ["chart", "bot"]) {
     const [w, cssW] = await ctx.page.evaluate((id) => {
       const c = document.getElementById(id);

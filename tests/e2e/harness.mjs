@@ -1,5 +1,7 @@
 // Shared end-to-end test harness: a static server for www/ on a free loopback port, and
 // headless Debian Chromium driven by playwright-core, collecting console and page errors.
+// Each test file calls `useBrowser()` once for its server and browser.
+import { before, after } from "node:test";
 import { createServer } from "node:http";
 import { readFile, stat } from "node:fs/promises";
 import { extname, join, normalize, resolve, dirname } from "node:path";
@@ -95,6 +97,49 @@ export async function openPage(browser, origin, options = {}) {
     if (!u.startsWith(origin) && !u.startsWith("data:") && !u.startsWith("blob:")) foreign.push(u);
   });
   return { context, page, problems, foreign };
+}
+
+/**
+ * The set-up every e2e file shares: registers node:test `before` (serve www/, launch
+ * Chromium, and with `{ axe: true }` read the axe-core source) and `after` (close both)
+ * hooks, and returns an object whose getters give them once `before` has run:
+ * `browser`, `server`, `origin` (the server's) and `axe`. Its `open(query, options, setup)`
+ * opens a new page (context options `options`), runs `setup(ctx)` if given, goes to
+ * `origin/query` and waits until the full-model chart is ready; it returns the context of
+ * `openPage`.
+ */
+export function useBrowser({ axe = false } = {}) {
+  const env = { server: null, browser: null, axe: null };
+  before(async () => {
+    env.server = await serve();
+    env.browser = await launch();
+    if (axe) env.axe = await axeSource();
+  });
+  after(async () => {
+    await env.browser?.close();
+    env.server?.close();
+  });
+  return {
+    get browser() {
+      return env.browser;
+    },
+    get server() {
+      return env.server;
+    },
+    get origin() {
+      return env.server.origin;
+    },
+    get axe() {
+      return env.axe;
+    },
+    async open(query = "", options = {}, setup = null) {
+      const ctx = await openPage(env.browser, env.server.origin, options);
+      if (setup) await setup(ctx);
+      await ctx.page.goto(`${env.server.origin}/${query}`);
+      await ctx.page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
+      return ctx;
+    },
+  };
 }
 
 /** Run the native CLI and parse its JSON. */

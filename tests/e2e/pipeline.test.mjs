@@ -1,23 +1,15 @@
 // End to end: the page built into www/ loads the wasm solver in headless Chromium and
 // shows the same inversion frequencies as the native CLI.
-import { test, before, after } from "node:test";
+import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
-import { serve, launch, openPage, nativePoint, relClose, artifacts } from "./harness.mjs";
+import { useBrowser, openPage, nativePoint, relClose, artifacts } from "./harness.mjs";
 
-let server, browser;
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  server?.close();
-});
+const env = useBrowser();
 
 test("the page shows f_inv and f_inv_loaded computed by the wasm solver", async () => {
-  const { page, problems, foreign, context } = await openPage(browser, server.origin);
-  await page.goto(server.origin + "/");
+  const { page, problems, foreign, context } = await openPage(env.browser, env.origin);
+  await page.goto(env.origin + "/");
   await page.waitForSelector("#f-inv[data-value]", { timeout: 15000 });
   const fInv = Number(await page.getAttribute("#f-inv", "data-value"));
   const fInvLoaded = Number(await page.getAttribute("#f-inv-loaded", "data-value"));

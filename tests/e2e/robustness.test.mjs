@@ -1,35 +1,25 @@
 // Robustness and security in the browser: hostile URLs, a deliberate wasm panic, the
 // Content-Security-Policy, no foreign requests, and a soak test of memory growth.
-import { test, before, after } from "node:test";
+import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
-import { serve, launch, openPage, nativePoint, artifacts } from "./harness.mjs";
+import { useBrowser, nativePoint, artifacts } from "./harness.mjs";
 
-let server, browser;
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  server?.close();
-});
+const env = useBrowser();
 
 /** Open a page that records CSP violations and dialogs (an alert would mean injected script). */
-async function open(query, viewport = { width: 1280, height: 1400 }) {
-  const ctx = await openPage(browser, server.origin, { viewport });
-  ctx.dialogs = [];
-  ctx.page.on("dialog", (d) => {
-    ctx.dialogs.push(d.message());
-    d.dismiss();
+function open(query, viewport = { width: 1280, height: 1400 }) {
+  return env.open(query, { viewport }, async (ctx) => {
+    ctx.dialogs = [];
+    ctx.page.on("dialog", (d) => {
+      ctx.dialogs.push(d.message());
+      d.dismiss();
+    });
+    await ctx.page.addInitScript(() => {
+      window.__csp = [];
+      document.addEventListener("securitypolicyviolation", (e) => window.__csp.push(`${e.violatedDirective} ${e.blockedURI}`));
+    });
   });
-  await ctx.page.addInitScript(() => {
-    window.__csp = [];
-    document.addEventListener("securitypolicyviolation", (e) => window.__csp.push(`${e.violatedDirective} ${e.blockedURI}`));
-  });
-  await ctx.page.goto(`${server.origin}/${query}`);
-  await ctx.page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
-  return ctx;
 }
 
 async function finish(ctx) {
@@ -94,10 +84,23 @@ test("the CSP allows no inline script and only wasm-unsafe-eval beyond self", as
   await finish(ctx);
 });
 
+// Same Rust code in wasm and natively; see SAME_CODE in explorer.test.mjs.
+const SAME_CODE = 1e-9;
+
+function closeTo(got, expected, what) {
+  assert.ok(Math.abs(got - expected) <= SAME_CODE * Math.abs(expected), `${what}: page ${got} vs native ${expected}`);
+}
+
 test("a wasm panic shows the error banner and the rest of the page keeps working", async () => {
   const ctx = await open("?debug=1&f=9");
   const { page } = ctx;
   assert.ok(!(await page.isVisible("#error-banner")));
+  // Keep the first instance's memory, to check that the restart made a new one.
+  assert.equal(await page.evaluate(() => {
+    window.__firstMemory = window.bristlebotDebug.wasmMemory();
+    window.__firstBuffer = window.__firstMemory.buffer;
+    return window.bristlebotDebug.instanceNumber();
+  }), 1);
   await page.evaluate(() => window.bristlebotDebug.panic());
   const banner = await page.textContent("#error-banner");
   assert.ok(await page.isVisible("#error-banner"));
@@ -111,6 +114,50 @@ test("a wasm panic shows the error banner and the rest of the page keeps working
   const v = Number(await page.getAttribute("#mean-velocity", "data-value"));
   assert.ok(Math.abs(v - native.full.mean_velocity_mm_s) <= 1e-9 * Math.abs(native.full.mean_velocity_mm_s));
   await page.screenshot({ path: join(artifacts, "robustness-panic-banner.png") });
+  // The solver runs in a new instance with its own memory, not in the one that trapped.
+  const fresh = await page.evaluate(() => {
+    const memory = window.bristlebotDebug.wasmMemory();
+    return {
+      instance: window.bristlebotDebug.instanceNumber(),
+      newMemory: memory instanceof WebAssembly.Memory && memory !== window.__firstMemory,
+      newBuffer: memory.buffer !== window.__firstBuffer,
+      explorer: window.bristlebotDebug.explorer() !== null,
+    };
+  });
+  assert.deepEqual(fresh, { instance: 2, newMemory: true, newBuffer: true, explorer: true });
+  // A slider moved after the panic: the new solver's numbers are still the native ones.
+  await page.focus("#angle");
+  for (let i = 0; i < 5; i++) await page.keyboard.press("ArrowRight");
+  assert.equal(await page.inputValue("#angle-value"), "35.7", "the slider moved");
+  await page.waitForFunction(() => document.getElementById("chart").dataset.state === "ready");
+  const moved = nativePoint(["--freq-hz", "23", "--eta", "0.1", "--alpha-deg", "35.7"]);
+  assert.equal(moved.full.contact, true);
+  closeTo(Number(await page.getAttribute("#mean-velocity", "data-value")), moved.full.mean_velocity_mm_s, "#mean-velocity");
+  closeTo(Number(await page.getAttribute("#f-inv-loaded", "data-value")), moved.f_inv_loaded_hz, "#f-inv-loaded");
+  // and the URL follows the new instance's settings
+  await page.waitForFunction(() => /alpha=35\.7/.test(location.search) && /f=23/.test(location.search), null, { timeout: 5000 });
+  await page.screenshot({ path: join(artifacts, "robustness-after-panic.png"), fullPage: true });
+  await finish(ctx);
+});
+
+test("more than 3 panics within 5 s: the page stops restarting and asks for a reload", async () => {
+  const ctx = await open("?debug=1&f=9");
+  const { page } = ctx;
+  for (let n = 1; n <= 3; n++) {
+    await page.evaluate(() => window.bristlebotDebug.panic());
+    assert.match(await page.textContent("#error-banner"), /restarted with your last valid settings/, `panic ${n}`);
+    assert.equal(await page.evaluate(() => window.bristlebotDebug.instanceNumber()), n + 1);
+  }
+  await page.evaluate(() => window.bristlebotDebug.panic());
+  assert.ok(await page.isVisible("#error-banner"));
+  assert.match(await page.textContent("#error-banner"), /keeps failing .*please reload the page/);
+  assert.equal(await page.evaluate(() => window.bristlebotDebug.explorer()), null, "no solver left running");
+  assert.equal(await page.evaluate(() => window.bristlebotDebug.instanceNumber()), 4, "no fifth instance");
+  assert.match(await page.textContent("#chart-status"), /stopped: please reload the page/);
+  // the page itself stays alive: animation frames still run, inputs do not throw
+  await page.fill("#frequency-value", "12");
+  await page.waitForTimeout(200);
+  await page.screenshot({ path: join(artifacts, "robustness-panic-reload.png") });
   await finish(ctx);
 });
 

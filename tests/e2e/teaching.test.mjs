@@ -2,28 +2,16 @@
 // contact-limit panels, presets, sharing, embed mode, sub-paths and foreign-origin iframes,
 // export files, keyboard use, the live region, reduced motion, dark theme, narrow screens,
 // an axe-core accessibility audit, offline use, and no request to any other origin.
-import { test, before, after } from "node:test";
+import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
 import { readFile } from "node:fs/promises";
-import { serve, launch, openPage, nativePoint, artifacts, axeSource } from "./harness.mjs";
+import { useBrowser, serve, openPage, nativePoint, artifacts } from "./harness.mjs";
 
-let server, browser, axe;
-before(async () => {
-  server = await serve();
-  browser = await launch();
-  axe = await axeSource();
-});
-after(async () => {
-  await browser?.close();
-  server?.close();
-});
+const env = useBrowser({ axe: true });
 
-async function open(query = "", options = {}) {
-  const ctx = await openPage(browser, server.origin, { viewport: { width: 1280, height: 1400 }, ...options });
-  await ctx.page.goto(`${server.origin}/${query}`);
-  await ctx.page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
-  return ctx;
+function open(query = "", options = {}) {
+  return env.open(query, { viewport: { width: 1280, height: 1400 }, ...options });
 }
 
 const dataUrl = (page, id) => page.evaluate((id) => document.getElementById(id).toDataURL(), id);
@@ -118,7 +106,7 @@ test("embed mode fits a 640x480 frame with chart, bot and the main sliders", asy
 
 test("the page works from a sub-path and inside an iframe on another origin", async () => {
   const sub = await serve(undefined, { prefix: "/lab/tools/bristlebot" });
-  const ctx = await openPage(browser, sub.origin, { viewport: { width: 1100, height: 900 } });
+  const ctx = await openPage(env.browser, sub.origin, { viewport: { width: 1100, height: 900 } });
   await ctx.page.goto(`${sub.origin}/lab/tools/bristlebot/?f=7&eta=0.2`);
   await ctx.page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
   assert.match(await ctx.page.textContent("#sentence"), /At 7 Hz this bot moves forward/);
@@ -130,7 +118,7 @@ test("the page works from a sub-path and inside an iframe on another origin", as
   const host = await serve(undefined, {
     page: `<!doctype html><title>host</title><h1>A research group's page</h1><iframe src="${sub.origin}/lab/tools/bristlebot/?embed=1&f=21" width="640" height="480" title="bristlebot explorer"></iframe>`,
   });
-  const h = await openPage(browser, host.origin, { viewport: { width: 900, height: 700 } });
+  const h = await openPage(env.browser, host.origin, { viewport: { width: 900, height: 700 } });
   h.page.on("console", () => {}); // foreign requests are expected here: the frame is the other origin
   await h.page.goto(host.origin + "/");
   const frame = h.page.frameLocator("iframe");
@@ -255,7 +243,7 @@ test("360 px wide: no horizontal scrolling, touch-size sliders", async () => {
 test("axe-core finds no serious or critical accessibility violations", async () => {
   for (const [query, viewport, scheme] of [["", { width: 1280, height: 1400 }, "light"], ["", { width: 1280, height: 1400 }, "dark"], ["?embed=1", { width: 640, height: 480 }, "light"]]) {
     const ctx = await open(query, { viewport, bypassCSP: true, colorScheme: scheme });
-    await ctx.page.addScriptTag({ content: axe });
+    await ctx.page.addScriptTag({ content: env.axe });
     const result = await ctx.page.evaluate(async () => {
       const r = await window.axe.run(document, { resultTypes: ["violations"] });
       return r.violations.map((v) => ({ id: v.id, impact: v.impact, nodes: v.nodes.map((n) => n.target.join(" ")).slice(0, 5) }));

@@ -1,0 +1,229 @@
+// The controls: sliders and number fields to the Explorer's settings and back, presets,
+// the layout options of the URL (embed, controls), and the URL kept in step with the state.
+import { $, optional$, page, state, markAllDirty } from "./state.js";
+import { guarded, scheduleContactLimits, showBanner } from "./solver.js";
+import { renderReadouts, trim } from "./readouts.js";
+
+/** Slider controls: element id (the range input), URL key. The number field is `${id}-value`. */
+const CONTROLS = [
+  ["stiffness", "k"],
+  ["angle", "alpha"],
+  ["frequency", "f"],
+  ["eta", "eta"],
+  ["amplitude", "A"],
+  ["mass", "M"],
+  ["length", "L"],
+  ["friction", "mu"],
+  ["gravity", "g"],
+];
+/** The stiffness slider's span in log mode (mN·m). */
+const LOG_RANGE = [0.5, 50];
+
+/** The pending URL update (debounced). */
+const url = { timer: null };
+
+/** Show the problems with the URL's values in `#messages` (as text: the URL is untrusted). */
+export function showMessages(list) {
+  const el = $("messages");
+  el.replaceChildren();
+  if (!list.length) {
+    el.hidden = true;
+    return;
+  }
+  const title = document.createElement("p");
+  title.textContent = "Some values in the link could not be used:";
+  const ul = document.createElement("ul");
+  for (const text of list) {
+    const li = document.createElement("li");
+    li.textContent = text; // never as HTML: the URL is untrusted
+    ul.append(li);
+  }
+  el.append(title, ul);
+  el.hidden = false;
+}
+
+/** Show (or, with no text, clear) the validation error of control `id`. */
+function fieldError(id, text) {
+  const el = optional$(`${id}-error`) ?? optional$("range-error");
+  if (el) el.textContent = text ?? "";
+  const input = optional$(id);
+  if (input) input.setAttribute("aria-invalid", text ? "true" : "false");
+}
+
+function sliderToValue(id, raw) {
+  if (id === "stiffness" && $("stiffness-log").checked) return 10 ** Number(raw);
+  return Number(raw);
+}
+
+function valueToSlider(id, value) {
+  if (id === "stiffness" && $("stiffness-log").checked) return Math.log10(value);
+  return value;
+}
+
+/** Put the explorer's settings into every control (except the one being edited). */
+function syncControls(except) {
+  const s = JSON.parse(state.explorer.settingsJson());
+  const byKey = { k: s.stiffness_mnm, alpha: s.alpha_deg, f: s.freq_hz, M: s.mass_g, L: s.length_mm, mu: s.mu, eta: s.eta, A: s.amplitude_mm, g: s.gravity };
+  for (const [id, key] of CONTROLS) {
+    const v = byKey[key];
+    if (id !== except) $(id).value = String(valueToSlider(id, v));
+    if (`${id}-value` !== except) $(`${id}-value`).value = trim(v);
+  }
+  if (except !== "fmin") $("fmin").value = trim(s.f_min_hz);
+  if (except !== "fmax") $("fmax").value = trim(s.f_max_hz);
+  $("hold-eta").checked = s.mode === "Eta";
+  $("hold-A").checked = s.mode === "ShakerMm";
+  $("units-mm").checked = s.units === "MmPerS";
+  $("units-w").checked = s.units === "Normalised";
+}
+
+function scheduleUrl() {
+  clearTimeout(url.timer);
+  url.timer = setTimeout(() => {
+    if (state.explorer === null) return; // restarting: the restart schedules it again
+    const current = new URLSearchParams(location.search);
+    const extra = ["embed", "controls", "debug"].filter((k) => current.has(k)).map((k) => `&${k}=${encodeURIComponent(current.get(k))}`).join("");
+    history.replaceState(null, "", `${location.pathname}?${state.explorer.query()}${extra}`);
+  }, 250);
+}
+
+/**
+ * After any change of settings (and after a restart of the solver): controls and
+ * read-outs now, chart now, the full curve restarts.
+ */
+export function changed(except) {
+  syncControls(except);
+  state.fullCurveDone = false;
+  $("chart").dataset.state = "computing";
+  state.dirty.chart = state.dirty.bot = state.dirty.timeSeries = true;
+  renderReadouts(state.explorer.readouts());
+  state.lastGoodQuery = state.explorer.query();
+  scheduleContactLimits();
+  if ($("exaggeration-auto").checked) {
+    const e = state.explorer.suggestedExaggeration();
+    $("exaggeration").value = String(e);
+    $("exaggeration-value").textContent = String(e);
+  }
+  scheduleUrl();
+}
+
+/** Set `key` to `value` from the input `id`; a validation error is shown at the field. */
+function apply(key, value, id) {
+  const field = id.replace(/-value$/, "");
+  guarded(() => {
+    state.explorer.set(key, value);
+    fieldError(field, "");
+    changed(id);
+  }, (err) => fieldError(field, err))();
+}
+
+/** Bind the parameter controls, the amplitude and unit switches, reset and the animation controls. */
+export function bindControls() {
+  for (const [id, key] of CONTROLS) {
+    $(id).addEventListener("input", (e) => apply(key, sliderToValue(id, e.target.value), id));
+    $(`${id}-value`).addEventListener("input", (e) => {
+      if (e.target.value.trim() === "") return;
+      apply(key, Number(e.target.value), `${id}-value`);
+    });
+    $(`${id}-value`).addEventListener("change", guarded(() => syncControls()));
+  }
+  $("stiffness-log").addEventListener("change", (e) => {
+    const s = $("stiffness");
+    if (e.target.checked) {
+      s.min = String(Math.log10(LOG_RANGE[0]));
+      s.max = String(Math.log10(LOG_RANGE[1]));
+      s.step = "0.001";
+      s.dataset.scale = "log";
+    } else {
+      s.min = String(LOG_RANGE[0]);
+      s.max = String(LOG_RANGE[1]);
+      s.step = "0.01";
+      delete s.dataset.scale;
+    }
+    guarded(() => syncControls())();
+  });
+  for (const id of ["fmin", "fmax"]) {
+    $(id).addEventListener("change", guarded((e) => {
+      state.explorer.set(id, Number(e.target.value));
+      fieldError("range", "");
+      changed(id);
+    }, (err) => fieldError("range", err)));
+  }
+  for (const r of document.querySelectorAll('input[name="hold"]')) {
+    r.addEventListener("change", guarded((e) => {
+      state.explorer.setMode(e.target.value);
+      changed();
+    }, (err) => {
+      fieldError("eta", err);
+      guarded(() => syncControls())();
+    }));
+  }
+  for (const r of document.querySelectorAll('input[name="units"]')) {
+    r.addEventListener("change", guarded((e) => {
+      state.explorer.setUnits(e.target.value);
+      changed();
+    }));
+  }
+  $("reset").addEventListener("click", guarded(() => {
+    state.explorer.reset();
+    for (const [id] of CONTROLS) fieldError(id, "");
+    fieldError("range", "");
+    showBanner("");
+    changed();
+  }));
+  $("step").addEventListener("click", guarded(() => {
+    // One eighth of a shaker period of animation time at the current slow motion.
+    const s = JSON.parse(state.explorer.settingsJson());
+    state.animationTime += Number($("slowmo").value) / s.freq_hz / 8;
+    state.dirty.bot = true;
+  }));
+  matchMedia("(prefers-color-scheme: dark)").addEventListener("change", markAllDirty);
+  $("play").addEventListener("click", () => {
+    state.playing = !state.playing;
+    showPlaying();
+    state.lastFrameMs = null;
+    state.dirty.bot = true;
+  });
+  for (const id of ["slowmo", "exaggeration"]) {
+    $(id).addEventListener("input", (e) => {
+      $(`${id}-value`).textContent = e.target.value;
+      if (id === "exaggeration") $("exaggeration-auto").checked = false;
+      state.dirty.bot = true;
+    });
+  }
+  $("exaggeration-auto").addEventListener("change", guarded(() => changed()));
+}
+
+/** Show on the Play/Pause button whether the animation runs. */
+export function showPlaying() {
+  $("play").textContent = state.playing ? "Pause" : "Play";
+  $("play").setAttribute("aria-pressed", String(state.playing));
+}
+
+/** Bind the preset buttons: each loads its query and says what to look for. */
+export function bindPresets() {
+  for (const b of document.querySelectorAll(".preset")) {
+    b.addEventListener("click", guarded(() => {
+      const warnings = JSON.parse(state.explorer.loadQuery(b.dataset.query));
+      showMessages(warnings);
+      for (const [id] of CONTROLS) fieldError(id, "");
+      $("preset-note").textContent = b.dataset.note;
+      changed();
+    }));
+  }
+}
+
+/** `?embed=1` and `?controls=...`: the compact layout and which sliders are shown. */
+export function applyLayoutOptions() {
+  if (page.embed) document.body.classList.add("embed");
+  const wanted = page.controls ?? (page.embed ? "k,alpha,f" : null);
+  if (wanted === null) return;
+  const keys = new Set(wanted.split(",").map((k) => k.trim()));
+  for (const el of document.querySelectorAll(".control[data-key]")) {
+    el.hidden = !keys.has(el.dataset.key);
+  }
+  const amplitude = document.querySelector("fieldset.amplitude");
+  if (amplitude) amplitude.hidden = !keys.has("eta") && !keys.has("A");
+  const more = document.querySelector("details.more");
+  if (more) more.hidden = !keys.has("g") && !keys.has("fmin") && !keys.has("fmax");
+}

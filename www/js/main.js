@@ -1,0 +1,71 @@
+// The explorer page's entry module: starts the wasm solver, binds the controls, keeps the
+// URL in step, spreads the full-model sweep over animation frames and runs the animation.
+// Everything numeric comes from the Rust solver; these modules only move values around.
+import { $, page, state, markAllDirty } from "./state.js";
+import { debugHooks, guarded, recover, showBanner, startSolver } from "./solver.js";
+import { applyLayoutOptions, bindControls, bindPresets, changed, showMessages, showPlaying } from "./controls.js";
+import { bindHover, drawBot, drawChart, drawPanels } from "./charts.js";
+import { bindShare } from "./share.js";
+
+/** Full-model work per animation frame (ms), so dragging stays smooth. */
+const BUDGET_MS = 8;
+
+/** One animation frame: a slice of the full-model sweep, then whatever needs redrawing. */
+function frame(now) {
+  const frameStart = performance.now();
+  if (state.explorer !== null) {
+    try {
+      if (!state.fullCurveDone) {
+        const start = performance.now();
+        let more = true;
+        while (more && performance.now() - start < BUDGET_MS) more = state.explorer.advance();
+        state.fullCurveDone = !more;
+        state.dirty.chart = true;
+        const pct = Math.round(state.explorer.progress() * 100);
+        $("chart-status").textContent = state.fullCurveDone ? "full model: ready" : `computing the full model… ${pct}%`;
+        if (state.fullCurveDone) {
+          $("chart").dataset.state = "ready";
+          // For the benchmark: time from navigation to the first complete chart.
+          window.__firstFullChartMs ??= performance.now();
+        }
+      }
+      if (state.dirty.chart) drawChart();
+      if (state.playing) {
+        if (state.lastFrameMs !== null) state.animationTime += Math.min(0.1, (now - state.lastFrameMs) / 1000);
+        state.lastFrameMs = now;
+        state.dirty.bot = true;
+      }
+      if (state.dirty.bot) drawBot();
+      drawPanels();
+    } catch (err) {
+      recover(err);
+    }
+  }
+  window.__lastFrameWorkMs = performance.now() - frameStart;
+  requestAnimationFrame(frame);
+}
+
+async function main() {
+  try {
+    await startSolver(() => changed());
+  } catch (err) {
+    showBanner(`The solver could not start: ${err}`);
+    return;
+  }
+  applyLayoutOptions();
+  if (page.debug) window.bristlebotDebug = debugHooks();
+  guarded(() => showMessages(JSON.parse(state.explorer.loadQuery(location.search))))();
+  bindControls();
+  bindPresets();
+  bindShare();
+  bindHover();
+  showPlaying();
+  guarded(() => changed())();
+  new ResizeObserver(markAllDirty).observe(document.querySelector(".results"));
+  if ("serviceWorker" in navigator && !page.embed) {
+    navigator.serviceWorker.register(new URL("../sw.js", import.meta.url)).catch(() => {});
+  }
+  requestAnimationFrame(frame);
+}
+
+main();

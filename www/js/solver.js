@@ -1,0 +1,289 @@
+// The wasm solver: the compiled module, the current instance and its Explorer handle,
+// defined recovery from a failure, and the client of the contact-limit Web Worker.
+//
+// A Rust panic aborts the wasm call with a WebAssembly.RuntimeError and leaves that
+// instance in an undefined state (its stack pointer, borrow flags and allocator were not
+// unwound). So after any failure the instance is dropped and a new one is made from the
+// module compiled at start: a fresh copy of the wasm-bindgen glue (a new ES module, with
+// its own `wasm` binding) instantiates the same WebAssembly.Module with new memory, and a
+// new Explorer there resumes from the last valid settings.
+import { $, page, state } from "./state.js";
+
+/** The wasm-bindgen glue and the module it loads, relative to this file. */
+const GLUE_URL = "../pkg/bristlebot.js";
+const WASM_URL = "../pkg/bristlebot_bg.wasm";
+
+/** More than this many failures within RESTART_WINDOW_MS: stop restarting, ask to reload. */
+const MAX_RESTARTS = 3;
+const RESTART_WINDOW_MS = 5000;
+
+/** The solver's lifecycle, private to this module. */
+const solver = {
+  /** The WebAssembly.Module, compiled once at start and instantiated again on a restart. */
+  compiled: null,
+  /** The glue module (namespace) of the current instance, or null when there is none. */
+  glue: null,
+  /** The current instance's exports (its `memory`), or null when there is none. */
+  exports: null,
+  /** How many instances have been made (1 for the first); names each glue copy. */
+  instanceCount: 0,
+  /** Times (ms) of the recent failures, for the restart backoff. */
+  failureTimes: [],
+  /** The restart in progress (a promise), or null. */
+  restart: null,
+  /** True once the page has stopped restarting and asked for a reload. */
+  gaveUp: false,
+  /** Called after a restart, with the new Explorer in `state.explorer`. */
+  onRestart: () => {},
+};
+
+/** Show `text` in `#error-banner` (an empty text hides it). */
+export function showBanner(text) {
+  const el = $("error-banner");
+  el.textContent = text;
+  el.hidden = !text;
+}
+
+/** Fetch and compile the solver's WebAssembly.Module (once, at start). */
+async function compileModule() {
+  const url = new URL(WASM_URL, import.meta.url);
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${response.status} ${response.statusText} for ${url.pathname}`);
+  try {
+    return await WebAssembly.compileStreaming(response.clone());
+  } catch {
+    // A server that does not send application/wasm: compile from the bytes instead.
+    return WebAssembly.compile(await response.arrayBuffer());
+  }
+}
+
+/** A new instance of the compiled module, with a new memory, and an Explorer in it. */
+async function instantiate() {
+  solver.instanceCount += 1;
+  const n = solver.instanceCount;
+  // Each distinct URL is a separate module with its own `wasm` binding; the first is the
+  // plain URL, which the service worker caches (it ignores the query of the others).
+  const glue = await import(n === 1 ? GLUE_URL : `${GLUE_URL}?instance=${n}`);
+  const exports = await glue.default({ module_or_path: solver.compiled });
+  solver.glue = glue;
+  solver.exports = exports;
+  return new glue.Explorer();
+}
+
+/**
+ * Compile the solver and make the first Explorer (in `state.explorer`). `onRestart` runs
+ * after each restart, when `state.explorer` is the new handle with the last valid settings.
+ */
+export async function startSolver(onRestart) {
+  solver.onRestart = onRestart;
+  solver.compiled = await compileModule();
+  state.explorer = await instantiate();
+}
+
+/** The panic message kept by the instance that failed, or null (read before dropping it). */
+function panicMessage(err) {
+  if (!(err instanceof WebAssembly.RuntimeError) || solver.glue === null) return null;
+  try {
+    return solver.glue.lastPanic()?.replace(/\s+/g, " ") ?? null;
+  } catch {
+    return null;
+  }
+}
+
+/** Forget the current instance; nothing calls into it again, not even the glue's finalizer. */
+function dropInstance() {
+  const old = state.explorer;
+  state.explorer = null;
+  solver.glue = null;
+  solver.exports = null;
+  // Unregisters the handle from the old glue's FinalizationRegistry without a wasm call.
+  if (old !== null && typeof old.__destroy_into_raw === "function") old.__destroy_into_raw();
+}
+
+/**
+ * A failure that is not a validation message: a Rust panic (a WebAssembly.RuntimeError) or
+ * a JS error thrown across a wasm call. Show the banner, drop the instance, start a new one
+ * with the last valid settings, carry on. Returns a promise that settles once the restart
+ * is over (the failures of an instance being replaced are part of the same restart).
+ */
+export function recover(err) {
+  if (solver.restart !== null) return solver.restart;
+  if (solver.gaveUp) return Promise.resolve();
+  const now = performance.now();
+  solver.failureTimes = solver.failureTimes.filter((t) => now - t < RESTART_WINDOW_MS);
+  solver.failureTimes.push(now);
+  const panic = panicMessage(err);
+  dropInstance();
+  if (solver.failureTimes.length > MAX_RESTARTS) {
+    giveUp(`The solver keeps failing (${err}); please reload the page.`);
+    return Promise.resolve();
+  }
+  const what = panic ? `the solver stopped with an internal error (${panic})` : `something went wrong (${err})`;
+  showBanner(`Sorry: ${what}. It is being restarted with your last valid settings…`);
+  solver.restart = restart(what);
+  return solver.restart;
+}
+
+/** Stop for good (the page keeps what it shows): say so in the banner and the chart status. */
+function giveUp(text) {
+  solver.gaveUp = true;
+  showBanner(text);
+  $("chart-status").textContent = "the solver has stopped: please reload the page";
+}
+
+async function restart(what) {
+  let explorer;
+  try {
+    explorer = await instantiate();
+    explorer.loadQuery(state.lastGoodQuery);
+  } catch (again) {
+    solver.restart = null;
+    dropInstance();
+    giveUp(`The solver could not be restarted (${again}); please reload the page.`);
+    return;
+  }
+  state.explorer = explorer;
+  solver.restart = null;
+  showBanner(`Sorry: ${what}. It has been restarted with your last valid settings; the rest of the page keeps working.`);
+  // A failure right away (e.g. the same panic again) counts towards the backoff.
+  await guarded(solver.onRestart)();
+}
+
+/** Validation errors from Rust arrive as strings; anything else is a failure. */
+export function isValidationError(err) {
+  return typeof err === "string";
+}
+
+/**
+ * Wrap an event handler that uses the solver: a validation error goes to
+ * `onValidationError` (the banner by default), any other failure restarts the solver.
+ * While there is no solver (a restart is running, or the page gave up) the event is
+ * ignored; a restart puts the controls back to the settings it resumes from.
+ */
+export function guarded(handler, onValidationError = showBanner) {
+  return (...args) => {
+    if (state.explorer === null) return undefined;
+    try {
+      return handler(...args);
+    } catch (err) {
+      if (isValidationError(err)) return onValidationError(err);
+      return recover(err);
+    }
+  };
+}
+
+/**
+ * The hooks `?debug=1` exposes as `window.bristlebotDebug`: the Explorer handle, the
+ * current instance's memory and its number, and a deliberate panic through the same
+ * recovery the controls use (its promise settles once the solver has been restarted).
+ */
+export function debugHooks() {
+  return {
+    explorer: () => state.explorer,
+    wasmMemoryBytes: () => solver.exports?.memory.buffer.byteLength ?? 0,
+    wasmMemory: () => solver.exports?.memory ?? null,
+    instanceNumber: () => solver.instanceCount,
+    panic: () => {
+      if (solver.glue === null) return recover(new Error("there is no solver to panic"));
+      try {
+        solver.glue.debugPanic();
+        return Promise.resolve();
+      } catch (err) {
+        return recover(err);
+      }
+    },
+  };
+}
+
+// ---- contact limit (worker) ----------------------------------------------------------------
+
+/** The contact-limit worker and its results, private to this module. */
+const contact = {
+  worker: null,
+  /** The bot and chart range the worker's results are for (the query without f, eta, A, units). */
+  key: "",
+  /** Results tagged with an older generation belong to an older bot and are dropped. */
+  generation: 0,
+  timer: null,
+  /** [f, eta_max or NaN] from the worker, for the current bot. */
+  samples: [],
+};
+
+/**
+ * After a change of settings: keep the contact limits when only f, the amplitude or the
+ * units changed (and hand them to the Explorer, which may be new after a restart),
+ * otherwise start the worker afresh for the new bot.
+ */
+export function scheduleContactLimits() {
+  const q = new URLSearchParams(state.explorer.query());
+  for (const k of ["f", "eta", "A", "units"]) q.delete(k);
+  const key = q.toString();
+  state.dirty.contactChart = true;
+  if (key === contact.key) {
+    for (const [f, e] of contact.samples) state.explorer.pushContactLimit(f, e);
+    return;
+  }
+  contact.key = key;
+  contact.samples = [];
+  // Results still arriving from the old worker belong to the old bot: drop them now.
+  contact.generation += 1;
+  contact.worker?.terminate();
+  contact.worker = null;
+  $("contact-chart").dataset.state = "computing";
+  clearTimeout(contact.timer);
+  contact.timer = setTimeout(() => {
+    // No solver now (a restart is running): the restart schedules the worker again.
+    if (state.explorer === null) contact.key = "";
+    else guarded(startContactWorker)();
+  }, 300);
+}
+
+function startContactWorker() {
+  if (page.embed) return;
+  // Until the worker runs, a restart after a failure here must schedule it again.
+  const key = contact.key;
+  contact.key = "";
+  contact.worker?.terminate();
+  contact.generation += 1;
+  const generation = contact.generation;
+  const frequencies = JSON.parse(state.explorer.contactFrequencies());
+  $("contact-status").textContent = `computing 0 of ${frequencies.length}…`;
+  try {
+    contact.worker = new Worker(new URL("../contact-worker.js", import.meta.url), { type: "module" });
+  } catch (err) {
+    $("contact-status").textContent = `not available: ${err}`;
+    contact.key = key;
+    return;
+  }
+  const worker = contact.worker;
+  worker.onmessage = (e) => {
+    const m = e.data;
+    if (m.generation !== contact.generation) return;
+    if (m.done) {
+      $("contact-status").textContent = "ready";
+      $("contact-chart").dataset.state = "ready";
+      return;
+    }
+    if (m.fatal) {
+      // The worker's own wasm instance failed and the worker stopped: the next change of
+      // settings starts a new worker.
+      $("contact-status").textContent = `the background computation failed: ${m.error}`;
+      worker.terminate();
+      if (contact.worker === worker) contact.worker = null;
+      contact.key = "";
+      return;
+    }
+    if (m.error) return;
+    const eta = m.eta_max === null ? NaN : m.eta_max;
+    contact.samples.push([m.f_hz, eta]);
+    // While the solver restarts there is no Explorer; the restart hands it the samples.
+    state.explorer?.pushContactLimit(m.f_hz, eta);
+    $("contact-status").textContent = `computing ${contact.samples.length} of ${frequencies.length}…`;
+    state.dirty.contactChart = true;
+  };
+  worker.onerror = (e) => {
+    $("contact-status").textContent = `the background computation failed: ${e.message ?? e}`;
+  };
+  worker.postMessage({ generation, query: state.explorer.query(), frequencies });
+  contact.key = key;
+}

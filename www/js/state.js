@@ -1,0 +1,61 @@
+// The page's shared state: one object instead of module-level variables, the options the
+// page reads from its own URL once (embed, debug, controls), and element look-up.
+
+/**
+ * The element with this id. A missing element is a bug in index.html or in these modules,
+ * so it throws an error naming the id instead of returning null.
+ */
+export function $(id) {
+  const el = document.getElementById(id);
+  if (el === null) throw new Error(`the page has no element #${id}`);
+  return el;
+}
+
+/** The element with this id, or null when the page has none (optional elements). */
+export function optional$(id) {
+  return document.getElementById(id);
+}
+
+const search = new URLSearchParams(location.search);
+
+/** Options of the page itself, read once from the URL it was opened with. */
+export const page = {
+  /** `?embed=1`: the compact layout for an iframe. */
+  embed: search.get("embed") === "1",
+  /** `?debug=1`: expose `window.bristlebotDebug` for the tests. */
+  debug: search.get("debug") === "1",
+  /** `?controls=k,alpha,f`: which sliders to show (URL keys), or null for all. */
+  controls: search.get("controls"),
+};
+
+/** Whether the page is in its dark colour scheme (charts are drawn to match). */
+export function isDark() {
+  return matchMedia("(prefers-color-scheme: dark)").matches;
+}
+
+/**
+ * Everything the modules share that changes while the page runs. The solver handle is
+ * null while the solver restarts after a failure (or after it gave up): nothing may call
+ * into the wasm instance then.
+ */
+export const state = {
+  /** The Explorer handle in the current wasm instance, or null while there is none. */
+  explorer: null,
+  /** The settings (URL query) of the last change that succeeded: a restart resumes there. */
+  lastGoodQuery: "",
+  /** Whether the full-model curve is complete for the current settings. */
+  fullCurveDone: false,
+  /** Whether the bot animation runs. */
+  playing: !matchMedia("(prefers-reduced-motion: reduce)").matches,
+  /** Animation time (s of real time, before slow motion). */
+  animationTime: 0,
+  /** Timestamp of the previous animation frame (ms), or null after a pause. */
+  lastFrameMs: null,
+  /** Which canvases must be redrawn on the next frame. */
+  dirty: { chart: true, bot: true, timeSeries: true, contactChart: true },
+};
+
+/** Redraw every canvas on the next frame (after a resize, a colour-scheme change, a restart). */
+export function markAllDirty() {
+  state.dirty.chart = state.dirty.bot = state.dirty.timeSeries = state.dirty.contactChart = true;
+}
