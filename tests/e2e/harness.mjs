@@ -70,11 +70,13 @@ export async function axeSource() {
   return readFile(join(root, "node_modules", "axe-core", "axe.min.js"), "utf8");
 }
 
+/** Flags for headless Chromium: no sandbox (containers), no GPU, no background traffic. */
 export const CHROMIUM_ARGS = [
   "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
   "--disable-background-networking", "--disable-component-update", "--disable-sync",
 ];
 
+/** Launch headless Chromium (`$CHROMIUM`, else /usr/bin/chromium). */
 export async function launch() {
   return chromium.launch({
     executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
@@ -148,6 +150,7 @@ export function nativePoint(args) {
   return JSON.parse(execFileSync(exe, ["point", ...args], { encoding: "utf8" }));
 }
 
+/** Whether `a` is within `tol` relative of `b`. */
 export function relClose(a, b, tol) {
   return Math.abs(a - b) <= tol * Math.abs(b);
 }

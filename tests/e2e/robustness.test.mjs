@@ -161,6 +161,26 @@ test("more than 3 panics within 5 s: the page stops restarting and asks for a re
   await finish(ctx);
 });
 
+test("offline, a panic restarts the solver from the cached module and glue", async () => {
+  const ctx = await open("?debug=1&f=9");
+  const { page, context } = ctx;
+  await page.evaluate(() => navigator.serviceWorker.ready);
+  await page.reload(); // let the service worker control the page and fill its cache
+  await page.waitForSelector('#chart[data-state="ready"]');
+  await context.setOffline(true);
+  await page.reload();
+  await page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
+  await page.evaluate(() => window.bristlebotDebug.panic());
+  assert.match(await page.textContent("#error-banner"), /restarted with your last valid settings/);
+  assert.equal(await page.evaluate(() => window.bristlebotDebug.instanceNumber()), 2);
+  await page.fill("#frequency-value", "23");
+  await page.waitForFunction(() => document.getElementById("chart").dataset.state === "ready");
+  const native = nativePoint(["--freq-hz", "23", "--eta", "0.1"]);
+  closeTo(Number(await page.getAttribute("#mean-velocity", "data-value")), native.full.mean_velocity_mm_s, "#mean-velocity");
+  await context.setOffline(false);
+  await finish(ctx);
+});
+
 test("soak: 2000 slider changes and 3000 frames keep JS heap and wasm memory bounded", async () => {
   // Bounds: after a warm-up, the JS heap may grow by at most 8 MB and the wasm memory by at
   // most 4 MB (wasm memory never shrinks, so a leak would show as steady growth).
