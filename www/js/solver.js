@@ -57,13 +57,18 @@ async function compileModule() {
   }
 }
 
-/** A new instance of the compiled module, with a new memory, and an Explorer in it. */
-async function instantiate() {
+/** A new copy of the wasm-bindgen glue, for the next instance. */
+function importGlue() {
   solver.instanceCount += 1;
   const n = solver.instanceCount;
   // Each distinct URL is a separate module with its own `wasm` binding; the first is the
   // plain URL, which the service worker caches (it ignores the query of the others).
-  const glue = await import(n === 1 ? GLUE_URL : `${GLUE_URL}?instance=${n}`);
+  return import(n === 1 ? GLUE_URL : `${GLUE_URL}?instance=${n}`);
+}
+
+/** A new instance of the compiled module, with a new memory, and an Explorer in it. */
+async function instantiate(glueModule = importGlue()) {
+  const glue = await glueModule;
   const exports = await glue.default({ module_or_path: solver.compiled });
   solver.glue = glue;
   solver.exports = exports;
@@ -76,8 +81,9 @@ async function instantiate() {
  */
 export async function startSolver(onRestart) {
   solver.onRestart = onRestart;
-  solver.compiled = await compileModule();
-  state.explorer = await instantiate();
+  const [compiled, glue] = await Promise.all([compileModule(), importGlue()]);
+  solver.compiled = compiled;
+  state.explorer = await instantiate(glue);
 }
 
 /** The panic message kept by the instance that failed, or null (read before dropping it). */
@@ -138,6 +144,7 @@ async function restart(what) {
     explorer.loadQuery(state.lastGoodQuery);
   } catch (again) {
     solver.restart = null;
+    state.explorer = explorer ?? null; // so that dropInstance forgets it too
     dropInstance();
     giveUp(`The solver could not be restarted (${again}); please reload the page.`);
     return;
