@@ -4,11 +4,12 @@
 //! the shaker surface is at A sin(Omega t); each bristle's tip P touches it and its
 //! attachment point sits L cos(alpha + phi) above it and L sin(alpha + phi) behind the tip,
 //! so the tips point to +x, the "forward" direction (positive w). The body's horizontal
-//! position is X(t) = eps L chi (<w> Omega t + W(tau)) with W the periodic antiderivative of
-//! w - <w>. Real motions are tiny, so every displacement (shaker, bristle swing about the
+//! position is X(t) = eps L chi (`<w>` Omega t + W(tau)) with W the periodic antiderivative
+//! of w - `<w>`. Real motions are tiny, so every displacement (shaker, bristle swing about the
 //! loaded angle, body oscillation and drift) is multiplied by one exaggeration factor, and
 //! time runs slowed by a slow-motion factor; both are drawn on the canvas.
 
+use super::{ChartError, ChartStyle, Pen};
 use crate::model::params::BotParams;
 use crate::numerics::fourier::Series;
 use crate::orbit::collocation::PeriodicOrbit;
@@ -18,39 +19,43 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::f64::consts::{PI, TAU};
 
-/// Body length and height of the paper's prototype [mm] (Sec. 3.1: 55 x 35 x 17 mm).
+/// Body length of the paper's prototype (mm) (Sec. 3.1: 55 x 35 x 17 mm).
 pub const BODY_LENGTH_MM: f64 = 55.0;
+/// Body height of the paper's prototype (mm) (Sec. 3.1: 55 x 35 x 17 mm).
 pub const BODY_HEIGHT_MM: f64 = 17.0;
-/// Width of the visible track [mm]; the bot wraps around at its ends.
+/// Width of the visible track (mm); the bot wraps around at its ends.
 pub const TRACK_MM: f64 = 150.0;
 
 /// The full model's motion at one operating point, ready to be sampled at any time.
 #[derive(Debug, Clone)]
 pub struct BotMotion {
-    /// Bristle free length L [mm].
+    /// Bristle free length L (mm).
     length_mm: f64,
-    /// Unloaded inclination alpha [rad].
+    /// Unloaded inclination alpha (rad).
     alpha: f64,
-    /// Loaded deflection phi_e [rad].
+    /// Loaded deflection phi_e (rad).
     phi_e: f64,
+    /// eps = M g L sin(alpha) / k.
     epsilon: f64,
-    /// Omega [rad/s].
+    /// Omega (rad/s).
     omega: f64,
-    /// Shaker amplitude A [mm].
+    /// Shaker amplitude A (mm).
     amplitude_mm: f64,
     /// theta(tau), if the orbit stays in contact.
     theta: Option<Series>,
-    /// Periodic antiderivative of w - <w>.
+    /// Periodic antiderivative of w - `<w>`.
     w_integral: Option<Series>,
+    /// The period mean `<w>` (0 when contact is lost).
     mean_w: f64,
-    /// Mean speed [mm/s] (0 when contact is lost).
+    /// Mean speed (mm/s) (0 when contact is lost).
     pub mean_speed_mm_s: f64,
+    /// Whether the orbit stays in contact (otherwise the bot is drawn at rest).
     pub contact: bool,
-    /// Half the peak-to-peak swing of the bristle angle phi over a period [rad].
+    /// Half the peak-to-peak swing of the bristle angle phi over a period (rad).
     pub bristle_swing: f64,
 }
 
-/// One frame's geometry in the lab frame [mm], displacements already exaggerated.
+/// One frame's geometry in the lab frame (mm), displacements already exaggerated.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
     /// Shaker surface height.
@@ -59,12 +64,13 @@ pub struct Scene {
     pub body_centre: DVec2,
     /// (attachment, tip) of the rear and front bristle strips.
     pub bristles: [(DVec2, DVec2); 2],
-    /// Bristle angle from the vertical actually drawn [rad].
+    /// Bristle angle from the vertical actually drawn (rad).
     pub bristle_angle: f64,
     /// Phase tau = Omega t mod 2 pi.
     pub phase: f64,
-    /// The body's marker and the shaker's marker (as the paper's tracking markers).
+    /// The body's tracking marker (as in the paper's videos).
     pub body_marker: DVec2,
+    /// The shaker's tracking marker.
     pub shaker_marker: DVec2,
 }
 
@@ -130,7 +136,7 @@ impl BotMotion {
         }
     }
 
-    /// Geometry at physical time `t_s` [s] with displacements multiplied by `exaggeration`.
+    /// Geometry at physical time `t_s` (s) with displacements multiplied by `exaggeration`.
     pub fn scene(&self, t_s: f64, exaggeration: f64) -> Scene {
         let e = exaggeration;
         let total_phase = self.omega * t_s;
@@ -168,183 +174,276 @@ impl BotMotion {
     }
 }
 
+impl Scene {
+    /// The same frame with the bot (body, bristles, body marker) moved `dx` mm along the
+    /// track, for drawing its wrapped-around copy.
+    fn bot_shifted(&self, dx: f64) -> Scene {
+        let shift = DVec2::new(dx, 0.0);
+        Scene {
+            body_centre: self.body_centre + shift,
+            bristles: self
+                .bristles
+                .map(|(attach, tip)| (attach + shift, tip + shift)),
+            body_marker: self.body_marker + shift,
+            ..self.clone()
+        }
+    }
+}
+
 /// What the overlay text says.
 #[derive(Debug, Clone)]
 pub struct Overlay {
+    /// How many times slower than real time the animation runs.
     pub slow_motion: f64,
+    /// The factor every displacement is multiplied by.
     pub exaggeration: f64,
-    /// e.g. "backward 0.128 mm/s"; None when contact is lost.
+    /// The drift's sign (+1 forward, -1 backward) and its label, e.g. "backward 0.128
+    /// mm/s"; None when contact is lost.
     pub direction: Option<(i8, String)>,
+    /// A message over the scene (lines separated by `\n`), e.g. why nothing moves.
     pub message: Option<String>,
+    /// Whether the animation runs (otherwise "paused" is shown).
     pub playing: bool,
 }
 
-/// Draw the scene, filling `area`; `scale` is device pixels per CSS pixel.
+/// Draw the scene, filling `area`: the shaker, the bot (and its wrapped-around copy near
+/// the track's ends), then the overlay. `style.compact` is not used.
 pub fn draw_scene<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     scene: &Scene,
     overlay: &Overlay,
-    scale: f64,
-    dark: bool,
-) -> Result<(), String> {
-    let fail = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{e:?}");
-    let pal = crate::draw::Palette::new(dark);
-    let (w, h) = area.dim_in_pixel();
-    let (w, h) = (w as f64, h as f64);
-    let s = scale.clamp(0.5, 8.0);
-    // mm -> device px: the track fills the width, or, on a short canvas, 60 mm fill the
-    // height and the track is centred; the shaker surface rests 20 mm above the bottom.
-    let k = (w / TRACK_MM).min(h / 60.0);
-    let x_offset = 0.5 * (w - TRACK_MM * k);
-    let rest_y = h - 20.0 * k;
-    let to_px = |p: DVec2| -> (i32, i32) {
-        (
-            (x_offset + p.x * k).round() as i32,
-            (rest_y - p.y * k).round() as i32,
-        )
+    style: &ChartStyle,
+) -> Result<(), ChartError> {
+    let stage = Stage::new(area.dim_in_pixel(), style);
+    area.fill(&stage.pen.pal.background)?;
+    draw_shaker(area, &stage, scene)?;
+    let body_colour = if overlay.direction.is_some() {
+        stage.pen.pal.loaded
+    } else {
+        stage.pen.pal.grid
     };
-    let font = |size: f64| ("sans-serif", size * s).into_font();
-    area.fill(&pal.background).map_err(fail)?;
+    for dx in [-TRACK_MM, 0.0, TRACK_MM] {
+        let x = scene.body_centre.x + dx;
+        if x + BODY_LENGTH_MM > 0.0 && x - BODY_LENGTH_MM < TRACK_MM {
+            draw_bot(area, &stage, &scene.bot_shifted(dx), body_colour)?;
+        }
+    }
+    draw_status_line(area, &stage, scene.phase, overlay)?;
+    if let Some((sign, label)) = &overlay.direction {
+        draw_direction_arrow(area, &stage, *sign, label)?;
+    }
+    if let Some(message) = &overlay.message {
+        draw_message(area, &stage, message)?;
+    }
+    area.present()?;
+    Ok(())
+}
 
-    // Static frame of the shaker and the moving platform.
-    let base_top = rest_y + 13.0 * k;
+/// How the scene's millimetres land on the canvas: the track fills the width, or, on a
+/// short canvas, 60 mm fill the height and the track is centred; the shaker surface rests
+/// 20 mm above the bottom.
+struct Stage {
+    /// Canvas width (device px).
+    width: f64,
+    /// Canvas height (device px).
+    height: f64,
+    /// Device px per mm.
+    px_per_mm: f64,
+    /// Canvas column of the track's left end (device px).
+    x_offset: f64,
+    /// Canvas row of the shaker surface at rest (device px).
+    rest_y: f64,
+    /// Scale, palette and fonts.
+    pen: Pen,
+    /// Dark colour scheme (the platform's colour depends on it).
+    dark: bool,
+}
+
+impl Stage {
+    /// The stage for a canvas of `(width, height)` device pixels.
+    fn new((width, height): (u32, u32), style: &ChartStyle) -> Self {
+        let (w, h) = (width as f64, height as f64);
+        let px_per_mm = (w / TRACK_MM).min(h / 60.0);
+        Stage {
+            width: w,
+            height: h,
+            px_per_mm,
+            x_offset: 0.5 * (w - TRACK_MM * px_per_mm),
+            rest_y: h - 20.0 * px_per_mm,
+            pen: Pen::new(style),
+            dark: style.dark,
+        }
+    }
+
+    /// A lab-frame point (mm) in device pixels.
+    fn to_px(&self, p: DVec2) -> (i32, i32) {
+        (
+            (self.x_offset + p.x * self.px_per_mm).round() as i32,
+            (self.rest_y - p.y * self.px_per_mm).round() as i32,
+        )
+    }
+
+    /// `v` CSS pixels in device pixels, truncated.
+    fn css(&self, v: f64) -> i32 {
+        (v * self.pen.scale()) as i32
+    }
+}
+
+/// The shaker: its static base, the moving platform at the surface height, its marker.
+fn draw_shaker<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    stage: &Stage,
+    scene: &Scene,
+) -> Result<(), ChartError> {
+    let (w, h) = (stage.width as i32, stage.height as i32);
+    let base_top = stage.rest_y + 13.0 * stage.px_per_mm;
     area.draw(&Rectangle::new(
-        [(0, base_top.round() as i32), (w as i32, h as i32)],
-        pal.grid.filled(),
-    ))
-    .map_err(fail)?;
-    let surface = to_px(DVec2::new(0.0, scene.surface_y));
-    let platform_bottom = to_px(DVec2::new(0.0, scene.surface_y - 9.0));
-    let platform_colour = if dark {
+        [(0, base_top.round() as i32), (w, h)],
+        stage.pen.pal.grid.filled(),
+    ))?;
+    let surface = stage.to_px(DVec2::new(0.0, scene.surface_y));
+    let platform_bottom = stage.to_px(DVec2::new(0.0, scene.surface_y - 9.0));
+    let platform_colour = if stage.dark {
         RGBColor(0x5a, 0x60, 0x6b)
     } else {
         RGBColor(0x8a, 0x93, 0xa0)
     };
     area.draw(&Rectangle::new(
-        [(0, surface.1), (w as i32, platform_bottom.1)],
+        [(0, surface.1), (w, platform_bottom.1)],
         platform_colour.filled(),
-    ))
-    .map_err(fail)?;
-    // Shaker's tracking marker.
-    let marker = |centre: DVec2, colour: RGBColor| -> Vec<DynElement<'static, DB, (i32, i32)>> {
-        let c = to_px(centre);
-        let r = (2.2 * k).max(3.0 * s) as i32;
-        vec![
-            Circle::new(c, r, colour.filled()).into_dyn(),
-            PathElement::new(
-                vec![(c.0 - r, c.1), (c.0 + r, c.1)],
-                WHITE.stroke_width(s.max(1.0) as u32),
-            )
-            .into_dyn(),
-            PathElement::new(
-                vec![(c.0, c.1 - r), (c.0, c.1 + r)],
-                WHITE.stroke_width(s.max(1.0) as u32),
-            )
-            .into_dyn(),
-        ]
-    };
-    for el in marker(scene.shaker_marker, pal.lost) {
-        area.draw(&el).map_err(fail)?;
-    }
+    ))?;
+    draw_marker(area, stage, scene.shaker_marker, stage.pen.pal.lost)
+}
 
-    // The body (drawn twice near the ends of the track so it wraps around).
-    let shifts: Vec<f64> = [-TRACK_MM, 0.0, TRACK_MM]
-        .into_iter()
-        .filter(|dx| {
-            let x = scene.body_centre.x + dx;
-            x + BODY_LENGTH_MM > 0.0 && x - BODY_LENGTH_MM < TRACK_MM
-        })
-        .collect();
-    let body_colour = if overlay.direction.is_some() {
-        pal.loaded
-    } else {
-        pal.grid
-    };
-    let bristle_colour = pal.paper;
-    for dx in shifts {
-        let shift = DVec2::new(dx, 0.0);
-        for (attach, tip) in scene.bristles {
-            area.draw(&PathElement::new(
-                vec![to_px(attach + shift), to_px(tip + shift)],
-                bristle_colour.stroke_width((1.2 * k).max(2.0) as u32),
-            ))
-            .map_err(fail)?;
-        }
-        let half = DVec2::new(0.5 * BODY_LENGTH_MM, 0.5 * BODY_HEIGHT_MM);
-        let c = scene.body_centre + shift;
-        area.draw(&Rectangle::new(
-            [
-                to_px(c + DVec2::new(-half.x, half.y)),
-                to_px(c + DVec2::new(half.x, -half.y)),
-            ],
-            body_colour.filled(),
-        ))
-        .map_err(fail)?;
-        for el in marker(scene.body_marker + shift, pal.current) {
-            area.draw(&el).map_err(fail)?;
-        }
-    }
+/// A tracking marker: a disc of `colour` with a white cross, centred at `centre` (mm).
+fn draw_marker<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    stage: &Stage,
+    centre: DVec2,
+    colour: RGBColor,
+) -> Result<(), ChartError> {
+    let s = stage.pen.scale();
+    let c = stage.to_px(centre);
+    let r = (2.2 * stage.px_per_mm).max(3.0 * s) as i32;
+    let cross = WHITE.stroke_width(s.max(1.0) as u32);
+    area.draw(&Circle::new(c, r, colour.filled()))?;
+    area.draw(&PathElement::new(
+        vec![(c.0 - r, c.1), (c.0 + r, c.1)],
+        cross,
+    ))?;
+    area.draw(&PathElement::new(
+        vec![(c.0, c.1 - r), (c.0, c.1 + r)],
+        cross,
+    ))?;
+    Ok(())
+}
 
-    // Overlay: the factors, the phase, the direction arrow or the contact message.
-    let text = pal.text;
+/// The bot of `scene`: both bristle strips, the body in `body_colour`, the body's marker.
+fn draw_bot<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    stage: &Stage,
+    scene: &Scene,
+    body_colour: RGBColor,
+) -> Result<(), ChartError> {
+    let bristle_width = (1.2 * stage.px_per_mm).max(2.0) as u32;
+    for (attach, tip) in scene.bristles {
+        area.draw(&PathElement::new(
+            vec![stage.to_px(attach), stage.to_px(tip)],
+            stage.pen.pal.paper.stroke_width(bristle_width),
+        ))?;
+    }
+    let half = DVec2::new(0.5 * BODY_LENGTH_MM, 0.5 * BODY_HEIGHT_MM);
+    let c = scene.body_centre;
+    area.draw(&Rectangle::new(
+        [
+            stage.to_px(c + DVec2::new(-half.x, half.y)),
+            stage.to_px(c + DVec2::new(half.x, -half.y)),
+        ],
+        body_colour.filled(),
+    ))?;
+    draw_marker(area, stage, scene.body_marker, stage.pen.pal.current)
+}
+
+/// Top left: the slow-motion and exaggeration factors, the phase, and whether paused.
+fn draw_status_line<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    stage: &Stage,
+    phase: f64,
+    overlay: &Overlay,
+) -> Result<(), ChartError> {
     area.draw(&Text::new(
         format!(
             "time slowed {:.0}×  ·  motions exaggerated {:.0}×  ·  phase {:3.0}°{}",
             overlay.slow_motion,
             overlay.exaggeration,
-            scene.phase.to_degrees(),
+            phase.to_degrees(),
             if overlay.playing { "" } else { "  ·  paused" }
         ),
-        ((8.0 * s) as i32, (8.0 * s) as i32),
-        font(13.0).color(&text),
-    ))
-    .map_err(fail)?;
-    if let Some((sign, label)) = &overlay.direction {
-        // Top right, clear of the overlay text and (mostly) of the body.
-        let y = (26.0 * s).max(0.16 * h).round() as i32;
-        let cx = (w - 0.14 * w.min(900.0 * s)).round() as i32;
-        let len = (0.12 * w) as i32;
-        let dir = if *sign >= 0 { 1 } else { -1 };
-        let tip = cx + dir * len / 2;
-        let tail = cx - dir * len / 2;
-        let head = (9.0 * s) as i32;
-        let colour = if *sign >= 0 {
-            pal.band_forward
-        } else {
-            pal.band_backward
-        };
-        area.draw(&PathElement::new(
-            vec![(tail, y), (tip, y)],
-            colour.stroke_width((3.0 * s) as u32),
-        ))
-        .map_err(fail)?;
-        area.draw(&Polygon::new(
-            vec![(tip + dir * head, y), (tip, y - head), (tip, y + head)],
-            colour.filled(),
-        ))
-        .map_err(fail)?;
+        (stage.css(8.0), stage.css(8.0)),
+        stage.pen.font(13.0).color(&stage.pen.pal.text),
+    ))?;
+    Ok(())
+}
+
+/// Top right, clear of the status line and (mostly) of the body: an arrow pointing the
+/// way the bot drifts (`sign` >= 0 forward), with `label` under it.
+fn draw_direction_arrow<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    stage: &Stage,
+    sign: i8,
+    label: &str,
+) -> Result<(), ChartError> {
+    let (s, w) = (stage.pen.scale(), stage.width);
+    let y = (26.0 * s).max(0.16 * stage.height).round() as i32;
+    let cx = (w - 0.14 * w.min(900.0 * s)).round() as i32;
+    let len = (0.12 * w) as i32;
+    let dir = if sign >= 0 { 1 } else { -1 };
+    let tip = cx + dir * len / 2;
+    let tail = cx - dir * len / 2;
+    let head = stage.css(9.0);
+    let pal = &stage.pen.pal;
+    let colour = if sign >= 0 {
+        pal.band_forward
+    } else {
+        pal.band_backward
+    };
+    area.draw(&PathElement::new(
+        vec![(tail, y), (tip, y)],
+        colour.stroke_width((3.0 * s) as u32),
+    ))?;
+    area.draw(&Polygon::new(
+        vec![(tip + dir * head, y), (tip, y - head), (tip, y + head)],
+        colour.filled(),
+    ))?;
+    area.draw(&Text::new(
+        label.to_string(),
+        (cx, y + stage.css(14.0)),
+        stage
+            .pen
+            .font(14.0)
+            .color(&pal.text)
+            .pos(Pos::new(HPos::Center, VPos::Top)),
+    ))?;
+    Ok(())
+}
+
+/// `message` centred near the top, one row per line, in the contact-lost colour.
+fn draw_message<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    stage: &Stage,
+    message: &str,
+) -> Result<(), ChartError> {
+    let y0 = (0.12 * stage.height) as i32;
+    for (i, line) in message.split('\n').enumerate() {
         area.draw(&Text::new(
-            label.clone(),
-            (cx, y + (14.0 * s) as i32),
-            font(14.0)
-                .color(&text)
+            line.to_string(),
+            ((0.5 * stage.width) as i32, y0 + i as i32 * stage.css(18.0)),
+            stage
+                .pen
+                .font(14.0)
+                .color(&stage.pen.pal.lost)
                 .pos(Pos::new(HPos::Center, VPos::Top)),
-        ))
-        .map_err(fail)?;
+        ))?;
     }
-    if let Some(msg) = &overlay.message {
-        let y0 = (0.12 * h) as i32;
-        for (i, line) in msg.split('\n').enumerate() {
-            area.draw(&Text::new(
-                line.to_string(),
-                ((0.5 * w) as i32, y0 + i as i32 * (18.0 * s) as i32),
-                font(14.0)
-                    .color(&pal.lost)
-                    .pos(Pos::new(HPos::Center, VPos::Top)),
-            ))
-            .map_err(fail)?;
-        }
-    }
-    area.present().map_err(fail)?;
     Ok(())
 }

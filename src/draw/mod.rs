@@ -10,14 +10,17 @@ pub use crate::report::Units;
 pub use velocity::{draw_chart, lost_spans, ChartData, FullSample};
 
 use plotters::prelude::*;
+use plotters_backend::DrawingErrorKind;
 use serde::Serialize;
 use std::fmt;
 
-/// What the full model gave at one frequency of the sweep.
+/// How a drawing is rendered: pixel density, colour scheme, legend length. Shared by the
+/// charts and the animated bot.
 #[derive(Debug, Clone, Copy)]
 pub struct ChartStyle {
     /// Device pixels per CSS pixel (sharp text and lines on high-DPI screens).
     pub scale: f64,
+    /// Dark colour scheme (`prefers-color-scheme: dark`).
     pub dark: bool,
     /// Narrow canvas (phones): short legend labels.
     pub compact: bool,
@@ -26,13 +29,17 @@ pub struct ChartStyle {
 /// Where the plot landed, so a pointer position can be turned into a frequency.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PlotGeometry {
-    /// Left and right edge of the plotting area [device px].
+    /// Left and right edge of the plotting area (device px).
     pub x_px: (i32, i32),
-    /// Top and bottom edge [device px].
+    /// Top and bottom edge (device px).
     pub y_px: (i32, i32),
+    /// Shaker frequency at the left edge (Hz).
     pub f_min_hz: f64,
+    /// Shaker frequency at the right edge (Hz).
     pub f_max_hz: f64,
+    /// Mean velocity at the bottom edge, in the chart's units.
     pub y_min: f64,
+    /// Mean velocity at the top edge, in the chart's units.
     pub y_max: f64,
 }
 
@@ -47,25 +54,59 @@ impl PlotGeometry {
     }
 }
 
-/// A drawing failure, with the backend's message.
+/// A drawing failure, as plotters reported it (any backend: canvas, SVG, bitmap).
 #[derive(Debug, Clone, PartialEq)]
-pub struct ChartError(pub String);
+pub enum ChartError {
+    /// The backend could not draw; its message.
+    Backend(String),
+    /// A font could not be loaded or measured; its message.
+    Font(String),
+    /// The drawing area was already borrowed by another drawing operation.
+    AreaInUse,
+    /// The layout leaves no room to draw (margins larger than the area).
+    Layout,
+}
 
 impl fmt::Display for ChartError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "chart drawing failed: {}", self.0)
+        write!(f, "chart drawing failed: ")?;
+        match self {
+            ChartError::Backend(message) => write!(f, "backend error: {message}"),
+            ChartError::Font(message) => write!(f, "font error: {message}"),
+            ChartError::AreaInUse => write!(f, "the drawing area is in use by another drawing"),
+            ChartError::Layout => write!(f, "the layout leaves no room to draw"),
+        }
     }
 }
 
 impl std::error::Error for ChartError {}
 
-/// Device-pixel scale, palette and fonts, shared by every chart.
+/// Lets `?` turn any plotters failure, whatever the backend's error type `E`, into a
+/// [`ChartError`].
+impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for ChartError {
+    fn from(e: DrawingAreaErrorKind<E>) -> Self {
+        match e {
+            DrawingAreaErrorKind::BackendError(DrawingErrorKind::DrawingError(e)) => {
+                ChartError::Backend(e.to_string())
+            }
+            DrawingAreaErrorKind::BackendError(DrawingErrorKind::FontError(e)) => {
+                ChartError::Font(e.to_string())
+            }
+            DrawingAreaErrorKind::SharingError => ChartError::AreaInUse,
+            DrawingAreaErrorKind::LayoutError => ChartError::Layout,
+        }
+    }
+}
+
+/// Device-pixel scale, palette and fonts, shared by every drawing.
 pub(crate) struct Pen {
     scale: f64,
+    /// The colours of the chosen scheme.
     pub pal: Palette,
 }
 
 impl Pen {
+    /// The pen for `style`, its scale clamped to 0.5-8 device pixels per CSS pixel.
     pub fn new(style: &ChartStyle) -> Self {
         Pen {
             scale: style.scale.clamp(0.5, 8.0),
@@ -73,9 +114,24 @@ impl Pen {
         }
     }
 
-    /// CSS pixels to device pixels.
+    /// Device pixels per CSS pixel (clamped).
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+
+    /// CSS pixels to device pixels, rounded.
     pub fn px(&self, v: f64) -> i32 {
         (v * self.scale).round() as i32
+    }
+
+    /// A stroke width of `v` CSS pixels, in device pixels.
+    pub fn stroke(&self, v: f64) -> u32 {
+        self.px(v) as u32
+    }
+
+    /// A one-CSS-pixel stroke, never thinner than one device pixel.
+    pub fn hairline(&self) -> u32 {
+        self.px(1.0).max(1) as u32
     }
 
     /// The sans-serif font at `size` CSS pixels.
@@ -92,26 +148,33 @@ pub(crate) fn anchor(
     plotters::style::text_anchor::Pos::new(h, v)
 }
 
-pub(crate) fn fail<E: fmt::Debug>(e: E) -> ChartError {
-    ChartError(format!("{e:?}"))
-}
-
 /// Colours, chosen from the Okabe-Ito palette (distinguishable with colour-blindness).
 #[derive(Debug, Clone, Copy)]
 pub struct Palette {
+    /// Canvas background.
     pub background: RGBColor,
+    /// Labels, axes, captions.
     pub text: RGBColor,
+    /// Grid lines, legend frame, the shaker's base, the bot when it lost contact.
     pub grid: RGBColor,
+    /// The paper's asymptotic formula (and the bristles).
     pub paper: RGBColor,
+    /// The loaded-equilibrium linearisation (and the bot's body).
     pub loaded: RGBColor,
+    /// The full nonlinear model.
     pub full: RGBColor,
+    /// Contact lost (n < 0), and the shaker's marker.
     pub lost: RGBColor,
+    /// The current frequency and drive, and the body's marker.
     pub current: RGBColor,
+    /// The paper's experimental band of forward motion, and the forward arrow.
     pub band_forward: RGBColor,
+    /// The paper's experimental band of backward motion, and the backward arrow.
     pub band_backward: RGBColor,
 }
 
 impl Palette {
+    /// The light palette, or the dark one when `dark`.
     pub fn new(dark: bool) -> Self {
         if dark {
             Palette {

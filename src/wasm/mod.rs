@@ -396,6 +396,11 @@ impl Explorer {
             message,
             playing,
         };
-        draw_scene(&area, &scene, &overlay, scale, dark).map_err(js_error)
+        let style = crate::draw::ChartStyle {
+            scale,
+            dark,
+            compact: false,
+        };
+        draw_scene(&area, &scene, &overlay, &style).map_err(js_error)
     }
 }
