@@ -97,12 +97,87 @@ pub enum SolveError {
         n_min: Option<f64>,
         eta_reached: f64,
     },
-    /// Newton's method on the periodic-orbit equations did not converge.
+    /// Newton's method on the periodic-orbit equations stopped without converging (no
+    /// decrease along the Newton direction, too many slow iterations, or the spectrum still
+    /// not decayed at the most harmonics allowed). `residual` is the max-norm of the
+    /// equations at the last iterate, `iterations` the Newton iterations spent in total,
+    /// `harmonics` the collocation grid's K (0 for shooting, which has no grid).
     NotConverged {
+        /// Max-norm of the residual at the last iterate.
         residual: f64,
+        /// Newton iterations spent in total.
         iterations: usize,
+        /// Harmonics K of the last collocation grid (0 for shooting).
         harmonics: usize,
     },
+    /// The solve spent its whole budget of Newton iterations ([`crate::orbit::Effort`]'s
+    /// `max_iterations`) before it reached an orbit at the requested amplitude.
+    IterationBudgetExhausted {
+        /// Newton iterations spent.
+        iterations: usize,
+        /// The budget.
+        max_iterations: usize,
+        /// Largest amplitude eta at which an orbit was solved on the way (0 if none).
+        eta_reached: f64,
+        /// Harmonics K of the last orbit solved on the way (0 if none).
+        harmonics: usize,
+    },
+    /// Continuation in eta from 0 stalled: Newton failed from the previous orbit even after
+    /// the step in eta was halved below the smallest step allowed, so the branch of orbits
+    /// could not be followed past `eta_reached` (a fold, or orbits Newton cannot resolve).
+    ContinuationStalled {
+        /// Largest amplitude eta at which an orbit was solved (0 if none).
+        eta_reached: f64,
+        /// The amplitude eta asked for.
+        eta_target: f64,
+        /// The last step tried, as a fraction of `eta_target`.
+        step: f64,
+        /// The smallest step allowed, as a fraction of `eta_target`.
+        min_step: f64,
+        /// Newton iterations spent in total.
+        iterations: usize,
+        /// Harmonics K of the last orbit reached (0 if none, and for shooting).
+        harmonics: usize,
+    },
+    /// No starting guess exists: the first guess is built from the loaded equilibrium,
+    /// and there is none for these groups (the bristles collapse under the weight).
+    NoStartingGuess {
+        /// Bristle angle alpha (rad).
+        alpha: f64,
+        /// eps = M g L sin(alpha) / k.
+        epsilon: f64,
+    },
+    /// The Newton matrix (the Jacobian of the periodic-orbit equations) is singular: a
+    /// zero or non-finite pivot in its LU factorisation.
+    SingularNewtonMatrix {
+        /// Order of the matrix (2N for collocation on N points, 3 for shooting).
+        size: usize,
+        /// Newton iteration at which it happened (from 1).
+        iteration: usize,
+    },
+    /// A Newton iterate left the model's domain: the bristle-tip force balance became
+    /// singular or a value stopped being finite, so the equations cannot be evaluated there.
+    LeftDomain {
+        /// Newton iteration at which it happened (0: the starting guess itself).
+        iteration: usize,
+    },
+    /// The contact-limit search found no amplitude at which contact is lost within its
+    /// budget of orbit solves, so it has no bracket to refine.
+    ContactLimitNotBracketed {
+        /// Largest eta tried, where the orbit still kept contact.
+        eta_in_contact: f64,
+        /// Orbits solved.
+        evaluations: usize,
+    },
+}
+
+impl SolveError {
+    /// True for every way the solver can give up without a verdict on contact (all but
+    /// [`SolveError::Param`] and [`SolveError::ContactLost`]): what the CLI and the page
+    /// report as status "not_converged".
+    pub fn is_not_converged(&self) -> bool {
+        !matches!(self, SolveError::Param(_) | SolveError::ContactLost { .. })
+    }
 }
 
 impl fmt::Display for SolveError {
@@ -129,6 +204,55 @@ impl fmt::Display for SolveError {
                 f,
                 "periodic orbit not converged: residual {residual:.3e} after {iterations} \
                  Newton iterations with {harmonics} harmonics"
+            ),
+            SolveError::IterationBudgetExhausted {
+                iterations,
+                max_iterations,
+                eta_reached,
+                harmonics,
+            } => write!(
+                f,
+                "periodic orbit not converged: the budget of {max_iterations} Newton iterations \
+                 was spent ({iterations} used) after reaching eta = {eta_reached:.6} with \
+                 {harmonics} harmonics"
+            ),
+            SolveError::ContinuationStalled {
+                eta_reached,
+                eta_target,
+                step,
+                min_step,
+                iterations,
+                ..
+            } => write!(
+                f,
+                "periodic orbit not converged: continuation in eta stalled at eta = \
+                 {eta_reached:.6} of {eta_target:.6} (step {step:.2e} of the target, below the \
+                 smallest allowed {min_step:.2e}) after {iterations} Newton iterations"
+            ),
+            SolveError::NoStartingGuess { alpha, epsilon } => write!(
+                f,
+                "periodic orbit not converged: no starting guess, since there is no loaded \
+                 equilibrium for alpha = {} rad and eps = {} (the bristles collapse)",
+                num(*alpha),
+                num(*epsilon)
+            ),
+            SolveError::SingularNewtonMatrix { size, iteration } => write!(
+                f,
+                "periodic orbit not converged: the {size}x{size} Newton matrix is singular at \
+                 iteration {iteration}"
+            ),
+            SolveError::LeftDomain { iteration } => write!(
+                f,
+                "periodic orbit not converged: Newton's iterate {iteration} left the model's \
+                 domain (the bristle-tip force balance is singular there)"
+            ),
+            SolveError::ContactLimitNotBracketed {
+                eta_in_contact,
+                evaluations,
+            } => write!(
+                f,
+                "contact limit not found: the orbit still keeps contact at eta = \
+                 {eta_in_contact:.6} after {evaluations} orbit solves"
             ),
         }
     }

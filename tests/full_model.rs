@@ -8,9 +8,9 @@ use bristlebot::model::rhs::Model;
 use bristlebot::orbit::collocation::{periodic_orbit, RESIDUAL_TOLERANCE};
 use bristlebot::orbit::shooting::rk4_integrate;
 use bristlebot::orbit::shooting::{one_period, periodic_orbit_shooting};
-use bristlebot::report::point::shooting_n_min;
+use bristlebot::report::point::{evaluate_point, shooting_n_min};
 use bristlebot::report::sweep::{frequency_sweep, linear_frequencies};
-use bristlebot::{Amplitude, BotParams, SolveError};
+use bristlebot::{Amplitude, BotParams, Drive, SolveError};
 use std::f64::consts::TAU;
 
 /// Agreement with the SciPy reference: that computation (DOP853 at rtol 1e-12, fsolve to
@@ -427,6 +427,72 @@ fn zero_and_tiny_amplitude_give_the_resting_bot() {
                 "no refinement needed: K = {}",
                 o.harmonics
             );
+        }
+    }
+}
+
+/// Found by tests/robustness.rs (formerly the first seed in its unread
+/// `robustness.proptest-regressions` file): a light bot on short, very soft bristles under
+/// low gravity (eps = 0.19, gamma = 0.43, lambda = 0.016) at 9.7 Hz, eta = 0.154, where
+/// continuation in eta stalls for both signs of eta. Both properties that case exercised
+/// must hold: eta and -eta get the same verdict (the same orbit, or no orbit for either),
+/// and the point's report is honest (no number without an orbit in contact).
+#[test]
+fn soft_short_bristles_under_low_gravity_give_the_same_verdict_for_both_signs_of_eta() {
+    // As in tests/robustness.rs (mean_velocity_is_even_in_eta): <w> of the two orbits, if
+    // found, agree to 1e-8 relative, n_min to 1e-8.
+    const EVEN: f64 = 1e-8;
+    let bot = BotParams {
+        mass_kg: 0.001,
+        length_m: 0.001_128_131_580_299_748_5,
+        mu: 1.0,
+        stiffness_nm: 3.158_518_399_717_444_4e-6,
+        alpha_rad: 0.561_410_290_294_453_2,
+        gravity: 1.0,
+    };
+    let (f, eta) = (9.725_075_532_152_784, 0.154_430_855_358_813_85);
+    let g = Groups::new(&bot, f, eta);
+    match (
+        periodic_orbit(&g, None),
+        periodic_orbit(&g.with_eta(-eta), None),
+    ) {
+        (Ok(a), Ok(b)) => {
+            assert!((a.mean_w - b.mean_w).abs() <= EVEN * a.mean_w.abs() + 1e-14);
+            assert!((a.n_min - b.n_min).abs() <= EVEN);
+        }
+        (Err(a), Err(b)) => {
+            for e in [&a, &b] {
+                assert!(
+                    e.is_not_converged() || matches!(e, SolveError::ContactLost { .. }),
+                    "{e:?}"
+                );
+                assert!(!e.to_string().is_empty());
+            }
+        }
+        (a, b) => panic!(
+            "eta and -eta disagree: {:?} / {:?}",
+            a.map(|o| o.mean_w),
+            b.map(|o| o.mean_w)
+        ),
+    }
+    for e in [eta, -eta] {
+        let drive = Drive {
+            freq_hz: f,
+            amplitude: Amplitude::Eta(e),
+        };
+        let (r, orbit) = evaluate_point(&bot, &drive, None).unwrap();
+        match r.full.status {
+            "ok" => {
+                let o = orbit.unwrap();
+                assert!(r.full.contact && o.n_min > 0.0 && r.full.n_min == Some(o.n_min));
+                assert!(o.residual < RESIDUAL_TOLERANCE);
+            }
+            "contact_lost" | "not_converged" => {
+                assert!(!r.full.contact && r.full.mean_w.is_none() && orbit.is_none());
+                assert!(r.full.mean_velocity_mm_s.is_none());
+                assert!(r.full.message.is_some());
+            }
+            other => panic!("eta {e}: status {other}"),
         }
     }
 }

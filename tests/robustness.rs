@@ -16,8 +16,11 @@ use bristlebot::{Amplitude, BotParams, Drive, SolveError};
 use proptest::prelude::*;
 
 /// Fixed seeds keep CI deterministic; `PROPTEST_RANDOM=1 cargo test --release --test
-/// robustness` explores new cases (as was done while developing: a weakly damped case found
-/// that way is now a regular test in tests/full_model.rs).
+/// robustness` explores new cases (as was done while developing: the two cases found that
+/// way are now regular, named tests in tests/full_model.rs, a weakly damped bot and soft
+/// short bristles under low gravity). No failure file is written or read
+/// (`failure_persistence: None`): a case worth keeping becomes a named test with its
+/// values written out, which does not depend on how proptest maps seeds to values.
 fn config(cases: u32) -> ProptestConfig {
     ProptestConfig {
         cases,
@@ -178,8 +181,10 @@ proptest! {
             }
             // Both without a valid orbit (contact lost, or past a fold of the branch where
             // Newton cannot follow): nothing to compare, and nothing claimed.
-            (Err(SolveError::ContactLost { .. } | SolveError::NotConverged { .. }),
-             Err(SolveError::ContactLost { .. } | SolveError::NotConverged { .. })) => {}
+            (Err(SolveError::ContactLost { .. } | SolveError::NotConverged { .. }
+                 | SolveError::ContinuationStalled { .. } | SolveError::IterationBudgetExhausted { .. }),
+             Err(SolveError::ContactLost { .. } | SolveError::NotConverged { .. }
+                 | SolveError::ContinuationStalled { .. } | SolveError::IterationBudgetExhausted { .. })) => {}
             (a, b) => prop_assert!(false, "eta and -eta disagree: {:?} / {:?}", a.map(|o| o.mean_w), b.map(|o| o.mean_w)),
         }
     }

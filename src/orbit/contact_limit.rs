@@ -10,7 +10,9 @@ use crate::error::SolveError;
 use crate::model::groups::Groups;
 use crate::model::loaded::loaded_first_order;
 use crate::model::params::ETA;
-use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort, PeriodicOrbit};
+use crate::orbit::collocation::{
+    periodic_orbit_allowing_contact_loss_with, Effort, PeriodicOrbit, Workspaces,
+};
 use serde::Serialize;
 
 /// Relative width of the final bracket on eta, for the CLI-grade answer.
@@ -39,13 +41,16 @@ pub fn linear_contact_limit(g: &Groups) -> Option<f64> {
 }
 
 /// The full model's contact limit at the frequency of `g` (its eta is ignored), bracketed
-/// to `tolerance` relative ([`ETA_TOLERANCE`] or [`DISPLAY_TOLERANCE`]).
+/// to `tolerance` relative ([`ETA_TOLERANCE`] or [`DISPLAY_TOLERANCE`]). Errors:
+/// [`SolveError::NoStartingGuess`] without a loaded equilibrium (no linear estimate to
+/// start from); [`SolveError::ContactLimitNotBracketed`] when contact still holds after
+/// the budget of orbit solves. The orbits share one [`Workspaces`].
 pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, SolveError> {
-    let eta_linear = linear_contact_limit(g).ok_or(SolveError::NotConverged {
-        residual: f64::INFINITY,
-        iterations: 0,
-        harmonics: 0,
+    let eta_linear = linear_contact_limit(g).ok_or(SolveError::NoStartingGuess {
+        alpha: g.alpha,
+        epsilon: g.epsilon,
     })?;
+    let mut workspaces = Workspaces::new();
     let mut evaluations = 0;
     let mut guess: Option<PeriodicOrbit> = None;
     // lo: in contact (n > 0); hi: contact lost (n <= 0, or no orbit: None).
@@ -53,7 +58,7 @@ pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, SolveEr
     let mut hi: Option<(f64, Option<f64>)> = None;
     let mut eta = (0.9 * eta_linear).min(ETA.max);
     while hi.is_none() {
-        match n_min_at(g, eta, &mut guess, &mut evaluations) {
+        match n_min_at(&mut workspaces, g, eta, &mut guess, &mut evaluations) {
             Some(n) if n > 0.0 => {
                 lo = (eta, n);
                 if eta >= ETA.max {
@@ -72,10 +77,9 @@ pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, SolveEr
         }
     }
     let Some(mut hi) = hi else {
-        return Err(SolveError::NotConverged {
-            residual: f64::INFINITY,
-            iterations: evaluations,
-            harmonics: 0,
+        return Err(SolveError::ContactLimitNotBracketed {
+            eta_in_contact: lo.0,
+            evaluations,
         });
     };
     // Illinois: halve the retained end's value when the same end is kept twice.
@@ -90,7 +94,7 @@ pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, SolveEr
             }
             _ => 0.5 * (lo.0 + hi.0),
         };
-        match n_min_at(g, mid, &mut guess, &mut evaluations) {
+        match n_min_at(&mut workspaces, g, mid, &mut guess, &mut evaluations) {
             Some(n) if n > 0.0 => {
                 lo = (mid, n);
                 lo_n = n;
@@ -119,13 +123,15 @@ pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, SolveEr
 /// n_min of the orbit at `eta` (None if no orbit is found); keeps in-contact orbits as the
 /// next guess.
 fn n_min_at(
+    workspaces: &mut Workspaces,
     g: &Groups,
     eta: f64,
     guess: &mut Option<PeriodicOrbit>,
     evaluations: &mut usize,
 ) -> Option<f64> {
     *evaluations += 1;
-    match periodic_orbit_allowing_contact_loss(
+    match periodic_orbit_allowing_contact_loss_with(
+        workspaces,
         &g.with_eta(eta),
         guess.as_ref(),
         Effort::CONTACT_SEARCH,

@@ -4,8 +4,10 @@
 
 pub mod collocation;
 pub mod contact_limit;
+pub mod effort;
 pub mod shooting;
 
-pub use collocation::{periodic_orbit, periodic_orbit_bounded, Effort, PeriodicOrbit};
+pub use collocation::{periodic_orbit, periodic_orbit_bounded, PeriodicOrbit, Workspaces};
 pub use contact_limit::{contact_limit, linear_contact_limit, ContactLimit};
+pub use effort::Effort;
 pub use shooting::{periodic_orbit_shooting, ShootingOrbit};

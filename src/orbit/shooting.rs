@@ -5,7 +5,7 @@
 //! [`crate::orbit::collocation`] checks both. Slower and only fourth-order accurate; used by the
 //! tests and by `bristlebot point --check`.
 
-use crate::error::SolveError;
+use crate::error::{ParamError, SolveError};
 use crate::model::groups::Groups;
 use crate::model::loaded::loaded_first_order;
 use crate::model::rhs::Model;
@@ -26,11 +26,44 @@ pub struct ShootingOrbit {
     pub n_min: f64,
     /// |y(2 pi) - y(0)|_inf at the returned state.
     pub residual: f64,
+    /// Newton iterations spent.
     pub iterations: usize,
 }
 
-/// One period from `y0` with `steps` RK4 steps; returns (y(2 pi), <w>, n_min).
+/// Fewest RK4 steps per period shooting accepts: n_min is refined by a parabola through
+/// three neighbouring samples, which needs three distinct ones.
+pub const MIN_SHOOTING_STEPS: usize = 3;
+/// Most RK4 steps per period: the samples of n over one period are kept (8 bytes a step),
+/// so this bounds memory at 8 MB; the tests' finest resolution is 20 000 steps.
+pub const MAX_SHOOTING_STEPS: usize = 1_000_000;
+/// Newton iterations on the one-period map before shooting gives up: from the linear
+/// guess or a neighbouring orbit it converges quadratically in well under ten.
+const MAX_SHOOTING_ITERATIONS: usize = 30;
+/// Smallest continuation step in eta, as a fraction of the target.
+const MIN_SHOOTING_STEP: f64 = 1.0 / 64.0;
+
+/// `steps` as an RK4 resolution, or the range error naming it.
+fn check_steps(steps: usize) -> Result<(), SolveError> {
+    if (MIN_SHOOTING_STEPS..=MAX_SHOOTING_STEPS).contains(&steps) {
+        Ok(())
+    } else {
+        Err(ParamError::OutOfRange {
+            name: "steps",
+            value: steps as f64,
+            min: MIN_SHOOTING_STEPS as f64,
+            max: MAX_SHOOTING_STEPS as f64,
+            unit: "",
+        }
+        .into())
+    }
+}
+
+/// One period from `y0` with `steps` RK4 steps; returns (y(2 pi), <w>, n_min). With
+/// `steps` = 0 there is no step to take and every value returned is NaN.
 pub fn one_period(m: &Model, y0: [f64; 3], steps: usize) -> ([f64; 3], f64, f64) {
+    if steps == 0 {
+        return ([f64::NAN; 3], f64::NAN, f64::NAN);
+    }
     let h = TAU / steps as f64;
     let f = |t: f64, y: &[f64; 4]| {
         let d = m.rhs(t, [y[0], y[1], y[2]]);
@@ -65,12 +98,13 @@ pub fn one_period(m: &Model, y0: [f64; 3], steps: usize) -> ([f64; 3], f64, f64)
 
 /// Shooting for the periodic orbit with `steps` RK4 steps per period, starting from the
 /// loaded-equilibrium linear solution. The 3x3 Jacobian of y0 -> y(2 pi) - y0 comes from
-/// central differences.
+/// central differences. `steps` outside [`MIN_SHOOTING_STEPS`] to [`MAX_SHOOTING_STEPS`]
+/// is a [`SolveError::Param`] error; no loaded equilibrium is [`SolveError::NoStartingGuess`].
 pub fn periodic_orbit_shooting(g: &Groups, steps: usize) -> Result<ShootingOrbit, SolveError> {
-    let fo = loaded_first_order(g).ok_or(SolveError::NotConverged {
-        residual: f64::INFINITY,
-        iterations: 0,
-        harmonics: 0,
+    check_steps(steps)?;
+    let fo = loaded_first_order(g).ok_or(SolveError::NoStartingGuess {
+        alpha: g.alpha,
+        epsilon: g.epsilon,
     })?;
     // theta1(0) = Re(Th), theta1'(0) = Re(i Th) = -Im(Th), w1(0) = Re(W).
     let start = [
@@ -83,18 +117,23 @@ pub fn periodic_orbit_shooting(g: &Groups, steps: usize) -> Result<ShootingOrbit
 
 /// Shooting continued in eta: solves at a rising sequence of amplitudes up to g.eta, each
 /// from the previous orbit, halving the step on failure. For strongly nonlinear orbits (past
-/// contact loss) that Newton cannot reach from the linear guess.
+/// contact loss) that Newton cannot reach from the linear guess. Errors as
+/// [`periodic_orbit_shooting`], and [`SolveError::ContinuationStalled`] when the step falls
+/// below 1/64 of the way.
 pub fn periodic_orbit_shooting_continued(
     g: &Groups,
     steps: usize,
 ) -> Result<ShootingOrbit, SolveError> {
-    if let Ok(o) = periodic_orbit_shooting(g, steps) {
-        return Ok(o);
+    match periodic_orbit_shooting(g, steps) {
+        Ok(o) => return Ok(o),
+        Err(e @ (SolveError::Param(_) | SolveError::NoStartingGuess { .. })) => return Err(e),
+        Err(_) => {}
     }
     let mut reached = 0.0_f64;
     let mut step = 0.25;
     let mut last: Option<ShootingOrbit> = None;
-    while step >= 1.0 / 64.0 {
+    let mut iterations = 0;
+    while step >= MIN_SHOOTING_STEP {
         let s = (reached + step).min(1.0);
         let gs = g.with_eta(g.eta * s);
         let attempt = match &last {
@@ -104,6 +143,7 @@ pub fn periodic_orbit_shooting_continued(
         match attempt {
             Ok(o) if s >= 1.0 => return Ok(o),
             Ok(o) => {
+                iterations += o.iterations;
                 reached = s;
                 last = Some(o);
                 step = (step * 1.5).min(0.25);
@@ -111,26 +151,37 @@ pub fn periodic_orbit_shooting_continued(
             Err(_) => step *= 0.5,
         }
     }
-    Err(SolveError::NotConverged {
-        residual: f64::INFINITY,
-        iterations: 0,
+    Err(SolveError::ContinuationStalled {
+        eta_reached: g.eta * reached,
+        eta_target: g.eta,
+        step,
+        min_step: MIN_SHOOTING_STEP,
+        iterations,
         harmonics: 0,
     })
 }
 
-/// Newton on y0 -> y(2 pi) - y0 from `start`.
+/// Newton on y0 -> y(2 pi) - y0 from `start`. Errors: `steps` out of range
+/// ([`SolveError::Param`]); the trajectory leaving the model's domain
+/// ([`SolveError::LeftDomain`]); a singular 3x3 Jacobian
+/// ([`SolveError::SingularNewtonMatrix`]); no convergence within 30 iterations
+/// ([`SolveError::NotConverged`], with the last residual).
 pub fn shoot_from(g: &Groups, steps: usize, start: [f64; 3]) -> Result<ShootingOrbit, SolveError> {
+    check_steps(steps)?;
     let m = Model::new(g);
     let mut y = start;
     let map = |y: [f64; 3]| {
         let (end, _, _) = one_period(&m, y, steps);
         [end[0] - y[0], end[1] - y[1], end[2] - y[2]]
     };
-    for iteration in 1..=30 {
+    let mut res = f64::NAN;
+    for iteration in 1..=MAX_SHOOTING_ITERATIONS {
         let r = map(y);
-        let res = r.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        res = r.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         if !res.is_finite() {
-            break;
+            return Err(SolveError::LeftDomain {
+                iteration: iteration - 1,
+            });
         }
         let mut jac = [0.0; 9];
         for col in 0..3 {
@@ -143,9 +194,13 @@ pub fn shoot_from(g: &Groups, steps: usize, start: [f64; 3]) -> Result<ShootingO
                 jac[row * 3 + col] = (rp[row] - rm[row]) / (2.0 * delta);
             }
         }
+        if !jac.iter().all(|v| v.is_finite()) {
+            // A perturbed trajectory left the domain: the map is not differentiable here.
+            return Err(SolveError::LeftDomain { iteration });
+        }
         let mut dy = [-r[0], -r[1], -r[2]];
-        if !solve_in_place(&mut jac, &mut dy, 3) {
-            break;
+        if solve_in_place(&mut jac, &mut dy, 3).is_err() {
+            return Err(SolveError::SingularNewtonMatrix { size: 3, iteration });
         }
         for i in 0..3 {
             y[i] += dy[i];
@@ -164,8 +219,8 @@ pub fn shoot_from(g: &Groups, steps: usize, start: [f64; 3]) -> Result<ShootingO
         }
     }
     Err(SolveError::NotConverged {
-        residual: f64::INFINITY,
-        iterations: 30,
+        residual: res,
+        iterations: MAX_SHOOTING_ITERATIONS,
         harmonics: 0,
     })
 }

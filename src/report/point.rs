@@ -60,6 +60,22 @@ impl FullModel {
                         residual.is_finite().then_some(*residual),
                     ),
                     SolveError::Param(_) => ("invalid", None, 0, 0, None),
+                    SolveError::IterationBudgetExhausted {
+                        iterations,
+                        harmonics,
+                        ..
+                    }
+                    | SolveError::ContinuationStalled {
+                        iterations,
+                        harmonics,
+                        ..
+                    } => ("not_converged", None, *iterations, *harmonics, None),
+                    SolveError::NoStartingGuess { .. }
+                    | SolveError::SingularNewtonMatrix { .. }
+                    | SolveError::LeftDomain { .. }
+                    | SolveError::ContactLimitNotBracketed { .. } => {
+                        ("not_converged", None, 0, 0, None)
+                    }
                 };
                 FullModel {
                     status,

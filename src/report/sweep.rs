@@ -1,9 +1,12 @@
 //! Frequency sweep of all three models, each full-model orbit seeding the next.
 
 use crate::error::ParamError;
+use crate::model::asymptotic::w_star;
+use crate::model::groups::{velocity_scale_mm_s, Groups};
+use crate::model::loaded::w_star_loaded;
 use crate::model::params::{Amplitude, BotParams, Drive, FREQUENCY};
-use crate::orbit::collocation::{Effort, PeriodicOrbit};
-use crate::report::point::{evaluate_point_with_effort, BotSummary, PointReport};
+use crate::orbit::collocation::{periodic_orbit_bounded_with, Effort, PeriodicOrbit, Workspaces};
+use crate::report::point::{BotSummary, FullModel, PointReport};
 
 /// Largest number of frequencies in one sweep.
 pub const MAX_SWEEP_POINTS: usize = 100_000;
@@ -49,7 +52,8 @@ pub fn linear_frequencies(
 /// A sweep that can be advanced one frequency at a time, so an interactive caller can
 /// spread it over several frames. Holds the amplitude (eta or A) fixed; the full model's
 /// orbit at each frequency is the starting guess at the next (continuation in frequency);
-/// after a point without an orbit in contact, the next starts afresh.
+/// after a point without an orbit in contact, the next starts afresh. The job owns the
+/// solver's [`Workspaces`] and reuses them at every frequency.
 #[derive(Debug, Clone)]
 pub struct SweepJob {
     bot: BotParams,
@@ -59,6 +63,7 @@ pub struct SweepJob {
     previous: Option<PeriodicOrbit>,
     reports: Vec<PointReport>,
     effort: Effort,
+    workspaces: Workspaces,
 }
 
 impl SweepJob {
@@ -82,6 +87,7 @@ impl SweepJob {
             frequencies,
             previous: None,
             effort: Effort::REFERENCE,
+            workspaces: Workspaces::new(),
         })
     }
 
@@ -101,7 +107,8 @@ impl SweepJob {
             freq_hz,
             amplitude: self.amplitude,
         };
-        match evaluate_point_with_effort(
+        match evaluate_point_reusing(
+            &mut self.workspaces,
             &self.bot,
             &self.summary,
             &drive,
@@ -121,6 +128,7 @@ impl SweepJob {
         }
     }
 
+    /// Whether every frequency has been solved.
     pub fn is_done(&self) -> bool {
         self.reports.len() >= self.frequencies.len()
     }
@@ -130,13 +138,57 @@ impl SweepJob {
         &self.reports
     }
 
+    /// The sweep's frequencies (Hz), in order.
     pub fn frequencies(&self) -> &[f64] {
         &self.frequencies
     }
 
+    /// The reports computed so far, giving up the job.
     pub fn into_reports(self) -> Vec<PointReport> {
         self.reports
     }
+}
+
+/// [`crate::report::point::evaluate_point_with_effort`] with the full model solved in the
+/// sweep's `workspaces`: the same report, field for field (checked by the test below).
+// TODO(lead): once src/report/point.rs has a variant of `evaluate_point_with_effort` that
+// takes `&mut Workspaces`, call it here and drop this copy.
+fn evaluate_point_reusing(
+    workspaces: &mut Workspaces,
+    bot: &BotParams,
+    summary: &BotSummary,
+    drive: &Drive,
+    guess: Option<&PeriodicOrbit>,
+    effort: Effort,
+) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
+    let eta = drive.eta(bot)?;
+    let g = Groups::new(bot, drive.freq_hz, eta);
+    let scale = velocity_scale_mm_s(bot, drive.freq_hz);
+    let ws = w_star(&g);
+    let wsl = w_star_loaded(&g).ok_or(ParamError::BristlesCollapse {
+        stiffness_nm: bot.stiffness_nm,
+        min_stiffness_nm: bot.collapse_stiffness_nm(),
+    })?;
+    let result = periodic_orbit_bounded_with(workspaces, &g, guess, effort);
+    let full = FullModel::from_result(&result, scale);
+    let report = PointReport {
+        f_hz: drive.freq_hz,
+        eta,
+        amplitude_mm: drive.amplitude.amplitude_mm_at(drive.freq_hz, bot.gravity),
+        epsilon: g.epsilon,
+        xi: g.xi,
+        lambda: g.lambda,
+        gamma: g.gamma,
+        f_inv_hz: summary.f_inv_hz,
+        f_inv_loaded_hz: summary.f_inv_loaded_hz,
+        loaded_angle_deg: summary.loaded_angle_deg,
+        w_star: ws,
+        w_star_loaded: wsl,
+        w_star_velocity_mm_s: eta * eta * ws * scale,
+        w_star_loaded_velocity_mm_s: eta * eta * wsl * scale,
+        full,
+    };
+    Ok((report, result.ok()))
 }
 
 /// Evaluate every model at each frequency, holding `amplitude` (eta or A) fixed.
@@ -148,4 +200,47 @@ pub fn frequency_sweep(
     let mut job = SweepJob::new(bot, amplitude, frequencies.to_vec())?;
     while job.step() {}
     Ok(job.into_reports())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::point::evaluate_point_with_effort;
+
+    /// The sweep's own point evaluation (with its reused workspaces) gives exactly the
+    /// report of `evaluate_point_with_effort` (fresh workspaces) from the same guess, at
+    /// both efforts and in both amplitude modes, across in-contact, contact-lost and
+    /// resonant points: reusing buffers must not change a single bit.
+    #[test]
+    fn sweep_reports_equal_pointwise_reports_from_the_same_guess() {
+        let bot = BotParams::default();
+        let freqs = linear_frequencies(2.0, 40.0, 20).unwrap();
+        for amplitude in [Amplitude::Eta(0.1), Amplitude::ShakerMm(0.6)] {
+            for interactive in [false, true] {
+                let job = SweepJob::new(&bot, amplitude, freqs.clone()).unwrap();
+                let mut job = if interactive { job.interactive() } else { job };
+                let effort = job.effort;
+                let summary = BotSummary::new(&bot).unwrap();
+                let mut previous: Option<PeriodicOrbit> = None;
+                while job.step() {
+                    let report = job.reports().last().unwrap();
+                    let drive = Drive {
+                        freq_hz: report.f_hz,
+                        amplitude,
+                    };
+                    let (pointwise, orbit) = evaluate_point_with_effort(
+                        &bot,
+                        &summary,
+                        &drive,
+                        previous.as_ref(),
+                        effort,
+                    )
+                    .unwrap();
+                    assert_eq!(report, &pointwise, "{} Hz", report.f_hz);
+                    previous = orbit;
+                }
+                assert!(job.is_done());
+            }
+        }
+    }
 }

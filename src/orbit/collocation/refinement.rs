@@ -1,0 +1,125 @@
+//! Refinement in the number of harmonics: Newton on a growing ladder of grids until the spectrum has decayed.
+
+use super::newton::{newton, NewtonFailure};
+use super::workspace::{Unknowns, Workspaces};
+use crate::error::SolveError;
+use crate::model::groups::Groups;
+use crate::model::rhs::Model;
+use crate::numerics::fourier::Series;
+use crate::orbit::effort::Effort;
+
+/// Harmonic amplitudes below this (absolute; theta and w are O(1) at most) are rounding
+/// noise. Without this floor a tiny or zero eta, whose oscillation is itself at rounding
+/// level, would never look converged.
+const ROUNDING_FLOOR: f64 = 1e-14;
+
+/// Relative size of the top third of the spectrum of dtheta and w: the largest harmonic
+/// amplitude among the top third, over the largest oscillation amplitude, the worse of the
+/// two fields (fields whose tail is below [`ROUNDING_FLOOR`] count as 0).
+pub(super) fn spectral_tail(x: &Unknowns) -> f64 {
+    let mut worst = 0.0_f64;
+    for v in [&x.dtheta, &x.w] {
+        let s = Series::from_samples(v);
+        let k = s.degree();
+        let tail = s.tail_amplitude(2 * k / 3 + 1);
+        if tail > ROUNDING_FLOOR {
+            worst = worst.max(tail / s.oscillation_amplitude().max(ROUNDING_FLOOR));
+        }
+    }
+    worst
+}
+
+/// The next number of harmonics to try after `k`: about 1.5 times more (a multiple of 4,
+/// at least 4 more), since the cost of a level grows as K³ and the spectrum usually needs
+/// only a little more; never more than `max` when `k < max`.
+pub(super) fn next_harmonics(k: usize, max: usize) -> usize {
+    let ladder = (k.div_ceil(2) * 3).next_multiple_of(4).max(k + 4);
+    ladder.min(max).max(k + 1)
+}
+
+/// Smallest n over the grid of the unknowns `x` (a cheap contact indicator).
+pub(super) fn grid_n_min(
+    workspaces: &mut Workspaces,
+    g: &Groups,
+    theta_e: f64,
+    x: &Unknowns,
+) -> f64 {
+    let m = Model::new(g);
+    let mut p = vec![0.0; x.len()];
+    workspaces.get(x.len()).derivative(x, &mut p);
+    (0..x.len())
+        .map(|i| m.local(theta_e + x.dtheta[i], p[i], x.w[i]).n)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Below this grid minimum of n an under-resolved orbit has certainly lost contact, whatever
+/// its resolution error: refining it further (costly, as the orbit sharpens past contact
+/// loss) is not needed to know that the model no longer applies.
+const CLEARLY_LOST: f64 = -0.02;
+
+/// A converged orbit on its final grid.
+pub(super) struct Refined {
+    /// The unknowns on the grid whose spectrum has decayed.
+    pub(super) x: Unknowns,
+    /// Max-norm of the collocation residual there.
+    pub(super) residual: f64,
+    /// Its spectral tail (at most the effort's).
+    pub(super) tail: f64,
+}
+
+/// Solve at fixed eta from `x`, refining harmonics until the spectral tail is below the
+/// effort's; `iterations` accumulates the Newton iterations spent (also on failure).
+pub(super) fn solve_refined(
+    workspaces: &mut Workspaces,
+    g: &Groups,
+    theta_e: f64,
+    mut x: Unknowns,
+    iterations: &mut usize,
+    effort: Effort,
+) -> Result<Refined, SolveError> {
+    let m = Model::new(g);
+    loop {
+        let n = x.len();
+        let k = n / 2;
+        let result = newton(workspaces.get(n), &m, theta_e, x, |_| {});
+        let c = result.map_err(|failure| {
+            *iterations += failure.iterations();
+            match failure {
+                NewtonFailure::Stopped { residual, .. } => SolveError::NotConverged {
+                    residual,
+                    iterations: *iterations,
+                    harmonics: k,
+                },
+                NewtonFailure::Singular { iteration } => SolveError::SingularNewtonMatrix {
+                    size: 2 * n,
+                    iteration,
+                },
+                NewtonFailure::LeftDomain { iteration } => SolveError::LeftDomain { iteration },
+            }
+        })?;
+        *iterations += c.iterations;
+        let tail = spectral_tail(&c.x);
+        if tail <= effort.tail {
+            return Ok(Refined {
+                x: c.x,
+                residual: c.residual,
+                tail,
+            });
+        }
+        if grid_n_min(workspaces, g, theta_e, &c.x) < CLEARLY_LOST {
+            return Err(SolveError::ContactLost {
+                n_min: None,
+                eta_reached: g.eta,
+            });
+        }
+        if k >= effort.max_harmonics {
+            return Err(SolveError::NotConverged {
+                residual: c.residual,
+                iterations: *iterations,
+                harmonics: k,
+            });
+        }
+        x =
+            c.x.resampled(2 * next_harmonics(k, effort.max_harmonics) + 1, 1.0);
+    }
+}
