@@ -94,7 +94,9 @@ pub enum SolveError {
     /// branch of orbits followed up from eta = 0 already lost contact at `eta_reached`
     /// (below the requested amplitude), where the model stops applying.
     ContactLost {
+        /// Minimum of n over the solved orbit (<= 0), when that orbit was solved.
         n_min: Option<f64>,
+        /// Amplitude eta at which contact was found lost.
         eta_reached: f64,
     },
     /// Newton's method on the periodic-orbit equations stopped without converging (no

@@ -8,7 +8,7 @@ use bristlebot::model::rhs::Model;
 use bristlebot::orbit::collocation::{periodic_orbit, RESIDUAL_TOLERANCE};
 use bristlebot::orbit::shooting::rk4_integrate;
 use bristlebot::orbit::shooting::{one_period, periodic_orbit_shooting};
-use bristlebot::report::point::{evaluate_point, shooting_n_min};
+use bristlebot::report::point::{evaluate_point, shooting_n_min, FullModel};
 use bristlebot::report::sweep::{frequency_sweep, linear_frequencies};
 use bristlebot::{Amplitude, BotParams, Drive, SolveError};
 use std::f64::consts::TAU;
@@ -494,5 +494,93 @@ fn soft_short_bristles_under_low_gravity_give_the_same_verdict_for_both_signs_of
             }
             other => panic!("eta {e}: status {other}"),
         }
+    }
+}
+
+/// Every way the solver gives up without a verdict on contact is reported as status
+/// "not_converged" (the token the CLI and the page use), with no number, and with the
+/// error's own Display as the message; the iteration and harmonic counts it carries are
+/// reported too.
+#[test]
+fn every_kind_of_non_convergence_is_reported_as_not_converged() {
+    let cases = [
+        (
+            SolveError::NotConverged {
+                residual: 1e-3,
+                iterations: 7,
+                harmonics: 32,
+            },
+            7,
+            32,
+        ),
+        (
+            SolveError::IterationBudgetExhausted {
+                iterations: 121,
+                max_iterations: 120,
+                eta_reached: 0.05,
+                harmonics: 48,
+            },
+            121,
+            48,
+        ),
+        (
+            SolveError::ContinuationStalled {
+                eta_reached: 0.025,
+                eta_target: 0.15,
+                step: 5e-5,
+                min_step: 1e-4,
+                iterations: 160,
+                harmonics: 32,
+            },
+            160,
+            32,
+        ),
+        (
+            SolveError::NoStartingGuess {
+                alpha: 0.6,
+                epsilon: 5.0,
+            },
+            0,
+            0,
+        ),
+        (
+            SolveError::SingularNewtonMatrix {
+                size: 34,
+                iteration: 2,
+            },
+            0,
+            0,
+        ),
+        (SolveError::LeftDomain { iteration: 0 }, 0, 0),
+        (
+            SolveError::ContactLimitNotBracketed {
+                eta_in_contact: 5.0,
+                evaluations: 41,
+            },
+            0,
+            0,
+        ),
+    ];
+    for (error, iterations, harmonics) in cases {
+        assert!(error.is_not_converged(), "{error:?}");
+        let message = error.to_string();
+        assert!(!message.is_empty() && !message.contains('\n'), "{message}");
+        let full = FullModel::from_result(&Err(error), 1.0);
+        assert_eq!(full.status, "not_converged");
+        assert!(!full.contact && full.mean_w.is_none() && full.mean_velocity_mm_s.is_none());
+        assert_eq!(full.message.as_deref(), Some(message.as_str()));
+        assert_eq!((full.iterations, full.harmonics), (iterations, harmonics));
+    }
+    for verdict in [
+        SolveError::ContactLost {
+            n_min: Some(-0.1),
+            eta_reached: 0.3,
+        },
+        SolveError::Param(bristlebot::ParamError::NotFinite {
+            name: "eta",
+            value: f64::NAN,
+        }),
+    ] {
+        assert!(!verdict.is_not_converged());
     }
 }

@@ -13,7 +13,7 @@ pub fn grid(n: usize) -> Vec<f64> {
 /// Circulant kernels of the first and second spectral derivative on an odd grid of `n`
 /// points: (D f)_i = sum_j d1[(i - j) mod n] f_j, likewise d2, with
 ///
-///   d1[m] = -(2/N) sum_{k=1..K} k sin(k m h),  d2[m] = -(2/N) sum_{k=1..K} k² cos(k m h)
+///   d1\[m\] = -(2/N) sum_{k=1..K} k sin(k m h),  d2\[m\] = -(2/N) sum_{k=1..K} k² cos(k m h)
 ///
 /// (h = 2 pi / N), the exact derivatives of the interpolating trigonometric polynomial.
 pub fn derivative_kernels(n: usize) -> (Vec<f64>, Vec<f64>) {
@@ -54,8 +54,8 @@ pub fn apply_circulant(kernel: &[f64], f: &[f64], out: &mut [f64]) {
     }
 }
 
-/// Real Fourier coefficients of the interpolant f(tau) = a[0] + sum_k a[k] cos(k tau) +
-/// b[k] sin(k tau), k = 1..K (b[0] = 0).
+/// Real Fourier coefficients of the interpolant f(tau) = a\[0\] + sum_k a\[k\] cos(k tau) +
+/// b\[k\] sin(k tau), k = 1..K (b\[0\] = 0).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
     pub a: Vec<f64>,

@@ -20,7 +20,7 @@ use std::f64::consts::TAU;
 pub struct ShootingOrbit {
     /// Periodic initial state (theta, p, w) at tau = 0.
     pub y0: [f64; 3],
-    /// Period mean <w> from the RK4 quadrature of w.
+    /// Period mean `<w>` from the RK4 quadrature of w.
     pub mean_w: f64,
     /// Smallest n over the steps, refined by a parabola through the three smallest samples.
     pub n_min: f64,
@@ -58,7 +58,7 @@ fn check_steps(steps: usize) -> Result<(), SolveError> {
     }
 }
 
-/// One period from `y0` with `steps` RK4 steps; returns (y(2 pi), <w>, n_min). With
+/// One period from `y0` with `steps` RK4 steps; returns (y(2 pi), `<w>`, n_min). With
 /// `steps` = 0 there is no step to take and every value returned is NaN.
 pub fn one_period(m: &Model, y0: [f64; 3], steps: usize) -> ([f64; 3], f64, f64) {
     if steps == 0 {
@@ -223,4 +223,62 @@ pub fn shoot_from(g: &Groups, steps: usize, start: [f64; 3]) -> Result<ShootingO
         iterations: MAX_SHOOTING_ITERATIONS,
         harmonics: 0,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::params::BotParams;
+
+    /// Zero, too few or absurdly many RK4 steps are a range error naming `steps`, from
+    /// every public entry point, instead of a division by zero or a huge allocation.
+    #[test]
+    fn bad_step_counts_are_range_errors() {
+        let g = Groups::new(&BotParams::default(), 14.0, 0.1);
+        for steps in [
+            0,
+            1,
+            MIN_SHOOTING_STEPS - 1,
+            MAX_SHOOTING_STEPS + 1,
+            usize::MAX,
+        ] {
+            let is_steps_error = |r: Result<ShootingOrbit, SolveError>| {
+                matches!(
+                    r,
+                    Err(SolveError::Param(ParamError::OutOfRange {
+                        name: "steps",
+                        ..
+                    }))
+                )
+            };
+            assert!(
+                is_steps_error(periodic_orbit_shooting(&g, steps)),
+                "{steps}"
+            );
+            assert!(is_steps_error(periodic_orbit_shooting_continued(&g, steps)));
+            assert!(is_steps_error(shoot_from(&g, steps, [0.0; 3])));
+        }
+        let (end, mean_w, n_min) = one_period(&Model::new(&g), [0.0; 3], 0);
+        assert!(end.iter().chain([&mean_w, &n_min]).all(|v| v.is_nan()));
+    }
+
+    /// Groups whose bristles collapse have no loaded equilibrium to start from.
+    #[test]
+    fn collapsed_bristles_have_no_starting_guess() {
+        let g = Groups {
+            epsilon: 5.0,
+            ..Groups::new(&BotParams::default(), 14.0, 0.1)
+        };
+        assert_eq!(
+            periodic_orbit_shooting(&g, 400),
+            Err(SolveError::NoStartingGuess {
+                alpha: g.alpha,
+                epsilon: 5.0
+            })
+        );
+        assert!(matches!(
+            periodic_orbit_shooting_continued(&g, 400),
+            Err(SolveError::NoStartingGuess { .. })
+        ));
+    }
 }

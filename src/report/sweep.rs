@@ -92,7 +92,7 @@ impl SweepJob {
     }
 
     /// The same sweep at interactive accuracy and bounded effort ([`Effort::INTERACTIVE`]:
-    /// <w> to about 1e-6 relative), for live charts.
+    /// `<w>` to about 1e-6 relative), for live charts.
     pub fn interactive(mut self) -> Self {
         self.effort = Effort::INTERACTIVE;
         self

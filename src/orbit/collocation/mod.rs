@@ -12,7 +12,7 @@
 //!
 //! Newton's method with a dense LU and a backtracking line search solves them; the number
 //! of harmonics K grows by about 1.5x until the spectrum's top third is below [`TAIL_TOLERANCE`]
-//! (spectral convergence, so the trapezoidal mean <w> is exact to that level). If Newton
+//! (spectral convergence, so the trapezoidal mean `<w>` is exact to that level). If Newton
 //! fails from the given guess, the amplitude eta is continued up from zero.
 //!
 //! One method per file: `workspace` (the equations, their Jacobian, the reusable
@@ -48,10 +48,10 @@ pub const MAX_HARMONICS: usize = 256;
 /// Required decay of the spectrum: the largest amplitude among the top third of the
 /// harmonics, relative to the largest oscillation amplitude of theta and of w. At 1e-10 the
 /// aliasing error of every returned quantity is far below the 1e-4 relative accuracy the
-/// solver promises for <w>, even when <w> is only eta times the oscillation of w.
+/// solver promises for `<w>`, even when `<w>` is only eta times the oscillation of w.
 pub const TAIL_TOLERANCE: f64 = 1e-10;
-/// A looser tail for interactive sweeps: the relative error it leaves in <w> is about
-/// tail / eta (the harmonics of w are O(eta) and <w> is O(eta²)), so 1e-8 keeps <w> to
+/// A looser tail for interactive sweeps: the relative error it leaves in `<w>` is about
+/// tail / eta (the harmonics of w are O(eta) and `<w>` is O(eta²)), so 1e-8 keeps `<w>` to
 /// 1e-6 relative for eta >= 0.01; below that the spectrum decays like eta^k and the tail
 /// is far smaller anyway. Checked against the reference accuracy by the benchmarks and by
 /// `tests/full_model.rs`.
@@ -76,7 +76,7 @@ pub struct PeriodicOrbit {
     pub w: Vec<f64>,
     /// Normalised normal force n = N / (M g).
     pub n: Vec<f64>,
-    /// Period mean <w> (exact trapezoidal mean of the interpolant).
+    /// Period mean `<w>` (exact trapezoidal mean of the interpolant).
     pub mean_w: f64,
     /// Minimum over the period of the interpolant of n.
     pub n_min: f64,
