@@ -157,10 +157,12 @@ pub enum SolveError {
         /// Newton iteration at which it happened (from 1).
         iteration: usize,
     },
-    /// A Newton iterate left the model's domain: the bristle-tip force balance became
-    /// singular or a value stopped being finite, so the equations cannot be evaluated there.
+    /// A Newton iterate (or, for shooting, the trajectory from it) left the model's domain:
+    /// the bristle-tip force balance became singular or a value stopped being finite, so
+    /// the equations cannot be evaluated there.
     LeftDomain {
-        /// Newton iteration at which it happened (0: the starting guess itself).
+        /// Which iterate: the number of Newton steps taken to reach it (0: the starting
+        /// guess itself).
         iteration: usize,
     },
     /// The contact-limit search found no amplitude at which contact is lost within its
@@ -245,8 +247,8 @@ impl fmt::Display for SolveError {
             ),
             SolveError::LeftDomain { iteration } => write!(
                 f,
-                "periodic orbit not converged: Newton's iterate {iteration} left the model's \
-                 domain (the bristle-tip force balance is singular there)"
+                "periodic orbit not converged: Newton's iterate {iteration} (0 is the starting \
+                 guess) left the model's domain, where the bristle-tip force balance is singular"
             ),
             SolveError::ContactLimitNotBracketed {
                 eta_in_contact,

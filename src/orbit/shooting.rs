@@ -196,7 +196,9 @@ pub fn shoot_from(g: &Groups, steps: usize, start: [f64; 3]) -> Result<ShootingO
         }
         if !jac.iter().all(|v| v.is_finite()) {
             // A perturbed trajectory left the domain: the map is not differentiable here.
-            return Err(SolveError::LeftDomain { iteration });
+            return Err(SolveError::LeftDomain {
+                iteration: iteration - 1,
+            });
         }
         let mut dy = [-r[0], -r[1], -r[2]];
         if solve_in_place(&mut jac, &mut dy, 3).is_err() {

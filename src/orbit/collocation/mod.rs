@@ -120,6 +120,8 @@ fn linear_guess(g: &Groups, n: usize) -> Option<Unknowns> {
     })
 }
 
+/// Validate the groups (finite, positive, alpha below pi/2, a loaded equilibrium exists)
+/// and return the loaded equilibrium's theta_e.
 fn check_groups(g: &Groups) -> Result<f64, SolveError> {
     let finite = [g.alpha, g.epsilon, g.xi, g.lambda, g.gamma, g.eta];
     let names = ["alpha", "epsilon", "xi", "lambda", "gamma", "eta"];
