@@ -2,18 +2,31 @@
 //!
 //! n_min(0) = 1 and n_min falls as the shaker shakes harder; the first eta where it reaches
 //! zero is where the bot starts to hop. The loaded linearisation gives a first estimate,
-//! n = 1 + eta Re(N e^{i tau}) so n_min = 1 - eta |N| and eta_lin = 1 / |N|; the full model's
-//! root is bracketed from there and refined by the Illinois variant of regula falsi
-//! (bisection where the upper end has no orbit).
+//! n = 1 + eta Re(N e^{i tau}) so n_min = 1 - eta |N| and eta_lin = 1 / |N|.
+//!
+//! Two ways to find the full model's root:
+//!
+//! - [`contact_limit`], at one frequency from scratch: the root is bracketed from 0.9 eta_lin
+//!   and refined by the Illinois variant of regula falsi (bisection where the upper end has
+//!   no orbit), one orbit solve per trial eta.
+//! - [`ContactCurve`], the page's curve over many frequencies, by continuation in f: the
+//!   orbit at the limit and eta are solved together by Newton's method on the collocation
+//!   equations plus the extra equation n(tau*) = 0 at the orbit's minimum of n (tau*
+//!   re-located each iteration), starting from the neighbouring frequency's limit orbit.
+//!   Where that fails the point falls back on [`contact_limit`].
 
 use crate::error::SolveError;
 use crate::model::groups::Groups;
-use crate::model::loaded::loaded_first_order;
-use crate::model::params::ETA;
+use crate::model::loaded::{loaded_equilibrium_groups, loaded_first_order};
+use crate::model::params::{BotParams, ETA};
+use crate::model::rhs::Model;
+use crate::numerics::fourier::{apply_circulant, derivative_kernels, grid, Series};
 use crate::orbit::collocation::{
-    periodic_orbit_allowing_contact_loss_with, Effort, PeriodicOrbit, Workspaces,
+    periodic_orbit_allowing_contact_loss_with, Effort, PeriodicOrbit, Workspaces, MAX_HARMONICS,
+    RESIDUAL_TOLERANCE,
 };
 use serde::Serialize;
+use std::fmt;
 
 /// Relative width of the final bracket on eta, for the CLI-grade answer.
 pub const ETA_TOLERANCE: f64 = 1e-6;
@@ -46,26 +59,60 @@ pub fn linear_contact_limit(g: &Groups) -> Option<f64> {
 /// start from); [`SolveError::ContactLimitNotBracketed`] when contact still holds after
 /// the budget of orbit solves. The orbits share one [`Workspaces`].
 pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, SolveError> {
+    bracketed_search(&mut Workspaces::new(), g, tolerance).map(|s| s.limit)
+}
+
+/// What the bracketing search found, with what the curve needs to continue from it.
+struct Bracketed {
+    limit: ContactLimit,
+    /// The last orbit in contact: the lower end of the final bracket (at eta = 5 when
+    /// contact holds there); None if no orbit in contact was found.
+    in_contact: Option<PeriodicOrbit>,
+    /// The lower end of the final bracket: (eta, n_min) with n_min > 0.
+    lower: (f64, f64),
+    /// The upper end's eta, and why it is the upper end.
+    upper: Option<(f64, UpperEnd)>,
+}
+
+/// Why the upper end of the final bracket is past the contact limit.
+enum UpperEnd {
+    /// The orbit there has n_min <= 0: a true sign change of n_min.
+    ContactLost,
+    /// The solver found no orbit there: the bracket may hold the end of the family of
+    /// orbits in contact rather than a root of n_min.
+    NoOrbit(SolveError),
+}
+
+/// The bracketing search behind [`contact_limit`] (see its docs), reusing `workspaces`.
+fn bracketed_search(
+    workspaces: &mut Workspaces,
+    g: &Groups,
+    tolerance: f64,
+) -> Result<Bracketed, SolveError> {
     let eta_linear = linear_contact_limit(g).ok_or(SolveError::NoStartingGuess {
         alpha: g.alpha,
         epsilon: g.epsilon,
     })?;
-    let mut workspaces = Workspaces::new();
     let mut evaluations = 0;
     let mut guess: Option<PeriodicOrbit> = None;
     // lo: in contact (n > 0); hi: contact lost (n <= 0, or no orbit: None).
     let mut lo = (0.0_f64, 1.0_f64);
-    let mut hi: Option<(f64, Option<f64>)> = None;
+    let mut hi: Option<(f64, Result<f64, SolveError>)> = None;
     let mut eta = (0.9 * eta_linear).min(ETA.max);
     while hi.is_none() {
-        match n_min_at(&mut workspaces, g, eta, &mut guess, &mut evaluations) {
-            Some(n) if n > 0.0 => {
+        match n_min_at(workspaces, g, eta, &mut guess, &mut evaluations) {
+            Ok(n) if n > 0.0 => {
                 lo = (eta, n);
                 if eta >= ETA.max {
-                    return Ok(ContactLimit {
-                        eta_max: None,
-                        eta_linear,
-                        evaluations,
+                    return Ok(Bracketed {
+                        limit: ContactLimit {
+                            eta_max: None,
+                            eta_linear,
+                            evaluations,
+                        },
+                        in_contact: guess,
+                        lower: lo,
+                        upper: None,
                     });
                 }
                 eta = (eta * 1.25).min(ETA.max);
@@ -84,7 +131,8 @@ pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, SolveEr
     };
     // Illinois: halve the retained end's value when the same end is kept twice.
     let mut side = 0i8;
-    let (mut lo_n, mut hi_n) = (lo.1, hi.1);
+    let mut lo_n = lo.1;
+    let mut hi_n = hi.1.as_ref().ok().copied();
     while hi.0 - lo.0 > tolerance * hi.0 && evaluations < MAX_EVALUATIONS {
         let mid = match hi_n {
             Some(hn) if hn < 0.0 && lo_n > 0.0 => {
@@ -94,8 +142,8 @@ pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, SolveEr
             }
             _ => 0.5 * (lo.0 + hi.0),
         };
-        match n_min_at(&mut workspaces, g, mid, &mut guess, &mut evaluations) {
-            Some(n) if n > 0.0 => {
+        match n_min_at(workspaces, g, mid, &mut guess, &mut evaluations) {
+            Ok(n) if n > 0.0 => {
                 lo = (mid, n);
                 lo_n = n;
                 if side == 1 {
@@ -104,8 +152,8 @@ pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, SolveEr
                 side = 1;
             }
             other => {
+                hi_n = other.as_ref().ok().copied();
                 hi = (mid, other);
-                hi_n = other;
                 if side == -1 {
                     lo_n *= 0.5;
                 }
@@ -113,36 +161,1031 @@ pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, SolveEr
             }
         }
     }
-    Ok(ContactLimit {
-        eta_max: Some(0.5 * (lo.0 + hi.0)),
-        eta_linear,
-        evaluations,
+    let (hi_eta, hi_result) = hi;
+    Ok(Bracketed {
+        limit: ContactLimit {
+            eta_max: Some(0.5 * (lo.0 + hi_eta)),
+            eta_linear,
+            evaluations,
+        },
+        in_contact: guess,
+        lower: lo,
+        upper: Some((
+            hi_eta,
+            match hi_result {
+                Ok(_) => UpperEnd::ContactLost,
+                Err(e) => UpperEnd::NoOrbit(e),
+            },
+        )),
     })
 }
 
-/// n_min of the orbit at `eta` (None if no orbit is found); keeps in-contact orbits as the
-/// next guess.
+/// n_min of the orbit at `eta` (the solver's error if no orbit is found); keeps in-contact
+/// orbits as the next guess.
 fn n_min_at(
     workspaces: &mut Workspaces,
     g: &Groups,
     eta: f64,
     guess: &mut Option<PeriodicOrbit>,
     evaluations: &mut usize,
-) -> Option<f64> {
+) -> Result<f64, SolveError> {
     *evaluations += 1;
-    match periodic_orbit_allowing_contact_loss_with(
+    let o = periodic_orbit_allowing_contact_loss_with(
         workspaces,
         &g.with_eta(eta),
         guess.as_ref(),
         Effort::CONTACT_SEARCH,
-    ) {
-        Ok(o) => {
-            let n = o.n_min;
-            if n > 0.0 {
-                *guess = Some(o);
-            }
-            Some(n)
-        }
-        Err(_) => None,
+    )?;
+    let n = o.n_min;
+    if n > 0.0 {
+        *guess = Some(o);
     }
+    Ok(n)
+}
+
+// ---- the curve by continuation in frequency ----------------------------------------------
+
+/// Spectral tail the limit orbits are resolved to (relative top-third amplitude, as
+/// [`crate::orbit::collocation::TAIL_TOLERANCE`]). The resolution error it leaves in n_min
+/// is of the same order, so eta_max is off by about 1e-6 relative, a thousand times below
+/// [`DISPLAY_TOLERANCE`]; the sharp orbits at large eta need 1.5-2x fewer harmonics than at
+/// the contact search's 1e-8 (and 3-8x cheaper Newton iterations).
+const LIMIT_TAIL: f64 = 1e-6;
+/// A continuation step starts on the coarsest grid whose dropped harmonics are below this
+/// fraction of [`LIMIT_TAIL`] in the neighbour's orbit, leaving room for the orbit to
+/// sharpen a little without a second, finer Newton solve.
+const COARSENING_MARGIN: f64 = 0.1;
+/// Rungs of the harmonic ladder below the neighbour's resolution where a continuation step
+/// starts (each rung about 1.5x fewer harmonics, 3.4x cheaper Newton iterations).
+const COARSE_START_RUNGS: usize = 1;
+/// ... but never below this many harmonics, which every limit orbit needs.
+const MIN_START_HARMONICS: usize = 32;
+/// Newton step and residual tolerances on the rungs below the neighbour's resolution: the
+/// next rung corrects the rest (and an under-resolved orbit near n = 0 may not get its
+/// residual to [`RESIDUAL_TOLERANCE`]).
+const STEPPING_STONE: Tolerance = Tolerance {
+    step: 1e-6,
+    residual: 1e-6,
+};
+/// Newton's tolerances on the final rung.
+const FINAL: Tolerance = Tolerance {
+    step: LIMIT_STEP_TOLERANCE,
+    residual: RESIDUAL_TOLERANCE,
+};
+
+/// When Newton on one rung stops: a full step below `step` (relative to 1 + |x|, eta)
+/// with a residual (max-norm) below `residual`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Tolerance {
+    step: f64,
+    residual: f64,
+}
+/// Harmonic amplitudes below this are rounding noise (as in the orbit solver).
+const ROUNDING_FLOOR: f64 = 1e-14;
+/// Newton on the augmented system from a continuation predictor converges in a few
+/// iterations; more means the predictor is outside the basin.
+const MAX_LIMIT_ITERATIONS: usize = 16;
+/// Full Newton steps below this (relative to 1 + |x|, eta) end the iteration: convergence is
+/// at least linear with a rate below [`CHORD_CONTRACTION`], so the error left is smaller
+/// still, 1e-5 of [`DISPLAY_TOLERANCE`].
+const LIMIT_STEP_TOLERANCE: f64 = 1e-8;
+/// A chord step (old LU factors) is kept only while it cuts the residual at least this much.
+const CHORD_CONTRACTION: f64 = 0.25;
+/// Most halvings of the step in the line search.
+const MAX_HALVINGS: usize = 10;
+/// Armijo constant of the line search.
+const SUFFICIENT_DECREASE: f64 = 1e-4;
+/// Most halvings of a frequency step whose Newton solve failed before the point falls back
+/// on the bracketing search (a step is cut to at most 1/4).
+const MAX_STEP_HALVINGS: usize = 2;
+/// The predicted eta_max / eta_lin may change by at most this factor from the neighbour's.
+const MAX_RATIO_CHANGE: f64 = 2.0;
+/// Oversampling of the grid when the minimum of n is located (as the orbit solver does).
+const MINIMUM_OVERSAMPLING: usize = 4;
+
+/// How a point of the [`ContactCurve`] was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Followed from the neighbouring frequency (Newton on the orbit together with eta, or
+    /// one orbit solve at eta = 5 when contact holds up to there).
+    Continuation,
+    /// The bracketing search of [`contact_limit`] (the first point, or after a failed
+    /// continuation step), polished by Newton on the orbit together with eta when it found
+    /// a sign change of n_min.
+    BracketingSearch,
+}
+
+/// The family of orbits in contact ended (the solver found no orbit past `eta_reached`)
+/// before n_min reached zero: the reported eta_max is then where the family ends, not a
+/// root of n_min.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FamilyEnd {
+    /// Largest eta with an orbit in contact.
+    pub eta_reached: f64,
+    /// n_min of that orbit (positive).
+    pub n_min: f64,
+    /// Why the orbit solver found no orbit just above.
+    #[serde(serialize_with = "display")]
+    pub reason: SolveError,
+}
+
+fn display<S: serde::Serializer>(e: &SolveError, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(e)
+}
+
+/// One point of the contact-limit curve.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CurvePoint {
+    /// Frequency f (Hz).
+    pub f_hz: f64,
+    /// The largest eta keeping contact, n_min(f, eta_max) = 0; None if contact holds up to
+    /// eta = 5 (the top of eta's range).
+    pub eta_max: Option<f64>,
+    /// The loaded linearisation's estimate 1 / |N| (infinite if N = 0).
+    pub eta_linear: f64,
+    /// Calls of the orbit solver (the bracketing search's trial etas, the check at eta = 5).
+    pub evaluations: usize,
+    /// Newton iterations on the orbit together with eta.
+    pub newton_iterations: usize,
+    /// How it was found.
+    pub method: Method,
+    /// Set when the family of orbits in contact ends before n_min reaches zero.
+    pub family_end: Option<FamilyEnd>,
+}
+
+/// No contact limit at one frequency of a [`ContactCurve`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum CurveError {
+    /// Neither continuation nor the bracketing search found the limit at `f_hz`.
+    NotFound {
+        /// Frequency f (Hz).
+        f_hz: f64,
+        /// The bracketing search's error.
+        cause: SolveError,
+    },
+}
+
+impl fmt::Display for CurveError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CurveError::NotFound { f_hz, cause } => {
+                write!(f, "no contact limit at {f_hz} Hz: {cause}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for CurveError {}
+
+/// The contact-limit curve over a list of frequencies, one point per call of `next`, by
+/// continuation in f (module docs). Each point agrees with [`contact_limit`] at
+/// [`ETA_TOLERANCE`] to within [`DISPLAY_TOLERANCE`] (`tests/contact_limit.rs`).
+///
+/// ```
+/// use bristlebot::orbit::contact_limit::ContactCurve;
+/// let mut curve = ContactCurve::new(&bristlebot::BotParams::default(), vec![5.0, 6.0]);
+/// let first = curve.next().unwrap().unwrap();
+/// assert!(first.eta_max.unwrap() > 0.0);
+/// ```
+#[derive(Debug)]
+pub struct ContactCurve {
+    bot: BotParams,
+    frequencies: std::vec::IntoIter<f64>,
+    workspaces: Workspaces,
+    grids: Grids,
+    previous: Previous,
+}
+
+/// What the next frequency continues from.
+#[derive(Debug)]
+enum Previous {
+    /// Nothing: bracketing search.
+    Nothing,
+    /// A limit orbit (n_min = 0).
+    Limit(LimitOrbit),
+    /// Contact held at eta = 5: the orbit there.
+    HoldsAtTop(Fields),
+}
+
+/// An orbit at the contact limit: the unknowns and eta solved together.
+#[derive(Debug, Clone)]
+struct LimitOrbit {
+    f_hz: f64,
+    eta: f64,
+    eta_linear: f64,
+    /// d(eta_max / eta_lin)/df from the previous continuation step, when there was one.
+    ratio_slope: Option<f64>,
+    x: Fields,
+    /// The limit orbit this one was continued from (frequency and unknowns), for the secant
+    /// predictor of the next step.
+    before: Option<(f64, Fields)>,
+    /// Newton iterations spent on it.
+    iterations: usize,
+}
+
+/// Collocation unknowns: dtheta = theta - theta_e and w at the grid points.
+#[derive(Debug, Clone)]
+struct Fields {
+    dtheta: Vec<f64>,
+    w: Vec<f64>,
+}
+
+impl Fields {
+    fn len(&self) -> usize {
+        self.dtheta.len()
+    }
+
+    fn of_orbit(o: &PeriodicOrbit) -> Fields {
+        Fields {
+            dtheta: o.theta.iter().map(|t| t - o.theta_e).collect(),
+            w: o.w.clone(),
+        }
+    }
+
+    /// Resampled to `n` points, the oscillation scaled by `scale`.
+    fn resampled(&self, n: usize, scale: f64) -> Fields {
+        let f = |v: &[f64]| -> Vec<f64> {
+            let out = if v.len() == n {
+                v.to_vec()
+            } else {
+                Series::from_samples(v).resample(n)
+            };
+            out.into_iter().map(|x| x * scale).collect()
+        };
+        Fields {
+            dtheta: f(&self.dtheta),
+            w: f(&self.w),
+        }
+    }
+
+    fn max_abs(&self) -> f64 {
+        self.dtheta
+            .iter()
+            .chain(&self.w)
+            .fold(0.0_f64, |m, v| m.max(v.abs()))
+    }
+
+    /// The largest harmonic amplitude from `from` up, relative to the oscillation, the
+    /// worse of the two fields (the orbit solver's spectral tail when `from` = 2K/3 + 1).
+    fn relative_tail(&self, from: usize) -> f64 {
+        let mut worst = 0.0_f64;
+        for v in [&self.dtheta, &self.w] {
+            let s = Series::from_samples(v);
+            let tail = s.tail_amplitude(from);
+            if tail > ROUNDING_FLOOR {
+                worst = worst.max(tail / s.oscillation_amplitude().max(ROUNDING_FLOOR));
+            }
+        }
+        worst
+    }
+}
+
+/// The orbit solver's ladder of harmonics: about 1.5x more each level (multiples of 4).
+fn next_harmonics(k: usize) -> usize {
+    (k.div_ceil(2) * 3)
+        .next_multiple_of(4)
+        .max(k + 4)
+        .min(MAX_HARMONICS)
+        .max(k + 1)
+}
+
+/// The rung of the ladder below `k` (the largest whose next is at least `k`), at least the
+/// first rung.
+fn previous_harmonics(k: usize) -> usize {
+    let mut rung = crate::orbit::collocation::INITIAL_HARMONICS;
+    while next_harmonics(rung) < k {
+        rung = next_harmonics(rung);
+    }
+    rung.min(k)
+}
+
+/// The spectral tail at K harmonics, as the orbit solver measures it.
+fn tail_from(k: usize) -> usize {
+    2 * k / 3 + 1
+}
+
+impl ContactCurve {
+    /// The curve of `bot` at `frequencies` (Hz, computed in the order given; neighbours
+    /// should be close for continuation to pay off, as in an increasing list).
+    pub fn new(bot: &BotParams, frequencies: Vec<f64>) -> Self {
+        ContactCurve {
+            bot: *bot,
+            frequencies: frequencies.into_iter(),
+            workspaces: Workspaces::new(),
+            grids: Grids::default(),
+            previous: Previous::Nothing,
+        }
+    }
+
+    /// The point at `f_hz`, continuing from the previous one where possible.
+    fn point(&mut self, f_hz: f64) -> Result<CurvePoint, CurveError> {
+        let g = Groups::new(&self.bot, f_hz, 0.0);
+        let not_found = |cause| CurveError::NotFound { f_hz, cause };
+        let eta_linear = linear_contact_limit(&g).ok_or_else(|| {
+            not_found(SolveError::NoStartingGuess {
+                alpha: g.alpha,
+                epsilon: g.epsilon,
+            })
+        })?;
+        let theta_e = loaded_equilibrium_groups(g.alpha, g.epsilon)
+            .map(|e| e.theta_e)
+            .ok_or_else(|| {
+                not_found(SolveError::NoStartingGuess {
+                    alpha: g.alpha,
+                    epsilon: g.epsilon,
+                })
+            })?;
+        let point = |eta_max, evaluations, newton_iterations| CurvePoint {
+            f_hz,
+            eta_max,
+            eta_linear,
+            evaluations,
+            newton_iterations,
+            method: Method::Continuation,
+            family_end: None,
+        };
+        let top_seed = match std::mem::replace(&mut self.previous, Previous::Nothing) {
+            Previous::Limit(from) => {
+                let predicted = predict_eta(&from, f_hz, eta_linear);
+                if predicted <= ETA.max {
+                    match self.follow(&from, f_hz, MAX_STEP_HALVINGS, theta_e) {
+                        Ok(limit) if limit.eta <= ETA.max => {
+                            let (eta, iterations) = (limit.eta, limit.iterations);
+                            self.previous = Previous::Limit(limit);
+                            return Ok(point(Some(eta), 0, iterations));
+                        }
+                        // Found above eta = 5: does contact hold at 5?
+                        Ok(limit) => Some(limit.x.resampled(limit.x.len(), ETA.max / limit.eta)),
+                        // A failed step: the bracketing search below.
+                        Err(_) => None,
+                    }
+                } else {
+                    let x = predict_orbit(&from, f_hz, predicted);
+                    Some(x.resampled(x.len(), ETA.max / predicted))
+                }
+            }
+            Previous::HoldsAtTop(x) => Some(x),
+            Previous::Nothing => None,
+        };
+        if let Some(x) = top_seed {
+            if let Some(p) = self.check_top(&g, f_hz, theta_e, x, eta_linear) {
+                return Ok(p);
+            }
+        }
+        self.bracketing(&g, f_hz, theta_e, eta_linear)
+            .map_err(not_found)
+    }
+
+    /// Contact at eta = 5 from the guess `x` there: holds (a point with no limit), or is
+    /// lost and the limit is found by Newton from that orbit; None when neither settles it.
+    fn check_top(
+        &mut self,
+        g: &Groups,
+        f_hz: f64,
+        theta_e: f64,
+        x: Fields,
+        eta_linear: f64,
+    ) -> Option<CurvePoint> {
+        let top = g.with_eta(ETA.max);
+        let (x, _, mut iterations) = self
+            .grids
+            .solve(&top, theta_e, x, ETA.max, Extra::FixedEta)
+            .ok()?;
+        let mut point = CurvePoint {
+            f_hz,
+            eta_max: None,
+            eta_linear,
+            evaluations: 0,
+            newton_iterations: iterations,
+            method: Method::Continuation,
+            family_end: None,
+        };
+        if self.grids.n_min(&top, theta_e, &x)? > 0.0 {
+            self.previous = Previous::HoldsAtTop(x);
+            return Some(point);
+        }
+        let (x, eta, limit_iterations) = self
+            .grids
+            .solve(g, theta_e, x, ETA.max, Extra::ContactLimit)
+            .ok()
+            .filter(|(_, eta, _)| *eta <= ETA.max)?;
+        iterations += limit_iterations;
+        point.eta_max = Some(eta);
+        point.newton_iterations = iterations;
+        self.previous = Previous::Limit(LimitOrbit {
+            f_hz,
+            eta,
+            eta_linear,
+            ratio_slope: None,
+            x,
+            before: None,
+            iterations,
+        });
+        Some(point)
+    }
+
+    /// Follow the limit from `from` to `f_hz`, halving the step up to `halvings` times.
+    fn follow(
+        &mut self,
+        from: &LimitOrbit,
+        f_hz: f64,
+        halvings: usize,
+        theta_e: f64,
+    ) -> Result<LimitOrbit, LimitFailure> {
+        match self.step(from, f_hz, theta_e) {
+            Ok(limit) => Ok(limit),
+            Err(e) if halvings == 0 => Err(e),
+            Err(_) => {
+                let middle = 0.5 * (from.f_hz + f_hz);
+                let mid = self.follow(from, middle, halvings - 1, theta_e)?;
+                let mut end = self.follow(&mid, f_hz, halvings - 1, theta_e)?;
+                end.iterations += mid.iterations;
+                Ok(end)
+            }
+        }
+    }
+
+    /// One continuation step: predictor from `from`, Newton on the orbit with eta at `f_hz`.
+    fn step(
+        &mut self,
+        from: &LimitOrbit,
+        f_hz: f64,
+        theta_e: f64,
+    ) -> Result<LimitOrbit, LimitFailure> {
+        let g = Groups::new(&self.bot, f_hz, 0.0);
+        let eta_linear = linear_contact_limit(&g).ok_or(LimitFailure::NoLinearEstimate)?;
+        let eta = predict_eta(from, f_hz, eta_linear);
+        let x = predict_orbit(from, f_hz, eta);
+        let (x, eta, iterations) = self.grids.solve(&g, theta_e, x, eta, Extra::ContactLimit)?;
+        let ratio = |e: f64, lin: f64| e / lin;
+        let ratio_slope = (eta_linear.is_finite() && from.eta_linear.is_finite())
+            .then(|| {
+                (ratio(eta, eta_linear) - ratio(from.eta, from.eta_linear)) / (f_hz - from.f_hz)
+            })
+            .filter(|s| s.is_finite());
+        Ok(LimitOrbit {
+            f_hz,
+            eta,
+            eta_linear,
+            ratio_slope,
+            x,
+            before: Some((from.f_hz, from.x.clone())),
+            iterations,
+        })
+    }
+
+    /// The bracketing search at `g`, then Newton on the orbit with eta from its last orbit
+    /// in contact, so that the next frequency can continue from a limit orbit.
+    fn bracketing(
+        &mut self,
+        g: &Groups,
+        f_hz: f64,
+        theta_e: f64,
+        eta_linear: f64,
+    ) -> Result<CurvePoint, SolveError> {
+        let found = bracketed_search(&mut self.workspaces, g, DISPLAY_TOLERANCE)?;
+        let mut point = CurvePoint {
+            f_hz,
+            eta_max: found.limit.eta_max,
+            eta_linear,
+            evaluations: found.limit.evaluations,
+            newton_iterations: 0,
+            method: Method::BracketingSearch,
+            family_end: None,
+        };
+        match (found.upper, found.in_contact) {
+            (None, Some(orbit)) => self.previous = Previous::HoldsAtTop(Fields::of_orbit(&orbit)),
+            (Some((_, UpperEnd::NoOrbit(reason))), _) => {
+                point.family_end = Some(FamilyEnd {
+                    eta_reached: found.lower.0,
+                    n_min: found.lower.1,
+                    reason,
+                });
+            }
+            (Some((upper, UpperEnd::ContactLost)), Some(orbit)) => {
+                let lower = found.lower.0;
+                let start = found.limit.eta_max.unwrap_or(upper);
+                let x = Fields::of_orbit(&orbit);
+                let x = x.resampled(x.len(), start / orbit.groups.eta);
+                // The polished root must lie in the bracket (with a little slack for the
+                // resolution of the orbits at its ends).
+                let slack = DISPLAY_TOLERANCE * upper;
+                if let Ok((x, eta, iterations)) =
+                    self.grids.solve(g, theta_e, x, start, Extra::ContactLimit)
+                {
+                    point.newton_iterations = iterations;
+                    if eta >= lower - slack && eta <= upper + slack {
+                        point.eta_max = Some(eta);
+                        self.previous = Previous::Limit(LimitOrbit {
+                            f_hz,
+                            eta,
+                            eta_linear,
+                            ratio_slope: None,
+                            x,
+                            before: None,
+                            iterations,
+                        });
+                    }
+                }
+            }
+            (_, None) => {}
+        }
+        Ok(point)
+    }
+}
+
+impl Iterator for ContactCurve {
+    type Item = Result<CurvePoint, CurveError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let f_hz = self.frequencies.next()?;
+        Some(self.point(f_hz))
+    }
+}
+
+/// eta_max at `f_hz` predicted from the limit `from`: its ratio to the linear estimate,
+/// extrapolated with the last step's slope, times the linear estimate at `f_hz` (the linear
+/// estimate carries the resonance, so the ratio varies slowly).
+fn predict_eta(from: &LimitOrbit, f_hz: f64, eta_linear: f64) -> f64 {
+    if !(eta_linear.is_finite() && from.eta_linear.is_finite()) {
+        return from.eta;
+    }
+    let ratio = from.eta / from.eta_linear;
+    let extrapolated = ratio + from.ratio_slope.unwrap_or(0.0) * (f_hz - from.f_hz);
+    let ratio = extrapolated.clamp(ratio / MAX_RATIO_CHANGE, ratio * MAX_RATIO_CHANGE);
+    ratio * eta_linear
+}
+
+/// The limit orbit at `f_hz` predicted from `from`: by the secant through the orbit before
+/// it when there is one (it follows the change of shape and phase with f), else `from`'s
+/// orbit with its oscillation scaled to the predicted `eta`.
+fn predict_orbit(from: &LimitOrbit, f_hz: f64, eta: f64) -> Fields {
+    let n = from.x.len();
+    match &from.before {
+        Some((f0, x0)) if *f0 != from.f_hz => {
+            let s = (f_hz - from.f_hz) / (from.f_hz - f0);
+            let x0 = x0.resampled(n, 1.0);
+            let extrapolate = |a: &[f64], b: &[f64]| -> Vec<f64> {
+                a.iter().zip(b).map(|(a, b)| a + s * (a - b)).collect()
+            };
+            Fields {
+                dtheta: extrapolate(&from.x.dtheta, &x0.dtheta),
+                w: extrapolate(&from.x.w, &x0.w),
+            }
+        }
+        _ => from.x.resampled(n, eta / from.eta),
+    }
+}
+
+/// Why Newton on the orbit together with eta gave no limit orbit (the caller falls back).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum LimitFailure {
+    /// No linear estimate at the frequency (no loaded first-order solution).
+    NoLinearEstimate,
+    /// No acceptable decrease, or too many iterations: `residual` at the last iterate.
+    Stopped { residual: f64 },
+    /// The Newton matrix was singular.
+    Singular,
+    /// The equations could not be evaluated at the start (den <= 0, or eta <= 0).
+    LeftDomain,
+    /// The spectrum had not decayed with the most harmonics allowed.
+    Unresolved { harmonics: usize },
+}
+
+/// The equation added to the collocation equations, with eta as the extra unknown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Extra {
+    /// n(tau*) = 0 at the orbit's minimum of n: the orbit at the contact limit.
+    ContactLimit,
+    /// eta = the model's eta: the plain periodic orbit (the check at eta = 5).
+    FixedEta,
+}
+
+/// The augmented collocation system on one grid of N points: unknowns dtheta, w (N each)
+/// and eta; equations R1, R2 (N each, as in the orbit solver) and n(tau*) = 0.
+#[derive(Debug, Clone)]
+struct Grid {
+    n: usize,
+    tau: Vec<f64>,
+    sin_tau: Vec<f64>,
+    d1: Vec<f64>,
+    d2: Vec<f64>,
+    p: Vec<f64>,
+    q: Vec<f64>,
+    dw: Vec<f64>,
+    /// n at the grid points, and its partial derivatives.
+    normal: Vec<f64>,
+    normal_theta: Vec<f64>,
+    normal_p: Vec<f64>,
+    normal_w: Vec<f64>,
+    /// Residuals: R1 at 0..N, R2 at N..2N, n(tau*) at 2N.
+    residual: Vec<f64>,
+    /// Row-major (2N + 1)² Jacobian, overwritten by its LU factors.
+    jacobian: Vec<f64>,
+    /// Row swaps of the LU factors.
+    pivots: Vec<usize>,
+}
+
+impl Grid {
+    fn new(n: usize) -> Self {
+        let tau = grid(n);
+        let sin_tau = tau.iter().map(|t| t.sin()).collect();
+        let (d1, d2) = derivative_kernels(n);
+        let size = 2 * n + 1;
+        Grid {
+            n,
+            tau,
+            sin_tau,
+            d1,
+            d2,
+            p: vec![0.0; n],
+            q: vec![0.0; n],
+            dw: vec![0.0; n],
+            normal: vec![0.0; n],
+            normal_theta: vec![0.0; n],
+            normal_p: vec![0.0; n],
+            normal_w: vec![0.0; n],
+            residual: vec![0.0; size],
+            jacobian: vec![0.0; size * size],
+            pivots: Vec::with_capacity(size),
+        }
+    }
+
+    /// Residuals (and, if asked, the Jacobian) at (`x`, `eta`); the max-norm, or None
+    /// outside the model's domain.
+    fn evaluate(
+        &mut self,
+        m: &Model,
+        theta_e: f64,
+        x: &Fields,
+        eta: f64,
+        extra: Extra,
+        jacobian: bool,
+    ) -> Option<f64> {
+        if !(eta > 0.0) {
+            return None;
+        }
+        let n = self.n;
+        apply_circulant(&self.d1, &x.dtheta, &mut self.p);
+        apply_circulant(&self.d2, &x.dtheta, &mut self.q);
+        apply_circulant(&self.d1, &x.w, &mut self.dw);
+        let size = 2 * n + 1;
+        if jacobian {
+            self.jacobian.iter_mut().for_each(|v| *v = 0.0);
+        }
+        let mut norm = 0.0_f64;
+        for i in 0..n {
+            let theta = theta_e + x.dtheta[i];
+            let (p, q, w) = (self.p[i], self.q[i], x.w[i]);
+            let l = m.local(theta, p, w);
+            if !(l.den > 0.0) || !l.n.is_finite() {
+                return None;
+            }
+            let r1 = m.gamma * l.s * q + m.kappa * p * p * l.c + l.n - 1.0 + eta * self.sin_tau[i];
+            let r2 = self.dw[i] + m.lambda * l.n * l.u;
+            if !(r1.is_finite() && r2.is_finite()) {
+                return None;
+            }
+            self.residual[i] = r1;
+            self.residual[n + i] = r2;
+            self.normal[i] = l.n;
+            self.normal_theta[i] = l.n_theta;
+            self.normal_p[i] = l.n_p;
+            self.normal_w[i] = l.n_w;
+            norm = norm.max(r1.abs()).max(r2.abs());
+            if jacobian {
+                let r1_q = m.gamma * l.s;
+                let r1_p = 2.0 * m.kappa * p * l.c + l.n_p;
+                let r1_theta = m.gamma * l.s_theta * q + m.kappa * p * p * l.c_theta + l.n_theta;
+                let r1_w = l.n_w;
+                let u_theta = p * l.c_theta;
+                let r2_p = m.lambda * (l.n_p * l.u + l.n * l.c);
+                let r2_theta = m.lambda * (l.n_theta * l.u + l.n * u_theta);
+                let r2_w = m.lambda * (l.n_w * l.u + l.n);
+                let row1 = i * size;
+                let row2 = (n + i) * size;
+                for j in 0..n {
+                    let k = if i >= j { i - j } else { n + i - j };
+                    let (d1, d2) = (self.d1[k], self.d2[k]);
+                    self.jacobian[row1 + j] = r1_q * d2 + r1_p * d1;
+                    self.jacobian[row2 + j] = r2_p * d1;
+                    self.jacobian[row2 + n + j] = d1;
+                }
+                self.jacobian[row1 + i] += r1_theta;
+                self.jacobian[row1 + n + i] += r1_w;
+                self.jacobian[row2 + i] += r2_theta;
+                self.jacobian[row2 + n + i] += r2_w;
+                // d R1 / d eta
+                self.jacobian[row1 + 2 * n] = self.sin_tau[i];
+            }
+        }
+        let row = 2 * n * size;
+        match extra {
+            Extra::FixedEta => {
+                // eta - m.eta = 0: the plain orbit at the eta of the model.
+                self.residual[2 * n] = eta - m.eta;
+                norm = norm.max((eta - m.eta).abs());
+                if jacobian {
+                    self.jacobian[row + 2 * n] = 1.0;
+                }
+            }
+            Extra::ContactLimit => {
+                // n at its minimum over the period is zero.
+                let (tau_star, n_min) =
+                    Series::from_samples(&self.normal).minimum(MINIMUM_OVERSAMPLING);
+                if !n_min.is_finite() {
+                    return None;
+                }
+                self.residual[2 * n] = n_min;
+                norm = norm.max(n_min.abs());
+                if jacobian {
+                    // n(tau*) = sum_j c_j(tau*) n_j with the cardinal functions c_j of the
+                    // grid; tau* is a minimum, so moving it changes n(tau*) only to second
+                    // order.
+                    let cardinal: Vec<f64> =
+                        self.tau.iter().map(|t| cardinal(n, tau_star - t)).collect();
+                    for k in 0..n {
+                        // d n_j / d dtheta_k = n_theta_j delta_jk + n_p_j D1_jk
+                        let mut sum = cardinal[k] * self.normal_theta[k];
+                        for (j, c) in cardinal.iter().enumerate() {
+                            let m = if j >= k { j - k } else { n + j - k };
+                            sum += c * self.normal_p[j] * self.d1[m];
+                        }
+                        self.jacobian[row + k] = sum;
+                        self.jacobian[row + n + k] = cardinal[k] * self.normal_w[k];
+                    }
+                }
+            }
+        }
+        Some(norm)
+    }
+}
+
+/// Cardinal function of the trigonometric interpolant on an odd grid of `n` points, at an
+/// offset `delta` from its node: sin(N delta / 2) / (N sin(delta / 2)), 1 at the node.
+fn cardinal(n: usize, delta: f64) -> f64 {
+    let half = 0.5 * delta;
+    let den = n as f64 * half.sin();
+    if den.abs() < 1e-12 {
+        // Near a node (delta a multiple of 2 pi, N odd): the limit is 1.
+        1.0
+    } else {
+        (n as f64 * half).sin() / den
+    }
+}
+
+/// LU factorisation with partial pivoting of the row-major `n x n` matrix `a` in place (L
+/// below the diagonal with unit diagonal, U on and above; row `k` was swapped with row
+/// `pivots[k]` at step k), kept so that chord steps can reuse it. None if a pivot is zero
+/// or not finite (the matrix is singular). The same elimination as the orbit solver's.
+fn factorise(a: &mut [f64], pivots: &mut Vec<usize>, n: usize) -> Option<()> {
+    pivots.clear();
+    for col in 0..n {
+        let mut pivot_row = col;
+        let mut pivot_abs = a[col * n + col].abs();
+        for row in col + 1..n {
+            let v = a[row * n + col].abs();
+            if v > pivot_abs {
+                pivot_abs = v;
+                pivot_row = row;
+            }
+        }
+        if !(pivot_abs > 0.0 && pivot_abs.is_finite()) {
+            return None;
+        }
+        if pivot_row != col {
+            for k in 0..n {
+                a.swap(col * n + k, pivot_row * n + k);
+            }
+        }
+        pivots.push(pivot_row);
+        let inv = 1.0 / a[col * n + col];
+        let (upper, lower) = a.split_at_mut((col + 1) * n);
+        let pivot = &upper[col * n..col * n + n];
+        for row in lower.chunks_exact_mut(n) {
+            let factor = row[col] * inv;
+            if factor != 0.0 {
+                row[col] = factor;
+                for k in col + 1..n {
+                    row[k] -= factor * pivot[k];
+                }
+            } else {
+                row[col] = 0.0;
+            }
+        }
+    }
+    Some(())
+}
+
+/// Solve `a x = b` in place of `b` with the factors of [`factorise`].
+fn solve_factorised(a: &[f64], pivots: &[usize], b: &mut [f64]) {
+    let n = b.len();
+    for (k, &p) in pivots.iter().enumerate() {
+        b.swap(k, p);
+    }
+    for row in 1..n {
+        let l = &a[row * n..row * n + row];
+        let sum: f64 = l.iter().zip(&b[..row]).map(|(l, x)| l * x).sum();
+        b[row] -= sum;
+    }
+    for row in (0..n).rev() {
+        let u = &a[row * n + row + 1..row * n + n];
+        let sum: f64 = u.iter().zip(&b[row + 1..]).map(|(u, x)| u * x).sum();
+        b[row] = (b[row] - sum) / a[row * n + row];
+    }
+}
+
+/// Grids of the augmented system by size, made on first use (at most [`MAX_GRIDS`]).
+#[derive(Debug, Default)]
+struct Grids {
+    by_size: Vec<Grid>,
+}
+
+/// Most grid sizes kept: the whole harmonic ladder.
+const MAX_GRIDS: usize = 12;
+
+impl Grids {
+    fn get(&mut self, n: usize) -> &mut Grid {
+        let index = match self.by_size.iter().position(|g| g.n == n) {
+            Some(i) => i,
+            None => {
+                if self.by_size.len() >= MAX_GRIDS {
+                    self.by_size.remove(0);
+                }
+                self.by_size.push(Grid::new(n));
+                self.by_size.len() - 1
+            }
+        };
+        &mut self.by_size[index]
+    }
+
+    /// Newton on the orbit together with eta at the frequency of `g` from (`x`, `eta`),
+    /// on the coarsest ladder grid that resolves `x`, refined until the spectral tail is
+    /// below [`LIMIT_TAIL`]: (unknowns, eta_max, Newton iterations).
+    fn solve(
+        &mut self,
+        g: &Groups,
+        theta_e: f64,
+        x: Fields,
+        eta: f64,
+        extra: Extra,
+    ) -> Result<(Fields, f64, usize), LimitFailure> {
+        let resolved = coarsened(x);
+        let k_resolved = resolved.len() / 2;
+        // Start a few rungs lower still: iterations there are cheap, and the finer levels
+        // then need one or two each.
+        let mut k_start = k_resolved;
+        for _ in 0..COARSE_START_RUNGS {
+            k_start = previous_harmonics(k_start).max(k_start.min(MIN_START_HARMONICS));
+        }
+        let mut x = resolved.resampled(2 * k_start + 1, 1.0);
+        let mut eta = eta;
+        let mut iterations = 0;
+        loop {
+            let k = x.len() / 2;
+            // Below the neighbour's resolution the level is a stepping stone: converge loosely.
+            let tolerance = if k < k_resolved {
+                STEPPING_STONE
+            } else {
+                FINAL
+            };
+            let (converged, e, its) = self.newton(g, theta_e, x, eta, tolerance, extra)?;
+            iterations += its;
+            eta = e;
+            if converged.relative_tail(tail_from(k)) <= LIMIT_TAIL {
+                if tolerance == FINAL {
+                    return Ok((converged, eta, iterations));
+                }
+                let (converged, e, its) = self.newton(g, theta_e, converged, eta, FINAL, extra)?;
+                return Ok((converged, e, iterations + its));
+            }
+            if k >= MAX_HARMONICS {
+                return Err(LimitFailure::Unresolved { harmonics: k });
+            }
+            x = converged.resampled(2 * next_harmonics(k) + 1, 1.0);
+        }
+    }
+
+    /// Newton's method with a backtracking line search on the augmented system on the grid
+    /// of `x`, stopping as `tolerance` says:
+    /// (unknowns, eta, iterations). The LU factors of the Newton matrix are reused (chord
+    /// steps) while each step cuts the residual at least [`CHORD_CONTRACTION`]-fold, and
+    /// refreshed otherwise: from a close predictor most levels need one factorisation.
+    fn newton(
+        &mut self,
+        g: &Groups,
+        theta_e: f64,
+        mut x: Fields,
+        mut eta: f64,
+        tolerance: Tolerance,
+        extra: Extra,
+    ) -> Result<(Fields, f64, usize), LimitFailure> {
+        let n = x.len();
+        let size = 2 * n + 1;
+        let m = Model::new(g);
+        let grid = self.get(n);
+        let mut res = grid
+            .evaluate(&m, theta_e, &x, eta, extra, true)
+            .ok_or(LimitFailure::LeftDomain)?;
+        factorise(&mut grid.jacobian, &mut grid.pivots, size).ok_or(LimitFailure::Singular)?;
+        // Whether the factors are those of the Newton matrix at the current iterate.
+        let mut fresh = true;
+        let mut step = vec![0.0; size];
+        let mut trial = x.clone();
+        for iteration in 1..=MAX_LIMIT_ITERATIONS {
+            for (s, r) in step.iter_mut().zip(&grid.residual) {
+                *s = -r;
+            }
+            solve_factorised(&grid.jacobian, &grid.pivots, &mut step);
+            let step_norm = step.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+            if !step_norm.is_finite() {
+                return Err(LimitFailure::Singular);
+            }
+            let mut t = 1.0;
+            let mut accepted = None;
+            for _ in 0..=MAX_HALVINGS {
+                for i in 0..n {
+                    trial.dtheta[i] = x.dtheta[i] + t * step[i];
+                    trial.w[i] = x.w[i] + t * step[n + i];
+                }
+                let trial_eta = eta + t * step[2 * n];
+                if let Some(r) = grid.evaluate(&m, theta_e, &trial, trial_eta, extra, false) {
+                    if r <= (1.0 - SUFFICIENT_DECREASE * t) * res || r <= ROUNDING_FLOOR {
+                        accepted = Some((r, trial_eta));
+                        break;
+                    }
+                }
+                t *= 0.5;
+                if !fresh {
+                    // A chord step that does not decrease the residual: refresh instead.
+                    break;
+                }
+            }
+            let scale = 1.0 + x.max_abs().max(eta);
+            let accepted = match accepted {
+                Some(a) => a,
+                None if !fresh => {
+                    res = grid
+                        .evaluate(&m, theta_e, &x, eta, extra, true)
+                        .ok_or(LimitFailure::LeftDomain)?;
+                    factorise(&mut grid.jacobian, &mut grid.pivots, size)
+                        .ok_or(LimitFailure::Singular)?;
+                    fresh = true;
+                    continue;
+                }
+                // No decrease along the Newton direction: at rounding level that is success.
+                None if step_norm <= 10.0 * tolerance.step * scale && res <= tolerance.residual => {
+                    return Ok((x, eta, iteration));
+                }
+                None => return Err(LimitFailure::Stopped { residual: res }),
+            };
+            let (new_res, new_eta) = accepted;
+            std::mem::swap(&mut x, &mut trial);
+            eta = new_eta;
+            let contraction = new_res / res;
+            res = new_res;
+            if t == 1.0 && step_norm <= tolerance.step * scale && res <= tolerance.residual {
+                return Ok((x, eta, iteration));
+            }
+            if t == 1.0 && contraction <= CHORD_CONTRACTION {
+                // Keep the factors; the residual at x is already in the grid (the accepted
+                // trial was evaluated last).
+                fresh = false;
+            } else {
+                res = grid
+                    .evaluate(&m, theta_e, &x, eta, extra, true)
+                    .ok_or(LimitFailure::LeftDomain)?;
+                factorise(&mut grid.jacobian, &mut grid.pivots, size)
+                    .ok_or(LimitFailure::Singular)?;
+                fresh = true;
+            }
+        }
+        Err(LimitFailure::Stopped { residual: res })
+    }
+
+    /// n_min of the orbit `x` at `g` (None outside the model's domain).
+    fn n_min(&mut self, g: &Groups, theta_e: f64, x: &Fields) -> Option<f64> {
+        let grid = self.get(x.len());
+        grid.evaluate(&Model::new(g), theta_e, x, g.eta, Extra::FixedEta, false)?;
+        Some(
+            Series::from_samples(&grid.normal)
+                .minimum(MINIMUM_OVERSAMPLING)
+                .1,
+        )
+    }
+}
+
+/// `x` on the coarsest grid of the harmonic ladder whose dropped and top-third harmonics
+/// are below [`COARSENING_MARGIN`] times [`LIMIT_TAIL`] (unchanged if none is coarser).
+fn coarsened(x: Fields) -> Fields {
+    let k_now = x.len() / 2;
+    let mut k = crate::orbit::collocation::INITIAL_HARMONICS;
+    while k < k_now {
+        if x.relative_tail(tail_from(k)) <= COARSENING_MARGIN * LIMIT_TAIL {
+            return x.resampled(2 * k + 1, 1.0);
+        }
+        k = next_harmonics(k);
+    }
+    x
 }
