@@ -1,27 +1,37 @@
-// Web Worker: computes the full model's contact limit (largest eta keeping contact) at a
-// list of frequencies, off the main thread, and posts each result as soon as it is known.
+// Web Worker: computes the full model's contact-limit curve (largest eta keeping contact) at
+// a list of frequencies, off the main thread, by continuation in f (the wasm ContactCurve),
+// and posts each point as soon as it is known, then {done: true}.
 // A panic (a WebAssembly.RuntimeError) leaves the worker's wasm instance undefined: the
 // worker reports it as fatal and stops; the page starts a new worker when settings change.
-import init, { contactLimitFor } from "./pkg/bristlebot.js";
+import init, { ContactCurve } from "./pkg/bristlebot.js";
 
 const ready = init();
 
 self.onmessage = async (event) => {
   await ready;
   const { generation, query, frequencies } = event.data;
-  for (const f of frequencies) {
-    let result;
-    try {
-      result = JSON.parse(contactLimitFor(query, f));
-    } catch (err) {
-      if (err instanceof WebAssembly.RuntimeError) {
-        self.postMessage({ generation, f_hz: f, error: String(err), fatal: true });
-        self.close();
-        return;
-      }
-      result = { f_hz: f, error: String(err) };
+  let curve = null;
+  try {
+    curve = new ContactCurve(query, frequencies);
+    for (let json = curve.next(); json !== undefined; json = curve.next()) {
+      // A point without a limit comes as {f_hz, error}; the page skips those.
+      self.postMessage({ generation, ...JSON.parse(json) });
     }
-    self.postMessage({ generation, ...result });
+  } catch (err) {
+    if (err instanceof WebAssembly.RuntimeError) {
+      self.postMessage({ generation, error: String(err), fatal: true });
+      self.close();
+      return;
+    }
+    // A bad query or frequency: no point can be computed.
+    self.postMessage({ generation, error: String(err) });
+  } finally {
+    // After a panic the instance is unusable, so freeing could throw again.
+    try {
+      curve?.free();
+    } catch {
+      // nothing more to release
+    }
   }
   self.postMessage({ generation, done: true });
 };

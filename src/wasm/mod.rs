@@ -90,17 +90,23 @@ pub fn parameter_specs() -> String {
     to_json(&ALL_SPECS)
 }
 
-/// The full model's contact limit (largest eta keeping contact) at `f_hz` for the settings
-/// in `query` (as produced by `Explorer.query()`), as JSON {f_hz, eta_max, eta_linear,
-/// evaluations}; eta_max is null when contact holds up to eta = 5. Meant for a Web Worker:
-/// one call can take a large fraction of a second.
-#[wasm_bindgen(js_name = contactLimitFor)]
-pub fn contact_limit_for(query: &str, f_hz: f64) -> Result<String, JsValue> {
+/// The bot of the settings in `query` (as produced by `Explorer.query()`); the first
+/// problem with the query is thrown as a message.
+fn bot_from_query(query: &str) -> Result<BotParams, JsValue> {
     let (settings, warnings) = parse_query(query);
     if let Some(first) = warnings.first() {
         return Err(js_error(first));
     }
-    let bot = settings.validate().map_err(js_error)?;
+    settings.validate().map_err(js_error)
+}
+
+/// The full model's contact limit (largest eta keeping contact) at `f_hz` for the settings
+/// in `query` (as produced by `Explorer.query()`), as JSON {f_hz, eta_max, eta_linear,
+/// evaluations}; eta_max is null when contact holds up to eta = 5. Meant for a Web Worker:
+/// one call can take a large fraction of a second. The page's curve uses [`ContactCurve`].
+#[wasm_bindgen(js_name = contactLimitFor)]
+pub fn contact_limit_for(query: &str, f_hz: f64) -> Result<String, JsValue> {
+    let bot = bot_from_query(query)?;
     crate::model::params::FREQUENCY
         .check(f_hz)
         .map_err(js_error)?;
@@ -123,6 +129,57 @@ pub fn contact_limit_for(query: &str, f_hz: f64) -> Result<String, JsValue> {
         eta_linear: limit.eta_linear,
         evaluations: limit.evaluations,
     }))
+}
+
+/// The contact-limit curve computed one frequency at a time, by continuation in f (see
+/// `orbit::contact_limit::ContactCurve`), for a Web Worker that posts each point as soon
+/// as it is known: the whole curve takes a fraction of what one [`contact_limit_for`] call
+/// per frequency does.
+#[wasm_bindgen]
+pub struct ContactCurve {
+    curve: crate::orbit::contact_limit::ContactCurve,
+}
+
+#[wasm_bindgen]
+impl ContactCurve {
+    /// The curve for the settings in `query` (as produced by `Explorer.query()`) at
+    /// `frequencies` (Hz, in the order given, usually `Explorer.contactFrequencies()`).
+    /// Throws a message naming the problem for a bad query or frequency.
+    #[wasm_bindgen(constructor)]
+    pub fn new(query: &str, frequencies: Vec<f64>) -> Result<ContactCurve, JsValue> {
+        let bot = bot_from_query(query)?;
+        for &f in &frequencies {
+            crate::model::params::FREQUENCY.check(f).map_err(js_error)?;
+        }
+        Ok(ContactCurve {
+            curve: crate::orbit::contact_limit::ContactCurve::new(&bot, frequencies),
+        })
+    }
+
+    /// The next point as JSON {f_hz, eta_max, eta_linear, evaluations, newton_iterations,
+    /// method, family_end} (eta_max null when contact holds up to eta = 5; family_end
+    /// {eta_reached, n_min, reason} when the family of orbits in contact ends before n_min
+    /// reaches zero), or {f_hz, error} when there is no limit at that frequency; `undefined`
+    /// when the curve is complete.
+    #[wasm_bindgen(js_name = next)]
+    pub fn next_point(&mut self) -> Option<String> {
+        let point = self.curve.next()?;
+        Some(match point {
+            Ok(p) => to_json(&p),
+            Err(e) => {
+                let crate::orbit::contact_limit::CurveError::NotFound { f_hz, .. } = &e;
+                #[derive(serde::Serialize)]
+                struct Failed {
+                    f_hz: f64,
+                    error: String,
+                }
+                to_json(&Failed {
+                    f_hz: *f_hz,
+                    error: e.to_string(),
+                })
+            }
+        })
+    }
 }
 
 /// The explorer's state: settings, read-outs, curves, the bot's motion.

@@ -1,0 +1,166 @@
+//! The contact-limit curve by continuation in f (`ContactCurve`) against the bracketing
+//! search at each frequency (`contact_limit`), the page's 30 frequencies over 1-60 Hz.
+//!
+//! The reference is `contact_limit(g, ETA_TOLERANCE)`: regula falsi on n_min(eta) with a
+//! final bracket of relative width 1e-6, each n_min from the orbit solver (collocation at
+//! the contact search's effort), a method independent of the continuation's Newton on the
+//! orbit together with eta. The curve must agree to the display tolerance, 1e-3 relative,
+//! and say "no limit" (contact holds up to eta = 5) exactly where the reference does.
+
+use bristlebot::model::groups::Groups;
+use bristlebot::orbit::collocation::periodic_orbit_allowing_contact_loss;
+use bristlebot::orbit::contact_limit::{
+    contact_limit, ContactCurve, CurveError, Method, DISPLAY_TOLERANCE, ETA_TOLERANCE,
+};
+use bristlebot::orbit::Effort;
+use bristlebot::{BotParams, SolveError};
+
+/// The page's contact-limit frequencies for the default chart range (1-60 Hz, 30 points).
+fn page_frequencies() -> Vec<f64> {
+    (0..30).map(|i| 1.0 + 59.0 * i as f64 / 29.0).collect()
+}
+
+fn bot(m_g: f64, l_mm: f64, mu: f64, k_mnm: f64, alpha_deg: f64, g: f64) -> BotParams {
+    BotParams::from_ui(m_g, l_mm, mu, k_mnm, alpha_deg, g).unwrap()
+}
+
+/// Every point of the curve within [`DISPLAY_TOLERANCE`] of the bracketing search, the
+/// same verdict where contact holds up to eta = 5, and at least `min_continued` of the
+/// points found by continuation (so that the fallback alone cannot pass this test).
+fn assert_curve_matches_reference(name: &str, bot: &BotParams, min_continued: usize) {
+    let frequencies = page_frequencies();
+    let curve: Vec<_> = ContactCurve::new(bot, frequencies.clone()).collect();
+    assert_eq!(curve.len(), frequencies.len());
+    let mut continued = 0;
+    for (point, &f) in curve.iter().zip(&frequencies) {
+        let point = point
+            .as_ref()
+            .unwrap_or_else(|e| panic!("{name} {f} Hz: {e}"));
+        assert_eq!(point.f_hz, f);
+        assert!(
+            point.family_end.is_none(),
+            "{name} {f} Hz: {:?}",
+            point.family_end
+        );
+        if point.method == Method::Continuation {
+            continued += 1;
+        }
+        let reference = contact_limit(&Groups::new(bot, f, 0.0), ETA_TOLERANCE).unwrap();
+        assert_eq!(point.eta_linear, reference.eta_linear);
+        match (point.eta_max, reference.eta_max) {
+            (Some(eta), Some(want)) => assert!(
+                (eta - want).abs() <= DISPLAY_TOLERANCE * want,
+                "{name} {f} Hz: continuation {eta} vs bracketing {want}, {:?}",
+                point.method
+            ),
+            (None, None) => {}
+            (got, want) => panic!("{name} {f} Hz: continuation {got:?} vs bracketing {want:?}"),
+        }
+    }
+    assert!(
+        continued >= min_continued,
+        "{name}: only {continued} of 30 points by continuation"
+    );
+}
+
+/// The paper's prototype: the limit dips to 0.27 near the resonance (13 Hz) and rises past
+/// eta = 5 from 39 Hz on, where contact holds over eta's whole range.
+#[test]
+fn prototype_curve_matches_the_bracketing_search() {
+    assert_curve_matches_reference("prototype", &BotParams::default(), 25);
+}
+
+/// A stiff bot (k = 40 mN·m, eps = 0.012): resonance far above 60 Hz, eta_max falls
+/// smoothly from 1 to 0.23.
+#[test]
+fn stiff_curve_matches_the_bracketing_search() {
+    assert_curve_matches_reference("stiff", &bot(10.5, 8.0, 5.0, 40.0, 35.2, 9.81), 25);
+}
+
+/// A soft, weakly damped bot (k = 2 mN·m, mu = 0.5 s/m): a sharp resonance where eta_max
+/// drops to 0.08 at 9 Hz and jumps back to 0.27 at 11 Hz.
+#[test]
+fn soft_weakly_damped_curve_matches_the_bracketing_search() {
+    assert_curve_matches_reference(
+        "soft weakly damped",
+        &bot(10.5, 8.0, 0.5, 2.0, 35.2, 9.81),
+        25,
+    );
+}
+
+/// The limit is where n_min crosses zero, checked with the orbit solver (not the Newton
+/// on the orbit together with eta): just below eta_max the orbit keeps contact, just above
+/// it loses it, at each frequency of a short curve crossing the resonance.
+#[test]
+fn orbits_either_side_of_the_limit_keep_and_lose_contact() {
+    const SIDE: f64 = 1e-3;
+    let bot = BotParams::default();
+    for point in ContactCurve::new(&bot, vec![10.0, 11.0, 12.0, 13.0, 14.0]) {
+        let point = point.unwrap();
+        let eta = point.eta_max.unwrap();
+        let g = Groups::new(&bot, point.f_hz, 0.0);
+        let n_min = |eta: f64| {
+            periodic_orbit_allowing_contact_loss(&g.with_eta(eta), None, Effort::REFERENCE)
+                .unwrap()
+                .n_min
+        };
+        let (below, above) = (n_min(eta * (1.0 - SIDE)), n_min(eta * (1.0 + SIDE)));
+        assert!(
+            below > 0.0 && below < 0.01,
+            "{} Hz below: {below}",
+            point.f_hz
+        );
+        assert!(
+            above < 0.0 && above > -0.01,
+            "{} Hz above: {above}",
+            point.f_hz
+        );
+    }
+}
+
+/// Frequencies far apart and out of order (each step a big jump, some across the
+/// resonance or across eta = 5) still give the bracketing search's answers: a continuation
+/// step that fails falls back on the search at that frequency.
+#[test]
+fn jumps_between_distant_frequencies_still_give_the_reference() {
+    let bot = bot(10.5, 8.0, 0.5, 2.0, 35.2, 9.81);
+    let frequencies = [1.0, 40.0, 9.0, 11.0, 25.0, 3.0];
+    for (point, f) in ContactCurve::new(&bot, frequencies.to_vec()).zip(frequencies) {
+        let point = point.unwrap();
+        let reference = contact_limit(&Groups::new(&bot, f, 0.0), ETA_TOLERANCE).unwrap();
+        match (point.eta_max, reference.eta_max) {
+            (Some(eta), Some(want)) => assert!(
+                (eta - want).abs() <= DISPLAY_TOLERANCE * want,
+                "{f} Hz: {eta} vs {want}"
+            ),
+            (None, None) => {}
+            (got, want) => panic!("{f} Hz: {got:?} vs {want:?}"),
+        }
+    }
+}
+
+/// A bot whose bristles collapse under its weight has no loaded equilibrium: every point
+/// is an error naming its frequency and the cause, and the curve still ends.
+#[test]
+fn a_collapsing_bot_gives_an_error_at_every_frequency() {
+    let collapsing = BotParams {
+        mass_kg: 1.0,
+        ..BotParams::default()
+    };
+    let points: Vec<_> = ContactCurve::new(&collapsing, vec![5.0, 20.0]).collect();
+    assert_eq!(points.len(), 2);
+    for (point, f) in points.into_iter().zip([5.0, 20.0]) {
+        match point {
+            Err(e @ CurveError::NotFound { f_hz, .. }) => {
+                assert_eq!(f_hz, f);
+                let CurveError::NotFound { cause, .. } = &e;
+                assert!(
+                    matches!(cause, SolveError::NoStartingGuess { .. }),
+                    "{cause}"
+                );
+                assert!(e.to_string().contains(&format!("{f} Hz")), "{e}");
+            }
+            Ok(p) => panic!("{f} Hz: a limit for a collapsing bot: {p:?}"),
+        }
+    }
+}

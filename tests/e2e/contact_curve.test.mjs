@@ -1,0 +1,89 @@
+// End-to-end tests of the contact-limit curve ("How hard may you shake?"): the worker
+// computes it by continuation (the wasm ContactCurve) and posts it point by point; it is
+// ready within seconds; changes that do not affect it (f, eta, A, units) never restart it.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { useBrowser } from "./harness.mjs";
+
+const env = useBrowser();
+
+/** Count the Web Workers the page starts (window.__workersStarted). */
+function countWorkers({ context }) {
+  return context.addInitScript(() => {
+    const Original = window.Worker;
+    window.__workersStarted = 0;
+    window.Worker = class extends Original {
+      constructor(...args) {
+        super(...args);
+        window.__workersStarted += 1;
+      }
+    };
+  });
+}
+
+const workersStarted = (page) => page.evaluate(() => window.__workersStarted);
+const contactState = (page) => page.getAttribute("#contact-chart", "data-state");
+
+async function finish({ context, problems, foreign }) {
+  assert.deepEqual(problems, [], "console or page errors");
+  assert.deepEqual(foreign, [], "requests to other origins");
+  await context.close();
+}
+
+test("the curve is computed by continuation, point by point, and timed in wasm", async () => {
+  const ctx = await env.open("", {}, countWorkers);
+  const { page } = ctx;
+  // Progress is reported per point, then the chart says ready.
+  await page.waitForFunction(() => /computing [1-9]|ready/.test(document.getElementById("contact-status").textContent), null, { timeout: 30000 });
+  await page.waitForSelector('#contact-chart[data-state="ready"]', { timeout: 30000 });
+  assert.equal(await page.textContent("#contact-status"), "ready");
+  assert.equal(await workersStarted(page), 1);
+  // The same curve on the main thread, timed (the default bot, the page's 30 frequencies).
+  const timing = await page.evaluate(async () => {
+    const glue = await import(new URL("pkg/bristlebot.js", document.baseURI).href);
+    await glue.default();
+    const frequencies = Array.from({ length: 30 }, (_, i) => 1 + (59 * i) / 29);
+    const start = performance.now();
+    const curve = new glue.ContactCurve("", frequencies);
+    const points = [];
+    for (let json = curve.next(); json !== undefined; json = curve.next()) points.push(JSON.parse(json));
+    curve.free();
+    return { ms: performance.now() - start, points };
+  });
+  console.log(JSON.stringify({ wasm_contact_curve_ms: Math.round(timing.ms) }));
+  assert.equal(timing.points.length, 30);
+  for (const p of timing.points) {
+    assert.equal(p.error, undefined, `${p.f_hz} Hz: ${p.error}`);
+    assert.ok(p.eta_max === null || (p.eta_max > 0 && p.eta_max <= 5), `${p.f_hz} Hz: ${p.eta_max}`);
+  }
+  // the prototype keeps contact up to eta = 5 from about 39 Hz on
+  assert.equal(timing.points.at(-1).eta_max, null);
+  assert.ok(Math.abs(timing.points[0].eta_max - 0.9976) < 1e-3, `1 Hz: ${timing.points[0].eta_max}`);
+  assert.ok(timing.points.filter((p) => p.method === "continuation").length >= 25);
+  // Generous for a loaded CI machine; about 1 s on the development machine.
+  assert.ok(timing.ms < 10000, `${timing.ms} ms`);
+  await finish(ctx);
+});
+
+test("f, eta, A and units leave the curve alone; the bot's parameters restart it", async () => {
+  const ctx = await env.open("", {}, countWorkers);
+  const { page } = ctx;
+  await page.waitForSelector('#contact-chart[data-state="ready"]', { timeout: 30000 });
+  assert.equal(await workersStarted(page), 1);
+  const settle = () => page.waitForTimeout(500); // past the page's 300 ms debounce
+  await page.fill("#frequency-value", "20");
+  await settle();
+  await page.fill("#eta-value", "0.3");
+  await settle();
+  await page.check("#hold-A");
+  await settle();
+  await page.check("#units-w");
+  await settle();
+  assert.equal(await contactState(page), "ready");
+  assert.equal(await workersStarted(page), 1, "no new worker for f, eta, A or units");
+  await page.fill("#stiffness-value", "4");
+  await page.waitForFunction(() => window.__workersStarted === 2, null, { timeout: 10000 });
+  await page.waitForSelector('#contact-chart[data-state="ready"]', { timeout: 30000 });
+  assert.equal(await page.textContent("#contact-status"), "ready");
+  await finish(ctx);
+});
