@@ -13,7 +13,10 @@ use plotters::prelude::*;
 fn query_round_trips_and_reports_bad_values() {
     let (s, warnings) = parse_query("?k=5.2&alpha=28&f=17.5&M=14&L=9.5&mu=3.3&eta=0.15&units=w");
     assert!(warnings.is_empty(), "{warnings:?}");
-    assert_eq!((s.stiffness_mnm, s.alpha_deg, s.freq_hz), (5.2, 28.0, 17.5));
+    assert_eq!(
+        (s.stiffness_mnm, s.alpha_deg, s.freq_hz()),
+        (5.2, 28.0, 17.5)
+    );
     let (again, w2) = parse_query(&to_query(&s));
     assert!(w2.is_empty());
     assert_eq!(again, s);
@@ -35,8 +38,8 @@ fn query_round_trips_and_reports_bad_values() {
     }
 
     let (s, warnings) = parse_query("A=0.08&f=12");
-    assert_eq!(s.mode, AmplitudeMode::ShakerMm);
-    assert_eq!(s.amplitude_mm, 0.08);
+    assert_eq!(s.mode(), AmplitudeMode::ShakerMm);
+    assert_eq!(s.amplitude_mm(), 0.08);
     assert!(warnings.is_empty());
 
     let hostile = "k=NaN&alpha=Infinity&f=-3&M=1e308&L=&mu=%3Cimg%20src%3Dx%20onerror%3Dalert(1)%3E&k=4&zz=1&eta=0.1&A=0.2";

@@ -140,7 +140,7 @@ proptest! {
                           ("amplitude_mm", r.amplitude_mm)] {
             check_finite(name, v)?;
         }
-        match r.full.status {
+        match r.full.status.as_str() {
             "ok" => {
                 prop_assert!(r.full.contact);
                 let o = orbit.unwrap();

@@ -1,24 +1,36 @@
 //! The explorer's settings as a URL query string, both ways; parsing treats the URL as untrusted.
 
 use crate::explorer::{AmplitudeMode, Settings};
-use crate::model::params::{ParamSpec, AMPLITUDE, ANGLE, ETA, FREQUENCY, FRICTION, GRAVITY};
-use crate::model::params::{LENGTH, MASS, STIFFNESS};
+use crate::model::params::ParamSpec;
+use crate::model::registry::{SettingKey, SETTINGS};
 use crate::report::Units;
 
-/// URL keys of the numeric settings, their specs, and how to read/write them.
-pub const NUMERIC_KEYS: [(&str, ParamSpec); 11] = [
-    ("k", STIFFNESS),
-    ("alpha", ANGLE),
-    ("f", FREQUENCY),
-    ("M", MASS),
-    ("L", LENGTH),
-    ("mu", FRICTION),
-    ("eta", ETA),
-    ("A", AMPLITUDE),
-    ("g", GRAVITY),
-    ("fmin", FREQUENCY),
-    ("fmax", FREQUENCY),
-];
+/// The URL key of the chart units (`mm` or `w`).
+pub const UNITS_KEY: &str = "units";
+
+/// What a key of the URL query names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UrlKey {
+    /// A numeric setting of the registry.
+    Setting(SettingKey),
+    /// The chart units.
+    Units,
+    /// A layout option read by the page's script (see [`PAGE_KEYS`]).
+    Page,
+}
+
+impl UrlKey {
+    /// What `key` names, if anything (the one lookup of URL key text).
+    pub fn from_url_key(key: &str) -> Option<UrlKey> {
+        if key == UNITS_KEY {
+            Some(UrlKey::Units)
+        } else if PAGE_KEYS.contains(&key) {
+            Some(UrlKey::Page)
+        } else {
+            SettingKey::from_url_key(key).map(UrlKey::Setting)
+        }
+    }
+}
 
 /// Keys that other parts of the page read (layout options); accepted without a warning.
 pub const PAGE_KEYS: [&str; 3] = ["embed", "controls", "debug"];
@@ -77,16 +89,16 @@ fn format_default(spec: &ParamSpec, value: f64) -> String {
     }
 }
 
-/// Parse a query string (with or without the leading '?') into settings, starting from
-/// the defaults. Every unknown key, unparsable or out-of-range value, repeated key or
-/// impossible combination yields a warning and leaves that setting at its default.
-pub fn parse_query(query: &str) -> (Settings, Vec<String>) {
-    let mut settings = Settings::default();
+/// Read the pairs of a query into checked values (in the order given) and the units,
+/// with a warning for each pair that cannot be used.
+fn read_pairs(
+    query: &str,
+    defaults: &Settings,
+) -> (Vec<(SettingKey, f64)>, Option<Units>, Vec<String>) {
     let mut warnings = Vec::new();
-    let query = query.strip_prefix('?').unwrap_or(query);
     let mut seen = std::collections::HashSet::new();
-    let mut values: Vec<(&'static str, f64)> = Vec::new();
-    let mut units: Option<Units> = None;
+    let mut values = Vec::new();
+    let mut units = None;
     for (index, pair) in query.split('&').filter(|p| !p.is_empty()).enumerate() {
         if index >= MAX_PAIRS {
             warnings.push(format!(
@@ -104,94 +116,93 @@ pub fn parse_query(query: &str) -> (Settings, Vec<String>) {
             ));
             continue;
         }
-        if PAGE_KEYS.contains(&key.as_str()) {
-            continue;
-        }
-        if key == "units" {
-            match value.as_str() {
-                "w" => units = Some(Units::Normalised),
-                "mm" => units = Some(Units::MmPerS),
-                _ => warnings.push(format!(
+        match UrlKey::from_url_key(&key) {
+            Some(UrlKey::Page) => {}
+            Some(UrlKey::Units) => match Units::from_token(&value) {
+                Some(u) => units = Some(u),
+                None => warnings.push(format!(
                     "units = {} is not 'w' or 'mm'; using the default",
                     quote(&value)
                 )),
-            }
-            continue;
-        }
-        let Some((name, spec)) = NUMERIC_KEYS.iter().find(|(k, _)| *k == key) else {
-            warnings.push(format!("unknown URL parameter {} ignored", quote(&key)));
-            continue;
-        };
-        let default = settings.get(name).unwrap_or(spec.default);
-        let parsed = value.trim().parse::<f64>();
-        match parsed {
-            Err(_) => warnings.push(format!(
-                "{name} = {} is not a number; using the default {}",
-                quote(&value),
-                format_default(spec, default)
-            )),
-            Ok(v) => match spec.check(v) {
-                Ok(v) => values.push((name, v)),
-                Err(e) => warnings.push(format!(
-                    "{name}: {e}; using the default {}",
-                    format_default(spec, default)
-                )),
             },
+            Some(UrlKey::Setting(setting)) => match read_value(setting, &value, defaults) {
+                Ok(v) => values.push((setting, v)),
+                Err(warning) => warnings.push(warning),
+            },
+            None => warnings.push(format!("unknown URL parameter {} ignored", quote(&key))),
         }
     }
+    (values, units, warnings)
+}
+
+/// One setting's value, parsed and checked against its range; the warning otherwise.
+fn read_value(key: SettingKey, value: &str, defaults: &Settings) -> Result<f64, String> {
+    let name = key.url_key();
+    let spec = key.range();
+    let default = format_default(&spec, defaults.get(key));
+    match value.trim().parse::<f64>() {
+        Err(_) => Err(format!(
+            "{name} = {} is not a number; using the default {default}",
+            quote(value)
+        )),
+        Ok(v) => spec
+            .check(v)
+            .map_err(|e| format!("{name}: {e}; using the default {default}")),
+    }
+}
+
+/// Parse a query string (with or without the leading '?') into settings, starting from
+/// the defaults. Every unknown key, unparsable or out-of-range value, repeated key or
+/// impossible combination yields a warning and leaves that setting at its default.
+pub fn parse_query(query: &str) -> (Settings, Vec<String>) {
+    let mut settings = Settings::default();
+    let query = query.strip_prefix('?').unwrap_or(query);
+    let (mut values, units, mut warnings) = read_pairs(query, &settings);
     if let Some(u) = units {
         settings.units = u;
     }
-    let has = |values: &[(&str, f64)], k: &str| values.iter().any(|(n, _)| *n == k);
-    if has(&values, "eta") && has(&values, "A") {
+    let has = |values: &[(SettingKey, f64)], k: SettingKey| values.iter().any(|(n, _)| *n == k);
+    if has(&values, SettingKey::Eta) && has(&values, SettingKey::Amplitude) {
         warnings.push("both eta and A are given; eta is used and held fixed".to_string());
-        values.retain(|(n, _)| *n != "A");
+        values.retain(|(n, _)| *n != SettingKey::Amplitude);
     }
-    if has(&values, "A") {
-        settings.mode = AmplitudeMode::ShakerMm;
+    if has(&values, SettingKey::Amplitude) {
+        settings.set_mode(AmplitudeMode::ShakerMm);
     }
     // A link written by `to_query` is valid as a whole even where a single value would not
     // be on top of the defaults (k below the default bot's collapse stiffness with a light
     // bot, fmin above the default fmax): apply everything, validate once.
     let mut all = settings.clone();
-    for (name, v) in &values {
-        all.set(name, *v);
+    for (key, v) in &values {
+        all.set(*key, *v);
     }
     if all.validate().is_ok() {
         return (all, warnings);
     }
     // Otherwise apply one by one, so one bad combination does not discard the others.
-    for (name, v) in values {
+    for (key, v) in values {
         let before = settings.clone();
-        settings.set(name, v);
+        settings.set(key, v);
         if let Err(e) = settings.validate() {
-            warnings.push(format!("{name} = {v}: {e}; using the default"));
+            warnings.push(format!("{} = {v}: {e}; using the default", key.url_key()));
             settings = before;
         }
     }
     (settings, warnings)
 }
 
-/// The settings as a query string (without '?'): every key, the held amplitude only.
+/// The settings as a query string (without '?'): every key in registry order, the held
+/// amplitude only, then the units.
 pub fn to_query(s: &Settings) -> String {
-    let amplitude = match s.mode {
-        AmplitudeMode::Eta => format!("eta={}", s.eta),
-        AmplitudeMode::ShakerMm => format!("A={}", s.amplitude_mm),
+    let not_held = match s.mode() {
+        AmplitudeMode::Eta => SettingKey::Amplitude,
+        AmplitudeMode::ShakerMm => SettingKey::Eta,
     };
-    let units = match s.units {
-        Units::Normalised => "w",
-        Units::MmPerS => "mm",
-    };
-    format!(
-        "k={}&alpha={}&f={}&M={}&L={}&mu={}&{amplitude}&g={}&fmin={}&fmax={}&units={units}",
-        s.stiffness_mnm,
-        s.alpha_deg,
-        s.freq_hz,
-        s.mass_g,
-        s.length_mm,
-        s.mu,
-        s.gravity,
-        s.f_min_hz,
-        s.f_max_hz
-    )
+    let mut pairs: Vec<String> = SETTINGS
+        .iter()
+        .filter(|setting| setting.key != not_held)
+        .map(|setting| format!("{}={}", setting.url_key, s.get(setting.key)))
+        .collect();
+    pairs.push(format!("{UNITS_KEY}={}", s.units.token()));
+    pairs.join("&")
 }

@@ -4,7 +4,7 @@
 //! read-outs, the closed-form curves, a full-model sweep that advances one frequency at a
 //! time (so the page stays responsive), the chart data and the bot's motion.
 
-use super::readouts::{HoverValues, Readouts};
+use super::readouts::{HoverStatus, HoverValues, Readouts};
 use super::settings::{eta_from_a, AmplitudeMode, Settings};
 use crate::draw::animation::BotMotion;
 use crate::draw::contact_limit::ContactLimitData;
@@ -19,6 +19,7 @@ use crate::orbit::collocation::Effort;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, PeriodicOrbit};
 use crate::orbit::contact_limit::linear_contact_limit;
 use crate::report::point::{evaluate_point_with_effort, BotSummary, PointReport};
+use crate::report::point::{FullStatus, NMinMethod};
 use crate::report::sweep::SweepJob;
 use crate::report::Units;
 use serde::Serialize;
@@ -65,7 +66,7 @@ impl Session {
         let summary = BotSummary::new(&bot)?;
         let amplitude = settings.amplitude();
         let drive = Drive {
-            freq_hz: settings.freq_hz,
+            freq_hz: settings.freq_hz(),
             amplitude,
         };
         let (point, orbit) = evaluate_point_with_effort(
@@ -77,48 +78,20 @@ impl Session {
         )?;
         let motion = BotMotion::new(
             &bot,
-            settings.freq_hz,
+            settings.freq_hz(),
             point.amplitude_mm,
             orbit.as_ref(),
-            velocity_scale_mm_s(&bot, settings.freq_hz),
+            velocity_scale_mm_s(&bot, settings.freq_hz()),
         );
-        let (f0, f1) = (settings.f_min_hz, settings.f_max_hz);
-        // Frequencies where the held amplitude gives an eta in range (fixed A grows as f²).
-        let usable = |f: f64| amplitude.eta_at(f, bot.gravity).is_ok();
-        let grid = |n: usize| -> Vec<f64> {
-            (0..n)
-                .map(|i| f0 + (f1 - f0) * i as f64 / (n - 1) as f64)
-                .filter(|&f| usable(f))
-                .collect()
-        };
-        let mut paper = Vec::with_capacity(CLOSED_FORM_POINTS);
-        let mut loaded = Vec::with_capacity(CLOSED_FORM_POINTS);
-        for f in grid(CLOSED_FORM_POINTS) {
-            let eta = amplitude.eta_at(f, bot.gravity).unwrap_or(0.0);
-            let g = Groups::new(&bot, f, eta);
-            let unit = Self::unit_factor(&bot, f, settings.units);
-            paper.push((f, eta * eta * w_star(&g) * unit));
-            if let Some(wl) = w_star_loaded(&g) {
-                loaded.push((f, eta * eta * wl * unit));
-            }
-        }
-        let job = SweepJob::new(&bot, amplitude, grid(FULL_CURVE_POINTS))?.interactive();
-        let lost_orbit = if orbit.is_none() && point.full.status == "contact_lost" {
-            periodic_orbit_allowing_contact_loss(
-                &Groups::new(&bot, settings.freq_hz, point.eta),
-                None,
-                Effort::INTERACTIVE,
-            )
-            .ok()
+        let (paper, loaded) = closed_form_curves(&bot, &settings);
+        let grid = usable_frequencies(&bot, &settings, FULL_CURVE_POINTS);
+        let job = SweepJob::new(&bot, amplitude, grid)?.interactive();
+        let mut point = point;
+        let lost_orbit = if orbit.is_none() && point.full.status == FullStatus::ContactLost {
+            lost_contact_orbit(&bot, &mut point)
         } else {
             None
         };
-        let mut point = point;
-        if let (Some(lost), None) = (&lost_orbit, point.full.n_min) {
-            // Past contact loss the orbit still tells how far n would dip below zero.
-            point.full.n_min = Some(lost.n_min);
-            point.full.n_min_method = Some("collocation");
-        }
         Ok(Session {
             lost_orbit,
             contact_samples: Vec::new(),
@@ -136,7 +109,7 @@ impl Session {
     }
 
     /// mm/s per unit of normalised w at `f` (1 in normalised units).
-    fn unit_factor(bot: &BotParams, f: f64, units: Units) -> f64 {
+    pub(crate) fn unit_factor(bot: &BotParams, f: f64, units: Units) -> f64 {
         match units {
             Units::Normalised => 1.0,
             Units::MmPerS => velocity_scale_mm_s(bot, f),
@@ -174,10 +147,10 @@ impl Session {
         }
         if let Some(r) = self.job.reports().last() {
             let sample = match (r.full.status, r.full.mean_w) {
-                ("ok", Some(w)) => {
+                (FullStatus::Ok, Some(w)) => {
                     FullSample::Value(w * Self::unit_factor(&self.bot, r.f_hz, self.settings.units))
                 }
-                ("contact_lost", _) => FullSample::ContactLost,
+                (FullStatus::ContactLost, _) => FullSample::ContactLost,
                 _ => FullSample::Failed,
             };
             self.full.push((r.f_hz, sample));
@@ -211,7 +184,7 @@ impl Session {
             full_total: self.job.frequencies().len(),
             f_inv_hz: self.summary.f_inv_hz,
             f_inv_loaded_hz: self.summary.f_inv_loaded_hz,
-            f_current_hz: self.settings.freq_hz,
+            f_current_hz: self.settings.freq_hz(),
             bands: EXPERIMENT_BANDS.to_vec(),
         }
     }
@@ -221,7 +194,7 @@ impl Session {
     pub fn time_series(&self) -> Option<TimeSeries> {
         let o = self.orbit.as_ref().or(self.lost_orbit.as_ref())?;
         let [theta, _, w, n] = o.series();
-        let f = self.settings.freq_hz;
+        let f = self.settings.freq_hz();
         let scale = velocity_scale_mm_s(&self.bot, f);
         let eps = o.groups.epsilon;
         let m = TIME_SERIES_POINTS;
@@ -284,7 +257,7 @@ impl Session {
             full: self.contact_samples.clone(),
             full_total: CONTACT_LIMIT_POINTS,
             drive,
-            f_current_hz: self.settings.freq_hz,
+            f_current_hz: self.settings.freq_hz(),
         }
     }
 
@@ -304,10 +277,10 @@ impl Session {
             s.mass_g,
             s.length_mm,
             s.mu,
-            s.gravity,
-            match s.mode {
-                AmplitudeMode::Eta => format!("eta = {} held fixed", s.eta),
-                AmplitudeMode::ShakerMm => format!("A = {} mm held fixed", s.amplitude_mm),
+            s.gravity(),
+            match s.mode() {
+                AmplitudeMode::Eta => format!("eta = {} held fixed", s.eta()),
+                AmplitudeMode::ShakerMm => format!("A = {} mm held fixed", s.amplitude_mm()),
             },
             self.summary.f_inv_hz,
             self.summary.f_inv_loaded_hz,
@@ -350,30 +323,80 @@ impl Session {
         let g = Groups::new(&self.bot, f, eta);
         let unit = Self::unit_factor(&self.bot, f, self.settings.units);
         let i = self.full.partition_point(|(fi, _)| *fi < f);
-        let (full, full_status) = if i == 0 || i >= self.full.len() {
+        let full = if i == 0 || i >= self.full.len() {
             match self.full.get(i) {
-                Some((fi, FullSample::Value(v))) if (*fi - f).abs() < 1e-12 => (Some(*v), "ok"),
-                _ if !self.is_complete() => (None, "computing"),
-                _ => (None, "outside the sweep"),
+                Some((fi, FullSample::Value(v))) if (*fi - f).abs() < 1e-12 => {
+                    (Some(*v), HoverStatus::Ok)
+                }
+                _ if !self.is_complete() => (None, HoverStatus::Computing),
+                _ => (None, HoverStatus::OutsideSweep),
             }
         } else {
             match (self.full[i - 1], self.full[i]) {
                 ((fa, FullSample::Value(a)), (fb, FullSample::Value(b))) => {
-                    (Some(a + (b - a) * (f - fa) / (fb - fa)), "ok")
+                    (Some(a + (b - a) * (f - fa) / (fb - fa)), HoverStatus::Ok)
                 }
                 ((_, FullSample::ContactLost), _) | (_, (_, FullSample::ContactLost)) => {
-                    (None, "contact lost")
+                    (None, HoverStatus::ContactLost)
                 }
-                _ => (None, "not converged"),
+                _ => (None, HoverStatus::NotConverged),
             }
         };
-        Some(HoverValues {
-            f_hz: f,
-            paper: eta * eta * w_star(&g) * unit,
-            loaded: eta * eta * w_star_loaded(&g)? * unit,
+        let paper = eta * eta * w_star(&g) * unit;
+        let loaded = eta * eta * w_star_loaded(&g)? * unit;
+        Some(HoverValues::new(
+            f,
+            (paper, loaded),
             full,
-            full_status,
-            units: self.settings.units,
-        })
+            self.settings.units,
+        ))
     }
+}
+
+/// Frequencies of an `n`-point grid over the chart where the held amplitude gives an eta
+/// in range (a fixed A raises eta as f²).
+fn usable_frequencies(bot: &BotParams, settings: &Settings, n: usize) -> Vec<f64> {
+    let (f0, f1) = (settings.f_min_hz, settings.f_max_hz);
+    let amplitude = settings.amplitude();
+    (0..n)
+        .map(|i| f0 + (f1 - f0) * i as f64 / (n - 1) as f64)
+        .filter(|&f| amplitude.eta_at(f, bot.gravity).is_ok())
+        .collect()
+}
+
+/// A curve: (frequency in Hz, value in the chart's units) pairs.
+type Curve = Vec<(f64, f64)>;
+
+/// The paper's and the loaded linearisation's curves (eta² w* and eta² w*_loaded) in the
+/// chart's units.
+fn closed_form_curves(bot: &BotParams, settings: &Settings) -> (Curve, Curve) {
+    let amplitude = settings.amplitude();
+    let mut paper = Vec::with_capacity(CLOSED_FORM_POINTS);
+    let mut loaded = Vec::with_capacity(CLOSED_FORM_POINTS);
+    for f in usable_frequencies(bot, settings, CLOSED_FORM_POINTS) {
+        let eta = amplitude.eta_at(f, bot.gravity).unwrap_or(0.0);
+        let g = Groups::new(bot, f, eta);
+        let unit = Session::unit_factor(bot, f, settings.units);
+        paper.push((f, eta * eta * w_star(&g) * unit));
+        if let Some(wl) = w_star_loaded(&g) {
+            loaded.push((f, eta * eta * wl * unit));
+        }
+    }
+    (paper, loaded)
+}
+
+/// The orbit past contact loss at the point's drive, for the time-series panel; it also
+/// fills in the point's missing n_min (how far n would dip below zero).
+fn lost_contact_orbit(bot: &BotParams, point: &mut PointReport) -> Option<PeriodicOrbit> {
+    let lost = periodic_orbit_allowing_contact_loss(
+        &Groups::new(bot, point.f_hz, point.eta),
+        None,
+        Effort::INTERACTIVE,
+    )
+    .ok()?;
+    if point.full.n_min.is_none() {
+        point.full.n_min = Some(lost.n_min);
+        point.full.n_min_method = Some(NMinMethod::Collocation);
+    }
+    Some(lost)
 }

@@ -1,4 +1,4 @@
-//! The physics: parameters and their ranges, dimensionless groups, the paper's asymptotic
+//! The physics: parameters and their ranges (one registry of every setting), dimensionless groups, the paper's asymptotic
 //! result, the loaded-equilibrium linearisation and the full model's right-hand side.
 //!
 //! Everything here is closed form or a plain function; the periodic orbit itself is solved
@@ -8,11 +8,13 @@ pub mod asymptotic;
 pub mod groups;
 pub mod loaded;
 pub mod params;
+pub mod registry;
 pub mod rhs;
 
 pub use crate::numerics::complex::Complex;
 pub use asymptotic::{inversion_frequency, w_star};
 pub use groups::{velocity_scale_mm_s, Groups};
 pub use loaded::{inversion_frequency_loaded, loaded_equilibrium, w_star_loaded};
-pub use params::{Amplitude, BotParams, Drive};
+pub use params::{Amplitude, BotParams, BotUi, Drive, ParamSpec};
+pub use registry::{Setting, SettingKey, Slider, SETTINGS};
 pub use rhs::Model;

@@ -4,15 +4,22 @@ use crate::error::ParamError;
 use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
 
-/// One user-facing parameter: its name (as in the CLI flag and the error messages), unit,
-/// allowed range and the paper's prototype value. Ranges are inclusive and in UI units.
-#[derive(Debug, Clone, Copy, Serialize)]
+/// One user-facing parameter's physical side: its name (as in the error messages), unit,
+/// allowed range and the paper's prototype value (the CLI's default). Ranges are inclusive
+/// and in UI units. Each setting's spec is declared in [`crate::model::registry`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ParamSpec {
+    /// Name in error messages, e.g. "mass".
     pub name: &'static str,
+    /// UI unit, e.g. "g"; empty for dimensionless values.
     pub unit: &'static str,
+    /// Smallest allowed value.
     pub min: f64,
+    /// Largest allowed value.
     pub max: f64,
+    /// The paper's prototype value, used by the CLI when the flag is not given.
     pub default: f64,
+    /// What it is, in words.
     pub meaning: &'static str,
 }
 
@@ -38,92 +45,25 @@ impl ParamSpec {
     }
 }
 
-/// Body mass M [g]. Paper prototype: 10.5 g.
-pub const MASS: ParamSpec = ParamSpec {
-    name: "mass",
-    unit: "g",
-    min: 0.01,
-    max: 10_000.0,
-    default: 10.5,
-    meaning: "body mass M",
-};
-/// Bristle free length L [mm]. Paper prototype: 8 mm.
-pub const LENGTH: ParamSpec = ParamSpec {
-    name: "length",
-    unit: "mm",
-    min: 0.01,
-    max: 1_000.0,
-    default: 8.0,
-    meaning: "bristle free length L",
-};
-/// Friction coefficient mu in F = -mu N dP/dt [s/m]. Paper prototype: 5.
-pub const FRICTION: ParamSpec = ParamSpec {
-    name: "friction",
-    unit: "s/m",
-    min: 1e-3,
-    max: 1e4,
-    default: 5.0,
-    meaning: "friction coefficient mu (F = -mu N dP/dt)",
-};
-/// Total rotational stiffness of the bristles k [mN·m/rad]. Paper prototype: 3.5 mN·m.
-pub const STIFFNESS: ParamSpec = ParamSpec {
-    name: "stiffness",
-    unit: "mN·m",
-    min: 1e-3,
-    max: 1e5,
-    default: 3.5,
-    meaning: "total rotational bristle stiffness k",
-};
-/// Unloaded bristle inclination from the vertical alpha [deg]. Paper prototype: 35.2 deg.
-pub const ANGLE: ParamSpec = ParamSpec {
-    name: "angle",
-    unit: "deg",
-    min: 0.5,
-    max: 89.0,
-    default: 35.2,
-    meaning: "unloaded bristle inclination alpha from the vertical",
-};
-/// Gravitational acceleration g [m/s²]. Default 9.81.
-pub const GRAVITY: ParamSpec = ParamSpec {
-    name: "gravity",
-    unit: "m/s²",
-    min: 0.01,
-    max: 1_000.0,
-    default: 9.81,
-    meaning: "gravitational acceleration g",
-};
-/// Shaker frequency f [Hz].
-pub const FREQUENCY: ParamSpec = ParamSpec {
-    name: "frequency",
-    unit: "Hz",
-    min: 0.1,
-    max: 2_000.0,
-    default: 14.0,
-    meaning: "shaker frequency f",
-};
-/// Dimensionless shaker acceleration eta = A Omega² / g.
-pub const ETA: ParamSpec = ParamSpec {
-    name: "eta",
-    unit: "",
-    min: -5.0,
-    max: 5.0,
-    default: 0.1,
-    meaning: "dimensionless shaker acceleration eta = A (2 pi f)^2 / g",
-};
-/// Shaker amplitude A [mm] (vertical motion A sin(Omega t)).
-pub const AMPLITUDE: ParamSpec = ParamSpec {
-    name: "amplitude",
-    unit: "mm",
-    min: -1_000.0,
-    max: 1_000.0,
-    default: 0.127,
-    meaning: "shaker amplitude A (motion A sin(2 pi f t))",
-};
+pub use super::registry::{AMPLITUDE, ANGLE, ETA, FREQUENCY, FRICTION, GRAVITY};
+pub use super::registry::{LENGTH, MASS, STIFFNESS};
 
-/// Every user-facing parameter spec, in display order.
-pub const ALL_SPECS: [ParamSpec; 9] = [
-    STIFFNESS, ANGLE, FREQUENCY, MASS, LENGTH, FRICTION, GRAVITY, ETA, AMPLITUDE,
-];
+/// The bot as a person gives it, in UI units (unchecked; see [`BotParams::from_ui_values`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BotUi {
+    /// Body mass M (g).
+    pub mass_g: f64,
+    /// Bristle free length L (mm).
+    pub length_mm: f64,
+    /// Friction coefficient mu (s/m).
+    pub mu: f64,
+    /// Total rotational bristle stiffness k (mN·m).
+    pub stiffness_mnm: f64,
+    /// Unloaded bristle angle alpha from the vertical (deg).
+    pub alpha_deg: f64,
+    /// Gravitational acceleration g (m/s²).
+    pub gravity: f64,
+}
 
 /// The bot: body and bristles, in SI units inside the code.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -158,7 +98,22 @@ impl Default for BotParams {
 }
 
 impl BotParams {
-    /// Build from UI units (g, mm, s/m, mN·m, deg, m/s²) and validate.
+    /// Build from UI units and validate (see [`BotUi`]).
+    pub fn from_ui_values(ui: &BotUi) -> Result<Self, ParamError> {
+        let bot = BotParams {
+            mass_kg: MASS.check(ui.mass_g)? * 1e-3,
+            length_m: LENGTH.check(ui.length_mm)? * 1e-3,
+            mu: FRICTION.check(ui.mu)?,
+            stiffness_nm: STIFFNESS.check(ui.stiffness_mnm)? * 1e-3,
+            alpha_rad: ANGLE.check(ui.alpha_deg)?.to_radians(),
+            gravity: GRAVITY.check(ui.gravity)?,
+        };
+        bot.validate()?;
+        Ok(bot)
+    }
+
+    /// As [`BotParams::from_ui_values`], positionally (g, mm, s/m, mN·m, deg, m/s²); kept
+    /// for the tests that list bots this way.
     pub fn from_ui(
         mass_g: f64,
         length_mm: f64,
@@ -167,16 +122,14 @@ impl BotParams {
         alpha_deg: f64,
         gravity: f64,
     ) -> Result<Self, ParamError> {
-        let bot = BotParams {
-            mass_kg: MASS.check(mass_g)? * 1e-3,
-            length_m: LENGTH.check(length_mm)? * 1e-3,
-            mu: FRICTION.check(mu)?,
-            stiffness_nm: STIFFNESS.check(stiffness_mnm)? * 1e-3,
-            alpha_rad: ANGLE.check(alpha_deg)?.to_radians(),
-            gravity: GRAVITY.check(gravity)?,
-        };
-        bot.validate()?;
-        Ok(bot)
+        Self::from_ui_values(&BotUi {
+            mass_g,
+            length_mm,
+            mu,
+            stiffness_mnm,
+            alpha_deg,
+            gravity,
+        })
     }
 
     /// Validate every field against its range (in UI units) and check that a stable loaded

@@ -5,6 +5,6 @@ pub mod point;
 pub mod sweep;
 pub mod units;
 
-pub use point::{evaluate_point, BotSummary, FullModel, PointReport};
+pub use point::{evaluate_point, BotSummary, FullModel, FullStatus, NMinMethod, PointReport};
 pub use sweep::{frequency_sweep, linear_frequencies, SweepJob};
 pub use units::Units;

@@ -7,24 +7,76 @@ use crate::model::loaded::{inversion_frequency_loaded, loaded_equilibrium, w_sta
 use crate::model::params::{BotParams, Drive};
 use crate::orbit::collocation::{periodic_orbit_bounded, Effort, PeriodicOrbit};
 use serde::Serialize;
+use std::fmt;
+
+/// What became of the full model at one point. Serialised (CLI JSON, CSV, the page's
+/// `data-state`) as `ok`, `contact_lost`, `not_converged` or `invalid`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FullStatus {
+    /// A periodic orbit in permanent contact was found.
+    Ok,
+    /// The orbit loses contact (n <= 0): the model does not apply.
+    ContactLost,
+    /// Newton's method did not converge.
+    NotConverged,
+    /// The inputs were invalid.
+    Invalid,
+}
+
+impl FullStatus {
+    /// The serialised token, e.g. "contact_lost".
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FullStatus::Ok => "ok",
+            FullStatus::ContactLost => "contact_lost",
+            FullStatus::NotConverged => "not_converged",
+            FullStatus::Invalid => "invalid",
+        }
+    }
+}
+
+impl fmt::Display for FullStatus {
+    /// The serialised token (as in the CSV's status column).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// How n_min was obtained. Serialised as `collocation` or `shooting`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NMinMethod {
+    /// From the Fourier-collocation orbit.
+    Collocation,
+    /// From RK4 shooting (see [`shooting_n_min`]).
+    Shooting,
+}
 
 /// Outcome of the full nonlinear model at one point. `mean_w` and `mean_velocity_mm_s` are
 /// `None` unless the orbit stays in contact; `n_min` is the orbit's minimum of n when an
 /// orbit was found (it may be <= 0: that is what "contact lost" means).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FullModel {
-    /// "ok", "contact_lost" or "not_converged".
-    pub status: &'static str,
+    /// What became of the full model.
+    pub status: FullStatus,
+    /// The orbit's mean velocity <w> (normalised), when in contact.
     pub mean_w: Option<f64>,
+    /// The mean velocity in mm/s, when in contact.
     pub mean_velocity_mm_s: Option<f64>,
+    /// The orbit's smallest normal force n = N/(M g), when an orbit was found.
     pub n_min: Option<f64>,
+    /// True when the orbit stays in contact.
     pub contact: bool,
+    /// Newton's final residual, when known.
     pub residual: Option<f64>,
+    /// Newton iterations used.
     pub iterations: usize,
+    /// Fourier harmonics used.
     pub harmonics: usize,
-    /// How n_min was obtained: "collocation", "shooting" (RK4, for orbits past contact
+    /// How n_min was obtained: collocation, shooting (RK4, for orbits past contact
     /// loss that collocation does not resolve; see [`shooting_n_min`]) or none.
-    pub n_min_method: Option<&'static str>,
+    pub n_min_method: Option<NMinMethod>,
     /// Human-readable explanation when status is not "ok".
     pub message: Option<String>,
 }
@@ -34,7 +86,7 @@ impl FullModel {
     pub fn from_result(result: &Result<PeriodicOrbit, SolveError>, velocity_scale: f64) -> Self {
         match result {
             Ok(o) => FullModel {
-                status: "ok",
+                status: FullStatus::Ok,
                 mean_w: Some(o.mean_w),
                 mean_velocity_mm_s: Some(o.mean_w * velocity_scale),
                 n_min: Some(o.n_min),
@@ -42,24 +94,26 @@ impl FullModel {
                 residual: Some(o.residual),
                 iterations: o.iterations,
                 harmonics: o.harmonics,
-                n_min_method: Some("collocation"),
+                n_min_method: Some(NMinMethod::Collocation),
                 message: None,
             },
             Err(e) => {
                 let (status, n_min, iterations, harmonics, residual) = match e {
-                    SolveError::ContactLost { n_min, .. } => ("contact_lost", *n_min, 0, 0, None),
+                    SolveError::ContactLost { n_min, .. } => {
+                        (FullStatus::ContactLost, *n_min, 0, 0, None)
+                    }
                     SolveError::NotConverged {
                         residual,
                         iterations,
                         harmonics,
                     } => (
-                        "not_converged",
+                        FullStatus::NotConverged,
                         None,
                         *iterations,
                         *harmonics,
                         residual.is_finite().then_some(*residual),
                     ),
-                    SolveError::Param(_) => ("invalid", None, 0, 0, None),
+                    SolveError::Param(_) => (FullStatus::Invalid, None, 0, 0, None),
                 };
                 FullModel {
                     status,
@@ -70,7 +124,7 @@ impl FullModel {
                     residual,
                     iterations,
                     harmonics,
-                    n_min_method: n_min.map(|_| "collocation"),
+                    n_min_method: n_min.map(|_| NMinMethod::Collocation),
                     message: Some(e.to_string()),
                 }
             }
@@ -94,11 +148,11 @@ pub fn shooting_n_min(g: &Groups) -> Option<f64> {
 
 /// Fill in a missing n_min of a contact-lost report by shooting (CLI point reports).
 pub fn complete_contact_lost_n_min(report: &mut PointReport, bot: &BotParams) {
-    if report.full.status == "contact_lost" && report.full.n_min.is_none() {
+    if report.full.status == FullStatus::ContactLost && report.full.n_min.is_none() {
         let g = Groups::new(bot, report.f_hz, report.eta);
         if let Some(n_min) = shooting_n_min(&g) {
             report.full.n_min = Some(n_min);
-            report.full.n_min_method = Some("shooting");
+            report.full.n_min_method = Some(NMinMethod::Shooting);
         }
     }
 }

@@ -2,20 +2,62 @@
 
 use serde::Serialize;
 
-/// Units of a mean velocity on the charts and in exports.
+/// Units of a mean velocity on the charts and in exports. Serialised as the URL's and the
+/// page's radio-button tokens, `mm` and `w`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Units {
     /// The paper's normalised mean velocity <w>.
+    #[serde(rename = "w")]
     Normalised,
-    /// Dimensional mean speed [mm/s].
+    /// Dimensional mean speed (mm/s).
+    #[serde(rename = "mm")]
     MmPerS,
 }
 
 impl Units {
+    /// Both units.
+    pub const ALL: [Units; 2] = [Units::Normalised, Units::MmPerS];
+
+    /// The chart's y-axis title in these units.
     pub fn axis_title(self) -> &'static str {
         match self {
             Units::Normalised => "normalised mean velocity <w>",
             Units::MmPerS => "mean speed (mm/s)",
+        }
+    }
+
+    /// The token in the URL and on the page (`mm` or `w`), as serialised.
+    pub fn token(self) -> &'static str {
+        match self {
+            Units::Normalised => "w",
+            Units::MmPerS => "mm",
+        }
+    }
+
+    /// The units whose token is `token`.
+    pub fn from_token(token: &str) -> Option<Units> {
+        Units::ALL.into_iter().find(|u| u.token() == token)
+    }
+
+    /// What follows a speed in these units in a read-out: " mm/s", or nothing for w.
+    pub fn suffix(self) -> &'static str {
+        match self {
+            Units::Normalised => "",
+            Units::MmPerS => " mm/s",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tokens_are_the_serialised_names() {
+        for u in Units::ALL {
+            let json = serde_json::to_string(&u).unwrap_or_default();
+            assert_eq!(json, format!("\"{}\"", u.token()));
+            assert_eq!(Units::from_token(u.token()), Some(u));
         }
     }
 }

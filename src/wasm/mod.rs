@@ -7,7 +7,8 @@ use crate::draw::animation::{draw_scene, Overlay};
 use crate::draw::{draw_chart, PlotGeometry, Units};
 use crate::explorer::query::{parse_query, to_query};
 use crate::explorer::{AmplitudeMode, Session, Settings};
-use crate::model::params::ALL_SPECS;
+use crate::model::params::BotUi;
+use crate::model::registry::{SettingKey, SETTINGS};
 use crate::report::point::BotSummary;
 use crate::BotParams;
 use plotters::coord::Shift;
@@ -78,16 +79,24 @@ pub fn inversion_frequencies(
     alpha_deg: f64,
     gravity: f64,
 ) -> Result<Vec<f64>, JsValue> {
-    let bot = BotParams::from_ui(mass_g, length_mm, mu, stiffness_mnm, alpha_deg, gravity)
-        .map_err(js_error)?;
+    let ui = BotUi {
+        mass_g,
+        length_mm,
+        mu,
+        stiffness_mnm,
+        alpha_deg,
+        gravity,
+    };
+    let bot = BotParams::from_ui_values(&ui).map_err(js_error)?;
     let s = BotSummary::new(&bot).map_err(js_error)?;
     Ok(vec![s.f_inv_hz, s.f_inv_loaded_hz])
 }
 
-/// Every parameter's name, unit, range, default and meaning, as JSON (for the controls).
+/// The settings registry as JSON: for each setting its URL key, label, DOM ids, CLI flag,
+/// unit, range, meaning, default and slider (the page binds its controls from it).
 #[wasm_bindgen(js_name = parameterSpecs)]
 pub fn parameter_specs() -> String {
-    to_json(&ALL_SPECS)
+    to_json(&SETTINGS)
 }
 
 /// The full model's contact limit (largest eta keeping contact) at `f_hz` for the settings
@@ -168,14 +177,21 @@ impl Explorer {
         to_json(self.session.settings())
     }
 
+    /// What the controls show, as JSON: `fields` (each setting's URL key, value and number
+    /// field text), `mode` (`eta` or `A`) and `units` (`mm` or `w`).
+    #[wasm_bindgen(js_name = controlValues)]
+    pub fn control_values(&self) -> String {
+        to_json(&self.session.settings().control_values())
+    }
+
     /// Set one setting by its URL key (k, alpha, f, M, L, mu, eta, A, g, fmin, fmax).
     /// Invalid values throw a message naming the parameter and its range; the explorer
     /// then keeps its previous, valid state.
     pub fn set(&mut self, key: &str, value: f64) -> Result<(), JsValue> {
+        let setting = SettingKey::from_url_key(key)
+            .ok_or_else(|| js_error(format!("unknown setting '{key}'")))?;
         let mut settings = self.session.settings().clone();
-        if !settings.set(key, value) {
-            return Err(js_error(format!("unknown setting '{key}'")));
-        }
+        settings.set(setting, value);
         self.session = Session::new(settings).map_err(js_error)?;
         Ok(())
     }
@@ -184,11 +200,9 @@ impl Explorer {
     #[wasm_bindgen(js_name = setMode)]
     pub fn set_mode(&mut self, mode: &str) -> Result<(), JsValue> {
         let mut settings = self.session.settings().clone();
-        settings.set_mode(match mode {
-            "eta" => AmplitudeMode::Eta,
-            "A" => AmplitudeMode::ShakerMm,
-            other => return Err(js_error(format!("mode '{other}' is not 'eta' or 'A'"))),
-        });
+        let held = AmplitudeMode::from_token(mode)
+            .ok_or_else(|| js_error(format!("mode '{mode}' is not 'eta' or 'A'")))?;
+        settings.set_mode(held);
         self.session = Session::new(settings).map_err(js_error)?;
         Ok(())
     }
@@ -197,11 +211,8 @@ impl Explorer {
     #[wasm_bindgen(js_name = setUnits)]
     pub fn set_units(&mut self, units: &str) -> Result<(), JsValue> {
         let mut settings = self.session.settings().clone();
-        settings.units = match units {
-            "w" => Units::Normalised,
-            "mm" => Units::MmPerS,
-            other => return Err(js_error(format!("units '{other}' are not 'w' or 'mm'"))),
-        };
+        settings.units = Units::from_token(units)
+            .ok_or_else(|| js_error(format!("units '{units}' are not 'w' or 'mm'")))?;
         self.session = Session::new(settings).map_err(js_error)?;
         Ok(())
     }
@@ -212,7 +223,9 @@ impl Explorer {
         Ok(())
     }
 
-    /// The read-outs at the current frequency, as JSON.
+    /// The read-outs at the current frequency, as JSON; `shown` lists every read-out
+    /// element's id, `data-value`, text and `data-state`, `announcement` the live region's
+    /// sentence.
     pub fn readouts(&self) -> String {
         to_json(self.session.readouts())
     }
@@ -253,8 +266,8 @@ impl Explorer {
         Ok(())
     }
 
-    /// The curves' values under device-pixel column `x` of the chart, as JSON, or "null"
-    /// outside the plot.
+    /// The curves' values under device-pixel column `x` of the chart, as JSON (`lines` is
+    /// the hover box's text), or "null" outside the plot.
     pub fn hover(&self, x: f64) -> String {
         let values = self
             .geometry

@@ -1,0 +1,85 @@
+//! The CLI's help text, from the settings registry.
+
+use crate::model::registry::{SettingKey, FREQUENCY};
+use crate::report::sweep::MAX_SWEEP_POINTS;
+
+/// The bot and drive flags, in the order the help lists them.
+const HELP_ORDER: [SettingKey; 9] = [
+    SettingKey::Mass,
+    SettingKey::Length,
+    SettingKey::Friction,
+    SettingKey::Stiffness,
+    SettingKey::Angle,
+    SettingKey::Gravity,
+    SettingKey::Frequency,
+    SettingKey::Eta,
+    SettingKey::Amplitude,
+];
+
+const USAGE: &str = "bristlebot: mean drift of a bristle bot on a vertically vibrating shaker\n\
+     \n\
+     USAGE:\n\
+     \x20 bristlebot point [BOT FLAGS] [--freq-hz F] (--eta E | --amplitude-mm A) [--check] [--orbit]\n\
+     \x20 bristlebot curve --f-min-hz F1 --f-max-hz F2 --points N [BOT FLAGS] (--eta E | --amplitude-mm A)\n\
+     \x20 bristlebot --help\n\
+     \n\
+     point prints one JSON object: the dimensionless groups, both inversion frequencies, the\n\
+     paper's w* and the loaded linearisation's w*_loaded at f, and the full nonlinear model's\n\
+     periodic orbit under \"full\" (mean_w and mean_velocity_mm_s are null when contact is lost).\n\
+     curve prints CSV, one row per frequency, holding eta or A fixed as given.\n\
+     mean_w is <w> in the paper's normalisation: mean_w / eta^2 -> w_star_loaded as eta -> 0.\n\
+     \n\
+     FLAGS (ranges inclusive; default = the paper's prototype):\n";
+
+/// The help line of one setting's flag: meaning, unit, range and default.
+fn setting_line(key: SettingKey) -> String {
+    let setting = key.setting();
+    let spec = setting.range;
+    let default = match key {
+        SettingKey::Eta | SettingKey::Amplitude => {
+            "one of --eta / --amplitude-mm is required".to_string()
+        }
+        _ => format!("default {}", spec.default),
+    };
+    let unit = if spec.unit.is_empty() {
+        String::new()
+    } else {
+        format!(" [{}]", spec.unit)
+    };
+    format!(
+        "  {:<17} {}{unit}; {} to {}; {default}\n",
+        setting.cli_flag.unwrap_or(setting.url_key),
+        spec.meaning,
+        spec.min,
+        spec.max
+    )
+}
+
+/// The help text: every flag with its unit, range and default.
+pub fn help() -> String {
+    let mut s = String::from(USAGE);
+    for key in HELP_ORDER {
+        s.push_str(&setting_line(key));
+    }
+    s.push_str(&format!(
+        "  {:<17} lowest frequency of the curve [Hz]; {} to {}\n\
+         \x20 {:<17} highest frequency of the curve [Hz]; above --f-min-hz, up to {}\n\
+         \x20 {:<17} number of evenly spaced frequencies; 2 to {}\n\
+         \x20 {:<17} point only: also solve by RK4 shooting and report it under \"check\"\n\
+         \x20 {:<17} point only: include the orbit samples (tau, theta, p, w, n) under \"orbit\"\n\
+         \x20 {:<17} point only: also find the largest eta (and A) that keeps contact at this f\n\
+         \n\
+         Exit status: 0 on success, 2 on bad input (one line on stderr).\n",
+        SettingKey::ChartMinFrequency.cli_flag(),
+        FREQUENCY.min,
+        FREQUENCY.max,
+        SettingKey::ChartMaxFrequency.cli_flag(),
+        FREQUENCY.max,
+        super::POINTS_FLAG,
+        MAX_SWEEP_POINTS,
+        "--check",
+        "--orbit",
+        "--contact-limit",
+    ));
+    s
+}

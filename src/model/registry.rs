@@ -1,0 +1,373 @@
+//! The one registry of user-facing settings: every setting of the explorer and the CLI is
+//! declared here once, with its label, unit and meaning, valid range, URL key, DOM ids, CLI
+//! flag, slider and default. The URL parser and writer, the CLI's parsing and help, the
+//! explorer's [`Settings`](crate::explorer::Settings) access and the page's controls are
+//! all driven by [`SETTINGS`]; `tests/registry.rs` checks `www/index.html` against it.
+
+use super::params::ParamSpec;
+use serde::{Serialize, Serializer};
+
+/// Body mass M (g). Paper prototype: 10.5 g.
+pub const MASS: ParamSpec = ParamSpec {
+    name: "mass",
+    unit: "g",
+    min: 0.01,
+    max: 10_000.0,
+    default: 10.5,
+    meaning: "body mass M",
+};
+/// Bristle free length L (mm). Paper prototype: 8 mm.
+pub const LENGTH: ParamSpec = ParamSpec {
+    name: "length",
+    unit: "mm",
+    min: 0.01,
+    max: 1_000.0,
+    default: 8.0,
+    meaning: "bristle free length L",
+};
+/// Friction coefficient mu in F = -mu N dP/dt (s/m). Paper prototype: 5.
+pub const FRICTION: ParamSpec = ParamSpec {
+    name: "friction",
+    unit: "s/m",
+    min: 1e-3,
+    max: 1e4,
+    default: 5.0,
+    meaning: "friction coefficient mu (F = -mu N dP/dt)",
+};
+/// Total rotational stiffness of the bristles k (mN·m/rad). Paper prototype: 3.5 mN·m.
+pub const STIFFNESS: ParamSpec = ParamSpec {
+    name: "stiffness",
+    unit: "mN·m",
+    min: 1e-3,
+    max: 1e5,
+    default: 3.5,
+    meaning: "total rotational bristle stiffness k",
+};
+/// Unloaded bristle inclination from the vertical alpha (deg). Paper prototype: 35.2 deg.
+pub const ANGLE: ParamSpec = ParamSpec {
+    name: "angle",
+    unit: "deg",
+    min: 0.5,
+    max: 89.0,
+    default: 35.2,
+    meaning: "unloaded bristle inclination alpha from the vertical",
+};
+/// Gravitational acceleration g (m/s²). Default 9.81.
+pub const GRAVITY: ParamSpec = ParamSpec {
+    name: "gravity",
+    unit: "m/s²",
+    min: 0.01,
+    max: 1_000.0,
+    default: 9.81,
+    meaning: "gravitational acceleration g",
+};
+/// Shaker frequency f (Hz); the default is the CLI's.
+pub const FREQUENCY: ParamSpec = ParamSpec {
+    name: "frequency",
+    unit: "Hz",
+    min: 0.1,
+    max: 2_000.0,
+    default: 14.0,
+    meaning: "shaker frequency f",
+};
+/// Dimensionless shaker acceleration eta = A Omega² / g.
+pub const ETA: ParamSpec = ParamSpec {
+    name: "eta",
+    unit: "",
+    min: -5.0,
+    max: 5.0,
+    default: 0.1,
+    meaning: "dimensionless shaker acceleration eta = A (2 pi f)^2 / g",
+};
+/// Shaker amplitude A (mm) (vertical motion A sin(Omega t)).
+pub const AMPLITUDE: ParamSpec = ParamSpec {
+    name: "amplitude",
+    unit: "mm",
+    min: -1_000.0,
+    max: 1_000.0,
+    default: 0.127,
+    meaning: "shaker amplitude A (motion A sin(2 pi f t))",
+};
+
+/// The explorer's default shaker frequency: the paper's second filmed run (Sec. 3.3).
+pub const DEFAULT_FREQ_HZ: f64 = 21.0;
+/// The explorer's default eta: small enough for the linear theories, large enough to see
+/// the motion.
+pub const DEFAULT_ETA: f64 = 0.1;
+
+/// A user-facing setting, in the order of [`SETTINGS`] (which is the URL's order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SettingKey {
+    /// Total rotational bristle stiffness k (mN·m), URL key `k`.
+    Stiffness,
+    /// Unloaded bristle angle alpha (deg), URL key `alpha`.
+    Angle,
+    /// Shaker frequency f (Hz), URL key `f`.
+    Frequency,
+    /// Body mass M (g), URL key `M`.
+    Mass,
+    /// Bristle free length L (mm), URL key `L`.
+    Length,
+    /// Friction coefficient mu (s/m), URL key `mu`.
+    Friction,
+    /// Dimensionless shaker acceleration eta, URL key `eta`.
+    Eta,
+    /// Shaker amplitude A (mm), URL key `A`.
+    Amplitude,
+    /// Gravitational acceleration g (m/s²), URL key `g`.
+    Gravity,
+    /// Lowest frequency of the chart or curve (Hz), URL key `fmin`.
+    ChartMinFrequency,
+    /// Highest frequency of the chart or curve (Hz), URL key `fmax`.
+    ChartMaxFrequency,
+}
+
+/// A range slider next to a setting's number field, in the setting's unit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Slider {
+    /// Left end of the slider.
+    pub min: f64,
+    /// Right end of the slider.
+    pub max: f64,
+    /// Slider step.
+    pub step: f64,
+    /// When the slider can switch to a log scale over the same span (checkbox
+    /// `` `<dom_id>-log` ``), its step there in decades.
+    pub log_step: Option<f64>,
+}
+
+/// Everything known about one setting.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Setting {
+    /// Which setting this is (serialised as its URL key).
+    pub key: SettingKey,
+    /// What the page calls it.
+    pub label: &'static str,
+    /// Its key in the URL query.
+    pub url_key: &'static str,
+    /// The id of its range input, or of its number field when it has no slider.
+    pub dom_id: &'static str,
+    /// The id of its number field.
+    pub field_id: &'static str,
+    /// Its CLI flag, if the CLI takes it.
+    pub cli_flag: Option<&'static str>,
+    /// Unit, valid range, meaning and the CLI's default (the paper's prototype).
+    pub range: ParamSpec,
+    /// The explorer's default; `None` when it follows from other settings (A follows eta).
+    pub default: Option<f64>,
+    /// The range slider, if it has one.
+    pub slider: Option<Slider>,
+}
+
+const fn slider(min: f64, max: f64, step: f64) -> Option<Slider> {
+    Some(Slider {
+        min,
+        max,
+        step,
+        log_step: None,
+    })
+}
+
+/// Every setting, in [`SettingKey`] order (the order of the keys in the URL).
+pub const SETTINGS: [Setting; 11] = [
+    Setting {
+        key: SettingKey::Stiffness,
+        label: "Bristle stiffness k",
+        url_key: "k",
+        dom_id: "stiffness",
+        field_id: "stiffness-value",
+        cli_flag: Some("--stiffness-mnm"),
+        range: STIFFNESS,
+        default: Some(STIFFNESS.default),
+        slider: Some(Slider {
+            min: 0.5,
+            max: 50.0,
+            step: 0.01,
+            log_step: Some(0.001),
+        }),
+    },
+    Setting {
+        key: SettingKey::Angle,
+        label: "Bristle angle α (from vertical, unloaded)",
+        url_key: "alpha",
+        dom_id: "angle",
+        field_id: "angle-value",
+        cli_flag: Some("--alpha-deg"),
+        range: ANGLE,
+        default: Some(ANGLE.default),
+        slider: slider(5.0, 75.0, 0.1),
+    },
+    Setting {
+        key: SettingKey::Frequency,
+        label: "Shaker frequency f",
+        url_key: "f",
+        dom_id: "frequency",
+        field_id: "frequency-value",
+        cli_flag: Some("--freq-hz"),
+        range: FREQUENCY,
+        default: Some(DEFAULT_FREQ_HZ),
+        slider: slider(0.5, 100.0, 0.1),
+    },
+    Setting {
+        key: SettingKey::Mass,
+        label: "Body mass M",
+        url_key: "M",
+        dom_id: "mass",
+        field_id: "mass-value",
+        cli_flag: Some("--mass-g"),
+        range: MASS,
+        default: Some(MASS.default),
+        slider: slider(1.0, 100.0, 0.1),
+    },
+    Setting {
+        key: SettingKey::Length,
+        label: "Bristle length L",
+        url_key: "L",
+        dom_id: "length",
+        field_id: "length-value",
+        cli_flag: Some("--length-mm"),
+        range: LENGTH,
+        default: Some(LENGTH.default),
+        slider: slider(1.0, 30.0, 0.1),
+    },
+    Setting {
+        key: SettingKey::Friction,
+        label: "Friction coefficient μ",
+        url_key: "mu",
+        dom_id: "friction",
+        field_id: "friction-value",
+        cli_flag: Some("--mu"),
+        range: FRICTION,
+        default: Some(FRICTION.default),
+        slider: slider(0.1, 50.0, 0.1),
+    },
+    Setting {
+        key: SettingKey::Eta,
+        label: "Shaker acceleration η = AΩ²/g",
+        url_key: "eta",
+        dom_id: "eta",
+        field_id: "eta-value",
+        cli_flag: Some("--eta"),
+        range: ETA,
+        default: Some(DEFAULT_ETA),
+        slider: slider(0.0, 1.5, 0.005),
+    },
+    Setting {
+        key: SettingKey::Amplitude,
+        label: "Shaker amplitude A",
+        url_key: "A",
+        dom_id: "amplitude",
+        field_id: "amplitude-value",
+        cli_flag: Some("--amplitude-mm"),
+        range: AMPLITUDE,
+        default: None,
+        slider: slider(0.0, 2.0, 0.001),
+    },
+    Setting {
+        key: SettingKey::Gravity,
+        label: "Gravity g",
+        url_key: "g",
+        dom_id: "gravity",
+        field_id: "gravity-value",
+        cli_flag: Some("--gravity"),
+        range: GRAVITY,
+        default: Some(GRAVITY.default),
+        slider: slider(0.5, 30.0, 0.01),
+    },
+    Setting {
+        key: SettingKey::ChartMinFrequency,
+        label: "Chart from",
+        url_key: "fmin",
+        dom_id: "fmin",
+        field_id: "fmin",
+        cli_flag: Some("--f-min-hz"),
+        range: FREQUENCY,
+        default: Some(1.0),
+        slider: None,
+    },
+    Setting {
+        key: SettingKey::ChartMaxFrequency,
+        label: "Chart to",
+        url_key: "fmax",
+        dom_id: "fmax",
+        field_id: "fmax",
+        cli_flag: Some("--f-max-hz"),
+        range: FREQUENCY,
+        default: Some(60.0),
+        slider: None,
+    },
+];
+
+impl SettingKey {
+    /// Every key, in the order of [`SETTINGS`].
+    pub const ALL: [SettingKey; 11] = [
+        SettingKey::Stiffness,
+        SettingKey::Angle,
+        SettingKey::Frequency,
+        SettingKey::Mass,
+        SettingKey::Length,
+        SettingKey::Friction,
+        SettingKey::Eta,
+        SettingKey::Amplitude,
+        SettingKey::Gravity,
+        SettingKey::ChartMinFrequency,
+        SettingKey::ChartMaxFrequency,
+    ];
+
+    /// This setting's registry entry.
+    pub const fn setting(self) -> &'static Setting {
+        &SETTINGS[self as usize]
+    }
+
+    /// Its key in the URL query.
+    pub const fn url_key(self) -> &'static str {
+        self.setting().url_key
+    }
+
+    /// Its unit, valid range and meaning.
+    pub const fn range(self) -> ParamSpec {
+        self.setting().range
+    }
+
+    /// The setting with URL key `key` (the one place where key text is looked up).
+    pub fn from_url_key(key: &str) -> Option<SettingKey> {
+        SETTINGS.iter().find(|s| s.url_key == key).map(|s| s.key)
+    }
+
+    /// The setting with CLI flag `flag` (e.g. `--mass-g`).
+    pub fn from_cli_flag(flag: &str) -> Option<SettingKey> {
+        SETTINGS
+            .iter()
+            .find(|s| s.cli_flag == Some(flag))
+            .map(|s| s.key)
+    }
+
+    /// Its CLI flag; the name of its URL key for settings the CLI does not take.
+    pub fn cli_flag(self) -> &'static str {
+        self.setting().cli_flag.unwrap_or(self.url_key())
+    }
+}
+
+impl Serialize for SettingKey {
+    /// A key serialises as its URL key.
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.url_key())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_index_their_own_entries_and_are_unique() {
+        for (i, key) in SettingKey::ALL.iter().enumerate() {
+            assert_eq!(SETTINGS[i].key, *key);
+            assert_eq!(SettingKey::from_url_key(key.url_key()), Some(*key));
+            if let Some(flag) = key.setting().cli_flag {
+                assert_eq!(SettingKey::from_cli_flag(flag), Some(*key));
+            }
+        }
+        assert_eq!(SettingKey::from_url_key("units"), None);
+    }
+}
