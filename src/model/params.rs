@@ -68,17 +68,17 @@ pub struct BotUi {
 /// The bot: body and bristles, in SI units inside the code.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct BotParams {
-    /// Body mass M [kg].
+    /// Body mass M (kg).
     pub mass_kg: f64,
-    /// Bristle free length L [m].
+    /// Bristle free length L (m).
     pub length_m: f64,
     /// Friction coefficient mu [s/m], tangential force F = -mu N dP/dt.
     pub mu: f64,
-    /// Total rotational stiffness of the bristles k [N·m/rad].
+    /// Total rotational stiffness of the bristles k (N·m/rad).
     pub stiffness_nm: f64,
-    /// Unloaded bristle inclination from the vertical alpha [rad].
+    /// Unloaded bristle inclination from the vertical alpha (rad).
     pub alpha_rad: f64,
-    /// Gravitational acceleration g [m/s²].
+    /// Gravitational acceleration g (m/s²).
     pub gravity: f64,
 }
 
@@ -153,7 +153,7 @@ impl BotParams {
 
     /// The stiffness below which the bristles collapse:
     ///
-    ///   k_c = M g L / (pi/2 - alpha)   [N·m/rad]
+    ///   k_c = M g L / (pi/2 - alpha)   (N·m/rad)
     ///
     /// g(phi) = k phi - M g L sin(alpha + phi) is convex on [0, pi/2 - alpha] and negative at
     /// phi = 0, so the loaded equilibrium k phi_e = M g L sin(alpha + phi_e) (docs/MODEL.md,
@@ -176,7 +176,7 @@ pub const COLLAPSE_MARGIN: f64 = 1e-3;
 pub enum Amplitude {
     /// eta = A Omega² / g (dimensionless).
     Eta(f64),
-    /// A [mm].
+    /// A (mm).
     ShakerMm(f64),
 }
 
@@ -209,7 +209,7 @@ impl Amplitude {
         }
     }
 
-    /// A [mm] at frequency `freq_hz`: A = eta g / (2 pi f)².
+    /// A (mm) at frequency `freq_hz`: A = eta g / (2 pi f)².
     pub fn amplitude_mm_at(&self, freq_hz: f64, gravity: f64) -> f64 {
         match *self {
             Amplitude::Eta(e) => {
@@ -224,7 +224,7 @@ impl Amplitude {
 /// The operating point: shaker frequency and amplitude.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Drive {
-    /// Shaker frequency f [Hz], Omega = 2 pi f.
+    /// Shaker frequency f (Hz), Omega = 2 pi f.
     pub freq_hz: f64,
     /// Shaker amplitude, held as eta or as A.
     pub amplitude: Amplitude,

@@ -60,7 +60,7 @@ pub enum NMinMethod {
 pub struct FullModel {
     /// What became of the full model.
     pub status: FullStatus,
-    /// The orbit's mean velocity <w> (normalised), when in contact.
+    /// The orbit's mean velocity `<w>` (normalised), when in contact.
     pub mean_w: Option<f64>,
     /// The mean velocity in mm/s, when in contact.
     pub mean_velocity_mm_s: Option<f64>,
@@ -160,11 +160,11 @@ pub fn complete_contact_lost_n_min(report: &mut PointReport, bot: &BotParams) {
 /// Quantities that depend on the bot only, not on the drive.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct BotSummary {
-    /// Paper's inversion frequency [Hz] (eq. "inver").
+    /// Paper's inversion frequency (Hz) (eq. "inver").
     pub f_inv_hz: f64,
-    /// Loaded-equilibrium inversion frequency [Hz].
+    /// Loaded-equilibrium inversion frequency (Hz).
     pub f_inv_loaded_hz: f64,
-    /// Loaded bristle angle alpha_e = alpha + phi_e [deg].
+    /// Loaded bristle angle alpha_e = alpha + phi_e (deg).
     pub loaded_angle_deg: f64,
     /// eps = M g L sin(alpha) / k.
     pub epsilon: f64,
@@ -197,9 +197,9 @@ pub struct PointReport {
     pub f_inv_hz: f64,
     pub f_inv_loaded_hz: f64,
     pub loaded_angle_deg: f64,
-    /// Paper's w* (eq. "meanv"); <w> ~ eta² w* as eps -> 0.
+    /// Paper's w* (eq. "meanv"); `<w>` ~ eta² w* as eps -> 0.
     pub w_star: f64,
-    /// Loaded linearisation's w*_loaded; <w> ~ eta² w*_loaded at finite eps.
+    /// Loaded linearisation's w*_loaded; `<w>` ~ eta² w*_loaded at finite eps.
     pub w_star_loaded: f64,
     /// eta² w* in mm/s: the paper's prediction of the mean speed.
     pub w_star_velocity_mm_s: f64,

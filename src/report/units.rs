@@ -6,7 +6,7 @@ use serde::Serialize;
 /// page's radio-button tokens, `mm` and `w`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Units {
-    /// The paper's normalised mean velocity <w>.
+    /// The paper's normalised mean velocity `<w>`.
     #[serde(rename = "w")]
     Normalised,
     /// Dimensional mean speed (mm/s).

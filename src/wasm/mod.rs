@@ -207,7 +207,7 @@ impl Explorer {
         Ok(())
     }
 
-    /// Chart units: "w" (normalised <w>) or "mm" (mm/s).
+    /// Chart units: "w" (normalised `<w>`) or "mm" (mm/s).
     #[wasm_bindgen(js_name = setUnits)]
     pub fn set_units(&mut self, units: &str) -> Result<(), JsValue> {
         let mut settings = self.session.settings().clone();
