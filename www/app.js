@@ -1,23 +1,17 @@
 // The explorer page: binds the controls to the wasm Explorer handle, keeps the URL in step,
 // spreads the full-model sweep over animation frames, and runs the bot animation.
 // Everything numeric comes from the Rust solver; this file only moves values around.
-import init, { Explorer, lastPanic, debugPanic } from "./pkg/bristlebot.js";
+import init, { Explorer, lastPanic, debugPanic, parameterSpecs } from "./pkg/bristlebot.js";
 
 const $ = (id) => document.getElementById(id);
 
-/** Slider controls: element id (the range input), URL key. The number field is `${id}-value`. */
-const CONTROLS = [
-  ["stiffness", "k"],
-  ["angle", "alpha"],
-  ["frequency", "f"],
-  ["eta", "eta"],
-  ["amplitude", "A"],
-  ["mass", "M"],
-  ["length", "L"],
-  ["friction", "mu"],
-  ["gravity", "g"],
-];
-const LOG_RANGE = [0.5, 50]; // stiffness slider span in log mode [mN·m]
+/**
+ * The settings registry from Rust (`parameterSpecs`): for each setting its URL key, the id
+ * of its range input (`dom_id`) and number field (`field_id`), its slider. Filled in main().
+ */
+let SETTINGS = [];
+/** The settings with a slider and a number field. */
+let CONTROLS = [];
 const BUDGET_MS = 8; // full-model work per frame, so dragging stays smooth
 
 let explorer = null;
@@ -124,35 +118,30 @@ function isDark() {
 
 // ---- controls <-> settings ------------------------------------------------------------
 
+/** True when the slider `id` is on its log scale (its `${id}-log` box is checked). */
+function isLog(id) {
+  return $(`${id}-log`)?.checked ?? false;
+}
+
 function sliderToValue(id, raw) {
-  if (id === "stiffness" && $("stiffness-log").checked) return 10 ** Number(raw);
-  return Number(raw);
+  return isLog(id) ? 10 ** Number(raw) : Number(raw);
 }
 
 function valueToSlider(id, value) {
-  if (id === "stiffness" && $("stiffness-log").checked) return Math.log10(value);
-  return value;
-}
-
-function trim(v) {
-  return Number.isFinite(v) ? String(Number(v.toPrecision(6))) : "";
+  return isLog(id) ? Math.log10(value) : value;
 }
 
 /** Put the explorer's settings into every control (except the one being edited). */
 function syncControls(except) {
-  const s = JSON.parse(explorer.settingsJson());
-  const byKey = { k: s.stiffness_mnm, alpha: s.alpha_deg, f: s.freq_hz, M: s.mass_g, L: s.length_mm, mu: s.mu, eta: s.eta, A: s.amplitude_mm, g: s.gravity };
-  for (const [id, key] of CONTROLS) {
-    const v = byKey[key];
-    if (id !== except) $(id).value = String(valueToSlider(id, v));
-    if (`${id}-value` !== except) $(`${id}-value`).value = trim(v);
+  const c = JSON.parse(explorer.controlValues());
+  const byKey = new Map(c.fields.map((f) => [f.key, f]));
+  for (const s of SETTINGS) {
+    const f = byKey.get(s.url_key);
+    if (s.slider && s.dom_id !== except) $(s.dom_id).value = String(valueToSlider(s.dom_id, f.value));
+    if (s.field_id !== except) $(s.field_id).value = f.text;
   }
-  if (except !== "fmin") $("fmin").value = trim(s.f_min_hz);
-  if (except !== "fmax") $("fmax").value = trim(s.f_max_hz);
-  $("hold-eta").checked = s.mode === "Eta";
-  $("hold-A").checked = s.mode === "ShakerMm";
-  $("units-mm").checked = s.units === "MmPerS";
-  $("units-w").checked = s.units === "Normalised";
+  for (const r of document.querySelectorAll('input[name="hold"]')) r.checked = r.value === c.mode;
+  for (const r of document.querySelectorAll('input[name="units"]')) r.checked = r.value === c.units;
 }
 
 function scheduleUrl() {
@@ -194,34 +183,40 @@ function apply(key, value, id) {
   }
 }
 
-function bindControls() {
-  for (const [id, key] of CONTROLS) {
-    $(id).addEventListener("input", (e) => apply(key, sliderToValue(id, e.target.value), id));
-    $(`${id}-value`).addEventListener("input", (e) => {
-      if (e.target.value.trim() === "") return;
-      apply(key, Number(e.target.value), `${id}-value`);
-    });
-    $(`${id}-value`).addEventListener("change", () => syncControls());
-  }
-  $("stiffness-log").addEventListener("change", (e) => {
-    const s = $("stiffness");
+/** Switch slider `spec.dom_id` between its linear span and log10 of it (same span). */
+function bindLogScale(spec) {
+  const { min, max, step, log_step: logStep } = spec.slider;
+  $(`${spec.dom_id}-log`).addEventListener("change", (e) => {
+    const s = $(spec.dom_id);
     if (e.target.checked) {
-      s.min = String(Math.log10(LOG_RANGE[0]));
-      s.max = String(Math.log10(LOG_RANGE[1]));
-      s.step = "0.001";
+      s.min = String(Math.log10(min));
+      s.max = String(Math.log10(max));
+      s.step = String(logStep);
       s.dataset.scale = "log";
     } else {
-      s.min = String(LOG_RANGE[0]);
-      s.max = String(LOG_RANGE[1]);
-      s.step = "0.01";
+      s.min = String(min);
+      s.max = String(max);
+      s.step = String(step);
       delete s.dataset.scale;
     }
     syncControls();
   });
-  for (const id of ["fmin", "fmax"]) {
+}
+
+function bindControls() {
+  for (const { dom_id: id, field_id: field, url_key: key } of CONTROLS) {
+    $(id).addEventListener("input", (e) => apply(key, sliderToValue(id, e.target.value), id));
+    $(field).addEventListener("input", (e) => {
+      if (e.target.value.trim() === "") return;
+      apply(key, Number(e.target.value), field);
+    });
+    $(field).addEventListener("change", () => syncControls());
+  }
+  for (const spec of CONTROLS) if (spec.slider.log_step !== null) bindLogScale(spec);
+  for (const { field_id: id, url_key: key } of SETTINGS.filter((s) => !s.slider)) {
     $(id).addEventListener("change", (e) => {
       try {
-        explorer.set(id, Number(e.target.value));
+        explorer.set(key, Number(e.target.value));
         fieldError("range", "");
         changed(id);
       } catch (err) {
@@ -250,7 +245,7 @@ function bindControls() {
   }
   $("reset").addEventListener("click", guarded(() => {
     explorer.reset();
-    for (const [id] of CONTROLS) fieldError(id, "");
+    for (const { dom_id: id } of CONTROLS) fieldError(id, "");
     fieldError("range", "");
     showBanner("");
     changed();
@@ -283,49 +278,16 @@ function bindControls() {
 
 // ---- read-outs ---------------------------------------------------------------------------
 
-function setOut(id, value, text) {
-  const el = $(id);
-  if (value === null || value === undefined) {
-    el.dataset.value = "";
-  } else {
-    el.dataset.value = String(value);
-  }
-  el.textContent = text;
-}
-
-function fmt(v, digits = 4) {
-  if (!Number.isFinite(v)) return "–";
-  const a = Math.abs(v);
-  if (a !== 0 && (a < 1e-3 || a >= 1e5)) return v.toExponential(digits - 1);
-  return v.toPrecision(digits);
-}
-
+/** Every read-out's text, data-value and data-state come from Rust as they are shown. */
 function renderReadouts() {
   const r = JSON.parse(explorer.readouts());
-  setOut("f-inv", r.f_inv_hz, `${r.f_inv_hz.toFixed(2)} Hz`);
-  setOut("f-inv-loaded", r.f_inv_loaded_hz, `${r.f_inv_loaded_hz.toFixed(2)} Hz`);
-  setOut("w-star", r.w_star, `${fmt(r.w_star)}  (η²w* → ${fmt(r.w_star_velocity_mm_s, 3)} mm/s)`);
-  setOut("w-star-loaded", r.w_star_loaded, `${fmt(r.w_star_loaded)}  (→ ${fmt(r.w_star_loaded_velocity_mm_s, 3)} mm/s)`);
-  const full = r.full;
-  if (full.status === "ok") {
-    setOut("mean-velocity", full.mean_velocity_mm_s, `${fmt(full.mean_velocity_mm_s, 3)} mm/s`);
-    $("mean-velocity").dataset.state = "ok";
-  } else {
-    setOut("mean-velocity", null, full.status === "contact_lost" ? "contact lost" : "not converged");
-    $("mean-velocity").dataset.state = full.status;
+  for (const out of r.shown) {
+    const el = $(out.id);
+    el.dataset.value = out.value === null ? "" : String(out.value);
+    el.textContent = out.text;
+    if (out.state !== null) el.dataset.state = out.state;
   }
-  setOut("direction", r.direction.replace(" ", "-"), r.direction);
-  setOut("eta-readout", r.eta, fmt(r.eta, 4));
-  setOut("amplitude-readout", r.amplitude_mm, `${fmt(r.amplitude_mm, 4)} mm`);
-  $("eps-readout").textContent = r.epsilon.toPrecision(3);
-  $("alpha-e-readout").textContent = r.loaded_angle_deg.toFixed(2);
-  announce(full.status === "ok"
-    ? `Moving ${r.direction} at ${fmt(Math.abs(full.mean_velocity_mm_s), 2)} millimetres per second at ${trim(r.f_hz)} hertz.`
-    : full.status === "contact_lost"
-      ? `Contact lost at ${trim(r.f_hz)} hertz: the bot would hop.`
-      : `At ${trim(r.f_hz)} hertz the full model found no periodic motion.`);
-  if (full.n_min === null) setOut("n-min", null, full.status === "contact_lost" ? "≤ 0 (contact lost)" : "–");
-  else setOut("n-min", full.n_min, full.status === "contact_lost" ? `${fmt(full.n_min, 4)} (contact lost)` : fmt(full.n_min, 4));
+  announce(r.announcement);
   $("sentence").textContent = r.sentence;
 }
 
@@ -409,7 +371,7 @@ function bindPresets() {
     b.addEventListener("click", guarded(() => {
       const warnings = JSON.parse(explorer.loadQuery(b.dataset.query));
       showMessages(warnings);
-      for (const [id] of CONTROLS) fieldError(id, "");
+      for (const { dom_id: id } of CONTROLS) fieldError(id, "");
       $("preset-note").textContent = b.dataset.note;
       changed();
     }));
@@ -538,15 +500,8 @@ function bindHover() {
       line.hidden = box.hidden = true;
       return;
     }
-    const unit = v.units === "MmPerS" ? " mm/s" : "";
     box.replaceChildren();
-    const rows = [
-      `f = ${v.f_hz.toFixed(2)} Hz`,
-      `paper: ${fmt(v.paper, 3)}${unit}`,
-      `loaded: ${fmt(v.loaded, 3)}${unit}`,
-      `full: ${v.full === null ? v.full_status : fmt(v.full, 3) + unit}`,
-    ];
-    for (const t of rows) {
+    for (const t of v.lines) {
       const p = document.createElement("div");
       p.textContent = t;
       box.append(p);
@@ -598,6 +553,8 @@ function frame(now) {
 async function main() {
   try {
     wasmExports = await init();
+    SETTINGS = JSON.parse(parameterSpecs());
+    CONTROLS = SETTINGS.filter((s) => s.slider !== null);
     explorer = new Explorer();
   } catch (err) {
     showBanner(`The solver could not start: ${err}`);
