@@ -26,7 +26,7 @@ fn paper_denominator(g: &Groups) -> f64 {
 }
 
 /// The paper's first-order coefficients (after eq. "sincos"), with D as in
-/// [`paper_denominator`]:
+/// `paper_denominator`, D = (gamma - 1)² + ((gamma - 1) lambda + xi)²:
 ///
 ///   theta1s = ((gamma-1)(1+lambda²) + lambda xi) / D,  theta1c = xi / D
 ///   w1s = -(gamma-1) lambda / D,  w1c = (-(gamma-1) lambda² - lambda xi) / D
@@ -50,16 +50,16 @@ pub fn first_order(g: &Groups) -> FirstOrder {
 ///
 ///   w* = -(1/2) (xi - lambda) / ((gamma - 1)² + ((gamma - 1) lambda + xi)²)
 ///
-/// so that <w> = eta² w* + O(eta³) as eps -> 0. Dimensionless; eta is not used.
+/// so that `<w>` = eta² w* + O(eta³) as eps -> 0. Dimensionless; eta is not used.
 pub fn w_star(g: &Groups) -> f64 {
     -0.5 * (g.xi - g.lambda) / paper_denominator(g)
 }
 
 /// The paper's inversion frequency (eq. "inver"), the zero of w*(f) where xi = lambda:
 ///
-///   f_inv = (1 / 2 pi) sqrt(k / M) / (L cos alpha)   [Hz]
+///   f_inv = (1 / 2 pi) sqrt(k / M) / (L cos alpha)   (Hz)
 ///
-/// with k [N·m/rad], M [kg], L [m].
+/// with k (N·m/rad), M (kg), L (m).
 pub fn inversion_frequency(bot: &BotParams) -> f64 {
     (bot.stiffness_nm / bot.mass_kg).sqrt() / (bot.length_m * bot.alpha_rad.cos()) / (2.0 * PI)
 }

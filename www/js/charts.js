@@ -2,7 +2,6 @@
 // time series, contact limit), and the chart's read-out under the pointer.
 import { $, isDark, page, state } from "./state.js";
 import { guarded } from "./solver.js";
-import { fmt } from "./readouts.js";
 
 /** Size `canvas` to its parent's width and `aspect` (clamped to minH..maxH CSS px); true if it changed. */
 function sizeCanvas(canvas, aspect, minH, maxH) {
@@ -36,7 +35,8 @@ export function drawBot() {
   const canvas = $("bot");
   if (page.embed) sizeCanvas(canvas, 0.18, 90, 200);
   else sizeCanvas(canvas, 0.4, 170, 460);
-  state.explorer.drawBot(canvas, state.animationTime, Number($("slowmo").value), Number($("exaggeration").value), state.playing, window.devicePixelRatio || 1, isDark());
+  state.explorer.setAnimationView(Number($("slowmo").value), Number($("exaggeration").value), state.playing);
+  state.explorer.drawBot(canvas, state.animationTime, window.devicePixelRatio || 1, isDark());
   state.dirty.bot = false;
 }
 
@@ -57,7 +57,10 @@ export function drawPanels() {
   }
 }
 
-/** The chart's read-out under the pointer: a vertical line and the three models' values. */
+/**
+ * The chart's read-out under the pointer: a vertical line and the three models' values
+ * (the lines of text come from `Explorer.hover()`).
+ */
 export function bindHover() {
   const canvas = $("chart");
   const line = $("hover-line");
@@ -70,15 +73,8 @@ export function bindHover() {
       line.hidden = box.hidden = true;
       return;
     }
-    const unit = v.units === "MmPerS" ? " mm/s" : "";
     box.replaceChildren();
-    const rows = [
-      `f = ${v.f_hz.toFixed(2)} Hz`,
-      `paper: ${fmt(v.paper, 3)}${unit}`,
-      `loaded: ${fmt(v.loaded, 3)}${unit}`,
-      `full: ${v.full === null ? v.full_status : fmt(v.full, 3) + unit}`,
-    ];
-    for (const t of rows) {
+    for (const t of v.lines) {
       const p = document.createElement("div");
       p.textContent = t;
       box.append(p);

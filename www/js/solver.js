@@ -84,6 +84,7 @@ export async function startSolver(onRestart) {
   const [compiled, glue] = await Promise.all([compileModule(), importGlue()]);
   solver.compiled = compiled;
   state.explorer = await instantiate(glue);
+  state.registry = JSON.parse(solver.glue.parameterSpecs());
 }
 
 /** The panic message kept by the instance that failed, or null (read before dropping it). */
