@@ -4,8 +4,49 @@
 //! explorer's [`Settings`](crate::explorer::Settings) access and the page's controls are
 //! all driven by [`SETTINGS`]; `tests/registry.rs` checks `www/index.html` against it.
 
-use super::params::ParamSpec;
+use crate::error::ParamError;
 use serde::{Serialize, Serializer};
+
+/// One user-facing parameter's physical side: its name (as in the error messages), unit,
+/// allowed range and the paper's prototype value (the CLI's default). Ranges are inclusive
+/// and in UI units. Each setting's spec is declared in [`crate::model::registry`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ParamSpec {
+    /// Name in error messages, e.g. "mass".
+    pub name: &'static str,
+    /// UI unit, e.g. "g"; empty for dimensionless values.
+    pub unit: &'static str,
+    /// Smallest allowed value.
+    pub min: f64,
+    /// Largest allowed value.
+    pub max: f64,
+    /// The paper's prototype value, used by the CLI when the flag is not given.
+    pub default: f64,
+    /// What it is, in words.
+    pub meaning: &'static str,
+}
+
+impl ParamSpec {
+    /// Check that `value` is finite and inside `[min, max]`.
+    pub fn check(&self, value: f64) -> Result<f64, ParamError> {
+        if !value.is_finite() {
+            return Err(ParamError::NotFinite {
+                name: self.name,
+                value,
+            });
+        }
+        if value < self.min || value > self.max {
+            return Err(ParamError::OutOfRange {
+                name: self.name,
+                value,
+                min: self.min,
+                max: self.max,
+                unit: self.unit,
+            });
+        }
+        Ok(value)
+    }
+}
 
 /// Body mass M (g). Paper prototype: 10.5 g.
 pub const MASS: ParamSpec = ParamSpec {

@@ -34,7 +34,7 @@ mod workspace;
 #[cfg(test)]
 mod tests;
 
-pub use crate::orbit::effort::Effort;
+pub use crate::orbit::effort::{Effort, INTERACTIVE_TAIL_TOLERANCE, MAX_HARMONICS, TAIL_TOLERANCE};
 pub use workspace::Workspaces;
 
 use continuation::{continue_in_eta, mirror};
@@ -43,19 +43,6 @@ use workspace::Unknowns;
 
 /// Harmonics of the first attempt when no guess is given.
 pub const INITIAL_HARMONICS: usize = 8;
-/// Largest number of harmonics tried before giving up (N = 2K + 1 = 513 points).
-pub const MAX_HARMONICS: usize = 256;
-/// Required decay of the spectrum: the largest amplitude among the top third of the
-/// harmonics, relative to the largest oscillation amplitude of theta and of w. At 1e-10 the
-/// aliasing error of every returned quantity is far below the 1e-4 relative accuracy the
-/// solver promises for `<w>`, even when `<w>` is only eta times the oscillation of w.
-pub const TAIL_TOLERANCE: f64 = 1e-10;
-/// A looser tail for interactive sweeps: the relative error it leaves in `<w>` is about
-/// tail / eta (the harmonics of w are O(eta) and `<w>` is O(eta²)), so 1e-8 keeps `<w>` to
-/// 1e-6 relative for eta >= 0.01; below that the spectrum decays like eta^k and the tail
-/// is far smaller anyway. Checked against the reference accuracy by the benchmarks and by
-/// `tests/full_model.rs`.
-pub const INTERACTIVE_TAIL_TOLERANCE: f64 = 1e-8;
 /// Largest residual accepted for a converged orbit (max-norm of R1, R2).
 pub const RESIDUAL_TOLERANCE: f64 = 1e-9;
 
