@@ -66,9 +66,8 @@ fn the_chart_and_the_bot_are_drawn_on_canvases() {
     let geometry = explorer.plot_geometry();
     assert!(geometry.contains("x_px"), "{geometry}");
     let bot = canvas(600, 240);
-    explorer
-        .draw_bot(bot.clone(), 0.3, 20.0, 10.0, true, 1.0, false)
-        .unwrap();
+    explorer.set_animation_view(20.0, 10.0, true);
+    explorer.draw_bot(bot.clone(), 0.3, 1.0, false).unwrap();
     assert!(drawn_pixels(&bot) > 2_000);
 }
 
