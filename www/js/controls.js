@@ -2,22 +2,17 @@
 // the layout options of the URL (embed, controls), and the URL kept in step with the state.
 import { $, optional$, page, state, markAllDirty } from "./state.js";
 import { guarded, scheduleContactLimits, showBanner } from "./solver.js";
-import { renderReadouts, trim } from "./readouts.js";
+import { renderReadouts } from "./readouts.js";
 
-/** Slider controls: element id (the range input), URL key. The number field is `${id}-value`. */
-const CONTROLS = [
-  ["stiffness", "k"],
-  ["angle", "alpha"],
-  ["frequency", "f"],
-  ["eta", "eta"],
-  ["amplitude", "A"],
-  ["mass", "M"],
-  ["length", "L"],
-  ["friction", "mu"],
-  ["gravity", "g"],
-];
-/** The stiffness slider's span in log mode (mN·m). */
-const LOG_RANGE = [0.5, 50];
+/** The settings with a slider next to their number field (from the registry). */
+function sliderSettings() {
+  return state.registry.filter((s) => s.slider !== null);
+}
+
+/** Clear the validation error of every slider control. */
+function clearFieldErrors() {
+  for (const { dom_id: id } of sliderSettings()) fieldError(id, "");
+}
 
 /** The pending URL update (debounced). */
 const url = { timer: null };
@@ -50,31 +45,53 @@ function fieldError(id, text) {
   if (input) input.setAttribute("aria-invalid", text ? "true" : "false");
 }
 
+/** True when slider `id` is on its log scale (its `${id}-log` box is checked). */
+function isLog(id) {
+  return optional$(`${id}-log`)?.checked ?? false;
+}
+
 function sliderToValue(id, raw) {
-  if (id === "stiffness" && $("stiffness-log").checked) return 10 ** Number(raw);
-  return Number(raw);
+  return isLog(id) ? 10 ** Number(raw) : Number(raw);
 }
 
 function valueToSlider(id, value) {
-  if (id === "stiffness" && $("stiffness-log").checked) return Math.log10(value);
-  return value;
+  return isLog(id) ? Math.log10(value) : value;
 }
 
-/** Put the explorer's settings into every control (except the one being edited). */
+/**
+ * Put the explorer's settings into every control (except the one being edited): the
+ * values and number-field texts come from `Explorer.controlValues()`.
+ */
 function syncControls(except) {
-  const s = JSON.parse(state.explorer.settingsJson());
-  const byKey = { k: s.stiffness_mnm, alpha: s.alpha_deg, f: s.freq_hz, M: s.mass_g, L: s.length_mm, mu: s.mu, eta: s.eta, A: s.amplitude_mm, g: s.gravity };
-  for (const [id, key] of CONTROLS) {
-    const v = byKey[key];
-    if (id !== except) $(id).value = String(valueToSlider(id, v));
-    if (`${id}-value` !== except) $(`${id}-value`).value = trim(v);
+  const c = JSON.parse(state.explorer.controlValues());
+  const byKey = new Map(c.fields.map((f) => [f.key, f]));
+  for (const s of state.registry) {
+    const f = byKey.get(s.url_key);
+    if (s.slider !== null && s.dom_id !== except) $(s.dom_id).value = String(valueToSlider(s.dom_id, f.value));
+    if (s.field_id !== except) $(s.field_id).value = f.text;
   }
-  if (except !== "fmin") $("fmin").value = trim(s.f_min_hz);
-  if (except !== "fmax") $("fmax").value = trim(s.f_max_hz);
-  $("hold-eta").checked = s.mode === "Eta";
-  $("hold-A").checked = s.mode === "ShakerMm";
-  $("units-mm").checked = s.units === "MmPerS";
-  $("units-w").checked = s.units === "Normalised";
+  for (const r of document.querySelectorAll('input[name="hold"]')) r.checked = r.value === c.mode;
+  for (const r of document.querySelectorAll('input[name="units"]')) r.checked = r.value === c.units;
+}
+
+/** Switch the slider of `setting` between its span and log10 of the same span. */
+function bindLogScale(setting) {
+  const { min, max, step, log_step: logStep } = setting.slider;
+  $(`${setting.dom_id}-log`).addEventListener("change", (e) => {
+    const s = $(setting.dom_id);
+    if (e.target.checked) {
+      s.min = String(Math.log10(min));
+      s.max = String(Math.log10(max));
+      s.step = String(logStep);
+      s.dataset.scale = "log";
+    } else {
+      s.min = String(min);
+      s.max = String(max);
+      s.step = String(step);
+      delete s.dataset.scale;
+    }
+    guarded(() => syncControls())();
+  });
 }
 
 function scheduleUrl() {
@@ -119,32 +136,20 @@ function apply(key, value, id) {
 
 /** Bind the parameter controls, the amplitude and unit switches, reset and the animation controls. */
 export function bindControls() {
-  for (const [id, key] of CONTROLS) {
+  for (const setting of sliderSettings()) {
+    const { dom_id: id, field_id: field, url_key: key } = setting;
     $(id).addEventListener("input", (e) => apply(key, sliderToValue(id, e.target.value), id));
-    $(`${id}-value`).addEventListener("input", (e) => {
+    $(field).addEventListener("input", (e) => {
       if (e.target.value.trim() === "") return;
-      apply(key, Number(e.target.value), `${id}-value`);
+      apply(key, Number(e.target.value), field);
     });
-    $(`${id}-value`).addEventListener("change", guarded(() => syncControls()));
+    $(field).addEventListener("change", guarded(() => syncControls()));
+    if (setting.slider.log_step !== null) bindLogScale(setting);
   }
-  $("stiffness-log").addEventListener("change", (e) => {
-    const s = $("stiffness");
-    if (e.target.checked) {
-      s.min = String(Math.log10(LOG_RANGE[0]));
-      s.max = String(Math.log10(LOG_RANGE[1]));
-      s.step = "0.001";
-      s.dataset.scale = "log";
-    } else {
-      s.min = String(LOG_RANGE[0]);
-      s.max = String(LOG_RANGE[1]);
-      s.step = "0.01";
-      delete s.dataset.scale;
-    }
-    guarded(() => syncControls())();
-  });
-  for (const id of ["fmin", "fmax"]) {
+  // The chart range: number fields only, one shared error line.
+  for (const { field_id: id, url_key: key } of state.registry.filter((s) => s.slider === null)) {
     $(id).addEventListener("change", guarded((e) => {
-      state.explorer.set(id, Number(e.target.value));
+      state.explorer.set(key, Number(e.target.value));
       fieldError("range", "");
       changed(id);
     }, (err) => fieldError("range", err)));
@@ -166,7 +171,7 @@ export function bindControls() {
   }
   $("reset").addEventListener("click", guarded(() => {
     state.explorer.reset();
-    for (const [id] of CONTROLS) fieldError(id, "");
+    clearFieldErrors();
     fieldError("range", "");
     showBanner("");
     changed();
@@ -206,7 +211,7 @@ export function bindPresets() {
     b.addEventListener("click", guarded(() => {
       const warnings = JSON.parse(state.explorer.loadQuery(b.dataset.query));
       showMessages(warnings);
-      for (const [id] of CONTROLS) fieldError(id, "");
+      clearFieldErrors();
       $("preset-note").textContent = b.dataset.note;
       changed();
     }));
