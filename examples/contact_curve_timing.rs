@@ -1,27 +1,34 @@
 //! Native timing of the page's 30-point contact-limit curve over 1-60 Hz: the bracketing
-//! search at each frequency (what the page did before) against the curve by continuation,
-//! for the default bot and harder ones. One JSON line per bot; `--verbose` lists the points.
+//! search at each frequency (what the page did before, at the display tolerance) against
+//! the curve by continuation (median of 3), for the default bot, a stiff bot, a soft weakly
+//! damped one and a hard case (k = 2.5 mN·m: sharp orbits up to eta = 5). One JSON line per
+//! bot with the worst relative difference from the bracketing search; `--reference` compares
+//! with the CLI-grade search (`ETA_TOLERANCE`) instead, `--verbose` lists the points,
+//! `--curve-only` skips the bracketing search, `BOT=name` runs one bot.
+//!
+//! `cargo run --release --example contact_curve_timing`
 use bristlebot::model::groups::Groups;
-use bristlebot::orbit::contact_limit::{contact_limit, ContactCurve, DISPLAY_TOLERANCE};
+use bristlebot::orbit::contact_limit::{
+    contact_limit, ContactCurve, DISPLAY_TOLERANCE, ETA_TOLERANCE,
+};
 use bristlebot::BotParams;
 use std::time::Instant;
 
 fn main() {
     let verbose = std::env::args().any(|a| a == "--verbose");
     let skip_bracketing = std::env::args().any(|a| a == "--curve-only");
+    let tolerance = if std::env::args().any(|a| a == "--reference") {
+        ETA_TOLERANCE
+    } else {
+        DISPLAY_TOLERANCE
+    };
     let bot = |m, l, mu, k, a, g| BotParams::from_ui(m, l, mu, k, a, g).expect("valid bot");
-    let mut bots = vec![
+    let bots = [
         ("prototype", BotParams::default()),
         ("stiff", bot(10.5, 8.0, 5.0, 40.0, 35.2, 9.81)),
         ("soft_weakly_damped", bot(10.5, 8.0, 0.5, 2.0, 35.2, 9.81)),
+        ("hard_k2.5", bot(10.5, 8.0, 5.0, 2.5, 35.2, 9.81)),
     ];
-    if let Ok(spec) = std::env::var("BOTSPEC") {
-        let v: Vec<f64> = spec
-            .split(',')
-            .map(|x| x.parse().expect("number"))
-            .collect();
-        bots.push(("custom", bot(v[0], v[1], v[2], v[3], v[4], v[5])));
-    }
     let frequencies: Vec<f64> = (0..30).map(|i| 1.0 + 59.0 * i as f64 / 29.0).collect();
     let only = std::env::var("BOT").ok();
     for (name, bot) in bots {
@@ -33,7 +40,7 @@ fn main() {
         if !skip_bracketing {
             let start = Instant::now();
             for &f in &frequencies {
-                fresh.push(contact_limit(&Groups::new(&bot, f, 0.0), DISPLAY_TOLERANCE).ok());
+                fresh.push(contact_limit(&Groups::new(&bot, f, 0.0), tolerance).ok());
             }
             fresh_ms = start.elapsed().as_secs_f64() * 1e3;
         }
