@@ -2,12 +2,19 @@
 //! per plot, sharing units, style, palette and errors from here.
 
 pub mod animation;
+pub mod axes;
 pub mod contact_limit;
+pub mod layout;
+pub mod ticks;
 pub mod time_series;
 pub mod velocity;
 
 pub use crate::report::Units;
-pub use velocity::{draw_chart, lost_spans, ChartData, FullSample};
+pub use layout::LabelBox;
+pub use velocity::{
+    draw_chart, draw_chart_with, lost_spans, ChartData, ChartDrawn, ChartOptions, FullSample,
+    ModelsShown,
+};
 
 use plotters::prelude::*;
 use plotters_backend::DrawingErrorKind;
@@ -98,20 +105,42 @@ impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for Chart
     }
 }
 
+/// The smallest chart text (CSS px), whatever the canvas size.
+pub const MIN_TEXT_PX: f64 = 12.0;
+
+/// Canvas width (CSS px) up to which chart text and lines keep their base size; wider
+/// canvases scale them up in proportion (up to [`MAX_ZOOM`] times).
+pub const BASE_WIDTH_PX: f64 = 900.0;
+
+/// The largest factor by which chart text and lines grow on a wide canvas.
+pub const MAX_ZOOM: f64 = 2.2;
+
 /// Device-pixel scale, palette and fonts, shared by every drawing.
-pub(crate) struct Pen {
+pub struct Pen {
     scale: f64,
+    /// Text and line size factor for the canvas width (1 up to [`BASE_WIDTH_PX`]).
+    zoom: f64,
     /// The colours of the chosen scheme.
     pub pal: Palette,
 }
 
 impl Pen {
-    /// The pen for `style`, its scale clamped to 0.5-8 device pixels per CSS pixel.
+    /// The pen for `style`, its scale clamped to 0.5-8 device pixels per CSS pixel; text
+    /// and lines at their base size.
     pub fn new(style: &ChartStyle) -> Self {
         Pen {
             scale: style.scale.clamp(0.5, 8.0),
+            zoom: 1.0,
             pal: Palette::new(style.dark),
         }
+    }
+
+    /// The pen for a canvas `width_px` device pixels wide: text and lines grow with the
+    /// width beyond [`BASE_WIDTH_PX`] CSS px, up to [`MAX_ZOOM`] times.
+    pub fn sized(style: &ChartStyle, width_px: u32) -> Self {
+        let mut pen = Pen::new(style);
+        pen.zoom = (width_px as f64 / pen.scale / BASE_WIDTH_PX).clamp(1.0, MAX_ZOOM);
+        pen
     }
 
     /// Device pixels per CSS pixel (clamped).
@@ -119,9 +148,20 @@ impl Pen {
         self.scale
     }
 
-    /// CSS pixels to device pixels, rounded.
+    /// CSS pixels (at base size) to device pixels, rounded.
     pub fn px(&self, v: f64) -> i32 {
-        (v * self.scale).round() as i32
+        self.px_f(v).round() as i32
+    }
+
+    /// CSS pixels (at base size) to device pixels.
+    pub fn px_f(&self, v: f64) -> f64 {
+        v * self.scale * self.zoom
+    }
+
+    /// The font size (device px) of text set at `size` CSS px (base size), never below
+    /// [`MIN_TEXT_PX`] CSS px.
+    pub fn font_px(&self, size: f64) -> f64 {
+        (size * self.zoom).max(MIN_TEXT_PX) * self.scale
     }
 
     /// A stroke width of `v` CSS pixels, in device pixels.
@@ -134,9 +174,9 @@ impl Pen {
         self.px(1.0).max(1) as u32
     }
 
-    /// The sans-serif font at `size` CSS pixels.
+    /// The sans-serif font at `size` CSS pixels (base size; see [`Pen::font_px`]).
     pub fn font(&self, size: f64) -> FontDesc<'static> {
-        ("sans-serif", size * self.scale).into_font()
+        ("sans-serif", self.font_px(size)).into_font()
     }
 }
 

@@ -1,11 +1,14 @@
 //! The mean-velocity chart w(f): the paper's curve, the loaded linearisation, the full model.
 
-use super::{anchor, ChartError, ChartStyle, Palette, Pen, PlotGeometry, Units};
-use plotters::coord::types::RangedCoordf64;
+use super::axes::{AxisSpec, Axes};
+use super::layout::{
+    beside_line, draw_cross, draw_key, draw_measured, flow_key, measure, rows, Key, KeyItem,
+    LabelBox, Labels, Mark, Measured, Rect, RichText,
+};
+use super::ticks::AxisExponent;
+use super::{ChartError, ChartStyle, Pen, PlotGeometry, Units};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
-use std::ops::Range;
 
 /// What the full model gave at one frequency of the sweep.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,25 +48,15 @@ pub struct ChartData {
     pub bands: Vec<(f64, f64, &'static str)>,
 }
 
-/// The sample drawn in front of a legend label.
-enum LegendMark {
-    /// A solid line (a curve).
-    Line(RGBColor),
-    /// A dashed line (the paper's curve).
-    Dashed(RGBColor),
-    /// A shaded block (a region).
-    Block(RGBColor),
-}
-
-/// Y range covering every finite value and zero, padded by 8%.
-fn y_range(data: &ChartData) -> (f64, f64) {
-    let values = data
-        .paper
+/// Y range covering every finite value of the models shown and zero, padded by 8%.
+fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
+    let none: &[(f64, f64)] = &[];
+    let values = (if show.paper { &data.paper[..] } else { none })
         .iter()
-        .chain(data.loaded.iter())
+        .chain((if show.loaded { &data.loaded[..] } else { none }).iter())
         .map(|p| p.1)
         .chain(data.full.iter().filter_map(|(_, s)| match s {
-            FullSample::Value(v) => Some(*v),
+            FullSample::Value(v) if show.full => Some(*v),
             _ => None,
         }))
         .filter(|v| v.is_finite());
@@ -92,317 +85,915 @@ pub fn lost_spans(full: &[(f64, FullSample)]) -> Vec<(f64, f64)> {
     spans
 }
 
+
+/// Spans of consecutive frequencies where the full model did not converge: (first, last, count).
+pub fn failed_spans(full: &[(f64, FullSample)]) -> Vec<(f64, f64, usize)> {
+    let mut spans: Vec<(f64, f64, usize)> = Vec::new();
+    let mut previous_failed = false;
+    for (f, s) in full {
+        let failed = *s == FullSample::Failed;
+        if failed {
+            match spans.last_mut() {
+                Some(last) if previous_failed => {
+                    last.1 = *f;
+                    last.2 += 1;
+                }
+                _ => spans.push((*f, *f, 1)),
+            }
+        }
+        previous_failed = failed;
+    }
+    spans
+}
+
+/// A frequency as shown on the chart, "21.00 Hz".
 fn format_hz(f: f64) -> String {
     format!("{f:.2} Hz")
 }
 
-/// Draw the chart onto `area`, filling it. Returns the plot geometry for pointer read-outs.
-///
-/// Back to front: the paper's experimental bands, the contact-lost shading, the zero line,
-/// the inversion-frequency markers, the three models, the current frequency, the progress
-/// note, then the legend over the plot's top right corner.
+/// A frequency range in a sentence, "41.2–43.5 Hz" (or one value).
+fn format_span(a: f64, b: f64) -> String {
+    if (b - a).abs() < 1e-9 {
+        format!("{a:.3} Hz")
+    } else {
+        format!("{a:.3}–{b:.3} Hz")
+    }
+}
+
+/// Which models' curves the chart draws (URL key `show`, e.g. `show=full,loaded`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ModelsShown {
+    /// The paper's asymptotic formula.
+    pub paper: bool,
+    /// The loaded-equilibrium linearisation.
+    pub loaded: bool,
+    /// The full nonlinear model (with its contact-lost and not-converged marks).
+    pub full: bool,
+}
+
+impl Default for ModelsShown {
+    fn default() -> Self {
+        ModelsShown::ALL
+    }
+}
+
+impl ModelsShown {
+    /// Every model shown.
+    pub const ALL: ModelsShown = ModelsShown {
+        paper: true,
+        loaded: true,
+        full: true,
+    };
+
+    /// From a comma-separated list of `paper`, `loaded`, `full`; unknown names are
+    /// ignored, and a list naming none of them shows everything.
+    pub fn parse(list: &str) -> Self {
+        let names: Vec<&str> = list.split(',').map(str::trim).collect();
+        let shown = ModelsShown {
+            paper: names.contains(&"paper"),
+            loaded: names.contains(&"loaded"),
+            full: names.contains(&"full"),
+        };
+        if shown == (ModelsShown {
+            paper: false,
+            loaded: false,
+            full: false,
+        }) {
+            ModelsShown::ALL
+        } else {
+            shown
+        }
+    }
+
+    /// The comma-separated list of the models shown (as `parse` reads it).
+    pub fn to_list(self) -> String {
+        [
+            (self.paper, "paper"),
+            (self.loaded, "loaded"),
+            (self.full, "full"),
+        ]
+        .iter()
+        .filter(|(on, _)| *on)
+        .map(|(_, name)| *name)
+        .collect::<Vec<_>>()
+        .join(",")
+    }
+}
+
+/// What to draw besides the data: which models, and a caption (for exports).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ChartOptions {
+    /// Which models' curves are drawn.
+    pub show: ModelsShown,
+    /// A caption under the chart (the parameters, on exported images), if any.
+    pub caption: Option<String>,
+}
+
+/// What a drawn chart reports: the plot's geometry, every text box, the marker lines and
+/// the sentences that belong under the chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartDrawn {
+    /// Where the plot landed, for pointer read-outs.
+    pub geometry: PlotGeometry,
+    /// Every text drawn (CSS px).
+    pub labels: Vec<LabelBox>,
+    /// The vertical marker lines (f_inv, f_inv,loaded, current f), which no text crosses (CSS px).
+    pub marker_lines: Vec<LabelBox>,
+    /// Plain sentences about gaps in the curves (where, and why), for under the chart.
+    pub notes: Vec<String>,
+}
+
+/// Draw the chart onto `area`, filling it, with every model shown. Returns the plot
+/// geometry for pointer read-outs.
 pub fn draw_chart<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     data: &ChartData,
     style: &ChartStyle,
 ) -> Result<PlotGeometry, ChartError> {
-    let pen = Pen::new(style);
+    draw_chart_with(area, data, style, &ChartOptions::default()).map(|d| d.geometry)
+}
+
+/// A label that belongs beside a vertical marker line at `x` (device px) or in a band.
+struct Placeable {
+    /// The measured text.
+    text: Measured,
+    /// Where it may go: beside a line, or inside a band.
+    kind: PlaceKind,
+    /// The key entry it becomes when it cannot be placed in the plot.
+    key_mark: Mark,
+}
+
+/// Where a [`Placeable`] may go.
+enum PlaceKind {
+    /// Beside the vertical line at this frequency, stacked from the top.
+    BesideLine(f64),
+    /// Inside the band between these frequencies, from the bottom.
+    InBand(f64, f64),
+    /// At the left (`false`) or right (`true`) edge of the plot, at the bottom.
+    AtEdge(bool),
+}
+
+/// Everything of the chart that has a place: axes, keys, placed labels.
+struct Plan {
+    axes: Axes,
+    outer: Rect,
+    legend: Key,
+    bottom_key: Key,
+    placed: Vec<(Measured, Rect)>,
+    overflow: Vec<usize>,
+    labels: Labels,
+}
+
+/// Draw the chart onto `area`, filling it, with `options`; returns the geometry, every
+/// text box and the notes on gaps.
+///
+/// Back to front: the paper's experimental bands, the contact-lost shading, the grid and
+/// zero line, the inversion-frequency markers, the models, the current frequency, then the
+/// texts: axes, legend above the plot, marker and band labels where they overlap nothing,
+/// and a key under the chart for what did not fit (and the caption).
+pub fn draw_chart_with<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    data: &ChartData,
+    style: &ChartStyle,
+    options: &ChartOptions,
+) -> Result<ChartDrawn, ChartError> {
+    let size = area.dim_in_pixel();
+    let pen = Pen::sized(style, size.0);
     area.fill(&pen.pal.background)?;
-    let frame = Frame::of(data);
-    let mut plot = Plot {
-        chart: axes(area, &pen, &frame, data.units)?,
-        pen: &pen,
-        frame,
-    };
-    plot.experiment_bands(&data.bands)?;
-    plot.contact_lost(&lost_spans(&data.full))?;
-    plot.zero_line()?;
-    plot.inversion_markers(data)?;
-    plot.model_curves(data)?;
-    plot.current_frequency(data.f_current_hz)?;
-    plot.progress_note(data.full.len(), data.full_total)?;
-    let geometry = plot.geometry();
-    let entries = legend_entries(&pen.pal, style.compact);
-    draw_legend(area, &pen, &entries, &geometry)?;
-    area.present()?;
-    Ok(geometry)
-}
-
-/// The chart's coordinates: shaker frequency (Hz) across, mean velocity up.
-type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
-
-/// The value ranges the plot spans: frequency (Hz) across, velocity (chart units) up.
-#[derive(Debug, Clone, Copy)]
-struct Frame {
-    f_min: f64,
-    f_max: f64,
-    y_min: f64,
-    y_max: f64,
-}
-
-impl Frame {
-    /// The data's frequency range, and a velocity range covering every value and zero.
-    fn of(data: &ChartData) -> Self {
-        let (y_min, y_max) = y_range(data);
-        Frame {
-            f_min: data.f_min_hz,
-            f_max: data.f_max_hz,
-            y_min,
-            y_max,
+    let show = options.show;
+    let (y_min, y_max) = y_range(data, &show);
+    let legend_items = legend_items(area, &pen, data, &show, style.compact)?;
+    let placeables = placeables(area, &pen, data)?;
+    let caption = caption_items(area, &pen, options.caption.as_deref())?;
+    // Lay out; what cannot be placed goes to the key under the chart, and the layout is
+    // repeated with that key's room taken from the plot.
+    let mut overflow: Vec<usize> = Vec::new();
+    let mut plan = None;
+    for _ in 0..3 {
+        let p = plan_chart(
+            area,
+            &pen,
+            data,
+            (y_min, y_max),
+            &legend_items,
+            &placeables,
+            &caption,
+            &overflow,
+        )?;
+        let settled = p.overflow.iter().all(|i| overflow.contains(i));
+        for i in &p.overflow {
+            if !overflow.contains(i) {
+                overflow.push(*i);
+            }
+        }
+        plan = Some(p);
+        if settled {
+            break;
         }
     }
-
-    /// Width of the frequency range (Hz).
-    fn f_span(&self) -> f64 {
-        self.f_max - self.f_min
+    let Some(mut plan) = plan else {
+        return Err(ChartError::Layout);
+    };
+    let axes = plan.axes.clone();
+    let frame = Frame {
+        axes: &axes,
+        f_min: data.f_min_hz,
+        f_max: data.f_max_hz,
+    };
+    frame.bands(area, &pen, &data.bands)?;
+    if show.full {
+        frame.shade(area, &pen, &lost_spans(&data.full), pen.pal.lost.mix(0.18))?;
     }
-
-    /// Height of the velocity range (chart units).
-    fn y_span(&self) -> f64 {
-        self.y_max - self.y_min
+    axes.draw_grid(area, &pen)?;
+    frame.zero_line(area, &pen)?;
+    frame.inversion_lines(area, &pen, data)?;
+    if show.paper {
+        frame.dashed_curve(area, &pen, &data.paper, pen.pal.paper)?;
     }
-
-    /// The frequency a fraction `t` of the way from the left edge.
-    fn f_at(&self, t: f64) -> f64 {
-        self.f_min + t * self.f_span()
+    if show.loaded {
+        frame.curve(area, &pen, &data.loaded, pen.pal.loaded, 2.0)?;
     }
-
-    /// The velocity a fraction `t` of the way up from the bottom edge.
-    fn y_at(&self, t: f64) -> f64 {
-        self.y_min + t * self.y_span()
+    if show.full {
+        frame.full_model(area, &pen, &data.full)?;
     }
+    frame.current_frequency(area, &pen, data.f_current_hz)?;
+    axes.draw_labels(area, &pen, &mut plan.labels, &plan.outer)?;
+    draw_key(area, &pen, &plan.legend, &mut plan.labels)?;
+    draw_key(area, &pen, &plan.bottom_key, &mut plan.labels)?;
+    for (m, r) in &plan.placed {
+        draw_measured(area, &pen, m, r)?;
+    }
+    area.present()?;
+    let geometry = PlotGeometry {
+        x_px: (axes.plot.x0.round() as i32, axes.plot.x1.round() as i32),
+        y_px: (axes.plot.y0.round() as i32, axes.plot.y1.round() as i32),
+        f_min_hz: data.f_min_hz,
+        f_max_hz: data.f_max_hz,
+        y_min,
+        y_max,
+    };
+    Ok(ChartDrawn {
+        geometry,
+        labels: plan.labels.boxes(),
+        marker_lines: plan.labels.obstacle_boxes(),
+        notes: gap_notes(data, &show),
+    })
 }
 
-/// Build the plot on `area`: margins, label areas, the axes with their titles, ticks and grid.
-fn axes<'a, DB: DrawingBackend>(
-    area: &'a DrawingArea<DB, Shift>,
+/// The legend's entries, only for what is drawn: each model shown, contact lost and not
+/// converged when there are such frequencies, the progress while the sweep runs.
+fn legend_items<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
     pen: &Pen,
-    frame: &Frame,
-    units: Units,
-) -> Result<Chart<'a, DB>, ChartError> {
+    data: &ChartData,
+    show: &ModelsShown,
+    compact: bool,
+) -> Result<Vec<KeyItem>, ChartError> {
     let pal = &pen.pal;
-    let (y_min, y_max) = (frame.y_min, frame.y_max);
-    let mut chart = ChartBuilder::on(area)
-        .margin(pen.px(12.0))
-        .margin_right(pen.px(18.0))
-        .x_label_area_size(pen.px(44.0))
-        .y_label_area_size(pen.px(70.0))
-        .build_cartesian_2d(frame.f_min..frame.f_max, y_min..y_max)?;
-    chart
-        .configure_mesh()
-        .x_desc("shaker frequency f (Hz)")
-        .y_desc(units.axis_title())
-        .label_style(pen.font(13.0).color(&pal.text))
-        .axis_desc_style(pen.font(14.0).color(&pal.text))
-        .axis_style(pal.text.stroke_width(pen.hairline()))
-        .bold_line_style(pal.grid.stroke_width(pen.hairline()))
-        .light_line_style(pal.background)
-        .x_labels(10)
-        .y_labels(8)
-        .y_label_formatter(&|v| velocity_tick_label(*v, y_max - y_min))
-        .draw()?;
-    Ok(chart)
+    let finite = |v: &[(f64, f64)]| v.iter().any(|p| p.1.is_finite());
+    let has = |want: FullSample| data.full.iter().any(|(_, s)| *s == want);
+    let has_value = data
+        .full
+        .iter()
+        .any(|(_, s)| matches!(s, FullSample::Value(_)));
+    let t = |long: &str, short: &str| RichText::plain(if compact { short } else { long });
+    let mut wanted: Vec<(Mark, RichText)> = Vec::new();
+    if show.paper && finite(&data.paper) {
+        wanted.push((
+            Mark::Dashed(pal.paper),
+            t("paper's asymptotic formula η²w*", "paper η²w*"),
+        ));
+    }
+    if show.loaded && finite(&data.loaded) {
+        wanted.push((
+            Mark::Line(pal.loaded),
+            t(
+                "loaded-equilibrium linearisation η²w*",
+                "loaded η²w*",
+            )
+            .sub("loaded"),
+        ));
+    }
+    if show.full && has_value {
+        wanted.push((
+            Mark::Line(pal.full),
+            t("full nonlinear model ⟨w⟩", "full model ⟨w⟩"),
+        ));
+    }
+    if show.full && has(FullSample::ContactLost) {
+        wanted.push((
+            Mark::Block(pal.lost),
+            t("full model: contact lost (the bot hops)", "contact lost"),
+        ));
+    }
+    if show.full && has(FullSample::Failed) {
+        wanted.push((
+            Mark::Cross(pal.lost),
+            t("full model: not converged (no value)", "not converged"),
+        ));
+    }
+    if data.full.len() < data.full_total {
+        let pct = 100 * data.full.len() / data.full_total.max(1);
+        wanted.push((
+            Mark::Nothing,
+            RichText::plain(format!("full model: computing… {pct}%")),
+        ));
+    }
+    wanted
+        .into_iter()
+        .map(|(mark, text)| {
+            Ok(KeyItem {
+                mark,
+                label: measure(area, pen, text, 13.0, pal.text)?,
+            })
+        })
+        .collect()
 }
 
-/// A velocity tick label. Ticks are multiples of a round step; rounding noise near zero
-/// (relative to the axis height `y_span`) shows as 0.
-fn velocity_tick_label(v: f64, y_span: f64) -> String {
-    if v.abs() <= 1e-9 * y_span {
-        "0".to_string()
-    } else if v.abs() >= 1e-2 {
-        format!("{v:.3}")
+/// The caption (for exports) as key entries without marks, split after commas so that it
+/// wraps.
+fn caption_items<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    caption: Option<&str>,
+) -> Result<Vec<KeyItem>, ChartError> {
+    let Some(caption) = caption else {
+        return Ok(Vec::new());
+    };
+    caption
+        .split_inclusive(", ")
+        .map(|part| {
+            Ok(KeyItem {
+                mark: Mark::Nothing,
+                label: measure(area, pen, RichText::plain(part.trim_end()), 13.0, pen.pal.text)?,
+            })
+        })
+        .collect()
+}
+
+/// The labels that need a place in the plot: the inversion frequencies, the current
+/// frequency (or an arrow to it at the edge), the experimental bands.
+fn placeables<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    data: &ChartData,
+) -> Result<Vec<Placeable>, ChartError> {
+    let pal = &pen.pal;
+    let (f0, f1) = (data.f_min_hz, data.f_max_hz);
+    let inside = |f: f64| f > f0 && f < f1;
+    let mut out = Vec::new();
+    let mut add = |text: RichText, colour: RGBColor, kind: PlaceKind, key_mark: Mark| {
+        measure(area, pen, text, 13.0, colour).map(|text| {
+            out.push(Placeable {
+                text,
+                kind,
+                key_mark,
+            })
+        })
+    };
+    for (f, colour, name) in [
+        (data.f_inv_hz, pal.paper, "f_inv (paper)"),
+        (data.f_inv_loaded_hz, pal.loaded, "f_inv,loaded"),
+    ] {
+        if inside(f) {
+            add(
+                RichText::plain(format!("{name} = {}", format_hz(f))),
+                colour,
+                PlaceKind::BesideLine(f),
+                Mark::Dashed(colour),
+            )?;
+        }
+    }
+    let fc = data.f_current_hz;
+    let label = format!("f = {}", format_hz(fc));
+    if fc >= f0 && fc <= f1 {
+        add(
+            RichText::plain(label),
+            pal.current,
+            PlaceKind::BesideLine(fc),
+            Mark::Line(pal.current),
+        )?;
+    } else if fc.is_finite() {
+        let right = fc > f1;
+        let text = if right {
+            format!("{label} →")
+        } else {
+            format!("← {label}")
+        };
+        add(
+            RichText::plain(text),
+            pal.current,
+            PlaceKind::AtEdge(right),
+            Mark::Nothing,
+        )?;
+    }
+    for (from, to, label) in &data.bands {
+        let (a, b) = (from.max(f0), to.min(f1));
+        if b <= a {
+            continue;
+        }
+        let colour = band_colour(pen, label);
+        add(
+            RichText::plain(label.to_string()),
+            colour,
+            PlaceKind::InBand(a, b),
+            Mark::Block(colour),
+        )?;
+    }
+    Ok(out)
+}
+
+/// The colour of an experimental band: forward or backward.
+fn band_colour(pen: &Pen, label: &str) -> RGBColor {
+    if label.contains("forward") {
+        pen.pal.band_forward
     } else {
-        format!("{v:.1e}")
+        pen.pal.band_backward
     }
 }
 
-/// The plot being drawn: its coordinates, pen and value ranges.
-struct Plot<'a, 'p, DB: DrawingBackend> {
-    chart: Chart<'a, DB>,
-    pen: &'p Pen,
-    frame: Frame,
+/// Lay out the chart: legend on top, the key of `overflow` labels and the caption at the
+/// bottom, the axes in between, then each placeable label in the first free spot.
+#[allow(clippy::too_many_arguments)]
+fn plan_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    data: &ChartData,
+    (y_min, y_max): (f64, f64),
+    legend_items: &[KeyItem],
+    placeables: &[Placeable],
+    caption: &[KeyItem],
+    overflow: &[usize],
+) -> Result<Plan, ChartError> {
+    let (w, h) = area.dim_in_pixel();
+    let (w, h) = (w as f64, h as f64);
+    let pad = pen.px_f(8.0);
+    let legend = flow_key(legend_items.to_vec(), pad, w - pad, pad, pen);
+    let mut bottom_items: Vec<KeyItem> = overflow
+        .iter()
+        .filter_map(|i| placeables.get(*i))
+        .map(|p| KeyItem {
+            mark: p.key_mark,
+            label: p.text.clone(),
+        })
+        .collect();
+    bottom_items.extend(caption.iter().cloned());
+    let probe = flow_key(bottom_items.clone(), pad, w - pad, 0.0, pen);
+    let bottom_h = if probe.height > 0.0 {
+        probe.height + pad
+    } else {
+        0.0
+    };
+    let bottom_key = flow_key(bottom_items, pad, w - pad, h - pad * 0.5 - bottom_h, pen);
+    let top = pad + legend.height + if legend.height > 0.0 { pad * 0.5 } else { 0.0 };
+    let outer = Rect {
+        x0: 0.0,
+        y0: top,
+        x1: w,
+        y1: h - bottom_h,
+    };
+    let x_titles = |e: AxisExponent| {
+        let unit = if e.0 == 3 { "kHz".to_string() } else { "Hz".to_string() };
+        vec![
+            format!("shaker frequency f ({unit})"),
+            format!("frequency f ({unit})"),
+            format!("f ({unit})"),
+        ]
+    };
+    let units = data.units;
+    let y_titles = move |e: AxisExponent| velocity_titles(units, e);
+    let axes = Axes::layout(
+        area,
+        pen,
+        outer,
+        &AxisSpec {
+            lo: data.f_min_hz,
+            hi: data.f_max_hz,
+            titles: &x_titles,
+            labelled: true,
+        },
+        &AxisSpec {
+            lo: y_min,
+            hi: y_max,
+            titles: &y_titles,
+            labelled: true,
+        },
+        13.0,
+    )?;
+    let mut labels = Labels::new((w as u32, h as u32), pen);
+    let plot = axes.plot;
+    // The marker lines: no text may cross them.
+    let half = pen.px_f(2.0);
+    let fc = data.f_current_hz;
+    for f in [data.f_inv_hz, data.f_inv_loaded_hz, fc] {
+        if f >= data.f_min_hz && f <= data.f_max_hz {
+            let x = axes.x.px(f);
+            labels.obstacle(Rect {
+                x0: x - half,
+                y0: plot.y0,
+                x1: x + half,
+                y1: plot.y1,
+            });
+        }
+    }
+    let mut placed = Vec::new();
+    let mut missed = Vec::new();
+    let gap = pen.px_f(5.0);
+    for (i, p) in placeables.iter().enumerate() {
+        if overflow.contains(&i) {
+            continue;
+        }
+        let (tw, th) = (p.text.w, p.text.h);
+        let inner = Rect {
+            x0: plot.x0 + pen.px_f(2.0),
+            y0: plot.y0 + pen.px_f(3.0),
+            x1: plot.x1 - pen.px_f(2.0),
+            y1: plot.y1 - pen.px_f(3.0),
+        };
+        let step = th + pen.px_f(3.0);
+        let (candidates, within) = match p.kind {
+            PlaceKind::BesideLine(f) => {
+                let x = axes.x.px(f);
+                let r = rows(inner.y0, inner.y0 + 3.0 * step, step);
+                (beside_line(x, gap, tw, th, &r), inner)
+            }
+            PlaceKind::InBand(a, b) => {
+                let (xa, xb) = (axes.x.px(a), axes.x.px(b));
+                let band = Rect {
+                    x0: xa.max(inner.x0),
+                    y0: inner.y0,
+                    x1: xb.min(inner.x1),
+                    y1: inner.y1,
+                };
+                let mut c = Vec::new();
+                for k in 0..2 {
+                    let y = inner.y1 - th - k as f64 * step;
+                    c.push(Rect::at(band.x0 + gap, y, tw, th));
+                    c.push(Rect::at(band.x1 - gap - tw, y, tw, th));
+                }
+                (c, band)
+            }
+            PlaceKind::AtEdge(right) => {
+                let x = if right { inner.x1 - tw } else { inner.x0 };
+                let c = (0..3)
+                    .map(|k| Rect::at(x, inner.y1 - th - k as f64 * step, tw, th))
+                    .collect();
+                (c, inner)
+            }
+        };
+        match labels.place(&p.text.text.text(), candidates, &within) {
+            Some(r) => placed.push((p.text.clone(), r)),
+            None => missed.push(i),
+        }
+    }
+    let _ = fc;
+    Ok(Plan {
+        axes,
+        outer,
+        legend,
+        bottom_key,
+        placed,
+        overflow: missed,
+        labels,
+    })
 }
 
-impl<DB: DrawingBackend> Plot<'_, '_, DB> {
-    /// The paper's experimental finding, as labelled bands behind everything else.
-    fn experiment_bands(&mut self, bands: &[(f64, f64, &'static str)]) -> Result<(), ChartError> {
-        let (pen, fr) = (self.pen, self.frame);
-        for (from, to, label) in bands {
-            let (a, b) = (from.max(fr.f_min), to.min(fr.f_max));
-            if b <= a {
-                continue;
-            }
-            let colour = if label.contains("forward") {
-                pen.pal.band_forward
-            } else {
-                pen.pal.band_backward
+/// The velocity axis's titles, longest first, for the power of ten `e` taken out of the
+/// ticks: a unit prefix for mm/s, "×10ⁿ" for the normalised w.
+fn velocity_titles(units: Units, e: AxisExponent) -> Vec<String> {
+    match units {
+        Units::MmPerS => {
+            let unit = match e.0 {
+                0 => "mm/s".to_string(),
+                -3 => "µm/s".to_string(),
+                -6 => "nm/s".to_string(),
+                3 => "m/s".to_string(),
+                6 => "km/s".to_string(),
+                _ => format!("{} mm/s", e.times_ten()),
             };
-            self.chart.draw_series(std::iter::once(Rectangle::new(
-                [(a, fr.y_min), (b, fr.y_max)],
-                colour.mix(0.10).filled(),
-            )))?;
-            self.chart.draw_series(std::iter::once(Text::new(
-                label.to_string(),
-                (a, fr.y_min),
-                pen.font(11.0)
-                    .color(&colour)
-                    .pos(anchor(HPos::Left, VPos::Bottom)),
-            )))?;
+            vec![
+                format!("mean speed ({unit})"),
+                format!("speed ({unit})"),
+                unit,
+            ]
+        }
+        Units::Normalised => {
+            let suffix = if e.0 == 0 {
+                String::new()
+            } else {
+                format!(" ({})", e.times_ten())
+            };
+            vec![
+                format!("{}{suffix}", units.axis_title()),
+                format!("mean velocity ⟨w⟩{suffix}"),
+                format!("⟨w⟩{suffix}"),
+            ]
+        }
+    }
+}
+
+/// Sentences on the gaps of the curves: where the full model did not converge or lost
+/// contact, and why; a current frequency outside the chart.
+fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
+    let mut notes = Vec::new();
+    if show.full {
+        let failed = failed_spans(&data.full);
+        if !failed.is_empty() {
+            let count: usize = failed.iter().map(|s| s.2).sum();
+            let wher = failed
+                .iter()
+                .map(|(a, b, _)| format_span(*a, *b))
+                .collect::<Vec<_>>()
+                .join(", ");
+            notes.push(format!(
+                "The full model did not converge at {count} of {} frequencies ({wher}, marked ×): \
+                 Newton's method found no periodic orbit there within its effort budget, \
+                 usually because the orbit is close to losing contact, so no value is shown.",
+                data.full.len()
+            ));
+        }
+        let lost = lost_spans(&data.full);
+        if !lost.is_empty() {
+            let wher = lost
+                .iter()
+                .map(|(a, b)| format_span(*a, *b))
+                .collect::<Vec<_>>()
+                .join(", ");
+            notes.push(format!(
+                "The bot loses contact at {wher} (shaded): the normal force would have to \
+                 become negative, so the permanent-contact model does not apply and no value \
+                 is shown."
+            ));
+        }
+    }
+    let fc = data.f_current_hz;
+    if fc < data.f_min_hz || fc > data.f_max_hz {
+        notes.push(format!(
+            "The current f = {} is outside the chart's {}–{} Hz (arrow at the {} edge).",
+            format_hz(fc),
+            super::ticks::format_number(data.f_min_hz, 3),
+            super::ticks::format_number(data.f_max_hz, 3),
+            if fc > data.f_max_hz { "right" } else { "left" }
+        ));
+    }
+    notes
+}
+
+/// The plot's data coordinates on the canvas.
+struct Frame<'a> {
+    axes: &'a Axes,
+    f_min: f64,
+    f_max: f64,
+}
+
+impl Frame<'_> {
+    /// A data point in device px.
+    fn px(&self, f: f64, v: f64) -> (i32, i32) {
+        (
+            self.axes.x.px(f).round() as i32,
+            self.axes.y.px(v).round() as i32,
+        )
+    }
+
+    /// A full-height rectangle between frequencies `a` and `b` (clipped to the plot).
+    fn span_rect(&self, a: f64, b: f64) -> Option<[(i32, i32); 2]> {
+        let (a, b) = (a.max(self.f_min), b.min(self.f_max));
+        if b <= a {
+            return None;
+        }
+        let p = self.axes.plot;
+        Some([
+            (self.axes.x.px(a).round() as i32, p.y0.round() as i32),
+            (self.axes.x.px(b).round() as i32, p.y1.round() as i32),
+        ])
+    }
+
+    /// Shade each span of `spans` in `colour`.
+    fn shade<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        _pen: &Pen,
+        spans: &[(f64, f64)],
+        colour: RGBAColor,
+    ) -> Result<(), ChartError> {
+        for (a, b) in spans {
+            if let Some(r) = self.span_rect(*a, *b) {
+                area.draw(&Rectangle::new(r, colour.filled()))?;
+            }
         }
         Ok(())
     }
 
-    /// Shade the frequency spans where the full model's orbit loses contact.
-    fn contact_lost(&mut self, spans: &[(f64, f64)]) -> Result<(), ChartError> {
-        let (fr, lost) = (self.frame, self.pen.pal.lost);
-        self.chart.draw_series(spans.iter().map(|(a, b)| {
-            Rectangle::new([(*a, fr.y_min), (*b, fr.y_max)], lost.mix(0.18).filled())
-        }))?;
+    /// The paper's experimental finding, as shaded bands behind everything else.
+    fn bands<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
+        bands: &[(f64, f64, &'static str)],
+    ) -> Result<(), ChartError> {
+        for (from, to, label) in bands {
+            if let Some(r) = self.span_rect(*from, *to) {
+                area.draw(&Rectangle::new(
+                    r,
+                    band_colour(pen, label).mix(0.10).filled(),
+                ))?;
+            }
+        }
         Ok(())
     }
 
     /// The line of zero mean velocity, where the drift changes direction.
-    fn zero_line(&mut self) -> Result<(), ChartError> {
-        let fr = self.frame;
-        self.chart.draw_series(LineSeries::new(
-            [(fr.f_min, 0.0), (fr.f_max, 0.0)],
-            self.pen.pal.text.mix(0.6).stroke_width(self.pen.hairline()),
+    fn zero_line<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
+    ) -> Result<(), ChartError> {
+        area.draw(&PathElement::new(
+            vec![self.px(self.f_min, 0.0), self.px(self.f_max, 0.0)],
+            pen.pal.text.mix(0.6).stroke_width(pen.hairline()),
         ))?;
         Ok(())
     }
 
-    /// Dashed verticals at f_inv (paper) and f_inv,loaded, labelled with their values.
-    fn inversion_markers(&mut self, data: &ChartData) -> Result<(), ChartError> {
-        let pal = self.pen.pal;
-        let markers = [
-            (data.f_inv_hz, pal.paper, "f_inv (paper)", 0.96),
-            (data.f_inv_loaded_hz, pal.loaded, "f_inv,loaded", 0.88),
-        ];
-        for (f, colour, name, height) in markers {
-            if f > self.frame.f_min && f < self.frame.f_max {
-                self.inversion_marker(f, colour, &format!("{name} = {}", format_hz(f)), height)?;
-            }
-        }
-        Ok(())
-    }
-
-    /// One inversion marker at `f`, its label at fraction `height` of the plot's height,
-    /// beside the line (on its left in the rightmost 30% of the plot).
-    fn inversion_marker(
-        &mut self,
+    /// A dashed vertical line at `f` in `colour`.
+    fn dashed_vertical<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
         f: f64,
         colour: RGBColor,
-        label: &str,
-        height: f64,
     ) -> Result<(), ChartError> {
-        let (pen, fr) = (self.pen, self.frame);
-        self.chart.draw_series(DashedLineSeries::new(
-            [(f, fr.y_min), (f, fr.y_max)],
-            pen.px(6.0),
-            pen.px(4.0),
-            colour.stroke_width(pen.stroke(1.5)),
-        ))?;
-        let anchor_left = f < fr.f_at(0.7);
-        let pos = Pos::new(
-            if anchor_left { HPos::Left } else { HPos::Right },
-            VPos::Center,
-        );
-        let dx = fr.f_span() * 0.012 * if anchor_left { 1.0 } else { -1.0 };
-        self.chart.draw_series(std::iter::once(Text::new(
-            label.to_string(),
-            (f + dx, fr.y_at(height)),
-            pen.font(12.0).color(&colour).pos(pos),
-        )))?;
+        let x = self.axes.x.px(f).round() as i32;
+        let p = self.axes.plot;
+        let (dash, space) = (pen.px(6.0).max(2), pen.px(4.0).max(2));
+        let style = colour.stroke_width(pen.stroke(1.5).max(1));
+        let mut y = p.y0.round() as i32;
+        let bottom = p.y1.round() as i32;
+        while y < bottom {
+            area.draw(&PathElement::new(
+                vec![(x, y), (x, (y + dash).min(bottom))],
+                style,
+            ))?;
+            y += dash + space;
+        }
         Ok(())
     }
 
-    /// The three models: the paper's (dashed), the loaded linearisation, the full model.
-    fn model_curves(&mut self, data: &ChartData) -> Result<(), ChartError> {
-        let (pen, pal) = (self.pen, self.pen.pal);
-        self.chart.draw_series(DashedLineSeries::new(
-            data.paper.iter().copied().filter(|p| p.1.is_finite()),
-            pen.px(7.0),
-            pen.px(4.0),
-            pal.paper.stroke_width(pen.stroke(2.0)),
-        ))?;
-        self.chart.draw_series(LineSeries::new(
-            data.loaded.iter().copied().filter(|p| p.1.is_finite()),
-            pal.loaded.stroke_width(pen.stroke(2.0)),
-        ))?;
-        self.full_model_curve(&full_segments(&data.full))
-    }
-
-    /// The full model: isolated valid samples as dots, runs of them as lines.
-    fn full_model_curve(&mut self, segments: &[Vec<(f64, f64)>]) -> Result<(), ChartError> {
-        let (pen, full) = (self.pen, self.pen.pal.full);
-        for seg in segments {
-            if seg.len() == 1 {
-                self.chart.draw_series(std::iter::once(Circle::new(
-                    seg[0],
-                    pen.px(2.5),
-                    full.filled(),
-                )))?;
+    /// Dashed verticals at f_inv (paper) and f_inv,loaded.
+    fn inversion_lines<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
+        data: &ChartData,
+    ) -> Result<(), ChartError> {
+        for (f, colour) in [
+            (data.f_inv_hz, pen.pal.paper),
+            (data.f_inv_loaded_hz, pen.pal.loaded),
+        ] {
+            if f > self.f_min && f < self.f_max {
+                self.dashed_vertical(area, pen, f, colour)?;
             }
         }
-        let width = pen.stroke(2.5);
-        self.chart.draw_series(
-            segments
-                .iter()
-                .filter(|seg| seg.len() > 1)
-                .map(|seg| PathElement::new(seg.clone(), full.stroke_width(width))),
-        )?;
         Ok(())
     }
 
-    /// A vertical at the current frequency `fc`, labelled near the bottom.
-    fn current_frequency(&mut self, fc: f64) -> Result<(), ChartError> {
-        let (pen, fr) = (self.pen, self.frame);
-        if !(fc >= fr.f_min && fc <= fr.f_max) {
+    /// A curve through the finite points of `points`, broken at the others.
+    fn curve<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
+        points: &[(f64, f64)],
+        colour: RGBColor,
+        width: f64,
+    ) -> Result<(), ChartError> {
+        let style = colour.stroke_width(pen.stroke(width).max(1));
+        for run in points.split(|p| !p.1.is_finite()) {
+            if run.len() > 1 {
+                area.draw(&PathElement::new(
+                    run.iter().map(|&(f, v)| self.px(f, v)).collect::<Vec<_>>(),
+                    style,
+                ))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The paper's curve, dashed along its length.
+    fn dashed_curve<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
+        points: &[(f64, f64)],
+        colour: RGBColor,
+    ) -> Result<(), ChartError> {
+        let pts: Vec<(i32, i32)> = points
+            .iter()
+            .filter(|p| p.1.is_finite())
+            .map(|&(f, v)| self.px(f, v))
+            .collect();
+        let style = colour.stroke_width(pen.stroke(2.0).max(1));
+        let (dash, space) = (pen.px_f(7.0).max(2.0), pen.px_f(4.0).max(2.0));
+        // Walk along the polyline, drawing `dash` px on, `space` px off.
+        let mut on = true;
+        let mut left = dash;
+        let mut current: Vec<(i32, i32)> = Vec::new();
+        for pair in pts.windows(2) {
+            let (a, b) = (pair[0], pair[1]);
+            let (dx, dy) = ((b.0 - a.0) as f64, (b.1 - a.1) as f64);
+            let len = dx.hypot(dy);
+            let mut t = 0.0;
+            while t < len {
+                let step = (len - t).min(left);
+                let p0 = (a.0 as f64 + dx * t / len, a.1 as f64 + dy * t / len);
+                let t1 = t + step;
+                let p1 = (a.0 as f64 + dx * t1 / len, a.1 as f64 + dy * t1 / len);
+                if on {
+                    if current.is_empty() {
+                        current.push((p0.0.round() as i32, p0.1.round() as i32));
+                    }
+                    current.push((p1.0.round() as i32, p1.1.round() as i32));
+                }
+                left -= step;
+                t = t1;
+                if left <= 1e-9 {
+                    if on && current.len() > 1 {
+                        area.draw(&PathElement::new(std::mem::take(&mut current), style))?;
+                    }
+                    current.clear();
+                    on = !on;
+                    left = if on { dash } else { space };
+                }
+            }
+        }
+        if on && current.len() > 1 {
+            area.draw(&PathElement::new(current, style))?;
+        }
+        Ok(())
+    }
+
+    /// The full model: runs of valid samples as lines, isolated ones as dots, and a cross
+    /// on the zero line at each frequency that did not converge.
+    fn full_model<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
+        full: &[(f64, FullSample)],
+    ) -> Result<(), ChartError> {
+        let colour = pen.pal.full;
+        for seg in full_segments(full) {
+            if seg.len() == 1 {
+                area.draw(&Circle::new(
+                    self.px(seg[0].0, seg[0].1),
+                    pen.px(2.5),
+                    colour.filled(),
+                ))?;
+            } else if seg.len() > 1 {
+                self.curve(area, pen, &seg, colour, 2.5)?;
+            }
+        }
+        for (f, s) in full {
+            if *s == FullSample::Failed {
+                let (x, y) = self.px(*f, 0.0);
+                draw_cross(area, pen, (x as f64, y as f64), pen.pal.lost)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// A vertical at the current frequency `fc` or, outside the range, an arrow at the edge.
+    fn current_frequency<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
+        fc: f64,
+    ) -> Result<(), ChartError> {
+        let colour = pen.pal.current;
+        let p = self.axes.plot;
+        if fc >= self.f_min && fc <= self.f_max {
+            let x = self.axes.x.px(fc).round() as i32;
+            area.draw(&PathElement::new(
+                vec![(x, p.y0 as i32), (x, p.y1 as i32)],
+                colour.stroke_width(pen.stroke(2.0).max(1)),
+            ))?;
             return Ok(());
         }
-        self.chart.draw_series(LineSeries::new(
-            [(fc, fr.y_min), (fc, fr.y_max)],
-            pen.pal.current.stroke_width(pen.stroke(2.0)),
+        if !fc.is_finite() {
+            return Ok(());
+        }
+        // An arrow on the frequency axis pointing out of the plot, toward fc.
+        let right = fc > self.f_max;
+        let y = p.y1 - pen.px_f(1.0);
+        let (tip, dir) = if right { (p.x1, -1.0) } else { (p.x0, 1.0) };
+        let (len, half) = (pen.px_f(10.0), pen.px_f(6.0));
+        area.draw(&Polygon::new(
+            vec![
+                (tip.round() as i32, (y - half).round() as i32),
+                ((tip + dir * len).round() as i32, (y - 2.0 * half).round() as i32),
+                ((tip + dir * len).round() as i32, y.round() as i32),
+            ],
+            colour.filled(),
         ))?;
-        let anchor_left = fc < fr.f_at(0.8);
-        let dx = fr.f_span() * 0.006 * if anchor_left { 1.0 } else { -1.0 };
-        self.chart.draw_series(std::iter::once(Text::new(
-            format!("f = {}", format_hz(fc)),
-            (fc + dx, fr.y_at(0.05)),
-            pen.font(12.0).color(&pen.pal.current).pos(Pos::new(
-                if anchor_left { HPos::Left } else { HPos::Right },
-                VPos::Center,
-            )),
-        )))?;
         Ok(())
-    }
-
-    /// While the sweep runs, how much of the full model is done (`done` of `total`).
-    fn progress_note(&mut self, done: usize, total: usize) -> Result<(), ChartError> {
-        if done >= total {
-            return Ok(());
-        }
-        let (pen, fr) = (self.pen, self.frame);
-        let pct = 100 * done / total.max(1);
-        self.chart.draw_series(std::iter::once(Text::new(
-            format!("full model: computing… {pct}%"),
-            (fr.f_at(0.01), fr.y_max - 0.02 * fr.y_span()),
-            pen.font(13.0).color(&pen.pal.text),
-        )))?;
-        Ok(())
-    }
-
-    /// Where the plotting area landed on the canvas, with its value ranges.
-    fn geometry(&self) -> PlotGeometry {
-        let (xr, yr) = self.chart.plotting_area().get_pixel_range();
-        PlotGeometry {
-            x_px: (xr.start, xr.end),
-            y_px: (yr.start, yr.end),
-            f_min_hz: self.frame.f_min,
-            f_max_hz: self.frame.f_max,
-            y_min: self.frame.y_min,
-            y_max: self.frame.y_max,
-        }
     }
 }
 
@@ -424,103 +1015,4 @@ fn full_segments(full: &[(f64, FullSample)]) -> Vec<Vec<(f64, f64)>> {
         }
     }
     segments
-}
-
-/// The legend's rows: each curve's mark and label, short labels when `compact`.
-fn legend_entries(pal: &Palette, compact: bool) -> [(LegendMark, &'static str); 4] {
-    let labels = if compact {
-        ["paper", "loaded", "full model", "contact lost"]
-    } else {
-        [
-            "paper's asymptotic formula, eta² w*",
-            "loaded-equilibrium linearisation, eta² w*_loaded",
-            "full nonlinear model, <w>",
-            "full model: contact lost (bot hops)",
-        ]
-    };
-    [
-        (LegendMark::Dashed(pal.paper), labels[0]),
-        (LegendMark::Line(pal.loaded), labels[1]),
-        (LegendMark::Line(pal.full), labels[2]),
-        (LegendMark::Block(pal.lost), labels[3]),
-    ]
-}
-
-/// The legend, drawn by hand in the plot's top right corner (plotters' own legend measures
-/// text through the page DOM): a framed box sized to its longest label.
-fn draw_legend<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    pen: &Pen,
-    entries: &[(LegendMark, &'static str)],
-    plot: &PlotGeometry,
-) -> Result<(), ChartError> {
-    let pal = &pen.pal;
-    let label_font = pen.font(12.0).color(&pal.text);
-    let mut text_w = 0;
-    for (_, label) in entries {
-        text_w = text_w.max(area.estimate_text_size(label, &label_font)?.0 as i32);
-    }
-    let (pad, mark_w, row_h) = (pen.px(6.0), pen.px(22.0), pen.px(17.0));
-    let box_w = pad * 3 + mark_w + text_w;
-    let box_h = pad * 2 + row_h * entries.len() as i32;
-    let x0 = (plot.x_px.1 - box_w - pen.px(6.0)).max(plot.x_px.0);
-    let y0 = plot.y_px.0 + pen.px(6.0);
-    let corners = [(x0, y0), (x0 + box_w, y0 + box_h)];
-    area.draw(&Rectangle::new(corners, pal.background.mix(0.88).filled()))?;
-    area.draw(&Rectangle::new(
-        corners,
-        pal.grid.stroke_width(pen.hairline()),
-    ))?;
-    for (i, (mark, label)) in entries.iter().enumerate() {
-        let row = LegendRow {
-            mark_x: x0 + pad..x0 + pad + mark_w,
-            centre_y: y0 + pad + row_h * i as i32 + row_h / 2,
-        };
-        draw_legend_mark(area, pen, mark, &row)?;
-        area.draw(&Text::new(
-            label.to_string(),
-            (row.mark_x.end + pad, row.centre_y),
-            label_font.pos(anchor(HPos::Left, VPos::Center)),
-        ))?;
-    }
-    Ok(())
-}
-
-/// Where one legend row's mark goes (device px).
-struct LegendRow {
-    /// Left and right end of the mark.
-    mark_x: Range<i32>,
-    /// Vertical centre of the row.
-    centre_y: i32,
-}
-
-/// A legend row's mark: a solid line, three dashes, or a shaded block.
-fn draw_legend_mark<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    pen: &Pen,
-    mark: &LegendMark,
-    row: &LegendRow,
-) -> Result<(), ChartError> {
-    let (mx0, mx1, cy) = (row.mark_x.start, row.mark_x.end, row.centre_y);
-    match mark {
-        LegendMark::Line(c) => area.draw(&PathElement::new(
-            vec![(mx0, cy), (mx1, cy)],
-            c.stroke_width(pen.stroke(2.5)),
-        ))?,
-        LegendMark::Dashed(c) => {
-            let mark_w = mx1 - mx0;
-            for k in 0..3 {
-                let a = mx0 + k * mark_w / 3;
-                area.draw(&PathElement::new(
-                    vec![(a, cy), (a + mark_w / 5, cy)],
-                    c.stroke_width(pen.stroke(2.0)),
-                ))?;
-            }
-        }
-        LegendMark::Block(c) => area.draw(&Rectangle::new(
-            [(mx0, cy - pen.px(5.0)), (mx1, cy + pen.px(5.0))],
-            c.mix(0.35).filled(),
-        ))?,
-    }
-    Ok(())
 }

@@ -5,7 +5,7 @@ use serde::Serialize;
 /// Units of a mean velocity on the charts and in exports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Units {
-    /// The paper's normalised mean velocity <w>.
+    /// The paper's normalised mean velocity ⟨w⟩.
     Normalised,
     /// Dimensional mean speed [mm/s].
     MmPerS,
@@ -14,7 +14,7 @@ pub enum Units {
 impl Units {
     pub fn axis_title(self) -> &'static str {
         match self {
-            Units::Normalised => "normalised mean velocity <w>",
+            Units::Normalised => "normalised mean velocity ⟨w⟩",
             Units::MmPerS => "mean speed (mm/s)",
         }
     }

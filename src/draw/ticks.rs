@@ -1,0 +1,206 @@
+//! Axis ticks people can read: "nice" steps (1, 2 or 5 times a power of ten), the fewest
+//! digits that tell the ticks apart (no trailing zeros, a true minus sign), and a power of
+//! ten moved into the axis title when the numbers would get long.
+
+/// The minus sign used on ticks (U+2212), not the hyphen.
+pub const MINUS: char = '\u{2212}';
+
+/// Ticks of one axis: the values, in axis units, and the step between them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ticks {
+    /// Tick values in ascending order, all within the axis range.
+    pub values: Vec<f64>,
+    /// Distance between neighbouring ticks (1, 2 or 5 times a power of ten).
+    pub step: f64,
+}
+
+/// The smallest step of 1, 2 or 5 times a power of ten that cuts `span` into at most
+/// `max_count` intervals (at least one).
+pub fn nice_step(span: f64, max_count: usize) -> f64 {
+    let span = if span.is_finite() && span > 0.0 {
+        span
+    } else {
+        1.0
+    };
+    let raw = span / max_count.max(1) as f64;
+    let magnitude = 10f64.powf(raw.log10().floor());
+    for m in [1.0, 2.0, 5.0, 10.0] {
+        if m * magnitude >= raw * (1.0 - 1e-9) {
+            return m * magnitude;
+        }
+    }
+    10.0 * magnitude
+}
+
+/// Ticks on `lo..=hi` with a nice step, at most about `max_count` of them (at least two
+/// intervals are tried for, one is accepted on a very short axis).
+pub fn nice_ticks(lo: f64, hi: f64, max_count: usize) -> Ticks {
+    let (lo, hi) = if hi > lo { (lo, hi) } else { (lo - 1.0, lo + 1.0) };
+    let step = nice_step(hi - lo, max_count.max(1));
+    let first = (lo / step - 1e-9).ceil();
+    let last = (hi / step + 1e-9).floor();
+    let values = (0..=((last - first).max(0.0) as usize).min(1000))
+        .map(|i| {
+            let v = (first + i as f64) * step;
+            if v.abs() < 1e-9 * step {
+                0.0
+            } else {
+                v
+            }
+        })
+        .collect();
+    Ticks { values, step }
+}
+
+/// Decimal places that a step of `step` needs (0 for steps of 1 and more).
+pub fn step_decimals(step: f64) -> usize {
+    if !(step > 0.0) || !step.is_finite() {
+        return 0;
+    }
+    (-(step.log10() + 1e-9).floor()).clamp(0.0, 15.0) as usize
+}
+
+/// `v` with `decimals` places, trailing zeros (and a trailing point) removed, "-0" shown
+/// as "0" and a negative sign written as U+2212.
+pub fn format_number(v: f64, decimals: usize) -> String {
+    let mut s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        while s.ends_with('0') {
+            s.pop();
+        }
+        if s.ends_with('.') {
+            s.pop();
+        }
+    }
+    if s == "-0" {
+        s = "0".to_string();
+    }
+    s.replace('-', &MINUS.to_string())
+}
+
+/// A power of ten taken out of an axis's numbers so that they stay short.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AxisExponent(pub i32);
+
+impl AxisExponent {
+    /// The exponent (a multiple of 3) for ticks of `ticks`: none while the largest tick is
+    /// between 0.01 and 9999 in size.
+    pub fn for_ticks(ticks: &Ticks) -> Self {
+        let biggest = ticks.values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        if !(biggest > 0.0) || (0.01..10_000.0).contains(&biggest) {
+            return AxisExponent(0);
+        }
+        AxisExponent(3 * (biggest.log10() / 3.0).floor() as i32)
+    }
+
+    /// The factor the numbers are divided by.
+    pub fn factor(self) -> f64 {
+        10f64.powi(self.0)
+    }
+
+    /// "×10³" style text for the axis title, empty for no exponent.
+    pub fn times_ten(self) -> String {
+        if self.0 == 0 {
+            String::new()
+        } else {
+            format!("×10{}", superscript(self.0))
+        }
+    }
+}
+
+/// `n` in superscript digits (with a superscript minus).
+pub fn superscript(n: i32) -> String {
+    n.to_string()
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            '0' => '⁰',
+            '1' => '¹',
+            '2' => '²',
+            '3' => '³',
+            '4' => '⁴',
+            '5' => '⁵',
+            '6' => '⁶',
+            '7' => '⁷',
+            '8' => '⁸',
+            _ => '⁹',
+        })
+        .collect()
+}
+
+/// The tick labels of `ticks` after dividing by `exponent`'s factor: the fewest digits
+/// that tell them apart.
+pub fn tick_labels(ticks: &Ticks, exponent: AxisExponent) -> Vec<String> {
+    let factor = exponent.factor();
+    let decimals = step_decimals(ticks.step / factor);
+    ticks
+        .values
+        .iter()
+        .map(|v| format_number(v / factor, decimals))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn labels(lo: f64, hi: f64, n: usize) -> Vec<String> {
+        let t = nice_ticks(lo, hi, n);
+        tick_labels(&t, AxisExponent::for_ticks(&t))
+    }
+
+    #[test]
+    fn steps_are_one_two_five() {
+        assert_eq!(nice_step(10.0, 5), 2.0);
+        assert_eq!(nice_step(1.0, 10), 0.1);
+        assert_eq!(nice_step(59.0, 10), 10.0);
+        assert_eq!(nice_step(0.37, 4), 0.1);
+        assert_eq!(nice_step(2000.0, 4), 500.0);
+        assert_eq!(nice_step(3.0, 4), 1.0);
+    }
+
+    #[test]
+    fn labels_have_no_trailing_zeros_and_a_true_minus() {
+        assert_eq!(labels(-0.25, 0.45, 8), ["−0.2", "−0.1", "0", "0.1", "0.2", "0.3", "0.4"]);
+        assert_eq!(labels(0.0, 10.0, 5), ["0", "2", "4", "6", "8", "10"]);
+        assert_eq!(labels(-90.0, 15.0, 6), ["−80", "−60", "−40", "−20", "0"]);
+        assert_eq!(labels(0.0, 8000.0, 4), ["0", "2000", "4000", "6000", "8000"]);
+        assert_eq!(labels(0.0, 1.6, 4), ["0", "0.5", "1", "1.5"]);
+        for l in labels(-3.3, 2.7, 7) {
+            assert!(!l.contains('-'), "{l}");
+        }
+    }
+
+    #[test]
+    fn long_numbers_move_a_power_of_ten_to_the_title() {
+        let t = nice_ticks(0.0, 0.0042, 5);
+        let e = AxisExponent::for_ticks(&t);
+        assert_eq!(e, AxisExponent(-3));
+        assert_eq!(e.times_ten(), "×10⁻³");
+        assert_eq!(tick_labels(&t, e), ["0", "1", "2", "3", "4"]);
+        let t = nice_ticks(-50_000.0, 20_000.0, 8);
+        let e = AxisExponent::for_ticks(&t);
+        assert_eq!(e, AxisExponent(3));
+        assert_eq!(tick_labels(&t, e)[0], "−50");
+        assert_eq!(AxisExponent::for_ticks(&nice_ticks(0.0, 200.0, 5)), AxisExponent(0));
+    }
+
+    #[test]
+    fn labels_tell_ticks_apart() {
+        for (lo, hi) in [(0.0, 1e-5), (-7.3, 0.2), (1.0, 60.0), (1.0, 2000.0), (0.3, 0.31)] {
+            for n in [3, 5, 8, 12] {
+                let l = labels(lo, hi, n);
+                assert!(l.len() >= 2 || hi - lo < 1e-3, "{lo}..{hi}/{n}: {l:?}");
+                for pair in l.windows(2) {
+                    assert_ne!(pair[0], pair[1], "{lo}..{hi}/{n}: {l:?}");
+                }
+                for s in &l {
+                    assert!(s.len() <= 8, "{s}");
+                    if s.contains('.') {
+                        assert!(!s.ends_with('0'), "{s}");
+                    }
+                }
+            }
+        }
+    }
+}
