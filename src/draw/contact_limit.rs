@@ -2,11 +2,20 @@
 //! loaded linearisation (dense) and the full model (computed progressively), with the
 //! current drive eta(f) for comparison.
 
-use super::{anchor, ChartError, ChartStyle, Pen};
-use plotters::coord::types::RangedCoordf64;
+use super::axes::{AxisSpec, Axes};
+use super::layout::{
+    beside_line, draw_key, draw_measured, draw_up_arrow, flow_key, measure, rows, KeyItem,
+    LabelBox, Labels, Mark, Rect, RichText,
+};
+use super::ticks::AxisExponent;
+use super::{ChartError, ChartStyle, Pen};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, VPos};
+use serde::Serialize;
+
+/// The largest eta the contact search tries; a frequency where contact holds up to it has
+/// no limit on the chart ("beyond").
+pub const ETA_SEARCH_MAX: f64 = 5.0;
 
 /// Everything the contact-limit chart shows.
 #[derive(Debug, Clone)]
@@ -27,6 +36,115 @@ pub struct ContactLimitData {
     pub f_current_hz: f64,
 }
 
+/// The full model's contact limit at the current frequency, from the frequencies
+/// computed so far.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EtaMaxAtCurrent {
+    /// The largest eta that keeps contact, if known.
+    pub value: Option<f64>,
+    /// How it was found: "computed" (at this very frequency), "interpolated" (linearly
+    /// between the two computed neighbours `from_hz`, `to_hz`), "beyond" (contact holds up
+    /// to eta = 5 there), "pending" (neighbours not computed yet) or "outside" (f is
+    /// outside the chart's range).
+    pub how: &'static str,
+    /// The computed frequency below (Hz), when interpolated.
+    pub from_hz: Option<f64>,
+    /// The computed frequency above (Hz), when interpolated.
+    pub to_hz: Option<f64>,
+}
+
+impl ContactLimitData {
+    /// Whether every frequency of the full model's search is in.
+    pub fn is_complete(&self) -> bool {
+        self.full.len() >= self.full_total
+    }
+
+    /// The full model's limit at the current frequency (see [`EtaMaxAtCurrent`]).
+    pub fn eta_max_at_current(&self) -> EtaMaxAtCurrent {
+        let fc = self.f_current_hz;
+        let out = |value, how, from_hz, to_hz| EtaMaxAtCurrent {
+            value,
+            how,
+            from_hz,
+            to_hz,
+        };
+        if !(fc >= self.f_min_hz && fc <= self.f_max_hz) {
+            return out(None, "outside", None, None);
+        }
+        let tol = 1e-9 * fc.abs().max(1.0);
+        if let Some((_, v)) = self.full.iter().find(|(f, _)| (f - fc).abs() <= tol) {
+            return match v {
+                Some(v) => out(Some(*v), "computed", None, None),
+                None => out(None, "beyond", None, None),
+            };
+        }
+        let below = self.full.iter().rev().find(|(f, _)| *f < fc);
+        let above = self.full.iter().find(|(f, _)| *f > fc);
+        // Only neighbours that are next to each other on the search grid bracket fc.
+        let grid = (self.f_max_hz - self.f_min_hz) / (self.full_total.max(2) - 1) as f64;
+        match (below, above) {
+            (Some((fa, a)), Some((fb, b))) if fb - fa <= grid * 1.0001 => match (a, b) {
+                (Some(a), Some(b)) => out(
+                    Some(a + (b - a) * (fc - fa) / (fb - fa)),
+                    "interpolated",
+                    Some(*fa),
+                    Some(*fb),
+                ),
+                (None, None) => out(None, "beyond", Some(*fa), Some(*fb)),
+                _ => out(None, "pending", Some(*fa), Some(*fb)),
+            },
+            _ => out(None, "pending", None, None),
+        }
+    }
+
+    /// The chart's curves as CSV: one row per frequency of the loaded limit, and the
+    /// full model's limit at its own frequencies.
+    pub fn to_csv(&self) -> String {
+        let mut out = String::from(
+            "# columns: f_hz [Hz], eta_max_loaded [1, loaded linearisation 1/|N|], \
+             eta_max_full [1, full model; empty where not computed, 'beyond 5' where contact \
+             holds up to eta = 5], eta_drive [1, the shaker's eta at f]\n",
+        );
+        if !self.is_complete() {
+            out.push_str(&format!(
+                "# partial: {} of {} full-model frequencies\n",
+                self.full.len(),
+                self.full_total
+            ));
+        }
+        out.push_str("f_hz,eta_max_loaded,eta_max_full,eta_drive\n");
+        let mut rows: Vec<(f64, String, String, String)> = Vec::new();
+        for (i, (f, l)) in self.linear.iter().enumerate() {
+            let drive = self
+                .drive
+                .get(i)
+                .filter(|d| d.0 == *f)
+                .map_or(String::new(), |d| d.1.to_string());
+            rows.push((*f, l.to_string(), String::new(), drive));
+        }
+        for (f, v) in &self.full {
+            let value = v.map_or("beyond 5".to_string(), |v| v.to_string());
+            rows.push((*f, String::new(), value, String::new()));
+        }
+        rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (f, l, v, d) in rows {
+            out.push_str(&format!("{f},{l},{v},{d}\n"));
+        }
+        out
+    }
+}
+
+/// What the drawn contact-limit chart reports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ContactDrawn {
+    /// Every text drawn (CSS px).
+    pub labels: Vec<LabelBox>,
+    /// "computing" while the full model's search runs, then "ready".
+    pub state: &'static str,
+    /// The full model's limit at the current frequency.
+    pub eta_max: EtaMaxAtCurrent,
+}
+
 /// Draw the contact-limit chart onto `area`, filling it: the two limits, the current
 /// drive, the current frequency, a legend and, while the search runs, its progress.
 pub fn draw_contact_limit<DB: DrawingBackend>(
@@ -34,31 +152,290 @@ pub fn draw_contact_limit<DB: DrawingBackend>(
     data: &ContactLimitData,
     style: &ChartStyle,
 ) -> Result<(), ChartError> {
-    let pen = Pen::new(style);
-    area.fill(&pen.pal.background)?;
+    draw_contact_limit_labelled(area, data, style).map(|_| ())
+}
+
+/// A curve cut where it leaves the axis at `top`: the runs inside, and the frequencies
+/// where it crosses the top edge.
+fn clip_at_top(points: &[(f64, f64)], top: f64) -> (Vec<Vec<(f64, f64)>>, Vec<f64>) {
+    let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    let mut crossings = Vec::new();
+    let finite: Vec<(f64, f64)> = points
+        .iter()
+        .copied()
+        .filter(|p| p.1.is_finite() || p.1 == f64::INFINITY)
+        .collect();
+    for (i, &(f, v)) in finite.iter().enumerate() {
+        if i > 0 {
+            let (fp, vp) = finite[i - 1];
+            if (vp <= top) != (v <= top) {
+                let fx = if v.is_finite() && vp.is_finite() {
+                    fp + (f - fp) * (top - vp) / (v - vp)
+                } else if v > top {
+                    f
+                } else {
+                    fp
+                };
+                crossings.push(fx);
+                if let Some(run) = runs.last_mut() {
+                    run.push((fx, top));
+                }
+                if v > top {
+                    runs.push(Vec::new());
+                }
+            }
+        }
+        if v <= top {
+            if let Some(run) = runs.last_mut() {
+                run.push((f, v));
+            }
+        }
+    }
+    runs.retain(|r| r.len() > 1);
+    (runs, crossings)
+}
+
+/// Draw as [`draw_contact_limit`] does; returns the text boxes, the state and the limit at
+/// the current frequency.
+pub fn draw_contact_limit_labelled<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    data: &ContactLimitData,
+    style: &ChartStyle,
+) -> Result<ContactDrawn, ChartError> {
+    let size = area.dim_in_pixel();
+    let pen = Pen::sized(style, size.0);
+    let pal = pen.pal;
+    area.fill(&pal.background)?;
     let top = eta_axis_top(data);
-    let mut chart = axes(area, &pen, data, top)?;
-    curves(&mut chart, &pen, data, top)?;
-    let plot = chart.plotting_area().get_pixel_range();
-    legend(area, &pen, &plot)?;
-    if data.full.len() < data.full_total {
-        let (xr, yr) = &plot;
-        area.draw(&Text::new(
+    let (linear_runs, linear_cross) = clip_at_top(&data.linear, top);
+    let full_points: Vec<(f64, f64)> = data.full.iter().filter_map(|&(f, v)| v.map(|v| (f, v))).collect();
+    let (full_runs, full_cross) = clip_at_top(&full_points, top);
+    let beyond: Vec<f64> = data
+        .full
+        .iter()
+        .filter(|(_, v)| v.is_none_or(|v| v > top))
+        .map(|(f, _)| *f)
+        .collect();
+    let (drive_runs, drive_cross) = clip_at_top(&data.drive, top);
+    // Legend: only what is drawn, in the line styles of the curves.
+    let mut items: Vec<(Mark, String)> = Vec::new();
+    if !data.linear.is_empty() {
+        items.push((Mark::Dashed(pal.loaded), "loaded linearisation 1/|N|".into()));
+    }
+    if !full_points.is_empty() {
+        items.push((Mark::LineDots(pal.full), "full model".into()));
+    }
+    items.push((Mark::Line(pal.current), "your shaker's η at each f".into()));
+    if !linear_cross.is_empty() || !drive_cross.is_empty() {
+        items.push((Mark::UpArrow(pal.loaded), "continues above the axis".into()));
+    }
+    if !beyond.is_empty() || !full_cross.is_empty() {
+        items.push((
+            Mark::UpArrow(pal.full),
+            format!("full model: contact kept above the axis (to η = {ETA_SEARCH_MAX} or more)"),
+        ));
+    }
+    if !data.is_complete() {
+        items.push((
+            Mark::Nothing,
             format!(
                 "full model: {} of {} frequencies",
                 data.full.len(),
                 data.full_total
             ),
-            (xr.start + pen.px(8.0), yr.start + pen.px(8.0)),
-            pen.font(12.0).color(&pen.pal.text),
+        ));
+    }
+    let items = items
+        .into_iter()
+        .map(|(mark, text)| {
+            Ok(KeyItem {
+                mark,
+                label: measure(area, &pen, RichText::plain(text), 13.0, pal.text)?,
+            })
+        })
+        .collect::<Result<Vec<_>, ChartError>>()?;
+    let (w, h) = (size.0 as f64, size.1 as f64);
+    let pad = pen.px_f(8.0);
+    let legend = flow_key(items, pad, w - pad, pad, &pen);
+    let outer = Rect {
+        x0: 0.0,
+        y0: pad * 1.5 + legend.height,
+        x1: w,
+        y1: h,
+    };
+    let x_titles = |_: AxisExponent| {
+        vec![
+            "shaker frequency f (Hz)".to_string(),
+            "frequency f (Hz)".to_string(),
+            "f (Hz)".to_string(),
+        ]
+    };
+    let y_titles = |e: AxisExponent| {
+        let suffix = if e.0 == 0 {
+            String::new()
+        } else {
+            format!(" ({})", e.times_ten())
+        };
+        vec![
+            format!("largest η keeping contact{suffix}"),
+            format!("largest η{suffix}"),
+            format!("η{suffix}"),
+        ]
+    };
+    let axes = Axes::layout(
+        area,
+        &pen,
+        outer,
+        &AxisSpec {
+            lo: data.f_min_hz,
+            hi: data.f_max_hz,
+            titles: &x_titles,
+            labelled: true,
+        },
+        &AxisSpec {
+            lo: 0.0,
+            hi: top,
+            titles: &y_titles,
+            labelled: true,
+        },
+        13.0,
+    )?;
+    axes.draw_grid(area, &pen)?;
+    let px = |f: f64, v: f64| (axes.x.px(f).round() as i32, axes.y.px(v).round() as i32);
+    let plot = axes.plot;
+    // The loaded limit, dashed.
+    for run in &linear_runs {
+        dashed_path(area, &pen, &run.iter().map(|&(f, v)| px(f, v)).collect::<Vec<_>>(), pal.loaded)?;
+    }
+    for run in &full_runs {
+        area.draw(&PathElement::new(
+            run.iter().map(|&(f, v)| px(f, v)).collect::<Vec<_>>(),
+            pal.full.stroke_width(pen.stroke(2.5).max(1)),
         ))?;
     }
+    for &(f, v) in &full_points {
+        if v <= top {
+            area.draw(&Circle::new(px(f, v), pen.px(2.8), pal.full.filled()))?;
+        }
+    }
+    for run in &drive_runs {
+        area.draw(&PathElement::new(
+            run.iter().map(|&(f, v)| px(f, v)).collect::<Vec<_>>(),
+            pal.current.stroke_width(pen.stroke(2.0).max(1)),
+        ))?;
+    }
+    // Where a curve leaves the axis: an arrow just under the top edge.
+    let arrow_y = plot.y0 + pen.px_f(7.0);
+    for f in linear_cross.iter().chain(&drive_cross) {
+        draw_up_arrow(area, &pen, (axes.x.px(*f), arrow_y), pal.loaded)?;
+    }
+    for f in full_cross.iter().chain(&beyond) {
+        draw_up_arrow(area, &pen, (axes.x.px(*f), arrow_y), pal.full)?;
+    }
+    let mut labels = Labels::new(size, &pen);
+    let fc = data.f_current_hz;
+    let current_in = fc >= data.f_min_hz && fc <= data.f_max_hz;
+    if current_in {
+        let x = axes.x.px(fc);
+        area.draw(&PathElement::new(
+            vec![(x.round() as i32, plot.y0 as i32), (x.round() as i32, plot.y1 as i32)],
+            pal.current.mix(0.6).stroke_width(pen.stroke(1.0).max(1)),
+        ))?;
+        labels.obstacle(Rect {
+            x0: x - pen.px_f(1.5),
+            y0: plot.y0,
+            x1: x + pen.px_f(1.5),
+            y1: plot.y1,
+        });
+    }
+    axes.draw_labels(area, &pen, &mut labels, &outer)?;
+    draw_key(area, &pen, &legend, &mut labels)?;
+    if current_in {
+        let m = measure(
+            area,
+            &pen,
+            RichText::plain(format!("f = {fc:.2} Hz")),
+            13.0,
+            pal.current,
+        )?;
+        let inner = Rect {
+            x0: plot.x0 + pen.px_f(2.0),
+            y0: plot.y0 + pen.px_f(14.0),
+            x1: plot.x1 - pen.px_f(2.0),
+            y1: plot.y1 - pen.px_f(3.0),
+        };
+        let step = m.h + pen.px_f(3.0);
+        let candidates = beside_line(
+            axes.x.px(fc),
+            pen.px_f(5.0),
+            m.w,
+            m.h,
+            &rows(inner.y0, inner.y1 - m.h, step),
+        );
+        if let Some(r) = labels.place(&m.text.text(), candidates, &inner) {
+            draw_measured(area, &pen, &m, &r)?;
+        }
+    }
     area.present()?;
-    Ok(())
+    Ok(ContactDrawn {
+        labels: labels.boxes(),
+        state: if data.is_complete() {
+            "ready"
+        } else {
+            "computing"
+        },
+        eta_max: data.eta_max_at_current(),
+    })
 }
 
-/// The chart's coordinates: shaker frequency (Hz) across, eta up.
-type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+/// A polyline of device-px points, dashed (6 on, 4 off, CSS px).
+fn dashed_path<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    pts: &[(i32, i32)],
+    colour: RGBColor,
+) -> Result<(), ChartError> {
+    let style = colour.stroke_width(pen.stroke(2.0).max(1));
+    let (dash, space) = (pen.px_f(6.0).max(2.0), pen.px_f(4.0).max(2.0));
+    let mut on = true;
+    let mut left = dash;
+    let mut current: Vec<(i32, i32)> = Vec::new();
+    for pair in pts.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let (dx, dy) = ((b.0 - a.0) as f64, (b.1 - a.1) as f64);
+        let len = dx.hypot(dy);
+        let mut t = 0.0;
+        while t < len {
+            let step = (len - t).min(left);
+            let at = |t: f64| {
+                (
+                    (a.0 as f64 + dx * t / len).round() as i32,
+                    (a.1 as f64 + dy * t / len).round() as i32,
+                )
+            };
+            if on {
+                if current.is_empty() {
+                    current.push(at(t));
+                }
+                current.push(at(t + step));
+            }
+            left -= step;
+            t += step;
+            if left <= 1e-9 {
+                if on && current.len() > 1 {
+                    area.draw(&PathElement::new(std::mem::take(&mut current), style))?;
+                }
+                current.clear();
+                on = !on;
+                left = if on { dash } else { space };
+            }
+        }
+    }
+    if on && current.len() > 1 {
+        area.draw(&PathElement::new(current, style))?;
+    }
+    Ok(())
+}
 
 /// Top of the eta axis: 10% above the largest finite limit, that limit kept within 0.1-5.
 fn eta_axis_top(data: &ContactLimitData) -> f64 {
@@ -68,102 +445,45 @@ fn eta_axis_top(data: &ContactLimitData) -> f64 {
         .chain(data.full.iter().filter_map(|p| p.1))
         .filter(|v| v.is_finite())
         .fold(0.0_f64, f64::max)
-        .clamp(0.1, 5.0)
+        .clamp(0.1, ETA_SEARCH_MAX)
         * 1.1
 }
 
-/// Build the plot on `area` over the data's frequencies and eta from 0 to `top`.
-fn axes<'a, DB: DrawingBackend>(
-    area: &'a DrawingArea<DB, Shift>,
-    pen: &Pen,
-    data: &ContactLimitData,
-    top: f64,
-) -> Result<Chart<'a, DB>, ChartError> {
-    let pal = &pen.pal;
-    let mut chart = ChartBuilder::on(area)
-        .margin(pen.px(10.0))
-        .margin_right(pen.px(16.0))
-        .x_label_area_size(pen.px(40.0))
-        .y_label_area_size(pen.px(56.0))
-        .build_cartesian_2d(data.f_min_hz..data.f_max_hz, 0.0..top)?;
-    chart
-        .configure_mesh()
-        .x_desc("shaker frequency f (Hz)")
-        .y_desc("largest η keeping contact")
-        .label_style(pen.font(12.0).color(&pal.text))
-        .axis_desc_style(pen.font(13.0).color(&pal.text))
-        .bold_line_style(pal.grid)
-        .light_line_style(pal.background)
-        .draw()?;
-    Ok(chart)
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-/// The loaded limit (dashed), the full model's limit (line and dots), the drive, and the
-/// current frequency; values above `top` are clipped to it.
-fn curves<DB: DrawingBackend>(
-    chart: &mut Chart<'_, DB>,
-    pen: &Pen,
-    data: &ContactLimitData,
-    top: f64,
-) -> Result<(), ChartError> {
-    let pal = &pen.pal;
-    let clip = |v: f64| v.min(top);
-    chart.draw_series(DashedLineSeries::new(
-        data.linear.iter().map(|&(f, v)| (f, clip(v))),
-        pen.px(6.0),
-        pen.px(4.0),
-        pal.loaded.stroke_width(pen.stroke(2.0)),
-    ))?;
-    chart.draw_series(LineSeries::new(
-        data.full
-            .iter()
-            .filter_map(|&(f, v)| v.map(|v| (f, clip(v)))),
-        pal.full.stroke_width(pen.stroke(2.5)),
-    ))?;
-    chart.draw_series(data.full.iter().filter_map(|&(f, v)| {
-        v.map(|v| Circle::new((f, clip(v)), pen.px(2.5), pal.full.filled()))
-    }))?;
-    chart.draw_series(LineSeries::new(
-        data.drive.iter().map(|&(f, v)| (f, clip(v))),
-        pal.current.stroke_width(pen.stroke(2.0)),
-    ))?;
-    let fc = data.f_current_hz;
-    if fc >= data.f_min_hz && fc <= data.f_max_hz {
-        chart.draw_series(LineSeries::new(
-            [(fc, 0.0), (fc, top)],
-            pal.current.mix(0.5).stroke_width(pen.stroke(1.0)),
-        ))?;
+    #[test]
+    fn a_curve_leaving_the_axis_is_cut_where_it_crosses() {
+        let (runs, cross) = clip_at_top(&[(0.0, 1.0), (1.0, 3.0), (2.0, 1.0)], 2.0);
+        assert_eq!(cross, vec![0.5, 1.5]);
+        assert_eq!(runs.len(), 2);
+        assert_eq!(runs[0], vec![(0.0, 1.0), (0.5, 2.0)]);
+        assert_eq!(runs[1], vec![(1.5, 2.0), (2.0, 1.0)]);
     }
-    Ok(())
-}
 
-/// The legend, in the plot's top right corner (`plot` is its pixel range).
-fn legend<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    pen: &Pen,
-    plot: &(std::ops::Range<i32>, std::ops::Range<i32>),
-) -> Result<(), ChartError> {
-    let pal = &pen.pal;
-    let (xr, yr) = plot;
-    let entries = [
-        (pal.full, "full model (computed progressively)"),
-        (pal.loaded, "loaded linearisation, 1/|N|"),
-        (pal.current, "your shaker's η at each f"),
-    ];
-    for (i, (colour, label)) in entries.iter().enumerate() {
-        let y = yr.start + pen.px(10.0) + i as i32 * pen.px(16.0);
-        let x = xr.end - pen.px(250.0);
-        area.draw(&PathElement::new(
-            vec![(x, y), (x + pen.px(18.0), y)],
-            colour.stroke_width(pen.stroke(2.5)),
-        ))?;
-        area.draw(&Text::new(
-            label.to_string(),
-            (x + pen.px(24.0), y),
-            pen.font(12.0)
-                .color(&pal.text)
-                .pos(anchor(HPos::Left, VPos::Center)),
-        ))?;
+    #[test]
+    fn eta_max_at_current_f_is_interpolated_between_computed_neighbours() {
+        let mut data = ContactLimitData {
+            f_min_hz: 0.0,
+            f_max_hz: 3.0,
+            linear: vec![],
+            full: vec![(0.0, Some(1.0)), (1.0, Some(2.0))],
+            full_total: 4,
+            drive: vec![],
+            f_current_hz: 0.25,
+        };
+        let e = data.eta_max_at_current();
+        assert_eq!((e.value, e.how), (Some(1.25), "interpolated"));
+        data.f_current_hz = 1.0;
+        assert_eq!(data.eta_max_at_current().how, "computed");
+        data.f_current_hz = 2.5;
+        assert_eq!(data.eta_max_at_current().how, "pending");
+        data.f_current_hz = 7.0;
+        assert_eq!(data.eta_max_at_current().how, "outside");
+        data.full.push((2.0, None));
+        data.full.push((3.0, None));
+        data.f_current_hz = 2.5;
+        assert_eq!(data.eta_max_at_current().how, "beyond");
     }
-    Ok(())
 }

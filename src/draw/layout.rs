@@ -517,3 +517,59 @@ pub fn draw_up_arrow<DB: DrawingBackend>(
     ))?;
     Ok(())
 }
+
+/// Draw `caption` in a strip at the bottom of `area` (wrapping after commas), recording its
+/// boxes in `labels`; returns the strip's height (device px), 0 for no caption.
+pub fn draw_caption<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    caption: &str,
+    labels: &mut Labels,
+) -> Result<f64, ChartError> {
+    let (w, h) = area.dim_in_pixel();
+    let (w, h) = (w as f64, h as f64);
+    let pad = pen.px_f(8.0);
+    let items = caption_key_items(area, pen, caption)?;
+    let probe = flow_key(items.clone(), pad, w - pad, 0.0, pen);
+    if probe.height <= 0.0 {
+        return Ok(0.0);
+    }
+    let key = flow_key(items, pad, w - pad, h - pad * 0.5 - probe.height, pen);
+    draw_key(area, pen, &key, labels)?;
+    Ok(probe.height + pad)
+}
+
+/// A caption as key entries without marks, split after each comma so that it wraps.
+pub fn caption_key_items<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    caption: &str,
+) -> Result<Vec<KeyItem>, ChartError> {
+    text_key_items(area, pen, caption, pen.pal.text)
+}
+
+/// `text` in `colour` as key entries without marks, split after each comma so that it wraps.
+pub fn text_key_items<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    text: &str,
+    colour: RGBColor,
+) -> Result<Vec<KeyItem>, ChartError> {
+    let caption = text;
+    caption
+        .split_inclusive(", ")
+        .filter(|part| !part.trim().is_empty())
+        .map(|part| {
+            Ok(KeyItem {
+                mark: Mark::Nothing,
+                label: measure(
+                    area,
+                    pen,
+                    RichText::plain(part.trim_end()),
+                    13.0,
+                    colour,
+                )?,
+            })
+        })
+        .collect()
+}

@@ -1,11 +1,14 @@
 //! One period of the full model's orbit: bristle angle phi(t), normal force n(t) with the
 //! contact limit n = 0, and the body's horizontal velocity, stacked over a shared time axis.
 
-use super::{anchor, ChartError, ChartStyle, Pen};
-use plotters::coord::types::RangedCoordf64;
+use super::axes::{AxisSpec, Axes};
+use super::layout::{
+    draw_key, draw_measured, flow_key, measure, text_key_items, LabelBox, Labels, Rect, RichText,
+};
+use super::ticks::AxisExponent;
+use super::{ChartError, ChartStyle, Pen};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, VPos};
 
 /// Samples of one period, in physical units.
 #[derive(Debug, Clone)]
@@ -36,32 +39,97 @@ fn range(v: &[f64], include: f64) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+impl TimeSeries {
+    /// The period as CSV: one row per sample, with a header naming the columns and units.
+    pub fn to_csv(&self) -> String {
+        let mut out = format!(
+            "# one shaker period of the full model's orbit at f = {} Hz; contact {}; mean \
+             velocity {} mm/s\n# columns: t_ms [ms], phi_deg [deg], n [1, N/(Mg)], \
+             velocity_mm_s [mm/s]\nt_ms,phi_deg,n,velocity_mm_s\n",
+            self.f_hz,
+            if self.contact { "kept" } else { "lost" },
+            self.mean_velocity_mm_s
+        );
+        for i in 0..self.t_ms.len() {
+            let at = |v: &[f64]| v.get(i).map_or(String::new(), |x| x.to_string());
+            out.push_str(&format!(
+                "{},{},{},{}\n",
+                self.t_ms[i],
+                at(&self.phi_deg),
+                at(&self.n),
+                at(&self.velocity_mm_s)
+            ));
+        }
+        out
+    }
+}
+
 /// Draw the three panels; `series` None draws an explanation instead.
 pub fn draw_time_series<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     series: Option<&TimeSeries>,
     style: &ChartStyle,
 ) -> Result<(), ChartError> {
-    let pen = Pen::new(style);
-    area.fill(&pen.pal.background)?;
-    match series {
-        Some(ts) => {
-            let panels = area.split_evenly((3, 1));
-            for (panel_area, panel) in panels.iter().zip(Panel::all(ts, &pen)) {
-                draw_panel(panel_area, &pen, ts, &panel)?;
-            }
-            if !ts.contact {
-                contact_lost_caption(area, &pen)?;
-            }
-        }
-        None => no_orbit_note(area, &pen)?,
-    }
-    area.present()?;
-    Ok(())
+    draw_time_series_labelled(area, series, style).map(|_| ())
 }
 
-/// One panel's coordinates: time in the period (ms) across, the quantity up.
-type PanelChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+/// Draw as [`draw_time_series`] does; returns every text box drawn (CSS px).
+pub fn draw_time_series_labelled<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    series: Option<&TimeSeries>,
+    style: &ChartStyle,
+) -> Result<Vec<LabelBox>, ChartError> {
+    let size = area.dim_in_pixel();
+    let pen = Pen::sized(style, size.0);
+    area.fill(&pen.pal.background)?;
+    let mut labels = Labels::new(size, &pen);
+    let (w, h) = (size.0 as f64, size.1 as f64);
+    let pad = pen.px_f(6.0);
+    match series {
+        Some(ts) => {
+            let mut top = 0.0;
+            if !ts.contact {
+                let items = text_key_items(
+                    area,
+                    &pen,
+                    "Contact lost: n < 0 on part of this orbit, so the model does not apply here \
+                     (shown for reference, no drift claimed)",
+                    pen.pal.lost,
+                )?;
+                let key = flow_key(items, pad, w - pad, pad, &pen);
+                draw_key(area, &pen, &key, &mut labels)?;
+                top = key.height + pad;
+            }
+            let panels = Panel::all(ts, &pen);
+            // The bottom panel also carries the time axis: give it that much more room.
+            let axis_room = pen.font_px(13.0) * 2.6;
+            let panel_h = (h - top - axis_room) / 3.0;
+            let mut y0 = top;
+            for panel in &panels {
+                let bottom = panel.quantity == Quantity::Velocity;
+                let y1 = if bottom { h } else { y0 + panel_h };
+                draw_panel(area, &pen, ts, panel, Rect { x0: 0.0, y0, x1: w, y1 }, &mut labels)?;
+                y0 = y1;
+            }
+        }
+        None => {
+            let m = measure(
+                area,
+                &pen,
+                RichText::plain(
+                    "No periodic orbit to show: the full model has no valid solution here.",
+                ),
+                14.0,
+                pen.pal.text,
+            )?;
+            let r = Rect::at(pen.px_f(12.0), 0.5 * h - 0.5 * m.h, m.w, m.h);
+            draw_measured(area, &pen, &m, &r)?;
+            labels.fixed(&m.text.text(), r);
+        }
+    }
+    area.present()?;
+    Ok(labels.boxes())
+}
 
 /// Which quantity a panel shows, top to bottom.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -118,133 +186,127 @@ impl<'s> Panel<'s> {
     }
 }
 
-/// One panel: axes and caption, its quantity's reference marks, then the curve.
+/// One panel in `outer`: its title, axes, its quantity's reference marks, then the curve.
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
     ts: &TimeSeries,
     panel: &Panel,
+    outer: Rect,
+    labels: &mut Labels,
 ) -> Result<(), ChartError> {
     let period_ms = 1e3 / ts.f_hz;
-    let (y0, y1) = range(panel.values, panel.baseline());
-    let mut chart = panel_axes(area, pen, panel, period_ms, y0..y1)?;
+    let (lo, hi) = range(panel.values, panel.baseline());
+    let title = measure(area, pen, RichText::plain(panel.title), 13.0, pen.pal.text)?;
+    let title_box = Rect::at(
+        0.5 * (outer.x0 + outer.x1) - 0.5 * title.w,
+        outer.y0 + pen.px_f(3.0),
+        title.w,
+        title.h,
+    );
+    draw_measured(area, pen, &title, &title_box)?;
+    labels.fixed(&title.text.text(), title_box);
+    let bottom = panel.quantity == Quantity::Velocity;
+    let inner = Rect {
+        y0: title_box.y1 + pen.px_f(2.0),
+        ..outer
+    };
+    let x_titles = |_: AxisExponent| {
+        vec![
+            "time within one shaker period (ms)".to_string(),
+            "time (ms)".to_string(),
+            "t (ms)".to_string(),
+        ]
+    };
+    let no_title = |e: AxisExponent| {
+        if e.0 == 0 {
+            Vec::new()
+        } else {
+            vec![e.times_ten()]
+        }
+    };
+    let axes = Axes::layout(
+        area,
+        pen,
+        inner,
+        &AxisSpec {
+            lo: 0.0,
+            hi: period_ms,
+            titles: &x_titles,
+            labelled: bottom,
+        },
+        &AxisSpec {
+            lo,
+            hi,
+            titles: &no_title,
+            labelled: true,
+        },
+        13.0,
+    )?;
+    axes.draw_grid(area, pen)?;
+    let px = |t: f64, v: f64| (axes.x.px(t).round() as i32, axes.y.px(v).round() as i32);
     match panel.quantity {
         Quantity::BristleAngle => {}
-        Quantity::NormalForce => contact_limit(&mut chart, pen, period_ms, y0)?,
+        Quantity::NormalForce => {
+            let lost = pen.pal.lost;
+            if lo < 0.0 {
+                area.draw(&Rectangle::new(
+                    [px(0.0, lo), px(period_ms, 0.0)],
+                    lost.mix(0.18).filled(),
+                ))?;
+            }
+            area.draw(&PathElement::new(
+                vec![px(0.0, 0.0), px(period_ms, 0.0)],
+                lost.stroke_width(pen.stroke(1.5).max(1)),
+            ))?;
+            let m = measure(
+                area,
+                pen,
+                RichText::plain("n = 0: contact lost below"),
+                13.0,
+                lost,
+            )?;
+            let y0 = axes.y.px(0.0);
+            let plot = axes.plot;
+            let x_left = plot.x0 + pen.px_f(4.0);
+            let x_right = plot.x1 - pen.px_f(4.0) - m.w;
+            let gap = pen.px_f(2.0);
+            let candidates = [
+                Rect::at(x_left, y0 - gap - m.h, m.w, m.h),
+                Rect::at(x_right, y0 - gap - m.h, m.w, m.h),
+                Rect::at(x_left, y0 + gap, m.w, m.h),
+                Rect::at(x_right, y0 + gap, m.w, m.h),
+            ];
+            if let Some(r) = labels.place(&m.text.text(), candidates, &plot) {
+                draw_measured(area, pen, &m, &r)?;
+            }
+        }
         Quantity::Velocity => {
             if ts.contact {
-                mean_velocity_line(&mut chart, pen, period_ms, ts.mean_velocity_mm_s)?;
+                let mean = ts.mean_velocity_mm_s;
+                let (dash, space) = (pen.px(5.0).max(2), pen.px(4.0).max(2));
+                let (xa, y) = px(0.0, mean);
+                let (xb, _) = px(period_ms, mean);
+                let mut x = xa;
+                while x < xb {
+                    area.draw(&PathElement::new(
+                        vec![(x, y), ((x + dash).min(xb), y)],
+                        pen.pal.current.stroke_width(pen.stroke(1.5).max(1)),
+                    ))?;
+                    x += dash + space;
+                }
             }
         }
     }
-    chart.draw_series(LineSeries::new(
-        ts.t_ms.iter().copied().zip(panel.values.iter().copied()),
-        panel.colour.stroke_width(pen.stroke(2.0)),
+    area.draw(&PathElement::new(
+        ts.t_ms
+            .iter()
+            .zip(panel.values.iter())
+            .filter(|(_, v)| v.is_finite())
+            .map(|(&t, &v)| px(t, v))
+            .collect::<Vec<_>>(),
+        panel.colour.stroke_width(pen.stroke(2.0).max(1)),
     ))?;
-    Ok(())
-}
-
-/// A panel's caption, axes and grid over one period; only the bottom panel labels time.
-fn panel_axes<'a, DB: DrawingBackend>(
-    area: &'a DrawingArea<DB, Shift>,
-    pen: &Pen,
-    panel: &Panel,
-    period_ms: f64,
-    y: std::ops::Range<f64>,
-) -> Result<PanelChart<'a, DB>, ChartError> {
-    let pal = &pen.pal;
-    let bottom = panel.quantity == Quantity::Velocity;
-    let mut chart = ChartBuilder::on(area)
-        .margin(pen.px(6.0))
-        .margin_right(pen.px(14.0))
-        .x_label_area_size(if bottom { pen.px(34.0) } else { pen.px(4.0) })
-        .y_label_area_size(pen.px(64.0))
-        .caption(panel.title, pen.font(13.0).color(&pal.text))
-        .build_cartesian_2d(0.0..period_ms, y)?;
-    let mut mesh = chart.configure_mesh();
-    mesh.label_style(pen.font(11.0).color(&pal.text))
-        .axis_desc_style(pen.font(12.0).color(&pal.text))
-        .bold_line_style(pal.grid)
-        .light_line_style(pal.background)
-        .y_labels(4)
-        .x_labels(8);
-    if bottom {
-        mesh.x_desc("time within one shaker period (ms)");
-    } else {
-        mesh.x_label_formatter(&|_| String::new());
-    }
-    mesh.draw()?;
-    Ok(chart)
-}
-
-/// The contact limit: below n = 0 the bot would leave the shaker (shaded, from `y0`).
-fn contact_limit<DB: DrawingBackend>(
-    chart: &mut PanelChart<'_, DB>,
-    pen: &Pen,
-    period_ms: f64,
-    y0: f64,
-) -> Result<(), ChartError> {
-    let lost = pen.pal.lost;
-    chart.draw_series(std::iter::once(Rectangle::new(
-        [(0.0, y0.min(0.0)), (period_ms, 0.0)],
-        lost.mix(0.18).filled(),
-    )))?;
-    chart.draw_series(LineSeries::new(
-        [(0.0, 0.0), (period_ms, 0.0)],
-        lost.stroke_width(pen.stroke(1.5)),
-    ))?;
-    chart.draw_series(std::iter::once(Text::new(
-        "n = 0: contact lost below",
-        (0.01 * period_ms, 0.0),
-        pen.font(11.0)
-            .color(&lost)
-            .pos(anchor(HPos::Left, VPos::Bottom)),
-    )))?;
-    Ok(())
-}
-
-/// The period mean of the velocity `mean_mm_s`, dashed across the period.
-fn mean_velocity_line<DB: DrawingBackend>(
-    chart: &mut PanelChart<'_, DB>,
-    pen: &Pen,
-    period_ms: f64,
-    mean_mm_s: f64,
-) -> Result<(), ChartError> {
-    chart.draw_series(DashedLineSeries::new(
-        [(0.0, mean_mm_s), (period_ms, mean_mm_s)],
-        pen.px(5.0),
-        pen.px(4.0),
-        pen.pal.current.stroke_width(pen.stroke(1.5)),
-    ))?;
-    Ok(())
-}
-
-/// Across the top: this orbit loses contact, so it is shown for reference only.
-fn contact_lost_caption<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    pen: &Pen,
-) -> Result<(), ChartError> {
-    let (w, _) = area.dim_in_pixel();
-    area.draw(&Text::new(
-        "Contact lost: n < 0 on part of this orbit, so the model does not apply here (shown for reference, no drift claimed)",
-        ((w / 2) as i32, pen.px(2.0)),
-        pen.font(12.0)
-            .color(&pen.pal.lost)
-            .pos(anchor(HPos::Center, VPos::Top)),
-    ))?;
-    Ok(())
-}
-
-/// In place of the panels: there is no periodic orbit to show.
-fn no_orbit_note<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    pen: &Pen,
-) -> Result<(), ChartError> {
-    let (_, h) = area.dim_in_pixel();
-    area.draw(&Text::new(
-        "No periodic orbit to show: the full model has no valid solution here.",
-        (pen.px(12.0), (h / 2) as i32),
-        pen.font(14.0).color(&pen.pal.text),
-    ))?;
+    axes.draw_labels(area, pen, labels, &inner)?;
     Ok(())
 }

@@ -410,25 +410,16 @@ fn legend_items<DB: DrawingBackend>(
         .collect()
 }
 
-/// The caption (for exports) as key entries without marks, split after commas so that it
-/// wraps.
+/// The caption (for exports) as key entries without marks.
 fn caption_items<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
     caption: Option<&str>,
 ) -> Result<Vec<KeyItem>, ChartError> {
-    let Some(caption) = caption else {
-        return Ok(Vec::new());
-    };
-    caption
-        .split_inclusive(", ")
-        .map(|part| {
-            Ok(KeyItem {
-                mark: Mark::Nothing,
-                label: measure(area, pen, RichText::plain(part.trim_end()), 13.0, pen.pal.text)?,
-            })
-        })
-        .collect()
+    match caption {
+        Some(c) => super::layout::caption_key_items(area, pen, c),
+        None => Ok(Vec::new()),
+    }
 }
 
 /// The labels that need a place in the plot: the inversion frequencies, the current

@@ -1,4 +1,6 @@
-//! A canvas backend that measures text with the canvas itself (measureText).
+//! Backends that measure text with a canvas (measureText): the page's canvases, and the
+//! SVG exports (measured with a detached canvas, so the layout matches the fonts the
+//! browser has).
 //!
 //! plotters' browser font code measures text by inserting a styled `<span>` into the page,
 //! which a strict Content-Security-Policy (no inline styles) blocks, and which forces a page
@@ -10,40 +12,67 @@ use plotters_backend::{
 };
 use plotters_canvas::CanvasBackend;
 
-type CanvasError = <CanvasBackend as DrawingBackend>::ErrorType;
+use plotters::prelude::SVGBackend;
 use wasm_bindgen::JsCast;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
-pub struct MeasuredCanvas {
-    inner: CanvasBackend,
+/// A backend `B` whose text is measured with a canvas's 2D context.
+pub struct Measured<B> {
+    inner: B,
     context: CanvasRenderingContext2d,
+}
+
+/// The page's canvas, measuring with itself.
+pub type MeasuredCanvas = Measured<CanvasBackend>;
+
+/// The 2D context of `canvas`, if it has one.
+fn context_of(canvas: &HtmlCanvasElement) -> Option<CanvasRenderingContext2d> {
+    canvas
+        .get_context("2d")
+        .ok()??
+        .dyn_into::<CanvasRenderingContext2d>()
+        .ok()
 }
 
 impl MeasuredCanvas {
     /// None if the canvas has no 2D context.
     pub fn new(canvas: HtmlCanvasElement) -> Option<Self> {
-        let context = canvas
-            .get_context("2d")
-            .ok()??
-            .dyn_into::<CanvasRenderingContext2d>()
-            .ok()?;
+        let context = context_of(&canvas)?;
         let inner = CanvasBackend::with_canvas_object(canvas)?;
-        Some(MeasuredCanvas { inner, context })
+        Some(Measured { inner, context })
     }
 }
 
-impl DrawingBackend for MeasuredCanvas {
-    type ErrorType = CanvasError;
+impl<'a> Measured<SVGBackend<'a>> {
+    /// An SVG drawing of `size` px into `out`, measured with a detached canvas; None
+    /// without a document or a 2D context.
+    pub fn svg(out: &'a mut String, size: (u32, u32)) -> Option<Self> {
+        let canvas: HtmlCanvasElement = web_sys::window()?
+            .document()?
+            .create_element("canvas")
+            .ok()?
+            .dyn_into()
+            .ok()?;
+        let context = context_of(&canvas)?;
+        Some(Measured {
+            inner: SVGBackend::with_string(out, size),
+            context,
+        })
+    }
+}
+
+impl<B: DrawingBackend> DrawingBackend for Measured<B> {
+    type ErrorType = B::ErrorType;
 
     fn get_size(&self) -> (u32, u32) {
         self.inner.get_size()
     }
 
-    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<CanvasError>> {
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<B::ErrorType>> {
         self.inner.ensure_prepared()
     }
 
-    fn present(&mut self) -> Result<(), DrawingErrorKind<CanvasError>> {
+    fn present(&mut self) -> Result<(), DrawingErrorKind<B::ErrorType>> {
         self.inner.present()
     }
 
@@ -51,7 +80,7 @@ impl DrawingBackend for MeasuredCanvas {
         &mut self,
         point: BackendCoord,
         color: BackendColor,
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
         self.inner.draw_pixel(point, color)
     }
 
@@ -60,7 +89,7 @@ impl DrawingBackend for MeasuredCanvas {
         from: BackendCoord,
         to: BackendCoord,
         style: &S,
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
         self.inner.draw_line(from, to, style)
     }
 
@@ -70,7 +99,7 @@ impl DrawingBackend for MeasuredCanvas {
         bottom_right: BackendCoord,
         style: &S,
         fill: bool,
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
         self.inner.draw_rect(upper_left, bottom_right, style, fill)
     }
 
@@ -78,7 +107,7 @@ impl DrawingBackend for MeasuredCanvas {
         &mut self,
         path: I,
         style: &S,
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
         self.inner.draw_path(path, style)
     }
 
@@ -88,7 +117,7 @@ impl DrawingBackend for MeasuredCanvas {
         radius: u32,
         style: &S,
         fill: bool,
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
         self.inner.draw_circle(center, radius, style, fill)
     }
 
@@ -96,7 +125,7 @@ impl DrawingBackend for MeasuredCanvas {
         &mut self,
         vert: I,
         style: &S,
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
         self.inner.fill_polygon(vert, style)
     }
 
@@ -105,7 +134,7 @@ impl DrawingBackend for MeasuredCanvas {
         text: &str,
         style: &S,
         pos: BackendCoord,
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
         self.inner.draw_text(text, style, pos)
     }
 
@@ -113,7 +142,7 @@ impl DrawingBackend for MeasuredCanvas {
         &self,
         text: &str,
         style: &S,
-    ) -> Result<(u32, u32), DrawingErrorKind<CanvasError>> {
+    ) -> Result<(u32, u32), DrawingErrorKind<B::ErrorType>> {
         self.context.set_font(&format!(
             "{} {}px {}",
             style.style().as_str(),

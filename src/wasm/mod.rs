@@ -4,7 +4,7 @@
 //! JSON strings; orbits and curves stay inside and are drawn straight onto the canvases.
 
 use crate::draw::animation::{draw_scene, Overlay};
-use crate::draw::{draw_chart, PlotGeometry, Units};
+use crate::draw::{draw_chart_with, ChartDrawn, ChartOptions, ModelsShown, PlotGeometry, Units};
 use crate::explorer::query::{parse_query, to_query};
 use crate::explorer::{AmplitudeMode, Session, Settings};
 use crate::model::params::ALL_SPECS;
@@ -16,7 +16,7 @@ use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 mod measured_canvas;
-use measured_canvas::MeasuredCanvas;
+use measured_canvas::{Measured, MeasuredCanvas};
 
 /// The message of the last Rust panic, kept by the hook installed in [`Explorer::new`]. A
 /// panic aborts the call with a `WebAssembly.RuntimeError`; the page then reads this
@@ -233,7 +233,9 @@ impl Explorer {
     }
 
     /// Draw the chart onto `canvas` (its width/height are device pixels; `scale` is the
-    /// device-pixel ratio, so text and lines keep their CSS size).
+    /// device-pixel ratio, so text and lines keep their CSS size), every model shown.
+    /// Returns JSON {labels, marker_lines, notes}: every text box drawn and the marker
+    /// lines (CSS px from the canvas's top left), and the sentences on gaps in the curves.
     #[wasm_bindgen(js_name = drawChart)]
     pub fn draw_chart(
         &mut self,
@@ -241,16 +243,85 @@ impl Explorer {
         scale: f64,
         dark: bool,
         compact: bool,
-    ) -> Result<(), JsValue> {
+    ) -> Result<String, JsValue> {
+        self.draw_chart_with(canvas, scale, dark, compact, "", false)
+    }
+
+    /// Like `drawChart`, showing only the models in `show` (comma-separated `paper`,
+    /// `loaded`, `full`; empty for all) and, with `caption`, the parameters under the chart
+    /// (for exported images).
+    #[wasm_bindgen(js_name = drawChartWith)]
+    pub fn draw_chart_with(
+        &mut self,
+        canvas: HtmlCanvasElement,
+        scale: f64,
+        dark: bool,
+        compact: bool,
+        show: &str,
+        caption: bool,
+    ) -> Result<String, JsValue> {
         let area = canvas_area(canvas, "chart")?;
-        let style = crate::draw::ChartStyle {
-            scale,
-            dark,
-            compact,
+        let style = chart_style(scale, dark, compact);
+        let drawn = draw_chart_with(
+            &area,
+            &self.session.chart_data(),
+            &style,
+            &self.chart_options(show, caption),
+        )
+        .map_err(js_error)?;
+        if !caption {
+            self.geometry = Some(drawn.geometry);
+        }
+        Ok(drawn_json(&drawn))
+    }
+
+    /// The chart as an SVG document `width` x `height` px, with the parameters in a
+    /// caption (same drawing code as the canvas).
+    #[wasm_bindgen(js_name = chartSvg)]
+    pub fn chart_svg(
+        &self,
+        width: u32,
+        height: u32,
+        dark: bool,
+        compact: bool,
+        show: &str,
+    ) -> Result<String, JsValue> {
+        let mut out = String::new();
+        {
+            let backend = Measured::svg(&mut out, (width.clamp(200, 8000), height.clamp(150, 8000)))
+                .ok_or_else(|| js_error("no document to measure the SVG's text with"))?;
+            let area = backend.into_drawing_area();
+            draw_chart_with(
+                &area,
+                &self.session.chart_data(),
+                &chart_style(1.0, dark, compact),
+                &self.chart_options(show, true),
+            )
+            .map_err(js_error)?;
+        }
+        Ok(out)
+    }
+
+    /// The parameters of the current state in one line, as written under exported images.
+    #[wasm_bindgen(js_name = exportCaption)]
+    pub fn export_caption(&self) -> String {
+        let s = self.session.settings();
+        let p = &self.session.readouts().point;
+        let drive = match s.mode {
+            AmplitudeMode::Eta => format!(
+                "η = {} held fixed (A = {} mm at f)",
+                s.eta,
+                short(p.amplitude_mm)
+            ),
+            AmplitudeMode::ShakerMm => {
+                format!("A = {} mm held fixed (η = {} at f)", s.amplitude_mm, short(p.eta))
+            }
         };
-        let geometry = draw_chart(&area, &self.session.chart_data(), &style).map_err(js_error)?;
-        self.geometry = Some(geometry);
-        Ok(())
+        format!(
+            "bristlebot explorer: k = {} mN·m, α = {}°, M = {} g, L = {} mm, μ = {} s/m, \
+             g = {} m/s², f = {} Hz, {drive}",
+            s.stiffness_mnm, s.alpha_deg, s.mass_g, s.length_mm, s.mu, s.gravity, s.freq_hz
+        )
     }
 
     /// The curves' values under device-pixel column `x` of the chart, as JSON, or "null"
@@ -269,26 +340,33 @@ impl Explorer {
         to_json(&self.geometry)
     }
 
-    /// Draw one period of the orbit (phi, n, velocity) onto `canvas`.
+    /// Draw one period of the orbit (phi, n, velocity) onto `canvas`; returns the text
+    /// boxes drawn as JSON {labels} (CSS px).
     #[wasm_bindgen(js_name = drawTimeSeries)]
     pub fn draw_time_series(
         &self,
         canvas: HtmlCanvasElement,
         scale: f64,
         dark: bool,
-    ) -> Result<(), JsValue> {
+    ) -> Result<String, JsValue> {
         let area = canvas_area(canvas, "time-series")?;
-        let style = crate::draw::ChartStyle {
-            scale,
-            dark,
-            compact: false,
-        };
-        crate::draw::time_series::draw_time_series(
+        let labels = crate::draw::time_series::draw_time_series_labelled(
             &area,
             self.session.time_series().as_ref(),
-            &style,
+            &chart_style(scale, dark, false),
         )
-        .map_err(js_error)
+        .map_err(js_error)?;
+        Ok(to_json(&LabelsOut { labels }))
+    }
+
+    /// One period of the orbit as CSV (t, phi, n, velocity), with the parameters.
+    #[wasm_bindgen(js_name = timeSeriesCsv)]
+    pub fn time_series_csv(&self) -> String {
+        let header = format!("# {}\n", self.export_caption());
+        match self.session.time_series() {
+            Some(ts) => header + &ts.to_csv(),
+            None => header + "# no periodic orbit at these settings\n",
+        }
     }
 
     /// Frequencies (JSON array) at which the page should compute contact limits.
@@ -304,32 +382,53 @@ impl Explorer {
             .push_contact_limit(f_hz, eta_max.is_finite().then_some(eta_max));
     }
 
-    /// Draw the contact-limit chart onto `canvas`.
+    /// Draw the contact-limit chart onto `canvas`. Returns JSON {labels, state, eta_max}:
+    /// the text boxes (CSS px), "computing" or "ready", and the largest eta keeping contact
+    /// at the current f from the frequencies computed so far (full model).
     #[wasm_bindgen(js_name = drawContactChart)]
     pub fn draw_contact_chart(
         &self,
         canvas: HtmlCanvasElement,
         scale: f64,
         dark: bool,
-    ) -> Result<(), JsValue> {
+    ) -> Result<String, JsValue> {
         let area = canvas_area(canvas, "contact-limit")?;
-        let style = crate::draw::ChartStyle {
-            scale,
-            dark,
-            compact: false,
-        };
-        crate::draw::contact_limit::draw_contact_limit(
+        let data = self.session.contact_limit_data();
+        let drawn = crate::draw::contact_limit::draw_contact_limit_labelled(
             &area,
-            &self.session.contact_limit_data(),
-            &style,
+            &data,
+            &chart_style(scale, dark, false),
         )
-        .map_err(js_error)
+        .map_err(js_error)?;
+        Ok(to_json(&drawn))
     }
 
-    /// The curves computed so far as CSV (header with units and parameters).
+    /// The contact limit against frequency as CSV (loaded 1/|N| and the full model's
+    /// values computed so far), with the parameters.
+    #[wasm_bindgen(js_name = contactLimitCsv)]
+    pub fn contact_limit_csv(&self) -> String {
+        format!(
+            "# {}\n{}",
+            self.export_caption(),
+            self.session.contact_limit_data().to_csv()
+        )
+    }
+
+    /// The curves computed so far as CSV (header with units and parameters); while the
+    /// sweep runs, a line says how many of its frequencies the file holds.
     #[wasm_bindgen(js_name = curvesCsv)]
     pub fn curves_csv(&self) -> String {
-        self.session.curves_csv()
+        let csv = self.session.curves_csv();
+        let (done, total) = self.session.progress();
+        if done >= total {
+            return csv;
+        }
+        match csv.split_once('\n') {
+            Some((first, rest)) => format!(
+                "{first}\n# partial: {done} of {total} frequencies (the full model was still computing)\n{rest}"
+            ),
+            None => csv,
+        }
     }
 
     /// Settings and read-outs as JSON.
@@ -361,18 +460,109 @@ impl Explorer {
         dark: bool,
     ) -> Result<(), JsValue> {
         let area = canvas_area(canvas, "bot")?;
+        let view = BotView {
+            t,
+            slow_motion,
+            exaggeration,
+            playing,
+        };
+        self.draw_bot_on(&area, &view, &chart_style(scale, dark, false), false)
+            .map_err(js_error)
+    }
+
+    /// Draw the bot as `drawBot` does, with the parameters in a caption under it (for
+    /// exported images).
+    #[allow(clippy::too_many_arguments)]
+    #[wasm_bindgen(js_name = drawBotWithCaption)]
+    pub fn draw_bot_with_caption(
+        &self,
+        canvas: HtmlCanvasElement,
+        t: f64,
+        slow_motion: f64,
+        exaggeration: f64,
+        playing: bool,
+        scale: f64,
+        dark: bool,
+    ) -> Result<(), JsValue> {
+        let area = canvas_area(canvas, "bot")?;
+        let view = BotView {
+            t,
+            slow_motion,
+            exaggeration,
+            playing,
+        };
+        self.draw_bot_on(&area, &view, &chart_style(scale, dark, false), true)
+            .map_err(js_error)
+    }
+
+    /// The bot as an SVG document `width` x `height` px at animation time `t`, with the
+    /// parameters in a caption.
+    #[wasm_bindgen(js_name = botSvg)]
+    pub fn bot_svg(
+        &self,
+        width: u32,
+        height: u32,
+        t: f64,
+        slow_motion: f64,
+        exaggeration: f64,
+        dark: bool,
+    ) -> Result<String, JsValue> {
+        let mut out = String::new();
+        {
+            let backend = Measured::svg(&mut out, (width.clamp(200, 8000), height.clamp(100, 8000)))
+                .ok_or_else(|| js_error("no document to measure the SVG's text with"))?;
+            let area = backend.into_drawing_area();
+            let view = BotView {
+                t,
+                slow_motion,
+                exaggeration,
+                playing: false,
+            };
+            self.draw_bot_on(&area, &view, &chart_style(1.0, dark, false), true)
+                .map_err(js_error)?;
+        }
+        Ok(out)
+    }
+}
+
+/// The animation's time and factors for one drawing of the bot.
+struct BotView {
+    t: f64,
+    slow_motion: f64,
+    exaggeration: f64,
+    playing: bool,
+}
+
+impl Explorer {
+    /// The chart options for `show` (comma list, empty for all), with the parameters as
+    /// caption when `caption`.
+    fn chart_options(&self, show: &str, caption: bool) -> ChartOptions {
+        ChartOptions {
+            show: ModelsShown::parse(show),
+            caption: caption.then(|| self.export_caption()),
+        }
+    }
+
+    /// Draw the bot onto `area`; with `caption`, the parameters in a strip under it.
+    fn draw_bot_on<DB: plotters::prelude::DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        view: &BotView,
+        style: &crate::draw::ChartStyle,
+        caption: bool,
+    ) -> Result<(), crate::draw::ChartError> {
         let motion = self.session.motion();
-        let slow = if slow_motion.is_finite() && slow_motion >= 1.0 {
-            slow_motion
+        let slow = if view.slow_motion.is_finite() && view.slow_motion >= 1.0 {
+            view.slow_motion
         } else {
             1.0
         };
-        let exaggeration = if exaggeration.is_finite() && exaggeration >= 1.0 {
-            exaggeration
+        let exaggeration = if view.exaggeration.is_finite() && view.exaggeration >= 1.0 {
+            view.exaggeration
         } else {
             1.0
         };
-        let scene = motion.scene(t / slow, exaggeration);
+        let scene = motion.scene(view.t / slow, exaggeration);
         let readouts = self.session.readouts();
         let direction = readouts.point.full.mean_velocity_mm_s.map(|v| {
             (
@@ -394,13 +584,58 @@ impl Explorer {
             exaggeration,
             direction,
             message,
-            playing,
+            playing: view.playing,
         };
-        let style = crate::draw::ChartStyle {
-            scale,
-            dark,
-            compact: false,
-        };
-        draw_scene(&area, &scene, &overlay, &style).map_err(js_error)
+        if !caption {
+            return draw_scene(area, &scene, &overlay, style);
+        }
+        let pen = crate::draw::Pen::sized(style, area.dim_in_pixel().0);
+        area.fill(&pen.pal.background)?;
+        let mut labels = crate::draw::layout::Labels::new(area.dim_in_pixel(), &pen);
+        let strip =
+            crate::draw::layout::draw_caption(area, &pen, &self.export_caption(), &mut labels)?;
+        let (w, h) = area.dim_in_pixel();
+        let scene_area = area.clone().shrink((0, 0), (w, h.saturating_sub(strip as u32)));
+        draw_scene(&scene_area, &scene, &overlay, style)
     }
+}
+
+/// The drawing style for a canvas at `scale` device px per CSS px.
+fn chart_style(scale: f64, dark: bool, compact: bool) -> crate::draw::ChartStyle {
+    crate::draw::ChartStyle {
+        scale,
+        dark,
+        compact,
+    }
+}
+
+/// A number for a caption: four significant digits at most, no trailing zeros.
+fn short(v: f64) -> String {
+    let digits = if v == 0.0 || !v.is_finite() {
+        0
+    } else {
+        (3 - v.abs().log10().floor() as i32).clamp(0, 8) as usize
+    };
+    crate::draw::ticks::format_number(v, digits)
+}
+
+/// Text boxes of a drawing, for JSON.
+#[derive(serde::Serialize)]
+struct LabelsOut {
+    labels: Vec<crate::draw::LabelBox>,
+}
+
+/// A drawn chart's boxes and notes as JSON.
+fn drawn_json(drawn: &ChartDrawn) -> String {
+    #[derive(serde::Serialize)]
+    struct Out<'a> {
+        labels: &'a [crate::draw::LabelBox],
+        marker_lines: &'a [crate::draw::LabelBox],
+        notes: &'a [String],
+    }
+    to_json(&Out {
+        labels: &drawn.labels,
+        marker_lines: &drawn.marker_lines,
+        notes: &drawn.notes,
+    })
 }
