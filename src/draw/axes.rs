@@ -60,6 +60,8 @@ pub struct Axes {
     y_labels: Vec<Measured>,
     x_title: Option<Measured>,
     y_title: Option<Measured>,
+    /// Whether the y title is set across, above the plot (it is longer than the axis).
+    y_title_across: bool,
 }
 
 /// Tick labels of `ticks` measured at `size`.
@@ -112,6 +114,8 @@ impl Axes {
         // First pass with a guess of the margins, second with the measured labels.
         let mut left = pad + line + gap + pen.px_f(40.0) + tick_len;
         let mut plot = outer;
+        // A y title longer than the axis is high is set across, above the plot.
+        let mut across = false;
         let mut result = None;
         for _ in 0..3 {
             let bottom = if x.labelled {
@@ -119,7 +123,7 @@ impl Axes {
             } else {
                 pad
             };
-            let top = 0.5 * line + pad * 0.5;
+            let top = 0.5 * line + pad * 0.5 + if across { line } else { 0.0 };
             let right = pen.px_f(14.0);
             plot = Rect {
                 x0: outer.x0 + left,
@@ -130,13 +134,20 @@ impl Axes {
             if plot.w() < pen.px_f(20.0) || plot.h() < pen.px_f(10.0) {
                 return Err(ChartError::Layout);
             }
-            let y_count = (plot.h() / (line * 2.2)).floor().clamp(2.0, 10.0) as usize;
-            let y_ticks = nice_ticks(y.lo, y.hi, y_count);
+            let mut y_count = (plot.h() / (line * 2.2)).floor().clamp(2.0, 10.0) as usize;
+            let mut y_ticks = nice_ticks(y.lo, y.hi, y_count);
+            // At least two ticks, so that the axis has a scale.
+            while y_ticks.values.len() < 2 && y_count < 12 {
+                y_count += 1;
+                y_ticks = nice_ticks(y.lo, y.hi, y_count);
+            }
             let y_exp = AxisExponent::for_ticks(&y_ticks);
             let y_labels = measured_ticks(area, pen, &y_ticks, y_exp, size)?;
             let widest = y_labels.iter().fold(0.0_f64, |m, l| m.max(l.w));
-            let y_title = fitting_title(area, pen, (y.titles)(y_exp), size, plot.h() + top)?;
-            let new_left = pad + line + gap + widest + gap + tick_len;
+            let y_title = fitting_title(area, pen, (y.titles)(y_exp), size, outer.h() - 2.0)?;
+            let new_across = y_title.as_ref().is_some_and(|t| t.w > outer.h() - 2.0);
+            let title_column = if new_across { 0.0 } else { line + gap };
+            let new_left = pad + title_column + widest + gap + tick_len;
             // x ticks: as many as fit with a gap of 1.5 em between labels.
             let mut x_count = 10usize;
             let (x_ticks, x_labels) = loop {
@@ -156,8 +167,9 @@ impl Axes {
             } else {
                 None
             };
-            let settled = (new_left - left).abs() < 0.5;
+            let settled = (new_left - left).abs() < 0.5 && new_across == across;
             left = new_left;
+            across = new_across;
             result = Some((x_ticks, x_labels, x_title, y_ticks, y_labels, y_title));
             if settled {
                 break;
@@ -186,6 +198,7 @@ impl Axes {
             y_labels,
             x_title,
             y_title,
+            y_title_across: across,
         })
     }
 
@@ -246,7 +259,7 @@ impl Axes {
                 ],
                 axis,
             ))?;
-            let left = (x - 0.5 * m.w).clamp(outer.x0, outer.x1 - m.w);
+            let left = fit(x - 0.5 * m.w, outer.x0, outer.x1 - m.w);
             if left < last_right + gap {
                 continue;
             }
@@ -257,6 +270,7 @@ impl Axes {
             x_bottom = r.y1;
         }
         let mut y_left = p.x0;
+        let mut last_top = f64::INFINITY;
         for (v, m) in self.y_ticks.values.iter().zip(&self.y_labels) {
             let y = self.y.px(*v);
             area.draw(&PathElement::new(
@@ -266,24 +280,43 @@ impl Axes {
                 ],
                 axis,
             ))?;
-            let top = (y - 0.5 * m.h).clamp(outer.y0, outer.y1 - m.h);
+            let top = fit(y - 0.5 * m.h, outer.y0, outer.y1 - m.h);
+            // Ticks run upwards: a label that would touch the one below is left out.
+            if top + m.h > last_top - 0.5 * gap {
+                continue;
+            }
+            last_top = top;
             let r = Rect::at(p.x0 - tick_len - gap - m.w, top, m.w, m.h);
             draw_measured(area, pen, m, &r)?;
             labels.fixed(&m.text.text(), r);
             y_left = y_left.min(r.x0);
         }
         if let Some(t) = &self.x_title {
-            let cx = (0.5 * (p.x0 + p.x1)).clamp(outer.x0 + 0.5 * t.w, outer.x1 - 0.5 * t.w);
+            let cx = fit(0.5 * (p.x0 + p.x1), outer.x0 + 0.5 * t.w, outer.x1 - 0.5 * t.w);
             let r = Rect::at(cx - 0.5 * t.w, x_bottom + gap, t.w, t.h);
             draw_measured(area, pen, t, &r)?;
             labels.fixed(&t.text.text(), r);
         }
-        if let Some(t) = &self.y_title {
+        if let (Some(t), true) = (&self.y_title, self.y_title_across) {
+            let r = Rect::at(
+                fit(p.x0 - 0.5 * t.w, outer.x0 + pad * 0.5, outer.x1 - t.w),
+                p.y0 - 0.5 * t.h - t.h,
+                t.w,
+                t.h,
+            );
+            draw_measured(area, pen, t, &r)?;
+            labels.fixed(&t.text.text(), r);
+        } else if let Some(t) = &self.y_title {
             let cx = (y_left - gap - 0.5 * t.h).max(outer.x0 + 0.5 * t.h + 0.5 * pad);
-            let cy = (0.5 * (p.y0 + p.y1)).clamp(outer.y0 + 0.5 * t.w, outer.y1 - 0.5 * t.w);
+            let cy = fit(0.5 * (p.y0 + p.y1), outer.y0 + 0.5 * t.w, outer.y1 - 0.5 * t.w);
             let r = draw_rotated(area, pen, t, (cx, cy))?;
             labels.fixed(&t.text.text(), r);
         }
         Ok(())
     }
+}
+
+/// `v` moved into `lo..=hi`; when the range is empty (a text longer than its room), `lo`.
+fn fit(v: f64, lo: f64, hi: f64) -> f64 {
+    v.min(hi).max(lo)
 }

@@ -217,22 +217,36 @@ pub fn draw_contact_limit_labelled<DB: DrawingBackend>(
         .map(|(f, _)| *f)
         .collect();
     let (drive_runs, drive_cross) = clip_at_top(&data.drive, top);
-    // Legend: only what is drawn, in the line styles of the curves.
+    // Legend: only what is drawn, in the line styles of the curves; short on narrow canvases.
+    let narrow = (size.0 as f64) / pen.scale() < 560.0;
+    let pick = |long: &str, short: &str| if narrow { short.to_string() } else { long.to_string() };
     let mut items: Vec<(Mark, String)> = Vec::new();
     if !data.linear.is_empty() {
-        items.push((Mark::Dashed(pal.loaded), "loaded linearisation 1/|N|".into()));
+        items.push((
+            Mark::Dashed(pal.loaded),
+            pick("loaded linearisation 1/|N|", "loaded 1/|N|"),
+        ));
     }
     if !full_points.is_empty() {
         items.push((Mark::LineDots(pal.full), "full model".into()));
     }
-    items.push((Mark::Line(pal.current), "your shaker's η at each f".into()));
+    items.push((
+        Mark::Line(pal.current),
+        pick("your shaker's η at each f", "your η"),
+    ));
     if !linear_cross.is_empty() || !drive_cross.is_empty() {
-        items.push((Mark::UpArrow(pal.loaded), "continues above the axis".into()));
+        items.push((
+            Mark::UpArrow(pal.loaded),
+            pick("continues above the axis", "continues above"),
+        ));
     }
     if !beyond.is_empty() || !full_cross.is_empty() {
         items.push((
             Mark::UpArrow(pal.full),
-            format!("full model: contact kept above the axis (to η = {ETA_SEARCH_MAX} or more)"),
+            pick(
+                &format!("full model: contact kept above the axis (η = {ETA_SEARCH_MAX} or more)"),
+                "full: contact kept above",
+            ),
         ));
     }
     if !data.is_complete() {

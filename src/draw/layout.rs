@@ -395,6 +395,7 @@ pub struct Key {
 /// Lay `items` out left to right from `(x0, y0)`, wrapping before `x1` (device px).
 pub fn flow_key(items: Vec<KeyItem>, x0: f64, x1: f64, y0: f64, pen: &Pen) -> Key {
     let (mark_w, gap, spacing) = (pen.px_f(22.0), pen.px_f(5.0), pen.px_f(16.0));
+    let word_space = pen.px_f(4.0);
     let mut key = Key::default();
     let (mut x, mut y, mut row_h) = (x0, y0, 0.0_f64);
     for item in items {
@@ -404,6 +405,12 @@ pub fn flow_key(items: Vec<KeyItem>, x0: f64, x1: f64, y0: f64, pen: &Pen) -> Ke
             mark_w + gap
         };
         let w = lead + item.label.w;
+        // Words of a caption sit a space apart; key entries further.
+        let spacing = if item.mark == Mark::Nothing {
+            word_space
+        } else {
+            spacing
+        };
         if x > x0 && x + w > x1 {
             x = x0;
             y += row_h + pen.px_f(3.0);
@@ -518,7 +525,7 @@ pub fn draw_up_arrow<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Draw `caption` in a strip at the bottom of `area` (wrapping after commas), recording its
+/// Draw `caption` in a strip at the bottom of `area` (wrapping between words), recording its
 /// boxes in `labels`; returns the strip's height (device px), 0 for no caption.
 pub fn draw_caption<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -539,7 +546,7 @@ pub fn draw_caption<DB: DrawingBackend>(
     Ok(probe.height + pad)
 }
 
-/// A caption as key entries without marks, split after each comma so that it wraps.
+/// A caption as key entries without marks, one per word, so that it wraps.
 pub fn caption_key_items<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
@@ -548,7 +555,7 @@ pub fn caption_key_items<DB: DrawingBackend>(
     text_key_items(area, pen, caption, pen.pal.text)
 }
 
-/// `text` in `colour` as key entries without marks, split after each comma so that it wraps.
+/// `text` in `colour` as key entries without marks, one per word, so that it wraps.
 pub fn text_key_items<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
@@ -557,7 +564,7 @@ pub fn text_key_items<DB: DrawingBackend>(
 ) -> Result<Vec<KeyItem>, ChartError> {
     let caption = text;
     caption
-        .split_inclusive(", ")
+        .split(' ')
         .filter(|part| !part.trim().is_empty())
         .map(|part| {
             Ok(KeyItem {

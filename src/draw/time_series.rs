@@ -104,27 +104,38 @@ pub fn draw_time_series_labelled<DB: DrawingBackend>(
             // The bottom panel also carries the time axis: give it that much more room.
             let axis_room = pen.font_px(13.0) * 2.6;
             let panel_h = (h - top - axis_room) / 3.0;
+            let mut outers = Vec::with_capacity(3);
             let mut y0 = top;
             for panel in &panels {
                 let bottom = panel.quantity == Quantity::Velocity;
                 let y1 = if bottom { h } else { y0 + panel_h };
-                draw_panel(area, &pen, ts, panel, Rect { x0: 0.0, y0, x1: w, y1 }, &mut labels)?;
+                outers.push(Rect { x0: 0.0, y0, x1: w, y1 });
                 y0 = y1;
+            }
+            // Lay out once to find each panel's left margin, then line the plots up.
+            let mut lefts = Vec::with_capacity(3);
+            for (panel, outer) in panels.iter().zip(&outers) {
+                lefts.push(panel_axes(area, &pen, ts, panel, *outer)?.0.plot.x0);
+            }
+            let left = lefts.iter().fold(0.0_f64, |m, l| m.max(*l));
+            for ((panel, outer), own) in panels.iter().zip(&outers).zip(&lefts) {
+                let shifted = Rect {
+                    x0: outer.x0 + (left - own),
+                    ..*outer
+                };
+                draw_panel(area, &pen, ts, panel, shifted, &mut labels)?;
             }
         }
         None => {
-            let m = measure(
+            let items = text_key_items(
                 area,
                 &pen,
-                RichText::plain(
-                    "No periodic orbit to show: the full model has no valid solution here.",
-                ),
-                14.0,
+                "No periodic orbit to show: the full model has no valid solution here.",
                 pen.pal.text,
             )?;
-            let r = Rect::at(pen.px_f(12.0), 0.5 * h - 0.5 * m.h, m.w, m.h);
-            draw_measured(area, &pen, &m, &r)?;
-            labels.fixed(&m.text.text(), r);
+            let probe = flow_key(items.clone(), pad * 2.0, w - pad * 2.0, 0.0, &pen);
+            let key = flow_key(items, pad * 2.0, w - pad * 2.0, 0.5 * (h - probe.height), &pen);
+            draw_key(area, &pen, &key, &mut labels)?;
         }
     }
     area.present()?;
@@ -186,29 +197,21 @@ impl<'s> Panel<'s> {
     }
 }
 
-/// One panel in `outer`: its title, axes, its quantity's reference marks, then the curve.
-fn draw_panel<DB: DrawingBackend>(
+/// A panel's title (measured, with its box) and axes in `outer`.
+fn panel_axes<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
     ts: &TimeSeries,
     panel: &Panel,
     outer: Rect,
-    labels: &mut Labels,
-) -> Result<(), ChartError> {
+) -> Result<(Axes, super::layout::Measured, Rect, Rect), ChartError> {
     let period_ms = 1e3 / ts.f_hz;
     let (lo, hi) = range(panel.values, panel.baseline());
     let title = measure(area, pen, RichText::plain(panel.title), 13.0, pen.pal.text)?;
-    let title_box = Rect::at(
-        0.5 * (outer.x0 + outer.x1) - 0.5 * title.w,
-        outer.y0 + pen.px_f(3.0),
-        title.w,
-        title.h,
-    );
-    draw_measured(area, pen, &title, &title_box)?;
-    labels.fixed(&title.text.text(), title_box);
     let bottom = panel.quantity == Quantity::Velocity;
+    let title_y = outer.y0 + pen.px_f(3.0);
     let inner = Rect {
-        y0: title_box.y1 + pen.px_f(2.0),
+        y0: title_y + title.h + pen.px_f(2.0),
         ..outer
     };
     let x_titles = |_: AxisExponent| {
@@ -243,6 +246,25 @@ fn draw_panel<DB: DrawingBackend>(
         },
         13.0,
     )?;
+    let p = axes.plot;
+    let title_box = Rect::at(0.5 * (p.x0 + p.x1) - 0.5 * title.w, title_y, title.w, title.h);
+    Ok((axes, title, title_box, inner))
+}
+
+/// One panel in `outer`: its title, axes, its quantity's reference marks, then the curve.
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    ts: &TimeSeries,
+    panel: &Panel,
+    outer: Rect,
+    labels: &mut Labels,
+) -> Result<(), ChartError> {
+    let period_ms = 1e3 / ts.f_hz;
+    let (lo, _) = range(panel.values, panel.baseline());
+    let (axes, title, title_box, inner) = panel_axes(area, pen, ts, panel, outer)?;
+    draw_measured(area, pen, &title, &title_box)?;
+    labels.fixed(&title.text.text(), title_box);
     axes.draw_grid(area, pen)?;
     let px = |t: f64, v: f64| (axes.x.px(t).round() as i32, axes.y.px(v).round() as i32);
     match panel.quantity {

@@ -262,7 +262,9 @@ pub fn draw_chart_with<DB: DrawingBackend>(
     area.fill(&pen.pal.background)?;
     let show = options.show;
     let (y_min, y_max) = y_range(data, &show);
-    let legend_items = legend_items(area, &pen, data, &show, style.compact)?;
+    // Short legend labels on narrow or short canvases (phones, the embed).
+    let compact = style.compact || (size.1 as f64) / pen.scale() < 260.0;
+    let legend_items = legend_items(area, &pen, data, &show, compact)?;
     let placeables = placeables(area, &pen, data)?;
     let caption = caption_items(area, &pen, options.caption.as_deref())?;
     // Lay out; what cannot be placed goes to the key under the chart, and the layout is
@@ -270,16 +272,23 @@ pub fn draw_chart_with<DB: DrawingBackend>(
     let mut overflow: Vec<usize> = Vec::new();
     let mut plan = None;
     for _ in 0..3 {
-        let p = plan_chart(
-            area,
-            &pen,
-            data,
-            (y_min, y_max),
-            &legend_items,
-            &placeables,
-            &caption,
-            &overflow,
-        )?;
+        let plan_with = |legend: &[KeyItem]| {
+            plan_chart(
+                area,
+                &pen,
+                data,
+                (y_min, y_max),
+                legend,
+                &placeables,
+                &caption,
+                &overflow,
+            )
+        };
+        // On a canvas too small for the legend too, the plot comes first.
+        let p = match plan_with(&legend_items) {
+            Err(ChartError::Layout) => plan_with(&[])?,
+            other => other?,
+        };
         let settled = p.overflow.iter().all(|i| overflow.contains(i));
         for i in &p.overflow {
             if !overflow.contains(i) {
@@ -535,7 +544,7 @@ fn plan_chart<DB: DrawingBackend>(
     } else {
         0.0
     };
-    let bottom_key = flow_key(bottom_items, pad, w - pad, h - pad * 0.5 - bottom_h, pen);
+    let bottom_key = flow_key(bottom_items, pad, w - pad, h - pad * 0.5 - probe.height, pen);
     let top = pad + legend.height + if legend.height > 0.0 { pad * 0.5 } else { 0.0 };
     let outer = Rect {
         x0: 0.0,

@@ -21,7 +21,7 @@ pub const NUMERIC_KEYS: [(&str, ParamSpec); 11] = [
 ];
 
 /// Keys that other parts of the page read (layout options); accepted without a warning.
-pub const PAGE_KEYS: [&str; 3] = ["embed", "controls", "debug"];
+pub const PAGE_KEYS: [&str; 5] = ["embed", "controls", "debug", "theme", "show"];
 
 /// At most this many key=value pairs are read (the page has fewer than 20 keys); a longer
 /// query is cut with a warning, so a crafted link cannot flood the page with messages.

@@ -3,16 +3,49 @@
 import { $, isDark, page, state } from "./state.js";
 import { guarded } from "./solver.js";
 import { fmt } from "./readouts.js";
+import { fitEmbed, updateFullLink } from "./embed.js";
 
-/** Size `canvas` to its parent's width and `aspect` (clamped to minH..maxH CSS px); true if it changed. */
+/** The models whose curves the chart shows (URL key `show`, e.g. `show=full,loaded`). */
+const MODELS = ["paper", "loaded", "full"];
+
+/** Which models are shown: from the URL's `show` list, all when it names none. */
+export const chartView = {
+  show: (() => {
+    const listed = (new URLSearchParams(location.search).get("show") ?? "").split(",").filter((m) => MODELS.includes(m));
+    return new Set(listed.length ? listed : MODELS);
+  })(),
+};
+
+/** The `show` list for the solver and the URL ("" when every model is shown). */
+export function showList() {
+  return chartView.show.size === MODELS.length ? "" : MODELS.filter((m) => chartView.show.has(m)).join(",");
+}
+
+/** Whether the chart uses its short legend (narrow canvases). */
+export function isCompact(canvas) {
+  return canvas.clientWidth < 560;
+}
+
+/** Expose what a drawing reports: its text boxes as `data-labels` on the canvas. */
+function exposeLabels(canvas, json) {
+  const drawn = JSON.parse(json);
+  canvas.dataset.labels = JSON.stringify(drawn.labels ?? []);
+  return drawn;
+}
+
+/**
+ * Size `canvas` to its parent's width and `aspect` (clamped to minH..maxH CSS px); true if
+ * it changed. The drawing buffer matches the canvas's content box (inside its border) in
+ * device pixels, so one CSS px of a drawing is one CSS px on screen.
+ */
 function sizeCanvas(canvas, aspect, minH, maxH) {
   const dpr = window.devicePixelRatio || 1;
   const cssW = canvas.parentElement.clientWidth || 600;
   const cssH = Math.round(Math.min(maxH, Math.max(minH, cssW * aspect)));
   canvas.style.width = `${cssW}px`;
   canvas.style.height = `${cssH}px`;
-  const w = Math.round(cssW * dpr);
-  const h = Math.round(cssH * dpr);
+  const w = Math.round((canvas.clientWidth || cssW) * dpr);
+  const h = Math.round((canvas.clientHeight || cssH) * dpr);
   if (canvas.width !== w || canvas.height !== h) {
     canvas.width = w;
     canvas.height = h;
@@ -21,14 +54,40 @@ function sizeCanvas(canvas, aspect, minH, maxH) {
   return false;
 }
 
-/** Draw the velocity-frequency chart (`#chart`). */
+/** Draw the velocity-frequency chart (`#chart`), its notes on gaps and its `data-labels`. */
 export function drawChart() {
   const canvas = $("chart");
-  if (page.embed) sizeCanvas(canvas, 0.31, 140, 260);
+  if (page.embed) fitEmbed(canvas, sizeCanvas);
   else sizeCanvas(canvas, 0.55, 300, 560);
-  const compact = canvas.clientWidth < 560;
-  state.explorer.drawChart(canvas, (window.devicePixelRatio || 1) * (page.embed || compact ? 0.8 : 1), isDark(), compact);
+  const drawn = exposeLabels(canvas, state.explorer.drawChartWith(canvas, window.devicePixelRatio || 1, isDark(), isCompact(canvas), showList(), false));
+  canvas.dataset.markerLines = JSON.stringify(drawn.marker_lines ?? []);
+  const notes = $("chart-notes");
+  const text = (drawn.notes ?? []).join(" ");
+  if (notes.textContent !== text) notes.textContent = text;
+  notes.hidden = text === "";
+  const csv = $("export-csv");
+  csv.disabled = !state.fullCurveDone;
+  csv.title = state.fullCurveDone ? "" : "available once the full model is computed";
+  updateFullLink();
   state.dirty.chart = false;
+}
+
+/** Bind the show/hide check boxes of the models (`#show-paper`, `#show-loaded`, `#show-full`). */
+export function bindShowModels() {
+  for (const m of MODELS) {
+    const box = $(`show-${m}`);
+    box.checked = chartView.show.has(m);
+    box.addEventListener("change", () => {
+      if (box.checked) chartView.show.add(m);
+      else chartView.show.delete(m);
+      const q = new URLSearchParams(location.search);
+      const list = showList();
+      if (list) q.set("show", list);
+      else q.delete("show");
+      history.replaceState(null, "", `${location.pathname}?${q.toString().replace(/%2C/g, ",")}`);
+      state.dirty.chart = true;
+    });
+  }
 }
 
 /** Draw the bot on its shaker (`#bot`) at the current animation time. */
@@ -45,14 +104,16 @@ export function drawPanels() {
   if (page.embed) return;
   if (state.dirty.timeSeries) {
     const c = $("timeseries");
-    sizeCanvas(c, 0.5, 260, 440);
-    state.explorer.drawTimeSeries(c, window.devicePixelRatio || 1, isDark());
+    sizeCanvas(c, 0.5, 300, 480);
+    exposeLabels(c, state.explorer.drawTimeSeries(c, window.devicePixelRatio || 1, isDark()));
     state.dirty.timeSeries = false;
   }
   if (state.dirty.contactChart) {
     const c = $("contact-chart");
-    sizeCanvas(c, 0.4, 220, 380);
-    state.explorer.drawContactChart(c, window.devicePixelRatio || 1, isDark());
+    sizeCanvas(c, 0.4, 260, 420);
+    const drawn = exposeLabels(c, state.explorer.drawContactChart(c, window.devicePixelRatio || 1, isDark()));
+    c.dataset.state = drawn.state;
+    showEtaMax(drawn.eta_max);
     state.dirty.contactChart = false;
   }
 }
@@ -91,4 +152,19 @@ export function bindHover() {
   canvas.addEventListener("pointerleave", () => {
     line.hidden = box.hidden = true;
   });
+}
+
+/** `#eta-max`: the full model's largest eta keeping contact at the current f, and how it was found. */
+function showEtaMax(e) {
+  const el = $("eta-max");
+  el.dataset.value = e.value === null ? "" : String(e.value);
+  el.dataset.how = e.how;
+  const between = e.from_hz !== null && e.to_hz !== null ? ` between the computed ${fmt(e.from_hz, 4)} and ${fmt(e.to_hz, 4)} Hz` : "";
+  el.textContent = {
+    computed: () => `${fmt(e.value, 3)} (computed at this f)`,
+    interpolated: () => `${fmt(e.value, 3)} (interpolated${between})`,
+    beyond: () => "more than 5 (contact holds up to η = 5)",
+    pending: () => "computing…",
+    outside: () => "– (f is outside the chart's range)",
+  }[e.how]?.() ?? "–";
 }

@@ -82,7 +82,7 @@ function scheduleUrl() {
   url.timer = setTimeout(() => {
     if (state.explorer === null) return; // restarting: the restart schedules it again
     const current = new URLSearchParams(location.search);
-    const extra = ["embed", "controls", "debug"].filter((k) => current.has(k)).map((k) => `&${k}=${encodeURIComponent(current.get(k))}`).join("");
+    const extra = ["embed", "controls", "debug", "theme", "show"].filter((k) => current.has(k)).map((k) => `&${k}=${encodeURIComponent(current.get(k))}`).join("");
     history.replaceState(null, "", `${location.pathname}?${state.explorer.query()}${extra}`);
   }, 250);
 }
@@ -177,7 +177,9 @@ export function bindControls() {
     state.animationTime += Number($("slowmo").value) / s.freq_hz / 8;
     state.dirty.bot = true;
   }));
-  matchMedia("(prefers-color-scheme: dark)").addEventListener("change", markAllDirty);
+  matchMedia("(prefers-color-scheme: dark)").addEventListener("change", () => {
+    if (page.theme === null) markAllDirty();
+  });
   $("play").addEventListener("click", () => {
     state.playing = !state.playing;
     showPlaying();

@@ -4,8 +4,9 @@
 import { $, page, state, markAllDirty } from "./state.js";
 import { debugHooks, guarded, recover, showBanner, startSolver } from "./solver.js";
 import { applyLayoutOptions, bindControls, bindPresets, changed, showMessages, showPlaying } from "./controls.js";
-import { bindHover, drawBot, drawChart, drawPanels } from "./charts.js";
+import { bindHover, bindShowModels, drawBot, drawChart, drawPanels } from "./charts.js";
 import { bindShare } from "./share.js";
+import { initEmbed } from "./embed.js";
 
 /** Full-model work per animation frame (ms), so dragging stays smooth. */
 const BUDGET_MS = 8;
@@ -53,11 +54,13 @@ async function main() {
     return;
   }
   applyLayoutOptions();
+  initEmbed();
   if (page.debug) window.bristlebotDebug = debugHooks();
   guarded(() => showMessages(JSON.parse(state.explorer.loadQuery(location.search))))();
   bindControls();
   bindPresets();
   bindShare();
+  bindShowModels();
   bindHover();
   showPlaying();
   guarded(() => changed())();

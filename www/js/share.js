@@ -1,12 +1,36 @@
 // Share and export: copy the link or the embed code, download the curves (CSV), the state
 // (JSON) and the chart and bot as PNG.
-import { $, state } from "./state.js";
+import { $, isDark, page, state } from "./state.js";
 import { guarded } from "./solver.js";
+import { isCompact, showList } from "./charts.js";
 
-/** The page's URL with the current settings (and `embed=1` for the embed code). */
-function shareUrl(embed) {
-  const base = `${location.origin}${location.pathname}?${state.explorer.query()}`;
+/**
+ * The page's URL with the current settings and chart view (and `embed=1` for the embed
+ * code; the `theme` of the page when it was forced).
+ */
+export function shareUrl(embed) {
+  const show = showList();
+  const extra = `${show ? `&show=${show}` : ""}${page.theme ? `&theme=${page.theme}` : ""}`;
+  const base = `${location.origin}${location.pathname}?${state.explorer.query()}${extra}`;
   return embed ? `${base}&embed=1` : base;
+}
+
+/** A new canvas twice the size of `canvas` in device pixels, for a sharper export. */
+function doubled(canvas) {
+  const c = document.createElement("canvas");
+  c.width = canvas.width * 2;
+  c.height = canvas.height * 2;
+  return c;
+}
+
+/** Download `canvas` as a PNG file `name`. */
+function downloadPng(canvas, name) {
+  canvas.toBlob((blob) => blob && download(name, blob), "image/png");
+}
+
+/** The bot's animation settings as the page shows them now. */
+function botView() {
+  return [state.animationTime, Number($("slowmo").value), Number($("exaggeration").value)];
 }
 
 async function copyText(text, what) {
@@ -45,9 +69,35 @@ export function bindShare() {
   $("export-json").addEventListener("click", guarded(() => {
     download("bristlebot-state.json", new Blob([state.explorer.stateJson()], { type: "application/json" }));
   }));
-  for (const [button, canvas, name] of [["export-chart-png", "chart", "bristlebot-chart.png"], ["export-bot-png", "bot", "bristlebot-bot.png"]]) {
-    $(button).addEventListener("click", () => {
-      $(canvas).toBlob((blob) => blob && download(name, blob), "image/png");
-    });
-  }
+  $("export-timeseries-csv").addEventListener("click", guarded(() => {
+    download("bristlebot-period.csv", new Blob([state.explorer.timeSeriesCsv()], { type: "text/csv" }));
+  }));
+  $("export-contact-csv").addEventListener("click", guarded(() => {
+    download("bristlebot-contact-limit.csv", new Blob([state.explorer.contactLimitCsv()], { type: "text/csv" }));
+  }));
+  const dpr = () => window.devicePixelRatio || 1;
+  $("export-chart-png").addEventListener("click", guarded(() => {
+    const chart = $("chart");
+    const c = doubled(chart);
+    state.explorer.drawChartWith(c, dpr() * 2, isDark(), isCompact(chart), showList(), true);
+    downloadPng(c, "bristlebot-chart.png");
+  }));
+  $("export-bot-png").addEventListener("click", guarded(() => {
+    const bot = $("bot");
+    const c = doubled(bot);
+    const [t, slow, exaggeration] = botView();
+    state.explorer.drawBotWithCaption(c, t, slow, exaggeration, state.playing, dpr() * 2, isDark());
+    downloadPng(c, "bristlebot-bot.png");
+  }));
+  $("export-chart-svg").addEventListener("click", guarded(() => {
+    const chart = $("chart");
+    const svg = state.explorer.chartSvg(chart.clientWidth, chart.clientHeight, isDark(), isCompact(chart), showList());
+    download("bristlebot-chart.svg", new Blob([svg], { type: "image/svg+xml" }));
+  }));
+  $("export-bot-svg").addEventListener("click", guarded(() => {
+    const bot = $("bot");
+    const [t, slow, exaggeration] = botView();
+    const svg = state.explorer.botSvg(bot.clientWidth, Math.max(bot.clientHeight, 160), t, slow, exaggeration, isDark());
+    download("bristlebot-bot.svg", new Blob([svg], { type: "image/svg+xml" }));
+  }));
 }

@@ -26,10 +26,13 @@ export const page = {
   debug: search.get("debug") === "1",
   /** `?controls=k,alpha,f`: which sliders to show (URL keys), or null for all. */
   controls: search.get("controls"),
+  /** `?theme=light|dark`: a forced colour scheme, or null to follow the system's. */
+  theme: ["light", "dark"].includes(search.get("theme")) ? search.get("theme") : null,
 };
 
 /** Whether the page is in its dark colour scheme (charts are drawn to match). */
 export function isDark() {
+  if (page.theme !== null) return page.theme === "dark";
   return matchMedia("(prefers-color-scheme: dark)").matches;
 }
 
