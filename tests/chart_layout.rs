@@ -14,7 +14,8 @@ use plotters::prelude::*;
 /// The page's presets and further parameter sets: a wide frequency range, a large fixed
 /// amplitude, contact loss, small eps, a drag to a steep angle, a current f outside the
 /// chart, normalised units with tiny values, a not-converged case.
-const QUERIES: [&str; 16] = [
+const QUERIES: [&str; 17] = [
+    "mu=50&eta=0.7",
     "f=21&eta=0.1",
     "f=7&eta=0.2",
     "f=21&eta=0.3",
@@ -61,7 +62,10 @@ fn problem(labels: &[LabelBox], lines: &[LabelBox], w: f64, h: f64) -> Option<St
     for l in labels {
         for m in lines {
             if l.overlaps(m) {
-                return Some(format!("{l:?} is crossed by the marker line at x = {}", m.x));
+                return Some(format!(
+                    "{l:?} is crossed by the marker line at x = {}",
+                    m.x
+                ));
             }
         }
     }
@@ -69,7 +73,9 @@ fn problem(labels: &[LabelBox], lines: &[LabelBox], w: f64, h: f64) -> Option<St
 }
 
 fn is_number(s: &str) -> bool {
-    !s.is_empty() && s.chars().all(|c| c.is_ascii_digit() || c == '.' || c == '−')
+    !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_digit() || c == '.' || c == '−')
 }
 
 #[test]
@@ -184,7 +190,10 @@ fn y_ticks_are_short_and_exact() {
         assert!(ticks.contains(&t), "{t} not among {ticks:?}");
     }
     for t in &ticks {
-        assert!(!t.ends_with(".0") && !t.ends_with("00") || t.len() <= 4, "{t}");
+        assert!(
+            !t.ends_with(".0") && !t.ends_with("00") || t.len() <= 4,
+            "{t}"
+        );
     }
 }
 
@@ -200,7 +209,13 @@ fn contact_and_time_series_text_never_overlaps() {
                 s.push_contact_limit(f, None);
             }
         }
-        for (w, h, scale) in [(806, 321, 1.0), (918, 367, 1.0), (370, 260, 1.0), (370, 260, 3.0), (1448, 420, 1.0)] {
+        for (w, h, scale) in [
+            (806, 321, 1.0),
+            (918, 367, 1.0),
+            (370, 260, 1.0),
+            (370, 260, 3.0),
+            (1448, 420, 1.0),
+        ] {
             let style = ChartStyle {
                 scale,
                 dark: false,

@@ -9,6 +9,9 @@
 //! loaded angle, body oscillation and drift) is multiplied by one exaggeration factor, and
 //! time runs slowed by a slow-motion factor; both are drawn on the canvas.
 
+use super::layout::{
+    draw_key, draw_measured, flow_key, measure, text_key_items, LabelBox, Labels, Rect, RichText,
+};
 use super::{ChartError, ChartStyle, Pen};
 use crate::model::params::BotParams;
 use crate::numerics::fourier::Series;
@@ -16,7 +19,6 @@ use crate::orbit::collocation::PeriodicOrbit;
 use glam::DVec2;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::f64::consts::{PI, TAU};
 
 /// Body length of the paper's prototype (mm) (Sec. 3.1: 55 x 35 x 17 mm).
@@ -214,6 +216,17 @@ pub fn draw_scene<DB: DrawingBackend>(
     overlay: &Overlay,
     style: &ChartStyle,
 ) -> Result<(), ChartError> {
+    draw_scene_labelled(area, scene, overlay, style).map(|_| ())
+}
+
+/// Draw as [`draw_scene`] does; returns the text boxes drawn (CSS px): the status line and
+/// the message wrap at the canvas edge, the direction's label sits under them.
+pub fn draw_scene_labelled<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    scene: &Scene,
+    overlay: &Overlay,
+    style: &ChartStyle,
+) -> Result<Vec<LabelBox>, ChartError> {
     let stage = Stage::new(area.dim_in_pixel(), style);
     area.fill(&stage.pen.pal.background)?;
     draw_shaker(area, &stage, scene)?;
@@ -228,15 +241,16 @@ pub fn draw_scene<DB: DrawingBackend>(
             draw_bot(area, &stage, &scene.bot_shifted(dx), body_colour)?;
         }
     }
-    draw_status_line(area, &stage, scene.phase, overlay)?;
-    if let Some((sign, label)) = &overlay.direction {
-        draw_direction_arrow(area, &stage, *sign, label)?;
-    }
+    let mut labels = Labels::new(area.dim_in_pixel(), &stage.pen);
+    let mut below = draw_status_line(area, &stage, scene.phase, overlay, &mut labels)?;
     if let Some(message) = &overlay.message {
-        draw_message(area, &stage, message)?;
+        below = draw_message(area, &stage, message, below, &mut labels)?;
+    }
+    if let Some((sign, label)) = &overlay.direction {
+        draw_direction_arrow(area, &stage, *sign, label, below, &mut labels)?;
     }
     area.present()?;
-    Ok(())
+    Ok(labels.boxes())
 }
 
 /// How the scene's millimetres land on the canvas: the track fills the width, or, on a
@@ -364,44 +378,59 @@ fn draw_bot<DB: DrawingBackend>(
     draw_marker(area, stage, scene.body_marker, stage.pen.pal.current)
 }
 
-/// Top left: the slow-motion and exaggeration factors, the phase, and whether paused.
+/// Top left: the slow-motion and exaggeration factors, the phase, and whether paused,
+/// wrapping at the canvas edge; returns the bottom of the text (device px).
 fn draw_status_line<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     stage: &Stage,
     phase: f64,
     overlay: &Overlay,
-) -> Result<(), ChartError> {
-    area.draw(&Text::new(
-        format!(
-            "time slowed {:.0}×  ·  motions exaggerated {:.0}×  ·  phase {:3.0}°{}",
-            overlay.slow_motion,
-            overlay.exaggeration,
-            phase.to_degrees(),
-            if overlay.playing { "" } else { "  ·  paused" }
-        ),
-        (stage.css(8.0), stage.css(8.0)),
-        stage.pen.font(13.0).color(&stage.pen.pal.text),
-    ))?;
-    Ok(())
+    labels: &mut Labels,
+) -> Result<f64, ChartError> {
+    let text = format!(
+        "time slowed {:.0}×  ·  motions exaggerated {:.0}×  ·  phase {:3.0}°{}",
+        overlay.slow_motion,
+        overlay.exaggeration,
+        phase.to_degrees(),
+        if overlay.playing { "" } else { "  ·  paused" }
+    );
+    let pen = &stage.pen;
+    let pad = stage.css(8.0) as f64;
+    let items = text_key_items(area, pen, &text, pen.pal.text)?;
+    let key = flow_key(items, pad, stage.width - pad, pad, pen);
+    draw_key(area, pen, &key, labels)?;
+    Ok(pad + key.height)
 }
 
-/// Top right, clear of the status line and (mostly) of the body: an arrow pointing the
-/// way the bot drifts (`sign` >= 0 forward), with `label` under it.
+/// Top right, under the status line and (mostly) clear of the body: an arrow pointing the
+/// way the bot drifts (`sign` >= 0 forward), with `label` under it; `below` is the bottom
+/// of the text above (device px).
 fn draw_direction_arrow<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     stage: &Stage,
     sign: i8,
     label: &str,
+    below: f64,
+    labels: &mut Labels,
 ) -> Result<(), ChartError> {
     let (s, w) = (stage.pen.scale(), stage.width);
-    let y = (26.0 * s).max(0.16 * stage.height).round() as i32;
-    let cx = (w - 0.14 * w.min(900.0 * s)).round() as i32;
+    let head = stage.css(9.0);
+    let y = ((26.0 * s)
+        .max(0.16 * stage.height)
+        .max(below + head as f64 + 2.0 * s))
+    .round() as i32;
+    let pen = &stage.pen;
+    let m = measure(area, pen, RichText::plain(label), 14.0, pen.pal.text)?;
+    let pad = stage.css(8.0) as f64;
+    let cx_wanted = w - 0.14 * w.min(900.0 * s);
+    // The label centred under the arrow, kept inside the canvas.
+    let cx = cx_wanted.min(w - pad - 0.5 * m.w).max(pad + 0.5 * m.w);
     let len = (0.12 * w) as i32;
     let dir = if sign >= 0 { 1 } else { -1 };
-    let tip = cx + dir * len / 2;
-    let tail = cx - dir * len / 2;
-    let head = stage.css(9.0);
-    let pal = &stage.pen.pal;
+    let cxi = cx.round() as i32;
+    let tip = cxi + dir * len / 2;
+    let tail = cxi - dir * len / 2;
+    let pal = &pen.pal;
     let colour = if sign >= 0 {
         pal.band_forward
     } else {
@@ -415,35 +444,29 @@ fn draw_direction_arrow<DB: DrawingBackend>(
         vec![(tip + dir * head, y), (tip, y - head), (tip, y + head)],
         colour.filled(),
     ))?;
-    area.draw(&Text::new(
-        label.to_string(),
-        (cx, y + stage.css(14.0)),
-        stage
-            .pen
-            .font(14.0)
-            .color(&pal.text)
-            .pos(Pos::new(HPos::Center, VPos::Top)),
-    ))?;
+    let r = Rect::at(cx - 0.5 * m.w, y as f64 + stage.css(12.0) as f64, m.w, m.h);
+    draw_measured(area, pen, &m, &r)?;
+    labels.fixed(label, r);
     Ok(())
 }
 
-/// `message` centred near the top, one row per line, in the contact-lost colour.
+/// `message` near the top under the status line, one paragraph per line, wrapping at the
+/// canvas edge, in the contact-lost colour; returns the bottom of the text (device px).
 fn draw_message<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     stage: &Stage,
     message: &str,
-) -> Result<(), ChartError> {
-    let y0 = (0.12 * stage.height) as i32;
-    for (i, line) in message.split('\n').enumerate() {
-        area.draw(&Text::new(
-            line.to_string(),
-            ((0.5 * stage.width) as i32, y0 + i as i32 * stage.css(18.0)),
-            stage
-                .pen
-                .font(14.0)
-                .color(&stage.pen.pal.lost)
-                .pos(Pos::new(HPos::Center, VPos::Top)),
-        ))?;
+    below: f64,
+    labels: &mut Labels,
+) -> Result<f64, ChartError> {
+    let pen = &stage.pen;
+    let pad = stage.css(8.0) as f64;
+    let mut y = below.max(0.12 * stage.height);
+    for line in message.split('\n') {
+        let items = text_key_items(area, pen, line, pen.pal.lost)?;
+        let key = flow_key(items, pad, stage.width - pad, y, pen);
+        draw_key(area, pen, &key, labels)?;
+        y += key.height + stage.css(3.0) as f64;
     }
-    Ok(())
+    Ok(y)
 }

@@ -292,7 +292,11 @@ impl Axes {
             y_left = y_left.min(r.x0);
         }
         if let Some(t) = &self.x_title {
-            let cx = fit(0.5 * (p.x0 + p.x1), outer.x0 + 0.5 * t.w, outer.x1 - 0.5 * t.w);
+            let cx = fit(
+                0.5 * (p.x0 + p.x1),
+                outer.x0 + 0.5 * t.w,
+                outer.x1 - 0.5 * t.w,
+            );
             let r = Rect::at(cx - 0.5 * t.w, x_bottom + gap, t.w, t.h);
             draw_measured(area, pen, t, &r)?;
             labels.fixed(&t.text.text(), r);
@@ -308,7 +312,11 @@ impl Axes {
             labels.fixed(&t.text.text(), r);
         } else if let Some(t) = &self.y_title {
             let cx = (y_left - gap - 0.5 * t.h).max(outer.x0 + 0.5 * t.h + 0.5 * pad);
-            let cy = fit(0.5 * (p.y0 + p.y1), outer.y0 + 0.5 * t.w, outer.y1 - 0.5 * t.w);
+            let cy = fit(
+                0.5 * (p.y0 + p.y1),
+                outer.y0 + 0.5 * t.w,
+                outer.y1 - 0.5 * t.w,
+            );
             let r = draw_rotated(area, pen, t, (cx, cy))?;
             labels.fixed(&t.text.text(), r);
         }

@@ -2,7 +2,7 @@
 //! loaded linearisation (dense) and the full model (computed progressively), with the
 //! current drive eta(f) for comparison.
 
-use super::axes::{AxisSpec, Axes};
+use super::axes::{Axes, AxisSpec};
 use super::layout::{
     beside_line, draw_key, draw_measured, draw_up_arrow, flow_key, measure, rows, KeyItem,
     LabelBox, Labels, Mark, Rect, RichText,
@@ -208,7 +208,11 @@ pub fn draw_contact_limit_labelled<DB: DrawingBackend>(
     area.fill(&pal.background)?;
     let top = eta_axis_top(data);
     let (linear_runs, linear_cross) = clip_at_top(&data.linear, top);
-    let full_points: Vec<(f64, f64)> = data.full.iter().filter_map(|&(f, v)| v.map(|v| (f, v))).collect();
+    let full_points: Vec<(f64, f64)> = data
+        .full
+        .iter()
+        .filter_map(|&(f, v)| v.map(|v| (f, v)))
+        .collect();
     let (full_runs, full_cross) = clip_at_top(&full_points, top);
     let beyond: Vec<f64> = data
         .full
@@ -219,7 +223,13 @@ pub fn draw_contact_limit_labelled<DB: DrawingBackend>(
     let (drive_runs, drive_cross) = clip_at_top(&data.drive, top);
     // Legend: only what is drawn, in the line styles of the curves; short on narrow canvases.
     let narrow = (size.0 as f64) / pen.scale() < 560.0;
-    let pick = |long: &str, short: &str| if narrow { short.to_string() } else { long.to_string() };
+    let pick = |long: &str, short: &str| {
+        if narrow {
+            short.to_string()
+        } else {
+            long.to_string()
+        }
+    };
     let mut items: Vec<(Mark, String)> = Vec::new();
     if !data.linear.is_empty() {
         items.push((
@@ -319,7 +329,12 @@ pub fn draw_contact_limit_labelled<DB: DrawingBackend>(
     let plot = axes.plot;
     // The loaded limit, dashed.
     for run in &linear_runs {
-        dashed_path(area, &pen, &run.iter().map(|&(f, v)| px(f, v)).collect::<Vec<_>>(), pal.loaded)?;
+        dashed_path(
+            area,
+            &pen,
+            &run.iter().map(|&(f, v)| px(f, v)).collect::<Vec<_>>(),
+            pal.loaded,
+        )?;
     }
     for run in &full_runs {
         area.draw(&PathElement::new(
@@ -352,7 +367,10 @@ pub fn draw_contact_limit_labelled<DB: DrawingBackend>(
     if current_in {
         let x = axes.x.px(fc);
         area.draw(&PathElement::new(
-            vec![(x.round() as i32, plot.y0 as i32), (x.round() as i32, plot.y1 as i32)],
+            vec![
+                (x.round() as i32, plot.y0 as i32),
+                (x.round() as i32, plot.y1 as i32),
+            ],
             pal.current.mix(0.6).stroke_width(pen.stroke(1.0).max(1)),
         ))?;
         labels.obstacle(Rect {

@@ -106,7 +106,7 @@ impl RichText {
     }
 
     /// This text followed by a subscript run.
-    pub fn sub(mut self, text: impl Into<String>) -> Self {
+    pub fn subscript(mut self, text: impl Into<String>) -> Self {
         self.0.push(Span {
             text: text.into(),
             sub: true,
@@ -569,13 +569,7 @@ pub fn text_key_items<DB: DrawingBackend>(
         .map(|part| {
             Ok(KeyItem {
                 mark: Mark::Nothing,
-                label: measure(
-                    area,
-                    pen,
-                    RichText::plain(part.trim_end()),
-                    13.0,
-                    colour,
-                )?,
+                label: measure(area, pen, RichText::plain(part.trim_end()), 13.0, colour)?,
             })
         })
         .collect()

@@ -35,7 +35,11 @@ pub fn nice_step(span: f64, max_count: usize) -> f64 {
 /// Ticks on `lo..=hi` with a nice step, at most about `max_count` of them (at least two
 /// intervals are tried for, one is accepted on a very short axis).
 pub fn nice_ticks(lo: f64, hi: f64, max_count: usize) -> Ticks {
-    let (lo, hi) = if hi > lo { (lo, hi) } else { (lo - 1.0, lo + 1.0) };
+    let (lo, hi) = if hi > lo {
+        (lo, hi)
+    } else {
+        (lo - 1.0, lo + 1.0)
+    };
     let step = nice_step(hi - lo, max_count.max(1));
     let first = (lo / step - 1e-9).ceil();
     let last = (hi / step + 1e-9).floor();
@@ -161,10 +165,16 @@ mod tests {
 
     #[test]
     fn labels_have_no_trailing_zeros_and_a_true_minus() {
-        assert_eq!(labels(-0.25, 0.45, 8), ["−0.2", "−0.1", "0", "0.1", "0.2", "0.3", "0.4"]);
+        assert_eq!(
+            labels(-0.25, 0.45, 8),
+            ["−0.2", "−0.1", "0", "0.1", "0.2", "0.3", "0.4"]
+        );
         assert_eq!(labels(0.0, 10.0, 5), ["0", "2", "4", "6", "8", "10"]);
         assert_eq!(labels(-90.0, 15.0, 6), ["−80", "−60", "−40", "−20", "0"]);
-        assert_eq!(labels(0.0, 8000.0, 4), ["0", "2000", "4000", "6000", "8000"]);
+        assert_eq!(
+            labels(0.0, 8000.0, 4),
+            ["0", "2000", "4000", "6000", "8000"]
+        );
         assert_eq!(labels(0.0, 1.6, 4), ["0", "0.5", "1", "1.5"]);
         for l in labels(-3.3, 2.7, 7) {
             assert!(!l.contains('-'), "{l}");
@@ -182,12 +192,21 @@ mod tests {
         let e = AxisExponent::for_ticks(&t);
         assert_eq!(e, AxisExponent(3));
         assert_eq!(tick_labels(&t, e)[0], "−50");
-        assert_eq!(AxisExponent::for_ticks(&nice_ticks(0.0, 200.0, 5)), AxisExponent(0));
+        assert_eq!(
+            AxisExponent::for_ticks(&nice_ticks(0.0, 200.0, 5)),
+            AxisExponent(0)
+        );
     }
 
     #[test]
     fn labels_tell_ticks_apart() {
-        for (lo, hi) in [(0.0, 1e-5), (-7.3, 0.2), (1.0, 60.0), (1.0, 2000.0), (0.3, 0.31)] {
+        for (lo, hi) in [
+            (0.0, 1e-5),
+            (-7.3, 0.2),
+            (1.0, 60.0),
+            (1.0, 2000.0),
+            (0.3, 0.31),
+        ] {
             for n in [3, 5, 8, 12] {
                 let l = labels(lo, hi, n);
                 assert!(l.len() >= 2 || hi - lo < 1e-3, "{lo}..{hi}/{n}: {l:?}");

@@ -1,7 +1,7 @@
 //! One period of the full model's orbit: bristle angle phi(t), normal force n(t) with the
 //! contact limit n = 0, and the body's horizontal velocity, stacked over a shared time axis.
 
-use super::axes::{AxisSpec, Axes};
+use super::axes::{Axes, AxisSpec};
 use super::layout::{
     draw_key, draw_measured, flow_key, measure, text_key_items, LabelBox, Labels, Rect, RichText,
 };
@@ -109,7 +109,12 @@ pub fn draw_time_series_labelled<DB: DrawingBackend>(
             for panel in &panels {
                 let bottom = panel.quantity == Quantity::Velocity;
                 let y1 = if bottom { h } else { y0 + panel_h };
-                outers.push(Rect { x0: 0.0, y0, x1: w, y1 });
+                outers.push(Rect {
+                    x0: 0.0,
+                    y0,
+                    x1: w,
+                    y1,
+                });
                 y0 = y1;
             }
             // Lay out once to find each panel's left margin, then line the plots up.
@@ -134,7 +139,13 @@ pub fn draw_time_series_labelled<DB: DrawingBackend>(
                 pen.pal.text,
             )?;
             let probe = flow_key(items.clone(), pad * 2.0, w - pad * 2.0, 0.0, &pen);
-            let key = flow_key(items, pad * 2.0, w - pad * 2.0, 0.5 * (h - probe.height), &pen);
+            let key = flow_key(
+                items,
+                pad * 2.0,
+                w - pad * 2.0,
+                0.5 * (h - probe.height),
+                &pen,
+            );
             draw_key(area, &pen, &key, &mut labels)?;
         }
     }
@@ -247,7 +258,12 @@ fn panel_axes<DB: DrawingBackend>(
         13.0,
     )?;
     let p = axes.plot;
-    let title_box = Rect::at(0.5 * (p.x0 + p.x1) - 0.5 * title.w, title_y, title.w, title.h);
+    let title_box = Rect::at(
+        0.5 * (p.x0 + p.x1) - 0.5 * title.w,
+        title_y,
+        title.w,
+        title.h,
+    );
     Ok((axes, title, title_box, inner))
 }
 

@@ -1,6 +1,6 @@
 //! The mean-velocity chart w(f): the paper's curve, the loaded linearisation, the full model.
 
-use super::axes::{AxisSpec, Axes};
+use super::axes::{Axes, AxisSpec};
 use super::layout::{
     beside_line, draw_cross, draw_key, draw_measured, flow_key, measure, rows, Key, KeyItem,
     LabelBox, Labels, Mark, Measured, Rect, RichText,
@@ -85,7 +85,6 @@ pub fn lost_spans(full: &[(f64, FullSample)]) -> Vec<(f64, f64)> {
     spans
 }
 
-
 /// Spans of consecutive frequencies where the full model did not converge: (first, last, count).
 pub fn failed_spans(full: &[(f64, FullSample)]) -> Vec<(f64, f64, usize)> {
     let mut spans: Vec<(f64, f64, usize)> = Vec::new();
@@ -154,11 +153,13 @@ impl ModelsShown {
             loaded: names.contains(&"loaded"),
             full: names.contains(&"full"),
         };
-        if shown == (ModelsShown {
-            paper: false,
-            loaded: false,
-            full: false,
-        }) {
+        if shown
+            == (ModelsShown {
+                paper: false,
+                loaded: false,
+                full: false,
+            })
+        {
             ModelsShown::ALL
         } else {
             shown
@@ -376,11 +377,7 @@ fn legend_items<DB: DrawingBackend>(
     if show.loaded && finite(&data.loaded) {
         wanted.push((
             Mark::Line(pal.loaded),
-            t(
-                "loaded-equilibrium linearisation η²w*",
-                "loaded η²w*",
-            )
-            .sub("loaded"),
+            t("loaded-equilibrium linearisation η²w*", "loaded η²w*").subscript("loaded"),
         ));
     }
     if show.full && has_value {
@@ -544,7 +541,13 @@ fn plan_chart<DB: DrawingBackend>(
     } else {
         0.0
     };
-    let bottom_key = flow_key(bottom_items, pad, w - pad, h - pad * 0.5 - probe.height, pen);
+    let bottom_key = flow_key(
+        bottom_items,
+        pad,
+        w - pad,
+        h - pad * 0.5 - probe.height,
+        pen,
+    );
     let top = pad + legend.height + if legend.height > 0.0 { pad * 0.5 } else { 0.0 };
     let outer = Rect {
         x0: 0.0,
@@ -553,7 +556,11 @@ fn plan_chart<DB: DrawingBackend>(
         y1: h - bottom_h,
     };
     let x_titles = |e: AxisExponent| {
-        let unit = if e.0 == 3 { "kHz".to_string() } else { "Hz".to_string() };
+        let unit = if e.0 == 3 {
+            "kHz".to_string()
+        } else {
+            "Hz".to_string()
+        };
         vec![
             format!("shaker frequency f ({unit})"),
             format!("frequency f ({unit})"),
@@ -988,7 +995,10 @@ impl Frame<'_> {
         area.draw(&Polygon::new(
             vec![
                 (tip.round() as i32, (y - half).round() as i32),
-                ((tip + dir * len).round() as i32, (y - 2.0 * half).round() as i32),
+                (
+                    (tip + dir * len).round() as i32,
+                    (y - 2.0 * half).round() as i32,
+                ),
                 ((tip + dir * len).round() as i32, y.round() as i32),
             ],
             colour.filled(),

@@ -3,7 +3,7 @@
 //! The page holds one opaque [`Explorer`] handle. Small results cross as numbers or short
 //! JSON strings; orbits and curves stay inside and are drawn straight onto the canvases.
 
-use crate::draw::animation::{draw_scene, Overlay};
+use crate::draw::animation::{draw_scene_labelled, Overlay};
 use crate::draw::{draw_chart_with, ChartDrawn, ChartOptions, ModelsShown, PlotGeometry, Units};
 use crate::explorer::query::{parse_query, to_query};
 use crate::explorer::{AmplitudeMode, Session, Settings};
@@ -288,8 +288,9 @@ impl Explorer {
     ) -> Result<String, JsValue> {
         let mut out = String::new();
         {
-            let backend = Measured::svg(&mut out, (width.clamp(200, 8000), height.clamp(150, 8000)))
-                .ok_or_else(|| js_error("no document to measure the SVG's text with"))?;
+            let backend =
+                Measured::svg(&mut out, (width.clamp(200, 8000), height.clamp(150, 8000)))
+                    .ok_or_else(|| js_error("no document to measure the SVG's text with"))?;
             let area = backend.into_drawing_area();
             draw_chart_with(
                 &area,
@@ -314,7 +315,11 @@ impl Explorer {
                 short(p.amplitude_mm)
             ),
             AmplitudeMode::ShakerMm => {
-                format!("A = {} mm held fixed (η = {} at f)", s.amplitude_mm, short(p.eta))
+                format!(
+                    "A = {} mm held fixed (η = {} at f)",
+                    s.amplitude_mm,
+                    short(p.eta)
+                )
             }
         };
         format!(
@@ -458,7 +463,7 @@ impl Explorer {
         playing: bool,
         scale: f64,
         dark: bool,
-    ) -> Result<(), JsValue> {
+    ) -> Result<String, JsValue> {
         let area = canvas_area(canvas, "bot")?;
         let view = BotView {
             t,
@@ -466,8 +471,10 @@ impl Explorer {
             exaggeration,
             playing,
         };
-        self.draw_bot_on(&area, &view, &chart_style(scale, dark, false), false)
-            .map_err(js_error)
+        let labels = self
+            .draw_bot_on(&area, &view, &chart_style(scale, dark, false), false)
+            .map_err(js_error)?;
+        Ok(to_json(&LabelsOut { labels }))
     }
 
     /// Draw the bot as `drawBot` does, with the parameters in a caption under it (for
@@ -492,6 +499,7 @@ impl Explorer {
             playing,
         };
         self.draw_bot_on(&area, &view, &chart_style(scale, dark, false), true)
+            .map(|_| ())
             .map_err(js_error)
     }
 
@@ -509,8 +517,9 @@ impl Explorer {
     ) -> Result<String, JsValue> {
         let mut out = String::new();
         {
-            let backend = Measured::svg(&mut out, (width.clamp(200, 8000), height.clamp(100, 8000)))
-                .ok_or_else(|| js_error("no document to measure the SVG's text with"))?;
+            let backend =
+                Measured::svg(&mut out, (width.clamp(200, 8000), height.clamp(100, 8000)))
+                    .ok_or_else(|| js_error("no document to measure the SVG's text with"))?;
             let area = backend.into_drawing_area();
             let view = BotView {
                 t,
@@ -550,7 +559,7 @@ impl Explorer {
         view: &BotView,
         style: &crate::draw::ChartStyle,
         caption: bool,
-    ) -> Result<(), crate::draw::ChartError> {
+    ) -> Result<Vec<crate::draw::LabelBox>, crate::draw::ChartError> {
         let motion = self.session.motion();
         let slow = if view.slow_motion.is_finite() && view.slow_motion >= 1.0 {
             view.slow_motion
@@ -587,7 +596,7 @@ impl Explorer {
             playing: view.playing,
         };
         if !caption {
-            return draw_scene(area, &scene, &overlay, style);
+            return draw_scene_labelled(area, &scene, &overlay, style);
         }
         let pen = crate::draw::Pen::sized(style, area.dim_in_pixel().0);
         area.fill(&pen.pal.background)?;
@@ -595,8 +604,10 @@ impl Explorer {
         let strip =
             crate::draw::layout::draw_caption(area, &pen, &self.export_caption(), &mut labels)?;
         let (w, h) = area.dim_in_pixel();
-        let scene_area = area.clone().shrink((0, 0), (w, h.saturating_sub(strip as u32)));
-        draw_scene(&scene_area, &scene, &overlay, style)
+        let scene_area = area
+            .clone()
+            .shrink((0, 0), (w, h.saturating_sub(strip as u32)));
+        draw_scene_labelled(&scene_area, &scene, &overlay, style)
     }
 }
 

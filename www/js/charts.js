@@ -95,7 +95,7 @@ export function drawBot() {
   const canvas = $("bot");
   if (page.embed) sizeCanvas(canvas, 0.18, 90, 200);
   else sizeCanvas(canvas, 0.4, 170, 460);
-  state.explorer.drawBot(canvas, state.animationTime, Number($("slowmo").value), Number($("exaggeration").value), state.playing, window.devicePixelRatio || 1, isDark());
+  exposeLabels(canvas, state.explorer.drawBot(canvas, state.animationTime, Number($("slowmo").value), Number($("exaggeration").value), state.playing, window.devicePixelRatio || 1, isDark()));
   state.dirty.bot = false;
 }
 
