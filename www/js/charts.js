@@ -2,7 +2,6 @@
 // time series, contact limit), and the chart's read-out under the pointer.
 import { $, isDark, page, state } from "./state.js";
 import { guarded } from "./solver.js";
-import { fmt } from "./readouts.js";
 import { fitEmbed, updateFullLink } from "./embed.js";
 
 /** The models whose curves the chart shows (URL key `show`, e.g. `show=full,loaded`). */
@@ -95,7 +94,8 @@ export function drawBot() {
   const canvas = $("bot");
   if (page.embed) sizeCanvas(canvas, 0.18, 90, 200);
   else sizeCanvas(canvas, 0.4, 170, 460);
-  exposeLabels(canvas, state.explorer.drawBot(canvas, state.animationTime, Number($("slowmo").value), Number($("exaggeration").value), state.playing, window.devicePixelRatio || 1, isDark()));
+  state.explorer.setAnimationView(Number($("slowmo").value), Number($("exaggeration").value), state.playing);
+  exposeLabels(canvas, state.explorer.drawBot(canvas, state.animationTime, window.devicePixelRatio || 1, isDark()));
   state.dirty.bot = false;
 }
 
@@ -118,7 +118,10 @@ export function drawPanels() {
   }
 }
 
-/** The chart's read-out under the pointer: a vertical line and the three models' values. */
+/**
+ * The chart's read-out under the pointer: a vertical line and the three models' values
+ * (the lines of text come from `Explorer.hover()`).
+ */
 export function bindHover() {
   const canvas = $("chart");
   const line = $("hover-line");
@@ -131,15 +134,8 @@ export function bindHover() {
       line.hidden = box.hidden = true;
       return;
     }
-    const unit = v.units === "MmPerS" ? " mm/s" : "";
     box.replaceChildren();
-    const rows = [
-      `f = ${v.f_hz.toFixed(2)} Hz`,
-      `paper: ${fmt(v.paper, 3)}${unit}`,
-      `loaded: ${fmt(v.loaded, 3)}${unit}`,
-      `full: ${v.full === null ? v.full_status : fmt(v.full, 3) + unit}`,
-    ];
-    for (const t of rows) {
+    for (const t of v.lines) {
       const p = document.createElement("div");
       p.textContent = t;
       box.append(p);
@@ -152,6 +148,11 @@ export function bindHover() {
   canvas.addEventListener("pointerleave", () => {
     line.hidden = box.hidden = true;
   });
+}
+
+/** `v` to `digits` significant digits, without trailing zeros. */
+function fmt(v, digits) {
+  return Number.isFinite(v) ? String(Number(v.toPrecision(digits))) : "–";
 }
 
 /** `#eta-max`: the full model's largest eta keeping contact at the current f, and how it was found. */

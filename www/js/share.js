@@ -28,10 +28,7 @@ function downloadPng(canvas, name) {
   canvas.toBlob((blob) => blob && download(name, blob), "image/png");
 }
 
-/** The bot's animation settings as the page shows them now. */
-function botView() {
-  return [state.animationTime, Number($("slowmo").value), Number($("exaggeration").value)];
-}
+
 
 async function copyText(text, what) {
   const out = $("share-output");
@@ -85,8 +82,7 @@ export function bindShare() {
   $("export-bot-png").addEventListener("click", guarded(() => {
     const bot = $("bot");
     const c = doubled(bot);
-    const [t, slow, exaggeration] = botView();
-    state.explorer.drawBotWithCaption(c, t, slow, exaggeration, state.playing, dpr() * 2, isDark());
+    state.explorer.drawBotWithCaption(c, state.animationTime, dpr() * 2, isDark());
     downloadPng(c, "bristlebot-bot.png");
   }));
   $("export-chart-svg").addEventListener("click", guarded(() => {
@@ -96,8 +92,7 @@ export function bindShare() {
   }));
   $("export-bot-svg").addEventListener("click", guarded(() => {
     const bot = $("bot");
-    const [t, slow, exaggeration] = botView();
-    const svg = state.explorer.botSvg(bot.clientWidth, Math.max(bot.clientHeight, 160), t, slow, exaggeration, isDark());
+    const svg = state.explorer.botSvg(bot.clientWidth, Math.max(bot.clientHeight, 160), state.animationTime, isDark());
     download("bristlebot-bot.svg", new Blob([svg], { type: "image/svg+xml" }));
   }));
 }

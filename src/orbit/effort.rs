@@ -1,0 +1,68 @@
+//! How hard the periodic-orbit solver may try: spectral tail, harmonics and Newton iterations.
+
+/// Largest number of harmonics tried before giving up (N = 2K + 1 = 513 points).
+pub const MAX_HARMONICS: usize = 256;
+
+/// Required decay of the spectrum: the largest amplitude among the top third of the
+/// harmonics, relative to the largest oscillation amplitude of theta and of w. At 1e-10 the
+/// aliasing error of every returned quantity is far below the 1e-4 relative accuracy the
+/// solver promises for `<w>`, even when `<w>` is only eta times the oscillation of w.
+pub const TAIL_TOLERANCE: f64 = 1e-10;
+
+/// A looser tail for interactive sweeps: the relative error it leaves in `<w>` is about
+/// tail / eta (the harmonics of w are O(eta) and `<w>` is O(eta²)), so 1e-8 keeps `<w>` to
+/// 1e-6 relative for eta >= 0.01; below that the spectrum decays like eta^k and the tail
+/// is far smaller anyway. Checked against the reference accuracy by the benchmarks and by
+/// `tests/full_model.rs`.
+pub const INTERACTIVE_TAIL_TOLERANCE: f64 = 1e-8;
+
+/// How hard the solver may try: the spectral tail to reach, the most harmonics, and the
+/// most Newton iterations over all levels and continuation steps of one solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Effort {
+    /// Required decay of the spectrum's top third, relative to the oscillation (see
+    /// [`TAIL_TOLERANCE`]).
+    pub tail: f64,
+    /// Most harmonics K tried before giving up.
+    pub max_harmonics: usize,
+    /// Most Newton iterations over all harmonic levels and continuation steps of one solve.
+    pub max_iterations: usize,
+    /// Try the half-period mirror problem when the direct path fails (doubles the cost of
+    /// a failure, so the page does without it).
+    pub use_symmetry: bool,
+}
+
+impl Effort {
+    /// CLI and tests: reference accuracy, up to 256 harmonics, practically unbounded.
+    pub const REFERENCE: Effort = Effort {
+        tail: TAIL_TOLERANCE,
+        max_harmonics: MAX_HARMONICS,
+        max_iterations: 100_000,
+        use_symmetry: true,
+    };
+    /// The page: interactive accuracy, at most 64 harmonics (a 258x258 Newton matrix, about
+    /// 10 ms per iteration in wasm) and 120 Newton iterations (ordinary points need 3 to 30),
+    /// so that no single solve blocks the page for long; beyond that the point is reported
+    /// as not converged.
+    pub const INTERACTIVE: Effort = Effort {
+        tail: INTERACTIVE_TAIL_TOLERANCE,
+        max_harmonics: 64,
+        max_iterations: 120,
+        use_symmetry: false,
+    };
+    /// Root searches on n_min (the contact limit, run in a worker): interactive tail, but
+    /// the full harmonic budget, since orbits near n = 0 can need many harmonics and a
+    /// give-up must not be mistaken for contact loss.
+    pub const CONTACT_SEARCH: Effort = Effort {
+        tail: INTERACTIVE_TAIL_TOLERANCE,
+        max_harmonics: MAX_HARMONICS,
+        max_iterations: 100_000,
+        use_symmetry: false,
+    };
+    /// The page's current point: reference accuracy (its read-outs are compared with the
+    /// CLI) within the interactive bounds.
+    pub const INTERACTIVE_REFERENCE: Effort = Effort {
+        tail: TAIL_TOLERANCE,
+        ..Effort::INTERACTIVE
+    };
+}
