@@ -177,7 +177,7 @@ test("exports: SVG and 2x PNG with the parameters, CSVs of the period and the co
   for (const id of ["export-chart-svg", "export-bot-svg"]) {
     const svg = (await grab(id)).toString("utf8");
     assert.match(svg, /^<svg/);
-    const text = [...svg.matchAll(/<text[^>]*>([^<]*)<\/text>/g)].map((m) => m[1]).join(" ").replace(/&amp;/g, "&");
+    const text = [...svg.matchAll(/<text[^>]*>([^<]*)<\/text>/g)].map((m) => m[1].trim()).join(" ").replace(/&amp;/g, "&");
     for (const p of params) assert.ok(text.includes(p), `${id} holds "${p}": ${text.slice(0, 600)}`);
   }
   const [cw, ch, bw, bh] = await page.evaluate(() => [document.getElementById("chart").width, document.getElementById("chart").height, document.getElementById("bot").width, document.getElementById("bot").height]);
