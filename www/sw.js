@@ -1,10 +1,10 @@
 // Service worker: keeps the explorer working offline once it has been loaded. Network
 // first (so a new build is picked up), the cached copy when the network is unavailable.
 // Only same-origin GET requests are handled; nothing is ever fetched from elsewhere.
-const CACHE = "bristlebot-v3";
+const CACHE = "bristlebot-v4";
 const SHELL = [
   "./", "index.html", "style.css", "contact-worker.js",
-  "js/main.js", "js/state.js", "js/solver.js", "js/controls.js", "js/readouts.js", "js/charts.js", "js/share.js",
+  "js/main.js", "js/state.js", "js/solver.js", "js/controls.js", "js/readouts.js", "js/charts.js", "js/share.js", "js/embed.js",
   "pkg/bristlebot.js", "pkg/bristlebot_bg.wasm",
 ];
 
