@@ -6,7 +6,7 @@ use serde::Serialize;
 /// page's radio-button tokens, `mm` and `w`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Units {
-    /// The paper's normalised mean velocity `<w>`.
+    /// The paper's normalised mean velocity ⟨w⟩.
     #[serde(rename = "w")]
     Normalised,
     /// Dimensional mean speed (mm/s).
@@ -21,7 +21,7 @@ impl Units {
     /// The chart's y-axis title in these units.
     pub fn axis_title(self) -> &'static str {
         match self {
-            Units::Normalised => "normalised mean velocity <w>",
+            Units::Normalised => "normalised mean velocity ⟨w⟩",
             Units::MmPerS => "mean speed (mm/s)",
         }
     }
