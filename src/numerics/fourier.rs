@@ -3,6 +3,7 @@
 //! A grid of N = 2K + 1 points tau_j = 2 pi j / N carries the unique trigonometric polynomial
 //! of degree K through the samples; odd N avoids the ambiguous Nyquist mode.
 
+use crate::numerics::{dot, dot_pair};
 use std::f64::consts::TAU;
 
 /// Grid points tau_j = 2 pi j / N.
@@ -38,20 +39,54 @@ pub fn derivative_kernels(n: usize) -> (Vec<f64>, Vec<f64>) {
     (d1, d2)
 }
 
-/// Apply a circulant kernel: out_i = sum_j kernel[(i - j) mod n] f_j.
-pub fn apply_circulant(kernel: &[f64], f: &[f64], out: &mut [f64]) {
-    let n = f.len();
-    for (i, o) in out.iter_mut().enumerate() {
-        let mut sum = 0.0;
-        // j <= i: index i - j; j > i: index n + i - j.
-        for (j, fj) in f.iter().enumerate().take(i + 1) {
-            sum += kernel[i - j] * fj;
-        }
-        for (j, fj) in f.iter().enumerate().skip(i + 1) {
-            sum += kernel[n + i - j] * fj;
-        }
-        *o = sum;
+/// A circulant matrix (D f)_i = sum_j kernel[(i - j) mod n] f_j stored so that each row is
+/// one contiguous slice: the kernel reversed, twice over (2n entries), row i being entries
+/// n - i to 2n - i. Products and the Jacobian's rows are then plain slice loops, which the
+/// compiler vectorises, with no index arithmetic or bounds checks in the inner loop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Circulant {
+    n: usize,
+    rows: Vec<f64>,
+}
+
+impl Circulant {
+    /// The circulant matrix of `kernel` (its first column).
+    pub fn new(kernel: &[f64]) -> Self {
+        let n = kernel.len();
+        // rows[t] = kernel[(n - t) mod n]: row i, column j is rows[n - i + j].
+        let reversed: Vec<f64> = (0..n).map(|t| kernel[(n - t) % n]).collect();
+        let mut rows = reversed.clone();
+        rows.extend_from_slice(&reversed);
+        Circulant { n, rows }
     }
+
+    /// The `n` entries of row `i` (i < n), columns 0 to n - 1.
+    #[inline]
+    pub fn row(&self, i: usize) -> &[f64] {
+        &self.rows[self.n - i..2 * self.n - i]
+    }
+
+    /// out = D f (`f` and `out` of length n).
+    pub fn apply(&self, f: &[f64], out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate().take(self.n) {
+            *o = dot(self.row(i), f);
+        }
+    }
+
+    /// out = D f and other_out = E f for two circulants D (`self`) and E of the same order,
+    /// in one pass over f per row.
+    pub fn apply_pair(&self, other: &Circulant, f: &[f64], out: &mut [f64], other_out: &mut [f64]) {
+        for (i, (o, e)) in out.iter_mut().zip(other_out).enumerate().take(self.n) {
+            (*o, *e) = dot_pair(self.row(i), other.row(i), f);
+        }
+    }
+}
+
+/// Apply a circulant kernel once: out_i = sum_j kernel[(i - j) mod n] f_j (solvers keep a
+/// [`Circulant`] instead of building one per product).
+#[cfg(test)]
+pub fn apply_circulant(kernel: &[f64], f: &[f64], out: &mut [f64]) {
+    Circulant::new(kernel).apply(f, out);
 }
 
 /// Real Fourier coefficients of the interpolant f(tau) = a\[0\] + sum_k a\[k\] cos(k tau) +
@@ -122,7 +157,13 @@ impl Series {
 
     /// Largest amplitude sqrt(a_k² + b_k²) among harmonics k >= `from`.
     pub fn tail_amplitude(&self, from: usize) -> f64 {
-        (from.max(1)..self.a.len())
+        self.band_amplitude(from, self.degree())
+    }
+
+    /// Largest amplitude sqrt(a_k² + b_k²) among harmonics `from` <= k <= `to` (k >= 1,
+    /// and at most the degree).
+    pub fn band_amplitude(&self, from: usize, to: usize) -> f64 {
+        (from.max(1)..=to.min(self.degree()))
             .map(|k| self.a[k].hypot(self.b[k]))
             .fold(0.0, f64::max)
     }
@@ -206,6 +247,30 @@ mod tests {
         // Between grid points the interpolant is the polynomial itself.
         let t = 0.123;
         assert!((series.eval(t) - (0.3 + t.sin() - 0.5 * (3.0 * t).cos())).abs() < ROUNDING);
+    }
+
+    /// Each stored row of a circulant is the kernel read at (i - j) mod n, and its product
+    /// is the naive double sum (to rounding: the partial sums add in another order).
+    #[test]
+    fn circulant_rows_are_the_kernel_read_cyclically() {
+        let n = 11;
+        let kernel: Vec<f64> = (0..n)
+            .map(|m| (m as f64 * 0.7).sin() + 0.1 * m as f64)
+            .collect();
+        let f: Vec<f64> = (0..n).map(|j| (j as f64 * 1.3).cos()).collect();
+        let d = Circulant::new(&kernel);
+        let mut out = vec![0.0; n];
+        d.apply(&f, &mut out);
+        for i in 0..n {
+            let row = d.row(i);
+            assert_eq!(row.len(), n);
+            let mut naive = 0.0;
+            for j in 0..n {
+                assert_eq!(row[j], kernel[(n + i - j) % n], "row {i} column {j}");
+                naive += kernel[(n + i - j) % n] * f[j];
+            }
+            assert!((out[i] - naive).abs() < 1e-14, "{} vs {naive}", out[i]);
+        }
     }
 
     /// The minimum of 2 + cos(tau - 1) is 1 at tau = 1 + pi (closed form).

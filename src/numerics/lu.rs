@@ -1,8 +1,13 @@
 //! Dense LU factorisation with partial pivoting, for Newton steps on small systems.
+//!
+//! [`factor_in_place`] computes P A = L U once and [`solve_factored`] solves with those
+//! factors for any number of right-hand sides, so a Newton solver can reuse one
+//! factorisation for several (chord) steps; [`solve_in_place`] does both at once.
 
+use crate::numerics::dot;
 use std::fmt;
 
-/// Why [`solve_in_place`] has no solution to give.
+/// Why a factorisation or a solve has no result to give.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LuError {
     /// The slices do not hold an `n x n` matrix and `n` right-hand-side entries.
@@ -13,6 +18,21 @@ pub enum LuError {
         matrix_len: usize,
         /// Entries in the right-hand side (should be n).
         rhs_len: usize,
+    },
+    /// The pivot record does not have one entry per column of the `n x n` matrix.
+    PivotCountMismatch {
+        /// The order asked for.
+        n: usize,
+        /// Entries in the pivot slice (should be n).
+        pivots_len: usize,
+    },
+    /// The pivot record names a row outside the matrix (it did not come from
+    /// [`factor_in_place`] for this order).
+    InvalidPivot {
+        /// Column whose pivot entry is wrong.
+        column: usize,
+        /// The row it names.
+        row: usize,
     },
     /// The pivot of this column is zero or not finite: the matrix is singular.
     SingularPivot {
@@ -37,6 +57,14 @@ impl fmt::Display for LuError {
                  got {matrix_len} and {rhs_len}",
                 n.saturating_mul(*n)
             ),
+            LuError::PivotCountMismatch { n, pivots_len } => write!(
+                f,
+                "LU of order {n} records {n} pivots, got a pivot slice of {pivots_len}"
+            ),
+            LuError::InvalidPivot { column, row } => write!(
+                f,
+                "pivot record of column {column} names row {row}, outside the matrix"
+            ),
             LuError::SingularPivot { column } => {
                 write!(
                     f,
@@ -52,16 +80,32 @@ impl fmt::Display for LuError {
 
 impl std::error::Error for LuError {}
 
-/// Factorise the row-major `n x n` matrix `a` in place (L below the diagonal with unit
-/// diagonal, U on and above) and solve `a x = b` in place of `b`. Errors when the slices
-/// do not match `n` (checked in every build), when a pivot is zero or not finite (the
-/// matrix is singular), or when the solution is not finite.
-pub fn solve_in_place(a: &mut [f64], b: &mut [f64], n: usize) -> Result<(), LuError> {
-    if n.checked_mul(n) != Some(a.len()) || b.len() != n {
+/// Check that `a` holds an `n x n` matrix and `rhs_len` is `n`.
+fn check_dimensions(a: &[f64], rhs_len: usize, n: usize) -> Result<(), LuError> {
+    if n.checked_mul(n) != Some(a.len()) || rhs_len != n {
         return Err(LuError::DimensionMismatch {
             n,
             matrix_len: a.len(),
-            rhs_len: b.len(),
+            rhs_len,
+        });
+    }
+    Ok(())
+}
+
+/// Factorise the row-major `n x n` matrix `a` in place with partial pivoting, P A = L U:
+/// L below the diagonal (unit diagonal not stored), U on and above it, and in `pivots[c]`
+/// the row swapped with row `c` at column `c` (LAPACK's convention). Errors when the slices
+/// do not match `n` (checked in every build) or when a pivot is zero or not finite (the
+/// matrix is singular; `a` is then partly eliminated and must not be solved with).
+///
+/// The row update, the O(n³) part, runs over contiguous slices with `zip`, so the compiler
+/// vectorises it (SSE2 natively, simd128 in wasm when enabled).
+pub fn factor_in_place(a: &mut [f64], pivots: &mut [usize], n: usize) -> Result<(), LuError> {
+    check_dimensions(a, n, n)?;
+    if pivots.len() != n {
+        return Err(LuError::PivotCountMismatch {
+            n,
+            pivots_len: pivots.len(),
         });
     }
     for col in 0..n {
@@ -77,38 +121,83 @@ pub fn solve_in_place(a: &mut [f64], b: &mut [f64], n: usize) -> Result<(), LuEr
         if !(pivot_abs > 0.0 && pivot_abs.is_finite()) {
             return Err(LuError::SingularPivot { column: col });
         }
+        pivots[col] = pivot_row;
         if pivot_row != col {
-            for k in 0..n {
-                a.swap(col * n + k, pivot_row * n + k);
-            }
-            b.swap(col, pivot_row);
+            let (top, bottom) = a.split_at_mut(pivot_row * n);
+            top[col * n..col * n + n].swap_with_slice(&mut bottom[..n]);
         }
         let inv = 1.0 / a[col * n + col];
         let (upper, lower) = a.split_at_mut((col + 1) * n);
-        let pivot = &upper[col * n..col * n + n];
-        for (r, row) in lower.chunks_exact_mut(n).enumerate() {
+        let pivot_tail = &upper[col * n + col + 1..col * n + n];
+        for row in lower.chunks_exact_mut(n) {
             let factor = row[col] * inv;
             if factor != 0.0 {
                 row[col] = factor;
-                for k in col + 1..n {
-                    row[k] -= factor * pivot[k];
+                for (r, p) in row[col + 1..].iter_mut().zip(pivot_tail) {
+                    *r -= factor * p;
                 }
-                b[col + 1 + r] -= factor * b[col];
             }
         }
     }
-    for row in (0..n).rev() {
-        let mut sum = b[row];
-        for k in row + 1..n {
-            sum -= a[row * n + k] * b[k];
+    Ok(())
+}
+
+/// Solve `A x = b` in place of `b` with the factors of A from [`factor_in_place`] (`lu`
+/// and `pivots` exactly as it left them). Errors when the slices do not match `n`, or
+/// when the solution is not finite.
+pub fn solve_factored(
+    lu: &[f64],
+    pivots: &[usize],
+    b: &mut [f64],
+    n: usize,
+) -> Result<(), LuError> {
+    check_dimensions(lu, b.len(), n)?;
+    if pivots.len() != n {
+        return Err(LuError::PivotCountMismatch {
+            n,
+            pivots_len: pivots.len(),
+        });
+    }
+    for (col, &p) in pivots.iter().enumerate() {
+        if p != col {
+            if p >= n {
+                return Err(LuError::InvalidPivot {
+                    column: col,
+                    row: p,
+                });
+            }
+            b.swap(col, p);
         }
-        b[row] = sum / a[row * n + row];
+    }
+    if n == 0 {
+        return Ok(());
+    }
+    // Forward substitution with the unit lower triangle, then back substitution, each row
+    // a dot product with the part of x already solved for.
+    for (row, l) in lu.chunks_exact(n).enumerate().skip(1) {
+        let (solved, rest) = b.split_at_mut(row);
+        rest[0] -= dot(&l[..row], solved);
+    }
+    for (row, u) in lu.chunks_exact(n).enumerate().rev() {
+        let (head, solved) = b.split_at_mut(row + 1);
+        head[row] = (head[row] - dot(&u[row + 1..], solved)) / u[row];
     }
     if b.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
         Err(LuError::NonFiniteSolution)
     }
+}
+
+/// Factorise the row-major `n x n` matrix `a` in place (L below the diagonal with unit
+/// diagonal, U on and above) and solve `a x = b` in place of `b`. Errors when the slices
+/// do not match `n` (checked in every build), when a pivot is zero or not finite (the
+/// matrix is singular), or when the solution is not finite.
+pub fn solve_in_place(a: &mut [f64], b: &mut [f64], n: usize) -> Result<(), LuError> {
+    check_dimensions(a, b.len(), n)?;
+    let mut pivots = vec![0; n];
+    factor_in_place(a, &mut pivots, n)?;
+    solve_factored(a, &pivots, b, n)
 }
 
 #[cfg(test)]
@@ -160,6 +249,73 @@ mod tests {
             mismatch(0, 0, 0),
             Ok(()),
             "the empty system is solved trivially"
+        );
+    }
+
+    /// One factorisation solves several right-hand sides: the same 3x3 matrix as above
+    /// with the solutions (1, -2, 3) and (0.5, 0, -1) (right-hand sides computed from them
+    /// by hand); the factors are left unchanged by each solve.
+    #[test]
+    fn one_factorisation_solves_several_right_hand_sides() {
+        let mut a = vec![0.0, 2.0, 1.0, 1.0, 1.0, 1.0, 4.0, -1.0, 2.0];
+        let mut pivots = vec![0; 3];
+        assert_eq!(factor_in_place(&mut a, &mut pivots, 3), Ok(()));
+        assert_eq!(pivots[0], 2, "column 0 pivots on the row with 4");
+        let factors = a.clone();
+        for (rhs, want) in [
+            ([-1.0, 2.0, 12.0], [1.0, -2.0, 3.0]),
+            ([-1.0, -0.5, 0.0], [0.5, 0.0, -1.0]),
+        ] {
+            let mut b = rhs.to_vec();
+            assert_eq!(solve_factored(&a, &pivots, &mut b, 3), Ok(()));
+            for (x, w) in b.iter().zip(want) {
+                assert!((x - w).abs() < 1e-14, "{x} vs {w}");
+            }
+            assert_eq!(a, factors);
+        }
+    }
+
+    /// Factor then solve gives bit for bit what the one-shot solve gives (the same
+    /// operations in the same order), on a 7x7 matrix that needs several row swaps.
+    #[test]
+    fn factor_then_solve_equals_the_one_shot_solve() {
+        let n = 7;
+        let a: Vec<f64> = (0..n * n)
+            .map(|i| ((i * 37 % 11) as f64 - 5.0) / (1.0 + (i % 5) as f64))
+            .collect();
+        let b: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
+        let (mut a1, mut b1) = (a.clone(), b.clone());
+        assert_eq!(solve_in_place(&mut a1, &mut b1, n), Ok(()));
+        let (mut a2, mut b2) = (a, b);
+        let mut pivots = vec![0; n];
+        assert_eq!(factor_in_place(&mut a2, &mut pivots, n), Ok(()));
+        assert_eq!(solve_factored(&a2, &pivots, &mut b2, n), Ok(()));
+        assert_eq!(b1, b2);
+    }
+
+    /// A pivot record of the wrong length, or one naming a row outside the matrix, is an
+    /// error, not a panic.
+    #[test]
+    fn reports_a_wrong_pivot_record() {
+        let mut a = vec![2.0, 1.0, 1.0, 3.0];
+        assert_eq!(
+            factor_in_place(&mut a, &mut [0; 3], 2),
+            Err(LuError::PivotCountMismatch {
+                n: 2,
+                pivots_len: 3
+            })
+        );
+        let mut b = vec![1.0, 1.0];
+        assert_eq!(
+            solve_factored(&a, &[0], &mut b, 2),
+            Err(LuError::PivotCountMismatch {
+                n: 2,
+                pivots_len: 1
+            })
+        );
+        assert_eq!(
+            solve_factored(&a, &[5, 1], &mut b, 2),
+            Err(LuError::InvalidPivot { column: 0, row: 5 })
         );
     }
 }

@@ -5,7 +5,9 @@ use crate::model::asymptotic::w_star;
 use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::loaded::w_star_loaded;
 use crate::model::params::{Amplitude, BotParams, Drive, FREQUENCY};
-use crate::orbit::collocation::{periodic_orbit_bounded_with, Effort, PeriodicOrbit, Workspaces};
+use crate::orbit::collocation::{
+    periodic_orbit_predicted_with, Effort, PeriodicOrbit, SweepPredictor, Workspaces,
+};
 use crate::report::point::{BotSummary, FullModel, PointReport};
 
 /// Largest number of frequencies in one sweep.
@@ -51,16 +53,21 @@ pub fn linear_frequencies(
 
 /// A sweep that can be advanced one frequency at a time, so an interactive caller can
 /// spread it over several frames. Holds the amplitude (eta or A) fixed; the full model's
-/// orbit at each frequency is the starting guess at the next (continuation in frequency);
-/// after a point without an orbit in contact, the next starts afresh. The job owns the
-/// solver's [`Workspaces`] and reuses them at every frequency.
+/// orbits at the last two frequencies predict the next one (continuation in frequency
+/// with a secant predictor, [`periodic_orbit_predicted_with`]); after a point without an
+/// orbit in contact, the next starts afresh. The job owns the solver's [`Workspaces`]
+/// (with chord Newton steps) and reuses them, and their LU factorisations, at every
+/// frequency.
 #[derive(Debug, Clone)]
 pub struct SweepJob {
     bot: BotParams,
     summary: BotSummary,
     amplitude: Amplitude,
     frequencies: Vec<f64>,
+    /// The orbit at the last frequency solved, if it has one in contact.
     previous: Option<PeriodicOrbit>,
+    /// The orbit at the frequency before that (Hz), if both have one in contact.
+    before_previous: Option<(PeriodicOrbit, f64)>,
     reports: Vec<PointReport>,
     effort: Effort,
     workspaces: Workspaces,
@@ -86,8 +93,9 @@ impl SweepJob {
             reports: Vec::with_capacity(frequencies.len()),
             frequencies,
             previous: None,
+            before_previous: None,
             effort: Effort::REFERENCE,
-            workspaces: Workspaces::new(),
+            workspaces: Workspaces::with_chord_steps(),
         })
     }
 
@@ -107,15 +115,26 @@ impl SweepJob {
             freq_hz,
             amplitude: self.amplitude,
         };
+        let last_hz = self.reports.last().map(|r| r.f_hz);
+        let predictor = predictor(
+            self.previous.as_ref(),
+            self.before_previous.as_ref(),
+            last_hz,
+            freq_hz,
+        );
         match evaluate_point_reusing(
             &mut self.workspaces,
             &self.bot,
             &self.summary,
             &drive,
-            self.previous.as_ref(),
+            predictor,
             self.effort,
         ) {
             Ok((report, orbit)) => {
+                self.before_previous = match (self.previous.take(), last_hz, &orbit) {
+                    (Some(previous), Some(f), Some(_)) => Some((previous, f)),
+                    _ => None,
+                };
                 self.previous = orbit;
                 self.reports.push(report);
                 true
@@ -126,6 +145,12 @@ impl SweepJob {
                 false
             }
         }
+    }
+
+    /// LU factorisations of the Newton matrix spent so far (with the reports' Newton
+    /// iterations, the solver's work: see `examples/sweep_timing.rs`).
+    pub fn factorisations(&self) -> usize {
+        self.workspaces.factorisations()
     }
 
     /// Whether every frequency has been solved.
@@ -149,6 +174,21 @@ impl SweepJob {
     }
 }
 
+/// The orbits that predict the one at `freq_hz`: the last one found (at `last_hz`) and the
+/// one before it; none after a point without an orbit in contact.
+fn predictor<'a>(
+    previous: Option<&'a PeriodicOrbit>,
+    before_previous: Option<&'a (PeriodicOrbit, f64)>,
+    last_hz: Option<f64>,
+    freq_hz: f64,
+) -> Option<SweepPredictor<'a>> {
+    let last = previous?;
+    let last_hz = last_hz?;
+    let before = before_previous
+        .map(|(orbit, before_hz)| (orbit, (freq_hz - last_hz) / (last_hz - before_hz)));
+    Some(SweepPredictor { last, before })
+}
+
 /// [`crate::report::point::evaluate_point_with_effort`] with the full model solved in the
 /// sweep's `workspaces`: the same report, field for field (checked by the test below).
 // TODO(lead): once src/report/point.rs has a variant of `evaluate_point_with_effort` that
@@ -158,7 +198,7 @@ fn evaluate_point_reusing(
     bot: &BotParams,
     summary: &BotSummary,
     drive: &Drive,
-    guess: Option<&PeriodicOrbit>,
+    predictor: Option<SweepPredictor<'_>>,
     effort: Effort,
 ) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
     let eta = drive.eta(bot)?;
@@ -169,7 +209,7 @@ fn evaluate_point_reusing(
         stiffness_nm: bot.stiffness_nm,
         min_stiffness_nm: bot.collapse_stiffness_nm(),
     })?;
-    let result = periodic_orbit_bounded_with(workspaces, &g, guess, effort);
+    let result = periodic_orbit_predicted_with(workspaces, &g, predictor, effort);
     let full = FullModel::from_result(&result, scale);
     let report = PointReport {
         f_hz: drive.freq_hz,

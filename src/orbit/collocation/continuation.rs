@@ -2,7 +2,7 @@
 
 use super::refinement::{grid_n_min, solve_refined};
 use super::workspace::{Unknowns, Workspaces};
-use super::{finish, linear_guess, solve_inner, Contact, PeriodicOrbit, INITIAL_HARMONICS};
+use super::{finish, linear_guess, solve_inner, Contact, PeriodicOrbit, Start, INITIAL_HARMONICS};
 use crate::error::SolveError;
 use crate::model::groups::Groups;
 use crate::numerics::fourier::{grid, Series};
@@ -108,7 +108,15 @@ pub(super) fn mirror(
     contact: Contact,
     effort: Effort,
 ) -> Option<Result<PeriodicOrbit, SolveError>> {
-    let other = solve_inner(workspaces, &g.with_eta(-g.eta), None, contact, effort, true).ok()?;
+    let other = solve_inner(
+        workspaces,
+        &g.with_eta(-g.eta),
+        Start::Linear,
+        contact,
+        effort,
+        true,
+    )
+    .ok()?;
     let n = other.tau.len();
     let shift = |v: &[f64]| -> Vec<f64> {
         let series = Series::from_samples(v);

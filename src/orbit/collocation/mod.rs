@@ -38,7 +38,7 @@ pub use crate::orbit::effort::Effort;
 pub use workspace::Workspaces;
 
 use continuation::{continue_in_eta, mirror};
-use refinement::{solve_refined, Refined};
+use refinement::{solve_refined, start_harmonics, Refined};
 use workspace::Unknowns;
 
 /// Harmonics of the first attempt when no guess is given.
@@ -261,6 +261,36 @@ pub fn periodic_orbit_bounded_with(
     solve(workspaces, g, guess, Contact::Required, effort)
 }
 
+/// The orbits a sweep has found at the frequencies just before the next one, from which
+/// [`periodic_orbit_predicted_with`] predicts the next orbit.
+#[derive(Debug, Clone, Copy)]
+pub struct SweepPredictor<'a> {
+    /// The orbit at the last frequency solved, f_i.
+    pub last: &'a PeriodicOrbit,
+    /// The orbit at the frequency before, f_(i-1), and the secant step ratio
+    /// (f_(i+1) - f_i) / (f_i - f_(i-1)); `None` when there is no orbit in contact there.
+    pub before: Option<(&'a PeriodicOrbit, f64)>,
+}
+
+/// As [`periodic_orbit_bounded_with`] for the next frequency of a sweep, started from the
+/// `predictor`'s orbits: the secant extrapolation from the orbits at f_(i-1) and f_i (their
+/// oscillations divided by their eta, so that a sweep at fixed A extrapolates the shape,
+/// and scaled to this eta), or the orbit at f_i alone (scaled to this eta) when there is
+/// no orbit at f_(i-1) or the secant guess has the larger residual. The guess keeps the
+/// resolution of the orbit at f_i (or a lower rung of the harmonic ladder where that
+/// orbit's spectrum has decayed well below the effort's tail), instead of being cut to
+/// [`INITIAL_HARMONICS`]: the refinement ladder only climbs from there. Without a
+/// predictor this is [`periodic_orbit_bounded_with`] without a guess.
+pub fn periodic_orbit_predicted_with(
+    workspaces: &mut Workspaces,
+    g: &Groups,
+    predictor: Option<SweepPredictor<'_>>,
+    effort: Effort,
+) -> Result<PeriodicOrbit, SolveError> {
+    let start = predictor.map_or(Start::Linear, Start::Predicted);
+    solve_inner(workspaces, g, start, Contact::Required, effort, false)
+}
+
 /// As [`periodic_orbit`], but an orbit whose n dips to zero or below is returned too (its
 /// `n_min` is then <= 0). Such an orbit is outside the model's validity; it is what the
 /// time-series panel shows past contact loss and what the contact-limit search brackets.
@@ -291,6 +321,18 @@ enum Contact {
     MayBeLost,
 }
 
+/// Where Newton's method starts.
+#[derive(Debug, Clone, Copy)]
+enum Start<'a> {
+    /// The loaded linear solution on [`INITIAL_HARMONICS`].
+    Linear,
+    /// A neighbouring orbit, its oscillation scaled to this eta, cut to
+    /// [`INITIAL_HARMONICS`] (the guess of the `guess: Option<&PeriodicOrbit>` functions).
+    Coarsened(&'a PeriodicOrbit),
+    /// The next point of a sweep (see [`periodic_orbit_predicted_with`]).
+    Predicted(SweepPredictor<'a>),
+}
+
 fn solve(
     workspaces: &mut Workspaces,
     g: &Groups,
@@ -298,36 +340,172 @@ fn solve(
     contact: Contact,
     effort: Effort,
 ) -> Result<PeriodicOrbit, SolveError> {
-    solve_inner(workspaces, g, guess, contact, effort, false)
+    let start = guess.map_or(Start::Linear, Start::Coarsened);
+    solve_inner(workspaces, g, start, contact, effort, false)
 }
 
-/// Newton from the guess (or the linear solution), then continuation in eta, then (for
+/// The unknowns of an orbit with a usable eta (nonzero and finite, so that its
+/// oscillation can be scaled to another eta).
+fn unknowns_of(o: &PeriodicOrbit) -> Option<Unknowns> {
+    (o.groups.eta != 0.0 && o.groups.eta.is_finite()).then(|| Unknowns {
+        dtheta: o.theta.iter().map(|t| t - o.theta_e).collect(),
+        w: o.w.clone(),
+    })
+}
+
+/// The starting guess of a sweep's next point (see [`periodic_orbit_predicted_with`]).
+fn predicted_guess(
+    workspaces: &mut Workspaces,
+    g: &Groups,
+    theta_e: f64,
+    predictor: SweepPredictor<'_>,
+    effort: Effort,
+) -> Option<Unknowns> {
+    let last = unknowns_of(predictor.last)?;
+    let n = 2 * start_harmonics(&last, predictor.last.spectral_tail, effort) + 1;
+    let eta_last = predictor.last.groups.eta;
+    let last = last.resampled(n, 1.0);
+    let plain = last.scaled(g.eta / eta_last);
+    let secant = predictor.before.and_then(|(before, step_ratio)| {
+        let eta_before = before.groups.eta;
+        let before = unknowns_of(before)?.resampled(n, 1.0);
+        // x(f_(i+1)) = eta (y_i + s (y_i - y_(i-1))) with y = x / eta, on the grid of n.
+        let extrapolate = |at_last: &[f64], at_before: &[f64]| -> Vec<f64> {
+            at_last
+                .iter()
+                .zip(at_before)
+                .map(|(l, b)| {
+                    let (y_last, y_before) = (l / eta_last, b / eta_before);
+                    g.eta * (y_last + step_ratio * (y_last - y_before))
+                })
+                .collect()
+        };
+        step_ratio.is_finite().then(|| Unknowns {
+            dtheta: extrapolate(&last.dtheta, &before.dtheta),
+            w: extrapolate(&last.w, &before.w),
+        })
+    });
+    let Some(secant) = secant else {
+        return Some(plain);
+    };
+    // The secant guess only if its residual is smaller (a guess outside the model's domain
+    // has none).
+    let m = Model::new(g);
+    let ws = workspaces.get(n);
+    let secant_residual = ws.evaluate(&m, theta_e, &secant, false);
+    let plain_residual = ws.evaluate(&m, theta_e, &plain, false);
+    match (secant_residual, plain_residual) {
+        (Some(s), Some(p)) if s < p => Some(secant),
+        (Some(_), None) => Some(secant),
+        _ => Some(plain),
+    }
+}
+
+/// Fewest parts a sweep's frequency step is cut into by [`continue_in_frequency`]: 1/16
+/// of a step of a 256-point sweep over 1-60 Hz is 0.014 Hz.
+const MIN_FREQUENCY_SUBSTEP: f64 = 1.0 / 16.0;
+
+/// The groups a fraction `s` of the way from `from` to `to` in log frequency, for the same
+/// bot: xi, lambda, gamma and eta are powers of the frequency (eta constant or, at fixed
+/// A, as its square), so interpolating their logarithms linearly is exact. `None` when
+/// `from` and `to` are not the same bot (alpha, epsilon) or a group changes sign.
+fn groups_between(from: &Groups, to: &Groups, s: f64) -> Option<Groups> {
+    let same_bot = from.alpha == to.alpha && from.epsilon == to.epsilon;
+    let between = |a: f64, b: f64| -> Option<f64> {
+        let ratio = b / a;
+        (ratio > 0.0 && ratio.is_finite()).then(|| a * ratio.powf(s))
+    };
+    same_bot.then_some(())?;
+    Some(Groups {
+        alpha: to.alpha,
+        epsilon: to.epsilon,
+        xi: between(from.xi, to.xi)?,
+        lambda: between(from.lambda, to.lambda)?,
+        gamma: between(from.gamma, to.gamma)?,
+        eta: between(from.eta, to.eta)?,
+    })
+}
+
+/// Natural-parameter continuation in frequency from the orbit `last` (at the previous
+/// frequency of a sweep) to the groups `g`, halving the step on failure down to
+/// [`MIN_FREQUENCY_SUBSTEP`] of the way: for a sweep's step that is too large where the
+/// branch is steep (a weakly damped resonance). `None` when it does not get there within
+/// the effort's Newton iterations.
+fn continue_in_frequency(
+    workspaces: &mut Workspaces,
+    last: &PeriodicOrbit,
+    g: &Groups,
+    theta_e: f64,
+    iterations: &mut usize,
+    effort: Effort,
+) -> Option<Refined> {
+    let mut x = unknowns_of(last)?;
+    let mut eta_reached = last.groups.eta;
+    let (mut reached, mut step) = (0.0_f64, 0.5_f64);
+    while *iterations <= effort.max_iterations {
+        let s = (reached + step).min(1.0);
+        let gs = groups_between(&last.groups, g, s)?;
+        let guess = x.scaled(gs.eta / eta_reached);
+        match solve_refined(workspaces, &gs, theta_e, guess, iterations, effort) {
+            Ok(refined) if s >= 1.0 => return Some(refined),
+            Ok(refined) => {
+                (x, eta_reached, reached) = (refined.x, gs.eta, s);
+            }
+            Err(SolveError::ContactLost { .. }) => return None,
+            Err(_) => {
+                step *= 0.5;
+                if step < MIN_FREQUENCY_SUBSTEP {
+                    return None;
+                }
+            }
+        }
+    }
+    None
+}
+
+/// Newton from the start (or the linear solution), then continuation in eta, then (for
 /// efforts that allow it, and not already `mirrored`) the half-period mirror.
 fn solve_inner(
     workspaces: &mut Workspaces,
     g: &Groups,
-    guess: Option<&PeriodicOrbit>,
+    start: Start<'_>,
     contact: Contact,
     effort: Effort,
     mirrored: bool,
 ) -> Result<PeriodicOrbit, SolveError> {
     let theta_e = check_groups(g)?;
     let mut iterations = 0;
-    let start = guess
-        .filter(|o| o.groups.eta != 0.0 && o.groups.eta.is_finite())
-        .map(|o| {
-            let x = Unknowns {
-                dtheta: o.theta.iter().map(|t| t - o.theta_e).collect(),
-                w: o.w.clone(),
-            };
-            // Start coarse: Newton iterations at the guess's full resolution are costly, and
-            // the refinement loop returns to it in one or two iterations per level.
-            x.resampled(2 * INITIAL_HARMONICS + 1, g.eta / o.groups.eta)
-        })
-        .or_else(|| linear_guess(g, 2 * INITIAL_HARMONICS + 1));
+    let start_kind = start;
+    let guess = match start {
+        Start::Linear => None,
+        // Start coarse: Newton iterations at the guess's full resolution are costly, and
+        // the refinement loop returns to it in one or two iterations per level.
+        Start::Coarsened(o) => {
+            unknowns_of(o).map(|x| x.resampled(2 * INITIAL_HARMONICS + 1, g.eta / o.groups.eta))
+        }
+        Start::Predicted(predictor) => predicted_guess(workspaces, g, theta_e, predictor, effort),
+    };
+    let start = guess.or_else(|| linear_guess(g, 2 * INITIAL_HARMONICS + 1));
     if let Some(x) = start {
         if let Ok(refined) = solve_refined(workspaces, g, theta_e, x, &mut iterations, effort) {
             return finish(workspaces, g, theta_e, refined, iterations, contact);
+        }
+    }
+    if let Start::Predicted(SweepPredictor { last, .. }) = start_kind {
+        // Too far along a steep branch for one step: continue from the last orbit in
+        // smaller steps of frequency.
+        if let Some(refined) =
+            continue_in_frequency(workspaces, last, g, theta_e, &mut iterations, effort)
+        {
+            return finish(workspaces, g, theta_e, refined, iterations, contact);
+        }
+        // Past a fold of the branch the sweep followed there is no orbit near the
+        // prediction; a fresh solve starts from the linear solution, which can lie in the
+        // basin of another branch.
+        if let Some(x) = linear_guess(g, 2 * INITIAL_HARMONICS + 1) {
+            if let Ok(refined) = solve_refined(workspaces, g, theta_e, x, &mut iterations, effort) {
+                return finish(workspaces, g, theta_e, refined, iterations, contact);
+            }
         }
     }
     let direct = continue_in_eta(workspaces, g, theta_e, iterations, contact, effort);

@@ -1,6 +1,6 @@
 //! Refinement in the number of harmonics: Newton on a growing ladder of grids until the spectrum has decayed.
 
-use super::newton::{newton, NewtonFailure};
+use super::newton::{newton_with, NewtonFailure};
 use super::workspace::{Unknowns, Workspaces};
 use crate::error::SolveError;
 use crate::model::groups::Groups;
@@ -17,16 +17,50 @@ const ROUNDING_FLOOR: f64 = 1e-14;
 /// amplitude among the top third, over the largest oscillation amplitude, the worse of the
 /// two fields (fields whose tail is below [`ROUNDING_FLOOR`] count as 0).
 pub(super) fn spectral_tail(x: &Unknowns) -> f64 {
+    let series = [Series::from_samples(&x.dtheta), Series::from_samples(&x.w)];
+    let k = series[0].degree();
+    truncated_tail(&series, k)
+}
+
+/// [`spectral_tail`] of the fields' series cut to `k` harmonics (k at most their degree):
+/// the top third of harmonics 1 to k, over the whole oscillation.
+fn truncated_tail(series: &[Series; 2], k: usize) -> f64 {
     let mut worst = 0.0_f64;
-    for v in [&x.dtheta, &x.w] {
-        let s = Series::from_samples(v);
-        let k = s.degree();
-        let tail = s.tail_amplitude(2 * k / 3 + 1);
+    for s in series {
+        let tail = s.band_amplitude(2 * k / 3 + 1, k);
         if tail > ROUNDING_FLOOR {
             worst = worst.max(tail / s.oscillation_amplitude().max(ROUNDING_FLOOR));
         }
     }
     worst
+}
+
+/// An orbit at a neighbouring frequency, resampled to fewer harmonics, still meets the
+/// tail tolerance with this much to spare before a sweep starts its next point there: the
+/// next orbit's spectrum is nearly the same, and a start that then fails the tail test
+/// costs a Newton solve on the next rung too.
+const START_TAIL_MARGIN: f64 = 0.1;
+
+/// Harmonics to start the next point of a sweep at, from the neighbouring orbit `x` (whose
+/// spectral tail is `own_tail`): its own K, or the lowest rung of the ladder below it (from [`super::INITIAL_HARMONICS`])
+/// where its spectrum cut there meets the effort's tail with [`START_TAIL_MARGIN`] to
+/// spare, when the sweep has moved to where fewer harmonics do (past a resonance).
+pub(super) fn start_harmonics(x: &Unknowns, own_tail: f64, effort: Effort) -> usize {
+    let own = (x.len() / 2).min(effort.max_harmonics);
+    // The spectrum decays: where the top third of its own K is not well below the
+    // tolerance, the top third of a lower rung (larger harmonics) is not either.
+    if own <= super::INITIAL_HARMONICS || own_tail > START_TAIL_MARGIN * effort.tail {
+        return own;
+    }
+    let series = [Series::from_samples(&x.dtheta), Series::from_samples(&x.w)];
+    let mut k = super::INITIAL_HARMONICS;
+    while k < own {
+        if truncated_tail(&series, k) <= START_TAIL_MARGIN * effort.tail {
+            return k;
+        }
+        k = next_harmonics(k, effort.max_harmonics);
+    }
+    own
 }
 
 /// The next number of harmonics to try after `k`: about 1.5 times more (a multiple of 4,
@@ -81,7 +115,8 @@ pub(super) fn solve_refined(
     loop {
         let n = x.len();
         let k = n / 2;
-        let result = newton(workspaces.get(n), &m, theta_e, x, |_| {});
+        let steps = workspaces.steps();
+        let result = newton_with(workspaces.get(n), &m, theta_e, x, steps, |_| {});
         let c = result.map_err(|failure| {
             *iterations += failure.iterations();
             match failure {

@@ -1,7 +1,8 @@
 //! The collocation equations on one grid: unknowns, residuals and their exact Jacobian, and the cache of per-grid workspaces.
 
 use crate::model::rhs::Model;
-use crate::numerics::fourier::{apply_circulant, derivative_kernels, grid, Series};
+use crate::numerics::fourier::{derivative_kernels, grid, Circulant, Series};
+use crate::numerics::lu::{factor_in_place, solve_factored, LuError};
 use std::fmt;
 
 /// The state Newton works on: deviations dtheta = theta - theta_e and w at the grid points.
@@ -25,6 +26,15 @@ impl Unknowns {
             .fold(0.0_f64, |m, v| m.max(v.abs()))
     }
 
+    /// The same unknowns times `scale` (the oscillation scaled to another eta).
+    pub(super) fn scaled(&self, scale: f64) -> Unknowns {
+        let scale_all = |v: &[f64]| v.iter().map(|x| x * scale).collect();
+        Unknowns {
+            dtheta: scale_all(&self.dtheta),
+            w: scale_all(&self.w),
+        }
+    }
+
     /// Resample to `n` points through the trigonometric interpolant, scaling the
     /// oscillation by `scale` (a predictor when eta changes).
     pub(super) fn resampled(&self, n: usize, scale: f64) -> Unknowns {
@@ -43,23 +53,32 @@ impl Unknowns {
     }
 }
 
-/// Per-grid workspace: derivative kernels, the residual and the Newton matrix.
+/// Per-grid workspace: derivative matrices, the residual, the Newton matrix and its LU
+/// factors.
 #[derive(Clone)]
 pub(super) struct Workspace {
     /// Grid points N.
     pub(super) n: usize,
     sin_tau: Vec<f64>,
-    /// First-derivative circulant kernel.
-    pub(super) d1: Vec<f64>,
-    d2: Vec<f64>,
+    /// First spectral derivative D1, a circulant matrix.
+    d1: Circulant,
+    /// Second spectral derivative D2.
+    d2: Circulant,
     p: Vec<f64>,
     q: Vec<f64>,
     dw: Vec<f64>,
     /// Residuals (R1 at 0..N, R2 at N..2N) of the last evaluation.
     pub(super) residual: Vec<f64>,
-    /// Row-major 2N x 2N Jacobian of the last evaluation that asked for it (overwritten by
-    /// its LU factors when a Newton step is solved).
-    pub(super) jacobian: Vec<f64>,
+    /// Row-major 2N x 2N Jacobian of the last evaluation that asked for it, or (once
+    /// [`Workspace::factor`] has run) its LU factors.
+    jacobian: Vec<f64>,
+    /// Row interchanges of the LU factors in `jacobian`.
+    pivots: Vec<usize>,
+    /// Whether `jacobian` holds valid LU factors (of the Jacobian at some iterate on this
+    /// grid, not necessarily the current one: chord steps reuse them).
+    factored: bool,
+    /// LU factorisations made on this grid.
+    factorisations: usize,
 }
 
 impl Workspace {
@@ -69,19 +88,45 @@ impl Workspace {
         Workspace {
             n,
             sin_tau,
-            d1,
-            d2,
+            d1: Circulant::new(&d1),
+            d2: Circulant::new(&d2),
             p: vec![0.0; n],
             q: vec![0.0; n],
             dw: vec![0.0; n],
             residual: vec![0.0; 2 * n],
             jacobian: vec![0.0; 4 * n * n],
+            pivots: vec![0; 2 * n],
+            factored: false,
+            factorisations: 0,
         }
     }
 
     /// p = dtheta/dtau at the grid points of `x`, into `out`.
     pub(super) fn derivative(&self, x: &Unknowns, out: &mut [f64]) {
-        apply_circulant(&self.d1, &x.dtheta, out);
+        self.d1.apply(&x.dtheta, out);
+    }
+
+    /// Whether LU factors of a Jacobian on this grid are kept (see [`Workspace::factor`]).
+    pub(super) fn has_factors(&self) -> bool {
+        self.factored
+    }
+
+    /// LU-factorise the Jacobian of the last evaluation that computed it, in place; the
+    /// factors then serve [`Workspace::solve`] until the next Jacobian evaluation.
+    pub(super) fn factor(&mut self) -> Result<(), LuError> {
+        self.factorisations += 1;
+        let result = factor_in_place(&mut self.jacobian, &mut self.pivots, 2 * self.n);
+        self.factored = result.is_ok();
+        result
+    }
+
+    /// Solve J step = rhs in place of `rhs` (length 2N) with the kept LU factors; `None`
+    /// when none are kept, or the solution is not finite.
+    pub(super) fn solve(&self, rhs: &mut [f64]) -> Option<()> {
+        if !self.factored {
+            return None;
+        }
+        solve_factored(&self.jacobian, &self.pivots, rhs, 2 * self.n).ok()
     }
 
     /// Evaluate the residuals (and, if asked, the Jacobian) at `x`. Returns the max-norm of
@@ -95,12 +140,13 @@ impl Workspace {
         jacobian: bool,
     ) -> Option<f64> {
         let n = self.n;
-        apply_circulant(&self.d1, &x.dtheta, &mut self.p);
-        apply_circulant(&self.d2, &x.dtheta, &mut self.q);
-        apply_circulant(&self.d1, &x.w, &mut self.dw);
+        self.d1
+            .apply_pair(&self.d2, &x.dtheta, &mut self.p, &mut self.q);
+        self.d1.apply(&x.w, &mut self.dw);
         let mut norm = 0.0_f64;
         if jacobian {
-            self.jacobian.iter_mut().for_each(|v| *v = 0.0);
+            // Every entry is written below; what was here (possibly LU factors) is gone.
+            self.factored = false;
         }
         let size = 2 * n;
         for i in 0..n {
@@ -129,19 +175,24 @@ impl Workspace {
                 let r2_p = m.lambda * (l.n_p * l.u + l.n * l.c);
                 let r2_theta = m.lambda * (l.n_theta * l.u + l.n * u_theta);
                 let r2_w = m.lambda * (l.n_w * l.u + l.n);
-                let row1 = i * size;
-                let row2 = (n + i) * size;
-                for j in 0..n {
-                    let k = if i >= j { i - j } else { n + i - j };
-                    let (d1, d2) = (self.d1[k], self.d2[k]);
-                    self.jacobian[row1 + j] = r1_q * d2 + r1_p * d1;
-                    self.jacobian[row2 + j] = r2_p * d1;
-                    self.jacobian[row2 + n + j] = d1;
+                let (d1, d2) = (self.d1.row(i), self.d2.row(i));
+                // Rows i (R1) and N + i (R2), each [d/dtheta block | d/dw block].
+                let rows = &mut self.jacobian[i * size..(i + 1) * size];
+                let (r1_theta_block, r1_w_block) = rows.split_at_mut(n);
+                for ((jac, d2), d1) in r1_theta_block.iter_mut().zip(d2).zip(d1) {
+                    *jac = r1_q * d2 + r1_p * d1;
                 }
-                self.jacobian[row1 + i] += r1_theta;
-                self.jacobian[row1 + n + i] += r1_w;
-                self.jacobian[row2 + i] += r2_theta;
-                self.jacobian[row2 + n + i] += r2_w;
+                r1_w_block.fill(0.0);
+                r1_theta_block[i] += r1_theta;
+                r1_w_block[i] += r1_w;
+                let rows = &mut self.jacobian[(n + i) * size..(n + i + 1) * size];
+                let (r2_theta_block, r2_w_block) = rows.split_at_mut(n);
+                for (jac, d1) in r2_theta_block.iter_mut().zip(d1) {
+                    *jac = r2_p * d1;
+                }
+                r2_w_block.copy_from_slice(d1);
+                r2_theta_block[i] += r2_theta;
+                r2_w_block[i] += r2_w;
             }
         }
         Some(norm)
@@ -153,20 +204,66 @@ impl Workspace {
 /// Newton matrix, 8 MB).
 const MAX_CACHED_GRIDS: usize = 12;
 
-/// Reusable collocation workspaces by grid size: derivative kernels, residual and Newton
+/// How Newton's method uses the Jacobian on each grid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(super) enum Steps {
+    /// A fresh Jacobian and LU factorisation at every iterate (quadratic convergence).
+    #[default]
+    Exact,
+    /// Chord steps: the last LU factors on the grid are reused, across iterates and across
+    /// solves, while they contract the residual well; refreshed when they do not.
+    Chord,
+}
+
+/// Reusable collocation workspaces by grid size: derivative matrices, residual and Newton
 /// matrix buffers, which are the costly part of a small solve to set up. A sweep owns one
 /// and passes it to every solve (the `_with` functions, such as
-/// [`super::periodic_orbit_bounded_with`]); one-off solves make a fresh one. It holds no
-/// results, only buffers, so sharing it never changes an orbit.
+/// [`super::periodic_orbit_bounded_with`]); one-off solves make a fresh one.
+///
+/// Made by [`Workspaces::new`] it holds no results, only buffers, so sharing it never
+/// changes an orbit. Made by [`Workspaces::with_chord_steps`] it also keeps each grid's LU
+/// factorisation of the Newton matrix and reuses it for chord steps, within a solve and in
+/// the next solve on the same grid (a sweep's next frequency): the orbits then agree with
+/// a fresh solve's to rounding, not bit for bit, with the same convergence test.
 #[derive(Clone, Default)]
 pub struct Workspaces {
     by_size: Vec<Workspace>,
+    steps: Steps,
+    /// Factorisations counted by workspaces evicted from the cache.
+    evicted_factorisations: usize,
 }
 
 impl Workspaces {
-    /// An empty cache; workspaces are made on first use of each grid size.
+    /// An empty cache; workspaces are made on first use of each grid size. Newton takes
+    /// exact steps (a fresh Jacobian at every iterate).
     pub fn new() -> Self {
         Workspaces::default()
+    }
+
+    /// An empty cache whose solves take chord Newton steps, reusing each grid's last LU
+    /// factorisation while it contracts the residual at least fourfold per step (for
+    /// sweeps, where neighbouring frequencies have nearly the same Newton matrix).
+    pub fn with_chord_steps() -> Self {
+        Workspaces {
+            steps: Steps::Chord,
+            ..Workspaces::default()
+        }
+    }
+
+    /// LU factorisations of the Newton matrix made through this cache so far (the costly
+    /// part of a Newton iteration: (2N)³ / 3 multiply-adds on a grid of N points).
+    pub fn factorisations(&self) -> usize {
+        self.evicted_factorisations
+            + self
+                .by_size
+                .iter()
+                .map(|ws| ws.factorisations)
+                .sum::<usize>()
+    }
+
+    /// How Newton's method steps with these workspaces.
+    pub(super) fn steps(&self) -> Steps {
+        self.steps
     }
 
     /// The workspace for a grid of `n` points, made (and the oldest evicted beyond
@@ -176,7 +273,8 @@ impl Workspaces {
             Some(i) => i,
             None => {
                 if self.by_size.len() >= MAX_CACHED_GRIDS {
-                    self.by_size.remove(0);
+                    let evicted = self.by_size.remove(0);
+                    self.evicted_factorisations += evicted.factorisations;
                 }
                 self.by_size.push(Workspace::new(n));
                 self.by_size.len() - 1
@@ -191,6 +289,8 @@ impl fmt::Debug for Workspaces {
         let sizes: Vec<usize> = self.by_size.iter().map(|ws| ws.n).collect();
         f.debug_struct("Workspaces")
             .field("grid_sizes", &sizes)
+            .field("steps", &self.steps)
+            .field("factorisations", &self.factorisations())
             .finish()
     }
 }
