@@ -482,7 +482,7 @@ fn soft_short_bristles_under_low_gravity_give_the_same_verdict_for_both_signs_of
             amplitude: Amplitude::Eta(e),
         };
         let (r, orbit) = evaluate_point(&bot, &drive, None).unwrap();
-        match r.full.status {
+        match r.full.status.as_str() {
             "ok" => {
                 let o = orbit.unwrap();
                 assert!(r.full.contact && o.n_min > 0.0 && r.full.n_min == Some(o.n_min));
@@ -567,7 +567,7 @@ fn every_kind_of_non_convergence_is_reported_as_not_converged() {
         let message = error.to_string();
         assert!(!message.is_empty() && !message.contains('\n'), "{message}");
         let full = FullModel::from_result(&Err(error), 1.0);
-        assert_eq!(full.status, "not_converged");
+        assert_eq!(full.status.as_str(), "not_converged");
         assert!(!full.contact && full.mean_w.is_none() && full.mean_velocity_mm_s.is_none());
         assert_eq!(full.message.as_deref(), Some(message.as_str()));
         assert_eq!((full.iterations, full.harmonics), (iterations, harmonics));

@@ -8,17 +8,17 @@ use std::f64::consts::PI;
 /// set groups (eps tiny, say) that no physical parameter set in range would give.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Groups {
-    /// Unloaded bristle inclination alpha [rad].
+    /// Unloaded bristle inclination alpha (rad).
     pub alpha: f64,
-    /// eps = M g L sin(alpha) / k: bristle deflection under the weight, scale of phi [1].
+    /// eps = M g L sin(alpha) / k: bristle deflection under the weight, scale of phi (1).
     pub epsilon: f64,
-    /// xi = mu M g L² cos²(alpha) Omega / k: friction torque over spring torque [1].
+    /// xi = mu M g L² cos²(alpha) Omega / k: friction torque over spring torque (1).
     pub xi: f64,
-    /// lambda = mu g / Omega: friction relaxation rate of the body per unit tau [1].
+    /// lambda = mu g / Omega: friction relaxation rate of the body per unit tau (1).
     pub lambda: f64,
-    /// gamma = (L sin(alpha) Omega)² M / k: (forcing over bristle natural frequency)² [1].
+    /// gamma = (L sin(alpha) Omega)² M / k: (forcing over bristle natural frequency)² (1).
     pub gamma: f64,
-    /// eta = A Omega² / g: shaker acceleration over gravity [1].
+    /// eta = A Omega² / g: shaker acceleration over gravity (1).
     pub eta: f64,
 }
 
@@ -29,7 +29,7 @@ impl Groups {
     ///   eps = M g L sigma / k,  xi = mu M g L² chi² Omega / k,  lambda = mu g / Omega,
     ///   gamma = (L sigma Omega)² M / k
     ///
-    /// with M [kg], g [m/s²], L [m], k [N·m/rad], mu [s/m], f [Hz].
+    /// with M (kg), g (m/s²), L (m), k (N·m/rad), mu [s/m], f (Hz).
     pub fn new(bot: &BotParams, freq_hz: f64, eta: f64) -> Self {
         let omega = 2.0 * PI * freq_hz;
         let (sigma, chi) = bot.alpha_rad.sin_cos();

@@ -10,11 +10,11 @@ use std::f64::consts::{FRAC_PI_2, PI};
 /// The static equilibrium under the body's weight (eta = 0).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LoadedEquilibrium {
-    /// Bristle deflection under load phi_e [rad].
+    /// Bristle deflection under load phi_e (rad).
     pub phi_e: f64,
-    /// Loaded inclination alpha_e = alpha + phi_e [rad].
+    /// Loaded inclination alpha_e = alpha + phi_e (rad).
     pub alpha_e: f64,
-    /// theta_e = phi_e / eps [1].
+    /// theta_e = phi_e / eps (1).
     pub theta_e: f64,
 }
 

@@ -41,6 +41,12 @@ export function isDark() {
 export const state = {
   /** The Explorer handle in the current wasm instance, or null while there is none. */
   explorer: null,
+  /**
+   * The settings registry from Rust (`parameterSpecs`): for each setting its URL key
+   * (`url_key`), the ids of its range input (`dom_id`) and number field (`field_id`), and
+   * its slider (null when it has none). Read once when the solver starts.
+   */
+  registry: [],
   /** The settings (URL query) of the last change that succeeded: a restart resumes there. */
   lastGoodQuery: "",
   /** Whether the full-model curve is complete for the current settings. */
