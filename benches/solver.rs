@@ -29,12 +29,35 @@ fn sweeps(c: &mut Criterion) {
     let bot = BotParams::default();
     let freqs = linear_frequencies(1.0, 60.0, 256).unwrap();
     // Accuracy of the interactive sweep against the reference one (tail 1e-10), checked
-    // here so the timed sweep is known to meet the 1e-6 target.
+    // here so the timed sweep is known to meet the 1e-8 target of tests/full_model.rs; and
+    // the solver's work per point (Newton iterations, chord and exact; LU factorisations).
     let run = |job: SweepJob| {
         let mut job = job;
         while job.step() {}
         job.into_reports()
     };
+    for (label, job) in [
+        (
+            "reference",
+            SweepJob::new(&bot, Amplitude::Eta(0.1), freqs.clone()).unwrap(),
+        ),
+        (
+            "interactive",
+            SweepJob::new(&bot, Amplitude::Eta(0.1), freqs.clone())
+                .unwrap()
+                .interactive(),
+        ),
+    ] {
+        let mut job = job;
+        while job.step() {}
+        let points = job.reports().len() as f64;
+        let iterations: usize = job.reports().iter().map(|r| r.full.iterations).sum();
+        println!(
+            "{label} 256-point sweep: {:.2} Newton iterations and {:.2} LU factorisations per point",
+            iterations as f64 / points,
+            job.factorisations() as f64 / points
+        );
+    }
     let reference = run(SweepJob::new(&bot, Amplitude::Eta(0.1), freqs.clone()).unwrap());
     let fast = run(SweepJob::new(&bot, Amplitude::Eta(0.1), freqs.clone())
         .unwrap()
@@ -44,7 +67,7 @@ fn sweeps(c: &mut Criterion) {
         .zip(&fast)
         .filter_map(|(a, b)| Some(((a.full.mean_w? - b.full.mean_w?) / a.full.mean_w?).abs()))
         .fold(0.0_f64, f64::max);
-    assert!(worst < 1e-6, "interactive sweep off by {worst:e}");
+    assert!(worst < 1e-8, "interactive sweep off by {worst:e}");
     println!(
         "interactive 256-point sweep: worst relative difference from the reference {worst:.2e}"
     );

@@ -9,7 +9,8 @@ use bristlebot::orbit::collocation::{periodic_orbit, RESIDUAL_TOLERANCE};
 use bristlebot::orbit::shooting::rk4_integrate;
 use bristlebot::orbit::shooting::{one_period, periodic_orbit_shooting};
 use bristlebot::report::point::{evaluate_point, shooting_n_min, FullModel};
-use bristlebot::report::sweep::{frequency_sweep, linear_frequencies};
+use bristlebot::report::point::{FullStatus, PointReport};
+use bristlebot::report::sweep::{frequency_sweep, linear_frequencies, SweepJob};
 use bristlebot::{Amplitude, BotParams, Drive, SolveError};
 use std::f64::consts::TAU;
 
@@ -583,5 +584,142 @@ fn every_kind_of_non_convergence_is_reported_as_not_converged() {
         }),
     ] {
         assert!(!verdict.is_not_converged());
+    }
+}
+
+/// The bots of the sweep accuracy tests: name, bot (M g, L mm, mu, k mN·m, alpha deg,
+/// g m/s²) and the amplitude held fixed. The prototype; a stiff light bot (eps 0.01); a
+/// soft weakly damped bot (mu 0.5: a sharp resonance near 7.5 Hz where orbits coexist);
+/// the prototype at fixed A (eta grows as f², to 7.2 at 60 Hz); and a steep bot.
+#[allow(clippy::type_complexity)]
+const SWEEP_BOTS: [(&str, (f64, f64, f64, f64, f64, f64), Amplitude); 5] = [
+    (
+        "prototype, eta 0.1",
+        (10.5, 8.0, 5.0, 3.5, 35.2, 9.81),
+        Amplitude::Eta(0.1),
+    ),
+    (
+        "stiff light bot, eta 0.1",
+        (4.0, 5.0, 12.0, 12.0, 50.0, 9.81),
+        Amplitude::Eta(0.1),
+    ),
+    (
+        "soft weakly damped bot, eta 0.02",
+        (10.5, 8.0, 0.5, 1.5, 35.2, 9.81),
+        Amplitude::Eta(0.02),
+    ),
+    (
+        "prototype, A 0.05 mm",
+        (10.5, 8.0, 5.0, 3.5, 35.2, 9.81),
+        Amplitude::ShakerMm(0.05),
+    ),
+    (
+        "steep bot, alpha 60 deg, eta 0.1",
+        (10.5, 8.0, 5.0, 3.5, 60.0, 9.81),
+        Amplitude::Eta(0.1),
+    ),
+];
+
+/// Every report of a sweep, run to the end.
+fn run_sweep(job: SweepJob) -> Vec<PointReport> {
+    let mut job = job;
+    while job.step() {}
+    job.into_reports()
+}
+
+/// The page's live sweep (256 points over 1-60 Hz at interactive effort: spectral tail
+/// 1e-8, chord Newton steps reusing LU factors across points, the secant predictor) keeps
+/// the accuracy of the reference sweep: `frequency_sweep`, the CLI's `curve`, at reference
+/// effort (tail 1e-10, up to 256 harmonics; its orbits agree with one-off solves from the
+/// linear guess to rounding, see `sweep_matches_pointwise_solves`), on five different
+/// bots. Where both are in contact `<w>` agrees to 1e-8 relative: before the chord steps
+/// and the predictor the two agreed to 1.4e-11 on these bots, and now to 2e-10 (the worst
+/// at grid points near a zero crossing of `<w>`, where the relative difference is rounding
+/// over a small `<w>`); 1e-8 leaves a margin of 50 over that and is 100 times tighter than
+/// the 1e-6 the interactive tail promises. Both sweeps find an orbit in contact at the same
+/// frequencies, nearly everywhere.
+#[test]
+fn interactive_sweep_keeps_the_reference_accuracy_on_several_bots() {
+    const SAME_MEAN: f64 = 1e-8;
+    let freqs = linear_frequencies(1.0, 60.0, 256).unwrap();
+    for (name, b, amplitude) in SWEEP_BOTS {
+        let bot = bot(b.0, b.1, b.2, b.3, b.4, b.5);
+        let reference = frequency_sweep(&bot, amplitude, &freqs).unwrap();
+        let fast = run_sweep(
+            SweepJob::new(&bot, amplitude, freqs.clone())
+                .unwrap()
+                .interactive(),
+        );
+        assert_eq!(fast.len(), freqs.len(), "{name}");
+        let mut compared = 0;
+        for (r, i) in reference.iter().zip(&fast) {
+            assert_eq!(r.f_hz, i.f_hz);
+            if let (Some(want), Some(got)) = (r.full.mean_w, i.full.mean_w) {
+                let rel = (got - want).abs() / want.abs();
+                assert!(
+                    rel <= SAME_MEAN,
+                    "{name}, {} Hz: interactive {got} vs reference {want} (rel {rel:e})",
+                    r.f_hz
+                );
+                compared += 1;
+            }
+            assert_eq!(r.full.contact, i.full.contact, "{name}, {} Hz", r.f_hz);
+        }
+        assert!(
+            compared >= 240,
+            "{name}: only {compared} points in contact in both"
+        );
+    }
+}
+
+/// Found in the fidelity issue: the soft weakly damped bot above (eta 0.02) has a sharp
+/// resonance near 7.5 Hz where two orbits coexist, and the upper one rises steeply with f.
+/// On the page's 256-point grid (and on a 512-point one) the point at 7.48 Hz (7.58 Hz)
+/// used to be "not_converged": cut to 8 harmonics, the neighbouring orbit was no guess, and
+/// continuation in eta from zero stalls at the fold of the amplitude response. Kept at its
+/// own resolution, and continued in smaller frequency steps where one step is too far
+/// along the branch, every point of the sweep now converges or is a clear contact loss;
+/// from 7.40 to 7.60 Hz each is an orbit in contact on the branch the sweep follows, with
+/// the `<w>` that a fine sweep (steps of at most 0.005 Hz from 7 Hz) finds there, to the
+/// 1e-8 relative of the interactive accuracy test above.
+#[test]
+fn soft_weakly_damped_bot_converges_through_its_resonance() {
+    const SAME_MEAN: f64 = 1e-8;
+    const FINE_STEP_HZ: f64 = 0.005;
+    let bot = bot(10.5, 8.0, 0.5, 1.5, 35.2, 9.81);
+    let amplitude = Amplitude::Eta(0.02);
+    for points in [256, 512] {
+        let freqs = linear_frequencies(1.0, 60.0, points).unwrap();
+        let rows = run_sweep(SweepJob::new(&bot, amplitude, freqs).unwrap().interactive());
+        for r in &rows {
+            assert_ne!(r.full.status, FullStatus::NotConverged, "{} Hz", r.f_hz);
+        }
+        let resonance: Vec<&PointReport> = rows
+            .iter()
+            .filter(|r| (7.4..=7.6).contains(&r.f_hz))
+            .collect();
+        assert!(!resonance.is_empty(), "{points} points");
+        for r in resonance {
+            assert_eq!(
+                r.full.status,
+                FullStatus::Ok,
+                "{points} points, {} Hz",
+                r.f_hz
+            );
+            let steps = ((r.f_hz - 7.0) / FINE_STEP_HZ).ceil() as usize + 1;
+            let fine_freqs = linear_frequencies(7.0, r.f_hz, steps).unwrap();
+            let fine = run_sweep(
+                SweepJob::new(&bot, amplitude, fine_freqs)
+                    .unwrap()
+                    .interactive(),
+            );
+            let want = fine.last().and_then(|f| f.full.mean_w).unwrap();
+            let got = r.full.mean_w.unwrap();
+            assert!(
+                (got - want).abs() <= SAME_MEAN * want.abs(),
+                "{points} points, {} Hz: {got} vs fine sweep {want}",
+                r.f_hz
+            );
+        }
     }
 }

@@ -260,6 +260,20 @@ pub fn evaluate_point_with_effort(
     guess: Option<&PeriodicOrbit>,
     effort: Effort,
 ) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
+    evaluate_point_with_solver(bot, summary, drive, |g| {
+        periodic_orbit_bounded(g, guess, effort)
+    })
+}
+
+/// As [`evaluate_point_with_effort`], with the full model's orbit found by `solve` from
+/// the point's groups: a sweep solves it with its own workspaces and predictor
+/// ([`crate::report::sweep::SweepJob`]).
+pub fn evaluate_point_with_solver(
+    bot: &BotParams,
+    summary: &BotSummary,
+    drive: &Drive,
+    solve: impl FnOnce(&Groups) -> Result<PeriodicOrbit, SolveError>,
+) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
     let eta = drive.eta(bot)?;
     let g = Groups::new(bot, drive.freq_hz, eta);
     let scale = velocity_scale_mm_s(bot, drive.freq_hz);
@@ -268,7 +282,7 @@ pub fn evaluate_point_with_effort(
         stiffness_nm: bot.stiffness_nm,
         min_stiffness_nm: bot.collapse_stiffness_nm(),
     })?;
-    let result = periodic_orbit_bounded(&g, guess, effort);
+    let result = solve(&g);
     let full = FullModel::from_result(&result, scale);
     let report = PointReport {
         f_hz: drive.freq_hz,

@@ -1,14 +1,11 @@
 //! Frequency sweep of all three models, each full-model orbit seeding the next.
 
 use crate::error::ParamError;
-use crate::model::asymptotic::w_star;
-use crate::model::groups::{velocity_scale_mm_s, Groups};
-use crate::model::loaded::w_star_loaded;
 use crate::model::params::{Amplitude, BotParams, Drive, FREQUENCY};
 use crate::orbit::collocation::{
     periodic_orbit_predicted_with, Effort, PeriodicOrbit, SweepPredictor, Workspaces,
 };
-use crate::report::point::{BotSummary, FullModel, PointReport};
+use crate::report::point::{evaluate_point_with_solver, BotSummary, PointReport};
 
 /// Largest number of frequencies in one sweep.
 pub const MAX_SWEEP_POINTS: usize = 100_000;
@@ -122,14 +119,10 @@ impl SweepJob {
             last_hz,
             freq_hz,
         );
-        match evaluate_point_reusing(
-            &mut self.workspaces,
-            &self.bot,
-            &self.summary,
-            &drive,
-            predictor,
-            self.effort,
-        ) {
+        let (workspaces, effort) = (&mut self.workspaces, self.effort);
+        match evaluate_point_with_solver(&self.bot, &self.summary, &drive, |g| {
+            periodic_orbit_predicted_with(workspaces, g, predictor, effort)
+        }) {
             Ok((report, orbit)) => {
                 self.before_previous = match (self.previous.take(), last_hz, &orbit) {
                     (Some(previous), Some(f), Some(_)) => Some((previous, f)),
@@ -189,48 +182,6 @@ fn predictor<'a>(
     Some(SweepPredictor { last, before })
 }
 
-/// [`crate::report::point::evaluate_point_with_effort`] with the full model solved in the
-/// sweep's `workspaces`: the same report, field for field (checked by the test below).
-// TODO(lead): once src/report/point.rs has a variant of `evaluate_point_with_effort` that
-// takes `&mut Workspaces`, call it here and drop this copy.
-fn evaluate_point_reusing(
-    workspaces: &mut Workspaces,
-    bot: &BotParams,
-    summary: &BotSummary,
-    drive: &Drive,
-    predictor: Option<SweepPredictor<'_>>,
-    effort: Effort,
-) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
-    let eta = drive.eta(bot)?;
-    let g = Groups::new(bot, drive.freq_hz, eta);
-    let scale = velocity_scale_mm_s(bot, drive.freq_hz);
-    let ws = w_star(&g);
-    let wsl = w_star_loaded(&g).ok_or(ParamError::BristlesCollapse {
-        stiffness_nm: bot.stiffness_nm,
-        min_stiffness_nm: bot.collapse_stiffness_nm(),
-    })?;
-    let result = periodic_orbit_predicted_with(workspaces, &g, predictor, effort);
-    let full = FullModel::from_result(&result, scale);
-    let report = PointReport {
-        f_hz: drive.freq_hz,
-        eta,
-        amplitude_mm: drive.amplitude.amplitude_mm_at(drive.freq_hz, bot.gravity),
-        epsilon: g.epsilon,
-        xi: g.xi,
-        lambda: g.lambda,
-        gamma: g.gamma,
-        f_inv_hz: summary.f_inv_hz,
-        f_inv_loaded_hz: summary.f_inv_loaded_hz,
-        loaded_angle_deg: summary.loaded_angle_deg,
-        w_star: ws,
-        w_star_loaded: wsl,
-        w_star_velocity_mm_s: eta * eta * ws * scale,
-        w_star_loaded_velocity_mm_s: eta * eta * wsl * scale,
-        full,
-    };
-    Ok((report, result.ok()))
-}
-
 /// Evaluate every model at each frequency, holding `amplitude` (eta or A) fixed.
 pub fn frequency_sweep(
     bot: &BotParams,
@@ -247,10 +198,21 @@ mod tests {
     use super::*;
     use crate::report::point::evaluate_point_with_effort;
 
-    /// The sweep's own point evaluation (with its reused workspaces) gives exactly the
-    /// report of `evaluate_point_with_effort` (fresh workspaces) from the same guess, at
-    /// both efforts and in both amplitude modes, across in-contact, contact-lost and
-    /// resonant points: reusing buffers must not change a single bit.
+    /// Agreement in `<w>` between the sweep (chord Newton, secant predictor) and a pointwise
+    /// solve from the previous orbit (exact Newton): both converge to rounding with the
+    /// same tail test, but may stop on neighbouring rungs of the harmonic ladder, so they
+    /// differ by the tail's truncation error, measured below 2e-10 relative; 1e-8 is the
+    /// interactive sweep's accuracy target (tests/full_model.rs).
+    const SAME_ORBIT: f64 = 1e-8;
+
+    /// The sweep's report at each frequency is, field for field, what
+    /// `evaluate_point_with_solver` reports for the same solve (the job's solver state
+    /// cloned before the step: its workspaces with their LU factors and the orbits that
+    /// predict the point), so the sweep keeps no copy of the report's assembly; and it
+    /// agrees with `evaluate_point_with_effort` from the previous orbit alone (fresh
+    /// workspaces, exact Newton): the same verdict and closed forms, `<w>` and n_min to
+    /// [`SAME_ORBIT`], at both efforts and in both amplitude modes, across in-contact,
+    /// contact-lost and resonant points.
     #[test]
     fn sweep_reports_equal_pointwise_reports_from_the_same_guess() {
         let bot = BotParams::default();
@@ -262,12 +224,24 @@ mod tests {
                 let effort = job.effort;
                 let summary = BotSummary::new(&bot).unwrap();
                 let mut previous: Option<PeriodicOrbit> = None;
-                while job.step() {
+                loop {
+                    let mut workspaces = job.workspaces.clone();
+                    let (last, before) = (job.previous.clone(), job.before_previous.clone());
+                    let last_hz = job.reports().last().map(|r| r.f_hz);
+                    if !job.step() {
+                        break;
+                    }
                     let report = job.reports().last().unwrap();
                     let drive = Drive {
                         freq_hz: report.f_hz,
                         amplitude,
                     };
+                    let predictor = predictor(last.as_ref(), before.as_ref(), last_hz, report.f_hz);
+                    let (same_solve, _) = evaluate_point_with_solver(&bot, &summary, &drive, |g| {
+                        periodic_orbit_predicted_with(&mut workspaces, g, predictor, effort)
+                    })
+                    .unwrap();
+                    assert_eq!(report, &same_solve, "{} Hz", report.f_hz);
                     let (pointwise, orbit) = evaluate_point_with_effort(
                         &bot,
                         &summary,
@@ -276,7 +250,20 @@ mod tests {
                         effort,
                     )
                     .unwrap();
-                    assert_eq!(report, &pointwise, "{} Hz", report.f_hz);
+                    let (full, point_full) = (&report.full, &pointwise.full);
+                    let closed_forms = PointReport {
+                        full: point_full.clone(),
+                        ..report.clone()
+                    };
+                    assert_eq!(closed_forms, pointwise, "{} Hz", report.f_hz);
+                    assert_eq!(full.status, point_full.status, "{} Hz", report.f_hz);
+                    assert_eq!(full.contact, point_full.contact, "{} Hz", report.f_hz);
+                    let close = |a: Option<f64>, b: Option<f64>| match (a, b) {
+                        (Some(a), Some(b)) => (a - b).abs() <= SAME_ORBIT * b.abs(),
+                        (a, b) => a.is_none() && b.is_none(),
+                    };
+                    assert!(close(full.mean_w, point_full.mean_w), "{} Hz", report.f_hz);
+                    assert!(close(full.n_min, point_full.n_min), "{} Hz", report.f_hz);
                     previous = orbit;
                 }
                 assert!(job.is_done());
