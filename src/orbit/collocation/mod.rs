@@ -266,8 +266,11 @@ pub struct SweepPredictor<'a> {
 /// no orbit at f_(i-1) or the secant guess has the larger residual. The guess keeps the
 /// resolution of the orbit at f_i (or a lower rung of the harmonic ladder where that
 /// orbit's spectrum has decayed well below the effort's tail), instead of being cut to
-/// [`INITIAL_HARMONICS`]: the refinement ladder only climbs from there. Without a
-/// predictor this is [`periodic_orbit_bounded_with`] without a guess.
+/// [`INITIAL_HARMONICS`]: the refinement ladder only climbs from there. If Newton fails
+/// from that guess, the orbit is continued from f_i in smaller frequency steps (where the
+/// branch is steep), then solved from the linear solution (past a fold of the branch),
+/// then by continuation in eta as for any solve. Without a predictor this is
+/// [`periodic_orbit_bounded_with`] without a guess.
 pub fn periodic_orbit_predicted_with(
     workspaces: &mut Workspaces,
     g: &Groups,
@@ -388,8 +391,8 @@ fn predicted_guess(
     }
 }
 
-/// Fewest parts a sweep's frequency step is cut into by [`continue_in_frequency`]: 1/16
-/// of a step of a 256-point sweep over 1-60 Hz is 0.014 Hz.
+/// Smallest step of [`continue_in_frequency`], as a fraction of the sweep's frequency
+/// step: 1/16 of a step of a 256-point sweep over 1-60 Hz is 0.014 Hz.
 const MIN_FREQUENCY_SUBSTEP: f64 = 1.0 / 16.0;
 
 /// The groups a fraction `s` of the way from `from` to `to` in log frequency, for the same

@@ -108,9 +108,11 @@ enum Factors {
 /// Newton's method from `x` on the grid of `ws`, with exact steps or (`Steps::Chord`) chord
 /// steps that reuse the workspace's LU factors. A chord step is a full step with the kept
 /// factors; it is taken if it decreases the residual, and the factors are kept while it
-/// shrinks the residual and the step at least fourfold ([`MAX_CHORD_CONTRACTION`]).
-/// Otherwise the Jacobian is refreshed (at the new iterate, or at the old one if the step
-/// was rejected) and an exact Newton step with line search follows. The convergence test
+/// shrinks the residual and the step at least fourfold ([`MAX_CHORD_CONTRACTION`]) and the
+/// chord steps still needed cost less than a fresh factorisation
+/// ([`refresh_cost_in_steps`]). Otherwise the Jacobian is refreshed (at the new iterate,
+/// or at the old one if the step was rejected) and an exact Newton step with line search
+/// follows. The convergence test
 /// is as strict either way: residual <= [`RESIDUAL_TOLERANCE`] and a last step below
 /// [`STEP_TOLERANCE`] (exact, error ~ its square), or a chord step whose contraction
 /// leaves an error below [`CHORD_ERROR_TOLERANCE`], or the exact step's rounding floor.
