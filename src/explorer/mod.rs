@@ -3,12 +3,14 @@
 //! turns valid settings into curves, read-outs and the bot's motion.
 
 pub mod format;
+pub mod full_curve;
 pub mod query;
 pub mod readouts;
 pub mod session;
 pub mod settings;
 
 pub use format::speak_speed;
+pub use full_curve::{FullCurve, FullCurveError, FullCurveKey, FullPointRecord, SweepShare};
 pub use readouts::{Direction, HoverStatus, HoverValues, Readout, ReadoutValue, Readouts};
 pub use session::*;
 pub use settings::{AmplitudeMode, ControlValues, FieldValue, Settings};

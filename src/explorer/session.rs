@@ -1,9 +1,13 @@
 //! The explorer's state and everything it shows, computed without any browser type.
 //!
 //! [`Settings`] are what the user set (UI units). [`Session`] turns valid settings into the
-//! read-outs, the closed-form curves, a full-model sweep that advances one frequency at a
-//! time (so the page stays responsive), the chart data and the bot's motion.
+//! read-outs, the closed-form curves, the full-model curve ([`FullCurve`]: advanced one
+//! frequency at a time on the spot, or filled with points solved in workers), the chart
+//! data and the bot's motion. [`Session::change`] recomputes only what new settings
+//! change: the full-model and closed-form curves and the contact limits are kept when only
+//! f, the units or the amplitude that is not held change.
 
+use super::full_curve::{FullCurve, FullCurveError, FullCurveKey};
 use super::readouts::{HoverStatus, HoverValues, Readouts};
 use super::settings::{eta_from_a, AmplitudeMode, Settings};
 use crate::draw::animation::BotMotion;
@@ -20,13 +24,11 @@ use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, PeriodicOr
 use crate::orbit::contact_limit::linear_contact_limit;
 use crate::report::point::{evaluate_point_with_effort, BotSummary, PointReport};
 use crate::report::point::{FullStatus, NMinMethod};
-use crate::report::sweep::SweepJob;
 use crate::report::Units;
 use serde::Serialize;
 use std::f64::consts::TAU;
 
-/// Frequencies of the full-model sweep shown on the chart.
-pub const FULL_CURVE_POINTS: usize = 256;
+pub use super::full_curve::FULL_CURVE_POINTS;
 /// Frequencies of the full model's contact-limit curve (each costs a root search).
 pub const CONTACT_LIMIT_POINTS: usize = 30;
 /// Samples of the time-series panel over one period.
@@ -53,59 +55,118 @@ pub struct Session {
     contact_samples: Vec<(f64, Option<f64>)>,
     paper: Vec<(f64, f64)>,
     loaded: Vec<(f64, f64)>,
-    job: SweepJob,
-    /// Full samples already converted to chart units (kept in step with the job).
-    full: Vec<(f64, FullSample)>,
+    /// The full-model curve (its key leaves out f and the units).
+    curve: FullCurve,
 }
 
-impl Session {
-    /// Validate and compute everything but the full sweep (which [`Session::advance`]
-    /// computes one frequency at a time).
-    pub fn new(settings: Settings) -> Result<Self, ParamError> {
-        let bot = settings.validate()?;
-        let summary = BotSummary::new(&bot)?;
-        let amplitude = settings.amplitude();
+/// What the contact-limit curve depends on: the bot and the chart's range.
+fn contact_key(s: &Session) -> (BotParams, f64, f64) {
+    (s.bot, s.settings.f_min_hz, s.settings.f_max_hz)
+}
+
+/// Everything of a session that depends on the current frequency (the point, its orbit
+/// and the bot's motion).
+struct PointParts {
+    readouts: Readouts,
+    orbit: Option<PeriodicOrbit>,
+    lost_orbit: Option<PeriodicOrbit>,
+    motion: BotMotion,
+}
+
+impl PointParts {
+    fn new(settings: &Settings, bot: &BotParams, summary: &BotSummary) -> Result<Self, ParamError> {
         let drive = Drive {
             freq_hz: settings.freq_hz(),
-            amplitude,
+            amplitude: settings.amplitude(),
         };
-        let (point, orbit) = evaluate_point_with_effort(
-            &bot,
-            &summary,
-            &drive,
-            None,
-            Effort::INTERACTIVE_REFERENCE,
-        )?;
+        let (mut point, orbit) =
+            evaluate_point_with_effort(bot, summary, &drive, None, Effort::INTERACTIVE_REFERENCE)?;
         let motion = BotMotion::new(
-            &bot,
+            bot,
             settings.freq_hz(),
             point.amplitude_mm,
             orbit.as_ref(),
-            velocity_scale_mm_s(&bot, settings.freq_hz()),
+            velocity_scale_mm_s(bot, settings.freq_hz()),
         );
-        let (paper, loaded) = closed_form_curves(&bot, &settings);
-        let grid = usable_frequencies(&bot, &settings, FULL_CURVE_POINTS);
-        let job = SweepJob::new(&bot, amplitude, grid)?.interactive();
-        let mut point = point;
         let lost_orbit = if orbit.is_none() && point.full.status == FullStatus::ContactLost {
-            lost_contact_orbit(&bot, &mut point)
+            lost_contact_orbit(bot, &mut point)
         } else {
             None
         };
-        Ok(Session {
-            lost_orbit,
-            contact_samples: Vec::new(),
+        Ok(PointParts {
             readouts: Readouts::new(point),
+            orbit,
+            lost_orbit,
+            motion,
+        })
+    }
+}
+
+impl Session {
+    /// Validate and compute everything but the full-model curve (which
+    /// [`Session::advance`] computes one frequency at a time, or
+    /// [`Session::push_full_points`] receives from elsewhere).
+    pub fn new(settings: Settings) -> Result<Self, ParamError> {
+        let bot = settings.validate()?;
+        let summary = BotSummary::new(&bot)?;
+        let key = FullCurveKey::of(&settings, &bot);
+        let curve = FullCurve::new(key)?;
+        let parts = PointParts::new(&settings, &bot, &summary)?;
+        let (paper, loaded) = closed_form_curves(&key, settings.units);
+        Ok(Session {
+            lost_orbit: parts.lost_orbit,
+            contact_samples: Vec::new(),
+            readouts: parts.readouts,
             settings,
             bot,
             summary,
-            orbit,
-            motion,
+            orbit: parts.orbit,
+            motion: parts.motion,
             paper,
             loaded,
-            job,
-            full: Vec::with_capacity(FULL_CURVE_POINTS),
+            curve,
         })
+    }
+
+    /// Move to new `settings`, recomputing only what they change: the current point
+    /// always; the full-model curve only when the bot, the held amplitude or the chart's
+    /// range changed (not for f or the units: the sweep holds the amplitude, units only
+    /// rescale); the closed-form curves when that or the units changed; the contact
+    /// limits are kept while the bot and the range stay. Invalid settings leave the
+    /// session as it was.
+    pub fn change(&mut self, settings: Settings) -> Result<(), ParamError> {
+        let bot = settings.validate()?;
+        let summary = BotSummary::new(&bot)?;
+        let key = FullCurveKey::of(&settings, &bot);
+        let same_curve = *self.curve.key() == key;
+        let new_curve = if same_curve {
+            None
+        } else {
+            Some(FullCurve::new(key)?)
+        };
+        let parts = PointParts::new(&settings, &bot, &summary)?;
+        let closed_forms = (!same_curve || settings.units != self.settings.units)
+            .then(|| closed_form_curves(&key, settings.units));
+        let old_contact = contact_key(self);
+        // Nothing below can fail: the session changes as a whole.
+        self.settings = settings;
+        self.bot = bot;
+        self.summary = summary;
+        self.readouts = parts.readouts;
+        self.orbit = parts.orbit;
+        self.lost_orbit = parts.lost_orbit;
+        self.motion = parts.motion;
+        if let Some(curve) = new_curve {
+            self.curve = curve;
+        }
+        if let Some((paper, loaded)) = closed_forms {
+            self.paper = paper;
+            self.loaded = loaded;
+        }
+        if contact_key(self) != old_contact {
+            self.contact_samples.clear();
+        }
+        Ok(())
     }
 
     /// mm/s per unit of normalised w at `f` (1 in normalised units).
@@ -116,63 +177,69 @@ impl Session {
         }
     }
 
+    /// The settings (UI units).
     pub fn settings(&self) -> &Settings {
         &self.settings
     }
 
+    /// The validated bot (SI units).
     pub fn bot(&self) -> &BotParams {
         &self.bot
     }
 
+    /// What depends on the bot only (inversion frequencies, loaded angle).
     pub fn summary(&self) -> &BotSummary {
         &self.summary
     }
 
+    /// The read-outs at the current frequency.
     pub fn readouts(&self) -> &Readouts {
         &self.readouts
     }
 
+    /// The full model's orbit at the current frequency, when it stays in contact.
     pub fn orbit(&self) -> Option<&PeriodicOrbit> {
         self.orbit.as_ref()
     }
 
+    /// The bot's motion at the current frequency, for the animation.
     pub fn motion(&self) -> &BotMotion {
         &self.motion
     }
 
-    /// Solve the next frequency of the full sweep; false when the sweep is complete.
+    /// Solve the next frequency of the full-model curve on the spot (the page's
+    /// fallback when it has no workers); false when the curve is complete.
     pub fn advance(&mut self) -> bool {
-        if !self.job.step() {
-            return false;
-        }
-        if let Some(r) = self.job.reports().last() {
-            let sample = match (r.full.status, r.full.mean_w) {
-                (FullStatus::Ok, Some(w)) => {
-                    FullSample::Value(w * Self::unit_factor(&self.bot, r.f_hz, self.settings.units))
-                }
-                (FullStatus::ContactLost, _) => FullSample::ContactLost,
-                _ => FullSample::Failed,
-            };
-            self.full.push((r.f_hz, sample));
-        }
-        !self.job.is_done()
+        self.curve.advance()
+    }
+
+    /// Record full-model points solved elsewhere (see [`FullCurve::push`]); returns how
+    /// many were new. Points of another curve (older settings) are refused.
+    pub fn push_full_points(&mut self, numbers: &[f64]) -> Result<usize, FullCurveError> {
+        self.curve.push(numbers)
+    }
+
+    /// The full-model curve.
+    pub fn full_curve(&self) -> &FullCurve {
+        &self.curve
     }
 
     /// True when every frequency of the full sweep has been solved.
     pub fn is_complete(&self) -> bool {
-        self.job.is_done()
+        self.curve.is_complete()
     }
 
     /// (done, total) frequencies of the full sweep.
     pub fn progress(&self) -> (usize, usize) {
-        (self.full.len(), self.job.frequencies().len())
+        self.curve.progress()
     }
 
-    /// Full-sweep reports computed so far (for export).
-    pub fn full_reports(&self) -> &[PointReport] {
-        self.job.reports()
+    /// Full-sweep reports computed so far, in frequency order (for export).
+    pub fn full_reports(&self) -> impl Iterator<Item = &PointReport> {
+        self.curve.reports()
     }
 
+    /// Everything the chart shows, in the chart's units.
     pub fn chart_data(&self) -> ChartData {
         ChartData {
             f_min_hz: self.settings.f_min_hz,
@@ -180,8 +247,8 @@ impl Session {
             units: self.settings.units,
             paper: self.paper.clone(),
             loaded: self.loaded.clone(),
-            full: self.full.clone(),
-            full_total: self.job.frequencies().len(),
+            full: self.curve.samples(self.settings.units),
+            full_total: self.curve.frequencies().len(),
             f_inv_hz: self.summary.f_inv_hz,
             f_inv_loaded_hz: self.summary.f_inv_loaded_hz,
             f_current_hz: self.settings.freq_hz(),
@@ -232,6 +299,8 @@ impl Session {
         }
     }
 
+    /// The contact-limit chart's data: the loaded linearisation's limit (dense), the full
+    /// model's limits received so far and the drive's eta, over the chart's range.
     pub fn contact_limit_data(&self) -> ContactLimitData {
         let (f0, f1) = (self.settings.f_min_hz, self.settings.f_max_hz);
         let n = 300;
@@ -287,7 +356,7 @@ impl Session {
         );
         out.push_str(crate::report::point::CSV_HEADER);
         out.push('\n');
-        for r in self.job.reports() {
+        for r in self.curve.reports() {
             out.push_str(&r.csv_row());
             out.push('\n');
         }
@@ -322,9 +391,10 @@ impl Session {
         let eta = amplitude.eta_at(f, self.bot.gravity).ok()?;
         let g = Groups::new(&self.bot, f, eta);
         let unit = Self::unit_factor(&self.bot, f, self.settings.units);
-        let i = self.full.partition_point(|(fi, _)| *fi < f);
-        let full = if i == 0 || i >= self.full.len() {
-            match self.full.get(i) {
+        let samples = self.curve.samples(self.settings.units);
+        let i = samples.partition_point(|(fi, _)| *fi < f);
+        let full = if i == 0 || i >= samples.len() {
+            match samples.get(i) {
                 Some((fi, FullSample::Value(v))) if (*fi - f).abs() < 1e-12 => {
                     (Some(*v), HoverStatus::Ok)
                 }
@@ -332,7 +402,7 @@ impl Session {
                 _ => (None, HoverStatus::OutsideSweep),
             }
         } else {
-            match (self.full[i - 1], self.full[i]) {
+            match (samples[i - 1], samples[i]) {
                 ((fa, FullSample::Value(a)), (fb, FullSample::Value(b))) => {
                     (Some(a + (b - a) * (f - fa) / (fb - fa)), HoverStatus::Ok)
                 }
@@ -353,30 +423,19 @@ impl Session {
     }
 }
 
-/// Frequencies of an `n`-point grid over the chart where the held amplitude gives an eta
-/// in range (a fixed A raises eta as f²).
-fn usable_frequencies(bot: &BotParams, settings: &Settings, n: usize) -> Vec<f64> {
-    let (f0, f1) = (settings.f_min_hz, settings.f_max_hz);
-    let amplitude = settings.amplitude();
-    (0..n)
-        .map(|i| f0 + (f1 - f0) * i as f64 / (n - 1) as f64)
-        .filter(|&f| amplitude.eta_at(f, bot.gravity).is_ok())
-        .collect()
-}
-
 /// A curve: (frequency in Hz, value in the chart's units) pairs.
 type Curve = Vec<(f64, f64)>;
 
-/// The paper's and the loaded linearisation's curves (eta² w* and eta² w*_loaded) in the
-/// chart's units.
-fn closed_form_curves(bot: &BotParams, settings: &Settings) -> (Curve, Curve) {
-    let amplitude = settings.amplitude();
+/// The paper's and the loaded linearisation's curves (eta² w* and eta² w*_loaded) in
+/// `units`, over the grid of `key`.
+fn closed_form_curves(key: &FullCurveKey, units: Units) -> (Curve, Curve) {
+    let (bot, amplitude) = (&key.bot, key.amplitude);
     let mut paper = Vec::with_capacity(CLOSED_FORM_POINTS);
     let mut loaded = Vec::with_capacity(CLOSED_FORM_POINTS);
-    for f in usable_frequencies(bot, settings, CLOSED_FORM_POINTS) {
+    for f in key.frequencies(CLOSED_FORM_POINTS) {
         let eta = amplitude.eta_at(f, bot.gravity).unwrap_or(0.0);
         let g = Groups::new(bot, f, eta);
-        let unit = Session::unit_factor(bot, f, settings.units);
+        let unit = Session::unit_factor(bot, f, units);
         paper.push((f, eta * eta * w_star(&g) * unit));
         if let Some(wl) = w_star_loaded(&g) {
             loaded.push((f, eta * eta * wl * unit));
@@ -399,4 +458,70 @@ fn lost_contact_orbit(bot: &BotParams, point: &mut PointReport) -> Option<Period
         point.full.n_min_method = Some(NMinMethod::Collocation);
     }
     Some(lost)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::explorer::AmplitudeMode;
+    use crate::model::registry::SettingKey;
+
+    fn complete(settings: Settings) -> Session {
+        let mut s = Session::new(settings).unwrap();
+        while s.advance() {}
+        s
+    }
+
+    /// With either amplitude held, moving f or switching units keeps the finished curve
+    /// (and the contact limits) and gives the same read-outs and chart as a fresh session;
+    /// changing k, the held amplitude or the range starts a new curve.
+    #[test]
+    fn change_recomputes_only_what_the_settings_change() {
+        for mode in [AmplitudeMode::Eta, AmplitudeMode::ShakerMm] {
+            let mut base = Settings::default();
+            base.set_mode(mode);
+            let mut session = complete(base.clone());
+            session.push_contact_limit(10.0, Some(0.5));
+            let id = session.full_curve().id();
+            let mut s = base.clone();
+            s.set(SettingKey::Frequency, 9.5);
+            s.units = Units::Normalised;
+            session.change(s.clone()).unwrap();
+            assert!(session.is_complete());
+            assert_eq!(session.full_curve().id(), id);
+            assert_eq!(session.contact_limit_data().full, vec![(10.0, Some(0.5))]);
+            let fresh = complete(s.clone());
+            let json = |s: &Session| serde_json::to_string(s.readouts()).unwrap_or_default();
+            assert_eq!(json(&session), json(&fresh));
+            assert_eq!(session.curves_csv(), fresh.curves_csv());
+            let (a, b) = (session.chart_data(), fresh.chart_data());
+            assert_eq!((a.full, a.paper, a.loaded), (b.full, b.paper, b.loaded));
+            let hover = |s: &Session| serde_json::to_string(&s.values_at(20.0)).unwrap_or_default();
+            assert_eq!(hover(&session), hover(&fresh));
+            for (key, factor) in [
+                (SettingKey::Stiffness, 1.1),
+                (mode.held(), 1.1),
+                (SettingKey::ChartMaxFrequency, 0.9),
+            ] {
+                let mut t = s.clone();
+                t.set(key, s.get(key) * factor);
+                let mut changed = session.clone();
+                changed.change(t).unwrap();
+                assert_ne!(changed.full_curve().id(), id, "{key:?}");
+                assert_eq!(changed.progress().0, 0, "{key:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn invalid_settings_leave_the_session_as_it_was() {
+        let mut session = complete(Settings::default());
+        let json = |s: &Session| serde_json::to_string(s.readouts()).unwrap_or_default();
+        let before = json(&session);
+        let mut bad = Settings::default();
+        bad.set(SettingKey::Stiffness, -1.0);
+        assert!(session.change(bad).is_err());
+        assert_eq!(json(&session), before);
+        assert!(session.is_complete());
+    }
 }

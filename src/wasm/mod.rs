@@ -2,11 +2,15 @@
 //!
 //! The page holds one opaque [`Explorer`] handle. Small results cross as numbers or short
 //! JSON strings; orbits and curves stay inside and are drawn straight onto the canvases.
+//! Each sweep Web Worker holds a [`SweepWorker`] in its own instance of the same compiled
+//! module; its points cross back as small numeric records ([`FullPointRecord`]), which
+//! [`Explorer::push_full_points`] takes.
 
 use crate::draw::animation::{draw_scene, Overlay};
 use crate::draw::{draw_chart, PlotGeometry, Units};
 use crate::explorer::query::{parse_query, to_query};
-use crate::explorer::{AmplitudeMode, Session, Settings};
+use crate::explorer::SweepShare;
+use crate::explorer::{AmplitudeMode, FullCurveKey, FullPointRecord, Session, Settings};
 use crate::model::params::BotUi;
 use crate::model::registry::{SettingKey, SETTINGS};
 use crate::report::point::BotSummary;
@@ -134,6 +138,60 @@ pub fn contact_limit_for(query: &str, f_hz: f64) -> Result<String, JsValue> {
     }))
 }
 
+/// Numbers in one record of a full-model point as it crosses from a sweep worker (see
+/// [`SweepWorker::solve_next`]).
+#[wasm_bindgen(js_name = sweepRecordLength)]
+pub fn sweep_record_length() -> usize {
+    FullPointRecord::LEN
+}
+
+/// A share of the full-model sweep, solved in a Web Worker: the grid indices given, in
+/// order, each orbit the starting guess at the next (continuation along its own points),
+/// with exactly the main-thread sweep's effort and code.
+#[wasm_bindgen]
+pub struct SweepWorker {
+    share: SweepShare,
+}
+
+#[wasm_bindgen]
+impl SweepWorker {
+    /// The share of the curve of the settings in `query` (as `Explorer.query()` gives
+    /// them) at grid `indices`. A query with any problem, or an index outside the grid,
+    /// throws a message.
+    #[wasm_bindgen(constructor)]
+    pub fn new(query: &str, indices: &[u32]) -> Result<SweepWorker, JsValue> {
+        install_panic_hook();
+        let (settings, warnings) = parse_query(query);
+        if let Some(first) = warnings.first() {
+            return Err(js_error(first));
+        }
+        let bot = settings.validate().map_err(js_error)?;
+        let key = FullCurveKey::of(&settings, &bot);
+        let indices: Vec<usize> = indices.iter().map(|&i| i as usize).collect();
+        let share = SweepShare::new(&key, &indices).map_err(js_error)?;
+        Ok(SweepWorker { share })
+    }
+
+    /// The id of the curve this share belongs to (`Explorer.fullCurveId()` of the page
+    /// for the same settings).
+    #[wasm_bindgen(js_name = curveId)]
+    pub fn curve_id(&self) -> f64 {
+        self.share.curve_id()
+    }
+
+    /// Points of the share not solved yet.
+    pub fn remaining(&self) -> usize {
+        self.share.remaining()
+    }
+
+    /// Solve the next point of the share and return its record (a `Float64Array` of
+    /// `sweepRecordLength()` numbers), or undefined when the share is done.
+    #[wasm_bindgen(js_name = solveNext)]
+    pub fn solve_next(&mut self) -> Option<Vec<f64>> {
+        self.share.solve_next().map(|r| r.to_numbers().to_vec())
+    }
+}
+
 /// The explorer's state: settings, read-outs, curves, the bot's motion.
 #[wasm_bindgen]
 pub struct Explorer {
@@ -178,9 +236,8 @@ impl Explorer {
     #[wasm_bindgen(js_name = loadQuery)]
     pub fn load_query(&mut self, query: &str) -> String {
         let (settings, mut warnings) = parse_query(query);
-        match Session::new(settings) {
-            Ok(s) => self.session = s,
-            Err(e) => warnings.push(format!("{e}; using the defaults")),
+        if let Err(e) = self.session.change(settings) {
+            warnings.push(format!("{e}; using the defaults"));
         }
         self.geometry = None;
         to_json(&warnings)
@@ -212,8 +269,7 @@ impl Explorer {
             .ok_or_else(|| js_error(format!("unknown setting '{key}'")))?;
         let mut settings = self.session.settings().clone();
         settings.set(setting, value);
-        self.session = Session::new(settings).map_err(js_error)?;
-        Ok(())
+        self.session.change(settings).map_err(js_error)
     }
 
     /// Hold "eta" or "A" fixed when the frequency changes and along the sweep.
@@ -223,8 +279,7 @@ impl Explorer {
         let held = AmplitudeMode::from_token(mode)
             .ok_or_else(|| js_error(format!("mode '{mode}' is not 'eta' or 'A'")))?;
         settings.set_mode(held);
-        self.session = Session::new(settings).map_err(js_error)?;
-        Ok(())
+        self.session.change(settings).map_err(js_error)
     }
 
     /// Chart units: "w" (normalised `<w>`) or "mm" (mm/s).
@@ -233,13 +288,15 @@ impl Explorer {
         let mut settings = self.session.settings().clone();
         settings.units = Units::from_token(units)
             .ok_or_else(|| js_error(format!("units '{units}' are not 'w' or 'mm'")))?;
-        self.session = Session::new(settings).map_err(js_error)?;
-        Ok(())
+        self.session.change(settings).map_err(js_error)
     }
 
-    /// Back to the paper's prototype and the default drive.
+    /// Back to the paper's prototype, the default drive and the default animation view
+    /// (the full-model curve is kept if it is the default's).
     pub fn reset(&mut self) -> Result<(), JsValue> {
-        *self = Explorer::new()?;
+        self.session.change(Settings::default()).map_err(js_error)?;
+        self.geometry = None;
+        self.animation = AnimationView::default();
         Ok(())
     }
 
@@ -250,9 +307,46 @@ impl Explorer {
         to_json(self.session.readouts())
     }
 
-    /// Solve the next frequency of the full-model curve; false when it is complete.
+    /// Solve the next frequency of the full-model curve on the main thread (the page's
+    /// fallback when it has no sweep workers); false when it is complete.
     pub fn advance(&mut self) -> bool {
         self.session.advance()
+    }
+
+    /// The id of the current full-model curve (see [`FullCurveKey::id`]): it changes
+    /// exactly when the curve must be computed again (bot, held amplitude or chart range
+    /// changed), not when only f or the units do. Sweep workers tag their records with it.
+    #[wasm_bindgen(js_name = fullCurveId)]
+    pub fn full_curve_id(&self) -> f64 {
+        self.session.full_curve().id()
+    }
+
+    /// Points on the full-model curve's grid (what the sweep workers share out).
+    #[wasm_bindgen(js_name = fullCurvePoints)]
+    pub fn full_curve_points(&self) -> usize {
+        self.session.full_curve().frequencies().len()
+    }
+
+    /// Grid indices of the full-model curve not solved yet.
+    #[wasm_bindgen(js_name = fullCurveMissing)]
+    pub fn full_curve_missing(&self) -> Vec<u32> {
+        let missing = self.session.full_curve().missing();
+        missing.into_iter().map(|i| i as u32).collect()
+    }
+
+    /// Take full-model points solved by sweep workers: `records` is a run of records of
+    /// [`sweepRecordLength`](sweep_record_length) numbers, as `SweepWorker.solveNext`
+    /// returns them. Returns how many points were new; records of another curve (older
+    /// settings) or with impossible values throw a message and none of the batch is taken.
+    #[wasm_bindgen(js_name = pushFullPoints)]
+    pub fn push_full_points(&mut self, records: &[f64]) -> Result<usize, JsValue> {
+        self.session.push_full_points(records).map_err(js_error)
+    }
+
+    /// True when every frequency of the full-model curve has been solved.
+    #[wasm_bindgen(js_name = isComplete)]
+    pub fn is_complete(&self) -> bool {
+        self.session.is_complete()
     }
 
     /// Fraction of the full-model curve computed, 0 to 1.

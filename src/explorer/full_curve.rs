@@ -1,0 +1,798 @@
+//! The full model's curve on the chart, wherever its points are computed.
+//!
+//! The curve depends only on the bot, the held amplitude (eta or A) and the chart's
+//! frequency range ([`FullCurveKey`]): not on the current frequency f (the sweep holds the
+//! amplitude, so moving f only moves the marker) and not on the units (they only rescale
+//! it). A [`FullCurve`] keeps one solved point per frequency of its grid, filled either
+//! on the spot, in frequency order, by [`FullCurve::advance`] (the page's main-thread
+//! fallback), or from [`SweepShare`]s running elsewhere (Web Workers), whose results cross
+//! as small numeric records ([`FullPointRecord`]), never as orbits.
+
+use super::settings::Settings;
+use crate::draw::FullSample;
+use crate::error::ParamError;
+use crate::model::asymptotic::w_star;
+use crate::model::groups::{velocity_scale_mm_s, Groups};
+use crate::model::loaded::w_star_loaded;
+use crate::model::params::{Amplitude, BotParams, Drive};
+use crate::report::point::{BotSummary, FullModel, FullStatus, NMinMethod, PointReport};
+use crate::report::sweep::SweepJob;
+use crate::report::Units;
+use std::fmt;
+use std::hash::{Hash, Hasher};
+
+/// Frequencies of the full-model sweep shown on the chart.
+pub const FULL_CURVE_POINTS: usize = 256;
+
+/// What the full-model curve depends on: the bot, the held amplitude and the chart's
+/// frequency range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FullCurveKey {
+    /// The bot (SI units).
+    pub bot: BotParams,
+    /// The amplitude held fixed along the sweep.
+    pub amplitude: Amplitude,
+    /// Lowest frequency of the chart (Hz).
+    pub f_min_hz: f64,
+    /// Highest frequency of the chart (Hz).
+    pub f_max_hz: f64,
+}
+
+impl FullCurveKey {
+    /// The key of `settings`, whose validated bot is `bot`.
+    pub fn of(settings: &Settings, bot: &BotParams) -> Self {
+        FullCurveKey {
+            bot: *bot,
+            amplitude: settings.amplitude(),
+            f_min_hz: settings.f_min_hz,
+            f_max_hz: settings.f_max_hz,
+        }
+    }
+
+    /// A number naming this curve, the same for equal keys in every instance of the same
+    /// build: a 52-bit hash of the key's bits, exact as an f64, so that it can tag the
+    /// records crossing from a worker (a record of another curve is refused).
+    pub fn id(&self) -> f64 {
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        let b = &self.bot;
+        for v in [
+            b.mass_kg,
+            b.length_m,
+            b.mu,
+            b.stiffness_nm,
+            b.alpha_rad,
+            b.gravity,
+            self.f_min_hz,
+            self.f_max_hz,
+        ] {
+            v.to_bits().hash(&mut h);
+        }
+        match self.amplitude {
+            Amplitude::Eta(e) => (0u8, e.to_bits()).hash(&mut h),
+            Amplitude::ShakerMm(a) => (1u8, a.to_bits()).hash(&mut h),
+        }
+        (h.finish() & ((1u64 << 52) - 1)) as f64
+    }
+
+    /// Frequencies of an `n`-point grid over the chart where the held amplitude gives an
+    /// eta in range (a fixed A raises eta as f²).
+    pub fn frequencies(&self, n: usize) -> Vec<f64> {
+        let (f0, f1) = (self.f_min_hz, self.f_max_hz);
+        (0..n)
+            .map(|i| f0 + (f1 - f0) * i as f64 / (n - 1) as f64)
+            .filter(|&f| self.amplitude.eta_at(f, self.bot.gravity).is_ok())
+            .collect()
+    }
+}
+
+/// Why a full-model point from elsewhere, or a share of the sweep, was refused.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FullCurveError {
+    /// The records' length is not a multiple of [`FullPointRecord::LEN`].
+    RecordLength {
+        /// Numbers given.
+        len: usize,
+    },
+    /// The record belongs to another curve (older settings).
+    OtherCurve {
+        /// The id of this curve.
+        expected: f64,
+        /// The id the record carries.
+        got: f64,
+    },
+    /// The record's grid index is not an index of this curve's grid.
+    IndexOutOfRange {
+        /// The index given.
+        index: f64,
+        /// Points on the grid.
+        points: usize,
+    },
+    /// The record's frequency is not the grid's frequency at its index.
+    FrequencyMismatch {
+        /// The grid index.
+        index: usize,
+        /// The grid's frequency (Hz).
+        expected_hz: f64,
+        /// The record's frequency (Hz).
+        got_hz: f64,
+    },
+    /// A field of the record holds an impossible value.
+    BadField {
+        /// The field's name.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The settings of a sweep share are invalid.
+    Param(ParamError),
+}
+
+impl fmt::Display for FullCurveError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FullCurveError::RecordLength { len } => write!(
+                f,
+                "{len} numbers are not whole full-model records of {} numbers each",
+                FullPointRecord::LEN
+            ),
+            FullCurveError::OtherCurve { expected, got } => write!(
+                f,
+                "a full-model point of curve {got} arrived for curve {expected}; dropped"
+            ),
+            FullCurveError::IndexOutOfRange { index, points } => write!(
+                f,
+                "full-model point index {index} is outside the sweep of {points} frequencies"
+            ),
+            FullCurveError::FrequencyMismatch {
+                index,
+                expected_hz,
+                got_hz,
+            } => write!(
+                f,
+                "full-model point {index} is at {got_hz} Hz, the sweep has {expected_hz} Hz there"
+            ),
+            FullCurveError::BadField { field, value } => {
+                write!(f, "full-model point field {field} = {value} is impossible")
+            }
+            FullCurveError::Param(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for FullCurveError {}
+
+impl From<ParamError> for FullCurveError {
+    fn from(e: ParamError) -> Self {
+        FullCurveError::Param(e)
+    }
+}
+
+/// One solved point of the full-model sweep as it crosses from a worker: the numbers of
+/// the report's full-model part, tagged with its curve and grid index. Everything else of
+/// the report (eta, A, the groups, w* and w*_loaded) is closed-form and recomputed where
+/// the record arrives; the orbit stays in the worker.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FullPointRecord {
+    /// [`FullCurveKey::id`] of the curve.
+    pub curve_id: f64,
+    /// Index in the curve's grid.
+    pub index: usize,
+    /// Frequency (Hz), the grid's at `index`.
+    pub f_hz: f64,
+    /// What became of the full model.
+    pub status: FullStatus,
+    /// `<w>` (normalised), when in contact.
+    pub mean_w: Option<f64>,
+    /// n_min of the orbit, when known.
+    pub n_min: Option<f64>,
+    /// Newton's final residual, when known.
+    pub residual: Option<f64>,
+    /// Newton iterations used.
+    pub iterations: usize,
+    /// Fourier harmonics used.
+    pub harmonics: usize,
+    /// How n_min was obtained.
+    pub n_min_method: Option<NMinMethod>,
+}
+
+/// Largest iteration or harmonic count a record may carry (far above any solver budget).
+const MAX_COUNT: f64 = 1e7;
+
+impl FullPointRecord {
+    /// Numbers per record in [`FullPointRecord::to_numbers`]: curve id, index, f (Hz),
+    /// status code (0 ok, 1 contact lost, 2 not converged, 3 invalid), `<w>`, n_min,
+    /// residual (NaN when absent), iterations, harmonics, n_min method (0 collocation,
+    /// 1 shooting, NaN none).
+    pub const LEN: usize = 10;
+
+    /// The record of `report` at grid `index` of curve `curve_id`.
+    pub fn of(curve_id: f64, index: usize, report: &PointReport) -> Self {
+        let full = &report.full;
+        FullPointRecord {
+            curve_id,
+            index,
+            f_hz: report.f_hz,
+            status: full.status,
+            mean_w: full.mean_w,
+            n_min: full.n_min,
+            residual: full.residual,
+            iterations: full.iterations,
+            harmonics: full.harmonics,
+            n_min_method: full.n_min_method,
+        }
+    }
+
+    /// The record as [`FullPointRecord::LEN`] numbers.
+    pub fn to_numbers(&self) -> [f64; FullPointRecord::LEN] {
+        let opt = |v: Option<f64>| v.unwrap_or(f64::NAN);
+        [
+            self.curve_id,
+            self.index as f64,
+            self.f_hz,
+            match self.status {
+                FullStatus::Ok => 0.0,
+                FullStatus::ContactLost => 1.0,
+                FullStatus::NotConverged => 2.0,
+                FullStatus::Invalid => 3.0,
+            },
+            opt(self.mean_w),
+            opt(self.n_min),
+            opt(self.residual),
+            self.iterations as f64,
+            self.harmonics as f64,
+            match self.n_min_method {
+                Some(NMinMethod::Collocation) => 0.0,
+                Some(NMinMethod::Shooting) => 1.0,
+                None => f64::NAN,
+            },
+        ]
+    }
+
+    /// Read one record from `n` (untrusted: every field is checked).
+    pub fn from_numbers(n: &[f64; FullPointRecord::LEN]) -> Result<Self, FullCurveError> {
+        let count = |field: &'static str, v: f64| {
+            if (0.0..=MAX_COUNT).contains(&v) && v.fract() == 0.0 {
+                Ok(v as usize)
+            } else {
+                Err(FullCurveError::BadField { field, value: v })
+            }
+        };
+        let finite_or_none = |field: &'static str, v: f64| {
+            if v.is_nan() {
+                Ok(None)
+            } else if v.is_finite() {
+                Ok(Some(v))
+            } else {
+                Err(FullCurveError::BadField { field, value: v })
+            }
+        };
+        let status = match n[3] {
+            0.0 => FullStatus::Ok,
+            1.0 => FullStatus::ContactLost,
+            2.0 => FullStatus::NotConverged,
+            3.0 => FullStatus::Invalid,
+            c => {
+                return Err(FullCurveError::BadField {
+                    field: "status",
+                    value: c,
+                })
+            }
+        };
+        let mean_w = finite_or_none("mean_w", n[4])?;
+        // <w> is there exactly when the orbit stays in contact.
+        if mean_w.is_some() != (status == FullStatus::Ok) {
+            return Err(FullCurveError::BadField {
+                field: "mean_w",
+                value: n[4],
+            });
+        }
+        let n_min_method = match n[9] {
+            m if m.is_nan() => None,
+            0.0 => Some(NMinMethod::Collocation),
+            1.0 => Some(NMinMethod::Shooting),
+            m => {
+                return Err(FullCurveError::BadField {
+                    field: "n_min_method",
+                    value: m,
+                })
+            }
+        };
+        Ok(FullPointRecord {
+            curve_id: n[0],
+            index: count("index", n[1])?,
+            f_hz: n[2],
+            status,
+            mean_w,
+            n_min: finite_or_none("n_min", n[5])?,
+            residual: finite_or_none("residual", n[6])?,
+            iterations: count("iterations", n[7])?,
+            harmonics: count("harmonics", n[8])?,
+            n_min_method,
+        })
+    }
+}
+
+/// The part of the sweep one worker computes: its own grid indices, in order, each orbit
+/// the starting guess at its next point (continuation along its own points), at the same
+/// interactive effort and with the same code as the main-thread sweep.
+#[derive(Debug, Clone)]
+pub struct SweepShare {
+    curve_id: f64,
+    indices: Vec<usize>,
+    job: SweepJob,
+}
+
+impl SweepShare {
+    /// The share of the curve of `key` at grid `indices` (each an index of
+    /// [`FullCurveKey::frequencies`] with [`FULL_CURVE_POINTS`]).
+    pub fn new(key: &FullCurveKey, indices: &[usize]) -> Result<Self, FullCurveError> {
+        let grid = key.frequencies(FULL_CURVE_POINTS);
+        let mut frequencies = Vec::with_capacity(indices.len());
+        for &i in indices {
+            let f = grid.get(i).ok_or(FullCurveError::IndexOutOfRange {
+                index: i as f64,
+                points: grid.len(),
+            })?;
+            frequencies.push(*f);
+        }
+        Ok(SweepShare {
+            curve_id: key.id(),
+            indices: indices.to_vec(),
+            job: SweepJob::new(&key.bot, key.amplitude, frequencies)?.interactive(),
+        })
+    }
+
+    /// [`FullCurveKey::id`] of the curve this share belongs to.
+    pub fn curve_id(&self) -> f64 {
+        self.curve_id
+    }
+
+    /// Points of this share not solved yet.
+    pub fn remaining(&self) -> usize {
+        self.indices.len() - self.job.reports().len()
+    }
+
+    /// Solve the next point of the share; None once all are done.
+    pub fn solve_next(&mut self) -> Option<FullPointRecord> {
+        if !self.job.step() {
+            return None;
+        }
+        let done = self.job.reports().len();
+        let report = self.job.reports().last()?;
+        Some(FullPointRecord::of(
+            self.curve_id,
+            self.indices[done - 1],
+            report,
+        ))
+    }
+}
+
+/// The full-model curve of one [`FullCurveKey`]: one report per grid frequency, filled in
+/// any order.
+#[derive(Debug, Clone)]
+pub struct FullCurve {
+    key: FullCurveKey,
+    id: f64,
+    summary: BotSummary,
+    frequencies: Vec<f64>,
+    points: Vec<Option<PointReport>>,
+    filled: usize,
+    /// The main-thread sweep over the whole grid, in frequency order (see
+    /// [`FullCurve::advance`]).
+    job: SweepJob,
+}
+
+impl FullCurve {
+    /// The curve of `key`, with no point solved yet.
+    pub fn new(key: FullCurveKey) -> Result<Self, ParamError> {
+        let frequencies = key.frequencies(FULL_CURVE_POINTS);
+        let job = SweepJob::new(&key.bot, key.amplitude, frequencies.clone())?.interactive();
+        Ok(FullCurve {
+            key,
+            id: key.id(),
+            summary: BotSummary::new(&key.bot)?,
+            points: vec![None; frequencies.len()],
+            frequencies,
+            filled: 0,
+            job,
+        })
+    }
+
+    /// What the curve depends on.
+    pub fn key(&self) -> &FullCurveKey {
+        &self.key
+    }
+
+    /// [`FullCurveKey::id`] of the curve.
+    pub fn id(&self) -> f64 {
+        self.id
+    }
+
+    /// The grid's frequencies (Hz), in order.
+    pub fn frequencies(&self) -> &[f64] {
+        &self.frequencies
+    }
+
+    /// Solve the next frequency of the main-thread sweep (in frequency order, each orbit
+    /// seeding the next) and keep it unless that point already arrived from elsewhere;
+    /// false once the curve is complete.
+    pub fn advance(&mut self) -> bool {
+        if self.is_complete() || !self.job.step() {
+            return false;
+        }
+        let index = self.job.reports().len() - 1;
+        if let Some(report) = self.job.reports().last() {
+            if self.points[index].is_none() {
+                self.points[index] = Some(report.clone());
+                self.filled += 1;
+            }
+        }
+        !self.is_complete()
+    }
+
+    /// Record points solved elsewhere: `numbers` is a run of [`FullPointRecord`]s (as
+    /// [`FullPointRecord::to_numbers`]). Either every record is taken or, on the first
+    /// bad one, none is; a point already known is kept. Returns how many were new.
+    pub fn push(&mut self, numbers: &[f64]) -> Result<usize, FullCurveError> {
+        if numbers.len() % FullPointRecord::LEN != 0 {
+            return Err(FullCurveError::RecordLength { len: numbers.len() });
+        }
+        let mut reports = Vec::with_capacity(numbers.len() / FullPointRecord::LEN);
+        for chunk in numbers.chunks_exact(FullPointRecord::LEN) {
+            let mut n = [0.0; FullPointRecord::LEN];
+            n.copy_from_slice(chunk);
+            let record = FullPointRecord::from_numbers(&n)?;
+            reports.push((record.index, self.report_of(&record)?));
+        }
+        let mut new = 0;
+        for (index, report) in reports {
+            if self.points[index].is_none() {
+                self.points[index] = Some(report);
+                self.filled += 1;
+                new += 1;
+            }
+        }
+        Ok(new)
+    }
+
+    /// The whole report of a record of this curve: its full-model numbers with the
+    /// closed forms at its frequency, computed as the sweep computes them.
+    fn report_of(&self, r: &FullPointRecord) -> Result<PointReport, FullCurveError> {
+        if r.curve_id != self.id {
+            return Err(FullCurveError::OtherCurve {
+                expected: self.id,
+                got: r.curve_id,
+            });
+        }
+        let expected_hz =
+            *self
+                .frequencies
+                .get(r.index)
+                .ok_or(FullCurveError::IndexOutOfRange {
+                    index: r.index as f64,
+                    points: self.frequencies.len(),
+                })?;
+        if r.f_hz.to_bits() != expected_hz.to_bits() {
+            return Err(FullCurveError::FrequencyMismatch {
+                index: r.index,
+                expected_hz,
+                got_hz: r.f_hz,
+            });
+        }
+        let bot = &self.key.bot;
+        let drive = Drive {
+            freq_hz: r.f_hz,
+            amplitude: self.key.amplitude,
+        };
+        let eta = drive.eta(bot)?;
+        let g = Groups::new(bot, r.f_hz, eta);
+        let scale = velocity_scale_mm_s(bot, r.f_hz);
+        let ws = w_star(&g);
+        let wsl = w_star_loaded(&g).ok_or(ParamError::BristlesCollapse {
+            stiffness_nm: bot.stiffness_nm,
+            min_stiffness_nm: bot.collapse_stiffness_nm(),
+        })?;
+        let summary = &self.summary;
+        Ok(PointReport {
+            f_hz: r.f_hz,
+            eta,
+            amplitude_mm: drive.amplitude.amplitude_mm_at(r.f_hz, bot.gravity),
+            epsilon: g.epsilon,
+            xi: g.xi,
+            lambda: g.lambda,
+            gamma: g.gamma,
+            f_inv_hz: summary.f_inv_hz,
+            f_inv_loaded_hz: summary.f_inv_loaded_hz,
+            loaded_angle_deg: summary.loaded_angle_deg,
+            w_star: ws,
+            w_star_loaded: wsl,
+            w_star_velocity_mm_s: eta * eta * ws * scale,
+            w_star_loaded_velocity_mm_s: eta * eta * wsl * scale,
+            full: FullModel {
+                status: r.status,
+                mean_w: r.mean_w,
+                mean_velocity_mm_s: r.mean_w.map(|w| w * scale),
+                n_min: r.n_min,
+                contact: r.status == FullStatus::Ok,
+                residual: r.residual,
+                iterations: r.iterations,
+                harmonics: r.harmonics,
+                n_min_method: r.n_min_method,
+                // The solver's own message stays in the worker; the status says what
+                // became of the point.
+                message: (r.status != FullStatus::Ok)
+                    .then(|| format!("{} (solved in a sweep worker)", r.status)),
+            },
+        })
+    }
+
+    /// True when every frequency of the grid has been solved.
+    pub fn is_complete(&self) -> bool {
+        self.filled == self.points.len()
+    }
+
+    /// (solved, total) frequencies.
+    pub fn progress(&self) -> (usize, usize) {
+        (self.filled, self.points.len())
+    }
+
+    /// Grid indices not solved yet, in order.
+    pub fn missing(&self) -> Vec<usize> {
+        (0..self.points.len())
+            .filter(|&i| self.points[i].is_none())
+            .collect()
+    }
+
+    /// The reports solved so far, in frequency order.
+    pub fn reports(&self) -> impl Iterator<Item = &PointReport> {
+        self.points.iter().flatten()
+    }
+
+    /// The solved samples in frequency order, in `units`.
+    pub fn samples(&self, units: Units) -> Vec<(f64, FullSample)> {
+        self.reports()
+            .map(|r| {
+                let sample = match (r.full.status, r.full.mean_w) {
+                    (FullStatus::Ok, Some(w)) => FullSample::Value(
+                        w * super::Session::unit_factor(&self.key.bot, r.f_hz, units),
+                    ),
+                    (FullStatus::ContactLost, _) => FullSample::ContactLost,
+                    _ => FullSample::Failed,
+                };
+                (r.f_hz, sample)
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::explorer::query::{parse_query, to_query};
+    use crate::explorer::AmplitudeMode;
+    use crate::model::registry::SettingKey;
+
+    fn key_of(s: &Settings) -> FullCurveKey {
+        FullCurveKey::of(s, &s.validate().unwrap())
+    }
+
+    /// The records of every point of `curve`'s grid, solved by `workers` shares taking
+    /// interleaved indices (worker i of N: i, i+N, ...).
+    fn records_from_shares(key: &FullCurveKey, total: usize, workers: usize) -> Vec<f64> {
+        let mut numbers = Vec::new();
+        for w in 0..workers {
+            let indices: Vec<usize> = (w..total).step_by(workers).collect();
+            let mut share = SweepShare::new(key, &indices).unwrap();
+            assert_eq!(share.remaining(), indices.len());
+            while let Some(r) = share.solve_next() {
+                numbers.extend_from_slice(&r.to_numbers());
+            }
+            assert_eq!(share.remaining(), 0);
+        }
+        numbers
+    }
+
+    #[test]
+    fn a_record_crosses_as_numbers_and_back_unchanged() {
+        let r = FullPointRecord {
+            curve_id: 12345.0,
+            index: 7,
+            f_hz: 13.5,
+            status: FullStatus::Ok,
+            mean_w: Some(-0.0123),
+            n_min: Some(0.4),
+            residual: Some(1e-13),
+            iterations: 9,
+            harmonics: 24,
+            n_min_method: Some(NMinMethod::Collocation),
+        };
+        assert_eq!(FullPointRecord::from_numbers(&r.to_numbers()), Ok(r));
+        let lost = FullPointRecord {
+            status: FullStatus::ContactLost,
+            mean_w: None,
+            residual: None,
+            n_min_method: None,
+            ..r
+        };
+        assert_eq!(FullPointRecord::from_numbers(&lost.to_numbers()), Ok(lost));
+    }
+
+    #[test]
+    fn impossible_records_are_refused_with_the_field_named() {
+        let good = FullPointRecord {
+            curve_id: 1.0,
+            index: 0,
+            f_hz: 1.0,
+            status: FullStatus::Ok,
+            mean_w: Some(0.1),
+            n_min: Some(0.5),
+            residual: None,
+            iterations: 3,
+            harmonics: 8,
+            n_min_method: None,
+        }
+        .to_numbers();
+        for (field, position, value) in [
+            ("index", 1, -1.0),
+            ("index", 1, 0.5),
+            ("status", 3, 7.0),
+            ("mean_w", 4, f64::NAN),
+            ("mean_w", 4, f64::INFINITY),
+            ("iterations", 7, f64::NAN),
+            ("harmonics", 8, 1e300),
+            ("n_min_method", 9, 2.0),
+        ] {
+            let mut n = good;
+            n[position] = value;
+            match FullPointRecord::from_numbers(&n) {
+                Err(FullCurveError::BadField { field: f, .. }) => assert_eq!(f, field),
+                other => panic!("{field} = {value}: {other:?}"),
+            }
+        }
+    }
+
+    /// One share over the whole grid in order is the main-thread sweep: every report
+    /// rebuilt from its record equals the sweep's own, bit for bit, except for the
+    /// solver's message (which stays in the worker).
+    #[test]
+    fn one_share_in_order_gives_the_main_thread_reports() {
+        for amplitude_mode in [AmplitudeMode::Eta, AmplitudeMode::ShakerMm] {
+            let mut s = Settings::default();
+            s.set_mode(amplitude_mode);
+            let key = key_of(&s);
+            let mut main = FullCurve::new(key).unwrap();
+            while main.advance() {}
+            assert!(main.is_complete());
+            let mut pushed = FullCurve::new(key).unwrap();
+            let total = pushed.frequencies().len();
+            assert_eq!(total, main.frequencies().len());
+            let numbers = records_from_shares(&key, total, 1);
+            assert_eq!(pushed.push(&numbers), Ok(total));
+            assert!(pushed.is_complete());
+            let statuses: Vec<FullStatus> = main.reports().map(|r| r.full.status).collect();
+            assert!(statuses.contains(&FullStatus::Ok));
+            for (a, b) in main.reports().zip(pushed.reports()) {
+                let mut b = b.clone();
+                b.full.message = a.full.message.clone();
+                assert_eq!(a, &b, "{} Hz", a.f_hz);
+                assert_eq!(a.csv_row(), b.csv_row());
+            }
+            for units in Units::ALL {
+                assert_eq!(main.samples(units), pushed.samples(units));
+            }
+        }
+    }
+
+    /// Three shares with interleaved points (each continuing along its own points) give
+    /// the main-thread curve at interactive accuracy: `<w>` to 1e-6 of the curve's scale,
+    /// the same status at every frequency.
+    #[test]
+    fn interleaved_shares_give_the_main_thread_curve_at_interactive_accuracy() {
+        let key = key_of(&Settings::default());
+        let mut main = FullCurve::new(key).unwrap();
+        while main.advance() {}
+        let mut pushed = FullCurve::new(key).unwrap();
+        let total = pushed.frequencies().len();
+        let numbers = records_from_shares(&key, total, 3);
+        assert_eq!(pushed.push(&numbers), Ok(total));
+        let scale = main
+            .reports()
+            .filter_map(|r| r.full.mean_w)
+            .fold(0.0_f64, |m, w| m.max(w.abs()));
+        assert!(scale > 0.0);
+        for (a, b) in main.reports().zip(pushed.reports()) {
+            assert_eq!(a.f_hz, b.f_hz);
+            assert_eq!(a.full.status, b.full.status, "{} Hz", a.f_hz);
+            if let (Some(wa), Some(wb)) = (a.full.mean_w, b.full.mean_w) {
+                assert!(
+                    (wa - wb).abs() <= 1e-6 * scale,
+                    "{} Hz: {wa} vs {wb}",
+                    a.f_hz
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn records_of_another_curve_or_frequency_are_refused_whole() {
+        let s = Settings::default();
+        let key = key_of(&s);
+        let mut other = s.clone();
+        other.set(SettingKey::Stiffness, 4.0);
+        let other_key = key_of(&other);
+        assert_ne!(key.id(), other_key.id());
+        let mut share = SweepShare::new(&other_key, &[0, 1]).unwrap();
+        let mut numbers = Vec::new();
+        while let Some(r) = share.solve_next() {
+            numbers.extend_from_slice(&r.to_numbers());
+        }
+        let mut curve = FullCurve::new(key).unwrap();
+        assert!(matches!(
+            curve.push(&numbers),
+            Err(FullCurveError::OtherCurve { .. })
+        ));
+        assert_eq!(curve.progress().0, 0);
+        // Right curve, wrong frequency: refused; a good record before it is not taken.
+        let mut share = SweepShare::new(&key, &[0, 1]).unwrap();
+        let first = share.solve_next().unwrap();
+        let mut second = share.solve_next().unwrap();
+        second.f_hz += 1e-9;
+        let mut numbers = first.to_numbers().to_vec();
+        numbers.extend_from_slice(&second.to_numbers());
+        assert!(matches!(
+            curve.push(&numbers),
+            Err(FullCurveError::FrequencyMismatch { index: 1, .. })
+        ));
+        assert_eq!(curve.progress().0, 0);
+        assert!(matches!(
+            curve.push(&numbers[..5]),
+            Err(FullCurveError::RecordLength { len: 5 })
+        ));
+        // A repeated point is kept once.
+        assert_eq!(curve.push(&first.to_numbers()), Ok(1));
+        assert_eq!(curve.push(&first.to_numbers()), Ok(0));
+        assert_eq!(curve.missing().first(), Some(&1));
+        assert!(SweepShare::new(&key, &[FULL_CURVE_POINTS]).is_err());
+    }
+
+    /// A worker rebuilds the settings from the page's query: it must find the same curve
+    /// (same id, same grid) in both amplitude modes and for values that do not print
+    /// short.
+    #[test]
+    fn the_query_round_trip_names_the_same_curve() {
+        for mode in [AmplitudeMode::Eta, AmplitudeMode::ShakerMm] {
+            let mut s = Settings::default();
+            s.set_mode(mode);
+            s.set(SettingKey::Stiffness, 3.0 + 1.0 / 3.0);
+            s.set(SettingKey::Frequency, 17.0 + 1.0 / 7.0);
+            s.set(SettingKey::ChartMaxFrequency, 45.1);
+            let (back, warnings) = parse_query(&to_query(&s));
+            assert!(warnings.is_empty(), "{warnings:?}");
+            let (a, b) = (key_of(&s), key_of(&back));
+            assert_eq!(a, b);
+            assert_eq!(a.id(), b.id());
+            assert_eq!(
+                a.frequencies(FULL_CURVE_POINTS),
+                b.frequencies(FULL_CURVE_POINTS)
+            );
+        }
+    }
+
+    /// What the key leaves out: f (with either amplitude held) and the units.
+    #[test]
+    fn the_key_ignores_f_and_units_but_not_the_held_amplitude() {
+        for mode in [AmplitudeMode::Eta, AmplitudeMode::ShakerMm] {
+            let mut s = Settings::default();
+            s.set_mode(mode);
+            let before = key_of(&s);
+            s.set(SettingKey::Frequency, 9.0);
+            s.units = Units::Normalised;
+            assert_eq!(key_of(&s), before);
+            assert_eq!(key_of(&s).id(), before.id());
+            let held = mode.held();
+            s.set(held, s.get(held) * 1.1);
+            assert_ne!(key_of(&s), before);
+            assert_ne!(key_of(&s).id(), before.id());
+        }
+    }
+}
