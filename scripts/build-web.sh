@@ -1,16 +1,41 @@
 #!/usr/bin/env bash
 # Build the explorer into www/ as a self-contained static site: the Rust solver compiled to
-# wasm32, its wasm-bindgen JS glue in www/pkg, shrunk by wasm-opt. Copy www/ to any host.
+# wasm32 twice, each with its wasm-bindgen JS glue and shrunk by wasm-opt:
+#   www/pkg/       scalar (every browser with WebAssembly)
+#   www/pkg-simd/  with 128-bit wasm SIMD (RUSTFLAGS=-C target-feature=+simd128, own target
+#                  dir), the module only: its glue is the same file as pkg/'s (checked)
+# The page (www/js/solver.js) picks one at load by feature detection and hands the compiled
+# module to its workers. Copy www/ to any host.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-cargo build --release --lib --target wasm32-unknown-unknown
-rm -rf www/pkg
-wasm-bindgen --target web --no-typescript --out-dir www/pkg \
-  target/wasm32-unknown-unknown/release/bristlebot.wasm
-if [ -x node_modules/.bin/wasm-opt ]; then
-  node_modules/.bin/wasm-opt -O3 --enable-bulk-memory --enable-nontrapping-float-to-int \
-    --enable-sign-ext --enable-mutable-globals \
-    www/pkg/bristlebot_bg.wasm -o www/pkg/bristlebot_bg.wasm
-fi
-ls -l www/pkg
+TARGET_DIR="${CARGO_TARGET_DIR:-target}"
+SIMD_TARGET_DIR="$TARGET_DIR/wasm-simd"
+OPT_FLAGS=(-O3 --enable-bulk-memory --enable-nontrapping-float-to-int
+  --enable-sign-ext --enable-mutable-globals)
+
+# build_one OUT_DIR TARGET_DIR [extra wasm-opt flags...]
+build_one() {
+  local out="$1" target="$2"
+  shift 2
+  rm -rf "$out"
+  wasm-bindgen --target web --no-typescript --out-dir "$out" \
+    "$target/wasm32-unknown-unknown/release/bristlebot.wasm"
+  if [ -x node_modules/.bin/wasm-opt ]; then
+    node_modules/.bin/wasm-opt "${OPT_FLAGS[@]}" "$@" \
+      "$out/bristlebot_bg.wasm" -o "$out/bristlebot_bg.wasm"
+  fi
+}
+
+cargo build --release --lib --target wasm32-unknown-unknown --target-dir "$TARGET_DIR"
+build_one www/pkg "$TARGET_DIR"
+
+RUSTFLAGS="${RUSTFLAGS:-} -C target-feature=+simd128" \
+  cargo build --release --lib --target wasm32-unknown-unknown --target-dir "$SIMD_TARGET_DIR"
+build_one www/pkg-simd "$SIMD_TARGET_DIR" --enable-simd
+
+# The page imports the one glue in pkg/ for either module: the two must be the same file.
+cmp -s www/pkg/bristlebot.js www/pkg-simd/bristlebot.js ||
+  { echo "build-web.sh: the scalar and SIMD glue differ" >&2; exit 1; }
+rm www/pkg-simd/bristlebot.js
+ls -l www/pkg www/pkg-simd

@@ -4,9 +4,13 @@
 // worker reports it as fatal and stops; the page starts a new worker when settings change.
 import init, { contactLimitFor } from "./pkg/bristlebot.js";
 
-const ready = init();
+// The page posts the module it compiled (the build it chose, SIMD or scalar; both builds'
+// glue is the same file) with each job; without one, this glue's own (scalar) build is fetched.
+let ready = null;
 
 self.onmessage = async (event) => {
+  const { module } = event.data;
+  ready ??= init(module ? { module_or_path: module } : undefined);
   await ready;
   const { generation, query, frequencies } = event.data;
   for (const f of frequencies) {

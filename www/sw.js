@@ -1,11 +1,22 @@
 // Service worker: keeps the explorer working offline once it has been loaded. Network
 // first (so a new build is picked up), the cached copy when the network is unavailable.
 // Only same-origin GET requests are handled; nothing is ever fetched from elsewhere.
-const CACHE = "bristlebot-v3";
+const CACHE = "bristlebot-v4";
+
+/** The same probe as www/js/solver.js: a module that validates only with wasm SIMD. */
+const SIMD_PROBE = new Uint8Array([
+  0, 97, 115, 109, 1, 0, 0, 0, 1, 5, 1, 96, 0, 1, 123, 3, 2, 1, 0, 10, 10, 1, 8, 0, 65, 0, 253, 15, 253, 98, 11,
+]);
+
+/** The build the page runs here (it makes the same choice); the other one is not cached. */
+const PKG = WebAssembly.validate(SIMD_PROBE) ? "pkg-simd" : "pkg";
+
 const SHELL = [
-  "./", "index.html", "style.css", "contact-worker.js",
-  "js/main.js", "js/state.js", "js/solver.js", "js/controls.js", "js/readouts.js", "js/charts.js", "js/share.js",
-  "pkg/bristlebot.js", "pkg/bristlebot_bg.wasm",
+  "./", "index.html", "style.css", "contact-worker.js", "sweep-worker.js",
+  "js/main.js", "js/state.js", "js/solver.js", "js/sweep-pool.js", "js/controls.js", "js/readouts.js",
+  "js/charts.js", "js/share.js",
+  // One glue for both builds; the workers instantiate the module the page compiled.
+  "pkg/bristlebot.js", `${PKG}/bristlebot_bg.wasm`,
 ];
 
 self.addEventListener("install", (event) => {

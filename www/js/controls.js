@@ -3,6 +3,7 @@
 import { $, optional$, page, state, markAllDirty } from "./state.js";
 import { guarded, scheduleContactLimits, showBanner } from "./solver.js";
 import { renderReadouts } from "./readouts.js";
+import { scheduleFullCurve } from "./sweep-pool.js";
 
 /** The settings with a slider next to their number field (from the registry). */
 function sliderSettings() {
@@ -106,12 +107,12 @@ function scheduleUrl() {
 
 /**
  * After any change of settings (and after a restart of the solver): controls and
- * read-outs now, chart now, the full curve restarts.
+ * read-outs now, chart now; the full curve is computed again only if it changed (not for
+ * f or the units).
  */
 export function changed(except) {
   syncControls(except);
-  state.fullCurveDone = false;
-  $("chart").dataset.state = "computing";
+  scheduleFullCurve();
   state.dirty.chart = state.dirty.bot = state.dirty.timeSeries = true;
   renderReadouts(state.explorer.readouts());
   state.lastGoodQuery = state.explorer.query();

@@ -1,25 +1,35 @@
 // The explorer page's entry module: starts the wasm solver, binds the controls, keeps the
-// URL in step, spreads the full-model sweep over animation frames and runs the animation.
+// URL in step, hands the sweep workers' results to the chart once per animation frame (or,
+// without workers, spreads the full-model sweep over the frames) and runs the animation.
 // Everything numeric comes from the Rust solver; these modules only move values around.
 import { $, page, state, markAllDirty } from "./state.js";
 import { debugHooks, guarded, recover, showBanner, startSolver } from "./solver.js";
 import { applyLayoutOptions, bindControls, bindPresets, changed, showMessages, showPlaying } from "./controls.js";
 import { bindHover, drawBot, drawChart, drawPanels } from "./charts.js";
 import { bindShare } from "./share.js";
+import { flushFullPoints, sweepOnMainThread } from "./sweep-pool.js";
 
-/** Full-model work per animation frame (ms), so dragging stays smooth. */
+/** Full-model work per animation frame (ms) without workers, so dragging stays smooth. */
 const BUDGET_MS = 8;
 
-/** One animation frame: a slice of the full-model sweep, then whatever needs redrawing. */
+/** The full-model points of this frame: the workers' results, or a slice of the sweep. */
+function fullCurveStep() {
+  if (sweepOnMainThread()) {
+    const start = performance.now();
+    let more = true;
+    while (more && performance.now() - start < BUDGET_MS) more = state.explorer.advance();
+    return true;
+  }
+  return flushFullPoints();
+}
+
+/** One animation frame: new full-model points, then whatever needs redrawing. */
 function frame(now) {
   const frameStart = performance.now();
   if (state.explorer !== null) {
     try {
-      if (!state.fullCurveDone) {
-        const start = performance.now();
-        let more = true;
-        while (more && performance.now() - start < BUDGET_MS) more = state.explorer.advance();
-        state.fullCurveDone = !more;
+      if (!state.fullCurveDone && (fullCurveStep() || state.explorer.isComplete())) {
+        state.fullCurveDone = state.explorer.isComplete();
         state.dirty.chart = true;
         const pct = Math.round(state.explorer.progress() * 100);
         $("chart-status").textContent = state.fullCurveDone ? "full model: ready" : `computing the full model… ${pct}%`;

@@ -7,11 +7,30 @@
 // module compiled at start: a fresh copy of the wasm-bindgen glue (a new ES module, with
 // its own `wasm` binding) instantiates the same WebAssembly.Module with new memory, and a
 // new Explorer there resumes from the last valid settings.
+//
+// Two builds of the solver are served: www/pkg-simd/ (wasm SIMD, 128-bit) and www/pkg/
+// (scalar), with one glue. The page picks one at load by feature detection, and the
+// workers (sweep pool, contact limit) get the module it compiled.
 import { $, page, state } from "./state.js";
+import { startSweepPool, sweepStats, trapSweepWorker } from "./sweep-pool.js";
 
-/** The wasm-bindgen glue and the module it loads, relative to this file. */
+/**
+ * The smallest module using a SIMD instruction (i8x16.splat, i8x16.popcnt): it validates
+ * exactly where wasm SIMD is supported.
+ */
+const SIMD_PROBE = new Uint8Array([
+  0, 97, 115, 109, 1, 0, 0, 0, 1, 5, 1, 96, 0, 1, 123, 3, 2, 1, 0, 10, 10, 1, 8, 0, 65, 0, 253, 15, 253, 98, 11,
+]);
+
+/** Which build this browser runs: "simd" where wasm SIMD validates, else "scalar". */
+export const WASM_BUILD = WebAssembly.validate(SIMD_PROBE) ? "simd" : "scalar";
+
+/**
+ * The wasm-bindgen glue and the module it loads, relative to this file. Both builds have
+ * the same glue (the build script checks), so there is one, in pkg/.
+ */
 const GLUE_URL = "../pkg/bristlebot.js";
-const WASM_URL = "../pkg/bristlebot_bg.wasm";
+const WASM_URL = WASM_BUILD === "simd" ? "../pkg-simd/bristlebot_bg.wasm" : "../pkg/bristlebot_bg.wasm";
 
 /** More than this many failures within RESTART_WINDOW_MS: stop restarting, ask to reload. */
 const MAX_RESTARTS = 3;
@@ -85,6 +104,7 @@ export async function startSolver(onRestart) {
   solver.compiled = compiled;
   state.explorer = await instantiate(glue);
   state.registry = JSON.parse(solver.glue.parameterSpecs());
+  startSweepPool(compiled, new URL(GLUE_URL, import.meta.url).href, solver.glue.sweepRecordLength());
 }
 
 /** The panic message kept by the instance that failed, or null (read before dropping it). */
@@ -182,12 +202,19 @@ export function guarded(handler, onValidationError = showBanner) {
 
 /**
  * The hooks `?debug=1` exposes as `window.bristlebotDebug`: the Explorer handle, the
- * current instance's memory and its number, and a deliberate panic through the same
- * recovery the controls use (its promise settles once the solver has been restarted).
+ * current instance's memory and its number, a deliberate panic through the same
+ * recovery the controls use (its promise settles once the solver has been restarted), the
+ * build in use, and the sweep pool's counters (`sweepsStarted()`: full-model curves
+ * started; `sweepStats()`: pool size, workers started and replaced, stale numbers dropped)
+ * and a deliberate trap in sweep worker `i`.
  */
 export function debugHooks() {
   return {
     explorer: () => state.explorer,
+    wasmBuild: () => WASM_BUILD,
+    sweepsStarted: () => sweepStats().sweepsStarted,
+    sweepStats,
+    trapSweepWorker,
     wasmMemoryBytes: () => solver.exports?.memory.buffer.byteLength ?? 0,
     wasmMemory: () => solver.exports?.memory ?? null,
     instanceNumber: () => solver.instanceCount,
@@ -292,6 +319,6 @@ function startContactWorker() {
   worker.onerror = (e) => {
     $("contact-status").textContent = `the background computation failed: ${e.message ?? e}`;
   };
-  worker.postMessage({ generation, query: state.explorer.query(), frequencies });
+  worker.postMessage({ generation, query: state.explorer.query(), frequencies, module: solver.compiled });
   contact.key = key;
 }

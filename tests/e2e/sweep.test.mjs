@@ -1,0 +1,243 @@
+// End to end: the full-model curve off the main thread. The sweep pool's size follows the
+// cores, moving f (or the units) starts no sweep, a quick series of changes ends on the
+// native CLI's curve without any point of the older settings ever showing, a worker that
+// traps is replaced, the page falls back to the main thread without workers, and the SIMD
+// and scalar builds give the same read-outs.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { join } from "node:path";
+import { execFileSync } from "node:child_process";
+import { useBrowser, root } from "./harness.mjs";
+
+const env = useBrowser();
+
+/** An init script making the page see `n` cores. */
+function cores(n) {
+  return (ctx) => ctx.context.addInitScript(`Object.defineProperty(Navigator.prototype, "hardwareConcurrency", { get: () => ${n} });`);
+}
+
+/** Open `query` (with debug hooks) after `setup`, wait for the first full chart. */
+async function open(query = "", setup = null) {
+  const withDebug = query === "" ? "?debug=1" : `${query}&debug=1`;
+  return env.open(withDebug, { viewport: { width: 1280, height: 1200 } }, setup);
+}
+
+/** The native CLI's curve as CSV rows (objects by column name). */
+function nativeCurve(args) {
+  const exe = join(root, "target", "release", "bristlebot");
+  const csv = execFileSync(exe, ["curve", "--f-min-hz", "1", "--f-max-hz", "60", "--points", "256", ...args], { encoding: "utf8" });
+  return parseCsv(csv);
+}
+
+function parseCsv(csv) {
+  const lines = csv.split("\n").filter((l) => l && !l.startsWith("#"));
+  const header = lines[0].split(",");
+  return lines.slice(1).map((l) => Object.fromEntries(l.split(",").map((v, i) => [header[i], v])));
+}
+
+/** The row of `rows` at frequency `f` (the grids agree to rounding). */
+function rowAt(rows, f) {
+  return rows.find((r) => Math.abs(Number(r.f_hz) - f) <= 1e-9 * f);
+}
+
+async function setSlider(page, id, value) {
+  await page.evaluate(([id, value]) => {
+    const el = document.getElementById(id);
+    el.value = String(value);
+    el.dispatchEvent(new Event("input", { bubbles: true }));
+  }, [id, value]);
+}
+
+async function waitReady(page) {
+  await page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
+}
+
+test("the pool has one worker per core but one, at least one", async () => {
+  for (const [n, expected] of [[4, 3], [2, 1], [1, 1]]) {
+    const { page, problems, context } = await open("", async (ctx) => {
+      await cores(n)(ctx);
+      await ctx.context.addInitScript(() => {
+        window.__sweepWorkers = 0;
+        const Original = window.Worker;
+        window.Worker = class extends Original {
+          constructor(url, options) {
+            super(url, options);
+            if (String(url).includes("sweep-worker.js")) window.__sweepWorkers += 1;
+          }
+        };
+      });
+    });
+    const stats = await page.evaluate(() => window.bristlebotDebug.sweepStats());
+    assert.equal(stats.poolSize, expected, `${n} cores`);
+    assert.equal(await page.evaluate(() => window.__sweepWorkers), expected, `${n} cores: workers made`);
+    assert.equal(stats.workersStarted, expected);
+    assert.deepEqual(problems, []);
+    await context.close();
+  }
+});
+
+test("moving f, the units or the amplitude that is not held starts no sweep; k does", async () => {
+  const { page, problems, context } = await open();
+  const started = () => page.evaluate(() => window.bristlebotDebug.sweepsStarted());
+  const n0 = await started();
+  for (const hold of ["eta", "A"]) {
+    await page.check(`#hold-${hold}`);
+    await waitReady(page);
+    const n1 = await started();
+    const speeds = new Set();
+    for (const f of [9, 13.5, 27]) {
+      await setSlider(page, "frequency", f);
+      // No new job: the chart stays ready through the input and the frames after it.
+      assert.equal(await page.getAttribute("#chart", "data-state"), "ready", `hold ${hold}, f = ${f}`);
+      await page.evaluate(() => new Promise((ok) => requestAnimationFrame(() => requestAnimationFrame(ok))));
+      assert.equal(await page.getAttribute("#chart", "data-state"), "ready");
+      speeds.add(await page.getAttribute("#mean-velocity", "data-value"));
+    }
+    assert.equal(speeds.size, 3, "the read-outs follow f");
+    await page.check("#units-w");
+    await page.check("#units-mm");
+    assert.equal(await page.getAttribute("#chart", "data-state"), "ready");
+    assert.equal(await started(), n1, `hold ${hold}: no sweep for f or units`);
+  }
+  // Holding A instead of eta is another curve (eta was already held: no change there).
+  assert.equal(await started(), n0 + 1);
+  await setSlider(page, "stiffness", 4.1);
+  assert.equal(await page.getAttribute("#chart", "data-state"), "computing");
+  await waitReady(page);
+  assert.equal(await started(), n0 + 2);
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test("two quick changes of k end on the native curve, and no point of the first k ever shows", async () => {
+  const { page, problems, context } = await open("", cores(4));
+  const native = nativeCurve(["--stiffness-mnm", "5", "--eta", "0.1"]);
+  const snapshots = await page.evaluate(async () => {
+    const el = document.getElementById("stiffness");
+    const set = (v) => {
+      el.value = String(v);
+      el.dispatchEvent(new Event("input", { bubbles: true }));
+    };
+    set(4.2);
+    await new Promise((ok) => setTimeout(ok, 3));
+    set(5);
+    const seen = [];
+    const chart = document.getElementById("chart");
+    for (;;) {
+      await new Promise((ok) => requestAnimationFrame(ok));
+      seen.push(window.bristlebotDebug.explorer().curvesCsv());
+      if (chart.dataset.state === "ready") break;
+    }
+    return seen;
+  });
+  assert.ok(snapshots.length >= 1);
+  const scale = Math.max(...native.filter((r) => r.status === "ok").map((r) => Math.abs(Number(r.mean_w))));
+  let compared = 0;
+  for (const csv of snapshots) {
+    for (const row of parseCsv(csv)) {
+      const n = rowAt(native, Number(row.f_hz));
+      assert.ok(n, `${row.f_hz} Hz is on the native grid`);
+      assert.equal(row.status, n.status, `${row.f_hz} Hz`);
+      if (row.status === "ok") {
+        // interactive accuracy: <w> to 1e-6 of the curve's scale (an older k is off by far more)
+        assert.ok(Math.abs(Number(row.mean_w) - Number(n.mean_w)) <= 1e-6 * scale, `${row.f_hz} Hz: ${row.mean_w} vs ${n.mean_w}`);
+        compared += 1;
+      }
+    }
+  }
+  const final = parseCsv(snapshots.at(-1));
+  assert.equal(final.length, native.length, "the final curve is complete");
+  for (const f of [3, 8, 20, 35, 55]) {
+    const nearest = final.reduce((a, r) => (Math.abs(r.f_hz - f) < Math.abs(a.f_hz - f) ? r : a));
+    const n = rowAt(native, Number(nearest.f_hz));
+    if (n.status !== "ok") continue;
+    const rel = Math.abs(Number(nearest.mean_w) - Number(n.mean_w)) / Math.abs(Number(n.mean_w));
+    assert.ok(rel <= 1e-6, `${nearest.f_hz} Hz: ${nearest.mean_w} vs ${n.mean_w} (${rel})`);
+  }
+  assert.ok(compared > native.length / 2);
+  const stats = await page.evaluate(() => window.bristlebotDebug.sweepStats());
+  assert.equal(stats.poolSize, 3);
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test("a sweep worker that traps is replaced and its points computed again", async () => {
+  const { page, problems, context } = await open("", cores(3));
+  const reference = await page.evaluate(() => window.bristlebotDebug.explorer().curvesCsv());
+  await page.evaluate(() => window.bristlebotDebug.trapSweepWorker(1));
+  await setSlider(page, "stiffness", 4.4);
+  await waitReady(page);
+  await setSlider(page, "stiffness", 3.5);
+  await waitReady(page);
+  const stats = await page.evaluate(() => window.bristlebotDebug.sweepStats());
+  assert.equal(stats.workersReplaced, 1);
+  assert.equal(stats.poolSize, 2);
+  const after = parseCsv(await page.evaluate(() => window.bristlebotDebug.explorer().curvesCsv()));
+  const before = parseCsv(reference);
+  assert.equal(after.length, before.length);
+  for (let i = 0; i < before.length; i++) {
+    assert.equal(after[i].f_hz, before[i].f_hz);
+    assert.equal(after[i].status, before[i].status);
+  }
+  assert.equal(await page.locator("#error-banner").isHidden(), true);
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+test("without workers the main thread computes the curve", async () => {
+  const { page, problems, context } = await open("", (ctx) => ctx.context.addInitScript(() => {
+    const Original = window.Worker;
+    window.Worker = class extends Original {
+      constructor(url, options) {
+        if (String(url).includes("sweep-worker.js")) throw new Error("no workers here");
+        super(url, options);
+      }
+    };
+  }));
+  const stats = await page.evaluate(() => window.bristlebotDebug.sweepStats());
+  assert.equal(stats.usable, false);
+  await setSlider(page, "angle", 30);
+  assert.equal(await page.getAttribute("#chart", "data-state"), "computing");
+  await waitReady(page);
+  const rows = parseCsv(await page.evaluate(() => window.bristlebotDebug.explorer().curvesCsv()));
+  assert.equal(rows.length, 256);
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
+/** Every read-out's data-value on the page. */
+async function readouts(page) {
+  return page.evaluate(() => Object.fromEntries(
+    ["f-inv", "f-inv-loaded", "w-star", "w-star-loaded", "mean-velocity", "n-min", "eta-readout", "amplitude-readout"]
+      .map((id) => [id, document.getElementById(id).dataset.value]),
+  ));
+}
+
+test("the SIMD and the scalar build give the same read-outs", async () => {
+  const forceScalar = (ctx) => ctx.context.addInitScript(() => {
+    const validate = WebAssembly.validate;
+    // Only the page's SIMD probe is refused: this browser then behaves as one without SIMD.
+    WebAssembly.validate = (bytes) => (bytes.byteLength === 31 ? false : validate(bytes));
+  });
+  for (const query of ["", "?k=5.2&alpha=28&f=17.5&M=14&L=9.5&mu=3.3&eta=0.15", "?f=12&A=0.4"]) {
+    const simd = await open(query);
+    const scalar = await open(query, forceScalar);
+    assert.equal(await simd.page.evaluate(() => window.bristlebotDebug.wasmBuild()), "simd");
+    assert.equal(await scalar.page.evaluate(() => window.bristlebotDebug.wasmBuild()), "scalar");
+    const [a, b] = [await readouts(simd.page), await readouts(scalar.page)];
+    for (const [id, v] of Object.entries(a)) {
+      if (v === "") {
+        assert.equal(b[id], "", `#${id}`);
+        continue;
+      }
+      const [x, y] = [Number(v), Number(b[id])];
+      assert.ok(Math.abs(x - y) <= 1e-12 * Math.max(Math.abs(x), 1e-300), `#${id} (${query}): simd ${x} vs scalar ${y}`);
+    }
+    const requested = (s) => s.page.evaluate(() => performance.getEntriesByType("resource").map((e) => new URL(e.name).pathname));
+    assert.ok((await requested(simd)).includes("/pkg-simd/bristlebot_bg.wasm"));
+    assert.ok(!(await requested(scalar)).some((p) => p.startsWith("/pkg-simd/")));
+    assert.deepEqual([...simd.problems, ...scalar.problems], []);
+    await simd.context.close();
+    await scalar.context.close();
+  }
+});

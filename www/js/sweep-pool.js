@@ -1,0 +1,208 @@
+// The full-model curve off the main thread: a pool of module Web Workers (one per core but
+// one, at least one), each with its own instance of the page's compiled wasm module.
+//
+// A new curve (the Explorer's `fullCurveId()` changed: bot, held amplitude or chart range)
+// is a new job with a new generation number. Its missing grid points are dealt out
+// interleaved (worker i of N takes points i, i+N, ...: the costly resonance band is shared,
+// not left to one worker); each worker continues along its own points. Results arrive as
+// small Float64Array records, are dropped if their generation is old, and are handed to
+// the Explorer once per animation frame (`flushFullPoints`, called by the frame loop). A
+// worker that traps is replaced by a fresh one and given its unfinished points again. If
+// no worker can be made (or they keep failing), the frame loop computes the curve on the
+// main thread instead (`sweepOnMainThread`).
+import { $, state } from "./state.js";
+
+/** Replacements allowed within FAILURE_WINDOW_MS before the pool gives up for good. */
+const MAX_FAILURES = 4;
+const FAILURE_WINDOW_MS = 10000;
+
+/** The pool, private to this module. */
+const pool = {
+  /** The compiled WebAssembly.Module and the glue URL the workers instantiate. */
+  module: null,
+  glueUrl: "",
+  /** The worker slots: {worker, assigned: Set of grid indices not yet received}. */
+  slots: [],
+  /** False once workers could not be made: the curve is computed on the main thread. */
+  usable: false,
+  /** Times (ms) of recent worker failures. */
+  failures: [],
+  /** The current job's generation; results of any other generation are dropped. */
+  generation: 0,
+  /** The current job: {curveId, query}, or null. */
+  job: null,
+  /** The Explorer handle the current job's results go to (a restart makes a new one). */
+  explorer: null,
+  /** Numbers in one record (`sweepRecordLength()`); the grid index is the second. */
+  recordLength: 0,
+  /** Float64Array record batches of the current generation, for the next frame. */
+  pending: [],
+  /** Counters for the tests (`?debug=1`). */
+  stats: { sweepsStarted: 0, staleDropped: 0, workersStarted: 0, workersReplaced: 0 },
+};
+
+/** Workers in the pool: one per core but one (the page keeps one), at least one. */
+export function poolSize() {
+  return Math.max(1, (navigator.hardwareConcurrency || 1) - 1);
+}
+
+/**
+ * Start the pool for the compiled wasm `module` whose glue is at `glueUrl` (absolute) and
+ * whose records have `recordLength` numbers. If a worker cannot be made, the pool stays
+ * unused and the main thread sweeps.
+ */
+export function startSweepPool(module, glueUrl, recordLength) {
+  pool.module = module;
+  pool.glueUrl = glueUrl;
+  pool.recordLength = recordLength;
+  pool.usable = true;
+  for (let i = 0; i < poolSize(); i++) {
+    const slot = { worker: null, assigned: new Set() };
+    pool.slots.push(slot);
+    if (!spawn(slot)) {
+      giveUp();
+      return;
+    }
+  }
+}
+
+/** A new worker in `slot`, initialised with the compiled module; false if none can be made. */
+function spawn(slot) {
+  let worker;
+  try {
+    worker = new Worker(new URL("../sweep-worker.js", import.meta.url), { type: "module" });
+  } catch {
+    return false;
+  }
+  slot.worker = worker;
+  worker.onmessage = (e) => receive(slot, worker, e.data);
+  worker.onerror = (e) => {
+    e.preventDefault?.();
+    failed(slot, worker);
+  };
+  worker.postMessage({ type: "init", module: pool.module, glueUrl: pool.glueUrl });
+  pool.stats.workersStarted += 1;
+  return true;
+}
+
+/** The pool cannot be used: stop every worker; the frame loop sweeps on the main thread. */
+function giveUp() {
+  pool.usable = false;
+  for (const slot of pool.slots) slot.worker?.terminate();
+  pool.slots = [];
+}
+
+function receive(slot, worker, m) {
+  if (slot.worker !== worker) return; // a replaced worker's last words
+  if (m.type === "init-failed") {
+    failed(slot, worker);
+    return;
+  }
+  if (m.generation !== pool.generation) {
+    if (m.type === "points") pool.stats.staleDropped += m.records.length;
+    return;
+  }
+  if (m.type === "points") {
+    const length = pool.recordLength;
+    for (let i = 1; i < m.records.length; i += length) slot.assigned.delete(m.records[i]);
+    pool.pending.push(m.records);
+  } else if (m.type === "trapped") {
+    failed(slot, worker);
+  } else if (m.type === "failed") {
+    // The worker refused the share (it should not): the main thread computes the rest.
+    giveUp();
+  }
+}
+
+/** A worker trapped or could not start: replace it and give it its unfinished points. */
+function failed(slot, worker) {
+  if (slot.worker !== worker) return;
+  worker.terminate();
+  slot.worker = null;
+  const now = performance.now();
+  pool.failures = pool.failures.filter((t) => now - t < FAILURE_WINDOW_MS);
+  pool.failures.push(now);
+  if (pool.failures.length > MAX_FAILURES || !spawn(slot)) {
+    giveUp();
+    return;
+  }
+  pool.stats.workersReplaced += 1;
+  if (pool.job !== null && slot.assigned.size > 0) post(slot, [...slot.assigned].sort((a, b) => a - b));
+}
+
+function post(slot, indices) {
+  slot.assigned = new Set(indices);
+  slot.worker.postMessage({ type: "job", generation: pool.generation, query: pool.job.query, indices });
+}
+
+/** True when the curve must be computed on the main thread (no usable pool). */
+export function sweepOnMainThread() {
+  return !pool.usable;
+}
+
+/**
+ * After any change of settings: a new full-model curve (another id, or a new Explorer after
+ * a restart) starts a new job; the same curve keeps what it has (no new sweep, the chart
+ * keeps its state). Returns true when a new job started.
+ */
+export function scheduleFullCurve() {
+  const explorer = state.explorer;
+  const curveId = explorer.fullCurveId();
+  if (pool.job !== null && pool.job.curveId === curveId && pool.explorer === explorer) return false;
+  pool.generation += 1;
+  pool.pending = [];
+  pool.explorer = explorer;
+  pool.job = { curveId, query: explorer.query() };
+  pool.stats.sweepsStarted += 1;
+  state.fullCurveDone = explorer.isComplete();
+  $("chart").dataset.state = state.fullCurveDone ? "ready" : "computing";
+  if (!state.fullCurveDone) $("chart-status").textContent = "computing the full model… 0%";
+  if (!pool.usable || state.fullCurveDone) {
+    for (const slot of pool.slots) slot.assigned = new Set();
+    return true;
+  }
+  const missing = Array.from(explorer.fullCurveMissing());
+  const n = pool.slots.length;
+  pool.slots.forEach((slot, i) => {
+    const indices = missing.filter((_, j) => j % n === i);
+    if (slot.worker !== null) post(slot, indices);
+    else slot.assigned = new Set(indices);
+  });
+  return true;
+}
+
+/**
+ * Hand the results received since the last frame to the Explorer (one call per frame).
+ * Returns true when points were added. A refused batch (it cannot be of another curve: the
+ * generation is checked first) is dropped and counted.
+ */
+export function flushFullPoints() {
+  if (pool.pending.length === 0 || pool.explorer !== state.explorer) return false;
+  const batches = pool.pending;
+  pool.pending = [];
+  const total = batches.reduce((n, b) => n + b.length, 0);
+  const all = new Float64Array(total);
+  let at = 0;
+  for (const b of batches) {
+    all.set(b, at);
+    at += b.length;
+  }
+  try {
+    state.explorer.pushFullPoints(all);
+  } catch (err) {
+    if (typeof err !== "string") throw err;
+    pool.stats.staleDropped += total;
+    return false;
+  }
+  return true;
+}
+
+/** For a test: make worker `i` trap (a Rust panic) before its next point. */
+export function trapSweepWorker(i = 0) {
+  pool.slots[i]?.worker?.postMessage({ type: "panic" });
+}
+
+/** The pool's counters and size, for `window.bristlebotDebug`. */
+export function sweepStats() {
+  return { ...pool.stats, poolSize: pool.usable ? pool.slots.length : 0, usable: pool.usable, generation: pool.generation };
+}
