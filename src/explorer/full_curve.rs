@@ -24,6 +24,14 @@ use std::hash::{Hash, Hasher};
 /// Frequencies of the full-model sweep shown on the chart.
 pub const FULL_CURVE_POINTS: usize = 256;
 
+/// mm/s per unit of normalised w at `f` (1 in normalised units).
+pub(crate) fn unit_factor(bot: &BotParams, f: f64, units: Units) -> f64 {
+    match units {
+        Units::Normalised => 1.0,
+        Units::MmPerS => velocity_scale_mm_s(bot, f),
+    }
+}
+
 /// What the full-model curve depends on: the bot, the held amplitude and the chart's
 /// frequency range.
 #[derive(Debug, Clone, Copy, PartialEq)]

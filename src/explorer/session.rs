@@ -171,10 +171,7 @@ impl Session {
 
     /// mm/s per unit of normalised w at `f` (1 in normalised units).
     pub(crate) fn unit_factor(bot: &BotParams, f: f64, units: Units) -> f64 {
-        match units {
-            Units::Normalised => 1.0,
-            Units::MmPerS => velocity_scale_mm_s(bot, f),
-        }
+        super::full_curve::unit_factor(bot, f, units)
     }
 
     /// The settings (UI units).
