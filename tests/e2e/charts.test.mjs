@@ -189,10 +189,11 @@ test("exports: SVG and 2x PNG with the parameters, CSVs of the period and the co
   assert.ok(period.trim().split("\n").filter((l) => /^\d/.test(l)).length >= 200);
   const contact = (await grab("export-contact-csv")).toString("utf8");
   assert.match(contact, /^f_hz,eta_max_loaded,eta_max_full,eta_drive$/m);
-  // While the curve computes, the curves' CSV is not offered.
+  // While the curve computes, the curves' CSV is not offered (a change of k recomputes it;
+  // a change of f alone would not).
   const disabled = await page.evaluate(() => new Promise((done) => {
-    const f = document.getElementById("frequency-value");
-    f.value = "9";
+    const f = document.getElementById("stiffness-value");
+    f.value = "3.6";
     f.dispatchEvent(new Event("input", { bubbles: true }));
     requestAnimationFrame(() => done(document.getElementById("export-csv").disabled));
   }));

@@ -7,7 +7,8 @@ import { useBrowser } from "./harness.mjs";
 
 const env = useBrowser();
 
-/** Count the Web Workers the page starts (window.__workersStarted). */
+/** Count the contact-limit Web Workers the page starts (window.__workersStarted); the
+ * sweep pool's workers are not counted. */
 function countWorkers({ context }) {
   return context.addInitScript(() => {
     const Original = window.Worker;
@@ -15,7 +16,7 @@ function countWorkers({ context }) {
     window.Worker = class extends Original {
       constructor(...args) {
         super(...args);
-        window.__workersStarted += 1;
+        if (String(args[0]).includes("contact-worker")) window.__workersStarted += 1;
       }
     };
   });
