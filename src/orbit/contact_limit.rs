@@ -21,6 +21,7 @@ use crate::model::loaded::{loaded_equilibrium_groups, loaded_first_order};
 use crate::model::params::{BotParams, ETA};
 use crate::model::rhs::Model;
 use crate::numerics::fourier::{apply_circulant, derivative_kernels, grid, Series};
+use crate::numerics::lu::{factor_in_place, solve_factored};
 use crate::orbit::collocation::{
     periodic_orbit_allowing_contact_loss_with, Effort, PeriodicOrbit, Workspaces, MAX_HARMONICS,
     RESIDUAL_TOLERANCE,
@@ -808,7 +809,7 @@ impl Grid {
             normal_w: vec![0.0; n],
             residual: vec![0.0; size],
             jacobian: vec![0.0; size * size],
-            pivots: Vec::with_capacity(size),
+            pivots: vec![0; size],
         }
     }
 
@@ -935,67 +936,6 @@ fn cardinal(n: usize, delta: f64) -> f64 {
     }
 }
 
-/// LU factorisation with partial pivoting of the row-major `n x n` matrix `a` in place (L
-/// below the diagonal with unit diagonal, U on and above; row `k` was swapped with row
-/// `pivots[k]` at step k), kept so that chord steps can reuse it. None if a pivot is zero
-/// or not finite (the matrix is singular). The same elimination as the orbit solver's.
-fn factorise(a: &mut [f64], pivots: &mut Vec<usize>, n: usize) -> Option<()> {
-    pivots.clear();
-    for col in 0..n {
-        let mut pivot_row = col;
-        let mut pivot_abs = a[col * n + col].abs();
-        for row in col + 1..n {
-            let v = a[row * n + col].abs();
-            if v > pivot_abs {
-                pivot_abs = v;
-                pivot_row = row;
-            }
-        }
-        if !(pivot_abs > 0.0 && pivot_abs.is_finite()) {
-            return None;
-        }
-        if pivot_row != col {
-            for k in 0..n {
-                a.swap(col * n + k, pivot_row * n + k);
-            }
-        }
-        pivots.push(pivot_row);
-        let inv = 1.0 / a[col * n + col];
-        let (upper, lower) = a.split_at_mut((col + 1) * n);
-        let pivot = &upper[col * n..col * n + n];
-        for row in lower.chunks_exact_mut(n) {
-            let factor = row[col] * inv;
-            if factor != 0.0 {
-                row[col] = factor;
-                for k in col + 1..n {
-                    row[k] -= factor * pivot[k];
-                }
-            } else {
-                row[col] = 0.0;
-            }
-        }
-    }
-    Some(())
-}
-
-/// Solve `a x = b` in place of `b` with the factors of [`factorise`].
-fn solve_factorised(a: &[f64], pivots: &[usize], b: &mut [f64]) {
-    let n = b.len();
-    for (k, &p) in pivots.iter().enumerate() {
-        b.swap(k, p);
-    }
-    for row in 1..n {
-        let l = &a[row * n..row * n + row];
-        let sum: f64 = l.iter().zip(&b[..row]).map(|(l, x)| l * x).sum();
-        b[row] -= sum;
-    }
-    for row in (0..n).rev() {
-        let u = &a[row * n + row + 1..row * n + n];
-        let sum: f64 = u.iter().zip(&b[row + 1..]).map(|(u, x)| u * x).sum();
-        b[row] = (b[row] - sum) / a[row * n + row];
-    }
-}
-
 /// Grids of the augmented system by size, made on first use (at most [`MAX_GRIDS`]).
 #[derive(Debug, Default)]
 struct Grids {
@@ -1088,7 +1028,8 @@ impl Grids {
         let mut res = grid
             .evaluate(&m, theta_e, &x, eta, extra, true)
             .ok_or(LimitFailure::LeftDomain)?;
-        factorise(&mut grid.jacobian, &mut grid.pivots, size).ok_or(LimitFailure::Singular)?;
+        factor_in_place(&mut grid.jacobian, &mut grid.pivots, size)
+            .map_err(|_| LimitFailure::Singular)?;
         // Whether the factors are those of the Newton matrix at the current iterate.
         let mut fresh = true;
         let mut step = vec![0.0; size];
@@ -1097,7 +1038,8 @@ impl Grids {
             for (s, r) in step.iter_mut().zip(&grid.residual) {
                 *s = -r;
             }
-            solve_factorised(&grid.jacobian, &grid.pivots, &mut step);
+            solve_factored(&grid.jacobian, &grid.pivots, &mut step, size)
+                .map_err(|_| LimitFailure::Singular)?;
             let step_norm = step.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
             if !step_norm.is_finite() {
                 return Err(LimitFailure::Singular);
@@ -1129,8 +1071,8 @@ impl Grids {
                     res = grid
                         .evaluate(&m, theta_e, &x, eta, extra, true)
                         .ok_or(LimitFailure::LeftDomain)?;
-                    factorise(&mut grid.jacobian, &mut grid.pivots, size)
-                        .ok_or(LimitFailure::Singular)?;
+                    factor_in_place(&mut grid.jacobian, &mut grid.pivots, size)
+                        .map_err(|_| LimitFailure::Singular)?;
                     fresh = true;
                     continue;
                 }
@@ -1156,8 +1098,8 @@ impl Grids {
                 res = grid
                     .evaluate(&m, theta_e, &x, eta, extra, true)
                     .ok_or(LimitFailure::LeftDomain)?;
-                factorise(&mut grid.jacobian, &mut grid.pivots, size)
-                    .ok_or(LimitFailure::Singular)?;
+                factor_in_place(&mut grid.jacobian, &mut grid.pivots, size)
+                    .map_err(|_| LimitFailure::Singular)?;
                 fresh = true;
             }
         }
