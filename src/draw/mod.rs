@@ -176,7 +176,9 @@ impl Pen {
 
     /// The sans-serif font at `size` CSS pixels (base size; see [`Pen::font_px`]).
     pub fn font(&self, size: f64) -> FontDesc<'static> {
-        ("sans-serif", self.font_px(size)).into_font()
+        // The family as a variant, not the string "sans-serif": plotters parses family
+        // names with `str::to_lowercase`, which links Unicode case tables into the wasm.
+        FontDesc::new(FontFamily::SansSerif, self.font_px(size), FontStyle::Normal)
     }
 }
 

@@ -57,7 +57,7 @@ pub fn debug_panic() {
 fn canvas_area(
     canvas: HtmlCanvasElement,
     what: &str,
-) -> Result<DrawingArea<MeasuredCanvas, Shift>, JsValue> {
+) -> Result<DrawingArea<MeasuredCanvas<'static>, Shift>, JsValue> {
     MeasuredCanvas::new(canvas)
         .map(|b| b.into_drawing_area())
         .ok_or_else(|| js_error(format!("the {what} canvas has no 2D context")))

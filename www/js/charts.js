@@ -99,9 +99,22 @@ export function drawBot() {
   state.dirty.bot = false;
 }
 
+/**
+ * Shortest time (ms) between two redraws of the panels under the chart. While a slider is
+ * dragged every input changes them; redrawing them at most this often leaves the frames to
+ * the chart and the bot (the last change is always drawn).
+ */
+const PANEL_DRAW_MS = 100;
+
+/** When the panels were last drawn (ms, performance.now()). */
+let lastPanelDraw = -Infinity;
+
 /** Redraw the time-series and contact-limit panels when they changed (not in embed mode). */
 export function drawPanels() {
-  if (page.embed) return;
+  if (page.embed || !(state.dirty.timeSeries || state.dirty.contactChart)) return;
+  const now = performance.now();
+  if (now - lastPanelDraw < PANEL_DRAW_MS) return;
+  lastPanelDraw = now;
   if (state.dirty.timeSeries) {
     const c = $("timeseries");
     sizeCanvas(c, 0.5, 300, 480);

@@ -6,7 +6,8 @@
 // interleaved (worker i of N takes points i, i+N, ...: the costly resonance band is shared,
 // not left to one worker); each worker continues along its own points. Results arrive as
 // small Float64Array records, are dropped if their generation is old, and are handed to
-// the Explorer once per animation frame (`flushFullPoints`, called by the frame loop). A
+// the Explorer once per animation frame (`flushFullPoints`, called by the frame loop), and
+// at once when they complete the curve (`onCurveComplete`). A
 // worker that traps is replaced by a fresh one and given its unfinished points again. If
 // no worker can be made (or they keep failing), the frame loop computes the curve on the
 // main thread instead (`sweepOnMainThread`).
@@ -37,6 +38,8 @@ const pool = {
   recordLength: 0,
   /** Float64Array record batches of the current generation, for the next frame. */
   pending: [],
+  /** Called when the last point of the current job has been received. */
+  onComplete: () => {},
   /** Counters for the tests (`?debug=1`). */
   stats: { sweepsStarted: 0, staleDropped: 0, workersStarted: 0, workersReplaced: 0 },
 };
@@ -106,6 +109,7 @@ function receive(slot, worker, m) {
     const length = pool.recordLength;
     for (let i = 1; i < m.records.length; i += length) slot.assigned.delete(m.records[i]);
     pool.pending.push(m.records);
+    if (pool.slots.every((s) => s.assigned.size === 0)) pool.onComplete();
   } else if (m.type === "trapped") {
     failed(slot, worker);
   } else if (m.type === "failed") {
@@ -133,6 +137,14 @@ function failed(slot, worker) {
 function post(slot, indices) {
   slot.assigned = new Set(indices);
   slot.worker.postMessage({ type: "job", generation: pool.generation, query: pool.job.query, indices });
+}
+
+/**
+ * `callback` runs when the last point of the current curve has arrived (from the worker's
+ * message, so that the complete curve is drawn without waiting for the next frame).
+ */
+export function onCurveComplete(callback) {
+  pool.onComplete = callback;
 }
 
 /** True when the curve must be computed on the main thread (no usable pool). */
