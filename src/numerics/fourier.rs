@@ -84,6 +84,7 @@ impl Circulant {
 
 /// Apply a circulant kernel once: out_i = sum_j kernel[(i - j) mod n] f_j (solvers keep a
 /// [`Circulant`] instead of building one per product).
+#[cfg(test)]
 pub fn apply_circulant(kernel: &[f64], f: &[f64], out: &mut [f64]) {
     Circulant::new(kernel).apply(f, out);
 }

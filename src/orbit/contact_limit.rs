@@ -20,11 +20,10 @@ use crate::model::groups::Groups;
 use crate::model::loaded::{loaded_equilibrium_groups, loaded_first_order};
 use crate::model::params::{BotParams, ETA};
 use crate::model::rhs::Model;
-use crate::numerics::fourier::{apply_circulant, derivative_kernels, grid, Series};
-use crate::numerics::lu::{factor_in_place, solve_factored};
+use crate::numerics::fourier::{grid, Series};
 use crate::orbit::collocation::{
-    periodic_orbit_allowing_contact_loss_with, Effort, PeriodicOrbit, Workspaces, MAX_HARMONICS,
-    RESIDUAL_TOLERANCE,
+    self, periodic_orbit_allowing_contact_loss_with, Effort, PeriodicOrbit, Unknowns, Workspace,
+    Workspaces, MAX_HARMONICS, RESIDUAL_TOLERANCE,
 };
 use serde::Serialize;
 use std::fmt;
@@ -366,7 +365,7 @@ enum Previous {
     /// A limit orbit (n_min = 0).
     Limit(LimitOrbit),
     /// Contact held at eta = 5: the orbit there.
-    HoldsAtTop(Fields),
+    HoldsAtTop(Unknowns),
 }
 
 /// An orbit at the contact limit: the unknowns and eta solved together.
@@ -377,78 +376,31 @@ struct LimitOrbit {
     eta_linear: f64,
     /// d(eta_max / eta_lin)/df from the previous continuation step, when there was one.
     ratio_slope: Option<f64>,
-    x: Fields,
+    x: Unknowns,
     /// The limit orbit this one was continued from (frequency and unknowns), for the secant
     /// predictor of the next step.
-    before: Option<(f64, Fields)>,
+    before: Option<(f64, Unknowns)>,
     /// Newton iterations spent on it.
     iterations: usize,
 }
 
-/// Collocation unknowns: dtheta = theta - theta_e and w at the grid points.
-#[derive(Debug, Clone)]
-struct Fields {
-    dtheta: Vec<f64>,
-    w: Vec<f64>,
-}
-
-impl Fields {
-    fn len(&self) -> usize {
-        self.dtheta.len()
-    }
-
-    fn of_orbit(o: &PeriodicOrbit) -> Fields {
-        Fields {
-            dtheta: o.theta.iter().map(|t| t - o.theta_e).collect(),
-            w: o.w.clone(),
+/// The largest harmonic amplitude of `x` from `from` up, relative to the oscillation, the
+/// worse of the two fields (the orbit solver's spectral tail when `from` = 2K/3 + 1).
+fn relative_tail(x: &Unknowns, from: usize) -> f64 {
+    let mut worst = 0.0_f64;
+    for v in [&x.dtheta, &x.w] {
+        let s = Series::from_samples(v);
+        let tail = s.tail_amplitude(from);
+        if tail > ROUNDING_FLOOR {
+            worst = worst.max(tail / s.oscillation_amplitude().max(ROUNDING_FLOOR));
         }
     }
-
-    /// Resampled to `n` points, the oscillation scaled by `scale`.
-    fn resampled(&self, n: usize, scale: f64) -> Fields {
-        let f = |v: &[f64]| -> Vec<f64> {
-            let out = if v.len() == n {
-                v.to_vec()
-            } else {
-                Series::from_samples(v).resample(n)
-            };
-            out.into_iter().map(|x| x * scale).collect()
-        };
-        Fields {
-            dtheta: f(&self.dtheta),
-            w: f(&self.w),
-        }
-    }
-
-    fn max_abs(&self) -> f64 {
-        self.dtheta
-            .iter()
-            .chain(&self.w)
-            .fold(0.0_f64, |m, v| m.max(v.abs()))
-    }
-
-    /// The largest harmonic amplitude from `from` up, relative to the oscillation, the
-    /// worse of the two fields (the orbit solver's spectral tail when `from` = 2K/3 + 1).
-    fn relative_tail(&self, from: usize) -> f64 {
-        let mut worst = 0.0_f64;
-        for v in [&self.dtheta, &self.w] {
-            let s = Series::from_samples(v);
-            let tail = s.tail_amplitude(from);
-            if tail > ROUNDING_FLOOR {
-                worst = worst.max(tail / s.oscillation_amplitude().max(ROUNDING_FLOOR));
-            }
-        }
-        worst
-    }
+    worst
 }
 
 /// The orbit solver's ladder of harmonics: about 1.5x more each level (multiples of 4).
 fn next_harmonics(k: usize) -> usize {
-    (k.div_ceil(2) * 3)
-        .next_multiple_of(4)
-        .max(k + 4)
-        .min(MAX_HARMONICS)
-        .max(k + 1)
+    collocation::next_harmonics(k, MAX_HARMONICS)
 }
 
 /// The rung of the ladder below `k` (the largest whose next is at least `k`), at least the
@@ -474,7 +426,7 @@ impl ContactCurve {
             bot: *bot,
             frequencies: frequencies.into_iter(),
             workspaces: Workspaces::new(),
-            grids: Grids::default(),
+            grids: Grids::new(),
             previous: Previous::Nothing,
         }
     }
@@ -545,13 +497,13 @@ impl ContactCurve {
         g: &Groups,
         f_hz: f64,
         theta_e: f64,
-        x: Fields,
+        x: Unknowns,
         eta_linear: f64,
     ) -> Option<CurvePoint> {
         let top = g.with_eta(ETA.max);
         let (x, _, mut iterations) = self
             .grids
-            .solve(&top, theta_e, x, ETA.max, Extra::FixedEta)
+            .solve(&LimitSystem::new(&top, theta_e, Extra::FixedEta), x, ETA.max)
             .ok()?;
         let mut point = CurvePoint {
             f_hz,
@@ -568,7 +520,7 @@ impl ContactCurve {
         }
         let (x, eta, limit_iterations) = self
             .grids
-            .solve(g, theta_e, x, ETA.max, Extra::ContactLimit)
+            .solve(&LimitSystem::new(g, theta_e, Extra::ContactLimit), x, ETA.max)
             .ok()
             .filter(|(_, eta, _)| *eta <= ETA.max)?;
         iterations += limit_iterations;
@@ -618,7 +570,7 @@ impl ContactCurve {
         let eta_linear = linear_contact_limit(&g).ok_or(LimitFailure::NoLinearEstimate)?;
         let eta = predict_eta(from, f_hz, eta_linear);
         let x = predict_orbit(from, f_hz, eta);
-        let (x, eta, iterations) = self.grids.solve(&g, theta_e, x, eta, Extra::ContactLimit)?;
+        let (x, eta, iterations) = self.grids.solve(&LimitSystem::new(&g, theta_e, Extra::ContactLimit), x, eta)?;
         let ratio = |e: f64, lin: f64| e / lin;
         let ratio_slope = (eta_linear.is_finite() && from.eta_linear.is_finite())
             .then(|| {
@@ -656,7 +608,7 @@ impl ContactCurve {
             family_end: None,
         };
         match (found.upper, found.in_contact) {
-            (None, Some(orbit)) => self.previous = Previous::HoldsAtTop(Fields::of_orbit(&orbit)),
+            (None, Some(orbit)) => self.previous = Previous::HoldsAtTop(Unknowns::of_orbit(&orbit)),
             (Some((_, UpperEnd::NoOrbit(reason))), _) => {
                 point.family_end = Some(FamilyEnd {
                     eta_reached: found.lower.0,
@@ -667,14 +619,13 @@ impl ContactCurve {
             (Some((upper, UpperEnd::ContactLost)), Some(orbit)) => {
                 let lower = found.lower.0;
                 let start = found.limit.eta_max.unwrap_or(upper);
-                let x = Fields::of_orbit(&orbit);
+                let x = Unknowns::of_orbit(&orbit);
                 let x = x.resampled(x.len(), start / orbit.groups.eta);
                 // The polished root must lie in the bracket (with a little slack for the
                 // resolution of the orbits at its ends).
                 let slack = DISPLAY_TOLERANCE * upper;
-                if let Ok((x, eta, iterations)) =
-                    self.grids.solve(g, theta_e, x, start, Extra::ContactLimit)
-                {
+                let system = LimitSystem::new(g, theta_e, Extra::ContactLimit);
+                if let Ok((x, eta, iterations)) = self.grids.solve(&system, x, start) {
                     point.newton_iterations = iterations;
                     if eta >= lower - slack && eta <= upper + slack {
                         point.eta_max = Some(eta);
@@ -721,7 +672,7 @@ fn predict_eta(from: &LimitOrbit, f_hz: f64, eta_linear: f64) -> f64 {
 /// The limit orbit at `f_hz` predicted from `from`: by the secant through the orbit before
 /// it when there is one (it follows the change of shape and phase with f), else `from`'s
 /// orbit with its oscillation scaled to the predicted `eta`.
-fn predict_orbit(from: &LimitOrbit, f_hz: f64, eta: f64) -> Fields {
+fn predict_orbit(from: &LimitOrbit, f_hz: f64, eta: f64) -> Unknowns {
     let n = from.x.len();
     match &from.before {
         Some((f0, x0)) if *f0 != from.f_hz => {
@@ -730,7 +681,7 @@ fn predict_orbit(from: &LimitOrbit, f_hz: f64, eta: f64) -> Fields {
             let extrapolate = |a: &[f64], b: &[f64]| -> Vec<f64> {
                 a.iter().zip(b).map(|(a, b)| a + s * (a - b)).collect()
             };
-            Fields {
+            Unknowns {
                 dtheta: extrapolate(&from.x.dtheta, &x0.dtheta),
                 w: extrapolate(&from.x.w, &x0.w),
             }
@@ -763,164 +714,76 @@ enum Extra {
     FixedEta,
 }
 
-/// The augmented collocation system on one grid of N points: unknowns dtheta, w (N each)
-/// and eta; equations R1, R2 (N each, as in the orbit solver) and n(tau*) = 0.
-#[derive(Debug, Clone)]
-struct Grid {
-    n: usize,
-    tau: Vec<f64>,
-    sin_tau: Vec<f64>,
-    d1: Vec<f64>,
-    d2: Vec<f64>,
-    p: Vec<f64>,
-    q: Vec<f64>,
-    dw: Vec<f64>,
-    /// n at the grid points, and its partial derivatives.
-    normal: Vec<f64>,
-    normal_theta: Vec<f64>,
-    normal_p: Vec<f64>,
-    normal_w: Vec<f64>,
-    /// Residuals: R1 at 0..N, R2 at N..2N, n(tau*) at 2N.
-    residual: Vec<f64>,
-    /// Row-major (2N + 1)² Jacobian, overwritten by its LU factors.
-    jacobian: Vec<f64>,
-    /// Row swaps of the LU factors.
-    pivots: Vec<usize>,
+/// The augmented collocation system at one frequency: unknowns dtheta, w (N each) and eta;
+/// equations R1, R2 (N each, the orbit solver's, on a [`Workspace`] with the extra unknown)
+/// and the [`Extra`] one.
+struct LimitSystem {
+    m: Model,
+    theta_e: f64,
+    extra: Extra,
 }
 
-impl Grid {
-    fn new(n: usize) -> Self {
-        let tau = grid(n);
-        let sin_tau = tau.iter().map(|t| t.sin()).collect();
-        let (d1, d2) = derivative_kernels(n);
-        let size = 2 * n + 1;
-        Grid {
-            n,
-            tau,
-            sin_tau,
-            d1,
-            d2,
-            p: vec![0.0; n],
-            q: vec![0.0; n],
-            dw: vec![0.0; n],
-            normal: vec![0.0; n],
-            normal_theta: vec![0.0; n],
-            normal_p: vec![0.0; n],
-            normal_w: vec![0.0; n],
-            residual: vec![0.0; size],
-            jacobian: vec![0.0; size * size],
-            pivots: vec![0; size],
+impl LimitSystem {
+    /// The system of `g` (its eta is only the target of [`Extra::FixedEta`]) about the
+    /// loaded equilibrium `theta_e`.
+    fn new(g: &Groups, theta_e: f64, extra: Extra) -> Self {
+        LimitSystem {
+            m: Model::new(g),
+            theta_e,
+            extra,
         }
     }
 
-    /// Residuals (and, if asked, the Jacobian) at (`x`, `eta`); the max-norm, or None
-    /// outside the model's domain.
-    fn evaluate(
-        &mut self,
-        m: &Model,
-        theta_e: f64,
-        x: &Fields,
-        eta: f64,
-        extra: Extra,
-        jacobian: bool,
-    ) -> Option<f64> {
+    /// Residuals (and, if asked, the Jacobian) at (`x`, `eta`) in `ws`; the max-norm, or
+    /// None outside the model's domain.
+    fn evaluate(&self, ws: &mut Workspace, x: &Unknowns, eta: f64, jacobian: bool) -> Option<f64> {
         if !(eta > 0.0) {
             return None;
         }
-        let n = self.n;
-        apply_circulant(&self.d1, &x.dtheta, &mut self.p);
-        apply_circulant(&self.d2, &x.dtheta, &mut self.q);
-        apply_circulant(&self.d1, &x.w, &mut self.dw);
-        let size = 2 * n + 1;
-        if jacobian {
-            self.jacobian.iter_mut().for_each(|v| *v = 0.0);
-        }
-        let mut norm = 0.0_f64;
-        for i in 0..n {
-            let theta = theta_e + x.dtheta[i];
-            let (p, q, w) = (self.p[i], self.q[i], x.w[i]);
-            let l = m.local(theta, p, w);
-            if !(l.den > 0.0) || !l.n.is_finite() {
-                return None;
-            }
-            let r1 = m.gamma * l.s * q + m.kappa * p * p * l.c + l.n - 1.0 + eta * self.sin_tau[i];
-            let r2 = self.dw[i] + m.lambda * l.n * l.u;
-            if !(r1.is_finite() && r2.is_finite()) {
-                return None;
-            }
-            self.residual[i] = r1;
-            self.residual[n + i] = r2;
-            self.normal[i] = l.n;
-            self.normal_theta[i] = l.n_theta;
-            self.normal_p[i] = l.n_p;
-            self.normal_w[i] = l.n_w;
-            norm = norm.max(r1.abs()).max(r2.abs());
-            if jacobian {
-                let r1_q = m.gamma * l.s;
-                let r1_p = 2.0 * m.kappa * p * l.c + l.n_p;
-                let r1_theta = m.gamma * l.s_theta * q + m.kappa * p * p * l.c_theta + l.n_theta;
-                let r1_w = l.n_w;
-                let u_theta = p * l.c_theta;
-                let r2_p = m.lambda * (l.n_p * l.u + l.n * l.c);
-                let r2_theta = m.lambda * (l.n_theta * l.u + l.n * u_theta);
-                let r2_w = m.lambda * (l.n_w * l.u + l.n);
-                let row1 = i * size;
-                let row2 = (n + i) * size;
-                for j in 0..n {
-                    let k = if i >= j { i - j } else { n + i - j };
-                    let (d1, d2) = (self.d1[k], self.d2[k]);
-                    self.jacobian[row1 + j] = r1_q * d2 + r1_p * d1;
-                    self.jacobian[row2 + j] = r2_p * d1;
-                    self.jacobian[row2 + n + j] = d1;
-                }
-                self.jacobian[row1 + i] += r1_theta;
-                self.jacobian[row1 + n + i] += r1_w;
-                self.jacobian[row2 + i] += r2_theta;
-                self.jacobian[row2 + n + i] += r2_w;
-                // d R1 / d eta
-                self.jacobian[row1 + 2 * n] = self.sin_tau[i];
-            }
-        }
-        let row = 2 * n * size;
-        match extra {
-            Extra::FixedEta => {
-                // eta - m.eta = 0: the plain orbit at the eta of the model.
-                self.residual[2 * n] = eta - m.eta;
-                norm = norm.max((eta - m.eta).abs());
-                if jacobian {
-                    self.jacobian[row + 2 * n] = 1.0;
-                }
-            }
+        let norm = ws.evaluate_at_eta(&self.m, self.theta_e, x, eta, jacobian)?;
+        let (residual, row) = match self.extra {
+            // eta - m.eta = 0: the plain orbit at the eta of the model.
+            Extra::FixedEta => (eta - self.m.eta, jacobian.then(|| fixed_eta_row(ws.n))),
             Extra::ContactLimit => {
                 // n at its minimum over the period is zero.
                 let (tau_star, n_min) =
-                    Series::from_samples(&self.normal).minimum(MINIMUM_OVERSAMPLING);
+                    Series::from_samples(&ws.normal.n).minimum(MINIMUM_OVERSAMPLING);
                 if !n_min.is_finite() {
                     return None;
                 }
-                self.residual[2 * n] = n_min;
-                norm = norm.max(n_min.abs());
-                if jacobian {
-                    // n(tau*) = sum_j c_j(tau*) n_j with the cardinal functions c_j of the
-                    // grid; tau* is a minimum, so moving it changes n(tau*) only to second
-                    // order.
-                    let cardinal: Vec<f64> =
-                        self.tau.iter().map(|t| cardinal(n, tau_star - t)).collect();
-                    for k in 0..n {
-                        // d n_j / d dtheta_k = n_theta_j delta_jk + n_p_j D1_jk
-                        let mut sum = cardinal[k] * self.normal_theta[k];
-                        for (j, c) in cardinal.iter().enumerate() {
-                            let m = if j >= k { j - k } else { n + j - k };
-                            sum += c * self.normal_p[j] * self.d1[m];
-                        }
-                        self.jacobian[row + k] = sum;
-                        self.jacobian[row + n + k] = cardinal[k] * self.normal_w[k];
-                    }
-                }
+                (n_min, jacobian.then(|| contact_limit_row(ws, tau_star)))
             }
-        }
-        Some(norm)
+        };
+        ws.set_extra_equation(residual, row.as_deref())?;
+        Some(norm.max(residual.abs()))
     }
+}
+
+/// The Jacobian row of eta - m.eta = 0: zero but for d/d eta = 1.
+fn fixed_eta_row(n: usize) -> Vec<f64> {
+    let mut row = vec![0.0; 2 * n + 1];
+    row[2 * n] = 1.0;
+    row
+}
+
+/// The Jacobian row of n(tau*) = 0 from the normal force of the last evaluation in `ws`:
+/// n(tau*) = sum_j c_j(tau*) n_j with the cardinal functions c_j of the grid; tau* is a
+/// minimum, so moving it changes n(tau*) only to second order (d/d eta = 0).
+fn contact_limit_row(ws: &Workspace, tau_star: f64) -> Vec<f64> {
+    let n = ws.n;
+    let normal = &ws.normal;
+    let cardinal: Vec<f64> = grid(n).iter().map(|t| cardinal(n, tau_star - t)).collect();
+    let mut row = vec![0.0; 2 * n + 1];
+    for k in 0..n {
+        // d n_j / d dtheta_k = n_theta_j delta_jk + n_p_j D1_jk
+        let mut sum = cardinal[k] * normal.n_theta[k];
+        for (j, c) in cardinal.iter().enumerate() {
+            sum += c * normal.n_p[j] * ws.derivative_row(j)[k];
+        }
+        row[k] = sum;
+        row[n + k] = cardinal[k] * normal.n_w[k];
+    }
+    row
 }
 
 /// Cardinal function of the trigonometric interpolant on an odd grid of `n` points, at an
@@ -936,41 +799,28 @@ fn cardinal(n: usize, delta: f64) -> f64 {
     }
 }
 
-/// Grids of the augmented system by size, made on first use (at most [`MAX_GRIDS`]).
-#[derive(Debug, Default)]
+/// Workspaces of the augmented system by grid size, made on first use.
+#[derive(Debug)]
 struct Grids {
-    by_size: Vec<Grid>,
+    workspaces: Workspaces,
 }
 
-/// Most grid sizes kept: the whole harmonic ladder.
-const MAX_GRIDS: usize = 12;
-
 impl Grids {
-    fn get(&mut self, n: usize) -> &mut Grid {
-        let index = match self.by_size.iter().position(|g| g.n == n) {
-            Some(i) => i,
-            None => {
-                if self.by_size.len() >= MAX_GRIDS {
-                    self.by_size.remove(0);
-                }
-                self.by_size.push(Grid::new(n));
-                self.by_size.len() - 1
-            }
-        };
-        &mut self.by_size[index]
+    fn new() -> Self {
+        Grids {
+            workspaces: Workspaces::with_extra_unknown(),
+        }
     }
 
-    /// Newton on the orbit together with eta at the frequency of `g` from (`x`, `eta`),
-    /// on the coarsest ladder grid that resolves `x`, refined until the spectral tail is
-    /// below [`LIMIT_TAIL`]: (unknowns, eta_max, Newton iterations).
+    /// Newton on the orbit together with eta of `system` from (`x`, `eta`), on the
+    /// coarsest ladder grid that resolves `x`, refined until the spectral tail is below
+    /// [`LIMIT_TAIL`]: (unknowns, eta_max, Newton iterations).
     fn solve(
         &mut self,
-        g: &Groups,
-        theta_e: f64,
-        x: Fields,
+        system: &LimitSystem,
+        x: Unknowns,
         eta: f64,
-        extra: Extra,
-    ) -> Result<(Fields, f64, usize), LimitFailure> {
+    ) -> Result<(Unknowns, f64, usize), LimitFailure> {
         let resolved = coarsened(x);
         let k_resolved = resolved.len() / 2;
         // Start a few rungs lower still: iterations there are cheap, and the finer levels
@@ -990,14 +840,14 @@ impl Grids {
             } else {
                 FINAL
             };
-            let (converged, e, its) = self.newton(g, theta_e, x, eta, tolerance, extra)?;
+            let (converged, e, its) = self.newton(system, x, eta, tolerance)?;
             iterations += its;
             eta = e;
-            if converged.relative_tail(tail_from(k)) <= LIMIT_TAIL {
+            if relative_tail(&converged, tail_from(k)) <= LIMIT_TAIL {
                 if tolerance == FINAL {
                     return Ok((converged, eta, iterations));
                 }
-                let (converged, e, its) = self.newton(g, theta_e, converged, eta, FINAL, extra)?;
+                let (converged, e, its) = self.newton(system, converged, eta, FINAL)?;
                 return Ok((converged, e, iterations + its));
             }
             if k >= MAX_HARMONICS {
@@ -1014,117 +864,185 @@ impl Grids {
     /// refreshed otherwise: from a close predictor most levels need one factorisation.
     fn newton(
         &mut self,
-        g: &Groups,
-        theta_e: f64,
-        mut x: Fields,
-        mut eta: f64,
+        system: &LimitSystem,
+        x: Unknowns,
+        eta: f64,
         tolerance: Tolerance,
-        extra: Extra,
-    ) -> Result<(Fields, f64, usize), LimitFailure> {
-        let n = x.len();
-        let size = 2 * n + 1;
-        let m = Model::new(g);
-        let grid = self.get(n);
-        let mut res = grid
-            .evaluate(&m, theta_e, &x, eta, extra, true)
-            .ok_or(LimitFailure::LeftDomain)?;
-        factor_in_place(&mut grid.jacobian, &mut grid.pivots, size)
-            .map_err(|_| LimitFailure::Singular)?;
-        // Whether the factors are those of the Newton matrix at the current iterate.
-        let mut fresh = true;
-        let mut step = vec![0.0; size];
-        let mut trial = x.clone();
+    ) -> Result<(Unknowns, f64, usize), LimitFailure> {
+        let ws = self.workspaces.get(x.len());
+        let mut newton = LimitNewton::start(system, ws, x, eta, tolerance)?;
         for iteration in 1..=MAX_LIMIT_ITERATIONS {
-            for (s, r) in step.iter_mut().zip(&grid.residual) {
-                *s = -r;
-            }
-            solve_factored(&grid.jacobian, &grid.pivots, &mut step, size)
-                .map_err(|_| LimitFailure::Singular)?;
-            let step_norm = step.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-            if !step_norm.is_finite() {
-                return Err(LimitFailure::Singular);
-            }
-            let mut t = 1.0;
-            let mut accepted = None;
-            for _ in 0..=MAX_HALVINGS {
-                for i in 0..n {
-                    trial.dtheta[i] = x.dtheta[i] + t * step[i];
-                    trial.w[i] = x.w[i] + t * step[n + i];
-                }
-                let trial_eta = eta + t * step[2 * n];
-                if let Some(r) = grid.evaluate(&m, theta_e, &trial, trial_eta, extra, false) {
-                    if r <= (1.0 - SUFFICIENT_DECREASE * t) * res || r <= ROUNDING_FLOOR {
-                        accepted = Some((r, trial_eta));
-                        break;
-                    }
-                }
-                t *= 0.5;
-                if !fresh {
-                    // A chord step that does not decrease the residual: refresh instead.
-                    break;
-                }
-            }
-            let scale = 1.0 + x.max_abs().max(eta);
-            let accepted = match accepted {
-                Some(a) => a,
-                None if !fresh => {
-                    res = grid
-                        .evaluate(&m, theta_e, &x, eta, extra, true)
-                        .ok_or(LimitFailure::LeftDomain)?;
-                    factor_in_place(&mut grid.jacobian, &mut grid.pivots, size)
-                        .map_err(|_| LimitFailure::Singular)?;
-                    fresh = true;
-                    continue;
-                }
-                // No decrease along the Newton direction: at rounding level that is success.
-                None if step_norm <= 10.0 * tolerance.step * scale && res <= tolerance.residual => {
-                    return Ok((x, eta, iteration));
-                }
-                None => return Err(LimitFailure::Stopped { residual: res }),
-            };
-            let (new_res, new_eta) = accepted;
-            std::mem::swap(&mut x, &mut trial);
-            eta = new_eta;
-            let contraction = new_res / res;
-            res = new_res;
-            if t == 1.0 && step_norm <= tolerance.step * scale && res <= tolerance.residual {
-                return Ok((x, eta, iteration));
-            }
-            if t == 1.0 && contraction <= CHORD_CONTRACTION {
-                // Keep the factors; the residual at x is already in the grid (the accepted
-                // trial was evaluated last).
-                fresh = false;
-            } else {
-                res = grid
-                    .evaluate(&m, theta_e, &x, eta, extra, true)
-                    .ok_or(LimitFailure::LeftDomain)?;
-                factor_in_place(&mut grid.jacobian, &mut grid.pivots, size)
-                    .map_err(|_| LimitFailure::Singular)?;
-                fresh = true;
+            if newton.iteration()? == Progress::Converged {
+                return Ok((newton.x, newton.eta, iteration));
             }
         }
-        Err(LimitFailure::Stopped { residual: res })
+        Err(LimitFailure::Stopped {
+            residual: newton.res,
+        })
     }
 
     /// n_min of the orbit `x` at `g` (None outside the model's domain).
-    fn n_min(&mut self, g: &Groups, theta_e: f64, x: &Fields) -> Option<f64> {
-        let grid = self.get(x.len());
-        grid.evaluate(&Model::new(g), theta_e, x, g.eta, Extra::FixedEta, false)?;
+    fn n_min(&mut self, g: &Groups, theta_e: f64, x: &Unknowns) -> Option<f64> {
+        let ws = self.workspaces.get(x.len());
+        LimitSystem::new(g, theta_e, Extra::FixedEta).evaluate(ws, x, g.eta, false)?;
         Some(
-            Series::from_samples(&grid.normal)
+            Series::from_samples(&ws.normal.n)
                 .minimum(MINIMUM_OVERSAMPLING)
                 .1,
         )
     }
 }
 
+/// Where an iteration of [`LimitNewton`] left the solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Progress {
+    /// Converged at the current iterate.
+    Converged,
+    /// Not yet: iterate again.
+    Continue,
+}
+
+/// The state of Newton's method on the augmented system (see [`Grids::newton`]): the
+/// iterate (unknowns and eta) and its residual, the trial buffers, and whether the LU
+/// factors in the workspace are those at the current iterate.
+struct LimitNewton<'a> {
+    system: &'a LimitSystem,
+    ws: &'a mut Workspace,
+    tolerance: Tolerance,
+    x: Unknowns,
+    eta: f64,
+    /// Max-norm of the residual at (`x`, `eta`).
+    res: f64,
+    trial: Unknowns,
+    /// The Newton step (length 2N + 1), solved in place of the negated residual.
+    step: Vec<f64>,
+    /// Whether the factors are those of the Newton matrix at the current iterate.
+    fresh: bool,
+}
+
+impl<'a> LimitNewton<'a> {
+    /// The residual and factorised Jacobian at (`x`, `eta`).
+    fn start(
+        system: &'a LimitSystem,
+        ws: &'a mut Workspace,
+        x: Unknowns,
+        eta: f64,
+        tolerance: Tolerance,
+    ) -> Result<Self, LimitFailure> {
+        let size = 2 * x.len() + 1;
+        let mut newton = LimitNewton {
+            system,
+            ws,
+            tolerance,
+            trial: x.clone(),
+            x,
+            eta,
+            // Set by the refresh below.
+            res: f64::INFINITY,
+            step: vec![0.0; size],
+            fresh: true,
+        };
+        newton.refresh()?;
+        Ok(newton)
+    }
+
+    /// A fresh residual and LU-factorised Jacobian at the current iterate.
+    fn refresh(&mut self) -> Result<(), LimitFailure> {
+        self.res = self
+            .system
+            .evaluate(self.ws, &self.x, self.eta, true)
+            .ok_or(LimitFailure::LeftDomain)?;
+        self.ws.factor().map_err(|_| LimitFailure::Singular)?;
+        self.fresh = true;
+        Ok(())
+    }
+
+    /// The Newton step with the kept factors into `step`, and its max-norm.
+    fn newton_step(&mut self) -> Result<f64, LimitFailure> {
+        for (s, r) in self.step.iter_mut().zip(&self.ws.residual) {
+            *s = -r;
+        }
+        self.ws
+            .solve(&mut self.step)
+            .ok_or(LimitFailure::Singular)?;
+        let step_norm = self.step.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        if !step_norm.is_finite() {
+            return Err(LimitFailure::Singular);
+        }
+        Ok(step_norm)
+    }
+
+    /// Backtracking from the full step: (t, residual, eta) at the first trial x + t step
+    /// with sufficient decrease (or at rounding level); only the full step with factors
+    /// that are not fresh (a chord step); `None` if none qualifies.
+    fn line_search(&mut self) -> Option<(f64, f64, f64)> {
+        let n = self.x.len();
+        let mut t = 1.0;
+        for _ in 0..=MAX_HALVINGS {
+            for i in 0..n {
+                self.trial.dtheta[i] = self.x.dtheta[i] + t * self.step[i];
+                self.trial.w[i] = self.x.w[i] + t * self.step[n + i];
+            }
+            let trial_eta = self.eta + t * self.step[2 * n];
+            if let Some(r) = self
+                .system
+                .evaluate(self.ws, &self.trial, trial_eta, false)
+            {
+                if r <= (1.0 - SUFFICIENT_DECREASE * t) * self.res || r <= ROUNDING_FLOOR {
+                    return Some((t, r, trial_eta));
+                }
+            }
+            t *= 0.5;
+            if !self.fresh {
+                // A chord step that does not decrease the residual: refresh instead.
+                break;
+            }
+        }
+        None
+    }
+
+    /// One iteration: a step, the convergence test, and keeping or refreshing the factors.
+    fn iteration(&mut self) -> Result<Progress, LimitFailure> {
+        let step_norm = self.newton_step()?;
+        let accepted = self.line_search();
+        let scale = 1.0 + self.x.max_abs().max(self.eta);
+        let tolerance = self.tolerance;
+        let Some((t, new_res, new_eta)) = accepted else {
+            if !self.fresh {
+                self.refresh()?;
+                return Ok(Progress::Continue);
+            }
+            // No decrease along the Newton direction: at rounding level that is success.
+            if step_norm <= 10.0 * tolerance.step * scale && self.res <= tolerance.residual {
+                return Ok(Progress::Converged);
+            }
+            return Err(LimitFailure::Stopped { residual: self.res });
+        };
+        std::mem::swap(&mut self.x, &mut self.trial);
+        self.eta = new_eta;
+        let contraction = new_res / self.res;
+        self.res = new_res;
+        if t == 1.0 && step_norm <= tolerance.step * scale && self.res <= tolerance.residual {
+            return Ok(Progress::Converged);
+        }
+        if t == 1.0 && contraction <= CHORD_CONTRACTION {
+            // Keep the factors; the residual at x is already in the workspace (the
+            // accepted trial was evaluated last).
+            self.fresh = false;
+        } else {
+            self.refresh()?;
+        }
+        Ok(Progress::Continue)
+    }
+}
+
 /// `x` on the coarsest grid of the harmonic ladder whose dropped and top-third harmonics
 /// are below [`COARSENING_MARGIN`] times [`LIMIT_TAIL`] (unchanged if none is coarser).
-fn coarsened(x: Fields) -> Fields {
+fn coarsened(x: Unknowns) -> Unknowns {
     let k_now = x.len() / 2;
     let mut k = crate::orbit::collocation::INITIAL_HARMONICS;
     while k < k_now {
-        if x.relative_tail(tail_from(k)) <= COARSENING_MARGIN * LIMIT_TAIL {
+        if relative_tail(&x, tail_from(k)) <= COARSENING_MARGIN * LIMIT_TAIL {
             return x.resampled(2 * k + 1, 1.0);
         }
         k = next_harmonics(k);

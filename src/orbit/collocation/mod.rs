@@ -39,7 +39,8 @@ pub use workspace::Workspaces;
 
 use continuation::{continue_in_eta, mirror};
 use refinement::{solve_refined, start_harmonics, Refined};
-use workspace::Unknowns;
+pub(crate) use refinement::next_harmonics;
+pub(crate) use workspace::{Unknowns, Workspace};
 
 /// Harmonics of the first attempt when no guess is given.
 pub const INITIAL_HARMONICS: usize = 8;
@@ -337,10 +338,7 @@ fn solve(
 /// The unknowns of an orbit with a usable eta (nonzero and finite, so that its
 /// oscillation can be scaled to another eta).
 fn unknowns_of(o: &PeriodicOrbit) -> Option<Unknowns> {
-    (o.groups.eta != 0.0 && o.groups.eta.is_finite()).then(|| Unknowns {
-        dtheta: o.theta.iter().map(|t| t - o.theta_e).collect(),
-        w: o.w.clone(),
-    })
+    (o.groups.eta != 0.0 && o.groups.eta.is_finite()).then(|| Unknowns::of_orbit(o))
 }
 
 /// The starting guess of a sweep's next point (see [`periodic_orbit_predicted_with`]).

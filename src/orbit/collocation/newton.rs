@@ -120,205 +120,321 @@ pub(super) fn newton_with(
     ws: &mut Workspace,
     m: &Model,
     theta_e: f64,
-    mut x: Unknowns,
+    x: Unknowns,
     steps: Steps,
-    mut observe: impl FnMut(f64),
+    observe: impl FnMut(f64),
 ) -> Result<Converged, NewtonFailure> {
-    let n = ws.n;
-    let chord = steps == Steps::Chord;
-    // Kept factors (chord steps) need only the residual at the start.
-    let mut factors = if chord && ws.has_factors() {
-        Factors::Earlier
-    } else {
-        Factors::Unfactored
-    };
-    let mut res = match ws.evaluate(m, theta_e, &x, factors == Factors::Unfactored) {
-        Some(r) => r,
-        None => return Err(NewtonFailure::LeftDomain { iteration: 0 }),
-    };
-    observe(res);
-    let max_iterations = if chord {
+    let max_iterations = if steps == Steps::Chord {
         MAX_CHORD_ITERATIONS
     } else {
         MAX_NEWTON_ITERATIONS
     };
-    let mut step_rhs = vec![0.0; 2 * n];
-    let mut trial = x.clone();
-    let mut previous_step = f64::INFINITY;
-    let mut slow = 0;
+    let mut newton = Iterate::start(ws, m, theta_e, x, steps, observe)?;
     for iteration in 1..=max_iterations {
-        if factors == Factors::Earlier {
-            for (s, r) in step_rhs.iter_mut().zip(&ws.residual) {
-                *s = -r;
-            }
-            let chord_step = ws.solve(&mut step_rhs).map(|()| {
-                let step = step_rhs.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-                for i in 0..n {
-                    trial.dtheta[i] = x.dtheta[i] + step_rhs[i];
-                    trial.w[i] = x.w[i] + step_rhs[n + i];
-                }
-                (step, ws.evaluate(m, theta_e, &trial, false))
-            });
-            match chord_step {
-                Some((step, Some(new_res)))
-                    if new_res <= (1.0 - SUFFICIENT_DECREASE) * res
-                        || new_res <= ROUNDING_RESIDUAL =>
-                {
-                    std::mem::swap(&mut x, &mut trial);
-                    observe(new_res);
-                    slow = if new_res > 0.5 * res { slow + 1 } else { 0 };
-                    if slow >= MAX_SLOW_ITERATIONS {
-                        return Err(NewtonFailure::Stopped {
-                            residual: new_res,
-                            iterations: iteration,
-                        });
-                    }
-                    // The contraction is measured by the step ratio (the steps of a chord
-                    // iteration shrink by its contraction factor), and by the residual ratio
-                    // while the residual is well above rounding level, where that ratio is
-                    // noise.
-                    let residual_ratio = if new_res > RESIDUAL_RATIO_FLOOR {
-                        new_res / res
-                    } else {
-                        0.0
-                    };
-                    let contraction = residual_ratio.max(step / previous_step);
-                    res = new_res;
-                    let target = CHORD_ERROR_TOLERANCE * (1.0 + x.max_abs());
-                    let error_left = contraction / (1.0 - contraction) * step;
-                    if res <= RESIDUAL_TOLERANCE && contraction < 1.0 && error_left <= target {
-                        return Ok(Converged {
-                            x,
-                            residual: res,
-                            iterations: iteration,
-                        });
-                    }
-                    previous_step = step;
-                    // Chord steps still needed at this contraction, against what a fresh
-                    // factorisation costs in chord steps.
-                    let remaining = (target / error_left).ln() / contraction.ln();
-                    if contraction > MAX_CHORD_CONTRACTION || remaining > refresh_cost_in_steps(n) {
-                        // Poor contraction: a fresh Jacobian at the new iterate.
-                        res = match ws.evaluate(m, theta_e, &x, true) {
-                            Some(r) => r,
-                            None => return Err(NewtonFailure::LeftDomain { iteration }),
-                        };
-                        factors = Factors::Unfactored;
-                    }
-                    // Otherwise the residual at x is in the workspace from the trial.
-                    continue;
-                }
-                _ => {
-                    // Rejected (no decrease, or outside the domain, or no finite step):
-                    // refresh the Jacobian where we are and take an exact step instead.
-                    res = match ws.evaluate(m, theta_e, &x, true) {
-                        Some(r) => r,
-                        None => return Err(NewtonFailure::LeftDomain { iteration }),
-                    };
-                    factors = Factors::Unfactored;
-                }
+        if let Some(done) = newton.iteration(iteration)? {
+            return Ok(newton.converged(done));
+        }
+    }
+    Err(NewtonFailure::Stopped {
+        residual: newton.res,
+        iterations: max_iterations,
+    })
+}
+
+/// Convergence at the current iterate: its residual's max-norm and the iterations spent.
+struct Done {
+    residual: f64,
+    iterations: usize,
+}
+
+/// What a chord step came to.
+enum ChordStep {
+    /// Taken, and the solve has converged.
+    Converged(Done),
+    /// Taken; the next iteration starts from the new iterate (with the kept factors, or a
+    /// fresh Jacobian if they contracted poorly).
+    Taken,
+    /// Rejected: the Jacobian was refreshed at the current iterate for an exact step.
+    Rejected,
+}
+
+/// The state the steps of [`newton_with`] share: the iterate and its residual, the trial
+/// point and step buffers, and what tells the convergence and refresh tests apart.
+struct Iterate<'a, O: FnMut(f64)> {
+    ws: &'a mut Workspace,
+    m: &'a Model,
+    theta_e: f64,
+    /// Chord steps allowed (`Steps::Chord`).
+    chord: bool,
+    /// The current iterate.
+    x: Unknowns,
+    /// Max-norm of the residual at `x` (the workspace holds the residual itself).
+    res: f64,
+    /// The trial point of a step.
+    trial: Unknowns,
+    /// The Newton step, solved in place of the negated residual (length 2N).
+    step_rhs: Vec<f64>,
+    /// Max-norm of the last accepted step (infinite before the first).
+    previous_step: f64,
+    /// Consecutive iterations that failed to halve the residual.
+    slow: usize,
+    /// What the workspace's Newton matrix holds.
+    factors: Factors,
+    observe: O,
+}
+
+impl<'a, O: FnMut(f64)> Iterate<'a, O> {
+    /// The residual at `x` (and its Jacobian unless chord steps can use kept factors),
+    /// observed.
+    fn start(
+        ws: &'a mut Workspace,
+        m: &'a Model,
+        theta_e: f64,
+        x: Unknowns,
+        steps: Steps,
+        mut observe: O,
+    ) -> Result<Self, NewtonFailure> {
+        let n = ws.n;
+        let chord = steps == Steps::Chord;
+        // Kept factors (chord steps) need only the residual at the start.
+        let factors = if chord && ws.has_factors() {
+            Factors::Earlier
+        } else {
+            Factors::Unfactored
+        };
+        let res = match ws.evaluate(m, theta_e, &x, factors == Factors::Unfactored) {
+            Some(r) => r,
+            None => return Err(NewtonFailure::LeftDomain { iteration: 0 }),
+        };
+        observe(res);
+        Ok(Iterate {
+            ws,
+            m,
+            theta_e,
+            chord,
+            trial: x.clone(),
+            x,
+            res,
+            step_rhs: vec![0.0; 2 * n],
+            previous_step: f64::INFINITY,
+            slow: 0,
+            factors,
+            observe,
+        })
+    }
+
+    /// The converged result at the current iterate.
+    fn converged(self, done: Done) -> Converged {
+        Converged {
+            x: self.x,
+            residual: done.residual,
+            iterations: done.iterations,
+        }
+    }
+
+    /// Iteration number `iteration`: a chord step while factors are kept, an exact step
+    /// with line search otherwise or after a rejected chord step.
+    fn iteration(&mut self, iteration: usize) -> Result<Option<Done>, NewtonFailure> {
+        if self.factors == Factors::Earlier {
+            match self.chord_step(iteration)? {
+                ChordStep::Converged(done) => return Ok(Some(done)),
+                ChordStep::Taken => return Ok(None),
+                ChordStep::Rejected => {}
             }
         }
-        if factors == Factors::Unfactored {
-            // Any LU failure here is a singular (or numerically singular) Newton matrix: the
-            // dimensions always match, 2N for both.
-            if ws.factor().is_err() {
-                return Err(NewtonFailure::Singular { iteration });
-            }
-        }
-        for (s, r) in step_rhs.iter_mut().zip(&ws.residual) {
+        self.exact_step(iteration)
+    }
+
+    /// The Newton step from the kept factors into `step_rhs`, and its max-norm; `None`
+    /// without factors or with a non-finite step.
+    fn newton_step(&mut self) -> Option<f64> {
+        for (s, r) in self.step_rhs.iter_mut().zip(&self.ws.residual) {
             *s = -r;
         }
-        if ws.solve(&mut step_rhs).is_none() {
-            return Err(NewtonFailure::Singular { iteration });
+        self.ws.solve(&mut self.step_rhs)?;
+        Some(self.step_rhs.iter().fold(0.0_f64, |a, v| a.max(v.abs())))
+    }
+
+    /// `trial` = x + t step.
+    fn set_trial(&mut self, t: f64) {
+        let n = self.ws.n;
+        for i in 0..n {
+            self.trial.dtheta[i] = self.x.dtheta[i] + t * self.step_rhs[i];
+            self.trial.w[i] = self.x.w[i] + t * self.step_rhs[n + i];
         }
-        let step = step_rhs.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-        if chord && res <= RESIDUAL_TOLERANCE && step <= STEP_TOLERANCE * (1.0 + x.max_abs()) {
-            // An exact step this small leaves an error of order its square: take it whole,
-            // even where rounding noise in the residual would make the line search cut it.
-            for i in 0..n {
-                trial.dtheta[i] = x.dtheta[i] + step_rhs[i];
-                trial.w[i] = x.w[i] + step_rhs[n + i];
-            }
-            if let Some(r) = ws
-                .evaluate(m, theta_e, &trial, false)
-                .filter(|&r| r <= RESIDUAL_TOLERANCE)
-            {
-                observe(r);
-                return Ok(Converged {
-                    x: trial,
-                    residual: r,
-                    iterations: iteration,
-                });
-            }
-        }
-        let mut t = 1.0;
-        let mut accepted = None;
-        for _ in 0..=MAX_LINE_SEARCH_HALVINGS {
-            for i in 0..n {
-                trial.dtheta[i] = x.dtheta[i] + t * step_rhs[i];
-                trial.w[i] = x.w[i] + t * step_rhs[n + i];
-            }
-            if let Some(r) = ws.evaluate(m, theta_e, &trial, false) {
-                // Armijo-type sufficient decrease, or already at rounding level.
-                if r <= (1.0 - SUFFICIENT_DECREASE * t) * res || r <= ROUNDING_RESIDUAL {
-                    accepted = Some(r);
-                    break;
-                }
-            }
-            t *= 0.5;
-        }
-        let Some(new_res) = accepted else {
-            // No decrease along the Newton direction: at rounding level this is success.
-            if step <= ROUNDING_STEP * (1.0 + x.max_abs()) && res <= RESIDUAL_TOLERANCE {
-                return Ok(Converged {
-                    x,
-                    residual: res,
-                    iterations: iteration,
-                });
-            }
-            return Err(NewtonFailure::Stopped {
-                residual: res,
-                iterations: iteration,
-            });
+    }
+
+    /// The residual's max-norm at `trial` (no Jacobian), `None` outside the domain.
+    fn evaluate_trial(&mut self) -> Option<f64> {
+        self.ws.evaluate(self.m, self.theta_e, &self.trial, false)
+    }
+
+    /// A fresh residual and Jacobian at the current iterate, not yet factorised.
+    fn refresh(&mut self, iteration: usize) -> Result<(), NewtonFailure> {
+        self.res = match self.ws.evaluate(self.m, self.theta_e, &self.x, true) {
+            Some(r) => r,
+            None => return Err(NewtonFailure::LeftDomain { iteration }),
         };
-        std::mem::swap(&mut x, &mut trial);
-        observe(new_res);
-        slow = if new_res > 0.5 * res { slow + 1 } else { 0 };
-        if slow >= MAX_SLOW_ITERATIONS {
+        self.factors = Factors::Unfactored;
+        Ok(())
+    }
+
+    /// Move to the trial point, whose residual is `new_res`; stop when too many iterations
+    /// in a row have failed to halve the residual. `res` is left for the caller to update.
+    fn accept_trial(&mut self, new_res: f64, iteration: usize) -> Result<(), NewtonFailure> {
+        std::mem::swap(&mut self.x, &mut self.trial);
+        (self.observe)(new_res);
+        self.slow = if new_res > 0.5 * self.res {
+            self.slow + 1
+        } else {
+            0
+        };
+        if self.slow >= MAX_SLOW_ITERATIONS {
             return Err(NewtonFailure::Stopped {
                 residual: new_res,
                 iterations: iteration,
             });
         }
-        res = new_res;
-        let scale = 1.0 + x.max_abs();
-        let tiny_step = t == 1.0 && step <= STEP_TOLERANCE * scale;
-        // Rounding floor: the full step stopped shrinking while already tiny.
-        let stagnated = t == 1.0 && step <= ROUNDING_STEP * scale && step > 0.5 * previous_step;
-        if (tiny_step || stagnated) && res <= RESIDUAL_TOLERANCE {
-            return Ok(Converged {
-                x,
-                residual: res,
+        Ok(())
+    }
+
+    /// A full step with the kept factors: (its max-norm, the residual there) if it
+    /// decreases the residual enough, `None` if it is to be rejected (no decrease, outside
+    /// the domain, or no finite step).
+    fn trial_chord_step(&mut self) -> Option<(f64, f64)> {
+        let step = self.newton_step()?;
+        self.set_trial(1.0);
+        let new_res = self.evaluate_trial()?;
+        (new_res <= (1.0 - SUFFICIENT_DECREASE) * self.res || new_res <= ROUNDING_RESIDUAL)
+            .then_some((step, new_res))
+    }
+
+    /// A chord step (see [`newton_with`]): taken or rejected, converged, or the factors
+    /// refreshed when they contract poorly.
+    fn chord_step(&mut self, iteration: usize) -> Result<ChordStep, NewtonFailure> {
+        let Some((step, new_res)) = self.trial_chord_step() else {
+            // Rejected (no decrease, or outside the domain, or no finite step): refresh
+            // the Jacobian where we are and take an exact step instead.
+            self.refresh(iteration)?;
+            return Ok(ChordStep::Rejected);
+        };
+        self.accept_trial(new_res, iteration)?;
+        // The contraction is measured by the step ratio (the steps of a chord iteration
+        // shrink by its contraction factor), and by the residual ratio while the residual
+        // is well above rounding level, where that ratio is noise.
+        let residual_ratio = if new_res > RESIDUAL_RATIO_FLOOR {
+            new_res / self.res
+        } else {
+            0.0
+        };
+        let contraction = residual_ratio.max(step / self.previous_step);
+        self.res = new_res;
+        let target = CHORD_ERROR_TOLERANCE * (1.0 + self.x.max_abs());
+        let error_left = contraction / (1.0 - contraction) * step;
+        if self.res <= RESIDUAL_TOLERANCE && contraction < 1.0 && error_left <= target {
+            return Ok(ChordStep::Converged(Done {
+                residual: self.res,
+                iterations: iteration,
+            }));
+        }
+        self.previous_step = step;
+        // Chord steps still needed at this contraction, against what a fresh factorisation
+        // costs in chord steps.
+        let remaining = (target / error_left).ln() / contraction.ln();
+        if contraction > MAX_CHORD_CONTRACTION || remaining > refresh_cost_in_steps(self.ws.n) {
+            // Poor contraction: a fresh Jacobian at the new iterate.
+            self.refresh(iteration)?;
+        }
+        // Otherwise the residual at x is in the workspace from the trial.
+        Ok(ChordStep::Taken)
+    }
+
+    /// An exact Newton step: factorise the Jacobian at x if not done, solve, and take the
+    /// step whole when tiny (chord solves) or by the line search.
+    fn exact_step(&mut self, iteration: usize) -> Result<Option<Done>, NewtonFailure> {
+        // Any LU failure here is a singular (or numerically singular) Newton matrix: the
+        // dimensions always match, 2N for both.
+        if self.factors == Factors::Unfactored && self.ws.factor().is_err() {
+            return Err(NewtonFailure::Singular { iteration });
+        }
+        let Some(step) = self.newton_step() else {
+            return Err(NewtonFailure::Singular { iteration });
+        };
+        if self.chord
+            && self.res <= RESIDUAL_TOLERANCE
+            && step <= STEP_TOLERANCE * (1.0 + self.x.max_abs())
+        {
+            if let Some(done) = self.whole_tiny_step(iteration) {
+                return Ok(Some(done));
+            }
+        }
+        let Some((t, new_res)) = self.line_search() else {
+            // No decrease along the Newton direction: at rounding level this is success.
+            if step <= ROUNDING_STEP * (1.0 + self.x.max_abs()) && self.res <= RESIDUAL_TOLERANCE
+            {
+                return Ok(Some(Done {
+                    residual: self.res,
+                    iterations: iteration,
+                }));
+            }
+            return Err(NewtonFailure::Stopped {
+                residual: self.res,
                 iterations: iteration,
             });
+        };
+        self.accept_trial(new_res, iteration)?;
+        self.res = new_res;
+        let scale = 1.0 + self.x.max_abs();
+        let tiny_step = t == 1.0 && step <= STEP_TOLERANCE * scale;
+        // Rounding floor: the full step stopped shrinking while already tiny.
+        let stagnated =
+            t == 1.0 && step <= ROUNDING_STEP * scale && step > 0.5 * self.previous_step;
+        if (tiny_step || stagnated) && self.res <= RESIDUAL_TOLERANCE {
+            return Ok(Some(Done {
+                residual: self.res,
+                iterations: iteration,
+            }));
         }
-        previous_step = step;
-        if chord {
+        self.previous_step = step;
+        if self.chord {
             // Keep the factors for chord steps from here; the residual at the accepted
             // point is in the workspace from the line search's last evaluation.
-            factors = Factors::Earlier;
+            self.factors = Factors::Earlier;
         } else {
             // Fresh residual and Jacobian at the accepted point.
-            res = match ws.evaluate(m, theta_e, &x, true) {
-                Some(r) => r,
-                None => return Err(NewtonFailure::LeftDomain { iteration }),
-            };
-            factors = Factors::Unfactored;
+            self.refresh(iteration)?;
         }
+        Ok(None)
     }
-    Err(NewtonFailure::Stopped {
-        residual: res,
-        iterations: max_iterations,
-    })
+
+    /// An exact step this small leaves an error of order its square: take it whole (even
+    /// where rounding noise in the residual would make the line search cut it) if the
+    /// residual there is within tolerance.
+    fn whole_tiny_step(&mut self, iteration: usize) -> Option<Done> {
+        self.set_trial(1.0);
+        let r = self.evaluate_trial().filter(|&r| r <= RESIDUAL_TOLERANCE)?;
+        (self.observe)(r);
+        std::mem::swap(&mut self.x, &mut self.trial);
+        Some(Done {
+            residual: r,
+            iterations: iteration,
+        })
+    }
+
+    /// Backtracking from the full step: (t, residual at x + t step) for the first t (1,
+    /// 1/2, ...) with sufficient decrease (or at rounding level); `None` if none.
+    fn line_search(&mut self) -> Option<(f64, f64)> {
+        let mut t = 1.0;
+        for _ in 0..=MAX_LINE_SEARCH_HALVINGS {
+            self.set_trial(t);
+            if let Some(r) = self.evaluate_trial() {
+                // Armijo-type sufficient decrease, or already at rounding level.
+                if r <= (1.0 - SUFFICIENT_DECREASE * t) * self.res || r <= ROUNDING_RESIDUAL {
+                    return Some((t, r));
+                }
+            }
+            t *= 0.5;
+        }
+        None
+    }
 }

@@ -66,7 +66,7 @@ pub(super) fn start_harmonics(x: &Unknowns, own_tail: f64, effort: Effort) -> us
 /// The next number of harmonics to try after `k`: about 1.5 times more (a multiple of 4,
 /// at least 4 more), since the cost of a level grows as K³ and the spectrum usually needs
 /// only a little more; never more than `max` when `k < max`.
-pub(super) fn next_harmonics(k: usize, max: usize) -> usize {
+pub(crate) fn next_harmonics(k: usize, max: usize) -> usize {
     let ladder = (k.div_ceil(2) * 3).next_multiple_of(4).max(k + 4);
     ladder.min(max).max(k + 1)
 }

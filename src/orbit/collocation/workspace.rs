@@ -1,25 +1,36 @@
 //! The collocation equations on one grid: unknowns, residuals and their exact Jacobian, and the cache of per-grid workspaces.
 
-use crate::model::rhs::Model;
+use super::PeriodicOrbit;
+use crate::model::rhs::{Local, Model};
 use crate::numerics::fourier::{derivative_kernels, grid, Circulant, Series};
 use crate::numerics::lu::{factor_in_place, solve_factored, LuError};
 use std::fmt;
 
 /// The state Newton works on: deviations dtheta = theta - theta_e and w at the grid points.
 #[derive(Debug, Clone, PartialEq)]
-pub(super) struct Unknowns {
-    pub(super) dtheta: Vec<f64>,
-    pub(super) w: Vec<f64>,
+pub(crate) struct Unknowns {
+    /// dtheta = theta - theta_e at the grid points.
+    pub(crate) dtheta: Vec<f64>,
+    /// The normalised horizontal velocity w at the grid points.
+    pub(crate) w: Vec<f64>,
 }
 
 impl Unknowns {
+    /// The unknowns of the samples of `orbit` (on its own grid).
+    pub(crate) fn of_orbit(orbit: &PeriodicOrbit) -> Unknowns {
+        Unknowns {
+            dtheta: orbit.theta.iter().map(|t| t - orbit.theta_e).collect(),
+            w: orbit.w.clone(),
+        }
+    }
+
     /// Number of grid points N.
-    pub(super) fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.dtheta.len()
     }
 
     /// Max-norm over both fields.
-    pub(super) fn max_abs(&self) -> f64 {
+    pub(crate) fn max_abs(&self) -> f64 {
         self.dtheta
             .iter()
             .chain(self.w.iter())
@@ -37,7 +48,7 @@ impl Unknowns {
 
     /// Resample to `n` points through the trigonometric interpolant, scaling the
     /// oscillation by `scale` (a predictor when eta changes).
-    pub(super) fn resampled(&self, n: usize, scale: f64) -> Unknowns {
+    pub(crate) fn resampled(&self, n: usize, scale: f64) -> Unknowns {
         let resample = |v: &[f64]| -> Vec<f64> {
             let out = if v.len() == n {
                 v.to_vec()
@@ -53,12 +64,50 @@ impl Unknowns {
     }
 }
 
+/// The normal force n at the grid points of the last evaluation, with its partial
+/// derivatives in theta, p = dtheta/dtau and w (what an equation on n, such as the contact
+/// limit's n(tau*) = 0, needs for its Jacobian row).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct NormalForce {
+    /// n at the grid points.
+    pub(crate) n: Vec<f64>,
+    /// dn/dtheta.
+    pub(crate) n_theta: Vec<f64>,
+    /// dn/dp.
+    pub(crate) n_p: Vec<f64>,
+    /// dn/dw.
+    pub(crate) n_w: Vec<f64>,
+}
+
+impl NormalForce {
+    fn new(n: usize) -> Self {
+        NormalForce {
+            n: vec![0.0; n],
+            n_theta: vec![0.0; n],
+            n_p: vec![0.0; n],
+            n_w: vec![0.0; n],
+        }
+    }
+
+    /// Keep the values at grid point `i`.
+    fn set(&mut self, i: usize, l: &Local) {
+        self.n[i] = l.n;
+        self.n_theta[i] = l.n_theta;
+        self.n_p[i] = l.n_p;
+        self.n_w[i] = l.n_w;
+    }
+}
+
 /// Per-grid workspace: derivative matrices, the residual, the Newton matrix and its LU
-/// factors.
+/// factors. Made for the collocation equations alone (2N unknowns) or with one extra
+/// unknown and equation (2N + 1: the contact limit's eta and n(tau*) = 0), whose Jacobian
+/// row the caller writes ([`Workspace::extra_equation`]).
 #[derive(Clone)]
-pub(super) struct Workspace {
+pub(crate) struct Workspace {
     /// Grid points N.
-    pub(super) n: usize,
+    pub(crate) n: usize,
+    /// Unknowns (and equations) of the system: 2N, or 2N + 1 with the extra one.
+    size: usize,
     sin_tau: Vec<f64>,
     /// First spectral derivative D1, a circulant matrix.
     d1: Circulant,
@@ -67,9 +116,11 @@ pub(super) struct Workspace {
     p: Vec<f64>,
     q: Vec<f64>,
     dw: Vec<f64>,
-    /// Residuals (R1 at 0..N, R2 at N..2N) of the last evaluation.
-    pub(super) residual: Vec<f64>,
-    /// Row-major 2N x 2N Jacobian of the last evaluation that asked for it, or (once
+    /// Residuals (R1 at 0..N, R2 at N..2N, the extra equation at 2N) of the last evaluation.
+    pub(crate) residual: Vec<f64>,
+    /// n and its partial derivatives at the grid points of the last evaluation.
+    pub(crate) normal: NormalForce,
+    /// Row-major `size` x `size` Jacobian of the last evaluation that asked for it, or (once
     /// [`Workspace::factor`] has run) its LU factors.
     jacobian: Vec<f64>,
     /// Row interchanges of the LU factors in `jacobian`.
@@ -82,20 +133,25 @@ pub(super) struct Workspace {
 }
 
 impl Workspace {
-    fn new(n: usize) -> Self {
+    /// A workspace for a grid of `n` points, with `extra` (0 or 1) unknowns beyond the 2N
+    /// samples of dtheta and w.
+    fn new(n: usize, extra: usize) -> Self {
         let sin_tau = grid(n).iter().map(|t| t.sin()).collect();
         let (d1, d2) = derivative_kernels(n);
+        let size = 2 * n + extra;
         Workspace {
             n,
+            size,
             sin_tau,
             d1: Circulant::new(&d1),
             d2: Circulant::new(&d2),
             p: vec![0.0; n],
             q: vec![0.0; n],
             dw: vec![0.0; n],
-            residual: vec![0.0; 2 * n],
-            jacobian: vec![0.0; 4 * n * n],
-            pivots: vec![0; 2 * n],
+            residual: vec![0.0; size],
+            normal: NormalForce::new(n),
+            jacobian: vec![0.0; size * size],
+            pivots: vec![0; size],
             factored: false,
             factorisations: 0,
         }
@@ -106,6 +162,11 @@ impl Workspace {
         self.d1.apply(&x.dtheta, out);
     }
 
+    /// Row `i` of the first spectral derivative D1: (D1)_ij, j = 0 to N - 1.
+    pub(crate) fn derivative_row(&self, i: usize) -> &[f64] {
+        self.d1.row(i)
+    }
+
     /// Whether LU factors of a Jacobian on this grid are kept (see [`Workspace::factor`]).
     pub(super) fn has_factors(&self) -> bool {
         self.factored
@@ -113,20 +174,20 @@ impl Workspace {
 
     /// LU-factorise the Jacobian of the last evaluation that computed it, in place; the
     /// factors then serve [`Workspace::solve`] until the next Jacobian evaluation.
-    pub(super) fn factor(&mut self) -> Result<(), LuError> {
+    pub(crate) fn factor(&mut self) -> Result<(), LuError> {
         self.factorisations += 1;
-        let result = factor_in_place(&mut self.jacobian, &mut self.pivots, 2 * self.n);
+        let result = factor_in_place(&mut self.jacobian, &mut self.pivots, self.size);
         self.factored = result.is_ok();
         result
     }
 
-    /// Solve J step = rhs in place of `rhs` (length 2N) with the kept LU factors; `None`
-    /// when none are kept, or the solution is not finite.
-    pub(super) fn solve(&self, rhs: &mut [f64]) -> Option<()> {
+    /// Solve J step = rhs in place of `rhs` (length 2N, or 2N + 1 with the extra unknown)
+    /// with the kept LU factors; `None` when none are kept, or the solution is not finite.
+    pub(crate) fn solve(&self, rhs: &mut [f64]) -> Option<()> {
         if !self.factored {
             return None;
         }
-        solve_factored(&self.jacobian, &self.pivots, rhs, 2 * self.n).ok()
+        solve_factored(&self.jacobian, &self.pivots, rhs, self.size).ok()
     }
 
     /// Evaluate the residuals (and, if asked, the Jacobian) at `x`. Returns the max-norm of
@@ -139,6 +200,20 @@ impl Workspace {
         x: &Unknowns,
         jacobian: bool,
     ) -> Option<f64> {
+        self.evaluate_at_eta(m, theta_e, x, m.eta, jacobian)
+    }
+
+    /// [`Workspace::evaluate`] with the shaker's eta given (the contact limit's unknown)
+    /// instead of the model's. With the extra unknown, the Jacobian's last column is
+    /// d(R1, R2)/d eta; the extra equation (residual and row) is left to the caller.
+    pub(crate) fn evaluate_at_eta(
+        &mut self,
+        m: &Model,
+        theta_e: f64,
+        x: &Unknowns,
+        eta: f64,
+        jacobian: bool,
+    ) -> Option<f64> {
         let n = self.n;
         self.d1
             .apply_pair(&self.d2, &x.dtheta, &mut self.p, &mut self.q);
@@ -148,54 +223,96 @@ impl Workspace {
             // Every entry is written below; what was here (possibly LU factors) is gone.
             self.factored = false;
         }
-        let size = 2 * n;
         for i in 0..n {
-            let theta = theta_e + x.dtheta[i];
-            let (p, q, w) = (self.p[i], self.q[i], x.w[i]);
-            let l = m.local(theta, p, w);
-            if !(l.den > 0.0) || !l.n.is_finite() {
-                return None;
-            }
-            let r1 =
-                m.gamma * l.s * q + m.kappa * p * p * l.c + l.n - 1.0 + m.eta * self.sin_tau[i];
-            let r2 = self.dw[i] + m.lambda * l.n * l.u;
-            if !(r1.is_finite() && r2.is_finite()) {
-                return None;
-            }
-            self.residual[i] = r1;
-            self.residual[n + i] = r2;
-            norm = norm.max(r1.abs()).max(r2.abs());
+            let l = self.point_residuals(m, theta_e, x, eta, i)?;
+            norm = norm.max(self.residual[i].abs()).max(self.residual[n + i].abs());
             if jacobian {
-                // Coefficients of D2 (on theta), D1 (on theta) and the diagonal terms.
-                let r1_q = m.gamma * l.s;
-                let r1_p = 2.0 * m.kappa * p * l.c + l.n_p;
-                let r1_theta = m.gamma * l.s_theta * q + m.kappa * p * p * l.c_theta + l.n_theta;
-                let r1_w = l.n_w;
-                let u_theta = p * l.c_theta;
-                let r2_p = m.lambda * (l.n_p * l.u + l.n * l.c);
-                let r2_theta = m.lambda * (l.n_theta * l.u + l.n * u_theta);
-                let r2_w = m.lambda * (l.n_w * l.u + l.n);
-                let (d1, d2) = (self.d1.row(i), self.d2.row(i));
-                // Rows i (R1) and N + i (R2), each [d/dtheta block | d/dw block].
-                let rows = &mut self.jacobian[i * size..(i + 1) * size];
-                let (r1_theta_block, r1_w_block) = rows.split_at_mut(n);
-                for ((jac, d2), d1) in r1_theta_block.iter_mut().zip(d2).zip(d1) {
-                    *jac = r1_q * d2 + r1_p * d1;
-                }
-                r1_w_block.fill(0.0);
-                r1_theta_block[i] += r1_theta;
-                r1_w_block[i] += r1_w;
-                let rows = &mut self.jacobian[(n + i) * size..(n + i + 1) * size];
-                let (r2_theta_block, r2_w_block) = rows.split_at_mut(n);
-                for (jac, d1) in r2_theta_block.iter_mut().zip(d1) {
-                    *jac = r2_p * d1;
-                }
-                r2_w_block.copy_from_slice(d1);
-                r2_theta_block[i] += r2_theta;
-                r2_w_block[i] += r2_w;
+                self.jacobian_rows(m, i, &l);
             }
         }
         Some(norm)
+    }
+
+    /// R1 and R2 at grid point `i` into the residual, and n there into
+    /// [`Workspace::normal`]; the point's local values, or `None` outside the model's
+    /// domain. The products p, q and w' must be those of `x`.
+    fn point_residuals(
+        &mut self,
+        m: &Model,
+        theta_e: f64,
+        x: &Unknowns,
+        eta: f64,
+        i: usize,
+    ) -> Option<Local> {
+        let theta = theta_e + x.dtheta[i];
+        let (p, q, w) = (self.p[i], self.q[i], x.w[i]);
+        let l = m.local(theta, p, w);
+        if !(l.den > 0.0) || !l.n.is_finite() {
+            return None;
+        }
+        let r1 = m.gamma * l.s * q + m.kappa * p * p * l.c + l.n - 1.0 + eta * self.sin_tau[i];
+        let r2 = self.dw[i] + m.lambda * l.n * l.u;
+        if !(r1.is_finite() && r2.is_finite()) {
+            return None;
+        }
+        self.residual[i] = r1;
+        self.residual[self.n + i] = r2;
+        self.normal.set(i, &l);
+        Some(l)
+    }
+
+    /// Jacobian rows i (R1) and N + i (R2) from the local values `l` at grid point `i`,
+    /// each \[d/dtheta block | d/dw block | d/d eta with the extra unknown\].
+    fn jacobian_rows(&mut self, m: &Model, i: usize, l: &Local) {
+        let (n, size) = (self.n, self.size);
+        let (p, q) = (self.p[i], self.q[i]);
+        // Coefficients of D2 (on theta), D1 (on theta) and the diagonal terms.
+        let r1_q = m.gamma * l.s;
+        let r1_p = 2.0 * m.kappa * p * l.c + l.n_p;
+        let r1_theta = m.gamma * l.s_theta * q + m.kappa * p * p * l.c_theta + l.n_theta;
+        let r1_w = l.n_w;
+        let u_theta = p * l.c_theta;
+        let r2_p = m.lambda * (l.n_p * l.u + l.n * l.c);
+        let r2_theta = m.lambda * (l.n_theta * l.u + l.n * u_theta);
+        let r2_w = m.lambda * (l.n_w * l.u + l.n);
+        let (d1, d2) = (self.d1.row(i), self.d2.row(i));
+        let rows = &mut self.jacobian[i * size..(i + 1) * size];
+        let (r1_theta_block, r1_rest) = rows.split_at_mut(n);
+        let (r1_w_block, r1_eta) = r1_rest.split_at_mut(n);
+        for ((jac, d2), d1) in r1_theta_block.iter_mut().zip(d2).zip(d1) {
+            *jac = r1_q * d2 + r1_p * d1;
+        }
+        r1_w_block.fill(0.0);
+        r1_theta_block[i] += r1_theta;
+        r1_w_block[i] += r1_w;
+        // d R1 / d eta = sin(tau_i) (an empty slice without the extra unknown).
+        r1_eta.fill(self.sin_tau[i]);
+        let rows = &mut self.jacobian[(n + i) * size..(n + i + 1) * size];
+        let (r2_theta_block, r2_rest) = rows.split_at_mut(n);
+        let (r2_w_block, r2_eta) = r2_rest.split_at_mut(n);
+        for (jac, d1) in r2_theta_block.iter_mut().zip(d1) {
+            *jac = r2_p * d1;
+        }
+        r2_w_block.copy_from_slice(d1);
+        r2_theta_block[i] += r2_theta;
+        r2_w_block[i] += r2_w;
+        r2_eta.fill(0.0);
+    }
+
+    /// Set the extra equation after an evaluation: its `residual`, and its Jacobian `row`
+    /// (\[d/d dtheta | d/dw | d/d eta\], 2N + 1 entries) when that evaluation computed the
+    /// Jacobian. `None` (nothing set) for a workspace without the extra unknown or a row of
+    /// another length.
+    pub(crate) fn set_extra_equation(&mut self, residual: f64, row: Option<&[f64]>) -> Option<()> {
+        let n = self.n;
+        if self.size != 2 * n + 1 || row.is_some_and(|r| r.len() != self.size) {
+            return None;
+        }
+        self.residual[2 * n] = residual;
+        if let Some(row) = row {
+            self.jacobian[2 * n * self.size..].copy_from_slice(row);
+        }
+        Some(())
     }
 }
 
@@ -229,6 +346,8 @@ pub(super) enum Steps {
 pub struct Workspaces {
     by_size: Vec<Workspace>,
     steps: Steps,
+    /// Unknowns beyond the 2N samples in each workspace (0, or 1 for the contact limit).
+    extra_unknowns: usize,
     /// Factorisations counted by workspaces evicted from the cache.
     evicted_factorisations: usize,
 }
@@ -246,6 +365,15 @@ impl Workspaces {
     pub fn with_chord_steps() -> Self {
         Workspaces {
             steps: Steps::Chord,
+            ..Workspaces::default()
+        }
+    }
+
+    /// An empty cache of workspaces with one extra unknown and equation each (2N + 1), for
+    /// the contact limit's augmented system; it never evaluates the extra equation itself.
+    pub(crate) fn with_extra_unknown() -> Self {
+        Workspaces {
+            extra_unknowns: 1,
             ..Workspaces::default()
         }
     }
@@ -268,7 +396,7 @@ impl Workspaces {
 
     /// The workspace for a grid of `n` points, made (and the oldest evicted beyond
     /// [`MAX_CACHED_GRIDS`]) if not cached yet.
-    pub(super) fn get(&mut self, n: usize) -> &mut Workspace {
+    pub(crate) fn get(&mut self, n: usize) -> &mut Workspace {
         let index = match self.by_size.iter().position(|ws| ws.n == n) {
             Some(i) => i,
             None => {
@@ -276,7 +404,7 @@ impl Workspaces {
                     let evicted = self.by_size.remove(0);
                     self.evicted_factorisations += evicted.factorisations;
                 }
-                self.by_size.push(Workspace::new(n));
+                self.by_size.push(Workspace::new(n, self.extra_unknowns));
                 self.by_size.len() - 1
             }
         };
