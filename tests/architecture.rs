@@ -230,3 +230,202 @@ fn browser_crates_are_linked_only_into_the_wasm_build() {
         }
     }
 }
+
+/// `text` with the contents of comments, string literals (plain, raw and byte) and char
+/// literals blanked out (newlines kept), so that the braces left are the code's own.
+fn blank_comments_and_strings(text: &str) -> String {
+    let chars: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len());
+    let blank = |c: char| if c == '\n' { '\n' } else { ' ' };
+    let is_ident = |c: char| c.is_alphanumeric() || c == '_';
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        let next = chars.get(i + 1).copied();
+        // The end (exclusive) of a comment or literal starting at i, if one does.
+        let end = if c == '/' && next == Some('/') {
+            Some(
+                chars[i..]
+                    .iter()
+                    .position(|&c| c == '\n')
+                    .map_or(chars.len(), |p| i + p),
+            )
+        } else if c == '/' && next == Some('*') {
+            let mut depth = 0;
+            let mut j = i;
+            while j < chars.len() {
+                if chars[j] == '/' && chars.get(j + 1) == Some(&'*') {
+                    depth += 1;
+                    j += 2;
+                } else if chars[j] == '*' && chars.get(j + 1) == Some(&'/') {
+                    depth -= 1;
+                    j += 2;
+                    if depth == 0 {
+                        break;
+                    }
+                } else {
+                    j += 1;
+                }
+            }
+            Some(j)
+        } else if (c == 'r' || c == 'b') && (i == 0 || !is_ident(chars[i - 1])) {
+            // r"..", r#".."#, br"..", b"..": the prefix, then hashes, then a quote.
+            let mut j = i + 1;
+            if c == 'b' && chars.get(j) == Some(&'r') {
+                j += 1;
+            }
+            let raw = chars[i..j].contains(&'r');
+            let hashes = chars[j..].iter().take_while(|&&c| c == '#').count();
+            if chars.get(j + hashes) == Some(&'"') && (raw || hashes == 0) {
+                let close: String = std::iter::once('"')
+                    .chain("#".repeat(hashes).chars())
+                    .collect();
+                Some(string_end(&chars, j + hashes + 1, raw, &close))
+            } else {
+                None
+            }
+        } else if c == '"' {
+            Some(string_end(&chars, i + 1, false, "\""))
+        } else if c == '\'' && next == Some('\\') {
+            Some(
+                chars[i + 2..]
+                    .iter()
+                    .position(|&c| c == '\'')
+                    .map_or(chars.len(), |p| i + 3 + p),
+            )
+        } else if c == '\'' && chars.get(i + 2) == Some(&'\'') {
+            Some(i + 3)
+        } else {
+            None
+        };
+        match end {
+            Some(end) => {
+                out.extend(chars[i..end].iter().map(|&c| blank(c)));
+                i = end;
+            }
+            None => {
+                out.push(c);
+                i += 1;
+            }
+        }
+    }
+    out
+}
+
+/// The end (exclusive) of a string literal whose contents start at `from` and which closes
+/// with `close`; escapes skip a character unless the string is `raw`.
+fn string_end(chars: &[char], from: usize, raw: bool, close: &str) -> usize {
+    let close: Vec<char> = close.chars().collect();
+    let mut j = from;
+    while j < chars.len() {
+        if !raw && chars[j] == '\\' {
+            j += 2;
+        } else if chars[j..].starts_with(&close) {
+            return j + close.len();
+        } else {
+            j += 1;
+        }
+    }
+    chars.len()
+}
+
+/// The functions with a body in `code` (comments and strings blanked): (name, first line,
+/// line count from the `fn` line to the closing brace), lines counted from 1.
+fn function_lengths(code: &str) -> Vec<(String, usize, usize)> {
+    let lines: Vec<&str> = code.lines().collect();
+    let qualifiers = ["pub", "const", "async", "unsafe", "extern", "default"];
+    let mut out = Vec::new();
+    for (start, line) in lines.iter().enumerate() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let Some(at) = words.iter().position(|w| *w == "fn") else {
+            continue;
+        };
+        let is_item = words[..at]
+            .iter()
+            .all(|w| qualifiers.iter().any(|q| w.starts_with(q)) || w.starts_with('"'));
+        let name: String = words
+            .get(at + 1)
+            .map(|w| {
+                w.chars()
+                    .take_while(|c| c.is_alphanumeric() || *c == '_')
+                    .collect()
+            })
+            .unwrap_or_default();
+        if !is_item || name.is_empty() {
+            continue;
+        }
+        // The body opens at the first `{` after the signature; a `;` first means none.
+        let mut depth = 0usize;
+        let mut opened = false;
+        'lines: for (offset, body_line) in lines[start..].iter().enumerate() {
+            for c in body_line.chars() {
+                match c {
+                    ';' if !opened => break 'lines,
+                    '{' => {
+                        depth += 1;
+                        opened = true;
+                    }
+                    '}' if opened => {
+                        depth -= 1;
+                        if depth == 0 {
+                            out.push((name.clone(), start + 1, offset + 1));
+                            break 'lines;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn no_function_longer_than_80_lines() {
+    const MAX_LINES: usize = 80;
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    // TODO(h2): remove once the draw splits land
+    let skipped = ["draw/velocity.rs", "draw/axes.rs", "draw/contact_limit.rs"];
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    rust_files(&src.join("bin"), &mut files);
+    let mut too_long = Vec::new();
+    let mut functions = 0;
+    for file in &files {
+        let rel = file.strip_prefix(&src).expect("file under src/");
+        let rel = rel.to_string_lossy().replace('\\', "/");
+        if skipped.contains(&rel.as_str()) {
+            continue;
+        }
+        let text = std::fs::read_to_string(file).expect("source is readable");
+        for (name, line, length) in function_lengths(&blank_comments_and_strings(&text)) {
+            functions += 1;
+            if length > MAX_LINES {
+                too_long.push(format!("src/{rel}:{line} fn {name} ({length} lines)"));
+            }
+        }
+    }
+    assert!(
+        functions > 300,
+        "the scan found the functions ({functions})"
+    );
+    assert!(
+        too_long.is_empty(),
+        "functions over {MAX_LINES} lines:\n{}",
+        too_long.join("\n")
+    );
+}
+
+/// The scanner itself: braces in strings, chars and comments do not count, a declaration
+/// without a body is not a function, and the length runs from the `fn` line to its brace.
+#[test]
+fn function_scan_ignores_braces_in_strings_and_comments() {
+    let code = "fn a() {\n    let s = \"}}\";\n    let c = '{';\n    // }\n    /* } */\n    let r = r#\"}\"#;\n}\n\
+                trait T {\n    fn b(&self);\n}\n\
+                pub(crate) fn c<F: Fn(u8) -> u8>(f: F) -> u8 {\n    f(1)\n}\n";
+    let found = function_lengths(&blank_comments_and_strings(code));
+    assert_eq!(
+        found,
+        vec![("a".to_string(), 1, 7), ("c".to_string(), 11, 3)]
+    );
+}

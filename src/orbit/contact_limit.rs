@@ -93,86 +93,45 @@ fn bracketed_search(
         alpha: g.alpha,
         epsilon: g.epsilon,
     })?;
-    let mut evaluations = 0;
-    let mut guess: Option<PeriodicOrbit> = None;
-    // lo: in contact (n > 0); hi: contact lost (n <= 0, or no orbit: None).
-    let mut lo = (0.0_f64, 1.0_f64);
-    let mut hi: Option<(f64, Result<f64, SolveError>)> = None;
-    let mut eta = (0.9 * eta_linear).min(ETA.max);
-    while hi.is_none() {
-        match n_min_at(workspaces, g, eta, &mut guess, &mut evaluations) {
-            Ok(n) if n > 0.0 => {
-                lo = (eta, n);
-                if eta >= ETA.max {
-                    return Ok(Bracketed {
-                        limit: ContactLimit {
-                            eta_max: None,
-                            eta_linear,
-                            evaluations,
-                        },
-                        in_contact: guess,
-                        lower: lo,
-                        upper: None,
-                    });
-                }
-                eta = (eta * 1.25).min(ETA.max);
-            }
-            other => hi = Some((eta, other)),
-        }
-        if evaluations > MAX_EVALUATIONS {
-            break;
-        }
-    }
-    let Some(mut hi) = hi else {
-        return Err(SolveError::ContactLimitNotBracketed {
-            eta_in_contact: lo.0,
-            evaluations,
-        });
+    let mut search = Search {
+        workspaces,
+        g,
+        guess: None,
+        evaluations: 0,
     };
-    // Illinois: halve the retained end's value when the same end is kept twice.
-    let mut side = 0i8;
-    let mut lo_n = lo.1;
-    let mut hi_n = hi.1.as_ref().ok().copied();
-    while hi.0 - lo.0 > tolerance * hi.0 && evaluations < MAX_EVALUATIONS {
-        let mid = match hi_n {
-            Some(hn) if hn < 0.0 && lo_n > 0.0 => {
-                let x = lo.0 + (hi.0 - lo.0) * lo_n / (lo_n - hn);
-                // keep strictly inside the bracket
-                x.clamp(lo.0 + 0.01 * (hi.0 - lo.0), hi.0 - 0.01 * (hi.0 - lo.0))
-            }
-            _ => 0.5 * (lo.0 + hi.0),
-        };
-        match n_min_at(workspaces, g, mid, &mut guess, &mut evaluations) {
-            Ok(n) if n > 0.0 => {
-                lo = (mid, n);
-                lo_n = n;
-                if side == 1 {
-                    hi_n = hi_n.map(|v| 0.5 * v);
-                }
-                side = 1;
-            }
-            other => {
-                hi_n = other.as_ref().ok().copied();
-                hi = (mid, other);
-                if side == -1 {
-                    lo_n *= 0.5;
-                }
-                side = -1;
-            }
+    let (lower, upper) = match search.bracket(eta_linear) {
+        Bracket::Found { lower, upper } => (lower, upper),
+        Bracket::HoldsAtTop { lower } => {
+            return Ok(Bracketed {
+                limit: ContactLimit {
+                    eta_max: None,
+                    eta_linear,
+                    evaluations: search.evaluations,
+                },
+                in_contact: search.guess,
+                lower,
+                upper: None,
+            });
         }
-    }
-    let (hi_eta, hi_result) = hi;
+        Bracket::NotFound { lower } => {
+            return Err(SolveError::ContactLimitNotBracketed {
+                eta_in_contact: lower.0,
+                evaluations: search.evaluations,
+            });
+        }
+    };
+    let (lower, (upper_eta, upper_result)) = search.refine(lower, upper, tolerance);
     Ok(Bracketed {
         limit: ContactLimit {
-            eta_max: Some(0.5 * (lo.0 + hi_eta)),
+            eta_max: Some(0.5 * (lower.0 + upper_eta)),
             eta_linear,
-            evaluations,
+            evaluations: search.evaluations,
         },
-        in_contact: guess,
-        lower: lo,
+        in_contact: search.guess,
+        lower,
         upper: Some((
-            hi_eta,
-            match hi_result {
+            upper_eta,
+            match upper_result {
                 Ok(_) => UpperEnd::ContactLost,
                 Err(e) => UpperEnd::NoOrbit(e),
             },
@@ -180,27 +139,120 @@ fn bracketed_search(
     })
 }
 
-/// n_min of the orbit at `eta` (the solver's error if no orbit is found); keeps in-contact
-/// orbits as the next guess.
-fn n_min_at(
-    workspaces: &mut Workspaces,
-    g: &Groups,
-    eta: f64,
-    guess: &mut Option<PeriodicOrbit>,
-    evaluations: &mut usize,
-) -> Result<f64, SolveError> {
-    *evaluations += 1;
-    let o = periodic_orbit_allowing_contact_loss_with(
-        workspaces,
-        &g.with_eta(eta),
-        guess.as_ref(),
-        Effort::CONTACT_SEARCH,
-    )?;
-    let n = o.n_min;
-    if n > 0.0 {
-        *guess = Some(o);
+/// The lower end of a bracket: (eta, n_min) of an orbit in contact (n_min > 0).
+type LowerEnd = (f64, f64);
+/// The upper end of a bracket: eta and the orbit's n_min there (<= 0), or why no orbit was
+/// found.
+type UpperTrial = (f64, Result<f64, SolveError>);
+
+/// What growing eta from the linear estimate found.
+enum Bracket {
+    /// A sign change (or the end of the orbits in contact) between the two ends.
+    Found { lower: LowerEnd, upper: UpperTrial },
+    /// Contact holds at eta = 5 (the top of eta's range).
+    HoldsAtTop { lower: LowerEnd },
+    /// The budget of orbit solves was spent with contact holding.
+    NotFound { lower: LowerEnd },
+}
+
+/// The state the bracketing search's phases share: the orbit solves at one frequency.
+struct Search<'a> {
+    workspaces: &'a mut Workspaces,
+    g: &'a Groups,
+    /// The last orbit in contact: the next solve's guess.
+    guess: Option<PeriodicOrbit>,
+    /// Orbits solved.
+    evaluations: usize,
+}
+
+impl Search<'_> {
+    /// Grow eta by 1.25x from 0.9 eta_lin until contact is lost, it holds at eta = 5, or
+    /// the budget is spent.
+    fn bracket(&mut self, eta_linear: f64) -> Bracket {
+        // lower: in contact (n > 0); upper: contact lost (n <= 0, or no orbit).
+        let mut lower = (0.0_f64, 1.0_f64);
+        let mut eta = (0.9 * eta_linear).min(ETA.max);
+        loop {
+            match self.n_min_at(eta) {
+                Ok(n) if n > 0.0 => {
+                    lower = (eta, n);
+                    if eta >= ETA.max {
+                        return Bracket::HoldsAtTop { lower };
+                    }
+                    eta = (eta * 1.25).min(ETA.max);
+                }
+                other => {
+                    return Bracket::Found {
+                        lower,
+                        upper: (eta, other),
+                    }
+                }
+            }
+            if self.evaluations > MAX_EVALUATIONS {
+                return Bracket::NotFound { lower };
+            }
+        }
     }
-    Ok(n)
+
+    /// Shrink the bracket to `tolerance` relative by the Illinois variant of regula falsi
+    /// (halving the retained end's value when the same end is kept twice), bisecting while
+    /// the upper end has no orbit: the final (lower, upper) ends.
+    fn refine(
+        &mut self,
+        mut lo: LowerEnd,
+        mut hi: UpperTrial,
+        tolerance: f64,
+    ) -> (LowerEnd, UpperTrial) {
+        let mut side = 0i8;
+        let mut lo_n = lo.1;
+        let mut hi_n = hi.1.as_ref().ok().copied();
+        while hi.0 - lo.0 > tolerance * hi.0 && self.evaluations < MAX_EVALUATIONS {
+            let mid = match hi_n {
+                Some(hn) if hn < 0.0 && lo_n > 0.0 => {
+                    let x = lo.0 + (hi.0 - lo.0) * lo_n / (lo_n - hn);
+                    // keep strictly inside the bracket
+                    x.clamp(lo.0 + 0.01 * (hi.0 - lo.0), hi.0 - 0.01 * (hi.0 - lo.0))
+                }
+                _ => 0.5 * (lo.0 + hi.0),
+            };
+            match self.n_min_at(mid) {
+                Ok(n) if n > 0.0 => {
+                    lo = (mid, n);
+                    lo_n = n;
+                    if side == 1 {
+                        hi_n = hi_n.map(|v| 0.5 * v);
+                    }
+                    side = 1;
+                }
+                other => {
+                    hi_n = other.as_ref().ok().copied();
+                    hi = (mid, other);
+                    if side == -1 {
+                        lo_n *= 0.5;
+                    }
+                    side = -1;
+                }
+            }
+        }
+        (lo, hi)
+    }
+
+    /// n_min of the orbit at `eta` (the solver's error if no orbit is found); keeps
+    /// in-contact orbits as the next guess.
+    fn n_min_at(&mut self, eta: f64) -> Result<f64, SolveError> {
+        self.evaluations += 1;
+        let o = periodic_orbit_allowing_contact_loss_with(
+            self.workspaces,
+            &self.g.with_eta(eta),
+            self.guess.as_ref(),
+            Effort::CONTACT_SEARCH,
+        )?;
+        let n = o.n_min;
+        if n > 0.0 {
+            self.guess = Some(o);
+        }
+        Ok(n)
+    }
 }
 
 // ---- the curve by continuation in frequency ----------------------------------------------
@@ -503,7 +555,11 @@ impl ContactCurve {
         let top = g.with_eta(ETA.max);
         let (x, _, mut iterations) = self
             .grids
-            .solve(&LimitSystem::new(&top, theta_e, Extra::FixedEta), x, ETA.max)
+            .solve(
+                &LimitSystem::new(&top, theta_e, Extra::FixedEta),
+                x,
+                ETA.max,
+            )
             .ok()?;
         let mut point = CurvePoint {
             f_hz,
@@ -520,7 +576,11 @@ impl ContactCurve {
         }
         let (x, eta, limit_iterations) = self
             .grids
-            .solve(&LimitSystem::new(g, theta_e, Extra::ContactLimit), x, ETA.max)
+            .solve(
+                &LimitSystem::new(g, theta_e, Extra::ContactLimit),
+                x,
+                ETA.max,
+            )
             .ok()
             .filter(|(_, eta, _)| *eta <= ETA.max)?;
         iterations += limit_iterations;
@@ -570,7 +630,9 @@ impl ContactCurve {
         let eta_linear = linear_contact_limit(&g).ok_or(LimitFailure::NoLinearEstimate)?;
         let eta = predict_eta(from, f_hz, eta_linear);
         let x = predict_orbit(from, f_hz, eta);
-        let (x, eta, iterations) = self.grids.solve(&LimitSystem::new(&g, theta_e, Extra::ContactLimit), x, eta)?;
+        let (x, eta, iterations) =
+            self.grids
+                .solve(&LimitSystem::new(&g, theta_e, Extra::ContactLimit), x, eta)?;
         let ratio = |e: f64, lin: f64| e / lin;
         let ratio_slope = (eta_linear.is_finite() && from.eta_linear.is_finite())
             .then(|| {
@@ -984,10 +1046,7 @@ impl<'a> LimitNewton<'a> {
                 self.trial.w[i] = self.x.w[i] + t * self.step[n + i];
             }
             let trial_eta = self.eta + t * self.step[2 * n];
-            if let Some(r) = self
-                .system
-                .evaluate(self.ws, &self.trial, trial_eta, false)
-            {
+            if let Some(r) = self.system.evaluate(self.ws, &self.trial, trial_eta, false) {
                 if r <= (1.0 - SUFFICIENT_DECREASE * t) * self.res || r <= ROUNDING_FLOOR {
                     return Some((t, r, trial_eta));
                 }

@@ -38,8 +38,8 @@ pub use crate::orbit::effort::{Effort, INTERACTIVE_TAIL_TOLERANCE, MAX_HARMONICS
 pub use workspace::Workspaces;
 
 use continuation::{continue_in_eta, mirror};
-use refinement::{solve_refined, start_harmonics, Refined};
 pub(crate) use refinement::next_harmonics;
+use refinement::{solve_refined, start_harmonics, Refined};
 pub(crate) use workspace::{Unknowns, Workspace};
 
 /// Harmonics of the first attempt when no guess is given.

@@ -370,8 +370,7 @@ impl<'a, O: FnMut(f64)> Iterate<'a, O> {
         }
         let Some((t, new_res)) = self.line_search() else {
             // No decrease along the Newton direction: at rounding level this is success.
-            if step <= ROUNDING_STEP * (1.0 + self.x.max_abs()) && self.res <= RESIDUAL_TOLERANCE
-            {
+            if step <= ROUNDING_STEP * (1.0 + self.x.max_abs()) && self.res <= RESIDUAL_TOLERANCE {
                 return Ok(Some(Done {
                     residual: self.res,
                     iterations: iteration,

@@ -101,7 +101,7 @@ impl NormalForce {
 /// Per-grid workspace: derivative matrices, the residual, the Newton matrix and its LU
 /// factors. Made for the collocation equations alone (2N unknowns) or with one extra
 /// unknown and equation (2N + 1: the contact limit's eta and n(tau*) = 0), whose Jacobian
-/// row the caller writes ([`Workspace::extra_equation`]).
+/// row the caller writes ([`Workspace::set_extra_equation`]).
 #[derive(Clone)]
 pub(crate) struct Workspace {
     /// Grid points N.
@@ -225,7 +225,9 @@ impl Workspace {
         }
         for i in 0..n {
             let l = self.point_residuals(m, theta_e, x, eta, i)?;
-            norm = norm.max(self.residual[i].abs()).max(self.residual[n + i].abs());
+            norm = norm
+                .max(self.residual[i].abs())
+                .max(self.residual[n + i].abs());
             if jacobian {
                 self.jacobian_rows(m, i, &l);
             }
