@@ -436,6 +436,26 @@ struct LimitOrbit {
     iterations: usize,
 }
 
+impl LimitOrbit {
+    /// A limit orbit found without continuation (no slope or orbit before it to extrapolate
+    /// from): at (f (Hz), eta, eta_lin), with unknowns `x` found in `iterations`.
+    fn without_history(
+        (f_hz, eta, eta_linear): (f64, f64, f64),
+        x: Unknowns,
+        iterations: usize,
+    ) -> Self {
+        LimitOrbit {
+            f_hz,
+            eta,
+            eta_linear,
+            ratio_slope: None,
+            x,
+            before: None,
+            iterations,
+        }
+    }
+}
+
 /// The largest harmonic amplitude of `x` from `from` up, relative to the oscillation, the
 /// worse of the two fields (the orbit solver's spectral tail when `from` = 2K/3 + 1).
 fn relative_tail(x: &Unknowns, from: usize) -> f64 {
@@ -586,15 +606,11 @@ impl ContactCurve {
         iterations += limit_iterations;
         point.eta_max = Some(eta);
         point.newton_iterations = iterations;
-        self.previous = Previous::Limit(LimitOrbit {
-            f_hz,
-            eta,
-            eta_linear,
-            ratio_slope: None,
+        self.previous = Previous::Limit(LimitOrbit::without_history(
+            (f_hz, eta, eta_linear),
             x,
-            before: None,
             iterations,
-        });
+        ));
         Some(point)
     }
 
@@ -691,15 +707,11 @@ impl ContactCurve {
                     point.newton_iterations = iterations;
                     if eta >= lower - slack && eta <= upper + slack {
                         point.eta_max = Some(eta);
-                        self.previous = Previous::Limit(LimitOrbit {
-                            f_hz,
-                            eta,
-                            eta_linear,
-                            ratio_slope: None,
+                        self.previous = Previous::Limit(LimitOrbit::without_history(
+                            (f_hz, eta, eta_linear),
                             x,
-                            before: None,
                             iterations,
-                        });
+                        ));
                     }
                 }
             }
