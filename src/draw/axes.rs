@@ -99,8 +99,184 @@ fn fitting_title<DB: DrawingBackend>(
     Ok(best)
 }
 
+/// The fixed spacings of an axis layout (device px), from the tick label size.
+#[derive(Debug, Clone, Copy)]
+struct Spacing {
+    /// Height of one line of tick label text.
+    line: f64,
+    /// Length of a tick mark.
+    tick_len: f64,
+    /// Space between a tick and its label, and between labels and titles.
+    gap: f64,
+    /// Space kept at the edges of the outer rectangle.
+    pad: f64,
+}
+
+impl Spacing {
+    fn new(pen: &Pen, size: f64) -> Self {
+        Spacing {
+            line: pen.font_px(size) * 1.2,
+            tick_len: pen.px_f(4.0),
+            gap: pen.px_f(4.0),
+            pad: pen.px_f(6.0),
+        }
+    }
+}
+
+/// The ticks, tick labels and titles of one layout pass.
+struct AxesText {
+    x_ticks: Ticks,
+    x_labels: Vec<Measured>,
+    x_title: Option<Measured>,
+    y_ticks: Ticks,
+    y_labels: Vec<Measured>,
+    y_title: Option<Measured>,
+}
+
+/// What one layout pass found: the texts, and the left margin and title placement they
+/// ask for (the next pass uses them).
+struct Pass {
+    text: AxesText,
+    left: f64,
+    across: bool,
+}
+
+/// The plot rectangle inside `outer` for a left margin `left`, the y title set `across`
+/// or not, and tick labels under the x axis when `x_labelled`.
+fn plot_rect(
+    pen: &Pen,
+    s: Spacing,
+    outer: Rect,
+    left: f64,
+    across: bool,
+    x_labelled: bool,
+) -> Rect {
+    let bottom = if x_labelled {
+        s.tick_len + s.line + s.gap + s.line + s.pad * 0.5
+    } else {
+        s.pad
+    };
+    let top = 0.5 * s.line + s.pad * 0.5 + if across { s.line } else { 0.0 };
+    let right = pen.px_f(14.0);
+    Rect {
+        x0: outer.x0 + left,
+        y0: outer.y0 + top,
+        x1: outer.x1 - right,
+        y1: outer.y1 - bottom,
+    }
+}
+
+/// Nice ticks on `lo..=hi` for a vertical axis `height` px high, about one per 2.2 lines
+/// (2 to 10), and at least two, so that the axis has a scale.
+fn vertical_ticks(lo: f64, hi: f64, height: f64, line: f64) -> Ticks {
+    let mut count = (height / (line * 2.2)).floor().clamp(2.0, 10.0) as usize;
+    let mut ticks = nice_ticks(lo, hi, count);
+    while ticks.values.len() < 2 && count < 12 {
+        count += 1;
+        ticks = nice_ticks(lo, hi, count);
+    }
+    ticks
+}
+
+/// Nice ticks on `lo..=hi` for a horizontal axis `width` px wide: as many as fit with a gap
+/// of 1.2 lines between labels (down to two); with their measured labels.
+fn horizontal_ticks<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    (lo, hi): (f64, f64),
+    width: f64,
+    (line, size): (f64, f64),
+) -> Result<(Ticks, Vec<Measured>), ChartError> {
+    let mut count = 10usize;
+    loop {
+        let t = nice_ticks(lo, hi, count);
+        let e = AxisExponent::for_ticks(&t);
+        let l = measured_ticks(area, pen, &t, e, size)?;
+        let widest = l.iter().fold(0.0_f64, |m, l| m.max(l.w));
+        let spacing = width / (t.values.len().max(2) - 1) as f64;
+        if spacing >= widest + line * 1.2 || count <= 2 {
+            return Ok((t, l));
+        }
+        count -= 1;
+    }
+}
+
+/// Where the texts of the axes go (device px): one box per tick label (none for a label
+/// left out because it would touch its neighbour), the titles.
+#[derive(Debug, Clone)]
+pub struct AxesTextBoxes {
+    /// The box of each x tick label, in tick order.
+    pub x_ticks: Vec<Option<Rect>>,
+    /// The box of each y tick label, in tick order.
+    pub y_ticks: Vec<Option<Rect>>,
+    /// The x title's box.
+    pub x_title: Option<Rect>,
+    /// The y title's box (across above the plot, or upright left of the ticks).
+    pub y_title: Option<Rect>,
+    /// The upright y title's centre, where its rotated text is anchored.
+    y_title_centre: Option<(f64, f64)>,
+}
+
+/// What to lay out: the room, the two axes and the tick label size (CSS px).
+struct LayoutRequest<'a> {
+    outer: Rect,
+    x: &'a AxisSpec<'a>,
+    y: &'a AxisSpec<'a>,
+    size: f64,
+}
+
+/// One layout pass for a guessed left margin and y title placement: the plot rectangle
+/// and what its ticks and titles ask for.
+fn layout_pass<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    req: &LayoutRequest,
+    (left, across): (f64, bool),
+) -> Result<(Rect, Pass), ChartError> {
+    let s = Spacing::new(pen, req.size);
+    let plot = plot_rect(pen, s, req.outer, left, across, req.x.labelled);
+    if plot.w() < pen.px_f(20.0) || plot.h() < pen.px_f(10.0) {
+        return Err(ChartError::Layout);
+    }
+    let y_ticks = vertical_ticks(req.y.lo, req.y.hi, plot.h(), s.line);
+    let y_exp = AxisExponent::for_ticks(&y_ticks);
+    let y_labels = measured_ticks(area, pen, &y_ticks, y_exp, req.size)?;
+    let widest = y_labels.iter().fold(0.0_f64, |m, l| m.max(l.w));
+    // A y title longer than the axis is high is set across, above the plot.
+    let room = req.outer.h() - 2.0;
+    let y_title = fitting_title(area, pen, (req.y.titles)(y_exp), req.size, room)?;
+    let across = y_title.as_ref().is_some_and(|t| t.w > room);
+    let title_column = if across { 0.0 } else { s.line + s.gap };
+    let left = s.pad + title_column + widest + s.gap + s.tick_len;
+    let (x_ticks, x_labels) = horizontal_ticks(
+        area,
+        pen,
+        (req.x.lo, req.x.hi),
+        plot.w(),
+        (s.line, req.size),
+    )?;
+    let x_exp = AxisExponent::for_ticks(&x_ticks);
+    let x_title = if req.x.labelled {
+        let room = req.outer.w() - 2.0 * s.pad;
+        fitting_title(area, pen, (req.x.titles)(x_exp), req.size, room)?
+    } else {
+        None
+    };
+    let text = AxesText {
+        x_ticks,
+        x_labels,
+        x_title,
+        y_ticks,
+        y_labels,
+        y_title,
+    };
+    Ok((plot, Pass { text, left, across }))
+}
+
 impl Axes {
-    /// Lay out the axes in `outer` (device px) with tick labels of `size` CSS px.
+    /// Lay out the axes in `outer` (device px) with tick labels of `size` CSS px: a first
+    /// pass with a guess of the margins, then passes with the measured labels until the
+    /// margins settle (three at most).
     pub fn layout<DB: DrawingBackend>(
         area: &DrawingArea<DB, Shift>,
         pen: &Pen,
@@ -109,76 +285,28 @@ impl Axes {
         y: &AxisSpec,
         size: f64,
     ) -> Result<Axes, ChartError> {
-        let line = pen.font_px(size) * 1.2;
-        let (tick_len, gap, pad) = (pen.px_f(4.0), pen.px_f(4.0), pen.px_f(6.0));
-        // First pass with a guess of the margins, second with the measured labels.
-        let mut left = pad + line + gap + pen.px_f(40.0) + tick_len;
-        let mut plot = outer;
-        // A y title longer than the axis is high is set across, above the plot.
-        let mut across = false;
+        let s = Spacing::new(pen, size);
+        let req = LayoutRequest { outer, x, y, size };
+        let mut guess = (s.pad + s.line + s.gap + pen.px_f(40.0) + s.tick_len, false);
         let mut result = None;
         for _ in 0..3 {
-            let bottom = if x.labelled {
-                tick_len + line + gap + line + pad * 0.5
-            } else {
-                pad
-            };
-            let top = 0.5 * line + pad * 0.5 + if across { line } else { 0.0 };
-            let right = pen.px_f(14.0);
-            plot = Rect {
-                x0: outer.x0 + left,
-                y0: outer.y0 + top,
-                x1: outer.x1 - right,
-                y1: outer.y1 - bottom,
-            };
-            if plot.w() < pen.px_f(20.0) || plot.h() < pen.px_f(10.0) {
-                return Err(ChartError::Layout);
-            }
-            let mut y_count = (plot.h() / (line * 2.2)).floor().clamp(2.0, 10.0) as usize;
-            let mut y_ticks = nice_ticks(y.lo, y.hi, y_count);
-            // At least two ticks, so that the axis has a scale.
-            while y_ticks.values.len() < 2 && y_count < 12 {
-                y_count += 1;
-                y_ticks = nice_ticks(y.lo, y.hi, y_count);
-            }
-            let y_exp = AxisExponent::for_ticks(&y_ticks);
-            let y_labels = measured_ticks(area, pen, &y_ticks, y_exp, size)?;
-            let widest = y_labels.iter().fold(0.0_f64, |m, l| m.max(l.w));
-            let y_title = fitting_title(area, pen, (y.titles)(y_exp), size, outer.h() - 2.0)?;
-            let new_across = y_title.as_ref().is_some_and(|t| t.w > outer.h() - 2.0);
-            let title_column = if new_across { 0.0 } else { line + gap };
-            let new_left = pad + title_column + widest + gap + tick_len;
-            // x ticks: as many as fit with a gap of 1.5 em between labels.
-            let mut x_count = 10usize;
-            let (x_ticks, x_labels) = loop {
-                let t = nice_ticks(x.lo, x.hi, x_count);
-                let e = AxisExponent::for_ticks(&t);
-                let l = measured_ticks(area, pen, &t, e, size)?;
-                let widest = l.iter().fold(0.0_f64, |m, l| m.max(l.w));
-                let spacing = plot.w() / (t.values.len().max(2) - 1) as f64;
-                if spacing >= widest + line * 1.2 || x_count <= 2 {
-                    break (t, l);
-                }
-                x_count -= 1;
-            };
-            let x_exp = AxisExponent::for_ticks(&x_ticks);
-            let x_title = if x.labelled {
-                fitting_title(area, pen, (x.titles)(x_exp), size, outer.w() - 2.0 * pad)?
-            } else {
-                None
-            };
-            let settled = (new_left - left).abs() < 0.5 && new_across == across;
-            left = new_left;
-            across = new_across;
-            result = Some((x_ticks, x_labels, x_title, y_ticks, y_labels, y_title));
+            let (plot, pass) = layout_pass(area, pen, &req, guess)?;
+            let settled = (pass.left - guess.0).abs() < 0.5 && pass.across == guess.1;
+            guess = (pass.left, pass.across);
+            result = Some((plot, pass.text));
             if settled {
                 break;
             }
         }
-        let Some((x_ticks, x_labels, x_title, y_ticks, y_labels, y_title)) = result else {
+        let Some((plot, text)) = result else {
             return Err(ChartError::Layout);
         };
-        Ok(Axes {
+        Ok(Axes::assemble(plot, x, y, text, guess.1))
+    }
+
+    /// The axes of `plot` with the texts of the last layout pass.
+    fn assemble(plot: Rect, x: &AxisSpec, y: &AxisSpec, text: AxesText, across: bool) -> Axes {
+        Axes {
             plot,
             x: AxisMap {
                 lo: x.lo,
@@ -192,14 +320,18 @@ impl Axes {
                 p0: plot.y1,
                 p1: plot.y0,
             },
-            x_ticks,
-            y_ticks,
-            x_labels: if x.labelled { x_labels } else { Vec::new() },
-            y_labels,
-            x_title,
-            y_title,
+            x_ticks: text.x_ticks,
+            y_ticks: text.y_ticks,
+            x_labels: if x.labelled {
+                text.x_labels
+            } else {
+                Vec::new()
+            },
+            y_labels: text.y_labels,
+            x_title: text.x_title,
+            y_title: text.y_title,
             y_title_across: across,
-        })
+        }
     }
 
     /// Grid lines at the ticks, then the axis lines (drawn first, behind the data).
@@ -235,9 +367,122 @@ impl Axes {
         labels: &mut Labels,
         outer: &Rect,
     ) -> Result<(), ChartError> {
+        let boxes = self.text_boxes(pen, outer);
+        self.draw_texts(area, pen, &boxes)?;
+        self.record_texts(&boxes, labels);
+        Ok(())
+    }
+
+    /// Where the tick labels and titles go in `outer` (device px), without drawing them.
+    pub fn text_boxes(&self, pen: &Pen, outer: &Rect) -> AxesTextBoxes {
+        let s = Spacing::new(pen, 0.0);
+        let (x_ticks, x_bottom) = self.x_tick_boxes(s, outer);
+        let (y_ticks, y_left) = self.y_tick_boxes(s, outer);
+        let x_title = self.x_title.as_ref().map(|t| {
+            let p = self.plot;
+            let cx = fit(
+                0.5 * (p.x0 + p.x1),
+                outer.x0 + 0.5 * t.w,
+                outer.x1 - 0.5 * t.w,
+            );
+            Rect::at(cx - 0.5 * t.w, x_bottom + s.gap, t.w, t.h)
+        });
+        let (y_title, y_title_centre) = match self.y_title.as_ref() {
+            Some(t) => self.y_title_box(t, s, outer, y_left),
+            None => (None, None),
+        };
+        AxesTextBoxes {
+            x_ticks,
+            y_ticks,
+            x_title,
+            y_title,
+            y_title_centre,
+        }
+    }
+
+    /// The x tick labels' boxes, centred under their ticks and kept inside `outer` (one
+    /// that would touch its neighbour is left out), and the lowest bottom edge among them.
+    fn x_tick_boxes(&self, s: Spacing, outer: &Rect) -> (Vec<Option<Rect>>, f64) {
+        let p = self.plot;
+        let mut last_right = f64::NEG_INFINITY;
+        let mut x_bottom = p.y1 + s.tick_len;
+        let mut boxes = Vec::with_capacity(self.x_labels.len());
+        for (v, m) in self.x_ticks.values.iter().zip(&self.x_labels) {
+            let x = self.x.px(*v);
+            let left = fit(x - 0.5 * m.w, outer.x0, outer.x1 - m.w);
+            if left < last_right + s.gap {
+                boxes.push(None);
+                continue;
+            }
+            let r = Rect::at(left, p.y1 + s.tick_len + 0.5 * s.gap, m.w, m.h);
+            last_right = r.x1;
+            x_bottom = r.y1;
+            boxes.push(Some(r));
+        }
+        (boxes, x_bottom)
+    }
+
+    /// The y tick labels' boxes, right-aligned left of their ticks (ticks run upwards: a
+    /// label that would touch the one below is left out), and their leftmost edge.
+    fn y_tick_boxes(&self, s: Spacing, outer: &Rect) -> (Vec<Option<Rect>>, f64) {
+        let p = self.plot;
+        let mut y_left = p.x0;
+        let mut last_top = f64::INFINITY;
+        let mut boxes = Vec::with_capacity(self.y_labels.len());
+        for (v, m) in self.y_ticks.values.iter().zip(&self.y_labels) {
+            let y = self.y.px(*v);
+            let top = fit(y - 0.5 * m.h, outer.y0, outer.y1 - m.h);
+            if top + m.h > last_top - 0.5 * s.gap {
+                boxes.push(None);
+                continue;
+            }
+            last_top = top;
+            let r = Rect::at(p.x0 - s.tick_len - s.gap - m.w, top, m.w, m.h);
+            y_left = y_left.min(r.x0);
+            boxes.push(Some(r));
+        }
+        (boxes, y_left)
+    }
+
+    /// The y title's box: across, above the plot's top left corner, or upright left of the
+    /// tick labels (then also its centre, where the rotated text is anchored).
+    fn y_title_box(
+        &self,
+        t: &Measured,
+        s: Spacing,
+        outer: &Rect,
+        y_left: f64,
+    ) -> (Option<Rect>, Option<(f64, f64)>) {
+        let p = self.plot;
+        if self.y_title_across {
+            let r = Rect::at(
+                fit(p.x0 - 0.5 * t.w, outer.x0 + s.pad * 0.5, outer.x1 - t.w),
+                p.y0 - 0.5 * t.h - t.h,
+                t.w,
+                t.h,
+            );
+            return (Some(r), None);
+        }
+        let cx = (y_left - s.gap - 0.5 * t.h).max(outer.x0 + 0.5 * t.h + 0.5 * s.pad);
+        let cy = fit(
+            0.5 * (p.y0 + p.y1),
+            outer.y0 + 0.5 * t.w,
+            outer.y1 - 0.5 * t.w,
+        );
+        let r = Rect::at(cx - 0.5 * t.h, cy - 0.5 * t.w, t.h, t.w);
+        (Some(r), Some((cx, cy)))
+    }
+
+    /// Draw the axis lines, the tick marks and the texts at `boxes` (nothing recorded).
+    pub fn draw_texts<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
+        boxes: &AxesTextBoxes,
+    ) -> Result<(), ChartError> {
         let axis = pen.pal.text.stroke_width(pen.hairline());
         let p = self.plot;
-        let (tick_len, gap, pad) = (pen.px_f(4.0), pen.px_f(4.0), pen.px_f(6.0));
+        let tick_len = Spacing::new(pen, 0.0).tick_len;
         area.draw(&PathElement::new(
             vec![
                 (p.x0 as i32, p.y0 as i32),
@@ -246,81 +491,53 @@ impl Axes {
             ],
             axis,
         ))?;
-        // x tick labels, centred under their ticks, kept inside `outer`; one that would
-        // touch its neighbour is left out.
-        let mut last_right = f64::NEG_INFINITY;
-        let mut x_bottom = p.y1 + tick_len;
-        for (v, m) in self.x_ticks.values.iter().zip(&self.x_labels) {
-            let x = self.x.px(*v);
-            area.draw(&PathElement::new(
-                vec![
-                    (x.round() as i32, p.y1 as i32),
-                    (x.round() as i32, (p.y1 + tick_len) as i32),
-                ],
-                axis,
-            ))?;
-            let left = fit(x - 0.5 * m.w, outer.x0, outer.x1 - m.w);
-            if left < last_right + gap {
-                continue;
+        let x_ticks = self.x_ticks.values.iter().zip(&self.x_labels);
+        for ((v, m), r) in x_ticks.zip(&boxes.x_ticks) {
+            let x = self.x.px(*v).round() as i32;
+            let tick = vec![(x, p.y1 as i32), (x, (p.y1 + tick_len) as i32)];
+            area.draw(&PathElement::new(tick, axis))?;
+            if let Some(r) = r {
+                draw_measured(area, pen, m, r)?;
             }
-            let r = Rect::at(left, p.y1 + tick_len + 0.5 * gap, m.w, m.h);
-            draw_measured(area, pen, m, &r)?;
-            labels.fixed(&m.text.text(), r);
-            last_right = r.x1;
-            x_bottom = r.y1;
         }
-        let mut y_left = p.x0;
-        let mut last_top = f64::INFINITY;
-        for (v, m) in self.y_ticks.values.iter().zip(&self.y_labels) {
-            let y = self.y.px(*v);
-            area.draw(&PathElement::new(
-                vec![
-                    ((p.x0 - tick_len) as i32, y.round() as i32),
-                    (p.x0 as i32, y.round() as i32),
-                ],
-                axis,
-            ))?;
-            let top = fit(y - 0.5 * m.h, outer.y0, outer.y1 - m.h);
-            // Ticks run upwards: a label that would touch the one below is left out.
-            if top + m.h > last_top - 0.5 * gap {
-                continue;
+        let y_ticks = self.y_ticks.values.iter().zip(&self.y_labels);
+        for ((v, m), r) in y_ticks.zip(&boxes.y_ticks) {
+            let y = self.y.px(*v).round() as i32;
+            let tick = vec![((p.x0 - tick_len) as i32, y), (p.x0 as i32, y)];
+            area.draw(&PathElement::new(tick, axis))?;
+            if let Some(r) = r {
+                draw_measured(area, pen, m, r)?;
             }
-            last_top = top;
-            let r = Rect::at(p.x0 - tick_len - gap - m.w, top, m.w, m.h);
-            draw_measured(area, pen, m, &r)?;
-            labels.fixed(&m.text.text(), r);
-            y_left = y_left.min(r.x0);
         }
-        if let Some(t) = &self.x_title {
-            let cx = fit(
-                0.5 * (p.x0 + p.x1),
-                outer.x0 + 0.5 * t.w,
-                outer.x1 - 0.5 * t.w,
-            );
-            let r = Rect::at(cx - 0.5 * t.w, x_bottom + gap, t.w, t.h);
-            draw_measured(area, pen, t, &r)?;
-            labels.fixed(&t.text.text(), r);
+        if let (Some(t), Some(r)) = (&self.x_title, &boxes.x_title) {
+            draw_measured(area, pen, t, r)?;
         }
-        if let (Some(t), true) = (&self.y_title, self.y_title_across) {
-            let r = Rect::at(
-                fit(p.x0 - 0.5 * t.w, outer.x0 + pad * 0.5, outer.x1 - t.w),
-                p.y0 - 0.5 * t.h - t.h,
-                t.w,
-                t.h,
-            );
-            draw_measured(area, pen, t, &r)?;
-            labels.fixed(&t.text.text(), r);
-        } else if let Some(t) = &self.y_title {
-            let cx = (y_left - gap - 0.5 * t.h).max(outer.x0 + 0.5 * t.h + 0.5 * pad);
-            let cy = fit(
-                0.5 * (p.y0 + p.y1),
-                outer.y0 + 0.5 * t.w,
-                outer.y1 - 0.5 * t.w,
-            );
-            let r = draw_rotated(area, pen, t, (cx, cy))?;
-            labels.fixed(&t.text.text(), r);
+        match (&self.y_title, &boxes.y_title, boxes.y_title_centre) {
+            (Some(t), _, Some(centre)) => {
+                draw_rotated(area, pen, t, centre)?;
+            }
+            (Some(t), Some(r), None) => draw_measured(area, pen, t, r)?,
+            _ => {}
         }
         Ok(())
+    }
+
+    /// Record the boxes of the texts at `boxes` in `labels` (ticks, then titles).
+    pub fn record_texts(&self, boxes: &AxesTextBoxes, labels: &mut Labels) {
+        let ticks = self.x_labels.iter().zip(&boxes.x_ticks);
+        for (m, r) in ticks.chain(self.y_labels.iter().zip(&boxes.y_ticks)) {
+            if let Some(r) = r {
+                labels.fixed(&m.text.text(), *r);
+            }
+        }
+        for (t, r) in [
+            (&self.x_title, boxes.x_title),
+            (&self.y_title, boxes.y_title),
+        ] {
+            if let (Some(t), Some(r)) = (t, r) {
+                labels.fixed(&t.text.text(), r);
+            }
+        }
     }
 }
 
