@@ -3,10 +3,12 @@
 //! current drive eta(f) for comparison.
 
 use super::axes::{Axes, AxisSpec};
+use super::dashes::dashed_polyline;
 use super::layout::{
-    beside_line, draw_key, draw_measured, draw_up_arrow, flow_key, measure, rows, KeyItem,
-    LabelBox, Labels, Mark, Rect, RichText,
+    beside_line, draw_key, draw_measured, draw_up_arrow, measure, rows, LabelBox, Labels, Mark,
+    Rect, RichText,
 };
+use super::legend::{legend_items, legend_strip, wording, LEGEND_TEXT_PX};
 use super::ticks::AxisExponent;
 use super::{ChartError, ChartStyle, Pen};
 use plotters::coord::Shift;
@@ -195,98 +197,139 @@ fn clip_at_top(points: &[(f64, f64)], top: f64) -> (Vec<Vec<(f64, f64)>>, Vec<f6
     (runs, crossings)
 }
 
-/// Draw as [`draw_contact_limit`] does; returns the text boxes, the state and the limit at
-/// the current frequency.
-pub fn draw_contact_limit_labelled<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    data: &ContactLimitData,
-    style: &ChartStyle,
-) -> Result<ContactDrawn, ChartError> {
-    let size = area.dim_in_pixel();
-    let pen = Pen::sized(style, size.0);
-    let pal = pen.pal;
-    area.fill(&pal.background)?;
-    let top = eta_axis_top(data);
-    let (linear_runs, linear_cross) = clip_at_top(&data.linear, top);
-    let full_points: Vec<(f64, f64)> = data
-        .full
-        .iter()
-        .filter_map(|&(f, v)| v.map(|v| (f, v)))
-        .collect();
-    let (full_runs, full_cross) = clip_at_top(&full_points, top);
-    let beyond: Vec<f64> = data
-        .full
-        .iter()
-        .filter(|(_, v)| v.is_none_or(|v| v > top))
-        .map(|(f, _)| *f)
-        .collect();
-    let (drive_runs, drive_cross) = clip_at_top(&data.drive, top);
-    // Legend: only what is drawn, in the line styles of the curves; short on narrow canvases.
-    let narrow = (size.0 as f64) / pen.scale() < 560.0;
-    let pick = |long: &str, short: &str| {
-        if narrow {
-            short.to_string()
-        } else {
-            long.to_string()
+/// The chart's curves cut where they leave the eta axis at `top`.
+struct ContactCurves {
+    /// Top of the eta axis.
+    top: f64,
+    /// The loaded limit's runs inside the axis, and where it leaves it (Hz).
+    linear: (Vec<Vec<(f64, f64)>>, Vec<f64>),
+    /// The full model's computed limits (f, eta_max).
+    full_points: Vec<(f64, f64)>,
+    /// The full model's runs inside the axis, and where they leave it (Hz).
+    full: (Vec<Vec<(f64, f64)>>, Vec<f64>),
+    /// Frequencies where the full model keeps contact above the axis (Hz).
+    beyond: Vec<f64>,
+    /// The current drive's runs inside the axis, and where it leaves it (Hz).
+    drive: (Vec<Vec<(f64, f64)>>, Vec<f64>),
+}
+
+impl ContactCurves {
+    /// The curves of `data`, cut at the top of its eta axis.
+    fn new(data: &ContactLimitData) -> Self {
+        let top = eta_axis_top(data);
+        let full_points: Vec<(f64, f64)> = data
+            .full
+            .iter()
+            .filter_map(|&(f, v)| v.map(|v| (f, v)))
+            .collect();
+        let beyond = data
+            .full
+            .iter()
+            .filter(|(_, v)| v.is_none_or(|v| v > top))
+            .map(|(f, _)| *f)
+            .collect();
+        ContactCurves {
+            top,
+            linear: clip_at_top(&data.linear, top),
+            full: clip_at_top(&full_points, top),
+            full_points,
+            beyond,
+            drive: clip_at_top(&data.drive, top),
         }
-    };
-    let mut items: Vec<(Mark, String)> = Vec::new();
-    if !data.linear.is_empty() {
+    }
+
+    /// The legend's entries, only for what is drawn, in the line styles of the curves;
+    /// short on `narrow` canvases.
+    fn legend(&self, data: &ContactLimitData, pen: &Pen, narrow: bool) -> Vec<(Mark, RichText)> {
+        let pal = &pen.pal;
+        let t = |long: &str, short: &str| wording(narrow, long, short);
+        let mut items: Vec<(Mark, RichText)> = Vec::new();
+        if !data.linear.is_empty() {
+            items.push((
+                Mark::Dashed(pal.loaded),
+                t("loaded linearisation 1/|N|", "loaded 1/|N|"),
+            ));
+        }
+        if !self.full_points.is_empty() {
+            items.push((Mark::LineDots(pal.full), RichText::plain("full model")));
+        }
         items.push((
-            Mark::Dashed(pal.loaded),
-            pick("loaded linearisation 1/|N|", "loaded 1/|N|"),
+            Mark::Line(pal.current),
+            t("your shaker's η at each f", "your η"),
         ));
+        if !self.linear.1.is_empty() || !self.drive.1.is_empty() {
+            items.push((
+                Mark::UpArrow(pal.loaded),
+                t("continues above the axis", "continues above"),
+            ));
+        }
+        if !self.beyond.is_empty() || !self.full.1.is_empty() {
+            let long =
+                format!("full model: contact kept above the axis (η = {ETA_SEARCH_MAX} or more)");
+            items.push((
+                Mark::UpArrow(pal.full),
+                t(&long, "full: contact kept above"),
+            ));
+        }
+        if !data.is_complete() {
+            items.push((
+                Mark::Nothing,
+                RichText::plain(format!(
+                    "full model: {} of {} frequencies",
+                    data.full.len(),
+                    data.full_total
+                )),
+            ));
+        }
+        items
     }
-    if !full_points.is_empty() {
-        items.push((Mark::LineDots(pal.full), "full model".into()));
+
+    /// Draw the curves onto the plot of `axes`: the loaded limit dashed, the full model's
+    /// runs and points, the drive, and an arrow under the top edge where a curve leaves it.
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
+        axes: &Axes,
+    ) -> Result<(), ChartError> {
+        let pal = &pen.pal;
+        let px = |f: f64, v: f64| (axes.x.px(f).round() as i32, axes.y.px(v).round() as i32);
+        let path = |run: &Vec<(f64, f64)>| run.iter().map(|&(f, v)| px(f, v)).collect::<Vec<_>>();
+        for run in &self.linear.0 {
+            dashed_polyline(area, pen, &path(run), pal.loaded, 6.0)?;
+        }
+        for run in &self.full.0 {
+            let style = pal.full.stroke_width(pen.stroke(2.5).max(1));
+            area.draw(&PathElement::new(path(run), style))?;
+        }
+        for &(f, v) in &self.full_points {
+            if v <= self.top {
+                area.draw(&Circle::new(px(f, v), pen.px(2.8), pal.full.filled()))?;
+            }
+        }
+        for run in &self.drive.0 {
+            let style = pal.current.stroke_width(pen.stroke(2.0).max(1));
+            area.draw(&PathElement::new(path(run), style))?;
+        }
+        let arrow_y = axes.plot.y0 + pen.px_f(7.0);
+        for f in self.linear.1.iter().chain(&self.drive.1) {
+            draw_up_arrow(area, pen, (axes.x.px(*f), arrow_y), pal.loaded)?;
+        }
+        for f in self.full.1.iter().chain(&self.beyond) {
+            draw_up_arrow(area, pen, (axes.x.px(*f), arrow_y), pal.full)?;
+        }
+        Ok(())
     }
-    items.push((
-        Mark::Line(pal.current),
-        pick("your shaker's η at each f", "your η"),
-    ));
-    if !linear_cross.is_empty() || !drive_cross.is_empty() {
-        items.push((
-            Mark::UpArrow(pal.loaded),
-            pick("continues above the axis", "continues above"),
-        ));
-    }
-    if !beyond.is_empty() || !full_cross.is_empty() {
-        items.push((
-            Mark::UpArrow(pal.full),
-            pick(
-                &format!("full model: contact kept above the axis (η = {ETA_SEARCH_MAX} or more)"),
-                "full: contact kept above",
-            ),
-        ));
-    }
-    if !data.is_complete() {
-        items.push((
-            Mark::Nothing,
-            format!(
-                "full model: {} of {} frequencies",
-                data.full.len(),
-                data.full_total
-            ),
-        ));
-    }
-    let items = items
-        .into_iter()
-        .map(|(mark, text)| {
-            Ok(KeyItem {
-                mark,
-                label: measure(area, &pen, RichText::plain(text), 13.0, pal.text)?,
-            })
-        })
-        .collect::<Result<Vec<_>, ChartError>>()?;
-    let (w, h) = (size.0 as f64, size.1 as f64);
-    let pad = pen.px_f(8.0);
-    let legend = flow_key(items, pad, w - pad, pad, &pen);
-    let outer = Rect {
-        x0: 0.0,
-        y0: pad * 1.5 + legend.height,
-        x1: w,
-        y1: h,
-    };
+}
+
+/// The axes of the contact-limit chart in `outer`: frequency across, eta from 0 to `top` up.
+fn contact_axes<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    data: &ContactLimitData,
+    top: f64,
+    outer: Rect,
+) -> Result<Axes, ChartError> {
     let x_titles = |_: AxisExponent| {
         vec![
             "shaker frequency f (Hz)".to_string(),
@@ -306,107 +349,109 @@ pub fn draw_contact_limit_labelled<DB: DrawingBackend>(
             format!("η{suffix}"),
         ]
     };
-    let axes = Axes::layout(
-        area,
-        &pen,
-        outer,
-        &AxisSpec {
-            lo: data.f_min_hz,
-            hi: data.f_max_hz,
-            titles: &x_titles,
-            labelled: true,
-        },
-        &AxisSpec {
-            lo: 0.0,
-            hi: top,
-            titles: &y_titles,
-            labelled: true,
-        },
-        13.0,
-    )?;
-    axes.draw_grid(area, &pen)?;
-    let px = |f: f64, v: f64| (axes.x.px(f).round() as i32, axes.y.px(v).round() as i32);
+    let x = AxisSpec {
+        lo: data.f_min_hz,
+        hi: data.f_max_hz,
+        titles: &x_titles,
+        labelled: true,
+    };
+    let y = AxisSpec {
+        lo: 0.0,
+        hi: top,
+        titles: &y_titles,
+        labelled: true,
+    };
+    Axes::layout(area, pen, outer, &x, &y, LEGEND_TEXT_PX)
+}
+
+/// The current frequency `fc` as a thin vertical over the plot, which no text may cross.
+fn draw_current_line<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    axes: &Axes,
+    fc: f64,
+    labels: &mut Labels,
+) -> Result<(), ChartError> {
+    let (x, plot) = (axes.x.px(fc), axes.plot);
+    area.draw(&PathElement::new(
+        vec![
+            (x.round() as i32, plot.y0 as i32),
+            (x.round() as i32, plot.y1 as i32),
+        ],
+        pen.pal
+            .current
+            .mix(0.6)
+            .stroke_width(pen.stroke(1.0).max(1)),
+    ))?;
+    labels.obstacle(Rect {
+        x0: x - pen.px_f(1.5),
+        y0: plot.y0,
+        x1: x + pen.px_f(1.5),
+        y1: plot.y1,
+    });
+    Ok(())
+}
+
+/// The label "f = … Hz" beside the current frequency's line, in the first free row from
+/// the top; left out when no row is free.
+fn draw_current_label<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    axes: &Axes,
+    fc: f64,
+    labels: &mut Labels,
+) -> Result<(), ChartError> {
+    let text = RichText::plain(format!("f = {fc:.2} Hz"));
+    let m = measure(area, pen, text, LEGEND_TEXT_PX, pen.pal.current)?;
     let plot = axes.plot;
-    // The loaded limit, dashed.
-    for run in &linear_runs {
-        dashed_path(
-            area,
-            &pen,
-            &run.iter().map(|&(f, v)| px(f, v)).collect::<Vec<_>>(),
-            pal.loaded,
-        )?;
+    let inner = Rect {
+        x0: plot.x0 + pen.px_f(2.0),
+        y0: plot.y0 + pen.px_f(14.0),
+        x1: plot.x1 - pen.px_f(2.0),
+        y1: plot.y1 - pen.px_f(3.0),
+    };
+    let step = m.h + pen.px_f(3.0);
+    let rows = rows(inner.y0, inner.y1 - m.h, step);
+    let candidates = beside_line(axes.x.px(fc), pen.px_f(5.0), m.w, m.h, &rows);
+    if let Some(r) = labels.place(&m.text.text(), candidates, &inner) {
+        draw_measured(area, pen, &m, &r)?;
     }
-    for run in &full_runs {
-        area.draw(&PathElement::new(
-            run.iter().map(|&(f, v)| px(f, v)).collect::<Vec<_>>(),
-            pal.full.stroke_width(pen.stroke(2.5).max(1)),
-        ))?;
-    }
-    for &(f, v) in &full_points {
-        if v <= top {
-            area.draw(&Circle::new(px(f, v), pen.px(2.8), pal.full.filled()))?;
-        }
-    }
-    for run in &drive_runs {
-        area.draw(&PathElement::new(
-            run.iter().map(|&(f, v)| px(f, v)).collect::<Vec<_>>(),
-            pal.current.stroke_width(pen.stroke(2.0).max(1)),
-        ))?;
-    }
-    // Where a curve leaves the axis: an arrow just under the top edge.
-    let arrow_y = plot.y0 + pen.px_f(7.0);
-    for f in linear_cross.iter().chain(&drive_cross) {
-        draw_up_arrow(area, &pen, (axes.x.px(*f), arrow_y), pal.loaded)?;
-    }
-    for f in full_cross.iter().chain(&beyond) {
-        draw_up_arrow(area, &pen, (axes.x.px(*f), arrow_y), pal.full)?;
-    }
+    Ok(())
+}
+
+/// Draw as [`draw_contact_limit`] does; returns the text boxes, the state and the limit at
+/// the current frequency.
+pub fn draw_contact_limit_labelled<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    data: &ContactLimitData,
+    style: &ChartStyle,
+) -> Result<ContactDrawn, ChartError> {
+    let size = area.dim_in_pixel();
+    let pen = Pen::sized(style, size.0);
+    area.fill(&pen.pal.background)?;
+    let curves = ContactCurves::new(data);
+    let narrow = (size.0 as f64) / pen.scale() < 560.0;
+    let items = legend_items(area, &pen, curves.legend(data, &pen, narrow))?;
+    let legend = legend_strip(items, size.0 as f64, &pen);
+    let outer = Rect {
+        x0: 0.0,
+        y0: legend.bottom,
+        x1: size.0 as f64,
+        y1: size.1 as f64,
+    };
+    let axes = contact_axes(area, &pen, data, curves.top, outer)?;
+    axes.draw_grid(area, &pen)?;
+    curves.draw(area, &pen, &axes)?;
     let mut labels = Labels::new(size, &pen);
     let fc = data.f_current_hz;
     let current_in = fc >= data.f_min_hz && fc <= data.f_max_hz;
     if current_in {
-        let x = axes.x.px(fc);
-        area.draw(&PathElement::new(
-            vec![
-                (x.round() as i32, plot.y0 as i32),
-                (x.round() as i32, plot.y1 as i32),
-            ],
-            pal.current.mix(0.6).stroke_width(pen.stroke(1.0).max(1)),
-        ))?;
-        labels.obstacle(Rect {
-            x0: x - pen.px_f(1.5),
-            y0: plot.y0,
-            x1: x + pen.px_f(1.5),
-            y1: plot.y1,
-        });
+        draw_current_line(area, &pen, &axes, fc, &mut labels)?;
     }
     axes.draw_labels(area, &pen, &mut labels, &outer)?;
-    draw_key(area, &pen, &legend, &mut labels)?;
+    draw_key(area, &pen, &legend.key, &mut labels)?;
     if current_in {
-        let m = measure(
-            area,
-            &pen,
-            RichText::plain(format!("f = {fc:.2} Hz")),
-            13.0,
-            pal.current,
-        )?;
-        let inner = Rect {
-            x0: plot.x0 + pen.px_f(2.0),
-            y0: plot.y0 + pen.px_f(14.0),
-            x1: plot.x1 - pen.px_f(2.0),
-            y1: plot.y1 - pen.px_f(3.0),
-        };
-        let step = m.h + pen.px_f(3.0);
-        let candidates = beside_line(
-            axes.x.px(fc),
-            pen.px_f(5.0),
-            m.w,
-            m.h,
-            &rows(inner.y0, inner.y1 - m.h, step),
-        );
-        if let Some(r) = labels.place(&m.text.text(), candidates, &inner) {
-            draw_measured(area, &pen, &m, &r)?;
-        }
+        draw_current_label(area, &pen, &axes, fc, &mut labels)?;
     }
     area.present()?;
     Ok(ContactDrawn {
@@ -418,55 +463,6 @@ pub fn draw_contact_limit_labelled<DB: DrawingBackend>(
         },
         eta_max: data.eta_max_at_current(),
     })
-}
-
-/// A polyline of device-px points, dashed (6 on, 4 off, CSS px).
-fn dashed_path<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    pen: &Pen,
-    pts: &[(i32, i32)],
-    colour: RGBColor,
-) -> Result<(), ChartError> {
-    let style = colour.stroke_width(pen.stroke(2.0).max(1));
-    let (dash, space) = (pen.px_f(6.0).max(2.0), pen.px_f(4.0).max(2.0));
-    let mut on = true;
-    let mut left = dash;
-    let mut current: Vec<(i32, i32)> = Vec::new();
-    for pair in pts.windows(2) {
-        let (a, b) = (pair[0], pair[1]);
-        let (dx, dy) = ((b.0 - a.0) as f64, (b.1 - a.1) as f64);
-        let len = dx.hypot(dy);
-        let mut t = 0.0;
-        while t < len {
-            let step = (len - t).min(left);
-            let at = |t: f64| {
-                (
-                    (a.0 as f64 + dx * t / len).round() as i32,
-                    (a.1 as f64 + dy * t / len).round() as i32,
-                )
-            };
-            if on {
-                if current.is_empty() {
-                    current.push(at(t));
-                }
-                current.push(at(t + step));
-            }
-            left -= step;
-            t += step;
-            if left <= 1e-9 {
-                if on && current.len() > 1 {
-                    area.draw(&PathElement::new(std::mem::take(&mut current), style))?;
-                }
-                current.clear();
-                on = !on;
-                left = if on { dash } else { space };
-            }
-        }
-    }
-    if on && current.len() > 1 {
-        area.draw(&PathElement::new(current, style))?;
-    }
-    Ok(())
 }
 
 /// Top of the eta axis: 10% above the largest finite limit, that limit kept within 0.1-5.

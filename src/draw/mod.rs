@@ -4,7 +4,9 @@
 pub mod animation;
 pub mod axes;
 pub mod contact_limit;
+pub mod dashes;
 pub mod layout;
+pub mod legend;
 pub mod ticks;
 pub mod time_series;
 pub mod velocity;

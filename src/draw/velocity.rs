@@ -1,10 +1,12 @@
 //! The mean-velocity chart w(f): the paper's curve, the loaded linearisation, the full model.
 
 use super::axes::{Axes, AxisSpec};
+use super::dashes::dashed_polyline;
 use super::layout::{
     beside_line, draw_cross, draw_key, draw_measured, flow_key, measure, rows, Key, KeyItem,
     LabelBox, Labels, Mark, Measured, Rect, RichText,
 };
+use super::legend::{legend_items, legend_strip, wording, LEGEND_TEXT_PX};
 use super::ticks::AxisExponent;
 use super::{ChartError, ChartStyle, Pen, PlotGeometry, Units};
 use plotters::coord::Shift;
@@ -236,13 +238,44 @@ enum PlaceKind {
 
 /// Everything of the chart that has a place: axes, keys, placed labels.
 struct Plan {
+    /// The axes and the plot.
     axes: Axes,
+    /// The room of the axes (between the legend and the key under the chart).
     outer: Rect,
+    /// The legend above the plot.
     legend: Key,
+    /// The key under the chart: labels that did not fit, and the caption.
     bottom_key: Key,
+    /// The labels placed in the plot, with their boxes.
     placed: Vec<(Measured, Rect)>,
+    /// The placeables (indices) that found no place in the plot.
     overflow: Vec<usize>,
+    /// Every text box so far, and the marker lines.
     labels: Labels,
+}
+
+/// The texts the chart lays out, measured once.
+struct ChartTexts {
+    /// The legend's entries.
+    legend: Vec<KeyItem>,
+    /// The labels that need a place in the plot.
+    placeables: Vec<Placeable>,
+    /// The caption's words.
+    caption: Vec<KeyItem>,
+}
+
+/// What one layout of the chart is made from.
+struct PlanInput<'a> {
+    /// What is plotted.
+    data: &'a ChartData,
+    /// The velocity axis's range.
+    y_range: (f64, f64),
+    /// The legend's entries (none when the canvas is too small for them).
+    legend: &'a [KeyItem],
+    /// The labels that need a place in the plot.
+    placeables: &'a [Placeable],
+    /// The caption's words.
+    caption: &'a [KeyItem],
 }
 
 /// Draw the chart onto `area`, filling it, with `options`; returns the geometry, every
@@ -262,32 +295,62 @@ pub fn draw_chart_with<DB: DrawingBackend>(
     let pen = Pen::sized(style, size.0);
     area.fill(&pen.pal.background)?;
     let show = options.show;
-    let (y_min, y_max) = y_range(data, &show);
+    let y_range = y_range(data, &show);
     // Short legend labels on narrow or short canvases (phones, the embed).
     let compact = style.compact || (size.1 as f64) / pen.scale() < 260.0;
-    let legend_items = legend_items(area, &pen, data, &show, compact)?;
-    let placeables = placeables(area, &pen, data)?;
-    let caption = caption_items(area, &pen, options.caption.as_deref())?;
-    // Lay out; what cannot be placed goes to the key under the chart, and the layout is
-    // repeated with that key's room taken from the plot.
+    let texts = ChartTexts {
+        legend: legend_items(area, &pen, legend_entries(&pen, data, &show, compact))?,
+        placeables: placeables(area, &pen, data)?,
+        caption: caption_items(area, &pen, options.caption.as_deref())?,
+    };
+    let mut plan = settle_plan(area, &pen, data, y_range, &texts)?;
+    let frame = Frame {
+        axes: &plan.axes,
+        f_min: data.f_min_hz,
+        f_max: data.f_max_hz,
+    };
+    frame.draw_data(area, &pen, data, &show)?;
+    draw_plan_texts(area, &pen, &mut plan)?;
+    area.present()?;
+    let plot = plan.axes.plot;
+    let geometry = PlotGeometry {
+        x_px: (plot.x0.round() as i32, plot.x1.round() as i32),
+        y_px: (plot.y0.round() as i32, plot.y1.round() as i32),
+        f_min_hz: data.f_min_hz,
+        f_max_hz: data.f_max_hz,
+        y_min: y_range.0,
+        y_max: y_range.1,
+    };
+    Ok(ChartDrawn {
+        geometry,
+        labels: plan.labels.boxes(),
+        marker_lines: plan.labels.obstacle_boxes(),
+        notes: gap_notes(data, &show),
+    })
+}
+
+/// Lay the chart out until every label has its place: what cannot be placed goes to the
+/// key under the chart, and the layout is repeated with that key's room taken from the
+/// plot (three layouts at most). On a canvas too small for the legend, the plot comes first.
+fn settle_plan<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    data: &ChartData,
+    y_range: (f64, f64),
+    texts: &ChartTexts,
+) -> Result<Plan, ChartError> {
     let mut overflow: Vec<usize> = Vec::new();
     let mut plan = None;
     for _ in 0..3 {
-        let plan_with = |legend: &[KeyItem]| {
-            plan_chart(
-                area,
-                &pen,
-                data,
-                (y_min, y_max),
-                legend,
-                &placeables,
-                &caption,
-                &overflow,
-            )
+        let input = |legend| PlanInput {
+            data,
+            y_range,
+            legend,
+            placeables: &texts.placeables,
+            caption: &texts.caption,
         };
-        // On a canvas too small for the legend too, the plot comes first.
-        let p = match plan_with(&legend_items) {
-            Err(ChartError::Layout) => plan_with(&[])?,
+        let p = match plan_chart(area, pen, &input(&texts.legend), &overflow) {
+            Err(ChartError::Layout) => plan_chart(area, pen, &input(&[]), &overflow)?,
             other => other?,
         };
         let settled = p.overflow.iter().all(|i| overflow.contains(i));
@@ -301,64 +364,33 @@ pub fn draw_chart_with<DB: DrawingBackend>(
             break;
         }
     }
-    let Some(mut plan) = plan else {
-        return Err(ChartError::Layout);
-    };
-    let axes = plan.axes.clone();
-    let frame = Frame {
-        axes: &axes,
-        f_min: data.f_min_hz,
-        f_max: data.f_max_hz,
-    };
-    frame.bands(area, &pen, &data.bands)?;
-    if show.full {
-        frame.shade(area, &pen, &lost_spans(&data.full), pen.pal.lost.mix(0.18))?;
-    }
-    axes.draw_grid(area, &pen)?;
-    frame.zero_line(area, &pen)?;
-    frame.inversion_lines(area, &pen, data)?;
-    if show.paper {
-        frame.dashed_curve(area, &pen, &data.paper, pen.pal.paper)?;
-    }
-    if show.loaded {
-        frame.curve(area, &pen, &data.loaded, pen.pal.loaded, 2.0)?;
-    }
-    if show.full {
-        frame.full_model(area, &pen, &data.full)?;
-    }
-    frame.current_frequency(area, &pen, data.f_current_hz)?;
-    axes.draw_labels(area, &pen, &mut plan.labels, &plan.outer)?;
-    draw_key(area, &pen, &plan.legend, &mut plan.labels)?;
-    draw_key(area, &pen, &plan.bottom_key, &mut plan.labels)?;
+    plan.ok_or(ChartError::Layout)
+}
+
+/// Draw the texts of `plan`: axes, legend, the key under the chart, the placed labels.
+fn draw_plan_texts<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    plan: &mut Plan,
+) -> Result<(), ChartError> {
+    plan.axes
+        .draw_labels(area, pen, &mut plan.labels, &plan.outer)?;
+    draw_key(area, pen, &plan.legend, &mut plan.labels)?;
+    draw_key(area, pen, &plan.bottom_key, &mut plan.labels)?;
     for (m, r) in &plan.placed {
-        draw_measured(area, &pen, m, r)?;
+        draw_measured(area, pen, m, r)?;
     }
-    area.present()?;
-    let geometry = PlotGeometry {
-        x_px: (axes.plot.x0.round() as i32, axes.plot.x1.round() as i32),
-        y_px: (axes.plot.y0.round() as i32, axes.plot.y1.round() as i32),
-        f_min_hz: data.f_min_hz,
-        f_max_hz: data.f_max_hz,
-        y_min,
-        y_max,
-    };
-    Ok(ChartDrawn {
-        geometry,
-        labels: plan.labels.boxes(),
-        marker_lines: plan.labels.obstacle_boxes(),
-        notes: gap_notes(data, &show),
-    })
+    Ok(())
 }
 
 /// The legend's entries, only for what is drawn: each model shown, contact lost and not
 /// converged when there are such frequencies, the progress while the sweep runs.
-fn legend_items<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
+fn legend_entries(
     pen: &Pen,
     data: &ChartData,
     show: &ModelsShown,
     compact: bool,
-) -> Result<Vec<KeyItem>, ChartError> {
+) -> Vec<(Mark, RichText)> {
     let pal = &pen.pal;
     let finite = |v: &[(f64, f64)]| v.iter().any(|p| p.1.is_finite());
     let has = |want: FullSample| data.full.iter().any(|(_, s)| *s == want);
@@ -366,7 +398,7 @@ fn legend_items<DB: DrawingBackend>(
         .full
         .iter()
         .any(|(_, s)| matches!(s, FullSample::Value(_)));
-    let t = |long: &str, short: &str| RichText::plain(if compact { short } else { long });
+    let t = |long: &str, short: &str| wording(compact, long, short);
     let mut wanted: Vec<(Mark, RichText)> = Vec::new();
     if show.paper && finite(&data.paper) {
         wanted.push((
@@ -406,14 +438,6 @@ fn legend_items<DB: DrawingBackend>(
         ));
     }
     wanted
-        .into_iter()
-        .map(|(mark, text)| {
-            Ok(KeyItem {
-                mark,
-                label: measure(area, pen, text, 13.0, pal.text)?,
-            })
-        })
-        .collect()
 }
 
 /// The caption (for exports) as key entries without marks.
@@ -511,50 +535,85 @@ fn band_colour(pen: &Pen, label: &str) -> RGBColor {
 
 /// Lay out the chart: legend on top, the key of `overflow` labels and the caption at the
 /// bottom, the axes in between, then each placeable label in the first free spot.
-#[allow(clippy::too_many_arguments)]
 fn plan_chart<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
-    data: &ChartData,
-    (y_min, y_max): (f64, f64),
-    legend_items: &[KeyItem],
-    placeables: &[Placeable],
-    caption: &[KeyItem],
+    input: &PlanInput,
     overflow: &[usize],
 ) -> Result<Plan, ChartError> {
     let (w, h) = area.dim_in_pixel();
     let (w, h) = (w as f64, h as f64);
+    let legend = legend_strip(input.legend.to_vec(), w, pen);
+    let (bottom_key, bottom_h) = bottom_strip(pen, input, overflow, (w, h));
+    let outer = Rect {
+        x0: 0.0,
+        y0: legend.bottom,
+        x1: w,
+        y1: h - bottom_h,
+    };
+    let axes = chart_axes(area, pen, input.data, input.y_range, outer)?;
+    let mut labels = Labels::new((w as u32, h as u32), pen);
+    mark_marker_lines(&mut labels, pen, &axes, input.data);
+    let mut placed = Vec::new();
+    let mut missed = Vec::new();
+    for (i, p) in input.placeables.iter().enumerate() {
+        if overflow.contains(&i) {
+            continue;
+        }
+        let (candidates, within) = candidates_for(p, &axes, pen);
+        match labels.place(&p.text.text.text(), candidates, &within) {
+            Some(r) => placed.push((p.text.clone(), r)),
+            None => missed.push(i),
+        }
+    }
+    Ok(Plan {
+        axes,
+        outer,
+        legend: legend.key,
+        bottom_key,
+        placed,
+        overflow: missed,
+        labels,
+    })
+}
+
+/// The key under a `w` x `h` chart: the `overflow` labels' entries, then the caption; with
+/// the height it takes from the bottom (device px, 0 when empty).
+fn bottom_strip(
+    pen: &Pen,
+    input: &PlanInput,
+    overflow: &[usize],
+    (w, h): (f64, f64),
+) -> (Key, f64) {
     let pad = pen.px_f(8.0);
-    let legend = flow_key(legend_items.to_vec(), pad, w - pad, pad, pen);
-    let mut bottom_items: Vec<KeyItem> = overflow
+    let mut items: Vec<KeyItem> = overflow
         .iter()
-        .filter_map(|i| placeables.get(*i))
+        .filter_map(|i| input.placeables.get(*i))
         .map(|p| KeyItem {
             mark: p.key_mark,
             label: p.text.clone(),
         })
         .collect();
-    bottom_items.extend(caption.iter().cloned());
-    let probe = flow_key(bottom_items.clone(), pad, w - pad, 0.0, pen);
-    let bottom_h = if probe.height > 0.0 {
+    items.extend(input.caption.iter().cloned());
+    let probe = flow_key(items.clone(), pad, w - pad, 0.0, pen);
+    let height = if probe.height > 0.0 {
         probe.height + pad
     } else {
         0.0
     };
-    let bottom_key = flow_key(
-        bottom_items,
-        pad,
-        w - pad,
-        h - pad * 0.5 - probe.height,
-        pen,
-    );
-    let top = pad + legend.height + if legend.height > 0.0 { pad * 0.5 } else { 0.0 };
-    let outer = Rect {
-        x0: 0.0,
-        y0: top,
-        x1: w,
-        y1: h - bottom_h,
-    };
+    let key = flow_key(items, pad, w - pad, h - pad * 0.5 - probe.height, pen);
+    (key, height)
+}
+
+/// The chart's axes in `outer`: frequency across, mean velocity up (`y_range`), titled
+/// with a unit prefix or power of ten when numbers get long.
+fn chart_axes<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    data: &ChartData,
+    (y_min, y_max): (f64, f64),
+    outer: Rect,
+) -> Result<Axes, ChartError> {
     let x_titles = |e: AxisExponent| {
         let unit = if e.0 == 3 {
             "kHz".to_string()
@@ -569,30 +628,27 @@ fn plan_chart<DB: DrawingBackend>(
     };
     let units = data.units;
     let y_titles = move |e: AxisExponent| velocity_titles(units, e);
-    let axes = Axes::layout(
-        area,
-        pen,
-        outer,
-        &AxisSpec {
-            lo: data.f_min_hz,
-            hi: data.f_max_hz,
-            titles: &x_titles,
-            labelled: true,
-        },
-        &AxisSpec {
-            lo: y_min,
-            hi: y_max,
-            titles: &y_titles,
-            labelled: true,
-        },
-        13.0,
-    )?;
-    let mut labels = Labels::new((w as u32, h as u32), pen);
-    let plot = axes.plot;
-    // The marker lines: no text may cross them.
+    let x = AxisSpec {
+        lo: data.f_min_hz,
+        hi: data.f_max_hz,
+        titles: &x_titles,
+        labelled: true,
+    };
+    let y = AxisSpec {
+        lo: y_min,
+        hi: y_max,
+        titles: &y_titles,
+        labelled: true,
+    };
+    Axes::layout(area, pen, outer, &x, &y, LEGEND_TEXT_PX)
+}
+
+/// Record the marker lines (f_inv, f_inv,loaded, the current f, where inside the chart)
+/// as obstacles no text may cross.
+fn mark_marker_lines(labels: &mut Labels, pen: &Pen, axes: &Axes, data: &ChartData) {
     let half = pen.px_f(2.0);
-    let fc = data.f_current_hz;
-    for f in [data.f_inv_hz, data.f_inv_loaded_hz, fc] {
+    let plot = axes.plot;
+    for f in [data.f_inv_hz, data.f_inv_loaded_hz, data.f_current_hz] {
         if f >= data.f_min_hz && f <= data.f_max_hz {
             let x = axes.x.px(f);
             labels.obstacle(Rect {
@@ -603,66 +659,51 @@ fn plan_chart<DB: DrawingBackend>(
             });
         }
     }
-    let mut placed = Vec::new();
-    let mut missed = Vec::new();
+}
+
+/// The candidate boxes for `p` in the plot of `axes`, in order of preference, and the
+/// rectangle it must stay in.
+fn candidates_for(p: &Placeable, axes: &Axes, pen: &Pen) -> (Vec<Rect>, Rect) {
+    let plot = axes.plot;
+    let (tw, th) = (p.text.w, p.text.h);
     let gap = pen.px_f(5.0);
-    for (i, p) in placeables.iter().enumerate() {
-        if overflow.contains(&i) {
-            continue;
+    let inner = Rect {
+        x0: plot.x0 + pen.px_f(2.0),
+        y0: plot.y0 + pen.px_f(3.0),
+        x1: plot.x1 - pen.px_f(2.0),
+        y1: plot.y1 - pen.px_f(3.0),
+    };
+    let step = th + pen.px_f(3.0);
+    match p.kind {
+        PlaceKind::BesideLine(f) => {
+            let x = axes.x.px(f);
+            let r = rows(inner.y0, inner.y0 + 3.0 * step, step);
+            (beside_line(x, gap, tw, th, &r), inner)
         }
-        let (tw, th) = (p.text.w, p.text.h);
-        let inner = Rect {
-            x0: plot.x0 + pen.px_f(2.0),
-            y0: plot.y0 + pen.px_f(3.0),
-            x1: plot.x1 - pen.px_f(2.0),
-            y1: plot.y1 - pen.px_f(3.0),
-        };
-        let step = th + pen.px_f(3.0);
-        let (candidates, within) = match p.kind {
-            PlaceKind::BesideLine(f) => {
-                let x = axes.x.px(f);
-                let r = rows(inner.y0, inner.y0 + 3.0 * step, step);
-                (beside_line(x, gap, tw, th, &r), inner)
+        PlaceKind::InBand(a, b) => {
+            let (xa, xb) = (axes.x.px(a), axes.x.px(b));
+            let band = Rect {
+                x0: xa.max(inner.x0),
+                y0: inner.y0,
+                x1: xb.min(inner.x1),
+                y1: inner.y1,
+            };
+            let mut c = Vec::new();
+            for k in 0..2 {
+                let y = inner.y1 - th - k as f64 * step;
+                c.push(Rect::at(band.x0 + gap, y, tw, th));
+                c.push(Rect::at(band.x1 - gap - tw, y, tw, th));
             }
-            PlaceKind::InBand(a, b) => {
-                let (xa, xb) = (axes.x.px(a), axes.x.px(b));
-                let band = Rect {
-                    x0: xa.max(inner.x0),
-                    y0: inner.y0,
-                    x1: xb.min(inner.x1),
-                    y1: inner.y1,
-                };
-                let mut c = Vec::new();
-                for k in 0..2 {
-                    let y = inner.y1 - th - k as f64 * step;
-                    c.push(Rect::at(band.x0 + gap, y, tw, th));
-                    c.push(Rect::at(band.x1 - gap - tw, y, tw, th));
-                }
-                (c, band)
-            }
-            PlaceKind::AtEdge(right) => {
-                let x = if right { inner.x1 - tw } else { inner.x0 };
-                let c = (0..3)
-                    .map(|k| Rect::at(x, inner.y1 - th - k as f64 * step, tw, th))
-                    .collect();
-                (c, inner)
-            }
-        };
-        match labels.place(&p.text.text.text(), candidates, &within) {
-            Some(r) => placed.push((p.text.clone(), r)),
-            None => missed.push(i),
+            (c, band)
+        }
+        PlaceKind::AtEdge(right) => {
+            let x = if right { inner.x1 - tw } else { inner.x0 };
+            let c = (0..3)
+                .map(|k| Rect::at(x, inner.y1 - th - k as f64 * step, tw, th))
+                .collect();
+            (c, inner)
         }
     }
-    let _ = fc;
-    Ok(Plan {
-        axes,
-        outer,
-        legend,
-        bottom_key,
-        placed,
-        overflow: missed,
-        labels,
-    })
 }
 
 /// The velocity axis's titles, longest first, for the power of ten `e` taken out of the
@@ -754,6 +795,35 @@ struct Frame<'a> {
 }
 
 impl Frame<'_> {
+    /// Everything but the texts, back to front: the paper's experimental bands, the
+    /// contact-lost shading, the grid and zero line, the inversion-frequency markers, the
+    /// models shown, the current frequency.
+    fn draw_data<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
+        data: &ChartData,
+        show: &ModelsShown,
+    ) -> Result<(), ChartError> {
+        self.bands(area, pen, &data.bands)?;
+        if show.full {
+            self.shade(area, pen, &lost_spans(&data.full), pen.pal.lost.mix(0.18))?;
+        }
+        self.axes.draw_grid(area, pen)?;
+        self.zero_line(area, pen)?;
+        self.inversion_lines(area, pen, data)?;
+        if show.paper {
+            self.dashed_curve(area, pen, &data.paper, pen.pal.paper)?;
+        }
+        if show.loaded {
+            self.curve(area, pen, &data.loaded, pen.pal.loaded, 2.0)?;
+        }
+        if show.full {
+            self.full_model(area, pen, &data.full)?;
+        }
+        self.current_frequency(area, pen, data.f_current_hz)
+    }
+
     /// A data point in device px.
     fn px(&self, f: f64, v: f64) -> (i32, i32) {
         (
@@ -885,7 +955,7 @@ impl Frame<'_> {
         Ok(())
     }
 
-    /// The paper's curve, dashed along its length.
+    /// The paper's curve, dashed along its length (7 CSS px on, 4 off).
     fn dashed_curve<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
@@ -898,44 +968,7 @@ impl Frame<'_> {
             .filter(|p| p.1.is_finite())
             .map(|&(f, v)| self.px(f, v))
             .collect();
-        let style = colour.stroke_width(pen.stroke(2.0).max(1));
-        let (dash, space) = (pen.px_f(7.0).max(2.0), pen.px_f(4.0).max(2.0));
-        // Walk along the polyline, drawing `dash` px on, `space` px off.
-        let mut on = true;
-        let mut left = dash;
-        let mut current: Vec<(i32, i32)> = Vec::new();
-        for pair in pts.windows(2) {
-            let (a, b) = (pair[0], pair[1]);
-            let (dx, dy) = ((b.0 - a.0) as f64, (b.1 - a.1) as f64);
-            let len = dx.hypot(dy);
-            let mut t = 0.0;
-            while t < len {
-                let step = (len - t).min(left);
-                let p0 = (a.0 as f64 + dx * t / len, a.1 as f64 + dy * t / len);
-                let t1 = t + step;
-                let p1 = (a.0 as f64 + dx * t1 / len, a.1 as f64 + dy * t1 / len);
-                if on {
-                    if current.is_empty() {
-                        current.push((p0.0.round() as i32, p0.1.round() as i32));
-                    }
-                    current.push((p1.0.round() as i32, p1.1.round() as i32));
-                }
-                left -= step;
-                t = t1;
-                if left <= 1e-9 {
-                    if on && current.len() > 1 {
-                        area.draw(&PathElement::new(std::mem::take(&mut current), style))?;
-                    }
-                    current.clear();
-                    on = !on;
-                    left = if on { dash } else { space };
-                }
-            }
-        }
-        if on && current.len() > 1 {
-            area.draw(&PathElement::new(current, style))?;
-        }
-        Ok(())
+        dashed_polyline(area, pen, &pts, colour, 7.0)
     }
 
     /// The full model: runs of valid samples as lines, isolated ones as dots, and a cross
