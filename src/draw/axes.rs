@@ -45,6 +45,29 @@ pub struct AxisSpec<'a> {
     pub labelled: bool,
 }
 
+impl<'a> AxisSpec<'a> {
+    /// An axis over `lo..=hi` with tick labels and a title from `titles`.
+    pub fn labelled(lo: f64, hi: f64, titles: &'a dyn Fn(AxisExponent) -> Vec<String>) -> Self {
+        AxisSpec {
+            lo,
+            hi,
+            titles,
+            labelled: true,
+        }
+    }
+}
+
+/// The shaker-frequency axis's titles, longest first, in Hz (kHz when the ticks are in
+/// thousands).
+pub fn frequency_titles(e: AxisExponent) -> Vec<String> {
+    let unit = if e.0 == 3 { "kHz" } else { "Hz" };
+    vec![
+        format!("shaker frequency f ({unit})"),
+        format!("frequency f ({unit})"),
+        format!("f ({unit})"),
+    ]
+}
+
 /// A laid-out plot: where the data goes and the two axes' maps and ticks.
 #[derive(Debug, Clone)]
 pub struct Axes {

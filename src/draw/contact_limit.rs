@@ -2,7 +2,7 @@
 //! loaded linearisation (dense) and the full model (computed progressively), with the
 //! current drive eta(f) for comparison.
 
-use super::axes::{Axes, AxisSpec};
+use super::axes::{frequency_titles, Axes, AxisSpec};
 use super::dashes::dashed_polyline;
 use super::layout::{
     beside_line, draw_key, draw_measured, draw_up_arrow, measure, rows, LabelBox, Labels, Mark,
@@ -330,13 +330,6 @@ fn contact_axes<DB: DrawingBackend>(
     top: f64,
     outer: Rect,
 ) -> Result<Axes, ChartError> {
-    let x_titles = |_: AxisExponent| {
-        vec![
-            "shaker frequency f (Hz)".to_string(),
-            "frequency f (Hz)".to_string(),
-            "f (Hz)".to_string(),
-        ]
-    };
     let y_titles = |e: AxisExponent| {
         let suffix = if e.0 == 0 {
             String::new()
@@ -349,74 +342,74 @@ fn contact_axes<DB: DrawingBackend>(
             format!("η{suffix}"),
         ]
     };
-    let x = AxisSpec {
-        lo: data.f_min_hz,
-        hi: data.f_max_hz,
-        titles: &x_titles,
-        labelled: true,
-    };
-    let y = AxisSpec {
-        lo: 0.0,
-        hi: top,
-        titles: &y_titles,
-        labelled: true,
-    };
+    let x = AxisSpec::labelled(data.f_min_hz, data.f_max_hz, &frequency_titles);
+    let y = AxisSpec::labelled(0.0, top, &y_titles);
     Axes::layout(area, pen, outer, &x, &y, LEGEND_TEXT_PX)
 }
 
-/// The current frequency `fc` as a thin vertical over the plot, which no text may cross.
-fn draw_current_line<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    pen: &Pen,
-    axes: &Axes,
+/// The current frequency's marker on the plot of `axes`: a thin vertical line, which no
+/// text may cross, and its label "f = … Hz" beside it.
+struct CurrentMarker<'a> {
+    /// The laid-out axes.
+    axes: &'a Axes,
+    /// The current frequency (Hz), inside the axis.
     fc: f64,
-    labels: &mut Labels,
-) -> Result<(), ChartError> {
-    let (x, plot) = (axes.x.px(fc), axes.plot);
-    area.draw(&PathElement::new(
-        vec![
-            (x.round() as i32, plot.y0 as i32),
-            (x.round() as i32, plot.y1 as i32),
-        ],
-        pen.pal
-            .current
-            .mix(0.6)
-            .stroke_width(pen.stroke(1.0).max(1)),
-    ))?;
-    labels.obstacle(Rect {
-        x0: x - pen.px_f(1.5),
-        y0: plot.y0,
-        x1: x + pen.px_f(1.5),
-        y1: plot.y1,
-    });
-    Ok(())
 }
 
-/// The label "f = … Hz" beside the current frequency's line, in the first free row from
-/// the top; left out when no row is free.
-fn draw_current_label<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    pen: &Pen,
-    axes: &Axes,
-    fc: f64,
-    labels: &mut Labels,
-) -> Result<(), ChartError> {
-    let text = RichText::plain(format!("f = {fc:.2} Hz"));
-    let m = measure(area, pen, text, LEGEND_TEXT_PX, pen.pal.current)?;
-    let plot = axes.plot;
-    let inner = Rect {
-        x0: plot.x0 + pen.px_f(2.0),
-        y0: plot.y0 + pen.px_f(14.0),
-        x1: plot.x1 - pen.px_f(2.0),
-        y1: plot.y1 - pen.px_f(3.0),
-    };
-    let step = m.h + pen.px_f(3.0);
-    let rows = rows(inner.y0, inner.y1 - m.h, step);
-    let candidates = beside_line(axes.x.px(fc), pen.px_f(5.0), m.w, m.h, &rows);
-    if let Some(r) = labels.place(&m.text.text(), candidates, &inner) {
-        draw_measured(area, pen, &m, &r)?;
+impl CurrentMarker<'_> {
+    /// The line, recorded in `labels` as an obstacle.
+    fn draw_line<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
+        labels: &mut Labels,
+    ) -> Result<(), ChartError> {
+        let (x, plot) = (self.axes.x.px(self.fc), self.axes.plot);
+        area.draw(&PathElement::new(
+            vec![
+                (x.round() as i32, plot.y0 as i32),
+                (x.round() as i32, plot.y1 as i32),
+            ],
+            pen.pal
+                .current
+                .mix(0.6)
+                .stroke_width(pen.stroke(1.0).max(1)),
+        ))?;
+        labels.obstacle(Rect {
+            x0: x - pen.px_f(1.5),
+            y0: plot.y0,
+            x1: x + pen.px_f(1.5),
+            y1: plot.y1,
+        });
+        Ok(())
     }
-    Ok(())
+
+    /// The label beside the line, in the first free row from the top; left out when no
+    /// row is free.
+    fn draw_label<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
+        labels: &mut Labels,
+    ) -> Result<(), ChartError> {
+        let text = RichText::plain(format!("f = {:.2} Hz", self.fc));
+        let m = measure(area, pen, text, LEGEND_TEXT_PX, pen.pal.current)?;
+        let plot = self.axes.plot;
+        let inner = Rect {
+            x0: plot.x0 + pen.px_f(2.0),
+            y0: plot.y0 + pen.px_f(14.0),
+            x1: plot.x1 - pen.px_f(2.0),
+            y1: plot.y1 - pen.px_f(3.0),
+        };
+        let step = m.h + pen.px_f(3.0);
+        let rows = rows(inner.y0, inner.y1 - m.h, step);
+        let x = self.axes.x.px(self.fc);
+        let candidates = beside_line(x, pen.px_f(5.0), m.w, m.h, &rows);
+        if let Some(r) = labels.place(&m.text.text(), candidates, &inner) {
+            draw_measured(area, pen, &m, &r)?;
+        }
+        Ok(())
+    }
 }
 
 /// Draw as [`draw_contact_limit`] does; returns the text boxes, the state and the limit at
@@ -444,14 +437,15 @@ pub fn draw_contact_limit_labelled<DB: DrawingBackend>(
     curves.draw(area, &pen, &axes)?;
     let mut labels = Labels::new(size, &pen);
     let fc = data.f_current_hz;
-    let current_in = fc >= data.f_min_hz && fc <= data.f_max_hz;
-    if current_in {
-        draw_current_line(area, &pen, &axes, fc, &mut labels)?;
+    let current =
+        (fc >= data.f_min_hz && fc <= data.f_max_hz).then_some(CurrentMarker { axes: &axes, fc });
+    if let Some(c) = &current {
+        c.draw_line(area, &pen, &mut labels)?;
     }
     axes.draw_labels(area, &pen, &mut labels, &outer)?;
     draw_key(area, &pen, &legend.key, &mut labels)?;
-    if current_in {
-        draw_current_label(area, &pen, &axes, fc, &mut labels)?;
+    if let Some(c) = &current {
+        c.draw_label(area, &pen, &mut labels)?;
     }
     area.present()?;
     Ok(ContactDrawn {

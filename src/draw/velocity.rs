@@ -1,6 +1,6 @@
 //! The mean-velocity chart w(f): the paper's curve, the loaded linearisation, the full model.
 
-use super::axes::{Axes, AxisSpec};
+use super::axes::{frequency_titles, Axes, AxisSpec};
 use super::dashes::dashed_polyline;
 use super::layout::{
     beside_line, draw_cross, draw_key, draw_measured, flow_key, measure, rows, Key, KeyItem,
@@ -614,32 +614,10 @@ fn chart_axes<DB: DrawingBackend>(
     (y_min, y_max): (f64, f64),
     outer: Rect,
 ) -> Result<Axes, ChartError> {
-    let x_titles = |e: AxisExponent| {
-        let unit = if e.0 == 3 {
-            "kHz".to_string()
-        } else {
-            "Hz".to_string()
-        };
-        vec![
-            format!("shaker frequency f ({unit})"),
-            format!("frequency f ({unit})"),
-            format!("f ({unit})"),
-        ]
-    };
     let units = data.units;
     let y_titles = move |e: AxisExponent| velocity_titles(units, e);
-    let x = AxisSpec {
-        lo: data.f_min_hz,
-        hi: data.f_max_hz,
-        titles: &x_titles,
-        labelled: true,
-    };
-    let y = AxisSpec {
-        lo: y_min,
-        hi: y_max,
-        titles: &y_titles,
-        labelled: true,
-    };
+    let x = AxisSpec::labelled(data.f_min_hz, data.f_max_hz, &frequency_titles);
+    let y = AxisSpec::labelled(y_min, y_max, &y_titles);
     Axes::layout(area, pen, outer, &x, &y, LEGEND_TEXT_PX)
 }
 
