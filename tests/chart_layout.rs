@@ -244,3 +244,94 @@ fn contact_and_time_series_text_never_overlaps() {
         }
     }
 }
+
+/// Three marker lines within 0.1 Hz (f_inv, the current f, f_inv,loaded) on a 12-17 Hz
+/// axis: the middle label cannot sit beside its line (either side crosses a neighbour), so
+/// it is stacked above the plot with a leader line down to its marker line; the leader
+/// crosses no text and no text crosses it.
+#[test]
+fn a_marker_label_without_room_beside_its_line_is_stacked_with_a_leader_line() {
+    let s = session("f=14&eta=0.1&fmin=12&fmax=17");
+    let mut data = s.chart_data();
+    data.f_inv_loaded_hz = data.f_inv_hz + 0.1;
+    data.f_current_hz = data.f_inv_hz + 0.05;
+    let markers = [
+        ("finv (paper) = ", data.f_inv_hz),
+        ("f = ", data.f_current_hz),
+        ("finv, loaded = ", data.f_inv_loaded_hz),
+    ];
+    for (w, h, scale) in [
+        (806, 442, 1.0),
+        (918, 505, 1.0),
+        (1448, 560, 1.0),
+        (806, 442, 2.0),
+    ] {
+        let (pw, ph) = ((w as f64 * scale) as u32, (h as f64 * scale) as u32);
+        let mut svg = String::new();
+        let drawn = {
+            let area = SVGBackend::with_string(&mut svg, (pw, ph)).into_drawing_area();
+            let style = ChartStyle {
+                scale,
+                dark: false,
+                compact: false,
+            };
+            draw_chart_with(&area, &data, &style, &ChartOptions::default()).unwrap()
+        };
+        let at = format!("{w}x{h} (scale {scale})");
+        if let Some(p) = problem(&drawn.labels, &drawn.marker_lines, w as f64, h as f64) {
+            panic!("{at}: {p}");
+        }
+        let g = drawn.geometry;
+        let (plot_top, plot_bottom) = (g.y_px.0 as f64 / scale, g.y_px.1 as f64 / scale);
+        let line_x = |f: f64| {
+            let (l, r) = (g.x_px.0 as f64, g.x_px.1 as f64);
+            (l + (f - g.f_min_hz) / (g.f_max_hz - g.f_min_hz) * (r - l)) / scale
+        };
+        assert!(!drawn.leaders.is_empty(), "{at}: no label was stacked: {:?}", drawn.labels);
+        for (prefix, f) in markers {
+            let label = drawn
+                .labels
+                .iter()
+                .find(|l| l.text.starts_with(prefix))
+                .unwrap_or_else(|| panic!("{at}: no label {prefix:?}"));
+            assert!(
+                label.y + label.h <= plot_bottom,
+                "{at}: {label:?} went to the key under the chart"
+            );
+            let Some(leader) = drawn.leaders.iter().find(|l| l.text == label.text) else {
+                // Beside its line, inside the plot.
+                assert!(label.y >= plot_top, "{at}: {label:?} above the plot without a leader");
+                continue;
+            };
+            assert!(label.y + label.h <= plot_top, "{at}: stacked {label:?} not above the plot");
+            let (from, to) = (leader.from, leader.to);
+            assert!(
+                (to.0 - line_x(f)).abs() <= 1.0 && (to.1 - plot_top).abs() <= 1.0,
+                "{at}: the leader of {:?} ends at {to:?}, not on its line's top ({}, {plot_top})",
+                label.text,
+                line_x(f)
+            );
+            assert!(
+                from.0 >= label.x && from.0 <= label.x + label.w,
+                "{at}: the leader of {:?} starts at {from:?}, not under its label {label:?}",
+                label.text
+            );
+            let below = from.1 - (label.y + label.h);
+            assert!(
+                (0.0..=6.0).contains(&below),
+                "{at}: the leader of {:?} starts {below} px below its label",
+                label.text
+            );
+            // The leader is among the lines no text may cross: its middle is covered.
+            let mid = (0.5 * (from.0 + to.0), 0.5 * (from.1 + to.1));
+            assert!(
+                drawn.marker_lines.iter().any(|m| m.x <= mid.0
+                    && mid.0 <= m.x + m.w
+                    && m.y <= mid.1
+                    && mid.1 <= m.y + m.h),
+                "{at}: the leader of {:?} is not in marker_lines",
+                label.text
+            );
+        }
+    }
+}

@@ -128,8 +128,10 @@ fn chart_renders_natively_to_svg() {
     for text in [
         "shaker frequency f (Hz)",
         "mean speed (mm/s)",
-        "f_inv (paper) = 14.06 Hz",
-        "f_inv,loaded = 14.74 Hz",
+        // f with "inv" (and "inv, loaded") as a subscript: the SVG has the runs apart.
+        "(paper) = 14.06 Hz",
+        "inv, loaded",
+        "= 14.74 Hz",
         "f = 21.00 Hz",
         "full nonlinear model",
     ] {

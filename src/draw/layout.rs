@@ -197,12 +197,21 @@ pub fn draw_measured<DB: DrawingBackend>(
         } else {
             (m.size, 0.0)
         };
+        let font = pen.font(size);
+        // A run after a space starts with it; SVG drops leading white space, so the run is
+        // drawn without it, moved right by the space's width.
+        let text = span.text.trim_start();
+        let lead = if text.len() < span.text.len() {
+            let (trimmed_w, _) =
+                area.estimate_text_size(text, &font.clone().into_text_style(area))?;
+            w - trimmed_w as f64
+        } else {
+            0.0
+        };
         area.draw(&Text::new(
-            span.text.clone(),
-            (x.round() as i32, (centre + dy).round() as i32),
-            pen.font(size)
-                .color(&m.colour)
-                .pos(anchor(HPos::Left, VPos::Center)),
+            text.to_string(),
+            ((x + lead).round() as i32, (centre + dy).round() as i32),
+            font.color(&m.colour).pos(anchor(HPos::Left, VPos::Center)),
         ))?;
         x += w;
     }
@@ -243,6 +252,12 @@ impl Labels {
             && r.inside(within)
             && self.placed.iter().all(|(p, _)| !p.overlaps(r, self.gap))
             && self.obstacles.iter().all(|o| !o.overlaps(r, self.gap))
+    }
+
+    /// Whether `r` is inside the canvas and clear of every placed text box (marks and
+    /// lines may cross it).
+    pub fn clear_of_text(&self, r: &Rect) -> bool {
+        r.inside(&self.bounds) && self.placed.iter().all(|(p, _)| !p.overlaps(r, self.gap))
     }
 
     /// Take the first free candidate box within `within`, record it for `text`, return it.

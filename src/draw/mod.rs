@@ -6,6 +6,7 @@ pub mod axes;
 pub mod contact_limit;
 pub mod dashes;
 pub mod layout;
+pub mod leaders;
 pub mod legend;
 pub mod ticks;
 pub mod time_series;

@@ -1,11 +1,12 @@
 //! The mean-velocity chart w(f): the paper's curve, the loaded linearisation, the full model.
 
-use super::axes::{frequency_titles, Axes, AxisSpec};
+use super::axes::{frequency_titles, Axes, AxesTextBoxes, AxisSpec};
 use super::dashes::dashed_polyline;
 use super::layout::{
     beside_line, draw_cross, draw_key, draw_measured, flow_key, measure, rows, Key, KeyItem,
     LabelBox, Labels, Mark, Measured, Rect, RichText,
 };
+use super::leaders::{Leader, LeaderLine, Stack};
 use super::legend::{legend_items, legend_strip, wording, LEGEND_TEXT_PX};
 use super::ticks::AxisExponent;
 use super::{ChartError, ChartStyle, Pen, PlotGeometry, Units};
@@ -200,8 +201,11 @@ pub struct ChartDrawn {
     pub geometry: PlotGeometry,
     /// Every text drawn (CSS px).
     pub labels: Vec<LabelBox>,
-    /// The vertical marker lines (f_inv, f_inv,loaded, current f), which no text crosses (CSS px).
+    /// The vertical marker lines (f_inv, f_inv,loaded, current f) and the leader lines of
+    /// stacked labels (as boxes along them), which no text crosses (CSS px).
     pub marker_lines: Vec<LabelBox>,
+    /// The leader lines from labels stacked above the plot to their marker lines (CSS px).
+    pub leaders: Vec<LeaderLine>,
     /// Plain sentences about gaps in the curves (where, and why), for under the chart.
     pub notes: Vec<String>,
 }
@@ -240,18 +244,61 @@ enum PlaceKind {
 struct Plan {
     /// The axes and the plot.
     axes: Axes,
-    /// The room of the axes (between the legend and the key under the chart).
-    outer: Rect,
     /// The legend above the plot.
     legend: Key,
     /// The key under the chart: labels that did not fit, and the caption.
     bottom_key: Key,
-    /// The labels placed in the plot, with their boxes.
+    /// Where the axes' tick labels and titles go.
+    axis_texts: AxesTextBoxes,
+    /// The labels placed in the plot or stacked above it, with their boxes.
     placed: Vec<(Measured, Rect)>,
-    /// The placeables (indices) that found no place in the plot.
-    overflow: Vec<usize>,
-    /// Every text box so far, and the marker lines.
+    /// The leader lines of the stacked labels, with their labels' text.
+    leaders: Vec<(String, Leader)>,
+    /// The placeables (indices) that found no place, beside their line or in the stack.
+    missed: Vec<usize>,
+    /// Every text box so far, and the marker and leader lines.
     labels: Labels,
+}
+
+/// Where the labels that cannot sit in the plot go: stacked above the plot with a leader
+/// line (marker labels only), or to the key under the chart.
+#[derive(Debug, Clone, Default)]
+struct Placement {
+    /// Placeables (indices) tried only in the stack above the plot.
+    stacked: Vec<usize>,
+    /// Placeables (indices) put in the key under the chart.
+    overflow: Vec<usize>,
+}
+
+impl Placement {
+    /// Move the placeables that found no place one step on: a marker label from beside
+    /// its line to the stack (while there are fewer than `max_rows` stacked), anything
+    /// else to the key. Whether anything moved.
+    fn demote(&mut self, missed: &[usize], placeables: &[Placeable], max_rows: usize) -> bool {
+        let mut moved = false;
+        for &i in missed {
+            if self.overflow.contains(&i) {
+                continue;
+            }
+            let marker = matches!(
+                placeables.get(i).map(|p| &p.kind),
+                Some(PlaceKind::BesideLine(_))
+            );
+            if marker && !self.stacked.contains(&i) && self.stacked.len() < max_rows {
+                self.stacked.push(i);
+            } else {
+                self.stacked.retain(|s| *s != i);
+                self.overflow.push(i);
+            }
+            moved = true;
+        }
+        moved
+    }
+
+    /// Give up the stack: its labels go to the key.
+    fn unstack(&mut self) {
+        self.overflow.append(&mut self.stacked);
+    }
 }
 
 /// The texts the chart lays out, measured once.
@@ -325,13 +372,21 @@ pub fn draw_chart_with<DB: DrawingBackend>(
         geometry,
         labels: plan.labels.boxes(),
         marker_lines: plan.labels.obstacle_boxes(),
+        leaders: plan
+            .leaders
+            .iter()
+            .map(|(text, l)| l.in_css_px(text, pen.scale()))
+            .collect(),
         notes: gap_notes(data, &show),
     })
 }
 
-/// Lay the chart out until every label has its place: what cannot be placed goes to the
-/// key under the chart, and the layout is repeated with that key's room taken from the
-/// plot (three layouts at most). On a canvas too small for the legend, the plot comes first.
+/// Lay the chart out until every label has its place: a marker label that cannot sit
+/// beside its line is stacked above the plot with a leader line, and what still cannot be
+/// placed goes to the key under the chart; each time the layout is repeated with the room
+/// of the stack and the key taken from the plot (six layouts at most). When the stack
+/// leaves no room for the plot its labels go to the key; on a canvas too small for the
+/// legend, the plot comes first.
 fn settle_plan<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
@@ -339,9 +394,10 @@ fn settle_plan<DB: DrawingBackend>(
     y_range: (f64, f64),
     texts: &ChartTexts,
 ) -> Result<Plan, ChartError> {
-    let mut overflow: Vec<usize> = Vec::new();
+    let mut placement = Placement::default();
+    let max_rows = stack_rows_allowed(area, pen);
     let mut plan = None;
-    for _ in 0..3 {
+    for _ in 0..6 {
         let input = |legend| PlanInput {
             data,
             y_range,
@@ -349,36 +405,45 @@ fn settle_plan<DB: DrawingBackend>(
             placeables: &texts.placeables,
             caption: &texts.caption,
         };
-        let p = match plan_chart(area, pen, &input(&texts.legend), &overflow) {
-            Err(ChartError::Layout) => plan_chart(area, pen, &input(&[]), &overflow)?,
+        let p = match plan_chart(area, pen, &input(&texts.legend), &placement) {
+            Err(ChartError::Layout) if !placement.stacked.is_empty() => {
+                placement.unstack();
+                continue;
+            }
+            Err(ChartError::Layout) => plan_chart(area, pen, &input(&[]), &placement)?,
             other => other?,
         };
-        let settled = p.overflow.iter().all(|i| overflow.contains(i));
-        for i in &p.overflow {
-            if !overflow.contains(i) {
-                overflow.push(*i);
-            }
-        }
+        let moved = placement.demote(&p.missed, &texts.placeables, max_rows);
         plan = Some(p);
-        if settled {
+        if !moved {
             break;
         }
     }
     plan.ok_or(ChartError::Layout)
 }
 
-/// Draw the texts of `plan`: axes, legend, the key under the chart, the placed labels.
+/// How many rows of stacked labels a canvas may give from its plot: none below 240 CSS
+/// px of height, then one per 80 px, at most three.
+fn stack_rows_allowed<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, pen: &Pen) -> usize {
+    let h_css = area.dim_in_pixel().1 as f64 / pen.scale();
+    ((h_css - 160.0) / 80.0).floor().clamp(0.0, 3.0) as usize
+}
+
+/// Draw the texts of `plan`: axes, legend, the key under the chart, the placed labels and
+/// the leader lines of the stacked ones.
 fn draw_plan_texts<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
     plan: &mut Plan,
 ) -> Result<(), ChartError> {
-    plan.axes
-        .draw_labels(area, pen, &mut plan.labels, &plan.outer)?;
+    plan.axes.draw_texts(area, pen, &plan.axis_texts)?;
     draw_key(area, pen, &plan.legend, &mut plan.labels)?;
     draw_key(area, pen, &plan.bottom_key, &mut plan.labels)?;
     for (m, r) in &plan.placed {
         draw_measured(area, pen, m, r)?;
+    }
+    for (_, leader) in &plan.leaders {
+        leader.draw(area, pen)?;
     }
     Ok(())
 }
@@ -472,13 +537,16 @@ fn placeables<DB: DrawingBackend>(
             })
         })
     };
-    for (f, colour, name) in [
-        (data.f_inv_hz, pal.paper, "f_inv (paper)"),
-        (data.f_inv_loaded_hz, pal.loaded, "f_inv,loaded"),
+    // f with "inv" as a real subscript, as on the page; data-labels read "finv (paper) = …".
+    for (f, colour, sub, after) in [
+        (data.f_inv_hz, pal.paper, "inv", " (paper)"),
+        (data.f_inv_loaded_hz, pal.loaded, "inv, loaded", ""),
     ] {
         if inside(f) {
             add(
-                RichText::plain(format!("{name} = {}", format_hz(f))),
+                RichText::plain("f")
+                    .subscript(sub)
+                    .then(format!("{after} = {}", format_hz(f))),
                 colour,
                 PlaceKind::BesideLine(f),
                 Mark::Dashed(colour),
@@ -533,48 +601,94 @@ fn band_colour(pen: &Pen, label: &str) -> RGBColor {
     }
 }
 
-/// Lay out the chart: legend on top, the key of `overflow` labels and the caption at the
-/// bottom, the axes in between, then each placeable label in the first free spot.
+/// Lay out the chart: legend on top, the stack of marker labels under it, the key of
+/// overflowing labels and the caption at the bottom, the axes in between (their texts
+/// recorded first), then each placeable label in the first free spot.
 fn plan_chart<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
     input: &PlanInput,
-    overflow: &[usize],
+    placement: &Placement,
 ) -> Result<Plan, ChartError> {
     let (w, h) = area.dim_in_pixel();
     let (w, h) = (w as f64, h as f64);
     let legend = legend_strip(input.legend.to_vec(), w, pen);
-    let (bottom_key, bottom_h) = bottom_strip(pen, input, overflow, (w, h));
+    let (bottom_key, bottom_h) = bottom_strip(pen, input, &placement.overflow, (w, h));
+    let stack_step = stack_step(pen, input.placeables, &placement.stacked);
+    let stack_h = stack_step * placement.stacked.len() as f64;
     let outer = Rect {
         x0: 0.0,
-        y0: legend.bottom,
+        y0: legend.bottom + stack_h,
         x1: w,
         y1: h - bottom_h,
     };
     let axes = chart_axes(area, pen, input.data, input.y_range, outer)?;
     let mut labels = Labels::new((w as u32, h as u32), pen);
+    let axis_texts = axes.text_boxes(pen, &outer);
+    axes.record_texts(&axis_texts, &mut labels);
     mark_marker_lines(&mut labels, pen, &axes, input.data);
-    let mut placed = Vec::new();
-    let mut missed = Vec::new();
-    for (i, p) in input.placeables.iter().enumerate() {
-        if overflow.contains(&i) {
-            continue;
-        }
-        let (candidates, within) = candidates_for(p, &axes, pen);
-        match labels.place(&p.text.text.text(), candidates, &within) {
-            Some(r) => placed.push((p.text.clone(), r)),
-            None => missed.push(i),
-        }
-    }
-    Ok(Plan {
+    let mut plan = Plan {
         axes,
-        outer,
         legend: legend.key,
         bottom_key,
-        placed,
-        overflow: missed,
+        axis_texts,
+        placed: Vec::new(),
+        leaders: Vec::new(),
+        missed: Vec::new(),
         labels,
-    })
+    };
+    let stack = Stack {
+        strip: Rect::at(0.0, legend.bottom, w, stack_h),
+        rows: placement.stacked.len(),
+        step: stack_step,
+        plot_top: plan.axes.plot.y0,
+    };
+    for (i, p) in input.placeables.iter().enumerate() {
+        if placement.overflow.contains(&i) {
+            continue;
+        }
+        if placement.stacked.contains(&i) {
+            plan.stack(p, i, &stack, pen);
+        } else {
+            plan.place(p, i, pen);
+        }
+    }
+    Ok(plan)
+}
+
+impl Plan {
+    /// Place placeable `i` in the plot (its first free candidate), or note it as missed.
+    fn place(&mut self, p: &Placeable, i: usize, pen: &Pen) {
+        let (candidates, within) = candidates_for(p, &self.axes, pen);
+        match self.labels.place(&p.text.text.text(), candidates, &within) {
+            Some(r) => self.placed.push((p.text.clone(), r)),
+            None => self.missed.push(i),
+        }
+    }
+
+    /// Place the marker label `i` in `stack` with a leader to its line, or note it as missed.
+    fn stack(&mut self, p: &Placeable, i: usize, stack: &Stack, pen: &Pen) {
+        let PlaceKind::BesideLine(f) = p.kind else {
+            self.missed.push(i);
+            return;
+        };
+        match stack.place(&mut self.labels, pen, &p.text, self.axes.x.px(f)) {
+            Some((r, leader)) => {
+                self.placed.push((p.text.clone(), r));
+                self.leaders.push((p.text.text.text(), leader));
+            }
+            None => self.missed.push(i),
+        }
+    }
+}
+
+/// The height of one row of the stack: the tallest stacked label and a spacing of 3 CSS px.
+fn stack_step(pen: &Pen, placeables: &[Placeable], stacked: &[usize]) -> f64 {
+    let tallest = stacked
+        .iter()
+        .filter_map(|i| placeables.get(*i))
+        .fold(0.0_f64, |h, p| h.max(p.text.h));
+    tallest + pen.px_f(3.0)
 }
 
 /// The key under a `w` x `h` chart: the `overflow` labels' entries, then the caption; with
