@@ -6,7 +6,9 @@
 use bristlebot::draw::contact_limit::draw_contact_limit_labelled;
 use bristlebot::draw::layout::first_problem;
 use bristlebot::draw::time_series::draw_time_series_labelled;
-use bristlebot::draw::{draw_chart_with, ChartOptions, ChartStyle, LabelBox, ModelsShown};
+use bristlebot::draw::{
+    draw_chart_with, ChartData, ChartDrawn, ChartOptions, ChartStyle, LabelBox, ModelsShown,
+};
 use bristlebot::explorer::query::parse_query;
 use bristlebot::explorer::Session;
 use plotters::prelude::*;
@@ -245,6 +247,20 @@ fn contact_and_time_series_text_never_overlaps() {
     }
 }
 
+/// The chart of `data` with every model, drawn into SVG on a `w` x `h` CSS px canvas at
+/// `scale` device px per CSS px, light.
+fn drawn_at(data: &ChartData, (w, h, scale): (u32, u32, f64)) -> ChartDrawn {
+    let mut svg = String::new();
+    let device = ((w as f64 * scale) as u32, (h as f64 * scale) as u32);
+    let area = SVGBackend::with_string(&mut svg, device).into_drawing_area();
+    let style = ChartStyle {
+        scale,
+        dark: false,
+        compact: w < 560,
+    };
+    draw_chart_with(&area, data, &style, &ChartOptions::default()).unwrap()
+}
+
 /// Three marker lines within 0.1 Hz (f_inv, the current f, f_inv,loaded) on a 12-17 Hz
 /// axis: the middle label cannot sit beside its line (either side crosses a neighbour), so
 /// it is stacked above the plot with a leader line down to its marker line; the leader
@@ -266,17 +282,7 @@ fn a_marker_label_without_room_beside_its_line_is_stacked_with_a_leader_line() {
         (1448, 560, 1.0),
         (806, 442, 2.0),
     ] {
-        let (pw, ph) = ((w as f64 * scale) as u32, (h as f64 * scale) as u32);
-        let mut svg = String::new();
-        let drawn = {
-            let area = SVGBackend::with_string(&mut svg, (pw, ph)).into_drawing_area();
-            let style = ChartStyle {
-                scale,
-                dark: false,
-                compact: false,
-            };
-            draw_chart_with(&area, &data, &style, &ChartOptions::default()).unwrap()
-        };
+        let drawn = drawn_at(&data, (w, h, scale));
         let at = format!("{w}x{h} (scale {scale})");
         if let Some(p) = problem(&drawn.labels, &drawn.marker_lines, w as f64, h as f64) {
             panic!("{at}: {p}");
@@ -287,7 +293,11 @@ fn a_marker_label_without_room_beside_its_line_is_stacked_with_a_leader_line() {
             let (l, r) = (g.x_px.0 as f64, g.x_px.1 as f64);
             (l + (f - g.f_min_hz) / (g.f_max_hz - g.f_min_hz) * (r - l)) / scale
         };
-        assert!(!drawn.leaders.is_empty(), "{at}: no label was stacked: {:?}", drawn.labels);
+        assert!(
+            !drawn.leaders.is_empty(),
+            "{at}: no label was stacked: {:?}",
+            drawn.labels
+        );
         for (prefix, f) in markers {
             let label = drawn
                 .labels
@@ -300,10 +310,16 @@ fn a_marker_label_without_room_beside_its_line_is_stacked_with_a_leader_line() {
             );
             let Some(leader) = drawn.leaders.iter().find(|l| l.text == label.text) else {
                 // Beside its line, inside the plot.
-                assert!(label.y >= plot_top, "{at}: {label:?} above the plot without a leader");
+                assert!(
+                    label.y >= plot_top,
+                    "{at}: {label:?} above the plot without a leader"
+                );
                 continue;
             };
-            assert!(label.y + label.h <= plot_top, "{at}: stacked {label:?} not above the plot");
+            assert!(
+                label.y + label.h <= plot_top,
+                "{at}: stacked {label:?} not above the plot"
+            );
             let (from, to) = (leader.from, leader.to);
             assert!(
                 (to.0 - line_x(f)).abs() <= 1.0 && (to.1 - plot_top).abs() <= 1.0,
