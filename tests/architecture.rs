@@ -384,8 +384,6 @@ fn function_lengths(code: &str) -> Vec<(String, usize, usize)> {
 fn no_function_longer_than_80_lines() {
     const MAX_LINES: usize = 80;
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    // TODO(h2): remove once the draw splits land
-    let skipped = ["draw/velocity.rs", "draw/axes.rs", "draw/contact_limit.rs"];
     let mut files = Vec::new();
     rust_files(&src, &mut files);
     rust_files(&src.join("bin"), &mut files);
@@ -394,9 +392,6 @@ fn no_function_longer_than_80_lines() {
     for file in &files {
         let rel = file.strip_prefix(&src).expect("file under src/");
         let rel = rel.to_string_lossy().replace('\\', "/");
-        if skipped.contains(&rel.as_str()) {
-            continue;
-        }
         let text = std::fs::read_to_string(file).expect("source is readable");
         for (name, line, length) in function_lengths(&blank_comments_and_strings(&text)) {
             functions += 1;
