@@ -138,20 +138,37 @@ impl BotMotion {
         }
     }
 
+    /// Height of the bristles at the loaded angle, L cos(alpha + phi_e) (mm).
+    pub fn bristle_height_mm(&self) -> f64 {
+        self.length_mm * (self.alpha + self.phi_e).cos()
+    }
+
+    /// Shaker frequency f (Hz).
+    pub fn freq_hz(&self) -> f64 {
+        self.omega / TAU
+    }
+
+    /// The body's horizontal position X(t) (mm, true size, not wrapped) at physical time
+    /// `t_s`: eps L chi (`<w>` Omega t + W(tau)); 0 when contact is lost.
+    pub fn body_position_mm(&self, t_s: f64) -> f64 {
+        let total_phase = self.omega * t_s;
+        match &self.w_integral {
+            Some(w_int) => {
+                let scale = self.epsilon * self.length_mm * self.alpha.cos();
+                scale * (self.mean_w * total_phase + w_int.eval(total_phase.rem_euclid(TAU)))
+            }
+            None => 0.0,
+        }
+    }
+
     /// Geometry at physical time `t_s` (s) with displacements multiplied by `exaggeration`.
     pub fn scene(&self, t_s: f64, exaggeration: f64) -> Scene {
         let e = exaggeration;
-        let total_phase = self.omega * t_s;
-        let phase = total_phase.rem_euclid(TAU);
+        let phase = (self.omega * t_s).rem_euclid(TAU);
         let surface_y = e * self.amplitude_mm * phase.sin();
-        let (phi, x_body) = match (&self.theta, &self.w_integral) {
-            (Some(theta), Some(w_int)) => {
-                let phi = self.epsilon * theta.eval(phase);
-                // X = eps L chi (<w> Omega t + W(tau)), in mm
-                let scale = self.epsilon * self.length_mm * self.alpha.cos();
-                (phi, scale * (self.mean_w * total_phase + w_int.eval(phase)))
-            }
-            _ => (self.phi_e, 0.0),
+        let (phi, x_body) = match &self.theta {
+            Some(theta) => (self.epsilon * theta.eval(phase), self.body_position_mm(t_s)),
+            None => (self.phi_e, 0.0),
         };
         let angle = (self.alpha + self.phi_e + e * (phi - self.phi_e)).clamp(0.0, 0.5 * PI - 0.02);
         let height = self.length_mm * angle.cos();
@@ -179,7 +196,7 @@ impl BotMotion {
 impl Scene {
     /// The same frame with the bot (body, bristles, body marker) moved `dx` mm along the
     /// track, for drawing its wrapped-around copy.
-    fn bot_shifted(&self, dx: f64) -> Scene {
+    pub(super) fn bot_shifted(&self, dx: f64) -> Scene {
         let shift = DVec2::new(dx, 0.0);
         Scene {
             body_centre: self.body_centre + shift,
@@ -256,21 +273,23 @@ pub fn draw_scene_labelled<DB: DrawingBackend>(
 /// How the scene's millimetres land on the canvas: the track fills the width, or, on a
 /// short canvas, 60 mm fill the height and the track is centred; the shaker surface rests
 /// 20 mm above the bottom.
-struct Stage {
+pub(super) struct Stage {
     /// Canvas width (device px).
-    width: f64,
+    pub(super) width: f64,
     /// Canvas height (device px).
-    height: f64,
+    pub(super) height: f64,
+    /// Bottom of the shaker's base (device px): the canvas's bottom, or a lane's.
+    pub(super) bottom: f64,
     /// Device px per mm.
-    px_per_mm: f64,
+    pub(super) px_per_mm: f64,
     /// Canvas column of the track's left end (device px).
-    x_offset: f64,
+    pub(super) x_offset: f64,
     /// Canvas row of the shaker surface at rest (device px).
-    rest_y: f64,
+    pub(super) rest_y: f64,
     /// Scale, palette and fonts.
-    pen: Pen,
+    pub(super) pen: Pen,
     /// Dark colour scheme (the platform's colour depends on it).
-    dark: bool,
+    pub(super) dark: bool,
 }
 
 impl Stage {
@@ -281,6 +300,7 @@ impl Stage {
         Stage {
             width: w,
             height: h,
+            bottom: h,
             px_per_mm,
             x_offset: 0.5 * (w - TRACK_MM * px_per_mm),
             rest_y: h - 20.0 * px_per_mm,
@@ -289,8 +309,39 @@ impl Stage {
         }
     }
 
+    /// A lane of the travel view: `width` device px wide, the shaker surface at row
+    /// `rest_y`, its base down to row `bottom`, `px_per_mm` device px per mm, the track's
+    /// left end at the canvas's left edge; text grows with the width as on the charts.
+    pub(super) fn lane(
+        width: f64,
+        rest_y: f64,
+        bottom: f64,
+        px_per_mm: f64,
+        style: &ChartStyle,
+    ) -> Self {
+        Stage {
+            width,
+            height: bottom,
+            bottom,
+            px_per_mm,
+            x_offset: 0.0,
+            rest_y,
+            pen: Pen::sized(style, width as u32),
+            dark: style.dark,
+        }
+    }
+
+    /// The moving platform's colour.
+    pub(super) fn platform_colour(&self) -> RGBColor {
+        if self.dark {
+            RGBColor(0x5a, 0x60, 0x6b)
+        } else {
+            RGBColor(0x8a, 0x93, 0xa0)
+        }
+    }
+
     /// A lab-frame point (mm) in device pixels.
-    fn to_px(&self, p: DVec2) -> (i32, i32) {
+    pub(super) fn to_px(&self, p: DVec2) -> (i32, i32) {
         (
             (self.x_offset + p.x * self.px_per_mm).round() as i32,
             (self.rest_y - p.y * self.px_per_mm).round() as i32,
@@ -298,7 +349,7 @@ impl Stage {
     }
 
     /// `v` CSS pixels in device pixels, truncated.
-    fn css(&self, v: f64) -> i32 {
+    pub(super) fn css(&self, v: f64) -> i32 {
         (v * self.pen.scale()) as i32
     }
 }
@@ -309,7 +360,7 @@ fn draw_shaker<DB: DrawingBackend>(
     stage: &Stage,
     scene: &Scene,
 ) -> Result<(), ChartError> {
-    let (w, h) = (stage.width as i32, stage.height as i32);
+    let (w, h) = (stage.width as i32, stage.bottom as i32);
     let base_top = stage.rest_y + 13.0 * stage.px_per_mm;
     area.draw(&Rectangle::new(
         [(0, base_top.round() as i32), (w, h)],
@@ -317,20 +368,15 @@ fn draw_shaker<DB: DrawingBackend>(
     ))?;
     let surface = stage.to_px(DVec2::new(0.0, scene.surface_y));
     let platform_bottom = stage.to_px(DVec2::new(0.0, scene.surface_y - 9.0));
-    let platform_colour = if stage.dark {
-        RGBColor(0x5a, 0x60, 0x6b)
-    } else {
-        RGBColor(0x8a, 0x93, 0xa0)
-    };
     area.draw(&Rectangle::new(
         [(0, surface.1), (w, platform_bottom.1)],
-        platform_colour.filled(),
+        stage.platform_colour().filled(),
     ))?;
     draw_marker(area, stage, scene.shaker_marker, stage.pen.pal.lost)
 }
 
 /// A tracking marker: a disc of `colour` with a white cross, centred at `centre` (mm).
-fn draw_marker<DB: DrawingBackend>(
+pub(super) fn draw_marker<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     stage: &Stage,
     centre: DVec2,
@@ -353,7 +399,7 @@ fn draw_marker<DB: DrawingBackend>(
 }
 
 /// The bot of `scene`: both bristle strips, the body in `body_colour`, the body's marker.
-fn draw_bot<DB: DrawingBackend>(
+pub(super) fn draw_bot<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     stage: &Stage,
     scene: &Scene,

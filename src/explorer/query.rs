@@ -32,8 +32,125 @@ impl UrlKey {
     }
 }
 
-/// Keys that other parts of the page read (layout options); accepted without a warning.
-pub const PAGE_KEYS: [&str; 5] = ["embed", "controls", "debug", "theme", "show"];
+/// Keys that other parts of the page read (layout options, and the bot's view read by
+/// [`parse_view_options`]); accepted without a warning by [`parse_query`].
+pub const PAGE_KEYS: [&str; 8] = [
+    "embed",
+    "controls",
+    "debug",
+    "theme",
+    "show",
+    "present",
+    VIEW_KEY,
+    COMPARE_KEY,
+];
+
+/// The URL key of the bot's view (`travel` or `slow`).
+pub const VIEW_KEY: &str = "view";
+/// The URL key of the "compare with" frequency f2 (Hz; empty or absent: off).
+pub const COMPARE_KEY: &str = "f2";
+
+/// How the bot canvas shows the motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BotView {
+    /// Time-lapse through a stroboscope: the drift made visible (the default).
+    #[default]
+    Travel,
+    /// Slow motion within a period: the bristles swinging, exaggerated.
+    Slow,
+}
+
+impl BotView {
+    /// The URL token, `travel` or `slow`.
+    pub fn token(self) -> &'static str {
+        match self {
+            BotView::Travel => "travel",
+            BotView::Slow => "slow",
+        }
+    }
+
+    /// The view named by `token`, if any.
+    pub fn from_token(token: &str) -> Option<BotView> {
+        match token {
+            "travel" => Some(BotView::Travel),
+            "slow" => Some(BotView::Slow),
+            _ => None,
+        }
+    }
+}
+
+/// The bot canvas's options from the URL: the view, if given, and the compared frequency
+/// f2 (None: off).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ViewOptions {
+    /// The view given by `view=`, None when the query does not say.
+    pub view: Option<BotView>,
+    /// The second lane's frequency (Hz) given by `f2=`, None when off.
+    pub compare_hz: Option<f64>,
+}
+
+/// Read `view` and `f2` from a query (untrusted, with or without '?'): the first value of
+/// each counts (repeats are reported by [`parse_query`]). An unknown view or an f2 that
+/// is not a frequency in range yields a warning and is left out.
+pub fn parse_view_options(query: &str) -> (ViewOptions, Vec<String>) {
+    let query = query.strip_prefix('?').unwrap_or(query);
+    let mut options = ViewOptions::default();
+    let mut warnings = Vec::new();
+    let (mut seen_view, mut seen_compare) = (false, false);
+    for pair in query.split('&').filter(|p| !p.is_empty()).take(MAX_PAIRS) {
+        let (raw_key, raw_value) = pair.split_once('=').unwrap_or((pair, ""));
+        let key = decode_component(raw_key);
+        let value = decode_component(raw_value);
+        if key == VIEW_KEY && !std::mem::replace(&mut seen_view, true) {
+            match BotView::from_token(value.trim()) {
+                Some(v) => options.view = Some(v),
+                None => warnings.push(format!(
+                    "view = {} is not 'travel' or 'slow'; using the travel view",
+                    quote(&value)
+                )),
+            }
+        } else if key == COMPARE_KEY && !std::mem::replace(&mut seen_compare, true) {
+            match read_compare_frequency(&value) {
+                Ok(f) => options.compare_hz = f,
+                Err(warning) => warnings.push(warning),
+            }
+        }
+    }
+    (options, warnings)
+}
+
+/// The compared frequency f2 from its text: empty is off; otherwise a frequency in the
+/// range of f, or a warning naming the problem.
+pub fn read_compare_frequency(text: &str) -> Result<Option<f64>, String> {
+    let text = text.trim();
+    if text.is_empty() {
+        return Ok(None);
+    }
+    let spec = SettingKey::Frequency.range();
+    match text.parse::<f64>() {
+        Err(_) => Err(format!(
+            "{COMPARE_KEY} = {} is not a number; the second lane is off",
+            quote(text)
+        )),
+        Ok(v) => spec
+            .check(v)
+            .map(Some)
+            .map_err(|e| format!("{COMPARE_KEY}: {e}; the second lane is off")),
+    }
+}
+
+/// The view options as query pairs to append to [`to_query`]'s (each starting with '&'),
+/// only where they differ from the defaults (travel view, no f2).
+pub fn view_options_query(view: BotView, compare_hz: Option<f64>) -> String {
+    let mut out = String::new();
+    if view != BotView::Travel {
+        out.push_str(&format!("&{VIEW_KEY}={}", view.token()));
+    }
+    if let Some(f) = compare_hz {
+        out.push_str(&format!("&{COMPARE_KEY}={f}"));
+    }
+    out
+}
 
 /// At most this many key=value pairs are read (the page has fewer than 20 keys); a longer
 /// query is cut with a warning, so a crafted link cannot flood the page with messages.
@@ -205,4 +322,37 @@ pub fn to_query(s: &Settings) -> String {
         .collect();
     pairs.push(format!("{UNITS_KEY}={}", s.units.token()));
     pairs.join("&")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn view_and_compare_frequency_are_read_checked_and_written_back() {
+        let (o, w) = parse_view_options("?f=7&view=slow&f2=21");
+        assert_eq!(o.view, Some(BotView::Slow));
+        assert_eq!(o.compare_hz, Some(21.0));
+        assert!(w.is_empty(), "{w:?}");
+        assert_eq!(
+            view_options_query(BotView::Slow, Some(21.0)),
+            "&view=slow&f2=21"
+        );
+        assert_eq!(view_options_query(BotView::Travel, None), "");
+        let (o, w) = parse_view_options("view=sideways&f2=abc");
+        assert_eq!(o, ViewOptions::default());
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert!(w[0].starts_with("view = 'sideways' is not"), "{w:?}");
+        assert!(w[1].starts_with("f2 = 'abc' is not a number"), "{w:?}");
+        let (o, w) = parse_view_options("f2=&view=travel");
+        assert_eq!(o.compare_hz, None);
+        assert_eq!(o.view, Some(BotView::Travel));
+        assert!(w.is_empty());
+        let (o, w) = parse_view_options("f2=1e9");
+        assert_eq!(o.compare_hz, None);
+        assert!(w[0].contains("out of range"), "{w:?}");
+        // the settings parser accepts the keys without a warning
+        let (_, w) = parse_query("f=7&view=slow&f2=21&present=1");
+        assert!(w.is_empty(), "{w:?}");
+    }
 }

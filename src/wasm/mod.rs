@@ -8,7 +8,7 @@
 
 use crate::draw::animation::{draw_scene_labelled, Overlay};
 use crate::draw::{draw_chart_with, ChartDrawn, ChartOptions, ModelsShown, PlotGeometry, Units};
-use crate::explorer::query::{parse_query, to_query};
+use crate::explorer::query::{parse_query, parse_view_options, to_query};
 use crate::explorer::SweepShare;
 use crate::explorer::{AmplitudeMode, FullCurveKey, FullPointRecord, Session, Settings};
 use crate::model::params::BotUi;
@@ -22,6 +22,7 @@ use web_sys::HtmlCanvasElement;
 
 mod measured_canvas;
 use measured_canvas::{Measured, MeasuredCanvas};
+mod travel;
 
 /// The message of the last Rust panic, kept by the hook installed in [`Explorer::new`]. A
 /// panic aborts the call with a `WebAssembly.RuntimeError`; the page then reads this
@@ -255,6 +256,8 @@ pub struct Explorer {
     session: Session,
     geometry: Option<PlotGeometry>,
     animation: AnimationView,
+    /// The bot canvas's view, the travel view's clock and lanes (see `travel.rs`).
+    travel: travel::TravelState,
 }
 
 /// How the bot canvas is animated (see [`Explorer::set_animation_view`]).
@@ -285,17 +288,22 @@ impl Explorer {
             session: Session::new(Settings::default()).map_err(js_error)?,
             geometry: None,
             animation: AnimationView::default(),
+            travel: travel::TravelState::default(),
         })
     }
 
     /// Apply a URL query (untrusted). Returns a JSON array of warnings, one per ignored or
-    /// invalid value; those settings keep their defaults.
+    /// invalid value; those settings keep their defaults. The bot's view changes only when
+    /// the query gives `view`; the compared frequency is `f2`, off when absent.
     #[wasm_bindgen(js_name = loadQuery)]
     pub fn load_query(&mut self, query: &str) -> String {
         let (settings, mut warnings) = parse_query(query);
         if let Err(e) = self.session.change(settings) {
             warnings.push(format!("{e}; using the defaults"));
         }
+        let (options, view_warnings) = parse_view_options(query);
+        self.apply_view_options(options);
+        warnings.extend(view_warnings);
         self.geometry = None;
         to_json(&warnings)
     }
@@ -348,12 +356,14 @@ impl Explorer {
         self.session.change(settings).map_err(js_error)
     }
 
-    /// Back to the paper's prototype, the default drive and the default animation view
-    /// (the full-model curve is kept if it is the default's).
+    /// Back to the paper's prototype, the default drive and the default animation view,
+    /// without a second lane (the full-model curve is kept if it is the default's; the
+    /// view, travel or slow, stays).
     pub fn reset(&mut self) -> Result<(), JsValue> {
         self.session.change(Settings::default()).map_err(js_error)?;
         self.geometry = None;
         self.animation = AnimationView::default();
+        self.reset_travel();
         Ok(())
     }
 
@@ -653,12 +663,14 @@ impl Explorer {
         };
     }
 
-    /// Draw the bot at animation time `t` seconds with the view set by
-    /// [`Explorer::set_animation_view`]. Returns the text boxes drawn as JSON {labels}
-    /// (CSS px).
+    /// Draw the bot: in the slow view at animation time `t` seconds with the view set by
+    /// [`Explorer::set_animation_view`]; in the travel view at the real time its clock
+    /// shows (`t` unused, see `advanceTravel`). Returns JSON {labels, travel}: the text
+    /// boxes drawn (CSS px), and `travel` {view, speedup, travel_mm, travel_px, elapsed_s,
+    /// travel_mm_2, travel_px_2, moving} for the canvas's data attributes.
     #[wasm_bindgen(js_name = drawBot)]
     pub fn draw_bot(
-        &self,
+        &mut self,
         canvas: HtmlCanvasElement,
         t: f64,
         scale: f64,
@@ -668,14 +680,14 @@ impl Explorer {
         let labels = self
             .draw_bot_on(&area, t, &chart_style(scale, dark, false), false)
             .map_err(js_error)?;
-        Ok(to_json(&LabelsOut { labels }))
+        Ok(self.bot_drawn_json(labels, self.animation.slow_motion))
     }
 
     /// Draw the bot as `drawBot` does, with the parameters in a caption under it (for
     /// exported images).
     #[wasm_bindgen(js_name = drawBotWithCaption)]
     pub fn draw_bot_with_caption(
-        &self,
+        &mut self,
         canvas: HtmlCanvasElement,
         t: f64,
         scale: f64,
@@ -690,7 +702,13 @@ impl Explorer {
     /// The bot as an SVG document `width` x `height` px at animation time `t` (with the
     /// view set by [`Explorer::set_animation_view`]), with the parameters in a caption.
     #[wasm_bindgen(js_name = botSvg)]
-    pub fn bot_svg(&self, width: u32, height: u32, t: f64, dark: bool) -> Result<String, JsValue> {
+    pub fn bot_svg(
+        &mut self,
+        width: u32,
+        height: u32,
+        t: f64,
+        dark: bool,
+    ) -> Result<String, JsValue> {
         let mut out = String::new();
         {
             let backend =
@@ -714,13 +732,52 @@ impl Explorer {
         }
     }
 
-    /// Draw the bot onto `area`; with `caption`, the parameters in a strip under it.
+    /// Draw the bot onto `area` in the current view; with `caption`, the parameters in a
+    /// strip under it.
     fn draw_bot_on<DB: plotters::prelude::DrawingBackend>(
-        &self,
+        &mut self,
         area: &DrawingArea<DB, Shift>,
         t: f64,
         style: &crate::draw::ChartStyle,
         caption: bool,
+    ) -> Result<Vec<crate::draw::LabelBox>, crate::draw::ChartError> {
+        if !caption {
+            return self.draw_view_on(area, t, style, false);
+        }
+        let pen = crate::draw::Pen::sized(style, area.dim_in_pixel().0);
+        area.fill(&pen.pal.background)?;
+        let mut labels = crate::draw::layout::Labels::new(area.dim_in_pixel(), &pen);
+        let strip =
+            crate::draw::layout::draw_caption(area, &pen, &self.export_caption(), &mut labels)?;
+        let (w, h) = area.dim_in_pixel();
+        let scene_area = area
+            .clone()
+            .shrink((0, 0), (w, h.saturating_sub(strip as u32)));
+        self.draw_view_on(&scene_area, t, style, true)
+    }
+
+    /// Draw the current view (travel or slow motion) filling `area`; `export` for an image
+    /// (the travel view then keeps its scale).
+    fn draw_view_on<DB: plotters::prelude::DrawingBackend>(
+        &mut self,
+        area: &DrawingArea<DB, Shift>,
+        t: f64,
+        style: &crate::draw::ChartStyle,
+        export: bool,
+    ) -> Result<Vec<crate::draw::LabelBox>, crate::draw::ChartError> {
+        if self.shows_travel() {
+            let playing = self.animation.playing;
+            return self.draw_travel_on(area, style, playing, export);
+        }
+        self.draw_slow_motion_on(area, t, style)
+    }
+
+    /// The slow-motion view at animation time `t` (s) filling `area`.
+    fn draw_slow_motion_on<DB: plotters::prelude::DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        t: f64,
+        style: &crate::draw::ChartStyle,
     ) -> Result<Vec<crate::draw::LabelBox>, crate::draw::ChartError> {
         let AnimationView {
             slow_motion: slow,
@@ -752,19 +809,7 @@ impl Explorer {
             message,
             playing,
         };
-        if !caption {
-            return draw_scene_labelled(area, &scene, &overlay, style);
-        }
-        let pen = crate::draw::Pen::sized(style, area.dim_in_pixel().0);
-        area.fill(&pen.pal.background)?;
-        let mut labels = crate::draw::layout::Labels::new(area.dim_in_pixel(), &pen);
-        let strip =
-            crate::draw::layout::draw_caption(area, &pen, &self.export_caption(), &mut labels)?;
-        let (w, h) = area.dim_in_pixel();
-        let scene_area = area
-            .clone()
-            .shrink((0, 0), (w, h.saturating_sub(strip as u32)));
-        draw_scene_labelled(&scene_area, &scene, &overlay, style)
+        draw_scene_labelled(area, &scene, &overlay, style)
     }
 }
 

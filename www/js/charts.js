@@ -3,6 +3,7 @@
 import { $, isDark, page, state } from "./state.js";
 import { guarded } from "./solver.js";
 import { fitEmbed, updateFullLink } from "./embed.js";
+import { exposeTravel, isPresenting } from "./travel.js";
 
 /** The models whose curves the chart shows (URL key `show`, e.g. `show=full,loaded`). */
 const MODELS = ["paper", "loaded", "full"];
@@ -53,10 +54,43 @@ function sizeCanvas(canvas, aspect, minH, maxH) {
   return false;
 }
 
+/** Smallest heights of the chart and of the bot canvas with one and two lanes (CSS px). */
+const MIN_CHART_H = 260;
+const MIN_BOT_H = [150, 190];
+
+/**
+ * The heights of the chart and the bot canvas (CSS px) that put both on the first screen
+ * (two-column layout and presentation mode), or null for the width-based sizes (one
+ * column, embed). The space is what the window leaves below the chart's top after the
+ * toolbar between the canvases; the bot takes about a third (two lanes: 45%).
+ */
+function stagePlan() {
+  if (page.embed) return null;
+  const presenting = isPresenting();
+  if (!presenting && !matchMedia("(min-width: 901px)").matches) return null;
+  const chart = $("chart");
+  const bot = $("bot");
+  const lanes = bot.dataset.lanes === "2" ? 2 : 1;
+  const chartBox = chart.getBoundingClientRect();
+  const between = bot.getBoundingClientRect().top - chartBox.bottom;
+  const below = presenting ? $("bot").nextElementSibling.getBoundingClientRect().height + 16 : 10;
+  const room = window.innerHeight - (chartBox.top + window.scrollY) - between - below;
+  const width = chart.parentElement.clientWidth || 600;
+  const botShare = presenting ? (lanes === 2 ? 0.42 : 0.34) : (lanes === 2 ? 0.45 : 0.36);
+  const botH = Math.round(Math.max(MIN_BOT_H[lanes - 1], room * botShare));
+  const chartH = Math.round(Math.min(0.62 * width, Math.max(MIN_CHART_H, room - botH)));
+  return { chartH, botH: Math.max(botH, room - chartH) };
+}
+
+/** The plan of the last chart drawing, reused by the bot's frames until the next. */
+const plan = { current: null };
+
 /** Draw the velocity-frequency chart (`#chart`), its notes on gaps and its `data-labels`. */
 export function drawChart() {
   const canvas = $("chart");
+  plan.current = stagePlan();
   if (page.embed) fitEmbed(canvas, sizeCanvas);
+  else if (plan.current !== null) sizeCanvas(canvas, 0, plan.current.chartH, plan.current.chartH);
   else sizeCanvas(canvas, 0.55, 300, 560);
   const drawn = exposeLabels(canvas, state.explorer.drawChartWith(canvas, window.devicePixelRatio || 1, isDark(), isCompact(canvas), showList(), false));
   canvas.dataset.markerLines = JSON.stringify(drawn.marker_lines ?? []);
@@ -89,13 +123,26 @@ export function bindShowModels() {
   }
 }
 
-/** Draw the bot on its shaker (`#bot`) at the current animation time. */
+/**
+ * Draw the bot on its shaker (`#bot`): the slow view at the current animation time, the
+ * travel view at its own clock; the canvas carries `data-labels` and the travel numbers
+ * (`data-view`, `data-speedup`, `data-travel-mm`, `data-travel-px`, `data-elapsed-s`,
+ * `data-travel-mm-2`, `data-travel-px-2`).
+ */
 export function drawBot() {
   const canvas = $("bot");
-  if (page.embed) sizeCanvas(canvas, 0.18, 90, 200);
-  else sizeCanvas(canvas, 0.4, 170, 460);
+  const lanes = canvas.dataset.lanes === "2" ? 2 : 1;
+  if (page.embed) sizeCanvas(canvas, lanes === 2 ? 0.26 : 0.18, 90, lanes === 2 ? 220 : 200);
+  else if (plan.current !== null) sizeCanvas(canvas, 0, plan.current.botH, plan.current.botH);
+  else sizeCanvas(canvas, lanes === 2 ? 0.62 : 0.4, lanes === 2 ? 240 : 170, lanes === 2 ? 560 : 460);
   state.explorer.setAnimationView(Number($("slowmo").value), Number($("exaggeration").value), state.playing);
-  exposeLabels(canvas, state.explorer.drawBot(canvas, state.animationTime, window.devicePixelRatio || 1, isDark()));
+  const drawn = exposeLabels(canvas, state.explorer.drawBot(canvas, state.animationTime, window.devicePixelRatio || 1, isDark()));
+  exposeTravel(canvas, drawn.travel);
+  const nowLanes = drawn.travel.view === "travel" && drawn.travel.travel_mm_2 !== null ? "2" : "1";
+  if (canvas.dataset.lanes !== nowLanes) {
+    canvas.dataset.lanes = nowLanes;
+    state.dirty.chart = true; // the stage's plan changes with the number of lanes
+  }
   state.dirty.bot = false;
 }
 

@@ -4,6 +4,7 @@ import { $, optional$, page, state, markAllDirty } from "./state.js";
 import { guarded, scheduleContactLimits, showBanner } from "./solver.js";
 import { renderReadouts } from "./readouts.js";
 import { scheduleFullCurve } from "./sweep-pool.js";
+import { inTravelView, stepTravel, syncTravelControls, viewQuery } from "./travel.js";
 
 /** The settings with a slider next to their number field (from the registry). */
 function sliderSettings() {
@@ -95,13 +96,14 @@ function bindLogScale(setting) {
   });
 }
 
-function scheduleUrl() {
+/** Write the state into the URL (debounced): the settings, the bot's view options and the page's own keys. */
+export function scheduleUrl() {
   clearTimeout(url.timer);
   url.timer = setTimeout(() => {
     if (state.explorer === null) return; // restarting: the restart schedules it again
     const current = new URLSearchParams(location.search);
-    const extra = ["embed", "controls", "debug", "theme", "show"].filter((k) => current.has(k)).map((k) => `&${k}=${encodeURIComponent(current.get(k))}`).join("");
-    history.replaceState(null, "", `${location.pathname}?${state.explorer.query()}${extra}`);
+    const extra = ["embed", "controls", "debug", "theme", "show", "present"].filter((k) => current.has(k)).map((k) => `&${k}=${encodeURIComponent(current.get(k))}`).join("");
+    history.replaceState(null, "", `${location.pathname}?${state.explorer.query()}${viewQuery()}${extra}`);
   }, 250);
 }
 
@@ -115,7 +117,8 @@ export function changed(except) {
   scheduleFullCurve();
   state.dirty.chart = state.dirty.bot = state.dirty.timeSeries = true;
   renderReadouts(state.explorer.readouts());
-  state.lastGoodQuery = state.explorer.query();
+  syncTravelControls();
+  state.lastGoodQuery = state.explorer.query() + viewQuery();
   scheduleContactLimits();
   if ($("exaggeration-auto").checked) {
     const e = state.explorer.suggestedExaggeration();
@@ -178,6 +181,10 @@ export function bindControls() {
     changed();
   }));
   $("step").addEventListener("click", guarded(() => {
+    if (inTravelView()) {
+      stepTravel();
+      return;
+    }
     // One eighth of a shaker period of animation time at the current slow motion.
     const s = JSON.parse(state.explorer.settingsJson());
     state.animationTime += Number($("slowmo").value) / s.freq_hz / 8;

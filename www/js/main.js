@@ -4,14 +4,19 @@
 // Everything numeric comes from the Rust solver; these modules only move values around.
 import { $, page, state, markAllDirty } from "./state.js";
 import { debugHooks, guarded, recover, showBanner, startSolver } from "./solver.js";
-import { applyLayoutOptions, bindControls, bindPresets, changed, showMessages, showPlaying } from "./controls.js";
+import { applyLayoutOptions, bindControls, bindPresets, changed, scheduleUrl, showMessages, showPlaying } from "./controls.js";
 import { bindHover, bindShowModels, drawBot, drawChart, drawPanels } from "./charts.js";
 import { bindShare } from "./share.js";
 import { initEmbed } from "./embed.js";
 import { flushFullPoints, sweepOnMainThread } from "./sweep-pool.js";
+import { bindTravel, tickTravel, viewQuery } from "./travel.js";
 
 /** Full-model work per animation frame (ms) without workers, so dragging stays smooth. */
 const BUDGET_MS = 8;
+/** Longest wall-clock step of the slow-motion animation per frame (s): a stalled tab does not jump. */
+const SLOW_STEP_MAX_S = 0.1;
+/** Longest wall-clock step of the travel view per frame (s): slow frames still count in full. */
+const TRAVEL_STEP_MAX_S = 0.5;
 
 /** The full-model points of this frame: the workers' results, or a slice of the sweep. */
 function fullCurveStep() {
@@ -42,7 +47,9 @@ function frame(now) {
       }
       if (state.dirty.chart) drawChart();
       if (state.playing) {
-        if (state.lastFrameMs !== null) state.animationTime += Math.min(0.1, (now - state.lastFrameMs) / 1000);
+        const wall = state.lastFrameMs === null ? 0 : Math.max(0, (now - state.lastFrameMs) / 1000);
+        state.animationTime += Math.min(SLOW_STEP_MAX_S, wall);
+        tickTravel(Math.min(TRAVEL_STEP_MAX_S, wall));
         state.lastFrameMs = now;
         state.dirty.bot = true;
       }
@@ -56,6 +63,17 @@ function frame(now) {
   requestAnimationFrame(frame);
 }
 
+/**
+ * The presets move into the parameters' column (its top), so that chart and bot start at
+ * the top of the first screen; on narrow screens that column comes after them. Without
+ * JavaScript they stay where index.html has them, under the title.
+ */
+function placePresets() {
+  const nav = document.querySelector("nav.presets");
+  const controls = document.querySelector(".layout > .controls");
+  if (!page.embed && nav !== null && controls !== null) controls.prepend(nav);
+}
+
 async function main() {
   try {
     await startSolver(() => changed());
@@ -64,10 +82,15 @@ async function main() {
     return;
   }
   applyLayoutOptions();
+  placePresets();
   initEmbed();
   if (page.debug) window.bristlebotDebug = debugHooks();
   guarded(() => showMessages(JSON.parse(state.explorer.loadQuery(location.search))))();
   bindControls();
+  bindTravel(() => {
+    state.lastGoodQuery = state.explorer.query() + viewQuery();
+    scheduleUrl();
+  });
   bindPresets();
   bindShare();
   bindShowModels();

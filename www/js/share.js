@@ -3,6 +3,7 @@
 import { $, isDark, page, state } from "./state.js";
 import { guarded } from "./solver.js";
 import { isCompact, showList } from "./charts.js";
+import { viewQuery } from "./travel.js";
 
 /**
  * The page's URL with the current settings and chart view (and `embed=1` for the embed
@@ -11,7 +12,7 @@ import { isCompact, showList } from "./charts.js";
 export function shareUrl(embed) {
   const show = showList();
   const extra = `${show ? `&show=${show}` : ""}${page.theme ? `&theme=${page.theme}` : ""}`;
-  const base = `${location.origin}${location.pathname}?${state.explorer.query()}${extra}`;
+  const base = `${location.origin}${location.pathname}?${state.explorer.query()}${viewQuery()}${extra}`;
   return embed ? `${base}&embed=1` : base;
 }
 

@@ -1,0 +1,653 @@
+//! The travel view of the bot (a time-lapse seen through a stroboscope): the bot is drawn at
+//! the same phase of every shaker period, as a strobe flashing at the shaker frequency shows
+//! it, so the shaking stands still and only the drift remains; real time runs sped up by a
+//! time-lapse factor chosen per bot so that the body visibly travels.
+//!
+//! The distance is exact: after n periods (T = 1/f) the body has moved n T `<v>`, with
+//! `<v>` the full model's mean speed of its periodic orbit
+//! ([`BotMotion::body_position_mm`]). Displacements are drawn at true size on a ruler in
+//! mm; the body wraps around at the canvas edge. With a second ("compare with") frequency
+//! the canvas has a second lane: the same bot at f2, at the same time-lapse factor.
+
+use super::animation::{draw_bot, BotMotion, Stage, BODY_HEIGHT_MM, BODY_LENGTH_MM};
+use super::layout::{draw_key, flow_key, measure, text_key_items, Key, LabelBox, Labels, Rect};
+use super::layout::{draw_measured, RichText};
+use super::ticks::format_number;
+use super::{ChartError, ChartStyle, Pen};
+use glam::DVec2;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::collections::VecDeque;
+
+/// On-screen speed of the faster lane's body the time-lapse factor aims at (CSS px per
+/// wall-clock second); rounding the factor to 1, 2, 5 x 10^n keeps it within 22-55.
+pub const TARGET_SCREEN_SPEED_PX_S: f64 = 35.0;
+/// Past positions kept for the fading trail.
+pub const TRAIL_LENGTH: usize = 14;
+/// Wall-clock seconds between two positions of the trail.
+pub const TRAIL_INTERVAL_S: f64 = 0.2;
+/// Height of the scene above the shaker surface at rest, besides the bristles (mm): the
+/// body and some air.
+const ABOVE_BRISTLES_MM: f64 = BODY_HEIGHT_MM + 4.0;
+/// Depth of the scene below the shaker surface: platform and base (mm).
+const BELOW_SURFACE_MM: f64 = 13.0;
+/// Thickness of the moving platform (mm), on which the ruler is drawn.
+const PLATFORM_MM: f64 = 9.0;
+/// The shortest stretch of track shown (mm): at least this much of the ruler is visible.
+const MIN_TRACK_MM: f64 = 90.0;
+
+/// Why a lane's bot does not travel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Standstill {
+    /// The orbit would lose contact: the model does not apply.
+    ContactLost,
+    /// The full model's Newton iteration did not converge.
+    NotConverged,
+    /// The drive is outside the model's range at this frequency (e.g. the held A gives
+    /// |eta| > 5).
+    OutOfRange,
+}
+
+impl Standstill {
+    /// What the lane says instead of a speed.
+    pub fn explanation(self) -> &'static str {
+        match self {
+            Standstill::ContactLost => {
+                "contact lost: the bot would hop off the shaker, so it is not moved"
+            }
+            Standstill::NotConverged => {
+                "the full model did not converge here, so the bot is not moved"
+            }
+            Standstill::OutOfRange => {
+                "the shaking is outside the model's range here, so the bot is not moved"
+            }
+        }
+    }
+}
+
+/// One shaker lane: the bot at one frequency, with the full model's mean speed there.
+#[derive(Debug, Clone)]
+pub struct Lane {
+    /// The bot's motion at the lane's frequency (its geometry at the strobe phase).
+    pub motion: BotMotion,
+    /// The full model's mean speed `<v>` (mm/s, positive forward), or why there is none.
+    pub speed_mm_s: Result<f64, Standstill>,
+    /// The lane's name on the canvas, e.g. "f" or "f₂".
+    pub name: &'static str,
+}
+
+impl Lane {
+    /// Whole shaker periods shown after `real_s` seconds of real time (the strobe's
+    /// flashes since the view started).
+    pub fn periods(&self, real_s: f64) -> f64 {
+        (real_s.max(0.0) * self.motion.freq_hz()).floor()
+    }
+
+    /// Real time of the frame shown after `real_s` seconds: n T.
+    pub fn shown_time_s(&self, real_s: f64) -> f64 {
+        self.periods(real_s) / self.motion.freq_hz()
+    }
+
+    /// Signed distance travelled after `real_s` seconds of real time (mm): n T `<v>`, 0
+    /// when the lane has no valid orbit.
+    pub fn distance_mm(&self, real_s: f64) -> f64 {
+        match self.speed_mm_s {
+            Ok(v) => self.shown_time_s(real_s) * v,
+            Err(_) => 0.0,
+        }
+    }
+}
+
+/// The time-lapse factor (real seconds per wall-clock second) at which a body moving at
+/// `speed_mm_s` crosses the screen at about [`TARGET_SCREEN_SPEED_PX_S`] with
+/// `css_px_per_mm` CSS px per mm: rounded to 1, 2 or 5 times a power of ten; 1 when nothing
+/// moves.
+pub fn time_lapse_factor(speed_mm_s: f64, css_px_per_mm: f64) -> f64 {
+    let screen = speed_mm_s.abs() * css_px_per_mm;
+    if !(screen > 0.0) || !screen.is_finite() {
+        return 1.0;
+    }
+    let raw = (TARGET_SCREEN_SPEED_PX_S / screen).clamp(1e-4, 1e12);
+    let decade = 10f64.powf(raw.log10().floor());
+    let mantissa = raw / decade;
+    // Nearest of 1, 2, 5, 10 on a log scale.
+    let nice = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .min_by(|a: &f64, b: &f64| {
+            let da = (mantissa.ln() - a.ln()).abs();
+            let db = (mantissa.ln() - b.ln()).abs();
+            da.total_cmp(&db)
+        })
+        .unwrap_or(1.0);
+    nice * decade
+}
+
+/// The clock of the travel view: real time shown so far and the trails of past positions.
+#[derive(Debug, Clone, Default)]
+pub struct TravelClock {
+    /// Real (model) time since the view started (s).
+    real_s: f64,
+    /// Wall-clock time since the last trail position was taken (s).
+    since_trail_s: f64,
+    /// Past distances (mm) of each lane, oldest first.
+    trails: [VecDeque<f64>; 2],
+}
+
+impl TravelClock {
+    /// Real time since the view started (s), before the strobe's rounding to whole periods.
+    pub fn real_s(&self) -> f64 {
+        self.real_s
+    }
+
+    /// Let `wall_s` wall-clock seconds pass at `speedup` real seconds per wall-clock second,
+    /// and take a trail position of each lane every [`TRAIL_INTERVAL_S`].
+    pub fn advance(&mut self, wall_s: f64, speedup: f64, lanes: &[Lane]) {
+        if !(wall_s > 0.0) || !wall_s.is_finite() || !(speedup > 0.0) {
+            return;
+        }
+        self.real_s += wall_s * speedup;
+        self.since_trail_s += wall_s;
+        if self.since_trail_s >= TRAIL_INTERVAL_S {
+            self.since_trail_s = 0.0;
+            for (trail, lane) in self.trails.iter_mut().zip(lanes) {
+                trail.push_back(lane.distance_mm(self.real_s));
+                while trail.len() > TRAIL_LENGTH {
+                    trail.pop_front();
+                }
+            }
+        }
+    }
+
+    /// The past distances (mm) of lane `index`, oldest first.
+    pub fn trail(&self, index: usize) -> Vec<f64> {
+        self.trails
+            .get(index)
+            .map_or_else(Vec::new, |t| t.iter().copied().collect())
+    }
+}
+
+/// What the travel view's text says besides each lane's odometer.
+#[derive(Debug, Clone)]
+pub struct TravelOverlay {
+    /// Real seconds per wall-clock second.
+    pub speedup: f64,
+    /// Whether the view runs (otherwise "paused" is shown).
+    pub playing: bool,
+}
+
+/// What a drawing of the travel view reports.
+#[derive(Debug, Clone)]
+pub struct TravelDrawn {
+    /// Every text box (CSS px).
+    pub labels: Vec<LabelBox>,
+    /// CSS px per mm of the lanes (what the time-lapse factor is chosen for).
+    pub css_px_per_mm: f64,
+}
+
+/// How the lanes sit on the canvas (device px).
+struct LaneLayout {
+    /// Device px per mm, the same in every lane.
+    px_per_mm: f64,
+    /// For each lane: its header key (placed) and the row of its shaker surface at rest.
+    lanes: Vec<(Key, f64, f64)>,
+    /// The status line's key.
+    status: Key,
+}
+
+/// Draw the travel view filling `area`: the status line (time-lapse factor), then for each
+/// lane its odometer line, its shaker with a ruler in mm, the fading trail and the bot at
+/// the strobe phase (wrapped around at the canvas edge). `clock` gives the time shown.
+pub fn draw_travel_labelled<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    lanes: &[Lane],
+    clock: &TravelClock,
+    overlay: &TravelOverlay,
+    style: &ChartStyle,
+) -> Result<TravelDrawn, ChartError> {
+    let pen = Pen::sized(style, area.dim_in_pixel().0);
+    area.fill(&pen.pal.background)?;
+    let layout = lay_out_lanes(area, &pen, lanes, clock, overlay)?;
+    let mut labels = Labels::new(area.dim_in_pixel(), &pen);
+    draw_key(area, &pen, &layout.status, &mut labels)?;
+    let width = area.dim_in_pixel().0 as f64;
+    let scale = pen.scale();
+    for (index, (lane, (header, rest_y, bottom))) in lanes.iter().zip(&layout.lanes).enumerate() {
+        draw_key(area, &pen, header, &mut labels)?;
+        let stage = Stage::lane(width, *rest_y, *bottom, layout.px_per_mm, style);
+        let track_mm = width / layout.px_per_mm;
+        draw_platform(area, &stage, track_mm, &mut labels)?;
+        let start = 0.5 * track_mm;
+        draw_trail(area, &stage, lane, &clock.trail(index), start, track_mm)?;
+        draw_lane_bot(
+            area,
+            &stage,
+            lane,
+            start + lane.distance_mm(clock.real_s()),
+            track_mm,
+        )?;
+    }
+    area.present()?;
+    Ok(TravelDrawn {
+        labels: labels.boxes(),
+        css_px_per_mm: layout.px_per_mm / scale,
+    })
+}
+
+/// The status line at the top, the lanes' header lines and the scale in mm that lets
+/// every lane's scene fit its share of the height.
+fn lay_out_lanes<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    lanes: &[Lane],
+    clock: &TravelClock,
+    overlay: &TravelOverlay,
+) -> Result<LaneLayout, ChartError> {
+    let (w, h) = area.dim_in_pixel();
+    let (w, h) = (w as f64, h as f64);
+    let pad = pen.px_f(8.0);
+    let gap = pen.px_f(4.0);
+    let status_items = text_key_items(area, pen, &status_text(overlay), pen.pal.text)?;
+    let status = flow_key(status_items, pad, w - pad, pad, pen);
+    let mut headers = Vec::with_capacity(lanes.len());
+    for lane in lanes {
+        let colour = match lane.speed_mm_s {
+            Ok(_) => pen.pal.text,
+            Err(_) => pen.pal.lost,
+        };
+        headers.push(text_key_items(area, pen, &lane_text(lane, clock), colour)?);
+    }
+    let probes: Vec<f64> = headers
+        .iter()
+        .map(|items| flow_key(items.clone(), pad, w - pad, 0.0, pen).height)
+        .collect();
+    let n = lanes.len().max(1) as f64;
+    let text_h: f64 = probes.iter().map(|p| p + gap).sum();
+    let scenes_h = (h - pad - status.height - gap - text_h - 0.5 * pad).max(n * pen.px_f(30.0));
+    let scene_h = scenes_h / n;
+    let tallest = lanes
+        .iter()
+        .map(|l| l.motion.bristle_height_mm())
+        .fold(0.0, f64::max);
+    let above_mm = tallest + ABOVE_BRISTLES_MM;
+    let mut px_per_mm = (scene_h / (above_mm + BELOW_SURFACE_MM)).min(w / MIN_TRACK_MM);
+    let below = |ppm: f64| (BELOW_SURFACE_MM * ppm).max(platform_px(pen, ppm) + pen.px_f(4.0));
+    if below(px_per_mm) > BELOW_SURFACE_MM * px_per_mm {
+        // The ruler needs a thicker platform than its 9 mm: the bot gets what is left.
+        px_per_mm = ((scene_h - below(px_per_mm)) / above_mm).min(px_per_mm);
+    }
+    let px_per_mm = px_per_mm.max(0.05);
+    let mut y = pad + status.height + gap;
+    let mut placed = Vec::with_capacity(lanes.len());
+    for (items, probe) in headers.into_iter().zip(probes) {
+        let key = flow_key(items, pad, w - pad, y, pen);
+        y += probe + gap;
+        let bottom = y + scene_h;
+        let rest_y = bottom - below(px_per_mm);
+        placed.push((key, rest_y, bottom));
+        y = bottom;
+    }
+    Ok(LaneLayout {
+        px_per_mm,
+        lanes: placed,
+        status,
+    })
+}
+
+/// The status line: the time-lapse factor, what the strobe shows, whether paused.
+fn status_text(overlay: &TravelOverlay) -> String {
+    let factor = if overlay.speedup >= 1.0 {
+        format!("time-lapse ×{}", format_factor(overlay.speedup))
+    } else {
+        format!("slowed ×{}", format_factor(1.0 / overlay.speedup))
+    };
+    format!(
+        "{factor}  ·  one image per shaker period (strobe)  ·  ruler in mm{}",
+        if overlay.playing { "" } else { "  ·  paused" }
+    )
+}
+
+/// A time-lapse factor as text: a whole number with thin spaces between thousands, or
+/// its significant digits when below 10.
+fn format_factor(v: f64) -> String {
+    if v < 10.0 {
+        return format_number(v, 1);
+    }
+    let digits = format!("{:.0}", v);
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push('\u{2009}');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// A lane's header: its frequency, direction and speed, and the odometer.
+fn lane_text(lane: &Lane, clock: &TravelClock) -> String {
+    let f = format_number(lane.motion.freq_hz(), 2);
+    match lane.speed_mm_s {
+        Ok(v) => {
+            let (arrow, word) = if v >= 0.0 {
+                ("→", "forward")
+            } else {
+                ("←", "backward")
+            };
+            let real = clock.real_s();
+            format!(
+                "{} = {f} Hz:  {arrow} {word} {} mm/s  ·  {} in {} of real time",
+                lane.name,
+                significant(v.abs(), 3),
+                distance_text(lane.distance_mm(real)),
+                duration_text(lane.shown_time_s(real)),
+            )
+        }
+        Err(why) => format!("{} = {f} Hz:  {}", lane.name, why.explanation()),
+    }
+}
+
+/// `v` to `digits` significant digits, without trailing zeros.
+fn significant(v: f64, digits: i32) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return "0".to_string();
+    }
+    let decimals = (digits - 1 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// A signed distance (mm or m) with a true minus sign.
+fn distance_text(mm: f64) -> String {
+    let sign = if mm < 0.0 { "−" } else { "" };
+    let a = mm.abs();
+    if a >= 1000.0 {
+        format!("{sign}{} m", significant(a / 1000.0, 3))
+    } else if a >= 10.0 {
+        format!("{sign}{a:.0} mm")
+    } else {
+        format!("{sign}{a:.1} mm")
+    }
+}
+
+/// A duration in s, min or h.
+fn duration_text(s: f64) -> String {
+    if s < 100.0 {
+        format!("{s:.0} s")
+    } else if s < 6000.0 {
+        format!("{:.0} min", s / 60.0)
+    } else {
+        format!("{} h", significant(s / 3600.0, 3))
+    }
+}
+
+/// Thickness of the platform (device px): [`PLATFORM_MM`], or more when the ruler's ticks
+/// and numbers need it.
+fn platform_px(pen: &Pen, px_per_mm: f64) -> f64 {
+    let text = pen.font_px(RULER_TEXT_PX) * 1.2;
+    (PLATFORM_MM * px_per_mm).max(2.0 * pen.px_f(RULER_TICK_PX) + text + pen.px_f(3.0))
+}
+
+/// Size of the ruler's numbers (CSS px, base size).
+const RULER_TEXT_PX: f64 = 12.0;
+/// Length of the ruler's short ticks (CSS px, base size); numbered ticks are twice as long.
+const RULER_TICK_PX: f64 = 4.0;
+
+/// The platform at the strobe phase (it stands still) across the canvas, its base, and
+/// the ruler on it: ticks every 10 mm from the start, numbered where there is room.
+fn draw_platform<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    stage: &Stage,
+    track_mm: f64,
+    labels: &mut Labels,
+) -> Result<(), ChartError> {
+    let w = stage.width.round() as i32;
+    let surface = stage.rest_y.round() as i32;
+    let platform_bottom = (stage.rest_y + platform_px(&stage.pen, stage.px_per_mm)).round() as i32;
+    area.draw(&Rectangle::new(
+        [(0, platform_bottom), (w, stage.bottom.round() as i32)],
+        stage.pen.pal.grid.filled(),
+    ))?;
+    area.draw(&Rectangle::new(
+        [(0, surface), (w, platform_bottom)],
+        stage.platform_colour().filled(),
+    ))?;
+    let start = 0.5 * track_mm;
+    let widest = measure(
+        area,
+        &stage.pen,
+        RichText::plain(format!("−{:.0}", start)),
+        RULER_TEXT_PX,
+        stage.pen.pal.text,
+    )?;
+    let label_step = ruler_label_step(stage.px_per_mm, widest.w + stage.pen.px_f(14.0));
+    let tick = stage.pen.px(RULER_TICK_PX).max(2);
+    let ink = stage.pen.pal.text.stroke_width(stage.pen.hairline());
+    let reach = (start / 10.0).floor() as i64;
+    // From the start outwards, so that "0 mm" is placed first.
+    let order = std::iter::once(0).chain((1..=reach).flat_map(|i| [-i, i]));
+    for i in order {
+        let mm = 10.0 * i as f64;
+        let x = (stage.x_offset + (start + mm) * stage.px_per_mm).round() as i32;
+        let numbered = (mm / label_step).fract().abs() < 1e-9;
+        let len = if numbered { 2 * tick } else { tick };
+        area.draw(&PathElement::new(
+            vec![(x, surface), (x, surface + len)],
+            ink,
+        ))?;
+        if numbered {
+            draw_ruler_label(area, stage, mm, x as f64, surface + len, labels)?;
+        }
+    }
+    Ok(())
+}
+
+/// Spacing of the ruler's numbers (mm) at `px_per_mm`: 10, 20, 50, 100, ... mm, the first
+/// at least `room` device px apart.
+fn ruler_label_step(px_per_mm: f64, room: f64) -> f64 {
+    [
+        10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0, 5000.0,
+    ]
+    .into_iter()
+    .find(|step| step * px_per_mm >= room)
+    .unwrap_or(10_000.0)
+}
+
+/// One number of the ruler, centred under its tick at column `x`, below row `top`; left
+/// out where it would not fit on the platform or inside the canvas.
+fn draw_ruler_label<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    stage: &Stage,
+    mm: f64,
+    x: f64,
+    top: i32,
+    labels: &mut Labels,
+) -> Result<(), ChartError> {
+    let pen = &stage.pen;
+    let text = if mm == 0.0 {
+        "0 mm".to_string()
+    } else if mm < 0.0 {
+        format!("−{:.0}", -mm)
+    } else {
+        format!("{mm:.0}")
+    };
+    let m = measure(area, pen, RichText::plain(text.clone()), 12.0, pen.pal.text)?;
+    let r = Rect::at(x - 0.5 * m.w, top as f64 + pen.px_f(1.0), m.w, m.h);
+    let within = Rect::at(0.0, stage.rest_y, stage.width, stage.bottom - stage.rest_y);
+    if labels.fits(&r, &within) {
+        draw_measured(area, pen, &m, &r)?;
+        labels.fixed(&text, r);
+    }
+    Ok(())
+}
+
+/// The fading trail: the body's marker at its past positions, the oldest faintest.
+fn draw_trail<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    stage: &Stage,
+    lane: &Lane,
+    trail: &[f64],
+    start_mm: f64,
+    track_mm: f64,
+) -> Result<(), ChartError> {
+    if lane.speed_mm_s.is_err() {
+        return Ok(());
+    }
+    let height = lane.motion.bristle_height_mm() + 0.65 * BODY_HEIGHT_MM;
+    let r = (1.2 * stage.px_per_mm).max(2.0 * stage.pen.scale()) as i32;
+    let n = trail.len().max(1) as f64;
+    for (i, d) in trail.iter().enumerate() {
+        let x = (start_mm + d).rem_euclid(track_mm);
+        let c = stage.to_px(DVec2::new(x, height));
+        let alpha = 0.08 + 0.5 * (i as f64 + 1.0) / n;
+        area.draw(&Circle::new(
+            c,
+            r,
+            stage.pen.pal.current.mix(alpha).filled(),
+        ))?;
+    }
+    Ok(())
+}
+
+/// The lane's bot at the strobe phase with its body centred at `x_mm` along the track
+/// (wrapped, with its copy at the other edge while it crosses), true size; grey when the
+/// lane has no valid orbit.
+fn draw_lane_bot<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    stage: &Stage,
+    lane: &Lane,
+    x_mm: f64,
+    track_mm: f64,
+) -> Result<(), ChartError> {
+    let scene = lane.motion.scene(0.0, 1.0);
+    let x = x_mm.rem_euclid(track_mm);
+    let colour = if lane.speed_mm_s.is_ok() {
+        stage.pen.pal.loaded
+    } else {
+        stage.pen.pal.grid
+    };
+    for copy in [-track_mm, 0.0, track_mm] {
+        let centre = x + copy;
+        if centre + BODY_LENGTH_MM > 0.0 && centre - BODY_LENGTH_MM < track_mm {
+            let shifted = scene.bot_shifted(centre - scene.body_centre.x);
+            draw_bot(area, stage, &shifted, colour)?;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::groups::velocity_scale_mm_s;
+    use crate::model::params::{Amplitude, BotParams, Drive};
+    use crate::report::point::evaluate_point;
+
+    fn lane_at(freq_hz: f64, eta: f64) -> (Lane, f64) {
+        let bot = BotParams::default();
+        let drive = Drive {
+            freq_hz,
+            amplitude: Amplitude::Eta(eta),
+        };
+        let (point, orbit) = evaluate_point(&bot, &drive, None).expect("valid point");
+        let orbit = orbit.expect("the orbit stays in contact");
+        let v = point.full.mean_velocity_mm_s.expect("a mean speed");
+        let motion = BotMotion::new(
+            &bot,
+            freq_hz,
+            point.amplitude_mm,
+            Some(&orbit),
+            velocity_scale_mm_s(&bot, freq_hz),
+        );
+        let lane = Lane {
+            motion,
+            speed_mm_s: Ok(v),
+            name: "f",
+        };
+        (lane, v)
+    }
+
+    #[test]
+    fn the_strobe_distance_after_n_periods_is_n_t_mean_v_of_the_orbit() {
+        for (f, eta) in [(7.0, 0.2), (21.0, 0.3), (12.0, 0.15)] {
+            let (lane, v) = lane_at(f, eta);
+            let period = 1.0 / f;
+            for n in [1u32, 7, 100, 12_345] {
+                let n_f = n as f64;
+                // The body's own position from the orbit (eps L chi (<w> Omega t + W)) at the
+                // strobe's flashes t = 0 and t = n T.
+                let moved =
+                    lane.motion.body_position_mm(n_f * period) - lane.motion.body_position_mm(0.0);
+                let closed_form = n_f * period * v;
+                assert!(
+                    (moved - closed_form).abs() <= 1e-9 * closed_form.abs().max(1e-12),
+                    "f = {f}, n = {n}: orbit {moved} mm, n T <v> = {closed_form} mm"
+                );
+                // The view's odometer a little after the n-th flash shows the same.
+                let real = (n_f + 0.25) * period;
+                assert_eq!(lane.periods(real), n_f);
+                let shown = lane.distance_mm(real);
+                assert!(
+                    (shown - closed_form).abs() <= 1e-12 * closed_form.abs(),
+                    "f = {f}, n = {n}: odometer {shown} mm, n T <v> = {closed_form} mm"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_clock_runs_at_the_time_lapse_factor_and_keeps_a_short_trail() {
+        let (lane, v) = lane_at(21.0, 0.3);
+        let mut clock = TravelClock::default();
+        let lanes = [lane];
+        for _ in 0..300 {
+            clock.advance(1.0 / 60.0, 50.0, &lanes);
+        }
+        assert!((clock.real_s() - 250.0).abs() < 1e-9, "{}", clock.real_s());
+        let d = lanes[0].distance_mm(clock.real_s());
+        assert!((d / lanes[0].shown_time_s(clock.real_s()) - v).abs() <= 1e-12 * v.abs());
+        assert_eq!(clock.trail(0).len(), TRAIL_LENGTH);
+        assert!(clock.trail(1).is_empty());
+        // Nothing happens for a zero, negative or NaN step.
+        for dt in [0.0, -1.0, f64::NAN] {
+            clock.advance(dt, 50.0, &lanes);
+        }
+        assert!((clock.real_s() - 250.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_time_lapse_factor_puts_every_speed_at_20_to_60_px_per_second() {
+        for speed in [1e-4, 0.0131, 0.128, 0.3, 0.91, 2.15, 7.7, 45.0, 900.0] {
+            for px_per_mm in [2.4, 5.9, 12.0] {
+                let factor = time_lapse_factor(speed, px_per_mm);
+                let screen = speed * px_per_mm * factor;
+                assert!(
+                    (20.0..=60.0).contains(&screen),
+                    "{speed} mm/s at {px_per_mm} px/mm: x{factor} gives {screen} px/s"
+                );
+                let mantissa = factor / 10f64.powf(factor.log10().floor());
+                assert!(
+                    [1.0, 2.0, 5.0].iter().any(|m| (mantissa - m).abs() < 1e-9),
+                    "{factor} is 1, 2 or 5 x 10^n"
+                );
+            }
+        }
+        assert_eq!(time_lapse_factor(0.0, 5.0), 1.0);
+        assert_eq!(time_lapse_factor(f64::NAN, 5.0), 1.0);
+    }
+
+    #[test]
+    fn texts_read_as_numbers_people_use() {
+        assert_eq!(format_factor(50.0), "50");
+        assert_eq!(format_factor(20_000.0), "20\u{2009}000");
+        assert_eq!(format_factor(2.0), "2");
+        assert_eq!(distance_text(-3.21), "−3.2 mm");
+        assert_eq!(distance_text(1234.0), "1.23 m");
+        assert_eq!(duration_text(14.2), "14 s");
+        assert_eq!(duration_text(720.0), "12 min");
+        assert_eq!(significant(0.12812, 3), "0.128");
+    }
+}

@@ -1,0 +1,289 @@
+//! The bot canvas's travel view and its second lane, as exports of [`Explorer`]: the view
+//! (`travel` or `slow`), the "compare with" frequency f2, the wall-clock time the page
+//! lets pass each frame, and the drawing. The state (clock, odometers, trails, the f2
+//! orbit) stays here; the page passes a number per frame and reads a short JSON.
+
+use super::{js_error, to_json, Explorer};
+use crate::draw::animation::BotMotion;
+use crate::draw::travel::{
+    draw_travel_labelled, time_lapse_factor, Lane, Standstill, TravelClock, TravelOverlay,
+};
+use crate::draw::{ChartError, ChartStyle, LabelBox};
+use crate::explorer::query::{read_compare_frequency, view_options_query, BotView, ViewOptions};
+use crate::explorer::{Session, Settings};
+use crate::model::groups::velocity_scale_mm_s;
+use crate::model::params::Drive;
+use crate::orbit::collocation::Effort;
+use crate::report::point::{evaluate_point_with_effort, FullStatus, PointReport};
+use plotters::coord::Shift;
+use plotters::prelude::{DrawingArea, DrawingBackend};
+use wasm_bindgen::prelude::*;
+
+/// CSS px per mm assumed before the first drawing tells the real scale.
+const DEFAULT_CSS_PX_PER_MM: f64 = 5.0;
+
+/// The bot canvas's view and the travel view's state.
+#[derive(Debug, Clone)]
+pub(super) struct TravelState {
+    /// Which view the canvas shows.
+    pub(super) view: BotView,
+    /// The second lane's frequency (Hz), None when off.
+    compare_hz: Option<f64>,
+    /// The lanes for `key`: the current f, then f2 when set.
+    lanes: Vec<Lane>,
+    /// The settings and f2 the lanes were built for (None: not built yet).
+    key: Option<(Settings, Option<f64>)>,
+    /// Real time shown, trails.
+    clock: TravelClock,
+    /// CSS px per mm of the last drawing.
+    css_px_per_mm: f64,
+}
+
+impl Default for TravelState {
+    fn default() -> Self {
+        TravelState {
+            view: BotView::Travel,
+            compare_hz: None,
+            lanes: Vec::new(),
+            key: None,
+            clock: TravelClock::default(),
+            css_px_per_mm: DEFAULT_CSS_PX_PER_MM,
+        }
+    }
+}
+
+/// Why there is no speed, from a point's full-model status.
+fn standstill(point: &PointReport) -> Result<f64, Standstill> {
+    match (point.full.status, point.full.mean_velocity_mm_s) {
+        (FullStatus::Ok, Some(v)) if v.is_finite() => Ok(v),
+        (FullStatus::ContactLost, _) => Err(Standstill::ContactLost),
+        (FullStatus::Invalid, _) => Err(Standstill::OutOfRange),
+        _ => Err(Standstill::NotConverged),
+    }
+}
+
+/// The lane at f2 for the session's bot and held amplitude: one full-model point.
+fn compare_lane(session: &Session, f2: f64) -> Lane {
+    let bot = session.bot();
+    let drive = Drive {
+        freq_hz: f2,
+        amplitude: session.settings().amplitude(),
+    };
+    let evaluated = evaluate_point_with_effort(
+        bot,
+        session.summary(),
+        &drive,
+        None,
+        Effort::INTERACTIVE_REFERENCE,
+    );
+    let (motion, speed) = match evaluated {
+        Ok((point, orbit)) => (
+            BotMotion::new(
+                bot,
+                f2,
+                point.amplitude_mm,
+                orbit.as_ref(),
+                velocity_scale_mm_s(bot, f2),
+            ),
+            standstill(&point),
+        ),
+        Err(_) => (
+            BotMotion::new(bot, f2, 0.0, None, velocity_scale_mm_s(bot, f2)),
+            Err(Standstill::OutOfRange),
+        ),
+    };
+    Lane {
+        motion,
+        speed_mm_s: speed,
+        name: "f₂",
+    }
+}
+
+impl TravelState {
+    /// Rebuild the lanes (and restart the clock) when the settings or f2 changed.
+    fn sync(&mut self, session: &Session) {
+        let key = (session.settings().clone(), self.compare_hz);
+        if self.key.as_ref() == Some(&key) {
+            return;
+        }
+        let main = Lane {
+            motion: session.motion().clone(),
+            speed_mm_s: standstill(&session.readouts().point),
+            name: "f",
+        };
+        self.lanes = std::iter::once(main)
+            .chain(self.compare_hz.map(|f2| compare_lane(session, f2)))
+            .collect();
+        self.key = Some(key);
+        self.clock = TravelClock::default();
+    }
+
+    /// Real seconds per wall-clock second: the faster lane's body moves about 35 CSS px
+    /// per second.
+    fn speedup(&self) -> f64 {
+        let fastest = self
+            .lanes
+            .iter()
+            .filter_map(|l| l.speed_mm_s.ok())
+            .fold(0.0, |a: f64, v| a.max(v.abs()));
+        time_lapse_factor(fastest, self.css_px_per_mm)
+    }
+
+    /// The numbers the page puts on `#bot` (see [`Explorer::draw_bot`]).
+    fn readout(&self) -> TravelReadout {
+        let real = self.clock.real_s();
+        let lane = |i: usize| self.lanes.get(i).map(|l| l.distance_mm(real));
+        let px = |mm: Option<f64>| mm.map(|d| d * self.css_px_per_mm);
+        TravelReadout {
+            view: self.view.token(),
+            speedup: self.speedup(),
+            travel_mm: lane(0),
+            travel_px: px(lane(0)),
+            elapsed_s: self.lanes.first().map(|l| l.shown_time_s(real)),
+            travel_mm_2: lane(1),
+            travel_px_2: px(lane(1)),
+            moving: self.lanes.first().is_some_and(|l| l.speed_mm_s.is_ok()),
+        }
+    }
+}
+
+/// What the page writes on `#bot` after a drawing: `data-view`, `data-speedup`,
+/// `data-travel-mm`, `data-travel-px`, `data-elapsed-s`, `data-travel-mm-2`,
+/// `data-travel-px-2` (the lane values null in the slow view or without f2).
+#[derive(Debug, Clone, serde::Serialize)]
+pub(super) struct TravelReadout {
+    view: &'static str,
+    speedup: f64,
+    travel_mm: Option<f64>,
+    travel_px: Option<f64>,
+    elapsed_s: Option<f64>,
+    travel_mm_2: Option<f64>,
+    travel_px_2: Option<f64>,
+    moving: bool,
+}
+
+/// A drawing of the bot canvas as JSON: its text boxes and the travel numbers.
+#[derive(serde::Serialize)]
+pub(super) struct BotDrawn {
+    labels: Vec<LabelBox>,
+    travel: TravelReadout,
+}
+
+#[wasm_bindgen]
+impl Explorer {
+    /// Show the bot in the `travel` (time-lapse, stroboscopic) or `slow` (slow motion)
+    /// view; anything else throws a message.
+    #[wasm_bindgen(js_name = setView)]
+    pub fn set_view(&mut self, view: &str) -> Result<(), JsValue> {
+        self.travel.view = BotView::from_token(view)
+            .ok_or_else(|| js_error(format!("view '{view}' is not 'travel' or 'slow'")))?;
+        Ok(())
+    }
+
+    /// Set the "compare with" frequency f2 from the text of its field (Hz; empty turns the
+    /// second lane off). Text that is not a frequency in the range of f throws a message
+    /// and leaves f2 as it was.
+    #[wasm_bindgen(js_name = setCompareFrequency)]
+    pub fn set_compare_frequency(&mut self, text: &str) -> Result<(), JsValue> {
+        self.travel.compare_hz = read_compare_frequency(text).map_err(js_error)?;
+        Ok(())
+    }
+
+    /// The bot canvas's options as JSON {view, f2 (null when off), query (the URL pairs
+    /// to append to `query()`, empty for the defaults)}.
+    #[wasm_bindgen(js_name = viewOptions)]
+    pub fn view_options(&self) -> String {
+        #[derive(serde::Serialize)]
+        struct Out {
+            view: &'static str,
+            f2: Option<f64>,
+            query: String,
+        }
+        to_json(&Out {
+            view: self.travel.view.token(),
+            f2: self.travel.compare_hz,
+            query: view_options_query(self.travel.view, self.travel.compare_hz),
+        })
+    }
+
+    /// Let `wall_s` seconds of wall-clock time pass in the travel view (the time since the
+    /// last frame; the page calls it only while playing). Restarts the odometers first
+    /// when the settings or f2 changed.
+    #[wasm_bindgen(js_name = advanceTravel)]
+    pub fn advance_travel(&mut self, wall_s: f64) {
+        self.travel.sync(&self.session);
+        let speedup = self.travel.speedup();
+        let TravelState { clock, lanes, .. } = &mut self.travel;
+        clock.advance(wall_s.min(1.0), speedup, lanes);
+    }
+}
+
+impl Explorer {
+    /// Apply the view options of a loaded query: the view when it is given, f2 always
+    /// (off when absent).
+    pub(super) fn apply_view_options(&mut self, options: ViewOptions) {
+        if let Some(view) = options.view {
+            self.travel.view = view;
+        }
+        self.travel.compare_hz = options.compare_hz;
+    }
+
+    /// Turn the second lane off and restart the travel view (on reset).
+    pub(super) fn reset_travel(&mut self) {
+        let view = self.travel.view;
+        self.travel = TravelState {
+            view,
+            ..TravelState::default()
+        };
+    }
+
+    /// Whether the bot canvas shows the travel view.
+    pub(super) fn shows_travel(&self) -> bool {
+        self.travel.view == BotView::Travel
+    }
+
+    /// Draw the travel view onto `area` (lanes brought up to date first); keeps the scale
+    /// for the time-lapse factor unless `export`.
+    pub(super) fn draw_travel_on<DB: DrawingBackend>(
+        &mut self,
+        area: &DrawingArea<DB, Shift>,
+        style: &ChartStyle,
+        playing: bool,
+        export: bool,
+    ) -> Result<Vec<LabelBox>, ChartError> {
+        self.travel.sync(&self.session);
+        let overlay = TravelOverlay {
+            speedup: self.travel.speedup(),
+            playing,
+        };
+        let drawn = draw_travel_labelled(
+            area,
+            &self.travel.lanes,
+            &self.travel.clock,
+            &overlay,
+            style,
+        )?;
+        if !export {
+            self.travel.css_px_per_mm = drawn.css_px_per_mm;
+        }
+        Ok(drawn.labels)
+    }
+
+    /// The drawing's text boxes with the travel numbers, as the JSON `drawBot` returns.
+    pub(super) fn bot_drawn_json(&self, labels: Vec<LabelBox>, slow_motion: f64) -> String {
+        let mut travel = self.travel.readout();
+        if !self.shows_travel() {
+            travel = TravelReadout {
+                view: BotView::Slow.token(),
+                speedup: 1.0 / slow_motion,
+                travel_mm: None,
+                travel_px: None,
+                elapsed_s: None,
+                travel_mm_2: None,
+                travel_px_2: None,
+                moving: false,
+            };
+        }
+        to_json(&BotDrawn { labels, travel })
+    }
+}
