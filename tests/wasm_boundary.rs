@@ -110,3 +110,40 @@ fn hostile_query_values_are_reported_not_applied() {
     assert!(explorer.query().contains("eta=0.2"));
     assert!(explorer.query().contains("k=3.5"));
 }
+
+#[wasm_bindgen_test]
+fn the_travel_view_moves_by_the_mean_speed_and_a_second_lane_runs_beside_it() {
+    let mut explorer = Explorer::new().unwrap();
+    explorer.load_query("f=7&eta=0.2&f2=21");
+    let bot = canvas(800, 300);
+    explorer.draw_bot(bot.clone(), 0.0, 1.0, false).unwrap();
+    for _ in 0..120 {
+        explorer.advance_travel(1.0 / 60.0);
+    }
+    let json = explorer.draw_bot(bot.clone(), 0.0, 1.0, false).unwrap();
+    let drawn: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let travel = &drawn["travel"];
+    assert_eq!(travel["view"], "travel");
+    let (mm, elapsed) = (
+        travel["travel_mm"].as_f64().unwrap(),
+        travel["elapsed_s"].as_f64().unwrap(),
+    );
+    let readouts: serde_json::Value = serde_json::from_str(&explorer.readouts()).unwrap();
+    let v = readouts["full"]["mean_velocity_mm_s"].as_f64().unwrap();
+    assert!(
+        mm > 0.0 && (mm / elapsed - v).abs() <= 1e-9 * v,
+        "{mm} mm in {elapsed} s, <v> = {v}"
+    );
+    assert!(travel["travel_mm_2"].as_f64().unwrap() < 0.0, "{travel}");
+    assert!(drawn_pixels(&bot) > 2_000);
+    assert!(explorer.set_compare_frequency("5000").is_err());
+    explorer.set_compare_frequency("").unwrap();
+    assert!(explorer.set_view("sideways").is_err());
+    explorer.set_view("slow").unwrap();
+    let json = explorer.draw_bot(bot, 0.3, 1.0, false).unwrap();
+    assert!(json.contains("\"view\":\"slow\""), "{json}");
+    assert_eq!(
+        explorer.view_options(),
+        r#"{"view":"slow","f2":null,"query":"&view=slow"}"#
+    );
+}

@@ -215,9 +215,12 @@ export function showPlaying() {
   $("play").setAttribute("aria-pressed", String(state.playing));
 }
 
-/** Bind the preset buttons: each loads its query and says what to look for. */
+/**
+ * Bind the preset buttons: each loads its query and says what to look for. The two-lane
+ * preset ("Both directions at once", `.preset-lanes`) is one of them; its query sets f2.
+ */
 export function bindPresets() {
-  for (const b of document.querySelectorAll(".preset")) {
+  for (const b of document.querySelectorAll(".preset, .preset-lanes")) {
     b.addEventListener("click", guarded(() => {
       const warnings = JSON.parse(state.explorer.loadQuery(b.dataset.query));
       showMessages(warnings);

@@ -117,6 +117,8 @@ export function bindTravel(onChange) {
 /** Presentation mode: chart and bot fill the screen (full screen when `fullscreen` and allowed). */
 function enterPresent(fullscreen) {
   travel.presenting = true;
+  // Space must reach the page, not press the focused button again.
+  if (document.activeElement instanceof HTMLElement) document.activeElement.blur();
   document.body.classList.add("present");
   $("present").textContent = "Leave presentation";
   $("present").setAttribute("aria-pressed", "true");
@@ -154,7 +156,8 @@ function setPresentUrl(on) {
 /** Keys in presentation mode: space play/pause, left/right f -/+ 0.5 Hz, Escape leaves. */
 function presentKeys(e) {
   if (!travel.presenting || e.altKey || e.ctrlKey || e.metaKey) return;
-  const typing = e.target instanceof HTMLInputElement && e.target.type === "number";
+  // A focused field or slider keeps its own keys.
+  const typing = e.target instanceof HTMLInputElement || e.target instanceof HTMLTextAreaElement || e.target instanceof HTMLSelectElement;
   if (e.key === "Escape") {
     leavePresent();
   } else if (e.key === " " && !typing) {
