@@ -185,7 +185,14 @@ test("the slow view is today's animation; view and f2 live in the URL and bad va
   await page.waitForFunction(() => !/view=/.test(location.search), null, { timeout: 5000 });
   await page.check("#view-slow");
   await page.waitForFunction(() => /view=slow/.test(location.search), null, { timeout: 5000 });
+  await page.locator("#bot").screenshot({ path: join(artifacts, "travel-slow-view-1280x800.png") });
   await finish(ctx);
+  for (const query of ["?view=slow", "?view=slow&f=13&eta=0.35"]) {
+    const narrow = await env.open(query, { viewport: { width: 390, height: 844 }, isMobile: true, hasTouch: true });
+    await narrow.page.waitForSelector('#bot[data-view="slow"]');
+    assert.deepEqual(await botLabelProblems(narrow.page), [], `${query} at 390x844`);
+    await finish(narrow);
+  }
   const bad = await env.open("?view=sideways&f2=abc", { viewport: { width: 1280, height: 800 } });
   const text = await bad.page.textContent("#messages");
   assert.match(text, /view = 'sideways' is not 'travel' or 'slow'/);
