@@ -10,6 +10,7 @@ pub mod leaders;
 pub mod legend;
 pub mod ticks;
 pub mod time_series;
+pub mod travel;
 pub mod velocity;
 
 pub use crate::report::Units;
