@@ -40,11 +40,17 @@ function rowAt(rows, f) {
   return rows.find((r) => Math.abs(Number(r.f_hz) - f) <= 1e-9 * f);
 }
 
+/**
+ * Set a slider and dispatch its `input`; returns `#chart`'s data-state right after the
+ * input was handled, in the same task (a later round trip could come after a short sweep
+ * has already finished).
+ */
 async function setSlider(page, id, value) {
-  await page.evaluate(([id, value]) => {
+  return page.evaluate(([id, value]) => {
     const el = document.getElementById(id);
     el.value = String(value);
     el.dispatchEvent(new Event("input", { bubbles: true }));
+    return document.getElementById("chart").dataset.state;
   }, [id, value]);
 }
 
@@ -101,8 +107,7 @@ test("moving f, the units or the amplitude that is not held starts no sweep; k d
   }
   // Holding A instead of eta is another curve (eta was already held: no change there).
   assert.equal(await started(), n0 + 1);
-  await setSlider(page, "stiffness", 4.1);
-  assert.equal(await page.getAttribute("#chart", "data-state"), "computing");
+  assert.equal(await setSlider(page, "stiffness", 4.1), "computing");
   await waitReady(page);
   assert.equal(await started(), n0 + 2);
   assert.deepEqual(problems, []);
@@ -196,8 +201,7 @@ test("without workers the main thread computes the curve", async () => {
   }));
   const stats = await page.evaluate(() => window.bristlebotDebug.sweepStats());
   assert.equal(stats.usable, false);
-  await setSlider(page, "angle", 30);
-  assert.equal(await page.getAttribute("#chart", "data-state"), "computing");
+  assert.equal(await setSlider(page, "angle", 30), "computing");
   await waitReady(page);
   const rows = parseCsv(await page.evaluate(() => window.bristlebotDebug.explorer().curvesCsv()));
   assert.equal(rows.length, 256);
