@@ -1,6 +1,10 @@
-//! Command-line front end: `bristlebot point` (JSON) and `bristlebot curve` (CSV).
+//! Command-line front end: `bristlebot point`, `inversion` and `design` (JSON) and
+//! `bristlebot curve` (CSV).
 
-use bristlebot::cli::{help, parse, Command};
+use bristlebot::cli::{
+    design_json, help, inversion_json, parse_invocation, Command, DesignCommand, DesignOutcome,
+    Invocation,
+};
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::PeriodicOrbit;
 use bristlebot::orbit::shooting::periodic_orbit_shooting;
@@ -39,8 +43,9 @@ fn curve_csv(rows: &[PointReport]) -> String {
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let command = match parse(&args) {
-        Ok(c) => c,
+    let command = match parse_invocation(&args) {
+        Ok(Invocation::Run(c)) => c,
+        Ok(Invocation::Design(d)) => return run_design(d),
         Err(e) => return fail(&e.to_string()),
     };
     let text = match command {
@@ -103,6 +108,31 @@ fn main() -> ExitCode {
             Err(e) => return fail(&e.to_string()),
         },
     };
+    print(&text)
+}
+
+/// Run `inversion` or `design` and print its JSON.
+fn run_design(command: DesignCommand) -> ExitCode {
+    let text = match command {
+        DesignCommand::Inversion {
+            bot,
+            amplitude,
+            f_min_hz,
+            f_max_hz,
+        } => match inversion_json(&bot, amplitude, (f_min_hz, f_max_hz)) {
+            Ok(json) => json,
+            Err(e) => return fail(&e),
+        },
+        DesignCommand::Design(request) => match design_json(&request) {
+            DesignOutcome::Solved(json) => json,
+            DesignOutcome::Unsolved(e) => return fail(&e.to_string()),
+        },
+    };
+    print(&text)
+}
+
+/// Write `text` to stdout.
+fn print(text: &str) -> ExitCode {
     let mut stdout = std::io::stdout().lock();
     if stdout
         .write_all(text.as_bytes())

@@ -6,7 +6,7 @@ use std::fmt;
 /// A command line that cannot be run; the message is one line.
 #[derive(Debug, Clone, PartialEq)]
 pub enum CliError {
-    /// The first argument is not `point`, `curve` or `--help`.
+    /// The first argument is not `point`, `curve`, `inversion`, `design` or `--help`.
     UnknownCommand(String),
     /// A flag the command does not take.
     UnknownFlag {
@@ -35,6 +35,13 @@ pub enum CliError {
     },
     /// The shaker amplitude is given twice (as eta and A) or not at all.
     Amplitude(String),
+    /// A flag names a parameter the command cannot take (`design --solve-for`).
+    UnknownParameter {
+        /// The flag.
+        flag: String,
+        /// The name as given.
+        name: String,
+    },
 }
 
 impl fmt::Display for CliError {
@@ -42,7 +49,7 @@ impl fmt::Display for CliError {
         match self {
             CliError::UnknownCommand(c) => write!(
                 f,
-                "unknown command '{}': expected 'point' or 'curve' (see --help)",
+                "unknown command '{}': expected 'point', 'curve', 'inversion' or 'design' (see --help)",
                 one_line(c)
             ),
             CliError::UnknownFlag { command, flag } => write!(
@@ -57,6 +64,11 @@ impl fmt::Display for CliError {
             CliError::Repeated(flag) => write!(f, "{flag} is given more than once"),
             CliError::Invalid { flag, error } => write!(f, "{flag}: {error}"),
             CliError::Amplitude(msg) => write!(f, "{msg}"),
+            CliError::UnknownParameter { flag, name } => write!(
+                f,
+                "{flag}: '{}' is not one of stiffness-mnm, alpha-deg, length-mm, mass-g",
+                one_line(name)
+            ),
         }
     }
 }

@@ -2,15 +2,18 @@
 //! setting flags, their ranges and defaults come from the registry
 //! ([`crate::model::registry`]).
 
+mod design;
 mod error;
 mod help;
 
+pub use design::{design_json, inversion_json, DesignOutcome};
 pub use error::CliError;
 pub use help::help;
 
 use crate::error::ParamError;
 use crate::model::params::{Amplitude, BotParams, BotUi, FREQUENCY};
 use crate::model::registry::SettingKey;
+use crate::report::design::{DesignParameter, DesignRequest};
 use crate::report::sweep::{linear_frequencies, MAX_SWEEP_POINTS};
 
 /// What the user asked for.
@@ -44,6 +47,39 @@ pub enum Command {
     },
 }
 
+/// A design command: `inversion` or `design` (kept apart from [`Command`], whose variants
+/// callers match exhaustively).
+#[derive(Debug, Clone, PartialEq)]
+pub enum DesignCommand {
+    /// The full model's inversion frequencies over a frequency range, as JSON.
+    Inversion {
+        /// The bot.
+        bot: BotParams,
+        /// The shaker amplitude held along the range.
+        amplitude: Amplitude,
+        /// Lowest frequency searched (Hz).
+        f_min_hz: f64,
+        /// Highest frequency searched (Hz).
+        f_max_hz: f64,
+    },
+    /// Solve one parameter for a target first crossing, as JSON.
+    Design(DesignRequest),
+}
+
+/// Any command line: one of [`Command`] or of [`DesignCommand`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum Invocation {
+    /// `point`, `curve` or help.
+    Run(Command),
+    /// `inversion` or `design`.
+    Design(DesignCommand),
+}
+
+/// The flag giving the target of `design` (Hz).
+pub const TARGET_FLAG: &str = "--target-f-inv-hz";
+/// The flag naming the parameter `design` solves for.
+pub const SOLVE_FOR_FLAG: &str = "--solve-for";
+
 /// The flag giving the number of frequencies of a curve.
 pub const POINTS_FLAG: &str = "--points";
 
@@ -52,6 +88,15 @@ pub const POINTS_FLAG: &str = "--points";
 enum Kind {
     Point,
     Curve,
+    Inversion,
+    Design,
+}
+
+impl Kind {
+    /// Whether the command takes the chart range flags (`--f-min-hz`, `--f-max-hz`).
+    fn takes_range(self) -> bool {
+        self != Kind::Point
+    }
 }
 
 /// A flag that takes a number.
@@ -59,6 +104,7 @@ enum Kind {
 enum ValueFlag {
     Setting(SettingKey),
     Points,
+    Target,
 }
 
 impl ValueFlag {
@@ -68,18 +114,28 @@ impl ValueFlag {
         if kind == Kind::Curve && name == POINTS_FLAG {
             return Some(ValueFlag::Points);
         }
+        if kind == Kind::Design && name == TARGET_FLAG {
+            return Some(ValueFlag::Target);
+        }
         let key = SettingKey::from_cli_flag(name)?;
         let chart_range = matches!(
             key,
             SettingKey::ChartMinFrequency | SettingKey::ChartMaxFrequency
         );
-        (kind == Kind::Curve || !chart_range).then_some(ValueFlag::Setting(key))
+        let frequency = key == SettingKey::Frequency;
+        let allowed = if chart_range {
+            kind.takes_range()
+        } else {
+            !frequency || matches!(kind, Kind::Point | Kind::Curve)
+        };
+        allowed.then_some(ValueFlag::Setting(key))
     }
 
     fn text(self) -> &'static str {
         match self {
             ValueFlag::Setting(key) => key.cli_flag(),
             ValueFlag::Points => POINTS_FLAG,
+            ValueFlag::Target => TARGET_FLAG,
         }
     }
 }
@@ -91,6 +147,7 @@ struct Given {
     check: bool,
     orbit: bool,
     contact_limit: bool,
+    solve_for: Option<String>,
 }
 
 fn parse_number(flag: &str, text: &str) -> Result<f64, CliError> {
@@ -109,26 +166,46 @@ fn invalid(flag: &str) -> impl FnOnce(ParamError) -> CliError + '_ {
     }
 }
 
-/// Parse the arguments after the program name.
+/// Parse the arguments after the program name: `point`, `curve` or help (the design
+/// commands are read by [`parse_invocation`]).
 pub fn parse<S: AsRef<str>>(args: &[S]) -> Result<Command, CliError> {
+    match parse_invocation(args)? {
+        Invocation::Run(command) => Ok(command),
+        Invocation::Design(_) => Err(CliError::UnknownCommand(
+            args.first()
+                .map(|a| a.as_ref().to_string())
+                .unwrap_or_default(),
+        )),
+    }
+}
+
+/// Parse the arguments after the program name, any command.
+pub fn parse_invocation<S: AsRef<str>>(args: &[S]) -> Result<Invocation, CliError> {
     let args: Vec<&str> = args.iter().map(|a| a.as_ref()).collect();
     let Some(&command) = args.first() else {
-        return Ok(Command::Help);
+        return Ok(Invocation::Run(Command::Help));
     };
     let kind = match command {
-        "--help" | "-h" | "help" => return Ok(Command::Help),
+        "--help" | "-h" | "help" => return Ok(Invocation::Run(Command::Help)),
         "point" => Kind::Point,
         "curve" => Kind::Curve,
+        "inversion" => Kind::Inversion,
+        "design" => Kind::Design,
         other => return Err(CliError::UnknownCommand(other.to_string())),
     };
     let Some(given) = Given::read(kind, command, &args[1..])? else {
-        return Ok(Command::Help);
+        return Ok(Invocation::Run(Command::Help));
     };
+    if kind == Kind::Design {
+        // The bot may collapse as given: the solved parameter is what changes.
+        return given.design(given.amplitude()?).map(Invocation::Design);
+    }
     let bot = given.bot()?;
     let amplitude = given.amplitude()?;
     match kind {
-        Kind::Curve => given.curve(bot, amplitude),
-        Kind::Point => given.point(bot, amplitude),
+        Kind::Curve => given.curve(bot, amplitude).map(Invocation::Run),
+        Kind::Point => given.point(bot, amplitude).map(Invocation::Run),
+        _ => given.inversion(bot, amplitude).map(Invocation::Design),
     }
 }
 
@@ -143,6 +220,14 @@ impl Given {
                 "--check" if kind == Kind::Point => given.check = true,
                 "--orbit" if kind == Kind::Point => given.orbit = true,
                 "--contact-limit" if kind == Kind::Point => given.contact_limit = true,
+                SOLVE_FOR_FLAG if kind == Kind::Design => {
+                    let name = rest
+                        .next()
+                        .ok_or_else(|| CliError::MissingValue(SOLVE_FOR_FLAG.into()))?;
+                    if given.solve_for.replace(name.to_string()).is_some() {
+                        return Err(CliError::Repeated(SOLVE_FOR_FLAG.into()));
+                    }
+                }
                 _ => {
                     let (name, inline) = match arg.split_once('=') {
                         Some((n, v)) if n.starts_with("--") => (n, Some(v)),
@@ -212,7 +297,7 @@ impl Given {
         }
     }
 
-    fn point(self, bot: BotParams, amplitude: Amplitude) -> Result<Command, CliError> {
+    fn point(&self, bot: BotParams, amplitude: Amplitude) -> Result<Command, CliError> {
         let freq_hz = self.checked(SettingKey::Frequency)?;
         amplitude
             .eta_at(freq_hz, bot.gravity)
@@ -227,7 +312,7 @@ impl Given {
         })
     }
 
-    fn curve(self, bot: BotParams, amplitude: Amplitude) -> Result<Command, CliError> {
+    fn curve(&self, bot: BotParams, amplitude: Amplitude) -> Result<Command, CliError> {
         if self
             .get(ValueFlag::Setting(SettingKey::Frequency))
             .is_some()
@@ -274,5 +359,73 @@ impl Given {
             amplitude,
             frequencies,
         })
+    }
+
+    /// The range of `inversion` and `design` (Hz): the chart's, defaults 1 to 60 Hz.
+    fn range(&self) -> Result<(f64, f64), CliError> {
+        let end = |key: SettingKey| {
+            let spec = key.range();
+            let given = self.get(ValueFlag::Setting(key));
+            spec.check(given.or(key.setting().default).unwrap_or(spec.default))
+                .map_err(invalid(key.cli_flag()))
+        };
+        let f_min = end(SettingKey::ChartMinFrequency)?;
+        let f_max = end(SettingKey::ChartMaxFrequency)?;
+        if !(f_max > f_min) {
+            return Err(CliError::Invalid {
+                flag: SettingKey::ChartMaxFrequency.cli_flag().into(),
+                error: ParamError::OutOfRange {
+                    name: "f-max",
+                    value: f_max,
+                    min: f_min,
+                    max: FREQUENCY.max,
+                    unit: "Hz",
+                },
+            });
+        }
+        Ok((f_min, f_max))
+    }
+
+    fn inversion(&self, bot: BotParams, amplitude: Amplitude) -> Result<DesignCommand, CliError> {
+        let (f_min_hz, f_max_hz) = self.range()?;
+        Ok(DesignCommand::Inversion {
+            bot,
+            amplitude,
+            f_min_hz,
+            f_max_hz,
+        })
+    }
+
+    fn design(&self, amplitude: Amplitude) -> Result<DesignCommand, CliError> {
+        let (f_min_hz, f_max_hz) = self.range()?;
+        let target_hz = self
+            .get(ValueFlag::Target)
+            .ok_or_else(|| CliError::MissingValue(TARGET_FLAG.into()))?;
+        let target_hz = FREQUENCY.check(target_hz).map_err(invalid(TARGET_FLAG))?;
+        let name = self
+            .solve_for
+            .as_deref()
+            .ok_or_else(|| CliError::MissingValue(SOLVE_FOR_FLAG.into()))?;
+        let parameter =
+            DesignParameter::from_token(name).ok_or_else(|| CliError::UnknownParameter {
+                flag: SOLVE_FOR_FLAG.into(),
+                name: name.to_string(),
+            })?;
+        let bot = BotUi {
+            mass_g: self.checked(SettingKey::Mass)?,
+            length_mm: self.checked(SettingKey::Length)?,
+            mu: self.checked(SettingKey::Friction)?,
+            stiffness_mnm: self.checked(SettingKey::Stiffness)?,
+            alpha_deg: self.checked(SettingKey::Angle)?,
+            gravity: self.checked(SettingKey::Gravity)?,
+        };
+        Ok(DesignCommand::Design(DesignRequest {
+            bot,
+            amplitude,
+            parameter,
+            target_hz,
+            f_min_hz,
+            f_max_hz,
+        }))
     }
 }

@@ -1,6 +1,8 @@
 //! What a user asks for, assembled from the models: all three at one operating point, and
 //! frequency sweeps with continuation.
 
+pub mod design;
+pub mod inversion;
 pub mod point;
 pub mod sweep;
 pub mod units;
