@@ -21,12 +21,21 @@ const USAGE: &str = "bristlebot: mean drift of a bristle bot on a vertically vib
      USAGE:\n\
      \x20 bristlebot point [BOT FLAGS] [--freq-hz F] (--eta E | --amplitude-mm A) [--check] [--orbit]\n\
      \x20 bristlebot curve --f-min-hz F1 --f-max-hz F2 --points N [BOT FLAGS] (--eta E | --amplitude-mm A)\n\
+     \x20 bristlebot inversion [BOT FLAGS] (--eta E | --amplitude-mm A) [--f-min-hz 1 --f-max-hz 60]\n\
+     \x20 bristlebot design --target-f-inv-hz X --solve-for stiffness-mnm|alpha-deg|length-mm|mass-g\n\
+     \x20     [BOT FLAGS] (--eta E | --amplitude-mm A) [--f-min-hz 1 --f-max-hz 60]\n\
      \x20 bristlebot --help\n\
      \n\
      point prints one JSON object: the dimensionless groups, both inversion frequencies, the\n\
      paper's w* and the loaded linearisation's w*_loaded at f, and the full nonlinear model's\n\
      periodic orbit under \"full\" (mean_w and mean_velocity_mm_s are null when contact is lost).\n\
      curve prints CSV, one row per frequency, holding eta or A fixed as given.\n\
+     inversion prints JSON: crossings_hz, the full model's own zeros of <w>(f) in the range\n\
+     (root-found on the full model), beside the closed forms f_inv_hz and f_inv_loaded_hz.\n\
+     design prints JSON: the value of one parameter (in that flag's unit) that puts the full\n\
+     model's first crossing at X Hz (to 1e-4 Hz), crossing_hz, and what the paper's and the\n\
+     loaded formula would ask for (paper_value, loaded_value; null when out of reach);\n\
+     exit status 2 with the reachable interval when no value in the range does it.\n\
      mean_w is <w> in the paper's normalisation: mean_w / eta^2 -> w_star_loaded as eta -> 0.\n\
      \n\
      FLAGS (ranges inclusive; default = the paper's prototype):\n";
@@ -62,12 +71,14 @@ pub fn help() -> String {
         s.push_str(&setting_line(key));
     }
     s.push_str(&format!(
-        "  {:<17} lowest frequency of the curve [Hz]; {} to {}\n\
+        "  {:<17} lowest frequency of the curve (inversion, design: of the range, default 1) [Hz]; {} to {}\n\
          \x20 {:<17} highest frequency of the curve [Hz]; above --f-min-hz, up to {}\n\
          \x20 {:<17} number of evenly spaced frequencies; 2 to {}\n\
          \x20 {:<17} point only: also solve by RK4 shooting and report it under \"check\"\n\
          \x20 {:<17} point only: include the orbit samples (tau, theta, p, w, n) under \"orbit\"\n\
          \x20 {:<17} point only: also find the largest eta (and A) that keeps contact at this f\n\
+         \x20 {:<17} design only: the target first crossing of the full model [Hz]; {} to {}\n\
+         \x20 {:<17} design only: the parameter to set (stiffness-mnm, alpha-deg, length-mm, mass-g)\n\
          \n\
          Exit status: 0 on success, 2 on bad input (one line on stderr).\n",
         SettingKey::ChartMinFrequency.cli_flag(),
@@ -80,6 +91,10 @@ pub fn help() -> String {
         "--check",
         "--orbit",
         "--contact-limit",
+        super::TARGET_FLAG,
+        FREQUENCY.min,
+        FREQUENCY.max,
+        super::SOLVE_FOR_FLAG,
     ));
     s
 }

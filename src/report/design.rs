@@ -29,9 +29,10 @@ use std::fmt;
 pub const TARGET_TOLERANCE_HZ: f64 = 1e-4;
 
 /// Width in u (ln X, or alpha in degrees) at which the root in the parameter counts as
-/// refined: the crossing moves by about f_T/2 per unit of ln X, so 1e-10 keeps it within
-/// 1e-9 f_T, far inside [`TARGET_TOLERANCE_HZ`].
-const PARAMETER_TOLERANCE: f64 = 1e-10;
+/// refined: away from collapse the crossing moves by about f_T/2 per unit of ln X, so
+/// 1e-13 keeps it within 1e-12 f_T; near the collapse limit, where the crossing is far
+/// more sensitive, the check against [`TARGET_TOLERANCE_HZ`] decides.
+const PARAMETER_TOLERANCE: f64 = 1e-13;
 
 /// Relative distance kept from the collapse limit beyond [`COLLAPSE_MARGIN`], so that the
 /// end of a search interval is itself a valid bot.
