@@ -12,9 +12,9 @@ const SIMD_PROBE = new Uint8Array([
 const PKG = WebAssembly.validate(SIMD_PROBE) ? "pkg-simd" : "pkg";
 
 const SHELL = [
-  "./", "index.html", "style.css", "contact-worker.js", "sweep-worker.js",
+  "./", "index.html", "style.css", "contact-worker.js", "sweep-worker.js", "design-worker.js",
   "js/main.js", "js/state.js", "js/solver.js", "js/sweep-pool.js", "js/controls.js", "js/readouts.js",
-  "js/charts.js", "js/share.js", "js/embed.js", "js/full-curve.js",
+  "js/charts.js", "js/share.js", "js/embed.js", "js/full-curve.js", "js/design.js",
   // One glue for both builds; the workers instantiate the module the page compiled.
   "pkg/bristlebot.js", `${PKG}/bristlebot_bg.wasm`,
 ];

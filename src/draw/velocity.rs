@@ -46,6 +46,9 @@ pub struct ChartData {
     pub f_current_hz: f64,
     /// Frequency bands to shade as the paper's experimental finding: (from, to, label).
     pub bands: Vec<(f64, f64, &'static str)>,
+    /// The full model's own inversion frequencies (Hz), root-found on the full model
+    /// (`report::inversion`), each marked by a ring on the zero line; empty until known.
+    pub full_crossings_hz: Vec<f64>,
 }
 
 /// Y range covering every finite value of the models shown and zero, padded by 8%.
@@ -325,6 +328,7 @@ pub fn draw_chart_with<DB: DrawingBackend>(
     }
     if show.full {
         frame.full_model(area, &pen, &data.full)?;
+        frame.crossing_rings(area, &pen, &data.full_crossings_hz)?;
     }
     frame.current_frequency(area, &pen, data.f_current_hz)?;
     axes.draw_labels(area, &pen, &mut plan.labels, &plan.outer)?;
@@ -600,6 +604,19 @@ fn plan_chart<DB: DrawingBackend>(
                 y0: plot.y0,
                 x1: x + half,
                 y1: plot.y1,
+            });
+        }
+    }
+    // The full model's crossing rings on the zero line: no text may cover them either.
+    let ring = pen.px_f(6.0);
+    for &f in data.full_crossings_hz.iter() {
+        if f > data.f_min_hz && f < data.f_max_hz && (y_min..=y_max).contains(&0.0) {
+            let (x, y) = (axes.x.px(f), axes.y.px(0.0));
+            labels.obstacle(Rect {
+                x0: x - ring,
+                y0: y - ring,
+                x1: x + ring,
+                y1: y + ring,
             });
         }
     }
@@ -963,6 +980,25 @@ impl Frame<'_> {
                 let (x, y) = self.px(*f, 0.0);
                 draw_cross(area, pen, (x as f64, y as f64), pen.pal.lost)?;
             }
+        }
+        Ok(())
+    }
+
+    /// A ring on the zero line at each of the full model's crossings inside the range.
+    fn crossing_rings<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
+        crossings_hz: &[f64],
+    ) -> Result<(), ChartError> {
+        for &f in crossings_hz
+            .iter()
+            .filter(|&&f| f > self.f_min && f < self.f_max)
+        {
+            let at = self.px(f, 0.0);
+            area.draw(&Circle::new(at, pen.px(4.5), pen.pal.background.filled()))?;
+            let ring = pen.pal.full.stroke_width(pen.stroke(2.0).max(1));
+            area.draw(&Circle::new(at, pen.px(4.5), ring))?;
         }
         Ok(())
     }

@@ -250,6 +250,7 @@ impl Session {
             f_inv_loaded_hz: self.summary.f_inv_loaded_hz,
             f_current_hz: self.settings.freq_hz(),
             bands: EXPERIMENT_BANDS.to_vec(),
+            full_crossings_hz: Vec::new(),
         }
     }
 

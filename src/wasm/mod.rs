@@ -20,6 +20,7 @@ use plotters::prelude::{DrawingArea, IntoDrawingArea};
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
+mod design;
 mod measured_canvas;
 use measured_canvas::{Measured, MeasuredCanvas};
 
@@ -255,6 +256,7 @@ pub struct Explorer {
     session: Session,
     geometry: Option<PlotGeometry>,
     animation: AnimationView,
+    full_crossings: design::CrossingsShown,
 }
 
 /// How the bot canvas is animated (see [`Explorer::set_animation_view`]).
@@ -285,6 +287,7 @@ impl Explorer {
             session: Session::new(Settings::default()).map_err(js_error)?,
             geometry: None,
             animation: AnimationView::default(),
+            full_crossings: Default::default(),
         })
     }
 
@@ -448,7 +451,7 @@ impl Explorer {
         let style = chart_style(scale, dark, compact);
         let drawn = draw_chart_with(
             &area,
-            &self.session.chart_data(),
+            &self.chart_data(),
             &style,
             &self.chart_options(show, caption),
         )
@@ -478,7 +481,7 @@ impl Explorer {
             let area = backend.into_drawing_area();
             draw_chart_with(
                 &area,
-                &self.session.chart_data(),
+                &self.chart_data(),
                 &chart_style(1.0, dark, compact),
                 &self.chart_options(show, true),
             )

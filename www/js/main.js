@@ -9,6 +9,7 @@ import { bindHover, bindShowModels, drawBot, drawChart, drawPanels } from "./cha
 import { bindShare } from "./share.js";
 import { initEmbed } from "./embed.js";
 import { bindFullCurve, updateFullCurve } from "./full-curve.js";
+import { updateDesign } from "./design.js";
 
 /** One animation frame: new full-model points, then whatever needs redrawing. */
 function frame(now) {
@@ -16,6 +17,7 @@ function frame(now) {
   if (state.explorer !== null) {
     try {
       updateFullCurve();
+      updateDesign();
       if (state.dirty.chart) drawChart();
       if (state.playing) {
         if (state.lastFrameMs !== null) state.animationTime += Math.min(0.1, (now - state.lastFrameMs) / 1000);

@@ -107,6 +107,11 @@ export async function startSolver(onRestart) {
   startSweepPool(compiled, new URL(GLUE_URL, import.meta.url).href, solver.glue.sweepRecordLength());
 }
 
+/** The WebAssembly.Module compiled at start (the build chosen), for workers; null before. */
+export function compiledModule() {
+  return solver.compiled;
+}
+
 /** The panic message kept by the instance that failed, or null (read before dropping it). */
 function panicMessage(err) {
   if (!(err instanceof WebAssembly.RuntimeError) || solver.glue === null) return null;

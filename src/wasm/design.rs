@@ -1,0 +1,325 @@
+//! The browser boundary of the design tools: the full model's own inversion frequencies
+//! (sign changes from the page's curve, refined in a Web Worker by [`CrossingRefiner`],
+//! shown by [`Explorer::set_full_crossings`]) and the target solver ([`solve_target`],
+//! also for a worker). Records cross as small numeric arrays, results as short JSON.
+
+use super::{js_error, to_json, Explorer};
+use crate::draw::ChartData;
+use crate::explorer::query::parse_query;
+use crate::explorer::Settings;
+use crate::report::design::{
+    solve_design, DesignError, DesignParameter, DesignProgress, DesignRequest,
+};
+use crate::report::inversion::{
+    crossings_sentence, sign_changes, CrossingSearch, Outcome, SignChange,
+};
+use crate::report::point::FullStatus;
+use wasm_bindgen::prelude::*;
+
+/// Numbers per sign-change record: kind (0 bracket, 1 gap), lower and upper frequency
+/// (Hz), status code of the gap (1 contact lost, 2 not converged; NaN for a bracket).
+pub const SIGN_CHANGE_LEN: usize = 4;
+
+/// Numbers per outcome record: kind (0 crossing, 1 interrupted), the crossing (Hz) or the
+/// interval's lower end, its upper end, where the model failed (Hz; NaN for a crossing),
+/// status code (as for sign changes; NaN for a crossing).
+pub const OUTCOME_LEN: usize = 5;
+
+/// The full model's crossings the chart shows, for the curve they belong to.
+#[derive(Debug, Clone, Default)]
+pub(super) struct CrossingsShown {
+    /// `FullCurveKey::id` of their curve, and their outcomes.
+    of: Option<(f64, Vec<Outcome>)>,
+}
+
+fn status_code(status: FullStatus) -> f64 {
+    match status {
+        FullStatus::ContactLost => 1.0,
+        _ => 2.0,
+    }
+}
+
+fn status_from(code: f64) -> Result<FullStatus, JsValue> {
+    match code {
+        1.0 => Ok(FullStatus::ContactLost),
+        2.0 => Ok(FullStatus::NotConverged),
+        c => Err(js_error(format!("status code {c} is not 1 or 2"))),
+    }
+}
+
+fn sign_change_record(c: &SignChange) -> [f64; SIGN_CHANGE_LEN] {
+    match *c {
+        SignChange::Bracket { lo_hz, hi_hz } => [0.0, lo_hz, hi_hz, f64::NAN],
+        SignChange::Gap {
+            from_hz,
+            to_hz,
+            status,
+        } => [1.0, from_hz, to_hz, status_code(status)],
+    }
+}
+
+/// A frequency (Hz) from a record: finite and in the frequency range.
+fn hz(v: f64) -> Result<f64, JsValue> {
+    crate::model::params::FREQUENCY.check(v).map_err(js_error)
+}
+
+fn sign_change_from(n: &[f64]) -> Result<SignChange, JsValue> {
+    let (lo_hz, hi_hz) = (hz(n[1])?, hz(n[2])?);
+    match n[0] {
+        0.0 => Ok(SignChange::Bracket { lo_hz, hi_hz }),
+        1.0 => Ok(SignChange::Gap {
+            from_hz: lo_hz,
+            to_hz: hi_hz,
+            status: status_from(n[3])?,
+        }),
+        k => Err(js_error(format!("sign-change kind {k} is not 0 or 1"))),
+    }
+}
+
+fn outcome_record(o: &Outcome) -> [f64; OUTCOME_LEN] {
+    match *o {
+        Outcome::Crossing { f_hz, .. } => [0.0, f_hz, f64::NAN, f64::NAN, f64::NAN],
+        Outcome::Interrupted {
+            from_hz,
+            to_hz,
+            at_hz,
+            status,
+        } => [1.0, from_hz, to_hz, at_hz, status_code(status)],
+    }
+}
+
+fn outcome_from(n: &[f64]) -> Result<Outcome, JsValue> {
+    match n[0] {
+        0.0 => Ok(Outcome::Crossing {
+            f_hz: hz(n[1])?,
+            evaluations: 0,
+        }),
+        1.0 => Ok(Outcome::Interrupted {
+            from_hz: hz(n[1])?,
+            to_hz: hz(n[2])?,
+            at_hz: hz(n[3])?,
+            status: status_from(n[4])?,
+        }),
+        k => Err(js_error(format!("outcome kind {k} is not 0 or 1"))),
+    }
+}
+
+/// Records of `len` numbers each from `numbers`, read by `read` (untrusted input).
+fn records<T>(
+    numbers: &[f64],
+    len: usize,
+    read: impl Fn(&[f64]) -> Result<T, JsValue>,
+) -> Result<Vec<T>, JsValue> {
+    if numbers.len() % len != 0 {
+        return Err(js_error(format!(
+            "{} numbers are not whole records of {len}",
+            numbers.len()
+        )));
+    }
+    numbers.chunks(len).map(read).collect()
+}
+
+/// The settings of `query` (as `Explorer.query()` gives them); the first problem thrown.
+fn settings_from(query: &str) -> Result<Settings, JsValue> {
+    let (settings, warnings) = parse_query(query);
+    if let Some(first) = warnings.first() {
+        return Err(js_error(first));
+    }
+    Ok(settings)
+}
+
+/// The read-out `#f-inv-full` as JSON.
+#[derive(serde::Serialize)]
+struct CrossingsReadout {
+    /// The first crossing (Hz), its `data-value`; null when there is none.
+    value: Option<f64>,
+    /// Every crossing (Hz), its `data-all`.
+    all: Vec<f64>,
+    /// Its text.
+    text: String,
+}
+
+#[wasm_bindgen]
+impl Explorer {
+    /// The sign changes of the full-model curve computed so far, as records of
+    /// [`SIGN_CHANGE_LEN`] numbers (see there), for a [`CrossingRefiner`].
+    #[wasm_bindgen(js_name = fullSignChanges)]
+    pub fn full_sign_changes(&self) -> Vec<f64> {
+        sign_changes(self.session.full_reports())
+            .iter()
+            .flat_map(sign_change_record)
+            .collect()
+    }
+
+    /// Show the full model's crossings refined by a worker for curve `curve_id`
+    /// (`fullCurveId()` when the worker started): `records` as `CrossingRefiner.next`
+    /// returns them. Returns the read-out `#f-inv-full` as JSON {value, all, text}; records
+    /// of another curve are dropped (the read-out then says it is computing), impossible
+    /// numbers throw a message.
+    #[wasm_bindgen(js_name = setFullCrossings)]
+    pub fn set_full_crossings(
+        &mut self,
+        curve_id: f64,
+        records_in: &[f64],
+    ) -> Result<String, JsValue> {
+        let outcomes = records(records_in, OUTCOME_LEN, outcome_from)?;
+        if curve_id == self.session.full_curve().id() {
+            self.full_crossings.of = Some((curve_id, outcomes));
+        }
+        Ok(self.full_crossings_readout())
+    }
+
+    /// The read-out `#f-inv-full` as JSON {value, all, text}: the crossings shown for the
+    /// current curve, or "computing…" until they are known.
+    #[wasm_bindgen(js_name = fullCrossingsReadout)]
+    pub fn full_crossings_readout(&self) -> String {
+        let s = self.session.settings();
+        let readout = match self.current_crossings() {
+            Some(outcomes) => {
+                let all: Vec<f64> = outcomes
+                    .iter()
+                    .filter_map(|o| match o {
+                        Outcome::Crossing { f_hz, .. } => Some(*f_hz),
+                        Outcome::Interrupted { .. } => None,
+                    })
+                    .collect();
+                CrossingsReadout {
+                    value: all.first().copied(),
+                    text: crossings_sentence(outcomes, (s.f_min_hz, s.f_max_hz)),
+                    all,
+                }
+            }
+            None => CrossingsReadout {
+                value: None,
+                all: Vec::new(),
+                text: "computing…".to_string(),
+            },
+        };
+        to_json(&readout)
+    }
+}
+
+impl Explorer {
+    /// The crossings shown, when they belong to the current curve.
+    fn current_crossings(&self) -> Option<&[Outcome]> {
+        match &self.full_crossings.of {
+            Some((id, outcomes)) if *id == self.session.full_curve().id() => Some(outcomes),
+            _ => None,
+        }
+    }
+
+    /// Everything the chart shows: the session's data and the full model's crossings.
+    pub(super) fn chart_data(&self) -> ChartData {
+        let mut data = self.session.chart_data();
+        data.full_crossings_hz = self
+            .current_crossings()
+            .unwrap_or_default()
+            .iter()
+            .filter_map(|o| match o {
+                Outcome::Crossing { f_hz, .. } => Some(*f_hz),
+                Outcome::Interrupted { .. } => None,
+            })
+            .collect();
+        data
+    }
+}
+
+/// Refines the sign changes of one curve in a Web Worker, one at a time, at reference
+/// accuracy ([`CrossingSearch`]).
+#[wasm_bindgen]
+pub struct CrossingRefiner {
+    search: CrossingSearch,
+    changes: Vec<SignChange>,
+    next: usize,
+}
+
+#[wasm_bindgen]
+impl CrossingRefiner {
+    /// The refiner for the settings in `query` (as `Explorer.query()` gives them) and the
+    /// sign changes `records` (`Explorer.fullSignChanges()`). A bad query or record throws.
+    #[wasm_bindgen(constructor)]
+    pub fn new(query: &str, records_in: &[f64]) -> Result<CrossingRefiner, JsValue> {
+        super::install_panic_hook();
+        let settings = settings_from(query)?;
+        let bot = settings.validate().map_err(js_error)?;
+        let search = CrossingSearch::new(&bot, settings.amplitude()).map_err(js_error)?;
+        Ok(CrossingRefiner {
+            search,
+            changes: records(records_in, SIGN_CHANGE_LEN, sign_change_from)?,
+            next: 0,
+        })
+    }
+
+    /// Sign changes in all.
+    pub fn total(&self) -> usize {
+        self.changes.len()
+    }
+
+    /// Refine the next sign change: its outcome record ([`OUTCOME_LEN`] numbers), empty
+    /// when the reference orbits show no sign change there; undefined when all are done.
+    #[wasm_bindgen(js_name = next)]
+    pub fn next_outcome(&mut self) -> Option<Vec<f64>> {
+        let change = *self.changes.get(self.next)?;
+        self.next += 1;
+        Some(
+            self.search
+                .refine(&change)
+                .map(|o| outcome_record(&o).to_vec())
+                .unwrap_or_default(),
+        )
+    }
+}
+
+/// Solve for a target in a Web Worker: the value of `parameter` (`k`, `alpha`, `L` or `M`)
+/// that puts the full model's first crossing at `target_hz` for the settings in `query`
+/// (the others kept, "first" within the chart's range). `progress` is called with a JSON
+/// {phase, evaluations} after every orbit. Returns JSON: {ok: true, key, value, text,
+/// crossing_hz, paper_value, loaded_value, evaluations} or {ok: false, reason, searched,
+/// reachable_hz}; a bad query, parameter or target throws a message.
+#[wasm_bindgen(js_name = solveTarget)]
+pub fn solve_target(
+    query: &str,
+    parameter: &str,
+    target_hz: f64,
+    progress: &js_sys::Function,
+) -> Result<String, JsValue> {
+    super::install_panic_hook();
+    let settings = settings_from(query)?;
+    let parameter = DesignParameter::from_token(parameter)
+        .ok_or_else(|| js_error(format!("'{parameter}' is not k, alpha, L or M")))?;
+    let request = DesignRequest {
+        bot: settings.bot_ui(),
+        amplitude: settings.amplitude(),
+        parameter,
+        target_hz,
+        f_min_hz: settings.f_min_hz,
+        f_max_hz: settings.f_max_hz,
+    };
+    let mut observe = |p: DesignProgress| {
+        let _ = progress.call1(&JsValue::NULL, &JsValue::from_str(&to_json(&p)));
+    };
+    let result = solve_design(&request, &mut observe);
+    Ok(match result {
+        Ok(d) => to_json(&serde_json::json!({
+            "ok": true, "key": parameter.key().url_key(), "value": d.value,
+            "text": format!("{} = {:.6} {}: the full model crosses at {:.4} Hz", parameter.key().url_key(), d.value, d.unit, d.crossing_hz),
+            "crossing_hz": d.crossing_hz, "paper_value": d.paper_value,
+            "loaded_value": d.loaded_value, "evaluations": d.evaluations,
+        })),
+        Err(DesignError::Param(e)) => return Err(js_error(e)),
+        Err(e) => {
+            let (searched, reachable_hz) = match &e {
+                DesignError::Unreachable {
+                    searched,
+                    reachable_hz,
+                    ..
+                } => (Some(*searched), Some(*reachable_hz)),
+                _ => (None, None),
+            };
+            to_json(&serde_json::json!({
+                "ok": false, "reason": e.to_string(), "searched": searched,
+                "reachable_hz": reachable_hz,
+            }))
+        }
+    })
+}
