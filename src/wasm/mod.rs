@@ -20,7 +20,7 @@ use plotters::prelude::{DrawingArea, IntoDrawingArea};
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
-mod design;
+pub mod design;
 mod measured_canvas;
 use measured_canvas::{Measured, MeasuredCanvas};
 
