@@ -49,6 +49,9 @@ pub struct ChartData {
     pub f_current_hz: f64,
     /// Frequency bands to shade as the paper's experimental finding: (from, to, label).
     pub bands: Vec<(f64, f64, &'static str)>,
+    /// The full model's own inversion frequencies (Hz), root-found on the full model
+    /// (`report::inversion`), each marked by a ring on the zero line; empty until known.
+    pub full_crossings_hz: Vec<f64>,
 }
 
 /// Y range covering every finite value of the models shown and zero, padded by 8%.
@@ -751,6 +754,28 @@ fn mark_marker_lines(labels: &mut Labels, pen: &Pen, axes: &Axes, data: &ChartDa
             });
         }
     }
+    mark_crossing_rings(labels, pen, axes, data);
+}
+
+/// Record the full model's crossing rings on the zero line (drawn by
+/// `Frame::crossing_rings`) as obstacles: no text may cover them either.
+fn mark_crossing_rings(labels: &mut Labels, pen: &Pen, axes: &Axes, data: &ChartData) {
+    let ring = pen.px_f(6.0);
+    let (zero, plot) = (axes.y.px(0.0), axes.plot);
+    if !(zero >= plot.y0 && zero <= plot.y1) {
+        return;
+    }
+    for &f in &data.full_crossings_hz {
+        if f > data.f_min_hz && f < data.f_max_hz {
+            let x = axes.x.px(f);
+            labels.obstacle(Rect {
+                x0: x - ring,
+                y0: zero - ring,
+                x1: x + ring,
+                y1: zero + ring,
+            });
+        }
+    }
 }
 
 /// The candidate boxes for `p` in the plot of `axes`, in order of preference, and the
@@ -912,6 +937,7 @@ impl Frame<'_> {
         }
         if show.full {
             self.full_model(area, pen, &data.full)?;
+            self.crossing_rings(area, pen, &data.full_crossings_hz)?;
         }
         self.current_frequency(area, pen, data.f_current_hz)
     }
@@ -1088,6 +1114,25 @@ impl Frame<'_> {
                 let (x, y) = self.px(*f, 0.0);
                 draw_cross(area, pen, (x as f64, y as f64), pen.pal.lost)?;
             }
+        }
+        Ok(())
+    }
+
+    /// A ring on the zero line at each of the full model's crossings inside the range.
+    fn crossing_rings<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        pen: &Pen,
+        crossings_hz: &[f64],
+    ) -> Result<(), ChartError> {
+        for &f in crossings_hz
+            .iter()
+            .filter(|&&f| f > self.f_min && f < self.f_max)
+        {
+            let at = self.px(f, 0.0);
+            area.draw(&Circle::new(at, pen.px(4.5), pen.pal.background.filled()))?;
+            let ring = pen.pal.full.stroke_width(pen.stroke(2.0).max(1));
+            area.draw(&Circle::new(at, pen.px(4.5), ring))?;
         }
         Ok(())
     }

@@ -20,6 +20,7 @@ use plotters::prelude::{DrawingArea, IntoDrawingArea};
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
+pub mod design;
 mod measured_canvas;
 use measured_canvas::{Measured, MeasuredCanvas};
 mod travel;
@@ -258,6 +259,7 @@ pub struct Explorer {
     animation: AnimationView,
     /// The bot canvas's view, the travel view's clock and lanes (see `travel.rs`).
     travel: travel::TravelState,
+    full_crossings: design::CrossingsShown,
 }
 
 /// How the bot canvas is animated (see [`Explorer::set_animation_view`]).
@@ -289,6 +291,7 @@ impl Explorer {
             geometry: None,
             animation: AnimationView::default(),
             travel: travel::TravelState::default(),
+            full_crossings: Default::default(),
         })
     }
 
@@ -458,7 +461,7 @@ impl Explorer {
         let style = chart_style(scale, dark, compact);
         let drawn = draw_chart_with(
             &area,
-            &self.session.chart_data(),
+            &self.chart_data(),
             &style,
             &self.chart_options(show, caption),
         )
@@ -488,7 +491,7 @@ impl Explorer {
             let area = backend.into_drawing_area();
             draw_chart_with(
                 &area,
-                &self.session.chart_data(),
+                &self.chart_data(),
                 &chart_style(1.0, dark, compact),
                 &self.chart_options(show, true),
             )

@@ -10,6 +10,7 @@ import { bindShare } from "./share.js";
 import { initEmbed } from "./embed.js";
 import { bindFullCurve, updateFullCurve } from "./full-curve.js";
 import { bindTravel, tickTravel, viewQuery } from "./travel.js";
+import { updateDesign } from "./design.js";
 
 /** Longest wall-clock step of the slow-motion animation per frame (s): a stalled tab does not jump. */
 const SLOW_STEP_MAX_S = 0.1;
@@ -22,6 +23,7 @@ function frame(now) {
   if (state.explorer !== null) {
     try {
       updateFullCurve();
+      updateDesign();
       if (state.dirty.chart) drawChart();
       if (state.playing) {
         const wall = state.lastFrameMs === null ? 0 : Math.max(0, (now - state.lastFrameMs) / 1000);
