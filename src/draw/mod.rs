@@ -7,6 +7,7 @@ pub mod contact_limit;
 pub mod layout;
 pub mod ticks;
 pub mod time_series;
+pub mod tracking;
 pub mod velocity;
 
 pub use crate::report::Units;

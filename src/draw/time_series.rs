@@ -79,6 +79,18 @@ pub fn draw_time_series_labelled<DB: DrawingBackend>(
     series: Option<&TimeSeries>,
     style: &ChartStyle,
 ) -> Result<Vec<LabelBox>, ChartError> {
+    draw_time_series_at(area, series, style, None)
+}
+
+/// Draw as [`draw_time_series`] does, with a phase cursor: a vertical line across the
+/// three panels at the shaker phase `cursor_phase` (rad, tau = Omega t mod 2 pi, the
+/// animation's phase), none for None. Returns every text box drawn (CSS px).
+pub fn draw_time_series_at<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    series: Option<&TimeSeries>,
+    style: &ChartStyle,
+    cursor_phase: Option<f64>,
+) -> Result<Vec<LabelBox>, ChartError> {
     let size = area.dim_in_pixel();
     let pen = Pen::sized(style, size.0);
     area.fill(&pen.pal.background)?;
@@ -128,7 +140,10 @@ pub fn draw_time_series_labelled<DB: DrawingBackend>(
                     x0: outer.x0 + (left - own),
                     ..*outer
                 };
-                draw_panel(area, &pen, ts, panel, shifted, &mut labels)?;
+                let cursor_ms = cursor_phase
+                    .filter(|p| p.is_finite())
+                    .map(|p| p.rem_euclid(std::f64::consts::TAU) / std::f64::consts::TAU * 1e3 / ts.f_hz);
+                draw_panel(area, &pen, ts, panel, shifted, cursor_ms, &mut labels)?;
             }
         }
         None => {
@@ -267,13 +282,15 @@ fn panel_axes<DB: DrawingBackend>(
     Ok((axes, title, title_box, inner))
 }
 
-/// One panel in `outer`: its title, axes, its quantity's reference marks, then the curve.
+/// One panel in `outer`: its title, axes, its quantity's reference marks, the curve, then
+/// the phase cursor at `cursor_ms` (ms into the period), if any.
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
     ts: &TimeSeries,
     panel: &Panel,
     outer: Rect,
+    cursor_ms: Option<f64>,
     labels: &mut Labels,
 ) -> Result<(), ChartError> {
     let period_ms = 1e3 / ts.f_hz;
@@ -345,6 +362,14 @@ fn draw_panel<DB: DrawingBackend>(
             .collect::<Vec<_>>(),
         panel.colour.stroke_width(pen.stroke(2.0).max(1)),
     ))?;
+    if let Some(t) = cursor_ms {
+        let x = axes.x.px(t).round() as i32;
+        let plot = axes.plot;
+        area.draw(&PathElement::new(
+            vec![(x, plot.y0 as i32), (x, plot.y1 as i32)],
+            pen.pal.current.stroke_width(pen.stroke(2.0).max(1)),
+        ))?;
+    }
     axes.draw_labels(area, pen, labels, &inner)?;
     Ok(())
 }

@@ -3,6 +3,7 @@
 //! turns valid settings into curves, read-outs and the bot's motion.
 
 pub mod format;
+pub mod presets;
 pub mod full_curve;
 pub mod query;
 pub mod readouts;

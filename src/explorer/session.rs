@@ -249,7 +249,11 @@ impl Session {
             f_inv_hz: self.summary.f_inv_hz,
             f_inv_loaded_hz: self.summary.f_inv_loaded_hz,
             f_current_hz: self.settings.freq_hz(),
-            bands: EXPERIMENT_BANDS.to_vec(),
+            bands: if super::presets::is_paper_prototype(&self.bot) {
+                EXPERIMENT_BANDS.to_vec()
+            } else {
+                Vec::new()
+            },
         }
     }
 

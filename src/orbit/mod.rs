@@ -6,6 +6,7 @@ pub mod collocation;
 pub mod contact_limit;
 pub mod effort;
 pub mod shooting;
+pub mod transient;
 
 pub use collocation::{periodic_orbit, periodic_orbit_bounded, PeriodicOrbit, Workspaces};
 pub use contact_limit::{contact_limit, linear_contact_limit, ContactLimit};

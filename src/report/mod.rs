@@ -3,6 +3,7 @@
 
 pub mod point;
 pub mod sweep;
+pub mod tracking;
 pub mod units;
 
 pub use point::{evaluate_point, BotSummary, FullModel, FullStatus, NMinMethod, PointReport};

@@ -22,6 +22,8 @@ use web_sys::HtmlCanvasElement;
 
 mod measured_canvas;
 use measured_canvas::{Measured, MeasuredCanvas};
+mod tracking;
+pub use tracking::FromRest;
 
 /// The message of the last Rust panic, kept by the hook installed in [`Explorer::new`]. A
 /// panic aborts the call with a `WebAssembly.RuntimeError`; the page then reads this
@@ -638,6 +640,7 @@ impl Explorer {
         self.session
             .motion()
             .suggested_exaggeration(8f64.to_radians())
+            .min(self.max_exaggeration())
     }
 
     /// How the bot is animated: time slowed `slow_motion` times (at least 1), displacements
@@ -727,6 +730,8 @@ impl Explorer {
             exaggeration,
             playing,
         } = self.animation;
+        // Capped so that the shaker stays on its canvas.
+        let exaggeration = exaggeration.min(self.max_exaggeration());
         let motion = self.session.motion();
         let scene = motion.scene(t / slow, exaggeration);
         let readouts = self.session.readouts();
@@ -740,11 +745,7 @@ impl Explorer {
                 ),
             )
         });
-        let message = (!motion.contact).then(|| {
-            "Contact lost: at these settings the bot would hop off the shaker.\n\
-             The permanent-contact model does not apply, so no motion is shown."
-                .to_string()
-        });
+        let message = tracking::bot_message(readouts.direction);
         let overlay = Overlay {
             slow_motion: slow,
             exaggeration,
