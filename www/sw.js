@@ -14,7 +14,7 @@ const PKG = WebAssembly.validate(SIMD_PROBE) ? "pkg-simd" : "pkg";
 const SHELL = [
   "./", "index.html", "style.css", "contact-worker.js", "sweep-worker.js",
   "js/main.js", "js/state.js", "js/solver.js", "js/sweep-pool.js", "js/controls.js", "js/readouts.js",
-  "js/charts.js", "js/share.js", "js/embed.js",
+  "js/charts.js", "js/share.js", "js/embed.js", "js/tracking.js",
   // One glue for both builds; the workers instantiate the module the page compiled.
   "pkg/bristlebot.js", `${PKG}/bristlebot_bg.wasm`,
 ];

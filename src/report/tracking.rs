@@ -19,9 +19,6 @@ use std::fmt;
 
 /// Periods of the lowest frequency shown: the plot spans this many of them.
 pub const TRACKING_PERIODS: usize = 40;
-/// From rest, when the run never settles, the drift line is fitted over this many last
-/// periods.
-pub const UNSETTLED_FIT_PERIODS: usize = 10;
 
 /// How a lane starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -57,10 +54,11 @@ pub struct TrackingLane {
     pub shaker_mm: f64,
     /// The full model's mean speed `<v>` on the periodic orbit (mm/s), the read-out's.
     pub mean_velocity_mm_s: f64,
-    /// Slope of the mean drift line (mm/s), measured on `body_mm` over whole periods (from
-    /// the settling time on, from rest).
+    /// Slope of the mean drift line (mm/s): on the orbit measured on `body_mm` over whole
+    /// periods; from rest `<v>`, the slope the run settles onto.
     pub drift_slope_mm_s: f64,
-    /// The drift line's position at t = 0 (mm): the line is offset + slope t.
+    /// The drift line's position at t = 0 (mm): the line is offset + slope t, through the
+    /// mean position over the last whole period shown.
     pub drift_offset_mm: f64,
     /// From rest: the settling time (s, see [`crate::orbit::transient`]), None if it did
     /// not settle within the longest run; on the orbit: None.
@@ -209,21 +207,23 @@ pub fn from_rest(
     let to_s = |tau: f64| tau / (TAU * f_hz);
     let t_s: Vec<f64> = run.tau.iter().map(|&tau| to_s(tau)).collect();
     let body_mm: Vec<f64> = run.x.iter().map(|x| scale * x).collect();
-    let from = match run.settle_tau {
-        Some(tau) => run.tau.partition_point(|&t| t < tau),
-        None => t_s
-            .len()
-            .saturating_sub(UNSETTLED_FIT_PERIODS * SAMPLES_PER_PERIOD + 1),
-    };
-    let (slope, offset) = drift_line(&t_s, &body_mm, from);
+    // The line the motion settles onto: slope <v> of the orbit, through the mean
+    // position over the last period (tests/tracking.rs checks that the run's own slope
+    // over its settled periods is <v>).
+    let v = scale * orbit.mean_w * TAU * f_hz;
+    let per = SAMPLES_PER_PERIOD;
+    let last = ((t_s.len().saturating_sub(1)) / per) * per;
+    let window = last.saturating_sub(per)..last.max(1);
+    let count = window.len().max(1) as f64;
+    let offset = window.map(|i| body_mm[i] - v * t_s[i]).sum::<f64>() / count;
     Ok(TrackingLane {
         f_hz,
         start: TrackingStart::FromRest,
         t_s,
         body_mm,
         shaker_mm: 0.0,
-        mean_velocity_mm_s: scale * orbit.mean_w * TAU * f_hz,
-        drift_slope_mm_s: slope,
+        mean_velocity_mm_s: v,
+        drift_slope_mm_s: v,
         drift_offset_mm: offset,
         settle_time_s: run.settle_tau.map(to_s),
         position_scale_mm: scale,

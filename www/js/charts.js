@@ -37,7 +37,7 @@ function exposeLabels(canvas, json) {
  * it changed. The drawing buffer matches the canvas's content box (inside its border) in
  * device pixels, so one CSS px of a drawing is one CSS px on screen.
  */
-function sizeCanvas(canvas, aspect, minH, maxH) {
+export function sizeCanvas(canvas, aspect, minH, maxH) {
   const dpr = window.devicePixelRatio || 1;
   const cssW = canvas.parentElement.clientWidth || 600;
   const cssH = Math.round(Math.min(maxH, Math.max(minH, cssW * aspect)));
@@ -99,15 +99,12 @@ export function drawBot() {
   state.dirty.bot = false;
 }
 
-/** Redraw the time-series and contact-limit panels when they changed (not in embed mode). */
+/**
+ * Redraw the contact-limit panel when it changed (not in embed mode); the time-series
+ * panel, with its phase cursor, is drawn by tracking.js.
+ */
 export function drawPanels() {
   if (page.embed) return;
-  if (state.dirty.timeSeries) {
-    const c = $("timeseries");
-    sizeCanvas(c, 0.5, 300, 480);
-    exposeLabels(c, state.explorer.drawTimeSeries(c, window.devicePixelRatio || 1, isDark()));
-    state.dirty.timeSeries = false;
-  }
   if (state.dirty.contactChart) {
     const c = $("contact-chart");
     sizeCanvas(c, 0.4, 260, 420);

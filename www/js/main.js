@@ -9,6 +9,7 @@ import { bindHover, bindShowModels, drawBot, drawChart, drawPanels } from "./cha
 import { bindShare } from "./share.js";
 import { initEmbed } from "./embed.js";
 import { flushFullPoints, sweepOnMainThread } from "./sweep-pool.js";
+import { trackingFrame } from "./tracking.js";
 
 /** Full-model work per animation frame (ms) without workers, so dragging stays smooth. */
 const BUDGET_MS = 8;
@@ -48,6 +49,7 @@ function frame(now) {
       }
       if (state.dirty.bot) drawBot();
       drawPanels();
+      trackingFrame();
     } catch (err) {
       recover(err);
     }

@@ -43,7 +43,8 @@ async function copyText(text, what) {
   }
 }
 
-function download(name, blob) {
+/** Download `blob` as a file `name`. */
+export function download(name, blob) {
   const a = document.createElement("a");
   a.href = URL.createObjectURL(blob);
   a.download = name;

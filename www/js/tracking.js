@@ -1,0 +1,179 @@
+// The tracking plot (`#tracking`) and "Start from rest", the time-series panel with its
+// phase cursor (`#timeseries`, `data-phase`), and the text that must stay true after an
+// edit: the preset note, the chart's `data-bands`, the exaggeration's cap. main.js calls
+// `trackingFrame()` once per animation frame; everything numeric comes from the solver.
+import { $, optional$, isDark, page, state } from "./state.js";
+import { guarded } from "./solver.js";
+import { sizeCanvas } from "./charts.js";
+import { download } from "./share.js";
+
+/** Smallest phase step (rad) worth redrawing the time-series cursor for. */
+const CURSOR_STEP = 0.01;
+
+/** What this module keeps between frames. */
+const view = {
+  bound: false,
+  /** The Explorer the cached values belong to (a restart brings a new one). */
+  explorer: null,
+  /** Settings (query) and compared frequency the panels were drawn for. */
+  key: null,
+  /** Canvas width, colour scheme and pixel ratio the tracking plot was drawn for. */
+  look: null,
+  /** The run from rest (a `FromRest` of the solver) while it is shown, else null. */
+  fromRest: null,
+  /** The tracking plot must be redrawn. */
+  dirty: true,
+  /** Phase (rad) of the cursor last drawn on the time series. */
+  phase: NaN,
+  /** The preset last chosen: its label, note and settings, or null. */
+  preset: null,
+};
+
+/**
+ * The "compare with" frequency (Hz) of the second lane, NaN when there is none: read from
+ * `#frequency-2` when the page has that control (empty = off).
+ */
+function compareHz() {
+  const el = optional$("frequency-2");
+  if (el === null || el.value.trim() === "") return NaN;
+  const v = Number(el.value);
+  return Number.isFinite(v) && v > 0 ? v : NaN;
+}
+
+/** Forget the run from rest (freeing it while its wasm instance is alive). */
+function dropRun(instanceAlive) {
+  if (view.fromRest !== null && instanceAlive) view.fromRest.free();
+  view.fromRest = null;
+  const b = $("start-from-rest");
+  b.textContent = "Start from rest";
+  b.setAttribute("aria-pressed", "false");
+  view.dirty = true;
+}
+
+/** Bind the buttons once: start from rest, the tracking CSV, the presets' notes. */
+function bind() {
+  view.bound = true;
+  $("start-from-rest").addEventListener("click", guarded(() => {
+    if (view.fromRest !== null) {
+      dropRun(true);
+      return;
+    }
+    view.fromRest = state.explorer.startFromRest(compareHz());
+    const b = $("start-from-rest");
+    b.textContent = "Show the steady state";
+    b.setAttribute("aria-pressed", "true");
+    view.dirty = true;
+  }));
+  $("export-tracking-csv").addEventListener("click", guarded(() => {
+    const csv = view.fromRest !== null ? view.fromRest.csv() : state.explorer.trackingCsv(compareHz());
+    download("bristlebot-tracking.csv", new Blob([csv], { type: "text/csv" }));
+  }));
+  // Registered after controls.js's own listener, so the preset's settings are loaded.
+  for (const b of document.querySelectorAll(".preset")) {
+    b.addEventListener("click", guarded(() => {
+      view.preset = { label: b.textContent.trim(), note: b.dataset.note, query: state.explorer.query() };
+    }));
+  }
+}
+
+/**
+ * The preset note: the preset's sentence while the settings are the preset's, else what
+ * was changed since (so that the sentence is never read as describing another bot).
+ */
+function updatePresetNote() {
+  const el = $("preset-note");
+  if (view.preset === null) return;
+  const changes = JSON.parse(state.explorer.changesFromPreset(view.preset.query));
+  el.dataset.state = changes.length ? "changed" : "preset";
+  el.textContent = changes.length
+    ? `You changed ${changes.join(", ")} since choosing the preset “${view.preset.label}”, so its note no longer applies.`
+    : view.preset.note;
+}
+
+/** After any change of settings: notes, bands and the exaggeration's cap, button state. */
+function settingsChanged() {
+  updatePresetNote();
+  $("chart").dataset.bands = state.explorer.experimentBandsShown() ? "shown" : "hidden";
+  const slider = $("exaggeration");
+  const cap = Math.min(500, state.explorer.maxExaggeration());
+  slider.max = String(cap);
+  if (Number(slider.value) > cap) {
+    slider.value = String(cap);
+    $("exaggeration-value").textContent = String(cap);
+    state.dirty.bot = true;
+  }
+  const moving = ["forward", "backward"].includes($("direction").dataset.value);
+  $("start-from-rest").disabled = !moving;
+  $("start-from-rest").title = moving ? "" : "there is no periodic motion to settle into at these settings";
+}
+
+/** Redraw the time series when it changed or the animation's phase moved. */
+function drawTimeSeries() {
+  const phase = state.explorer.animationPhase(state.animationTime);
+  const moved = !(Math.abs(phase - view.phase) < CURSOR_STEP);
+  if (!state.dirty.timeSeries && !moved) return;
+  const c = $("timeseries");
+  sizeCanvas(c, 0.5, 300, 480);
+  const drawn = JSON.parse(state.explorer.drawTimeSeriesAt(c, window.devicePixelRatio || 1, isDark(), phase));
+  c.dataset.labels = JSON.stringify(drawn.labels ?? []);
+  c.dataset.phase = String((phase * 180) / Math.PI);
+  view.phase = phase;
+  state.dirty.timeSeries = false;
+}
+
+/** `v` to three significant digits. */
+function fmt(v) {
+  return String(Number(v.toPrecision(3)));
+}
+
+/** Draw the tracking plot (steady state or the run from rest) and expose what it shows. */
+function drawTracking() {
+  const c = $("tracking");
+  sizeCanvas(c, 0.42, 260, 440);
+  const dpr = window.devicePixelRatio || 1;
+  const json = view.fromRest !== null
+    ? view.fromRest.drawTracking(c, dpr, isDark())
+    : state.explorer.drawTracking(c, dpr, isDark(), compareHz());
+  const d = JSON.parse(json);
+  c.dataset.labels = JSON.stringify(d.labels ?? []);
+  c.dataset.markers = d.markers.join(",");
+  c.dataset.start = view.fromRest !== null ? "from-rest" : "orbit";
+  c.dataset.lanes = JSON.stringify(d.lanes);
+  const first = d.lanes[0] ?? {};
+  c.dataset.slopeMmS = first.drift_slope_mm_s === null || first.drift_slope_mm_s === undefined ? "" : String(first.drift_slope_mm_s);
+  const settle = $("settle-time");
+  const t = first.settle_time_s;
+  settle.dataset.value = t === null || t === undefined ? "" : String(t);
+  if (view.fromRest === null) settle.textContent = "–  (press Start from rest)";
+  else if (first.problem) settle.textContent = first.problem;
+  else if (t === null || t === undefined) settle.textContent = "not settled within the run";
+  else settle.textContent = `${fmt(t)} s (${fmt(t * first.f_hz)} shaker periods)`;
+  view.dirty = false;
+}
+
+/** One animation frame's work for the panels of this module (not in embed mode). */
+export function trackingFrame() {
+  if (page.embed || state.explorer === null) return;
+  if (!view.bound) bind();
+  if (view.explorer !== state.explorer) {
+    // A restarted solver: the old run belongs to the dead instance.
+    dropRun(false);
+    view.explorer = state.explorer;
+    view.key = null;
+  }
+  const key = `${state.explorer.query()}|${compareHz()}`;
+  if (key !== view.key) {
+    if (view.key !== null) dropRun(true);
+    view.key = key;
+    view.dirty = true;
+    settingsChanged();
+  }
+  const c = $("tracking");
+  const look = `${c.parentElement.clientWidth}|${isDark()}|${window.devicePixelRatio || 1}`;
+  if (look !== view.look) {
+    view.look = look;
+    view.dirty = true;
+  }
+  drawTimeSeries();
+  if (view.dirty) drawTracking();
+}
