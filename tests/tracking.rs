@@ -77,7 +77,11 @@ fn steady_drift_slope_is_the_full_models_mean_velocity() {
         let (v, orbit) = (report.full.mean_velocity_mm_s.unwrap(), orbit.unwrap());
         let lane = on_orbit(&bot, f, &orbit, TRACKING_PERIODS as f64 / f);
         let rel = (lane.drift_slope_mm_s - v).abs() / v.abs();
-        assert!(rel < ON_ORBIT_SLOPE_TOLERANCE, "{f} Hz: slope {} vs <v> {v}", lane.drift_slope_mm_s);
+        assert!(
+            rel < ON_ORBIT_SLOPE_TOLERANCE,
+            "{f} Hz: slope {} vs <v> {v}",
+            lane.drift_slope_mm_s
+        );
         assert_eq!(lane.body_mm[0], 0.0);
         assert!(lane.t_s.last().unwrap() * f >= TRACKING_PERIODS as f64 - 1e-9);
         let scale = lane.body_mm.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
@@ -86,7 +90,11 @@ fn steady_drift_slope_is_the_full_models_mean_velocity() {
             .map(|i| lane.body_mm[i] - lane.drift_slope_mm_s * lane.t_s[i])
             .collect();
         for r in &strobe {
-            assert!((r - strobe[0]).abs() < 1e-9 * scale, "{f} Hz: {r} vs {}", strobe[0]);
+            assert!(
+                (r - strobe[0]).abs() < 1e-9 * scale,
+                "{f} Hz: {r} vs {}",
+                strobe[0]
+            );
         }
     }
 }
@@ -102,7 +110,11 @@ fn from_rest_converges_to_the_collocation_orbit() {
         let run = from_rest_with(&orbit, 128, 400, 400).unwrap();
         assert_eq!(run.periods, 400);
         let end = *run.distance.last().unwrap();
-        assert!(end < ORBIT_AGREEMENT, "{f} Hz mu {}: distance {end}", bot.mu);
+        assert!(
+            end < ORBIT_AGREEMENT,
+            "{f} Hz mu {}: distance {end}",
+            bot.mu
+        );
         let settle = run.settle_tau.unwrap();
         let i = run.tau.partition_point(|&t| t < settle - 1e-9);
         assert!(i > 0, "starting at rest is not on the orbit");
@@ -124,8 +136,16 @@ fn from_rest_converges_to_the_collocation_orbit() {
             (slope - v).abs() / v.abs()
         };
         let (coarse, fine) = (slope_error(128), slope_error(512));
-        assert!(coarse < FROM_REST_SLOPE_TOLERANCE, "{f} Hz mu {}: {coarse}", bot.mu);
-        assert!(fine < FROM_REST_SLOPE_TOLERANCE / 16.0, "{f} Hz mu {}: {fine}", bot.mu);
+        assert!(
+            coarse < FROM_REST_SLOPE_TOLERANCE,
+            "{f} Hz mu {}: {coarse}",
+            bot.mu
+        );
+        assert!(
+            fine < FROM_REST_SLOPE_TOLERANCE / 16.0,
+            "{f} Hz mu {}: {fine}",
+            bot.mu
+        );
     }
 }
 
@@ -136,7 +156,11 @@ fn weak_damping_settles_slowly() {
     let periods = |mu: f64| {
         let run = from_rest(&orbit(&bot(mu), 21.0, 0.1), 1).unwrap();
         let settle = run.settle_tau.unwrap() / TAU;
-        assert!((run.periods as f64 - settle - 20.0).abs() < 1.0, "{} vs {settle}", run.periods);
+        assert!(
+            (run.periods as f64 - settle - 20.0).abs() < 1.0,
+            "{} vs {settle}",
+            run.periods
+        );
         settle
     };
     let (damped, weak) = (periods(5.0), periods(0.5));
@@ -153,7 +177,10 @@ fn rk4_from_rest_converges_at_fourth_order() {
         let [a, b, c] = [128, 256, 512].map(|n| state_after(&orbit, 5, n).unwrap());
         for i in [2, 3] {
             let ratio = (a[i] - b[i]) / (b[i] - c[i]);
-            assert!((ratio - 16.0).abs() < 1.6, "{f} Hz component {i}: ratio {ratio}");
+            assert!(
+                (ratio - 16.0).abs() < 1.6,
+                "{f} Hz component {i}: ratio {ratio}"
+            );
         }
     }
 }
@@ -189,9 +216,14 @@ fn positions_continue_past_the_run() {
         .t_s
         .windows(2)
         .zip(lane.body_mm.windows(2))
-        .fold(0.0_f64, |m, (t, x)| m.max(((x[1] - x[0]) / (t[1] - t[0])).abs()));
+        .fold(0.0_f64, |m, (t, x)| {
+            m.max(((x[1] - x[0]) / (t[1] - t[0])).abs())
+        });
     let after = lane.body_position_mm(end + 1e-7).unwrap();
-    assert!((after - x_end).abs() < 2.0 * speed * 1e-7, "{after} vs {x_end}");
+    assert!(
+        (after - x_end).abs() < 2.0 * speed * 1e-7,
+        "{after} vs {x_end}"
+    );
     let periods = 100.0;
     let later = lane.body_position_mm(end + periods / f).unwrap();
     let v = lane.mean_velocity_mm_s;
@@ -224,8 +256,16 @@ fn two_lanes_and_the_csv() {
     let rows = csv.lines().filter(|l| !l.starts_with('#')).count() - 1;
     let samples: usize = t.lanes.iter().flatten().map(|l| l.t_s.len()).sum();
     assert_eq!(rows, samples);
-    let slopes: Vec<f64> = t.lanes.iter().flatten().map(|l| l.drift_slope_mm_s).collect();
-    assert!(slopes[0] < 0.0 && slopes[1] > 0.0, "backward at 21 Hz, forward at 7 Hz");
+    let slopes: Vec<f64> = t
+        .lanes
+        .iter()
+        .flatten()
+        .map(|l| l.drift_slope_mm_s)
+        .collect();
+    assert!(
+        slopes[0] < 0.0 && slopes[1] > 0.0,
+        "backward at 21 Hz, forward at 7 Hz"
+    );
     let lost = tracking(
         &b,
         &[LaneInput {
@@ -236,7 +276,10 @@ fn two_lanes_and_the_csv() {
         TrackingStart::FromRest,
     );
     let message = lost.lanes[0].as_ref().unwrap_err().to_string();
-    assert!(message.contains("not found") && !message.contains("contact"), "{message}");
+    assert!(
+        message.contains("not found") && !message.contains("contact"),
+        "{message}"
+    );
 }
 
 /// The drift line of a short or empty series is defined (no panic, no NaN).
@@ -251,7 +294,12 @@ fn drift_line_of_short_series() {
 /// markers are drawn and named in the key with the slope; the settling time is written.
 #[test]
 fn tracking_plot_text_is_readable() {
-    for query in ["f=21&eta=0.1", "f=7&eta=0.2&mu=0.5", "f=12&eta=0.4", "mu=50&eta=0.7&f=40"] {
+    for query in [
+        "f=21&eta=0.1",
+        "f=7&eta=0.2&mu=0.5",
+        "f=12&eta=0.4",
+        "mu=50&eta=0.7&f=40",
+    ] {
         let (settings, _) = parse_query(query);
         let s = Session::new(settings).unwrap();
         let input = LaneInput {
@@ -261,16 +309,29 @@ fn tracking_plot_text_is_readable() {
         };
         for start in [TrackingStart::OnOrbit, TrackingStart::FromRest] {
             let t = tracking(s.bot(), &[input], start);
-            for (w, h, scale) in [(806, 340, 1.0), (370, 260, 1.0), (370, 260, 3.0), (1448, 440, 1.0)] {
+            for (w, h, scale) in [
+                (806, 340, 1.0),
+                (370, 260, 1.0),
+                (370, 260, 3.0),
+                (1448, 440, 1.0),
+            ] {
                 let (pw, ph) = ((w as f64 * scale) as u32, (h as f64 * scale) as u32);
                 let mut svg = String::new();
                 let drawn = {
                     let area = SVGBackend::with_string(&mut svg, (pw, ph)).into_drawing_area();
-                    let style = ChartStyle { scale, dark: false, compact: w < 560 };
+                    let style = ChartStyle {
+                        scale,
+                        dark: false,
+                        compact: w < 560,
+                    };
                     draw_tracking(&area, &t, &style).unwrap()
                 };
                 let at = format!("{query} {start:?} {w}x{h}@{scale}");
-                assert_eq!(first_problem(&drawn.labels, w as f64, h as f64), None, "{at}");
+                assert_eq!(
+                    first_problem(&drawn.labels, w as f64, h as f64),
+                    None,
+                    "{at}"
+                );
                 let texts: Vec<&str> = drawn.labels.iter().map(|l| l.text.as_str()).collect();
                 match &t.lanes[0] {
                     Ok(lane) => {
@@ -287,7 +348,9 @@ fn tracking_plot_text_is_readable() {
                         assert!(drawn.markers.is_empty(), "{at}");
                         let said = texts.join(" ");
                         assert!(!said.is_empty() && drawn.lanes[0].problem == Some(e.to_string()));
-                        if s.readouts().point.full.status != bristlebot::report::FullStatus::ContactLost {
+                        if s.readouts().point.full.status
+                            != bristlebot::report::FullStatus::ContactLost
+                        {
                             assert!(!said.contains("contact"), "{at}: {said}");
                         }
                     }
@@ -308,7 +371,11 @@ fn time_series_phase_cursor_is_drawn() {
         let mut svg = String::new();
         let labels = {
             let area = SVGBackend::with_string(&mut svg, (806, 403)).into_drawing_area();
-            let style = ChartStyle { scale: 1.0, dark: false, compact: false };
+            let style = ChartStyle {
+                scale: 1.0,
+                dark: false,
+                compact: false,
+            };
             draw_time_series_at(&area, ts.as_ref(), &style, phase).unwrap()
         };
         assert_eq!(first_problem(&labels, 806.0, 403.0), None);

@@ -140,32 +140,42 @@ pub fn draw_time_series_at<DB: DrawingBackend>(
                     x0: outer.x0 + (left - own),
                     ..*outer
                 };
-                let cursor_ms = cursor_phase
-                    .filter(|p| p.is_finite())
-                    .map(|p| p.rem_euclid(std::f64::consts::TAU) / std::f64::consts::TAU * 1e3 / ts.f_hz);
+                let cursor_ms = cursor_phase.filter(|p| p.is_finite()).map(|p| {
+                    p.rem_euclid(std::f64::consts::TAU) / std::f64::consts::TAU * 1e3 / ts.f_hz
+                });
                 draw_panel(area, &pen, ts, panel, shifted, cursor_ms, &mut labels)?;
             }
         }
-        None => {
-            let items = text_key_items(
-                area,
-                &pen,
-                "No periodic orbit to show: the full model has no valid solution here.",
-                pen.pal.text,
-            )?;
-            let probe = flow_key(items.clone(), pad * 2.0, w - pad * 2.0, 0.0, &pen);
-            let key = flow_key(
-                items,
-                pad * 2.0,
-                w - pad * 2.0,
-                0.5 * (h - probe.height),
-                &pen,
-            );
-            draw_key(area, &pen, &key, &mut labels)?;
-        }
+        None => draw_no_orbit(area, &pen, &mut labels)?,
     }
     area.present()?;
     Ok(labels.boxes())
+}
+
+/// The explanation drawn instead of the panels when there is no orbit to show.
+fn draw_no_orbit<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    labels: &mut Labels,
+) -> Result<(), ChartError> {
+    let (w, h) = area.dim_in_pixel();
+    let (w, h) = (w as f64, h as f64);
+    let pad = pen.px_f(6.0);
+    let items = text_key_items(
+        area,
+        pen,
+        "No periodic orbit to show: the full model has no valid solution here.",
+        pen.pal.text,
+    )?;
+    let probe = flow_key(items.clone(), pad * 2.0, w - pad * 2.0, 0.0, pen);
+    let key = flow_key(
+        items,
+        pad * 2.0,
+        w - pad * 2.0,
+        0.5 * (h - probe.height),
+        pen,
+    );
+    draw_key(area, pen, &key, labels)
 }
 
 /// Which quantity a panel shows, top to bottom.
@@ -338,18 +348,7 @@ fn draw_panel<DB: DrawingBackend>(
         }
         Quantity::Velocity => {
             if ts.contact {
-                let mean = ts.mean_velocity_mm_s;
-                let (dash, space) = (pen.px(5.0).max(2), pen.px(4.0).max(2));
-                let (xa, y) = px(0.0, mean);
-                let (xb, _) = px(period_ms, mean);
-                let mut x = xa;
-                while x < xb {
-                    area.draw(&PathElement::new(
-                        vec![(x, y), ((x + dash).min(xb), y)],
-                        pen.pal.current.stroke_width(pen.stroke(1.5).max(1)),
-                    ))?;
-                    x += dash + space;
-                }
+                draw_mean_line(area, pen, &axes, period_ms, ts.mean_velocity_mm_s)?;
             }
         }
     }
@@ -363,13 +362,47 @@ fn draw_panel<DB: DrawingBackend>(
         panel.colour.stroke_width(pen.stroke(2.0).max(1)),
     ))?;
     if let Some(t) = cursor_ms {
-        let x = axes.x.px(t).round() as i32;
-        let plot = axes.plot;
-        area.draw(&PathElement::new(
-            vec![(x, plot.y0 as i32), (x, plot.y1 as i32)],
-            pen.pal.current.stroke_width(pen.stroke(2.0).max(1)),
-        ))?;
+        draw_cursor(area, pen, &axes, t)?;
     }
     axes.draw_labels(area, pen, labels, &inner)?;
+    Ok(())
+}
+
+/// The phase cursor: a vertical line across the plot of `axes` at `t_ms`.
+fn draw_cursor<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    axes: &Axes,
+    t_ms: f64,
+) -> Result<(), ChartError> {
+    let x = axes.x.px(t_ms).round() as i32;
+    let plot = axes.plot;
+    area.draw(&PathElement::new(
+        vec![(x, plot.y0 as i32), (x, plot.y1 as i32)],
+        pen.pal.current.stroke_width(pen.stroke(2.0).max(1)),
+    ))?;
+    Ok(())
+}
+
+/// The period mean `mean` (mm/s) as a dashed line across the velocity panel.
+fn draw_mean_line<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    axes: &Axes,
+    period_ms: f64,
+    mean: f64,
+) -> Result<(), ChartError> {
+    let px = |t: f64, v: f64| (axes.x.px(t).round() as i32, axes.y.px(v).round() as i32);
+    let (dash, space) = (pen.px(5.0).max(2), pen.px(4.0).max(2));
+    let (xa, y) = px(0.0, mean);
+    let (xb, _) = px(period_ms, mean);
+    let mut x = xa;
+    while x < xb {
+        area.draw(&PathElement::new(
+            vec![(x, y), ((x + dash).min(xb), y)],
+            pen.pal.current.stroke_width(pen.stroke(1.5).max(1)),
+        ))?;
+        x += dash + space;
+    }
     Ok(())
 }

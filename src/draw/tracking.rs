@@ -216,17 +216,15 @@ fn y_range(lanes: &[(usize, &TrackingLane)], duration_s: f64) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// The axes, the shaker's line, the lanes and the settling marks in `outer`.
-fn draw_plot<DB: DrawingBackend>(
+/// The plot's axes in `outer`: real time 0 to `duration` (s) across, position `lo` to `hi`
+/// (mm) up.
+fn plot_axes<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
-    tracking: &Tracking,
-    lanes: &[(usize, &TrackingLane)],
     outer: Rect,
-    labels: &mut Labels,
-) -> Result<(), ChartError> {
-    let duration = tracking.duration_s;
-    let (lo, hi) = y_range(lanes, duration);
+    duration: f64,
+    (lo, hi): (f64, f64),
+) -> Result<Axes, ChartError> {
     let x_titles = |_: AxisExponent| {
         vec![
             "real time since the start (s)".to_string(),
@@ -247,7 +245,7 @@ fn draw_plot<DB: DrawingBackend>(
             format!("x ({unit})"),
         ]
     };
-    let axes = Axes::layout(
+    Axes::layout(
         area,
         pen,
         outer,
@@ -264,7 +262,21 @@ fn draw_plot<DB: DrawingBackend>(
             labelled: true,
         },
         13.0,
-    )?;
+    )
+}
+
+/// The axes, the shaker's line, the lanes and the settling marks in `outer`.
+fn draw_plot<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    tracking: &Tracking,
+    lanes: &[(usize, &TrackingLane)],
+    outer: Rect,
+    labels: &mut Labels,
+) -> Result<(), ChartError> {
+    let duration = tracking.duration_s;
+    let (lo, hi) = y_range(lanes, duration);
+    let axes = plot_axes(area, pen, outer, duration, (lo, hi))?;
     axes.draw_grid(area, pen)?;
     let px = |t: f64, v: f64| (axes.x.px(t), axes.y.px(v));
     let (x0, y0) = px(0.0, 0.0);
@@ -344,7 +356,12 @@ fn dashed<DB: DrawingBackend>(
     }
     let (dash, space) = (pen.px_f(7.0).max(2.0), pen.px_f(5.0).max(2.0));
     let style = colour.stroke_width(pen.stroke(2.0).max(1));
-    let at = |s: f64| ((a.0 + dx * s / length) as i32, (a.1 + dy * s / length) as i32);
+    let at = |s: f64| {
+        (
+            (a.0 + dx * s / length) as i32,
+            (a.1 + dy * s / length) as i32,
+        )
+    };
     let mut s = 0.0;
     while s < length {
         let e = (s + dash).min(length);
@@ -369,7 +386,9 @@ fn settle_mark<DB: DrawingBackend>(
         return Ok(());
     }
     let half = pen.px_f(1.5);
-    let line = colour.mix(0.7).stroke_width(pen.hairline().max(pen.stroke(1.5)));
+    let line = colour
+        .mix(0.7)
+        .stroke_width(pen.hairline().max(pen.stroke(1.5)));
     area.draw(&PathElement::new(
         vec![(x as i32, plot.y0 as i32), (x as i32, plot.y1 as i32)],
         line,

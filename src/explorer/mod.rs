@@ -3,8 +3,8 @@
 //! turns valid settings into curves, read-outs and the bot's motion.
 
 pub mod format;
-pub mod presets;
 pub mod full_curve;
+pub mod presets;
 pub mod query;
 pub mod readouts;
 pub mod session;

@@ -42,8 +42,8 @@ pub fn changes_from(preset: &Settings, now: &Settings) -> Vec<String> {
     }
     for setting in &SETTINGS {
         let key = setting.key;
-        let derived = matches!(key, SettingKey::Eta | SettingKey::Amplitude)
-            && key != now.mode().held();
+        let derived =
+            matches!(key, SettingKey::Eta | SettingKey::Amplitude) && key != now.mode().held();
         let (a, b) = (preset.get(key), now.get(key));
         if derived || (a - b).abs() <= 1e-9 * a.abs().max(b.abs()) {
             continue;
@@ -97,7 +97,10 @@ mod tests {
                 length_m: p.length_m * 0.98,
                 ..p
             },
-            BotParams { mu: p.mu * 1.02, ..p },
+            BotParams {
+                mu: p.mu * 1.02,
+                ..p
+            },
             BotParams {
                 stiffness_nm: p.stiffness_nm * 1.02,
                 ..p

@@ -221,9 +221,11 @@ fn orbit_reference(orbit: &PeriodicOrbit) -> (Vec<[f64; 3]>, [f64; 3]) {
         .collect();
     let mut swing = [0.0; 3];
     for (i, s) in swing.iter_mut().enumerate() {
-        let (lo, hi) = at.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(v[i]), hi.max(v[i]))
-        });
+        let (lo, hi) = at
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v[i]), hi.max(v[i]))
+            });
         *s = (hi - lo).max(1e-12);
     }
     (at, swing)
@@ -361,7 +363,9 @@ impl Run {
 
     /// Record the state `y` at `tau` against the orbit's `reference` state there.
     fn record(&mut self, tau: f64, y: &[f64; 4], reference: &[f64; 3], swing: &[f64; 3]) {
-        let d = (0..3).fold(0.0_f64, |d, i| d.max((y[i] - reference[i]).abs() / swing[i]));
+        let d = (0..3).fold(0.0_f64, |d, i| {
+            d.max((y[i] - reference[i]).abs() / swing[i])
+        });
         if !(d <= SETTLE_TOLERANCE) {
             self.last_outside = Some(tau);
         }
@@ -384,9 +388,7 @@ impl Transient {
         }
         if tau >= last {
             let x_end = self.x.last().copied().unwrap_or(0.0);
-            return x_end
-                + self.mean_w * (tau - last)
-                + self.w_integral.eval(tau)
+            return x_end + self.mean_w * (tau - last) + self.w_integral.eval(tau)
                 - self.w_integral.eval(last);
         }
         let i = self.tau.partition_point(|&t| t <= tau).max(1);

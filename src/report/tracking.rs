@@ -155,7 +155,12 @@ pub fn drift_line(t: &[f64], x: &[f64], from: usize) -> (f64, f64) {
 }
 
 /// The lane on the periodic orbit at `f_hz` over at least `duration_s`.
-pub fn on_orbit(bot: &BotParams, f_hz: f64, orbit: &PeriodicOrbit, duration_s: f64) -> TrackingLane {
+pub fn on_orbit(
+    bot: &BotParams,
+    f_hz: f64,
+    orbit: &PeriodicOrbit,
+    duration_s: f64,
+) -> TrackingLane {
     let periods = ((duration_s * f_hz).ceil() as usize).max(1);
     let w = Series::from_samples(&orbit.w);
     let mut w_integral = Series {
