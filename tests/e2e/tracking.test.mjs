@@ -98,19 +98,24 @@ test("the time-series panel's phase cursor follows the animation", async () => {
   const ctx = await open("?f=21&eta=0.1");
   const { page } = ctx;
   await page.waitForSelector("#timeseries[data-phase]");
+  // the cursor alone is redrawn only while the panel is on screen
+  await page.locator("#timeseries").scrollIntoViewIfNeeded();
+  await page.waitForTimeout(100);
   const phase = async () => Number(await page.getAttribute("#timeseries", "data-phase"));
   const a = await phase();
   await page.waitForTimeout(300);
   const b = await phase();
   assert.ok(a >= 0 && a < 360 && b >= 0 && b < 360);
   assert.notEqual(a, b, "the cursor moves while the animation plays");
-  await page.click("#play");
+  // clicked without scrolling, so that the panel stays on screen
+  const press = (id) => page.evaluate((id) => document.getElementById(id).click(), id);
+  await press("play");
   await page.waitForTimeout(100);
   const paused = await phase();
   await page.waitForTimeout(300);
   assert.equal(await phase(), paused, "paused, the cursor stays");
   // "Step" advances one eighth of a period: 45 degrees
-  await page.click("#step");
+  await press("step");
   await page.waitForFunction((p) => Number(document.getElementById("timeseries").dataset.phase) !== p, paused);
   const stepped = await phase();
   const delta = (stepped - paused + 360) % 360;

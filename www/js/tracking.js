@@ -27,6 +27,8 @@ const view = {
   phase: NaN,
   /** The preset last chosen: its label, note and settings, or null. */
   preset: null,
+  /** Whether the time-series panel is on screen (the cursor alone is redrawn only then). */
+  timeSeriesVisible: true,
 };
 
 /**
@@ -53,6 +55,11 @@ function dropRun(instanceAlive) {
 /** Bind the buttons once: start from rest, the tracking CSV, the presets' notes. */
 function bind() {
   view.bound = true;
+  if ("IntersectionObserver" in window) {
+    new IntersectionObserver((entries) => {
+      view.timeSeriesVisible = entries.some((e) => e.isIntersecting);
+    }).observe($("timeseries"));
+  }
   $("start-from-rest").addEventListener("click", guarded(() => {
     if (view.fromRest !== null) {
       dropRun(true);
@@ -107,10 +114,13 @@ function settingsChanged() {
   $("start-from-rest").title = moving ? "" : "there is no periodic motion to settle into at these settings";
 }
 
-/** Redraw the time series when it changed or the animation's phase moved. */
+/**
+ * Redraw the time series when it changed, or when the animation's phase moved while the
+ * panel is on screen (a redraw costs a few ms: not worth it for a panel no one sees).
+ */
 function drawTimeSeries() {
   const phase = state.explorer.animationPhase(state.animationTime);
-  const moved = !(Math.abs(phase - view.phase) < CURSOR_STEP);
+  const moved = view.timeSeriesVisible && !(Math.abs(phase - view.phase) < CURSOR_STEP);
   if (!state.dirty.timeSeries && !moved) return;
   const c = $("timeseries");
   sizeCanvas(c, 0.5, 300, 480);
