@@ -4,7 +4,10 @@
 pub mod animation;
 pub mod axes;
 pub mod contact_limit;
+pub mod dashes;
 pub mod layout;
+pub mod leaders;
+pub mod legend;
 pub mod ticks;
 pub mod time_series;
 pub mod tracking;
@@ -177,7 +180,9 @@ impl Pen {
 
     /// The sans-serif font at `size` CSS pixels (base size; see [`Pen::font_px`]).
     pub fn font(&self, size: f64) -> FontDesc<'static> {
-        ("sans-serif", self.font_px(size)).into_font()
+        // The family as a variant, not the string "sans-serif": plotters parses family
+        // names with `str::to_lowercase`, which links Unicode case tables into the wasm.
+        FontDesc::new(FontFamily::SansSerif, self.font_px(size), FontStyle::Normal)
     }
 }
 

@@ -100,11 +100,24 @@ export function drawBot() {
 }
 
 /**
+ * Shortest time (ms) between two redraws of the panels under the chart. While a slider is
+ * dragged every input changes them; redrawing them at most this often leaves the frames to
+ * the chart and the bot (the last change is always drawn).
+ */
+export const PANEL_DRAW_MS = 100;
+
+/** When the panels were last drawn (ms, performance.now()). */
+let lastPanelDraw = -Infinity;
+
+/**
  * Redraw the contact-limit panel when it changed (not in embed mode); the time-series
  * panel, with its phase cursor, is drawn by tracking.js.
  */
 export function drawPanels() {
-  if (page.embed) return;
+  if (page.embed || !state.dirty.contactChart) return;
+  const now = performance.now();
+  if (now - lastPanelDraw < PANEL_DRAW_MS) return;
+  lastPanelDraw = now;
   if (state.dirty.contactChart) {
     const c = $("contact-chart");
     sizeCanvas(c, 0.4, 260, 420);
