@@ -11,6 +11,7 @@ pub mod legend;
 pub mod ticks;
 pub mod time_series;
 pub mod tracking;
+pub mod travel;
 pub mod velocity;
 
 pub use crate::report::Units;

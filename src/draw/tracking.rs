@@ -173,15 +173,19 @@ fn key_items<DB: DrawingBackend>(
             "shaker marker (moves only up and down)".into(),
         )?);
     }
-    for (settle, at) in settles {
-        let text = match settle {
-            Some(t) => format!(
-                "Started from rest{at}: settled after {} s (from then on within 1% of the \
-                 periodic orbit at the same phase)",
-                short(t)
-            ),
-            None => format!("Started from rest{at}: not settled within the run"),
-        };
+    if !settles.is_empty() {
+        let each: Vec<String> = settles
+            .iter()
+            .map(|(settle, at)| match settle {
+                Some(t) => format!("{} s{at}", short(*t)),
+                None => format!("not within the run{at}"),
+            })
+            .collect();
+        let text = format!(
+            "Started from rest: settled after {} (from then on within 1% of the periodic \
+             orbit at the same phase)",
+            each.join(", ")
+        );
         items.extend(text_key_items(area, pen, &text, pen.pal.text)?);
     }
     Ok(items)

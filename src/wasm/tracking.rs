@@ -132,40 +132,39 @@ fn draw_json(
 
 #[wasm_bindgen]
 impl Explorer {
-    /// Draw the tracking plot on the periodic orbit at f (and at `compare_hz` too when it
-    /// is a valid frequency; NaN for none) onto `canvas`. Returns JSON {labels, markers,
-    /// lanes: [{f_hz, start, drift_slope_mm_s, mean_velocity_mm_s, settle_time_s,
-    /// problem}], duration_s}.
+    /// Draw the tracking plot on the periodic orbit at f (and at the "compare with"
+    /// frequency f2 too when it is set, see `setCompareFrequency`) onto `canvas`. Returns
+    /// JSON {labels, markers, lanes: [{f_hz, start, drift_slope_mm_s, mean_velocity_mm_s,
+    /// settle_time_s, problem}], duration_s}.
     #[wasm_bindgen(js_name = drawTracking)]
     pub fn draw_tracking(
         &self,
         canvas: HtmlCanvasElement,
         scale: f64,
         dark: bool,
-        compare_hz: f64,
     ) -> Result<String, JsValue> {
         draw_json(
-            &self.tracking_of(compare_hz, TrackingStart::OnOrbit),
+            &self.tracking_of(TrackingStart::OnOrbit),
             canvas,
             scale,
             dark,
         )
     }
 
-    /// The tracking plot's positions on the periodic orbit as CSV, with the parameters.
+    /// The tracking plot's positions on the periodic orbit (f, and f2 when set) as CSV,
+    /// with the parameters.
     #[wasm_bindgen(js_name = trackingCsv)]
-    pub fn tracking_csv(&self, compare_hz: f64) -> String {
-        let t = self.tracking_of(compare_hz, TrackingStart::OnOrbit);
+    pub fn tracking_csv(&self) -> String {
+        let t = self.tracking_of(TrackingStart::OnOrbit);
         format!("# {}\n{}", self.export_caption(), t.to_csv())
     }
 
     /// Switch the shaker on with the bot at rest on its loaded equilibrium: integrate the
-    /// full model until it settles on the periodic orbit (at f, and at `compare_hz` when
-    /// valid; NaN for none).
+    /// full model until it settles on the periodic orbit (at f, and at f2 when set).
     #[wasm_bindgen(js_name = startFromRest)]
-    pub fn start_from_rest(&self, compare_hz: f64) -> FromRest {
+    pub fn start_from_rest(&self) -> FromRest {
         FromRest {
-            tracking: self.tracking_of(compare_hz, TrackingStart::FromRest),
+            tracking: self.tracking_of(TrackingStart::FromRest),
             caption: self.export_caption(),
         }
     }
@@ -226,12 +225,15 @@ impl Explorer {
 }
 
 impl Explorer {
-    /// The tracking lanes at f (the session's orbit) and, when `compare_hz` is a valid
-    /// frequency other than f, at `compare_hz` with the same held amplitude.
-    fn tracking_of(&self, compare_hz: f64, start: TrackingStart) -> Tracking {
+    /// The tracking lanes at f (the session's orbit) and, when the "compare with"
+    /// frequency f2 is set and differs from f, at f2 with the same held amplitude.
+    fn tracking_of(&self, start: TrackingStart) -> Tracking {
         let s = self.session.settings();
         let bot = self.session.bot();
-        let compare = self.compare_orbit(compare_hz);
+        let compare = self
+            .travel
+            .compare_hz()
+            .and_then(|f2| self.compare_orbit(f2));
         let mut inputs = vec![LaneInput {
             f_hz: s.freq_hz(),
             orbit: self.session.orbit(),

@@ -64,6 +64,28 @@ test("tracking plot: both markers drawn, drift slope equal to #mean-velocity to 
   }
 });
 
+test("with f2 set, the tracking plot has a lane for each frequency, drifting apart at 7 and 21 Hz", async () => {
+  const ctx = await open("?f=7&eta=0.2&f2=21");
+  const { page } = ctx;
+  await page.waitForFunction(() => JSON.parse(document.getElementById("tracking").dataset.lanes ?? "[]").length === 2);
+  const lanes = JSON.parse(await page.getAttribute("#tracking", "data-lanes"));
+  assert.deepEqual(lanes.map((l) => l.f_hz), [7, 21]);
+  assert.ok(lanes[0].drift_slope_mm_s > 0 && lanes[1].drift_slope_mm_s < 0, JSON.stringify(lanes));
+  const t = await texts(page, "tracking");
+  assert.ok(t.includes("body marker at 7 Hz") && t.includes("body marker at 21 Hz"), t.join(" | "));
+  assert.equal(await labelProblem(page, "tracking"), null);
+  await page.fill("#frequency-2", "");
+  await page.waitForFunction(() => JSON.parse(document.getElementById("tracking").dataset.lanes).length === 1);
+  await page.fill("#frequency-2", "21");
+  await page.waitForFunction(() => JSON.parse(document.getElementById("tracking").dataset.lanes).length === 2);
+  await page.click("#start-from-rest");
+  await trackingDrawn(page, "from-rest");
+  const rest = JSON.parse(await page.getAttribute("#tracking", "data-lanes"));
+  assert.ok(rest.length === 2 && rest.every((l) => l.start === "from-rest" && l.settle_time_s > 0), JSON.stringify(rest));
+  await page.locator(".tracking-panel").screenshot({ path: join(artifacts, "tracking-two-lanes.png") });
+  await finish(ctx);
+});
+
 test("start from rest shows the transient and the time it takes to settle", async () => {
   const ctx = await open("?f=21&eta=0.1&mu=0.5");
   const { page } = ctx;
@@ -95,7 +117,8 @@ test("start from rest shows the transient and the time it takes to settle", asyn
 });
 
 test("the time-series panel's phase cursor follows the animation", async () => {
-  const ctx = await open("?f=21&eta=0.1");
+  // the slow-motion view: the animation runs through the period (the travel view strobes)
+  const ctx = await open("?f=21&eta=0.1&view=slow");
   const { page } = ctx;
   await page.waitForSelector("#timeseries[data-phase]");
   // the cursor alone is redrawn only while the panel is on screen
@@ -170,8 +193,12 @@ test("a not-converged point never says contact lost: read-outs, chart, bot and p
     assert.ok(!/contact lost/i.test(await page.textContent(`#${id}`)), id);
   }
   await trackingDrawn(page);
+  const travel = (await texts(page, "bot")).join(" ");
+  assert.ok(/did not converge/.test(travel) && !/contact lost/i.test(travel), travel);
+  await page.click("#view-slow");
+  await page.waitForFunction(() => JSON.parse(document.getElementById("bot").dataset.labels).map((l) => l.text).join(" ").includes("Not converged"));
   const bot = (await texts(page, "bot")).join(" ");
-  assert.ok(bot.includes("Not converged") && !/contact lost/i.test(bot), bot);
+  assert.ok(!/contact lost/i.test(bot), bot);
   const tracking = (await texts(page, "tracking")).join(" ");
   assert.ok(tracking.includes("not found") && !/contact/i.test(tracking), tracking);
   assert.ok((await texts(page, "chart")).some((s) => s.includes("not converged")));
@@ -181,7 +208,7 @@ test("a not-converged point never says contact lost: read-outs, chart, bot and p
 });
 
 test("the exaggeration is capped so the shaker stays on its canvas", async () => {
-  const ctx = await open("?f=21&A=2");
+  const ctx = await open("?f=21&A=2&view=slow");
   const { page } = ctx;
   await page.waitForFunction(() => document.getElementById("exaggeration").max === "5");
   // A = 2 mm: at most 5 times (10 mm of drawn travel); dragging further is not possible

@@ -2,7 +2,7 @@
 // phase cursor (`#timeseries`, `data-phase`), and the text that must stay true after an
 // edit: the preset note, the chart's `data-bands`, the exaggeration's cap. main.js calls
 // `trackingFrame()` once per animation frame; everything numeric comes from the solver.
-import { $, optional$, isDark, page, state } from "./state.js";
+import { $, isDark, page, state } from "./state.js";
 import { guarded } from "./solver.js";
 import { PANEL_DRAW_MS, sizeCanvas } from "./charts.js";
 import { download } from "./share.js";
@@ -44,15 +44,9 @@ function mayRedraw(which) {
   return true;
 }
 
-/**
- * The "compare with" frequency (Hz) of the second lane, NaN when there is none: read from
- * `#frequency-2` when the page has that control (empty = off).
- */
+/** The "compare with" frequency f2 (Hz) the solver holds (`#frequency-2`), null when off. */
 function compareHz() {
-  const el = optional$("frequency-2");
-  if (el === null || el.value.trim() === "") return NaN;
-  const v = Number(el.value);
-  return Number.isFinite(v) && v > 0 ? v : NaN;
+  return JSON.parse(state.explorer.viewOptions()).f2;
 }
 
 /** Forget the run from rest (freeing it while its wasm instance is alive). */
@@ -78,14 +72,14 @@ function bind() {
       dropRun(true);
       return;
     }
-    view.fromRest = state.explorer.startFromRest(compareHz());
+    view.fromRest = state.explorer.startFromRest();
     const b = $("start-from-rest");
     b.textContent = "Show the steady state";
     b.setAttribute("aria-pressed", "true");
     view.dirty = true;
   }));
   $("export-tracking-csv").addEventListener("click", guarded(() => {
-    const csv = view.fromRest !== null ? view.fromRest.csv() : state.explorer.trackingCsv(compareHz());
+    const csv = view.fromRest !== null ? view.fromRest.csv() : state.explorer.trackingCsv();
     download("bristlebot-tracking.csv", new Blob([csv], { type: "text/csv" }));
   }));
   // Registered after controls.js's own listener, so the preset's settings are loaded.
@@ -156,7 +150,7 @@ function drawTracking() {
   const dpr = window.devicePixelRatio || 1;
   const json = view.fromRest !== null
     ? view.fromRest.drawTracking(c, dpr, isDark())
-    : state.explorer.drawTracking(c, dpr, isDark(), compareHz());
+    : state.explorer.drawTracking(c, dpr, isDark());
   const d = JSON.parse(json);
   c.dataset.labels = JSON.stringify(d.labels ?? []);
   c.dataset.markers = d.markers.join(",");
