@@ -5,6 +5,7 @@ pub mod design;
 pub mod inversion;
 pub mod point;
 pub mod sweep;
+pub mod tracking;
 pub mod units;
 
 pub use point::{evaluate_point, BotSummary, FullModel, FullStatus, NMinMethod, PointReport};

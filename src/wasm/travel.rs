@@ -39,6 +39,13 @@ pub(super) struct TravelState {
     css_px_per_mm: f64,
 }
 
+impl TravelState {
+    /// The "compare with" frequency f2 (Hz), None when off (the tracking plot's second lane).
+    pub(super) fn compare_hz(&self) -> Option<f64> {
+        self.compare_hz
+    }
+}
+
 impl Default for TravelState {
     fn default() -> Self {
         TravelState {

@@ -9,6 +9,7 @@ import { bindHover, bindShowModels, drawBot, drawChart, drawPanels } from "./cha
 import { bindShare } from "./share.js";
 import { initEmbed } from "./embed.js";
 import { bindFullCurve, updateFullCurve } from "./full-curve.js";
+import { trackingFrame } from "./tracking.js";
 import { bindTravel, tickTravel, viewQuery } from "./travel.js";
 import { updateDesign } from "./design.js";
 
@@ -34,6 +35,7 @@ function frame(now) {
       }
       if (state.dirty.bot) drawBot();
       drawPanels();
+      trackingFrame();
     } catch (err) {
       recover(err);
     }
