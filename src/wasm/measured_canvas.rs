@@ -184,7 +184,59 @@ impl DrawingBackend for Surface<'_> {
         style: &S,
         pos: BackendCoord,
     ) -> Result<(), DrawingErrorKind<SurfaceError>> {
-        on_surface!(self, b => b.draw_text(text, style, pos))
+        match self {
+            Surface::Canvas(b) => b.draw_text(text, style, pos).map_err(unify),
+            Surface::Svg(b) => b.draw_text(text, &SvgTextSize(style), pos).map_err(unify),
+        }
+    }
+}
+
+/// plotters' SVG backend writes `font-size` as the style's size divided by this factor.
+const PLOTTERS_SVG_FONT_DIVISOR: f64 = 1.24;
+
+/// A text style whose size is multiplied by [`PLOTTERS_SVG_FONT_DIVISOR`], so that the SVG
+/// backend writes the size the text was measured and laid out at (without it every SVG
+/// text came out 1/1.24 of its measured width: gaps after subscripts and between words).
+struct SvgTextSize<'s, S>(&'s S);
+
+impl<S: BackendTextStyle> BackendTextStyle for SvgTextSize<'_, S> {
+    type FontError = S::FontError;
+
+    fn color(&self) -> BackendColor {
+        self.0.color()
+    }
+
+    fn size(&self) -> f64 {
+        self.0.size() * PLOTTERS_SVG_FONT_DIVISOR
+    }
+
+    fn transform(&self) -> plotters_backend::FontTransform {
+        self.0.transform()
+    }
+
+    fn style(&self) -> plotters_backend::FontStyle {
+        self.0.style()
+    }
+
+    fn anchor(&self) -> plotters_backend::text_anchor::Pos {
+        self.0.anchor()
+    }
+
+    fn family(&self) -> plotters_backend::FontFamily<'_> {
+        self.0.family()
+    }
+
+    fn layout_box(&self, text: &str) -> Result<((i32, i32), (i32, i32)), Self::FontError> {
+        self.0.layout_box(text)
+    }
+
+    fn draw<E, DrawFunc: FnMut(i32, i32, BackendColor) -> Result<(), E>>(
+        &self,
+        text: &str,
+        pos: BackendCoord,
+        draw: DrawFunc,
+    ) -> Result<Result<(), E>, Self::FontError> {
+        self.0.draw(text, pos, draw)
     }
 }
 
