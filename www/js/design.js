@@ -8,9 +8,18 @@ import { $, state } from "./state.js";
 import { compiledModule, guarded } from "./solver.js";
 import { changed } from "./controls.js";
 
+/**
+ * How long (ms) a complete curve must stay the current one before its crossings are
+ * refined: while a slider is dragged every curve is replaced within a few frames, and a
+ * crossings worker started for each would take a core from the sweep workers.
+ */
+const CROSSINGS_DELAY_MS = 250;
+
 /** The crossings' worker and what it is for, private to this module. */
 const crossings = {
   worker: null,
+  /** The complete curve waiting for CROSSINGS_DELAY_MS: {curveId, since (ms)}, or null. */
+  waiting: null,
   /** The Explorer handle and curve id the worker (or its result) is for. */
   explorer: null,
   curveId: null,
@@ -88,8 +97,13 @@ export function updateDesign() {
   if (!state.fullCurveDone) {
     crossings.curveId = null;
     crossings.explorer = explorer;
+    crossings.waiting = null;
     return;
   }
+  const now = performance.now();
+  if (crossings.waiting?.curveId !== curveId) crossings.waiting = { curveId, since: now };
+  if (now - crossings.waiting.since < CROSSINGS_DELAY_MS) return;
+  crossings.waiting = null;
   crossings.explorer = explorer;
   crossings.curveId = curveId;
   startCrossings(curveId);
