@@ -14,6 +14,7 @@ use super::layout::{draw_key, flow_key, measure, text_key_items, Key, LabelBox, 
 use super::layout::{draw_measured, RichText};
 use super::ticks::format_number;
 use super::{ChartError, ChartStyle, Pen};
+use crate::report::tracking::TrackingLane;
 use glam::DVec2;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -74,6 +75,9 @@ pub struct Lane {
     pub speed_mm_s: Result<f64, Standstill>,
     /// The lane's name on the canvas, e.g. "f" or "f₂".
     pub name: &'static str,
+    /// "Start from rest": the run from the loaded equilibrium at rest whose positions the
+    /// lane shows instead of n T `<v>` (None: the bot is on its periodic orbit).
+    pub from_rest: Option<TrackingLane>,
 }
 
 impl Lane {
@@ -89,11 +93,14 @@ impl Lane {
     }
 
     /// Signed distance travelled after `real_s` seconds of real time (mm): n T `<v>`, 0
-    /// when the lane has no valid orbit.
+    /// when the lane has no valid orbit; from rest, the run's body position at n T (the
+    /// transient, then the periodic orbit it settled on).
     pub fn distance_mm(&self, real_s: f64) -> f64 {
-        match self.speed_mm_s {
-            Ok(v) => self.shown_time_s(real_s) * v,
-            Err(_) => 0.0,
+        let shown = self.shown_time_s(real_s);
+        match (&self.speed_mm_s, &self.from_rest) {
+            (Ok(_), Some(run)) => run.body_position_mm(shown).unwrap_or(0.0),
+            (Ok(v), None) => shown * v,
+            (Err(_), _) => 0.0,
         }
     }
 }
@@ -566,6 +573,7 @@ mod tests {
             motion,
             speed_mm_s: Ok(v),
             name: "f",
+            from_rest: None,
         };
         (lane, v)
     }
@@ -596,6 +604,54 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// "Start from rest" in the travel view: the odometer at the n-th flash is the run's own
+    /// body position at n T (the RK4 transient of report::tracking), which starts at 0 and,
+    /// once the run has settled, advances by T `<v>` per period like the periodic orbit.
+    #[test]
+    fn from_rest_the_odometer_follows_the_run_and_settles_on_n_t_mean_v() {
+        use crate::report::tracking::{tracking, LaneInput, TrackingStart};
+        // Relative difference allowed between the settled run's drift per period and T <v>:
+        // the run is RK4 at the tracking plot's step, whose drift matches <v> to ~1e-6
+        // (tests/tracking.rs), so 1e-4 leaves room without hiding a wrong slope.
+        const SETTLED_DRIFT: f64 = 1e-4;
+        let bot = BotParams::default();
+        let (freq_hz, eta) = (21.0, 0.3);
+        let drive = Drive {
+            freq_hz,
+            amplitude: Amplitude::Eta(eta),
+        };
+        let (point, orbit) = evaluate_point(&bot, &drive, None).expect("valid point");
+        let orbit = orbit.expect("the orbit stays in contact");
+        let input = LaneInput {
+            f_hz: freq_hz,
+            orbit: Some(&orbit),
+            status: point.full.status,
+        };
+        let run = tracking(&bot, &[input], TrackingStart::FromRest);
+        let run_lane = run.lanes[0].clone().expect("a run from rest");
+        let (mut lane, v) = lane_at(freq_hz, eta);
+        lane.from_rest = Some(run_lane.clone());
+        let period = 1.0 / freq_hz;
+        assert_eq!(
+            lane.distance_mm(0.5 * period),
+            0.0,
+            "at rest when switched on"
+        );
+        for n in [1.0, 3.0, 10.0] {
+            let expected = run_lane.body_position_mm(n * period).expect("position");
+            assert_eq!(lane.distance_mm((n + 0.25) * period), expected);
+        }
+        let settled = run_lane.settle_time_s.expect("the run settles") / period;
+        let n0 = settled.ceil() + 50.0;
+        let per_period =
+            lane.distance_mm((n0 + 100.25) * period) - lane.distance_mm((n0 + 0.25) * period);
+        let closed_form = 100.0 * period * v;
+        assert!(
+            (per_period - closed_form).abs() <= SETTLED_DRIFT * closed_form.abs(),
+            "100 periods after settling: {per_period} mm, 100 T <v> = {closed_form} mm"
+        );
     }
 
     #[test]

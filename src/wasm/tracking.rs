@@ -161,12 +161,22 @@ impl Explorer {
 
     /// Switch the shaker on with the bot at rest on its loaded equilibrium: integrate the
     /// full model until it settles on the periodic orbit (at f, and at f2 when set).
+    /// The travel view shows the same run (from the moment the shaker is switched on)
+    /// until [`Explorer::show_steady_state`] or a change of settings.
     #[wasm_bindgen(js_name = startFromRest)]
-    pub fn start_from_rest(&self) -> FromRest {
+    pub fn start_from_rest(&mut self) -> FromRest {
+        let tracking = self.tracking_of(TrackingStart::FromRest);
+        self.travel.show_from_rest(&self.session, Some(&tracking));
         FromRest {
-            tracking: self.tracking_of(TrackingStart::FromRest),
+            tracking,
             caption: self.export_caption(),
         }
+    }
+
+    /// Back to the periodic orbits in the travel view after [`Explorer::start_from_rest`].
+    #[wasm_bindgen(js_name = showSteadyState)]
+    pub fn show_steady_state(&mut self) {
+        self.travel.show_from_rest(&self.session, None);
     }
 
     /// The shaker phase tau = Omega t mod 2 pi (rad) of the bot animation at animation

@@ -15,6 +15,7 @@ use crate::model::groups::velocity_scale_mm_s;
 use crate::model::params::Drive;
 use crate::orbit::collocation::Effort;
 use crate::report::point::{evaluate_point_with_effort, FullStatus, PointReport};
+use crate::report::tracking::Tracking;
 use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use wasm_bindgen::prelude::*;
@@ -103,6 +104,7 @@ fn compare_lane(session: &Session, f2: f64) -> Lane {
         motion,
         speed_mm_s: speed,
         name: "f₂",
+        from_rest: None,
     }
 }
 
@@ -117,11 +119,28 @@ impl TravelState {
             motion: session.motion().clone(),
             speed_mm_s: standstill(&session.readouts().point),
             name: "f",
+            from_rest: None,
         };
         self.lanes = std::iter::once(main)
             .chain(self.compare_hz.map(|f2| compare_lane(session, f2)))
             .collect();
         self.key = Some(key);
+        self.clock = TravelClock::default();
+    }
+
+    /// Show the runs from rest of `tracking` (lane i of the tracking plot in lane i) from
+    /// now on, with the clock restarted at the moment the shaker is switched on; `None`
+    /// goes back to the periodic orbits. The lanes are rebuilt (on the orbits) when the
+    /// settings or f2 change.
+    pub(super) fn show_from_rest(&mut self, session: &Session, tracking: Option<&Tracking>) {
+        self.sync(session);
+        for (i, lane) in self.lanes.iter_mut().enumerate() {
+            lane.from_rest = tracking
+                .and_then(|t| t.lanes.get(i))
+                .and_then(|l| l.as_ref().ok())
+                .filter(|l| l.transient.is_some())
+                .cloned();
+        }
         self.clock = TravelClock::default();
     }
 

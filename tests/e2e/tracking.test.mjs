@@ -91,9 +91,14 @@ test("start from rest shows the transient and the time it takes to settle", asyn
   const { page } = ctx;
   await trackingDrawn(page);
   const steady = await page.evaluate(() => document.getElementById("tracking").toDataURL());
+  await page.waitForTimeout(1000);
+  const elapsedBefore = Number(await page.getAttribute("#bot", "data-elapsed-s"));
   await page.click("#start-from-rest");
   await trackingDrawn(page, "from-rest");
   assert.equal(await page.getAttribute("#start-from-rest", "aria-pressed"), "true");
+  // The travel view restarts with the shaker switched on (its clock from 0, the body at rest).
+  const elapsedAfter = Number(await page.getAttribute("#bot", "data-elapsed-s"));
+  assert.ok(elapsedBefore > 0 && elapsedAfter < elapsedBefore / 2, `travel clock ${elapsedBefore} s -> ${elapsedAfter} s`);
   const settle = Number(await page.getAttribute("#settle-time", "data-value"));
   assert.ok(settle > 0 && settle < 200, `settle ${settle} s`);
   assert.match(await page.textContent("#settle-time"), /^\d[\d.]* s \([\d.]+ shaker periods\)$/);

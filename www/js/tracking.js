@@ -51,7 +51,11 @@ function compareHz() {
 
 /** Forget the run from rest (freeing it while its wasm instance is alive). */
 function dropRun(instanceAlive) {
-  if (view.fromRest !== null && instanceAlive) view.fromRest.free();
+  if (view.fromRest !== null && instanceAlive) {
+    view.fromRest.free();
+    // The travel view goes back to the periodic orbits too.
+    state.explorer?.showSteadyState();
+  }
   view.fromRest = null;
   const b = $("start-from-rest");
   b.textContent = "Start from rest";
