@@ -21,7 +21,9 @@ step "cargo doc (warnings denied)"
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --lib
 
 step "native tests"
-cargo test --release
+# The same optimised code without cross-crate LTO: the ~15 test binaries link in 21 s
+# instead of 88 s (the page's wasm and `make build` keep the release profile's LTO).
+CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 cargo test --release
 
 step "wasm build into www/"
 bash scripts/build-web.sh
