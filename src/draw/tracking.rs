@@ -3,12 +3,16 @@
 //! slope, and, from rest, when the motion settles onto the periodic orbit.
 
 use super::axes::{Axes, AxisSpec};
+use super::dashes::dashed_polyline;
 use super::layout::{
     beside_line, draw_key, draw_measured, flow_key, measure, rows, text_key_items, KeyItem,
     LabelBox, Labels, Mark, Rect, RichText,
 };
 use super::ticks::{format_number, AxisExponent};
 use super::{ChartError, ChartStyle, Pen};
+
+/// Dash length of the drift line (CSS px; the gaps are those of every dashed line).
+const DRIFT_DASH_PX: f64 = 7.0;
 use crate::report::tracking::{Tracking, TrackingLane, TrackingStart};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -305,7 +309,8 @@ fn draw_plot<DB: DrawingBackend>(
         ))?;
         let a = px(0.0, lane.drift_at(0.0));
         let b = px(duration, lane.drift_at(duration));
-        dashed(area, pen, a, b, colour)?;
+        let ends = [(a.0 as i32, a.1 as i32), (b.0 as i32, b.1 as i32)];
+        dashed_polyline(area, pen, &ends, colour, DRIFT_DASH_PX)?;
     }
     for (i, lane) in lanes {
         if let Some(t) = lane.settle_time_s {
@@ -343,36 +348,6 @@ fn envelope(points: &[(f64, f64)]) -> Vec<(i32, i32)> {
         i = j + 1;
     }
     out
-}
-
-/// A dashed straight line from `a` to `b` (device px) in `colour`.
-fn dashed<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    pen: &Pen,
-    a: (f64, f64),
-    b: (f64, f64),
-    colour: RGBColor,
-) -> Result<(), ChartError> {
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let length = (dx * dx + dy * dy).sqrt();
-    if !(length > 0.0) {
-        return Ok(());
-    }
-    let (dash, space) = (pen.px_f(7.0).max(2.0), pen.px_f(5.0).max(2.0));
-    let style = colour.stroke_width(pen.stroke(2.0).max(1));
-    let at = |s: f64| {
-        (
-            (a.0 + dx * s / length) as i32,
-            (a.1 + dy * s / length) as i32,
-        )
-    };
-    let mut s = 0.0;
-    while s < length {
-        let e = (s + dash).min(length);
-        area.draw(&PathElement::new(vec![at(s), at(e)], style))?;
-        s = e + space;
-    }
-    Ok(())
 }
 
 /// A thin vertical line at the settling time `t` with the label "settled" beside it.
