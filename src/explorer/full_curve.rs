@@ -11,11 +11,11 @@
 use super::settings::Settings;
 use crate::draw::FullSample;
 use crate::error::ParamError;
-use crate::model::asymptotic::w_star;
-use crate::model::groups::{velocity_scale_mm_s, Groups};
-use crate::model::loaded::w_star_loaded;
+use crate::model::groups::velocity_scale_mm_s;
 use crate::model::params::{Amplitude, BotParams, Drive};
-use crate::report::point::{BotSummary, FullModel, FullStatus, NMinMethod, PointReport};
+use crate::report::point::{
+    point_report, BotSummary, FullModel, FullStatus, NMinMethod, PointReport,
+};
 use crate::report::sweep::SweepJob;
 use crate::report::Units;
 use std::fmt;
@@ -492,31 +492,8 @@ impl FullCurve {
             freq_hz: r.f_hz,
             amplitude: self.key.amplitude,
         };
-        let eta = drive.eta(bot)?;
-        let g = Groups::new(bot, r.f_hz, eta);
-        let scale = velocity_scale_mm_s(bot, r.f_hz);
-        let ws = w_star(&g);
-        let wsl = w_star_loaded(&g).ok_or(ParamError::BristlesCollapse {
-            stiffness_nm: bot.stiffness_nm,
-            min_stiffness_nm: bot.collapse_stiffness_nm(),
-        })?;
-        let summary = &self.summary;
-        Ok(PointReport {
-            f_hz: r.f_hz,
-            eta,
-            amplitude_mm: drive.amplitude.amplitude_mm_at(r.f_hz, bot.gravity),
-            epsilon: g.epsilon,
-            xi: g.xi,
-            lambda: g.lambda,
-            gamma: g.gamma,
-            f_inv_hz: summary.f_inv_hz,
-            f_inv_loaded_hz: summary.f_inv_loaded_hz,
-            loaded_angle_deg: summary.loaded_angle_deg,
-            w_star: ws,
-            w_star_loaded: wsl,
-            w_star_velocity_mm_s: eta * eta * ws * scale,
-            w_star_loaded_velocity_mm_s: eta * eta * wsl * scale,
-            full: FullModel {
+        Ok(point_report(bot, &self.summary, &drive, |_, scale| {
+            FullModel {
                 status: r.status,
                 mean_w: r.mean_w,
                 mean_velocity_mm_s: r.mean_w.map(|w| w * scale),
@@ -530,8 +507,8 @@ impl FullCurve {
                 // became of the point.
                 message: (r.status != FullStatus::Ok)
                     .then(|| format!("{} (solved in a sweep worker)", r.status)),
-            },
-        })
+            }
+        })?)
     }
 
     /// True when every frequency of the grid has been solved.

@@ -274,6 +274,28 @@ pub fn evaluate_point_with_solver(
     drive: &Drive,
     solve: impl FnOnce(&Groups) -> Result<PeriodicOrbit, SolveError>,
 ) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
+    let mut orbit = None;
+    let report = point_report(bot, summary, drive, |g, scale| {
+        let result = solve(g);
+        let full = FullModel::from_result(&result, scale);
+        orbit = result.ok();
+        full
+    })?;
+    Ok((report, orbit))
+}
+
+/// The report of one point: the groups, the closed forms w* and w*_loaded and their speeds
+/// at the drive's frequency, with the full model's part made by `full` from the point's
+/// groups and its velocity scale (mm/s per unit of w). The closed forms are checked first:
+/// bristles that collapse under the load are an error before `full` is called. The page's
+/// full curve turns a sweep worker's numeric records back into reports through the same
+/// function.
+pub fn point_report(
+    bot: &BotParams,
+    summary: &BotSummary,
+    drive: &Drive,
+    full: impl FnOnce(&Groups, f64) -> FullModel,
+) -> Result<PointReport, ParamError> {
     let eta = drive.eta(bot)?;
     let g = Groups::new(bot, drive.freq_hz, eta);
     let scale = velocity_scale_mm_s(bot, drive.freq_hz);
@@ -282,9 +304,7 @@ pub fn evaluate_point_with_solver(
         stiffness_nm: bot.stiffness_nm,
         min_stiffness_nm: bot.collapse_stiffness_nm(),
     })?;
-    let result = solve(&g);
-    let full = FullModel::from_result(&result, scale);
-    let report = PointReport {
+    Ok(PointReport {
         f_hz: drive.freq_hz,
         eta,
         amplitude_mm: drive.amplitude.amplitude_mm_at(drive.freq_hz, bot.gravity),
@@ -299,9 +319,8 @@ pub fn evaluate_point_with_solver(
         w_star_loaded: wsl,
         w_star_velocity_mm_s: eta * eta * ws * scale,
         w_star_loaded_velocity_mm_s: eta * eta * wsl * scale,
-        full,
-    };
-    Ok((report, result.ok()))
+        full: full(&g, scale),
+    })
 }
 
 /// Column names of [`PointReport::csv_row`] (the CLI's `curve` output and the page's export).
