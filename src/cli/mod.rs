@@ -268,15 +268,20 @@ impl Given {
             .map_err(invalid(key.cli_flag()))
     }
 
-    fn bot(&self) -> Result<BotParams, CliError> {
-        let ui = BotUi {
+    /// The bot flags, each checked against its range (defaults: the paper's prototype).
+    fn bot_ui(&self) -> Result<BotUi, CliError> {
+        Ok(BotUi {
             mass_g: self.checked(SettingKey::Mass)?,
             length_mm: self.checked(SettingKey::Length)?,
             mu: self.checked(SettingKey::Friction)?,
             stiffness_mnm: self.checked(SettingKey::Stiffness)?,
             alpha_deg: self.checked(SettingKey::Angle)?,
             gravity: self.checked(SettingKey::Gravity)?,
-        };
+        })
+    }
+
+    fn bot(&self) -> Result<BotParams, CliError> {
+        let ui = self.bot_ui()?;
         BotParams::from_ui_values(&ui).map_err(invalid(SettingKey::Stiffness.cli_flag()))
     }
 
@@ -411,14 +416,7 @@ impl Given {
                 flag: SOLVE_FOR_FLAG.into(),
                 name: name.to_string(),
             })?;
-        let bot = BotUi {
-            mass_g: self.checked(SettingKey::Mass)?,
-            length_mm: self.checked(SettingKey::Length)?,
-            mu: self.checked(SettingKey::Friction)?,
-            stiffness_mnm: self.checked(SettingKey::Stiffness)?,
-            alpha_deg: self.checked(SettingKey::Angle)?,
-            gravity: self.checked(SettingKey::Gravity)?,
-        };
+        let bot = self.bot_ui()?;
         Ok(DesignCommand::Design(DesignRequest {
             bot,
             amplitude,
