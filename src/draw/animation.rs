@@ -90,16 +90,7 @@ impl BotMotion {
         let phi_e = crate::model::loaded::loaded_equilibrium(bot).map_or(0.0, |e| e.phi_e);
         let (theta, w_integral, mean_w) = match orbit {
             Some(o) => {
-                let w = Series::from_samples(&o.w);
-                // integral of a cos(k tau) + b sin(k tau) is (a sin(k tau) - b cos(k tau)) / k
-                let mut int = Series {
-                    a: vec![0.0; w.a.len()],
-                    b: vec![0.0; w.b.len()],
-                };
-                for k in 1..w.a.len() {
-                    int.a[k] = -w.b[k] / k as f64;
-                    int.b[k] = w.a[k] / k as f64;
-                }
+                let int = Series::from_samples(&o.w).periodic_antiderivative();
                 (Some(Series::from_samples(&o.theta)), Some(int), o.mean_w)
             }
             None => (None, None, 0.0),

@@ -179,6 +179,20 @@ impl Series {
         grid(n).into_iter().map(|t| self.eval(t)).collect()
     }
 
+    /// The periodic antiderivative of the oscillating part (zero mean, the mean a0 left out):
+    /// the integral of a_k cos(k tau) + b_k sin(k tau) is (a_k sin(k tau) - b_k cos(k tau)) / k.
+    pub fn periodic_antiderivative(&self) -> Series {
+        let mut int = Series {
+            a: vec![0.0; self.a.len()],
+            b: vec![0.0; self.b.len()],
+        };
+        for k in 1..self.a.len() {
+            int.a[k] = -self.b[k] / k as f64;
+            int.b[k] = self.a[k] / k as f64;
+        }
+        int
+    }
+
     /// The minimum of the interpolant over one period: (tau, value). Scans `oversample`
     /// points per grid cell, then polishes with Newton's method on f'(tau) = 0.
     pub fn minimum(&self, oversample: usize) -> (f64, f64) {
@@ -217,6 +231,22 @@ impl Series {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// f = 0.3 + sin(tau) - 0.5 cos(3 tau): the zero-mean antiderivative of its oscillating
+    /// part is -cos(tau) - (0.5 / 3) sin(3 tau), exact to rounding on an odd grid of 11.
+    #[test]
+    fn periodic_antiderivative_of_a_trig_polynomial() {
+        const ROUNDING: f64 = 1e-12;
+        let f: Vec<f64> = grid(11)
+            .iter()
+            .map(|t| 0.3 + t.sin() - 0.5 * (3.0 * t).cos())
+            .collect();
+        let int = Series::from_samples(&f).periodic_antiderivative();
+        for t in [0.0, 0.4, 2.0, 5.5] {
+            let exact = -f64::cos(t) - 0.5 / 3.0 * (3.0 * t).sin();
+            assert!((int.eval(t) - exact).abs() < ROUNDING, "tau = {t}");
+        }
+    }
 
     /// f = 0.3 + sin(tau) - 0.5 cos(3 tau) is a degree-3 trigonometric polynomial, so on an
     /// odd grid of 9 or more points its spectral derivatives are exact to rounding:

@@ -231,19 +231,6 @@ fn orbit_reference(orbit: &PeriodicOrbit) -> (Vec<[f64; 3]>, [f64; 3]) {
     (at, swing)
 }
 
-/// Periodic antiderivative of w - `<w>` (zero mean), as the animation computes it.
-fn periodic_antiderivative(w: &Series) -> Series {
-    let mut int = Series {
-        a: vec![0.0; w.a.len()],
-        b: vec![0.0; w.b.len()],
-    };
-    for k in 1..w.a.len() {
-        int.a[k] = -w.b[k] / k as f64;
-        int.b[k] = w.a[k] / k as f64;
-    }
-    int
-}
-
 /// Start from rest into `orbit` (the periodic orbit at the same groups) with the
 /// resolution of [`steps_per_period`], running at least `min_periods` periods.
 pub fn from_rest(orbit: &PeriodicOrbit, min_periods: usize) -> Result<Transient, TransientError> {
@@ -312,7 +299,7 @@ pub fn from_rest_with(
         periods,
         end: y,
         mean_w: orbit.mean_w,
-        w_integral: periodic_antiderivative(&w),
+        w_integral: w.periodic_antiderivative(),
     })
 }
 

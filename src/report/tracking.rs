@@ -162,15 +162,7 @@ pub fn on_orbit(
     duration_s: f64,
 ) -> TrackingLane {
     let periods = ((duration_s * f_hz).ceil() as usize).max(1);
-    let w = Series::from_samples(&orbit.w);
-    let mut w_integral = Series {
-        a: vec![0.0; w.a.len()],
-        b: vec![0.0; w.b.len()],
-    };
-    for k in 1..w.a.len() {
-        w_integral.a[k] = -w.b[k] / k as f64;
-        w_integral.b[k] = w.a[k] / k as f64;
-    }
+    let w_integral = Series::from_samples(&orbit.w).periodic_antiderivative();
     let scale = position_scale_mm(bot, orbit);
     let w0 = w_integral.eval(0.0);
     let count = periods * SAMPLES_PER_PERIOD + 1;
