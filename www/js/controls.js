@@ -120,6 +120,7 @@ export function changed(except) {
   syncTravelControls();
   state.lastGoodQuery = state.explorer.query() + viewQuery();
   scheduleContactLimits();
+  state.settingsVersion += 1;
   if ($("exaggeration-auto").checked) {
     const e = state.explorer.suggestedExaggeration();
     $("exaggeration").value = String(e);

@@ -60,11 +60,16 @@ export const state = {
   animationTime: 0,
   /** Timestamp of the previous animation frame (ms), or null after a pause. */
   lastFrameMs: null,
+  /**
+   * Counts the changes of settings (every `changed()`, and the "compare with" frequency):
+   * a module that keeps results for the settings compares it with the count it last saw.
+   */
+  settingsVersion: 0,
   /** Which canvases must be redrawn on the next frame. */
-  dirty: { chart: true, bot: true, timeSeries: true, contactChart: true },
+  dirty: { chart: true, bot: true, timeSeries: true, contactChart: true, tracking: true },
 };
 
 /** Redraw every canvas on the next frame (after a resize, a colour-scheme change, a restart). */
 export function markAllDirty() {
-  state.dirty.chart = state.dirty.bot = state.dirty.timeSeries = state.dirty.contactChart = true;
+  state.dirty.chart = state.dirty.bot = state.dirty.timeSeries = state.dirty.contactChart = state.dirty.tracking = true;
 }

@@ -13,16 +13,14 @@ const CURSOR_STEP = 0.01;
 /** What this module keeps between frames. */
 const view = {
   bound: false,
-  /** The Explorer the cached values belong to (a restart brings a new one). */
+  /** The Explorer the run from rest belongs to (a restart brings a new one). */
   explorer: null,
-  /** Settings (query) and compared frequency the panels were drawn for. */
-  key: null,
-  /** Canvas width, colour scheme and pixel ratio the tracking plot was drawn for. */
-  look: null,
   /** The run from rest (a `FromRest` of the solver) while it is shown, else null. */
   fromRest: null,
-  /** The tracking plot must be redrawn. */
-  dirty: true,
+  /** `state.settingsVersion` when the panels last took a change of settings. */
+  settingsVersion: -1,
+  /** Settings (query) and compared frequency the run and the notes are for. */
+  key: null,
   /** Phase (rad) of the cursor last drawn on the time series. */
   phase: NaN,
   /** The preset last chosen: its label, note and settings, or null. */
@@ -44,11 +42,6 @@ function mayRedraw(which) {
   return true;
 }
 
-/** The "compare with" frequency f2 (Hz) the solver holds (`#frequency-2`), null when off. */
-function compareHz() {
-  return JSON.parse(state.explorer.viewOptions()).f2;
-}
-
 /** Forget the run from rest (freeing it while its wasm instance is alive). */
 function dropRun(instanceAlive) {
   if (view.fromRest !== null && instanceAlive) {
@@ -60,7 +53,7 @@ function dropRun(instanceAlive) {
   const b = $("start-from-rest");
   b.textContent = "Start from rest";
   b.setAttribute("aria-pressed", "false");
-  view.dirty = true;
+  state.dirty.tracking = true;
 }
 
 /** Bind the buttons once: start from rest, the tracking CSV, the presets' notes. */
@@ -80,7 +73,7 @@ function bind() {
     const b = $("start-from-rest");
     b.textContent = "Show the steady state";
     b.setAttribute("aria-pressed", "true");
-    view.dirty = true;
+    state.dirty.tracking = true;
   }));
   $("export-tracking-csv").addEventListener("click", guarded(() => {
     const csv = view.fromRest !== null ? view.fromRest.csv() : state.explorer.trackingCsv();
@@ -169,32 +162,37 @@ function drawTracking() {
   else if (first.problem) settle.textContent = first.problem;
   else if (t === null || t === undefined) settle.textContent = "not settled within the run";
   else settle.textContent = `${fmt(t)} s (${fmt(t * first.f_hz)} shaker periods)`;
-  view.dirty = false;
+  state.dirty.tracking = false;
+}
+
+/**
+ * After `state.settingsVersion` moved (a change of settings or of f2): if the settings
+ * differ, the run from rest belongs to the old ones, so it is dropped; notes, bands, the
+ * exaggeration's cap; the tracking plot is redrawn. A restarted solver's run belongs to
+ * the dead instance. Read only when the version moved, not every frame.
+ */
+function takeSettingsChange() {
+  view.settingsVersion = state.settingsVersion;
+  if (view.explorer !== state.explorer) {
+    dropRun(false);
+    view.explorer = state.explorer;
+    view.key = null;
+  }
+  // A change that leaves the settings as they were (e.g. the exaggeration's auto box)
+  // keeps the run.
+  const key = `${state.explorer.query()}|${JSON.parse(state.explorer.viewOptions()).f2}`;
+  if (key === view.key) return;
+  if (view.key !== null) dropRun(true);
+  view.key = key;
+  state.dirty.tracking = true;
+  settingsChanged();
 }
 
 /** One animation frame's work for the panels of this module (not in embed mode). */
 export function trackingFrame() {
   if (page.embed || state.explorer === null) return;
   if (!view.bound) bind();
-  if (view.explorer !== state.explorer) {
-    // A restarted solver: the old run belongs to the dead instance.
-    dropRun(false);
-    view.explorer = state.explorer;
-    view.key = null;
-  }
-  const key = `${state.explorer.query()}|${compareHz()}`;
-  if (key !== view.key) {
-    if (view.key !== null) dropRun(true);
-    view.key = key;
-    view.dirty = true;
-    settingsChanged();
-  }
-  const c = $("tracking");
-  const look = `${c.parentElement.clientWidth}|${isDark()}|${window.devicePixelRatio || 1}`;
-  if (look !== view.look) {
-    view.look = look;
-    view.dirty = true;
-  }
+  if (view.settingsVersion !== state.settingsVersion || view.explorer !== state.explorer) takeSettingsChange();
   drawTimeSeries();
-  if (view.dirty && mayRedraw("tracking")) drawTracking();
+  if (state.dirty.tracking && mayRedraw("tracking")) drawTracking();
 }

@@ -103,6 +103,7 @@ export function bindTravel(onChange) {
     state.explorer.setCompareFrequency(e.target.value);
     compareError("");
     markAllDirty();
+    state.settingsVersion += 1;
     viewChanged();
   }, (err) => compareError(err)));
   $("present").addEventListener("click", () => (travel.presenting ? leavePresent() : enterPresent(true)));
