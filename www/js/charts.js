@@ -151,28 +151,34 @@ export function drawBot() {
  * dragged every input changes them; redrawing them at most this often leaves the frames to
  * the chart and the bot (the last change is always drawn).
  */
-export const PANEL_DRAW_MS = 100;
+const PANEL_DRAW_MS = 100;
 
-/** When the panels were last drawn (ms, performance.now()). */
-let lastPanelDraw = -Infinity;
+/** When each panel was last drawn for new data (ms, performance.now()). */
+const lastPanelDraw = new Map();
+
+/**
+ * Whether the panel `which` (a name) may be redrawn for new data now: at most every
+ * PANEL_DRAW_MS while a slider is dragged (the last change is drawn on a later frame).
+ */
+export function panelMayRedraw(which) {
+  const now = performance.now();
+  if (now - (lastPanelDraw.get(which) ?? -Infinity) < PANEL_DRAW_MS) return false;
+  lastPanelDraw.set(which, now);
+  return true;
+}
 
 /**
  * Redraw the contact-limit panel when it changed (not in embed mode); the time-series
  * panel, with its phase cursor, is drawn by tracking.js.
  */
 export function drawPanels() {
-  if (page.embed || !state.dirty.contactChart) return;
-  const now = performance.now();
-  if (now - lastPanelDraw < PANEL_DRAW_MS) return;
-  lastPanelDraw = now;
-  if (state.dirty.contactChart) {
-    const c = $("contact-chart");
-    sizeCanvas(c, 0.4, 260, 420);
-    const drawn = exposeLabels(c, state.explorer.drawContactChart(c, window.devicePixelRatio || 1, isDark()));
-    c.dataset.state = drawn.state;
-    showEtaMax(drawn.eta_max);
-    state.dirty.contactChart = false;
-  }
+  if (page.embed || !state.dirty.contactChart || !panelMayRedraw("contactChart")) return;
+  const c = $("contact-chart");
+  sizeCanvas(c, 0.4, 260, 420);
+  const drawn = exposeLabels(c, state.explorer.drawContactChart(c, window.devicePixelRatio || 1, isDark()));
+  c.dataset.state = drawn.state;
+  showEtaMax(drawn.eta_max);
+  state.dirty.contactChart = false;
 }
 
 /**

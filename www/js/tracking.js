@@ -4,7 +4,7 @@
 // `trackingFrame()` once per animation frame; everything numeric comes from the solver.
 import { $, isDark, page, state } from "./state.js";
 import { guarded } from "./solver.js";
-import { PANEL_DRAW_MS, sizeCanvas } from "./charts.js";
+import { panelMayRedraw, sizeCanvas } from "./charts.js";
 import { download } from "./share.js";
 
 /** Smallest phase step (rad) worth redrawing the time-series cursor for. */
@@ -27,20 +27,7 @@ const view = {
   preset: null,
   /** Whether the time-series panel is on screen (the cursor alone is redrawn only then). */
   timeSeriesVisible: true,
-  /** When the time series and the tracking plot were last drawn for new data (ms). */
-  lastDataDraw: { timeSeries: -Infinity, tracking: -Infinity },
 };
-
-/**
- * Whether a panel whose data changed may be redrawn now: at most every PANEL_DRAW_MS while
- * a slider is dragged, as charts.js does for its panels (the last change is drawn later).
- */
-function mayRedraw(which) {
-  const now = performance.now();
-  if (now - view.lastDataDraw[which] < PANEL_DRAW_MS) return false;
-  view.lastDataDraw[which] = now;
-  return true;
-}
 
 /** Forget the run from rest (freeing it while its wasm instance is alive). */
 function dropRun(instanceAlive) {
@@ -125,7 +112,7 @@ function settingsChanged() {
 function drawTimeSeries() {
   const phase = state.explorer.animationPhase(state.animationTime);
   const moved = view.timeSeriesVisible && !(Math.abs(phase - view.phase) < CURSOR_STEP);
-  if (state.dirty.timeSeries ? !mayRedraw("timeSeries") : !moved) return;
+  if (state.dirty.timeSeries ? !panelMayRedraw("timeSeries") : !moved) return;
   const c = $("timeseries");
   sizeCanvas(c, 0.5, 300, 480);
   const drawn = JSON.parse(state.explorer.drawTimeSeriesAt(c, window.devicePixelRatio || 1, isDark(), phase));
@@ -194,5 +181,5 @@ export function trackingFrame() {
   if (!view.bound) bind();
   if (view.settingsVersion !== state.settingsVersion || view.explorer !== state.explorer) takeSettingsChange();
   drawTimeSeries();
-  if (state.dirty.tracking && mayRedraw("tracking")) drawTracking();
+  if (state.dirty.tracking && panelMayRedraw("tracking")) drawTracking();
 }
