@@ -9,6 +9,7 @@ pub mod query;
 pub mod readouts;
 pub mod session;
 pub mod settings;
+pub mod vary;
 
 pub use format::speak_speed;
 pub use full_curve::{FullCurve, FullCurveError, FullCurveKey, FullPointRecord, SweepShare};
@@ -16,3 +17,4 @@ pub use readouts::{Direction, HoverStatus, HoverValues, Readout, ReadoutValue, R
 pub use session::*;
 pub use settings::{AmplitudeMode, ControlValues, FieldValue, Settings};
 pub use settings::{DEFAULT_ETA, DEFAULT_FREQ_HZ};
+pub use vary::{settings_at, ParameterRange, VariedParameter, VaryError};
