@@ -9,5 +9,5 @@ pub mod tracking;
 pub mod units;
 
 pub use point::{evaluate_point, BotSummary, FullModel, FullStatus, NMinMethod, PointReport};
-pub use sweep::{frequency_sweep, linear_frequencies, SweepJob};
+pub use sweep::{frequency_sweep, linear_frequencies, SweepJob, SweepPoint};
 pub use units::Units;

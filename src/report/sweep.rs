@@ -1,4 +1,5 @@
-//! Frequency sweep of all three models, each full-model orbit seeding the next.
+//! Sweeps of all three models in frequency or along any parameter, each full-model orbit
+//! seeding the next.
 
 use crate::error::ParamError;
 use crate::model::params::{Amplitude, BotParams, Drive, FREQUENCY};
@@ -57,17 +58,34 @@ pub fn linear_frequencies(
 /// frequency.
 #[derive(Debug, Clone)]
 pub struct SweepJob {
-    bot: BotParams,
-    summary: BotSummary,
-    amplitude: Amplitude,
+    /// Each point's bot and its closed-form summary (one bot for a frequency sweep).
+    bots: Vec<(BotParams, BotSummary)>,
+    /// Each point's drive.
+    drives: Vec<Drive>,
+    /// The varied parameter's value at each point, in its own unit (f in Hz for a
+    /// frequency sweep): the secant predictor's step ratio is taken in it.
+    values: Vec<f64>,
+    /// Each point's frequency (Hz).
     frequencies: Vec<f64>,
-    /// The orbit at the last frequency solved, if it has one in contact.
+    /// The orbit at the last point solved, if it has one in contact.
     previous: Option<PeriodicOrbit>,
-    /// The orbit at the frequency before that (Hz), if both have one in contact.
+    /// The orbit at the point before that and its value, if both have one in contact.
     before_previous: Option<(PeriodicOrbit, f64)>,
     reports: Vec<PointReport>,
     effort: Effort,
     workspaces: Workspaces,
+}
+
+/// One point of a sweep along any parameter: the bot and the drive there, and the varied
+/// parameter's value (in its own unit).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepPoint {
+    /// The bot at this point.
+    pub bot: BotParams,
+    /// The shaker's frequency and amplitude at this point.
+    pub drive: Drive,
+    /// The varied parameter's value here.
+    pub value: f64,
 }
 
 impl SweepJob {
@@ -80,20 +98,50 @@ impl SweepJob {
     ) -> Result<Self, ParamError> {
         let summary = BotSummary::new(bot)?;
         amplitude.validate()?;
-        for &freq_hz in &frequencies {
-            Drive { freq_hz, amplitude }.eta(bot)?;
-        }
-        Ok(SweepJob {
-            bot: *bot,
-            summary,
-            amplitude,
-            reports: Vec::with_capacity(frequencies.len()),
+        let drives = frequencies
+            .iter()
+            .map(|&freq_hz| {
+                let drive = Drive { freq_hz, amplitude };
+                drive.eta(bot).map(|_| drive)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self::unchecked(
+            vec![(*bot, summary); frequencies.len()],
+            drives,
             frequencies,
+        ))
+    }
+
+    /// A sweep along any parameter: `points` in order, each orbit continued from the
+    /// previous points' as in a frequency sweep. Every point is validated up front (its
+    /// bot, amplitude and eta), naming the first invalid one's parameter.
+    pub fn along(points: &[SweepPoint]) -> Result<Self, ParamError> {
+        let mut bots = Vec::with_capacity(points.len());
+        for p in points {
+            p.drive.amplitude.validate()?;
+            p.drive.eta(&p.bot)?;
+            bots.push((p.bot, BotSummary::new(&p.bot)?));
+        }
+        let drives = points.iter().map(|p| p.drive).collect();
+        Ok(Self::unchecked(
+            bots,
+            drives,
+            points.iter().map(|p| p.value).collect(),
+        ))
+    }
+
+    fn unchecked(bots: Vec<(BotParams, BotSummary)>, drives: Vec<Drive>, values: Vec<f64>) -> Self {
+        SweepJob {
+            frequencies: drives.iter().map(|d: &Drive| d.freq_hz).collect(),
+            reports: Vec::with_capacity(drives.len()),
+            bots,
+            drives,
+            values,
             previous: None,
             before_previous: None,
             effort: Effort::REFERENCE,
             workspaces: Workspaces::with_chord_steps(),
-        })
+        }
     }
 
     /// The same sweep at interactive accuracy and bounded effort ([`Effort::INTERACTIVE`]:
@@ -103,38 +151,41 @@ impl SweepJob {
         self
     }
 
-    /// Solve the next frequency; `false` once every frequency is done.
+    /// Solve the next point; `false` once every point is done.
     pub fn step(&mut self) -> bool {
-        let Some(&freq_hz) = self.frequencies.get(self.reports.len()) else {
+        let i = self.reports.len();
+        let (Some((bot, summary)), Some(drive), Some(&value)) =
+            (self.bots.get(i), self.drives.get(i), self.values.get(i))
+        else {
             return false;
         };
-        let drive = Drive {
-            freq_hz,
-            amplitude: self.amplitude,
-        };
-        let last_hz = self.reports.last().map(|r| r.f_hz);
+        let last_value = i.checked_sub(1).map(|j| self.values[j]);
         let predictor = predictor(
             self.previous.as_ref(),
             self.before_previous.as_ref(),
-            last_hz,
-            freq_hz,
+            last_value,
+            value,
         );
         let (workspaces, effort) = (&mut self.workspaces, self.effort);
-        match evaluate_point_with_solver(&self.bot, &self.summary, &drive, |g| {
+        match evaluate_point_with_solver(bot, summary, drive, |g| {
             periodic_orbit_predicted_with(workspaces, g, predictor, effort)
         }) {
             Ok((report, orbit)) => {
-                self.before_previous = match (self.previous.take(), last_hz, &orbit) {
-                    (Some(previous), Some(f), Some(_)) => Some((previous, f)),
+                self.before_previous = match (self.previous.take(), last_value, &orbit) {
+                    (Some(previous), Some(v), Some(_)) => Some((previous, v)),
                     _ => None,
                 };
                 self.previous = orbit;
                 self.reports.push(report);
                 true
             }
-            // Unreachable after the validation in `new`; stop rather than loop.
+            // Unreachable after the validation in `new` and `along`; stop rather than loop.
             Err(_) => {
-                self.frequencies.truncate(self.reports.len());
+                let done = self.reports.len();
+                self.bots.truncate(done);
+                self.drives.truncate(done);
+                self.values.truncate(done);
+                self.frequencies.truncate(done);
                 false
             }
         }
@@ -146,9 +197,9 @@ impl SweepJob {
         self.workspaces.factorisations()
     }
 
-    /// Whether every frequency has been solved.
+    /// Whether every point has been solved.
     pub fn is_done(&self) -> bool {
-        self.reports.len() >= self.frequencies.len()
+        self.reports.len() >= self.values.len()
     }
 
     /// Reports computed so far, in frequency order.
@@ -167,18 +218,18 @@ impl SweepJob {
     }
 }
 
-/// The orbits that predict the one at `freq_hz`: the last one found (at `last_hz`) and the
-/// one before it; none after a point without an orbit in contact.
+/// The orbits that predict the one at `value` of the varied parameter: the last one found
+/// (at `last_value`) and the one before it; none after a point without an orbit in contact.
 fn predictor<'a>(
     previous: Option<&'a PeriodicOrbit>,
     before_previous: Option<&'a (PeriodicOrbit, f64)>,
-    last_hz: Option<f64>,
-    freq_hz: f64,
+    last_value: Option<f64>,
+    value: f64,
 ) -> Option<SweepPredictor<'a>> {
     let last = previous?;
-    let last_hz = last_hz?;
+    let last_value = last_value?;
     let before = before_previous
-        .map(|(orbit, before_hz)| (orbit, (freq_hz - last_hz) / (last_hz - before_hz)));
+        .map(|(orbit, before)| (orbit, (value - last_value) / (last_value - before)));
     Some(SweepPredictor { last, before })
 }
 
@@ -196,7 +247,7 @@ pub fn frequency_sweep(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::point::evaluate_point_with_effort;
+    use crate::report::point::{evaluate_point, evaluate_point_with_effort};
 
     /// Agreement in `<w>` between the sweep (chord Newton, secant predictor) and a pointwise
     /// solve from the previous orbit (exact Newton): both converge to rounding with the
@@ -267,6 +318,68 @@ mod tests {
                     previous = orbit;
                 }
                 assert!(job.is_done());
+            }
+        }
+    }
+
+    /// `along` with the frequency sweep's own points is the frequency sweep, bit for bit;
+    /// along the stiffness (the bot changing from point to point) each report agrees with
+    /// a fresh reference solve of that bot alone (no guess) to [`SAME_ORBIT`]: the
+    /// continuation changes the starting guess, never the orbit found.
+    #[test]
+    fn sweeps_along_any_parameter_continue_to_the_pointwise_orbits() {
+        let bot = BotParams::default();
+        let amplitude = Amplitude::Eta(0.1);
+        let freqs = linear_frequencies(2.0, 40.0, 12).unwrap();
+        let points: Vec<SweepPoint> = freqs
+            .iter()
+            .map(|&freq_hz| SweepPoint {
+                bot,
+                drive: Drive { freq_hz, amplitude },
+                value: freq_hz,
+            })
+            .collect();
+        let by_frequency = frequency_sweep(&bot, amplitude, &freqs).unwrap();
+        let mut along = SweepJob::along(&points).unwrap();
+        while along.step() {}
+        assert_eq!(along.reports(), &by_frequency[..]);
+
+        let drive = Drive {
+            freq_hz: 12.0,
+            amplitude,
+        };
+        let stiffness: Vec<SweepPoint> = (0..10)
+            .map(|i| {
+                let k_nm = bot.stiffness_nm * (0.6 + 0.1 * i as f64);
+                SweepPoint {
+                    bot: BotParams {
+                        stiffness_nm: k_nm,
+                        ..bot
+                    },
+                    drive,
+                    value: k_nm,
+                }
+            })
+            .collect();
+        let mut job = SweepJob::along(&stiffness).unwrap();
+        while job.step() {}
+        assert_eq!(job.reports().len(), stiffness.len());
+        for (p, report) in stiffness.iter().zip(job.reports()) {
+            let (fresh, _) = evaluate_point(&p.bot, &p.drive, None).unwrap();
+            assert_eq!(
+                report.full.status, fresh.full.status,
+                "k = {}",
+                p.bot.stiffness_nm
+            );
+            match (report.full.mean_w, fresh.full.mean_w) {
+                (Some(a), Some(b)) => {
+                    assert!(
+                        (a - b).abs() <= SAME_ORBIT * b.abs(),
+                        "k = {}",
+                        p.bot.stiffness_nm
+                    )
+                }
+                (a, b) => assert_eq!(a, b, "k = {}", p.bot.stiffness_nm),
             }
         }
     }
