@@ -4,6 +4,7 @@
 
 pub mod format;
 pub mod full_curve;
+pub mod map;
 pub mod presets;
 pub mod query;
 pub mod readouts;
