@@ -3,8 +3,9 @@
 
 use bristlebot::cli::{
     design_json, help, inversion_json, parse_invocation, Command, DesignCommand, DesignOutcome,
-    Invocation,
+    Invocation, MapCommand,
 };
+use bristlebot::explorer::map::{cli_base, solve_map, MapSpec};
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::PeriodicOrbit;
 use bristlebot::orbit::shooting::periodic_orbit_shooting;
@@ -14,7 +15,7 @@ use bristlebot::report::point::{
 use bristlebot::report::sweep::frequency_sweep;
 use bristlebot::{Amplitude, Drive};
 use serde_json::{json, Value};
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::process::ExitCode;
 
 /// RK4 steps per period for `point --check`.
@@ -46,6 +47,7 @@ fn main() -> ExitCode {
     let command = match parse_invocation(&args) {
         Ok(Invocation::Run(c)) => c,
         Ok(Invocation::Design(d)) => return run_design(d),
+        Ok(Invocation::Map(m)) => return run_map(&m),
         Err(e) => return fail(&e.to_string()),
     };
     let text = match command {
@@ -129,6 +131,29 @@ fn run_design(command: DesignCommand) -> ExitCode {
         },
     };
     print(&text)
+}
+
+/// Run `map`: every cell on every core (rows interleaved among the threads), the CSV on
+/// stdout, and progress on stderr when stderr is a terminal.
+fn run_map(command: &MapCommand) -> ExitCode {
+    let base = cli_base(&command.bot, command.amplitude, command.freq_hz);
+    let spec = match MapSpec::parse(&command.x, &command.y, base) {
+        Ok(spec) => spec,
+        Err(e) => return fail(&e.to_string()),
+    };
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let total = spec.cell_count();
+    let show = std::io::stderr().is_terminal();
+    let progress = |done: usize| {
+        if show && (done % 64 == 0 || done == total) {
+            eprint!("\rbristlebot map: {done} of {total} cells on {threads} threads");
+            if done == total {
+                eprintln!();
+            }
+        }
+    };
+    let grid = solve_map(&spec, threads, &progress);
+    print(&grid.to_csv())
 }
 
 /// Write `text` to stdout.

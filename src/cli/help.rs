@@ -24,6 +24,7 @@ const USAGE: &str = "bristlebot: mean drift of a bristle bot on a vertically vib
      \x20 bristlebot inversion [BOT FLAGS] (--eta E | --amplitude-mm A) [--f-min-hz 1 --f-max-hz 60]\n\
      \x20 bristlebot design --target-f-inv-hz X --solve-for stiffness-mnm|alpha-deg|length-mm|mass-g\n\
      \x20     [BOT FLAGS] (--eta E | --amplitude-mm A) [--f-min-hz 1 --f-max-hz 60]\n\
+     \x20 bristlebot map --x freq-hz:1:60:64 --y alpha-deg:10:60:64 [BOT FLAGS] (--eta E | --amplitude-mm A)\n\
      \x20 bristlebot --help\n\
      \n\
      point prints one JSON object: the dimensionless groups, both inversion frequencies, the\n\
@@ -36,6 +37,9 @@ const USAGE: &str = "bristlebot: mean drift of a bristle bot on a vertically vib
      model's first crossing at X Hz (to 1e-4 Hz), crossing_hz, and what the paper's and the\n\
      loaded formula would ask for (paper_value, loaded_value; null when out of reach);\n\
      exit status 2 with the reachable interval when no value in the range does it.\n\
+     map prints CSV, one row per cell of the grid NAME:FROM:TO:POINTS of --x by that of --y\n\
+     (names: freq-hz, stiffness-mnm, alpha-deg, length-mm, mass-g, mu, eta), columns the two\n\
+     parameters, mean_w, mean_velocity_mm_s, n_min, status; on every core.\n\
      mean_w is <w> in the paper's normalisation: mean_w / eta^2 -> w_star_loaded as eta -> 0.\n\
      \n\
      FLAGS (ranges inclusive; default = the paper's prototype):\n";

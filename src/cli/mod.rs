@@ -5,10 +5,12 @@
 mod design;
 mod error;
 mod help;
+mod map;
 
 pub use design::{design_json, inversion_json, DesignOutcome};
 pub use error::CliError;
 pub use help::help;
+pub use map::{MapCommand, X_FLAG, Y_FLAG};
 
 use crate::error::ParamError;
 use crate::model::params::{Amplitude, BotParams, BotUi, FREQUENCY};
@@ -73,6 +75,8 @@ pub enum Invocation {
     Run(Command),
     /// `inversion` or `design`.
     Design(DesignCommand),
+    /// `map`: the full model over two parameters, as CSV.
+    Map(MapCommand),
 }
 
 /// The flag giving the target of `design` (Hz).
@@ -90,12 +94,13 @@ enum Kind {
     Curve,
     Inversion,
     Design,
+    Map,
 }
 
 impl Kind {
     /// Whether the command takes the chart range flags (`--f-min-hz`, `--f-max-hz`).
     fn takes_range(self) -> bool {
-        self != Kind::Point
+        !matches!(self, Kind::Point | Kind::Map)
     }
 }
 
@@ -126,7 +131,7 @@ impl ValueFlag {
         let allowed = if chart_range {
             kind.takes_range()
         } else {
-            !frequency || matches!(kind, Kind::Point | Kind::Curve)
+            !frequency || matches!(kind, Kind::Point | Kind::Curve | Kind::Map)
         };
         allowed.then_some(ValueFlag::Setting(key))
     }
@@ -148,6 +153,8 @@ struct Given {
     orbit: bool,
     contact_limit: bool,
     solve_for: Option<String>,
+    /// `map`'s `--x` and `--y` specs, as given.
+    map_axes: (Option<String>, Option<String>),
 }
 
 fn parse_number(flag: &str, text: &str) -> Result<f64, CliError> {
@@ -171,7 +178,7 @@ fn invalid(flag: &str) -> impl FnOnce(ParamError) -> CliError + '_ {
 pub fn parse<S: AsRef<str>>(args: &[S]) -> Result<Command, CliError> {
     match parse_invocation(args)? {
         Invocation::Run(command) => Ok(command),
-        Invocation::Design(_) => Err(CliError::UnknownCommand(
+        Invocation::Design(_) | Invocation::Map(_) => Err(CliError::UnknownCommand(
             args.first()
                 .map(|a| a.as_ref().to_string())
                 .unwrap_or_default(),
@@ -191,11 +198,15 @@ pub fn parse_invocation<S: AsRef<str>>(args: &[S]) -> Result<Invocation, CliErro
         "curve" => Kind::Curve,
         "inversion" => Kind::Inversion,
         "design" => Kind::Design,
+        "map" => Kind::Map,
         other => return Err(CliError::UnknownCommand(other.to_string())),
     };
     let Some(given) = Given::read(kind, command, &args[1..])? else {
         return Ok(Invocation::Run(Command::Help));
     };
+    if kind == Kind::Map {
+        return given.map().map(Invocation::Map);
+    }
     if kind == Kind::Design {
         // The bot may collapse as given: the solved parameter is what changes.
         return given.design(given.amplitude()?).map(Invocation::Design);
@@ -220,6 +231,12 @@ impl Given {
                 "--check" if kind == Kind::Point => given.check = true,
                 "--orbit" if kind == Kind::Point => given.orbit = true,
                 "--contact-limit" if kind == Kind::Point => given.contact_limit = true,
+                X_FLAG | Y_FLAG if kind == Kind::Map => {
+                    let value = rest
+                        .next()
+                        .ok_or_else(|| CliError::MissingValue(arg.to_string()))?;
+                    given.set_axis(arg, value)?;
+                }
                 SOLVE_FOR_FLAG if kind == Kind::Design => {
                     let name = rest
                         .next()

@@ -501,9 +501,10 @@ impl MapShareSolver {
                     let done = job.reports().len();
                     let ix = ixs[done];
                     let cell = if job.step() {
-                        job.reports()
-                            .last()
-                            .map(|r| MapCell::from_report(ix, iy, (self.xs[ix], y), r))
+                        job.reports().last().map(|r| {
+                            let cell = MapCell::from_report(ix, iy, (self.xs[ix], y), r);
+                            retried(&self.spec, cell)
+                        })
                     } else {
                         None
                     };
@@ -523,6 +524,24 @@ impl MapShareSolver {
             self.remaining = self.remaining.saturating_sub(1);
             return Some(cell);
         }
+    }
+}
+
+/// A cell whose continued solve did not converge (at interactive effort, which bounds the
+/// harmonics) solved again afresh as `bristlebot point` solves it (reference effort, from
+/// the loaded linear guess): near contact loss the bounded solve can give up where the
+/// full one finds the orbit or its contact loss. Rare (3 of the 4096 cells of the
+/// prototype's f x alpha map), so its cost does not matter.
+fn retried(spec: &MapSpec, cell: MapCell) -> MapCell {
+    if cell.status != FullStatus::NotConverged {
+        return cell;
+    }
+    let Ok(p) = spec.point(cell.x, cell.y) else {
+        return cell;
+    };
+    match crate::report::point::evaluate_point(&p.bot, &p.drive, None) {
+        Ok((report, _)) => MapCell::from_report(cell.ix, cell.iy, (cell.x, cell.y), &report),
+        Err(_) => cell,
     }
 }
 
