@@ -237,3 +237,65 @@ fn a_16_by_16_map_is_timed() {
         "16x16 map (f 1-60 Hz x alpha 10-60 deg, eta 0.1): {elapsed:.2?} wall, process included"
     );
 }
+
+/// The map drawn (into plotters' SVG backend) from 320 to 1600 px wide, light and dark,
+/// in both units, while computing and complete: no two text boxes overlap, none leaves
+/// the canvas, text is at least 12 px high, and the plot keeps room for the cells.
+#[test]
+fn the_map_drawing_is_readable_from_320_to_1600_px() {
+    use bristlebot::draw::layout::first_problem;
+    use bristlebot::draw::map::draw_map;
+    use bristlebot::draw::{ChartStyle, Units};
+    use bristlebot::explorer::map::{solve_map, MapGrid, MapSpec};
+    use bristlebot::explorer::{Settings, VariedParameter};
+    use plotters::prelude::*;
+
+    let spec = MapSpec::page(
+        &Settings::default(),
+        VariedParameter::Frequency,
+        VariedParameter::Angle,
+        16,
+    )
+    .expect("a map of f and alpha");
+    let complete = solve_map(&spec, 2, &|_| {});
+    let mut partial = MapGrid::new(spec.clone());
+    for cell in complete.solved_cells().take(100) {
+        partial.insert(cell.clone());
+    }
+    let out_dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    for (w, h) in [(320, 300), (390, 340), (640, 420), (1000, 520), (1600, 700)] {
+        for dark in [false, true] {
+            for (grid, units) in [(&complete, Units::MmPerS), (&partial, Units::Normalised)] {
+                let data = grid.draw_data(units, Some((21.0, 35.2)));
+                let mut svg = String::new();
+                let drawn = {
+                    let area = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+                    let style = ChartStyle {
+                        scale: 1.0,
+                        dark,
+                        compact: w < 560,
+                    };
+                    draw_map(&area, &data, &style).expect("the map draws")
+                };
+                let at = format!("{w}x{h} dark {dark} {units:?}");
+                if let Some(p) = first_problem(&drawn.labels, w as f64, h as f64) {
+                    panic!("{at}: {p}");
+                }
+                for l in &drawn.labels {
+                    assert!(l.h >= 12.0, "{at}: {:?} is {} px high", l.text, l.h);
+                }
+                let g = drawn.geometry;
+                assert!(g.x_px.1 - g.x_px.0 >= 0.5 * w as f64, "{at}: {g:?}");
+                assert!(g.y_px.1 - g.y_px.0 >= 0.4 * h as f64, "{at}: {g:?}");
+                let texts: Vec<&str> = drawn.labels.iter().map(|l| l.text.as_str()).collect();
+                assert!(texts.iter().any(|t| t.contains("(Hz)")), "{at}: {texts:?}");
+                assert!(texts.iter().any(|t| t.contains("(deg)")), "{at}: {texts:?}");
+                let file = format!(
+                    "map-{w}x{h}-{}-{units:?}.svg",
+                    if dark { "dark" } else { "light" }
+                );
+                std::fs::write(out_dir.join(file), &svg).expect("the SVG is written");
+            }
+        }
+    }
+}

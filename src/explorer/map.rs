@@ -15,6 +15,7 @@
 use std::fmt;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use crate::draw::map::{MapAxis, MapData, MapShade};
 use crate::error::ParamError;
 use crate::explorer::query::to_query;
 use crate::explorer::settings::Settings;
@@ -613,6 +614,83 @@ impl MapGrid {
             out.push('\n');
         }
         out
+    }
+}
+
+/// The axis titles of a mapped parameter, longest first, with its unit.
+pub fn axis_titles(parameter: VariedParameter) -> Vec<String> {
+    let (long, short, symbol) = match parameter {
+        VariedParameter::Frequency => ("shaker frequency", "frequency", "f"),
+        VariedParameter::Stiffness => ("bristle stiffness", "stiffness", "k"),
+        VariedParameter::Angle => ("bristle angle", "angle", "α"),
+        VariedParameter::Length => ("bristle length", "length", "L"),
+        VariedParameter::Mass => ("body mass", "mass", "M"),
+        VariedParameter::Friction => ("friction coefficient", "friction", "μ"),
+        VariedParameter::Eta => ("shaker acceleration", "acceleration", "η"),
+    };
+    let unit = match parameter.unit() {
+        "" => String::new(),
+        u => format!(" ({u})"),
+    };
+    vec![
+        format!("{long} {symbol}{unit}"),
+        format!("{short} {symbol}{unit}"),
+        format!("{symbol}{unit}"),
+    ]
+}
+
+impl MapGrid {
+    /// What the map drawing shows: each cell's value in `units` or its status; a cell not
+    /// solved yet shows the nearest cell of the coarse pass, when that one is solved (the
+    /// 8x8 preview), else nothing. `current` is the design marked (x, y).
+    pub fn draw_data(&self, units: Units, current: Option<(f64, f64)>) -> MapData {
+        let (nx, ny) = self.spec.size();
+        let (cx, cy) = (coarse_indices(nx), coarse_indices(ny));
+        let nearest = |coarse: &[usize], i: usize| {
+            coarse
+                .iter()
+                .copied()
+                .min_by_key(|&c| c.abs_diff(i))
+                .unwrap_or(i)
+        };
+        let shade = |cell: Option<&MapCell>| match cell {
+            None => MapShade::Pending,
+            Some(c) => match (c.status, units) {
+                (FullStatus::Ok, Units::MmPerS) => c
+                    .mean_velocity_mm_s
+                    .map_or(MapShade::Pending, MapShade::Value),
+                (FullStatus::Ok, Units::Normalised) => {
+                    c.mean_w.map_or(MapShade::Pending, MapShade::Value)
+                }
+                (FullStatus::ContactLost, _) => MapShade::ContactLost,
+                (FullStatus::NotConverged, _) => MapShade::NotConverged,
+                (FullStatus::Invalid, _) => MapShade::Invalid,
+            },
+        };
+        let mut cells = Vec::with_capacity(nx * ny);
+        for iy in 0..ny {
+            for ix in 0..nx {
+                let cell = self
+                    .cell(ix, iy)
+                    .or_else(|| self.cell(nearest(&cx, ix), nearest(&cy, iy)));
+                cells.push(shade(cell));
+            }
+        }
+        let axis = |r: &ParameterRange| MapAxis {
+            from: r.from,
+            to: r.to,
+            titles: axis_titles(r.parameter),
+        };
+        MapData {
+            x: axis(&self.spec.x),
+            y: axis(&self.spec.y),
+            nx,
+            ny,
+            cells,
+            units,
+            current,
+            progress: self.progress(),
+        }
     }
 }
 
