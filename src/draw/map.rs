@@ -82,7 +82,7 @@ impl MapData {
     }
 
     fn has(&self, what: MapShade) -> bool {
-        self.cells.iter().any(|c| *c == what)
+        self.cells.contains(&what)
     }
 }
 
