@@ -12,6 +12,7 @@
 //! dealt out to the workers interleaved ([`MapSpec::share`]: worker i of N takes rows i,
 //! i+N, ...), so the costly rows (near resonance, when y is the frequency) are shared.
 
+use serde::Serialize;
 use std::fmt;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -691,6 +692,85 @@ impl MapGrid {
             current,
             progress: self.progress(),
         }
+    }
+}
+
+/// What the page's read-out says about one cell.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MapReadout {
+    /// The x parameter's value.
+    pub x: f64,
+    /// The y parameter's value.
+    pub y: f64,
+    /// The cell's status (`ok`, `contact_lost`, `not_converged`, `invalid`), or
+    /// `pending` when it is not solved yet.
+    pub status: String,
+    /// `<w>`, when in contact.
+    pub mean_w: Option<f64>,
+    /// The mean velocity (mm/s), when in contact.
+    pub mean_velocity_mm_s: Option<f64>,
+    /// n_min, when an orbit was found.
+    pub n_min: Option<f64>,
+    /// The read-out as one line of text.
+    pub text: String,
+}
+
+/// A number for a read-out: four significant digits, a true minus sign.
+fn readout_number(v: f64) -> String {
+    let digits = if v == 0.0 || !v.is_finite() {
+        0
+    } else {
+        (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize
+    };
+    format!("{v:.digits$}").replace('-', "−")
+}
+
+impl MapGrid {
+    /// The read-out of cell (ix, iy), `None` outside the grid.
+    pub fn readout(&self, ix: usize, iy: usize) -> Option<MapReadout> {
+        let (nx, ny) = self.spec.size();
+        if ix >= nx || iy >= ny {
+            return None;
+        }
+        let (x, y) = (self.spec.x.values()[ix], self.spec.y.values()[iy]);
+        let coordinate = |r: &ParameterRange, v: f64| {
+            let symbol = axis_titles(r.parameter).pop().unwrap_or_default();
+            let symbol = symbol.split(' ').next().unwrap_or("").to_string();
+            match r.parameter.unit() {
+                "" => format!("{symbol} = {}", readout_number(v)),
+                u => format!("{symbol} = {} {u}", readout_number(v)),
+            }
+        };
+        let at = format!(
+            "{}, {}",
+            coordinate(&self.spec.x, x),
+            coordinate(&self.spec.y, y)
+        );
+        let cell = self.cell(ix, iy);
+        let what = match cell {
+            None => "not computed yet".to_string(),
+            Some(c) => match (c.status, c.mean_velocity_mm_s, c.mean_w) {
+                (FullStatus::Ok, Some(v), Some(w)) => format!(
+                    "{} mm/s {} (⟨w⟩ = {}), n_min = {}",
+                    readout_number(v),
+                    if v >= 0.0 { "forward" } else { "backward" },
+                    readout_number(w),
+                    c.n_min.map_or("–".into(), readout_number)
+                ),
+                (FullStatus::ContactLost, ..) => "contact lost: the bot hops".to_string(),
+                (FullStatus::Invalid, ..) => "impossible: the bristles collapse".to_string(),
+                _ => "the solver did not converge".to_string(),
+            },
+        };
+        Some(MapReadout {
+            x,
+            y,
+            status: cell.map_or("pending".to_string(), |c| c.status.as_str().to_string()),
+            mean_w: cell.and_then(|c| c.mean_w),
+            mean_velocity_mm_s: cell.and_then(|c| c.mean_velocity_mm_s),
+            n_min: cell.and_then(|c| c.n_min),
+            text: format!("{at}: {what}"),
+        })
     }
 }
 

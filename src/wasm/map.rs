@@ -1,0 +1,213 @@
+//! The browser boundary of the design map: a [`MapWorker`] per job in each map Web Worker
+//! (its own instance of the page's compiled module) solving its share of a pass and
+//! returning small `Float64Array` batches of cell records, and a [`MapView`] on the main
+//! thread that collects them, draws the map, reads out a cell and writes the CSV.
+
+use super::{canvas_area, install_panic_hook, js_error, to_json};
+use crate::draw::map::{draw_map, MapGeometry};
+use crate::draw::ChartStyle;
+use crate::explorer::map::{MapError, MapGrid, MapPass, MapShareSolver, MapSpec, RECORD_LEN};
+use crate::explorer::query::parse_query;
+use crate::explorer::{Settings, VariedParameter};
+use wasm_bindgen::prelude::*;
+use web_sys::HtmlCanvasElement;
+
+/// Numbers in one cell record (see [`MapWorker::solve_some`]).
+#[wasm_bindgen(js_name = mapRecordLength)]
+pub fn map_record_length() -> usize {
+    RECORD_LEN
+}
+
+/// The settings of `query` (as `Explorer.query()` gives them); any problem is an error.
+fn settings_of(query: &str) -> Result<Settings, JsValue> {
+    let (settings, warnings) = parse_query(query);
+    match warnings.first() {
+        Some(first) => Err(js_error(first)),
+        None => Ok(settings),
+    }
+}
+
+/// The parameter of URL key `key` (`f`, `k`, `alpha`, `L`, `M`, `mu`, `eta`).
+fn parameter(key: &str) -> Result<VariedParameter, JsValue> {
+    VariedParameter::from_url_key(key).ok_or_else(|| {
+        js_error(MapError::UnknownParameter {
+            given: key.to_string(),
+        })
+    })
+}
+
+/// The page's map of `mapx` across and `mapy` up over the settings of `query`.
+fn page_spec(query: &str, mapx: &str, mapy: &str, points: usize) -> Result<MapSpec, JsValue> {
+    let settings = settings_of(query)?;
+    MapSpec::page(&settings, parameter(mapx)?, parameter(mapy)?, points).map_err(js_error)
+}
+
+/// The key of the page's map of `mapx` x `mapy` (`points` a side) over the settings of
+/// `query`: maps with the same key have the same cells (see [`MapSpec::key`]).
+#[wasm_bindgen(js_name = mapKey)]
+pub fn map_key(query: &str, mapx: &str, mapy: &str, points: usize) -> Result<String, JsValue> {
+    Ok(page_spec(query, mapx, mapy, points)?.key())
+}
+
+/// One map worker's share of one pass, solved cell by cell with continuation along rows.
+#[wasm_bindgen]
+pub struct MapWorker {
+    solver: MapShareSolver,
+}
+
+#[wasm_bindgen]
+impl MapWorker {
+    /// Worker `worker` of `workers`' share of pass `pass` (0 the 8x8 coarse pass, 1 the
+    /// rest) of the map of `mapx` x `mapy`, `points` a side, over the settings of `query`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        query: &str,
+        mapx: &str,
+        mapy: &str,
+        points: usize,
+        pass: u32,
+        worker: usize,
+        workers: usize,
+    ) -> Result<MapWorker, JsValue> {
+        install_panic_hook();
+        let spec = page_spec(query, mapx, mapy, points)?;
+        let pass =
+            MapPass::from_code(pass).ok_or_else(|| js_error(format!("no map pass {pass}")))?;
+        let tasks = spec.share(pass, worker, workers);
+        Ok(MapWorker {
+            solver: MapShareSolver::new(&spec, tasks),
+        })
+    }
+
+    /// Cells of the share not solved yet.
+    pub fn remaining(&self) -> usize {
+        self.solver.remaining()
+    }
+
+    /// Solve up to `count` cells; their records one after the other (`mapRecordLength()`
+    /// numbers each: ix, iy, `<w>`, mm/s, n_min, status code), empty once the share is done.
+    #[wasm_bindgen(js_name = solveSome)]
+    pub fn solve_some(&mut self, count: usize) -> Vec<f64> {
+        let mut out = Vec::with_capacity(count * RECORD_LEN);
+        for _ in 0..count {
+            match self.solver.solve_next() {
+                Some(cell) => out.extend_from_slice(&cell.to_record()),
+                None => break,
+            }
+        }
+        out
+    }
+}
+
+/// The map on the page: the cells received so far, drawn, read out, exported.
+#[wasm_bindgen]
+pub struct MapView {
+    grid: MapGrid,
+    geometry: Option<MapGeometry>,
+}
+
+#[wasm_bindgen]
+impl MapView {
+    /// An empty map of `mapx` x `mapy`, `points` a side, over the settings of `query`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(query: &str, mapx: &str, mapy: &str, points: usize) -> Result<MapView, JsValue> {
+        install_panic_hook();
+        Ok(MapView {
+            grid: MapGrid::new(page_spec(query, mapx, mapy, points)?),
+            geometry: None,
+        })
+    }
+
+    /// The key of this map (as [`map_key`]).
+    pub fn key(&self) -> String {
+        self.grid.spec.key()
+    }
+
+    /// Take a batch of records from a worker; a record that does not fit throws (and
+    /// nothing of the batch is taken).
+    pub fn push(&mut self, records: &[f64]) -> Result<(), JsValue> {
+        if records.len() % RECORD_LEN != 0 {
+            return Err(js_error("a map batch is not whole records"));
+        }
+        let cells = records
+            .chunks(RECORD_LEN)
+            .map(|r| self.grid.spec.cell_from_record(r))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(js_error)?;
+        for cell in cells {
+            self.grid.insert(cell);
+        }
+        Ok(())
+    }
+
+    /// Fraction of the cells received, 0 to 1.
+    pub fn progress(&self) -> f64 {
+        self.grid.progress()
+    }
+
+    /// Whether every cell has been received.
+    #[wasm_bindgen(js_name = isComplete)]
+    pub fn is_complete(&self) -> bool {
+        self.grid.is_complete()
+    }
+
+    /// Draw the map onto `canvas` (device pixels; `scale` the device-pixel ratio), the
+    /// design of `query` marked and the values in its units. Returns JSON {labels,
+    /// geometry, scale_max}.
+    pub fn draw(
+        &mut self,
+        canvas: HtmlCanvasElement,
+        scale: f64,
+        dark: bool,
+        query: &str,
+    ) -> Result<String, JsValue> {
+        let settings = settings_of(query)?;
+        let spec = &self.grid.spec;
+        let current = (
+            settings.get(spec.x.parameter.key()),
+            settings.get(spec.y.parameter.key()),
+        );
+        let data = self.grid.draw_data(settings.units, Some(current));
+        let area = canvas_area(canvas, "map")?;
+        let style = ChartStyle {
+            scale,
+            dark,
+            compact: false,
+        };
+        let drawn = draw_map(&area, &data, &style).map_err(js_error)?;
+        self.geometry = Some(drawn.geometry);
+        Ok(to_json(&drawn))
+    }
+
+    /// The read-out of the cell under device pixel (px, py) of the last drawing, as JSON
+    /// ([`crate::explorer::map::MapReadout`]), or "null" outside the plot.
+    pub fn hover(&self, px: f64, py: f64) -> String {
+        let readout = self
+            .geometry
+            .and_then(|g| g.cell_at(px, py))
+            .and_then(|(ix, iy)| self.grid.readout(ix, iy));
+        to_json(&readout)
+    }
+
+    /// The map's URL keys and the values of the cell under (px, py), as JSON
+    /// `[[key, value], [key, value]]`, or "null" outside the plot (clicking sets them).
+    #[wasm_bindgen(js_name = valuesAt)]
+    pub fn values_at(&self, px: f64, py: f64) -> String {
+        let spec = &self.grid.spec;
+        let values = self
+            .geometry
+            .and_then(|g| g.cell_at(px, py))
+            .map(|(ix, iy)| {
+                [
+                    (spec.x.parameter.url_key(), spec.x.values()[ix]),
+                    (spec.y.parameter.url_key(), spec.y.values()[iy]),
+                ]
+            });
+        to_json(&values)
+    }
+
+    /// The cells received so far as CSV, with the columns of `bristlebot map`.
+    pub fn csv(&self) -> String {
+        self.grid.to_csv()
+    }
+}

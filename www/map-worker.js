@@ -1,0 +1,129 @@
+// Web Worker of the design map's pool (www/js/map.js): solves its share of the map, pass
+// by pass (the 8x8 coarse pass, then the rest), with its own instance of the page's
+// compiled wasm module, continuing along the rows of its share, and posts small
+// Float64Array batches of cell records back.
+//
+// Messages in:  {type: "init", module, glueUrl}   the page's WebAssembly.Module and glue URL
+//               {type: "job", generation, query, mapx, mapy, points, worker, workers}
+//                   a new map; replaces any other (the old one is dropped at once)
+// Messages out: {type: "cells", generation, records: Float64Array}
+//               {type: "done", generation}
+//               {type: "failed", generation, error}   the job could not be started
+//               {type: "trapped", generation, error}  the instance trapped; the worker stops
+//               {type: "init-failed", error}
+//
+// Cancellation: the worker yields to its event loop at least every YIELD_MS, so a newer
+// job posted meanwhile is seen there and the old one is abandoned.
+
+/** Longest run of solving (ms) between two looks at the message queue. */
+const YIELD_MS = 8;
+
+/** Passes of a map, in order: 0 the coarse 8x8 cells, 1 the rest. */
+const PASSES = [0, 1];
+
+const worker = { glue: null, ready: null, latest: null, running: false };
+
+/** Let queued messages run (a MessageChannel task, not a clamped timer). */
+function yieldToEvents() {
+  return new Promise((resolve) => {
+    const channel = new MessageChannel();
+    channel.port1.onmessage = () => resolve();
+    channel.port2.postMessage(null);
+  });
+}
+
+async function init(module, glueUrl) {
+  try {
+    const glue = await import(glueUrl);
+    await glue.default({ module_or_path: module });
+    worker.glue = glue;
+  } catch (err) {
+    self.postMessage({ type: "init-failed", error: String(err) });
+  }
+}
+
+/** Solve the latest job until it is done or a newer one arrives. */
+async function run() {
+  if (worker.running) return;
+  worker.running = true;
+  while (worker.latest !== null) {
+    const job = worker.latest;
+    worker.latest = null;
+    await solve(job);
+  }
+  worker.running = false;
+}
+
+/** One pass of `job`: false when a newer job arrived meanwhile (or the pass failed). */
+async function solvePass(job, pass) {
+  const { generation, query, mapx, mapy, points, worker: index, workers } = job;
+  const share = new worker.glue.MapWorker(query, mapx, mapy, points, pass, index, workers);
+  try {
+    for (;;) {
+      const start = performance.now();
+      const parts = [];
+      let records;
+      do {
+        records = share.solveSome(1);
+        if (records.length > 0) parts.push(records);
+      } while (records.length > 0 && performance.now() - start < YIELD_MS);
+      post(generation, parts);
+      if (records.length === 0) return true;
+      await yieldToEvents();
+      if (worker.latest !== null) return false; // a newer job: drop this one
+    }
+  } finally {
+    try {
+      share.free();
+    } catch {
+      // the instance trapped: nothing to free
+    }
+  }
+}
+
+async function solve(job) {
+  try {
+    for (const pass of PASSES) {
+      if (!(await solvePass(job, pass))) return;
+    }
+    self.postMessage({ type: "done", generation: job.generation });
+  } catch (err) {
+    if (err instanceof WebAssembly.RuntimeError) {
+      let message = String(err);
+      try {
+        message = worker.glue.lastPanic() ?? message;
+      } catch {
+        // keep the trap's own message
+      }
+      self.postMessage({ type: "trapped", generation: job.generation, error: message });
+      self.close();
+      return;
+    }
+    self.postMessage({ type: "failed", generation: job.generation, error: String(err) });
+  }
+}
+
+/** Post the records solved since the last post, as one transferred Float64Array. */
+function post(generation, parts) {
+  const total = parts.reduce((n, p) => n + p.length, 0);
+  if (total === 0) return;
+  const records = new Float64Array(total);
+  let at = 0;
+  for (const p of parts) {
+    records.set(p, at);
+    at += p.length;
+  }
+  self.postMessage({ type: "cells", generation, records }, [records.buffer]);
+}
+
+self.onmessage = (event) => {
+  const m = event.data;
+  if (m.type === "init") {
+    worker.ready = init(m.module, m.glueUrl);
+  } else if (m.type === "job") {
+    worker.latest = m;
+    Promise.resolve(worker.ready).then(() => {
+      if (worker.glue !== null) run();
+    });
+  }
+};
