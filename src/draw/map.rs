@@ -209,11 +209,37 @@ fn scale_max(data: &MapData) -> f64 {
     }
 }
 
+/// Paints the cells' colours at once as an image `nx` x `ny` (RGBA bytes, rows from the
+/// top) stretched over the plot (device px), without smoothing: a canvas does that in one
+/// call where thousands of rectangles take long.
+pub type CellImagePainter<'a> =
+    &'a mut dyn FnMut(&Rect, usize, usize, &[u8]) -> Result<(), ChartError>;
+
 /// Draw the map onto `area`, filling it; returns its text boxes and geometry.
 pub fn draw_map<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     data: &MapData,
     style: &ChartStyle,
+) -> Result<MapDrawn, ChartError> {
+    draw_map_painted(area, data, style, None)
+}
+
+/// [`draw_map`], with the cells' colours painted as one image by `painter` (the page's
+/// canvas); the hatching of cells without a value is drawn over it as usual.
+pub fn draw_map_with_image<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    data: &MapData,
+    style: &ChartStyle,
+    painter: CellImagePainter,
+) -> Result<MapDrawn, ChartError> {
+    draw_map_painted(area, data, style, Some(painter))
+}
+
+fn draw_map_painted<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    data: &MapData,
+    style: &ChartStyle,
+    painter: Option<CellImagePainter>,
 ) -> Result<MapDrawn, ChartError> {
     let (w, h) = area.dim_in_pixel();
     let pen = Pen::sized(style, w);
@@ -233,7 +259,18 @@ pub fn draw_map<DB: DrawingBackend>(
         y1: h as f64,
     };
     let axes = map_axes(area, &pen, data, outer)?;
-    draw_cells(area, &pen, &colours, data, &axes, max)?;
+    match painter {
+        Some(paint) => {
+            paint(
+                &axes.plot,
+                data.nx,
+                data.ny,
+                &cell_image(&pen, &colours, data, max),
+            )?;
+            draw_hatches(area, &pen, &colours, data, &axes)?;
+        }
+        None => draw_cells(area, &pen, &colours, data, &axes, max)?,
+    }
     draw_zero_contour(area, &pen, data, &axes)?;
     draw_current(area, &pen, data, &axes)?;
     axes.draw_labels(area, &pen, &mut labels, &outer)?;
@@ -396,6 +433,19 @@ fn draw_status<DB: DrawingBackend>(
     shade: MapShade,
     r: &Rect,
 ) -> Result<(), ChartError> {
+    fill(area, r, cell_colour(pen, colours, shade, 1.0))?;
+    hatch(area, pen, colours, shade, r)
+}
+
+/// The hatch of a cell (or swatch) `r` without a value: one diagonal for contact lost,
+/// both for invalid inputs, none for the others.
+fn hatch<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    colours: &MapColours,
+    shade: MapShade,
+    r: &Rect,
+) -> Result<(), ChartError> {
     let line = |c: RGBColor| c.stroke_width(pen.hairline());
     let (a, b) = ((r.x0, r.y1), (r.x1, r.y0));
     let diagonal = |p: (f64, f64), q: (f64, f64)| {
@@ -406,12 +456,9 @@ fn draw_status<DB: DrawingBackend>(
     };
     match shade {
         MapShade::ContactLost => {
-            fill(area, r, colours.lost)?;
             area.draw(&PathElement::new(diagonal(a, b), line(colours.lost_hatch)))?;
         }
-        MapShade::NotConverged => fill(area, r, colours.not_converged)?,
         MapShade::Invalid => {
-            fill(area, r, pen.pal.background)?;
             let style = line(colours.invalid_hatch);
             area.draw(&PathElement::new(diagonal(a, b), style))?;
             area.draw(&PathElement::new(
@@ -419,7 +466,7 @@ fn draw_status<DB: DrawingBackend>(
                 style,
             ))?;
         }
-        MapShade::Value(_) | MapShade::Pending => {}
+        _ => {}
     }
     Ok(())
 }
@@ -447,6 +494,56 @@ fn draw_cells<DB: DrawingBackend>(
                 MapShade::Value(v) => fill(area, &r, colours.of(v, max))?,
                 MapShade::Pending => fill(area, &r, pen.pal.grid)?,
                 status => draw_status(area, pen, colours, status, &r)?,
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The fill colour of a cell.
+fn cell_colour(pen: &Pen, colours: &MapColours, shade: MapShade, max: f64) -> RGBColor {
+    match shade {
+        MapShade::Value(v) => colours.of(v, max),
+        MapShade::Pending => pen.pal.grid,
+        MapShade::ContactLost => colours.lost,
+        MapShade::NotConverged => colours.not_converged,
+        MapShade::Invalid => pen.pal.background,
+    }
+}
+
+/// The cells' fill colours as RGBA bytes, `nx` x `ny`, the top row (largest y) first.
+fn cell_image(pen: &Pen, colours: &MapColours, data: &MapData, max: f64) -> Vec<u8> {
+    let mut out = Vec::with_capacity(data.nx * data.ny * 4);
+    for iy in (0..data.ny).rev() {
+        for ix in 0..data.nx {
+            let c = cell_colour(pen, colours, data.shade(ix, iy), max);
+            out.extend_from_slice(&[c.0, c.1, c.2, 255]);
+        }
+    }
+    out
+}
+
+/// The hatching of the cells without a value, over their fill.
+fn draw_hatches<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    colours: &MapColours,
+    data: &MapData,
+    axes: &Axes,
+) -> Result<(), ChartError> {
+    let p = axes.plot;
+    let (cw, ch) = (p.w() / data.nx as f64, p.h() / data.ny as f64);
+    for iy in 0..data.ny {
+        for ix in 0..data.nx {
+            let shade = data.shade(ix, iy);
+            if matches!(shade, MapShade::ContactLost | MapShade::Invalid) {
+                let r = Rect {
+                    x0: p.x0 + ix as f64 * cw,
+                    x1: p.x0 + (ix + 1) as f64 * cw,
+                    y0: p.y1 - (iy + 1) as f64 * ch,
+                    y1: p.y1 - iy as f64 * ch,
+                };
+                hatch(area, pen, colours, shade, &r)?;
             }
         }
     }
@@ -620,7 +717,7 @@ impl ColourBar {
         let x0 = canvas_w - self.width + pen.px_f(4.0);
         let x1 = x0 + pen.px_f(14.0);
         let (top, bottom) = (plot.y0, plot.y1);
-        let steps = ((bottom - top) / pen.px_f(2.0)).ceil().max(1.0) as usize;
+        let steps = ((bottom - top) / pen.px_f(3.0)).ceil().max(1.0) as usize;
         for k in 0..steps {
             let (a, b) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
             let v = self.max * (1.0 - (a + b));

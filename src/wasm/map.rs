@@ -4,13 +4,15 @@
 //! thread that collects them, draws the map, reads out a cell and writes the CSV.
 
 use super::{canvas_area, install_panic_hook, js_error, to_json};
-use crate::draw::map::{draw_map, MapGeometry};
-use crate::draw::ChartStyle;
+use crate::draw::layout::Rect;
+use crate::draw::map::{draw_map_with_image, MapGeometry};
+use crate::draw::{ChartError, ChartStyle};
 use crate::explorer::map::{MapError, MapGrid, MapPass, MapShareSolver, MapSpec, RECORD_LEN};
 use crate::explorer::query::parse_query;
 use crate::explorer::{Settings, VariedParameter};
 use wasm_bindgen::prelude::*;
-use web_sys::HtmlCanvasElement;
+use wasm_bindgen::Clamped;
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
 
 /// Numbers in one cell record (see [`MapWorker::solve_some`]).
 #[wasm_bindgen(js_name = mapRecordLength)]
@@ -47,6 +49,43 @@ fn page_spec(query: &str, mapx: &str, mapy: &str, points: usize) -> Result<MapSp
 #[wasm_bindgen(js_name = mapKey)]
 pub fn map_key(query: &str, mapx: &str, mapy: &str, points: usize) -> Result<String, JsValue> {
     Ok(page_spec(query, mapx, mapy, points)?.key())
+}
+
+/// The 2D context of `canvas`.
+fn context_2d(canvas: &HtmlCanvasElement) -> Result<CanvasRenderingContext2d, JsValue> {
+    canvas
+        .get_context("2d")?
+        .and_then(|c| c.dyn_into::<CanvasRenderingContext2d>().ok())
+        .ok_or_else(|| js_error("the map canvas has no 2D context"))
+}
+
+/// Paint the cells' colours (`rgba`, `nx` x `ny`, top row first) over `plot` (device px)
+/// in one `drawImage` of a canvas holding them, without smoothing.
+fn paint_cells(
+    context: &CanvasRenderingContext2d,
+    plot: &Rect,
+    (nx, ny): (usize, usize),
+    rgba: &[u8],
+) -> Result<(), JsValue> {
+    let image = ImageData::new_with_u8_clamped_array_and_sh(Clamped(rgba), nx as u32, ny as u32)?;
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or_else(|| js_error("no document to paint the map with"))?;
+    let cells: HtmlCanvasElement = document.create_element("canvas")?.dyn_into()?;
+    cells.set_width(nx as u32);
+    cells.set_height(ny as u32);
+    context_2d(&cells)?.put_image_data(&image, 0.0, 0.0)?;
+    context.save();
+    context.set_image_smoothing_enabled(false);
+    let drawn = context.draw_image_with_html_canvas_element_and_dw_and_dh(
+        &cells,
+        plot.x0,
+        plot.y0,
+        plot.w(),
+        plot.h(),
+    );
+    context.restore();
+    drawn
 }
 
 /// One map worker's share of one pass, solved cell by cell with continuation along rows.
@@ -168,13 +207,18 @@ impl MapView {
             settings.get(spec.y.parameter.key()),
         );
         let data = self.grid.draw_data(settings.units, Some(current));
+        let context = context_2d(&canvas)?;
         let area = canvas_area(canvas, "map")?;
         let style = ChartStyle {
             scale,
             dark,
             compact: false,
         };
-        let drawn = draw_map(&area, &data, &style).map_err(js_error)?;
+        let mut painter = |plot: &Rect, nx: usize, ny: usize, rgba: &[u8]| {
+            paint_cells(&context, plot, (nx, ny), rgba)
+                .map_err(|e| ChartError::Backend(format!("{e:?}")))
+        };
+        let drawn = draw_map_with_image(&area, &data, &style, &mut painter).map_err(js_error)?;
         self.geometry = Some(drawn.geometry);
         Ok(to_json(&drawn))
     }

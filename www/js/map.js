@@ -25,7 +25,7 @@ const POINTS = 64;
 /** The map when the URL names none. */
 const DEFAULT_AXES = { x: "f", y: "alpha" };
 /** Fewest milliseconds between two redraws while the map computes. */
-const REDRAW_MS = 100;
+const REDRAW_MS = 200;
 /** Smallest and largest height of the canvas (CSS px), and its height per unit of width. */
 const MIN_H = 280;
 const MAX_H = 640;
@@ -58,7 +58,7 @@ const map = {
   dirty: false,
   /** What the last drawing was of (size, scheme, query), to redraw on a change. */
   drawnFor: "",
-  stats: { generations: 0, staleDropped: 0, workersStarted: 0, workersReplaced: 0 },
+  stats: { generations: 0, staleDropped: 0, workersStarted: 0, workersReplaced: 0, lastDrawMs: 0, longSteps: 0 },
 };
 
 /** The pool's size: one worker per logical core. */
@@ -214,7 +214,9 @@ function draw(now) {
   const complete = map.view.isComplete();
   if (!map.dirty && drawnFor === map.drawnFor) return;
   if (map.dirty && !complete && now - map.lastDraw < REDRAW_MS && drawnFor === map.drawnFor) return;
+  const t0 = performance.now();
   const drawn = JSON.parse(map.view.draw(canvas, window.devicePixelRatio || 1, isDark(), query));
+  map.stats.lastDrawMs = performance.now() - t0;
   canvas.dataset.labels = JSON.stringify(drawn.labels ?? []);
   map.drawnFor = drawnFor;
   map.lastDraw = now;
@@ -242,20 +244,34 @@ async function loadGlue() {
   }
 }
 
-function frame(now) {
+/**
+ * One step of the panel, in a task of its own after the animation frame (not inside the
+ * page's frame task, so that neither makes the other a long task): a new map when the
+ * settings or axes changed, else the new cells, else a redraw: one of the three per step.
+ */
+function step() {
+  const now = performance.now();
   try {
     if (map.glue === null) {
       if (!map.loading && compiledModule() !== null) loadGlue();
     } else if (state.explorer !== null && map.wanted) {
       const axesChanged = map.axes.x !== $("map-x").value || map.axes.y !== $("map-y").value;
       if (axesChanged || map.seenVersion !== state.settingsVersion) schedule();
-      flush();
-      if (map.view !== null) draw(now);
+      else if (map.pending.length > 0) flush();
+      else if (map.view !== null) draw(now);
       keepUrlKeys();
     }
   } catch (err) {
     $("map-status").textContent = `the map failed: ${err}`;
   }
+  if (performance.now() - now > 50) map.stats.longSteps += 1;
+}
+
+const afterFrame = new MessageChannel();
+afterFrame.port1.onmessage = step;
+
+function frame() {
+  afterFrame.port2.postMessage(null);
   requestAnimationFrame(frame);
 }
 
@@ -315,7 +331,11 @@ function bind() {
   requestAnimationFrame(frame);
 }
 
-/** The pool's counters and size, for the tests. */
+/**
+ * The pool's counters and size, for the tests (`?debug=1`): maps started (`generations`),
+ * numbers of an older generation dropped, workers started and replaced, the last
+ * drawing's time (ms) and the panel's steps over 50 ms.
+ */
 export function mapStats() {
   return { ...map.stats, poolSize: map.slots.length, generation: map.generation };
 }
