@@ -480,16 +480,9 @@ fn draw_cells<DB: DrawingBackend>(
     axes: &Axes,
     max: f64,
 ) -> Result<(), ChartError> {
-    let p = axes.plot;
-    let (cw, ch) = (p.w() / data.nx as f64, p.h() / data.ny as f64);
     for iy in 0..data.ny {
         for ix in 0..data.nx {
-            let r = Rect {
-                x0: p.x0 + ix as f64 * cw,
-                x1: p.x0 + (ix + 1) as f64 * cw,
-                y0: p.y1 - (iy + 1) as f64 * ch,
-                y1: p.y1 - iy as f64 * ch,
-            };
+            let r = cell_rect(&axes.plot, data, ix, iy);
             match data.shade(ix, iy) {
                 MapShade::Value(v) => fill(area, &r, colours.of(v, max))?,
                 MapShade::Pending => fill(area, &r, pen.pal.grid)?,
@@ -523,6 +516,17 @@ fn cell_image(pen: &Pen, colours: &MapColours, data: &MapData, max: f64) -> Vec<
     out
 }
 
+/// Cell (ix, iy)'s rectangle on the plot `p` (device px; rows grow upwards).
+fn cell_rect(p: &Rect, data: &MapData, ix: usize, iy: usize) -> Rect {
+    let (cw, ch) = (p.w() / data.nx as f64, p.h() / data.ny as f64);
+    Rect {
+        x0: p.x0 + ix as f64 * cw,
+        x1: p.x0 + (ix + 1) as f64 * cw,
+        y0: p.y1 - (iy + 1) as f64 * ch,
+        y1: p.y1 - iy as f64 * ch,
+    }
+}
+
 /// The hatching of the cells without a value, over their fill.
 fn draw_hatches<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -531,19 +535,17 @@ fn draw_hatches<DB: DrawingBackend>(
     data: &MapData,
     axes: &Axes,
 ) -> Result<(), ChartError> {
-    let p = axes.plot;
-    let (cw, ch) = (p.w() / data.nx as f64, p.h() / data.ny as f64);
     for iy in 0..data.ny {
         for ix in 0..data.nx {
             let shade = data.shade(ix, iy);
             if matches!(shade, MapShade::ContactLost | MapShade::Invalid) {
-                let r = Rect {
-                    x0: p.x0 + ix as f64 * cw,
-                    x1: p.x0 + (ix + 1) as f64 * cw,
-                    y0: p.y1 - (iy + 1) as f64 * ch,
-                    y1: p.y1 - iy as f64 * ch,
-                };
-                hatch(area, pen, colours, shade, &r)?;
+                hatch(
+                    area,
+                    pen,
+                    colours,
+                    shade,
+                    &cell_rect(&axes.plot, data, ix, iy),
+                )?;
             }
         }
     }

@@ -715,14 +715,9 @@ pub struct MapReadout {
     pub text: String,
 }
 
-/// A number for a read-out: four significant digits, a true minus sign.
+/// A number for a read-out: four significant digits.
 fn readout_number(v: f64) -> String {
-    let digits = if v == 0.0 || !v.is_finite() {
-        0
-    } else {
-        (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize
-    };
-    format!("{v:.digits$}").replace('-', "−")
+    crate::explorer::format::significant(v, 4)
 }
 
 impl MapGrid {

@@ -18,6 +18,11 @@
 //    tasks meanwhile; navigation to the first full chart; the gzipped size of every file the
 //    page loads; the load average of the machine before and after (a busy machine makes
 //    every figure slower: read them together).
+// 5. Design map: the 64x64 prototype map (f 1-60 Hz x alpha 10-60 deg at eta 0.1) in the
+//    page, from scrolling #map into view (the page otherwise idle) to data-state="ready",
+//    with the long tasks meanwhile (MAP_LOADS fresh pages, median); and the native CLI's
+//    `bristlebot map` for the same map on all cores and on one (taskset -c 0), wall time of
+//    the process (MAP_NATIVE_RUNS runs each, median), in the same run.
 import { gzipSync } from "node:zlib";
 import { execFileSync } from "node:child_process";
 import { loadavg } from "node:os";
@@ -28,6 +33,9 @@ const ROUNDS = 5;
 const SWEEPS_PER_ROUND = 8;
 const SINGLE_INPUTS = 40;
 const DRAG_INPUTS = 60;
+const MAP_LOADS = 3;
+const MAP_NATIVE_RUNS = 5;
+const MAP_ARGS = ["map", "--x", "freq-hz:1:60:64", "--y", "alpha-deg:10:60:64", "--eta", "0.1"];
 
 const dir = resolve(process.argv[2] ?? www);
 const median = (v) => [...v].sort((a, b) => a - b)[Math.floor(v.length / 2)];
@@ -177,6 +185,42 @@ for (const k of [3, 6, 9]) {
     return { ms, longTasks };
   }, k));
 }
+// ---- 5. design map -------------------------------------------------------------------------
+const mapRuns = [];
+for (let i = 0; i < MAP_LOADS; i++) {
+  const { page: mp, context: mc } = await openPage(browser, server.origin, { viewport: { width: 1280, height: 800 } });
+  await mp.goto(server.origin + "/?eta=0.1&debug=1");
+  await mp.waitForSelector('#contact-chart[data-state="ready"]', { timeout: 60000 });
+  await mp.waitForTimeout(300);
+  mapRuns.push(await mp.evaluate(async () => {
+    const sleep = (ms) => new Promise((ok) => setTimeout(ok, ms));
+    const longTasks = [];
+    const obs = new PerformanceObserver((l) => l.getEntries().forEach((t) => longTasks.push(t.duration)));
+    obs.observe({ type: "longtask", buffered: false });
+    const c = document.getElementById("map");
+    const t0 = performance.now();
+    c.scrollIntoView();
+    while (c.dataset.state !== "ready") await sleep(1);
+    const ms = performance.now() - t0;
+    await sleep(100);
+    obs.disconnect();
+    return { ms, longTasks, pool: window.bristlebotMap.stats().poolSize };
+  }));
+  await mc.close();
+}
+execFileSync("cargo", ["build", "--quiet", "--release", "--bin", "bristlebot"], { cwd: root, stdio: "inherit" });
+const exe = join(root, "target", "release", "bristlebot");
+const timeRun = (cmd, args) => {
+  const t0 = performance.now();
+  execFileSync(cmd, args, { maxBuffer: 1 << 26 });
+  return performance.now() - t0;
+};
+const mapNative = { all: [], one: [] };
+for (let i = 0; i < MAP_NATIVE_RUNS; i++) {
+  mapNative.all.push(timeRun(exe, MAP_ARGS));
+  mapNative.one.push(timeRun("taskset", ["-c", "0", exe, ...MAP_ARGS]));
+}
+
 const build = await page.evaluate(() => window.bristlebotDebug.wasmBuild());
 const pool = await page.evaluate(() => window.bristlebotDebug.sweepStats());
 await browser.close();
@@ -204,6 +248,14 @@ const out = {
   }])),
   contact_limit_curve: contact.map((c) => ({ ms: round(c.ms, 0), long_tasks: c.longTasks.length, long_task_max_ms: c.longTasks.length ? round(Math.max(...c.longTasks), 0) : 0 })),
   navigation_to_first_full_chart_ms: round(firstFullChartMs),
+  design_map_64x64: {
+    page_ready_ms: { median: round(median(mapRuns.map((r) => r.ms)), 0), runs: mapRuns.map((r) => round(r.ms, 0)) },
+    page_pool_size: mapRuns[0].pool,
+    page_long_tasks: mapRuns.reduce((n, r) => n + r.longTasks.length, 0),
+    page_long_task_max_ms: round(Math.max(0, ...mapRuns.flatMap((r) => r.longTasks)), 0),
+    native_all_cores_ms: { median: round(median(mapNative.all), 0), runs: mapNative.all.map((v) => round(v, 0)) },
+    native_one_core_ms: { median: round(median(mapNative.one), 0), runs: mapNative.one.map((v) => round(v, 0)) },
+  },
   transfer_bytes: [...sizes.values()].reduce((a, v) => a + v[0], 0),
   transfer_gzip_bytes: [...sizes.values()].reduce((a, v) => a + v[1], 0),
   files: sizes.size,

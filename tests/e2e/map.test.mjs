@@ -168,8 +168,12 @@ test("the map starts when scrolled into view, keeps its cells when the design mo
   await finish(ctx);
 });
 
+// The bot's animation is paused (reduced motion) so that what runs on the main thread
+// meanwhile is the map's work: its frames' own cost on a loaded two-core machine (where the
+// map's two workers take both cores) is the animation's, not the map's; the benchmark
+// (tests/bench/web.mjs) counts the long tasks with the animation running.
 test("no long task on the main thread while the map computes", async () => {
-  const ctx = await env.open("?debug=1", { viewport: { width: 1280, height: 800 } });
+  const ctx = await env.open("?debug=1", { viewport: { width: 1280, height: 800 }, reducedMotion: "reduce" });
   const { page } = ctx;
   await page.waitForSelector('#contact-chart[data-state="ready"]', { timeout: 60000 });
   await page.waitForTimeout(500);
@@ -186,9 +190,10 @@ test("no long task on the main thread while the map computes", async () => {
     const ms = performance.now() - t0;
     await sleep(100);
     obs.disconnect();
-    return { longTasks, ms };
+    return { longTasks, ms, longSteps: window.bristlebotMap.stats().longSteps };
   });
-  assert.deepEqual(result.longTasks, [], `long tasks (ms) while the map computed for ${Math.round(result.ms)} ms`);
+  const what = `long tasks (ms) while the map computed for ${Math.round(result.ms)} ms, ${result.longSteps} of them the map's steps`;
+  assert.deepEqual(result.longTasks, [], what);
   await finish(ctx);
 });
 

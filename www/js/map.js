@@ -19,6 +19,7 @@
 import { $, isDark, page, state } from "./state.js";
 import { compiledModule } from "./solver.js";
 import { download } from "./share.js";
+import { sizeCanvas } from "./charts.js";
 
 /** Cells along each axis of the page's map. */
 const POINTS = 64;
@@ -68,6 +69,8 @@ export function mapPoolSize() {
 
 /** The two selects' values (URL keys), from the URL at start. */
 function readAxes() {
+  // #map-y offers the same parameters as #map-x (the markup lists them once).
+  $("map-y").replaceChildren(...[...$("map-x").options].map((o) => o.cloneNode(true)));
   const valid = new Set([...$("map-x").options].map((o) => o.value));
   const pick = (key, fallback) => (valid.has(search.get(key)) ? search.get(key) : fallback);
   let x = pick("mapx", DEFAULT_AXES.x);
@@ -192,25 +195,11 @@ function flush() {
   map.dirty = true;
 }
 
-/** Size the canvas to its box; returns what a drawing of it depends on. */
-function sizeCanvas(canvas) {
-  const dpr = window.devicePixelRatio || 1;
-  const cssW = canvas.parentElement.clientWidth || 600;
-  const cssH = Math.round(Math.min(MAX_H, Math.max(MIN_H, cssW * ASPECT)));
-  canvas.style.height = `${cssH}px`;
-  const w = Math.round((canvas.clientWidth || cssW) * dpr);
-  const h = Math.round((canvas.clientHeight || cssH) * dpr);
-  if (canvas.width !== w || canvas.height !== h) {
-    canvas.width = w;
-    canvas.height = h;
-  }
-  return `${w}x${h}@${dpr}:${isDark()}`;
-}
-
 function draw(now) {
   const canvas = $("map");
   const query = state.explorer.query();
-  const drawnFor = `${sizeCanvas(canvas)}|${query}`;
+  sizeCanvas(canvas, ASPECT, MIN_H, MAX_H);
+  const drawnFor = `${canvas.width}x${canvas.height}@${window.devicePixelRatio}:${isDark()}|${query}`;
   const complete = map.view.isComplete();
   if (!map.dirty && drawnFor === map.drawnFor) return;
   if (map.dirty && !complete && now - map.lastDraw < REDRAW_MS && drawnFor === map.drawnFor) return;
@@ -253,7 +242,12 @@ function step() {
   const now = performance.now();
   try {
     if (map.glue === null) {
-      if (!map.loading && compiledModule() !== null) loadGlue();
+      // Ready before the panel is seen: loaded when the page is idle, or at once when wanted.
+      if (!map.loading && compiledModule() !== null) {
+        map.loading = true;
+        if (map.wanted || !("requestIdleCallback" in window)) loadGlue();
+        else requestIdleCallback(() => loadGlue(), { timeout: 3000 });
+      }
     } else if (state.explorer !== null && map.wanted) {
       const axesChanged = map.axes.x !== $("map-x").value || map.axes.y !== $("map-y").value;
       if (axesChanged || map.seenVersion !== state.settingsVersion) schedule();
