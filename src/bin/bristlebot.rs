@@ -1,9 +1,9 @@
 //! Command-line front end: `bristlebot point`, `inversion` and `design` (JSON) and
-//! `bristlebot curve` (CSV).
+//! `bristlebot curve` (CSV, also against any parameter with `--vary`).
 
 use bristlebot::cli::{
-    design_json, help, inversion_json, parse_invocation, Command, DesignCommand, DesignOutcome,
-    Invocation,
+    design_json, help, inversion_json, parse_invocation, vary_csv, Command, DesignCommand,
+    DesignOutcome, Invocation,
 };
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::PeriodicOrbit;
@@ -46,6 +46,12 @@ fn main() -> ExitCode {
     let command = match parse_invocation(&args) {
         Ok(Invocation::Run(c)) => c,
         Ok(Invocation::Design(d)) => return run_design(d),
+        Ok(Invocation::Vary(v)) => {
+            return match vary_csv(&v) {
+                Ok(csv) => print(&csv),
+                Err(e) => fail(&e),
+            }
+        }
         Err(e) => return fail(&e.to_string()),
     };
     let text = match command {

@@ -80,6 +80,7 @@ pub fn help() -> String {
          \x20 {:<17} design only: the target first crossing of the full model [Hz]; {} to {}\n\
          \x20 {:<17} design only: the parameter to set (stiffness-mnm, alpha-deg, length-mm, mass-g)\n\
          \n\
+         {}\n\
          Exit status: 0 on success, 2 on bad input (one line on stderr).\n",
         SettingKey::ChartMinFrequency.cli_flag(),
         FREQUENCY.min,
@@ -95,6 +96,7 @@ pub fn help() -> String {
         FREQUENCY.min,
         FREQUENCY.max,
         super::SOLVE_FOR_FLAG,
+        super::vary::HELP,
     ));
     s
 }

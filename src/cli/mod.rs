@@ -5,10 +5,12 @@
 mod design;
 mod error;
 mod help;
+mod vary;
 
 pub use design::{design_json, inversion_json, DesignOutcome};
 pub use error::CliError;
 pub use help::help;
+pub use vary::{vary_csv, VaryCommand, FROM_FLAG, TO_FLAG, VARY_FLAG};
 
 use crate::error::ParamError;
 use crate::model::params::{Amplitude, BotParams, BotUi, FREQUENCY};
@@ -73,6 +75,8 @@ pub enum Invocation {
     Run(Command),
     /// `inversion` or `design`.
     Design(DesignCommand),
+    /// `curve --vary`: the curve against any parameter.
+    Vary(VaryCommand),
 }
 
 /// The flag giving the target of `design` (Hz).
@@ -105,6 +109,10 @@ enum ValueFlag {
     Setting(SettingKey),
     Points,
     Target,
+    /// `curve --vary`'s first value.
+    From,
+    /// `curve --vary`'s last value.
+    To,
 }
 
 impl ValueFlag {
@@ -113,6 +121,12 @@ impl ValueFlag {
     fn named(kind: Kind, name: &str) -> Option<ValueFlag> {
         if kind == Kind::Curve && name == POINTS_FLAG {
             return Some(ValueFlag::Points);
+        }
+        if kind == Kind::Curve && name == FROM_FLAG {
+            return Some(ValueFlag::From);
+        }
+        if kind == Kind::Curve && name == TO_FLAG {
+            return Some(ValueFlag::To);
         }
         if kind == Kind::Design && name == TARGET_FLAG {
             return Some(ValueFlag::Target);
@@ -136,6 +150,8 @@ impl ValueFlag {
             ValueFlag::Setting(key) => key.cli_flag(),
             ValueFlag::Points => POINTS_FLAG,
             ValueFlag::Target => TARGET_FLAG,
+            ValueFlag::From => FROM_FLAG,
+            ValueFlag::To => TO_FLAG,
         }
     }
 }
@@ -148,6 +164,8 @@ struct Given {
     orbit: bool,
     contact_limit: bool,
     solve_for: Option<String>,
+    /// `curve --vary NAME`.
+    vary: Option<String>,
 }
 
 fn parse_number(flag: &str, text: &str) -> Result<f64, CliError> {
@@ -171,7 +189,7 @@ fn invalid(flag: &str) -> impl FnOnce(ParamError) -> CliError + '_ {
 pub fn parse<S: AsRef<str>>(args: &[S]) -> Result<Command, CliError> {
     match parse_invocation(args)? {
         Invocation::Run(command) => Ok(command),
-        Invocation::Design(_) => Err(CliError::UnknownCommand(
+        Invocation::Design(_) | Invocation::Vary(_) => Err(CliError::UnknownCommand(
             args.first()
                 .map(|a| a.as_ref().to_string())
                 .unwrap_or_default(),
@@ -200,6 +218,10 @@ pub fn parse_invocation<S: AsRef<str>>(args: &[S]) -> Result<Invocation, CliErro
         // The bot may collapse as given: the solved parameter is what changes.
         return given.design(given.amplitude()?).map(Invocation::Design);
     }
+    if let Some(name) = &given.vary {
+        // Likewise: the bot is checked at each value of the varied parameter.
+        return given.vary(name).map(Invocation::Vary);
+    }
     let bot = given.bot()?;
     let amplitude = given.amplitude()?;
     match kind {
@@ -220,6 +242,14 @@ impl Given {
                 "--check" if kind == Kind::Point => given.check = true,
                 "--orbit" if kind == Kind::Point => given.orbit = true,
                 "--contact-limit" if kind == Kind::Point => given.contact_limit = true,
+                VARY_FLAG if kind == Kind::Curve => {
+                    let name = rest
+                        .next()
+                        .ok_or_else(|| CliError::MissingValue(VARY_FLAG.into()))?;
+                    if given.vary.replace(name.to_string()).is_some() {
+                        return Err(CliError::Repeated(VARY_FLAG.into()));
+                    }
+                }
                 SOLVE_FOR_FLAG if kind == Kind::Design => {
                     let name = rest
                         .next()
@@ -314,6 +344,49 @@ impl Given {
             check: self.check,
             orbit: self.orbit,
             contact_limit: self.contact_limit,
+        })
+    }
+
+    /// `curve --vary NAME`: the flags checked and every point built (see `vary.rs`).
+    fn vary(&self, name: &str) -> Result<VaryCommand, CliError> {
+        let own_flag_given = crate::explorer::VariedParameter::from_flag_name(name)
+            .is_some_and(|p| self.get(ValueFlag::Setting(p.key())).is_some());
+        let amplitude_given = [SettingKey::Eta, SettingKey::Amplitude]
+            .iter()
+            .any(|k| self.get(ValueFlag::Setting(*k)).is_some());
+        let flags = vary::VaryFlags {
+            name,
+            from: self.get(ValueFlag::From),
+            to: self.get(ValueFlag::To),
+            points: self.get(ValueFlag::Points),
+            freq_hz: self
+                .get(ValueFlag::Setting(SettingKey::Frequency))
+                .map(|_| self.checked(SettingKey::Frequency))
+                .transpose()?,
+            bot: self.bot_ui_except(name)?,
+            own_flag_given,
+        };
+        flags.command(|| self.amplitude(), amplitude_given)
+    }
+
+    /// The bot flags as [`Given::bot_ui`] reads them, except that the varied parameter
+    /// `name` (whose own flag is refused) is not checked.
+    fn bot_ui_except(&self, name: &str) -> Result<BotUi, CliError> {
+        let varied = crate::explorer::VariedParameter::from_flag_name(name).map(|p| p.key());
+        let value = |key: SettingKey| {
+            if Some(key) == varied {
+                Ok(key.range().default)
+            } else {
+                self.checked(key)
+            }
+        };
+        Ok(BotUi {
+            mass_g: value(SettingKey::Mass)?,
+            length_mm: value(SettingKey::Length)?,
+            mu: value(SettingKey::Friction)?,
+            stiffness_mnm: value(SettingKey::Stiffness)?,
+            alpha_deg: value(SettingKey::Angle)?,
+            gravity: value(SettingKey::Gravity)?,
         })
     }
 

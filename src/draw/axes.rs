@@ -68,6 +68,92 @@ pub fn frequency_titles(e: AxisExponent) -> Vec<String> {
     ]
 }
 
+/// The quantity along a chart's horizontal axis: the shaker frequency, or another
+/// parameter a sweep varies (the explorer's `#x-axis`), with its symbol and unit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct XQuantity {
+    /// Its symbol as the page writes it (`f`, `k`, `α`, `η`, ...).
+    pub symbol: &'static str,
+    /// Its unit (`Hz`, `mN·m`, `°`; empty for eta).
+    pub unit: &'static str,
+    /// What it is, in words (`shaker frequency`, `bristle stiffness`).
+    pub name: &'static str,
+    /// A shorter name for narrow charts (`frequency`, `stiffness`).
+    pub short_name: &'static str,
+}
+
+impl XQuantity {
+    /// The shaker frequency f (Hz), the default axis.
+    pub const FREQUENCY: XQuantity = XQuantity {
+        symbol: "f",
+        unit: "Hz",
+        name: "shaker frequency",
+        short_name: "frequency",
+    };
+
+    /// Whether this is the frequency axis.
+    pub fn is_frequency(&self) -> bool {
+        *self == XQuantity::FREQUENCY
+    }
+
+    /// The axis's titles, longest first, for the power of ten `e` taken out of the ticks
+    /// ([`frequency_titles`] for f).
+    pub fn titles(&self, e: AxisExponent) -> Vec<String> {
+        if self.is_frequency() {
+            return frequency_titles(e);
+        }
+        let unit = match (e.0, self.unit.is_empty()) {
+            (0, true) => String::new(),
+            (0, false) => format!(" ({})", self.unit),
+            (_, true) => format!(" ({})", e.times_ten()),
+            (_, false) => format!(" ({} {})", e.times_ten(), self.unit),
+        };
+        vec![
+            format!("{} {}{unit}", self.name, self.symbol),
+            format!("{} {}{unit}", self.short_name, self.symbol),
+            format!("{}{unit}", self.symbol),
+        ]
+    }
+
+    /// A value with its unit as the chart's labels write it: "21.00 Hz" for f, else three
+    /// significant digits ("3.5 mN·m", "35.2°", "0.1").
+    pub fn value_text(&self, v: f64) -> String {
+        if self.is_frequency() {
+            return format!("{v:.2} Hz");
+        }
+        let digits = if v == 0.0 || !v.is_finite() {
+            0
+        } else {
+            (2 - v.abs().log10().floor() as i32).clamp(0, 6) as usize
+        };
+        let number = super::ticks::format_number(v, digits);
+        match self.unit {
+            "" => number,
+            "°" => format!("{number}°"),
+            unit => format!("{number} {unit}"),
+        }
+    }
+
+    /// A range of values in a sentence: "41.200–43.500 Hz" (one value when both agree).
+    pub fn span_text(&self, a: f64, b: f64) -> String {
+        if self.is_frequency() {
+            return if (b - a).abs() < 1e-9 {
+                format!("{a:.3} Hz")
+            } else {
+                format!("{a:.3}–{b:.3} Hz")
+            };
+        }
+        if (b - a).abs() <= 1e-12 * a.abs().max(1.0) {
+            return self.value_text(a);
+        }
+        let (lo, hi) = (self.value_text(a), self.value_text(b));
+        match self.unit {
+            "" | "°" => format!("{lo}–{hi}"),
+            unit => format!("{}–{hi}", lo.trim_end_matches(unit).trim_end()),
+        }
+    }
+}
+
 /// A laid-out plot: where the data goes and the two axes' maps and ticks.
 #[derive(Debug, Clone)]
 pub struct Axes {

@@ -1,6 +1,7 @@
-//! The mean-velocity chart w(f): the paper's curve, the loaded linearisation, the full model.
+//! The mean-velocity chart w(f): the paper's curve, the loaded linearisation, the full model;
+//! or the same against another parameter ([`ChartData::x`]).
 
-use super::axes::{frequency_titles, Axes, AxesTextBoxes, AxisSpec};
+use super::axes::{Axes, AxesTextBoxes, AxisSpec, XQuantity};
 use super::dashes::dashed_polyline;
 use super::layout::{
     beside_line, draw_cross, draw_key, draw_measured, flow_key, measure, rows, Key, KeyItem,
@@ -24,9 +25,13 @@ pub enum FullSample {
     Failed,
 }
 
-/// Everything the chart shows, in the chart's units.
+/// Everything the chart shows, in the chart's units. Against another parameter than f
+/// ([`ChartData::x`]) every "frequency" below is a value of that parameter, in its unit.
 #[derive(Debug, Clone)]
 pub struct ChartData {
+    /// The quantity along the horizontal axis (the shaker frequency unless a sweep varies
+    /// another parameter).
+    pub x: XQuantity,
     /// Left end of the frequency axis (Hz).
     pub f_min_hz: f64,
     /// Right end of the frequency axis (Hz).
@@ -51,7 +56,11 @@ pub struct ChartData {
     pub bands: Vec<(f64, f64, &'static str)>,
     /// The full model's own inversion frequencies (Hz), root-found on the full model
     /// (`report::inversion`), each marked by a ring on the zero line; empty until known.
+    /// Against another parameter, the sign changes of the full model's curve in it.
     pub full_crossings_hz: Vec<f64>,
+    /// Runs of values of the varied parameter without a valid bot (from, to, why), shown
+    /// as gaps; always empty for the frequency axis.
+    pub x_gaps: Vec<(f64, f64, String)>,
 }
 
 /// Y range covering every finite value of the models shown and zero, padded by 8%.
@@ -111,19 +120,6 @@ pub fn failed_spans(full: &[(f64, FullSample)]) -> Vec<(f64, f64, usize)> {
     spans
 }
 
-/// A frequency as shown on the chart, "21.00 Hz".
-fn format_hz(f: f64) -> String {
-    format!("{f:.2} Hz")
-}
-
-/// A frequency range in a sentence, "41.2–43.5 Hz" (or one value).
-fn format_span(a: f64, b: f64) -> String {
-    if (b - a).abs() < 1e-9 {
-        format!("{a:.3} Hz")
-    } else {
-        format!("{a:.3}–{b:.3} Hz")
-    }
-}
 
 /// Which models' curves the chart draws (URL key `show`, e.g. `show=full,loaded`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -498,6 +494,18 @@ fn legend_entries(
             t("full model: not converged (no value)", "not converged"),
         ));
     }
+    if !data.x_gaps.is_empty() {
+        wanted.push((
+            Mark::Block(pal.text),
+            t("no valid bot there (see below)", "no valid bot"),
+        ));
+    }
+    if show.full && !data.x.is_frequency() && !data.full_crossings_hz.is_empty() {
+        wanted.push((
+            Mark::Nothing,
+            RichText::plain(format!("○ ⟨w⟩ = 0: sign change in {}", data.x.symbol)),
+        ));
+    }
     if data.full.len() < data.full_total {
         let pct = 100 * data.full.len() / data.full_total.max(1);
         wanted.push((
@@ -541,6 +549,7 @@ fn placeables<DB: DrawingBackend>(
         })
     };
     // f with "inv" as a real subscript, as on the page; data-labels read "finv (paper) = …".
+    let x = data.x;
     for (f, colour, sub, after) in [
         (data.f_inv_hz, pal.paper, "inv", " (paper)"),
         (data.f_inv_loaded_hz, pal.loaded, "inv, loaded", ""),
@@ -549,7 +558,7 @@ fn placeables<DB: DrawingBackend>(
             add(
                 RichText::plain("f")
                     .subscript(sub)
-                    .then(format!("{after} = {}", format_hz(f))),
+                    .then(format!("{after} = {}", x.value_text(f))),
                 colour,
                 PlaceKind::BesideLine(f),
                 Mark::Dashed(colour),
@@ -557,7 +566,7 @@ fn placeables<DB: DrawingBackend>(
         }
     }
     let fc = data.f_current_hz;
-    let label = format!("f = {}", format_hz(fc));
+    let label = format!("{} = {}", x.symbol, x.value_text(fc));
     if fc >= f0 && fc <= f1 {
         add(
             RichText::plain(label),
@@ -733,7 +742,9 @@ fn chart_axes<DB: DrawingBackend>(
 ) -> Result<Axes, ChartError> {
     let units = data.units;
     let y_titles = move |e: AxisExponent| velocity_titles(units, e);
-    let x = AxisSpec::labelled(data.f_min_hz, data.f_max_hz, &frequency_titles);
+    let quantity = data.x;
+    let x_titles = move |e: AxisExponent| quantity.titles(e);
+    let x = AxisSpec::labelled(data.f_min_hz, data.f_max_hz, &x_titles);
     let y = AxisSpec::labelled(y_min, y_max, &y_titles);
     Axes::layout(area, pen, outer, &x, &y, LEGEND_TEXT_PX)
 }
@@ -860,7 +871,14 @@ fn velocity_titles(units: Units, e: AxisExponent) -> Vec<String> {
 /// Sentences on the gaps of the curves: where the full model did not converge or lost
 /// contact, and why; a current frequency outside the chart.
 fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
-    let mut notes = Vec::new();
+    let x = data.x;
+    let format_span = |a: f64, b: f64| x.span_text(a, b);
+    let (points, at) = if x.is_frequency() {
+        ("frequencies", String::new())
+    } else {
+        ("values", format!("{} = ", x.symbol))
+    };
+    let mut notes = axis_notes(data, show);
     if show.full {
         let failed = failed_spans(&data.full);
         if !failed.is_empty() {
@@ -871,7 +889,7 @@ fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
                 .collect::<Vec<_>>()
                 .join(", ");
             notes.push(format!(
-                "The full model did not converge at {count} of {} frequencies ({wher}, marked ×): \
+                "The full model did not converge at {count} of {} {points} ({at}{wher}, marked ×): \
                  Newton's method found no periodic orbit there within its effort budget, \
                  usually because the orbit is close to losing contact, so no value is shown.",
                 data.full.len()
@@ -885,7 +903,7 @@ fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
                 .collect::<Vec<_>>()
                 .join(", ");
             notes.push(format!(
-                "The bot loses contact at {wher} (shaded): the normal force would have to \
+                "The bot loses contact at {at}{wher} (shaded): the normal force would have to \
                  become negative, so the permanent-contact model does not apply and no value \
                  is shown."
             ));
@@ -894,11 +912,50 @@ fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
     let fc = data.f_current_hz;
     if fc < data.f_min_hz || fc > data.f_max_hz {
         notes.push(format!(
-            "The current f = {} is outside the chart's {}–{} Hz (arrow at the {} edge).",
-            format_hz(fc),
-            super::ticks::format_number(data.f_min_hz, 3),
-            super::ticks::format_number(data.f_max_hz, 3),
+            "The current {} = {} is outside the chart's {} (arrow at the {} edge).",
+            x.symbol,
+            x.value_text(fc),
+            if x.is_frequency() {
+                format!(
+                    "{}–{} Hz",
+                    super::ticks::format_number(data.f_min_hz, 3),
+                    super::ticks::format_number(data.f_max_hz, 3)
+                )
+            } else {
+                x.span_text(data.f_min_hz, data.f_max_hz)
+            },
             if fc > data.f_max_hz { "right" } else { "left" }
+        ));
+    }
+    notes
+}
+
+/// Against another parameter than f: what the chart holds fixed and what its rings are,
+/// and the values without a valid bot with the reason (none for the frequency axis).
+fn axis_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
+    let x = data.x;
+    let mut notes = Vec::new();
+    if x.is_frequency() {
+        return notes;
+    }
+    for (a, b, why) in &data.x_gaps {
+        notes.push(format!(
+            "No valid bot at {} = {} (shaded grey): {why}.",
+            x.symbol,
+            x.span_text(*a, *b)
+        ));
+    }
+    if show.full && !data.full_crossings_hz.is_empty() {
+        let at = data
+            .full_crossings_hz
+            .iter()
+            .map(|v| x.value_text(*v))
+            .collect::<Vec<_>>()
+            .join(", ");
+        notes.push(format!(
+            "The full model's ⟨w⟩ changes sign in {} at about {at} (rings, between two \
+             computed points): crossings in {}, not inversion frequencies.",
+            x.symbol, x.symbol
         ));
     }
     notes
@@ -923,6 +980,8 @@ impl Frame<'_> {
         show: &ModelsShown,
     ) -> Result<(), ChartError> {
         self.bands(area, pen, &data.bands)?;
+        let invalid: Vec<(f64, f64)> = data.x_gaps.iter().map(|g| (g.0, g.1)).collect();
+        self.shade(area, pen, &invalid, pen.pal.text.mix(0.10))?;
         if show.full {
             self.shade(area, pen, &lost_spans(&data.full), pen.pal.lost.mix(0.18))?;
         }

@@ -3,20 +3,22 @@
 //! The curve depends only on the bot, the held amplitude (eta or A) and the chart's
 //! frequency range ([`FullCurveKey`]): not on the current frequency f (the sweep holds the
 //! amplitude, so moving f only moves the marker) and not on the units (they only rescale
-//! it). A [`FullCurve`] keeps one solved point per frequency of its grid, filled either
+//! it). Against another parameter (the chart's `x` axis, [`ParameterAxis`]) it depends on
+//! everything but that parameter's current value, in the same way. A [`FullCurve`] keeps one solved point per frequency of its grid, filled either
 //! on the spot, in frequency order, by [`FullCurve::advance`] (the page's main-thread
 //! fallback), or from [`SweepShare`]s running elsewhere (Web Workers), whose results cross
 //! as small numeric records ([`FullPointRecord`]), never as orbits.
 
 use super::settings::Settings;
+use super::vary::VariedParameter;
 use crate::draw::FullSample;
 use crate::error::ParamError;
 use crate::model::groups::velocity_scale_mm_s;
-use crate::model::params::{Amplitude, BotParams, Drive};
+use crate::model::params::{Amplitude, BotParams, BotUi, Drive, FREQUENCY};
 use crate::report::point::{
     point_report, BotSummary, FullModel, FullStatus, NMinMethod, PointReport,
 };
-use crate::report::sweep::SweepJob;
+use crate::report::sweep::{SweepJob, SweepPoint};
 use crate::report::Units;
 use std::fmt;
 use std::hash::{Hash, Hasher};
@@ -32,18 +34,191 @@ pub(crate) fn unit_factor(bot: &BotParams, f: f64, units: Units) -> f64 {
     }
 }
 
+/// A curve against one parameter other than f (the chart's `x` axis, `curve --vary`): the
+/// bot and the drive with that parameter's value left out (it varies along the curve),
+/// over a range of it. Every point is built by [`ParameterAxis::point_at`], the one place
+/// the page and the CLI turn a value of the parameter into a bot and a drive.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParameterAxis {
+    /// The varied parameter (not the frequency: that is the frequency sweep).
+    pub parameter: VariedParameter,
+    /// The bot as given (UI units), with the varied parameter's field at 0.
+    pub base: BotUi,
+    /// The shaker frequency, fixed along the curve (Hz).
+    pub freq_hz: f64,
+    /// The held amplitude; `Eta(0)` when eta is the varied parameter.
+    pub amplitude: Amplitude,
+    /// First value of the parameter, in its unit.
+    pub from: f64,
+    /// Last value of the parameter, in its unit.
+    pub to: f64,
+}
+
+impl ParameterAxis {
+    /// The axis of `parameter` from `from` to `to` for the bot `base` (UI units) at
+    /// `freq_hz` with `amplitude` held; the parameter's own value in `base` (or in the
+    /// amplitude, for eta) is dropped.
+    pub fn new(
+        parameter: VariedParameter,
+        base: BotUi,
+        freq_hz: f64,
+        amplitude: Amplitude,
+        (from, to): (f64, f64),
+    ) -> Self {
+        let mut axis = ParameterAxis {
+            parameter,
+            base,
+            freq_hz,
+            amplitude,
+            from,
+            to,
+        };
+        axis.set(0.0);
+        axis
+    }
+
+    /// The axis of `parameter` over its slider range (the whole valid range without a
+    /// slider) for `settings`.
+    pub fn of(settings: &Settings, parameter: VariedParameter) -> Self {
+        let setting = parameter.key().setting();
+        let range = setting.slider.map_or((setting.range.min, setting.range.max), |s| {
+            (s.min, s.max)
+        });
+        ParameterAxis::new(
+            parameter,
+            settings.bot_ui(),
+            settings.freq_hz(),
+            settings.amplitude(),
+            range,
+        )
+    }
+
+    /// Put `value` where the varied parameter goes.
+    fn set(&mut self, value: f64) {
+        let ui = &mut self.base;
+        match self.parameter {
+            VariedParameter::Stiffness => ui.stiffness_mnm = value,
+            VariedParameter::Angle => ui.alpha_deg = value,
+            VariedParameter::Length => ui.length_mm = value,
+            VariedParameter::Mass => ui.mass_g = value,
+            VariedParameter::Friction => ui.mu = value,
+            VariedParameter::Eta => self.amplitude = Amplitude::Eta(value),
+            VariedParameter::Frequency => self.freq_hz = value,
+        }
+    }
+
+    /// The bot and drive at `value` of the parameter, checked as [`Settings::validate`]
+    /// checks them (the bot's ranges and collapse, f, eta and a held A); the error names
+    /// what is wrong there.
+    pub fn point_at(&self, value: f64) -> Result<SweepPoint, ParamError> {
+        let mut at = *self;
+        at.set(value);
+        let bot = BotParams::from_ui_values(&at.base)?;
+        FREQUENCY.check(at.freq_hz)?;
+        at.amplitude.validate()?;
+        let drive = Drive {
+            freq_hz: at.freq_hz,
+            amplitude: at.amplitude,
+        };
+        drive.eta(&bot)?;
+        Ok(SweepPoint { bot, drive, value })
+    }
+
+    /// `n` values evenly spaced over the range, both ends included exactly.
+    pub fn values(&self, n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|i| match i {
+                0 => self.from,
+                i if i + 1 == n => self.to,
+                i => self.from + (self.to - self.from) * i as f64 / (n - 1) as f64,
+            })
+            .collect()
+    }
+
+    /// The numbers that name this axis, for [`FullCurveKey::id`].
+    fn bits(&self) -> [u64; 11] {
+        let (tag, amplitude) = match self.amplitude {
+            Amplitude::Eta(e) => (0, e),
+            Amplitude::ShakerMm(a) => (1, a),
+        };
+        let b = &self.base;
+        [
+            VariedParameter::ALL
+                .iter()
+                .position(|p| *p == self.parameter)
+                .unwrap_or(0) as u64,
+            b.mass_g.to_bits(),
+            b.length_mm.to_bits(),
+            b.mu.to_bits(),
+            b.stiffness_mnm.to_bits(),
+            b.alpha_deg.to_bits(),
+            b.gravity.to_bits(),
+            self.freq_hz.to_bits(),
+            tag,
+            amplitude.to_bits(),
+            self.from.to_bits() ^ self.to.to_bits().rotate_left(17),
+        ]
+    }
+}
+
+/// The CSV header line of a curve against `parameter`: its column (the CLI flag with
+/// underscores, e.g. `stiffness_mnm`) first, then the columns of a frequency curve.
+pub fn axis_csv_header(parameter: VariedParameter) -> String {
+    format!(
+        "{},{}",
+        parameter.column_name(),
+        crate::report::point::CSV_HEADER
+    )
+}
+
+/// The comment line naming every column's unit of a curve against `parameter` (in the
+/// parameter's unit, \[1\] for a number without one).
+pub fn axis_csv_units(parameter: VariedParameter) -> String {
+    let unit = match parameter.unit() {
+        "" => "1",
+        unit => unit,
+    };
+    format!(
+        "# columns: {} [{unit}, varied], f_hz [Hz], eta [1], amplitude_mm [mm], w_star and \
+         w_star_loaded [1, the coefficients of eta²], mean_w [1, full model <w>], \
+         mean_velocity_mm_s [mm/s, full model], w_star_velocity_mm_s and \
+         w_star_loaded_velocity_mm_s [mm/s], n_min [1], contact, status",
+        parameter.column_name()
+    )
+}
+
+/// One CSV row of a curve against a parameter: its value, then the report's row.
+pub fn axis_csv_row(value: f64, report: &PointReport) -> String {
+    format!("{value},{}", report.csv_row())
+}
+
+/// A run of values of the varied parameter where there is no valid bot or drive (for
+/// example k below the collapse limit): shown as a gap with its reason, never an error.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AxisGap {
+    /// First invalid value of the run.
+    pub from: f64,
+    /// Last invalid value of the run.
+    pub to: f64,
+    /// Why the first of them is invalid.
+    pub reason: String,
+}
+
 /// What the full-model curve depends on: the bot, the held amplitude and the chart's
-/// frequency range.
+/// frequency range; or, against another parameter, its [`ParameterAxis`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FullCurveKey {
-    /// The bot (SI units).
+    /// The bot (SI units); against another parameter, the current bot with that
+    /// parameter's field at 0 (the curve does not depend on its current value).
     pub bot: BotParams,
-    /// The amplitude held fixed along the sweep.
+    /// The amplitude held fixed along the sweep (`Eta(0)` against eta).
     pub amplitude: Amplitude,
-    /// Lowest frequency of the chart (Hz).
+    /// Lowest frequency of the chart (Hz); against another parameter, the fixed f.
     pub f_min_hz: f64,
-    /// Highest frequency of the chart (Hz).
+    /// Highest frequency of the chart (Hz); against another parameter, the fixed f.
     pub f_max_hz: f64,
+    /// None for the frequency sweep; else the parameter the curve is against.
+    pub along: Option<ParameterAxis>,
 }
 
 impl FullCurveKey {
@@ -54,7 +229,39 @@ impl FullCurveKey {
             amplitude: settings.amplitude(),
             f_min_hz: settings.f_min_hz,
             f_max_hz: settings.f_max_hz,
+            along: None,
         }
+    }
+
+    /// The key of the chart of `settings` (validated bot `bot`) against `x`: the
+    /// frequency sweep ([`FullCurveKey::of`]) for f, else the sweep over `x`'s slider range.
+    pub fn against(settings: &Settings, bot: &BotParams, x: VariedParameter) -> Self {
+        if x == VariedParameter::Frequency {
+            return FullCurveKey::of(settings, bot);
+        }
+        let axis = ParameterAxis::of(settings, x);
+        let mut bot = *bot;
+        match x {
+            VariedParameter::Stiffness => bot.stiffness_nm = 0.0,
+            VariedParameter::Angle => bot.alpha_rad = 0.0,
+            VariedParameter::Length => bot.length_m = 0.0,
+            VariedParameter::Mass => bot.mass_kg = 0.0,
+            VariedParameter::Friction => bot.mu = 0.0,
+            VariedParameter::Eta | VariedParameter::Frequency => {}
+        }
+        FullCurveKey {
+            bot,
+            amplitude: axis.amplitude,
+            f_min_hz: axis.freq_hz,
+            f_max_hz: axis.freq_hz,
+            along: Some(axis),
+        }
+    }
+
+    /// The parameter the curve is against.
+    pub fn x(&self) -> VariedParameter {
+        self.along
+            .map_or(VariedParameter::Frequency, |a| a.parameter)
     }
 
     /// A number naming this curve, the same for equal keys in every instance of the same
@@ -79,7 +286,55 @@ impl FullCurveKey {
             Amplitude::Eta(e) => (0u8, e.to_bits()).hash(&mut h),
             Amplitude::ShakerMm(a) => (1u8, a.to_bits()).hash(&mut h),
         }
+        // Nothing more for the frequency sweep: its ids stay what they were.
+        if let Some(axis) = &self.along {
+            axis.bits().hash(&mut h);
+        }
         (h.finish() & ((1u64 << 52) - 1)) as f64
+    }
+
+    /// The `n`-point grid of the curve: its valid points in order and the gaps between
+    /// them. For the frequency sweep the gaps (where a fixed A gives an eta out of range)
+    /// are left out, as the chart always has.
+    pub fn grid(&self, n: usize) -> (Vec<SweepPoint>, Vec<AxisGap>) {
+        let Some(axis) = &self.along else {
+            let points = self
+                .frequencies(n)
+                .into_iter()
+                .map(|freq_hz| SweepPoint {
+                    bot: self.bot,
+                    drive: Drive {
+                        freq_hz,
+                        amplitude: self.amplitude,
+                    },
+                    value: freq_hz,
+                })
+                .collect();
+            return (points, Vec::new());
+        };
+        let mut points = Vec::with_capacity(n);
+        let mut gaps: Vec<AxisGap> = Vec::new();
+        let mut in_gap = false;
+        for v in axis.values(n) {
+            match axis.point_at(v) {
+                Ok(p) => {
+                    points.push(p);
+                    in_gap = false;
+                }
+                Err(e) => {
+                    match gaps.last_mut() {
+                        Some(gap) if in_gap => gap.to = v,
+                        _ => gaps.push(AxisGap {
+                            from: v,
+                            to: v,
+                            reason: e.to_string(),
+                        }),
+                    }
+                    in_gap = true;
+                }
+            }
+        }
+        (points, gaps)
     }
 
     /// Frequencies of an `n`-point grid over the chart where the held amplitude gives an
@@ -334,19 +589,26 @@ impl SweepShare {
     /// The share of the curve of `key` at grid `indices` (each an index of
     /// [`FullCurveKey::frequencies`] with [`FULL_CURVE_POINTS`]).
     pub fn new(key: &FullCurveKey, indices: &[usize]) -> Result<Self, FullCurveError> {
-        let grid = key.frequencies(FULL_CURVE_POINTS);
-        let mut frequencies = Vec::with_capacity(indices.len());
+        let (grid, _) = key.grid(FULL_CURVE_POINTS);
+        let mut points = Vec::with_capacity(indices.len());
         for &i in indices {
-            let f = grid.get(i).ok_or(FullCurveError::IndexOutOfRange {
+            let p = grid.get(i).ok_or(FullCurveError::IndexOutOfRange {
                 index: i as f64,
                 points: grid.len(),
             })?;
-            frequencies.push(*f);
+            points.push(*p);
         }
+        let job = match key.along {
+            None => {
+                let frequencies = points.iter().map(|p| p.drive.freq_hz).collect();
+                SweepJob::new(&key.bot, key.amplitude, frequencies)?
+            }
+            Some(_) => SweepJob::along(&points)?,
+        };
         Ok(SweepShare {
             curve_id: key.id(),
             indices: indices.to_vec(),
-            job: SweepJob::new(&key.bot, key.amplitude, frequencies)?.interactive(),
+            job: job.interactive(),
         })
     }
 
@@ -375,14 +637,19 @@ impl SweepShare {
     }
 }
 
-/// The full-model curve of one [`FullCurveKey`]: one report per grid frequency, filled in
-/// any order.
+/// The full-model curve of one [`FullCurveKey`]: one report per grid point, filled in any
+/// order.
 #[derive(Debug, Clone)]
 pub struct FullCurve {
     key: FullCurveKey,
     id: f64,
     summary: BotSummary,
     frequencies: Vec<f64>,
+    /// Against another parameter: each grid point's bot, drive and value, with the bot's
+    /// summary (empty for the frequency sweep, whose bot is the key's).
+    sites: Vec<(SweepPoint, BotSummary)>,
+    /// The values of the varied parameter where there is no valid point.
+    gaps: Vec<AxisGap>,
     points: Vec<Option<PointReport>>,
     filled: usize,
     /// The main-thread sweep over the whole grid, in frequency order (see
@@ -393,6 +660,9 @@ pub struct FullCurve {
 impl FullCurve {
     /// The curve of `key`, with no point solved yet.
     pub fn new(key: FullCurveKey) -> Result<Self, ParamError> {
+        if key.along.is_some() {
+            return Self::along(key);
+        }
         let frequencies = key.frequencies(FULL_CURVE_POINTS);
         let job = SweepJob::new(&key.bot, key.amplitude, frequencies.clone())?.interactive();
         Ok(FullCurve {
@@ -401,6 +671,38 @@ impl FullCurve {
             summary: BotSummary::new(&key.bot)?,
             points: vec![None; frequencies.len()],
             frequencies,
+            sites: Vec::new(),
+            gaps: Vec::new(),
+            filled: 0,
+            job,
+        })
+    }
+
+    /// The curve of a key against another parameter: its valid points, continued along
+    /// the parameter; its invalid values are gaps. With no valid point at all, the error
+    /// of the first.
+    fn along(key: FullCurveKey) -> Result<Self, ParamError> {
+        let (grid, gaps) = key.grid(FULL_CURVE_POINTS);
+        let sites = grid
+            .iter()
+            .map(|p| BotSummary::new(&p.bot).map(|s| (*p, s)))
+            .collect::<Result<Vec<_>, _>>()?;
+        let summary = match sites.first() {
+            Some((_, s)) => s.clone(),
+            None => match key.along.map(|a| a.point_at(a.from)) {
+                Some(Err(e)) => return Err(e),
+                _ => BotSummary::new(&key.bot)?,
+            },
+        };
+        let job = SweepJob::along(&grid)?.interactive();
+        Ok(FullCurve {
+            key,
+            id: key.id(),
+            summary,
+            points: vec![None; grid.len()],
+            frequencies: grid.iter().map(|p| p.drive.freq_hz).collect(),
+            sites,
+            gaps,
             filled: 0,
             job,
         })
@@ -416,9 +718,39 @@ impl FullCurve {
         self.id
     }
 
-    /// The grid's frequencies (Hz), in order.
+    /// The grid's frequencies (Hz), in order (all the fixed f against another parameter).
     pub fn frequencies(&self) -> &[f64] {
         &self.frequencies
+    }
+
+    /// The parameter the curve is against.
+    pub fn x(&self) -> VariedParameter {
+        self.key.x()
+    }
+
+    /// The grid's values of the varied parameter (its unit; Hz for the frequency sweep).
+    pub fn values(&self) -> Vec<f64> {
+        if self.sites.is_empty() {
+            return self.frequencies.clone();
+        }
+        self.sites.iter().map(|(p, _)| p.value).collect()
+    }
+
+    /// The runs of values without a valid point (none for the frequency sweep).
+    pub fn gaps(&self) -> &[AxisGap] {
+        &self.gaps
+    }
+
+    /// The bot, its summary and the drive at grid point `index`, if it is one.
+    fn site(&self, index: usize) -> Option<(&BotParams, &BotSummary, Drive)> {
+        if self.key.along.is_some() {
+            return self.sites.get(index).map(|(p, s)| (&p.bot, s, p.drive));
+        }
+        let drive = Drive {
+            freq_hz: *self.frequencies.get(index)?,
+            amplitude: self.key.amplitude,
+        };
+        Some((&self.key.bot, &self.summary, drive))
     }
 
     /// Solve the next frequency of the main-thread sweep (in frequency order, each orbit
@@ -487,12 +819,13 @@ impl FullCurve {
                 got_hz: r.f_hz,
             });
         }
-        let bot = &self.key.bot;
-        let drive = Drive {
-            freq_hz: r.f_hz,
-            amplitude: self.key.amplitude,
-        };
-        Ok(point_report(bot, &self.summary, &drive, |_, scale| {
+        let (bot, summary, drive) =
+            self.site(r.index)
+                .ok_or(FullCurveError::IndexOutOfRange {
+                    index: r.index as f64,
+                    points: self.frequencies.len(),
+                })?;
+        Ok(point_report(bot, summary, &drive, |_, scale| {
             FullModel {
                 status: r.status,
                 mean_w: r.mean_w,
@@ -535,18 +868,47 @@ impl FullCurve {
 
     /// The solved samples in frequency order, in `units`.
     pub fn samples(&self, units: Units) -> Vec<(f64, FullSample)> {
+        if self.key.along.is_some() {
+            return self.axis_samples(units);
+        }
         self.reports()
             .map(|r| {
-                let sample = match (r.full.status, r.full.mean_w) {
-                    (FullStatus::Ok, Some(w)) => FullSample::Value(
-                        w * super::Session::unit_factor(&self.key.bot, r.f_hz, units),
-                    ),
-                    (FullStatus::ContactLost, _) => FullSample::ContactLost,
-                    _ => FullSample::Failed,
-                };
+                let sample = sample_of(r, super::Session::unit_factor(&self.key.bot, r.f_hz, units));
                 (r.f_hz, sample)
             })
             .collect()
+    }
+
+    /// Against another parameter: (value, sample) of each solved point, in `units` (mm/s
+    /// scaled by each point's own bot).
+    fn axis_samples(&self, units: Units) -> Vec<(f64, FullSample)> {
+        self.points
+            .iter()
+            .zip(&self.sites)
+            .filter_map(|(r, (p, _))| {
+                let r = r.as_ref()?;
+                Some((p.value, sample_of(r, unit_factor(&p.bot, r.f_hz, units))))
+            })
+            .collect()
+    }
+
+    /// The solved reports with the varied parameter's value at each, in order.
+    pub fn reports_with_values(&self) -> Vec<(f64, &PointReport)> {
+        let values = self.values();
+        self.points
+            .iter()
+            .zip(values)
+            .filter_map(|(r, v)| r.as_ref().map(|r| (v, r)))
+            .collect()
+    }
+}
+
+/// What the chart shows of report `r`, scaled by `unit` (mm/s or 1 per normalised w).
+fn sample_of(r: &PointReport, unit: f64) -> FullSample {
+    match (r.full.status, r.full.mean_w) {
+        (FullStatus::Ok, Some(w)) => FullSample::Value(w * unit),
+        (FullStatus::ContactLost, _) => FullSample::ContactLost,
+        _ => FullSample::Failed,
     }
 }
 

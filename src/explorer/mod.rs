@@ -12,7 +12,9 @@ pub mod settings;
 pub mod vary;
 
 pub use format::speak_speed;
-pub use full_curve::{FullCurve, FullCurveError, FullCurveKey, FullPointRecord, SweepShare};
+pub use full_curve::{
+    AxisGap, FullCurve, FullCurveError, FullCurveKey, FullPointRecord, ParameterAxis, SweepShare,
+};
 pub use readouts::{Direction, HoverStatus, HoverValues, Readout, ReadoutValue, Readouts};
 pub use session::*;
 pub use settings::{AmplitudeMode, ControlValues, FieldValue, Settings};

@@ -5,9 +5,13 @@
 //! frequency at a time on the spot, or filled with points solved in workers), the chart
 //! data and the bot's motion. [`Session::change`] recomputes only what new settings
 //! change: the full-model and closed-form curves and the contact limits are kept when only
-//! f, the units or the amplitude that is not held change.
+//! f, the units or the amplitude that is not held change. The chart's curves are against
+//! f or, with [`Session::set_x`], against another parameter (the page's `#x-axis`), whose
+//! current value then only moves the marker as f does.
 
-use super::full_curve::{FullCurve, FullCurveError, FullCurveKey};
+use super::full_curve::{FullCurve, FullCurveError, FullCurveKey, ParameterAxis};
+use super::vary::VariedParameter;
+use crate::draw::axes::XQuantity;
 use super::readouts::{HoverStatus, HoverValues, Readouts};
 use super::settings::{eta_from_a, AmplitudeMode, Settings};
 use crate::draw::animation::BotMotion;
@@ -57,6 +61,8 @@ pub struct Session {
     loaded: Vec<(f64, f64)>,
     /// The full-model curve (its key leaves out f and the units).
     curve: FullCurve,
+    /// The parameter along the chart's horizontal axis.
+    x: VariedParameter,
 }
 
 /// What the contact-limit curve depends on: the bot and the chart's range.
@@ -125,7 +131,30 @@ impl Session {
             paper,
             loaded,
             curve,
+            x: VariedParameter::Frequency,
         })
+    }
+
+    /// Draw the chart against `x` (f, k, alpha, L, M, mu or eta) with the other settings
+    /// fixed: a new full-model curve and closed forms unless `x` is already the axis. On
+    /// an error (no valid point in the whole range) the session stays as it was.
+    pub fn set_x(&mut self, x: VariedParameter) -> Result<(), ParamError> {
+        if x == self.x {
+            return Ok(());
+        }
+        let key = FullCurveKey::against(&self.settings, &self.bot, x);
+        let curve = FullCurve::new(key)?;
+        let (paper, loaded) = closed_form_curves(&key, self.settings.units);
+        self.x = x;
+        self.curve = curve;
+        self.paper = paper;
+        self.loaded = loaded;
+        Ok(())
+    }
+
+    /// The parameter along the chart's horizontal axis.
+    pub fn x(&self) -> VariedParameter {
+        self.x
     }
 
     /// Move to new `settings`, recomputing only what they change: the current point
@@ -137,7 +166,7 @@ impl Session {
     pub fn change(&mut self, settings: Settings) -> Result<(), ParamError> {
         let bot = settings.validate()?;
         let summary = BotSummary::new(&bot)?;
-        let key = FullCurveKey::of(&settings, &bot);
+        let key = FullCurveKey::against(&settings, &bot, self.x);
         let same_curve = *self.curve.key() == key;
         let new_curve = if same_curve {
             None
@@ -238,7 +267,11 @@ impl Session {
 
     /// Everything the chart shows, in the chart's units.
     pub fn chart_data(&self) -> ChartData {
+        if let Some(axis) = self.curve.key().along {
+            return self.axis_chart_data(&axis);
+        }
         ChartData {
+            x: XQuantity::FREQUENCY,
             f_min_hz: self.settings.f_min_hz,
             f_max_hz: self.settings.f_max_hz,
             units: self.settings.units,
@@ -255,6 +288,44 @@ impl Session {
                 Vec::new()
             },
             full_crossings_hz: Vec::new(),
+            x_gaps: Vec::new(),
+        }
+    }
+
+    /// The chart against another parameter: its slider range across, a marker at its
+    /// current value and rings at the full model's sign changes in it; no f-only markers
+    /// (the inversion frequencies, the experimental bands).
+    fn axis_chart_data(&self, axis: &ParameterAxis) -> ChartData {
+        let units = self.settings.units;
+        let full = self.curve.samples(units);
+        let step = (axis.to - axis.from) / (FULL_CURVE_POINTS - 1) as f64;
+        let widen = |a: f64, b: f64| {
+            let (lo, hi) = (axis.from.min(axis.to), axis.from.max(axis.to));
+            ((a - 0.5 * step).max(lo), (b + 0.5 * step).min(hi))
+        };
+        ChartData {
+            x: x_quantity(axis.parameter),
+            f_min_hz: axis.from,
+            f_max_hz: axis.to,
+            units,
+            paper: self.paper.clone(),
+            loaded: self.loaded.clone(),
+            full_crossings_hz: sign_changes(&full),
+            full,
+            full_total: self.curve.frequencies().len(),
+            f_inv_hz: f64::NAN,
+            f_inv_loaded_hz: f64::NAN,
+            f_current_hz: self.settings.get(axis.parameter.key()),
+            bands: Vec::new(),
+            x_gaps: self
+                .curve
+                .gaps()
+                .iter()
+                .map(|g| {
+                    let (a, b) = widen(g.from, g.to);
+                    (a, b, g.reason.clone())
+                })
+                .collect(),
         }
     }
 
@@ -332,8 +403,12 @@ impl Session {
         }
     }
 
-    /// The three models' curves as CSV, with a header naming units and parameters.
+    /// The three models' curves as CSV, with a header naming units and parameters;
+    /// against another parameter, its column first.
     pub fn curves_csv(&self) -> String {
+        if self.x != VariedParameter::Frequency {
+            return self.axis_csv();
+        }
         let s = &self.settings;
         let mut out = format!(
             "# bristlebot explorer export: mean velocity of a bristle bot against shaker frequency\n\
@@ -365,6 +440,40 @@ impl Session {
         out
     }
 
+    /// The curves against another parameter as CSV: what is held, the units, the
+    /// varied column first (as `bristlebot curve --vary` writes it).
+    fn axis_csv(&self) -> String {
+        use super::full_curve::{axis_csv_header, axis_csv_row, axis_csv_units};
+        let s = &self.settings;
+        let x = self.x;
+        let mut out = format!(
+            "# bristlebot explorer export: mean velocity of a bristle bot against {} ({})\n\
+             # parameters (the varied one aside): k = {} mN·m, alpha = {} deg, M = {} g, \
+             L = {} mm, mu = {} s/m, g = {} m/s², f = {} Hz, {}\n{}\n{}\n",
+            x.flag_name(),
+            x.label(),
+            s.stiffness_mnm,
+            s.alpha_deg,
+            s.mass_g,
+            s.length_mm,
+            s.mu,
+            s.gravity(),
+            s.freq_hz(),
+            match (s.mode(), x) {
+                (_, VariedParameter::Eta) => "eta varied".to_string(),
+                (AmplitudeMode::Eta, _) => format!("eta = {} held fixed", s.eta()),
+                (AmplitudeMode::ShakerMm, _) => format!("A = {} mm held fixed", s.amplitude_mm()),
+            },
+            axis_csv_units(x),
+            axis_csv_header(x),
+        );
+        for (v, r) in self.curve.reports_with_values() {
+            out.push_str(&axis_csv_row(v, r));
+            out.push('\n');
+        }
+        out
+    }
+
     /// Settings, read-outs and the URL query as one JSON document.
     pub fn state_json(&self) -> String {
         #[derive(Serialize)]
@@ -383,16 +492,29 @@ impl Session {
         .unwrap_or_default()
     }
 
-    /// The curves' values at frequency `f` in the chart's units.
+    /// The curves' values at frequency `f` in the chart's units; against another
+    /// parameter, at value `f` of it (the box's first line then names it).
     pub fn values_at(&self, f: f64) -> Option<HoverValues> {
-        let (f0, f1) = (self.settings.f_min_hz, self.settings.f_max_hz);
+        let (f0, f1, bot, freq_hz, amplitude) = match &self.curve.key().along {
+            None => (
+                self.settings.f_min_hz,
+                self.settings.f_max_hz,
+                self.bot,
+                f,
+                self.settings.amplitude(),
+            ),
+            Some(axis) => {
+                let p = axis.point_at(f).ok()?;
+                let (lo, hi) = (axis.from.min(axis.to), axis.from.max(axis.to));
+                (lo, hi, p.bot, p.drive.freq_hz, p.drive.amplitude)
+            }
+        };
         if !(f >= f0 && f <= f1) {
             return None;
         }
-        let amplitude = self.settings.amplitude();
-        let eta = amplitude.eta_at(f, self.bot.gravity).ok()?;
-        let g = Groups::new(&self.bot, f, eta);
-        let unit = Self::unit_factor(&self.bot, f, self.settings.units);
+        let eta = amplitude.eta_at(freq_hz, bot.gravity).ok()?;
+        let g = Groups::new(&bot, freq_hz, eta);
+        let unit = Self::unit_factor(&bot, freq_hz, self.settings.units);
         let samples = self.curve.samples(self.settings.units);
         let i = samples.partition_point(|(fi, _)| *fi < f);
         let full = if i == 0 || i >= samples.len() {
@@ -416,12 +538,12 @@ impl Session {
         };
         let paper = eta * eta * w_star(&g) * unit;
         let loaded = eta * eta * w_star_loaded(&g)? * unit;
-        Some(HoverValues::new(
-            f,
-            (paper, loaded),
-            full,
-            self.settings.units,
-        ))
+        let mut values = HoverValues::new(freq_hz, (paper, loaded), full, self.settings.units);
+        if self.x != VariedParameter::Frequency {
+            let x = x_quantity(self.x);
+            values.lines[0] = format!("{} = {}", x.symbol, x.value_text(f));
+        }
+        Some(values)
     }
 }
 
@@ -431,6 +553,9 @@ type Curve = Vec<(f64, f64)>;
 /// The paper's and the loaded linearisation's curves (eta² w* and eta² w*_loaded) in
 /// `units`, over the grid of `key`.
 fn closed_form_curves(key: &FullCurveKey, units: Units) -> (Curve, Curve) {
+    if let Some(axis) = &key.along {
+        return axis_closed_forms(axis, units);
+    }
     let (bot, amplitude) = (&key.bot, key.amplitude);
     let mut paper = Vec::with_capacity(CLOSED_FORM_POINTS);
     let mut loaded = Vec::with_capacity(CLOSED_FORM_POINTS);
@@ -444,6 +569,61 @@ fn closed_form_curves(key: &FullCurveKey, units: Units) -> (Curve, Curve) {
         }
     }
     (paper, loaded)
+}
+
+/// The closed-form curves against another parameter, each point at its own bot and drive;
+/// values without a valid bot (or without a loaded equilibrium) break the curves (NaN).
+fn axis_closed_forms(axis: &ParameterAxis, units: Units) -> (Curve, Curve) {
+    let mut paper = Vec::with_capacity(CLOSED_FORM_POINTS);
+    let mut loaded = Vec::with_capacity(CLOSED_FORM_POINTS);
+    for v in axis.values(CLOSED_FORM_POINTS) {
+        let Ok(p) = axis.point_at(v) else {
+            paper.push((v, f64::NAN));
+            loaded.push((v, f64::NAN));
+            continue;
+        };
+        let (bot, f) = (&p.bot, p.drive.freq_hz);
+        let eta = p.drive.amplitude.eta_at(f, bot.gravity).unwrap_or(0.0);
+        let g = Groups::new(bot, f, eta);
+        let unit = Session::unit_factor(bot, f, units);
+        paper.push((v, eta * eta * w_star(&g) * unit));
+        loaded.push((v, w_star_loaded(&g).map_or(f64::NAN, |wl| eta * eta * wl * unit)));
+    }
+    (paper, loaded)
+}
+
+/// Where the full model's samples change sign between two neighbouring values (the zero
+/// of the straight line between them): the rings of a chart against another parameter.
+fn sign_changes(full: &[(f64, FullSample)]) -> Vec<f64> {
+    full.windows(2)
+        .filter_map(|pair| match (pair[0], pair[1]) {
+            ((xa, FullSample::Value(a)), (xb, FullSample::Value(b)))
+                if a != 0.0 && (a < 0.0) != (b < 0.0) =>
+            {
+                Some(xa + (xb - xa) * a / (a - b))
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+/// The chart's horizontal quantity for `x`: symbol, unit and name as the page writes them.
+pub fn x_quantity(x: VariedParameter) -> XQuantity {
+    let (symbol, unit, name, short_name) = match x {
+        VariedParameter::Frequency => return XQuantity::FREQUENCY,
+        VariedParameter::Stiffness => ("k", "mN·m", "bristle stiffness", "stiffness"),
+        VariedParameter::Angle => ("α", "°", "bristle angle", "angle"),
+        VariedParameter::Length => ("L", "mm", "bristle length", "length"),
+        VariedParameter::Mass => ("M", "g", "body mass", "mass"),
+        VariedParameter::Friction => ("μ", "s/m", "friction coefficient", "friction"),
+        VariedParameter::Eta => ("η", "", "shaker acceleration", "acceleration"),
+    };
+    XQuantity {
+        symbol,
+        unit,
+        name,
+        short_name,
+    }
 }
 
 /// The orbit past contact loss at the point's drive, for the time-series panel; it also
