@@ -76,7 +76,13 @@ impl VaryFlags<'_> {
         } else {
             usize::MAX
         };
-        let range = ParameterRange::new(parameter, from, to, count).map_err(CliError::Vary)?;
+        let range = ParameterRange::new(parameter, from, to, count).map_err(|e| match e {
+            VaryError::Range(error) => CliError::Invalid {
+                flag: format!("{VARY_FLAG} {}", parameter.flag_name()),
+                error,
+            },
+            e => CliError::Vary(e),
+        })?;
         let freq_hz = match (parameter, self.freq_hz) {
             (VariedParameter::Frequency, Some(_)) => {
                 return Err(CliError::Repeated(format!("{flag} (it is varied by {VARY_FLAG})")))
