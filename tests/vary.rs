@@ -98,7 +98,10 @@ fn agrees_with_point(flag: &str, column: &str, range: [&str; 3], rest: &[&str], 
             None => assert_eq!(row[col("mean_w")], "", "{flag} = {value}"),
         }
     }
-    assert!(in_contact >= 2, "{flag}: too few points in contact to compare");
+    assert!(
+        in_contact >= 2,
+        "{flag}: too few points in contact to compare"
+    );
 }
 
 #[test]
@@ -126,11 +129,30 @@ fn an_angle_sweep_with_a_fixed_amplitude_equals_pointwise_runs() {
 #[test]
 fn the_header_has_the_varied_column_first_and_the_units() {
     let csv = stdout(&[
-        "curve", "--vary", "stiffness-mnm", "--from", "2", "--to", "20", "--points", "3",
-        "--freq-hz", "12", "--eta", "0.1",
+        "curve",
+        "--vary",
+        "stiffness-mnm",
+        "--from",
+        "2",
+        "--to",
+        "20",
+        "--points",
+        "3",
+        "--freq-hz",
+        "12",
+        "--eta",
+        "0.1",
     ]);
     let plain = stdout(&[
-        "curve", "--f-min-hz", "10", "--f-max-hz", "12", "--points", "2", "--eta", "0.1",
+        "curve",
+        "--f-min-hz",
+        "10",
+        "--f-max-hz",
+        "12",
+        "--points",
+        "2",
+        "--eta",
+        "0.1",
     ]);
     let mut lines = csv.lines();
     let units = lines.next().unwrap();
@@ -150,8 +172,17 @@ fn the_header_has_the_varied_column_first_and_the_units() {
     assert_eq!(rows[2][0], "20");
     // eta has no unit: [1].
     let csv = stdout(&[
-        "curve", "--vary", "eta", "--from", "0.05", "--to", "0.2", "--points", "2",
-        "--freq-hz", "12",
+        "curve",
+        "--vary",
+        "eta",
+        "--from",
+        "0.05",
+        "--to",
+        "0.2",
+        "--points",
+        "2",
+        "--freq-hz",
+        "12",
     ]);
     assert!(csv.starts_with("# columns: eta [1, varied]"), "{csv}");
     let (header, rows) = table(&csv);
@@ -168,16 +199,33 @@ fn bad_input_names_the_parameter() {
         error(&a)
     };
     // A value where the bristles collapse (heavy bot, soft bristles).
-    let e = with(&["--vary", "stiffness-mnm", "--from", "0.5", "--to", "10", "--mass-g", "40"]);
-    assert!(e.contains("--vary stiffness-mnm = 0.5") && e.contains("collapse"), "{e}");
+    let e = with(&[
+        "--vary",
+        "stiffness-mnm",
+        "--from",
+        "0.5",
+        "--to",
+        "10",
+        "--mass-g",
+        "40",
+    ]);
+    assert!(
+        e.contains("--vary stiffness-mnm = 0.5") && e.contains("collapse"),
+        "{e}"
+    );
     // An end outside the parameter's range.
     let e = with(&["--vary", "alpha-deg", "--from", "10", "--to", "120"]);
     assert!(e.contains("--vary alpha-deg") && e.contains("120"), "{e}");
     // Not a parameter that can be varied.
     let e = with(&["--vary", "gravity", "--from", "1", "--to", "10"]);
-    assert!(e.contains("'gravity'") && e.contains("stiffness-mnm"), "{e}");
+    assert!(
+        e.contains("'gravity'") && e.contains("stiffness-mnm"),
+        "{e}"
+    );
     // The varied parameter given as a flag too.
-    let e = with(&["--vary", "mass-g", "--from", "5", "--to", "20", "--mass-g", "10"]);
+    let e = with(&[
+        "--vary", "mass-g", "--from", "5", "--to", "20", "--mass-g", "10",
+    ]);
     assert!(e.contains("--mass-g"), "{e}");
     // A missing end, equal ends.
     let e = with(&["--vary", "length-mm", "--from", "5"]);
@@ -190,8 +238,19 @@ fn bad_input_names_the_parameter() {
     ]);
     assert!(e.contains("--freq-hz"), "{e}");
     let e = error(&[
-        "curve", "--vary", "eta", "--from", "0.1", "--to", "0.3", "--points", "4", "--freq-hz",
-        "12", "--eta", "0.1",
+        "curve",
+        "--vary",
+        "eta",
+        "--from",
+        "0.1",
+        "--to",
+        "0.3",
+        "--points",
+        "4",
+        "--freq-hz",
+        "12",
+        "--eta",
+        "0.1",
     ]);
     assert!(e.contains("eta"), "{e}");
 }

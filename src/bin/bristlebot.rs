@@ -2,9 +2,10 @@
 //! `bristlebot curve` (CSV, also against any parameter with `--vary`).
 
 use bristlebot::cli::{
-    design_json, help, inversion_json, parse_invocation, vary_csv, Command, DesignCommand,
-    DesignOutcome, Invocation,
+    design_json, help, inversion_json, parse_invocation, Command, DesignCommand, DesignOutcome,
+    Invocation, VaryRequest,
 };
+use bristlebot::explorer::{axis_csv, axis_points};
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::PeriodicOrbit;
 use bristlebot::orbit::shooting::periodic_orbit_shooting;
@@ -46,12 +47,7 @@ fn main() -> ExitCode {
     let command = match parse_invocation(&args) {
         Ok(Invocation::Run(c)) => c,
         Ok(Invocation::Design(d)) => return run_design(d),
-        Ok(Invocation::Vary(v)) => {
-            return match vary_csv(&v) {
-                Ok(csv) => print(&csv),
-                Err(e) => fail(&e),
-            }
-        }
+        Ok(Invocation::Vary(v)) => return run_vary(&v),
         Err(e) => return fail(&e.to_string()),
     };
     let text = match command {
@@ -135,6 +131,24 @@ fn run_design(command: DesignCommand) -> ExitCode {
         },
     };
     print(&text)
+}
+
+/// Run `curve --vary`: build the points (checked, naming the parameter) and print the CSV.
+fn run_vary(r: &VaryRequest) -> ExitCode {
+    let range = (r.from, r.to, r.points);
+    let (parameter, points) = match axis_points(&r.name, range, r.bot, r.freq_hz, r.amplitude) {
+        Ok(p) => p,
+        Err(e) => {
+            return fail(&format!(
+                "--vary {}",
+                e.to_string().replace(char::is_control, " ")
+            ))
+        }
+    };
+    match axis_csv(parameter, &points) {
+        Ok(csv) => print(&csv),
+        Err(e) => fail(&e.to_string()),
+    }
 }
 
 /// Write `text` to stdout.

@@ -42,8 +42,6 @@ pub enum CliError {
         /// The name as given.
         name: String,
     },
-    /// `curve --vary`: the varied parameter or its range cannot be used.
-    Vary(crate::explorer::VaryError),
 }
 
 impl fmt::Display for CliError {
@@ -71,7 +69,6 @@ impl fmt::Display for CliError {
                 "{flag}: '{}' is not one of stiffness-mnm, alpha-deg, length-mm, mass-g",
                 one_line(name)
             ),
-            CliError::Vary(e) => write!(f, "--vary: {}", e.to_string().replace(char::is_control, " ")),
         }
     }
 }

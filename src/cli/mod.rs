@@ -10,7 +10,7 @@ mod vary;
 pub use design::{design_json, inversion_json, DesignOutcome};
 pub use error::CliError;
 pub use help::help;
-pub use vary::{vary_csv, VaryCommand, FROM_FLAG, TO_FLAG, VARY_FLAG};
+pub use vary::{VaryRequest, FROM_FLAG, TO_FLAG, VARY_FLAG};
 
 use crate::error::ParamError;
 use crate::model::params::{Amplitude, BotParams, BotUi, FREQUENCY};
@@ -76,7 +76,7 @@ pub enum Invocation {
     /// `inversion` or `design`.
     Design(DesignCommand),
     /// `curve --vary`: the curve against any parameter.
-    Vary(VaryCommand),
+    Vary(VaryRequest),
 }
 
 /// The flag giving the target of `design` (Hz).
@@ -347,10 +347,10 @@ impl Given {
         })
     }
 
-    /// `curve --vary NAME`: the flags checked and every point built (see `vary.rs`).
-    fn vary(&self, name: &str) -> Result<VaryCommand, CliError> {
-        let own_flag_given = crate::explorer::VariedParameter::from_flag_name(name)
-            .is_some_and(|p| self.get(ValueFlag::Setting(p.key())).is_some());
+    /// `curve --vary NAME`: the flags read and checked on their own (see `vary.rs`).
+    fn vary(&self, name: &str) -> Result<VaryRequest, CliError> {
+        let own_flag_given =
+            vary::VaryFlags::key(name).is_some_and(|k| self.get(ValueFlag::Setting(k)).is_some());
         let amplitude_given = [SettingKey::Eta, SettingKey::Amplitude]
             .iter()
             .any(|k| self.get(ValueFlag::Setting(*k)).is_some());
@@ -365,14 +365,15 @@ impl Given {
                 .transpose()?,
             bot: self.bot_ui_except(name)?,
             own_flag_given,
+            amplitude_given,
         };
-        flags.command(|| self.amplitude(), amplitude_given)
+        flags.request(|| self.amplitude())
     }
 
     /// The bot flags as [`Given::bot_ui`] reads them, except that the varied parameter
     /// `name` (whose own flag is refused) is not checked.
     fn bot_ui_except(&self, name: &str) -> Result<BotUi, CliError> {
-        let varied = crate::explorer::VariedParameter::from_flag_name(name).map(|p| p.key());
+        let varied = vary::VaryFlags::key(name);
         let value = |key: SettingKey| {
             if Some(key) == varied {
                 Ok(key.range().default)

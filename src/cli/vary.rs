@@ -1,13 +1,12 @@
-//! `bristlebot curve --vary NAME --from X --to Y --points N`: the three models against any
-//! varied parameter (f, k, alpha, L, M, mu or eta) with the others fixed, as the CSV of
-//! `curve` with the varied column first. Each point is built by the page's own
-//! [`ParameterAxis::point_at`], so the page's `#x-axis` chart and this command agree.
+//! `bristlebot curve --vary NAME --from X --to Y --points N`: the flags of the curve against
+//! any varied parameter (f, k, alpha, L, M, mu or eta) with the others fixed. Parsing only:
+//! the parameter, its range and each point are checked and built by the explorer's
+//! `full_curve::axis_points` (the page's `#x-axis` builds its points the same way), and the
+//! CSV is written by `full_curve::axis_csv`.
 
 use super::CliError;
-use crate::explorer::full_curve::{axis_csv_header, axis_csv_row, axis_csv_units};
-use crate::explorer::{ParameterAxis, ParameterRange, VariedParameter, VaryError};
 use crate::model::params::{Amplitude, BotUi};
-use crate::report::sweep::{SweepJob, SweepPoint};
+use crate::model::registry::SettingKey;
 
 /// The flag naming the varied parameter.
 pub const VARY_FLAG: &str = "--vary";
@@ -25,13 +24,24 @@ pub const HELP: &str = "\
   \x20 amplitude flag is given when NAME is eta. A value without a valid bot (collapsing\n\
   \x20 bristles, eta out of range) is an error naming the parameter and the value.\n";
 
-/// A checked `curve --vary`: the parameter and every point of the sweep, in order.
+/// A `curve --vary` as given: every flag present and in its own range; the parameter's
+/// name, its range and the bot at each value are checked where the points are built.
 #[derive(Debug, Clone, PartialEq)]
-pub struct VaryCommand {
-    /// The varied parameter and its range.
-    pub range: ParameterRange,
-    /// The bot, drive and value at each point.
-    pub points: Vec<SweepPoint>,
+pub struct VaryRequest {
+    /// The name after `--vary` (a CLI flag without dashes, e.g. `stiffness-mnm`).
+    pub name: String,
+    /// First value, in the parameter's unit.
+    pub from: f64,
+    /// Last value, in the parameter's unit.
+    pub to: f64,
+    /// Number of points as given (a whole number is checked with the range).
+    pub points: f64,
+    /// The bot flags (defaults: the prototype; the varied one's own default).
+    pub bot: BotUi,
+    /// The fixed frequency (Hz; 0 when the frequency is varied).
+    pub freq_hz: f64,
+    /// The held amplitude (`Eta(0)` when eta is varied).
+    pub amplitude: Amplitude,
 }
 
 /// What the command line gave for `curve --vary`, before it is checked.
@@ -39,97 +49,67 @@ pub struct VaryCommand {
 pub(super) struct VaryFlags<'a> {
     /// The name after `--vary`.
     pub name: &'a str,
-    /// `--from`, `--to`, `--points` as given.
+    /// `--from` as given.
     pub from: Option<f64>,
+    /// `--to` as given.
     pub to: Option<f64>,
+    /// `--points` as given.
     pub points: Option<f64>,
-    /// `--freq-hz` as given.
+    /// `--freq-hz` as given (checked against its range).
     pub freq_hz: Option<f64>,
-    /// The bot flags, each checked against its range (the whole bot is checked per point).
+    /// The bot flags, each checked against its range.
     pub bot: BotUi,
     /// Whether the named parameter's own flag was given too.
     pub own_flag_given: bool,
+    /// Whether `--eta` or `--amplitude-mm` was given.
+    pub amplitude_given: bool,
 }
 
 impl VaryFlags<'_> {
-    /// Check the flags and build every point: the range within the parameter's valid range,
-    /// a point count of 2 to 4096, and a valid bot and drive at each value.
-    pub(super) fn command(
+    /// The registry setting the name is the flag of, if any.
+    pub(super) fn key(name: &str) -> Option<SettingKey> {
+        SettingKey::from_cli_flag(&format!("--{}", name.trim_start_matches('-')))
+    }
+
+    /// Check what the command line alone can: the ends and the count given, the
+    /// parameter's own flag not given, f given unless varied, no amplitude when eta is.
+    pub(super) fn request(
         &self,
         amplitude: impl FnOnce() -> Result<Amplitude, CliError>,
-        amplitude_given: bool,
-    ) -> Result<VaryCommand, CliError> {
-        let parameter =
-            VariedParameter::from_flag_name(self.name).ok_or_else(|| VaryError::Unknown {
-                given: self.name.chars().take(40).collect(),
-            });
-        let parameter = parameter.map_err(CliError::Vary)?;
-        let flag = format!("--{}", parameter.flag_name());
+    ) -> Result<VaryRequest, CliError> {
+        let key = Self::key(self.name);
         if self.own_flag_given {
-            return Err(CliError::Repeated(format!("{flag} (it is varied by {VARY_FLAG})")));
+            return Err(CliError::Repeated(format!(
+                "--{} (it is varied by {VARY_FLAG})",
+                self.name.trim_start_matches('-')
+            )));
         }
-        let need = |v: Option<f64>, name: &str| v.ok_or_else(|| CliError::MissingValue(name.into()));
+        let need =
+            |v: Option<f64>, name: &str| v.ok_or_else(|| CliError::MissingValue(name.into()));
         let (from, to) = (need(self.from, FROM_FLAG)?, need(self.to, TO_FLAG)?);
         let points = need(self.points, super::POINTS_FLAG)?;
-        let count = if points.fract() == 0.0 && points >= 0.0 && points <= 1e9 {
-            points as usize
-        } else {
-            usize::MAX
-        };
-        let range = ParameterRange::new(parameter, from, to, count).map_err(|e| match e {
-            VaryError::Range(error) => CliError::Invalid {
-                flag: format!("{VARY_FLAG} {}", parameter.flag_name()),
-                error,
-            },
-            e => CliError::Vary(e),
-        })?;
-        let freq_hz = match (parameter, self.freq_hz) {
-            (VariedParameter::Frequency, Some(_)) => {
-                return Err(CliError::Repeated(format!("{flag} (it is varied by {VARY_FLAG})")))
-            }
-            (VariedParameter::Frequency, None) => 0.0,
+        let freq_hz = match (key, self.freq_hz) {
+            (Some(SettingKey::Frequency), _) => 0.0,
             (_, Some(f)) => f,
             (_, None) => return Err(CliError::MissingValue("--freq-hz".into())),
         };
-        let amplitude = match parameter {
-            VariedParameter::Eta if amplitude_given => {
+        let amplitude = match key {
+            Some(SettingKey::Eta) if self.amplitude_given => {
                 return Err(CliError::Amplitude(format!(
                     "{VARY_FLAG} eta sets eta at each point: give neither --eta nor --amplitude-mm"
                 )))
             }
-            VariedParameter::Eta => Amplitude::Eta(0.0),
+            Some(SettingKey::Eta) => Amplitude::Eta(0.0),
             _ => amplitude()?,
         };
-        let axis = ParameterAxis::new(parameter, self.bot, freq_hz, amplitude, (from, to));
-        let points = range
-            .values()
-            .into_iter()
-            .map(|v| {
-                axis.point_at(v).map_err(|error| CliError::Invalid {
-                    flag: format!("{VARY_FLAG} {} = {v}", parameter.flag_name()),
-                    error,
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(VaryCommand { range, points })
+        Ok(VaryRequest {
+            name: self.name.chars().take(40).collect(),
+            from,
+            to,
+            points,
+            bot: self.bot,
+            freq_hz,
+            amplitude,
+        })
     }
-}
-
-/// Run `curve --vary`: the sweep along the points (each orbit continued from the previous
-/// ones, at the reference effort of `curve`), as CSV: the units line, the header with the
-/// varied column first, one row per point.
-pub fn vary_csv(command: &VaryCommand) -> Result<String, String> {
-    let mut job = SweepJob::along(&command.points).map_err(|e| e.to_string())?;
-    while job.step() {}
-    let parameter = command.range.parameter;
-    let mut out = format!(
-        "{}\n{}\n",
-        axis_csv_units(parameter),
-        axis_csv_header(parameter)
-    );
-    for (p, r) in command.points.iter().zip(job.reports()) {
-        out.push_str(&axis_csv_row(p.value, r));
-        out.push('\n');
-    }
-    Ok(out)
 }

@@ -120,7 +120,6 @@ pub fn failed_spans(full: &[(f64, FullSample)]) -> Vec<(f64, f64, usize)> {
     spans
 }
 
-
 /// Which models' curves the chart draws (URL key `show`, e.g. `show=full,loaded`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ModelsShown {

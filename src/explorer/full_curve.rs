@@ -10,7 +10,7 @@
 //! as small numeric records ([`FullPointRecord`]), never as orbits.
 
 use super::settings::Settings;
-use super::vary::VariedParameter;
+use super::vary::{ParameterRange, VariedParameter, VaryError};
 use crate::draw::FullSample;
 use crate::error::ParamError;
 use crate::model::groups::velocity_scale_mm_s;
@@ -81,9 +81,9 @@ impl ParameterAxis {
     /// slider) for `settings`.
     pub fn of(settings: &Settings, parameter: VariedParameter) -> Self {
         let setting = parameter.key().setting();
-        let range = setting.slider.map_or((setting.range.min, setting.range.max), |s| {
-            (s.min, s.max)
-        });
+        let range = setting
+            .slider
+            .map_or((setting.range.min, setting.range.max), |s| (s.min, s.max));
         ParameterAxis::new(
             parameter,
             settings.bot_ui(),
@@ -190,6 +190,106 @@ pub fn axis_csv_units(parameter: VariedParameter) -> String {
 /// One CSV row of a curve against a parameter: its value, then the report's row.
 pub fn axis_csv_row(value: f64, report: &PointReport) -> String {
     format!("{value},{}", report.csv_row())
+}
+
+/// Why a curve against a parameter cannot be made, for `bristlebot curve --vary`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AxisError {
+    /// The name is not a parameter that may be varied, or the point count is wrong.
+    Vary(VaryError),
+    /// An end of the range is outside the parameter's valid range.
+    Range {
+        /// The varied parameter.
+        parameter: VariedParameter,
+        /// What is wrong with the end.
+        error: ParamError,
+    },
+    /// No valid bot or drive at one value of the range.
+    Point {
+        /// The varied parameter.
+        parameter: VariedParameter,
+        /// The value.
+        value: f64,
+        /// What is wrong there.
+        error: ParamError,
+    },
+}
+
+impl fmt::Display for AxisError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AxisError::Vary(e) => write!(f, "{e}"),
+            AxisError::Range { parameter, error } => {
+                write!(f, "{}: {error}", parameter.flag_name())
+            }
+            AxisError::Point {
+                parameter,
+                value,
+                error,
+            } => write!(f, "{} = {value}: {error}", parameter.flag_name()),
+        }
+    }
+}
+
+impl std::error::Error for AxisError {}
+
+/// The points of a curve against the parameter named `name` (a CLI flag without dashes)
+/// from `from` to `to` in `points` even steps, for the bot `base` (UI units) at `freq_hz`
+/// with `amplitude` held (both replaced where they are the varied parameter): each built
+/// by [`ParameterAxis::point_at`], as the page builds its chart's. Every value must give a
+/// valid bot and drive.
+pub fn axis_points(
+    name: &str,
+    (from, to, points): (f64, f64, f64),
+    base: BotUi,
+    freq_hz: f64,
+    amplitude: Amplitude,
+) -> Result<(VariedParameter, Vec<SweepPoint>), AxisError> {
+    let parameter = VariedParameter::from_flag_name(name).ok_or_else(|| {
+        AxisError::Vary(VaryError::Unknown {
+            given: name.to_string(),
+        })
+    })?;
+    let count = if points.fract() == 0.0 && (0.0..=1e9).contains(&points) {
+        points as usize
+    } else {
+        usize::MAX
+    };
+    let range = ParameterRange::new(parameter, from, to, count).map_err(|e| match e {
+        VaryError::Range(error) => AxisError::Range { parameter, error },
+        e => AxisError::Vary(e),
+    })?;
+    let axis = ParameterAxis::new(parameter, base, freq_hz, amplitude, (from, to));
+    let points = range
+        .values()
+        .into_iter()
+        .map(|value| {
+            axis.point_at(value).map_err(|error| AxisError::Point {
+                parameter,
+                value,
+                error,
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((parameter, points))
+}
+
+/// The curve along `points` against `parameter` as CSV, as `bristlebot curve --vary`
+/// prints it: the units line, the header with the varied column first, one row per point
+/// (each orbit continued from the previous ones, at the reference effort of `curve`).
+pub fn axis_csv(parameter: VariedParameter, points: &[SweepPoint]) -> Result<String, ParamError> {
+    let mut job = SweepJob::along(points)?;
+    while job.step() {}
+    let mut out = format!(
+        "{}\n{}\n",
+        axis_csv_units(parameter),
+        axis_csv_header(parameter)
+    );
+    for (p, r) in points.iter().zip(job.reports()) {
+        out.push_str(&axis_csv_row(p.value, r));
+        out.push('\n');
+    }
+    Ok(out)
 }
 
 /// A run of values of the varied parameter where there is no valid bot or drive (for
@@ -688,7 +788,7 @@ impl FullCurve {
             .map(|p| BotSummary::new(&p.bot).map(|s| (*p, s)))
             .collect::<Result<Vec<_>, _>>()?;
         let summary = match sites.first() {
-            Some((_, s)) => s.clone(),
+            Some((_, s)) => *s,
             None => match key.along.map(|a| a.point_at(a.from)) {
                 Some(Err(e)) => return Err(e),
                 _ => BotSummary::new(&key.bot)?,
@@ -819,12 +919,10 @@ impl FullCurve {
                 got_hz: r.f_hz,
             });
         }
-        let (bot, summary, drive) =
-            self.site(r.index)
-                .ok_or(FullCurveError::IndexOutOfRange {
-                    index: r.index as f64,
-                    points: self.frequencies.len(),
-                })?;
+        let (bot, summary, drive) = self.site(r.index).ok_or(FullCurveError::IndexOutOfRange {
+            index: r.index as f64,
+            points: self.frequencies.len(),
+        })?;
         Ok(point_report(bot, summary, &drive, |_, scale| {
             FullModel {
                 status: r.status,
@@ -873,7 +971,8 @@ impl FullCurve {
         }
         self.reports()
             .map(|r| {
-                let sample = sample_of(r, super::Session::unit_factor(&self.key.bot, r.f_hz, units));
+                let sample =
+                    sample_of(r, super::Session::unit_factor(&self.key.bot, r.f_hz, units));
                 (r.f_hz, sample)
             })
             .collect()
@@ -1140,6 +1239,48 @@ mod tests {
             s.set(held, s.get(held) * 1.1);
             assert_ne!(key_of(&s), before);
             assert_ne!(key_of(&s).id(), before.id());
+        }
+    }
+
+    /// Against the stiffness, with a heavy bot whose soft end collapses: the invalid
+    /// values are one gap with its reason, the current k is not in the key, and
+    /// interleaved shares give the main thread's curve at interactive accuracy.
+    #[test]
+    fn a_curve_against_k_has_its_collapse_gap_and_shares_like_the_frequency_sweep() {
+        let mut s = Settings::default();
+        s.set(SettingKey::Mass, 30.0);
+        s.set(SettingKey::Stiffness, 12.0);
+        let bot = s.validate().unwrap();
+        let key = FullCurveKey::against(&s, &bot, VariedParameter::Stiffness);
+        let mut moved = s.clone();
+        moved.set(SettingKey::Stiffness, 20.0);
+        let moved_key = FullCurveKey::against(&moved, &moved.validate().unwrap(), key.x());
+        assert_eq!((key, key.id()), (moved_key, moved_key.id()));
+        assert_ne!(key.id(), key_of(&s).id());
+        let mut main = FullCurve::new(key).unwrap();
+        assert_eq!(main.gaps().len(), 1);
+        let gap = &main.gaps()[0];
+        assert_eq!(gap.from, 0.5);
+        assert!(gap.reason.contains("collapse"), "{}", gap.reason);
+        let total = main.frequencies().len();
+        assert!(total < FULL_CURVE_POINTS && total > FULL_CURVE_POINTS / 2);
+        assert!(main.values().iter().all(|&k| k > gap.to));
+        while main.advance() {}
+        let mut pushed = FullCurve::new(key).unwrap();
+        assert_eq!(pushed.push(&records_from_shares(&key, total, 3)), Ok(total));
+        let (a, b) = (main.samples(Units::MmPerS), pushed.samples(Units::MmPerS));
+        assert_eq!(a.len(), total);
+        for ((ka, sa), (kb, sb)) in a.iter().zip(&b) {
+            assert_eq!(ka, kb);
+            match (sa, sb) {
+                (FullSample::Value(x), FullSample::Value(y)) => {
+                    assert!(
+                        (x - y).abs() <= 1e-6 * x.abs().max(1e-3),
+                        "k = {ka}: {x} vs {y}"
+                    )
+                }
+                _ => assert_eq!(sa, sb, "k = {ka}"),
+            }
         }
     }
 }

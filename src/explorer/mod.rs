@@ -13,7 +13,8 @@ pub mod vary;
 
 pub use format::speak_speed;
 pub use full_curve::{
-    AxisGap, FullCurve, FullCurveError, FullCurveKey, FullPointRecord, ParameterAxis, SweepShare,
+    axis_csv, axis_points, AxisError, AxisGap, FullCurve, FullCurveError, FullCurveKey,
+    FullPointRecord, ParameterAxis, SweepShare,
 };
 pub use readouts::{Direction, HoverStatus, HoverValues, Readout, ReadoutValue, Readouts};
 pub use session::*;

@@ -34,7 +34,7 @@ impl UrlKey {
 
 /// Keys that other parts of the page read (layout options, and the bot's view read by
 /// [`parse_view_options`]); accepted without a warning by [`parse_query`].
-pub const PAGE_KEYS: [&str; 8] = [
+pub const PAGE_KEYS: [&str; 9] = [
     "embed",
     "controls",
     "debug",
@@ -43,6 +43,8 @@ pub const PAGE_KEYS: [&str; 8] = [
     "present",
     VIEW_KEY,
     COMPARE_KEY,
+    // The chart's x axis, read by `explorer::session::parse_x`.
+    "x",
 ];
 
 /// The URL key of the bot's view (`travel` or `slow`).

@@ -10,11 +10,11 @@
 //! current value then only moves the marker as f does.
 
 use super::full_curve::{FullCurve, FullCurveError, FullCurveKey, ParameterAxis};
-use super::vary::VariedParameter;
-use crate::draw::axes::XQuantity;
 use super::readouts::{HoverStatus, HoverValues, Readouts};
 use super::settings::{eta_from_a, AmplitudeMode, Settings};
+use super::vary::VariedParameter;
 use crate::draw::animation::BotMotion;
+use crate::draw::axes::XQuantity;
 use crate::draw::contact_limit::ContactLimitData;
 use crate::draw::time_series::TimeSeries;
 use crate::draw::{ChartData, FullSample};
@@ -587,7 +587,10 @@ fn axis_closed_forms(axis: &ParameterAxis, units: Units) -> (Curve, Curve) {
         let g = Groups::new(bot, f, eta);
         let unit = Session::unit_factor(bot, f, units);
         paper.push((v, eta * eta * w_star(&g) * unit));
-        loaded.push((v, w_star_loaded(&g).map_or(f64::NAN, |wl| eta * eta * wl * unit)));
+        loaded.push((
+            v,
+            w_star_loaded(&g).map_or(f64::NAN, |wl| eta * eta * wl * unit),
+        ));
     }
     (paper, loaded)
 }
@@ -605,6 +608,48 @@ fn sign_changes(full: &[(f64, FullSample)]) -> Vec<f64> {
             _ => None,
         })
         .collect()
+}
+
+/// The URL key of the chart's horizontal axis (`f`, `k`, `alpha`, `L`, `M`, `mu`, `eta`;
+/// absent for f).
+pub const X_KEY: &str = "x";
+
+/// Read the chart's axis `x` from a query (untrusted, with or without '?'): None when the
+/// query does not give it; an unknown value is a warning (and None). The first `x` counts.
+pub fn parse_x(query: &str) -> (Option<VariedParameter>, Vec<String>) {
+    let query = query.strip_prefix('?').unwrap_or(query);
+    for pair in query
+        .split('&')
+        .filter(|p| !p.is_empty())
+        .take(super::query::MAX_PAIRS)
+    {
+        let (raw_key, raw_value) = pair.split_once('=').unwrap_or((pair, ""));
+        if super::query::decode_component(raw_key) != X_KEY {
+            continue;
+        }
+        let value = super::query::decode_component(raw_value);
+        return match VariedParameter::from_url_key(value.trim()) {
+            Some(x) => (Some(x), Vec::new()),
+            None => (
+                None,
+                vec![format!(
+                    "x = {} is not one of f, k, alpha, L, M, mu, eta; using the axis f",
+                    super::query::quote(&value)
+                )],
+            ),
+        };
+    }
+    (None, Vec::new())
+}
+
+/// The query pair of the chart's axis to append to the settings' query: `&x=k`, nothing
+/// for f (the default).
+pub fn x_query(x: VariedParameter) -> String {
+    if x == VariedParameter::Frequency {
+        String::new()
+    } else {
+        format!("&{X_KEY}={}", x.url_key())
+    }
 }
 
 /// The chart's horizontal quantity for `x`: symbol, unit and name as the page writes them.

@@ -6,7 +6,7 @@
 use super::{js_error, to_json, Explorer};
 use crate::draw::ChartData;
 use crate::explorer::query::parse_query;
-use crate::explorer::Settings;
+use crate::explorer::{Settings, VariedParameter};
 use crate::report::design::{
     solve_design, DesignError, DesignParameter, DesignProgress, DesignRequest,
 };
@@ -145,6 +145,10 @@ impl Explorer {
     /// [`SIGN_CHANGE_LEN`] numbers (see there), for a [`CrossingRefiner`].
     #[wasm_bindgen(js_name = fullSignChanges)]
     pub fn full_sign_changes(&self) -> Vec<f64> {
+        if self.session.x() != VariedParameter::Frequency {
+            // The chart's curve is not against f: it has no inversion frequencies.
+            return Vec::new();
+        }
         sign_changes(self.session.full_reports())
             .iter()
             .flat_map(sign_change_record)
@@ -174,7 +178,18 @@ impl Explorer {
     #[wasm_bindgen(js_name = fullCrossingsReadout)]
     pub fn full_crossings_readout(&self) -> String {
         let s = self.session.settings();
+        let x = self.session.x();
         let readout = match self.current_crossings() {
+            _ if x != VariedParameter::Frequency => CrossingsReadout {
+                value: None,
+                all: Vec::new(),
+                text: format!(
+                    "found with f on the chart's x axis (the chart is against {} now: its \
+                     rings are sign changes in {}, not inversion frequencies)",
+                    x.url_key(),
+                    x.url_key()
+                ),
+            },
             Some(outcomes) => {
                 let all: Vec<f64> = outcomes
                     .iter()
@@ -211,6 +226,9 @@ impl Explorer {
     /// Everything the chart shows: the session's data and the full model's crossings.
     pub(super) fn chart_data(&self) -> ChartData {
         let mut data = self.session.chart_data();
+        if self.session.x() != VariedParameter::Frequency {
+            return data;
+        }
         data.full_crossings_hz = self
             .current_crossings()
             .unwrap_or_default()

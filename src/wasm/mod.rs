@@ -217,7 +217,7 @@ pub struct SweepWorker {
 #[wasm_bindgen]
 impl SweepWorker {
     /// The share of the curve of the settings in `query` (as `Explorer.query()` gives
-    /// them) at grid `indices`. A query with any problem, or an index outside the grid,
+    /// them, with the chart's axis `x`) at grid `indices`. A query with any problem, or an index outside the grid,
     /// throws a message.
     #[wasm_bindgen(constructor)]
     pub fn new(query: &str, indices: &[u32]) -> Result<SweepWorker, JsValue> {
@@ -227,7 +227,12 @@ impl SweepWorker {
             return Err(js_error(first));
         }
         let bot = settings.validate().map_err(js_error)?;
-        let key = FullCurveKey::of(&settings, &bot);
+        let (x, x_warnings) = crate::explorer::parse_x(query);
+        if let Some(first) = x_warnings.first() {
+            return Err(js_error(first));
+        }
+        let x = x.unwrap_or(crate::explorer::VariedParameter::Frequency);
+        let key = FullCurveKey::against(&settings, &bot, x);
         let indices: Vec<usize> = indices.iter().map(|&i| i as usize).collect();
         let share = SweepShare::new(&key, &indices).map_err(js_error)?;
         Ok(SweepWorker { share })
@@ -299,7 +304,8 @@ impl Explorer {
 
     /// Apply a URL query (untrusted). Returns a JSON array of warnings, one per ignored or
     /// invalid value; those settings keep their defaults. The bot's view changes only when
-    /// the query gives `view`; the compared frequency is `f2`, off when absent.
+    /// the query gives `view`, the chart's axis only when it gives `x`; the compared
+    /// frequency is `f2`, off when absent.
     #[wasm_bindgen(js_name = loadQuery)]
     pub fn load_query(&mut self, query: &str) -> String {
         let (settings, mut warnings) = parse_query(query);
@@ -309,13 +315,35 @@ impl Explorer {
         let (options, view_warnings) = parse_view_options(query);
         self.apply_view_options(options);
         warnings.extend(view_warnings);
+        let (x, x_warnings) = crate::explorer::parse_x(query);
+        warnings.extend(x_warnings);
+        if let Some(Err(e)) = x.map(|x| self.session.set_x(x)) {
+            warnings.push(format!("x: {e}; using the axis f"));
+        }
         self.geometry = None;
         to_json(&warnings)
     }
 
-    /// The current settings as a query string (without '?').
+    /// The current settings as a query string (without '?'), with the chart's axis `x`
+    /// when it is not f.
     pub fn query(&self) -> String {
-        to_query(self.session.settings())
+        to_query(self.session.settings()) + &crate::explorer::x_query(self.session.x())
+    }
+
+    /// Draw the chart against the parameter with URL key `key` (f, k, alpha, L, M, mu,
+    /// eta), the others fixed; a new full-model curve unless it is the axis already. An
+    /// unknown key, or a range without any valid bot, throws a message.
+    #[wasm_bindgen(js_name = setX)]
+    pub fn set_x(&mut self, key: &str) -> Result<(), JsValue> {
+        let x = crate::explorer::VariedParameter::from_url_key(key)
+            .ok_or_else(|| js_error(format!("'{key}' is not one of f, k, alpha, L, M, mu, eta")))?;
+        self.session.set_x(x).map_err(js_error)
+    }
+
+    /// The URL key of the parameter along the chart's horizontal axis (`f` unless set).
+    #[wasm_bindgen(js_name = xAxis)]
+    pub fn x_axis(&self) -> String {
+        self.session.x().url_key().to_string()
     }
 
     /// The current settings as JSON (UI units).
