@@ -1,5 +1,5 @@
 // Web Worker of the full-model sweep pool (www/js/sweep-pool.js): solves its share of the
-// curve's frequencies with its own instance of the page's compiled wasm module, continuing
+// curve's points (frequencies, or values of the chart's `x` parameter named in the query) with its own instance of the page's compiled wasm module, continuing
 // along its own points (each orbit the guess at its next point), and posts small numeric
 // records back, never orbits.
 //

@@ -85,13 +85,31 @@ function stagePlan() {
 /** The plan of the last chart drawing, reused by the bot's frames until the next. */
 const plan = { current: null };
 
-/** Draw the velocity-frequency chart (`#chart`), its notes on gaps and its `data-labels`. */
+/** The chart's title and label for each horizontal axis (URL key `x`). */
+const AXIS_WORDS = {
+  f: "shaker frequency", k: "bristle stiffness k", alpha: "bristle angle α", L: "bristle length L",
+  M: "body mass M", mu: "friction coefficient μ", eta: "shaker acceleration η",
+};
+
+/** `data-x` on `#chart`, and the title and label saying what the chart is against. */
+function exposeAxis(canvas) {
+  const x = state.explorer.xAxis();
+  if (canvas.dataset.x === x) return;
+  canvas.dataset.x = x;
+  const against = AXIS_WORDS[x] ?? x;
+  $("chart-title").textContent = `Mean velocity against ${against}`;
+  const fixed = x === "f" ? "" : ", the other parameters fixed";
+  canvas.setAttribute("aria-label", `Chart of the mean velocity against ${against}${fixed} for the paper's formula, the loaded-equilibrium linearisation and the full nonlinear model`);
+}
+
+/** Draw the velocity chart (`#chart`, against f or the `#x-axis` parameter), its notes on gaps and its `data-labels`. */
 export function drawChart() {
   const canvas = $("chart");
   plan.current = stagePlan();
   if (page.embed) fitEmbed(canvas, sizeCanvas);
   else if (plan.current !== null) sizeCanvas(canvas, 0, plan.current.chartH, plan.current.chartH);
   else sizeCanvas(canvas, 0.55, 300, 560);
+  exposeAxis(canvas);
   const drawn = exposeLabels(canvas, state.explorer.drawChartWith(canvas, window.devicePixelRatio || 1, isDark(), isCompact(canvas), showList(), false));
   canvas.dataset.markerLines = JSON.stringify(drawn.marker_lines ?? []);
   const notes = $("chart-notes");

@@ -73,6 +73,8 @@ function syncControls(except) {
     if (s.field_id !== except) $(s.field_id).value = f.text;
   }
   for (const r of document.querySelectorAll('input[name="hold"]')) r.checked = r.value === c.mode;
+  const x = state.explorer.xAxis();
+  if ($("x-axis").value !== x) $("x-axis").value = x;
   for (const r of document.querySelectorAll('input[name="units"]')) r.checked = r.value === c.units;
 }
 
@@ -168,6 +170,14 @@ export function bindControls() {
       guarded(() => syncControls())();
     }));
   }
+  // The chart's horizontal axis (URL key `x`): a new curve against that parameter.
+  $("x-axis").addEventListener("change", guarded((e) => {
+    state.explorer.setX(e.target.value);
+    changed();
+  }, (err) => {
+    $("chart-status").textContent = `cannot draw the chart against ${$("x-axis").value}: ${err}`;
+    guarded(() => syncControls())();
+  }));
   for (const r of document.querySelectorAll('input[name="units"]')) {
     r.addEventListener("change", guarded((e) => {
       state.explorer.setUnits(e.target.value);

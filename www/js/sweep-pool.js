@@ -1,8 +1,9 @@
 // The full-model curve off the main thread: a pool of module Web Workers (one per core but
 // one, at least one), each with its own instance of the page's compiled wasm module.
 //
-// A new curve (the Explorer's `fullCurveId()` changed: bot, held amplitude or chart range)
-// is a new job with a new generation number. Its missing grid points are dealt out
+// A new curve (the Explorer's `fullCurveId()` changed: bot, held amplitude, chart range, or
+// the chart's axis `x`, which the job's query carries) is a new job with a new generation
+// number; against another parameter than f the grid is that parameter's values. Its missing grid points are dealt out
 // interleaved (worker i of N takes points i, i+N, ...: the costly resonance band is shared,
 // not left to one worker); each worker continues along its own points. Results arrive as
 // small Float64Array records, are dropped if their generation is old, and are handed to
