@@ -168,6 +168,21 @@ struct Given {
     vary: Option<String>,
 }
 
+/// The name after `flag` (as `--solve-for NAME`) into `slot`: missing or repeated is an error.
+fn read_name<'a>(
+    rest: &mut impl Iterator<Item = &'a &'a str>,
+    flag: &str,
+    slot: &mut Option<String>,
+) -> Result<(), CliError> {
+    let name = rest
+        .next()
+        .ok_or_else(|| CliError::MissingValue(flag.into()))?;
+    if slot.replace(name.to_string()).is_some() {
+        return Err(CliError::Repeated(flag.into()));
+    }
+    Ok(())
+}
+
 fn parse_number(flag: &str, text: &str) -> Result<f64, CliError> {
     text.trim()
         .parse::<f64>()
@@ -243,20 +258,10 @@ impl Given {
                 "--orbit" if kind == Kind::Point => given.orbit = true,
                 "--contact-limit" if kind == Kind::Point => given.contact_limit = true,
                 VARY_FLAG if kind == Kind::Curve => {
-                    let name = rest
-                        .next()
-                        .ok_or_else(|| CliError::MissingValue(VARY_FLAG.into()))?;
-                    if given.vary.replace(name.to_string()).is_some() {
-                        return Err(CliError::Repeated(VARY_FLAG.into()));
-                    }
+                    read_name(&mut rest, VARY_FLAG, &mut given.vary)?
                 }
                 SOLVE_FOR_FLAG if kind == Kind::Design => {
-                    let name = rest
-                        .next()
-                        .ok_or_else(|| CliError::MissingValue(SOLVE_FOR_FLAG.into()))?;
-                    if given.solve_for.replace(name.to_string()).is_some() {
-                        return Err(CliError::Repeated(SOLVE_FOR_FLAG.into()));
-                    }
+                    read_name(&mut rest, SOLVE_FOR_FLAG, &mut given.solve_for)?
                 }
                 _ => {
                     let (name, inline) = match arg.split_once('=') {

@@ -23,6 +23,7 @@ use crate::model::asymptotic::w_star;
 use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::loaded::w_star_loaded;
 use crate::model::params::{Amplitude, BotParams, Drive};
+use crate::model::registry::SettingKey;
 use crate::orbit::collocation::Effort;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, PeriodicOrbit};
 use crate::orbit::contact_limit::linear_contact_limit;
@@ -446,24 +447,30 @@ impl Session {
         use super::full_curve::{axis_csv_header, axis_csv_row, axis_csv_units};
         let s = &self.settings;
         let x = self.x;
+        let fixed: Vec<String> = [
+            SettingKey::Stiffness,
+            SettingKey::Angle,
+            SettingKey::Mass,
+            SettingKey::Length,
+            SettingKey::Friction,
+            SettingKey::Gravity,
+            SettingKey::Frequency,
+        ]
+        .into_iter()
+        .filter(|key| *key != x.key())
+        .map(|key| format!("{} = {} {}", key.url_key(), s.get(key), key.range().unit))
+        .collect();
+        let held = match (s.mode(), x) {
+            (_, VariedParameter::Eta) => "eta varied".to_string(),
+            (AmplitudeMode::Eta, _) => format!("eta = {} held fixed", s.eta()),
+            (AmplitudeMode::ShakerMm, _) => format!("A = {} mm held fixed", s.amplitude_mm()),
+        };
         let mut out = format!(
             "# bristlebot explorer export: mean velocity of a bristle bot against {} ({})\n\
-             # parameters (the varied one aside): k = {} mN·m, alpha = {} deg, M = {} g, \
-             L = {} mm, mu = {} s/m, g = {} m/s², f = {} Hz, {}\n{}\n{}\n",
+             # fixed: {}, {held}\n{}\n{}\n",
             x.flag_name(),
             x.label(),
-            s.stiffness_mnm,
-            s.alpha_deg,
-            s.mass_g,
-            s.length_mm,
-            s.mu,
-            s.gravity(),
-            s.freq_hz(),
-            match (s.mode(), x) {
-                (_, VariedParameter::Eta) => "eta varied".to_string(),
-                (AmplitudeMode::Eta, _) => format!("eta = {} held fixed", s.eta()),
-                (AmplitudeMode::ShakerMm, _) => format!("A = {} mm held fixed", s.amplitude_mm()),
-            },
+            fixed.join(", "),
             axis_csv_units(x),
             axis_csv_header(x),
         );
