@@ -56,9 +56,9 @@ test("against k: data-x, a ready chart whose full model is the CLI's at the same
   assert.ok(labels.includes("k = 3.5 mN·m"), JSON.stringify(labels));
   assert.ok(labels.some((t) => t.startsWith("bristle stiffness k (mN·m)") || t === "k (mN·m)"), JSON.stringify(labels));
   assert.ok(!labels.some((t) => t.includes("inv")), JSON.stringify(labels));
-  // #f-inv-full stays frequency-based and says so.
+  // #f-inv-full stays frequency-based and says so (once the design tools see the new curve).
+  await page.waitForFunction(() => /with f on the chart's x axis/.test(document.getElementById("f-inv-full").textContent), null, { timeout: 30000 });
   assert.equal(await page.getAttribute("#f-inv-full", "data-value"), "");
-  assert.match(await page.textContent("#f-inv-full"), /with f on the chart's x axis/);
 
   // The page's values against the CLI's: `curve --vary` over the page's own last points
   // (the same k, evenly spaced) and `point` at a few.
