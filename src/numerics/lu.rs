@@ -92,14 +92,27 @@ fn check_dimensions(a: &[f64], rhs_len: usize, n: usize) -> Result<(), LuError> 
     Ok(())
 }
 
+/// Columns eliminated together by [`factor_in_place`]: their updates of the rest of the
+/// matrix are applied row by row while the row is in cache, two columns per pass.
+const PANEL: usize = 8;
+
 /// Factorise the row-major `n x n` matrix `a` in place with partial pivoting, P A = L U:
 /// L below the diagonal (unit diagonal not stored), U on and above it, and in `pivots[c]`
 /// the row swapped with row `c` at column `c` (LAPACK's convention). Errors when the slices
 /// do not match `n` (checked in every build) or when a pivot is zero or not finite (the
 /// matrix is singular; `a` is then partly eliminated and must not be solved with).
 ///
-/// The row update, the O(n³) part, runs over contiguous slices with `zip`, so the compiler
-/// vectorises it (SSE2 natively, simd128 in wasm when enabled).
+/// Right-looking elimination in panels of [`PANEL`] columns: within a panel each column is
+/// eliminated as in the textbook algorithm, but only the panel's own columns are updated
+/// at once; the updates of the columns to its right are delayed and then applied row by row
+/// (each row read once per panel instead of once per column, two columns' updates per pass
+/// over it), and a row that becomes a pivot row is brought up to date first. Every entry
+/// receives the same updates in the same order as in the column-by-column algorithm, so the
+/// factors are the same bit for bit (tested; the one exception would be a multiplier that
+/// underflows to zero from a nonzero subnormal entry, whose skipped update the delayed pass
+/// cannot tell from a zero entry's); only the memory traffic, the O(n³) part's bottleneck,
+/// is lower. The row updates run over contiguous slices with `zip`, so the
+/// compiler vectorises them (SSE2 natively, simd128 in wasm when enabled).
 pub fn factor_in_place(a: &mut [f64], pivots: &mut [usize], n: usize) -> Result<(), LuError> {
     check_dimensions(a, n, n)?;
     if pivots.len() != n {
@@ -108,38 +121,99 @@ pub fn factor_in_place(a: &mut [f64], pivots: &mut [usize], n: usize) -> Result<
             pivots_len: pivots.len(),
         });
     }
-    for col in 0..n {
-        let mut pivot_row = col;
-        let mut pivot_abs = a[col * n + col].abs();
-        for row in col + 1..n {
-            let v = a[row * n + col].abs();
-            if v > pivot_abs {
-                pivot_abs = v;
-                pivot_row = row;
-            }
+    let mut first = 0;
+    while first < n {
+        let end = (first + PANEL).min(n);
+        for col in first..end {
+            eliminate_panel_column(a, pivots, n, first, end, col)?;
         }
-        if !(pivot_abs > 0.0 && pivot_abs.is_finite()) {
-            return Err(LuError::SingularPivot { column: col });
+        // The delayed updates of the columns right of the panel, in the rows below it.
+        let (panel_rows, below) = a.split_at_mut(end * n);
+        for row in below.chunks_exact_mut(n) {
+            update_row(row, panel_rows, n, first, end);
         }
-        pivots[col] = pivot_row;
-        if pivot_row != col {
-            let (top, bottom) = a.split_at_mut(pivot_row * n);
-            top[col * n..col * n + n].swap_with_slice(&mut bottom[..n]);
+        first = end;
+    }
+    Ok(())
+}
+
+/// Column `col` of the panel `first..end` of [`factor_in_place`]: choose and swap in its
+/// pivot row, bring that row's part right of the panel up to date (the panel's earlier
+/// columns), store the multipliers below the pivot and update the panel's columns right of
+/// `col` in those rows.
+fn eliminate_panel_column(
+    a: &mut [f64],
+    pivots: &mut [usize],
+    n: usize,
+    first: usize,
+    end: usize,
+    col: usize,
+) -> Result<(), LuError> {
+    let mut pivot_row = col;
+    let mut pivot_abs = a[col * n + col].abs();
+    for row in col + 1..n {
+        let v = a[row * n + col].abs();
+        if v > pivot_abs {
+            pivot_abs = v;
+            pivot_row = row;
         }
-        let inv = 1.0 / a[col * n + col];
-        let (upper, lower) = a.split_at_mut((col + 1) * n);
-        let pivot_tail = &upper[col * n + col + 1..col * n + n];
-        for row in lower.chunks_exact_mut(n) {
-            let factor = row[col] * inv;
-            if factor != 0.0 {
-                row[col] = factor;
-                for (r, p) in row[col + 1..].iter_mut().zip(pivot_tail) {
-                    *r -= factor * p;
-                }
+    }
+    if !(pivot_abs > 0.0 && pivot_abs.is_finite()) {
+        return Err(LuError::SingularPivot { column: col });
+    }
+    pivots[col] = pivot_row;
+    if pivot_row != col {
+        let (top, bottom) = a.split_at_mut(pivot_row * n);
+        top[col * n..col * n + n].swap_with_slice(&mut bottom[..n]);
+    }
+    // The pivot row's delayed updates from the panel's columns before this one.
+    let (done, rest) = a.split_at_mut(col * n);
+    update_row(&mut rest[..n], &done[..], n, first, col);
+    let inv = 1.0 / rest[col];
+    let (pivot, lower) = rest.split_at_mut(n);
+    let pivot_panel = &pivot[col + 1..end];
+    for row in lower.chunks_exact_mut(n) {
+        let factor = row[col] * inv;
+        if factor != 0.0 {
+            row[col] = factor;
+            for (r, p) in row[col + 1..end].iter_mut().zip(pivot_panel) {
+                *r -= factor * p;
             }
         }
     }
     Ok(())
+}
+
+/// Apply to `row`, right of column `end`, the updates of the eliminated columns
+/// `first..upto` (whose pivot rows, up to date, are rows `first..upto` of `rows`), in
+/// column order: r_j -= l_t u_tj for t = first, first + 1, ..., skipping zero multipliers,
+/// two columns per pass where both are nonzero (the same operations in the same order as
+/// one at a time).
+fn update_row(row: &mut [f64], rows: &[f64], n: usize, first: usize, upto: usize) {
+    let end = (first + PANEL).min(n);
+    if end == n {
+        return;
+    }
+    let pivot_tail = |t: usize| &rows[t * n + end..t * n + n];
+    let (multipliers, tail) = row.split_at_mut(end);
+    let mut t = first;
+    while t < upto {
+        let f0 = multipliers[t];
+        if t + 1 < upto && f0 != 0.0 && multipliers[t + 1] != 0.0 {
+            let f1 = multipliers[t + 1];
+            for ((r, u0), u1) in tail.iter_mut().zip(pivot_tail(t)).zip(pivot_tail(t + 1)) {
+                *r = (*r - f0 * u0) - f1 * u1;
+            }
+            t += 2;
+        } else {
+            if f0 != 0.0 {
+                for (r, u) in tail.iter_mut().zip(pivot_tail(t)) {
+                    *r -= f0 * u;
+                }
+            }
+            t += 1;
+        }
+    }
 }
 
 /// Solve `A x = b` in place of `b` with the factors of A from [`factor_in_place`] (`lu`
@@ -291,6 +365,94 @@ mod tests {
         assert_eq!(factor_in_place(&mut a2, &mut pivots, n), Ok(()));
         assert_eq!(solve_factored(&a2, &pivots, &mut b2, n), Ok(()));
         assert_eq!(b1, b2);
+    }
+
+    /// The column-by-column elimination that [`factor_in_place`] reorganises in panels
+    /// (the code it replaced): each column's update of every entry to its right at once.
+    fn factor_column_by_column(
+        a: &mut [f64],
+        pivots: &mut [usize],
+        n: usize,
+    ) -> Result<(), LuError> {
+        for col in 0..n {
+            let mut pivot_row = col;
+            for row in col + 1..n {
+                if a[row * n + col].abs() > a[pivot_row * n + col].abs() {
+                    pivot_row = row;
+                }
+            }
+            let pivot_abs = a[pivot_row * n + col].abs();
+            if !(pivot_abs > 0.0 && pivot_abs.is_finite()) {
+                return Err(LuError::SingularPivot { column: col });
+            }
+            pivots[col] = pivot_row;
+            if pivot_row != col {
+                let (top, bottom) = a.split_at_mut(pivot_row * n);
+                top[col * n..col * n + n].swap_with_slice(&mut bottom[..n]);
+            }
+            let inv = 1.0 / a[col * n + col];
+            let (upper, lower) = a.split_at_mut((col + 1) * n);
+            let pivot_tail = &upper[col * n + col + 1..col * n + n];
+            for row in lower.chunks_exact_mut(n) {
+                let factor = row[col] * inv;
+                if factor != 0.0 {
+                    row[col] = factor;
+                    for (r, p) in row[col + 1..].iter_mut().zip(pivot_tail) {
+                        *r -= factor * p;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The panels change the order of the loops, not of the operations on any entry: the
+    /// factors and pivots are those of column-by-column elimination bit for bit, for orders
+    /// below, at and across panel boundaries, on matrices needing many row swaps, with zero
+    /// entries (skipped updates) and with a block structure like the Newton matrix's (a
+    /// diagonal block); and a singular matrix fails at the same column.
+    #[test]
+    fn panels_give_the_column_by_column_factors_bit_for_bit() {
+        for n in [1, 2, 7, 8, 9, 16, 17, 46, 83] {
+            let mut a: Vec<f64> = (0..n * n)
+                .map(|i| ((i * 7919 % 1009) as f64 - 504.0) / (1.0 + (i % 13) as f64))
+                .collect();
+            // Zeros in a block (as in the Newton matrix's R1 rows on w) and a zero column
+            // start below the diagonal.
+            for r in 0..n / 2 {
+                for c in n / 2..n {
+                    if c != r + n / 2 {
+                        a[r * n + c] = 0.0;
+                    }
+                }
+            }
+            if n > 3 {
+                for r in 1..n {
+                    a[r * n + 1] = 0.0;
+                }
+                a[n + 1] = 3.0;
+            }
+            let (mut blocked, mut plain) = (a.clone(), a.clone());
+            let (mut p_blocked, mut p_plain) = (vec![0; n], vec![0; n]);
+            assert_eq!(factor_in_place(&mut blocked, &mut p_blocked, n), Ok(()));
+            assert_eq!(factor_column_by_column(&mut plain, &mut p_plain, n), Ok(()));
+            assert_eq!(p_blocked, p_plain, "n = {n}");
+            for (i, (x, y)) in blocked.iter().zip(&plain).enumerate() {
+                assert_eq!(x.to_bits(), y.to_bits(), "n = {n}, entry {i}: {x} vs {y}");
+            }
+        }
+        let n = 12;
+        let mut singular: Vec<f64> = (0..n * n)
+            .map(|i| (i % n) as f64 + (i / n) as f64)
+            .collect();
+        let mut copy = singular.clone();
+        let (mut p1, mut p2) = (vec![0; n], vec![0; n]);
+        let blocked = factor_in_place(&mut singular, &mut p1, n);
+        assert!(
+            matches!(blocked, Err(LuError::SingularPivot { .. })),
+            "{blocked:?}"
+        );
+        assert_eq!(blocked, factor_column_by_column(&mut copy, &mut p2, n));
     }
 
     /// A pivot record of the wrong length, or one naming a row outside the matrix, is an
