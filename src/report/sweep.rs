@@ -71,6 +71,8 @@ pub struct SweepJob {
     previous: Option<PeriodicOrbit>,
     /// The orbit at the point before that and its value, if both have one in contact.
     before_previous: Option<(PeriodicOrbit, f64)>,
+    /// The orbit at the point before that and its value, if all three have one in contact.
+    earlier: Option<(PeriodicOrbit, f64)>,
     reports: Vec<PointReport>,
     effort: Effort,
     workspaces: Workspaces,
@@ -139,6 +141,7 @@ impl SweepJob {
             values,
             previous: None,
             before_previous: None,
+            earlier: None,
             effort: Effort::REFERENCE,
             workspaces: Workspaces::with_chord_steps(),
         }
@@ -163,6 +166,7 @@ impl SweepJob {
         let predictor = predictor(
             self.previous.as_ref(),
             self.before_previous.as_ref(),
+            self.earlier.as_ref(),
             last_value,
             value,
         );
@@ -171,10 +175,12 @@ impl SweepJob {
             periodic_orbit_predicted_with(workspaces, g, predictor, effort)
         }) {
             Ok((report, orbit)) => {
+                let before_previous = self.before_previous.take();
                 self.before_previous = match (self.previous.take(), last_value, &orbit) {
                     (Some(previous), Some(v), Some(_)) => Some((previous, v)),
                     _ => None,
                 };
+                self.earlier = before_previous.filter(|_| self.before_previous.is_some());
                 self.previous = orbit;
                 self.reports.push(report);
                 true
@@ -223,6 +229,7 @@ impl SweepJob {
 fn predictor<'a>(
     previous: Option<&'a PeriodicOrbit>,
     before_previous: Option<&'a (PeriodicOrbit, f64)>,
+    earlier: Option<&'a (PeriodicOrbit, f64)>,
     last_value: Option<f64>,
     value: f64,
 ) -> Option<SweepPredictor<'a>> {
@@ -230,7 +237,22 @@ fn predictor<'a>(
     let last_value = last_value?;
     let before = before_previous
         .map(|(orbit, before)| (orbit, (value - last_value) / (last_value - before)));
-    Some(SweepPredictor { last, before })
+    let earlier = before_previous.zip(earlier).map(|((_, v1), (orbit, v2))| {
+        let (v0, v1, v2) = (last_value, *v1, *v2);
+        (
+            orbit,
+            [
+                (value - v1) * (value - v2) / ((v0 - v1) * (v0 - v2)),
+                (value - v0) * (value - v2) / ((v1 - v0) * (v1 - v2)),
+                (value - v0) * (value - v1) / ((v2 - v0) * (v2 - v1)),
+            ],
+        )
+    });
+    Some(SweepPredictor {
+        last,
+        before,
+        earlier,
+    })
 }
 
 /// Evaluate every model at each frequency, holding `amplitude` (eta or A) fixed.
@@ -277,7 +299,11 @@ mod tests {
                 let mut previous: Option<PeriodicOrbit> = None;
                 loop {
                     let mut workspaces = job.workspaces.clone();
-                    let (last, before) = (job.previous.clone(), job.before_previous.clone());
+                    let (last, before, earlier) = (
+                        job.previous.clone(),
+                        job.before_previous.clone(),
+                        job.earlier.clone(),
+                    );
                     let last_hz = job.reports().last().map(|r| r.f_hz);
                     if !job.step() {
                         break;
@@ -287,7 +313,13 @@ mod tests {
                         freq_hz: report.f_hz,
                         amplitude,
                     };
-                    let predictor = predictor(last.as_ref(), before.as_ref(), last_hz, report.f_hz);
+                    let predictor = predictor(
+                        last.as_ref(),
+                        before.as_ref(),
+                        earlier.as_ref(),
+                        last_hz,
+                        report.f_hz,
+                    );
                     let (same_solve, _) = evaluate_point_with_solver(&bot, &summary, &drive, |g| {
                         periodic_orbit_predicted_with(&mut workspaces, g, predictor, effort)
                     })

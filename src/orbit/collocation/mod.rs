@@ -258,6 +258,10 @@ pub struct SweepPredictor<'a> {
     /// The orbit at the frequency before, f_(i-1), and the secant step ratio
     /// (f_(i+1) - f_i) / (f_i - f_(i-1)); `None` when there is no orbit in contact there.
     pub before: Option<(&'a PeriodicOrbit, f64)>,
+    /// The orbit at f_(i-2) and the weights of the quadratic through the three orbits at
+    /// f_(i+1) (Lagrange's, for the orbits at f_i, f_(i-1), f_(i-2) in that order); `None`
+    /// when any of the three has no orbit in contact.
+    pub earlier: Option<(&'a PeriodicOrbit, [f64; 3])>,
 }
 
 /// As [`periodic_orbit_bounded_with`] for the next frequency of a sweep, started from the
@@ -373,20 +377,43 @@ fn predicted_guess(
             w: extrapolate(&last.w, &before.w),
         })
     });
-    let Some(secant) = secant else {
-        return Some(plain);
+    let quadratic = match (predictor.before, predictor.earlier) {
+        (Some((before, _)), Some((earlier, weights))) if weights.iter().all(|w| w.is_finite()) => {
+            let (eta_before, eta_earlier) = (before.groups.eta, earlier.groups.eta);
+            let before = unknowns_of(before)?.resampled(n, 1.0);
+            let earlier = unknowns_of(earlier)?.resampled(n, 1.0);
+            let combine = |a: &[f64], b: &[f64], c: &[f64]| -> Vec<f64> {
+                a.iter()
+                    .zip(b)
+                    .zip(c)
+                    .map(|((a, b), c)| {
+                        g.eta
+                            * (weights[0] * a / eta_last
+                                + weights[1] * b / eta_before
+                                + weights[2] * c / eta_earlier)
+                    })
+                    .collect()
+            };
+            Some(Unknowns {
+                dtheta: combine(&last.dtheta, &before.dtheta, &earlier.dtheta),
+                w: combine(&last.w, &before.w, &earlier.w),
+            })
+        }
+        _ => None,
     };
-    // The secant guess only if its residual is smaller (a guess outside the model's domain
-    // has none).
+    // The guess with the smallest residual (a guess outside the model's domain has none).
     let m = Model::new(g);
     let ws = workspaces.get(n);
-    let secant_residual = ws.evaluate(&m, theta_e, &secant, false);
-    let plain_residual = ws.evaluate(&m, theta_e, &plain, false);
-    match (secant_residual, plain_residual) {
-        (Some(s), Some(p)) if s < p => Some(secant),
-        (Some(_), None) => Some(secant),
-        _ => Some(plain),
+    let mut best = (ws.evaluate(&m, theta_e, &plain, false), plain);
+    for candidate in [secant, quadratic].into_iter().flatten() {
+        let r = ws.evaluate(&m, theta_e, &candidate, false);
+        if let Some(r) = r {
+            if best.0.is_none_or(|b| r < b) {
+                best = (Some(r), candidate);
+            }
+        }
     }
+    Some(best.1)
 }
 
 /// Smallest step of [`continue_in_frequency`], as a fraction of the sweep's frequency

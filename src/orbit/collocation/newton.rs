@@ -29,6 +29,13 @@ const MAX_CHORD_CONTRACTION: f64 = 0.25;
 /// the solution itself (what an exact Newton step below [`STEP_TOLERANCE`] leaves too: an
 /// error of order its square, under the rounding of the samples).
 const CHORD_ERROR_TOLERANCE: f64 = 3e-14;
+/// Most Broyden updates kept on top of the kept LU factors (see [`Broyden`]); a chord
+/// solve that needs more restarts the updates from the factors alone.
+const MAX_BROYDEN_UPDATES: usize = 24;
+/// A Broyden step is `z / (1 - s·z / |s|²)` for the corrected chord step z and the last
+/// step s; a denominator this close to zero (the update nearly singular) drops the updates
+/// for that step instead.
+const MIN_BROYDEN_DENOMINATOR: f64 = 0.1;
 /// Residuals above this are far enough above rounding level (about 1e-14 here) for the
 /// ratio of two of them to measure a chord step's contraction.
 const RESIDUAL_RATIO_FLOOR: f64 = 1e-11;
@@ -158,6 +165,76 @@ enum ChordStep {
     Rejected,
 }
 
+/// Broyden's ("good") rank-one updates of the chord Jacobian, in the inverse form that keeps
+/// the LU factors (Kelley, *Iterative Methods for Linear and Nonlinear Equations*, 1995,
+/// section 7.3): with H0 the inverse of the factored matrix and full steps s_0, ..., s_m
+/// taken since the factors were made,
+///
+///   H_m = (I + s_m s_(m-1)ᵀ / |s_(m-1)|²) ... (I + s_1 s_0ᵀ / |s_0|²) H0,
+///   s_(m+1) = -H_m F(x_(m+1)) / (1 + s_mᵀ H_m F(x_(m+1)) / |s_m|²),
+///
+/// the secant condition B_(k+1) s_k = F(x_(k+1)) - F(x_k) on each update. The factors then
+/// describe the Jacobian at the current iterate better at every step, so chord steps
+/// converge superlinearly instead of at the fixed contraction of the old Jacobian, for a
+/// few dot products of length 2N per kept step on top of the triangular solves.
+#[derive(Debug, Default)]
+struct Broyden {
+    /// The full steps taken with the kept factors, in order.
+    steps: Vec<Vec<f64>>,
+    /// Their squared Euclidean norms.
+    norms: Vec<f64>,
+}
+
+impl Broyden {
+    /// Forget every update (the factors are refreshed, or a step was not a full chord step).
+    fn clear(&mut self) {
+        self.steps.clear();
+        self.norms.clear();
+    }
+
+    /// Turn the chord step `step` = -H0 F(x) into the Broyden step -H_m F(x) / (1 + ...)
+    /// in place. `false` (and the updates forgotten, `step` left the plain chord step) when
+    /// an update is degenerate.
+    fn correct(&mut self, step: &mut [f64]) -> bool {
+        let Some(last) = self.steps.len().checked_sub(1) else {
+            return true;
+        };
+        let degenerate = |v: f64| !(v.is_finite() && v > 0.0);
+        if self.norms.iter().any(|&n| degenerate(n)) {
+            self.clear();
+            return true;
+        }
+        // `step` is -H0 F; each factor (I + s_(j+1) s_jᵀ / |s_j|²) applies to it as to H0 F.
+        let (mut corrected, plain) = (step.to_vec(), step);
+        for j in 0..last {
+            let c = crate::numerics::dot(&self.steps[j], &corrected) / self.norms[j];
+            for (z, s) in corrected.iter_mut().zip(&self.steps[j + 1]) {
+                *z += c * s;
+            }
+        }
+        let denominator =
+            1.0 - crate::numerics::dot(&self.steps[last], &corrected) / self.norms[last];
+        if !(denominator.abs() >= MIN_BROYDEN_DENOMINATOR) || !denominator.is_finite() {
+            self.clear();
+            return false;
+        }
+        for (p, z) in plain.iter_mut().zip(&corrected) {
+            *p = z / denominator;
+        }
+        true
+    }
+
+    /// Keep the full step just taken; past [`MAX_BROYDEN_UPDATES`] start again from the
+    /// factors alone.
+    fn push(&mut self, step: &[f64]) {
+        if self.steps.len() >= MAX_BROYDEN_UPDATES {
+            self.clear();
+        }
+        self.norms.push(crate::numerics::dot(step, step));
+        self.steps.push(step.to_vec());
+    }
+}
+
 /// The state the steps of [`newton_with`] share: the iterate and its residual, the trial
 /// point and step buffers, and what tells the convergence and refresh tests apart.
 struct Iterate<'a, O: FnMut(f64)> {
@@ -180,6 +257,8 @@ struct Iterate<'a, O: FnMut(f64)> {
     slow: usize,
     /// What the workspace's Newton matrix holds.
     factors: Factors,
+    /// Broyden updates of the kept factors (chord steps only).
+    broyden: Broyden,
     observe: O,
 }
 
@@ -219,6 +298,7 @@ impl<'a, O: FnMut(f64)> Iterate<'a, O> {
             previous_step: f64::INFINITY,
             slow: 0,
             factors,
+            broyden: Broyden::default(),
             observe,
         })
     }
@@ -276,6 +356,7 @@ impl<'a, O: FnMut(f64)> Iterate<'a, O> {
             None => return Err(NewtonFailure::LeftDomain { iteration }),
         };
         self.factors = Factors::Unfactored;
+        self.broyden.clear();
         Ok(())
     }
 
@@ -302,7 +383,13 @@ impl<'a, O: FnMut(f64)> Iterate<'a, O> {
     /// decreases the residual enough, `None` if it is to be rejected (no decrease, outside
     /// the domain, or no finite step).
     fn trial_chord_step(&mut self) -> Option<(f64, f64)> {
-        let step = self.newton_step()?;
+        let mut step = self.newton_step()?;
+        if !self.broyden.steps.is_empty() && self.broyden.correct(&mut self.step_rhs) {
+            step = self.step_rhs.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+            if !step.is_finite() {
+                return None;
+            }
+        }
         self.set_trial(1.0);
         let new_res = self.evaluate_trial()?;
         (new_res <= (1.0 - SUFFICIENT_DECREASE) * self.res || new_res <= ROUNDING_RESIDUAL)
@@ -319,6 +406,7 @@ impl<'a, O: FnMut(f64)> Iterate<'a, O> {
             return Ok(ChordStep::Rejected);
         };
         self.accept_trial(new_res, iteration)?;
+        self.broyden.push(&self.step_rhs);
         // The contraction is measured by the step ratio (the steps of a chord iteration
         // shrink by its contraction factor), and by the residual ratio while the residual
         // is well above rounding level, where that ratio is noise.
