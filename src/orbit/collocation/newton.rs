@@ -3,6 +3,7 @@
 use super::workspace::{Steps, Unknowns, Workspace};
 use super::RESIDUAL_TOLERANCE;
 use crate::model::rhs::Model;
+use crate::numerics::dot;
 
 /// Newton stops when a full step's max-norm is below this, relative to 1 + |x|: Newton
 /// converges quadratically, so the error left after such a step is of order its square,
@@ -30,7 +31,7 @@ const MAX_CHORD_CONTRACTION: f64 = 0.25;
 /// error of order its square, under the rounding of the samples).
 const CHORD_ERROR_TOLERANCE: f64 = 3e-14;
 /// Most Broyden updates kept on top of the kept LU factors (see [`Broyden`]); a chord
-/// solve that needs more restarts the updates from the factors alone.
+/// solve that needs more starts the updates again from the factors alone.
 const MAX_BROYDEN_UPDATES: usize = 24;
 /// A Broyden step is `z / (1 - s·z / |s|²)` for the corrected chord step z and the last
 /// step s; a denominator this close to zero (the update nearly singular) drops the updates
@@ -179,59 +180,76 @@ enum ChordStep {
 /// few dot products of length 2N per kept step on top of the triangular solves.
 #[derive(Debug, Default)]
 struct Broyden {
-    /// The full steps taken with the kept factors, in order.
+    /// The full steps taken with the kept factors, in order: the first `kept` entries
+    /// (the rest are buffers kept for reuse).
     steps: Vec<Vec<f64>>,
     /// Their squared Euclidean norms.
     norms: Vec<f64>,
+    /// Steps kept.
+    kept: usize,
+    /// The chord step being corrected.
+    corrected: Vec<f64>,
 }
 
 impl Broyden {
     /// Forget every update (the factors are refreshed, or a step was not a full chord step).
     fn clear(&mut self) {
-        self.steps.clear();
+        self.kept = 0;
         self.norms.clear();
+    }
+
+    /// Whether any update is kept.
+    fn is_empty(&self) -> bool {
+        self.kept == 0
     }
 
     /// Turn the chord step `step` = -H0 F(x) into the Broyden step -H_m F(x) / (1 + ...)
     /// in place. `false` (and the updates forgotten, `step` left the plain chord step) when
     /// an update is degenerate.
     fn correct(&mut self, step: &mut [f64]) -> bool {
-        let Some(last) = self.steps.len().checked_sub(1) else {
+        let Some(last) = self.kept.checked_sub(1) else {
             return true;
         };
-        let degenerate = |v: f64| !(v.is_finite() && v > 0.0);
-        if self.norms.iter().any(|&n| degenerate(n)) {
-            self.clear();
-            return true;
-        }
-        // `step` is -H0 F; each factor (I + s_(j+1) s_jᵀ / |s_j|²) applies to it as to H0 F.
-        let (mut corrected, plain) = (step.to_vec(), step);
-        for j in 0..last {
-            let c = crate::numerics::dot(&self.steps[j], &corrected) / self.norms[j];
-            for (z, s) in corrected.iter_mut().zip(&self.steps[j + 1]) {
-                *z += c * s;
-            }
-        }
-        let denominator =
-            1.0 - crate::numerics::dot(&self.steps[last], &corrected) / self.norms[last];
-        if !(denominator.abs() >= MIN_BROYDEN_DENOMINATOR) || !denominator.is_finite() {
+        if self.norms.iter().any(|&n| !(n.is_finite() && n > 0.0)) {
             self.clear();
             return false;
         }
-        for (p, z) in plain.iter_mut().zip(&corrected) {
+        // `step` is -H0 F; each factor (I + s_(j+1) s_jᵀ / |s_j|²) applies to it as to H0 F.
+        self.corrected.clear();
+        self.corrected.extend_from_slice(step);
+        for j in 0..last {
+            let c = dot(&self.steps[j], &self.corrected) / self.norms[j];
+            for (z, s) in self.corrected.iter_mut().zip(&self.steps[j + 1]) {
+                *z += c * s;
+            }
+        }
+        let denominator = 1.0 - dot(&self.steps[last], &self.corrected) / self.norms[last];
+        if !(denominator.abs() >= MIN_BROYDEN_DENOMINATOR && denominator.is_finite()) {
+            self.clear();
+            return false;
+        }
+        for (p, z) in step.iter_mut().zip(&self.corrected) {
             *p = z / denominator;
         }
         true
     }
 
-    /// Keep the full step just taken; past [`MAX_BROYDEN_UPDATES`] start again from the
-    /// factors alone.
+    /// Keep the full step just taken; past [`MAX_BROYDEN_UPDATES`] forget them all instead,
+    /// so that the next step starts again from the factors alone (the first kept step must
+    /// be one taken with them).
     fn push(&mut self, step: &[f64]) {
-        if self.steps.len() >= MAX_BROYDEN_UPDATES {
+        if self.kept >= MAX_BROYDEN_UPDATES {
             self.clear();
+            return;
         }
-        self.norms.push(crate::numerics::dot(step, step));
-        self.steps.push(step.to_vec());
+        self.norms.push(dot(step, step));
+        if let Some(buffer) = self.steps.get_mut(self.kept) {
+            buffer.clear();
+            buffer.extend_from_slice(step);
+        } else {
+            self.steps.push(step.to_vec());
+        }
+        self.kept += 1;
     }
 }
 
@@ -384,7 +402,7 @@ impl<'a, O: FnMut(f64)> Iterate<'a, O> {
     /// the domain, or no finite step).
     fn trial_chord_step(&mut self) -> Option<(f64, f64)> {
         let mut step = self.newton_step()?;
-        if !self.broyden.steps.is_empty() && self.broyden.correct(&mut self.step_rhs) {
+        if !self.broyden.is_empty() && self.broyden.correct(&mut self.step_rhs) {
             step = self.step_rhs.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
             if !step.is_finite() {
                 return None;
