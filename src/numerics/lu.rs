@@ -137,18 +137,10 @@ pub fn factor_in_place(a: &mut [f64], pivots: &mut [usize], n: usize) -> Result<
     Ok(())
 }
 
-/// Column `col` of the panel `first..end` of [`factor_in_place`]: choose and swap in its
-/// pivot row, bring that row's part right of the panel up to date (the panel's earlier
-/// columns), store the multipliers below the pivot and update the panel's columns right of
-/// `col` in those rows.
-fn eliminate_panel_column(
-    a: &mut [f64],
-    pivots: &mut [usize],
-    n: usize,
-    first: usize,
-    end: usize,
-    col: usize,
-) -> Result<(), LuError> {
+/// Partial pivoting at column `col`: the row at or below `col` with the largest entry in
+/// that column (the first of equals) is swapped with row `col` and recorded in `pivots`;
+/// an error when that entry is zero or not finite (the matrix is singular).
+fn swap_in_pivot(a: &mut [f64], pivots: &mut [usize], n: usize, col: usize) -> Result<(), LuError> {
     let mut pivot_row = col;
     let mut pivot_abs = a[col * n + col].abs();
     for row in col + 1..n {
@@ -166,6 +158,22 @@ fn eliminate_panel_column(
         let (top, bottom) = a.split_at_mut(pivot_row * n);
         top[col * n..col * n + n].swap_with_slice(&mut bottom[..n]);
     }
+    Ok(())
+}
+
+/// Column `col` of the panel `first..end` of [`factor_in_place`]: choose and swap in its
+/// pivot row, bring that row's part right of the panel up to date (the panel's earlier
+/// columns), store the multipliers below the pivot and update the panel's columns right of
+/// `col` in those rows.
+fn eliminate_panel_column(
+    a: &mut [f64],
+    pivots: &mut [usize],
+    n: usize,
+    first: usize,
+    end: usize,
+    col: usize,
+) -> Result<(), LuError> {
+    swap_in_pivot(a, pivots, n, col)?;
     // The pivot row's delayed updates from the panel's columns before this one.
     let (done, rest) = a.split_at_mut(col * n);
     update_row(&mut rest[..n], &done[..], n, first, col);
@@ -368,28 +376,15 @@ mod tests {
     }
 
     /// The column-by-column elimination that [`factor_in_place`] reorganises in panels
-    /// (the code it replaced): each column's update of every entry to its right at once.
+    /// (the code it replaced, with the same pivoting): each column's update of every entry
+    /// to its right at once.
     fn factor_column_by_column(
         a: &mut [f64],
         pivots: &mut [usize],
         n: usize,
     ) -> Result<(), LuError> {
         for col in 0..n {
-            let mut pivot_row = col;
-            for row in col + 1..n {
-                if a[row * n + col].abs() > a[pivot_row * n + col].abs() {
-                    pivot_row = row;
-                }
-            }
-            let pivot_abs = a[pivot_row * n + col].abs();
-            if !(pivot_abs > 0.0 && pivot_abs.is_finite()) {
-                return Err(LuError::SingularPivot { column: col });
-            }
-            pivots[col] = pivot_row;
-            if pivot_row != col {
-                let (top, bottom) = a.split_at_mut(pivot_row * n);
-                top[col * n..col * n + n].swap_with_slice(&mut bottom[..n]);
-            }
+            swap_in_pivot(a, pivots, n, col)?;
             let inv = 1.0 / a[col * n + col];
             let (upper, lower) = a.split_at_mut((col + 1) * n);
             let pivot_tail = &upper[col * n + col + 1..col * n + n];
