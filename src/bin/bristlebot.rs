@@ -1,9 +1,9 @@
-//! Command-line front end: `bristlebot point`, `inversion` and `design` (JSON) and
-//! `bristlebot curve` (CSV).
+//! Command-line front end: `bristlebot point`, `inversion`, `design` and `sensitivities`
+//! (JSON) and `bristlebot curve` (CSV).
 
 use bristlebot::cli::{
-    design_json, help, inversion_json, parse_invocation, Command, DesignCommand, DesignOutcome,
-    Invocation,
+    design_json, help, inversion_json, parse_invocation, sensitivities_json, Command,
+    DesignCommand, DesignOutcome, Invocation,
 };
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::PeriodicOrbit;
@@ -126,6 +126,10 @@ fn run_design(command: DesignCommand) -> ExitCode {
         DesignCommand::Design(request) => match design_json(&request) {
             DesignOutcome::Solved(json) => json,
             DesignOutcome::Unsolved(e) => return fail(&e.to_string()),
+        },
+        DesignCommand::Sensitivities(request) => match sensitivities_json(&request) {
+            Ok(json) => json,
+            Err(e) => return fail(&e),
         },
     };
     print(&text)

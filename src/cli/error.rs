@@ -6,7 +6,8 @@ use std::fmt;
 /// A command line that cannot be run; the message is one line.
 #[derive(Debug, Clone, PartialEq)]
 pub enum CliError {
-    /// The first argument is not `point`, `curve`, `inversion`, `design` or `--help`.
+    /// The first argument is not `point`, `curve`, `inversion`, `design`, `sensitivities`
+    /// or `--help`.
     UnknownCommand(String),
     /// A flag the command does not take.
     UnknownFlag {
@@ -49,7 +50,7 @@ impl fmt::Display for CliError {
         match self {
             CliError::UnknownCommand(c) => write!(
                 f,
-                "unknown command '{}': expected 'point', 'curve', 'inversion' or 'design' (see --help)",
+                "unknown command '{}': expected 'point', 'curve', 'inversion', 'design' or 'sensitivities' (see --help)",
                 one_line(c)
             ),
             CliError::UnknownFlag { command, flag } => write!(

@@ -24,6 +24,7 @@ const USAGE: &str = "bristlebot: mean drift of a bristle bot on a vertically vib
      \x20 bristlebot inversion [BOT FLAGS] (--eta E | --amplitude-mm A) [--f-min-hz 1 --f-max-hz 60]\n\
      \x20 bristlebot design --target-f-inv-hz X --solve-for stiffness-mnm|alpha-deg|length-mm|mass-g\n\
      \x20     [BOT FLAGS] (--eta E | --amplitude-mm A) [--f-min-hz 1 --f-max-hz 60]\n\
+     \x20 bristlebot sensitivities [BOT FLAGS] (--eta E | --amplitude-mm A) [--f-min-hz 1 --f-max-hz 60]\n\
      \x20 bristlebot --help\n\
      \n\
      point prints one JSON object: the dimensionless groups, both inversion frequencies, the\n\
@@ -36,6 +37,11 @@ const USAGE: &str = "bristlebot: mean drift of a bristle bot on a vertically vib
      model's first crossing at X Hz (to 1e-4 Hz), crossing_hz, and what the paper's and the\n\
      loaded formula would ask for (paper_value, loaded_value; null when out of reach);\n\
      exit status 2 with the reachable interval when no value in the range does it.\n\
+     sensitivities prints JSON: for +10% of each of k, alpha, L, M and mu (alpha in degrees)\n\
+     the value, change and percent change of f_inv_loaded_hz, first_crossing_hz (as\n\
+     inversion finds it) and peak_speed_mm_s (the full model's fastest forward drift in the\n\
+     range, refined between the sweep's frequencies); a row out of range or collapsing the\n\
+     bristles says so in its outcome.\n\
      mean_w is <w> in the paper's normalisation: mean_w / eta^2 -> w_star_loaded as eta -> 0.\n\
      \n\
      FLAGS (ranges inclusive; default = the paper's prototype):\n";
@@ -71,7 +77,7 @@ pub fn help() -> String {
         s.push_str(&setting_line(key));
     }
     s.push_str(&format!(
-        "  {:<17} lowest frequency of the curve (inversion, design: of the range, default 1) [Hz]; {} to {}\n\
+        "  {:<17} lowest frequency of the curve (inversion, design, sensitivities: of the range, default 1) [Hz]; {} to {}\n\
          \x20 {:<17} highest frequency of the curve [Hz]; above --f-min-hz, up to {}\n\
          \x20 {:<17} number of evenly spaced frequencies; 2 to {}\n\
          \x20 {:<17} point only: also solve by RK4 shooting and report it under \"check\"\n\

@@ -5,10 +5,12 @@
 mod design;
 mod error;
 mod help;
+mod sensitivity;
 
 pub use design::{design_json, inversion_json, DesignOutcome};
 pub use error::CliError;
 pub use help::help;
+pub use sensitivity::sensitivities_json;
 
 use crate::error::ParamError;
 use crate::model::params::{Amplitude, BotParams, BotUi, FREQUENCY};
@@ -47,7 +49,7 @@ pub enum Command {
     },
 }
 
-/// A design command: `inversion` or `design` (kept apart from [`Command`], whose variants
+/// A design command: `inversion`, `design` or `sensitivities` (kept apart from [`Command`], whose variants
 /// callers match exhaustively).
 #[derive(Debug, Clone, PartialEq)]
 pub enum DesignCommand {
@@ -64,6 +66,9 @@ pub enum DesignCommand {
     },
     /// Solve one parameter for a target first crossing, as JSON.
     Design(DesignRequest),
+    /// The changes of f_inv,loaded, the first crossing and the peak speed for +10% of
+    /// each of k, alpha, L, M, mu, as JSON.
+    Sensitivities(crate::report::sensitivity::SensitivityRequest),
 }
 
 /// Any command line: one of [`Command`] or of [`DesignCommand`].
@@ -71,7 +76,7 @@ pub enum DesignCommand {
 pub enum Invocation {
     /// `point`, `curve` or help.
     Run(Command),
-    /// `inversion` or `design`.
+    /// `inversion`, `design` or `sensitivities`.
     Design(DesignCommand),
 }
 
@@ -90,6 +95,7 @@ enum Kind {
     Curve,
     Inversion,
     Design,
+    Sensitivities,
 }
 
 impl Kind {
@@ -191,6 +197,7 @@ pub fn parse_invocation<S: AsRef<str>>(args: &[S]) -> Result<Invocation, CliErro
         "curve" => Kind::Curve,
         "inversion" => Kind::Inversion,
         "design" => Kind::Design,
+        "sensitivities" => Kind::Sensitivities,
         other => return Err(CliError::UnknownCommand(other.to_string())),
     };
     let Some(given) = Given::read(kind, command, &args[1..])? else {
@@ -205,6 +212,7 @@ pub fn parse_invocation<S: AsRef<str>>(args: &[S]) -> Result<Invocation, CliErro
     match kind {
         Kind::Curve => given.curve(bot, amplitude).map(Invocation::Run),
         Kind::Point => given.point(bot, amplitude).map(Invocation::Run),
+        Kind::Sensitivities => given.sensitivities(amplitude).map(Invocation::Design),
         _ => given.inversion(bot, amplitude).map(Invocation::Design),
     }
 }

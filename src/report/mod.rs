@@ -4,6 +4,7 @@
 pub mod design;
 pub mod inversion;
 pub mod point;
+pub mod sensitivity;
 pub mod sweep;
 pub mod tracking;
 pub mod units;
