@@ -8,6 +8,7 @@ pub mod dashes;
 pub mod layout;
 pub mod leaders;
 pub mod legend;
+pub mod pinned;
 pub mod ticks;
 pub mod time_series;
 pub mod tracking;

@@ -52,6 +52,8 @@ pub struct ChartData {
     /// The full model's own inversion frequencies (Hz), root-found on the full model
     /// (`report::inversion`), each marked by a ring on the zero line; empty until known.
     pub full_crossings_hz: Vec<f64>,
+    /// Pinned designs' full-model curves, each in its own colour (`draw::pinned`).
+    pub pinned: Vec<super::pinned::PinnedCurve>,
 }
 
 /// Y range covering every finite value of the models shown and zero, padded by 8%.
@@ -65,6 +67,7 @@ fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
             FullSample::Value(v) if show.full => Some(*v),
             _ => None,
         }))
+        .chain(super::pinned::values(&data.pinned))
         .filter(|v| v.is_finite());
     let (lo, hi) = values.fold((0.0_f64, 0.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
     if hi - lo <= f64::MIN_POSITIVE * 1e10 {
@@ -498,6 +501,7 @@ fn legend_entries(
             t("full model: not converged (no value)", "not converged"),
         ));
     }
+    wanted.extend(super::pinned::legend_entries(pen, &data.pinned));
     if data.full.len() < data.full_total {
         let pct = 100 * data.full.len() / data.full_total.max(1);
         wanted.push((
@@ -929,6 +933,8 @@ impl Frame<'_> {
         self.axes.draw_grid(area, pen)?;
         self.zero_line(area, pen)?;
         self.inversion_lines(area, pen, data)?;
+        let px = |f: f64, v: f64| self.px(f, v);
+        super::pinned::draw_pinned(area, pen, &data.pinned, (self.f_min, self.f_max), &px)?;
         if show.paper {
             self.dashed_curve(area, pen, &data.paper, pen.pal.paper)?;
         }
@@ -1178,7 +1184,7 @@ impl Frame<'_> {
 }
 
 /// The full model's valid samples as runs, broken wherever there is no valid value.
-fn full_segments(full: &[(f64, FullSample)]) -> Vec<Vec<(f64, f64)>> {
+pub(crate) fn full_segments(full: &[(f64, FullSample)]) -> Vec<Vec<(f64, f64)>> {
     let mut segments: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
     for (f, sample) in full {
         match sample {

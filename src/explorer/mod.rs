@@ -4,6 +4,7 @@
 
 pub mod format;
 pub mod full_curve;
+pub mod pins;
 pub mod presets;
 pub mod query;
 pub mod readouts;

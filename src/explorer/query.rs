@@ -34,7 +34,7 @@ impl UrlKey {
 
 /// Keys that other parts of the page read (layout options, and the bot's view read by
 /// [`parse_view_options`]); accepted without a warning by [`parse_query`].
-pub const PAGE_KEYS: [&str; 8] = [
+pub const PAGE_KEYS: [&str; 9] = [
     "embed",
     "controls",
     "debug",
@@ -43,12 +43,15 @@ pub const PAGE_KEYS: [&str; 8] = [
     "present",
     VIEW_KEY,
     COMPARE_KEY,
+    PIN_KEY,
 ];
 
 /// The URL key of the bot's view (`travel` or `slow`).
 pub const VIEW_KEY: &str = "view";
 /// The URL key of the "compare with" frequency f2 (Hz; empty or absent: off).
 pub const COMPARE_KEY: &str = "f2";
+/// The URL key of the pinned designs (read by `explorer::pins`).
+pub const PIN_KEY: &str = "pin";
 
 /// How the bot canvas shows the motion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

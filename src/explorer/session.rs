@@ -255,6 +255,7 @@ impl Session {
                 Vec::new()
             },
             full_crossings_hz: Vec::new(),
+            pinned: Vec::new(),
         }
     }
 

@@ -1,7 +1,8 @@
 //! The browser boundary of the design tools: the full model's own inversion frequencies
 //! (sign changes from the page's curve, refined in a Web Worker by [`CrossingRefiner`],
 //! shown by [`Explorer::set_full_crossings`]) and the target solver ([`solve_target`],
-//! also for a worker). Records cross as small numeric arrays, results as short JSON.
+//! also for a worker), and the sensitivities table ([`sensitivities_for`], in the same
+//! worker). Records cross as small numeric arrays, results as short JSON.
 
 use super::{js_error, to_json, Explorer};
 use crate::draw::ChartData;
@@ -14,6 +15,7 @@ use crate::report::inversion::{
     crossings_sentence, sign_changes, CrossingSearch, Outcome, SignChange,
 };
 use crate::report::point::FullStatus;
+use crate::report::sensitivity::{sensitivities, SensitivityProgress, SensitivityRequest};
 use wasm_bindgen::prelude::*;
 
 /// Numbers per sign-change record: kind (0 bracket, 1 gap), lower and upper frequency
@@ -220,6 +222,7 @@ impl Explorer {
                 Outcome::Interrupted { .. } => None,
             })
             .collect();
+        data.pinned = self.pinned_curves();
         data
     }
 }
@@ -322,4 +325,27 @@ pub fn solve_target(
             }))
         }
     })
+}
+
+/// The sensitivities of the design in `query` (as `Explorer.query()` gives it) in a Web
+/// Worker, as `bristlebot sensitivities` prints them (JSON, see
+/// `report::sensitivity::SensitivityReport`): for +10% of each of k, alpha, L, M and mu,
+/// the changes of f_inv,loaded, of the full model's first crossing and of the peak
+/// forward speed over the chart's range. `progress` is called with a JSON {done, total}
+/// (bots) after each bot; a bad query throws a message.
+#[wasm_bindgen(js_name = sensitivities)]
+pub fn sensitivities_for(query: &str, progress: &js_sys::Function) -> Result<String, JsValue> {
+    super::install_panic_hook();
+    let settings = settings_from(query)?;
+    let request = SensitivityRequest {
+        bot: settings.bot_ui(),
+        amplitude: settings.amplitude(),
+        f_min_hz: settings.f_min_hz,
+        f_max_hz: settings.f_max_hz,
+    };
+    let mut observe = |p: SensitivityProgress| {
+        let _ = progress.call1(&JsValue::NULL, &JsValue::from_str(&to_json(&p)));
+    };
+    let report = sensitivities(&request, &mut observe).map_err(js_error)?;
+    Ok(to_json(&report))
 }

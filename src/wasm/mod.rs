@@ -22,6 +22,7 @@ use web_sys::HtmlCanvasElement;
 
 pub mod design;
 mod measured_canvas;
+mod pins;
 use measured_canvas::{Measured, MeasuredCanvas};
 mod tracking;
 pub use tracking::FromRest;
@@ -262,6 +263,7 @@ pub struct Explorer {
     /// The bot canvas's view, the travel view's clock and lanes (see `travel.rs`).
     travel: travel::TravelState,
     full_crossings: design::CrossingsShown,
+    pins: pins::PinsShown,
 }
 
 /// How the bot canvas is animated (see [`Explorer::set_animation_view`]).
@@ -294,6 +296,7 @@ impl Explorer {
             animation: AnimationView::default(),
             travel: travel::TravelState::default(),
             full_crossings: Default::default(),
+            pins: Default::default(),
         })
     }
 
