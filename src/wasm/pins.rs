@@ -50,11 +50,13 @@ struct PinsOut {
     shown: bool,
 }
 
-/// A pin of a link still to compute: its id and the query of its design.
+/// A pin of a link still to compute: its id, the query of its design and the number of
+/// points of its grid.
 #[derive(serde::Serialize)]
 struct PinJob {
     id: u32,
     query: String,
+    points: usize,
 }
 
 #[wasm_bindgen]
@@ -132,8 +134,9 @@ impl Explorer {
         to_json(&problems)
     }
 
-    /// The pins whose curves are still to compute, as JSON [{id, query}]: the query of
-    /// each design (for a `SweepWorker` over every index of its grid).
+    /// The pins whose curves are still to compute, as JSON [{id, query, points}]: the
+    /// query of each design and the size of its grid (for a `SweepWorker` over every
+    /// index of it).
     #[wasm_bindgen(js_name = pinJobs)]
     pub fn pin_jobs(&self) -> String {
         let jobs: Vec<PinJob> = self
@@ -145,6 +148,7 @@ impl Explorer {
             .map(|p| PinJob {
                 id: p.id,
                 query: to_query(&p.settings),
+                points: p.curve.frequencies().len(),
             })
             .collect();
         to_json(&jobs)

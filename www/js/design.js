@@ -1,12 +1,15 @@
 // The design tools on the page: the full model's own inversion frequencies (`#f-inv-full`
 // and the rings on the chart), refined in a Web Worker once the full-model curve is
-// complete, and the target solver (`#target-f-inv`, `#target-param`, `#solve-target`,
-// result in `#design-result`), also in a worker. The numbers and sentences come from Rust
-// (src/wasm/design.rs); this module starts the workers and moves their results. The
-// frame loop calls `updateDesign` (which also binds the button on its first call).
+// complete; then, in another worker, the sensitivities table (`#sensitivities`: +10% of
+// each of k, alpha, L, M, mu); the target solver (`#target-f-inv`, `#target-param`,
+// `#solve-target`, result in `#design-result`), also in a worker; and the pinned designs
+// (pins.js). The numbers and sentences come from Rust (src/wasm/design.rs); this module
+// starts the workers and moves their results. The frame loop calls `updateDesign` (which
+// also binds the button on its first call).
 import { $, state } from "./state.js";
 import { compiledModule, guarded } from "./solver.js";
 import { changed } from "./controls.js";
+import { updatePins } from "./pins.js";
 
 /**
  * How long (ms) a complete curve must stay the current one before its crossings are
@@ -24,6 +27,9 @@ const crossings = {
   explorer: null,
   curveId: null,
 };
+
+/** The sensitivities' worker and the curve id it is for, private to this module. */
+const sensitivity = { worker: null, curveId: null };
 
 /** The target solver's worker, while it runs. */
 const solver = { worker: null };
@@ -65,12 +71,14 @@ function startCrossings(curveId) {
       state.dirty.chart = true;
       worker.terminate();
       crossings.worker = null;
+      startSensitivities(curveId);
     } else if (m.type === "outcomes") {
       $("f-inv-full").textContent = `computing… (${m.done} of ${m.total} sign changes refined)`;
     } else if (m.type === "failed") {
       $("f-inv-full").textContent = `could not be computed: ${m.error}`;
       worker.terminate();
       crossings.worker = null;
+      startSensitivities(curveId);
     }
   });
   worker.postMessage({ type: "crossings", module: compiledModule(), query, changes });
@@ -87,6 +95,7 @@ export function updateDesign() {
     bound = true;
     $("solve-target").addEventListener("click", guarded(solveTarget));
   }
+  updatePins();
   const curveId = explorer.fullCurveId();
   if (crossings.explorer === explorer && crossings.curveId === curveId) return;
   if (crossings.curveId !== null || crossings.explorer !== explorer) {
@@ -94,6 +103,7 @@ export function updateDesign() {
     crossings.worker = null;
     showCrossings(explorer.fullCrossingsReadout());
   }
+  stopSensitivities();
   if (!state.fullCurveDone) {
     crossings.curveId = null;
     crossings.explorer = explorer;
@@ -107,6 +117,111 @@ export function updateDesign() {
   crossings.explorer = explorer;
   crossings.curveId = curveId;
   startCrossings(curveId);
+}
+
+/** The sensitivities table's state and its status line. */
+function tableState(name, text) {
+  $("sensitivities").dataset.state = name;
+  $("sensitivities-status").textContent = text;
+}
+
+/** Drop the sensitivities of an older curve (the worker stops, the table waits). */
+function stopSensitivities() {
+  sensitivity.worker?.terminate();
+  sensitivity.worker = null;
+  if (sensitivity.curveId === null && $("sensitivities").dataset.state === "waiting") return;
+  sensitivity.curveId = null;
+  $("sensitivities-body").replaceChildren();
+  tableState("waiting", "computed once the full model's crossings are known…");
+}
+
+/** Start the sensitivities of the complete curve `curveId` in a worker. */
+function startSensitivities(curveId) {
+  const explorer = state.explorer;
+  const query = explorer.query();
+  let worker;
+  try {
+    worker = newWorker();
+  } catch (err) {
+    tableState("failed", `not available: ${err}`);
+    return;
+  }
+  sensitivity.worker = worker;
+  sensitivity.curveId = curveId;
+  tableState("computing", "computing… (the design itself)");
+  worker.onmessage = guarded((e) => {
+    const m = e.data;
+    if (sensitivity.worker !== worker || state.explorer !== explorer || explorer.fullCurveId() !== curveId) return;
+    if (m.type === "sensitivity-progress") {
+      tableState("computing", `computing… (${m.done} of ${m.total} designs solved)`);
+    } else if (m.type === "sensitivities") {
+      worker.terminate();
+      sensitivity.worker = null;
+      showSensitivities(m.result);
+    } else if (m.type === "failed") {
+      worker.terminate();
+      sensitivity.worker = null;
+      tableState("failed", `could not be computed: ${m.error}`);
+    }
+  });
+  worker.postMessage({ type: "sensitivities", module: compiledModule(), query });
+}
+
+/** A table cell with `text`, its full-precision number in `data-value` (empty when none). */
+function cell(text, value, key) {
+  const td = document.createElement("td");
+  td.textContent = text;
+  td.dataset.value = value === null || value === undefined ? "" : String(value);
+  if (key) td.dataset.key = key;
+  return td;
+}
+
+/** "15.31 Hz (+3.86%)" for a change {value, change, percent} in `unit`. */
+function changeText(c, unit, digits) {
+  if (c.value === null) return "none";
+  const pct = c.percent === null ? "" : ` (${c.percent >= 0 ? "+" : "−"}${fmt(Math.abs(c.percent), 3)}%)`;
+  return `${fmt(c.value, digits)} ${unit}${pct}`;
+}
+
+/** Fill `#sensitivities` from the worker's table (`report::sensitivity` JSON). */
+function showSensitivities(r) {
+  const body = $("sensitivities-body");
+  body.replaceChildren();
+  const base = document.createElement("tr");
+  base.dataset.parameter = "base";
+  const th = document.createElement("th");
+  th.scope = "row";
+  th.textContent = "this design";
+  const peak = r.base.peak;
+  base.append(
+    th,
+    cell(`${fmt(r.base.f_inv_loaded_hz, 5)} Hz`, r.base.f_inv_loaded_hz, "f_inv_loaded_hz"),
+    cell(r.base.first_crossing_hz === null ? "none" : `${fmt(r.base.first_crossing_hz, 5)} Hz`, r.base.first_crossing_hz, "first_crossing_hz"),
+    cell(peak === null ? "no forward motion" : `${fmt(peak.speed_mm_s, 4)} mm/s at ${fmt(peak.f_hz, 4)} Hz`, peak?.speed_mm_s, "peak_speed_mm_s"),
+  );
+  body.append(base);
+  for (const row of r.rows) {
+    const tr = document.createElement("tr");
+    tr.dataset.parameter = row.parameter;
+    tr.dataset.outcome = row.outcome;
+    const head = document.createElement("th");
+    head.scope = "row";
+    head.textContent = `${row.parameter} +10% (${fmt(row.from, 4)} → ${fmt(row.to, 4)} ${row.unit})`;
+    tr.append(head);
+    if (row.outcome === "computed") {
+      tr.append(
+        cell(changeText(row.f_inv_loaded_hz, "Hz", 5), row.f_inv_loaded_hz.value, "f_inv_loaded_hz"),
+        cell(changeText(row.first_crossing_hz, "Hz", 5), row.first_crossing_hz.value, "first_crossing_hz"),
+        cell(changeText(row.peak_speed_mm_s, "mm/s", 4), row.peak_speed_mm_s.value, "peak_speed_mm_s"),
+      );
+    } else {
+      const td = cell(row.text, null, "reason");
+      td.colSpan = 3;
+      tr.append(td);
+    }
+    body.append(tr);
+  }
+  tableState("ready", `+${r.step_percent}% of each parameter, the others kept; over ${fmt(r.f_min_hz, 4)}–${fmt(r.f_max_hz, 4)} Hz at the held amplitude (${r.evaluations} orbits solved at reference accuracy)`);
 }
 
 /** `v` to `digits` significant digits. */

@@ -4,14 +4,16 @@ import { $, isDark, page, state } from "./state.js";
 import { guarded } from "./solver.js";
 import { isCompact, showList } from "./charts.js";
 import { viewQuery } from "./travel.js";
+import { curvesCsv, pinQuery } from "./pins.js";
 
 /**
- * The page's URL with the current settings and chart view (and `embed=1` for the embed
- * code; the `theme` of the page when it was forced).
+ * The page's URL with the current settings and chart view, the pinned designs (key `pin`,
+ * see src/explorer/pins.rs), and `embed=1` for the embed code; the `theme` of the page
+ * when it was forced.
  */
 export function shareUrl(embed) {
   const show = showList();
-  const extra = `${show ? `&show=${show}` : ""}${page.theme ? `&theme=${page.theme}` : ""}`;
+  const extra = `${show ? `&show=${show}` : ""}${pinQuery()}${page.theme ? `&theme=${page.theme}` : ""}`;
   const base = `${location.origin}${location.pathname}?${state.explorer.query()}${viewQuery()}${extra}`;
   return embed ? `${base}&embed=1` : base;
 }
@@ -63,7 +65,7 @@ export function bindShare() {
     copyText(code, "The embed code");
   }));
   $("export-csv").addEventListener("click", guarded(() => {
-    download("bristlebot-curves.csv", new Blob([state.explorer.curvesCsv()], { type: "text/csv" }));
+    download("bristlebot-curves.csv", new Blob([curvesCsv()], { type: "text/csv" }));
   }));
   $("export-json").addEventListener("click", guarded(() => {
     download("bristlebot-state.json", new Blob([state.explorer.stateJson()], { type: "application/json" }));
