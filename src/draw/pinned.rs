@@ -6,7 +6,6 @@
 //! dark-scheme variant readable on that background.
 
 use super::layout::{Mark, RichText};
-use super::velocity::{full_segments, FullSample};
 use super::{ChartError, Pen};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -16,8 +15,9 @@ use plotters::prelude::*;
 pub struct PinnedCurve {
     /// Its legend text, e.g. "pin 1: k 2.5 mN·m, α 40°".
     pub label: String,
-    /// Its full-model samples in the chart's units, in frequency order.
-    pub samples: Vec<(f64, FullSample)>,
+    /// Its full-model samples in the chart's units, in frequency order: (f in Hz, the
+    /// mean velocity, or `None` where the orbit lost contact or did not converge).
+    pub samples: Vec<(f64, Option<f64>)>,
 }
 
 /// The pins' colours on a light background: purple, crimson, brown, olive.
@@ -69,10 +69,9 @@ pub fn legend_entries(pen: &Pen, pinned: &[PinnedCurve]) -> Vec<(Mark, RichText)
 /// Every finite value of the pinned curves (for the chart's y range).
 pub fn values(pinned: &[PinnedCurve]) -> impl Iterator<Item = f64> + '_ {
     pinned.iter().flat_map(|p| {
-        p.samples.iter().filter_map(|(_, s)| match s {
-            FullSample::Value(v) if v.is_finite() => Some(*v),
-            _ => None,
-        })
+        p.samples
+            .iter()
+            .filter_map(|(_, v)| v.filter(|v| v.is_finite()))
     })
 }
 
@@ -87,14 +86,17 @@ pub fn draw_pinned<DB: DrawingBackend>(
 ) -> Result<(), ChartError> {
     for (i, p) in pinned.iter().enumerate() {
         let colour = pin_colour(pen, i);
-        let inside: Vec<(f64, FullSample)> = p
+        let inside: Vec<(f64, Option<f64>)> = p
             .samples
             .iter()
             .copied()
             .filter(|(f, _)| *f >= f_range.0 && *f <= f_range.1)
             .collect();
-        for seg in full_segments(&inside) {
-            let points: Vec<(i32, i32)> = seg.iter().map(|&(f, v)| px(f, v)).collect();
+        for run in inside.split(|(_, v)| !v.is_some_and(f64::is_finite)) {
+            let points: Vec<(i32, i32)> = run
+                .iter()
+                .filter_map(|&(f, v)| v.map(|v| px(f, v)))
+                .collect();
             match points.len() {
                 0 => {}
                 1 => area.draw(&Circle::new(points[0], pen.px(2.0), colour.filled()))?,

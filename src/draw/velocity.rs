@@ -1184,7 +1184,7 @@ impl Frame<'_> {
 }
 
 /// The full model's valid samples as runs, broken wherever there is no valid value.
-pub(crate) fn full_segments(full: &[(f64, FullSample)]) -> Vec<Vec<(f64, f64)>> {
+fn full_segments(full: &[(f64, FullSample)]) -> Vec<Vec<(f64, f64)>> {
     let mut segments: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
     for (f, sample) in full {
         match sample {

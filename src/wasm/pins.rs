@@ -5,6 +5,7 @@
 
 use super::{js_error, to_json, Explorer};
 use crate::draw::pinned::{pin_css_colour, PinnedCurve};
+use crate::draw::FullSample;
 use crate::explorer::pins::{parse_pins, Pins, MAX_PINS};
 use crate::explorer::query::to_query;
 use wasm_bindgen::prelude::*;
@@ -198,7 +199,16 @@ impl Explorer {
             .pins
             .samples(s, s.units)
             .into_iter()
-            .map(|(label, samples)| PinnedCurve { label, samples })
+            .map(|(label, samples)| PinnedCurve {
+                label,
+                samples: samples
+                    .into_iter()
+                    .map(|(f, s)| match s {
+                        FullSample::Value(v) => (f, Some(v)),
+                        _ => (f, None),
+                    })
+                    .collect(),
+            })
             .collect()
     }
 }
