@@ -32,7 +32,10 @@ async function pinLegend(page) {
 /** The pin blocks of the CSV export (rows by pin number). */
 function pinRows(csv) {
   const rows = new Map();
-  for (const line of csv.split("\n")) {
+  const lines = csv.split("\n");
+  const start = lines.indexOf("pin,f_hz,mean_w,mean_velocity_mm_s,status");
+  if (start < 0) return rows;
+  for (const line of lines.slice(start)) {
     if (!/^[1-4],\d/.test(line)) continue;
     const [pin, ...rest] = line.split(",");
     if (!rows.has(pin)) rows.set(pin, []);

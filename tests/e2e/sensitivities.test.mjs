@@ -52,10 +52,11 @@ test("#sensitivities equals `bristlebot sensitivities`, and follows a change of 
   assert.match(text, /k \+10% \(3\.5 → 3\.85 mN·m\)/);
   assert.match(text, /%\)/);
   // A change of the bot drops the table at once; the new one equals the CLI again.
-  await page.fill("#angle-value", "85");
-  await page.press("#angle-value", "Enter");
+  // (k first: alpha = 85 deg would collapse the prototype's bristles)
   await page.fill("#stiffness-value", "60");
   await page.press("#stiffness-value", "Enter");
+  await page.fill("#angle-value", "85");
+  await page.press("#angle-value", "Enter");
   assert.notEqual(await page.getAttribute("#sensitivities", "data-state"), "ready");
   await tableReady(page);
   const table = await tableValues(page);
