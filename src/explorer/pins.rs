@@ -45,17 +45,9 @@ const PIN_SETTINGS: [SettingKey; 10] = [
     SettingKey::ChartMaxFrequency,
 ];
 
-/// The settings that name a pin in its legend entry (the curve's physics).
-const NAMED_SETTINGS: [SettingKey; 8] = [
-    SettingKey::Stiffness,
-    SettingKey::Angle,
-    SettingKey::Length,
-    SettingKey::Mass,
-    SettingKey::Friction,
-    SettingKey::Gravity,
-    SettingKey::Eta,
-    SettingKey::Amplitude,
-];
+/// The settings that name a pin in its legend entry (the curve's physics): all it keeps
+/// but the chart range.
+const NAMED_SETTINGS: &[SettingKey] = PIN_SETTINGS.split_at(8).0;
 
 /// Why a pin cannot be added or used.
 #[derive(Debug, Clone, PartialEq)]
