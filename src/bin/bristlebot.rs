@@ -1,10 +1,11 @@
 //! Command-line front end: `bristlebot point`, `inversion`, `design` and `sensitivities`
-//! (JSON) and `bristlebot curve` (CSV).
+//! (JSON) and `bristlebot curve` (CSV, also against any parameter with `--vary`).
 
 use bristlebot::cli::{
     design_json, help, inversion_json, parse_invocation, sensitivities_json, Command,
-    DesignCommand, DesignOutcome, Invocation,
+    DesignCommand, DesignOutcome, Invocation, VaryRequest,
 };
+use bristlebot::explorer::{axis_csv, axis_points};
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::PeriodicOrbit;
 use bristlebot::orbit::shooting::periodic_orbit_shooting;
@@ -46,6 +47,7 @@ fn main() -> ExitCode {
     let command = match parse_invocation(&args) {
         Ok(Invocation::Run(c)) => c,
         Ok(Invocation::Design(d)) => return run_design(d),
+        Ok(Invocation::Vary(v)) => return run_vary(&v),
         Err(e) => return fail(&e.to_string()),
     };
     let text = match command {
@@ -133,6 +135,24 @@ fn run_design(command: DesignCommand) -> ExitCode {
         },
     };
     print(&text)
+}
+
+/// Run `curve --vary`: build the points (checked, naming the parameter) and print the CSV.
+fn run_vary(r: &VaryRequest) -> ExitCode {
+    let range = (r.from, r.to, r.points);
+    let (parameter, points) = match axis_points(&r.name, range, r.bot, r.freq_hz, r.amplitude) {
+        Ok(p) => p,
+        Err(e) => {
+            return fail(&format!(
+                "--vary {}",
+                e.to_string().replace(char::is_control, " ")
+            ))
+        }
+    };
+    match axis_csv(parameter, &points) {
+        Ok(csv) => print(&csv),
+        Err(e) => fail(&e.to_string()),
+    }
 }
 
 /// Write `text` to stdout.

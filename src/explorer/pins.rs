@@ -64,6 +64,8 @@ pub enum PinError {
         /// Frequencies in all.
         total: usize,
     },
+    /// The chart's curve is against another parameter than f: pins hold curves along f.
+    NotAlongFrequency,
     /// This design is pinned already.
     AlreadyPinned {
         /// Its pin's number (from 1).
@@ -88,6 +90,9 @@ impl fmt::Display for PinError {
             PinError::Incomplete { done, total } => write!(
                 f,
                 "the full model's curve is still computing ({done} of {total} frequencies)"
+            ),
+            PinError::NotAlongFrequency => f.write_str(
+                "pins compare curves against frequency: switch the chart's axis to f to pin",
             ),
             PinError::AlreadyPinned { number } => {
                 write!(f, "this design is pinned already (pin {number})")
@@ -307,6 +312,9 @@ impl Pins {
     /// Pin `settings` with a copy of its complete `curve` (nothing is solved again).
     /// Returns the new pin's id.
     pub fn pin_copy(&mut self, settings: &Settings, curve: &FullCurve) -> Result<u32, PinError> {
+        if curve.key().along.is_some() {
+            return Err(PinError::NotAlongFrequency);
+        }
         if let Some(i) = self.list.iter().position(|p| p.curve.key() == curve.key()) {
             return Err(PinError::AlreadyPinned { number: i + 1 });
         }

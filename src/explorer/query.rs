@@ -34,7 +34,7 @@ impl UrlKey {
 
 /// Keys that other parts of the page read (layout options, and the bot's view read by
 /// [`parse_view_options`]); accepted without a warning by [`parse_query`].
-pub const PAGE_KEYS: [&str; 9] = [
+pub const PAGE_KEYS: [&str; 10] = [
     "embed",
     "controls",
     "debug",
@@ -44,6 +44,8 @@ pub const PAGE_KEYS: [&str; 9] = [
     VIEW_KEY,
     COMPARE_KEY,
     PIN_KEY,
+    // The chart's x axis, read by `explorer::session::parse_x`.
+    "x",
 ];
 
 /// The URL key of the bot's view (`travel` or `slow`).
