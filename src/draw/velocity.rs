@@ -58,6 +58,8 @@ pub struct ChartData {
     /// (`report::inversion`), each marked by a ring on the zero line; empty until known.
     /// Against another parameter, the sign changes of the full model's curve in it.
     pub full_crossings_hz: Vec<f64>,
+    /// Pinned designs' full-model curves, each in its own colour (`draw::pinned`).
+    pub pinned: Vec<super::pinned::PinnedCurve>,
     /// Runs of values of the varied parameter without a valid bot (from, to, why), shown
     /// as gaps; always empty for the frequency axis.
     pub x_gaps: Vec<(f64, f64, String)>,
@@ -74,6 +76,7 @@ fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
             FullSample::Value(v) if show.full => Some(*v),
             _ => None,
         }))
+        .chain(super::pinned::values(&data.pinned))
         .filter(|v| v.is_finite());
     let (lo, hi) = values.fold((0.0_f64, 0.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
     if hi - lo <= f64::MIN_POSITIVE * 1e10 {
@@ -493,6 +496,7 @@ fn legend_entries(
             t("full model: not converged (no value)", "not converged"),
         ));
     }
+    wanted.extend(super::pinned::legend_entries(pen, &data.pinned));
     if !data.x_gaps.is_empty() {
         wanted.push((
             Mark::Block(pal.text),
@@ -987,6 +991,8 @@ impl Frame<'_> {
         self.axes.draw_grid(area, pen)?;
         self.zero_line(area, pen)?;
         self.inversion_lines(area, pen, data)?;
+        let px = |f: f64, v: f64| self.px(f, v);
+        super::pinned::draw_pinned(area, pen, &data.pinned, (self.f_min, self.f_max), &px)?;
         if show.paper {
             self.dashed_curve(area, pen, &data.paper, pen.pal.paper)?;
         }

@@ -290,6 +290,7 @@ impl Session {
             },
             full_crossings_hz: Vec::new(),
             x_gaps: Vec::new(),
+            pinned: Vec::new(),
         }
     }
 
@@ -327,6 +328,7 @@ impl Session {
                     (a, b, g.reason.clone())
                 })
                 .collect(),
+            pinned: Vec::new(),
         }
     }
 
