@@ -1,11 +1,13 @@
-//! Command-line front end: `bristlebot point`, `inversion` and `design` (JSON) and
-//! `bristlebot curve` (CSV).
+//! Command-line front end: `bristlebot point`, `inversion`, `design` and `sensitivities`
+//! (JSON), `bristlebot curve` (CSV, also against any parameter with `--vary`) and
+//! `bristlebot map` (CSV over two parameters).
 
 use bristlebot::cli::{
-    design_json, help, inversion_json, parse_invocation, Command, DesignCommand, DesignOutcome,
-    Invocation, MapCommand,
+    design_json, help, inversion_json, parse_invocation, sensitivities_json, Command,
+    DesignCommand, DesignOutcome, Invocation, MapCommand, VaryRequest,
 };
 use bristlebot::explorer::map::{cli_base, solve_map, MapSpec};
+use bristlebot::explorer::{axis_csv, axis_points};
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::PeriodicOrbit;
 use bristlebot::orbit::shooting::periodic_orbit_shooting;
@@ -47,6 +49,7 @@ fn main() -> ExitCode {
     let command = match parse_invocation(&args) {
         Ok(Invocation::Run(c)) => c,
         Ok(Invocation::Design(d)) => return run_design(d),
+        Ok(Invocation::Vary(v)) => return run_vary(&v),
         Ok(Invocation::Map(m)) => return run_map(&m),
         Err(e) => return fail(&e.to_string()),
     };
@@ -129,8 +132,30 @@ fn run_design(command: DesignCommand) -> ExitCode {
             DesignOutcome::Solved(json) => json,
             DesignOutcome::Unsolved(e) => return fail(&e.to_string()),
         },
+        DesignCommand::Sensitivities(request) => match sensitivities_json(&request) {
+            Ok(json) => json,
+            Err(e) => return fail(&e),
+        },
     };
     print(&text)
+}
+
+/// Run `curve --vary`: build the points (checked, naming the parameter) and print the CSV.
+fn run_vary(r: &VaryRequest) -> ExitCode {
+    let range = (r.from, r.to, r.points);
+    let (parameter, points) = match axis_points(&r.name, range, r.bot, r.freq_hz, r.amplitude) {
+        Ok(p) => p,
+        Err(e) => {
+            return fail(&format!(
+                "--vary {}",
+                e.to_string().replace(char::is_control, " ")
+            ))
+        }
+    };
+    match axis_csv(parameter, &points) {
+        Ok(csv) => print(&csv),
+        Err(e) => fail(&e.to_string()),
+    }
 }
 
 /// Run `map`: every cell on every core (rows interleaved among the threads), the CSV on

@@ -28,19 +28,6 @@ pub struct MapCommand {
 }
 
 impl Given {
-    /// Record the value of `--x` or `--y` (`flag`), once each.
-    pub(super) fn set_axis(&mut self, flag: &str, value: &str) -> Result<(), CliError> {
-        let slot = if flag == X_FLAG {
-            &mut self.map_axes.0
-        } else {
-            &mut self.map_axes.1
-        };
-        if slot.replace(value.to_string()).is_some() {
-            return Err(CliError::Repeated(flag.to_string()));
-        }
-        Ok(())
-    }
-
     /// Whether neither `--eta` nor `--amplitude-mm` was given.
     fn no_amplitude_given(&self) -> bool {
         [SettingKey::Eta, SettingKey::Amplitude]

@@ -6,11 +6,15 @@ mod design;
 mod error;
 mod help;
 mod map;
+mod sensitivity;
+mod vary;
 
 pub use design::{design_json, inversion_json, DesignOutcome};
 pub use error::CliError;
 pub use help::help;
 pub use map::{MapCommand, X_FLAG, Y_FLAG};
+pub use sensitivity::sensitivities_json;
+pub use vary::{VaryRequest, FROM_FLAG, TO_FLAG, VARY_FLAG};
 
 use crate::error::ParamError;
 use crate::model::params::{Amplitude, BotParams, BotUi, FREQUENCY};
@@ -49,7 +53,7 @@ pub enum Command {
     },
 }
 
-/// A design command: `inversion` or `design` (kept apart from [`Command`], whose variants
+/// A design command: `inversion`, `design` or `sensitivities` (kept apart from [`Command`], whose variants
 /// callers match exhaustively).
 #[derive(Debug, Clone, PartialEq)]
 pub enum DesignCommand {
@@ -66,6 +70,9 @@ pub enum DesignCommand {
     },
     /// Solve one parameter for a target first crossing, as JSON.
     Design(DesignRequest),
+    /// The changes of f_inv,loaded, the first crossing and the peak speed for +10% of
+    /// each of k, alpha, L, M, mu, as JSON.
+    Sensitivities(crate::report::sensitivity::SensitivityRequest),
 }
 
 /// Any command line: one of [`Command`] or of [`DesignCommand`].
@@ -73,8 +80,10 @@ pub enum DesignCommand {
 pub enum Invocation {
     /// `point`, `curve` or help.
     Run(Command),
-    /// `inversion` or `design`.
+    /// `inversion`, `design` or `sensitivities`.
     Design(DesignCommand),
+    /// `curve --vary`: the curve against any parameter.
+    Vary(VaryRequest),
     /// `map`: the full model over two parameters, as CSV.
     Map(MapCommand),
 }
@@ -94,6 +103,7 @@ enum Kind {
     Curve,
     Inversion,
     Design,
+    Sensitivities,
     Map,
 }
 
@@ -110,6 +120,10 @@ enum ValueFlag {
     Setting(SettingKey),
     Points,
     Target,
+    /// `curve --vary`'s first value.
+    From,
+    /// `curve --vary`'s last value.
+    To,
 }
 
 impl ValueFlag {
@@ -118,6 +132,12 @@ impl ValueFlag {
     fn named(kind: Kind, name: &str) -> Option<ValueFlag> {
         if kind == Kind::Curve && name == POINTS_FLAG {
             return Some(ValueFlag::Points);
+        }
+        if kind == Kind::Curve && name == FROM_FLAG {
+            return Some(ValueFlag::From);
+        }
+        if kind == Kind::Curve && name == TO_FLAG {
+            return Some(ValueFlag::To);
         }
         if kind == Kind::Design && name == TARGET_FLAG {
             return Some(ValueFlag::Target);
@@ -141,6 +161,8 @@ impl ValueFlag {
             ValueFlag::Setting(key) => key.cli_flag(),
             ValueFlag::Points => POINTS_FLAG,
             ValueFlag::Target => TARGET_FLAG,
+            ValueFlag::From => FROM_FLAG,
+            ValueFlag::To => TO_FLAG,
         }
     }
 }
@@ -153,8 +175,25 @@ struct Given {
     orbit: bool,
     contact_limit: bool,
     solve_for: Option<String>,
+    /// `curve --vary NAME`.
+    vary: Option<String>,
     /// `map`'s `--x` and `--y` specs, as given.
     map_axes: (Option<String>, Option<String>),
+}
+
+/// The name after `flag` (as `--solve-for NAME`) into `slot`: missing or repeated is an error.
+fn read_name<'a>(
+    rest: &mut impl Iterator<Item = &'a &'a str>,
+    flag: &str,
+    slot: &mut Option<String>,
+) -> Result<(), CliError> {
+    let name = rest
+        .next()
+        .ok_or_else(|| CliError::MissingValue(flag.into()))?;
+    if slot.replace(name.to_string()).is_some() {
+        return Err(CliError::Repeated(flag.into()));
+    }
+    Ok(())
 }
 
 fn parse_number(flag: &str, text: &str) -> Result<f64, CliError> {
@@ -178,11 +217,13 @@ fn invalid(flag: &str) -> impl FnOnce(ParamError) -> CliError + '_ {
 pub fn parse<S: AsRef<str>>(args: &[S]) -> Result<Command, CliError> {
     match parse_invocation(args)? {
         Invocation::Run(command) => Ok(command),
-        Invocation::Design(_) | Invocation::Map(_) => Err(CliError::UnknownCommand(
-            args.first()
-                .map(|a| a.as_ref().to_string())
-                .unwrap_or_default(),
-        )),
+        Invocation::Design(_) | Invocation::Vary(_) | Invocation::Map(_) => {
+            Err(CliError::UnknownCommand(
+                args.first()
+                    .map(|a| a.as_ref().to_string())
+                    .unwrap_or_default(),
+            ))
+        }
     }
 }
 
@@ -198,6 +239,7 @@ pub fn parse_invocation<S: AsRef<str>>(args: &[S]) -> Result<Invocation, CliErro
         "curve" => Kind::Curve,
         "inversion" => Kind::Inversion,
         "design" => Kind::Design,
+        "sensitivities" => Kind::Sensitivities,
         "map" => Kind::Map,
         other => return Err(CliError::UnknownCommand(other.to_string())),
     };
@@ -211,11 +253,16 @@ pub fn parse_invocation<S: AsRef<str>>(args: &[S]) -> Result<Invocation, CliErro
         // The bot may collapse as given: the solved parameter is what changes.
         return given.design(given.amplitude()?).map(Invocation::Design);
     }
+    if let Some(name) = &given.vary {
+        // Likewise: the bot is checked at each value of the varied parameter.
+        return given.vary(name).map(Invocation::Vary);
+    }
     let bot = given.bot()?;
     let amplitude = given.amplitude()?;
     match kind {
         Kind::Curve => given.curve(bot, amplitude).map(Invocation::Run),
         Kind::Point => given.point(bot, amplitude).map(Invocation::Run),
+        Kind::Sensitivities => given.sensitivities(amplitude).map(Invocation::Design),
         _ => given.inversion(bot, amplitude).map(Invocation::Design),
     }
 }
@@ -231,19 +278,13 @@ impl Given {
                 "--check" if kind == Kind::Point => given.check = true,
                 "--orbit" if kind == Kind::Point => given.orbit = true,
                 "--contact-limit" if kind == Kind::Point => given.contact_limit = true,
-                X_FLAG | Y_FLAG if kind == Kind::Map => {
-                    let value = rest
-                        .next()
-                        .ok_or_else(|| CliError::MissingValue(arg.to_string()))?;
-                    given.set_axis(arg, value)?;
+                VARY_FLAG if kind == Kind::Curve => {
+                    read_name(&mut rest, VARY_FLAG, &mut given.vary)?
                 }
+                X_FLAG if kind == Kind::Map => read_name(&mut rest, X_FLAG, &mut given.map_axes.0)?,
+                Y_FLAG if kind == Kind::Map => read_name(&mut rest, Y_FLAG, &mut given.map_axes.1)?,
                 SOLVE_FOR_FLAG if kind == Kind::Design => {
-                    let name = rest
-                        .next()
-                        .ok_or_else(|| CliError::MissingValue(SOLVE_FOR_FLAG.into()))?;
-                    if given.solve_for.replace(name.to_string()).is_some() {
-                        return Err(CliError::Repeated(SOLVE_FOR_FLAG.into()));
-                    }
+                    read_name(&mut rest, SOLVE_FOR_FLAG, &mut given.solve_for)?
                 }
                 _ => {
                     let (name, inline) = match arg.split_once('=') {
@@ -331,6 +372,50 @@ impl Given {
             check: self.check,
             orbit: self.orbit,
             contact_limit: self.contact_limit,
+        })
+    }
+
+    /// `curve --vary NAME`: the flags read and checked on their own (see `vary.rs`).
+    fn vary(&self, name: &str) -> Result<VaryRequest, CliError> {
+        let own_flag_given =
+            vary::VaryFlags::key(name).is_some_and(|k| self.get(ValueFlag::Setting(k)).is_some());
+        let amplitude_given = [SettingKey::Eta, SettingKey::Amplitude]
+            .iter()
+            .any(|k| self.get(ValueFlag::Setting(*k)).is_some());
+        let flags = vary::VaryFlags {
+            name,
+            from: self.get(ValueFlag::From),
+            to: self.get(ValueFlag::To),
+            points: self.get(ValueFlag::Points),
+            freq_hz: self
+                .get(ValueFlag::Setting(SettingKey::Frequency))
+                .map(|_| self.checked(SettingKey::Frequency))
+                .transpose()?,
+            bot: self.bot_ui_except(name)?,
+            own_flag_given,
+            amplitude_given,
+        };
+        flags.request(|| self.amplitude())
+    }
+
+    /// The bot flags as [`Given::bot_ui`] reads them, except that the varied parameter
+    /// `name` (whose own flag is refused) is not checked.
+    fn bot_ui_except(&self, name: &str) -> Result<BotUi, CliError> {
+        let varied = vary::VaryFlags::key(name);
+        let value = |key: SettingKey| {
+            if Some(key) == varied {
+                Ok(key.range().default)
+            } else {
+                self.checked(key)
+            }
+        };
+        Ok(BotUi {
+            mass_g: value(SettingKey::Mass)?,
+            length_mm: value(SettingKey::Length)?,
+            mu: value(SettingKey::Friction)?,
+            stiffness_mnm: value(SettingKey::Stiffness)?,
+            alpha_deg: value(SettingKey::Angle)?,
+            gravity: value(SettingKey::Gravity)?,
         })
     }
 

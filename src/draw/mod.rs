@@ -9,6 +9,7 @@ pub mod layout;
 pub mod leaders;
 pub mod legend;
 pub mod map;
+pub mod pinned;
 pub mod ticks;
 pub mod time_series;
 pub mod tracking;

@@ -5,6 +5,7 @@
 pub mod format;
 pub mod full_curve;
 pub mod map;
+pub mod pins;
 pub mod presets;
 pub mod query;
 pub mod readouts;
@@ -13,7 +14,10 @@ pub mod settings;
 pub mod vary;
 
 pub use format::speak_speed;
-pub use full_curve::{FullCurve, FullCurveError, FullCurveKey, FullPointRecord, SweepShare};
+pub use full_curve::{
+    axis_csv, axis_points, AxisError, AxisGap, FullCurve, FullCurveError, FullCurveKey,
+    FullPointRecord, ParameterAxis, SweepShare,
+};
 pub use readouts::{Direction, HoverStatus, HoverValues, Readout, ReadoutValue, Readouts};
 pub use session::*;
 pub use settings::{AmplitudeMode, ControlValues, FieldValue, Settings};
