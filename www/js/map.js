@@ -212,7 +212,7 @@ function draw(now) {
   map.dirty = false;
 }
 
-/** Keep mapx and mapy in the URL (the page's own URL updates write only its settings). */
+/** Put mapx and mapy into the URL once the user has chosen axes (controls.js scheduleUrl keeps them from then on). */
 function keepUrlKeys() {
   if (!map.inUrl) return;
   const q = new URLSearchParams(location.search);
