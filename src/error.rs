@@ -99,6 +99,24 @@ pub enum SolveError {
         /// Amplitude eta at which contact was found lost.
         eta_reached: f64,
     },
+    /// The branch of orbits in contact, followed up in eta from 0, runs into the singular
+    /// set of the bristle-tip force balance: the denominator S(theta) - xi u C(theta) of
+    /// n = theta / (S - xi u C) falls towards 0 on the orbit, so the normal force grows
+    /// without bound, while n stays positive. The model has no orbit past that point: it
+    /// is a limit of the model (rigid friction law, massless bristles), not contact loss.
+    ForceBalanceSingular {
+        /// Largest amplitude eta at which an orbit was solved, just short of the singular set.
+        eta_reached: f64,
+        /// The amplitude eta asked for.
+        eta_target: f64,
+        /// The least of (S - xi u C) / S over that orbit (1 without slip, 0 at the singular
+        /// set).
+        margin: f64,
+        /// The largest normal force n = N / (M g) on that orbit.
+        n_max: f64,
+        /// The smallest normal force on that orbit (positive: still in contact).
+        n_min: f64,
+    },
     /// Newton's method on the periodic-orbit equations stopped without converging (no
     /// decrease along the Newton direction, too many slow iterations, or the spectrum still
     /// not decayed at the most harmonics allowed). `residual` is the max-norm of the
@@ -141,6 +159,20 @@ pub enum SolveError {
         /// Harmonics K of the last orbit reached (0 if none, and for shooting).
         harmonics: usize,
     },
+    /// Continuation in eta from 0 stopped because the orbits ahead need more harmonics than
+    /// the solver's effort allows: Newton converged on the largest grid, but the spectrum
+    /// had not decayed there, at several steps in a row (the orbit sharpens faster than
+    /// smaller steps in eta help). A bound on the cost, not a verdict on the model.
+    HarmonicsExhausted {
+        /// Largest amplitude eta at which an orbit was solved (0 if none).
+        eta_reached: f64,
+        /// The amplitude eta asked for.
+        eta_target: f64,
+        /// The most harmonics K allowed.
+        harmonics: usize,
+        /// Newton iterations spent in total.
+        iterations: usize,
+    },
     /// No starting guess exists: the first guess is built from the loaded equilibrium,
     /// and there is none for these groups (the bristles collapse under the weight).
     NoStartingGuess {
@@ -176,11 +208,17 @@ pub enum SolveError {
 }
 
 impl SolveError {
-    /// True for every way the solver can give up without a verdict on contact (all but
-    /// [`SolveError::Param`] and [`SolveError::ContactLost`]): what the CLI and the page
-    /// report as status "not_converged".
+    /// True for every way the solver can give up without a verdict on the model (all but
+    /// [`SolveError::Param`], [`SolveError::ContactLost`] and
+    /// [`SolveError::ForceBalanceSingular`]): what the CLI and the page report as status
+    /// "not_converged".
     pub fn is_not_converged(&self) -> bool {
-        !matches!(self, SolveError::Param(_) | SolveError::ContactLost { .. })
+        !matches!(
+            self,
+            SolveError::Param(_)
+                | SolveError::ContactLost { .. }
+                | SolveError::ForceBalanceSingular { .. }
+        )
     }
 }
 
@@ -200,6 +238,21 @@ impl fmt::Display for SolveError {
                      eta = {eta_reached:.6}, below the requested amplitude; the bot would hop"
                 ),
             },
+            SolveError::ForceBalanceSingular {
+                eta_reached,
+                eta_target,
+                margin,
+                n_min,
+                ..
+            } => write!(
+                f,
+                "force balance singular: the normal force grows without bound at these \
+                 settings (the denominator S(theta) - xi u C(theta) of n reaches 0): the orbit \
+                 at eta = {eta_reached:.6} (of {eta_target:.6} asked) already has it at {} of \
+                 its value at rest, with n_min = {n_min:.4} (still in contact); this is beyond \
+                 the model's reach",
+                num(*margin),
+            ),
             SolveError::NotConverged {
                 residual,
                 iterations,
@@ -232,6 +285,17 @@ impl fmt::Display for SolveError {
                 "periodic orbit not converged: continuation in eta stalled at eta = \
                  {eta_reached:.6} of {eta_target:.6} (step {step:.2e} of the target, below the \
                  smallest allowed {min_step:.2e}) after {iterations} Newton iterations"
+            ),
+            SolveError::HarmonicsExhausted {
+                eta_reached,
+                eta_target,
+                harmonics,
+                iterations,
+            } => write!(
+                f,
+                "periodic orbit not converged: past eta = {eta_reached:.6} (of {eta_target:.6}) \
+                 the orbit needs more than {harmonics} harmonics (its spectrum has not decayed \
+                 there), the most this solve allows; {iterations} Newton iterations spent"
             ),
             SolveError::NoStartingGuess { alpha, epsilon } => write!(
                 f,

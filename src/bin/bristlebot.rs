@@ -81,6 +81,7 @@ fn main() -> ExitCode {
                 ) {
                     Ok(c) => json!({
                         "eta_max": c.eta_max,
+                        "limit_kind": c.limit_kind.map(|k| k.as_str()),
                         "amplitude_max_mm": c.eta_max.map(|e| Amplitude::Eta(e).amplitude_mm_at(freq_hz, bot.gravity)),
                         "eta_linear": c.eta_linear,
                         "evaluations": c.evaluations,

@@ -120,8 +120,10 @@ fn lane_drawn(lane: &Result<TrackingLane, crate::report::tracking::TrackingError
         },
         Err(e) => {
             use crate::report::tracking::TrackingError as E;
-            let (E::ContactLost { f_hz } | E::NotConverged { f_hz } | E::Transient { f_hz, .. }) =
-                e;
+            let (E::ContactLost { f_hz }
+            | E::ForceBalanceSingular { f_hz }
+            | E::NotConverged { f_hz }
+            | E::Transient { f_hz, .. }) = e;
             LaneDrawn {
                 f_hz: *f_hz,
                 start: "none",

@@ -42,6 +42,8 @@ const MIN_TRACK_MM: f64 = 90.0;
 pub enum Standstill {
     /// The orbit would lose contact: the model does not apply.
     ContactLost,
+    /// The force balance at the bristle tip becomes singular: beyond the model's reach.
+    ForceBalanceSingular,
     /// The full model's Newton iteration did not converge.
     NotConverged,
     /// The drive is outside the model's range at this frequency (e.g. the held A gives
@@ -55,6 +57,10 @@ impl Standstill {
         match self {
             Standstill::ContactLost => {
                 "contact lost: the bot would hop off the shaker, so it is not moved"
+            }
+            Standstill::ForceBalanceSingular => {
+                "the force balance is singular here (the normal force grows without bound), \
+                 beyond the model, so the bot is not moved"
             }
             Standstill::NotConverged => {
                 "the full model did not converge here, so the bot is not moved"

@@ -21,6 +21,9 @@ pub enum FullSample {
     Value(f64),
     /// The orbit loses contact: the model does not apply.
     ContactLost,
+    /// The force balance at the bristle tip becomes singular (n grows without bound)
+    /// before these settings are reached: beyond the model's reach.
+    ForceBalanceSingular,
     /// Newton's method did not converge.
     Failed,
 }
@@ -85,9 +88,20 @@ fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
 
 /// Spans of the full sweep that lost contact, widened to midway to the neighbours.
 pub fn lost_spans(full: &[(f64, FullSample)]) -> Vec<(f64, f64)> {
+    spans_of(full, FullSample::ContactLost)
+}
+
+/// Spans of the full sweep where the force balance is singular, widened to midway to the
+/// neighbours.
+pub fn singular_spans(full: &[(f64, FullSample)]) -> Vec<(f64, f64)> {
+    spans_of(full, FullSample::ForceBalanceSingular)
+}
+
+/// Spans of the full sweep whose samples are `want`, widened to midway to the neighbours.
+fn spans_of(full: &[(f64, FullSample)], want: FullSample) -> Vec<(f64, f64)> {
     let mut spans: Vec<(f64, f64)> = Vec::new();
     for (i, (f, s)) in full.iter().enumerate() {
-        if *s != FullSample::ContactLost {
+        if *s != want {
             continue;
         }
         let left = if i > 0 { 0.5 * (full[i - 1].0 + f) } else { *f };
@@ -485,6 +499,15 @@ fn legend_entries(
         wanted.push((
             Mark::Block(pal.lost),
             t("full model: contact lost (the bot hops)", "contact lost"),
+        ));
+    }
+    if show.full && has(FullSample::ForceBalanceSingular) {
+        wanted.push((
+            Mark::Block(pal.paper),
+            t(
+                "full model: force balance singular (beyond the model)",
+                "singular force",
+            ),
         ));
     }
     if show.full && has(FullSample::Failed) {
@@ -907,6 +930,19 @@ fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
                  is shown."
             ));
         }
+        let singular = singular_spans(&data.full);
+        if !singular.is_empty() {
+            let wher = singular
+                .iter()
+                .map(|(a, b)| format_span(*a, *b))
+                .collect::<Vec<_>>()
+                .join(", ");
+            notes.push(format!(
+                "The force balance at the bristle tips becomes singular at {at}{wher} (shaded): \
+                 the normal force would grow without bound while the bot is still in contact, \
+                 which is beyond the model's reach, so no value is shown."
+            ));
+        }
     }
     let fc = data.f_current_hz;
     if fc < data.f_min_hz || fc > data.f_max_hz {
@@ -983,6 +1019,12 @@ impl Frame<'_> {
         self.shade(area, pen, &invalid, pen.pal.text.mix(0.10))?;
         if show.full {
             self.shade(area, pen, &lost_spans(&data.full), pen.pal.lost.mix(0.18))?;
+            self.shade(
+                area,
+                pen,
+                &singular_spans(&data.full),
+                pen.pal.paper.mix(0.18),
+            )?;
         }
         self.axes.draw_grid(area, pen)?;
         self.zero_line(area, pen)?;

@@ -563,7 +563,8 @@ const MAX_COUNT: f64 = 1e7;
 
 impl FullPointRecord {
     /// Numbers per record in [`FullPointRecord::to_numbers`]: curve id, index, f (Hz),
-    /// status code (0 ok, 1 contact lost, 2 not converged, 3 invalid), `<w>`, n_min,
+    /// status code (0 ok, 1 contact lost, 2 not converged, 3 invalid, 4 force balance
+    /// singular), `<w>`, n_min,
     /// residual (NaN when absent), iterations, harmonics, n_min method (0 collocation,
     /// 1 shooting, NaN none).
     pub const LEN: usize = 10;
@@ -597,6 +598,7 @@ impl FullPointRecord {
                 FullStatus::ContactLost => 1.0,
                 FullStatus::NotConverged => 2.0,
                 FullStatus::Invalid => 3.0,
+                FullStatus::ForceBalanceSingular => 4.0,
             },
             opt(self.mean_w),
             opt(self.n_min),
@@ -634,6 +636,7 @@ impl FullPointRecord {
             1.0 => FullStatus::ContactLost,
             2.0 => FullStatus::NotConverged,
             3.0 => FullStatus::Invalid,
+            4.0 => FullStatus::ForceBalanceSingular,
             c => {
                 return Err(FullCurveError::BadField {
                     field: "status",
@@ -1007,6 +1010,7 @@ fn sample_of(r: &PointReport, unit: f64) -> FullSample {
     match (r.full.status, r.full.mean_w) {
         (FullStatus::Ok, Some(w)) => FullSample::Value(w * unit),
         (FullStatus::ContactLost, _) => FullSample::ContactLost,
+        (FullStatus::ForceBalanceSingular, _) => FullSample::ForceBalanceSingular,
         _ => FullSample::Failed,
     }
 }

@@ -8,7 +8,7 @@ use serde::Serialize;
 use std::fmt;
 
 /// Which way the bot drifts, as the `#direction` read-out's `data-value` tokens:
-/// `forward`, `backward`, `contact-lost`, `not-converged`.
+/// `forward`, `backward`, `contact-lost`, `force-balance-singular`, `not-converged`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Direction {
@@ -18,6 +18,9 @@ pub enum Direction {
     Backward,
     /// The orbit loses contact: no motion in the model.
     ContactLost,
+    /// The force balance at the bristle tip becomes singular (the normal force grows
+    /// without bound): beyond the model's reach, no motion in the model.
+    ForceBalanceSingular,
     /// The full model's orbit was not found.
     NotConverged,
 }
@@ -29,6 +32,7 @@ impl Direction {
             Direction::Forward => "forward",
             Direction::Backward => "backward",
             Direction::ContactLost => "contact-lost",
+            Direction::ForceBalanceSingular => "force-balance-singular",
             Direction::NotConverged => "not-converged",
         }
     }
@@ -39,6 +43,7 @@ impl Direction {
             Direction::Forward => "forward",
             Direction::Backward => "backward",
             Direction::ContactLost => "contact lost",
+            Direction::ForceBalanceSingular => "force balance singular",
             Direction::NotConverged => "not converged",
         }
     }
@@ -129,6 +134,8 @@ pub enum HoverStatus {
     OutsideSweep,
     /// Contact is lost next to this frequency.
     ContactLost,
+    /// The force balance is singular next to this frequency.
+    ForceBalanceSingular,
     /// The orbit was not found next to this frequency.
     NotConverged,
 }
@@ -141,6 +148,7 @@ impl HoverStatus {
             HoverStatus::Computing => "computing",
             HoverStatus::OutsideSweep => "outside the sweep",
             HoverStatus::ContactLost => "contact lost",
+            HoverStatus::ForceBalanceSingular => "force balance singular",
             HoverStatus::NotConverged => "not converged",
         }
     }
@@ -220,6 +228,15 @@ impl Readouts {
                     point.eta
                 ),
             ),
+            (FullStatus::ForceBalanceSingular, _) => (
+                Direction::ForceBalanceSingular,
+                format!(
+                    "At {f} Hz and eta = {:.3} the force balance at the bristle tips becomes \
+                     singular: the normal force would grow without bound while the bot is still \
+                     in contact, which is beyond the model's reach.",
+                    point.eta
+                ),
+            ),
             _ => (
                 Direction::NotConverged,
                 format!("At {f} Hz the full model's periodic orbit was not found."),
@@ -244,6 +261,9 @@ fn announcement(point: &PointReport, direction: Direction) -> String {
             significant(v.abs(), 2)
         ),
         (FullStatus::ContactLost, _) => format!("Contact lost at {f} hertz: the bot would hop."),
+        (FullStatus::ForceBalanceSingular, _) => {
+            format!("At {f} hertz the force balance becomes singular: beyond the model's reach.")
+        }
         _ => format!("At {f} hertz the full model found no periodic motion."),
     }
 }
@@ -323,6 +343,7 @@ mod tests {
             Direction::Forward,
             Direction::Backward,
             Direction::ContactLost,
+            Direction::ForceBalanceSingular,
             Direction::NotConverged,
         ] {
             let json = serde_json::to_string(&d).unwrap_or_default();

@@ -540,6 +540,10 @@ impl Session {
                 ((_, FullSample::ContactLost), _) | (_, (_, FullSample::ContactLost)) => {
                     (None, HoverStatus::ContactLost)
                 }
+                ((_, FullSample::ForceBalanceSingular), _)
+                | (_, (_, FullSample::ForceBalanceSingular)) => {
+                    (None, HoverStatus::ForceBalanceSingular)
+                }
                 _ => (None, HoverStatus::NotConverged),
             }
         };

@@ -34,12 +34,48 @@ pub const ETA_TOLERANCE: f64 = 1e-6;
 pub const DISPLAY_TOLERANCE: f64 = 1e-3;
 const MAX_EVALUATIONS: usize = 40;
 
+/// Which boundary ends the family of orbits in contact as eta grows. Serialised as
+/// `contact_lost` or `force_balance_singular`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LimitKind {
+    /// n_min reaches zero: past it the bot would hop.
+    ContactLost,
+    /// The force balance at the bristle tip becomes singular first (the denominator of n
+    /// reaches 0, n grows without bound) while n_min is still positive: past it the model
+    /// has no orbit.
+    ForceBalanceSingular,
+}
+
+impl LimitKind {
+    /// The serialised token, e.g. "force_balance_singular".
+    pub fn as_str(self) -> &'static str {
+        match self {
+            LimitKind::ContactLost => "contact_lost",
+            LimitKind::ForceBalanceSingular => "force_balance_singular",
+        }
+    }
+
+    /// The boundary named by the solver's error at the first eta past the family's end:
+    /// a singular force balance, or (an orbit with n_min <= 0, or any other failure)
+    /// contact loss.
+    fn of_failure(error: Option<&SolveError>) -> Self {
+        match error {
+            Some(SolveError::ForceBalanceSingular { .. }) => LimitKind::ForceBalanceSingular,
+            _ => LimitKind::ContactLost,
+        }
+    }
+}
+
 /// Contact limit at one frequency.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ContactLimit {
     /// The eta where n_min reaches zero (midpoint of the final bracket, whose relative
-    /// width is the requested tolerance); None if contact holds up to eta = 5.
+    /// width is the requested tolerance), or where the force balance becomes singular
+    /// first ([`ContactLimit::limit_kind`]); None if contact holds up to eta = 5.
     pub eta_max: Option<f64>,
+    /// Which boundary `eta_max` is; None with it.
+    pub limit_kind: Option<LimitKind>,
     /// The loaded linearisation's estimate 1 / |N| (infinite if N = 0).
     pub eta_linear: f64,
     /// Orbits solved.
@@ -105,6 +141,7 @@ fn bracketed_search(
             return Ok(Bracketed {
                 limit: ContactLimit {
                     eta_max: None,
+                    limit_kind: None,
                     eta_linear,
                     evaluations: search.evaluations,
                 },
@@ -124,6 +161,7 @@ fn bracketed_search(
     Ok(Bracketed {
         limit: ContactLimit {
             eta_max: Some(0.5 * (lower.0 + upper_eta)),
+            limit_kind: Some(LimitKind::of_failure(upper_result.as_ref().err())),
             eta_linear,
             evaluations: search.evaluations,
         },
@@ -364,6 +402,9 @@ pub struct CurvePoint {
     pub method: Method,
     /// Set when the family of orbits in contact ends before n_min reaches zero.
     pub family_end: Option<FamilyEnd>,
+    /// Which boundary `eta_max` is: `force_balance_singular` when the family ends at the
+    /// singular set of the force balance, else `contact_lost`; None with `eta_max`.
+    pub limit_kind: Option<LimitKind>,
 }
 
 /// No contact limit at one frequency of a [`ContactCurve`].
@@ -529,6 +570,7 @@ impl ContactCurve {
             newton_iterations,
             method: Method::Continuation,
             family_end: None,
+            limit_kind: None,
         };
         let top_seed = match std::mem::replace(&mut self.previous, Previous::Nothing) {
             Previous::Limit(from) => {
@@ -589,6 +631,7 @@ impl ContactCurve {
             newton_iterations: iterations,
             method: Method::Continuation,
             family_end: None,
+            limit_kind: None,
         };
         if self.grids.n_min(&top, theta_e, &x)? > 0.0 {
             self.previous = Previous::HoldsAtTop(x);
@@ -684,6 +727,7 @@ impl ContactCurve {
             newton_iterations: 0,
             method: Method::BracketingSearch,
             family_end: None,
+            limit_kind: None,
         };
         match (found.upper, found.in_contact) {
             (None, Some(orbit)) => self.previous = Previous::HoldsAtTop(Unknowns::of_orbit(&orbit)),
@@ -726,7 +770,11 @@ impl Iterator for ContactCurve {
 
     fn next(&mut self) -> Option<Self::Item> {
         let f_hz = self.frequencies.next()?;
-        Some(self.point(f_hz))
+        Some(self.point(f_hz).map(|mut p| {
+            let reason = p.family_end.as_ref().map(|end| &end.reason);
+            p.limit_kind = p.eta_max.map(|_| LimitKind::of_failure(reason));
+            p
+        }))
     }
 }
 

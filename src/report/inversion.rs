@@ -93,6 +93,7 @@ pub enum Outcome {
 pub fn status_of(error: &SolveError) -> FullStatus {
     match error {
         SolveError::ContactLost { .. } => FullStatus::ContactLost,
+        SolveError::ForceBalanceSingular { .. } => FullStatus::ForceBalanceSingular,
         SolveError::Param(_) => FullStatus::Invalid,
         _ => FullStatus::NotConverged,
     }
@@ -485,6 +486,7 @@ pub fn crossings_sentence(outcomes: &[Outcome], (f_min_hz, f_max_hz): (f64, f64)
         {
             let why = match status {
                 FullStatus::ContactLost => "loses contact",
+                FullStatus::ForceBalanceSingular => "reaches a singular force balance",
                 _ => "did not converge",
             };
             text.push_str(&format!(

@@ -10,7 +10,8 @@ use serde::Serialize;
 use std::fmt;
 
 /// What became of the full model at one point. Serialised (CLI JSON, CSV, the page's
-/// `data-state`) as `ok`, `contact_lost`, `not_converged` or `invalid`.
+/// `data-state`) as `ok`, `contact_lost`, `force_balance_singular`, `not_converged` or
+/// `invalid`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FullStatus {
@@ -18,6 +19,10 @@ pub enum FullStatus {
     Ok,
     /// The orbit loses contact (n <= 0): the model does not apply.
     ContactLost,
+    /// The force balance at the bristle tip becomes singular (the denominator
+    /// S - xi u C of n reaches 0, the normal force grows without bound) on the way to
+    /// these settings while the bot is still in contact: beyond the model's reach.
+    ForceBalanceSingular,
     /// Newton's method did not converge.
     NotConverged,
     /// The inputs were invalid.
@@ -30,6 +35,7 @@ impl FullStatus {
         match self {
             FullStatus::Ok => "ok",
             FullStatus::ContactLost => "contact_lost",
+            FullStatus::ForceBalanceSingular => "force_balance_singular",
             FullStatus::NotConverged => "not_converged",
             FullStatus::Invalid => "invalid",
         }
@@ -113,6 +119,9 @@ impl FullModel {
                         *harmonics,
                         residual.is_finite().then_some(*residual),
                     ),
+                    SolveError::ForceBalanceSingular { .. } => {
+                        (FullStatus::ForceBalanceSingular, None, 0, 0, None)
+                    }
                     SolveError::Param(_) => (FullStatus::Invalid, None, 0, 0, None),
                     SolveError::IterationBudgetExhausted {
                         iterations,
@@ -120,6 +129,11 @@ impl FullModel {
                         ..
                     }
                     | SolveError::ContinuationStalled {
+                        iterations,
+                        harmonics,
+                        ..
+                    }
+                    | SolveError::HarmonicsExhausted {
                         iterations,
                         harmonics,
                         ..

@@ -77,6 +77,12 @@ pub enum TrackingError {
         /// Shaker frequency (Hz).
         f_hz: f64,
     },
+    /// The force balance at the bristle tip becomes singular at these settings (the
+    /// normal force grows without bound): beyond the model's reach.
+    ForceBalanceSingular {
+        /// Shaker frequency (Hz).
+        f_hz: f64,
+    },
     /// The full model's periodic orbit was not found (nothing is claimed about contact).
     NotConverged {
         /// Shaker frequency (Hz).
@@ -97,6 +103,11 @@ impl fmt::Display for TrackingError {
             TrackingError::ContactLost { f_hz } => write!(
                 f,
                 "at {f_hz} Hz the bot loses contact (it would hop): no drift is claimed"
+            ),
+            TrackingError::ForceBalanceSingular { f_hz } => write!(
+                f,
+                "at {f_hz} Hz the force balance at the bristle tips is singular (the normal \
+                 force grows without bound), beyond the model's reach: nothing to track"
             ),
             TrackingError::NotConverged { f_hz } => write!(
                 f,
@@ -279,6 +290,7 @@ fn lane(
     let Some(orbit) = input.orbit else {
         return Err(match input.status {
             FullStatus::ContactLost => TrackingError::ContactLost { f_hz },
+            FullStatus::ForceBalanceSingular => TrackingError::ForceBalanceSingular { f_hz },
             _ => TrackingError::NotConverged { f_hz },
         });
     };

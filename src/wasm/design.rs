@@ -35,6 +35,7 @@ pub(super) struct CrossingsShown {
 fn status_code(status: FullStatus) -> f64 {
     match status {
         FullStatus::ContactLost => 1.0,
+        FullStatus::ForceBalanceSingular => 3.0,
         _ => 2.0,
     }
 }
@@ -43,7 +44,8 @@ fn status_from(code: f64) -> Result<FullStatus, JsValue> {
     match code {
         1.0 => Ok(FullStatus::ContactLost),
         2.0 => Ok(FullStatus::NotConverged),
-        c => Err(js_error(format!("status code {c} is not 1 or 2"))),
+        3.0 => Ok(FullStatus::ForceBalanceSingular),
+        c => Err(js_error(format!("status code {c} is not 1, 2 or 3"))),
     }
 }
 

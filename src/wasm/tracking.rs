@@ -41,6 +41,11 @@ pub fn bot_message(direction: Direction) -> Option<String> {
              The permanent-contact model does not apply, so no motion is shown."
                 .to_string(),
         ),
+        Direction::ForceBalanceSingular => Some(
+            "Force balance singular: at these settings the normal force at the bristle tips\n\
+             would grow without bound, beyond the model's reach. No motion is shown."
+                .to_string(),
+        ),
         Direction::NotConverged => Some(
             "Not converged: the full model's periodic orbit was not found at these settings.\n\
              No motion is shown."

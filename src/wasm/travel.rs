@@ -66,6 +66,7 @@ fn standstill(point: &PointReport) -> Result<f64, Standstill> {
         (FullStatus::Ok, Some(v)) if v.is_finite() => Ok(v),
         (FullStatus::ContactLost, _) => Err(Standstill::ContactLost),
         (FullStatus::Invalid, _) => Err(Standstill::OutOfRange),
+        (FullStatus::ForceBalanceSingular, _) => Err(Standstill::ForceBalanceSingular),
         _ => Err(Standstill::NotConverged),
     }
 }

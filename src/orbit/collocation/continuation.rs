@@ -1,6 +1,6 @@
 //! Paths to the orbit when Newton cannot start from the guess: natural-parameter continuation in eta, and the half-period mirror.
 
-use super::refinement::{grid_n_min, solve_refined};
+use super::refinement::{force_balance, solve_refined, ForceBalance};
 use super::workspace::{Unknowns, Workspaces};
 use super::{finish, linear_guess, solve_inner, Contact, PeriodicOrbit, Start, INITIAL_HARMONICS};
 use crate::error::SolveError;
@@ -19,10 +19,52 @@ const MAX_STEP: f64 = 0.5;
 /// Growth of the step after each success.
 const STEP_GROWTH: f64 = 1.5;
 
+/// The branch of orbits is taken to run into the singular set of the force balance when
+/// the continuation cannot go on and the last orbit's margin (S - xi u C) / S is below
+/// this and still falling: n is then more than ten times its value without slip, and
+/// rising without bound as eta grows.
+pub(super) const SINGULAR_MARGIN: f64 = 0.1;
+
+/// Most continuation steps in a row that fail because the orbit needs more harmonics than
+/// the effort allows (Newton converged, spectrum not decayed at the most harmonics): the
+/// orbits ahead sharpen past the grid, and smaller steps at the largest grid (each Newton
+/// iteration there costs (2N)³ / 3 multiply-adds, N = 513: about 0.1 s) rarely get far.
+const MAX_UNRESOLVED_STEPS: usize = 2;
+
+/// The error for a continuation that cannot go on (`stopped`, with the last two orbits'
+/// force balances, `last` the more recent): [`SolveError::ForceBalanceSingular`] when the
+/// branch approaches the singular set of the force balance ([`SINGULAR_MARGIN`]), else
+/// `stopped` itself.
+fn stopped_or_singular(
+    stopped: SolveError,
+    last: Option<(f64, ForceBalance)>,
+    before: Option<(f64, ForceBalance)>,
+    eta_target: f64,
+) -> SolveError {
+    match (last, before) {
+        (Some((eta_reached, b)), Some((_, a)))
+            if b.margin < SINGULAR_MARGIN && b.margin < a.margin && b.n_min > 0.0 =>
+        {
+            SolveError::ForceBalanceSingular {
+                eta_reached,
+                eta_target,
+                margin: b.margin,
+                n_max: b.n_max,
+                n_min: b.n_min,
+            }
+        }
+        _ => stopped,
+    }
+}
+
 /// Natural-parameter continuation in eta from 0 to g.eta, with adaptive steps. Stops with
 /// [`SolveError::ContactLost`] as soon as an orbit on the way has n <= 0: past that point
 /// the model no longer applies, whatever happens at larger eta; with
-/// [`SolveError::ContinuationStalled`] when the step falls below [`MIN_STEP`], and with
+/// [`SolveError::ForceBalanceSingular`] when it cannot go on because the branch reaches
+/// the singular set of the force balance ([`stopped_or_singular`]); otherwise with
+/// [`SolveError::ContinuationStalled`] when the step falls below [`MIN_STEP`] (or
+/// [`SolveError::HarmonicsExhausted`] after [`MAX_UNRESOLVED_STEPS`] steps the grid cannot
+/// resolve), and with
 /// [`SolveError::IterationBudgetExhausted`] past the effort's Newton iterations.
 pub(super) fn continue_in_eta(
     workspaces: &mut Workspaces,
@@ -37,14 +79,23 @@ pub(super) fn continue_in_eta(
     let mut last: Option<Unknowns> = None;
     let mut step = FIRST_STEP;
     let harmonics_of = |last: &Option<Unknowns>| last.as_ref().map_or(0, |x| x.len() / 2);
+    // The force balance of the last two orbits solved, with their eta (latest first).
+    let mut balances: [Option<(f64, ForceBalance)>; 2] = [None, None];
+    let mut unresolved = 0;
     loop {
         if iterations > effort.max_iterations {
-            return Err(SolveError::IterationBudgetExhausted {
+            let stopped = SolveError::IterationBudgetExhausted {
                 iterations,
                 max_iterations: effort.max_iterations,
                 eta_reached: target * reached,
                 harmonics: harmonics_of(&last),
-            });
+            };
+            return Err(stopped_or_singular(
+                stopped,
+                balances[0],
+                balances[1],
+                target,
+            ));
         }
         let s = (reached + step).min(1.0);
         let gs = g.with_eta(target * s);
@@ -64,12 +115,14 @@ pub(super) fn continue_in_eta(
                     return finish(workspaces, g, theta_e, refined, iterations, contact);
                 }
                 let x = refined.x;
-                if contact == Contact::Required && grid_n_min(workspaces, &gs, theta_e, &x) <= 0.0 {
+                let balance = force_balance(workspaces, &gs, theta_e, &x);
+                if contact == Contact::Required && !(balance.n_min > 0.0) {
                     return Err(SolveError::ContactLost {
                         n_min: None,
                         eta_reached: gs.eta,
                     });
                 }
+                balances = [Some((gs.eta, balance)), balances[0]];
                 last = Some(x);
                 step = (step * STEP_GROWTH).min(MAX_STEP);
             }
@@ -79,17 +132,41 @@ pub(super) fn continue_in_eta(
                     eta_reached: gs.eta,
                 })
             }
-            Err(_) => {
+            Err(e) => {
+                if matches!(e, SolveError::NotConverged { harmonics, .. } if harmonics >= effort.max_harmonics)
+                {
+                    unresolved += 1;
+                }
                 step *= 0.5;
+                if unresolved >= MAX_UNRESOLVED_STEPS {
+                    let stopped = SolveError::HarmonicsExhausted {
+                        eta_reached: target * reached,
+                        eta_target: target,
+                        harmonics: effort.max_harmonics,
+                        iterations,
+                    };
+                    return Err(stopped_or_singular(
+                        stopped,
+                        balances[0],
+                        balances[1],
+                        target,
+                    ));
+                }
                 if step < MIN_STEP {
-                    return Err(SolveError::ContinuationStalled {
+                    let stopped = SolveError::ContinuationStalled {
                         eta_reached: target * reached,
                         eta_target: target,
                         step,
                         min_step: MIN_STEP,
                         iterations,
                         harmonics: harmonics_of(&last),
-                    });
+                    };
+                    return Err(stopped_or_singular(
+                        stopped,
+                        balances[0],
+                        balances[1],
+                        target,
+                    ));
                 }
             }
         }

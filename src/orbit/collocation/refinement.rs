@@ -86,6 +86,43 @@ pub(super) fn grid_n_min(
         .fold(f64::INFINITY, f64::min)
 }
 
+/// The bristle-tip force balance over the grid of an orbit (see [`force_balance`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct ForceBalance {
+    /// The least of (S - xi u C) / S: the denominator of n = theta / (S - xi u C) relative
+    /// to its value without slip (1 at rest, 0 at the singular set, where n is unbounded).
+    pub(super) margin: f64,
+    /// Smallest n on the grid.
+    pub(super) n_min: f64,
+    /// Largest n on the grid.
+    pub(super) n_max: f64,
+}
+
+/// The force balance of the unknowns `x` on their grid (NaN entries where n cannot be
+/// evaluated).
+pub(super) fn force_balance(
+    workspaces: &mut Workspaces,
+    g: &Groups,
+    theta_e: f64,
+    x: &Unknowns,
+) -> ForceBalance {
+    let m = Model::new(g);
+    let mut p = vec![0.0; x.len()];
+    workspaces.get(x.len()).derivative(x, &mut p);
+    let mut balance = ForceBalance {
+        margin: f64::INFINITY,
+        n_min: f64::INFINITY,
+        n_max: f64::NEG_INFINITY,
+    };
+    for i in 0..x.len() {
+        let l = m.local(theta_e + x.dtheta[i], p[i], x.w[i]);
+        balance.margin = balance.margin.min(l.den / l.s);
+        balance.n_min = balance.n_min.min(l.n);
+        balance.n_max = balance.n_max.max(l.n);
+    }
+    balance
+}
+
 /// Below this grid minimum of n an under-resolved orbit has certainly lost contact, whatever
 /// its resolution error: refining it further (costly, as the orbit sharpens past contact
 /// loss) is not needed to know that the model no longer applies.
