@@ -149,3 +149,127 @@ fn cli_reports_status_and_limit_kind() {
     assert_eq!(v["full"]["status"], "ok");
     assert_eq!(v["contact_limit"]["limit_kind"], "contact_lost");
 }
+
+/// Issue 15's missed orbits: a soft, weakly damped bot whose branch of orbits in eta folds
+/// back (near eta = 0.013 at 7.5 Hz) before the requested eta = 0.02. `point` now finds the
+/// orbit at 7.50-7.58 Hz (n_min about 0.24-0.33, far from contact loss), each within a
+/// second, and it is the orbit RK4 shooting of the same bot finds from the state the bot
+/// settles into from rest (1500 periods of plain RK4, then Newton on the period map).
+#[test]
+fn weakly_damped_bot_past_a_fold_in_eta_gives_its_orbits() {
+    let bot = BotParams {
+        mass_kg: 10.5e-3,
+        length_m: 8e-3,
+        stiffness_nm: 1.5e-3,
+        alpha_rad: 35.2_f64.to_radians(),
+        mu: 0.5,
+        ..BotParams::default()
+    };
+    const STEPS: usize = 4000;
+    for f_hz in [7.50, 7.52, 7.54, 7.56, 7.58] {
+        let drive = Drive {
+            freq_hz: f_hz,
+            amplitude: Amplitude::Eta(0.02),
+        };
+        let start = std::time::Instant::now();
+        let (report, _) = evaluate_point(&bot, &drive, None).unwrap();
+        let elapsed = start.elapsed().as_secs_f64();
+        assert_eq!(
+            report.full.status,
+            FullStatus::Ok,
+            "{f_hz} Hz: {:?}",
+            report.full.message
+        );
+        // Generous for a loaded test machine; alone it takes 0.1-0.5 s.
+        assert!(elapsed < 5.0, "{f_hz} Hz took {elapsed} s");
+        let (mean_w, n_min) = (report.full.mean_w.unwrap(), report.full.n_min.unwrap());
+        assert!((0.2..0.35).contains(&n_min), "{f_hz} Hz: n_min {n_min}");
+
+        let g = Groups::new(&bot, f_hz, 0.02);
+        let m = bristlebot::model::rhs::Model::new(&g);
+        let theta_e = bristlebot::model::loaded::loaded_equilibrium_groups(g.alpha, g.epsilon)
+            .unwrap()
+            .theta_e;
+        let h = std::f64::consts::TAU / STEPS as f64;
+        let settled = bristlebot::orbit::shooting::rk4_integrate(
+            |tau, y: &[f64; 3]| m.rhs(tau, *y),
+            0.0,
+            [theta_e, 0.0, 0.0],
+            h,
+            1500 * STEPS,
+            |_, _| {},
+        );
+        let s = bristlebot::orbit::shooting::shoot_from(&g, 20_000, settled).unwrap();
+        assert!(
+            (s.mean_w - mean_w).abs() <= 1e-7 * mean_w.abs(),
+            "{f_hz} Hz: collocation {mean_w}, shooting {}",
+            s.mean_w
+        );
+        assert!((s.n_min - n_min).abs() <= 1e-5, "{f_hz} Hz");
+    }
+}
+
+/// A small xorshift generator: the coverage sample is the same on every machine.
+struct Xorshift(u64);
+
+impl Xorshift {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+/// Issue 15 item 5, the coverage figure: random points over the sliders' ranges (k 0.5-50
+/// mN·m, alpha 5-75°, M 1-100 g, L 1-30 mm, mu 0.1-50 s/m, f 0.5-100 Hz) with eta 0-2,
+/// through `point` (reference effort). Every point gives a number or a named status, and
+/// the count of each status is printed. N = 300, not 10,000: the sample's points cost about
+/// 0.15 s each natively (up to a few seconds for the sharp orbits at large eta that end as
+/// not converged), so 300 is about what runs within 60 s. The goal, "not converged" in
+/// fewer than 0.1% of the valid points, is asserted but not met yet (about 4% of the valid
+/// points: orbits that need more than 256 harmonics at large eta), hence `ignore`:
+/// `cargo test --release --test edges -- --ignored --nocapture` prints the figure.
+#[test]
+#[ignore = "issue 15 item 5: not converged is about 4% of the valid points, not < 0.1%"]
+fn coverage_of_random_points() {
+    const N: usize = 300;
+    let mut rng = Xorshift(1);
+    let mut counts = std::collections::BTreeMap::<&'static str, usize>::new();
+    for _ in 0..N {
+        let bot = BotParams {
+            stiffness_nm: rng.uniform(0.5, 50.0) * 1e-3,
+            alpha_rad: rng.uniform(5.0, 75.0).to_radians(),
+            mass_kg: rng.uniform(1.0, 100.0) * 1e-3,
+            length_m: rng.uniform(1.0, 30.0) * 1e-3,
+            mu: rng.uniform(0.1, 50.0),
+            ..BotParams::default()
+        };
+        let drive = Drive {
+            freq_hz: rng.uniform(0.5, 100.0),
+            amplitude: Amplitude::Eta(rng.uniform(0.0, 2.0)),
+        };
+        let status = match evaluate_point(&bot, &drive, None) {
+            Ok((report, _)) => {
+                let full = &report.full;
+                match full.status {
+                    FullStatus::Ok => assert!(full.mean_w.is_some_and(f64::is_finite)),
+                    _ => assert!(full.message.as_ref().is_some_and(|m| !m.is_empty())),
+                }
+                full.status.as_str()
+            }
+            // Bristles that collapse under the weight: no bot to solve (named by the error).
+            Err(_) => "invalid",
+        };
+        *counts.entry(status).or_default() += 1;
+    }
+    let valid = N - counts.get("invalid").copied().unwrap_or(0);
+    let not_converged = counts.get("not_converged").copied().unwrap_or(0);
+    let share = not_converged as f64 / valid as f64;
+    println!(
+        "coverage over {N} random points ({valid} valid bots): {counts:?}; not converged \
+         {not_converged} = {:.2}% of the valid points",
+        100.0 * share
+    );
+    assert!(share < 1e-3, "not converged in {:.2}%", 100.0 * share);
+}

@@ -157,6 +157,14 @@ proptest! {
                 prop_assert!(r.full.mean_velocity_mm_s.is_none());
                 if let Some(n) = r.full.n_min { prop_assert!(n <= 0.0); }
             }
+            // The status added by issue 15: no value, and the message names the singular
+            // force balance.
+            "force_balance_singular" => {
+                prop_assert!(!r.full.contact && r.full.mean_w.is_none());
+                prop_assert!(r.full.mean_velocity_mm_s.is_none());
+                let message = r.full.message.clone().unwrap_or_default();
+                prop_assert!(message.contains("grows without bound"), "{}", message);
+            }
             other => {
                 prop_assert_eq!(other, "not_converged");
                 prop_assert!(!r.full.contact && r.full.mean_w.is_none());

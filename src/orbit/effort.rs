@@ -27,6 +27,9 @@ pub struct Effort {
     pub max_harmonics: usize,
     /// Most Newton iterations over all harmonic levels and continuation steps of one solve.
     pub max_iterations: usize,
+    /// Most shaker periods the last fallback integrates from rest to find the orbit the
+    /// bot settles into (0: no such fallback); see `collocation::settling`.
+    pub settling_periods: usize,
     /// Try the half-period mirror problem when the direct path fails (doubles the cost of
     /// a failure, so the page does without it).
     pub use_symmetry: bool,
@@ -38,6 +41,7 @@ impl Effort {
         tail: TAIL_TOLERANCE,
         max_harmonics: MAX_HARMONICS,
         max_iterations: 100_000,
+        settling_periods: 1600,
         use_symmetry: true,
     };
     /// The page: interactive accuracy, at most 64 harmonics (a 258x258 Newton matrix, about
@@ -48,6 +52,7 @@ impl Effort {
         tail: INTERACTIVE_TAIL_TOLERANCE,
         max_harmonics: 64,
         max_iterations: 120,
+        settling_periods: 400,
         use_symmetry: false,
     };
     /// Root searches on n_min (the contact limit, run in a worker): interactive tail, but
@@ -57,6 +62,7 @@ impl Effort {
         tail: INTERACTIVE_TAIL_TOLERANCE,
         max_harmonics: MAX_HARMONICS,
         max_iterations: 100_000,
+        settling_periods: 0,
         use_symmetry: false,
     };
     /// The page's current point: reference accuracy (its read-outs are compared with the

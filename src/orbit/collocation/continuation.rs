@@ -100,6 +100,8 @@ pub(super) fn continue_in_eta(
         let s = (reached + step).min(1.0);
         let gs = g.with_eta(target * s);
         let guess = match &last {
+            // Coarse: the climb through the low rungs costs little next to Newton
+            // iterations at the last orbit's (possibly large) resolution.
             Some(x) => x.resampled(2 * INITIAL_HARMONICS + 1, s / reached),
             None => {
                 linear_guess(&gs, 2 * INITIAL_HARMONICS + 1).ok_or(SolveError::NoStartingGuess {

@@ -29,6 +29,7 @@ use serde::Serialize;
 mod continuation;
 mod newton;
 mod refinement;
+mod settling;
 mod workspace;
 
 #[cfg(test)]
@@ -478,8 +479,23 @@ fn continue_in_frequency(
     None
 }
 
-/// Newton from the start (or the linear solution), then continuation in eta, then (for
-/// efforts that allow it, and not already `mirrored`) the half-period mirror.
+/// Newton iterations a failed solve reports having spent (0 where it does not say).
+fn iterations_of(result: &Result<PeriodicOrbit, SolveError>) -> usize {
+    match result {
+        Ok(o) => o.iterations,
+        Err(
+            SolveError::NotConverged { iterations, .. }
+            | SolveError::IterationBudgetExhausted { iterations, .. }
+            | SolveError::ContinuationStalled { iterations, .. }
+            | SolveError::HarmonicsExhausted { iterations, .. },
+        ) => *iterations,
+        Err(_) => 0,
+    }
+}
+
+/// Newton from the start (or the linear solution), then continuation in eta, then the
+/// orbit the bot settles into from rest ([`settling::settle`]), then (for efforts that
+/// allow it, and not already `mirrored`) the half-period mirror.
 fn solve_inner(
     workspaces: &mut Workspaces,
     g: &Groups,
@@ -523,9 +539,24 @@ fn solve_inner(
             }
         }
     }
-    let direct = continue_in_eta(workspaces, g, theta_e, iterations, contact, effort);
+    let mut direct = continue_in_eta(workspaces, g, theta_e, iterations, contact, effort);
+    // An orbit finer than the grid allows is no better resolved from another path.
+    let unresolved = matches!(direct, Err(SolveError::HarmonicsExhausted { .. }));
+    if matches!(direct, Err(ref e) if e.is_not_converged()) && g.eta != 0.0 && !unresolved {
+        // Past a fold of the branch in eta: the orbit the bot settles into from rest.
+        let mut iterations = iterations_of(&direct);
+        if let Some(refined) = settling::settle(workspaces, g, theta_e, &mut iterations, effort) {
+            direct = finish(workspaces, g, theta_e, refined, iterations, contact);
+        }
+    }
     match direct {
-        Err(ref e) if e.is_not_converged() && g.eta != 0.0 && !mirrored && effort.use_symmetry => {
+        Err(ref e)
+            if e.is_not_converged()
+                && g.eta != 0.0
+                && !mirrored
+                && !unresolved
+                && effort.use_symmetry =>
+        {
             mirror(workspaces, g, theta_e, contact, effort).unwrap_or(direct)
         }
         other => other,
