@@ -917,13 +917,16 @@ fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
                 data.full.len()
             ));
         }
-        let lost = lost_spans(&data.full);
-        if !lost.is_empty() {
-            let wher = lost
+        let spans_text = |spans: &[(f64, f64)]| {
+            spans
                 .iter()
                 .map(|(a, b)| format_span(*a, *b))
                 .collect::<Vec<_>>()
-                .join(", ");
+                .join(", ")
+        };
+        let lost = lost_spans(&data.full);
+        if !lost.is_empty() {
+            let wher = spans_text(&lost);
             notes.push(format!(
                 "The bot loses contact at {at}{wher} (shaded): the normal force would have to \
                  become negative, so the permanent-contact model does not apply and no value \
@@ -932,11 +935,7 @@ fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
         }
         let singular = singular_spans(&data.full);
         if !singular.is_empty() {
-            let wher = singular
-                .iter()
-                .map(|(a, b)| format_span(*a, *b))
-                .collect::<Vec<_>>()
-                .join(", ");
+            let wher = spans_text(&singular);
             notes.push(format!(
                 "The force balance at the bristle tips becomes singular at {at}{wher} (shaded): \
                  the normal force would grow without bound while the bot is still in contact, \

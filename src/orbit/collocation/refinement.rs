@@ -78,12 +78,7 @@ pub(super) fn grid_n_min(
     theta_e: f64,
     x: &Unknowns,
 ) -> f64 {
-    let m = Model::new(g);
-    let mut p = vec![0.0; x.len()];
-    workspaces.get(x.len()).derivative(x, &mut p);
-    (0..x.len())
-        .map(|i| m.local(theta_e + x.dtheta[i], p[i], x.w[i]).n)
-        .fold(f64::INFINITY, f64::min)
+    force_balance(workspaces, g, theta_e, x).n_min
 }
 
 /// The bristle-tip force balance over the grid of an orbit (see [`force_balance`]).
@@ -114,8 +109,8 @@ pub(super) fn force_balance(
         n_min: f64::INFINITY,
         n_max: f64::NEG_INFINITY,
     };
-    for i in 0..x.len() {
-        let l = m.local(theta_e + x.dtheta[i], p[i], x.w[i]);
+    for ((dtheta, p), w) in x.dtheta.iter().zip(&p).zip(&x.w) {
+        let l = m.local(theta_e + dtheta, *p, *w);
         balance.margin = balance.margin.min(l.den / l.s);
         balance.n_min = balance.n_min.min(l.n);
         balance.n_max = balance.n_max.max(l.n);
