@@ -5,6 +5,7 @@
 pub mod collocation;
 pub mod contact_limit;
 pub mod effort;
+pub mod floquet;
 pub mod shooting;
 pub mod transient;
 
