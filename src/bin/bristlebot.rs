@@ -9,11 +9,12 @@ use bristlebot::explorer::{axis_csv, axis_points};
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::PeriodicOrbit;
 use bristlebot::orbit::shooting::periodic_orbit_shooting;
+use bristlebot::report::orbits::all_orbits;
 use bristlebot::report::point::{
     complete_contact_lost_n_min, evaluate_point, PointReport, CSV_HEADER,
 };
 use bristlebot::report::sweep::frequency_sweep;
-use bristlebot::{Amplitude, Drive};
+use bristlebot::{Amplitude, BotParams, Drive};
 use serde_json::{json, Value};
 use std::io::Write;
 use std::process::ExitCode;
@@ -31,6 +32,14 @@ fn orbit_json(orbit: &PeriodicOrbit) -> Value {
         "tau": orbit.tau, "theta": orbit.theta, "p": orbit.p, "w": orbit.w, "n": orbit.n,
         "harmonics": orbit.harmonics, "spectral_tail": orbit.spectral_tail,
     })
+}
+
+/// `point --all-orbits`: every orbit in contact at the point, or `{"error": ...}`.
+fn orbits_json(bot: &BotParams, drive: &Drive, known: Option<&PeriodicOrbit>) -> Value {
+    match all_orbits(bot, drive, known) {
+        Ok(all) => serde_json::to_value(&all.orbits).unwrap_or(Value::Null),
+        Err(e) => json!({ "error": e.to_string() }),
+    }
 }
 
 fn curve_csv(rows: &[PointReport]) -> String {
@@ -59,6 +68,7 @@ fn main() -> ExitCode {
             check,
             orbit,
             contact_limit,
+            all_orbits,
         } => {
             let drive = Drive { freq_hz, amplitude };
             let (mut report, solved) = match evaluate_point(&bot, &drive, None) {
@@ -87,6 +97,9 @@ fn main() -> ExitCode {
                     }),
                     Err(e) => json!({ "error": e.to_string() }),
                 };
+            }
+            if all_orbits {
+                value["orbits"] = orbits_json(&bot, &drive, solved.as_ref());
             }
             if check {
                 let g = Groups::new(&bot, freq_hz, report.eta);

@@ -83,6 +83,7 @@ pub fn help() -> String {
          \x20 {:<17} point only: also solve by RK4 shooting and report it under \"check\"\n\
          \x20 {:<17} point only: include the orbit samples (tau, theta, p, w, n) under \"orbit\"\n\
          \x20 {:<17} point only: also find the largest eta (and A) that keeps contact at this f\n\
+         \x20 {:<17} point only: list every orbit in contact at this f under \"orbits\" (mean_w, n_min, regime, stable, floquet_max)\n\
          \x20 {:<17} design only: the target first crossing of the full model [Hz]; {} to {}\n\
          \x20 {:<17} design only: the parameter to set (stiffness-mnm, alpha-deg, length-mm, mass-g)\n\
          \n\
@@ -98,6 +99,7 @@ pub fn help() -> String {
         "--check",
         "--orbit",
         "--contact-limit",
+        super::ALL_ORBITS_FLAG,
         super::TARGET_FLAG,
         FREQUENCY.min,
         FREQUENCY.max,

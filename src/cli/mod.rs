@@ -39,6 +39,9 @@ pub enum Command {
         orbit: bool,
         /// Also compute the largest eta that keeps contact at this frequency.
         contact_limit: bool,
+        /// Also list every orbit in contact at this frequency with its stability
+        /// (`--all-orbits`, [`crate::report::orbits::all_orbits`]).
+        all_orbits: bool,
     },
     /// A frequency sweep, as CSV.
     Curve {
@@ -88,6 +91,9 @@ pub enum Invocation {
 pub const TARGET_FLAG: &str = "--target-f-inv-hz";
 /// The flag naming the parameter `design` solves for.
 pub const SOLVE_FOR_FLAG: &str = "--solve-for";
+
+/// The `point` flag that adds `orbits`: every orbit in contact with its stability.
+pub const ALL_ORBITS_FLAG: &str = "--all-orbits";
 
 /// The flag giving the number of frequencies of a curve.
 pub const POINTS_FLAG: &str = "--points";
@@ -169,6 +175,7 @@ struct Given {
     check: bool,
     orbit: bool,
     contact_limit: bool,
+    all_orbits: bool,
     solve_for: Option<String>,
     /// `curve --vary NAME`.
     vary: Option<String>,
@@ -265,6 +272,7 @@ impl Given {
                 "--check" if kind == Kind::Point => given.check = true,
                 "--orbit" if kind == Kind::Point => given.orbit = true,
                 "--contact-limit" if kind == Kind::Point => given.contact_limit = true,
+                ALL_ORBITS_FLAG if kind == Kind::Point => given.all_orbits = true,
                 VARY_FLAG if kind == Kind::Curve => {
                     read_name(&mut rest, VARY_FLAG, &mut given.vary)?
                 }
@@ -357,6 +365,7 @@ impl Given {
             check: self.check,
             orbit: self.orbit,
             contact_limit: self.contact_limit,
+            all_orbits: self.all_orbits,
         })
     }
 

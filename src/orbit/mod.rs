@@ -2,6 +2,7 @@
 //! RK4 shooting (the independent cross-check), the solver's effort budget, and the largest
 //! shaking amplitude that keeps contact.
 
+pub mod arclength;
 pub mod collocation;
 pub mod contact_limit;
 pub mod effort;

@@ -3,6 +3,7 @@
 
 pub mod design;
 pub mod inversion;
+pub mod orbits;
 pub mod point;
 pub mod sensitivity;
 pub mod sweep;

@@ -38,7 +38,7 @@ pub use crate::orbit::effort::{Effort, INTERACTIVE_TAIL_TOLERANCE, MAX_HARMONICS
 pub use workspace::Workspaces;
 
 use continuation::{continue_in_eta, mirror};
-pub(crate) use refinement::next_harmonics;
+pub(crate) use refinement::{next_harmonics, spectral_tail};
 use refinement::{solve_refined, start_harmonics, Refined};
 pub(crate) use workspace::{Unknowns, Workspace};
 

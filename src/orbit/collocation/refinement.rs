@@ -16,7 +16,7 @@ const ROUNDING_FLOOR: f64 = 1e-14;
 /// Relative size of the top third of the spectrum of dtheta and w: the largest harmonic
 /// amplitude among the top third, over the largest oscillation amplitude, the worse of the
 /// two fields (fields whose tail is below [`ROUNDING_FLOOR`] count as 0).
-pub(super) fn spectral_tail(x: &Unknowns) -> f64 {
+pub(crate) fn spectral_tail(x: &Unknowns) -> f64 {
     let series = [Series::from_samples(&x.dtheta), Series::from_samples(&x.w)];
     let k = series[0].degree();
     truncated_tail(&series, k)

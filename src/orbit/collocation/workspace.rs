@@ -301,6 +301,21 @@ impl Workspace {
         r2_eta.fill(0.0);
     }
 
+    /// Overwrite the Jacobian's last column (d(R1, R2)/d of the extra unknown, 2N entries)
+    /// after an evaluation that computed the Jacobian, for an extra unknown other than eta
+    /// (the pseudo-arclength continuation's log f, [`crate::orbit::arclength`]). `None`
+    /// (nothing set) for a workspace without the extra unknown or a column of another length.
+    pub(crate) fn set_extra_column(&mut self, column: &[f64]) -> Option<()> {
+        let n = self.n;
+        if self.size != 2 * n + 1 || column.len() != 2 * n {
+            return None;
+        }
+        for (i, c) in column.iter().enumerate() {
+            self.jacobian[i * self.size + 2 * n] = *c;
+        }
+        Some(())
+    }
+
     /// Set the extra equation after an evaluation: its `residual`, and its Jacobian `row`
     /// (\[d/d dtheta | d/dw | d/d eta\], 2N + 1 entries) when that evaluation computed the
     /// Jacobian. `None` (nothing set) for a workspace without the extra unknown or a row of
