@@ -3,7 +3,7 @@
 //!
 //! The unknowns are the collocation samples x = (dtheta, w) at the N grid points and
 //! s = ln f. The equations are the N + N collocation residuals R(x, s) = 0 (the orbit
-//! solver's, on a [`Workspace`] with one extra unknown) and the arclength condition
+//! solver's, on a collocation workspace with one extra unknown) and the arclength condition
 //!
 //!   < t, (x, s) - (x_pred, s_pred) > = 0,   (x_pred, s_pred) = (x_k, s_k) + h t,
 //!
@@ -36,7 +36,7 @@ const MAX_STEP: f64 = 0.02;
 /// Smallest arclength step before the continuation gives up.
 const MIN_STEP: f64 = 1e-6;
 /// Most accepted steps along one branch.
-const MAX_BRANCH_STEPS: usize = 1000;
+pub const MAX_BRANCH_STEPS: usize = 1000;
 /// Newton iterations of one corrector before the step is halved.
 const MAX_CORRECTOR_ITERATIONS: usize = 10;
 /// Correctors that converge within this many iterations let the step grow.

@@ -24,7 +24,9 @@ use std::fmt;
 /// RK4 steps per period of the variational equations, as a multiple of the resolution
 /// [`steps_per_period`] picks for a transient run (h times the fastest linear rate at
 /// most 0.5): eight times finer, h times that rate at most 1/16, so that RK4's error in
-/// the multipliers (of order (h rate)⁴) is about 1e-5 of their size or less.
+/// the multipliers (of order (h rate)⁴) is far below what decides stability: with four
+/// times the steps the largest multiplier changes by less than 1e-6 relative on the bots
+/// of `tests/folds.rs` (1e-9 to 1e-11 there).
 pub const FLOQUET_STEP_FACTOR: usize = 8;
 
 /// Why the Floquet multipliers of an orbit could not be computed.
