@@ -215,8 +215,8 @@ pub struct Branch {
     pub end: BranchEnd,
 }
 
-/// The orbits at a frequency along the branch: the bot, its amplitude (eta or A held) and
-/// its loaded equilibrium, which does not depend on f.
+/// What every orbit of the branch shares: the bot, its amplitude (eta or A held) and its
+/// loaded equilibrium, which does not depend on f.
 struct Family {
     bot: BotParams,
     amplitude: Amplitude,
@@ -319,13 +319,6 @@ impl Constraint<'_> {
     }
 }
 
-/// Why a corrector stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum CorrectorFailure {
-    /// Outside the model's domain or the amplitude's range, singular, or no convergence.
-    Failed,
-}
-
 /// A corrected point: the state, its residual, n_min and the Newton iterations taken.
 struct Corrected {
     z: State,
@@ -376,20 +369,17 @@ impl Continuation {
     }
 
     /// Newton's method on the augmented system from `z`, halving a step that does not
-    /// decrease the residual (up to 8 times).
-    fn correct(
-        &mut self,
-        mut z: State,
-        constraint: Constraint<'_>,
-    ) -> Result<Corrected, CorrectorFailure> {
+    /// decrease the residual (up to 8 times). `None` when it leaves the model's domain or
+    /// the amplitude's range, meets a singular matrix or does not converge within
+    /// [`MAX_CORRECTOR_ITERATIONS`].
+    fn correct(&mut self, mut z: State, constraint: Constraint<'_>) -> Option<Corrected> {
         let n = z.x.len();
-        let fail = CorrectorFailure::Failed;
-        let mut res = self.evaluate(&z, constraint, true).ok_or(fail)?;
+        let mut res = self.evaluate(&z, constraint, true)?;
         for iteration in 1..=MAX_CORRECTOR_ITERATIONS {
             let ws = self.workspaces.get(n);
-            ws.factor().map_err(|_| fail)?;
+            ws.factor().ok()?;
             let mut step: Vec<f64> = ws.residual.iter().map(|r| -r).collect();
-            ws.solve(&mut step).ok_or(fail)?;
+            ws.solve(&mut step)?;
             let step = State::from_vector(&step, n);
             let step_norm = step.x.max_abs().max(step.log_f.abs());
             let mut t = 1.0;
@@ -398,7 +388,7 @@ impl Continuation {
                 match self.evaluate(&trial, constraint, false) {
                     Some(r) if r < res || r <= RESIDUAL_TOLERANCE => break (trial, r),
                     _ if t > 1.0 / 256.0 => t *= 0.5,
-                    _ => return Err(fail),
+                    _ => return None,
                 }
             };
             z = trial;
@@ -406,26 +396,27 @@ impl Continuation {
             let small = step_norm <= STEP_TOLERANCE * (1.0 + z.x.max_abs() + z.log_f.abs());
             if t == 1.0 && res <= RESIDUAL_TOLERANCE && small {
                 let n_min = self.n_min(&z, constraint)?;
-                return Ok(Corrected {
+                return Some(Corrected {
                     z,
                     residual: res,
                     n_min,
                     iterations: iteration,
                 });
             }
-            self.evaluate(&z, constraint, true).ok_or(fail)?;
+            self.evaluate(&z, constraint, true)?;
         }
-        Err(fail)
+        None
     }
 
     /// n_min of the orbit `z` (its residuals evaluated again).
-    fn n_min(&mut self, z: &State, constraint: Constraint<'_>) -> Result<f64, CorrectorFailure> {
-        self.evaluate(z, constraint, false)
-            .ok_or(CorrectorFailure::Failed)?;
+    fn n_min(&mut self, z: &State, constraint: Constraint<'_>) -> Option<f64> {
+        self.evaluate(z, constraint, false)?;
         let ws = self.workspaces.get(z.x.len());
-        Ok(Series::from_samples(&ws.normal.n)
-            .minimum(N_MIN_OVERSAMPLING)
-            .1)
+        Some(
+            Series::from_samples(&ws.normal.n)
+                .minimum(N_MIN_OVERSAMPLING)
+                .1,
+        )
     }
 
     /// The unit tangent at the corrected point `z` oriented along `previous` (positive
@@ -464,7 +455,7 @@ impl Continuation {
                 },
                 None => Constraint::FixedLogF(guess.log_f),
             };
-            let corrected = self.correct(guess, constraint).map_err(|_| None)?;
+            let corrected = self.correct(guess, constraint).ok_or(None)?;
             let k = corrected.z.x.len() / 2;
             if spectral_tail(&corrected.z.x) <= tail {
                 return Ok((corrected, tangent));
