@@ -5,6 +5,7 @@
 pub mod collocation;
 pub mod contact_limit;
 pub mod effort;
+pub mod hybrid;
 pub mod shooting;
 pub mod transient;
 

@@ -1,0 +1,500 @@
+//! The hybrid flow: contact phases by fixed-step RK4 with the lift-off located on the
+//! step, flight phases in closed form with the touchdown found by a root search on the
+//! height, and the Jacobian of the whole with the jump (saltation) terms at each switch
+//! (docs/MODEL.md, "Hopping: the hybrid model").
+//!
+//! The state is one vector (q, v, w) in both phases, continuous across the switches:
+//!
+//! - in contact (q >= 0): q = theta, v = p = dtheta/dtau;
+//! - in flight (q < 0): q = -z, v = -dz/dtau, with z = (h - L cos alpha) / (eps L sin alpha)
+//!   the height h of the bristles' attachment above the shaker, less its touchdown value,
+//!   in the units of theta. At theta = 0, dz/dtheta = -1 and dz/dtau = -p, so (q, v) is
+//!   continuous at lift-off and at touchdown.
+//!
+//! In flight the bristles carry no load and stay at alpha, the body falls freely and the
+//! shaker moves under it: z'' = (-1 + eta sin tau) / gamma, and w is constant.
+
+use super::HybridError;
+use crate::model::rhs::Model;
+use std::f64::consts::TAU;
+
+/// The unified state's components: (q, v, w).
+pub type State = [f64; 3];
+/// A 3x3 matrix, row by row: `m[i][j]` = d(state_i at the end) / d(state_j at the start).
+pub type Matrix3 = [[f64; 3]; 3];
+
+/// The identity matrix.
+pub const IDENTITY: Matrix3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+/// RK4 steps are chosen so that h times the fastest rate of the model linearised about
+/// the loaded equilibrium and about theta = 0 (lift-off) is at most this: RK4's global
+/// error then stays near 1e-7 relative over a period (checked by halving the step in
+/// tests/hopping.rs).
+const STEP_RATE_PRODUCT: f64 = 0.05;
+/// Fewest RK4 steps per shaker period of the contact phases.
+pub const MIN_STEPS_PER_PERIOD: usize = 512;
+/// Most RK4 steps per shaker period of the contact phases.
+pub const MAX_STEPS_PER_PERIOD: usize = 16_384;
+/// Most lift-offs per shaker period before the run is called chattering and stopped.
+pub const MAX_LIFT_OFFS_PER_PERIOD: usize = 64;
+/// Longest single flight, in shaker periods: the mean relative acceleration in flight is
+/// -1/gamma, so every flight ends; one this long means the state left the model's range.
+pub const MAX_FLIGHT_PERIODS: f64 = 64.0;
+
+/// The phase the state is in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// The bristle tips on the shaker (n >= 0).
+    Contact,
+    /// The bot in the air, n = 0, bristles at alpha.
+    Flight,
+}
+
+/// The phase of a unified state: flight below q = 0, or at q = 0 while still rising.
+pub fn phase_of(y: &State) -> Phase {
+    if y[0] < 0.0 || (y[0] == 0.0 && y[1] < 0.0) {
+        Phase::Flight
+    } else {
+        Phase::Contact
+    }
+}
+
+/// What a run of the hybrid flow over whole shaker periods gives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Run {
+    /// The state at the end.
+    pub end: State,
+    /// d(end)/d(start), with the saltation terms, when asked for.
+    pub jacobian: Option<Matrix3>,
+    /// Integral of w over the run (the drift x; the body moves eps L cos(alpha) x).
+    pub drift: f64,
+    /// Time spent in flight (in tau).
+    pub flight_time: f64,
+    /// Lift-offs during the run.
+    pub lift_offs: usize,
+    /// The smallest normal force n met in the contact phases (0 once the bot has flown).
+    pub n_min: f64,
+}
+
+/// One sample of a run, for drawing: the phase, the state and the normal force.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// tau = Omega t.
+    pub tau: f64,
+    /// The unified state (q, v, w).
+    pub state: State,
+    /// Contact or flight.
+    pub phase: Phase,
+    /// The normal force n = N / (M g) (0 in flight).
+    pub n: f64,
+}
+
+/// The hybrid flow of one set of groups at a fixed RK4 resolution.
+#[derive(Debug, Clone, Copy)]
+pub struct HybridFlow {
+    /// The contact right-hand side's constants.
+    pub model: Model,
+    /// RK4 steps per shaker period in contact.
+    pub steps_per_period: usize,
+}
+
+/// The contact state with the drift and, optionally, the 3x3 Jacobian (row by row).
+type Augmented = [f64; 13];
+
+impl HybridFlow {
+    /// The flow with `steps_per_period` RK4 steps per period (clamped to
+    /// [`MIN_STEPS_PER_PERIOD`]..=[`MAX_STEPS_PER_PERIOD`] by [`steps_per_period`]'s
+    /// callers; any positive number works here).
+    pub fn new(model: Model, steps_per_period: usize) -> Self {
+        HybridFlow {
+            model,
+            steps_per_period: steps_per_period.max(1),
+        }
+    }
+
+    /// The contact right-hand side for (q, v, w, x) and, when `with_jacobian`, the
+    /// variational equations J' = A J (A the Jacobian of [`Model::rhs`]).
+    fn contact_rhs(&self, tau: f64, s: &Augmented, with_jacobian: bool) -> Augmented {
+        let m = &self.model;
+        let (theta, p, w) = (s[0], s[1], s[2]);
+        let l = m.local(theta, p, w);
+        let den2 = m.gamma * l.s;
+        let num = l.n - 1.0 + m.eta * tau.sin() + m.kappa * p * p * l.c;
+        let mut out = [0.0; 13];
+        out[0] = p;
+        out[1] = -num / den2;
+        out[2] = -m.lambda * l.n * l.u;
+        out[3] = w;
+        if with_jacobian {
+            let a = [
+                [0.0, 1.0, 0.0],
+                [
+                    -(l.n_theta + m.kappa * p * p * l.c_theta) / den2
+                        + num * m.gamma * l.s_theta / (den2 * den2),
+                    -(l.n_p + 2.0 * m.kappa * p * l.c) / den2,
+                    -l.n_w / den2,
+                ],
+                [
+                    -m.lambda * (l.n_theta * l.u + l.n * p * l.c_theta),
+                    -m.lambda * (l.n_p * l.u + l.n * l.c),
+                    -m.lambda * (l.n_w * l.u + l.n),
+                ],
+            ];
+            for i in 0..3 {
+                for j in 0..3 {
+                    out[4 + 3 * i + j] = (0..3).map(|k| a[i][k] * s[4 + 3 * k + j]).sum();
+                }
+            }
+        }
+        out
+    }
+
+    /// One classical RK4 step of length `h` from `tau` (the Jacobian part only when asked).
+    fn rk4_step(&self, tau: f64, s: &Augmented, h: f64, with_jacobian: bool) -> Augmented {
+        let dim = if with_jacobian { 13 } else { 4 };
+        let axpy = |a: f64, k: &Augmented| {
+            let mut out = *s;
+            for i in 0..dim {
+                out[i] += a * k[i];
+            }
+            out
+        };
+        let k1 = self.contact_rhs(tau, s, with_jacobian);
+        let k2 = self.contact_rhs(tau + 0.5 * h, &axpy(0.5 * h, &k1), with_jacobian);
+        let k3 = self.contact_rhs(tau + 0.5 * h, &axpy(0.5 * h, &k2), with_jacobian);
+        let k4 = self.contact_rhs(tau + h, &axpy(h, &k3), with_jacobian);
+        let mut out = *s;
+        for i in 0..dim {
+            out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        out
+    }
+
+    /// The flight from (q, v) at `tau0` after a time `s`, in closed form:
+    ///
+    ///   q(s) = q0 + v0 s + (s²/2 - eta (sin tau0 - sin(tau0 + s) + s cos tau0)) / gamma
+    ///   v(s) = v0 + (s - eta (cos tau0 - cos(tau0 + s))) / gamma
+    ///
+    /// (q = -z, so q'' = (1 - eta sin tau) / gamma).
+    pub fn flight(&self, tau0: f64, q0: f64, v0: f64, s: f64) -> (f64, f64) {
+        let m = &self.model;
+        let (sin0, cos0) = tau0.sin_cos();
+        let (sin1, cos1) = (tau0 + s).sin_cos();
+        let q = q0 + v0 * s + (0.5 * s * s - m.eta * (sin0 - sin1 + s * cos0)) / m.gamma;
+        let v = v0 + (s - m.eta * (cos0 - cos1)) / m.gamma;
+        (q, v)
+    }
+
+    /// The first touchdown (q back to 0) of the flight from (q0 <= 0, v0) at `tau0`
+    /// within `horizon`, or None. Since q'' <= c = (1 + |eta|) / gamma, q stays below
+    /// q + v s + c s²/2; stepping by the root of that bound never passes a root, so the
+    /// root found is the first one, approached from below at a quadratic rate near a
+    /// transversal touchdown, then polished by Newton's method.
+    fn touchdown(&self, tau0: f64, q0: f64, v0: f64, horizon: f64) -> Option<f64> {
+        let c = (1.0 + self.model.eta.abs()) / self.model.gamma;
+        let scale = 1e-14 * (1.0 + q0.abs() + v0.abs());
+        let mut s = 0.0;
+        let (mut q, mut v) = (q0, v0);
+        for _ in 0..100_000 {
+            if s > 0.0 && q >= -scale {
+                break;
+            }
+            let safe = (-v + (v * v - 2.0 * c * q).sqrt()) / c;
+            s += safe.max(1e-15);
+            if s > horizon {
+                return None;
+            }
+            (q, v) = self.flight(tau0, q0, v0, s);
+        }
+        for _ in 0..3 {
+            if v > 0.0 && q.abs() > 0.0 {
+                let next = s - q / v;
+                if next > 0.0 && next <= horizon {
+                    s = next;
+                    (q, v) = self.flight(tau0, q0, v0, s);
+                }
+            }
+        }
+        (s <= horizon).then_some(s)
+    }
+
+    /// Run the hybrid flow from `y0` at `tau0` over `periods` shaker periods. The
+    /// Jacobian is propagated when `with_jacobian`; `observe` gets the state at every RK4
+    /// grid point and switch (for drawing). Errors: a singular force balance or a
+    /// non-finite state in contact, chattering, an endless flight.
+    pub fn run(
+        &self,
+        tau0: f64,
+        y0: State,
+        periods: usize,
+        with_jacobian: bool,
+        mut observe: Option<&mut dyn FnMut(Sample)>,
+    ) -> Result<Run, HybridError> {
+        let m = &self.model;
+        let observe_flag = observe.is_some();
+        let h = TAU / self.steps_per_period as f64;
+        let total_steps = self.steps_per_period * periods;
+        let tau_end = tau0 + TAU * periods as f64;
+        let grid = |k: usize| {
+            if k >= total_steps {
+                tau_end
+            } else {
+                tau0 + h * k as f64
+            }
+        };
+        let mut s: Augmented = [0.0; 13];
+        s[..3].copy_from_slice(&y0);
+        for i in 0..3 {
+            s[4 + 4 * i] = 1.0;
+        }
+        let mut phase = phase_of(&y0);
+        let mut tau = tau0;
+        let mut k = 0usize;
+        let mut flight_time = 0.0;
+        let mut lift_offs = 0usize;
+        let mut n_min = f64::INFINITY;
+        let max_lift_offs = MAX_LIFT_OFFS_PER_PERIOD * periods.max(1);
+        let mut emit = |tau: f64, state: State, phase: Phase, n: f64| {
+            if let Some(f) = observe.as_mut() {
+                f(Sample {
+                    tau,
+                    state,
+                    phase,
+                    n,
+                });
+            }
+        };
+        let observing = observe_flag;
+        let n_of = |s: &Augmented| m.local(s[0], s[1], s[2]).n;
+        emit(
+            tau,
+            [s[0], s[1], s[2]],
+            phase,
+            if phase == Phase::Contact {
+                n_of(&s)
+            } else {
+                0.0
+            },
+        );
+        while tau < tau_end {
+            match phase {
+                Phase::Contact => {
+                    let t_next = grid(k + 1);
+                    let step = t_next - tau;
+                    if !(step > 0.0) {
+                        k += 1;
+                        continue;
+                    }
+                    let full = self.rk4_step(tau, &s, step, with_jacobian);
+                    let bracket = lift_off_bracket(&s, &full, step);
+                    match bracket {
+                        None => {
+                            s = full;
+                            tau = t_next;
+                            k += 1;
+                            let l = m.local(s[0], s[1], s[2]);
+                            if !s[..4].iter().all(|x| x.is_finite()) {
+                                return Err(HybridError::LeftDomain { tau });
+                            }
+                            if !(l.den > 0.0) {
+                                return Err(HybridError::ForceBalanceSingular { tau });
+                            }
+                            n_min = n_min.min(l.n);
+                            emit(tau, [s[0], s[1], s[2]], phase, l.n);
+                        }
+                        Some(hi) => {
+                            let se = self.locate_lift_off(tau, &s, hi);
+                            s = self.rk4_step(tau, &s, se, with_jacobian);
+                            s[0] = 0.0;
+                            tau += se;
+                            n_min = n_min.min(0.0);
+                            lift_offs += 1;
+                            if lift_offs > max_lift_offs {
+                                return Err(HybridError::Chattering {
+                                    tau,
+                                    lift_offs,
+                                    periods,
+                                });
+                            }
+                            // Saltation at lift-off (theta = 0, n = 0, S = C = 1): the
+                            // flight field differs from the contact field only in v' by
+                            // kappa p² / gamma, and theta' = p, so row v gains
+                            // (kappa p / gamma) times row q.
+                            if with_jacobian {
+                                let jump = m.kappa * s[1] / m.gamma;
+                                for j in 0..3 {
+                                    s[4 + 3 + j] += jump * s[4 + j];
+                                }
+                            }
+                            phase = Phase::Flight;
+                            emit(tau, [s[0], s[1], s[2]], phase, 0.0);
+                        }
+                    }
+                }
+                Phase::Flight => {
+                    let (q0, v0) = (s[0], s[1]);
+                    let horizon = tau_end - tau;
+                    let touchdown = self.touchdown(tau, q0, v0, horizon);
+                    let span = touchdown.unwrap_or(horizon);
+                    if span > MAX_FLIGHT_PERIODS * TAU {
+                        return Err(HybridError::EndlessFlight { tau });
+                    }
+                    if observing {
+                        // Samples on the RK4 grid's spacing, for drawing the flight.
+                        let pieces = (span / h).ceil().max(1.0) as usize;
+                        for i in 1..pieces {
+                            let t = span * i as f64 / pieces as f64;
+                            let (q, v) = self.flight(tau, q0, v0, t);
+                            emit(tau + t, [q, v, s[2]], Phase::Flight, 0.0);
+                        }
+                    }
+                    let (q, v) = self.flight(tau, q0, v0, span);
+                    s[0] = q;
+                    s[1] = v;
+                    s[3] += s[2] * span;
+                    if with_jacobian {
+                        // The flight over a fixed time: q gains s times v.
+                        for j in 0..3 {
+                            s[4 + j] += span * s[4 + 3 + j];
+                        }
+                    }
+                    flight_time += span;
+                    tau += span;
+                    if touchdown.is_some() {
+                        s[0] = 0.0;
+                        // Saltation at touchdown: the contact field at theta = 0 differs
+                        // from the flight field in v' by -kappa v² / gamma, and q' = v.
+                        if with_jacobian {
+                            let jump = -m.kappa * s[1] / m.gamma;
+                            for j in 0..3 {
+                                s[4 + 3 + j] += jump * s[4 + j];
+                            }
+                        }
+                        phase = Phase::Contact;
+                        // Back onto the RK4 grid: the next step ends at the next grid point.
+                        k = (((tau - tau0) / h).floor().max(0.0) as usize).min(total_steps);
+                        emit(tau, [s[0], s[1], s[2]], phase, 0.0);
+                    } else {
+                        tau = tau_end;
+                        emit(tau, [s[0], s[1], s[2]], phase, 0.0);
+                    }
+                }
+            }
+        }
+        let jacobian = with_jacobian.then(|| {
+            let mut j = [[0.0; 3]; 3];
+            for (r, row) in j.iter_mut().enumerate() {
+                for (c, v) in row.iter_mut().enumerate() {
+                    *v = s[4 + 3 * r + c];
+                }
+            }
+            j
+        });
+        if phase == Phase::Flight || lift_offs > 0 {
+            n_min = n_min.min(0.0);
+        }
+        Ok(Run {
+            end: [s[0], s[1], s[2]],
+            jacobian,
+            drift: s[3],
+            flight_time,
+            lift_offs,
+            n_min,
+        })
+    }
+
+    /// The length se in (0, hi] of the RK4 step from `s` at `tau` that ends on theta = 0,
+    /// by the Illinois variant of regula falsi (theta > 0 at 0, < 0 at `hi`).
+    fn locate_lift_off(&self, tau: f64, s: &Augmented, hi: f64) -> f64 {
+        let theta_at = |len: f64| self.rk4_step(tau, s, len, false)[0];
+        let (mut a, mut fa) = (0.0, s[0]);
+        let (mut b, mut fb) = (hi, theta_at(hi));
+        if !(fb < 0.0) {
+            return hi;
+        }
+        let mut side = 0;
+        for _ in 0..100 {
+            let c = (a * fb - b * fa) / (fb - fa);
+            let c = if c > a && c < b { c } else { 0.5 * (a + b) };
+            let fc = theta_at(c);
+            if fc == 0.0 || (b - a) < 1e-15 * hi.max(1e-300) {
+                return c;
+            }
+            if fc < 0.0 {
+                b = c;
+                fb = fc;
+                if side == -1 {
+                    fa *= 0.5;
+                }
+                side = -1;
+            } else {
+                a = c;
+                fa = fc;
+                if side == 1 {
+                    fb *= 0.5;
+                }
+                side = 1;
+            }
+            if fa.abs() < 1e-15 || fb.abs() < 1e-15 {
+                break;
+            }
+        }
+        if fb.abs() < fa.abs() {
+            b
+        } else {
+            a
+        }
+    }
+}
+
+/// The end of an interval (0, hi] of the step from `a` to `b` (length `step`) where theta
+/// is negative: at the step's end, or where the cubic Hermite interpolant through theta
+/// and p at both ends first dips below zero (a lift-off and touchdown within one step).
+fn lift_off_bracket(a: &Augmented, b: &Augmented, step: f64) -> Option<f64> {
+    if b[0] < 0.0 {
+        return Some(step);
+    }
+    if !(a[1] < 0.0 && b[1] > 0.0) {
+        return None;
+    }
+    const PROBES: usize = 8;
+    (1..PROBES).find_map(|i| {
+        let t = i as f64 / PROBES as f64;
+        let (h00, h10) = (
+            (1.0 + 2.0 * t) * (1.0 - t) * (1.0 - t),
+            t * (1.0 - t) * (1.0 - t),
+        );
+        let (h01, h11) = (t * t * (3.0 - 2.0 * t), t * t * (t - 1.0));
+        let theta = h00 * a[0] + h10 * step * a[1] + h01 * b[0] + h11 * step * b[1];
+        (theta < 0.0).then_some(t * step)
+    })
+}
+
+/// RK4 steps per period for the hybrid flow of `m`: h times the fastest rate of the model
+/// linearised about the loaded equilibrium `theta_e` and about lift-off theta = 0 (the
+/// bristle's natural frequency 1 / (sqrt(gamma) S), the friction rate lambda and the
+/// bristle's friction damping xi C² / (gamma S²)) at most [`STEP_RATE_PRODUCT`], rounded
+/// up to a multiple of 64 within [`MIN_STEPS_PER_PERIOD`]..=[`MAX_STEPS_PER_PERIOD`].
+pub fn steps_per_period(m: &Model, theta_e: f64) -> usize {
+    let rate = [theta_e, 0.0]
+        .into_iter()
+        .flat_map(|theta| {
+            let angle = m.alpha + m.epsilon * theta;
+            let s = angle.sin() / m.sigma;
+            let c = angle.cos() / m.chi;
+            [
+                1.0 / (m.gamma.sqrt() * s),
+                m.lambda,
+                m.xi * c * c / (m.gamma * s * s),
+            ]
+        })
+        .filter(|r| r.is_finite())
+        .fold(1.0_f64, f64::max);
+    let wanted = (TAU * rate / STEP_RATE_PRODUCT).ceil();
+    let wanted = if wanted.is_finite() {
+        wanted.min(MAX_STEPS_PER_PERIOD as f64) as usize
+    } else {
+        MAX_STEPS_PER_PERIOD
+    };
+    (wanted.div_ceil(64) * 64).clamp(MIN_STEPS_PER_PERIOD, MAX_STEPS_PER_PERIOD)
+}
