@@ -9,10 +9,11 @@ use bristlebot::explorer::{axis_csv, axis_points};
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::PeriodicOrbit;
 use bristlebot::orbit::shooting::periodic_orbit_shooting;
+use bristlebot::report::hopping::complete_hopping;
 use bristlebot::report::point::{
     complete_contact_lost_n_min, evaluate_point, PointReport, CSV_HEADER,
 };
-use bristlebot::report::sweep::frequency_sweep;
+use bristlebot::report::sweep::frequency_sweep_with_hopping;
 use bristlebot::{Amplitude, Drive};
 use serde_json::{json, Value};
 use std::io::Write;
@@ -66,6 +67,7 @@ fn main() -> ExitCode {
                 Err(e) => return fail(&e.to_string()),
             };
             complete_contact_lost_n_min(&mut report, &bot);
+            complete_hopping(&mut report, &bot, None);
             let mut value = match serde_json::to_value(&report) {
                 Ok(v) => v,
                 Err(e) => return fail(&format!("internal error: {e}")),
@@ -105,7 +107,7 @@ fn main() -> ExitCode {
             bot,
             amplitude,
             frequencies,
-        } => match frequency_sweep(&bot, amplitude, &frequencies) {
+        } => match frequency_sweep_with_hopping(&bot, amplitude, &frequencies) {
             Ok(rows) => curve_csv(&rows),
             Err(e) => return fail(&e.to_string()),
         },

@@ -938,6 +938,7 @@ impl FullCurve {
                 // became of the point.
                 message: (r.status != FullStatus::Ok)
                     .then(|| format!("{} (solved in a sweep worker)", r.status)),
+                hybrid: crate::report::hopping::HybridReport::of_contact_orbit(r.mean_w, scale),
             }
         })?)
     }

@@ -2,6 +2,7 @@
 //! frequency sweeps with continuation.
 
 pub mod design;
+pub mod hopping;
 pub mod inversion;
 pub mod point;
 pub mod sweep;
@@ -9,5 +10,7 @@ pub mod tracking;
 pub mod units;
 
 pub use point::{evaluate_point, BotSummary, FullModel, FullStatus, NMinMethod, PointReport};
-pub use sweep::{frequency_sweep, linear_frequencies, SweepJob, SweepPoint};
+pub use sweep::{
+    frequency_sweep, frequency_sweep_with_hopping, linear_frequencies, SweepJob, SweepPoint,
+};
 pub use units::Units;

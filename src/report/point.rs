@@ -6,6 +6,7 @@ use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::loaded::{inversion_frequency_loaded, loaded_equilibrium, w_star_loaded};
 use crate::model::params::{BotParams, Drive};
 use crate::orbit::collocation::{periodic_orbit_bounded, Effort, PeriodicOrbit};
+use crate::report::hopping::HybridReport;
 use serde::Serialize;
 use std::fmt;
 
@@ -79,6 +80,10 @@ pub struct FullModel {
     pub n_min_method: Option<NMinMethod>,
     /// Human-readable explanation when status is not "ok".
     pub message: Option<String>,
+    /// The hybrid model's regime (contact, hopping, irregular) with its mean velocity and
+    /// flight fraction, serialised flat into `full` ([`HybridReport`]).
+    #[serde(flatten)]
+    pub hybrid: HybridReport,
 }
 
 impl FullModel {
@@ -96,6 +101,7 @@ impl FullModel {
                 harmonics: o.harmonics,
                 n_min_method: Some(NMinMethod::Collocation),
                 message: None,
+                hybrid: HybridReport::of_contact_orbit(Some(o.mean_w), velocity_scale),
             },
             Err(e) => {
                 let (status, n_min, iterations, harmonics, residual) = match e {
@@ -148,6 +154,7 @@ impl FullModel {
                     harmonics,
                     n_min_method: n_min.map(|_| NMinMethod::Collocation),
                     message: Some(e.to_string()),
+                    hybrid: HybridReport::default(),
                 }
             }
         }
@@ -323,17 +330,19 @@ pub fn point_report(
     })
 }
 
-/// Column names of [`PointReport::csv_row`] (the CLI's `curve` output and the page's export).
+/// Column names of [`PointReport::csv_row`] (the CLI's `curve` output and the page's
+/// export); the hybrid model's columns ([`HybridReport::CSV_COLUMNS`]) come last.
 pub const CSV_HEADER: &str =
     "f_hz,eta,amplitude_mm,w_star,w_star_loaded,mean_w,mean_velocity_mm_s,\
-     w_star_velocity_mm_s,w_star_loaded_velocity_mm_s,n_min,contact,status";
+     w_star_velocity_mm_s,w_star_loaded_velocity_mm_s,n_min,contact,status,\
+     regime,flight_fraction,period_multiple,regime_mean_w,regime_mean_velocity_mm_s";
 
 impl PointReport {
     /// One CSV row in the order of [`CSV_HEADER`]; values without a number are empty.
     pub fn csv_row(&self) -> String {
         let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.f_hz,
             self.eta,
             self.amplitude_mm,
@@ -345,7 +354,8 @@ impl PointReport {
             self.w_star_loaded_velocity_mm_s,
             opt(self.full.n_min),
             self.full.contact,
-            self.full.status
+            self.full.status,
+            self.full.hybrid.csv_cells()
         )
     }
 }

@@ -266,6 +266,22 @@ pub fn frequency_sweep(
     Ok(job.into_reports())
 }
 
+/// As [`frequency_sweep`], with the hybrid model's regime filled in at every point that
+/// loses contact (the CLI's `curve`), each started from the previous such point's motion
+/// ([`crate::report::hopping::complete_hopping`]).
+pub fn frequency_sweep_with_hopping(
+    bot: &BotParams,
+    amplitude: Amplitude,
+    frequencies: &[f64],
+) -> Result<Vec<PointReport>, ParamError> {
+    let mut rows = frequency_sweep(bot, amplitude, frequencies)?;
+    let mut previous = None;
+    for row in &mut rows {
+        previous = crate::report::hopping::complete_hopping(row, bot, previous);
+    }
+    Ok(rows)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,295 @@
+//! Hopping: the hybrid model's orbits with flight phases (docs/MODEL.md, "Hopping: the
+//! hybrid model") against an independent event-located integration, joining the contact
+//! branch at the contact limit, converging with the RK4 step, and in the CLI's output.
+
+use bristlebot::model::groups::Groups;
+use bristlebot::orbit::collocation::periodic_orbit;
+use bristlebot::orbit::contact_limit::{contact_limit, ETA_TOLERANCE};
+use bristlebot::orbit::hybrid::{
+    attractor_of, default_flow, hybrid_attractor, HybridFlow, Phase, Regime,
+};
+use bristlebot::report::hopping::complete_hopping;
+use bristlebot::report::point::{evaluate_point, FullStatus};
+use bristlebot::{Amplitude, BotParams, Drive};
+use serde_json::Value;
+use std::process::Command;
+
+/// Reference values from `tests/reference/hopping_scipy.py` (SciPy DOP853 at rtol 1e-12
+/// with event location for lift-off and touchdown, the flight integrated numerically,
+/// fsolve on the m-period stroboscopic map), committed as that script's output: CI does
+/// not run Python.
+const SCIPY: &str = include_str!("reference/hopping_scipy.json");
+
+/// Agreement in mean_w, relative to max(|mean_w|, 1e-3), and in the flight fraction,
+/// absolute. The crate's RK4 at its default step has a global error near 1e-8 relative
+/// (see [`halving_the_rk4_step_changes_the_motion_by_rk4s_error`]) and SciPy's DOP853 at
+/// rtol 1e-12 far less; both locate the switches to rounding, so 1e-6 leaves two orders
+/// of margin over the RK4 error while still catching any modelling slip (a wrong
+/// saltation, a lost centripetal term, a touchdown velocity not carried over change
+/// these numbers at the 1e-2 level).
+const MEAN_W_TOLERANCE: f64 = 1e-6;
+/// See [`MEAN_W_TOLERANCE`].
+const FLIGHT_FRACTION_TOLERANCE: f64 = 1e-6;
+
+fn bot_of(args: &[Value]) -> (BotParams, f64, f64) {
+    let a: Vec<f64> = args.iter().map(|v| v.as_f64().unwrap()).collect();
+    (
+        BotParams::from_ui(a[0], a[1], a[2], a[3], a[4], a[5]).unwrap(),
+        a[6],
+        a[7],
+    )
+}
+
+/// Every reference case (several bots, eta 0.5 to 2, period 1 and 2, one and two
+/// lift-offs a period): the CLI's path (the point report says `contact_lost`, then
+/// [`complete_hopping`]) finds a hopping motion of the same period with the reference's
+/// mean_w and flight fraction.
+#[test]
+fn hopping_orbits_agree_with_an_event_located_scipy_integration() {
+    let cases: Value = serde_json::from_str(SCIPY).unwrap();
+    let cases = cases.as_object().unwrap();
+    assert!(cases.len() >= 8, "{} cases", cases.len());
+    for (name, case) in cases {
+        let (bot, f_hz, eta) = bot_of(case["args"].as_array().unwrap());
+        let drive = Drive {
+            freq_hz: f_hz,
+            amplitude: Amplitude::Eta(eta),
+        };
+        let (mut report, _) = evaluate_point(&bot, &drive, None).unwrap();
+        assert_eq!(report.full.status, FullStatus::ContactLost, "{name}");
+        complete_hopping(&mut report, &bot, None);
+        let h = &report.full.hybrid;
+        assert_eq!(h.regime, Some(Regime::Hopping), "{name}: {h:?}");
+        let want_m = case["period_multiple"].as_u64().unwrap() as usize;
+        assert_eq!(h.period_multiple, Some(want_m), "{name}");
+        let (w, want_w) = (h.regime_mean_w.unwrap(), case["mean_w"].as_f64().unwrap());
+        let rel = (w - want_w).abs() / want_w.abs().max(1e-3);
+        assert!(
+            rel < MEAN_W_TOLERANCE,
+            "{name}: mean_w {w} vs {want_w} ({rel:e})"
+        );
+        let (ff, want_ff) = (
+            h.flight_fraction.unwrap(),
+            case["flight_fraction"].as_f64().unwrap(),
+        );
+        assert!(
+            (ff - want_ff).abs() < FLIGHT_FRACTION_TOLERANCE,
+            "{name}: flight fraction {ff} vs {want_ff}"
+        );
+        // The mm/s figure is the same mean in physical units.
+        let scale = bristlebot::model::velocity_scale_mm_s(&bot, f_hz);
+        let v = h.regime_mean_velocity_mm_s.unwrap();
+        assert!((v - w * scale).abs() <= 1e-12 * v.abs().max(1e-12));
+    }
+}
+
+/// The hopping branch joins the contact branch continuously where n_min reaches 0: at
+/// eta_c (1 -+ d) the contact orbit's mean_w (collocation, below) and the hopping
+/// motion's (above) differ by an amount that falls with d (at least fivefold per tenfold
+/// smaller d, from d = 1e-2 to 1e-4, as a continuous branch with a finite slope must, a
+/// jump would not, to below 1% at d = 1e-4); and
+/// just below eta_c the hybrid model's own motion is the contact orbit (no flight, the
+/// same mean_w to 1e-7 relative).
+#[test]
+fn the_hopping_branch_joins_the_contact_branch_at_the_contact_limit() {
+    for (bot, f_hz) in [
+        (
+            BotParams::from_ui(10.5, 8.0, 1.0, 3.5, 35.2, 9.81).unwrap(),
+            15.0,
+        ),
+        (
+            BotParams::from_ui(10.5, 6.0, 1.0, 6.0, 35.2, 9.81).unwrap(),
+            20.0,
+        ),
+    ] {
+        let g = Groups::new(&bot, f_hz, 0.1);
+        let eta_c = contact_limit(&g, ETA_TOLERANCE).unwrap().eta_max.unwrap();
+        let mut jumps = Vec::new();
+        for d in [1e-2, 1e-3, 1e-4] {
+            let below = g.with_eta(eta_c * (1.0 - d));
+            let above = g.with_eta(eta_c * (1.0 + d));
+            let contact = periodic_orbit(&below, None).unwrap();
+            let hybrid_below = hybrid_attractor(&below, None).unwrap();
+            assert_eq!(hybrid_below.regime, Regime::Contact, "f {f_hz}, d {d}");
+            assert_eq!(hybrid_below.flight_fraction, 0.0);
+            let rel = (hybrid_below.mean_w - contact.mean_w).abs() / contact.mean_w.abs();
+            assert!(
+                rel < 1e-7,
+                "f {f_hz} d {d}: hybrid in contact off by {rel:e}"
+            );
+            let start = [contact.theta[0], contact.p[0], contact.w[0]];
+            let hop = hybrid_attractor(&above, Some(start)).unwrap();
+            assert_eq!(hop.regime, Regime::Hopping, "f {f_hz}, d {d}: {hop:?}");
+            assert!(hop.flight_fraction > 0.0 && hop.flight_fraction < 0.2);
+            jumps.push((hop.mean_w - contact.mean_w).abs() / contact.mean_w.abs());
+        }
+        println!("f {f_hz} Hz, eta_c {eta_c}: relative jumps {jumps:?}");
+        assert!(jumps[1] < 0.2 * jumps[0], "f {f_hz}: jumps {jumps:?}");
+        assert!(jumps[2] < 0.2 * jumps[1], "f {f_hz}: jumps {jumps:?}");
+        assert!(jumps[2] < 1e-2, "f {f_hz}: jumps {jumps:?}");
+    }
+}
+
+/// The motion at twice the default RK4 steps differs from the default's by RK4's error:
+/// mean_w by less than 1e-7 relative and the flight fraction by less than 1e-7, which is
+/// what bounds the reference comparison's tolerance.
+#[test]
+fn halving_the_rk4_step_changes_the_motion_by_rk4s_error() {
+    let bot = BotParams::from_ui(10.5, 8.0, 1.0, 3.5, 35.2, 9.81).unwrap();
+    let g = Groups::new(&bot, 15.0, 1.0);
+    let (flow, theta_e) = default_flow(&g).unwrap();
+    let coarse = attractor_of(&flow, [theta_e, 0.0, 0.0]).unwrap();
+    let fine_flow = HybridFlow::new(flow.model, 2 * flow.steps_per_period);
+    let fine = attractor_of(&fine_flow, coarse.y0).unwrap();
+    assert_eq!(coarse.regime, Regime::Hopping);
+    assert_eq!(coarse.period_multiple, fine.period_multiple);
+    let rel = (coarse.mean_w - fine.mean_w).abs() / fine.mean_w.abs();
+    let dff = (coarse.flight_fraction - fine.flight_fraction).abs();
+    println!(
+        "steps {}: mean_w {rel:e} relative, flight fraction {dff:e}",
+        flow.steps_per_period
+    );
+    assert!(rel < 1e-7 && dff < 1e-7, "{rel:e} {dff:e}");
+}
+
+/// The trajectory for drawing covers the period, starts and ends on the orbit's state,
+/// and has flight samples with n = 0 and q < 0 (the bot above the shaker) between a
+/// lift-off and a touchdown.
+#[test]
+fn the_trajectory_shows_the_flight() {
+    let bot = BotParams::from_ui(10.5, 8.0, 1.0, 3.5, 35.2, 9.81).unwrap();
+    let g = Groups::new(&bot, 15.0, 1.0);
+    let orbit = hybrid_attractor(&g, None).unwrap();
+    let samples = orbit.trajectory().unwrap();
+    let (first, last) = (samples[0], samples[samples.len() - 1]);
+    assert_eq!(first.tau, 0.0);
+    assert!((last.tau - std::f64::consts::TAU).abs() < 1e-12);
+    for i in 0..3 {
+        assert!((last.state[i] - first.state[i]).abs() < 1e-8 * (1.0 + first.state[i].abs()));
+    }
+    let flying: Vec<_> = samples
+        .iter()
+        .filter(|s| s.phase == Phase::Flight)
+        .collect();
+    assert!(flying.len() > 10);
+    assert!(flying.iter().all(|s| s.n == 0.0 && s.state[0] <= 0.0));
+    let m = bristlebot::model::Model::new(&g);
+    let highest = flying
+        .iter()
+        .map(|s| bristlebot::orbit::hybrid::attachment_height(&m, &s.state))
+        .fold(0.0_f64, f64::max);
+    assert!(highest > g.alpha.cos(), "{highest}");
+}
+
+/// An irregular motion's long-time mean from two different starts agrees within four
+/// combined standard errors (batch means), and each standard error is finite.
+#[test]
+fn irregular_motion_reports_a_mean_with_its_standard_error() {
+    let bot = BotParams::from_ui(10.5, 10.0, 0.3, 2.0, 35.2, 9.81).unwrap();
+    let g = Groups::new(&bot, 10.0, 2.0);
+    let (flow, theta_e) = default_flow(&g).unwrap();
+    let a = attractor_of(&flow, [theta_e, 0.0, 0.0]).unwrap();
+    assert_eq!(a.regime, Regime::Irregular, "{a:?}");
+    let b = attractor_of(&flow, a.y0).unwrap();
+    assert_eq!(b.regime, Regime::Irregular);
+    let (sa, sb) = (a.mean_w_std_error.unwrap(), b.mean_w_std_error.unwrap());
+    assert!(sa.is_finite() && sb.is_finite() && sa > 0.0 && sb > 0.0);
+    let combined = (sa * sa + sb * sb).sqrt();
+    println!("irregular: {} +- {sa}, {} +- {sb}", a.mean_w, b.mean_w);
+    assert!((a.mean_w - b.mean_w).abs() < 4.0 * combined);
+    assert!(a.flight_fraction > 0.0 && a.period_multiple.is_none());
+}
+
+fn cli(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_bristlebot"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+const HOPPING_BOT: [&str; 10] = [
+    "--mass-g",
+    "10.5",
+    "--length-mm",
+    "8",
+    "--mu",
+    "1",
+    "--stiffness-mnm",
+    "3.5",
+    "--alpha-deg",
+    "35.2",
+];
+
+/// `point` keeps `contact_lost` with null mean_w and adds the regime, its mean velocity
+/// and flight fraction; an in-contact point says `contact` with its own mean_w.
+#[test]
+fn point_json_reports_the_regime() {
+    let mut args = vec!["point", "--freq-hz", "15", "--eta", "1"];
+    args.extend(HOPPING_BOT);
+    let v: Value = serde_json::from_str(&cli(&args)).unwrap();
+    let full = &v["full"];
+    assert_eq!(full["status"], "contact_lost");
+    assert!(full["mean_w"].is_null());
+    assert_eq!(full["regime"], "hopping");
+    assert_eq!(full["period_multiple"], 1);
+    let ff = full["flight_fraction"].as_f64().unwrap();
+    assert!(ff > 0.3 && ff < 0.6, "{ff}");
+    assert!(full["regime_mean_w"].as_f64().unwrap() < 0.0);
+    assert!(full["regime_mean_velocity_mm_s"].as_f64().unwrap() < 0.0);
+
+    let mut args = vec!["point", "--freq-hz", "15", "--eta", "0.05"];
+    args.extend(HOPPING_BOT);
+    let v: Value = serde_json::from_str(&cli(&args)).unwrap();
+    assert_eq!(v["full"]["status"], "ok");
+    assert_eq!(v["full"]["regime"], "contact");
+    assert_eq!(v["full"]["flight_fraction"], 0.0);
+    assert_eq!(v["full"]["regime_mean_w"], v["full"]["mean_w"]);
+}
+
+/// `curve` appends the regime's columns to the header and to every row: `contact` with
+/// mean_w repeated where the orbit keeps contact, `hopping` with its own mean where it
+/// does not.
+#[test]
+fn curve_csv_appends_the_regime_columns() {
+    let mut args = vec![
+        "curve",
+        "--f-min-hz",
+        "14",
+        "--f-max-hz",
+        "16",
+        "--points",
+        "3",
+        "--eta",
+        "1",
+    ];
+    args.extend(HOPPING_BOT);
+    let text = cli(&args);
+    let mut lines = text.lines();
+    let header: Vec<_> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        header[header.len() - 5..],
+        [
+            "regime",
+            "flight_fraction",
+            "period_multiple",
+            "regime_mean_w",
+            "regime_mean_velocity_mm_s"
+        ]
+    );
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for line in lines {
+        let cells: Vec<_> = line.split(',').collect();
+        assert_eq!(cells.len(), header.len());
+        assert_eq!(cells[col("status")], "contact_lost", "{line}");
+        assert_eq!(cells[col("regime")], "hopping", "{line}");
+        assert!(cells[col("mean_w")].is_empty());
+        let w: f64 = cells[col("regime_mean_w")].parse().unwrap();
+        assert!(w.is_finite());
+    }
+}
