@@ -182,7 +182,8 @@ pub fn axis_csv_units(parameter: VariedParameter) -> String {
         "# columns: {} [{unit}, varied], f_hz [Hz], eta [1], amplitude_mm [mm], w_star and \
          w_star_loaded [1, the coefficients of eta²], mean_w [1, full model <w>], \
          mean_velocity_mm_s [mm/s, full model], w_star_velocity_mm_s and \
-         w_star_loaded_velocity_mm_s [mm/s], n_min [1], contact, status",
+         w_star_loaded_velocity_mm_s [mm/s], n_min [1], contact, status, regime, \
+         flight_fraction [1], period_multiple, regime_mean_w [1], regime_mean_velocity_mm_s [mm/s]",
         parameter.column_name()
     )
 }

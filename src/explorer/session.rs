@@ -418,7 +418,9 @@ impl Session {
              # columns: f_hz [Hz], eta [1], amplitude_mm [mm], w_star and w_star_loaded [1, the \
              coefficients of eta²], mean_w [1, full model <w>], mean_velocity_mm_s [mm/s, full \
              model], w_star_velocity_mm_s and w_star_loaded_velocity_mm_s [mm/s, eta² w* and \
-             eta² w*_loaded scaled], n_min [1], contact, status\n",
+             eta² w*_loaded scaled], n_min [1], contact, status, then the hybrid model's regime, \
+             flight_fraction [1], period_multiple, regime_mean_w [1], regime_mean_velocity_mm_s \
+             [mm/s] (contact where the orbit keeps contact; empty elsewhere on the page)\n",
             s.stiffness_mnm,
             s.alpha_deg,
             s.mass_g,

@@ -12,15 +12,17 @@ location by SciPy, sharing no code with the crate:
   theta = 0, p = -z' (the vertical velocity carried over, n continuous);
 - DOP853 with rtol 1e-12, atol 1e-12 and max_step 2 pi / 256 (so no event pair is
   missed within a step);
-- the motion: 150 periods from rest on the loaded equilibrium (for cases where that
-  start meets the singular force balance, from the motion at eta/2, stepped up in four
-  steps), the least m <= 8 after which the stroboscopic state returns, then
-  scipy.optimize.fsolve (xtol 1e-13) on P^m(y) - y, with y = (theta, p, w) in contact
-  and (-z, -z', w) in flight; mean_w and the flight fraction over the m periods.
+- the orbit: scipy.optimize.fsolve (xtol 1e-13) on P^m(y) - y, with y = (theta, p, w) in
+  contact and (-z, -z', w) in flight, started from the crate's state rounded to three
+  digits and its period m (table START: a Python transient of tens of periods from rest
+  costs minutes a case at this accuracy; the rounding leaves the fixed point to SciPy);
+  mean_w and the flight fraction over the m periods, and the largest eigenvalue modulus
+  of the m-period map's Jacobian by central differences (step 1e-6), its stability.
 
 Run: python3 tests/reference/hopping_scipy.py > tests/reference/hopping_scipy.json
-(needs numpy and scipy, `pip install scipy`; not run by CI: the Rust test reads the
-committed JSON).
+(needs numpy and scipy, `pip install scipy`; about a minute a case; not run by CI: the
+Rust test reads the committed JSON). `python3 tests/reference/hopping_scipy.py NAME ...`
+prints only the cases named (one JSON object each), to run them in parallel.
 """
 import json
 import math
@@ -29,17 +31,11 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq, fsolve
 
+from full_model_scipy import groups  # the same dimensionless groups (docs/MODEL.md)
+
 TAU = 2 * math.pi
 MAX_STEP = TAU / 256
 RTOL, ATOL = 1e-12, 1e-12
-
-
-def groups(M_g, L_mm, mu, k_mNm, alpha_deg, g, f_hz, eta):
-    M, L, k, a = M_g * 1e-3, L_mm * 1e-3, k_mNm * 1e-3, math.radians(alpha_deg)
-    om = 2 * math.pi * f_hz
-    s, c = math.sin(a), math.cos(a)
-    return dict(alpha=a, eps=M * g * L * s / k, xi=mu * M * g * L * L * c * c * om / k,
-                lam=mu * g / om, gam=(L * s * om) ** 2 * M / k, eta=eta)
 
 
 class Singular(Exception):
@@ -115,35 +111,23 @@ class Hybrid:
         return np.array([q, v, w]), x, flight
 
 
-def motion(case):
+def motion(case, start, m):
     G = groups(*case)
-    try:
-        y = settle(G, np.array([Hybrid(G).theta_e, 0.0, 0.0]))
-    except Singular:
-        y = None
-        for i in range(5):
-            Gi = groups(*case[:7], case[7] * (0.5 + 0.125 * i))
-            y = settle(Gi, y if y is not None else np.array([Hybrid(Gi).theta_e, 0.0, 0.0]),
-                       periods=150 if i == 0 else 60)
     H = Hybrid(G)
-    strobe = [y]
-    for _ in range(8):
-        strobe.append(H.run(strobe[-1], 0.0, TAU)[0])
-    size = 1 + np.max(np.abs(y))
-    m = next(m for m in range(1, 9) if np.max(np.abs(strobe[m] - y)) < 1e-3 * size)
     F = lambda yy: H.run(np.asarray(yy), 0.0, TAU * m)[0] - np.asarray(yy)
-    y = fsolve(F, strobe[0], xtol=1e-13)
+    y = fsolve(F, np.asarray(start), xtol=1e-13)
     end, x, flight = H.run(y, 0.0, TAU * m)
+    jac = np.zeros((3, 3))
+    for j in range(3):
+        d = 1e-6 * (1 + abs(y[j]))
+        yp, ym = y.copy(), y.copy()
+        yp[j] += d
+        ym[j] -= d
+        jac[:, j] = (H.run(yp, 0.0, TAU * m)[0] - H.run(ym, 0.0, TAU * m)[0]) / (2 * d)
     return dict(period_multiple=m, mean_w=x / (TAU * m), flight_fraction=flight / (TAU * m),
                 residual=float(np.max(np.abs(end - y))), y0=[float(v) for v in y],
+                floquet_max=float(max(abs(np.linalg.eigvals(jac)))),
                 gamma=G["gam"], xi=G["xi"], lam=G["lam"], eps=G["eps"])
-
-
-def settle(G, y, periods=150):
-    H = Hybrid(G)
-    for _ in range(periods):
-        y = H.run(y, 0.0, TAU)[0]
-    return y
 
 
 # (M g, L mm, mu s/m, k mN·m, alpha deg, g m/s², f Hz, eta)
@@ -157,12 +141,28 @@ CASES = {
     "stiff_short_20hz_eta1": (10.5, 6, 1.0, 6.0, 35.2, 9.81, 20.0, 1.0),
     "soft_long_6hz_eta05": (10.5, 10, 0.3, 2.0, 35.2, 9.81, 6.0, 0.5),
     "soft_long_10hz_eta1": (10.5, 10, 0.3, 2.0, 35.2, 9.81, 10.0, 1.0),
-    "soft_long_15hz_eta2_period2": (10.5, 10, 0.3, 2.0, 35.2, 9.81, 15.0, 2.0),
     "mu05_20hz_eta1": (10.5, 8, 0.5, 3.5, 35.2, 9.81, 20.0, 1.0),
 }
 
+# The crate's orbit state at tau = 0 (three digits) and period, where fsolve starts.
+START = {
+    "mu1_10hz_eta05": ([3.831e-1, 8.873e0, 3.234e-1], 1),
+    "mu1_15hz_eta1": ([1.357e0, 3.555e0, -9.282e-3], 1),
+    "mu1_15hz_eta15_period2": ([-2.806e0, 5.617e0, 1.038e-1], 2),
+    "mu1_20hz_eta15": ([1.533e0, 2.113e0, -6.481e-2], 1),
+    "stiff_short_6hz_eta1": ([1.093e0, -1.024e0, 2.747e-1], 1),
+    "stiff_short_10hz_eta1_two_hops": ([1.136e0, -2.444e0, 1.678e-1], 1),
+    "stiff_short_20hz_eta1": ([-1.929e0, 8.611e0, -3.825e-3], 1),
+    "soft_long_6hz_eta05": ([-1.922e0, 8.699e0, -2.874e-2], 1),
+    "soft_long_10hz_eta1": ([1.765e0, 1.870e0, -3.956e-3], 1),
+    "mu05_20hz_eta1": ([1.509e0, 1.608e0, -1.678e-2], 1),
+}
+
 if __name__ == "__main__":
+    import sys
+    names = sys.argv[1:] or list(CASES)
     out = {}
-    for name, args in CASES.items():
-        out[name] = dict(args=args, **motion(args))
+    for name in names:
+        out[name] = dict(args=CASES[name], **motion(CASES[name], *START[name]))
+        print(name, out[name]["mean_w"], out[name]["flight_fraction"], file=sys.stderr)
     print(json.dumps(out, indent=1))

@@ -27,12 +27,14 @@ pub type Matrix3 = [[f64; 3]; 3];
 pub const IDENTITY: Matrix3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
 /// RK4 steps are chosen so that h times the fastest rate of the model linearised about
-/// the loaded equilibrium and about theta = 0 (lift-off) is at most this: RK4's global
-/// error then stays near 1e-7 relative over a period (checked by halving the step in
-/// tests/hopping.rs).
-const STEP_RATE_PRODUCT: f64 = 0.05;
-/// Fewest RK4 steps per shaker period of the contact phases.
-pub const MIN_STEPS_PER_PERIOD: usize = 512;
+/// the loaded equilibrium and about theta = 0 (lift-off) is at most this (and see
+/// [`MIN_STEPS_PER_PERIOD`]).
+pub const STEP_RATE_PRODUCT: f64 = 0.05;
+/// Fewest RK4 steps per shaker period of the contact phases. The rates above miss the
+/// stiffness of fast landings (n rises steeply after a touchdown at high speed), so the
+/// floor matters: with it mean_w is within 4e-7 relative of the converged value on the
+/// reference cases of tests/hopping.rs, 1e-8 on most (512 steps gave 8e-6).
+pub const MIN_STEPS_PER_PERIOD: usize = 2048;
 /// Most RK4 steps per shaker period of the contact phases.
 pub const MAX_STEPS_PER_PERIOD: usize = 16_384;
 /// Most lift-offs per shaker period before the run is called chattering and stopped.
