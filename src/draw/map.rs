@@ -5,7 +5,8 @@
 //! ends, distinguishable with the common colour-vision deficiencies; a light and a dark
 //! version), a colour bar in the chart's units, the zero contour (the inversion line, by
 //! marching squares on the cell centres) drawn as a line, cells without a value in their
-//! own styles (contact lost: grey with a diagonal hatch; not converged: a solid dark
+//! own styles (contact lost: grey with a diagonal hatch; the singular force balance: ochre
+//! with the other diagonal; not converged: a solid dark
 //! fill; invalid inputs: background with a cross-hatch), the current design as a ring, a
 //! legend listing what is drawn, and axes with the parameters' names and units.
 
@@ -25,6 +26,9 @@ pub enum MapShade {
     Value(f64),
     /// The orbit loses contact.
     ContactLost,
+    /// The orbits end where the bristle tips' force balance is singular (the normal force
+    /// grows without bound): beyond the model's reach.
+    ForceBalanceSingular,
     /// The solver did not converge.
     NotConverged,
     /// The inputs are impossible (bristles that collapse).
@@ -133,6 +137,7 @@ struct MapColours {
     forward: [RGBColor; 2],
     lost: RGBColor,
     lost_hatch: RGBColor,
+    singular: RGBColor,
     not_converged: RGBColor,
     invalid_hatch: RGBColor,
 }
@@ -146,6 +151,7 @@ impl MapColours {
                 forward: [RGBColor(0x3f, 0x7c, 0xb5), RGBColor(0x8c, 0xc8, 0xff)],
                 lost: RGBColor(0x6a, 0x6a, 0x6a),
                 lost_hatch: RGBColor(0xa8, 0xa8, 0xa8),
+                singular: RGBColor(0x7a, 0x68, 0x36),
                 not_converged: RGBColor(0xe6, 0xe6, 0xe6),
                 invalid_hatch: RGBColor(0x80, 0x80, 0x80),
             }
@@ -156,6 +162,7 @@ impl MapColours {
                 forward: [RGBColor(0x67, 0xa9, 0xcf), RGBColor(0x21, 0x66, 0xac)],
                 lost: RGBColor(0xbd, 0xbd, 0xbd),
                 lost_hatch: RGBColor(0x73, 0x73, 0x73),
+                singular: RGBColor(0xdf, 0xc2, 0x7d),
                 not_converged: RGBColor(0x25, 0x25, 0x25),
                 invalid_hatch: RGBColor(0x9a, 0x9a, 0x9a),
             }
@@ -336,6 +343,11 @@ fn legend_entries(
     ];
     let statuses = [
         (MapShade::ContactLost, "contact lost (hops)", "contact lost"),
+        (
+            MapShade::ForceBalanceSingular,
+            "force balance singular (n unbounded)",
+            "n unbounded",
+        ),
         (MapShade::NotConverged, "not converged", "not converged"),
         (
             MapShade::Invalid,
@@ -363,6 +375,7 @@ fn status_key(shade: MapShade) -> RGBColor {
     match shade {
         MapShade::ContactLost => RGBColor(1, 0, 0),
         MapShade::NotConverged => RGBColor(2, 0, 0),
+        MapShade::ForceBalanceSingular => RGBColor(4, 0, 0),
         _ => RGBColor(3, 0, 0),
     }
 }
@@ -391,6 +404,9 @@ fn draw_legend<DB: DrawingBackend>(
             }
             Mark::Block(c) if c == status_key(MapShade::NotConverged) => {
                 draw_status(area, pen, colours, MapShade::NotConverged, &swatch)?
+            }
+            Mark::Block(c) if c == status_key(MapShade::ForceBalanceSingular) => {
+                draw_status(area, pen, colours, MapShade::ForceBalanceSingular, &swatch)?
             }
             Mark::Block(_) => draw_status(area, pen, colours, MapShade::Invalid, &swatch)?,
             Mark::Line(c) => {
@@ -438,7 +454,7 @@ fn draw_status<DB: DrawingBackend>(
 }
 
 /// The hatch of a cell (or swatch) `r` without a value: one diagonal for contact lost,
-/// both for invalid inputs, none for the others.
+/// the other for the singular force balance, both for invalid inputs, none for the others.
 fn hatch<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
@@ -457,6 +473,10 @@ fn hatch<DB: DrawingBackend>(
     match shade {
         MapShade::ContactLost => {
             area.draw(&PathElement::new(diagonal(a, b), line(colours.lost_hatch)))?;
+        }
+        MapShade::ForceBalanceSingular => {
+            let other = diagonal((r.x0, r.y0), (r.x1, r.y1));
+            area.draw(&PathElement::new(other, line(colours.lost_hatch)))?;
         }
         MapShade::Invalid => {
             let style = line(colours.invalid_hatch);
@@ -499,6 +519,7 @@ fn cell_colour(pen: &Pen, colours: &MapColours, shade: MapShade, max: f64) -> RG
         MapShade::Value(v) => colours.of(v, max),
         MapShade::Pending => pen.pal.grid,
         MapShade::ContactLost => colours.lost,
+        MapShade::ForceBalanceSingular => colours.singular,
         MapShade::NotConverged => colours.not_converged,
         MapShade::Invalid => pen.pal.background,
     }
@@ -538,7 +559,10 @@ fn draw_hatches<DB: DrawingBackend>(
     for iy in 0..data.ny {
         for ix in 0..data.nx {
             let shade = data.shade(ix, iy);
-            if matches!(shade, MapShade::ContactLost | MapShade::Invalid) {
+            if matches!(
+                shade,
+                MapShade::ContactLost | MapShade::ForceBalanceSingular | MapShade::Invalid
+            ) {
                 hatch(
                     area,
                     pen,

@@ -312,13 +312,15 @@ pub fn cli_base(bot: &BotUi, amplitude: Amplitude, freq_hz: f64) -> Settings {
     s
 }
 
-/// The status of a record's code (0 ok, 1 contact lost, 2 not converged, 3 invalid).
+/// The status of a record's code (0 ok, 1 contact lost, 2 not converged, 3 invalid,
+/// 4 force balance singular: the full curve's records use the same codes).
 fn status_from_code(code: f64) -> Option<FullStatus> {
     [
         FullStatus::Ok,
         FullStatus::ContactLost,
         FullStatus::NotConverged,
         FullStatus::Invalid,
+        FullStatus::ForceBalanceSingular,
     ]
     .into_iter()
     .find(|s| status_code(*s) == code)
@@ -331,6 +333,7 @@ fn status_code(status: FullStatus) -> f64 {
         FullStatus::ContactLost => 1.0,
         FullStatus::NotConverged => 2.0,
         FullStatus::Invalid => 3.0,
+        FullStatus::ForceBalanceSingular => 4.0,
     }
 }
 
@@ -664,6 +667,7 @@ impl MapGrid {
                     c.mean_w.map_or(MapShade::Pending, MapShade::Value)
                 }
                 (FullStatus::ContactLost, _) => MapShade::ContactLost,
+                (FullStatus::ForceBalanceSingular, _) => MapShade::ForceBalanceSingular,
                 (FullStatus::NotConverged, _) => MapShade::NotConverged,
                 (FullStatus::Invalid, _) => MapShade::Invalid,
             },

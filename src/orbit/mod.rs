@@ -7,6 +7,7 @@ pub mod collocation;
 pub mod contact_limit;
 pub mod effort;
 pub mod floquet;
+pub mod hybrid;
 pub mod shooting;
 pub mod transient;
 
