@@ -6,6 +6,7 @@ pub mod hopping;
 pub mod inversion;
 pub mod orbits;
 pub mod point;
+pub mod regime;
 pub mod sensitivity;
 pub mod sweep;
 pub mod tracking;

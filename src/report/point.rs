@@ -6,7 +6,7 @@ use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::loaded::{inversion_frequency_loaded, loaded_equilibrium, w_star_loaded};
 use crate::model::params::{BotParams, Drive};
 use crate::orbit::collocation::{periodic_orbit_bounded, Effort, PeriodicOrbit};
-use crate::report::hopping::HybridReport;
+use crate::report::regime::HybridReport;
 use serde::Serialize;
 use std::fmt;
 
