@@ -115,12 +115,23 @@ test("ticks: nice steps, fewest digits, a true minus; the legend in the page's n
   await ctx.context.close();
 });
 
-test("gaps: not-converged frequencies are marked and explained; a current f outside the range has an arrow", async () => {
-  const ctx = await env.open("?mu=50&eta=0.7", { viewport: { width: 1280, height: 900 } });
+// The interactive sweep of this bot (found in a random sample) does not converge above
+// about 14 Hz; mu = 50 at eta = 0.7 was the not-converged case before the singular force
+// balance had a name of its own (issue 15): its gap is that boundary, marked as such.
+const NOT_CONVERGED = "?k=41.49&alpha=21.9&M=18.8&L=8.2&mu=30.84&f=45.46&eta=0.97";
+
+test("gaps: not-converged and singular frequencies are marked and explained; a current f outside the range has an arrow", async () => {
+  const ctx = await env.open(NOT_CONVERGED, { viewport: { width: 1280, height: 900 } });
   const texts = JSON.parse(await ctx.page.getAttribute("#chart", "data-labels")).map((l) => l.text);
   assert.ok(texts.some((t) => t.includes("not converged")), texts.join(" | "));
   assert.match(await ctx.page.textContent("#chart-notes"), /did not converge at \d+ of 256 frequencies .*Newton/);
   await ctx.context.close();
+  const singular = await env.open("?mu=50&eta=0.7", { viewport: { width: 1280, height: 900 } });
+  const ts = JSON.parse(await singular.page.getAttribute("#chart", "data-labels")).map((l) => l.text);
+  assert.ok(ts.some((t) => t.includes("force balance singular")), ts.join(" | "));
+  assert.ok(!ts.some((t) => t.includes("not converged") || t.includes("contact lost")), ts.join(" | "));
+  assert.match(await singular.page.textContent("#chart-notes"), /force balance at the bristle tips becomes singular at [\d.]+–[\d.]+ Hz .*grow without bound/);
+  await singular.context.close();
   const out = await env.open("?f=75&eta=0.1", { viewport: { width: 1280, height: 900 } });
   const t2 = JSON.parse(await out.page.getAttribute("#chart", "data-labels")).map((l) => l.text);
   assert.ok(t2.includes("f = 75.00 Hz →"), t2.join(" | "));

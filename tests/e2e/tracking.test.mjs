@@ -190,7 +190,9 @@ test("the experimental bands are drawn for the paper's prototype only (within 1%
 });
 
 test("a not-converged point never says contact lost: read-outs, chart, bot and panels", async () => {
-  const ctx = await open("?mu=50&eta=0.7&f=10");
+  // A bot whose interactive sweep and point fail at f (found in a random sample; mu = 50 at
+  // eta 0.7 was this case before the singular force balance had a status of its own).
+  const ctx = await open("?k=41.49&alpha=21.9&M=18.8&L=8.2&mu=30.84&f=45.46&eta=0.97");
   const { page } = ctx;
   assert.equal(await page.getAttribute("#direction", "data-value"), "not-converged");
   assert.equal(await page.getAttribute("#mean-velocity", "data-state"), "not_converged");
