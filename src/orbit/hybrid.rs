@@ -278,13 +278,22 @@ struct Fixed {
     residual: f64,
 }
 
+/// The cost of an attractor search so far, carried from the periodic orbits tried into
+/// the long-time mean.
+#[derive(Debug, Clone, Copy)]
+struct Effort {
+    /// Newton iterations spent (all period multiples tried).
+    newton_iterations: usize,
+    /// Shaker periods integrated.
+    periods: usize,
+}
+
 /// As [`hybrid_attractor`], with the flow given: [`TRANSIENT_PERIODS`] periods from
 /// `start`, then Newton's method for m = 1, ..., [`MAX_PERIOD_MULTIPLE`] (an m > 1 only
 /// where the integration nearly returns after m periods); the first stable orbit whose
 /// least period is m wins; otherwise the long-time mean over [`BATCHES`] x
 /// [`PERIODS_PER_BATCH`] periods.
 pub fn attractor_of(flow: &HybridFlow, start: State) -> Result<HybridOrbit, HybridError> {
-    let mut periods = TRANSIENT_PERIODS;
     let settled = flow.run(0.0, start, TRANSIENT_PERIODS, false, None)?.end;
     // The strobe states of the next MAX_PERIOD_MULTIPLE periods, to pick the multiples.
     let mut strobe = vec![settled];
@@ -292,16 +301,35 @@ pub fn attractor_of(flow: &HybridFlow, start: State) -> Result<HybridOrbit, Hybr
         let last = strobe[strobe.len() - 1];
         strobe.push(flow.run(0.0, last, 1, false, None)?.end);
     }
-    periods += MAX_PERIOD_MULTIPLE;
+    let mut effort = Effort {
+        newton_iterations: 0,
+        periods: TRANSIENT_PERIODS + MAX_PERIOD_MULTIPLE,
+    };
+    if let Some(orbit) = stable_periodic_orbit(flow, &strobe, &mut effort)? {
+        return Ok(orbit);
+    }
+    // Irregular: batch means of the long-time mean, after the strobe periods above.
+    long_time_mean(flow, strobe[MAX_PERIOD_MULTIPLE], effort)
+}
+
+/// The first stable periodic orbit of least period m = 1, ..., [`MAX_PERIOD_MULTIPLE`]
+/// found by Newton's method from the settled state `strobe[0]`, where `strobe[m]` (the
+/// state m periods later) nearly returns to it (m = 1 always tried); None when there is
+/// none. Adds the Newton iterations and periods spent to `effort`.
+fn stable_periodic_orbit(
+    flow: &HybridFlow,
+    strobe: &[State],
+    effort: &mut Effort,
+) -> Result<Option<HybridOrbit>, HybridError> {
+    let settled = strobe[0];
     let size = 1.0 + inf_norm(&settled);
-    let mut newton_iterations = 0;
     for (mult, returned) in strobe.iter().enumerate().skip(1) {
         if mult > 1 && distance(returned, &settled) > RETURN_FRACTION * size {
             continue;
         }
         let (found, iterations, cost) = newton(flow, settled, mult);
-        newton_iterations += iterations;
-        periods += cost;
+        effort.newton_iterations += iterations;
+        effort.periods += cost;
         let Some(fixed) = found else { continue };
         let Some(jac) = fixed.run.jacobian else {
             continue;
@@ -310,29 +338,50 @@ pub fn attractor_of(flow: &HybridFlow, start: State) -> Result<HybridOrbit, Hybr
         if !(rho < 1.0) || least_period(flow, &fixed, mult)? != mult {
             continue;
         }
-        let span = TAU * mult as f64;
-        let flight_fraction = fixed.run.flight_time / span;
-        return Ok(HybridOrbit {
-            regime: if fixed.run.lift_offs == 0 && fixed.run.flight_time == 0.0 {
-                Regime::Contact
-            } else {
-                Regime::Hopping
-            },
-            period_multiple: Some(mult),
-            mean_w: fixed.run.drift / span,
-            mean_w_std_error: None,
-            flight_fraction,
-            lift_offs_per_period: fixed.run.lift_offs as f64 / mult as f64,
-            y0: fixed.y,
-            floquet_max: Some(rho),
-            residual: Some(fixed.residual),
-            newton_iterations,
-            periods_integrated: periods,
-            flow: *flow,
-        });
+        return Ok(Some(periodic_motion(flow, &fixed, mult, rho, effort)));
     }
-    // Irregular: batch means of the long-time mean, after the strobe periods above.
-    let mut y = strobe[MAX_PERIOD_MULTIPLE];
+    Ok(None)
+}
+
+/// The motion on the stable orbit `fixed` of period `mult` (Floquet multiplier modulus
+/// `rho`): contact if it never lifts off, hopping otherwise.
+fn periodic_motion(
+    flow: &HybridFlow,
+    fixed: &Fixed,
+    mult: usize,
+    rho: f64,
+    effort: &Effort,
+) -> HybridOrbit {
+    let span = TAU * mult as f64;
+    let flight_fraction = fixed.run.flight_time / span;
+    HybridOrbit {
+        regime: if fixed.run.lift_offs == 0 && fixed.run.flight_time == 0.0 {
+            Regime::Contact
+        } else {
+            Regime::Hopping
+        },
+        period_multiple: Some(mult),
+        mean_w: fixed.run.drift / span,
+        mean_w_std_error: None,
+        flight_fraction,
+        lift_offs_per_period: fixed.run.lift_offs as f64 / mult as f64,
+        y0: fixed.y,
+        floquet_max: Some(rho),
+        residual: Some(fixed.residual),
+        newton_iterations: effort.newton_iterations,
+        periods_integrated: effort.periods,
+        flow: *flow,
+    }
+}
+
+/// The irregular motion from `y`: the long-time mean of w over [`BATCHES`] batches of
+/// [`PERIODS_PER_BATCH`] periods with its standard error by batch means, the flight
+/// fraction and lift-offs over all of them (contact if it never lifts off).
+fn long_time_mean(
+    flow: &HybridFlow,
+    mut y: State,
+    mut effort: Effort,
+) -> Result<HybridOrbit, HybridError> {
     let mut means = Vec::with_capacity(BATCHES);
     let (mut flight_time, mut lift_offs) = (0.0, 0usize);
     for _ in 0..BATCHES {
@@ -342,7 +391,7 @@ pub fn attractor_of(flow: &HybridFlow, start: State) -> Result<HybridOrbit, Hybr
         lift_offs += run.lift_offs;
         y = run.end;
     }
-    periods += BATCHES * PERIODS_PER_BATCH;
+    effort.periods += BATCHES * PERIODS_PER_BATCH;
     let total = (BATCHES * PERIODS_PER_BATCH) as f64;
     let (mean, std_error) = batch_mean(&means);
     Ok(HybridOrbit {
@@ -359,8 +408,8 @@ pub fn attractor_of(flow: &HybridFlow, start: State) -> Result<HybridOrbit, Hybr
         y0: y,
         floquet_max: None,
         residual: None,
-        newton_iterations,
-        periods_integrated: periods,
+        newton_iterations: effort.newton_iterations,
+        periods_integrated: effort.periods,
         flow: *flow,
     })
 }

@@ -230,179 +230,16 @@ impl HybridFlow {
         y0: State,
         periods: usize,
         with_jacobian: bool,
-        mut observe: Option<&mut dyn FnMut(Sample)>,
+        observe: Option<&mut dyn FnMut(Sample)>,
     ) -> Result<Run, HybridError> {
-        let m = &self.model;
-        let observe_flag = observe.is_some();
-        let h = TAU / self.steps_per_period as f64;
-        let total_steps = self.steps_per_period * periods;
-        let tau_end = tau0 + TAU * periods as f64;
-        let grid = |k: usize| {
-            if k >= total_steps {
-                tau_end
-            } else {
-                tau0 + h * k as f64
-            }
-        };
-        let mut s: Augmented = [0.0; 13];
-        s[..3].copy_from_slice(&y0);
-        for i in 0..3 {
-            s[4 + 4 * i] = 1.0;
-        }
-        let mut phase = phase_of(&y0);
-        let mut tau = tau0;
-        let mut k = 0usize;
-        let mut flight_time = 0.0;
-        let mut lift_offs = 0usize;
-        let mut n_min = f64::INFINITY;
-        let max_lift_offs = MAX_LIFT_OFFS_PER_PERIOD * periods.max(1);
-        let mut emit = |tau: f64, state: State, phase: Phase, n: f64| {
-            if let Some(f) = observe.as_mut() {
-                f(Sample {
-                    tau,
-                    state,
-                    phase,
-                    n,
-                });
-            }
-        };
-        let observing = observe_flag;
-        let n_of = |s: &Augmented| m.local(s[0], s[1], s[2]).n;
-        emit(
-            tau,
-            [s[0], s[1], s[2]],
-            phase,
-            if phase == Phase::Contact {
-                n_of(&s)
-            } else {
-                0.0
-            },
-        );
-        while tau < tau_end {
-            match phase {
-                Phase::Contact => {
-                    let t_next = grid(k + 1);
-                    let step = t_next - tau;
-                    if !(step > 0.0) {
-                        k += 1;
-                        continue;
-                    }
-                    let full = self.rk4_step(tau, &s, step, with_jacobian);
-                    let bracket = lift_off_bracket(&s, &full, step);
-                    match bracket {
-                        None => {
-                            s = full;
-                            tau = t_next;
-                            k += 1;
-                            let l = m.local(s[0], s[1], s[2]);
-                            if !s[..4].iter().all(|x| x.is_finite()) {
-                                return Err(HybridError::LeftDomain { tau });
-                            }
-                            if !(l.den > 0.0) {
-                                return Err(HybridError::ForceBalanceSingular { tau });
-                            }
-                            n_min = n_min.min(l.n);
-                            emit(tau, [s[0], s[1], s[2]], phase, l.n);
-                        }
-                        Some(hi) => {
-                            let se = self.locate_lift_off(tau, &s, hi);
-                            s = self.rk4_step(tau, &s, se, with_jacobian);
-                            s[0] = 0.0;
-                            tau += se;
-                            n_min = n_min.min(0.0);
-                            lift_offs += 1;
-                            if lift_offs > max_lift_offs {
-                                return Err(HybridError::Chattering {
-                                    tau,
-                                    lift_offs,
-                                    periods,
-                                });
-                            }
-                            // Saltation at lift-off (theta = 0, n = 0, S = C = 1): the
-                            // flight field differs from the contact field only in v' by
-                            // kappa p² / gamma, and theta' = p, so row v gains
-                            // (kappa p / gamma) times row q.
-                            if with_jacobian {
-                                let jump = m.kappa * s[1] / m.gamma;
-                                for j in 0..3 {
-                                    s[4 + 3 + j] += jump * s[4 + j];
-                                }
-                            }
-                            phase = Phase::Flight;
-                            emit(tau, [s[0], s[1], s[2]], phase, 0.0);
-                        }
-                    }
-                }
-                Phase::Flight => {
-                    let (q0, v0) = (s[0], s[1]);
-                    let horizon = tau_end - tau;
-                    let touchdown = self.touchdown(tau, q0, v0, horizon);
-                    let span = touchdown.unwrap_or(horizon);
-                    if span > MAX_FLIGHT_PERIODS * TAU {
-                        return Err(HybridError::EndlessFlight { tau });
-                    }
-                    if observing {
-                        // Samples on the RK4 grid's spacing, for drawing the flight.
-                        let pieces = (span / h).ceil().max(1.0) as usize;
-                        for i in 1..pieces {
-                            let t = span * i as f64 / pieces as f64;
-                            let (q, v) = self.flight(tau, q0, v0, t);
-                            emit(tau + t, [q, v, s[2]], Phase::Flight, 0.0);
-                        }
-                    }
-                    let (q, v) = self.flight(tau, q0, v0, span);
-                    s[0] = q;
-                    s[1] = v;
-                    s[3] += s[2] * span;
-                    if with_jacobian {
-                        // The flight over a fixed time: q gains s times v.
-                        for j in 0..3 {
-                            s[4 + j] += span * s[4 + 3 + j];
-                        }
-                    }
-                    flight_time += span;
-                    tau += span;
-                    if touchdown.is_some() {
-                        s[0] = 0.0;
-                        // Saltation at touchdown: the contact field at theta = 0 differs
-                        // from the flight field in v' by -kappa v² / gamma, and q' = v.
-                        if with_jacobian {
-                            let jump = -m.kappa * s[1] / m.gamma;
-                            for j in 0..3 {
-                                s[4 + 3 + j] += jump * s[4 + j];
-                            }
-                        }
-                        phase = Phase::Contact;
-                        // Back onto the RK4 grid: the next step ends at the next grid point.
-                        k = (((tau - tau0) / h).floor().max(0.0) as usize).min(total_steps);
-                        emit(tau, [s[0], s[1], s[2]], phase, 0.0);
-                    } else {
-                        tau = tau_end;
-                        emit(tau, [s[0], s[1], s[2]], phase, 0.0);
-                    }
-                }
+        let mut motion = Motion::start(self, tau0, y0, periods, with_jacobian, observe);
+        while motion.tau < motion.tau_end {
+            match motion.phase {
+                Phase::Contact => motion.contact_step()?,
+                Phase::Flight => motion.flight()?,
             }
         }
-        let jacobian = with_jacobian.then(|| {
-            let mut j = [[0.0; 3]; 3];
-            for (r, row) in j.iter_mut().enumerate() {
-                for (c, v) in row.iter_mut().enumerate() {
-                    *v = s[4 + 3 * r + c];
-                }
-            }
-            j
-        });
-        if phase == Phase::Flight || lift_offs > 0 {
-            n_min = n_min.min(0.0);
-        }
-        Ok(Run {
-            end: [s[0], s[1], s[2]],
-            jacobian,
-            drift: s[3],
-            flight_time,
-            lift_offs,
-            n_min,
-        })
+        Ok(motion.finish())
     }
 
     /// The length se in (0, hi] of the RK4 step from `s` at `tau` that ends on theta = 0,
@@ -445,6 +282,283 @@ impl HybridFlow {
             b
         } else {
             a
+        }
+    }
+}
+
+/// A run of the hybrid flow in progress: the contact phases step by step on the RK4 grid
+/// (tau0 + k h) up to each lift-off, the flights whole up to each touchdown, the state
+/// (with the drift and the Jacobian) carried across the switches.
+struct Motion<'f, 'o> {
+    /// The flow being run.
+    flow: &'f HybridFlow,
+    /// Whether the Jacobian part of `s` is propagated.
+    with_jacobian: bool,
+    /// Where the samples go, when drawing.
+    observe: Option<&'o mut dyn FnMut(Sample)>,
+    /// The start of the run.
+    tau0: f64,
+    /// The RK4 step of the contact phases.
+    h: f64,
+    /// RK4 grid steps in the whole run.
+    total_steps: usize,
+    /// The end of the run.
+    tau_end: f64,
+    /// Shaker periods of the run.
+    periods: usize,
+    /// Most lift-offs before the run is called chattering.
+    max_lift_offs: usize,
+    /// The state (q, v, w), the drift x and the Jacobian.
+    s: Augmented,
+    /// The phase the state is in.
+    phase: Phase,
+    /// The current time.
+    tau: f64,
+    /// The index of the RK4 grid point the contact phase last reached (or, after a
+    /// touchdown, the one before it).
+    k: usize,
+    /// Time in flight so far.
+    flight_time: f64,
+    /// Lift-offs so far.
+    lift_offs: usize,
+    /// The smallest normal force met in contact so far.
+    n_min: f64,
+}
+
+impl<'f, 'o> Motion<'f, 'o> {
+    /// The run from `y0` at `tau0` (the Jacobian the identity), its first sample emitted.
+    fn start(
+        flow: &'f HybridFlow,
+        tau0: f64,
+        y0: State,
+        periods: usize,
+        with_jacobian: bool,
+        observe: Option<&'o mut dyn FnMut(Sample)>,
+    ) -> Self {
+        let mut s: Augmented = [0.0; 13];
+        s[..3].copy_from_slice(&y0);
+        for i in 0..3 {
+            s[4 + 4 * i] = 1.0;
+        }
+        let phase = phase_of(&y0);
+        let mut motion = Motion {
+            flow,
+            with_jacobian,
+            observe,
+            tau0,
+            h: TAU / flow.steps_per_period as f64,
+            total_steps: flow.steps_per_period * periods,
+            tau_end: tau0 + TAU * periods as f64,
+            periods,
+            max_lift_offs: MAX_LIFT_OFFS_PER_PERIOD * periods.max(1),
+            s,
+            phase,
+            tau: tau0,
+            k: 0,
+            flight_time: 0.0,
+            lift_offs: 0,
+            n_min: f64::INFINITY,
+        };
+        let n = if phase == Phase::Contact {
+            flow.model.local(s[0], s[1], s[2]).n
+        } else {
+            0.0
+        };
+        motion.emit_here(n);
+        motion
+    }
+
+    /// The time of RK4 grid point `k` (the run's end from the last one on).
+    fn grid(&self, k: usize) -> f64 {
+        if k >= self.total_steps {
+            self.tau_end
+        } else {
+            self.tau0 + self.h * k as f64
+        }
+    }
+
+    /// The unified state (q, v, w).
+    fn state(&self) -> State {
+        [self.s[0], self.s[1], self.s[2]]
+    }
+
+    /// A sample to the observer, if any.
+    fn emit(&mut self, tau: f64, state: State, phase: Phase, n: f64) {
+        if let Some(f) = self.observe.as_mut() {
+            f(Sample {
+                tau,
+                state,
+                phase,
+                n,
+            });
+        }
+    }
+
+    /// The current state as a sample, with the normal force `n`.
+    fn emit_here(&mut self, n: f64) {
+        self.emit(self.tau, self.state(), self.phase, n);
+    }
+
+    /// The jump (saltation) of the Jacobian at a switch: row v gains `jump` times row q.
+    fn saltation(&mut self, jump: f64) {
+        for j in 0..3 {
+            self.s[4 + 3 + j] += jump * self.s[4 + j];
+        }
+    }
+
+    /// One RK4 step of the contact phase to the next grid point, or up to the lift-off
+    /// where theta turns negative within it.
+    fn contact_step(&mut self) -> Result<(), HybridError> {
+        let t_next = self.grid(self.k + 1);
+        let step = t_next - self.tau;
+        if !(step > 0.0) {
+            self.k += 1;
+            return Ok(());
+        }
+        let full = self
+            .flow
+            .rk4_step(self.tau, &self.s, step, self.with_jacobian);
+        match lift_off_bracket(&self.s, &full, step) {
+            None => self.stay_in_contact(full, t_next),
+            Some(hi) => self.lift_off(hi),
+        }
+    }
+
+    /// Accept the contact step to `end` at grid time `t_next`, checking that the state is
+    /// finite and the force balance regular.
+    fn stay_in_contact(&mut self, end: Augmented, t_next: f64) -> Result<(), HybridError> {
+        self.s = end;
+        self.tau = t_next;
+        self.k += 1;
+        let s = &self.s;
+        let l = self.flow.model.local(s[0], s[1], s[2]);
+        if !s[..4].iter().all(|x| x.is_finite()) {
+            return Err(HybridError::LeftDomain { tau: self.tau });
+        }
+        if !(l.den > 0.0) {
+            return Err(HybridError::ForceBalanceSingular { tau: self.tau });
+        }
+        self.n_min = self.n_min.min(l.n);
+        self.emit_here(l.n);
+        Ok(())
+    }
+
+    /// The lift-off within (0, `hi`] of the current step: the step to theta = 0, the
+    /// saltation, and the switch to flight.
+    fn lift_off(&mut self, hi: f64) -> Result<(), HybridError> {
+        let se = self.flow.locate_lift_off(self.tau, &self.s, hi);
+        self.s = self
+            .flow
+            .rk4_step(self.tau, &self.s, se, self.with_jacobian);
+        self.s[0] = 0.0;
+        self.tau += se;
+        self.n_min = self.n_min.min(0.0);
+        self.lift_offs += 1;
+        if self.lift_offs > self.max_lift_offs {
+            return Err(HybridError::Chattering {
+                tau: self.tau,
+                lift_offs: self.lift_offs,
+                periods: self.periods,
+            });
+        }
+        // Saltation at lift-off (theta = 0, n = 0, S = C = 1): the flight field differs
+        // from the contact field only in v' by kappa p² / gamma, and theta' = p, so row v
+        // gains (kappa p / gamma) times row q.
+        if self.with_jacobian {
+            let m = &self.flow.model;
+            let jump = m.kappa * self.s[1] / m.gamma;
+            self.saltation(jump);
+        }
+        self.phase = Phase::Flight;
+        self.emit_here(0.0);
+        Ok(())
+    }
+
+    /// The whole flight, in closed form, to the touchdown or to the run's end.
+    fn flight(&mut self) -> Result<(), HybridError> {
+        let (q0, v0) = (self.s[0], self.s[1]);
+        let horizon = self.tau_end - self.tau;
+        let touchdown = self.flow.touchdown(self.tau, q0, v0, horizon);
+        let span = touchdown.unwrap_or(horizon);
+        if span > MAX_FLIGHT_PERIODS * TAU {
+            return Err(HybridError::EndlessFlight { tau: self.tau });
+        }
+        if self.observe.is_some() {
+            self.emit_flight_samples(q0, v0, span);
+        }
+        let (q, v) = self.flow.flight(self.tau, q0, v0, span);
+        self.s[0] = q;
+        self.s[1] = v;
+        self.s[3] += self.s[2] * span;
+        if self.with_jacobian {
+            // The flight over a fixed time: q gains s times v.
+            for j in 0..3 {
+                self.s[4 + j] += span * self.s[4 + 3 + j];
+            }
+        }
+        self.flight_time += span;
+        self.tau += span;
+        if touchdown.is_some() {
+            self.touchdown();
+        } else {
+            self.tau = self.tau_end;
+            self.emit_here(0.0);
+        }
+        Ok(())
+    }
+
+    /// Samples of the flight from (`q0`, `v0`) over `span`, on the RK4 grid's spacing,
+    /// for drawing.
+    fn emit_flight_samples(&mut self, q0: f64, v0: f64, span: f64) {
+        let pieces = (span / self.h).ceil().max(1.0) as usize;
+        for i in 1..pieces {
+            let t = span * i as f64 / pieces as f64;
+            let (q, v) = self.flow.flight(self.tau, q0, v0, t);
+            self.emit(self.tau + t, [q, v, self.s[2]], Phase::Flight, 0.0);
+        }
+    }
+
+    /// The touchdown at the current time: the saltation, the switch to contact and the
+    /// way back onto the RK4 grid.
+    fn touchdown(&mut self) {
+        self.s[0] = 0.0;
+        // Saltation at touchdown: the contact field at theta = 0 differs from the flight
+        // field in v' by -kappa v² / gamma, and q' = v.
+        if self.with_jacobian {
+            let m = &self.flow.model;
+            let jump = -m.kappa * self.s[1] / m.gamma;
+            self.saltation(jump);
+        }
+        self.phase = Phase::Contact;
+        // Back onto the RK4 grid: the next step ends at the next grid point.
+        self.k =
+            (((self.tau - self.tau0) / self.h).floor().max(0.0) as usize).min(self.total_steps);
+        self.emit_here(0.0);
+    }
+
+    /// What the run gave, once at its end.
+    fn finish(self) -> Run {
+        let s = &self.s;
+        let jacobian = self.with_jacobian.then(|| {
+            let mut j = [[0.0; 3]; 3];
+            for (r, row) in j.iter_mut().enumerate() {
+                for (c, v) in row.iter_mut().enumerate() {
+                    *v = s[4 + 3 * r + c];
+                }
+            }
+            j
+        });
+        let mut n_min = self.n_min;
+        if self.phase == Phase::Flight || self.lift_offs > 0 {
+            n_min = n_min.min(0.0);
+        }
+        Run {
+            end: self.state(),
+            jacobian,
+            drift: s[3],
+            flight_time: self.flight_time,
+            lift_offs: self.lift_offs,
+            n_min,
         }
     }
 }
