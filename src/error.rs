@@ -220,6 +220,78 @@ impl SolveError {
                 | SolveError::ForceBalanceSingular { .. }
         )
     }
+
+    /// Why the solver gave up, after "periodic orbit not converged: " (every variant for
+    /// which Newton's method or the continuation in eta stopped short of the orbit).
+    fn fmt_why_not_converged(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SolveError::NotConverged {
+                residual,
+                iterations,
+                harmonics,
+            } => write!(
+                f,
+                "residual {residual:.3e} after {iterations} Newton iterations with {harmonics} \
+                 harmonics"
+            ),
+            SolveError::IterationBudgetExhausted {
+                iterations,
+                max_iterations,
+                eta_reached,
+                harmonics,
+            } => write!(
+                f,
+                "the budget of {max_iterations} Newton iterations was spent ({iterations} used) \
+                 after reaching eta = {eta_reached:.6} with {harmonics} harmonics"
+            ),
+            SolveError::ContinuationStalled {
+                eta_reached,
+                eta_target,
+                step,
+                min_step,
+                iterations,
+                ..
+            } => write!(
+                f,
+                "continuation in eta stalled at eta = {eta_reached:.6} of {eta_target:.6} (step \
+                 {step:.2e} of the target, below the smallest allowed {min_step:.2e}) after \
+                 {iterations} Newton iterations"
+            ),
+            SolveError::HarmonicsExhausted {
+                eta_reached,
+                eta_target,
+                harmonics,
+                iterations,
+            } => write!(
+                f,
+                "past eta = {eta_reached:.6} (of {eta_target:.6}) the orbit needs more than \
+                 {harmonics} harmonics (its spectrum has not decayed there), the most this solve \
+                 allows; {iterations} Newton iterations spent"
+            ),
+            SolveError::NoStartingGuess { alpha, epsilon } => write!(
+                f,
+                "no starting guess, since there is no loaded equilibrium for alpha = {} rad and \
+                 eps = {} (the bristles collapse)",
+                num(*alpha),
+                num(*epsilon)
+            ),
+            SolveError::SingularNewtonMatrix { size, iteration } => write!(
+                f,
+                "the {size}x{size} Newton matrix is singular at iteration {iteration}"
+            ),
+            SolveError::LeftDomain { iteration } => write!(
+                f,
+                "Newton's iterate {iteration} (0 is the starting guess) left the model's domain, \
+                 where the bristle-tip force balance is singular"
+            ),
+            SolveError::Param(_)
+            | SolveError::ContactLost { .. }
+            | SolveError::ForceBalanceSingular { .. }
+            | SolveError::ContactLimitNotBracketed { .. } => {
+                unreachable!("SolveError::fmt writes {self:?} itself")
+            }
+        }
+    }
 }
 
 impl fmt::Display for SolveError {
@@ -253,67 +325,6 @@ impl fmt::Display for SolveError {
                  the model's reach",
                 num(*margin),
             ),
-            SolveError::NotConverged {
-                residual,
-                iterations,
-                harmonics,
-            } => write!(
-                f,
-                "periodic orbit not converged: residual {residual:.3e} after {iterations} \
-                 Newton iterations with {harmonics} harmonics"
-            ),
-            SolveError::IterationBudgetExhausted {
-                iterations,
-                max_iterations,
-                eta_reached,
-                harmonics,
-            } => write!(
-                f,
-                "periodic orbit not converged: the budget of {max_iterations} Newton iterations \
-                 was spent ({iterations} used) after reaching eta = {eta_reached:.6} with \
-                 {harmonics} harmonics"
-            ),
-            SolveError::ContinuationStalled {
-                eta_reached,
-                eta_target,
-                step,
-                min_step,
-                iterations,
-                ..
-            } => write!(
-                f,
-                "periodic orbit not converged: continuation in eta stalled at eta = \
-                 {eta_reached:.6} of {eta_target:.6} (step {step:.2e} of the target, below the \
-                 smallest allowed {min_step:.2e}) after {iterations} Newton iterations"
-            ),
-            SolveError::HarmonicsExhausted {
-                eta_reached,
-                eta_target,
-                harmonics,
-                iterations,
-            } => write!(
-                f,
-                "periodic orbit not converged: past eta = {eta_reached:.6} (of {eta_target:.6}) \
-                 the orbit needs more than {harmonics} harmonics (its spectrum has not decayed \
-                 there), the most this solve allows; {iterations} Newton iterations spent"
-            ),
-            SolveError::NoStartingGuess { alpha, epsilon } => write!(
-                f,
-                "periodic orbit not converged: no starting guess, since there is no loaded \
-                 equilibrium for alpha = {} rad and eps = {} (the bristles collapse)",
-                num(*alpha),
-                num(*epsilon)
-            ),
-            SolveError::SingularNewtonMatrix { size, iteration } => write!(
-                f,
-                "periodic orbit not converged: the {size}x{size} Newton matrix is singular at \
-                 iteration {iteration}"
-            ),
-            SolveError::LeftDomain { iteration } => write!(
-                f,
-                "periodic orbit not converged: Newton's iterate {iteration} (0 is the starting \
-                 guess) left the model's domain, where the bristle-tip force balance is singular"
-            ),
             SolveError::ContactLimitNotBracketed {
                 eta_in_contact,
                 evaluations,
@@ -322,6 +333,16 @@ impl fmt::Display for SolveError {
                 "contact limit not found: the orbit still keeps contact at eta = \
                  {eta_in_contact:.6} after {evaluations} orbit solves"
             ),
+            SolveError::NotConverged { .. }
+            | SolveError::IterationBudgetExhausted { .. }
+            | SolveError::ContinuationStalled { .. }
+            | SolveError::HarmonicsExhausted { .. }
+            | SolveError::NoStartingGuess { .. }
+            | SolveError::SingularNewtonMatrix { .. }
+            | SolveError::LeftDomain { .. } => {
+                f.write_str("periodic orbit not converged: ")?;
+                self.fmt_why_not_converged(f)
+            }
         }
     }
 }

@@ -57,6 +57,121 @@ fn stopped_or_singular(
     }
 }
 
+/// How far the continuation in eta has followed the branch of orbits in contact, and what
+/// it needs to take the next step: the shared state of [`continue_in_eta`].
+struct Branch {
+    /// The amplitude eta asked for (the end of the branch followed).
+    target: f64,
+    /// The last orbit solved lies at eta = `reached` * `target` (0 before the first).
+    reached: f64,
+    /// The unknowns of the last orbit solved (`None` before the first).
+    last: Option<Unknowns>,
+    /// The next step in eta, as a fraction of `target`.
+    step: f64,
+    /// The force balance of the last two orbits solved, with their eta (latest first).
+    balances: [Option<(f64, ForceBalance)>; 2],
+    /// Failed steps so far whose orbit needed more harmonics than the effort allows.
+    unresolved: usize,
+    /// Newton iterations spent in total.
+    iterations: usize,
+}
+
+impl Branch {
+    /// The branch at eta = 0, before any orbit, with `iterations` already spent.
+    fn start(target: f64, iterations: usize) -> Self {
+        Branch {
+            target,
+            reached: 0.0,
+            last: None,
+            step: FIRST_STEP,
+            balances: [None, None],
+            unresolved: 0,
+            iterations,
+        }
+    }
+
+    /// The largest amplitude eta at which an orbit was solved (0 if none).
+    fn eta_reached(&self) -> f64 {
+        self.target * self.reached
+    }
+
+    /// Harmonics K of the last orbit solved (0 if none).
+    fn harmonics(&self) -> usize {
+        self.last.as_ref().map_or(0, |x| x.len() / 2)
+    }
+
+    /// The error for a continuation that cannot go on: `stopped`, or the singular force
+    /// balance the branch runs into ([`stopped_or_singular`]).
+    fn stopped(&self, stopped: SolveError) -> SolveError {
+        stopped_or_singular(stopped, self.balances[0], self.balances[1], self.target)
+    }
+
+    /// The starting guess for the orbit at eta = `s` * `target` (problem `gs`): the last
+    /// orbit scaled in amplitude, or the linear guess about the loaded equilibrium of `g`
+    /// for the first step.
+    fn guess(&self, g: &Groups, gs: &Groups, s: f64) -> Result<Unknowns, SolveError> {
+        Ok(match &self.last {
+            // Coarse: the climb through the low rungs costs little next to Newton
+            // iterations at the last orbit's (possibly large) resolution.
+            Some(x) => x.resampled(2 * INITIAL_HARMONICS + 1, s / self.reached),
+            None => {
+                linear_guess(gs, 2 * INITIAL_HARMONICS + 1).ok_or(SolveError::NoStartingGuess {
+                    alpha: g.alpha,
+                    epsilon: g.epsilon,
+                })?
+            }
+        })
+    }
+
+    /// An orbit `x` in contact, with force balance `balance`, solved at amplitude `eta`:
+    /// the branch moves there and the next step grows.
+    fn advance(&mut self, eta: f64, balance: ForceBalance, x: Unknowns) {
+        self.balances = [Some((eta, balance)), self.balances[0]];
+        self.last = Some(x);
+        self.step = (self.step * STEP_GROWTH).min(MAX_STEP);
+    }
+
+    /// Newton failed with `e` from the last orbit: halve the step, or stop when the orbits
+    /// ahead need more harmonics than `effort` allows ([`SolveError::HarmonicsExhausted`])
+    /// or the step falls below [`MIN_STEP`] ([`SolveError::ContinuationStalled`]).
+    fn retreat(&mut self, e: &SolveError, effort: Effort) -> Result<(), SolveError> {
+        if matches!(e, SolveError::NotConverged { harmonics, .. } if *harmonics >= effort.max_harmonics)
+        {
+            self.unresolved += 1;
+        }
+        self.step *= 0.5;
+        if self.unresolved >= MAX_UNRESOLVED_STEPS {
+            return Err(self.stopped(SolveError::HarmonicsExhausted {
+                eta_reached: self.eta_reached(),
+                eta_target: self.target,
+                harmonics: effort.max_harmonics,
+                iterations: self.iterations,
+            }));
+        }
+        if self.step < MIN_STEP {
+            return Err(self.stopped(SolveError::ContinuationStalled {
+                eta_reached: self.eta_reached(),
+                eta_target: self.target,
+                step: self.step,
+                min_step: MIN_STEP,
+                iterations: self.iterations,
+                harmonics: self.harmonics(),
+            }));
+        }
+        Ok(())
+    }
+
+    /// The error once the effort's Newton iterations are spent.
+    fn budget_exhausted(&self, effort: Effort) -> SolveError {
+        self.stopped(SolveError::IterationBudgetExhausted {
+            iterations: self.iterations,
+            max_iterations: effort.max_iterations,
+            eta_reached: self.eta_reached(),
+            harmonics: self.harmonics(),
+        })
+    }
+}
+
 /// Natural-parameter continuation in eta from 0 to g.eta, with adaptive steps. Stops with
 /// [`SolveError::ContactLost`] as soon as an orbit on the way has n <= 0: past that point
 /// the model no longer applies, whatever happens at larger eta; with
@@ -70,107 +185,44 @@ pub(super) fn continue_in_eta(
     workspaces: &mut Workspaces,
     g: &Groups,
     theta_e: f64,
-    mut iterations: usize,
+    iterations: usize,
     contact: Contact,
     effort: Effort,
 ) -> Result<PeriodicOrbit, SolveError> {
-    let target = g.eta;
-    let mut reached = 0.0_f64;
-    let mut last: Option<Unknowns> = None;
-    let mut step = FIRST_STEP;
-    let harmonics_of = |last: &Option<Unknowns>| last.as_ref().map_or(0, |x| x.len() / 2);
-    // The force balance of the last two orbits solved, with their eta (latest first).
-    let mut balances: [Option<(f64, ForceBalance)>; 2] = [None, None];
-    let mut unresolved = 0;
+    let mut branch = Branch::start(g.eta, iterations);
     loop {
-        if iterations > effort.max_iterations {
-            let stopped = SolveError::IterationBudgetExhausted {
-                iterations,
-                max_iterations: effort.max_iterations,
-                eta_reached: target * reached,
-                harmonics: harmonics_of(&last),
-            };
-            return Err(stopped_or_singular(
-                stopped,
-                balances[0],
-                balances[1],
-                target,
-            ));
+        if branch.iterations > effort.max_iterations {
+            return Err(branch.budget_exhausted(effort));
         }
-        let s = (reached + step).min(1.0);
-        let gs = g.with_eta(target * s);
-        let guess = match &last {
-            // Coarse: the climb through the low rungs costs little next to Newton
-            // iterations at the last orbit's (possibly large) resolution.
-            Some(x) => x.resampled(2 * INITIAL_HARMONICS + 1, s / reached),
-            None => {
-                linear_guess(&gs, 2 * INITIAL_HARMONICS + 1).ok_or(SolveError::NoStartingGuess {
-                    alpha: g.alpha,
-                    epsilon: g.epsilon,
-                })?
-            }
+        let s = (branch.reached + branch.step).min(1.0);
+        let gs = g.with_eta(branch.target * s);
+        let guess = branch.guess(g, &gs, s)?;
+        let lost = || SolveError::ContactLost {
+            n_min: None,
+            eta_reached: gs.eta,
         };
-        match solve_refined(workspaces, &gs, theta_e, guess, &mut iterations, effort) {
+        match solve_refined(
+            workspaces,
+            &gs,
+            theta_e,
+            guess,
+            &mut branch.iterations,
+            effort,
+        ) {
             Ok(refined) => {
-                reached = s;
-                if reached >= 1.0 {
-                    return finish(workspaces, g, theta_e, refined, iterations, contact);
+                branch.reached = s;
+                if branch.reached >= 1.0 {
+                    return finish(workspaces, g, theta_e, refined, branch.iterations, contact);
                 }
                 let x = refined.x;
                 let balance = force_balance(workspaces, &gs, theta_e, &x);
                 if contact == Contact::Required && !(balance.n_min > 0.0) {
-                    return Err(SolveError::ContactLost {
-                        n_min: None,
-                        eta_reached: gs.eta,
-                    });
+                    return Err(lost());
                 }
-                balances = [Some((gs.eta, balance)), balances[0]];
-                last = Some(x);
-                step = (step * STEP_GROWTH).min(MAX_STEP);
+                branch.advance(gs.eta, balance, x);
             }
-            Err(SolveError::ContactLost { .. }) => {
-                return Err(SolveError::ContactLost {
-                    n_min: None,
-                    eta_reached: gs.eta,
-                })
-            }
-            Err(e) => {
-                if matches!(e, SolveError::NotConverged { harmonics, .. } if harmonics >= effort.max_harmonics)
-                {
-                    unresolved += 1;
-                }
-                step *= 0.5;
-                if unresolved >= MAX_UNRESOLVED_STEPS {
-                    let stopped = SolveError::HarmonicsExhausted {
-                        eta_reached: target * reached,
-                        eta_target: target,
-                        harmonics: effort.max_harmonics,
-                        iterations,
-                    };
-                    return Err(stopped_or_singular(
-                        stopped,
-                        balances[0],
-                        balances[1],
-                        target,
-                    ));
-                }
-                if step < MIN_STEP {
-                    let stopped = SolveError::ContinuationStalled {
-                        eta_reached: target * reached,
-                        eta_target: target,
-                        step,
-                        min_step: MIN_STEP,
-                        iterations,
-                        harmonics: harmonics_of(&last),
-                    };
-                    return Err(stopped_or_singular(
-                        stopped,
-                        balances[0],
-                        balances[1],
-                        target,
-                    ));
-                }
-            }
+            Err(SolveError::ContactLost { .. }) => return Err(lost()),
+            Err(e) => branch.retreat(&e, effort)?,
         }
     }
 }
