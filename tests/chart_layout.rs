@@ -351,3 +351,104 @@ fn a_marker_label_without_room_beside_its_line_is_stacked_with_a_leader_line() {
         }
     }
 }
+
+/// The contact-limit chart labels the two boundaries that end the full model's orbits
+/// differently: on the bot of `tests/edges.rs` whose family ends at the singular force
+/// balance near 14 Hz, with the limits from 9 to 20 Hz singular and the others contact
+/// loss, the legend names both ("full model: force balance singular (n unbounded)", short
+/// on a narrow canvas), each singular point is an open diamond (one polygon more per
+/// point, and one in the legend), the read-out at the current f says which boundary it is,
+/// and no text overlaps. With contact loss only, the legend says nothing of the singular
+/// force balance.
+#[test]
+fn contact_chart_labels_the_singular_force_balance_apart_from_contact_loss() {
+    use bristlebot::model::registry::SettingKey;
+    use bristlebot::orbit::contact_limit::LimitKind;
+    let query = "k=20&alpha=16.7&M=30&L=7&mu=36.6&eta=0.1&fmin=5&fmax=25";
+    let (settings, warnings) = parse_query(query);
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let mut s = Session::new(settings).unwrap();
+    let frequencies = s.contact_frequencies();
+    let singular_at = |f: f64| (9.0..20.0).contains(&f);
+    let mut lost_only = s.clone();
+    for (i, &f) in frequencies.iter().enumerate() {
+        let eta = Some(0.3 + 0.02 * i as f64);
+        let kind = if singular_at(f) {
+            LimitKind::ForceBalanceSingular
+        } else {
+            LimitKind::ContactLost
+        };
+        s.push_contact_limit_of_kind(f, eta, kind);
+        lost_only.push_contact_limit(f, eta);
+    }
+    let singular = frequencies.iter().filter(|f| singular_at(**f)).count();
+    assert!(singular >= 2, "{frequencies:?}");
+    let at = |s: &mut Session, f: f64| {
+        let mut t = s.settings().clone();
+        t.set(SettingKey::Frequency, f);
+        s.change(t).unwrap();
+        s.contact_limit_data().eta_max_at_current()
+    };
+    let f_singular = *frequencies.iter().find(|f| singular_at(**f)).unwrap();
+    at(&mut s, f_singular);
+    at(&mut lost_only, f_singular);
+    let draw = |s: &Session, (w, h, scale): (u32, u32, f64)| {
+        let style = ChartStyle {
+            scale,
+            dark: false,
+            compact: false,
+        };
+        let mut svg = String::new();
+        let drawn = {
+            let device = ((w as f64 * scale) as u32, (h as f64 * scale) as u32);
+            let area = SVGBackend::with_string(&mut svg, device).into_drawing_area();
+            draw_contact_limit_labelled(&area, &s.contact_limit_data(), &style).unwrap()
+        };
+        if let Some(p) = first_problem(&drawn.labels, w as f64, h as f64) {
+            panic!("contact chart at {w}x{h}: {p}");
+        }
+        let texts: Vec<String> = drawn.labels.iter().map(|l| l.text.clone()).collect();
+        (drawn, texts, svg.matches("<polygon").count())
+    };
+    for size in [
+        (806, 321, 1.0),
+        (1448, 420, 1.0),
+        (370, 260, 1.0),
+        (370, 260, 3.0),
+    ] {
+        let (drawn, texts, polygons) = draw(&s, size);
+        let (lost, lost_texts, lost_polygons) = draw(&lost_only, size);
+        let (singular_label, lost_label) = if size.0 >= 560 {
+            (
+                "full model: force balance singular (n unbounded)",
+                "full model: contact lost (the bot hops)",
+            )
+        } else {
+            ("full: n unbounded", "full: contact lost")
+        };
+        assert!(texts.iter().any(|t| t == singular_label), "{texts:?}");
+        assert!(texts.iter().any(|t| t == lost_label), "{texts:?}");
+        assert!(!texts.iter().any(|t| t == "full model"), "{texts:?}");
+        assert!(
+            lost_texts.iter().any(|t| t == "full model"),
+            "{lost_texts:?}"
+        );
+        for t in &lost_texts {
+            assert!(!t.contains("singular") && !t.contains("unbounded"), "{t}");
+        }
+        assert_eq!(polygons, lost_polygons + singular + 1, "{size:?}");
+        assert_eq!(drawn.eta_max.how, "computed");
+        assert_eq!(drawn.eta_max.limit_kind, Some("force_balance_singular"));
+        assert_eq!(lost.eta_max.limit_kind, Some("contact_lost"));
+    }
+    // Below the singular run, contact loss; between it and the singular run, mixed.
+    let last_lost = *frequencies.iter().rfind(|f| **f < 9.0).unwrap();
+    assert_eq!(at(&mut s, last_lost).limit_kind, Some("contact_lost"));
+    let e = at(&mut s, 0.5 * (last_lost + f_singular));
+    assert_eq!((e.how, e.limit_kind), ("interpolated", Some("mixed")));
+    let e = at(&mut s, f_singular + 0.1);
+    assert_eq!(
+        (e.how, e.limit_kind),
+        ("interpolated", Some("force_balance_singular"))
+    );
+}

@@ -164,3 +164,37 @@ fn a_collapsing_bot_gives_an_error_at_every_frequency() {
         }
     }
 }
+
+/// Each point of the curve names the boundary at its eta_max, as the page's panel draws
+/// it: for the bot of `tests/edges.rs` (k 20 mN·m, alpha 16.7°, M 30 g, L 7 mm, mu 36.6)
+/// over the page's 30 frequencies of a 5-25 Hz chart, the family ends where contact is
+/// lost below about 8 Hz and at the singular force balance from 9 Hz on, each point with
+/// the bracketing search's kind, and the kind's numeric code for the page (1 contact lost,
+/// 4 force balance singular) reads back as the kind.
+#[test]
+fn each_point_names_the_boundary_that_ends_the_family() {
+    use bristlebot::orbit::contact_limit::LimitKind;
+    let bot = bot(30.0, 7.0, 36.6, 20.0, 16.7, 9.81);
+    let frequencies: Vec<f64> = (0..30).map(|i| 5.0 + 20.0 * i as f64 / 29.0).collect();
+    let mut kinds = Vec::new();
+    for (point, &f) in ContactCurve::new(&bot, frequencies.clone()).zip(&frequencies) {
+        let point = point.unwrap_or_else(|e| panic!("{f} Hz: {e}"));
+        let kind = point
+            .limit_kind
+            .unwrap_or_else(|| panic!("{f} Hz: no kind"));
+        assert!(point.eta_max.is_some(), "{f} Hz");
+        let reference = contact_limit(&Groups::new(&bot, f, 0.0), DISPLAY_TOLERANCE).unwrap();
+        assert_eq!(Some(kind), reference.limit_kind, "{f} Hz");
+        assert_eq!(LimitKind::from_code(kind.code()), Some(kind));
+        kinds.push((f, kind));
+    }
+    for (f, kind) in &kinds {
+        if *f < 8.0 {
+            assert_eq!(*kind, LimitKind::ContactLost, "{f} Hz");
+        } else if *f > 9.0 {
+            assert_eq!(*kind, LimitKind::ForceBalanceSingular, "{f} Hz");
+        }
+    }
+    assert_eq!(LimitKind::from_code(0.0), None);
+    assert_eq!(LimitKind::from_code(f64::NAN), None);
+}

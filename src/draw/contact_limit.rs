@@ -5,12 +5,13 @@
 use super::axes::{frequency_titles, Axes, AxisSpec};
 use super::dashes::dashed_polyline;
 use super::layout::{
-    beside_line, draw_key, draw_measured, draw_up_arrow, measure, rows, LabelBox, Labels, Mark,
-    Rect, RichText,
+    beside_line, draw_diamond, draw_key, draw_measured, draw_up_arrow, measure, rows, LabelBox,
+    Labels, Mark, Rect, RichText,
 };
 use super::legend::{legend_items, legend_strip, wording, LEGEND_TEXT_PX};
 use super::ticks::AxisExponent;
 use super::{ChartError, ChartStyle, Pen};
+use crate::orbit::contact_limit::LimitKind;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::Serialize;
@@ -30,6 +31,9 @@ pub struct ContactLimitData {
     pub linear: Vec<(f64, f64)>,
     /// (f, eta_max) of the full model; None where contact holds up to eta = 5.
     pub full: Vec<(f64, Option<f64>)>,
+    /// Which boundary each limit of `full` is, entry by entry (None where it has none);
+    /// a limit without an entry here is contact loss.
+    pub full_kinds: Vec<Option<LimitKind>>,
     /// Number of full-model frequencies once the search is complete.
     pub full_total: usize,
     /// (f, eta) of the current drive (flat for fixed eta, rising as f² for fixed A).
@@ -49,6 +53,10 @@ pub struct EtaMaxAtCurrent {
     /// to eta = 5 there), "pending" (neighbours not computed yet) or "outside" (f is
     /// outside the chart's range).
     pub how: &'static str,
+    /// Which boundary the value is: "contact_lost", "force_balance_singular", or "mixed"
+    /// when interpolated between neighbours that end at different boundaries; None
+    /// without a value.
+    pub limit_kind: Option<&'static str>,
     /// The computed frequency below (Hz), when interpolated.
     pub from_hz: Option<f64>,
     /// The computed frequency above (Hz), when interpolated.
@@ -61,41 +69,63 @@ impl ContactLimitData {
         self.full.len() >= self.full_total
     }
 
+    /// Which boundary the `i`-th limit of `full` is (None where it has no limit).
+    pub fn kind_at(&self, i: usize) -> Option<LimitKind> {
+        self.full.get(i)?.1?;
+        Some(
+            self.full_kinds
+                .get(i)
+                .copied()
+                .flatten()
+                .unwrap_or(LimitKind::ContactLost),
+        )
+    }
+
     /// The full model's limit at the current frequency (see [`EtaMaxAtCurrent`]).
     pub fn eta_max_at_current(&self) -> EtaMaxAtCurrent {
         let fc = self.f_current_hz;
-        let out = |value, how, from_hz, to_hz| EtaMaxAtCurrent {
+        let out = |value, how, from_hz, to_hz, kind: Option<&'static str>| EtaMaxAtCurrent {
             value,
             how,
             from_hz,
             to_hz,
+            limit_kind: kind,
         };
         if !(fc >= self.f_min_hz && fc <= self.f_max_hz) {
-            return out(None, "outside", None, None);
+            return out(None, "outside", None, None, None);
         }
         let tol = 1e-9 * fc.abs().max(1.0);
-        if let Some((_, v)) = self.full.iter().find(|(f, _)| (f - fc).abs() <= tol) {
-            return match v {
-                Some(v) => out(Some(*v), "computed", None, None),
-                None => out(None, "beyond", None, None),
+        let name = |i: usize| self.kind_at(i).map(LimitKind::as_str);
+        if let Some(i) = self.full.iter().position(|(f, _)| (f - fc).abs() <= tol) {
+            return match self.full[i].1 {
+                Some(v) => out(Some(v), "computed", None, None, name(i)),
+                None => out(None, "beyond", None, None, None),
             };
         }
-        let below = self.full.iter().rev().find(|(f, _)| *f < fc);
-        let above = self.full.iter().find(|(f, _)| *f > fc);
+        let (Some(ia), Some(ib)) = (
+            self.full.iter().rposition(|(f, _)| *f < fc),
+            self.full.iter().position(|(f, _)| *f > fc),
+        ) else {
+            return out(None, "pending", None, None, None);
+        };
+        let ((fa, a), (fb, b)) = (self.full[ia], self.full[ib]);
         // Only neighbours that are next to each other on the search grid bracket fc.
         let grid = (self.f_max_hz - self.f_min_hz) / (self.full_total.max(2) - 1) as f64;
-        match (below, above) {
-            (Some((fa, a)), Some((fb, b))) if fb - fa <= grid * 1.0001 => match (a, b) {
-                (Some(a), Some(b)) => out(
-                    Some(a + (b - a) * (fc - fa) / (fb - fa)),
-                    "interpolated",
-                    Some(*fa),
-                    Some(*fb),
-                ),
-                (None, None) => out(None, "beyond", Some(*fa), Some(*fb)),
-                _ => out(None, "pending", Some(*fa), Some(*fb)),
-            },
-            _ => out(None, "pending", None, None),
+        if fb - fa > grid * 1.0001 {
+            return out(None, "pending", None, None, None);
+        }
+        match (a, b) {
+            (Some(a), Some(b)) => {
+                let kind = if name(ia) == name(ib) {
+                    name(ia)
+                } else {
+                    Some("mixed")
+                };
+                let value = a + (b - a) * (fc - fa) / (fb - fa);
+                out(Some(value), "interpolated", Some(fa), Some(fb), kind)
+            }
+            (None, None) => out(None, "beyond", Some(fa), Some(fb), None),
+            _ => out(None, "pending", Some(fa), Some(fb), None),
         }
     }
 
@@ -205,6 +235,9 @@ struct ContactCurves {
     linear: (Vec<Vec<(f64, f64)>>, Vec<f64>),
     /// The full model's computed limits (f, eta_max).
     full_points: Vec<(f64, f64)>,
+    /// Which of `full_points` are where the force balance becomes singular (the others
+    /// are where contact is lost).
+    singular: Vec<bool>,
     /// The full model's runs inside the axis, and where they leave it (Hz).
     full: (Vec<Vec<(f64, f64)>>, Vec<f64>),
     /// Frequencies where the full model keeps contact above the axis (Hz).
@@ -217,11 +250,13 @@ impl ContactCurves {
     /// The curves of `data`, cut at the top of its eta axis.
     fn new(data: &ContactLimitData) -> Self {
         let top = eta_axis_top(data);
-        let full_points: Vec<(f64, f64)> = data
-            .full
-            .iter()
-            .filter_map(|&(f, v)| v.map(|v| (f, v)))
-            .collect();
+        let limits = data.full.iter().enumerate();
+        let (full_points, singular): (Vec<(f64, f64)>, Vec<bool>) = limits
+            .filter_map(|(i, &(f, v))| {
+                let kind = data.kind_at(i);
+                v.map(|v| ((f, v), kind == Some(LimitKind::ForceBalanceSingular)))
+            })
+            .unzip();
         let beyond = data
             .full
             .iter()
@@ -233,6 +268,7 @@ impl ContactCurves {
             linear: clip_at_top(&data.linear, top),
             full: clip_at_top(&full_points, top),
             full_points,
+            singular,
             beyond,
             drive: clip_at_top(&data.drive, top),
         }
@@ -250,8 +286,26 @@ impl ContactCurves {
                 t("loaded linearisation 1/|N|", "loaded 1/|N|"),
             ));
         }
+        let singular = self.singular.iter().filter(|s| **s).count();
         if !self.full_points.is_empty() {
-            items.push((Mark::LineDots(pal.full), RichText::plain("full model")));
+            let label = if singular == 0 || singular == self.singular.len() {
+                RichText::plain("full model")
+            } else {
+                t(
+                    "full model: contact lost (the bot hops)",
+                    "full: contact lost",
+                )
+            };
+            items.push((Mark::LineDots(pal.full), label));
+        }
+        if singular > 0 {
+            items.push((
+                Mark::Diamond(pal.paper),
+                t(
+                    "full model: force balance singular (n unbounded)",
+                    "full: n unbounded",
+                ),
+            ));
         }
         items.push((
             Mark::Line(pal.current),
@@ -302,8 +356,14 @@ impl ContactCurves {
             let style = pal.full.stroke_width(pen.stroke(2.5).max(1));
             area.draw(&PathElement::new(path(run), style))?;
         }
-        for &(f, v) in &self.full_points {
-            if v <= self.top {
+        for (&(f, v), &singular) in self.full_points.iter().zip(&self.singular) {
+            if v > self.top {
+                continue;
+            }
+            if singular {
+                let c = (axes.x.px(f), axes.y.px(v));
+                draw_diamond(area, pen, c, pal.paper)?;
+            } else {
                 area.draw(&Circle::new(px(f, v), pen.px(2.8), pal.full.filled()))?;
             }
         }
@@ -491,6 +551,7 @@ mod tests {
             f_max_hz: 3.0,
             linear: vec![],
             full: vec![(0.0, Some(1.0)), (1.0, Some(2.0))],
+            full_kinds: vec![],
             full_total: 4,
             drive: vec![],
             f_current_hz: 0.25,

@@ -385,6 +385,8 @@ pub enum Mark {
     Cross(RGBColor),
     /// An arrow pointing up (a curve continuing above the axis).
     UpArrow(RGBColor),
+    /// An open diamond (a computed point at another boundary than the filled dots').
+    Diamond(RGBColor),
     /// No mark (a caption or a note).
     Nothing,
 }
@@ -493,6 +495,10 @@ pub fn draw_mark<DB: DrawingBackend>(
         ))?,
         Mark::Cross(c) => draw_cross(area, pen, (0.5 * (r.x0 + r.x1), cy as f64), *c)?,
         Mark::UpArrow(c) => draw_up_arrow(area, pen, (0.5 * (r.x0 + r.x1), cy as f64), *c)?,
+        Mark::Diamond(c) => {
+            area.draw(&PathElement::new(vec![(x0, cy), (x1, cy)], line(c, 1.5)))?;
+            draw_diamond(area, pen, (0.5 * (r.x0 + r.x1), cy as f64), *c)?;
+        }
         Mark::Nothing => {}
     }
     Ok(())
@@ -517,6 +523,28 @@ pub fn draw_cross<DB: DrawingBackend>(
             style,
         ))?;
     }
+    Ok(())
+}
+
+/// An open diamond of `colour` centred at `c` (device px), its inside the background's
+/// colour so that a curve through it does not show.
+pub fn draw_diamond<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    c: (f64, f64),
+    colour: RGBColor,
+) -> Result<(), ChartError> {
+    let r = pen.px_f(4.5);
+    let (x, y) = c;
+    let at = |dx: f64, dy: f64| ((x + dx).round() as i32, (y + dy).round() as i32);
+    let corners = vec![at(0.0, -r), at(r, 0.0), at(0.0, r), at(-r, 0.0)];
+    area.draw(&Polygon::new(corners.clone(), pen.pal.background.filled()))?;
+    let mut outline = corners;
+    outline.push(at(0.0, -r));
+    area.draw(&PathElement::new(
+        outline,
+        colour.stroke_width(pen.stroke(2.0).max(1)),
+    ))?;
     Ok(())
 }
 

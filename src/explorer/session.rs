@@ -26,7 +26,7 @@ use crate::model::params::{Amplitude, BotParams, Drive};
 use crate::model::registry::SettingKey;
 use crate::orbit::collocation::Effort;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, PeriodicOrbit};
-use crate::orbit::contact_limit::linear_contact_limit;
+use crate::orbit::contact_limit::{linear_contact_limit, LimitKind};
 use crate::report::point::{evaluate_point_with_effort, BotSummary, PointReport};
 use crate::report::point::{FullStatus, NMinMethod};
 use crate::report::Units;
@@ -57,7 +57,8 @@ pub struct Session {
     /// The orbit past contact loss, when it exists (for the time-series panel only).
     lost_orbit: Option<PeriodicOrbit>,
     motion: BotMotion,
-    contact_samples: Vec<(f64, Option<f64>)>,
+    /// The full model's contact limits from the worker: (f, eta_max, which boundary).
+    contact_samples: Vec<(f64, Option<f64>, LimitKind)>,
     paper: Vec<(f64, f64)>,
     loaded: Vec<(f64, f64)>,
     /// The full-model curve (its key leaves out f and the units).
@@ -365,12 +366,19 @@ impl Session {
             .collect()
     }
 
-    /// Record a contact limit computed elsewhere (a worker) for frequency `f`.
+    /// Record a contact limit computed elsewhere (a worker) for frequency `f`, where
+    /// contact is lost.
     pub fn push_contact_limit(&mut self, f: f64, eta_max: Option<f64>) {
+        self.push_contact_limit_of_kind(f, eta_max, LimitKind::ContactLost);
+    }
+
+    /// Record a contact limit computed elsewhere (a worker) for frequency `f`, with the
+    /// boundary that ends the family of orbits there (ignored without `eta_max`).
+    pub fn push_contact_limit_of_kind(&mut self, f: f64, eta_max: Option<f64>, kind: LimitKind) {
         if f.is_finite() && eta_max.is_none_or(|e| e.is_finite() && e >= 0.0) {
             // One sample per frequency: a repeated report replaces the earlier one.
-            self.contact_samples.retain(|(g, _)| *g != f);
-            self.contact_samples.push((f, eta_max));
+            self.contact_samples.retain(|(g, _, _)| *g != f);
+            self.contact_samples.push((f, eta_max, kind));
             self.contact_samples.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
     }
@@ -399,7 +407,12 @@ impl Session {
             f_min_hz: f0,
             f_max_hz: f1,
             linear,
-            full: self.contact_samples.clone(),
+            full: self.contact_samples.iter().map(|s| (s.0, s.1)).collect(),
+            full_kinds: self
+                .contact_samples
+                .iter()
+                .map(|s| s.1.map(|_| s.2))
+                .collect(),
             full_total: CONTACT_LIMIT_POINTS,
             drive,
             f_current_hz: self.settings.freq_hz(),

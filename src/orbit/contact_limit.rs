@@ -56,6 +56,25 @@ impl LimitKind {
         }
     }
 
+    /// The number standing for it where limits cross to the page as numbers (the contact
+    /// worker's points into `Explorer.pushContactLimit`): the status codes of the full
+    /// curve's records, 1 contact lost and 4 force balance singular.
+    pub fn code(self) -> f64 {
+        match self {
+            LimitKind::ContactLost => 1.0,
+            LimitKind::ForceBalanceSingular => 4.0,
+        }
+    }
+
+    /// The kind a [`LimitKind::code`] stands for; None for any other number.
+    pub fn from_code(code: f64) -> Option<Self> {
+        match code {
+            1.0 => Some(LimitKind::ContactLost),
+            4.0 => Some(LimitKind::ForceBalanceSingular),
+            _ => None,
+        }
+    }
+
     /// The boundary named by the solver's error at the first eta past the family's end:
     /// a singular force balance, or (an orbit with n_min <= 0, or any other failure)
     /// contact loss.

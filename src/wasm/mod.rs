@@ -176,15 +176,28 @@ impl ContactCurve {
     }
 
     /// The next point as JSON {f_hz, eta_max, eta_linear, evaluations, newton_iterations,
-    /// method, family_end} (eta_max null when contact holds up to eta = 5; family_end
-    /// {eta_reached, n_min, reason} when the family of orbits in contact ends before n_min
-    /// reaches zero), or {f_hz, error} when there is no limit at that frequency; `undefined`
-    /// when the curve is complete.
+    /// method, family_end, limit_kind, limit_code} (eta_max null when contact holds up to
+    /// eta = 5; family_end {eta_reached, n_min, reason} when the family of orbits in
+    /// contact ends before n_min reaches zero; limit_kind `contact_lost` or
+    /// `force_balance_singular`, null with eta_max; limit_code its number for
+    /// `Explorer.pushContactLimit`), or {f_hz, error} when there is no limit at that
+    /// frequency; `undefined` when the curve is complete.
     #[wasm_bindgen(js_name = next)]
     pub fn next_point(&mut self) -> Option<String> {
         let point = self.curve.next()?;
         Some(match point {
-            Ok(p) => to_json(&p),
+            Ok(p) => {
+                #[derive(serde::Serialize)]
+                struct Point<'a> {
+                    #[serde(flatten)]
+                    point: &'a crate::orbit::contact_limit::CurvePoint,
+                    limit_code: Option<f64>,
+                }
+                to_json(&Point {
+                    point: &p,
+                    limit_code: p.limit_kind.map(|k| k.code()),
+                })
+            }
             Err(e) => {
                 let crate::orbit::contact_limit::CurveError::NotFound { f_hz, .. } = &e;
                 #[derive(serde::Serialize)]
@@ -618,10 +631,16 @@ impl Explorer {
     }
 
     /// Record a contact limit from the worker; `eta_max` NaN means "holds up to eta = 5".
+    /// `limit_code` is the boundary there (`LimitKind::code`: 1 contact lost, 4 force
+    /// balance singular; any other number, or none, counts as contact lost).
     #[wasm_bindgen(js_name = pushContactLimit)]
-    pub fn push_contact_limit(&mut self, f_hz: f64, eta_max: f64) {
+    pub fn push_contact_limit(&mut self, f_hz: f64, eta_max: f64, limit_code: Option<f64>) {
+        use crate::orbit::contact_limit::LimitKind;
+        let kind = limit_code
+            .and_then(LimitKind::from_code)
+            .unwrap_or(LimitKind::ContactLost);
         self.session
-            .push_contact_limit(f_hz, eta_max.is_finite().then_some(eta_max));
+            .push_contact_limit_of_kind(f_hz, eta_max.is_finite().then_some(eta_max), kind);
     }
 
     /// Draw the contact-limit chart onto `canvas`. Returns JSON {labels, state, eta_max}:

@@ -3,7 +3,8 @@
 // ready within seconds; changes that do not affect it (f, eta, A, units) never restart it.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { useBrowser } from "./harness.mjs";
+import { join } from "node:path";
+import { artifacts, useBrowser } from "./harness.mjs";
 
 const env = useBrowser();
 
@@ -86,5 +87,45 @@ test("f, eta, A and units leave the curve alone; the bot's parameters restart it
   await page.waitForFunction(() => window.__workersStarted === 2, null, { timeout: 10000 });
   await page.waitForSelector('#contact-chart[data-state="ready"]', { timeout: 30000 });
   assert.equal(await page.textContent("#contact-status"), "ready");
+  await finish(ctx);
+});
+
+test("the panel labels the singular force balance apart from contact loss", async () => {
+  // The bot of tests/edges.rs: its family of orbits in contact ends where the force balance
+  // at the bristle tips becomes singular (n_min still about 0.5) from about 9 Hz on, and
+  // where contact is lost below about 8 Hz; the chart over 5-25 Hz shows both.
+  const bot = "k=20&alpha=16.7&M=30&L=7&mu=36.6&eta=0.1&fmin=5&fmax=25";
+  const ctx = await env.open(`?${bot}&f=14.15`, { viewport: { width: 1280, height: 900 } });
+  const { page } = ctx;
+  await page.waitForSelector('#contact-chart[data-state="ready"]', { timeout: 60000 });
+  // The worker's points carry the boundary as its name and as the number handed to the Explorer.
+  const points = await page.evaluate(async (query) => {
+    const glue = await import(new URL("pkg/bristlebot.js", document.baseURI).href);
+    await glue.default();
+    const curve = new glue.ContactCurve(query, [6, 14.15]);
+    const out = [];
+    for (let json = curve.next(); json !== undefined; json = curve.next()) out.push(JSON.parse(json));
+    curve.free();
+    return out;
+  }, bot);
+  assert.deepEqual(points.map((p) => [p.limit_kind, p.limit_code]), [["contact_lost", 1], ["force_balance_singular", 4]]);
+  // The read-out under the chart names the singular boundary at 14.15 Hz.
+  const etaMax = page.locator("#eta-max");
+  await page.waitForFunction(() => document.getElementById("eta-max").dataset.limitKind !== "", null, { timeout: 10000 });
+  assert.equal(await etaMax.getAttribute("data-limit-kind"), "force_balance_singular");
+  assert.equal(await etaMax.getAttribute("data-how"), "interpolated");
+  const v = Number(await etaMax.getAttribute("data-value"));
+  assert.ok(Math.abs(v - 0.39) < 0.02, `eta_max ${v}`);
+  assert.match(await etaMax.textContent(), /force balance at the bristle tips becomes singular \(the normal force grows without bound\)/);
+  // The legend names both boundaries.
+  const labels = JSON.parse(await page.getAttribute("#contact-chart", "data-labels")).map((l) => l.text);
+  assert.ok(labels.includes("full model: force balance singular (n unbounded)"), labels.join(" | "));
+  assert.ok(labels.includes("full model: contact lost (the bot hops)"), labels.join(" | "));
+  await page.locator(".contact-panel").screenshot({ path: join(artifacts, "contact-singular.png") });
+  // At 6 Hz the limit is contact loss, and the read-out says so.
+  await page.fill("#frequency-value", "6");
+  await page.waitForFunction(() => document.getElementById("eta-max").dataset.limitKind === "contact_lost", null, { timeout: 10000 });
+  assert.match(await etaMax.textContent(), /past it the bot hops/);
+  assert.doesNotMatch(await etaMax.textContent(), /singular/);
   await finish(ctx);
 });

@@ -236,15 +236,28 @@ function fmt(v, digits) {
   return Number.isFinite(v) ? String(Number(v.toPrecision(digits))) : "–";
 }
 
-/** `#eta-max`: the full model's largest eta keeping contact at the current f, and how it was found. */
+/** What ends the orbits at the limit, after the value in `#eta-max` (by `limit_kind`). */
+const LIMIT_WORDS = {
+  contact_lost: "; past it the bot hops",
+  force_balance_singular:
+    "; there the force balance at the bristle tips becomes singular (the normal force grows without bound) before contact is lost, and past it the model has no orbit",
+  mixed: "; one neighbour ends where contact is lost, the other where the force balance becomes singular",
+};
+
+/**
+ * `#eta-max`: the full model's largest eta keeping contact at the current f, how it was
+ * found and which boundary it is (`data-limit-kind`).
+ */
 function showEtaMax(e) {
   const el = $("eta-max");
   el.dataset.value = e.value === null ? "" : String(e.value);
   el.dataset.how = e.how;
+  el.dataset.limitKind = e.limit_kind ?? "";
   const between = e.from_hz !== null && e.to_hz !== null ? ` between the computed ${fmt(e.from_hz, 4)} and ${fmt(e.to_hz, 4)} Hz` : "";
+  const ends = LIMIT_WORDS[e.limit_kind] ?? "";
   el.textContent = {
-    computed: () => `${fmt(e.value, 3)} (computed at this f)`,
-    interpolated: () => `${fmt(e.value, 3)} (interpolated${between})`,
+    computed: () => `${fmt(e.value, 3)} (computed at this f${ends})`,
+    interpolated: () => `${fmt(e.value, 3)} (interpolated${between}${ends})`,
     beyond: () => "more than 5 (contact holds up to η = 5)",
     pending: () => "computing…",
     outside: () => "– (f is outside the chart's range)",

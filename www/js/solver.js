@@ -245,7 +245,10 @@ const contact = {
   /** Results tagged with an older generation belong to an older bot and are dropped. */
   generation: 0,
   timer: null,
-  /** [f, eta_max or NaN] from the worker, for the current bot. */
+  /**
+   * [f, eta_max or NaN, limit code] from the worker, for the current bot; the code names
+   * the boundary at eta_max (1 contact lost, 4 force balance singular: `limit_code`).
+   */
   samples: [],
 };
 
@@ -260,7 +263,7 @@ export function scheduleContactLimits() {
   const key = q.toString();
   state.dirty.contactChart = true;
   if (key === contact.key) {
-    for (const [f, e] of contact.samples) state.explorer.pushContactLimit(f, e);
+    for (const [f, e, kind] of contact.samples) state.explorer.pushContactLimit(f, e, kind);
     return;
   }
   contact.key = key;
@@ -315,9 +318,10 @@ function startContactWorker() {
     }
     if (m.error) return;
     const eta = m.eta_max === null ? NaN : m.eta_max;
-    contact.samples.push([m.f_hz, eta]);
+    const kind = m.limit_code ?? undefined;
+    contact.samples.push([m.f_hz, eta, kind]);
     // While the solver restarts there is no Explorer; the restart hands it the samples.
-    state.explorer?.pushContactLimit(m.f_hz, eta);
+    state.explorer?.pushContactLimit(m.f_hz, eta, kind);
     $("contact-status").textContent = `computing ${contact.samples.length} of ${frequencies.length}…`;
     state.dirty.contactChart = true;
   };
