@@ -17,7 +17,7 @@ const env = useBrowser();
 const FURTHER = [
   "f=21&eta=0.1&fmax=2000", // wide range: band labels and markers crowd
   "f=21&A=2", // fixed large amplitude: contact lost almost everywhere
-  "mu=50&eta=0.7", // the full model does not converge at many frequencies
+  "mu=50&eta=0.7", // the force balance becomes singular at many frequencies
   "f=12&eta=0.9", // contact loss and a few not converged
   "k=12.88&alpha=61&f=21&eta=0.1", // after a drag: markers close together
   "f=75&eta=0.1", // the current f beyond fmax
@@ -81,7 +81,9 @@ test("no chart text overlaps, leaves its canvas or is crossed by a marker line, 
   const queries = [...presets, ...FURTHER];
   assert.ok(queries.length >= 14);
   let n = 0;
-  for (const vp of VIEWPORTS) {
+  // The viewports run side by side (one page each at a time): nothing here is timed, and
+  // the 60 page loads one after another took two minutes of the suite.
+  const atViewport = async (vp) => {
     for (const [i, query] of queries.entries()) {
       const scheme = (i + VIEWPORTS.indexOf(vp)) % 2 ? "dark" : "light";
       const ctx = await openAt(query, vp, scheme);
@@ -99,7 +101,8 @@ test("no chart text overlaps, leaves its canvas or is crossed by a marker line, 
       await ctx.context.close();
       n += 1;
     }
-  }
+  };
+  await Promise.all(VIEWPORTS.map(atViewport));
   assert.equal(n, queries.length * VIEWPORTS.length);
 });
 
