@@ -21,38 +21,10 @@ const YIELD_MS = 8;
 /** Passes of a map, in order: 0 the coarse 8x8 cells, 1 the rest. */
 const PASSES = [0, 1];
 
-const worker = { glue: null, ready: null, latest: null, running: false };
+import { jobWorker, yieldToEvents } from "./worker-jobs.js";
 
-/** Let queued messages run (a MessageChannel task, not a clamped timer). */
-function yieldToEvents() {
-  return new Promise((resolve) => {
-    const channel = new MessageChannel();
-    channel.port1.onmessage = () => resolve();
-    channel.port2.postMessage(null);
-  });
-}
-
-async function init(module, glueUrl) {
-  try {
-    const glue = await import(glueUrl);
-    await glue.default({ module_or_path: module });
-    worker.glue = glue;
-  } catch (err) {
-    self.postMessage({ type: "init-failed", error: String(err) });
-  }
-}
-
-/** Solve the latest job until it is done or a newer one arrives. */
-async function run() {
-  if (worker.running) return;
-  worker.running = true;
-  while (worker.latest !== null) {
-    const job = worker.latest;
-    worker.latest = null;
-    await solve(job);
-  }
-  worker.running = false;
-}
+const jobs = jobWorker(solve);
+const { worker } = jobs;
 
 /** One pass of `job`: false when a newer job arrived meanwhile (or the pass failed). */
 async function solvePass(job, pass) {
@@ -89,13 +61,7 @@ async function solve(job) {
     self.postMessage({ type: "done", generation: job.generation });
   } catch (err) {
     if (err instanceof WebAssembly.RuntimeError) {
-      let message = String(err);
-      try {
-        message = worker.glue.lastPanic() ?? message;
-      } catch {
-        // keep the trap's own message
-      }
-      self.postMessage({ type: "trapped", generation: job.generation, error: message });
+      self.postMessage({ type: "trapped", generation: job.generation, error: jobs.trapMessage(err) });
       self.close();
       return;
     }
@@ -118,12 +84,6 @@ function post(generation, parts) {
 
 self.onmessage = (event) => {
   const m = event.data;
-  if (m.type === "init") {
-    worker.ready = init(m.module, m.glueUrl);
-  } else if (m.type === "job") {
-    worker.latest = m;
-    Promise.resolve(worker.ready).then(() => {
-      if (worker.glue !== null) run();
-    });
-  }
+  if (m.type === "init") jobs.init(m.module, m.glueUrl);
+  else if (m.type === "job") jobs.submit(m);
 };

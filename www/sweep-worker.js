@@ -18,50 +18,13 @@
 /** Longest run of solving (ms) between two looks at the message queue. */
 const YIELD_MS = 2;
 
-const worker = {
-  /** The wasm-bindgen glue (its SweepWorker class), once initialised. */
-  glue: null,
-  /** Settles when the instance is ready (or failed). */
-  ready: null,
-  /** The latest job posted by the page, or null. */
-  latest: null,
-  /** Whether the solving loop is running. */
-  running: false,
-  /** Tests: trap before the next point. */
-  panicSoon: false,
-};
+import { jobWorker, yieldToEvents } from "./worker-jobs.js";
 
-/** Let queued messages run (a MessageChannel task, not a clamped timer). */
-function yieldToEvents() {
-  return new Promise((resolve) => {
-    const channel = new MessageChannel();
-    channel.port1.onmessage = () => resolve();
-    channel.port2.postMessage(null);
-  });
-}
-
-async function init(module, glueUrl) {
-  try {
-    const glue = await import(glueUrl);
-    await glue.default({ module_or_path: module });
-    worker.glue = glue;
-    self.postMessage({ type: "ready" });
-  } catch (err) {
-    self.postMessage({ type: "init-failed", error: String(err) });
-  }
-}
-
-/** Solve the latest job's points until they are done or a newer job arrives. */
-async function run() {
-  if (worker.running) return;
-  worker.running = true;
-  while (worker.latest !== null) {
-    const job = worker.latest;
-    worker.latest = null;
-    await solve(job);
-  }
-  worker.running = false;
-}
+const jobs = jobWorker(solve);
+/** The glue, the latest job and the loop's state (worker-jobs.js), and a test hook. */
+const worker = jobs.worker;
+/** Tests: trap before the next point. */
+worker.panicSoon = false;
 
 async function solve({ generation, query, indices }) {
   let share = null;
@@ -118,26 +81,16 @@ function post(generation, batch, length) {
 
 /** The instance trapped (a Rust panic): it is unusable, so report and stop this worker. */
 function trapped(generation, err) {
-  let message = String(err);
-  try {
-    message = worker.glue.lastPanic() ?? message;
-  } catch {
-    // keep the trap's own message
-  }
-  self.postMessage({ type: "trapped", generation, error: message });
+  self.postMessage({ type: "trapped", generation, error: jobs.trapMessage(err) });
   self.close();
 }
 
 self.onmessage = (event) => {
   const m = event.data;
   if (m.type === "init") {
-    worker.ready = init(m.module, m.glueUrl);
+    jobs.init(m.module, m.glueUrl, () => self.postMessage({ type: "ready" }));
   } else if (m.type === "job") {
-    worker.latest = m;
-    // Before the instance is ready the job waits; a newer one replaces it meanwhile.
-    Promise.resolve(worker.ready).then(() => {
-      if (worker.glue !== null) run();
-    });
+    jobs.submit(m); // before the instance is ready it waits; a newer one replaces it meanwhile
   } else if (m.type === "panic") {
     worker.panicSoon = true;
   }

@@ -1,0 +1,63 @@
+// What the page's solving workers (sweep-worker.js, map-worker.js) share: instantiating the
+// page's compiled module with its glue, the latest-job loop (a newer job replaces the one
+// waiting; the running one sees it at its next yield and gives up), the yield itself, and
+// the message of a trap (a Rust panic).
+
+/** Let queued messages run (a MessageChannel task, not a clamped timer). */
+export function yieldToEvents() {
+  return new Promise((resolve) => {
+    const channel = new MessageChannel();
+    channel.port1.onmessage = () => resolve();
+    channel.port2.postMessage(null);
+  });
+}
+
+/**
+ * The worker's state and its job loop: `solve(job)` is awaited for each latest job in
+ * turn. `worker.latest !== null` while solving means a newer job arrived: drop the current
+ * one at the next yield.
+ */
+export function jobWorker(solve) {
+  const worker = { glue: null, ready: null, latest: null, running: false };
+  async function run() {
+    if (worker.running) return;
+    worker.running = true;
+    while (worker.latest !== null) {
+      const job = worker.latest;
+      worker.latest = null;
+      await solve(job);
+    }
+    worker.running = false;
+  }
+  return {
+    worker,
+    /** Instantiate the glue at `glueUrl` with the page's `module`; posts "init-failed" on failure. */
+    init(module, glueUrl, onReady = () => {}) {
+      worker.ready = (async () => {
+        try {
+          const glue = await import(glueUrl);
+          await glue.default({ module_or_path: module });
+          worker.glue = glue;
+          onReady();
+        } catch (err) {
+          self.postMessage({ type: "init-failed", error: String(err) });
+        }
+      })();
+    },
+    /** Take `job` as the latest; it waits until the instance is ready (a newer one replaces it). */
+    submit(job) {
+      worker.latest = job;
+      Promise.resolve(worker.ready).then(() => {
+        if (worker.glue !== null) run();
+      });
+    },
+    /** The Rust panic's message behind trap `err`, else the trap's own. */
+    trapMessage(err) {
+      try {
+        return worker.glue.lastPanic() ?? String(err);
+      } catch {
+        return String(err);
+      }
+    },
+  };
+}
