@@ -27,11 +27,22 @@ build_one() {
   fi
 }
 
-cargo build --release --lib --target wasm32-unknown-unknown --target-dir "$TARGET_DIR"
-build_one www/pkg "$TARGET_DIR"
-
+# The two builds side by side: each ends in one long single-threaded step (the crate at one
+# codegen unit, then the whole-program LTO), so together they keep two cores busy. The SIMD
+# build's output goes to its log (shown if it fails).
+mkdir -p "$SIMD_TARGET_DIR"
+simd_log="$SIMD_TARGET_DIR/build.log"
 RUSTFLAGS="${RUSTFLAGS:-} -C target-feature=+simd128" \
-  cargo build --release --lib --target wasm32-unknown-unknown --target-dir "$SIMD_TARGET_DIR"
+  cargo build --release --lib --target wasm32-unknown-unknown --target-dir "$SIMD_TARGET_DIR" \
+  >"$simd_log" 2>&1 &
+simd_build=$!
+cargo build --release --lib --target wasm32-unknown-unknown --target-dir "$TARGET_DIR"
+if ! wait "$simd_build"; then
+  cat "$simd_log" >&2
+  echo "build-web.sh: the SIMD build failed" >&2
+  exit 1
+fi
+build_one www/pkg "$TARGET_DIR"
 build_one www/pkg-simd "$SIMD_TARGET_DIR" --enable-simd
 
 # The page imports the one glue in pkg/ for either module: the two must be the same file.

@@ -8,7 +8,29 @@ cd "$(dirname "$0")/.."
 step() { printf '\n\033[1m== %s\033[0m\n' "$*"; }
 
 step "setup"
-bash scripts/setup.sh test
+trap 'kill $(jobs -p) 2>/dev/null || true' EXIT
+# On a fresh machine the slow installs run beside the native steps: the system packages
+# (Chromium, and Node.js if missing) then the npm tools, which wait on the network, and
+# wasm-bindgen-cli, which compiles; the wasm build waits for both. Logs in target/setup-*.log.
+mkdir -p target
+bash scripts/setup.sh rust-test
+background() { # background NAME COMMAND...: run COMMAND with its output in target/setup-NAME.log
+  local name=$1
+  shift
+  "$@" >"target/setup-$name.log" 2>&1 &
+  eval "pid_$name=$!"
+}
+finish() { # finish NAME: wait for a background set-up, show its log, stop if it failed
+  local pid
+  eval "pid=\$pid_$1"
+  if wait "$pid"; then sed 's/^/  /' "target/setup-$1.log" | tail -n 5; else
+    cat "target/setup-$1.log" >&2
+    echo "check.sh: set-up '$1' failed" >&2
+    exit 1
+  fi
+}
+background system bash -c 'bash scripts/setup.sh browser && bash scripts/setup.sh npm'
+background bindgen bash scripts/setup.sh bindgen
 
 step "cargo fmt --check"
 cargo fmt --all -- --check
@@ -25,7 +47,9 @@ step "native tests"
 # instead of 88 s (the page's wasm and `make build` keep the release profile's LTO).
 CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 cargo test --release
 
-step "wasm build into www/"
+step "wasm build into www/ (after the set-up beside the native steps)"
+finish system
+finish bindgen
 bash scripts/build-web.sh
 
 step "wasm-bindgen-test in headless Chromium"
@@ -33,4 +57,10 @@ CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
   cargo test --target wasm32-unknown-unknown --test wasm_boundary
 
 step "end-to-end tests (playwright-core, headless Chromium)"
-node --test --test-concurrency=1 tests/e2e/
+# Two files at a time (much of a page test waits on the page: two cores stay busy), except
+# the files that time the main thread (no long task while the map computes): those run alone
+# afterwards, on an otherwise idle machine.
+timed_e2e=(tests/e2e/map.test.mjs)
+mapfile -t other_e2e < <(ls tests/e2e/*.test.mjs | grep -vxF -f <(printf '%s\n' "${timed_e2e[@]}"))
+node --test --test-concurrency=2 "${other_e2e[@]}"
+node --test --test-concurrency=1 "${timed_e2e[@]}"

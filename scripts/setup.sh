@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
 # Install whatever is missing for building (`setup.sh build`) or also testing
 # (`setup.sh test`) the explorer. Idempotent: each step checks first and skips when done.
+# The parts can also be run alone (scripts/check.sh runs the slow ones side by side):
+#   setup.sh rust      the wasm32 target (and for tests clippy and rustfmt: `rust-test`)
+#   setup.sh bindgen   wasm-bindgen-cli at the version in Cargo.lock (a few minutes, once)
+#   setup.sh npm       the pinned npm tools (npm ci)
+#   setup.sh browser   Debian's chromium and chromium-driver
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -10,43 +15,72 @@ say() { printf '\033[1msetup:\033[0m %s\n' "$*"; }
 SUDO=""
 [ "$(id -u)" = 0 ] || SUDO="sudo"
 
-# The wasm-bindgen CLI must match the library version pinned in Cargo.toml/Cargo.lock.
-wasm_bindgen_version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
-
-if ! command -v cargo >/dev/null 2>&1; then
-  echo "setup: cargo is not installed; install Rust with rustup first" >&2
-  exit 1
-fi
-
-if ! rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
-  say "adding the wasm32-unknown-unknown target"
-  rustup target add wasm32-unknown-unknown
-fi
-
-if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$wasm_bindgen_version" ]; then
-  say "installing wasm-bindgen-cli $wasm_bindgen_version (about 3 minutes, once)"
-  cargo install wasm-bindgen-cli --version "$wasm_bindgen_version"
-fi
-
-if [ ! -x node_modules/.bin/wasm-opt ] || { [ "$want" = test ] && { [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/axe-core ]; }; }; then
-  if ! command -v npm >/dev/null 2>&1; then
-    say "installing Node.js and npm"
-    $SUDO apt-get update -qq && $SUDO apt-get install -y -qq nodejs npm
+setup_rust() {
+  if ! command -v cargo >/dev/null 2>&1; then
+    echo "setup: cargo is not installed; install Rust with rustup first" >&2
+    exit 1
   fi
-  say "installing the pinned npm tools (npm ci)"
-  npm ci --no-audit --no-fund
-fi
-
-if [ "$want" = test ]; then
-  if ! command -v chromium >/dev/null 2>&1 || ! command -v chromedriver >/dev/null 2>&1; then
-    say "installing Chromium and ChromeDriver for the browser tests"
-    $SUDO apt-get update -qq
-    $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver
+  if ! rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
+    say "adding the wasm32-unknown-unknown target"
+    rustup target add wasm32-unknown-unknown
   fi
+}
+
+setup_rust_test() {
+  setup_rust
   if ! rustup component list --installed 2>/dev/null | grep -q '^clippy'; then
     rustup component add clippy
   fi
   if ! rustup component list --installed 2>/dev/null | grep -q '^rustfmt'; then
     rustup component add rustfmt
   fi
-fi
+}
+
+# The wasm-bindgen CLI must match the library version pinned in Cargo.toml/Cargo.lock.
+# Without default features: no TLS stack (ring, rustls), which the CLI and its test runner
+# (talking to chromedriver on loopback) do not need; a third less to compile.
+setup_bindgen() {
+  local version
+  version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
+  if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$version" ]; then
+    say "installing wasm-bindgen-cli $version (about 2 minutes, once)"
+    # With a cargo home of its own (its crates downloaded again, into target/): `cargo
+    # install` holds the package-cache lock until it is done, and would stall every other
+    # cargo command of scripts/check.sh, which runs this beside them. The binaries go where
+    # a plain `cargo install` puts them.
+    local root=${CARGO_HOME:-$HOME/.cargo}
+    mkdir -p target/bindgen-cargo-home
+    CARGO_HOME="$PWD/target/bindgen-cargo-home" \
+      cargo install wasm-bindgen-cli --version "$version" --no-default-features --root "$root"
+  fi
+}
+
+setup_npm() {
+  if [ ! -x node_modules/.bin/wasm-opt ] || [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/axe-core ]; then
+    if ! command -v npm >/dev/null 2>&1; then
+      say "installing Node.js and npm"
+      $SUDO apt-get update -qq && $SUDO apt-get install -y -qq nodejs npm
+    fi
+    say "installing the pinned npm tools (npm ci)"
+    npm ci --no-audit --no-fund
+  fi
+}
+
+setup_browser() {
+  if ! command -v chromium >/dev/null 2>&1 || ! command -v chromedriver >/dev/null 2>&1; then
+    say "installing Chromium and ChromeDriver for the browser tests"
+    $SUDO apt-get update -qq
+    $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver
+  fi
+}
+
+case "$want" in
+  build) setup_rust; setup_bindgen; setup_npm ;;
+  test) setup_rust_test; setup_bindgen; setup_npm; setup_browser ;;
+  rust) setup_rust ;;
+  rust-test) setup_rust_test ;;
+  bindgen) setup_bindgen ;;
+  npm) setup_npm ;;
+  browser) setup_browser ;;
+  *) echo "setup.sh: unknown part '$want' (build, test, rust, rust-test, bindgen, npm, browser)" >&2; exit 2 ;;
+esac
