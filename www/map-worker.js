@@ -6,6 +6,8 @@
 // Messages in:  {type: "init", module, glueUrl}   the page's WebAssembly.Module and glue URL
 //               {type: "job", generation, query, mapx, mapy, points, worker, workers}
 //                   a new map; replaces any other (the old one is dropped at once)
+//               {type: "pause"} | {type: "resume"}   the page's main curve computes: the job
+//                   waits at its next yield until resumed (or replaced by a new job)
 // Messages out: {type: "cells", generation, records: Float64Array}
 //               {type: "done", generation}
 //               {type: "failed", generation, error}   the job could not be started
@@ -42,6 +44,7 @@ async function solvePass(job, pass) {
       post(generation, parts);
       if (records.length === 0) return true;
       await yieldToEvents();
+      await jobs.whilePaused();
       if (worker.latest !== null) return false; // a newer job: drop this one
     }
   } finally {
@@ -86,4 +89,6 @@ self.onmessage = (event) => {
   const m = event.data;
   if (m.type === "init") jobs.init(m.module, m.glueUrl);
   else if (m.type === "job") jobs.submit(m);
+  else if (m.type === "pause") jobs.pause();
+  else if (m.type === "resume") jobs.resume();
 };

@@ -3,7 +3,8 @@
 // along its own points (each orbit the guess at its next point), and posts small numeric
 // records back, never orbits.
 //
-// Messages in:  {type: "init", module, glueUrl}   the page's WebAssembly.Module and glue URL
+// Messages in:  {type: "preload", glueUrl}   import the glue now, before the module comes
+//               {type: "init", module, glueUrl}   the page's WebAssembly.Module and glue URL
 //               {type: "job", generation, query, indices}   a new share; replaces any other
 //               {type: "panic"}   (tests) trap on purpose before the next point
 // Messages out: {type: "ready"} | {type: "init-failed", error}
@@ -87,7 +88,9 @@ function trapped(generation, err) {
 
 self.onmessage = (event) => {
   const m = event.data;
-  if (m.type === "init") {
+  if (m.type === "preload") {
+    import(m.glueUrl).catch(() => {}); // "init" imports it again and reports a failure
+  } else if (m.type === "init") {
     jobs.init(m.module, m.glueUrl, () => self.postMessage({ type: "ready" }));
   } else if (m.type === "job") {
     jobs.submit(m); // before the instance is ready it waits; a newer one replaces it meanwhile

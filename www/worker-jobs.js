@@ -1,7 +1,8 @@
 // What the page's solving workers (sweep-worker.js, map-worker.js) share: instantiating the
 // page's compiled module with its glue, the latest-job loop (a newer job replaces the one
-// waiting; the running one sees it at its next yield and gives up), the yield itself, and
-// the message of a trap (a Rust panic).
+// waiting; the running one sees it at its next yield and gives up), a pause (the running
+// job waits at its next yield until it is resumed or replaced), the yield itself (also
+// contact-worker.js's), and the message of a trap (a Rust panic).
 
 /** Let queued messages run (a MessageChannel task, not a clamped timer). */
 export function yieldToEvents() {
@@ -18,7 +19,13 @@ export function yieldToEvents() {
  * one at the next yield.
  */
 export function jobWorker(solve) {
-  const worker = { glue: null, ready: null, latest: null, running: false };
+  const worker = { glue: null, ready: null, latest: null, running: false, paused: false, resume: null };
+  /** Let the job that waits at `whilePaused` go on (resumed, or replaced by a newer job). */
+  function wake() {
+    worker.paused = false;
+    worker.resume?.();
+    worker.resume = null;
+  }
   async function run() {
     if (worker.running) return;
     worker.running = true;
@@ -47,9 +54,20 @@ export function jobWorker(solve) {
     /** Take `job` as the latest; it waits until the instance is ready (a newer one replaces it). */
     submit(job) {
       worker.latest = job;
+      wake();
       Promise.resolve(worker.ready).then(() => {
         if (worker.glue !== null) run();
       });
+    },
+    /** Pause the running job at its next `whilePaused` (the page's main curve computes). */
+    pause() {
+      worker.paused = true;
+    },
+    /** Let a paused job go on. */
+    resume: wake,
+    /** Resolves at once, or, while paused, once resumed or a newer job arrived. */
+    whilePaused() {
+      return worker.paused ? new Promise((resolve) => (worker.resume = resolve)) : Promise.resolve();
     },
     /** The Rust panic's message behind trap `err`, else the trap's own. */
     trapMessage(err) {

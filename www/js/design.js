@@ -6,23 +6,14 @@
 // (pins.js). The numbers and sentences come from Rust (src/wasm/design.rs); this module
 // starts the workers and moves their results. The frame loop calls `updateDesign` (which
 // also binds the button on its first call).
-import { $, state } from "./state.js";
+import { $, secondaryMayRun, state } from "./state.js";
 import { compiledModule, guarded } from "./solver.js";
 import { changed } from "./controls.js";
 import { updatePins } from "./pins.js";
 
-/**
- * How long (ms) a complete curve must stay the current one before its crossings are
- * refined: while a slider is dragged every curve is replaced within a few frames, and a
- * crossings worker started for each would take a core from the sweep workers.
- */
-const CROSSINGS_DELAY_MS = 250;
-
 /** The crossings' worker and what it is for, private to this module. */
 const crossings = {
   worker: null,
-  /** The complete curve waiting for CROSSINGS_DELAY_MS: {curveId, since (ms)}, or null. */
-  waiting: null,
   /** The Explorer handle and curve id the worker (or its result) is for. */
   explorer: null,
   curveId: null,
@@ -86,7 +77,8 @@ function startCrossings(curveId) {
 
 /**
  * Once per animation frame: when the full-model curve (or the solver instance) changed,
- * drop the stale crossings; once the curve is complete, refine its crossings.
+ * drop the stale crossings; once the curve is complete and settled (`secondaryMayRun`),
+ * refine its crossings.
  */
 export function updateDesign() {
   const explorer = state.explorer;
@@ -107,13 +99,12 @@ export function updateDesign() {
   if (!state.fullCurveDone) {
     crossings.curveId = null;
     crossings.explorer = explorer;
-    crossings.waiting = null;
     return;
   }
-  const now = performance.now();
-  if (crossings.waiting?.curveId !== curveId) crossings.waiting = { curveId, since: now };
-  if (now - crossings.waiting.since < CROSSINGS_DELAY_MS) return;
-  crossings.waiting = null;
+  // While a slider is dragged every curve is replaced within a few frames, and a crossings
+  // worker started for each would take a core from the sweep workers: wait until the
+  // complete curve has settled.
+  if (!secondaryMayRun()) return;
   crossings.explorer = explorer;
   crossings.curveId = curveId;
   startCrossings(curveId);

@@ -2,10 +2,12 @@
 // and `#chart`'s data-state follow, and the chart is redrawn.
 //
 // Two rules keep the main thread light while the sweep workers compute: a partial curve is
-// redrawn at most every PROGRESS_DRAW_MS (the results still appear as they arrive, a few
-// frames at a time, instead of a full redraw on every frame), and the batch that completes
-// the curve is drawn at once, from the worker's message, without waiting for the next
-// animation frame.
+// redrawn at most every PROGRESS_DRAW_MS, and not before PROGRESS_DRAW_MS after the change
+// that started it (the results still appear as they arrive, a few frames at a time,
+// instead of a full redraw on every frame; a curve that completes sooner is drawn once),
+// and the batch that completes the curve is drawn at once, from the worker's message,
+// without waiting for the next animation frame. The time of completion is noted for the
+// secondary work (`secondaryMayRun` in state.js).
 import { $, state } from "./state.js";
 import { guarded } from "./solver.js";
 import { drawChart } from "./charts.js";
@@ -41,6 +43,7 @@ export function updateFullCurve() {
   state.fullCurveDone = state.explorer.isComplete();
   const now = performance.now();
   if (state.fullCurveDone) {
+    state.mainCurve.completedAt = now;
     $("chart-status").textContent = "full model: ready";
     $("chart").dataset.state = "ready";
     drawChart();
@@ -49,7 +52,7 @@ export function updateFullCurve() {
     return;
   }
   $("chart-status").textContent = `computing the full model… ${Math.round(state.explorer.progress() * 100)}%`;
-  if (now - lastProgressDraw >= PROGRESS_DRAW_MS) {
+  if (now - Math.max(lastProgressDraw, state.mainCurve.changedAt) >= PROGRESS_DRAW_MS) {
     lastProgressDraw = now;
     state.dirty.chart = true;
   }

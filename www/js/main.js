@@ -1,9 +1,12 @@
 // The explorer page's entry module: starts the wasm solver, binds the controls, keeps the
 // URL in step, hands the full-model curve's new points to the chart every animation frame
-// (full-curve.js) and runs the animation.
+// (full-curve.js) and runs the animation. The panels below the chart (contact limit, time
+// series, tracking) are drawn in a task of their own after the frame, and while the main
+// curve computes at most every PANELS_WHILE_COMPUTING_MS, so that the main thread takes the
+// sweep's last results at once.
 // Everything numeric comes from the Rust solver; these modules only move values around.
 import { page, state, markAllDirty } from "./state.js";
-import { debugHooks, guarded, recover, showBanner, startSolver } from "./solver.js";
+import { debugHooks, guarded, recover, showBanner, startSolver, updateContactLimits } from "./solver.js";
 import { applyLayoutOptions, bindControls, bindPresets, changed, scheduleUrl, showMessages, showPlaying } from "./controls.js";
 import { bindHover, bindShowModels, drawBot, drawChart, drawPanels } from "./charts.js";
 import { bindShare } from "./share.js";
@@ -18,14 +21,53 @@ const SLOW_STEP_MAX_S = 0.1;
 /** Longest wall-clock step of the travel view per frame (s): slow frames still count in full. */
 const TRAVEL_STEP_MAX_S = 0.5;
 
+/**
+ * Run `fn`; with `?debug=1` its time is also a performance measure named `name`, so that a
+ * trace (or `performance.getEntriesByType("measure")`) shows where the main thread's time goes.
+ */
+function traced(name, fn) {
+  if (!page.debug) return fn();
+  const start = performance.now();
+  try {
+    return fn();
+  } finally {
+    performance.measure(name, { start, end: performance.now() });
+  }
+}
+
+/** Shortest time (ms) between two drawings of the panels while the main curve computes. */
+const PANELS_WHILE_COMPUTING_MS = 100;
+
+/** When the panels were last drawn (ms), and the channel that runs them after the frame. */
+const panels = { drawnAt: -Infinity, channel: new MessageChannel() };
+
+/**
+ * The panels' task after the frame: the contact-limit chart, the time series and the
+ * tracking plot; its time is added to the frame's (`window.__lastFrameWorkMs`).
+ */
+function drawPanelsTask() {
+  if (state.explorer === null) return;
+  const start = performance.now();
+  panels.drawnAt = start;
+  try {
+    traced("panels:contact", drawPanels);
+    traced("panels:tracking", trackingFrame);
+  } catch (err) {
+    recover(err);
+  }
+  window.__lastFrameWorkMs = (window.__lastFrameWorkMs ?? 0) + performance.now() - start;
+}
+panels.channel.port1.onmessage = drawPanelsTask;
+
 /** One animation frame: new full-model points, then whatever needs redrawing. */
 function frame(now) {
   const frameStart = performance.now();
   if (state.explorer !== null) {
     try {
-      updateFullCurve();
-      updateDesign();
-      if (state.dirty.chart) drawChart();
+      traced("frame:full-curve", updateFullCurve);
+      traced("frame:design", updateDesign);
+      updateContactLimits(frameStart);
+      if (state.dirty.chart) traced("frame:chart", drawChart);
       if (state.playing) {
         const wall = state.lastFrameMs === null ? 0 : Math.max(0, (now - state.lastFrameMs) / 1000);
         state.animationTime += Math.min(SLOW_STEP_MAX_S, wall);
@@ -33,9 +75,8 @@ function frame(now) {
         state.lastFrameMs = now;
         state.dirty.bot = true;
       }
-      if (state.dirty.bot) drawBot();
-      drawPanels();
-      trackingFrame();
+      if (state.dirty.bot) traced("frame:bot", drawBot);
+      if (state.fullCurveDone || frameStart - panels.drawnAt >= PANELS_WHILE_COMPUTING_MS) panels.channel.port2.postMessage(null);
     } catch (err) {
       recover(err);
     }
@@ -57,7 +98,7 @@ function placePresets() {
 
 async function main() {
   try {
-    await startSolver(() => changed());
+    await traced("start:solver", () => startSolver(() => changed()));
   } catch (err) {
     showBanner(`The solver could not start: ${err}`);
     return;
@@ -78,7 +119,7 @@ async function main() {
   bindHover();
   bindFullCurve();
   showPlaying();
-  guarded(() => changed())();
+  traced("start:changed", guarded(() => changed()));
   new ResizeObserver(markAllDirty).observe(document.querySelector(".results"));
   if ("serviceWorker" in navigator && !page.embed) {
     navigator.serviceWorker.register(new URL("../sw.js", import.meta.url)).catch(() => {});

@@ -4,7 +4,9 @@
 // each with its own instance of the page's compiled wasm module.
 //
 // A map is computed once the panel scrolls into view (IntersectionObserver) or at once when
-// the URL names one. Its cells are keyed by the settings without the two mapped values
+// the URL names one, but never while the page's main full-model curve computes: a new
+// map's job goes to the workers once that curve is complete and settled
+// (`secondaryMayRun`), and a running map is paused while a new main curve computes. Its cells are keyed by the settings without the two mapped values
 // (`mapKey`): moving the current design within the map only moves its ring. Any other
 // change starts a new generation: every worker drops its job at its next yield, results of
 // an older generation are dropped here, so an old map never paints over a new one. Each
@@ -16,7 +18,7 @@
 // the page's solver (`compiledModule()`), and draws, reads out and exports through a
 // MapView in its own instance of the module, so a restart of the page's solver after a
 // failure leaves it alone.
-import { $, isDark, page, state } from "./state.js";
+import { $, isDark, page, secondaryMayRun, state, WAITS_TEXT } from "./state.js";
 import { compiledModule } from "./solver.js";
 import { download } from "./share.js";
 import { sizeCanvas } from "./charts.js";
@@ -46,6 +48,9 @@ const map = {
   /** The current map's key, and its job as posted to the workers. */
   key: "",
   job: null,
+  /** Whether the current job has been posted to the workers, and whether they were paused. */
+  posted: false,
+  paused: false,
   view: null,
   /** Float64Array batches of the current generation, for the next frame. */
   pending: [],
@@ -128,14 +133,17 @@ function replace(slot, worker) {
   slot.worker = null;
   if (map.stats.workersReplaced > 8 || !spawn(slot)) return;
   map.stats.workersReplaced += 1;
-  if (map.job !== null) post(slot);
+  if (map.job !== null && map.posted) post(slot);
 }
 
 function post(slot) {
   slot.worker?.postMessage({ type: "job", ...map.job, worker: slot.index, workers: map.slots.length });
 }
 
-/** A new map for `query` and the chosen axes: a new generation, its job to every worker. */
+/**
+ * A new map for `query` and the chosen axes: a new generation, its job for every worker
+ * (posted by `runWhenFree`).
+ */
 function restart(query, key) {
   map.generation += 1;
   map.stats.generations += 1;
@@ -148,10 +156,30 @@ function restart(query, key) {
   canvas.dataset.state = "computing";
   canvas.dataset.progress = "0";
   $("export-map-csv").disabled = true;
-  $("map-status").textContent = "computing… 0%";
-  if (map.slots.length === 0) startPool();
-  for (const slot of map.slots) post(slot);
+  $("map-status").textContent = WAITS_TEXT;
+  map.posted = false;
   map.dirty = true;
+}
+
+/**
+ * Once the main curve is complete and settled: the waiting job to the workers (the pool
+ * started on the first), or a paused job resumed; while it computes, the running job is
+ * paused at the workers' next yield.
+ */
+function runWhenFree(mayRun) {
+  if (map.job === null) return;
+  if (!map.posted) {
+    if (!mayRun) return;
+    map.posted = true;
+    map.paused = false;
+    if (map.slots.length === 0) startPool();
+    for (const slot of map.slots) post(slot);
+    $("map-status").textContent = "computing… 0%";
+    return;
+  }
+  if (map.paused !== mayRun) return;
+  map.paused = !mayRun;
+  for (const slot of map.slots) slot.worker?.postMessage({ type: map.paused ? "pause" : "resume" });
 }
 
 /** After a change of settings or axes: a new map if its cells changed. */
@@ -242,8 +270,9 @@ function step() {
   const now = performance.now();
   try {
     if (map.glue === null) {
-      // Ready before the panel is seen: loaded when the page is idle, or at once when wanted.
-      if (!map.loading && compiledModule() !== null) {
+      // Ready before the panel is seen: loaded after the first main curve, when the page is
+      // idle, or at once then when wanted.
+      if (!map.loading && compiledModule() !== null && secondaryMayRun(now)) {
         map.loading = true;
         if (map.wanted || !("requestIdleCallback" in window)) loadGlue();
         else requestIdleCallback(() => loadGlue(), { timeout: 3000 });
@@ -253,6 +282,7 @@ function step() {
       if (axesChanged || map.seenVersion !== state.settingsVersion) schedule();
       else if (map.pending.length > 0) flush();
       else if (map.view !== null) draw(now);
+      runWhenFree(secondaryMayRun(now));
       keepUrlKeys();
     }
   } catch (err) {

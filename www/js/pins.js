@@ -3,9 +3,10 @@
 // design; `#pins` lists them (a colour swatch, the name, a remove button each). Pinning
 // copies the current complete curve inside the Explorer: nothing is solved again, and no
 // later change of the settings touches a pin. Pins read from a link (URL key `pin`, see
-// src/explorer/pins.rs) are computed once, in the design worker. The frame loop calls
+// src/explorer/pins.rs) are computed once, in the design worker, after the main curve is
+// complete and settled (`secondaryMayRun`), never competing with it. The frame loop calls
 // `updatePins` (through design.js), which also binds the button on its first call.
-import { $, isDark, optional$, state } from "./state.js";
+import { $, isDark, optional$, secondaryMayRun, state, WAITS_TEXT } from "./state.js";
 import { compiledModule, guarded } from "./solver.js";
 import { scheduleUrl, showMessages } from "./controls.js";
 
@@ -17,6 +18,8 @@ const pins = {
   value: new URLSearchParams(location.search).get("pin") ?? "",
   /** The worker computing the curves of pins from a link, while it runs. */
   worker: null,
+  /** Whether the curves of pins from a link wait for the main curve to be computed. */
+  jobsWaiting: false,
   /** A pin asked for while the curve computes: {curveId}, or null. */
   waiting: null,
   /** Curves of pins computed in the worker so far (for the tests: `data-jobs` on `#pins`). */
@@ -75,7 +78,8 @@ function renderList() {
     swatch.style.backgroundColor = p.colour;
     const label = document.createElement("span");
     label.className = "pin-label";
-    label.textContent = p.complete ? p.label : `${p.label} (computing… ${Math.round((100 * p.done) / Math.max(1, p.total))}%)`;
+    const progress = pins.jobsWaiting ? WAITS_TEXT : `computing… ${Math.round((100 * p.done) / Math.max(1, p.total))}%`;
+    label.textContent = p.complete ? p.label : `${p.label} (${progress})`;
     const remove = document.createElement("button");
     remove.type = "button";
     remove.className = "pin-remove";
@@ -125,6 +129,7 @@ function onPin() {
 
 /** Compute the curves of pins read from a link, once, in the design worker. */
 function startJobs() {
+  pins.shownJson = ""; // the list no longer says that it waits
   const jobs = JSON.parse(state.explorer.pinJobs());
   pins.worker?.terminate();
   pins.worker = null;
@@ -175,12 +180,14 @@ function loadPins() {
   }
   renderList();
   state.dirty.chart = true;
-  startJobs();
+  pins.worker?.terminate();
+  pins.worker = null;
+  pins.jobsWaiting = true;
 }
 
 /**
  * Once per animation frame: bind `#pin` (first call), load the pins into a new Explorer,
- * hide the pinned curves while the chart's axis is not f, and make a waiting pin once its
+ * compute the curves of pins from a link once the main curve allows it, hide the pinned curves while the chart's axis is not f, and make a waiting pin once its
  * curve is complete (or drop it when the settings changed meanwhile).
  */
 export function updatePins() {
@@ -188,6 +195,10 @@ export function updatePins() {
   if (explorer === null) return;
   if (pins.explorer === null) $("pin").addEventListener("click", guarded(onPin));
   if (pins.explorer !== explorer) loadPins();
+  if (pins.jobsWaiting && secondaryMayRun()) {
+    pins.jobsWaiting = false;
+    startJobs();
+  }
   const along = chartAlongFrequency();
   if (JSON.parse(pins.shownJson || "{}").shown !== along) {
     explorer.setPinsShown(along);

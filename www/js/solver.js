@@ -11,8 +11,8 @@
 // Two builds of the solver are served: www/pkg-simd/ (wasm SIMD, 128-bit) and www/pkg/
 // (scalar), with one glue. The page picks one at load by feature detection, and the
 // workers (sweep pool, contact limit) get the module it compiled.
-import { $, page, state } from "./state.js";
-import { startSweepPool, sweepStats, trapSweepWorker } from "./sweep-pool.js";
+import { $, page, secondaryMayRun, state, WAITS_TEXT } from "./state.js";
+import { prepareSweepPool, setSweepRecordLength, startSweepPool, sweepStats, trapSweepWorker } from "./sweep-pool.js";
 
 /**
  * The smallest module using a SIMD instruction (i8x16.splat, i8x16.popcnt): it validates
@@ -97,14 +97,19 @@ async function instantiate(glueModule = importGlue()) {
 /**
  * Compile the solver and make the first Explorer (in `state.explorer`). `onRestart` runs
  * after each restart, when `state.explorer` is the new handle with the last valid settings.
+ * The sweep pool's workers are made first and get the module as soon as it is compiled, so
+ * that their start overlaps the compilation and the page's own instantiation.
  */
 export async function startSolver(onRestart) {
   solver.onRestart = onRestart;
-  const [compiled, glue] = await Promise.all([compileModule(), importGlue()]);
-  solver.compiled = compiled;
+  prepareSweepPool(new URL(GLUE_URL, import.meta.url).href);
+  const glue = importGlue();
+  glue.catch(() => {}); // a failure is thrown where it is awaited, not reported twice
+  solver.compiled = await compileModule();
+  startSweepPool(solver.compiled);
   state.explorer = await instantiate(glue);
   state.registry = JSON.parse(solver.glue.parameterSpecs());
-  startSweepPool(compiled, new URL(GLUE_URL, import.meta.url).href, solver.glue.sweepRecordLength());
+  setSweepRecordLength(solver.glue.sweepRecordLength());
 }
 
 /** The WebAssembly.Module compiled at start (the build chosen), for workers; null before. */
@@ -244,7 +249,12 @@ const contact = {
   key: "",
   /** Results tagged with an older generation belong to an older bot and are dropped. */
   generation: 0,
-  timer: null,
+  /** Whether a new curve waits for the main curve (`secondaryMayRun`) to be started. */
+  waiting: false,
+  /** Whether the running worker was told to pause (the main curve computes). */
+  paused: false,
+  /** The frequencies of the current curve (from the Explorer), for the status line. */
+  total: 0,
   /**
    * [f, eta_max or NaN, limit code] from the worker, for the current bot; the code names
    * the boundary at eta_max (1 contact lost, 4 force balance singular: `limit_code`).
@@ -255,7 +265,8 @@ const contact = {
 /**
  * After a change of settings: keep the contact limits when only f, the amplitude or the
  * units changed (and hand them to the Explorer, which may be new after a restart),
- * otherwise start the worker afresh for the new bot.
+ * otherwise drop them: the curve of the new bot is computed once the main curve is
+ * complete (`updateContactLimits`), and the panel says that it waits meanwhile.
  */
 export function scheduleContactLimits() {
   const q = new URLSearchParams(state.explorer.query());
@@ -272,25 +283,47 @@ export function scheduleContactLimits() {
   contact.generation += 1;
   contact.worker?.terminate();
   contact.worker = null;
+  contact.paused = false;
+  contact.waiting = true;
   $("contact-chart").dataset.state = "computing";
-  clearTimeout(contact.timer);
-  contact.timer = setTimeout(() => {
-    // No solver now (a restart is running): the restart schedules the worker again.
-    if (state.explorer === null) contact.key = "";
-    else guarded(startContactWorker)();
-  }, 300);
+  $("contact-status").textContent = WAITS_TEXT;
+}
+
+/**
+ * Once per animation frame: start the contact-limit curve that waits, once the main curve
+ * is complete and settled; pause the running worker while a main curve computes (or the
+ * settings move) and let it go on afterwards.
+ */
+export function updateContactLimits(now) {
+  const mayRun = secondaryMayRun(now);
+  if (contact.waiting) {
+    if (mayRun) guarded(startContactWorker)();
+    return;
+  }
+  if (contact.worker === null || contact.paused === !mayRun) return;
+  contact.paused = !mayRun;
+  contact.worker.postMessage({ type: contact.paused ? "pause" : "resume" });
+  $("contact-status").textContent = contact.paused ? WAITS_TEXT : progressText();
+}
+
+/** "computing 3 of 30…" for the contact curve. */
+function progressText() {
+  return `computing ${contact.samples.length} of ${contact.total}…`;
 }
 
 function startContactWorker() {
+  contact.waiting = false;
   if (page.embed) return;
   // Until the worker runs, a restart after a failure here must schedule it again.
   const key = contact.key;
   contact.key = "";
   contact.worker?.terminate();
   contact.generation += 1;
+  contact.paused = false;
   const generation = contact.generation;
   const frequencies = JSON.parse(state.explorer.contactFrequencies());
-  $("contact-status").textContent = `computing 0 of ${frequencies.length}…`;
+  contact.total = frequencies.length;
+  $("contact-status").textContent = progressText();
   try {
     contact.worker = new Worker(new URL("../contact-worker.js", import.meta.url), { type: "module" });
   } catch (err) {
@@ -322,7 +355,7 @@ function startContactWorker() {
     contact.samples.push([m.f_hz, eta, kind]);
     // While the solver restarts there is no Explorer; the restart hands it the samples.
     state.explorer?.pushContactLimit(m.f_hz, eta, kind);
-    $("contact-status").textContent = `computing ${contact.samples.length} of ${frequencies.length}…`;
+    if (!contact.paused) $("contact-status").textContent = progressText();
     state.dirty.contactChart = true;
   };
   worker.onerror = (e) => {

@@ -54,6 +54,12 @@ export const state = {
   lastGoodQuery: "",
   /** Whether the full-model curve is complete for the current settings. */
   fullCurveDone: false,
+  /**
+   * When (ms, performance.now()) the current full-model curve became complete (null while
+   * it computes) and when the settings last changed: the secondary work waits for both
+   * (`secondaryMayRun`).
+   */
+  mainCurve: { completedAt: null, changedAt: 0 },
   /** Whether the bot animation runs. */
   playing: !matchMedia("(prefers-reduced-motion: reduce)").matches,
   /** Animation time (s of real time, before slow motion). */
@@ -73,3 +79,25 @@ export const state = {
 export function markAllDirty() {
   state.dirty.chart = state.dirty.bot = state.dirty.timeSeries = state.dirty.contactChart = state.dirty.tracking = true;
 }
+
+/**
+ * How long (ms) the main full-model curve must have been complete, with no change of
+ * settings since, before secondary work (the contact-limit curve, the full model's
+ * crossings and sensitivities, the design map, the pinned curves of a link) starts or goes
+ * on: while a slider moves, every curve is replaced within a few frames, and a worker
+ * started for each would take a core from the sweep.
+ */
+export const SECONDARY_DELAY_MS = 250;
+
+/**
+ * Whether secondary work may run now: the main curve of the current settings is complete
+ * and it, and the settings, have stayed so for SECONDARY_DELAY_MS. Before the first
+ * complete curve it is false, so nothing competes with the first chart.
+ */
+export function secondaryMayRun(now = performance.now()) {
+  const { completedAt, changedAt } = state.mainCurve;
+  return state.fullCurveDone && completedAt !== null && now - Math.max(completedAt, changedAt) >= SECONDARY_DELAY_MS;
+}
+
+/** What a panel whose work waits for the main curve says meanwhile. */
+export const WAITS_TEXT = "waits for the main curve…";

@@ -51,14 +51,13 @@ export function poolSize() {
 }
 
 /**
- * Start the pool for the compiled wasm `module` whose glue is at `glueUrl` (absolute) and
- * whose records have `recordLength` numbers. If a worker cannot be made, the pool stays
- * unused and the main thread sweeps.
+ * Make the pool's workers now, before the wasm module is compiled, so that their scripts
+ * and the glue at `glueUrl` (absolute) load meanwhile (each is told to import the glue at
+ * once); `startSweepPool` hands them the module. If a worker cannot be made, the pool
+ * stays unused and the main thread sweeps.
  */
-export function startSweepPool(module, glueUrl, recordLength) {
-  pool.module = module;
+export function prepareSweepPool(glueUrl) {
   pool.glueUrl = glueUrl;
-  pool.recordLength = recordLength;
   pool.usable = true;
   for (let i = 0; i < poolSize(); i++) {
     const slot = { worker: null, assigned: new Set() };
@@ -70,7 +69,25 @@ export function startSweepPool(module, glueUrl, recordLength) {
   }
 }
 
-/** A new worker in `slot`, initialised with the compiled module; false if none can be made. */
+/**
+ * Hand the compiled wasm `module` to the pool's workers (made by `prepareSweepPool`): each
+ * instantiates it at once. Called as soon as the module is compiled, before the page's own
+ * instance exists; `setSweepRecordLength` follows.
+ */
+export function startSweepPool(module) {
+  pool.module = module;
+  for (const slot of pool.slots) slot.worker?.postMessage({ type: "init", module, glueUrl: pool.glueUrl });
+}
+
+/** Numbers in one record of the workers (`sweepRecordLength()` of the glue). */
+export function setSweepRecordLength(recordLength) {
+  pool.recordLength = recordLength;
+}
+
+/**
+ * A new worker in `slot`: it imports the glue at once and, once the module is compiled,
+ * gets it; false if no worker can be made.
+ */
 function spawn(slot) {
   let worker;
   try {
@@ -84,7 +101,8 @@ function spawn(slot) {
     e.preventDefault?.();
     failed(slot, worker);
   };
-  worker.postMessage({ type: "init", module: pool.module, glueUrl: pool.glueUrl });
+  if (pool.module === null) worker.postMessage({ type: "preload", glueUrl: pool.glueUrl });
+  else worker.postMessage({ type: "init", module: pool.module, glueUrl: pool.glueUrl });
   pool.stats.workersStarted += 1;
   return true;
 }
@@ -156,11 +174,14 @@ export function sweepOnMainThread() {
 /**
  * After any change of settings: a new full-model curve (another id, or a new Explorer after
  * a restart) starts a new job; the same curve keeps what it has (no new sweep, the chart
- * keeps its state). Returns true when a new job started.
+ * keeps its state). Either way the change is noted (`state.mainCurve.changedAt`): the
+ * secondary work waits for it. Returns true when a new job started.
  */
 export function scheduleFullCurve() {
   const explorer = state.explorer;
   const curveId = explorer.fullCurveId();
+  const now = performance.now();
+  state.mainCurve.changedAt = now;
   if (pool.job !== null && pool.job.curveId === curveId && pool.explorer === explorer) return false;
   pool.generation += 1;
   pool.pending = [];
@@ -168,6 +189,7 @@ export function scheduleFullCurve() {
   pool.job = { curveId, query: explorer.query() };
   pool.stats.sweepsStarted += 1;
   state.fullCurveDone = explorer.isComplete();
+  state.mainCurve.completedAt = state.fullCurveDone ? now : null;
   $("chart").dataset.state = state.fullCurveDone ? "ready" : "computing";
   if (!state.fullCurveDone) $("chart-status").textContent = "computing the full model… 0%";
   if (!pool.usable || state.fullCurveDone) {
