@@ -272,6 +272,7 @@ function step() {
     if (map.glue === null) {
       // Ready before the panel is seen: loaded after the first main curve, when the page is
       // idle, or at once then when wanted.
+      if (map.wanted && !map.loading) $("map-status").textContent = WAITS_TEXT;
       if (!map.loading && compiledModule() !== null && secondaryMayRun(now)) {
         map.loading = true;
         if (map.wanted || !("requestIdleCallback" in window)) loadGlue();

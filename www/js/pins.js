@@ -178,16 +178,17 @@ function loadPins() {
     const shown = [...document.querySelectorAll("#messages li")].map((li) => li.textContent);
     showMessages([...shown, ...problems]);
   }
-  renderList();
-  state.dirty.chart = true;
   pins.worker?.terminate();
   pins.worker = null;
   pins.jobsWaiting = true;
+  renderList();
+  state.dirty.chart = true;
 }
 
 /**
  * Once per animation frame: bind `#pin` (first call), load the pins into a new Explorer,
- * compute the curves of pins from a link once the main curve allows it, hide the pinned curves while the chart's axis is not f, and make a waiting pin once its
+ * compute the curves of pins from a link once the main curve allows it, hide the pinned
+ * curves while the chart's axis is not f, and make a waiting pin once its
  * curve is complete (or drop it when the settings changed meanwhile).
  */
 export function updatePins() {
