@@ -15,8 +15,9 @@
 //    PerformanceObserver) and the time from the last input to the full chart ready; the
 //    main-thread time of each input (its handler plus the work of the frame that paints it).
 // 4. The contact-limit curve: from a stiffness change to `#contact-chart` ready, with the long
-//    tasks meanwhile; navigation to the first full chart; the gzipped size of every file the
-//    page loads; the load average of the machine before and after (a busy machine makes
+//    tasks meanwhile; navigation to the first full chart (the benchmark's page, then
+//    FIRST_CHART_LOADS more fresh pages: every run and their median); the gzipped size of
+//    every file the page loads; the load average of the machine before and after (a busy machine makes
 //    every figure slower: read them together).
 // 5. Design map: the 64x64 prototype map (f 1-60 Hz x alpha 10-60 deg at eta 0.1) in the
 //    page, from scrolling #map into view (the page otherwise idle) to data-state="ready",
@@ -34,6 +35,7 @@ const SWEEPS_PER_ROUND = 8;
 const SINGLE_INPUTS = 40;
 const DRAG_INPUTS = 60;
 const MAP_LOADS = 3;
+const FIRST_CHART_LOADS = 4;
 const MAP_NATIVE_RUNS = 5;
 const MAP_ARGS = ["map", "--x", "freq-hz:1:60:64", "--y", "alpha-deg:10:60:64", "--eta", "0.1"];
 
@@ -185,6 +187,14 @@ for (const k of [3, 6, 9]) {
     return { ms, longTasks };
   }, k));
 }
+const firstCharts = [firstFullChartMs];
+for (let i = 0; i < FIRST_CHART_LOADS; i++) {
+  const { page: fp, context: fc } = await openPage(browser, server.origin, { viewport: { width: 1280, height: 1000 } });
+  await fp.goto(server.origin + "/?debug=1");
+  await fp.waitForFunction(() => window.__firstFullChartMs !== undefined, null, { timeout: 30000 });
+  firstCharts.push(await fp.evaluate(() => window.__firstFullChartMs));
+  await fc.close();
+}
 // ---- 5. design map -------------------------------------------------------------------------
 const mapRuns = [];
 for (let i = 0; i < MAP_LOADS; i++) {
@@ -248,6 +258,7 @@ const out = {
   }])),
   contact_limit_curve: contact.map((c) => ({ ms: round(c.ms, 0), long_tasks: c.longTasks.length, long_task_max_ms: c.longTasks.length ? round(Math.max(...c.longTasks), 0) : 0 })),
   navigation_to_first_full_chart_ms: round(firstFullChartMs),
+  first_full_chart_ms: { median: round(median(firstCharts), 0), runs: firstCharts.map((v) => round(v, 0)) },
   design_map_64x64: {
     page_ready_ms: { median: round(median(mapRuns.map((r) => r.ms)), 0), runs: mapRuns.map((r) => round(r.ms, 0)) },
     page_pool_size: mapRuns[0].pool,

@@ -6,8 +6,9 @@
 // A map is computed once the panel scrolls into view (IntersectionObserver) or at once when
 // the URL names one, but never while the page's main full-model curve computes: a new
 // map's job goes to the workers once that curve is complete and settled
-// (`secondaryMayRun`), and a running map is paused while a new main curve computes. Its cells are keyed by the settings without the two mapped values
-// (`mapKey`): moving the current design within the map only moves its ring. Any other
+// (`secondaryMayRun`; the panel says that it waits), and a running map is paused while a
+// new main curve computes. Its cells are keyed by the settings without the two mapped
+// values (`mapKey`): moving the current design within the map only moves its ring. Any other
 // change starts a new generation: every worker drops its job at its next yield, results of
 // an older generation are dropped here, so an old map never paints over a new one. Each
 // worker takes every N-th row of the 8x8 coarse pass, then every N-th row of the rest,

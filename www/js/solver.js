@@ -286,7 +286,7 @@ export function scheduleContactLimits() {
   contact.paused = false;
   contact.waiting = true;
   $("contact-chart").dataset.state = "computing";
-  $("contact-status").textContent = WAITS_TEXT;
+  if (!page.embed) $("contact-status").textContent = WAITS_TEXT;
 }
 
 /**
