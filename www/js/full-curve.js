@@ -44,6 +44,7 @@ export function updateFullCurve() {
   const now = performance.now();
   if (state.fullCurveDone) {
     state.mainCurve.completedAt = now;
+    state.mainCurve.everCompleted = true;
     $("chart-status").textContent = "full model: ready";
     $("chart").dataset.state = "ready";
     drawChart();

@@ -1,9 +1,9 @@
 // The explorer page's entry module: starts the wasm solver, binds the controls, keeps the
 // URL in step, hands the full-model curve's new points to the chart every animation frame
 // (full-curve.js) and runs the animation. The panels below the chart (contact limit, time
-// series, tracking) are drawn in a task of their own after the frame, and while the main
-// curve computes at most every PANELS_WHILE_COMPUTING_MS, so that the main thread takes the
-// sweep's last results at once.
+// series, tracking) are drawn in a task of their own after the frame, after the first
+// chart, and while the main curve computes at most every PANELS_WHILE_COMPUTING_MS, so
+// that the main thread takes the sweep's last results at once.
 // Everything numeric comes from the Rust solver; these modules only move values around.
 import { page, state, markAllDirty } from "./state.js";
 import { debugHooks, guarded, recover, showBanner, startSolver, updateContactLimits } from "./solver.js";
@@ -59,6 +59,16 @@ function drawPanelsTask() {
 }
 panels.channel.port1.onmessage = drawPanelsTask;
 
+/**
+ * Whether the panels are drawn after this frame: always once the main curve is complete;
+ * while it computes at most every PANELS_WHILE_COMPUTING_MS, and not at all before the
+ * first chart is complete (the page's first work is that chart).
+ */
+function panelsDue(now) {
+  if (state.fullCurveDone) return true;
+  return state.mainCurve.everCompleted && now - panels.drawnAt >= PANELS_WHILE_COMPUTING_MS;
+}
+
 /** One animation frame: new full-model points, then whatever needs redrawing. */
 function frame(now) {
   const frameStart = performance.now();
@@ -76,7 +86,7 @@ function frame(now) {
         state.dirty.bot = true;
       }
       if (state.dirty.bot) traced("frame:bot", drawBot);
-      if (state.fullCurveDone || frameStart - panels.drawnAt >= PANELS_WHILE_COMPUTING_MS) panels.channel.port2.postMessage(null);
+      if (panelsDue(frameStart)) panels.channel.port2.postMessage(null);
     } catch (err) {
       recover(err);
     }

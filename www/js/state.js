@@ -57,9 +57,9 @@ export const state = {
   /**
    * When (ms, performance.now()) the current full-model curve became complete (null while
    * it computes) and when the settings last changed: the secondary work waits for both
-   * (`secondaryMayRun`).
+   * (`secondaryMayRun`); whether any curve has been complete yet (the first chart).
    */
-  mainCurve: { completedAt: null, changedAt: 0 },
+  mainCurve: { completedAt: null, changedAt: 0, everCompleted: false },
   /** Whether the bot animation runs. */
   playing: !matchMedia("(prefers-reduced-motion: reduce)").matches,
   /** Animation time (s of real time, before slow motion). */
