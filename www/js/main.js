@@ -32,8 +32,18 @@ function traced(name, fn) {
     return fn();
   } finally {
     performance.measure(name, { start, end: performance.now() });
+    // A page left open in debug mode does not keep every frame's measures for ever.
+    tracedCount += 1;
+    if (tracedCount > MAX_TRACED) {
+      performance.clearMeasures();
+      tracedCount = 0;
+    }
   }
 }
+
+/** Measures kept (debug mode) before they are cleared, and how many there are. */
+const MAX_TRACED = 20000;
+let tracedCount = 0;
 
 /** Shortest time (ms) between two drawings of the panels while the main curve computes. */
 const PANELS_WHILE_COMPUTING_MS = 100;
@@ -108,7 +118,7 @@ function placePresets() {
 
 async function main() {
   try {
-    await traced("start:solver", () => startSolver(() => changed()));
+    await startSolver(() => changed());
   } catch (err) {
     showBanner(`The solver could not start: ${err}`);
     return;
