@@ -336,6 +336,9 @@ function startContactWorker() {
     const m = e.data;
     if (m.generation !== contact.generation) return;
     if (m.done) {
+      // Done: nothing is left to pause or resume.
+      worker.terminate();
+      if (contact.worker === worker) contact.worker = null;
       $("contact-status").textContent = "ready";
       $("contact-chart").dataset.state = "ready";
       return;
