@@ -3,6 +3,7 @@
 
 pub mod animation;
 pub mod axes;
+pub mod branches;
 pub mod contact_limit;
 pub mod dashes;
 pub mod layout;

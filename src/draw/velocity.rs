@@ -66,6 +66,9 @@ pub struct ChartData {
     /// Runs of values of the varied parameter without a valid bot (from, to, why), shown
     /// as gaps; always empty for the frequency axis.
     pub x_gaps: Vec<(f64, f64, String)>,
+    /// The orbit family around the folds (`draw::branches`): unstable orbits, a second
+    /// stable branch and the jumps; empty until the page's branch job has run.
+    pub branches: super::branches::BranchOverlay,
 }
 
 /// Y range covering every finite value of the models shown and zero, padded by 8%.
@@ -80,6 +83,7 @@ fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
             _ => None,
         }))
         .chain(super::pinned::values(&data.pinned))
+        .chain(super::branches::values(&data.branches).filter(|_| show.full))
         .filter(|v| v.is_finite());
     let (lo, hi) = values.fold((0.0_f64, 0.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
     if hi - lo <= f64::MIN_POSITIVE * 1e10 {
@@ -518,6 +522,9 @@ fn legend_entries(
             Mark::Cross(pal.lost),
             t("full model: not converged (no value)", "not converged"),
         ));
+    }
+    if show.full {
+        wanted.extend(super::branches::legend_entries(pen, &data.branches, compact));
     }
     wanted.extend(super::pinned::legend_entries(pen, &data.pinned));
     if !data.x_gaps.is_empty() {
@@ -1042,6 +1049,8 @@ impl Frame<'_> {
         }
         if show.full {
             self.full_model(area, pen, &data.full)?;
+            let range = (self.f_min, self.f_max);
+            super::branches::draw_branches(area, pen, &data.branches, range, &px)?;
             self.crossing_rings(area, pen, &data.full_crossings_hz)?;
         }
         self.current_frequency(area, pen, data.f_current_hz)

@@ -2,6 +2,7 @@
 //! settings, the URL query both ways, the read-outs with their text, and the session that
 //! turns valid settings into curves, read-outs and the bot's motion.
 
+pub mod branches;
 pub mod format;
 pub mod full_curve;
 pub mod map;

@@ -27,7 +27,7 @@ use crate::model::registry::SettingKey;
 use crate::orbit::collocation::Effort;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, PeriodicOrbit};
 use crate::orbit::contact_limit::{linear_contact_limit, LimitKind};
-use crate::report::point::{evaluate_point_with_effort, BotSummary, PointReport};
+use crate::report::point::{BotSummary, PointReport};
 use crate::report::point::{FullStatus, NMinMethod};
 use crate::report::Units;
 use serde::Serialize;
@@ -57,6 +57,8 @@ pub struct Session {
     /// The orbit past contact loss, when it exists (for the time-series panel only).
     lost_orbit: Option<PeriodicOrbit>,
     motion: BotMotion,
+    /// Whether the orbit was continued from the previous setting's (`explorer::branches`).
+    continued: bool,
     /// The full model's contact limits from the worker: (f, eta_max, which boundary).
     contact_samples: Vec<(f64, Option<f64>, LimitKind)>,
     paper: Vec<(f64, f64)>,
@@ -79,16 +81,24 @@ struct PointParts {
     orbit: Option<PeriodicOrbit>,
     lost_orbit: Option<PeriodicOrbit>,
     motion: BotMotion,
+    continued: bool,
 }
 
 impl PointParts {
-    fn new(settings: &Settings, bot: &BotParams, summary: &BotSummary) -> Result<Self, ParamError> {
+    /// The point at `settings`, its orbit continued from `previous` (the previous
+    /// setting's orbit and frequency, same bot and amplitude) where two orbits coexist.
+    fn new(
+        settings: &Settings,
+        bot: &BotParams,
+        summary: &BotSummary,
+        previous: Option<(&PeriodicOrbit, f64)>,
+    ) -> Result<Self, ParamError> {
         let drive = Drive {
             freq_hz: settings.freq_hz(),
             amplitude: settings.amplitude(),
         };
-        let (mut point, orbit) =
-            evaluate_point_with_effort(bot, summary, &drive, None, Effort::INTERACTIVE_REFERENCE)?;
+        let (mut point, orbit, continued) =
+            super::branches::point_from(bot, summary, &drive, previous)?;
         let motion = BotMotion::new(
             bot,
             settings.freq_hz(),
@@ -106,6 +116,7 @@ impl PointParts {
             orbit,
             lost_orbit,
             motion,
+            continued,
         })
     }
 }
@@ -119,9 +130,10 @@ impl Session {
         let summary = BotSummary::new(&bot)?;
         let key = FullCurveKey::of(&settings, &bot);
         let curve = FullCurve::new(key)?;
-        let parts = PointParts::new(&settings, &bot, &summary)?;
+        let parts = PointParts::new(&settings, &bot, &summary, None)?;
         let (paper, loaded) = closed_form_curves(&key, settings.units);
         Ok(Session {
+            continued: parts.continued,
             lost_orbit: parts.lost_orbit,
             contact_samples: Vec::new(),
             readouts: parts.readouts,
@@ -175,7 +187,10 @@ impl Session {
         } else {
             Some(FullCurve::new(key)?)
         };
-        let parts = PointParts::new(&settings, &bot, &summary)?;
+        let previous = (bot == self.bot && settings.amplitude() == self.settings.amplitude())
+            .then(|| self.orbit.as_ref().map(|o| (o, self.settings.freq_hz())))
+            .flatten();
+        let parts = PointParts::new(&settings, &bot, &summary, previous)?;
         let closed_forms = (!same_curve || settings.units != self.settings.units)
             .then(|| closed_form_curves(&key, settings.units));
         let old_contact = contact_key(self);
@@ -187,6 +202,7 @@ impl Session {
         self.orbit = parts.orbit;
         self.lost_orbit = parts.lost_orbit;
         self.motion = parts.motion;
+        self.continued = parts.continued;
         if let Some(curve) = new_curve {
             self.curve = curve;
         }
@@ -228,6 +244,12 @@ impl Session {
     /// The full model's orbit at the current frequency, when it stays in contact.
     pub fn orbit(&self) -> Option<&PeriodicOrbit> {
         self.orbit.as_ref()
+    }
+
+    /// Whether the current orbit was continued from the previous setting's (where two
+    /// stable orbits coexist, the bot stays on the branch it was on).
+    pub fn orbit_continued(&self) -> bool {
+        self.continued
     }
 
     /// The bot's motion at the current frequency, for the animation.
@@ -292,6 +314,7 @@ impl Session {
             full_crossings_hz: Vec::new(),
             x_gaps: Vec::new(),
             pinned: Vec::new(),
+            branches: Default::default(),
         }
     }
 
@@ -330,6 +353,7 @@ impl Session {
                 })
                 .collect(),
             pinned: Vec::new(),
+            branches: Default::default(),
         }
     }
 
