@@ -524,7 +524,11 @@ fn legend_entries(
         ));
     }
     if show.full {
-        wanted.extend(super::branches::legend_entries(pen, &data.branches, compact));
+        wanted.extend(super::branches::legend_entries(
+            pen,
+            &data.branches,
+            compact,
+        ));
     }
     wanted.extend(super::pinned::legend_entries(pen, &data.pinned));
     if !data.x_gaps.is_empty() {

@@ -24,9 +24,13 @@ use crate::error::ParamError;
 use crate::model::groups::velocity_scale_mm_s;
 use crate::model::params::{Amplitude, BotParams, Drive, FREQUENCY};
 use crate::orbit::arclength::{continue_branch, Branch, BranchEnd};
-use crate::orbit::collocation::{Effort, PeriodicOrbit};
+use crate::orbit::collocation::{
+    periodic_orbit_predicted_with, Effort, PeriodicOrbit, SweepPredictor, Workspaces,
+};
 use crate::orbit::floquet::floquet;
-use crate::report::point::{evaluate_point_with_effort, BotSummary, PointReport};
+use crate::report::point::{
+    evaluate_point_with_effort, evaluate_point_with_solver, BotSummary, PointReport,
+};
 use crate::report::Units;
 use std::fmt;
 
@@ -36,6 +40,8 @@ pub const WINDOW_FACTOR: f64 = 1.15;
 /// A sample is rough when its second difference exceeds this fraction of the curve's
 /// range of mean velocity (a smooth 256-point curve stays far below it).
 pub const ROUGHNESS: f64 = 0.05;
+/// Most samples without a value between two values whose jump is looked at.
+pub const MAX_GAP: usize = 2;
 /// Most windows continued for one curve (the roughest ones).
 pub const MAX_WINDOWS: usize = 3;
 /// The stability of the branch is probed at frequencies this factor apart across a
@@ -180,7 +186,12 @@ impl Branches {
         }
         out.extend(self.folds.iter().flat_map(|f| [f.f_hz, f.mean_w]));
         for o in &self.at_f {
-            out.extend([o.mean_w, o.n_min, f64::from(u8::from(o.stable)), o.floquet_max]);
+            out.extend([
+                o.mean_w,
+                o.n_min,
+                f64::from(u8::from(o.stable)),
+                o.floquet_max,
+            ]);
         }
         out
     }
@@ -241,9 +252,7 @@ impl Branches {
             .map(|fold| Jump {
                 f_hz: fold.f_hz,
                 from: scaled(fold.f_hz, fold.mean_w),
-                to: self
-                    .jump_target(fold)
-                    .map(|w| scaled(fold.f_hz, w)),
+                to: self.jump_target(fold).map(|w| scaled(fold.f_hz, w)),
             })
             .collect();
         BranchOverlay { pieces, jumps }
@@ -322,33 +331,39 @@ fn in_windows(windows: &[(f64, f64)], f_hz: f64) -> bool {
 }
 
 /// Where folds can be, from the sweep's samples (normalised mean_w, by increasing f):
-/// around each sample whose second difference exceeds [`ROUGHNESS`] of the curve's range,
-/// from f / [`WINDOW_FACTOR`] to f [`WINDOW_FACTOR`] (within the frequency's range), merged
-/// where they overlap, the [`MAX_WINDOWS`] roughest, by increasing f. A smooth curve gives
-/// none.
+/// around each value whose second difference with its neighbouring values (across at most
+/// [`MAX_GAP`] samples without one: a branch can lose contact just before its jump)
+/// exceeds [`ROUGHNESS`] of the curve's range, from f / [`WINDOW_FACTOR`] to f
+/// [`WINDOW_FACTOR`] (within the frequency's range), merged where they overlap, the
+/// [`MAX_WINDOWS`] roughest, by increasing f. A smooth curve gives none.
 pub fn fold_windows(samples: &[(f64, FullSample)]) -> Vec<(f64, f64)> {
-    let values = samples.iter().filter_map(|(_, s)| match s {
-        FullSample::Value(v) if v.is_finite() => Some(*v),
-        _ => None,
-    });
-    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-        (lo.min(v), hi.max(v))
-    });
+    // (index, f, value) of each valid value.
+    let values: Vec<(usize, f64, f64)> = samples
+        .iter()
+        .enumerate()
+        .filter_map(|(i, (f, s))| match s {
+            FullSample::Value(v) if v.is_finite() => Some((i, *f, *v)),
+            _ => None,
+        })
+        .collect();
+    let (lo, hi) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v.2), hi.max(v.2))
+        });
     let range = hi - lo;
     if !(range > 0.0) {
         return Vec::new();
     }
-    // (from, to, roughness) of each rough sample's window.
+    // (from, to, roughness) of each rough value's window.
     let mut windows: Vec<(f64, f64, f64)> = Vec::new();
-    for w in samples.windows(3) {
-        let (FullSample::Value(a), FullSample::Value(b), FullSample::Value(c)) =
-            (w[0].1, w[1].1, w[2].1)
-        else {
+    for w in values.windows(3) {
+        let ((ia, _, a), (ib, f, b), (ic, _, c)) = (w[0], w[1], w[2]);
+        if ib - ia > MAX_GAP + 1 || ic - ib > MAX_GAP + 1 {
             continue;
-        };
+        }
         let rough = (c - 2.0 * b + a).abs() / range;
         if rough > ROUGHNESS {
-            let f = w[1].0;
             let from = (f / WINDOW_FACTOR).max(FREQUENCY.min);
             let to = (f * WINDOW_FACTOR).min(FREQUENCY.max);
             match windows.last_mut() {
@@ -517,7 +532,8 @@ impl BranchJob {
                         (state[i] - o.state[i]).abs() <= SAME_ORBIT * (1.0 + o.state[i].abs())
                     })
                 };
-                if o.f_hz == self.f_hz && o.n_min > 0.0 && !found.iter().any(same) {
+                let at_f = (o.f_hz - self.f_hz).abs() <= 1e-12 * self.f_hz;
+                if at_f && o.n_min > 0.0 && !found.iter().any(same) {
                     let orbit = OrbitAtF {
                         mean_w: o.mean_w,
                         n_min: o.n_min,
@@ -552,7 +568,15 @@ fn point_stability(f: &Followed) -> Vec<bool> {
         .orbits
         .iter()
         .zip(&f.stable)
-        .filter_map(|(o, s)| s.map(|(stable, _)| (o.after_point as f64 + 0.5, stretch(o.after_point + 1), stable)))
+        .filter_map(|(o, s)| {
+            s.map(|(stable, _)| {
+                (
+                    o.after_point as f64 + 0.5,
+                    stretch(o.after_point + 1),
+                    stable,
+                )
+            })
+        })
         .collect();
     (0..b.points.len())
         .map(|j| {
@@ -643,12 +667,22 @@ pub fn point_from(
     }) else {
         return Ok((point, orbit, false));
     };
-    let (cont_point, cont_orbit) = evaluate_point_with_effort(bot, summary, drive, Some(prev), effort)?;
+    // The previous orbit at its own resolution (a guess cut to few harmonics can fall
+    // into the other orbit's basin), continued in smaller steps of f if need be.
+    let predictor = SweepPredictor {
+        last: prev,
+        before: None,
+        earlier: None,
+    };
+    let (cont_point, cont_orbit) = evaluate_point_with_solver(bot, summary, drive, |g| {
+        periodic_orbit_predicted_with(&mut Workspaces::new(), g, Some(predictor), effort)
+    })?;
     let Some(cont) = cont_orbit else {
         return Ok((point, orbit, false));
     };
     let same = orbit.as_ref().is_some_and(|o| same_orbit(o, &cont));
-    let stable = floquet(&cont.groups, [cont.theta[0], cont.p[0], cont.w[0]]).is_ok_and(|f| f.stable);
+    let stable =
+        floquet(&cont.groups, [cont.theta[0], cont.p[0], cont.w[0]]).is_ok_and(|f| f.stable);
     if same || !stable {
         return Ok((point, orbit, same));
     }
@@ -734,7 +768,9 @@ fn coexistence_text(speeds: &[f64], shown: Option<usize>, continued: bool) -> St
     } else {
         "the one the solver finds from the loaded equilibrium"
     };
-    let (last, rest) = list.split_last().map_or(("", &[][..]), |(l, r)| (l.as_str(), r));
+    let (last, rest) = list
+        .split_last()
+        .map_or(("", &[][..]), |(l, r)| (l.as_str(), r));
     format!(
         "{count} stable motions coexist here: {} and {last}; the bot shows {origin}{which}",
         rest.join(", ")
