@@ -636,7 +636,7 @@ fn folds_in_contact(branch: &Branch) -> Vec<FoldPoint> {
         .filter_map(|fold| {
             let a = branch.points.get(fold.after_point)?;
             let b = branch.points.get(fold.after_point + 1)?;
-            (a.n_min > 0.0 && b.n_min > 0.0).then(|| FoldPoint {
+            (a.n_min > 0.0 && b.n_min > 0.0).then_some(FoldPoint {
                 f_hz: fold.f_hz,
                 mean_w: 0.5 * (a.mean_w + b.mean_w),
             })

@@ -243,6 +243,7 @@ impl Explorer {
             })
             .collect();
         data.pinned = self.pinned_curves();
+        data.branches = self.branch_overlay();
         data
     }
 }

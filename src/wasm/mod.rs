@@ -20,6 +20,7 @@ use plotters::prelude::{DrawingArea, IntoDrawingArea};
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
+mod branches;
 pub mod design;
 mod map;
 mod measured_canvas;
@@ -283,6 +284,7 @@ pub struct Explorer {
     travel: travel::TravelState,
     full_crossings: design::CrossingsShown,
     pins: pins::PinsShown,
+    branches: branches::BranchesShown,
 }
 
 /// How the bot canvas is animated (see [`Explorer::set_animation_view`]).
@@ -316,6 +318,7 @@ impl Explorer {
             travel: travel::TravelState::default(),
             full_crossings: Default::default(),
             pins: Default::default(),
+            branches: Default::default(),
         })
     }
 
