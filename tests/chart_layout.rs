@@ -452,3 +452,42 @@ fn contact_chart_labels_the_singular_force_balance_apart_from_contact_loss() {
         ("interpolated", Some("force_balance_singular"))
     );
 }
+
+/// The soft weakly damped bot zoomed on its band, with its branches drawn (unstable orbits
+/// dashed, the jump at the fold): no text overlaps at any size, and the legend names the
+/// unstable orbits and the jump (short wording on narrow canvases).
+#[test]
+fn branches_and_their_legend_entries_never_overlap() {
+    use bristlebot::explorer::branches::{branches_at, fold_windows};
+    use bristlebot::model::params::Drive;
+    use bristlebot::report::Units;
+    let s = session("k=1.5&mu=0.5&eta=0.02&f=7.65&fmin=6&fmax=10");
+    let windows = fold_windows(&s.full_curve().samples(Units::Normalised));
+    let drive = Drive {
+        freq_hz: 7.65,
+        amplitude: s.settings().amplitude(),
+    };
+    let b = branches_at(s.bot(), &drive, (6.0, 10.0), &windows).unwrap();
+    let mut data = s.chart_data();
+    data.branches = b.overlay(s.bot(), s.settings().units);
+    assert!(data.branches.has_unstable() && !data.branches.jumps.is_empty());
+    for (w, h, scale) in SIZES {
+        let drawn = drawn_at(&data, (w, h, scale));
+        if let Some(p) = problem(&drawn.labels, &drawn.marker_lines, w as f64, h as f64) {
+            panic!("soft bot at {w}x{h} (scale {scale}): {p}");
+        }
+        let texts: Vec<&str> = drawn.labels.iter().map(|l| l.text.as_str()).collect();
+        let (jump, unstable) = if w < 560 {
+            ("jump at a fold", "unstable orbit")
+        } else {
+            (
+                "jump: the orbit disappears at a fold; the bot jumps to the other branch",
+                "full model: unstable orbit (never settled on)",
+            )
+        };
+        if h >= 260 {
+            assert!(texts.contains(&jump), "{w}x{h}: {texts:?}");
+            assert!(texts.contains(&unstable), "{w}x{h}: {texts:?}");
+        }
+    }
+}

@@ -10,6 +10,7 @@ import { $, state } from "./state.js";
 import { guarded } from "./solver.js";
 import { drawChart } from "./charts.js";
 import { flushFullPoints, onCurveComplete, sweepOnMainThread } from "./sweep-pool.js";
+import { updateBranches } from "./branches.js";
 
 /** Full-model work per animation frame (ms) without workers, so dragging stays smooth. */
 const BUDGET_MS = 8;
@@ -44,6 +45,7 @@ export function updateFullCurve() {
     $("chart-status").textContent = "full model: ready";
     $("chart").dataset.state = "ready";
     drawChart();
+    updateBranches(); // the curve is complete: follow its branches around any fold
     // For the benchmark: time from navigation to the first complete chart.
     window.__firstFullChartMs ??= now;
     return;

@@ -1,6 +1,7 @@
 // The read-outs under the chart and the live-region announcement, from the Explorer's
 // read-outs JSON, which carries each read-out's text and its full-precision `data-value`.
 import { $ } from "./state.js";
+import { updateBranches } from "./branches.js";
 
 /**
  * Render every read-out from `json`, the string `Explorer.readouts()` returns: each entry
@@ -18,6 +19,8 @@ export function renderReadouts(json) {
   }
   $("sentence").textContent = r.sentence;
   announce(r.announcement);
+  // Where two stable orbits coexist at f: `#coexistence` (and its job, if f needs one).
+  updateBranches();
 }
 
 /** The live region's pending announcement and the last one made. */

@@ -1,0 +1,111 @@
+// The orbit family around folds on the page: once the full-model curve of the current
+// settings is complete, a Web Worker (branches-worker.js) follows its branches across the
+// windows where folds can be (Explorer.branchWindows: where the curve jumps or peaks
+// sharply; none for an ordinary bot, which then costs nothing) and posts polylines, folds
+// and the orbits at the current f; the chart draws the unstable orbits dashed and marks the
+// jumps, `#chart` gets `data-folds` (Hz, comma separated), `data-branches` (runs drawn) and
+// `data-branches-ms` (the worker's time), and `#coexistence` says when two stable orbits
+// coexist at f (`data-count`, `data-speeds` in mm/s). A newer input cancels the job; moving
+// f within a window asks for the orbits there again. The numbers and sentences come from
+// Rust (src/wasm/branches.rs); this module only moves them.
+import { $, state } from "./state.js";
+import { compiledModule, guarded } from "./solver.js";
+
+/** The glue's URL for the worker (both builds share it; see solver.js). */
+const GLUE_URL = new URL("../pkg/bristlebot.js", import.meta.url).href;
+
+/** The worker and the job it runs, private to this module. */
+const branches = {
+  worker: null,
+  /** Counts the jobs posted: only the latest one's result is taken. */
+  generation: 0,
+  /** What the latest job (or the shown result) is for: Explorer handle and `curveId|query`. */
+  explorer: null,
+  key: null,
+};
+
+/** The worker, started on first use; null where workers cannot start. */
+function worker() {
+  if (branches.worker !== null) return branches.worker;
+  try {
+    branches.worker = new Worker(new URL("../branches-worker.js", import.meta.url), { type: "module" });
+  } catch {
+    return null;
+  }
+  branches.worker.onmessage = guarded(onMessage);
+  branches.worker.postMessage({ type: "init", module: compiledModule(), glueUrl: GLUE_URL });
+  return branches.worker;
+}
+
+function onMessage(event) {
+  const m = event.data;
+  const explorer = state.explorer;
+  if (m.generation !== branches.generation || explorer === null || explorer !== branches.explorer) return;
+  if (m.type === "branches") {
+    $("chart").dataset.branchesMs = String(Math.round(m.ms));
+    show(explorer.setBranches(m.curveId, m.records));
+    state.dirty.chart = true;
+  } else if (m.type === "failed") {
+    show(explorer.setBranches(m.curveId ?? explorer.fullCurveId(), new Float64Array()));
+  } else if (m.type === "trapped") {
+    branches.worker = null; // it closed itself; the next job starts another
+  }
+}
+
+/** Put the branches' state JSON (Explorer.branchesState) on `#chart` and `#coexistence`. */
+function show(json) {
+  const s = JSON.parse(json);
+  const chart = $("chart");
+  if (s.known) {
+    chart.dataset.folds = s.folds;
+    chart.dataset.branches = String(s.branches);
+  } else {
+    delete chart.dataset.folds;
+    delete chart.dataset.branches;
+  }
+  const c = s.coexistence;
+  const el = $("coexistence");
+  el.dataset.count = c.count === null ? "" : String(c.count);
+  el.dataset.speeds = JSON.stringify(c.speeds_mm_s);
+  el.textContent = c.text;
+  el.hidden = c.text === "";
+  return s;
+}
+
+/** Post a job for the current curve and settings (or take "no window" at once). */
+function request(explorer, key) {
+  branches.explorer = explorer;
+  branches.key = key;
+  branches.generation += 1;
+  const windows = explorer.branchWindows();
+  const curveId = explorer.fullCurveId();
+  const w = windows.length === 0 ? null : worker();
+  if (w === null) {
+    show(explorer.setBranches(curveId, new Float64Array()));
+    return;
+  }
+  w.postMessage({ type: "job", generation: branches.generation, curveId, query: explorer.query(), windows: Array.from(windows) });
+}
+
+/**
+ * After every change of settings and when the full-model curve completes: a new curve
+ * cancels the running job (its branches are stale); a complete curve whose branches are
+ * not known, or a current f inside a window whose orbits are not known, gets a new job.
+ */
+export function updateBranches() {
+  const explorer = state.explorer;
+  if (explorer === null) return;
+  const key = `${explorer.fullCurveId()}|${explorer.query()}`;
+  const s = show(explorer.branchesState());
+  if (!explorer.isComplete()) {
+    if (branches.key !== null) {
+      branches.generation += 1;
+      branches.key = null;
+      branches.worker?.postMessage({ type: "cancel" });
+    }
+    return;
+  }
+  if (branches.explorer === explorer && branches.key === key) return;
+  if (!s.known || s.needs_job) request(explorer, key);
+  else branches.key = key;
+}
