@@ -3,11 +3,15 @@
 //! the orbits at the current frequency against `report::orbits::all_orbits`, the current
 //! point continued from the previous setting (hysteresis), and the cost.
 
-use bristlebot::explorer::branches::{branches_at, coexistence, fold_windows, Branches};
+use bristlebot::explorer::branches::{
+    branches_at, coexistence, fold_windows, point_from, Branches,
+};
 use bristlebot::explorer::query::parse_query;
 use bristlebot::explorer::Session;
 use bristlebot::model::params::Drive;
+use bristlebot::orbit::collocation::PeriodicOrbit;
 use bristlebot::report::orbits::all_orbits;
+use bristlebot::report::point::BotSummary;
 use bristlebot::report::Units;
 use std::time::Instant;
 
@@ -39,6 +43,18 @@ fn branches_of(s: &Session) -> (Branches, f64) {
     (b, start.elapsed().as_secs_f64())
 }
 
+/// The cost of `b`, computed in `seconds`, in one line.
+fn cost(b: &Branches, seconds: f64) -> String {
+    format!(
+        "{} window(s) {:?}, {} continuations, {} points, {:.1} ms",
+        b.windows.len(),
+        b.windows,
+        b.continuations,
+        b.points,
+        seconds * 1e3
+    )
+}
+
 /// The soft bot: one window around its band; the slow branch's fold at 7.5937 Hz (to the
 /// tolerance of tests/folds.rs); unstable orbits between stable ones; at 7.65 Hz the same
 /// three orbits as `all_orbits` (mean_w to 1e-6, the same stable/unstable labels), two of
@@ -47,14 +63,7 @@ fn branches_of(s: &Session) -> (Branches, f64) {
 fn soft_bot_fold_and_orbits_at_7_65_hz_match_all_orbits() {
     let s = complete(&soft(7.65));
     let (b, seconds) = branches_of(&s);
-    println!(
-        "soft bot: {} window(s) {:?}, {} continuations, {} points, {seconds:.2} s; folds {}",
-        b.windows.len(),
-        b.windows,
-        b.continuations,
-        b.points,
-        b.folds_text()
-    );
+    println!("soft bot: {}; folds {}", cost(&b, seconds), b.folds_text());
     assert!(!b.windows.is_empty(), "no window for the soft bot");
     let fold = b
         .folds
@@ -113,13 +122,7 @@ fn default_bot_has_no_folds_and_costs_nothing() {
     ] {
         let s = complete(q);
         let (b, seconds) = branches_of(&s);
-        println!(
-            "{q:?}: {} window(s), {} continuations, {} points, {:.1} ms",
-            b.windows.len(),
-            b.continuations,
-            b.points,
-            seconds * 1e3
-        );
+        println!("{q:?}: {}", cost(&b, seconds));
         assert!(b.folds.is_empty(), "{q}: {}", b.folds_text());
         assert!(
             b.at_f.is_empty() || b.stable_at_f().count() == 1,
@@ -139,6 +142,29 @@ fn default_bot_has_no_folds_and_costs_nothing() {
     let s = complete("");
     let (b, _) = branches_of(&s);
     assert_eq!((b.windows.len(), b.continuations), (0, 0));
+    // The current point continued from the previous f costs a second, well-guessed solve.
+    let bot = *s.bot();
+    let summary = BotSummary::new(&bot).expect("valid bot");
+    let drive = |f: f64| Drive {
+        freq_hz: f,
+        amplitude: s.settings().amplitude(),
+    };
+    let (_, previous, _) = point_from(&bot, &summary, &drive(7.0), None).expect("valid");
+    let previous = previous.expect("an orbit in contact at 7 Hz");
+    let time = |prev: Option<(&PeriodicOrbit, f64)>| {
+        let start = Instant::now();
+        for _ in 0..20 {
+            let (p, _, _) = point_from(&bot, &summary, &drive(7.1), prev).expect("valid");
+            assert!(p.full.mean_w.is_some());
+        }
+        start.elapsed().as_secs_f64() / 20.0 * 1e3
+    };
+    let (fresh, continued) = (time(None), time(Some((&previous, 7.0))));
+    println!("default bot, f 7 -> 7.1 Hz: point {fresh:.2} ms fresh, {continued:.2} ms with the continued orbit");
+    let (a, _, c) = point_from(&bot, &summary, &drive(7.1), Some((&previous, 7.0))).expect("valid");
+    let (b, _, _) = point_from(&bot, &summary, &drive(7.1), None).expect("valid");
+    assert!(c, "the continued orbit is the same one");
+    assert_eq!(a.full.mean_w, b.full.mean_w, "number for number");
 }
 
 /// Moving f up across the band in small steps keeps the bot on the fast branch (the one

@@ -116,32 +116,11 @@ pub fn draw_branches<DB: DrawingBackend>(
     for jump in overlay.jumps.iter().filter(|j| inside(j.f_hz)) {
         let (x, y0) = px(jump.f_hz, jump.from);
         if let Some(to) = jump.to.filter(|v| v.is_finite()) {
+            // Dotted: dashes of 2 CSS px, 4 apart.
             let y1 = px(jump.f_hz, to).1;
-            dotted_vertical(area, pen, x, (y0, y1), colour)?;
+            dashed_polyline(area, pen, &[(x, y0), (x, y1)], colour, 2.0)?;
         }
         draw_diamond(area, pen, (x as f64, y0 as f64), colour)?;
-    }
-    Ok(())
-}
-
-/// A dotted vertical line at `x` from `y.0` to `y.1` (device px): dots 2 CSS px long, 3 apart.
-fn dotted_vertical<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    pen: &Pen,
-    x: i32,
-    y: (i32, i32),
-    colour: RGBColor,
-) -> Result<(), ChartError> {
-    let (top, bottom) = (y.0.min(y.1), y.0.max(y.1));
-    let (dot, gap) = (pen.px(2.0).max(1), pen.px(3.0).max(2));
-    let style = colour.stroke_width(pen.stroke(1.5).max(1));
-    let mut at = top;
-    while at < bottom {
-        area.draw(&PathElement::new(
-            vec![(x, at), (x, (at + dot).min(bottom))],
-            style,
-        ))?;
-        at += dot + gap;
     }
     Ok(())
 }

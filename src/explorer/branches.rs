@@ -680,11 +680,12 @@ pub fn point_from(
     let Some(cont) = cont_orbit else {
         return Ok((point, orbit, false));
     };
-    let same = orbit.as_ref().is_some_and(|o| same_orbit(o, &cont));
-    let stable =
-        floquet(&cont.groups, [cont.theta[0], cont.p[0], cont.w[0]]).is_ok_and(|f| f.stable);
-    if same || !stable {
-        return Ok((point, orbit, same));
+    if orbit.as_ref().is_some_and(|o| same_orbit(o, &cont)) {
+        return Ok((point, orbit, true));
+    }
+    let state = [cont.theta[0], cont.p[0], cont.w[0]];
+    if !floquet(&cont.groups, state).is_ok_and(|f| f.stable) {
+        return Ok((point, orbit, false));
     }
     Ok((cont_point, Some(cont), true))
 }

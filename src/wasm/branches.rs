@@ -39,8 +39,14 @@ impl BranchFinder {
         }
         let pairs: Vec<(f64, f64)> = windows.chunks(2).map(|w| (w[0], w[1])).collect();
         let range = (settings.f_min_hz, settings.f_max_hz);
-        let job = BranchJob::new(&bot, settings.amplitude(), range, settings.freq_hz(), &pairs)
-            .map_err(js_error)?;
+        let job = BranchJob::new(
+            &bot,
+            settings.amplitude(),
+            range,
+            settings.freq_hz(),
+            &pairs,
+        )
+        .map_err(js_error)?;
         Ok(BranchFinder { job })
     }
 
