@@ -47,10 +47,18 @@ impl BranchOverlay {
     }
 }
 
-/// The legend entries of the branches: the unstable orbits (when drawn) and the jumps
-/// (when there are folds).
-pub fn legend_entries(pen: &Pen, overlay: &BranchOverlay, compact: bool) -> Vec<(Mark, RichText)> {
+/// The legend entries of the branches when the full model is `shown`: the unstable orbits
+/// (when drawn) and the jumps (when there are folds).
+pub fn legend_entries(
+    pen: &Pen,
+    overlay: &BranchOverlay,
+    shown: bool,
+    compact: bool,
+) -> Vec<(Mark, RichText)> {
     let mut entries = Vec::new();
+    if !shown {
+        return entries;
+    }
     if overlay.has_unstable() {
         entries.push((
             Mark::Dashed(pen.pal.full),

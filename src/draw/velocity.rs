@@ -364,8 +364,15 @@ pub fn draw_chart_with<DB: DrawingBackend>(
     let y_range = y_range(data, &show);
     // Short legend labels on narrow or short canvases (phones, the embed).
     let compact = style.compact || (size.1 as f64) / pen.scale() < 260.0;
+    let mut legend = legend_entries(&pen, data, &show, compact);
+    legend.extend(super::branches::legend_entries(
+        &pen,
+        &data.branches,
+        show.full,
+        compact,
+    ));
     let texts = ChartTexts {
-        legend: legend_items(area, &pen, legend_entries(&pen, data, &show, compact))?,
+        legend: legend_items(area, &pen, legend)?,
         placeables: placeables(area, &pen, data)?,
         caption: caption_items(area, &pen, options.caption.as_deref())?,
     };
@@ -521,13 +528,6 @@ fn legend_entries(
         wanted.push((
             Mark::Cross(pal.lost),
             t("full model: not converged (no value)", "not converged"),
-        ));
-    }
-    if show.full {
-        wanted.extend(super::branches::legend_entries(
-            pen,
-            &data.branches,
-            compact,
         ));
     }
     wanted.extend(super::pinned::legend_entries(pen, &data.pinned));
