@@ -14,18 +14,15 @@ const env = useBrowser();
 const soft = (f) => `?k=1.5&mu=0.5&eta=0.02&f=${f}&fmin=6&fmax=10`;
 
 /** Count the branch workers the page starts (window.__branchWorkers). */
-function countWorkers({ context }) {
-  return context.addInitScript(() => {
-    const Original = window.Worker;
-    window.__branchWorkers = 0;
-    window.Worker = class extends Original {
-      constructor(...args) {
-        super(...args);
-        if (String(args[0]).includes("branches-worker")) window.__branchWorkers += 1;
-      }
-    };
-  });
-}
+const countWorkers = ({ context }) => context.addInitScript(() => {
+  const Original = window.Worker;
+  window.__branchWorkers = 0;
+  // Called with `new`, a constructor that returns an object gives that object.
+  window.Worker = function CountingWorker(url, options) {
+    if (String(url).includes("branches-worker")) window.__branchWorkers += 1;
+    return new Original(url, options);
+  };
+});
 
 async function finish({ context, problems, foreign }) {
   assert.deepEqual(problems, [], "console or page errors");
