@@ -5,6 +5,7 @@ use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::periodic_orbit;
 use bristlebot::orbit::contact_limit::{contact_limit, LimitKind, ETA_TOLERANCE};
 use bristlebot::orbit::shooting::periodic_orbit_shooting_continued;
+use bristlebot::report::hopping::complete_regime;
 use bristlebot::report::point::{evaluate_point, FullStatus};
 use bristlebot::{Amplitude, BotParams, Drive, SolveError};
 use serde_json::Value;
@@ -219,57 +220,193 @@ impl Xorshift {
         self.0 ^= self.0 << 17;
         lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
     }
-}
 
-/// Issue 15 item 5, the coverage figure: random points over the sliders' ranges (k 0.5-50
-/// mN·m, alpha 5-75°, M 1-100 g, L 1-30 mm, mu 0.1-50 s/m, f 0.5-100 Hz) with eta 0-2,
-/// through `point` (reference effort). Every point gives a number or a named status, and
-/// the count of each status is printed. N = 300, not 10,000: the sample's points cost about
-/// 0.15 s each natively (up to a few seconds for the sharp orbits at large eta that end as
-/// not converged), so 300 is about what runs within 60 s. The goal, "not converged" in
-/// fewer than 0.1% of the valid points, is asserted but not met yet (about 4% of the valid
-/// points: orbits that need more than 256 harmonics at large eta), hence `ignore`:
-/// `cargo test --release --test edges -- --ignored --nocapture` prints the figure.
-#[test]
-#[ignore = "issue 15 item 5: not converged is about 4% of the valid points, not < 0.1%"]
-fn coverage_of_random_points() {
-    const N: usize = 300;
-    let mut rng = Xorshift(1);
-    let mut counts = std::collections::BTreeMap::<&'static str, usize>::new();
-    for _ in 0..N {
+    /// A random point over the sliders' ranges (k 0.5-50 mN·m, alpha 5-75°, M 1-100 g, L
+    /// 1-30 mm, mu 0.1-50 s/m, f 0.5-100 Hz) with eta 0-2.
+    fn point(&mut self) -> (BotParams, Drive) {
         let bot = BotParams {
-            stiffness_nm: rng.uniform(0.5, 50.0) * 1e-3,
-            alpha_rad: rng.uniform(5.0, 75.0).to_radians(),
-            mass_kg: rng.uniform(1.0, 100.0) * 1e-3,
-            length_m: rng.uniform(1.0, 30.0) * 1e-3,
-            mu: rng.uniform(0.1, 50.0),
+            stiffness_nm: self.uniform(0.5, 50.0) * 1e-3,
+            alpha_rad: self.uniform(5.0, 75.0).to_radians(),
+            mass_kg: self.uniform(1.0, 100.0) * 1e-3,
+            length_m: self.uniform(1.0, 30.0) * 1e-3,
+            mu: self.uniform(0.1, 50.0),
             ..BotParams::default()
         };
         let drive = Drive {
-            freq_hz: rng.uniform(0.5, 100.0),
-            amplitude: Amplitude::Eta(rng.uniform(0.0, 2.0)),
+            freq_hz: self.uniform(0.5, 100.0),
+            amplitude: Amplitude::Eta(self.uniform(0.0, 2.0)),
         };
+        (bot, drive)
+    }
+}
+
+/// Issue 15 item 1: the points of the coverage sample that collocation leaves not
+/// converged, one row each: the bot, the drive, the harmonics K and Newton iterations
+/// reached, the time, and what two independent methods say there: RK4 shooting of the
+/// contact model from the state the bot settles into (400 periods of plain RK4 from rest at
+/// 8192 steps a period, then Newton on the period map at 20 000 steps) and the hybrid
+/// model's attractor.
+#[test]
+#[ignore = "a diagnostic table: cargo test --release --test edges -- --ignored --nocapture"]
+fn classify_not_converged_points() {
+    use bristlebot::orbit::collocation::{periodic_orbit_bounded, Effort};
+    use bristlebot::orbit::hybrid::hybrid_attractor_continued;
+    use bristlebot::orbit::integrated::contact_orbit_by_shooting;
+    const N: usize = 300;
+    let mut rng = Xorshift(1);
+    println!(
+        "k_mNm alpha_deg M_g L_mm mu f_hz eta | K iterations seconds error | shooting: \
+         mean_w n_min residual | hybrid: regime mean_w flight_fraction"
+    );
+    for _ in 0..N {
+        let (bot, drive) = rng.point();
+        let Ok(eta) = drive.eta(&bot) else { continue };
+        let g = Groups::new(&bot, drive.freq_hz, eta);
+        if bristlebot::model::loaded::loaded_equilibrium_groups(g.alpha, g.epsilon).is_none() {
+            continue;
+        }
+        let start = std::time::Instant::now();
+        let result = periodic_orbit_bounded(&g, None, Effort::REFERENCE);
+        let seconds = start.elapsed().as_secs_f64();
+        let Err(e) = &result else { continue };
+        if !e.is_not_converged() {
+            continue;
+        }
+        let (k_reached, iterations) = match e {
+            SolveError::NotConverged {
+                harmonics,
+                iterations,
+                ..
+            }
+            | SolveError::IterationBudgetExhausted {
+                harmonics,
+                iterations,
+                ..
+            }
+            | SolveError::ContinuationStalled {
+                harmonics,
+                iterations,
+                ..
+            }
+            | SolveError::HarmonicsExhausted {
+                harmonics,
+                iterations,
+                ..
+            } => (*harmonics, *iterations),
+            _ => (0, 0),
+        };
+        let start = std::time::Instant::now();
+        let shooting = match contact_orbit_by_shooting(&g) {
+            Ok(s) => format!(
+                "{:.6e} {:.4} {:.1e} margin {:.3} ({:.2} s)",
+                s.orbit.mean_w,
+                s.orbit.n_min,
+                s.orbit.residual,
+                s.margin,
+                start.elapsed().as_secs_f64()
+            ),
+            Err(e) => format!("fails ({e})"),
+        };
+        let hybrid = match hybrid_attractor_continued(&g, None) {
+            Ok(h) => format!("{} {:.6e} {:.3}", h.regime, h.mean_w, h.flight_fraction),
+            Err(e) => format!("fails ({e})"),
+        };
+        println!(
+            "{:.2} {:.1} {:.1} {:.1} {:.2} {:.2} {:.3} | {k_reached} {iterations} {seconds:.2} \
+             {e} | {shooting} | {hybrid}",
+            bot.stiffness_nm * 1e3,
+            bot.alpha_rad.to_degrees(),
+            bot.mass_kg * 1e3,
+            bot.length_m * 1e3,
+            bot.mu,
+            drive.freq_hz,
+            eta
+        );
+    }
+}
+
+/// The coverage figure of `n` random points (seed 1, [`Xorshift::point`]) through the CLI's
+/// `point` path: `evaluate_point` (reference effort), then
+/// [`complete_regime`] (the orbit by integration where collocation does not converge, the
+/// hybrid model's regime where contact is lost). Each point's outcome is counted: `ok`
+/// (an orbit in contact, by collocation or by integration), `hopping`, `irregular`,
+/// `contact` (contact lost by the permanent-contact orbit, but the hybrid model settles on
+/// a coexisting motion in contact), `contact_lost` (no regime: the hybrid model fails
+/// otherwise), `singular` (`force_balance_singular`, in contact or at a touchdown),
+/// `not_converged` and `invalid` (bristles that collapse). Every point gives a number or a
+/// named status with its message. Prints the counts, the not-converged fraction of the
+/// valid points and the costliest point, and returns (fraction, worst seconds).
+fn coverage(n: usize) -> (f64, f64) {
+    let mut rng = Xorshift(1);
+    let mut counts = std::collections::BTreeMap::<&'static str, usize>::new();
+    let mut worst = (0.0_f64, String::new());
+    for _ in 0..n {
+        let (bot, drive) = rng.point();
+        let start = std::time::Instant::now();
         let status = match evaluate_point(&bot, &drive, None) {
-            Ok((report, _)) => {
+            Ok((mut report, _)) => {
+                complete_regime(&mut report, &bot, None);
                 let full = &report.full;
                 match full.status {
                     FullStatus::Ok => assert!(full.mean_w.is_some_and(f64::is_finite)),
                     _ => assert!(full.message.as_ref().is_some_and(|m| !m.is_empty())),
                 }
-                full.status.as_str()
+                match (full.status, full.hybrid.regime) {
+                    (FullStatus::ContactLost, Some(regime)) => regime.as_str(),
+                    (FullStatus::ForceBalanceSingular, _) => "singular",
+                    (status, _) => status.as_str(),
+                }
             }
             // Bristles that collapse under the weight: no bot to solve (named by the error).
             Err(_) => "invalid",
         };
+        let seconds = start.elapsed().as_secs_f64();
+        if seconds > worst.0 {
+            worst = (seconds, format!("{bot:?} {drive:?}: {status}"));
+        }
         *counts.entry(status).or_default() += 1;
     }
-    let valid = N - counts.get("invalid").copied().unwrap_or(0);
+    let valid = n - counts.get("invalid").copied().unwrap_or(0);
     let not_converged = counts.get("not_converged").copied().unwrap_or(0);
     let share = not_converged as f64 / valid as f64;
     println!(
-        "coverage over {N} random points ({valid} valid bots): {counts:?}; not converged \
-         {not_converged} = {:.2}% of the valid points",
+        "coverage over {n} random points ({valid} valid bots): {counts:?}; not converged \
+         {not_converged} = {:.3}% of the valid points; the costliest point took {:.2} s ({})",
+        100.0 * share,
+        worst.0,
+        worst.1
+    );
+    (share, worst.0)
+}
+
+/// Issue 15 item 5's target, "not converged" in fewer than 0.1% of the valid points.
+const NOT_CONVERGED_TARGET: f64 = 1e-3;
+
+/// Issue 15 item 5, the coverage figure on a CI-sized sample: 300 random points over the
+/// sliders' ranges (k 0.5-50 mN·m, alpha 5-75°, M 1-100 g, L 1-30 mm, mu 0.1-50 s/m, f
+/// 0.5-100 Hz) with eta 0-2 (before the integration fallback: ok 191, contact_lost 30,
+/// force_balance_singular 9, not_converged 9, invalid 61). None of the 239 valid points
+/// may be left not converged (the target, < 0.1%, allows none of them).
+#[test]
+fn coverage_of_random_points() {
+    let (share, _) = coverage(300);
+    assert!(
+        share < NOT_CONVERGED_TARGET,
+        "not converged in {:.2}%",
         100.0 * share
     );
-    assert!(share < 1e-3, "not converged in {:.2}%", 100.0 * share);
+}
+
+/// The coverage figure over 10,000 random points (the first 300 are the CI test's), run
+/// by hand: `cargo test --release --test edges coverage_of_10000 -- --ignored
+/// --nocapture`. RESULT_10000
+#[test]
+#[ignore = "10,000 points take several minutes: run by hand"]
+fn coverage_of_10000_random_points() {
+    let (share, _) = coverage(10_000);
+    assert!(
+        share < NOT_CONVERGED_TARGET,
+        "not converged in {:.3}%",
+        100.0 * share
+    );
 }

@@ -11,7 +11,7 @@ use bristlebot::explorer::{axis_csv, axis_points};
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::PeriodicOrbit;
 use bristlebot::orbit::shooting::periodic_orbit_shooting;
-use bristlebot::report::hopping::complete_hopping;
+use bristlebot::report::hopping::complete_regime;
 use bristlebot::report::orbits::all_orbits;
 use bristlebot::report::point::{
     complete_contact_lost_n_min, evaluate_point, PointReport, CSV_HEADER,
@@ -80,7 +80,7 @@ fn main() -> ExitCode {
                 Err(e) => return fail(&e.to_string()),
             };
             complete_contact_lost_n_min(&mut report, &bot);
-            complete_hopping(&mut report, &bot, None);
+            complete_regime(&mut report, &bot, None);
             let mut value = match serde_json::to_value(&report) {
                 Ok(v) => v,
                 Err(e) => return fail(&format!("internal error: {e}")),

@@ -95,6 +95,17 @@ pub enum HybridError {
         /// tau = Omega t where it happened.
         tau: f64,
     },
+    /// At a touchdown the denominator S(theta) - xi u C(theta) of n is already <= 0: the
+    /// landing slips so fast that the tips' force balance is singular at once (n would
+    /// have to jump to an unbounded value, a Painlevé-type paradox), beyond the model's
+    /// reach.
+    SingularTouchdown {
+        /// tau = Omega t of the touchdown.
+        tau: f64,
+        /// p = dtheta/dtau carried over from the flight (the landing's vertical velocity
+        /// in the units of theta).
+        landing_velocity: f64,
+    },
     /// The state stopped being finite.
     LeftDomain {
         /// tau where it happened.
@@ -128,6 +139,16 @@ impl fmt::Display for HybridError {
                 f,
                 "the force balance at the tips became singular after {:.2} periods: the normal \
                  force grows without bound at these settings, beyond the model's reach",
+                tau / TAU
+            ),
+            HybridError::SingularTouchdown {
+                tau,
+                landing_velocity,
+            } => write!(
+                f,
+                "the force balance at the tips is singular at a touchdown after {:.2} periods \
+                 (landing velocity p = {landing_velocity:.4}, den = S - xi u C <= 0): the \
+                 normal force grows without bound at these settings, beyond the model's reach",
                 tau / TAU
             ),
             HybridError::LeftDomain { tau } => write!(

@@ -8,6 +8,7 @@ pub mod contact_limit;
 pub mod effort;
 pub mod floquet;
 pub mod hybrid;
+pub mod integrated;
 pub mod shooting;
 pub mod transient;
 

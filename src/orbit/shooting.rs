@@ -124,18 +124,49 @@ pub fn periodic_orbit_shooting_continued(
     g: &Groups,
     steps: usize,
 ) -> Result<ShootingOrbit, SolveError> {
-    match periodic_orbit_shooting(g, steps) {
-        Ok(o) => return Ok(o),
-        Err(e @ (SolveError::Param(_) | SolveError::NoStartingGuess { .. })) => return Err(e),
-        Err(_) => {}
+    shooting_continued_from(g, steps, None).map_err(|stalled| stalled.error)
+}
+
+/// Where a shooting continuation in eta stopped: the error, and the last orbit it solved
+/// on the way (`None` if it solved none).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShootingStalled {
+    /// Why it stopped (as [`periodic_orbit_shooting_continued`]'s error).
+    pub error: SolveError,
+    /// The orbit at the largest eta reached, and that eta.
+    pub last: Option<(ShootingOrbit, f64)>,
+}
+
+/// As [`periodic_orbit_shooting_continued`], continued from `start` (an orbit already
+/// solved at a smaller eta, with that eta) instead of from the linear solution at rest;
+/// on failure it also gives the last orbit reached ([`ShootingStalled`]).
+pub fn shooting_continued_from(
+    g: &Groups,
+    steps: usize,
+    start: Option<(ShootingOrbit, f64)>,
+) -> Result<ShootingOrbit, ShootingStalled> {
+    let stalled = |error| ShootingStalled { error, last: None };
+    if start.is_none() {
+        match periodic_orbit_shooting(g, steps) {
+            Ok(o) => return Ok(o),
+            Err(e @ (SolveError::Param(_) | SolveError::NoStartingGuess { .. })) => {
+                return Err(stalled(e))
+            }
+            Err(_) => {}
+        }
+    } else {
+        check_steps(steps).map_err(stalled)?;
     }
+    // Fractions of the way from the start's eta (0 without one) to g.eta.
+    let eta_start = start.as_ref().map_or(0.0, |(_, eta)| *eta);
+    let mut last = start.map(|(o, _)| o);
     let mut reached = 0.0_f64;
     let mut step = 0.25;
-    let mut last: Option<ShootingOrbit> = None;
     let mut iterations = 0;
+    let eta_at = |s: f64| eta_start + (g.eta - eta_start) * s;
     while step >= MIN_SHOOTING_STEP {
         let s = (reached + step).min(1.0);
-        let gs = g.with_eta(g.eta * s);
+        let gs = g.with_eta(eta_at(s));
         let attempt = match &last {
             Some(o) => shoot_from(&gs, steps, o.y0),
             None => periodic_orbit_shooting(&gs, steps),
@@ -151,13 +182,17 @@ pub fn periodic_orbit_shooting_continued(
             Err(_) => step *= 0.5,
         }
     }
-    Err(SolveError::ContinuationStalled {
-        eta_reached: g.eta * reached,
-        eta_target: g.eta,
-        step,
-        min_step: MIN_SHOOTING_STEP,
-        iterations,
-        harmonics: 0,
+    let eta_reached = eta_at(reached);
+    Err(ShootingStalled {
+        error: SolveError::ContinuationStalled {
+            eta_reached,
+            eta_target: g.eta,
+            step,
+            min_step: MIN_SHOOTING_STEP,
+            iterations,
+            harmonics: 0,
+        },
+        last: last.map(|o| (o, eta_reached)),
     })
 }
 

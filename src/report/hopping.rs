@@ -2,11 +2,13 @@
 //! irregular or (a coexisting orbit found by the integration) contact, with its mean
 //! velocity and flight fraction (docs/MODEL.md, "Hopping: the hybrid model").
 
-use crate::model::groups::Groups;
+use crate::error::SolveError;
+use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::params::BotParams;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort};
-use crate::orbit::hybrid::{hybrid_attractor_continued, State};
-use crate::report::point::{FullStatus, PointReport};
+use crate::orbit::hybrid::{hybrid_attractor_continued, HybridError, State};
+use crate::orbit::integrated::{contact_orbit_by_shooting, IntegratedOrbit, FINE_STEPS};
+use crate::report::point::{FullModel, FullStatus, NMinMethod, PointReport};
 pub use crate::report::regime::{HybridReport, Regime};
 
 /// The state (theta, p, w) at tau = 0 of the collocation orbit allowing contact loss,
@@ -31,19 +33,135 @@ pub fn complete_hopping(
         return None;
     }
     let g = Groups::new(bot, report.f_hz, report.eta);
-    let scale = crate::model::groups::velocity_scale_mm_s(bot, report.f_hz);
     let start = previous.or_else(|| contact_lost_start(&g));
+    hopping_from(report, bot, start)
+}
+
+/// The hybrid model's motion of a `contact_lost` report from `start` (rest when None).
+/// Where the hybrid model meets the singular force balance (at a touchdown, or in a
+/// contact phase of every motion tried) the status becomes `force_balance_singular`,
+/// with a message that says where; `regime_message` keeps the hybrid model's own words.
+fn hopping_from(report: &mut PointReport, bot: &BotParams, start: Option<State>) -> Option<State> {
+    let g = Groups::new(bot, report.f_hz, report.eta);
+    let scale = velocity_scale_mm_s(bot, report.f_hz);
     match hybrid_attractor_continued(&g, start) {
         Ok(orbit) => {
             report.full.hybrid = HybridReport::of_hybrid_orbit(&orbit, scale);
             Some(orbit.y0)
         }
         Err(e) => {
+            if matches!(
+                e,
+                HybridError::SingularTouchdown { .. } | HybridError::ForceBalanceSingular { .. }
+            ) {
+                report.full.status = FullStatus::ForceBalanceSingular;
+                report.full.message = Some(format!(
+                    "force balance singular in the hybrid model: the orbit in permanent \
+                     contact loses contact (n <= 0), and with flight phases {e}"
+                ));
+            }
             report.full.hybrid = HybridReport {
                 regime_message: Some(e.to_string()),
                 ..HybridReport::default()
             };
             None
         }
+    }
+}
+
+/// Complete a point's report where the collocation left it open (CLI `point` and
+/// `curve`): a `not_converged` point gets the orbit by integration
+/// ([`complete_not_converged`]), and a `contact_lost` point (also one that the integration
+/// finds to lose contact) the hybrid model's regime ([`complete_hopping`]). Returns the
+/// hybrid motion's state at tau = 0 (for the next point of a sweep), if there is one.
+pub fn complete_regime(
+    report: &mut PointReport,
+    bot: &BotParams,
+    previous: Option<State>,
+) -> Option<State> {
+    match complete_not_converged(report, bot) {
+        Some(Integrated::ContactLost(start)) => hopping_from(report, bot, previous.or(start)),
+        Some(Integrated::InContact) => None,
+        None => complete_hopping(report, bot, previous),
+    }
+}
+
+/// What [`complete_not_converged`] made of a report.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrated {
+    /// An orbit in contact, now the report's (status `ok`).
+    InContact,
+    /// The branch of orbits in contact ends before the point (status `contact_lost`), with
+    /// the contact model's orbit at the point when the integration found one (n_min <= 0).
+    ContactLost(Option<State>),
+}
+
+/// Where collocation left `report` `not_converged` (typically an orbit that needs more
+/// harmonics than the solve allows), find the contact model's orbit by RK4 shooting
+/// continued in eta ([`contact_orbit_by_shooting`]). The report then carries its verdict:
+/// `ok` with mean_w, mean velocity and n_min from the integration (`n_min_method`
+/// `shooting`, `residual` the periodicity defect, `harmonics` 0, the method in
+/// `message`); `contact_lost` (n_min <= 0 at the point, or the family of orbits in
+/// contact ending on the way) or `force_balance_singular`, each with its message. A point
+/// that the integration does not settle either stays `not_converged`, both reasons in its
+/// message. Returns None (and changes nothing) for reports of other statuses.
+pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Option<Integrated> {
+    if report.full.status != FullStatus::NotConverged {
+        return None;
+    }
+    let g = Groups::new(bot, report.f_hz, report.eta);
+    let scale = velocity_scale_mm_s(bot, report.f_hz);
+    let collocation = report.full.message.take().unwrap_or_default();
+    match contact_orbit_by_shooting(&g) {
+        Ok(found) if found.orbit.n_min > 0.0 => {
+            report.full = integrated_full_model(&found, scale, &collocation);
+            Some(Integrated::InContact)
+        }
+        Ok(found) => {
+            let lost = SolveError::ContactLost {
+                n_min: Some(found.orbit.n_min),
+                eta_reached: g.eta,
+            };
+            report.full = FullModel::from_result(&Err(lost), scale);
+            report.full.n_min_method = Some(NMinMethod::Shooting);
+            Some(Integrated::ContactLost(Some(found.orbit.y0)))
+        }
+        Err(e @ (SolveError::ContactLost { .. } | SolveError::ForceBalanceSingular { .. })) => {
+            let lost = matches!(e, SolveError::ContactLost { .. });
+            report.full = FullModel::from_result(&Err(e), scale);
+            report.full.message =
+                report.full.message.take().map(|m| {
+                    format!("{m} (found by RK4 shooting continued in eta; {collocation})")
+                });
+            lost.then_some(Integrated::ContactLost(None))
+        }
+        Err(e) => {
+            report.full.message =
+                Some(format!("{collocation}; RK4 shooting continued in eta: {e}"));
+            None
+        }
+    }
+}
+
+/// The report of an orbit in contact found by integration (`collocation`: why collocation
+/// did not resolve it).
+fn integrated_full_model(found: &IntegratedOrbit, scale: f64, collocation: &str) -> FullModel {
+    let o = &found.orbit;
+    FullModel {
+        status: FullStatus::Ok,
+        mean_w: Some(o.mean_w),
+        mean_velocity_mm_s: Some(o.mean_w * scale),
+        n_min: Some(o.n_min),
+        contact: true,
+        residual: Some(o.residual),
+        iterations: found.iterations,
+        harmonics: 0,
+        n_min_method: Some(NMinMethod::Shooting),
+        message: Some(format!(
+            "orbit found by RK4 shooting ({FINE_STEPS} steps a period, periodicity defect \
+             {:.1e}, force-balance margin {:.3}): {collocation}",
+            o.residual, found.margin
+        )),
+        hybrid: HybridReport::of_contact_orbit(Some(o.mean_w), scale),
     }
 }

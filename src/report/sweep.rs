@@ -268,7 +268,9 @@ pub fn frequency_sweep(
 
 /// As [`frequency_sweep`], with the hybrid model's regime filled in at every point that
 /// loses contact (the CLI's `curve`), each started from the previous such point's motion
-/// ([`crate::report::hopping::complete_hopping`]).
+/// ([`crate::report::hopping::complete_hopping`]), and the orbit by integration at every
+/// point that collocation leaves not converged
+/// ([`crate::report::hopping::complete_not_converged`]).
 pub fn frequency_sweep_with_hopping(
     bot: &BotParams,
     amplitude: Amplitude,
@@ -277,7 +279,7 @@ pub fn frequency_sweep_with_hopping(
     let mut rows = frequency_sweep(bot, amplitude, frequencies)?;
     let mut previous = None;
     for row in &mut rows {
-        previous = crate::report::hopping::complete_hopping(row, bot, previous);
+        previous = crate::report::hopping::complete_regime(row, bot, previous);
     }
     Ok(rows)
 }

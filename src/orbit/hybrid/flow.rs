@@ -499,7 +499,7 @@ impl<'f, 'o> Motion<'f, 'o> {
         self.flight_time += span;
         self.tau += span;
         if touchdown.is_some() {
-            self.touchdown();
+            self.touchdown()?;
         } else {
             self.tau = self.tau_end;
             self.emit_here(0.0);
@@ -519,9 +519,18 @@ impl<'f, 'o> Motion<'f, 'o> {
     }
 
     /// The touchdown at the current time: the saltation, the switch to contact and the
-    /// way back onto the RK4 grid.
-    fn touchdown(&mut self) {
+    /// way back onto the RK4 grid. A landing whose force balance is singular at once
+    /// (den = S - xi u C <= 0 at theta = 0 with the landing's velocity) is
+    /// [`HybridError::SingularTouchdown`].
+    fn touchdown(&mut self) -> Result<(), HybridError> {
         self.s[0] = 0.0;
+        let den = self.flow.model.local(0.0, self.s[1], self.s[2]).den;
+        if !(den > 0.0) {
+            return Err(HybridError::SingularTouchdown {
+                tau: self.tau,
+                landing_velocity: self.s[1],
+            });
+        }
         // Saltation at touchdown: the contact field at theta = 0 differs from the flight
         // field in v' by -kappa v² / gamma, and q' = v.
         if self.with_jacobian {
@@ -534,6 +543,7 @@ impl<'f, 'o> Motion<'f, 'o> {
         self.k =
             (((self.tau - self.tau0) / self.h).floor().max(0.0) as usize).min(self.total_steps);
         self.emit_here(0.0);
+        Ok(())
     }
 
     /// What the run gave, once at its end.
