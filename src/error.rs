@@ -142,6 +142,22 @@ pub enum SolveError {
         /// Harmonics K of the last orbit solved on the way (0 if none).
         harmonics: usize,
     },
+    /// The solve spent its budget of LU work (the costly part of Newton's method on the
+    /// large grids) before reaching the orbit: a bound on the cost, not a verdict on the
+    /// model (the reference solve then looks for the orbit by integration).
+    WorkBudgetExhausted {
+        /// LU work spent, in factorisations of the largest grid's Newton matrix (513
+        /// points, 1026 unknowns).
+        work: f64,
+        /// The budget, in the same unit.
+        max_work: f64,
+        /// Largest amplitude eta at which an orbit was solved on the way (0 if none).
+        eta_reached: f64,
+        /// Harmonics K of the last orbit solved on the way (0 if none).
+        harmonics: usize,
+        /// Newton iterations spent.
+        iterations: usize,
+    },
     /// Continuation in eta from 0 stalled: Newton failed from the previous orbit even after
     /// the step in eta was halved below the smallest step allowed, so the branch of orbits
     /// could not be followed past `eta_reached` (a fold, or orbits Newton cannot resolve).
@@ -244,6 +260,18 @@ impl SolveError {
                 "the budget of {max_iterations} Newton iterations was spent ({iterations} used) \
                  after reaching eta = {eta_reached:.6} with {harmonics} harmonics"
             ),
+            SolveError::WorkBudgetExhausted {
+                work,
+                max_work,
+                eta_reached,
+                harmonics,
+                iterations,
+            } => write!(
+                f,
+                "the budget of LU work ({max_work} factorisations of the largest grid's \
+                 Newton matrix) was spent ({work:.1} used, {iterations} Newton iterations) \
+                 after reaching eta = {eta_reached:.6} with {harmonics} harmonics"
+            ),
             SolveError::ContinuationStalled {
                 eta_reached,
                 eta_target,
@@ -335,6 +363,7 @@ impl fmt::Display for SolveError {
             ),
             SolveError::NotConverged { .. }
             | SolveError::IterationBudgetExhausted { .. }
+            | SolveError::WorkBudgetExhausted { .. }
             | SolveError::ContinuationStalled { .. }
             | SolveError::HarmonicsExhausted { .. }
             | SolveError::NoStartingGuess { .. }

@@ -255,7 +255,7 @@ fn classify_not_converged_points() {
     const N: usize = 300;
     let mut rng = Xorshift(1);
     println!(
-        "k_mNm alpha_deg M_g L_mm mu f_hz eta | K iterations seconds error | shooting: \
+        "k_mNm alpha_deg M_g L_mm mu f_hz eta | K iterations CPU-seconds error | shooting: \
          mean_w n_min residual | hybrid: regime mean_w flight_fraction"
     );
     for _ in 0..N {
@@ -265,9 +265,7 @@ fn classify_not_converged_points() {
         if bristlebot::model::loaded::loaded_equilibrium_groups(g.alpha, g.epsilon).is_none() {
             continue;
         }
-        let start = std::time::Instant::now();
-        let result = periodic_orbit_bounded(&g, None, Effort::REFERENCE);
-        let seconds = start.elapsed().as_secs_f64();
+        let (result, seconds) = cost_of(|| periodic_orbit_bounded(&g, None, Effort::REFERENCE));
         let Err(e) = &result else { continue };
         if !e.is_not_converged() {
             continue;
@@ -292,18 +290,19 @@ fn classify_not_converged_points() {
                 harmonics,
                 iterations,
                 ..
+            }
+            | SolveError::WorkBudgetExhausted {
+                harmonics,
+                iterations,
+                ..
             } => (*harmonics, *iterations),
             _ => (0, 0),
         };
-        let start = std::time::Instant::now();
-        let shooting = match contact_orbit_by_shooting(&g) {
+        let (by_shooting, shooting_seconds) = cost_of(|| contact_orbit_by_shooting(&g));
+        let shooting = match by_shooting {
             Ok(s) => format!(
                 "{:.6e} {:.4} {:.1e} margin {:.3} ({:.2} s)",
-                s.orbit.mean_w,
-                s.orbit.n_min,
-                s.orbit.residual,
-                s.margin,
-                start.elapsed().as_secs_f64()
+                s.orbit.mean_w, s.orbit.n_min, s.orbit.residual, s.margin, shooting_seconds
             ),
             Err(e) => format!("fails ({e})"),
         };
@@ -325,6 +324,25 @@ fn classify_not_converged_points() {
     }
 }
 
+/// This thread's CPU time (s), from /proc/thread-self/schedstat (Linux), for costs that do
+/// not depend on how loaded the machine is; None where it cannot be read.
+fn cpu_seconds() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
+/// The cost of `run`: CPU seconds where they can be read, else wall-clock seconds.
+fn cost_of<T>(run: impl FnOnce() -> T) -> (T, f64) {
+    let (cpu, wall) = (cpu_seconds(), std::time::Instant::now());
+    let out = run();
+    let seconds = match (cpu, cpu_seconds()) {
+        (Some(a), Some(b)) => b - a,
+        _ => wall.elapsed().as_secs_f64(),
+    };
+    (out, seconds)
+}
+
 /// The coverage figure of `n` random points (seed 1, [`Xorshift::point`]) through the CLI's
 /// `point` path: `evaluate_point` (reference effort), then
 /// [`complete_regime`] (the orbit by integration where collocation does not converge, the
@@ -340,12 +358,16 @@ fn coverage(n: usize) -> (f64, f64) {
     let mut rng = Xorshift(1);
     let mut counts = std::collections::BTreeMap::<&'static str, usize>::new();
     let mut worst = (0.0_f64, String::new());
-    for _ in 0..n {
+    for i in 0..n {
         let (bot, drive) = rng.point();
-        let start = std::time::Instant::now();
-        let status = match evaluate_point(&bot, &drive, None) {
-            Ok((mut report, _)) => {
+        let (evaluated, seconds) = cost_of(|| {
+            evaluate_point(&bot, &drive, None).map(|(mut report, _)| {
                 complete_regime(&mut report, &bot, None);
+                report
+            })
+        });
+        let status = match evaluated {
+            Ok(report) => {
                 let full = &report.full;
                 match full.status {
                     FullStatus::Ok => assert!(full.mean_w.is_some_and(f64::is_finite)),
@@ -360,24 +382,29 @@ fn coverage(n: usize) -> (f64, f64) {
             // Bristles that collapse under the weight: no bot to solve (named by the error).
             Err(_) => "invalid",
         };
-        let seconds = start.elapsed().as_secs_f64();
         if seconds > worst.0 {
             worst = (seconds, format!("{bot:?} {drive:?}: {status}"));
         }
         *counts.entry(status).or_default() += 1;
+        if (i + 1) % PROGRESS_EVERY == 0 && i + 1 < n {
+            println!("after {} points: {counts:?}", i + 1);
+        }
     }
     let valid = n - counts.get("invalid").copied().unwrap_or(0);
     let not_converged = counts.get("not_converged").copied().unwrap_or(0);
     let share = not_converged as f64 / valid as f64;
     println!(
         "coverage over {n} random points ({valid} valid bots): {counts:?}; not converged \
-         {not_converged} = {:.3}% of the valid points; the costliest point took {:.2} s ({})",
+         {not_converged} = {:.3}% of the valid points; the costliest point took {:.2} s of CPU ({})",
         100.0 * share,
         worst.0,
         worst.1
     );
     (share, worst.0)
 }
+
+/// Counts are printed along the way every this many points.
+const PROGRESS_EVERY: usize = 500;
 
 /// Issue 15 item 5's target, "not converged" in fewer than 0.1% of the valid points.
 const NOT_CONVERGED_TARGET: f64 = 1e-3;

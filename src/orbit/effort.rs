@@ -16,6 +16,13 @@ pub const TAIL_TOLERANCE: f64 = 1e-10;
 /// `tests/full_model.rs`.
 pub const INTERACTIVE_TAIL_TOLERANCE: f64 = 1e-8;
 
+/// The reference solve's budget of LU work, in factorisations of the largest grid's
+/// Newton matrix: about 0.6 s natively. An orbit that converges on the largest grids from
+/// scratch spends 2 to 4 of them; past this the orbit is looked for by integration
+/// instead (`orbit::integrated`), which costs 0.1-0.5 s where collocation runs out of
+/// harmonics.
+pub const REFERENCE_MAX_WORK: f64 = 6.0;
+
 /// How hard the solver may try: the spectral tail to reach, the most harmonics, and the
 /// most Newton iterations over all levels and continuation steps of one solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,6 +37,10 @@ pub struct Effort {
     /// Most shaker periods the last fallback integrates from rest to find the orbit the
     /// bot settles into (0: no such fallback); see `collocation::settling`.
     pub settling_periods: usize,
+    /// Most LU work of one solve, in factorisations of the largest grid's Newton matrix
+    /// (about 0.1 s each natively; see [`super::collocation::Workspaces::factorisation_work`]);
+    /// infinite where the harmonics are few or the caller bounds the cost otherwise.
+    pub max_work: f64,
     /// Try the half-period mirror problem when the direct path fails (doubles the cost of
     /// a failure, so the page does without it).
     pub use_symmetry: bool,
@@ -42,6 +53,7 @@ impl Effort {
         max_harmonics: MAX_HARMONICS,
         max_iterations: 100_000,
         settling_periods: 1600,
+        max_work: REFERENCE_MAX_WORK,
         use_symmetry: true,
     };
     /// The page: interactive accuracy, at most 64 harmonics (a 258x258 Newton matrix, about
@@ -53,6 +65,7 @@ impl Effort {
         max_harmonics: 64,
         max_iterations: 120,
         settling_periods: 400,
+        max_work: f64::INFINITY,
         use_symmetry: false,
     };
     /// Root searches on n_min (the contact limit, run in a worker): interactive tail, but
@@ -63,6 +76,7 @@ impl Effort {
         max_harmonics: MAX_HARMONICS,
         max_iterations: 100_000,
         settling_periods: 0,
+        max_work: f64::INFINITY,
         use_symmetry: false,
     };
     /// The page's current point: reference accuracy (its read-outs are compared with the

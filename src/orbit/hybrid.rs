@@ -269,27 +269,53 @@ pub fn hybrid_attractor_continued(
     continued(g, start, CONTINUATION_DEPTH)
 }
 
+/// Most RK4 steps (all attempts, at each flow's resolution) that
+/// [`hybrid_attractor_continued`] spends on the continuation below the direct attempt:
+/// about 0.5 s natively. Where the continuation would cost more, the direct attempt's
+/// error stands.
+pub const MAX_CONTINUATION_RK4_STEPS: usize = 4_000_000;
+
 /// [`hybrid_attractor_continued`] with `depth` halvings left.
 fn continued(g: &Groups, start: Option<State>, depth: usize) -> Result<HybridOrbit, HybridError> {
     let direct = hybrid_attractor(g, start);
     let Err(error) = direct else { return direct };
+    let mut budget = MAX_CONTINUATION_RK4_STEPS;
+    continued_within(g, depth, &mut budget).ok_or(error)
+}
+
+/// The RK4 steps an attractor search at `flow` costs: its periods when it succeeded, the
+/// transient's when it failed (it fails on the way).
+fn attractor_cost(flow: &HybridFlow, result: &Result<HybridOrbit, HybridError>) -> usize {
+    let periods = match result {
+        Ok(o) => o.periods_integrated,
+        Err(_) => TRANSIENT_PERIODS,
+    };
+    periods.saturating_mul(flow.steps_per_period)
+}
+
+/// The motion at `g` by continuation from eta / 2 ([`hybrid_attractor_continued`]'s
+/// steps), `depth` halvings left, within `budget` RK4 steps (decreased by what is spent);
+/// None when it fails or the budget runs out.
+fn continued_within(g: &Groups, depth: usize, budget: &mut usize) -> Option<HybridOrbit> {
     if depth == 0 {
-        return Err(error);
+        return None;
     }
-    let Ok(mut orbit) = continued(&g.with_eta(0.5 * g.eta), None, depth - 1) else {
-        return Err(error);
+    let half = g.with_eta(0.5 * g.eta);
+    let (flow, theta_e) = default_flow(&half).ok()?;
+    let direct = attractor_of(&flow, [theta_e, 0.0, 0.0]);
+    *budget = budget.checked_sub(attractor_cost(&flow, &direct))?;
+    let mut orbit = match direct {
+        Ok(o) => o,
+        Err(_) => continued_within(&half, depth - 1, budget)?,
     };
     for i in 1..=CONTINUATION_STEPS {
         let eta = g.eta * (0.5 + 0.5 * i as f64 / CONTINUATION_STEPS as f64);
-        let gi = g.with_eta(eta);
-        let (flow, _) = default_flow(&gi)?;
-        orbit = match attractor_of(&flow, orbit.y0) {
-            Ok(o) => o,
-            Err(e) if i == CONTINUATION_STEPS => return Err(e),
-            Err(_) => return Err(error),
-        };
+        let (flow, _) = default_flow(&g.with_eta(eta)).ok()?;
+        let next = attractor_of(&flow, orbit.y0);
+        *budget = budget.checked_sub(attractor_cost(&flow, &next))?;
+        orbit = next.ok()?;
     }
-    Ok(orbit)
+    Some(orbit)
 }
 
 /// A converged Newton solve of P^m(y) = y.

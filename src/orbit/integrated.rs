@@ -18,7 +18,7 @@ use crate::model::loaded::loaded_equilibrium_groups;
 use crate::model::rhs::Model;
 use crate::numerics::rk4;
 use crate::orbit::hybrid::flow::steps_per_period;
-use crate::orbit::shooting::{shoot_from, shooting_continued_from, ShootingOrbit};
+use crate::orbit::shooting::{shoot_from, shoot_within, shooting_continued_within, ShootingOrbit};
 use std::f64::consts::TAU;
 
 /// RK4 steps a period of the polished orbit: as the CLI's `--check` (step 3e-4 in tau).
@@ -72,7 +72,7 @@ fn force_balance_along(m: &Model, y0: [f64; 3], steps: usize) -> (f64, f64) {
 /// Restarts of the shooting continuation from the last orbit it reached: each restart's
 /// smallest step is 1/64 of the way still left, so that the steps shrink geometrically
 /// where the branch sharpens (Newton on the period map has no line search).
-pub const MAX_RESTARTS: usize = 8;
+pub const MAX_RESTARTS: usize = 4;
 
 /// One orbit on the continuation's way: its eta, n_min and force-balance margin.
 #[derive(Debug, Clone, Copy)]
@@ -133,6 +133,15 @@ fn boundary_ahead(last: OnTheWay, before: Option<OnTheWay>, eta_target: f64) -> 
     }
 }
 
+/// Most RK4 steps a period of the coarse continuation (the hybrid flow's resolution,
+/// capped): it only has to stay on the branch; the orbit reported is polished at
+/// [`FINE_STEPS`].
+pub const MAX_COARSE_STEPS: usize = 4096;
+
+/// Newton iterations per continuation step: from the previous orbit a step that
+/// converges takes 3 to 5, so a step that needs more is better halved.
+pub const STEP_ITERATIONS: usize = 8;
+
 /// The neighbour whose orbit gives the rates of n_min and the margin at a stall, as a
 /// fraction of the eta reached below it.
 const NEIGHBOUR_STEP: f64 = 1e-3;
@@ -156,7 +165,7 @@ pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, SolveErr
             epsilon: g.epsilon,
         })?
         .theta_e;
-    let coarse_steps = steps_per_period(&m, theta_e).min(FINE_STEPS);
+    let coarse_steps = steps_per_period(&m, theta_e).min(MAX_COARSE_STEPS);
     let mut start = None;
     let mut reached: Option<f64> = None;
     // The amplitude the continuation heads for: g's, or nearer after a restart that made
@@ -164,16 +173,20 @@ pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, SolveErr
     let mut heading = g.eta;
     let mut restarts = 0;
     let coarse = loop {
-        let stalled =
-            match shooting_continued_from(&g.with_eta(heading), coarse_steps, start.take()) {
-                Ok(o) if heading == g.eta => break o,
-                Ok(o) => {
-                    start = Some((o, heading));
-                    heading = g.eta;
-                    continue;
-                }
-                Err(stalled) => stalled,
-            };
+        let stalled = match shooting_continued_within(
+            &g.with_eta(heading),
+            coarse_steps,
+            start.take(),
+            STEP_ITERATIONS,
+        ) {
+            Ok(o) if heading == g.eta => break o,
+            Ok(o) => {
+                start = Some((o, heading));
+                heading = g.eta;
+                continue;
+            }
+            Err(stalled) => stalled,
+        };
         let Some((last, eta_reached)) = stalled.last else {
             return Err(stalled.error);
         };
@@ -184,9 +197,14 @@ pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, SolveErr
             let here = OnTheWay::of(g, &last, eta_reached, coarse_steps);
             // A neighbour just below, for the rates at which n_min and the margin fall.
             let eta_below = eta_reached * (1.0 - NEIGHBOUR_STEP);
-            let below = shoot_from(&g.with_eta(eta_below), coarse_steps, last.y0)
-                .ok()
-                .map(|o| OnTheWay::of(g, &o, eta_below, coarse_steps));
+            let below = shoot_within(
+                &g.with_eta(eta_below),
+                coarse_steps,
+                last.y0,
+                STEP_ITERATIONS,
+            )
+            .ok()
+            .map(|o| OnTheWay::of(g, &o, eta_below, coarse_steps));
             return Err(boundary_ahead(here, below, g.eta).unwrap_or(stalled.error));
         }
         if !progressed {

@@ -145,6 +145,17 @@ pub fn shooting_continued_from(
     steps: usize,
     start: Option<(ShootingOrbit, f64)>,
 ) -> Result<ShootingOrbit, ShootingStalled> {
+    shooting_continued_within(g, steps, start, MAX_SHOOTING_ITERATIONS)
+}
+
+/// As [`shooting_continued_from`], each step's Newton method giving up after
+/// `max_iterations` iterations ([`shoot_within`]).
+pub fn shooting_continued_within(
+    g: &Groups,
+    steps: usize,
+    start: Option<(ShootingOrbit, f64)>,
+    max_iterations: usize,
+) -> Result<ShootingOrbit, ShootingStalled> {
     let stalled = |error| ShootingStalled { error, last: None };
     if start.is_none() {
         match periodic_orbit_shooting(g, steps) {
@@ -168,7 +179,7 @@ pub fn shooting_continued_from(
         let s = (reached + step).min(1.0);
         let gs = g.with_eta(eta_at(s));
         let attempt = match &last {
-            Some(o) => shoot_from(&gs, steps, o.y0),
+            Some(o) => shoot_within(&gs, steps, o.y0, max_iterations),
             None => periodic_orbit_shooting(&gs, steps),
         };
         match attempt {
@@ -202,6 +213,17 @@ pub fn shooting_continued_from(
 /// ([`SolveError::SingularNewtonMatrix`]); no convergence within 30 iterations
 /// ([`SolveError::NotConverged`], with the last residual).
 pub fn shoot_from(g: &Groups, steps: usize, start: [f64; 3]) -> Result<ShootingOrbit, SolveError> {
+    shoot_within(g, steps, start, MAX_SHOOTING_ITERATIONS)
+}
+
+/// As [`shoot_from`], giving up after `max_iterations` Newton iterations (a continuation
+/// whose steps start near the orbit needs 3 to 5; a failing step then costs less).
+pub fn shoot_within(
+    g: &Groups,
+    steps: usize,
+    start: [f64; 3],
+    max_iterations: usize,
+) -> Result<ShootingOrbit, SolveError> {
     check_steps(steps)?;
     let m = Model::new(g);
     let mut y = start;
@@ -210,7 +232,7 @@ pub fn shoot_from(g: &Groups, steps: usize, start: [f64; 3]) -> Result<ShootingO
         [end[0] - y[0], end[1] - y[1], end[2] - y[2]]
     };
     let mut res = f64::NAN;
-    for iteration in 1..=MAX_SHOOTING_ITERATIONS {
+    for iteration in 1..=max_iterations {
         let r = map(y);
         res = r.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         if !res.is_finite() {
@@ -257,7 +279,7 @@ pub fn shoot_from(g: &Groups, steps: usize, start: [f64; 3]) -> Result<ShootingO
     }
     Err(SolveError::NotConverged {
         residual: res,
-        iterations: MAX_SHOOTING_ITERATIONS,
+        iterations: max_iterations,
         harmonics: 0,
     })
 }

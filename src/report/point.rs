@@ -143,6 +143,11 @@ impl FullModel {
                         iterations,
                         harmonics,
                         ..
+                    }
+                    | SolveError::WorkBudgetExhausted {
+                        iterations,
+                        harmonics,
+                        ..
                     } => (
                         FullStatus::NotConverged,
                         None,

@@ -194,6 +194,15 @@ pub(super) fn continue_in_eta(
         if branch.iterations > effort.max_iterations {
             return Err(branch.budget_exhausted(effort));
         }
+        if workspaces.solve_work() > effort.max_work {
+            return Err(branch.stopped(SolveError::WorkBudgetExhausted {
+                work: workspaces.solve_work(),
+                max_work: effort.max_work,
+                eta_reached: branch.eta_reached(),
+                harmonics: branch.harmonics(),
+                iterations: branch.iterations,
+            }));
+        }
         let s = (branch.reached + branch.step).min(1.0);
         let gs = g.with_eta(branch.target * s);
         let guess = branch.guess(g, &gs, s)?;

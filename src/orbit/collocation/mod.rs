@@ -487,7 +487,8 @@ fn iterations_of(result: &Result<PeriodicOrbit, SolveError>) -> usize {
             SolveError::NotConverged { iterations, .. }
             | SolveError::IterationBudgetExhausted { iterations, .. }
             | SolveError::ContinuationStalled { iterations, .. }
-            | SolveError::HarmonicsExhausted { iterations, .. },
+            | SolveError::HarmonicsExhausted { iterations, .. }
+            | SolveError::WorkBudgetExhausted { iterations, .. },
         ) => *iterations,
         Err(_) => 0,
     }
@@ -505,6 +506,9 @@ fn solve_inner(
     mirrored: bool,
 ) -> Result<PeriodicOrbit, SolveError> {
     let theta_e = check_groups(g)?;
+    if !mirrored {
+        workspaces.begin_solve();
+    }
     let mut iterations = 0;
     let start_kind = start;
     let guess = match start {
@@ -541,7 +545,11 @@ fn solve_inner(
     }
     let mut direct = continue_in_eta(workspaces, g, theta_e, iterations, contact, effort);
     // An orbit finer than the grid allows is no better resolved from another path.
-    let unresolved = matches!(direct, Err(SolveError::HarmonicsExhausted { .. }));
+    // Nor is one whose solve has spent its LU work.
+    let unresolved = matches!(
+        direct,
+        Err(SolveError::HarmonicsExhausted { .. } | SolveError::WorkBudgetExhausted { .. })
+    );
     if matches!(direct, Err(ref e) if e.is_not_converged()) && g.eta != 0.0 && !unresolved {
         // Past a fold of the branch in eta: the orbit the bot settles into from rest.
         let mut iterations = iterations_of(&direct);

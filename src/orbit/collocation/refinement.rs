@@ -147,6 +147,15 @@ pub(super) fn solve_refined(
     loop {
         let n = x.len();
         let k = n / 2;
+        if workspaces.solve_work() > effort.max_work {
+            return Err(SolveError::WorkBudgetExhausted {
+                work: workspaces.solve_work(),
+                max_work: effort.max_work,
+                eta_reached: 0.0,
+                harmonics: k,
+                iterations: *iterations,
+            });
+        }
         let steps = workspaces.steps();
         let result = newton_with(workspaces.get(n), &m, theta_e, x, steps, |_| {});
         let c = result.map_err(|failure| {

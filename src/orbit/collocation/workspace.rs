@@ -132,6 +132,10 @@ pub(crate) struct Workspace {
     factorisations: usize,
 }
 
+/// The size of the largest grid's Newton matrix (2N, N = 2 [`crate::orbit::effort::MAX_HARMONICS`] + 1):
+/// the unit of [`Workspaces::factorisation_work`].
+const LARGEST_SIZE: f64 = (2 * (2 * crate::orbit::effort::MAX_HARMONICS + 1)) as f64;
+
 impl Workspace {
     /// A workspace for a grid of `n` points, with `extra` (0 or 1) unknowns beyond the 2N
     /// samples of dtheta and w.
@@ -155,6 +159,11 @@ impl Workspace {
             factored: false,
             factorisations: 0,
         }
+    }
+
+    /// The LU work done on this grid, in factorisations of the largest grid's matrix.
+    fn work(&self) -> f64 {
+        self.factorisations as f64 * (self.size as f64 / LARGEST_SIZE).powi(3)
     }
 
     /// p = dtheta/dtau at the grid points of `x`, into `out`.
@@ -367,6 +376,10 @@ pub struct Workspaces {
     extra_unknowns: usize,
     /// Factorisations counted by workspaces evicted from the cache.
     evicted_factorisations: usize,
+    /// Their work (see [`Workspaces::factorisation_work`]).
+    evicted_work: f64,
+    /// [`Workspaces::factorisation_work`] when the current solve began.
+    work_at_solve_start: f64,
 }
 
 impl Workspaces {
@@ -395,6 +408,26 @@ impl Workspaces {
         }
     }
 
+    /// The LU work done through this cache so far, in factorisations of the largest
+    /// grid's Newton matrix ((size / 1026)³ per factorisation of a matrix of `size`
+    /// unknowns): what bounds the cost of a reference solve ([`Effort::max_work`]).
+    ///
+    /// [`Effort::max_work`]: crate::orbit::effort::Effort::max_work
+    pub fn factorisation_work(&self) -> f64 {
+        self.evicted_work + self.by_size.iter().map(Workspace::work).sum::<f64>()
+    }
+
+    /// Mark the start of a solve, from which [`Workspaces::solve_work`] counts.
+    pub(super) fn begin_solve(&mut self) {
+        self.work_at_solve_start = self.factorisation_work();
+    }
+
+    /// The LU work since [`Workspaces::begin_solve`], in factorisations of the largest
+    /// grid's matrix.
+    pub(super) fn solve_work(&self) -> f64 {
+        self.factorisation_work() - self.work_at_solve_start
+    }
+
     /// LU factorisations of the Newton matrix made through this cache so far (the costly
     /// part of a Newton iteration: (2N)³ / 3 multiply-adds on a grid of N points).
     pub fn factorisations(&self) -> usize {
@@ -420,6 +453,7 @@ impl Workspaces {
                 if self.by_size.len() >= MAX_CACHED_GRIDS {
                     let evicted = self.by_size.remove(0);
                     self.evicted_factorisations += evicted.factorisations;
+                    self.evicted_work += evicted.work();
                 }
                 self.by_size.push(Workspace::new(n, self.extra_unknowns));
                 self.by_size.len() - 1
