@@ -237,6 +237,26 @@ impl SolveError {
         )
     }
 
+    /// [`SolveError::WorkBudgetExhausted`]'s reason, after "periodic orbit not converged: ".
+    fn fmt_work_budget(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let SolveError::WorkBudgetExhausted {
+            work,
+            max_work,
+            eta_reached,
+            harmonics,
+            iterations,
+        } = self
+        else {
+            return Ok(());
+        };
+        write!(
+            f,
+            "the budget of LU work ({max_work} factorisations of the largest grid's Newton \
+             matrix) was spent ({work:.1} used, {iterations} Newton iterations) after \
+             reaching eta = {eta_reached:.6} with {harmonics} harmonics"
+        )
+    }
+
     /// Why the solver gave up, after "periodic orbit not converged: " (every variant for
     /// which Newton's method or the continuation in eta stopped short of the orbit).
     fn fmt_why_not_converged(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -260,18 +280,7 @@ impl SolveError {
                 "the budget of {max_iterations} Newton iterations was spent ({iterations} used) \
                  after reaching eta = {eta_reached:.6} with {harmonics} harmonics"
             ),
-            SolveError::WorkBudgetExhausted {
-                work,
-                max_work,
-                eta_reached,
-                harmonics,
-                iterations,
-            } => write!(
-                f,
-                "the budget of LU work ({max_work} factorisations of the largest grid's \
-                 Newton matrix) was spent ({work:.1} used, {iterations} Newton iterations) \
-                 after reaching eta = {eta_reached:.6} with {harmonics} harmonics"
-            ),
+            SolveError::WorkBudgetExhausted { .. } => self.fmt_work_budget(f),
             SolveError::ContinuationStalled {
                 eta_reached,
                 eta_target,

@@ -242,10 +242,11 @@ impl Xorshift {
 
 /// Issue 15 item 1: the points of the coverage sample that collocation leaves not
 /// converged, one row each: the bot, the drive, the harmonics K and Newton iterations
-/// reached, the time, and what two independent methods say there: RK4 shooting of the
-/// contact model from the state the bot settles into (400 periods of plain RK4 from rest at
-/// 8192 steps a period, then Newton on the period map at 20 000 steps) and the hybrid
-/// model's attractor.
+/// reached, the CPU time, and what two independent methods say there: RK4 shooting of
+/// the contact model continued in eta (`contact_orbit_by_shooting`: its `<w>`, n_min,
+/// periodicity defect and force-balance margin, or why it stops; plain RK4 from rest
+/// meets the singular force balance on all nine, so the orbit is not reached by settling)
+/// and the hybrid model's attractor; and what `point` and `curve` now report there.
 #[test]
 #[ignore = "a diagnostic table: cargo test --release --test edges -- --ignored --nocapture"]
 fn classify_not_converged_points() {
@@ -310,6 +311,11 @@ fn classify_not_converged_points() {
             Ok(h) => format!("{} {:.6e} {:.3}", h.regime, h.mean_w, h.flight_fraction),
             Err(e) => format!("fails ({e})"),
         };
+        let verdict = evaluate_point(&bot, &drive, None).map(|(mut report, _)| {
+            complete_regime(&mut report, &bot, None);
+            format!("{} {:?}", report.full.status, report.full.mean_w)
+        });
+        println!("point and curve now: {verdict:?}");
         println!(
             "{:.2} {:.1} {:.1} {:.1} {:.2} {:.2} {:.3} | {k_reached} {iterations} {seconds:.2} \
              {e} | {shooting} | {hybrid}",

@@ -84,7 +84,8 @@ pub struct FullModel {
     /// How n_min was obtained: collocation, shooting (RK4, for orbits past contact
     /// loss that collocation does not resolve; see [`shooting_n_min`]) or none.
     pub n_min_method: Option<NMinMethod>,
-    /// Human-readable explanation when status is not "ok".
+    /// Human-readable explanation when status is not "ok", or how an "ok" orbit was
+    /// found when it was not by collocation (the fallback by integration).
     pub message: Option<String>,
     /// The hybrid model's regime (contact, hopping, irregular) with its mean velocity and
     /// flight fraction, serialised flat into `full` ([`HybridReport`]).
@@ -110,58 +111,7 @@ impl FullModel {
                 hybrid: HybridReport::of_contact_orbit(Some(o.mean_w), velocity_scale),
             },
             Err(e) => {
-                let (status, n_min, iterations, harmonics, residual) = match e {
-                    SolveError::ContactLost { n_min, .. } => {
-                        (FullStatus::ContactLost, *n_min, 0, 0, None)
-                    }
-                    SolveError::NotConverged {
-                        residual,
-                        iterations,
-                        harmonics,
-                    } => (
-                        FullStatus::NotConverged,
-                        None,
-                        *iterations,
-                        *harmonics,
-                        residual.is_finite().then_some(*residual),
-                    ),
-                    SolveError::ForceBalanceSingular { .. } => {
-                        (FullStatus::ForceBalanceSingular, None, 0, 0, None)
-                    }
-                    SolveError::Param(_) => (FullStatus::Invalid, None, 0, 0, None),
-                    SolveError::IterationBudgetExhausted {
-                        iterations,
-                        harmonics,
-                        ..
-                    }
-                    | SolveError::ContinuationStalled {
-                        iterations,
-                        harmonics,
-                        ..
-                    }
-                    | SolveError::HarmonicsExhausted {
-                        iterations,
-                        harmonics,
-                        ..
-                    }
-                    | SolveError::WorkBudgetExhausted {
-                        iterations,
-                        harmonics,
-                        ..
-                    } => (
-                        FullStatus::NotConverged,
-                        None,
-                        *iterations,
-                        *harmonics,
-                        None,
-                    ),
-                    SolveError::NoStartingGuess { .. }
-                    | SolveError::SingularNewtonMatrix { .. }
-                    | SolveError::LeftDomain { .. }
-                    | SolveError::ContactLimitNotBracketed { .. } => {
-                        (FullStatus::NotConverged, None, 0, 0, None)
-                    }
-                };
+                let (status, n_min, iterations, harmonics, residual) = error_summary(e);
                 FullModel {
                     status,
                     mean_w: None,
@@ -176,6 +126,61 @@ impl FullModel {
                     hybrid: HybridReport::default(),
                 }
             }
+        }
+    }
+}
+
+/// What a solver error says for the report: its status, n_min, Newton iterations,
+/// harmonics and final residual, where the error knows them.
+fn error_summary(e: &SolveError) -> (FullStatus, Option<f64>, usize, usize, Option<f64>) {
+    match e {
+        SolveError::ContactLost { n_min, .. } => (FullStatus::ContactLost, *n_min, 0, 0, None),
+        SolveError::NotConverged {
+            residual,
+            iterations,
+            harmonics,
+        } => (
+            FullStatus::NotConverged,
+            None,
+            *iterations,
+            *harmonics,
+            residual.is_finite().then_some(*residual),
+        ),
+        SolveError::ForceBalanceSingular { .. } => {
+            (FullStatus::ForceBalanceSingular, None, 0, 0, None)
+        }
+        SolveError::Param(_) => (FullStatus::Invalid, None, 0, 0, None),
+        SolveError::IterationBudgetExhausted {
+            iterations,
+            harmonics,
+            ..
+        }
+        | SolveError::ContinuationStalled {
+            iterations,
+            harmonics,
+            ..
+        }
+        | SolveError::HarmonicsExhausted {
+            iterations,
+            harmonics,
+            ..
+        }
+        | SolveError::WorkBudgetExhausted {
+            iterations,
+            harmonics,
+            ..
+        } => (
+            FullStatus::NotConverged,
+            None,
+            *iterations,
+            *harmonics,
+            None,
+        ),
+        SolveError::NoStartingGuess { .. }
+        | SolveError::SingularNewtonMatrix { .. }
+        | SolveError::LeftDomain { .. }
+        | SolveError::ContactLimitNotBracketed { .. } => {
+            (FullStatus::NotConverged, None, 0, 0, None)
         }
     }
 }
