@@ -355,8 +355,9 @@ fn cost_of<T>(run: impl FnOnce() -> T) -> (T, f64) {
 /// hybrid model's regime where contact is lost). Each point's outcome is counted: `ok`
 /// (an orbit in contact, by collocation or by integration), `hopping`, `irregular`,
 /// `contact` (contact lost by the permanent-contact orbit, but the hybrid model settles on
-/// a coexisting motion in contact), `contact_lost` (no regime: the hybrid model fails
-/// otherwise), `singular` (`force_balance_singular`, in contact or at a touchdown),
+/// a coexisting motion in contact), `contact_lost` (no regime: the hybrid model finds no
+/// motion, its `regime_message` says why, typically a singular touchdown), `singular`
+/// (`force_balance_singular`: the orbits in contact end at the singular set),
 /// `not_converged` and `invalid` (bristles that collapse). Every point gives a number or a
 /// named status with its message. Prints the counts, the not-converged fraction of the
 /// valid points and the costliest point, and returns (fraction, worst seconds).

@@ -6,7 +6,7 @@ use crate::error::SolveError;
 use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::params::BotParams;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort};
-use crate::orbit::hybrid::{hybrid_attractor_continued, HybridError, State};
+use crate::orbit::hybrid::{hybrid_attractor_continued, State};
 use crate::orbit::integrated::{contact_orbit_by_shooting, IntegratedOrbit, FINE_STEPS};
 use crate::report::point::{FullModel, FullStatus, NMinMethod, PointReport};
 pub use crate::report::regime::{HybridReport, Regime};
@@ -38,9 +38,10 @@ pub fn complete_hopping(
 }
 
 /// The hybrid model's motion of a `contact_lost` report from `start` (rest when None).
-/// Where the hybrid model meets the singular force balance (at a touchdown, or in a
-/// contact phase of every motion tried) the status becomes `force_balance_singular`,
-/// with a message that says where; `regime_message` keeps the hybrid model's own words.
+/// Where the hybrid model finds none, `regime_message` says why: at a singular touchdown
+/// (`HybridError::SingularTouchdown`) "singular at a touchdown". The status stays
+/// `contact_lost`, the permanent-contact model's verdict, as in the page's records and
+/// the design map, which do not run the hybrid model.
 fn hopping_from(report: &mut PointReport, bot: &BotParams, start: Option<State>) -> Option<State> {
     let g = Groups::new(bot, report.f_hz, report.eta);
     let scale = velocity_scale_mm_s(bot, report.f_hz);
@@ -50,16 +51,6 @@ fn hopping_from(report: &mut PointReport, bot: &BotParams, start: Option<State>)
             Some(orbit.y0)
         }
         Err(e) => {
-            if matches!(
-                e,
-                HybridError::SingularTouchdown { .. } | HybridError::ForceBalanceSingular { .. }
-            ) {
-                report.full.status = FullStatus::ForceBalanceSingular;
-                report.full.message = Some(format!(
-                    "force balance singular in the hybrid model: the orbit in permanent \
-                     contact loses contact (n <= 0), and with flight phases {e}"
-                ));
-            }
             report.full.hybrid = HybridReport {
                 regime_message: Some(e.to_string()),
                 ..HybridReport::default()
