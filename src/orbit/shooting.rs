@@ -139,12 +139,13 @@ pub struct ShootingStalled {
 
 /// As [`periodic_orbit_shooting_continued`], continued from `start` (an orbit already
 /// solved at a smaller eta, with that eta) instead of from the linear solution at rest;
-/// on failure it also gives the last orbit reached ([`ShootingStalled`]).
+/// on failure it also gives the last orbit reached ([`ShootingStalled`], boxed: it is
+/// large next to the orbit).
 pub fn shooting_continued_from(
     g: &Groups,
     steps: usize,
     start: Option<(ShootingOrbit, f64)>,
-) -> Result<ShootingOrbit, ShootingStalled> {
+) -> Result<ShootingOrbit, Box<ShootingStalled>> {
     shooting_continued_within(g, steps, start, MAX_SHOOTING_ITERATIONS)
 }
 
@@ -155,8 +156,8 @@ pub fn shooting_continued_within(
     steps: usize,
     start: Option<(ShootingOrbit, f64)>,
     max_iterations: usize,
-) -> Result<ShootingOrbit, ShootingStalled> {
-    let stalled = |error| ShootingStalled { error, last: None };
+) -> Result<ShootingOrbit, Box<ShootingStalled>> {
+    let stalled = |error| Box::new(ShootingStalled { error, last: None });
     if start.is_none() {
         match periodic_orbit_shooting(g, steps) {
             Ok(o) => return Ok(o),
@@ -194,7 +195,7 @@ pub fn shooting_continued_within(
         }
     }
     let eta_reached = eta_at(reached);
-    Err(ShootingStalled {
+    Err(Box::new(ShootingStalled {
         error: SolveError::ContinuationStalled {
             eta_reached,
             eta_target: g.eta,
@@ -204,7 +205,7 @@ pub fn shooting_continued_within(
             harmonics: 0,
         },
         last: last.map(|o| (o, eta_reached)),
-    })
+    }))
 }
 
 /// Newton on y0 -> y(2 pi) - y0 from `start`. Errors: `steps` out of range
