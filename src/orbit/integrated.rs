@@ -155,7 +155,7 @@ pub const NEAR_CONTACT_LOSS: f64 = 0.02;
 /// loses contact, and it is the hybrid model's start. Errors: no loaded equilibrium
 /// ([`SolveError::NoStartingGuess`]); where the continuation stops at the end of the
 /// family of orbits in contact, [`SolveError::ContactLost`] or
-/// [`SolveError::ForceBalanceSingular`] (whichever boundary is ahead, [`boundary_ahead`]);
+/// [`SolveError::ForceBalanceSingular`] (whichever boundary is ahead);
 /// otherwise the continuation's or the polish's error (a "not converged" kind).
 pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, SolveError> {
     let m = Model::new(g);
