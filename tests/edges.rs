@@ -419,8 +419,10 @@ const NOT_CONVERGED_TARGET: f64 = 1e-3;
 /// Issue 15 item 5, the coverage figure on a CI-sized sample: 300 random points over the
 /// sliders' ranges (k 0.5-50 mN·m, alpha 5-75°, M 1-100 g, L 1-30 mm, mu 0.1-50 s/m, f
 /// 0.5-100 Hz) with eta 0-2 (before the integration fallback: ok 191, contact_lost 30,
-/// force_balance_singular 9, not_converged 9, invalid 61). None of the 239 valid points
-/// may be left not converged (the target, < 0.1%, allows none of them).
+/// force_balance_singular 9, not_converged 9, invalid 61; with it, on 2026-12-14: ok
+/// 194, contact_lost 25, hopping 8, irregular 1, singular 11, not_converged 0, invalid 61,
+/// the costliest point 1.5 s of CPU). None of the 239 valid points may be left not
+/// converged (the target, < 0.1%, allows none of them). About 15 s of CPU.
 #[test]
 fn coverage_of_random_points() {
     let (share, _) = coverage(300);
