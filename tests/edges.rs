@@ -425,24 +425,29 @@ const NOT_CONVERGED_TARGET: f64 = 1e-3;
 /// converged (the target, < 0.1%, allows none of them). About 15 s of CPU.
 #[test]
 fn coverage_of_random_points() {
-    let (share, _) = coverage(300);
+    coverage_meets_the_target(300);
+}
+
+/// [`coverage`] of `n` points, asserting [`NOT_CONVERGED_TARGET`].
+fn coverage_meets_the_target(n: usize) {
+    let (share, _) = coverage(n);
     assert!(
         share < NOT_CONVERGED_TARGET,
-        "not converged in {:.2}%",
+        "not converged in {:.3}% of {n} points",
         100.0 * share
     );
 }
 
 /// The coverage figure over 10,000 random points (the first 300 are the CI test's), run
 /// by hand: `cargo test --release --test edges coverage_of_10000 -- --ignored
-/// --nocapture`. RESULT_10000
+/// --nocapture` (about 30 min of CPU). Run once on 2026-12-14 (commit 9c03b20; the status
+/// of the hybrid model's singular touchdowns was then still `force_balance_singular`, so
+/// `singular` below also counts what is now `contact_lost`), read at 7,500 points when the
+/// time available ran out: hopping 166, invalid 1533, irregular 26, not_converged 8, ok
+/// 4703, singular 1064, so not converged 8 of 5,967 valid points = 0.13%, above the target
+/// (the 8 not yet classified); at 5,000 points it was 3 of 3,959 (0.08%).
 #[test]
 #[ignore = "10,000 points take several minutes: run by hand"]
 fn coverage_of_10000_random_points() {
-    let (share, _) = coverage(10_000);
-    assert!(
-        share < NOT_CONVERGED_TARGET,
-        "not converged in {:.3}%",
-        100.0 * share
-    );
+    coverage_meets_the_target(10_000);
 }
