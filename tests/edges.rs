@@ -442,10 +442,10 @@ fn coverage_meets_the_target(n: usize) {
 /// by hand: `cargo test --release --test edges coverage_of_10000 -- --ignored
 /// --nocapture` (about 30 min of CPU). Run once on 2026-12-14 (commit 9c03b20; the status
 /// of the hybrid model's singular touchdowns was then still `force_balance_singular`, so
-/// `singular` below also counts what is now `contact_lost`), read at 7,500 points when the
-/// time available ran out: hopping 166, invalid 1533, irregular 26, not_converged 8, ok
-/// 4703, singular 1064, so not converged 8 of 5,967 valid points = 0.13%, above the target
-/// (the 8 not yet classified); at 5,000 points it was 3 of 3,959 (0.08%).
+/// `singular` below also counts what is now `contact_lost`), stopped at 8,000 points when
+/// the time available ran out: hopping 179, invalid 1629, irregular 30, not_converged 9,
+/// ok 5017, singular 1136, so not converged 9 of 6,371 valid points = 0.14%, above the
+/// target (the 9 not yet classified); at 5,000 points it was 3 of 3,959 (0.08%).
 #[test]
 #[ignore = "10,000 points take several minutes: run by hand"]
 fn coverage_of_10000_random_points() {
