@@ -124,20 +124,63 @@ pub fn periodic_orbit_shooting_continued(
     g: &Groups,
     steps: usize,
 ) -> Result<ShootingOrbit, SolveError> {
-    match periodic_orbit_shooting(g, steps) {
-        Ok(o) => return Ok(o),
-        Err(e @ (SolveError::Param(_) | SolveError::NoStartingGuess { .. })) => return Err(e),
-        Err(_) => {}
+    shooting_continued_from(g, steps, None).map_err(|stalled| stalled.error)
+}
+
+/// Where a shooting continuation in eta stopped: the error, and the last orbit it solved
+/// on the way (`None` if it solved none).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShootingStalled {
+    /// Why it stopped (as [`periodic_orbit_shooting_continued`]'s error).
+    pub error: SolveError,
+    /// The orbit at the largest eta reached, and that eta.
+    pub last: Option<(ShootingOrbit, f64)>,
+}
+
+/// As [`periodic_orbit_shooting_continued`], continued from `start` (an orbit already
+/// solved at a smaller eta, with that eta) instead of from the linear solution at rest;
+/// on failure it also gives the last orbit reached ([`ShootingStalled`], boxed: it is
+/// large next to the orbit).
+pub fn shooting_continued_from(
+    g: &Groups,
+    steps: usize,
+    start: Option<(ShootingOrbit, f64)>,
+) -> Result<ShootingOrbit, Box<ShootingStalled>> {
+    shooting_continued_within(g, steps, start, MAX_SHOOTING_ITERATIONS)
+}
+
+/// As [`shooting_continued_from`], each step's Newton method giving up after
+/// `max_iterations` iterations ([`shoot_within`]).
+pub fn shooting_continued_within(
+    g: &Groups,
+    steps: usize,
+    start: Option<(ShootingOrbit, f64)>,
+    max_iterations: usize,
+) -> Result<ShootingOrbit, Box<ShootingStalled>> {
+    let stalled = |error| Box::new(ShootingStalled { error, last: None });
+    if start.is_none() {
+        match periodic_orbit_shooting(g, steps) {
+            Ok(o) => return Ok(o),
+            Err(e @ (SolveError::Param(_) | SolveError::NoStartingGuess { .. })) => {
+                return Err(stalled(e))
+            }
+            Err(_) => {}
+        }
+    } else {
+        check_steps(steps).map_err(stalled)?;
     }
+    // Fractions of the way from the start's eta (0 without one) to g.eta.
+    let eta_start = start.as_ref().map_or(0.0, |(_, eta)| *eta);
+    let mut last = start.map(|(o, _)| o);
     let mut reached = 0.0_f64;
     let mut step = 0.25;
-    let mut last: Option<ShootingOrbit> = None;
     let mut iterations = 0;
+    let eta_at = |s: f64| eta_start + (g.eta - eta_start) * s;
     while step >= MIN_SHOOTING_STEP {
         let s = (reached + step).min(1.0);
-        let gs = g.with_eta(g.eta * s);
+        let gs = g.with_eta(eta_at(s));
         let attempt = match &last {
-            Some(o) => shoot_from(&gs, steps, o.y0),
+            Some(o) => shoot_within(&gs, steps, o.y0, max_iterations),
             None => periodic_orbit_shooting(&gs, steps),
         };
         match attempt {
@@ -151,14 +194,18 @@ pub fn periodic_orbit_shooting_continued(
             Err(_) => step *= 0.5,
         }
     }
-    Err(SolveError::ContinuationStalled {
-        eta_reached: g.eta * reached,
-        eta_target: g.eta,
-        step,
-        min_step: MIN_SHOOTING_STEP,
-        iterations,
-        harmonics: 0,
-    })
+    let eta_reached = eta_at(reached);
+    Err(Box::new(ShootingStalled {
+        error: SolveError::ContinuationStalled {
+            eta_reached,
+            eta_target: g.eta,
+            step,
+            min_step: MIN_SHOOTING_STEP,
+            iterations,
+            harmonics: 0,
+        },
+        last: last.map(|o| (o, eta_reached)),
+    }))
 }
 
 /// Newton on y0 -> y(2 pi) - y0 from `start`. Errors: `steps` out of range
@@ -167,6 +214,17 @@ pub fn periodic_orbit_shooting_continued(
 /// ([`SolveError::SingularNewtonMatrix`]); no convergence within 30 iterations
 /// ([`SolveError::NotConverged`], with the last residual).
 pub fn shoot_from(g: &Groups, steps: usize, start: [f64; 3]) -> Result<ShootingOrbit, SolveError> {
+    shoot_within(g, steps, start, MAX_SHOOTING_ITERATIONS)
+}
+
+/// As [`shoot_from`], giving up after `max_iterations` Newton iterations (a continuation
+/// whose steps start near the orbit needs 3 to 5; a failing step then costs less).
+pub fn shoot_within(
+    g: &Groups,
+    steps: usize,
+    start: [f64; 3],
+    max_iterations: usize,
+) -> Result<ShootingOrbit, SolveError> {
     check_steps(steps)?;
     let m = Model::new(g);
     let mut y = start;
@@ -175,7 +233,7 @@ pub fn shoot_from(g: &Groups, steps: usize, start: [f64; 3]) -> Result<ShootingO
         [end[0] - y[0], end[1] - y[1], end[2] - y[2]]
     };
     let mut res = f64::NAN;
-    for iteration in 1..=MAX_SHOOTING_ITERATIONS {
+    for iteration in 1..=max_iterations {
         let r = map(y);
         res = r.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         if !res.is_finite() {
@@ -222,7 +280,7 @@ pub fn shoot_from(g: &Groups, steps: usize, start: [f64; 3]) -> Result<ShootingO
     }
     Err(SolveError::NotConverged {
         residual: res,
-        iterations: MAX_SHOOTING_ITERATIONS,
+        iterations: max_iterations,
         harmonics: 0,
     })
 }
