@@ -5,6 +5,7 @@ pub mod animation;
 pub mod axes;
 pub mod contact_limit;
 pub mod dashes;
+pub mod hopping;
 pub mod layout;
 pub mod leaders;
 pub mod legend;

@@ -66,6 +66,8 @@ pub struct ChartData {
     /// Runs of values of the varied parameter without a valid bot (from, to, why), shown
     /// as gaps; always empty for the frequency axis.
     pub x_gaps: Vec<(f64, f64, String)>,
+    /// The hybrid model's points where contact is lost (`draw::hopping`), in order.
+    pub hopping: Vec<super::hopping::HoppingSample>,
 }
 
 /// Y range covering every finite value of the models shown and zero, padded by 8%.
@@ -80,6 +82,7 @@ fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
             _ => None,
         }))
         .chain(super::pinned::values(&data.pinned))
+        .chain(hopping_values(data, show))
         .filter(|v| v.is_finite());
     let (lo, hi) = values.fold((0.0_f64, 0.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
     if hi - lo <= f64::MIN_POSITIVE * 1e10 {
@@ -87,6 +90,12 @@ fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
     }
     let pad = 0.08 * (hi - lo);
     (lo - pad, hi + pad)
+}
+
+/// The hopping points' values (with their error bars) when the full model is shown.
+fn hopping_values<'a>(data: &'a ChartData, show: &ModelsShown) -> impl Iterator<Item = f64> + 'a {
+    let hopping = if show.full { &data.hopping[..] } else { &[] };
+    super::hopping::values(hopping)
 }
 
 /// Spans of the full sweep that lost contact, widened to midway to the neighbours.
@@ -498,7 +507,11 @@ fn legend_entries(
             t("full nonlinear model ⟨w⟩", "full model ⟨w⟩"),
         ));
     }
-    if show.full && has(FullSample::ContactLost) {
+    if show.full {
+        wanted.extend(super::hopping::legend_entries(pen, &data.hopping, compact));
+    }
+    let lost = super::hopping::lost_without_motion(&data.full, &data.hopping);
+    if show.full && lost.iter().any(|(_, s)| *s == FullSample::ContactLost) {
         wanted.push((
             Mark::Block(pal.lost),
             t("full model: contact lost (the bot hops)", "contact lost"),
@@ -1021,7 +1034,8 @@ impl Frame<'_> {
         let invalid: Vec<(f64, f64)> = data.x_gaps.iter().map(|g| (g.0, g.1)).collect();
         self.shade(area, pen, &invalid, pen.pal.text.mix(0.10))?;
         if show.full {
-            self.shade(area, pen, &lost_spans(&data.full), pen.pal.lost.mix(0.18))?;
+            let lost = super::hopping::lost_without_motion(&data.full, &data.hopping);
+            self.shade(area, pen, &lost_spans(&lost), pen.pal.lost.mix(0.18))?;
             self.shade(
                 area,
                 pen,
@@ -1042,6 +1056,7 @@ impl Frame<'_> {
         }
         if show.full {
             self.full_model(area, pen, &data.full)?;
+            super::hopping::draw_hopping(area, pen, &data.full, &data.hopping, &px)?;
             self.crossing_rings(area, pen, &data.full_crossings_hz)?;
         }
         self.current_frequency(area, pen, data.f_current_hz)

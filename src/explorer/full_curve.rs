@@ -9,8 +9,10 @@
 //! fallback), or from [`SweepShare`]s running elsewhere (Web Workers), whose results cross
 //! as small numeric records ([`FullPointRecord`]), never as orbits.
 
+use super::hopping::{HoppingOutcome, HoppingPass};
 use super::settings::Settings;
 use super::vary::{ParameterRange, VariedParameter, VaryError};
+use crate::draw::hopping::HoppingSample;
 use crate::draw::FullSample;
 use crate::error::ParamError;
 use crate::model::groups::velocity_scale_mm_s;
@@ -557,6 +559,10 @@ pub struct FullPointRecord {
     pub harmonics: usize,
     /// How n_min was obtained.
     pub n_min_method: Option<NMinMethod>,
+    /// The hybrid model's motion (or why there is none) at a contact-lost point, once the
+    /// worker's hopping pass has reached it ([`super::hopping`]); None before and at
+    /// every other point.
+    pub hopping: Option<HoppingOutcome>,
 }
 
 /// Largest iteration or harmonic count a record may carry (far above any solver budget).
@@ -567,8 +573,9 @@ impl FullPointRecord {
     /// status code (0 ok, 1 contact lost, 2 not converged, 3 invalid, 4 force balance
     /// singular), `<w>`, n_min,
     /// residual (NaN when absent), iterations, harmonics, n_min method (0 collocation,
-    /// 1 shooting, NaN none).
-    pub const LEN: usize = 10;
+    /// 1 shooting, NaN none), then the [`HoppingOutcome::LEN`] numbers of the hopping
+    /// part (all NaN without one).
+    pub const LEN: usize = 10 + HoppingOutcome::LEN;
 
     /// The record of `report` at grid `index` of curve `curve_id`.
     pub fn of(curve_id: f64, index: usize, report: &PointReport) -> Self {
@@ -584,13 +591,18 @@ impl FullPointRecord {
             iterations: full.iterations,
             harmonics: full.harmonics,
             n_min_method: full.n_min_method,
+            hopping: (full.status == FullStatus::ContactLost)
+                .then(|| HoppingOutcome::of_report(&full.hybrid))
+                .flatten(),
         }
     }
 
     /// The record as [`FullPointRecord::LEN`] numbers.
     pub fn to_numbers(&self) -> [f64; FullPointRecord::LEN] {
         let opt = |v: Option<f64>| v.unwrap_or(f64::NAN);
-        [
+        let mut n = [f64::NAN; FullPointRecord::LEN];
+        n[10..].copy_from_slice(&HoppingOutcome::to_numbers(self.hopping.as_ref()));
+        n[..10].copy_from_slice(&[
             self.curve_id,
             self.index as f64,
             self.f_hz,
@@ -611,7 +623,8 @@ impl FullPointRecord {
                 Some(NMinMethod::Shooting) => 1.0,
                 None => f64::NAN,
             },
-        ]
+        ]);
+        n
     }
 
     /// Read one record from `n` (untrusted: every field is checked).
@@ -664,6 +677,17 @@ impl FullPointRecord {
                 })
             }
         };
+        let mut h = [0.0; HoppingOutcome::LEN];
+        h.copy_from_slice(&n[10..]);
+        let hopping = HoppingOutcome::from_numbers(&h)
+            .map_err(|(field, value)| FullCurveError::BadField { field, value })?;
+        // Only a contact-lost point has a hopping part.
+        if hopping.is_some() && status != FullStatus::ContactLost {
+            return Err(FullCurveError::BadField {
+                field: "regime",
+                value: n[10],
+            });
+        }
         Ok(FullPointRecord {
             curve_id: n[0],
             index: count("index", n[1])?,
@@ -675,18 +699,24 @@ impl FullPointRecord {
             iterations: count("iterations", n[7])?,
             harmonics: count("harmonics", n[8])?,
             n_min_method,
+            hopping,
         })
     }
 }
 
 /// The part of the sweep one worker computes: its own grid indices, in order, each orbit
 /// the starting guess at its next point (continuation along its own points), at the same
-/// interactive effort and with the same code as the main-thread sweep.
+/// interactive effort and with the same code as the main-thread sweep; then the hopping
+/// pass over its contact-lost points ([`HoppingPass`]), one point per call as well.
 #[derive(Debug, Clone)]
 pub struct SweepShare {
     curve_id: f64,
     indices: Vec<usize>,
+    /// The bot at each of the share's points (one bot along a frequency sweep).
+    bots: Vec<BotParams>,
     job: SweepJob,
+    /// The hopping pass, once the contact pass is done.
+    hopping: Option<HoppingPass>,
 }
 
 impl SweepShare {
@@ -712,7 +742,9 @@ impl SweepShare {
         Ok(SweepShare {
             curve_id: key.id(),
             indices: indices.to_vec(),
+            bots: points.iter().map(|p| p.bot).collect(),
             job: job.interactive(),
+            hopping: None,
         })
     }
 
@@ -721,21 +753,40 @@ impl SweepShare {
         self.curve_id
     }
 
-    /// Points of this share not solved yet.
+    /// Points of this share not solved yet: of the contact pass, then of the hopping pass
+    /// (counted once the contact pass is done).
     pub fn remaining(&self) -> usize {
         self.indices.len() - self.job.reports().len()
+            + self.hopping.as_ref().map_or(0, HoppingPass::remaining)
     }
 
-    /// Solve the next point of the share; None once all are done.
+    /// Solve the next point of the share (the contact pass, then the hopping pass, whose
+    /// records repeat a contact-lost point's with its hopping part); None once all are
+    /// done.
     pub fn solve_next(&mut self) -> Option<FullPointRecord> {
         if !self.job.step() {
-            return None;
+            return self.solve_next_hopping();
         }
         let done = self.job.reports().len();
         let report = self.job.reports().last()?;
         Some(FullPointRecord::of(
             self.curve_id,
             self.indices[done - 1],
+            report,
+        ))
+    }
+
+    /// The next point of the hopping pass (started when first asked for).
+    fn solve_next_hopping(&mut self) -> Option<FullPointRecord> {
+        if self.hopping.is_none() {
+            let bots = &self.bots;
+            let bot_at = |i: usize| bots.get(i).or(bots.first()).copied().unwrap_or_default();
+            self.hopping = Some(HoppingPass::new(self.job.reports(), bot_at));
+        }
+        let (position, report) = self.hopping.as_mut()?.solve_next()?;
+        Some(FullPointRecord::of(
+            self.curve_id,
+            *self.indices.get(position)?,
             report,
         ))
     }
@@ -876,7 +927,8 @@ impl FullCurve {
 
     /// Record points solved elsewhere: `numbers` is a run of [`FullPointRecord`]s (as
     /// [`FullPointRecord::to_numbers`]). Either every record is taken or, on the first
-    /// bad one, none is; a point already known is kept. Returns how many were new.
+    /// bad one, none is; a point already known is kept, but takes the hopping part of a
+    /// record that has one (the workers' hopping pass). Returns how many were new.
     pub fn push(&mut self, numbers: &[f64]) -> Result<usize, FullCurveError> {
         if numbers.len() % FullPointRecord::LEN != 0 {
             return Err(FullCurveError::RecordLength { len: numbers.len() });
@@ -886,17 +938,34 @@ impl FullCurve {
             let mut n = [0.0; FullPointRecord::LEN];
             n.copy_from_slice(chunk);
             let record = FullPointRecord::from_numbers(&n)?;
-            reports.push((record.index, self.report_of(&record)?));
+            reports.push((record.index, record.hopping, self.report_of(&record)?));
         }
         let mut new = 0;
-        for (index, report) in reports {
-            if self.points[index].is_none() {
-                self.points[index] = Some(report);
-                self.filled += 1;
-                new += 1;
+        for (index, hopping, report) in reports {
+            match &mut self.points[index] {
+                None => {
+                    self.points[index] = Some(report);
+                    self.filled += 1;
+                    new += 1;
+                }
+                Some(known) if hopping.is_some() && known.full.status == report.full.status => {
+                    known.full.hybrid = report.full.hybrid;
+                }
+                Some(_) => {}
             }
         }
         Ok(new)
+    }
+
+    /// (points with the hopping pass's outcome, contact-lost points) of the curve so far.
+    pub fn hopping_progress(&self) -> (usize, usize) {
+        let lost = self
+            .reports()
+            .filter(|r| r.full.status == FullStatus::ContactLost);
+        lost.fold((0, 0), |(done, total), r| {
+            let known = HoppingOutcome::of_report(&r.full.hybrid).is_some();
+            (done + usize::from(known), total + 1)
+        })
     }
 
     /// The whole report of a record of this curve: its full-model numbers with the
@@ -942,7 +1011,10 @@ impl FullCurve {
                 // became of the point.
                 message: (r.status != FullStatus::Ok)
                     .then(|| format!("{} (solved in a sweep worker)", r.status)),
-                hybrid: crate::report::hopping::HybridReport::of_contact_orbit(r.mean_w, scale),
+                hybrid: match &r.hopping {
+                    Some(h) => h.to_report(scale),
+                    None => crate::report::hopping::HybridReport::of_contact_orbit(r.mean_w, scale),
+                },
             }
         })?)
     }
@@ -992,6 +1064,48 @@ impl FullCurve {
             .filter_map(|(r, (p, _))| {
                 let r = r.as_ref()?;
                 Some((p.value, sample_of(r, unit_factor(&p.bot, r.f_hz, units))))
+            })
+            .collect()
+    }
+
+    /// The hopping pass's points so far, in order and in `units` (mm/s scaled by each
+    /// point's own bot): every contact-lost point with the hybrid model's outcome.
+    pub fn hopping_samples(&self, units: Units) -> Vec<HoppingSample> {
+        let values = self.values();
+        self.points
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| {
+                let r = r.as_ref()?;
+                if r.full.status != FullStatus::ContactLost {
+                    return None;
+                }
+                let outcome = HoppingOutcome::of_report(&r.full.hybrid)?;
+                let (bot, _, _) = self.site(i)?;
+                let unit = unit_factor(bot, r.f_hz, units);
+                let x = *values.get(i)?;
+                Some(match outcome {
+                    HoppingOutcome::Motion {
+                        regime,
+                        mean_w,
+                        mean_w_std_error,
+                        period_multiple,
+                        ..
+                    } => HoppingSample {
+                        x,
+                        value: mean_w * unit,
+                        std_error: mean_w_std_error.map(|e| e * unit),
+                        regime: Some(regime),
+                        period_multiple,
+                    },
+                    HoppingOutcome::NoMotion(_) => HoppingSample {
+                        x,
+                        value: f64::NAN,
+                        std_error: None,
+                        regime: None,
+                        period_multiple: None,
+                    },
+                })
             })
             .collect()
     }
@@ -1057,6 +1171,7 @@ mod tests {
             iterations: 9,
             harmonics: 24,
             n_min_method: Some(NMinMethod::Collocation),
+            hopping: None,
         };
         assert_eq!(FullPointRecord::from_numbers(&r.to_numbers()), Ok(r));
         let lost = FullPointRecord {
@@ -1082,6 +1197,7 @@ mod tests {
             iterations: 3,
             harmonics: 8,
             n_min_method: None,
+            hopping: None,
         }
         .to_numbers();
         for (field, position, value) in [

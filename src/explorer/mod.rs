@@ -4,6 +4,7 @@
 
 pub mod format;
 pub mod full_curve;
+pub mod hopping;
 pub mod map;
 pub mod pins;
 pub mod presets;

@@ -9,6 +9,7 @@
 //! f or, with [`Session::set_x`], against another parameter (the page's `#x-axis`), whose
 //! current value then only moves the marker as f does.
 
+use super::format::significant;
 use super::full_curve::{FullCurve, FullCurveError, FullCurveKey, ParameterAxis};
 use super::readouts::{HoverStatus, HoverValues, Readouts};
 use super::settings::{eta_from_a, AmplitudeMode, Settings};
@@ -292,6 +293,7 @@ impl Session {
             full_crossings_hz: Vec::new(),
             x_gaps: Vec::new(),
             pinned: Vec::new(),
+            hopping: self.curve.hopping_samples(self.settings.units),
         }
     }
 
@@ -330,6 +332,7 @@ impl Session {
                 })
                 .collect(),
             pinned: Vec::new(),
+            hopping: self.curve.hopping_samples(units),
         }
     }
 
@@ -567,11 +570,86 @@ impl Session {
         let paper = eta * eta * w_star(&g) * unit;
         let loaded = eta * eta * w_star_loaded(&g)? * unit;
         let mut values = HoverValues::new(freq_hz, (paper, loaded), full, self.settings.units);
+        if values.full_status == HoverStatus::ContactLost {
+            if let Some(line) = hopping_hover_line(&self.curve, f, self.settings.units) {
+                values.lines[3] = line;
+            }
+        }
         if self.x != VariedParameter::Frequency {
             let x = x_quantity(self.x);
             values.lines[0] = format!("{} = {}", x.symbol, x.value_text(f));
         }
         Some(values)
+    }
+}
+
+/// The hover's line on the full model at `x` (a frequency, or a value of the chart's
+/// parameter) between contact-lost points: the hybrid model's motion there (interpolated
+/// between two neighbours with one), or why it has none; None before the hopping pass
+/// reached the nearest point.
+fn hopping_hover_line(curve: &FullCurve, x: f64, units: Units) -> Option<String> {
+    use super::hopping::HoppingOutcome;
+    let reports = curve.reports_with_values();
+    let i = reports.partition_point(|(xi, _)| *xi < x);
+    let neighbours = [i.checked_sub(1), Some(i)].map(|j| j.and_then(|j| reports.get(j)));
+    let nearest = neighbours
+        .iter()
+        .flatten()
+        .filter(|(_, r)| r.full.status == FullStatus::ContactLost)
+        .min_by(|a, b| (a.0 - x).abs().total_cmp(&(b.0 - x).abs()))?;
+    let unit = |r: &PointReport| {
+        r.full
+            .hybrid
+            .regime_mean_velocity_mm_s
+            .zip(r.full.hybrid.regime_mean_w)
+            .map_or(1.0, |(v, w)| {
+                if units == Units::MmPerS && w != 0.0 {
+                    v / w
+                } else {
+                    1.0
+                }
+            })
+    };
+    let suffix = units.suffix();
+    match HoppingOutcome::of_report(&nearest.1.full.hybrid)? {
+        HoppingOutcome::NoMotion(why) => {
+            Some(format!("full: contact lost, no hopping motion: {why}"))
+        }
+        HoppingOutcome::Motion {
+            regime,
+            mean_w,
+            mean_w_std_error,
+            flight_fraction,
+            period_multiple,
+        } => {
+            let value = match neighbours {
+                [Some((xa, a)), Some((xb, b))] if xb > xa => {
+                    match (a.full.hybrid.regime_mean_w, b.full.hybrid.regime_mean_w) {
+                        (Some(wa), Some(wb)) => {
+                            let (va, vb) = (wa * unit(a), wb * unit(b));
+                            va + (vb - va) * (x - xa) / (xb - xa)
+                        }
+                        _ => mean_w * unit(nearest.1),
+                    }
+                }
+                _ => mean_w * unit(nearest.1),
+            };
+            let how = match (regime, period_multiple, mean_w_std_error) {
+                (crate::orbit::hybrid::Regime::Irregular, _, Some(e)) => {
+                    format!(
+                        "irregular, ± {}{suffix}",
+                        significant(e * unit(nearest.1), 2)
+                    )
+                }
+                (_, Some(m), _) => format!("period {m}"),
+                _ => regime.to_string(),
+            };
+            Some(format!(
+                "full, hopping: {}{suffix} ({how}, in flight {:.0}%)",
+                significant(value, 3),
+                100.0 * flight_fraction
+            ))
+        }
     }
 }
 

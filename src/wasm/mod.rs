@@ -21,6 +21,7 @@ use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 pub mod design;
+mod hopping;
 mod map;
 mod measured_canvas;
 mod pins;

@@ -112,6 +112,7 @@ export function drawChart() {
   exposeAxis(canvas);
   const drawn = exposeLabels(canvas, state.explorer.drawChartWith(canvas, window.devicePixelRatio || 1, isDark(), isCompact(canvas), showList(), false));
   canvas.dataset.markerLines = JSON.stringify(drawn.marker_lines ?? []);
+  exposeHopping(canvas);
   const notes = $("chart-notes");
   const text = (drawn.notes ?? []).join(" ");
   if (notes.textContent !== text) notes.textContent = text;
@@ -121,6 +122,17 @@ export function drawChart() {
   csv.title = state.fullCurveDone ? "" : "available once the full model is computed";
   updateFullLink();
   state.dirty.chart = false;
+}
+
+/**
+ * The hybrid model's points on the chart: `data-hopping-points` (JSON, as
+ * `Explorer.hoppingPoints()`), `data-hopping-state` `none` (no contact-lost point),
+ * `computing` (the workers' hopping pass is still running) or `ready`.
+ */
+function exposeHopping(canvas) {
+  canvas.dataset.hoppingPoints = state.explorer.hoppingPoints();
+  const [done, total] = state.explorer.hoppingProgress();
+  canvas.dataset.hoppingState = total === 0 ? "none" : done >= total && state.fullCurveDone ? "ready" : "computing";
 }
 
 /** Bind the show/hide check boxes of the models (`#show-paper`, `#show-loaded`, `#show-full`). */

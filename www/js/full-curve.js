@@ -37,7 +37,12 @@ function takePoints() {
  * the pool has received the last point of a curve.
  */
 export function updateFullCurve() {
-  if (state.fullCurveDone || !(takePoints() || state.explorer.isComplete())) return;
+  if (state.fullCurveDone) {
+    // The workers' hopping pass runs on after the contact curve is complete.
+    if (!sweepOnMainThread() && flushFullPoints()) state.dirty.chart = true;
+    return;
+  }
+  if (!(takePoints() || state.explorer.isComplete())) return;
   state.fullCurveDone = state.explorer.isComplete();
   const now = performance.now();
   if (state.fullCurveDone) {

@@ -1,0 +1,168 @@
+//! The full curve continued through hopping on the velocity chart: where the contact model
+//! loses contact, the hybrid model's mean velocity (docs/MODEL.md, "Hopping: the hybrid
+//! model"), in the full model's colour but thinner and dotted, a dot at each computed
+//! point, a square at a period-m orbit (m > 1, with m beside it when there is room), an
+//! open circle with a bar of plus or minus one standard error at an irregular point.
+
+use super::dashes::dashed_polyline;
+use super::layout::{Mark, RichText};
+use super::legend::wording;
+use super::velocity::FullSample;
+use super::{ChartError, Pen};
+use crate::orbit::hybrid::Regime;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// One point of the hybrid model's curve, in the chart's units: a contact-lost point the
+/// hopping pass has reached, with or without a motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoppingSample {
+    /// The frequency (or value of the chart's parameter).
+    pub x: f64,
+    /// The motion's mean velocity (NaN without a motion).
+    pub value: f64,
+    /// Its standard error (irregular points only).
+    pub std_error: Option<f64>,
+    /// Contact, hopping or irregular; None where the hybrid model has no motion.
+    pub regime: Option<Regime>,
+    /// The motion's period in shaker periods (None when irregular).
+    pub period_multiple: Option<usize>,
+}
+
+/// The values the hopping points need room for on the y axis (with their error bars).
+pub fn values(hopping: &[HoppingSample]) -> impl Iterator<Item = f64> + '_ {
+    hopping.iter().filter(|h| h.regime.is_some()).flat_map(|h| {
+        let e = h.std_error.unwrap_or(0.0);
+        [h.value - e, h.value + e]
+    })
+}
+
+/// The full model's samples with every contact-lost one that has a hybrid motion marked as
+/// not lost (`Value(NaN)`), for the contact-lost shading: it stays only where the hybrid
+/// model has no motion either.
+pub fn lost_without_motion(
+    full: &[(f64, FullSample)],
+    hopping: &[HoppingSample],
+) -> Vec<(f64, FullSample)> {
+    full.iter()
+        .map(|&(x, s)| {
+            let moves = s == FullSample::ContactLost
+                && hopping.iter().any(|h| h.x == x && h.regime.is_some());
+            (
+                x,
+                if moves {
+                    FullSample::Value(f64::NAN)
+                } else {
+                    s
+                },
+            )
+        })
+        .collect()
+}
+
+/// The legend entries of the hopping points: the curve, then irregular points' bars.
+pub fn legend_entries(
+    pen: &Pen,
+    hopping: &[HoppingSample],
+    compact: bool,
+) -> Vec<(Mark, RichText)> {
+    let mut out = Vec::new();
+    if !hopping.iter().any(|h| h.regime.is_some()) {
+        return out;
+    }
+    out.push((
+        Mark::LineDots(pen.pal.full),
+        wording(
+            compact,
+            "full model, hopping: beyond the paper's assumption",
+            "hopping (beyond the paper)",
+        ),
+    ));
+    if hopping.iter().any(|h| h.regime == Some(Regime::Irregular)) {
+        out.push((
+            Mark::Cross(pen.pal.full),
+            wording(
+                compact,
+                "hopping, irregular: mean ± standard error",
+                "irregular ± s.e.",
+            ),
+        ));
+    }
+    out
+}
+
+/// Runs of hopping points with a motion, broken at a point without one and wherever a
+/// full-model sample between two of them is not contact-lost (a contact curve between).
+fn runs(full: &[(f64, FullSample)], hopping: &[HoppingSample]) -> Vec<Vec<HoppingSample>> {
+    let mut runs: Vec<Vec<HoppingSample>> = Vec::new();
+    let mut last: Option<usize> = None;
+    for h in hopping {
+        let at = full.iter().position(|(x, _)| *x == h.x);
+        if h.regime.is_none() {
+            last = None;
+            continue;
+        }
+        let joined = match (last, at) {
+            (Some(a), Some(b)) if a < b => full[a + 1..b]
+                .iter()
+                .all(|(_, s)| *s == FullSample::ContactLost),
+            _ => false,
+        };
+        match runs.last_mut() {
+            Some(run) if joined => run.push(*h),
+            _ => runs.push(vec![*h]),
+        }
+        last = at;
+    }
+    runs
+}
+
+/// Draw the hopping points through `px` (x and value to device px): a thin dotted line
+/// through each run, a dot at each period-1 point, a square at period-m ones, an open
+/// circle with its error bar at irregular ones.
+pub fn draw_hopping<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    full: &[(f64, FullSample)],
+    hopping: &[HoppingSample],
+    px: &dyn Fn(f64, f64) -> (i32, i32),
+) -> Result<(), ChartError> {
+    let colour = pen.pal.full;
+    for run in runs(full, hopping) {
+        let pts: Vec<(i32, i32)> = run.iter().map(|h| px(h.x, h.value)).collect();
+        dashed_polyline(area, pen, &pts, colour, 2.0)?;
+    }
+    let r = pen.px(2.0).max(1);
+    for h in hopping {
+        let Some(regime) = h.regime else { continue };
+        let (x, y) = px(h.x, h.value);
+        match (regime, h.period_multiple) {
+            (Regime::Irregular, _) => {
+                let e = h.std_error.unwrap_or(0.0);
+                let (top, bottom) = (px(h.x, h.value + e).1, px(h.x, h.value - e).1);
+                let stroke = colour.stroke_width(pen.stroke(1.5).max(1));
+                let cap = pen.px(3.0).max(2);
+                for path in [
+                    vec![(x, top), (x, bottom)],
+                    vec![(x - cap, top), (x + cap, top)],
+                    vec![(x - cap, bottom), (x + cap, bottom)],
+                ] {
+                    area.draw(&PathElement::new(path, stroke))?;
+                }
+                area.draw(&Circle::new((x, y), r + 1, pen.pal.background.filled()))?;
+                area.draw(&Circle::new((x, y), r + 1, stroke))?;
+            }
+            (_, Some(m)) if m > 1 => {
+                let s = r + 1;
+                area.draw(&Rectangle::new(
+                    [(x - s, y - s), (x + s, y + s)],
+                    colour.filled(),
+                ))?;
+            }
+            _ => {
+                area.draw(&Circle::new((x, y), r, colour.filled()))?;
+            }
+        }
+    }
+    Ok(())
+}

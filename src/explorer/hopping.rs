@@ -1,0 +1,423 @@
+//! The hybrid model (hopping) on the page: what crosses from a sweep worker about the
+//! motion past contact loss, and the worker's hopping pass over its contact-lost points
+//! (docs/MODEL.md, "Hopping: the hybrid model").
+//!
+//! A share of the sweep first solves all its points with the contact model; then, in the
+//! same job (so the contact curve is not slowed and a newer job still cancels it between
+//! points), it finds the hybrid model's motion at each of its points that lose contact,
+//! with the CLI's own [`complete_hopping`], each started from the motion of its nearest
+//! neighbour already solved in the same run of contact-lost points (the CLI's `curve`
+//! starts each from the previous one). A hybrid solve costs 50-300 ms natively (RK4 with
+//! at least 2048 steps a period over more than 100 periods), so the pass takes every
+//! [`HOPPING_STRIDE`]-th of them first and then refines in between.
+
+use crate::model::params::BotParams;
+use crate::orbit::hybrid::{Regime, State, MAX_PERIOD_MULTIPLE};
+use crate::report::hopping::{complete_hopping, HybridReport};
+use crate::report::point::{FullStatus, PointReport};
+use std::fmt;
+
+/// The hopping pass takes every this-many-th contact-lost point of a share first, then
+/// the rest (a hybrid solve costs more than 50 ms).
+pub const HOPPING_STRIDE: usize = 4;
+
+/// Why the hybrid model gave no motion, as it crosses from a worker (the solver's message
+/// stays there; this names its kind).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NoMotion {
+    /// No loaded equilibrium: the bristles collapse.
+    NoEquilibrium,
+    /// The force balance at the tips became singular (at a touchdown: a Painlevé-type
+    /// paradox).
+    ForceBalanceSingular,
+    /// The integration left the model's domain.
+    LeftDomain,
+    /// The bot chatters on the shaker faster than the integration resolves.
+    Chattering,
+    /// A flight lasted longer than the model allows.
+    EndlessFlight,
+    /// Any other failure.
+    Other,
+}
+
+impl NoMotion {
+    /// Every kind, in the order of their codes (1, 2, ...).
+    pub const ALL: [NoMotion; 6] = [
+        NoMotion::NoEquilibrium,
+        NoMotion::ForceBalanceSingular,
+        NoMotion::LeftDomain,
+        NoMotion::Chattering,
+        NoMotion::EndlessFlight,
+        NoMotion::Other,
+    ];
+
+    /// The number it crosses as (1 to 6).
+    pub fn code(self) -> f64 {
+        (NoMotion::ALL.iter().position(|k| *k == self).unwrap_or(5) + 1) as f64
+    }
+
+    /// The kind of code `c`, if it is one.
+    pub fn from_code(c: f64) -> Option<Self> {
+        NoMotion::ALL
+            .iter()
+            .copied()
+            .find(|k| k.code().to_bits() == c.to_bits())
+    }
+
+    /// The kind of a hybrid model's message (`HybridError`'s Display, as
+    /// [`complete_hopping`] keeps it in `regime_message`).
+    pub fn of_message(message: &str) -> Self {
+        if message.contains("force balance") {
+            NoMotion::ForceBalanceSingular
+        } else if message.contains("no loaded equilibrium") {
+            NoMotion::NoEquilibrium
+        } else if message.contains("left the model's domain") {
+            NoMotion::LeftDomain
+        } else if message.contains("lift-offs in") {
+            NoMotion::Chattering
+        } else if message.contains("a flight from") {
+            NoMotion::EndlessFlight
+        } else {
+            NoMotion::Other
+        }
+    }
+}
+
+impl fmt::Display for NoMotion {
+    /// The reason as the hover and the read-outs say it.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            NoMotion::NoEquilibrium => "no loaded equilibrium: the bristles collapse",
+            NoMotion::ForceBalanceSingular => {
+                "the force balance at the tips becomes singular on landing (a Painlevé-type \
+                 paradox): beyond the model's reach"
+            }
+            NoMotion::LeftDomain => "the hybrid integration left the model's domain",
+            NoMotion::Chattering => "the bot chatters on the shaker faster than resolved",
+            NoMotion::EndlessFlight => "a flight lasts longer than the model allows",
+            NoMotion::Other => "the hybrid model found no motion",
+        })
+    }
+}
+
+/// What the hopping pass found at one contact-lost point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HoppingOutcome {
+    /// The hybrid model's motion.
+    Motion {
+        /// Contact (a coexisting orbit in contact), hopping or irregular.
+        regime: Regime,
+        /// The motion's mean of w (normalised).
+        mean_w: f64,
+        /// Standard error of the long-time mean (irregular only).
+        mean_w_std_error: Option<f64>,
+        /// Fraction of the time in flight (0 to 1).
+        flight_fraction: f64,
+        /// The motion's period in shaker periods (None when irregular).
+        period_multiple: Option<usize>,
+    },
+    /// No motion, and why.
+    NoMotion(NoMotion),
+}
+
+/// A field of a record's hopping part that holds an impossible value: (name, value).
+pub type BadHoppingField = (&'static str, f64);
+
+impl HoppingOutcome {
+    /// Numbers of the hopping part of a record: outcome code (NaN none, 0 contact, 1
+    /// hopping, 2 irregular, 3 no motion), regime_mean_w, its standard error,
+    /// flight_fraction, period_multiple, the no-motion reason's code (NaN where absent).
+    pub const LEN: usize = 6;
+
+    /// The outcome in a report's hybrid part: None when the hybrid model was not run.
+    pub fn of_report(h: &HybridReport) -> Option<Self> {
+        match (h.regime, h.regime_mean_w, h.flight_fraction) {
+            (Some(regime), Some(mean_w), Some(flight_fraction)) => Some(HoppingOutcome::Motion {
+                regime,
+                mean_w,
+                mean_w_std_error: h.regime_mean_w_std_error,
+                flight_fraction,
+                period_multiple: h.period_multiple,
+            }),
+            _ => h
+                .regime_message
+                .as_deref()
+                .map(|m| HoppingOutcome::NoMotion(NoMotion::of_message(m))),
+        }
+    }
+
+    /// The report's hybrid part for this outcome, `velocity_scale` mm/s per unit of w.
+    pub fn to_report(&self, velocity_scale: f64) -> HybridReport {
+        match *self {
+            HoppingOutcome::Motion {
+                regime,
+                mean_w,
+                mean_w_std_error,
+                flight_fraction,
+                period_multiple,
+            } => HybridReport {
+                regime: Some(regime),
+                flight_fraction: Some(flight_fraction),
+                period_multiple,
+                regime_mean_w: Some(mean_w),
+                regime_mean_velocity_mm_s: Some(mean_w * velocity_scale),
+                regime_mean_w_std_error: mean_w_std_error,
+                regime_message: None,
+            },
+            HoppingOutcome::NoMotion(why) => HybridReport {
+                regime_message: Some(why.to_string()),
+                ..HybridReport::default()
+            },
+        }
+    }
+
+    /// The hopping part of a record as [`HoppingOutcome::LEN`] numbers (all NaN for None).
+    pub fn to_numbers(outcome: Option<&Self>) -> [f64; HoppingOutcome::LEN] {
+        let nan = f64::NAN;
+        let opt = |v: Option<f64>| v.unwrap_or(nan);
+        match outcome {
+            None => [nan; HoppingOutcome::LEN],
+            Some(HoppingOutcome::NoMotion(why)) => [3.0, nan, nan, nan, nan, why.code()],
+            Some(HoppingOutcome::Motion {
+                regime,
+                mean_w,
+                mean_w_std_error,
+                flight_fraction,
+                period_multiple,
+            }) => [
+                match regime {
+                    Regime::Contact => 0.0,
+                    Regime::Hopping => 1.0,
+                    Regime::Irregular => 2.0,
+                },
+                *mean_w,
+                opt(*mean_w_std_error),
+                *flight_fraction,
+                opt(period_multiple.map(|m| m as f64)),
+                nan,
+            ],
+        }
+    }
+
+    /// Read the hopping part of a record (untrusted: every field is checked, and must be
+    /// NaN where the outcome has no such field).
+    pub fn from_numbers(n: &[f64; HoppingOutcome::LEN]) -> Result<Option<Self>, BadHoppingField> {
+        let regime = match n[0] {
+            c if c.is_nan() => return all_nan(n, &[]).map(|_| None),
+            0.0 => Regime::Contact,
+            1.0 => Regime::Hopping,
+            2.0 => Regime::Irregular,
+            3.0 => {
+                all_nan(n, &[0, 5])?;
+                let why = NoMotion::from_code(n[5]).ok_or(("no_motion", n[5]))?;
+                return Ok(Some(HoppingOutcome::NoMotion(why)));
+            }
+            c => return Err(("regime", c)),
+        };
+        let finite = |field: &'static str, v: f64| v.is_finite().then_some(v).ok_or((field, v));
+        let mean_w = finite("regime_mean_w", n[1])?;
+        let flight_fraction = finite("flight_fraction", n[3]).and_then(|v| {
+            (0.0..=1.0)
+                .contains(&v)
+                .then_some(v)
+                .ok_or(("flight_fraction", v))
+        })?;
+        let irregular = regime == Regime::Irregular;
+        let mean_w_std_error = match n[2] {
+            e if e.is_nan() && !irregular => None,
+            e if irregular && e.is_finite() && e >= 0.0 => Some(e),
+            e => return Err(("regime_mean_w_std_error", e)),
+        };
+        let period_multiple = match n[4] {
+            m if m.is_nan() && irregular => None,
+            m if !irregular
+                && m.fract() == 0.0
+                && (1.0..=MAX_PERIOD_MULTIPLE as f64).contains(&m) =>
+            {
+                Some(m as usize)
+            }
+            m => return Err(("period_multiple", m)),
+        };
+        all_nan(n, &[0, 1, 2, 3, 4])?;
+        Ok(Some(HoppingOutcome::Motion {
+            regime,
+            mean_w,
+            mean_w_std_error,
+            flight_fraction,
+            period_multiple,
+        }))
+    }
+}
+
+/// Check that every number of `n` whose position is not in `used` is NaN.
+fn all_nan(n: &[f64; HoppingOutcome::LEN], used: &[usize]) -> Result<(), BadHoppingField> {
+    const NAMES: [&str; HoppingOutcome::LEN] = [
+        "regime",
+        "regime_mean_w",
+        "regime_mean_w_std_error",
+        "flight_fraction",
+        "period_multiple",
+        "no_motion",
+    ];
+    match (0..HoppingOutcome::LEN).find(|i| !used.contains(i) && !n[*i].is_nan()) {
+        Some(i) => Err((NAMES[i], n[i])),
+        None => Ok(()),
+    }
+}
+
+/// The hopping pass of one share: its contact-lost points (positions in the share, in
+/// order), solved every [`HOPPING_STRIDE`]-th first, then the rest, each started from the
+/// motion of its nearest solved neighbour in the same run of consecutive contact-lost
+/// positions.
+#[derive(Debug, Clone)]
+pub struct HoppingPass {
+    /// (position in the share, its report, its bot) of each contact-lost point.
+    points: Vec<(usize, PointReport, BotParams)>,
+    /// The order of solving: indices into `points`.
+    order: Vec<usize>,
+    /// The motion's state at tau = 0 of each point solved with a motion.
+    states: Vec<Option<State>>,
+    /// How many of `order` are done.
+    next: usize,
+}
+
+impl HoppingPass {
+    /// The pass over the contact-lost points among `reports` (a share's reports, in order),
+    /// the bot of position i being `bot_at(i)`.
+    pub fn new(reports: &[PointReport], bot_at: impl Fn(usize) -> BotParams) -> Self {
+        let points: Vec<(usize, PointReport, BotParams)> = reports
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.full.status == FullStatus::ContactLost)
+            .map(|(i, r)| (i, r.clone(), bot_at(i)))
+            .collect();
+        let n = points.len();
+        let coarse = (0..n).filter(|k| k % HOPPING_STRIDE == 0);
+        let fine = (0..n).filter(|k| k % HOPPING_STRIDE != 0);
+        HoppingPass {
+            order: coarse.chain(fine).collect(),
+            states: vec![None; n],
+            points,
+            next: 0,
+        }
+    }
+
+    /// Points of the pass not solved yet.
+    pub fn remaining(&self) -> usize {
+        self.order.len() - self.next
+    }
+
+    /// The nearest solved point's state in the same run of consecutive positions as
+    /// point `k`.
+    fn neighbour_state(&self, k: usize) -> Option<State> {
+        let run = |a: usize, b: usize| self.points[b].0 - self.points[a].0 == b - a;
+        let left = (0..k).rev().take_while(|&j| run(j, k));
+        let right = (k + 1..self.points.len()).take_while(|&j| run(k, j));
+        left.map(|j| (k - j, j))
+            .chain(right.map(|j| (j - k, j)))
+            .filter_map(|(d, j)| self.states[j].map(|s| (d, s)))
+            .min_by_key(|(d, _)| *d)
+            .map(|(_, s)| s)
+    }
+
+    /// Solve the next point: its position in the share and its report with the hybrid
+    /// model's part filled in; None once all are done.
+    pub fn solve_next(&mut self) -> Option<(usize, &PointReport)> {
+        let k = *self.order.get(self.next)?;
+        self.next += 1;
+        let start = self.neighbour_state(k);
+        let (position, report, bot) = &mut self.points[k];
+        self.states[k] = complete_hopping(report, bot, start);
+        if report.full.hybrid == HybridReport::default() {
+            // complete_hopping always fills it in at a contact-lost point; say so if not.
+            report.full.hybrid.regime_message = Some(NoMotion::Other.to_string());
+        }
+        Some((*position, report))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::orbit::hybrid::HybridError;
+
+    #[test]
+    fn every_hybrid_error_is_named_by_its_kind() {
+        for (e, kind) in [
+            (
+                HybridError::NoEquilibrium {
+                    alpha: 1.0,
+                    epsilon: 2.0,
+                },
+                NoMotion::NoEquilibrium,
+            ),
+            (
+                HybridError::ForceBalanceSingular { tau: 3.0 },
+                NoMotion::ForceBalanceSingular,
+            ),
+            (HybridError::LeftDomain { tau: 3.0 }, NoMotion::LeftDomain),
+            (
+                HybridError::Chattering {
+                    tau: 3.0,
+                    lift_offs: 70,
+                    periods: 1,
+                },
+                NoMotion::Chattering,
+            ),
+            (
+                HybridError::EndlessFlight { tau: 3.0 },
+                NoMotion::EndlessFlight,
+            ),
+        ] {
+            assert_eq!(NoMotion::of_message(&e.to_string()), kind, "{e}");
+            assert_eq!(NoMotion::from_code(kind.code()), Some(kind));
+        }
+        assert_eq!(NoMotion::from_code(0.0), None);
+        assert_eq!(NoMotion::from_code(1.5), None);
+    }
+
+    #[test]
+    fn outcomes_cross_as_numbers_and_back_and_bad_ones_are_named() {
+        let hop = HoppingOutcome::Motion {
+            regime: Regime::Hopping,
+            mean_w: -0.03,
+            mean_w_std_error: None,
+            flight_fraction: 0.43,
+            period_multiple: Some(2),
+        };
+        let irregular = HoppingOutcome::Motion {
+            regime: Regime::Irregular,
+            mean_w: 0.01,
+            mean_w_std_error: Some(1e-4),
+            flight_fraction: 0.2,
+            period_multiple: None,
+        };
+        let none = HoppingOutcome::NoMotion(NoMotion::ForceBalanceSingular);
+        for o in [hop, irregular, none] {
+            let n = HoppingOutcome::to_numbers(Some(&o));
+            assert_eq!(HoppingOutcome::from_numbers(&n), Ok(Some(o)));
+        }
+        let n = HoppingOutcome::to_numbers(None);
+        assert_eq!(HoppingOutcome::from_numbers(&n), Ok(None));
+        let good = HoppingOutcome::to_numbers(Some(&hop));
+        for (field, position, value) in [
+            ("regime", 0, 7.0),
+            ("regime_mean_w", 1, f64::INFINITY),
+            ("regime_mean_w_std_error", 2, 0.1),
+            ("flight_fraction", 3, 1.5),
+            ("period_multiple", 4, 0.0),
+            ("period_multiple", 4, 9.0),
+            ("no_motion", 5, 2.0),
+        ] {
+            let mut n = good;
+            n[position] = value;
+            match HoppingOutcome::from_numbers(&n) {
+                Err((f, _)) => assert_eq!(f, field),
+                other => panic!("{field} = {value}: {other:?}"),
+            }
+        }
+        let mut n = HoppingOutcome::to_numbers(Some(&none));
+        n[5] = 9.0;
+        assert_eq!(HoppingOutcome::from_numbers(&n), Err(("no_motion", 9.0)));
+    }
+}
