@@ -16,6 +16,7 @@ use super::{ChartError, ChartStyle, Pen};
 use crate::model::params::BotParams;
 use crate::numerics::fourier::Series;
 use crate::orbit::collocation::PeriodicOrbit;
+use crate::orbit::hybrid::{attachment_height, HybridOrbit, Phase};
 use glam::DVec2;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -55,6 +56,107 @@ pub struct BotMotion {
     pub contact: bool,
     /// Half the peak-to-peak swing of the bristle angle phi over a period (rad).
     pub bristle_swing: f64,
+    /// The hybrid model's motion (hopping), when the bot leaves the shaker
+    /// ([`BotMotion::with_hybrid`]).
+    hybrid: Option<HybridPath>,
+}
+
+/// The hybrid model's orbit sampled for drawing: over its whole period (m shaker periods),
+/// the bristle angle, the bristle tips' height above the shaker (0 in contact) and the
+/// drift (docs/MODEL.md, "Hopping: the hybrid model").
+#[derive(Debug, Clone, PartialEq)]
+pub struct HybridPath {
+    /// tau = Omega t of each sample, from 0 to 2 pi m.
+    tau: Vec<f64>,
+    /// The bristle angle's deviation phi = eps theta from alpha (0 in flight).
+    phi: Vec<f64>,
+    /// Height of the bristle tips above the shaker (mm, 0 in contact).
+    lift_mm: Vec<f64>,
+    /// Integral of w - `<w>` from tau = 0 (the drift less its mean).
+    w_integral: Vec<f64>,
+    /// The orbit's period in tau, 2 pi m.
+    period: f64,
+    /// The flight intervals, (from, to) in tau within the period.
+    flights: Vec<(f64, f64)>,
+}
+
+impl HybridPath {
+    /// The path of the hybrid orbit `orbit` of a bot with bristles `length_mm` long; None
+    /// when its trajectory cannot be integrated again.
+    pub fn of(orbit: &HybridOrbit, length_mm: f64) -> Option<Self> {
+        let samples = orbit.trajectory().ok()?;
+        let m = &orbit.flow.model;
+        let period = TAU * orbit.period_multiple.unwrap_or(1) as f64;
+        let mut path = HybridPath {
+            tau: Vec::with_capacity(samples.len()),
+            phi: Vec::with_capacity(samples.len()),
+            lift_mm: Vec::with_capacity(samples.len()),
+            w_integral: Vec::with_capacity(samples.len()),
+            period,
+            flights: Vec::new(),
+        };
+        let (mut drift, mut last): (f64, Option<(f64, f64)>) = (0.0, None);
+        let mut flight_from: Option<f64> = None;
+        for s in &samples {
+            if let Some((t0, w0)) = last {
+                drift += 0.5 * (w0 + s.state[2]) * (s.tau - t0);
+            }
+            last = Some((s.tau, s.state[2]));
+            let flying = s.phase == Phase::Flight;
+            match (flying, flight_from) {
+                (true, None) => flight_from = Some(s.tau),
+                (false, Some(from)) => {
+                    path.flights.push((from, s.tau));
+                    flight_from = None;
+                }
+                _ => {}
+            }
+            let height = attachment_height(m, &s.state) * length_mm;
+            let phi = if flying { 0.0 } else { m.epsilon * s.state[0] };
+            path.tau.push(s.tau);
+            path.phi.push(phi);
+            path.lift_mm
+                .push((height - length_mm * (m.alpha + phi).cos()).max(0.0));
+            path.w_integral.push(drift - orbit.mean_w * s.tau);
+        }
+        if let Some(from) = flight_from {
+            path.flights.push((from, period));
+        }
+        (path.tau.len() > 1).then_some(path)
+    }
+
+    /// The flight intervals (from, to) in tau within the orbit's period.
+    pub fn flights(&self) -> &[(f64, f64)] {
+        &self.flights
+    }
+
+    /// The orbit's period in tau (2 pi m).
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    /// (phi, lift (mm), W) at `tau` (any real: taken modulo the period), linearly
+    /// interpolated between samples.
+    pub fn at(&self, tau: f64) -> (f64, f64, f64) {
+        let t = tau.rem_euclid(self.period);
+        let i = self
+            .tau
+            .partition_point(|&x| x <= t)
+            .clamp(1, self.tau.len() - 1);
+        let (t0, t1) = (self.tau[i - 1], self.tau[i]);
+        let u = if t1 > t0 {
+            ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let lerp = |v: &[f64]| v[i - 1] + u * (v[i] - v[i - 1]);
+        (lerp(&self.phi), lerp(&self.lift_mm), lerp(&self.w_integral))
+    }
+
+    /// The largest height of the bristle tips above the shaker over the orbit (mm).
+    pub fn max_lift_mm(&self) -> f64 {
+        self.lift_mm.iter().fold(0.0, |a, &b| a.max(b))
+    }
 }
 
 /// One frame's geometry in the lab frame (mm), displacements already exaggerated.
@@ -117,6 +219,50 @@ impl BotMotion {
             w_integral,
             mean_w,
             mean_speed_mm_s: mean_w * velocity_scale_mm_s,
+            hybrid: None,
+        }
+    }
+
+    /// The same bot moving on the hybrid model's orbit `orbit` (it leaves the shaker in
+    /// the flight intervals) with mean speed `<w>` times `velocity_scale_mm_s`; unchanged
+    /// when the orbit's path cannot be drawn.
+    pub fn with_hybrid(mut self, orbit: &HybridOrbit, velocity_scale_mm_s: f64) -> Self {
+        let Some(path) = HybridPath::of(orbit, self.length_mm) else {
+            return self;
+        };
+        let (lo, hi) = path
+            .phi
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &p| {
+                (lo.min(p), hi.max(p))
+            });
+        self.bristle_swing = 0.5 * (hi - lo);
+        self.mean_w = orbit.mean_w;
+        self.mean_speed_mm_s = orbit.mean_w * velocity_scale_mm_s;
+        self.hybrid = Some(path);
+        self
+    }
+
+    /// The hybrid model's path, when the bot hops.
+    pub fn hybrid(&self) -> Option<&HybridPath> {
+        self.hybrid.as_ref()
+    }
+
+    /// The bot's height above the shaker at physical time `t_s`: the attachment point's
+    /// height above the shaker surface (mm, true size), L cos(alpha + phi) in contact,
+    /// more in flight.
+    pub fn attachment_height_mm(&self, t_s: f64) -> f64 {
+        let tau = self.omega * t_s;
+        match (&self.hybrid, &self.theta) {
+            (Some(path), _) => {
+                let (phi, lift, _) = path.at(tau);
+                self.length_mm * (self.alpha + phi).cos() + lift
+            }
+            (None, Some(theta)) => {
+                let phi = self.epsilon * theta.eval(tau.rem_euclid(TAU));
+                self.length_mm * (self.alpha + phi).cos()
+            }
+            (None, None) => self.bristle_height_mm(),
         }
     }
 
@@ -143,6 +289,10 @@ impl BotMotion {
     /// `t_s`: eps L chi (`<w>` Omega t + W(tau)); 0 when contact is lost.
     pub fn body_position_mm(&self, t_s: f64) -> f64 {
         let total_phase = self.omega * t_s;
+        if let Some(path) = &self.hybrid {
+            let scale = self.epsilon * self.length_mm * self.alpha.cos();
+            return scale * (self.mean_w * total_phase + path.at(total_phase).2);
+        }
         match &self.w_integral {
             Some(w_int) => {
                 let scale = self.epsilon * self.length_mm * self.alpha.cos();
@@ -157,15 +307,25 @@ impl BotMotion {
         let e = exaggeration;
         let phase = (self.omega * t_s).rem_euclid(TAU);
         let surface_y = e * self.amplitude_mm * phase.sin();
-        let (phi, x_body) = match &self.theta {
-            Some(theta) => (self.epsilon * theta.eval(phase), self.body_position_mm(t_s)),
-            None => (self.phi_e, 0.0),
+        let (phi, lift, x_body) = match (&self.hybrid, &self.theta) {
+            (Some(path), _) => {
+                let (phi, lift, _) = path.at(self.omega * t_s);
+                (phi, lift, self.body_position_mm(t_s))
+            }
+            (None, Some(theta)) => (
+                self.epsilon * theta.eval(phase),
+                0.0,
+                self.body_position_mm(t_s),
+            ),
+            (None, None) => (self.phi_e, 0.0, 0.0),
         };
         let angle = (self.alpha + self.phi_e + e * (phi - self.phi_e)).clamp(0.0, 0.5 * PI - 0.02);
         let height = self.length_mm * angle.cos();
         let reach = self.length_mm * angle.sin();
         let centre_x = (0.5 * TRACK_MM + e * x_body).rem_euclid(TRACK_MM);
-        let body_bottom = surface_y + height;
+        // In flight the tips are `lift` above the shaker (exaggerated like every
+        // displacement).
+        let body_bottom = surface_y + height + e * lift;
         let body_centre = DVec2::new(centre_x, body_bottom + 0.5 * BODY_HEIGHT_MM);
         let strip_offset = 0.5 * BODY_LENGTH_MM - 8.0;
         let bristle = |dx: f64| {

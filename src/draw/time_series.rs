@@ -27,6 +27,9 @@ pub struct TimeSeries {
     pub contact: bool,
     /// Shaker frequency (Hz): the period is 1/f.
     pub f_hz: f64,
+    /// The flight intervals (from, to) in ms within the period, where the bot hops (the
+    /// hybrid model, n = 0 there); empty in contact.
+    pub flights_ms: Vec<(f64, f64)>,
 }
 
 /// A y range covering the finite values of `v` and `include`, padded by 10%.
@@ -50,6 +53,20 @@ impl TimeSeries {
             if self.contact { "kept" } else { "lost" },
             self.mean_velocity_mm_s
         );
+        if !self.flights_ms.is_empty() {
+            let spans: Vec<String> = self
+                .flights_ms
+                .iter()
+                .map(|(a, b)| format!("{a}-{b}"))
+                .collect();
+            out.insert_str(
+                out.find('\n').map_or(0, |i| i + 1),
+                &format!(
+                    "# hopping (hybrid model): flight (no contact, n = 0) in t_ms {}\n",
+                    spans.join(", ")
+                ),
+            );
+        }
         for i in 0..self.t_ms.len() {
             let at = |v: &[f64]| v.get(i).map_or(String::new(), |x| x.to_string());
             out.push_str(&format!(
@@ -101,13 +118,13 @@ pub fn draw_time_series_at<DB: DrawingBackend>(
         Some(ts) => {
             let mut top = 0.0;
             if !ts.contact {
-                let items = text_key_items(
-                    area,
-                    &pen,
+                let text = if ts.flights_ms.is_empty() {
                     "Contact lost: n < 0 on part of this orbit, so the model does not apply here \
-                     (shown for reference, no drift claimed)",
-                    pen.pal.lost,
-                )?;
+                     (shown for reference, no drift claimed)"
+                } else {
+                    HOPPING_NOTE
+                };
+                let items = text_key_items(area, &pen, text, pen.pal.lost)?;
                 let key = flow_key(items, pad, w - pad, pad, &pen);
                 draw_key(area, &pen, &key, &mut labels)?;
                 top = key.height + pad;
@@ -150,6 +167,52 @@ pub fn draw_time_series_at<DB: DrawingBackend>(
     }
     area.present()?;
     Ok(labels.boxes())
+}
+
+/// The note over the panels of a hopping orbit.
+const HOPPING_NOTE: &str = "Hopping (hybrid model, beyond the paper's assumption): the bot \
+                            leaves the shaker in the shaded flight intervals, n = 0 there";
+
+/// The label of the flight bands.
+pub const FLIGHT_LABEL: &str = "flight (no contact)";
+
+/// The flight intervals of `ts` shaded across a panel's plot, and in the normal-force
+/// panel their label [`FLIGHT_LABEL`] over the first band where it fits.
+fn draw_flight_bands<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    ts: &TimeSeries,
+    axes: &Axes,
+    labelled: bool,
+    labels: &mut Labels,
+) -> Result<(), ChartError> {
+    let plot = axes.plot;
+    for &(a, b) in &ts.flights_ms {
+        let (xa, xb) = (axes.x.px(a).round() as i32, axes.x.px(b).round() as i32);
+        area.draw(&Rectangle::new(
+            [
+                (xa, plot.y0.round() as i32),
+                (xb.max(xa + 1), plot.y1.round() as i32),
+            ],
+            pen.pal.current.mix(0.12).filled(),
+        ))?;
+    }
+    let Some(&(a, b)) = ts.flights_ms.first().filter(|_| labelled) else {
+        return Ok(());
+    };
+    let m = measure(area, pen, RichText::plain(FLIGHT_LABEL), 13.0, pen.pal.text)?;
+    let (xa, xb) = (axes.x.px(a), axes.x.px(b));
+    let y = plot.y0 + pen.px_f(2.0);
+    let candidates = [
+        Rect::at(0.5 * (xa + xb - m.w), y, m.w, m.h),
+        Rect::at(xa + pen.px_f(2.0), y, m.w, m.h),
+        Rect::at(xb - m.w - pen.px_f(2.0), y, m.w, m.h),
+        Rect::at(plot.x1 - m.w - pen.px_f(4.0), y, m.w, m.h),
+    ];
+    if let Some(r) = labels.place(&m.text.text(), candidates, &plot) {
+        draw_measured(area, pen, &m, &r)?;
+    }
+    Ok(())
 }
 
 /// The explanation drawn instead of the panels when there is no orbit to show.
@@ -309,6 +372,8 @@ fn draw_panel<DB: DrawingBackend>(
     draw_measured(area, pen, &title, &title_box)?;
     labels.fixed(&title.text.text(), title_box);
     axes.draw_grid(area, pen)?;
+    let labelled = panel.quantity == Quantity::NormalForce;
+    draw_flight_bands(area, pen, ts, &axes, labelled, labels)?;
     let px = |t: f64, v: f64| (axes.x.px(t).round() as i32, axes.y.px(v).round() as i32);
     match panel.quantity {
         Quantity::BristleAngle => {}
@@ -347,7 +412,7 @@ fn draw_panel<DB: DrawingBackend>(
             }
         }
         Quantity::Velocity => {
-            if ts.contact {
+            if ts.contact || !ts.flights_ms.is_empty() {
                 draw_mean_line(area, pen, &axes, period_ms, ts.mean_velocity_mm_s)?;
             }
         }

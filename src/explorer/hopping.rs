@@ -11,10 +11,14 @@
 //! at least 2048 steps a period over more than 100 periods), so the pass takes every
 //! [`HOPPING_STRIDE`]-th of them first and then refines in between.
 
+use crate::draw::time_series::TimeSeries;
+use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::params::BotParams;
+use crate::orbit::hybrid::{hybrid_attractor_continued, HybridOrbit, Phase, Sample};
 use crate::orbit::hybrid::{Regime, State, MAX_PERIOD_MULTIPLE};
 use crate::report::hopping::{complete_hopping, HybridReport};
 use crate::report::point::{FullStatus, PointReport};
+use std::f64::consts::TAU;
 use std::fmt;
 
 /// The hopping pass takes every this-many-th contact-lost point of a share first, then
@@ -335,6 +339,86 @@ impl HoppingPass {
         Some((*position, report))
     }
 }
+
+/// The hybrid model's motion at the page's current point when it loses contact, started
+/// from `start` (the contact-lost collocation orbit's state at tau = 0, when there is
+/// one) and continued in eta where that fails, as the CLI's `point` finds it: fills in
+/// the report's hybrid part (its regime, or why there is none) and returns the orbit for
+/// the animation and the time series. Reports of other statuses are left as they are.
+pub fn current_hybrid_orbit(
+    bot: &BotParams,
+    point: &mut PointReport,
+    start: Option<State>,
+) -> Option<HybridOrbit> {
+    if point.full.status != FullStatus::ContactLost {
+        return None;
+    }
+    let g = Groups::new(bot, point.f_hz, point.eta);
+    let scale = velocity_scale_mm_s(bot, point.f_hz);
+    match hybrid_attractor_continued(&g, start) {
+        Ok(orbit) => {
+            point.full.hybrid = HybridReport::of_hybrid_orbit(&orbit, scale);
+            Some(orbit)
+        }
+        Err(e) => {
+            point.full.hybrid.regime_message = Some(e.to_string());
+            None
+        }
+    }
+}
+
+/// The first shaker period of the hybrid orbit `orbit` (of `bot` at `f_hz`) for the
+/// time-series panel: the bristle angle (0 in flight), n (0 in flight), the velocity, and
+/// the flight intervals; about [`TIME_SERIES_SAMPLES`] samples, with every lift-off and
+/// touchdown.
+pub fn hybrid_time_series(orbit: &HybridOrbit, bot: &BotParams, f_hz: f64) -> Option<TimeSeries> {
+    let samples = orbit.trajectory().ok()?;
+    let eps = orbit.flow.model.epsilon;
+    let scale = velocity_scale_mm_s(bot, f_hz);
+    let ms = |tau: f64| tau / (TAU * f_hz) * 1e3;
+    let first: Vec<&Sample> = samples.iter().filter(|s| s.tau <= TAU + 1e-12).collect();
+    let stride = (first.len() / TIME_SERIES_SAMPLES).max(1);
+    let mut ts = TimeSeries {
+        t_ms: Vec::new(),
+        phi_deg: Vec::new(),
+        n: Vec::new(),
+        velocity_mm_s: Vec::new(),
+        mean_velocity_mm_s: orbit.mean_w * scale,
+        contact: orbit.regime == Regime::Contact,
+        f_hz,
+        flights_ms: Vec::new(),
+    };
+    let mut flight_from = None;
+    for (i, s) in first.iter().enumerate() {
+        let flying = s.phase == Phase::Flight;
+        let switch = i > 0 && (first[i - 1].phase == Phase::Flight) != flying;
+        match (flying, flight_from) {
+            (true, None) => flight_from = Some(ms(s.tau)),
+            (false, Some(a)) => {
+                ts.flights_ms.push((a, ms(s.tau)));
+                flight_from = None;
+            }
+            _ => {}
+        }
+        if i % stride == 0 || switch || i + 1 == first.len() {
+            ts.t_ms.push(ms(s.tau));
+            ts.phi_deg.push(if flying {
+                0.0
+            } else {
+                (eps * s.state[0]).to_degrees()
+            });
+            ts.n.push(s.n);
+            ts.velocity_mm_s.push(scale * s.state[2]);
+        }
+    }
+    if let Some(a) = flight_from {
+        ts.flights_ms.push((a, ms(TAU)));
+    }
+    Some(ts)
+}
+
+/// Samples of the time-series panel of a hybrid orbit (about; every switch is kept).
+pub const TIME_SERIES_SAMPLES: usize = 600;
 
 #[cfg(test)]
 mod tests {

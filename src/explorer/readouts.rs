@@ -8,7 +8,8 @@ use serde::Serialize;
 use std::fmt;
 
 /// Which way the bot drifts, as the `#direction` read-out's `data-value` tokens:
-/// `forward`, `backward`, `contact-lost`, `force-balance-singular`, `not-converged`.
+/// `forward`, `backward`, `hopping`, `contact-lost`, `force-balance-singular`,
+/// `not-converged`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Direction {
@@ -16,6 +17,9 @@ pub enum Direction {
     Forward,
     /// Negative mean velocity.
     Backward,
+    /// The orbit loses contact and the hybrid model's bot hops (flight phases), with a
+    /// mean velocity of its own: beyond the paper's assumption.
+    Hopping,
     /// The orbit loses contact: no motion in the model.
     ContactLost,
     /// The force balance at the bristle tip becomes singular (the normal force grows
@@ -31,6 +35,7 @@ impl Direction {
         match self {
             Direction::Forward => "forward",
             Direction::Backward => "backward",
+            Direction::Hopping => "hopping",
             Direction::ContactLost => "contact-lost",
             Direction::ForceBalanceSingular => "force-balance-singular",
             Direction::NotConverged => "not-converged",
@@ -42,6 +47,7 @@ impl Direction {
         match self {
             Direction::Forward => "forward",
             Direction::Backward => "backward",
+            Direction::Hopping => "hopping",
             Direction::ContactLost => "contact lost",
             Direction::ForceBalanceSingular => "force balance singular",
             Direction::NotConverged => "not converged",
@@ -220,6 +226,9 @@ impl Readouts {
                     format!("At {f} Hz this bot moves {dir} at {} mm/s.", speak_speed(v)),
                 )
             }
+            (FullStatus::ContactLost, _) if hopping_speed(&point).is_some() => {
+                (Direction::Hopping, hopping_sentence(&point, &f))
+            }
             (FullStatus::ContactLost, _) => (
                 Direction::ContactLost,
                 format!(
@@ -260,7 +269,14 @@ fn announcement(point: &PointReport, direction: Direction) -> String {
             "Moving {direction} at {} millimetres per second at {f} hertz.",
             significant(v.abs(), 2)
         ),
-        (FullStatus::ContactLost, _) => format!("Contact lost at {f} hertz: the bot would hop."),
+        (FullStatus::ContactLost, _) => match hopping_speed(point) {
+            Some(v) => format!(
+                "Hopping at {f} hertz: {} millimetres per second {}.",
+                significant(v.abs(), 2),
+                if v >= 0.0 { "forward" } else { "backward" }
+            ),
+            None => format!("Contact lost at {f} hertz: the bot would hop."),
+        },
         (FullStatus::ForceBalanceSingular, _) => {
             format!("At {f} hertz the force balance becomes singular: beyond the model's reach.")
         }
@@ -276,7 +292,11 @@ fn shown(p: &PointReport, direction: Direction) -> Vec<Readout> {
         (FullStatus::Ok, Some(v)) => {
             Readout::number("mean-velocity", v, format!("{} mm/s", significant(v, 3)))
         }
-        _ => Readout::maybe("mean-velocity", None, direction.text().to_string()),
+        _ => Readout::maybe(
+            "mean-velocity",
+            None,
+            hopping_text(p).unwrap_or_else(|| direction.text().to_string()),
+        ),
     };
     mean_velocity.state = Some(full.status);
     let n_min_text = match (full.n_min, lost) {
@@ -284,6 +304,10 @@ fn shown(p: &PointReport, direction: Direction) -> Vec<Readout> {
         (None, false) => "–".to_string(),
         (Some(n), true) => format!("{} (contact lost)", significant(n, 4)),
         (Some(n), false) => significant(n, 4),
+    };
+    let direction_text = match direction {
+        Direction::Hopping => hopping_text(p).unwrap_or_else(|| direction.text().to_string()),
+        _ => direction.text().to_string(),
     };
     vec![
         Readout::number("f-inv", p.f_inv_hz, format!("{} Hz", fixed(p.f_inv_hz, 2))),
@@ -314,7 +338,7 @@ fn shown(p: &PointReport, direction: Direction) -> Vec<Readout> {
         Readout {
             id: "direction",
             value: ReadoutValue::Direction(direction),
-            text: direction.text().to_string(),
+            text: direction_text,
             state: None,
         },
         Readout::number("eta-readout", p.eta, significant(p.eta, 4)),
@@ -333,6 +357,43 @@ fn shown(p: &PointReport, direction: Direction) -> Vec<Readout> {
     ]
 }
 
+/// The hybrid model's mean speed (mm/s) at a contact-lost point where the bot hops.
+pub fn hopping_speed(p: &PointReport) -> Option<f64> {
+    let h = &p.full.hybrid;
+    match (p.full.status, h.regime) {
+        (FullStatus::ContactLost, Some(_)) => h.regime_mean_velocity_mm_s.filter(|v| v.is_finite()),
+        _ => None,
+    }
+}
+
+/// "hopping: −2.58 mm/s (period 1, in flight 44%)", or at an irregular point the mean and
+/// its standard error, "hopping, irregular: 0.31 ± 0.02 mm/s (in flight 20%)".
+fn hopping_text(p: &PointReport) -> Option<String> {
+    let v = hopping_speed(p)?;
+    let h = &p.full.hybrid;
+    let flight = format!("in flight {:.0}%", 100.0 * h.flight_fraction.unwrap_or(0.0));
+    let scale = h.regime_mean_w.filter(|w| *w != 0.0).map_or(0.0, |w| v / w);
+    Some(match (h.period_multiple, h.regime_mean_w_std_error) {
+        (None, Some(e)) => format!(
+            "hopping, irregular: {} ± {} mm/s ({flight})",
+            significant(v, 3),
+            significant(e * scale, 2)
+        ),
+        (Some(m), _) => format!("hopping: {} mm/s (period {m}, {flight})", significant(v, 3)),
+        (None, None) => format!("hopping: {} mm/s ({flight})", significant(v, 3)),
+    })
+}
+
+/// The sentence at a point where the bot hops.
+fn hopping_sentence(p: &PointReport, f: &str) -> String {
+    let text = hopping_text(p).unwrap_or_default();
+    format!(
+        "At {f} Hz and eta = {:.3} this bot loses contact and hops (the hybrid model, beyond \
+         the paper's assumption of permanent contact): {text}.",
+        p.eta
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -342,6 +403,7 @@ mod tests {
         for d in [
             Direction::Forward,
             Direction::Backward,
+            Direction::Hopping,
             Direction::ContactLost,
             Direction::ForceBalanceSingular,
             Direction::NotConverged,

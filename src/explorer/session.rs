@@ -28,6 +28,7 @@ use crate::model::registry::SettingKey;
 use crate::orbit::collocation::Effort;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, PeriodicOrbit};
 use crate::orbit::contact_limit::{linear_contact_limit, LimitKind};
+use crate::orbit::hybrid::HybridOrbit;
 use crate::report::point::{evaluate_point_with_effort, BotSummary, PointReport};
 use crate::report::point::{FullStatus, NMinMethod};
 use crate::report::Units;
@@ -57,6 +58,8 @@ pub struct Session {
     orbit: Option<PeriodicOrbit>,
     /// The orbit past contact loss, when it exists (for the time-series panel only).
     lost_orbit: Option<PeriodicOrbit>,
+    /// The hybrid model's motion where contact is lost, when it has one (the bot hops).
+    hybrid: Option<HybridOrbit>,
     motion: BotMotion,
     /// The full model's contact limits from the worker: (f, eta_max, which boundary).
     contact_samples: Vec<(f64, Option<f64>, LimitKind)>,
@@ -79,6 +82,7 @@ struct PointParts {
     readouts: Readouts,
     orbit: Option<PeriodicOrbit>,
     lost_orbit: Option<PeriodicOrbit>,
+    hybrid: Option<HybridOrbit>,
     motion: BotMotion,
 }
 
@@ -102,10 +106,17 @@ impl PointParts {
         } else {
             None
         };
+        let start = lost_orbit.as_ref().map(|o| [o.theta[0], o.p[0], o.w[0]]);
+        let hybrid = super::hopping::current_hybrid_orbit(bot, &mut point, start);
+        let motion = match &hybrid {
+            Some(h) => motion.with_hybrid(h, velocity_scale_mm_s(bot, settings.freq_hz())),
+            None => motion,
+        };
         Ok(PointParts {
             readouts: Readouts::new(point),
             orbit,
             lost_orbit,
+            hybrid,
             motion,
         })
     }
@@ -124,6 +135,7 @@ impl Session {
         let (paper, loaded) = closed_form_curves(&key, settings.units);
         Ok(Session {
             lost_orbit: parts.lost_orbit,
+            hybrid: parts.hybrid,
             contact_samples: Vec::new(),
             readouts: parts.readouts,
             settings,
@@ -187,6 +199,7 @@ impl Session {
         self.readouts = parts.readouts;
         self.orbit = parts.orbit;
         self.lost_orbit = parts.lost_orbit;
+        self.hybrid = parts.hybrid;
         self.motion = parts.motion;
         if let Some(curve) = new_curve {
             self.curve = curve;
@@ -339,6 +352,9 @@ impl Session {
     /// One period of the current orbit in physical units (also past contact loss, when
     /// that orbit exists), or None.
     pub fn time_series(&self) -> Option<TimeSeries> {
+        if let Some(h) = &self.hybrid {
+            return super::hopping::hybrid_time_series(h, &self.bot, self.settings.freq_hz());
+        }
         let o = self.orbit.as_ref().or(self.lost_orbit.as_ref())?;
         let [theta, _, w, n] = o.series();
         let f = self.settings.freq_hz();
@@ -357,6 +373,7 @@ impl Session {
             mean_velocity_mm_s: scale * o.mean_w,
             contact: o.n_min > 0.0,
             f_hz: f,
+            flights_ms: Vec::new(),
         })
     }
 

@@ -847,7 +847,9 @@ impl Explorer {
         let motion = self.session.motion();
         let scene = motion.scene(t / slow, exaggeration);
         let readouts = self.session.readouts();
-        let direction = readouts.point.full.mean_velocity_mm_s.map(|v| {
+        let speed = readouts.point.full.mean_velocity_mm_s;
+        let hopping = crate::explorer::readouts::hopping_speed(&readouts.point);
+        let direction = speed.or(hopping).map(|v| {
             (
                 if v >= 0.0 { 1 } else { -1 },
                 format!(

@@ -35,7 +35,7 @@ pub fn max_exaggeration_for(amplitude_mm: f64) -> f64 {
 /// lost and not converged are different statements; None while the bot moves.
 pub fn bot_message(direction: Direction) -> Option<String> {
     match direction {
-        Direction::Forward | Direction::Backward => None,
+        Direction::Forward | Direction::Backward | Direction::Hopping => None,
         Direction::ContactLost => Some(
             "Contact lost: at these settings the bot would hop off the shaker.\n\
              The permanent-contact model does not apply, so no motion is shown."

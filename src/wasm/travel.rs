@@ -64,7 +64,9 @@ impl Default for TravelState {
 fn standstill(point: &PointReport) -> Result<f64, Standstill> {
     match (point.full.status, point.full.mean_velocity_mm_s) {
         (FullStatus::Ok, Some(v)) if v.is_finite() => Ok(v),
-        (FullStatus::ContactLost, _) => Err(Standstill::ContactLost),
+        (FullStatus::ContactLost, _) => {
+            crate::explorer::readouts::hopping_speed(point).ok_or(Standstill::ContactLost)
+        }
         (FullStatus::Invalid, _) => Err(Standstill::OutOfRange),
         (FullStatus::ForceBalanceSingular, _) => Err(Standstill::ForceBalanceSingular),
         _ => Err(Standstill::NotConverged),
