@@ -28,6 +28,8 @@ pub const BODY_LENGTH_MM: f64 = 55.0;
 pub const BODY_HEIGHT_MM: f64 = 17.0;
 /// Width of the visible track (mm); the bot wraps around at its ends.
 pub const TRACK_MM: f64 = 150.0;
+/// The height (mm, as drawn) of a hopping bot's highest flight in the slow-motion view.
+pub const SHOWN_LIFT_MM: f64 = 4.0;
 
 /// The full model's motion at one operating point, ready to be sampled at any time.
 #[derive(Debug, Clone)]
@@ -243,6 +245,18 @@ impl BotMotion {
         self
     }
 
+    /// The factor the flights' height is multiplied by when displacements are multiplied by
+    /// `exaggeration`: at least that, and enough to lift the tips [`SHOWN_LIFT_MM`] at the
+    /// highest (at most 200): a true flight is a fraction of a millimetre.
+    pub fn lift_exaggeration(&self, exaggeration: f64) -> f64 {
+        let lift = self.hybrid.as_ref().map_or(0.0, HybridPath::max_lift_mm);
+        if lift > 0.0 {
+            exaggeration.max((SHOWN_LIFT_MM / lift).clamp(1.0, 200.0).round())
+        } else {
+            exaggeration
+        }
+    }
+
     /// The hybrid model's path, when the bot hops.
     pub fn hybrid(&self) -> Option<&HybridPath> {
         self.hybrid.as_ref()
@@ -323,9 +337,8 @@ impl BotMotion {
         let height = self.length_mm * angle.cos();
         let reach = self.length_mm * angle.sin();
         let centre_x = (0.5 * TRACK_MM + e * x_body).rem_euclid(TRACK_MM);
-        // In flight the tips are `lift` above the shaker (exaggerated like every
-        // displacement).
-        let body_bottom = surface_y + height + e * lift;
+        // In flight the tips are `lift` above the shaker, exaggerated enough to be seen.
+        let body_bottom = surface_y + height + self.lift_exaggeration(e) * lift;
         let body_centre = DVec2::new(centre_x, body_bottom + 0.5 * BODY_HEIGHT_MM);
         let strip_offset = 0.5 * BODY_LENGTH_MM - 8.0;
         let bristle = |dx: f64| {

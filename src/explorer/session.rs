@@ -455,7 +455,8 @@ impl Session {
              model], w_star_velocity_mm_s and w_star_loaded_velocity_mm_s [mm/s, eta² w* and \
              eta² w*_loaded scaled], n_min [1], contact, status, then the hybrid model's regime, \
              flight_fraction [1], period_multiple, regime_mean_w [1], regime_mean_velocity_mm_s \
-             [mm/s] (contact where the orbit keeps contact; empty elsewhere on the page)\n",
+             [mm/s] (contact where the orbit keeps contact; past contact loss the hybrid \
+             model's, from the sweep workers' hopping pass, empty until it arrives)\n",
             s.stiffness_mnm,
             s.alpha_deg,
             s.mass_g,

@@ -859,7 +859,15 @@ impl Explorer {
                 ),
             )
         });
-        let message = tracking::bot_message(readouts.direction);
+        let lift = motion.lift_exaggeration(exaggeration);
+        let message = tracking::bot_message(readouts.direction).or_else(|| {
+            (motion.hybrid().is_some() && lift > exaggeration).then(|| {
+                format!(
+                    "Hopping (hybrid model): the flights' height is exaggerated {lift:.0}× to be \
+                     seen."
+                )
+            })
+        });
         let overlay = Overlay {
             slow_motion: slow,
             exaggeration,

@@ -1,0 +1,99 @@
+// End-to-end tests of the full curve through hopping (docs/MODEL.md, "Hopping: the hybrid
+// model"): for a bot that hops (mu = 1 s/m, eta = 1: periodic hopping from about 11 to
+// 22.6 Hz, the CLI's `curve --mu 1 --eta 1`), the sweep workers' hopping pass puts the
+// hybrid model's points on the chart (`#chart[data-hopping-points]`) at the CLI's values,
+// the read-outs say "hopping", the bot leaves the shaker in flight and the time series
+// shades the flight intervals. Screenshots go to tests/e2e/artifacts/.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { join } from "node:path";
+import { useBrowser, nativePoint, relClose, artifacts } from "./harness.mjs";
+
+const env = useBrowser();
+
+/** The hopping bot at 20 Hz on a chart from 18 to 60 Hz (few contact-lost points), in units of w. */
+const QUERY = "?debug=1&mu=1&eta=1&f=20&fmin=18&fmax=60&units=w";
+
+async function finish({ context, problems, foreign }) {
+  assert.deepEqual(problems, [], "console or page errors");
+  assert.deepEqual(foreign, [], "requests to other origins");
+  await context.close();
+}
+
+/** The chart's hopping points so far. */
+const hoppingPoints = (page) => page.evaluate(() => JSON.parse(document.getElementById("chart").dataset.hoppingPoints ?? "[]"));
+
+test("the chart continues through hopping at the CLI's values", async () => {
+  const ctx = await env.open(QUERY, { viewport: { width: 1280, height: 800 } });
+  const { page } = ctx;
+  await page.waitForFunction(() => JSON.parse(document.getElementById("chart").dataset.hoppingPoints ?? "[]").length >= 6, null, { timeout: 60000 });
+  const points = await hoppingPoints(page);
+  assert.ok(points.every((p) => p.regime === "hopping" && p.period_multiple === 1), JSON.stringify(points));
+  // Two of them against the CLI's `point` (the hybrid model's regime_mean_w) at the same f.
+  for (const p of [points[0], points[points.length - 1]]) {
+    const cli = nativePoint(["--mu", "1", "--eta", "1", "--freq-hz", String(p.x)]).full;
+    assert.equal(cli.regime, "hopping");
+    assert.ok(relClose(p.value, cli.regime_mean_w, 1e-6), `${p.x} Hz: page ${p.value}, CLI ${cli.regime_mean_w}`);
+  }
+  const labels = JSON.parse(await page.getAttribute("#chart", "data-labels")).map((l) => l.text);
+  assert.ok(labels.some((t) => t.includes("hopping")), labels.join(" | "));
+  // The hover over a hopping point reads the hybrid model's value.
+  const hover = await page.evaluate((f) => {
+    const e = window.bristlebotDebug.explorer();
+    const g = JSON.parse(e.plotGeometry());
+    const x = g.x_px[0] + ((f - g.f_min_hz) / (g.f_max_hz - g.f_min_hz)) * (g.x_px[1] - g.x_px[0]);
+    return JSON.parse(e.hover(x));
+  }, points[1].x);
+  assert.match(hover.lines[3], /hopping: -?\d/, hover.lines.join(" | "));
+  // The CSV has the regime columns filled.
+  const csv = await page.evaluate(() => window.bristlebotDebug.explorer().curvesCsv());
+  assert.ok(csv.split("\n").some((l) => l.includes(",contact_lost,hopping,")), "a hopping row in the CSV");
+  await page.waitForSelector('#chart[data-hopping-state="ready"]', { timeout: 120000 });
+  await page.locator("#chart").screenshot({ path: join(artifacts, "hopping-chart.png") });
+  await finish(ctx);
+});
+
+test("at a hopping point the read-outs say so, the bot leaves the shaker and the time series shows the flights", async () => {
+  const ctx = await env.open(QUERY + "&view=slow", { viewport: { width: 1280, height: 800 } });
+  const { page } = ctx;
+  assert.equal(await page.getAttribute("#direction", "data-value"), "hopping");
+  assert.match(await page.textContent("#direction"), /hopping: -?[\d.]+ mm\/s \(period 1, in flight \d+%\)/);
+  assert.match(await page.textContent("#sentence"), /hops/);
+  const cli = nativePoint(["--mu", "1", "--eta", "1", "--freq-hz", "20"]).full;
+  const state = await page.evaluate(() => JSON.parse(window.bristlebotDebug.explorer().stateJson()).readouts.full);
+  assert.equal(state.regime, "hopping");
+  assert.ok(relClose(state.regime_mean_w, cli.regime_mean_w, 1e-6), `page ${state.regime_mean_w}, CLI ${cli.regime_mean_w}`);
+  const flight = await page.evaluate(() => JSON.parse(window.bristlebotDebug.explorer().botFlight()));
+  assert.ok(flight.hopping, JSON.stringify(flight));
+  assert.ok(flight.max_attachment_height_mm > flight.rest_height_mm + 1e-3, JSON.stringify(flight));
+  assert.ok(flight.max_lift_mm > 0);
+  const ts = JSON.parse(await page.getAttribute("#timeseries", "data-labels")).map((l) => l.text);
+  assert.ok(ts.includes("flight (no contact)"), ts.join(" | "));
+  // Cost of the current point with the hybrid model on the main thread (logged).
+  const ms = await page.evaluate(() => {
+    const e = window.bristlebotDebug.explorer();
+    const q = e.query();
+    const t0 = performance.now();
+    e.loadQuery(q.replace(/(^|[?&])f=[^&]*/, "$1f=19"));
+    const hop = performance.now() - t0;
+    const t1 = performance.now();
+    e.loadQuery(q.replace(/(^|[?&])f=[^&]*/, "$1f=30"));
+    const contact = performance.now() - t1;
+    e.loadQuery(q);
+    return { hop, contact };
+  });
+  console.log(`current point in wasm: hopping ${ms.hop.toFixed(0)} ms, in contact ${ms.contact.toFixed(0)} ms`);
+  await page.locator("#bot").screenshot({ path: join(artifacts, "hopping-bot.png") });
+  await page.locator("#timeseries").screenshot({ path: join(artifacts, "hopping-timeseries.png") });
+  await finish(ctx);
+});
+
+test("travel view: the hopping bot travels at the hopping mean speed", async () => {
+  const ctx = await env.open(QUERY + "&view=travel", { viewport: { width: 390, height: 844 } });
+  const { page } = ctx;
+  await page.waitForTimeout(1500);
+  const mm = await page.evaluate(() => Number(document.getElementById("bot").dataset.travelMm));
+  assert.ok(mm < 0, `travels backward at 20 Hz: ${mm} mm`);
+  await page.screenshot({ path: join(artifacts, "hopping-phone.png"), fullPage: true });
+  await finish(ctx);
+});

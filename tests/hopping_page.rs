@@ -1,0 +1,151 @@
+//! The page's full curve through hopping: the sweep workers' hopping pass (each share, after
+//! its contact points, finds the hybrid model's motion at its contact-lost points) gives the
+//! CLI's `curve` values at the same frequencies, and its records cross to the page's curve
+//! with every new field intact (docs/MODEL.md, "Hopping: the hybrid model").
+
+use bristlebot::explorer::hopping::{HoppingOutcome, NoMotion, HOPPING_STRIDE};
+use bristlebot::explorer::{FullCurve, FullCurveKey, FullPointRecord, Settings, SweepShare};
+use bristlebot::model::registry::SettingKey;
+use bristlebot::orbit::hybrid::Regime;
+use bristlebot::report::point::FullStatus;
+use bristlebot::report::sweep::frequency_sweep_with_hopping;
+use bristlebot::report::Units;
+
+/// Agreement of the page's hopping mean_w with the CLI's, relative to max(|mean_w|,
+/// 1e-3): both converge Newton's method on the same stroboscopic map at the same RK4
+/// resolution to |P(y) - y| <= 1e-10 (1 + |y|), from different starts (the worker's own
+/// neighbour, the CLI's previous frequency), so they agree far below this.
+const SAME_MOTION: f64 = 1e-8;
+
+/// The bot that hops: mu = 1 s/m, eta = 1 held (the CLI: `curve --mu 1 --eta 1`): periodic
+/// hopping from about 11 to 22.6 Hz, the singular force balance at touchdown below.
+fn hopping_settings() -> Settings {
+    let mut s = Settings::default();
+    s.set(SettingKey::Friction, 1.0);
+    s.set(SettingKey::Eta, 1.0);
+    s
+}
+
+/// The key and the grid indices of every `step`-th grid frequency in `from`..`to` Hz.
+fn share_indices(s: &Settings, from: f64, to: f64, step: usize) -> (FullCurveKey, Vec<usize>) {
+    let key = FullCurveKey::of(s, &s.validate().unwrap());
+    let f = key.frequencies(bristlebot::explorer::FULL_CURVE_POINTS);
+    let indices = (0..f.len())
+        .filter(|&i| f[i] >= from && f[i] <= to)
+        .step_by(step)
+        .collect();
+    (key, indices)
+}
+
+/// All records of a share, in the order it posts them.
+fn run(share: &mut SweepShare) -> Vec<FullPointRecord> {
+    let mut out = Vec::new();
+    while let Some(r) = share.solve_next() {
+        out.push(r);
+    }
+    out
+}
+
+#[test]
+fn the_workers_hopping_pass_gives_the_clis_curve_values() {
+    let s = hopping_settings();
+    let (key, indices) = share_indices(&s, 11.5, 21.0, 9);
+    let frequencies: Vec<f64> = {
+        let f = key.frequencies(bristlebot::explorer::FULL_CURVE_POINTS);
+        indices.iter().map(|&i| f[i]).collect()
+    };
+    assert!(frequencies.len() >= 4, "{frequencies:?}");
+    let mut share = SweepShare::new(&key, &indices).unwrap();
+    let records = run(&mut share);
+    // The contact pass first (every point once), then the hopping pass over the lost ones.
+    let (contact, hopping) = records.split_at(indices.len());
+    assert!(contact.iter().all(|r| r.hopping.is_none()));
+    assert!(contact.iter().all(|r| r.status == FullStatus::ContactLost));
+    assert_eq!(hopping.len(), indices.len());
+    let cli = frequency_sweep_with_hopping(&key.bot, key.amplitude, &frequencies).unwrap();
+    for r in hopping {
+        let at = indices.iter().position(|&i| i == r.index).unwrap();
+        let h = &cli[at].full.hybrid;
+        match r.hopping {
+            Some(HoppingOutcome::Motion {
+                regime,
+                mean_w,
+                flight_fraction,
+                period_multiple,
+                ..
+            }) => {
+                assert_eq!(Some(regime), h.regime, "{} Hz", r.f_hz);
+                assert_eq!(regime, Regime::Hopping, "{} Hz", r.f_hz);
+                assert_eq!(period_multiple, h.period_multiple);
+                let cli_w = h.regime_mean_w.unwrap();
+                let scale = cli_w.abs().max(1e-3);
+                assert!(
+                    (mean_w - cli_w).abs() <= SAME_MOTION * scale,
+                    "{} Hz: page {mean_w}, CLI {cli_w}",
+                    r.f_hz
+                );
+                let cli_flight = h.flight_fraction.unwrap();
+                assert!(
+                    (flight_fraction - cli_flight).abs() <= SAME_MOTION,
+                    "{} Hz: flight {flight_fraction} vs {cli_flight}",
+                    r.f_hz
+                );
+            }
+            other => panic!("{} Hz: {other:?}, CLI {h:?}", r.f_hz),
+        }
+    }
+}
+
+/// The hopping pass solves every HOPPING_STRIDE-th contact-lost point first, then the rest;
+/// a point without motion (the singular force balance at touchdown, below 11 Hz here)
+/// crosses as such, and the page's curve takes each record's hopping part, keeps it in the
+/// report (CSV) and draws the points.
+#[test]
+fn hopping_records_reach_the_page_curve_coarse_first() {
+    let s = hopping_settings();
+    let (key, indices) = share_indices(&s, 8.0, 14.0, 3);
+    let mut share = SweepShare::new(&key, &indices).unwrap();
+    let records = run(&mut share);
+    let hopping = &records[indices.len()..];
+    assert_eq!(hopping.len(), indices.len());
+    let positions: Vec<usize> = hopping
+        .iter()
+        .map(|r| indices.iter().position(|&i| i == r.index).unwrap())
+        .collect();
+    let coarse = indices.len().div_ceil(HOPPING_STRIDE);
+    assert!(positions[..coarse].iter().all(|p| p % HOPPING_STRIDE == 0));
+    assert!(positions[coarse..].iter().all(|p| p % HOPPING_STRIDE != 0));
+    let outcomes: Vec<HoppingOutcome> = hopping.iter().filter_map(|r| r.hopping).collect();
+    assert_eq!(outcomes.len(), hopping.len());
+    assert!(outcomes.contains(&HoppingOutcome::NoMotion(NoMotion::ForceBalanceSingular)));
+    assert!(outcomes.iter().any(|o| matches!(
+        o,
+        HoppingOutcome::Motion {
+            regime: Regime::Hopping,
+            ..
+        }
+    )));
+
+    let mut curve = FullCurve::new(key).unwrap();
+    let numbers: Vec<f64> = records.iter().flat_map(|r| r.to_numbers()).collect();
+    assert_eq!(curve.push(&numbers), Ok(indices.len()));
+    assert_eq!(curve.hopping_progress(), (indices.len(), indices.len()));
+    let samples = curve.hopping_samples(Units::Normalised);
+    assert_eq!(samples.len(), indices.len());
+    for r in hopping {
+        let back = FullPointRecord::from_numbers(&r.to_numbers()).unwrap();
+        assert_eq!(&back, r);
+        let report = curve.reports().find(|p| p.f_hz == r.f_hz).unwrap();
+        assert_eq!(HoppingOutcome::of_report(&report.full.hybrid), r.hopping);
+        let sample = samples.iter().find(|h| h.x == r.f_hz).unwrap();
+        match r.hopping {
+            Some(HoppingOutcome::Motion { mean_w, regime, .. }) => {
+                assert_eq!(sample.value, mean_w);
+                assert_eq!(sample.regime, Some(regime));
+                assert!(report.csv_row().contains(&format!(",{mean_w},")));
+                assert!(report.csv_row().contains(",hopping,"));
+            }
+            _ => assert_eq!(sample.regime, None),
+        }
+    }
+}
