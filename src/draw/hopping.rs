@@ -7,7 +7,6 @@
 use super::dashes::dashed_polyline;
 use super::layout::{Mark, RichText};
 use super::legend::wording;
-use super::velocity::FullSample;
 use super::{ChartError, Pen};
 use crate::orbit::hybrid::Regime;
 use plotters::coord::Shift;
@@ -37,27 +36,9 @@ pub fn values(hopping: &[HoppingSample]) -> impl Iterator<Item = f64> + '_ {
     })
 }
 
-/// The full model's samples with every contact-lost one that has a hybrid motion marked as
-/// not lost (`Value(NaN)`), for the contact-lost shading: it stays only where the hybrid
-/// model has no motion either.
-pub fn lost_without_motion(
-    full: &[(f64, FullSample)],
-    hopping: &[HoppingSample],
-) -> Vec<(f64, FullSample)> {
-    full.iter()
-        .map(|&(x, s)| {
-            let moves = s == FullSample::ContactLost
-                && hopping.iter().any(|h| h.x == x && h.regime.is_some());
-            (
-                x,
-                if moves {
-                    FullSample::Value(f64::NAN)
-                } else {
-                    s
-                },
-            )
-        })
-        .collect()
+/// Whether the hybrid model has a motion at `x` (a contact-lost point of the curve).
+pub fn moves_at(hopping: &[HoppingSample], x: f64) -> bool {
+    hopping.iter().any(|h| h.x == x && h.regime.is_some())
 }
 
 /// The legend entries of the hopping points: the curve, then irregular points' bars.
@@ -92,8 +73,9 @@ pub fn legend_entries(
 }
 
 /// Runs of hopping points with a motion, broken at a point without one and wherever a
-/// full-model sample between two of them is not contact-lost (a contact curve between).
-fn runs(full: &[(f64, FullSample)], hopping: &[HoppingSample]) -> Vec<Vec<HoppingSample>> {
+/// full-model sample between two of them is not contact-lost (a contact curve between);
+/// `full` is (x, contact lost) of every full-model sample.
+fn runs(full: &[(f64, bool)], hopping: &[HoppingSample]) -> Vec<Vec<HoppingSample>> {
     let mut runs: Vec<Vec<HoppingSample>> = Vec::new();
     let mut last: Option<usize> = None;
     for h in hopping {
@@ -103,9 +85,7 @@ fn runs(full: &[(f64, FullSample)], hopping: &[HoppingSample]) -> Vec<Vec<Hoppin
             continue;
         }
         let joined = match (last, at) {
-            (Some(a), Some(b)) if a < b => full[a + 1..b]
-                .iter()
-                .all(|(_, s)| *s == FullSample::ContactLost),
+            (Some(a), Some(b)) if a < b => full[a + 1..b].iter().all(|(_, lost)| *lost),
             _ => false,
         };
         match runs.last_mut() {
@@ -118,12 +98,13 @@ fn runs(full: &[(f64, FullSample)], hopping: &[HoppingSample]) -> Vec<Vec<Hoppin
 }
 
 /// Draw the hopping points through `px` (x and value to device px): a thin dotted line
-/// through each run, a dot at each period-1 point, a square at period-m ones, an open
-/// circle with its error bar at irregular ones.
+/// through each run (`full`: (x, contact lost) of every full-model sample), a dot at each
+/// period-1 point, a square at period-m ones, an open circle with its error bar at
+/// irregular ones.
 pub fn draw_hopping<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
-    full: &[(f64, FullSample)],
+    full: &[(f64, bool)],
     hopping: &[HoppingSample],
     px: &dyn Fn(f64, f64) -> (i32, i32),
 ) -> Result<(), ChartError> {

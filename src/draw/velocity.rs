@@ -98,6 +98,25 @@ fn hopping_values<'a>(data: &'a ChartData, show: &ModelsShown) -> impl Iterator<
     super::hopping::values(hopping)
 }
 
+/// The full model's samples with every contact-lost one where the hybrid model has a motion
+/// (`draw::hopping`) marked as not lost (`Value(NaN)`), for the contact-lost shading: it
+/// stays only where the hybrid model has no motion either.
+fn lost_without_motion(data: &ChartData) -> Vec<(f64, FullSample)> {
+    (data.full.iter())
+        .map(|&(x, s)| {
+            let moves = s == FullSample::ContactLost && super::hopping::moves_at(&data.hopping, x);
+            (
+                x,
+                if moves {
+                    FullSample::Value(f64::NAN)
+                } else {
+                    s
+                },
+            )
+        })
+        .collect()
+}
+
 /// Spans of the full sweep that lost contact, widened to midway to the neighbours.
 pub fn lost_spans(full: &[(f64, FullSample)]) -> Vec<(f64, f64)> {
     spans_of(full, FullSample::ContactLost)
@@ -510,7 +529,7 @@ fn legend_entries(
     if show.full {
         wanted.extend(super::hopping::legend_entries(pen, &data.hopping, compact));
     }
-    let lost = super::hopping::lost_without_motion(&data.full, &data.hopping);
+    let lost = lost_without_motion(data);
     if show.full && lost.iter().any(|(_, s)| *s == FullSample::ContactLost) {
         wanted.push((
             Mark::Block(pal.lost),
@@ -1034,7 +1053,7 @@ impl Frame<'_> {
         let invalid: Vec<(f64, f64)> = data.x_gaps.iter().map(|g| (g.0, g.1)).collect();
         self.shade(area, pen, &invalid, pen.pal.text.mix(0.10))?;
         if show.full {
-            let lost = super::hopping::lost_without_motion(&data.full, &data.hopping);
+            let lost = lost_without_motion(data);
             self.shade(area, pen, &lost_spans(&lost), pen.pal.lost.mix(0.18))?;
             self.shade(
                 area,
@@ -1056,7 +1075,10 @@ impl Frame<'_> {
         }
         if show.full {
             self.full_model(area, pen, &data.full)?;
-            super::hopping::draw_hopping(area, pen, &data.full, &data.hopping, &px)?;
+            let lost: Vec<(f64, bool)> = (data.full.iter())
+                .map(|(x, s)| (*x, *s == FullSample::ContactLost))
+                .collect();
+            super::hopping::draw_hopping(area, pen, &lost, &data.hopping, &px)?;
             self.crossing_rings(area, pen, &data.full_crossings_hz)?;
         }
         self.current_frequency(area, pen, data.f_current_hz)
