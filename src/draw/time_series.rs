@@ -176,18 +176,16 @@ const HOPPING_NOTE: &str = "Hopping (hybrid model, beyond the paper's assumption
 /// The label of the flight bands.
 pub const FLIGHT_LABEL: &str = "flight (no contact)";
 
-/// The flight intervals of `ts` shaded across a panel's plot, and in the normal-force
-/// panel their label [`FLIGHT_LABEL`] over the first band where it fits.
+/// The flight intervals `flights_ms` shaded across the plot of `axes`, and with `labels`
+/// (the normal-force panel) their label [`FLIGHT_LABEL`] over the first band where it fits.
 fn draw_flight_bands<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    pen: &Pen,
-    ts: &TimeSeries,
+    (area, pen): (&DrawingArea<DB, Shift>, &Pen),
     axes: &Axes,
-    labelled: bool,
-    labels: &mut Labels,
+    flights_ms: &[(f64, f64)],
+    labels: Option<&mut Labels>,
 ) -> Result<(), ChartError> {
     let plot = axes.plot;
-    for &(a, b) in &ts.flights_ms {
+    for &(a, b) in flights_ms {
         let (xa, xb) = (axes.x.px(a).round() as i32, axes.x.px(b).round() as i32);
         area.draw(&Rectangle::new(
             [
@@ -197,7 +195,7 @@ fn draw_flight_bands<DB: DrawingBackend>(
             pen.pal.current.mix(0.12).filled(),
         ))?;
     }
-    let Some(&(a, b)) = ts.flights_ms.first().filter(|_| labelled) else {
+    let (Some(&(a, b)), Some(labels)) = (flights_ms.first(), labels) else {
         return Ok(());
     };
     let m = measure(area, pen, RichText::plain(FLIGHT_LABEL), 13.0, pen.pal.text)?;
@@ -373,7 +371,8 @@ fn draw_panel<DB: DrawingBackend>(
     labels.fixed(&title.text.text(), title_box);
     axes.draw_grid(area, pen)?;
     let labelled = panel.quantity == Quantity::NormalForce;
-    draw_flight_bands(area, pen, ts, &axes, labelled, labels)?;
+    let band_labels = if labelled { Some(&mut *labels) } else { None };
+    draw_flight_bands((area, pen), &axes, &ts.flights_ms, band_labels)?;
     let px = |t: f64, v: f64| (axes.x.px(t).round() as i32, axes.y.px(v).round() as i32);
     match panel.quantity {
         Quantity::BristleAngle => {}

@@ -629,46 +629,36 @@ fn hopping_hover_line(curve: &FullCurve, x: f64, units: Units) -> Option<String>
             })
     };
     let suffix = units.suffix();
-    match HoppingOutcome::of_report(&nearest.1.full.hybrid)? {
-        HoppingOutcome::NoMotion(why) => {
-            Some(format!("full: contact lost, no hopping motion: {why}"))
-        }
-        HoppingOutcome::Motion {
-            regime,
-            mean_w,
-            mean_w_std_error,
-            flight_fraction,
-            period_multiple,
-        } => {
-            let value = match neighbours {
-                [Some((xa, a)), Some((xb, b))] if xb > xa => {
-                    match (a.full.hybrid.regime_mean_w, b.full.hybrid.regime_mean_w) {
-                        (Some(wa), Some(wb)) => {
-                            let (va, vb) = (wa * unit(a), wb * unit(b));
-                            va + (vb - va) * (x - xa) / (xb - xa)
-                        }
-                        _ => mean_w * unit(nearest.1),
-                    }
-                }
-                _ => mean_w * unit(nearest.1),
-            };
-            let how = match (regime, period_multiple, mean_w_std_error) {
-                (crate::orbit::hybrid::Regime::Irregular, _, Some(e)) => {
-                    format!(
-                        "irregular, ± {}{suffix}",
-                        significant(e * unit(nearest.1), 2)
-                    )
-                }
-                (_, Some(m), _) => format!("period {m}"),
-                _ => regime.to_string(),
-            };
-            Some(format!(
-                "full, hopping: {}{suffix} ({how}, in flight {:.0}%)",
-                significant(value, 3),
-                100.0 * flight_fraction
-            ))
-        }
+    let h = &nearest.1.full.hybrid;
+    if let HoppingOutcome::NoMotion(why) = HoppingOutcome::of_report(h)? {
+        return Some(format!("full: contact lost, no hopping motion: {why}"));
     }
+    let own = h.regime_mean_w? * unit(nearest.1);
+    let value = match neighbours {
+        [Some((xa, a)), Some((xb, b))] if xb > xa => {
+            match (a.full.hybrid.regime_mean_w, b.full.hybrid.regime_mean_w) {
+                (Some(wa), Some(wb)) => {
+                    let (va, vb) = (wa * unit(a), wb * unit(b));
+                    va + (vb - va) * (x - xa) / (xb - xa)
+                }
+                _ => own,
+            }
+        }
+        _ => own,
+    };
+    let how = match (h.period_multiple, h.regime_mean_w_std_error) {
+        (None, Some(e)) => format!(
+            "irregular, ± {}{suffix}",
+            significant(e * unit(nearest.1), 2)
+        ),
+        (Some(m), _) => format!("period {m}"),
+        (None, None) => "irregular".to_string(),
+    };
+    Some(format!(
+        "full, hopping: {}{suffix} ({how}, in flight {:.0}%)",
+        significant(value, 3),
+        100.0 * h.flight_fraction.unwrap_or(0.0)
+    ))
 }
 
 /// A curve: (frequency in Hz, value in the chart's units) pairs.
