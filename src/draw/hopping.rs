@@ -41,10 +41,13 @@ pub fn moves_at(hopping: &[HoppingSample], x: f64) -> bool {
     hopping.iter().any(|h| h.x == x && h.regime.is_some())
 }
 
-/// The legend entries of the hopping points: the curve, then irregular points' bars.
+/// The legend entries of the hopping points: the curve, irregular points' bars, and while
+/// the hopping pass has reached fewer than all `lost` contact-lost points, that it
+/// computes every 4th point first and refines.
 pub fn legend_entries(
     pen: &Pen,
     hopping: &[HoppingSample],
+    lost: usize,
     compact: bool,
 ) -> Vec<(Mark, RichText)> {
     let mut out = Vec::new();
@@ -66,6 +69,17 @@ pub fn legend_entries(
                 compact,
                 "hopping, irregular: mean ± standard error",
                 "irregular ± s.e.",
+            ),
+        ));
+    }
+    if hopping.len() < lost {
+        let pct = 100 * hopping.len() / lost.max(1);
+        out.push((
+            Mark::Nothing,
+            wording(
+                compact,
+                &format!("hopping: every 4th point first, refining… {pct}%"),
+                &format!("hopping… {pct}%"),
             ),
         ));
     }

@@ -98,6 +98,11 @@ fn hopping_values<'a>(data: &'a ChartData, show: &ModelsShown) -> impl Iterator<
     super::hopping::values(hopping)
 }
 
+/// How many of the full model's samples are `want`.
+fn has_count(data: &ChartData, want: FullSample) -> usize {
+    data.full.iter().filter(|(_, s)| *s == want).count()
+}
+
 /// The full model's samples with every contact-lost one where the hybrid model has a motion
 /// (`draw::hopping`) marked as not lost (`Value(NaN)`), for the contact-lost shading: it
 /// stays only where the hybrid model has no motion either.
@@ -527,7 +532,13 @@ fn legend_entries(
         ));
     }
     if show.full {
-        wanted.extend(super::hopping::legend_entries(pen, &data.hopping, compact));
+        let lost = has_count(data, FullSample::ContactLost);
+        wanted.extend(super::hopping::legend_entries(
+            pen,
+            &data.hopping,
+            lost,
+            compact,
+        ));
     }
     let lost = lost_without_motion(data);
     if show.full && lost.iter().any(|(_, s)| *s == FullSample::ContactLost) {

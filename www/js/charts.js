@@ -4,6 +4,7 @@ import { $, isDark, page, state } from "./state.js";
 import { guarded } from "./solver.js";
 import { fitEmbed, updateFullLink } from "./embed.js";
 import { exposeTravel, isPresenting } from "./travel.js";
+import { sweepOnMainThread } from "./sweep-pool.js";
 
 /** The models whose curves the chart shows (URL key `show`, e.g. `show=full,loaded`). */
 const MODELS = ["paper", "loaded", "full"];
@@ -127,12 +128,15 @@ export function drawChart() {
 /**
  * The hybrid model's points on the chart: `data-hopping-points` (JSON, as
  * `Explorer.hoppingPoints()`), `data-hopping-state` `none` (no contact-lost point),
- * `computing` (the workers' hopping pass is still running) or `ready`.
+ * `computing` (the workers' hopping pass is still running), `ready`, or `not-computed`
+ * (no sweep workers: the main thread does not run the hybrid model's sweep).
  */
 function exposeHopping(canvas) {
   canvas.dataset.hoppingPoints = state.explorer.hoppingPoints();
   const [done, total] = state.explorer.hoppingProgress();
-  canvas.dataset.hoppingState = total === 0 ? "none" : done >= total && state.fullCurveDone ? "ready" : "computing";
+  if (total === 0) canvas.dataset.hoppingState = "none";
+  else if (sweepOnMainThread()) canvas.dataset.hoppingState = "not-computed";
+  else canvas.dataset.hoppingState = done >= total && state.fullCurveDone ? "ready" : "computing";
 }
 
 /** Bind the show/hide check boxes of the models (`#show-paper`, `#show-loaded`, `#show-full`). */
