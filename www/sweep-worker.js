@@ -12,6 +12,10 @@
 //               {type: "failed", generation, error}   the share could not be started
 //               {type: "trapped", generation, error}  the instance trapped; the worker stops
 //
+// After its contact points the share runs its hopping pass (the hybrid model at its
+// contact-lost points, every 4th first; 50-300 ms a point): `solveNext` returns those
+// records too, each a contact-lost point's record again with its hopping part.
+//
 // Cancellation: between points the worker yields to its event loop at least every
 // YIELD_MS, so a newer job posted meanwhile is seen there and the old one is abandoned.
 

@@ -1,8 +1,8 @@
 //! The full curve continued through hopping on the velocity chart: where the contact model
 //! loses contact, the hybrid model's mean velocity (docs/MODEL.md, "Hopping: the hybrid
-//! model"), in the full model's colour but thinner and dotted, a dot at each computed
-//! point, a square at a period-m orbit (m > 1, with m beside it when there is room), an
-//! open circle with a bar of plus or minus one standard error at an irregular point.
+//! model"), in the full model's colour, dotted (a dot alone where a point has no
+//! neighbour), a square at a period-m orbit (m > 1), an open circle with a bar of plus or
+//! minus one standard error at an irregular point.
 
 use super::dashes::dashed_polyline;
 use super::layout::{Mark, RichText};
@@ -41,6 +41,22 @@ pub fn moves_at(hopping: &[HoppingSample], x: f64) -> bool {
     hopping.iter().any(|h| h.x == x && h.regime.is_some())
 }
 
+/// Whether the hybrid model has a motion at any point of the curve.
+pub fn moves_anywhere(hopping: &[HoppingSample]) -> bool {
+    hopping.iter().any(|h| h.regime.is_some())
+}
+
+/// The chart's note on contact loss when the hybrid model has a motion somewhere: `at`
+/// ("" or "k = " and the like) and `spans` the contact-lost spans' text.
+pub fn lost_note(at: &str, spans: &str) -> String {
+    format!(
+        "The bot loses contact at {at}{spans}: the permanent-contact model does not apply. \
+         Where the hybrid model finds a motion the bot hops, and its mean velocity is drawn \
+         dotted (beyond the paper's assumption of permanent contact); where it finds none \
+         (the reason is in the read-out under the pointer) the span stays shaded."
+    )
+}
+
 /// The legend entries of the hopping points: the curve, irregular points' bars, and while
 /// the hopping pass has reached fewer than all `lost` contact-lost points, that it
 /// computes every 4th point first and refines.
@@ -55,7 +71,7 @@ pub fn legend_entries(
         return out;
     }
     out.push((
-        Mark::LineDots(pen.pal.full),
+        Mark::Dashed(pen.pal.full),
         wording(
             compact,
             "full model, hopping: beyond the paper's assumption",
@@ -111,10 +127,10 @@ fn runs(full: &[(f64, bool)], hopping: &[HoppingSample]) -> Vec<Vec<HoppingSampl
     runs
 }
 
-/// Draw the hopping points through `px` (x and value to device px): a thin dotted line
-/// through each run (`full`: (x, contact lost) of every full-model sample), a dot at each
-/// period-1 point, a square at period-m ones, an open circle with its error bar at
-/// irregular ones.
+/// Draw the hopping points through `px` (x and value to device px): a dotted line through
+/// each run (`full`: (x, contact lost) of every full-model sample), a dot at a period-1
+/// point alone, a square at period-m ones, an open circle with its error bar at irregular
+/// ones.
 pub fn draw_hopping<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
@@ -123,10 +139,12 @@ pub fn draw_hopping<DB: DrawingBackend>(
     px: &dyn Fn(f64, f64) -> (i32, i32),
 ) -> Result<(), ChartError> {
     let colour = pen.pal.full;
-    for run in runs(full, hopping) {
+    let runs = runs(full, hopping);
+    for run in &runs {
         let pts: Vec<(i32, i32)> = run.iter().map(|h| px(h.x, h.value)).collect();
         dashed_polyline(area, pen, &pts, colour, 2.0)?;
     }
+    let isolated = |h: &HoppingSample| runs.iter().any(|r| r.len() == 1 && r[0].x == h.x);
     let r = pen.px(2.0).max(1);
     for h in hopping {
         let Some(regime) = h.regime else { continue };
@@ -154,6 +172,7 @@ pub fn draw_hopping<DB: DrawingBackend>(
                     colour.filled(),
                 ))?;
             }
+            _ if !isolated(h) => {}
             _ => {
                 area.draw(&Circle::new((x, y), r, colour.filled()))?;
             }

@@ -972,7 +972,9 @@ fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
                 .join(", ")
         };
         let lost = lost_spans(&data.full);
-        if !lost.is_empty() {
+        if !lost.is_empty() && super::hopping::moves_anywhere(&data.hopping) {
+            notes.push(super::hopping::lost_note(&at, &spans_text(&lost)));
+        } else if !lost.is_empty() {
             let wher = spans_text(&lost);
             notes.push(format!(
                 "The bot loses contact at {at}{wher} (shaded): the normal force would have to \
