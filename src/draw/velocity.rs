@@ -98,9 +98,17 @@ fn hopping_values<'a>(data: &'a ChartData, show: &ModelsShown) -> impl Iterator<
     super::hopping::values(hopping)
 }
 
-/// How many of the full model's samples are `want`.
-fn has_count(data: &ChartData, want: FullSample) -> usize {
-    data.full.iter().filter(|(_, s)| *s == want).count()
+/// The legend entries of the hybrid model's points (`draw::hopping`).
+fn hopping_legend(pen: &Pen, data: &ChartData, compact: bool) -> Vec<(Mark, RichText)> {
+    let lost = (data.full.iter())
+        .filter(|(_, s)| *s == FullSample::ContactLost)
+        .count();
+    super::hopping::legend_entries(pen, &data.hopping, lost, compact)
+}
+
+/// Whether contact is lost at a sample where the hybrid model has no motion either.
+fn lost_without_motion_anywhere(data: &ChartData) -> bool {
+    (lost_without_motion(data).iter()).any(|(_, s)| *s == FullSample::ContactLost)
 }
 
 /// The full model's samples with every contact-lost one where the hybrid model has a motion
@@ -532,16 +540,9 @@ fn legend_entries(
         ));
     }
     if show.full {
-        let lost = has_count(data, FullSample::ContactLost);
-        wanted.extend(super::hopping::legend_entries(
-            pen,
-            &data.hopping,
-            lost,
-            compact,
-        ));
+        wanted.extend(hopping_legend(pen, data, compact));
     }
-    let lost = lost_without_motion(data);
-    if show.full && lost.iter().any(|(_, s)| *s == FullSample::ContactLost) {
+    if show.full && lost_without_motion_anywhere(data) {
         wanted.push((
             Mark::Block(pal.lost),
             t("full model: contact lost (the bot hops)", "contact lost"),
