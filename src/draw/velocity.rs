@@ -68,6 +68,9 @@ pub struct ChartData {
     pub x_gaps: Vec<(f64, f64, String)>,
     /// The hybrid model's points where contact is lost (`draw::hopping`), in order.
     pub hopping: Vec<super::hopping::HoppingSample>,
+    /// The orbit family around the folds (`draw::branches`): unstable orbits, a second
+    /// stable branch and the jumps; empty until the page's branch job has run.
+    pub branches: super::branches::BranchOverlay,
 }
 
 /// Y range covering every finite value of the models shown and zero, padded by 8%.
@@ -83,6 +86,7 @@ fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
         }))
         .chain(super::pinned::values(&data.pinned))
         .chain(hopping_values(data, show))
+        .chain(super::branches::values(&data.branches).filter(|_| show.full))
         .filter(|v| v.is_finite());
     let (lo, hi) = values.fold((0.0_f64, 0.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
     if hi - lo <= f64::MIN_POSITIVE * 1e10 {
@@ -401,8 +405,15 @@ pub fn draw_chart_with<DB: DrawingBackend>(
     let y_range = y_range(data, &show);
     // Short legend labels on narrow or short canvases (phones, the embed).
     let compact = style.compact || (size.1 as f64) / pen.scale() < 260.0;
+    let mut legend = legend_entries(&pen, data, &show, compact);
+    legend.extend(super::branches::legend_entries(
+        &pen,
+        &data.branches,
+        show.full,
+        compact,
+    ));
     let texts = ChartTexts {
-        legend: legend_items(area, &pen, legend_entries(&pen, data, &show, compact))?,
+        legend: legend_items(area, &pen, legend)?,
         placeables: placeables(area, &pen, data)?,
         caption: caption_items(area, &pen, options.caption.as_deref())?,
     };
@@ -1093,6 +1104,8 @@ impl Frame<'_> {
                 .map(|(x, s)| (*x, *s == FullSample::ContactLost))
                 .collect();
             super::hopping::draw_hopping(area, pen, &lost, &data.hopping, &px)?;
+            let range = (self.f_min, self.f_max);
+            super::branches::draw_branches(area, pen, &data.branches, range, &px)?;
             self.crossing_rings(area, pen, &data.full_crossings_hz)?;
         }
         self.current_frequency(area, pen, data.f_current_hz)

@@ -29,7 +29,7 @@ use crate::orbit::collocation::Effort;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, PeriodicOrbit};
 use crate::orbit::contact_limit::{linear_contact_limit, LimitKind};
 use crate::orbit::hybrid::HybridOrbit;
-use crate::report::point::{evaluate_point_with_effort, BotSummary, PointReport};
+use crate::report::point::{BotSummary, PointReport};
 use crate::report::point::{FullStatus, NMinMethod};
 use crate::report::Units;
 use serde::Serialize;
@@ -61,6 +61,8 @@ pub struct Session {
     /// The hybrid model's motion where contact is lost, when it has one (the bot hops).
     hybrid: Option<HybridOrbit>,
     motion: BotMotion,
+    /// Whether the orbit was continued from the previous setting's (`explorer::branches`).
+    continued: bool,
     /// The full model's contact limits from the worker: (f, eta_max, which boundary).
     contact_samples: Vec<(f64, Option<f64>, LimitKind)>,
     paper: Vec<(f64, f64)>,
@@ -84,16 +86,24 @@ struct PointParts {
     lost_orbit: Option<PeriodicOrbit>,
     hybrid: Option<HybridOrbit>,
     motion: BotMotion,
+    continued: bool,
 }
 
 impl PointParts {
-    fn new(settings: &Settings, bot: &BotParams, summary: &BotSummary) -> Result<Self, ParamError> {
+    /// The point at `settings`, its orbit continued from `previous` (the previous
+    /// setting's orbit and frequency, same bot and amplitude) where two orbits coexist.
+    fn new(
+        settings: &Settings,
+        bot: &BotParams,
+        summary: &BotSummary,
+        previous: Option<(&PeriodicOrbit, f64)>,
+    ) -> Result<Self, ParamError> {
         let drive = Drive {
             freq_hz: settings.freq_hz(),
             amplitude: settings.amplitude(),
         };
-        let (mut point, orbit) =
-            evaluate_point_with_effort(bot, summary, &drive, None, Effort::INTERACTIVE_REFERENCE)?;
+        let (mut point, orbit, continued) =
+            super::branches::point_from(bot, summary, &drive, previous)?;
         let motion = BotMotion::new(
             bot,
             settings.freq_hz(),
@@ -118,6 +128,7 @@ impl PointParts {
             lost_orbit,
             hybrid,
             motion,
+            continued,
         })
     }
 }
@@ -131,9 +142,10 @@ impl Session {
         let summary = BotSummary::new(&bot)?;
         let key = FullCurveKey::of(&settings, &bot);
         let curve = FullCurve::new(key)?;
-        let parts = PointParts::new(&settings, &bot, &summary)?;
+        let parts = PointParts::new(&settings, &bot, &summary, None)?;
         let (paper, loaded) = closed_form_curves(&key, settings.units);
         Ok(Session {
+            continued: parts.continued,
             lost_orbit: parts.lost_orbit,
             hybrid: parts.hybrid,
             contact_samples: Vec::new(),
@@ -188,7 +200,10 @@ impl Session {
         } else {
             Some(FullCurve::new(key)?)
         };
-        let parts = PointParts::new(&settings, &bot, &summary)?;
+        let previous = (bot == self.bot && settings.amplitude() == self.settings.amplitude())
+            .then(|| self.orbit.as_ref().map(|o| (o, self.settings.freq_hz())))
+            .flatten();
+        let parts = PointParts::new(&settings, &bot, &summary, previous)?;
         let closed_forms = (!same_curve || settings.units != self.settings.units)
             .then(|| closed_form_curves(&key, settings.units));
         let old_contact = contact_key(self);
@@ -201,6 +216,7 @@ impl Session {
         self.lost_orbit = parts.lost_orbit;
         self.hybrid = parts.hybrid;
         self.motion = parts.motion;
+        self.continued = parts.continued;
         if let Some(curve) = new_curve {
             self.curve = curve;
         }
@@ -242,6 +258,12 @@ impl Session {
     /// The full model's orbit at the current frequency, when it stays in contact.
     pub fn orbit(&self) -> Option<&PeriodicOrbit> {
         self.orbit.as_ref()
+    }
+
+    /// Whether the current orbit was continued from the previous setting's (where two
+    /// stable orbits coexist, the bot stays on the branch it was on).
+    pub fn orbit_continued(&self) -> bool {
+        self.continued
     }
 
     /// The bot's motion at the current frequency, for the animation.
@@ -307,6 +329,7 @@ impl Session {
             x_gaps: Vec::new(),
             pinned: Vec::new(),
             hopping: self.curve.hopping_samples(self.settings.units),
+            branches: Default::default(),
         }
     }
 
@@ -346,6 +369,7 @@ impl Session {
                 .collect(),
             pinned: Vec::new(),
             hopping: self.curve.hopping_samples(units),
+            branches: Default::default(),
         }
     }
 
