@@ -6,6 +6,7 @@ pub mod axes;
 pub mod branches;
 pub mod contact_limit;
 pub mod dashes;
+pub mod hopping;
 pub mod layout;
 pub mod leaders;
 pub mod legend;

@@ -66,6 +66,8 @@ pub struct ChartData {
     /// Runs of values of the varied parameter without a valid bot (from, to, why), shown
     /// as gaps; always empty for the frequency axis.
     pub x_gaps: Vec<(f64, f64, String)>,
+    /// The hybrid model's points where contact is lost (`draw::hopping`), in order.
+    pub hopping: Vec<super::hopping::HoppingSample>,
     /// The orbit family around the folds (`draw::branches`): unstable orbits, a second
     /// stable branch and the jumps; empty until the page's branch job has run.
     pub branches: super::branches::BranchOverlay,
@@ -83,6 +85,7 @@ fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
             _ => None,
         }))
         .chain(super::pinned::values(&data.pinned))
+        .chain(hopping_values(data, show))
         .chain(super::branches::values(&data.branches).filter(|_| show.full))
         .filter(|v| v.is_finite());
     let (lo, hi) = values.fold((0.0_f64, 0.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
@@ -91,6 +94,44 @@ fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
     }
     let pad = 0.08 * (hi - lo);
     (lo - pad, hi + pad)
+}
+
+/// The hopping points' values (with their error bars) when the full model is shown.
+fn hopping_values<'a>(data: &'a ChartData, show: &ModelsShown) -> impl Iterator<Item = f64> + 'a {
+    let hopping = if show.full { &data.hopping[..] } else { &[] };
+    super::hopping::values(hopping)
+}
+
+/// The legend entries of the hybrid model's points (`draw::hopping`).
+fn hopping_legend(pen: &Pen, data: &ChartData, compact: bool) -> Vec<(Mark, RichText)> {
+    let lost = (data.full.iter())
+        .filter(|(_, s)| *s == FullSample::ContactLost)
+        .count();
+    super::hopping::legend_entries(pen, &data.hopping, lost, compact)
+}
+
+/// Whether contact is lost at a sample where the hybrid model has no motion either.
+fn lost_without_motion_anywhere(data: &ChartData) -> bool {
+    (lost_without_motion(data).iter()).any(|(_, s)| *s == FullSample::ContactLost)
+}
+
+/// The full model's samples with every contact-lost one where the hybrid model has a motion
+/// (`draw::hopping`) marked as not lost (`Value(NaN)`), for the contact-lost shading: it
+/// stays only where the hybrid model has no motion either.
+fn lost_without_motion(data: &ChartData) -> Vec<(f64, FullSample)> {
+    (data.full.iter())
+        .map(|&(x, s)| {
+            let moves = s == FullSample::ContactLost && super::hopping::moves_at(&data.hopping, x);
+            (
+                x,
+                if moves {
+                    FullSample::Value(f64::NAN)
+                } else {
+                    s
+                },
+            )
+        })
+        .collect()
 }
 
 /// Spans of the full sweep that lost contact, widened to midway to the neighbours.
@@ -509,7 +550,10 @@ fn legend_entries(
             t("full nonlinear model ⟨w⟩", "full model ⟨w⟩"),
         ));
     }
-    if show.full && has(FullSample::ContactLost) {
+    if show.full {
+        wanted.extend(hopping_legend(pen, data, compact));
+    }
+    if show.full && lost_without_motion_anywhere(data) {
         wanted.push((
             Mark::Block(pal.lost),
             t("full model: contact lost (the bot hops)", "contact lost"),
@@ -940,7 +984,9 @@ fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
                 .join(", ")
         };
         let lost = lost_spans(&data.full);
-        if !lost.is_empty() {
+        if !lost.is_empty() && super::hopping::moves_anywhere(&data.hopping) {
+            notes.push(super::hopping::lost_note(&at, &spans_text(&lost)));
+        } else if !lost.is_empty() {
             let wher = spans_text(&lost);
             notes.push(format!(
                 "The bot loses contact at {at}{wher} (shaded): the normal force would have to \
@@ -1032,7 +1078,8 @@ impl Frame<'_> {
         let invalid: Vec<(f64, f64)> = data.x_gaps.iter().map(|g| (g.0, g.1)).collect();
         self.shade(area, pen, &invalid, pen.pal.text.mix(0.10))?;
         if show.full {
-            self.shade(area, pen, &lost_spans(&data.full), pen.pal.lost.mix(0.18))?;
+            let lost = lost_without_motion(data);
+            self.shade(area, pen, &lost_spans(&lost), pen.pal.lost.mix(0.18))?;
             self.shade(
                 area,
                 pen,
@@ -1053,6 +1100,10 @@ impl Frame<'_> {
         }
         if show.full {
             self.full_model(area, pen, &data.full)?;
+            let lost: Vec<(f64, bool)> = (data.full.iter())
+                .map(|(x, s)| (*x, *s == FullSample::ContactLost))
+                .collect();
+            super::hopping::draw_hopping(area, pen, &lost, &data.hopping, &px)?;
             let range = (self.f_min, self.f_max);
             super::branches::draw_branches(area, pen, &data.branches, range, &px)?;
             self.crossing_rings(area, pen, &data.full_crossings_hz)?;

@@ -5,6 +5,7 @@
 pub mod branches;
 pub mod format;
 pub mod full_curve;
+pub mod hopping;
 pub mod map;
 pub mod pins;
 pub mod presets;

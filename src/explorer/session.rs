@@ -9,6 +9,7 @@
 //! f or, with [`Session::set_x`], against another parameter (the page's `#x-axis`), whose
 //! current value then only moves the marker as f does.
 
+use super::format::significant;
 use super::full_curve::{FullCurve, FullCurveError, FullCurveKey, ParameterAxis};
 use super::readouts::{HoverStatus, HoverValues, Readouts};
 use super::settings::{eta_from_a, AmplitudeMode, Settings};
@@ -27,6 +28,7 @@ use crate::model::registry::SettingKey;
 use crate::orbit::collocation::Effort;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, PeriodicOrbit};
 use crate::orbit::contact_limit::{linear_contact_limit, LimitKind};
+use crate::orbit::hybrid::HybridOrbit;
 use crate::report::point::{BotSummary, PointReport};
 use crate::report::point::{FullStatus, NMinMethod};
 use crate::report::Units;
@@ -56,6 +58,8 @@ pub struct Session {
     orbit: Option<PeriodicOrbit>,
     /// The orbit past contact loss, when it exists (for the time-series panel only).
     lost_orbit: Option<PeriodicOrbit>,
+    /// The hybrid model's motion where contact is lost, when it has one (the bot hops).
+    hybrid: Option<HybridOrbit>,
     motion: BotMotion,
     /// Whether the orbit was continued from the previous setting's (`explorer::branches`).
     continued: bool,
@@ -80,6 +84,7 @@ struct PointParts {
     readouts: Readouts,
     orbit: Option<PeriodicOrbit>,
     lost_orbit: Option<PeriodicOrbit>,
+    hybrid: Option<HybridOrbit>,
     motion: BotMotion,
     continued: bool,
 }
@@ -111,10 +116,17 @@ impl PointParts {
         } else {
             None
         };
+        let start = lost_orbit.as_ref().map(|o| [o.theta[0], o.p[0], o.w[0]]);
+        let hybrid = super::hopping::current_hybrid_orbit(bot, &mut point, start);
+        let motion = match &hybrid {
+            Some(h) => motion.with_hybrid(h, velocity_scale_mm_s(bot, settings.freq_hz())),
+            None => motion,
+        };
         Ok(PointParts {
             readouts: Readouts::new(point),
             orbit,
             lost_orbit,
+            hybrid,
             motion,
             continued,
         })
@@ -135,6 +147,7 @@ impl Session {
         Ok(Session {
             continued: parts.continued,
             lost_orbit: parts.lost_orbit,
+            hybrid: parts.hybrid,
             contact_samples: Vec::new(),
             readouts: parts.readouts,
             settings,
@@ -201,6 +214,7 @@ impl Session {
         self.readouts = parts.readouts;
         self.orbit = parts.orbit;
         self.lost_orbit = parts.lost_orbit;
+        self.hybrid = parts.hybrid;
         self.motion = parts.motion;
         self.continued = parts.continued;
         if let Some(curve) = new_curve {
@@ -314,6 +328,7 @@ impl Session {
             full_crossings_hz: Vec::new(),
             x_gaps: Vec::new(),
             pinned: Vec::new(),
+            hopping: self.curve.hopping_samples(self.settings.units),
             branches: Default::default(),
         }
     }
@@ -353,6 +368,7 @@ impl Session {
                 })
                 .collect(),
             pinned: Vec::new(),
+            hopping: self.curve.hopping_samples(units),
             branches: Default::default(),
         }
     }
@@ -360,6 +376,9 @@ impl Session {
     /// One period of the current orbit in physical units (also past contact loss, when
     /// that orbit exists), or None.
     pub fn time_series(&self) -> Option<TimeSeries> {
+        if let Some(h) = &self.hybrid {
+            return super::hopping::hybrid_time_series(h, &self.bot, self.settings.freq_hz());
+        }
         let o = self.orbit.as_ref().or(self.lost_orbit.as_ref())?;
         let [theta, _, w, n] = o.series();
         let f = self.settings.freq_hz();
@@ -378,6 +397,7 @@ impl Session {
             mean_velocity_mm_s: scale * o.mean_w,
             contact: o.n_min > 0.0,
             f_hz: f,
+            flights_ms: Vec::new(),
         })
     }
 
@@ -459,7 +479,8 @@ impl Session {
              model], w_star_velocity_mm_s and w_star_loaded_velocity_mm_s [mm/s, eta² w* and \
              eta² w*_loaded scaled], n_min [1], contact, status, then the hybrid model's regime, \
              flight_fraction [1], period_multiple, regime_mean_w [1], regime_mean_velocity_mm_s \
-             [mm/s] (contact where the orbit keeps contact; empty elsewhere on the page)\n",
+             [mm/s] (contact where the orbit keeps contact; past contact loss the hybrid \
+             model's, from the sweep workers' hopping pass, empty until it arrives)\n",
             s.stiffness_mnm,
             s.alpha_deg,
             s.mass_g,
@@ -591,12 +612,77 @@ impl Session {
         let paper = eta * eta * w_star(&g) * unit;
         let loaded = eta * eta * w_star_loaded(&g)? * unit;
         let mut values = HoverValues::new(freq_hz, (paper, loaded), full, self.settings.units);
+        if values.full_status == HoverStatus::ContactLost {
+            if let Some(line) = hopping_hover_line(&self.curve, f, self.settings.units) {
+                values.lines[3] = line;
+            }
+        }
         if self.x != VariedParameter::Frequency {
             let x = x_quantity(self.x);
             values.lines[0] = format!("{} = {}", x.symbol, x.value_text(f));
         }
         Some(values)
     }
+}
+
+/// The hover's line on the full model at `x` (a frequency, or a value of the chart's
+/// parameter) between contact-lost points: the hybrid model's motion there (interpolated
+/// between two neighbours with one), or why it has none; None before the hopping pass
+/// reached the nearest point.
+fn hopping_hover_line(curve: &FullCurve, x: f64, units: Units) -> Option<String> {
+    use super::hopping::HoppingOutcome;
+    let reports = curve.reports_with_values();
+    let i = reports.partition_point(|(xi, _)| *xi < x);
+    let neighbours = [i.checked_sub(1), Some(i)].map(|j| j.and_then(|j| reports.get(j)));
+    let nearest = neighbours
+        .iter()
+        .flatten()
+        .filter(|(_, r)| r.full.status == FullStatus::ContactLost)
+        .min_by(|a, b| (a.0 - x).abs().total_cmp(&(b.0 - x).abs()))?;
+    let unit = |r: &PointReport| {
+        r.full
+            .hybrid
+            .regime_mean_velocity_mm_s
+            .zip(r.full.hybrid.regime_mean_w)
+            .map_or(1.0, |(v, w)| {
+                if units == Units::MmPerS && w != 0.0 {
+                    v / w
+                } else {
+                    1.0
+                }
+            })
+    };
+    let suffix = units.suffix();
+    let h = &nearest.1.full.hybrid;
+    if let HoppingOutcome::NoMotion(why) = HoppingOutcome::of_report(h)? {
+        return Some(format!("full: contact lost, no hopping motion: {why}"));
+    }
+    let own = h.regime_mean_w? * unit(nearest.1);
+    let value = match neighbours {
+        [Some((xa, a)), Some((xb, b))] if xb > xa => {
+            match (a.full.hybrid.regime_mean_w, b.full.hybrid.regime_mean_w) {
+                (Some(wa), Some(wb)) => {
+                    let (va, vb) = (wa * unit(a), wb * unit(b));
+                    va + (vb - va) * (x - xa) / (xb - xa)
+                }
+                _ => own,
+            }
+        }
+        _ => own,
+    };
+    let how = match (h.period_multiple, h.regime_mean_w_std_error) {
+        (None, Some(e)) => format!(
+            "irregular, ± {}{suffix}",
+            significant(e * unit(nearest.1), 2)
+        ),
+        (Some(m), _) => format!("period {m}"),
+        (None, None) => "irregular".to_string(),
+    };
+    Some(format!(
+        "full, hopping: {}{suffix} ({how}, in flight {:.0}%)",
+        significant(value, 3),
+        100.0 * h.flight_fraction.unwrap_or(0.0)
+    ))
 }
 
 /// A curve: (frequency in Hz, value in the chart's units) pairs.

@@ -22,6 +22,7 @@ use web_sys::HtmlCanvasElement;
 
 mod branches;
 pub mod design;
+mod hopping;
 mod map;
 mod measured_canvas;
 mod pins;
@@ -849,7 +850,9 @@ impl Explorer {
         let motion = self.session.motion();
         let scene = motion.scene(t / slow, exaggeration);
         let readouts = self.session.readouts();
-        let direction = readouts.point.full.mean_velocity_mm_s.map(|v| {
+        let speed = readouts.point.full.mean_velocity_mm_s;
+        let hopping = crate::explorer::readouts::hopping_speed(&readouts.point);
+        let direction = speed.or(hopping).map(|v| {
             (
                 if v >= 0.0 { 1 } else { -1 },
                 format!(
@@ -859,7 +862,15 @@ impl Explorer {
                 ),
             )
         });
-        let message = tracking::bot_message(readouts.direction);
+        let lift = motion.lift_exaggeration(exaggeration);
+        let message = tracking::bot_message(readouts.direction).or_else(|| {
+            (motion.hybrid().is_some() && lift > exaggeration).then(|| {
+                format!(
+                    "Hopping (hybrid model): the flights' height is exaggerated {lift:.0}× to be \
+                     seen."
+                )
+            })
+        });
         let overlay = Overlay {
             slow_motion: slow,
             exaggeration,
