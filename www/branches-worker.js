@@ -35,12 +35,7 @@ async function solve(job) {
     const ms = performance.now() - start;
     self.postMessage({ type: "branches", generation, curveId, records, ms }, [records.buffer]);
   } catch (err) {
-    if (err instanceof WebAssembly.RuntimeError) {
-      self.postMessage({ type: "trapped", generation, error: jobs.trapMessage(err) });
-      self.close();
-      return;
-    }
-    self.postMessage({ type: "failed", generation, error: String(err) });
+    jobs.postFailure(generation, err);
   } finally {
     try {
       finder?.free();

@@ -1,7 +1,7 @@
 // Service worker: keeps the explorer working offline once it has been loaded. Network
 // first (so a new build is picked up), the cached copy when the network is unavailable.
 // Only same-origin GET requests are handled; nothing is ever fetched from elsewhere.
-const CACHE = "bristlebot-v9";
+const CACHE = "bristlebot-v10";
 
 /** The same probe as www/js/solver.js: a module that validates only with wasm SIMD. */
 const SIMD_PROBE = new Uint8Array([
@@ -12,9 +12,9 @@ const SIMD_PROBE = new Uint8Array([
 const PKG = WebAssembly.validate(SIMD_PROBE) ? "pkg-simd" : "pkg";
 
 const SHELL = [
-  "./", "index.html", "style.css", "contact-worker.js", "sweep-worker.js", "design-worker.js", "map-worker.js", "branches-worker.js", "worker-jobs.js",
+  "./", "index.html", "style.css", "contact-worker.js", "sweep-worker.js", "design-worker.js", "map-worker.js", "branches-worker.js", "hopping-worker.js", "worker-jobs.js",
   "js/main.js", "js/state.js", "js/solver.js", "js/sweep-pool.js", "js/controls.js", "js/readouts.js",
-  "js/charts.js", "js/share.js", "js/embed.js", "js/full-curve.js", "js/travel.js", "js/design.js", "js/pins.js", "js/tracking.js", "js/map.js", "js/branches.js",
+  "js/charts.js", "js/share.js", "js/embed.js", "js/full-curve.js", "js/travel.js", "js/design.js", "js/pins.js", "js/tracking.js", "js/map.js", "js/branches.js", "js/hopping-point.js",
   // One glue for both builds; the workers instantiate the module the page compiled.
   "pkg/bristlebot.js", `${PKG}/bristlebot_bg.wasm`,
 ];

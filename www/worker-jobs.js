@@ -69,6 +69,18 @@ export function jobWorker(solve) {
     whilePaused() {
       return worker.paused ? new Promise((resolve) => (worker.resume = resolve)) : Promise.resolve();
     },
+    /**
+     * Post the failure `err` of job `generation`: a trap (a Rust panic) as "trapped", after
+     * which the worker closes (its instance cannot go on), anything else as "failed".
+     */
+    postFailure(generation, err) {
+      if (err instanceof WebAssembly.RuntimeError) {
+        self.postMessage({ type: "trapped", generation, error: this.trapMessage(err) });
+        self.close();
+      } else {
+        self.postMessage({ type: "failed", generation, error: String(err) });
+      }
+    },
     /** The Rust panic's message behind trap `err`, else the trap's own. */
     trapMessage(err) {
       try {

@@ -14,9 +14,11 @@
 use crate::draw::time_series::TimeSeries;
 use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::params::BotParams;
+use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort, PeriodicOrbit};
 use crate::orbit::hybrid::{hybrid_attractor_continued, HybridOrbit, Phase, Sample};
 use crate::orbit::hybrid::{Regime, State, MAX_PERIOD_MULTIPLE};
 use crate::report::hopping::{complete_hopping, HybridReport};
+use crate::report::point::NMinMethod;
 use crate::report::point::{FullStatus, PointReport};
 use std::f64::consts::TAU;
 use std::fmt;
@@ -365,6 +367,25 @@ pub fn current_hybrid_orbit(
             None
         }
     }
+}
+
+/// The orbit past contact loss at the point's drive, for the time-series panel; it also
+/// fills in the point's missing n_min (how far n would dip below zero).
+pub(crate) fn lost_contact_orbit(
+    bot: &BotParams,
+    point: &mut PointReport,
+) -> Option<PeriodicOrbit> {
+    let lost = periodic_orbit_allowing_contact_loss(
+        &Groups::new(bot, point.f_hz, point.eta),
+        None,
+        Effort::INTERACTIVE,
+    )
+    .ok()?;
+    if point.full.n_min.is_none() {
+        point.full.n_min = Some(lost.n_min);
+        point.full.n_min_method = Some(NMinMethod::Collocation);
+    }
+    Some(lost)
 }
 
 /// The first shaker period of the hybrid orbit `orbit` (of `bot` at `f_hz`) for the

@@ -25,12 +25,11 @@ use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::loaded::w_star_loaded;
 use crate::model::params::{Amplitude, BotParams, Drive};
 use crate::model::registry::SettingKey;
-use crate::orbit::collocation::Effort;
-use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, PeriodicOrbit};
+use crate::orbit::collocation::PeriodicOrbit;
 use crate::orbit::contact_limit::{linear_contact_limit, LimitKind};
 use crate::orbit::hybrid::HybridOrbit;
+use crate::report::point::FullStatus;
 use crate::report::point::{BotSummary, PointReport};
-use crate::report::point::{FullStatus, NMinMethod};
 use crate::report::Units;
 use serde::Serialize;
 use std::f64::consts::TAU;
@@ -60,6 +59,9 @@ pub struct Session {
     lost_orbit: Option<PeriodicOrbit>,
     /// The hybrid model's motion where contact is lost, when it has one (the bot hops).
     hybrid: Option<HybridOrbit>,
+    /// Whether the point loses contact and its hybrid motion is still to come from a
+    /// worker ([`Session::apply_hybrid`]).
+    hybrid_pending: bool,
     motion: BotMotion,
     /// Whether the orbit was continued from the previous setting's (`explorer::branches`).
     continued: bool,
@@ -84,7 +86,7 @@ struct PointParts {
     readouts: Readouts,
     orbit: Option<PeriodicOrbit>,
     lost_orbit: Option<PeriodicOrbit>,
-    hybrid: Option<HybridOrbit>,
+    hybrid_pending: bool,
     motion: BotMotion,
     continued: bool,
 }
@@ -112,21 +114,17 @@ impl PointParts {
             velocity_scale_mm_s(bot, settings.freq_hz()),
         );
         let lost_orbit = if orbit.is_none() && point.full.status == FullStatus::ContactLost {
-            lost_contact_orbit(bot, &mut point)
+            super::hopping::lost_contact_orbit(bot, &mut point)
         } else {
             None
         };
-        let start = lost_orbit.as_ref().map(|o| [o.theta[0], o.p[0], o.w[0]]);
-        let hybrid = super::hopping::current_hybrid_orbit(bot, &mut point, start);
-        let motion = match &hybrid {
-            Some(h) => motion.with_hybrid(h, velocity_scale_mm_s(bot, settings.freq_hz())),
-            None => motion,
-        };
+        // The hybrid model's motion comes later, from a worker (explorer::current_hybrid).
+        let hybrid_pending = orbit.is_none() && point.full.status == FullStatus::ContactLost;
         Ok(PointParts {
             readouts: Readouts::new(point),
             orbit,
             lost_orbit,
-            hybrid,
+            hybrid_pending,
             motion,
             continued,
         })
@@ -147,7 +145,8 @@ impl Session {
         Ok(Session {
             continued: parts.continued,
             lost_orbit: parts.lost_orbit,
-            hybrid: parts.hybrid,
+            hybrid: None,
+            hybrid_pending: parts.hybrid_pending,
             contact_samples: Vec::new(),
             readouts: parts.readouts,
             settings,
@@ -214,7 +213,8 @@ impl Session {
         self.readouts = parts.readouts;
         self.orbit = parts.orbit;
         self.lost_orbit = parts.lost_orbit;
-        self.hybrid = parts.hybrid;
+        self.hybrid = None;
+        self.hybrid_pending = parts.hybrid_pending;
         self.motion = parts.motion;
         self.continued = parts.continued;
         if let Some(curve) = new_curve {
@@ -228,6 +228,39 @@ impl Session {
             self.contact_samples.clear();
         }
         Ok(())
+    }
+
+    /// Whether the current point loses contact and its hybrid-model motion has not yet
+    /// arrived from a worker.
+    pub fn hybrid_pending(&self) -> bool {
+        self.hybrid_pending
+    }
+
+    /// Take the hybrid model's motion at the current point, found by a worker
+    /// ([`super::current_hybrid::current_hybrid_for`] of these settings): the read-outs,
+    /// the bot's motion and the time series then show it. Returns false, changing nothing,
+    /// when nothing is pending or `found` is for another point (an older setting).
+    pub fn apply_hybrid(&mut self, found: &super::current_hybrid::CurrentHybrid) -> bool {
+        let point = &self.readouts.point;
+        let same = found.f_hz.to_bits() == point.f_hz.to_bits()
+            && found.eta.to_bits() == point.eta.to_bits();
+        if !self.hybrid_pending || !same {
+            return false;
+        }
+        let mut point = point.clone();
+        let scale = velocity_scale_mm_s(&self.bot, point.f_hz);
+        match found.orbit(&self.bot) {
+            Some(orbit) => {
+                point.full.hybrid =
+                    crate::report::hopping::HybridReport::of_hybrid_orbit(&orbit, scale);
+                self.motion = self.motion.clone().with_hybrid(&orbit, scale);
+                self.hybrid = Some(orbit);
+            }
+            None => point.full.hybrid.regime_message = found.message.clone(),
+        }
+        self.readouts = Readouts::new(point);
+        self.hybrid_pending = false;
+        true
     }
 
     /// mm/s per unit of normalised w at `f` (1 in normalised units).
@@ -807,22 +840,6 @@ pub fn x_quantity(x: VariedParameter) -> XQuantity {
         name,
         short_name,
     }
-}
-
-/// The orbit past contact loss at the point's drive, for the time-series panel; it also
-/// fills in the point's missing n_min (how far n would dip below zero).
-fn lost_contact_orbit(bot: &BotParams, point: &mut PointReport) -> Option<PeriodicOrbit> {
-    let lost = periodic_orbit_allowing_contact_loss(
-        &Groups::new(bot, point.f_hz, point.eta),
-        None,
-        Effort::INTERACTIVE,
-    )
-    .ok()?;
-    if point.full.n_min.is_none() {
-        point.full.n_min = Some(lost.n_min);
-        point.full.n_min_method = Some(NMinMethod::Collocation);
-    }
-    Some(lost)
 }
 
 #[cfg(test)]

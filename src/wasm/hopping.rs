@@ -2,6 +2,7 @@
 //! hopping pass has come, and what the bot's animation shows of a flight.
 
 use super::Explorer;
+use crate::explorer::current_hybrid::{current_hybrid_for, CurrentHybrid};
 use wasm_bindgen::prelude::*;
 
 #[wasm_bindgen]
@@ -90,5 +91,61 @@ impl Explorer {
             },
         };
         super::to_json(&out)
+    }
+}
+
+/// The hybrid model's motion at the current point of the settings in `query` (as produced
+/// by `Explorer.query()`), as the JSON of [`CurrentHybrid`] for `Explorer.setHybridPoint`.
+/// Meant for a Web Worker (www/hopping-worker.js): one call takes 50-300 ms, up to about a
+/// second where the search continues in eta. The first problem with the query is thrown.
+#[wasm_bindgen(js_name = hybridPointFor)]
+pub fn hybrid_point_for(query: &str) -> Result<String, JsValue> {
+    let (settings, warnings) = crate::explorer::query::parse_query(query);
+    if let Some(first) = warnings.first() {
+        return Err(super::js_error(first));
+    }
+    let found = current_hybrid_for(&settings).map_err(super::js_error)?;
+    Ok(super::to_json(&found))
+}
+
+#[wasm_bindgen]
+impl Explorer {
+    /// Whether the current point loses contact and waits for its hybrid-model motion
+    /// (`hybridPointFor` in a worker, then `setHybridPoint`).
+    #[wasm_bindgen(js_name = hybridPending)]
+    pub fn hybrid_pending(&self) -> bool {
+        self.session.hybrid_pending()
+    }
+
+    /// Take the JSON of `hybridPointFor` for the current point: true when taken (the
+    /// read-outs, the bot and the time series changed), false when it is for an older
+    /// setting. Unreadable JSON is an error.
+    #[wasm_bindgen(js_name = setHybridPoint)]
+    pub fn set_hybrid_point(&mut self, json: &str) -> Result<bool, JsValue> {
+        let found: CurrentHybrid = serde_json::from_str(json)
+            .map_err(|e| super::js_error(format!("hybrid motion from the worker: {e}")))?;
+        Ok(self.take_hybrid(&found))
+    }
+
+    /// Find the current point's hybrid motion here, on the calling thread (the page without
+    /// workers; 50-300 ms): true when it changed what is shown.
+    #[wasm_bindgen(js_name = solveHybridHere)]
+    pub fn solve_hybrid_here(&mut self) -> Result<bool, JsValue> {
+        if !self.session.hybrid_pending() {
+            return Ok(false);
+        }
+        let found = current_hybrid_for(self.session.settings()).map_err(super::js_error)?;
+        Ok(self.take_hybrid(&found))
+    }
+}
+
+impl Explorer {
+    /// Give `found` to the session; when taken, the travel view's lanes are rebuilt with it.
+    fn take_hybrid(&mut self, found: &CurrentHybrid) -> bool {
+        let taken = self.session.apply_hybrid(found);
+        if taken {
+            self.travel.invalidate();
+        }
+        taken
     }
 }

@@ -131,6 +131,12 @@ impl TravelState {
         self.clock = TravelClock::default();
     }
 
+    /// Rebuild the lanes at the next frame although the settings stay (the current
+    /// point's hybrid motion arrived from its worker).
+    pub(super) fn invalidate(&mut self) {
+        self.key = None;
+    }
+
     /// Show the runs from rest of `tracking` (lane i of the tracking plot in lane i) from
     /// now on, with the clock restarted at the moment the shaker is switched on; `None`
     /// goes back to the periodic orbits. The lanes are rebuilt (on the orbits) when the

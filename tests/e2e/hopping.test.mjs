@@ -56,6 +56,8 @@ test("the chart continues through hopping at the CLI's values", async () => {
 test("at a hopping point the read-outs say so, the bot leaves the shaker and the time series shows the flights", async () => {
   const ctx = await env.open(QUERY + "&view=slow", { viewport: { width: 1280, height: 800 } });
   const { page } = ctx;
+  // The current point's motion comes from its own worker (hopping-worker.js).
+  await page.waitForSelector('#direction[data-hybrid="ready"]', { timeout: 30000 });
   assert.equal(await page.getAttribute("#direction", "data-value"), "hopping");
   assert.match(await page.textContent("#direction"), /hopping: -?[\d.]+ mm\/s \(period 1, in flight \d+%\)/);
   assert.match(await page.textContent("#sentence"), /hops/);
@@ -69,20 +71,27 @@ test("at a hopping point the read-outs say so, the bot leaves the shaker and the
   assert.ok(flight.max_lift_mm > 0);
   const ts = JSON.parse(await page.getAttribute("#timeseries", "data-labels")).map((l) => l.text);
   assert.ok(ts.includes("flight (no contact)"), ts.join(" | "));
-  // Cost of the current point with the hybrid model on the main thread (logged).
-  const ms = await page.evaluate(() => {
+  // Cost of the current point on the main thread (the hybrid search is the worker's) and
+  // of the search itself, in wasm (logged).
+  const ms = await page.evaluate(async () => {
     const e = window.bristlebotDebug.explorer();
     const q = e.query();
+    const at19 = q.replace(/(^|[?&])f=[^&]*/, "$1f=19");
     const t0 = performance.now();
-    e.loadQuery(q.replace(/(^|[?&])f=[^&]*/, "$1f=19"));
+    e.loadQuery(at19);
     const hop = performance.now() - t0;
+    const glue = await import("/pkg/bristlebot.js");
+    const t2 = performance.now();
+    const found = JSON.parse(glue.hybridPointFor(e.query()));
+    const search = performance.now() - t2;
     const t1 = performance.now();
     e.loadQuery(q.replace(/(^|[?&])f=[^&]*/, "$1f=30"));
     const contact = performance.now() - t1;
     e.loadQuery(q);
-    return { hop, contact };
+    return { hop, contact, search, found: found.motion !== null };
   });
-  console.log(`current point in wasm: hopping ${ms.hop.toFixed(0)} ms, in contact ${ms.contact.toFixed(0)} ms`);
+  assert.ok(ms.found, "the search finds the motion at 19 Hz");
+  console.log(`current point in wasm: hopping ${ms.hop.toFixed(0)} ms on the main thread + ${ms.search.toFixed(0)} ms search (worker), in contact ${ms.contact.toFixed(0)} ms`);
   await page.locator("#bot").screenshot({ path: join(artifacts, "hopping-bot.png") });
   await page.locator("#timeseries").screenshot({ path: join(artifacts, "hopping-timeseries.png") });
   await finish(ctx);
@@ -91,6 +100,7 @@ test("at a hopping point the read-outs say so, the bot leaves the shaker and the
 test("travel view: the hopping bot travels at the hopping mean speed", async () => {
   const ctx = await env.open(QUERY + "&view=travel", { viewport: { width: 390, height: 844 } });
   const { page } = ctx;
+  await page.waitForSelector('#direction[data-hybrid="ready"]', { timeout: 30000 });
   await page.waitForTimeout(1500);
   const mm = await page.evaluate(() => Number(document.getElementById("bot").dataset.travelMm));
   assert.ok(mm < 0, `travels backward at 20 Hz: ${mm} mm`);

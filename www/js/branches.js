@@ -9,10 +9,7 @@
 // f within a window asks for the orbits there again. The numbers and sentences come from
 // Rust (src/wasm/branches.rs); this module only moves them.
 import { $, state } from "./state.js";
-import { compiledModule, guarded } from "./solver.js";
-
-/** The glue's URL for the worker (both builds share it; see solver.js). */
-const GLUE_URL = new URL("../pkg/bristlebot.js", import.meta.url).href;
+import { startModuleWorker } from "./solver.js";
 
 /** The worker and the job it runs, private to this module. */
 const branches = {
@@ -26,14 +23,7 @@ const branches = {
 
 /** The worker, started on first use; null where workers cannot start. */
 function worker() {
-  if (branches.worker !== null) return branches.worker;
-  try {
-    branches.worker = new Worker(new URL("../branches-worker.js", import.meta.url), { type: "module" });
-  } catch {
-    return null;
-  }
-  branches.worker.onmessage = guarded(onMessage);
-  branches.worker.postMessage({ type: "init", module: compiledModule(), glueUrl: GLUE_URL });
+  branches.worker ??= startModuleWorker(new URL("../branches-worker.js", import.meta.url), onMessage);
   return branches.worker;
 }
 

@@ -2,6 +2,7 @@
 // read-outs JSON, which carries each read-out's text and its full-precision `data-value`.
 import { $ } from "./state.js";
 import { updateBranches } from "./branches.js";
+import { updateHoppingPoint } from "./hopping-point.js";
 
 /**
  * Render every read-out from `json`, the string `Explorer.readouts()` returns: each entry
@@ -21,6 +22,8 @@ export function renderReadouts(json) {
   announce(r.announcement);
   // Where two stable orbits coexist at f: `#coexistence` (and its job, if f needs one).
   updateBranches();
+  // Where the point loses contact: the motion the bot hops in, from a worker.
+  updateHoppingPoint(renderReadouts);
 }
 
 /** The live region's pending announcement and the last one made. */

@@ -117,6 +117,23 @@ export function compiledModule() {
   return solver.compiled;
 }
 
+/**
+ * A module worker of the page's solver (`url`: its script) with its own instance of the
+ * compiled module: messages go to `onMessage` (guarded), and it is sent the module and the
+ * glue's URL at once. Null where workers cannot start.
+ */
+export function startModuleWorker(url, onMessage) {
+  let worker;
+  try {
+    worker = new Worker(url, { type: "module" });
+  } catch {
+    return null;
+  }
+  worker.onmessage = guarded(onMessage);
+  worker.postMessage({ type: "init", module: compiledModule(), glueUrl: new URL(GLUE_URL, import.meta.url).href });
+  return worker;
+}
+
 /** The panic message kept by the instance that failed, or null (read before dropping it). */
 function panicMessage(err) {
   if (!(err instanceof WebAssembly.RuntimeError) || solver.glue === null) return null;
