@@ -43,9 +43,9 @@ pub struct MotionNumbers {
     pub regime: String,
     /// The period in shaker periods (None when irregular).
     pub period_multiple: Option<usize>,
-    /// Mean horizontal velocity <w> (normalised).
+    /// Mean horizontal velocity `<w>` (normalised).
     pub mean_w: f64,
-    /// Standard error of <w> of an irregular motion.
+    /// Standard error of `<w>` of an irregular motion.
     pub mean_w_std_error: Option<f64>,
     /// Fraction of the time in flight.
     pub flight_fraction: f64,
