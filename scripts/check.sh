@@ -57,10 +57,6 @@ CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
   cargo test --target wasm32-unknown-unknown --test wasm_boundary
 
 step "end-to-end tests (playwright-core, headless Chromium)"
-# Two files at a time (much of a page test waits on the page: two cores stay busy), except
-# the files that time the main thread (no long task while the map computes): those run alone
-# afterwards, on an otherwise idle machine.
-timed_e2e=(tests/e2e/map.test.mjs)
-mapfile -t other_e2e < <(ls tests/e2e/*.test.mjs | grep -vxF -f <(printf '%s\n' "${timed_e2e[@]}"))
-node --test --test-concurrency=2 "${other_e2e[@]}"
-node --test --test-concurrency=1 "${timed_e2e[@]}"
+# One file at a time: the pages compute on both cores (measured: two files at a time made
+# the suite slower, 8.9 min against about 7), and the map file times the main thread.
+node --test --test-concurrency=1 tests/e2e/

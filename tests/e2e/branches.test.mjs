@@ -65,6 +65,19 @@ test("soft bot: a fold near 7.59 Hz, and two stable speeds at 7.65 Hz as the CLI
   await finish(ctx);
 });
 
+/**
+ * The sentence of `#coexistence` once it names two coexisting motions and which one the bot
+ * shows (the count can arrive before the orbits at f are known, with the sentence still
+ * empty: their job runs after the branches').
+ */
+async function coexistenceText(page) {
+  await page.waitForFunction(() => {
+    const el = document.getElementById("coexistence");
+    return el.dataset.count === "2" && /the bot shows/.test(el.textContent);
+  }, null, { timeout: 90000 });
+  return page.textContent("#coexistence");
+}
+
 test("moving f up across the band and down again shows hysteresis", async () => {
   const ctx = await env.open(soft(7.4));
   const { page } = ctx;
@@ -76,16 +89,14 @@ test("moving f up across the band and down again shows hysteresis", async () => 
     const v = await setF(page, f);
     if (f === 7.65) {
       at.up = v;
-      await page.waitForSelector('#coexistence[data-count="2"]', { timeout: 90000 });
-      at.upText = await page.textContent("#coexistence");
+      at.upText = await coexistenceText(page);
     }
   }
   for (const f of [...steps].reverse()) {
     const v = await setF(page, f);
     if (f === 7.65) {
       at.down = v;
-      await page.waitForSelector('#coexistence[data-count="2"]', { timeout: 90000 });
-      at.downText = await page.textContent("#coexistence");
+      at.downText = await coexistenceText(page);
     }
   }
   // Up: still on the fast branch continued from below the fold; down: on the slow one.

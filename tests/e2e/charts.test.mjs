@@ -65,14 +65,6 @@ async function numericLabels(page) {
   return labels.map((l) => l.text).filter((t) => /^[−\-]?[0-9.]+$/.test(t));
 }
 
-async function openAt(query, vp, scheme) {
-  const q = vp.embed ? `?embed=1&${query}` : `?${query}`;
-  const { name, embed, ...options } = vp;
-  const ctx = await env.open(q, { ...options, colorScheme: scheme });
-  await ctx.page.waitForTimeout(300); // the panels are drawn on the next frames
-  return ctx;
-}
-
 test("no chart text overlaps, leaves its canvas or is crossed by a marker line, at every size", async () => {
   const probe = await env.open("");
   const presets = await probe.page.$$eval(".preset", (bs) => bs.map((b) => b.dataset.query));
@@ -81,12 +73,19 @@ test("no chart text overlaps, leaves its canvas or is crossed by a marker line, 
   const queries = [...presets, ...FURTHER];
   assert.ok(queries.length >= 14);
   let n = 0;
-  // The viewports run side by side (one page each at a time): nothing here is timed, and
-  // the 60 page loads one after another took two minutes of the suite.
+  // The viewports run side by side, each in one page that goes from query to query (a
+  // fresh load each time, with the colour scheme of that query): nothing here is timed, and
+  // the 60 page loads one after another, each in a new browser context that compiled the
+  // module again, took two to three minutes of the suite.
   const atViewport = async (vp) => {
+    const { name, embed, ...options } = vp;
+    const ctx = await openPage(env.browser, env.origin, options);
     for (const [i, query] of queries.entries()) {
       const scheme = (i + VIEWPORTS.indexOf(vp)) % 2 ? "dark" : "light";
-      const ctx = await openAt(query, vp, scheme);
+      await ctx.page.emulateMedia({ colorScheme: scheme });
+      await ctx.page.goto(`${env.origin}/${embed ? `?embed=1&${query}` : `?${query}`}`);
+      await ctx.page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
+      await ctx.page.waitForTimeout(300); // the panels are drawn on the next frames
       const problems = await labelProblems(ctx.page);
       assert.deepEqual(problems, [], `${query} at ${vp.name} (${scheme})`);
       for (const t of await numericLabels(ctx.page)) {
@@ -97,10 +96,10 @@ test("no chart text overlaps, leaves its canvas or is crossed by a marker line, 
       if (i === 0 || query.includes("fmax=2000")) {
         await ctx.page.screenshot({ path: join(artifacts, `charts-${vp.name.replace(/ /g, "-")}-${i}-${scheme}.png`), fullPage: !vp.embed });
       }
-      assert.deepEqual(ctx.problems, [], "console or page errors");
-      await ctx.context.close();
+      assert.deepEqual(ctx.problems, [], `console or page errors at ${query}`);
       n += 1;
     }
+    await ctx.context.close();
   };
   await Promise.all(VIEWPORTS.map(atViewport));
   assert.equal(n, queries.length * VIEWPORTS.length);
