@@ -42,8 +42,15 @@ if ! wait "$simd_build"; then
   echo "build-web.sh: the SIMD build failed" >&2
   exit 1
 fi
+# wasm-bindgen and wasm-opt of the two side by side as well (wasm-opt keeps about one core).
+build_one www/pkg-simd "$SIMD_TARGET_DIR" --enable-simd >"$simd_log" 2>&1 &
+simd_opt=$!
 build_one www/pkg "$TARGET_DIR"
-build_one www/pkg-simd "$SIMD_TARGET_DIR" --enable-simd
+if ! wait "$simd_opt"; then
+  cat "$simd_log" >&2
+  echo "build-web.sh: wasm-bindgen or wasm-opt of the SIMD build failed" >&2
+  exit 1
+fi
 
 # The page imports the one glue in pkg/ for either module: the two must be the same file.
 cmp -s www/pkg/bristlebot.js www/pkg-simd/bristlebot.js ||
