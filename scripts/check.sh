@@ -58,5 +58,5 @@ CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
 
 step "end-to-end tests (playwright-core, headless Chromium)"
 # One file at a time: the pages compute on both cores (measured: two files at a time made
-# the suite slower, 8.9 min against about 7), and the map file times the main thread.
+# the suite slower here, 8.9 min against 8.1-8.7), and the map file times the main thread.
 node --test --test-concurrency=1 tests/e2e/
