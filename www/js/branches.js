@@ -8,8 +8,8 @@
 // coexist at f (`data-count`, `data-speeds` in mm/s). A newer input cancels the job; moving
 // f within a window asks for the orbits there again. The numbers and sentences come from
 // Rust (src/wasm/branches.rs); this module only moves them.
-import { $, state } from "./state.js";
-import { startModuleWorker } from "./solver.js";
+import { $, SECONDARY_DELAY_MS, secondaryMayRun, state } from "./state.js";
+import { guarded, startModuleWorker } from "./solver.js";
 
 /** The worker and the job it runs, private to this module. */
 const branches = {
@@ -19,6 +19,8 @@ const branches = {
   /** What the latest job (or the shown result) is for: Explorer handle and `curveId|query`. */
   explorer: null,
   key: null,
+  /** The timer that asks again once the main curve has settled (secondaryMayRun). */
+  retry: null,
 };
 
 /** The worker, started on first use; null where workers cannot start. */
@@ -80,7 +82,8 @@ function request(explorer, key) {
 /**
  * After every change of settings and when the full-model curve completes: a new curve
  * cancels the running job (its branches are stale); a complete curve whose branches are
- * not known, or a current f inside a window whose orbits are not known, gets a new job.
+ * not known, or a current f inside a window whose orbits are not known, gets a new job,
+ * once the curve has settled (`secondaryMayRun`; until then a timer asks again).
  */
 export function updateBranches() {
   const explorer = state.explorer;
@@ -96,6 +99,13 @@ export function updateBranches() {
     return;
   }
   if (branches.explorer === explorer && branches.key === key) return;
-  if (!s.known || s.needs_job) request(explorer, key);
-  else branches.key = key;
+  if (s.known && !s.needs_job) {
+    branches.key = key;
+    return;
+  }
+  // Secondary work like the contact curve and the map: it starts only once the main
+  // curve is complete and the settings have stayed for SECONDARY_DELAY_MS.
+  clearTimeout(branches.retry);
+  if (secondaryMayRun()) request(explorer, key);
+  else branches.retry = setTimeout(guarded(updateBranches), SECONDARY_DELAY_MS);
 }
