@@ -5,7 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-step() { printf '\n\033[1m== %s\033[0m\n' "$*"; }
+# Each step's heading says how long the run has taken so far (CI's log shows where time goes).
+step() { printf '\n\033[1m== %s\033[0m (at %d s)\n' "$*" "$SECONDS"; }
 
 step "setup"
 trap 'kill $(jobs -p) 2>/dev/null || true' EXIT
@@ -60,3 +61,4 @@ step "end-to-end tests (playwright-core, headless Chromium)"
 # One file at a time: the pages compute on both cores (measured: two files at a time made
 # the suite slower here, 8.9 min against 8.1-8.7), and the map file times the main thread.
 node --test --test-concurrency=1 tests/e2e/
+echo "check.sh: all passed in $SECONDS s"

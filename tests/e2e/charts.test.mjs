@@ -79,13 +79,19 @@ test("no chart text overlaps, leaves its canvas or is crossed by a marker line, 
   // module again, took two to three minutes of the suite.
   const atViewport = async (vp) => {
     const { name, embed, ...options } = vp;
-    const ctx = await openPage(env.browser, env.origin, options);
+    const ctx = await openPage(env.browser, env.origin, { reducedMotion: "reduce", ...options });
     for (const [i, query] of queries.entries()) {
       const scheme = (i + VIEWPORTS.indexOf(vp)) % 2 ? "dark" : "light";
       await ctx.page.emulateMedia({ colorScheme: scheme });
       await ctx.page.goto(`${env.origin}/${embed ? `?embed=1&${query}` : `?${query}`}`);
       await ctx.page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
-      await ctx.page.waitForTimeout(300); // the panels are drawn on the next frames
+      // The panels are drawn in tasks of their own after the chart's frame; with four pages
+      // on two cores that can take well over a fixed pause, so wait until every shown panel
+      // has reported its text boxes (the check below then looks at what was drawn).
+      await ctx.page.waitForFunction(() => ["chart", "contact-chart", "timeseries"].every((id) => {
+        const c = document.getElementById(id);
+        return !c || c.offsetParent === null || (JSON.parse(c.dataset.labels ?? "[]") ?? []).length > 0;
+      }), null, { timeout: 30000 });
       const problems = await labelProblems(ctx.page);
       assert.deepEqual(problems, [], `${query} at ${vp.name} (${scheme})`);
       for (const t of await numericLabels(ctx.page)) {
