@@ -79,6 +79,8 @@ test("no chart text overlaps, leaves its canvas or is crossed by a marker line, 
   // module again, took two to three minutes of the suite.
   const atViewport = async (vp) => {
     const { name, embed, ...options } = vp;
+    // Reduced motion: the bot starts paused (its animation is not what this test checks,
+    // and four animating pages took a tenth of the test's time from the pages' sweeps).
     const ctx = await openPage(env.browser, env.origin, { reducedMotion: "reduce", ...options });
     for (const [i, query] of queries.entries()) {
       const scheme = (i + VIEWPORTS.indexOf(vp)) % 2 ? "dark" : "light";
