@@ -48,9 +48,14 @@ const HOSTILE = [
 ];
 
 test("hostile URLs leave the page working, name the parameter, and never become HTML", async () => {
+  // One page going from URL to URL (a fresh load each time, its CSP record and dialogs
+  // watched throughout): thirteen new browser contexts, each compiling the module again,
+  // took half a minute of the suite.
+  const ctx = await open("");
+  const { page } = ctx;
   for (const [query, expected] of HOSTILE) {
-    const ctx = await open(query);
-    const { page } = ctx;
+    await page.goto(`${env.origin}/${query}`);
+    await page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
     const text = await page.textContent("#messages");
     assert.match(text, expected, `${query.slice(0, 60)}: ${text.slice(0, 300)}`);
     assert.ok(await page.isVisible("#messages"));
@@ -64,8 +69,9 @@ test("hostile URLs leave the page working, name the parameter, and never become 
       "--length-mm", await v("length"), "--mu", await v("friction"), "--gravity", await v("gravity")]);
     const got = Number(await page.getAttribute("#f-inv", "data-value"));
     assert.ok(Math.abs(got - native.f_inv_hz) < 1e-9 * native.f_inv_hz);
-    await finish(ctx);
+    assert.deepEqual(await page.evaluate(() => window.__csp), [], `${query.slice(0, 60)}: CSP violations`);
   }
+  await finish(ctx);
 });
 
 test("the CSP allows no inline script and only wasm-unsafe-eval beyond self", async () => {
