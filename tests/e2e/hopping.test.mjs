@@ -102,8 +102,19 @@ test("travel view: the hopping bot travels at the hopping mean speed", async () 
   const { page } = ctx;
   await page.waitForSelector('#direction[data-hybrid="ready"]', { timeout: 30000 });
   await page.waitForTimeout(1500);
-  const mm = await page.evaluate(() => Number(document.getElementById("bot").dataset.travelMm));
+  const bot = (name) => page.evaluate((name) => Number(document.getElementById("bot").dataset[name]), name);
+  const [mm, elapsed] = [await bot("travelMm"), await bot("elapsedS")];
   assert.ok(mm < 0, `travels backward at 20 Hz: ${mm} mm`);
+  // The distance shown is the hybrid model's mean speed (its regime_mean_velocity_mm_s,
+  // the read-out "hopping: ... mm/s") times the real time shown, to the same 1% as the
+  // travel tests of the contact orbits (tests/e2e/travel.test.mjs); that speed is the
+  // CLI's (its regime_mean_w to 1e-6, as above).
+  const state = await page.evaluate(() => JSON.parse(window.bristlebotDebug.explorer().stateJson()).readouts.full);
+  const v = state.regime_mean_velocity_mm_s;
+  assert.equal(state.regime, "hopping");
+  assert.ok(elapsed > 0 && Math.abs(mm / elapsed - v) <= 0.01 * Math.abs(v), `${mm} mm in ${elapsed} s against <v> = ${v} mm/s`);
+  const cli = nativePoint(["--mu", "1", "--eta", "1", "--freq-hz", "20"]).full;
+  assert.ok(relClose(state.regime_mean_w, cli.regime_mean_w, 1e-6), `page ${state.regime_mean_w}, CLI ${cli.regime_mean_w}`);
   await page.screenshot({ path: join(artifacts, "hopping-phone.png"), fullPage: true });
   await finish(ctx);
 });
