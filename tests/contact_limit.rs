@@ -176,14 +176,28 @@ fn each_point_names_the_boundary_that_ends_the_family() {
     use bristlebot::orbit::contact_limit::LimitKind;
     let bot = bot(30.0, 7.0, 36.6, 20.0, 16.7, 9.81);
     let frequencies: Vec<f64> = (0..30).map(|i| 5.0 + 20.0 * i as f64 / 29.0).collect();
+    // The bracketing search at each frequency (independent of the continuation) on a
+    // thread of its own, beside the continued curve.
+    let references = std::thread::scope(|scope| {
+        let searches = scope.spawn(|| {
+            (frequencies.iter())
+                .map(|&f| contact_limit(&Groups::new(&bot, f, 0.0), DISPLAY_TOLERANCE))
+                .collect::<Vec<_>>()
+        });
+        let curve: Vec<_> = ContactCurve::new(&bot, frequencies.clone()).collect();
+        (curve, searches.join())
+    });
+    let (curve, Ok(searches)) = references else {
+        panic!("the bracketing searches panicked")
+    };
     let mut kinds = Vec::new();
-    for (point, &f) in ContactCurve::new(&bot, frequencies.clone()).zip(&frequencies) {
+    for ((point, reference), &f) in curve.into_iter().zip(searches).zip(&frequencies) {
         let point = point.unwrap_or_else(|e| panic!("{f} Hz: {e}"));
         let kind = point
             .limit_kind
             .unwrap_or_else(|| panic!("{f} Hz: no kind"));
         assert!(point.eta_max.is_some(), "{f} Hz");
-        let reference = contact_limit(&Groups::new(&bot, f, 0.0), DISPLAY_TOLERANCE).unwrap();
+        let reference = reference.unwrap();
         assert_eq!(Some(kind), reference.limit_kind, "{f} Hz");
         assert_eq!(LimitKind::from_code(kind.code()), Some(kind));
         kinds.push((f, kind));

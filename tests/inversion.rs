@@ -82,24 +82,34 @@ fn reference_crossing(bot: &BotParams, f_hz: f64, eta: f64) -> f64 {
 
 #[test]
 fn crossings_match_an_independent_shooting_reference_up_to_eta_0_3() {
-    for b in BOTS {
-        let bot = bot(b);
-        for eta in [0.1, 0.2, 0.3] {
-            let amplitude = Amplitude::Eta(eta);
-            let grid = bracketing_grid(&bot, amplitude, (1.0, 60.0), BRACKETING_POINTS);
-            let report = full_inversion(&bot, amplitude, grid).expect("valid input");
-            assert_eq!(report.crossings_hz.len(), 1, "{b:?} eta {eta}: {report:?}");
-            let f = report.crossings_hz[0];
-            let reference = reference_crossing(&bot, f, eta);
-            assert!(
-                (f - reference).abs() <= CROSSING_ACCURACY * reference,
-                "{b:?} eta {eta}: {f} Hz against the shooting reference {reference} Hz"
-            );
-            // And in the words of the issue: <w> changes sign within ±1e-6 of it.
-            let below = shooting_mean_w(&bot, f * (1.0 - CROSSING_ACCURACY), eta);
-            let above = shooting_mean_w(&bot, f * (1.0 + CROSSING_ACCURACY), eta);
-            assert!(below * above < 0.0, "{b:?} eta {eta}: {below}, {above}");
+    // Each bot's three amplitudes in a thread of their own (the shooting reference is
+    // the slow part): a failed check panics its thread, and the scope with it.
+    std::thread::scope(|scope| {
+        for b in BOTS {
+            scope.spawn(move || crossings_match_the_shooting_reference(b));
         }
+    });
+}
+
+/// The full model's crossing of bot `b` at eta 0.1, 0.2 and 0.3 against the shooting
+/// reference, and the sign change of the shooting's `<w>` about it.
+fn crossings_match_the_shooting_reference(b: [f64; 5]) {
+    let bot = bot(b);
+    for eta in [0.1, 0.2, 0.3] {
+        let amplitude = Amplitude::Eta(eta);
+        let grid = bracketing_grid(&bot, amplitude, (1.0, 60.0), BRACKETING_POINTS);
+        let report = full_inversion(&bot, amplitude, grid).expect("valid input");
+        assert_eq!(report.crossings_hz.len(), 1, "{b:?} eta {eta}: {report:?}");
+        let f = report.crossings_hz[0];
+        let reference = reference_crossing(&bot, f, eta);
+        assert!(
+            (f - reference).abs() <= CROSSING_ACCURACY * reference,
+            "{b:?} eta {eta}: {f} Hz against the shooting reference {reference} Hz"
+        );
+        // And in the words of the issue: <w> changes sign within ±1e-6 of it.
+        let below = shooting_mean_w(&bot, f * (1.0 - CROSSING_ACCURACY), eta);
+        let above = shooting_mean_w(&bot, f * (1.0 + CROSSING_ACCURACY), eta);
+        assert!(below * above < 0.0, "{b:?} eta {eta}: {below}, {above}");
     }
 }
 

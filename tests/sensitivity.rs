@@ -148,51 +148,75 @@ fn check(case: &Case) {
         .filter_map(|r| r["parameter"].as_str())
         .collect();
     assert_eq!(keys, ["k", "alpha", "L", "M", "mu"]);
-    for row in rows {
-        let flag = row["flag"].as_str().expect("a flag");
-        let (from, to) = (number(&row["from"]), number(&row["to"]));
-        // (serde_json reads numbers to within an ulp, not always exactly)
-        assert!(
-            (to - from * 1.1).abs() <= 4.0 * f64::EPSILON * to,
-            "{flag}: {to}"
-        );
-        assert_eq!(row["outcome"], "computed", "{flag}: {row}");
-        let changed = Some((flag, to));
-        // f_inv,loaded: the library's own closed form at the perturbed bot.
-        let bot = BotParams::from_ui_values(&case.ui(changed)).expect("a valid bot");
-        let loaded = inversion_frequency_loaded(&bot).expect("f_inv,loaded");
-        let f = &row["f_inv_loaded_hz"];
-        assert!(
-            (number(&f["value"]) - loaded).abs() <= 1e-12 * loaded,
-            "{flag}: {f}"
-        );
-        assert!((number(&f["change"]) - (loaded - base_loaded)).abs() <= 1e-12 * loaded);
-        let percent = 100.0 * (loaded - base_loaded) / base_loaded;
-        assert!(
-            (number(&f["percent"]) - percent).abs() <= 1e-9,
-            "{flag}: {f}"
-        );
-        // The first crossing: `bristlebot inversion` at the perturbed bot.
-        let inversion = json(&case.args("inversion", changed));
-        let crossing = number(&inversion["first_crossing_hz"]);
-        let c = &row["first_crossing_hz"];
-        assert!(
-            (number(&c["value"]) - crossing).abs() <= 1e-12 * crossing,
-            "{flag}: {c}"
-        );
-        let base_crossing = base_crossing.expect("the design crosses");
-        let change = crossing - base_crossing;
-        assert!(
-            (number(&c["change"]) - change).abs() <= 1e-12 * crossing,
-            "{flag}: {c}"
-        );
-        // The peak: the largest sample of a fine independent sweep about it.
-        let p = &row["peak_speed_mm_s"];
-        let peak = number(&p["value"]);
-        let fine = fine_maximum(case, changed, number(&row["peak_f_hz"]));
-        check_peak(peak, fine, flag);
-        assert!((number(&p["change"]) - (peak - base_peak)).abs() <= 1e-12 * peak.abs());
-    }
+    // The rows' independent computations (each runs the CLI a few times; the fine curve
+    // at a peak on the contact edge runs the hybrid model at half its 401 points) side by
+    // side, one thread per row: a failed check panics its thread, and the scope with it.
+    let base_values = BaseValues {
+        crossing: base_crossing,
+        loaded: base_loaded,
+        peak: base_peak,
+    };
+    let base_values = &base_values;
+    std::thread::scope(|scope| {
+        for row in rows {
+            scope.spawn(move || check_row(case, row, base_values));
+        }
+    });
+}
+
+/// The design's own values the rows' changes are taken from.
+struct BaseValues {
+    crossing: Option<f64>,
+    loaded: f64,
+    peak: f64,
+}
+
+/// Check one row of the sensitivities report against the independent computations.
+fn check_row(case: &Case, row: &Value, base: &BaseValues) {
+    let (base_crossing, base_loaded, base_peak) = (base.crossing, base.loaded, base.peak);
+    let flag = row["flag"].as_str().expect("a flag");
+    let (from, to) = (number(&row["from"]), number(&row["to"]));
+    // (serde_json reads numbers to within an ulp, not always exactly)
+    assert!(
+        (to - from * 1.1).abs() <= 4.0 * f64::EPSILON * to,
+        "{flag}: {to}"
+    );
+    assert_eq!(row["outcome"], "computed", "{flag}: {row}");
+    let changed = Some((flag, to));
+    // f_inv,loaded: the library's own closed form at the perturbed bot.
+    let bot = BotParams::from_ui_values(&case.ui(changed)).expect("a valid bot");
+    let loaded = inversion_frequency_loaded(&bot).expect("f_inv,loaded");
+    let f = &row["f_inv_loaded_hz"];
+    assert!(
+        (number(&f["value"]) - loaded).abs() <= 1e-12 * loaded,
+        "{flag}: {f}"
+    );
+    assert!((number(&f["change"]) - (loaded - base_loaded)).abs() <= 1e-12 * loaded);
+    let percent = 100.0 * (loaded - base_loaded) / base_loaded;
+    assert!(
+        (number(&f["percent"]) - percent).abs() <= 1e-9,
+        "{flag}: {f}"
+    );
+    // The first crossing: `bristlebot inversion` at the perturbed bot.
+    let inversion = json(&case.args("inversion", changed));
+    let crossing = number(&inversion["first_crossing_hz"]);
+    let c = &row["first_crossing_hz"];
+    assert!(
+        (number(&c["value"]) - crossing).abs() <= 1e-12 * crossing,
+        "{flag}: {c}"
+    );
+    let base_crossing = base_crossing.expect("the design crosses");
+    let change = crossing - base_crossing;
+    assert!(
+        (number(&c["change"]) - change).abs() <= 1e-12 * crossing,
+        "{flag}: {c}"
+    );
+    // The peak: the largest sample of a fine independent sweep about it.
+    let p = &row["peak_speed_mm_s"];
+    let peak = number(&p["value"]);
+    let fine = fine_maximum(case, changed, number(&row["peak_f_hz"]));
+    check_peak(peak, fine, flag);
+    assert!((number(&p["change"]) - (peak - base_peak)).abs() <= 1e-12 * peak.abs());
 }
 
 /// The refined peak is at least the fine sweep's largest sample (up to the sweep's own
