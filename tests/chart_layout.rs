@@ -491,3 +491,51 @@ fn branches_and_their_legend_entries_never_overlap() {
         }
     }
 }
+
+/// The smallest and largest finite value of a curve.
+fn extent(curve: &[(f64, f64)]) -> (f64, f64) {
+    (curve.iter().map(|p| p.1).filter(|v| v.is_finite()))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        })
+}
+
+/// The paper's formula far outside its small-eta validity leaves the scale: for mu = 1 s/m
+/// at eta = 1 its eta² w* dips to about -177 mm/s near 20 Hz while the loaded linearisation
+/// stays within about ±28 mm/s and the full model within a few mm/s (the CLI's `curve --mu
+/// 1 --eta 1`); the axis then covers every other curve but not the paper's dip, and the
+/// notes say where it is clipped. At the paper's own small amplitude (the prototype at eta
+/// 0.1, where its span is about 1.3 times the others') the scale holds it whole, no note.
+#[test]
+fn a_paper_curve_far_beyond_the_others_is_clipped_and_said() {
+    let data = session("mu=1&eta=1&f=20").chart_data();
+    let d = drawn_at(&data, SIZES[0]);
+    let (y_min, y_max) = (d.geometry.y_min, d.geometry.y_max);
+    let (paper_lo, _) = extent(&data.paper);
+    let (loaded_lo, loaded_hi) = extent(&data.loaded);
+    assert!(paper_lo < -100.0, "the paper's dip: {paper_lo} mm/s");
+    assert!(
+        y_min > paper_lo / 2.0,
+        "the scale {y_min}..{y_max} follows the paper's dip"
+    );
+    assert!(
+        y_min <= loaded_lo && loaded_hi <= y_max,
+        "loaded {loaded_lo}..{loaded_hi} off the scale {y_min}..{y_max}"
+    );
+    assert!(
+        d.notes
+            .iter()
+            .any(|n| n.contains("leaves the scale") && n.contains("clipped")),
+        "{:?}",
+        d.notes
+    );
+    let data = session("f=21&eta=0.1").chart_data();
+    let d = drawn_at(&data, SIZES[0]);
+    let (paper_lo, paper_hi) = extent(&data.paper);
+    assert!(d.geometry.y_min <= paper_lo && paper_hi <= d.geometry.y_max);
+    assert!(
+        !d.notes.iter().any(|n| n.contains("leaves the scale")),
+        "{:?}",
+        d.notes
+    );
+}

@@ -73,12 +73,23 @@ pub struct ChartData {
     pub branches: super::branches::BranchOverlay,
 }
 
-/// Y range covering every finite value of the models shown and zero, padded by 8%.
-fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
+/// How far the paper's curve may widen the velocity axis beyond what the other curves
+/// need: at most this factor of their span. Beyond it (the asymptotic formula far outside
+/// its small-eta validity, e.g. -176 mm/s against the full model's few mm/s at eta = 1) the
+/// scale follows the other curves and the paper's curve is clipped at the plot's edge, with
+/// a note ([`paper_off_scale`]). At the paper's own small amplitudes the factor is about
+/// 1.3 (the prototype at eta 0.1-0.5), so the paper's curve is then always drawn whole.
+const PAPER_SCALE_LIMIT: f64 = 2.0;
+
+/// The finite values of every curve shown but the paper's: the full model (with its
+/// hopping points and branches), the loaded linearisation, the pinned designs.
+fn values_without_paper<'a>(
+    data: &'a ChartData,
+    show: &'a ModelsShown,
+) -> impl Iterator<Item = f64> + 'a {
     let none: &[(f64, f64)] = &[];
-    let values = (if show.paper { &data.paper[..] } else { none })
+    (if show.loaded { &data.loaded[..] } else { none })
         .iter()
-        .chain((if show.loaded { &data.loaded[..] } else { none }).iter())
         .map(|p| p.1)
         .chain(data.full.iter().filter_map(|(_, s)| match s {
             FullSample::Value(v) if show.full => Some(*v),
@@ -87,13 +98,81 @@ fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
         .chain(super::pinned::values(&data.pinned))
         .chain(hopping_values(data, show))
         .chain(super::branches::values(&data.branches).filter(|_| show.full))
-        .filter(|v| v.is_finite());
-    let (lo, hi) = values.fold((0.0_f64, 0.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        .filter(|v| v.is_finite())
+}
+
+/// The smallest and largest of `values` and zero.
+fn span_with_zero(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values.fold((0.0_f64, 0.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)))
+}
+
+/// The paper's values when shown (finite ones).
+fn paper_values<'a>(data: &'a ChartData, show: &ModelsShown) -> impl Iterator<Item = f64> + 'a {
+    let shown = show.paper;
+    data.paper
+        .iter()
+        .map(|p| p.1)
+        .filter(move |v| shown && v.is_finite())
+}
+
+/// Whether the paper's curve is left off the scale: it would widen the span the other
+/// curves need (when they have one) by more than [`PAPER_SCALE_LIMIT`].
+fn paper_beyond_scale(data: &ChartData, show: &ModelsShown) -> bool {
+    let (lo, hi) = span_with_zero(values_without_paper(data, show));
+    if hi - lo <= f64::MIN_POSITIVE * 1e10 {
+        return false;
+    }
+    let (p_lo, p_hi) = span_with_zero(paper_values(data, show));
+    hi.max(p_hi) - lo.min(p_lo) > PAPER_SCALE_LIMIT * (hi - lo)
+}
+
+/// Y range covering every finite value of the models shown and zero, padded by 8%; the
+/// paper's curve left out when it is far beyond the others ([`PAPER_SCALE_LIMIT`]).
+fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
+    let others = values_without_paper(data, show);
+    let (lo, hi) = if paper_beyond_scale(data, show) {
+        span_with_zero(others)
+    } else {
+        span_with_zero(others.chain(paper_values(data, show)))
+    };
     if hi - lo <= f64::MIN_POSITIVE * 1e10 {
         return (-1.0, 1.0);
     }
     let pad = 0.08 * (hi - lo);
     (lo - pad, hi + pad)
+}
+
+/// The decimals that show `v` to `digits` significant figures (none for zero or a
+/// non-finite value, at most six).
+fn significant_decimals(v: f64, digits: i32) -> usize {
+    if v == 0.0 || !v.is_finite() {
+        return 0;
+    }
+    (digits - 1 - v.abs().log10().floor() as i32).clamp(0, 6) as usize
+}
+
+/// Where the paper's curve leaves the velocity axis `y_range`: the runs of its frequency
+/// grid outside it, merged into (from, to) spans, and its farthest value; None when it
+/// stays on the scale.
+fn paper_off_scale(data: &ChartData, y_range: (f64, f64)) -> Option<(Vec<(f64, f64)>, f64)> {
+    let outside = |v: f64| v < y_range.0 || v > y_range.1;
+    let mut spans: Vec<(f64, f64)> = Vec::new();
+    let mut farthest: Option<f64> = None;
+    let mut previous_outside = false;
+    for &(f, v) in data.paper.iter().filter(|p| p.1.is_finite()) {
+        let out = outside(v);
+        if out {
+            match spans.last_mut() {
+                Some(span) if previous_outside => span.1 = f,
+                _ => spans.push((f, f)),
+            }
+            if farthest.is_none_or(|w| v.abs() > w.abs()) {
+                farthest = Some(v);
+            }
+        }
+        previous_outside = out;
+    }
+    farthest.map(|v| (spans, v))
 }
 
 /// The hopping points' values (with their error bars) when the full model is shown.
@@ -1004,6 +1083,21 @@ fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
             ));
         }
     }
+    if show.paper && paper_beyond_scale(data, show) {
+        if let Some((spans, farthest)) = paper_off_scale(data, y_range(data, show)) {
+            let wher = (spans.iter())
+                .map(|(a, b)| format_span(*a, *b))
+                .collect::<Vec<_>>()
+                .join(", ");
+            notes.push(format!(
+                "The paper's asymptotic formula leaves the scale at {at}{wher} (clipped; it \
+                 reaches {}{}): at this amplitude it is far outside its small-η validity, so \
+                 the scale follows the other curves.",
+                super::ticks::format_number(farthest, significant_decimals(farthest, 3)),
+                data.units.suffix()
+            ));
+        }
+    }
     let fc = data.f_current_hz;
     if fc < data.f_min_hz || fc > data.f_max_hz {
         notes.push(format!(
@@ -1250,12 +1344,19 @@ impl Frame<'_> {
         points: &[(f64, f64)],
         colour: RGBColor,
     ) -> Result<(), ChartError> {
-        let pts: Vec<(i32, i32)> = points
+        let pts: Vec<(f64, f64)> = points
             .iter()
             .filter(|p| p.1.is_finite())
-            .map(|&(f, v)| self.px(f, v))
+            .map(|&(f, v)| (self.axes.x.px(f), self.axes.y.px(v)))
             .collect();
-        dashed_polyline(area, pen, &pts, colour, 7.0)
+        let plot = self.axes.plot;
+        for run in super::dashes::clip_to_rows(&pts, plot.y0.min(plot.y1), plot.y0.max(plot.y1)) {
+            let run: Vec<(i32, i32)> = (run.iter())
+                .map(|&(x, y)| (x.round() as i32, y.round() as i32))
+                .collect();
+            dashed_polyline(area, pen, &run, colour, 7.0)?;
+        }
+        Ok(())
     }
 
     /// The full model: runs of valid samples as lines, isolated ones as dots, and a cross
