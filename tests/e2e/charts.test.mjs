@@ -162,7 +162,7 @@ test("show=...: a check box per model hides its curve and legend entry, kept in 
   texts = JSON.parse(await page.getAttribute("#chart", "data-labels")).map((l) => l.text);
   assert.ok(!texts.some((t) => t.startsWith("loaded-equilibrium")) && texts.includes("full nonlinear model ⟨w⟩"));
   await page.fill("#frequency-value", "9");
-  await page.waitForTimeout(500);
+  await page.waitForFunction(() => /(^|[?&])f=9(&|$)/.test(location.search), null, { timeout: 10000 });
   assert.match(page.url(), /show=full/, "a later URL update keeps show");
   assert.deepEqual(ctx.problems, []);
   await ctx.context.close();

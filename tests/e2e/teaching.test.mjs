@@ -110,7 +110,7 @@ test("the page works from a sub-path and inside an iframe on another origin", as
   await ctx.page.goto(`${sub.origin}/lab/tools/bristlebot/?f=7&eta=0.2`);
   await ctx.page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
   assert.match(await ctx.page.textContent("#sentence"), /At 7 Hz this bot moves forward/);
-  await ctx.page.waitForTimeout(400);
+  await ctx.page.waitForFunction(() => /[?&]k=/.test(location.search), null, { timeout: 10000 });
   assert.match(ctx.page.url(), /\/lab\/tools\/bristlebot\/\?k=/);
   assert.deepEqual(ctx.problems, []);
   await ctx.context.close();
