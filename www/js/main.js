@@ -79,6 +79,25 @@ function panelsDue(now) {
   return state.mainCurve.everCompleted && now - panels.drawnAt >= PANELS_WHILE_COMPUTING_MS;
 }
 
+/**
+ * Main-thread time (ms) of a frame after which the bot, when the chart was drawn too, is
+ * drawn in a task of its own right after the frame: the first drawings after a change of
+ * settings (new texts to measure, at contact-lost settings the flights) took 30-50 ms each,
+ * and together one long task that also held back the sweep's last results.
+ */
+const FRAME_SPLIT_MS = 12;
+
+/** The channel whose task draws the bot after a frame that was already long. */
+const botTask = new MessageChannel();
+botTask.port1.onmessage = () => {
+  if (state.explorer === null || !state.dirty.bot) return;
+  try {
+    traced("task:bot", drawBot);
+  } catch (err) {
+    recover(err);
+  }
+};
+
 /** One animation frame: new full-model points, then whatever needs redrawing. */
 function frame(now) {
   const frameStart = performance.now();
@@ -87,6 +106,7 @@ function frame(now) {
       traced("frame:full-curve", updateFullCurve);
       traced("frame:design", updateDesign);
       updateContactLimits(frameStart);
+      const chartDrawn = state.dirty.chart;
       if (state.dirty.chart) traced("frame:chart", drawChart);
       if (state.playing) {
         const wall = state.lastFrameMs === null ? 0 : Math.max(0, (now - state.lastFrameMs) / 1000);
@@ -95,7 +115,8 @@ function frame(now) {
         state.lastFrameMs = now;
         state.dirty.bot = true;
       }
-      if (state.dirty.bot) traced("frame:bot", drawBot);
+      if (state.dirty.bot && chartDrawn && performance.now() - frameStart > FRAME_SPLIT_MS) botTask.port2.postMessage(null);
+      else if (state.dirty.bot) traced("frame:bot", drawBot);
       if (panelsDue(frameStart)) panels.channel.port2.postMessage(null);
     } catch (err) {
       recover(err);
