@@ -56,7 +56,18 @@ fn the_workers_hopping_pass_gives_the_clis_curve_values() {
     };
     assert!(frequencies.len() >= 4, "{frequencies:?}");
     let mut share = SweepShare::new(&key, &indices).unwrap();
-    let records = run(&mut share);
+    // The share says when its contact pass is complete: exactly after its last point, not
+    // before (the worker then posts at once instead of after the first hopping point).
+    let mut records = Vec::new();
+    while !share.contact_pass_done() {
+        records.extend(share.solve_next());
+        assert!(records.len() <= indices.len(), "the contact pass ran over");
+    }
+    assert_eq!(records.len(), indices.len());
+    // Every point of this share lost contact: the hopping pass is ahead until it has run.
+    assert!(share.hopping_pass_ahead());
+    records.extend(run(&mut share));
+    assert!(share.contact_pass_done() && !share.hopping_pass_ahead());
     // The contact pass first (every point once), then the hopping pass over the lost ones.
     let (contact, hopping) = records.split_at(indices.len());
     assert!(contact.iter().all(|r| r.hopping.is_none()));

@@ -760,6 +760,23 @@ impl SweepShare {
             + self.hopping.as_ref().map_or(0, HoppingPass::remaining)
     }
 
+    /// Whether every point of the share's contact pass is solved (the hopping pass, if
+    /// any, comes next): the records so far complete the share's part of the curve.
+    pub fn contact_pass_done(&self) -> bool {
+        self.job.reports().len() == self.indices.len()
+    }
+
+    /// Whether a hopping pass follows the finished contact pass: some point lost contact
+    /// and the pass has not run through yet.
+    pub fn hopping_pass_ahead(&self) -> bool {
+        let lost = || (self.job.reports().iter()).any(|r| r.full.status == FullStatus::ContactLost);
+        self.contact_pass_done()
+            && self
+                .hopping
+                .as_ref()
+                .map_or_else(lost, |pass| pass.remaining() > 0)
+    }
+
     /// Solve the next point of the share (the contact pass, then the hopping pass, whose
     /// records repeat a contact-lost point's with its hopping part); None once all are
     /// done.

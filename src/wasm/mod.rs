@@ -267,6 +267,21 @@ impl SweepWorker {
         self.share.remaining()
     }
 
+    /// Whether the share's contact pass is complete (its hopping pass, 50-300 ms a point,
+    /// comes next): the worker posts what it has at once then, so that the curve is
+    /// complete on the page without waiting for the first hopping point.
+    #[wasm_bindgen(js_name = contactPassDone)]
+    pub fn contact_pass_done(&self) -> bool {
+        self.share.contact_pass_done()
+    }
+
+    /// Whether the hopping pass follows (the contact pass is done and some point lost
+    /// contact): the worker says so, since a hopping point is not interrupted.
+    #[wasm_bindgen(js_name = hoppingPassAhead)]
+    pub fn hopping_pass_ahead(&self) -> bool {
+        self.share.hopping_pass_ahead()
+    }
+
     /// Solve the next point of the share and return its record (a `Float64Array` of
     /// `sweepRecordLength()` numbers), or undefined when the share is done.
     #[wasm_bindgen(js_name = solveNext)]

@@ -118,3 +118,24 @@ test("travel view: the hopping bot travels at the hopping mean speed", async () 
   await page.screenshot({ path: join(artifacts, "hopping-phone.png"), fullPage: true });
   await finish(ctx);
 });
+
+test("a new curve during the hopping pass starts at once on a standby worker, the busy one stopped", async () => {
+  const ctx = await env.open(QUERY, { viewport: { width: 1280, height: 800 } });
+  const { page } = ctx;
+  // The contact pass is complete (ready) and the hopping pass runs: a hopping point (50-300
+  // ms) is not interrupted, so a standby worker is made and instantiated meanwhile.
+  await page.waitForFunction(() => window.bristlebotDebug.sweepStats().standbyReady, null, { timeout: 30000 });
+  assert.equal(await page.getAttribute("#chart", "data-hopping-state"), "computing");
+  const before = await page.evaluate(() => window.bristlebotDebug.sweepStats());
+  await page.fill("#friction-value", "1.1");
+  await page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
+  const after = await page.evaluate(() => window.bristlebotDebug.sweepStats());
+  assert.equal(after.workersRecycled, before.workersRecycled + 1, JSON.stringify(after));
+  assert.equal(after.generation, before.generation + 1);
+  // The new curve is the CLI's at mu = 1.1 (its hopping points, once the pass has run).
+  await page.waitForFunction(() => JSON.parse(document.getElementById("chart").dataset.hoppingPoints ?? "[]").length >= 3, null, { timeout: 60000 });
+  const p = (await hoppingPoints(page))[0];
+  const cli = nativePoint(["--mu", "1.1", "--eta", "1", "--freq-hz", String(p.x)]).full;
+  assert.ok(relClose(p.value, cli.regime_mean_w, 1e-6), `${p.x} Hz: page ${p.value}, CLI ${cli.regime_mean_w}`);
+  await finish(ctx);
+});

@@ -9,7 +9,9 @@
 // small Float64Array records, are dropped if their generation is old, and are handed to
 // the Explorer once per animation frame (`flushFullPoints`, called by the frame loop), and
 // at once when they complete the curve (`onCurveComplete`). A
-// worker that traps is replaced by a fresh one and given its unfinished points again. If
+// worker that traps is replaced by a fresh one and given its unfinished points again. While
+// a worker is in its hopping pass (a hopping point is not interrupted) a standby worker is
+// made and instantiated; a new job then goes to it and the busy one is stopped. If
 // no worker can be made (or they keep failing), the frame loop computes the curve on the
 // main thread instead (`sweepOnMainThread`).
 import { $, state } from "./state.js";
@@ -41,8 +43,10 @@ const pool = {
   pending: [],
   /** Called when the last point of the current job has been received. */
   onComplete: () => {},
+  /** A sweep worker instantiated and waiting, `{worker, ready}`, or null (`prepareStandby`). */
+  standby: null,
   /** Counters for the tests (`?debug=1`). */
-  stats: { sweepsStarted: 0, staleDropped: 0, workersStarted: 0, workersReplaced: 0 },
+  stats: { sweepsStarted: 0, staleDropped: 0, workersStarted: 0, workersReplaced: 0, workersRecycled: 0 },
 };
 
 /** Workers in the pool: one per core but one (the page keeps one), at least one. */
@@ -60,7 +64,7 @@ export function prepareSweepPool(glueUrl) {
   pool.glueUrl = glueUrl;
   pool.usable = true;
   for (let i = 0; i < poolSize(); i++) {
-    const slot = { worker: null, assigned: new Set() };
+    const slot = { worker: null, assigned: new Set(), hoppingGeneration: null };
     pool.slots.push(slot);
     if (!spawn(slot)) {
       giveUp();
@@ -89,21 +93,69 @@ export function setSweepRecordLength(recordLength) {
  * gets it; false if no worker can be made.
  */
 function spawn(slot) {
+  const worker = newSweepWorker();
+  if (worker === null) return false;
+  attach(slot, worker);
+  return true;
+}
+
+/** A new sweep worker, told to preload the glue or given the module; null if none can be made. */
+function newSweepWorker() {
   let worker;
   try {
     worker = new Worker(new URL("../sweep-worker.js", import.meta.url), { type: "module" });
   } catch {
-    return false;
+    return null;
   }
+  if (pool.module === null) worker.postMessage({ type: "preload", glueUrl: pool.glueUrl });
+  else worker.postMessage({ type: "init", module: pool.module, glueUrl: pool.glueUrl });
+  pool.stats.workersStarted += 1;
+  return worker;
+}
+
+/** Make `worker` the worker of `slot`: its messages and errors are the slot's from now on. */
+function attach(slot, worker) {
   slot.worker = worker;
+  slot.hoppingGeneration = null;
   worker.onmessage = (e) => receive(slot, worker, e.data);
   worker.onerror = (e) => {
     e.preventDefault?.();
     failed(slot, worker);
   };
-  if (pool.module === null) worker.postMessage({ type: "preload", glueUrl: pool.glueUrl });
-  else worker.postMessage({ type: "init", module: pool.module, glueUrl: pool.glueUrl });
-  pool.stats.workersStarted += 1;
+}
+
+/**
+ * A worker made while another is in its hopping pass (one point takes 50-300 ms and is not
+ * interrupted), instantiated and waiting: a new curve then starts on it at once instead of
+ * waiting for that point, and the busy one is stopped. One at most.
+ */
+function prepareStandby() {
+  if (pool.standby !== null || pool.module === null) return;
+  const worker = newSweepWorker();
+  if (worker === null) return;
+  const standby = { worker, ready: false };
+  worker.onmessage = (e) => {
+    if (e.data.type === "ready") standby.ready = true;
+  };
+  worker.onerror = (e) => {
+    e.preventDefault?.();
+    worker.terminate();
+    if (pool.standby === standby) pool.standby = null;
+  };
+  pool.standby = standby;
+}
+
+/**
+ * The standby worker in place of `slot`'s, if that one is still busy with an older
+ * curve's hopping point and the standby is ready; true if it was swapped in.
+ */
+function takeStandby(slot) {
+  const standby = pool.standby;
+  if (slot.hoppingGeneration === null || slot.hoppingGeneration === pool.generation || standby === null || !standby.ready) return false;
+  slot.worker?.terminate();
+  pool.standby = null;
+  attach(slot, standby.worker);
+  pool.stats.workersRecycled += 1;
   return true;
 }
 
@@ -112,6 +164,8 @@ function giveUp() {
   pool.usable = false;
   for (const slot of pool.slots) slot.worker?.terminate();
   pool.slots = [];
+  pool.standby?.worker.terminate();
+  pool.standby = null;
 }
 
 function receive(slot, worker, m) {
@@ -120,6 +174,14 @@ function receive(slot, worker, m) {
     failed(slot, worker);
     return;
   }
+  // Whether the worker is in a hopping pass (of any job): one hopping point takes 50-300 ms
+  // and is not interrupted, so a standby worker is made meanwhile and a new job goes to it
+  // (`takeStandby`).
+  if (m.type === "hopping-pass") {
+    slot.hoppingGeneration = m.generation;
+    prepareStandby();
+  }
+  else if (m.type === "done" && slot.hoppingGeneration === m.generation) slot.hoppingGeneration = null;
   if (m.generation !== pool.generation) {
     if (m.type === "points") pool.stats.staleDropped += m.records.length;
     return;
@@ -154,6 +216,7 @@ function failed(slot, worker) {
 }
 
 function post(slot, indices) {
+  takeStandby(slot);
   slot.assigned = new Set(indices);
   slot.worker.postMessage({ type: "job", generation: pool.generation, query: pool.job.query, indices });
 }
@@ -239,5 +302,5 @@ export function trapSweepWorker(i = 0) {
 
 /** The pool's counters and size, for `window.bristlebotDebug`. */
 export function sweepStats() {
-  return { ...pool.stats, poolSize: pool.usable ? pool.slots.length : 0, usable: pool.usable, generation: pool.generation };
+  return { ...pool.stats, poolSize: pool.usable ? pool.slots.length : 0, usable: pool.usable, generation: pool.generation, standbyReady: pool.standby?.ready ?? false };
 }
