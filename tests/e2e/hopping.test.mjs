@@ -102,8 +102,8 @@ test("travel view: the hopping bot travels at the hopping mean speed", async () 
   const { page } = ctx;
   await page.waitForSelector('#direction[data-hybrid="ready"]', { timeout: 30000 });
   await page.waitForTimeout(1500);
-  const bot = (name) => page.evaluate((name) => Number(document.getElementById("bot").dataset[name]), name);
-  const [mm, elapsed] = [await bot("travelMm"), await bot("elapsedS")];
+  // Both in one read: two reads could straddle a frame, which moves the time-lapse on.
+  const [mm, elapsed] = await page.evaluate(() => ["travelMm", "elapsedS"].map((k) => Number(document.getElementById("bot").dataset[k])));
   assert.ok(mm < 0, `travels backward at 20 Hz: ${mm} mm`);
   // The distance shown is the hybrid model's mean speed (its regime_mean_velocity_mm_s,
   // the read-out "hopping: ... mm/s") times the real time shown, to the same 1% as the

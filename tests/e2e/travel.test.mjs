@@ -99,8 +99,10 @@ const TRAVEL_CASES = [
   ["a bot nobody tried, backward", "?k=5.2&alpha=28&M=14&L=9.5&mu=3.3&f=17.5&eta=0.15"],
 ];
 
-for (const [name, query] of TRAVEL_CASES) {
-  test(`travel view at ${name}: the body moves at least 60 px in 5 s the way #direction says, by <v> times the real time`, async () => {
+// Each case watches the body for 5 s of real time; all four at once (the page measures its own
+// clock, so the figures do not depend on how busy the machine is).
+test("travel view: the body moves at least 60 px in 5 s the way #direction says, by <v> times the real time", { concurrency: TRAVEL_CASES.length }, async (t) => {
+  await Promise.all(TRAVEL_CASES.map(([name, query]) => t.test(`at ${name}`, async () => {
     const ctx = await env.open(query, { viewport: { width: 1280, height: 800 } });
     const { page } = ctx;
     await page.waitForSelector('#bot[data-view="travel"][data-travel-px]');
@@ -115,7 +117,9 @@ for (const [name, query] of TRAVEL_CASES) {
     const moved = sign * (px1 - px0);
     assert.ok(moved >= 60, `${name}: ${px1 - px0} px in ${wall} s (${direction})`);
     assert.ok(moved / wall <= 70, `${name}: ${moved / wall} px/s is too fast to follow`);
-    const [mm, elapsed, speedup] = [await botData(page, "travelMm"), await botData(page, "elapsedS"), await botData(page, "speedup")];
+    // One read of all three (separate reads could straddle a frame, which moves the
+    // time-lapse on by the speed-up times the frame's wall time).
+    const [mm, elapsed, speedup] = await page.evaluate(() => ["travelMm", "elapsedS", "speedup"].map((k) => Number(document.getElementById("bot").dataset[k])));
     const v = Number(await page.getAttribute("#mean-velocity", "data-value"));
     assert.ok(elapsed > 0 && speedup > 0, `elapsed ${elapsed} s at x${speedup}`);
     assert.ok(Math.abs(mm / elapsed - v) <= 0.01 * Math.abs(v), `${name}: ${mm} mm in ${elapsed} s against <v> = ${v} mm/s`);
@@ -127,8 +131,8 @@ for (const [name, query] of TRAVEL_CASES) {
     assert.deepEqual(await botLabelProblems(page), [], name);
     await page.locator("#bot").screenshot({ path: join(artifacts, `travel-${name.replace(/[^a-z0-9]+/gi, "-")}.png`) });
     await finish(ctx);
-  });
-}
+  })));
+});
 
 test("both directions at once: the preset's two lanes drive apart at 7 and 21 Hz", async () => {
   const ctx = await env.open("", { viewport: { width: 1280, height: 800 } });
@@ -140,7 +144,7 @@ test("both directions at once: the preset's two lanes drive apart at 7 and 21 Hz
   assert.equal(await page.inputValue("#frequency-2"), "21");
   await page.waitForTimeout(3000);
   const [px1, px2] = [await botData(page, "travelPx"), await botData(page, "travelPx-2")];
-  const [mm1, mm2] = [await botData(page, "travelMm"), await botData(page, "travelMm-2")];
+  const [mm1, mm2] = await page.evaluate(() => ["travelMm", "travelMm-2"].map((k) => Number(document.getElementById("bot").dataset[k])));
   assert.ok(px1 > 20 && px2 < -20, `lane 1 ${px1} px (forward), lane 2 ${px2} px (backward)`);
   assert.ok(mm1 > 0 && mm2 < 0, `${mm1} mm, ${mm2} mm`);
   await page.waitForFunction(() => /f2=21/.test(location.search), null, { timeout: 5000 });
