@@ -156,6 +156,8 @@ function takeStandby(slot) {
   pool.standby = null;
   attach(slot, standby.worker);
   pool.stats.workersRecycled += 1;
+  // The next one at once: a drag that pauses on hopping settings again finds it ready.
+  prepareStandby();
   return true;
 }
 
