@@ -255,6 +255,30 @@ test("embed: fits 640x480 with any four sliders, readable text, a link to the fu
   }
 });
 
+test("embed: the chart's notes take one line until asked for, and the chart keeps its room", async () => {
+  // A large fixed amplitude: contact lost over a wide band and the paper's curve off the
+  // scale, so the notes run to several lines at 640 px.
+  const ctx = await env.open("?embed=1&f=21&A=2", { viewport: { width: 640, height: 480 } });
+  const { page } = ctx;
+  const notes = page.locator("#chart-notes");
+  const lineHeight = await notes.evaluate((el) => parseFloat(getComputedStyle(el).lineHeight) || 1.4 * parseFloat(getComputedStyle(el).fontSize));
+  const before = await notes.boundingBox();
+  assert.ok(before.height <= 1.5 * lineHeight, `notes ${before.height} px high, a line is ${lineHeight} px`);
+  assert.match(await notes.textContent(), /leaves the scale/, "the whole text stays in the page (read by screen readers)");
+  const chartBefore = (await page.locator("#chart").boundingBox()).height;
+  await notes.press("Enter");
+  await page.waitForFunction(() => document.getElementById("chart-notes").getAttribute("aria-expanded") === "true");
+  await page.waitForTimeout(100); // the chart is sized again on the next frame
+  const after = await notes.boundingBox();
+  assert.ok(after.height >= 3 * lineHeight, `expanded notes ${after.height} px high`);
+  const chartAfter = (await page.locator("#chart").boundingBox()).height;
+  assert.ok(chartAfter <= chartBefore, `the chart gives way: ${chartBefore} -> ${chartAfter} px`);
+  await notes.click();
+  assert.equal(await notes.getAttribute("aria-expanded"), "false");
+  assert.deepEqual(ctx.problems, []);
+  await ctx.context.close();
+});
+
 test("theme=light|dark forces the scheme of the page and the charts", async () => {
   for (const [theme, system, dark] of [["dark", "light", true], ["light", "dark", false]]) {
     const ctx = await env.open(`?theme=${theme}`, { viewport: { width: 1024, height: 768 }, colorScheme: system });
