@@ -539,3 +539,47 @@ fn a_paper_curve_far_beyond_the_others_is_clipped_and_said() {
         d.notes
     );
 }
+
+/// The contact-lost shading while the hopping pass refines: with motions known at only some
+/// of the lost points the whole lost span stays shaded (no stripes at the points not
+/// reached yet); once every lost point has its hybrid answer, the shading stays only where
+/// there is no motion. The hopping samples are set here by hand (every lost point moving),
+/// the full curve is the prototype's at eta = 1 with mu = 1 s/m (contact lost over most of
+/// 1-22 Hz, `curve --mu 1 --eta 1`).
+#[test]
+fn the_lost_shading_is_whole_until_the_hopping_pass_is_done() {
+    use bristlebot::draw::hopping::HoppingSample;
+    use bristlebot::draw::{lost_spans, shaded_lost_spans, FullSample};
+    use bristlebot::orbit::hybrid::Regime;
+    let mut data = session("mu=1&eta=1&f=20").chart_data();
+    let lost: Vec<f64> = (data.full.iter())
+        .filter(|(_, s)| *s == FullSample::ContactLost)
+        .map(|(x, _)| *x)
+        .collect();
+    assert!(lost.len() > 20, "{} lost points", lost.len());
+    let moving = |x: f64| HoppingSample {
+        x,
+        value: -0.01,
+        std_error: None,
+        regime: Some(Regime::Hopping),
+        period_multiple: Some(1),
+    };
+    data.hopping = lost.iter().step_by(4).map(|&x| moving(x)).collect();
+    assert_eq!(
+        shaded_lost_spans(&data),
+        lost_spans(&data.full),
+        "refining: all shaded"
+    );
+    data.hopping = lost.iter().map(|&x| moving(x)).collect();
+    assert!(
+        shaded_lost_spans(&data).is_empty(),
+        "every lost point moves: nothing shaded"
+    );
+    data.hopping[0].regime = None;
+    data.hopping[0].value = f64::NAN;
+    assert_eq!(
+        shaded_lost_spans(&data).len(),
+        1,
+        "one point without motion, one span"
+    );
+}

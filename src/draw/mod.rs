@@ -21,8 +21,8 @@ pub mod velocity;
 pub use crate::report::Units;
 pub use layout::LabelBox;
 pub use velocity::{
-    draw_chart, draw_chart_with, lost_spans, ChartData, ChartDrawn, ChartOptions, FullSample,
-    ModelsShown,
+    draw_chart, draw_chart_with, lost_spans, shaded_lost_spans, ChartData, ChartDrawn,
+    ChartOptions, FullSample, ModelsShown,
 };
 
 use plotters::prelude::*;

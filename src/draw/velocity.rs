@@ -196,8 +196,17 @@ fn lost_without_motion_anywhere(data: &ChartData) -> bool {
 
 /// The full model's samples with every contact-lost one where the hybrid model has a motion
 /// (`draw::hopping`) marked as not lost (`Value(NaN)`), for the contact-lost shading: it
-/// stays only where the hybrid model has no motion either.
+/// stays only where the hybrid model has no motion either. While the hopping pass is
+/// still refining (fewer hybrid points than lost ones) the samples are kept as they are:
+/// the whole lost span stays shaded under the hopping curve drawn so far, instead of
+/// stripes at the points not reached yet, which would read as "no motion here".
 fn lost_without_motion(data: &ChartData) -> Vec<(f64, FullSample)> {
+    let lost = (data.full.iter())
+        .filter(|(_, s)| *s == FullSample::ContactLost)
+        .count();
+    if data.hopping.len() < lost {
+        return data.full.clone();
+    }
     (data.full.iter())
         .map(|&(x, s)| {
             let moves = s == FullSample::ContactLost && super::hopping::moves_at(&data.hopping, x);
@@ -211,6 +220,12 @@ fn lost_without_motion(data: &ChartData) -> Vec<(f64, FullSample)> {
             )
         })
         .collect()
+}
+
+/// The spans the chart shades as "contact lost": where the full model loses contact and
+/// the hybrid model has no motion either (all of them while its pass is still refining).
+pub fn shaded_lost_spans(data: &ChartData) -> Vec<(f64, f64)> {
+    lost_spans(&lost_without_motion(data))
 }
 
 /// Spans of the full sweep that lost contact, widened to midway to the neighbours.
@@ -1172,8 +1187,7 @@ impl Frame<'_> {
         let invalid: Vec<(f64, f64)> = data.x_gaps.iter().map(|g| (g.0, g.1)).collect();
         self.shade(area, pen, &invalid, pen.pal.text.mix(0.10))?;
         if show.full {
-            let lost = lost_without_motion(data);
-            self.shade(area, pen, &lost_spans(&lost), pen.pal.lost.mix(0.18))?;
+            self.shade(area, pen, &shaded_lost_spans(data), pen.pal.lost.mix(0.18))?;
             self.shade(
                 area,
                 pen,
