@@ -120,7 +120,9 @@ test("travel view: the hopping bot travels at the hopping mean speed", async () 
 });
 
 test("a new curve during the hopping pass starts at once on a standby worker, the busy one stopped", async () => {
-  const ctx = await env.open(QUERY, { viewport: { width: 1280, height: 800 } });
+  // The whole 1-60 Hz chart: contact is lost at about 90 of its points, so the hopping
+  // pass takes many seconds and is surely still running below.
+  const ctx = await env.open("?debug=1&mu=1&eta=1&f=20&units=w", { viewport: { width: 1280, height: 800 } });
   const { page } = ctx;
   // The contact pass is complete (ready) and the hopping pass runs: a hopping point (50-300
   // ms) is not interrupted, so a standby worker is made and instantiated meanwhile.
