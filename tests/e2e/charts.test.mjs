@@ -255,6 +255,22 @@ test("embed: fits 640x480 with any four sliders, readable text, a link to the fu
   }
 });
 
+test("the chart's notes take two lines until asked for: chart and bot stay on the first screen at 1024x768", async () => {
+  const ctx = await env.open("?mu=1&eta=1&f=20", { viewport: { width: 1024, height: 768 } });
+  const { page } = ctx;
+  const notes = page.locator("#chart-notes");
+  const lineHeight = await notes.evaluate((el) => parseFloat(getComputedStyle(el).lineHeight) || 1.4 * parseFloat(getComputedStyle(el).fontSize));
+  assert.ok((await notes.boundingBox()).height <= 2.5 * lineHeight);
+  await page.waitForTimeout(300); // the stage sizes itself after the first frames
+  const bot = await page.locator("#bot").boundingBox();
+  assert.ok(bot.y + 0.5 * bot.height <= 768, `the bot at ${JSON.stringify(bot)}`);
+  await notes.click();
+  assert.equal(await notes.getAttribute("aria-expanded"), "true");
+  assert.ok((await notes.boundingBox()).height >= 4 * lineHeight, "the notes whole");
+  assert.deepEqual(ctx.problems, []);
+  await ctx.context.close();
+});
+
 test("embed: the chart's notes take one line until asked for, and the chart keeps its room", async () => {
   // A large fixed amplitude: contact lost over a wide band and the paper's curve off the
   // scale, so the notes run to several lines at 640 px.

@@ -1,6 +1,6 @@
 // The canvases: sized in device pixels to their box, drawn by the Explorer (chart, bot,
 // time series, contact limit), and the chart's read-out under the pointer.
-import { $, isDark, page, state } from "./state.js";
+import { $, isDark, markAllDirty, page, state } from "./state.js";
 import { guarded } from "./solver.js";
 import { fitEmbed, updateFullLink } from "./embed.js";
 import { exposeTravel, isPresenting } from "./travel.js";
@@ -213,6 +213,31 @@ export function drawPanels() {
   c.dataset.state = drawn.state;
   showEtaMax(drawn.eta_max);
   state.dirty.contactChart = false;
+}
+
+/**
+ * The notes under the chart take two lines (one in the embed), so that chart and bot keep
+ * their room on the first screen; a click or Enter shows them whole and hides them again,
+ * the stage sized anew. The whole text is in the page throughout (screen readers read it).
+ */
+export function bindChartNotes() {
+  const notes = $("chart-notes");
+  notes.tabIndex = 0;
+  notes.setAttribute("role", "button");
+  notes.setAttribute("aria-expanded", "false");
+  notes.title = "notes on the curves: click to show them whole";
+  const toggle = () => {
+    const expanded = notes.classList.toggle("expanded");
+    notes.setAttribute("aria-expanded", String(expanded));
+    markAllDirty(); // the chart and the bot take the room the notes leave
+  };
+  notes.addEventListener("click", toggle);
+  notes.addEventListener("keydown", (e) => {
+    if (e.key === "Enter" || e.key === " ") {
+      e.preventDefault();
+      toggle();
+    }
+  });
 }
 
 /**

@@ -1,7 +1,7 @@
 // Embedding (`?embed=1`): the chart gives way so that the page fits its frame, a link to
 // the full explorer with the same state, a forced theme (`?theme=light|dark`, any page),
 // and the page's content height posted to the parent so a host can size the frame.
-import { $, markAllDirty, page } from "./state.js";
+import { $, page } from "./state.js";
 import { shareUrl } from "./share.js";
 
 /** Smallest and largest chart height in the embed (CSS px). */
@@ -33,35 +33,10 @@ export function updateFullLink() {
   $("open-full").href = shareUrl(false);
 }
 
-/**
- * In the embed the chart's notes take one line (the chart keeps its room in the frame);
- * a click or Enter shows them whole and hides them again, the chart resized to fit.
- */
-function bindEmbedNotes() {
-  const notes = $("chart-notes");
-  notes.tabIndex = 0;
-  notes.setAttribute("role", "button");
-  notes.setAttribute("aria-expanded", "false");
-  notes.title = "notes on the curves: click to show them whole";
-  const toggle = () => {
-    const expanded = notes.classList.toggle("expanded");
-    notes.setAttribute("aria-expanded", String(expanded));
-    markAllDirty(); // the chart takes the room the notes leave
-  };
-  notes.addEventListener("click", toggle);
-  notes.addEventListener("keydown", (e) => {
-    if (e.key === "Enter" || e.key === " ") {
-      e.preventDefault();
-      toggle();
-    }
-  });
-}
-
 /** The forced theme, the embed's link, and the height messages to a parent frame. */
 export function initEmbed() {
   if (page.theme !== null) document.documentElement.dataset.theme = page.theme;
   $("open-full").hidden = !page.embed;
-  if (page.embed) bindEmbedNotes();
   if (window.parent === window) return;
   let last = -1;
   const post = () => {

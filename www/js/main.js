@@ -8,7 +8,7 @@
 import { page, state, markAllDirty } from "./state.js";
 import { debugHooks, guarded, recover, showBanner, startSolver, updateContactLimits } from "./solver.js";
 import { applyLayoutOptions, bindControls, bindPresets, changed, scheduleUrl, showMessages, showPlaying } from "./controls.js";
-import { bindHover, bindShowModels, drawBot, drawChart, drawPanels } from "./charts.js";
+import { bindChartNotes, bindHover, bindShowModels, drawBot, drawChart, drawPanels } from "./charts.js";
 import { bindShare } from "./share.js";
 import { initEmbed } from "./embed.js";
 import { bindFullCurve, updateFullCurve } from "./full-curve.js";
@@ -158,6 +158,7 @@ async function main() {
   bindShare();
   bindShowModels();
   bindHover();
+  bindChartNotes();
   bindFullCurve();
   showPlaying();
   traced("start:changed", guarded(() => changed()));
