@@ -63,6 +63,9 @@ pub struct ChartData {
     pub full_crossings_hz: Vec<f64>,
     /// Pinned designs' full-model curves, each in its own colour (`draw::pinned`).
     pub pinned: Vec<super::pinned::PinnedCurve>,
+    /// Pinned designs not drawn because the chart is against another parameter than f
+    /// (their curves are against f): the notes say so.
+    pub pins_hidden: usize,
     /// Runs of values of the varied parameter without a valid bot (from, to, why), shown
     /// as gaps; always empty for the frequency axis.
     pub x_gaps: Vec<(f64, f64, String)>,
@@ -1141,6 +1144,16 @@ fn axis_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
     let mut notes = Vec::new();
     if x.is_frequency() {
         return notes;
+    }
+    if data.pins_hidden > 0 {
+        let (n, them) = match data.pins_hidden {
+            1 => ("The pinned design is".to_string(), "it is"),
+            n => (format!("The {n} pinned designs are"), "they are"),
+        };
+        notes.push(format!(
+            "{n} compared against the shaker frequency: {them} drawn when the chart is \
+             against f again."
+        ));
     }
     for (a, b, why) in &data.x_gaps {
         notes.push(format!(

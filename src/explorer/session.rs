@@ -361,6 +361,7 @@ impl Session {
             full_crossings_hz: Vec::new(),
             x_gaps: Vec::new(),
             pinned: Vec::new(),
+            pins_hidden: 0,
             hopping: self.curve.hopping_samples(self.settings.units),
             branches: Default::default(),
         }
@@ -401,6 +402,7 @@ impl Session {
                 })
                 .collect(),
             pinned: Vec::new(),
+            pins_hidden: 0,
             hopping: self.curve.hopping_samples(units),
             branches: Default::default(),
         }

@@ -231,6 +231,7 @@ impl Explorer {
     pub(super) fn chart_data(&self) -> ChartData {
         let mut data = self.session.chart_data();
         if self.session.x() != VariedParameter::Frequency {
+            data.pins_hidden = self.pins_count();
             return data;
         }
         data.full_crossings_hz = self

@@ -189,6 +189,11 @@ impl Explorer {
 }
 
 impl Explorer {
+    /// How many designs are pinned (drawn on a chart against f only).
+    pub(super) fn pins_count(&self) -> usize {
+        self.pins.pins.list().len()
+    }
+
     /// The pinned curves the chart draws, in its units (none while they are hidden).
     pub(super) fn pinned_curves(&self) -> Vec<PinnedCurve> {
         if !self.pins.shown {

@@ -173,3 +173,18 @@ test("pins in dark and narrow layouts (screenshots)", async () => {
     await finish(ctx);
   }
 });
+
+test("against another parameter the pins are not drawn, and the notes say why; back to f they are", async () => {
+  const ctx = await env.open("?eta=0.2&k=3&pin=k:2.5,alpha:40;M:12", { viewport: { width: 1280, height: 800 } });
+  const { page } = ctx;
+  await page.waitForFunction(() => JSON.parse(document.getElementById("chart").dataset.labels).filter((l) => l.text.startsWith("pin ")).length === 2, null, { timeout: 60000 });
+  await page.selectOption("#x-axis", "k");
+  await page.waitForSelector('#chart[data-x="k"][data-state="ready"]', { timeout: 30000 });
+  assert.deepEqual(await pinLegend(page), [], "no pin on a chart against k");
+  assert.match(await page.textContent("#chart-notes"), /The 2 pinned designs are compared against the shaker frequency/);
+  await page.selectOption("#x-axis", "f");
+  await page.waitForSelector('#chart[data-x="f"][data-state="ready"]', { timeout: 30000 });
+  await page.waitForFunction(() => JSON.parse(document.getElementById("chart").dataset.labels).filter((l) => l.text.startsWith("pin ")).length === 2);
+  assert.doesNotMatch(await page.textContent("#chart-notes"), /pinned designs/);
+  await finish(ctx);
+});
