@@ -1101,21 +1101,7 @@ fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
             ));
         }
     }
-    if show.paper && paper_beyond_scale(data, show) {
-        if let Some((spans, farthest)) = paper_off_scale(data, y_range(data, show)) {
-            let wher = (spans.iter())
-                .map(|(a, b)| format_span(*a, *b))
-                .collect::<Vec<_>>()
-                .join(", ");
-            notes.push(format!(
-                "The paper's asymptotic formula leaves the scale at {at}{wher} (clipped; it \
-                 reaches {}{}): at this amplitude it is far outside its small-η validity, so \
-                 the scale follows the other curves.",
-                super::ticks::format_number(farthest, significant_decimals(farthest, 3)),
-                data.units.suffix()
-            ));
-        }
-    }
+    notes.extend(paper_note(data, show, &at));
     let fc = data.f_current_hz;
     if fc < data.f_min_hz || fc > data.f_max_hz {
         notes.push(format!(
@@ -1135,6 +1121,26 @@ fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
         ));
     }
     notes
+}
+
+/// The note on the paper's curve when it leaves the scale ([`PAPER_SCALE_LIMIT`]): where,
+/// and how far it goes; `at` is "" or "k = " and the like.
+fn paper_note(data: &ChartData, show: &ModelsShown, at: &str) -> Option<String> {
+    if !show.paper || !paper_beyond_scale(data, show) {
+        return None;
+    }
+    let (spans, farthest) = paper_off_scale(data, y_range(data, show))?;
+    let wher = (spans.iter())
+        .map(|(a, b)| data.x.span_text(*a, *b))
+        .collect::<Vec<_>>()
+        .join(", ");
+    Some(format!(
+        "The paper's asymptotic formula leaves the scale at {at}{wher} (clipped; it reaches \
+         {}{}): at this amplitude it is far outside its small-η validity, so the scale follows \
+         the other curves.",
+        super::ticks::format_number(farthest, significant_decimals(farthest, 3)),
+        data.units.suffix()
+    ))
 }
 
 /// Against another parameter than f: what the chart holds fixed and what its rings are,
