@@ -253,14 +253,18 @@ fn classify_not_converged_points() {
     use bristlebot::orbit::collocation::{periodic_orbit_bounded, Effort};
     use bristlebot::orbit::hybrid::hybrid_attractor_continued;
     use bristlebot::orbit::integrated::contact_orbit_by_shooting;
-    const N: usize = 300;
+    let indices = indices_from_env("COVERAGE_INDICES", 0..300);
+    let last = indices.iter().copied().max().unwrap_or(0);
     let mut rng = Xorshift(1);
     println!(
         "k_mNm alpha_deg M_g L_mm mu f_hz eta | K iterations CPU-seconds error | shooting: \
          mean_w n_min residual | hybrid: regime mean_w flight_fraction"
     );
-    for _ in 0..N {
+    for i in 0..=last {
         let (bot, drive) = rng.point();
+        if !indices.contains(&i) {
+            continue;
+        }
         let Ok(eta) = drive.eta(&bot) else { continue };
         let g = Groups::new(&bot, drive.freq_hz, eta);
         if bristlebot::model::loaded::loaded_equilibrium_groups(g.alpha, g.epsilon).is_none() {
@@ -313,9 +317,14 @@ fn classify_not_converged_points() {
         };
         let verdict = evaluate_point(&bot, &drive, None).map(|(mut report, _)| {
             complete_regime(&mut report, &bot, None);
-            format!("{} {:?}", report.full.status, report.full.mean_w)
+            format!(
+                "{} {:?} ({})",
+                report.full.status,
+                report.full.mean_w,
+                report.full.message.unwrap_or_default()
+            )
         });
-        println!("point and curve now: {verdict:?}");
+        println!("index {i}, point and curve now: {verdict:?}");
         println!(
             "{:.2} {:.1} {:.1} {:.1} {:.2} {:.2} {:.3} | {k_reached} {iterations} {seconds:.2} \
              {e} | {shooting} | {hybrid}",
@@ -360,13 +369,21 @@ fn cost_of<T>(run: impl FnOnce() -> T) -> (T, f64) {
 /// (`force_balance_singular`: the orbits in contact end at the singular set),
 /// `not_converged` and `invalid` (bristles that collapse). Every point gives a number or a
 /// named status with its message. Prints the counts, the not-converged fraction of the
-/// valid points and the costliest point, and returns (fraction, worst seconds).
-fn coverage(n: usize) -> (f64, f64) {
+/// valid points and the costliest point, and returns (fraction, worst seconds). Each
+/// not-converged point is printed the moment it is found (its index in the sample, the bot,
+/// the drive, the message), so a long run is useful before it ends. `range` selects the
+/// sample's indices `from..to` (the points before `from` are drawn and skipped, so each
+/// index is the same point in every run).
+fn coverage(range: std::ops::Range<usize>) -> (f64, f64) {
     let mut rng = Xorshift(1);
     let mut counts = std::collections::BTreeMap::<&'static str, usize>::new();
     let mut worst = (0.0_f64, String::new());
-    for i in 0..n {
+    let n = range.len();
+    for i in 0..range.end {
         let (bot, drive) = rng.point();
+        if i < range.start {
+            continue;
+        }
         let (evaluated, seconds) = cost_of(|| {
             evaluate_point(&bot, &drive, None).map(|(mut report, _)| {
                 complete_regime(&mut report, &bot, None);
@@ -379,6 +396,12 @@ fn coverage(n: usize) -> (f64, f64) {
                 match full.status {
                     FullStatus::Ok => assert!(full.mean_w.is_some_and(f64::is_finite)),
                     _ => assert!(full.message.as_ref().is_some_and(|m| !m.is_empty())),
+                }
+                if full.status == FullStatus::NotConverged {
+                    println!(
+                        "not converged at index {i} ({seconds:.2} s): {bot:?} {drive:?}: {}",
+                        full.message.as_deref().unwrap_or_default()
+                    );
                 }
                 match (full.status, full.hybrid.regime) {
                     (FullStatus::ContactLost, Some(regime)) => regime.as_str(),
@@ -393,15 +416,15 @@ fn coverage(n: usize) -> (f64, f64) {
             worst = (seconds, format!("{bot:?} {drive:?}: {status}"));
         }
         *counts.entry(status).or_default() += 1;
-        if (i + 1) % PROGRESS_EVERY == 0 && i + 1 < n {
-            println!("after {} points: {counts:?}", i + 1);
+        if (i + 1) % PROGRESS_EVERY == 0 && i + 1 < range.end {
+            println!("after index {i}: {counts:?}");
         }
     }
     let valid = n - counts.get("invalid").copied().unwrap_or(0);
     let not_converged = counts.get("not_converged").copied().unwrap_or(0);
     let share = not_converged as f64 / valid as f64;
     println!(
-        "coverage over {n} random points ({valid} valid bots): {counts:?}; not converged \
+        "coverage over {n} random points (indices {range:?}, {valid} valid bots): {counts:?}; not converged \
          {not_converged} = {:.3}% of the valid points; the costliest point took {:.2} s of CPU ({})",
         100.0 * share,
         worst.0,
@@ -425,17 +448,44 @@ const NOT_CONVERGED_TARGET: f64 = 1e-3;
 /// converged (the target, < 0.1%, allows none of them). About 15 s of CPU.
 #[test]
 fn coverage_of_random_points() {
-    coverage_meets_the_target(300);
+    coverage_meets_the_target(0..300);
 }
 
-/// [`coverage`] of `n` points, asserting [`NOT_CONVERGED_TARGET`].
-fn coverage_meets_the_target(n: usize) {
-    let (share, _) = coverage(n);
+/// [`coverage`] of the sample's indices `range`, asserting [`NOT_CONVERGED_TARGET`].
+fn coverage_meets_the_target(range: std::ops::Range<usize>) {
+    let (share, _) = coverage(range.clone());
     assert!(
         share < NOT_CONVERGED_TARGET,
-        "not converged in {:.3}% of {n} points",
+        "not converged in {:.3}% of the points {range:?}",
         100.0 * share
     );
+}
+
+/// The sample indices listed (comma-separated) in the environment variable `name`, or
+/// those of `default` when unset.
+fn indices_from_env(name: &str, default: std::ops::Range<usize>) -> Vec<usize> {
+    match std::env::var(name) {
+        Ok(text) => text
+            .split(',')
+            .map(|t| {
+                t.trim()
+                    .parse()
+                    .unwrap_or_else(|_| panic!("{name}: {t:?} is not an index"))
+            })
+            .collect(),
+        Err(_) => default.collect(),
+    }
+}
+
+/// The sample index read from the environment variable `name`, or `default` when unset.
+fn index_from_env(name: &str, default: usize) -> usize {
+    match std::env::var(name) {
+        Ok(text) => text
+            .trim()
+            .parse()
+            .unwrap_or_else(|_| panic!("{name}={text:?} is not an index")),
+        Err(_) => default,
+    }
 }
 
 /// The coverage figure over 10,000 random points (the first 300 are the CI test's), run
@@ -449,5 +499,7 @@ fn coverage_meets_the_target(n: usize) {
 #[test]
 #[ignore = "10,000 points take several minutes: run by hand"]
 fn coverage_of_10000_random_points() {
-    coverage_meets_the_target(10_000);
+    let from = index_from_env("COVERAGE_FROM", 0);
+    let to = index_from_env("COVERAGE_TO", 10_000);
+    coverage_meets_the_target(from..to);
 }

@@ -17,9 +17,14 @@ use crate::model::groups::Groups;
 use crate::model::loaded::loaded_equilibrium_groups;
 use crate::model::rhs::Model;
 use crate::numerics::rk4;
+use crate::orbit::floquet::{eigenvalues_3x3, monodromy};
 use crate::orbit::hybrid::flow::steps_per_period;
-use crate::orbit::shooting::{shoot_from, shoot_within, shooting_continued_within, ShootingOrbit};
+use crate::orbit::shooting::{
+    shoot_from, shoot_within, shooting_continued_within, ShootingOrbit, ShootingStalled,
+    MIN_SHOOTING_STEP,
+};
 use std::f64::consts::TAU;
+use std::fmt;
 
 /// RK4 steps a period of the polished orbit: as the CLI's `--check` (step 3e-4 in tau).
 pub const FINE_STEPS: usize = 20_000;
@@ -50,7 +55,7 @@ pub struct IntegratedOrbit {
 
 /// The force balance over one period of the orbit from `y0` (`steps` RK4 steps): the least
 /// margin (S - xi u C) / S and the largest n.
-fn force_balance_along(m: &Model, y0: [f64; 3], steps: usize) -> (f64, f64) {
+pub fn force_balance_along(m: &Model, y0: [f64; 3], steps: usize) -> (f64, f64) {
     let (mut margin, mut n_max) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut observe = |y: &[f64; 3]| {
         let l = m.local(y[0], y[1], y[2]);
@@ -73,6 +78,15 @@ fn force_balance_along(m: &Model, y0: [f64; 3], steps: usize) -> (f64, f64) {
 /// smallest step is 1/64 of the way still left, so that the steps shrink geometrically
 /// where the branch sharpens (Newton on the period map has no line search).
 pub const MAX_RESTARTS: usize = 4;
+
+/// Restarts from rest, each heading for [`NEARER_FROM_REST`] times less eta, where the
+/// continuation finds no orbit at all, not even at its first and smallest step: its
+/// smallest step is then 1/64 of 1/256 of the target, below which the linear guess is as
+/// good as the loaded equilibrium's at rest.
+pub const MAX_RESTARTS_FROM_REST: usize = 2;
+
+/// How much nearer (in eta) a restart from rest heads (see [`MAX_RESTARTS_FROM_REST`]).
+pub const NEARER_FROM_REST: f64 = 16.0;
 
 /// One orbit on the continuation's way: its eta, n_min and force-balance margin.
 #[derive(Debug, Clone, Copy)]
@@ -150,14 +164,80 @@ const NEIGHBOUR_STEP: f64 = 1e-3;
 /// of the family of orbits in contact (n_min falls to 0 within the next small steps).
 pub const NEAR_CONTACT_LOSS: f64 = 0.02;
 
+/// Why [`contact_orbit_by_shooting`] found no orbit in contact at the target.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ContactOrbitError {
+    /// The solver's verdict: no loaded equilibrium, the end of the family of orbits in
+    /// contact at contact loss or at the singular force balance, or a "not converged" kind.
+    Solve(SolveError),
+    /// The family of orbits in contact continued in eta from rest folds back before the
+    /// target (a saddle-node: one Floquet multiplier of its orbits reaches +1, so
+    /// det(M - I) of the monodromy matrix M falls to 0), with n_min and the force-balance
+    /// margin still positive: no orbit of that family exists at the target, and the bot
+    /// leaves it for another motion.
+    Fold {
+        /// The fold's eta, extrapolated linearly in eta from det(M - I) at the last two
+        /// orbits (an upper bound: det(M - I) falls like the square root of the distance).
+        eta_fold: f64,
+        /// The eta of the last orbit solved, below the fold.
+        eta_reached: f64,
+        /// The eta asked for.
+        eta_target: f64,
+        /// The last orbit's real Floquet multiplier nearest to +1.
+        multiplier: f64,
+        /// The last orbit's n_min.
+        n_min: f64,
+        /// The last orbit's state (theta, p, w) at tau = 0 (where the hybrid model starts).
+        state: [f64; 3],
+    },
+}
+
+impl fmt::Display for ContactOrbitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ContactOrbitError::Solve(e) => e.fmt(f),
+            ContactOrbitError::Fold {
+                eta_fold,
+                eta_reached,
+                eta_target,
+                multiplier,
+                n_min,
+                ..
+            } => write!(
+                f,
+                "the family of orbits in contact continued from rest folds back at eta = \
+                 {eta_fold:.6} (of {eta_target:.6} asked; a Floquet multiplier reaches +1: \
+                 {multiplier:.4} at eta = {eta_reached:.6}, where n_min = {n_min:.4}), so none of \
+                 its orbits exists at these settings"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ContactOrbitError {}
+
+impl From<SolveError> for ContactOrbitError {
+    fn from(e: SolveError) -> Self {
+        ContactOrbitError::Solve(e)
+    }
+}
+
+/// A fold is named where det(M - I), extrapolated linearly from the orbit just below
+/// (`NEIGHBOUR_STEP`), reaches 0 within this many of the continuation's smallest steps
+/// past the last orbit (the failed steps were at least one smallest step long).
+const FOLD_WITHIN_STEPS: f64 = 2.0;
+
 /// The periodic orbit of the contact model at `g` by RK4 shooting continued in eta (see
 /// the module's documentation). Its n_min may be <= 0: the contact model's orbit then
-/// loses contact, and it is the hybrid model's start. Errors: no loaded equilibrium
-/// ([`SolveError::NoStartingGuess`]); where the continuation stops at the end of the
-/// family of orbits in contact, [`SolveError::ContactLost`] or
-/// [`SolveError::ForceBalanceSingular`] (whichever boundary is ahead);
-/// otherwise the continuation's or the polish's error (a "not converged" kind).
-pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, SolveError> {
+/// loses contact, and it is the hybrid model's start. Where the continuation at the coarse
+/// resolution stalls short of any boundary, it goes on from there at [`FINE_STEPS`]
+/// (near the singular set the orbits stiffen faster than the coarse step resolves).
+/// Errors: no loaded equilibrium ([`SolveError::NoStartingGuess`]); where the continuation
+/// stops at the end of the family of orbits in contact, [`SolveError::ContactLost`] or
+/// [`SolveError::ForceBalanceSingular`] (whichever boundary is ahead), or
+/// [`ContactOrbitError::Fold`] where the family folds back; otherwise the
+/// continuation's or the polish's error (a "not converged" kind).
+pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, ContactOrbitError> {
     let m = Model::new(g);
     let theta_e = loaded_equilibrium_groups(g.alpha, g.epsilon)
         .ok_or(SolveError::NoStartingGuess {
@@ -166,51 +246,24 @@ pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, SolveErr
         })?
         .theta_e;
     let coarse_steps = steps_per_period(&m, theta_e).min(MAX_COARSE_STEPS);
-    let mut start = None;
-    let mut reached: Option<f64> = None;
-    // The amplitude the continuation heads for: g's, or nearer after a restart that made
-    // no progress towards it.
-    let mut heading = g.eta;
-    let mut restarts = 0;
-    let coarse = loop {
-        let stalled = match shooting_continued_within(
-            &g.with_eta(heading),
-            coarse_steps,
-            start.take(),
-            STEP_ITERATIONS,
-        ) {
-            Ok(o) if heading == g.eta => break o,
-            Ok(o) => {
-                start = Some((o, heading));
-                heading = g.eta;
-                continue;
+    let coarse = match continued_with_restarts(g, coarse_steps, None) {
+        Ok(o) => o,
+        Err(stalled) => {
+            let verdict = end_of_family(g, coarse_steps, &stalled);
+            match (verdict, stalled.last) {
+                (Some(named), _) => return Err(named),
+                (None, Some(last)) if coarse_steps < FINE_STEPS => {
+                    match continued_with_restarts(g, FINE_STEPS, Some(last)) {
+                        Ok(o) => o,
+                        Err(fine) => {
+                            return Err(end_of_family(g, FINE_STEPS, &fine)
+                                .unwrap_or(ContactOrbitError::Solve(fine.error)))
+                        }
+                    }
+                }
+                (None, _) => return Err(ContactOrbitError::Solve(stalled.error)),
             }
-            Err(stalled) => stalled,
-        };
-        let Some((last, eta_reached)) = stalled.last else {
-            return Err(stalled.error);
-        };
-        let progressed = reached.is_none_or(|eta| eta_reached > eta);
-        reached = Some(eta_reached);
-        restarts += 1;
-        if restarts > MAX_RESTARTS {
-            let here = OnTheWay::of(g, &last, eta_reached, coarse_steps);
-            // A neighbour just below, for the rates at which n_min and the margin fall.
-            let eta_below = eta_reached * (1.0 - NEIGHBOUR_STEP);
-            let below = shoot_within(
-                &g.with_eta(eta_below),
-                coarse_steps,
-                last.y0,
-                STEP_ITERATIONS,
-            )
-            .ok()
-            .map(|o| OnTheWay::of(g, &o, eta_below, coarse_steps));
-            return Err(boundary_ahead(here, below, g.eta).unwrap_or(stalled.error));
         }
-        if !progressed {
-            heading = eta_reached + (heading - eta_reached) / 16.0;
-        }
-        start = Some((last, eta_reached));
     };
     let orbit = shoot_from(g, FINE_STEPS, coarse.y0)?;
     let (margin, n_max) = force_balance_along(&m, orbit.y0, FINE_STEPS);
@@ -222,4 +275,133 @@ pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, SolveErr
         n_max,
         iterations: orbit.iterations,
     })
+}
+
+/// RK4 shooting continued in eta to `g.eta` at `steps` a period, from `start` (an orbit
+/// and its eta) or from rest, restarted from the last orbit reached where it stalls (at
+/// most [`MAX_RESTARTS`] times, heading nearer when a restart made no progress) and from
+/// rest heading nearer where it reached none ([`MAX_RESTARTS_FROM_REST`]). The error is
+/// the last stall, with the last orbit reached.
+fn continued_with_restarts(
+    g: &Groups,
+    steps: usize,
+    mut start: Option<(ShootingOrbit, f64)>,
+) -> Result<ShootingOrbit, Box<ShootingStalled>> {
+    let mut reached: Option<f64> = None;
+    // The amplitude the continuation heads for: g's, or nearer after a restart that made
+    // no progress towards it.
+    let mut heading = g.eta;
+    let (mut restarts, mut restarts_from_rest) = (0, 0);
+    loop {
+        let stalled = match shooting_continued_within(
+            &g.with_eta(heading),
+            steps,
+            start.take(),
+            STEP_ITERATIONS,
+        ) {
+            Ok(o) if heading == g.eta => return Ok(o),
+            Ok(o) => {
+                start = Some((o, heading));
+                heading = g.eta;
+                continue;
+            }
+            Err(stalled) => stalled,
+        };
+        let Some((last, eta_reached)) = stalled.last else {
+            // Not even the first step (1/64 of the way) converged from the linear guess:
+            // the orbit changes fast at small eta, so head for a nearer amplitude from rest.
+            if restarts_from_rest == MAX_RESTARTS_FROM_REST
+                || !matches!(stalled.error, SolveError::ContinuationStalled { .. })
+            {
+                return Err(stalled);
+            }
+            restarts_from_rest += 1;
+            heading /= NEARER_FROM_REST;
+            continue;
+        };
+        let progressed = reached.is_none_or(|eta| eta_reached > eta);
+        reached = Some(eta_reached);
+        restarts += 1;
+        if restarts > MAX_RESTARTS {
+            return Err(stalled);
+        }
+        if !progressed {
+            heading = eta_reached + (heading - eta_reached) / 16.0;
+        }
+        start = Some((last, eta_reached));
+    }
+}
+
+/// What ends the family of orbits in contact where the continuation at `steps` a period
+/// stalled: the boundary ahead ([`boundary_ahead`]: contact loss or the singular force
+/// balance) or a fold ([`fold_ahead`]), named from the last orbit and its neighbour just
+/// below; None where neither is near.
+fn end_of_family(g: &Groups, steps: usize, stalled: &ShootingStalled) -> Option<ContactOrbitError> {
+    let (last, eta_reached) = stalled.last?;
+    let here = OnTheWay::of(g, &last, eta_reached, steps);
+    // A neighbour just below, for the rates at which n_min, the margin and det(M - I) fall.
+    let eta_below = eta_reached * (1.0 - NEIGHBOUR_STEP);
+    let below = shoot_within(&g.with_eta(eta_below), steps, last.y0, STEP_ITERATIONS).ok();
+    let below_way = below.map(|o| OnTheWay::of(g, &o, eta_below, steps));
+    if let Some(named) = boundary_ahead(here, below_way, g.eta) {
+        return Some(named.into());
+    }
+    fold_ahead(g, steps, (&last, eta_reached), (&below?, eta_below))
+}
+
+/// A fold of the family just past the last orbit (`last`, at its eta), from det(M - I) of
+/// the monodromy matrices M of it and of its neighbour `below`: where det(M - I)
+/// extrapolated linearly in eta reaches 0 within [`FOLD_WITHIN_STEPS`] of the
+/// continuation's smallest steps and a real multiplier is within [`FOLD_MULTIPLIER`] of
+/// +1, that multiplier is on its way to +1 there.
+fn fold_ahead(
+    g: &Groups,
+    steps: usize,
+    last: (&ShootingOrbit, f64),
+    below: (&ShootingOrbit, f64),
+) -> Option<ContactOrbitError> {
+    let det_at = |(o, eta): (&ShootingOrbit, f64)| {
+        let (_, mono) = monodromy(&g.with_eta(eta), o.y0, steps).ok()?;
+        let mut a = mono;
+        for (i, row) in a.iter_mut().enumerate() {
+            row[i] -= 1.0;
+        }
+        Some((det3(&a), eigenvalues_3x3(&mono)))
+    };
+    let ((det_last, multipliers), (det_below, _)) = (det_at(last)?, det_at(below)?);
+    let (eta_last, eta_below) = (last.1, below.1);
+    // det(M - I) heading for 0: same sign, smaller in size at the larger eta.
+    if !(det_last * det_below > 0.0 && det_last.abs() < det_below.abs()) {
+        return None;
+    }
+    let eta_fold = eta_last + det_last * (eta_last - eta_below) / (det_below - det_last);
+    let within = FOLD_WITHIN_STEPS * MIN_SHOOTING_STEP * (g.eta - eta_last).abs();
+    if !(eta_fold - eta_last <= within) {
+        return None;
+    }
+    let multiplier = multipliers
+        .iter()
+        .filter(|m| m.im.abs() <= 1e-12 * m.modulus())
+        .map(|m| m.re)
+        .min_by(|a, b| (a - 1.0).abs().total_cmp(&(b - 1.0).abs()))
+        .filter(|m| (m - 1.0).abs() <= FOLD_MULTIPLIER)?;
+    Some(ContactOrbitError::Fold {
+        eta_fold,
+        eta_reached: eta_last,
+        eta_target: g.eta,
+        multiplier,
+        n_min: last.0.n_min,
+        state: last.0.y0,
+    })
+}
+
+/// A fold is named only where the last orbit has a real Floquet multiplier within this of
+/// +1 (det(M - I) can also fall fast where the coarse step stops resolving the orbit).
+const FOLD_MULTIPLIER: f64 = 0.05;
+
+/// The determinant of a 3x3 matrix.
+fn det3(a: &[[f64; 3]; 3]) -> f64 {
+    a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+        - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+        + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
 }

@@ -40,7 +40,7 @@ pub const MAX_SHOOTING_STEPS: usize = 1_000_000;
 /// guess or a neighbouring orbit it converges quadratically in well under ten.
 const MAX_SHOOTING_ITERATIONS: usize = 30;
 /// Smallest continuation step in eta, as a fraction of the target.
-const MIN_SHOOTING_STEP: f64 = 1.0 / 64.0;
+pub const MIN_SHOOTING_STEP: f64 = 1.0 / 64.0;
 
 /// `steps` as an RK4 resolution, or the range error naming it.
 fn check_steps(steps: usize) -> Result<(), SolveError> {

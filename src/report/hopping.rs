@@ -5,9 +5,13 @@
 use crate::error::SolveError;
 use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::params::BotParams;
+use crate::model::rhs::Model;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort};
 use crate::orbit::hybrid::{hybrid_attractor_continued, State};
-use crate::orbit::integrated::{contact_orbit_by_shooting, IntegratedOrbit, FINE_STEPS};
+use crate::orbit::integrated::{
+    contact_orbit_by_shooting, force_balance_along, ContactOrbitError, IntegratedOrbit, FINE_STEPS,
+};
+use crate::orbit::shooting::shoot_from;
 use crate::report::point::{FullModel, FullStatus, NMinMethod, PointReport};
 pub use crate::report::regime::{HybridReport, Regime};
 
@@ -64,7 +68,9 @@ fn hopping_from(report: &mut PointReport, bot: &BotParams, start: Option<State>)
 /// `curve`): a `not_converged` point gets the orbit by integration
 /// ([`complete_not_converged`]), and a `contact_lost` point (also one that the integration
 /// finds to lose contact) the hybrid model's regime ([`complete_hopping`]). Returns the
-/// hybrid motion's state at tau = 0 (for the next point of a sweep), if there is one.
+/// hybrid motion's state at tau = 0 (for the next point of a sweep), if there is one. Past
+/// a fold of the family of orbits in contact the hybrid model starts from the family's end
+/// instead ([`Integrated::LeftFamily`]).
 pub fn complete_regime(
     report: &mut PointReport,
     bot: &BotParams,
@@ -73,6 +79,7 @@ pub fn complete_regime(
     match complete_not_converged(report, bot) {
         Some(Integrated::ContactLost(start)) => hopping_from(report, bot, previous.or(start)),
         Some(Integrated::InContact) => None,
+        Some(Integrated::LeftFamily(state)) => state,
         None => complete_hopping(report, bot, previous),
     }
 }
@@ -85,6 +92,10 @@ pub enum Integrated {
     /// The branch of orbits in contact ends before the point (status `contact_lost`), with
     /// the contact model's orbit at the point when the integration found one (n_min <= 0).
     ContactLost(Option<State>),
+    /// The family of orbits in contact folds back before the point and the bot's motion
+    /// from its end lifts off (status `contact_lost`): the hybrid model's regime is filled
+    /// in already, with the motion's state at tau = 0 when it found one.
+    LeftFamily(Option<State>),
 }
 
 /// Where collocation left `report` `not_converged` (typically an orbit that needs more
@@ -117,7 +128,9 @@ pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Opti
             report.full.n_min_method = Some(NMinMethod::Shooting);
             Some(Integrated::ContactLost(Some(found.orbit.y0)))
         }
-        Err(e @ (SolveError::ContactLost { .. } | SolveError::ForceBalanceSingular { .. })) => {
+        Err(ContactOrbitError::Solve(
+            e @ (SolveError::ContactLost { .. } | SolveError::ForceBalanceSingular { .. }),
+        )) => {
             let lost = matches!(e, SolveError::ContactLost { .. });
             report.full = FullModel::from_result(&Err(e), scale);
             report.full.message =
@@ -126,10 +139,79 @@ pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Opti
                 });
             lost.then_some(Integrated::ContactLost(None))
         }
+        Err(fold @ ContactOrbitError::Fold { state, .. }) => Some(leave_folded_family(
+            report,
+            &g,
+            scale,
+            &fold,
+            state,
+            &collocation,
+        )),
         Err(e) => {
             report.full.message =
                 Some(format!("{collocation}; RK4 shooting continued in eta: {e}"));
             None
+        }
+    }
+}
+
+/// The report of a point past a fold of the family of orbits in contact (`fold`, its
+/// last orbit's state `state` below the fold): the bot leaves the family there, so its
+/// motion is the hybrid model's from that state. Where that motion never flies and its
+/// state is an orbit of the contact model (RK4 shooting at [`FINE_STEPS`] converges from
+/// it with n_min > 0), it is the point's orbit in contact (`ok`, a coexisting family);
+/// otherwise the motion lifts off and the status is `contact_lost`, its regime (or why
+/// the hybrid model finds none) filled in by the caller from the returned start.
+fn leave_folded_family(
+    report: &mut PointReport,
+    g: &Groups,
+    scale: f64,
+    fold: &ContactOrbitError,
+    state: State,
+    collocation: &str,
+) -> Integrated {
+    let motion = hybrid_attractor_continued(g, Some(state));
+    let in_contact = motion
+        .as_ref()
+        .ok()
+        .filter(|h| h.regime == Regime::Contact)
+        .and_then(|h| shoot_from(g, FINE_STEPS, h.y0).ok())
+        .filter(|o| o.n_min > 0.0);
+    if let Some(orbit) = in_contact {
+        let m = Model::new(g);
+        let (margin, n_max) = force_balance_along(&m, orbit.y0, FINE_STEPS);
+        let found = IntegratedOrbit {
+            orbit,
+            coarse_steps: FINE_STEPS,
+            coarse_mean_w: orbit.mean_w,
+            margin,
+            n_max,
+            iterations: orbit.iterations,
+        };
+        let why = format!("{fold}; the bot settles on a coexisting orbit; {collocation}");
+        report.full = integrated_full_model(&found, scale, &why);
+        return Integrated::InContact;
+    }
+    let lost = SolveError::ContactLost {
+        n_min: None,
+        eta_reached: g.eta,
+    };
+    report.full = FullModel::from_result(&Err(lost), scale);
+    report.full.message = Some(format!(
+        "{fold}: the bot leaves it, and its motion from there (the hybrid model's) lifts \
+         off; {collocation}"
+    ));
+    match motion {
+        Ok(orbit) => {
+            report.full.hybrid = HybridReport::of_hybrid_orbit(&orbit, scale);
+            Integrated::LeftFamily(Some(orbit.y0))
+        }
+        Err(e) => {
+            report.full.hybrid = HybridReport {
+                regime_message: Some(e.to_string()),
+                ..HybridReport::default()
+            };
+            Integrated::LeftFamily(None)
         }
     }
 }
