@@ -17,7 +17,7 @@ use crate::model::groups::Groups;
 use crate::model::loaded::loaded_equilibrium_groups;
 use crate::model::rhs::Model;
 use crate::numerics::rk4;
-use crate::orbit::floquet::{eigenvalues_3x3, monodromy};
+use crate::orbit::floquet::{eigenvalues_3x3, monodromy, Multiplier};
 use crate::orbit::hybrid::flow::steps_per_period;
 use crate::orbit::shooting::{
     shoot_from, shoot_within, shooting_continued_within, ShootingOrbit, ShootingStalled,
@@ -114,8 +114,18 @@ impl OnTheWay {
 /// two orbits, the one that reaches 0 first names the boundary, contact loss
 /// ([`SolveError::ContactLost`]) or the singular force balance
 /// ([`SolveError::ForceBalanceSingular`]); only when the last orbit is near it (n_min
-/// below [`NEAR_CONTACT_LOSS`] or the margin below [`SINGULAR_MARGIN`]).
-fn boundary_ahead(last: OnTheWay, before: Option<OnTheWay>, eta_target: f64) -> Option<SolveError> {
+/// below [`NEAR_CONTACT_LOSS`] or the margin below [`SINGULAR_MARGIN`]; with
+/// `extrapolated`, also a margin below [`REACH_MARGIN`] whose linear extrapolation reaches
+/// 0 within [`FOLD_WITHIN_STEPS`] of the continuation's smallest steps: on a sample bot
+/// the margin falls by 0.06 per 0.0044 in eta and the steps stall at 0.19). Near a fold
+/// every quantity falls like a square root, so the extrapolated test is made only after
+/// [`fold_ahead`] has found no fold.
+fn boundary_ahead(
+    last: OnTheWay,
+    before: Option<OnTheWay>,
+    eta_target: f64,
+    extrapolated: bool,
+) -> Option<SolveError> {
     let ahead = |value: f64, previous: Option<f64>| -> f64 {
         match (before, previous) {
             (Some(b), Some(p)) if p > value && last.eta > b.eta => {
@@ -137,7 +147,11 @@ fn boundary_ahead(last: OnTheWay, before: Option<OnTheWay>, eta_target: f64) -> 
         n_min: None,
         eta_reached: last.eta,
     };
-    let near_singular = last.margin < SINGULAR_MARGIN;
+    // Within reach (when asked): the margin's linear extrapolation reaches 0 within the
+    // continuation's smallest steps past the last orbit, where the steps failed.
+    let reach = FOLD_WITHIN_STEPS * MIN_SHOOTING_STEP * (eta_target - last.eta).abs();
+    let within_reach = extrapolated && last.margin < REACH_MARGIN && to_singular <= reach;
+    let near_singular = last.margin < SINGULAR_MARGIN || within_reach;
     let near_lost = last.n_min < NEAR_CONTACT_LOSS;
     match (near_lost, near_singular) {
         (true, true) if to_contact_loss <= to_singular => Some(lost),
@@ -183,8 +197,9 @@ pub enum ContactOrbitError {
         eta_reached: f64,
         /// The eta asked for.
         eta_target: f64,
-        /// The last orbit's real Floquet multiplier nearest to +1.
-        multiplier: f64,
+        /// The last orbit's Floquet multiplier nearest to +1 (a complex pair about to meet
+        /// on the real axis, or a real one).
+        multiplier: Multiplier,
         /// The last orbit's n_min.
         n_min: f64,
         /// The last orbit's state (theta, p, w) at tau = 0 (where the hybrid model starts).
@@ -206,9 +221,10 @@ impl fmt::Display for ContactOrbitError {
             } => write!(
                 f,
                 "the family of orbits in contact continued from rest folds back at eta = \
-                 {eta_fold:.6} (of {eta_target:.6} asked; a Floquet multiplier reaches +1: \
-                 {multiplier:.4} at eta = {eta_reached:.6}, where n_min = {n_min:.4}), so none of \
-                 its orbits exists at these settings"
+                 {eta_fold:.6} (of {eta_target:.6} asked; a Floquet multiplier reaches +1 \
+                 there: the nearest is {:.4}{:+.4}i at eta = {eta_reached:.6}, where n_min = \
+                 {n_min:.4}), so none of its orbits exists at these settings",
+                multiplier.re, multiplier.im
             ),
         }
     }
@@ -343,17 +359,23 @@ fn end_of_family(g: &Groups, steps: usize, stalled: &ShootingStalled) -> Option<
     let eta_below = eta_reached * (1.0 - NEIGHBOUR_STEP);
     let below = shoot_within(&g.with_eta(eta_below), steps, last.y0, STEP_ITERATIONS).ok();
     let below_way = below.map(|o| OnTheWay::of(g, &o, eta_below, steps));
-    if let Some(named) = boundary_ahead(here, below_way, g.eta) {
+    if let Some(named) = boundary_ahead(here, below_way, g.eta, false) {
         return Some(named.into());
     }
-    fold_ahead(g, steps, (&last, eta_reached), (&below?, eta_below))
+    if let Some(fold) = below
+        .as_ref()
+        .and_then(|b| fold_ahead(g, steps, (&last, eta_reached), (b, eta_below)))
+    {
+        return Some(fold);
+    }
+    boundary_ahead(here, below_way, g.eta, true).map(ContactOrbitError::from)
 }
 
 /// A fold of the family just past the last orbit (`last`, at its eta), from det(M - I) of
 /// the monodromy matrices M of it and of its neighbour `below`: where det(M - I)
 /// extrapolated linearly in eta reaches 0 within [`FOLD_WITHIN_STEPS`] of the
-/// continuation's smallest steps and a real multiplier is within [`FOLD_MULTIPLIER`] of
-/// +1, that multiplier is on its way to +1 there.
+/// continuation's smallest steps and a multiplier is within [`FOLD_MULTIPLIER`] of +1,
+/// that multiplier is on its way to +1 there.
 fn fold_ahead(
     g: &Groups,
     steps: usize,
@@ -379,12 +401,11 @@ fn fold_ahead(
     if !(eta_fold - eta_last <= within) {
         return None;
     }
+    let to_one = |m: &Multiplier| (m.re - 1.0).hypot(m.im);
     let multiplier = multipliers
-        .iter()
-        .filter(|m| m.im.abs() <= 1e-12 * m.modulus())
-        .map(|m| m.re)
-        .min_by(|a, b| (a - 1.0).abs().total_cmp(&(b - 1.0).abs()))
-        .filter(|m| (m - 1.0).abs() <= FOLD_MULTIPLIER)?;
+        .into_iter()
+        .min_by(|a, b| to_one(a).total_cmp(&to_one(b)))
+        .filter(|m| to_one(m) <= FOLD_MULTIPLIER)?;
     Some(ContactOrbitError::Fold {
         eta_fold,
         eta_reached: eta_last,
@@ -395,9 +416,15 @@ fn fold_ahead(
     })
 }
 
-/// A fold is named only where the last orbit has a real Floquet multiplier within this of
-/// +1 (det(M - I) can also fall fast where the coarse step stops resolving the orbit).
-const FOLD_MULTIPLIER: f64 = 0.05;
+/// The largest margin at which a stall may be put down to the singular set ahead by the
+/// margin's extrapolation ([`boundary_ahead`]).
+const REACH_MARGIN: f64 = 0.25;
+
+/// A fold is named only where the last orbit has a Floquet multiplier within this of +1
+/// (det(M - I) can also fall fast where the coarse step stops resolving the orbit); it
+/// may still be one of a complex pair that meets on the real axis just before the fold
+/// (as on a sample bot at eta 0.0594, 0.942 ± 0.068i).
+const FOLD_MULTIPLIER: f64 = 0.1;
 
 /// The determinant of a 3x3 matrix.
 fn det3(a: &[[f64; 3]; 3]) -> f64 {

@@ -7,7 +7,7 @@ use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::params::BotParams;
 use crate::model::rhs::Model;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort};
-use crate::orbit::hybrid::{hybrid_attractor_continued, State};
+use crate::orbit::hybrid::{hybrid_attractor_continued, HybridError, State};
 use crate::orbit::integrated::{
     contact_orbit_by_shooting, force_balance_along, ContactOrbitError, IntegratedOrbit, FINE_STEPS,
 };
@@ -160,8 +160,10 @@ pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Opti
 /// motion is the hybrid model's from that state. Where that motion never flies and its
 /// state is an orbit of the contact model (RK4 shooting at [`FINE_STEPS`] converges from
 /// it with n_min > 0), it is the point's orbit in contact (`ok`, a coexisting family);
-/// otherwise the motion lifts off and the status is `contact_lost`, its regime (or why
-/// the hybrid model finds none) filled in by the caller from the returned start.
+/// otherwise the status is `contact_lost` with the hybrid model's regime, or, where the
+/// hybrid model finds no motion, its reason: `contact_lost` past a lift-off (a singular
+/// touchdown), `force_balance_singular` in contact, `not_converged` where its integration
+/// stops being finite.
 fn leave_folded_family(
     report: &mut PointReport,
     g: &Groups,
@@ -197,16 +199,31 @@ fn leave_folded_family(
         eta_reached: g.eta,
     };
     report.full = FullModel::from_result(&Err(lost), scale);
-    report.full.message = Some(format!(
-        "{fold}: the bot leaves it, and its motion from there (the hybrid model's) lifts \
-         off; {collocation}"
-    ));
     match motion {
         Ok(orbit) => {
+            report.full.message = Some(format!(
+                "{fold}: the bot leaves it, and its motion from there is the hybrid model's \
+                 {} (flight fraction {:.3}); {collocation}",
+                orbit.regime, orbit.flight_fraction
+            ));
             report.full.hybrid = HybridReport::of_hybrid_orbit(&orbit, scale);
             Integrated::LeftFamily(Some(orbit.y0))
         }
         Err(e) => {
+            // Past a lift-off the hybrid model's own verdict (a singular touchdown, say)
+            // stays under `contact_lost`, as everywhere; in contact it is the singular
+            // force balance; an integration that stops being finite is not converged.
+            report.full.status = match e {
+                HybridError::ForceBalanceSingular { .. } => FullStatus::ForceBalanceSingular,
+                HybridError::LeftDomain { .. } | HybridError::NoEquilibrium { .. } => {
+                    FullStatus::NotConverged
+                }
+                _ => FullStatus::ContactLost,
+            };
+            report.full.message = Some(format!(
+                "{fold}: the bot leaves it, and its motion from there (the hybrid model's): \
+                 {e}; {collocation}"
+            ));
             report.full.hybrid = HybridReport {
                 regime_message: Some(e.to_string()),
                 ..HybridReport::default()
