@@ -309,12 +309,14 @@ fn classify_not_converged_points() {
                 "{:.6e} {:.4} {:.1e} margin {:.3} ({:.2} s)",
                 s.orbit.mean_w, s.orbit.n_min, s.orbit.residual, s.margin, shooting_seconds
             ),
-            Err(e) => format!("fails ({e})"),
+            Err(e) => format!("fails ({e}) ({shooting_seconds:.2} s)"),
         };
-        let hybrid = match hybrid_attractor_continued(&g, None) {
+        let (by_hybrid, hybrid_seconds) = cost_of(|| hybrid_attractor_continued(&g, None));
+        let hybrid = match by_hybrid {
             Ok(h) => format!("{} {:.6e} {:.3}", h.regime, h.mean_w, h.flight_fraction),
             Err(e) => format!("fails ({e})"),
         };
+        let hybrid = format!("{hybrid} ({hybrid_seconds:.2} s)");
         let verdict = evaluate_point(&bot, &drive, None).map(|(mut report, _)| {
             complete_regime(&mut report, &bot, None);
             format!(
@@ -413,7 +415,7 @@ fn coverage(range: std::ops::Range<usize>) -> (f64, f64) {
             Err(_) => "invalid",
         };
         if seconds > worst.0 {
-            worst = (seconds, format!("{bot:?} {drive:?}: {status}"));
+            worst = (seconds, format!("index {i}, {bot:?} {drive:?}: {status}"));
         }
         *counts.entry(status).or_default() += 1;
         if (i + 1) % PROGRESS_EVERY == 0 && i + 1 < range.end {
@@ -502,4 +504,66 @@ fn coverage_of_10000_random_points() {
     let from = index_from_env("COVERAGE_FROM", 0);
     let to = index_from_env("COVERAGE_TO", 10_000);
     coverage_meets_the_target(from..to);
+}
+
+/// The bot of the coverage sample's index `index` ([`Xorshift::point`], seed 1).
+fn sample_point(index: usize) -> (BotParams, Drive) {
+    let mut rng = Xorshift(1);
+    (0..index).for_each(|_| {
+        rng.point();
+    });
+    rng.point()
+}
+
+/// Index 5846 of the coverage sample (k 9.97 mN·m, alpha 60.4°, M 55.5 g, L 5.8 mm, mu
+/// 10.46 s/m, 11.88 Hz, eta 0.271), not converged on main: the family of orbits in contact
+/// from rest folds back at eta ≈ 0.0477 (a stable orbit, n_min 0.19, whose Floquet
+/// multiplier reaches +1). `point` names the fold and reports the hybrid model's motion
+/// from the family's end (hopping). Checked by an independent method: Fourier collocation
+/// converges just below the fold, and the Floquet multipliers of its orbit (variational
+/// equations at 8 times the flow's step) have one within [`NEAR_ONE`] of +1; collocation's
+/// own continuation in eta stalls within [`SAME_FOLD`] of the same eta.
+#[test]
+fn a_fold_of_the_family_in_eta_is_named_and_the_bot_leaves_it() {
+    use bristlebot::orbit::floquet::floquet;
+    use bristlebot::orbit::integrated::{contact_orbit_by_shooting, ContactOrbitError};
+    /// A multiplier this near +1 just below a fold (0.5% in eta below it).
+    const NEAR_ONE: f64 = 0.1;
+    /// Collocation's stall and the fold named by shooting agree to this relative to eta
+    /// (the continuation stalls within its smallest steps of the fold).
+    const SAME_FOLD: f64 = 0.01;
+    let (bot, drive) = sample_point(5846);
+    let eta = drive.eta(&bot).unwrap();
+    let g = Groups::new(&bot, drive.freq_hz, eta);
+    let Err(ContactOrbitError::Fold { eta_fold, .. }) = contact_orbit_by_shooting(&g) else {
+        panic!("no fold named");
+    };
+    let (mut report, _) = evaluate_point(&bot, &drive, None).unwrap();
+    complete_regime(&mut report, &bot, None);
+    let message = report.full.message.clone().unwrap_or_default();
+    assert_eq!(report.full.status, FullStatus::ContactLost, "{message}");
+    assert!(message.contains("folds back"), "{message}");
+    assert_eq!(
+        report.full.hybrid.regime,
+        Some(bristlebot::report::hopping::Regime::Hopping)
+    );
+    let below = g.with_eta(0.995 * eta_fold);
+    let orbit = periodic_orbit(&below, None).expect("the family exists below the fold");
+    let multipliers = floquet(&below, [orbit.theta[0], orbit.p[0], orbit.w[0]])
+        .unwrap()
+        .multipliers;
+    let nearest = multipliers
+        .iter()
+        .map(|m| (m.re - 1.0).hypot(m.im))
+        .fold(f64::INFINITY, f64::min);
+    assert!(nearest <= NEAR_ONE, "{multipliers:?}");
+    match periodic_orbit(&g, None) {
+        Err(SolveError::ContinuationStalled { eta_reached, .. }) => {
+            assert!(
+                (eta_reached - eta_fold).abs() <= SAME_FOLD * eta_fold,
+                "{eta_reached}"
+            )
+        }
+        other => panic!("collocation: {other:?}"),
+    }
 }

@@ -8,9 +8,12 @@
 //! step (the hybrid flow's, [`crate::orbit::hybrid::flow::steps_per_period`]), then
 //! polished at [`FINE_STEPS`] steps a period. The orbit is checked by its own residual,
 //! the periodicity defect |y(2 pi) - y(0)|, and its n_min and force-balance margin come
-//! from the integration. Where the continuation cannot reach the target and the last orbit
-//! it solved is close to the singular set of the force balance, the answer is
-//! [`SolveError::ForceBalanceSingular`], as for the collocation's continuation.
+//! from the integration. Where the continuation at the coarse step stalls short of any
+//! boundary it goes on at [`FINE_STEPS`]. Where it cannot reach the target, the last orbit
+//! it solved and one just below name what ends the family of orbits in contact: the
+//! singular set of the force balance ([`SolveError::ForceBalanceSingular`], as for the
+//! collocation's continuation), contact loss ([`SolveError::ContactLost`]) or a fold in
+//! eta ([`ContactOrbitError::Fold`]: a Floquet multiplier reaching +1).
 
 use crate::error::SolveError;
 use crate::model::groups::Groups;

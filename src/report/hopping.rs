@@ -92,9 +92,10 @@ pub enum Integrated {
     /// The branch of orbits in contact ends before the point (status `contact_lost`), with
     /// the contact model's orbit at the point when the integration found one (n_min <= 0).
     ContactLost(Option<State>),
-    /// The family of orbits in contact folds back before the point and the bot's motion
-    /// from its end lifts off (status `contact_lost`): the hybrid model's regime is filled
-    /// in already, with the motion's state at tau = 0 when it found one.
+    /// The family of orbits in contact folds back before the point and the bot leaves it
+    /// for a motion that is not an orbit in contact (status `contact_lost`, or where the
+    /// hybrid model finds no motion the status its reason gives): the hybrid model's
+    /// regime is filled in already, with the motion's state at tau = 0 when it found one.
     LeftFamily(Option<State>),
 }
 
@@ -104,9 +105,11 @@ pub enum Integrated {
 /// `ok` with mean_w, mean velocity and n_min from the integration (`n_min_method`
 /// `shooting`, `residual` the periodicity defect, `harmonics` 0, the method in
 /// `message`); `contact_lost` (n_min <= 0 at the point, or the family of orbits in
-/// contact ending on the way) or `force_balance_singular`, each with its message. A point
-/// that the integration does not settle either stays `not_converged`, both reasons in its
-/// message. Returns None (and changes nothing) for reports of other statuses.
+/// contact ending on the way) or `force_balance_singular`, each with its message; past a
+/// fold of the family ([`ContactOrbitError::Fold`]) the hybrid model's motion from the
+/// family's end decides (see [`Integrated::LeftFamily`]). A point that the integration
+/// does not settle either stays `not_converged`, both reasons in its message. Returns None
+/// (and changes nothing) for reports of other statuses.
 pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Option<Integrated> {
     if report.full.status != FullStatus::NotConverged {
         return None;
