@@ -492,12 +492,27 @@ fn index_from_env(name: &str, default: usize) -> usize {
 
 /// The coverage figure over 10,000 random points (the first 300 are the CI test's), run
 /// by hand: `cargo test --release --test edges coverage_of_10000 -- --ignored
-/// --nocapture` (about 30 min of CPU). Run once on 2026-12-14 (commit 9c03b20; the status
-/// of the hybrid model's singular touchdowns was then still `force_balance_singular`, so
-/// `singular` below also counts what is now `contact_lost`), stopped at 8,000 points when
-/// the time available ran out: hopping 179, invalid 1629, irregular 30, not_converged 9,
-/// ok 5017, singular 1136, so not converged 9 of 6,371 valid points = 0.14%, above the
-/// target (the 9 not yet classified); at 5,000 points it was 3 of 3,959 (0.08%).
+/// --nocapture` (about 25 min of CPU). `COVERAGE_FROM` and `COVERAGE_TO` select a
+/// sub-range of the sample's indices (the same points: those before are drawn and
+/// skipped); each not-converged point is printed with its index as it is found, and
+/// `COVERAGE_INDICES=i,j,...` gives `classify_not_converged_points` the ones to classify.
+///
+/// Run in full on 2026-12-14 at main 64d2622: 7,986 valid bots of 10,000; ok 6269,
+/// contact_lost 1027, hopping 216, irregular 40, singular 425, not_converged 9 = 0.113% of
+/// the valid points (above the target), all 9 below index 8,000 (1257, 2896, 4911, 5292,
+/// 5846, 6520, 6809, 6930, 7853); the costliest point 2.17 s of CPU (contact_lost). Each
+/// of the 9 was classified (collocation, RK4 shooting continued in eta, hybrid model)
+/// and the shooting fallback fixed so that it names what ends the family of orbits in
+/// contact: 5 `force_balance_singular` (2896: no first step from rest, restarted nearer;
+/// 4911, 5292: the coarse RK4 step stalled at a margin of 0.17-0.2, the fine one reaches
+/// 0.03-0.04; 7853: the margin falls 0.06 per 0.0044 in eta; 6809: a fold whose end meets
+/// the singular force balance in the hybrid model), 4 `contact_lost` (6930: n_min
+/// reaches 0 at eta 1.18; 1257: a fold of an unstable family at eta 1.641, the hybrid
+/// model from its end meets a singular touchdown; 5846, 6520: folds of the stable family
+/// at eta 0.048 and 0.045, the bot leaves it for a hopping motion). Rerun of indices
+/// 5,000-8,000 with the fix: not_converged 0 (was 6), ok 1920 as before, contact_lost 288
+/// (+1), hopping 66 (+2), singular 122 (+3), irregular 16; costliest point 3.88 s of CPU
+/// (6930, by the fine shooting stage: item 1's bounded cost is not met there).
 #[test]
 #[ignore = "10,000 points take several minutes: run by hand"]
 fn coverage_of_10000_random_points() {
