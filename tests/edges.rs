@@ -509,10 +509,12 @@ fn index_from_env(name: &str, default: usize) -> usize {
 /// the singular force balance in the hybrid model), 4 `contact_lost` (6930: n_min
 /// reaches 0 at eta 1.18; 1257: a fold of an unstable family at eta 1.641, the hybrid
 /// model from its end meets a singular touchdown; 5846, 6520: folds of the stable family
-/// at eta 0.048 and 0.045, the bot leaves it for a hopping motion). Rerun of indices
-/// 5,000-8,000 with the fix: not_converged 0 (was 6), ok 1920 as before, contact_lost 288
-/// (+1), hopping 66 (+2), singular 122 (+3), irregular 16; costliest point 3.88 s of CPU
-/// (6930, by the fine shooting stage: item 1's bounded cost is not met there).
+/// at eta 0.048 and 0.045, the bot leaves it for a hopping motion). Rerun in full with
+/// the fix on 2026-12-14 (in three ranges, 0-5,000, 5,000-8,000, 8,000-10,000): ok 6269
+/// as before, contact_lost 1029 (+2), hopping 218 (+2), irregular 40, singular 430 (+5),
+/// not_converged 0 = 0% of the 7,986 valid points; every other point's outcome as before.
+/// The costliest point 3.88 s of CPU (6930, in the fine shooting stage; 4911 2.58 s):
+/// issue 15 item 1's bound of about 1 s is not met there.
 #[test]
 #[ignore = "10,000 points take several minutes: run by hand"]
 fn coverage_of_10000_random_points() {
