@@ -253,14 +253,18 @@ fn classify_not_converged_points() {
     use bristlebot::orbit::collocation::{periodic_orbit_bounded, Effort};
     use bristlebot::orbit::hybrid::hybrid_attractor_continued;
     use bristlebot::orbit::integrated::contact_orbit_by_shooting;
-    const N: usize = 300;
+    let indices = indices_from_env("COVERAGE_INDICES", 0..300);
+    let last = indices.iter().copied().max().unwrap_or(0);
     let mut rng = Xorshift(1);
     println!(
         "k_mNm alpha_deg M_g L_mm mu f_hz eta | K iterations CPU-seconds error | shooting: \
          mean_w n_min residual | hybrid: regime mean_w flight_fraction"
     );
-    for _ in 0..N {
+    for i in 0..=last {
         let (bot, drive) = rng.point();
+        if !indices.contains(&i) {
+            continue;
+        }
         let Ok(eta) = drive.eta(&bot) else { continue };
         let g = Groups::new(&bot, drive.freq_hz, eta);
         if bristlebot::model::loaded::loaded_equilibrium_groups(g.alpha, g.epsilon).is_none() {
@@ -305,17 +309,24 @@ fn classify_not_converged_points() {
                 "{:.6e} {:.4} {:.1e} margin {:.3} ({:.2} s)",
                 s.orbit.mean_w, s.orbit.n_min, s.orbit.residual, s.margin, shooting_seconds
             ),
-            Err(e) => format!("fails ({e})"),
+            Err(e) => format!("fails ({e}) ({shooting_seconds:.2} s)"),
         };
-        let hybrid = match hybrid_attractor_continued(&g, None) {
+        let (by_hybrid, hybrid_seconds) = cost_of(|| hybrid_attractor_continued(&g, None));
+        let hybrid = match by_hybrid {
             Ok(h) => format!("{} {:.6e} {:.3}", h.regime, h.mean_w, h.flight_fraction),
             Err(e) => format!("fails ({e})"),
         };
+        let hybrid = format!("{hybrid} ({hybrid_seconds:.2} s)");
         let verdict = evaluate_point(&bot, &drive, None).map(|(mut report, _)| {
             complete_regime(&mut report, &bot, None);
-            format!("{} {:?}", report.full.status, report.full.mean_w)
+            format!(
+                "{} {:?} ({})",
+                report.full.status,
+                report.full.mean_w,
+                report.full.message.unwrap_or_default()
+            )
         });
-        println!("point and curve now: {verdict:?}");
+        println!("index {i}, point and curve now: {verdict:?}");
         println!(
             "{:.2} {:.1} {:.1} {:.1} {:.2} {:.2} {:.3} | {k_reached} {iterations} {seconds:.2} \
              {e} | {shooting} | {hybrid}",
@@ -360,13 +371,21 @@ fn cost_of<T>(run: impl FnOnce() -> T) -> (T, f64) {
 /// (`force_balance_singular`: the orbits in contact end at the singular set),
 /// `not_converged` and `invalid` (bristles that collapse). Every point gives a number or a
 /// named status with its message. Prints the counts, the not-converged fraction of the
-/// valid points and the costliest point, and returns (fraction, worst seconds).
-fn coverage(n: usize) -> (f64, f64) {
+/// valid points and the costliest point, and returns (fraction, worst seconds). Each
+/// not-converged point is printed the moment it is found (its index in the sample, the bot,
+/// the drive, the message), so a long run is useful before it ends. `range` selects the
+/// sample's indices `from..to` (the points before `from` are drawn and skipped, so each
+/// index is the same point in every run).
+fn coverage(range: std::ops::Range<usize>) -> (f64, f64) {
     let mut rng = Xorshift(1);
     let mut counts = std::collections::BTreeMap::<&'static str, usize>::new();
     let mut worst = (0.0_f64, String::new());
-    for i in 0..n {
+    let n = range.len();
+    for i in 0..range.end {
         let (bot, drive) = rng.point();
+        if i < range.start {
+            continue;
+        }
         let (evaluated, seconds) = cost_of(|| {
             evaluate_point(&bot, &drive, None).map(|(mut report, _)| {
                 complete_regime(&mut report, &bot, None);
@@ -380,6 +399,12 @@ fn coverage(n: usize) -> (f64, f64) {
                     FullStatus::Ok => assert!(full.mean_w.is_some_and(f64::is_finite)),
                     _ => assert!(full.message.as_ref().is_some_and(|m| !m.is_empty())),
                 }
+                if full.status == FullStatus::NotConverged {
+                    println!(
+                        "not converged at index {i} ({seconds:.2} s): {bot:?} {drive:?}: {}",
+                        full.message.as_deref().unwrap_or_default()
+                    );
+                }
                 match (full.status, full.hybrid.regime) {
                     (FullStatus::ContactLost, Some(regime)) => regime.as_str(),
                     (FullStatus::ForceBalanceSingular, _) => "singular",
@@ -390,18 +415,18 @@ fn coverage(n: usize) -> (f64, f64) {
             Err(_) => "invalid",
         };
         if seconds > worst.0 {
-            worst = (seconds, format!("{bot:?} {drive:?}: {status}"));
+            worst = (seconds, format!("index {i}, {bot:?} {drive:?}: {status}"));
         }
         *counts.entry(status).or_default() += 1;
-        if (i + 1) % PROGRESS_EVERY == 0 && i + 1 < n {
-            println!("after {} points: {counts:?}", i + 1);
+        if (i + 1) % PROGRESS_EVERY == 0 && i + 1 < range.end {
+            println!("after index {i}: {counts:?}");
         }
     }
     let valid = n - counts.get("invalid").copied().unwrap_or(0);
     let not_converged = counts.get("not_converged").copied().unwrap_or(0);
     let share = not_converged as f64 / valid as f64;
     println!(
-        "coverage over {n} random points ({valid} valid bots): {counts:?}; not converged \
+        "coverage over {n} random points (indices {range:?}, {valid} valid bots): {counts:?}; not converged \
          {not_converged} = {:.3}% of the valid points; the costliest point took {:.2} s of CPU ({})",
         100.0 * share,
         worst.0,
@@ -425,29 +450,137 @@ const NOT_CONVERGED_TARGET: f64 = 1e-3;
 /// converged (the target, < 0.1%, allows none of them). About 15 s of CPU.
 #[test]
 fn coverage_of_random_points() {
-    coverage_meets_the_target(300);
+    coverage_meets_the_target(0..300);
 }
 
-/// [`coverage`] of `n` points, asserting [`NOT_CONVERGED_TARGET`].
-fn coverage_meets_the_target(n: usize) {
-    let (share, _) = coverage(n);
+/// [`coverage`] of the sample's indices `range`, asserting [`NOT_CONVERGED_TARGET`].
+fn coverage_meets_the_target(range: std::ops::Range<usize>) {
+    let (share, _) = coverage(range.clone());
     assert!(
         share < NOT_CONVERGED_TARGET,
-        "not converged in {:.3}% of {n} points",
+        "not converged in {:.3}% of the points {range:?}",
         100.0 * share
     );
 }
 
+/// The sample indices listed (comma-separated) in the environment variable `name`, or
+/// those of `default` when unset.
+fn indices_from_env(name: &str, default: std::ops::Range<usize>) -> Vec<usize> {
+    match std::env::var(name) {
+        Ok(text) => text
+            .split(',')
+            .map(|t| {
+                t.trim()
+                    .parse()
+                    .unwrap_or_else(|_| panic!("{name}: {t:?} is not an index"))
+            })
+            .collect(),
+        Err(_) => default.collect(),
+    }
+}
+
+/// The sample index read from the environment variable `name`, or `default` when unset.
+fn index_from_env(name: &str, default: usize) -> usize {
+    match std::env::var(name) {
+        Ok(text) => text
+            .trim()
+            .parse()
+            .unwrap_or_else(|_| panic!("{name}={text:?} is not an index")),
+        Err(_) => default,
+    }
+}
+
 /// The coverage figure over 10,000 random points (the first 300 are the CI test's), run
 /// by hand: `cargo test --release --test edges coverage_of_10000 -- --ignored
-/// --nocapture` (about 30 min of CPU). Run once on 2026-12-14 (commit 9c03b20; the status
-/// of the hybrid model's singular touchdowns was then still `force_balance_singular`, so
-/// `singular` below also counts what is now `contact_lost`), stopped at 8,000 points when
-/// the time available ran out: hopping 179, invalid 1629, irregular 30, not_converged 9,
-/// ok 5017, singular 1136, so not converged 9 of 6,371 valid points = 0.14%, above the
-/// target (the 9 not yet classified); at 5,000 points it was 3 of 3,959 (0.08%).
+/// --nocapture` (about 25 min of CPU). `COVERAGE_FROM` and `COVERAGE_TO` select a
+/// sub-range of the sample's indices (the same points: those before are drawn and
+/// skipped); each not-converged point is printed with its index as it is found, and
+/// `COVERAGE_INDICES=i,j,...` gives `classify_not_converged_points` the ones to classify.
+///
+/// Run in full on 2026-12-14 at main 64d2622: 7,986 valid bots of 10,000; ok 6269,
+/// contact_lost 1027, hopping 216, irregular 40, singular 425, not_converged 9 = 0.113% of
+/// the valid points (above the target), all 9 below index 8,000 (1257, 2896, 4911, 5292,
+/// 5846, 6520, 6809, 6930, 7853); the costliest point 2.17 s of CPU (contact_lost). Each
+/// of the 9 was classified (collocation, RK4 shooting continued in eta, hybrid model)
+/// and the shooting fallback fixed so that it names what ends the family of orbits in
+/// contact: 5 `force_balance_singular` (2896: no first step from rest, restarted nearer;
+/// 4911, 5292: the coarse RK4 step stalled at a margin of 0.17-0.2, the fine one reaches
+/// 0.03-0.04; 7853: the margin falls 0.06 per 0.0044 in eta; 6809: a fold whose end meets
+/// the singular force balance in the hybrid model), 4 `contact_lost` (6930: n_min
+/// reaches 0 at eta 1.18; 1257: a fold of an unstable family at eta 1.641, the hybrid
+/// model from its end meets a singular touchdown; 5846, 6520: folds of the stable family
+/// at eta 0.048 and 0.045, the bot leaves it for a hopping motion). Rerun in full with
+/// the fix on 2026-12-14 (in three ranges, 0-5,000, 5,000-8,000, 8,000-10,000): ok 6269
+/// as before, contact_lost 1029 (+2), hopping 218 (+2), irregular 40, singular 430 (+5),
+/// not_converged 0 = 0% of the 7,986 valid points; every other point's outcome as before.
+/// The costliest point 3.88 s of CPU (6930, in the fine shooting stage; 4911 2.58 s):
+/// issue 15 item 1's bound of about 1 s is not met there.
 #[test]
 #[ignore = "10,000 points take several minutes: run by hand"]
 fn coverage_of_10000_random_points() {
-    coverage_meets_the_target(10_000);
+    let from = index_from_env("COVERAGE_FROM", 0);
+    let to = index_from_env("COVERAGE_TO", 10_000);
+    coverage_meets_the_target(from..to);
+}
+
+/// The bot of the coverage sample's index `index` ([`Xorshift::point`], seed 1).
+fn sample_point(index: usize) -> (BotParams, Drive) {
+    let mut rng = Xorshift(1);
+    (0..index).for_each(|_| {
+        rng.point();
+    });
+    rng.point()
+}
+
+/// Index 5846 of the coverage sample (k 9.97 mN·m, alpha 60.4°, M 55.5 g, L 5.8 mm, mu
+/// 10.46 s/m, 11.88 Hz, eta 0.271), not converged on main: the family of orbits in contact
+/// from rest folds back at eta ≈ 0.0477 (a stable orbit, n_min 0.19, whose Floquet
+/// multiplier reaches +1). `point` names the fold and reports the hybrid model's motion
+/// from the family's end (hopping). Checked by an independent method: Fourier collocation
+/// converges just below the fold, and the Floquet multipliers of its orbit (variational
+/// equations at 8 times the flow's step) have one within [`NEAR_ONE`] of +1; collocation's
+/// own continuation in eta stalls within [`SAME_FOLD`] of the same eta.
+#[test]
+fn a_fold_of_the_family_in_eta_is_named_and_the_bot_leaves_it() {
+    use bristlebot::orbit::floquet::floquet;
+    use bristlebot::orbit::integrated::{contact_orbit_by_shooting, ContactOrbitError};
+    /// A multiplier this near +1 just below a fold (0.5% in eta below it).
+    const NEAR_ONE: f64 = 0.1;
+    /// Collocation's stall and the fold named by shooting agree to this relative to eta
+    /// (the continuation stalls within its smallest steps of the fold).
+    const SAME_FOLD: f64 = 0.01;
+    let (bot, drive) = sample_point(5846);
+    let eta = drive.eta(&bot).unwrap();
+    let g = Groups::new(&bot, drive.freq_hz, eta);
+    let Err(ContactOrbitError::Fold { eta_fold, .. }) = contact_orbit_by_shooting(&g) else {
+        panic!("no fold named");
+    };
+    let (mut report, _) = evaluate_point(&bot, &drive, None).unwrap();
+    complete_regime(&mut report, &bot, None);
+    let message = report.full.message.clone().unwrap_or_default();
+    assert_eq!(report.full.status, FullStatus::ContactLost, "{message}");
+    assert!(message.contains("folds back"), "{message}");
+    assert_eq!(
+        report.full.hybrid.regime,
+        Some(bristlebot::report::hopping::Regime::Hopping)
+    );
+    let below = g.with_eta(0.995 * eta_fold);
+    let orbit = periodic_orbit(&below, None).expect("the family exists below the fold");
+    let multipliers = floquet(&below, [orbit.theta[0], orbit.p[0], orbit.w[0]])
+        .unwrap()
+        .multipliers;
+    let nearest = multipliers
+        .iter()
+        .map(|m| (m.re - 1.0).hypot(m.im))
+        .fold(f64::INFINITY, f64::min);
+    assert!(nearest <= NEAR_ONE, "{multipliers:?}");
+    match periodic_orbit(&g, None) {
+        Err(SolveError::ContinuationStalled { eta_reached, .. }) => {
+            assert!(
+                (eta_reached - eta_fold).abs() <= SAME_FOLD * eta_fold,
+                "{eta_reached}"
+            )
+        }
+        other => panic!("collocation: {other:?}"),
+    }
 }
