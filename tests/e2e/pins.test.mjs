@@ -88,7 +88,9 @@ test("pin two designs: list, legend, URL round trip, CSV, removal, and no recomp
   assert.deepEqual(after.get("2"), rows.get("2"));
 
   // The URL keeps them; a reload computes them once (in the worker) and shows the same curves.
-  await page.waitForFunction(() => new URLSearchParams(location.search).get("pin")?.split(";").length === 2);
+  // (and the current k: the reload below must be of the same settings; the URL follows a
+  // change 250 ms later, so waiting for the pins alone raced with the change of k above)
+  await page.waitForFunction(() => new URLSearchParams(location.search).get("pin")?.split(";").length === 2 && new URLSearchParams(location.search).get("k") === "4");
   const pin = new URL(page.url()).searchParams.get("pin");
   assert.equal(pin, "eta:0.2;k:2.5,alpha:40,eta:0.2");
   const url = page.url();
