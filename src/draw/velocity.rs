@@ -118,27 +118,22 @@ fn paper_values<'a>(data: &'a ChartData, show: &ModelsShown) -> impl Iterator<It
         .filter(move |v| shown && v.is_finite())
 }
 
-/// Whether the paper's curve is left off the scale: it would widen the span the other
-/// curves need (when they have one) by more than [`PAPER_SCALE_LIMIT`].
-fn paper_beyond_scale(data: &ChartData, show: &ModelsShown) -> bool {
-    let (lo, hi) = span_with_zero(values_without_paper(data, show));
-    if hi - lo <= f64::MIN_POSITIVE * 1e10 {
-        return false;
-    }
-    let (p_lo, p_hi) = span_with_zero(paper_values(data, show));
-    hi.max(p_hi) - lo.min(p_lo) > PAPER_SCALE_LIMIT * (hi - lo)
-}
-
 /// Y range covering every finite value of the models shown and zero, padded by 8%; the
-/// paper's curve left out when it is far beyond the others ([`PAPER_SCALE_LIMIT`]).
+/// paper's curve left out when it would widen the span the other curves need (when they
+/// have one) by more than [`PAPER_SCALE_LIMIT`].
 fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
-    let others = values_without_paper(data, show);
-    let (lo, hi) = if paper_beyond_scale(data, show) {
-        span_with_zero(others)
+    let tiny = |(lo, hi): (f64, f64)| hi - lo <= f64::MIN_POSITIVE * 1e10;
+    let others = span_with_zero(values_without_paper(data, show));
+    let paper = span_with_zero(paper_values(data, show));
+    let with_paper = (others.0.min(paper.0), others.1.max(paper.1));
+    let paper_beyond_scale =
+        !tiny(others) && with_paper.1 - with_paper.0 > PAPER_SCALE_LIMIT * (others.1 - others.0);
+    let (lo, hi) = if paper_beyond_scale {
+        others
     } else {
-        span_with_zero(others.chain(paper_values(data, show)))
+        with_paper
     };
-    if hi - lo <= f64::MIN_POSITIVE * 1e10 {
+    if tiny((lo, hi)) {
         return (-1.0, 1.0);
     }
     let pad = 0.08 * (hi - lo);
@@ -541,7 +536,7 @@ pub fn draw_chart_with<DB: DrawingBackend>(
             .iter()
             .map(|(text, l)| l.in_css_px(text, pen.scale()))
             .collect(),
-        notes: gap_notes(data, &show),
+        notes: gap_notes(data, &show, y_range),
     })
 }
 
@@ -1047,8 +1042,9 @@ fn velocity_titles(units: Units, e: AxisExponent) -> Vec<String> {
 }
 
 /// Sentences on the gaps of the curves: where the full model did not converge or lost
-/// contact, and why; a current frequency outside the chart.
-fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
+/// contact, and why; where the paper's curve leaves the velocity axis `y_range`; a current
+/// frequency outside the chart.
+fn gap_notes(data: &ChartData, show: &ModelsShown, y_range: (f64, f64)) -> Vec<String> {
     let x = data.x;
     let format_span = |a: f64, b: f64| x.span_text(a, b);
     let (points, at) = if x.is_frequency() {
@@ -1101,7 +1097,7 @@ fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
             ));
         }
     }
-    notes.extend(paper_note(data, show, &at));
+    notes.extend(paper_note(data, show, &at, y_range));
     let fc = data.f_current_hz;
     if fc < data.f_min_hz || fc > data.f_max_hz {
         notes.push(format!(
@@ -1125,11 +1121,18 @@ fn gap_notes(data: &ChartData, show: &ModelsShown) -> Vec<String> {
 
 /// The note on the paper's curve when it leaves the scale ([`PAPER_SCALE_LIMIT`]): where,
 /// and how far it goes; `at` is "" or "k = " and the like.
-fn paper_note(data: &ChartData, show: &ModelsShown, at: &str) -> Option<String> {
-    if !show.paper || !paper_beyond_scale(data, show) {
+/// `y_range` is the chart's velocity axis ([`y_range`]), which holds the paper's curve
+/// whole unless it is left off the scale.
+fn paper_note(
+    data: &ChartData,
+    show: &ModelsShown,
+    at: &str,
+    y_range: (f64, f64),
+) -> Option<String> {
+    if !show.paper {
         return None;
     }
-    let (spans, farthest) = paper_off_scale(data, y_range(data, show))?;
+    let (spans, farthest) = paper_off_scale(data, y_range)?;
     let wher = (spans.iter())
         .map(|(a, b)| data.x.span_text(*a, *b))
         .collect::<Vec<_>>()

@@ -255,11 +255,16 @@ test("embed: fits 640x480 with any four sliders, readable text, a link to the fu
   }
 });
 
+/** The line height (CSS px) of the element at `locator` (1.4 font sizes where it is "normal"). */
+function lineHeightOf(locator) {
+  return locator.evaluate((el) => parseFloat(getComputedStyle(el).lineHeight) || 1.4 * parseFloat(getComputedStyle(el).fontSize));
+}
+
 test("the chart's notes take two lines until asked for: chart and bot stay on the first screen at 1024x768", async () => {
   const ctx = await env.open("?mu=1&eta=1&f=20", { viewport: { width: 1024, height: 768 } });
   const { page } = ctx;
   const notes = page.locator("#chart-notes");
-  const lineHeight = await notes.evaluate((el) => parseFloat(getComputedStyle(el).lineHeight) || 1.4 * parseFloat(getComputedStyle(el).fontSize));
+  const lineHeight = await lineHeightOf(notes);
   assert.ok((await notes.boundingBox()).height <= 2.5 * lineHeight);
   await page.waitForTimeout(300); // the stage sizes itself after the first frames
   const bot = await page.locator("#bot").boundingBox();
@@ -277,7 +282,7 @@ test("embed: the chart's notes take one line until asked for, and the chart keep
   const ctx = await env.open("?embed=1&f=21&A=2", { viewport: { width: 640, height: 480 } });
   const { page } = ctx;
   const notes = page.locator("#chart-notes");
-  const lineHeight = await notes.evaluate((el) => parseFloat(getComputedStyle(el).lineHeight) || 1.4 * parseFloat(getComputedStyle(el).fontSize));
+  const lineHeight = await lineHeightOf(notes);
   const before = await notes.boundingBox();
   assert.ok(before.height <= 1.5 * lineHeight, `notes ${before.height} px high, a line is ${lineHeight} px`);
   assert.match(await notes.textContent(), /leaves the scale/, "the whole text stays in the page (read by screen readers)");

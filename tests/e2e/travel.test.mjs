@@ -24,6 +24,12 @@ const box = (page, id) => page.locator(`#${id}`).boundingBox();
 /** A number data attribute of `#bot` (`name` in its dataset spelling). */
 const botData = (page, name) => page.evaluate((name) => Number(document.getElementById("bot").dataset[name]), name);
 
+/**
+ * Several number data attributes of `#bot`, read at one moment: separate reads could
+ * straddle a frame, which moves the time-lapse on by the speed-up times its wall time.
+ */
+const botNumbers = (page, ...names) => page.evaluate((names) => names.map((k) => Number(document.getElementById("bot").dataset[k])), names);
+
 /** Every problem with the text boxes `#bot` reports in `data-labels`. */
 function botLabelProblems(page) {
   return page.evaluate(() => {
@@ -117,9 +123,7 @@ test("travel view: the body moves at least 60 px in 5 s the way #direction says,
     const moved = sign * (px1 - px0);
     assert.ok(moved >= 60, `${name}: ${px1 - px0} px in ${wall} s (${direction})`);
     assert.ok(moved / wall <= 70, `${name}: ${moved / wall} px/s is too fast to follow`);
-    // One read of all three (separate reads could straddle a frame, which moves the
-    // time-lapse on by the speed-up times the frame's wall time).
-    const [mm, elapsed, speedup] = await page.evaluate(() => ["travelMm", "elapsedS", "speedup"].map((k) => Number(document.getElementById("bot").dataset[k])));
+    const [mm, elapsed, speedup] = await botNumbers(page, "travelMm", "elapsedS", "speedup");
     const v = Number(await page.getAttribute("#mean-velocity", "data-value"));
     assert.ok(elapsed > 0 && speedup > 0, `elapsed ${elapsed} s at x${speedup}`);
     assert.ok(Math.abs(mm / elapsed - v) <= 0.01 * Math.abs(v), `${name}: ${mm} mm in ${elapsed} s against <v> = ${v} mm/s`);
@@ -144,7 +148,7 @@ test("both directions at once: the preset's two lanes drive apart at 7 and 21 Hz
   assert.equal(await page.inputValue("#frequency-2"), "21");
   await page.waitForTimeout(3000);
   const [px1, px2] = [await botData(page, "travelPx"), await botData(page, "travelPx-2")];
-  const [mm1, mm2] = await page.evaluate(() => ["travelMm", "travelMm-2"].map((k) => Number(document.getElementById("bot").dataset[k])));
+  const [mm1, mm2] = await botNumbers(page, "travelMm", "travelMm-2");
   assert.ok(px1 > 20 && px2 < -20, `lane 1 ${px1} px (forward), lane 2 ${px2} px (backward)`);
   assert.ok(mm1 > 0 && mm2 < 0, `${mm1} mm, ${mm2} mm`);
   await page.waitForFunction(() => /f2=21/.test(location.search), null, { timeout: 5000 });

@@ -182,8 +182,7 @@ function receive(slot, worker, m) {
   if (m.type === "hopping-pass") {
     slot.hoppingGeneration = m.generation;
     prepareStandby();
-  }
-  else if (m.type === "done" && slot.hoppingGeneration === m.generation) slot.hoppingGeneration = null;
+  } else if (m.type === "done" && slot.hoppingGeneration === m.generation) slot.hoppingGeneration = null;
   if (m.generation !== pool.generation) {
     if (m.type === "points") pool.stats.staleDropped += m.records.length;
     return;
