@@ -73,10 +73,13 @@ test("the pool has one worker per core but one, at least one", async () => {
         };
       });
     });
-    const stats = await page.evaluate(() => window.bristlebotDebug.sweepStats());
+    // One read of both: the standby worker (idle, held in reserve for a worker in its
+    // hopping pass) is made 150 ms after the first curve completes; it is no pool worker.
+    const [stats, made] = await page.evaluate(() => [window.bristlebotDebug.sweepStats(), window.__sweepWorkers]);
     assert.equal(stats.poolSize, expected, `${n} cores`);
-    assert.equal(await page.evaluate(() => window.__sweepWorkers), expected, `${n} cores: workers made`);
-    assert.equal(stats.workersStarted, expected);
+    assert.ok(stats.standbysStarted <= 1, JSON.stringify(stats));
+    assert.equal(made - stats.standbysStarted, expected, `${n} cores: workers made`);
+    assert.equal(stats.workersStarted - stats.standbysStarted, expected);
     assert.deepEqual(problems, []);
     await context.close();
   }

@@ -10,8 +10,10 @@
 // the Explorer once per animation frame (`flushFullPoints`, called by the frame loop), and
 // at once when they complete the curve (`onCurveComplete`). A
 // worker that traps is replaced by a fresh one and given its unfinished points again. While
-// a worker is in its hopping pass (a hopping point is not interrupted) a standby worker is
-// made and instantiated; a new job then goes to it and the busy one is stopped. If
+// a worker is in its hopping pass (a hopping point is not interrupted) a new job goes to a
+// standby worker, instantiated and waiting, and the busy one is stopped. The standby is made
+// STANDBY_DELAY_MS after a curve completes (not while one computes: its instantiation
+// would take CPU from the sweep), so it is ready when the next input comes. If
 // no worker can be made (or they keep failing), the frame loop computes the curve on the
 // main thread instead (`sweepOnMainThread`).
 import { $, state } from "./state.js";
@@ -19,6 +21,13 @@ import { $, state } from "./state.js";
 /** Replacements allowed within FAILURE_WINDOW_MS before the pool gives up for good. */
 const MAX_FAILURES = 4;
 const FAILURE_WINDOW_MS = 10000;
+
+/**
+ * Delay (ms) from a curve's completion to making the standby worker: after the completed
+ * chart's drawing, so that the instantiation (tens of ms of CPU) competes with neither the
+ * sweep nor that drawing.
+ */
+const STANDBY_DELAY_MS = 150;
 
 /** The pool, private to this module. */
 const pool = {
@@ -45,8 +54,10 @@ const pool = {
   onComplete: () => {},
   /** A sweep worker instantiated and waiting, `{worker, ready}`, or null (`prepareStandby`). */
   standby: null,
+  /** The timer that makes the standby after a curve completed, or null. */
+  standbyTimer: null,
   /** Counters for the tests (`?debug=1`). */
-  stats: { sweepsStarted: 0, staleDropped: 0, workersStarted: 0, workersReplaced: 0, workersRecycled: 0 },
+  stats: { sweepsStarted: 0, staleDropped: 0, workersStarted: 0, workersReplaced: 0, workersRecycled: 0, standbysStarted: 0 },
 };
 
 /** Workers in the pool: one per core but one (the page keeps one), at least one. */
@@ -125,14 +136,17 @@ function attach(slot, worker) {
 }
 
 /**
- * A worker made while another is in its hopping pass (one point takes 50-300 ms and is not
- * interrupted), instantiated and waiting: a new curve then starts on it at once instead of
- * waiting for that point, and the busy one is stopped. One at most.
+ * A worker instantiated and waiting: when a new curve is asked for while a worker is in its
+ * hopping pass (one point takes 50-300 ms and is not interrupted), the curve starts on it at
+ * once instead of waiting for that point, and the busy one is stopped. One at most; made
+ * after a curve completes (`standbyAfterCompletion`), or when a hopping pass starts if
+ * there is none.
  */
 function prepareStandby() {
   if (pool.standby !== null || pool.module === null) return;
   const worker = newSweepWorker();
   if (worker === null) return;
+  pool.stats.standbysStarted += 1;
   const standby = { worker, ready: false };
   worker.onmessage = (e) => {
     if (e.data.type === "ready") standby.ready = true;
@@ -156,9 +170,20 @@ function takeStandby(slot) {
   pool.standby = null;
   attach(slot, standby.worker);
   pool.stats.workersRecycled += 1;
-  // The next one at once: a drag that pauses on hopping settings again finds it ready.
-  prepareStandby();
+  // The next standby is made once this curve completes (`standbyAfterCompletion`).
   return true;
+}
+
+/**
+ * A curve completed: make the standby worker STANDBY_DELAY_MS later if there is none by
+ * then, so that the next input that finds a worker in its hopping pass finds it ready.
+ */
+function standbyAfterCompletion() {
+  if (pool.standby !== null || pool.standbyTimer !== null) return;
+  pool.standbyTimer = setTimeout(() => {
+    pool.standbyTimer = null;
+    if (pool.usable) prepareStandby();
+  }, STANDBY_DELAY_MS);
 }
 
 /** The pool cannot be used: stop every worker; the frame loop sweeps on the main thread. */
@@ -191,7 +216,10 @@ function receive(slot, worker, m) {
     const length = pool.recordLength;
     for (let i = 1; i < m.records.length; i += length) slot.assigned.delete(m.records[i]);
     pool.pending.push(m.records);
-    if (pool.slots.every((s) => s.assigned.size === 0)) pool.onComplete();
+    if (pool.slots.every((s) => s.assigned.size === 0)) {
+      standbyAfterCompletion();
+      pool.onComplete();
+    }
   } else if (m.type === "trapped") {
     failed(slot, worker);
   } else if (m.type === "failed") {
