@@ -375,26 +375,39 @@ fn cost_of<T>(run: impl FnOnce() -> T) -> (T, f64) {
 /// not-converged point is printed the moment it is found (its index in the sample, the bot,
 /// the drive, the message), so a long run is useful before it ends. `range` selects the
 /// sample's indices `from..to` (the points before `from` are drawn and skipped, so each
-/// index is the same point in every run).
+/// index is the same point in every run). Each point costlier than [`COSTLY_SECONDS`] is
+/// printed too (its CPU time in `evaluate_point` and in `complete_regime`), and a
+/// [`CostHistogram`] at the end; with `COVERAGE_EVERY_OUTCOME` set, every valid point's
+/// status, `<w>` and cost, to compare two runs point by point.
 fn coverage(range: std::ops::Range<usize>) -> (f64, f64) {
     let mut rng = Xorshift(1);
     let mut counts = std::collections::BTreeMap::<&'static str, usize>::new();
     let mut worst = (0.0_f64, String::new());
+    let mut costs = CostHistogram::default();
+    let every_outcome = std::env::var_os("COVERAGE_EVERY_OUTCOME").is_some();
     let n = range.len();
     for i in 0..range.end {
         let (bot, drive) = rng.point();
         if i < range.start {
             continue;
         }
-        let (evaluated, seconds) = cost_of(|| {
-            evaluate_point(&bot, &drive, None).map(|(mut report, _)| {
+        let (evaluated, collocation_seconds) = cost_of(|| evaluate_point(&bot, &drive, None));
+        let (evaluated, completion_seconds) = cost_of(|| {
+            evaluated.map(|(mut report, _)| {
                 complete_regime(&mut report, &bot, None);
                 report
             })
         });
+        let seconds = collocation_seconds + completion_seconds;
         let status = match evaluated {
             Ok(report) => {
                 let full = &report.full;
+                if every_outcome {
+                    println!(
+                        "outcome at index {i}: {} {:?} {seconds:.3} s",
+                        full.status, full.mean_w
+                    );
+                }
                 match full.status {
                     FullStatus::Ok => assert!(full.mean_w.is_some_and(f64::is_finite)),
                     _ => assert!(full.message.as_ref().is_some_and(|m| !m.is_empty())),
@@ -417,6 +430,13 @@ fn coverage(range: std::ops::Range<usize>) -> (f64, f64) {
         if seconds > worst.0 {
             worst = (seconds, format!("index {i}, {bot:?} {drive:?}: {status}"));
         }
+        if seconds > COSTLY_SECONDS {
+            println!(
+                "costly point at index {i}: {seconds:.2} s ({collocation_seconds:.2} s in \
+                 evaluate_point, {completion_seconds:.2} s in complete_regime): {status}"
+            );
+        }
+        costs.record(seconds);
         *counts.entry(status).or_default() += 1;
         if (i + 1) % PROGRESS_EVERY == 0 && i + 1 < range.end {
             println!("after index {i}: {counts:?}");
@@ -432,7 +452,42 @@ fn coverage(range: std::ops::Range<usize>) -> (f64, f64) {
         worst.0,
         worst.1
     );
+    println!("{costs}");
     (share, worst.0)
+}
+
+/// A point costlier than this (s of CPU) is printed as it is found: issue 15 item 1's
+/// bound of about 1 s a point natively.
+const COSTLY_SECONDS: f64 = 1.0;
+
+/// How many points of a coverage run cost more than each of [`CostHistogram::BOUNDS`].
+#[derive(Default)]
+struct CostHistogram {
+    points: usize,
+    over: [usize; 4],
+}
+
+impl CostHistogram {
+    /// The thresholds counted (s of CPU).
+    const BOUNDS: [f64; 4] = [0.25, 0.5, 1.0, 2.0];
+
+    /// Counts a point that cost `seconds`.
+    fn record(&mut self, seconds: f64) {
+        self.points += 1;
+        for (count, bound) in self.over.iter_mut().zip(Self::BOUNDS) {
+            *count += usize::from(seconds > bound);
+        }
+    }
+}
+
+impl std::fmt::Display for CostHistogram {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "cost of the {} points:", self.points)?;
+        for (count, bound) in self.over.iter().zip(Self::BOUNDS) {
+            write!(f, " {count} over {bound} s;")?;
+        }
+        Ok(())
+    }
 }
 
 /// Counts are printed along the way every this many points.

@@ -15,8 +15,9 @@
 use crate::model::groups::Groups;
 use crate::model::loaded::loaded_equilibrium_groups;
 use crate::model::rhs::Model;
-use crate::numerics::rk4;
 use crate::orbit::transient::steps_per_period;
+use crate::orbit::variational::period_map_with_jacobian;
+pub use crate::orbit::variational::rhs_jacobian;
 use serde::Serialize;
 use std::f64::consts::TAU;
 use std::fmt;
@@ -100,37 +101,6 @@ pub struct Floquet {
     pub end: [f64; 3],
 }
 
-/// The Jacobian d(rhs)/dy of [`Model::rhs`] at y = (theta, p, w), row-major (it does not
-/// depend on tau: the forcing eta sin(tau) is additive). With n = theta / den from
-/// [`Model::local`], F = n - 1 + eta sin(tau) + kappa p² C and G = gamma S:
-///
-///   p'  = -F / G:      d/dtheta = -(n_theta + kappa p² C_theta) / G + F gamma S_theta / G²,
-///                      d/dp = -(n_p + 2 kappa p C) / G,   d/dw = -n_w / G
-///   w'  = -lambda n u: d/dtheta = -lambda (n_theta u + n p C_theta),
-///                      d/dp = -lambda (n_p u + n C),       d/dw = -lambda (n_w u + n)
-///
-/// F needs tau, so it is passed in through `tau`.
-pub fn rhs_jacobian(m: &Model, tau: f64, y: [f64; 3]) -> [[f64; 3]; 3] {
-    let [theta, p, w] = y;
-    let l = m.local(theta, p, w);
-    let force = l.n - 1.0 + m.eta * tau.sin() + m.kappa * p * p * l.c;
-    let inertia = m.gamma * l.s;
-    [
-        [0.0, 1.0, 0.0],
-        [
-            -(l.n_theta + m.kappa * p * p * l.c_theta) / inertia
-                + force * m.gamma * l.s_theta / (inertia * inertia),
-            -(l.n_p + 2.0 * m.kappa * p * l.c) / inertia,
-            -l.n_w / inertia,
-        ],
-        [
-            -m.lambda * (l.n_theta * l.u + l.n * p * l.c_theta),
-            -m.lambda * (l.n_p * l.u + l.n * l.c),
-            -m.lambda * (l.n_w * l.u + l.n),
-        ],
-    ]
-}
-
 /// RK4 steps per period for the variational equations of `g`:
 /// [`FLOQUET_STEP_FACTOR`] times [`steps_per_period`].
 pub fn floquet_steps(g: &Groups) -> Result<usize, FloquetError> {
@@ -153,28 +123,8 @@ pub fn monodromy(
     steps: usize,
 ) -> Result<([f64; 3], [[f64; 3]; 3]), FloquetError> {
     let m = Model::new(g);
-    let steps = steps.max(1);
-    let h = TAU / steps as f64;
-    let variational = |tau: f64, z: &[f64; 12]| -> [f64; 12] {
-        let y = [z[0], z[1], z[2]];
-        let dy = m.rhs(tau, y);
-        let jac = rhs_jacobian(&m, tau, y);
-        let mut out = [0.0; 12];
-        out[..3].copy_from_slice(&dy);
-        for i in 0..3 {
-            for j in 0..3 {
-                out[3 + 3 * i + j] = (0..3).map(|k| jac[i][k] * z[3 + 3 * k + j]).sum();
-            }
-        }
-        out
-    };
-    let mut start = [0.0; 12];
-    start[..3].copy_from_slice(&y0);
-    for i in 0..3 {
-        start[3 + 4 * i] = 1.0;
-    }
     let mut left = None;
-    let z = rk4::integrate(variational, 0.0, start, h, steps, |tau, z| {
+    let (end, phi) = period_map_with_jacobian(&m, y0, steps.max(1), |tau, z| {
         let l = m.local(z[0], z[1], z[2]);
         let finite = z.iter().all(|v| v.is_finite());
         if left.is_none() && !(l.den > 0.0 && finite) {
@@ -184,11 +134,7 @@ pub fn monodromy(
     if let Some(tau) = left {
         return Err(FloquetError::LeftDomain { tau });
     }
-    let mut phi = [[0.0; 3]; 3];
-    for (i, row) in phi.iter_mut().enumerate() {
-        row.copy_from_slice(&z[3 + 3 * i..6 + 3 * i]);
-    }
-    Ok(([z[0], z[1], z[2]], phi))
+    Ok((end, phi))
 }
 
 /// The monodromy matrix by central differences of the RK4 one-period map (the same

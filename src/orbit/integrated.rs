@@ -23,8 +23,8 @@ use crate::numerics::rk4;
 use crate::orbit::floquet::{eigenvalues_3x3, monodromy, Multiplier};
 use crate::orbit::hybrid::flow::steps_per_period;
 use crate::orbit::shooting::{
-    shoot_from, shoot_within, shooting_continued_within, ShootingOrbit, ShootingStalled,
-    MIN_SHOOTING_STEP,
+    shoot_with, shooting_continued_with, PeriodJacobian, ShootingOrbit, ShootingStalled,
+    MAX_SHOOTING_ITERATIONS, MIN_SHOOTING_STEP,
 };
 use std::f64::consts::TAU;
 use std::fmt;
@@ -265,14 +265,23 @@ pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, ContactO
         })?
         .theta_e;
     let coarse_steps = steps_per_period(&m, theta_e).min(MAX_COARSE_STEPS);
-    let coarse = match continued_with_restarts(g, coarse_steps, None) {
+    let coarse = match continued_with_restarts(g, coarse_steps, None, PeriodJacobian::Variational) {
         Ok(o) => o,
         Err(stalled) => {
             let verdict = end_of_family(g, coarse_steps, &stalled);
             match (verdict, stalled.last) {
                 (Some(named), _) => return Err(named),
                 (None, Some(last)) if coarse_steps < FINE_STEPS => {
-                    match continued_with_restarts(g, FINE_STEPS, Some(last)) {
+                    // Central differences here: near the end of the family (det(M - I)
+                    // small) the variational matrix's Newton path differs, and on a
+                    // sample bot (index 6930) it stalled earlier and named another
+                    // boundary; the cost of this stage is issue 15's open item.
+                    match continued_with_restarts(
+                        g,
+                        FINE_STEPS,
+                        Some(last),
+                        PeriodJacobian::CentralDifferences,
+                    ) {
                         Ok(o) => o,
                         Err(fine) => {
                             return Err(end_of_family(g, FINE_STEPS, &fine)
@@ -284,7 +293,7 @@ pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, ContactO
             }
         }
     };
-    let orbit = shoot_from(g, FINE_STEPS, coarse.y0)?;
+    let orbit = polished(g, coarse.y0)?;
     let (margin, n_max) = force_balance_along(&m, orbit.y0, FINE_STEPS);
     Ok(IntegratedOrbit {
         orbit,
@@ -296,6 +305,19 @@ pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, ContactO
     })
 }
 
+/// The orbit of `g` polished from `y0` by RK4 shooting at [`FINE_STEPS`] steps a period,
+/// its Newton matrix from the variational equations ([`PeriodJacobian::Variational`]:
+/// a third of the central differences' cost, the same orbit to the Newton tolerance).
+pub fn polished(g: &Groups, y0: [f64; 3]) -> Result<ShootingOrbit, SolveError> {
+    shoot_with(
+        g,
+        FINE_STEPS,
+        y0,
+        MAX_SHOOTING_ITERATIONS,
+        PeriodJacobian::Variational,
+    )
+}
+
 /// RK4 shooting continued in eta to `g.eta` at `steps` a period, from `start` (an orbit
 /// and its eta) or from rest, restarted from the last orbit reached where it stalls (at
 /// most [`MAX_RESTARTS`] times, heading nearer when a restart made no progress) and from
@@ -305,6 +327,7 @@ fn continued_with_restarts(
     g: &Groups,
     steps: usize,
     mut start: Option<(ShootingOrbit, f64)>,
+    jacobian: PeriodJacobian,
 ) -> Result<ShootingOrbit, Box<ShootingStalled>> {
     let mut reached: Option<f64> = None;
     // The amplitude the continuation heads for: g's, or nearer after a restart that made
@@ -312,11 +335,12 @@ fn continued_with_restarts(
     let mut heading = g.eta;
     let (mut restarts, mut restarts_from_rest) = (0, 0);
     loop {
-        let stalled = match shooting_continued_within(
+        let stalled = match shooting_continued_with(
             &g.with_eta(heading),
             steps,
             start.take(),
             STEP_ITERATIONS,
+            jacobian,
         ) {
             Ok(o) if heading == g.eta => return Ok(o),
             Ok(o) => {
@@ -360,7 +384,14 @@ fn end_of_family(g: &Groups, steps: usize, stalled: &ShootingStalled) -> Option<
     let here = OnTheWay::of(g, &last, eta_reached, steps);
     // A neighbour just below, for the rates at which n_min, the margin and det(M - I) fall.
     let eta_below = eta_reached * (1.0 - NEIGHBOUR_STEP);
-    let below = shoot_within(&g.with_eta(eta_below), steps, last.y0, STEP_ITERATIONS).ok();
+    let below = shoot_with(
+        &g.with_eta(eta_below),
+        steps,
+        last.y0,
+        STEP_ITERATIONS,
+        PeriodJacobian::Variational,
+    )
+    .ok();
     let below_way = below.map(|o| OnTheWay::of(g, &o, eta_below, steps));
     if let Some(named) = boundary_ahead(here, below_way, g.eta, false) {
         return Some(named.into());

@@ -11,6 +11,7 @@ pub mod hybrid;
 pub mod integrated;
 pub mod shooting;
 pub mod transient;
+pub mod variational;
 
 pub use collocation::{periodic_orbit, periodic_orbit_bounded, PeriodicOrbit, Workspaces};
 pub use contact_limit::{contact_limit, linear_contact_limit, ContactLimit};

@@ -13,6 +13,7 @@ use crate::numerics::lu::solve_in_place;
 use crate::numerics::rk4;
 /// The classical RK4 integrator the shooting method uses, for independent checks.
 pub use crate::numerics::rk4::integrate as rk4_integrate;
+use crate::orbit::variational::period_map_with_jacobian;
 use std::f64::consts::TAU;
 
 /// Result of shooting.
@@ -38,7 +39,7 @@ pub const MIN_SHOOTING_STEPS: usize = 3;
 pub const MAX_SHOOTING_STEPS: usize = 1_000_000;
 /// Newton iterations on the one-period map before shooting gives up: from the linear
 /// guess or a neighbouring orbit it converges quadratically in well under ten.
-const MAX_SHOOTING_ITERATIONS: usize = 30;
+pub const MAX_SHOOTING_ITERATIONS: usize = 30;
 /// Smallest continuation step in eta, as a fraction of the target.
 pub const MIN_SHOOTING_STEP: f64 = 1.0 / 64.0;
 
@@ -101,6 +102,15 @@ pub fn one_period(m: &Model, y0: [f64; 3], steps: usize) -> ([f64; 3], f64, f64)
 /// central differences. `steps` outside [`MIN_SHOOTING_STEPS`] to [`MAX_SHOOTING_STEPS`]
 /// is a [`SolveError::Param`] error; no loaded equilibrium is [`SolveError::NoStartingGuess`].
 pub fn periodic_orbit_shooting(g: &Groups, steps: usize) -> Result<ShootingOrbit, SolveError> {
+    shoot_linear(g, steps, PeriodJacobian::CentralDifferences)
+}
+
+/// As [`periodic_orbit_shooting`], with the Newton matrix from `jacobian`.
+fn shoot_linear(
+    g: &Groups,
+    steps: usize,
+    jacobian: PeriodJacobian,
+) -> Result<ShootingOrbit, SolveError> {
     check_steps(steps)?;
     let fo = loaded_first_order(g).ok_or(SolveError::NoStartingGuess {
         alpha: g.alpha,
@@ -112,7 +122,7 @@ pub fn periodic_orbit_shooting(g: &Groups, steps: usize) -> Result<ShootingOrbit
         -g.eta * fo.theta.im,
         g.eta * fo.w.re,
     ];
-    shoot_from(g, steps, start)
+    shoot_with(g, steps, start, MAX_SHOOTING_ITERATIONS, jacobian)
 }
 
 /// Shooting continued in eta: solves at a rising sequence of amplitudes up to g.eta, each
@@ -157,9 +167,27 @@ pub fn shooting_continued_within(
     start: Option<(ShootingOrbit, f64)>,
     max_iterations: usize,
 ) -> Result<ShootingOrbit, Box<ShootingStalled>> {
+    shooting_continued_with(
+        g,
+        steps,
+        start,
+        max_iterations,
+        PeriodJacobian::CentralDifferences,
+    )
+}
+
+/// As [`shooting_continued_within`], each Newton method's matrix from `jacobian`
+/// ([`shoot_with`]).
+pub fn shooting_continued_with(
+    g: &Groups,
+    steps: usize,
+    start: Option<(ShootingOrbit, f64)>,
+    max_iterations: usize,
+    jacobian: PeriodJacobian,
+) -> Result<ShootingOrbit, Box<ShootingStalled>> {
     let stalled = |error| Box::new(ShootingStalled { error, last: None });
     if start.is_none() {
-        match periodic_orbit_shooting(g, steps) {
+        match shoot_linear(g, steps, jacobian) {
             Ok(o) => return Ok(o),
             Err(e @ (SolveError::Param(_) | SolveError::NoStartingGuess { .. })) => {
                 return Err(stalled(e))
@@ -180,8 +208,8 @@ pub fn shooting_continued_within(
         let s = (reached + step).min(1.0);
         let gs = g.with_eta(eta_at(s));
         let attempt = match &last {
-            Some(o) => shoot_within(&gs, steps, o.y0, max_iterations),
-            None => periodic_orbit_shooting(&gs, steps),
+            Some(o) => shoot_with(&gs, steps, o.y0, max_iterations, jacobian),
+            None => shoot_linear(&gs, steps, jacobian),
         };
         match attempt {
             Ok(o) if s >= 1.0 => return Ok(o),
@@ -225,32 +253,94 @@ pub fn shoot_within(
     start: [f64; 3],
     max_iterations: usize,
 ) -> Result<ShootingOrbit, SolveError> {
+    shoot_with(
+        g,
+        steps,
+        start,
+        max_iterations,
+        PeriodJacobian::CentralDifferences,
+    )
+}
+
+/// Where the Newton matrix of y0 -> y(2 pi) - y0 comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PeriodJacobian {
+    /// Central differences of the RK4 one-period map (perturbation 1e-6 (1 + |y0|)):
+    /// seven periods an iteration, independent of the variational equations (the
+    /// cross-check's).
+    CentralDifferences,
+    /// The exact derivative of the RK4 one-period map from the variational equations
+    /// integrated alongside ([`period_map_with_jacobian`]): one period of the 12-dimensional
+    /// system an iteration, about a third of the cost (the fallback's). An iterate whose
+    /// trajectory meets the singular set of the force balance (S - xi u C <= 0) has left
+    /// the model's domain ([`SolveError::LeftDomain`]).
+    Variational,
+}
+
+/// The residual y(2 pi) - y and the Newton matrix (row-major) of the one-period map of
+/// `m` at `y`, the matrix by `jacobian`.
+fn residual_and_jacobian(
+    m: &Model,
+    y: [f64; 3],
+    steps: usize,
+    jacobian: PeriodJacobian,
+) -> ([f64; 3], [f64; 9]) {
+    let mut jac = [0.0; 9];
+    match jacobian {
+        PeriodJacobian::CentralDifferences => {
+            let map = |y: [f64; 3]| {
+                let (end, _, _) = one_period(m, y, steps);
+                [end[0] - y[0], end[1] - y[1], end[2] - y[2]]
+            };
+            for col in 0..3 {
+                let delta = 1e-6 * (1.0 + y[col].abs());
+                let (mut plus, mut minus) = (y, y);
+                plus[col] += delta;
+                minus[col] -= delta;
+                let (rp, rm) = (map(plus), map(minus));
+                for row in 0..3 {
+                    jac[row * 3 + col] = (rp[row] - rm[row]) / (2.0 * delta);
+                }
+            }
+            (map(y), jac)
+        }
+        PeriodJacobian::Variational => {
+            // A trajectory through the singular set (den = S - xi u C <= 0, n unbounded)
+            // is outside the contact model: no residual (the iterate left the domain).
+            let mut singular = false;
+            let (end, phi) = period_map_with_jacobian(m, y, steps, |_, z| {
+                singular |= !(m.local(z[0], z[1], z[2]).den > 0.0);
+            });
+            for (row, phi_row) in phi.iter().enumerate() {
+                for col in 0..3 {
+                    jac[row * 3 + col] = phi_row[col] - if row == col { 1.0 } else { 0.0 };
+                }
+            }
+            let r = [end[0] - y[0], end[1] - y[1], end[2] - y[2]];
+            (if singular { [f64::NAN; 3] } else { r }, jac)
+        }
+    }
+}
+
+/// As [`shoot_within`], the Newton matrix from `jacobian`.
+pub fn shoot_with(
+    g: &Groups,
+    steps: usize,
+    start: [f64; 3],
+    max_iterations: usize,
+    jacobian: PeriodJacobian,
+) -> Result<ShootingOrbit, SolveError> {
     check_steps(steps)?;
     let m = Model::new(g);
     let mut y = start;
-    let map = |y: [f64; 3]| {
-        let (end, _, _) = one_period(&m, y, steps);
-        [end[0] - y[0], end[1] - y[1], end[2] - y[2]]
-    };
     let mut res = f64::NAN;
     for iteration in 1..=max_iterations {
-        let r = map(y);
+        let (r, mut jac) = residual_and_jacobian(&m, y, steps, jacobian);
         res = r.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         if !res.is_finite() {
             return Err(SolveError::LeftDomain {
                 iteration: iteration - 1,
             });
-        }
-        let mut jac = [0.0; 9];
-        for col in 0..3 {
-            let delta = 1e-6 * (1.0 + y[col].abs());
-            let (mut plus, mut minus) = (y, y);
-            plus[col] += delta;
-            minus[col] -= delta;
-            let (rp, rm) = (map(plus), map(minus));
-            for row in 0..3 {
-                jac[row * 3 + col] = (rp[row] - rm[row]) / (2.0 * delta);
-            }
         }
         if !jac.iter().all(|v| v.is_finite()) {
             // A perturbed trajectory left the domain: the map is not differentiable here.

@@ -9,9 +9,9 @@ use crate::model::rhs::Model;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort};
 use crate::orbit::hybrid::{hybrid_attractor_continued, HybridError, State};
 use crate::orbit::integrated::{
-    contact_orbit_by_shooting, force_balance_along, ContactOrbitError, IntegratedOrbit, FINE_STEPS,
+    contact_orbit_by_shooting, force_balance_along, polished, ContactOrbitError, IntegratedOrbit,
+    FINE_STEPS,
 };
-use crate::orbit::shooting::shoot_from;
 use crate::report::point::{FullModel, FullStatus, NMinMethod, PointReport};
 pub use crate::report::regime::{HybridReport, Regime};
 
@@ -180,7 +180,7 @@ fn leave_folded_family(
         .as_ref()
         .ok()
         .filter(|h| h.regime == Regime::Contact)
-        .and_then(|h| shoot_from(g, FINE_STEPS, h.y0).ok())
+        .and_then(|h| polished(g, h.y0).ok())
         .filter(|o| o.n_min > 0.0);
     if let Some(orbit) = in_contact {
         let m = Model::new(g);
