@@ -8,7 +8,7 @@
 //! the exact derivative of the RK4 one-period map (differentiating an RK4 step gives the
 //! RK4 step of the variational equations).
 
-use crate::model::rhs::Model;
+use crate::model::rhs::{Local, Model};
 use crate::numerics::rk4;
 use std::f64::consts::TAU;
 
@@ -26,6 +26,12 @@ pub fn rhs_jacobian(m: &Model, tau: f64, y: [f64; 3]) -> [[f64; 3]; 3] {
     let [theta, p, w] = y;
     let l = m.local(theta, p, w);
     let force = l.n - 1.0 + m.eta * tau.sin() + m.kappa * p * p * l.c;
+    jacobian_of_local(m, &l, p, force)
+}
+
+/// [`rhs_jacobian`] from the force balance `l` already evaluated at the state, its p and
+/// its F = n - 1 + eta sin(tau) + kappa p² C (the hybrid flow's contact phase has them).
+pub fn jacobian_of_local(m: &Model, l: &Local, p: f64, force: f64) -> [[f64; 3]; 3] {
     let inertia = m.gamma * l.s;
     [
         [0.0, 1.0, 0.0],

@@ -16,6 +16,7 @@
 
 use super::HybridError;
 use crate::model::rhs::Model;
+use crate::orbit::variational::jacobian_of_local;
 use std::f64::consts::TAU;
 
 /// The unified state's components: (q, v, w).
@@ -128,20 +129,7 @@ impl HybridFlow {
         out[2] = -m.lambda * l.n * l.u;
         out[3] = w;
         if with_jacobian {
-            let a = [
-                [0.0, 1.0, 0.0],
-                [
-                    -(l.n_theta + m.kappa * p * p * l.c_theta) / den2
-                        + num * m.gamma * l.s_theta / (den2 * den2),
-                    -(l.n_p + 2.0 * m.kappa * p * l.c) / den2,
-                    -l.n_w / den2,
-                ],
-                [
-                    -m.lambda * (l.n_theta * l.u + l.n * p * l.c_theta),
-                    -m.lambda * (l.n_p * l.u + l.n * l.c),
-                    -m.lambda * (l.n_w * l.u + l.n),
-                ],
-            ];
+            let a = jacobian_of_local(m, &l, p, num);
             for i in 0..3 {
                 for j in 0..3 {
                     out[4 + 3 * i + j] = (0..3).map(|k| a[i][k] * s[4 + 3 * k + j]).sum();
