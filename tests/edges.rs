@@ -501,8 +501,12 @@ const NOT_CONVERGED_TARGET: f64 = 1e-3;
 /// 0.5-100 Hz) with eta 0-2 (before the integration fallback: ok 191, contact_lost 30,
 /// force_balance_singular 9, not_converged 9, invalid 61; with it, on 2026-12-14: ok
 /// 194, contact_lost 25, hopping 8, irregular 1, singular 11, not_converged 0, invalid 61,
-/// the costliest point 1.5 s of CPU). None of the 239 valid points may be left not
-/// converged (the target, < 0.1%, allows none of them). About 15 s of CPU.
+/// the costliest point 1.5 s of CPU; with the variational Newton matrix in the shooting
+/// fallback, the same counts and the costliest point 1.04-1.13 s in two runs, index 231,
+/// where it was 1.43 s: over issue 15 item 1's 1 s, so no bound on the cost is asserted
+/// here). None of
+/// the 239 valid points may be left not converged (the target, < 0.1%, allows none of
+/// them). About 15 s of CPU.
 #[test]
 fn coverage_of_random_points() {
     coverage_meets_the_target(0..300);
@@ -570,6 +574,21 @@ fn index_from_env(name: &str, default: usize) -> usize {
 /// not_converged 0 = 0% of the 7,986 valid points; every other point's outcome as before.
 /// The costliest point 3.88 s of CPU (6930, in the fine shooting stage; 4911 2.58 s):
 /// issue 15 item 1's bound of about 1 s is not met there.
+///
+/// Rerun in full on 2026-12-14 with the shooting's Newton matrix from the variational
+/// equations (coarse continuation, neighbour and polish; docs/MODEL.md, "Fallback by
+/// integration"), on a machine shared with other jobs: ok 6269, contact_lost 1030,
+/// hopping 218, irregular 40, singular 429, not_converged 0 = 0% of the 7,986 valid
+/// points. Compared point by point with a run of the code before (indices 0-6,928): the
+/// 72 `ok` orbits found by shooting have the same `<w>` to 3e-14 relative; 5 points where
+/// the family of orbits in contact meets both boundaries within 0.3-2% in eta change
+/// between `force_balance_singular` and `contact_lost` (931, 4155, 5264 one way, 2848,
+/// 3515 the other). Cost (CPU, [`CostHistogram`] over the 10,000): 803 over 0.25 s, 599
+/// over 0.5 s, 91 over 1 s, 5 over 2 s; the costliest 3.55 s (5292, in the fine stage at
+/// central differences; 6930 3.5 s, 6809 2.8 s, 5264 2.5 s, 4911 2.2 s). Over 1 s on
+/// indices 0-6,928: 87 before, 71 after. Issue 15 item 1's bound is still not met: the
+/// points over 1 s are mostly `contact_lost` at eta 1-2, the collocation's bounded
+/// attempt (0.4-0.6 s) and the hybrid model from rest (up to 0.8 s) in turn.
 #[test]
 #[ignore = "10,000 points take several minutes: run by hand"]
 fn coverage_of_10000_random_points() {
