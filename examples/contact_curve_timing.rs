@@ -1,8 +1,11 @@
 //! Native timing of the page's 30-point contact-limit curve over 1-60 Hz: the bracketing
 //! search at each frequency (what the page did before, at the display tolerance) against
 //! the curve by continuation (median of 3), for the default bot, a stiff bot, a soft weakly
-//! damped one and a hard case (k = 2.5 mN·m: sharp orbits up to eta = 5). One JSON line per
-//! bot with the worst relative difference from the bracketing search; `--reference` compares
+//! damped one, a hard case (k = 2.5 mN·m: sharp orbits up to eta = 5) and a hard bot (the
+//! default with mu = 50 s/m, whose points above 20 Hz run out of their budget of LU work:
+//! its bracketing search takes minutes, run it with `--curve-only`). One JSON line per
+//! bot with the worst relative difference from the bracketing search and the points not
+//! computed; `--reference` compares
 //! with the CLI-grade search (`ETA_TOLERANCE`) instead, `--verbose` lists the points,
 //! `--curve-only` skips the bracketing search, `BOT=name` runs one bot.
 //!
@@ -28,6 +31,7 @@ fn main() {
         ("stiff", bot(10.5, 8.0, 5.0, 40.0, 35.2, 9.81)),
         ("soft_weakly_damped", bot(10.5, 8.0, 0.5, 2.0, 35.2, 9.81)),
         ("hard_k2.5", bot(10.5, 8.0, 5.0, 2.5, 35.2, 9.81)),
+        ("hard_mu50", bot(10.5, 8.0, 50.0, 3.5, 35.2, 9.81)),
     ];
     let frequencies: Vec<f64> = (0..30).map(|i| 1.0 + 59.0 * i as f64 / 29.0).collect();
     let only = std::env::var("BOT").ok();
@@ -58,6 +62,8 @@ fn main() {
         }
         times.sort_by(f64::total_cmp);
         let mut worst = 0.0_f64;
+        let not_computed = points.iter().filter(|(p, _)| p.is_err()).count();
+        let slowest_ms = points.iter().map(|(_, ms)| *ms).fold(0.0_f64, f64::max);
         for (i, (p, ms)) in points.iter().enumerate() {
             let old = fresh.get(i).copied().flatten().and_then(|l| l.eta_max);
             if let (Ok(p), Some(old)) = (p, old) {
@@ -82,7 +88,7 @@ fn main() {
             }
         }
         println!(
-            "{{\"bot\":\"{name}\",\"bracketing_ms\":{fresh_ms:.1},\"continuation_ms\":{:.1},\"worst_relative_difference\":{worst:.2e}}}",
+            "{{\"bot\":\"{name}\",\"bracketing_ms\":{fresh_ms:.1},\"continuation_ms\":{:.1},\"slowest_point_ms\":{slowest_ms:.1},\"not_computed\":{not_computed},\"worst_relative_difference\":{worst:.2e}}}",
             times[1]
         );
     }

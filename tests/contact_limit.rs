@@ -212,3 +212,95 @@ fn each_point_names_the_boundary_that_ends_the_family() {
     assert_eq!(LimitKind::from_code(0.0), None);
     assert_eq!(LimitKind::from_code(f64::NAN), None);
 }
+
+/// A hard bot, the default with mu = 50 s/m (the page's `?mu=50&eta=0.7`): from 5 Hz on
+/// its family of orbits in contact ends at the singular force balance, and above 17 Hz the
+/// orbits near that end are so sharp (100-256 harmonics) that the bracketing search spends
+/// 10-300 factorisations of the largest Newton matrix per frequency (3-40 s natively;
+/// 275 s for the whole curve before the budget). Each point of the curve spends at most
+/// about `POINT_MAX_WORK` (`AFTER_GAP_MAX_WORK` right after a point over budget; a
+/// solve's last level may overshoot it by a few factorisations): a point that needs more
+/// is an error naming the budget, the frequency and the largest eta found in contact, and
+/// every point with a value agrees with the CLI-grade bracketing search (`contact_limit`
+/// at `ETA_TOLERANCE`, computed here beside the curve, for those points only: the
+/// reference at the frequencies over budget costs 7-40 s each).
+#[test]
+fn a_hard_bot_curve_is_bounded_in_cost_and_its_values_match_the_reference() {
+    use bristlebot::orbit::contact_limit::{AFTER_GAP_MAX_WORK, POINT_MAX_WORK};
+    let bot = bot(10.5, 8.0, 50.0, 3.5, 35.2, 9.81);
+    let frequencies = page_frequencies();
+    let curve: Vec<_> = ContactCurve::new(&bot, frequencies.clone()).collect();
+    assert_eq!(curve.len(), frequencies.len());
+    let mut computed = Vec::new();
+    let mut over_budget = Vec::new();
+    let mut previous = f64::NAN;
+    for (point, &f) in curve.iter().zip(&frequencies) {
+        match point {
+            Ok(p) => {
+                assert_eq!(p.f_hz, f);
+                computed.push((f, p.eta_max));
+            }
+            Err(e @ CurveError::NotFound { f_hz, cause }) => {
+                assert_eq!(*f_hz, f);
+                let SolveError::WorkBudgetExhausted {
+                    work,
+                    max_work,
+                    eta_reached,
+                    ..
+                } = cause
+                else {
+                    panic!("{f} Hz: {e}")
+                };
+                // The full budget, or the smaller one right after a point over budget.
+                let budget = if over_budget.last() == Some(&previous) {
+                    AFTER_GAP_MAX_WORK
+                } else {
+                    POINT_MAX_WORK
+                };
+                assert_eq!(*max_work, budget, "{f} Hz");
+                // A solve checks the budget between its levels: its last level may overshoot
+                // it by a few factorisations (at most 6 seen).
+                let overshoot = 0.5 * POINT_MAX_WORK;
+                assert!(
+                    *work <= budget + overshoot,
+                    "{f} Hz: {work} spent of {budget}"
+                );
+                assert!(*eta_reached < 5.0, "{f} Hz: {eta_reached}");
+                let message = e.to_string();
+                assert!(message.contains(&format!("{f} Hz")), "{message}");
+                assert!(message.contains("budget of LU work"), "{message}");
+                over_budget.push(f);
+            }
+        }
+        previous = f;
+    }
+    // The frequencies up to 17 Hz but 3 Hz, and 60 Hz (contact holds to eta = 5).
+    assert!(computed.len() >= 9, "{computed:?}");
+    assert!(over_budget.iter().all(|&f| f > 2.0), "{over_budget:?}");
+    let search = |part: &[(f64, Option<f64>)]| {
+        (part.iter())
+            .map(|&(f, _)| contact_limit(&Groups::new(&bot, f, 0.0), ETA_TOLERANCE))
+            .collect::<Vec<_>>()
+    };
+    let half = computed.len() / 2;
+    let references = std::thread::scope(|scope| {
+        let first = scope.spawn(|| search(&computed[..half]));
+        let mut rest = search(&computed[half..]);
+        let Ok(mut all) = first.join() else {
+            panic!("the bracketing searches panicked")
+        };
+        all.append(&mut rest);
+        all
+    });
+    for (&(f, eta), reference) in computed.iter().zip(references) {
+        let want = reference.unwrap_or_else(|e| panic!("{f} Hz: {e}")).eta_max;
+        match (eta, want) {
+            (Some(eta), Some(want)) => assert!(
+                (eta - want).abs() <= DISPLAY_TOLERANCE * want,
+                "{f} Hz: curve {eta} vs bracketing {want}"
+            ),
+            (None, None) => {}
+            (got, want) => panic!("{f} Hz: curve {got:?} vs bracketing {want:?}"),
+        }
+    }
+}

@@ -114,7 +114,7 @@ pub fn linear_contact_limit(g: &Groups) -> Option<f64> {
 /// start from); [`SolveError::ContactLimitNotBracketed`] when contact still holds after
 /// the budget of orbit solves. The orbits share one [`Workspaces`].
 pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, SolveError> {
-    bracketed_search(&mut Workspaces::new(), g, tolerance).map(|s| s.limit)
+    bracketed_search(&mut Workspaces::new(), g, tolerance, f64::INFINITY).map(|s| s.limit)
 }
 
 /// What the bracketing search found, with what the curve needs to continue from it.
@@ -138,23 +138,36 @@ enum UpperEnd {
     NoOrbit(SolveError),
 }
 
-/// The bracketing search behind [`contact_limit`] (see its docs), reusing `workspaces`.
+/// The bracketing search behind [`contact_limit`] (see its docs), reusing `workspaces`,
+/// within `max_work` of LU work (in factorisations of the largest grid's Newton matrix,
+/// as [`Workspaces::factorisation_work`] counts; infinite for [`contact_limit`]): where a
+/// solve would need more, the search stops with [`SolveError::WorkBudgetExhausted`] (its
+/// `eta_reached` the largest eta found in contact, its `work` the search's).
 fn bracketed_search(
     workspaces: &mut Workspaces,
     g: &Groups,
     tolerance: f64,
+    max_work: f64,
 ) -> Result<Bracketed, SolveError> {
     let eta_linear = linear_contact_limit(g).ok_or(SolveError::NoStartingGuess {
         alpha: g.alpha,
         epsilon: g.epsilon,
     })?;
+    let work_start = workspaces.factorisation_work();
     let mut search = Search {
         workspaces,
         g,
         guess: None,
         evaluations: 0,
+        work_start,
+        max_work,
+        over_budget: None,
     };
-    let (lower, upper) = match search.bracket(eta_linear) {
+    let bracket = search.bracket(eta_linear);
+    if let Some(e) = search.over_budget_error(bracket.lower()) {
+        return Err(e);
+    }
+    let (lower, upper) = match bracket {
         Bracket::Found { lower, upper } => (lower, upper),
         Bracket::HoldsAtTop { lower } => {
             return Ok(Bracketed {
@@ -177,6 +190,9 @@ fn bracketed_search(
         }
     };
     let (lower, (upper_eta, upper_result)) = search.refine(lower, upper, tolerance);
+    if let Some(e) = search.over_budget_error(lower) {
+        return Err(e);
+    }
     Ok(Bracketed {
         limit: ContactLimit {
             eta_max: Some(0.5 * (lower.0 + upper_eta)),
@@ -212,6 +228,17 @@ enum Bracket {
     NotFound { lower: LowerEnd },
 }
 
+impl Bracket {
+    /// The lower end reached (in contact).
+    fn lower(&self) -> LowerEnd {
+        match self {
+            Bracket::Found { lower, .. }
+            | Bracket::HoldsAtTop { lower }
+            | Bracket::NotFound { lower } => *lower,
+        }
+    }
+}
+
 /// The state the bracketing search's phases share: the orbit solves at one frequency.
 struct Search<'a> {
     workspaces: &'a mut Workspaces,
@@ -220,9 +247,37 @@ struct Search<'a> {
     guess: Option<PeriodicOrbit>,
     /// Orbits solved.
     evaluations: usize,
+    /// [`Workspaces::factorisation_work`] when the search began.
+    work_start: f64,
+    /// The search's budget of LU work (see [`bracketed_search`]).
+    max_work: f64,
+    /// Set when a solve ran out of the budget: that solve's error. The search then stops:
+    /// its upper end is not known to be past the limit.
+    over_budget: Option<SolveError>,
 }
 
 impl Search<'_> {
+    /// LU work spent by the search so far.
+    fn work_spent(&self) -> f64 {
+        self.workspaces.factorisation_work() - self.work_start
+    }
+
+    /// The search's [`SolveError::WorkBudgetExhausted`] when a solve ran out of its
+    /// budget, with the largest eta in contact (`lower`) as `eta_reached`.
+    fn over_budget_error(&self, lower: LowerEnd) -> Option<SolveError> {
+        let iterations = match self.over_budget.as_ref()? {
+            SolveError::WorkBudgetExhausted { iterations, .. } => *iterations,
+            _ => 0,
+        };
+        Some(SolveError::WorkBudgetExhausted {
+            work: self.work_spent(),
+            max_work: self.max_work,
+            eta_reached: lower.0,
+            harmonics: self.guess.as_ref().map_or(0, |o| o.tau.len() / 2),
+            iterations,
+        })
+    }
+
     /// Grow eta by 1.25x from 0.9 eta_lin until contact is lost, it holds at eta = 5, or
     /// the budget is spent.
     fn bracket(&mut self, eta_linear: f64) -> Bracket {
@@ -245,7 +300,7 @@ impl Search<'_> {
                     }
                 }
             }
-            if self.evaluations > MAX_EVALUATIONS {
+            if self.evaluations > MAX_EVALUATIONS || self.over_budget.is_some() {
                 return Bracket::NotFound { lower };
             }
         }
@@ -263,7 +318,10 @@ impl Search<'_> {
         let mut side = 0i8;
         let mut lo_n = lo.1;
         let mut hi_n = hi.1.as_ref().ok().copied();
-        while hi.0 - lo.0 > tolerance * hi.0 && self.evaluations < MAX_EVALUATIONS {
+        while hi.0 - lo.0 > tolerance * hi.0
+            && self.evaluations < MAX_EVALUATIONS
+            && self.over_budget.is_none()
+        {
             let mid = match hi_n {
                 Some(hn) if hn < 0.0 && lo_n > 0.0 => {
                     let x = lo.0 + (hi.0 - lo.0) * lo_n / (lo_n - hn);
@@ -294,16 +352,35 @@ impl Search<'_> {
         (lo, hi)
     }
 
-    /// n_min of the orbit at `eta` (the solver's error if no orbit is found); keeps
-    /// in-contact orbits as the next guess.
+    /// n_min of the orbit at `eta` (the solver's error if no orbit is found), solved
+    /// within what is left of the budget of LU work (a solve that runs out of it sets
+    /// `over_budget`); keeps in-contact orbits as the next guess.
     fn n_min_at(&mut self, eta: f64) -> Result<f64, SolveError> {
         self.evaluations += 1;
-        let o = periodic_orbit_allowing_contact_loss_with(
-            self.workspaces,
-            &self.g.with_eta(eta),
-            self.guess.as_ref(),
-            Effort::CONTACT_SEARCH,
-        )?;
+        let effort = Effort {
+            max_work: self.max_work - self.work_spent(),
+            ..Effort::CONTACT_SEARCH
+        };
+        let solved = if effort.max_work > 0.0 {
+            periodic_orbit_allowing_contact_loss_with(
+                self.workspaces,
+                &self.g.with_eta(eta),
+                self.guess.as_ref(),
+                effort,
+            )
+        } else {
+            Err(SolveError::WorkBudgetExhausted {
+                work: self.work_spent(),
+                max_work: self.max_work,
+                eta_reached: 0.0,
+                harmonics: 0,
+                iterations: 0,
+            })
+        };
+        if let Err(e @ SolveError::WorkBudgetExhausted { .. }) = &solved {
+            self.over_budget = Some(e.clone());
+        }
+        let o = solved?;
         let n = o.n_min;
         if n > 0.0 {
             self.guess = Some(o);
@@ -371,6 +448,18 @@ const MAX_STEP_HALVINGS: usize = 2;
 const MAX_RATIO_CHANGE: f64 = 2.0;
 /// Oversampling of the grid when the minimum of n is located (as the orbit solver does).
 const MINIMUM_OVERSAMPLING: usize = 4;
+/// Most LU work one point of a [`ContactCurve`] may spend (continuation, bracketing search
+/// and polish together), in factorisations of the largest grid's Newton matrix (about
+/// 0.1 s each natively, see [`Workspaces::factorisation_work`]): about 1 s. Ordinary points
+/// spend 0.01-0.5 of it; the sharp orbits of a hard bot's family end (mu = 50 s/m above
+/// 25 Hz) need 50-300, and such a point is reported as not computed
+/// ([`SolveError::WorkBudgetExhausted`]) rather than holding the panel for half a minute.
+pub const POINT_MAX_WORK: f64 = 16.0;
+/// The budget of a point right after one that ran out of [`POINT_MAX_WORK`]: the sharp
+/// orbits that cost it hold over a range of frequencies, so the next point gets less
+/// before it is given up too, and a hard bot's curve ends in seconds. Points of ordinary
+/// orbits need far less than this.
+pub const AFTER_GAP_MAX_WORK: f64 = 4.0;
 
 /// How a point of the [`ContactCurve`] was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -467,6 +556,8 @@ pub struct ContactCurve {
     workspaces: Workspaces,
     grids: Grids,
     previous: Previous,
+    /// Whether the last point ran out of its budget of LU work.
+    after_gap: bool,
 }
 
 /// What the next frequency continues from.
@@ -560,11 +651,19 @@ impl ContactCurve {
             workspaces: Workspaces::new(),
             grids: Grids::new(),
             previous: Previous::Nothing,
+            after_gap: false,
         }
     }
 
     /// The point at `f_hz`, continuing from the previous one where possible.
     fn point(&mut self, f_hz: f64) -> Result<CurvePoint, CurveError> {
+        let max_work = if self.after_gap {
+            AFTER_GAP_MAX_WORK
+        } else {
+            POINT_MAX_WORK
+        };
+        let work_limit = self.work_done() + max_work;
+        self.grids.allow_work(max_work);
         let g = Groups::new(&self.bot, f_hz, 0.0);
         let not_found = |cause| CurveError::NotFound { f_hz, cause };
         let eta_linear = linear_contact_limit(&g).ok_or_else(|| {
@@ -619,8 +718,9 @@ impl ContactCurve {
                 return Ok(p);
             }
         }
-        self.bracketing(&g, f_hz, theta_e, eta_linear)
-            .map_err(not_found)
+        let work_start = work_limit - max_work;
+        self.bracketing(&g, (f_hz, theta_e, eta_linear), work_limit)
+            .map_err(|e| not_found(of_point_budget(e, self.work_done() - work_start, max_work)))
     }
 
     /// Contact at eta = 5 from the guess `x` there: holds (a point with no limit), or is
@@ -728,16 +828,25 @@ impl ContactCurve {
         })
     }
 
-    /// The bracketing search at `g`, then Newton on the orbit with eta from its last orbit
-    /// in contact, so that the next frequency can continue from a limit orbit.
+    /// LU work done by both caches so far.
+    fn work_done(&self) -> f64 {
+        self.workspaces.factorisation_work() + self.grids.workspaces.factorisation_work()
+    }
+
+    /// The bracketing search at `g` (at f (Hz), about theta_e, with eta_lin), then Newton
+    /// on the orbit with eta from its last orbit in contact, so that the next frequency
+    /// can continue from a limit orbit; both until [`ContactCurve::work_done`] reaches
+    /// `work_limit` ([`SolveError::WorkBudgetExhausted`] when the search needs more; an
+    /// unfinished polish leaves the search's answer).
     fn bracketing(
         &mut self,
         g: &Groups,
-        f_hz: f64,
-        theta_e: f64,
-        eta_linear: f64,
+        (f_hz, theta_e, eta_linear): (f64, f64, f64),
+        work_limit: f64,
     ) -> Result<CurvePoint, SolveError> {
-        let found = bracketed_search(&mut self.workspaces, g, DISPLAY_TOLERANCE)?;
+        let max_work = work_limit - self.work_done();
+        let found = bracketed_search(&mut self.workspaces, g, DISPLAY_TOLERANCE, max_work)?;
+        self.grids.allow_work(work_limit - self.work_done());
         let mut point = CurvePoint {
             f_hz,
             eta_max: found.limit.eta_max,
@@ -789,11 +898,39 @@ impl Iterator for ContactCurve {
 
     fn next(&mut self) -> Option<Self::Item> {
         let f_hz = self.frequencies.next()?;
-        Some(self.point(f_hz).map(|mut p| {
+        let r = self.point(f_hz);
+        self.after_gap = matches!(
+            r,
+            Err(CurveError::NotFound {
+                cause: SolveError::WorkBudgetExhausted { .. },
+                ..
+            })
+        );
+        Some(r.map(|mut p| {
             let reason = p.family_end.as_ref().map(|end| &end.reason);
             p.limit_kind = p.eta_max.map(|_| LimitKind::of_failure(reason));
             p
         }))
+    }
+}
+
+/// The search's error with, where it ran out of LU work, the point's `work` and budget
+/// `max_work` in place of the search's own.
+fn of_point_budget(error: SolveError, work: f64, max_work: f64) -> SolveError {
+    match error {
+        SolveError::WorkBudgetExhausted {
+            eta_reached,
+            harmonics,
+            iterations,
+            ..
+        } => SolveError::WorkBudgetExhausted {
+            work,
+            max_work,
+            eta_reached,
+            harmonics,
+            iterations,
+        },
+        other => other,
     }
 }
 
@@ -844,6 +981,8 @@ enum LimitFailure {
     LeftDomain,
     /// The spectrum had not decayed with the most harmonics allowed.
     Unresolved { harmonics: usize },
+    /// The point's budget of LU work ([`POINT_MAX_WORK`]) was spent.
+    OverBudget,
 }
 
 /// The equation added to the collocation equations, with eta as the extra unknown.
@@ -944,13 +1083,22 @@ fn cardinal(n: usize, delta: f64) -> f64 {
 #[derive(Debug)]
 struct Grids {
     workspaces: Workspaces,
+    /// The [`Workspaces::factorisation_work`] of `workspaces` past which Newton stops
+    /// ([`LimitFailure::OverBudget`]): the current point's budget.
+    work_limit: f64,
 }
 
 impl Grids {
     fn new() -> Self {
         Grids {
             workspaces: Workspaces::with_extra_unknown(),
+            work_limit: f64::INFINITY,
         }
+    }
+
+    /// Allow `max_work` more LU work from now on.
+    fn allow_work(&mut self, max_work: f64) {
+        self.work_limit = self.workspaces.factorisation_work() + max_work;
     }
 
     /// Newton on the orbit together with eta of `system` from (`x`, `eta`), on the
@@ -974,6 +1122,9 @@ impl Grids {
         let mut eta = eta;
         let mut iterations = 0;
         loop {
+            if self.workspaces.factorisation_work() > self.work_limit {
+                return Err(LimitFailure::OverBudget);
+            }
             let k = x.len() / 2;
             // Below the neighbour's resolution the level is a stepping stone: converge loosely.
             let tolerance = if k < k_resolved {
@@ -1010,8 +1161,9 @@ impl Grids {
         eta: f64,
         tolerance: Tolerance,
     ) -> Result<(Unknowns, f64, usize), LimitFailure> {
+        let work_left = self.work_limit - self.workspaces.factorisation_work();
         let ws = self.workspaces.get(x.len());
-        let mut newton = LimitNewton::start(system, ws, x, eta, tolerance)?;
+        let mut newton = LimitNewton::start(system, ws, (x, eta), tolerance, work_left)?;
         for iteration in 1..=MAX_LIMIT_ITERATIONS {
             if newton.iteration()? == Progress::Converged {
                 return Ok((newton.x, newton.eta, iteration));
@@ -1059,16 +1211,19 @@ struct LimitNewton<'a> {
     step: Vec<f64>,
     /// Whether the factors are those of the Newton matrix at the current iterate.
     fresh: bool,
+    /// LU work this solve may still spend (in factorisations of the largest grid's matrix).
+    work_left: f64,
 }
 
 impl<'a> LimitNewton<'a> {
-    /// The residual and factorised Jacobian at (`x`, `eta`).
+    /// The residual and factorised Jacobian at (`x`, `eta`), with `work_left` of LU work to
+    /// spend.
     fn start(
         system: &'a LimitSystem,
         ws: &'a mut Workspace,
-        x: Unknowns,
-        eta: f64,
+        (x, eta): (Unknowns, f64),
         tolerance: Tolerance,
+        work_left: f64,
     ) -> Result<Self, LimitFailure> {
         let size = 2 * x.len() + 1;
         let mut newton = LimitNewton {
@@ -1082,13 +1237,20 @@ impl<'a> LimitNewton<'a> {
             res: f64::INFINITY,
             step: vec![0.0; size],
             fresh: true,
+            work_left,
         };
         newton.refresh()?;
         Ok(newton)
     }
 
-    /// A fresh residual and LU-factorised Jacobian at the current iterate.
+    /// A fresh residual and LU-factorised Jacobian at the current iterate, if the budget
+    /// allows one more factorisation.
     fn refresh(&mut self) -> Result<(), LimitFailure> {
+        if !(self.work_left > 0.0) {
+            return Err(LimitFailure::OverBudget);
+        }
+        // The unit of Workspaces::factorisation_work: the largest grid's 1026 unknowns.
+        self.work_left -= (self.step.len() as f64 / 1026.0).powi(3);
         self.res = self
             .system
             .evaluate(self.ws, &self.x, self.eta, true)
