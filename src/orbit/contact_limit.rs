@@ -13,7 +13,9 @@
 //!   orbit at the limit and eta are solved together by Newton's method on the collocation
 //!   equations plus the extra equation n(tau*) = 0 at the orbit's minimum of n (tau*
 //!   re-located each iteration), starting from the neighbouring frequency's limit orbit.
-//!   Where that fails the point falls back on [`contact_limit`].
+//!   Where that fails the point falls back on [`contact_limit`]. Each point spends at most
+//!   a budget of LU work ([`POINT_MAX_WORK`]); a point that needs more is reported as not
+//!   computed, with the budget and the largest eta found in contact.
 
 use crate::error::SolveError;
 use crate::model::groups::Groups;
@@ -450,16 +452,18 @@ const MAX_RATIO_CHANGE: f64 = 2.0;
 const MINIMUM_OVERSAMPLING: usize = 4;
 /// Most LU work one point of a [`ContactCurve`] may spend (continuation, bracketing search
 /// and polish together), in factorisations of the largest grid's Newton matrix (about
-/// 0.1 s each natively, see [`Workspaces::factorisation_work`]): about 1 s. Ordinary points
-/// spend 0.01-0.5 of it; the sharp orbits of a hard bot's family end (mu = 50 s/m above
-/// 25 Hz) need 50-300, and such a point is reported as not computed
-/// ([`SolveError::WorkBudgetExhausted`]) rather than holding the panel for half a minute.
+/// 0.1 s each natively, see [`Workspaces::factorisation_work`]); a solve checks it between
+/// its levels, so its last level may overshoot it by a few. Ordinary points spend 0.01-2
+/// of it, the costliest point of the bots of `tests/contact_limit.rs` 11; the sharp orbits
+/// near a hard bot's family end (mu = 50 s/m above 20 Hz: 100-256 harmonics) need 20-300,
+/// and such a point is reported as not computed ([`SolveError::WorkBudgetExhausted`] in
+/// [`CurveError::NotFound`]) rather than holding the panel for up to 40 s.
 pub const POINT_MAX_WORK: f64 = 16.0;
-/// The budget of a point right after one that ran out of [`POINT_MAX_WORK`]: the sharp
-/// orbits that cost it hold over a range of frequencies, so the next point gets less
-/// before it is given up too, and a hard bot's curve ends in seconds. Points of ordinary
-/// orbits need far less than this.
-pub const AFTER_GAP_MAX_WORK: f64 = 4.0;
+/// The budget of a point right after one that ran out of its budget: the sharp orbits that
+/// cost it hold over a range of frequencies, so the next point gets less before it is
+/// given up too, and a hard bot's curve ends in seconds (the points of ordinary orbits
+/// that follow, as for mu = 50 s/m from 5 to 19 Hz after 3 Hz, need less than this).
+pub const AFTER_GAP_MAX_WORK: f64 = 2.0;
 
 /// How a point of the [`ContactCurve`] was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -518,7 +522,10 @@ pub struct CurvePoint {
 /// No contact limit at one frequency of a [`ContactCurve`].
 #[derive(Debug, Clone, PartialEq)]
 pub enum CurveError {
-    /// Neither continuation nor the bracketing search found the limit at `f_hz`.
+    /// Neither continuation nor the bracketing search found the limit at `f_hz`; a
+    /// `cause` [`SolveError::WorkBudgetExhausted`] says the point was given up at its
+    /// budget of LU work ([`POINT_MAX_WORK`]), its `eta_reached` the largest eta found in
+    /// contact.
     NotFound {
         /// Frequency f (Hz).
         f_hz: f64,
@@ -556,7 +563,8 @@ pub struct ContactCurve {
     workspaces: Workspaces,
     grids: Grids,
     previous: Previous,
-    /// Whether the last point ran out of its budget of LU work.
+    /// Whether the last point ran out of its budget of LU work (the next one then gets
+    /// [`AFTER_GAP_MAX_WORK`]).
     after_gap: bool,
 }
 
