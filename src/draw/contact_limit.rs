@@ -227,6 +227,36 @@ fn clip_at_top(points: &[(f64, f64)], top: f64) -> (Vec<Vec<(f64, f64)>>, Vec<f6
     (runs, crossings)
 }
 
+/// The full model's limits of `data` (f, eta_max) in runs that no frequency of the search's
+/// grid without a result (a point not computed) interrupts: no line is drawn across such a
+/// gap. Frequencies where contact holds up to eta = 5 (no limit) do not interrupt a run.
+fn runs_between_gaps(data: &ContactLimitData) -> Vec<Vec<(f64, f64)>> {
+    let step = (data.f_max_hz - data.f_min_hz) / (data.full_total.max(2) - 1) as f64;
+    let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    let mut last_f: Option<f64> = None;
+    for &(f, v) in &data.full {
+        if last_f.is_some_and(|fp| f - fp > step * 1.0001) {
+            runs.push(Vec::new());
+        }
+        last_f = Some(f);
+        if let (Some(v), Some(run)) = (v, runs.last_mut()) {
+            run.push((f, v));
+        }
+    }
+    runs
+}
+
+/// Each of `runs` cut where it leaves the axis at `top` ([`clip_at_top`]), together.
+fn clip_runs_at_top(runs: &[Vec<(f64, f64)>], top: f64) -> (Vec<Vec<(f64, f64)>>, Vec<f64>) {
+    let (mut inside, mut crossings) = (Vec::new(), Vec::new());
+    for run in runs {
+        let (i, c) = clip_at_top(run, top);
+        inside.extend(i);
+        crossings.extend(c);
+    }
+    (inside, crossings)
+}
+
 /// The chart's curves cut where they leave the eta axis at `top`.
 struct ContactCurves {
     /// Top of the eta axis.
@@ -238,7 +268,8 @@ struct ContactCurves {
     /// Which of `full_points` are where the force balance becomes singular (the others
     /// are where contact is lost).
     singular: Vec<bool>,
-    /// The full model's runs inside the axis, and where they leave it (Hz).
+    /// The full model's runs inside the axis (interrupted where a point was not
+    /// computed), and where they leave it (Hz).
     full: (Vec<Vec<(f64, f64)>>, Vec<f64>),
     /// Frequencies where the full model keeps contact above the axis (Hz).
     beyond: Vec<f64>,
@@ -266,7 +297,7 @@ impl ContactCurves {
         ContactCurves {
             top,
             linear: clip_at_top(&data.linear, top),
-            full: clip_at_top(&full_points, top),
+            full: clip_runs_at_top(&runs_between_gaps(data), top),
             full_points,
             singular,
             beyond,
@@ -542,6 +573,38 @@ mod tests {
         assert_eq!(runs.len(), 2);
         assert_eq!(runs[0], vec![(0.0, 1.0), (0.5, 2.0)]);
         assert_eq!(runs[1], vec![(1.5, 2.0), (2.0, 1.0)]);
+    }
+
+    /// A frequency of the search's grid without a result (a point not computed) cuts the
+    /// full model's line; one where contact holds up to eta = 5 does not.
+    #[test]
+    fn a_point_not_computed_leaves_a_gap_in_the_full_model_line() {
+        let data = ContactLimitData {
+            f_min_hz: 0.0,
+            f_max_hz: 5.0,
+            linear: vec![],
+            full: vec![
+                (0.0, Some(1.0)),
+                (1.0, Some(1.2)),
+                (3.0, Some(1.4)),
+                (4.0, None),
+                (5.0, Some(1.5)),
+            ],
+            full_kinds: vec![],
+            full_total: 6,
+            drive: vec![],
+            f_current_hz: 0.0,
+        };
+        let runs = runs_between_gaps(&data);
+        assert_eq!(
+            runs,
+            vec![vec![(0.0, 1.0), (1.0, 1.2)], vec![(3.0, 1.4), (5.0, 1.5)]]
+        );
+        let (inside, crossings) = clip_runs_at_top(&runs, 1.45);
+        assert_eq!(inside.len(), 2, "{inside:?}");
+        assert_eq!(inside[0], vec![(0.0, 1.0), (1.0, 1.2)]);
+        assert_eq!(crossings.len(), 1);
+        assert!((crossings[0] - 4.0).abs() < 1e-12, "{crossings:?}");
     }
 
     #[test]

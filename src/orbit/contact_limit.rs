@@ -989,7 +989,8 @@ enum LimitFailure {
     LeftDomain,
     /// The spectrum had not decayed with the most harmonics allowed.
     Unresolved { harmonics: usize },
-    /// The point's budget of LU work ([`POINT_MAX_WORK`]) was spent.
+    /// The point's budget of LU work ([`POINT_MAX_WORK`], or [`AFTER_GAP_MAX_WORK`]) was
+    /// spent.
     OverBudget,
 }
 
