@@ -9,15 +9,18 @@
 //               {type: "panic"}   (tests) trap on purpose before the next point
 // Messages out: {type: "ready"} | {type: "init-failed", error}
 //               {type: "points", generation, records: Float64Array}
-//               {type: "hopping-pass", generation}   the contact pass is posted; hopping points follow
+//               {type: "slow-pass", generation}   the contact pass is posted; retry and/or hopping points follow
 //               {type: "done", generation}
 //               {type: "failed", generation, error}   the share could not be started
 //               {type: "trapped", generation, error}  the instance trapped; the worker stops
 //
-// After its contact points the share runs its hopping pass (the hybrid model at its
-// contact-lost points, every 4th first; 50-300 ms a point): `solveNext` returns those
-// records too, each a contact-lost point's record again with its hopping part. The batch
-// that ends the contact pass is posted at once (`contactPassDone`).
+// After its contact points the share runs its retry pass (each point the contact pass left
+// not converged solved again as the CLI solves it: the reference effort, then RK4 shooting
+// and the hybrid model; every 4th first; 0.1 s to seconds a point), then its hopping pass
+// (the hybrid model at its contact-lost points, every 4th first; 50-300 ms a point):
+// `solveNext` returns those records too, a retried point's record replacing its
+// not-converged one, a hopping record repeating a contact-lost point's with its hopping
+// part. The batch that ends the contact pass is posted at once (`contactPassDone`).
 //
 // Cancellation: between points the worker yields to its event loop at least every
 // YIELD_MS, so a newer job posted meanwhile is seen there and the old one is abandoned.
@@ -55,16 +58,16 @@ async function solve({ generation, query, indices }) {
       const record = share.solveNext();
       if (record === undefined) break;
       batch.push(record);
-      // The last contact point is posted at once, not after the first hopping point
-      // (50-300 ms): the page's curve is complete with it.
+      // The last contact point is posted at once, not after the first retry or hopping
+      // point (50 ms to seconds): the page's curve is complete with it.
       const contactEnds = !contactPosted && share.contactPassDone();
       if (contactEnds) contactPosted = true;
       if (contactEnds || performance.now() - since >= YIELD_MS) {
         post(generation, batch, length);
         batch = [];
-        // A hopping point is not interrupted: the pool replaces this worker instead when a
-        // new job comes meanwhile (www/js/sweep-pool.js).
-        if (contactEnds && share.hoppingPassAhead()) self.postMessage({ type: "hopping-pass", generation });
+        // A retry or hopping point is not interrupted: the pool replaces this worker instead
+        // when a new job comes meanwhile (www/js/sweep-pool.js).
+        if (contactEnds && share.slowPassAhead()) self.postMessage({ type: "slow-pass", generation });
         await yieldToEvents();
         since = performance.now();
         if (worker.latest !== null) break; // a newer job: drop this one

@@ -9,6 +9,8 @@
 //! fallback), or from [`SweepShare`]s running elsewhere (Web Workers), whose results cross
 //! as small numeric records ([`FullPointRecord`]), never as orbits.
 
+pub mod retry;
+
 use super::hopping::{HoppingOutcome, HoppingPass};
 use super::settings::Settings;
 use super::vary::{ParameterRange, VariedParameter, VaryError};
@@ -22,6 +24,7 @@ use crate::report::point::{
 };
 use crate::report::sweep::{SweepJob, SweepPoint};
 use crate::report::Units;
+use retry::RetryPass;
 use std::fmt;
 use std::hash::{Hash, Hasher};
 
@@ -706,16 +709,20 @@ impl FullPointRecord {
 
 /// The part of the sweep one worker computes: its own grid indices, in order, each orbit
 /// the starting guess at its next point (continuation along its own points), at the same
-/// interactive effort and with the same code as the main-thread sweep; then the hopping
-/// pass over its contact-lost points ([`HoppingPass`]), one point per call as well.
+/// interactive effort and with the same code as the main-thread sweep; then the retry pass
+/// over the points it left not converged ([`RetryPass`]: each solved as the CLI solves
+/// it), then the hopping pass over its contact-lost points ([`HoppingPass`]), one point
+/// per call as well.
 #[derive(Debug, Clone)]
 pub struct SweepShare {
     curve_id: f64,
     indices: Vec<usize>,
-    /// The bot at each of the share's points (one bot along a frequency sweep).
-    bots: Vec<BotParams>,
+    /// The bot and drive at each of the share's points.
+    sites: Vec<SweepPoint>,
     job: SweepJob,
-    /// The hopping pass, once the contact pass is done.
+    /// The retry pass, once the contact pass is done.
+    retry: Option<RetryPass>,
+    /// The hopping pass, once the retry pass is done.
     hopping: Option<HoppingPass>,
 }
 
@@ -742,8 +749,9 @@ impl SweepShare {
         Ok(SweepShare {
             curve_id: key.id(),
             indices: indices.to_vec(),
-            bots: points.iter().map(|p| p.bot).collect(),
+            sites: points,
             job: job.interactive(),
+            retry: None,
             hopping: None,
         })
     }
@@ -753,36 +761,59 @@ impl SweepShare {
         self.curve_id
     }
 
-    /// Points of this share not solved yet: of the contact pass, then of the hopping pass
-    /// (counted once the contact pass is done).
+    /// Points of this share not solved yet: of the contact pass, then of the retry and
+    /// the hopping pass (each counted once it has started).
     pub fn remaining(&self) -> usize {
         self.indices.len() - self.job.reports().len()
+            + self.retry.as_ref().map_or(0, RetryPass::remaining)
             + self.hopping.as_ref().map_or(0, HoppingPass::remaining)
     }
 
-    /// Whether every point of the share's contact pass is solved (the hopping pass, if
-    /// any, comes next): the records so far complete the share's part of the curve.
+    /// Whether every point of the share's contact pass is solved (the retry and hopping
+    /// passes, if any, come next): the records so far complete the share's part of the
+    /// curve.
     pub fn contact_pass_done(&self) -> bool {
         self.job.reports().len() == self.indices.len()
+    }
+
+    /// Whether the contact pass is done and some of its points have `status`.
+    fn contact_pass_left(&self, status: FullStatus) -> bool {
+        self.contact_pass_done() && (self.job.reports().iter()).any(|r| r.full.status == status)
+    }
+
+    /// Whether a retry pass follows the finished contact pass: some point did not
+    /// converge and the pass has not run through yet.
+    pub fn retry_pass_ahead(&self) -> bool {
+        match &self.retry {
+            None => self.contact_pass_left(FullStatus::NotConverged),
+            Some(pass) => pass.remaining() > 0,
+        }
     }
 
     /// Whether a hopping pass follows the finished contact pass: some point lost contact
     /// and the pass has not run through yet.
     pub fn hopping_pass_ahead(&self) -> bool {
-        let lost = || (self.job.reports().iter()).any(|r| r.full.status == FullStatus::ContactLost);
-        self.contact_pass_done()
-            && self
-                .hopping
-                .as_ref()
-                .map_or_else(lost, |pass| pass.remaining() > 0)
+        match &self.hopping {
+            None => self.contact_pass_left(FullStatus::ContactLost),
+            Some(pass) => pass.remaining() > 0,
+        }
     }
 
-    /// Solve the next point of the share (the contact pass, then the hopping pass, whose
-    /// records repeat a contact-lost point's with its hopping part); None once all are
-    /// done.
+    /// Whether points that are not interrupted follow the finished contact pass (the
+    /// retry pass, 0.1 s to seconds a point, or the hopping pass, 50-300 ms a point): the
+    /// worker says so, and the page keeps a standby worker for the next curve meanwhile.
+    pub fn slow_pass_ahead(&self) -> bool {
+        self.retry_pass_ahead() || self.hopping_pass_ahead()
+    }
+
+    /// Solve the next point of the share (the contact pass, then the retry pass, whose
+    /// records replace a not-converged point's, then the hopping pass, whose records
+    /// repeat a contact-lost point's with its hopping part); None once all are done.
     pub fn solve_next(&mut self) -> Option<FullPointRecord> {
         if !self.job.step() {
-            return self.solve_next_hopping();
+            return self
+                .solve_next_retry()
+                .or_else(|| self.solve_next_hopping());
         }
         let done = self.job.reports().len();
         let report = self.job.reports().last()?;
@@ -793,11 +824,29 @@ impl SweepShare {
         ))
     }
 
+    /// The next point of the retry pass (started when first asked for).
+    fn solve_next_retry(&mut self) -> Option<FullPointRecord> {
+        let sites = &self.sites;
+        let pass = self
+            .retry
+            .get_or_insert_with(|| RetryPass::new(self.job.reports(), |i| sites.get(i).copied()));
+        let (position, report) = pass.solve_next()?;
+        Some(FullPointRecord::of(
+            self.curve_id,
+            *self.indices.get(position)?,
+            &report,
+        ))
+    }
+
     /// The next point of the hopping pass (started when first asked for).
     fn solve_next_hopping(&mut self) -> Option<FullPointRecord> {
         if self.hopping.is_none() {
-            let bots = &self.bots;
-            let bot_at = |i: usize| bots.get(i).or(bots.first()).copied().unwrap_or_default();
+            let sites = &self.sites;
+            let bot_at = |i: usize| {
+                (sites.get(i).or(sites.first()))
+                    .map(|p| p.bot)
+                    .unwrap_or_default()
+            };
             self.hopping = Some(HoppingPass::new(self.job.reports(), bot_at));
         }
         let (position, report) = self.hopping.as_mut()?.solve_next()?;
@@ -823,6 +872,8 @@ pub struct FullCurve {
     /// The values of the varied parameter where there is no valid point.
     gaps: Vec<AxisGap>,
     points: Vec<Option<PointReport>>,
+    /// Where each point stands in the workers' retry pass.
+    retry: Vec<Retry>,
     filled: usize,
     /// The main-thread sweep over the whole grid, in frequency order (see
     /// [`FullCurve::advance`]).
@@ -842,6 +893,7 @@ impl FullCurve {
             id: key.id(),
             summary: BotSummary::new(&key.bot)?,
             points: vec![None; frequencies.len()],
+            retry: vec![Retry::NotNeeded; frequencies.len()],
             frequencies,
             sites: Vec::new(),
             gaps: Vec::new(),
@@ -872,6 +924,7 @@ impl FullCurve {
             id: key.id(),
             summary,
             points: vec![None; grid.len()],
+            retry: vec![Retry::NotNeeded; grid.len()],
             frequencies: grid.iter().map(|p| p.drive.freq_hz).collect(),
             sites,
             gaps,
@@ -935,6 +988,7 @@ impl FullCurve {
         let index = self.job.reports().len() - 1;
         if let Some(report) = self.job.reports().last() {
             if self.points[index].is_none() {
+                self.retry[index] = Retry::first(report);
                 self.points[index] = Some(report.clone());
                 self.filled += 1;
             }
@@ -945,7 +999,11 @@ impl FullCurve {
     /// Record points solved elsewhere: `numbers` is a run of [`FullPointRecord`]s (as
     /// [`FullPointRecord::to_numbers`]). Either every record is taken or, on the first
     /// bad one, none is; a point already known is kept, but takes the hopping part of a
-    /// record that has one (the workers' hopping pass). Returns how many were new.
+    /// record that has one (the workers' hopping pass), except that a point that arrived
+    /// not converged is replaced by the next record of it, whatever its status: a share
+    /// sends a point's contact-pass record once, and only its retry pass sends a
+    /// not-converged point again ([`retry::RetryPass`], the CLI's solve). Returns how many
+    /// were new.
     pub fn push(&mut self, numbers: &[f64]) -> Result<usize, FullCurveError> {
         if numbers.len() % FullPointRecord::LEN != 0 {
             return Err(FullCurveError::RecordLength { len: numbers.len() });
@@ -961,9 +1019,14 @@ impl FullCurve {
         for (index, hopping, report) in reports {
             match &mut self.points[index] {
                 None => {
+                    self.retry[index] = Retry::first(&report);
                     self.points[index] = Some(report);
                     self.filled += 1;
                     new += 1;
+                }
+                Some(known) if self.retry[index] == Retry::Waiting => {
+                    *known = report;
+                    self.retry[index] = Retry::Done;
                 }
                 Some(known) if hopping.is_some() && known.full.status == report.full.status => {
                     known.full.hybrid = report.full.hybrid;
@@ -972,6 +1035,21 @@ impl FullCurve {
             }
         }
         Ok(new)
+    }
+
+    /// (points retried, points to retry: those that arrived not converged, points not
+    /// converged now) of the curve so far: the workers' retry pass solves each point the
+    /// contact pass left not converged again, as the CLI does ([`retry::RetryPass`]).
+    pub fn retry_progress(&self) -> (usize, usize, usize) {
+        let not_converged = (self.reports())
+            .filter(|r| r.full.status == FullStatus::NotConverged)
+            .count();
+        let (done, total) = self.retry.iter().fold((0, 0), |(done, total), r| match r {
+            Retry::NotNeeded => (done, total),
+            Retry::Waiting => (done, total + 1),
+            Retry::Done => (done + 1, total + 1),
+        });
+        (done, total, not_converged)
     }
 
     /// (points with the hopping pass's outcome, contact-lost points) of the curve so far.
@@ -1135,6 +1213,27 @@ impl FullCurve {
             .zip(values)
             .filter_map(|(r, v)| r.as_ref().map(|r| (v, r)))
             .collect()
+    }
+}
+
+/// Where a point of a [`FullCurve`] stands in the workers' retry pass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Retry {
+    /// Not solved yet, or solved by the contact pass with an answer.
+    NotNeeded,
+    /// The contact pass left it not converged; its retry record has not arrived.
+    Waiting,
+    /// Its retry record arrived and replaced the contact pass's.
+    Done,
+}
+
+impl Retry {
+    /// The retry state of a point whose first report is `report`.
+    fn first(report: &PointReport) -> Self {
+        match report.full.status {
+            FullStatus::NotConverged => Retry::Waiting,
+            _ => Retry::NotNeeded,
+        }
     }
 }
 

@@ -26,6 +26,7 @@ mod hopping;
 mod map;
 mod measured_canvas;
 mod pins;
+mod retry;
 use measured_canvas::{Measured, MeasuredCanvas};
 mod tracking;
 pub use tracking::FromRest;
@@ -225,7 +226,8 @@ pub fn sweep_record_length() -> usize {
 
 /// A share of the full-model sweep, solved in a Web Worker: the grid indices given, in
 /// order, each orbit the starting guess at the next (continuation along its own points),
-/// with exactly the main-thread sweep's effort and code.
+/// with exactly the main-thread sweep's effort and code; then its retry pass (the points
+/// left not converged, solved as the CLI solves them) and its hopping pass.
 #[wasm_bindgen]
 pub struct SweepWorker {
     share: SweepShare,
@@ -267,8 +269,8 @@ impl SweepWorker {
         self.share.remaining()
     }
 
-    /// Whether the share's contact pass is complete (its hopping pass, 50-300 ms a point,
-    /// comes next): the worker posts what it has at once then, so that the curve is
+    /// Whether the share's contact pass is complete (its retry and hopping passes, 50 ms
+    /// to seconds a point, come next): the worker posts what it has at once then, so that the curve is
     /// complete on the page without waiting for the first hopping point.
     #[wasm_bindgen(js_name = contactPassDone)]
     pub fn contact_pass_done(&self) -> bool {
@@ -280,6 +282,14 @@ impl SweepWorker {
     #[wasm_bindgen(js_name = hoppingPassAhead)]
     pub fn hopping_pass_ahead(&self) -> bool {
         self.share.hopping_pass_ahead()
+    }
+
+    /// Whether points that are not interrupted follow the contact pass: the retry pass
+    /// (some point did not converge; 0.1 s to seconds a point) or the hopping pass. The
+    /// worker says so, and the page keeps a standby worker for the next curve meanwhile.
+    #[wasm_bindgen(js_name = slowPassAhead)]
+    pub fn slow_pass_ahead(&self) -> bool {
+        self.share.slow_pass_ahead()
     }
 
     /// Solve the next point of the share and return its record (a `Float64Array` of

@@ -10,6 +10,7 @@ import assert from "node:assert/strict";
 import { join } from "node:path";
 import { readFile } from "node:fs/promises";
 import { useBrowser, serve, openPage, artifacts } from "./harness.mjs";
+import { keepContactPassChart, contactPassChart } from "./contact-pass.mjs";
 
 const env = useBrowser();
 
@@ -127,14 +128,17 @@ test("ticks: nice steps, fewest digits, a true minus; the legend in the page's n
 
 // The interactive sweep of this bot (found in a random sample) does not converge above
 // about 14 Hz; mu = 50 at eta = 0.7 was the not-converged case before the singular force
-// balance had a name of its own (issue 15): its gap is that boundary, marked as such.
+// balance had a name of its own (issue 15): its gap is that boundary, marked as such. The
+// sweep workers' retry pass then solves those points again as the CLI does, which leaves
+// none not converged (tests/e2e/sweep.test.mjs): the gap checked is the chart drawn when
+// the contact pass completed, before the retry (./contact-pass.mjs).
 const NOT_CONVERGED = "?k=41.49&alpha=21.9&M=18.8&L=8.2&mu=30.84&f=45.46&eta=0.97";
 
 test("gaps: not-converged and singular frequencies are marked and explained; a current f outside the range has an arrow", async () => {
-  const ctx = await env.open(NOT_CONVERGED, { viewport: { width: 1280, height: 900 } });
-  const texts = JSON.parse(await ctx.page.getAttribute("#chart", "data-labels")).map((l) => l.text);
+  const ctx = await env.open(NOT_CONVERGED, { viewport: { width: 1280, height: 900 } }, keepContactPassChart);
+  const { labels: texts, notes } = await contactPassChart(ctx.page);
   assert.ok(texts.some((t) => t.includes("not converged")), texts.join(" | "));
-  assert.match(await ctx.page.textContent("#chart-notes"), /did not converge at \d+ of 256 frequencies .*Newton/);
+  assert.match(notes, /did not converge at \d+ of 256 frequencies .*Newton/);
   await ctx.context.close();
   const singular = await env.open("?mu=50&eta=0.7", { viewport: { width: 1280, height: 900 } });
   const ts = JSON.parse(await singular.page.getAttribute("#chart", "data-labels")).map((l) => l.text);

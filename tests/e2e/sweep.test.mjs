@@ -7,7 +7,8 @@ import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
 import { execFileSync } from "node:child_process";
-import { useBrowser, root } from "./harness.mjs";
+import { useBrowser, root, nativePoint } from "./harness.mjs";
+import { keepContactPassChart, contactPassChart } from "./contact-pass.mjs";
 
 const env = useBrowser();
 
@@ -247,4 +248,79 @@ test("the SIMD and the scalar build give the same read-outs", async () => {
     await simd.context.close();
     await scalar.context.close();
   }
+});
+
+// The retry pass (docs/MODEL.md, "The page's retry pass"): after its contact points each
+// worker solves the points it left not converged again as the CLI's `point` does (the
+// reference effort, then RK4 shooting and the hybrid model). This bot's interactive sweep
+// misses most orbits above about 14 Hz (tests/e2e/charts.test.mjs uses it as its gap); the
+// CLI's `curve` solves every one of them.
+const MISSED = "?k=41.49&alpha=21.9&M=18.8&L=8.2&mu=30.84&f=45.46&eta=0.97";
+const MISSED_FLAGS = ["--stiffness-mnm", "41.49", "--alpha-deg", "21.9", "--mass-g", "18.8", "--length-mm", "8.2", "--mu", "30.84", "--eta", "0.97"];
+
+/**
+ * Agreement of a retried point's `<w>` with the CLI's `point` at the same f: the same code
+ * on the same numbers, but the page's wasm build and the native CLI round differently (their
+ * sin, cos and exp differ in the last bit), which Newton's method carries to its stopping
+ * rule's 1e-10 at most; relative to max(|<w>|, 1e-3).
+ */
+const SAME_CODE_PATH = 1e-8;
+
+test("the retry pass solves the contact pass's not-converged points as the CLI does: none is left", async () => {
+  const ctx = await open(MISSED, keepContactPassChart);
+  const { page } = ctx;
+  const first = await contactPassChart(page);
+  assert.ok(first.notConverged >= 100, `not converged after the contact pass: ${first.notConverged}`);
+  const missed = parseCsv(first.csv).filter((r) => r.status === "not_converged").map((r) => Number(r.f_hz));
+  assert.ok(missed.length >= first.notConverged - 10, `${missed.length} of ${first.notConverged}`);
+  // The chart is ready while the retry pass runs, and says so; the count falls as it goes.
+  assert.equal(await page.getAttribute("#chart", "data-state"), "ready");
+  await page.waitForFunction((n) => Number(document.getElementById("chart").dataset.notConverged) < n, first.notConverged, { timeout: 60000 });
+  assert.match(await page.textContent("#chart-status"), /ready; solving again where it did not converge, \d+ of \d+/);
+  const started = Date.now();
+  await page.waitForSelector('#chart[data-retry-state="ready"]', { timeout: 900000 });
+  const retryS = (Date.now() - started) / 1000;
+  const cli = nativeCurve(MISSED_FLAGS);
+  const cliMissed = cli.filter((r) => r.status === "not_converged").length;
+  assert.equal(Number(await page.getAttribute("#chart", "data-not-converged")), cliMissed, `the CLI's curve leaves ${cliMissed}`);
+  assert.equal(await page.textContent("#chart-status"), "full model: ready");
+  const labels = JSON.parse(await page.getAttribute("#chart", "data-labels")).map((l) => l.text);
+  assert.equal(labels.some((t) => t.includes("not converged")), cliMissed > 0, labels.join(" | "));
+  // Three retried points against the CLI's `point` there: the same status and <w>.
+  const rows = parseCsv(await page.evaluate(() => window.bristlebotDebug.explorer().curvesCsv()));
+  for (const f of [missed[0], missed[Math.floor(missed.length / 2)], missed[missed.length - 1]]) {
+    const row = rowAt(rows, f);
+    const point = nativePoint([...MISSED_FLAGS, "--freq-hz", String(f)]).full;
+    assert.equal(row.status, point.status, `${f} Hz`);
+    if (point.mean_w !== null) {
+      const w = Number(row.mean_w);
+      assert.ok(Math.abs(w - point.mean_w) <= SAME_CODE_PATH * Math.max(Math.abs(point.mean_w), 1e-3), `${f} Hz: page ${w}, CLI ${point.mean_w}`);
+    }
+  }
+  console.log(`retry pass: ${missed.length} points in ${retryS.toFixed(1)} s after the first fell`);
+  assert.deepEqual(ctx.problems, []);
+  await ctx.context.close();
+});
+
+test("a new curve during the retry pass starts at once on a standby worker, the busy one stopped", async () => {
+  const ctx = await open(MISSED);
+  const { page } = ctx;
+  // A retry point (0.1 s to seconds) is not interrupted: a standby worker is made and
+  // instantiated meanwhile, and the new curve goes to it.
+  await page.waitForFunction(() => window.bristlebotDebug.sweepStats().standbyReady, null, { timeout: 30000 });
+  assert.equal(await page.getAttribute("#chart", "data-retry-state"), "computing");
+  const before = await page.evaluate(() => window.bristlebotDebug.sweepStats());
+  const t0 = Date.now();
+  await page.fill("#friction-value", "5");
+  await waitReady(page);
+  const readyS = (Date.now() - t0) / 1000;
+  const after = await page.evaluate(() => window.bristlebotDebug.sweepStats());
+  assert.equal(after.workersRecycled, before.workersRecycled + 1, JSON.stringify(after));
+  assert.equal(after.generation, before.generation + 1);
+  // The new curve's contact pass is complete: its own retry pass, if any, follows.
+  assert.match(page.url(), /mu=5(&|$)/);
+  assert.ok(Number.isInteger(Number(await page.getAttribute("#chart", "data-not-converged"))));
+  console.log(`new curve ready ${readyS.toFixed(2)} s after the input during the retry pass`);
+  assert.deepEqual(ctx.problems, []);
+  await ctx.context.close();
 });

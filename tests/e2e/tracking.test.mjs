@@ -6,11 +6,12 @@ import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
 import { useBrowser, relClose, artifacts } from "./harness.mjs";
+import { keepContactPassChart, contactPassChart } from "./contact-pass.mjs";
 
 const env = useBrowser();
 
-function open(query = "") {
-  return env.open(query, { viewport: { width: 1280, height: 900 } });
+function open(query = "", setup = null) {
+  return env.open(query, { viewport: { width: 1280, height: 900 } }, setup);
 }
 
 async function finish({ context, problems, foreign }) {
@@ -191,8 +192,11 @@ test("the experimental bands are drawn for the paper's prototype only (within 1%
 
 test("a not-converged point never says contact lost: read-outs, chart, bot and panels", async () => {
   // A bot whose interactive sweep and point fail at f (found in a random sample; mu = 50 at
-  // eta 0.7 was this case before the singular force balance had a status of its own).
-  const ctx = await open("?k=41.49&alpha=21.9&M=18.8&L=8.2&mu=30.84&f=45.46&eta=0.97");
+  // eta 0.7 was this case before the singular force balance had a status of its own). The
+  // sweep workers' retry pass then solves the curve's points again as the CLI does, which
+  // leaves none not converged: the chart checked is the one drawn when the contact pass
+  // completed, before the retry (./contact-pass.mjs).
+  const ctx = await open("?k=41.49&alpha=21.9&M=18.8&L=8.2&mu=30.84&f=45.46&eta=0.97", keepContactPassChart);
   const { page } = ctx;
   assert.equal(await page.getAttribute("#direction", "data-value"), "not-converged");
   assert.equal(await page.getAttribute("#mean-velocity", "data-state"), "not_converged");
@@ -208,7 +212,7 @@ test("a not-converged point never says contact lost: read-outs, chart, bot and p
   assert.ok(!/contact lost/i.test(bot), bot);
   const tracking = (await texts(page, "tracking")).join(" ");
   assert.ok(tracking.includes("not found") && !/contact/i.test(tracking), tracking);
-  assert.ok((await texts(page, "chart")).some((s) => s.includes("not converged")));
+  assert.ok((await contactPassChart(page)).labels.some((s) => s.includes("not converged")));
   assert.equal(await page.isDisabled("#start-from-rest"), true);
   await page.locator("#bot").screenshot({ path: join(artifacts, "tracking-not-converged-bot.png") });
   await finish(ctx);

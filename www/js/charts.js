@@ -114,6 +114,7 @@ export function drawChart() {
   const drawn = exposeLabels(canvas, state.explorer.drawChartWith(canvas, window.devicePixelRatio || 1, isDark(), isCompact(canvas), showList(), false));
   canvas.dataset.markerLines = JSON.stringify(drawn.marker_lines ?? []);
   exposeHopping(canvas);
+  exposeRetry(canvas);
   const notes = $("chart-notes");
   const text = (drawn.notes ?? []).join(" ");
   if (notes.textContent !== text) notes.textContent = text;
@@ -124,6 +125,32 @@ export function drawChart() {
   updateFullLink();
   state.dirty.chart = false;
 }
+
+/**
+ * The workers' retry pass (the points the contact pass left not converged, solved again as
+ * the CLI solves them): `data-not-converged` (points of the curve not converged now),
+ * `data-retry-state` `none` (nothing to retry), `computing`, `ready`, or `not-computed` (no
+ * sweep workers: the main thread does not retry); the status line says how far it is.
+ */
+function exposeRetry(canvas) {
+  const [done, total, notConverged] = state.explorer.retryProgress();
+  canvas.dataset.notConverged = String(notConverged);
+  let retry = "none";
+  if (total > 0) retry = sweepOnMainThread() ? "not-computed" : done >= total && state.fullCurveDone ? "ready" : "computing";
+  canvas.dataset.retryState = retry;
+  const status = $("chart-status");
+  if (state.fullCurveDone && retry === "computing") {
+    status.textContent = `full model: ready; solving again where it did not converge, ${done} of ${total}`;
+    retryShown.status = status.textContent;
+  } else if (retryShown.status !== null) {
+    // The retry's line gives way (unless something else has replaced it meanwhile).
+    if (status.textContent === retryShown.status && state.fullCurveDone) status.textContent = "full model: ready";
+    retryShown.status = null;
+  }
+}
+
+/** The status line the retry pass last wrote, or null. */
+const retryShown = { status: null };
 
 /**
  * The hybrid model's points on the chart: `data-hopping-points` (JSON, as

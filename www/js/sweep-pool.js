@@ -9,11 +9,14 @@
 // small Float64Array records, are dropped if their generation is old, and are handed to
 // the Explorer once per animation frame (`flushFullPoints`, called by the frame loop), and
 // at once when they complete the curve (`onCurveComplete`). A
-// worker that traps is replaced by a fresh one and given its unfinished points again. While
-// a worker is in its hopping pass (a hopping point is not interrupted) a new job goes to a
-// standby worker, instantiated and waiting, and the busy one is stopped. The standby is made
-// STANDBY_DELAY_MS after a curve completes (not while one computes: its instantiation
-// would take CPU from the sweep), so it is ready when the next input comes. If
+// worker that traps is replaced by a fresh one and given its unfinished points again. After
+// its contact points a worker runs its retry pass (the points it left not converged, solved
+// as the CLI solves them) and its hopping pass; while it is in them (such a point is not
+// interrupted) a new job goes to a standby worker, instantiated and waiting, and the busy
+// one is stopped (a job that comes while the standby is still being instantiated waits for
+// it). The standby is made STANDBY_DELAY_MS after a curve completes (not while one
+// computes: its instantiation would take CPU from the sweep), so it is ready when the next
+// input comes. If
 // no worker can be made (or they keep failing), the frame loop computes the curve on the
 // main thread instead (`sweepOnMainThread`).
 import { $, state } from "./state.js";
@@ -75,7 +78,7 @@ export function prepareSweepPool(glueUrl) {
   pool.glueUrl = glueUrl;
   pool.usable = true;
   for (let i = 0; i < poolSize(); i++) {
-    const slot = { worker: null, assigned: new Set(), hoppingGeneration: null };
+    const slot = { worker: null, assigned: new Set(), slowPassGeneration: null, deferred: false };
     pool.slots.push(slot);
     if (!spawn(slot)) {
       giveUp();
@@ -127,7 +130,8 @@ function newSweepWorker() {
 /** Make `worker` the worker of `slot`: its messages and errors are the slot's from now on. */
 function attach(slot, worker) {
   slot.worker = worker;
-  slot.hoppingGeneration = null;
+  slot.slowPassGeneration = null;
+  slot.deferred = false;
   worker.onmessage = (e) => receive(slot, worker, e.data);
   worker.onerror = (e) => {
     e.preventDefault?.();
@@ -137,10 +141,10 @@ function attach(slot, worker) {
 
 /**
  * A worker instantiated and waiting: when a new curve is asked for while a worker is in its
- * hopping pass (one point takes 50-300 ms and is not interrupted), the curve starts on it at
- * once instead of waiting for that point, and the busy one is stopped. One at most; made
- * after a curve completes (`standbyAfterCompletion`), or when a hopping pass starts if
- * there is none.
+ * retry or hopping pass (one point takes 50 ms to seconds and is not interrupted), the curve
+ * starts on it at once instead of waiting for that point, and the busy one is stopped. One
+ * at most; made after a curve completes (`standbyAfterCompletion`), or when such a pass
+ * starts if there is none.
  */
 function prepareStandby() {
   if (pool.standby !== null || pool.module === null) return;
@@ -149,23 +153,40 @@ function prepareStandby() {
   pool.stats.standbysStarted += 1;
   const standby = { worker, ready: false };
   worker.onmessage = (e) => {
-    if (e.data.type === "ready") standby.ready = true;
+    if (e.data.type !== "ready") return;
+    standby.ready = true;
+    postDeferred();
   };
   worker.onerror = (e) => {
     e.preventDefault?.();
     worker.terminate();
     if (pool.standby === standby) pool.standby = null;
+    postDeferred();
   };
   pool.standby = standby;
 }
 
+/** Whether `slot`'s worker is busy with an older curve's retry or hopping point. */
+function busyWithOlderCurve(slot) {
+  return slot.slowPassGeneration !== null && slot.slowPassGeneration !== pool.generation;
+}
+
+/** Post the jobs that waited for the standby worker (ready now, or gone). */
+function postDeferred() {
+  for (const slot of pool.slots) {
+    if (!slot.deferred) continue;
+    slot.deferred = false;
+    if (pool.job !== null && slot.worker !== null) post(slot, [...slot.assigned].sort((a, b) => a - b));
+  }
+}
+
 /**
  * The standby worker in place of `slot`'s, if that one is still busy with an older
- * curve's hopping point and the standby is ready; true if it was swapped in.
+ * curve's retry or hopping point and the standby is ready; true if it was swapped in.
  */
 function takeStandby(slot) {
   const standby = pool.standby;
-  if (slot.hoppingGeneration === null || slot.hoppingGeneration === pool.generation || standby === null || !standby.ready) return false;
+  if (slot.slowPassGeneration === null || slot.slowPassGeneration === pool.generation || standby === null || !standby.ready) return false;
   slot.worker?.terminate();
   pool.standby = null;
   attach(slot, standby.worker);
@@ -176,7 +197,7 @@ function takeStandby(slot) {
 
 /**
  * A curve completed: make the standby worker STANDBY_DELAY_MS later if there is none by
- * then, so that the next input that finds a worker in its hopping pass finds it ready.
+ * then, so that the next input that finds a worker in its retry or hopping pass finds it ready.
  */
 function standbyAfterCompletion() {
   if (pool.standby !== null || pool.standbyTimer !== null) return;
@@ -201,13 +222,16 @@ function receive(slot, worker, m) {
     failed(slot, worker);
     return;
   }
-  // Whether the worker is in a hopping pass (of any job): one hopping point takes 50-300 ms
-  // and is not interrupted, so a standby worker is made meanwhile and a new job goes to it
-  // (`takeStandby`).
-  if (m.type === "hopping-pass") {
-    slot.hoppingGeneration = m.generation;
+  // Whether the worker is in its retry or hopping pass (of any job): one such point takes
+  // 50 ms to seconds and is not interrupted, so a standby worker is made meanwhile and a new
+  // job goes to it (`takeStandby`).
+  if (m.type === "slow-pass") {
+    slot.slowPassGeneration = m.generation;
     prepareStandby();
-  } else if (m.type === "done" && slot.hoppingGeneration === m.generation) slot.hoppingGeneration = null;
+  } else if (m.type === "done" && slot.slowPassGeneration === m.generation) {
+    slot.slowPassGeneration = null;
+    if (slot.deferred) postDeferred(); // it finished before the standby was ready
+  }
   if (m.generation !== pool.generation) {
     if (m.type === "points") pool.stats.staleDropped += m.records.length;
     return;
@@ -245,8 +269,14 @@ function failed(slot, worker) {
 }
 
 function post(slot, indices) {
-  takeStandby(slot);
   slot.assigned = new Set(indices);
+  if (!takeStandby(slot) && busyWithOlderCurve(slot) && pool.standby !== null) {
+    // The standby is still being instantiated (a few hundred ms): the job goes to it once
+    // it is ready, not to the busy worker, which would see it only after its point.
+    slot.deferred = true;
+    return;
+  }
+  slot.deferred = false;
   slot.worker.postMessage({ type: "job", generation: pool.generation, query: pool.job.query, indices });
 }
 

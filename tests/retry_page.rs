@@ -1,0 +1,142 @@
+//! The page's full curve without missed orbits: the sweep workers' retry pass (each share,
+//! after its contact points, solves the points it left not converged again as the CLI's
+//! `point` solves them: the reference effort, then `complete_regime`'s fallbacks) ends
+//! with the CLI's status and `<w>` at every one of them (docs/MODEL.md, "The page's retry
+//! pass").
+
+use bristlebot::explorer::full_curve::retry::RETRY_STRIDE;
+use bristlebot::explorer::{FullCurve, FullCurveKey, FullPointRecord, Settings, SweepShare};
+use bristlebot::model::params::Drive;
+use bristlebot::model::registry::SettingKey;
+use bristlebot::report::hopping::complete_regime;
+use bristlebot::report::point::{evaluate_point, FullStatus, PointReport};
+use std::time::Instant;
+
+/// Agreement of a retried point's `<w>` with the CLI's, relative to max(|`<w>`|, 1e-3):
+/// the worker runs the very code the CLI runs (`evaluate_point` from no guess, then
+/// `complete_regime` from no previous motion) on the same bot and drive, and the record
+/// carries the numbers as f64, so natively they are equal bit for bit; 1e-12 leaves room
+/// only for a different floating-point evaluation order in another build, far below any
+/// solver tolerance (Newton stops at residuals of about 1e-10).
+const SAME_CODE_PATH: f64 = 1e-12;
+
+/// The bot whose interactive sweep misses most orbits above about 14 Hz (found in a random
+/// sample; the e2e tests' not-converged case): the CLI's `curve` solves them all.
+fn known_bot() -> Settings {
+    let mut s = Settings::default();
+    for (key, value) in [
+        (SettingKey::Stiffness, 41.49),
+        (SettingKey::Angle, 21.9),
+        (SettingKey::Mass, 18.8),
+        (SettingKey::Length, 8.2),
+        (SettingKey::Friction, 30.84),
+        (SettingKey::Eta, 0.97),
+        (SettingKey::Frequency, 45.46),
+    ] {
+        s.set(key, value);
+    }
+    s
+}
+
+/// The CLI's `point` at `f_hz`: `evaluate_point` then `complete_regime` (src/bin).
+fn cli_point(key: &FullCurveKey, f_hz: f64) -> PointReport {
+    let drive = Drive {
+        freq_hz: f_hz,
+        amplitude: key.amplitude,
+    };
+    let (mut report, _) = evaluate_point(&key.bot, &drive, None).unwrap();
+    complete_regime(&mut report, &key.bot, None);
+    report
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= SAME_CODE_PATH * a.abs().max(1e-3)
+}
+
+#[test]
+fn the_retry_pass_leaves_no_point_not_converged_where_the_cli_has_a_number() {
+    let s = known_bot();
+    let key = FullCurveKey::of(&s, &s.validate().unwrap());
+    let f = key.frequencies(bristlebot::explorer::FULL_CURVE_POINTS);
+    let indices: Vec<usize> = (0..f.len())
+        .filter(|&i| f[i] >= 14.0 && f[i] <= 60.0)
+        .step_by(10)
+        .collect();
+    assert!(indices.len() >= 18, "{}", indices.len());
+    let mut share = SweepShare::new(&key, &indices).unwrap();
+    let started = Instant::now();
+    let mut records: Vec<FullPointRecord> = Vec::new();
+    while !share.contact_pass_done() {
+        records.extend(share.solve_next());
+    }
+    let contact_s = started.elapsed().as_secs_f64();
+    let missed: Vec<usize> = (records.iter())
+        .filter(|r| r.status == FullStatus::NotConverged)
+        .map(|r| r.index)
+        .collect();
+    // The case is real: the interactive pass misses orbits here, and a retry pass follows.
+    assert!(missed.len() >= RETRY_STRIDE, "{missed:?}");
+    assert!(share.retry_pass_ahead() && share.slow_pass_ahead());
+    let mut curve = FullCurve::new(key).unwrap();
+    let numbers: Vec<f64> = records.iter().flat_map(|r| r.to_numbers()).collect();
+    assert_eq!(curve.push(&numbers), Ok(indices.len()));
+    assert_eq!(curve.retry_progress(), (0, missed.len(), missed.len()));
+    // The retry pass: one record per missed point, every RETRY_STRIDE-th first.
+    let mut retried = Vec::new();
+    while share.retry_pass_ahead() {
+        let r = share.solve_next().unwrap();
+        assert_eq!(
+            curve.push(&r.to_numbers()),
+            Ok(0),
+            "a retry record is not a new point"
+        );
+        retried.push(r);
+    }
+    let retry_s = started.elapsed().as_secs_f64() - contact_s;
+    eprintln!(
+        "{} points: contact pass {contact_s:.2} s, retry of {} points {retry_s:.2} s",
+        indices.len(),
+        missed.len()
+    );
+    let order: Vec<usize> = retried.iter().map(|r| r.index).collect();
+    let coarse = missed.len().div_ceil(RETRY_STRIDE);
+    let expected: Vec<usize> = (missed.iter().step_by(RETRY_STRIDE))
+        .chain(
+            missed
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| k % RETRY_STRIDE != 0)
+                .map(|(_, i)| i),
+        )
+        .copied()
+        .collect();
+    assert_eq!(order, expected, "{coarse} coarse points first");
+    assert_eq!(curve.retry_progress().0, missed.len());
+    // The hopping pass follows for the contact-lost points of the contact pass only: a
+    // retried point that loses contact carries its hopping part already.
+    while share.solve_next().is_some() {}
+    assert_eq!(share.remaining(), 0);
+    for (&i, &f_hz) in indices.iter().zip(indices.iter().map(|&i| &f[i])) {
+        let page = curve.reports().find(|r| r.f_hz == f_hz).unwrap();
+        if !missed.contains(&i) {
+            continue;
+        }
+        let cli = cli_point(&key, f_hz);
+        assert_eq!(page.full.status, cli.full.status, "{f_hz} Hz");
+        assert!(
+            page.full.status != FullStatus::NotConverged,
+            "{f_hz} Hz: the CLI leaves it not converged too"
+        );
+        match (page.full.mean_w, cli.full.mean_w) {
+            (Some(a), Some(b)) => assert!(close(a, b), "{f_hz} Hz: page {a}, CLI {b}"),
+            (a, b) => assert_eq!(a, b, "{f_hz} Hz"),
+        }
+        let (h, c) = (&page.full.hybrid, &cli.full.hybrid);
+        assert_eq!(h.regime, c.regime, "{f_hz} Hz");
+        match (h.regime_mean_w, c.regime_mean_w) {
+            (Some(a), Some(b)) => assert!(close(a, b), "{f_hz} Hz: page {a}, CLI {b}"),
+            (a, b) => assert_eq!(a, b, "{f_hz} Hz"),
+        }
+    }
+    assert_eq!(curve.retry_progress(), (missed.len(), missed.len(), 0));
+}
