@@ -63,7 +63,7 @@ fn the_retry_pass_leaves_no_point_not_converged_where_the_cli_has_a_number() {
         .step_by(10)
         .collect();
     assert!(indices.len() >= 18, "{}", indices.len());
-    let mut share = SweepShare::new(&key, &indices).unwrap();
+    let mut share = SweepShare::new(&key, &indices).unwrap().with_retry_pass();
     let started = Instant::now();
     let mut records: Vec<FullPointRecord> = Vec::new();
     while !share.contact_pass_done() {
@@ -139,4 +139,26 @@ fn the_retry_pass_leaves_no_point_not_converged_where_the_cli_has_a_number() {
         }
     }
     assert_eq!(curve.retry_progress(), (missed.len(), missed.len(), 0));
+}
+
+/// Without the retry pass asked for (the design worker's pinned curves), a share ends with
+/// its contact pass and hopping pass, its not-converged points left as they are.
+#[test]
+fn a_share_retries_only_when_asked_to() {
+    let s = known_bot();
+    let key = FullCurveKey::of(&s, &s.validate().unwrap());
+    let f = key.frequencies(bristlebot::explorer::FULL_CURVE_POINTS);
+    let indices: Vec<usize> = (0..f.len()).filter(|&i| f[i] >= 30.0).step_by(40).collect();
+    let mut share = SweepShare::new(&key, &indices).unwrap();
+    let mut records = Vec::new();
+    while let Some(r) = share.solve_next() {
+        records.push(r);
+    }
+    assert!(!share.retry_pass_ahead());
+    assert!(records.iter().any(|r| r.status == FullStatus::NotConverged));
+    let mut seen = std::collections::HashSet::new();
+    assert!(
+        (records.iter()).all(|r| r.status == FullStatus::ContactLost || seen.insert(r.index)),
+        "only a hopping record repeats a point"
+    );
 }

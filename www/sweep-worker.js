@@ -40,6 +40,7 @@ async function solve({ generation, query, indices }) {
   let share = null;
   try {
     share = new worker.glue.SweepWorker(query, Uint32Array.from(indices));
+    share.enableRetryPass();
   } catch (err) {
     if (err instanceof WebAssembly.RuntimeError) return trapped(generation, err);
     self.postMessage({ type: "failed", generation, error: String(err) });

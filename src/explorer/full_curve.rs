@@ -709,10 +709,11 @@ impl FullPointRecord {
 
 /// The part of the sweep one worker computes: its own grid indices, in order, each orbit
 /// the starting guess at its next point (continuation along its own points), at the same
-/// interactive effort and with the same code as the main-thread sweep; then the retry pass
-/// over the points it left not converged ([`RetryPass`]: each solved as the CLI solves
-/// it), then the hopping pass over its contact-lost points ([`HoppingPass`]), one point
-/// per call as well.
+/// interactive effort and with the same code as the main-thread sweep; then, when asked for
+/// ([`SweepShare::with_retry_pass`], as the page's sweep workers do), the retry pass over
+/// the points it left not converged ([`RetryPass`]: each solved as the CLI solves it), then
+/// the hopping pass over its contact-lost points ([`HoppingPass`]), one point per call as
+/// well.
 #[derive(Debug, Clone)]
 pub struct SweepShare {
     curve_id: f64,
@@ -720,6 +721,8 @@ pub struct SweepShare {
     /// The bot and drive at each of the share's points.
     sites: Vec<SweepPoint>,
     job: SweepJob,
+    /// Whether the retry pass follows the contact pass.
+    retries: bool,
     /// The retry pass, once the contact pass is done.
     retry: Option<RetryPass>,
     /// The hopping pass, once the retry pass is done.
@@ -751,9 +754,23 @@ impl SweepShare {
             indices: indices.to_vec(),
             sites: points,
             job: job.interactive(),
+            retries: false,
             retry: None,
             hopping: None,
         })
+    }
+
+    /// The same share with the retry pass after the contact pass: each point it leaves not
+    /// converged is solved again as the CLI's `point` solves it ([`RetryPass`]; 0.1 s to
+    /// seconds a point), its record replacing the not-converged one.
+    pub fn with_retry_pass(mut self) -> Self {
+        self.enable_retry_pass();
+        self
+    }
+
+    /// Ask for the retry pass (see [`SweepShare::with_retry_pass`]) on a share in place.
+    pub fn enable_retry_pass(&mut self) {
+        self.retries = true;
     }
 
     /// [`FullCurveKey::id`] of the curve this share belongs to.
@@ -785,7 +802,7 @@ impl SweepShare {
     /// converge and the pass has not run through yet.
     pub fn retry_pass_ahead(&self) -> bool {
         match &self.retry {
-            None => self.contact_pass_left(FullStatus::NotConverged),
+            None => self.retries && self.contact_pass_left(FullStatus::NotConverged),
             Some(pass) => pass.remaining() > 0,
         }
     }
@@ -824,8 +841,11 @@ impl SweepShare {
         ))
     }
 
-    /// The next point of the retry pass (started when first asked for).
+    /// The next point of the retry pass (started when first asked for), if there is one.
     fn solve_next_retry(&mut self) -> Option<FullPointRecord> {
+        if !self.retries {
+            return None;
+        }
         let sites = &self.sites;
         let pass = self
             .retry

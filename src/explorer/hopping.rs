@@ -271,6 +271,13 @@ fn all_nan(n: &[f64; HoppingOutcome::LEN], used: &[usize]) -> Result<(), BadHopp
     }
 }
 
+/// The order in which a pass over `n` points solves them: every `stride`-th first (0,
+/// stride, 2 stride, ...), then the rest in order, so that a wide run fills in evenly.
+pub(crate) fn coarse_first(n: usize, stride: usize) -> Vec<usize> {
+    let coarse = (0..n).filter(|k| k % stride == 0);
+    coarse.chain((0..n).filter(|k| k % stride != 0)).collect()
+}
+
 /// The hopping pass of one share: its contact-lost points (positions in the share, in
 /// order), solved every [`HOPPING_STRIDE`]-th first, then the rest, each started from the
 /// motion of its nearest solved neighbour in the same run of consecutive contact-lost
@@ -298,10 +305,8 @@ impl HoppingPass {
             .map(|(i, r)| (i, r.clone(), bot_at(i)))
             .collect();
         let n = points.len();
-        let coarse = (0..n).filter(|k| k % HOPPING_STRIDE == 0);
-        let fine = (0..n).filter(|k| k % HOPPING_STRIDE != 0);
         HoppingPass {
-            order: coarse.chain(fine).collect(),
+            order: coarse_first(n, HOPPING_STRIDE),
             states: vec![None; n],
             points,
             next: 0,

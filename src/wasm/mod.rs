@@ -284,6 +284,15 @@ impl SweepWorker {
         self.share.hopping_pass_ahead()
     }
 
+    /// Run the retry pass after the contact pass (the page's sweep workers ask for it):
+    /// each point left not converged is solved again as the CLI's `point` solves it (0.1 s
+    /// to seconds a point), its record replacing the not-converged one. Call it before the
+    /// contact pass ends.
+    #[wasm_bindgen(js_name = enableRetryPass)]
+    pub fn enable_retry_pass(&mut self) {
+        self.share.enable_retry_pass();
+    }
+
     /// Whether points that are not interrupted follow the contact pass: the retry pass
     /// (some point did not converge; 0.1 s to seconds a point) or the hopping pass. The
     /// worker says so, and the page keeps a standby worker for the next curve meanwhile.

@@ -23,10 +23,10 @@ async function open(query = "", setup = null) {
   return env.open(withDebug, { viewport: { width: 1280, height: 1200 } }, setup);
 }
 
-/** The native CLI's curve as CSV rows (objects by column name). */
-function nativeCurve(args) {
+/** The native CLI's curve from 1 to `fMax` Hz (the chart's default range) as CSV rows (objects by column name). */
+function nativeCurve(args, fMax = 60) {
   const exe = join(root, "target", "release", "bristlebot");
-  const csv = execFileSync(exe, ["curve", "--f-min-hz", "1", "--f-max-hz", "60", "--points", "256", ...args], { encoding: "utf8" });
+  const csv = execFileSync(exe, ["curve", "--f-min-hz", "1", "--f-max-hz", String(fMax), "--points", "256", ...args], { encoding: "utf8" });
   return parseCsv(csv);
 }
 
@@ -254,8 +254,13 @@ test("the SIMD and the scalar build give the same read-outs", async () => {
 // worker solves the points it left not converged again as the CLI's `point` does (the
 // reference effort, then RK4 shooting and the hybrid model). This bot's interactive sweep
 // misses most orbits above about 14 Hz (tests/e2e/charts.test.mjs uses it as its gap); the
-// CLI's `curve` solves every one of them.
+// CLI's `curve` solves every one of them. A retried point costs about 2 s in the page's
+// wasm on a loaded machine: the whole 1-60 Hz chart (201 points to retry) took 409 s, and
+// ended with none not converged, as the CLI's curve; the first test ends the chart at 15 Hz
+// (its 256 points 0.055 Hz apart, those above about 14 Hz missed), so that it takes about a
+// minute.
 const MISSED = "?k=41.49&alpha=21.9&M=18.8&L=8.2&mu=30.84&f=45.46&eta=0.97";
+const MISSED_F_MAX = 15;
 const MISSED_FLAGS = ["--stiffness-mnm", "41.49", "--alpha-deg", "21.9", "--mass-g", "18.8", "--length-mm", "8.2", "--mu", "30.84", "--eta", "0.97"];
 
 /**
@@ -267,20 +272,20 @@ const MISSED_FLAGS = ["--stiffness-mnm", "41.49", "--alpha-deg", "21.9", "--mass
 const SAME_CODE_PATH = 1e-8;
 
 test("the retry pass solves the contact pass's not-converged points as the CLI does: none is left", async () => {
-  const ctx = await open(MISSED, keepContactPassChart);
+  const ctx = await open(`${MISSED}&fmax=${MISSED_F_MAX}`, keepContactPassChart);
   const { page } = ctx;
   const first = await contactPassChart(page);
-  assert.ok(first.notConverged >= 100, `not converged after the contact pass: ${first.notConverged}`);
+  assert.ok(first.notConverged >= 8, `not converged after the contact pass: ${first.notConverged}`);
   const missed = parseCsv(first.csv).filter((r) => r.status === "not_converged").map((r) => Number(r.f_hz));
   assert.ok(missed.length >= first.notConverged - 10, `${missed.length} of ${first.notConverged}`);
   // The chart is ready while the retry pass runs, and says so; the count falls as it goes.
   assert.equal(await page.getAttribute("#chart", "data-state"), "ready");
+  await page.waitForFunction(() => /ready; solving again where it did not converge, \d+ of \d+$/.test(document.getElementById("chart-status").textContent));
   await page.waitForFunction((n) => Number(document.getElementById("chart").dataset.notConverged) < n, first.notConverged, { timeout: 60000 });
-  assert.match(await page.textContent("#chart-status"), /ready; solving again where it did not converge, \d+ of \d+/);
   const started = Date.now();
-  await page.waitForSelector('#chart[data-retry-state="ready"]', { timeout: 900000 });
+  await page.waitForSelector('#chart[data-retry-state="ready"]', { timeout: 300000 });
   const retryS = (Date.now() - started) / 1000;
-  const cli = nativeCurve(MISSED_FLAGS);
+  const cli = nativeCurve(MISSED_FLAGS, MISSED_F_MAX);
   const cliMissed = cli.filter((r) => r.status === "not_converged").length;
   assert.equal(Number(await page.getAttribute("#chart", "data-not-converged")), cliMissed, `the CLI's curve leaves ${cliMissed}`);
   assert.equal(await page.textContent("#chart-status"), "full model: ready");

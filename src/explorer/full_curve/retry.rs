@@ -12,6 +12,7 @@
 //! is not interrupted; the pass takes every [`RETRY_STRIDE`]-th of them first, then the
 //! rest, so that a wide gap fills in evenly.
 
+use crate::explorer::hopping::{coarse_first, NoMotion};
 use crate::report::hopping::{complete_regime, HybridReport};
 use crate::report::point::{evaluate_point, FullStatus, PointReport};
 use crate::report::sweep::SweepPoint;
@@ -42,11 +43,8 @@ impl RetryPass {
             .filter(|(_, r)| r.full.status == FullStatus::NotConverged)
             .filter_map(|(i, _)| site_at(i).map(|p| (i, p)))
             .collect();
-        let n = points.len();
-        let coarse = (0..n).filter(|k| k % RETRY_STRIDE == 0);
-        let fine = (0..n).filter(|k| k % RETRY_STRIDE != 0);
         RetryPass {
-            order: coarse.chain(fine).collect(),
+            order: coarse_first(points.len(), RETRY_STRIDE),
             points,
             next: 0,
         }
@@ -86,8 +84,7 @@ pub fn retried_point(point: &SweepPoint) -> Option<PointReport> {
         && report.full.hybrid == HybridReport::default()
     {
         // complete_regime always fills it in at a contact-lost point; say so if not.
-        report.full.hybrid.regime_message =
-            Some(super::super::hopping::NoMotion::Other.to_string());
+        report.full.hybrid.regime_message = Some(NoMotion::Other.to_string());
     }
     Some(report)
 }
