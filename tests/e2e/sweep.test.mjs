@@ -254,9 +254,10 @@ test("the SIMD and the scalar build give the same read-outs", async () => {
 // worker solves the points it left not converged again as the CLI's `point` does (the
 // reference effort, then RK4 shooting and the hybrid model). This bot's interactive sweep
 // misses most orbits above about 14 Hz (tests/e2e/charts.test.mjs uses it as its gap); the
-// CLI's `curve` solves every one of them. A retried point costs about 2 s in the page's
-// wasm on a loaded machine: the whole 1-60 Hz chart (201 points to retry) took 409 s, and
-// ended with none not converged, as the CLI's curve; the first test ends the chart at 15 Hz
+// CLI's `curve` solves every one of them. A retried point cost about 2 s in the page's
+// wasm on a loaded machine (before the cheaper shooting fallback of the variational Newton
+// matrix): the whole 1-60 Hz chart (201 points to retry) took 409 s, and ended with none
+// not converged, as the CLI's curve; the first test ends the chart at 15 Hz
 // (its 256 points 0.055 Hz apart, those above about 14 Hz missed), so that it takes about a
 // minute.
 const MISSED = "?k=41.49&alpha=21.9&M=18.8&L=8.2&mu=30.84&f=45.46&eta=0.97";
