@@ -5,8 +5,8 @@
 use super::axes::{frequency_titles, Axes, AxisSpec};
 use super::dashes::dashed_polyline;
 use super::layout::{
-    beside_line, draw_diamond, draw_key, draw_measured, draw_up_arrow, measure, rows, LabelBox,
-    Labels, Mark, Rect, RichText,
+    beside_line, draw_cross, draw_diamond, draw_key, draw_measured, draw_up_arrow, measure, rows,
+    LabelBox, Labels, Mark, Rect, RichText,
 };
 use super::legend::{legend_items, legend_strip, wording, LEGEND_TEXT_PX};
 use super::ticks::AxisExponent;
@@ -34,6 +34,10 @@ pub struct ContactLimitData {
     /// Which boundary each limit of `full` is, entry by entry (None where it has none);
     /// a limit without an entry here is contact loss.
     pub full_kinds: Vec<Option<LimitKind>>,
+    /// Frequencies of the full model's search that gave no limit (Hz, in order): the
+    /// search ran out of its budget there, or failed with a named reason; drawn as gaps
+    /// with a cross under the plot.
+    pub not_computed: Vec<f64>,
     /// Number of full-model frequencies once the search is complete.
     pub full_total: usize,
     /// (f, eta) of the current drive (flat for fixed eta, rising as f² for fixed A).
@@ -50,7 +54,9 @@ pub struct EtaMaxAtCurrent {
     pub value: Option<f64>,
     /// How it was found: "computed" (at this very frequency), "interpolated" (linearly
     /// between the two computed neighbours `from_hz`, `to_hz`), "beyond" (contact holds up
-    /// to eta = 5 there), "pending" (neighbours not computed yet) or "outside" (f is
+    /// to eta = 5 there), "not-computed" (the search gave no limit at f or at the
+    /// neighbour next to it: `from_hz`/`to_hz` say which), "pending" (neighbours not
+    /// computed yet) or "outside" (f is
     /// outside the chart's range).
     pub how: &'static str,
     /// Which boundary the value is: "contact_lost", "force_balance_singular", or "mixed"
@@ -64,9 +70,31 @@ pub struct EtaMaxAtCurrent {
 }
 
 impl ContactLimitData {
-    /// Whether every frequency of the full model's search is in.
+    /// Whether every frequency of the full model's search is in (with a limit or not
+    /// computed).
     pub fn is_complete(&self) -> bool {
-        self.full.len() >= self.full_total
+        self.full.len() + self.not_computed.len() >= self.full_total
+    }
+
+    /// Whether `f` is one of the frequencies not computed (to 1e-9 relative).
+    fn is_not_computed(&self, f: f64) -> bool {
+        let tol = 1e-9 * f.abs().max(1.0);
+        self.not_computed.iter().any(|g| (g - f).abs() <= tol)
+    }
+
+    /// The nearest frequency of the search below (`below`) or above `fc` that is not
+    /// computed, when it is nearer than every computed one on that side.
+    fn gap_next_to(&self, fc: f64, below: bool) -> Option<f64> {
+        let side = |f: &f64| if below { *f < fc } else { *f > fc };
+        let nearest = |fs: &mut dyn Iterator<Item = f64>| {
+            fs.filter(side)
+                .min_by(|a, b| (a - fc).abs().total_cmp(&(b - fc).abs()))
+        };
+        let gap = nearest(&mut self.not_computed.iter().copied())?;
+        match nearest(&mut self.full.iter().map(|(f, _)| *f)) {
+            Some(f) if (f - fc).abs() < (gap - fc).abs() => None,
+            _ => Some(gap),
+        }
     }
 
     /// Which boundary the `i`-th limit of `full` is (None where it has no limit).
@@ -96,6 +124,13 @@ impl ContactLimitData {
         }
         let tol = 1e-9 * fc.abs().max(1.0);
         let name = |i: usize| self.kind_at(i).map(LimitKind::as_str);
+        if self.is_not_computed(fc) {
+            return out(None, "not-computed", None, None, None);
+        }
+        let (gap_below, gap_above) = (self.gap_next_to(fc, true), self.gap_next_to(fc, false));
+        if gap_below.is_some() || gap_above.is_some() {
+            return out(None, "not-computed", gap_below, gap_above, None);
+        }
         if let Some(i) = self.full.iter().position(|(f, _)| (f - fc).abs() <= tol) {
             return match self.full[i].1 {
                 Some(v) => out(Some(v), "computed", None, None, name(i)),
@@ -175,6 +210,8 @@ pub struct ContactDrawn {
     pub state: &'static str,
     /// The full model's limit at the current frequency.
     pub eta_max: EtaMaxAtCurrent,
+    /// Frequencies of the search without a limit (over its budget), Hz.
+    pub not_computed_hz: Vec<f64>,
 }
 
 /// Draw the contact-limit chart onto `area`, filling it: the two limits, the current
@@ -275,6 +312,8 @@ struct ContactCurves {
     beyond: Vec<f64>,
     /// The current drive's runs inside the axis, and where it leaves it (Hz).
     drive: (Vec<Vec<(f64, f64)>>, Vec<f64>),
+    /// Frequencies of the search without a limit (Hz): a cross under the plot.
+    not_computed: Vec<f64>,
 }
 
 impl ContactCurves {
@@ -302,6 +341,7 @@ impl ContactCurves {
             singular,
             beyond,
             drive: clip_at_top(&data.drive, top),
+            not_computed: data.not_computed.clone(),
         }
     }
 
@@ -356,12 +396,21 @@ impl ContactCurves {
                 t(&long, "full: contact kept above"),
             ));
         }
+        if !data.not_computed.is_empty() {
+            let n = data.not_computed.len();
+            let long = format!(
+                "full model: not computed at {n} of {} frequencies (over the search's budget)",
+                data.full_total
+            );
+            let short = format!("not computed ({n})");
+            items.push((Mark::Cross(pal.lost), t(&long, &short)));
+        }
         if !data.is_complete() {
             items.push((
                 Mark::Nothing,
                 RichText::plain(format!(
                     "full model: {} of {} frequencies",
-                    data.full.len(),
+                    data.full.len() + data.not_computed.len(),
                     data.full_total
                 )),
             ));
@@ -408,6 +457,10 @@ impl ContactCurves {
         }
         for f in self.full.1.iter().chain(&self.beyond) {
             draw_up_arrow(area, pen, (axes.x.px(*f), arrow_y), pal.full)?;
+        }
+        let cross_y = axes.plot.y1 - pen.px_f(6.0);
+        for f in &self.not_computed {
+            draw_cross(area, pen, (axes.x.px(*f), cross_y), pal.lost)?;
         }
         Ok(())
     }
@@ -547,6 +600,7 @@ pub fn draw_contact_limit_labelled<DB: DrawingBackend>(
             "computing"
         },
         eta_max: data.eta_max_at_current(),
+        not_computed_hz: data.not_computed.clone(),
     })
 }
 
@@ -591,6 +645,7 @@ mod tests {
                 (5.0, Some(1.5)),
             ],
             full_kinds: vec![],
+            not_computed: Vec::new(),
             full_total: 6,
             drive: vec![],
             f_current_hz: 0.0,
@@ -615,6 +670,7 @@ mod tests {
             linear: vec![],
             full: vec![(0.0, Some(1.0)), (1.0, Some(2.0))],
             full_kinds: vec![],
+            not_computed: Vec::new(),
             full_total: 4,
             drive: vec![],
             f_current_hz: 0.25,
@@ -631,5 +687,46 @@ mod tests {
         data.full.push((3.0, None));
         data.f_current_hz = 2.5;
         assert_eq!(data.eta_max_at_current().how, "beyond");
+    }
+
+    /// A search over its budget at a frequency: the curve counts as complete with it, and
+    /// the current f there, or between it and a computed neighbour, has no value
+    /// ("not-computed", naming the gap's side), while f between two computed neighbours
+    /// is interpolated as before.
+    #[test]
+    fn a_frequency_not_computed_completes_the_curve_without_a_value() {
+        let mut data = ContactLimitData {
+            f_min_hz: 0.0,
+            f_max_hz: 3.0,
+            linear: vec![],
+            full: vec![(0.0, Some(1.0)), (1.0, Some(2.0)), (3.0, Some(2.5))],
+            full_kinds: vec![],
+            not_computed: vec![2.0],
+            full_total: 4,
+            drive: vec![],
+            f_current_hz: 2.0,
+        };
+        assert!(data.is_complete());
+        let at = |d: &ContactLimitData| d.eta_max_at_current();
+        assert_eq!((at(&data).value, at(&data).how), (None, "not-computed"));
+        data.f_current_hz = 1.5;
+        let e = at(&data);
+        assert_eq!(
+            (e.how, e.from_hz, e.to_hz),
+            ("not-computed", None, Some(2.0))
+        );
+        data.f_current_hz = 2.5;
+        let e = at(&data);
+        assert_eq!(
+            (e.how, e.from_hz, e.to_hz),
+            ("not-computed", Some(2.0), None)
+        );
+        data.f_current_hz = 0.5;
+        assert_eq!(
+            (at(&data).value, at(&data).how),
+            (Some(1.5), "interpolated")
+        );
+        data.not_computed.clear();
+        assert!(!data.is_complete());
     }
 }

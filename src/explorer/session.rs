@@ -67,6 +67,9 @@ pub struct Session {
     continued: bool,
     /// The full model's contact limits from the worker: (f, eta_max, which boundary).
     contact_samples: Vec<(f64, Option<f64>, LimitKind)>,
+    /// Frequencies where the worker's contact-limit search gave no limit (Hz): over its
+    /// budget, or failed with a named reason.
+    contact_not_computed: Vec<f64>,
     paper: Vec<(f64, f64)>,
     loaded: Vec<(f64, f64)>,
     /// The full-model curve (its key leaves out f and the units).
@@ -148,6 +151,7 @@ impl Session {
             hybrid: None,
             hybrid_pending: parts.hybrid_pending,
             contact_samples: Vec::new(),
+            contact_not_computed: Vec::new(),
             readouts: parts.readouts,
             settings,
             bot,
@@ -226,6 +230,7 @@ impl Session {
         }
         if contact_key(self) != old_contact {
             self.contact_samples.clear();
+            self.contact_not_computed.clear();
         }
         Ok(())
     }
@@ -457,8 +462,21 @@ impl Session {
         if f.is_finite() && eta_max.is_none_or(|e| e.is_finite() && e >= 0.0) {
             // One sample per frequency: a repeated report replaces the earlier one.
             self.contact_samples.retain(|(g, _, _)| *g != f);
+            self.contact_not_computed.retain(|g| *g != f);
             self.contact_samples.push((f, eta_max, kind));
             self.contact_samples.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+    }
+
+    /// Record that the worker's contact-limit search gave no limit at frequency `f` (it
+    /// ran out of its budget, or failed with a named reason): the chart shows a gap there.
+    pub fn push_contact_not_computed(&mut self, f: f64) {
+        if f.is_finite() {
+            self.contact_samples.retain(|(g, _, _)| *g != f);
+            if !self.contact_not_computed.contains(&f) {
+                self.contact_not_computed.push(f);
+                self.contact_not_computed.sort_by(f64::total_cmp);
+            }
         }
     }
 
@@ -492,6 +510,7 @@ impl Session {
                 .iter()
                 .map(|s| s.1.map(|_| s.2))
                 .collect(),
+            not_computed: self.contact_not_computed.clone(),
             full_total: CONTACT_LIMIT_POINTS,
             drive,
             f_current_hz: self.settings.freq_hz(),
@@ -854,6 +873,30 @@ mod tests {
         let mut s = Session::new(settings).unwrap();
         while s.advance() {}
         s
+    }
+
+    /// A frequency whose contact-limit search gave no limit is kept as not computed, is
+    /// replaced by a limit reported later for it, and goes with the bot's limits when the
+    /// bot changes.
+    #[test]
+    fn contact_frequencies_not_computed_are_kept_until_the_bot_changes() {
+        let mut session = complete(Settings::default());
+        session.push_contact_not_computed(30.0);
+        session.push_contact_not_computed(30.0);
+        session.push_contact_limit(10.0, Some(0.5));
+        let data = session.contact_limit_data();
+        assert_eq!(
+            (data.not_computed.clone(), data.full.clone()),
+            (vec![30.0], vec![(10.0, Some(0.5))])
+        );
+        session.push_contact_limit(30.0, Some(0.8));
+        assert!(session.contact_limit_data().not_computed.is_empty());
+        session.push_contact_not_computed(40.0);
+        let mut s = Settings::default();
+        s.set(SettingKey::Stiffness, 5.0);
+        session.change(s).unwrap();
+        let data = session.contact_limit_data();
+        assert!(data.not_computed.is_empty() && data.full.is_empty());
     }
 
     /// With either amplitude held, moving f or switching units keeps the finished curve

@@ -681,6 +681,13 @@ impl Explorer {
             .push_contact_limit_of_kind(f_hz, eta_max.is_finite().then_some(eta_max), kind);
     }
 
+    /// Record that the worker's contact-limit search gave no limit at `f_hz` (its
+    /// `{f_hz, error}` message: over its budget, or failed with a named reason).
+    #[wasm_bindgen(js_name = pushContactNotComputed)]
+    pub fn push_contact_not_computed(&mut self, f_hz: f64) {
+        self.session.push_contact_not_computed(f_hz);
+    }
+
     /// Draw the contact-limit chart onto `canvas`. Returns JSON {labels, state, eta_max}:
     /// the text boxes (CSS px), "computing" or "ready", and the largest eta keeping contact
     /// at the current f from the frequencies computed so far (full model).

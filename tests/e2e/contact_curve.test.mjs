@@ -129,3 +129,32 @@ test("the panel labels the singular force balance apart from contact loss", asyn
   assert.doesNotMatch(await etaMax.textContent(), /singular/);
   await finish(ctx);
 });
+
+test("a frequency whose search runs out of its budget is a gap, and the panel still turns ready", async () => {
+  // mu = 50 s/m: above about 19 Hz the orbits near the family's end are too sharp for the
+  // page's per-point budget of LU work (src/orbit/contact_limit.rs POINT_MAX_WORK); the
+  // worker posts {f_hz, error} there. The panel counts them as done (a cross under the
+  // plot, `data-not-computed`), so it turns ready and stays ready through redraws.
+  const ctx = await env.open("?mu=50&eta=0.7&f=30", { viewport: { width: 1280, height: 900 } });
+  const { page } = ctx;
+  await page.waitForSelector('#contact-chart[data-state="ready"]', { timeout: 180000 });
+  assert.equal(await page.textContent("#contact-status"), "ready");
+  const gaps = (await page.getAttribute("#contact-chart", "data-not-computed")).split(",").filter(Boolean).map(Number);
+  assert.ok(gaps.length > 0, "some frequencies not computed");
+  const grid = Array.from({ length: 30 }, (_, i) => 1 + (59 * i) / 29);
+  for (const f of gaps) assert.ok(grid.some((g) => Math.abs(g - f) < 1e-9), `${f} Hz is a frequency of the search`);
+  const labels = JSON.parse(await page.getAttribute("#contact-chart", "data-labels")).map((l) => l.text);
+  assert.ok(labels.some((t) => /not computed at \d+ of 30 frequencies/.test(t)), JSON.stringify(labels));
+  // At 30 Hz (next to a gap: the nearest searched frequencies are not computed) #eta-max
+  // has no value and says why.
+  if (gaps.some((f) => Math.abs(f - 29.48275862068966) < 1e-6) || gaps.some((f) => Math.abs(f - 31.517241379310345) < 1e-6)) {
+    assert.equal(await page.getAttribute("#eta-max", "data-how"), "not-computed");
+    assert.equal(await page.getAttribute("#eta-max", "data-value"), "");
+  }
+  // A change that keeps the curve (f) redraws the panel: it stays ready.
+  await page.fill("#frequency-value", "5");
+  await page.press("#frequency-value", "Enter");
+  await page.waitForFunction(() => document.getElementById("eta-max").dataset.how !== "not-computed", null, { timeout: 10000 });
+  assert.equal(await contactState(page), "ready");
+  await finish(ctx);
+});

@@ -238,6 +238,7 @@ export function drawPanels() {
   sizeCanvas(c, 0.4, 260, 420);
   const drawn = exposeLabels(c, state.explorer.drawContactChart(c, window.devicePixelRatio || 1, isDark()));
   c.dataset.state = drawn.state;
+  c.dataset.notComputed = drawn.not_computed_hz.join(",");
   showEtaMax(drawn.eta_max);
   state.dirty.contactChart = false;
 }
@@ -328,6 +329,7 @@ function showEtaMax(e) {
     interpolated: () => `${fmt(e.value, 3)} (interpolated${between}${ends})`,
     beyond: () => "more than 5 (contact holds up to η = 5)",
     pending: () => "computing…",
+    "not-computed": () => "not computed here (the search at this f or its neighbour ran out of its budget)",
     outside: () => "– (f is outside the chart's range)",
   }[e.how]?.() ?? "–";
 }

@@ -291,7 +291,10 @@ export function scheduleContactLimits() {
   const key = q.toString();
   state.dirty.contactChart = true;
   if (key === contact.key) {
-    for (const [f, e, kind] of contact.samples) state.explorer.pushContactLimit(f, e, kind);
+    for (const [f, e, kind] of contact.samples) {
+      if (e === null) state.explorer.pushContactNotComputed(f);
+      else state.explorer.pushContactLimit(f, e, kind);
+    }
     return;
   }
   contact.key = key;
@@ -369,12 +372,18 @@ function startContactWorker() {
       contact.key = "";
       return;
     }
-    if (m.error) return;
-    const eta = m.eta_max === null ? NaN : m.eta_max;
-    const kind = m.limit_code ?? undefined;
-    contact.samples.push([m.f_hz, eta, kind]);
-    // While the solver restarts there is no Explorer; the restart hands it the samples.
-    state.explorer?.pushContactLimit(m.f_hz, eta, kind);
+    if (m.error) {
+      // No limit at this frequency (over the search's budget, or a named failure): a gap,
+      // counted as done.
+      contact.samples.push([m.f_hz, null, null]);
+      state.explorer?.pushContactNotComputed(m.f_hz);
+    } else {
+      const eta = m.eta_max === null ? NaN : m.eta_max;
+      const kind = m.limit_code ?? undefined;
+      contact.samples.push([m.f_hz, eta, kind]);
+      // While the solver restarts there is no Explorer; the restart hands it the samples.
+      state.explorer?.pushContactLimit(m.f_hz, eta, kind);
+    }
     if (!contact.paused) $("contact-status").textContent = progressText();
     state.dirty.contactChart = true;
   };
