@@ -373,22 +373,24 @@ fn cost_of<T>(run: impl FnOnce() -> T) -> (T, f64) {
 /// named status with its message. Prints the counts, the not-converged fraction of the
 /// valid points and the costliest point, and returns (fraction, worst seconds). Each
 /// not-converged point is printed the moment it is found (its index in the sample, the bot,
-/// the drive, the message), so a long run is useful before it ends. `range` selects the
-/// sample's indices `from..to` (the points before `from` are drawn and skipped, so each
-/// index is the same point in every run). Each point costlier than [`COSTLY_SECONDS`] is
+/// the drive, the message), so a long run is useful before it ends. `indices` selects the
+/// sample's indices solved (every point up to the last is drawn in sequence, the others
+/// skipped, so each index is the same point in every run). Each point costlier than [`COSTLY_SECONDS`] is
 /// printed too (its CPU time in `evaluate_point` and in `complete_regime`), and a
 /// [`CostHistogram`] at the end; with `COVERAGE_EVERY_OUTCOME` set, every valid point's
 /// status, `<w>` and cost, to compare two runs point by point.
-fn coverage(range: std::ops::Range<usize>) -> (f64, f64) {
+fn coverage(indices: &[usize]) -> (f64, f64) {
     let mut rng = Xorshift(1);
     let mut counts = std::collections::BTreeMap::<&'static str, usize>::new();
     let mut worst = (0.0_f64, String::new());
     let mut costs = CostHistogram::default();
     let every_outcome = std::env::var_os("COVERAGE_EVERY_OUTCOME").is_some();
-    let n = range.len();
-    for i in 0..range.end {
+    let listed: std::collections::BTreeSet<usize> = indices.iter().copied().collect();
+    let n = listed.len();
+    let end = listed.last().map_or(0, |last| last + 1);
+    for i in 0..end {
         let (bot, drive) = rng.point();
-        if i < range.start {
+        if !listed.contains(&i) {
             continue;
         }
         let (evaluated, collocation_seconds) = cost_of(|| evaluate_point(&bot, &drive, None));
@@ -438,7 +440,7 @@ fn coverage(range: std::ops::Range<usize>) -> (f64, f64) {
         }
         costs.record(seconds);
         *counts.entry(status).or_default() += 1;
-        if (i + 1) % PROGRESS_EVERY == 0 && i + 1 < range.end {
+        if (i + 1) % PROGRESS_EVERY == 0 && i + 1 < end {
             println!("after index {i}: {counts:?}");
         }
     }
@@ -446,8 +448,9 @@ fn coverage(range: std::ops::Range<usize>) -> (f64, f64) {
     let not_converged = counts.get("not_converged").copied().unwrap_or(0);
     let share = not_converged as f64 / valid as f64;
     println!(
-        "coverage over {n} random points (indices {range:?}, {valid} valid bots): {counts:?}; not converged \
+        "coverage over {n} random points ({}, {valid} valid bots): {counts:?}; not converged \
          {not_converged} = {:.3}% of the valid points; the costliest point took {:.2} s of CPU ({})",
+        describe_indices(&listed),
         100.0 * share,
         worst.0,
         worst.1
@@ -513,13 +516,35 @@ fn coverage_of_random_points() {
 }
 
 /// [`coverage`] of the sample's indices `range`, asserting [`NOT_CONVERGED_TARGET`].
-fn coverage_meets_the_target(range: std::ops::Range<usize>) {
-    let (share, _) = coverage(range.clone());
+fn coverage_meets_the_target(range: std::ops::Range<usize>) -> f64 {
+    coverage_of_listed_points_meets_the_target(&range.collect::<Vec<_>>())
+}
+
+/// [`coverage`] of the sample's indices `indices`, asserting [`NOT_CONVERGED_TARGET`];
+/// returns the costliest point's CPU seconds.
+fn coverage_of_listed_points_meets_the_target(indices: &[usize]) -> f64 {
+    let (share, worst_seconds) = coverage(indices);
     assert!(
         share < NOT_CONVERGED_TARGET,
-        "not converged in {:.3}% of the points {range:?}",
-        100.0 * share
+        "not converged in {:.3}% of the points ({})",
+        100.0 * share,
+        describe_indices(&indices.iter().copied().collect())
     );
+    worst_seconds
+}
+
+/// The sample indices of a coverage run in a few words: `indices a..b` when they are
+/// contiguous, else how many are listed and the first and last.
+fn describe_indices(listed: &std::collections::BTreeSet<usize>) -> String {
+    match (listed.first(), listed.last()) {
+        (Some(&first), Some(&last)) if last - first + 1 == listed.len() => {
+            format!("indices {:?}", first..last + 1)
+        }
+        (Some(first), Some(last)) => {
+            format!("{} listed indices from {first} to {last}", listed.len())
+        }
+        _ => "no indices".to_owned(),
+    }
 }
 
 /// The sample indices listed (comma-separated) in the environment variable `name`, or
@@ -553,7 +578,8 @@ fn index_from_env(name: &str, default: usize) -> usize {
 /// by hand: `cargo test --release --test edges coverage_of_10000 -- --ignored
 /// --nocapture` (about 25 min of CPU). `COVERAGE_FROM` and `COVERAGE_TO` select a
 /// sub-range of the sample's indices (the same points: those before are drawn and
-/// skipped); each not-converged point is printed with its index as it is found, and
+/// skipped), `COVERAGE_LIST=i,j,...` a list of them instead (e.g. the costly points of
+/// an earlier run, drawn in the same sequence, only the listed ones solved); each not-converged point is printed with its index as it is found, and
 /// `COVERAGE_INDICES=i,j,...` gives `classify_not_converged_points` the ones to classify.
 ///
 /// Run in full on 2026-12-14 at main 64d2622: 7,986 valid bots of 10,000; ok 6269,
@@ -594,7 +620,8 @@ fn index_from_env(name: &str, default: usize) -> usize {
 fn coverage_of_10000_random_points() {
     let from = index_from_env("COVERAGE_FROM", 0);
     let to = index_from_env("COVERAGE_TO", 10_000);
-    coverage_meets_the_target(from..to);
+    let indices = indices_from_env("COVERAGE_LIST", from..to);
+    coverage_of_listed_points_meets_the_target(&indices);
 }
 
 /// The bot of the coverage sample's index `index` ([`Xorshift::point`], seed 1).
@@ -657,4 +684,129 @@ fn a_fold_of_the_family_in_eta_is_named_and_the_bot_leaves_it() {
         }
         other => panic!("collocation: {other:?}"),
     }
+}
+
+/// Where the CPU time of the listed coverage points goes (`COVERAGE_LIST=i,j,...`, else
+/// the first 300): per point, `evaluate_point` and its status, then the stages of
+/// `complete_regime` run one by one: RK4 shooting continued in eta (where collocation
+/// did not converge) and its verdict, the collocation allowing contact loss (the hybrid
+/// model's start where collocation lost contact) and the hybrid model's search from the
+/// start `complete_regime` gives it (and the RK4 steps its continuation in eta spent),
+/// each with its CPU seconds.
+#[test]
+#[ignore = "a diagnostic table: cargo test --release --test edges stage_costs -- --ignored --nocapture"]
+fn stage_costs_of_listed_points() {
+    use bristlebot::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort};
+    use bristlebot::orbit::hybrid::{
+        hybrid_attractor_continued_within, MAX_CONTINUATION_RK4_STEPS,
+    };
+    use bristlebot::orbit::integrated::contact_orbit_by_shooting;
+    let listed: std::collections::BTreeSet<usize> = indices_from_env("COVERAGE_LIST", 0..300)
+        .into_iter()
+        .collect();
+    let mut rng = Xorshift(1);
+    for i in 0..listed.last().map_or(0, |l| l + 1) {
+        let (bot, drive) = rng.point();
+        if !listed.contains(&i) {
+            continue;
+        }
+        let (evaluated, evaluate_s) = cost_of(|| evaluate_point(&bot, &drive, None));
+        let Ok((report, _)) = evaluated else { continue };
+        let g = Groups::new(&bot, report.f_hz, report.eta);
+        let mut line = format!(
+            "stages at index {i} (eta {:.3}): evaluate_point {evaluate_s:.2} s {}",
+            report.eta, report.full.status
+        );
+        let mut start = None;
+        match report.full.status {
+            FullStatus::NotConverged => {
+                let (shot, s) = cost_of(|| contact_orbit_by_shooting(&g));
+                let verdict = match &shot {
+                    Ok(o) => {
+                        start = Some(o.orbit.y0);
+                        format!("orbit n_min {:.3}", o.orbit.n_min)
+                    }
+                    Err(e) => e.to_string().chars().take(60).collect(),
+                };
+                line += &format!("; shooting {s:.2} s: {verdict}");
+            }
+            FullStatus::ContactLost => {
+                let (o, s) =
+                    cost_of(|| periodic_orbit_allowing_contact_loss(&g, None, Effort::REFERENCE));
+                start = o.as_ref().ok().map(|o| [o.theta[0], o.p[0], o.w[0]]);
+                line += &format!(
+                    "; collocation allowing contact loss {s:.2} s ({})",
+                    o.is_ok()
+                );
+            }
+            _ => {}
+        }
+        if report.full.status != FullStatus::Ok {
+            let ((h, spent), s) = cost_of(|| {
+                hybrid_attractor_continued_within(&g, start, MAX_CONTINUATION_RK4_STEPS)
+            });
+            let verdict = match &h {
+                Ok(o) => o.regime.to_string(),
+                Err(e) => e.to_string().chars().take(50).collect(),
+            };
+            let from = if start.is_some() { "orbit" } else { "rest" };
+            line += &format!(
+                "; hybrid from {from} {s:.2} s, continuation {spent} RK4 steps: {verdict}"
+            );
+        }
+        println!("{line}");
+    }
+}
+
+/// What a smaller LU-work budget of the reference collocation would change at the listed
+/// coverage points (`COVERAGE_LIST=i,j,...`, else the first 300): per point, the status,
+/// `<w>` and CPU seconds of `evaluate_point` at [`Effort::REFERENCE`] and with its
+/// `max_work` set to `COVERAGE_MAX_WORK` (default 3 factorisations), and whether they
+/// differ. A diagnostic for issue 15 item 1's cost bound.
+///
+/// [`Effort::REFERENCE`]: bristlebot::orbit::collocation::Effort::REFERENCE
+#[test]
+#[ignore = "a diagnostic table: cargo test --release --test edges smaller_work_budget -- --ignored --nocapture"]
+fn smaller_work_budget_at_listed_points() {
+    use bristlebot::orbit::collocation::Effort;
+    use bristlebot::report::point::{evaluate_point_with_effort, BotSummary};
+    let max_work: f64 = std::env::var("COVERAGE_MAX_WORK")
+        .ok()
+        .and_then(|t| t.trim().parse().ok())
+        .unwrap_or(3.0);
+    let smaller = Effort {
+        max_work,
+        ..Effort::REFERENCE
+    };
+    let listed: std::collections::BTreeSet<usize> = indices_from_env("COVERAGE_LIST", 0..300)
+        .into_iter()
+        .collect();
+    let mut rng = Xorshift(1);
+    let (mut points, mut differ) = (0, 0);
+    for i in 0..listed.last().map_or(0, |l| l + 1) {
+        let (bot, drive) = rng.point();
+        if !listed.contains(&i) {
+            continue;
+        }
+        let Ok(summary) = BotSummary::new(&bot) else {
+            continue;
+        };
+        let run = |effort| {
+            cost_of(|| {
+                evaluate_point_with_effort(&bot, &summary, &drive, None, effort)
+                    .map(|(r, _)| (r.full.status, r.full.mean_w))
+            })
+        };
+        let (reference, reference_s) = run(Effort::REFERENCE);
+        let (bounded, bounded_s) = run(smaller);
+        let same = reference == bounded;
+        points += 1;
+        differ += usize::from(!same);
+        println!(
+            "budget at index {i}: reference {reference:?} {reference_s:.2} s, max_work \
+             {max_work} {bounded:?} {bounded_s:.2} s{}",
+            if same { "" } else { ": DIFFERS" }
+        );
+    }
+    println!("{differ} of {points} points differ at max_work {max_work}");
 }

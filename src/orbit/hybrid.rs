@@ -277,10 +277,37 @@ pub const MAX_CONTINUATION_RK4_STEPS: usize = 4_000_000;
 
 /// [`hybrid_attractor_continued`] with `depth` halvings left.
 fn continued(g: &Groups, start: Option<State>, depth: usize) -> Result<HybridOrbit, HybridError> {
+    continued_spending(g, start, depth, MAX_CONTINUATION_RK4_STEPS).0
+}
+
+/// As [`hybrid_attractor_continued`], the continuation below the direct attempt bounded
+/// by `max_continuation_steps` RK4 steps instead of [`MAX_CONTINUATION_RK4_STEPS`]; also
+/// returns the RK4 steps the continuation spent (0 where the direct attempt succeeded;
+/// as [`MAX_CONTINUATION_RK4_STEPS`] counts them: a failed search at its whole
+/// transient).
+pub fn hybrid_attractor_continued_within(
+    g: &Groups,
+    start: Option<State>,
+    max_continuation_steps: usize,
+) -> (Result<HybridOrbit, HybridError>, usize) {
+    continued_spending(g, start, CONTINUATION_DEPTH, max_continuation_steps)
+}
+
+/// [`hybrid_attractor_continued_within`] with `depth` halvings left.
+fn continued_spending(
+    g: &Groups,
+    start: Option<State>,
+    depth: usize,
+    max_continuation_steps: usize,
+) -> (Result<HybridOrbit, HybridError>, usize) {
     let direct = hybrid_attractor(g, start);
-    let Err(error) = direct else { return direct };
-    let mut budget = MAX_CONTINUATION_RK4_STEPS;
-    continued_within(g, depth, &mut budget).ok_or(error)
+    let Err(error) = direct else {
+        return (direct, 0);
+    };
+    let mut budget = max_continuation_steps;
+    let found = continued_within(g, depth, &mut budget).ok_or(error);
+    // A search that overdrew the budget empties it: the spending is then the whole budget.
+    (found, max_continuation_steps.saturating_sub(budget))
 }
 
 /// The RK4 steps an attractor search at `flow` costs: its periods when it succeeded, the
@@ -303,7 +330,7 @@ fn continued_within(g: &Groups, depth: usize, budget: &mut usize) -> Option<Hybr
     let half = g.with_eta(0.5 * g.eta);
     let (flow, theta_e) = default_flow(&half).ok()?;
     let direct = attractor_of(&flow, [theta_e, 0.0, 0.0]);
-    *budget = budget.checked_sub(attractor_cost(&flow, &direct))?;
+    spend(budget, attractor_cost(&flow, &direct))?;
     let mut orbit = match direct {
         Ok(o) => o,
         Err(_) => continued_within(&half, depth - 1, budget)?,
@@ -312,10 +339,18 @@ fn continued_within(g: &Groups, depth: usize, budget: &mut usize) -> Option<Hybr
         let eta = g.eta * (0.5 + 0.5 * i as f64 / CONTINUATION_STEPS as f64);
         let (flow, _) = default_flow(&g.with_eta(eta)).ok()?;
         let next = attractor_of(&flow, orbit.y0);
-        *budget = budget.checked_sub(attractor_cost(&flow, &next))?;
+        spend(budget, attractor_cost(&flow, &next))?;
         orbit = next.ok()?;
     }
     Some(orbit)
+}
+
+/// Takes `cost` RK4 steps from `budget`; None (and the budget emptied) where it does not
+/// cover them.
+fn spend(budget: &mut usize, cost: usize) -> Option<()> {
+    let left = budget.checked_sub(cost);
+    *budget = left.unwrap_or(0);
+    left.map(|_| ())
 }
 
 /// A converged Newton solve of P^m(y) = y.

@@ -7,7 +7,9 @@ use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::params::BotParams;
 use crate::model::rhs::Model;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort};
-use crate::orbit::hybrid::{hybrid_attractor_continued, HybridError, State};
+use crate::orbit::hybrid::{
+    hybrid_attractor_continued_within, HybridError, State, MAX_CONTINUATION_RK4_STEPS,
+};
 use crate::orbit::integrated::{
     contact_orbit_by_shooting, force_balance_along, polished, ContactOrbitError, IntegratedOrbit,
     FINE_STEPS,
@@ -15,10 +17,58 @@ use crate::orbit::integrated::{
 use crate::report::point::{FullModel, FullStatus, NMinMethod, PointReport};
 pub use crate::report::regime::{HybridReport, Regime};
 
+/// How hard the hybrid model's search for a point's motion may try: the collocation
+/// orbit allowing contact loss it starts from (its LU work) and its continuation in eta
+/// (RK4 steps; see [`hybrid_attractor_continued_within`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct HybridSearch {
+    /// The LU work of the collocation orbit allowing contact loss (the first start), in
+    /// the units of [`Effort::max_work`].
+    start_max_work: f64,
+    /// RK4 steps of the hybrid model's continuation in eta below the direct attempt.
+    continuation_steps: usize,
+}
+
+impl HybridSearch {
+    /// The page's hopping pass ([`complete_hopping`]): the reference collocation and the
+    /// hybrid model's own budget.
+    const FULL: HybridSearch = HybridSearch {
+        start_max_work: Effort::REFERENCE.max_work,
+        continuation_steps: MAX_CONTINUATION_RK4_STEPS,
+    };
+    /// A point's regime after the reference collocation and the shooting
+    /// ([`complete_regime`]), bounded so that a point's failure is decided within about
+    /// 1 s of CPU (issue 15 item 1; docs/MODEL.md, "Effort budgets").
+    const BOUNDED: HybridSearch = HybridSearch {
+        start_max_work: POINT_START_MAX_WORK,
+        continuation_steps: POINT_CONTINUATION_RK4_STEPS,
+    };
+}
+
+/// The LU work (factorisations of the largest grid's Newton matrix, about 0.1 s each)
+/// that [`complete_regime`] gives the collocation orbit allowing contact loss, the hybrid
+/// model's start: on the coverage sample (docs/MODEL.md, "Effort budgets") it is found
+/// cheaply (within 0.01 s) where it is found at all, and where it is not the search
+/// spent 0.2-0.7 s before failing.
+pub const POINT_START_MAX_WORK: f64 = 1.0;
+
+/// The RK4 steps that [`complete_regime`] gives the hybrid model's continuation in eta
+/// from rest or from the contact model's orbit (below the direct attempt;
+/// [`MAX_CONTINUATION_RK4_STEPS`] elsewhere, and past a fold): on the coverage sample
+/// (docs/MODEL.md, "Effort budgets") the continuations that found a motion spent 1.12-1.26
+/// million steps (one, an irregular motion, 2.38 million), and those that spent more than
+/// 2.5 million all ended at a singular touchdown.
+pub const POINT_CONTINUATION_RK4_STEPS: usize = 2_500_000;
+
 /// The state (theta, p, w) at tau = 0 of the collocation orbit allowing contact loss,
-/// the hybrid model's first start (docs/MODEL.md, "Hopping: the hybrid model").
-fn contact_lost_start(g: &Groups) -> Option<State> {
-    periodic_orbit_allowing_contact_loss(g, None, Effort::REFERENCE)
+/// the hybrid model's first start (docs/MODEL.md, "Hopping: the hybrid model"), its LU
+/// work bounded by `max_work`.
+fn contact_lost_start(g: &Groups, max_work: f64) -> Option<State> {
+    let effort = Effort {
+        max_work,
+        ..Effort::REFERENCE
+    };
+    periodic_orbit_allowing_contact_loss(g, None, effort)
         .ok()
         .map(|o| [o.theta[0], o.p[0], o.w[0]])
 }
@@ -33,23 +83,39 @@ pub fn complete_hopping(
     bot: &BotParams,
     previous: Option<State>,
 ) -> Option<State> {
+    complete_hopping_within(report, bot, previous, HybridSearch::FULL)
+}
+
+/// [`complete_hopping`] within the bounds `search`.
+fn complete_hopping_within(
+    report: &mut PointReport,
+    bot: &BotParams,
+    previous: Option<State>,
+    search: HybridSearch,
+) -> Option<State> {
     if report.full.status != FullStatus::ContactLost {
         return None;
     }
     let g = Groups::new(bot, report.f_hz, report.eta);
-    let start = previous.or_else(|| contact_lost_start(&g));
-    hopping_from(report, bot, start)
+    let start = previous.or_else(|| contact_lost_start(&g, search.start_max_work));
+    hopping_from(report, bot, start, search.continuation_steps)
 }
 
-/// The hybrid model's motion of a `contact_lost` report from `start` (rest when None).
+/// The hybrid model's motion of a `contact_lost` report from `start` (rest when None),
+/// its continuation in eta within `continuation_steps` RK4 steps.
 /// Where the hybrid model finds none, `regime_message` says why: at a singular touchdown
 /// (`HybridError::SingularTouchdown`) "singular at a touchdown". The status stays
 /// `contact_lost`, the permanent-contact model's verdict, as in the page's records and
 /// the design map, which do not run the hybrid model.
-fn hopping_from(report: &mut PointReport, bot: &BotParams, start: Option<State>) -> Option<State> {
+fn hopping_from(
+    report: &mut PointReport,
+    bot: &BotParams,
+    start: Option<State>,
+    continuation_steps: usize,
+) -> Option<State> {
     let g = Groups::new(bot, report.f_hz, report.eta);
     let scale = velocity_scale_mm_s(bot, report.f_hz);
-    match hybrid_attractor_continued(&g, start) {
+    match hybrid_attractor_continued_within(&g, start, continuation_steps).0 {
         Ok(orbit) => {
             report.full.hybrid = HybridReport::of_hybrid_orbit(&orbit, scale);
             Some(orbit.y0)
@@ -67,7 +133,9 @@ fn hopping_from(report: &mut PointReport, bot: &BotParams, start: Option<State>)
 /// Complete a point's report where the collocation left it open (CLI `point` and
 /// `curve`): a `not_converged` point gets the orbit by integration
 /// ([`complete_not_converged`]), and a `contact_lost` point (also one that the integration
-/// finds to lose contact) the hybrid model's regime ([`complete_hopping`]). Returns the
+/// finds to lose contact) the hybrid model's regime ([`complete_hopping`], its search
+/// bounded by [`POINT_START_MAX_WORK`] and [`POINT_CONTINUATION_RK4_STEPS`] so that a
+/// failure is decided within a bounded cost). Returns the
 /// hybrid motion's state at tau = 0 (for the next point of a sweep), if there is one. Past
 /// a fold of the family of orbits in contact the hybrid model starts from the family's end
 /// instead ([`Integrated::LeftFamily`]).
@@ -76,11 +144,14 @@ pub fn complete_regime(
     bot: &BotParams,
     previous: Option<State>,
 ) -> Option<State> {
+    let search = HybridSearch::BOUNDED;
     match complete_not_converged(report, bot) {
-        Some(Integrated::ContactLost(start)) => hopping_from(report, bot, previous.or(start)),
+        Some(Integrated::ContactLost(start)) => {
+            hopping_from(report, bot, previous.or(start), search.continuation_steps)
+        }
         Some(Integrated::InContact) => None,
         Some(Integrated::LeftFamily(state)) => state,
-        None => complete_hopping(report, bot, previous),
+        None => complete_hopping_within(report, bot, previous, search),
     }
 }
 
@@ -175,7 +246,7 @@ fn leave_folded_family(
     state: State,
     collocation: &str,
 ) -> Integrated {
-    let motion = hybrid_attractor_continued(g, Some(state));
+    let motion = hybrid_attractor_continued_within(g, Some(state), MAX_CONTINUATION_RK4_STEPS).0;
     let in_contact = motion
         .as_ref()
         .ok()
