@@ -284,7 +284,8 @@ fn continued(g: &Groups, start: Option<State>, depth: usize) -> Result<HybridOrb
 /// by `max_continuation_steps` RK4 steps instead of [`MAX_CONTINUATION_RK4_STEPS`]; also
 /// returns the RK4 steps the continuation spent (0 where the direct attempt succeeded;
 /// as [`MAX_CONTINUATION_RK4_STEPS`] counts them: a failed search at its whole
-/// transient).
+/// transient). With `max_continuation_steps` 0 there is no continuation: the direct
+/// attempt's result stands.
 pub fn hybrid_attractor_continued_within(
     g: &Groups,
     start: Option<State>,
@@ -304,6 +305,9 @@ fn continued_spending(
     let Err(error) = direct else {
         return (direct, 0);
     };
+    if max_continuation_steps == 0 {
+        return (Err(error), 0);
+    }
     let mut budget = max_continuation_steps;
     let found = continued_within(g, depth, &mut budget).ok_or(error);
     // A search that overdrew the budget empties it: the spending is then the whole budget.

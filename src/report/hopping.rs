@@ -60,6 +60,15 @@ pub const POINT_START_MAX_WORK: f64 = 1.0;
 /// 2.5 million all ended at a singular touchdown.
 pub const POINT_CONTINUATION_RK4_STEPS: usize = 2_500_000;
 
+/// The RK4 steps that [`complete_regime`] gives the hybrid model's continuation in eta
+/// from rest where RK4 shooting continued in eta named contact loss before the point (the
+/// family of orbits in contact ends there, [`Integrated::ContactLost`] without an orbit):
+/// none, the direct attempt's verdict stands. On the coverage sample (docs/MODEL.md,
+/// "Effort budgets") the continuation found a motion at none of the 223 such points
+/// among all the contact-lost points costlier than 0.05 s (each ended at a singular
+/// touchdown, after 0.1-0.9 s of CPU).
+pub const PAST_CONTACT_LOSS_CONTINUATION_RK4_STEPS: usize = 0;
+
 /// The state (theta, p, w) at tau = 0 of the collocation orbit allowing contact loss,
 /// the hybrid model's first start (docs/MODEL.md, "Hopping: the hybrid model"), its LU
 /// work bounded by `max_work`.
@@ -147,7 +156,14 @@ pub fn complete_regime(
     let search = HybridSearch::BOUNDED;
     match complete_not_converged(report, bot) {
         Some(Integrated::ContactLost(start)) => {
-            hopping_from(report, bot, previous.or(start), search.continuation_steps)
+            let start = previous.or(start);
+            // From rest past the end of the family that the shooting named: the direct
+            // attempt only ([`PAST_CONTACT_LOSS_CONTINUATION_RK4_STEPS`]).
+            let steps = match start {
+                Some(_) => search.continuation_steps,
+                None => PAST_CONTACT_LOSS_CONTINUATION_RK4_STEPS,
+            };
+            hopping_from(report, bot, start, steps)
         }
         Some(Integrated::InContact) => None,
         Some(Integrated::LeftFamily(state)) => state,
