@@ -56,9 +56,9 @@ pub const POINT_START_MAX_WORK: f64 = 1.0;
 /// from rest or from the contact model's orbit (below the direct attempt;
 /// [`MAX_CONTINUATION_RK4_STEPS`] elsewhere, and past a fold): on the coverage sample
 /// (docs/MODEL.md, "Effort budgets") the continuations that found a motion spent 1.12-1.26
-/// million steps (one, an irregular motion, 2.38 million), and those that spent more than
-/// 2.5 million all ended at a singular touchdown.
-pub const POINT_CONTINUATION_RK4_STEPS: usize = 2_500_000;
+/// million steps (two, irregular motions, 2.38 and 2.56 million), and the 93 that spent
+/// more than 3 million all ended at a singular touchdown.
+pub const POINT_CONTINUATION_RK4_STEPS: usize = 3_000_000;
 
 /// The RK4 steps that [`complete_regime`] gives the hybrid model's continuation in eta
 /// from rest where RK4 shooting continued in eta named contact loss before the point (the
