@@ -507,7 +507,10 @@ const NOT_CONVERGED_TARGET: f64 = 1e-3;
 /// the costliest point 1.5 s of CPU; with the variational Newton matrix in the shooting
 /// fallback, the same counts and the costliest point 1.04-1.13 s in two runs, index 231,
 /// where it was 1.43 s: over issue 15 item 1's 1 s, so no bound on the cost is asserted
-/// here). None of
+/// here; with `complete_regime`'s bounded hybrid search, on 2026-12-14 on a machine
+/// running 5 jobs on 2 cores, the same counts and the costliest point 1.36 s, index 188,
+/// 1.29 s of it in `evaluate_point`'s collocation, 0.72 s in all in the run before: still
+/// over 1 s, so still no bound asserted). None of
 /// the 239 valid points may be left not converged (the target, < 0.1%, allows none of
 /// them). About 15 s of CPU.
 #[test]
@@ -615,6 +618,19 @@ fn index_from_env(name: &str, default: usize) -> usize {
 /// indices 0-6,928: 87 before, 71 after. Issue 15 item 1's bound is still not met: the
 /// points over 1 s are mostly `contact_lost` at eta 1-2, the collocation's bounded
 /// attempt (0.4-0.6 s) and the hybrid model from rest (up to 0.8 s) in turn.
+///
+/// With `complete_regime`'s hybrid search bounded (docs/MODEL.md, "Effort budgets"),
+/// rerun on 2026-12-14 on the 599 points that cost more than 0.5 s in the run above
+/// (`COVERAGE_LIST`, `COVERAGE_EVERY_OUTCOME`; not the whole sample, for lack of time),
+/// on a machine running about 5 jobs on 2 cores: every status and `<w>` as before (0 of
+/// 599 changed; contact_lost 299 of which 2 irregular, ok 149, singular 149, not
+/// converged 0); of the 599, 353 over 0.5 s, 7 over 1 s and 4 over 2 s (91 and 5
+/// before), their CPU time 344 s in all (482 s before); the costliest 3.58 s (5292, in the
+/// fine shooting stage; 6930 2.3 s, 6809 2.1 s, 4911 2.0 s, 1257 1.5 s past a fold, 2344
+/// 1.3 s and 5766 1.1 s). The points under 0.5 s before were not rerun: the bounds only
+/// remove work, and `stage_costs_of_listed_points` over every contact-lost point costlier
+/// than 0.05 s found no motion that they would lose, so the sample's counts should stand and its
+/// points over 1 s be those 7 (not checked by a whole rerun).
 #[test]
 #[ignore = "10,000 points take several minutes: run by hand"]
 fn coverage_of_10000_random_points() {
