@@ -304,3 +304,124 @@ fn a_hard_bot_curve_is_bounded_in_cost_and_its_values_match_the_reference() {
         }
     }
 }
+
+/// The hard bot (the default with mu = 50 s/m) above 25 Hz: the collocation's bracketing
+/// search ends where the orbit solver runs out of its 256 harmonics (eta 2.789 at
+/// 29.48 Hz), which names no boundary, so the limit is searched by RK4 shooting above it.
+/// At 29.48 and 31.52 Hz (two of the page's frequencies) the limit is shooting's, at the
+/// singular force balance (eta about 3.49 and 3.8, n_min still 0.03-0.04 there), and is
+/// checked independently by shooting either side of it: at eta_max (1 - 1e-3) the orbit
+/// keeps contact (n_min > 0, margin > 0), at eta_max (1 + 1e-3) shooting's continuation
+/// ends at the singular force balance. At 39.66 Hz shooting keeps contact up to eta = 5:
+/// no limit (where the collocation alone said `contact_lost` at its harmonic end).
+#[test]
+fn a_hard_bot_limit_past_the_harmonics_is_found_by_shooting() {
+    use bristlebot::orbit::contact_limit::{LimitKind, LimitMethod};
+    use bristlebot::orbit::integrated::{contact_orbit_by_shooting, ContactOrbitError};
+    const SIDE: f64 = 1e-3;
+    let bot = bot(10.5, 8.0, 50.0, 3.5, 35.2, 9.81);
+    let frequencies = [14, 15, 19].map(|i| page_frequencies()[i]);
+    let search = |f: f64| contact_limit(&Groups::new(&bot, f, 0.0), ETA_TOLERANCE);
+    let limits = std::thread::scope(|scope| {
+        let threads = frequencies.map(|f| scope.spawn(move || search(f)));
+        threads.map(|t| t.join().unwrap_or_else(|_| panic!("a search panicked")))
+    });
+    let [singular @ .., holds] = limits;
+    for (limit, f) in singular.into_iter().zip(frequencies) {
+        let limit = limit.unwrap_or_else(|e| panic!("{f} Hz: {e}"));
+        assert_eq!(limit.method, LimitMethod::Shooting, "{f} Hz: {limit:?}");
+        assert_eq!(
+            limit.limit_kind,
+            Some(LimitKind::ForceBalanceSingular),
+            "{f} Hz: {limit:?}"
+        );
+        let eta = limit.eta_max.unwrap_or_else(|| panic!("{f} Hz: no limit"));
+        // Above where the collocation ran out of harmonics (2.79 at 29.48 Hz).
+        assert!(eta > 2.8 && eta < 5.0, "{f} Hz: {eta}");
+        let g = Groups::new(&bot, f, 0.0);
+        let below = contact_orbit_by_shooting(&g.with_eta(eta * (1.0 - SIDE)))
+            .unwrap_or_else(|e| panic!("{f} Hz below {eta}: {e}"));
+        assert!(
+            below.orbit.n_min > 0.0 && below.margin > 0.0,
+            "{f} Hz below {eta}: n_min {} margin {}",
+            below.orbit.n_min,
+            below.margin
+        );
+        let above = contact_orbit_by_shooting(&g.with_eta(eta * (1.0 + SIDE)));
+        assert!(
+            matches!(
+                above,
+                Err(ContactOrbitError::Solve(
+                    SolveError::ForceBalanceSingular { .. }
+                ))
+            ),
+            "{f} Hz above {eta}: {above:?}"
+        );
+    }
+    let f = frequencies[2];
+    let holds = holds.unwrap_or_else(|e| panic!("{f} Hz: {e}"));
+    assert_eq!(holds.method, LimitMethod::Shooting, "{f} Hz: {holds:?}");
+    assert_eq!((holds.eta_max, holds.limit_kind), (None, None), "{f} Hz");
+    let top = contact_orbit_by_shooting(&Groups::new(&bot, f, 5.0))
+        .unwrap_or_else(|e| panic!("{f} Hz at eta = 5: {e}"));
+    assert!(top.orbit.n_min > 0.0 && top.margin > 0.0, "{f} Hz: {top:?}");
+}
+
+/// A search whose collocation and shooting both fail short of any boundary is an error
+/// that says the limit is not resolved, carrying both etas and both reasons, never a
+/// `contact_lost` limit.
+#[test]
+fn an_unresolved_limit_is_an_error_naming_both_failures() {
+    use bristlebot::orbit::contact_limit::ContactLimitError;
+    use bristlebot::orbit::integrated::ContactOrbitError;
+    use bristlebot::orbit::shooting_limit::ShootingUnresolved;
+    let stalled = SolveError::ContinuationStalled {
+        eta_reached: 2.9,
+        eta_target: 3.0,
+        step: 1e-3,
+        min_step: 1.0 / 64.0,
+        iterations: 12,
+        harmonics: 0,
+    };
+    let error = ContactLimitError::NotResolved {
+        eta_in_contact: 2.7,
+        eta_failed: 2.8,
+        collocation: SolveError::HarmonicsExhausted {
+            eta_reached: 2.7,
+            eta_target: 2.8,
+            harmonics: 256,
+            iterations: 40,
+        },
+        shooting: ShootingUnresolved::Failed {
+            eta_in_contact: 2.9,
+            eta_unresolved: 3.0,
+            reason: ContactOrbitError::Solve(stalled),
+            trials: 3,
+        },
+    };
+    let message = error.to_string();
+    assert!(
+        message.starts_with("contact limit not resolved"),
+        "{message}"
+    );
+    for part in [
+        "2.700000",
+        "2.800000",
+        "256 harmonics",
+        "2.900000",
+        "3.000000",
+    ] {
+        assert!(message.contains(part), "{part}: {message}");
+    }
+    assert!(!message.contains("contact lost"), "{message}");
+    let spent = ShootingUnresolved::TrialsSpent {
+        eta_in_contact: 4.5,
+        trials: 40,
+    }
+    .to_string();
+    assert!(
+        spent.contains("not resolved above eta = 4.500000"),
+        "{spent}"
+    );
+    assert!(spent.contains("40 shooting solves"), "{spent}");
+}

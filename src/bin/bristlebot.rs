@@ -100,6 +100,7 @@ fn main() -> ExitCode {
                         "amplitude_max_mm": c.eta_max.map(|e| Amplitude::Eta(e).amplitude_mm_at(freq_hz, bot.gravity)),
                         "eta_linear": c.eta_linear,
                         "evaluations": c.evaluations,
+                        "method": c.method,
                     }),
                     Err(e) => json!({ "error": e.to_string() }),
                 };

@@ -8,14 +8,19 @@
 //!
 //! - [`contact_limit`], at one frequency from scratch: the root is bracketed from 0.9 eta_lin
 //!   and refined by the Illinois variant of regula falsi (bisection where the upper end has
-//!   no orbit), one orbit solve per trial eta.
+//!   no orbit), one orbit solve per trial eta. Where the final upper end is a failure of
+//!   the collocation that names no boundary (it ran out of harmonics, say), the limit is
+//!   searched by RK4 shooting above it ([`crate::orbit::shooting_limit`]), and is an error
+//!   ([`ContactLimitError::NotResolved`]) where shooting names no boundary either.
 //! - [`ContactCurve`], the page's curve over many frequencies, by continuation in f: the
 //!   orbit at the limit and eta are solved together by Newton's method on the collocation
 //!   equations plus the extra equation n(tau*) = 0 at the orbit's minimum of n (tau*
 //!   re-located each iteration), starting from the neighbouring frequency's limit orbit.
 //!   Where that fails the point falls back on [`contact_limit`]. Each point spends at most
 //!   a budget of LU work ([`POINT_MAX_WORK`]); a point that needs more is reported as not
-//!   computed, with the budget and the largest eta found in contact.
+//!   computed, with the budget and the largest eta found in contact. A point whose search
+//!   ends at a failure naming no boundary is not computed either, with that failure as
+//!   its cause (the curve does not spend the shooting search's seconds).
 
 use crate::error::SolveError;
 use crate::model::groups::Groups;
@@ -27,6 +32,7 @@ use crate::orbit::collocation::{
     self, periodic_orbit_allowing_contact_loss_with, Effort, PeriodicOrbit, Unknowns, Workspace,
     Workspaces, MAX_HARMONICS, RESIDUAL_TOLERANCE,
 };
+use crate::orbit::shooting_limit::{limit_by_shooting, ShootingBoundary, ShootingUnresolved};
 use serde::Serialize;
 use std::fmt;
 
@@ -77,15 +83,39 @@ impl LimitKind {
         }
     }
 
-    /// The boundary named by the solver's error at the first eta past the family's end:
-    /// a singular force balance, or (an orbit with n_min <= 0, or any other failure)
-    /// contact loss.
-    fn of_failure(error: Option<&SolveError>) -> Self {
+    /// The boundary at the first eta past the family's end: an orbit with n_min <= 0
+    /// (`error` None) or the solver's [`SolveError::ContactLost`] is contact loss, its
+    /// [`SolveError::ForceBalanceSingular`] the singular force balance; any other failure
+    /// names no boundary (None).
+    fn of_failure(error: Option<&SolveError>) -> Option<Self> {
         match error {
-            Some(SolveError::ForceBalanceSingular { .. }) => LimitKind::ForceBalanceSingular,
-            _ => LimitKind::ContactLost,
+            None | Some(SolveError::ContactLost { .. }) => Some(LimitKind::ContactLost),
+            Some(SolveError::ForceBalanceSingular { .. }) => Some(LimitKind::ForceBalanceSingular),
+            Some(_) => None,
         }
     }
+}
+
+impl From<ShootingBoundary> for LimitKind {
+    fn from(b: ShootingBoundary) -> Self {
+        match b {
+            ShootingBoundary::ContactLost => LimitKind::ContactLost,
+            ShootingBoundary::ForceBalanceSingular => LimitKind::ForceBalanceSingular,
+        }
+    }
+}
+
+/// Which solver's orbits found a [`ContactLimit`]. Serialised as `collocation` or
+/// `shooting`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LimitMethod {
+    /// Fourier collocation (the orbit solver): the bracketing search's orbits.
+    Collocation,
+    /// RK4 shooting ([`crate::orbit::shooting_limit`]), where the collocation failed
+    /// short of any boundary: the bracket's upper end, and above it both ends, are
+    /// shooting's.
+    Shooting,
 }
 
 /// Contact limit at one frequency.
@@ -99,8 +129,58 @@ pub struct ContactLimit {
     pub limit_kind: Option<LimitKind>,
     /// The loaded linearisation's estimate 1 / |N| (infinite if N = 0).
     pub eta_linear: f64,
-    /// Orbits solved.
+    /// Orbits solved (collocation and shooting together).
     pub evaluations: usize,
+    /// Which solver's orbits the final bracket's upper end (and `limit_kind`) is from.
+    pub method: LimitMethod,
+}
+
+/// No contact limit from [`contact_limit`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum ContactLimitError {
+    /// The bracketing search's own error: [`SolveError::NoStartingGuess`] or
+    /// [`SolveError::ContactLimitNotBracketed`].
+    Search(SolveError),
+    /// The collocation found no orbit at `eta_failed` and named no boundary there, and RK4
+    /// shooting above it named none either (`shooting`): where the family of orbits in
+    /// contact ends is not resolved.
+    NotResolved {
+        /// Largest eta with an orbit in contact, by collocation.
+        eta_in_contact: f64,
+        /// The eta where the collocation failed.
+        eta_failed: f64,
+        /// The collocation's failure there.
+        collocation: SolveError,
+        /// What shooting found above.
+        shooting: ShootingUnresolved,
+    },
+}
+
+impl fmt::Display for ContactLimitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ContactLimitError::Search(e) => e.fmt(f),
+            ContactLimitError::NotResolved {
+                eta_in_contact,
+                eta_failed,
+                collocation,
+                shooting,
+            } => write!(
+                f,
+                "contact limit not resolved: collocation keeps contact up to eta = \
+                 {eta_in_contact:.6} and fails at eta = {eta_failed:.6} without a boundary \
+                 ({collocation}); {shooting}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ContactLimitError {}
+
+impl From<SolveError> for ContactLimitError {
+    fn from(e: SolveError) -> Self {
+        ContactLimitError::Search(e)
+    }
 }
 
 /// eta_lin = 1 / |N| from the loaded first-order solution (see module docs).
@@ -111,12 +191,36 @@ pub fn linear_contact_limit(g: &Groups) -> Option<f64> {
 }
 
 /// The full model's contact limit at the frequency of `g` (its eta is ignored), bracketed
-/// to `tolerance` relative ([`ETA_TOLERANCE`] or [`DISPLAY_TOLERANCE`]). Errors:
-/// [`SolveError::NoStartingGuess`] without a loaded equilibrium (no linear estimate to
-/// start from); [`SolveError::ContactLimitNotBracketed`] when contact still holds after
-/// the budget of orbit solves. The orbits share one [`Workspaces`].
-pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, SolveError> {
-    bracketed_search(&mut Workspaces::new(), g, tolerance, f64::INFINITY).map(|s| s.limit)
+/// to `tolerance` relative ([`ETA_TOLERANCE`] or [`DISPLAY_TOLERANCE`]). Where the final
+/// bracket's upper end is a collocation failure that names no boundary, the limit is
+/// searched by RK4 shooting from there ([`limit_by_shooting`]; [`LimitMethod::Shooting`]).
+/// Errors: [`SolveError::NoStartingGuess`] without a loaded equilibrium (no linear
+/// estimate to start from); [`SolveError::ContactLimitNotBracketed`] when contact still
+/// holds after the budget of orbit solves; [`ContactLimitError::NotResolved`] where
+/// shooting names no boundary either. The collocation's orbits share one [`Workspaces`].
+pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, ContactLimitError> {
+    let found = bracketed_search(&mut Workspaces::new(), g, tolerance, f64::INFINITY)?;
+    let Some((eta_failed, UpperEnd::NoOrbit(collocation))) = found.upper else {
+        return Ok(found.limit);
+    };
+    if found.limit.limit_kind.is_some() {
+        return Ok(found.limit);
+    }
+    match limit_by_shooting(g, found.lower, eta_failed, tolerance) {
+        Ok(by_shooting) => Ok(ContactLimit {
+            eta_max: by_shooting.eta_max,
+            limit_kind: by_shooting.boundary.map(LimitKind::from),
+            evaluations: found.limit.evaluations + by_shooting.trials,
+            method: LimitMethod::Shooting,
+            ..found.limit
+        }),
+        Err(shooting) => Err(ContactLimitError::NotResolved {
+            eta_in_contact: found.lower.0,
+            eta_failed,
+            collocation,
+            shooting,
+        }),
+    }
 }
 
 /// What the bracketing search found, with what the curve needs to continue from it.
@@ -178,6 +282,7 @@ fn bracketed_search(
                     limit_kind: None,
                     eta_linear,
                     evaluations: search.evaluations,
+                    method: LimitMethod::Collocation,
                 },
                 in_contact: search.guess,
                 lower,
@@ -198,9 +303,11 @@ fn bracketed_search(
     Ok(Bracketed {
         limit: ContactLimit {
             eta_max: Some(0.5 * (lower.0 + upper_eta)),
-            limit_kind: Some(LimitKind::of_failure(upper_result.as_ref().err())),
+            // None where the upper end's failure names no boundary (the caller decides).
+            limit_kind: LimitKind::of_failure(upper_result.as_ref().err()),
             eta_linear,
             evaluations: search.evaluations,
+            method: LimitMethod::Collocation,
         },
         in_contact: search.guess,
         lower,
@@ -868,6 +975,10 @@ impl ContactCurve {
         match (found.upper, found.in_contact) {
             (None, Some(orbit)) => self.previous = Previous::HoldsAtTop(Unknowns::of_orbit(&orbit)),
             (Some((_, UpperEnd::NoOrbit(reason))), _) => {
+                if found.limit.limit_kind.is_none() {
+                    // The search's solver failed short of any boundary: no limit known.
+                    return Err(reason);
+                }
                 point.family_end = Some(FamilyEnd {
                     eta_reached: found.lower.0,
                     n_min: found.lower.1,
@@ -916,7 +1027,9 @@ impl Iterator for ContactCurve {
         );
         Some(r.map(|mut p| {
             let reason = p.family_end.as_ref().map(|end| &end.reason);
-            p.limit_kind = p.eta_max.map(|_| LimitKind::of_failure(reason));
+            // The bracketing search's points whose failure names no boundary are errors
+            // (ContactCurve::bracketing): every family end here names one.
+            p.limit_kind = p.eta_max.and_then(|_| LimitKind::of_failure(reason));
             p
         }))
     }

@@ -10,6 +10,7 @@ pub mod floquet;
 pub mod hybrid;
 pub mod integrated;
 pub mod shooting;
+pub mod shooting_limit;
 pub mod transient;
 pub mod variational;
 
