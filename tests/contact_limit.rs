@@ -392,12 +392,12 @@ fn an_unresolved_limit_is_an_error_naming_both_failures() {
             harmonics: 256,
             iterations: 40,
         },
-        shooting: ShootingUnresolved::Failed {
+        shooting: Box::new(ShootingUnresolved::Failed {
             eta_in_contact: 2.9,
             eta_unresolved: 3.0,
             reason: ContactOrbitError::Solve(stalled),
             trials: 3,
-        },
+        }),
     };
     let message = error.to_string();
     assert!(

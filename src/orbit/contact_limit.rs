@@ -151,8 +151,8 @@ pub enum ContactLimitError {
         eta_failed: f64,
         /// The collocation's failure there.
         collocation: SolveError,
-        /// What shooting found above.
-        shooting: ShootingUnresolved,
+        /// What shooting found above (boxed: a fold's data is large).
+        shooting: Box<ShootingUnresolved>,
     },
 }
 
@@ -218,7 +218,7 @@ pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, Contact
             eta_in_contact: found.lower.0,
             eta_failed,
             collocation,
-            shooting,
+            shooting: Box::new(shooting),
         }),
     }
 }

@@ -163,7 +163,7 @@ pub fn limit_by_shooting(
     let mut lo = in_contact;
     let mut eta = above;
     // Grow eta until a trial is not in contact, or contact holds at eta = 5.
-    let mut hi = loop {
+    let hi = loop {
         trials += 1;
         match trial(g, eta) {
             Trial::InContact { n_min } => {
@@ -187,11 +187,41 @@ pub fn limit_by_shooting(
             });
         }
     };
-    // Illinois regula falsi on n_min (bisection while the upper end has no orbit).
+    let (lo, hi) = refine(g, (lo, hi), tolerance, &mut trials);
+    let boundary = match hi.1 {
+        PastEnd::Lost { .. } => ShootingBoundary::ContactLost,
+        PastEnd::Boundary(b) => b,
+        PastEnd::Failed(reason) => {
+            return Err(ShootingUnresolved::Failed {
+                eta_in_contact: lo.0,
+                eta_unresolved: hi.0,
+                reason,
+                trials,
+            })
+        }
+    };
+    Ok(ShootingLimit {
+        eta_max: Some(0.5 * (lo.0 + hi.0)),
+        boundary: Some(boundary),
+        in_contact: lo,
+        trials,
+    })
+}
+
+/// Shrink the bracket (`lo` in contact: eta and n_min; `hi` past the family's end) to
+/// `tolerance` relative by the Illinois variant of regula falsi on n_min (bisection while
+/// the upper end has no orbit), counting shooting solves in `trials` (at most
+/// [`MAX_SHOOTING_TRIALS`] in all): the final ends.
+fn refine(
+    g: &Groups,
+    (mut lo, mut hi): ((f64, f64), (f64, PastEnd)),
+    tolerance: f64,
+    trials: &mut usize,
+) -> ((f64, f64), (f64, PastEnd)) {
     let mut side = 0i8;
     let mut lo_n = lo.1;
     let mut hi_n = hi.1.n_min();
-    while hi.0 - lo.0 > tolerance * hi.0 && trials < MAX_SHOOTING_TRIALS {
+    while hi.0 - lo.0 > tolerance * hi.0 && *trials < MAX_SHOOTING_TRIALS {
         let mid = match hi_n {
             Some(hn) if hn < 0.0 && lo_n > 0.0 => {
                 let x = lo.0 + (hi.0 - lo.0) * lo_n / (lo_n - hn);
@@ -199,7 +229,7 @@ pub fn limit_by_shooting(
             }
             _ => 0.5 * (lo.0 + hi.0),
         };
-        trials += 1;
+        *trials += 1;
         match trial(g, mid) {
             Trial::InContact { n_min } => {
                 lo = (mid, n_min);
@@ -219,22 +249,5 @@ pub fn limit_by_shooting(
             }
         }
     }
-    let boundary = match hi.1 {
-        PastEnd::Lost { .. } => ShootingBoundary::ContactLost,
-        PastEnd::Boundary(b) => b,
-        PastEnd::Failed(reason) => {
-            return Err(ShootingUnresolved::Failed {
-                eta_in_contact: lo.0,
-                eta_unresolved: hi.0,
-                reason,
-                trials,
-            })
-        }
-    };
-    Ok(ShootingLimit {
-        eta_max: Some(0.5 * (lo.0 + hi.0)),
-        boundary: Some(boundary),
-        in_contact: lo,
-        trials,
-    })
+    (lo, hi)
 }
