@@ -631,6 +631,14 @@ fn index_from_env(name: &str, default: usize) -> usize {
 /// remove work, and `stage_costs_of_listed_points` over every contact-lost point costlier
 /// than 0.05 s found no motion that they would lose, so the sample's counts should stand and its
 /// points over 1 s be those 7 (not checked by a whole rerun).
+///
+/// The whole sample rerun with these bounds on 2026-12-14 (main e3dacf7, with
+/// `COVERAGE_EVERY_OUTCOME`, beside the test suite on the other core): ok 6269,
+/// contact_lost 1030, hopping 218, irregular 40, singular 429, not converged 0 (0% of the
+/// 7,986 valid points); all 7,986 outcomes (status and `<w>` as printed) the same as in the
+/// run with the variational Newton matrix above; cost 755 over 0.25 s, 390 over 0.5 s, 13
+/// over 1 s and 3 over 2 s (5292 3.43 s, 6930 2.28 s and 6809 2.19 s in the fine shooting
+/// stage; the other ten 1.01-1.64 s, most of it the collocation's bounded attempt).
 #[test]
 #[ignore = "10,000 points take several minutes: run by hand"]
 fn coverage_of_10000_random_points() {
