@@ -339,11 +339,19 @@ impl HoppingPass {
         let start = self.neighbour_state(k);
         let (position, report, bot) = &mut self.points[k];
         self.states[k] = complete_hopping(report, bot, start);
-        if report.full.hybrid == HybridReport::default() {
-            // complete_hopping always fills it in at a contact-lost point; say so if not.
-            report.full.hybrid.regime_message = Some(NoMotion::Other.to_string());
-        }
+        name_missing_motion(report);
         Some((*position, report))
+    }
+}
+
+/// At a contact-lost point whose hybrid part is still empty, say that no motion was found
+/// ([`NoMotion::Other`]): the solvers always fill it in there, so a record never crosses
+/// the boundary with neither a regime nor a reason.
+pub fn name_missing_motion(report: &mut PointReport) {
+    if report.full.status == FullStatus::ContactLost
+        && report.full.hybrid == HybridReport::default()
+    {
+        report.full.hybrid.regime_message = Some(NoMotion::Other.to_string());
     }
 }
 

@@ -1,10 +1,12 @@
 //! Numerical building blocks, one method per file, private to the crate: Fourier grids and
-//! spectral differentiation, dense LU, complex arithmetic, classical RK4; and the
+//! spectral differentiation, dense LU, complex arithmetic, classical RK4, the Illinois
+//! variant of regula falsi; and the
 //! vectorisable dot products they share.
 
 pub(crate) mod complex;
 pub(crate) mod fourier;
 pub(crate) mod lu;
+pub(crate) mod regula_falsi;
 pub(crate) mod rk4;
 
 /// Partial sums in the dot products: eight independent running sums, so that the compiler

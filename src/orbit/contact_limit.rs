@@ -28,6 +28,7 @@ use crate::model::loaded::{loaded_equilibrium_groups, loaded_first_order};
 use crate::model::params::{BotParams, ETA};
 use crate::model::rhs::Model;
 use crate::numerics::fourier::{grid, Series};
+use crate::numerics::regula_falsi::{illinois, Trial};
 use crate::orbit::collocation::{
     self, periodic_orbit_allowing_contact_loss_with, Effort, PeriodicOrbit, Unknowns, Workspace,
     Workspaces, MAX_HARMONICS, RESIDUAL_TOLERANCE,
@@ -418,47 +419,20 @@ impl Search<'_> {
     /// Shrink the bracket to `tolerance` relative by the Illinois variant of regula falsi
     /// (halving the retained end's value when the same end is kept twice), bisecting while
     /// the upper end has no orbit: the final (lower, upper) ends.
-    fn refine(
-        &mut self,
-        mut lo: LowerEnd,
-        mut hi: UpperTrial,
-        tolerance: f64,
-    ) -> (LowerEnd, UpperTrial) {
-        let mut side = 0i8;
-        let mut lo_n = lo.1;
-        let mut hi_n = hi.1.as_ref().ok().copied();
-        while hi.0 - lo.0 > tolerance * hi.0
-            && self.evaluations < MAX_EVALUATIONS
-            && self.over_budget.is_none()
-        {
-            let mid = match hi_n {
-                Some(hn) if hn < 0.0 && lo_n > 0.0 => {
-                    let x = lo.0 + (hi.0 - lo.0) * lo_n / (lo_n - hn);
-                    // keep strictly inside the bracket
-                    x.clamp(lo.0 + 0.01 * (hi.0 - lo.0), hi.0 - 0.01 * (hi.0 - lo.0))
-                }
-                _ => 0.5 * (lo.0 + hi.0),
-            };
-            match self.n_min_at(mid) {
-                Ok(n) if n > 0.0 => {
-                    lo = (mid, n);
-                    lo_n = n;
-                    if side == 1 {
-                        hi_n = hi_n.map(|v| 0.5 * v);
-                    }
-                    side = 1;
-                }
-                other => {
-                    hi_n = other.as_ref().ok().copied();
-                    hi = (mid, other);
-                    if side == -1 {
-                        lo_n *= 0.5;
-                    }
-                    side = -1;
-                }
+    fn refine(&mut self, lo: LowerEnd, hi: UpperTrial, tolerance: f64) -> (LowerEnd, UpperTrial) {
+        let hi_value = hi.1.as_ref().ok().copied();
+        illinois(lo, hi, hi_value, tolerance, |eta| {
+            if self.evaluations >= MAX_EVALUATIONS || self.over_budget.is_some() {
+                return None;
             }
-        }
-        (lo, hi)
+            Some(match self.n_min_at(eta) {
+                Ok(n) if n > 0.0 => Trial::Below(n),
+                other => Trial::Above {
+                    value: other.as_ref().ok().copied(),
+                    end: other,
+                },
+            })
+        })
     }
 
     /// n_min of the orbit at `eta` (the solver's error if no orbit is found), solved

@@ -15,6 +15,7 @@
 use crate::error::SolveError;
 use crate::model::groups::Groups;
 use crate::model::params::ETA;
+use crate::numerics::regula_falsi::{self, illinois};
 use crate::orbit::integrated::{contact_orbit_by_shooting, ContactOrbitError};
 use std::fmt;
 
@@ -214,40 +215,22 @@ pub fn limit_by_shooting(
 /// [`MAX_SHOOTING_TRIALS`] in all): the final ends.
 fn refine(
     g: &Groups,
-    (mut lo, mut hi): ((f64, f64), (f64, PastEnd)),
+    (lo, hi): ((f64, f64), (f64, PastEnd)),
     tolerance: f64,
     trials: &mut usize,
 ) -> ((f64, f64), (f64, PastEnd)) {
-    let mut side = 0i8;
-    let mut lo_n = lo.1;
-    let mut hi_n = hi.1.n_min();
-    while hi.0 - lo.0 > tolerance * hi.0 && *trials < MAX_SHOOTING_TRIALS {
-        let mid = match hi_n {
-            Some(hn) if hn < 0.0 && lo_n > 0.0 => {
-                let x = lo.0 + (hi.0 - lo.0) * lo_n / (lo_n - hn);
-                x.clamp(lo.0 + 0.01 * (hi.0 - lo.0), hi.0 - 0.01 * (hi.0 - lo.0))
-            }
-            _ => 0.5 * (lo.0 + hi.0),
-        };
-        *trials += 1;
-        match trial(g, mid) {
-            Trial::InContact { n_min } => {
-                lo = (mid, n_min);
-                lo_n = n_min;
-                if side == 1 {
-                    hi_n = hi_n.map(|v| 0.5 * v);
-                }
-                side = 1;
-            }
-            Trial::Past(end) => {
-                hi_n = end.n_min();
-                hi = (mid, end);
-                if side == -1 {
-                    lo_n *= 0.5;
-                }
-                side = -1;
-            }
+    let hi_value = hi.1.n_min();
+    illinois(lo, hi, hi_value, tolerance, |eta| {
+        if *trials >= MAX_SHOOTING_TRIALS {
+            return None;
         }
-    }
-    (lo, hi)
+        *trials += 1;
+        Some(match trial(g, eta) {
+            Trial::InContact { n_min } => regula_falsi::Trial::Below(n_min),
+            Trial::Past(end) => regula_falsi::Trial::Above {
+                value: end.n_min(),
+                end,
+            },
+        })
+    })
 }

@@ -291,10 +291,7 @@ export function scheduleContactLimits() {
   const key = q.toString();
   state.dirty.contactChart = true;
   if (key === contact.key) {
-    for (const [f, e, kind] of contact.samples) {
-      if (e === null) state.explorer.pushContactNotComputed(f);
-      else state.explorer.pushContactLimit(f, e, kind);
-    }
+    for (const sample of contact.samples) pushContactSample(state.explorer, sample);
     return;
   }
   contact.key = key;
@@ -329,6 +326,15 @@ export function updateContactLimits(now) {
 /** "computing 3 of 30…" for the contact curve. */
 function progressText() {
   return `computing ${contact.samples.length} of ${contact.total}…`;
+}
+
+/**
+ * Hand one sample of the contact-limit worker to `explorer`: [f, eta_max, kind], eta_max
+ * NaN where contact holds up to eta = 5, null where the search gave no limit (a gap).
+ */
+function pushContactSample(explorer, [f, eta, kind]) {
+  if (eta === null) explorer.pushContactNotComputed(f);
+  else explorer.pushContactLimit(f, eta, kind);
 }
 
 function startContactWorker() {
@@ -372,18 +378,12 @@ function startContactWorker() {
       contact.key = "";
       return;
     }
-    if (m.error) {
-      // No limit at this frequency (over the search's budget, or a named failure): a gap,
-      // counted as done.
-      contact.samples.push([m.f_hz, null, null]);
-      state.explorer?.pushContactNotComputed(m.f_hz);
-    } else {
-      const eta = m.eta_max === null ? NaN : m.eta_max;
-      const kind = m.limit_code ?? undefined;
-      contact.samples.push([m.f_hz, eta, kind]);
-      // While the solver restarts there is no Explorer; the restart hands it the samples.
-      state.explorer?.pushContactLimit(m.f_hz, eta, kind);
-    }
+    // No limit at this frequency (m.error: over the search's budget, or a named failure)
+    // is a gap, counted as done (eta null); NaN means contact holds up to eta = 5.
+    const sample = m.error ? [m.f_hz, null, null] : [m.f_hz, m.eta_max === null ? NaN : m.eta_max, m.limit_code ?? undefined];
+    contact.samples.push(sample);
+    // While the solver restarts there is no Explorer; the restart hands it the samples.
+    if (state.explorer) pushContactSample(state.explorer, sample);
     if (!contact.paused) $("contact-status").textContent = progressText();
     state.dirty.contactChart = true;
   };

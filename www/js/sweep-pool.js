@@ -186,7 +186,7 @@ function postDeferred() {
  */
 function takeStandby(slot) {
   const standby = pool.standby;
-  if (slot.slowPassGeneration === null || slot.slowPassGeneration === pool.generation || standby === null || !standby.ready) return false;
+  if (!busyWithOlderCurve(slot) || standby === null || !standby.ready) return false;
   slot.worker?.terminate();
   pool.standby = null;
   attach(slot, standby.worker);

@@ -12,8 +12,8 @@
 //! is not interrupted; the pass takes every [`RETRY_STRIDE`]-th of them first, then the
 //! rest, so that a wide gap fills in evenly.
 
-use crate::explorer::hopping::{coarse_first, NoMotion};
-use crate::report::hopping::{complete_regime, HybridReport};
+use crate::explorer::hopping::{coarse_first, name_missing_motion};
+use crate::report::hopping::complete_regime;
 use crate::report::point::{evaluate_point, FullStatus, PointReport};
 use crate::report::sweep::SweepPoint;
 
@@ -80,11 +80,6 @@ impl RetryPass {
 pub fn retried_point(point: &SweepPoint) -> Option<PointReport> {
     let (mut report, _) = evaluate_point(&point.bot, &point.drive, None).ok()?;
     complete_regime(&mut report, &point.bot, None);
-    if report.full.status == FullStatus::ContactLost
-        && report.full.hybrid == HybridReport::default()
-    {
-        // complete_regime always fills it in at a contact-lost point; say so if not.
-        report.full.hybrid.regime_message = Some(NoMotion::Other.to_string());
-    }
+    name_missing_motion(&mut report);
     Some(report)
 }
