@@ -17,7 +17,8 @@
 // After its contact points the share runs its retry pass (each point the contact pass left
 // not converged solved again as the CLI solves it: the reference effort, then RK4 shooting
 // and the hybrid model; every 4th first; 0.1 s to seconds a point), then its hopping pass
-// (the hybrid model at its contact-lost points, every 4th first; 50-300 ms a point):
+// (the hybrid model at its contact-lost points, every 4th first; 50-300 ms a point), both
+// SLOW_PASS_DELAY_MS after the contact pass unless a newer job came meanwhile:
 // `solveNext` returns those records too, a retried point's record replacing its
 // not-converged one, a hopping record repeating a contact-lost point's with its hopping
 // part. The batch that ends the contact pass is posted at once (`contactPassDone`).
@@ -27,6 +28,15 @@
 
 /** Longest run of solving (ms) between two looks at the message queue. */
 const YIELD_MS = 2;
+
+/**
+ * Wait (ms) between the contact pass and the retry and hopping passes, whose points are not
+ * interrupted: the inputs of a drag come one frame to ~100 ms apart, and the next one used
+ * to find the worker in a hopping point, so the pool stopped it and moved the curve to its
+ * standby, whose stopping and start-up took CPU from the new sweep on two cores (inputs
+ * right after a contact-lost bot: 60-77 ms to a full chart, against 41-58 ms with this wait).
+ */
+const SLOW_PASS_DELAY_MS = 250;
 
 import { jobWorker, yieldToEvents } from "./worker-jobs.js";
 
@@ -68,7 +78,13 @@ async function solve({ generation, query, indices }) {
         batch = [];
         // A retry or hopping point is not interrupted: the pool replaces this worker instead
         // when a new job comes meanwhile (www/js/sweep-pool.js).
-        if (contactEnds && share.slowPassAhead()) self.postMessage({ type: "slow-pass", generation });
+        if (contactEnds && share.slowPassAhead()) {
+          // Not while the user is still moving: a newer job within SLOW_PASS_DELAY_MS finds
+          // this worker free, where one during a slow point would have to stop it.
+          await jobs.untilQuiet(SLOW_PASS_DELAY_MS);
+          if (worker.latest !== null) break;
+          self.postMessage({ type: "slow-pass", generation });
+        }
         await yieldToEvents();
         since = performance.now();
         if (worker.latest !== null) break; // a newer job: drop this one

@@ -65,6 +65,23 @@ export function jobWorker(solve) {
     },
     /** Let a paused job go on. */
     resume: wake,
+    /**
+     * Resolves after `ms`, or at once when a newer job arrives meanwhile (`submit` wakes
+     * it): a job waits here for the page to be quiet before work it cannot interrupt.
+     */
+    untilQuiet(ms) {
+      return new Promise((resolve) => {
+        const newerJob = () => {
+          clearTimeout(timer);
+          resolve();
+        };
+        const timer = setTimeout(() => {
+          if (worker.resume === newerJob) worker.resume = null;
+          resolve();
+        }, ms);
+        worker.resume = newerJob;
+      });
+    },
     /** Resolves at once, or, while paused, once resumed or a newer job arrived. */
     whilePaused() {
       return worker.paused ? new Promise((resolve) => (worker.resume = resolve)) : Promise.resolve();

@@ -119,14 +119,49 @@ test("travel view: the hopping bot travels at the hopping mean speed", async () 
   await finish(ctx);
 });
 
+test("a new curve right after a contact-lost curve finds its worker free: none is stopped", async () => {
+  // The hopping pass starts SLOW_PASS_DELAY_MS (250 ms) after the contact pass
+  // (www/sweep-worker.js): an input within it, as in a drag, goes to the same worker, which
+  // has not begun a hopping point, so no worker is stopped and none taken from standby.
+  const ctx = await env.open("?debug=1&mu=1&eta=1&f=20&units=w", { viewport: { width: 1280, height: 800 } });
+  const { page } = ctx;
+  await page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
+  // Wait for the page to settle (the first curve, the standby), then a contact-lost curve
+  // again (mu 1.05) and, the moment it is ready, a new one (mu 1.1).
+  await page.waitForFunction(() => window.bristlebotDebug.sweepStats().standbyReady, null, { timeout: 30000 });
+  const result = await page.evaluate(async () => {
+    const sleep = (ms) => new Promise((ok) => setTimeout(ok, ms));
+    const el = document.getElementById("friction");
+    const chart = document.getElementById("chart");
+    const stats = () => window.bristlebotDebug.sweepStats();
+    const move = async (value) => {
+      el.value = value;
+      el.dispatchEvent(new Event("input", { bubbles: true }));
+      while (chart.dataset.state !== "ready") await sleep(1);
+    };
+    await move("1.1");
+    const before = stats();
+    const t0 = performance.now();
+    await move("1.2");
+    return { before, after: stats(), ms: performance.now() - t0 };
+  });
+  assert.equal(result.after.generation, result.before.generation + 1);
+  assert.equal(result.after.workersRecycled, result.before.workersRecycled, JSON.stringify(result));
+  assert.equal(result.after.workersReplaced, result.before.workersReplaced, JSON.stringify(result));
+  console.log(`next curve ready ${result.ms.toFixed(0)} ms after the input, no worker stopped`);
+  assert.equal(await page.inputValue("#friction-value"), "1.2");
+  await finish(ctx);
+});
+
 test("a new curve during the hopping pass starts at once on a standby worker, the busy one stopped", async () => {
   // The whole 1-60 Hz chart: contact is lost at about 90 of its points, so the hopping
   // pass takes many seconds and is surely still running below.
   const ctx = await env.open("?debug=1&mu=1&eta=1&f=20&units=w", { viewport: { width: 1280, height: 800 } });
   const { page } = ctx;
   // The contact pass is complete (ready) and the hopping pass runs: a hopping point (50-300
-  // ms) is not interrupted, so a standby worker is made and instantiated meanwhile.
-  await page.waitForFunction(() => window.bristlebotDebug.sweepStats().standbyReady, null, { timeout: 30000 });
+  // ms) is not interrupted, so a standby worker is made and instantiated meanwhile. The pass
+  // starts a quarter second after the contact pass (before, a new curve finds the worker free).
+  await page.waitForFunction(() => window.bristlebotDebug.sweepStats().standbyReady && window.bristlebotDebug.sweepStats().slowPass, null, { timeout: 30000 });
   assert.equal(await page.getAttribute("#chart", "data-hopping-state"), "computing");
   const before = await page.evaluate(() => window.bristlebotDebug.sweepStats());
   await page.fill("#friction-value", "1.1");

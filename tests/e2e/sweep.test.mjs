@@ -312,8 +312,9 @@ test("a new curve during the retry pass starts at once on a standby worker, the 
   const ctx = await open(MISSED);
   const { page } = ctx;
   // A retry point (0.1 s to seconds) is not interrupted: a standby worker is made and
-  // instantiated meanwhile, and the new curve goes to it.
-  await page.waitForFunction(() => window.bristlebotDebug.sweepStats().standbyReady, null, { timeout: 30000 });
+  // instantiated meanwhile, and the new curve goes to it. The pass starts a quarter second
+  // after the contact pass (before, a new curve finds the worker free).
+  await page.waitForFunction(() => window.bristlebotDebug.sweepStats().standbyReady && window.bristlebotDebug.sweepStats().slowPass, null, { timeout: 30000 });
   assert.equal(await page.getAttribute("#chart", "data-retry-state"), "computing");
   const before = await page.evaluate(() => window.bristlebotDebug.sweepStats());
   const t0 = Date.now();

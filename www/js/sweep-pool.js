@@ -359,7 +359,12 @@ export function trapSweepWorker(i = 0) {
   pool.slots[i]?.worker?.postMessage({ type: "panic" });
 }
 
-/** The pool's counters and size, for `window.bristlebotDebug`. */
+/**
+ * The pool's counters and size, for `window.bristlebotDebug`; `slowPass`: a worker is in
+ * the current curve's retry or hopping pass (which starts SLOW_PASS_DELAY_MS after its
+ * contact pass, see sweep-worker.js).
+ */
 export function sweepStats() {
-  return { ...pool.stats, poolSize: pool.usable ? pool.slots.length : 0, usable: pool.usable, generation: pool.generation, standbyReady: pool.standby?.ready ?? false };
+  const slowPass = pool.slots.some((s) => s.slowPassGeneration === pool.generation);
+  return { ...pool.stats, poolSize: pool.usable ? pool.slots.length : 0, usable: pool.usable, generation: pool.generation, standbyReady: pool.standby?.ready ?? false, slowPass };
 }
