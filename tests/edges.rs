@@ -639,6 +639,15 @@ fn index_from_env(name: &str, default: usize) -> usize {
 /// run with the variational Newton matrix above; cost 755 over 0.25 s, 390 over 0.5 s, 13
 /// over 1 s and 3 over 2 s (5292 3.43 s, 6930 2.28 s and 6809 2.19 s in the fine shooting
 /// stage; the other ten 1.01-1.64 s, most of it the collocation's bounded attempt).
+///
+/// With the fine stage's variational Newton matrix first (`FineStage::VariationalFirst`;
+/// docs/MODEL.md, "Fallback by integration"), rerun on 2026-12-14 on the 92 points over
+/// 0.7 s in the run above and 5264 (`COVERAGE_LIST`, `COVERAGE_EVERY_OUTCOME`; load about 9
+/// on 2 cores): 0 of 92 outcomes changed (status and printed `<w>`); the fine stage runs
+/// at 5 of them: 5292 3.43 -> 1.06 s, 6809 2.19 -> 0.85 s, 4911 1.64 -> 0.90 s, but 6930
+/// 2.28 -> 2.69 s and 7853 1.15 -> 1.59 s (near both boundaries: central differences still
+/// decide, after the variational attempt). Still over 1 s: those two, and the points whose
+/// time is the collocation's bounded attempt or the hybrid model past a fold (1257).
 #[test]
 #[ignore = "10,000 points take several minutes: run by hand"]
 fn coverage_of_10000_random_points() {
@@ -655,6 +664,65 @@ fn sample_point(index: usize) -> (BotParams, Drive) {
         rng.point();
     });
     rng.point()
+}
+
+/// Issue 15 item 1: the continuation at `FINE_STEPS` with the variational Newton matrix
+/// only ([`FineStage::Variational`]; `point` runs it first and keeps its verdict where it
+/// is decisive) against central differences only ([`FineStage::CentralDifferences`], the
+/// code before), at two of the coverage
+/// sample's costliest points, where the coarse continuation stalls short of any boundary:
+/// index 4911 (eta 1.81), where both end the family at the singular force balance, and
+/// index 6809 (eta 0.554), where both find it folding back. The verdicts are the same
+/// kind, their last orbits' eta within [`SAME_END`] of each other, and at the singular
+/// set both margins below `SINGULAR_MARGIN`. About 4 s of CPU, most of it the central
+/// differences.
+///
+/// [`FineStage::Variational`]: bristlebot::orbit::integrated::FineStage::Variational
+/// [`FineStage::CentralDifferences`]: bristlebot::orbit::integrated::FineStage::CentralDifferences
+#[test]
+fn fine_stage_with_variational_matrix_ends_the_family_as_central_differences() {
+    use bristlebot::orbit::integrated::{
+        contact_orbit_by_shooting_with, ContactOrbitError, FineStage, SINGULAR_MARGIN,
+    };
+    /// The largest relative difference allowed between the two last orbits' eta.
+    const SAME_END: f64 = 1e-3;
+    let groups_at = |index| {
+        let (bot, drive) = sample_point(index);
+        let Amplitude::Eta(eta) = drive.amplitude else {
+            panic!("the sample gives eta")
+        };
+        Groups::new(&bot, drive.freq_hz, eta)
+    };
+    let end = |e: &ContactOrbitError| match e {
+        ContactOrbitError::Solve(SolveError::ForceBalanceSingular {
+            eta_reached,
+            margin,
+            ..
+        }) => ("singular", *eta_reached, *margin),
+        ContactOrbitError::Fold { eta_reached, .. } => ("fold", *eta_reached, f64::NAN),
+        other => panic!("{other}"),
+    };
+    for (index, kind) in [(4911, "singular"), (6809, "fold")] {
+        let g = groups_at(index);
+        let ends = [FineStage::Variational, FineStage::CentralDifferences].map(|fine| {
+            match contact_orbit_by_shooting_with(&g, fine) {
+                Ok(o) => panic!("index {index}, {fine:?}: an orbit {o:?}"),
+                Err(e) => end(&e),
+            }
+        });
+        let [(variational, eta_v, margin_v), (central, eta_c, margin_c)] = ends;
+        assert_eq!((variational, central), (kind, kind), "index {index}");
+        assert!(
+            (eta_v - eta_c).abs() <= SAME_END * eta_c,
+            "index {index}: eta {eta_v} and {eta_c}"
+        );
+        if kind == "singular" {
+            assert!(
+                margin_v < SINGULAR_MARGIN && margin_c < SINGULAR_MARGIN,
+                "index {index}: margins {margin_v}, {margin_c}"
+            );
+        }
+    }
 }
 
 /// Index 5846 of the coverage sample (k 9.97 mN·m, alpha 60.4°, M 55.5 g, L 5.8 mm, mu

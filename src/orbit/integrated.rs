@@ -9,7 +9,9 @@
 //! polished at [`FINE_STEPS`] steps a period. The orbit is checked by its own residual,
 //! the periodicity defect |y(2 pi) - y(0)|, and its n_min and force-balance margin come
 //! from the integration. Where the continuation at the coarse step stalls short of any
-//! boundary it goes on at [`FINE_STEPS`]. Where it cannot reach the target, the last orbit
+//! boundary it goes on at [`FINE_STEPS`] ([`FineStage`]: the variational Newton matrix
+//! first, central differences where its verdict is not decisive). Where it cannot reach
+//! the target, the last orbit
 //! it solved and one just below name what ends the family of orbits in contact: the
 //! singular set of the force balance ([`SolveError::ForceBalanceSingular`], as for the
 //! collocation's continuation), contact loss ([`SolveError::ContactLost`]) or a fold in
@@ -257,6 +259,35 @@ const FOLD_WITHIN_STEPS: f64 = 2.0;
 /// [`ContactOrbitError::Fold`] where the family folds back; otherwise the
 /// continuation's or the polish's error (a "not converged" kind).
 pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, ContactOrbitError> {
+    contact_orbit_by_shooting_with(g, FineStage::VariationalFirst)
+}
+
+/// How the continuation at [`FINE_STEPS`] (where the coarse one stalls short of any
+/// boundary) gets its Newton matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FineStage {
+    /// Central differences only ([`PeriodJacobian::CentralDifferences`]: seven periods a
+    /// Newton iteration), as before issue 15 item 1's cost bound: the reference the
+    /// other is checked against.
+    CentralDifferences,
+    /// The variational equations first ([`PeriodJacobian::Variational`]: one period of
+    /// the 12-dimensional system an iteration, and an iterate through the singular set
+    /// rejected at once), 3 to 7 times cheaper on the sample's costliest points; their
+    /// verdict is kept where it is decisive ([`decisive_end`]: a fold, or the last
+    /// orbit near exactly the boundary named), else the central differences decide as
+    /// before (near both boundaries at once the two Newton paths stall at different
+    /// orbits, as on the coverage sample's index 6930, and the label would depend on it).
+    VariationalFirst,
+    /// The variational equations only, whatever their verdict (for the comparison with
+    /// the central differences).
+    Variational,
+}
+
+/// As [`contact_orbit_by_shooting`], the continuation at [`FINE_STEPS`] by `fine`.
+pub fn contact_orbit_by_shooting_with(
+    g: &Groups,
+    fine: FineStage,
+) -> Result<IntegratedOrbit, ContactOrbitError> {
     let m = Model::new(g);
     let theta_e = loaded_equilibrium_groups(g.alpha, g.epsilon)
         .ok_or(SolveError::NoStartingGuess {
@@ -272,22 +303,7 @@ pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, ContactO
             match (verdict, stalled.last) {
                 (Some(named), _) => return Err(named),
                 (None, Some(last)) if coarse_steps < FINE_STEPS => {
-                    // Central differences here: near the end of the family (det(M - I)
-                    // small) the variational matrix's Newton path differs, and on a
-                    // sample bot (index 6930) it stalled earlier and named another
-                    // boundary; the cost of this stage is issue 15's open item.
-                    match continued_with_restarts(
-                        g,
-                        FINE_STEPS,
-                        Some(last),
-                        PeriodJacobian::CentralDifferences,
-                    ) {
-                        Ok(o) => o,
-                        Err(fine) => {
-                            return Err(end_of_family(g, FINE_STEPS, &fine)
-                                .unwrap_or(ContactOrbitError::Solve(fine.error)))
-                        }
-                    }
+                    fine_continuation(g, last, fine)?
                 }
                 (None, _) => return Err(ContactOrbitError::Solve(stalled.error)),
             }
@@ -303,6 +319,60 @@ pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, ContactO
         n_max,
         iterations: orbit.iterations,
     })
+}
+
+/// The continuation at [`FINE_STEPS`] from the coarse one's `last` orbit (and its eta),
+/// its Newton matrix by `fine` ([`FineStage`]): the orbit at the target, or what ends the
+/// family of orbits in contact ([`end_of_family`]), or the stall's error.
+fn fine_continuation(
+    g: &Groups,
+    last: (ShootingOrbit, f64),
+    fine: FineStage,
+) -> Result<ShootingOrbit, ContactOrbitError> {
+    let continued = |jacobian| {
+        continued_with_restarts(g, FINE_STEPS, Some(last), jacobian).map_err(|stalled| {
+            let verdict = end_of_family(g, FINE_STEPS, &stalled);
+            (verdict, stalled)
+        })
+    };
+    let named = |(verdict, stalled): (Option<ContactOrbitError>, Box<ShootingStalled>)| {
+        verdict.unwrap_or(ContactOrbitError::Solve(stalled.error))
+    };
+    match fine {
+        FineStage::CentralDifferences => {}
+        FineStage::Variational => return continued(PeriodJacobian::Variational).map_err(named),
+        FineStage::VariationalFirst => match continued(PeriodJacobian::Variational) {
+            Ok(o) => return Ok(o),
+            Err((Some(verdict), stalled)) if decisive_end(g, &verdict, &stalled) => {
+                return Err(verdict)
+            }
+            Err(_) => {}
+        },
+    }
+    continued(PeriodJacobian::CentralDifferences).map_err(named)
+}
+
+/// Whether `verdict` on a continuation that `stalled` at [`FINE_STEPS`] names the end of
+/// the family without depending on the Newton path: a fold, or a last orbit near exactly
+/// the boundary named (n_min below [`NEAR_CONTACT_LOSS`] with the margin at least
+/// [`SINGULAR_MARGIN`] for contact loss, the reverse for the singular force balance).
+fn decisive_end(g: &Groups, verdict: &ContactOrbitError, stalled: &ShootingStalled) -> bool {
+    let Some((last, eta)) = stalled.last else {
+        return false;
+    };
+    let here = OnTheWay::of(g, &last, eta, FINE_STEPS);
+    let (near_lost, near_singular) = (
+        here.n_min < NEAR_CONTACT_LOSS,
+        here.margin < SINGULAR_MARGIN,
+    );
+    match verdict {
+        ContactOrbitError::Fold { .. } => true,
+        ContactOrbitError::Solve(SolveError::ContactLost { .. }) => near_lost && !near_singular,
+        ContactOrbitError::Solve(SolveError::ForceBalanceSingular { .. }) => {
+            near_singular && !near_lost
+        }
+        ContactOrbitError::Solve(_) => false,
+    }
 }
 
 /// The orbit of `g` polished from `y0` by RK4 shooting at [`FINE_STEPS`] steps a period,
