@@ -273,7 +273,7 @@ pub enum FineStage {
     /// The variational equations first ([`PeriodJacobian::Variational`]: one period of
     /// the 12-dimensional system an iteration, and an iterate through the singular set
     /// rejected at once), 3 to 7 times cheaper on the sample's costliest points; their
-    /// verdict is kept where it is decisive ([`decisive_end`]: a fold, or the last
+    /// verdict is kept where it is decisive (`decisive_end`: a fold, or the last
     /// orbit near exactly the boundary named), else the central differences decide as
     /// before (near both boundaries at once the two Newton paths stall at different
     /// orbits, as on the coverage sample's index 6930, and the label would depend on it).
