@@ -162,3 +162,105 @@ fn a_share_retries_only_when_asked_to() {
         "only a hopping record repeats a point"
     );
 }
+
+/// The current point that the page's interactive effort leaves not converged: the
+/// read-outs say it is being solved again, and the worker's answer (through JSON, as it
+/// crosses) gives the session the CLI's `point` there, its status, messages and `<w>`,
+/// with the orbit for the bot and the time series where collocation finds it in contact;
+/// an answer for another setting is refused.
+#[test]
+fn the_current_point_not_converged_is_solved_again_as_the_cli_point() {
+    use bristlebot::explorer::current_retry::current_retry_for;
+    use bristlebot::explorer::readouts::SOLVING_AGAIN;
+    use bristlebot::explorer::Session;
+    for f_hz in [45.46, 14.9] {
+        let mut s = known_bot();
+        s.set(SettingKey::Frequency, f_hz);
+        let mut session = Session::new(s.clone()).unwrap();
+        assert!(session.retry_pending(), "{f_hz} Hz: not converged at the page's effort");
+        let shown = &session.readouts().shown;
+        let text = |id: &str| shown.iter().find(|r| r.id == id).map(|r| r.text.clone());
+        assert_eq!(text("mean-velocity").as_deref(), Some(SOLVING_AGAIN));
+        assert_eq!(text("direction").as_deref(), Some(SOLVING_AGAIN));
+        let found = current_retry_for(&s).unwrap();
+        let json = serde_json::to_string(&found).unwrap();
+        let back = serde_json::from_str(&json).unwrap();
+        // An answer for an older setting is not taken.
+        let mut other = found.clone();
+        other.f_hz += 0.01;
+        assert!(!session.apply_retry(&other));
+        assert!(session.apply_retry(&back));
+        assert!(!session.retry_pending());
+        assert!(!session.apply_retry(&back), "taken once");
+        let key = FullCurveKey::of(&s, &s.validate().unwrap());
+        let cli = cli_point(&key, f_hz);
+        let page = &session.readouts().point.full;
+        assert_eq!(page.status, cli.full.status, "{f_hz} Hz");
+        assert_eq!(page.message, cli.full.message, "{f_hz} Hz");
+        assert_eq!(page.hybrid.regime, cli.full.hybrid.regime, "{f_hz} Hz");
+        assert_eq!(
+            page.hybrid.regime_message, cli.full.hybrid.regime_message,
+            "{f_hz} Hz"
+        );
+        match (page.mean_w, cli.full.mean_w) {
+            (Some(a), Some(b)) => assert!(close(a, b), "{f_hz} Hz: page {a}, CLI {b}"),
+            (a, b) => assert_eq!(a, b, "{f_hz} Hz"),
+        }
+        let in_contact = cli.full.status == FullStatus::Ok && cli.full.harmonics > 0;
+        assert_eq!(session.orbit().is_some(), in_contact, "{f_hz} Hz");
+        if in_contact {
+            let ts = session.time_series().unwrap();
+            assert!((ts.mean_velocity_mm_s - cli.full.mean_velocity_mm_s.unwrap()).abs() <= 1e-9);
+        }
+        let shown = &session.readouts().shown;
+        assert!(
+            shown.iter().all(|r| r.text != SOLVING_AGAIN),
+            "{f_hz} Hz: {:?}",
+            session.readouts().sentence
+        );
+    }
+}
+
+/// The curve's revision: 0 while retry records are still to come, then the number of
+/// retried points whose status or `<w>` changed (a retry that repeats the contact pass's
+/// answer changes nothing).
+#[test]
+fn the_revision_counts_the_retried_points_that_changed_once_the_pass_is_over() {
+    let s = known_bot();
+    let key = FullCurveKey::of(&s, &s.validate().unwrap());
+    let f = key.frequencies(bristlebot::explorer::FULL_CURVE_POINTS);
+    let record = |index: usize, status: FullStatus, mean_w: Option<f64>| {
+        FullPointRecord {
+            curve_id: key.id(),
+            index,
+            f_hz: f[index],
+            status,
+            mean_w,
+            n_min: None,
+            residual: None,
+            iterations: 1,
+            harmonics: 8,
+            n_min_method: None,
+            hopping: None,
+        }
+        .to_numbers()
+    };
+    let mut curve = FullCurve::new(key).unwrap();
+    for i in 0..f.len() {
+        let status = if i < 3 {
+            FullStatus::NotConverged
+        } else {
+            FullStatus::Ok
+        };
+        let w = (status == FullStatus::Ok).then_some(0.1);
+        curve.push(&record(i, status, w)).unwrap();
+    }
+    assert!(curve.is_complete());
+    assert_eq!(curve.revision(), 0);
+    curve.push(&record(0, FullStatus::Ok, Some(0.2))).unwrap();
+    curve.push(&record(1, FullStatus::NotConverged, None)).unwrap();
+    assert_eq!(curve.revision(), 0, "a retry is still to come");
+    curve.push(&record(2, FullStatus::NotConverged, None)).unwrap();
+    assert_eq!(curve.retry_progress(), (3, 3, 2));
+    assert_eq!(curve.revision(), 1, "one retried point changed");
+}

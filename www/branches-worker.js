@@ -5,10 +5,10 @@
 // (polylines of (f, mean_w, stable), the folds, the orbits at the current f), never orbits.
 //
 // Messages in:  {type: "init", module, glueUrl}   the page's WebAssembly.Module and glue URL
-//               {type: "job", generation, curveId, query, windows}   replaces any other
+//               {type: "job", generation, curveId, revision, query, windows}   replaces any other
 //               {type: "cancel"}   drop the running job (a newer input without a new job)
 // Messages out: {type: "ready"} | {type: "init-failed", error}
-//               {type: "branches", generation, curveId, records: Float64Array, ms}
+//               {type: "branches", generation, curveId, revision, records: Float64Array, ms}
 //               {type: "failed", generation, error}
 //               {type: "trapped", generation, error}  the instance trapped; the worker stops
 //
@@ -22,7 +22,7 @@ const worker = jobs.worker;
 
 async function solve(job) {
   if (job.type !== "job") return;
-  const { generation, curveId, query, windows } = job;
+  const { generation, curveId, revision, query, windows } = job;
   const start = performance.now();
   let finder = null;
   try {
@@ -33,7 +33,7 @@ async function solve(job) {
     }
     const records = finder.result();
     const ms = performance.now() - start;
-    self.postMessage({ type: "branches", generation, curveId, records, ms }, [records.buffer]);
+    self.postMessage({ type: "branches", generation, curveId, revision, records, ms }, [records.buffer]);
   } catch (err) {
     jobs.postFailure(generation, err);
   } finally {

@@ -630,6 +630,29 @@ impl FullPointRecord {
         n
     }
 
+    /// The report's full-model part these numbers describe (`scale`: mm/s per unit of
+    /// w at the point). The solver's own message stays in the worker: the message says
+    /// what became of the point.
+    pub fn full_model(&self, scale: f64) -> FullModel {
+        FullModel {
+            status: self.status,
+            mean_w: self.mean_w,
+            mean_velocity_mm_s: self.mean_w.map(|w| w * scale),
+            n_min: self.n_min,
+            contact: self.status == FullStatus::Ok,
+            residual: self.residual,
+            iterations: self.iterations,
+            harmonics: self.harmonics,
+            n_min_method: self.n_min_method,
+            message: (self.status != FullStatus::Ok)
+                .then(|| format!("{} (solved in a sweep worker)", self.status)),
+            hybrid: match &self.hopping {
+                Some(h) => h.to_report(scale),
+                None => crate::report::hopping::HybridReport::of_contact_orbit(self.mean_w, scale),
+            },
+        }
+    }
+
     /// Read one record from `n` (untrusted: every field is checked).
     pub fn from_numbers(n: &[f64; FullPointRecord::LEN]) -> Result<Self, FullCurveError> {
         let count = |field: &'static str, v: f64| {
@@ -894,6 +917,8 @@ pub struct FullCurve {
     points: Vec<Option<PointReport>>,
     /// Where each point stands in the workers' retry pass.
     retry: Vec<Retry>,
+    /// Retried points whose record changed the point (its status or `<w>`).
+    retry_changes: usize,
     filled: usize,
     /// The main-thread sweep over the whole grid, in frequency order (see
     /// [`FullCurve::advance`]).
@@ -914,6 +939,7 @@ impl FullCurve {
             summary: BotSummary::new(&key.bot)?,
             points: vec![None; frequencies.len()],
             retry: vec![Retry::NotNeeded; frequencies.len()],
+            retry_changes: 0,
             frequencies,
             sites: Vec::new(),
             gaps: Vec::new(),
@@ -945,6 +971,7 @@ impl FullCurve {
             summary,
             points: vec![None; grid.len()],
             retry: vec![Retry::NotNeeded; grid.len()],
+            retry_changes: 0,
             frequencies: grid.iter().map(|p| p.drive.freq_hz).collect(),
             sites,
             gaps,
@@ -1045,6 +1072,10 @@ impl FullCurve {
                     new += 1;
                 }
                 Some(known) if self.retry[index] == Retry::Waiting => {
+                    let same_w = known.full.mean_w.map(f64::to_bits) == report.full.mean_w.map(f64::to_bits);
+                    if known.full.status != report.full.status || !same_w {
+                        self.retry_changes += 1;
+                    }
                     *known = report;
                     self.retry[index] = Retry::Done;
                 }
@@ -1070,6 +1101,19 @@ impl FullCurve {
             Retry::Done => (done + 1, total + 1),
         });
         (done, total, not_converged)
+    }
+
+    /// The curve's revision for what is derived from it once complete (the full model's
+    /// crossings, the branches): 0 until the workers' retry pass is over (every point that
+    /// arrived not converged retried), then the number of retried points whose status or
+    /// `<w>` the retry changed. So what was found from the curve as the contact pass left
+    /// it is found again once, when the retry pass ends, and only if it changed something.
+    pub fn revision(&self) -> usize {
+        if self.retry.contains(&Retry::Waiting) {
+            0
+        } else {
+            self.retry_changes
+        }
     }
 
     /// (points with the hopping pass's outcome, contact-lost points) of the curve so far.
@@ -1112,25 +1156,7 @@ impl FullCurve {
             points: self.frequencies.len(),
         })?;
         Ok(point_report(bot, summary, &drive, |_, scale| {
-            FullModel {
-                status: r.status,
-                mean_w: r.mean_w,
-                mean_velocity_mm_s: r.mean_w.map(|w| w * scale),
-                n_min: r.n_min,
-                contact: r.status == FullStatus::Ok,
-                residual: r.residual,
-                iterations: r.iterations,
-                harmonics: r.harmonics,
-                n_min_method: r.n_min_method,
-                // The solver's own message stays in the worker; the status says what
-                // became of the point.
-                message: (r.status != FullStatus::Ok)
-                    .then(|| format!("{} (solved in a sweep worker)", r.status)),
-                hybrid: match &r.hopping {
-                    Some(h) => h.to_report(scale),
-                    None => crate::report::hopping::HybridReport::of_contact_orbit(r.mean_w, scale),
-                },
-            }
+            r.full_model(scale)
         })?)
     }
 

@@ -4,6 +4,7 @@
 
 pub mod branches;
 pub mod current_hybrid;
+pub mod current_retry;
 pub mod format;
 pub mod full_curve;
 pub mod hopping;

@@ -261,6 +261,33 @@ impl Readouts {
     }
 }
 
+/// What `#mean-velocity` and `#direction` say while a point that the interactive effort
+/// left not converged is solved again as the CLI solves it (in a worker).
+pub const SOLVING_AGAIN: &str = "solving again…";
+
+impl Readouts {
+    /// Mark these read-outs of a point not converged at the page's interactive effort as
+    /// being solved again as the CLI's `point` solves it: `#mean-velocity` and
+    /// `#direction` say [`SOLVING_AGAIN`] (their `data-value` and `data-state` stay
+    /// `not-converged`), and the sentence and the announcement say why.
+    pub fn solving_again(&mut self) {
+        for r in &mut self.shown {
+            if r.id == "mean-velocity" || r.id == "direction" {
+                r.text = SOLVING_AGAIN.to_string();
+            }
+        }
+        let f = frequency_text(self.point.f_hz);
+        self.sentence = format!(
+            "At {f} Hz the page's quick solve found no periodic orbit: solving again as the \
+             command-line tool does…"
+        );
+        self.announcement = format!(
+            "At {} hertz the full model is being solved again.",
+            field_text(self.point.f_hz)
+        );
+    }
+}
+
 /// The live region's sentence.
 fn announcement(point: &PointReport, direction: Direction) -> String {
     let f = field_text(point.f_hz);

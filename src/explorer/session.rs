@@ -62,6 +62,9 @@ pub struct Session {
     /// Whether the point loses contact and its hybrid motion is still to come from a
     /// worker ([`Session::apply_hybrid`]).
     hybrid_pending: bool,
+    /// Whether the point was not converged at the interactive effort and the CLI's answer
+    /// is still to come from a worker ([`Session::apply_retry`]).
+    retry_pending: bool,
     motion: BotMotion,
     /// Whether the orbit was continued from the previous setting's (`explorer::branches`).
     continued: bool,
@@ -90,6 +93,7 @@ struct PointParts {
     orbit: Option<PeriodicOrbit>,
     lost_orbit: Option<PeriodicOrbit>,
     hybrid_pending: bool,
+    retry_pending: bool,
     motion: BotMotion,
     continued: bool,
 }
@@ -123,8 +127,16 @@ impl PointParts {
         };
         // The hybrid model's motion comes later, from a worker (explorer::current_hybrid).
         let hybrid_pending = orbit.is_none() && point.full.status == FullStatus::ContactLost;
+        // Not converged at the interactive effort: solved again as the CLI does, in a
+        // worker (explorer::current_retry); the read-outs say so meanwhile.
+        let retry_pending = point.full.status == FullStatus::NotConverged;
+        let mut readouts = Readouts::new(point);
+        if retry_pending {
+            readouts.solving_again();
+        }
         Ok(PointParts {
-            readouts: Readouts::new(point),
+            readouts,
+            retry_pending,
             orbit,
             lost_orbit,
             hybrid_pending,
@@ -150,6 +162,7 @@ impl Session {
             lost_orbit: parts.lost_orbit,
             hybrid: None,
             hybrid_pending: parts.hybrid_pending,
+            retry_pending: parts.retry_pending,
             contact_samples: Vec::new(),
             contact_not_computed: Vec::new(),
             readouts: parts.readouts,
@@ -219,6 +232,7 @@ impl Session {
         self.lost_orbit = parts.lost_orbit;
         self.hybrid = None;
         self.hybrid_pending = parts.hybrid_pending;
+        self.retry_pending = parts.retry_pending;
         self.motion = parts.motion;
         self.continued = parts.continued;
         if let Some(curve) = new_curve {
@@ -265,6 +279,42 @@ impl Session {
         }
         self.readouts = Readouts::new(point);
         self.hybrid_pending = false;
+        true
+    }
+
+    /// Whether the current point was not converged at the interactive effort and the
+    /// CLI's answer has not yet arrived from a worker.
+    pub fn retry_pending(&self) -> bool {
+        self.retry_pending
+    }
+
+    /// Take the current point as the CLI's `point` solves it, found by a worker
+    /// ([`super::current_retry::current_retry_for`] of these settings): the read-outs
+    /// then show the CLI's status, messages, `<w>` and regime, and where the orbit keeps
+    /// contact the bot and the time series show it. Returns false, changing nothing, when
+    /// nothing is pending or `found` is for another point (an older setting) or does not
+    /// read.
+    pub fn apply_retry(&mut self, found: &super::current_retry::CurrentRetry) -> bool {
+        let point = &self.readouts.point;
+        let same = found.f_hz.to_bits() == point.f_hz.to_bits()
+            && found.eta.to_bits() == point.eta.to_bits();
+        let record = found.full_record();
+        let Some(record) = record.filter(|_| self.retry_pending && same) else {
+            return false;
+        };
+        let mut point = point.clone();
+        let f = point.f_hz;
+        let scale = velocity_scale_mm_s(&self.bot, f);
+        point.full = record.full_model(scale);
+        point.full.message = found.message.clone();
+        point.full.hybrid.regime_message = found.regime_message.clone();
+        if let Some(orbit) = found.orbit(&self.bot) {
+            self.motion = BotMotion::new(&self.bot, f, point.amplitude_mm, Some(&orbit), scale);
+            self.orbit = Some(orbit);
+            self.lost_orbit = None;
+        }
+        self.readouts = Readouts::new(point);
+        self.retry_pending = false;
         true
     }
 

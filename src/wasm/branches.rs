@@ -64,8 +64,9 @@ impl BranchFinder {
 /// The branches the chart shows, for the curve they belong to.
 #[derive(Debug, Clone, Default)]
 pub(super) struct BranchesShown {
-    /// `FullCurveKey::id` of their curve, and the branches.
-    of: Option<(f64, Branches)>,
+    /// `FullCurveKey::id` and revision (`FullCurve::revision`) of their curve, and the
+    /// branches.
+    of: Option<(f64, usize, Branches)>,
 }
 
 /// What the page shows of the branches: `#chart`'s `data-folds` and `data-branches`, and
@@ -89,8 +90,9 @@ impl Explorer {
     /// The branches of the current curve, if known (against f only).
     fn current_branches(&self) -> Option<&Branches> {
         match &self.branches.of {
-            Some((id, b))
+            Some((id, revision, b))
                 if *id == self.session.full_curve().id()
+                    && *revision == self.session.full_curve().revision()
                     && self.session.x() == VariedParameter::Frequency =>
             {
                 Some(b)
@@ -125,11 +127,17 @@ impl Explorer {
             .collect()
     }
 
-    /// Take a `BranchFinder`'s result `numbers` for the curve `curve_id` (an empty array:
-    /// no window, nothing to continue). Results for another curve are ignored. Returns the
-    /// state as `branchesState` does.
+    /// Take a `BranchFinder`'s result `numbers` for the curve `curve_id` at `revision`
+    /// (`fullCurveRevision()` when the job started; an empty array: no window, nothing to
+    /// continue). Results for another curve or revision are ignored. Returns the state as
+    /// `branchesState` does.
     #[wasm_bindgen(js_name = setBranches)]
-    pub fn set_branches(&mut self, curve_id: f64, numbers: &[f64]) -> Result<String, JsValue> {
+    pub fn set_branches(
+        &mut self,
+        curve_id: f64,
+        revision: f64,
+        numbers: &[f64],
+    ) -> Result<String, JsValue> {
         let branches = if numbers.is_empty() {
             Branches {
                 f_hz: self.session.settings().freq_hz(),
@@ -138,8 +146,9 @@ impl Explorer {
         } else {
             Branches::from_numbers(numbers).map_err(js_error)?
         };
-        if curve_id == self.session.full_curve().id() {
-            self.branches.of = Some((curve_id, branches));
+        let curve = self.session.full_curve();
+        if curve_id == curve.id() && revision == curve.revision() as f64 {
+            self.branches.of = Some((curve_id, curve.revision(), branches));
         }
         Ok(self.branches_state())
     }

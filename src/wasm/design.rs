@@ -30,8 +30,9 @@ pub const OUTCOME_LEN: usize = 5;
 /// The full model's crossings the chart shows, for the curve they belong to.
 #[derive(Debug, Clone, Default)]
 pub(super) struct CrossingsShown {
-    /// `FullCurveKey::id` of their curve, and their outcomes.
-    of: Option<(f64, Vec<Outcome>)>,
+    /// `FullCurveKey::id` and revision (`FullCurve::revision`) of their curve, and their
+    /// outcomes.
+    of: Option<(f64, usize, Vec<Outcome>)>,
 }
 
 fn status_code(status: FullStatus) -> f64 {
@@ -141,6 +142,8 @@ struct CrossingsReadout {
     all: Vec<f64>,
     /// Its text.
     text: String,
+    /// The curve's revision the crossings were found from (`data-revision`), when known.
+    revision: Option<usize>,
 }
 
 #[wasm_bindgen]
@@ -159,26 +162,30 @@ impl Explorer {
             .collect()
     }
 
-    /// Show the full model's crossings refined by a worker for curve `curve_id`
-    /// (`fullCurveId()` when the worker started): `records` as `CrossingRefiner.next`
-    /// returns them. Returns the read-out `#f-inv-full` as JSON {value, all, text}; records
-    /// of another curve are dropped (the read-out then says it is computing), impossible
-    /// numbers throw a message.
+    /// Show the full model's crossings refined by a worker for curve `curve_id` at
+    /// `revision` (`fullCurveId()` and `fullCurveRevision()` when the worker started):
+    /// `records` as `CrossingRefiner.next` returns them. Returns the read-out `#f-inv-full`
+    /// as JSON {value, all, text, revision}; records of another curve or revision are
+    /// dropped (the read-out then says it is computing), impossible numbers throw a
+    /// message.
     #[wasm_bindgen(js_name = setFullCrossings)]
     pub fn set_full_crossings(
         &mut self,
         curve_id: f64,
+        revision: f64,
         records_in: &[f64],
     ) -> Result<String, JsValue> {
         let outcomes = records(records_in, OUTCOME_LEN, outcome_from)?;
-        if curve_id == self.session.full_curve().id() {
-            self.full_crossings.of = Some((curve_id, outcomes));
+        let curve = self.session.full_curve();
+        if curve_id == curve.id() && revision == curve.revision() as f64 {
+            self.full_crossings.of = Some((curve_id, curve.revision(), outcomes));
         }
         Ok(self.full_crossings_readout())
     }
 
-    /// The read-out `#f-inv-full` as JSON {value, all, text}: the crossings shown for the
-    /// current curve, or "computing…" until they are known.
+    /// The read-out `#f-inv-full` as JSON {value, all, text, revision}: the crossings
+    /// shown for the current curve and its revision (`data-revision`: which revision they
+    /// were found from), or "computing…" until they are known.
     #[wasm_bindgen(js_name = fullCrossingsReadout)]
     pub fn full_crossings_readout(&self) -> String {
         let s = self.session.settings();
@@ -187,6 +194,7 @@ impl Explorer {
             _ if x != VariedParameter::Frequency => CrossingsReadout {
                 value: None,
                 all: Vec::new(),
+                revision: None,
                 text: format!(
                     "found with f on the chart's x axis (the chart is against {} now: its \
                      rings are sign changes in {}, not inversion frequencies)",
@@ -203,6 +211,7 @@ impl Explorer {
                     })
                     .collect();
                 CrossingsReadout {
+                    revision: Some(self.session.full_curve().revision()),
                     value: all.first().copied(),
                     text: crossings_sentence(outcomes, (s.f_min_hz, s.f_max_hz)),
                     all,
@@ -211,6 +220,7 @@ impl Explorer {
             None => CrossingsReadout {
                 value: None,
                 all: Vec::new(),
+                revision: None,
                 text: "computing…".to_string(),
             },
         };
@@ -222,7 +232,12 @@ impl Explorer {
     /// The crossings shown, when they belong to the current curve.
     fn current_crossings(&self) -> Option<&[Outcome]> {
         match &self.full_crossings.of {
-            Some((id, outcomes)) if *id == self.session.full_curve().id() => Some(outcomes),
+            Some((id, revision, outcomes))
+                if *id == self.session.full_curve().id()
+                    && *revision == self.session.full_curve().revision() =>
+            {
+                Some(outcomes)
+            }
             _ => None,
         }
     }

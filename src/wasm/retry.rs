@@ -1,7 +1,9 @@
-//! The sweep workers' retry pass across the browser boundary: how far it has come on the
-//! page's full curve (docs/MODEL.md, "The page's retry pass").
+//! The retry pass across the browser boundary: how far the sweep workers' pass has come on
+//! the page's full curve, the curve's revision after it, and the current point solved again
+//! as the CLI solves it in a worker of its own (docs/MODEL.md, "The page's retry pass").
 
 use super::Explorer;
+use crate::explorer::current_retry::{current_retry_for, CurrentRetry};
 use wasm_bindgen::prelude::*;
 
 #[wasm_bindgen]
@@ -15,5 +17,70 @@ impl Explorer {
     pub fn retry_progress(&self) -> Vec<f64> {
         let (done, total, not_converged) = self.session.full_curve().retry_progress();
         vec![done as f64, total as f64, not_converged as f64]
+    }
+}
+
+/// The current point of the settings in `query` (as produced by `Explorer.query()`) solved
+/// as the CLI's `point` solves it, as the JSON of
+/// [`CurrentRetry`](crate::explorer::current_retry::CurrentRetry) for
+/// `Explorer.setRetriedPoint`. Meant for a Web Worker (www/hopping-worker.js): one call
+/// takes 0.1 s to a few seconds. The first problem with the query is thrown.
+#[wasm_bindgen(js_name = retriedPointFor)]
+pub fn retried_point_for(query: &str) -> Result<String, JsValue> {
+    let (settings, warnings) = crate::explorer::query::parse_query(query);
+    if let Some(first) = warnings.first() {
+        return Err(super::js_error(first));
+    }
+    let found = current_retry_for(&settings).map_err(super::js_error)?;
+    Ok(super::to_json(&found))
+}
+
+#[wasm_bindgen]
+impl Explorer {
+    /// Whether the current point was not converged at the page's interactive effort and
+    /// waits for the CLI's answer (`retriedPointFor` in a worker, then `setRetriedPoint`).
+    #[wasm_bindgen(js_name = retryPending)]
+    pub fn retry_pending(&self) -> bool {
+        self.session.retry_pending()
+    }
+
+    /// Take the JSON of `retriedPointFor` for the current point: true when taken (the
+    /// read-outs, and where the orbit keeps contact the bot and the time series, changed),
+    /// false when it is for an older setting. Unreadable JSON is an error.
+    #[wasm_bindgen(js_name = setRetriedPoint)]
+    pub fn set_retried_point(&mut self, json: &str) -> Result<bool, JsValue> {
+        let found: CurrentRetry = serde_json::from_str(json)
+            .map_err(|e| super::js_error(format!("retried point from the worker: {e}")))?;
+        Ok(self.take_retry(&found))
+    }
+
+    /// Solve the current point as the CLI does here, on the calling thread (the page
+    /// without workers; 0.1 s to seconds): true when it changed what is shown.
+    #[wasm_bindgen(js_name = solveRetryHere)]
+    pub fn solve_retry_here(&mut self) -> Result<bool, JsValue> {
+        if !self.session.retry_pending() {
+            return Ok(false);
+        }
+        let found = current_retry_for(self.session.settings()).map_err(super::js_error)?;
+        Ok(self.take_retry(&found))
+    }
+
+    /// The full-model curve's revision ([`FullCurve::revision`](crate::explorer::FullCurve::revision)):
+    /// 0 until the retry pass is over, then how many retried points it changed; the
+    /// crossings and the branches are found again when it changes.
+    #[wasm_bindgen(js_name = fullCurveRevision)]
+    pub fn full_curve_revision(&self) -> f64 {
+        self.session.full_curve().revision() as f64
+    }
+}
+
+impl Explorer {
+    /// Give `found` to the session; when taken, the travel view's lanes are rebuilt with it.
+    fn take_retry(&mut self, found: &CurrentRetry) -> bool {
+        let taken = self.session.apply_retry(found);
+        if taken {
+            self.travel.invalidate();
+        }
+        taken
     }
 }

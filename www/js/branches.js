@@ -16,7 +16,11 @@ const branches = {
   worker: null,
   /** Counts the jobs posted: only the latest one's result is taken. */
   generation: 0,
-  /** What the latest job (or the shown result) is for: Explorer handle and `curveId|query`. */
+  /**
+   * What the latest job (or the shown result) is for: Explorer handle and
+   * `curveId|revision|query` (the revision changes when the retry pass ends having changed
+   * the curve: its branches are followed again, without a new sweep).
+   */
   explorer: null,
   key: null,
   /** The timer that asks again once the main curve has settled (secondaryMayRun). */
@@ -35,10 +39,10 @@ function onMessage(event) {
   if (m.generation !== branches.generation || explorer === null || explorer !== branches.explorer) return;
   if (m.type === "branches") {
     $("chart").dataset.branchesMs = String(Math.round(m.ms));
-    show(explorer.setBranches(m.curveId, m.records));
+    show(explorer.setBranches(m.curveId, m.revision, m.records));
     state.dirty.chart = true;
   } else if (m.type === "failed") {
-    show(explorer.setBranches(m.curveId ?? explorer.fullCurveId(), new Float64Array()));
+    show(explorer.setBranches(m.curveId ?? explorer.fullCurveId(), m.revision ?? explorer.fullCurveRevision(), new Float64Array()));
   } else if (m.type === "trapped") {
     branches.worker = null; // it closed itself; the next job starts another
   }
@@ -71,16 +75,18 @@ function request(explorer, key) {
   branches.generation += 1;
   const windows = explorer.branchWindows();
   const curveId = explorer.fullCurveId();
+  const revision = explorer.fullCurveRevision();
   const w = windows.length === 0 ? null : worker();
   if (w === null) {
-    show(explorer.setBranches(curveId, new Float64Array()));
+    show(explorer.setBranches(curveId, revision, new Float64Array()));
     return;
   }
-  w.postMessage({ type: "job", generation: branches.generation, curveId, query: explorer.query(), windows: Array.from(windows) });
+  w.postMessage({ type: "job", generation: branches.generation, curveId, revision, query: explorer.query(), windows: Array.from(windows) });
 }
 
 /**
- * After every change of settings and when the full-model curve completes: a new curve
+ * After every change of settings, when the full-model curve completes and when its retry
+ * pass ends having changed it (full-curve.js): a new curve
  * cancels the running job (its branches are stale); a complete curve whose branches are
  * not known, or a current f inside a window whose orbits are not known, gets a new job,
  * once the curve has settled (`secondaryMayRun`; until then a timer asks again).
@@ -88,7 +94,7 @@ function request(explorer, key) {
 export function updateBranches() {
   const explorer = state.explorer;
   if (explorer === null) return;
-  const key = `${explorer.fullCurveId()}|${explorer.query()}`;
+  const key = `${explorer.fullCurveId()}|${explorer.fullCurveRevision()}|${explorer.query()}`;
   const s = show(explorer.branchesState());
   if (!explorer.isComplete()) {
     if (branches.key !== null) {

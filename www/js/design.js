@@ -14,9 +14,14 @@ import { updatePins } from "./pins.js";
 /** The crossings' worker and what it is for, private to this module. */
 const crossings = {
   worker: null,
-  /** The Explorer handle and curve id the worker (or its result) is for. */
+  /**
+   * The Explorer handle, curve id and curve revision the worker (or its result) is for:
+   * the crossings are found again, without a new sweep, when the retry pass ends having
+   * changed a point (`fullCurveRevision()`).
+   */
   explorer: null,
   curveId: null,
+  revision: null,
 };
 
 /** The sensitivities' worker and the curve id it is for, private to this module. */
@@ -38,11 +43,16 @@ function showCrossings(json) {
   const el = $("f-inv-full");
   el.dataset.value = r.value === null ? "" : String(r.value);
   el.dataset.all = JSON.stringify(r.all);
+  el.dataset.revision = r.revision === null ? "" : String(r.revision);
   el.textContent = r.text;
 }
 
-/** Start refining the sign changes of the complete curve `curveId` in a worker. */
-function startCrossings(curveId) {
+/**
+ * Start refining the sign changes of the complete curve `curveId` at `revision` in a
+ * worker; then the sensitivities, unless `sensitivitiesToo` is false (the crossings of a
+ * retried curve: the sensitivities are solved from the settings, not from the curve).
+ */
+function startCrossings(curveId, revision, sensitivitiesToo = true) {
   const explorer = state.explorer;
   const changes = explorer.fullSignChanges();
   const query = explorer.query();
@@ -58,18 +68,18 @@ function startCrossings(curveId) {
     const m = e.data;
     if (crossings.worker !== worker || state.explorer !== explorer) return;
     if (m.type === "outcomes" && m.done === m.total) {
-      showCrossings(explorer.setFullCrossings(curveId, m.records));
+      showCrossings(explorer.setFullCrossings(curveId, revision, m.records));
       state.dirty.chart = true;
       worker.terminate();
       crossings.worker = null;
-      startSensitivities(curveId);
+      if (sensitivitiesToo) startSensitivities(curveId);
     } else if (m.type === "outcomes") {
       $("f-inv-full").textContent = `computing… (${m.done} of ${m.total} sign changes refined)`;
     } else if (m.type === "failed") {
       $("f-inv-full").textContent = `could not be computed: ${m.error}`;
       worker.terminate();
       crossings.worker = null;
-      startSensitivities(curveId);
+      if (sensitivitiesToo) startSensitivities(curveId);
     }
   });
   worker.postMessage({ type: "crossings", module: compiledModule(), query, changes });
@@ -78,7 +88,8 @@ function startCrossings(curveId) {
 /**
  * Once per animation frame: when the full-model curve (or the solver instance) changed,
  * drop the stale crossings; once the curve is complete and settled (`secondaryMayRun`),
- * refine its crossings.
+ * refine its crossings; refine them again when the retry pass has changed the curve (its
+ * revision).
  */
 export function updateDesign() {
   const explorer = state.explorer;
@@ -89,7 +100,20 @@ export function updateDesign() {
   }
   updatePins();
   const curveId = explorer.fullCurveId();
-  if (crossings.explorer === explorer && crossings.curveId === curveId) return;
+  if (crossings.explorer === explorer && crossings.curveId === curveId) {
+    const revision = explorer.fullCurveRevision();
+    if (crossings.revision === revision) return;
+    // The retry pass ended and changed points: the same curve's crossings again (the
+    // sensitivities, solved from the settings, stay; they start now only if the first
+    // crossings had not finished).
+    const sensitivitiesToo = crossings.worker !== null;
+    crossings.worker?.terminate();
+    crossings.worker = null;
+    crossings.revision = revision;
+    showCrossings(explorer.fullCrossingsReadout());
+    startCrossings(curveId, revision, sensitivitiesToo);
+    return;
+  }
   if (crossings.curveId !== null || crossings.explorer !== explorer) {
     crossings.worker?.terminate();
     crossings.worker = null;
@@ -107,7 +131,8 @@ export function updateDesign() {
   if (!secondaryMayRun()) return;
   crossings.explorer = explorer;
   crossings.curveId = curveId;
-  startCrossings(curveId);
+  crossings.revision = explorer.fullCurveRevision();
+  startCrossings(curveId, crossings.revision);
 }
 
 /** The sensitivities table's state and its status line. */

@@ -23,6 +23,9 @@ const PROGRESS_DRAW_MS = 48;
 /** When a partial curve was last drawn (ms, performance.now()). */
 let lastProgressDraw = -Infinity;
 
+/** The full curve's revision (`fullCurveRevision()`) when points last arrived. */
+let shownRevision = 0;
+
 /** The full-model points of this moment: the workers' results, or a slice of the sweep. */
 function takePoints() {
   if (sweepOnMainThread()) {
@@ -41,8 +44,17 @@ function takePoints() {
  */
 export function updateFullCurve() {
   if (state.fullCurveDone) {
-    // The workers' hopping pass runs on after the contact curve is complete.
-    if (!sweepOnMainThread() && flushFullPoints()) state.dirty.chart = true;
+    // The workers' retry and hopping passes run on after the contact curve is complete;
+    // when the retry pass ends having changed the curve (its revision), the branches are
+    // followed again (the crossings: design.js, every frame).
+    if (!sweepOnMainThread() && flushFullPoints()) {
+      state.dirty.chart = true;
+      const revision = state.explorer.fullCurveRevision();
+      if (revision !== shownRevision) {
+        shownRevision = revision;
+        updateBranches();
+      }
+    }
     return;
   }
   if (!(takePoints() || state.explorer.isComplete())) return;

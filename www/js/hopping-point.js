@@ -1,11 +1,20 @@
-// The current point's hybrid-model motion on the page: where the current setting loses
-// contact, a Web Worker (hopping-worker.js) finds the motion the bot hops in and the
-// Explorer takes it (setHybridPoint): the read-outs say "hopping", the bot leaves the
-// shaker, the time series shades the flights. Until it arrives the read-outs say that
-// contact is lost, and `#direction` carries data-hybrid="computing" (then "ready";
-// "none" where nothing is to be found). Without workers the search runs on the main
-// thread in a task of its own after the input. The numbers come from Rust
-// (src/explorer/current_hybrid.rs); this module only moves them.
+// The current point's slow solves on the page, in a Web Worker of their own
+// (hopping-worker.js), so that f drags stay smooth:
+// - where the current setting loses contact, the worker finds the motion the bot hops in
+//   and the Explorer takes it (setHybridPoint): the read-outs say "hopping", the bot
+//   leaves the shaker, the time series shades the flights. Until it arrives the read-outs
+//   say that contact is lost, and `#direction` carries data-hybrid="computing" (then
+//   "ready"; "none" where nothing is to be found);
+// - where the page's interactive effort leaves the current point not converged, the
+//   worker solves it again as the CLI's `point` does and the Explorer takes its answer
+//   (setRetriedPoint): status, reason, <w>, regime, and where the orbit keeps contact the
+//   bot and the time series. Until it arrives the read-outs say "solving again…", and
+//   `#direction` carries data-retry="computing" (then "ready"; "none" where the point
+//   converged at once; "failed").
+// Only the latest setting's job counts: an answer for an older one is ignored. Without
+// workers the solve runs on the main thread in a task of its own after the input. The
+// numbers come from Rust (src/explorer/current_hybrid.rs, current_retry.rs); this module
+// only moves them.
 import { $, state } from "./state.js";
 import { guarded, startModuleWorker } from "./solver.js";
 
@@ -14,12 +23,19 @@ const hopping = {
   worker: null,
   /** Counts the jobs posted: only the latest one's result is taken. */
   generation: 0,
-  /** What the latest job is for: the Explorer handle and its query. */
+  /** What the latest job is for: the Explorer handle, its query and the kind of solve. */
   explorer: null,
   query: null,
+  kind: null,
+  /** The query whose CLI answer was taken, or whose solve failed: `#direction[data-retry]`. */
+  retried: null,
+  retryFailed: null,
   /** Renders the read-outs after the motion arrived (readouts.js's renderReadouts). */
   render: null,
 };
+
+/** The data attribute of `#direction` that says where each kind of solve stands. */
+const STATE_KEY = { hybrid: "hybrid", retry: "retry" };
 
 /** The worker, started on first use; null where workers cannot start. */
 function worker() {
@@ -27,7 +43,7 @@ function worker() {
   return hopping.worker;
 }
 
-/** The motion taken: redraw what shows it. */
+/** The answer taken: redraw what shows it. */
 function shown(explorer) {
   state.dirty.chart = state.dirty.bot = state.dirty.timeSeries = true;
   hopping.render?.(explorer.readouts());
@@ -39,39 +55,56 @@ function onMessage(event) {
   if (m.generation !== hopping.generation || explorer === null || explorer !== hopping.explorer) return;
   if (m.type === "hybrid") {
     if (explorer.setHybridPoint(m.json)) shown(explorer);
+  } else if (m.type === "retry") {
+    if (!explorer.setRetriedPoint(m.json)) return;
+    hopping.retried = hopping.query;
+    shown(explorer);
   } else if (m.type === "trapped" || m.type === "failed" || m.type === "init-failed") {
     if (m.type !== "failed") hopping.worker = null; // it closed itself; the next job starts another
-    $("direction").dataset.hybrid = "failed";
+    if (hopping.kind === "retry") hopping.retryFailed = hopping.query;
+    if (hopping.kind !== null) $("direction").dataset[STATE_KEY[hopping.kind]] = "failed";
   }
+}
+
+/** Which slow solve the current point waits for: "hybrid", "retry" or null. */
+function pendingKind(explorer) {
+  if (explorer.retryPending()) return "retry";
+  return explorer.hybridPending() ? "hybrid" : null;
 }
 
 /**
  * After every change of settings (from renderReadouts, which passes itself as `render`):
- * where the current point waits for its hybrid motion, post a job for it (once per
- * setting); `#direction[data-hybrid]` says where it stands.
+ * where the current point waits for its hybrid motion or for the CLI's answer, post a job
+ * for it (once per setting); `#direction[data-hybrid]` and `[data-retry]` say where they
+ * stand.
  */
 export function updateHoppingPoint(render) {
   const explorer = state.explorer;
   if (explorer === null) return;
   hopping.render = render;
   const direction = $("direction");
-  if (!explorer.hybridPending()) {
-    direction.dataset.hybrid = direction.dataset.value === "hopping" ? "ready" : "none";
-    return;
-  }
-  direction.dataset.hybrid = "computing";
+  const kind = pendingKind(explorer);
   const query = explorer.query();
-  if (hopping.explorer === explorer && hopping.query === query) return;
+  if (kind !== "hybrid") direction.dataset.hybrid = direction.dataset.value === "hopping" ? "ready" : "none";
+  if (kind !== "retry") direction.dataset.retry = hopping.retried === query ? "ready" : "none";
+  if (kind === null) return;
+  direction.dataset[STATE_KEY[kind]] = kind === "retry" && hopping.retryFailed === query ? "failed" : "computing";
+  if (hopping.explorer === explorer && hopping.query === query && hopping.kind === kind) return;
   hopping.explorer = explorer;
   hopping.query = query;
+  hopping.kind = kind;
   hopping.generation += 1;
   const w = worker();
   if (w !== null) {
-    w.postMessage({ type: "job", generation: hopping.generation, query });
+    w.postMessage({ type: "job", generation: hopping.generation, query, kind });
     return;
   }
   const generation = hopping.generation;
   setTimeout(guarded(() => {
-    if (generation === hopping.generation && state.explorer === explorer && explorer.solveHybridHere()) shown(explorer);
+    if (generation !== hopping.generation || state.explorer !== explorer) return;
+    if (kind === "retry" ? explorer.solveRetryHere() : explorer.solveHybridHere()) {
+      if (kind === "retry") hopping.retried = query;
+      shown(explorer);
+    }
   }), 0);
 }
