@@ -264,3 +264,38 @@ fn the_revision_counts_the_retried_points_that_changed_once_the_pass_is_over() {
     assert_eq!(curve.retry_progress(), (3, 3, 2));
     assert_eq!(curve.revision(), 1, "one retried point changed");
 }
+
+/// A retry-only share (the retries a worker that trapped left undone, given to its
+/// replacement) solves each of its points once, as the CLI's `point`, with no contact or
+/// hopping pass.
+#[test]
+fn a_retry_only_share_retries_each_of_its_points_as_the_cli() {
+    let s = known_bot();
+    let key = FullCurveKey::of(&s, &s.validate().unwrap());
+    let f = key.frequencies(bristlebot::explorer::FULL_CURVE_POINTS);
+    let indices: Vec<usize> = (0..f.len())
+        .filter(|&i| f[i] >= 20.0)
+        .step_by(60)
+        .collect();
+    let mut share = SweepShare::new(&key, &indices).unwrap();
+    share.retry_only();
+    assert!(share.contact_pass_done() && share.retry_pass_ahead());
+    assert!(!share.hopping_pass_ahead());
+    assert_eq!(share.remaining(), indices.len());
+    let mut records = Vec::new();
+    while let Some(r) = share.solve_next() {
+        records.push(r);
+    }
+    let mut seen: Vec<usize> = records.iter().map(|r| r.index).collect();
+    seen.sort_unstable();
+    assert_eq!(seen, indices, "each point once");
+    assert_eq!(share.remaining(), 0);
+    for r in &records {
+        let cli = cli_point(&key, f[r.index]);
+        assert_eq!(r.status, cli.full.status, "{} Hz", f[r.index]);
+        match (r.mean_w, cli.full.mean_w) {
+            (Some(a), Some(b)) => assert!(close(a, b), "{} Hz: page {a}, CLI {b}", f[r.index]),
+            (a, b) => assert_eq!(a, b),
+        }
+    }
+}

@@ -5,7 +5,9 @@
 //
 // Messages in:  {type: "preload", glueUrl}   import the glue now, before the module comes
 //               {type: "init", module, glueUrl}   the page's WebAssembly.Module and glue URL
-//               {type: "job", generation, query, indices}   a new share; replaces any other
+//               {type: "job", generation, query, indices, retryOnly}   a new share; replaces any other
+//                 (retryOnly: only the retry pass over `indices`, whose contact records arrived
+//                 from a worker that trapped before it retried them)
 //               {type: "panic"}   (tests) trap on purpose before the next point
 // Messages out: {type: "ready"} | {type: "init-failed", error}
 //               {type: "points", generation, records: Float64Array}
@@ -46,11 +48,12 @@ const worker = jobs.worker;
 /** Tests: trap before the next point. */
 worker.panicSoon = false;
 
-async function solve({ generation, query, indices }) {
+async function solve({ generation, query, indices, retryOnly = false }) {
   let share = null;
   try {
     share = new worker.glue.SweepWorker(query, Uint32Array.from(indices));
     share.enableRetryPass();
+    if (retryOnly) share.retryOnly();
   } catch (err) {
     if (err instanceof WebAssembly.RuntimeError) return trapped(generation, err);
     self.postMessage({ type: "failed", generation, error: String(err) });

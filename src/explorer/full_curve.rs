@@ -746,6 +746,8 @@ pub struct SweepShare {
     job: SweepJob,
     /// Whether the retry pass follows the contact pass.
     retries: bool,
+    /// Whether the share is a retry pass only ([`SweepShare::retry_only`]).
+    retry_only: bool,
     /// The retry pass, once the contact pass is done.
     retry: Option<RetryPass>,
     /// The hopping pass, once the retry pass is done.
@@ -778,6 +780,7 @@ impl SweepShare {
             sites: points,
             job: job.interactive(),
             retries: false,
+            retry_only: false,
             retry: None,
             hopping: None,
         })
@@ -796,6 +799,15 @@ impl SweepShare {
         self.retries = true;
     }
 
+    /// Make the share a retry pass only, over all its points: the points whose retry a
+    /// worker that trapped left undone (their contact-pass records have arrived), given
+    /// to the worker that replaces it. No contact pass and no hopping pass.
+    pub fn retry_only(&mut self) {
+        self.retries = true;
+        self.retry_only = true;
+        self.retry = Some(RetryPass::over(&self.sites));
+    }
+
     /// [`FullCurveKey::id`] of the curve this share belongs to.
     pub fn curve_id(&self) -> f64 {
         self.curve_id
@@ -804,7 +816,8 @@ impl SweepShare {
     /// Points of this share not solved yet: of the contact pass, then of the retry and
     /// the hopping pass (each counted once it has started).
     pub fn remaining(&self) -> usize {
-        self.indices.len() - self.job.reports().len()
+        let contact = if self.retry_only { 0 } else { self.indices.len() };
+        contact - self.job.reports().len()
             + self.retry.as_ref().map_or(0, RetryPass::remaining)
             + self.hopping.as_ref().map_or(0, HoppingPass::remaining)
     }
@@ -813,7 +826,7 @@ impl SweepShare {
     /// passes, if any, come next): the records so far complete the share's part of the
     /// curve.
     pub fn contact_pass_done(&self) -> bool {
-        self.job.reports().len() == self.indices.len()
+        self.retry_only || self.job.reports().len() == self.indices.len()
     }
 
     /// Whether the contact pass is done and some of its points have `status`.
@@ -834,7 +847,7 @@ impl SweepShare {
     /// and the pass has not run through yet.
     pub fn hopping_pass_ahead(&self) -> bool {
         match &self.hopping {
-            None => self.contact_pass_left(FullStatus::ContactLost),
+            None => !self.retry_only && self.contact_pass_left(FullStatus::ContactLost),
             Some(pass) => pass.remaining() > 0,
         }
     }
@@ -850,6 +863,9 @@ impl SweepShare {
     /// records replace a not-converged point's, then the hopping pass, whose records
     /// repeat a contact-lost point's with its hopping part); None once all are done.
     pub fn solve_next(&mut self) -> Option<FullPointRecord> {
+        if self.retry_only {
+            return self.solve_next_retry();
+        }
         if !self.job.step() {
             return self
                 .solve_next_retry()
@@ -1101,6 +1117,14 @@ impl FullCurve {
             Retry::Done => (done + 1, total + 1),
         });
         (done, total, not_converged)
+    }
+
+    /// Grid indices of the points whose retry record has not arrived yet (they arrived
+    /// not converged), in order.
+    pub fn retry_waiting(&self) -> Vec<usize> {
+        (0..self.retry.len())
+            .filter(|&i| self.retry[i] == Retry::Waiting)
+            .collect()
     }
 
     /// The curve's revision for what is derived from it once complete (the full model's

@@ -231,11 +231,19 @@ impl Readouts {
             }
             (FullStatus::ContactLost, _) => (
                 Direction::ContactLost,
-                format!(
-                    "At {f} Hz and eta = {:.3} this bot loses contact with the shaker (it would \
-                     hop): the permanent-contact model does not apply.",
-                    point.eta
-                ),
+                match &point.full.hybrid.regime_message {
+                    // The hybrid model's reason why the bot has no motion past contact loss.
+                    Some(why) => format!(
+                        "At {f} Hz and eta = {:.3} this bot loses contact with the shaker, and \
+                         the hybrid model finds no motion: {why}.",
+                        point.eta
+                    ),
+                    None => format!(
+                        "At {f} Hz and eta = {:.3} this bot loses contact with the shaker (it \
+                         would hop): the permanent-contact model does not apply.",
+                        point.eta
+                    ),
+                },
             ),
             (FullStatus::ForceBalanceSingular, _) => (
                 Direction::ForceBalanceSingular,

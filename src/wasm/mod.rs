@@ -293,6 +293,13 @@ impl SweepWorker {
         self.share.enable_retry_pass();
     }
 
+    /// Make the share a retry pass only over its points (no contact or hopping pass):
+    /// the retries that a worker which trapped left undone, given to its replacement.
+    #[wasm_bindgen(js_name = retryOnly)]
+    pub fn retry_only(&mut self) {
+        self.share.retry_only();
+    }
+
     /// Whether points that are not interrupted follow the contact pass: the retry pass
     /// (some point did not converge; 0.1 s to seconds a point) or the hopping pass. The
     /// worker says so, and the page keeps a standby worker for the next curve meanwhile.

@@ -65,6 +65,16 @@ impl Explorer {
         Ok(self.take_retry(&found))
     }
 
+    /// Grid indices of the full-model curve whose retry record has not arrived (they
+    /// arrived not converged): a sweep worker that trapped in its retry pass leaves them
+    /// to its replacement.
+    #[wasm_bindgen(js_name = fullCurveRetryWaiting)]
+    pub fn full_curve_retry_waiting(&self) -> Vec<u32> {
+        (self.session.full_curve().retry_waiting().into_iter())
+            .filter_map(|i| u32::try_from(i).ok())
+            .collect()
+    }
+
     /// The full-model curve's revision ([`FullCurve::revision`](crate::explorer::FullCurve::revision)):
     /// 0 until the retry pass is over, then how many retried points it changed; the
     /// crossings and the branches are found again when it changes.

@@ -48,8 +48,10 @@ function readouts(page) {
   return page.evaluate(() => {
     const d = document.getElementById("direction");
     const v = document.getElementById("mean-velocity");
+    const r = JSON.parse(window.bristlebotDebug.explorer().stateJson()).readouts;
     return {
-      full: JSON.parse(window.bristlebotDebug.explorer().stateJson()).readouts.full,
+      f: r.f_hz,
+      full: r.full,
       direction: d.dataset.value,
       directionText: d.textContent,
       velocity: v.dataset.value,
@@ -112,6 +114,7 @@ test("a current point not converged at the page's effort is solved again as the 
       assert.ok(ts.split("\n").filter((l) => l && !l.startsWith("#")).length > 200, "a time series of the orbit");
     }
     await page.screenshot({ path: join(artifacts, `retry-point-${f}-${viewport.width}-${theme}.png`) });
+    await page.locator("section.details").screenshot({ path: join(artifacts, `retry-point-readouts-${f}-${viewport.width}-${theme}.png`) });
     console.log(`${f} Hz: ${shown.directionText} | ${shown.velocityText} | ${shown.sentence}`);
     await finish(ctx);
   }
@@ -124,9 +127,15 @@ test("moving on before the CLI's answer arrives: the answer of the old setting i
   await page.fill("#frequency-value", "45.2");
   await page.press("#frequency-value", "Enter");
   await page.waitForFunction(() => /f=45\.2(&|$)/.test(location.search));
+  // Meanwhile (the CLI's solve takes seconds here) the read-outs say so.
+  if ((await page.getAttribute("#direction", "data-retry")) === "computing") {
+    assert.equal(await page.textContent("#mean-velocity"), "solving again…");
+    assert.match(await page.textContent("#sentence"), /solving again as the command-line tool does/);
+    await page.locator("section.details").screenshot({ path: join(artifacts, "retry-point-solving-again.png") });
+  }
   await page.waitForSelector('#direction[data-retry="ready"]', { timeout: 60000 });
   const shown = await readouts(page);
-  assert.equal(shown.full.f_hz ?? 45.2, 45.2);
+  assert.equal(shown.f, 45.2);
   assertAsCli(shown, nativePoint([...FLAGS, "--freq-hz", "45.2"]).full, 45.2);
   // The main thread's own part of taking the answer (the worker's JSON read, the read-outs
   // and the bot's motion rebuilt) against the solve itself, which stays in the worker.
@@ -180,5 +189,25 @@ test("#f-inv-full is found again from the curve the retry pass completed, as the
   assert.equal(all.length, changes, `page ${JSON.stringify(all)}, the CLI's curve has ${changes} sign changes`);
   assert.equal(Number(await page.getAttribute("#chart", "data-not-converged")), rows.filter((r) => r.status === "not_converged").length);
   console.log(`retry pass changed ${revision} points; crossings found again: ${JSON.stringify(all)}`);
+  await finish(ctx);
+});
+
+test("a sweep worker that traps in its retry pass is replaced and the new one does the retries it left", async () => {
+  const ctx = await env.open(`?debug=1&${BOT}&f=14&fmin=13&fmax=15`, { viewport: { width: 1280, height: 800 } });
+  const { page } = ctx;
+  const first = Number(await page.getAttribute("#chart", "data-not-converged"));
+  // Into the retry pass, a few points retried: then worker 0 traps before its next point.
+  await page.waitForFunction((n) => window.bristlebotDebug.sweepStats().slowPass && Number(document.getElementById("chart").dataset.notConverged) < n - 3, first, { timeout: 60000 });
+  await page.evaluate(() => window.bristlebotDebug.trapSweepWorker(0));
+  await page.waitForFunction(() => window.bristlebotDebug.sweepStats().workersReplaced === 1, null, { timeout: 60000 });
+  await page.waitForSelector('#chart[data-retry-state="ready"]', { timeout: 300000 });
+  const stats = await page.evaluate(() => window.bristlebotDebug.sweepStats());
+  assert.ok(stats.retriesResumed > 0, JSON.stringify(stats));
+  const cli = nativeCurve(13, 15).filter((r) => r.status === "not_converged").length;
+  assert.equal(Number(await page.getAttribute("#chart", "data-not-converged")), cli, "as many left as the CLI's curve leaves");
+  const [done, total] = await page.evaluate(() => Array.from(window.bristlebotDebug.explorer().retryProgress()));
+  assert.equal(done, total);
+  console.log(`after the trap the new worker retried ${stats.retriesResumed} points; ${first} -> ${cli} not converged`);
+  assert.equal(await page.locator("#error-banner").isHidden(), true);
   await finish(ctx);
 });

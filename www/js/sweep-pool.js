@@ -9,7 +9,8 @@
 // small Float64Array records, are dropped if their generation is old, and are handed to
 // the Explorer once per animation frame (`flushFullPoints`, called by the frame loop), and
 // at once when they complete the curve (`onCurveComplete`). A
-// worker that traps is replaced by a fresh one and given its unfinished points again. After
+// worker that traps is replaced by a fresh one and given its unfinished points again (one
+// that traps in its retry pass: the retries it left undone, as a retry-only job). After
 // its contact points a worker runs its retry pass (the points it left not converged, solved
 // as the CLI solves them) and its hopping pass; while it is in them (such a point is not
 // interrupted) a new job goes to a standby worker, instantiated and waiting, and the busy
@@ -60,7 +61,7 @@ const pool = {
   /** The timer that makes the standby after a curve completed, or null. */
   standbyTimer: null,
   /** Counters for the tests (`?debug=1`). */
-  stats: { sweepsStarted: 0, staleDropped: 0, workersStarted: 0, workersReplaced: 0, workersRecycled: 0, standbysStarted: 0 },
+  stats: { sweepsStarted: 0, staleDropped: 0, workersStarted: 0, workersReplaced: 0, workersRecycled: 0, standbysStarted: 0, retriesResumed: 0 },
 };
 
 /** Workers in the pool: one per core but one (the page keeps one), at least one. */
@@ -78,7 +79,7 @@ export function prepareSweepPool(glueUrl) {
   pool.glueUrl = glueUrl;
   pool.usable = true;
   for (let i = 0; i < poolSize(); i++) {
-    const slot = { worker: null, assigned: new Set(), slowPassGeneration: null, deferred: false };
+    const slot = { worker: null, assigned: new Set(), share: [], slowPassGeneration: null, deferred: false };
     pool.slots.push(slot);
     if (!spawn(slot)) {
       giveUp();
@@ -252,9 +253,13 @@ function receive(slot, worker, m) {
   }
 }
 
-/** A worker trapped or could not start: replace it and give it its unfinished points. */
+/**
+ * A worker trapped or could not start: replace it and give it its unfinished points, or,
+ * when it trapped in the current curve's retry pass, the retries it left undone.
+ */
 function failed(slot, worker) {
   if (slot.worker !== worker) return;
+  const inSlowPass = slot.slowPassGeneration === pool.generation;
   worker.terminate();
   slot.worker = null;
   const now = performance.now();
@@ -266,6 +271,22 @@ function failed(slot, worker) {
   }
   pool.stats.workersReplaced += 1;
   if (pool.job !== null && slot.assigned.size > 0) post(slot, [...slot.assigned].sort((a, b) => a - b));
+  else if (pool.job !== null && inSlowPass) postRetries(slot);
+}
+
+/**
+ * Give `slot`'s new worker the points of its share whose retry record has not arrived
+ * (the Explorer's, after the records received so far): a retry-only job, without a
+ * contact or hopping pass (the hopping points of the worker that trapped are not redone).
+ */
+function postRetries(slot) {
+  flushFullPoints();
+  if (pool.explorer !== state.explorer) return;
+  const waiting = new Set(pool.explorer.fullCurveRetryWaiting());
+  const indices = slot.share.filter((i) => waiting.has(i));
+  if (indices.length === 0) return;
+  pool.stats.retriesResumed += indices.length;
+  slot.worker.postMessage({ type: "job", generation: pool.generation, query: pool.job.query, indices, retryOnly: true });
 }
 
 function post(slot, indices) {
@@ -322,6 +343,7 @@ export function scheduleFullCurve() {
   const n = pool.slots.length;
   pool.slots.forEach((slot, i) => {
     const indices = missing.filter((_, j) => j % n === i);
+    slot.share = indices;
     if (slot.worker !== null) post(slot, indices);
     else slot.assigned = new Set(indices);
   });
