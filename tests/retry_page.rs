@@ -177,7 +177,10 @@ fn the_current_point_not_converged_is_solved_again_as_the_cli_point() {
         let mut s = known_bot();
         s.set(SettingKey::Frequency, f_hz);
         let mut session = Session::new(s.clone()).unwrap();
-        assert!(session.retry_pending(), "{f_hz} Hz: not converged at the page's effort");
+        assert!(
+            session.retry_pending(),
+            "{f_hz} Hz: not converged at the page's effort"
+        );
         let shown = &session.readouts().shown;
         let text = |id: &str| shown.iter().find(|r| r.id == id).map(|r| r.text.clone());
         assert_eq!(text("mean-velocity").as_deref(), Some(SOLVING_AGAIN));
@@ -258,9 +261,13 @@ fn the_revision_counts_the_retried_points_that_changed_once_the_pass_is_over() {
     assert!(curve.is_complete());
     assert_eq!(curve.revision(), 0);
     curve.push(&record(0, FullStatus::Ok, Some(0.2))).unwrap();
-    curve.push(&record(1, FullStatus::NotConverged, None)).unwrap();
+    curve
+        .push(&record(1, FullStatus::NotConverged, None))
+        .unwrap();
     assert_eq!(curve.revision(), 0, "a retry is still to come");
-    curve.push(&record(2, FullStatus::NotConverged, None)).unwrap();
+    curve
+        .push(&record(2, FullStatus::NotConverged, None))
+        .unwrap();
     assert_eq!(curve.retry_progress(), (3, 3, 2));
     assert_eq!(curve.revision(), 1, "one retried point changed");
 }
@@ -273,10 +280,7 @@ fn a_retry_only_share_retries_each_of_its_points_as_the_cli() {
     let s = known_bot();
     let key = FullCurveKey::of(&s, &s.validate().unwrap());
     let f = key.frequencies(bristlebot::explorer::FULL_CURVE_POINTS);
-    let indices: Vec<usize> = (0..f.len())
-        .filter(|&i| f[i] >= 20.0)
-        .step_by(60)
-        .collect();
+    let indices: Vec<usize> = (0..f.len()).filter(|&i| f[i] >= 20.0).step_by(60).collect();
     let mut share = SweepShare::new(&key, &indices).unwrap();
     share.retry_only();
     assert!(share.contact_pass_done() && share.retry_pass_ahead());

@@ -8,8 +8,8 @@
 //! CLI's fallbacks (`evaluate_point`, `complete_contact_lost_n_min`, `complete_regime`:
 //! 0.1 s to a few seconds, far over one frame). It sends back a [`CurrentRetry`]: the full
 //! model's numbers as a sweep record, the CLI's messages and, where the orbit stays in
-//! contact by collocation, its samples, from which the session rebuilds the orbit for the
-//! bot and the time series ([`CurrentRetry::orbit`]).
+//! contact by collocation, the orbit as it serialises, from which the session rebuilds it
+//! for the bot and the time series ([`CurrentRetry::orbit`]).
 
 use super::full_curve::FullPointRecord;
 use super::settings::Settings;
@@ -37,73 +37,32 @@ pub struct CurrentRetry {
     pub message: Option<String>,
     /// The CLI's message on the hybrid model's regime (why there is no motion).
     pub regime_message: Option<String>,
-    /// The collocation orbit's samples, where the point keeps contact (status `ok` by
-    /// collocation; None where the orbit was found by shooting or there is none).
-    pub orbit: Option<OrbitSamples>,
+    /// The collocation orbit as [`PeriodicOrbit`] serialises, where the point keeps
+    /// contact (status `ok` by collocation; None where the orbit was found by shooting or
+    /// there is none).
+    pub orbit: Option<serde_json::Value>,
 }
 
-/// The fields of a [`PeriodicOrbit`] but its groups (rebuilt from the bot, f and eta).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct OrbitSamples {
-    /// Loaded equilibrium theta_e.
-    pub theta_e: f64,
-    /// Sample times tau over one period.
-    pub tau: Vec<f64>,
-    /// theta = phi / eps at the samples.
-    pub theta: Vec<f64>,
-    /// p = dtheta/dtau at the samples.
-    pub p: Vec<f64>,
-    /// Normalised horizontal velocity w at the samples.
-    pub w: Vec<f64>,
-    /// Normalised normal force n at the samples.
-    pub n: Vec<f64>,
-    /// Period mean `<w>`.
-    pub mean_w: f64,
-    /// Minimum of n over the period.
-    pub n_min: f64,
-    /// Where n is smallest.
-    pub tau_n_min: f64,
-    /// Collocation residual.
-    pub residual: f64,
-    /// Newton iterations spent.
-    pub iterations: usize,
-    /// Harmonics K.
-    pub harmonics: usize,
-    /// Relative amplitude of the spectrum's top third.
-    pub spectral_tail: f64,
-}
-
-impl OrbitSamples {
-    fn of(o: &PeriodicOrbit) -> Self {
-        OrbitSamples {
-            theta_e: o.theta_e,
-            tau: o.tau.clone(),
-            theta: o.theta.clone(),
-            p: o.p.clone(),
-            w: o.w.clone(),
-            n: o.n.clone(),
-            mean_w: o.mean_w,
-            n_min: o.n_min,
-            tau_n_min: o.tau_n_min,
-            residual: o.residual,
-            iterations: o.iterations,
-            harmonics: o.harmonics,
-            spectral_tail: o.spectral_tail,
-        }
-    }
-
-    /// Whether the samples can be an orbit's (they cross from a worker): as many of each,
-    /// an odd number of at least 3, all finite, n positive (in contact).
-    fn plausible(&self) -> bool {
-        let len = self.tau.len();
-        let same = [&self.theta, &self.p, &self.w, &self.n]
+/// The samples (theta, p, w, n) of the orbit in `v` (a [`PeriodicOrbit`]'s JSON), when they
+/// can be an orbit's (they cross from a worker): as many of each as of tau, an odd number
+/// of at least 3, all finite.
+fn samples(v: &serde_json::Value) -> Option<[Vec<f64>; 5]> {
+    let series = |key: &str| -> Option<Vec<f64>> {
+        let values = v.get(key)?.as_array()?;
+        values
             .iter()
-            .all(|v| v.len() == len);
-        let finite = [&self.tau, &self.theta, &self.p, &self.w, &self.n]
-            .iter()
-            .all(|v| v.iter().all(|x| x.is_finite()));
-        same && finite && len >= 3 && len % 2 == 1 && self.mean_w.is_finite() && self.n_min > 0.0
-    }
+            .map(|x| x.as_f64().filter(|x| x.is_finite()))
+            .collect()
+    };
+    let all = [
+        series("tau")?,
+        series("theta")?,
+        series("p")?,
+        series("w")?,
+        series("n")?,
+    ];
+    let len = all[0].len();
+    (len >= 3 && len % 2 == 1 && all.iter().all(|s| s.len() == len)).then_some(all)
 }
 
 impl CurrentRetry {
@@ -117,25 +76,29 @@ impl CurrentRetry {
         FullPointRecord::from_numbers(&numbers).ok()
     }
 
-    /// The orbit these samples describe for `bot` at their f and eta; None without
-    /// samples or when a number is impossible.
+    /// The orbit these samples describe for `bot` at their f and eta (its groups rebuilt
+    /// from them); None without samples or when a number is impossible (n_min must be
+    /// positive: in contact).
     pub fn orbit(&self, bot: &crate::model::params::BotParams) -> Option<PeriodicOrbit> {
-        let s = self.orbit.as_ref().filter(|s| s.plausible())?;
+        let v = self.orbit.as_ref()?;
+        let [tau, theta, p, w, n] = samples(v)?;
+        let number = |key: &str| v.get(key)?.as_f64().filter(|x| x.is_finite());
+        let count = |key: &str| usize::try_from(v.get(key)?.as_u64()?).ok();
         Some(PeriodicOrbit {
             groups: Groups::new(bot, self.f_hz, self.eta),
-            theta_e: s.theta_e,
-            tau: s.tau.clone(),
-            theta: s.theta.clone(),
-            p: s.p.clone(),
-            w: s.w.clone(),
-            n: s.n.clone(),
-            mean_w: s.mean_w,
-            n_min: s.n_min,
-            tau_n_min: s.tau_n_min,
-            residual: s.residual,
-            iterations: s.iterations,
-            harmonics: s.harmonics,
-            spectral_tail: s.spectral_tail,
+            theta_e: number("theta_e")?,
+            tau,
+            theta,
+            p,
+            w,
+            n,
+            mean_w: number("mean_w")?,
+            n_min: number("n_min").filter(|n| *n > 0.0)?,
+            tau_n_min: number("tau_n_min")?,
+            residual: number("residual")?,
+            iterations: count("iterations")?,
+            harmonics: count("harmonics")?,
+            spectral_tail: number("spectral_tail")?,
         })
     }
 }
@@ -143,9 +106,7 @@ impl CurrentRetry {
 /// The current point of `settings` as the CLI's `point` reports it, with its orbit where
 /// collocation found one in contact: `evaluate_point` at the reference effort from no
 /// guess, `complete_contact_lost_n_min`, then `complete_regime` from no previous motion.
-pub fn cli_point(
-    settings: &Settings,
-) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
+pub fn cli_point(settings: &Settings) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
     let bot = settings.validate()?;
     let drive = Drive {
         freq_hz: settings.freq_hz(),
@@ -154,7 +115,8 @@ pub fn cli_point(
     let (mut report, solved) = evaluate_point(&bot, &drive, None)?;
     complete_contact_lost_n_min(&mut report, &bot);
     complete_regime(&mut report, &bot, None);
-    let orbit = solved.filter(|_| report.full.status == FullStatus::Ok && report.full.harmonics > 0);
+    let orbit =
+        solved.filter(|_| report.full.status == FullStatus::Ok && report.full.harmonics > 0);
     Ok((report, orbit))
 }
 
@@ -171,6 +133,6 @@ pub fn current_retry_for(settings: &Settings) -> Result<CurrentRetry, ParamError
             .collect(),
         message: report.full.message.clone(),
         regime_message: report.full.hybrid.regime_message.clone(),
-        orbit: orbit.as_ref().map(OrbitSamples::of),
+        orbit: orbit.and_then(|o| serde_json::to_value(o).ok()),
     })
 }

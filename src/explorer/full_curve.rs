@@ -816,7 +816,11 @@ impl SweepShare {
     /// Points of this share not solved yet: of the contact pass, then of the retry and
     /// the hopping pass (each counted once it has started).
     pub fn remaining(&self) -> usize {
-        let contact = if self.retry_only { 0 } else { self.indices.len() };
+        let contact = if self.retry_only {
+            0
+        } else {
+            self.indices.len()
+        };
         contact - self.job.reports().len()
             + self.retry.as_ref().map_or(0, RetryPass::remaining)
             + self.hopping.as_ref().map_or(0, HoppingPass::remaining)
@@ -1088,7 +1092,8 @@ impl FullCurve {
                     new += 1;
                 }
                 Some(known) if self.retry[index] == Retry::Waiting => {
-                    let same_w = known.full.mean_w.map(f64::to_bits) == report.full.mean_w.map(f64::to_bits);
+                    let same_w =
+                        known.full.mean_w.map(f64::to_bits) == report.full.mean_w.map(f64::to_bits);
                     if known.full.status != report.full.status || !same_w {
                         self.retry_changes += 1;
                     }

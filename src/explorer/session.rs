@@ -249,6 +249,13 @@ impl Session {
         Ok(())
     }
 
+    /// Whether a worker's answer for frequency `f_hz` (Hz) and `eta` is for the current
+    /// point (the same numbers, bit for bit), not for an older setting.
+    fn is_current_point(&self, f_hz: f64, eta: f64) -> bool {
+        let point = &self.readouts.point;
+        f_hz.to_bits() == point.f_hz.to_bits() && eta.to_bits() == point.eta.to_bits()
+    }
+
     /// Whether the current point loses contact and its hybrid-model motion has not yet
     /// arrived from a worker.
     pub fn hybrid_pending(&self) -> bool {
@@ -260,13 +267,10 @@ impl Session {
     /// the bot's motion and the time series then show it. Returns false, changing nothing,
     /// when nothing is pending or `found` is for another point (an older setting).
     pub fn apply_hybrid(&mut self, found: &super::current_hybrid::CurrentHybrid) -> bool {
-        let point = &self.readouts.point;
-        let same = found.f_hz.to_bits() == point.f_hz.to_bits()
-            && found.eta.to_bits() == point.eta.to_bits();
-        if !self.hybrid_pending || !same {
+        if !self.hybrid_pending || !self.is_current_point(found.f_hz, found.eta) {
             return false;
         }
-        let mut point = point.clone();
+        let mut point = self.readouts.point.clone();
         let scale = velocity_scale_mm_s(&self.bot, point.f_hz);
         match found.orbit(&self.bot) {
             Some(orbit) => {
@@ -295,14 +299,12 @@ impl Session {
     /// nothing is pending or `found` is for another point (an older setting) or does not
     /// read.
     pub fn apply_retry(&mut self, found: &super::current_retry::CurrentRetry) -> bool {
-        let point = &self.readouts.point;
-        let same = found.f_hz.to_bits() == point.f_hz.to_bits()
-            && found.eta.to_bits() == point.eta.to_bits();
+        let same = self.is_current_point(found.f_hz, found.eta);
         let record = found.full_record();
         let Some(record) = record.filter(|_| self.retry_pending && same) else {
             return false;
         };
-        let mut point = point.clone();
+        let mut point = self.readouts.point.clone();
         let f = point.f_hz;
         let scale = velocity_scale_mm_s(&self.bot, f);
         point.full = record.full_model(scale);

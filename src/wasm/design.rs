@@ -125,7 +125,7 @@ fn records<T>(
 }
 
 /// The settings of `query` (as `Explorer.query()` gives them); the first problem thrown.
-fn settings_from(query: &str) -> Result<Settings, JsValue> {
+pub(super) fn settings_from(query: &str) -> Result<Settings, JsValue> {
     let (settings, warnings) = parse_query(query);
     if let Some(first) = warnings.first() {
         return Err(js_error(first));

@@ -100,10 +100,7 @@ impl Explorer {
 /// second where the search continues in eta. The first problem with the query is thrown.
 #[wasm_bindgen(js_name = hybridPointFor)]
 pub fn hybrid_point_for(query: &str) -> Result<String, JsValue> {
-    let (settings, warnings) = crate::explorer::query::parse_query(query);
-    if let Some(first) = warnings.first() {
-        return Err(super::js_error(first));
-    }
+    let settings = super::design::settings_from(query)?;
     let found = current_hybrid_for(&settings).map_err(super::js_error)?;
     Ok(super::to_json(&found))
 }
@@ -142,7 +139,16 @@ impl Explorer {
 impl Explorer {
     /// Give `found` to the session; when taken, the travel view's lanes are rebuilt with it.
     fn take_hybrid(&mut self, found: &CurrentHybrid) -> bool {
-        let taken = self.session.apply_hybrid(found);
+        self.taken(|session| session.apply_hybrid(found))
+    }
+
+    /// Give a worker's answer to the session by `apply`; when taken (true), the travel
+    /// view's lanes are rebuilt with it.
+    pub(super) fn taken(
+        &mut self,
+        apply: impl FnOnce(&mut crate::explorer::Session) -> bool,
+    ) -> bool {
+        let taken = apply(&mut self.session);
         if taken {
             self.travel.invalidate();
         }

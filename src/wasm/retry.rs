@@ -27,10 +27,7 @@ impl Explorer {
 /// takes 0.1 s to a few seconds. The first problem with the query is thrown.
 #[wasm_bindgen(js_name = retriedPointFor)]
 pub fn retried_point_for(query: &str) -> Result<String, JsValue> {
-    let (settings, warnings) = crate::explorer::query::parse_query(query);
-    if let Some(first) = warnings.first() {
-        return Err(super::js_error(first));
-    }
+    let settings = super::design::settings_from(query)?;
     let found = current_retry_for(&settings).map_err(super::js_error)?;
     Ok(super::to_json(&found))
 }
@@ -87,10 +84,6 @@ impl Explorer {
 impl Explorer {
     /// Give `found` to the session; when taken, the travel view's lanes are rebuilt with it.
     fn take_retry(&mut self, found: &CurrentRetry) -> bool {
-        let taken = self.session.apply_retry(found);
-        if taken {
-            self.travel.invalidate();
-        }
-        taken
+        self.taken(|session| session.apply_retry(found))
     }
 }

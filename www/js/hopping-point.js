@@ -45,7 +45,7 @@ function worker() {
 
 /** The answer taken: redraw what shows it. */
 function shown(explorer) {
-  state.dirty.chart = state.dirty.bot = state.dirty.timeSeries = true;
+  state.dirty.chart = state.dirty.bot = state.dirty.timeSeries = state.dirty.tracking = true;
   hopping.render?.(explorer.readouts());
 }
 
