@@ -149,14 +149,23 @@ test("moving on before the CLI's answer arrives: the answer of the old setting i
     const t1 = performance.now();
     const json = glue.retriedPointFor(e.query());
     const solve = performance.now() - t1;
-    const t2 = performance.now();
-    const taken = e.setRetriedPoint(json);
-    const take = performance.now() - t2;
-    return { input, solve, take, taken };
+    // Five takes (the same answer, the setting left for 45.2 Hz, which has no orbit to
+    // continue from, and entered again in between): their median, as the machine is shared.
+    const takes = [];
+    let taken = true;
+    for (let i = 0; i < 5; i++) {
+      e.loadQuery(q.replace(/(^|[?&])f=[^&]*/, "$1f=45.2"));
+      e.loadQuery(q);
+      const t2 = performance.now();
+      taken &&= e.setRetriedPoint(json);
+      takes.push(performance.now() - t2);
+    }
+    takes.sort((a, b) => a - b);
+    return { input, solve, take: takes[2], taken, size: json.length };
   });
   assert.ok(ms.taken, "the answer for the current setting is taken");
-  assert.ok(ms.take < 20, `taking the answer on the main thread: ${ms.take.toFixed(1)} ms`);
-  console.log(`main thread: input ${ms.input.toFixed(1)} ms, taking the CLI's answer ${ms.take.toFixed(1)} ms; the solve (worker) ${ms.solve.toFixed(0)} ms`);
+  assert.ok(ms.take < 20, `taking the answer on the main thread: ${ms.take.toFixed(1)} ms (median of 5)`);
+  console.log(`main thread: input ${ms.input.toFixed(1)} ms (the interactive solve, as before), taking the CLI's answer (${ms.size} characters of JSON) ${ms.take.toFixed(1)} ms; the solve (worker) ${ms.solve.toFixed(0)} ms`);
   await finish(ctx);
 });
 
