@@ -630,6 +630,29 @@ impl FullPointRecord {
         n
     }
 
+    /// The report's full-model part these numbers describe (`scale`: mm/s per unit of
+    /// w at the point). The solver's own message stays in the worker: the message says
+    /// what became of the point.
+    pub fn full_model(&self, scale: f64) -> FullModel {
+        FullModel {
+            status: self.status,
+            mean_w: self.mean_w,
+            mean_velocity_mm_s: self.mean_w.map(|w| w * scale),
+            n_min: self.n_min,
+            contact: self.status == FullStatus::Ok,
+            residual: self.residual,
+            iterations: self.iterations,
+            harmonics: self.harmonics,
+            n_min_method: self.n_min_method,
+            message: (self.status != FullStatus::Ok)
+                .then(|| format!("{} (solved in a sweep worker)", self.status)),
+            hybrid: match &self.hopping {
+                Some(h) => h.to_report(scale),
+                None => crate::report::hopping::HybridReport::of_contact_orbit(self.mean_w, scale),
+            },
+        }
+    }
+
     /// Read one record from `n` (untrusted: every field is checked).
     pub fn from_numbers(n: &[f64; FullPointRecord::LEN]) -> Result<Self, FullCurveError> {
         let count = |field: &'static str, v: f64| {
@@ -723,6 +746,8 @@ pub struct SweepShare {
     job: SweepJob,
     /// Whether the retry pass follows the contact pass.
     retries: bool,
+    /// Whether the share is a retry pass only ([`SweepShare::retry_only`]).
+    retry_only: bool,
     /// The retry pass, once the contact pass is done.
     retry: Option<RetryPass>,
     /// The hopping pass, once the retry pass is done.
@@ -755,6 +780,7 @@ impl SweepShare {
             sites: points,
             job: job.interactive(),
             retries: false,
+            retry_only: false,
             retry: None,
             hopping: None,
         })
@@ -773,6 +799,15 @@ impl SweepShare {
         self.retries = true;
     }
 
+    /// Make the share a retry pass only, over all its points: the points whose retry a
+    /// worker that trapped left undone (their contact-pass records have arrived), given
+    /// to the worker that replaces it. No contact pass and no hopping pass.
+    pub fn retry_only(&mut self) {
+        self.retries = true;
+        self.retry_only = true;
+        self.retry = Some(RetryPass::over(&self.sites));
+    }
+
     /// [`FullCurveKey::id`] of the curve this share belongs to.
     pub fn curve_id(&self) -> f64 {
         self.curve_id
@@ -781,7 +816,12 @@ impl SweepShare {
     /// Points of this share not solved yet: of the contact pass, then of the retry and
     /// the hopping pass (each counted once it has started).
     pub fn remaining(&self) -> usize {
-        self.indices.len() - self.job.reports().len()
+        let contact = if self.retry_only {
+            0
+        } else {
+            self.indices.len()
+        };
+        contact - self.job.reports().len()
             + self.retry.as_ref().map_or(0, RetryPass::remaining)
             + self.hopping.as_ref().map_or(0, HoppingPass::remaining)
     }
@@ -790,7 +830,7 @@ impl SweepShare {
     /// passes, if any, come next): the records so far complete the share's part of the
     /// curve.
     pub fn contact_pass_done(&self) -> bool {
-        self.job.reports().len() == self.indices.len()
+        self.retry_only || self.job.reports().len() == self.indices.len()
     }
 
     /// Whether the contact pass is done and some of its points have `status`.
@@ -811,7 +851,7 @@ impl SweepShare {
     /// and the pass has not run through yet.
     pub fn hopping_pass_ahead(&self) -> bool {
         match &self.hopping {
-            None => self.contact_pass_left(FullStatus::ContactLost),
+            None => !self.retry_only && self.contact_pass_left(FullStatus::ContactLost),
             Some(pass) => pass.remaining() > 0,
         }
     }
@@ -827,6 +867,9 @@ impl SweepShare {
     /// records replace a not-converged point's, then the hopping pass, whose records
     /// repeat a contact-lost point's with its hopping part); None once all are done.
     pub fn solve_next(&mut self) -> Option<FullPointRecord> {
+        if self.retry_only {
+            return self.solve_next_retry();
+        }
         if !self.job.step() {
             return self
                 .solve_next_retry()
@@ -894,6 +937,8 @@ pub struct FullCurve {
     points: Vec<Option<PointReport>>,
     /// Where each point stands in the workers' retry pass.
     retry: Vec<Retry>,
+    /// Retried points whose record changed the point (its status or `<w>`).
+    retry_changes: usize,
     filled: usize,
     /// The main-thread sweep over the whole grid, in frequency order (see
     /// [`FullCurve::advance`]).
@@ -914,6 +959,7 @@ impl FullCurve {
             summary: BotSummary::new(&key.bot)?,
             points: vec![None; frequencies.len()],
             retry: vec![Retry::NotNeeded; frequencies.len()],
+            retry_changes: 0,
             frequencies,
             sites: Vec::new(),
             gaps: Vec::new(),
@@ -945,6 +991,7 @@ impl FullCurve {
             summary,
             points: vec![None; grid.len()],
             retry: vec![Retry::NotNeeded; grid.len()],
+            retry_changes: 0,
             frequencies: grid.iter().map(|p| p.drive.freq_hz).collect(),
             sites,
             gaps,
@@ -1045,6 +1092,11 @@ impl FullCurve {
                     new += 1;
                 }
                 Some(known) if self.retry[index] == Retry::Waiting => {
+                    let same_w =
+                        known.full.mean_w.map(f64::to_bits) == report.full.mean_w.map(f64::to_bits);
+                    if known.full.status != report.full.status || !same_w {
+                        self.retry_changes += 1;
+                    }
                     *known = report;
                     self.retry[index] = Retry::Done;
                 }
@@ -1070,6 +1122,27 @@ impl FullCurve {
             Retry::Done => (done + 1, total + 1),
         });
         (done, total, not_converged)
+    }
+
+    /// Grid indices of the points whose retry record has not arrived yet (they arrived
+    /// not converged), in order.
+    pub fn retry_waiting(&self) -> Vec<usize> {
+        (0..self.retry.len())
+            .filter(|&i| self.retry[i] == Retry::Waiting)
+            .collect()
+    }
+
+    /// The curve's revision for what is derived from it once complete (the full model's
+    /// crossings, the branches): 0 until the workers' retry pass is over (every point that
+    /// arrived not converged retried), then the number of retried points whose status or
+    /// `<w>` the retry changed. So what was found from the curve as the contact pass left
+    /// it is found again once, when the retry pass ends, and only if it changed something.
+    pub fn revision(&self) -> usize {
+        if self.retry.contains(&Retry::Waiting) {
+            0
+        } else {
+            self.retry_changes
+        }
     }
 
     /// (points with the hopping pass's outcome, contact-lost points) of the curve so far.
@@ -1112,25 +1185,7 @@ impl FullCurve {
             points: self.frequencies.len(),
         })?;
         Ok(point_report(bot, summary, &drive, |_, scale| {
-            FullModel {
-                status: r.status,
-                mean_w: r.mean_w,
-                mean_velocity_mm_s: r.mean_w.map(|w| w * scale),
-                n_min: r.n_min,
-                contact: r.status == FullStatus::Ok,
-                residual: r.residual,
-                iterations: r.iterations,
-                harmonics: r.harmonics,
-                n_min_method: r.n_min_method,
-                // The solver's own message stays in the worker; the status says what
-                // became of the point.
-                message: (r.status != FullStatus::Ok)
-                    .then(|| format!("{} (solved in a sweep worker)", r.status)),
-                hybrid: match &r.hopping {
-                    Some(h) => h.to_report(scale),
-                    None => crate::report::hopping::HybridReport::of_contact_orbit(r.mean_w, scale),
-                },
-            }
+            r.full_model(scale)
         })?)
     }
 

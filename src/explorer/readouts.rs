@@ -231,11 +231,19 @@ impl Readouts {
             }
             (FullStatus::ContactLost, _) => (
                 Direction::ContactLost,
-                format!(
-                    "At {f} Hz and eta = {:.3} this bot loses contact with the shaker (it would \
-                     hop): the permanent-contact model does not apply.",
-                    point.eta
-                ),
+                match &point.full.hybrid.regime_message {
+                    // The hybrid model's reason why the bot has no motion past contact loss.
+                    Some(why) => format!(
+                        "At {f} Hz and eta = {:.3} this bot loses contact with the shaker, and \
+                         the hybrid model finds no motion: {why}.",
+                        point.eta
+                    ),
+                    None => format!(
+                        "At {f} Hz and eta = {:.3} this bot loses contact with the shaker (it \
+                         would hop): the permanent-contact model does not apply.",
+                        point.eta
+                    ),
+                },
             ),
             (FullStatus::ForceBalanceSingular, _) => (
                 Direction::ForceBalanceSingular,
@@ -258,6 +266,33 @@ impl Readouts {
             direction,
             sentence,
         }
+    }
+}
+
+/// What `#mean-velocity` and `#direction` say while a point that the interactive effort
+/// left not converged is solved again as the CLI solves it (in a worker).
+pub const SOLVING_AGAIN: &str = "solving again…";
+
+impl Readouts {
+    /// Mark these read-outs of a point not converged at the page's interactive effort as
+    /// being solved again as the CLI's `point` solves it: `#mean-velocity` and
+    /// `#direction` say [`SOLVING_AGAIN`] (their `data-value` and `data-state` stay
+    /// `not-converged`), and the sentence and the announcement say why.
+    pub fn solving_again(&mut self) {
+        for r in &mut self.shown {
+            if r.id == "mean-velocity" || r.id == "direction" {
+                r.text = SOLVING_AGAIN.to_string();
+            }
+        }
+        let f = frequency_text(self.point.f_hz);
+        self.sentence = format!(
+            "At {f} Hz the page's quick solve found no periodic orbit: solving again as the \
+             command-line tool does…"
+        );
+        self.announcement = format!(
+            "At {} hertz the full model is being solved again.",
+            field_text(self.point.f_hz)
+        );
     }
 }
 
