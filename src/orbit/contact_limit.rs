@@ -33,7 +33,9 @@ use crate::orbit::collocation::{
     self, periodic_orbit_allowing_contact_loss_with, Effort, PeriodicOrbit, Unknowns, Workspace,
     Workspaces, MAX_HARMONICS, RESIDUAL_TOLERANCE,
 };
-use crate::orbit::shooting_limit::{limit_by_shooting, ShootingBoundary, ShootingUnresolved};
+use crate::orbit::shooting_limit::{
+    limit_by_shooting, limit_by_shooting_near, ShootingBoundary, ShootingLimit, ShootingUnresolved,
+};
 use serde::Serialize;
 use std::fmt;
 
@@ -557,6 +559,11 @@ pub enum Method {
     /// continuation step), polished by Newton on the orbit together with eta when it found
     /// a sign change of n_min.
     BracketingSearch,
+    /// RK4 shooting near the limit predicted from the neighbours
+    /// ([`limit_by_shooting_near`]), where the collocation's search failed short of any
+    /// boundary or ran out of the point's budget, and at every frequency after such a
+    /// point (the sharp orbits near a hard bot's family end).
+    Shooting,
 }
 
 /// The family of orbits in contact ended (the solver found no orbit past `eta_reached`)
@@ -647,6 +654,39 @@ pub struct ContactCurve {
     /// Whether the last point ran out of its budget of LU work (the next one then gets
     /// [`AFTER_GAP_MAX_WORK`]).
     after_gap: bool,
+    /// The last limit found, whatever the method: the shooting search's guess.
+    last_limit: Option<LastLimit>,
+    /// Whether the next point goes straight to shooting: the last was found by shooting at
+    /// the singular force balance, or held at eta = 5, or was reached straight itself (the
+    /// sharp orbits near a hard bot's family end hold over a range of frequencies; after a
+    /// contact-lost point found by the fallback the collocation is tried first again).
+    by_shooting: bool,
+}
+
+/// A limit of the curve, for predicting the next frequency's.
+#[derive(Debug, Clone, Copy)]
+struct LastLimit {
+    f_hz: f64,
+    eta: f64,
+    eta_linear: f64,
+    /// d(eta_max / eta_lin)/df from the limit before it, when there was one.
+    ratio_slope: Option<f64>,
+}
+
+impl LastLimit {
+    /// The limit at (f (Hz), eta, eta_lin) after `before`.
+    fn after(before: Option<LastLimit>, (f_hz, eta, eta_linear): (f64, f64, f64)) -> Self {
+        let ratio_slope = before
+            .filter(|b| b.eta_linear.is_finite() && eta_linear.is_finite() && b.f_hz != f_hz)
+            .map(|b| (eta / eta_linear - b.eta / b.eta_linear) / (f_hz - b.f_hz))
+            .filter(|s| s.is_finite());
+        LastLimit {
+            f_hz,
+            eta,
+            eta_linear,
+            ratio_slope,
+        }
+    }
 }
 
 /// What the next frequency continues from.
@@ -741,6 +781,8 @@ impl ContactCurve {
             grids: Grids::new(),
             previous: Previous::Nothing,
             after_gap: false,
+            last_limit: None,
+            by_shooting: false,
         }
     }
 
@@ -769,6 +811,14 @@ impl ContactCurve {
                     epsilon: g.epsilon,
                 })
             })?;
+        if self.by_shooting {
+            let guess = self.shooting_guess(f_hz, eta_linear, None);
+            if let Ok(p) = self.shooting_point(&g, (f_hz, eta_linear), guess) {
+                return Ok(p);
+            }
+            // Shooting named no boundary: the collocation's search from scratch.
+            self.by_shooting = false;
+        }
         let point = |eta_max, evaluations, newton_iterations| CurvePoint {
             f_hz,
             eta_max,
@@ -808,8 +858,56 @@ impl ContactCurve {
             }
         }
         let work_start = work_limit - max_work;
-        self.bracketing(&g, (f_hz, theta_e, eta_linear), work_limit)
-            .map_err(|e| not_found(of_point_budget(e, self.work_done() - work_start, max_work)))
+        match self.bracketing(&g, (f_hz, theta_e, eta_linear), work_limit) {
+            Ok(p) => Ok(p),
+            Err(e) if falls_back_on_shooting(&e) => {
+                let guess = self.shooting_guess(f_hz, eta_linear, eta_in_contact(&e));
+                self.shooting_point(&g, (f_hz, eta_linear), guess)
+                    .map_err(|_| {
+                        not_found(of_point_budget(e, self.work_done() - work_start, max_work))
+                    })
+            }
+            Err(e) => Err(not_found(of_point_budget(
+                e,
+                self.work_done() - work_start,
+                max_work,
+            ))),
+        }
+    }
+
+    /// The shooting search's guess at `f_hz` (with eta_lin): the last limit's ratio to its
+    /// linear estimate, extrapolated, times eta_lin ([`predicted_eta`]); without one, the
+    /// largest eta the collocation found in contact, else eta_lin.
+    fn shooting_guess(&self, f_hz: f64, eta_linear: f64, in_contact: Option<f64>) -> f64 {
+        match self.last_limit {
+            Some(l) => predicted_eta(
+                (l.f_hz, l.eta, l.eta_linear),
+                l.ratio_slope,
+                f_hz,
+                eta_linear,
+            ),
+            None => in_contact.unwrap_or(eta_linear),
+        }
+        .min(ETA.max)
+    }
+
+    /// The point at `f_hz` (with eta_lin) by shooting near `guess`
+    /// ([`limit_by_shooting_near`] at [`DISPLAY_TOLERANCE`]), setting whether the next
+    /// point goes straight to shooting (`by_shooting`). Shooting's error where it names no
+    /// boundary.
+    fn shooting_point(
+        &mut self,
+        g: &Groups,
+        (f_hz, eta_linear): (f64, f64),
+        guess: f64,
+    ) -> Result<CurvePoint, ShootingUnresolved> {
+        let found = limit_by_shooting_near(g, guess, DISPLAY_TOLERANCE)?;
+        self.by_shooting |= found.boundary != Some(ShootingBoundary::ContactLost);
+        self.last_limit = Some(LastLimit::after(
+            self.last_limit,
+            (f_hz, found.eta_max.unwrap_or(ETA.max), eta_linear),
+        ));
+        Ok(shooting_curve_point(found, f_hz, eta_linear))
     }
 
     /// Contact at eta = 5 from the guess `x` there: holds (a point with no limit), or is
@@ -999,6 +1097,15 @@ impl Iterator for ContactCurve {
                 ..
             })
         );
+        if let Ok(p) = &r {
+            if p.method != Method::Shooting {
+                self.by_shooting = false;
+                if let Some(eta) = p.eta_max {
+                    self.last_limit =
+                        Some(LastLimit::after(self.last_limit, (f_hz, eta, p.eta_linear)));
+                }
+            }
+        }
         Some(r.map(|mut p| {
             let reason = p.family_end.as_ref().map(|end| &end.reason);
             // The bracketing search's points whose failure names no boundary are errors
@@ -1029,15 +1136,72 @@ fn of_point_budget(error: SolveError, work: f64, max_work: f64) -> SolveError {
     }
 }
 
+/// Whether the curve tries shooting after the collocation's search failed with `error`:
+/// where it ran out of the point's budget or failed short of any boundary (not where the
+/// bot has no loaded equilibrium, or contact holds after the search's budget of solves).
+fn falls_back_on_shooting(error: &SolveError) -> bool {
+    !matches!(
+        error,
+        SolveError::NoStartingGuess { .. } | SolveError::ContactLimitNotBracketed { .. }
+    )
+}
+
+/// The largest eta the collocation found in contact before it ran out of its budget.
+fn eta_in_contact(error: &SolveError) -> Option<f64> {
+    match error {
+        SolveError::WorkBudgetExhausted { eta_reached, .. } if *eta_reached > 0.0 => {
+            Some(*eta_reached)
+        }
+        _ => None,
+    }
+}
+
+/// The curve's point of a limit found by shooting at `f_hz` (with eta_lin): where its upper
+/// end is a boundary without an orbit, the family's end (with the continuation's verdict
+/// as the reason, which names the kind: [`ContactCurve`]'s `next`).
+fn shooting_curve_point(found: ShootingLimit, f_hz: f64, eta_linear: f64) -> CurvePoint {
+    let (eta_reached, n_min) = found.in_contact;
+    CurvePoint {
+        f_hz,
+        eta_max: found.eta_max,
+        eta_linear,
+        evaluations: found.trials,
+        newton_iterations: 0,
+        method: Method::Shooting,
+        family_end: found.end_reason.map(|reason| FamilyEnd {
+            eta_reached,
+            n_min,
+            reason,
+        }),
+        limit_kind: None,
+    }
+}
+
 /// eta_max at `f_hz` predicted from the limit `from`: its ratio to the linear estimate,
 /// extrapolated with the last step's slope, times the linear estimate at `f_hz` (the linear
 /// estimate carries the resonance, so the ratio varies slowly).
 fn predict_eta(from: &LimitOrbit, f_hz: f64, eta_linear: f64) -> f64 {
-    if !(eta_linear.is_finite() && from.eta_linear.is_finite()) {
-        return from.eta;
+    predicted_eta(
+        (from.f_hz, from.eta, from.eta_linear),
+        from.ratio_slope,
+        f_hz,
+        eta_linear,
+    )
+}
+
+/// eta_max at `f_hz` (with eta_lin) predicted from a limit (f (Hz), eta_max, eta_lin) and
+/// the slope of its ratio eta_max / eta_lin in f ([`predict_eta`]).
+fn predicted_eta(
+    (from_f_hz, from_eta, from_eta_linear): (f64, f64, f64),
+    ratio_slope: Option<f64>,
+    f_hz: f64,
+    eta_linear: f64,
+) -> f64 {
+    if !(eta_linear.is_finite() && from_eta_linear.is_finite()) {
+        return from_eta;
     }
-    let ratio = from.eta / from.eta_linear;
-    let extrapolated = ratio + from.ratio_slope.unwrap_or(0.0) * (f_hz - from.f_hz);
+    let ratio = from_eta / from_eta_linear;
+    let extrapolated = ratio + ratio_slope.unwrap_or(0.0) * (f_hz - from_f_hz);
     let ratio = extrapolated.clamp(ratio / MAX_RATIO_CHANGE, ratio * MAX_RATIO_CHANGE);
     ratio * eta_linear
 }
