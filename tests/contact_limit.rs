@@ -331,8 +331,6 @@ fn assert_shooting_points_match_the_reference(
     points: &[bristlebot::orbit::contact_limit::CurvePoint],
 ) {
     use bristlebot::orbit::contact_limit::LimitKind;
-    use bristlebot::orbit::integrated::{contact_orbit_by_shooting, ContactOrbitError};
-    const SIDE: f64 = 1e-3;
     let f_hz: Vec<f64> = points.iter().map(|p| p.f_hz).collect();
     let page = page_frequencies();
     let mut want = vec![page[1]];
@@ -382,26 +380,34 @@ fn assert_shooting_points_match_the_reference(
     for index in [12, 14] {
         let p = points.iter().find(|p| p.f_hz == page[index]).unwrap();
         let eta = p.eta_max.unwrap();
-        let g = Groups::new(bot, p.f_hz, 0.0);
-        let below = contact_orbit_by_shooting(&g.with_eta(eta * (1.0 - SIDE)))
-            .unwrap_or_else(|e| panic!("{} Hz below {eta}: {e}", p.f_hz));
-        assert!(
-            below.orbit.n_min > 0.0 && below.margin > 0.0,
-            "{} Hz below {eta}: {below:?}",
-            p.f_hz
-        );
-        let above = contact_orbit_by_shooting(&g.with_eta(eta * (1.0 + SIDE)));
-        assert!(
-            matches!(
-                above,
-                Err(ContactOrbitError::Solve(
-                    SolveError::ForceBalanceSingular { .. }
-                ))
-            ),
-            "{} Hz above {eta}: {above:?}",
-            p.f_hz
-        );
+        assert_singular_either_side(&Groups::new(bot, p.f_hz, 0.0), p.f_hz, eta);
     }
+}
+
+/// Shooting from rest either side of a limit `eta` at the singular force balance (at `f`
+/// Hz, `g`): at eta (1 - 1e-3) the orbit keeps contact (n_min > 0, margin > 0), at
+/// eta (1 + 1e-3) shooting's continuation ends at the singular force balance.
+fn assert_singular_either_side(g: &Groups, f: f64, eta: f64) {
+    use bristlebot::orbit::integrated::{contact_orbit_by_shooting, ContactOrbitError};
+    const SIDE: f64 = 1e-3;
+    let below = contact_orbit_by_shooting(&g.with_eta(eta * (1.0 - SIDE)))
+        .unwrap_or_else(|e| panic!("{f} Hz below {eta}: {e}"));
+    assert!(
+        below.orbit.n_min > 0.0 && below.margin > 0.0,
+        "{f} Hz below {eta}: n_min {} margin {}",
+        below.orbit.n_min,
+        below.margin
+    );
+    let above = contact_orbit_by_shooting(&g.with_eta(eta * (1.0 + SIDE)));
+    assert!(
+        matches!(
+            above,
+            Err(ContactOrbitError::Solve(
+                SolveError::ForceBalanceSingular { .. }
+            ))
+        ),
+        "{f} Hz above {eta}: {above:?}"
+    );
 }
 
 /// The hard bot (the default with mu = 50 s/m) above 25 Hz: the collocation's bracketing
@@ -416,8 +422,7 @@ fn assert_shooting_points_match_the_reference(
 #[test]
 fn a_hard_bot_limit_past_the_harmonics_is_found_by_shooting() {
     use bristlebot::orbit::contact_limit::{LimitKind, LimitMethod};
-    use bristlebot::orbit::integrated::{contact_orbit_by_shooting, ContactOrbitError};
-    const SIDE: f64 = 1e-3;
+    use bristlebot::orbit::integrated::contact_orbit_by_shooting;
     let bot = bot(10.5, 8.0, 50.0, 3.5, 35.2, 9.81);
     let frequencies = [14, 15, 19].map(|i| page_frequencies()[i]);
     let search = |f: f64| contact_limit(&Groups::new(&bot, f, 0.0), ETA_TOLERANCE);
@@ -437,25 +442,7 @@ fn a_hard_bot_limit_past_the_harmonics_is_found_by_shooting() {
         let eta = limit.eta_max.unwrap_or_else(|| panic!("{f} Hz: no limit"));
         // Above where the collocation ran out of harmonics (2.79 at 29.48 Hz).
         assert!(eta > 2.8 && eta < 5.0, "{f} Hz: {eta}");
-        let g = Groups::new(&bot, f, 0.0);
-        let below = contact_orbit_by_shooting(&g.with_eta(eta * (1.0 - SIDE)))
-            .unwrap_or_else(|e| panic!("{f} Hz below {eta}: {e}"));
-        assert!(
-            below.orbit.n_min > 0.0 && below.margin > 0.0,
-            "{f} Hz below {eta}: n_min {} margin {}",
-            below.orbit.n_min,
-            below.margin
-        );
-        let above = contact_orbit_by_shooting(&g.with_eta(eta * (1.0 + SIDE)));
-        assert!(
-            matches!(
-                above,
-                Err(ContactOrbitError::Solve(
-                    SolveError::ForceBalanceSingular { .. }
-                ))
-            ),
-            "{f} Hz above {eta}: {above:?}"
-        );
+        assert_singular_either_side(&Groups::new(&bot, f, 0.0), f, eta);
     }
     let f = frequencies[2];
     let holds = holds.unwrap_or_else(|e| panic!("{f} Hz: {e}"));

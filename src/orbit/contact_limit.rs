@@ -811,13 +811,8 @@ impl ContactCurve {
                     epsilon: g.epsilon,
                 })
             })?;
-        if self.by_shooting {
-            let guess = self.shooting_guess(f_hz, eta_linear, None);
-            if let Ok(p) = self.shooting_point(&g, (f_hz, eta_linear), guess) {
-                return Ok(p);
-            }
-            // Shooting named no boundary: the collocation's search from scratch.
-            self.by_shooting = false;
+        if let Some(p) = self.straight_to_shooting(&g, (f_hz, eta_linear)) {
+            return Ok(p);
         }
         let point = |eta_max, evaluations, newton_iterations| CurvePoint {
             f_hz,
@@ -857,22 +852,50 @@ impl ContactCurve {
                 return Ok(p);
             }
         }
-        let work_start = work_limit - max_work;
-        match self.bracketing(&g, (f_hz, theta_e, eta_linear), work_limit) {
-            Ok(p) => Ok(p),
-            Err(e) if falls_back_on_shooting(&e) => {
-                let guess = self.shooting_guess(f_hz, eta_linear, eta_in_contact(&e));
-                self.shooting_point(&g, (f_hz, eta_linear), guess)
-                    .map_err(|_| {
-                        not_found(of_point_budget(e, self.work_done() - work_start, max_work))
-                    })
-            }
-            Err(e) => Err(not_found(of_point_budget(
-                e,
-                self.work_done() - work_start,
-                max_work,
-            ))),
+        self.bracketing_or_shooting(&g, (f_hz, theta_e, eta_linear), (work_limit, max_work))
+            .map_err(not_found)
+    }
+
+    /// Where `by_shooting` says so, the point at `g` (at f (Hz), with eta_lin) by shooting
+    /// near the predicted limit; None (and `by_shooting` cleared) where shooting names no
+    /// boundary or is not asked for.
+    fn straight_to_shooting(
+        &mut self,
+        g: &Groups,
+        (f_hz, eta_linear): (f64, f64),
+    ) -> Option<CurvePoint> {
+        if !self.by_shooting {
+            return None;
         }
+        let guess = self.shooting_guess(f_hz, eta_linear, None);
+        let found = self.shooting_point(g, (f_hz, eta_linear), guess).ok();
+        // Shooting named no boundary: the collocation's search from scratch.
+        self.by_shooting &= found.is_some();
+        found
+    }
+
+    /// The bracketing search at `g` (at f (Hz), about theta_e, with eta_lin) within the
+    /// point's budget (`work_limit` of [`ContactCurve::work_done`], `max_work` in all),
+    /// falling back on shooting ([`falls_back_on_shooting`]); the search's error, with the
+    /// point's work where it ran out of budget, where shooting names no boundary either.
+    fn bracketing_or_shooting(
+        &mut self,
+        g: &Groups,
+        (f_hz, theta_e, eta_linear): (f64, f64, f64),
+        (work_limit, max_work): (f64, f64),
+    ) -> Result<CurvePoint, SolveError> {
+        let work_start = work_limit - max_work;
+        let e = match self.bracketing(g, (f_hz, theta_e, eta_linear), work_limit) {
+            Ok(p) => return Ok(p),
+            Err(e) => e,
+        };
+        if falls_back_on_shooting(&e) {
+            let guess = self.shooting_guess(f_hz, eta_linear, eta_in_contact(&e));
+            if let Ok(p) = self.shooting_point(g, (f_hz, eta_linear), guess) {
+                return Ok(p);
+            }
+        }
+        Err(of_point_budget(e, self.work_done() - work_start, max_work))
     }
 
     /// The shooting search's guess at `f_hz` (with eta_lin): the last limit's ratio to its
