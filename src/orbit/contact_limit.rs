@@ -16,11 +16,14 @@
 //!   orbit at the limit and eta are solved together by Newton's method on the collocation
 //!   equations plus the extra equation n(tau*) = 0 at the orbit's minimum of n (tau*
 //!   re-located each iteration), starting from the neighbouring frequency's limit orbit.
-//!   Where that fails the point falls back on [`contact_limit`]. Each point spends at most
-//!   a budget of LU work ([`POINT_MAX_WORK`]); a point that needs more is reported as not
-//!   computed, with the budget and the largest eta found in contact. A point whose search
-//!   ends at a failure naming no boundary is not computed either, with that failure as
-//!   its cause (the curve does not spend the shooting search's seconds).
+//!   Where that fails the point falls back on [`contact_limit`]'s bracketing search, which
+//!   spends at most a budget of LU work ([`POINT_MAX_WORK`]). Where it needs more, or ends
+//!   at a failure naming no boundary, the point is searched by RK4 shooting near the limit
+//!   predicted from the neighbours ([`limit_by_shooting_near`], [`Method::Shooting`]), and
+//!   the frequencies after one found so at the singular force balance go straight to
+//!   shooting. Only where shooting names no boundary either is the point not computed,
+//!   with the collocation's failure (or the budget and the largest eta found in contact)
+//!   as its cause.
 
 use crate::error::SolveError;
 use crate::model::groups::Groups;
@@ -539,8 +542,9 @@ const MINIMUM_OVERSAMPLING: usize = 4;
 /// its levels, so its last level may overshoot it by a few. Ordinary points spend 0.01-2
 /// of it, the costliest point of the bots of `tests/contact_limit.rs` 11; the sharp orbits
 /// near a hard bot's family end (mu = 50 s/m above 20 Hz: 100-256 harmonics) need 20-300,
-/// and such a point is reported as not computed ([`SolveError::WorkBudgetExhausted`] in
-/// [`CurveError::NotFound`]) rather than holding the panel for up to 40 s.
+/// and such a point falls back on shooting ([`Method::Shooting`]; not computed,
+/// [`SolveError::WorkBudgetExhausted`] in [`CurveError::NotFound`], where shooting names
+/// no boundary) rather than holding the panel for up to 40 s.
 pub const POINT_MAX_WORK: f64 = 16.0;
 /// The budget of a point right after one that ran out of its budget: the sharp orbits that
 /// cost it hold over a range of frequencies, so the next point gets less before it is
@@ -610,10 +614,10 @@ pub struct CurvePoint {
 /// No contact limit at one frequency of a [`ContactCurve`].
 #[derive(Debug, Clone, PartialEq)]
 pub enum CurveError {
-    /// Neither continuation nor the bracketing search found the limit at `f_hz`; a
-    /// `cause` [`SolveError::WorkBudgetExhausted`] says the point was given up at its
-    /// budget of LU work ([`POINT_MAX_WORK`]), its `eta_reached` the largest eta found in
-    /// contact.
+    /// Neither continuation, the bracketing search nor shooting found the limit at `f_hz`;
+    /// a `cause` [`SolveError::WorkBudgetExhausted`] says the collocation was given up at
+    /// its budget of LU work ([`POINT_MAX_WORK`]), its `eta_reached` the largest eta found
+    /// in contact.
     NotFound {
         /// Frequency f (Hz).
         f_hz: f64,
