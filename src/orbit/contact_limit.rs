@@ -640,7 +640,10 @@ impl std::error::Error for CurveError {}
 
 /// The contact-limit curve over a list of frequencies, one point per call of `next`, by
 /// continuation in f (module docs). Each point agrees with [`contact_limit`] at
-/// [`ETA_TOLERANCE`] to within [`DISPLAY_TOLERANCE`] (`tests/contact_limit.rs`).
+/// [`ETA_TOLERANCE`] to within [`DISPLAY_TOLERANCE`] (`tests/contact_limit.rs`), but for a
+/// point by shooting ([`Method::Shooting`]) where [`contact_limit`]'s own collocation names
+/// the singular force balance: the two continuations stop short of the singular set at
+/// different margins, a few percent apart in eta (docs/MODEL.md, "Contact-limit search").
 ///
 /// ```
 /// use bristlebot::orbit::contact_limit::ContactCurve;
