@@ -19,9 +19,8 @@
 //!   Where that fails the point falls back on [`contact_limit`]'s bracketing search, which
 //!   spends at most a budget of LU work ([`POINT_MAX_WORK`]). Where it needs more, or ends
 //!   at a failure naming no boundary, the point is searched by RK4 shooting near the limit
-//!   predicted from the neighbours ([`limit_by_shooting_near`], [`Method::Shooting`]), and
-//!   the frequencies after one found so at the singular force balance go straight to
-//!   shooting. Only where shooting names no boundary either is the point not computed,
+//!   predicted from the neighbours ([`limit_by_shooting_near`], [`Method::Shooting`]).
+//!   Only where shooting names no boundary either is the point not computed,
 //!   with the collocation's failure (or the budget and the largest eta found in contact)
 //!   as its cause.
 
@@ -565,8 +564,8 @@ pub enum Method {
     BracketingSearch,
     /// RK4 shooting near the limit predicted from the neighbours
     /// ([`limit_by_shooting_near`]), where the collocation's search failed short of any
-    /// boundary or ran out of the point's budget, and at every frequency after such a
-    /// point (the sharp orbits near a hard bot's family end).
+    /// boundary or ran out of the point's budget (the sharp orbits near a hard bot's
+    /// family end).
     Shooting,
 }
 
@@ -663,11 +662,11 @@ pub struct ContactCurve {
     after_gap: bool,
     /// The last limit found, whatever the method: the shooting search's guess.
     last_limit: Option<LastLimit>,
-    /// Whether the next point goes straight to shooting: the last was found by shooting at
-    /// the singular force balance, or held at eta = 5, or was reached straight itself (the
-    /// sharp orbits near a hard bot's family end hold over a range of frequencies; after a
-    /// contact-lost point found by the fallback the collocation is tried first again).
-    by_shooting: bool,
+    /// Whether the current point's collocation search ran out of its budget (whether or
+    /// not shooting then found the point): the next point then gets
+    /// [`AFTER_GAP_MAX_WORK`], as after a point not computed, so that every point the
+    /// collocation finds is found as without the fallback.
+    collocation_over_budget: bool,
 }
 
 /// A limit of the curve, for predicting the next frequency's.
@@ -789,7 +788,7 @@ impl ContactCurve {
             previous: Previous::Nothing,
             after_gap: false,
             last_limit: None,
-            by_shooting: false,
+            collocation_over_budget: false,
         }
     }
 
@@ -818,9 +817,6 @@ impl ContactCurve {
                     epsilon: g.epsilon,
                 })
             })?;
-        if let Some(p) = self.straight_to_shooting(&g, (f_hz, eta_linear)) {
-            return Ok(p);
-        }
         let point = |eta_max, evaluations, newton_iterations| CurvePoint {
             f_hz,
             eta_max,
@@ -863,24 +859,6 @@ impl ContactCurve {
             .map_err(not_found)
     }
 
-    /// Where `by_shooting` says so, the point at `g` (at f (Hz), with eta_lin) by shooting
-    /// near the predicted limit; None (and `by_shooting` cleared) where shooting names no
-    /// boundary or is not asked for.
-    fn straight_to_shooting(
-        &mut self,
-        g: &Groups,
-        (f_hz, eta_linear): (f64, f64),
-    ) -> Option<CurvePoint> {
-        if !self.by_shooting {
-            return None;
-        }
-        let guess = self.shooting_guess(f_hz, eta_linear, None);
-        let found = self.shooting_point(g, (f_hz, eta_linear), guess).ok();
-        // Shooting named no boundary: the collocation's search from scratch.
-        self.by_shooting &= found.is_some();
-        found
-    }
-
     /// The bracketing search at `g` (at f (Hz), about theta_e, with eta_lin) within the
     /// point's budget (`work_limit` of [`ContactCurve::work_done`], `max_work` in all),
     /// falling back on shooting ([`falls_back_on_shooting`]); the search's error, with the
@@ -896,6 +874,7 @@ impl ContactCurve {
             Ok(p) => return Ok(p),
             Err(e) => e,
         };
+        self.collocation_over_budget = matches!(e, SolveError::WorkBudgetExhausted { .. });
         if falls_back_on_shooting(&e) {
             let guess = self.shooting_guess(f_hz, eta_linear, eta_in_contact(&e));
             if let Ok(p) = self.shooting_point(g, (f_hz, eta_linear), guess) {
@@ -922,9 +901,8 @@ impl ContactCurve {
     }
 
     /// The point at `f_hz` (with eta_lin) by shooting near `guess`
-    /// ([`limit_by_shooting_near`] at [`DISPLAY_TOLERANCE`]), setting whether the next
-    /// point goes straight to shooting (`by_shooting`). Shooting's error where it names no
-    /// boundary.
+    /// ([`limit_by_shooting_near`] at [`DISPLAY_TOLERANCE`]); shooting's error where it
+    /// names no boundary.
     fn shooting_point(
         &mut self,
         g: &Groups,
@@ -932,7 +910,6 @@ impl ContactCurve {
         guess: f64,
     ) -> Result<CurvePoint, ShootingUnresolved> {
         let found = limit_by_shooting_near(g, guess, DISPLAY_TOLERANCE)?;
-        self.by_shooting |= found.boundary != Some(ShootingBoundary::ContactLost);
         self.last_limit = Some(LastLimit::after(
             self.last_limit,
             (f_hz, found.eta_max.unwrap_or(ETA.max), eta_linear),
@@ -1119,17 +1096,18 @@ impl Iterator for ContactCurve {
 
     fn next(&mut self) -> Option<Self::Item> {
         let f_hz = self.frequencies.next()?;
+        self.collocation_over_budget = false;
         let r = self.point(f_hz);
-        self.after_gap = matches!(
-            r,
-            Err(CurveError::NotFound {
-                cause: SolveError::WorkBudgetExhausted { .. },
-                ..
-            })
-        );
+        self.after_gap = self.collocation_over_budget
+            || matches!(
+                r,
+                Err(CurveError::NotFound {
+                    cause: SolveError::WorkBudgetExhausted { .. },
+                    ..
+                })
+            );
         if let Ok(p) = &r {
             if p.method != Method::Shooting {
-                self.by_shooting = false;
                 if let Some(eta) = p.eta_max {
                     self.last_limit =
                         Some(LastLimit::after(self.last_limit, (f_hz, eta, p.eta_linear)));
