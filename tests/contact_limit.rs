@@ -413,8 +413,9 @@ fn assert_singular_either_side(g: &Groups, f: f64, eta: f64) {
 /// The hard bot (the default with mu = 50 s/m) above 25 Hz: the collocation's bracketing
 /// search ends where the orbit solver runs out of its 256 harmonics (eta 2.789 at
 /// 29.48 Hz), which names no boundary, so the limit is searched by RK4 shooting above it.
-/// At 29.48 and 31.52 Hz (two of the page's frequencies) the limit is shooting's, at the
-/// singular force balance (eta about 3.49 and 3.8, n_min still 0.03-0.04 there), and is
+/// At 29.48 Hz (one of the page's frequencies; 31.52 Hz, eta about 3.8, was checked the
+/// same way) the limit is shooting's, at the
+/// singular force balance (eta about 3.49, n_min still 0.03-0.04 there), and is
 /// checked independently by shooting either side of it: at eta_max (1 - 1e-3) the orbit
 /// keeps contact (n_min > 0, margin > 0), at eta_max (1 + 1e-3) shooting's continuation
 /// ends at the singular force balance. At 39.66 Hz shooting keeps contact up to eta = 5:
@@ -424,7 +425,9 @@ fn a_hard_bot_limit_past_the_harmonics_is_found_by_shooting() {
     use bristlebot::orbit::contact_limit::{LimitKind, LimitMethod};
     use bristlebot::orbit::integrated::contact_orbit_by_shooting;
     let bot = bot(10.5, 8.0, 50.0, 3.5, 35.2, 9.81);
-    let frequencies = [14, 15, 19].map(|i| page_frequencies()[i]);
+    // 29.48 Hz and 39.66 Hz (31.52 Hz, the same case as 29.48 Hz, is left out: each
+    // CLI-grade search here takes 20-30 s of CPU, and the curve's test checks 25.41 Hz too).
+    let frequencies = [14, 19].map(|i| page_frequencies()[i]);
     let search = |f: f64| contact_limit(&Groups::new(&bot, f, 0.0), ETA_TOLERANCE);
     let limits = std::thread::scope(|scope| {
         let threads = frequencies.map(|f| scope.spawn(move || search(f)));
@@ -444,7 +447,7 @@ fn a_hard_bot_limit_past_the_harmonics_is_found_by_shooting() {
         assert!(eta > 2.8 && eta < 5.0, "{f} Hz: {eta}");
         assert_singular_either_side(&Groups::new(&bot, f, 0.0), f, eta);
     }
-    let f = frequencies[2];
+    let f = frequencies[1];
     let holds = holds.unwrap_or_else(|e| panic!("{f} Hz: {e}"));
     assert_eq!(holds.method, LimitMethod::Shooting, "{f} Hz: {holds:?}");
     assert_eq!((holds.eta_max, holds.limit_kind), (None, None), "{f} Hz");

@@ -130,31 +130,59 @@ test("the panel labels the singular force balance apart from contact loss", asyn
   await finish(ctx);
 });
 
-test("a frequency whose search runs out of its budget is a gap, and the panel still turns ready", async () => {
-  // mu = 50 s/m: above about 19 Hz the orbits near the family's end are too sharp for the
-  // page's per-point budget of LU work (src/orbit/contact_limit.rs POINT_MAX_WORK); the
-  // worker posts {f_hz, error} there. The panel counts them as done (a cross under the
-  // plot, `data-not-computed`), so it turns ready and stays ready through redraws.
-  const ctx = await env.open("?mu=50&eta=0.7&f=30", { viewport: { width: 1280, height: 900 } });
+/**
+ * An init script that turns the contact worker's answers at `gapsHz` into what it posts
+ * where no limit can be had (over the search's budget, and shooting failing too):
+ * `{generation, f_hz, error}`. Since the curve falls back on shooting (src/orbit/
+ * contact_limit.rs) no bot known here still has such a gap in a test's time (mu = 20 s/m:
+ * 2 of 30, 32 s natively), so the page's handling of one is checked on the default bot's
+ * curve, its messages otherwise as the worker sent them.
+ */
+function gapsAt({ context }, gapsHz) {
+  return context.addInitScript((gaps) => {
+    const Original = window.Worker;
+    const handler = Object.getOwnPropertyDescriptor(Original.prototype, "onmessage");
+    window.Worker = class extends Original {
+      constructor(url, options) {
+        super(url, options);
+        if (!String(url).includes("contact-worker.js")) return;
+        Object.defineProperty(this, "onmessage", {
+          get: () => handler.get.call(this),
+          set: (h) =>
+            handler.set.call(this, (e) => {
+              const m = e.data;
+              const gap = typeof m?.f_hz === "number" && gaps.some((f) => Math.abs(f - m.f_hz) < 1e-9);
+              h(gap ? { data: { generation: m.generation, f_hz: m.f_hz, error: "test: over the search's budget" } } : e);
+            }),
+        });
+      }
+    };
+  }, gapsHz);
+}
+
+test("a frequency without a limit is a gap, and the panel still turns ready", async () => {
+  // The 30 frequencies are 1 + 59 i / 29 Hz; those either side of 30 Hz come as gaps. The
+  // panel counts them as done (a cross under the plot, `data-not-computed`), so it turns
+  // ready and stays ready through redraws.
+  const grid = Array.from({ length: 30 }, (_, i) => 1 + (59 * i) / 29);
+  const gapsHz = [grid[14], grid[15]];
+  const ctx = await env.open("?f=30", { viewport: { width: 1280, height: 900 } }, (c) => gapsAt(c, gapsHz));
   const { page } = ctx;
-  await page.waitForSelector('#contact-chart[data-state="ready"]', { timeout: 180000 });
+  await page.waitForSelector('#contact-chart[data-state="ready"]', { timeout: 60000 });
   assert.equal(await page.textContent("#contact-status"), "ready");
   const gaps = (await page.getAttribute("#contact-chart", "data-not-computed")).split(",").filter(Boolean).map(Number);
-  assert.ok(gaps.length > 0, "some frequencies not computed");
-  const grid = Array.from({ length: 30 }, (_, i) => 1 + (59 * i) / 29);
-  for (const f of gaps) assert.ok(grid.some((g) => Math.abs(g - f) < 1e-9), `${f} Hz is a frequency of the search`);
+  assert.equal(gaps.length, 2, JSON.stringify(gaps));
+  for (const [i, f] of gaps.entries()) assert.ok(Math.abs(f - gapsHz[i]) < 1e-9, `${f} Hz is ${gapsHz[i]} Hz`);
   const labels = JSON.parse(await page.getAttribute("#contact-chart", "data-labels")).map((l) => l.text);
-  assert.ok(labels.some((t) => /not computed at \d+ of 30 frequencies/.test(t)), JSON.stringify(labels));
-  // At 30 Hz (next to a gap: the nearest searched frequencies are not computed) #eta-max
-  // has no value and says why.
-  if (gaps.some((f) => Math.abs(f - 29.48275862068966) < 1e-6) || gaps.some((f) => Math.abs(f - 31.517241379310345) < 1e-6)) {
-    assert.equal(await page.getAttribute("#eta-max", "data-how"), "not-computed");
-    assert.equal(await page.getAttribute("#eta-max", "data-value"), "");
-  }
+  assert.ok(labels.some((t) => /not computed at 2 of 30 frequencies/.test(t)), JSON.stringify(labels));
+  // At 30 Hz the nearest searched frequencies are gaps: #eta-max has no value and says why.
+  assert.equal(await page.getAttribute("#eta-max", "data-how"), "not-computed");
+  assert.equal(await page.getAttribute("#eta-max", "data-value"), "");
   // A change that keeps the curve (f) redraws the panel: it stays ready.
   await page.fill("#frequency-value", "5");
   await page.press("#frequency-value", "Enter");
   await page.waitForFunction(() => document.getElementById("eta-max").dataset.how !== "not-computed", null, { timeout: 10000 });
   assert.equal(await contactState(page), "ready");
+  await page.locator("#contact-chart").screenshot({ path: join(artifacts, "contact-gaps.png") });
   await finish(ctx);
 });
