@@ -232,15 +232,10 @@ fn a_hard_bot_curve_is_bounded_in_cost_and_its_values_match_the_reference() {
     let curve: Vec<_> = ContactCurve::new(&bot, frequencies.clone()).collect();
     assert_eq!(curve.len(), frequencies.len());
     let mut computed = Vec::new();
-    let mut by_shooting = Vec::new();
     let mut over_budget = Vec::new();
     let mut previous = f64::NAN;
     for (point, &f) in curve.iter().zip(&frequencies) {
         match point {
-            Ok(p) if p.method == Method::Shooting => {
-                assert_eq!(p.f_hz, f);
-                by_shooting.push(p.clone());
-            }
             Ok(p) => {
                 assert_eq!(p.f_hz, f);
                 computed.push((f, p.eta_max));
@@ -308,106 +303,6 @@ fn a_hard_bot_curve_is_bounded_in_cost_and_its_values_match_the_reference() {
             (got, want) => panic!("{f} Hz: curve {got:?} vs bracketing {want:?}"),
         }
     }
-    assert_shooting_points_match_the_reference(&bot, &by_shooting);
-}
-
-/// The hard bot's points found by shooting (`Method::Shooting`: 3 Hz, where the
-/// collocation runs out of the point's budget of LU work, and from 21 Hz on, where it runs
-/// out of harmonics): every page frequency but 1-19 Hz (the collocation's, checked above),
-/// each at most 8 shooting solves with a limit, 2 without; their values against the
-/// CLI-grade search (`bristlebot point --mu 50 --eta 0.7 --freq-hz F --contact-limit`, i.e.
-/// `contact_limit` at `ETA_TOLERANCE`, collocation then shooting above its last orbit:
-/// 24-34 s a frequency, too slow to run here) written in from the run of 2026-12-14, within
-/// `DISPLAY_TOLERANCE`; the labels (the singular force balance from 21 to 35 Hz, no limit
-/// from 39.66 Hz on); and, independently of both searches, shooting from rest either side
-/// of two singular limits: in contact at eta_max (1 - 1e-3), the continuation ending at
-/// the singular force balance at eta_max (1 + 1e-3). Not checked: 21.34 Hz, where the
-/// CLI-grade search's collocation (13 s) names the singular force balance at 2.00279 and
-/// shooting at 2.0628 (the two continuations stop short of the singular set at different
-/// margins, docs/MODEL.md), and 37.62 Hz, where contact loss and the singular force balance
-/// are within 1e-3 of each other (reference 4.90973, curve 4.9145).
-fn assert_shooting_points_match_the_reference(
-    bot: &BotParams,
-    points: &[bristlebot::orbit::contact_limit::CurvePoint],
-) {
-    use bristlebot::orbit::contact_limit::LimitKind;
-    let f_hz: Vec<f64> = points.iter().map(|p| p.f_hz).collect();
-    let page = page_frequencies();
-    let mut want = vec![page[1]];
-    want.extend_from_slice(&page[10..]);
-    assert_eq!(f_hz, want, "the frequencies found by shooting");
-    // (page index, eta_max, kind) of the CLI-grade search, 2026-12-14.
-    let references = [
-        (1, 0.9626184605754274, LimitKind::ContactLost),
-        (12, 2.7963366526853903, LimitKind::ForceBalanceSingular),
-        (14, 3.48747, LimitKind::ForceBalanceSingular),
-    ];
-    for (index, eta, kind) in references {
-        let p = points
-            .iter()
-            .find(|p| p.f_hz == page[index])
-            .unwrap_or_else(|| panic!("no point at {} Hz", page[index]));
-        let got = p
-            .eta_max
-            .unwrap_or_else(|| panic!("{} Hz: no limit", p.f_hz));
-        assert!(
-            (got - eta).abs() <= DISPLAY_TOLERANCE * eta,
-            "{} Hz: curve {got} vs reference {eta}",
-            p.f_hz
-        );
-        assert_eq!(p.limit_kind, Some(kind), "{} Hz", p.f_hz);
-    }
-    for p in points {
-        let most = if p.eta_max.is_some() { 8 } else { 2 };
-        assert!(
-            p.evaluations <= most,
-            "{} Hz: {} solves",
-            p.f_hz,
-            p.evaluations
-        );
-        if p.f_hz > 20.0 && p.f_hz < 36.0 {
-            assert_eq!(
-                p.limit_kind,
-                Some(LimitKind::ForceBalanceSingular),
-                "{} Hz",
-                p.f_hz
-            );
-        }
-        if p.f_hz > 39.0 {
-            assert_eq!((p.eta_max, p.limit_kind), (None, None), "{} Hz", p.f_hz);
-        }
-    }
-    for index in [12, 14] {
-        let p = points.iter().find(|p| p.f_hz == page[index]).unwrap();
-        let eta = p.eta_max.unwrap();
-        assert_singular_either_side(&Groups::new(bot, p.f_hz, 0.0), p.f_hz, eta);
-    }
-}
-
-/// Shooting from rest either side of a limit `eta` at the singular force balance (at `f`
-/// Hz, `g`): at eta (1 - 1e-3) the orbit keeps contact (n_min > 0, margin > 0), at
-/// eta (1 + 1e-3) shooting's continuation ends at the singular force balance.
-fn assert_singular_either_side(g: &Groups, f: f64, eta: f64) {
-    use bristlebot::orbit::integrated::{contact_orbit_by_shooting, ContactOrbitError};
-    const SIDE: f64 = 1e-3;
-    let below = contact_orbit_by_shooting(&g.with_eta(eta * (1.0 - SIDE)))
-        .unwrap_or_else(|e| panic!("{f} Hz below {eta}: {e}"));
-    assert!(
-        below.orbit.n_min > 0.0 && below.margin > 0.0,
-        "{f} Hz below {eta}: n_min {} margin {}",
-        below.orbit.n_min,
-        below.margin
-    );
-    let above = contact_orbit_by_shooting(&g.with_eta(eta * (1.0 + SIDE)));
-    assert!(
-        matches!(
-            above,
-            Err(ContactOrbitError::Solve(
-                SolveError::ForceBalanceSingular { .. }
-            ))
-        ),
-        "{f} Hz above {eta}: {above:?}"
-    );
 }
 
 /// The hard bot (the default with mu = 50 s/m) above 25 Hz: the collocation's bracketing
@@ -423,7 +318,8 @@ fn assert_singular_either_side(g: &Groups, f: f64, eta: f64) {
 #[test]
 fn a_hard_bot_limit_past_the_harmonics_is_found_by_shooting() {
     use bristlebot::orbit::contact_limit::{LimitKind, LimitMethod};
-    use bristlebot::orbit::integrated::contact_orbit_by_shooting;
+    use bristlebot::orbit::integrated::{contact_orbit_by_shooting, ContactOrbitError};
+    const SIDE: f64 = 1e-3;
     let bot = bot(10.5, 8.0, 50.0, 3.5, 35.2, 9.81);
     // 29.48 Hz and 39.66 Hz (31.52 Hz, the same case as 29.48 Hz, is left out: each
     // CLI-grade search here takes 20-30 s of CPU, and the curve's test checks 25.41 Hz too).
@@ -445,7 +341,25 @@ fn a_hard_bot_limit_past_the_harmonics_is_found_by_shooting() {
         let eta = limit.eta_max.unwrap_or_else(|| panic!("{f} Hz: no limit"));
         // Above where the collocation ran out of harmonics (2.79 at 29.48 Hz).
         assert!(eta > 2.8 && eta < 5.0, "{f} Hz: {eta}");
-        assert_singular_either_side(&Groups::new(&bot, f, 0.0), f, eta);
+        let g = Groups::new(&bot, f, 0.0);
+        let below = contact_orbit_by_shooting(&g.with_eta(eta * (1.0 - SIDE)))
+            .unwrap_or_else(|e| panic!("{f} Hz below {eta}: {e}"));
+        assert!(
+            below.orbit.n_min > 0.0 && below.margin > 0.0,
+            "{f} Hz below {eta}: n_min {} margin {}",
+            below.orbit.n_min,
+            below.margin
+        );
+        let above = contact_orbit_by_shooting(&g.with_eta(eta * (1.0 + SIDE)));
+        assert!(
+            matches!(
+                above,
+                Err(ContactOrbitError::Solve(
+                    SolveError::ForceBalanceSingular { .. }
+                ))
+            ),
+            "{f} Hz above {eta}: {above:?}"
+        );
     }
     let f = frequencies[1];
     let holds = holds.unwrap_or_else(|e| panic!("{f} Hz: {e}"));

@@ -16,13 +16,11 @@
 //!   orbit at the limit and eta are solved together by Newton's method on the collocation
 //!   equations plus the extra equation n(tau*) = 0 at the orbit's minimum of n (tau*
 //!   re-located each iteration), starting from the neighbouring frequency's limit orbit.
-//!   Where that fails the point falls back on [`contact_limit`]'s bracketing search, which
-//!   spends at most a budget of LU work ([`POINT_MAX_WORK`]). Where it needs more, or ends
-//!   at a failure naming no boundary, the point is searched by RK4 shooting near the limit
-//!   predicted from the neighbours ([`limit_by_shooting_near`], [`Method::Shooting`]).
-//!   Only where shooting names no boundary either is the point not computed,
-//!   with the collocation's failure (or the budget and the largest eta found in contact)
-//!   as its cause.
+//!   Where that fails the point falls back on [`contact_limit`]. Each point spends at most
+//!   a budget of LU work ([`POINT_MAX_WORK`]); a point that needs more is reported as not
+//!   computed, with the budget and the largest eta found in contact. A point whose search
+//!   ends at a failure naming no boundary is not computed either, with that failure as
+//!   its cause (the curve does not spend the shooting search's seconds).
 
 use crate::error::SolveError;
 use crate::model::groups::Groups;
@@ -35,9 +33,7 @@ use crate::orbit::collocation::{
     self, periodic_orbit_allowing_contact_loss_with, Effort, PeriodicOrbit, Unknowns, Workspace,
     Workspaces, MAX_HARMONICS, RESIDUAL_TOLERANCE,
 };
-use crate::orbit::shooting_limit::{
-    limit_by_shooting, limit_by_shooting_near, ShootingBoundary, ShootingLimit, ShootingUnresolved,
-};
+use crate::orbit::shooting_limit::{limit_by_shooting, ShootingBoundary, ShootingUnresolved};
 use serde::Serialize;
 use std::fmt;
 
@@ -541,9 +537,8 @@ const MINIMUM_OVERSAMPLING: usize = 4;
 /// its levels, so its last level may overshoot it by a few. Ordinary points spend 0.01-2
 /// of it, the costliest point of the bots of `tests/contact_limit.rs` 11; the sharp orbits
 /// near a hard bot's family end (mu = 50 s/m above 20 Hz: 100-256 harmonics) need 20-300,
-/// and such a point falls back on shooting ([`Method::Shooting`]; not computed,
-/// [`SolveError::WorkBudgetExhausted`] in [`CurveError::NotFound`], where shooting names
-/// no boundary) rather than holding the panel for up to 40 s.
+/// and such a point is reported as not computed ([`SolveError::WorkBudgetExhausted`] in
+/// [`CurveError::NotFound`]) rather than holding the panel for up to 40 s.
 pub const POINT_MAX_WORK: f64 = 16.0;
 /// The budget of a point right after one that ran out of its budget: the sharp orbits that
 /// cost it hold over a range of frequencies, so the next point gets less before it is
@@ -562,11 +557,6 @@ pub enum Method {
     /// continuation step), polished by Newton on the orbit together with eta when it found
     /// a sign change of n_min.
     BracketingSearch,
-    /// RK4 shooting near the limit predicted from the neighbours
-    /// ([`limit_by_shooting_near`]), where the collocation's search failed short of any
-    /// boundary or ran out of the point's budget (the sharp orbits near a hard bot's
-    /// family end).
-    Shooting,
 }
 
 /// The family of orbits in contact ended (the solver found no orbit past `eta_reached`)
@@ -613,10 +603,10 @@ pub struct CurvePoint {
 /// No contact limit at one frequency of a [`ContactCurve`].
 #[derive(Debug, Clone, PartialEq)]
 pub enum CurveError {
-    /// Neither continuation, the bracketing search nor shooting found the limit at `f_hz`;
-    /// a `cause` [`SolveError::WorkBudgetExhausted`] says the collocation was given up at
-    /// its budget of LU work ([`POINT_MAX_WORK`]), its `eta_reached` the largest eta found
-    /// in contact.
+    /// Neither continuation nor the bracketing search found the limit at `f_hz`; a
+    /// `cause` [`SolveError::WorkBudgetExhausted`] says the point was given up at its
+    /// budget of LU work ([`POINT_MAX_WORK`]), its `eta_reached` the largest eta found in
+    /// contact.
     NotFound {
         /// Frequency f (Hz).
         f_hz: f64,
@@ -639,10 +629,7 @@ impl std::error::Error for CurveError {}
 
 /// The contact-limit curve over a list of frequencies, one point per call of `next`, by
 /// continuation in f (module docs). Each point agrees with [`contact_limit`] at
-/// [`ETA_TOLERANCE`] to within [`DISPLAY_TOLERANCE`] (`tests/contact_limit.rs`), but for a
-/// point by shooting ([`Method::Shooting`]) where [`contact_limit`]'s own collocation names
-/// the singular force balance: the two continuations stop short of the singular set at
-/// different margins, a few percent apart in eta (docs/MODEL.md, "Contact-limit search").
+/// [`ETA_TOLERANCE`] to within [`DISPLAY_TOLERANCE`] (`tests/contact_limit.rs`).
 ///
 /// ```
 /// use bristlebot::orbit::contact_limit::ContactCurve;
@@ -660,39 +647,6 @@ pub struct ContactCurve {
     /// Whether the last point ran out of its budget of LU work (the next one then gets
     /// [`AFTER_GAP_MAX_WORK`]).
     after_gap: bool,
-    /// The last limit found, whatever the method: the shooting search's guess.
-    last_limit: Option<LastLimit>,
-    /// Whether the current point's collocation search ran out of its budget (whether or
-    /// not shooting then found the point): the next point then gets
-    /// [`AFTER_GAP_MAX_WORK`], as after a point not computed, so that every point the
-    /// collocation finds is found as without the fallback.
-    collocation_over_budget: bool,
-}
-
-/// A limit of the curve, for predicting the next frequency's.
-#[derive(Debug, Clone, Copy)]
-struct LastLimit {
-    f_hz: f64,
-    eta: f64,
-    eta_linear: f64,
-    /// d(eta_max / eta_lin)/df from the limit before it, when there was one.
-    ratio_slope: Option<f64>,
-}
-
-impl LastLimit {
-    /// The limit at (f (Hz), eta, eta_lin) after `before`.
-    fn after(before: Option<LastLimit>, (f_hz, eta, eta_linear): (f64, f64, f64)) -> Self {
-        let ratio_slope = before
-            .filter(|b| b.eta_linear.is_finite() && eta_linear.is_finite() && b.f_hz != f_hz)
-            .map(|b| (eta / eta_linear - b.eta / b.eta_linear) / (f_hz - b.f_hz))
-            .filter(|s| s.is_finite());
-        LastLimit {
-            f_hz,
-            eta,
-            eta_linear,
-            ratio_slope,
-        }
-    }
 }
 
 /// What the next frequency continues from.
@@ -787,8 +741,6 @@ impl ContactCurve {
             grids: Grids::new(),
             previous: Previous::Nothing,
             after_gap: false,
-            last_limit: None,
-            collocation_over_budget: false,
         }
     }
 
@@ -855,66 +807,9 @@ impl ContactCurve {
                 return Ok(p);
             }
         }
-        self.bracketing_or_shooting(&g, (f_hz, theta_e, eta_linear), (work_limit, max_work))
-            .map_err(not_found)
-    }
-
-    /// The bracketing search at `g` (at f (Hz), about theta_e, with eta_lin) within the
-    /// point's budget (`work_limit` of [`ContactCurve::work_done`], `max_work` in all),
-    /// falling back on shooting ([`falls_back_on_shooting`]); the search's error, with the
-    /// point's work where it ran out of budget, where shooting names no boundary either.
-    fn bracketing_or_shooting(
-        &mut self,
-        g: &Groups,
-        (f_hz, theta_e, eta_linear): (f64, f64, f64),
-        (work_limit, max_work): (f64, f64),
-    ) -> Result<CurvePoint, SolveError> {
         let work_start = work_limit - max_work;
-        let e = match self.bracketing(g, (f_hz, theta_e, eta_linear), work_limit) {
-            Ok(p) => return Ok(p),
-            Err(e) => e,
-        };
-        self.collocation_over_budget = matches!(e, SolveError::WorkBudgetExhausted { .. });
-        if falls_back_on_shooting(&e) {
-            let guess = self.shooting_guess(f_hz, eta_linear, eta_in_contact(&e));
-            if let Ok(p) = self.shooting_point(g, (f_hz, eta_linear), guess) {
-                return Ok(p);
-            }
-        }
-        Err(of_point_budget(e, self.work_done() - work_start, max_work))
-    }
-
-    /// The shooting search's guess at `f_hz` (with eta_lin): the last limit's ratio to its
-    /// linear estimate, extrapolated, times eta_lin ([`predicted_eta`]); without one, the
-    /// largest eta the collocation found in contact, else eta_lin.
-    fn shooting_guess(&self, f_hz: f64, eta_linear: f64, in_contact: Option<f64>) -> f64 {
-        match self.last_limit {
-            Some(l) => predicted_eta(
-                (l.f_hz, l.eta, l.eta_linear),
-                l.ratio_slope,
-                f_hz,
-                eta_linear,
-            ),
-            None => in_contact.unwrap_or(eta_linear),
-        }
-        .min(ETA.max)
-    }
-
-    /// The point at `f_hz` (with eta_lin) by shooting near `guess`
-    /// ([`limit_by_shooting_near`] at [`DISPLAY_TOLERANCE`]); shooting's error where it
-    /// names no boundary.
-    fn shooting_point(
-        &mut self,
-        g: &Groups,
-        (f_hz, eta_linear): (f64, f64),
-        guess: f64,
-    ) -> Result<CurvePoint, ShootingUnresolved> {
-        let found = limit_by_shooting_near(g, guess, DISPLAY_TOLERANCE)?;
-        self.last_limit = Some(LastLimit::after(
-            self.last_limit,
-            (f_hz, found.eta_max.unwrap_or(ETA.max), eta_linear),
-        ));
-        Ok(shooting_curve_point(found, f_hz, eta_linear))
+        self.bracketing(&g, (f_hz, theta_e, eta_linear), work_limit)
+            .map_err(|e| not_found(of_point_budget(e, self.work_done() - work_start, max_work)))
     }
 
     /// Contact at eta = 5 from the guess `x` there: holds (a point with no limit), or is
@@ -1096,24 +991,14 @@ impl Iterator for ContactCurve {
 
     fn next(&mut self) -> Option<Self::Item> {
         let f_hz = self.frequencies.next()?;
-        self.collocation_over_budget = false;
         let r = self.point(f_hz);
-        self.after_gap = self.collocation_over_budget
-            || matches!(
-                r,
-                Err(CurveError::NotFound {
-                    cause: SolveError::WorkBudgetExhausted { .. },
-                    ..
-                })
-            );
-        if let Ok(p) = &r {
-            if p.method != Method::Shooting {
-                if let Some(eta) = p.eta_max {
-                    self.last_limit =
-                        Some(LastLimit::after(self.last_limit, (f_hz, eta, p.eta_linear)));
-                }
-            }
-        }
+        self.after_gap = matches!(
+            r,
+            Err(CurveError::NotFound {
+                cause: SolveError::WorkBudgetExhausted { .. },
+                ..
+            })
+        );
         Some(r.map(|mut p| {
             let reason = p.family_end.as_ref().map(|end| &end.reason);
             // The bracketing search's points whose failure names no boundary are errors
@@ -1144,72 +1029,15 @@ fn of_point_budget(error: SolveError, work: f64, max_work: f64) -> SolveError {
     }
 }
 
-/// Whether the curve tries shooting after the collocation's search failed with `error`:
-/// where it ran out of the point's budget or failed short of any boundary (not where the
-/// bot has no loaded equilibrium, or contact holds after the search's budget of solves).
-fn falls_back_on_shooting(error: &SolveError) -> bool {
-    !matches!(
-        error,
-        SolveError::NoStartingGuess { .. } | SolveError::ContactLimitNotBracketed { .. }
-    )
-}
-
-/// The largest eta the collocation found in contact before it ran out of its budget.
-fn eta_in_contact(error: &SolveError) -> Option<f64> {
-    match error {
-        SolveError::WorkBudgetExhausted { eta_reached, .. } if *eta_reached > 0.0 => {
-            Some(*eta_reached)
-        }
-        _ => None,
-    }
-}
-
-/// The curve's point of a limit found by shooting at `f_hz` (with eta_lin): where its upper
-/// end is a boundary without an orbit, the family's end (with the continuation's verdict
-/// as the reason, which names the kind: [`ContactCurve`]'s `next`).
-fn shooting_curve_point(found: ShootingLimit, f_hz: f64, eta_linear: f64) -> CurvePoint {
-    let (eta_reached, n_min) = found.in_contact;
-    CurvePoint {
-        f_hz,
-        eta_max: found.eta_max,
-        eta_linear,
-        evaluations: found.trials,
-        newton_iterations: 0,
-        method: Method::Shooting,
-        family_end: found.end_reason.map(|reason| FamilyEnd {
-            eta_reached,
-            n_min,
-            reason,
-        }),
-        limit_kind: None,
-    }
-}
-
 /// eta_max at `f_hz` predicted from the limit `from`: its ratio to the linear estimate,
 /// extrapolated with the last step's slope, times the linear estimate at `f_hz` (the linear
 /// estimate carries the resonance, so the ratio varies slowly).
 fn predict_eta(from: &LimitOrbit, f_hz: f64, eta_linear: f64) -> f64 {
-    predicted_eta(
-        (from.f_hz, from.eta, from.eta_linear),
-        from.ratio_slope,
-        f_hz,
-        eta_linear,
-    )
-}
-
-/// eta_max at `f_hz` (with eta_lin) predicted from a limit (f (Hz), eta_max, eta_lin) and
-/// the slope of its ratio eta_max / eta_lin in f ([`predict_eta`]).
-fn predicted_eta(
-    (from_f_hz, from_eta, from_eta_linear): (f64, f64, f64),
-    ratio_slope: Option<f64>,
-    f_hz: f64,
-    eta_linear: f64,
-) -> f64 {
-    if !(eta_linear.is_finite() && from_eta_linear.is_finite()) {
-        return from_eta;
+    if !(eta_linear.is_finite() && from.eta_linear.is_finite()) {
+        return from.eta;
     }
-    let ratio = from_eta / from_eta_linear;
-    let extrapolated = ratio + ratio_slope.unwrap_or(0.0) * (f_hz - from_f_hz);
+    let ratio = from.eta / from.eta_linear;
+    let extrapolated = ratio + from.ratio_slope.unwrap_or(0.0) * (f_hz - from.f_hz);
     let ratio = extrapolated.clamp(ratio / MAX_RATIO_CHANGE, ratio * MAX_RATIO_CHANGE);
     ratio * eta_linear
 }

@@ -35,7 +35,7 @@ pub enum ShootingBoundary {
 }
 
 /// The contact limit found by shooting.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShootingLimit {
     /// Midpoint of the final bracket; None if contact holds up to eta = 5.
     pub eta_max: Option<f64>,
@@ -45,10 +45,6 @@ pub struct ShootingLimit {
     pub in_contact: (f64, f64),
     /// Shooting solves spent.
     pub trials: usize,
-    /// The verdict at the bracket's upper end where it is a boundary without an orbit
-    /// ([`SolveError::ForceBalanceSingular`] or [`SolveError::ContactLost`]); None where the
-    /// upper end is an orbit that loses contact, or with `eta_max`.
-    pub end_reason: Option<SolveError>,
 }
 
 /// Shooting found no boundary where the search ended: the limit is not resolved.
@@ -69,14 +65,6 @@ pub enum ShootingUnresolved {
     TrialsSpent {
         /// Largest eta with an orbit in contact.
         eta_in_contact: f64,
-        /// Shooting solves spent.
-        trials: usize,
-    },
-    /// [`limit_by_shooting_near`] found no orbit in contact at or below its guess within
-    /// its [`MAX_SHOOTING_TRIALS`].
-    NoneInContact {
-        /// The lowest eta tried.
-        eta_lowest: f64,
         /// Shooting solves spent.
         trials: usize,
     },
@@ -104,11 +92,6 @@ impl fmt::Display for ShootingUnresolved {
                 "the contact limit is not resolved above eta = {eta_in_contact:.6}: RK4 \
                  shooting still finds orbits in contact there after {trials} shooting solves"
             ),
-            ShootingUnresolved::NoneInContact { eta_lowest, trials } => write!(
-                f,
-                "the contact limit is not resolved: RK4 shooting finds no orbit in contact \
-                 down to eta = {eta_lowest:.6} ({trials} shooting solves)"
-            ),
         }
     }
 }
@@ -129,10 +112,8 @@ enum Trial {
 enum PastEnd {
     /// An orbit that loses contact: its n_min (<= 0).
     Lost { n_min: f64 },
-    /// No orbit (or one whose margin reaches 0): the boundary that ends the family, as the
-    /// continuation names it ([`SolveError::ContactLost`] or
-    /// [`SolveError::ForceBalanceSingular`]).
-    Boundary(ShootingBoundary, SolveError),
+    /// No orbit: the continuation names the boundary that ends the family.
+    Boundary(ShootingBoundary),
     /// No orbit and no boundary named.
     Failed(ContactOrbitError),
 }
@@ -156,21 +137,12 @@ fn trial(g: &Groups, eta: f64) -> Trial {
         Ok(o) if o.orbit.n_min <= 0.0 => Trial::Past(PastEnd::Lost {
             n_min: o.orbit.n_min,
         }),
-        Ok(o) => Trial::Past(PastEnd::Boundary(
-            ShootingBoundary::ForceBalanceSingular,
-            SolveError::ForceBalanceSingular {
-                eta_reached: eta,
-                eta_target: eta,
-                margin: o.margin,
-                n_max: o.n_max,
-                n_min: o.orbit.n_min,
-            },
-        )),
-        Err(ContactOrbitError::Solve(e @ SolveError::ContactLost { .. })) => {
-            Trial::Past(PastEnd::Boundary(ShootingBoundary::ContactLost, e))
+        Ok(_) => Trial::Past(PastEnd::Boundary(ShootingBoundary::ForceBalanceSingular)),
+        Err(ContactOrbitError::Solve(SolveError::ContactLost { .. })) => {
+            Trial::Past(PastEnd::Boundary(ShootingBoundary::ContactLost))
         }
-        Err(ContactOrbitError::Solve(e @ SolveError::ForceBalanceSingular { .. })) => {
-            Trial::Past(PastEnd::Boundary(ShootingBoundary::ForceBalanceSingular, e))
+        Err(ContactOrbitError::Solve(SolveError::ForceBalanceSingular { .. })) => {
+            Trial::Past(PastEnd::Boundary(ShootingBoundary::ForceBalanceSingular))
         }
         Err(e) => Trial::Past(PastEnd::Failed(e)),
     }
@@ -188,81 +160,7 @@ pub fn limit_by_shooting(
     above: f64,
     tolerance: f64,
 ) -> Result<ShootingLimit, ShootingUnresolved> {
-    grown_from(g, (in_contact, above), GROWTH, tolerance, 0)
-}
-
-/// Relative half-width of the first bracket of [`limit_by_shooting_near`] about its guess.
-pub const NEAR_SPREAD: f64 = 0.005;
-
-/// The contact limit at the frequency of `g` by shooting (module docs) near `guess`, an
-/// estimate of it (as the neighbouring frequency's limit extrapolated), to `tolerance`
-/// relative: the first trial is at guess (1 - [`NEAR_SPREAD`]); where it is in contact the
-/// search goes on as [`limit_by_shooting`] with guess (1 + [`NEAR_SPREAD`]) as `above`
-/// (but eta growing by 1 + 2 [`NEAR_SPREAD`] a trial), else eta falls by that factor a
-/// trial until an orbit is in contact (at most [`MAX_SHOOTING_TRIALS`]:
-/// [`ShootingUnresolved::NoneInContact`]) and the bracket is refined. A guess within
-/// [`NEAR_SPREAD`] takes 6 solves.
-pub fn limit_by_shooting_near(
-    g: &Groups,
-    guess: f64,
-    tolerance: f64,
-) -> Result<ShootingLimit, ShootingUnresolved> {
     let mut trials = 0;
-    let mut eta = (guess * (1.0 - NEAR_SPREAD)).min(ETA.max);
-    let mut past: Option<(f64, PastEnd)> = None;
-    loop {
-        trials += 1;
-        match trial(g, eta) {
-            Trial::InContact { n_min } => {
-                let lo = (eta, n_min);
-                return match past {
-                    Some(hi) => finished(g, (lo, hi), tolerance, trials),
-                    None if eta >= ETA.max => Ok(holds_at_top(lo, trials)),
-                    None => {
-                        let above = (guess * (1.0 + NEAR_SPREAD)).min(ETA.max);
-                        grown_from(g, (lo, above), NEAR_GROWTH, tolerance, trials)
-                    }
-                };
-            }
-            Trial::Past(end) => past = Some((eta, end)),
-        }
-        if trials >= MAX_SHOOTING_TRIALS {
-            return Err(ShootingUnresolved::NoneInContact {
-                eta_lowest: eta,
-                trials,
-            });
-        }
-        eta /= NEAR_GROWTH;
-    }
-}
-
-/// The factor by which [`limit_by_shooting_near`] moves eta past its first bracket.
-const NEAR_GROWTH: f64 = 1.0 + 2.0 * NEAR_SPREAD;
-
-/// The factor by which [`limit_by_shooting`] grows eta until a trial is not in contact.
-const GROWTH: f64 = 1.25;
-
-/// Contact holding at eta = 5: no limit, `lo` the orbit there.
-fn holds_at_top(lo: (f64, f64), trials: usize) -> ShootingLimit {
-    ShootingLimit {
-        eta_max: None,
-        boundary: None,
-        in_contact: lo,
-        trials,
-        end_reason: None,
-    }
-}
-
-/// [`limit_by_shooting`] after `trials` solves: eta grows by `growth` a trial from `above`
-/// until a trial is not in contact (or contact holds at eta = 5), then the bracket is
-/// refined.
-fn grown_from(
-    g: &Groups,
-    (in_contact, above): ((f64, f64), f64),
-    growth: f64,
-    tolerance: f64,
-    mut trials: usize,
-) -> Result<ShootingLimit, ShootingUnresolved> {
     let mut lo = in_contact;
     let mut eta = above;
     // Grow eta until a trial is not in contact, or contact holds at eta = 5.
@@ -272,9 +170,14 @@ fn grown_from(
             Trial::InContact { n_min } => {
                 lo = (eta, n_min);
                 if eta >= ETA.max {
-                    return Ok(holds_at_top(lo, trials));
+                    return Ok(ShootingLimit {
+                        eta_max: None,
+                        boundary: None,
+                        in_contact: lo,
+                        trials,
+                    });
                 }
-                eta = (eta * growth).min(ETA.max);
+                eta = (eta * 1.25).min(ETA.max);
             }
             Trial::Past(end) => break (eta, end),
         }
@@ -285,21 +188,10 @@ fn grown_from(
             });
         }
     };
-    finished(g, (lo, hi), tolerance, trials)
-}
-
-/// The bracket (`lo` in contact, `hi` past the family's end) refined to `tolerance`
-/// relative after `trials` solves, and the boundary at its final upper end.
-fn finished(
-    g: &Groups,
-    (lo, hi): ((f64, f64), (f64, PastEnd)),
-    tolerance: f64,
-    mut trials: usize,
-) -> Result<ShootingLimit, ShootingUnresolved> {
     let (lo, hi) = refine(g, (lo, hi), tolerance, &mut trials);
-    let (boundary, end_reason) = match hi.1 {
-        PastEnd::Lost { .. } => (ShootingBoundary::ContactLost, None),
-        PastEnd::Boundary(b, reason) => (b, Some(reason)),
+    let boundary = match hi.1 {
+        PastEnd::Lost { .. } => ShootingBoundary::ContactLost,
+        PastEnd::Boundary(b) => b,
         PastEnd::Failed(reason) => {
             return Err(ShootingUnresolved::Failed {
                 eta_in_contact: lo.0,
@@ -314,7 +206,6 @@ fn finished(
         boundary: Some(boundary),
         in_contact: lo,
         trials,
-        end_reason,
     })
 }
 
