@@ -2,9 +2,8 @@
 //! search at each frequency (what the page did before, at the display tolerance) against
 //! the curve by continuation (median of 3), for the default bot, a stiff bot, a soft weakly
 //! damped one, a hard case (k = 2.5 mN·m: sharp orbits up to eta = 5) and a hard bot (the
-//! default with mu = 50 s/m, whose points above 20 Hz run out of the collocation's budget
-//! of LU work and are found by RK4 shooting: its bracketing search takes minutes, run it
-//! with `--curve-only`). One JSON line per
+//! default with mu = 50 s/m, whose points above 20 Hz run out of their budget of LU work:
+//! its bracketing search takes minutes, run it with `--curve-only`). One JSON line per
 //! bot with the worst relative difference from the bracketing search and the points not
 //! computed; `--reference` compares
 //! with the CLI-grade search (`ETA_TOLERANCE`) instead, `--verbose` lists the points,

@@ -130,52 +130,23 @@ test("the panel labels the singular force balance apart from contact loss", asyn
   await finish(ctx);
 });
 
-/**
- * An init script that turns the contact worker's answers at `gapsHz` into what it posts
- * where no limit can be had (over the search's budget, and shooting failing too):
- * `{generation, f_hz, error}`. Since the curve falls back on shooting (src/orbit/
- * contact_limit.rs) no bot known here still has such a gap in a test's time (mu = 20 s/m:
- * 2 of 30, 32 s natively), so the page's handling of one is checked on the default bot's
- * curve, its messages otherwise as the worker sent them.
- */
-function gapsAt({ context }, gapsHz) {
-  return context.addInitScript((gaps) => {
-    const Original = window.Worker;
-    const handler = Object.getOwnPropertyDescriptor(Original.prototype, "onmessage");
-    window.Worker = class extends Original {
-      constructor(url, options) {
-        super(url, options);
-        if (!String(url).includes("contact-worker.js")) return;
-        Object.defineProperty(this, "onmessage", {
-          get: () => handler.get.call(this),
-          set: (h) =>
-            handler.set.call(this, (e) => {
-              const m = e.data;
-              const gap = typeof m?.f_hz === "number" && gaps.some((f) => Math.abs(f - m.f_hz) < 1e-9);
-              h(gap ? { data: { generation: m.generation, f_hz: m.f_hz, error: "test: over the search's budget" } } : e);
-            }),
-        });
-      }
-    };
-  }, gapsHz);
-}
-
 test("a frequency without a limit is a gap, and the panel still turns ready", async () => {
-  // The 30 frequencies are 1 + 59 i / 29 Hz; those either side of 30 Hz come as gaps. The
-  // panel counts them as done (a cross under the plot, `data-not-computed`), so it turns
-  // ready and stays ready through redraws.
+  // k = 3 mN·m, alpha = 56.9°: at 11.17 Hz (one of the 30 frequencies 1 + 59 i / 29 Hz)
+  // the orbits near the family's end are too sharp for the page's per-point budget of LU
+  // work (src/orbit/contact_limit.rs POINT_MAX_WORK); the worker posts {f_hz, error} there.
+  // The panel counts it as done (a cross under the plot, `data-not-computed`), so it turns
+  // ready (in about 1 s) and stays ready through redraws.
   const grid = Array.from({ length: 30 }, (_, i) => 1 + (59 * i) / 29);
-  const gapsHz = [grid[14], grid[15]];
-  const ctx = await env.open("?f=30", { viewport: { width: 1280, height: 900 } }, (c) => gapsAt(c, gapsHz));
+  const ctx = await env.open("?k=3&alpha=56.9&f=11.2", { viewport: { width: 1280, height: 900 } });
   const { page } = ctx;
   await page.waitForSelector('#contact-chart[data-state="ready"]', { timeout: 60000 });
   assert.equal(await page.textContent("#contact-status"), "ready");
   const gaps = (await page.getAttribute("#contact-chart", "data-not-computed")).split(",").filter(Boolean).map(Number);
-  assert.equal(gaps.length, 2, JSON.stringify(gaps));
-  for (const [i, f] of gaps.entries()) assert.ok(Math.abs(f - gapsHz[i]) < 1e-9, `${f} Hz is ${gapsHz[i]} Hz`);
+  assert.ok(gaps.some((f) => Math.abs(f - grid[5]) < 1e-9), `11.17 Hz is a gap: ${JSON.stringify(gaps)}`);
+  for (const f of gaps) assert.ok(grid.some((g) => Math.abs(g - f) < 1e-9), `${f} Hz is a frequency of the search`);
   const labels = JSON.parse(await page.getAttribute("#contact-chart", "data-labels")).map((l) => l.text);
-  assert.ok(labels.some((t) => /not computed at 2 of 30 frequencies/.test(t)), JSON.stringify(labels));
-  // At 30 Hz the nearest searched frequencies are gaps: #eta-max has no value and says why.
+  assert.ok(labels.some((t) => new RegExp(`not computed at ${gaps.length} of 30 frequencies`).test(t)), JSON.stringify(labels));
+  // At 11.2 Hz, next to the gap, #eta-max has no value and says why.
   assert.equal(await page.getAttribute("#eta-max", "data-how"), "not-computed");
   assert.equal(await page.getAttribute("#eta-max", "data-value"), "");
   // A change that keeps the curve (f) redraws the panel: it stays ready.

@@ -179,7 +179,7 @@ function nativeCurve(fMin, fMax) {
 }
 
 test("#f-inv-full is found again from the curve the retry pass completed, as the CLI's curve", async () => {
-  const ctx = await env.open(`?debug=1&${BOT}&f=14&fmin=13&fmax=15`, { viewport: { width: 1280, height: 800 } });
+  const ctx = await env.open(`?debug=1&${BOT}&f=14&fmin=13&fmax=14.1`, { viewport: { width: 1280, height: 800 } });
   const { page } = ctx;
   const notConverged = Number(await page.getAttribute("#chart", "data-not-converged"));
   assert.ok(notConverged > 0, "the contact pass leaves points not converged");
@@ -189,7 +189,7 @@ test("#f-inv-full is found again from the curve the retry pass completed, as the
   await page.waitForFunction((r) => document.getElementById("f-inv-full").dataset.revision === String(r), revision, { timeout: 60000 });
   const all = JSON.parse(await page.getAttribute("#f-inv-full", "data-all"));
   // The CLI's curve's sign changes of <w> over the same grid: one crossing in each.
-  const rows = nativeCurve(13, 15);
+  const rows = nativeCurve(13, 14.1);
   let changes = 0;
   for (let i = 1; i < rows.length; i++) {
     const [a, b] = [rows[i - 1].mean_w, rows[i].mean_w];
@@ -202,7 +202,7 @@ test("#f-inv-full is found again from the curve the retry pass completed, as the
 });
 
 test("a sweep worker that traps in its retry pass is replaced and the new one does the retries it left", async () => {
-  const ctx = await env.open(`?debug=1&${BOT}&f=14&fmin=13&fmax=15`, { viewport: { width: 1280, height: 800 } });
+  const ctx = await env.open(`?debug=1&${BOT}&f=14&fmin=13&fmax=14.1`, { viewport: { width: 1280, height: 800 } });
   const { page } = ctx;
   const first = Number(await page.getAttribute("#chart", "data-not-converged"));
   // Into the retry pass, a few points retried: then worker 0 traps before its next point.
@@ -212,7 +212,7 @@ test("a sweep worker that traps in its retry pass is replaced and the new one do
   await page.waitForSelector('#chart[data-retry-state="ready"]', { timeout: 300000 });
   const stats = await page.evaluate(() => window.bristlebotDebug.sweepStats());
   assert.ok(stats.retriesResumed > 0, JSON.stringify(stats));
-  const cli = nativeCurve(13, 15).filter((r) => r.status === "not_converged").length;
+  const cli = nativeCurve(13, 14.1).filter((r) => r.status === "not_converged").length;
   assert.equal(Number(await page.getAttribute("#chart", "data-not-converged")), cli, "as many left as the CLI's curve leaves");
   const [done, total] = await page.evaluate(() => Array.from(window.bristlebotDebug.explorer().retryProgress()));
   assert.equal(done, total);
