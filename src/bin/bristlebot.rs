@@ -11,11 +11,9 @@ use bristlebot::explorer::{axis_csv, axis_points};
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::PeriodicOrbit;
 use bristlebot::orbit::shooting::periodic_orbit_shooting;
-use bristlebot::report::hopping::complete_regime;
+use bristlebot::report::hopping::cli_point_report;
 use bristlebot::report::orbits::all_orbits;
-use bristlebot::report::point::{
-    complete_contact_lost_n_min, evaluate_point, PointReport, CSV_HEADER,
-};
+use bristlebot::report::point::{PointReport, CSV_HEADER};
 use bristlebot::report::sweep::frequency_sweep_with_hopping;
 use bristlebot::{Amplitude, BotParams, Drive};
 use serde_json::{json, Value};
@@ -75,12 +73,10 @@ fn main() -> ExitCode {
             all_orbits,
         } => {
             let drive = Drive { freq_hz, amplitude };
-            let (mut report, solved) = match evaluate_point(&bot, &drive, None) {
+            let (report, solved) = match cli_point_report(&bot, &drive) {
                 Ok(r) => r,
                 Err(e) => return fail(&e.to_string()),
             };
-            complete_contact_lost_n_min(&mut report, &bot);
-            complete_regime(&mut report, &bot, None);
             let mut value = match serde_json::to_value(&report) {
                 Ok(v) => v,
                 Err(e) => return fail(&format!("internal error: {e}")),

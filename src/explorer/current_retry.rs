@@ -17,8 +17,8 @@ use crate::error::ParamError;
 use crate::model::groups::Groups;
 use crate::model::params::Drive;
 use crate::orbit::collocation::PeriodicOrbit;
-use crate::report::hopping::complete_regime;
-use crate::report::point::{complete_contact_lost_n_min, evaluate_point, FullStatus, PointReport};
+use crate::report::hopping::cli_point_report;
+use crate::report::point::{FullStatus, PointReport};
 use serde::{Deserialize, Serialize};
 
 /// What a worker found at one setting by the CLI's `point`: the frequency (Hz) and eta it
@@ -104,17 +104,14 @@ impl CurrentRetry {
 }
 
 /// The current point of `settings` as the CLI's `point` reports it, with its orbit where
-/// collocation found one in contact: `evaluate_point` at the reference effort from no
-/// guess, `complete_contact_lost_n_min`, then `complete_regime` from no previous motion.
+/// collocation found one in contact ([`cli_point_report`], the CLI's own sequence).
 pub fn cli_point(settings: &Settings) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
     let bot = settings.validate()?;
     let drive = Drive {
         freq_hz: settings.freq_hz(),
         amplitude: settings.amplitude(),
     };
-    let (mut report, solved) = evaluate_point(&bot, &drive, None)?;
-    complete_contact_lost_n_min(&mut report, &bot);
-    complete_regime(&mut report, &bot, None);
+    let (report, solved) = cli_point_report(&bot, &drive)?;
     let orbit =
         solved.filter(|_| report.full.status == FullStatus::Ok && report.full.harmonics > 0);
     Ok((report, orbit))

@@ -2,11 +2,11 @@
 //! irregular or (a coexisting orbit found by the integration) contact, with its mean
 //! velocity and flight fraction (docs/MODEL.md, "Hopping: the hybrid model").
 
-use crate::error::SolveError;
+use crate::error::{ParamError, SolveError};
 use crate::model::groups::{velocity_scale_mm_s, Groups};
-use crate::model::params::BotParams;
+use crate::model::params::{BotParams, Drive};
 use crate::model::rhs::Model;
-use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort};
+use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort, PeriodicOrbit};
 use crate::orbit::hybrid::{
     hybrid_attractor_continued_within, HybridError, State, MAX_CONTINUATION_RK4_STEPS,
 };
@@ -14,7 +14,9 @@ use crate::orbit::integrated::{
     contact_orbit_by_shooting, force_balance_along, polished, ContactOrbitError, IntegratedOrbit,
     FINE_STEPS,
 };
-use crate::report::point::{FullModel, FullStatus, NMinMethod, PointReport};
+use crate::report::point::{
+    complete_contact_lost_n_min, evaluate_point, FullModel, FullStatus, NMinMethod, PointReport,
+};
 pub use crate::report::regime::{HybridReport, Regime};
 
 /// How hard the hybrid model's search for a point's motion may try: the collocation
@@ -137,6 +139,22 @@ fn hopping_from(
             None
         }
     }
+}
+
+/// One point as the CLI's `point` reports it: [`evaluate_point`] at the reference effort
+/// from no guess, the n_min of a contact-lost point by shooting
+/// ([`complete_contact_lost_n_min`]), then [`complete_regime`] from no previous motion.
+/// Returns the report and the collocation orbit where one in contact was found. The CLI
+/// (src/bin) and the page's current point solved again (`explorer::current_retry`) both
+/// call it, so that the page's answer is the CLI's by construction.
+pub fn cli_point_report(
+    bot: &BotParams,
+    drive: &Drive,
+) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
+    let (mut report, solved) = evaluate_point(bot, drive, None)?;
+    complete_contact_lost_n_min(&mut report, bot);
+    complete_regime(&mut report, bot, None);
+    Ok((report, solved))
 }
 
 /// Complete a point's report where the collocation left it open (CLI `point` and

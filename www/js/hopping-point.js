@@ -34,9 +34,6 @@ const hopping = {
   render: null,
 };
 
-/** The data attribute of `#direction` that says where each kind of solve stands. */
-const STATE_KEY = { hybrid: "hybrid", retry: "retry" };
-
 /** The worker, started on first use; null where workers cannot start. */
 function worker() {
   hopping.worker ??= startModuleWorker(new URL("../hopping-worker.js", import.meta.url), onMessage);
@@ -62,7 +59,7 @@ function onMessage(event) {
   } else if (m.type === "trapped" || m.type === "failed" || m.type === "init-failed") {
     if (m.type !== "failed") hopping.worker = null; // it closed itself; the next job starts another
     if (hopping.kind === "retry") hopping.retryFailed = hopping.query;
-    if (hopping.kind !== null) $("direction").dataset[STATE_KEY[hopping.kind]] = "failed";
+    if (hopping.kind !== null) $("direction").dataset[hopping.kind] = "failed"; // data-hybrid or data-retry
   }
 }
 
@@ -88,7 +85,7 @@ export function updateHoppingPoint(render) {
   if (kind !== "hybrid") direction.dataset.hybrid = direction.dataset.value === "hopping" ? "ready" : "none";
   if (kind !== "retry") direction.dataset.retry = hopping.retried === query ? "ready" : "none";
   if (kind === null) return;
-  direction.dataset[STATE_KEY[kind]] = kind === "retry" && hopping.retryFailed === query ? "failed" : "computing";
+  direction.dataset[kind] = kind === "retry" && hopping.retryFailed === query ? "failed" : "computing";
   if (hopping.explorer === explorer && hopping.query === query && hopping.kind === kind) return;
   hopping.explorer = explorer;
   hopping.query = query;
