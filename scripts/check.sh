@@ -60,21 +60,31 @@ step "wasm-bindgen-test in headless Chromium"
 CARGO_PROFILE_DEV_DEBUG=false CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
   cargo test --target wasm32-unknown-unknown --test wasm_boundary
 
-step "native tests (at low priority, beside the end-to-end suite; output in target/native-tests.log)"
+# The one e2e file with a clock check (no long task on the main thread while the map
+# computes) runs first, alone: measured, the check failed in 2 of 3 runs with the native
+# tests running beside it even at nice 19 (nice shares out CPU time, not the caches and
+# memory bandwidth, nor the host's hardware threads behind this VM's two vCPUs).
+CLOCK_CHECKED=(tests/e2e/map.test.mjs)
+step "end-to-end tests with a clock check, alone: ${CLOCK_CHECKED[*]}"
+e2e_status=0
+node --test --test-concurrency=1 "${CLOCK_CHECKED[@]}" || e2e_status=$?
+
+step "native tests (at low priority, beside the other end-to-end tests; output in target/native-tests.log)"
 # Measured (/proc/stat over two e2e files): the end-to-end suite leaves about 30% of the two
 # cores idle (pages waiting on frames, timers and the browser's IPC), more than the native
 # tests' ~200 s of CPU, so they run there at nice 19 and the suite gets the cores whenever it
-# wants them. No native test is timed; the e2e suite's one clock check (no long task while
-# the map computes) is of the page's own tasks and passed with nice-19 CPU-bound processes
-# running alongside. The native log is shown when both are done.
+# wants them. No native test is timed. The native log is shown when both are done.
 nice -n 19 bash -c "$(declare -f native_test); native_test" >target/native-tests.log 2>&1 &
 native_tests=$!
 
-step "end-to-end tests (playwright-core, headless Chromium)"
+step "the other end-to-end tests (playwright-core, headless Chromium)"
 # One file at a time: the pages compute on both cores (measured: two files at a time made
-# the suite slower here, 8.9 min against 8.1-8.7), and the map file times the main thread.
-e2e_status=0
-node --test --test-concurrency=1 tests/e2e/ || e2e_status=$?
+# the suite slower here, 8.9 min against 8.1-8.7).
+others=()
+for f in tests/e2e/*.test.mjs; do
+  [[ " ${CLOCK_CHECKED[*]} " == *" $f "* ]] || others+=("$f")
+done
+node --test --test-concurrency=1 "${others[@]}" || e2e_status=$?
 
 step "native tests: their output"
 native_status=0
