@@ -725,6 +725,101 @@ fn fine_stage_with_variational_matrix_ends_the_family_as_central_differences() {
     }
 }
 
+/// Issue 15 item 1: where the variational stage names the singular force balance with its
+/// last orbit far from contact loss (n_min at least `FAR_FROM_CONTACT_LOSS`), its verdict
+/// is kept without the central differences (`decisive_end`): on the coverage sample's
+/// index 7853 (eta 1.77, the margin 0.149 named by its extrapolation, n_min 0.52) the
+/// central differences alone end the family the same way, at the same eta (within
+/// [`SAME_END`]), their last orbit also far from contact loss. About 1.3 s of CPU.
+#[test]
+fn variational_verdict_far_from_contact_loss_is_the_central_differences_one() {
+    use bristlebot::orbit::integrated::{
+        contact_orbit_by_shooting_with, ContactOrbitError, FineStage, FAR_FROM_CONTACT_LOSS,
+    };
+    /// The largest relative difference allowed between the two last orbits' eta.
+    const SAME_END: f64 = 1e-3;
+    let (bot, drive) = sample_point(7853);
+    let g = Groups::new(&bot, drive.freq_hz, drive.eta(&bot).unwrap());
+    let ends = [FineStage::VariationalFirst, FineStage::CentralDifferences].map(|fine| {
+        match contact_orbit_by_shooting_with(&g, fine) {
+            Err(ContactOrbitError::Solve(SolveError::ForceBalanceSingular {
+                eta_reached,
+                n_min,
+                ..
+            })) => (eta_reached, n_min),
+            other => panic!("{fine:?}: {other:?}"),
+        }
+    });
+    let [(eta_v, n_min_v), (eta_c, n_min_c)] = ends;
+    assert!(
+        (eta_v - eta_c).abs() <= SAME_END * eta_c,
+        "eta {eta_v} and {eta_c}"
+    );
+    assert!(
+        n_min_v >= FAR_FROM_CONTACT_LOSS && n_min_c >= FAR_FROM_CONTACT_LOSS,
+        "n_min {n_min_v}, {n_min_c}"
+    );
+}
+
+/// Issue 15 item 1: where the family of orbits in contact ends near both boundaries at
+/// once and the variational stage's verdict is not decisive, the central differences
+/// get a budget of RK4 steps (`FINE_CENTRAL_DIFFERENCES_RK4_STEPS`); on the coverage
+/// sample's index 6930 (eta 1.50) it runs out (they needed about 1.9 s of CPU to name
+/// contact loss at eta 1.1809), and `point` says so: `not_converged`, its message naming
+/// the budget and what the variational stage found. About 1.2 s of CPU.
+#[test]
+fn central_differences_out_of_budget_are_named() {
+    use bristlebot::orbit::integrated::{
+        contact_orbit_by_shooting, ContactOrbitError, FINE_CENTRAL_DIFFERENCES_RK4_STEPS,
+    };
+    let (bot, drive) = sample_point(6930);
+    let g = Groups::new(&bot, drive.freq_hz, drive.eta(&bot).unwrap());
+    match contact_orbit_by_shooting(&g) {
+        Err(ContactOrbitError::FineBudgetSpent {
+            rk4_steps,
+            max_rk4_steps,
+            eta_reached,
+            variational,
+            ..
+        }) => {
+            assert_eq!(max_rk4_steps, FINE_CENTRAL_DIFFERENCES_RK4_STEPS);
+            assert!(rk4_steps >= max_rk4_steps, "{rk4_steps}");
+            assert!(eta_reached > 1.1 && eta_reached < g.eta, "{eta_reached}");
+            assert!(
+                matches!(
+                    *variational,
+                    ContactOrbitError::Solve(SolveError::ForceBalanceSingular { .. })
+                ),
+                "{variational}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    let (mut report, _) = evaluate_point(&bot, &drive, None).unwrap();
+    complete_regime(&mut report, &bot, None);
+    let message = report.full.message.clone().unwrap_or_default();
+    assert_eq!(report.full.status, FullStatus::NotConverged, "{message}");
+    assert!(message.contains("ran out of its budget"), "{message}");
+}
+
+/// Issue 15 item 1: the reference collocation's budget of LU work bounds a Newton solve
+/// too, not only the levels it starts: on the coverage sample's index 2344 (eta 1.60) the
+/// solve that used to spend 11.4 factorisations' worth (a failing Newton solve at K = 248
+/// started with 5.9 spent) stops within the budget and its overshoot (`OVERSHOOT_WORK`),
+/// and says so. About 0.8 s of CPU.
+#[test]
+fn collocation_stops_within_its_budget_of_lu_work() {
+    use bristlebot::orbit::collocation::OVERSHOOT_WORK;
+    let (bot, drive) = sample_point(2344);
+    let g = Groups::new(&bot, drive.freq_hz, drive.eta(&bot).unwrap());
+    match periodic_orbit(&g, None) {
+        Err(SolveError::WorkBudgetExhausted { work, max_work, .. }) => {
+            assert!(work <= max_work + OVERSHOOT_WORK, "{work} of {max_work}")
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
 /// Index 5846 of the coverage sample (k 9.97 mN·m, alpha 60.4°, M 55.5 g, L 5.8 mm, mu
 /// 10.46 s/m, 11.88 Hz, eta 0.271), not converged on main: the family of orbits in contact
 /// from rest folds back at eta ≈ 0.0477 (a stable orbit, n_min 0.19, whose Floquet

@@ -25,8 +25,8 @@ use crate::numerics::rk4;
 use crate::orbit::floquet::{eigenvalues_3x3, monodromy, Multiplier};
 use crate::orbit::hybrid::flow::steps_per_period;
 use crate::orbit::shooting::{
-    shoot_with, shooting_continued_with, PeriodJacobian, ShootingOrbit, ShootingStalled,
-    MAX_SHOOTING_ITERATIONS, MIN_SHOOTING_STEP,
+    shoot_with, shooting_continued_charged, PeriodJacobian, Rk4Budget, ShootingOrbit,
+    ShootingStalled, MAX_SHOOTING_ITERATIONS, MIN_SHOOTING_STEP,
 };
 use std::f64::consts::TAU;
 use std::fmt;
@@ -210,6 +210,24 @@ pub enum ContactOrbitError {
         /// The last orbit's state (theta, p, w) at tau = 0 (where the hybrid model starts).
         state: [f64; 3],
     },
+    /// Where the variational stage at [`FINE_STEPS`] stalls near both boundaries at once
+    /// (its verdict not decisive, see [`FineStage::VariationalFirst`]), the central
+    /// differences that decide there ran out of their budget of RK4 steps
+    /// ([`FINE_CENTRAL_DIFFERENCES_RK4_STEPS`]) before they stalled or reached the
+    /// target: a bound on the cost (issue 15 item 1), not a verdict on the model.
+    FineBudgetSpent {
+        /// RK4 steps the central differences spent.
+        rk4_steps: usize,
+        /// Their budget.
+        max_rk4_steps: usize,
+        /// The eta of their last orbit (where the variational stage stalled, if they
+        /// solved none).
+        eta_reached: f64,
+        /// The eta asked for.
+        eta_target: f64,
+        /// What the variational stage named (not decisive there).
+        variational: Box<ContactOrbitError>,
+    },
 }
 
 impl fmt::Display for ContactOrbitError {
@@ -230,6 +248,21 @@ impl fmt::Display for ContactOrbitError {
                  there: the nearest is {:.4}{:+.4}i at eta = {eta_reached:.6}, where n_min = \
                  {n_min:.4}), so none of its orbits exists at these settings",
                 multiplier.re, multiplier.im
+            ),
+            ContactOrbitError::FineBudgetSpent {
+                rk4_steps,
+                max_rk4_steps,
+                eta_reached,
+                eta_target,
+                variational,
+            } => write!(
+                f,
+                "where the family of orbits in contact ends near both boundaries at once \
+                 (contact loss and the singular force balance), the continuation at \
+                 {FINE_STEPS} RK4 steps a period with central differences ran out of its \
+                 budget ({rk4_steps} of {max_rk4_steps} RK4 steps) at eta = \
+                 {eta_reached:.6} (of {eta_target:.6} asked), so which boundary ends it is \
+                 not decided (the variational equations' continuation: {variational})"
             ),
         }
     }
@@ -296,7 +329,14 @@ pub fn contact_orbit_by_shooting_with(
         })?
         .theta_e;
     let coarse_steps = steps_per_period(&m, theta_e).min(MAX_COARSE_STEPS);
-    let coarse = match continued_with_restarts(g, coarse_steps, None, PeriodJacobian::Variational) {
+    let mut unbounded = Rk4Budget::UNBOUNDED;
+    let coarse = match continued_with_restarts(
+        g,
+        coarse_steps,
+        None,
+        PeriodJacobian::Variational,
+        &mut unbounded,
+    ) {
         Ok(o) => o,
         Err(stalled) => {
             let verdict = end_of_family(g, coarse_steps, &stalled);
@@ -329,8 +369,8 @@ fn fine_continuation(
     last: (ShootingOrbit, f64),
     fine: FineStage,
 ) -> Result<ShootingOrbit, ContactOrbitError> {
-    let continued = |jacobian| {
-        continued_with_restarts(g, FINE_STEPS, Some(last), jacobian).map_err(|stalled| {
+    let continued = |jacobian, budget: &mut Rk4Budget| {
+        continued_with_restarts(g, FINE_STEPS, Some(last), jacobian, budget).map_err(|stalled| {
             let verdict = end_of_family(g, FINE_STEPS, &stalled);
             (verdict, stalled)
         })
@@ -338,24 +378,60 @@ fn fine_continuation(
     let named = |(verdict, stalled): (Option<ContactOrbitError>, Box<ShootingStalled>)| {
         verdict.unwrap_or(ContactOrbitError::Solve(stalled.error))
     };
-    match fine {
-        FineStage::CentralDifferences => {}
-        FineStage::Variational => return continued(PeriodJacobian::Variational).map_err(named),
-        FineStage::VariationalFirst => match continued(PeriodJacobian::Variational) {
-            Ok(o) => return Ok(o),
-            Err((Some(verdict), stalled)) if decisive_end(g, &verdict, &stalled) => {
-                return Err(verdict)
+    let mut unbounded = Rk4Budget::UNBOUNDED;
+    let variational = match fine {
+        FineStage::CentralDifferences => {
+            return continued(PeriodJacobian::CentralDifferences, &mut unbounded).map_err(named)
+        }
+        FineStage::Variational => {
+            return continued(PeriodJacobian::Variational, &mut unbounded).map_err(named)
+        }
+        FineStage::VariationalFirst => {
+            match continued(PeriodJacobian::Variational, &mut unbounded) {
+                Ok(o) => return Ok(o),
+                Err((Some(verdict), stalled)) if decisive_end(g, &verdict, &stalled) => {
+                    return Err(verdict)
+                }
+                Err(not_decisive) => (named(not_decisive.clone()), not_decisive.1.last),
             }
-            Err(_) => {}
-        },
+        }
+    };
+    let mut budget = Rk4Budget::new(FINE_CENTRAL_DIFFERENCES_RK4_STEPS);
+    match continued(PeriodJacobian::CentralDifferences, &mut budget) {
+        Err((_, stalled)) if stalled.budget_spent => {
+            let (verdict, variational_last) = variational;
+            let eta_reached = stalled
+                .last
+                .or(variational_last)
+                .map_or(0.0, |(_, eta)| eta);
+            Err(ContactOrbitError::FineBudgetSpent {
+                rk4_steps: budget.spent,
+                max_rk4_steps: budget.max,
+                eta_reached,
+                eta_target: g.eta,
+                variational: Box::new(verdict),
+            })
+        }
+        other => other.map_err(named),
     }
-    continued(PeriodJacobian::CentralDifferences).map_err(named)
 }
+
+/// The RK4 steps the central differences at [`FINE_STEPS`] get where the variational
+/// stage's verdict is not decisive ([`FineStage::VariationalFirst`]): 12 of their Newton
+/// iterations (7 periods each). On the 10,000-point coverage sample (`tests/edges.rs`)
+/// they run at one point (index 6930, near both boundaries at once), where they spent
+/// about 1.9 s of CPU before naming contact loss; within this budget (about 0.2 s) they
+/// do not get there, and the point is reported not converged with the reason.
+pub const FINE_CENTRAL_DIFFERENCES_RK4_STEPS: usize = 12 * 7 * FINE_STEPS;
 
 /// Whether `verdict` on a continuation that `stalled` at [`FINE_STEPS`] names the end of
 /// the family without depending on the Newton path: a fold, or a last orbit near exactly
 /// the boundary named (n_min below [`NEAR_CONTACT_LOSS`] with the margin at least
-/// [`SINGULAR_MARGIN`] for contact loss, the reverse for the singular force balance).
+/// [`SINGULAR_MARGIN`] for contact loss, the reverse for the singular force balance), or
+/// the singular force balance named with the last orbit far from contact loss (n_min at
+/// least [`FAR_FROM_CONTACT_LOSS`]): only that boundary is ahead, so the label does not
+/// depend on where a Newton path stalls (on the coverage sample's index 7853, n_min 0.52
+/// and the margin 0.149 named by its extrapolation, both matrices stall at the same orbit).
 fn decisive_end(g: &Groups, verdict: &ContactOrbitError, stalled: &ShootingStalled) -> bool {
     let Some((last, eta)) = stalled.last else {
         return false;
@@ -369,11 +445,16 @@ fn decisive_end(g: &Groups, verdict: &ContactOrbitError, stalled: &ShootingStall
         ContactOrbitError::Fold { .. } => true,
         ContactOrbitError::Solve(SolveError::ContactLost { .. }) => near_lost && !near_singular,
         ContactOrbitError::Solve(SolveError::ForceBalanceSingular { .. }) => {
-            near_singular && !near_lost
+            (near_singular && !near_lost) || here.n_min >= FAR_FROM_CONTACT_LOSS
         }
-        ContactOrbitError::Solve(_) => false,
+        ContactOrbitError::Solve(_) | ContactOrbitError::FineBudgetSpent { .. } => false,
     }
 }
+
+/// A last orbit with n_min at least this (five times [`NEAR_CONTACT_LOSS`]) is far from
+/// contact loss: where the singular force balance is named there, it is the only boundary
+/// ahead ([`decisive_end`]).
+pub const FAR_FROM_CONTACT_LOSS: f64 = 5.0 * NEAR_CONTACT_LOSS;
 
 /// The orbit of `g` polished from `y0` by RK4 shooting at [`FINE_STEPS`] steps a period,
 /// its Newton matrix from the variational equations ([`PeriodJacobian::Variational`]:
@@ -398,6 +479,7 @@ fn continued_with_restarts(
     steps: usize,
     mut start: Option<(ShootingOrbit, f64)>,
     jacobian: PeriodJacobian,
+    budget: &mut Rk4Budget,
 ) -> Result<ShootingOrbit, Box<ShootingStalled>> {
     let mut reached: Option<f64> = None;
     // The amplitude the continuation heads for: g's, or nearer after a restart that made
@@ -405,14 +487,16 @@ fn continued_with_restarts(
     let mut heading = g.eta;
     let (mut restarts, mut restarts_from_rest) = (0, 0);
     loop {
-        let stalled = match shooting_continued_with(
+        let stalled = match shooting_continued_charged(
             &g.with_eta(heading),
             steps,
             start.take(),
             STEP_ITERATIONS,
             jacobian,
+            budget,
         ) {
             Ok(o) if heading == g.eta => return Ok(o),
+            Err(stalled) if stalled.budget_spent => return Err(stalled),
             Ok(o) => {
                 start = Some((o, heading));
                 heading = g.eta;

@@ -102,14 +102,17 @@ pub fn one_period(m: &Model, y0: [f64; 3], steps: usize) -> ([f64; 3], f64, f64)
 /// central differences. `steps` outside [`MIN_SHOOTING_STEPS`] to [`MAX_SHOOTING_STEPS`]
 /// is a [`SolveError::Param`] error; no loaded equilibrium is [`SolveError::NoStartingGuess`].
 pub fn periodic_orbit_shooting(g: &Groups, steps: usize) -> Result<ShootingOrbit, SolveError> {
-    shoot_linear(g, steps, PeriodJacobian::CentralDifferences)
+    let mut budget = Rk4Budget::UNBOUNDED;
+    shoot_linear(g, steps, PeriodJacobian::CentralDifferences, &mut budget)
 }
 
-/// As [`periodic_orbit_shooting`], with the Newton matrix from `jacobian`.
+/// As [`periodic_orbit_shooting`], with the Newton matrix from `jacobian`, its RK4 steps
+/// charged to `budget`.
 fn shoot_linear(
     g: &Groups,
     steps: usize,
     jacobian: PeriodJacobian,
+    budget: &mut Rk4Budget,
 ) -> Result<ShootingOrbit, SolveError> {
     check_steps(steps)?;
     let fo = loaded_first_order(g).ok_or(SolveError::NoStartingGuess {
@@ -122,7 +125,7 @@ fn shoot_linear(
         -g.eta * fo.theta.im,
         g.eta * fo.w.re,
     ];
-    shoot_with(g, steps, start, MAX_SHOOTING_ITERATIONS, jacobian)
+    shoot_charged(g, steps, start, MAX_SHOOTING_ITERATIONS, jacobian, budget)
 }
 
 /// Shooting continued in eta: solves at a rising sequence of amplitudes up to g.eta, each
@@ -145,6 +148,41 @@ pub struct ShootingStalled {
     pub error: SolveError,
     /// The orbit at the largest eta reached, and that eta.
     pub last: Option<(ShootingOrbit, f64)>,
+    /// Whether it stopped because its [`Rk4Budget`] was spent (`error` is then the
+    /// continuation's state at that moment, not a stall).
+    pub budget_spent: bool,
+}
+
+/// RK4 steps spent by shooting and the most allowed: a bound on its cost that does not
+/// depend on the machine. A step of the variational system (12-dimensional) counts as
+/// one, as does a step of the model's (3-dimensional): a Newton iteration with central
+/// differences costs 7 periods of steps, one with the variational matrix 1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Rk4Budget {
+    /// RK4 steps spent so far.
+    pub spent: usize,
+    /// The most RK4 steps allowed (`usize::MAX`: unbounded).
+    pub max: usize,
+}
+
+impl Rk4Budget {
+    /// A budget of `max` RK4 steps, none spent.
+    pub const fn new(max: usize) -> Self {
+        Rk4Budget { spent: 0, max }
+    }
+
+    /// No bound.
+    pub const UNBOUNDED: Rk4Budget = Rk4Budget::new(usize::MAX);
+
+    /// Whether the steps allowed are spent.
+    pub fn is_spent(&self) -> bool {
+        self.spent >= self.max
+    }
+
+    /// Count `steps` more RK4 steps.
+    fn charge(&mut self, steps: usize) {
+        self.spent = self.spent.saturating_add(steps);
+    }
 }
 
 /// As [`periodic_orbit_shooting_continued`], continued from `start` (an orbit already
@@ -185,9 +223,29 @@ pub fn shooting_continued_with(
     max_iterations: usize,
     jacobian: PeriodJacobian,
 ) -> Result<ShootingOrbit, Box<ShootingStalled>> {
-    let stalled = |error| Box::new(ShootingStalled { error, last: None });
+    let mut budget = Rk4Budget::UNBOUNDED;
+    shooting_continued_charged(g, steps, start, max_iterations, jacobian, &mut budget)
+}
+
+/// As [`shooting_continued_with`], its RK4 steps charged to `budget`: once it is spent
+/// the continuation stops before its next step ([`ShootingStalled::budget_spent`]).
+pub fn shooting_continued_charged(
+    g: &Groups,
+    steps: usize,
+    start: Option<(ShootingOrbit, f64)>,
+    max_iterations: usize,
+    jacobian: PeriodJacobian,
+    budget: &mut Rk4Budget,
+) -> Result<ShootingOrbit, Box<ShootingStalled>> {
+    let stalled = |error| {
+        Box::new(ShootingStalled {
+            error,
+            last: None,
+            budget_spent: false,
+        })
+    };
     if start.is_none() {
-        match shoot_linear(g, steps, jacobian) {
+        match shoot_linear(g, steps, jacobian, budget) {
             Ok(o) => return Ok(o),
             Err(e @ (SolveError::Param(_) | SolveError::NoStartingGuess { .. })) => {
                 return Err(stalled(e))
@@ -204,12 +262,17 @@ pub fn shooting_continued_with(
     let mut step = 0.25;
     let mut iterations = 0;
     let eta_at = |s: f64| eta_start + (g.eta - eta_start) * s;
+    let mut budget_spent = false;
     while step >= MIN_SHOOTING_STEP {
+        if budget.is_spent() {
+            budget_spent = true;
+            break;
+        }
         let s = (reached + step).min(1.0);
         let gs = g.with_eta(eta_at(s));
         let attempt = match &last {
-            Some(o) => shoot_with(&gs, steps, o.y0, max_iterations, jacobian),
-            None => shoot_linear(&gs, steps, jacobian),
+            Some(o) => shoot_charged(&gs, steps, o.y0, max_iterations, jacobian, budget),
+            None => shoot_linear(&gs, steps, jacobian, budget),
         };
         match attempt {
             Ok(o) if s >= 1.0 => return Ok(o),
@@ -233,6 +296,7 @@ pub fn shooting_continued_with(
             harmonics: 0,
         },
         last: last.map(|o| (o, eta_reached)),
+        budget_spent,
     }))
 }
 
@@ -330,11 +394,35 @@ pub fn shoot_with(
     max_iterations: usize,
     jacobian: PeriodJacobian,
 ) -> Result<ShootingOrbit, SolveError> {
+    let mut budget = Rk4Budget::UNBOUNDED;
+    shoot_charged(g, steps, start, max_iterations, jacobian, &mut budget)
+}
+
+/// RK4 steps of one Newton iteration on the period map at `steps` a period with the
+/// matrix from `jacobian` (the residual's period included).
+fn iteration_steps(steps: usize, jacobian: PeriodJacobian) -> usize {
+    match jacobian {
+        PeriodJacobian::CentralDifferences => 7 * steps,
+        PeriodJacobian::Variational => steps,
+    }
+}
+
+/// As [`shoot_with`], its RK4 steps charged to `budget` (which does not stop it: the
+/// callers check the budget between solves).
+pub fn shoot_charged(
+    g: &Groups,
+    steps: usize,
+    start: [f64; 3],
+    max_iterations: usize,
+    jacobian: PeriodJacobian,
+    budget: &mut Rk4Budget,
+) -> Result<ShootingOrbit, SolveError> {
     check_steps(steps)?;
     let m = Model::new(g);
     let mut y = start;
     let mut res = f64::NAN;
     for iteration in 1..=max_iterations {
+        budget.charge(iteration_steps(steps, jacobian));
         let (r, mut jac) = residual_and_jacobian(&m, y, steps, jacobian);
         res = r.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         if !res.is_finite() {
@@ -357,6 +445,7 @@ pub fn shoot_with(
         }
         let step = dy.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         if step <= 1e-12 * (1.0 + y[0].abs()) {
+            budget.charge(steps);
             let (end, mean_w, n_min) = one_period(&m, y, steps);
             let residual = (0..3).fold(0.0_f64, |a, i| a.max((end[i] - y[i]).abs()));
             return Ok(ShootingOrbit {

@@ -71,6 +71,15 @@ pub const POINT_CONTINUATION_RK4_STEPS: usize = 3_000_000;
 /// touchdown, after 0.1-0.9 s of CPU).
 pub const PAST_CONTACT_LOSS_CONTINUATION_RK4_STEPS: usize = 0;
 
+/// The RK4 steps that the hybrid model's continuation in eta gets past a fold of the
+/// family of orbits in contact ([`complete_not_converged`], from the family's last orbit):
+/// none, the direct attempt's verdict stands. On the 10,000-point coverage sample
+/// (docs/MODEL.md, "Effort budgets") the family folds back at 4 points: at 2 the direct
+/// attempt finds the motion (hopping; no continuation step spent), at the other 2 the
+/// continuation (4 million steps, up to about 1 s of CPU) found none and ended with the
+/// direct attempt's reason (a singular touchdown, the singular force balance).
+pub const PAST_FOLD_CONTINUATION_RK4_STEPS: usize = 0;
+
 /// The state (theta, p, w) at tau = 0 of the collocation orbit allowing contact loss,
 /// the hybrid model's first start (docs/MODEL.md, "Hopping: the hybrid model"), its LU
 /// work bounded by `max_work`.
@@ -280,7 +289,8 @@ fn leave_folded_family(
     state: State,
     collocation: &str,
 ) -> Integrated {
-    let motion = hybrid_attractor_continued_within(g, Some(state), MAX_CONTINUATION_RK4_STEPS).0;
+    let motion =
+        hybrid_attractor_continued_within(g, Some(state), PAST_FOLD_CONTINUATION_RK4_STEPS).0;
     let in_contact = motion
         .as_ref()
         .ok()

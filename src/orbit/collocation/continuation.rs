@@ -136,6 +136,7 @@ impl Branch {
     /// or the step falls below [`MIN_STEP`] ([`SolveError::ContinuationStalled`]).
     fn retreat(&mut self, e: &SolveError, effort: Effort) -> Result<(), SolveError> {
         if matches!(e, SolveError::NotConverged { harmonics, .. } if *harmonics >= effort.max_harmonics)
+            || matches!(e, SolveError::HarmonicsExhausted { .. })
         {
             self.unresolved += 1;
         }
@@ -231,6 +232,15 @@ pub(super) fn continue_in_eta(
                 branch.advance(gs.eta, balance, x);
             }
             Err(SolveError::ContactLost { .. }) => return Err(lost()),
+            Err(SolveError::WorkBudgetExhausted { work, max_work, .. }) => {
+                return Err(branch.stopped(SolveError::WorkBudgetExhausted {
+                    work,
+                    max_work,
+                    eta_reached: branch.eta_reached(),
+                    harmonics: branch.harmonics(),
+                    iterations: branch.iterations,
+                }))
+            }
             Err(e) => branch.retreat(&e, effort)?,
         }
     }

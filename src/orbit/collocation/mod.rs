@@ -36,6 +36,7 @@ mod workspace;
 mod tests;
 
 pub use crate::orbit::effort::{Effort, INTERACTIVE_TAIL_TOLERANCE, MAX_HARMONICS, TAIL_TOLERANCE};
+pub use refinement::OVERSHOOT_WORK;
 pub use workspace::Workspaces;
 
 use continuation::{continue_in_eta, mirror};

@@ -76,13 +76,18 @@ pub(super) enum NewtonFailure {
     Singular { iteration: usize },
     /// The equations could not be evaluated at the iterate of `iteration` (0: the start).
     LeftDomain { iteration: usize },
+    /// The next exact step needs an LU factorisation past the most the caller allows (the
+    /// solve's budget of LU work, [`crate::orbit::effort::Effort::max_work`]): `residual`
+    /// at the last accepted iterate, after `iterations`.
+    WorkSpent { residual: f64, iterations: usize },
 }
 
 impl NewtonFailure {
     /// Newton iterations spent before the failure.
     pub(super) fn iterations(&self) -> usize {
         match *self {
-            NewtonFailure::Stopped { iterations, .. } => iterations,
+            NewtonFailure::Stopped { iterations, .. }
+            | NewtonFailure::WorkSpent { iterations, .. } => iterations,
             NewtonFailure::Singular { iteration } | NewtonFailure::LeftDomain { iteration } => {
                 iteration
             }
@@ -101,7 +106,7 @@ pub(super) fn newton(
     x: Unknowns,
     observe: impl FnMut(f64),
 ) -> Result<Converged, NewtonFailure> {
-    newton_with(ws, m, theta_e, x, Steps::Exact, observe)
+    newton_with(ws, m, theta_e, x, Steps::Exact, usize::MAX, observe)
 }
 
 /// What the workspace's Newton matrix holds at the start of an iteration.
@@ -124,12 +129,15 @@ enum Factors {
 /// is as strict either way: residual <= [`RESIDUAL_TOLERANCE`] and a last step below
 /// [`STEP_TOLERANCE`] (exact, error ~ its square), or a chord step whose contraction
 /// leaves an error below [`CHORD_ERROR_TOLERANCE`], or the exact step's rounding floor.
+/// At most `max_factorisations` LU factorisations are made: an exact step that needs one
+/// more stops the solve ([`NewtonFailure::WorkSpent`]).
 pub(super) fn newton_with(
     ws: &mut Workspace,
     m: &Model,
     theta_e: f64,
     x: Unknowns,
     steps: Steps,
+    max_factorisations: usize,
     observe: impl FnMut(f64),
 ) -> Result<Converged, NewtonFailure> {
     let max_iterations = if steps == Steps::Chord {
@@ -138,6 +146,7 @@ pub(super) fn newton_with(
         MAX_NEWTON_ITERATIONS
     };
     let mut newton = Iterate::start(ws, m, theta_e, x, steps, observe)?;
+    newton.factorisations_left = max_factorisations;
     for iteration in 1..=max_iterations {
         if let Some(done) = newton.iteration(iteration)? {
             return Ok(newton.converged(done));
@@ -277,6 +286,8 @@ struct Iterate<'a, O: FnMut(f64)> {
     factors: Factors,
     /// Broyden updates of the kept factors (chord steps only).
     broyden: Broyden,
+    /// LU factorisations still allowed (see [`newton_with`]).
+    factorisations_left: usize,
     observe: O,
 }
 
@@ -317,6 +328,7 @@ impl<'a, O: FnMut(f64)> Iterate<'a, O> {
             slow: 0,
             factors,
             broyden: Broyden::default(),
+            factorisations_left: usize::MAX,
             observe,
         })
     }
@@ -460,8 +472,17 @@ impl<'a, O: FnMut(f64)> Iterate<'a, O> {
     fn exact_step(&mut self, iteration: usize) -> Result<Option<Done>, NewtonFailure> {
         // Any LU failure here is a singular (or numerically singular) Newton matrix: the
         // dimensions always match, 2N for both.
-        if self.factors == Factors::Unfactored && self.ws.factor().is_err() {
-            return Err(NewtonFailure::Singular { iteration });
+        if self.factors == Factors::Unfactored {
+            if self.factorisations_left == 0 {
+                return Err(NewtonFailure::WorkSpent {
+                    residual: self.res,
+                    iterations: iteration - 1,
+                });
+            }
+            self.factorisations_left -= 1;
+            if self.ws.factor().is_err() {
+                return Err(NewtonFailure::Singular { iteration });
+            }
         }
         let Some(step) = self.newton_step() else {
             return Err(NewtonFailure::Singular { iteration });

@@ -144,6 +144,8 @@ pub(super) fn solve_refined(
     effort: Effort,
 ) -> Result<Refined, SolveError> {
     let m = Model::new(g);
+    // The previous level's harmonics and spectral tail (for the forecast).
+    let mut previous: Option<(usize, f64)> = None;
     loop {
         let n = x.len();
         let k = n / 2;
@@ -157,7 +159,16 @@ pub(super) fn solve_refined(
             });
         }
         let steps = workspaces.steps();
-        let result = newton_with(workspaces.get(n), &m, theta_e, x, steps, |_| {});
+        let work_left = effort.max_work + OVERSHOOT_WORK - workspaces.solve_work();
+        let ws = workspaces.get(n);
+        // The factorisations that fit in what is left of the budget and its overshoot
+        // (all, without a budget).
+        let max_factorisations = if work_left.is_finite() {
+            (work_left / ws.factorisation_work()).floor() as usize
+        } else {
+            usize::MAX
+        };
+        let result = newton_with(ws, &m, theta_e, x, steps, max_factorisations, |_| {});
         let c = result.map_err(|failure| {
             *iterations += failure.iterations();
             match failure {
@@ -171,6 +182,13 @@ pub(super) fn solve_refined(
                     iteration,
                 },
                 NewtonFailure::LeftDomain { iteration } => SolveError::LeftDomain { iteration },
+                NewtonFailure::WorkSpent { .. } => SolveError::WorkBudgetExhausted {
+                    work: workspaces.solve_work(),
+                    max_work: effort.max_work,
+                    eta_reached: 0.0,
+                    harmonics: k,
+                    iterations: *iterations,
+                },
             }
         })?;
         *iterations += c.iterations;
@@ -195,7 +213,69 @@ pub(super) fn solve_refined(
                 harmonics: k,
             });
         }
+        if needs_more_harmonics(previous, (k, tail), effort) {
+            return Err(SolveError::HarmonicsExhausted {
+                eta_reached: 0.0,
+                eta_target: g.eta,
+                harmonics: effort.max_harmonics,
+                iterations: *iterations,
+            });
+        }
+        previous = Some((k, tail));
         x =
             c.x.resampled(2 * next_harmonics(k, effort.max_harmonics) + 1, 1.0);
     }
+}
+
+/// How far past the solve's budget of LU work ([`Effort::max_work`]) a Newton solve
+/// started within it may go, in factorisations of the largest grid's matrix, before it
+/// stops ([`SolveError::WorkBudgetExhausted`]): an orbit converging on the top grids can
+/// take 6 Newton iterations there (on the coverage sample's index 6998, from 1.7 to 7.7
+/// at K = 256, an orbit found only so), while a Newton solve that fails there took up to
+/// 5.4 past the budget (index 2344, from 5.9 to 11.4 at K = 248).
+pub const OVERSHOOT_WORK: f64 = 2.0;
+
+/// The spectral tail is forecast from this many harmonics on ([`needs_more_harmonics`]):
+/// the next levels cost 0.5 factorisations of the largest grid's matrix and more.
+pub(super) const FORECAST_FROM_HARMONICS: usize = 108;
+
+/// The forecast tail at the most harmonics must exceed the effort's tail this many times
+/// for the ladder to stop early ([`needs_more_harmonics`]).
+pub(super) const FORECAST_MARGIN: f64 = 10.0;
+
+/// Whether the orbit, converged at `k` harmonics with spectral tail `tail` and at the
+/// level before with `previous` (its harmonics and tail), needs more harmonics than the
+/// effort allows: the tail, extrapolated geometrically in k from the two levels to the
+/// effort's most harmonics, still above [`FORECAST_MARGIN`] times the effort's tail
+/// (from [`FORECAST_FROM_HARMONICS`] on). The decay of these spectra slows as k grows
+/// (on the coverage sample's costliest points the slope of log tail falls by 5-10% a
+/// level), so the forecast is optimistic and the rule errs towards climbing: it saves
+/// the largest levels' Newton solves (0.5-1 factorisation of the largest grid each
+/// iteration) where the top rung cannot pass anyway.
+pub(super) fn needs_more_harmonics(
+    previous: Option<(usize, f64)>,
+    (k, tail): (usize, f64),
+    effort: Effort,
+) -> bool {
+    if k < FORECAST_FROM_HARMONICS {
+        return false;
+    }
+    forecast_tail(previous, (k, tail), effort.max_harmonics)
+        .is_some_and(|forecast| forecast > FORECAST_MARGIN * effort.tail)
+}
+
+/// The spectral tail at `max_harmonics`, extrapolated geometrically in the harmonics from
+/// two levels' (harmonics, tail): `previous` and the current one. None unless the tail
+/// decays from the one to the other.
+fn forecast_tail(
+    previous: Option<(usize, f64)>,
+    (k, tail): (usize, f64),
+    max_harmonics: usize,
+) -> Option<f64> {
+    let (k0, tail0) = previous?;
+    if !(tail0 > tail && tail > 0.0 && k > k0) {
+        return None;
+    }
+    let slope = (tail0 / tail).ln() / (k - k0) as f64;
+    Some(tail * (-slope * max_harmonics.saturating_sub(k) as f64).exp())
 }

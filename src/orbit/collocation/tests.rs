@@ -1,13 +1,17 @@
 //! Unit tests of the collocation solver's parts: Newton's step, the harmonic ladder and the spectral tail.
 
-use super::newton::{newton, NewtonFailure};
-use super::refinement::{next_harmonics, spectral_tail};
+use super::newton::{newton, newton_with, NewtonFailure};
+use super::refinement::{
+    needs_more_harmonics, next_harmonics, spectral_tail, FORECAST_FROM_HARMONICS, FORECAST_MARGIN,
+};
+use super::workspace::Steps;
 use super::workspace::{Unknowns, Workspaces};
 use super::{check_groups, periodic_orbit, INITIAL_HARMONICS, MAX_HARMONICS};
 use crate::model::groups::Groups;
 use crate::model::params::BotParams;
 use crate::model::rhs::Model;
 use crate::numerics::fourier::grid;
+use crate::orbit::effort::Effort;
 
 /// Residuals above this are far from rounding (the residual of an exact solution evaluates
 /// to ~1e-16 to 1e-14 here): only steps that land above it show the convergence order,
@@ -252,4 +256,102 @@ fn spectral_tail_of_rounding_noise_is_zero() {
         w: tau.iter().map(|t| 0.1 * t.sin()).collect(),
     };
     assert_eq!(spectral_tail(&clean), 0.0);
+}
+
+/// Newton allowed no LU factorisation stops before its first exact step, with the
+/// residual at the start, and makes none (the solve's budget of LU work holds within a
+/// level, not only between levels); allowed them all, it converges as before.
+#[test]
+fn newton_stops_at_its_factorisation_bound() {
+    let g = Groups::new(&BotParams::default(), 14.0, 0.1);
+    let theta_e = check_groups(&g).unwrap();
+    let o = periodic_orbit(&g, None).unwrap();
+    let x = Unknowns {
+        dtheta: o.theta.iter().map(|t| t - o.theta_e).collect(),
+        w: o.w.iter().map(|w| w + 1e-3).collect(),
+    };
+    let n = x.len();
+    let m = Model::new(&g);
+    let mut workspaces = Workspaces::new();
+    let before = workspaces.factorisation_work();
+    let stopped = newton_with(
+        workspaces.get(n),
+        &m,
+        theta_e,
+        x.clone(),
+        Steps::Exact,
+        0,
+        |_| {},
+    );
+    match stopped {
+        Err(NewtonFailure::WorkSpent {
+            residual,
+            iterations: 0,
+        }) => assert!(residual > 1e-4, "{residual}"),
+        other => panic!("{:?}", other.map(|c| c.iterations)),
+    }
+    assert_eq!(workspaces.factorisation_work(), before);
+    let converged = newton_with(
+        workspaces.get(n),
+        &m,
+        theta_e,
+        x,
+        Steps::Exact,
+        usize::MAX,
+        |_| {},
+    );
+    assert!(converged.is_ok_and(|c| c.residual <= super::RESIDUAL_TOLERANCE));
+}
+
+/// The harmonic ladder stops early only where the spectral tail, extrapolated
+/// geometrically from the last two levels to the most harmonics, stays above
+/// [`FORECAST_MARGIN`] times the tolerance, and only from [`FORECAST_FROM_HARMONICS`] on:
+/// on the coverage sample's index 3996 (eta 0.552: tails 5.7e-5 at K = 108 and 9.0e-6 at
+/// 164, forecast 4e-7 at 256) it stops; at its eta 0.538 (3.3e-8 at 164 from 1.6e-6 at
+/// 108, forecast 5.6e-11; the orbit converged at K = 248) it climbs on.
+#[test]
+fn harmonic_ladder_stops_where_the_forecast_tail_cannot_pass() {
+    let effort = Effort::REFERENCE;
+    // 3996 at eta 0.552, and at 0.538 (which converged at K = 248).
+    assert!(needs_more_harmonics(
+        Some((108, 5.74e-5)),
+        (164, 9.04e-6),
+        effort
+    ));
+    assert!(!needs_more_harmonics(
+        Some((108, 1.62e-6)),
+        (164, 3.32e-8),
+        effort
+    ));
+    // Exactly geometric: tail 1e-6 at 156 falling 10x every 20 harmonics reaches
+    // 1e-11 at 256, below the tolerance: climb; falling 10x every 40, 1e-8.5: stop.
+    assert!(!needs_more_harmonics(
+        Some((136, 1e-5)),
+        (156, 1e-6),
+        effort
+    ));
+    assert!(needs_more_harmonics(Some((116, 1e-5)), (156, 1e-6), effort));
+    // Just below the margin (forecast 0.998 times 10 times the tolerance): climb.
+    let at_margin = FORECAST_MARGIN * effort.tail;
+    let k = 200;
+    let tail = at_margin * 10f64.powf((256 - k) as f64 / 40.0);
+    assert!(!needs_more_harmonics(
+        Some((k - 40, 10.0 * tail)),
+        (k, tail * 0.999),
+        effort
+    ));
+    // Below the first forecast level, without a previous level, or a tail that does not
+    // fall: no forecast, the ladder climbs.
+    let below = FORECAST_FROM_HARMONICS - 1;
+    assert!(!needs_more_harmonics(
+        Some((below - 20, 1e-2)),
+        (below, 1e-3),
+        effort
+    ));
+    assert!(!needs_more_harmonics(None, (164, 1e-3), effort));
+    assert!(!needs_more_harmonics(
+        Some((108, 1e-6)),
+        (164, 1e-5),
+        effort
+    ));
 }

@@ -163,7 +163,13 @@ impl Workspace {
 
     /// The LU work done on this grid, in factorisations of the largest grid's matrix.
     fn work(&self) -> f64 {
-        self.factorisations as f64 * (self.size as f64 / LARGEST_SIZE).powi(3)
+        self.factorisations as f64 * self.factorisation_work()
+    }
+
+    /// The LU work of one factorisation on this grid, in factorisations of the largest
+    /// grid's matrix ((size / 1026)³).
+    pub(super) fn factorisation_work(&self) -> f64 {
+        (self.size as f64 / LARGEST_SIZE).powi(3)
     }
 
     /// p = dtheta/dtau at the grid points of `x`, into `out`.
