@@ -393,6 +393,7 @@ fn coverage(indices: &[usize]) -> (f64, f64) {
         if !listed.contains(&i) {
             continue;
         }
+        let work_before = MachineCost::now();
         let (evaluated, collocation_seconds) = cost_of(|| evaluate_point(&bot, &drive, None));
         let (evaluated, completion_seconds) = cost_of(|| {
             evaluated.map(|(mut report, _)| {
@@ -401,12 +402,13 @@ fn coverage(indices: &[usize]) -> (f64, f64) {
             })
         });
         let seconds = collocation_seconds + completion_seconds;
+        let work = MachineCost::now().since(work_before);
         let status = match evaluated {
             Ok(report) => {
                 let full = &report.full;
                 if every_outcome {
                     println!(
-                        "outcome at index {i}: {} {:?} {seconds:.3} s",
+                        "outcome at index {i}: {} {:?} {seconds:.3} s {work}",
                         full.status, full.mean_w
                     );
                 }
@@ -435,10 +437,11 @@ fn coverage(indices: &[usize]) -> (f64, f64) {
         if seconds > COSTLY_SECONDS {
             println!(
                 "costly point at index {i}: {seconds:.2} s ({collocation_seconds:.2} s in \
-                 evaluate_point, {completion_seconds:.2} s in complete_regime): {status}"
+                 evaluate_point, {completion_seconds:.2} s in complete_regime; {work}): \
+                 {status}"
             );
         }
-        costs.record(seconds);
+        costs.record(seconds, work, i);
         *counts.entry(status).or_default() += 1;
         if (i + 1) % PROGRESS_EVERY == 0 && i + 1 < end {
             println!("after index {i}: {counts:?}");
@@ -463,22 +466,35 @@ fn coverage(indices: &[usize]) -> (f64, f64) {
 /// bound of about 1 s a point natively.
 const COSTLY_SECONDS: f64 = 1.0;
 
-/// How many points of a coverage run cost more than each of [`CostHistogram::BOUNDS`].
+/// How many points of a coverage run cost more than each of [`CostHistogram::BOUNDS`],
+/// and their cost in units that do not depend on the machine's load ([`MachineCost`]):
+/// in all, and the largest at one point with its index.
 #[derive(Default)]
 struct CostHistogram {
     points: usize,
     over: [usize; 4],
+    total: MachineCost,
+    most_lu: (f64, usize),
+    most_rk4: (usize, usize),
 }
 
 impl CostHistogram {
     /// The thresholds counted (s of CPU).
     const BOUNDS: [f64; 4] = [0.25, 0.5, 1.0, 2.0];
 
-    /// Counts a point that cost `seconds`.
-    fn record(&mut self, seconds: f64) {
+    /// Counts the point of sample index `index` that cost `seconds` and `work`.
+    fn record(&mut self, seconds: f64, work: MachineCost, index: usize) {
         self.points += 1;
         for (count, bound) in self.over.iter_mut().zip(Self::BOUNDS) {
             *count += usize::from(seconds > bound);
+        }
+        self.total.lu_work += work.lu_work;
+        self.total.shooting_rk4_steps += work.shooting_rk4_steps;
+        if work.lu_work > self.most_lu.0 {
+            self.most_lu = (work.lu_work, index);
+        }
+        if work.shooting_rk4_steps > self.most_rk4.0 {
+            self.most_rk4 = (work.shooting_rk4_steps, index);
         }
     }
 }
@@ -489,7 +505,49 @@ impl std::fmt::Display for CostHistogram {
         for (count, bound) in self.over.iter().zip(Self::BOUNDS) {
             write!(f, " {count} over {bound} s;")?;
         }
-        Ok(())
+        write!(
+            f,
+            " in all {}; the most LU work {:.2} at index {}, the most shooting RK4 steps {} \
+             at index {}",
+            self.total, self.most_lu.0, self.most_lu.1, self.most_rk4.0, self.most_rk4.1
+        )
+    }
+}
+
+/// The cost of solving on this thread in units that do not depend on the machine's load:
+/// the collocation's LU work (factorisations of the largest grid's Newton matrix, about
+/// 0.1 s each natively) and the RK4 steps of RK4 shooting's Newton iterations.
+#[derive(Debug, Default, Clone, Copy)]
+struct MachineCost {
+    lu_work: f64,
+    shooting_rk4_steps: usize,
+}
+
+impl MachineCost {
+    /// The totals on this thread so far.
+    fn now() -> Self {
+        MachineCost {
+            lu_work: bristlebot::orbit::collocation::thread_lu_work(),
+            shooting_rk4_steps: bristlebot::orbit::shooting::thread_shooting_rk4_steps(),
+        }
+    }
+
+    /// The cost since `before`.
+    fn since(self, before: MachineCost) -> Self {
+        MachineCost {
+            lu_work: self.lu_work - before.lu_work,
+            shooting_rk4_steps: self.shooting_rk4_steps - before.shooting_rk4_steps,
+        }
+    }
+}
+
+impl std::fmt::Display for MachineCost {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "LU work {:.2}, shooting RK4 steps {}",
+            self.lu_work, self.shooting_rk4_steps
+        )
     }
 }
 

@@ -10,7 +10,8 @@
 //! the periodicity defect |y(2 pi) - y(0)|, and its n_min and force-balance margin come
 //! from the integration. Where the continuation at the coarse step stalls short of any
 //! boundary it goes on at [`FINE_STEPS`] ([`FineStage`]: the variational Newton matrix
-//! first, central differences where its verdict is not decisive). Where it cannot reach
+//! first, central differences within a budget of RK4 steps where its verdict is not
+//! decisive). Where it cannot reach
 //! the target, the last orbit
 //! it solved and one just below name what ends the family of orbits in contact: the
 //! singular set of the force balance ([`SolveError::ForceBalanceSingular`], as for the
@@ -306,10 +307,13 @@ pub enum FineStage {
     /// The variational equations first ([`PeriodJacobian::Variational`]: one period of
     /// the 12-dimensional system an iteration, and an iterate through the singular set
     /// rejected at once), 3 to 7 times cheaper on the sample's costliest points; their
-    /// verdict is kept where it is decisive (`decisive_end`: a fold, or the last
-    /// orbit near exactly the boundary named), else the central differences decide as
-    /// before (near both boundaries at once the two Newton paths stall at different
-    /// orbits, as on the coverage sample's index 6930, and the label would depend on it).
+    /// verdict is kept where it is decisive (`decisive_end`: a fold, the last orbit near
+    /// exactly the boundary named, or the singular force balance named far from contact
+    /// loss, [`FAR_FROM_CONTACT_LOSS`]), else the central differences decide as before
+    /// (near both boundaries at once the two Newton paths stall at different orbits, as
+    /// on the coverage sample's index 6930, and the label would depend on it), within
+    /// [`FINE_CENTRAL_DIFFERENCES_RK4_STEPS`] ([`ContactOrbitError::FineBudgetSpent`]
+    /// past it).
     VariationalFirst,
     /// The variational equations only, whatever their verdict (for the comparison with
     /// the central differences).
@@ -453,7 +457,7 @@ fn decisive_end(g: &Groups, verdict: &ContactOrbitError, stalled: &ShootingStall
 
 /// A last orbit with n_min at least this (five times [`NEAR_CONTACT_LOSS`]) is far from
 /// contact loss: where the singular force balance is named there, it is the only boundary
-/// ahead ([`decisive_end`]).
+/// ahead (see [`FineStage::VariationalFirst`]).
 pub const FAR_FROM_CONTACT_LOSS: f64 = 5.0 * NEAR_CONTACT_LOSS;
 
 /// The orbit of `g` polished from `y0` by RK4 shooting at [`FINE_STEPS`] steps a period,

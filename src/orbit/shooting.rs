@@ -179,10 +179,23 @@ impl Rk4Budget {
         self.spent >= self.max
     }
 
-    /// Count `steps` more RK4 steps.
+    /// Count `steps` more RK4 steps (also in [`thread_shooting_rk4_steps`]).
     fn charge(&mut self, steps: usize) {
         self.spent = self.spent.saturating_add(steps);
+        THREAD_RK4_STEPS.with(|total| total.set(total.get().saturating_add(steps)));
     }
+}
+
+thread_local! {
+    /// The RK4 steps of every shooting Newton iteration on this thread.
+    static THREAD_RK4_STEPS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// The RK4 steps of every shooting Newton iteration on this thread so far (as charged to
+/// an [`Rk4Budget`]): a measure of cost that does not depend on the machine's load (the
+/// coverage tests print it per point).
+pub fn thread_shooting_rk4_steps() -> usize {
+    THREAD_RK4_STEPS.with(std::cell::Cell::get)
 }
 
 /// As [`periodic_orbit_shooting_continued`], continued from `start` (an orbit already

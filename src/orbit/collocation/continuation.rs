@@ -136,7 +136,6 @@ impl Branch {
     /// or the step falls below [`MIN_STEP`] ([`SolveError::ContinuationStalled`]).
     fn retreat(&mut self, e: &SolveError, effort: Effort) -> Result<(), SolveError> {
         if matches!(e, SolveError::NotConverged { harmonics, .. } if *harmonics >= effort.max_harmonics)
-            || matches!(e, SolveError::HarmonicsExhausted { .. })
         {
             self.unresolved += 1;
         }
@@ -180,7 +179,8 @@ impl Branch {
 /// the singular set of the force balance ([`stopped_or_singular`]); otherwise with
 /// [`SolveError::ContinuationStalled`] when the step falls below [`MIN_STEP`] (or
 /// [`SolveError::HarmonicsExhausted`] after [`MAX_UNRESOLVED_STEPS`] steps the grid cannot
-/// resolve), and with
+/// resolve, or at the first step whose spectrum is forecast not to decay within the
+/// effort's harmonics), and with
 /// [`SolveError::IterationBudgetExhausted`] past the effort's Newton iterations.
 pub(super) fn continue_in_eta(
     workspaces: &mut Workspaces,
@@ -232,6 +232,18 @@ pub(super) fn continue_in_eta(
                 branch.advance(gs.eta, balance, x);
             }
             Err(SolveError::ContactLost { .. }) => return Err(lost()),
+            // The orbits ahead need more harmonics than the effort allows (forecast from
+            // the spectrum): smaller steps only get nearer, and the orbits they resolve
+            // can end the branch at the wrong boundary (coverage sample index 3745, an
+            // orbit lost), so the continuation hands over to RK4 shooting here.
+            Err(SolveError::HarmonicsExhausted { .. }) => {
+                return Err(branch.stopped(SolveError::HarmonicsExhausted {
+                    eta_reached: branch.eta_reached(),
+                    eta_target: branch.target,
+                    harmonics: effort.max_harmonics,
+                    iterations: branch.iterations,
+                }));
+            }
             Err(SolveError::WorkBudgetExhausted { work, max_work, .. }) => {
                 return Err(branch.stopped(SolveError::WorkBudgetExhausted {
                     work,

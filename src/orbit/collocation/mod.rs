@@ -37,7 +37,7 @@ mod tests;
 
 pub use crate::orbit::effort::{Effort, INTERACTIVE_TAIL_TOLERANCE, MAX_HARMONICS, TAIL_TOLERANCE};
 pub use refinement::OVERSHOOT_WORK;
-pub use workspace::Workspaces;
+pub use workspace::{thread_lu_work, Workspaces};
 
 use continuation::{continue_in_eta, mirror};
 pub(crate) use refinement::{next_harmonics, spectral_tail};

@@ -1,6 +1,6 @@
 //! Refinement in the number of harmonics: Newton on a growing ladder of grids until the spectrum has decayed.
 
-use super::newton::{newton_with, NewtonFailure};
+use super::newton::{newton_with, Converged, NewtonFailure};
 use super::workspace::{Unknowns, Workspaces};
 use crate::error::SolveError;
 use crate::model::groups::Groups;
@@ -135,6 +135,10 @@ pub(super) struct Refined {
 
 /// Solve at fixed eta from `x`, refining harmonics until the spectral tail is below the
 /// effort's; `iterations` accumulates the Newton iterations spent (also on failure).
+/// Stops early with [`SolveError::HarmonicsExhausted`] where the tail forecast at the
+/// effort's most harmonics cannot pass ([`needs_more_harmonics`]), and with
+/// [`SolveError::WorkBudgetExhausted`] where the budget of LU work is spent (between
+/// levels, or within a level's Newton solve past [`OVERSHOOT_WORK`]).
 pub(super) fn solve_refined(
     workspaces: &mut Workspaces,
     g: &Groups,
@@ -158,39 +162,7 @@ pub(super) fn solve_refined(
                 iterations: *iterations,
             });
         }
-        let steps = workspaces.steps();
-        let work_left = effort.max_work + OVERSHOOT_WORK - workspaces.solve_work();
-        let ws = workspaces.get(n);
-        // The factorisations that fit in what is left of the budget and its overshoot
-        // (all, without a budget).
-        let max_factorisations = if work_left.is_finite() {
-            (work_left / ws.factorisation_work()).floor() as usize
-        } else {
-            usize::MAX
-        };
-        let result = newton_with(ws, &m, theta_e, x, steps, max_factorisations, |_| {});
-        let c = result.map_err(|failure| {
-            *iterations += failure.iterations();
-            match failure {
-                NewtonFailure::Stopped { residual, .. } => SolveError::NotConverged {
-                    residual,
-                    iterations: *iterations,
-                    harmonics: k,
-                },
-                NewtonFailure::Singular { iteration } => SolveError::SingularNewtonMatrix {
-                    size: 2 * n,
-                    iteration,
-                },
-                NewtonFailure::LeftDomain { iteration } => SolveError::LeftDomain { iteration },
-                NewtonFailure::WorkSpent { .. } => SolveError::WorkBudgetExhausted {
-                    work: workspaces.solve_work(),
-                    max_work: effort.max_work,
-                    eta_reached: 0.0,
-                    harmonics: k,
-                    iterations: *iterations,
-                },
-            }
-        })?;
+        let c = newton_within_budget(workspaces, &m, theta_e, x, iterations, effort)?;
         *iterations += c.iterations;
         let tail = spectral_tail(&c.x);
         if tail <= effort.tail {
@@ -225,6 +197,54 @@ pub(super) fn solve_refined(
         x =
             c.x.resampled(2 * next_harmonics(k, effort.max_harmonics) + 1, 1.0);
     }
+}
+
+/// Newton on the grid of `x` (K = n / 2 harmonics) within what is left of the solve's
+/// budget of LU work and its overshoot ([`OVERSHOOT_WORK`]), its failure as the solve's
+/// error (the budget spent: [`SolveError::WorkBudgetExhausted`]); `iterations`
+/// accumulates the Newton iterations of a failure.
+fn newton_within_budget(
+    workspaces: &mut Workspaces,
+    m: &Model,
+    theta_e: f64,
+    x: Unknowns,
+    iterations: &mut usize,
+    effort: Effort,
+) -> Result<Converged, SolveError> {
+    let n = x.len();
+    let k = n / 2;
+    let steps = workspaces.steps();
+    let work_left = effort.max_work + OVERSHOOT_WORK - workspaces.solve_work();
+    let ws = workspaces.get(n);
+    // The factorisations that fit in what is left of the budget and its overshoot (all,
+    // without a budget).
+    let max_factorisations = if work_left.is_finite() {
+        (work_left / ws.factorisation_work()).floor() as usize
+    } else {
+        usize::MAX
+    };
+    newton_with(ws, m, theta_e, x, steps, max_factorisations, |_| {}).map_err(|failure| {
+        *iterations += failure.iterations();
+        match failure {
+            NewtonFailure::Stopped { residual, .. } => SolveError::NotConverged {
+                residual,
+                iterations: *iterations,
+                harmonics: k,
+            },
+            NewtonFailure::Singular { iteration } => SolveError::SingularNewtonMatrix {
+                size: 2 * n,
+                iteration,
+            },
+            NewtonFailure::LeftDomain { iteration } => SolveError::LeftDomain { iteration },
+            NewtonFailure::WorkSpent { .. } => SolveError::WorkBudgetExhausted {
+                work: workspaces.solve_work(),
+                max_work: effort.max_work,
+                eta_reached: 0.0,
+                harmonics: k,
+                iterations: *iterations,
+            },
+        }
+    })
 }
 
 /// How far past the solve's budget of LU work ([`Effort::max_work`]) a Newton solve

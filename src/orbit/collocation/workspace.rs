@@ -132,6 +132,18 @@ pub(crate) struct Workspace {
     factorisations: usize,
 }
 
+thread_local! {
+    /// The LU work of every collocation solve on this thread (see [`thread_lu_work`]).
+    static THREAD_LU_WORK: std::cell::Cell<f64> = const { std::cell::Cell::new(0.0) };
+}
+
+/// The LU work done by every collocation solve on this thread so far, in factorisations
+/// of the largest grid's Newton matrix: a measure of cost that does not depend on the
+/// machine's load (the coverage tests print it per point).
+pub fn thread_lu_work() -> f64 {
+    THREAD_LU_WORK.with(std::cell::Cell::get)
+}
+
 /// The size of the largest grid's Newton matrix (2N, N = 2 [`crate::orbit::effort::MAX_HARMONICS`] + 1):
 /// the unit of [`Workspaces::factorisation_work`].
 const LARGEST_SIZE: f64 = (2 * (2 * crate::orbit::effort::MAX_HARMONICS + 1)) as f64;
@@ -191,6 +203,8 @@ impl Workspace {
     /// factors then serve [`Workspace::solve`] until the next Jacobian evaluation.
     pub(crate) fn factor(&mut self) -> Result<(), LuError> {
         self.factorisations += 1;
+        let work = self.factorisation_work();
+        THREAD_LU_WORK.with(|total| total.set(total.get() + work));
         let result = factor_in_place(&mut self.jacobian, &mut self.pivots, self.size);
         self.factored = result.is_ok();
         result
