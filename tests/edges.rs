@@ -706,6 +706,17 @@ fn index_from_env(name: &str, default: usize) -> usize {
 /// 2.28 -> 2.69 s and 7853 1.15 -> 1.59 s (near both boundaries: central differences still
 /// decide, after the variational attempt). Still over 1 s: those two, and the points whose
 /// time is the collocation's bounded attempt or the hybrid model past a fold (1257).
+///
+/// With issue 15 item 1's bounds (docs/MODEL.md, the cost paragraph: the spectral forecast
+/// of the ladder, the LU budget within Newton, `FAR_FROM_CONTACT_LOSS`,
+/// `FINE_CENTRAL_DIFFERENCES_RK4_STEPS`, `PAST_FOLD_CONTINUATION_RK4_STEPS`), rerun on
+/// 2026-12-14 at a load of 6-15 on 2 cores, not in full (indices 0-2,842 and 6,000-6,734:
+/// 2,834 valid points, ok 2230, contact_lost 457, singular 147, not converged 0; 6 over
+/// 1 s, the costliest 1.09 s) and, with the code before, on the 710 points the change can
+/// act on (19 over 1 s before, the costliest 6930 2.88 s): 0 of the 245 of them in those
+/// ranges changed, nor the others checked one by one, except 6930 (`not_converged`: the
+/// central differences' budget, named in its message): counts expected ok 6269,
+/// contact_lost 1029, hopping 218, irregular 40, singular 429, not converged 1 (0.013%).
 #[test]
 #[ignore = "10,000 points take several minutes: run by hand"]
 fn coverage_of_10000_random_points() {
