@@ -393,6 +393,7 @@ fn coverage(indices: &[usize]) -> (f64, f64) {
         if !listed.contains(&i) {
             continue;
         }
+        let work_before = MachineCost::now();
         let (evaluated, collocation_seconds) = cost_of(|| evaluate_point(&bot, &drive, None));
         let (evaluated, completion_seconds) = cost_of(|| {
             evaluated.map(|(mut report, _)| {
@@ -401,12 +402,13 @@ fn coverage(indices: &[usize]) -> (f64, f64) {
             })
         });
         let seconds = collocation_seconds + completion_seconds;
+        let work = MachineCost::now().since(work_before);
         let status = match evaluated {
             Ok(report) => {
                 let full = &report.full;
                 if every_outcome {
                     println!(
-                        "outcome at index {i}: {} {:?} {seconds:.3} s",
+                        "outcome at index {i}: {} {:?} {seconds:.3} s {work}",
                         full.status, full.mean_w
                     );
                 }
@@ -435,10 +437,11 @@ fn coverage(indices: &[usize]) -> (f64, f64) {
         if seconds > COSTLY_SECONDS {
             println!(
                 "costly point at index {i}: {seconds:.2} s ({collocation_seconds:.2} s in \
-                 evaluate_point, {completion_seconds:.2} s in complete_regime): {status}"
+                 evaluate_point, {completion_seconds:.2} s in complete_regime; {work}): \
+                 {status}"
             );
         }
-        costs.record(seconds);
+        costs.record(seconds, work, i);
         *counts.entry(status).or_default() += 1;
         if (i + 1) % PROGRESS_EVERY == 0 && i + 1 < end {
             println!("after index {i}: {counts:?}");
@@ -463,22 +466,35 @@ fn coverage(indices: &[usize]) -> (f64, f64) {
 /// bound of about 1 s a point natively.
 const COSTLY_SECONDS: f64 = 1.0;
 
-/// How many points of a coverage run cost more than each of [`CostHistogram::BOUNDS`].
+/// How many points of a coverage run cost more than each of [`CostHistogram::BOUNDS`],
+/// and their cost in units that do not depend on the machine's load ([`MachineCost`]):
+/// in all, and the largest at one point with its index.
 #[derive(Default)]
 struct CostHistogram {
     points: usize,
     over: [usize; 4],
+    total: MachineCost,
+    most_lu: (f64, usize),
+    most_rk4: (usize, usize),
 }
 
 impl CostHistogram {
     /// The thresholds counted (s of CPU).
     const BOUNDS: [f64; 4] = [0.25, 0.5, 1.0, 2.0];
 
-    /// Counts a point that cost `seconds`.
-    fn record(&mut self, seconds: f64) {
+    /// Counts the point of sample index `index` that cost `seconds` and `work`.
+    fn record(&mut self, seconds: f64, work: MachineCost, index: usize) {
         self.points += 1;
         for (count, bound) in self.over.iter_mut().zip(Self::BOUNDS) {
             *count += usize::from(seconds > bound);
+        }
+        self.total.lu_work += work.lu_work;
+        self.total.shooting_rk4_steps += work.shooting_rk4_steps;
+        if work.lu_work > self.most_lu.0 {
+            self.most_lu = (work.lu_work, index);
+        }
+        if work.shooting_rk4_steps > self.most_rk4.0 {
+            self.most_rk4 = (work.shooting_rk4_steps, index);
         }
     }
 }
@@ -489,7 +505,49 @@ impl std::fmt::Display for CostHistogram {
         for (count, bound) in self.over.iter().zip(Self::BOUNDS) {
             write!(f, " {count} over {bound} s;")?;
         }
-        Ok(())
+        write!(
+            f,
+            " in all {}; the most LU work {:.2} at index {}, the most shooting RK4 steps {} \
+             at index {}",
+            self.total, self.most_lu.0, self.most_lu.1, self.most_rk4.0, self.most_rk4.1
+        )
+    }
+}
+
+/// The cost of solving on this thread in units that do not depend on the machine's load:
+/// the collocation's LU work (factorisations of the largest grid's Newton matrix, about
+/// 0.1 s each natively) and the RK4 steps of RK4 shooting's Newton iterations.
+#[derive(Debug, Default, Clone, Copy)]
+struct MachineCost {
+    lu_work: f64,
+    shooting_rk4_steps: usize,
+}
+
+impl MachineCost {
+    /// The totals on this thread so far.
+    fn now() -> Self {
+        MachineCost {
+            lu_work: bristlebot::orbit::collocation::thread_lu_work(),
+            shooting_rk4_steps: bristlebot::orbit::shooting::thread_shooting_rk4_steps(),
+        }
+    }
+
+    /// The cost since `before`.
+    fn since(self, before: MachineCost) -> Self {
+        MachineCost {
+            lu_work: self.lu_work - before.lu_work,
+            shooting_rk4_steps: self.shooting_rk4_steps - before.shooting_rk4_steps,
+        }
+    }
+}
+
+impl std::fmt::Display for MachineCost {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "LU work {:.2}, shooting RK4 steps {}",
+            self.lu_work, self.shooting_rk4_steps
+        )
     }
 }
 
@@ -648,6 +706,17 @@ fn index_from_env(name: &str, default: usize) -> usize {
 /// 2.28 -> 2.69 s and 7853 1.15 -> 1.59 s (near both boundaries: central differences still
 /// decide, after the variational attempt). Still over 1 s: those two, and the points whose
 /// time is the collocation's bounded attempt or the hybrid model past a fold (1257).
+///
+/// With issue 15 item 1's bounds (docs/MODEL.md, the cost paragraph: the spectral forecast
+/// of the ladder, the LU budget within Newton, `FAR_FROM_CONTACT_LOSS`,
+/// `FINE_CENTRAL_DIFFERENCES_RK4_STEPS`, `PAST_FOLD_CONTINUATION_RK4_STEPS`), rerun on
+/// 2026-12-14 at a load of 6-15 on 2 cores, not in full (indices 0-2,842 and 6,000-6,734:
+/// 2,834 valid points, ok 2230, contact_lost 457, singular 147, not converged 0; 6 over
+/// 1 s, the costliest 1.09 s) and, with the code before, on the 710 points the change can
+/// act on (19 over 1 s before, the costliest 6930 2.88 s): 0 of the 245 of them in those
+/// ranges changed, nor the others checked one by one, except 6930 (`not_converged`: the
+/// central differences' budget, named in its message): counts expected ok 6269,
+/// contact_lost 1029, hopping 218, irregular 40, singular 429, not converged 1 (0.013%).
 #[test]
 #[ignore = "10,000 points take several minutes: run by hand"]
 fn coverage_of_10000_random_points() {
@@ -722,6 +791,101 @@ fn fine_stage_with_variational_matrix_ends_the_family_as_central_differences() {
                 "index {index}: margins {margin_v}, {margin_c}"
             );
         }
+    }
+}
+
+/// Issue 15 item 1: where the variational stage names the singular force balance with its
+/// last orbit far from contact loss (n_min at least `FAR_FROM_CONTACT_LOSS`), its verdict
+/// is kept without the central differences (`decisive_end`): on the coverage sample's
+/// index 7853 (eta 1.77, the margin 0.149 named by its extrapolation, n_min 0.52) the
+/// central differences alone end the family the same way, at the same eta (within
+/// [`SAME_END`]), their last orbit also far from contact loss. About 1.3 s of CPU.
+#[test]
+fn variational_verdict_far_from_contact_loss_is_the_central_differences_one() {
+    use bristlebot::orbit::integrated::{
+        contact_orbit_by_shooting_with, ContactOrbitError, FineStage, FAR_FROM_CONTACT_LOSS,
+    };
+    /// The largest relative difference allowed between the two last orbits' eta.
+    const SAME_END: f64 = 1e-3;
+    let (bot, drive) = sample_point(7853);
+    let g = Groups::new(&bot, drive.freq_hz, drive.eta(&bot).unwrap());
+    let ends = [FineStage::VariationalFirst, FineStage::CentralDifferences].map(|fine| {
+        match contact_orbit_by_shooting_with(&g, fine) {
+            Err(ContactOrbitError::Solve(SolveError::ForceBalanceSingular {
+                eta_reached,
+                n_min,
+                ..
+            })) => (eta_reached, n_min),
+            other => panic!("{fine:?}: {other:?}"),
+        }
+    });
+    let [(eta_v, n_min_v), (eta_c, n_min_c)] = ends;
+    assert!(
+        (eta_v - eta_c).abs() <= SAME_END * eta_c,
+        "eta {eta_v} and {eta_c}"
+    );
+    assert!(
+        n_min_v >= FAR_FROM_CONTACT_LOSS && n_min_c >= FAR_FROM_CONTACT_LOSS,
+        "n_min {n_min_v}, {n_min_c}"
+    );
+}
+
+/// Issue 15 item 1: where the family of orbits in contact ends near both boundaries at
+/// once and the variational stage's verdict is not decisive, the central differences
+/// get a budget of RK4 steps (`FINE_CENTRAL_DIFFERENCES_RK4_STEPS`); on the coverage
+/// sample's index 6930 (eta 1.50) it runs out (they needed about 1.9 s of CPU to name
+/// contact loss at eta 1.1809), and `point` says so: `not_converged`, its message naming
+/// the budget and what the variational stage found. About 1.2 s of CPU.
+#[test]
+fn central_differences_out_of_budget_are_named() {
+    use bristlebot::orbit::integrated::{
+        contact_orbit_by_shooting, ContactOrbitError, FINE_CENTRAL_DIFFERENCES_RK4_STEPS,
+    };
+    let (bot, drive) = sample_point(6930);
+    let g = Groups::new(&bot, drive.freq_hz, drive.eta(&bot).unwrap());
+    match contact_orbit_by_shooting(&g) {
+        Err(ContactOrbitError::FineBudgetSpent {
+            rk4_steps,
+            max_rk4_steps,
+            eta_reached,
+            variational,
+            ..
+        }) => {
+            assert_eq!(max_rk4_steps, FINE_CENTRAL_DIFFERENCES_RK4_STEPS);
+            assert!(rk4_steps >= max_rk4_steps, "{rk4_steps}");
+            assert!(eta_reached > 1.1 && eta_reached < g.eta, "{eta_reached}");
+            assert!(
+                matches!(
+                    *variational,
+                    ContactOrbitError::Solve(SolveError::ForceBalanceSingular { .. })
+                ),
+                "{variational}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    let (mut report, _) = evaluate_point(&bot, &drive, None).unwrap();
+    complete_regime(&mut report, &bot, None);
+    let message = report.full.message.clone().unwrap_or_default();
+    assert_eq!(report.full.status, FullStatus::NotConverged, "{message}");
+    assert!(message.contains("ran out of its budget"), "{message}");
+}
+
+/// Issue 15 item 1: the reference collocation's budget of LU work bounds a Newton solve
+/// too, not only the levels it starts: on the coverage sample's index 2344 (eta 1.60) the
+/// solve that used to spend 11.4 factorisations' worth (a failing Newton solve at K = 248
+/// started with 5.9 spent) stops within the budget and its overshoot (`OVERSHOOT_WORK`),
+/// and says so. About 0.8 s of CPU.
+#[test]
+fn collocation_stops_within_its_budget_of_lu_work() {
+    use bristlebot::orbit::collocation::OVERSHOOT_WORK;
+    let (bot, drive) = sample_point(2344);
+    let g = Groups::new(&bot, drive.freq_hz, drive.eta(&bot).unwrap());
+    match periodic_orbit(&g, None) {
+        Err(SolveError::WorkBudgetExhausted { work, max_work, .. }) => {
+            assert!(work <= max_work + OVERSHOOT_WORK, "{work} of {max_work}")
+        }
+        other => panic!("{other:?}"),
     }
 }
 
