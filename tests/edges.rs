@@ -717,6 +717,15 @@ fn index_from_env(name: &str, default: usize) -> usize {
 /// ranges changed, nor the others checked one by one, except 6930 (`not_converged`: the
 /// central differences' budget, named in its message): counts expected ok 6269,
 /// contact_lost 1029, hopping 218, irregular 40, singular 429, not converged 1 (0.013%).
+///
+/// The whole sample then rerun with those bounds (2026-12-14, main 5644853,
+/// `COVERAGE_EVERY_OUTCOME`, one process at load about 3 on 2 cores, 655 s): ok 6269,
+/// contact_lost 1029, hopping 218, irregular 40, singular 429, not converged 1 (6930,
+/// 0.013%), as expected; each of the other 7,985 valid points' outcomes (status and printed
+/// `<w>`) the same as in the e3dacf7 run above. Cost: 666 over 0.25 s, 340 over 0.5 s, 7
+/// over 1 s, none over 2 s (6930 1.43 s, 4911 1.34 s, 6809 1.17 s, 3434 1.12 s, 9296
+/// 1.08 s, 1533 1.02 s, 1257 1.00 s); at most 7.99 LU factorisations (9734) and 3.5 million
+/// shooting RK4 steps (6930) at one point.
 #[test]
 #[ignore = "10,000 points take several minutes: run by hand"]
 fn coverage_of_10000_random_points() {
