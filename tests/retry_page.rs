@@ -303,3 +303,76 @@ fn a_retry_only_share_retries_each_of_its_points_as_the_cli() {
         }
     }
 }
+
+/// LU work (factorisations of the largest grid's matrix) a solve of the page's current point
+/// may spend past [`Effort::PAGE_POINT`]'s budget: the budget is checked between harmonic
+/// levels and continuation steps, so one level's Newton can run past it (a few iterations
+/// on the 48- or 64-harmonic grid, 0.006-0.016 each).
+///
+/// [`Effort::PAGE_POINT`]: bristlebot::orbit::collocation::Effort::PAGE_POINT
+const ONE_LEVEL_PAST: f64 = 0.1;
+
+/// The page's main-thread solve of the current point is bounded: where it does not
+/// converge (the known bot at 40-46 Hz) it gives up within [`Effort::PAGE_POINT`]'s LU work
+/// (and [`ONE_LEVEL_PAST`]), well below what the unbounded interactive effort spent there,
+/// with the same answer (not converged: the worker solves it again); and the presets'
+/// points, which converge within the budget, are the same number for number.
+///
+/// [`Effort::PAGE_POINT`]: bristlebot::orbit::collocation::Effort::PAGE_POINT
+#[test]
+fn the_main_thread_solve_of_the_current_point_gives_up_within_its_work_budget() {
+    use bristlebot::explorer::branches::point_from_with;
+    use bristlebot::explorer::query::parse_query;
+    use bristlebot::orbit::collocation::{Effort, Workspaces};
+    use bristlebot::report::point::BotSummary;
+    let solve = |s: &Settings, effort: Effort| {
+        let bot = s.validate().unwrap();
+        let summary = BotSummary::new(&bot).unwrap();
+        let drive = Drive {
+            freq_hz: s.freq_hz(),
+            amplitude: s.amplitude(),
+        };
+        let mut workspaces = Workspaces::new();
+        let (point, _, _) =
+            point_from_with(&mut workspaces, &bot, &summary, &drive, None, effort).unwrap();
+        (point, workspaces.factorisation_work())
+    };
+    let budget = Effort::PAGE_POINT.max_work;
+    let (mut most, mut most_unbounded) = (0.0_f64, 0.0_f64);
+    for f_hz in [40.0, 41.0, 42.0, 43.0, 44.0, 45.0, 45.46, 46.0] {
+        let mut s = known_bot();
+        s.set(SettingKey::Frequency, f_hz);
+        let (point, work) = solve(&s, Effort::PAGE_POINT);
+        let (unbounded, work_unbounded) = solve(&s, Effort::INTERACTIVE_REFERENCE);
+        assert_eq!(point.full.status, FullStatus::NotConverged, "{f_hz} Hz");
+        assert_eq!(unbounded.full.status, FullStatus::NotConverged, "{f_hz} Hz");
+        assert!(
+            work <= budget + ONE_LEVEL_PAST,
+            "{f_hz} Hz: {work} of LU work, budget {budget}"
+        );
+        println!("{f_hz} Hz: LU work {work:.4} (unbounded {work_unbounded:.4})");
+        (most, most_unbounded) = (most.max(work), most_unbounded.max(work_unbounded));
+    }
+    assert!(
+        most < 0.75 * most_unbounded,
+        "the budget bounds the solve: at most {most} of LU work, {most_unbounded} without it"
+    );
+    for query in [
+        "f=21&eta=0.1",
+        "f=7&eta=0.2",
+        "f=21&eta=0.3",
+        "f=12&eta=0.15",
+        "k=40&f=50&eta=0.1&fmax=120",
+        "f=12&eta=0.4",
+    ] {
+        let (s, _) = parse_query(query);
+        let (point, work) = solve(&s, Effort::PAGE_POINT);
+        let (unbounded, _) = solve(&s, Effort::INTERACTIVE_REFERENCE);
+        assert_ne!(point.full.status, FullStatus::NotConverged, "{query}");
+        assert_eq!(
+            point, unbounded,
+            "{query}: the same point within the budget"
+        );
+        assert!(work <= budget, "{query}: {work} of LU work");
+    }
+}

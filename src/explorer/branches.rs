@@ -25,12 +25,11 @@ use crate::model::groups::velocity_scale_mm_s;
 use crate::model::params::{Amplitude, BotParams, Drive, FREQUENCY};
 use crate::orbit::arclength::{continue_branch, Branch, BranchEnd};
 use crate::orbit::collocation::{
-    periodic_orbit_predicted_with, Effort, PeriodicOrbit, SweepPredictor, Workspaces,
+    periodic_orbit_bounded_with, periodic_orbit_predicted_with, Effort, PeriodicOrbit,
+    SweepPredictor, Workspaces,
 };
 use crate::orbit::floquet::floquet;
-use crate::report::point::{
-    evaluate_point_with_effort, evaluate_point_with_solver, BotSummary, PointReport,
-};
+use crate::report::point::{evaluate_point_with_solver, BotSummary, PointReport};
 use crate::report::Units;
 use std::fmt;
 
@@ -659,8 +658,31 @@ pub fn point_from(
     drive: &Drive,
     previous: Option<(&PeriodicOrbit, f64)>,
 ) -> Result<(PointReport, Option<PeriodicOrbit>, bool), ParamError> {
-    let effort = Effort::INTERACTIVE_REFERENCE;
-    let (point, orbit) = evaluate_point_with_effort(bot, summary, drive, None, effort)?;
+    let effort = Effort::PAGE_POINT;
+    point_from_with(
+        &mut Workspaces::new(),
+        bot,
+        summary,
+        drive,
+        previous,
+        effort,
+    )
+}
+
+/// [`point_from`] at `effort` (each of its two solves within it), solved with the grids'
+/// buffers in `workspaces` (which then count the LU work done, see
+/// [`Workspaces::factorisation_work`]).
+pub fn point_from_with(
+    workspaces: &mut Workspaces,
+    bot: &BotParams,
+    summary: &BotSummary,
+    drive: &Drive,
+    previous: Option<(&PeriodicOrbit, f64)>,
+    effort: Effort,
+) -> Result<(PointReport, Option<PeriodicOrbit>, bool), ParamError> {
+    let (point, orbit) = evaluate_point_with_solver(bot, summary, drive, |g| {
+        periodic_orbit_bounded_with(workspaces, g, None, effort)
+    })?;
     let Some((prev, _)) = previous.filter(|(_, f_prev)| {
         let ratio = drive.freq_hz / f_prev;
         *f_prev != drive.freq_hz && ratio.max(1.0 / ratio) <= CONTINUATION_FACTOR
@@ -675,7 +697,7 @@ pub fn point_from(
         earlier: None,
     };
     let (cont_point, cont_orbit) = evaluate_point_with_solver(bot, summary, drive, |g| {
-        periodic_orbit_predicted_with(&mut Workspaces::new(), g, Some(predictor), effort)
+        periodic_orbit_predicted_with(workspaces, g, Some(predictor), effort)
     })?;
     let Some(cont) = cont_orbit else {
         return Ok((point, orbit, false));

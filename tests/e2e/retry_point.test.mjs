@@ -169,6 +169,42 @@ test("moving on before the CLI's answer arrives: the answer of the old setting i
   await finish(ctx);
 });
 
+// The main thread's quick solve of the current point gives up within its LU work budget
+// (Effort::PAGE_POINT) where it does not converge, the rest left to the worker's retry: an f
+// drag across the known bot's not-converged settings (40-46 Hz, one input per frame) gives
+// no long task. Reduced motion, so that what is timed is the solve, not the animation.
+test("an f drag across settings the quick solve does not converge at gives no long task on the main thread", async () => {
+  const ctx = await env.open(`?debug=1&${BOT}&f=40&fmax=15`, { viewport: { width: 1280, height: 800 }, reducedMotion: "reduce" });
+  const { page } = ctx;
+  await page.waitForSelector('#direction[data-retry="ready"]', { timeout: 60000 });
+  await page.waitForTimeout(300);
+  const result = await page.evaluate(async () => {
+    const longTasks = [];
+    const obs = new PerformanceObserver((l) => l.getEntries().forEach((t) => longTasks.push(Math.round(t.duration))));
+    obs.observe({ type: "longtask", buffered: false });
+    const el = document.getElementById("frequency");
+    const handler = [];
+    const retrying = [];
+    for (let i = 0; i < 30; i++) {
+      el.value = String(40 + (6 * i) / 29);
+      const t0 = performance.now();
+      el.dispatchEvent(new Event("input", { bubbles: true }));
+      handler.push(performance.now() - t0);
+      await new Promise((ok) => requestAnimationFrame(ok));
+      retrying.push(document.getElementById("direction").dataset.retry);
+    }
+    await new Promise((ok) => setTimeout(ok, 200));
+    obs.disconnect();
+    handler.sort((a, b) => a - b);
+    return { longTasks, median: handler[15], max: handler[29], retrying };
+  });
+  const what = `long tasks (ms) during the drag; input handlers median ${result.median.toFixed(1)} ms, max ${result.max.toFixed(1)} ms`;
+  console.log(what);
+  assert.ok(result.retrying.includes("computing"), `the worker solves the points again: ${result.retrying}`);
+  assert.deepEqual(result.longTasks, [], what);
+  await finish(ctx);
+});
+
 /** The native CLI's curve as CSV rows (objects by column name). */
 function nativeCurve(fMin, fMax) {
   const exe = join(root, "target", "release", "bristlebot");
