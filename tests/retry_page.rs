@@ -316,7 +316,8 @@ const ONE_LEVEL_PAST: f64 = 0.1;
 /// converge (the known bot at 40-46 Hz) it gives up within [`Effort::PAGE_POINT`]'s LU work
 /// (and [`ONE_LEVEL_PAST`]), well below what the unbounded interactive effort spent there,
 /// with the same answer (not converged: the worker solves it again); and the presets'
-/// points, which converge within the budget, are the same number for number.
+/// points and the e2e tests' costly ones, which converge (or lose contact) within the
+/// budget, are the same number for number.
 ///
 /// [`Effort::PAGE_POINT`]: bristlebot::orbit::collocation::Effort::PAGE_POINT
 #[test]
@@ -357,13 +358,19 @@ fn the_main_thread_solve_of_the_current_point_gives_up_within_its_work_budget() 
         most < 0.75 * most_unbounded,
         "the budget bounds the solve: at most {most} of LU work, {most_unbounded} without it"
     );
+    // The presets, and the e2e tests' costliest points in contact or losing it.
     for query in [
-        "f=21&eta=0.1",
         "f=7&eta=0.2",
+        "f=21&eta=0.1",
         "f=21&eta=0.3",
         "f=12&eta=0.15",
-        "k=40&f=50&eta=0.1&fmax=120",
         "f=12&eta=0.4",
+        "k=40&f=50&eta=0.1&fmax=120",
+        "f=13&eta=0.35",
+        "f=12&A=0.4",
+        "f=21&A=2",
+        "mu=1&eta=1&f=20",
+        "mu=50&eta=0.7",
     ] {
         let (s, _) = parse_query(query);
         let (point, work) = solve(&s, Effort::PAGE_POINT);

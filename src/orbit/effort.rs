@@ -86,14 +86,14 @@ impl Effort {
         ..Effort::INTERACTIVE
     };
     /// The page's current point on the main thread: [`Effort::INTERACTIVE_REFERENCE`]
-    /// with at most 0.05 of LU work per solve (about three Newton iterations on the
+    /// with at most 0.08 of LU work per solve (about five Newton iterations on the
     /// 64-harmonic grid; checked between harmonic levels and continuation steps, so a solve
     /// can end up to one level's Newton past it). Ordinary orbits converge within it,
     /// number for number as without it; where it runs out the point is solved again as the
     /// CLI does, in a worker (`explorer::current_retry`). Measured in BENCHMARKS.md
     /// (2026-12-14).
     pub const PAGE_POINT: Effort = Effort {
-        max_work: 0.05,
+        max_work: 0.08,
         ..Effort::INTERACTIVE_REFERENCE
     };
 }
