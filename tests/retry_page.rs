@@ -383,3 +383,52 @@ fn the_main_thread_solve_of_the_current_point_gives_up_within_its_work_budget() 
         assert!(work <= budget, "{query}: {work} of LU work");
     }
 }
+
+/// A setting whose quick solve on the main thread gives up within `Effort::PAGE_POINT`'s
+/// budget where the CLI says contact lost (the bristles at 60°, 12 Hz, eta 0.15; found in a
+/// scan of alpha 5-75° at 9-15 Hz, where alpha 58-64° at 12 Hz are such points, hopping):
+/// the answer taken from the retry carries the hybrid model's motion, found again by the
+/// page's hybrid search from the CLI's own state at tau = 0, so the bot is animated hopping
+/// as at a point whose quick solve said contact lost at once, and its mean speed is the
+/// CLI's regime mean.
+#[test]
+fn a_retried_point_that_loses_contact_is_animated_hopping() {
+    use bristlebot::explorer::current_retry::current_retry_for;
+    use bristlebot::explorer::Session;
+    // Both are Newton-converged on the same stroboscopic map to |P(y) - y| <= 1e-10 (1 + |y|)
+    // at the same RK4 resolution, the page's from the CLI's converged state
+    // (tests/hopping_page.rs's SAME_MOTION, relative to max(|w|, 1e-3)).
+    const SAME_MOTION: f64 = 1e-8;
+    let mut s = Settings::default();
+    for (key, value) in [
+        (SettingKey::Angle, 60.0),
+        (SettingKey::Frequency, 12.0),
+        (SettingKey::Eta, 0.15),
+    ] {
+        s.set(key, value);
+    }
+    let mut session = Session::new(s.clone()).unwrap();
+    assert!(
+        session.retry_pending(),
+        "given up within the main thread's budget"
+    );
+    assert!(session.motion().hybrid().is_none());
+    let found = current_retry_for(&s).unwrap();
+    let back = serde_json::from_str(&serde_json::to_string(&found).unwrap()).unwrap();
+    assert!(session.apply_retry(&back));
+    let key = FullCurveKey::of(&s, &s.validate().unwrap());
+    let cli = cli_point(&key, 12.0);
+    assert_eq!(cli.full.status, FullStatus::ContactLost);
+    let page = &session.readouts().point.full;
+    assert_eq!(page.status, cli.full.status);
+    assert_eq!(page.hybrid.regime, cli.full.hybrid.regime);
+    assert!(session.motion().hybrid().is_some(), "animated hopping");
+    let (a, b) = (
+        found.hybrid.as_ref().unwrap().mean_w,
+        cli.full.hybrid.regime_mean_w.unwrap(),
+    );
+    assert!(
+        (a - b).abs() <= SAME_MOTION * b.abs().max(1e-3),
+        "{a} vs {b}"
+    );
+}

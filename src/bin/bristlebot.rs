@@ -74,7 +74,7 @@ fn main() -> ExitCode {
         } => {
             let drive = Drive { freq_hz, amplitude };
             let (report, solved) = match cli_point_report(&bot, &drive) {
-                Ok(r) => r,
+                Ok(point) => (point.report, point.solved),
                 Err(e) => return fail(&e.to_string()),
             };
             let mut value = match serde_json::to_value(&report) {

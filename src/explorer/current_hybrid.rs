@@ -67,7 +67,7 @@ pub struct MotionNumbers {
 
 impl MotionNumbers {
     /// The numbers of `orbit`.
-    fn of(orbit: &HybridOrbit) -> Self {
+    pub(crate) fn of(orbit: &HybridOrbit) -> Self {
         MotionNumbers {
             regime: orbit.regime.as_str().to_string(),
             period_multiple: orbit.period_multiple,

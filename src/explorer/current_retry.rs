@@ -11,12 +11,15 @@
 //! contact by collocation, the orbit as it serialises, from which the session rebuilds it
 //! for the bot and the time series ([`CurrentRetry::orbit`]).
 
+use super::current_hybrid::{CurrentHybrid, MotionNumbers};
 use super::full_curve::FullPointRecord;
+use super::hopping::current_hybrid_orbit;
 use super::settings::Settings;
 use crate::error::ParamError;
 use crate::model::groups::Groups;
-use crate::model::params::Drive;
+use crate::model::params::{BotParams, Drive};
 use crate::orbit::collocation::PeriodicOrbit;
+use crate::orbit::hybrid::HybridOrbit;
 use crate::report::hopping::cli_point_report;
 use crate::report::point::{FullStatus, PointReport};
 use serde::{Deserialize, Serialize};
@@ -41,6 +44,10 @@ pub struct CurrentRetry {
     /// contact (status `ok` by collocation; None where the orbit was found by shooting or
     /// there is none).
     pub orbit: Option<serde_json::Value>,
+    /// Where the CLI's answer is that contact is lost and the hybrid model moves: that
+    /// motion's numbers, found again by the page's hybrid search from the CLI's own state
+    /// at tau = 0 (so the bot is animated hopping as at any contact-lost point).
+    pub hybrid: Option<MotionNumbers>,
 }
 
 /// The samples (theta, p, w, n) of the orbit in `v` (a [`PeriodicOrbit`]'s JSON), when they
@@ -79,7 +86,20 @@ impl CurrentRetry {
     /// The orbit these samples describe for `bot` at their f and eta (its groups rebuilt
     /// from them); None without samples or when a number is impossible (n_min must be
     /// positive: in contact).
-    pub fn orbit(&self, bot: &crate::model::params::BotParams) -> Option<PeriodicOrbit> {
+    /// The hybrid model's motion these numbers describe for `bot` at their f and eta;
+    /// None without a motion or when a number is impossible ([`CurrentHybrid::orbit`]).
+    pub fn hybrid_orbit(&self, bot: &BotParams) -> Option<HybridOrbit> {
+        let motion = self.hybrid.clone()?;
+        CurrentHybrid {
+            f_hz: self.f_hz,
+            eta: self.eta,
+            motion: Some(motion),
+            message: None,
+        }
+        .orbit(bot)
+    }
+
+    pub fn orbit(&self, bot: &BotParams) -> Option<PeriodicOrbit> {
         let v = self.orbit.as_ref()?;
         let [tau, theta, p, w, n] = samples(v)?;
         let number = |key: &str| v.get(key)?.as_f64().filter(|x| x.is_finite());
@@ -106,22 +126,35 @@ impl CurrentRetry {
 /// The current point of `settings` as the CLI's `point` reports it, with its orbit where
 /// collocation found one in contact ([`cli_point_report`], the CLI's own sequence).
 pub fn cli_point(settings: &Settings) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
+    let (report, orbit, _) = cli_point_with_motion(settings)?;
+    Ok((report, orbit))
+}
+
+/// [`cli_point`] with the hybrid model's motion where contact is lost: the page's hybrid
+/// search ([`current_hybrid_orbit`]) started from the CLI's motion's state at tau = 0,
+/// on a copy of the report (the read-outs keep the CLI's numbers).
+fn cli_point_with_motion(
+    settings: &Settings,
+) -> Result<(PointReport, Option<PeriodicOrbit>, Option<HybridOrbit>), ParamError> {
     let bot = settings.validate()?;
     let drive = Drive {
         freq_hz: settings.freq_hz(),
         amplitude: settings.amplitude(),
     };
-    let (report, solved) = cli_point_report(&bot, &drive)?;
-    let orbit =
-        solved.filter(|_| report.full.status == FullStatus::Ok && report.full.harmonics > 0);
-    Ok((report, orbit))
+    let point = cli_point_report(&bot, &drive)?;
+    let report = point.report;
+    let orbit = (point.solved)
+        .filter(|_| report.full.status == FullStatus::Ok && report.full.harmonics > 0);
+    let hybrid = (point.hybrid_start)
+        .and_then(|start| current_hybrid_orbit(&bot, &mut report.clone(), Some(start)));
+    Ok((report, orbit, hybrid))
 }
 
 /// The current point of `settings` solved as the CLI's `point` solves it ([`cli_point`]),
 /// as the [`CurrentRetry`] a worker sends back. Meant for a Web Worker
 /// (www/hopping-worker.js): one call takes 0.1 s to a few seconds.
 pub fn current_retry_for(settings: &Settings) -> Result<CurrentRetry, ParamError> {
-    let (report, orbit) = cli_point(settings)?;
+    let (report, orbit, hybrid) = cli_point_with_motion(settings)?;
     Ok(CurrentRetry {
         f_hz: report.f_hz,
         eta: report.eta,
@@ -131,5 +164,6 @@ pub fn current_retry_for(settings: &Settings) -> Result<CurrentRetry, ParamError
         message: report.full.message.clone(),
         regime_message: report.full.hybrid.regime_message.clone(),
         orbit: orbit.and_then(|o| serde_json::to_value(o).ok()),
+        hybrid: hybrid.as_ref().map(MotionNumbers::of),
     })
 }

@@ -314,6 +314,10 @@ impl Session {
             self.motion = BotMotion::new(&self.bot, f, point.amplitude_mm, Some(&orbit), scale);
             self.orbit = Some(orbit);
             self.lost_orbit = None;
+        } else if let Some(hybrid) = found.hybrid_orbit(&self.bot) {
+            // Contact lost: the bot hops as the hybrid model moves.
+            self.motion = self.motion.clone().with_hybrid(&hybrid, scale);
+            self.hybrid = Some(hybrid);
         }
         self.readouts = Readouts::new(point);
         self.retry_pending = false;

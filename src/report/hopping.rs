@@ -150,20 +150,33 @@ fn hopping_from(
     }
 }
 
+/// One point as the CLI's `point` reports it ([`cli_point_report`]).
+#[derive(Debug, Clone)]
+pub struct CliPoint {
+    /// The point's report, as the CLI prints it.
+    pub report: PointReport,
+    /// The collocation orbit, where one was found (in contact, or the orbit a contact-lost
+    /// report came from).
+    pub solved: Option<PeriodicOrbit>,
+    /// The hybrid model's motion's state (theta, p, w) at tau = 0, where contact is lost
+    /// and the hybrid model found a motion ([`complete_regime`]'s answer).
+    pub hybrid_start: Option<State>,
+}
+
 /// One point as the CLI's `point` reports it: [`evaluate_point`] at the reference effort
 /// from no guess, the n_min of a contact-lost point by shooting
 /// ([`complete_contact_lost_n_min`]), then [`complete_regime`] from no previous motion.
-/// Returns the report and the collocation orbit where one in contact was found. The CLI
-/// (src/bin) and the page's current point solved again (`explorer::current_retry`) both
-/// call it, so that the page's answer is the CLI's by construction.
-pub fn cli_point_report(
-    bot: &BotParams,
-    drive: &Drive,
-) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
+/// The CLI (src/bin) and the page's current point solved again (`explorer::current_retry`)
+/// both call it, so that the page's answer is the CLI's by construction.
+pub fn cli_point_report(bot: &BotParams, drive: &Drive) -> Result<CliPoint, ParamError> {
     let (mut report, solved) = evaluate_point(bot, drive, None)?;
     complete_contact_lost_n_min(&mut report, bot);
-    complete_regime(&mut report, bot, None);
-    Ok((report, solved))
+    let hybrid_start = complete_regime(&mut report, bot, None);
+    Ok(CliPoint {
+        report,
+        solved,
+        hybrid_start,
+    })
 }
 
 /// Complete a point's report where the collocation left it open (CLI `point` and
