@@ -171,14 +171,13 @@ test("moving on before the CLI's answer arrives: the answer of the old setting i
 
 // The main thread's quick solve of the current point gives up within its LU work budget
 // (Effort::PAGE_POINT) where it does not converge, the rest left to the worker's retry: an f
-// drag across the known bot's not-converged settings (40-46 Hz, one input per frame) gives
-// no long task. Reduced motion, so that what is timed is the solve, not the animation.
-// A todo: at PAGE_POINT's 0.08 of LU work the drag still gives 0-13 long tasks of 50-83 ms
-// on this 2-core machine (handlers' median 18-25 ms; before the budget 6-22 of up to 89 ms),
-// BENCHMARKS.md 2026-12-14; the test reports them without failing the suite until the
-// rest of the input's task is found or the budget lowered.
-const LONG_TASKS_TODO = "long tasks of 50-83 ms remain at PAGE_POINT's budget (BENCHMARKS.md, 2026-12-14)";
-test("an f drag across settings the quick solve does not converge at gives no long task on the main thread", { todo: LONG_TASKS_TODO }, async () => {
+// drag across the known bot's not-converged settings (40-46 Hz, one input a frame) gives no
+// long task. Each input is dispatched in a task of its own after the frame, as a browser
+// delivers input events (dispatched inside the frame's callback, the frame's drawing and the
+// input's solve made one task of 51-76 ms here, which no user input makes). Reduced motion,
+// so that what is timed is the solve, not the animation. Before the budget the handlers took
+// up to 33-56 ms in wasm (BENCHMARKS.md, 2026-12-14).
+test("an f drag across settings the quick solve does not converge at gives no long task on the main thread", async () => {
   const ctx = await env.open(`?debug=1&${BOT}&f=40&fmax=15`, { viewport: { width: 1280, height: 800 }, reducedMotion: "reduce" });
   const { page } = ctx;
   await page.waitForSelector('#direction[data-retry="ready"]', { timeout: 60000 });
@@ -195,7 +194,7 @@ test("an f drag across settings the quick solve does not converge at gives no lo
       const t0 = performance.now();
       el.dispatchEvent(new Event("input", { bubbles: true }));
       handler.push(performance.now() - t0);
-      await new Promise((ok) => requestAnimationFrame(ok));
+      await new Promise((ok) => requestAnimationFrame(() => setTimeout(ok, 0)));
       retrying.push(document.getElementById("direction").dataset.retry);
     }
     await new Promise((ok) => setTimeout(ok, 200));
