@@ -83,9 +83,6 @@ impl CurrentRetry {
         FullPointRecord::from_numbers(&numbers).ok()
     }
 
-    /// The orbit these samples describe for `bot` at their f and eta (its groups rebuilt
-    /// from them); None without samples or when a number is impossible (n_min must be
-    /// positive: in contact).
     /// The hybrid model's motion these numbers describe for `bot` at their f and eta;
     /// None without a motion or when a number is impossible ([`CurrentHybrid::orbit`]).
     pub fn hybrid_orbit(&self, bot: &BotParams) -> Option<HybridOrbit> {
@@ -99,6 +96,9 @@ impl CurrentRetry {
         .orbit(bot)
     }
 
+    /// The orbit these samples describe for `bot` at their f and eta (its groups rebuilt
+    /// from them); None without samples or when a number is impossible (n_min must be
+    /// positive: in contact).
     pub fn orbit(&self, bot: &BotParams) -> Option<PeriodicOrbit> {
         let v = self.orbit.as_ref()?;
         let [tau, theta, p, w, n] = samples(v)?;
@@ -123,17 +123,12 @@ impl CurrentRetry {
     }
 }
 
-/// The current point of `settings` as the CLI's `point` reports it, with its orbit where
-/// collocation found one in contact ([`cli_point_report`], the CLI's own sequence).
-pub fn cli_point(settings: &Settings) -> Result<(PointReport, Option<PeriodicOrbit>), ParamError> {
-    let (report, orbit, _) = cli_point_with_motion(settings)?;
-    Ok((report, orbit))
-}
-
-/// [`cli_point`] with the hybrid model's motion where contact is lost: the page's hybrid
-/// search ([`current_hybrid_orbit`]) started from the CLI's motion's state at tau = 0,
-/// on a copy of the report (the read-outs keep the CLI's numbers).
-fn cli_point_with_motion(
+/// The current point of `settings` as the CLI's `point` reports it ([`cli_point_report`],
+/// the CLI's own sequence), with its orbit where collocation found one in contact, and the
+/// hybrid model's motion where contact is lost: the page's hybrid search
+/// ([`current_hybrid_orbit`]) started from the CLI's motion's state at tau = 0, on a copy
+/// of the report (the read-outs keep the CLI's numbers).
+fn cli_point(
     settings: &Settings,
 ) -> Result<(PointReport, Option<PeriodicOrbit>, Option<HybridOrbit>), ParamError> {
     let bot = settings.validate()?;
@@ -150,11 +145,11 @@ fn cli_point_with_motion(
     Ok((report, orbit, hybrid))
 }
 
-/// The current point of `settings` solved as the CLI's `point` solves it ([`cli_point`]),
+/// The current point of `settings` solved as the CLI's `point` solves it (`cli_point`),
 /// as the [`CurrentRetry`] a worker sends back. Meant for a Web Worker
 /// (www/hopping-worker.js): one call takes 0.1 s to a few seconds.
 pub fn current_retry_for(settings: &Settings) -> Result<CurrentRetry, ParamError> {
-    let (report, orbit, hybrid) = cli_point_with_motion(settings)?;
+    let (report, orbit, hybrid) = cli_point(settings)?;
     Ok(CurrentRetry {
         f_hz: report.f_hz,
         eta: report.eta,
