@@ -43,14 +43,17 @@ setup_bindgen() {
   local version
   version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
   if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$version" ]; then
-    say "installing wasm-bindgen-cli $version (about 2 minutes, once)"
+    say "installing wasm-bindgen-cli $version (about a minute, once)"
     # With a cargo home of its own (its crates downloaded again, into target/): `cargo
     # install` holds the package-cache lock until it is done, and would stall every other
     # cargo command of scripts/check.sh, which runs this beside them. The binaries go where
     # a plain `cargo install` puts them.
+    # Unoptimised (opt-level 0): measured on a fresh target dir, 115 s of CPU to compile
+    # instead of 273 s at the release profile's opt-level 3, and on CI it compiles beside
+    # clippy and the native tests; the CLI then takes 0.6 s instead of 0.2 s per module.
     local root=${CARGO_HOME:-$HOME/.cargo}
     mkdir -p target/bindgen-cargo-home
-    CARGO_HOME="$PWD/target/bindgen-cargo-home" \
+    CARGO_HOME="$PWD/target/bindgen-cargo-home" CARGO_PROFILE_RELEASE_OPT_LEVEL=0 \
       cargo install wasm-bindgen-cli --version "$version" --no-default-features --root "$root"
   fi
 }
