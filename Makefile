@@ -20,7 +20,7 @@ test:
 
 ## Native benchmarks (criterion): orbits, sweeps, closed forms, chart redraw
 bench:
-	cargo bench --bench solver
+	cargo bench -p bristlebot-bench --bench solver
 
 ## Browser benchmark (headless Chromium): prints one JSON line of timings and sizes
 bench-web:

@@ -1,6 +1,6 @@
 //! Native benchmarks (criterion): single periodic orbits, the 256-point sweeps, the closed
 //! forms, and one chart redraw into an in-memory (SVG string) plotters backend.
-//! Run: `cargo bench` (or `make bench`). Figures are recorded in BENCHMARKS.md.
+//! Run: `make bench` (`cargo bench -p bristlebot-bench`). Figures are recorded in BENCHMARKS.md.
 
 use bristlebot::draw::{draw_chart, ChartStyle};
 use bristlebot::explorer::{Session, Settings};
