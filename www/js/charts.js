@@ -118,7 +118,7 @@ export function drawChart() {
   const notes = $("chart-notes");
   const text = (drawn.notes ?? []).join(" ");
   if (notes.textContent !== text) notes.textContent = text;
-  notes.hidden = text === "";
+  notes.classList.toggle("empty", text === ""); // its room is kept on the first screen (style.css)
   const csv = $("export-csv");
   csv.disabled = !state.fullCurveDone;
   csv.title = state.fullCurveDone ? "" : "available once the full model is computed";

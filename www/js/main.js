@@ -137,6 +137,23 @@ function placePresets() {
   if (!page.embed && nav !== null && controls !== null) controls.prepend(nav);
 }
 
+/**
+ * Redraw the canvases when the results column changes size: all of them when its width
+ * changes (each canvas is sized from it), only the chart and the bot (the two whose heights
+ * the first-screen plan shares out) when only its height does. A panel that opens or a
+ * read-out that wraps changes the height; redrawing every canvas for it took 20-40 ms of
+ * the main thread in the middle of a drag.
+ */
+function observeResults() {
+  let width = null;
+  new ResizeObserver((entries) => {
+    const w = entries[entries.length - 1].contentRect.width;
+    if (w !== width) markAllDirty();
+    else state.dirty.chart = state.dirty.bot = true;
+    width = w;
+  }).observe(document.querySelector(".results"));
+}
+
 async function main() {
   try {
     await startSolver(() => changed());
@@ -162,7 +179,7 @@ async function main() {
   bindFullCurve();
   showPlaying();
   traced("start:changed", guarded(() => changed()));
-  new ResizeObserver(markAllDirty).observe(document.querySelector(".results"));
+  observeResults();
   if ("serviceWorker" in navigator && !page.embed) {
     navigator.serviceWorker.register(new URL("../sw.js", import.meta.url)).catch(() => {});
   }
