@@ -10,7 +10,7 @@ import { useBrowser, nativePoint, artifacts } from "./harness.mjs";
 // so 1e-9 relative is a safe bound that still catches any real mismatch.
 const SAME_CODE = 1e-9;
 
-const env = useBrowser();
+const env = useBrowser({ motion: true });
 
 function open(query = "", viewport = { width: 1280, height: 1500 }) {
   return env.open(query, { viewport });

@@ -109,8 +109,13 @@ export async function openPage(browser, origin, options = {}) {
  * opens a new page (context options `options`), runs `setup(ctx)` if given, goes to
  * `origin/query` and waits until the full-model chart is ready; it returns the context of
  * `openPage`.
+ *
+ * Its pages prefer reduced motion unless `motion` is set (or a test's `options` say
+ * otherwise): the bot then starts paused, as it does for a visitor who asks for reduced
+ * motion, and does not draw a frame 60 times a second beside the test. The files that
+ * check the animation itself (explorer, hopping, teaching, tracking, travel) set `motion`.
  */
-export function useBrowser({ axe = false } = {}) {
+export function useBrowser({ axe = false, motion = false } = {}) {
   const env = { server: null, browser: null, axe: null };
   before(async () => {
     env.server = await serve();
@@ -135,7 +140,8 @@ export function useBrowser({ axe = false } = {}) {
       return env.axe;
     },
     async open(query = "", options = {}, setup = null) {
-      const ctx = await openPage(env.browser, env.server.origin, options);
+      const motionOption = { reducedMotion: motion ? "no-preference" : "reduce" };
+      const ctx = await openPage(env.browser, env.server.origin, { ...motionOption, ...options });
       if (setup) await setup(ctx);
       await ctx.page.goto(`${env.server.origin}/${query}`);
       await ctx.page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });

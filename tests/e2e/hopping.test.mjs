@@ -9,7 +9,7 @@ import assert from "node:assert/strict";
 import { join } from "node:path";
 import { useBrowser, nativePoint, relClose, artifacts } from "./harness.mjs";
 
-const env = useBrowser();
+const env = useBrowser({ motion: true });
 
 /** The hopping bot at 20 Hz on a chart from 18 to 60 Hz (few contact-lost points), in units of w. */
 const QUERY = "?debug=1&mu=1&eta=1&f=20&fmin=18&fmax=60&units=w";

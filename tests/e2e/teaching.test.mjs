@@ -8,7 +8,7 @@ import { join } from "node:path";
 import { readFile } from "node:fs/promises";
 import { useBrowser, serve, openPage, nativePoint, artifacts } from "./harness.mjs";
 
-const env = useBrowser({ axe: true });
+const env = useBrowser({ axe: true, motion: true });
 
 function open(query = "", options = {}) {
   return env.open(query, { viewport: { width: 1280, height: 1400 }, ...options });

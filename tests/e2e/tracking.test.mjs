@@ -8,7 +8,7 @@ import { join } from "node:path";
 import { useBrowser, relClose, artifacts } from "./harness.mjs";
 import { keepContactPassChart, contactPassChart } from "./contact-pass.mjs";
 
-const env = useBrowser();
+const env = useBrowser({ motion: true });
 
 function open(query = "", setup = null) {
   return env.open(query, { viewport: { width: 1280, height: 900 } }, setup);

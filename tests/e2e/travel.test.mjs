@@ -10,7 +10,7 @@ import assert from "node:assert/strict";
 import { join } from "node:path";
 import { useBrowser, openPage, artifacts } from "./harness.mjs";
 
-const env = useBrowser();
+const env = useBrowser({ motion: true });
 
 async function finish({ context, problems, foreign }) {
   assert.deepEqual(problems, [], "console or page errors");
