@@ -83,6 +83,14 @@ impl fmt::Display for ParamError {
 
 impl std::error::Error for ParamError {}
 
+/// A continuation in eta that stops with its last orbit's n_min below this has reached
+/// the end of the family of orbits in contact (n_min falls to 0 within the next small
+/// steps; `orbit::integrated` uses it so). A singular force balance named with n_min
+/// below it says that contact loss is about as near ([`SolveError::ForceBalanceSingular`]'s
+/// message): both boundaries end the family within a few per cent of eta there, and
+/// which one a continuation names depends on where it stalls (docs/MODEL.md).
+pub const NEAR_CONTACT_LOSS: f64 = 0.02;
+
 /// Why the full nonlinear model has no valid periodic solution to report.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SolveError {
@@ -353,15 +361,28 @@ impl fmt::Display for SolveError {
                 margin,
                 n_min,
                 ..
-            } => write!(
-                f,
-                "force balance singular: the normal force grows without bound at these \
-                 settings (the denominator S(theta) - xi u C(theta) of n reaches 0): the orbit \
-                 at eta = {eta_reached:.6} (of {eta_target:.6} asked) already has it at {} of \
-                 its value at rest, with n_min = {n_min:.4} (still in contact); this is beyond \
-                 the model's reach",
-                num(*margin),
-            ),
+            } => {
+                write!(
+                    f,
+                    "force balance singular: the normal force grows without bound at these \
+                     settings (the denominator S(theta) - xi u C(theta) of n reaches 0): the \
+                     orbit at eta = {eta_reached:.6} (of {eta_target:.6} asked) already has it \
+                     at {} of its value at rest, with n_min = {n_min:.4} (still in contact); \
+                     this is beyond the model's reach",
+                    num(*margin),
+                )?;
+                if *n_min < NEAR_CONTACT_LOSS {
+                    // Both boundaries at once (docs/MODEL.md, "Fallback by integration"):
+                    // which one a continuation names depends on where it stalls.
+                    write!(
+                        f,
+                        "; contact loss is about as near (n_min below {}), so which of the two \
+                         boundaries ends the family of orbits in contact is not resolved here",
+                        num(NEAR_CONTACT_LOSS),
+                    )?;
+                }
+                Ok(())
+            }
             SolveError::ContactLimitNotBracketed {
                 eta_in_contact,
                 evaluations,

@@ -1075,3 +1075,40 @@ fn smaller_work_budget_at_listed_points() {
     }
     println!("{differ} of {points} points differ at max_work {max_work}");
 }
+
+/// Where the singular force balance is named with n_min below [`NEAR_CONTACT_LOSS`], the
+/// two boundaries end the family of orbits in contact within a few per cent of eta of
+/// each other, and which one a continuation names depends on where it stalls
+/// (docs/MODEL.md): the message says contact loss is about as near. The threshold is the
+/// one the continuation uses to call contact loss reached; a singular verdict far from
+/// contact loss (n_min 0.55, the bot of [`singular_force_balance_is_its_own_status`])
+/// does not say it.
+#[test]
+fn a_singular_force_balance_as_near_as_contact_loss_says_so() {
+    use bristlebot::error::NEAR_CONTACT_LOSS;
+    let singular = |n_min: f64| SolveError::ForceBalanceSingular {
+        eta_reached: 1.17,
+        eta_target: 1.2,
+        margin: 0.09,
+        n_max: 3.0,
+        n_min,
+    };
+    const AS_NEAR: &str = "contact loss is about as near";
+    let tie = singular(0.9 * NEAR_CONTACT_LOSS).to_string();
+    assert!(tie.contains(AS_NEAR), "{tie}");
+    assert!(tie.contains("not resolved"), "{tie}");
+    let apart = singular(0.55).to_string();
+    assert!(!apart.contains(AS_NEAR), "{apart}");
+    assert!(apart.contains("beyond the model's reach"), "{apart}");
+    // The coverage sample's index 3515, one of the points whose label changed between two
+    // runs of the sample (docs/MODEL.md): named singular at eta 1.184 with n_min 0.0177.
+    let (bot, drive) = sample_point(3515);
+    let (mut report, _) = evaluate_point(&bot, &drive, None).unwrap();
+    complete_regime(&mut report, &bot, None);
+    let message = report.full.message.clone().unwrap_or_default();
+    match report.full.status {
+        FullStatus::ForceBalanceSingular => assert!(message.contains(AS_NEAR), "{message}"),
+        FullStatus::ContactLost => assert!(message.contains("contact lost"), "{message}"),
+        other => panic!("3515: {other} ({message})"),
+    }
+}

@@ -182,7 +182,8 @@ const NEIGHBOUR_STEP: f64 = 1e-3;
 
 /// A continuation that stops with its last orbit's n_min below this has reached the end
 /// of the family of orbits in contact (n_min falls to 0 within the next small steps).
-pub const NEAR_CONTACT_LOSS: f64 = 0.02;
+/// Defined with the errors, whose message for the singular force balance names it.
+pub use crate::error::NEAR_CONTACT_LOSS;
 
 /// Why [`contact_orbit_by_shooting`] found no orbit in contact at the target.
 #[derive(Debug, Clone, PartialEq)]
