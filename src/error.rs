@@ -106,6 +106,11 @@ pub enum SolveError {
         n_min: Option<f64>,
         /// Amplitude eta at which contact was found lost.
         eta_reached: f64,
+        /// Whether the last orbit was near the singular force balance as well (its margin
+        /// falling towards 0 with n_min): both boundaries end the family within a few per cent
+        /// of eta there, and which one a continuation names depends on where it stalls
+        /// (see [`NEAR_CONTACT_LOSS`]).
+        singular_as_near: bool,
     },
     /// The branch of orbits in contact, followed up in eta from 0, runs into the singular
     /// set of the bristle-tip force balance: the denominator S(theta) - xi u C(theta) of
@@ -343,18 +348,32 @@ impl fmt::Display for SolveError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SolveError::Param(e) => e.fmt(f),
-            SolveError::ContactLost { n_min, eta_reached } => match n_min {
-                Some(n) => write!(
-                    f,
-                    "contact lost: the normal force falls to n_min = {n:.6} (<= 0); the \
-                     permanent-contact model does not apply"
-                ),
-                None => write!(
-                    f,
-                    "contact lost: the periodic orbit already loses contact (n <= 0) at \
-                     eta = {eta_reached:.6}, below the requested amplitude; the bot would hop"
-                ),
-            },
+            SolveError::ContactLost {
+                n_min,
+                eta_reached,
+                singular_as_near,
+            } => {
+                match n_min {
+                    Some(n) => write!(
+                        f,
+                        "contact lost: the normal force falls to n_min = {n:.6} (<= 0); the \
+                         permanent-contact model does not apply"
+                    )?,
+                    None => write!(
+                        f,
+                        "contact lost: the periodic orbit already loses contact (n <= 0) at \
+                         eta = {eta_reached:.6}, below the requested amplitude; the bot would hop"
+                    )?,
+                }
+                if *singular_as_near {
+                    f.write_str(
+                        "; the singular force balance is about as near (the margin of the \
+                         last orbit falls towards 0 too), so which of the two boundaries ends \
+                         the family of orbits in contact is not resolved here",
+                    )?;
+                }
+                Ok(())
+            }
             SolveError::ForceBalanceSingular {
                 eta_reached,
                 eta_target,

@@ -1076,15 +1076,16 @@ fn smaller_work_budget_at_listed_points() {
     println!("{differ} of {points} points differ at max_work {max_work}");
 }
 
-/// Where the singular force balance is named with n_min below [`NEAR_CONTACT_LOSS`], the
-/// two boundaries end the family of orbits in contact within a few per cent of eta of
-/// each other, and which one a continuation names depends on where it stalls
-/// (docs/MODEL.md): the message says contact loss is about as near. The threshold is the
+/// Where the singular force balance is named with n_min below [`NEAR_CONTACT_LOSS`], or
+/// contact loss with the force balance's margin near 0 too, the two boundaries end the
+/// family of orbits in contact within a few per cent of eta of each other, and which one
+/// a continuation names depends on where it stalls (docs/MODEL.md): the message says the
+/// other is about as near. The threshold is the
 /// one the continuation uses to call contact loss reached; a singular verdict far from
 /// contact loss (n_min 0.55, the bot of [`singular_force_balance_is_its_own_status`])
 /// does not say it.
 #[test]
-fn a_singular_force_balance_as_near_as_contact_loss_says_so() {
+fn a_boundary_named_with_the_other_as_near_says_both() {
     use bristlebot::error::NEAR_CONTACT_LOSS;
     let singular = |n_min: f64| SolveError::ForceBalanceSingular {
         eta_reached: 1.17,
@@ -1100,15 +1101,27 @@ fn a_singular_force_balance_as_near_as_contact_loss_says_so() {
     let apart = singular(0.55).to_string();
     assert!(!apart.contains(AS_NEAR), "{apart}");
     assert!(apart.contains("beyond the model's reach"), "{apart}");
-    // The coverage sample's index 3515, one of the points whose label changed between two
-    // runs of the sample (docs/MODEL.md): named singular at eta 1.184 with n_min 0.0177.
-    let (bot, drive) = sample_point(3515);
-    let (mut report, _) = evaluate_point(&bot, &drive, None).unwrap();
-    complete_regime(&mut report, &bot, None);
-    let message = report.full.message.clone().unwrap_or_default();
-    match report.full.status {
-        FullStatus::ForceBalanceSingular => assert!(message.contains(AS_NEAR), "{message}"),
-        FullStatus::ContactLost => assert!(message.contains("contact lost"), "{message}"),
-        other => panic!("3515: {other} ({message})"),
+    let lost_near = SolveError::ContactLost {
+        n_min: None,
+        eta_reached: 1.1,
+        singular_as_near: true,
+    }
+    .to_string();
+    const SINGULAR_AS_NEAR: &str = "the singular force balance is about as near";
+    assert!(lost_near.contains(SINGULAR_AS_NEAR), "{lost_near}");
+    // Two of the coverage sample's points whose label changed between two runs of the
+    // sample (docs/MODEL.md): 3515 (named singular at eta 1.184 with n_min 0.0177) and
+    // 5264 (named contact loss at eta 1.116). Whichever boundary is named, the message
+    // names the other as about as near.
+    for index in [3515, 5264] {
+        let (bot, drive) = sample_point(index);
+        let (mut report, _) = evaluate_point(&bot, &drive, None).unwrap();
+        complete_regime(&mut report, &bot, None);
+        let message = report.full.message.clone().unwrap_or_default();
+        match report.full.status {
+            FullStatus::ForceBalanceSingular => assert!(message.contains(AS_NEAR), "{message}"),
+            FullStatus::ContactLost => assert!(message.contains(SINGULAR_AS_NEAR), "{message}"),
+            other => panic!("{index}: {other} ({message})"),
+        }
     }
 }

@@ -577,6 +577,7 @@ fn every_kind_of_non_convergence_is_reported_as_not_converged() {
         SolveError::ContactLost {
             n_min: Some(-0.1),
             eta_reached: 0.3,
+            singular_as_near: false,
         },
         SolveError::Param(bristlebot::ParamError::NotFinite {
             name: "eta",

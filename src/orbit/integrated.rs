@@ -149,9 +149,10 @@ fn boundary_ahead(
         n_max: last.n_max,
         n_min: last.n_min,
     };
-    let lost = SolveError::ContactLost {
+    let lost = |singular_as_near| SolveError::ContactLost {
         n_min: None,
         eta_reached: last.eta,
+        singular_as_near,
     };
     // Within reach (when asked): the margin's linear extrapolation reaches 0 within the
     // continuation's smallest steps past the last orbit, where the steps failed.
@@ -160,9 +161,10 @@ fn boundary_ahead(
     let near_singular = last.margin < SINGULAR_MARGIN || within_reach;
     let near_lost = last.n_min < NEAR_CONTACT_LOSS;
     match (near_lost, near_singular) {
-        (true, true) if to_contact_loss <= to_singular => Some(lost),
+        // Both near: the nearer by extrapolation, its message saying the other is as near.
+        (true, true) if to_contact_loss <= to_singular => Some(lost(true)),
         (true, true) | (false, true) => Some(singular()),
-        (true, false) => Some(lost),
+        (true, false) => Some(lost(false)),
         (false, false) => None,
     }
 }

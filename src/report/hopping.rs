@@ -253,6 +253,7 @@ pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Opti
             let lost = SolveError::ContactLost {
                 n_min: Some(found.orbit.n_min),
                 eta_reached: g.eta,
+                singular_as_near: false,
             };
             report.full = FullModel::from_result(&Err(lost), scale);
             report.full.n_min_method = Some(NMinMethod::Shooting);
@@ -328,6 +329,7 @@ fn leave_folded_family(
     let lost = SolveError::ContactLost {
         n_min: None,
         eta_reached: g.eta,
+        singular_as_near: false,
     };
     report.full = FullModel::from_result(&Err(lost), scale);
     match motion {

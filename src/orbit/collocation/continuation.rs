@@ -210,6 +210,7 @@ pub(super) fn continue_in_eta(
         let lost = || SolveError::ContactLost {
             n_min: None,
             eta_reached: gs.eta,
+            singular_as_near: false,
         };
         match solve_refined(
             workspaces,

@@ -186,6 +186,7 @@ fn finish(
         return Err(SolveError::ContactLost {
             n_min: Some(n_min),
             eta_reached: g.eta,
+            singular_as_near: false,
         });
     }
     Ok(PeriodicOrbit {

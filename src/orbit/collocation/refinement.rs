@@ -176,6 +176,7 @@ pub(super) fn solve_refined(
             return Err(SolveError::ContactLost {
                 n_min: None,
                 eta_reached: g.eta,
+                singular_as_near: false,
             });
         }
         if k >= effort.max_harmonics {
