@@ -324,8 +324,10 @@ test("a new curve during the retry pass starts at once on a standby worker, the 
   const after = await page.evaluate(() => window.bristlebotDebug.sweepStats());
   assert.equal(after.workersRecycled, before.workersRecycled + 1, JSON.stringify(after));
   assert.equal(after.generation, before.generation + 1);
-  // The new curve's contact pass is complete: its own retry pass, if any, follows.
-  assert.match(page.url(), /mu=5(&|$)/);
+  // The new curve's contact pass is complete: its own retry pass, if any, follows. The URL
+  // follows the settings after its debounce (250 ms, controls.js), which a curve this fast
+  // can beat.
+  await page.waitForFunction(() => /mu=5(&|$)/.test(location.search), null, { timeout: 5000 });
   assert.ok(Number.isInteger(Number(await page.getAttribute("#chart", "data-not-converged"))));
   console.log(`new curve ready ${readyS.toFixed(2)} s after the input during the retry pass`);
   assert.deepEqual(ctx.problems, []);
