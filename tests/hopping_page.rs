@@ -160,3 +160,68 @@ fn hopping_records_reach_the_page_curve_coarse_first() {
         }
     }
 }
+
+/// A sweep worker that traps in its hopping pass is replaced by one with the same share,
+/// made to redo what it left ([`SweepShare::redo`], from the page's `FullCurve`: the
+/// contact-lost points without a hopping record and their contact-pass records). Where it
+/// left the whole pass, the new one gives the very records the first gave (the same points
+/// at the same positions, so each is started from the same neighbour's motion), number for
+/// number; where it left part of it, the points that remain, each with a motion or a
+/// reason. An index outside the share, or a record that is not contact-lost, is refused.
+#[test]
+fn a_redone_hopping_pass_gives_the_records_the_first_gave() {
+    let s = hopping_settings();
+    let (key, indices) = share_indices(&s, 8.0, 14.0, 3);
+    let mut first = SweepShare::new(&key, &indices).unwrap();
+    let records = run(&mut first);
+    let (contact, hopping) = records.split_at(indices.len());
+    assert!(hopping.len() >= 4, "{} hopping records", hopping.len());
+    // The page's curve after the contact pass alone: every lost point waits.
+    let mut curve = FullCurve::new(key).unwrap();
+    for r in contact {
+        curve.push(&r.to_numbers()).unwrap();
+    }
+    let waiting = curve.hopping_waiting();
+    assert_eq!(waiting.len(), hopping.len());
+    let mut redo = SweepShare::new(&key, &indices).unwrap();
+    redo.redo(&[], &curve.records_at(&waiting)).unwrap();
+    assert!(redo.contact_pass_done() && redo.hopping_pass_ahead());
+    let again = run(&mut redo);
+    // Bit for bit (a record's missing numbers are NaN).
+    let numbers = |rs: &[FullPointRecord]| {
+        (rs.iter())
+            .map(|r| r.to_numbers().map(f64::to_bits))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(numbers(&again), numbers(hopping));
+    // After the first half of the hopping records arrived, the rest is left.
+    let half = hopping.len() / 2;
+    for r in &hopping[..half] {
+        curve.push(&r.to_numbers()).unwrap();
+    }
+    let left = curve.hopping_waiting();
+    assert_eq!(left.len(), hopping.len() - half);
+    let mut rest = SweepShare::new(&key, &indices).unwrap();
+    rest.redo(&[], &curve.records_at(&left)).unwrap();
+    let rest_records = run(&mut rest);
+    let got: Vec<usize> = rest_records.iter().map(|r| r.index).collect();
+    let mut want = left.clone();
+    let mut got_sorted = got.clone();
+    got_sorted.sort_unstable();
+    want.sort_unstable();
+    assert_eq!(got_sorted, want);
+    for r in &rest_records {
+        curve.push(&r.to_numbers()).unwrap();
+    }
+    assert!(curve.hopping_waiting().is_empty());
+    // Refused: an index that is not the share's, a record that is not contact-lost.
+    let mut bad = SweepShare::new(&key, &indices).unwrap();
+    assert!(bad.redo(&[indices[0] + 1], &[]).is_err());
+    let in_contact = FullPointRecord {
+        status: FullStatus::Ok,
+        mean_w: Some(0.1),
+        hopping: None,
+        ..contact[0]
+    };
+    assert!(bad.redo(&[], &in_contact.to_numbers()).is_err());
+}

@@ -5,9 +5,10 @@
 //
 // Messages in:  {type: "preload", glueUrl}   import the glue now, before the module comes
 //               {type: "init", module, glueUrl}   the page's WebAssembly.Module and glue URL
-//               {type: "job", generation, query, indices, retryOnly}   a new share; replaces any other
-//                 (retryOnly: only the retry pass over `indices`, whose contact records arrived
-//                 from a worker that trapped before it retried them)
+//               {type: "job", generation, query, indices, redo}   a new share; replaces any other
+//                 (redo {retries, records}: the share of a worker that trapped in its retry or
+//                 hopping pass, only those passes: the retries at grid indices `retries` and
+//                 the hopping pass over the contact-lost points whose records are `records`)
 //               {type: "panic"}   (tests) trap on purpose before the next point
 // Messages out: {type: "ready"} | {type: "init-failed", error}
 //               {type: "points", generation, records: Float64Array}
@@ -48,12 +49,12 @@ const worker = jobs.worker;
 /** Tests: trap before the next point. */
 worker.panicSoon = false;
 
-async function solve({ generation, query, indices, retryOnly = false }) {
+async function solve({ generation, query, indices, redo = null }) {
   let share = null;
   try {
     share = new worker.glue.SweepWorker(query, Uint32Array.from(indices));
     share.enableRetryPass();
-    if (retryOnly) share.retryOnly();
+    if (redo !== null) share.redo(redo.retries, redo.records);
   } catch (err) {
     if (err instanceof WebAssembly.RuntimeError) return trapped(generation, err);
     self.postMessage({ type: "failed", generation, error: String(err) });

@@ -808,6 +808,67 @@ impl SweepShare {
         self.retry = Some(RetryPass::over(&self.sites));
     }
 
+    /// Make the share the slow passes that a worker which trapped left undone, given to
+    /// its replacement with the same share: the retry pass over the grid indices `retry`
+    /// (their contact-pass records arrived not converged, their retry records did not)
+    /// and the hopping pass over the contact-lost points whose contact-pass records are
+    /// `records` (numbers of [`FullPointRecord`]s one after another, as
+    /// [`FullCurve::records_at`] gives them; their hopping records did not arrive). No
+    /// contact pass. Each point keeps its position in the share, so that a run of
+    /// consecutive contact-lost points shares its motions as in the pass it replaces.
+    /// An index that is not the share's, or a record of another curve or frequency or not
+    /// contact-lost, is an error and changes nothing.
+    pub fn redo(&mut self, retry: &[usize], records: &[f64]) -> Result<(), FullCurveError> {
+        let position_of = |index: usize| {
+            (self.indices.iter().position(|&i| i == index)).ok_or(FullCurveError::IndexOutOfRange {
+                index: index as f64,
+                points: self.indices.len(),
+            })
+        };
+        let retry_positions =
+            (retry.iter().map(|&i| position_of(i))).collect::<Result<Vec<_>, _>>()?;
+        let mut lost = Vec::new();
+        for numbers in records.chunks(FullPointRecord::LEN) {
+            let numbers: &[f64; FullPointRecord::LEN] = numbers
+                .try_into()
+                .map_err(|_| FullCurveError::RecordLength { len: records.len() })?;
+            let record = FullPointRecord::from_numbers(numbers)?;
+            if record.curve_id != self.curve_id {
+                return Err(FullCurveError::OtherCurve {
+                    expected: self.curve_id,
+                    got: record.curve_id,
+                });
+            }
+            if record.status != FullStatus::ContactLost {
+                return Err(FullCurveError::BadField {
+                    field: "status",
+                    value: numbers[3],
+                });
+            }
+            let position = position_of(record.index)?;
+            let site = self.sites[position];
+            if record.f_hz.to_bits() != site.drive.freq_hz.to_bits() {
+                return Err(FullCurveError::FrequencyMismatch {
+                    index: record.index,
+                    expected_hz: site.drive.freq_hz,
+                    got_hz: record.f_hz,
+                });
+            }
+            let summary = BotSummary::new(&site.bot)?;
+            let report = point_report(&site.bot, &summary, &site.drive, |_, scale| {
+                record.full_model(scale)
+            })?;
+            lost.push((position, report, site.bot));
+        }
+        lost.sort_by_key(|(position, _, _)| *position);
+        let sites = &self.sites;
+        self.retry = Some(RetryPass::at(&retry_positions, |i| sites.get(i).copied()));
+        self.hopping = Some(HoppingPass::at(lost));
+        self.retries = true;
+        self.retry_only = true;
+        Ok(())
+    }
+
     /// [`FullCurveKey::id`] of the curve this share belongs to.
     pub fn curve_id(&self) -> f64 {
         self.curve_id
@@ -868,7 +929,8 @@ impl SweepShare {
     /// repeat a contact-lost point's with its hopping part); None once all are done.
     pub fn solve_next(&mut self) -> Option<FullPointRecord> {
         if self.retry_only {
-            return self.solve_next_retry();
+            // Its hopping pass, if any, is the one [`SweepShare::redo`] made.
+            return (self.solve_next_retry()).or_else(|| self.solve_next_hopping());
         }
         if !self.job.step() {
             return self
@@ -1143,6 +1205,26 @@ impl FullCurve {
         } else {
             self.retry_changes
         }
+    }
+
+    /// Grid indices of the contact-lost points whose hopping record has not arrived: a
+    /// sweep worker that trapped in its hopping pass leaves them to its replacement.
+    pub fn hopping_waiting(&self) -> Vec<usize> {
+        (self.points.iter().enumerate())
+            .filter_map(|(i, p)| p.as_ref().map(|r| (i, r)))
+            .filter(|(_, r)| r.full.status == FullStatus::ContactLost)
+            .filter(|(_, r)| HoppingOutcome::of_report(&r.full.hybrid).is_none())
+            .map(|(i, _)| i)
+            .collect()
+    }
+
+    /// The records (numbers, one after another) of the solved points among grid
+    /// `indices`, in the order given; an index not solved or out of the grid is left out.
+    pub fn records_at(&self, indices: &[usize]) -> Vec<f64> {
+        (indices.iter())
+            .filter_map(|&i| self.points.get(i)?.as_ref().map(|r| (i, r)))
+            .flat_map(|(i, r)| FullPointRecord::of(self.id, i, r).to_numbers())
+            .collect()
     }
 
     /// (points with the hopping pass's outcome, contact-lost points) of the curve so far.

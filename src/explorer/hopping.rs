@@ -304,6 +304,12 @@ impl HoppingPass {
             .filter(|(_, r)| r.full.status == FullStatus::ContactLost)
             .map(|(i, r)| (i, r.clone(), bot_at(i)))
             .collect();
+        Self::at(points)
+    }
+
+    /// The pass over given contact-lost points: (position in the share, its report, its
+    /// bot), in order of position (a run of consecutive positions shares its motions).
+    pub fn at(points: Vec<(usize, PointReport, BotParams)>) -> Self {
         let n = points.len();
         HoppingPass {
             order: coarse_first(n, HOPPING_STRIDE),

@@ -293,11 +293,13 @@ impl SweepWorker {
         self.share.enable_retry_pass();
     }
 
-    /// Make the share a retry pass only over its points (no contact or hopping pass):
-    /// the retries that a worker which trapped left undone, given to its replacement.
-    #[wasm_bindgen(js_name = retryOnly)]
-    pub fn retry_only(&mut self) {
-        self.share.retry_only();
+    /// Make the share (the same share as the worker's that trapped) the slow passes it
+    /// left undone: the retries at grid indices `retry`, and the hopping pass over the
+    /// contact-lost points whose records are `records` (`Explorer.fullCurveRecordsAt`);
+    /// no contact pass. A bad index or record throws a message.
+    pub fn redo(&mut self, retry: &[u32], records: &[f64]) -> Result<(), JsValue> {
+        let retry: Vec<usize> = retry.iter().map(|&i| i as usize).collect();
+        self.share.redo(&retry, records).map_err(js_error)
     }
 
     /// Whether points that are not interrupted follow the contact pass: the retry pass

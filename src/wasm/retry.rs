@@ -72,6 +72,24 @@ impl Explorer {
             .collect()
     }
 
+    /// Grid indices of the full-model curve's contact-lost points whose hopping record
+    /// has not arrived: a sweep worker that trapped in its hopping pass leaves them to
+    /// its replacement.
+    #[wasm_bindgen(js_name = fullCurveHoppingWaiting)]
+    pub fn full_curve_hopping_waiting(&self) -> Vec<u32> {
+        (self.session.full_curve().hopping_waiting().into_iter())
+            .filter_map(|i| u32::try_from(i).ok())
+            .collect()
+    }
+
+    /// The records of the full-model curve's solved points among grid `indices` (numbers,
+    /// one record after another), for a sweep worker's `redo`.
+    #[wasm_bindgen(js_name = fullCurveRecordsAt)]
+    pub fn full_curve_records_at(&self, indices: &[u32]) -> Vec<f64> {
+        let indices: Vec<usize> = indices.iter().map(|&i| i as usize).collect();
+        self.session.full_curve().records_at(&indices)
+    }
+
     /// The full-model curve's revision ([`FullCurve::revision`](crate::explorer::FullCurve::revision)):
     /// 0 until the retry pass is over, then how many retried points it changed; the
     /// crossings and the branches are found again when it changes.

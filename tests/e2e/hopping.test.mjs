@@ -176,3 +176,31 @@ test("a new curve during the hopping pass starts at once on a standby worker, th
   assert.ok(relClose(p.value, cli.regime_mean_w, 1e-6), `${p.x} Hz: page ${p.value}, CLI ${cli.regime_mean_w}`);
   await finish(ctx);
 });
+
+test("a sweep worker that traps in its hopping pass is replaced and the new one does the hopping points it left", async () => {
+  // 21.5-40 Hz: contact is lost up to about 22.6 Hz, some 15 of the 256 points, each a
+  // hopping point of 50-300 ms for the one sweep worker of this machine.
+  const ctx = await env.open("?debug=1&mu=1&eta=1&f=22&fmin=21.5&fmax=40&units=w", { viewport: { width: 1280, height: 800 } });
+  const { page } = ctx;
+  // Into the hopping pass, a point or more done: then worker 0 traps before its next point.
+  await page.waitForFunction(() => {
+    const [done, total] = window.bristlebotDebug.explorer().hoppingProgress();
+    return window.bristlebotDebug.sweepStats().slowPass && done >= 1 && done < total - 2;
+  }, null, { timeout: 60000, polling: 10 });
+  await page.evaluate(() => window.bristlebotDebug.trapSweepWorker(0));
+  await page.waitForFunction(() => window.bristlebotDebug.sweepStats().workersReplaced === 1, null, { timeout: 60000 });
+  await page.waitForFunction(() => {
+    const [done, total] = window.bristlebotDebug.explorer().hoppingProgress();
+    return total > 0 && done === total;
+  }, null, { timeout: 120000 });
+  const stats = await page.evaluate(() => window.bristlebotDebug.sweepStats());
+  assert.ok(stats.hoppingResumed > 0, JSON.stringify(stats));
+  // A point the new worker did is the CLI's motion.
+  const points = await hoppingPoints(page);
+  const p = points[points.length - 1];
+  const cli = nativePoint(["--mu", "1", "--eta", "1", "--freq-hz", String(p.x)]).full;
+  assert.ok(relClose(p.value, cli.regime_mean_w, 1e-6), `${p.x} Hz: page ${p.value}, CLI ${cli.regime_mean_w}`);
+  console.log(`after the trap the new worker did ${stats.hoppingResumed} hopping points of ${points.length}`);
+  assert.equal(await page.locator("#error-banner").isHidden(), true);
+  await finish(ctx);
+});

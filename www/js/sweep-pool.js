@@ -61,7 +61,7 @@ const pool = {
   /** The timer that makes the standby after a curve completed, or null. */
   standbyTimer: null,
   /** Counters for the tests (`?debug=1`). */
-  stats: { sweepsStarted: 0, staleDropped: 0, workersStarted: 0, workersReplaced: 0, workersRecycled: 0, standbysStarted: 0, retriesResumed: 0 },
+  stats: { sweepsStarted: 0, staleDropped: 0, workersStarted: 0, workersReplaced: 0, workersRecycled: 0, standbysStarted: 0, retriesResumed: 0, hoppingResumed: 0 },
 };
 
 /** Workers in the pool: one per core but one (the page keeps one), at least one. */
@@ -271,22 +271,26 @@ function failed(slot, worker) {
   }
   pool.stats.workersReplaced += 1;
   if (pool.job !== null && slot.assigned.size > 0) post(slot, [...slot.assigned].sort((a, b) => a - b));
-  else if (pool.job !== null && inSlowPass) postRetries(slot);
+  else if (pool.job !== null && inSlowPass) postSlowPasses(slot);
 }
 
 /**
- * Give `slot`'s new worker the points of its share whose retry record has not arrived
- * (the Explorer's, after the records received so far): a retry-only job, without a
- * contact or hopping pass (the hopping points of the worker that trapped are not redone).
+ * Give `slot`'s new worker what the worker that trapped in its retry or hopping pass left
+ * undone (the Explorer's, after the records received so far): the points of its share
+ * whose retry record has not arrived, and its contact-lost points whose hopping record has
+ * not, with their records; the same share, without its contact pass.
  */
-function postRetries(slot) {
+function postSlowPasses(slot) {
   flushFullPoints();
   if (pool.explorer !== state.explorer) return;
-  const waiting = new Set(pool.explorer.fullCurveRetryWaiting());
-  const indices = slot.share.filter((i) => waiting.has(i));
-  if (indices.length === 0) return;
-  pool.stats.retriesResumed += indices.length;
-  slot.worker.postMessage({ type: "job", generation: pool.generation, query: pool.job.query, indices, retryOnly: true });
+  const share = new Set(slot.share);
+  const retries = Array.from(pool.explorer.fullCurveRetryWaiting()).filter((i) => share.has(i));
+  const hopping = Array.from(pool.explorer.fullCurveHoppingWaiting()).filter((i) => share.has(i));
+  if (retries.length + hopping.length === 0) return;
+  pool.stats.retriesResumed += retries.length;
+  pool.stats.hoppingResumed += hopping.length;
+  const redo = { retries: Uint32Array.from(retries), records: pool.explorer.fullCurveRecordsAt(Uint32Array.from(hopping)) };
+  slot.worker.postMessage({ type: "job", generation: pool.generation, query: pool.job.query, indices: slot.share, redo });
 }
 
 function post(slot, indices) {

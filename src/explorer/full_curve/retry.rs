@@ -50,6 +50,21 @@ impl RetryPass {
         }
     }
 
+    /// The pass over the share's points at `positions` (in order): the retries that a
+    /// worker which trapped left undone, given to its replacement with the same share
+    /// ([`super::SweepShare::redo`]); the bot and drive of position i being `site_at(i)`.
+    pub fn at(positions: &[usize], site_at: impl Fn(usize) -> Option<SweepPoint>) -> Self {
+        let points: Vec<(usize, SweepPoint)> = positions
+            .iter()
+            .filter_map(|&i| site_at(i).map(|p| (i, p)))
+            .collect();
+        RetryPass {
+            order: coarse_first(points.len(), RETRY_STRIDE),
+            points,
+            next: 0,
+        }
+    }
+
     /// The pass over every one of `sites` (a share's points whose retry is still to do,
     /// given to a fresh worker after the one that had them trapped), every
     /// [`RETRY_STRIDE`]-th first, then the rest.
