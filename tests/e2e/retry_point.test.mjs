@@ -127,10 +127,16 @@ test("moving on before the CLI's answer arrives: the answer of the old setting i
   await page.fill("#frequency-value", "45.2");
   await page.press("#frequency-value", "Enter");
   await page.waitForFunction(() => /f=45\.2(&|$)/.test(location.search));
-  // Meanwhile (the CLI's solve takes seconds here) the read-outs say so.
-  if ((await page.getAttribute("#direction", "data-retry")) === "computing") {
-    assert.equal(await page.textContent("#mean-velocity"), "solving again…");
-    assert.match(await page.textContent("#sentence"), /solving again as the command-line tool does/);
+  // Meanwhile (the CLI's solve takes seconds here) the read-outs say so: state and text
+  // read in one go, since the answer may arrive between two reads.
+  const meanwhile = await page.evaluate(() => ({
+    retry: document.getElementById("direction").dataset.retry,
+    velocity: document.getElementById("mean-velocity").textContent,
+    sentence: document.getElementById("sentence").textContent,
+  }));
+  if (meanwhile.retry === "computing") {
+    assert.equal(meanwhile.velocity, "solving again…");
+    assert.match(meanwhile.sentence, /solving again as the command-line tool does/);
     await page.locator("section.details").screenshot({ path: join(artifacts, "retry-point-solving-again.png") });
   }
   await page.waitForSelector('#direction[data-retry="ready"]', { timeout: 60000 });
