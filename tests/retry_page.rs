@@ -273,8 +273,8 @@ fn the_revision_counts_the_retried_points_that_changed_once_the_pass_is_over() {
 }
 
 /// A retry-only share (the retries a worker that trapped left undone, given to its
-/// replacement) solves each of its points once, as the CLI's `point`, with no contact or
-/// hopping pass.
+/// replacement: [`SweepShare::redo`] with every point of the share and no hopping records)
+/// solves each of its points once, as the CLI's `point`, with no contact or hopping pass.
 #[test]
 fn a_retry_only_share_retries_each_of_its_points_as_the_cli() {
     let s = known_bot();
@@ -282,7 +282,7 @@ fn a_retry_only_share_retries_each_of_its_points_as_the_cli() {
     let f = key.frequencies(bristlebot::explorer::FULL_CURVE_POINTS);
     let indices: Vec<usize> = (0..f.len()).filter(|&i| f[i] >= 20.0).step_by(60).collect();
     let mut share = SweepShare::new(&key, &indices).unwrap();
-    share.retry_only();
+    share.redo(&indices, &[]).unwrap();
     assert!(share.contact_pass_done() && share.retry_pass_ahead());
     assert!(!share.hopping_pass_ahead());
     assert_eq!(share.remaining(), indices.len());

@@ -746,8 +746,9 @@ pub struct SweepShare {
     job: SweepJob,
     /// Whether the retry pass follows the contact pass.
     retries: bool,
-    /// Whether the share is a retry pass only ([`SweepShare::retry_only`]).
-    retry_only: bool,
+    /// Whether the share runs only the slow passes [`SweepShare::redo`] gave it (no
+    /// contact pass).
+    slow_passes_only: bool,
     /// The retry pass, once the contact pass is done.
     retry: Option<RetryPass>,
     /// The hopping pass, once the retry pass is done.
@@ -780,7 +781,7 @@ impl SweepShare {
             sites: points,
             job: job.interactive(),
             retries: false,
-            retry_only: false,
+            slow_passes_only: false,
             retry: None,
             hopping: None,
         })
@@ -797,15 +798,6 @@ impl SweepShare {
     /// Ask for the retry pass (see [`SweepShare::with_retry_pass`]) on a share in place.
     pub fn enable_retry_pass(&mut self) {
         self.retries = true;
-    }
-
-    /// Make the share a retry pass only, over all its points: the points whose retry a
-    /// worker that trapped left undone (their contact-pass records have arrived), given
-    /// to the worker that replaces it. No contact pass and no hopping pass.
-    pub fn retry_only(&mut self) {
-        self.retries = true;
-        self.retry_only = true;
-        self.retry = Some(RetryPass::over(&self.sites));
     }
 
     /// Make the share the slow passes that a worker which trapped left undone, given to
@@ -865,7 +857,7 @@ impl SweepShare {
         self.retry = Some(RetryPass::at(&retry_positions, |i| sites.get(i).copied()));
         self.hopping = Some(HoppingPass::at(lost));
         self.retries = true;
-        self.retry_only = true;
+        self.slow_passes_only = true;
         Ok(())
     }
 
@@ -877,7 +869,7 @@ impl SweepShare {
     /// Points of this share not solved yet: of the contact pass, then of the retry and
     /// the hopping pass (each counted once it has started).
     pub fn remaining(&self) -> usize {
-        let contact = if self.retry_only {
+        let contact = if self.slow_passes_only {
             0
         } else {
             self.indices.len()
@@ -891,7 +883,7 @@ impl SweepShare {
     /// passes, if any, come next): the records so far complete the share's part of the
     /// curve.
     pub fn contact_pass_done(&self) -> bool {
-        self.retry_only || self.job.reports().len() == self.indices.len()
+        self.slow_passes_only || self.job.reports().len() == self.indices.len()
     }
 
     /// Whether the contact pass is done and some of its points have `status`.
@@ -912,7 +904,7 @@ impl SweepShare {
     /// and the pass has not run through yet.
     pub fn hopping_pass_ahead(&self) -> bool {
         match &self.hopping {
-            None => !self.retry_only && self.contact_pass_left(FullStatus::ContactLost),
+            None => !self.slow_passes_only && self.contact_pass_left(FullStatus::ContactLost),
             Some(pass) => pass.remaining() > 0,
         }
     }
@@ -928,7 +920,7 @@ impl SweepShare {
     /// records replace a not-converged point's, then the hopping pass, whose records
     /// repeat a contact-lost point's with its hopping part); None once all are done.
     pub fn solve_next(&mut self) -> Option<FullPointRecord> {
-        if self.retry_only {
+        if self.slow_passes_only {
             // Its hopping pass, if any, is the one [`SweepShare::redo`] made.
             return (self.solve_next_retry()).or_else(|| self.solve_next_hopping());
         }

@@ -65,17 +65,6 @@ impl RetryPass {
         }
     }
 
-    /// The pass over every one of `sites` (a share's points whose retry is still to do,
-    /// given to a fresh worker after the one that had them trapped), every
-    /// [`RETRY_STRIDE`]-th first, then the rest.
-    pub fn over(sites: &[SweepPoint]) -> Self {
-        RetryPass {
-            order: coarse_first(sites.len(), RETRY_STRIDE),
-            points: sites.iter().copied().enumerate().collect(),
-            next: 0,
-        }
-    }
-
     /// Points of the pass not solved yet.
     pub fn remaining(&self) -> usize {
         self.order.len() - self.next
