@@ -580,6 +580,39 @@ impl FullPointRecord {
     /// part (all NaN without one).
     pub const LEN: usize = 10 + HoppingOutcome::LEN;
 
+    /// The whole report of this record at its grid point, whose bot, bot summary and
+    /// drive are `site` (None: the index is outside a grid of `points`): its full-model
+    /// numbers with the closed forms at that frequency, computed as the sweep computes
+    /// them. A record of another curve than `curve_id`, or at another frequency than the
+    /// point's, is refused.
+    fn report_at(
+        &self,
+        curve_id: f64,
+        points: usize,
+        site: Option<(&BotParams, &BotSummary, Drive)>,
+    ) -> Result<PointReport, FullCurveError> {
+        if self.curve_id != curve_id {
+            return Err(FullCurveError::OtherCurve {
+                expected: curve_id,
+                got: self.curve_id,
+            });
+        }
+        let (bot, summary, drive) = site.ok_or(FullCurveError::IndexOutOfRange {
+            index: self.index as f64,
+            points,
+        })?;
+        if self.f_hz.to_bits() != drive.freq_hz.to_bits() {
+            return Err(FullCurveError::FrequencyMismatch {
+                index: self.index,
+                expected_hz: drive.freq_hz,
+                got_hz: self.f_hz,
+            });
+        }
+        Ok(point_report(bot, summary, &drive, |_, scale| {
+            self.full_model(scale)
+        })?)
+    }
+
     /// The record of `report` at grid `index` of curve `curve_id`.
     pub fn of(curve_id: f64, index: usize, report: &PointReport) -> Self {
         let full = &report.full;
@@ -825,12 +858,6 @@ impl SweepShare {
                 .try_into()
                 .map_err(|_| FullCurveError::RecordLength { len: records.len() })?;
             let record = FullPointRecord::from_numbers(numbers)?;
-            if record.curve_id != self.curve_id {
-                return Err(FullCurveError::OtherCurve {
-                    expected: self.curve_id,
-                    got: record.curve_id,
-                });
-            }
             if record.status != FullStatus::ContactLost {
                 return Err(FullCurveError::BadField {
                     field: "status",
@@ -839,17 +866,9 @@ impl SweepShare {
             }
             let position = position_of(record.index)?;
             let site = self.sites[position];
-            if record.f_hz.to_bits() != site.drive.freq_hz.to_bits() {
-                return Err(FullCurveError::FrequencyMismatch {
-                    index: record.index,
-                    expected_hz: site.drive.freq_hz,
-                    got_hz: record.f_hz,
-                });
-            }
             let summary = BotSummary::new(&site.bot)?;
-            let report = point_report(&site.bot, &summary, &site.drive, |_, scale| {
-                record.full_model(scale)
-            })?;
+            let at = Some((&site.bot, &summary, site.drive));
+            let report = record.report_at(self.curve_id, self.indices.len(), at)?;
             lost.push((position, report, site.bot));
         }
         lost.sort_by_key(|(position, _, _)| *position);
@@ -1233,34 +1252,7 @@ impl FullCurve {
     /// The whole report of a record of this curve: its full-model numbers with the
     /// closed forms at its frequency, computed as the sweep computes them.
     fn report_of(&self, r: &FullPointRecord) -> Result<PointReport, FullCurveError> {
-        if r.curve_id != self.id {
-            return Err(FullCurveError::OtherCurve {
-                expected: self.id,
-                got: r.curve_id,
-            });
-        }
-        let expected_hz =
-            *self
-                .frequencies
-                .get(r.index)
-                .ok_or(FullCurveError::IndexOutOfRange {
-                    index: r.index as f64,
-                    points: self.frequencies.len(),
-                })?;
-        if r.f_hz.to_bits() != expected_hz.to_bits() {
-            return Err(FullCurveError::FrequencyMismatch {
-                index: r.index,
-                expected_hz,
-                got_hz: r.f_hz,
-            });
-        }
-        let (bot, summary, drive) = self.site(r.index).ok_or(FullCurveError::IndexOutOfRange {
-            index: r.index as f64,
-            points: self.frequencies.len(),
-        })?;
-        Ok(point_report(bot, summary, &drive, |_, scale| {
-            r.full_model(scale)
-        })?)
+        r.report_at(self.id, self.frequencies.len(), self.site(r.index))
     }
 
     /// True when every frequency of the grid has been solved.
