@@ -11,7 +11,7 @@
 //                 the hopping pass over the contact-lost points whose records are `records`)
 //               {type: "panic"}   (tests) trap on purpose before the next point
 // Messages out: {type: "ready"} | {type: "init-failed", error}
-//               {type: "points", generation, records: Float64Array}
+//               {type: "points", generation, records: Float64Array, indices: Uint32Array}
 //               {type: "slow-pass", generation}   the contact pass is posted; retry and/or hopping points follow
 //               {type: "done", generation}
 //               {type: "failed", generation, error}   the share could not be started
@@ -115,7 +115,8 @@ function post(generation, batch, length) {
   if (batch.length === 0) return;
   const records = new Float64Array(batch.length * length);
   batch.forEach((r, i) => records.set(r, i * length));
-  self.postMessage({ type: "points", generation, records }, [records.buffer]);
+  const indices = worker.glue.sweepRecordIndices(records);
+  self.postMessage({ type: "points", generation, records, indices }, [records.buffer]);
 }
 
 /** The instance trapped (a Rust panic): it is unusable, so report and stop this worker. */

@@ -580,6 +580,16 @@ impl FullPointRecord {
     /// part (all NaN without one).
     pub const LEN: usize = 10 + HoppingOutcome::LEN;
 
+    /// The grid index a record's numbers carry (its second number), as an unsigned index;
+    /// a value that is not a valid index (negative, NaN, too large) gives `u32::MAX`, which
+    /// no grid has.
+    pub fn grid_index_of(numbers: &[f64]) -> u32 {
+        match numbers.get(1) {
+            Some(&i) if i >= 0.0 && i < u32::MAX as f64 && i.fract() == 0.0 => i as u32,
+            _ => u32::MAX,
+        }
+    }
+
     /// The whole report of this record at its grid point, whose bot, bot summary and
     /// drive are `site` (None: the index is outside a grid of `points`): its full-model
     /// numbers with the closed forms at that frequency, computed as the sweep computes

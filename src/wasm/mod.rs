@@ -224,6 +224,18 @@ pub fn sweep_record_length() -> usize {
     FullPointRecord::LEN
 }
 
+/// The grid index of each full-model point record in `records` (back-to-back records of
+/// [`sweepRecordLength`](sweep_record_length) numbers, as a sweep worker posts them), so
+/// that the page never reads a position inside a record. A trailing partial record is
+/// ignored.
+#[wasm_bindgen(js_name = sweepRecordIndices)]
+pub fn sweep_record_indices(records: &[f64]) -> Vec<u32> {
+    records
+        .chunks_exact(FullPointRecord::LEN)
+        .map(|r| FullPointRecord::grid_index_of(r))
+        .collect()
+}
+
 /// A share of the full-model sweep, solved in a Web Worker: the grid indices given, in
 /// order, each orbit the starting guess at the next (continuation along its own points),
 /// with exactly the main-thread sweep's effort and code; then its retry pass (the points

@@ -12,7 +12,7 @@
 // (scalar), with one glue. The page picks one at load by feature detection, and the
 // workers (sweep pool, contact limit) get the module it compiled.
 import { $, page, secondaryMayRun, state, WAITS_TEXT } from "./state.js";
-import { prepareSweepPool, setSweepRecordLength, startSweepPool, sweepStats, trapSweepWorker } from "./sweep-pool.js";
+import { prepareSweepPool, startSweepPool, sweepStats, trapSweepWorker } from "./sweep-pool.js";
 
 /**
  * The smallest module using a SIMD instruction (i8x16.splat, i8x16.popcnt): it validates
@@ -109,7 +109,6 @@ export async function startSolver(onRestart) {
   startSweepPool(solver.compiled);
   state.explorer = await instantiate(glue);
   state.registry = JSON.parse(solver.glue.parameterSpecs());
-  setSweepRecordLength(solver.glue.sweepRecordLength());
 }
 
 /** The WebAssembly.Module compiled at start (the build chosen), for workers; null before. */

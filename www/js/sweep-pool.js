@@ -50,8 +50,6 @@ const pool = {
   job: null,
   /** The Explorer handle the current job's results go to (a restart makes a new one). */
   explorer: null,
-  /** Numbers in one record (`sweepRecordLength()`); the grid index is the second. */
-  recordLength: 0,
   /** Float64Array record batches of the current generation, for the next frame. */
   pending: [],
   /** Called when the last point of the current job has been received. */
@@ -91,16 +89,11 @@ export function prepareSweepPool(glueUrl) {
 /**
  * Hand the compiled wasm `module` to the pool's workers (made by `prepareSweepPool`): each
  * instantiates it at once. Called as soon as the module is compiled, before the page's own
- * instance exists; `setSweepRecordLength` follows.
+ * instance exists.
  */
 export function startSweepPool(module) {
   pool.module = module;
   for (const slot of pool.slots) slot.worker?.postMessage({ type: "init", module, glueUrl: pool.glueUrl });
-}
-
-/** Numbers in one record of the workers (`sweepRecordLength()` of the glue). */
-export function setSweepRecordLength(recordLength) {
-  pool.recordLength = recordLength;
 }
 
 /**
@@ -238,8 +231,7 @@ function receive(slot, worker, m) {
     return;
   }
   if (m.type === "points") {
-    const length = pool.recordLength;
-    for (let i = 1; i < m.records.length; i += length) slot.assigned.delete(m.records[i]);
+    for (const index of m.indices) slot.assigned.delete(index);
     pool.pending.push(m.records);
     if (pool.slots.every((s) => s.assigned.size === 0)) {
       standbyAfterCompletion();
