@@ -9,10 +9,12 @@
 //! - `numerics` (crate-private): Fourier grids, LU, complex numbers, RK4;
 //! - [`orbit`]: the full model's periodic orbit (collocation, checked by shooting), the
 //!   contact limit;
-//! - [`report`]: all three models at a point, frequency sweeps;
+//! - [`report`]: all three models at a point, frequency sweeps, numbers as text;
 //! - [`draw`]: the charts and the animated bot, with plotters on any backend;
-//! - [`explorer`]: the page's state, URL query and read-outs;
+//! - [`jobs`]: what the command line and the page both run: the settings, curves against
+//!   any parameter, the design map, the orbit family around the folds;
 //! - [`cli`]: command-line parsing;
+//! - [`explorer`]: the page's state, URL query and read-outs;
 //! - `wasm` (wasm32 only): the one browser-facing module.
 //!
 //! The equations are stated in `docs/MODEL.md`, the way they are solved in its section
@@ -26,6 +28,7 @@ pub mod cli;
 pub mod draw;
 pub mod error;
 pub mod explorer;
+pub mod jobs;
 pub mod model;
 pub(crate) mod numerics;
 pub mod orbit;

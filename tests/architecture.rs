@@ -1,6 +1,8 @@
 //! The layering the README promises, checked on the source tree itself: no import cycle
-//! between the files of `src/`, and the browser crates linked only into the wasm32 build
-//! (the native CLI's dependency tree has no web-sys, js-sys or wasm-bindgen).
+//! between the files of `src/`, layers that depend only downward, a command line that
+//! uses nothing of the page (the binary imports nothing from `explorer`), JavaScript's
+//! names only in the wasm boundary, and the browser crates linked only into the wasm32
+//! build (the native CLI's dependency tree has no web-sys, js-sys or wasm-bindgen).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -180,25 +182,47 @@ fn no_import_cycle_between_source_files() {
     }
 }
 
+/// The layers from the bottom up: a module may import only from layers below its own
+/// (cli and explorer are both above jobs; explorer, the page's state, is above cli).
+const LAYERS: [&[&str]; 10] = [
+    &["error"],
+    &["numerics"],
+    &["model"],
+    &["orbit"],
+    &["report"],
+    &["draw"],
+    &["jobs"],
+    &["cli"],
+    &["explorer"],
+    &["wasm"],
+];
+
+fn layer_of(m: &ModulePath) -> usize {
+    let top = m.first().map(String::as_str).unwrap_or("");
+    LAYERS
+        .iter()
+        .position(|layer| layer.contains(&top))
+        .unwrap_or(LAYERS.len())
+}
+
 #[test]
 fn layers_depend_only_downward() {
-    // model < orbit < report < draw < explorer < wasm; numerics below all; cli beside explorer.
-    let rank = |m: &ModulePath| match m.first().map(String::as_str) {
-        Some("error") => 0,
-        Some("numerics") => 1,
-        Some("model") => 2,
-        Some("orbit") => 3,
-        Some("report") => 4,
-        Some("draw") => 5,
-        Some("explorer" | "cli") => 6,
-        Some("wasm") => 7,
-        _ => 8,
-    };
-    for (module, deps) in import_graph() {
+    let graph = import_graph();
+    for layer in LAYERS {
+        assert!(
+            graph
+                .keys()
+                .any(|m| layer_of(m) < LAYERS.len()
+                    && m.first().map(String::as_str) == Some(layer[0])),
+            "the scan found the layer {}",
+            layer[0]
+        );
+    }
+    for (module, deps) in graph {
         for d in deps {
             if module.first() != d.first() {
                 assert!(
-                    rank(&d) < rank(&module),
+                    layer_of(&d) < layer_of(&module),
                     "{} imports {}, a layer above it",
                     module.join("/"),
                     d.join("/")
@@ -206,6 +230,111 @@ fn layers_depend_only_downward() {
             }
         }
     }
+}
+
+/// The source files of the binaries (src/bin/).
+fn binary_sources() -> Vec<(PathBuf, String)> {
+    let bin = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("src")
+        .join("bin");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&bin)
+        .expect("src/bin/ is readable")
+        .map(|e| e.expect("directory entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "rs"))
+        .collect();
+    files.sort();
+    files
+        .into_iter()
+        .map(|f| {
+            let text = std::fs::read_to_string(&f).expect("source is readable");
+            (f, text)
+        })
+        .collect()
+}
+
+#[test]
+fn the_command_line_imports_nothing_of_the_page() {
+    let sources = binary_sources();
+    assert!(!sources.is_empty(), "the scan found the binary");
+    for (file, text) in sources {
+        let code = code_of(&text);
+        assert!(
+            code.contains("bristlebot::jobs"),
+            "{} runs the jobs (the scan sees its imports)",
+            file.display()
+        );
+        assert!(
+            !code.contains("explorer"),
+            "{} names the page's module explorer",
+            file.display()
+        );
+    }
+    // Nor does the command line's parser, below the page.
+    for (module, deps) in import_graph() {
+        if module.first().is_some_and(|m| m == "cli" || m == "jobs") {
+            assert!(
+                deps.iter()
+                    .all(|d| d.first().is_none_or(|t| t != "explorer")),
+                "{} imports the page's state",
+                module.join("/")
+            );
+        }
+    }
+}
+
+/// The JavaScript names the wasm boundary exports (its `js_name`s in camelCase) and the
+/// class the page calls: no module below `wasm/` may name them, not even in its docs,
+/// so that the solver does not know the page's wire format.
+#[test]
+fn only_the_wasm_boundary_names_javascript() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let (wasm, below): (Vec<&PathBuf>, Vec<&PathBuf>) =
+        files.iter().partition(|f| f.starts_with(src.join("wasm")));
+    let mut js_names = BTreeSet::from(["Explorer.".to_string()]);
+    for file in wasm {
+        let text = std::fs::read_to_string(file).expect("source is readable");
+        for part in text.split("js_name").skip(1) {
+            let name: String = part
+                .trim_start_matches([' ', '=', '"'])
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect();
+            if name.chars().any(|c| c.is_ascii_uppercase()) {
+                js_names.insert(name);
+            }
+        }
+    }
+    assert!(
+        js_names.len() > 20,
+        "the scan found the exports ({})",
+        js_names.len()
+    );
+    let is_word = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '_');
+    let mut found = Vec::new();
+    for file in below {
+        let text = std::fs::read_to_string(file).expect("source is readable");
+        for name in &js_names {
+            let mut at = 0;
+            while let Some(i) = text[at..].find(name.as_str()) {
+                let (start, end) = (at + i, at + i + name.len());
+                let before = text[..start].chars().next_back();
+                let after = text[end..].chars().next();
+                if !is_word(before) && (name.ends_with('.') || !is_word(after)) {
+                    let line = text[..start].lines().count().max(1);
+                    let rel = file.strip_prefix(&src).unwrap_or(file);
+                    found.push(format!("src/{}:{line} names {name}", rel.display()));
+                }
+                at = end;
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "JavaScript names below wasm/:\n{}",
+        found.join("\n")
+    );
 }
 
 #[test]

@@ -6,8 +6,8 @@ use bristlebot::cli::{
     design_json, help, inversion_json, parse_invocation, sensitivities_json, Command,
     DesignCommand, DesignOutcome, Invocation, MapCommand, VaryRequest,
 };
-use bristlebot::explorer::map::{cli_base, solve_map, MapSpec};
-use bristlebot::explorer::{axis_csv, axis_points};
+use bristlebot::jobs::map::{cli_base, solve_map, MapSpec};
+use bristlebot::jobs::{axis_csv, axis_points};
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::PeriodicOrbit;
 use bristlebot::orbit::shooting::periodic_orbit_shooting;

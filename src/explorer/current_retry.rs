@@ -3,8 +3,8 @@
 //! retry pass").
 //!
 //! The session solves the current point at the interactive effort (a few ms); where that
-//! gives up, the read-outs say "solving again…" and a worker ([`current_retry_for`], the
-//! page's `retriedPointFor`) solves it at the reference effort from no guess, with the
+//! gives up, the read-outs say "solving again…" and a worker ([`current_retry_for`]) solves
+//! it at the reference effort from no guess, with the
 //! CLI's fallbacks (`evaluate_point`, `complete_contact_lost_n_min`, `complete_regime`:
 //! 0.1 s to a few seconds, far over one frame). It sends back a [`CurrentRetry`]: the full
 //! model's numbers as a sweep record, the CLI's messages and, where the orbit stays in
@@ -146,8 +146,8 @@ fn cli_point(
 }
 
 /// The current point of `settings` solved as the CLI's `point` solves it (`cli_point`),
-/// as the [`CurrentRetry`] a worker sends back. Meant for a Web Worker
-/// (www/hopping-worker.js): one call takes 0.1 s to a few seconds.
+/// as the [`CurrentRetry`] a worker sends back. Meant for a Web Worker:
+/// one call takes 0.1 s to a few seconds.
 pub fn current_retry_for(settings: &Settings) -> Result<CurrentRetry, ParamError> {
     let (report, orbit, hybrid) = cli_point(settings)?;
     Ok(CurrentRetry {

@@ -2,25 +2,25 @@
 //! settings, the URL query both ways, the read-outs with their text, and the session that
 //! turns valid settings into curves, read-outs and the bot's motion.
 
-pub mod branches;
 pub mod current_hybrid;
 pub mod current_retry;
-pub mod format;
 pub mod full_curve;
 pub mod hopping;
-pub mod map;
+pub mod map_key;
 pub mod pins;
 pub mod presets;
 pub mod query;
 pub mod readouts;
 pub mod session;
-pub mod settings;
-pub mod vary;
 
+// The jobs and the formatter the page's modules use, under the paths they name them by.
+pub use crate::jobs::{branches, map, settings, vary};
+pub use crate::report::format;
+
+pub use crate::jobs::axis::{axis_csv, axis_points, AxisError};
 pub use format::speak_speed;
 pub use full_curve::{
-    axis_csv, axis_points, AxisError, AxisGap, FullCurve, FullCurveError, FullCurveKey,
-    FullPointRecord, ParameterAxis, SweepShare,
+    AxisGap, FullCurve, FullCurveError, FullCurveKey, FullPointRecord, ParameterAxis, SweepShare,
 };
 pub use readouts::{Direction, HoverStatus, HoverValues, Readout, ReadoutValue, Readouts};
 pub use session::*;

@@ -66,8 +66,8 @@ impl LimitKind {
     }
 
     /// The number standing for it where limits cross to the page as numbers (the contact
-    /// worker's points into `Explorer.pushContactLimit`): the status codes of the full
-    /// curve's records, 1 contact lost and 4 force balance singular.
+    /// limit's points sent from a worker): the status codes of the full curve's records,
+    /// 1 contact lost and 4 force balance singular.
     pub fn code(self) -> f64 {
         match self {
             LimitKind::ContactLost => 1.0,

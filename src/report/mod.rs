@@ -2,6 +2,7 @@
 //! frequency sweeps with continuation.
 
 pub mod design;
+pub mod format;
 pub mod hopping;
 pub mod inversion;
 pub mod orbits;

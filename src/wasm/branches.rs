@@ -6,9 +6,9 @@
 
 use super::{js_error, to_json, Explorer};
 use crate::draw::branches::BranchOverlay;
-use crate::explorer::branches::{coexistence, fold_windows, BranchJob, Branches, Coexistence};
 use crate::explorer::query::parse_query;
 use crate::explorer::VariedParameter;
+use crate::jobs::branches::{coexistence, fold_windows, BranchJob, Branches, Coexistence};
 use crate::report::Units;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;

@@ -7,9 +7,10 @@ use super::{canvas_area, install_panic_hook, js_error, to_json};
 use crate::draw::layout::Rect;
 use crate::draw::map::{draw_map_with_image, MapGeometry};
 use crate::draw::{ChartError, ChartStyle};
-use crate::explorer::map::{MapError, MapGrid, MapPass, MapShareSolver, MapSpec, RECORD_LEN};
+use crate::explorer::map_key;
 use crate::explorer::query::parse_query;
 use crate::explorer::{Settings, VariedParameter};
+use crate::jobs::map::{MapError, MapGrid, MapPass, MapShareSolver, MapSpec, RECORD_LEN};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::Clamped;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
@@ -48,7 +49,7 @@ fn page_spec(query: &str, mapx: &str, mapy: &str, points: usize) -> Result<MapSp
 /// `query`: maps with the same key have the same cells (see [`MapSpec::key`]).
 #[wasm_bindgen(js_name = mapKey)]
 pub fn map_key(query: &str, mapx: &str, mapy: &str, points: usize) -> Result<String, JsValue> {
-    Ok(page_spec(query, mapx, mapy, points)?.key())
+    Ok(map_key::map_key(&page_spec(query, mapx, mapy, points)?))
 }
 
 /// The 2D context of `canvas`.
@@ -159,7 +160,7 @@ impl MapView {
 
     /// The key of this map (as [`map_key`]).
     pub fn key(&self) -> String {
-        self.grid.spec.key()
+        map_key::map_key(&self.grid.spec)
     }
 
     /// Take a batch of records from a worker; a record that does not fit throws (and

@@ -232,7 +232,7 @@ pub fn sweep_record_length() -> usize {
 pub fn sweep_record_indices(records: &[f64]) -> Vec<u32> {
     records
         .chunks_exact(FullPointRecord::LEN)
-        .map(|r| FullPointRecord::grid_index_of(r))
+        .map(FullPointRecord::grid_index_of)
         .collect()
 }
 

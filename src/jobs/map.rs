@@ -16,11 +16,10 @@ use serde::Serialize;
 use std::fmt;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use super::settings::Settings;
+use super::vary::{settings_at, ParameterRange, VariedParameter, VaryError};
 use crate::draw::map::{MapAxis, MapData, MapShade};
 use crate::error::ParamError;
-use crate::explorer::query::to_query;
-use crate::explorer::settings::Settings;
-use crate::explorer::vary::{settings_at, ParameterRange, VariedParameter, VaryError};
 use crate::model::params::{Amplitude, BotUi};
 use crate::model::registry::SettingKey;
 use crate::report::point::{BotSummary, FullStatus, PointReport};
@@ -166,21 +165,16 @@ impl MapSpec {
     }
 
     /// What identifies the map's cells: the base settings without the two varied values
-    /// (they are overwritten at every cell) and units, and both ranges. Two specs with the
-    /// same key have the same cells, so the page keeps a map when only the current design
-    /// moves within it.
-    pub fn key(&self) -> String {
+    /// (they are overwritten at every cell) and units, and both ranges as text. Two specs
+    /// with the same identity have the same cells, so the page keeps a map when only the
+    /// current design moves within it (the page's key of a map is made from these).
+    pub fn identity(&self) -> (Settings, String) {
         let mut neutral = self.settings_of(self.x.from, self.y.from);
         neutral.units = Units::MmPerS;
         let range = |r: &ParameterRange| {
             format!("{}:{}:{}:{}", r.parameter.url_key(), r.from, r.to, r.points)
         };
-        format!(
-            "{}|{}|{}",
-            to_query(&neutral),
-            range(&self.x),
-            range(&self.y)
-        )
+        (neutral, format!("{}|{}", range(&self.x), range(&self.y)))
     }
 
     /// The rows of `pass`, each with the cells of that pass in increasing x.
@@ -274,7 +268,7 @@ pub fn page_range(
         VariedParameter::Friction => (0.5, 20.0),
         VariedParameter::Eta => (0.02, 0.6),
     };
-    let points = points.clamp(2, crate::explorer::vary::POINTS_RANGE.1);
+    let points = points.clamp(2, super::vary::POINTS_RANGE.1);
     ParameterRange::new(parameter, from, to, points).unwrap_or(ParameterRange {
         parameter,
         from: parameter.key().range().min.max(1.0),
@@ -301,11 +295,11 @@ pub fn cli_base(bot: &BotUi, amplitude: Amplitude, freq_hz: f64) -> Settings {
     }
     match amplitude {
         Amplitude::Eta(eta) => {
-            s.set_mode(crate::explorer::settings::AmplitudeMode::Eta);
+            s.set_mode(super::settings::AmplitudeMode::Eta);
             s.set(SettingKey::Eta, eta);
         }
         Amplitude::ShakerMm(a) => {
-            s.set_mode(crate::explorer::settings::AmplitudeMode::ShakerMm);
+            s.set_mode(super::settings::AmplitudeMode::ShakerMm);
             s.set(SettingKey::Amplitude, a);
         }
     }
@@ -721,7 +715,7 @@ pub struct MapReadout {
 
 /// A number for a read-out: four significant digits.
 fn readout_number(v: f64) -> String {
-    crate::explorer::format::significant(v, 4)
+    crate::report::format::significant(v, 4)
 }
 
 impl MapGrid {
@@ -929,14 +923,14 @@ mod tests {
     }
 
     #[test]
-    fn the_key_ignores_the_varied_values_and_units() {
+    fn the_identity_ignores_the_varied_values_and_units() {
         let a = spec(8, 8);
         let mut b = a.clone();
         b.base.set(SettingKey::Frequency, 33.0);
         b.base.set(SettingKey::Angle, 20.0);
         b.base.units = Units::Normalised;
-        assert_eq!(a.key(), b.key());
+        assert_eq!(a.identity(), b.identity());
         b.base.set(SettingKey::Mass, 12.0);
-        assert_ne!(a.key(), b.key());
+        assert_ne!(a.identity(), b.identity());
     }
 }

@@ -7,8 +7,8 @@
 
 use std::fmt;
 
+use super::settings::{AmplitudeMode, Settings};
 use crate::error::{num, ParamError};
-use crate::explorer::settings::{AmplitudeMode, Settings};
 use crate::model::registry::SettingKey;
 
 /// A parameter a sweep or a map may vary: the settings that change the physics of one

@@ -1,9 +1,9 @@
 //! What the user set, in UI units, and how the held amplitude follows the frequency.
 
-use super::format::field_text;
 use crate::error::ParamError;
 use crate::model::params::{Amplitude, BotParams, BotUi, ParamSpec, AMPLITUDE, ETA, FREQUENCY};
 use crate::model::registry::{SettingKey, SETTINGS};
+use crate::report::format::field_text;
 use crate::report::Units;
 use serde::Serialize;
 use std::f64::consts::TAU;

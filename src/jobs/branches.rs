@@ -17,7 +17,6 @@
 //!   its orbit ends).
 //! - [`coexistence`]: the read-out saying when two stable orbits coexist at f.
 
-use super::full_curve::unit_factor;
 use crate::draw::branches::{BranchOverlay, BranchPiece, Jump};
 use crate::draw::FullSample;
 use crate::error::ParamError;
@@ -271,6 +270,14 @@ impl Branches {
             })
             .max_by(|a, b| (a - fold.mean_w).abs().total_cmp(&(b - fold.mean_w).abs()))
             .filter(|w| (w - fold.mean_w).abs() > 1e-3 * fold.mean_w.abs().max(1e-12))
+    }
+}
+
+/// mm/s per unit of normalised w at `f` (1 in normalised units).
+fn unit_factor(bot: &BotParams, f: f64, units: Units) -> f64 {
+    match units {
+        Units::Normalised => 1.0,
+        Units::MmPerS => velocity_scale_mm_s(bot, f),
     }
 }
 
@@ -778,7 +785,7 @@ fn coexistence_text(speeds: &[f64], shown: Option<usize>, continued: bool) -> St
     };
     let list: Vec<String> = speeds
         .iter()
-        .map(|v| format!("{} mm/s", super::format::significant(*v, 3)))
+        .map(|v| format!("{} mm/s", crate::report::format::significant(*v, 3)))
         .collect();
     let which = match shown {
         Some(0) => " (the slower)".to_string(),
