@@ -553,3 +553,28 @@ fn function_scan_ignores_braces_in_strings_and_comments() {
         vec![("a".to_string(), 1, 7), ("c".to_string(), 11, 3)]
     );
 }
+
+/// The wasm boundary is written by concern, none of its files longer than this.
+#[test]
+fn no_boundary_file_longer_than_400_lines() {
+    const MAX_LINES: usize = 400;
+    let wasm = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("src")
+        .join("wasm");
+    let mut files = Vec::new();
+    rust_files(&wasm, &mut files);
+    assert!(files.len() > 5, "the scan found the boundary's files");
+    let too_long: Vec<String> = files
+        .iter()
+        .filter_map(|f| {
+            let lines = std::fs::read_to_string(f).ok()?.lines().count();
+            let name = f.file_name()?.to_string_lossy().into_owned();
+            (lines > MAX_LINES).then(|| format!("src/wasm/{name} ({lines} lines)"))
+        })
+        .collect();
+    assert!(
+        too_long.is_empty(),
+        "boundary files over {MAX_LINES} lines: {}",
+        too_long.join(", ")
+    );
+}
