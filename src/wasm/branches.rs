@@ -4,7 +4,7 @@
 //! which [`Explorer::set_branches`] takes for the chart (unstable orbits dashed, jumps at
 //! the folds) and the read-out `#coexistence`. Never whole orbits.
 
-use super::{js_error, to_json, Explorer};
+use super::{js_error, to_json, wire, Explorer};
 use crate::draw::branches::BranchOverlay;
 use crate::explorer::query::parse_query;
 use crate::explorer::VariedParameter;
@@ -57,7 +57,7 @@ impl BranchFinder {
 
     /// The result as numbers (`Branches::to_numbers`), for `Explorer.setBranches`.
     pub fn result(&self) -> Vec<f64> {
-        self.job.finish().to_numbers()
+        wire::branches_record(&self.job.finish())
     }
 }
 
@@ -144,7 +144,7 @@ impl Explorer {
                 ..Branches::default()
             }
         } else {
-            Branches::from_numbers(numbers).map_err(js_error)?
+            wire::branches_from(numbers).map_err(js_error)?
         };
         let curve = self.session.full_curve();
         if curve_id == curve.id() && revision == curve.revision() as f64 {

@@ -4,6 +4,10 @@
 //! also for a worker), and the sensitivities table ([`sensitivities_for`], in the same
 //! worker). Records cross as small numeric arrays, results as short JSON.
 
+use super::wire::{
+    outcome_from, outcome_record, records, sign_change_from, sign_change_record, OUTCOME_LEN,
+    SIGN_CHANGE_LEN,
+};
 use super::{js_error, to_json, Explorer};
 use crate::draw::ChartData;
 use crate::explorer::query::parse_query;
@@ -14,18 +18,8 @@ use crate::report::design::{
 use crate::report::inversion::{
     crossings_sentence, sign_changes, CrossingSearch, Outcome, SignChange,
 };
-use crate::report::point::FullStatus;
 use crate::report::sensitivity::{sensitivities, SensitivityProgress, SensitivityRequest};
 use wasm_bindgen::prelude::*;
-
-/// Numbers per sign-change record: kind (0 bracket, 1 gap), lower and upper frequency
-/// (Hz), status code of the gap (1 contact lost, 2 not converged; NaN for a bracket).
-pub const SIGN_CHANGE_LEN: usize = 4;
-
-/// Numbers per outcome record: kind (0 crossing, 1 interrupted), the crossing (Hz) or the
-/// interval's lower end, its upper end, where the model failed (Hz; NaN for a crossing),
-/// status code (as for sign changes; NaN for a crossing).
-pub const OUTCOME_LEN: usize = 5;
 
 /// The full model's crossings the chart shows, for the curve they belong to.
 #[derive(Debug, Clone, Default)]
@@ -33,95 +27,6 @@ pub(super) struct CrossingsShown {
     /// `FullCurveKey::id` and revision (`FullCurve::revision`) of their curve, and their
     /// outcomes.
     of: Option<(f64, usize, Vec<Outcome>)>,
-}
-
-fn status_code(status: FullStatus) -> f64 {
-    match status {
-        FullStatus::ContactLost => 1.0,
-        FullStatus::ForceBalanceSingular => 3.0,
-        _ => 2.0,
-    }
-}
-
-fn status_from(code: f64) -> Result<FullStatus, JsValue> {
-    match code {
-        1.0 => Ok(FullStatus::ContactLost),
-        2.0 => Ok(FullStatus::NotConverged),
-        3.0 => Ok(FullStatus::ForceBalanceSingular),
-        c => Err(js_error(format!("status code {c} is not 1, 2 or 3"))),
-    }
-}
-
-fn sign_change_record(c: &SignChange) -> [f64; SIGN_CHANGE_LEN] {
-    match *c {
-        SignChange::Bracket { lo_hz, hi_hz } => [0.0, lo_hz, hi_hz, f64::NAN],
-        SignChange::Gap {
-            from_hz,
-            to_hz,
-            status,
-        } => [1.0, from_hz, to_hz, status_code(status)],
-    }
-}
-
-/// A frequency (Hz) from a record: finite and in the frequency range.
-fn hz(v: f64) -> Result<f64, JsValue> {
-    crate::model::params::FREQUENCY.check(v).map_err(js_error)
-}
-
-fn sign_change_from(n: &[f64]) -> Result<SignChange, JsValue> {
-    let (lo_hz, hi_hz) = (hz(n[1])?, hz(n[2])?);
-    match n[0] {
-        0.0 => Ok(SignChange::Bracket { lo_hz, hi_hz }),
-        1.0 => Ok(SignChange::Gap {
-            from_hz: lo_hz,
-            to_hz: hi_hz,
-            status: status_from(n[3])?,
-        }),
-        k => Err(js_error(format!("sign-change kind {k} is not 0 or 1"))),
-    }
-}
-
-fn outcome_record(o: &Outcome) -> [f64; OUTCOME_LEN] {
-    match *o {
-        Outcome::Crossing { f_hz, .. } => [0.0, f_hz, f64::NAN, f64::NAN, f64::NAN],
-        Outcome::Interrupted {
-            from_hz,
-            to_hz,
-            at_hz,
-            status,
-        } => [1.0, from_hz, to_hz, at_hz, status_code(status)],
-    }
-}
-
-fn outcome_from(n: &[f64]) -> Result<Outcome, JsValue> {
-    match n[0] {
-        0.0 => Ok(Outcome::Crossing {
-            f_hz: hz(n[1])?,
-            evaluations: 0,
-        }),
-        1.0 => Ok(Outcome::Interrupted {
-            from_hz: hz(n[1])?,
-            to_hz: hz(n[2])?,
-            at_hz: hz(n[3])?,
-            status: status_from(n[4])?,
-        }),
-        k => Err(js_error(format!("outcome kind {k} is not 0 or 1"))),
-    }
-}
-
-/// Records of `len` numbers each from `numbers`, read by `read` (untrusted input).
-fn records<T>(
-    numbers: &[f64],
-    len: usize,
-    read: impl Fn(&[f64]) -> Result<T, JsValue>,
-) -> Result<Vec<T>, JsValue> {
-    if numbers.len() % len != 0 {
-        return Err(js_error(format!(
-            "{} numbers are not whole records of {len}",
-            numbers.len()
-        )));
-    }
-    numbers.chunks(len).map(read).collect()
 }
 
 /// The settings of `query` (as `Explorer.query()` gives them); the first problem thrown.
@@ -149,7 +54,8 @@ struct CrossingsReadout {
 #[wasm_bindgen]
 impl Explorer {
     /// The sign changes of the full-model curve computed so far, as records of
-    /// [`SIGN_CHANGE_LEN`] numbers (see there), for a [`CrossingRefiner`].
+    /// `SIGN_CHANGE_LEN` numbers (see the layout table in `wire.rs`), for a
+    /// [`CrossingRefiner`].
     #[wasm_bindgen(js_name = fullSignChanges)]
     pub fn full_sign_changes(&self) -> Vec<f64> {
         if self.session.x() != VariedParameter::Frequency {
@@ -295,7 +201,7 @@ impl CrossingRefiner {
         self.changes.len()
     }
 
-    /// Refine the next sign change: its outcome record ([`OUTCOME_LEN`] numbers), empty
+    /// Refine the next sign change: its outcome record (`OUTCOME_LEN` numbers, see `wire.rs`), empty
     /// when the reference orbits show no sign change there; undefined when all are done.
     #[wasm_bindgen(js_name = next)]
     pub fn next_outcome(&mut self) -> Option<Vec<f64>> {

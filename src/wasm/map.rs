@@ -3,23 +3,17 @@
 //! returning small `Float64Array` batches of cell records, and a [`MapView`] on the main
 //! thread that collects them, draws the map, reads out a cell and writes the CSV.
 
-use super::{canvas_area, install_panic_hook, js_error, to_json};
+use super::{canvas_area, install_panic_hook, js_error, to_json, wire};
 use crate::draw::layout::Rect;
 use crate::draw::map::{draw_map_with_image, MapGeometry};
 use crate::draw::{ChartError, ChartStyle};
 use crate::explorer::map_key;
 use crate::explorer::query::parse_query;
 use crate::explorer::{Settings, VariedParameter};
-use crate::jobs::map::{MapError, MapGrid, MapPass, MapShareSolver, MapSpec, RECORD_LEN};
+use crate::jobs::map::{MapError, MapGrid, MapPass, MapShareSolver, MapSpec};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::Clamped;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
-
-/// Numbers in one cell record (see [`MapWorker::solve_some`]).
-#[wasm_bindgen(js_name = mapRecordLength)]
-pub fn map_record_length() -> usize {
-    RECORD_LEN
-}
 
 /// The settings of `query` (as `Explorer.query()` gives them); any problem is an error.
 fn settings_of(query: &str) -> Result<Settings, JsValue> {
@@ -128,14 +122,8 @@ impl MapWorker {
     /// numbers each: ix, iy, `<w>`, mm/s, n_min, status code), empty once the share is done.
     #[wasm_bindgen(js_name = solveSome)]
     pub fn solve_some(&mut self, count: usize) -> Vec<f64> {
-        let mut out = Vec::with_capacity(count * RECORD_LEN);
-        for _ in 0..count {
-            match self.solver.solve_next() {
-                Some(cell) => out.extend_from_slice(&cell.to_record()),
-                None => break,
-            }
-        }
-        out
+        let cells: Vec<_> = (0..count).map_while(|_| self.solver.solve_next()).collect();
+        wire::map_cell_records(cells.iter())
     }
 }
 
@@ -166,14 +154,7 @@ impl MapView {
     /// Take a batch of records from a worker; a record that does not fit throws (and
     /// nothing of the batch is taken).
     pub fn push(&mut self, records: &[f64]) -> Result<(), JsValue> {
-        if records.len() % RECORD_LEN != 0 {
-            return Err(js_error("a map batch is not whole records"));
-        }
-        let cells = records
-            .chunks(RECORD_LEN)
-            .map(|r| self.grid.spec.cell_from_record(r))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(js_error)?;
+        let cells = wire::map_cells_from(&self.grid.spec, records)?;
         for cell in cells {
             self.grid.insert(cell);
         }

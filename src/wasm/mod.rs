@@ -45,7 +45,7 @@ pub use contact::{contact_limit_for, ContactCurve};
 use measured_canvas::{Measured, MeasuredCanvas};
 pub use sweep::SweepWorker;
 pub use tracking::FromRest;
-pub use wire::{sweep_record_indices, sweep_record_length};
+pub use wire::{map_record_length, sweep_record_indices, sweep_record_length};
 
 /// The message of the last Rust panic, kept by the hook installed in [`Explorer::new`]. A
 /// panic aborts the call with a `WebAssembly.RuntimeError`; the page then reads this
