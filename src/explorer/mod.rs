@@ -3,6 +3,7 @@
 //! turns valid settings into curves, read-outs and the bot's motion.
 
 pub mod current_hybrid;
+pub mod current_point;
 pub mod current_retry;
 pub mod full_curve;
 pub mod hopping;

@@ -2,7 +2,7 @@
 //! hopping pass has come, and what the bot's animation shows of a flight.
 
 use super::Explorer;
-use crate::explorer::current_hybrid::{current_hybrid_for, CurrentHybrid};
+use crate::explorer::current_hybrid::CurrentHybrid;
 use wasm_bindgen::prelude::*;
 
 #[wasm_bindgen]
@@ -100,9 +100,7 @@ impl Explorer {
 /// second where the search continues in eta. The first problem with the query is thrown.
 #[wasm_bindgen(js_name = hybridPointFor)]
 pub fn hybrid_point_for(query: &str) -> Result<String, JsValue> {
-    let settings = super::design::settings_from(query)?;
-    let found = current_hybrid_for(&settings).map_err(super::js_error)?;
-    Ok(super::to_json(&found))
+    super::current_point::answer_for::<CurrentHybrid>(query)
 }
 
 #[wasm_bindgen]
@@ -119,39 +117,13 @@ impl Explorer {
     /// setting. Unreadable JSON is an error.
     #[wasm_bindgen(js_name = setHybridPoint)]
     pub fn set_hybrid_point(&mut self, json: &str) -> Result<bool, JsValue> {
-        let found: CurrentHybrid = serde_json::from_str(json)
-            .map_err(|e| super::js_error(format!("hybrid motion from the worker: {e}")))?;
-        Ok(self.take_hybrid(&found))
+        self.set_answer::<CurrentHybrid>(json)
     }
 
     /// Find the current point's hybrid motion here, on the calling thread (the page without
     /// workers; 50-300 ms): true when it changed what is shown.
     #[wasm_bindgen(js_name = solveHybridHere)]
     pub fn solve_hybrid_here(&mut self) -> Result<bool, JsValue> {
-        if !self.session.hybrid_pending() {
-            return Ok(false);
-        }
-        let found = current_hybrid_for(self.session.settings()).map_err(super::js_error)?;
-        Ok(self.take_hybrid(&found))
-    }
-}
-
-impl Explorer {
-    /// Give `found` to the session; when taken, the travel view's lanes are rebuilt with it.
-    fn take_hybrid(&mut self, found: &CurrentHybrid) -> bool {
-        self.taken(|session| session.apply_hybrid(found))
-    }
-
-    /// Give a worker's answer to the session by `apply`; when taken (true), the travel
-    /// view's lanes are rebuilt with it.
-    pub(super) fn taken(
-        &mut self,
-        apply: impl FnOnce(&mut crate::explorer::Session) -> bool,
-    ) -> bool {
-        let taken = apply(&mut self.session);
-        if taken {
-            self.travel.invalidate();
-        }
-        taken
+        self.solve_answer_here::<CurrentHybrid>()
     }
 }

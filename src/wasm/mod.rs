@@ -29,6 +29,7 @@ mod bot;
 mod branches;
 mod charts;
 mod contact;
+mod current_point;
 pub mod design;
 mod explorer;
 mod hopping;

@@ -3,7 +3,7 @@
 //! as the CLI solves it in a worker of its own (docs/MODEL.md, "The page's retry pass").
 
 use super::Explorer;
-use crate::explorer::current_retry::{current_retry_for, CurrentRetry};
+use crate::explorer::current_retry::CurrentRetry;
 use wasm_bindgen::prelude::*;
 
 #[wasm_bindgen]
@@ -27,9 +27,7 @@ impl Explorer {
 /// takes 0.1 s to a few seconds. The first problem with the query is thrown.
 #[wasm_bindgen(js_name = retriedPointFor)]
 pub fn retried_point_for(query: &str) -> Result<String, JsValue> {
-    let settings = super::design::settings_from(query)?;
-    let found = current_retry_for(&settings).map_err(super::js_error)?;
-    Ok(super::to_json(&found))
+    super::current_point::answer_for::<CurrentRetry>(query)
 }
 
 #[wasm_bindgen]
@@ -46,20 +44,14 @@ impl Explorer {
     /// false when it is for an older setting. Unreadable JSON is an error.
     #[wasm_bindgen(js_name = setRetriedPoint)]
     pub fn set_retried_point(&mut self, json: &str) -> Result<bool, JsValue> {
-        let found: CurrentRetry = serde_json::from_str(json)
-            .map_err(|e| super::js_error(format!("retried point from the worker: {e}")))?;
-        Ok(self.take_retry(&found))
+        self.set_answer::<CurrentRetry>(json)
     }
 
     /// Solve the current point as the CLI does here, on the calling thread (the page
     /// without workers; 0.1 s to seconds): true when it changed what is shown.
     #[wasm_bindgen(js_name = solveRetryHere)]
     pub fn solve_retry_here(&mut self) -> Result<bool, JsValue> {
-        if !self.session.retry_pending() {
-            return Ok(false);
-        }
-        let found = current_retry_for(self.session.settings()).map_err(super::js_error)?;
-        Ok(self.take_retry(&found))
+        self.solve_answer_here::<CurrentRetry>()
     }
 
     /// Grid indices of the full-model curve whose retry record has not arrived (they
@@ -96,12 +88,5 @@ impl Explorer {
     #[wasm_bindgen(js_name = fullCurveRevision)]
     pub fn full_curve_revision(&self) -> f64 {
         self.session.full_curve().revision() as f64
-    }
-}
-
-impl Explorer {
-    /// Give `found` to the session; when taken, the travel view's lanes are rebuilt with it.
-    fn take_retry(&mut self, found: &CurrentRetry) -> bool {
-        self.taken(|session| session.apply_retry(found))
     }
 }
