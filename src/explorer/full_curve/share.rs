@@ -21,7 +21,7 @@
 //! What the worker tells the page from the pass: [`SweepShare::contact_pass_done`] once the
 //! contact pass's last record is out (the worker posts its batch at once: the page's curve
 //! is complete with it), and [`SweepShare::slow_pass_ahead`] when a retry or hopping point
-//! (not interrupted, tenths of a second or more) follows, so that the page keeps a standby
+//! (not interrupted, tens of ms to seconds) follows, so that the page keeps a standby
 //! worker for the next curve meanwhile.
 //!
 //! [`RETRY_STRIDE`]: super::retry::RETRY_STRIDE
