@@ -1,11 +1,11 @@
 //! The current point's hybrid-model motion (the bot hops), found off the main thread and
 //! rebuilt on it from a few numbers (docs/MODEL.md, "Hopping: the hybrid model").
 //!
-//! Finding the motion past contact loss costs 50-300 ms natively (RK4 over more than 100
-//! periods, Newton on the stroboscopic map, and where that fails a continuation in eta of
-//! up to 0.5 s), far over one frame: solved with every input on the main thread it froze
-//! f drags at contact-lost settings. So a worker finds it ([`current_hybrid_for`], the
-//! page's `hybridPointFor`) and sends back a [`CurrentHybrid`]: the motion's numbers, its
+//! Finding the motion past contact loss costs tens to hundreds of ms (RK4 over more than
+//! 100 periods, Newton on the stroboscopic map, and where that fails a continuation in
+//! eta), far over one frame: solved with every input on the main thread it froze f drags
+//! at contact-lost settings. So a worker finds it ([`current_hybrid_for`], the page's
+//! `hybridPointFor`) and sends back a [`CurrentHybrid`]: the motion's numbers, its
 //! state y0 at tau = 0 and the flow's resolution; the session rebuilds the orbit from them
 //! ([`CurrentHybrid::orbit`]), whose one-period trajectory for the animation and the time
 //! series then costs a few milliseconds.

@@ -939,8 +939,9 @@ impl SweepShare {
     }
 
     /// Whether points that are not interrupted follow the finished contact pass (the
-    /// retry pass, 0.1 s to seconds a point, or the hopping pass, 50-300 ms a point): the
-    /// worker says so, and the page keeps a standby worker for the next curve meanwhile.
+    /// retry pass, tenths of a second to seconds a point, or the hopping pass, tens to
+    /// hundreds of ms a point): the worker says so, and the page keeps a standby worker
+    /// for the next curve meanwhile.
     pub fn slow_pass_ahead(&self) -> bool {
         self.retry_pass_ahead() || self.hopping_pass_ahead()
     }

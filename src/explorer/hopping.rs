@@ -7,8 +7,8 @@
 //! points), it finds the hybrid model's motion at each of its points that lose contact,
 //! with the CLI's own [`complete_hopping`], each started from the motion of its nearest
 //! neighbour already solved in the same run of contact-lost points (the CLI's `curve`
-//! starts each from the previous one). A hybrid solve costs 50-300 ms natively (RK4 with
-//! at least 2048 steps a period over more than 100 periods), so the pass takes every
+//! starts each from the previous one). A hybrid solve costs tens to hundreds of ms (RK4
+//! with at least 2048 steps a period over more than 100 periods), so the pass takes every
 //! [`HOPPING_STRIDE`]-th of them first and then refines in between.
 
 use crate::draw::time_series::TimeSeries;

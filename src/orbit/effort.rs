@@ -90,10 +90,10 @@ impl Effort {
     /// with at most 0.08 of LU work per solve (about five Newton iterations on the
     /// 64-harmonic grid; checked between harmonic levels and continuation steps, so a solve
     /// can end up to one level's Newton past it) and no settling by RK4 (work that budget
-    /// does not count: 47 -> 30 ms for one not-converged input in the page). Ordinary orbits converge within it,
-    /// number for number as without it; where it runs out the point is solved again as the
-    /// CLI does, in a worker (`explorer::current_retry`). Measured in BENCHMARKS.md
-    /// (2026-12-14).
+    /// does not count; without it an input that does not converge fails sooner). Ordinary
+    /// orbits converge within it, number for number as without it; where it runs out the
+    /// point is solved again as the CLI does, in a worker (`explorer::current_retry`).
+    /// Measured in BENCHMARKS.md.
     pub const PAGE_POINT: Effort = Effort {
         max_work: 0.08,
         settling_periods: 0,

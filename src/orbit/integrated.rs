@@ -218,7 +218,7 @@ pub enum ContactOrbitError {
     /// (its verdict not decisive, see [`FineStage::VariationalFirst`]), the central
     /// differences that decide there ran out of their budget of RK4 steps
     /// ([`FINE_CENTRAL_DIFFERENCES_RK4_STEPS`]) before they stalled or reached the
-    /// target: a bound on the cost (issue 15 item 1), not a verdict on the model.
+    /// target: a bound on the cost, not a verdict on the model.
     FineBudgetSpent {
         /// RK4 steps the central differences spent.
         rk4_steps: usize,
@@ -304,7 +304,7 @@ pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, ContactO
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FineStage {
     /// Central differences only ([`PeriodJacobian::CentralDifferences`]: seven periods a
-    /// Newton iteration), as before issue 15 item 1's cost bound: the reference the
+    /// Newton iteration), without the cheaper variational stage: the reference the
     /// other is checked against.
     CentralDifferences,
     /// The variational equations first ([`PeriodJacobian::Variational`]: one period of

@@ -40,7 +40,7 @@ impl HybridSearch {
     };
     /// A point's regime after the reference collocation and the shooting
     /// ([`complete_regime`]), bounded so that a point's failure is decided within about
-    /// 1 s of CPU (issue 15 item 1; docs/MODEL.md, "Effort budgets").
+    /// 1 s of CPU (docs/MODEL.md, "Effort budgets").
     const BOUNDED: HybridSearch = HybridSearch {
         start_max_work: POINT_START_MAX_WORK,
         continuation_steps: POINT_CONTINUATION_RK4_STEPS,

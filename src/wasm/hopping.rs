@@ -96,8 +96,8 @@ impl Explorer {
 
 /// The hybrid model's motion at the current point of the settings in `query` (as produced
 /// by `Explorer.query()`), as the JSON of [`CurrentHybrid`] for `Explorer.setHybridPoint`.
-/// Meant for a Web Worker (www/hopping-worker.js): one call takes 50-300 ms, up to about a
-/// second where the search continues in eta. The first problem with the query is thrown.
+/// Meant for a Web Worker (www/hopping-worker.js): one call takes tens to hundreds of ms,
+/// longer where the search continues in eta. The first problem with the query is thrown.
 #[wasm_bindgen(js_name = hybridPointFor)]
 pub fn hybrid_point_for(query: &str) -> Result<String, JsValue> {
     let settings = super::design::settings_from(query)?;
@@ -125,7 +125,7 @@ impl Explorer {
     }
 
     /// Find the current point's hybrid motion here, on the calling thread (the page without
-    /// workers; 50-300 ms): true when it changed what is shown.
+    /// workers; tens to hundreds of ms): true when it changed what is shown.
     #[wasm_bindgen(js_name = solveHybridHere)]
     pub fn solve_hybrid_here(&mut self) -> Result<bool, JsValue> {
         if !self.session.hybrid_pending() {
