@@ -1,5 +1,5 @@
-//! The page's orbit family around folds (`explorer::branches`, issue 15 item 2): the fold
-//! windows found from the sweep, the branches followed across them with their stability,
+//! The page's orbit family around folds (`explorer::branches`): the fold windows
+//! found from the sweep, the branches followed across them with their stability,
 //! the orbits at the current frequency against `report::orbits::all_orbits`, the current
 //! point continued from the previous setting (hysteresis), and the cost.
 
@@ -15,7 +15,7 @@ use bristlebot::report::point::BotSummary;
 use bristlebot::report::Units;
 use std::time::Instant;
 
-/// The issue's soft weakly damped bot (k 1.5 mN·m, mu 0.5, eta 0.02) at `f`, the chart
+/// The soft weakly damped bot of tests/folds.rs (k 1.5 mN·m, mu 0.5, eta 0.02) at `f`, the chart
 /// zoomed on its band.
 fn soft(f: f64) -> String {
     format!("k=1.5&mu=0.5&eta=0.02&f={f}&fmin=6&fmax=10")

@@ -1,5 +1,7 @@
 //! Floquet stability, pseudo-arclength continuation in f around folds, and the coexisting
-//! orbits of a soft weakly damped bot (issue 15, item 2).
+//! orbits of a soft weakly damped bot.
+
+mod common;
 
 use bristlebot::model::groups::Groups;
 use bristlebot::model::rhs::Model;
@@ -11,9 +13,8 @@ use bristlebot::orbit::shooting::one_period;
 use bristlebot::report::orbits::all_orbits;
 use bristlebot::{Amplitude, BotParams, Drive};
 use serde_json::Value;
-use std::process::Command;
 
-/// The issue's soft weakly damped bot: M 10.5 g, L 8 mm, k 1.5 mN·m, alpha 35.2°, mu 0.5.
+/// A soft weakly damped bot: M 10.5 g, L 8 mm, k 1.5 mN·m, alpha 35.2°, mu 0.5.
 fn soft_bot() -> BotParams {
     BotParams {
         stiffness_nm: 1.5e-3,
@@ -91,20 +92,7 @@ fn soft_point_all_orbits(f_hz: f64) -> Value {
         f.as_str(),
         "--all-orbits",
     ];
-    cli_json(&args)
-}
-
-fn cli_json(args: &[&str]) -> Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_bristlebot"))
-        .args(args)
-        .output()
-        .expect("the binary runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
+    common::json(&args)
 }
 
 /// (mean_w, n_min, stable, floquet_max) of each entry of `orbits`, checking its fields.
@@ -238,7 +226,7 @@ fn folds_bracket_the_coexistence() {
 #[test]
 fn prototype_has_exactly_one_orbit() {
     for (f, eta) in [("7", "0.05"), ("21", "0.1"), ("14", "0.2")] {
-        let v = cli_json(&["point", "--freq-hz", f, "--eta", eta, "--all-orbits"]);
+        let v = common::json(&["point", "--freq-hz", f, "--eta", eta, "--all-orbits"]);
         let orbits = entries(&v);
         assert_eq!(orbits.len(), 1, "{f} Hz: {}", v["orbits"]);
         let full = v["full"]["mean_w"].as_f64().expect("full.mean_w");

@@ -386,8 +386,8 @@ fn contact_limit_is_where_n_min_crosses_zero() {
 }
 
 /// Found by tests/robustness.rs: a light, weakly damped bot (lambda ~ 0.006) at 0.9 Hz where
-/// Newton's path reached the orbit for +eta but not for -eta. The solver now falls back on
-/// the half-period symmetry, so both are found and agree.
+/// Newton's path reaches the orbit for +eta but not for -eta. The solver falls back on the
+/// half-period symmetry, so both are found and agree.
 #[test]
 fn weakly_damped_low_frequency_orbit_is_found_for_both_signs_of_eta() {
     let bot = BotParams {
@@ -633,8 +633,8 @@ fn run_sweep(job: SweepJob) -> Vec<PointReport> {
 /// the accuracy of the reference sweep: `frequency_sweep`, the CLI's `curve`, at reference
 /// effort (tail 1e-10, up to 256 harmonics; its orbits agree with one-off solves from the
 /// linear guess to rounding, see `sweep_matches_pointwise_solves`), on five different
-/// bots. Where both are in contact `<w>` agrees to 1e-8 relative: before the chord steps
-/// and the predictor the two agreed to 1.4e-11 on these bots, and now to 2e-10 (the worst
+/// bots. Where both are in contact `<w>` agrees to 1e-8 relative: with the chord steps and
+/// the predictor the two agree to 2e-10 on these bots (1.4e-11 without them; the worst
 /// at grid points near a zero crossing of `<w>`, where the relative difference is rounding
 /// over a small `<w>`); 1e-8 leaves a margin of 50 over that and is 100 times tighter than
 /// the 1e-6 the interactive tail promises. Both sweeps find an orbit in contact at the same
@@ -673,13 +673,13 @@ fn interactive_sweep_keeps_the_reference_accuracy_on_several_bots() {
     }
 }
 
-/// Found in the fidelity issue: the soft weakly damped bot above (eta 0.02) has a sharp
-/// resonance near 7.5 Hz where two orbits coexist, and the upper one rises steeply with f.
-/// On the page's 256-point grid (and on a 512-point one) the point at 7.48 Hz (7.58 Hz)
-/// used to be "not_converged": cut to 8 harmonics, the neighbouring orbit was no guess, and
-/// continuation in eta from zero stalls at the fold of the amplitude response. Kept at its
-/// own resolution, and continued in smaller frequency steps where one step is too far
-/// along the branch, every point of the sweep now converges or is a clear contact loss;
+/// The soft weakly damped bot above (eta 0.02) has a sharp resonance near 7.5 Hz where two
+/// orbits coexist, and the upper one rises steeply with f. On the page's 256-point grid
+/// (and on a 512-point one) the points at 7.48 Hz (7.58 Hz) are hard: cut to 8 harmonics,
+/// the neighbouring orbit is no guess, and continuation in eta from zero stalls at the fold
+/// of the amplitude response. Kept at its own resolution, and continued in smaller
+/// frequency steps where one step is too far along the branch, every point of the sweep
+/// converges or is a clear contact loss;
 /// from 7.40 to 7.60 Hz each is an orbit in contact on the branch the sweep follows, with
 /// the `<w>` that a fine sweep (steps of at most 0.005 Hz from 7 Hz) finds there, to the
 /// 1e-8 relative of the interactive accuracy test above.

@@ -2,6 +2,8 @@
 //! hybrid model") against an independent event-located integration, joining the contact
 //! branch at the contact limit, converging with the RK4 step, and in the CLI's output.
 
+mod common;
+
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::periodic_orbit;
 use bristlebot::orbit::contact_limit::{contact_limit, ETA_TOLERANCE};
@@ -11,8 +13,8 @@ use bristlebot::orbit::hybrid::{
 use bristlebot::report::hopping::complete_hopping;
 use bristlebot::report::point::{evaluate_point, FullStatus};
 use bristlebot::{Amplitude, BotParams, Drive};
+use common::stdout as cli;
 use serde_json::Value;
-use std::process::Command;
 
 /// Reference values from `tests/reference/hopping_scipy.py` (SciPy DOP853 at rtol 1e-12
 /// with event location for lift-off and touchdown, the flight integrated numerically,
@@ -235,19 +237,6 @@ fn irregular_motion_reports_a_mean_with_its_standard_error() {
     println!("irregular: {} +- {sa}, {} +- {sb}", a.mean_w, b.mean_w);
     assert!((a.mean_w - b.mean_w).abs() < 4.0 * combined);
     assert!(a.flight_fraction > 0.0 && a.period_multiple.is_none());
-}
-
-fn cli(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_bristlebot"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
 }
 
 const HOPPING_BOT: [&str; 10] = [

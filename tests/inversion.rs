@@ -3,6 +3,8 @@
 //! harmonic balance) with bisection on the sign of its `<w>`, and pointwise collocation
 //! solves at the target.
 
+mod common;
+
 use bristlebot::model::groups::Groups;
 use bristlebot::model::params::BotUi;
 use bristlebot::orbit::shooting::{periodic_orbit_shooting, periodic_orbit_shooting_continued};
@@ -12,12 +14,13 @@ use bristlebot::report::design::{
 use bristlebot::report::inversion::{bracketing_grid, full_inversion, Outcome, BRACKETING_POINTS};
 use bristlebot::report::point::evaluate_point;
 use bristlebot::{Amplitude, BotParams, Drive};
+use common::{json, run};
 
 /// RK4 steps per period of the reference: h = 2 pi / 20 000 = 3e-4, RK4's error (h⁴ ~
 /// 1e-14) far below the `<w>` differences (above 1e-9) the bisection resolves.
 const REFERENCE_STEPS: usize = 20_000;
 
-/// The accuracy promised for each crossing (issue 13): 1e-6 relative.
+/// The accuracy promised for each crossing: 1e-6 relative.
 const CROSSING_ACCURACY: f64 = 1e-6;
 
 /// Width of the reference bisection: 1e-8 relative, a hundredth of [`CROSSING_ACCURACY`].
@@ -106,7 +109,7 @@ fn crossings_match_the_shooting_reference(b: [f64; 5]) {
             (f - reference).abs() <= CROSSING_ACCURACY * reference,
             "{b:?} eta {eta}: {f} Hz against the shooting reference {reference} Hz"
         );
-        // And in the words of the issue: <w> changes sign within ±1e-6 of it.
+        // And as promised: <w> changes sign within ±1e-6 of it.
         let below = shooting_mean_w(&bot, f * (1.0 - CROSSING_ACCURACY), eta);
         let above = shooting_mean_w(&bot, f * (1.0 + CROSSING_ACCURACY), eta);
         assert!(below * above < 0.0, "{b:?} eta {eta}: {below}, {above}");
@@ -115,7 +118,7 @@ fn crossings_match_the_shooting_reference(b: [f64; 5]) {
 
 #[test]
 fn the_prototype_crosses_at_14_53_hz_at_eta_0_3_between_the_closed_forms() {
-    // Issue 13: at eta = 0.3 the prototype's full model crosses at about 14.53 Hz, while
+    // At eta = 0.3 the prototype's full model crosses at about 14.53 Hz, while
     // the paper says 14.06 Hz and the loaded linearisation 14.74 Hz (eta -> 0 limits).
     let bot = BotParams::default();
     let amplitude = Amplitude::Eta(0.3);
@@ -262,23 +265,6 @@ fn unreachable_targets_give_the_typed_error_with_the_reachable_interval() {
     );
 }
 
-fn run(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_bristlebot"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = run(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
-}
-
 #[test]
 fn cli_inversion_prints_the_crossings_and_both_closed_forms() {
     let v = json(&["inversion", "--eta", "0.3"]);
@@ -293,7 +279,7 @@ fn cli_inversion_prints_the_crossings_and_both_closed_forms() {
     assert!((f - lib.crossings_hz[0]).abs() <= 1e-12 * f);
     assert!((v["f_inv_hz"].as_f64().unwrap_or(0.0) - 14.0563).abs() < 1e-4);
     assert!((v["f_inv_loaded_hz"].as_f64().unwrap_or(0.0) - 14.7415).abs() < 1e-4);
-    // A held A: eta grows as f², the range stops where it leaves [-5, 5].
+    // A held A: eta grows as f², the range ends where it leaves [-5, 5].
     let v = json(&[
         "inversion",
         "--amplitude-mm",

@@ -2,16 +2,10 @@
 //! fresh solve at the same settings, the CSV's header follows the varied parameters'
 //! names, bad axis specs are named, and a 16x16 map's time is printed.
 
-use std::process::{Command, Output};
-use std::time::Instant;
+mod common;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bristlebot"))
-        .args(args)
-        .env("RUST_BACKTRACE", "1")
-        .output()
-        .expect("the binary runs")
-}
+use common::run;
+use std::time::Instant;
 
 /// One CSV row of a map: x and y as printed, mean_w, status.
 type CellRow = (String, String, Option<f64>, String);
@@ -217,7 +211,7 @@ fn bad_specs_are_named() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("amplitude is missing"));
 }
 
-/// The target is a 16x16 CLI map in under 1 s; the machine's load varies, so the
+/// The target is a 16x16 CLI map in under 1 s; the machine's load varies, so the
 /// time is printed (`cargo test --release --test map -- --nocapture`), not asserted.
 #[test]
 fn a_16_by_16_map_is_timed() {

@@ -17,7 +17,7 @@ use std::time::Instant;
 /// `complete_regime` from no previous motion) on the same bot and drive, and the record
 /// carries the numbers as f64, so natively they are equal bit for bit; 1e-12 leaves room
 /// only for a different floating-point evaluation order in another build, far below any
-/// solver tolerance (Newton stops at residuals of about 1e-10).
+/// solver tolerance (Newton converges to residuals of about 1e-10).
 const SAME_CODE_PATH: f64 = 1e-12;
 
 /// The bot whose interactive sweep misses most orbits above about 14 Hz (found in a random

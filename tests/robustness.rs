@@ -16,9 +16,8 @@ use bristlebot::{Amplitude, BotParams, Drive, SolveError};
 use proptest::prelude::*;
 
 /// Fixed seeds keep CI deterministic; `PROPTEST_RANDOM=1 cargo test --release --test
-/// robustness` explores new cases (as was done while developing: the two cases found that
-/// way are now regular, named tests in tests/full_model.rs, a weakly damped bot and soft
-/// short bristles under low gravity). No failure file is written or read
+/// robustness` explores new cases (two cases found that way are regular, named tests in
+/// tests/full_model.rs, a weakly damped bot and soft short bristles under low gravity). No failure file is written or read
 /// (`failure_persistence: None`): a case worth keeping becomes a named test with its
 /// values written out, which does not depend on how proptest maps seeds to values.
 fn config(cases: u32) -> ProptestConfig {
@@ -157,8 +156,7 @@ proptest! {
                 prop_assert!(r.full.mean_velocity_mm_s.is_none());
                 if let Some(n) = r.full.n_min { prop_assert!(n <= 0.0); }
             }
-            // The status added by issue 15: no value, and the message names the singular
-            // force balance.
+            // The singular force balance: no value, and the message names it.
             "force_balance_singular" => {
                 prop_assert!(!r.full.contact && r.full.mean_w.is_none());
                 prop_assert!(r.full.mean_velocity_mm_s.is_none());

@@ -3,28 +3,13 @@
 //! crossing against `bristlebot inversion` run at the perturbed bot, each peak forward
 //! speed against the largest sample of a fine `bristlebot curve` about it.
 
+mod common;
+
 use bristlebot::model::loaded::inversion_frequency_loaded;
 use bristlebot::model::params::BotUi;
 use bristlebot::BotParams;
+use common::{json, run};
 use serde_json::Value;
-use std::process::{Command, Output};
-
-fn run(args: &[String]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bristlebot"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn json(args: &[String]) -> Value {
-    let out = run(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
-}
 
 fn strings(args: &[&str]) -> Vec<String> {
     args.iter().map(|s| s.to_string()).collect()

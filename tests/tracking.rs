@@ -150,7 +150,7 @@ fn from_rest_converges_to_the_collocation_orbit() {
 }
 
 /// The weakly damped bot takes many more periods to settle than the prototype at the
-/// same point, and the default run stops 20 quiet periods after settling.
+/// same point, and the default run ends 20 quiet periods after settling.
 #[test]
 fn weak_damping_settles_slowly() {
     let periods = |mu: f64| {

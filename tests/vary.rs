@@ -2,52 +2,13 @@
 //! runs at the same values, has the varied column first with its unit in the header, and
 //! bad input names the parameter.
 
+mod common;
+
+use common::{csv_table as table, error, stdout};
 use serde_json::Value;
-use std::process::{Command, Output};
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bristlebot"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stdout(args: &[&str]) -> String {
-    let out = run(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).expect("UTF-8")
-}
-
-/// The one-line error of a command that must fail with exit status 2.
-fn error(args: &[&str]) -> String {
-    let out = run(args);
-    assert_eq!(out.status.code(), Some(2), "{args:?} should fail");
-    let err = String::from_utf8(out.stderr).expect("UTF-8");
-    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-    err
-}
-
-/// The CSV's lines after the comment lines: the header and the rows, split at commas.
-fn table(csv: &str) -> (Vec<String>, Vec<Vec<String>>) {
-    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
-    let header = lines
-        .next()
-        .expect("a header")
-        .split(',')
-        .map(String::from)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect();
-    (header, rows)
-}
 
 /// Agreement of `<w>` between the sweep (continued from the previous orbits, chord Newton)
-/// and a fresh `point` solve at the reference effort: both converge to rounding and may stop
+/// and a fresh `point` solve at the reference effort: both converge to rounding and may end
 /// on neighbouring rungs of the harmonic ladder (as in `report::sweep`'s tests).
 const SAME_ORBIT: f64 = 1e-8;
 

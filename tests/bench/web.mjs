@@ -7,7 +7,7 @@
 //    worker (nothing else computes meanwhile). Reported: the median over all wasm sweeps, the
 //    median of the round medians for native, their ratio, and the spread (min..max of the
 //    round medians).
-// 2. Input -> full chart ready, measured from outside as the issue describes: set a slider's
+// 2. Input -> full chart ready, measured from outside as a user sees it: set a slider's
 //    value, dispatch `input`, poll until `#chart` has data-state="ready"; 40 single inputs each
 //    for stiffness, angle and frequency (median, p95, max). The page is idle before each round
 //    (its contact-limit curve is ready).
