@@ -83,7 +83,7 @@ impl fmt::Display for ParamError {
 
 impl std::error::Error for ParamError {}
 
-/// A continuation in eta that stops with its last orbit's n_min below this has reached
+/// A continuation in eta that ends with its last orbit's n_min below this has reached
 /// the end of the family of orbits in contact (n_min falls to 0 within the next small
 /// steps; `orbit::integrated` uses it so). A singular force balance named with n_min
 /// below it says that contact loss is about as near ([`SolveError::ForceBalanceSingular`]'s
@@ -100,7 +100,7 @@ pub enum SolveError {
     /// below (the bot hops), or the bristle-tip force balance becomes singular.
     /// `n_min` is the orbit's minimum of n where that orbit was solved; otherwise the
     /// branch of orbits followed up from eta = 0 already lost contact at `eta_reached`
-    /// (below the requested amplitude), where the model stops applying.
+    /// (below the requested amplitude), where the model no longer applies.
     ContactLost {
         /// Minimum of n over the solved orbit (<= 0), when that orbit was solved.
         n_min: Option<f64>,

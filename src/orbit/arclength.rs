@@ -10,7 +10,7 @@
 //! with t the unit tangent of the branch at the last point (x_k, s_k) and the inner product
 //! <a, b> = (a_dtheta · b_dtheta + a_w · b_w) / N + a_s b_s (the samples' mean, so that it
 //! does not depend on the grid). The augmented Jacobian \[J_x  J_s; t\] stays regular at a
-//! fold, where J_x alone is singular and f stops growing along the branch: a fold is where
+//! fold, where J_x alone is singular and f ceases to grow along the branch: a fold is where
 //! ds/dsigma, the tangent's s component, changes sign. The tangent at the new point solves
 //! \[J_x J_s; t_k\] t = (0, 1), normalised, which keeps its orientation.
 
@@ -49,7 +49,7 @@ const MAX_CORRECTION: f64 = 0.5;
 /// Consecutive tangents must make an angle with cosine at least this (a sharper turn is
 /// resolved with a shorter step).
 const MIN_TANGENT_COSINE: f64 = 0.9;
-/// Newton stops when a step's max-norm is below this, relative to 1 + |x|.
+/// Newton ends when a step's max-norm is below this, relative to 1 + |x|.
 const STEP_TOLERANCE: f64 = 1e-10;
 /// Relative step in s = ln f of the central differences for d(R1, R2)/ds.
 const LOG_F_DIFFERENCE: f64 = 1e-6;

@@ -248,7 +248,7 @@ enum UpperEnd {
 /// The bracketing search behind [`contact_limit`] (see its docs), reusing `workspaces`,
 /// within `max_work` of LU work (in factorisations of the largest grid's Newton matrix,
 /// as [`Workspaces::factorisation_work`] counts; infinite for [`contact_limit`]): where a
-/// solve would need more, the search stops with [`SolveError::WorkBudgetExhausted`] (its
+/// solve would need more, the search ends with [`SolveError::WorkBudgetExhausted`] (its
 /// `eta_reached` the largest eta found in contact, its `work` the search's).
 fn bracketed_search(
     workspaces: &mut Workspaces,
@@ -361,7 +361,7 @@ struct Search<'a> {
     work_start: f64,
     /// The search's budget of LU work (see [`bracketed_search`]).
     max_work: f64,
-    /// Set when a solve ran out of the budget: that solve's error. The search then stops:
+    /// Set when a solve ran out of the budget: that solve's error. The search then ends:
     /// its upper end is not known to be past the limit.
     over_budget: Option<SolveError>,
 }
@@ -502,7 +502,7 @@ const FINAL: Tolerance = Tolerance {
     residual: RESIDUAL_TOLERANCE,
 };
 
-/// When Newton on one rung stops: a full step below `step` (relative to 1 + |x|, eta)
+/// When Newton on one rung ends: a full step below `step` (relative to 1 + |x|, eta)
 /// with a residual (max-norm) below `residual`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Tolerance {
@@ -1179,7 +1179,7 @@ fn cardinal(n: usize, delta: f64) -> f64 {
 #[derive(Debug)]
 struct Grids {
     workspaces: Workspaces,
-    /// The [`Workspaces::factorisation_work`] of `workspaces` past which Newton stops
+    /// The [`Workspaces::factorisation_work`] of `workspaces` past which Newton ends
     /// ([`LimitFailure::OverBudget`]): the current point's budget.
     work_limit: f64,
 }

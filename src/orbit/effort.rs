@@ -20,7 +20,7 @@ pub const INTERACTIVE_TAIL_TOLERANCE: f64 = 1e-8;
 /// Newton matrix: about 0.6 s natively. An orbit that converges on the largest grids from
 /// scratch spends 2 to 4 of them; past this the orbit is looked for by integration
 /// instead (`orbit::integrated`), which costs 0.1-0.5 s where collocation runs out of
-/// harmonics. A Newton solve begun within it stops at most
+/// harmonics. A Newton solve begun within it ends at most
 /// [`crate::orbit::collocation::OVERSHOOT_WORK`] past it.
 pub const REFERENCE_MAX_WORK: f64 = 6.0;
 

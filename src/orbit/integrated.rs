@@ -35,7 +35,7 @@ use std::fmt;
 /// RK4 steps a period of the polished orbit: as the CLI's `--check` (step 3e-4 in tau).
 pub const FINE_STEPS: usize = 20_000;
 
-/// A continuation that stops with its last orbit's force-balance margin (S - xi u C) / S
+/// A continuation that ends with its last orbit's force-balance margin (S - xi u C) / S
 /// below this, n_min still positive, has run into the singular set of the force balance
 /// (the collocation's continuation uses the same bound).
 pub const SINGULAR_MARGIN: f64 = 0.1;
@@ -182,7 +182,7 @@ pub const STEP_ITERATIONS: usize = 8;
 /// fraction of the eta reached below it.
 const NEIGHBOUR_STEP: f64 = 1e-3;
 
-/// A continuation that stops with its last orbit's n_min below this has reached the end
+/// A continuation that ends with its last orbit's n_min below this has reached the end
 /// of the family of orbits in contact (n_min falls to 0 within the next small steps).
 /// Defined with the errors, whose message for the singular force balance names it.
 pub use crate::error::NEAR_CONTACT_LOSS;
@@ -291,7 +291,7 @@ const FOLD_WITHIN_STEPS: f64 = 2.0;
 /// resolution stalls short of any boundary, it goes on from there at [`FINE_STEPS`]
 /// (near the singular set the orbits stiffen faster than the coarse step resolves).
 /// Errors: no loaded equilibrium ([`SolveError::NoStartingGuess`]); where the continuation
-/// stops at the end of the family of orbits in contact, [`SolveError::ContactLost`] or
+/// reaches the end of the family of orbits in contact, [`SolveError::ContactLost`] or
 /// [`SolveError::ForceBalanceSingular`] (whichever boundary is ahead), or
 /// [`ContactOrbitError::Fold`] where the family folds back; otherwise the
 /// continuation's or the polish's error (a "not converged" kind).
@@ -616,7 +616,7 @@ fn fold_ahead(
 const REACH_MARGIN: f64 = 0.25;
 
 /// A fold is named only where the last orbit has a Floquet multiplier within this of +1
-/// (det(M - I) can also fall fast where the coarse step stops resolving the orbit); it
+/// (det(M - I) can also fall fast where the coarse step no longer resolves the orbit); it
 /// may still be one of a complex pair that meets on the real axis just before the fold
 /// (as on a sample bot at eta 0.0594, 0.942 ± 0.068i).
 const FOLD_MULTIPLIER: f64 = 0.1;

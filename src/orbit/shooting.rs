@@ -241,7 +241,7 @@ pub fn shooting_continued_with(
 }
 
 /// As [`shooting_continued_with`], its RK4 steps charged to `budget`: once it is spent
-/// the continuation stops before its next step ([`ShootingStalled::budget_spent`]).
+/// the continuation ends before its next step ([`ShootingStalled::budget_spent`]).
 pub fn shooting_continued_charged(
     g: &Groups,
     steps: usize,
@@ -420,7 +420,7 @@ fn iteration_steps(steps: usize, jacobian: PeriodJacobian) -> usize {
     }
 }
 
-/// As [`shoot_with`], its RK4 steps charged to `budget` (which does not stop it: the
+/// As [`shoot_with`], its RK4 steps charged to `budget` (which does not end it: the
 /// callers check the budget between solves).
 pub fn shoot_charged(
     g: &Groups,

@@ -22,7 +22,7 @@ use std::fmt;
 /// Settled means every state component within this fraction of its peak-to-peak swing on
 /// the periodic orbit at the same phase (1%).
 pub const SETTLE_TOLERANCE: f64 = 0.01;
-/// Whole periods the state must stay within [`SETTLE_TOLERANCE`] before the run stops.
+/// Whole periods the state must stay within [`SETTLE_TOLERANCE`] before the run ends.
 pub const SETTLED_PERIODS: usize = 20;
 /// The longest run, in shaker periods: a bot not settled by then is reported as such.
 pub const MAX_TRANSIENT_PERIODS: usize = 4000;
@@ -47,7 +47,7 @@ pub enum TransientError {
         epsilon: f64,
     },
     /// The normal force became negative on the way: the bot would hop when the shaker is
-    /// switched on, so the permanent-contact model stops applying there.
+    /// switched on, so the permanent-contact model no longer applies there.
     ContactLost {
         /// tau = Omega t where n first went negative.
         tau: f64,
@@ -244,7 +244,7 @@ pub fn from_rest(orbit: &PeriodicOrbit, min_periods: usize) -> Result<Transient,
 }
 
 /// Start from rest into `orbit` with `steps_per_period` RK4 steps per period, running at
-/// least `min_periods` and at most `max_periods` periods: it stops once the state has
+/// least `min_periods` and at most `max_periods` periods: it ends once the state has
 /// stayed within [`SETTLE_TOLERANCE`] of the orbit for [`SETTLED_PERIODS`] periods.
 /// Errors: a resolution out of range, no loaded equilibrium, the normal force going
 /// negative on the way, a non-finite state.
@@ -316,7 +316,7 @@ fn settle_time(run: &Run, periods: usize) -> Option<f64> {
     }
 }
 
-/// A non-finite state or a negative normal force at `tau`, as the error to stop with.
+/// A non-finite state or a negative normal force at `tau`, as the error to end with.
 /// Also lowers `n_min` to the normal force there.
 fn check_state(m: &Model, tau: f64, s: &[f64; 4], n_min: &mut f64) -> Option<TransientError> {
     if !s.iter().all(|v| v.is_finite()) {

@@ -294,7 +294,7 @@ pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Opti
 /// otherwise the status is `contact_lost` with the hybrid model's regime, or, where the
 /// hybrid model finds no motion, its reason: `contact_lost` past a lift-off (a singular
 /// touchdown), `force_balance_singular` in contact, `not_converged` where its integration
-/// stops being finite.
+/// is no longer finite.
 fn leave_folded_family(
     report: &mut PointReport,
     g: &Groups,
@@ -345,7 +345,7 @@ fn leave_folded_family(
         Err(e) => {
             // Past a lift-off the hybrid model's own verdict (a singular touchdown, say)
             // stays under `contact_lost`, as everywhere; in contact it is the singular
-            // force balance; an integration that stops being finite is not converged.
+            // force balance; an integration that is no longer finite is not converged.
             report.full.status = match e {
                 HybridError::ForceBalanceSingular { .. } => FullStatus::ForceBalanceSingular,
                 HybridError::LeftDomain { .. } | HybridError::NoEquilibrium { .. } => {

@@ -26,8 +26,8 @@ use std::fmt;
 
 /// Relative width (of f) below which a bracket of a crossing counts as refined: 1e-9, a
 /// thousand times below the 1e-6 relative accuracy promised for each crossing, and still
-/// well above the level where the reference `<w>` (absolute error about 1e-13) stops
-/// telling the signs apart for eta >= 0.05.
+/// well above the level where the reference `<w>` (absolute error about 1e-13) no longer
+/// tells the signs apart for eta >= 0.05.
 pub const CROSSING_TOLERANCE: f64 = 1e-9;
 
 /// Most orbit evaluations spent on refining one bracket (Illinois converges
@@ -190,7 +190,7 @@ pub(crate) enum RootError<E> {
 
 /// A root of `h` in the bracket (a, b), h(a) h(b) <= 0, by the Illinois variant of regula
 /// falsi: the secant point of the bracket, the value kept at an end that stays twice in a
-/// row halved (so both ends move and convergence is superlinear). Stops when the bracket
+/// row halved (so both ends move and convergence is superlinear). Ends when the bracket
 /// is narrower than `tolerance` (absolute, in the argument), when h is exactly zero or
 /// after `max_evaluations` of h; returns the secant point of the last bracket.
 pub(crate) fn illinois<E>(
@@ -323,7 +323,7 @@ impl CrossingSearch {
 
     /// The crossing nearest `f_guess_hz` (Hz), for a bot whose sweep is not known: `<w>`
     /// is evaluated at f_guess (1 ± 0.001·2^i), i = 0, 1, ..., 13 (within the frequency
-    /// range and the held amplitude's eta range; each side stops at its first failed
+    /// range and the held amplitude's eta range; each side ends at its first failed
     /// orbit) until two neighbouring points have opposite signs, and the sign change
     /// nearest f_guess is refined. f_guess itself is not a bracket end, so a guess that is
     /// the root (where the sign of `<w>` is rounding noise) still brackets it. `None` when

@@ -35,7 +35,7 @@ pub const STEP_FACTOR: f64 = 1.1;
 /// The step of every row in percent.
 pub const STEP_PERCENT: f64 = 10.0;
 
-/// Width (relative, of f) at which the golden-section search for the peak stops: the
+/// Width (relative, of f) at which the golden-section search for the peak ends: the
 /// speed there is flat, so its value is then known to about 1e-14 relative.
 pub const PEAK_TOLERANCE: f64 = 1e-7;
 

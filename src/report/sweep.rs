@@ -185,7 +185,7 @@ impl SweepJob {
                 self.reports.push(report);
                 true
             }
-            // Unreachable after the validation in `new` and `along`; stop rather than loop.
+            // Unreachable after the validation in `new` and `along`; end rather than loop.
             Err(_) => {
                 let done = self.reports.len();
                 self.bots.truncate(done);
@@ -291,7 +291,7 @@ mod tests {
 
     /// Agreement in `<w>` between the sweep (chord Newton, secant predictor) and a pointwise
     /// solve from the previous orbit (exact Newton): both converge to rounding with the
-    /// same tail test, but may stop on neighbouring rungs of the harmonic ladder, so they
+    /// same tail test, but may end on neighbouring rungs of the harmonic ladder, so they
     /// differ by the tail's truncation error, measured below 2e-10 relative; 1e-8 is the
     /// interactive sweep's accuracy target (tests/full_model.rs).
     const SAME_ORBIT: f64 = 1e-8;

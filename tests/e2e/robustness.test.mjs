@@ -146,7 +146,7 @@ test("a wasm panic shows the error banner and the rest of the page keeps working
   await finish(ctx);
 });
 
-test("more than 3 panics within 5 s: the page stops restarting and asks for a reload", async () => {
+test("more than 3 panics within 5 s: the page no longer restarts and asks for a reload", async () => {
   const ctx = await open("?debug=1&f=9");
   const { page } = ctx;
   for (let n = 1; n <= 3; n++) {

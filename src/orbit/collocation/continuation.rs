@@ -131,7 +131,7 @@ impl Branch {
         self.step = (self.step * STEP_GROWTH).min(MAX_STEP);
     }
 
-    /// Newton failed with `e` from the last orbit: halve the step, or stop when the orbits
+    /// Newton failed with `e` from the last orbit: halve the step, or end when the orbits
     /// ahead need more harmonics than `effort` allows ([`SolveError::HarmonicsExhausted`])
     /// or the step falls below [`MIN_STEP`] ([`SolveError::ContinuationStalled`]).
     fn retreat(&mut self, e: &SolveError, effort: Effort) -> Result<(), SolveError> {
@@ -172,7 +172,7 @@ impl Branch {
     }
 }
 
-/// Natural-parameter continuation in eta from 0 to g.eta, with adaptive steps. Stops with
+/// Natural-parameter continuation in eta from 0 to g.eta, with adaptive steps. Ends with
 /// [`SolveError::ContactLost`] as soon as an orbit on the way has n <= 0: past that point
 /// the model no longer applies, whatever happens at larger eta; with
 /// [`SolveError::ForceBalanceSingular`] when it cannot go on because the branch reaches

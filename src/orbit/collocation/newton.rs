@@ -5,7 +5,7 @@ use super::RESIDUAL_TOLERANCE;
 use crate::model::rhs::Model;
 use crate::numerics::dot;
 
-/// Newton stops when a full step's max-norm is below this, relative to 1 + |x|: Newton
+/// Newton ends when a full step's max-norm is below this, relative to 1 + |x|: Newton
 /// converges quadratically, so the error left after such a step is of order its square,
 /// 1e-20, far below rounding.
 const STEP_TOLERANCE: f64 = 1e-10;
@@ -26,7 +26,7 @@ const MAX_CHORD_ITERATIONS: usize = 2 * MAX_NEWTON_ITERATIONS;
 const MAX_CHORD_CONTRACTION: f64 = 0.25;
 /// Chord steps converge linearly: after a step of length s (relative to 1 + |x|) with
 /// contraction rho (at most [`MAX_CHORD_CONTRACTION`]) the error left is about
-/// rho s / (1 - rho). Chord Newton stops when that is below 3e-14, the rounding level of
+/// rho s / (1 - rho). Chord Newton ends when that is below 3e-14, the rounding level of
 /// the solution itself (what an exact Newton step below [`STEP_TOLERANCE`] leaves too: an
 /// error of order its square, under the rounding of the samples).
 const CHORD_ERROR_TOLERANCE: f64 = 3e-14;
@@ -130,7 +130,7 @@ enum Factors {
 /// [`STEP_TOLERANCE`] (exact, error ~ its square), or a chord step whose contraction
 /// leaves an error below [`CHORD_ERROR_TOLERANCE`], or the exact step's rounding floor.
 /// At most `max_factorisations` LU factorisations are made: an exact step that needs one
-/// more stops the solve ([`NewtonFailure::WorkSpent`]).
+/// more ends the solve ([`NewtonFailure::WorkSpent`]).
 pub(super) fn newton_with(
     ws: &mut Workspace,
     m: &Model,
@@ -390,7 +390,7 @@ impl<'a, O: FnMut(f64)> Iterate<'a, O> {
         Ok(())
     }
 
-    /// Move to the trial point, whose residual is `new_res`; stop when too many iterations
+    /// Move to the trial point, whose residual is `new_res`; end when too many iterations
     /// in a row have failed to halve the residual. `res` is left for the caller to update.
     fn accept_trial(&mut self, new_res: f64, iteration: usize) -> Result<(), NewtonFailure> {
         std::mem::swap(&mut self.x, &mut self.trial);

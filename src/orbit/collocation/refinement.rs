@@ -135,7 +135,7 @@ pub(super) struct Refined {
 
 /// Solve at fixed eta from `x`, refining harmonics until the spectral tail is below the
 /// effort's; `iterations` accumulates the Newton iterations spent (also on failure).
-/// Stops early with [`SolveError::HarmonicsExhausted`] where the tail forecast at the
+/// Ends early with [`SolveError::HarmonicsExhausted`] where the tail forecast at the
 /// effort's most harmonics cannot pass ([`needs_more_harmonics`]), and with
 /// [`SolveError::WorkBudgetExhausted`] where the budget of LU work is spent (between
 /// levels, or within a level's Newton solve past [`OVERSHOOT_WORK`]).
@@ -250,7 +250,7 @@ fn newton_within_budget(
 
 /// How far past the solve's budget of LU work ([`Effort::max_work`]) a Newton solve
 /// started within it may go, in factorisations of the largest grid's matrix, before it
-/// stops ([`SolveError::WorkBudgetExhausted`]): an orbit converging on the top grids can
+/// ends ([`SolveError::WorkBudgetExhausted`]): an orbit converging on the top grids can
 /// take 6 Newton iterations there (on the coverage sample's index 6998, from 1.7 to 7.7
 /// at K = 256, an orbit found only so), while a Newton solve that fails there took up to
 /// 5.4 past the budget (index 2344, from 5.9 to 11.4 at K = 248).
@@ -261,7 +261,7 @@ pub const OVERSHOOT_WORK: f64 = 2.0;
 pub(super) const FORECAST_FROM_HARMONICS: usize = 108;
 
 /// The forecast tail at the most harmonics must exceed the effort's tail this many times
-/// for the ladder to stop early ([`needs_more_harmonics`]).
+/// for the ladder to end early ([`needs_more_harmonics`]).
 pub(super) const FORECAST_MARGIN: f64 = 10.0;
 
 /// Whether the orbit, converged at `k` harmonics with spectral tail `tail` and at the

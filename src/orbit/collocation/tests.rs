@@ -258,7 +258,7 @@ fn spectral_tail_of_rounding_noise_is_zero() {
     assert_eq!(spectral_tail(&clean), 0.0);
 }
 
-/// Newton allowed no LU factorisation stops before its first exact step, with the
+/// Newton allowed no LU factorisation ends before its first exact step, with the
 /// residual at the start, and makes none (the solve's budget of LU work holds within a
 /// level, not only between levels); allowed them all, it converges as before.
 #[test]
@@ -303,11 +303,11 @@ fn newton_stops_at_its_factorisation_bound() {
     assert!(converged.is_ok_and(|c| c.residual <= super::RESIDUAL_TOLERANCE));
 }
 
-/// The harmonic ladder stops early only where the spectral tail, extrapolated
+/// The harmonic ladder ends early only where the spectral tail, extrapolated
 /// geometrically from the last two levels to the most harmonics, stays above
 /// [`FORECAST_MARGIN`] times the tolerance, and only from [`FORECAST_FROM_HARMONICS`] on:
 /// on the coverage sample's index 3996 (eta 0.552: tails 5.7e-5 at K = 108 and 9.0e-6 at
-/// 164, forecast 4e-7 at 256) it stops; at its eta 0.538 (3.3e-8 at 164 from 1.6e-6 at
+/// 164, forecast 4e-7 at 256) it ends; at its eta 0.538 (3.3e-8 at 164 from 1.6e-6 at
 /// 108, forecast 5.6e-11; the orbit converged at K = 248) it climbs on.
 #[test]
 fn harmonic_ladder_stops_where_the_forecast_tail_cannot_pass() {
@@ -324,7 +324,7 @@ fn harmonic_ladder_stops_where_the_forecast_tail_cannot_pass() {
         effort
     ));
     // Exactly geometric: tail 1e-6 at 156 falling 10x every 20 harmonics reaches
-    // 1e-11 at 256, below the tolerance: climb; falling 10x every 40, 1e-8.5: stop.
+    // 1e-11 at 256, below the tolerance: climb; falling 10x every 40, 1e-8.5: end.
     assert!(!needs_more_harmonics(
         Some((136, 1e-5)),
         (156, 1e-6),
