@@ -20,7 +20,7 @@ pub const INTERACTIVE_TAIL_TOLERANCE: f64 = 1e-8;
 /// Newton matrix: about 0.6 s natively. An orbit that converges on the largest grids from
 /// scratch spends 2 to 4 of them; past this the orbit is looked for by integration
 /// instead (`orbit::integrated`), which costs 0.1-0.5 s where collocation runs out of
-/// harmonics. A Newton solve begun within it stops at most
+/// harmonics. A Newton solve begun within it ends at most
 /// [`crate::orbit::collocation::OVERSHOOT_WORK`] past it.
 pub const REFERENCE_MAX_WORK: f64 = 6.0;
 
@@ -90,10 +90,10 @@ impl Effort {
     /// with at most 0.08 of LU work per solve (about five Newton iterations on the
     /// 64-harmonic grid; checked between harmonic levels and continuation steps, so a solve
     /// can end up to one level's Newton past it) and no settling by RK4 (work that budget
-    /// does not count: 47 -> 30 ms for one not-converged input in the page). Ordinary orbits converge within it,
-    /// number for number as without it; where it runs out the point is solved again as the
-    /// CLI does, in a worker (`explorer::current_retry`). Measured in BENCHMARKS.md
-    /// (2026-12-14).
+    /// does not count; without it an input that does not converge fails sooner). Ordinary
+    /// orbits converge within it, number for number as without it; where it runs out the
+    /// point is solved again as the CLI does, in a worker (`explorer::current_retry`).
+    /// Measured in BENCHMARKS.md.
     pub const PAGE_POINT: Effort = Effort {
         max_work: 0.08,
         settling_periods: 0,

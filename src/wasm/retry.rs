@@ -48,7 +48,8 @@ impl Explorer {
     }
 
     /// Solve the current point as the CLI does here, on the calling thread (the page
-    /// without workers; 0.1 s to seconds): true when it changed what is shown.
+    /// without workers; tenths of a second to seconds): true when it changed what is
+    /// shown.
     #[wasm_bindgen(js_name = solveRetryHere)]
     pub fn solve_retry_here(&mut self) -> Result<bool, JsValue> {
         self.solve_answer_here::<CurrentRetry>()

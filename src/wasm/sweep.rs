@@ -86,8 +86,9 @@ impl SweepWorker {
     }
 
     /// Whether points that are not interrupted follow the contact pass: the retry pass
-    /// (some point did not converge; 0.1 s to seconds a point) or the hopping pass. The
-    /// worker says so, and the page keeps a standby worker for the next curve meanwhile.
+    /// (some point did not converge; tenths of a second to seconds a point) or the hopping
+    /// pass. The worker says so, and the page keeps a standby worker for the next curve
+    /// meanwhile.
     #[wasm_bindgen(js_name = slowPassAhead)]
     pub fn slow_pass_ahead(&self) -> bool {
         self.share.slow_pass_ahead()
