@@ -1,28 +1,23 @@
-// Web Worker of the orbit family around folds (www/js/branches.js): follows the branches of
-// the page's complete full-model curve across the windows where folds can be, by
-// pseudo-arclength continuation (the wasm BranchFinder, one continuation per step), with
-// its own instance of the page's compiled module, and posts the small numeric result back
-// (polylines of (f, mean_w, stable), the folds, the orbits at the current f), never orbits.
-//
-// Messages in:  {type: "init", module, glueUrl}   the page's WebAssembly.Module and glue URL
-//               {type: "job", generation, curveId, revision, query, windows}   replaces any other
-//               {type: "cancel"}   drop the running job (a newer input without a new job)
-// Messages out: {type: "ready"} | {type: "init-failed", error}
-//               {type: "branches", generation, curveId, revision, records: Float64Array, ms}
-//               {type: "failed", generation, error}
-//               {type: "trapped", generation, error}  the instance trapped; the worker stops
+// Web Worker of the orbit family around folds (www/js/branches.js, run by www/js/jobs.js):
+// follows the branches of the page's complete full-model curve across the windows where
+// folds can be, by pseudo-arclength continuation (the wasm BranchFinder, one continuation
+// per step), with its own instance of the page's compiled module, and posts the small
+// numeric result back (polylines of (f, mean_w, stable), the folds, the orbits at the
+// current f), never orbits. Messages: www/js/protocol.js (job kind JOB.BRANCHES, inputs
+// {curveId, revision, query, windows}; answers `branches`, `failed`; `cancel` drops the
+// running job: a newer input without a new job).
 //
 // Cancellation: after each continuation the worker yields to its event loop, so a newer
 // job (or a cancel) posted meanwhile is seen there and the old job is abandoned.
 import { jobWorker, yieldToEvents } from "./worker-jobs.js";
+import { branches } from "./js/protocol.js";
 
 const jobs = jobWorker(solve);
 /** The glue, the latest job and the loop's state (worker-jobs.js). */
 const worker = jobs.worker;
 
-async function solve(job) {
-  if (job.type !== "job") return;
-  const { generation, curveId, revision, query, windows } = job;
+/** @param {import("./js/protocol.js").JobMessage} job */
+async function solve({ generation, inputs: { curveId, revision, query, windows } }) {
   const start = performance.now();
   let finder = null;
   try {
@@ -33,7 +28,7 @@ async function solve(job) {
     }
     const records = finder.result();
     const ms = performance.now() - start;
-    self.postMessage({ type: "branches", generation, curveId, revision, records, ms }, [records.buffer]);
+    self.postMessage(branches(generation, curveId, revision, records, ms), [records.buffer]);
   } catch (err) {
     jobs.postFailure(generation, err);
   } finally {
@@ -45,11 +40,4 @@ async function solve(job) {
   }
 }
 
-self.onmessage = (event) => {
-  const m = event.data;
-  if (m.type === "init") {
-    jobs.init(m.module, m.glueUrl, () => self.postMessage({ type: "ready" }));
-  } else {
-    jobs.submit(m); // a job or a cancel; before the instance is ready it waits
-  }
-};
+jobs.serve();

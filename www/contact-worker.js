@@ -1,56 +1,37 @@
-// Web Worker: computes the full model's contact-limit curve (largest eta keeping contact) at
-// a list of frequencies, off the main thread, by continuation in f (the wasm ContactCurve),
-// and posts each point as soon as it is known, then {done: true}.
+// Web Worker of the contact-limit panel (www/js/solver.js, run by www/js/jobs.js): computes
+// the full model's contact-limit curve (largest eta keeping contact) at a list of
+// frequencies, off the main thread, by continuation in f (the wasm ContactCurve), with its
+// own instance of the page's compiled module, and posts each point as soon as it is known,
+// then `done`. Messages: www/js/protocol.js (job kind JOB.CONTACT_LIMIT, inputs {query,
+// frequencies}; answers `contact-limit` per point, `done`, `failed`; `pause` and `resume`
+// while the page's main curve computes: it stops after the point being solved, and goes on
+// from there when told).
 // A panic (a WebAssembly.RuntimeError) leaves the worker's wasm instance undefined: the
 // worker reports it as fatal and stops; the page starts a new worker when settings change.
-//
-// Messages in:  {generation, query, frequencies, module}   the curve (one per worker)
-//               {type: "pause"} | {type: "resume"}   the page's main curve computes: stop
-//               after the point being solved, and go on from there when told
-// Messages out: {generation, f_hz, eta_max, ...} per point | {generation, error, fatal}
-//               | {generation, done: true}
-import init, { ContactCurve } from "./pkg/bristlebot.js";
-import { yieldToEvents } from "./worker-jobs.js";
+import { jobWorker, yieldToEvents } from "./worker-jobs.js";
+import { contactLimit, done } from "./js/protocol.js";
 
-// The page posts the module it compiled (the build it chose, SIMD or scalar; both builds'
-// glue is the same file) with each job; without one, this glue's own (scalar) build is fetched.
-let ready = null;
+const jobs = jobWorker(solve);
+/** The glue, the latest job and the loop's state (worker-jobs.js). */
+const worker = jobs.worker;
 
-/** Whether the page asked to pause, and the resolver of the pause being waited out. */
-const pause = { paused: false, resume: null };
-
-/** Between two points: let the page's messages in, and wait while paused. */
-async function between() {
-  await yieldToEvents();
-  while (pause.paused) await new Promise((resolve) => (pause.resume = resolve));
-}
-
-self.onmessage = async (event) => {
-  if (event.data.type === "pause" || event.data.type === "resume") {
-    pause.paused = event.data.type === "pause";
-    if (!pause.paused) pause.resume?.();
-    return;
-  }
-  const { module } = event.data;
-  ready ??= init(module ? { module_or_path: module } : undefined);
-  await ready;
-  const { generation, query, frequencies } = event.data;
+/** @param {import("./js/protocol.js").JobMessage} job */
+async function solve({ generation, inputs: { query, frequencies } }) {
   let curve = null;
   try {
-    curve = new ContactCurve(query, frequencies);
+    curve = new worker.glue.ContactCurve(query, frequencies);
     for (let json = curve.next(); json !== undefined; json = curve.next()) {
-      // A point without a limit comes as {f_hz, error}; the page skips those.
-      self.postMessage({ generation, ...JSON.parse(json) });
-      await between();
+      // A point without a limit comes as {f_hz, error}; the page keeps it as a gap.
+      self.postMessage(contactLimit(generation, JSON.parse(json)));
+      // Between two points: let the page's messages in, and wait while paused.
+      await yieldToEvents();
+      await jobs.whilePaused();
+      if (worker.latest !== null) return; // a newer job: drop this one
     }
   } catch (err) {
-    if (err instanceof WebAssembly.RuntimeError) {
-      self.postMessage({ generation, error: String(err), fatal: true });
-      self.close();
-      return;
-    }
-    // A bad query or frequency: no point can be computed.
-    self.postMessage({ generation, error: String(err) });
+    // A trap is fatal (the worker closes); a bad query or frequency: no point can be computed.
+    jobs.postFailure(generation, err);
+    if (err instanceof WebAssembly.RuntimeError) return;
   } finally {
     // After a panic the instance is unusable, so freeing could throw again.
     try {
@@ -59,5 +40,7 @@ self.onmessage = async (event) => {
       // nothing more to release
     }
   }
-  self.postMessage({ generation, done: true });
-};
+  self.postMessage(done(generation));
+}
+
+jobs.serve();

@@ -1,46 +1,37 @@
-// Web Worker of the design tools (www/js/design.js, www/js/pins.js), with its own instance
-// of the page's compiled wasm module: refines the full model's sign changes into its own
-// inversion frequencies (CrossingRefiner), solves one parameter for a target first
-// crossing (solveTarget), computes the sensitivities table (sensitivities), or the curves
-// of pinned designs read from a link (a SweepWorker over every index of each pin's grid).
-// Each task has its own worker; the page terminates it when it is stale.
-//
-// Messages in:  {type: "crossings", module, query, changes: Float64Array}
-//               {type: "solve", module, query, parameter, targetHz}
-//               {type: "sensitivities", module, query}
-//               {type: "pins", module, jobs: [{id, query, points}]}
-// Messages out: {type: "outcomes", records: Float64Array, done, total}   (crossings)
-//               {type: "progress", phase, evaluations}                    (solve)
-//               {type: "solved", result}   result: solveTarget's JSON, parsed
-//               {type: "sensitivity-progress", done, total}               (sensitivities)
-//               {type: "sensitivities", result}   result: the table's JSON, parsed
-//               {type: "pin-points", id, records: Float64Array, remaining}   (pins)
-//               {type: "pins-done"}
-//               {type: "failed", error, fatal}   a bad input, or a trap (fatal: the worker stops)
-import init, { CrossingRefiner, SweepWorker, sensitivities, solveTarget } from "./pkg/bristlebot.js";
+// Web Worker of the design tools (www/js/design.js, www/js/pins.js, run by www/js/jobs.js),
+// with its own instance of the page's compiled wasm module; one job kind per task:
+// - JOB.CROSSINGS {query, changes}: refines the full model's sign changes into its own
+//   inversion frequencies (CrossingRefiner); answers `outcomes` (all refined so far);
+// - JOB.TARGET {query, parameter, targetHz}: solves one parameter for a target first
+//   crossing (solveTarget); answers `progress` {phase, evaluations}, then `result`;
+// - JOB.SENSITIVITIES {query}: the sensitivities table (sensitivities); answers `progress`
+//   {done, total}, then `result`;
+// - JOB.PINS {jobs: [{id, query, points}]}: the curves of pinned designs read from a link
+//   (a SweepWorker over every index of each pin's grid); answers `pin-points`, then `done`.
+// A bad input or a trap answers `failed` (fatal for a trap: the worker stops). Each task
+// has its own worker; the page terminates it when it is stale. Messages: www/js/protocol.js.
+import { jobWorker } from "./worker-jobs.js";
+import { JOB, done, outcomes, pinPoints, progress, result } from "./js/protocol.js";
 
 /** Records a pin's curve sends at a time (the page draws it as it grows). */
 const PIN_BATCH = 32;
 
-let ready = null;
+const jobs = jobWorker(solve);
+/** The glue, the latest job and the loop's state (worker-jobs.js). */
+const worker = jobs.worker;
 
-function failed(err) {
-  const fatal = err instanceof WebAssembly.RuntimeError;
-  self.postMessage({ type: "failed", error: String(err), fatal });
-  if (fatal) self.close();
-}
-
-function crossings({ query, changes }) {
-  const refiner = new CrossingRefiner(query, changes);
+/** @param {number} generation @param {{query: string, changes: Float64Array}} inputs */
+function crossings(generation, { query, changes }) {
+  const refiner = new worker.glue.CrossingRefiner(query, changes);
   const total = refiner.total();
   const all = [];
   try {
-    for (let done = 0, r = refiner.next(); r !== undefined; r = refiner.next()) {
-      done += 1;
+    for (let count = 0, r = refiner.next(); r !== undefined; r = refiner.next()) {
+      count += 1;
       all.push(...r);
-      self.postMessage({ type: "outcomes", records: Float64Array.from(all), done, total });
+      self.postMessage(outcomes(generation, Float64Array.from(all), count, total));
     }
-    if (total === 0) self.postMessage({ type: "outcomes", records: new Float64Array(0), done: 0, total });
+    if (total === 0) self.postMessage(outcomes(generation, new Float64Array(0), 0, total));
   } finally {
     try {
       refiner.free();
@@ -50,29 +41,33 @@ function crossings({ query, changes }) {
   }
 }
 
-function solve({ query, parameter, targetHz }) {
-  const progress = (json) => self.postMessage({ type: "progress", ...JSON.parse(json) });
-  const result = JSON.parse(solveTarget(query, parameter, targetHz, progress));
-  self.postMessage({ type: "solved", result });
+/** @param {number} generation @param {{query: string, parameter: string, targetHz: number}} inputs */
+function target(generation, { query, parameter, targetHz }) {
+  const report = (json) => self.postMessage(progress(generation, JSON.parse(json)));
+  self.postMessage(result(generation, JSON.parse(worker.glue.solveTarget(query, parameter, targetHz, report))));
 }
 
-function sensitivityTable({ query }) {
-  const progress = (json) => self.postMessage({ type: "sensitivity-progress", ...JSON.parse(json) });
-  const result = JSON.parse(sensitivities(query, progress));
-  self.postMessage({ type: "sensitivities", result });
+/** @param {number} generation @param {{query: string}} inputs */
+function sensitivityTable(generation, { query }) {
+  const report = (json) => self.postMessage(progress(generation, JSON.parse(json)));
+  self.postMessage(result(generation, JSON.parse(worker.glue.sensitivities(query, report))));
 }
 
-/** Each pin's curve in turn: one share over every index of its grid, sent in batches. */
-function pinCurves({ jobs }) {
-  for (const { id, query, points } of jobs) {
-    const share = new SweepWorker(query, Uint32Array.from({ length: points }, (_, i) => i));
+/**
+ * Each pin's curve in turn: one share over every index of its grid, sent in batches.
+ * @param {number} generation
+ * @param {{jobs: {id: number, query: string, points: number}[]}} inputs
+ */
+function pinCurves(generation, { jobs: pins }) {
+  for (const { id, query, points } of pins) {
+    const share = new worker.glue.SweepWorker(query, Uint32Array.from({ length: points }, (_, i) => i));
     try {
       let batch = [];
       for (let r = share.solveNext(); r !== undefined; r = share.solveNext()) {
         batch.push(...r);
         const remaining = share.remaining();
         if (batch.length >= PIN_BATCH * r.length || remaining === 0) {
-          self.postMessage({ type: "pin-points", id, records: Float64Array.from(batch), remaining });
+          self.postMessage(pinPoints(generation, id, Float64Array.from(batch), remaining));
           batch = [];
         }
       }
@@ -84,19 +79,19 @@ function pinCurves({ jobs }) {
       }
     }
   }
-  self.postMessage({ type: "pins-done" });
+  self.postMessage(done(generation));
 }
 
-self.onmessage = async (event) => {
-  const m = event.data;
+/** @param {import("./js/protocol.js").JobMessage} job */
+function solve({ kind, generation, inputs }) {
   try {
-    ready ??= init(m.module ? { module_or_path: m.module } : undefined);
-    await ready;
-    if (m.type === "crossings") crossings(m);
-    else if (m.type === "solve") solve(m);
-    else if (m.type === "sensitivities") sensitivityTable(m);
-    else if (m.type === "pins") pinCurves(m);
+    if (kind === JOB.CROSSINGS) crossings(generation, inputs);
+    else if (kind === JOB.TARGET) target(generation, inputs);
+    else if (kind === JOB.SENSITIVITIES) sensitivityTable(generation, inputs);
+    else if (kind === JOB.PINS) pinCurves(generation, inputs);
   } catch (err) {
-    failed(err);
+    jobs.postFailure(generation, err);
   }
-};
+}
+
+jobs.serve();

@@ -1,18 +1,12 @@
-// Web Worker of the design map's pool (www/js/map.js): solves its share of the map, pass
-// by pass (the 8x8 coarse pass, then the rest), with its own instance of the page's
-// compiled wasm module, continuing along the rows of its share, and posts small
-// Float64Array batches of cell records back.
+// Web Worker of the design map's pool (www/js/map.js, run by www/js/jobs.js): solves its
+// share of the map, pass by pass (the 8x8 coarse pass, then the rest), with its own
+// instance of the page's compiled wasm module, continuing along the rows of its share, and
+// posts small Float64Array batches of cell records back.
 //
-// Messages in:  {type: "init", module, glueUrl}   the page's WebAssembly.Module and glue URL
-//               {type: "job", generation, query, mapx, mapy, points, worker, workers}
-//                   a new map; replaces any other (the old one is dropped at once)
-//               {type: "pause"} | {type: "resume"}   the page's main curve computes: the job
-//                   waits at its next yield until resumed (or replaced by a new job)
-// Messages out: {type: "cells", generation, records: Float64Array}
-//               {type: "done", generation}
-//               {type: "failed", generation, error}   the job could not be started
-//               {type: "trapped", generation, error}  the instance trapped; the worker stops
-//               {type: "init-failed", error}
+// Messages: www/js/protocol.js (job kind JOB.MAP, inputs {query, mapx, mapy, points,
+// worker, workers}: a new map, replacing any other, the old one dropped at once; answers
+// `cells`, `done`, `failed`; `pause` and `resume` while the page's main curve computes: the
+// job waits at its next yield until resumed, or replaced by a new job).
 //
 // Cancellation: the worker yields to its event loop at least every YIELD_MS, so a newer
 // job posted meanwhile is seen there and the old one is abandoned.
@@ -24,13 +18,18 @@ const YIELD_MS = 8;
 const PASSES = [0, 1];
 
 import { jobWorker, yieldToEvents } from "./worker-jobs.js";
+import { cells, done } from "./js/protocol.js";
 
 const jobs = jobWorker(solve);
 const { worker } = jobs;
 
-/** One pass of `job`: false when a newer job arrived meanwhile (or the pass failed). */
+/**
+ * One pass of `job`: false when a newer job arrived meanwhile (or the pass failed).
+ * @param {import("./js/protocol.js").JobMessage} job
+ * @param {number} pass
+ */
 async function solvePass(job, pass) {
-  const { generation, query, mapx, mapy, points, worker: index, workers } = job;
+  const { generation, inputs: { query, mapx, mapy, points, worker: index, workers } } = job;
   const share = new worker.glue.MapWorker(query, mapx, mapy, points, pass, index, workers);
   try {
     for (;;) {
@@ -56,19 +55,15 @@ async function solvePass(job, pass) {
   }
 }
 
+/** @param {import("./js/protocol.js").JobMessage} job */
 async function solve(job) {
   try {
     for (const pass of PASSES) {
       if (!(await solvePass(job, pass))) return;
     }
-    self.postMessage({ type: "done", generation: job.generation });
+    self.postMessage(done(job.generation));
   } catch (err) {
-    if (err instanceof WebAssembly.RuntimeError) {
-      self.postMessage({ type: "trapped", generation: job.generation, error: jobs.trapMessage(err) });
-      self.close();
-      return;
-    }
-    self.postMessage({ type: "failed", generation: job.generation, error: String(err) });
+    jobs.postFailure(job.generation, err);
   }
 }
 
@@ -82,13 +77,7 @@ function post(generation, parts) {
     records.set(p, at);
     at += p.length;
   }
-  self.postMessage({ type: "cells", generation, records }, [records.buffer]);
+  self.postMessage(cells(generation, records), [records.buffer]);
 }
 
-self.onmessage = (event) => {
-  const m = event.data;
-  if (m.type === "init") jobs.init(m.module, m.glueUrl);
-  else if (m.type === "job") jobs.submit(m);
-  else if (m.type === "pause") jobs.pause();
-  else if (m.type === "resume") jobs.resume();
-};
+jobs.serve();

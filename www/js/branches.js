@@ -8,14 +8,15 @@
 // coexist at f (`data-count`, `data-speeds` in mm/s). A newer input cancels the job; moving
 // f within a window asks for the orbits there again. The numbers and sentences come from
 // Rust (src/wasm/branches.rs); this module only moves them.
-import { $, SECONDARY_DELAY_MS, secondaryMayRun, state } from "./state.js";
-import { guarded, startModuleWorker } from "./solver.js";
+import { $, SECONDARY_DELAY_MS, state } from "./state.js";
+import { guarded } from "./solver.js";
+import { JOB, MSG } from "./protocol.js";
+import { Lane, mayStart } from "./jobs.js";
 
-/** The worker and the job it runs, private to this module. */
+/** The job and what it is for, private to this module. */
 const branches = {
-  worker: null,
-  /** Counts the jobs posted: only the latest one's result is taken. */
-  generation: 0,
+  /** The job kind JOB.BRANCHES (jobs.js): one worker, started on first use; only the latest job's result is taken. */
+  lane: new Lane(JOB.BRANCHES, guarded((m) => receive(m))),
   /**
    * What the latest job (or the shown result) is for: Explorer handle and
    * `curveId|revision|query` (the revision changes when the retry pass ends having changed
@@ -27,24 +28,17 @@ const branches = {
   retry: null,
 };
 
-/** The worker, started on first use; null where workers cannot start. */
-function worker() {
-  branches.worker ??= startModuleWorker(new URL("../branches-worker.js", import.meta.url), onMessage);
-  return branches.worker;
-}
-
-function onMessage(event) {
-  const m = event.data;
+/** An answer of the latest job. @param {import("./protocol.js").FromWorker} m */
+function receive(m) {
   const explorer = state.explorer;
-  if (m.generation !== branches.generation || explorer === null || explorer !== branches.explorer) return;
-  if (m.type === "branches") {
+  if (explorer === null || explorer !== branches.explorer) return;
+  if (m.type === MSG.BRANCHES) {
     $("chart").dataset.branchesMs = String(Math.round(m.ms));
     show(explorer.setBranches(m.curveId, m.revision, m.records));
     state.dirty.chart = true;
-  } else if (m.type === "failed") {
-    show(explorer.setBranches(m.curveId ?? explorer.fullCurveId(), m.revision ?? explorer.fullCurveRevision(), new Float64Array()));
-  } else if (m.type === "trapped") {
-    branches.worker = null; // it closed itself; the next job starts another
+  } else if (m.type === MSG.FAILED && !m.fatal) {
+    // (A fatal failure dropped the worker, jobs.js: the next job starts another.)
+    show(explorer.setBranches(explorer.fullCurveId(), explorer.fullCurveRevision(), new Float64Array()));
   }
 }
 
@@ -72,16 +66,13 @@ function show(json) {
 function request(explorer, key) {
   branches.explorer = explorer;
   branches.key = key;
-  branches.generation += 1;
   const windows = explorer.branchWindows();
   const curveId = explorer.fullCurveId();
   const revision = explorer.fullCurveRevision();
-  const w = windows.length === 0 ? null : worker();
-  if (w === null) {
+  if (windows.length === 0 || !branches.lane.run({ curveId, revision, query: explorer.query(), windows: Array.from(windows) })) {
+    branches.lane.cancel();
     show(explorer.setBranches(curveId, revision, new Float64Array()));
-    return;
   }
-  w.postMessage({ type: "job", generation: branches.generation, curveId, revision, query: explorer.query(), windows: Array.from(windows) });
 }
 
 /**
@@ -98,9 +89,8 @@ export function updateBranches() {
   const s = show(explorer.branchesState());
   if (!explorer.isComplete()) {
     if (branches.key !== null) {
-      branches.generation += 1;
       branches.key = null;
-      branches.worker?.postMessage({ type: "cancel" });
+      branches.lane.cancel();
     }
     return;
   }
@@ -112,6 +102,6 @@ export function updateBranches() {
   // Secondary work like the contact curve and the map: it starts only once the main
   // curve is complete and the settings have stayed for SECONDARY_DELAY_MS.
   clearTimeout(branches.retry);
-  if (secondaryMayRun()) request(explorer, key);
+  if (mayStart(JOB.BRANCHES)) request(explorer, key);
   else branches.retry = setTimeout(guarded(updateBranches), SECONDARY_DELAY_MS);
 }

@@ -1,6 +1,6 @@
 // The canvases: sized in device pixels to their box, drawn by the Explorer (chart, bot,
 // time series, contact limit), and the chart's read-out under the pointer.
-import { $, isDark, markAllDirty, page, state } from "./state.js";
+import { $, $input, isDark, markAllDirty, page, state } from "./state.js";
 import { guarded } from "./solver.js";
 import { fitEmbed, updateFullLink } from "./embed.js";
 import { exposeTravel, isPresenting } from "./travel.js";
@@ -119,7 +119,7 @@ export function drawChart() {
   const text = (drawn.notes ?? []).join(" ");
   if (notes.textContent !== text) notes.textContent = text;
   notes.classList.toggle("empty", text === ""); // its room is kept on the first screen (style.css)
-  const csv = $("export-csv");
+  const csv = $("export-csv", HTMLButtonElement);
   csv.disabled = !state.fullCurveDone;
   csv.title = state.fullCurveDone ? "" : "available once the full model is computed";
   updateFullLink();
@@ -169,7 +169,7 @@ function exposeHopping(canvas) {
 /** Bind the show/hide check boxes of the models (`#show-paper`, `#show-loaded`, `#show-full`). */
 export function bindShowModels() {
   for (const m of MODELS) {
-    const box = $(`show-${m}`);
+    const box = $input(`show-${m}`);
     box.checked = chartView.show.has(m);
     box.addEventListener("change", () => {
       if (box.checked) chartView.show.add(m);
@@ -196,7 +196,7 @@ export function drawBot() {
   if (page.embed) sizeCanvas(canvas, lanes === 2 ? 0.26 : 0.18, 90, lanes === 2 ? 220 : 200);
   else if (plan.current !== null) sizeCanvas(canvas, 0, plan.current.botH, plan.current.botH);
   else sizeCanvas(canvas, lanes === 2 ? 0.62 : 0.4, lanes === 2 ? 240 : 170, lanes === 2 ? 560 : 460);
-  state.explorer.setAnimationView(Number($("slowmo").value), Number($("exaggeration").value), state.playing);
+  state.explorer.setAnimationView(Number($input("slowmo").value), Number($input("exaggeration").value), state.playing);
   const drawn = exposeLabels(canvas, state.explorer.drawBot(canvas, state.animationTime, window.devicePixelRatio || 1, isDark()));
   exposeTravel(canvas, drawn.travel);
   const nowLanes = drawn.travel.view === "travel" && drawn.travel.travel_mm_2 !== null ? "2" : "1";

@@ -1,6 +1,6 @@
 // The controls: sliders and number fields to the Explorer's settings and back, presets,
 // the layout options of the URL (embed, controls), and the URL kept in step with the state.
-import { $, optional$, page, state, markAllDirty } from "./state.js";
+import { $, $input, optional$, page, state, markAllDirty } from "./state.js";
 import { guarded, scheduleContactLimits, showBanner } from "./solver.js";
 import { renderReadouts } from "./readouts.js";
 import { scheduleFullCurve } from "./sweep-pool.js";
@@ -49,7 +49,8 @@ function fieldError(id, text) {
 
 /** True when slider `id` is on its log scale (its `${id}-log` box is checked). */
 function isLog(id) {
-  return optional$(`${id}-log`)?.checked ?? false;
+  const box = optional$(`${id}-log`);
+  return box instanceof HTMLInputElement && box.checked;
 }
 
 function sliderToValue(id, raw) {
@@ -69,21 +70,28 @@ function syncControls(except) {
   const byKey = new Map(c.fields.map((f) => [f.key, f]));
   for (const s of state.registry) {
     const f = byKey.get(s.url_key);
-    if (s.slider !== null && s.dom_id !== except) $(s.dom_id).value = String(valueToSlider(s.dom_id, f.value));
-    if (s.field_id !== except) $(s.field_id).value = f.text;
+    if (s.slider !== null && s.dom_id !== except) $input(s.dom_id).value = String(valueToSlider(s.dom_id, f.value));
+    if (s.field_id !== except) $input(s.field_id).value = f.text;
   }
-  for (const r of document.querySelectorAll('input[name="hold"]')) r.checked = r.value === c.mode;
+  for (const r of radios("hold")) r.checked = r.value === c.mode;
   const x = state.explorer.xAxis();
-  if ($("x-axis").value !== x) $("x-axis").value = x;
-  for (const r of document.querySelectorAll('input[name="units"]')) r.checked = r.value === c.units;
+  const axis = $("x-axis", HTMLSelectElement);
+  if (axis.value !== x) axis.value = x;
+  for (const r of radios("units")) r.checked = r.value === c.units;
+}
+
+/** The radio buttons named `name`. @param {string} name */
+function radios(name) {
+  return /** @type {NodeListOf<HTMLInputElement>} */ (document.querySelectorAll(`input[name="${name}"]`));
 }
 
 /** Switch the slider of `setting` between its span and log10 of the same span. */
 function bindLogScale(setting) {
   const { min, max, step, log_step: logStep } = setting.slider;
-  $(`${setting.dom_id}-log`).addEventListener("change", (e) => {
-    const s = $(setting.dom_id);
-    if (e.target.checked) {
+  const box = $input(`${setting.dom_id}-log`);
+  box.addEventListener("change", () => {
+    const s = $input(setting.dom_id);
+    if (box.checked) {
       s.min = String(Math.log10(min));
       s.max = String(Math.log10(max));
       s.step = String(logStep);
@@ -123,9 +131,9 @@ export function changed(except) {
   state.lastGoodQuery = state.explorer.query() + viewQuery();
   scheduleContactLimits();
   state.settingsVersion += 1;
-  if ($("exaggeration-auto").checked) {
+  if ($input("exaggeration-auto").checked) {
     const e = state.explorer.suggestedExaggeration();
-    $("exaggeration").value = String(e);
+    $input("exaggeration").value = String(e);
     $("exaggeration-value").textContent = String(e);
   }
   scheduleUrl();
@@ -145,10 +153,12 @@ function apply(key, value, id) {
 export function bindControls() {
   for (const setting of sliderSettings()) {
     const { dom_id: id, field_id: field, url_key: key } = setting;
-    $(id).addEventListener("input", (e) => apply(key, sliderToValue(id, e.target.value), id));
-    $(field).addEventListener("input", (e) => {
-      if (e.target.value.trim() === "") return;
-      apply(key, Number(e.target.value), field);
+    const slider = $input(id);
+    slider.addEventListener("input", () => apply(key, sliderToValue(id, slider.value), id));
+    const box = $input(field);
+    box.addEventListener("input", () => {
+      if (box.value.trim() === "") return;
+      apply(key, Number(box.value), field);
     });
     $(field).addEventListener("change", guarded(() => syncControls()));
     if (setting.slider.log_step !== null) bindLogScale(setting);
@@ -175,7 +185,7 @@ export function bindControls() {
     state.explorer.setX(e.target.value);
     changed();
   }, (err) => {
-    $("chart-status").textContent = `cannot draw the chart against ${$("x-axis").value}: ${err}`;
+    $("chart-status").textContent = `cannot draw the chart against ${$("x-axis", HTMLSelectElement).value}: ${err}`;
     guarded(() => syncControls())();
   }));
   for (const r of document.querySelectorAll('input[name="units"]')) {
@@ -198,7 +208,7 @@ export function bindControls() {
     }
     // One eighth of a shaker period of animation time at the current slow motion.
     const s = JSON.parse(state.explorer.settingsJson());
-    state.animationTime += Number($("slowmo").value) / s.freq_hz / 8;
+    state.animationTime += Number($input("slowmo").value) / s.freq_hz / 8;
     state.dirty.bot = true;
   }));
   matchMedia("(prefers-color-scheme: dark)").addEventListener("change", () => {
@@ -211,9 +221,10 @@ export function bindControls() {
     state.dirty.bot = true;
   });
   for (const id of ["slowmo", "exaggeration"]) {
-    $(id).addEventListener("input", (e) => {
-      $(`${id}-value`).textContent = e.target.value;
-      if (id === "exaggeration") $("exaggeration-auto").checked = false;
+    const slider = $input(id);
+    slider.addEventListener("input", () => {
+      $(`${id}-value`).textContent = slider.value;
+      if (id === "exaggeration") $input("exaggeration-auto").checked = false;
       state.dirty.bot = true;
     });
   }
@@ -231,7 +242,7 @@ export function showPlaying() {
  * preset ("Both directions at once", `.preset-lanes`) is one of them; its query sets f2.
  */
 export function bindPresets() {
-  for (const b of document.querySelectorAll(".preset, .preset-lanes")) {
+  for (const b of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll(".preset, .preset-lanes"))) {
     b.addEventListener("click", guarded(() => {
       const warnings = JSON.parse(state.explorer.loadQuery(b.dataset.query));
       showMessages(warnings);
@@ -248,11 +259,11 @@ export function applyLayoutOptions() {
   const wanted = page.controls ?? (page.embed ? "k,alpha,f" : null);
   if (wanted === null) return;
   const keys = new Set(wanted.split(",").map((k) => k.trim()));
-  for (const el of document.querySelectorAll(".control[data-key]")) {
+  for (const el of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll(".control[data-key]"))) {
     el.hidden = !keys.has(el.dataset.key);
   }
-  const amplitude = document.querySelector("fieldset.amplitude");
+  const amplitude = /** @type {HTMLElement | null} */ (document.querySelector("fieldset.amplitude"));
   if (amplitude) amplitude.hidden = !keys.has("eta") && !keys.has("A");
-  const more = document.querySelector("details.more");
+  const more = /** @type {HTMLElement | null} */ (document.querySelector("details.more"));
   if (more) more.hidden = !keys.has("g") && !keys.has("fmin") && !keys.has("fmax");
 }

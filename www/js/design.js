@@ -6,14 +6,23 @@
 // (pins.js). The numbers and sentences come from Rust (src/wasm/design.rs); this module
 // starts the workers and moves their results. The frame loop calls `updateDesign` (which
 // also binds the button on its first call).
-import { $, secondaryMayRun, state } from "./state.js";
-import { compiledModule, guarded } from "./solver.js";
+import { $, state } from "./state.js";
+import { guarded } from "./solver.js";
 import { changed } from "./controls.js";
 import { updatePins } from "./pins.js";
+import { JOB, MSG } from "./protocol.js";
+import { Lane, mayStart } from "./jobs.js";
 
-/** The crossings' worker and what it is for, private to this module. */
+/**
+ * @typedef {import("./protocol.js").FromWorker} FromWorker
+ */
+
+/** The crossings' job and what it is for, private to this module. */
 const crossings = {
-  worker: null,
+  /** The job kind JOB.CROSSINGS (jobs.js): a fresh worker per job. */
+  lane: new Lane(JOB.CROSSINGS, guarded((m) => receiveCrossings(m))),
+  /** The running job's Explorer, curve and whether the sensitivities follow, or null. @type {any} */
+  running: null,
   /**
    * The Explorer handle, curve id and curve revision the worker (or its result) is for:
    * the crossings are found again, without a new sweep, when the retry pass ends having
@@ -24,18 +33,23 @@ const crossings = {
   revision: null,
 };
 
-/** The sensitivities' worker and the curve id it is for, private to this module. */
-const sensitivity = { worker: null, curveId: null };
+/** The sensitivities' job and the curve id (and Explorer) it is for, private to this module. */
+const sensitivity = {
+  /** The job kind JOB.SENSITIVITIES (jobs.js): a fresh worker per job. */
+  lane: new Lane(JOB.SENSITIVITIES, guarded((m) => receiveSensitivities(m))),
+  curveId: null,
+  explorer: null,
+};
 
-/** The target solver's worker, while it runs. */
-const solver = { worker: null };
+/** The target solver's job (JOB.TARGET, a fresh worker per job) and what it is for. */
+const solver = {
+  lane: new Lane(JOB.TARGET, guarded((m) => receiveTarget(m))),
+  /** The running job's query and parameter key, or null. @type {{query: string, key: string} | null} */
+  running: null,
+};
 
 /** Whether `#solve-target` is bound (on the first frame with a solver). */
 let bound = false;
-
-function newWorker() {
-  return new Worker(new URL("../design-worker.js", import.meta.url), { type: "module" });
-}
 
 /** Render `#f-inv-full` from the read-out JSON of `Explorer.setFullCrossings` or `fullCrossingsReadout`. */
 function showCrossings(json) {
@@ -56,33 +70,35 @@ function startCrossings(curveId, revision, sensitivitiesToo = true) {
   const explorer = state.explorer;
   const changes = explorer.fullSignChanges();
   const query = explorer.query();
-  let worker;
-  try {
-    worker = newWorker();
-  } catch (err) {
-    $("f-inv-full").textContent = `not available: ${err}`;
-    return;
+  crossings.running = { explorer, curveId, revision, sensitivitiesToo };
+  if (!crossings.lane.run({ query, changes })) {
+    crossings.running = null;
+    $("f-inv-full").textContent = `not available: ${crossings.lane.refused}`;
   }
-  crossings.worker = worker;
-  worker.onmessage = guarded((e) => {
-    const m = e.data;
-    if (crossings.worker !== worker || state.explorer !== explorer) return;
-    if (m.type === "outcomes" && m.done === m.total) {
-      showCrossings(explorer.setFullCrossings(curveId, revision, m.records));
-      state.dirty.chart = true;
-      worker.terminate();
-      crossings.worker = null;
-      if (sensitivitiesToo) startSensitivities(curveId);
-    } else if (m.type === "outcomes") {
-      $("f-inv-full").textContent = `computing… (${m.done} of ${m.total} sign changes refined)`;
-    } else if (m.type === "failed") {
-      $("f-inv-full").textContent = `could not be computed: ${m.error}`;
-      worker.terminate();
-      crossings.worker = null;
-      if (sensitivitiesToo) startSensitivities(curveId);
-    }
-  });
-  worker.postMessage({ type: "crossings", module: compiledModule(), query, changes });
+}
+
+/** Stop the crossings' job (its curve is stale). */
+function stopCrossings() {
+  crossings.lane.stop();
+  crossings.running = null;
+}
+
+/** An answer of the crossings' job. @param {FromWorker} m */
+function receiveCrossings(m) {
+  const job = crossings.running;
+  if (job === null || state.explorer !== job.explorer) return;
+  if (m.type === MSG.OUTCOMES && m.done === m.total) {
+    showCrossings(job.explorer.setFullCrossings(job.curveId, job.revision, m.records));
+    state.dirty.chart = true;
+    stopCrossings();
+    if (job.sensitivitiesToo) startSensitivities(job.curveId);
+  } else if (m.type === MSG.OUTCOMES) {
+    $("f-inv-full").textContent = `computing… (${m.done} of ${m.total} sign changes refined)`;
+  } else if (m.type === MSG.FAILED) {
+    $("f-inv-full").textContent = `could not be computed: ${m.error}`;
+    stopCrossings();
+    if (job.sensitivitiesToo) startSensitivities(job.curveId);
+  }
 }
 
 /**
@@ -106,17 +122,15 @@ export function updateDesign() {
     // The retry pass ended and changed points: the same curve's crossings again (the
     // sensitivities, solved from the settings, stay; they start now only if the first
     // crossings had not finished).
-    const sensitivitiesToo = crossings.worker !== null;
-    crossings.worker?.terminate();
-    crossings.worker = null;
+    const sensitivitiesToo = crossings.running !== null;
+    stopCrossings();
     crossings.revision = revision;
     showCrossings(explorer.fullCrossingsReadout());
     startCrossings(curveId, revision, sensitivitiesToo);
     return;
   }
   if (crossings.curveId !== null || crossings.explorer !== explorer) {
-    crossings.worker?.terminate();
-    crossings.worker = null;
+    stopCrossings();
     showCrossings(explorer.fullCrossingsReadout());
   }
   stopSensitivities();
@@ -128,7 +142,7 @@ export function updateDesign() {
   // While a slider is dragged every curve is replaced within a few frames, and a crossings
   // worker started for each would take a core from the sweep workers: wait until the
   // complete curve has settled.
-  if (!secondaryMayRun()) return;
+  if (!mayStart(JOB.CROSSINGS)) return;
   crossings.explorer = explorer;
   crossings.curveId = curveId;
   crossings.revision = explorer.fullCurveRevision();
@@ -143,44 +157,38 @@ function tableState(name, text) {
 
 /** Drop the sensitivities of an older curve (the worker stops, the table waits). */
 function stopSensitivities() {
-  sensitivity.worker?.terminate();
-  sensitivity.worker = null;
+  sensitivity.lane.stop();
   if (sensitivity.curveId === null && $("sensitivities").dataset.state === "waiting") return;
   sensitivity.curveId = null;
   $("sensitivities-body").replaceChildren();
   tableState("waiting", "computed once the full model's crossings are known…");
 }
 
-/** Start the sensitivities of the complete curve `curveId` in a worker. */
+/** Start the sensitivities of the complete curve `curveId` in a worker. @param {string} curveId */
 function startSensitivities(curveId) {
   const explorer = state.explorer;
-  const query = explorer.query();
-  let worker;
-  try {
-    worker = newWorker();
-  } catch (err) {
-    tableState("failed", `not available: ${err}`);
+  if (!sensitivity.lane.run({ query: explorer.query() })) {
+    tableState("failed", `not available: ${sensitivity.lane.refused}`);
     return;
   }
-  sensitivity.worker = worker;
   sensitivity.curveId = curveId;
+  sensitivity.explorer = explorer;
   tableState("computing", "computing… (the design itself)");
-  worker.onmessage = guarded((e) => {
-    const m = e.data;
-    if (sensitivity.worker !== worker || state.explorer !== explorer || explorer.fullCurveId() !== curveId) return;
-    if (m.type === "sensitivity-progress") {
-      tableState("computing", `computing… (${m.done} of ${m.total} designs solved)`);
-    } else if (m.type === "sensitivities") {
-      worker.terminate();
-      sensitivity.worker = null;
-      showSensitivities(m.result);
-    } else if (m.type === "failed") {
-      worker.terminate();
-      sensitivity.worker = null;
-      tableState("failed", `could not be computed: ${m.error}`);
-    }
-  });
-  worker.postMessage({ type: "sensitivities", module: compiledModule(), query });
+}
+
+/** An answer of the sensitivities' job. @param {FromWorker} m */
+function receiveSensitivities(m) {
+  const explorer = sensitivity.explorer;
+  if (state.explorer !== explorer || explorer.fullCurveId() !== sensitivity.curveId) return;
+  if (m.type === MSG.PROGRESS) {
+    tableState("computing", `computing… (${m.progress.done} of ${m.progress.total} designs solved)`);
+  } else if (m.type === MSG.RESULT) {
+    sensitivity.lane.stop();
+    showSensitivities(m.result);
+  } else if (m.type === MSG.FAILED) {
+    sensitivity.lane.stop();
+    tableState("failed", `could not be computed: ${m.error}`);
+  }
 }
 
 /** A table cell with `text`, its full-precision number in `data-value` (empty when none). */
@@ -266,47 +274,46 @@ function solved(result, key) {
 /** Run the target solver in a worker for the current settings. */
 function solveTarget() {
   const out = $("design-result");
-  const key = $("target-param").value;
-  const targetHz = Number($("target-f-inv").value);
+  const key = /** @type {HTMLSelectElement} */ ($("target-param")).value;
+  const targetHz = Number(/** @type {HTMLInputElement} */ ($("target-f-inv")).value);
   const query = state.explorer.query();
-  solver.worker?.terminate();
-  let worker;
-  try {
-    worker = newWorker();
-  } catch (err) {
+  solver.running = { query, key };
+  if (!solver.lane.run({ query, parameter: key, targetHz })) {
+    solver.running = null;
     out.dataset.state = "failed";
-    out.textContent = `not available: ${err}`;
+    out.textContent = `not available: ${solver.lane.refused}`;
     return;
   }
-  solver.worker = worker;
   out.dataset.state = "solving";
   out.textContent = "solving… (0 orbits)";
-  const button = $("solve-target");
-  button.disabled = true;
-  const finish = () => {
-    worker.terminate();
-    if (solver.worker === worker) solver.worker = null;
-    button.disabled = false;
-  };
-  worker.onmessage = guarded((e) => {
-    const m = e.data;
-    if (solver.worker !== worker) return;
-    if (m.type === "progress") {
-      out.textContent = `solving… (${m.phase}, ${m.evaluations} orbits)`;
-    } else if (m.type === "solved") {
-      finish();
-      if (state.explorer.query() !== query) {
-        out.dataset.state = "stale";
-        out.textContent = "The settings changed while solving: solve again.";
-        return;
-      }
-      solved(m.result, key);
-    } else if (m.type === "failed") {
-      finish();
-      out.dataset.state = "failed";
-      out.textContent = m.error;
-    }
-  });
-  worker.postMessage({ type: "solve", module: compiledModule(), query, parameter: key, targetHz });
+  /** @type {HTMLButtonElement} */ ($("solve-target")).disabled = true;
 }
 
+/** The target solver's job ended: its worker stops, the button is free again. */
+function finishTarget() {
+  solver.lane.stop();
+  solver.running = null;
+  /** @type {HTMLButtonElement} */ ($("solve-target")).disabled = false;
+}
+
+/** An answer of the target solver's job. @param {FromWorker} m */
+function receiveTarget(m) {
+  const job = solver.running;
+  if (job === null) return;
+  const out = $("design-result");
+  if (m.type === MSG.PROGRESS) {
+    out.textContent = `solving… (${m.progress.phase}, ${m.progress.evaluations} orbits)`;
+  } else if (m.type === MSG.RESULT) {
+    finishTarget();
+    if (state.explorer.query() !== job.query) {
+      out.dataset.state = "stale";
+      out.textContent = "The settings changed while solving: solve again.";
+      return;
+    }
+    solved(m.result, job.key);
+  } else if (m.type === MSG.FAILED) {
+    finishTarget();
+    out.dataset.state = "failed";
+    out.textContent = m.error;
+  }
+}

@@ -30,7 +30,7 @@ export function fitEmbed(canvas, size) {
 /** In the embed: point the "open in the full explorer" link at the current state. */
 export function updateFullLink() {
   if (!page.embed) return;
-  $("open-full").href = shareUrl(false);
+  $("open-full", HTMLAnchorElement).href = shareUrl(false);
 }
 
 /** The forced theme, the embed's link, and the height messages to a parent frame. */

@@ -16,14 +16,18 @@
 // numbers come from Rust (src/explorer/current_hybrid.rs, current_retry.rs); this module
 // only moves them.
 import { $, state } from "./state.js";
-import { guarded, startModuleWorker } from "./solver.js";
+import { guarded } from "./solver.js";
+import { JOB, MSG } from "./protocol.js";
+import { Lane } from "./jobs.js";
 
-/** The worker and the job it runs, private to this module. */
+/** The job and what it is for, private to this module. */
 const hopping = {
-  worker: null,
-  /** Counts the jobs posted: only the latest one's result is taken. */
-  generation: 0,
-  /** What the latest job is for: the Explorer handle, its query and the kind of solve. */
+  /**
+   * The current point's worker (jobs.js): job kinds JOB.RETRY and JOB.HYBRID, one worker
+   * taking job after job; only the latest job's answer is taken.
+   */
+  lane: new Lane(JOB.HYBRID, guarded((m) => receive(m))),
+  /** What the latest job is for: the Explorer handle, its query and the kind of solve. @type {any} */
   explorer: null,
   query: null,
   kind: null,
@@ -34,39 +38,37 @@ const hopping = {
   render: null,
 };
 
-/** The worker, started on first use; null where workers cannot start. */
-function worker() {
-  hopping.worker ??= startModuleWorker(new URL("../hopping-worker.js", import.meta.url), onMessage);
-  return hopping.worker;
-}
-
 /** The answer taken: redraw what shows it. */
 function shown(explorer) {
   state.dirty.chart = state.dirty.bot = state.dirty.timeSeries = state.dirty.tracking = true;
   hopping.render?.(explorer.readouts());
 }
 
-function onMessage(event) {
-  const m = event.data;
+/** An answer of the latest job. @param {import("./protocol.js").FromWorker} m */
+function receive(m) {
   const explorer = state.explorer;
-  if (m.generation !== hopping.generation || explorer === null || explorer !== hopping.explorer) return;
-  if (m.type === "hybrid") {
+  if (explorer === null || explorer !== hopping.explorer) return;
+  if (m.type === MSG.POINT && m.kind === JOB.HYBRID) {
     if (explorer.setHybridPoint(m.json)) shown(explorer);
-  } else if (m.type === "retry") {
+  } else if (m.type === MSG.POINT && m.kind === JOB.RETRY) {
     if (!explorer.setRetriedPoint(m.json)) return;
     hopping.retried = hopping.query;
     shown(explorer);
-  } else if (m.type === "trapped" || m.type === "failed" || m.type === "init-failed") {
-    if (m.type !== "failed") hopping.worker = null; // it closed itself; the next job starts another
-    if (hopping.kind === "retry") hopping.retryFailed = hopping.query;
+  } else if (m.type === MSG.FAILED) {
+    // A fatal failure dropped the worker (jobs.js); the next job starts another.
+    if (hopping.kind === JOB.RETRY) hopping.retryFailed = hopping.query;
     if (hopping.kind !== null) $("direction").dataset[hopping.kind] = "failed"; // data-hybrid or data-retry
   }
 }
 
-/** Which slow solve the current point waits for: "hybrid", "retry" or null. */
+/**
+ * Which slow solve the current point waits for: JOB.RETRY, JOB.HYBRID or null (the kinds
+ * are also the names of `#direction`'s data-retry and data-hybrid).
+ * @returns {typeof JOB.RETRY | typeof JOB.HYBRID | null}
+ */
 function pendingKind(explorer) {
-  if (explorer.retryPending()) return "retry";
-  return explorer.hybridPending() ? "hybrid" : null;
+  if (explorer.retryPending()) return JOB.RETRY;
+  return explorer.hybridPending() ? JOB.HYBRID : null;
 }
 
 /**
@@ -82,25 +84,20 @@ export function updateHoppingPoint(render) {
   const direction = $("direction");
   const kind = pendingKind(explorer);
   const query = explorer.query();
-  if (kind !== "hybrid") direction.dataset.hybrid = direction.dataset.value === "hopping" ? "ready" : "none";
-  if (kind !== "retry") direction.dataset.retry = hopping.retried === query ? "ready" : "none";
+  if (kind !== JOB.HYBRID) direction.dataset.hybrid = direction.dataset.value === "hopping" ? "ready" : "none";
+  if (kind !== JOB.RETRY) direction.dataset.retry = hopping.retried === query ? "ready" : "none";
   if (kind === null) return;
-  direction.dataset[kind] = kind === "retry" && hopping.retryFailed === query ? "failed" : "computing";
+  direction.dataset[kind] = kind === JOB.RETRY && hopping.retryFailed === query ? "failed" : "computing";
   if (hopping.explorer === explorer && hopping.query === query && hopping.kind === kind) return;
   hopping.explorer = explorer;
   hopping.query = query;
   hopping.kind = kind;
-  hopping.generation += 1;
-  const w = worker();
-  if (w !== null) {
-    w.postMessage({ type: "job", generation: hopping.generation, query, kind });
-    return;
-  }
-  const generation = hopping.generation;
+  if (hopping.lane.run({ query }, kind)) return;
+  const generation = hopping.lane.generation;
   setTimeout(guarded(() => {
-    if (generation !== hopping.generation || state.explorer !== explorer) return;
-    if (kind === "retry" ? explorer.solveRetryHere() : explorer.solveHybridHere()) {
-      if (kind === "retry") hopping.retried = query;
+    if (generation !== hopping.lane.generation || state.explorer !== explorer) return;
+    if (kind === JOB.RETRY ? explorer.solveRetryHere() : explorer.solveHybridHere()) {
+      if (kind === JOB.RETRY) hopping.retried = query;
       shown(explorer);
     }
   }), 0);

@@ -1,7 +1,8 @@
 // The design map panel (#map): the full model's mean velocity over two chosen parameters
-// (#map-x across, #map-y up; URL keys mapx, mapy), computed off the main thread by its own
-// pool of Web Workers (www/map-worker.js, one per logical core: navigator.hardwareConcurrency),
-// each with its own instance of the page's compiled wasm module.
+// (#map-x across, #map-y up; URL keys mapx, mapy), computed off the main thread as the job
+// kind JOB.MAP on its own Pool of Web Workers (www/js/jobs.js, www/map-worker.js; one per
+// logical core: navigator.hardwareConcurrency), each with its own instance of the page's
+// compiled wasm module.
 //
 // A map is computed once the panel scrolls into view (IntersectionObserver) or at once when
 // the URL names one, but never while the page's main full-model curve computes: a new
@@ -19,8 +20,10 @@
 // the page's solver (`compiledModule()`), and draws, reads out and exports through a
 // MapView in its own instance of the module, so a restart of the page's solver after a
 // failure leaves it alone.
-import { $, isDark, page, secondaryMayRun, state, WAITS_TEXT } from "./state.js";
+import { $, $input, isDark, page, state, WAITS_TEXT } from "./state.js";
 import { compiledModule } from "./solver.js";
+import { JOB, MSG, pause, resume } from "./protocol.js";
+import { Pool, mayStart } from "./jobs.js";
 import { download } from "./share.js";
 import { sizeCanvas } from "./charts.js";
 
@@ -30,6 +33,8 @@ const POINTS = 64;
 const DEFAULT_AXES = { x: "f", y: "alpha" };
 /** Fewest milliseconds between two redraws while the map computes. */
 const REDRAW_MS = 200;
+/** Worker failures after which a failed worker is no longer replaced. */
+const MAX_FAILURES = 9;
 /** Smallest and largest height of the canvas (CSS px), and its height per unit of width. */
 const MIN_H = 280;
 const MAX_H = 640;
@@ -43,11 +48,11 @@ const map = {
   /** This module's own instance of the glue (MapView, mapKey), once loaded. */
   glue: null,
   loading: false,
-  /** The workers: {worker, index}. */
-  slots: [],
-  generation: 0,
-  /** The current map's key, and its job as posted to the workers. */
+  /** The workers (jobs.js), made when the first map is posted. @type {Pool} */
+  pool: null,
+  /** The current map's key, and its job's inputs (each worker's share added). */
   key: "",
+  /** @type {{query: string, mapx: string, mapy: string, points: number} | null} */
   job: null,
   /** Whether the current job has been posted to the workers, and whether they were paused. */
   posted: false,
@@ -65,8 +70,24 @@ const map = {
   dirty: false,
   /** What the last drawing was of (size, scheme, query), to redraw on a change. */
   drawnFor: "",
-  stats: { generations: 0, staleDropped: 0, workersStarted: 0, workersReplaced: 0, lastDrawMs: 0, longSteps: 0 },
+  stats: { generations: 0, staleDropped: 0, lastDrawMs: 0, longSteps: 0 },
 };
+
+map.pool = new Pool(JOB.MAP, {
+  size: mapPoolSize(),
+  maxFailures: MAX_FAILURES,
+  failureWindowMs: Infinity,
+  onMessage: (_, m) => receive(m),
+  onStale: (m) => {
+    if (m.type === MSG.CELLS) map.stats.staleDropped += m.records.length;
+  },
+  // A fresh worker takes its share again.
+  onReplaced: (slot) => {
+    if (map.job !== null && map.posted) post(slot);
+  },
+  onExhausted: () => {},
+  onRefused: (reason) => ($("map-status").textContent = `the map cannot be computed here: ${reason}`),
+});
 
 /** The pool's size: one worker per logical core. */
 export function mapPoolSize() {
@@ -76,69 +97,27 @@ export function mapPoolSize() {
 /** The two selects' values (URL keys), from the URL at start. */
 function readAxes() {
   // #map-y offers the same parameters as #map-x (the markup lists them once).
-  $("map-y").replaceChildren(...[...$("map-x").options].map((o) => o.cloneNode(true)));
-  const valid = new Set([...$("map-x").options].map((o) => o.value));
+  const mapX = $("map-x", HTMLSelectElement);
+  const mapY = $("map-y", HTMLSelectElement);
+  mapY.replaceChildren(...[...mapX.options].map((o) => o.cloneNode(true)));
+  const valid = new Set([...mapX.options].map((o) => o.value));
   const pick = (key, fallback) => (valid.has(search.get(key)) ? search.get(key) : fallback);
   let x = pick("mapx", DEFAULT_AXES.x);
   let y = pick("mapy", DEFAULT_AXES.y);
   if (x === y) [x, y] = [DEFAULT_AXES.x, DEFAULT_AXES.y];
-  $("map-x").value = x;
-  $("map-y").value = y;
+  mapX.value = x;
+  mapY.value = y;
 }
 
-function spawn(slot) {
-  let worker;
-  try {
-    worker = new Worker(new URL("../map-worker.js", import.meta.url), { type: "module" });
-  } catch (err) {
-    $("map-status").textContent = `the map cannot be computed here: ${err}`;
-    return false;
-  }
-  slot.worker = worker;
-  worker.onmessage = (e) => receive(slot, worker, e.data);
-  worker.onerror = (e) => {
-    e.preventDefault?.();
-    replace(slot, worker);
-  };
-  worker.postMessage({ type: "init", module: compiledModule(), glueUrl: glueUrl.href });
-  map.stats.workersStarted += 1;
-  return true;
+/** An answer of the current map from one of the workers. @param {import("./protocol.js").FromWorker} m */
+function receive(m) {
+  if (m.type === MSG.CELLS) map.pending.push(m.records);
+  else if (m.type === MSG.FAILED) $("map-status").textContent = `the map could not be computed: ${m.error}`;
 }
 
-function startPool() {
-  for (let i = 0; i < mapPoolSize(); i++) {
-    const slot = { worker: null, index: i };
-    map.slots.push(slot);
-    if (!spawn(slot)) return;
-  }
-}
-
-function receive(slot, worker, m) {
-  if (slot.worker !== worker) return;
-  if (m.type === "init-failed" || m.type === "trapped") {
-    replace(slot, worker);
-    return;
-  }
-  if (m.generation !== map.generation) {
-    if (m.type === "cells") map.stats.staleDropped += m.records.length;
-    return;
-  }
-  if (m.type === "cells") map.pending.push(m.records);
-  else if (m.type === "failed") $("map-status").textContent = `the map could not be computed: ${m.error}`;
-}
-
-/** A worker that trapped or failed to start: a fresh one takes its share again. */
-function replace(slot, worker) {
-  if (slot.worker !== worker) return;
-  worker.terminate();
-  slot.worker = null;
-  if (map.stats.workersReplaced > 8 || !spawn(slot)) return;
-  map.stats.workersReplaced += 1;
-  if (map.job !== null && map.posted) post(slot);
-}
-
+/** Post the current map to `slot`'s worker, with its share. @param {import("./jobs.js").Slot} slot */
 function post(slot) {
-  slot.worker?.postMessage({ type: "job", ...map.job, worker: slot.index, workers: map.slots.length });
+  map.pool.post(slot, { ...map.job, worker: slot.index, workers: map.pool.slots.length });
 }
 
 /**
@@ -146,17 +125,17 @@ function post(slot) {
  * (posted by `runWhenFree`).
  */
 function restart(query, key) {
-  map.generation += 1;
+  map.pool.nextGeneration();
   map.stats.generations += 1;
   map.key = key;
   map.pending = [];
   map.view?.free();
   map.view = new map.glue.MapView(query, map.axes.x, map.axes.y, POINTS);
-  map.job = { type: "job", generation: map.generation, query, mapx: map.axes.x, mapy: map.axes.y, points: POINTS };
+  map.job = { query, mapx: map.axes.x, mapy: map.axes.y, points: POINTS };
   const canvas = $("map");
   canvas.dataset.state = "computing";
   canvas.dataset.progress = "0";
-  $("export-map-csv").disabled = true;
+  $("export-map-csv", HTMLButtonElement).disabled = true;
   $("map-status").textContent = WAITS_TEXT;
   map.posted = false;
   map.dirty = true;
@@ -173,20 +152,20 @@ function runWhenFree(mayRun) {
     if (!mayRun) return;
     map.posted = true;
     map.paused = false;
-    if (map.slots.length === 0) startPool();
-    for (const slot of map.slots) post(slot);
+    if (map.pool.slots.length === 0) map.pool.fill();
+    for (const slot of map.pool.slots) post(slot);
     $("map-status").textContent = "computing… 0%";
     return;
   }
   if (map.paused !== mayRun) return;
   map.paused = !mayRun;
-  for (const slot of map.slots) slot.worker?.postMessage({ type: map.paused ? "pause" : "resume" });
+  map.pool.broadcast(map.paused ? pause() : resume());
 }
 
 /** After a change of settings or axes: a new map if its cells changed. */
 function schedule() {
   map.seenVersion = state.settingsVersion;
-  map.axes = { x: $("map-x").value, y: $("map-y").value };
+  map.axes = { x: $("map-x", HTMLSelectElement).value, y: $("map-y", HTMLSelectElement).value };
   const query = state.explorer.query();
   let key;
   try {
@@ -216,7 +195,7 @@ function flush() {
   canvas.dataset.progress = String(progress);
   if (map.view.isComplete()) {
     canvas.dataset.state = "ready";
-    $("export-map-csv").disabled = false;
+    $("export-map-csv", HTMLButtonElement).disabled = false;
     $("map-status").textContent = "ready";
   } else {
     $("map-status").textContent = `computing… ${Math.floor(progress * 100)}%`;
@@ -225,7 +204,7 @@ function flush() {
 }
 
 function draw(now) {
-  const canvas = $("map");
+  const canvas = $("map", HTMLCanvasElement);
   const query = state.explorer.query();
   sizeCanvas(canvas, ASPECT, MIN_H, MAX_H);
   const drawnFor = `${canvas.width}x${canvas.height}@${window.devicePixelRatio}:${isDark()}|${query}`;
@@ -274,17 +253,17 @@ function step() {
       // Ready before the panel is seen: loaded after the first main curve, when the page is
       // idle, or at once then when wanted.
       if (map.wanted && !map.loading) $("map-status").textContent = WAITS_TEXT;
-      if (!map.loading && compiledModule() !== null && secondaryMayRun(now)) {
+      if (!map.loading && compiledModule() !== null && mayStart(JOB.MAP, now)) {
         map.loading = true;
         if (map.wanted || !("requestIdleCallback" in window)) loadGlue();
         else requestIdleCallback(() => loadGlue(), { timeout: 3000 });
       }
     } else if (state.explorer !== null && map.wanted) {
-      const axesChanged = map.axes.x !== $("map-x").value || map.axes.y !== $("map-y").value;
+      const axesChanged = map.axes.x !== $("map-x", HTMLSelectElement).value || map.axes.y !== $("map-y", HTMLSelectElement).value;
       if (axesChanged || map.seenVersion !== state.settingsVersion) schedule();
       else if (map.pending.length > 0) flush();
       else if (map.view !== null) draw(now);
-      runWhenFree(secondaryMayRun(now));
+      runWhenFree(mayStart(JOB.MAP, now));
       keepUrlKeys();
     }
   } catch (err) {
@@ -316,7 +295,7 @@ function under(e, what) {
 function setSetting(key, value) {
   const setting = state.registry.find((s) => s.url_key === key);
   if (!setting) return;
-  const field = $(setting.field_id);
+  const field = $input(setting.field_id);
   field.value = String(Number(value.toPrecision(6)));
   field.dispatchEvent(new Event("input", { bubbles: true }));
   field.dispatchEvent(new Event("change", { bubbles: true }));
@@ -331,9 +310,10 @@ function bind() {
     if (entries.some((e) => e.isIntersecting)) map.wanted = true;
   }).observe(canvas);
   for (const id of ["map-x", "map-y"]) {
-    $(id).addEventListener("change", () => {
-      const other = $(id === "map-x" ? "map-y" : "map-x");
-      if (other.value === $(id).value) other.value = [...other.options].find((o) => o.value !== $(id).value).value;
+    const select = $(id, HTMLSelectElement);
+    select.addEventListener("change", () => {
+      const other = $(id === "map-x" ? "map-y" : "map-x", HTMLSelectElement);
+      if (other.value === select.value) other.value = [...other.options].find((o) => o.value !== select.value).value;
       map.inUrl = true;
       map.wanted = true;
     });
@@ -363,7 +343,8 @@ function bind() {
  * drawing's time (ms) and the panel's steps over 50 ms.
  */
 export function mapStats() {
-  return { ...map.stats, poolSize: map.slots.length, generation: map.generation };
+  const { workersStarted, workersReplaced } = map.pool.stats;
+  return { ...map.stats, workersStarted, workersReplaced, poolSize: map.pool.slots.length, generation: map.pool.generation };
 }
 
 if (page.debug) window.bristlebotMap = { stats: mapStats };

@@ -6,9 +6,11 @@
 // src/explorer/pins.rs) are computed once, in the design worker, after the main curve is
 // complete and settled (`secondaryMayRun`), never competing with it. The frame loop calls
 // `updatePins` (through design.js), which also binds the button on its first call.
-import { $, isDark, optional$, secondaryMayRun, state, WAITS_TEXT } from "./state.js";
-import { compiledModule, guarded } from "./solver.js";
+import { $, isDark, optional$, state, WAITS_TEXT } from "./state.js";
+import { guarded } from "./solver.js";
 import { scheduleUrl, showMessages } from "./controls.js";
+import { JOB, MSG } from "./protocol.js";
+import { Lane, mayStart } from "./jobs.js";
 
 /** The pins' state on the page, private to this module. */
 const pins = {
@@ -16,8 +18,10 @@ const pins = {
   explorer: null,
   /** The `pin` value last written to the URL (reloaded into a new Explorer after a restart). */
   value: new URLSearchParams(location.search).get("pin") ?? "",
-  /** The worker computing the curves of pins from a link, while it runs. */
-  worker: null,
+  /** The job kind JOB.PINS (jobs.js): the curves of pins from a link, a fresh worker per job. */
+  lane: new Lane(JOB.PINS, guarded((m) => receive(m))),
+  /** The Explorer the running job's curves go to, or null. @type {any} */
+  jobExplorer: null,
   /** Whether the curves of pins from a link wait for the main curve to be computed. */
   jobsWaiting: false,
   /** A pin asked for while the curve computes: {curveId}, or null. */
@@ -58,7 +62,7 @@ export function pinQuery() {
 /** Whether the chart's axis is the frequency (another engineer's `#x-axis`, when present). */
 function chartAlongFrequency() {
   const axis = optional$("x-axis");
-  return axis === null || axis.value === "" || axis.value === "f";
+  return !(axis instanceof HTMLSelectElement) || axis.value === "" || axis.value === "f";
 }
 
 /** Rebuild `#pins` from the Explorer's list when it changed. */
@@ -131,38 +135,39 @@ function onPin() {
 function startJobs() {
   pins.shownJson = ""; // the list no longer says that it waits
   const jobs = JSON.parse(state.explorer.pinJobs());
-  pins.worker?.terminate();
-  pins.worker = null;
+  stopJobs();
   if (jobs.length === 0) return;
-  let worker;
-  try {
-    worker = new Worker(new URL("../design-worker.js", import.meta.url), { type: "module" });
-  } catch (err) {
-    say(`The pinned curves cannot be computed here: ${err}`);
+  if (!pins.lane.run({ jobs })) {
+    say(`The pinned curves cannot be computed here: ${pins.lane.refused}`);
     return;
   }
-  const explorer = state.explorer;
-  pins.worker = worker;
+  pins.jobExplorer = state.explorer;
   pins.jobs += jobs.length;
   $("pins").dataset.jobs = String(pins.jobs);
-  worker.onmessage = guarded((e) => {
-    const m = e.data;
-    if (pins.worker !== worker || state.explorer !== explorer) return;
-    if (m.type === "pin-points") {
-      try {
-        explorer.pushPinPoints(m.id, m.records);
-      } catch (err) {
-        if (typeof err !== "string") throw err; // a pin removed meanwhile: its points are dropped
-      }
-      renderList();
-      state.dirty.chart = true;
-    } else if (m.type === "pins-done" || m.type === "failed") {
-      if (m.type === "failed") say(`A pinned curve could not be computed: ${m.error}`);
-      worker.terminate();
-      pins.worker = null;
+}
+
+/** Stop computing the curves of pins. */
+function stopJobs() {
+  pins.lane.stop();
+  pins.jobExplorer = null;
+}
+
+/** An answer of the pins' job. @param {import("./protocol.js").FromWorker} m */
+function receive(m) {
+  const explorer = pins.jobExplorer;
+  if (explorer === null || state.explorer !== explorer) return;
+  if (m.type === MSG.PIN_POINTS) {
+    try {
+      explorer.pushPinPoints(m.id, m.records);
+    } catch (err) {
+      if (typeof err !== "string") throw err; // a pin removed meanwhile: its points are dropped
     }
-  });
-  worker.postMessage({ type: "pins", module: compiledModule(), jobs });
+    renderList();
+    state.dirty.chart = true;
+  } else if (m.type === MSG.DONE || m.type === MSG.FAILED) {
+    if (m.type === MSG.FAILED) say(`A pinned curve could not be computed: ${m.error}`);
+    stopJobs();
+  }
 }
 
 /** Load the pins of the URL (or, after a restart, the last ones) into a new Explorer. */
@@ -178,8 +183,7 @@ function loadPins() {
     const shown = [...document.querySelectorAll("#messages li")].map((li) => li.textContent);
     showMessages([...shown, ...problems]);
   }
-  pins.worker?.terminate();
-  pins.worker = null;
+  stopJobs();
   pins.jobsWaiting = true;
   renderList();
   state.dirty.chart = true;
@@ -196,7 +200,7 @@ export function updatePins() {
   if (explorer === null) return;
   if (pins.explorer === null) $("pin").addEventListener("click", guarded(onPin));
   if (pins.explorer !== explorer) loadPins();
-  if (pins.jobsWaiting && secondaryMayRun()) {
+  if (pins.jobsWaiting && mayStart(JOB.PINS)) {
     pins.jobsWaiting = false;
     startJobs();
   }

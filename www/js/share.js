@@ -34,7 +34,7 @@ function downloadPng(canvas, name) {
 
 
 async function copyText(text, what) {
-  const out = $("share-output");
+  const out = $("share-output", HTMLTextAreaElement);
   out.value = text;
   try {
     await navigator.clipboard.writeText(text);

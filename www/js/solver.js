@@ -11,8 +11,10 @@
 // Two builds of the solver are served: www/pkg-simd/ (wasm SIMD, 128-bit) and www/pkg/
 // (scalar), with one glue. The page picks one at load by feature detection, and the
 // workers (sweep pool, contact limit) get the module it compiled.
-import { $, page, secondaryMayRun, state, WAITS_TEXT } from "./state.js";
-import { prepareSweepPool, startSweepPool, sweepStats, trapSweepWorker } from "./sweep-pool.js";
+import { $, page, state, WAITS_TEXT } from "./state.js";
+import { prepareSweepPool, sweepStats, trapSweepWorker } from "./sweep-pool.js";
+import { JOB, MSG } from "./protocol.js";
+import { Lane, mayStart, provideModule } from "./jobs.js";
 
 /**
  * The smallest module using a SIMD instruction (i8x16.splat, i8x16.popcnt): it validates
@@ -102,11 +104,11 @@ async function instantiate(glueModule = importGlue()) {
  */
 export async function startSolver(onRestart) {
   solver.onRestart = onRestart;
-  prepareSweepPool(new URL(GLUE_URL, import.meta.url).href);
+  prepareSweepPool();
   const glue = importGlue();
   glue.catch(() => {}); // a failure is thrown where it is awaited, not reported twice
   solver.compiled = await compileModule();
-  startSweepPool(solver.compiled);
+  provideModule(solver.compiled);
   state.explorer = await instantiate(glue);
   state.registry = JSON.parse(solver.glue.parameterSpecs());
 }
@@ -114,23 +116,6 @@ export async function startSolver(onRestart) {
 /** The WebAssembly.Module compiled at start (the build chosen), for workers; null before. */
 export function compiledModule() {
   return solver.compiled;
-}
-
-/**
- * A module worker of the page's solver (`url`: its script) with its own instance of the
- * compiled module: messages go to `onMessage` (guarded), and it is sent the module and the
- * glue's URL at once. Null where workers cannot start.
- */
-export function startModuleWorker(url, onMessage) {
-  let worker;
-  try {
-    worker = new Worker(url, { type: "module" });
-  } catch {
-    return null;
-  }
-  worker.onmessage = guarded(onMessage);
-  worker.postMessage({ type: "init", module: compiledModule(), glueUrl: new URL(GLUE_URL, import.meta.url).href });
-  return worker;
 }
 
 /** The panic message kept by the instance that failed, or null (read before dropping it). */
@@ -258,23 +243,24 @@ export function debugHooks() {
 
 // ---- contact limit (worker) ----------------------------------------------------------------
 
-/** The contact-limit worker and its results, private to this module. */
+/**
+ * A contact-limit sample: [f, eta_max or NaN, limit code]; eta_max NaN where contact holds
+ * up to eta = 5, null (and no code) where the search gave no limit (a gap); the code names
+ * the boundary at eta_max (1 contact lost, 4 force balance singular: `limit_code`).
+ * @typedef {[number, number | null, number | null | undefined]} ContactSample
+ */
+
+/** The contact-limit job and its results, private to this module. */
 const contact = {
-  worker: null,
+  /** The job kind JOB.CONTACT_LIMIT (jobs.js): a fresh worker per bot; results of older generations are dropped there. */
+  lane: new Lane(JOB.CONTACT_LIMIT, (m) => receiveContact(m)),
   /** The bot and chart range the worker's results are for (the query without f, eta, A, units). */
   key: "",
-  /** Results tagged with an older generation belong to an older bot and are dropped. */
-  generation: 0,
-  /** Whether a new curve waits for the main curve (`secondaryMayRun`) to be started. */
+  /** Whether a new curve waits for the main curve (`mayStart`) to be started. */
   waiting: false,
-  /** Whether the running worker was told to pause (the main curve computes). */
-  paused: false,
   /** The frequencies of the current curve (from the Explorer), for the status line. */
   total: 0,
-  /**
-   * [f, eta_max or NaN, limit code] from the worker, for the current bot; the code names
-   * the boundary at eta_max (1 contact lost, 4 force balance singular: `limit_code`).
-   */
+  /** The samples from the worker, for the current bot. @type {ContactSample[]} */
   samples: [],
 };
 
@@ -296,10 +282,7 @@ export function scheduleContactLimits() {
   contact.key = key;
   contact.samples = [];
   // Results still arriving from the old worker belong to the old bot: drop them now.
-  contact.generation += 1;
-  contact.worker?.terminate();
-  contact.worker = null;
-  contact.paused = false;
+  contact.lane.cancel();
   contact.waiting = true;
   $("contact-chart").dataset.state = "computing";
   if (!page.embed) $("contact-status").textContent = WAITS_TEXT;
@@ -309,17 +292,17 @@ export function scheduleContactLimits() {
  * Once per animation frame: start the contact-limit curve that waits, once the main curve
  * is complete and settled; pause the running worker while a main curve computes (or the
  * settings move) and let it go on afterwards.
+ * @param {number} now
  */
 export function updateContactLimits(now) {
-  const mayRun = secondaryMayRun(now);
+  const mayRun = mayStart(JOB.CONTACT_LIMIT, now);
   if (contact.waiting) {
     if (mayRun) guarded(startContactWorker)();
     return;
   }
-  if (contact.worker === null || contact.paused === !mayRun) return;
-  contact.paused = !mayRun;
-  contact.worker.postMessage({ type: contact.paused ? "pause" : "resume" });
-  $("contact-status").textContent = contact.paused ? WAITS_TEXT : progressText();
+  if (!contact.lane.running || contact.lane.paused === !mayRun) return;
+  contact.lane.pause(!mayRun);
+  $("contact-status").textContent = contact.lane.paused ? WAITS_TEXT : progressText();
 }
 
 /** "computing 3 of 30…" for the contact curve. */
@@ -328,8 +311,9 @@ function progressText() {
 }
 
 /**
- * Hand one sample of the contact-limit worker to `explorer`: [f, eta_max, kind], eta_max
- * NaN where contact holds up to eta = 5, null where the search gave no limit (a gap).
+ * Hand one sample of the contact-limit worker to `explorer`.
+ * @param {any} explorer
+ * @param {ContactSample} sample
  */
 function pushContactSample(explorer, [f, eta, kind]) {
   if (eta === null) explorer.pushContactNotComputed(f);
@@ -342,53 +326,39 @@ function startContactWorker() {
   // Until the worker runs, a restart after a failure here must schedule it again.
   const key = contact.key;
   contact.key = "";
-  contact.worker?.terminate();
-  contact.generation += 1;
-  contact.paused = false;
-  const generation = contact.generation;
   const frequencies = JSON.parse(state.explorer.contactFrequencies());
   contact.total = frequencies.length;
   $("contact-status").textContent = progressText();
-  try {
-    contact.worker = new Worker(new URL("../contact-worker.js", import.meta.url), { type: "module" });
-  } catch (err) {
-    $("contact-status").textContent = `not available: ${err}`;
+  if (!contact.lane.run({ query: state.explorer.query(), frequencies })) {
+    $("contact-status").textContent = `not available: ${contact.lane.refused}`;
     contact.key = key;
     return;
   }
-  const worker = contact.worker;
-  worker.onmessage = (e) => {
-    const m = e.data;
-    if (m.generation !== contact.generation) return;
-    if (m.done) {
-      // Done: nothing is left to pause or resume.
-      worker.terminate();
-      if (contact.worker === worker) contact.worker = null;
-      $("contact-status").textContent = "ready";
-      $("contact-chart").dataset.state = "ready";
-      return;
-    }
-    if (m.fatal) {
-      // The worker's own wasm instance failed and the worker stopped: the next change of
-      // settings starts a new worker.
-      $("contact-status").textContent = `the background computation failed: ${m.error}`;
-      worker.terminate();
-      if (contact.worker === worker) contact.worker = null;
-      contact.key = "";
-      return;
-    }
-    // No limit at this frequency (m.error: over the search's budget, or a named failure)
-    // is a gap, counted as done (eta null); NaN means contact holds up to eta = 5.
-    const sample = m.error ? [m.f_hz, null, null] : [m.f_hz, m.eta_max === null ? NaN : m.eta_max, m.limit_code ?? undefined];
+  contact.key = key;
+}
+
+/** An answer of the current contact-limit job. @param {import("./protocol.js").FromWorker} m */
+function receiveContact(m) {
+  if (m.type === MSG.DONE) {
+    // Done: nothing is left to pause or resume.
+    contact.lane.stop();
+    $("contact-status").textContent = "ready";
+    $("contact-chart").dataset.state = "ready";
+  } else if (m.type === MSG.FAILED) {
+    $("contact-status").textContent = `the background computation failed: ${m.error}`;
+    // The worker's own wasm instance failed and the worker stopped: the next change of
+    // settings starts a new worker.
+    if (m.fatal) contact.key = "";
+  } else if (m.type === MSG.CONTACT_LIMIT) {
+    // No limit at this frequency (point.error: over the search's budget, or a named
+    // failure) is a gap, counted as done (eta null); NaN means contact holds up to eta = 5.
+    const p = m.point;
+    /** @type {ContactSample} */
+    const sample = p.error ? [p.f_hz, null, null] : [p.f_hz, p.eta_max === null ? NaN : p.eta_max, p.limit_code ?? undefined];
     contact.samples.push(sample);
     // While the solver restarts there is no Explorer; the restart hands it the samples.
     if (state.explorer) pushContactSample(state.explorer, sample);
-    if (!contact.paused) $("contact-status").textContent = progressText();
+    if (!contact.lane.paused) $("contact-status").textContent = progressText();
     state.dirty.contactChart = true;
-  };
-  worker.onerror = (e) => {
-    $("contact-status").textContent = `the background computation failed: ${e.message ?? e}`;
-  };
-  worker.postMessage({ generation, query: state.explorer.query(), frequencies, module: solver.compiled });
-  contact.key = key;
+  }
 }

@@ -2,14 +2,23 @@
 // page reads from its own URL once (embed, debug, controls), and element look-up.
 
 /**
- * The element with this id. A missing element is a bug in index.html or in these modules,
- * so it throws an error naming the id instead of returning null.
+ * The element with this id, of the element class `kind` when one is given (an input, a
+ * canvas, ...). A missing element, or one of another class, is a bug in index.html or in
+ * these modules, so it throws an error naming the id instead of returning null.
+ * @template {HTMLElement} [T=HTMLElement]
+ * @param {string} id
+ * @param {{new (): T, prototype: T}} [kind]
+ * @returns {T}
  */
-export function $(id) {
+export function $(id, kind) {
   const el = document.getElementById(id);
   if (el === null) throw new Error(`the page has no element #${id}`);
-  return el;
+  if (kind !== undefined && !(el instanceof kind)) throw new Error(`#${id} is not a ${kind.name}`);
+  return /** @type {T} */ (el);
 }
+
+/** The input element with this id (see `$`). @param {string} id */
+export const $input = (id) => $(id, HTMLInputElement);
 
 /** The element with this id, or null when the page has none (optional elements). */
 export function optional$(id) {

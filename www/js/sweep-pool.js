@@ -1,5 +1,7 @@
-// The full-model curve off the main thread: a pool of module Web Workers (one per core but
-// one, at least one), each with its own instance of the page's compiled wasm module.
+// The full-model curve off the main thread: the job kind JOB.SWEEP on a Pool of module Web
+// Workers (www/js/jobs.js; one per core but one, at least one), each with its own instance
+// of the page's compiled wasm module. This module deals out the shares and takes the
+// records; jobs.js owns the workers, their replacement and the standby.
 //
 // A new curve (the Explorer's `fullCurveId()` changed: bot, held amplitude, chart range, or
 // the chart's axis `x`, which the job's query carries) is a new job with a new generation
@@ -21,6 +23,8 @@
 // no worker can be made (or they keep failing), the frame loop computes the curve on the
 // main thread instead (`sweepOnMainThread`).
 import { $, state } from "./state.js";
+import { JOB, MSG, panic } from "./protocol.js";
+import { Pool, SLOW_PASS_DELAY_MS } from "./jobs.js";
 
 /** Replacements allowed within FAILURE_WINDOW_MS before the pool gives up for good. */
 const MAX_FAILURES = 4;
@@ -33,33 +37,33 @@ const FAILURE_WINDOW_MS = 10000;
  */
 const STANDBY_DELAY_MS = 150;
 
-/** The pool, private to this module. */
-const pool = {
-  /** The compiled WebAssembly.Module and the glue URL the workers instantiate. */
-  module: null,
-  glueUrl: "",
-  /** The worker slots: {worker, assigned: Set of grid indices not yet received}. */
-  slots: [],
+/**
+ * @typedef {import("./jobs.js").Slot} Slot
+ * @typedef {import("./protocol.js").FromWorker} FromWorker
+ */
+
+/** The sweep's state, private to this module. */
+const sweep = {
+  /** The worker pool (jobs.js), made by `prepareSweepPool`. @type {Pool | null} */
+  pool: null,
   /** False once workers could not be made: the curve is computed on the main thread. */
   usable: false,
-  /** Times (ms) of recent worker failures. */
-  failures: [],
-  /** The current job's generation; results of any other generation are dropped. */
-  generation: 0,
-  /** The current job: {curveId, query}, or null. */
+  /**
+   * Per slot (by index): the grid indices of its share not yet received (`assigned`) and
+   * its whole share (`share`, for the redo of a worker that trapped in a slow pass).
+   * @type {{assigned: Set<number>, share: number[]}[]}
+   */
+  shares: [],
+  /** The current job: {curveId, query}, or null. @type {{curveId: string, query: string} | null} */
   job: null,
   /** The Explorer handle the current job's results go to (a restart makes a new one). */
   explorer: null,
-  /** Float64Array record batches of the current generation, for the next frame. */
+  /** Float64Array record batches of the current generation, for the next frame. @type {Float64Array[]} */
   pending: [],
   /** Called when the last point of the current job has been received. */
   onComplete: () => {},
-  /** A sweep worker instantiated and waiting, `{worker, ready}`, or null (`prepareStandby`). */
-  standby: null,
-  /** The timer that makes the standby after a curve completed, or null. */
-  standbyTimer: null,
-  /** Counters for the tests (`?debug=1`). */
-  stats: { sweepsStarted: 0, staleDropped: 0, workersStarted: 0, workersReplaced: 0, workersRecycled: 0, standbysStarted: 0, retriesResumed: 0, hoppingResumed: 0 },
+  /** Counters for the tests (`?debug=1`), beside the pool's own. */
+  stats: { sweepsStarted: 0, staleDropped: 0, retriesResumed: 0, hoppingResumed: 0 },
 };
 
 /** Workers in the pool: one per core but one (the page keeps one), at least one. */
@@ -69,201 +73,65 @@ export function poolSize() {
 
 /**
  * Make the pool's workers now, before the wasm module is compiled, so that their scripts
- * and the glue at `glueUrl` (absolute) load meanwhile (each is told to import the glue at
- * once); `startSweepPool` hands them the module. If a worker cannot be made, the pool
- * stays unused and the main thread sweeps.
+ * and the glue load meanwhile (each is told to import the glue at once; jobs.js hands
+ * them the module once it is compiled). If a worker cannot be made, the pool stays unused
+ * and the main thread sweeps.
  */
-export function prepareSweepPool(glueUrl) {
-  pool.glueUrl = glueUrl;
-  pool.usable = true;
-  for (let i = 0; i < poolSize(); i++) {
-    const slot = { worker: null, assigned: new Set(), share: [], slowPassGeneration: null, deferred: false };
-    pool.slots.push(slot);
-    if (!spawn(slot)) {
-      giveUp();
-      return;
-    }
-  }
-}
-
-/**
- * Hand the compiled wasm `module` to the pool's workers (made by `prepareSweepPool`): each
- * instantiates it at once. Called as soon as the module is compiled, before the page's own
- * instance exists.
- */
-export function startSweepPool(module) {
-  pool.module = module;
-  for (const slot of pool.slots) slot.worker?.postMessage({ type: "init", module, glueUrl: pool.glueUrl });
-}
-
-/**
- * A new worker in `slot`: it imports the glue at once and, once the module is compiled,
- * gets it; false if no worker can be made.
- */
-function spawn(slot) {
-  const worker = newSweepWorker();
-  if (worker === null) return false;
-  attach(slot, worker);
-  return true;
-}
-
-/** A new sweep worker, told to preload the glue or given the module; null if none can be made. */
-function newSweepWorker() {
-  let worker;
-  try {
-    worker = new Worker(new URL("../sweep-worker.js", import.meta.url), { type: "module" });
-  } catch {
-    return null;
-  }
-  if (pool.module === null) worker.postMessage({ type: "preload", glueUrl: pool.glueUrl });
-  else worker.postMessage({ type: "init", module: pool.module, glueUrl: pool.glueUrl });
-  pool.stats.workersStarted += 1;
-  return worker;
-}
-
-/** Make `worker` the worker of `slot`: its messages and errors are the slot's from now on. */
-function attach(slot, worker) {
-  slot.worker = worker;
-  slot.slowPassGeneration = null;
-  slot.deferred = false;
-  worker.onmessage = (e) => receive(slot, worker, e.data);
-  worker.onerror = (e) => {
-    e.preventDefault?.();
-    failed(slot, worker);
-  };
-}
-
-/**
- * A worker instantiated and waiting: when a new curve is asked for while a worker is in its
- * retry or hopping pass (one point takes 50 ms to seconds and is not interrupted), the curve
- * starts on it at once instead of waiting for that point, and the busy one is stopped. One
- * at most; made after a curve completes (`standbyAfterCompletion`), or when such a pass
- * starts if there is none.
- */
-function prepareStandby() {
-  if (pool.standby !== null || pool.module === null) return;
-  const worker = newSweepWorker();
-  if (worker === null) return;
-  pool.stats.standbysStarted += 1;
-  const standby = { worker, ready: false };
-  worker.onmessage = (e) => {
-    if (e.data.type !== "ready") return;
-    standby.ready = true;
-    postDeferred();
-  };
-  worker.onerror = (e) => {
-    e.preventDefault?.();
-    worker.terminate();
-    if (pool.standby === standby) pool.standby = null;
-    postDeferred();
-  };
-  pool.standby = standby;
-}
-
-/** Whether `slot`'s worker is busy with an older curve's retry or hopping point. */
-function busyWithOlderCurve(slot) {
-  return slot.slowPassGeneration !== null && slot.slowPassGeneration !== pool.generation;
-}
-
-/** Post the jobs that waited for the standby worker (ready now, or gone). */
-function postDeferred() {
-  for (const slot of pool.slots) {
-    if (!slot.deferred) continue;
-    slot.deferred = false;
-    if (pool.job !== null && slot.worker !== null) post(slot, [...slot.assigned].sort((a, b) => a - b));
-  }
-}
-
-/**
- * The standby worker in place of `slot`'s, if that one is still busy with an older
- * curve's retry or hopping point and the standby is ready; true if it was swapped in.
- */
-function takeStandby(slot) {
-  const standby = pool.standby;
-  if (!busyWithOlderCurve(slot) || standby === null || !standby.ready) return false;
-  slot.worker?.terminate();
-  pool.standby = null;
-  attach(slot, standby.worker);
-  pool.stats.workersRecycled += 1;
-  // The next standby is made once this curve completes (`standbyAfterCompletion`).
-  return true;
-}
-
-/**
- * A curve completed: make the standby worker STANDBY_DELAY_MS later if there is none by
- * then, so that the next input that finds a worker in its retry or hopping pass finds it ready.
- */
-function standbyAfterCompletion() {
-  if (pool.standby !== null || pool.standbyTimer !== null) return;
-  pool.standbyTimer = setTimeout(() => {
-    pool.standbyTimer = null;
-    if (pool.usable) prepareStandby();
-  }, STANDBY_DELAY_MS);
+export function prepareSweepPool() {
+  sweep.usable = true;
+  sweep.pool = new Pool(JOB.SWEEP, {
+    size: poolSize(),
+    maxFailures: MAX_FAILURES,
+    failureWindowMs: FAILURE_WINDOW_MS,
+    standby: true,
+    onMessage: receive,
+    onStale: (m) => {
+      if (m.type === MSG.POINTS) sweep.stats.staleDropped += m.records.length;
+    },
+    onReplaced: refill,
+    onExhausted: giveUp,
+  });
+  sweep.shares = Array.from({ length: poolSize() }, () => ({ assigned: new Set(), share: [] }));
+  if (!sweep.pool.fill()) giveUp();
 }
 
 /** The pool cannot be used: stop every worker; the frame loop sweeps on the main thread. */
 function giveUp() {
-  pool.usable = false;
-  for (const slot of pool.slots) slot.worker?.terminate();
-  pool.slots = [];
-  pool.standby?.worker.terminate();
-  pool.standby = null;
+  sweep.usable = false;
+  sweep.pool?.clear();
 }
 
-function receive(slot, worker, m) {
-  if (slot.worker !== worker) return; // a replaced worker's last words
-  if (m.type === "init-failed") {
-    failed(slot, worker);
-    return;
-  }
-  // Whether the worker is in its retry or hopping pass (of any job): one such point takes
-  // 50 ms to seconds and is not interrupted, so a standby worker is made meanwhile and a new
-  // job goes to it (`takeStandby`).
-  if (m.type === "slow-pass") {
-    slot.slowPassGeneration = m.generation;
-    prepareStandby();
-  } else if (m.type === "done" && slot.slowPassGeneration === m.generation) {
-    slot.slowPassGeneration = null;
-    if (slot.deferred) postDeferred(); // it finished before the standby was ready
-  }
-  if (m.generation !== pool.generation) {
-    if (m.type === "points") pool.stats.staleDropped += m.records.length;
-    return;
-  }
-  if (m.type === "points") {
-    for (const index of m.indices) slot.assigned.delete(index);
-    pool.pending.push(m.records);
-    if (pool.slots.every((s) => s.assigned.size === 0)) {
-      standbyAfterCompletion();
-      pool.onComplete();
+/**
+ * An answer of the current generation from `slot`'s worker.
+ * @param {Slot} slot
+ * @param {FromWorker} m
+ */
+function receive(slot, m) {
+  if (m.type === MSG.POINTS) {
+    const { assigned } = sweep.shares[slot.index];
+    for (const index of m.indices) assigned.delete(index);
+    sweep.pending.push(m.records);
+    if (sweep.shares.every((s) => s.assigned.size === 0)) {
+      sweep.pool.standbyAfter(STANDBY_DELAY_MS);
+      sweep.onComplete();
     }
-  } else if (m.type === "trapped") {
-    failed(slot, worker);
-  } else if (m.type === "failed") {
+  } else if (m.type === MSG.FAILED) {
     // The worker refused the share (it should not): the main thread computes the rest.
     giveUp();
   }
 }
 
 /**
- * A worker trapped or could not start: replace it and give it its unfinished points, or,
- * when it trapped in the current curve's retry pass, the retries it left undone.
+ * `slot` has a fresh worker (the last one trapped or could not start): give it its
+ * unfinished points, or, when it trapped in the current curve's retry or hopping pass,
+ * what it left undone there.
+ * @param {Slot} slot
+ * @param {boolean} wasInSlowPass
  */
-function failed(slot, worker) {
-  if (slot.worker !== worker) return;
-  const inSlowPass = slot.slowPassGeneration === pool.generation;
-  worker.terminate();
-  slot.worker = null;
-  const now = performance.now();
-  pool.failures = pool.failures.filter((t) => now - t < FAILURE_WINDOW_MS);
-  pool.failures.push(now);
-  if (pool.failures.length > MAX_FAILURES || !spawn(slot)) {
-    giveUp();
-    return;
-  }
-  pool.stats.workersReplaced += 1;
-  if (pool.job !== null && slot.assigned.size > 0) post(slot, [...slot.assigned].sort((a, b) => a - b));
-  else if (pool.job !== null && inSlowPass) postSlowPasses(slot);
+function refill(slot, wasInSlowPass) {
+  const { assigned } = sweep.shares[slot.index];
+  if (sweep.job !== null && assigned.size > 0) postShare(slot, [...assigned].sort((a, b) => a - b));
+  else if (sweep.job !== null && wasInSlowPass) postSlowPasses(slot);
 }
 
 /**
@@ -271,43 +139,49 @@ function failed(slot, worker) {
  * undone (the Explorer's, after the records received so far): the points of its share
  * whose retry record has not arrived, and its contact-lost points whose hopping record has
  * not, with their records; the same share, without its contact pass.
+ * @param {Slot} slot
  */
 function postSlowPasses(slot) {
   flushFullPoints();
-  if (pool.explorer !== state.explorer) return;
-  const share = new Set(slot.share);
-  const retries = Array.from(pool.explorer.fullCurveRetryWaiting()).filter((i) => share.has(i));
-  const hopping = Array.from(pool.explorer.fullCurveHoppingWaiting()).filter((i) => share.has(i));
+  if (sweep.explorer !== state.explorer) return;
+  const share = new Set(sweep.shares[slot.index].share);
+  const retries = Array.from(sweep.explorer.fullCurveRetryWaiting()).filter((i) => share.has(i));
+  const hopping = Array.from(sweep.explorer.fullCurveHoppingWaiting()).filter((i) => share.has(i));
   if (retries.length + hopping.length === 0) return;
-  pool.stats.retriesResumed += retries.length;
-  pool.stats.hoppingResumed += hopping.length;
-  const redo = { retries: Uint32Array.from(retries), records: pool.explorer.fullCurveRecordsAt(Uint32Array.from(hopping)) };
-  slot.worker.postMessage({ type: "job", generation: pool.generation, query: pool.job.query, indices: slot.share, redo });
+  sweep.stats.retriesResumed += retries.length;
+  sweep.stats.hoppingResumed += hopping.length;
+  const redo = { retries: Uint32Array.from(retries), records: sweep.explorer.fullCurveRecordsAt(Uint32Array.from(hopping)) };
+  sweep.pool.post(slot, sweepInputs(sweep.shares[slot.index].share, redo));
 }
 
-function post(slot, indices) {
-  slot.assigned = new Set(indices);
-  if (!takeStandby(slot) && busyWithOlderCurve(slot) && pool.standby !== null) {
-    // The standby is still being instantiated (a few hundred ms): the job goes to it once
-    // it is ready, not to the busy worker, which would see it only after its point.
-    slot.deferred = true;
-    return;
-  }
-  slot.deferred = false;
-  slot.worker.postMessage({ type: "job", generation: pool.generation, query: pool.job.query, indices });
+/**
+ * The inputs of a sweep job (www/sweep-worker.js): the curve's query, the grid indices of
+ * the share, the redo of a trapped worker's slow passes (or null), the quiet delay.
+ * @param {number[]} indices
+ * @param {{retries: Uint32Array, records: Float64Array} | null} redo
+ */
+function sweepInputs(indices, redo = null) {
+  return { query: sweep.job.query, indices, redo, slowPassDelayMs: SLOW_PASS_DELAY_MS };
+}
+
+/** Post the grid points `indices` to `slot`, all of them not received yet. @param {Slot} slot @param {number[]} indices */
+function postShare(slot, indices) {
+  sweep.shares[slot.index].assigned = new Set(indices);
+  sweep.pool.post(slot, sweepInputs(indices));
 }
 
 /**
  * `callback` runs when the last point of the current curve has arrived (from the worker's
  * message, so that the complete curve is drawn without waiting for the next frame).
+ * @param {() => void} callback
  */
 export function onCurveComplete(callback) {
-  pool.onComplete = callback;
+  sweep.onComplete = callback;
 }
 
 /** True when the curve must be computed on the main thread (no usable pool). */
 export function sweepOnMainThread() {
-  return !pool.usable;
+  return !sweep.usable;
 }
 
 /**
@@ -321,27 +195,32 @@ export function scheduleFullCurve() {
   const curveId = explorer.fullCurveId();
   const now = performance.now();
   state.mainCurve.changedAt = now;
-  if (pool.job !== null && pool.job.curveId === curveId && pool.explorer === explorer) return false;
-  pool.generation += 1;
-  pool.pending = [];
-  pool.explorer = explorer;
-  pool.job = { curveId, query: explorer.query() };
-  pool.stats.sweepsStarted += 1;
+  if (sweep.job !== null && sweep.job.curveId === curveId && sweep.explorer === explorer) return false;
+  sweep.pool?.nextGeneration();
+  sweep.pending = [];
+  sweep.explorer = explorer;
+  sweep.job = { curveId, query: explorer.query() };
+  sweep.stats.sweepsStarted += 1;
   state.fullCurveDone = explorer.isComplete();
   state.mainCurve.completedAt = state.fullCurveDone ? now : null;
   $("chart").dataset.state = state.fullCurveDone ? "ready" : "computing";
   if (!state.fullCurveDone) $("chart-status").textContent = "computing the full model… 0%";
-  if (!pool.usable || state.fullCurveDone) {
-    for (const slot of pool.slots) slot.assigned = new Set();
+  if (!sweep.usable || state.fullCurveDone) {
+    for (const s of sweep.shares) s.assigned = new Set();
+    for (const slot of sweep.pool?.slots ?? []) {
+      slot.deferred = false;
+      slot.job = null;
+    }
     return true;
   }
   const missing = Array.from(explorer.fullCurveMissing());
-  const n = pool.slots.length;
-  pool.slots.forEach((slot, i) => {
+  const slots = sweep.pool.slots;
+  const n = slots.length;
+  slots.forEach((slot, i) => {
     const indices = missing.filter((_, j) => j % n === i);
-    slot.share = indices;
-    if (slot.worker !== null) post(slot, indices);
-    else slot.assigned = new Set(indices);
+    sweep.shares[i].share = indices;
+    if (slot.handle !== null) postShare(slot, indices);
+    else sweep.shares[i].assigned = new Set(indices);
   });
   return true;
 }
@@ -352,9 +231,9 @@ export function scheduleFullCurve() {
  * generation is checked first) is dropped and counted.
  */
 export function flushFullPoints() {
-  if (pool.pending.length === 0 || pool.explorer !== state.explorer) return false;
-  const batches = pool.pending;
-  pool.pending = [];
+  if (sweep.pending.length === 0 || sweep.explorer !== state.explorer) return false;
+  const batches = sweep.pending;
+  sweep.pending = [];
   const total = batches.reduce((n, b) => n + b.length, 0);
   const all = new Float64Array(total);
   let at = 0;
@@ -366,7 +245,7 @@ export function flushFullPoints() {
     state.explorer.pushFullPoints(all);
   } catch (err) {
     if (typeof err !== "string") throw err;
-    pool.stats.staleDropped += total;
+    sweep.stats.staleDropped += total;
     return false;
   }
   return true;
@@ -374,7 +253,7 @@ export function flushFullPoints() {
 
 /** For a test: make worker `i` trap (a Rust panic) before its next point. */
 export function trapSweepWorker(i = 0) {
-  pool.slots[i]?.worker?.postMessage({ type: "panic" });
+  sweep.pool?.slots[i]?.handle?.post(panic());
 }
 
 /**
@@ -383,6 +262,14 @@ export function trapSweepWorker(i = 0) {
  * contact pass, see sweep-worker.js).
  */
 export function sweepStats() {
-  const slowPass = pool.slots.some((s) => s.slowPassGeneration === pool.generation);
-  return { ...pool.stats, poolSize: pool.usable ? pool.slots.length : 0, usable: pool.usable, generation: pool.generation, standbyReady: pool.standby?.ready ?? false, slowPass };
+  const pool = sweep.pool;
+  return {
+    ...sweep.stats,
+    ...(pool?.stats ?? { workersStarted: 0, workersReplaced: 0, workersRecycled: 0, standbysStarted: 0 }),
+    poolSize: sweep.usable ? pool.slots.length : 0,
+    usable: sweep.usable,
+    generation: pool?.generation ?? 0,
+    standbyReady: pool?.standby?.ready ?? false,
+    slowPass: pool?.inSlowPass() ?? false,
+  };
 }

@@ -2,7 +2,7 @@
 // phase cursor (`#timeseries`, `data-phase`), and the text that must stay true after an
 // edit: the preset note, the chart's `data-bands`, the exaggeration's cap. main.js calls
 // `trackingFrame()` once per animation frame; everything numeric comes from the solver.
-import { $, isDark, page, state } from "./state.js";
+import { $, $input, isDark, page, state } from "./state.js";
 import { guarded } from "./solver.js";
 import { panelMayRedraw, sizeCanvas } from "./charts.js";
 import { download } from "./share.js";
@@ -67,7 +67,7 @@ function bind() {
     download("bristlebot-tracking.csv", new Blob([csv], { type: "text/csv" }));
   }));
   // Registered after controls.js's own listener, so the preset's settings are loaded.
-  for (const b of document.querySelectorAll(".preset")) {
+  for (const b of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll(".preset"))) {
     b.addEventListener("click", guarded(() => {
       view.preset = { label: b.textContent.trim(), note: b.dataset.note, query: state.explorer.query() };
     }));
@@ -92,7 +92,7 @@ function updatePresetNote() {
 function settingsChanged() {
   updatePresetNote();
   $("chart").dataset.bands = state.explorer.experimentBandsShown() ? "shown" : "hidden";
-  const slider = $("exaggeration");
+  const slider = $input("exaggeration");
   const cap = Math.min(500, state.explorer.maxExaggeration());
   slider.max = String(cap);
   if (Number(slider.value) > cap) {
@@ -101,7 +101,7 @@ function settingsChanged() {
     state.dirty.bot = true;
   }
   const moving = ["forward", "backward"].includes($("direction").dataset.value);
-  $("start-from-rest").disabled = !moving;
+  $("start-from-rest", HTMLButtonElement).disabled = !moving;
   $("start-from-rest").title = moving ? "" : "there is no periodic motion to settle into at these settings";
 }
 

@@ -3,7 +3,7 @@
 // `f2`), the travel clock fed with the wall-clock time of each frame, the numbers the
 // drawing reports as data attributes on `#bot`, and `#present` (URL key `present=1`).
 // The travel state lives in the Explorer (Rust); this module only passes numbers.
-import { $, optional$, page, state, markAllDirty } from "./state.js";
+import { $, $input, optional$, page, state, markAllDirty } from "./state.js";
 import { guarded } from "./solver.js";
 
 /** Wall-clock seconds a "Step" advances the travel view. */
@@ -37,16 +37,16 @@ export function viewQuery() {
 /** Show the view options in their controls (after a preset, a reset or a restart). */
 export function syncTravelControls() {
   const o = options();
-  $("view-travel").checked = o.view === "travel";
-  $("view-slow").checked = o.view === "slow";
-  const field = $("frequency-2");
+  $input("view-travel").checked = o.view === "travel";
+  $input("view-slow").checked = o.view === "slow";
+  const field = $input("frequency-2");
   if (document.activeElement !== field) field.value = o.f2 === null ? "" : String(o.f2);
   showViewControls(o.view);
 }
 
 /** Hide the slow-motion controls in the travel view and say what "Step" does. */
 function showViewControls(view) {
-  for (const el of document.querySelectorAll(".slow-only")) el.hidden = view !== "slow";
+  for (const el of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll(".slow-only"))) el.hidden = view !== "slow";
   $("step").textContent = view === "slow" ? "Step ⅛ period" : "Step ¼ s";
   document.body.dataset.view = view;
 }
@@ -165,7 +165,7 @@ function presentKeys(e) {
     $("play").click();
   } else if ((e.key === "ArrowLeft" || e.key === "ArrowRight") && !typing) {
     const field = optional$("frequency-value");
-    if (field === null) return;
+    if (!(field instanceof HTMLInputElement)) return;
     const f = Number(field.value) + (e.key === "ArrowRight" ? PRESENT_F_STEP : -PRESENT_F_STEP);
     field.value = String(Math.round(f * 10) / 10);
     field.dispatchEvent(new Event("input", { bubbles: true }));
