@@ -5,23 +5,21 @@
 //
 // A new curve (the Explorer's `fullCurveId()` changed: bot, held amplitude, chart range, or
 // the chart's axis `x`, which the job's query carries) is a new job with a new generation
-// number; against another parameter than f the grid is that parameter's values. Its missing grid points are dealt out
-// interleaved (worker i of N takes points i, i+N, ...: the costly resonance band is shared,
-// not left to one worker); each worker continues along its own points. Results arrive as
-// small Float64Array records, are dropped if their generation is old, and are handed to
-// the Explorer once per animation frame (`flushFullPoints`, called by the frame loop), and
-// at once when they complete the curve (`onCurveComplete`). A
-// worker that traps is replaced by a fresh one and given its unfinished points again (one
-// that traps in its retry pass: the retries it left undone, as a retry-only job). After
-// its contact points a worker runs its retry pass (the points it left not converged, solved
-// as the CLI solves them) and its hopping pass; while it is in them (such a point is not
-// interrupted) a new job goes to a standby worker, instantiated and waiting, and the busy
-// one is stopped (a job that comes while the standby is still being instantiated waits for
-// it). The standby is made STANDBY_DELAY_MS after a curve completes (not while one
-// computes: its instantiation would take CPU from the sweep), so it is ready when the next
-// input comes. If
-// no worker can be made (or they keep failing), the frame loop computes the curve on the
-// main thread instead (`sweepOnMainThread`).
+// number; against another parameter than f the grid is that parameter's values. Its
+// missing grid points are dealt out interleaved (worker i of N takes points i, i+N, ...:
+// the costly resonance band is shared, not left to one worker); each worker continues
+// along its own points. Results arrive as small Float64Array records with their grid
+// indices, are dropped if their generation is old (jobs.js), and are handed to the
+// Explorer once per animation frame (`flushFullPoints`, called by the frame loop), and at
+// once when they complete the curve (`onCurveComplete`). A worker that traps is replaced
+// by a fresh one given its unfinished points again (one that traps in its retry or hopping
+// pass: what it left undone there, as a `redo` of its share). After its contact points a
+// worker runs its retry pass and its hopping pass (SWEEP_PASSES in jobs.js); while it is in
+// them (such a point is not interrupted) a new job goes to the pool's standby worker and
+// the busy one is stopped. The standby is made STANDBY_DELAY_MS after a curve completes
+// (not while one computes: its instantiation would take CPU from the sweep), so it is
+// ready when the next input comes. If no worker can be made (or they keep failing), the
+// frame loop computes the curve on the main thread instead (`sweepOnMainThread`).
 import { $, state } from "./state.js";
 import { JOB, MSG, panic } from "./protocol.js";
 import { Pool, SLOW_PASS_DELAY_MS } from "./jobs.js";
