@@ -9,7 +9,7 @@ import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
 import { readFile } from "node:fs/promises";
-import { useBrowser, serve, openPage, artifacts } from "./harness.mjs";
+import { useBrowser, serve, openPage, artifacts, afterFrames, layoutSettled, urlWritten } from "./harness.mjs";
 import { keepContactPassChart, contactPassChart } from "./contact-pass.mjs";
 
 const env = useBrowser();
@@ -162,7 +162,7 @@ test("show=...: a check box per model hides its curve and legend entry, kept in 
   assert.ok(!texts.some((t) => t.startsWith("paper's")));
   await page.uncheck("#show-loaded");
   await page.waitForFunction(() => /show=full(&|$)/.test(location.search));
-  await page.waitForTimeout(100);
+  await afterFrames(page); // the chart is redrawn on the next frame
   texts = JSON.parse(await page.getAttribute("#chart", "data-labels")).map((l) => l.text);
   assert.ok(!texts.some((t) => t.startsWith("loaded-equilibrium")) && texts.includes("full nonlinear model ⟨w⟩"));
   await page.fill("#frequency-value", "9");
@@ -224,7 +224,7 @@ test("exports: SVG and 2x PNG with the parameters, CSVs of the period and the co
   }));
   assert.equal(disabled, true);
   await page.waitForSelector('#chart[data-state="ready"]');
-  await page.waitForTimeout(50);
+  await afterFrames(page, 1);
   assert.equal(await page.isDisabled("#export-csv"), false);
   assert.deepEqual(ctx.problems, []);
   await ctx.context.close();
@@ -234,7 +234,7 @@ test("embed: fits 640x480 with any four sliders, readable text, a link to the fu
   for (const controls of ["k,alpha,f,eta", "f,eta,M,L", "k,alpha,f", "A,mu,g,f", "f"]) {
     const ctx = await env.open(`?embed=1&controls=${controls}&f=21`, { viewport: { width: 640, height: 480 } });
     const { page } = ctx;
-    await page.waitForTimeout(200);
+    await layoutSettled(page); // the embed sizes its canvases over its first frames
     const [w, h] = await page.evaluate(() => [document.documentElement.scrollWidth, document.documentElement.scrollHeight]);
     assert.ok(w <= 640 && h <= 480, `${controls}: page is ${w}x${h}`);
     for (const id of ["chart", "bot"]) {
@@ -270,7 +270,7 @@ test("the chart's notes take two lines until asked for: chart and bot stay on th
   const notes = page.locator("#chart-notes");
   const lineHeight = await lineHeightOf(notes);
   assert.ok((await notes.boundingBox()).height <= 2.5 * lineHeight);
-  await page.waitForTimeout(300); // the stage sizes itself after the first frames
+  await layoutSettled(page); // the stage sizes itself over the first frames
   const bot = await page.locator("#bot").boundingBox();
   assert.ok(bot.y + 0.5 * bot.height <= 768, `the bot at ${JSON.stringify(bot)}`);
   await notes.click();
@@ -293,7 +293,7 @@ test("embed: the chart's notes take one line until asked for, and the chart keep
   const chartBefore = (await page.locator("#chart").boundingBox()).height;
   await notes.press("Enter");
   await page.waitForFunction(() => document.getElementById("chart-notes").getAttribute("aria-expanded") === "true");
-  await page.waitForTimeout(100); // the chart is sized again on the next frame
+  await layoutSettled(page, ["#chart-notes", "#chart"]); // the chart is sized again on the next frame
   const after = await notes.boundingBox();
   assert.ok(after.height >= 3 * lineHeight, `expanded notes ${after.height} px high`);
   const chartAfter = (await page.locator("#chart").boundingBox()).height;
@@ -313,7 +313,7 @@ test("theme=light|dark forces the scheme of the page and the charts", async () =
     });
     assert.equal(bg, dark ? "rgb(22, 24, 29)" : "rgb(255, 255, 255)", theme);
     assert.ok(pixel.every((v) => (dark ? v < 60 : v > 200)), `${theme}: chart background ${pixel}`);
-    await ctx.page.waitForTimeout(400);
+    await urlWritten(ctx.page);
     assert.match(ctx.page.url(), new RegExp(`theme=${theme}`), "the URL keeps the theme");
     await ctx.context.close();
   }

@@ -1,5 +1,7 @@
-// Shared end-to-end test harness: a static server for www/ on a free loopback port, and
-// headless Debian Chromium driven by playwright-core, collecting console and page errors.
+// Shared end-to-end test harness: a static server for www/ on a free loopback port,
+// headless Debian Chromium driven by playwright-core, collecting console and page errors,
+// and the waits on the page's states that the tests share (animation frames, a condition
+// in the page, a still layout, the URL written, the passes after the curve finished).
 // Each test file calls `useBrowser()` once for its server and browser.
 import { before, after } from "node:test";
 import { createServer } from "node:http";
@@ -8,7 +10,7 @@ import { extname, join, normalize, resolve, dirname } from "node:path";
 import { fileURLToPath } from "node:url";
 import { execFileSync } from "node:child_process";
 import { mkdirSync } from "node:fs";
-import { chromium } from "playwright-core";
+import { chromium, errors } from "playwright-core";
 
 const here = dirname(fileURLToPath(import.meta.url));
 export const root = resolve(here, "..", "..");
@@ -159,4 +161,136 @@ export function nativePoint(args) {
 /** Whether `a` is within `tol` relative of `b`. */
 export function relClose(a, b, tol) {
   return Math.abs(a - b) <= tol * Math.abs(b);
+}
+
+/**
+ * Resolve once `n` animation frames of `page` have begun after this call (rejected if they
+ * have not within `timeout` ms). The page does its drawing in its own frame callbacks (and
+ * the tasks they post), so after two frames a change of state made before the call has
+ * been drawn; while the animation plays, each frame moves the bot on, and while it is
+ * paused, none does.
+ */
+export function afterFrames(page, n = 2, { timeout = 30000 } = {}) {
+  return page.evaluate(([n, timeout]) => new Promise((ok, fail) => {
+    const timer = setTimeout(() => fail(new Error(`${n} animation frames did not run within ${timeout} ms`)), timeout);
+    let left = n;
+    const frame = () => {
+      left -= 1;
+      if (left > 0) requestAnimationFrame(frame);
+      else {
+        clearTimeout(timer);
+        ok();
+      }
+    };
+    if (left > 0) requestAnimationFrame(frame);
+    else ok();
+  }), [n, timeout]);
+}
+
+/**
+ * Wait until `fn(arg)` is truthy in the page (checked every `polling` ms, or every frame
+ * with "raf"); resolve true, or false once `timeout` ms have passed, so that the assertion
+ * that follows gives its own message. Errors other than the time-out are thrown.
+ */
+export async function waitUntil(page, fn, arg, { timeout = 10000, polling = "raf" } = {}) {
+  try {
+    await page.waitForFunction(fn, arg, { timeout, polling });
+    return true;
+  } catch (err) {
+    if (err instanceof errors.TimeoutError) return false;
+    throw err;
+  }
+}
+
+/**
+ * Wait until the layout is still: the document's scroll size and the box (and, for a
+ * canvas, the backing size) of each of `selectors` unchanged over `frames` frames in a row.
+ * The page sizes its stage and canvases over its first frames after a change; at most
+ * `maxFrames` are watched, then the assertions that follow judge the layout as it is.
+ */
+export function layoutSettled(page, selectors = ["#chart", "#bot"], { frames = 5, maxFrames = 600 } = {}) {
+  return page.evaluate(async ([selectors, frames, maxFrames]) => {
+    const frame = () => new Promise((ok) => requestAnimationFrame(ok));
+    const snapshot = () => JSON.stringify([
+      document.documentElement.scrollWidth,
+      document.documentElement.scrollHeight,
+      ...selectors.map((s) => {
+        const el = document.querySelector(s);
+        if (el === null) return null;
+        const r = el.getBoundingClientRect();
+        return [r.x, r.y, r.width, r.height, el.width ?? null, el.height ?? null];
+      }),
+    ]);
+    let last = snapshot();
+    for (let still = 0, seen = 0; still < frames && seen < maxFrames; seen++) {
+      await frame();
+      const now = snapshot();
+      still = now === last ? still + 1 : 0;
+      last = now;
+    }
+  }, [selectors, frames, maxFrames]);
+}
+
+/** The URL keys the page's (debounced) writer always writes: every setting and the units. */
+const WRITTEN_KEYS = ["k", "alpha", "f", "M", "L", "mu", "g", "units"];
+
+/**
+ * Wait until the page has written its state into the URL (history.replaceState, debounced):
+ * the query then holds every setting. For pages opened without some of these keys.
+ */
+export function urlWritten(page, { timeout = 10000 } = {}) {
+  return page.waitForFunction((keys) => {
+    const q = new URLSearchParams(location.search);
+    return keys.every((k) => q.has(k));
+  }, WRITTEN_KEYS, { timeout });
+}
+
+/**
+ * Wait until the work the page starts after its full-model curve has ended, for a test that
+ * then measures the main thread: the curve and the contact-limit panel ready, no retry,
+ * hybrid or hopping pass computing, the sensitivities and the design solve not running;
+ * then a few frames for the drawings that follow the last answers.
+ */
+export async function passesSettled(page, { timeout = 60000 } = {}) {
+  await page.waitForFunction(() => {
+    const data = (id) => document.getElementById(id)?.dataset ?? {};
+    const chart = data("chart");
+    const direction = data("direction");
+    return chart.state === "ready"
+      && data("contact-chart").state === "ready"
+      && chart.retryState !== "computing" && chart.hoppingState !== "computing"
+      && direction.retry !== "computing" && direction.hybrid !== "computing"
+      && !["waiting", "computing"].includes(data("sensitivities").state)
+      && data("design-result").state !== "solving";
+  }, null, { timeout, polling: 50 });
+  await afterFrames(page, 5);
+}
+
+/**
+ * Wait until the travel view's clock (`#bot` `data-elapsed-s`, real time shown) has run for
+ * `wallSeconds` of its time-lapse (`data-speedup` real seconds per wall-clock second). The
+ * page advances that clock frame by frame, so this waits as long as the frames need.
+ */
+export function travelShown(page, wallSeconds, { timeout = 30000 } = {}) {
+  return page.waitForFunction((s) => {
+    const d = document.getElementById("bot").dataset;
+    return Number(d.elapsedS) >= s * Number(d.speedup);
+  }, wallSeconds, { timeout });
+}
+
+/**
+ * Read `probe(arg)` in the page on every frame for `ms` milliseconds and return the
+ * distinct values it took, in order. For the checks that something does NOT happen (a
+ * restart, a late message): there is no state to wait for, only a time within which the
+ * page would have done it, so each caller says what that time is.
+ */
+export async function valuesWithin(page, ms, probe, arg) {
+  const seen = [];
+  const end = Date.now() + ms;
+  for (;;) {
+    const value = JSON.stringify(await page.evaluate(probe, arg));
+    if (seen.at(-1) !== value) seen.push(value);
+    if (Date.now() >= end) return seen.map((v) => JSON.parse(v));
+    await afterFrames(page, 1);
+  }
 }
