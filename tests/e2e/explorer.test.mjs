@@ -3,7 +3,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
-import { useBrowser, nativePoint, artifacts } from "./harness.mjs";
+import { useBrowser, nativePoint, artifacts, afterFrames, urlWritten } from "./harness.mjs";
 
 // The wasm build and the native CLI run the same Rust code, but wasm's libm differs from
 // glibc's in the last bits of sin/cos; after Newton's method the orbits agree to ~1e-12,
@@ -103,8 +103,8 @@ test("a URL with parameters is applied, and the read-outs match the native solve
   assert.equal(await page.getAttribute("#messages", "hidden"), "");
   await checkAgainstNative(page, ["--stiffness-mnm", "5.2", "--alpha-deg", "28", "--freq-hz", "17.5",
     "--mass-g", "14", "--length-mm", "9.5", "--mu", "3.3", "--eta", "0.15"]);
-  // the URL keeps the state after replaceState
-  await page.waitForTimeout(400);
+  // the URL keeps the state once the page has written it (history.replaceState)
+  await urlWritten(page);
   const url = new URL(page.url());
   assert.equal(url.searchParams.get("k"), "5.2");
   assert.equal(url.searchParams.get("alpha"), "28");
@@ -145,7 +145,7 @@ for (const id of ["stiffness", "angle", "frequency"]) {
     const beforeSpeed = await value(page, "mean-velocity");
     await dragSlider(page, id, 0.3, 0.55);
     await page.waitForFunction(() => document.getElementById("chart").dataset.state === "ready");
-    await page.waitForTimeout(100);
+    await afterFrames(page);
     const after = await chartPixels(page);
     assert.notEqual(after, before, "chart pixels changed");
     const afterSpeed = await value(page, "mean-velocity");
@@ -161,14 +161,14 @@ test("the bot canvas changes while playing and not while paused", async () => {
   const { page, problems, context } = await open();
   assert.equal(await page.getAttribute("#play", "aria-pressed"), "true");
   const a = await chartPixels(page, "bot");
-  await page.waitForTimeout(300);
+  await afterFrames(page, 18); // each frame moves the bot on while it plays
   const b = await chartPixels(page, "bot");
   assert.notEqual(a, b, "frames differ while playing");
   await page.click("#play");
   assert.equal(await page.getAttribute("#play", "aria-pressed"), "false");
-  await page.waitForTimeout(100);
+  await afterFrames(page); // the frame drawn as the click paused it
   const c = await chartPixels(page, "bot");
-  await page.waitForTimeout(400);
+  await afterFrames(page, 24); // paused, no frame may move it
   const d = await chartPixels(page, "bot");
   assert.equal(c, d, "frames equal while paused");
   await page.locator("#bot").screenshot({ path: join(artifacts, "explorer-bot.png") });
@@ -191,7 +191,7 @@ test("units toggle and hover read-out", async () => {
   const before = await chartPixels(page);
   await page.check("#units-w");
   await page.waitForFunction(() => document.getElementById("chart").dataset.state === "ready");
-  await page.waitForTimeout(100);
+  await afterFrames(page);
   assert.notEqual(await chartPixels(page), before);
   // the URL follows (history.replaceState, debounced by 250 ms)
   await page.waitForFunction(() => /units=w/.test(location.search), null, { timeout: 5000 });
