@@ -6,7 +6,7 @@ import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
 import { readFile } from "node:fs/promises";
-import { useBrowser, serve, openPage, nativePoint, artifacts } from "./harness.mjs";
+import { useBrowser, serve, openPage, nativePoint, artifacts, afterFrames, waitUntil } from "./harness.mjs";
 
 const env = useBrowser({ axe: true, motion: true });
 
@@ -41,7 +41,8 @@ test("time series and contact-limit panels are drawn from the full model", async
   const { page } = ctx;
   const ts = await dataUrl(page, "timeseries");
   await page.fill("#frequency-value", "20");
-  await page.waitForTimeout(200);
+  // the panel is redrawn on a later frame (at most every 100 ms while f changes)
+  await waitUntil(page, (ts) => document.getElementById("timeseries").toDataURL() !== ts, ts, { polling: 50 });
   assert.notEqual(await dataUrl(page, "timeseries"), ts, "time series follows f");
   // the worker reports the contact limits; compare the first ones with the native solver
   await page.waitForFunction(() => /computing [3-9]|computing [1-9]\d|ready/.test(document.getElementById("contact-status").textContent), null, { timeout: 60000 });
@@ -205,10 +206,10 @@ test("prefers-reduced-motion: the animation starts paused and can be stepped", a
   const { page } = ctx;
   assert.equal(await page.getAttribute("#play", "aria-pressed"), "false");
   const a = await dataUrl(page, "bot");
-  await page.waitForTimeout(400);
+  await afterFrames(page, 24); // paused, no frame may move it
   assert.equal(await dataUrl(page, "bot"), a, "no motion by itself");
   await page.click("#step");
-  await page.waitForTimeout(100);
+  await afterFrames(page); // the step is drawn on the next frame
   assert.notEqual(await dataUrl(page, "bot"), a, "a step moves it");
   await finish(ctx);
 });

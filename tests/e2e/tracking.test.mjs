@@ -5,7 +5,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
-import { useBrowser, relClose, artifacts } from "./harness.mjs";
+import { useBrowser, relClose, artifacts, afterFrames, travelShown } from "./harness.mjs";
 import { keepContactPassChart, contactPassChart } from "./contact-pass.mjs";
 
 const env = useBrowser({ motion: true });
@@ -92,7 +92,7 @@ test("start from rest shows the transient and the time it takes to settle", asyn
   const { page } = ctx;
   await trackingDrawn(page);
   const steady = await page.evaluate(() => document.getElementById("tracking").toDataURL());
-  await page.waitForTimeout(1000);
+  await travelShown(page, 1); // the travel view's clock has run for a second
   const elapsedBefore = Number(await page.getAttribute("#bot", "data-elapsed-s"));
   await page.click("#start-from-rest");
   await trackingDrawn(page, "from-rest");
@@ -129,19 +129,19 @@ test("the time-series panel's phase cursor follows the animation", async () => {
   await page.waitForSelector("#timeseries[data-phase]");
   // the cursor alone is redrawn only while the panel is on screen
   await page.locator("#timeseries").scrollIntoViewIfNeeded();
-  await page.waitForTimeout(100);
+  await afterFrames(page, 3); // the page has seen the panel come on screen
   const phase = async () => Number(await page.getAttribute("#timeseries", "data-phase"));
   const a = await phase();
-  await page.waitForTimeout(300);
+  await afterFrames(page, 18); // each frame moves the animation on
   const b = await phase();
   assert.ok(a >= 0 && a < 360 && b >= 0 && b < 360);
   assert.notEqual(a, b, "the cursor moves while the animation plays");
   // clicked without scrolling, so that the panel stays on screen
   const press = (id) => page.evaluate((id) => document.getElementById(id).click(), id);
   await press("play");
-  await page.waitForTimeout(100);
+  await afterFrames(page, 3); // the cursor drawn where the animation stopped
   const paused = await phase();
-  await page.waitForTimeout(300);
+  await afterFrames(page, 18); // paused, no frame may move it
   assert.equal(await phase(), paused, "paused, the cursor stays");
   // "Step" advances one eighth of a period: 45 degrees
   await press("step");
@@ -172,7 +172,7 @@ test("the preset note says what changed as soon as a parameter leaves the preset
   await page.waitForFunction(() => document.getElementById("preset-note").dataset.state === "preset");
   assert.equal(await page.textContent("#preset-note"), note);
   await page.check("#units-w");
-  await page.waitForTimeout(200);
+  await afterFrames(page, 3); // the frames that take the change
   assert.equal(await page.textContent("#preset-note"), note);
   await finish(ctx);
 });
@@ -229,7 +229,7 @@ test("the exaggeration is capped so the shaker stays on its canvas", async () =>
     s.dispatchEvent(new Event("input"));
   });
   assert.equal(await page.inputValue("#exaggeration"), "5");
-  await page.waitForTimeout(100);
+  await afterFrames(page); // the bot is redrawn on the next frame
   const bot = await texts(page, "bot");
   assert.ok(bot.includes("5×"), bot.join(" | "));
   await page.locator("#bot").screenshot({ path: join(artifacts, "tracking-exaggeration-cap.png") });
