@@ -7,7 +7,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
-import { useBrowser, nativePoint, relClose, artifacts } from "./harness.mjs";
+import { useBrowser, nativePoint, relClose, artifacts, travelShown } from "./harness.mjs";
 
 const env = useBrowser({ motion: true });
 
@@ -101,7 +101,7 @@ test("travel view: the hopping bot travels at the hopping mean speed", async () 
   const ctx = await env.open(QUERY + "&view=travel", { viewport: { width: 390, height: 844 } });
   const { page } = ctx;
   await page.waitForSelector('#direction[data-hybrid="ready"]', { timeout: 30000 });
-  await page.waitForTimeout(1500);
+  await travelShown(page, 1.5);
   // Both in one read: two reads could straddle a frame, which moves the time-lapse on.
   const [mm, elapsed] = await page.evaluate(() => ["travelMm", "elapsedS"].map((k) => Number(document.getElementById("bot").dataset[k])));
   assert.ok(mm < 0, `travels backward at 20 Hz: ${mm} mm`);

@@ -3,7 +3,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
-import { useBrowser, nativePoint, artifacts } from "./harness.mjs";
+import { useBrowser, nativePoint, artifacts, afterFrames } from "./harness.mjs";
 
 const env = useBrowser();
 
@@ -162,7 +162,7 @@ test("more than 3 panics within 5 s: the page stops restarting and asks for a re
   assert.match(await page.textContent("#chart-status"), /stopped: please reload the page/);
   // the page itself stays alive: animation frames still run, inputs do not throw
   await page.fill("#frequency-value", "12");
-  await page.waitForTimeout(200);
+  await afterFrames(page, 5);
   await page.screenshot({ path: join(artifacts, "robustness-panic-reload.png") });
   await finish(ctx);
 });
@@ -213,15 +213,21 @@ test("soak: 2000 slider changes and 3000 frames keep JS heap and wasm memory bou
     const c = document.getElementById("bot");
     for (let i = 0; i < n; i++) e.drawBot(c, i / 60, 20, 10, true, 1, false);
   }, n);
+  // Each heap is read once the curve for the last setting is complete (the same state both
+  // times) and real animation frames have run after the drawn ones.
+  const settled = async () => {
+    await page.waitForSelector('#chart[data-state="ready"]', { timeout: 60000 });
+    await afterFrames(page, 90);
+  };
   await drive(200, 0);
   await frames(300);
-  await page.waitForTimeout(300);
+  await settled();
   const heap0 = await heap();
   const wasm0 = await page.evaluate(() => window.bristlebotDebug.wasmMemoryBytes());
   const t0 = Date.now();
   await drive(2000, 13);
   await frames(3000);
-  await page.waitForTimeout(1500); // let real animation frames run too
+  await settled();
   const heap1 = await heap();
   const wasm1 = await page.evaluate(() => window.bristlebotDebug.wasmMemoryBytes());
   console.log(`# soak: ${Date.now() - t0} ms; JS heap ${(heap0 / 1e6).toFixed(2)} -> ${(heap1 / 1e6).toFixed(2)} MB; wasm memory ${(wasm0 / 1e6).toFixed(2)} -> ${(wasm1 / 1e6).toFixed(2)} MB`);
