@@ -4,7 +4,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
-import { artifacts, useBrowser } from "./harness.mjs";
+import { artifacts, useBrowser, valuesWithin } from "./harness.mjs";
 
 const env = useBrowser();
 
@@ -62,7 +62,7 @@ test("the curve is computed by continuation, point by point, and timed in wasm",
   assert.equal(timing.points.at(-1).eta_max, null);
   assert.ok(Math.abs(timing.points[0].eta_max - 0.9976) < 1e-3, `1 Hz: ${timing.points[0].eta_max}`);
   assert.ok(timing.points.filter((p) => p.method === "continuation").length >= 25);
-  // Generous for a loaded CI machine; about 1 s on the development machine.
+  // Generous for a loaded CI machine; the curve takes about a second on an idle one.
   assert.ok(timing.ms < 10000, `${timing.ms} ms`);
   await finish(ctx);
 });
@@ -72,15 +72,21 @@ test("f, eta, A and units leave the curve alone; the bot's parameters restart it
   const { page } = ctx;
   await page.waitForSelector('#contact-chart[data-state="ready"]', { timeout: 30000 });
   assert.equal(await workersStarted(page), 1);
-  const settle = () => page.waitForTimeout(500); // past the page's 300 ms debounce
+  // A restart is what must NOT happen: no state says it will not, so each change is
+  // watched for 500 ms, past the page's 300 ms debounce of the curve's restart, and the
+  // panel must stay ready with its one worker throughout.
+  const unchanged = async (what) => {
+    const seen = await valuesWithin(page, 500, () => [document.getElementById("contact-chart").dataset.state, window.__workersStarted]);
+    assert.deepEqual(seen, [["ready", 1]], `after ${what}`);
+  };
   await page.fill("#frequency-value", "20");
-  await settle();
+  await unchanged("f");
   await page.fill("#eta-value", "0.3");
-  await settle();
+  await unchanged("eta");
   await page.check("#hold-A");
-  await settle();
+  await unchanged("holding A");
   await page.check("#units-w");
-  await settle();
+  await unchanged("the units");
   assert.equal(await contactState(page), "ready");
   assert.equal(await workersStarted(page), 1, "no new worker for f, eta, A or units");
   await page.fill("#stiffness-value", "4");
