@@ -8,7 +8,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
-import { useBrowser, openPage, artifacts } from "./harness.mjs";
+import { useBrowser, openPage, artifacts, afterFrames, layoutSettled, waitUntil } from "./harness.mjs";
 
 const env = useBrowser({ motion: true });
 
@@ -52,7 +52,7 @@ test("layout: chart, bot and the k, alpha, f sliders on the first screen at 1280
   for (const [width, height] of [[1280, 800], [1024, 768]]) {
     const ctx = await env.open("", { viewport: { width, height } });
     const { page } = ctx;
-    await page.waitForTimeout(300); // the stage sizes itself after the first frames
+    await layoutSettled(page); // the stage sizes itself over the first frames
     for (const id of ["chart", "bot", "stiffness", "angle", "frequency"]) {
       const b = await box(page, id);
       assert.ok(b.y >= 0 && b.y + b.height <= height && b.x >= 0 && b.x + b.width <= width, `${width}x${height}: #${id} at ${JSON.stringify(b)}`);
@@ -70,7 +70,7 @@ test("layout: chart, bot and the k, alpha, f sliders on the first screen at 1280
 test("layout: at 390x844 the chart starts on the first screen and the bot follows it directly", async () => {
   const ctx = await env.open("", { viewport: { width: 390, height: 844 }, isMobile: true, hasTouch: true, deviceScaleFactor: 3 });
   const { page } = ctx;
-  await page.waitForTimeout(300);
+  await layoutSettled(page);
   const chart = await box(page, "chart");
   const bot = await box(page, "bot");
   assert.ok(chart.y >= 0 && chart.y < 844, `chart starts at ${chart.y}`);
@@ -88,7 +88,7 @@ test("layout: at 390x844 the chart starts on the first screen and the bot follow
 test("layout: the embed still fits 640x480, in the travel view", async () => {
   const ctx = await env.open("?embed=1&controls=k,alpha,f,eta&f=7", { viewport: { width: 640, height: 480 } });
   const { page } = ctx;
-  await page.waitForTimeout(300);
+  await layoutSettled(page);
   const [w, h] = await page.evaluate(() => [document.documentElement.scrollWidth, document.documentElement.scrollHeight]);
   assert.ok(w <= 640 && h <= 480, `page is ${w}x${h}`);
   assert.equal(await page.getAttribute("#bot", "data-view"), "travel");
@@ -105,8 +105,9 @@ const TRAVEL_CASES = [
   ["a bot nobody tried, backward", "?k=5.2&alpha=28&M=14&L=9.5&mu=3.3&f=17.5&eta=0.15"],
 ];
 
-// Each case watches the body for 5 s of real time; all four at once (the page measures its own
-// clock, so the figures do not depend on how busy the machine is).
+// Each case watches the body for at most 5 s of real time, until it has moved 60 px; all
+// four at once (the page measures its own clock, so the figures do not depend on how busy
+// the machine is).
 test("travel view: the body moves at least 60 px in 5 s the way #direction says, by <v> times the real time", { concurrency: TRAVEL_CASES.length }, async (t) => {
   await Promise.all(TRAVEL_CASES.map(([name, query]) => t.test(`at ${name}`, async () => {
     const ctx = await env.open(query, { viewport: { width: 1280, height: 800 } });
@@ -117,7 +118,7 @@ test("travel view: the body moves at least 60 px in 5 s the way #direction says,
     const sign = direction === "forward" ? 1 : -1;
     const px0 = await botData(page, "travelPx");
     const t0 = Date.now();
-    await page.waitForTimeout(5000);
+    await waitUntil(page, ([px0, sign]) => sign * (Number(document.getElementById("bot").dataset.travelPx) - px0) >= 60, [px0, sign], { timeout: 5000 });
     const px1 = await botData(page, "travelPx");
     const wall = (Date.now() - t0) / 1000;
     const moved = sign * (px1 - px0);
@@ -146,7 +147,10 @@ test("both directions at once: the preset's two lanes drive apart at 7 and 21 Hz
   await page.waitForSelector("#bot[data-travel-px-2]");
   assert.equal(await page.inputValue("#frequency-value"), "7");
   assert.equal(await page.inputValue("#frequency-2"), "21");
-  await page.waitForTimeout(3000);
+  await waitUntil(page, () => {
+    const d = document.getElementById("bot").dataset;
+    return Number(d.travelPx) > 20 && Number(d["travelPx-2"]) < -20;
+  });
   const [px1, px2] = [await botData(page, "travelPx"), await botData(page, "travelPx-2")];
   const [mm1, mm2] = await botNumbers(page, "travelMm", "travelMm-2");
   assert.ok(px1 > 20 && px2 < -20, `lane 1 ${px1} px (forward), lane 2 ${px2} px (backward)`);
@@ -170,7 +174,10 @@ test("two lanes from the URL at other window sizes: text boxes stay apart and in
     const ctx = await env.open("?f=7&eta=0.2&f2=21", { viewport });
     const { page } = ctx;
     await page.waitForSelector("#bot[data-travel-px-2]");
-    await page.waitForTimeout(1500);
+    await waitUntil(page, () => {
+      const d = document.getElementById("bot").dataset;
+      return Number(d.travelPx) > 0 && Number(d["travelPx-2"]) < 0;
+    });
     assert.ok((await botData(page, "travelPx")) > 0 && (await botData(page, "travelPx-2")) < 0, `${viewport.width}x${viewport.height}`);
     assert.deepEqual(await botLabelProblems(page), [], `${viewport.width}x${viewport.height}`);
     await page.locator("#bot").screenshot({ path: join(artifacts, `travel-two-lanes-${viewport.width}x${viewport.height}.png`) });
@@ -214,7 +221,7 @@ test("no valid orbit: the travel view says so and does not move", async () => {
   const { page } = ctx;
   await page.waitForSelector('#bot[data-view="travel"]');
   assert.equal(await page.getAttribute("#direction", "data-value"), "contact-lost");
-  await page.waitForTimeout(800);
+  await afterFrames(page, 48); // no frame may move it
   assert.equal(await botData(page, "travelMm"), 0);
   assert.equal(await botData(page, "travelPx"), 0);
   const labels = JSON.parse(await page.getAttribute("#bot", "data-labels")).map((l) => l.text).join(" ");
@@ -226,7 +233,7 @@ test("no valid orbit: the travel view says so and does not move", async () => {
 test("presentation mode at 1920x1080: chart and bot fill the screen, large text, keys", async () => {
   const ctx = await env.open("?present=1&f=7&eta=0.2", { viewport: { width: 1920, height: 1080 } });
   const { page } = ctx;
-  await page.waitForTimeout(400);
+  await layoutSettled(page);
   assert.ok(await page.evaluate(() => document.body.classList.contains("present")));
   const chart = await box(page, "chart");
   const bot = await box(page, "bot");
