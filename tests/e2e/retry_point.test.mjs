@@ -9,7 +9,7 @@ import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
 import { execFileSync } from "node:child_process";
-import { useBrowser, root, nativePoint, artifacts } from "./harness.mjs";
+import { useBrowser, root, nativePoint, artifacts, passesSettled } from "./harness.mjs";
 
 const env = useBrowser();
 
@@ -180,16 +180,13 @@ test("moving on before the CLI's answer arrives: the answer of the old setting i
 // an f drag across the known bot's not-converged settings (40-46 Hz, one input a frame) the
 // worker solves the points again. Each input is dispatched in a task of its own after the
 // frame, as a browser delivers input events. The main thread's cost is printed, not
-// asserted (speed targets are the benchmark's): on this machine the handlers took a median
-// of 14-27 ms and at most 37-63 ms, with no long task in 7 of 8 runs alone (two of 56 and
-// 63 ms in the eighth), and long tasks with other processes on the cores (BENCHMARKS.md,
-// 2026-12-14). Reduced motion,
-// so that what is measured is the solve, not the animation.
+// asserted (speed targets are the benchmark's, and long tasks come with other processes
+// on the cores). Reduced motion, so that what is measured is the solve, not the animation.
 test("an f drag across settings the quick solve does not converge at leaves them to the worker; its main-thread cost printed", async () => {
   const ctx = await env.open(`?debug=1&${BOT}&f=40&fmax=15`, { viewport: { width: 1280, height: 800 }, reducedMotion: "reduce" });
   const { page } = ctx;
   await page.waitForSelector('#direction[data-retry="ready"]', { timeout: 60000 });
-  await page.waitForTimeout(300);
+  await passesSettled(page); // what the page computes after its curve has ended
   const result = await page.evaluate(async () => {
     const longTasks = [];
     const obs = new PerformanceObserver((l) => l.getEntries().forEach((t) => longTasks.push(Math.round(t.duration))));
