@@ -9,7 +9,7 @@ import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
-import { artifacts, root, useBrowser } from "./harness.mjs";
+import { artifacts, root, useBrowser, layoutSettled, passesSettled, valuesWithin } from "./harness.mjs";
 
 const env = useBrowser();
 
@@ -118,8 +118,10 @@ test("a change of parameter mid-map cancels it: the final map is the new one's",
   assert.ok(changedAt < 1, `the change came while the map computed (at ${changedAt})`);
   await page.waitForFunction(() => window.bristlebotMap.stats().generation === 2);
   await mapReady(page);
-  // Nothing of the old map arrives later (and if it did, it would be dropped, not drawn).
-  await page.waitForTimeout(500);
+  // Nothing of the old map arrives later (and if it did, it would be dropped, not drawn):
+  // what must not happen has no state to wait for, so the map is watched for 500 ms.
+  const seen = await valuesWithin(page, 500, () => [document.getElementById("map").dataset.state, window.bristlebotMap.stats().generation]);
+  assert.deepEqual(seen, [["ready", 2]], "the new map stays ready");
   assert.equal(await page.getAttribute("#map", "data-state"), "ready");
   const stats = await page.evaluate(() => window.bristlebotMap.stats());
   assert.equal(stats.generation, 2);
@@ -136,8 +138,10 @@ test("a change of parameter mid-map cancels it: the final map is the new one's",
 test("the map starts when scrolled into view, keeps its cells when the design moves, reads out and sets a cell", async () => {
   const ctx = await env.open("?debug=1", { viewport: { width: 1280, height: 800 } });
   const { page } = ctx;
-  await page.waitForTimeout(300);
-  assert.equal(await page.getAttribute("#map", "data-state"), "idle", "not computed out of view");
+  // What must not happen (a map computed out of view) has no state to wait for: the map
+  // is watched for 300 ms after the curve is ready, when it would have started.
+  const idle = await valuesWithin(page, 300, () => document.getElementById("map").dataset.state);
+  assert.deepEqual(idle, ["idle"], "not computed out of view");
   await page.$eval("#map", (c) => c.scrollIntoView());
   await mapReady(page);
   const box = await page.$eval("#map", (c) => {
@@ -156,9 +160,9 @@ test("the map starts when scrolled into view, keeps its cells when the design mo
   const [f, alpha] = await page.evaluate(() => [Number(document.getElementById("frequency-value").value), Number(document.getElementById("angle-value").value)]);
   const [fs, as] = [text.match(/^f = ([\d.]+)/)[1], text.match(/α = ([\d.]+)/)[1]];
   assert.ok(Math.abs(f - Number(fs)) < 0.01 && Math.abs(alpha - Number(as)) < 0.01, `${f}, ${alpha} vs ${text}`);
-  await page.waitForTimeout(300);
-  const stats = await page.evaluate(() => window.bristlebotMap.stats());
-  assert.equal(stats.generation, 1, "moving the design within the map keeps its cells");
+  // A new map is what must not happen: watched for 300 ms, its generation must stay.
+  const kept = await valuesWithin(page, 300, () => window.bristlebotMap.stats().generation);
+  assert.deepEqual(kept, [1], "moving the design within the map keeps its cells");
   assert.equal(await page.getAttribute("#map", "data-state"), "ready");
   // A new pair of parameters is a new map, and in the URL.
   await page.selectOption("#map-y", "k");
@@ -176,7 +180,7 @@ test("no long task on the main thread while the map computes", async () => {
   const ctx = await env.open("?debug=1", { viewport: { width: 1280, height: 800 }, reducedMotion: "reduce" });
   const { page } = ctx;
   await page.waitForSelector('#contact-chart[data-state="ready"]', { timeout: 60000 });
-  await page.waitForTimeout(500);
+  await passesSettled(page); // what the page computes after its curve has ended
   const result = await page.evaluate(async () => {
     const sleep = (ms) => new Promise((ok) => setTimeout(ok, ms));
     const longTasks = [];
@@ -204,7 +208,7 @@ test("screenshots of the map at 1280x800 and 390x844, light and dark", async () 
       const { page } = ctx;
       await mapReady(page);
       await page.$eval(".map-panel", (s) => s.scrollIntoView());
-      await page.waitForTimeout(200);
+      await layoutSettled(page, [".map-panel", "#map"]);
       const labels = await page.$eval("#map", (c) => JSON.parse(c.dataset.labels));
       assert.ok(labels.some((l) => l.text.includes("(Hz)")) && labels.some((l) => l.text.includes("(deg)")));
       for (const l of labels) assert.ok(l.x >= 0 && l.y >= 0 && l.x + l.w <= w && l.h >= 12, JSON.stringify(l));
