@@ -1,4 +1,4 @@
-// End-to-end tests of the orbit family around folds (issue 15, item 2): once the full
+// End-to-end tests of the orbit family around folds: once the full
 // curve is complete a worker follows the branches of the soft weakly damped bot across its
 // band (the fold near 7.59 Hz in `#chart[data-folds]`), `#coexistence` names the two
 // stable speeds at 7.65 Hz (the CLI's `point --all-orbits` to 1e-6), and moving f up
@@ -10,7 +10,7 @@ import { nativePoint, relClose, useBrowser } from "./harness.mjs";
 
 const env = useBrowser();
 
-/** The issue's soft weakly damped bot (k 1.5 mN·m, mu 0.5, eta 0.02), the chart on its band. */
+/** A soft weakly damped bot (k 1.5 mN·m, mu 0.5, eta 0.02) with two coexisting orbits, the chart on its band. */
 const soft = (f) => `?k=1.5&mu=0.5&eta=0.02&f=${f}&fmin=6&fmax=10`;
 
 /** Count the branch workers the page starts (window.__branchWorkers). */

@@ -128,7 +128,7 @@ test("ticks: nice steps, fewest digits, a true minus; the legend in the page's n
 
 // The interactive sweep of this bot (found in a random sample) does not converge above
 // about 14 Hz; mu = 50 at eta = 0.7 was the not-converged case before the singular force
-// balance had a name of its own (issue 15): its gap is that boundary, marked as such. The
+// balance had a name of its own: its gap is that boundary, marked as such. The
 // sweep workers' retry pass then solves those points again as the CLI does, which leaves
 // none not converged (tests/e2e/sweep.test.mjs): the gap checked is the chart drawn when
 // the contact pass completed, before the retry (./contact-pass.mjs).

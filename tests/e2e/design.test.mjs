@@ -32,7 +32,7 @@ test("#f-inv-full is the full model's own crossing, as the CLI finds it, with a 
   const el = await page.$eval("#f-inv-full", (e) => ({ value: Number(e.dataset.value), all: JSON.parse(e.dataset.all), text: e.textContent }));
   const cli = native(["inversion", "--eta", "0.3"]);
   // The same root finder on the same brackets: the same crossing to 1e-9 relative (the
-  // refinement's own width), and the issue's 14.53 Hz between the two closed forms.
+  // refinement's own width), and 14.53 Hz between the two closed forms.
   assert.equal(el.all.length, cli.crossings_hz.length);
   assert.ok(relClose(el.value, cli.crossings_hz[0], 1e-9), `${el.value} vs ${cli.crossings_hz[0]}`);
   assert.ok(Math.abs(el.value - 14.53) < 0.005 && el.value > cli.f_inv_hz && el.value < cli.f_inv_loaded_hz);
