@@ -248,8 +248,9 @@ export function urlWritten(page, { timeout = 10000 } = {}) {
 /**
  * Wait until the work the page starts after its full-model curve has ended, for a test that
  * then measures the main thread: the curve and the contact-limit panel ready, no retry,
- * hybrid or hopping pass computing, the sensitivities and the design solve not running;
- * then a few frames for the drawings that follow the last answers.
+ * hybrid or hopping pass computing, the sensitivities computed (or failed) and the design
+ * solve not running; then a few frames for the drawings that follow the last answers. For
+ * the full page (the embed computes no sensitivities: the wait would time out).
  */
 export async function passesSettled(page, { timeout = 60000 } = {}) {
   await page.waitForFunction(() => {
