@@ -1,6 +1,6 @@
 //! `bristlebot map`: the full model's mean velocity over two parameters at once, as CSV.
-//! Parsed here into the two axis specs (`NAME:FROM:TO:POINTS`, checked by the explorer's
-//! map, which the CLI layer does not import) and the bot and drive flags.
+//! Parsed here into the two axis specs (`NAME:FROM:TO:POINTS`, checked by the jobs
+//! layer's map, `jobs::map`, which the parser does not import) and the bot and drive flags.
 
 use super::{CliError, Given, ValueFlag};
 use crate::model::params::{Amplitude, BotUi};

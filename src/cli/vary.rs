@@ -1,8 +1,8 @@
 //! `bristlebot curve --vary NAME --from X --to Y --points N`: the flags of the curve against
 //! any varied parameter (f, k, alpha, L, M, mu or eta) with the others fixed. Parsing only:
-//! the parameter, its range and each point are checked and built by the explorer's
-//! `full_curve::axis_points` (the page's `#x-axis` builds its points the same way), and the
-//! CSV is written by `full_curve::axis_csv`.
+//! the parameter, its range and each point are checked and built by
+//! `jobs::axis::axis_points` (the page's `#x-axis` builds its points the same way), and the
+//! CSV is written by `jobs::axis::axis_csv`.
 
 use super::CliError;
 use crate::model::params::{Amplitude, BotUi};
