@@ -275,10 +275,7 @@ impl Branches {
 
 /// mm/s per unit of normalised w at `f` (1 in normalised units).
 fn unit_factor(bot: &BotParams, f: f64, units: Units) -> f64 {
-    match units {
-        Units::Normalised => 1.0,
-        Units::MmPerS => velocity_scale_mm_s(bot, f),
-    }
+    units.per_normalised_w(bot, f)
 }
 
 /// Reads a record of numbers in order.

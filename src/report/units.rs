@@ -1,5 +1,7 @@
 //! The units in which mean velocities are shown: the paper's normalised w or mm/s.
 
+use crate::model::groups::velocity_scale_mm_s;
+use crate::model::params::BotParams;
 use serde::Serialize;
 
 /// Units of a mean velocity on the charts and in exports. Serialised as the URL's and the
@@ -17,6 +19,15 @@ pub enum Units {
 impl Units {
     /// Both units.
     pub const ALL: [Units; 2] = [Units::Normalised, Units::MmPerS];
+
+    /// A mean velocity in these units per unit of the normalised w, for `bot` at the
+    /// frequency `freq_hz`: 1 in normalised units, eps Omega L chi in mm/s.
+    pub fn per_normalised_w(self, bot: &BotParams, freq_hz: f64) -> f64 {
+        match self {
+            Units::Normalised => 1.0,
+            Units::MmPerS => velocity_scale_mm_s(bot, freq_hz),
+        }
+    }
 
     /// The chart's y-axis title in these units.
     pub fn axis_title(self) -> &'static str {

@@ -5,6 +5,7 @@ use super::*;
 use crate::draw::FullSample;
 use crate::explorer::query::{parse_query, to_query};
 use crate::explorer::AmplitudeMode;
+use crate::jobs::vary::VariedParameter;
 use crate::model::registry::SettingKey;
 
 fn key_of(s: &Settings) -> FullCurveKey {
