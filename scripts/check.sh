@@ -84,7 +84,7 @@ grep -E '^(     Running|test result:)' target/native-tests.log | paste - - | sed
 native_cargo test --release --doc
 
 step "type check of the page's JavaScript (tsc)"
-[ -f tsconfig.json ] && npx tsc --noEmit -p tsconfig.json
+npx tsc --noEmit -p tsconfig.json
 
 step "end-to-end tests (playwright-core, headless Chromium)"
 # One file at a time: the pages compute on both cores (two files at a time made the suite

@@ -59,7 +59,8 @@ setup_bindgen() {
 }
 
 setup_npm() {
-  if [ ! -x node_modules/.bin/wasm-opt ] || [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/axe-core ]; then
+  if [ ! -x node_modules/.bin/wasm-opt ] || [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/axe-core ] ||
+    [ ! -d node_modules/typescript ]; then
     if ! command -v npm >/dev/null 2>&1; then
       say "installing Node.js and npm"
       $SUDO apt-get update -qq && $SUDO apt-get install -y -qq nodejs npm
