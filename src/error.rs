@@ -2,16 +2,8 @@
 
 use std::fmt;
 
-/// A number as a person would write it: plain for ordinary magnitudes, exponent notation
-/// for huge or tiny ones (so 1e308 is not printed with 309 digits).
-pub fn num(v: f64) -> String {
-    let a = v.abs();
-    if v.is_finite() && a != 0.0 && !(1e-4..1e7).contains(&a) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
+/// A number as a person would write it (see [`crate::model::format::plain`]).
+pub use crate::model::format::plain as num;
 
 /// A physical parameter that failed validation, or a set of parameters that has no valid
 /// model (the bristles collapse under the body's weight).

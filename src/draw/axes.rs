@@ -121,12 +121,7 @@ impl XQuantity {
         if self.is_frequency() {
             return format!("{v:.2} Hz");
         }
-        let digits = if v == 0.0 || !v.is_finite() {
-            0
-        } else {
-            (2 - v.abs().log10().floor() as i32).clamp(0, 6) as usize
-        };
-        let number = super::ticks::format_number(v, digits);
+        let number = crate::model::format::chart_significant(v, 3, 6);
         match self.unit {
             "" => number,
             "°" => format!("{number}°"),

@@ -2,8 +2,8 @@
 //! digits that tell the ticks apart (no trailing zeros, a true minus sign), and a power of
 //! ten moved into the axis title when the numbers would get long.
 
-/// The minus sign used on ticks (U+2212), not the hyphen.
-pub const MINUS: char = '\u{2212}';
+use crate::model::format::chart_number;
+pub use crate::model::format::MINUS;
 
 /// Ticks of one axis: the values, in axis units, and the step between them.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,23 +64,9 @@ pub fn step_decimals(step: f64) -> usize {
     (-(step.log10() + 1e-9).floor()).clamp(0.0, 15.0) as usize
 }
 
-/// `v` with `decimals` places, trailing zeros (and a trailing point) removed, "-0" shown
-/// as "0" and a negative sign written as U+2212.
-pub fn format_number(v: f64, decimals: usize) -> String {
-    let mut s = format!("{v:.decimals$}");
-    if s.contains('.') {
-        while s.ends_with('0') {
-            s.pop();
-        }
-        if s.ends_with('.') {
-            s.pop();
-        }
-    }
-    if s == "-0" {
-        s = "0".to_string();
-    }
-    s.replace('-', &MINUS.to_string())
-}
+/// A chart label with `decimals` places: [`crate::model::format::chart_number`], under
+/// the name the drawings used before it moved there.
+pub use crate::model::format::chart_number as format_number;
 
 /// A power of ten taken out of an axis's numbers so that they stay short.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -140,7 +126,7 @@ pub fn tick_labels(ticks: &Ticks, exponent: AxisExponent) -> Vec<String> {
     ticks
         .values
         .iter()
-        .map(|v| format_number(v / factor, decimals))
+        .map(|v| chart_number(v / factor, decimals))
         .collect()
 }
 

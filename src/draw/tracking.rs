@@ -8,8 +8,9 @@ use super::layout::{
     beside_line, draw_key, draw_measured, flow_key, measure, rows, text_key_items, KeyItem,
     LabelBox, Labels, Mark, Rect, RichText,
 };
-use super::ticks::{format_number, AxisExponent};
+use super::ticks::AxisExponent;
 use super::{ChartError, ChartStyle, Pen};
+use crate::model::format::chart_significant;
 
 /// Dash length of the drift line (CSS px; the gaps are those of every dashed line).
 const DRIFT_DASH_PX: f64 = 7.0;
@@ -57,12 +58,7 @@ fn lane_colour(pen: &Pen, i: usize) -> RGBColor {
 
 /// A speed or a time with three significant digits and a true minus sign.
 fn short(v: f64) -> String {
-    let digits = if v == 0.0 || !v.is_finite() {
-        0
-    } else {
-        (2 - v.abs().log10().floor() as i32).clamp(0, 9) as usize
-    };
-    format_number(v, digits)
+    chart_significant(v, 3, 9)
 }
 
 /// Draw `tracking` filling `area`: a key above the plot, then the shaker's line at 0, each

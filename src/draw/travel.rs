@@ -12,8 +12,8 @@
 use super::animation::{draw_bot, BotMotion, Stage, BODY_HEIGHT_MM, BODY_LENGTH_MM};
 use super::layout::{draw_key, flow_key, measure, text_key_items, Key, LabelBox, Labels, Rect};
 use super::layout::{draw_measured, RichText};
-use super::ticks::format_number;
 use super::{ChartError, ChartStyle, Pen};
+use crate::model::format;
 use crate::report::tracking::TrackingLane;
 use glam::DVec2;
 use plotters::coord::Shift;
@@ -323,7 +323,7 @@ fn status_text(overlay: &TravelOverlay) -> String {
 /// its significant digits when below 10.
 fn format_factor(v: f64) -> String {
     if v < 10.0 {
-        return format_number(v, 1);
+        return format::chart_number(v, 1);
     }
     let digits = format!("{:.0}", v);
     let mut out = String::new();
@@ -338,7 +338,7 @@ fn format_factor(v: f64) -> String {
 
 /// A lane's header: its frequency, direction and speed, and the odometer.
 fn lane_text(lane: &Lane, clock: &TravelClock) -> String {
-    let f = format_number(lane.motion.freq_hz(), 2);
+    let f = format::chart_number(lane.motion.freq_hz(), 2);
     match lane.speed_mm_s {
         Ok(v) => {
             let (arrow, word) = if v >= 0.0 {
@@ -359,18 +359,12 @@ fn lane_text(lane: &Lane, clock: &TravelClock) -> String {
     }
 }
 
-/// `v` to `digits` significant digits, without trailing zeros.
+/// `v` to `digits` significant digits, without trailing zeros ("0" when not finite).
 fn significant(v: f64, digits: i32) -> String {
     if v == 0.0 || !v.is_finite() {
         return "0".to_string();
     }
-    let decimals = (digits - 1 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
-    let s = format!("{v:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
+    format::trimmed(v, format::significant_decimals(v, digits, 12))
 }
 
 /// A signed distance (mm or m) with a true minus sign.

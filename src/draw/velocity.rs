@@ -140,15 +140,6 @@ fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// The decimals that show `v` to `digits` significant figures (none for zero or a
-/// non-finite value, at most six).
-fn significant_decimals(v: f64, digits: i32) -> usize {
-    if v == 0.0 || !v.is_finite() {
-        return 0;
-    }
-    (digits - 1 - v.abs().log10().floor() as i32).clamp(0, 6) as usize
-}
-
 /// Where the paper's curve leaves the velocity axis `y_range`: the runs of its frequency
 /// grid outside it, merged into (from, to) spans, and its farthest value; None when it
 /// stays on the scale.
@@ -1107,8 +1098,8 @@ fn gap_notes(data: &ChartData, show: &ModelsShown, y_range: (f64, f64)) -> Vec<S
             if x.is_frequency() {
                 format!(
                     "{}–{} Hz",
-                    super::ticks::format_number(data.f_min_hz, 3),
-                    super::ticks::format_number(data.f_max_hz, 3)
+                    crate::model::format::chart_number(data.f_min_hz, 3),
+                    crate::model::format::chart_number(data.f_max_hz, 3)
                 )
             } else {
                 x.span_text(data.f_min_hz, data.f_max_hz)
@@ -1141,7 +1132,7 @@ fn paper_note(
         "The paper's asymptotic formula leaves the scale at {at}{wher} (clipped; it reaches \
          {}{}): at this amplitude it is far outside its small-η validity, so the scale follows \
          the other curves.",
-        super::ticks::format_number(farthest, significant_decimals(farthest, 3)),
+        crate::model::format::chart_significant(farthest, 3, 6),
         data.units.suffix()
     ))
 }

@@ -195,7 +195,7 @@ pub fn axis_csv_units(parameter: VariedParameter) -> String {
 
 /// One CSV row of a curve against a parameter: its value, then the report's row.
 pub fn axis_csv_row(value: f64, report: &PointReport) -> String {
-    format!("{value},{}", report.csv_row())
+    format!("{},{}", crate::model::format::csv(value), report.csv_row())
 }
 
 /// Why a curve against a parameter cannot be made, for `bristlebot curve --vary`.

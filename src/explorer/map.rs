@@ -401,11 +401,11 @@ impl MapCell {
 
     /// One CSV row in the order of [`MapSpec::csv_header`]; missing values are empty.
     pub fn csv_row(&self) -> String {
-        let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+        use crate::model::format::{csv, csv_opt as opt};
         format!(
             "{},{},{},{},{},{}",
-            self.x,
-            self.y,
+            csv(self.x),
+            csv(self.y),
             opt(self.mean_w),
             opt(self.mean_velocity_mm_s),
             opt(self.n_min),
@@ -721,7 +721,7 @@ pub struct MapReadout {
 
 /// A number for a read-out: four significant digits.
 fn readout_number(v: f64) -> String {
-    crate::explorer::format::significant(v, 4)
+    crate::model::format::significant(v, 4)
 }
 
 impl MapGrid {

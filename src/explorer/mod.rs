@@ -5,7 +5,6 @@
 pub mod branches;
 pub mod current_hybrid;
 pub mod current_retry;
-pub mod format;
 pub mod full_curve;
 pub mod hopping;
 pub mod map;
@@ -17,7 +16,7 @@ pub mod session;
 pub mod settings;
 pub mod vary;
 
-pub use format::speak_speed;
+pub use crate::model::format::speak_speed;
 pub use full_curve::{
     axis_csv, axis_points, AxisError, AxisGap, FullCurve, FullCurveError, FullCurveKey,
     FullPointRecord, ParameterAxis, SweepShare,

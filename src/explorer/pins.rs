@@ -12,12 +12,12 @@
 //! registry; the held amplitude as `eta` or `A`; `default` for the defaults themselves):
 //! `pin=k:2.5,alpha:40;M:12,A:0.05`.
 
-use super::format::field_text;
 use super::full_curve::{FullCurve, FullCurveError, FullCurveKey};
 use super::query::quote;
 use super::settings::{AmplitudeMode, Settings};
 use crate::draw::FullSample;
 use crate::error::ParamError;
+use crate::model::format::field_text;
 use crate::model::registry::SettingKey;
 use crate::report::Units;
 use std::fmt;
@@ -416,10 +416,10 @@ impl Pins {
                 p.curve.progress().1
             ));
             for r in p.curve.reports() {
-                let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+                use crate::model::format::{csv, csv_opt as opt};
                 out.push_str(&format!(
                     "{number},{},{},{},{}\n",
-                    r.f_hz,
+                    csv(r.f_hz),
                     opt(r.full.mean_w),
                     opt(r.full.mean_velocity_mm_s),
                     r.full.status

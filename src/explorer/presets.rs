@@ -2,8 +2,8 @@
 //! experimental bands belong to that bot alone), and what changed since a preset was
 //! chosen (its note no longer applies then).
 
-use super::format::field_text;
 use super::settings::Settings;
+use crate::model::format::field_text;
 use crate::model::params::BotParams;
 use crate::model::registry::{SettingKey, SETTINGS};
 

@@ -9,7 +9,6 @@
 //! f or, with [`Session::set_x`], against another parameter (the page's `#x-axis`), whose
 //! current value then only moves the marker as f does.
 
-use super::format::significant;
 use super::full_curve::{FullCurve, FullCurveError, FullCurveKey, ParameterAxis};
 use super::readouts::{HoverStatus, HoverValues, Readouts};
 use super::settings::{eta_from_a, AmplitudeMode, Settings};
@@ -21,6 +20,7 @@ use crate::draw::time_series::TimeSeries;
 use crate::draw::{ChartData, FullSample};
 use crate::error::ParamError;
 use crate::model::asymptotic::w_star;
+use crate::model::format::significant;
 use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::loaded::w_star_loaded;
 use crate::model::params::{Amplitude, BotParams, Drive};

@@ -364,18 +364,18 @@ pub const CSV_HEADER: &str =
 impl PointReport {
     /// One CSV row in the order of [`CSV_HEADER`]; values without a number are empty.
     pub fn csv_row(&self) -> String {
-        let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+        use crate::model::format::{csv, csv_opt as opt};
         format!(
             "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            self.f_hz,
-            self.eta,
-            self.amplitude_mm,
-            self.w_star,
-            self.w_star_loaded,
+            csv(self.f_hz),
+            csv(self.eta),
+            csv(self.amplitude_mm),
+            csv(self.w_star),
+            csv(self.w_star_loaded),
             opt(self.full.mean_w),
             opt(self.full.mean_velocity_mm_s),
-            self.w_star_velocity_mm_s,
-            self.w_star_loaded_velocity_mm_s,
+            csv(self.w_star_velocity_mm_s),
+            csv(self.w_star_loaded_velocity_mm_s),
             opt(self.full.n_min),
             self.full.contact,
             self.full.status,

@@ -67,16 +67,15 @@ impl HybridReport {
     /// The appended CSV cells in the order of [`HybridReport::CSV_COLUMNS`] (empty where
     /// null).
     pub fn csv_cells(&self) -> String {
-        let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
         format!(
             "{},{},{},{},{}",
             self.regime.map(Regime::as_str).unwrap_or_default(),
-            opt(self.flight_fraction),
+            crate::model::format::csv_opt(self.flight_fraction),
             self.period_multiple
                 .map(|m| m.to_string())
                 .unwrap_or_default(),
-            opt(self.regime_mean_w),
-            opt(self.regime_mean_velocity_mm_s),
+            crate::model::format::csv_opt(self.regime_mean_w),
+            crate::model::format::csv_opt(self.regime_mean_velocity_mm_s),
         )
     }
 }

@@ -232,7 +232,7 @@ pub fn sweep_record_length() -> usize {
 pub fn sweep_record_indices(records: &[f64]) -> Vec<u32> {
     records
         .chunks_exact(FullPointRecord::LEN)
-        .map(|r| FullPointRecord::grid_index_of(r))
+        .map(FullPointRecord::grid_index_of)
         .collect()
 }
 
@@ -955,12 +955,7 @@ fn chart_style(scale: f64, dark: bool, compact: bool) -> crate::draw::ChartStyle
 
 /// A number for a caption: four significant digits at most, no trailing zeros.
 fn short(v: f64) -> String {
-    let digits = if v == 0.0 || !v.is_finite() {
-        0
-    } else {
-        (3 - v.abs().log10().floor() as i32).clamp(0, 8) as usize
-    };
-    crate::draw::ticks::format_number(v, digits)
+    crate::model::format::chart_significant(v, 4, 8)
 }
 
 /// Text boxes of a drawing, for JSON.

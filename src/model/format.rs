@@ -1,6 +1,43 @@
-//! Numbers as the page shows them. Every read-out's text is made here (the page's script
-//! only puts these strings into the DOM), with the rules of JavaScript's `toPrecision`,
-//! `toExponential` and `toFixed` that the page used before.
+//! Numbers as text: the one formatter of the crate, for CSV cells, CLI and error
+//! messages, the page's read-outs and the charts' labels.
+//!
+//! Each purpose has its own named function, and all of them are built on the same few
+//! rules, so that two outputs that show a number the same way share the code:
+//!
+//! | purpose | function | 0.0000123456 | -1234.5 |
+//! |---|---|---|---|
+//! | CSV cell, shortest text that reads back the same `f64` | [`csv`] | `0.0000123456` | `-1234.5` |
+//! | messages (errors, CLI), exponent outside 1e-4 to 1e7 | [`plain`] | `1.23456e-5` | `-1234.5` |
+//! | read-outs, `digits` significant (JavaScript's `toPrecision` rules) | [`significant`] | `1.23e-5` | `-1.23e+3` |
+//! | a setting's number field, six significant digits | [`field_text`] | `0.0000123456` | `-1234.5` |
+//! | chart labels, `decimals` places, trailing zeros dropped, U+2212 minus | [`chart_number`] | | `−1234.5` |
+//!
+//! (with `digits` = 3 and `decimals` = 1 where they apply).
+
+/// The minus sign of chart labels (U+2212), wider than a hyphen.
+pub const MINUS: char = '\u{2212}';
+
+/// A CSV cell: the shortest text that reads back as the same `f64` (Rust's `Display`),
+/// every digit there is.
+pub fn csv(v: f64) -> String {
+    v.to_string()
+}
+
+/// A CSV cell that may be empty: [`csv`] of the value, nothing for `None`.
+pub fn csv_opt(v: Option<f64>) -> String {
+    v.map(csv).unwrap_or_default()
+}
+
+/// A number as a person would write it in a sentence: [`csv`] for ordinary magnitudes,
+/// exponent notation for huge or tiny ones (so 1e308 is not printed with 309 digits).
+pub fn plain(v: f64) -> String {
+    let a = v.abs();
+    if v.is_finite() && a != 0.0 && !(1e-4..1e7).contains(&a) {
+        format!("{v:e}")
+    } else {
+        csv(v)
+    }
+}
 
 /// `v` with `digits` significant digits, exponent notation outside 1e-3 to 1e5; "–" when
 /// not finite.
@@ -53,13 +90,12 @@ pub fn field_text(v: f64) -> String {
         return String::new();
     }
     let rounded: f64 = precision(v, 6).parse().unwrap_or(v);
-    format!("{}", rounded + 0.0)
+    csv(rounded + 0.0)
 }
 
 /// A frequency with at most two decimals, trailing zeros dropped ("21", "17.5").
 pub fn frequency_text(f: f64) -> String {
-    let s = format!("{f:.2}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
+    trim_zeros(format!("{f:.2}"))
 }
 
 /// A speed's magnitude with two significant digits (at least two decimals), as people
@@ -72,6 +108,48 @@ pub fn speak_speed(v: f64) -> String {
         let digits = (1 - a.log10().floor() as i32).clamp(2, 12) as usize;
         format!("{a:.digits$}")
     }
+}
+
+/// The decimals that show `v` to `digits` significant digits, at most `max_decimals`
+/// (none for zero or a non-finite value).
+pub fn significant_decimals(v: f64, digits: i32, max_decimals: usize) -> usize {
+    if v == 0.0 || !v.is_finite() {
+        return 0;
+    }
+    (digits - 1 - v.abs().log10().floor() as i32).clamp(0, max_decimals as i32) as usize
+}
+
+/// `v` with `decimals` places and the trailing zeros (and a trailing point) dropped,
+/// with a hyphen-minus.
+pub fn trimmed(v: f64, decimals: usize) -> String {
+    trim_zeros(format!("{v:.decimals$}"))
+}
+
+/// A chart label: `v` with `decimals` places, trailing zeros (and a trailing point)
+/// dropped, "-0" shown as "0" and a negative sign written as [`MINUS`].
+pub fn chart_number(v: f64, decimals: usize) -> String {
+    let s = trimmed(v, decimals);
+    let s = if s == "-0" { "0".to_string() } else { s };
+    s.replace('-', &MINUS.to_string())
+}
+
+/// A chart label with `digits` significant digits, at most `max_decimals` places
+/// ([`chart_number`] with [`significant_decimals`]).
+pub fn chart_significant(v: f64, digits: i32, max_decimals: usize) -> String {
+    chart_number(v, significant_decimals(v, digits, max_decimals))
+}
+
+/// `s` without the trailing zeros of its fraction, nor a point left at the end.
+fn trim_zeros(mut s: String) -> String {
+    if s.contains('.') {
+        while s.ends_with('0') {
+            s.pop();
+        }
+        if s.ends_with('.') {
+            s.pop();
+        }
+    }
+    s
 }
 
 /// Rust's rounded scientific form of `v`: mantissa text and decimal exponent.
@@ -122,5 +200,23 @@ mod tests {
         assert_eq!(speak_speed(0.0123), "0.012");
         assert_eq!(speak_speed(2.345), "2.35");
         assert_eq!(speak_speed(0.000456), "0.00046");
+    }
+
+    #[test]
+    fn the_table_of_the_module_doc_holds() {
+        let (small, negative) = (0.0000123456, -1234.5);
+        assert_eq!(csv(small), "0.0000123456");
+        assert_eq!(csv(negative), "-1234.5");
+        assert_eq!(plain(small), "1.23456e-5");
+        assert_eq!(plain(negative), "-1234.5");
+        assert_eq!(plain(1e308), "1e308");
+        assert_eq!(significant(small, 3), "1.23e-5");
+        assert_eq!(significant(negative, 3), "-1.23e+3");
+        assert_eq!(field_text(small), "0.0000123456");
+        assert_eq!(chart_number(negative, 1), "−1234.5");
+        assert_eq!(chart_number(-0.001, 1), "0");
+        assert_eq!(chart_significant(0.12812, 3, 6), "0.128");
+        assert_eq!(trimmed(2.50, 2), "2.5");
+        assert_eq!(csv_opt(None), "");
     }
 }
