@@ -2,8 +2,8 @@
 
 use std::fmt;
 
-/// A number as a person would write it (see [`crate::model::format::plain`]).
-pub use crate::model::format::plain as num;
+/// A number as a person would write it (see [`crate::format::plain`]).
+pub use crate::format::plain as num;
 
 /// A physical parameter that failed validation, or a set of parameters that has no valid
 /// model (the bristles collapse under the body's weight).

@@ -6,6 +6,8 @@
 //!
 //! - [`model`]: parameters, dimensionless groups, the paper's asymptotic w* and f_inv, the
 //!   loaded-equilibrium linearisation, the full model's right-hand side;
+//! - [`error`] and [`mod@format`], below every layer: the typed errors, and the one number
+//!   formatter (CSV cells, messages, read-outs, chart labels);
 //! - `numerics` (crate-private): Fourier grids, LU, complex numbers, RK4;
 //! - [`orbit`]: the full model's periodic orbit (collocation, checked by shooting), the
 //!   contact limit;
@@ -26,6 +28,7 @@ pub mod cli;
 pub mod draw;
 pub mod error;
 pub mod explorer;
+pub mod format;
 pub mod model;
 pub(crate) mod numerics;
 pub mod orbit;

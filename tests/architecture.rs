@@ -182,17 +182,19 @@ fn no_import_cycle_between_source_files() {
 
 #[test]
 fn layers_depend_only_downward() {
-    // model < orbit < report < draw < explorer < wasm; numerics below all; cli beside explorer.
+    // model < orbit < report < draw < explorer < wasm; format < error < numerics below all;
+    // cli beside explorer.
     let rank = |m: &ModulePath| match m.first().map(String::as_str) {
-        Some("error") => 0,
-        Some("numerics") => 1,
-        Some("model") => 2,
-        Some("orbit") => 3,
-        Some("report") => 4,
-        Some("draw") => 5,
-        Some("explorer" | "cli") => 6,
-        Some("wasm") => 7,
-        _ => 8,
+        Some("format") => 0,
+        Some("error") => 1,
+        Some("numerics") => 2,
+        Some("model") => 3,
+        Some("orbit") => 4,
+        Some("report") => 5,
+        Some("draw") => 6,
+        Some("explorer" | "cli") => 7,
+        Some("wasm") => 8,
+        _ => 9,
     };
     for (module, deps) in import_graph() {
         for d in deps {

@@ -1,9 +1,10 @@
 //! The CLI's help text, from the settings registry.
 
-use crate::model::registry::{SettingKey, FREQUENCY};
+use crate::model::registry::{Part, SettingKey, FREQUENCY, SETTINGS};
 use crate::report::sweep::MAX_SWEEP_POINTS;
 
-/// The bot and drive flags, in the order the help lists them.
+/// The bot and drive flags the help lists first, in this order; any other setting of the
+/// bot or the drive with a CLI flag follows them in registry order.
 const HELP_ORDER: [SettingKey; 9] = [
     SettingKey::Mass,
     SettingKey::Length,
@@ -58,6 +59,7 @@ fn setting_line(key: SettingKey) -> String {
         SettingKey::Eta | SettingKey::Amplitude => {
             "one of --eta / --amplitude-mm is required".to_string()
         }
+        _ if setting.optional => "optional, absent by default".to_string(),
         _ => format!("default {}", spec.default),
     };
     let unit = if spec.unit.is_empty() {
@@ -77,7 +79,11 @@ fn setting_line(key: SettingKey) -> String {
 /// The help text: every flag with its unit, range and default.
 pub fn help() -> String {
     let mut s = String::from(USAGE);
-    for key in HELP_ORDER {
+    let others = SETTINGS
+        .iter()
+        .filter(|x| x.part != Part::Chart && x.cli_flag.is_some() && !HELP_ORDER.contains(&x.key))
+        .map(|x| x.key);
+    for key in HELP_ORDER.into_iter().chain(others) {
         s.push_str(&setting_line(key));
     }
     s.push_str(&format!(

@@ -495,7 +495,7 @@ impl Given {
                     value: f_max,
                     min: f_min,
                     max: FREQUENCY.max,
-                    unit: "Hz",
+                    unit: FREQUENCY.unit,
                 },
             });
         }

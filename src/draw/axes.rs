@@ -4,6 +4,7 @@
 use super::layout::{draw_measured, draw_rotated, measure, Labels, Measured, Rect, RichText};
 use super::ticks::{nice_ticks, tick_labels, AxisExponent, Ticks};
 use super::{ChartError, Pen};
+use crate::model::registry::SettingKey;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -84,12 +85,18 @@ pub struct XQuantity {
 
 impl XQuantity {
     /// The shaker frequency f (Hz), the default axis.
-    pub const FREQUENCY: XQuantity = XQuantity {
-        symbol: "f",
-        unit: "Hz",
-        name: "shaker frequency",
-        short_name: "frequency",
-    };
+    pub const FREQUENCY: XQuantity = XQuantity::of(SettingKey::Frequency);
+
+    /// The axis of setting `key`, named as the registry names it.
+    pub const fn of(key: SettingKey) -> XQuantity {
+        let setting = key.setting();
+        XQuantity {
+            symbol: setting.symbol,
+            unit: setting.unit_sign,
+            name: setting.name,
+            short_name: setting.short_name,
+        }
+    }
 
     /// Whether this is the frequency axis.
     pub fn is_frequency(&self) -> bool {
@@ -121,12 +128,8 @@ impl XQuantity {
         if self.is_frequency() {
             return format!("{v:.2} Hz");
         }
-        let number = crate::model::format::chart_significant(v, 3, 6);
-        match self.unit {
-            "" => number,
-            "°" => format!("{number}°"),
-            unit => format!("{number} {unit}"),
-        }
+        let number = crate::format::chart_significant(v, 3, 6);
+        crate::model::registry::with_unit_sign(&number, self.unit)
     }
 
     /// A range of values in a sentence: "41.200–43.500 Hz" (one value when both agree).

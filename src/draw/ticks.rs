@@ -2,8 +2,8 @@
 //! digits that tell the ticks apart (no trailing zeros, a true minus sign), and a power of
 //! ten moved into the axis title when the numbers would get long.
 
-use crate::model::format::chart_number;
-pub use crate::model::format::MINUS;
+use crate::format::chart_number;
+pub use crate::format::MINUS;
 
 /// Ticks of one axis: the values, in axis units, and the step between them.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,9 +64,9 @@ pub fn step_decimals(step: f64) -> usize {
     (-(step.log10() + 1e-9).floor()).clamp(0.0, 15.0) as usize
 }
 
-/// A chart label with `decimals` places: [`crate::model::format::chart_number`], under
+/// A chart label with `decimals` places: [`crate::format::chart_number`], under
 /// the name the drawings used before it moved there.
-pub use crate::model::format::chart_number as format_number;
+pub use crate::format::chart_number as format_number;
 
 /// A power of ten taken out of an axis's numbers so that they stay short.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -10,7 +10,7 @@ use super::layout::{
 };
 use super::ticks::AxisExponent;
 use super::{ChartError, ChartStyle, Pen};
-use crate::model::format::chart_significant;
+use crate::format::chart_significant;
 
 /// Dash length of the drift line (CSS px; the gaps are those of every dashed line).
 const DRIFT_DASH_PX: f64 = 7.0;

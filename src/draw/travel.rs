@@ -13,7 +13,7 @@ use super::animation::{draw_bot, BotMotion, Stage, BODY_HEIGHT_MM, BODY_LENGTH_M
 use super::layout::{draw_key, flow_key, measure, text_key_items, Key, LabelBox, Labels, Rect};
 use super::layout::{draw_measured, RichText};
 use super::{ChartError, ChartStyle, Pen};
-use crate::model::format;
+use crate::format;
 use crate::report::tracking::TrackingLane;
 use glam::DVec2;
 use plotters::coord::Shift;

@@ -1098,8 +1098,8 @@ fn gap_notes(data: &ChartData, show: &ModelsShown, y_range: (f64, f64)) -> Vec<S
             if x.is_frequency() {
                 format!(
                     "{}–{} Hz",
-                    crate::model::format::chart_number(data.f_min_hz, 3),
-                    crate::model::format::chart_number(data.f_max_hz, 3)
+                    crate::format::chart_number(data.f_min_hz, 3),
+                    crate::format::chart_number(data.f_max_hz, 3)
                 )
             } else {
                 x.span_text(data.f_min_hz, data.f_max_hz)
@@ -1132,7 +1132,7 @@ fn paper_note(
         "The paper's asymptotic formula leaves the scale at {at}{wher} (clipped; it reaches \
          {}{}): at this amplitude it is far outside its small-η validity, so the scale follows \
          the other curves.",
-        crate::model::format::chart_significant(farthest, 3, 6),
+        crate::format::chart_significant(farthest, 3, 6),
         data.units.suffix()
     ))
 }

@@ -778,7 +778,7 @@ fn coexistence_text(speeds: &[f64], shown: Option<usize>, continued: bool) -> St
     };
     let list: Vec<String> = speeds
         .iter()
-        .map(|v| format!("{} mm/s", crate::model::format::significant(*v, 3)))
+        .map(|v| format!("{} mm/s", crate::format::significant(*v, 3)))
         .collect();
     let which = match shown {
         Some(0) => " (the slower)".to_string(),

@@ -85,30 +85,24 @@ impl ParameterAxis {
     /// The axis of `parameter` over its slider range (the whole valid range without a
     /// slider) for `settings`.
     pub fn of(settings: &Settings, parameter: VariedParameter) -> Self {
-        let setting = parameter.key().setting();
-        let range = setting
-            .slider
-            .map_or((setting.range.min, setting.range.max), |s| (s.min, s.max));
         ParameterAxis::new(
             parameter,
             settings.bot_ui(),
             settings.freq_hz(),
             settings.amplitude(),
-            range,
+            parameter.key().setting().page_range(),
         )
     }
 
     /// Put `value` where the varied parameter goes.
     fn set(&mut self, value: f64) {
-        let ui = &mut self.base;
-        match self.parameter {
-            VariedParameter::Stiffness => ui.stiffness_mnm = value,
-            VariedParameter::Angle => ui.alpha_deg = value,
-            VariedParameter::Length => ui.length_mm = value,
-            VariedParameter::Mass => ui.mass_g = value,
-            VariedParameter::Friction => ui.mu = value,
-            VariedParameter::Eta => self.amplitude = Amplitude::Eta(value),
-            VariedParameter::Frequency => self.freq_hz = value,
+        let key = self.parameter.key();
+        let mut drive = Drive {
+            freq_hz: self.freq_hz,
+            amplitude: self.amplitude,
+        };
+        if !self.base.set(key, value) && drive.set(key, value) {
+            (self.freq_hz, self.amplitude) = (drive.freq_hz, drive.amplitude);
         }
     }
 
@@ -195,7 +189,7 @@ pub fn axis_csv_units(parameter: VariedParameter) -> String {
 
 /// One CSV row of a curve against a parameter: its value, then the report's row.
 pub fn axis_csv_row(value: f64, report: &PointReport) -> String {
-    format!("{},{}", crate::model::format::csv(value), report.csv_row())
+    format!("{},{}", crate::format::csv(value), report.csv_row())
 }
 
 /// Why a curve against a parameter cannot be made, for `bristlebot curve --vary`.

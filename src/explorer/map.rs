@@ -22,7 +22,7 @@ use crate::explorer::query::to_query;
 use crate::explorer::settings::Settings;
 use crate::explorer::vary::{settings_at, ParameterRange, VariedParameter, VaryError};
 use crate::model::params::{Amplitude, BotUi};
-use crate::model::registry::SettingKey;
+use crate::model::registry::{MapRange, SettingKey};
 use crate::report::point::{BotSummary, FullStatus, PointReport};
 use crate::report::sweep::{SweepJob, SweepPoint};
 use crate::report::Units;
@@ -256,8 +256,8 @@ impl MapSpec {
     }
 }
 
-/// The range the page maps a parameter over, `points` points: the chart's frequency range
-/// for f; for the others a range around the paper's prototype that shows the inversion
+/// The range the page maps a parameter over, `points` points: the registry's map range,
+/// that is the chart's frequency range for f; for the others a range around the paper's prototype that shows the inversion
 /// and the limits of the model (collapse at small k and large M or L, contact loss at
 /// large eta).
 pub fn page_range(
@@ -265,14 +265,11 @@ pub fn page_range(
     settings: &Settings,
     points: usize,
 ) -> ParameterRange {
-    let (from, to) = match parameter {
-        VariedParameter::Frequency => (settings.f_min_hz, settings.f_max_hz),
-        VariedParameter::Stiffness => (1.0, 20.0),
-        VariedParameter::Angle => (10.0, 60.0),
-        VariedParameter::Length => (2.0, 20.0),
-        VariedParameter::Mass => (2.0, 40.0),
-        VariedParameter::Friction => (0.5, 20.0),
-        VariedParameter::Eta => (0.02, 0.6),
+    let setting = parameter.key().setting();
+    let (from, to) = match setting.map_range {
+        Some(MapRange::Between(from, to)) => (from, to),
+        Some(MapRange::ChartFrequencies) => (settings.f_min_hz, settings.f_max_hz),
+        None => setting.page_range(),
     };
     let points = points.clamp(2, crate::explorer::vary::POINTS_RANGE.1);
     ParameterRange::new(parameter, from, to, points).unwrap_or(ParameterRange {
@@ -401,7 +398,7 @@ impl MapCell {
 
     /// One CSV row in the order of [`MapSpec::csv_header`]; missing values are empty.
     pub fn csv_row(&self) -> String {
-        use crate::model::format::{csv, csv_opt as opt};
+        use crate::format::{csv, csv_opt as opt};
         format!(
             "{},{},{},{},{},{}",
             csv(self.x),
@@ -623,24 +620,7 @@ impl MapGrid {
 
 /// The axis titles of a mapped parameter, longest first, with its unit.
 pub fn axis_titles(parameter: VariedParameter) -> Vec<String> {
-    let (long, short, symbol) = match parameter {
-        VariedParameter::Frequency => ("shaker frequency", "frequency", "f"),
-        VariedParameter::Stiffness => ("bristle stiffness", "stiffness", "k"),
-        VariedParameter::Angle => ("bristle angle", "angle", "α"),
-        VariedParameter::Length => ("bristle length", "length", "L"),
-        VariedParameter::Mass => ("body mass", "mass", "M"),
-        VariedParameter::Friction => ("friction coefficient", "friction", "μ"),
-        VariedParameter::Eta => ("shaker acceleration", "acceleration", "η"),
-    };
-    let unit = match parameter.unit() {
-        "" => String::new(),
-        u => format!(" ({u})"),
-    };
-    vec![
-        format!("{long} {symbol}{unit}"),
-        format!("{short} {symbol}{unit}"),
-        format!("{symbol}{unit}"),
-    ]
+    parameter.key().setting().map_titles()
 }
 
 impl MapGrid {
@@ -721,7 +701,7 @@ pub struct MapReadout {
 
 /// A number for a read-out: four significant digits.
 fn readout_number(v: f64) -> String {
-    crate::model::format::significant(v, 4)
+    crate::format::significant(v, 4)
 }
 
 impl MapGrid {
@@ -733,8 +713,7 @@ impl MapGrid {
         }
         let (x, y) = (self.spec.x.values()[ix], self.spec.y.values()[iy]);
         let coordinate = |r: &ParameterRange, v: f64| {
-            let symbol = axis_titles(r.parameter).pop().unwrap_or_default();
-            let symbol = symbol.split(' ').next().unwrap_or("").to_string();
+            let symbol = r.parameter.key().setting().symbol;
             match r.parameter.unit() {
                 "" => format!("{symbol} = {}", readout_number(v)),
                 u => format!("{symbol} = {} {u}", readout_number(v)),

@@ -16,7 +16,7 @@ pub mod session;
 pub mod settings;
 pub mod vary;
 
-pub use crate::model::format::speak_speed;
+pub use crate::format::speak_speed;
 pub use full_curve::{
     axis_csv, axis_points, AxisError, AxisGap, FullCurve, FullCurveError, FullCurveKey,
     FullPointRecord, ParameterAxis, SweepShare,

@@ -17,7 +17,7 @@ use super::query::quote;
 use super::settings::{AmplitudeMode, Settings};
 use crate::draw::FullSample;
 use crate::error::ParamError;
-use crate::model::format::field_text;
+use crate::format::field_text;
 use crate::model::registry::SettingKey;
 use crate::report::Units;
 use std::fmt;
@@ -243,23 +243,6 @@ pub fn pin_token(settings: &Settings) -> String {
     }
 }
 
-/// How a setting is named in a pin's legend entry: its symbol and unit.
-fn symbol(key: SettingKey) -> (&'static str, &'static str) {
-    match key {
-        SettingKey::Stiffness => ("k", " mN·m"),
-        SettingKey::Angle => ("α", "°"),
-        SettingKey::Length => ("L", " mm"),
-        SettingKey::Mass => ("M", " g"),
-        SettingKey::Friction => ("μ", " s/m"),
-        SettingKey::Gravity => ("g", " m/s²"),
-        SettingKey::Eta => ("η", ""),
-        SettingKey::Amplitude => ("A", " mm"),
-        SettingKey::Frequency => ("f", " Hz"),
-        SettingKey::ChartMinFrequency => ("f min", " Hz"),
-        SettingKey::ChartMaxFrequency => ("f max", " Hz"),
-    }
-}
-
 /// What differs in `pinned` from `current`, as "k 2.5 mN·m, α 40°" (the held amplitude
 /// when it differs, or when the other one is held); "same as now" when nothing does.
 pub fn differences(pinned: &Settings, current: &Settings) -> String {
@@ -274,8 +257,9 @@ pub fn differences(pinned: &Settings, current: &Settings) -> String {
             _ => pinned.get(key) != current.get(key),
         })
         .map(|&key| {
-            let (name, unit) = symbol(key);
-            format!("{name} {}{unit}", field_text(pinned.get(key)))
+            let setting = key.setting();
+            let value = setting.with_unit(&field_text(pinned.get(key)));
+            format!("{} {value}", setting.symbol)
         })
         .collect();
     if parts.is_empty() {
@@ -416,7 +400,7 @@ impl Pins {
                 p.curve.progress().1
             ));
             for r in p.curve.reports() {
-                use crate::model::format::{csv, csv_opt as opt};
+                use crate::format::{csv, csv_opt as opt};
                 out.push_str(&format!(
                     "{number},{},{},{},{}\n",
                     csv(r.f_hz),

@@ -3,7 +3,7 @@
 //! chosen (its note no longer applies then).
 
 use super::settings::Settings;
-use crate::model::format::field_text;
+use crate::format::field_text;
 use crate::model::params::BotParams;
 use crate::model::registry::{SettingKey, SETTINGS};
 

@@ -204,8 +204,9 @@ pub fn quote(text: &str) -> String {
 }
 
 fn format_default(spec: &ParamSpec, value: f64) -> String {
+    let value = crate::format::csv(value);
     if spec.unit.is_empty() {
-        format!("{value}")
+        value
     } else {
         format!("{value} {}", spec.unit)
     }

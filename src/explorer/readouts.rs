@@ -1,9 +1,7 @@
 //! The read-outs next to the chart and under the pointer, with the text people read. The
 //! page puts each read-out's `text` and `value` into the DOM as they are.
 
-use crate::model::format::{
-    field_text, fixed, frequency_text, precision, significant, speak_speed,
-};
+use crate::format::{field_text, fixed, frequency_text, precision, significant, speak_speed};
 use crate::report::point::{FullStatus, PointReport};
 use crate::report::Units;
 use serde::Serialize;

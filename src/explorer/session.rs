@@ -19,12 +19,12 @@ use crate::draw::contact_limit::ContactLimitData;
 use crate::draw::time_series::TimeSeries;
 use crate::draw::{ChartData, FullSample};
 use crate::error::ParamError;
+use crate::format::significant;
 use crate::model::asymptotic::w_star;
-use crate::model::format::significant;
 use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::loaded::w_star_loaded;
 use crate::model::params::{Amplitude, BotParams, Drive};
-use crate::model::registry::SettingKey;
+use crate::model::registry::{Part, SettingKey};
 use crate::orbit::collocation::PeriodicOrbit;
 use crate::orbit::contact_limit::{linear_contact_limit, LimitKind};
 use crate::orbit::hybrid::HybridOrbit;
@@ -582,7 +582,7 @@ impl Session {
         let s = &self.settings;
         let mut out = format!(
             "# bristlebot explorer export: mean velocity of a bristle bot against shaker frequency\n\
-             # parameters: k = {} mN·m, alpha = {} deg, M = {} g, L = {} mm, mu = {} s/m, g = {} m/s², {}\n\
+             # parameters: {}, {}\n\
              # f_inv = {} Hz (paper), f_inv_loaded = {} Hz\n\
              # columns: f_hz [Hz], eta [1], amplitude_mm [mm], w_star and w_star_loaded [1, the \
              coefficients of eta²], mean_w [1, full model <w>], mean_velocity_mm_s [mm/s, full \
@@ -591,12 +591,10 @@ impl Session {
              flight_fraction [1], period_multiple, regime_mean_w [1], regime_mean_velocity_mm_s \
              [mm/s] (contact where the orbit keeps contact; past contact loss the hybrid \
              model's, from the sweep workers' hopping pass, empty until it arrives)\n",
-            s.stiffness_mnm,
-            s.alpha_deg,
-            s.mass_g,
-            s.length_mm,
-            s.mu,
-            s.gravity(),
+            SettingKey::of_part(Part::Bot)
+                .map(|key| stated(s, key))
+                .collect::<Vec<_>>()
+                .join(", "),
             match s.mode() {
                 AmplitudeMode::Eta => format!("eta = {} held fixed", s.eta()),
                 AmplitudeMode::ShakerMm => format!("A = {} mm held fixed", s.amplitude_mm()),
@@ -619,19 +617,11 @@ impl Session {
         use super::full_curve::{axis_csv_header, axis_csv_row, axis_csv_units};
         let s = &self.settings;
         let x = self.x;
-        let fixed: Vec<String> = [
-            SettingKey::Stiffness,
-            SettingKey::Angle,
-            SettingKey::Mass,
-            SettingKey::Length,
-            SettingKey::Friction,
-            SettingKey::Gravity,
-            SettingKey::Frequency,
-        ]
-        .into_iter()
-        .filter(|key| *key != x.key())
-        .map(|key| format!("{} = {} {}", key.url_key(), s.get(key), key.range().unit))
-        .collect();
+        let fixed: Vec<String> = SettingKey::of_part(Part::Bot)
+            .chain([SettingKey::Frequency])
+            .filter(|key| *key != x.key())
+            .map(|key| stated(s, key))
+            .collect();
         let held = match (s.mode(), x) {
             (_, VariedParameter::Eta) => "eta varied".to_string(),
             (AmplitudeMode::Eta, _) => format!("eta = {} held fixed", s.eta()),
@@ -858,6 +848,31 @@ fn sign_changes(full: &[(f64, FullSample)]) -> Vec<f64> {
         .collect()
 }
 
+/// A setting stated in an export's header: "k = 3.5 mN·m" (its URL key, value and
+/// plain-text unit).
+fn stated(settings: &Settings, key: SettingKey) -> String {
+    format!(
+        "{} = {} {}",
+        key.url_key(),
+        crate::format::csv(settings.get(key)),
+        key.range().unit
+    )
+}
+
+/// The bot and f of `settings` as a caption writes them: "k = 3.5 mN·m, α = 35.2°, ...,
+/// f = 21 Hz" (symbols and unit signs of the registry).
+pub fn caption_of(settings: &Settings) -> String {
+    SettingKey::of_part(Part::Bot)
+        .chain([SettingKey::Frequency])
+        .map(|key| {
+            let setting = key.setting();
+            let value = crate::format::csv(settings.get(key));
+            format!("{} = {}", setting.symbol, setting.with_unit(&value))
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// The URL key of the chart's horizontal axis (`f`, `k`, `alpha`, `L`, `M`, `mu`, `eta`;
 /// absent for f).
 pub const X_KEY: &str = "x";
@@ -902,21 +917,7 @@ pub fn x_query(x: VariedParameter) -> String {
 
 /// The chart's horizontal quantity for `x`: symbol, unit and name as the page writes them.
 pub fn x_quantity(x: VariedParameter) -> XQuantity {
-    let (symbol, unit, name, short_name) = match x {
-        VariedParameter::Frequency => return XQuantity::FREQUENCY,
-        VariedParameter::Stiffness => ("k", "mN·m", "bristle stiffness", "stiffness"),
-        VariedParameter::Angle => ("α", "°", "bristle angle", "angle"),
-        VariedParameter::Length => ("L", "mm", "bristle length", "length"),
-        VariedParameter::Mass => ("M", "g", "body mass", "mass"),
-        VariedParameter::Friction => ("μ", "s/m", "friction coefficient", "friction"),
-        VariedParameter::Eta => ("η", "", "shaker acceleration", "acceleration"),
-    };
-    XQuantity {
-        symbol,
-        unit,
-        name,
-        short_name,
-    }
+    XQuantity::of(x.key())
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! What the user set, in UI units, and how the held amplitude follows the frequency.
 
 use crate::error::ParamError;
-use crate::model::format::field_text;
+use crate::format::field_text;
 use crate::model::params::{Amplitude, BotParams, BotUi, ParamSpec, AMPLITUDE, ETA, FREQUENCY};
 use crate::model::registry::{SettingKey, SETTINGS};
 use crate::report::Units;

@@ -85,9 +85,9 @@ impl VariedParameter {
         self.key().cli_flag().trim_start_matches('-')
     }
 
-    /// Its CSV column: the flag with underscores (`freq_hz`, `alpha_deg`, `stiffness_mnm`).
+    /// Its CSV column as the registry names it (`freq_hz`, `alpha_deg`, `stiffness_mnm`).
     pub fn column_name(self) -> String {
-        self.flag_name().replace('-', "_")
+        self.key().setting().csv_column.to_string()
     }
 
     /// Its unit as the registry states it (empty for eta).

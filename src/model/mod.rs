@@ -1,13 +1,12 @@
 //! The physics: parameters and their ranges (one registry of every setting), dimensionless
 //! groups, the paper's asymptotic result, the loaded-equilibrium linearisation and the full
-//! model's right-hand side; and the one number formatter, [`mod@format`], every output uses.
+//! model's right-hand side.
 //!
 //! Everything here is closed form or a plain function; the periodic orbit itself is solved
 //! in [`crate::orbit`]. The equations are those of `docs/MODEL.md`, sections "Parameters and
 //! units" to "Contact condition".
 
 pub mod asymptotic;
-pub mod format;
 pub mod groups;
 pub mod loaded;
 pub mod params;

@@ -4,6 +4,7 @@ use crate::error::ParamError;
 use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
 
+use super::registry::SettingKey;
 pub use super::registry::{ParamSpec, AMPLITUDE, ANGLE, ETA, FREQUENCY, FRICTION, GRAVITY};
 pub use super::registry::{LENGTH, MASS, STIFFNESS};
 
@@ -22,6 +23,38 @@ pub struct BotUi {
     pub alpha_deg: f64,
     /// Gravitational acceleration g (m/s²).
     pub gravity: f64,
+}
+
+impl BotUi {
+    /// The field of bot setting `key` ([`Part::Bot`](super::registry::Part::Bot)), `None`
+    /// for a setting of the drive or the chart: the one place a setting names its field.
+    fn field_mut(&mut self, key: SettingKey) -> Option<&mut f64> {
+        match key {
+            SettingKey::Stiffness => Some(&mut self.stiffness_mnm),
+            SettingKey::Angle => Some(&mut self.alpha_deg),
+            SettingKey::Mass => Some(&mut self.mass_g),
+            SettingKey::Length => Some(&mut self.length_mm),
+            SettingKey::Friction => Some(&mut self.mu),
+            SettingKey::Gravity => Some(&mut self.gravity),
+            SettingKey::Frequency
+            | SettingKey::Eta
+            | SettingKey::Amplitude
+            | SettingKey::ChartMinFrequency
+            | SettingKey::ChartMaxFrequency => None,
+        }
+    }
+
+    /// The value of bot setting `key` (UI units), `None` for a setting that is not the bot's.
+    pub fn get(&self, key: SettingKey) -> Option<f64> {
+        let mut copy = *self;
+        copy.field_mut(key).map(|v| *v)
+    }
+
+    /// Set bot setting `key` to `value` (UI units, unchecked); `false`, and nothing
+    /// changed, for a setting that is not the bot's.
+    pub fn set(&mut self, key: SettingKey, value: f64) -> bool {
+        self.field_mut(key).map(|v| *v = value).is_some()
+    }
 }
 
 /// The bot: body and bristles, in SI units inside the code.
@@ -190,6 +223,19 @@ pub struct Drive {
 }
 
 impl Drive {
+    /// Set drive setting `key`: f, or the held amplitude (eta or A, which is then the one
+    /// held) to `value` (UI units, unchecked); `false`, and nothing changed, for a setting
+    /// that is not the drive's.
+    pub fn set(&mut self, key: SettingKey, value: f64) -> bool {
+        match key {
+            SettingKey::Frequency => self.freq_hz = value,
+            SettingKey::Eta => self.amplitude = Amplitude::Eta(value),
+            SettingKey::Amplitude => self.amplitude = Amplitude::ShakerMm(value),
+            _ => return false,
+        }
+        true
+    }
+
     /// Validate the frequency and amplitude; returns eta.
     pub fn eta(&self, bot: &BotParams) -> Result<f64, ParamError> {
         FREQUENCY.check(self.freq_hz)?;

@@ -1,8 +1,34 @@
 //! The one registry of user-facing settings: every setting of the explorer and the CLI is
-//! declared here once, with its label, unit and meaning, valid range, URL key, DOM ids, CLI
-//! flag, slider and default. The URL parser and writer, the CLI's parsing and help, the
-//! explorer's [`Settings`](crate::explorer::Settings) access and the page's controls are
-//! all driven by [`SETTINGS`]; `tests/registry.rs` checks `www/index.html` against it.
+//! declared here once, with its symbol, long and short name, unit (plain and as the page
+//! writes it), valid range and meaning, page range (slider), map range, URL key, DOM ids,
+//! CLI flag, CSV column and default. The URL parser and writer, the CLI's parsing and
+//! help, the explorer's [`Settings`](crate::explorer::Settings) access, the page's
+//! controls (`parameterSpecs`), the chart's and the map's axis titles, the pins' legends
+//! and the CSV headers are all driven by [`SETTINGS`]; `tests/registry.rs` checks that the
+//! registry is complete and consistent and that `www/index.html` agrees with it.
+//!
+//! # Adding a setting
+//!
+//! A setting is added in three places, and nowhere else:
+//!
+//! 1. **Here**: a [`SettingKey`] variant (in URL order), its [`ParamSpec`] constant (name,
+//!    unit, range, the CLI's default, meaning), its [`Setting`] entry in [`SETTINGS`] at the
+//!    same position (symbol, names, unit sign, URL key, DOM ids, CLI flag, CSV column,
+//!    [`Part`], `optional`, map range, page default, slider) and the key in
+//!    [`SettingKey::ALL`]; the arrays' lengths follow.
+//! 2. **The model**: its field in [`BotUi`](crate::model::BotUi) and
+//!    [`BotParams`](crate::model::BotParams) (a [`Part::Bot`] setting) with its arm in
+//!    `BotUi::get` / `BotUi::set` (the one way a value is read and set, used by sweeps,
+//!    maps, sensitivities and designs) and its conversion and check in
+//!    `BotParams::from_ui_values`; or its arm in `Drive::set` (a [`Part::Drive`] setting);
+//!    and the explorer's stored value in `Settings` (`get` and `field_mut`).
+//! 3. **The code that uses its value**: the equations that the new parameter changes.
+//!
+//! Everything else follows from the registry: the URL both ways, the CLI's flags and
+//! help, the page's controls and read-outs, the axis titles, the pins' legends, the CSV
+//! columns. An optional setting (absent means the effect is not there, for example a
+//! friction limit) is declared with `optional: true` and `default: None`, stored as an
+//! `Option<f64>` in the model; it is left out of the URL and the CLI when absent.
 
 use crate::error::ParamError;
 use serde::{Serialize, Serializer};
@@ -177,11 +203,54 @@ pub struct Slider {
     pub log_step: Option<f64>,
 }
 
+/// Which part of the problem a setting belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Part {
+    /// The bot: a field of [`BotUi`](crate::model::BotUi) (and of
+    /// [`BotParams`](crate::model::BotParams) in SI units).
+    Bot,
+    /// The shaker's drive: f, or the held amplitude eta or A (a
+    /// [`Drive`](crate::model::Drive)).
+    Drive,
+    /// The chart's view (its frequency range), no physics.
+    Chart,
+}
+
+/// The range the design map spans a setting over when the page maps it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MapRange {
+    /// From the first value to the second, in the setting's unit.
+    Between(f64, f64),
+    /// The chart's frequency range (`fmin` to `fmax`), for f.
+    ChartFrequencies,
+}
+
 /// Everything known about one setting.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Setting {
     /// Which setting this is (serialised as its URL key).
     pub key: SettingKey,
+    /// Its symbol as the page writes it (`k`, `α`, `f min`).
+    pub symbol: &'static str,
+    /// What it is, in words, for titles and sentences (`bristle stiffness`).
+    pub name: &'static str,
+    /// A shorter name for narrow charts (`stiffness`).
+    pub short_name: &'static str,
+    /// Its unit as the page writes it after a number (`mN·m`, `°`; empty for eta): see
+    /// [`Setting::with_unit`]. [`ParamSpec::unit`] is the plain-text unit of messages, CSV
+    /// comments and the map's titles (`deg`).
+    pub unit_sign: &'static str,
+    /// Its CSV column and JSON field (`stiffness_mnm`): the CLI flag with underscores.
+    pub csv_column: &'static str,
+    /// The bot, the drive or the chart.
+    pub part: Part,
+    /// Whether it may be absent (left out of the URL and the CLI; absent means the
+    /// effect it stands for is not there). Such a setting has no `default`.
+    pub optional: bool,
+    /// The design map's range over it, `None` where it cannot be mapped nor varied.
+    pub map_range: Option<MapRange>,
     /// What the page calls it.
     pub label: &'static str,
     /// Its key in the URL query.
@@ -213,6 +282,14 @@ const fn slider(min: f64, max: f64, step: f64) -> Option<Slider> {
 pub const SETTINGS: [Setting; 11] = [
     Setting {
         key: SettingKey::Stiffness,
+        symbol: "k",
+        name: "bristle stiffness",
+        short_name: "stiffness",
+        unit_sign: "mN·m",
+        csv_column: "stiffness_mnm",
+        part: Part::Bot,
+        optional: false,
+        map_range: Some(MapRange::Between(1.0, 20.0)),
         label: "Bristle stiffness k",
         url_key: "k",
         dom_id: "stiffness",
@@ -229,6 +306,14 @@ pub const SETTINGS: [Setting; 11] = [
     },
     Setting {
         key: SettingKey::Angle,
+        symbol: "α",
+        name: "bristle angle",
+        short_name: "angle",
+        unit_sign: "°",
+        csv_column: "alpha_deg",
+        part: Part::Bot,
+        optional: false,
+        map_range: Some(MapRange::Between(10.0, 60.0)),
         label: "Bristle angle α (from vertical, unloaded)",
         url_key: "alpha",
         dom_id: "angle",
@@ -240,6 +325,14 @@ pub const SETTINGS: [Setting; 11] = [
     },
     Setting {
         key: SettingKey::Frequency,
+        symbol: "f",
+        name: "shaker frequency",
+        short_name: "frequency",
+        unit_sign: "Hz",
+        csv_column: "freq_hz",
+        part: Part::Drive,
+        optional: false,
+        map_range: Some(MapRange::ChartFrequencies),
         label: "Shaker frequency f",
         url_key: "f",
         dom_id: "frequency",
@@ -251,6 +344,14 @@ pub const SETTINGS: [Setting; 11] = [
     },
     Setting {
         key: SettingKey::Mass,
+        symbol: "M",
+        name: "body mass",
+        short_name: "mass",
+        unit_sign: "g",
+        csv_column: "mass_g",
+        part: Part::Bot,
+        optional: false,
+        map_range: Some(MapRange::Between(2.0, 40.0)),
         label: "Body mass M",
         url_key: "M",
         dom_id: "mass",
@@ -262,6 +363,14 @@ pub const SETTINGS: [Setting; 11] = [
     },
     Setting {
         key: SettingKey::Length,
+        symbol: "L",
+        name: "bristle length",
+        short_name: "length",
+        unit_sign: "mm",
+        csv_column: "length_mm",
+        part: Part::Bot,
+        optional: false,
+        map_range: Some(MapRange::Between(2.0, 20.0)),
         label: "Bristle length L",
         url_key: "L",
         dom_id: "length",
@@ -273,6 +382,14 @@ pub const SETTINGS: [Setting; 11] = [
     },
     Setting {
         key: SettingKey::Friction,
+        symbol: "μ",
+        name: "friction coefficient",
+        short_name: "friction",
+        unit_sign: "s/m",
+        csv_column: "mu",
+        part: Part::Bot,
+        optional: false,
+        map_range: Some(MapRange::Between(0.5, 20.0)),
         label: "Friction coefficient μ",
         url_key: "mu",
         dom_id: "friction",
@@ -284,6 +401,14 @@ pub const SETTINGS: [Setting; 11] = [
     },
     Setting {
         key: SettingKey::Eta,
+        symbol: "η",
+        name: "shaker acceleration",
+        short_name: "acceleration",
+        unit_sign: "",
+        csv_column: "eta",
+        part: Part::Drive,
+        optional: false,
+        map_range: Some(MapRange::Between(0.02, 0.6)),
         label: "Shaker acceleration η = AΩ²/g",
         url_key: "eta",
         dom_id: "eta",
@@ -295,6 +420,14 @@ pub const SETTINGS: [Setting; 11] = [
     },
     Setting {
         key: SettingKey::Amplitude,
+        symbol: "A",
+        name: "shaker amplitude",
+        short_name: "amplitude",
+        unit_sign: "mm",
+        csv_column: "amplitude_mm",
+        part: Part::Drive,
+        optional: false,
+        map_range: None,
         label: "Shaker amplitude A",
         url_key: "A",
         dom_id: "amplitude",
@@ -306,6 +439,14 @@ pub const SETTINGS: [Setting; 11] = [
     },
     Setting {
         key: SettingKey::Gravity,
+        symbol: "g",
+        name: "gravitational acceleration",
+        short_name: "gravity",
+        unit_sign: "m/s²",
+        csv_column: "gravity",
+        part: Part::Bot,
+        optional: false,
+        map_range: None,
         label: "Gravity g",
         url_key: "g",
         dom_id: "gravity",
@@ -317,6 +458,14 @@ pub const SETTINGS: [Setting; 11] = [
     },
     Setting {
         key: SettingKey::ChartMinFrequency,
+        symbol: "f min",
+        name: "lowest chart frequency",
+        short_name: "chart from",
+        unit_sign: "Hz",
+        csv_column: "f_min_hz",
+        part: Part::Chart,
+        optional: false,
+        map_range: None,
         label: "Chart from",
         url_key: "fmin",
         dom_id: "fmin",
@@ -328,6 +477,14 @@ pub const SETTINGS: [Setting; 11] = [
     },
     Setting {
         key: SettingKey::ChartMaxFrequency,
+        symbol: "f max",
+        name: "highest chart frequency",
+        short_name: "chart to",
+        unit_sign: "Hz",
+        csv_column: "f_max_hz",
+        part: Part::Chart,
+        optional: false,
+        map_range: None,
         label: "Chart to",
         url_key: "fmax",
         dom_id: "fmax",
@@ -338,6 +495,44 @@ pub const SETTINGS: [Setting; 11] = [
         slider: None,
     },
 ];
+
+/// A number's text followed by a unit sign as the page writes it: "2.5 mN·m", "40°" (the
+/// degree sign set close), "0.1" (no unit).
+pub fn with_unit_sign(number: &str, unit_sign: &str) -> String {
+    match unit_sign {
+        "" => number.to_string(),
+        "°" => format!("{number}°"),
+        unit => format!("{number} {unit}"),
+    }
+}
+
+impl Setting {
+    /// A number's text followed by this setting's unit sign: "2.5 mN·m", "40°" (the degree
+    /// sign set close), "0.1" (no unit).
+    pub fn with_unit(&self, number: &str) -> String {
+        with_unit_sign(number, self.unit_sign)
+    }
+
+    /// The range of its page control: the slider's, else the whole valid range.
+    pub fn page_range(&self) -> (f64, f64) {
+        self.slider
+            .map_or((self.range.min, self.range.max), |s| (s.min, s.max))
+    }
+
+    /// The design map's axis titles over it, longest first, with the plain-text unit:
+    /// "bristle angle α (deg)", "angle α (deg)", "α (deg)".
+    pub fn map_titles(&self) -> Vec<String> {
+        let unit = match self.range.unit {
+            "" => String::new(),
+            u => format!(" ({u})"),
+        };
+        vec![
+            format!("{} {}{unit}", self.name, self.symbol),
+            format!("{} {}{unit}", self.short_name, self.symbol),
+            format!("{}{unit}", self.symbol),
+        ]
+    }
+}
 
 impl SettingKey {
     /// Every key, in the order of [`SETTINGS`].
@@ -380,6 +575,14 @@ impl SettingKey {
         SETTINGS
             .iter()
             .find(|s| s.cli_flag == Some(flag))
+            .map(|s| s.key)
+    }
+
+    /// The settings of `part`, in registry order.
+    pub fn of_part(part: Part) -> impl Iterator<Item = SettingKey> {
+        SETTINGS
+            .iter()
+            .filter(move |s| s.part == part)
             .map(|s| s.key)
     }
 

@@ -9,7 +9,8 @@
 //! checked by refining the solved bot's crossing next to f_T and sweeping below it for an
 //! earlier one. The paper's and the loaded formula's answers are given beside it.
 
-use crate::error::{num, ParamError};
+use crate::error::ParamError;
+use crate::format::plain as num;
 use crate::model::asymptotic::inversion_frequency;
 use crate::model::groups::Groups;
 use crate::model::loaded::inversion_frequency_loaded;
@@ -90,23 +91,13 @@ impl DesignParameter {
 
     /// Its value in `ui` (UI units).
     pub fn value(self, ui: &BotUi) -> f64 {
-        match self {
-            DesignParameter::Stiffness => ui.stiffness_mnm,
-            DesignParameter::Angle => ui.alpha_deg,
-            DesignParameter::Length => ui.length_mm,
-            DesignParameter::Mass => ui.mass_g,
-        }
+        ui.get(self.key()).unwrap_or(f64::NAN)
     }
 
     /// `ui` with this parameter set to `value` (UI units).
     pub fn with(self, ui: &BotUi, value: f64) -> BotUi {
         let mut out = *ui;
-        match self {
-            DesignParameter::Stiffness => out.stiffness_mnm = value,
-            DesignParameter::Angle => out.alpha_deg = value,
-            DesignParameter::Length => out.length_mm = value,
-            DesignParameter::Mass => out.mass_g = value,
-        }
+        out.set(self.key(), value);
         out
     }
 

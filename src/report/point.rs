@@ -364,7 +364,7 @@ pub const CSV_HEADER: &str =
 impl PointReport {
     /// One CSV row in the order of [`CSV_HEADER`]; values without a number are empty.
     pub fn csv_row(&self) -> String {
-        use crate::model::format::{csv, csv_opt as opt};
+        use crate::format::{csv, csv_opt as opt};
         format!(
             "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             csv(self.f_hz),

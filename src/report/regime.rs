@@ -70,12 +70,12 @@ impl HybridReport {
         format!(
             "{},{},{},{},{}",
             self.regime.map(Regime::as_str).unwrap_or_default(),
-            crate::model::format::csv_opt(self.flight_fraction),
+            crate::format::csv_opt(self.flight_fraction),
             self.period_multiple
                 .map(|m| m.to_string())
                 .unwrap_or_default(),
-            crate::model::format::csv_opt(self.regime_mean_w),
-            crate::model::format::csv_opt(self.regime_mean_velocity_mm_s),
+            crate::format::csv_opt(self.regime_mean_w),
+            crate::format::csv_opt(self.regime_mean_velocity_mm_s),
         )
     }
 }

@@ -79,27 +79,15 @@ impl SensitivityParameter {
         }
     }
 
-    /// Its value in `ui` (UI units: mN·m, deg, mm, g, s/m).
+    /// Its value in `ui` (UI units).
     pub fn value(self, ui: &BotUi) -> f64 {
-        match self {
-            SensitivityParameter::Stiffness => ui.stiffness_mnm,
-            SensitivityParameter::Angle => ui.alpha_deg,
-            SensitivityParameter::Length => ui.length_mm,
-            SensitivityParameter::Mass => ui.mass_g,
-            SensitivityParameter::Friction => ui.mu,
-        }
+        ui.get(self.key()).unwrap_or(f64::NAN)
     }
 
     /// `ui` with this parameter set to `value` (UI units).
     pub fn with(self, ui: &BotUi, value: f64) -> BotUi {
         let mut out = *ui;
-        match self {
-            SensitivityParameter::Stiffness => out.stiffness_mnm = value,
-            SensitivityParameter::Angle => out.alpha_deg = value,
-            SensitivityParameter::Length => out.length_mm = value,
-            SensitivityParameter::Mass => out.mass_g = value,
-            SensitivityParameter::Friction => out.mu = value,
-        }
+        out.set(self.key(), value);
         out
     }
 }
@@ -210,17 +198,18 @@ impl fmt::Display for RowOutcome {
             RowOutcome::OutOfRange { value, max } => write!(
                 f,
                 "+10% is {}, above the end of its range {}",
-                crate::error::num(*value),
-                crate::error::num(*max)
+                crate::format::plain(*value),
+                crate::format::plain(*max)
             ),
             RowOutcome::Collapses {
                 stiffness_mnm,
                 min_stiffness_mnm,
             } => write!(
                 f,
-                "+10% collapses the bristles: k = {} mN·m would have to exceed {:.4} mN·m",
-                crate::error::num(*stiffness_mnm),
-                min_stiffness_mnm
+                "+10% collapses the bristles: k = {} {unit} would have to exceed {:.4} {unit}",
+                crate::format::plain(*stiffness_mnm),
+                min_stiffness_mnm,
+                unit = SettingKey::Stiffness.range().unit
             ),
         }
     }

@@ -25,7 +25,7 @@ pub fn linear_frequencies(
             value: f_max_hz,
             min: f_min_hz,
             max: FREQUENCY.max,
-            unit: "Hz",
+            unit: FREQUENCY.unit,
         });
     }
     if !(2..=MAX_SWEEP_POINTS).contains(&points) {

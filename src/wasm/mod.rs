@@ -626,15 +626,8 @@ impl Explorer {
             }
         };
         format!(
-            "bristlebot explorer: k = {} mN·m, α = {}°, M = {} g, L = {} mm, μ = {} s/m, \
-             g = {} m/s², f = {} Hz, {drive}",
-            s.stiffness_mnm,
-            s.alpha_deg,
-            s.mass_g,
-            s.length_mm,
-            s.mu,
-            s.gravity(),
-            s.freq_hz()
+            "bristlebot explorer: {}, {drive}",
+            crate::explorer::session::caption_of(s)
         )
     }
 
@@ -955,7 +948,7 @@ fn chart_style(scale: f64, dark: bool, compact: bool) -> crate::draw::ChartStyle
 
 /// A number for a caption: four significant digits at most, no trailing zeros.
 fn short(v: f64) -> String {
-    crate::model::format::chart_significant(v, 4, 8)
+    crate::format::chart_significant(v, 4, 8)
 }
 
 /// Text boxes of a drawing, for JSON.

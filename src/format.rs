@@ -1,5 +1,5 @@
-//! Numbers as text: the one formatter of the crate, for CSV cells, CLI and error
-//! messages, the page's read-outs and the charts' labels.
+//! Numbers as text: the one formatter of the crate, below every layer, for CSV cells, CLI
+//! and error messages, the page's read-outs and the charts' labels.
 //!
 //! Each purpose has its own named function, and all of them are built on the same few
 //! rules, so that two outputs that show a number the same way share the code:
