@@ -340,15 +340,12 @@ impl FullCurveKey {
             return FullCurveKey::of(settings, bot);
         }
         let axis = ParameterAxis::of(settings, x);
-        let mut bot = *bot;
-        match x {
-            VariedParameter::Stiffness => bot.stiffness_nm = 0.0,
-            VariedParameter::Angle => bot.alpha_rad = 0.0,
-            VariedParameter::Length => bot.length_m = 0.0,
-            VariedParameter::Mass => bot.mass_kg = 0.0,
-            VariedParameter::Friction => bot.mu = 0.0,
-            VariedParameter::Eta | VariedParameter::Frequency => {}
-        }
+        let mut ui = settings.bot_ui();
+        let bot = if ui.set(x.key(), 0.0) {
+            BotParams::from_ui_unchecked(&ui)
+        } else {
+            *bot
+        };
         FullCurveKey {
             bot,
             amplitude: axis.amplitude,

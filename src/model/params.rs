@@ -92,16 +92,28 @@ impl Default for BotParams {
 impl BotParams {
     /// Build from UI units and validate (see [`BotUi`]).
     pub fn from_ui_values(ui: &BotUi) -> Result<Self, ParamError> {
-        let bot = BotParams {
-            mass_kg: MASS.check(ui.mass_g)? * 1e-3,
-            length_m: LENGTH.check(ui.length_mm)? * 1e-3,
-            mu: FRICTION.check(ui.mu)?,
-            stiffness_nm: STIFFNESS.check(ui.stiffness_mnm)? * 1e-3,
-            alpha_rad: ANGLE.check(ui.alpha_deg)?.to_radians(),
-            gravity: GRAVITY.check(ui.gravity)?,
-        };
+        MASS.check(ui.mass_g)?;
+        LENGTH.check(ui.length_mm)?;
+        FRICTION.check(ui.mu)?;
+        STIFFNESS.check(ui.stiffness_mnm)?;
+        ANGLE.check(ui.alpha_deg)?;
+        GRAVITY.check(ui.gravity)?;
+        let bot = BotParams::from_ui_unchecked(ui);
         bot.validate()?;
         Ok(bot)
+    }
+
+    /// `ui` in SI units, unchecked (a field of 0 stays 0): the one conversion from UI
+    /// units, which [`BotParams::from_ui_values`] checks first.
+    pub fn from_ui_unchecked(ui: &BotUi) -> Self {
+        BotParams {
+            mass_kg: ui.mass_g * 1e-3,
+            length_m: ui.length_mm * 1e-3,
+            mu: ui.mu,
+            stiffness_nm: ui.stiffness_mnm * 1e-3,
+            alpha_rad: ui.alpha_deg.to_radians(),
+            gravity: ui.gravity,
+        }
     }
 
     /// As [`BotParams::from_ui_values`], positionally (g, mm, s/m, mN·m, deg, m/s²); kept
