@@ -307,3 +307,21 @@ fn the_page_specs_the_cli_help_the_map_and_the_csv_derive_from_the_registry() {
     let header = map.map(|m| m.csv_header()).unwrap_or_default();
     assert!(header.starts_with("stiffness_mnm,alpha_deg,"), "{header}");
 }
+
+#[test]
+fn messages_that_list_settings_list_them_from_the_registry() {
+    let (_, warnings) = bristlebot::explorer::parse_x("x=q");
+    assert_eq!(
+        warnings,
+        vec!["x = 'q' is not one of f, k, alpha, L, M, mu, eta; using the axis f".to_string()]
+    );
+    let (_, problems) = bristlebot::explorer::pins::parse_pins("z:1");
+    assert_eq!(
+        problems.iter().map(|p| p.to_string()).collect::<Vec<_>>(),
+        vec![
+            "pin: pin 1 has 'z:1', not a setting as key:value (k, alpha, L, M, mu, g, eta, A, \
+             fmin, fmax); that pin is left out"
+                .to_string()
+        ]
+    );
+}

@@ -61,11 +61,16 @@ impl<'a> AxisSpec<'a> {
 /// The shaker-frequency axis's titles, longest first, in Hz (kHz when the ticks are in
 /// thousands).
 pub fn frequency_titles(e: AxisExponent) -> Vec<String> {
-    let unit = if e.0 == 3 { "kHz" } else { "Hz" };
+    let f = XQuantity::FREQUENCY;
+    let unit = if e.0 == 3 {
+        format!("k{}", f.unit)
+    } else {
+        f.unit.to_string()
+    };
     vec![
-        format!("shaker frequency f ({unit})"),
-        format!("frequency f ({unit})"),
-        format!("f ({unit})"),
+        format!("{} {} ({unit})", f.name, f.symbol),
+        format!("{} {} ({unit})", f.short_name, f.symbol),
+        format!("{} ({unit})", f.symbol),
     ]
 }
 

@@ -148,9 +148,10 @@ impl fmt::Display for PinUrlError {
             ),
             PinUrlError::UnknownItem { number, item } => write!(
                 f,
-                "{PIN_KEY}: pin {number} has {}, not a setting as key:value (k, alpha, L, M, mu, \
-                 g, eta, A, fmin, fmax); that pin is left out",
-                quote(item)
+                "{PIN_KEY}: pin {number} has {}, not a setting as key:value ({}); that pin is \
+                 left out",
+                quote(item),
+                PIN_SETTINGS.map(|k| k.url_key()).join(", ")
             ),
             PinUrlError::BadValue { number, key, error } => write!(
                 f,

@@ -896,8 +896,9 @@ pub fn parse_x(query: &str) -> (Option<VariedParameter>, Vec<String>) {
             None => (
                 None,
                 vec![format!(
-                    "x = {} is not one of f, k, alpha, L, M, mu, eta; using the axis f",
-                    super::query::quote(&value)
+                    "x = {} is not one of {}; using the axis f",
+                    super::query::quote(&value),
+                    VariedParameter::ALL.map(|p| p.url_key()).join(", ")
                 )],
             ),
         };
