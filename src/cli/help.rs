@@ -1,17 +1,18 @@
 //! The CLI's help text, from the settings registry.
 
+use crate::model::params::BotUi;
 use crate::model::registry::{Part, SettingKey, FREQUENCY, SETTINGS};
 use crate::report::sweep::MAX_SWEEP_POINTS;
 
 /// The bot and drive flags the help lists first, in this order; any other setting of the
 /// bot or the drive with a CLI flag follows them in registry order.
 const HELP_ORDER: [SettingKey; 9] = [
-    SettingKey::Mass,
-    SettingKey::Length,
-    SettingKey::Friction,
-    SettingKey::Stiffness,
-    SettingKey::Angle,
-    SettingKey::Gravity,
+    BotUi::KEYS[0],
+    BotUi::KEYS[1],
+    BotUi::KEYS[2],
+    BotUi::KEYS[3],
+    BotUi::KEYS[4],
+    BotUi::KEYS[5],
     SettingKey::Frequency,
     SettingKey::Eta,
     SettingKey::Amplitude,

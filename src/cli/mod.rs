@@ -336,14 +336,7 @@ impl Given {
 
     /// The bot flags, each checked against its range (defaults: the paper's prototype).
     fn bot_ui(&self) -> Result<BotUi, CliError> {
-        Ok(BotUi {
-            mass_g: self.checked(SettingKey::Mass)?,
-            length_mm: self.checked(SettingKey::Length)?,
-            mu: self.checked(SettingKey::Friction)?,
-            stiffness_mnm: self.checked(SettingKey::Stiffness)?,
-            alpha_deg: self.checked(SettingKey::Angle)?,
-            gravity: self.checked(SettingKey::Gravity)?,
-        })
+        BotUi::try_from_fn(|key| self.checked(key))
     }
 
     fn bot(&self) -> Result<BotParams, CliError> {
@@ -418,14 +411,7 @@ impl Given {
                 self.checked(key)
             }
         };
-        Ok(BotUi {
-            mass_g: value(SettingKey::Mass)?,
-            length_mm: value(SettingKey::Length)?,
-            mu: value(SettingKey::Friction)?,
-            stiffness_mnm: value(SettingKey::Stiffness)?,
-            alpha_deg: value(SettingKey::Angle)?,
-            gravity: value(SettingKey::Gravity)?,
-        })
+        BotUi::try_from_fn(value)
     }
 
     fn curve(&self, bot: BotParams, amplitude: Amplitude) -> Result<Command, CliError> {

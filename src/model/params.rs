@@ -26,6 +26,34 @@ pub struct BotUi {
 }
 
 impl BotUi {
+    /// The bot's settings in the order of its fields (the order in which they are
+    /// checked and listed in the CLI's help).
+    pub const KEYS: [SettingKey; 6] = [
+        SettingKey::Mass,
+        SettingKey::Length,
+        SettingKey::Friction,
+        SettingKey::Stiffness,
+        SettingKey::Angle,
+        SettingKey::Gravity,
+    ];
+
+    /// The bot whose setting `key` is `value(key)`, each asked in [`BotUi::KEYS`] order;
+    /// the first error stops it.
+    pub fn try_from_fn<E>(mut value: impl FnMut(SettingKey) -> Result<f64, E>) -> Result<Self, E> {
+        let mut ui = BotUi {
+            mass_g: 0.0,
+            length_mm: 0.0,
+            mu: 0.0,
+            stiffness_mnm: 0.0,
+            alpha_deg: 0.0,
+            gravity: 0.0,
+        };
+        for key in BotUi::KEYS {
+            ui.set(key, value(key)?);
+        }
+        Ok(ui)
+    }
+
     /// The field of bot setting `key` ([`Part::Bot`](super::registry::Part::Bot)), `None`
     /// for a setting of the drive or the chart: the one place a setting names its field.
     fn field_mut(&mut self, key: SettingKey) -> Option<&mut f64> {

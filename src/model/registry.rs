@@ -17,11 +17,13 @@
 //!    [`Part`], `optional`, map range, page default, slider) and the key in
 //!    [`SettingKey::ALL`]; the arrays' lengths follow.
 //! 2. **The model**: its field in [`BotUi`](crate::model::BotUi) and
-//!    [`BotParams`](crate::model::BotParams) (a [`Part::Bot`] setting) with its arm in
-//!    `BotUi::get` / `BotUi::set` (the one way a value is read and set, used by sweeps,
-//!    maps, sensitivities and designs) and its conversion and check in
-//!    `BotParams::from_ui_values`; or its arm in `Drive::set` (a [`Part::Drive`] setting);
-//!    and the explorer's stored value in `Settings` (`get` and `field_mut`).
+//!    [`BotParams`](crate::model::BotParams) (a [`Part::Bot`] setting), its key in
+//!    `BotUi::KEYS` and its arm in `BotUi::field_mut` (behind `BotUi::get` / `BotUi::set`,
+//!    the one way a value is read and set, used by the CLI, sweeps, maps, sensitivities
+//!    and designs), its check in `BotParams::from_ui_values` and `validate` and its
+//!    conversion in `BotParams::from_ui_unchecked`; or its arm in `Drive::set` (a
+//!    [`Part::Drive`] setting); and the explorer's stored value in `Settings` (`get` and
+//!    `field_mut`).
 //! 3. **The code that uses its value**: the equations that the new parameter changes.
 //!
 //! Everything else follows from the registry: the URL both ways, the CLI's flags and
