@@ -6,10 +6,12 @@
 //!
 //! - [`model`]: parameters, dimensionless groups, the paper's asymptotic w* and f_inv, the
 //!   loaded-equilibrium linearisation, the full model's right-hand side;
+//! - [`error`] and [`mod@format`], below every layer: the typed errors, and the one number
+//!   formatter (CSV cells, messages, read-outs, chart labels);
 //! - `numerics` (crate-private): Fourier grids, LU, complex numbers, RK4;
 //! - [`orbit`]: the full model's periodic orbit (collocation, checked by shooting), the
 //!   contact limit;
-//! - [`report`]: all three models at a point, frequency sweeps, numbers as text;
+//! - [`report`]: all three models at a point, frequency sweeps;
 //! - [`draw`]: the charts and the animated bot, with plotters on any backend;
 //! - [`jobs`]: what the command line and the page both run: the settings, curves against
 //!   any parameter, the design map, the orbit family around the folds;
@@ -28,6 +30,7 @@ pub mod cli;
 pub mod draw;
 pub mod error;
 pub mod explorer;
+pub mod format;
 pub mod jobs;
 pub mod model;
 pub(crate) mod numerics;

@@ -184,7 +184,8 @@ fn no_import_cycle_between_source_files() {
 
 /// The layers from the bottom up: a module may import only from layers below its own
 /// (cli and explorer are both above jobs; explorer, the page's state, is above cli).
-const LAYERS: [&[&str]; 10] = [
+const LAYERS: [&[&str]; 11] = [
+    &["format"],
     &["error"],
     &["numerics"],
     &["model"],

@@ -4,6 +4,7 @@
 use super::layout::{draw_measured, draw_rotated, measure, Labels, Measured, Rect, RichText};
 use super::ticks::{nice_ticks, tick_labels, AxisExponent, Ticks};
 use super::{ChartError, Pen};
+use crate::model::registry::SettingKey;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -60,11 +61,16 @@ impl<'a> AxisSpec<'a> {
 /// The shaker-frequency axis's titles, longest first, in Hz (kHz when the ticks are in
 /// thousands).
 pub fn frequency_titles(e: AxisExponent) -> Vec<String> {
-    let unit = if e.0 == 3 { "kHz" } else { "Hz" };
+    let f = XQuantity::FREQUENCY;
+    let unit = if e.0 == 3 {
+        format!("k{}", f.unit)
+    } else {
+        f.unit.to_string()
+    };
     vec![
-        format!("shaker frequency f ({unit})"),
-        format!("frequency f ({unit})"),
-        format!("f ({unit})"),
+        format!("{} {} ({unit})", f.name, f.symbol),
+        format!("{} {} ({unit})", f.short_name, f.symbol),
+        format!("{} ({unit})", f.symbol),
     ]
 }
 
@@ -84,12 +90,18 @@ pub struct XQuantity {
 
 impl XQuantity {
     /// The shaker frequency f (Hz), the default axis.
-    pub const FREQUENCY: XQuantity = XQuantity {
-        symbol: "f",
-        unit: "Hz",
-        name: "shaker frequency",
-        short_name: "frequency",
-    };
+    pub const FREQUENCY: XQuantity = XQuantity::of(SettingKey::Frequency);
+
+    /// The axis of setting `key`, named as the registry names it.
+    pub const fn of(key: SettingKey) -> XQuantity {
+        let setting = key.setting();
+        XQuantity {
+            symbol: setting.symbol,
+            unit: setting.unit_sign,
+            name: setting.name,
+            short_name: setting.short_name,
+        }
+    }
 
     /// Whether this is the frequency axis.
     pub fn is_frequency(&self) -> bool {
@@ -121,17 +133,8 @@ impl XQuantity {
         if self.is_frequency() {
             return format!("{v:.2} Hz");
         }
-        let digits = if v == 0.0 || !v.is_finite() {
-            0
-        } else {
-            (2 - v.abs().log10().floor() as i32).clamp(0, 6) as usize
-        };
-        let number = super::ticks::format_number(v, digits);
-        match self.unit {
-            "" => number,
-            "°" => format!("{number}°"),
-            unit => format!("{number} {unit}"),
-        }
+        let number = crate::format::chart_significant(v, 3, 6);
+        crate::model::registry::with_unit_sign(&number, self.unit)
     }
 
     /// A range of values in a sentence: "41.200–43.500 Hz" (one value when both agree).

@@ -15,8 +15,8 @@ pub mod readouts;
 pub mod session;
 
 // The jobs and the formatter the page's modules use, under the paths they name them by.
+pub use crate::format;
 pub use crate::jobs::{branches, map, settings, vary};
-pub use crate::report::format;
 
 pub use crate::jobs::axis::{axis_csv, axis_points, AxisError};
 pub use format::speak_speed;

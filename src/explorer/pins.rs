@@ -12,12 +12,12 @@
 //! registry; the held amplitude as `eta` or `A`; `default` for the defaults themselves):
 //! `pin=k:2.5,alpha:40;M:12,A:0.05`.
 
-use super::format::field_text;
 use super::full_curve::{FullCurve, FullCurveError, FullCurveKey};
 use super::query::quote;
 use super::settings::{AmplitudeMode, Settings};
 use crate::draw::FullSample;
 use crate::error::ParamError;
+use crate::format::field_text;
 use crate::model::registry::SettingKey;
 use crate::report::Units;
 use std::fmt;
@@ -148,9 +148,10 @@ impl fmt::Display for PinUrlError {
             ),
             PinUrlError::UnknownItem { number, item } => write!(
                 f,
-                "{PIN_KEY}: pin {number} has {}, not a setting as key:value (k, alpha, L, M, mu, \
-                 g, eta, A, fmin, fmax); that pin is left out",
-                quote(item)
+                "{PIN_KEY}: pin {number} has {}, not a setting as key:value ({}); that pin is \
+                 left out",
+                quote(item),
+                PIN_SETTINGS.map(|k| k.url_key()).join(", ")
             ),
             PinUrlError::BadValue { number, key, error } => write!(
                 f,
@@ -243,23 +244,6 @@ pub fn pin_token(settings: &Settings) -> String {
     }
 }
 
-/// How a setting is named in a pin's legend entry: its symbol and unit.
-fn symbol(key: SettingKey) -> (&'static str, &'static str) {
-    match key {
-        SettingKey::Stiffness => ("k", " mN·m"),
-        SettingKey::Angle => ("α", "°"),
-        SettingKey::Length => ("L", " mm"),
-        SettingKey::Mass => ("M", " g"),
-        SettingKey::Friction => ("μ", " s/m"),
-        SettingKey::Gravity => ("g", " m/s²"),
-        SettingKey::Eta => ("η", ""),
-        SettingKey::Amplitude => ("A", " mm"),
-        SettingKey::Frequency => ("f", " Hz"),
-        SettingKey::ChartMinFrequency => ("f min", " Hz"),
-        SettingKey::ChartMaxFrequency => ("f max", " Hz"),
-    }
-}
-
 /// What differs in `pinned` from `current`, as "k 2.5 mN·m, α 40°" (the held amplitude
 /// when it differs, or when the other one is held); "same as now" when nothing does.
 pub fn differences(pinned: &Settings, current: &Settings) -> String {
@@ -274,8 +258,9 @@ pub fn differences(pinned: &Settings, current: &Settings) -> String {
             _ => pinned.get(key) != current.get(key),
         })
         .map(|&key| {
-            let (name, unit) = symbol(key);
-            format!("{name} {}{unit}", field_text(pinned.get(key)))
+            let setting = key.setting();
+            let value = setting.with_unit(&field_text(pinned.get(key)));
+            format!("{} {value}", setting.symbol)
         })
         .collect();
     if parts.is_empty() {
@@ -416,10 +401,10 @@ impl Pins {
                 p.curve.progress().1
             ));
             for r in p.curve.reports() {
-                let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+                use crate::format::{csv, csv_opt as opt};
                 out.push_str(&format!(
                     "{number},{},{},{},{}\n",
-                    r.f_hz,
+                    csv(r.f_hz),
                     opt(r.full.mean_w),
                     opt(r.full.mean_velocity_mm_s),
                     r.full.status

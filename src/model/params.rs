@@ -4,6 +4,7 @@ use crate::error::ParamError;
 use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
 
+use super::registry::SettingKey;
 pub use super::registry::{ParamSpec, AMPLITUDE, ANGLE, ETA, FREQUENCY, FRICTION, GRAVITY};
 pub use super::registry::{LENGTH, MASS, STIFFNESS};
 
@@ -22,6 +23,66 @@ pub struct BotUi {
     pub alpha_deg: f64,
     /// Gravitational acceleration g (m/s²).
     pub gravity: f64,
+}
+
+impl BotUi {
+    /// The bot's settings in the order of its fields (the order in which they are
+    /// checked and listed in the CLI's help).
+    pub const KEYS: [SettingKey; 6] = [
+        SettingKey::Mass,
+        SettingKey::Length,
+        SettingKey::Friction,
+        SettingKey::Stiffness,
+        SettingKey::Angle,
+        SettingKey::Gravity,
+    ];
+
+    /// The bot whose setting `key` is `value(key)`, each asked in [`BotUi::KEYS`] order;
+    /// the first error stops it.
+    pub fn try_from_fn<E>(mut value: impl FnMut(SettingKey) -> Result<f64, E>) -> Result<Self, E> {
+        let mut ui = BotUi {
+            mass_g: 0.0,
+            length_mm: 0.0,
+            mu: 0.0,
+            stiffness_mnm: 0.0,
+            alpha_deg: 0.0,
+            gravity: 0.0,
+        };
+        for key in BotUi::KEYS {
+            ui.set(key, value(key)?);
+        }
+        Ok(ui)
+    }
+
+    /// The field of bot setting `key` ([`Part::Bot`](super::registry::Part::Bot)), `None`
+    /// for a setting of the drive or the chart: the one place a setting names its field.
+    fn field_mut(&mut self, key: SettingKey) -> Option<&mut f64> {
+        match key {
+            SettingKey::Stiffness => Some(&mut self.stiffness_mnm),
+            SettingKey::Angle => Some(&mut self.alpha_deg),
+            SettingKey::Mass => Some(&mut self.mass_g),
+            SettingKey::Length => Some(&mut self.length_mm),
+            SettingKey::Friction => Some(&mut self.mu),
+            SettingKey::Gravity => Some(&mut self.gravity),
+            SettingKey::Frequency
+            | SettingKey::Eta
+            | SettingKey::Amplitude
+            | SettingKey::ChartMinFrequency
+            | SettingKey::ChartMaxFrequency => None,
+        }
+    }
+
+    /// The value of bot setting `key` (UI units), `None` for a setting that is not the bot's.
+    pub fn get(&self, key: SettingKey) -> Option<f64> {
+        let mut copy = *self;
+        copy.field_mut(key).map(|v| *v)
+    }
+
+    /// Set bot setting `key` to `value` (UI units, unchecked); `false`, and nothing
+    /// changed, for a setting that is not the bot's.
+    pub fn set(&mut self, key: SettingKey, value: f64) -> bool {
+        self.field_mut(key).map(|v| *v = value).is_some()
+    }
 }
 
 /// The bot: body and bristles, in SI units inside the code.
@@ -59,16 +120,28 @@ impl Default for BotParams {
 impl BotParams {
     /// Build from UI units and validate (see [`BotUi`]).
     pub fn from_ui_values(ui: &BotUi) -> Result<Self, ParamError> {
-        let bot = BotParams {
-            mass_kg: MASS.check(ui.mass_g)? * 1e-3,
-            length_m: LENGTH.check(ui.length_mm)? * 1e-3,
-            mu: FRICTION.check(ui.mu)?,
-            stiffness_nm: STIFFNESS.check(ui.stiffness_mnm)? * 1e-3,
-            alpha_rad: ANGLE.check(ui.alpha_deg)?.to_radians(),
-            gravity: GRAVITY.check(ui.gravity)?,
-        };
+        MASS.check(ui.mass_g)?;
+        LENGTH.check(ui.length_mm)?;
+        FRICTION.check(ui.mu)?;
+        STIFFNESS.check(ui.stiffness_mnm)?;
+        ANGLE.check(ui.alpha_deg)?;
+        GRAVITY.check(ui.gravity)?;
+        let bot = BotParams::from_ui_unchecked(ui);
         bot.validate()?;
         Ok(bot)
+    }
+
+    /// `ui` in SI units, unchecked (a field of 0 stays 0): the one conversion from UI
+    /// units, which [`BotParams::from_ui_values`] checks first.
+    pub fn from_ui_unchecked(ui: &BotUi) -> Self {
+        BotParams {
+            mass_kg: ui.mass_g * 1e-3,
+            length_m: ui.length_mm * 1e-3,
+            mu: ui.mu,
+            stiffness_nm: ui.stiffness_mnm * 1e-3,
+            alpha_rad: ui.alpha_deg.to_radians(),
+            gravity: ui.gravity,
+        }
     }
 
     /// As [`BotParams::from_ui_values`], positionally (g, mm, s/m, mN·m, deg, m/s²); kept
@@ -190,6 +263,19 @@ pub struct Drive {
 }
 
 impl Drive {
+    /// Set drive setting `key`: f, or the held amplitude (eta or A, which is then the one
+    /// held) to `value` (UI units, unchecked); `false`, and nothing changed, for a setting
+    /// that is not the drive's.
+    pub fn set(&mut self, key: SettingKey, value: f64) -> bool {
+        match key {
+            SettingKey::Frequency => self.freq_hz = value,
+            SettingKey::Eta => self.amplitude = Amplitude::Eta(value),
+            SettingKey::Amplitude => self.amplitude = Amplitude::ShakerMm(value),
+            _ => return false,
+        }
+        true
+    }
+
     /// Validate the frequency and amplitude; returns eta.
     pub fn eta(&self, bot: &BotParams) -> Result<f64, ParamError> {
         FREQUENCY.check(self.freq_hz)?;

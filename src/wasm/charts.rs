@@ -101,15 +101,8 @@ impl Explorer {
             }
         };
         format!(
-            "bristlebot explorer: k = {} mN·m, α = {}°, M = {} g, L = {} mm, μ = {} s/m, \
-             g = {} m/s², f = {} Hz, {drive}",
-            s.stiffness_mnm,
-            s.alpha_deg,
-            s.mass_g,
-            s.length_mm,
-            s.mu,
-            s.gravity(),
-            s.freq_hz()
+            "bristlebot explorer: {}, {drive}",
+            crate::explorer::session::caption_of(s)
         )
     }
 
@@ -189,12 +182,7 @@ impl Explorer {
 
 /// A number for a caption: four significant digits at most, no trailing zeros.
 fn short(v: f64) -> String {
-    let digits = if v == 0.0 || !v.is_finite() {
-        0
-    } else {
-        (3 - v.abs().log10().floor() as i32).clamp(0, 8) as usize
-    };
-    crate::draw::ticks::format_number(v, digits)
+    crate::format::chart_significant(v, 4, 8)
 }
 
 /// A drawn chart's boxes and notes as JSON.
