@@ -1,13 +1,11 @@
-//! The page's orbit family around folds (`explorer::branches`): the fold windows
+//! The page's orbit family around folds (`jobs::branches`): the fold windows
 //! found from the sweep, the branches followed across them with their stability,
 //! the orbits at the current frequency against `report::orbits::all_orbits`, the current
 //! point continued from the previous setting (hysteresis), and the cost.
 
-use bristlebot::explorer::branches::{
-    branches_at, coexistence, fold_windows, point_from, Branches,
-};
 use bristlebot::explorer::query::parse_query;
 use bristlebot::explorer::Session;
+use bristlebot::jobs::branches::{branches_at, coexistence, fold_windows, point_from, Branches};
 use bristlebot::model::params::Drive;
 use bristlebot::orbit::collocation::PeriodicOrbit;
 use bristlebot::report::orbits::all_orbits;

@@ -458,7 +458,7 @@ fn contact_chart_labels_the_singular_force_balance_apart_from_contact_loss() {
 /// unstable orbits and the jump (short wording on narrow canvases).
 #[test]
 fn branches_and_their_legend_entries_never_overlap() {
-    use bristlebot::explorer::branches::{branches_at, fold_windows};
+    use bristlebot::jobs::branches::{branches_at, fold_windows};
     use bristlebot::model::params::Drive;
     use bristlebot::report::Units;
     let s = session("k=1.5&mu=0.5&eta=0.02&f=7.65&fmin=6&fmax=10");

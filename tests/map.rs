@@ -240,8 +240,8 @@ fn the_map_drawing_is_readable_from_320_to_1600_px() {
     use bristlebot::draw::layout::first_problem;
     use bristlebot::draw::map::draw_map;
     use bristlebot::draw::{ChartStyle, Units};
-    use bristlebot::explorer::map::{solve_map, MapGrid, MapSpec};
     use bristlebot::explorer::{Settings, VariedParameter};
+    use bristlebot::jobs::map::{solve_map, MapGrid, MapSpec};
     use plotters::prelude::*;
 
     let spec = MapSpec::page(

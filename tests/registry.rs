@@ -6,9 +6,9 @@
 //! runs. And the registry drives the URL both ways.
 
 use bristlebot::explorer::full_curve::axis_csv_header;
-use bristlebot::explorer::map::{axis_titles, page_range, MapSpec};
 use bristlebot::explorer::query::{parse_query, to_query};
 use bristlebot::explorer::{x_quantity, Settings, VariedParameter};
+use bristlebot::jobs::map::{axis_titles, page_range, MapSpec};
 use bristlebot::model::registry::{MapRange, Part, SettingKey, SETTINGS};
 use std::collections::{HashMap, HashSet};
 

@@ -322,8 +322,8 @@ const ONE_LEVEL_PAST: f64 = 0.1;
 /// [`Effort::PAGE_POINT`]: bristlebot::orbit::collocation::Effort::PAGE_POINT
 #[test]
 fn the_main_thread_solve_of_the_current_point_gives_up_within_its_work_budget() {
-    use bristlebot::explorer::branches::point_from_with;
     use bristlebot::explorer::query::parse_query;
+    use bristlebot::jobs::branches::point_from_with;
     use bristlebot::orbit::collocation::{Effort, Workspaces};
     use bristlebot::report::point::BotSummary;
     let solve = |s: &Settings, effort: Effort| {

@@ -1,4 +1,4 @@
-//! The orbit family around the folds on the velocity chart (`explorer::branches`): the
+//! The orbit family around the folds on the velocity chart (`jobs::branches`): the
 //! unstable orbits dashed in the full model's colour, the stable ones solid (where a second
 //! stable branch lies beside the sweep's curve it shows there), and at each fold, where an
 //! orbit disappears and the bot jumps, an open diamond with a dotted jump line to the

@@ -10,8 +10,8 @@
 //! ([`CurrentHybrid::orbit`]), whose one-period trajectory for the animation and the time
 //! series then costs a few milliseconds.
 
-use super::settings::Settings;
 use crate::error::ParamError;
+use crate::jobs::settings::Settings;
 use crate::model::groups::Groups;
 use crate::model::params::{BotParams, Drive};
 use crate::model::rhs::Model;
@@ -138,7 +138,7 @@ pub fn current_hybrid_for(settings: &Settings) -> Result<CurrentHybrid, ParamErr
         freq_hz: settings.freq_hz(),
         amplitude: settings.amplitude(),
     };
-    let (mut point, orbit, _) = super::branches::point_from(&bot, &summary, &drive, None)?;
+    let (mut point, orbit, _) = crate::jobs::branches::point_from(&bot, &summary, &drive, None)?;
     let mut out = CurrentHybrid {
         f_hz: point.f_hz,
         eta: point.eta,

@@ -7,8 +7,8 @@
 use super::current_hybrid::{current_hybrid_for, CurrentHybrid};
 use super::current_retry::{current_retry_for, CurrentRetry};
 use super::session::Session;
-use super::settings::Settings;
 use crate::error::ParamError;
+use crate::jobs::settings::Settings;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 

@@ -14,8 +14,8 @@
 use super::current_hybrid::{CurrentHybrid, MotionNumbers};
 use super::full_curve::FullPointRecord;
 use super::hopping::current_hybrid_orbit;
-use super::settings::Settings;
 use crate::error::ParamError;
+use crate::jobs::settings::Settings;
 use crate::model::groups::Groups;
 use crate::model::params::{BotParams, Drive};
 use crate::orbit::collocation::PeriodicOrbit;

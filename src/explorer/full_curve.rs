@@ -26,8 +26,8 @@ pub use key::FullCurveKey;
 pub use share::{Pass, SweepShare};
 
 use super::hopping::HoppingOutcome;
-use super::settings::Settings;
 use crate::error::ParamError;
+use crate::jobs::settings::Settings;
 use crate::model::params::{BotParams, Drive};
 use crate::report::point::{
     point_report, BotSummary, FullModel, FullStatus, NMinMethod, PointReport,

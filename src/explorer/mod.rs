@@ -14,17 +14,14 @@ pub mod query;
 pub mod readouts;
 pub mod session;
 
-// The jobs and the formatter the page's modules use, under the paths they name them by.
-pub use crate::format;
-pub use crate::jobs::{branches, map, settings, vary};
-
-pub use crate::jobs::axis::{axis_csv, axis_points, AxisError};
-pub use format::speak_speed;
+pub use crate::format::speak_speed;
 pub use full_curve::{
     AxisGap, FullCurve, FullCurveError, FullCurveKey, FullPointRecord, ParameterAxis, SweepShare,
 };
 pub use readouts::{Direction, HoverStatus, HoverValues, Readout, ReadoutValue, Readouts};
 pub use session::*;
-pub use settings::{AmplitudeMode, ControlValues, FieldValue, Settings};
-pub use settings::{DEFAULT_ETA, DEFAULT_FREQ_HZ};
-pub use vary::{settings_at, ParameterRange, VariedParameter, VaryError};
+// The settings every page state is made of, which the jobs layer owns (the CLI runs on
+// them too).
+pub use crate::jobs::settings::{AmplitudeMode, ControlValues, FieldValue, Settings};
+pub use crate::jobs::settings::{DEFAULT_ETA, DEFAULT_FREQ_HZ};
+pub use crate::jobs::vary::{settings_at, ParameterRange, VariedParameter, VaryError};

@@ -14,10 +14,10 @@
 
 use super::full_curve::{FullCurve, FullCurveError, FullCurveKey};
 use super::query::quote;
-use super::settings::{AmplitudeMode, Settings};
 use crate::draw::FullSample;
 use crate::error::ParamError;
 use crate::format::field_text;
+use crate::jobs::settings::{AmplitudeMode, Settings};
 use crate::model::registry::SettingKey;
 use crate::report::Units;
 use std::fmt;

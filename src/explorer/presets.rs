@@ -2,8 +2,8 @@
 //! experimental bands belong to that bot alone), and what changed since a preset was
 //! chosen (its note no longer applies then).
 
-use super::settings::Settings;
 use crate::format::field_text;
+use crate::jobs::settings::Settings;
 use crate::model::params::BotParams;
 use crate::model::registry::{SettingKey, SETTINGS};
 

@@ -11,8 +11,6 @@
 
 use super::full_curve::{FullCurve, FullCurveError, FullCurveKey, ParameterAxis};
 use super::readouts::{HoverStatus, HoverValues, Readouts};
-use super::settings::{eta_from_a, AmplitudeMode, Settings};
-use super::vary::VariedParameter;
 use crate::draw::animation::BotMotion;
 use crate::draw::axes::XQuantity;
 use crate::draw::contact_limit::ContactLimitData;
@@ -20,6 +18,8 @@ use crate::draw::time_series::TimeSeries;
 use crate::draw::{ChartData, FullSample};
 use crate::error::ParamError;
 use crate::format::significant;
+use crate::jobs::settings::{eta_from_a, AmplitudeMode, Settings};
+use crate::jobs::vary::VariedParameter;
 use crate::model::asymptotic::w_star;
 use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::loaded::w_star_loaded;
@@ -66,7 +66,7 @@ pub struct Session {
     /// is still to come from a worker ([`Session::apply_retry`]).
     retry_pending: bool,
     motion: BotMotion,
-    /// Whether the orbit was continued from the previous setting's (`explorer::branches`).
+    /// Whether the orbit was continued from the previous setting's (`jobs::branches`).
     continued: bool,
     /// The full model's contact limits from the worker: (f, eta_max, which boundary).
     contact_samples: Vec<(f64, Option<f64>, LimitKind)>,
@@ -112,7 +112,7 @@ impl PointParts {
             amplitude: settings.amplitude(),
         };
         let (mut point, orbit, continued) =
-            super::branches::point_from(bot, summary, &drive, previous)?;
+            crate::jobs::branches::point_from(bot, summary, &drive, previous)?;
         let motion = BotMotion::new(
             bot,
             settings.freq_hz(),

@@ -1,4 +1,4 @@
-//! The browser boundary of the orbit family around folds (`explorer::branches`): a Web
+//! The browser boundary of the orbit family around folds (`jobs::branches`): a Web
 //! Worker steps a [`BranchFinder`] (one continuation per step) over the windows the page's
 //! complete curve gives ([`Explorer::branch_windows`]) and posts its small numeric result,
 //! which [`Explorer::set_branches`] takes for the chart (unstable orbits dashed, jumps at

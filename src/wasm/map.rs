@@ -206,7 +206,7 @@ impl MapView {
     }
 
     /// The read-out of the cell under device pixel (px, py) of the last drawing, as JSON
-    /// ([`crate::explorer::map::MapReadout`]), or "null" outside the plot.
+    /// ([`crate::jobs::map::MapReadout`]), or "null" outside the plot.
     pub fn hover(&self, px: f64, py: f64) -> String {
         let readout = self
             .geometry

@@ -27,7 +27,7 @@ use crate::draw::hopping::HoppingSample;
 use crate::draw::FullSample;
 use crate::error::ParamError;
 use crate::explorer::hopping::HoppingOutcome;
-use crate::explorer::vary::VariedParameter;
+use crate::jobs::vary::VariedParameter;
 use crate::model::params::{BotParams, Drive};
 use crate::report::point::{BotSummary, FullStatus, PointReport};
 use crate::report::sweep::{SweepJob, SweepPoint};

@@ -1,7 +1,7 @@
 //! What the full-model curve depends on ([`FullCurveKey`]): its id, and its grid.
 
 use super::{AxisGap, ParameterAxis, Settings};
-use crate::explorer::vary::VariedParameter;
+use crate::jobs::vary::VariedParameter;
 use crate::model::params::{Amplitude, BotParams, Drive};
 use crate::report::sweep::SweepPoint;
 use std::hash::{Hash, Hasher};
