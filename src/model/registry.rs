@@ -2,8 +2,8 @@
 //! declared here once, with its symbol, long and short name, unit (plain and as the page
 //! writes it), valid range and meaning, page range (slider), map range, URL key, DOM ids,
 //! CLI flag, CSV column and default. The URL parser and writer, the CLI's parsing and
-//! help, the explorer's [`Settings`](crate::explorer::Settings) access, the page's
-//! controls (`parameterSpecs`), the chart's and the map's axis titles, the pins' legends
+//! help, the [`Settings`](crate::jobs::settings::Settings) access, the page's controls
+//! (through the wasm boundary), the chart's and the map's axis titles, the pins' legends
 //! and the CSV headers are all driven by [`SETTINGS`]; `tests/registry.rs` checks that the
 //! registry is complete and consistent and that `www/index.html` agrees with it.
 //!

@@ -87,17 +87,22 @@ function stagePlan() {
 const plan = { current: null };
 
 /** The chart's title and label for each horizontal axis (URL key `x`). */
-const AXIS_WORDS = {
-  f: "shaker frequency", k: "bristle stiffness k", alpha: "bristle angle α", L: "bristle length L",
-  M: "body mass M", mu: "friction coefficient μ", eta: "shaker acceleration η",
-};
+/**
+ * What the chart is against, in words: the setting's name from the registry, with its
+ * symbol except for the frequency (the chart's usual axis).
+ */
+function axisWords(x) {
+  const setting = state.registry.find((s) => s.url_key === x);
+  if (!setting) return x;
+  return x === "f" ? setting.name : `${setting.name} ${setting.symbol}`;
+}
 
 /** `data-x` on `#chart`, and the title and label saying what the chart is against. */
 function exposeAxis(canvas) {
   const x = state.explorer.xAxis();
   if (canvas.dataset.x === x) return;
   canvas.dataset.x = x;
-  const against = AXIS_WORDS[x] ?? x;
+  const against = axisWords(x);
   $("chart-title").textContent = `Mean velocity against ${against}`;
   const fixed = x === "f" ? "" : ", the other parameters fixed";
   canvas.setAttribute("aria-label", `Chart of the mean velocity against ${against}${fixed} for the paper's formula, the loaded-equilibrium linearisation and the full nonlinear model`);

@@ -55,8 +55,8 @@ export const state = {
   explorer: null,
   /**
    * The settings registry from Rust (`parameterSpecs`): for each setting its URL key
-   * (`url_key`), the ids of its range input (`dom_id`) and number field (`field_id`), and
-   * its slider (null when it has none). Read once when the solver starts.
+   * (`url_key`), name and symbol, the ids of its range input (`dom_id`) and number field
+   * (`field_id`), and its slider (null when it has none). Read once when the solver starts.
    */
   registry: [],
   /** The settings (URL query) of the last change that succeeded: a restart resumes there. */
