@@ -397,6 +397,7 @@ fn weakly_damped_low_frequency_orbit_is_found_for_both_signs_of_eta() {
         stiffness_nm: 0.000_587_436_388_602_159_8,
         alpha_rad: 0.142_299_996_993_551_23,
         gravity: 2.815_357_393_665_476,
+        friction_limit: None,
     };
     let g = Groups::new(&bot, 0.915_530_741_264_801_3, 0.209_370_387_745_954_57);
     let plus = periodic_orbit(&g, None).unwrap();
@@ -451,6 +452,7 @@ fn soft_short_bristles_under_low_gravity_give_the_same_verdict_for_both_signs_of
         stiffness_nm: 3.158_518_399_717_444_4e-6,
         alpha_rad: 0.561_410_290_294_453_2,
         gravity: 1.0,
+        friction_limit: None,
     };
     let (f, eta) = (9.725_075_532_152_784, 0.154_430_855_358_813_85);
     let g = Groups::new(&bot, f, eta);

@@ -68,6 +68,7 @@ fn valid_bot() -> impl Strategy<Value = BotParams> {
                 stiffness_nm: 1.0,
                 alpha_rad: alpha.to_radians(),
                 gravity: g,
+                friction_limit: None,
             };
             BotParams {
                 stiffness_nm: probe.collapse_stiffness_nm() * k_factor,
@@ -114,7 +115,7 @@ proptest! {
         alpha in any_number(), eps in any_number(), xi in any_number(),
         lambda in any_number(), gamma in any_number(), eta in any_number(),
     ) {
-        let g = Groups { alpha, epsilon: eps, xi, lambda, gamma, eta };
+        let g = Groups { alpha, epsilon: eps, xi, lambda, gamma, eta, friction_limit: None };
         if let Ok(o) = periodic_orbit(&g, None) {
             check_finite("mean_w", o.mean_w)?;
             check_finite("n_min", o.n_min)?;

@@ -20,6 +20,10 @@ pub struct Groups {
     pub gamma: f64,
     /// eta = A Omega² / g: shaker acceleration over gravity (1).
     pub eta: f64,
+    /// The friction limit mu_s (1) of the saturated law F = -mu_s N tanh(mu dP/dt / mu_s);
+    /// `None` for the paper's law F = -mu N dP/dt.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction_limit: Option<f64>,
 }
 
 impl Groups {
@@ -47,6 +51,7 @@ impl Groups {
             lambda: mu * g / omega,
             gamma: (l * sigma * omega).powi(2) * m / k,
             eta,
+            friction_limit: bot.friction_limit,
         }
     }
 

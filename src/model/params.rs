@@ -100,6 +100,10 @@ pub struct BotParams {
     pub alpha_rad: f64,
     /// Gravitational acceleration g (m/s²).
     pub gravity: f64,
+    /// The friction limit mu_s (1): the law becomes F = -mu_s N tanh(mu dP/dt / mu_s);
+    /// `None` for the paper's law F = -mu N dP/dt.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction_limit: Option<f64>,
 }
 
 impl Default for BotParams {
@@ -113,6 +117,7 @@ impl Default for BotParams {
             stiffness_nm: STIFFNESS.default * 1e-3,
             alpha_rad: ANGLE.default.to_radians(),
             gravity: GRAVITY.default,
+            friction_limit: None,
         }
     }
 }
@@ -141,6 +146,7 @@ impl BotParams {
             stiffness_nm: ui.stiffness_mnm * 1e-3,
             alpha_rad: ui.alpha_deg.to_radians(),
             gravity: ui.gravity,
+            friction_limit: None,
         }
     }
 

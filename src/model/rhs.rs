@@ -15,6 +15,12 @@ pub struct Model {
     pub eta: f64,
     /// kappa = eps gamma chi / sigma, the coefficient of the centripetal term.
     pub kappa: f64,
+    /// The friction limit mu_s of the saturated law F = -mu_s N tanh(mu dP/dt / mu_s)
+    /// (docs/MODEL.md, "Friction that saturates"); `None` for the paper's law F = -mu N dP/dt.
+    pub friction_limit: Option<f64>,
+    /// beta / mu_s with beta = xi sigma / chi (mu dP/dt = beta u), the rate of the tanh;
+    /// `None` for the paper's law (and for xi = 0, where both laws give no friction).
+    friction_rate: Option<f64>,
 }
 
 /// Point values of the model's algebraic quantities and their partial derivatives with
@@ -31,7 +37,14 @@ pub struct Local {
     pub c_theta: f64,
     /// Slip velocity u = w + p C.
     pub u: f64,
-    /// Denominator of n: S - xi u C (must stay positive).
+    /// The slip velocity as it enters the friction force, g(u): u itself for the paper's
+    /// law, (mu_s / beta) tanh(beta u / mu_s) with the friction limit (beta = xi sigma /
+    /// chi), so that mu dP/dt = beta u becomes mu_s tanh(mu dP/dt / mu_s) = beta g(u).
+    pub friction: f64,
+    /// g'(u): 1 for the paper's law, 1 - tanh²(beta u / mu_s) with the limit. The partials
+    /// of g are g'(u) (p C_theta, C, 1) in (theta, p, w).
+    pub friction_slope: f64,
+    /// Denominator of n: S - xi g(u) C (must stay positive).
     pub den: f64,
     /// Normal force n = theta / den.
     pub n: f64,
@@ -53,6 +66,11 @@ impl Model {
             gamma: g.gamma,
             eta: g.eta,
             kappa: g.epsilon * g.gamma * chi / sigma,
+            friction_limit: g.friction_limit,
+            friction_rate: g
+                .friction_limit
+                .map(|mu_s| g.xi * sigma / chi / mu_s)
+                .filter(|rate| *rate != 0.0),
         }
     }
 
@@ -64,6 +82,11 @@ impl Model {
     ///
     /// with S(theta) = sin(alpha + eps theta)/sigma, C(theta) = cos(alpha + eps theta)/chi,
     /// p = dtheta/dtau; all dimensionless. Also returns the partial derivatives of n.
+    ///
+    /// With the friction limit mu_s, u is replaced wherever it enters as friction by
+    /// g(u) = (mu_s / beta) tanh(beta u / mu_s), beta = xi sigma / chi:
+    /// n = theta / (S - xi g(u) C). Without it (the paper's law) the very same operations
+    /// as for g(u) = u are done, so its numbers are unchanged bit for bit.
     #[inline]
     pub fn local(&self, theta: f64, p: f64, w: f64) -> Local {
         let (sa, ca) = (self.alpha + self.epsilon * theta).sin_cos();
@@ -72,12 +95,31 @@ impl Model {
         let s_theta = self.epsilon * ca / self.sigma;
         let c_theta = -self.epsilon * sa / self.chi;
         let u = w + p * c;
-        let den = s - self.xi * u * c;
-        let n = theta / den;
         let u_theta = p * c_theta;
-        let den_theta = s_theta - self.xi * (u_theta * c + u * c_theta);
-        let den_p = -self.xi * c * c;
-        let den_w = -self.xi * c;
+        let (den, den_theta, den_p, den_w, friction, friction_slope) = match self.friction_rate {
+            None => (
+                s - self.xi * u * c,
+                s_theta - self.xi * (u_theta * c + u * c_theta),
+                -self.xi * c * c,
+                -self.xi * c,
+                u,
+                1.0,
+            ),
+            Some(rate) => {
+                let t = (rate * u).tanh();
+                let g = t / rate;
+                let slope = 1.0 - t * t;
+                (
+                    s - self.xi * g * c,
+                    s_theta - self.xi * (slope * u_theta * c + g * c_theta),
+                    -self.xi * slope * c * c,
+                    -self.xi * slope * c,
+                    g,
+                    slope,
+                )
+            }
+        };
+        let n = theta / den;
         let q = n / den;
         Local {
             s,
@@ -85,6 +127,8 @@ impl Model {
             c,
             c_theta,
             u,
+            friction,
+            friction_slope,
             den,
             n,
             n_theta: 1.0 / den - q * den_theta,
@@ -98,9 +142,10 @@ impl Model {
     ///
     ///   dtheta/dtau = p
     ///   dp/dtau = -(n - 1 + eta sin(tau) + kappa p² C(theta)) / (gamma S(theta))
-    ///   dw/dtau = -lambda n u
+    ///   dw/dtau = -lambda n g(u)
     ///
-    /// with n from [`Model::local`], kappa = eps gamma chi / sigma; all dimensionless.
+    /// with n and g(u) (u itself for the paper's law) from [`Model::local`], kappa = eps
+    /// gamma chi / sigma; all dimensionless.
     #[inline]
     pub fn rhs(&self, tau: f64, y: [f64; 3]) -> [f64; 3] {
         let [theta, p, w] = y;
@@ -108,7 +153,7 @@ impl Model {
         [
             p,
             -(l.n - 1.0 + self.eta * tau.sin() + self.kappa * p * p * l.c) / (self.gamma * l.s),
-            -self.lambda * l.n * l.u,
+            -self.lambda * l.n * l.friction,
         ]
     }
 }

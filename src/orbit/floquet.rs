@@ -307,6 +307,7 @@ mod tests {
             lambda: 0.2,
             gamma: 0.7,
             eta: 0.3,
+            friction_limit: None,
         };
         let m = Model::new(&g);
         let (tau, y) = (1.1, [1.05, 0.2, -0.03]);

@@ -18,9 +18,11 @@ use std::f64::consts::TAU;
 ///
 ///   p'  = -F / G:      d/dtheta = -(n_theta + kappa p² C_theta) / G + F gamma S_theta / G²,
 ///                      d/dp = -(n_p + 2 kappa p C) / G,   d/dw = -n_w / G
-///   w'  = -lambda n u: d/dtheta = -lambda (n_theta u + n p C_theta),
-///                      d/dp = -lambda (n_p u + n C),       d/dw = -lambda (n_w u + n)
+///   w'  = -lambda n g: d/dtheta = -lambda (n_theta g + n g' p C_theta),
+///                      d/dp = -lambda (n_p g + n g' C),    d/dw = -lambda (n_w g + n g')
 ///
+/// with g = g(u) the friction's slip velocity and g' = g'(u) (u and 1 for the paper's law;
+/// [`Local::friction`]).
 /// F needs tau, so it is passed in through `tau`.
 pub fn rhs_jacobian(m: &Model, tau: f64, y: [f64; 3]) -> [[f64; 3]; 3] {
     let [theta, p, w] = y;
@@ -42,9 +44,9 @@ pub fn jacobian_of_local(m: &Model, l: &Local, p: f64, force: f64) -> [[f64; 3];
             -l.n_w / inertia,
         ],
         [
-            -m.lambda * (l.n_theta * l.u + l.n * p * l.c_theta),
-            -m.lambda * (l.n_p * l.u + l.n * l.c),
-            -m.lambda * (l.n_w * l.u + l.n),
+            -m.lambda * (l.n_theta * l.friction + l.n * p * l.c_theta * l.friction_slope),
+            -m.lambda * (l.n_p * l.friction + l.n * l.c * l.friction_slope),
+            -m.lambda * (l.n_w * l.friction + l.n * l.friction_slope),
         ],
     ]
 }

@@ -428,7 +428,9 @@ const MIN_FREQUENCY_SUBSTEP: f64 = 1.0 / 16.0;
 /// A, as its square), so interpolating their logarithms linearly is exact. `None` when
 /// `from` and `to` are not the same bot (alpha, epsilon) or a group changes sign.
 fn groups_between(from: &Groups, to: &Groups, s: f64) -> Option<Groups> {
-    let same_bot = from.alpha == to.alpha && from.epsilon == to.epsilon;
+    let same_bot = from.alpha == to.alpha
+        && from.epsilon == to.epsilon
+        && from.friction_limit == to.friction_limit;
     let between = |a: f64, b: f64| -> Option<f64> {
         let ratio = b / a;
         (ratio > 0.0 && ratio.is_finite()).then(|| a * ratio.powf(s))
@@ -441,6 +443,7 @@ fn groups_between(from: &Groups, to: &Groups, s: f64) -> Option<Groups> {
         lambda: between(from.lambda, to.lambda)?,
         gamma: between(from.gamma, to.gamma)?,
         eta: between(from.eta, to.eta)?,
+        friction_limit: to.friction_limit,
     })
 }
 

@@ -125,6 +125,46 @@ fn newton_returns_to_the_orbit_from_a_perturbed_one() {
     );
 }
 
+/// With the friction limit mu_s = 0.4 at the prototype's 10 Hz and eta = 0.35, where the
+/// slip saturates the friction (beta u up to 0.39, about mu_s), Newton from a perturbed
+/// orbit still converges quadratically: the collocation Jacobian is exact for the
+/// saturated law too (a Jacobian missing g'(u) would converge only linearly).
+#[test]
+fn newton_converges_quadratically_with_the_friction_limit() {
+    const SAME_ORBIT: f64 = 1e-12;
+    let bot = BotParams {
+        friction_limit: Some(0.4),
+        ..BotParams::default()
+    };
+    let g = Groups::new(&bot, 10.0, 0.35);
+    let o = periodic_orbit(&g, None).unwrap();
+    let exact = Unknowns {
+        dtheta: o.theta.iter().map(|t| t - o.theta_e).collect(),
+        w: o.w.clone(),
+    };
+    let perturbed = Unknowns {
+        dtheta: exact
+            .dtheta
+            .iter()
+            .zip(&o.tau)
+            .map(|(d, t)| d + 1e-2 * (2.0 * t).cos())
+            .collect(),
+        w: exact
+            .w
+            .iter()
+            .zip(&o.tau)
+            .map(|(w, t)| w + 1e-2 * t.sin())
+            .collect(),
+    };
+    let (history, end) = newton_history(&g, perturbed);
+    assert!(assert_quadratic(&history) >= 2, "{history:?}");
+    assert!(
+        distance(&end, &exact) < SAME_ORBIT,
+        "{:e}",
+        distance(&end, &exact)
+    );
+}
+
 /// A starting point where the equations cannot be evaluated is a typed failure at
 /// iteration 0, not a panic or a number.
 #[test]

@@ -282,7 +282,7 @@ impl Workspace {
             return None;
         }
         let r1 = m.gamma * l.s * q + m.kappa * p * p * l.c + l.n - 1.0 + eta * self.sin_tau[i];
-        let r2 = self.dw[i] + m.lambda * l.n * l.u;
+        let r2 = self.dw[i] + m.lambda * l.n * l.friction;
         if !(r1.is_finite() && r2.is_finite()) {
             return None;
         }
@@ -303,9 +303,11 @@ impl Workspace {
         let r1_theta = m.gamma * l.s_theta * q + m.kappa * p * p * l.c_theta + l.n_theta;
         let r1_w = l.n_w;
         let u_theta = p * l.c_theta;
-        let r2_p = m.lambda * (l.n_p * l.u + l.n * l.c);
-        let r2_theta = m.lambda * (l.n_theta * l.u + l.n * u_theta);
-        let r2_w = m.lambda * (l.n_w * l.u + l.n);
+        // The friction's slip velocity g(u) and its slope g'(u) (u and 1 for the paper's law).
+        let (g, slope) = (l.friction, l.friction_slope);
+        let r2_p = m.lambda * (l.n_p * g + l.n * l.c * slope);
+        let r2_theta = m.lambda * (l.n_theta * g + l.n * u_theta * slope);
+        let r2_w = m.lambda * (l.n_w * g + l.n * slope);
         let (d1, d2) = (self.d1.row(i), self.d2.row(i));
         let rows = &mut self.jacobian[i * size..(i + 1) * size];
         let (r1_theta_block, r1_rest) = rows.split_at_mut(n);

@@ -126,7 +126,7 @@ impl HybridFlow {
         let mut out = [0.0; 13];
         out[0] = p;
         out[1] = -num / den2;
-        out[2] = -m.lambda * l.n * l.u;
+        out[2] = -m.lambda * l.n * l.friction;
         out[3] = w;
         if with_jacobian {
             let a = jacobian_of_local(m, &l, p, num);

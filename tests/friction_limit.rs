@@ -1,0 +1,129 @@
+//! The saturated friction law F = -mu_s N tanh(mu dP/dt / mu_s): its limit mu_s -> infinity
+//! is the paper's law, its exact Jacobian agrees with differences, and its orbits found by
+//! collocation agree with RK4 shooting of the same law.
+
+use bristlebot::model::groups::Groups;
+use bristlebot::model::rhs::Model;
+use bristlebot::orbit::collocation::periodic_orbit;
+use bristlebot::orbit::shooting::periodic_orbit_shooting;
+use bristlebot::orbit::variational::rhs_jacobian;
+use bristlebot::report::sweep::frequency_sweep;
+use bristlebot::{Amplitude, BotParams};
+
+/// mu_s = 1e9 against the paper's law: g(u) = u (1 - (beta u / mu_s)² / 3 + ...) differs
+/// from u by about 1e-19 relative at these slips, so what is left is the solvers'
+/// rounding; 1e-9 relative is the promise.
+const LARGE_LIMIT: f64 = 1e-9;
+/// The exact Jacobian against central differences with step 1e-6: truncation about 1e-12,
+/// rounding about 1e-10 of entries of order 1.
+const DIFFERENCES: f64 = 1e-7;
+
+fn prototype_with(mu_s: Option<f64>) -> BotParams {
+    BotParams {
+        friction_limit: mu_s,
+        ..BotParams::default()
+    }
+}
+
+fn relative(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+/// A very large friction limit gives the paper's numbers, at a point and along a curve.
+#[test]
+fn a_very_large_friction_limit_gives_the_papers_law() {
+    for (f, eta) in [(14.0, 0.1), (10.0, 0.35), (20.0, 0.5)] {
+        let paper = periodic_orbit(&Groups::new(&prototype_with(None), f, eta), None).unwrap();
+        let large = periodic_orbit(&Groups::new(&prototype_with(Some(1e9)), f, eta), None).unwrap();
+        assert!(
+            relative(large.mean_w, paper.mean_w) <= LARGE_LIMIT,
+            "{f} Hz, eta {eta}"
+        );
+        assert!(
+            relative(large.n_min, paper.n_min) <= LARGE_LIMIT,
+            "{f} Hz, eta {eta}"
+        );
+    }
+    let frequencies = [5.0, 10.0, 15.0, 20.0, 30.0];
+    let amplitude = Amplitude::Eta(0.1);
+    let paper = frequency_sweep(&prototype_with(None), amplitude, &frequencies).unwrap();
+    let large = frequency_sweep(&prototype_with(Some(1e9)), amplitude, &frequencies).unwrap();
+    for (a, b) in large.iter().zip(&paper) {
+        let (a, b) = (a.full.mean_w.unwrap(), b.full.mean_w.unwrap());
+        assert!(relative(a, b) <= LARGE_LIMIT, "{a} against {b}");
+    }
+}
+
+/// The Jacobian of the right-hand side with the friction limit, against central
+/// differences of the right-hand side, at states whose slip saturates (beta u / mu_s
+/// from 0.3 to 3).
+#[test]
+fn the_saturated_jacobian_matches_differences() {
+    let g = Groups {
+        alpha: 0.6,
+        epsilon: 0.3,
+        xi: 0.4,
+        lambda: 0.2,
+        gamma: 0.7,
+        eta: 0.3,
+        friction_limit: Some(0.3),
+    };
+    let m = Model::new(&g);
+    let h = 1e-6;
+    for (tau, y) in [
+        (1.1, [1.05, 0.2, -0.03]),
+        (4.0, [0.8, -1.5, 0.4]),
+        (0.3, [1.3, 2.5, 0.9]),
+    ] {
+        let jac = rhs_jacobian(&m, tau, y);
+        for j in 0..3 {
+            let (mut up, mut down) = (y, y);
+            up[j] += h;
+            down[j] -= h;
+            let (a, b) = (m.rhs(tau, up), m.rhs(tau, down));
+            for i in 0..3 {
+                let difference = (a[i] - b[i]) / (2.0 * h);
+                assert!(
+                    (jac[i][j] - difference).abs() <= DIFFERENCES * (1.0 + difference.abs()),
+                    "d{i}/d{j} at {y:?}: {} against {difference}",
+                    jac[i][j]
+                );
+            }
+        }
+    }
+}
+
+/// The prototype at 10 Hz and eta = 0.35 with mu_s = 0.4 (paper on metal): the slip reaches
+/// beta u = 0.39, about mu_s, so the friction saturates and the speed is 17% above the
+/// paper's law. Collocation (residual below 1e-10, tail below 1e-8) against RK4 shooting
+/// of the same law at 200 to 1600 steps: the shooting error falls by about 2^4 = 16 per
+/// doubling (RK4's fourth order; at least 10 asked) and ends below 1e-9 relative.
+#[test]
+fn saturated_orbits_by_collocation_agree_with_rk4_shooting() {
+    let g = Groups::new(&prototype_with(Some(0.4)), 10.0, 0.35);
+    let paper = periodic_orbit(&Groups::new(&prototype_with(None), 10.0, 0.35), None).unwrap();
+    let orbit = periodic_orbit(&g, None).unwrap();
+    assert!(
+        orbit.mean_w > 1.1 * paper.mean_w,
+        "{} against {}",
+        orbit.mean_w,
+        paper.mean_w
+    );
+    let errors: Vec<f64> = [200, 400, 800, 1600]
+        .into_iter()
+        .map(|steps| {
+            relative(
+                periodic_orbit_shooting(&g, steps).unwrap().mean_w,
+                orbit.mean_w,
+            )
+        })
+        .collect();
+    println!(
+        "collocation <w> = {}, shooting errors {errors:?}",
+        orbit.mean_w
+    );
+    for pair in errors.windows(2) {
+        assert!(pair[0] / pair[1] >= 10.0, "errors {errors:?}");
+    }
+    assert!(errors[3] <= 1e-9, "errors {errors:?}");
+}
