@@ -127,3 +127,27 @@ fn saturated_orbits_by_collocation_agree_with_rk4_shooting() {
     }
     assert!(errors[3] <= 1e-9, "errors {errors:?}");
 }
+
+/// The URL key `mus`: written only when the limit is there, read back as it was; `none`
+/// is the paper's law, and a limit out of range is a warning that keeps the default.
+#[test]
+fn the_friction_limit_goes_through_the_url() {
+    use bristlebot::explorer::query::{parse_query, to_query};
+    use bristlebot::model::registry::{SettingKey, ABSENT};
+    let (absent, warnings) = parse_query("mus=none");
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(absent.get(SettingKey::FrictionLimit), ABSENT);
+    assert!(!to_query(&absent).contains("mus"));
+    assert_eq!(absent.validate().unwrap().friction_limit, None);
+    let (set, warnings) = parse_query("mus=0.4");
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let query = to_query(&set);
+    assert!(query.contains("&mus=0.4&"), "{query}");
+    assert_eq!(parse_query(&query).0, set);
+    assert_eq!(set.validate().unwrap().friction_limit, Some(0.4));
+    let (_, warnings) = parse_query("mus=0");
+    assert!(
+        warnings[0].contains("using the default none"),
+        "{warnings:?}"
+    );
+}

@@ -45,6 +45,7 @@ fn ui(b: [f64; 5]) -> BotUi {
         stiffness_mnm: b[3],
         alpha_deg: b[4],
         gravity: 9.81,
+        friction_limit: bristlebot::model::params::ABSENT,
     }
 }
 

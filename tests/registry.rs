@@ -51,6 +51,13 @@ fn number(attrs: &HashMap<String, String>, name: &str, id: &str) -> f64 {
 fn check_default(key: SettingKey, shown: f64, id: &str) {
     let setting = key.setting();
     let default = Settings::default().get(key);
+    if setting.optional {
+        assert!(
+            setting.is_absent(default),
+            "#{id}: an optional setting starts absent"
+        );
+        return;
+    }
     match setting.default {
         Some(d) => {
             assert_eq!(shown, d, "#{id}: value {shown}, registry default {d}");
@@ -84,7 +91,13 @@ fn every_slider_and_number_field_agrees_with_the_registry() {
         assert_eq!(number(field, "min", id), setting.range.min, "#{id} min");
         assert_eq!(number(field, "max", id), setting.range.max, "#{id} max");
         assert_eq!(field.get("step").map(String::as_str), Some("any"), "#{id}");
-        check_default(setting.key, number(field, "value", id), id);
+        if setting.optional {
+            // Absent at first: an empty number field.
+            assert_eq!(field.get("value").map(String::as_str), Some(""), "#{id}");
+            check_default(setting.key, f64::NAN, id);
+        } else {
+            check_default(setting.key, number(field, "value", id), id);
+        }
         let main = inputs
             .get(setting.dom_id)
             .unwrap_or_else(|| panic!("#{} missing", setting.dom_id));
@@ -269,9 +282,17 @@ fn the_page_specs_the_cli_help_the_map_and_the_csv_derive_from_the_registry() {
     let settings = Settings::default();
     let json = serde_json::to_value(&settings).expect("settings serialise");
     for s in &SETTINGS {
+        let value = settings.get(s.key);
+        if s.is_absent(value) {
+            assert!(
+                json[s.csv_column].is_null(),
+                "{}: absent is null",
+                s.url_key
+            );
+            continue;
+        }
         assert_eq!(
-            json[s.csv_column],
-            settings.get(s.key),
+            json[s.csv_column], value,
             "the explorer's state names {} by its CSV column",
             s.url_key
         );

@@ -53,6 +53,7 @@ impl Case {
             stiffness_mnm: 3.5,
             alpha_deg: 35.2,
             gravity: 9.81,
+            friction_limit: bristlebot::model::params::ABSENT,
         };
         for (flag, value) in self.bot.iter().copied().chain(changed) {
             match flag {

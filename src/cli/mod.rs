@@ -18,7 +18,7 @@ pub use vary::{VaryRequest, FROM_FLAG, TO_FLAG, VARY_FLAG};
 
 use crate::error::ParamError;
 use crate::model::params::{Amplitude, BotParams, BotUi, FREQUENCY};
-use crate::model::registry::SettingKey;
+use crate::model::registry::{SettingKey, ABSENT};
 use crate::report::design::{DesignParameter, DesignRequest};
 use crate::report::sweep::{linear_frequencies, MAX_SWEEP_POINTS};
 
@@ -313,7 +313,18 @@ impl Given {
                     if given.get(flag).is_some() {
                         return Err(CliError::Repeated(flag.text().to_string()));
                     }
-                    given.values.push((flag, parse_number(flag.text(), text)?));
+                    let value = match flag {
+                        ValueFlag::Setting(key) => {
+                            key.setting()
+                                .read(text)
+                                .ok_or_else(|| CliError::NotANumber {
+                                    flag: flag.text().to_string(),
+                                    text: text.to_string(),
+                                })?
+                        }
+                        _ => parse_number(flag.text(), text)?,
+                    };
+                    given.values.push((flag, value));
                 }
             }
         }
@@ -327,10 +338,17 @@ impl Given {
             .map(|(_, v)| *v)
     }
 
-    /// A setting's value (its default when not given), checked against its range.
+    /// A setting's value (its default when not given, absent for an optional setting),
+    /// checked against its range.
     fn checked(&self, key: SettingKey) -> Result<f64, CliError> {
-        let spec = key.range();
-        spec.check(self.get(ValueFlag::Setting(key)).unwrap_or(spec.default))
+        let setting = key.setting();
+        let default = if setting.optional {
+            ABSENT
+        } else {
+            setting.range.default
+        };
+        setting
+            .check(self.get(ValueFlag::Setting(key)).unwrap_or(default))
             .map_err(invalid(key.cli_flag()))
     }
 

@@ -187,11 +187,11 @@ fn parse_pin(number: usize, token: &str) -> Result<Settings, PinUrlError> {
             key: key.url_key(),
             error,
         };
-        let v: f64 = value
-            .trim()
-            .parse()
-            .map_err(|_| bad(format!("{} is not a number", quote(value))))?;
-        key.range().check(v).map_err(|e| bad(e.to_string()))?;
+        let v: f64 = key
+            .setting()
+            .read(value)
+            .ok_or_else(|| bad(format!("{} is not a number", quote(value))))?;
+        key.setting().check(v).map_err(|e| bad(e.to_string()))?;
         if key == SettingKey::Amplitude {
             settings.set_mode(AmplitudeMode::ShakerMm);
         }

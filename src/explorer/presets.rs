@@ -45,7 +45,7 @@ pub fn changes_from(preset: &Settings, now: &Settings) -> Vec<String> {
         let derived =
             matches!(key, SettingKey::Eta | SettingKey::Amplitude) && key != now.mode().held();
         let (a, b) = (preset.get(key), now.get(key));
-        if derived || (a - b).abs() <= 1e-9 * a.abs().max(b.abs()) {
+        if derived || a == b || (a - b).abs() <= 1e-9 * a.abs().max(b.abs()) {
             continue;
         }
         let name = setting.label.split(" (").next().unwrap_or(setting.label);

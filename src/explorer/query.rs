@@ -2,7 +2,7 @@
 
 use crate::explorer::{AmplitudeMode, Settings};
 use crate::model::params::ParamSpec;
-use crate::model::registry::{SettingKey, SETTINGS};
+use crate::model::registry::{SettingKey, ABSENT_TEXT, SETTINGS};
 use crate::report::Units;
 
 /// The URL key of the chart units (`mm` or `w`).
@@ -262,13 +262,17 @@ fn read_pairs(
 fn read_value(key: SettingKey, value: &str, defaults: &Settings) -> Result<f64, String> {
     let name = key.url_key();
     let spec = key.range();
-    let default = format_default(&spec, defaults.get(key));
-    match value.trim().parse::<f64>() {
-        Err(_) => Err(format!(
+    let setting = key.setting();
+    let default = match defaults.get(key) {
+        v if setting.is_absent(v) => ABSENT_TEXT.to_string(),
+        v => format_default(&spec, v),
+    };
+    match setting.read(value) {
+        None => Err(format!(
             "{name} = {} is not a number; using the default {default}",
             quote(value)
         )),
-        Ok(v) => spec
+        Some(v) => setting
             .check(v)
             .map_err(|e| format!("{name}: {e}; using the default {default}")),
     }
@@ -315,7 +319,7 @@ pub fn parse_query(query: &str) -> (Settings, Vec<String>) {
 }
 
 /// The settings as a query string (without '?'): every key in registry order, the held
-/// amplitude only, then the units.
+/// amplitude only and an optional setting only when it is there, then the units.
 pub fn to_query(s: &Settings) -> String {
     let not_held = match s.mode() {
         AmplitudeMode::Eta => SettingKey::Amplitude,
@@ -323,7 +327,7 @@ pub fn to_query(s: &Settings) -> String {
     };
     let mut pairs: Vec<String> = SETTINGS
         .iter()
-        .filter(|setting| setting.key != not_held)
+        .filter(|setting| setting.key != not_held && !setting.is_absent(s.get(setting.key)))
         .map(|setting| format!("{}={}", setting.url_key, s.get(setting.key)))
         .collect();
     pairs.push(format!("{UNITS_KEY}={}", s.units.token()));

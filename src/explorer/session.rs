@@ -592,6 +592,7 @@ impl Session {
              [mm/s] (contact where the orbit keeps contact; past contact loss the hybrid \
              model's, from the sweep workers' hopping pass, empty until it arrives)\n",
             SettingKey::of_part(Part::Bot)
+                .filter(|key| !key.setting().is_absent(s.get(*key)))
                 .map(|key| stated(s, key))
                 .collect::<Vec<_>>()
                 .join(", "),
@@ -619,7 +620,7 @@ impl Session {
         let x = self.x;
         let fixed: Vec<String> = SettingKey::of_part(Part::Bot)
             .chain([SettingKey::Frequency])
-            .filter(|key| *key != x.key())
+            .filter(|key| *key != x.key() && !key.setting().is_absent(s.get(*key)))
             .map(|key| stated(s, key))
             .collect();
         let held = match (s.mode(), x) {
@@ -864,6 +865,7 @@ fn stated(settings: &Settings, key: SettingKey) -> String {
 pub fn caption_of(settings: &Settings) -> String {
     SettingKey::of_part(Part::Bot)
         .chain([SettingKey::Frequency])
+        .filter(|key| !key.setting().is_absent(settings.get(*key)))
         .map(|key| {
             let setting = key.setting();
             let value = crate::format::csv(settings.get(key));

@@ -3,7 +3,7 @@
 use crate::error::ParamError;
 use crate::format::field_text;
 use crate::model::params::{Amplitude, BotParams, BotUi, ParamSpec, AMPLITUDE, ETA, FREQUENCY};
-use crate::model::registry::{SettingKey, SETTINGS};
+use crate::model::registry::{SettingKey, ABSENT, SETTINGS};
 use crate::report::Units;
 use serde::Serialize;
 use std::f64::consts::TAU;
@@ -56,6 +56,9 @@ pub struct Settings {
     /// Friction coefficient mu (s/m).
     pub mu: f64,
     gravity: f64,
+    /// Friction limit mu_s (1); [`ABSENT`] (infinity, serialised as null) for the paper's
+    /// law.
+    pub friction_limit: f64,
     eta: f64,
     amplitude_mm: f64,
     mode: AmplitudeMode,
@@ -79,6 +82,7 @@ impl Default for Settings {
             length_mm: 0.0,
             mu: 0.0,
             gravity: 0.0,
+            friction_limit: ABSENT,
             eta: 0.0,
             amplitude_mm: 0.0,
             mode: AmplitudeMode::Eta,
@@ -152,6 +156,7 @@ impl Settings {
             SettingKey::Eta => &mut self.eta,
             SettingKey::Amplitude => &mut self.amplitude_mm,
             SettingKey::Gravity => &mut self.gravity,
+            SettingKey::FrictionLimit => &mut self.friction_limit,
             SettingKey::ChartMinFrequency => &mut self.f_min_hz,
             SettingKey::ChartMaxFrequency => &mut self.f_max_hz,
         }
@@ -169,6 +174,7 @@ impl Settings {
             SettingKey::Eta => self.eta,
             SettingKey::Amplitude => self.amplitude_mm,
             SettingKey::Gravity => self.gravity,
+            SettingKey::FrictionLimit => self.friction_limit,
             SettingKey::ChartMinFrequency => self.f_min_hz,
             SettingKey::ChartMaxFrequency => self.f_max_hz,
         }
@@ -236,6 +242,7 @@ impl Settings {
             stiffness_mnm: self.stiffness_mnm,
             alpha_deg: self.alpha_deg,
             gravity: self.gravity,
+            friction_limit: self.friction_limit,
         }
     }
 
@@ -245,11 +252,12 @@ impl Settings {
             .into_iter()
             .map(|key| {
                 let value = self.get(key);
-                FieldValue {
-                    key,
-                    value,
-                    text: field_text(value),
-                }
+                let text = if key.setting().is_absent(value) {
+                    String::new()
+                } else {
+                    field_text(value)
+                };
+                FieldValue { key, value, text }
             })
             .collect();
         ControlValues {

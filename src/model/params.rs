@@ -6,7 +6,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use super::registry::SettingKey;
 pub use super::registry::{ParamSpec, AMPLITUDE, ANGLE, ETA, FREQUENCY, FRICTION, GRAVITY};
-pub use super::registry::{LENGTH, MASS, STIFFNESS};
+pub use super::registry::{ABSENT, FRICTION_LIMIT, LENGTH, MASS, STIFFNESS};
 
 /// The bot as a person gives it, in UI units (unchecked; see [`BotParams::from_ui_values`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -23,18 +23,21 @@ pub struct BotUi {
     pub alpha_deg: f64,
     /// Gravitational acceleration g (m/s²).
     pub gravity: f64,
+    /// Friction limit mu_s (1); [`ABSENT`] (infinity) for the paper's law.
+    pub friction_limit: f64,
 }
 
 impl BotUi {
     /// The bot's settings in the order of its fields (the order in which they are
     /// checked and listed in the CLI's help).
-    pub const KEYS: [SettingKey; 6] = [
+    pub const KEYS: [SettingKey; 7] = [
         SettingKey::Mass,
         SettingKey::Length,
         SettingKey::Friction,
         SettingKey::Stiffness,
         SettingKey::Angle,
         SettingKey::Gravity,
+        SettingKey::FrictionLimit,
     ];
 
     /// The bot whose setting `key` is `value(key)`, each asked in [`BotUi::KEYS`] order;
@@ -47,6 +50,7 @@ impl BotUi {
             stiffness_mnm: 0.0,
             alpha_deg: 0.0,
             gravity: 0.0,
+            friction_limit: ABSENT,
         };
         for key in BotUi::KEYS {
             ui.set(key, value(key)?);
@@ -64,6 +68,7 @@ impl BotUi {
             SettingKey::Length => Some(&mut self.length_mm),
             SettingKey::Friction => Some(&mut self.mu),
             SettingKey::Gravity => Some(&mut self.gravity),
+            SettingKey::FrictionLimit => Some(&mut self.friction_limit),
             SettingKey::Frequency
             | SettingKey::Eta
             | SettingKey::Amplitude
@@ -131,6 +136,9 @@ impl BotParams {
         STIFFNESS.check(ui.stiffness_mnm)?;
         ANGLE.check(ui.alpha_deg)?;
         GRAVITY.check(ui.gravity)?;
+        SettingKey::FrictionLimit
+            .setting()
+            .check(ui.friction_limit)?;
         let bot = BotParams::from_ui_unchecked(ui);
         bot.validate()?;
         Ok(bot)
@@ -146,7 +154,7 @@ impl BotParams {
             stiffness_nm: ui.stiffness_mnm * 1e-3,
             alpha_rad: ui.alpha_deg.to_radians(),
             gravity: ui.gravity,
-            friction_limit: None,
+            friction_limit: (ui.friction_limit != ABSENT).then_some(ui.friction_limit),
         }
     }
 
@@ -167,6 +175,7 @@ impl BotParams {
             stiffness_mnm,
             alpha_deg,
             gravity,
+            friction_limit: ABSENT,
         })
     }
 
@@ -179,6 +188,9 @@ impl BotParams {
         STIFFNESS.check(self.stiffness_nm * 1e3)?;
         ANGLE.check(self.alpha_rad.to_degrees())?;
         GRAVITY.check(self.gravity)?;
+        if let Some(mu_s) = self.friction_limit {
+            FRICTION_LIMIT.check(mu_s)?;
+        }
         let min_stiffness = self.collapse_stiffness_nm();
         if self.stiffness_nm <= min_stiffness * (1.0 + COLLAPSE_MARGIN) {
             return Err(ParamError::BristlesCollapse {

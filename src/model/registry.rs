@@ -3,7 +3,7 @@
 //! writes it), valid range and meaning, page range (slider), map range, URL key, DOM ids,
 //! CLI flag, CSV column and default. The URL parser and writer, the CLI's parsing and
 //! help, the explorer's [`Settings`](crate::explorer::Settings) access, the page's
-//! controls (`parameterSpecs`), the chart's and the map's axis titles, the pins' legends
+//! controls (the registry serialised for the page), the chart's and the map's axis titles, the pins' legends
 //! and the CSV headers are all driven by [`SETTINGS`]; `tests/registry.rs` checks that the
 //! registry is complete and consistent and that `www/index.html` agrees with it.
 //!
@@ -30,7 +30,9 @@
 //! help, the page's controls and read-outs, the axis titles, the pins' legends, the CSV
 //! columns. An optional setting (absent means the effect is not there, for example a
 //! friction limit) is declared with `optional: true` and `default: None`, stored as an
-//! `Option<f64>` in the model; it is left out of the URL and the CLI when absent.
+//! `Option<f64>` in [`BotParams`](crate::model::BotParams) and as a number that is
+//! [`ABSENT`] (infinity, written `none`) in the UI layers; it is left out of the URL and
+//! the CLI when absent.
 
 use crate::error::ParamError;
 use serde::{Serialize, Serializer};
@@ -130,6 +132,25 @@ pub const GRAVITY: ParamSpec = ParamSpec {
     default: 9.81,
     meaning: "gravitational acceleration g",
 };
+/// Friction limit mu_s (dimensionless) of the saturated law F = -mu_s N tanh(mu dP/dt /
+/// mu_s): at most mu_s N, the paper's F = -mu N dP/dt at slow slip. Optional: absent (the
+/// value [`ABSENT`]) is the paper's law. Its `default` is only the end of its range, never
+/// used: an optional setting is absent unless given.
+pub const FRICTION_LIMIT: ParamSpec = ParamSpec {
+    name: "friction limit",
+    unit: "",
+    min: 0.01,
+    max: 1e12,
+    default: 1e12,
+    meaning: "friction limit mu_s (F = -mu_s N tanh(mu dP/dt / mu_s)), or none for the paper's law",
+};
+/// The value an optional setting has where the UI layers hold it as a number and it is
+/// absent (its effect not there): infinity, which for the friction limit is exactly the
+/// paper's law (g(u) -> u as mu_s -> infinity). Written `none` in the URL and the CLI.
+pub const ABSENT: f64 = f64::INFINITY;
+/// How an absent optional setting is written (URL value, CLI value, number field).
+pub const ABSENT_TEXT: &str = "none";
+
 /// Shaker frequency f (Hz); the default is the CLI's.
 pub const FREQUENCY: ParamSpec = ParamSpec {
     name: "frequency",
@@ -185,6 +206,8 @@ pub enum SettingKey {
     Amplitude,
     /// Gravitational acceleration g (m/s²), URL key `g`.
     Gravity,
+    /// Friction limit mu_s (1), URL key `mus`; optional (absent: the paper's law).
+    FrictionLimit,
     /// Lowest frequency of the chart or curve (Hz), URL key `fmin`.
     ChartMinFrequency,
     /// Highest frequency of the chart or curve (Hz), URL key `fmax`.
@@ -281,7 +304,7 @@ const fn slider(min: f64, max: f64, step: f64) -> Option<Slider> {
 }
 
 /// Every setting, in [`SettingKey`] order (the order of the keys in the URL).
-pub const SETTINGS: [Setting; 11] = [
+pub const SETTINGS: [Setting; 12] = [
     Setting {
         key: SettingKey::Stiffness,
         symbol: "k",
@@ -459,6 +482,25 @@ pub const SETTINGS: [Setting; 11] = [
         slider: slider(0.5, 30.0, 0.01),
     },
     Setting {
+        key: SettingKey::FrictionLimit,
+        symbol: "μs",
+        name: "friction limit",
+        short_name: "friction limit",
+        unit_sign: "",
+        csv_column: "friction_limit",
+        part: Part::Bot,
+        optional: true,
+        map_range: None,
+        label: "Friction limit μs (none: the paper's law)",
+        url_key: "mus",
+        dom_id: "friction-limit",
+        field_id: "friction-limit-value",
+        cli_flag: Some("--friction-limit"),
+        range: FRICTION_LIMIT,
+        default: None,
+        slider: slider(0.1, 2.0, 0.01),
+    },
+    Setting {
         key: SettingKey::ChartMinFrequency,
         symbol: "f min",
         name: "lowest chart frequency",
@@ -509,6 +551,30 @@ pub fn with_unit_sign(number: &str, unit_sign: &str) -> String {
 }
 
 impl Setting {
+    /// Read a value as given in the URL or the CLI: a number, or `none` ([`ABSENT`]) for an
+    /// optional setting; `None` for text that is neither.
+    pub fn read(&self, text: &str) -> Option<f64> {
+        let text = text.trim();
+        if self.optional && text == ABSENT_TEXT {
+            return Some(ABSENT);
+        }
+        text.parse::<f64>().ok()
+    }
+
+    /// Check a value against the valid range; an optional setting may also be absent
+    /// ([`ABSENT`]).
+    pub fn check(&self, value: f64) -> Result<f64, ParamError> {
+        if self.optional && value == ABSENT {
+            return Ok(value);
+        }
+        self.range.check(value)
+    }
+
+    /// Whether `value` is an optional setting's absence.
+    pub fn is_absent(&self, value: f64) -> bool {
+        self.optional && value == ABSENT
+    }
+
     /// A number's text followed by this setting's unit sign: "2.5 mN·m", "40°" (the degree
     /// sign set close), "0.1" (no unit).
     pub fn with_unit(&self, number: &str) -> String {
@@ -538,7 +604,7 @@ impl Setting {
 
 impl SettingKey {
     /// Every key, in the order of [`SETTINGS`].
-    pub const ALL: [SettingKey; 11] = [
+    pub const ALL: [SettingKey; 12] = [
         SettingKey::Stiffness,
         SettingKey::Angle,
         SettingKey::Frequency,
@@ -548,6 +614,7 @@ impl SettingKey {
         SettingKey::Eta,
         SettingKey::Amplitude,
         SettingKey::Gravity,
+        SettingKey::FrictionLimit,
         SettingKey::ChartMinFrequency,
         SettingKey::ChartMaxFrequency,
     ];

@@ -499,6 +499,7 @@ mod tests {
             stiffness_mnm: 3.5,
             alpha_deg: 85.0,
             gravity: 9.81,
+            friction_limit: crate::model::params::ABSENT,
         };
         let request = SensitivityRequest {
             bot: BotUi {

@@ -115,6 +115,8 @@ pub fn inversion_frequencies(
         stiffness_mnm,
         alpha_deg,
         gravity,
+        // The inversion frequencies are linear theory: the friction limit does not enter.
+        friction_limit: crate::model::params::ABSENT,
     };
     let bot = BotParams::from_ui_values(&ui).map_err(js_error)?;
     let s = BotSummary::new(&bot).map_err(js_error)?;
