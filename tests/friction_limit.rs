@@ -151,3 +151,45 @@ fn the_friction_limit_goes_through_the_url() {
         "{warnings:?}"
     );
 }
+
+/// The prototype at 10 Hz and eta = 1.5, where the paper's law meets a singular touchdown:
+/// with mu_s = 0.4 (below tan(alpha + phi) everywhere, alpha + phi >= alpha = 35.2 deg,
+/// tan = 0.705) the hybrid model gives a motion; with mu_s = 1.2 the landing jams, named
+/// so, and the condition mu_s >= tan(alpha + phi) holds at the point it names.
+#[test]
+fn a_friction_limit_above_tan_alpha_phi_is_reported_as_jamming() {
+    use bristlebot::orbit::hybrid::{hybrid_attractor, HybridError};
+    let paper = hybrid_attractor(&Groups::new(&prototype_with(None), 10.0, 1.5), None);
+    assert!(
+        matches!(paper, Err(HybridError::SingularTouchdown { .. })),
+        "{paper:?}"
+    );
+    let limited = hybrid_attractor(&Groups::new(&prototype_with(Some(0.4)), 10.0, 1.5), None)
+        .unwrap_or_else(|e| panic!("no motion with mu_s = 0.4: {e}"));
+    println!("mu_s = 0.4: {} <w> = {}", limited.regime, limited.mean_w);
+    assert!(limited.mean_w.is_finite());
+    let g = Groups::new(&prototype_with(Some(1.2)), 10.0, 1.5);
+    match hybrid_attractor(&g, None) {
+        Err(
+            e @ HybridError::Jamming {
+                friction_limit,
+                tan_angle,
+                angle_deg,
+                at_touchdown,
+                ..
+            },
+        ) => {
+            assert!(at_touchdown);
+            assert_eq!(friction_limit, 1.2);
+            assert!(friction_limit >= tan_angle);
+            assert!((angle_deg.to_radians().tan() - tan_angle).abs() <= 1e-12);
+            assert!(angle_deg < 90.0 && angle_deg >= g.alpha.to_degrees() - 1e-9);
+            assert!(
+                e.to_string()
+                    .starts_with("the bristles wedge against the shaker"),
+                "{e}"
+            );
+        }
+        other => panic!("not jamming: {other:?}"),
+    }
+}

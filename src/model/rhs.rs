@@ -137,6 +137,18 @@ impl Model {
         }
     }
 
+    /// Where the friction limit mu_s is set and the force balance at `theta` can be
+    /// singular: `Some((mu_s, tan(alpha + phi), alpha + phi in deg))` with phi = eps theta
+    /// when mu_s >= tan(alpha + phi) (the jamming condition: den = (sin(alpha + phi) -
+    /// mu_s tanh(.) cos(alpha + phi)) / sigma > 0 otherwise); `None` for the paper's law
+    /// or below the condition.
+    pub fn jamming(&self, theta: f64) -> Option<(f64, f64, f64)> {
+        let mu_s = self.friction_limit?;
+        let angle = self.alpha + self.epsilon * theta;
+        let tan = angle.tan();
+        (angle.cos() <= 0.0 || mu_s >= tan).then_some((mu_s, tan, angle.to_degrees()))
+    }
+
     /// Right-hand side of "norm" (Cicconofri et al.) as an explicit ODE in tau = Omega t for
     /// y = (theta, p, w), p = dtheta/dtau (docs/MODEL.md, "The full model as an explicit ODE"):
     ///

@@ -106,6 +106,24 @@ pub enum HybridError {
         /// in the units of theta).
         landing_velocity: f64,
     },
+    /// With the friction limit mu_s, the denominator S - xi g(u) C of n reached zero in
+    /// contact or at a touchdown: that needs mu_s >= tan(alpha + phi) (den = (sin(alpha +
+    /// phi) - mu_s tanh(mu dP/dt / mu_s) cos(alpha + phi)) / sigma), the bristles wedge
+    /// against the shaker (jamming, Painlevé's paradox of stiff dry friction on an
+    /// inclined leg). The paper's law keeps [`HybridError::ForceBalanceSingular`] and
+    /// [`HybridError::SingularTouchdown`].
+    Jamming {
+        /// tau = Omega t where it happened.
+        tau: f64,
+        /// Whether it happened at a touchdown (else in contact).
+        at_touchdown: bool,
+        /// The friction limit mu_s.
+        friction_limit: f64,
+        /// tan(alpha + phi) at the point, at most mu_s.
+        tan_angle: f64,
+        /// The bristle angle alpha + phi there (deg).
+        angle_deg: f64,
+    },
     /// The state stopped being finite.
     LeftDomain {
         /// tau where it happened.
@@ -149,6 +167,21 @@ impl fmt::Display for HybridError {
                 "the force balance at the tips is singular at a touchdown after {:.2} periods \
                  (landing velocity p = {landing_velocity:.4}, den = S - xi u C <= 0): the \
                  normal force grows without bound at these settings, beyond the model's reach",
+                tau / TAU
+            ),
+            HybridError::Jamming {
+                tau,
+                at_touchdown,
+                friction_limit,
+                tan_angle,
+                angle_deg,
+            } => write!(
+                f,
+                "the bristles wedge against the shaker (jamming){} after {:.2} periods: \
+                 friction limit mu_s = {friction_limit} is above tan(alpha + phi) = \
+                 {tan_angle:.4} at the bristle angle alpha + phi = {angle_deg:.2} deg, so \
+                 the tips' friction can hold any normal force",
+                if *at_touchdown { " at a touchdown" } else { "" },
                 tau / TAU
             ),
             HybridError::LeftDomain { tau } => write!(

@@ -424,7 +424,9 @@ impl<'f, 'o> Motion<'f, 'o> {
             return Err(HybridError::LeftDomain { tau: self.tau });
         }
         if !(l.den > 0.0) {
-            return Err(HybridError::ForceBalanceSingular { tau: self.tau });
+            return Err(self
+                .jamming(s[0], false)
+                .unwrap_or(HybridError::ForceBalanceSingular { tau: self.tau }));
         }
         self.n_min = self.n_min.min(l.n);
         self.emit_here(l.n);
@@ -506,6 +508,19 @@ impl<'f, 'o> Motion<'f, 'o> {
         }
     }
 
+    /// With the friction limit, a singular force balance at `theta` now is jamming
+    /// ([`HybridError::Jamming`]) when the condition mu_s >= tan(alpha + phi) holds there.
+    fn jamming(&self, theta: f64, at_touchdown: bool) -> Option<HybridError> {
+        let (friction_limit, tan_angle, angle_deg) = self.flow.model.jamming(theta)?;
+        Some(HybridError::Jamming {
+            tau: self.tau,
+            at_touchdown,
+            friction_limit,
+            tan_angle,
+            angle_deg,
+        })
+    }
+
     /// The touchdown at the current time: the saltation, the switch to contact and the
     /// way back onto the RK4 grid. A landing whose force balance is singular at once
     /// (den = S - xi u C <= 0 at theta = 0 with the landing's velocity) is
@@ -514,10 +529,12 @@ impl<'f, 'o> Motion<'f, 'o> {
         self.s[0] = 0.0;
         let den = self.flow.model.local(0.0, self.s[1], self.s[2]).den;
         if !(den > 0.0) {
-            return Err(HybridError::SingularTouchdown {
-                tau: self.tau,
-                landing_velocity: self.s[1],
-            });
+            return Err(self
+                .jamming(0.0, true)
+                .unwrap_or(HybridError::SingularTouchdown {
+                    tau: self.tau,
+                    landing_velocity: self.s[1],
+                }));
         }
         // Saltation at touchdown: the contact field at theta = 0 differs from the flight
         // field in v' by -kappa v² / gamma, and q' = v.
