@@ -402,9 +402,19 @@ fn a_fold_of_the_family_in_eta_is_named_and_the_bot_leaves_it() {
     let message = report.full.message.clone().unwrap_or_default();
     assert_eq!(report.full.status, FullStatus::ContactLost, "{message}");
     assert!(message.contains("folds back"), "{message}");
-    assert_eq!(
-        report.full.hybrid.regime,
-        Some(bristlebot::report::hopping::Regime::Hopping)
+    // The hybrid model's motion from the family's end bends the bristle past 90 deg
+    // (alpha = 60.4 deg): the body would reach the shaker, so it is named, not reported.
+    let regime_message = report
+        .full
+        .hybrid
+        .regime_message
+        .clone()
+        .unwrap_or_default();
+    println!("{regime_message}");
+    assert_eq!(report.full.hybrid.regime, None, "{regime_message}");
+    assert!(
+        regime_message.contains("the body would reach the shaker"),
+        "{regime_message}"
     );
     let below = g.with_eta(0.995 * eta_fold);
     let orbit = periodic_orbit(&below, None).expect("the family exists below the fold");

@@ -152,19 +152,22 @@ fn the_friction_limit_goes_through_the_url() {
     );
 }
 
-/// The prototype at 10 Hz and eta = 1.5, where the paper's law meets a singular touchdown:
-/// with mu_s = 0.4 (below tan(alpha + phi) everywhere, alpha + phi >= alpha = 35.2 deg,
-/// tan = 0.705) the hybrid model gives a motion; with mu_s = 1.2 the landing jams, named
-/// so, and the condition mu_s >= tan(alpha + phi) holds at the point it names.
+/// The prototype at eta = 1.5, where the paper's law meets a singular touchdown: at 12 Hz
+/// with mu_s = 0.4 (below tan(alpha + phi) at every landing, alpha + phi = alpha = 35.2
+/// deg there, tan = 0.705) the hybrid model gives a motion; at 10 Hz with mu_s = 1.2 the
+/// landing jams, named so, and the condition mu_s >= tan(alpha + phi) holds at the point
+/// it names.
 #[test]
 fn a_friction_limit_above_tan_alpha_phi_is_reported_as_jamming() {
     use bristlebot::orbit::hybrid::{hybrid_attractor, HybridError};
-    let paper = hybrid_attractor(&Groups::new(&prototype_with(None), 10.0, 1.5), None);
-    assert!(
-        matches!(paper, Err(HybridError::SingularTouchdown { .. })),
-        "{paper:?}"
-    );
-    let limited = hybrid_attractor(&Groups::new(&prototype_with(Some(0.4)), 10.0, 1.5), None)
+    for f in [10.0, 12.0] {
+        let paper = hybrid_attractor(&Groups::new(&prototype_with(None), f, 1.5), None);
+        assert!(
+            matches!(paper, Err(HybridError::SingularTouchdown { .. })),
+            "{f} Hz: {paper:?}"
+        );
+    }
+    let limited = hybrid_attractor(&Groups::new(&prototype_with(Some(0.4)), 12.0, 1.5), None)
         .unwrap_or_else(|e| panic!("no motion with mu_s = 0.4: {e}"));
     println!("mu_s = 0.4: {} <w> = {}", limited.regime, limited.mean_w);
     assert!(limited.mean_w.is_finite());
@@ -191,5 +194,32 @@ fn a_friction_limit_above_tan_alpha_phi_is_reported_as_jamming() {
             );
         }
         other => panic!("not jamming: {other:?}"),
+    }
+}
+
+/// The attachment point must stay above the tips (alpha + phi < 90 deg) on every reported
+/// motion. A bot with alpha = 60 deg and soft, light-friction bristles (M 10 g, L 6 mm, mu
+/// 0.2 s/m, k 15 mN·m) at 5 Hz and eta = 1 and at 15 Hz and eta = 1.5: the hybrid model's
+/// motion there bends the bristle past 90 deg (an independent integration of the same
+/// model finds 151 and 143 deg), so it is named, not reported; the same holds for both
+/// friction laws.
+#[test]
+fn a_motion_whose_bristle_passes_90_degrees_is_not_reported() {
+    use bristlebot::orbit::hybrid::{hybrid_attractor, HybridError};
+    for mu_s in [None, Some(0.4)] {
+        let bot = BotParams {
+            friction_limit: mu_s,
+            ..BotParams::from_ui(10.0, 6.0, 0.2, 15.0, 60.0, 9.81).unwrap()
+        };
+        for (f, eta) in [(5.0, 1.0), (15.0, 1.5)] {
+            match hybrid_attractor(&Groups::new(&bot, f, eta), None) {
+                Err(HybridError::BristleReachesShaker { angle_deg }) => {
+                    println!("mu_s {mu_s:?}, {f} Hz, eta {eta}: {angle_deg:.1} deg");
+                    assert!(angle_deg >= 90.0);
+                }
+                Err(e) => println!("mu_s {mu_s:?}, {f} Hz, eta {eta}: {e}"),
+                Ok(o) => panic!("mu_s {mu_s:?}, {f} Hz, eta {eta}: reported {o:?}"),
+            }
+        }
     }
 }

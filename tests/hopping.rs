@@ -8,7 +8,8 @@ use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::periodic_orbit;
 use bristlebot::orbit::contact_limit::{contact_limit, ETA_TOLERANCE};
 use bristlebot::orbit::hybrid::{
-    attractor_of, default_flow, hybrid_attractor, HybridFlow, HybridOrbit, Phase, Regime,
+    attractor_of, default_flow, hybrid_attractor, HybridError, HybridFlow, HybridOrbit, Phase,
+    Regime,
 };
 use bristlebot::report::hopping::complete_hopping;
 use bristlebot::report::point::{evaluate_point, FullStatus};
@@ -68,7 +69,16 @@ fn hopping_orbits_agree_with_an_event_located_scipy_integration() {
             .iter()
             .map(|v| round3(v.as_f64().unwrap()))
             .collect();
-        let orbit = hybrid_attractor(&g, Some([y0[0], y0[1], y0[2]])).unwrap();
+        let orbit = match hybrid_attractor(&g, Some([y0[0], y0[1], y0[2]])) {
+            // The reference integrates past the model's geometry (alpha + phi >= 90 deg,
+            // the body at the shaker): no motion to compare, the crate names it.
+            Err(HybridError::BristleReachesShaker { angle_deg }) => {
+                println!("{name}: the bristle reaches {angle_deg:.1} deg, no motion");
+                assert!(angle_deg >= 90.0);
+                continue;
+            }
+            other => other.unwrap(),
+        };
         assert_eq!(orbit.regime, Regime::Hopping, "{name}: {orbit:?}");
         let want_m = case["period_multiple"].as_u64().unwrap() as usize;
         assert_eq!(orbit.period_multiple, Some(want_m), "{name}");
@@ -223,20 +233,17 @@ fn the_trajectory_shows_the_flight() {
     assert!(highest > g.alpha.cos(), "{highest}");
 }
 
-/// An irregular motion's long-time mean from two different starts agrees within four
-/// combined standard errors (batch means), and each standard error is finite.
+/// A violent irregular motion (M 10.5 g, L 10 mm, mu 0.3 s/m, k 2 mN·m, alpha 35.2 deg at
+/// 10 Hz and eta = 2) bends the bristle far past 90 deg over the periods it would be
+/// measured on: the body would reach the shaker, so it is named, not reported.
 #[test]
-fn irregular_motion_reports_a_mean_with_its_standard_error() {
-    let (flow, a) = from_rest([10.5, 10.0, 0.3, 2.0, 35.2, 9.81], 10.0, 2.0);
-    assert_eq!(a.regime, Regime::Irregular, "{a:?}");
-    let b = attractor_of(&flow, a.y0).unwrap();
-    assert_eq!(b.regime, Regime::Irregular);
-    let (sa, sb) = (a.mean_w_std_error.unwrap(), b.mean_w_std_error.unwrap());
-    assert!(sa.is_finite() && sb.is_finite() && sa > 0.0 && sb > 0.0);
-    let combined = (sa * sa + sb * sb).sqrt();
-    println!("irregular: {} +- {sa}, {} +- {sb}", a.mean_w, b.mean_w);
-    assert!((a.mean_w - b.mean_w).abs() < 4.0 * combined);
-    assert!(a.flight_fraction > 0.0 && a.period_multiple.is_none());
+fn an_irregular_motion_past_the_geometry_is_named() {
+    let bot = BotParams::from_ui(10.5, 10.0, 0.3, 2.0, 35.2, 9.81).unwrap();
+    let (flow, theta_e) = default_flow(&Groups::new(&bot, 10.0, 2.0)).unwrap();
+    match attractor_of(&flow, [theta_e, 0.0, 0.0]) {
+        Err(HybridError::BristleReachesShaker { angle_deg }) => assert!(angle_deg >= 90.0),
+        other => panic!("{other:?}"),
+    }
 }
 
 const HOPPING_BOT: [&str; 10] = [

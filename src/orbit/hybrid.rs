@@ -124,6 +124,13 @@ pub enum HybridError {
         /// The bristle angle alpha + phi there (deg).
         angle_deg: f64,
     },
+    /// On the motion found the bristle angle alpha + phi reaches 90 deg in contact: the
+    /// body would reach the shaker, outside the model's geometry (it needs the attachment
+    /// point above the tips). Not a motion.
+    BristleReachesShaker {
+        /// The largest bristle angle alpha + phi on the motion (deg).
+        angle_deg: f64,
+    },
     /// The state stopped being finite.
     LeftDomain {
         /// tau where it happened.
@@ -183,6 +190,12 @@ impl fmt::Display for HybridError {
                  the tips' friction can hold any normal force",
                 if *at_touchdown { " at a touchdown" } else { "" },
                 tau / TAU
+            ),
+            HybridError::BristleReachesShaker { angle_deg } => write!(
+                f,
+                "the bristle angle alpha + phi reaches {angle_deg:.1} deg (at least 90) on \
+                 the motion found: the body would reach the shaker, outside the model's \
+                 geometry"
             ),
             HybridError::LeftDomain { tau } => write!(
                 f,
@@ -457,9 +470,24 @@ fn stable_periodic_orbit(
         if !(rho < 1.0) || least_period(flow, &fixed, mult)? != mult {
             continue;
         }
+        within_geometry(flow, fixed.run.theta_max)?;
         return Ok(Some(periodic_motion(flow, &fixed, mult, rho, effort)));
     }
     Ok(None)
+}
+
+/// The motion reported must keep alpha + phi = alpha + eps theta below 90 deg (the
+/// attachment point above the tips): [`HybridError::BristleReachesShaker`] otherwise.
+fn within_geometry(flow: &HybridFlow, theta_max: f64) -> Result<(), HybridError> {
+    let m = &flow.model;
+    let angle = m.alpha + m.epsilon * theta_max;
+    if angle < std::f64::consts::FRAC_PI_2 {
+        Ok(())
+    } else {
+        Err(HybridError::BristleReachesShaker {
+            angle_deg: angle.to_degrees(),
+        })
+    }
 }
 
 /// The motion on the stable orbit `fixed` of period `mult` (Floquet multiplier modulus
@@ -505,6 +533,7 @@ fn long_time_mean(
     let (mut flight_time, mut lift_offs) = (0.0, 0usize);
     for _ in 0..BATCHES {
         let run = flow.run(0.0, y, PERIODS_PER_BATCH, false, None)?;
+        within_geometry(flow, run.theta_max)?;
         means.push(run.drift / (TAU * PERIODS_PER_BATCH as f64));
         flight_time += run.flight_time;
         lift_offs += run.lift_offs;

@@ -77,6 +77,9 @@ pub struct Run {
     pub lift_offs: usize,
     /// The smallest normal force n met in the contact phases (0 once the bot has flown).
     pub n_min: f64,
+    /// The largest theta at the contact steps' ends (-infinity without one): the largest
+    /// bristle angle is alpha + eps theta_max.
+    pub theta_max: f64,
 }
 
 /// One sample of a run, for drawing: the phase, the state and the normal force.
@@ -311,6 +314,8 @@ struct Motion<'f, 'o> {
     lift_offs: usize,
     /// The smallest normal force met in contact so far.
     n_min: f64,
+    /// The largest theta at a contact step's end so far.
+    theta_max: f64,
 }
 
 impl<'f, 'o> Motion<'f, 'o> {
@@ -346,6 +351,7 @@ impl<'f, 'o> Motion<'f, 'o> {
             flight_time: 0.0,
             lift_offs: 0,
             n_min: f64::INFINITY,
+            theta_max: f64::NEG_INFINITY,
         };
         let n = if phase == Phase::Contact {
             flow.model.local(s[0], s[1], s[2]).n
@@ -429,6 +435,7 @@ impl<'f, 'o> Motion<'f, 'o> {
                 .unwrap_or(HybridError::ForceBalanceSingular { tau: self.tau }));
         }
         self.n_min = self.n_min.min(l.n);
+        self.theta_max = self.theta_max.max(s[0]);
         self.emit_here(l.n);
         Ok(())
     }
@@ -574,6 +581,7 @@ impl<'f, 'o> Motion<'f, 'o> {
             flight_time: self.flight_time,
             lift_offs: self.lift_offs,
             n_min,
+            theta_max: self.theta_max,
         }
     }
 }
