@@ -42,8 +42,13 @@ const MIN_TRACK_MM: f64 = 90.0;
 pub enum Standstill {
     /// The orbit would lose contact: the model does not apply.
     ContactLost,
-    /// The force balance at the bristle tip becomes singular: beyond the model's reach.
+    /// The paper's friction law asks for an unbounded force (its force balance at the
+    /// bristle tips is singular, in contact or at a touchdown).
     ForceBalanceSingular,
+    /// Under a friction limit the bristles wedge against the shaker (jamming).
+    Jamming,
+    /// The bristle would tip past horizontal: the body would reach the shaker.
+    BristleReachesShaker,
     /// The full model's Newton iteration did not converge.
     NotConverged,
     /// The drive is outside the model's range at this frequency (e.g. the held A gives
@@ -59,8 +64,16 @@ impl Standstill {
                 "contact lost: the bot would hop off the shaker, so it is not moved"
             }
             Standstill::ForceBalanceSingular => {
-                "the force balance is singular here (the normal force grows without bound), \
-                 beyond the model, so the bot is not moved"
+                "the paper's friction law asks for an unbounded force here: the model has no \
+                 answer, so the bot is not moved"
+            }
+            Standstill::Jamming => {
+                "the bristles wedge against the shaker (jamming): the model has no motion, so \
+                 the bot is not moved"
+            }
+            Standstill::BristleReachesShaker => {
+                "the bristle would tip past horizontal (the body would reach the shaker), so \
+                 the bot is not moved"
             }
             Standstill::NotConverged => {
                 "the full model did not converge here, so the bot is not moved"

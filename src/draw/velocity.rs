@@ -1082,9 +1082,9 @@ fn gap_notes(data: &ChartData, show: &ModelsShown, y_range: (f64, f64)) -> Vec<S
         if !singular.is_empty() {
             let wher = spans_text(&singular);
             notes.push(format!(
-                "The force balance at the bristle tips becomes singular at {at}{wher} (shaded): \
-                 the normal force would grow without bound while the bot is still in contact, \
-                 which is beyond the model's reach, so no value is shown."
+                "At {at}{wher} (shaded) the friction law asks for an unbounded force while the \
+                 bot is still in contact (its force balance at the bristle tips is singular): \
+                 the model has no answer there, so no value is shown."
             ));
         }
     }

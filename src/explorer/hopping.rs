@@ -44,20 +44,28 @@ pub enum NoMotion {
     EndlessFlight,
     /// Any other failure.
     Other,
+    /// Under a friction limit mu_s >= tan(alpha + phi) the bristles wedge against the
+    /// shaker (jamming, `HybridError::Jamming`).
+    Jamming,
+    /// The bristle angle alpha + phi reaches 90 deg on the motion found: the body would
+    /// reach the shaker (`HybridError::BristleReachesShaker`).
+    BristleReachesShaker,
 }
 
 impl NoMotion {
     /// Every kind, in the order of their codes (1, 2, ...).
-    pub const ALL: [NoMotion; 6] = [
+    pub const ALL: [NoMotion; 8] = [
         NoMotion::NoEquilibrium,
         NoMotion::ForceBalanceSingular,
         NoMotion::LeftDomain,
         NoMotion::Chattering,
         NoMotion::EndlessFlight,
         NoMotion::Other,
+        NoMotion::Jamming,
+        NoMotion::BristleReachesShaker,
     ];
 
-    /// The number it crosses as (1 to 6).
+    /// The number it crosses as (1 to 8).
     pub fn code(self) -> f64 {
         (NoMotion::ALL.iter().position(|k| *k == self).unwrap_or(5) + 1) as f64
     }
@@ -71,17 +79,22 @@ impl NoMotion {
     }
 
     /// The kind of a hybrid model's message (`HybridError`'s Display, as
-    /// [`complete_hopping`] keeps it in `regime_message`).
+    /// [`complete_hopping`] keeps it in `regime_message`) or of a kind's own Display (as a
+    /// sweep's record puts it back into its report).
     pub fn of_message(message: &str) -> Self {
-        if message.contains("force balance") {
+        if message.contains("(jamming)") {
+            NoMotion::Jamming
+        } else if message.contains("would reach the shaker") {
+            NoMotion::BristleReachesShaker
+        } else if message.contains("force balance") {
             NoMotion::ForceBalanceSingular
         } else if message.contains("no loaded equilibrium") {
             NoMotion::NoEquilibrium
         } else if message.contains("left the model's domain") {
             NoMotion::LeftDomain
-        } else if message.contains("lift-offs in") {
+        } else if message.contains("chatters on the shaker") {
             NoMotion::Chattering
-        } else if message.contains("a flight from") {
+        } else if message.contains("a flight from") || message.contains("a flight lasts") {
             NoMotion::EndlessFlight
         } else {
             NoMotion::Other
@@ -102,6 +115,13 @@ impl fmt::Display for NoMotion {
             NoMotion::Chattering => "the bot chatters on the shaker faster than resolved",
             NoMotion::EndlessFlight => "a flight lasts longer than the model allows",
             NoMotion::Other => "the hybrid model found no motion",
+            NoMotion::Jamming => {
+                "the bristles wedge against the shaker (jamming): the friction limit is at \
+                 least tan of the bristle angle"
+            }
+            NoMotion::BristleReachesShaker => {
+                "the bristle would tip past horizontal: the body would reach the shaker"
+            }
         })
     }
 }
@@ -492,9 +512,35 @@ mod tests {
                 HybridError::EndlessFlight { tau: 3.0 },
                 NoMotion::EndlessFlight,
             ),
+            (
+                HybridError::SingularTouchdown {
+                    tau: 3.0,
+                    landing_velocity: -0.2,
+                },
+                NoMotion::ForceBalanceSingular,
+            ),
+            (
+                HybridError::Jamming {
+                    tau: 3.0,
+                    at_touchdown: true,
+                    friction_limit: 0.8,
+                    tan_angle: 0.7,
+                    angle_deg: 35.0,
+                },
+                NoMotion::Jamming,
+            ),
+            (
+                HybridError::BristleReachesShaker { angle_deg: 143.0 },
+                NoMotion::BristleReachesShaker,
+            ),
         ] {
             assert_eq!(NoMotion::of_message(&e.to_string()), kind, "{e}");
             assert_eq!(NoMotion::from_code(kind.code()), Some(kind));
+        }
+        // The sweep's records carry the kind, and the report's message is its Display:
+        // read back, it names the same kind.
+        for kind in NoMotion::ALL {
+            assert_eq!(NoMotion::of_message(&kind.to_string()), kind, "{kind}");
         }
         assert_eq!(NoMotion::from_code(0.0), None);
         assert_eq!(NoMotion::from_code(1.5), None);

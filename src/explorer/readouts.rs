@@ -1,7 +1,9 @@
 //! The read-outs next to the chart and under the pointer, with the text people read. The
 //! page puts each read-out's `text` and `value` into the DOM as they are.
 
+use super::hopping::NoMotion;
 use crate::format::{field_text, fixed, frequency_text, precision, significant, speak_speed};
+use crate::model::registry::SettingKey;
 use crate::report::point::{FullStatus, PointReport};
 use crate::report::Units;
 use serde::Serialize;
@@ -126,6 +128,157 @@ pub struct Readouts {
     pub announcement: String,
     /// Every read-out element's value and text.
     pub shown: Vec<Readout>,
+    /// Where one of the model's limits leaves the bot without a motion: what it is, in
+    /// plain words and in the solver's, and the setting that continues past it.
+    pub limit: Option<ModelLimit>,
+}
+
+/// A friction limit typical of paper on metal, offered where the paper's friction law
+/// asks for an unbounded force (docs/MODEL.md, "A typical value": dry friction of paper
+/// on steel or aluminium is about 0.2 to 0.4 in standard engineering friction tables).
+pub const TYPICAL_FRICTION_LIMIT: f64 = 0.4;
+
+/// Which of the model's limits leaves the current point without a motion, as the
+/// `#model-limit` element's `data-kind` tokens.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LimitKind {
+    /// The paper's friction law, F = -mu N dP/dt, asks for an unbounded normal force
+    /// (its force balance is singular, in contact or at a touchdown).
+    UnboundedForce,
+    /// Under a friction limit mu_s >= tan(alpha + phi) the bristles wedge against the
+    /// shaker (jamming).
+    Jamming,
+    /// The bristle angle reaches 90 deg: the body would reach the shaker.
+    BristleReachesShaker,
+}
+
+impl LimitKind {
+    /// The limit met at `point` (with the friction limit `friction_limit`, None for the
+    /// paper's law), if one left it without a motion: the full model's singular force
+    /// balance in contact, or the hybrid model's reason past contact loss.
+    pub fn of(point: &PointReport, friction_limit: Option<f64>) -> Option<Self> {
+        // A friction limit keeps the force balance regular unless the bristles jam
+        // (docs/MODEL.md, "Jamming"): under it a singular force balance is jamming.
+        let singular = if friction_limit.is_some() {
+            LimitKind::Jamming
+        } else {
+            LimitKind::UnboundedForce
+        };
+        match point.full.status {
+            FullStatus::ForceBalanceSingular => Some(singular),
+            FullStatus::ContactLost if hopping_speed(point).is_none() => {
+                let why = point.full.hybrid.regime_message.as_deref()?;
+                match NoMotion::of_message(why) {
+                    NoMotion::ForceBalanceSingular => Some(singular),
+                    NoMotion::Jamming => Some(LimitKind::Jamming),
+                    NoMotion::BristleReachesShaker => Some(LimitKind::BristleReachesShaker),
+                    _ => None,
+                }
+            }
+            _ => None,
+        }
+    }
+
+    /// The one sentence a reader sees.
+    pub fn sentence(self) -> &'static str {
+        match self {
+            LimitKind::UnboundedForce => {
+                "Shaken this hard, the paper's friction law asks for an unbounded force: the \
+                 model has no answer here."
+            }
+            LimitKind::Jamming => {
+                "The bristles wedge against the shaker (jamming): with this much friction \
+                 (μs ≥ tan of the bristle angle) the model has no motion."
+            }
+            LimitKind::BristleReachesShaker => {
+                "The bristle would tip past horizontal: the body would reach the shaker, so \
+                 the model has no motion here."
+            }
+        }
+    }
+
+    /// What the limit is, for whoever opens the detail.
+    fn explanation(self) -> &'static str {
+        match self {
+            LimitKind::UnboundedForce => {
+                "The paper's law F = −μ N dP/dt lets the friction grow with the slip speed \
+                 without bound. The normal force is n = θ / (S − ξ u C), and where the tips \
+                 slip fast enough (at a hard landing, or in contact) the denominator \
+                 S − ξ u C reaches zero: n would have to be unbounded, a Painlevé-type \
+                 paradox. A friction limit μs caps the friction at μs N, \
+                 F = −μs N tanh(μ dP/dt / μs), which keeps the denominator positive while \
+                 μs < tan(α + φ)."
+            }
+            LimitKind::Jamming => {
+                "With the friction limit the denominator of the normal force is \
+                 (sin(α + φ) − μs tanh(μ dP/dt / μs) cos(α + φ)) / σ. It can reach zero only \
+                 where μs ≥ tan(α + φ): the friction the inclined bristle carries then grows \
+                 with the normal force faster than the spring pushes back (Painlevé's paradox \
+                 of dry friction on an inclined leg). A smaller μs, or a steeper bristle \
+                 (larger α), avoids it."
+            }
+            LimitKind::BristleReachesShaker => {
+                "The model's geometry needs the bristles' attachment above their tips, \
+                 α + φ < 90°. On the motion found the bristle angle α + φ reaches 90° or more, \
+                 so the body would touch the shaker: not a motion of this model."
+            }
+        }
+    }
+}
+
+/// A model limit at the current point, as `#model-limit` shows it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModelLimit {
+    /// Which limit (`data-kind`).
+    pub kind: LimitKind,
+    /// The one sentence shown.
+    pub sentence: String,
+    /// The technical detail behind a click: the condition and the solver's message with
+    /// its values.
+    pub detail: String,
+    /// The setting the page offers to continue with: the friction limit
+    /// [`TYPICAL_FRICTION_LIMIT`] where the paper's law meets its unbounded force (None
+    /// elsewhere: a limit already set does not help).
+    pub suggestion: Option<Suggestion>,
+}
+
+/// A setting and the value offered for it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Suggestion {
+    /// The setting (serialised as its URL key, e.g. `mus`).
+    pub key: SettingKey,
+    /// Its value.
+    pub value: f64,
+}
+
+impl ModelLimit {
+    /// The limit met at `point`, if any (see [`LimitKind::of`]).
+    pub fn of(point: &PointReport, friction_limit: Option<f64>) -> Option<Self> {
+        let kind = LimitKind::of(point, friction_limit)?;
+        let solver = match point.full.status {
+            FullStatus::ForceBalanceSingular => point.full.message.as_deref(),
+            _ => point.full.hybrid.regime_message.as_deref(),
+        };
+        let mut detail = kind.explanation().to_string();
+        if let Some(mu_s) = friction_limit {
+            detail.push_str(&format!(" Here μs = {}.", significant(mu_s, 3)));
+        }
+        if let Some(m) = solver {
+            detail.push_str(&format!(" The solver: {m}."));
+        }
+        Some(ModelLimit {
+            kind,
+            sentence: kind.sentence().to_string(),
+            detail,
+            suggestion: (kind == LimitKind::UnboundedForce && friction_limit.is_none()).then_some(
+                Suggestion {
+                    key: SettingKey::FrictionLimit,
+                    value: TYPICAL_FRICTION_LIMIT,
+                },
+            ),
+        })
+    }
 }
 
 /// How the full model's result at the pointer stands.
@@ -212,8 +365,11 @@ impl HoverValues {
 }
 
 impl Readouts {
-    pub(crate) fn new(point: PointReport) -> Self {
+    /// The read-outs of `point`, solved with the friction limit `friction_limit` (None:
+    /// the paper's law).
+    pub(crate) fn new(point: PointReport, friction_limit: Option<f64>) -> Self {
         let f = frequency_text(point.f_hz);
+        let limit = ModelLimit::of(&point, friction_limit);
         let (direction, sentence) = match (point.full.status, point.full.mean_velocity_mm_s) {
             (FullStatus::Ok, Some(v)) => {
                 let dir = if v >= 0.0 {
@@ -259,12 +415,19 @@ impl Readouts {
                 format!("At {f} Hz the full model's periodic orbit was not found."),
             ),
         };
+        // Where a limit of the model stops it, its plain sentence is the read-out's.
+        let sentence = limit.as_ref().map_or(sentence, |l| l.sentence.clone());
+        let announcement = match &limit {
+            Some(l) => format!("At {} hertz: {}", field_text(point.f_hz), l.sentence),
+            None => announcement(&point, direction),
+        };
         Readouts {
-            announcement: announcement(&point, direction),
+            announcement,
             shown: shown(&point, direction),
             point,
             direction,
             sentence,
+            limit,
         }
     }
 }
@@ -432,6 +595,53 @@ fn hopping_sentence(p: &PointReport, f: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::explorer::current_hybrid::CurrentHybrid;
+    use crate::explorer::current_point::CurrentPointAnswer;
+    use crate::explorer::query::parse_query;
+    use crate::explorer::session::Session;
+
+    /// The read-outs at `query` once the current point's hybrid motion is in.
+    fn settled(query: &str) -> Readouts {
+        let (settings, warnings) = parse_query(query);
+        assert!(warnings.is_empty(), "{warnings:?}");
+        let mut session = Session::new(settings).expect("valid settings");
+        CurrentHybrid::solve_here(&mut session).expect("valid settings");
+        session.readouts().clone()
+    }
+
+    /// The prototype shaken hard meets a singular touchdown under the paper's law (the
+    /// CLI's `point --freq-hz 12 --eta 1.5` says so in its regime_message): the read-outs
+    /// name it in their plain sentence and offer the typical friction limit, with which
+    /// the bot hops and no limit is named.
+    #[test]
+    fn the_paper_laws_unbounded_force_is_named_and_a_friction_limit_offered() {
+        let paper = settled("?f=12&eta=1.5");
+        let limit = paper.limit.as_ref().expect("a limit of the model");
+        assert_eq!(limit.kind, LimitKind::UnboundedForce);
+        assert_eq!(paper.sentence, LimitKind::UnboundedForce.sentence());
+        assert!(
+            limit.detail.contains("singular at a touchdown"),
+            "{}",
+            limit.detail
+        );
+        let offer = limit.suggestion.expect("an offer");
+        assert_eq!(offer.key, SettingKey::FrictionLimit);
+        assert_eq!(offer.value, TYPICAL_FRICTION_LIMIT);
+        let with_limit = settled("?f=12&eta=1.5&mus=0.4");
+        assert_eq!(with_limit.limit, None);
+        assert_eq!(with_limit.direction, Direction::Hopping);
+    }
+
+    /// Above tan(alpha) = 0.705 at the prototype's landing, mu_s = 1 jams the bristles
+    /// (docs/MODEL.md, "Jamming"): named, with nothing offered.
+    #[test]
+    fn jamming_is_named_without_an_offer() {
+        let jammed = settled("?f=12&eta=0.4&mus=1");
+        let limit = jammed.limit.as_ref().expect("a limit of the model");
+        assert_eq!(limit.kind, LimitKind::Jamming);
+        assert_eq!(limit.suggestion, None);
+        assert!(limit.detail.contains("Here μs = 1."), "{}", limit.detail);
+    }
 
     #[test]
     fn direction_tokens_are_the_serialised_names() {

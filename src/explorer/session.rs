@@ -130,7 +130,7 @@ impl PointParts {
         // Not converged at the interactive effort: solved again as the CLI does, in a
         // worker (explorer::current_retry); the read-outs say so meanwhile.
         let retry_pending = point.full.status == FullStatus::NotConverged;
-        let mut readouts = Readouts::new(point);
+        let mut readouts = Readouts::new(point, bot.friction_limit);
         if retry_pending {
             readouts.solving_again();
         }
@@ -281,7 +281,7 @@ impl Session {
             }
             None => point.full.hybrid.regime_message = found.message.clone(),
         }
-        self.readouts = Readouts::new(point);
+        self.readouts = Readouts::new(point, self.bot.friction_limit);
         self.hybrid_pending = false;
         true
     }
@@ -319,7 +319,7 @@ impl Session {
             self.motion = self.motion.clone().with_hybrid(&hybrid, scale);
             self.hybrid = Some(hybrid);
         }
-        self.readouts = Readouts::new(point);
+        self.readouts = Readouts::new(point, self.bot.friction_limit);
         self.retry_pending = false;
         true
     }

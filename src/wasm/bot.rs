@@ -161,7 +161,7 @@ impl Explorer {
             )
         });
         let lift = motion.lift_exaggeration(exaggeration);
-        let message = tracking::bot_message(readouts.direction).or_else(|| {
+        let message = tracking::bot_message(readouts).or_else(|| {
             (motion.hybrid().is_some() && lift > exaggeration).then(|| {
                 format!(
                     "Hopping (hybrid model): the flights' height is exaggerated {lift:.0}× to be \

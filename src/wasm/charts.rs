@@ -50,7 +50,23 @@ impl Explorer {
         if !caption {
             self.geometry = Some(drawn.geometry);
         }
-        Ok(drawn_json(&drawn))
+        Ok(drawn_json(&drawn, self.limit_note().as_deref()))
+    }
+
+    /// The chart's note on a limit of the model at the current point, if it meets one:
+    /// "At the current 12 Hz: " and the read-outs' plain sentence, its first letter
+    /// lower-case.
+    fn limit_note(&self) -> Option<String> {
+        let readouts = self.session.readouts();
+        let limit = readouts.limit.as_ref()?;
+        let f = crate::format::frequency_text(readouts.point.f_hz);
+        let mut words = limit.sentence.chars();
+        let first = words.next().map(|c| c.to_lowercase().to_string());
+        Some(format!(
+            "At the current {f} Hz: {}{}",
+            first.unwrap_or_default(),
+            words.as_str()
+        ))
     }
 
     /// The chart as an SVG document `width` x `height` px, with the parameters in a
@@ -185,17 +201,21 @@ fn short(v: f64) -> String {
     crate::format::chart_significant(v, 4, 8)
 }
 
-/// A drawn chart's boxes and notes as JSON.
-fn drawn_json(drawn: &ChartDrawn) -> String {
+/// A drawn chart's boxes and notes as JSON, the note on the current point's model limit
+/// `limit` first.
+fn drawn_json(drawn: &ChartDrawn, limit: Option<&str>) -> String {
     #[derive(serde::Serialize)]
     struct Out<'a> {
         labels: &'a [crate::draw::LabelBox],
         marker_lines: &'a [crate::draw::LabelBox],
-        notes: &'a [String],
+        notes: Vec<&'a str>,
     }
     to_json(&Out {
         labels: &drawn.labels,
         marker_lines: &drawn.marker_lines,
-        notes: &drawn.notes,
+        notes: limit
+            .into_iter()
+            .chain(drawn.notes.iter().map(String::as_str))
+            .collect(),
     })
 }

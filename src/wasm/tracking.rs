@@ -7,6 +7,7 @@ use super::{canvas_area, chart_style, js_error, to_json, Explorer, LabelsOut};
 use crate::draw::tracking::{draw_tracking, TrackingDrawn};
 use crate::explorer::presets::{changes_from, is_paper_prototype};
 use crate::explorer::query::parse_query;
+use crate::explorer::readouts::Readouts;
 use crate::explorer::Direction;
 use crate::model::params::Drive;
 use crate::orbit::collocation::{Effort, PeriodicOrbit};
@@ -31,10 +32,15 @@ pub fn max_exaggeration_for(amplitude_mm: f64) -> f64 {
     }
 }
 
-/// What the bot canvas says over a bot drawn at rest, in the read-outs' words: contact
-/// lost and not converged are different statements; None while the bot moves.
-pub fn bot_message(direction: Direction) -> Option<String> {
-    match direction {
+/// What the bot canvas says over a bot drawn at rest, in the read-outs' words: a limit
+/// of the model (an unbounded force, jamming, the body reaching the shaker) in its plain
+/// sentence, broken after its colon; contact lost and not converged are different
+/// statements; None while the bot moves.
+pub fn bot_message(readouts: &Readouts) -> Option<String> {
+    if let Some(limit) = &readouts.limit {
+        return Some(limit.sentence.replacen(": ", ":\n", 1));
+    }
+    match readouts.direction {
         Direction::Forward | Direction::Backward | Direction::Hopping => None,
         Direction::ContactLost => Some(
             "Contact lost: at these settings the bot would hop off the shaker.\n\

@@ -10,6 +10,7 @@ use crate::draw::travel::{
 };
 use crate::draw::{ChartError, ChartStyle, LabelBox};
 use crate::explorer::query::{read_compare_frequency, view_options_query, BotView, ViewOptions};
+use crate::explorer::readouts::LimitKind;
 use crate::explorer::{Session, Settings};
 use crate::model::groups::velocity_scale_mm_s;
 use crate::model::params::Drive;
@@ -60,8 +61,16 @@ impl Default for TravelState {
     }
 }
 
-/// Why there is no speed, from a point's full-model status.
-fn standstill(point: &PointReport) -> Result<f64, Standstill> {
+/// Why there is no speed, from a point's full-model status (solved with the friction
+/// limit `friction_limit`, None for the paper's law).
+fn standstill(point: &PointReport, friction_limit: Option<f64>) -> Result<f64, Standstill> {
+    if let Some(kind) = LimitKind::of(point, friction_limit) {
+        return Err(match kind {
+            LimitKind::UnboundedForce => Standstill::ForceBalanceSingular,
+            LimitKind::Jamming => Standstill::Jamming,
+            LimitKind::BristleReachesShaker => Standstill::BristleReachesShaker,
+        });
+    }
     match (point.full.status, point.full.mean_velocity_mm_s) {
         (FullStatus::Ok, Some(v)) if v.is_finite() => Ok(v),
         (FullStatus::ContactLost, _) => {
@@ -96,7 +105,7 @@ fn compare_lane(session: &Session, f2: f64) -> Lane {
                 orbit.as_ref(),
                 velocity_scale_mm_s(bot, f2),
             ),
-            standstill(&point),
+            standstill(&point, bot.friction_limit),
         ),
         Err(_) => (
             BotMotion::new(bot, f2, 0.0, None, velocity_scale_mm_s(bot, f2)),
@@ -120,7 +129,7 @@ impl TravelState {
         }
         let main = Lane {
             motion: session.motion().clone(),
-            speed_mm_s: standstill(&session.readouts().point),
+            speed_mm_s: standstill(&session.readouts().point, session.bot().friction_limit),
             name: "f",
             from_rest: None,
         };

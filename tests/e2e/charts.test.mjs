@@ -144,7 +144,7 @@ test("gaps: not-converged and singular frequencies are marked and explained; a c
   const ts = JSON.parse(await singular.page.getAttribute("#chart", "data-labels")).map((l) => l.text);
   assert.ok(ts.some((t) => t.includes("force balance singular")), ts.join(" | "));
   assert.ok(!ts.some((t) => t.includes("not converged") || t.includes("contact lost")), ts.join(" | "));
-  assert.match(await singular.page.textContent("#chart-notes"), /force balance at the bristle tips becomes singular at [\d.]+–[\d.]+ Hz .*grow without bound/);
+  assert.match(await singular.page.textContent("#chart-notes"), /At [\d.]+–[\d.]+ Hz[^(]*\(shaded\) the friction law asks for an unbounded force while the bot is still in contact/);
   await singular.context.close();
   const out = await env.open("?f=75&eta=0.1", { viewport: { width: 1280, height: 900 } });
   const t2 = JSON.parse(await out.page.getAttribute("#chart", "data-labels")).map((l) => l.text);

@@ -180,7 +180,10 @@ test("contact loss is shown on the chart, in the read-outs and in the animation"
   const { page, problems, context } = await open("?f=13&eta=0.35");
   await checkAgainstNative(page, ["--freq-hz", "13", "--eta", "0.35"]);
   assert.equal(await page.textContent("#mean-velocity"), "contact lost");
-  assert.match(await page.textContent("#sentence"), /loses contact/);
+  // Here the hybrid model meets a singular touchdown (the CLI's regime_message): once the
+  // current point's answer arrives, the sentence says so plainly.
+  await page.waitForSelector('#model-limit[data-kind="unbounded-force"]', { timeout: 90000 });
+  assert.match(await page.textContent("#sentence"), /unbounded force/);
   await page.screenshot({ path: join(artifacts, "explorer-contact-lost.png"), fullPage: true });
   assert.deepEqual(problems, []);
   await context.close();

@@ -70,8 +70,9 @@ test("each preset is one click, applies its values and says what to look for", a
       if (k === "k") assert.equal(await page.inputValue("#stiffness-value"), v);
     }
   }
-  // the last preset loses contact, the small-eps one has eps ~ 0.012
-  assert.equal(await page.getAttribute("#direction", "data-value"), "contact-lost");
+  // the last preset loses contact and hops (with a friction limit), the small-eps one has
+  // eps ~ 0.012
+  await page.waitForSelector('#direction[data-value="hopping"]', { timeout: 90000 });
   await page.click("text=Small ε: the paper holds");
   assert.ok(Math.abs(Number(await page.textContent("#eps-readout")) - 0.0119) < 5e-4);
   await finish(ctx);

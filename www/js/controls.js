@@ -253,6 +253,27 @@ export function bindPresets() {
   }
 }
 
+/**
+ * The offer of `#model-limit` (readouts.js): "Continue with a friction limit" sets the
+ * setting its `data-key` names to its `data-value` as the slider would, and opens the
+ * "More" controls where that setting's slider is.
+ */
+export function bindLimitOffer() {
+  const button = $("continue-friction-limit");
+  button.addEventListener("click", () => {
+    const key = button.dataset.key ?? "";
+    const value = Number(button.dataset.value);
+    const setting = state.registry.find((s) => s.url_key === key);
+    if (setting === undefined || !Number.isFinite(value)) return;
+    $(setting.dom_id).closest("details")?.setAttribute("open", "");
+    guarded(() => {
+      state.explorer.set(key, value);
+      fieldError(setting.dom_id, "");
+      changed(); // every control, the read-outs, the curves and the URL
+    }, (err) => fieldError(setting.dom_id, err))();
+  });
+}
+
 /** `?embed=1` and `?controls=...`: the compact layout and which sliders are shown. */
 export function applyLayoutOptions() {
   if (page.embed) document.body.classList.add("embed");

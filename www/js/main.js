@@ -7,7 +7,7 @@
 // Everything numeric comes from the Rust solver; these modules only move values around.
 import { page, state, markAllDirty } from "./state.js";
 import { debugHooks, guarded, recover, showBanner, startSolver, updateContactLimits } from "./solver.js";
-import { applyLayoutOptions, bindControls, bindPresets, changed, scheduleUrl, showMessages, showPlaying } from "./controls.js";
+import { applyLayoutOptions, bindControls, bindLimitOffer, bindPresets, changed, scheduleUrl, showMessages, showPlaying } from "./controls.js";
 import { bindChartNotes, bindHover, bindShowModels, drawBot, drawChart, drawPanels } from "./charts.js";
 import { bindShare } from "./share.js";
 import { initEmbed } from "./embed.js";
@@ -172,6 +172,7 @@ async function main() {
     scheduleUrl();
   });
   bindPresets();
+  bindLimitOffer();
   bindShare();
   bindShowModels();
   bindHover();

@@ -19,11 +19,32 @@ export function renderReadouts(json) {
     if (out.state !== null) el.dataset.state = out.state;
   }
   $("sentence").textContent = r.sentence;
+  renderLimit(r.limit);
   announce(r.announcement);
   // Where two stable orbits coexist at f: `#coexistence` (and its job, if f needs one).
   updateBranches();
   // Where the point loses contact: the motion the bot hops in, from a worker.
   updateHoppingPoint(renderReadouts);
+}
+
+/**
+ * `#model-limit`: where a limit of the model leaves the bot without a motion (its plain
+ * sentence is the read-outs' sentence), the technical detail behind a click and, where a
+ * setting continues past it, the button that sets it (`#continue-friction-limit`, its
+ * `data-key` and `data-value` from Rust). `data-kind` names the limit (empty: none).
+ */
+function renderLimit(limit) {
+  const box = $("model-limit");
+  box.hidden = limit === null;
+  box.dataset.kind = limit === null ? "" : limit.kind;
+  if (limit === null) return;
+  $("model-limit-detail").textContent = limit.detail;
+  const offer = limit.suggestion;
+  $("model-limit-offer").hidden = offer === null;
+  const button = $("continue-friction-limit");
+  button.dataset.key = offer === null ? "" : offer.key;
+  button.dataset.value = offer === null ? "" : String(offer.value);
+  $("continue-friction-limit-value").textContent = offer === null ? "" : String(offer.value);
 }
 
 /** The live region's pending announcement and the last one made. */
