@@ -55,15 +55,20 @@ impl Explorer {
 
     /// The chart's note on a limit of the model at the current point, if it meets one:
     /// "At the current 12 Hz: " and the read-outs' plain sentence, its first letter
-    /// lower-case.
+    /// lower-case, and where the page offers a setting to continue, where that is.
     fn limit_note(&self) -> Option<String> {
         let readouts = self.session.readouts();
         let limit = readouts.limit.as_ref()?;
         let f = crate::format::frequency_text(readouts.point.f_hz);
         let mut words = limit.sentence.chars();
         let first = words.next().map(|c| c.to_lowercase().to_string());
+        let offer = if limit.suggestion.is_some() {
+            " Under the bot: continue with a friction limit."
+        } else {
+            ""
+        };
         Some(format!(
-            "At the current {f} Hz: {}{}",
+            "At the current {f} Hz: {}{}{offer}",
             first.unwrap_or_default(),
             words.as_str()
         ))

@@ -50,9 +50,10 @@ for (const viewport of [{ width: 1280, height: 800 }, { width: 390, height: 844 
     const sentence = await page.textContent("#sentence");
     assert.equal(sentence, "Shaken this hard, the paper's friction law asks for an unbounded force: the model has no answer here.");
     assert.doesNotMatch(sentence, /den|S - xi u C|S − ξ u C/);
+    assert.equal(await page.textContent("#model-limit-sentence"), sentence, "the same sentence under the bot");
     // The bot and the chart say the same in their words.
     assert.match(await labels(page, "bot"), /asks for an unbounded force/);
-    assert.match(await page.textContent("#chart-notes"), /At the current 12 Hz: shaken this hard, the paper's friction law/);
+    assert.match(await page.textContent("#chart-notes"), /At the current 12 Hz: shaken this hard, the paper's friction law .* Under the bot: continue with a friction limit\./);
     await page.screenshot({ path: join(artifacts, `friction-limit-before-${viewport.width}.png`) });
     // The technical detail is one click away, with the solver's own message.
     assert.equal(await page.isVisible("#model-limit-detail"), false, "the detail is folded");
@@ -116,7 +117,8 @@ test("a friction limit above tan of the bristle angle jams the bristles, and a b
   assert.match(detail, /Here μs = 1\./);
   assert.match(detail, /mu_s = 1 is above tan\(alpha \+ phi\) = 0\.7054/);
   assert.match(await labels(page, "bot"), /jamming/);
-  await page.locator("section.details").screenshot({ path: join(artifacts, "friction-limit-jamming.png") });
+  await page.locator("#model-limit").screenshot({ path: join(artifacts, "friction-limit-jamming.png") });
+  assert.doesNotMatch(await page.textContent("#chart-notes"), /continue with a friction limit/);
 
   // The prototype at 10 Hz, eta 1.5 with mu_s = 0.4: the bristle would tip to 143 degrees.
   await page.evaluate(() => history.replaceState(null, "", "?debug=1&f=10&eta=1.5&mus=0.4"));

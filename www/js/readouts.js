@@ -28,8 +28,9 @@ export function renderReadouts(json) {
 }
 
 /**
- * `#model-limit`: where a limit of the model leaves the bot without a motion (its plain
- * sentence is the read-outs' sentence), the technical detail behind a click and, where a
+ * `#model-limit`, under the bot: where a limit of the model leaves the bot without a
+ * motion, its plain sentence (also the read-outs' sentence), the technical detail behind a
+ * click and, where a
  * setting continues past it, the button that sets it (`#continue-friction-limit`, its
  * `data-key` and `data-value` from Rust). `data-kind` names the limit (empty: none).
  */
@@ -38,6 +39,7 @@ function renderLimit(limit) {
   box.hidden = limit === null;
   box.dataset.kind = limit === null ? "" : limit.kind;
   if (limit === null) return;
+  $("model-limit-sentence").textContent = limit.sentence;
   $("model-limit-detail").textContent = limit.detail;
   const offer = limit.suggestion;
   $("model-limit-offer").hidden = offer === null;
