@@ -15,7 +15,7 @@ import assert from "node:assert/strict";
 import { join } from "node:path";
 import { useBrowser, nativePoint, relClose, artifacts, urlWritten } from "./harness.mjs";
 
-const env = useBrowser({ motion: true });
+const env = useBrowser({ axe: true, motion: true });
 
 /**
  * The hybrid model's `<w>` on the page against the CLI's: both come from the same search,
@@ -129,4 +129,21 @@ test("a friction limit above tan of the bristle angle jams the bristles, and a b
   assert.match(await page.textContent("#sentence"), /^The bristle would tip past horizontal: the body would reach the shaker/);
   assert.match(await page.textContent("#model-limit-detail"), /reaches 14\d\.\d deg/);
   await finish(ctx);
+});
+
+test("axe-core finds no serious or critical violations with the limit and its offer shown, light and dark", async () => {
+  for (const scheme of ["light", "dark"]) {
+    const ctx = await env.open("?f=12&eta=1.5", { viewport: { width: 1280, height: 1400 }, bypassCSP: true, colorScheme: scheme });
+    const { page } = ctx;
+    await page.waitForSelector('#model-limit[data-kind="unbounded-force"]', { state: "visible", timeout: HYBRID_TIMEOUT_MS });
+    await page.click("#model-limit-details summary");
+    await page.addScriptTag({ content: env.axe });
+    const result = await page.evaluate(async () => {
+      const r = await window.axe.run(document, { resultTypes: ["violations"] });
+      return r.violations.map((v) => ({ id: v.id, impact: v.impact, nodes: v.nodes.map((n) => n.target.join(" ")).slice(0, 5) }));
+    });
+    const bad = result.filter((v) => v.impact === "serious" || v.impact === "critical");
+    assert.deepEqual(bad, [], `${scheme}: ${JSON.stringify(bad)}`);
+    await ctx.context.close();
+  }
 });
