@@ -117,6 +117,9 @@ test("a friction limit above tan of the bristle angle jams the bristles, and a b
   assert.match(detail, /Here μs = 1\./);
   assert.match(detail, /mu_s = 1 is above tan\(alpha \+ phi\) = 0\.7054/);
   assert.match(await labels(page, "bot"), /jamming/);
+  // The slow-motion view says it over the bot at rest.
+  await page.click("#view-slow");
+  await page.waitForFunction(() => JSON.parse(document.getElementById("bot").dataset.labels ?? "[]").map((l) => l.text).join(" ").includes("(jamming):"));
   await page.locator("#model-limit").screenshot({ path: join(artifacts, "friction-limit-jamming.png") });
   assert.doesNotMatch(await page.textContent("#chart-notes"), /continue with a friction limit/);
 
