@@ -108,8 +108,8 @@ impl fmt::Display for NoMotion {
         f.write_str(match self {
             NoMotion::NoEquilibrium => "no loaded equilibrium: the bristles collapse",
             NoMotion::ForceBalanceSingular => {
-                "the force balance at the tips becomes singular on landing (a Painlevé-type \
-                 paradox): beyond the model's reach"
+                "the paper's friction law asks for an unbounded force on landing (the force \
+                 balance at the tips is singular): the model has no answer here"
             }
             NoMotion::LeftDomain => "the hybrid integration left the model's domain",
             NoMotion::Chattering => "the bot chatters on the shaker faster than resolved",
