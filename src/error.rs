@@ -83,6 +83,20 @@ impl std::error::Error for ParamError {}
 /// which one a continuation names depends on where it stalls (docs/MODEL.md).
 pub const NEAR_CONTACT_LOSS: f64 = 0.02;
 
+/// The values at the point of an orbit where the jamming condition mu_s >= tan(alpha + phi)
+/// was found to hold (see [`SolveError::Jamming`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JammingPoint {
+    /// The bristle angle alpha + phi there (deg).
+    pub angle_deg: f64,
+    /// The friction limit mu_s.
+    pub friction_limit: f64,
+    /// tan(alpha + phi) there.
+    pub tan_angle: f64,
+    /// The tanh's argument mu dP/dt / mu_s there.
+    pub tanh_argument: f64,
+}
+
 /// Why the full nonlinear model has no valid periodic solution to report.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SolveError {
@@ -119,6 +133,34 @@ pub enum SolveError {
         margin: f64,
         /// The largest normal force n = N / (M g) on that orbit.
         n_max: f64,
+        /// The smallest normal force on that orbit (positive: still in contact).
+        n_min: f64,
+    },
+    /// With the friction limit mu_s, the branch of orbits in contact runs into the singular
+    /// set of the force balance, and the jamming condition holds where the orbit is nearest
+    /// to it: there the denominator of n is (sin(alpha + phi) - mu_s tanh(mu dP/dt / mu_s)
+    /// cos(alpha + phi)) / sigma, which can reach 0 only where mu_s >= tan(alpha + phi). The
+    /// bristles wedge against the shaker (jamming, Painlevé's paradox of dry friction on an
+    /// inclined leg): the normal force grows without bound. The values are those of the
+    /// orbit at `eta_reached` at its point of least margin, where the condition was checked.
+    /// The paper's law keeps [`SolveError::ForceBalanceSingular`].
+    Jamming {
+        /// The bristle angle alpha + phi at the point (deg).
+        angle_deg: f64,
+        /// The friction limit mu_s.
+        friction_limit: f64,
+        /// tan(alpha + phi) at the point, at most mu_s.
+        tan_angle: f64,
+        /// The argument mu dP/dt / mu_s of the tanh at the point (the slip speed over the
+        /// speed at which friction saturates).
+        tanh_argument: f64,
+        /// The margin (S - xi g(u) C) / S = 1 - mu_s tanh(.) / tan(alpha + phi) at the point
+        /// (0 at the singular set).
+        margin: f64,
+        /// Largest amplitude eta at which an orbit was solved, just short of the singular set.
+        eta_reached: f64,
+        /// The amplitude eta asked for.
+        eta_target: f64,
         /// The smallest normal force on that orbit (positive: still in contact).
         n_min: f64,
     },
@@ -231,15 +273,46 @@ pub enum SolveError {
 impl SolveError {
     /// True for every way the solver can give up without a verdict on the model (all but
     /// [`SolveError::Param`], [`SolveError::ContactLost`] and
-    /// [`SolveError::ForceBalanceSingular`]): what the CLI and the page report as status
-    /// "not_converged".
+    /// [`SolveError::ForceBalanceSingular`] and [`SolveError::Jamming`]): what the CLI and
+    /// the page report as status "not_converged".
     pub fn is_not_converged(&self) -> bool {
         !matches!(
             self,
             SolveError::Param(_)
                 | SolveError::ContactLost { .. }
                 | SolveError::ForceBalanceSingular { .. }
+                | SolveError::Jamming { .. }
         )
+    }
+
+    /// The singular force balance of an orbit as the friction law names it: where the
+    /// friction limit is set and the jamming condition mu_s >= tan(alpha + phi) holds at
+    /// the orbit's point of least margin (`at`, checked there by the caller's model and
+    /// given as [`JammingPoint`]), [`SolveError::Jamming`]; else `singular` itself (the
+    /// paper's law, unchanged).
+    pub fn jamming_or(singular: SolveError, at: Option<JammingPoint>) -> SolveError {
+        match (singular, at) {
+            (
+                SolveError::ForceBalanceSingular {
+                    eta_reached,
+                    eta_target,
+                    margin,
+                    n_min,
+                    ..
+                },
+                Some(j),
+            ) => SolveError::Jamming {
+                angle_deg: j.angle_deg,
+                friction_limit: j.friction_limit,
+                tan_angle: j.tan_angle,
+                tanh_argument: j.tanh_argument,
+                margin,
+                eta_reached,
+                eta_target,
+                n_min,
+            },
+            (singular, _) => singular,
+        }
     }
 
     /// [`SolveError::WorkBudgetExhausted`]'s reason, after "periodic orbit not converged: ".
@@ -329,6 +402,7 @@ impl SolveError {
             SolveError::Param(_)
             | SolveError::ContactLost { .. }
             | SolveError::ForceBalanceSingular { .. }
+            | SolveError::Jamming { .. }
             | SolveError::ContactLimitNotBracketed { .. } => {
                 unreachable!("SolveError::fmt writes {self:?} itself")
             }
@@ -394,6 +468,27 @@ impl fmt::Display for SolveError {
                 }
                 Ok(())
             }
+            SolveError::Jamming {
+                angle_deg,
+                friction_limit,
+                tan_angle,
+                tanh_argument,
+                margin,
+                eta_reached,
+                eta_target,
+                n_min,
+            } => write!(
+                f,
+                "jamming: the bristles wedge against the shaker and the normal force grows \
+                 without bound at these settings; the orbit at eta = {eta_reached:.6} (of \
+                 {eta_target:.6} asked) is nearest to it where the bristle angle alpha + phi = \
+                 {angle_deg:.2} deg, and there the friction limit mu_s = {} is at least \
+                 tan(alpha + phi) = {tan_angle:.4}, the condition for jamming (the slip gives \
+                 the friction mu_s tanh({tanh_argument:.3}), and the force balance is at {} of \
+                 its value at rest, with n_min = {n_min:.4}, still in contact)",
+                num(*friction_limit),
+                num(*margin),
+            ),
             SolveError::ContactLimitNotBracketed {
                 eta_in_contact,
                 evaluations,

@@ -2,6 +2,8 @@
 //! is the paper's law, its exact Jacobian agrees with differences, and its orbits found by
 //! collocation agree with RK4 shooting of the same law.
 
+mod common;
+
 use bristlebot::model::groups::Groups;
 use bristlebot::model::rhs::Model;
 use bristlebot::orbit::collocation::periodic_orbit;
@@ -222,4 +224,133 @@ fn a_motion_whose_bristle_passes_90_degrees_is_not_reported() {
             }
         }
     }
+}
+
+/// The stiff, strongly damped bot at a small angle of tests/edges.rs (alpha = 16.7 deg,
+/// tan(alpha) = 0.300), whose orbits in contact at 14.15 Hz run into the singular force
+/// balance near eta = 0.39 under the paper's law.
+fn small_angle_bot(mu_s: Option<f64>) -> BotParams {
+    BotParams {
+        stiffness_nm: 20e-3,
+        alpha_rad: 16.7_f64.to_radians(),
+        mass_kg: 30e-3,
+        length_m: 7e-3,
+        mu: 36.6,
+        friction_limit: mu_s,
+        ..BotParams::default()
+    }
+}
+
+/// Rounding of the margin written two ways at one state: (S - xi g(u) C) / S in the model
+/// and 1 - mu_s tanh(.) / tan(alpha + phi) here (a few operations on numbers of order 1).
+const IDENTITY: f64 = 1e-12;
+
+/// The least force-balance margin 1 - mu_s tanh(beta u / mu_s) / tan(alpha + phi) over
+/// the samples of `orbit` (beta = xi sin(alpha) / cos(alpha), u = w + p cos(alpha + phi) /
+/// cos(alpha), phi = eps theta: docs/MODEL.md, "Friction that saturates"), written out
+/// here from the orbit's own theta, p and w, with the angle (rad) where it is least.
+fn least_margin(orbit: &bristlebot::orbit::collocation::PeriodicOrbit, mu_s: f64) -> (f64, f64) {
+    let g = &orbit.groups;
+    let (sigma, chi) = g.alpha.sin_cos();
+    let beta = g.xi * sigma / chi;
+    (0..orbit.theta.len())
+        .map(|j| {
+            let angle = g.alpha + g.epsilon * orbit.theta[j];
+            let u = orbit.w[j] + orbit.p[j] * angle.cos() / chi;
+            (1.0 - mu_s * (beta * u / mu_s).tanh() / angle.tan(), angle)
+        })
+        .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a })
+}
+
+/// With a friction limit well above tan(alpha) (mu_s = 3) and strong shaking (eta = 1),
+/// the orbits in contact end where the bristles jam: the solver names it
+/// SolveError::Jamming, with values at the point that satisfy the jamming condition
+/// mu_s >= tan(alpha + phi) and the margin's closed form 1 - mu_s tanh(.) / tan(alpha +
+/// phi); the orbit at the eta reached, solved again, has its own least margin (computed
+/// here from its samples) below the solver's bound 0.1 at an angle where the condition
+/// holds. The paper's law at the same point keeps ForceBalanceSingular. The CLI reports
+/// the status `jamming` with the condition in its message.
+#[test]
+fn contact_orbits_that_jam_are_named_jamming() {
+    use bristlebot::SolveError;
+    let f = 14.15;
+    let paper = periodic_orbit(&Groups::new(&small_angle_bot(None), f, 1.0), None);
+    assert!(
+        matches!(paper, Err(SolveError::ForceBalanceSingular { .. })),
+        "{paper:?}"
+    );
+    let mu_s = 3.0;
+    let g = Groups::new(&small_angle_bot(Some(mu_s)), f, 1.0);
+    let e = periodic_orbit(&g, None).expect_err("no orbit at eta = 1");
+    let SolveError::Jamming {
+        angle_deg,
+        friction_limit,
+        tan_angle,
+        tanh_argument,
+        margin,
+        eta_reached,
+        eta_target,
+        n_min,
+    } = e
+    else {
+        panic!("not jamming: {e:?}");
+    };
+    println!("{e}");
+    assert_eq!(friction_limit, mu_s);
+    assert_eq!(eta_target, 1.0);
+    assert!(!e.is_not_converged());
+    assert!((angle_deg.to_radians().tan() - tan_angle).abs() <= IDENTITY);
+    assert!(
+        friction_limit >= tan_angle,
+        "{friction_limit} < {tan_angle}"
+    );
+    assert!((0.0..90.0).contains(&angle_deg));
+    let closed_form = 1.0 - mu_s * tanh_argument.tanh() / tan_angle;
+    assert!(
+        (closed_form - margin).abs() <= IDENTITY,
+        "{closed_form} against {margin}"
+    );
+    assert!(margin > 0.0 && margin < 0.1, "{margin}");
+    assert!(n_min > 0.0);
+    let message = e.to_string();
+    for words in [
+        "jamming",
+        "wedge against the shaker",
+        "tan(alpha + phi)",
+        "mu_s = 3",
+    ] {
+        assert!(message.contains(words), "{message}");
+    }
+
+    let reached = periodic_orbit(&g.with_eta(eta_reached), None).expect("the orbit reached");
+    let (least, angle) = least_margin(&reached, mu_s);
+    println!(
+        "orbit at eta {eta_reached}: least margin {least} at {} deg",
+        angle.to_degrees()
+    );
+    assert!(least > 0.0 && least < 0.1, "{least}");
+    assert!(mu_s >= angle.tan(), "{mu_s} < tan {}", angle.to_degrees());
+
+    let v = common::json(&[
+        "point",
+        "--stiffness-mnm",
+        "20",
+        "--alpha-deg",
+        "16.7",
+        "--mass-g",
+        "30",
+        "--length-mm",
+        "7",
+        "--mu",
+        "36.6",
+        "--freq-hz",
+        "14.15",
+        "--eta",
+        "1",
+        "--friction-limit",
+        "3",
+    ]);
+    assert_eq!(v["full"]["status"], "jamming", "{v}");
+    let message = v["full"]["message"].as_str().unwrap_or_default();
+    assert!(message.contains("tan(alpha + phi)"), "{message}");
 }

@@ -118,6 +118,8 @@ fn lane_drawn(lane: &Result<TrackingLane, crate::report::tracking::TrackingError
             use crate::report::tracking::TrackingError as E;
             let (E::ContactLost { f_hz }
             | E::ForceBalanceSingular { f_hz }
+            | E::Jamming { f_hz }
+            | E::BristleReachesShaker { f_hz }
             | E::NotConverged { f_hz }
             | E::Transient { f_hz, .. }) = e;
             LaneDrawn {

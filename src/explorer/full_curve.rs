@@ -263,6 +263,8 @@ impl FullPointRecord {
                 FullStatus::NotConverged => 2.0,
                 FullStatus::Invalid => 3.0,
                 FullStatus::ForceBalanceSingular => 4.0,
+                FullStatus::Jamming => 5.0,
+                FullStatus::BristleReachesShaker => 6.0,
             },
             opt(self.mean_w),
             opt(self.n_min),
@@ -325,6 +327,8 @@ impl FullPointRecord {
             2.0 => FullStatus::NotConverged,
             3.0 => FullStatus::Invalid,
             4.0 => FullStatus::ForceBalanceSingular,
+            5.0 => FullStatus::Jamming,
+            6.0 => FullStatus::BristleReachesShaker,
             c => {
                 return Err(FullCurveError::BadField {
                     field: "status",

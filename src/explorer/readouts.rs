@@ -245,6 +245,18 @@ impl Readouts {
                     ),
                 },
             ),
+            (FullStatus::Jamming | FullStatus::BristleReachesShaker, _) => (
+                Direction::ForceBalanceSingular,
+                format!(
+                    "At {f} Hz and eta = {:.3} there is no motion in the model: {}.",
+                    point.eta,
+                    point
+                        .full
+                        .message
+                        .as_deref()
+                        .unwrap_or(point.full.status.as_str())
+                ),
+            ),
             (FullStatus::ForceBalanceSingular, _) => (
                 Direction::ForceBalanceSingular,
                 format!(
@@ -314,6 +326,10 @@ fn announcement(point: &PointReport, direction: Direction) -> String {
         },
         (FullStatus::ForceBalanceSingular, _) => {
             format!("At {f} hertz the force balance becomes singular: beyond the model's reach.")
+        }
+        (FullStatus::Jamming, _) => format!("At {f} hertz the bristles jam: no motion."),
+        (FullStatus::BristleReachesShaker, _) => {
+            format!("At {f} hertz the body would reach the shaker: no motion.")
         }
         _ => format!("At {f} hertz the full model found no periodic motion."),
     }

@@ -304,7 +304,8 @@ pub fn cli_base(bot: &BotUi, amplitude: Amplitude, freq_hz: f64) -> Settings {
 }
 
 /// The status of a record's code (0 ok, 1 contact lost, 2 not converged, 3 invalid,
-/// 4 force balance singular: the full curve's records use the same codes).
+/// 4 force balance singular, 5 jamming, 6 the bristle reaching the shaker: the full
+/// curve's records use the same codes).
 fn status_from_code(code: f64) -> Option<FullStatus> {
     [
         FullStatus::Ok,
@@ -312,6 +313,8 @@ fn status_from_code(code: f64) -> Option<FullStatus> {
         FullStatus::NotConverged,
         FullStatus::Invalid,
         FullStatus::ForceBalanceSingular,
+        FullStatus::Jamming,
+        FullStatus::BristleReachesShaker,
     ]
     .into_iter()
     .find(|s| status_code(*s) == code)
@@ -325,6 +328,8 @@ fn status_code(status: FullStatus) -> f64 {
         FullStatus::NotConverged => 2.0,
         FullStatus::Invalid => 3.0,
         FullStatus::ForceBalanceSingular => 4.0,
+        FullStatus::Jamming => 5.0,
+        FullStatus::BristleReachesShaker => 6.0,
     }
 }
 
@@ -641,7 +646,12 @@ impl MapGrid {
                     c.mean_w.map_or(MapShade::Pending, MapShade::Value)
                 }
                 (FullStatus::ContactLost, _) => MapShade::ContactLost,
-                (FullStatus::ForceBalanceSingular, _) => MapShade::ForceBalanceSingular,
+                // Jamming is the singular force balance under the friction limit; an
+                // orbit whose bristle reaches the shaker is no valid motion of the model.
+                (FullStatus::ForceBalanceSingular | FullStatus::Jamming, _) => {
+                    MapShade::ForceBalanceSingular
+                }
+                (FullStatus::BristleReachesShaker, _) => MapShade::Invalid,
                 (FullStatus::NotConverged, _) => MapShade::NotConverged,
                 (FullStatus::Invalid, _) => MapShade::Invalid,
             },
@@ -731,6 +741,15 @@ impl MapGrid {
                 ),
                 (FullStatus::ContactLost, ..) => "contact lost: the bot hops".to_string(),
                 (FullStatus::Invalid, ..) => "impossible: the bristles collapse".to_string(),
+                (FullStatus::ForceBalanceSingular, ..) => {
+                    "the force balance becomes singular: beyond the model's reach".to_string()
+                }
+                (FullStatus::Jamming, ..) => {
+                    "the bristles jam against the shaker: no motion".to_string()
+                }
+                (FullStatus::BristleReachesShaker, ..) => {
+                    "the body would reach the shaker: no motion".to_string()
+                }
                 _ => "the solver did not converge".to_string(),
             },
         };

@@ -1,5 +1,6 @@
 //! The full nonlinear model (paper, system "norm") as an explicit ODE right-hand side.
 
+use crate::error::JammingPoint;
 use crate::model::groups::Groups;
 
 /// Constants of the right-hand side, precomputed once from the groups.
@@ -147,6 +148,22 @@ impl Model {
         let angle = self.alpha + self.epsilon * theta;
         let tan = angle.tan();
         (angle.cos() <= 0.0 || mu_s >= tan).then_some((mu_s, tan, angle.to_degrees()))
+    }
+
+    /// The jamming condition checked at the state (theta, p, w) of an orbit: with the
+    /// friction limit set and mu_s >= tan(alpha + phi) there ([`Model::jamming`]), the
+    /// values at the point, with the tanh's argument mu dP/dt / mu_s = beta u / mu_s;
+    /// `None` for the paper's law, without friction (xi = 0) or below the condition.
+    pub fn jamming_point(&self, theta: f64, p: f64, w: f64) -> Option<JammingPoint> {
+        let rate = self.friction_rate?;
+        let (friction_limit, tan_angle, angle_deg) = self.jamming(theta)?;
+        let u = self.local(theta, p, w).u;
+        Some(JammingPoint {
+            angle_deg,
+            friction_limit,
+            tan_angle,
+            tanh_argument: rate * u,
+        })
     }
 
     /// Right-hand side of "norm" (Cicconofri et al.) as an explicit ODE in tau = Omega t for

@@ -86,12 +86,15 @@ impl LimitKind {
 
     /// The boundary at the first eta past the family's end: an orbit with n_min <= 0
     /// (`error` None) or the solver's [`SolveError::ContactLost`] is contact loss, its
-    /// [`SolveError::ForceBalanceSingular`] the singular force balance; any other failure
-    /// names no boundary (None).
+    /// [`SolveError::ForceBalanceSingular`] the singular force balance (and so is
+    /// [`SolveError::Jamming`], the singular set under the friction limit); any other
+    /// failure names no boundary (None).
     fn of_failure(error: Option<&SolveError>) -> Option<Self> {
         match error {
             None | Some(SolveError::ContactLost { .. }) => Some(LimitKind::ContactLost),
-            Some(SolveError::ForceBalanceSingular { .. }) => Some(LimitKind::ForceBalanceSingular),
+            Some(SolveError::ForceBalanceSingular { .. } | SolveError::Jamming { .. }) => {
+                Some(LimitKind::ForceBalanceSingular)
+            }
             Some(_) => None,
         }
     }

@@ -15,10 +15,11 @@
 //! the target, the last orbit
 //! it solved and one just below name what ends the family of orbits in contact: the
 //! singular set of the force balance ([`SolveError::ForceBalanceSingular`], as for the
-//! collocation's continuation), contact loss ([`SolveError::ContactLost`]) or a fold in
+//! collocation's continuation; [`SolveError::Jamming`] where the friction limit is set and
+//! the jamming condition holds at the last orbit's point of least margin), contact loss ([`SolveError::ContactLost`]) or a fold in
 //! eta ([`ContactOrbitError::Fold`]: a Floquet multiplier reaching +1).
 
-use crate::error::SolveError;
+use crate::error::{JammingPoint, SolveError};
 use crate::model::groups::Groups;
 use crate::model::loaded::loaded_equilibrium_groups;
 use crate::model::rhs::Model;
@@ -62,10 +63,26 @@ pub struct IntegratedOrbit {
 /// The force balance over one period of the orbit from `y0` (`steps` RK4 steps): the least
 /// margin (S - xi u C) / S and the largest n.
 pub fn force_balance_along(m: &Model, y0: [f64; 3], steps: usize) -> (f64, f64) {
+    let (margin, n_max, _) = force_balance_with_jamming(m, y0, steps);
+    (margin, n_max)
+}
+
+/// As [`force_balance_along`], with the jamming condition checked at the state of least
+/// margin on the way ([`Model::jamming_point`]: `Some` where the friction limit is set and
+/// mu_s >= tan(alpha + phi) holds there).
+pub fn force_balance_with_jamming(
+    m: &Model,
+    y0: [f64; 3],
+    steps: usize,
+) -> (f64, f64, Option<JammingPoint>) {
     let (mut margin, mut n_max) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut least = None;
     let mut observe = |y: &[f64; 3]| {
         let l = m.local(y[0], y[1], y[2]);
-        margin = margin.min(l.den / l.s);
+        if l.den / l.s < margin {
+            margin = l.den / l.s;
+            least = Some(*y);
+        }
         n_max = n_max.max(l.n);
     };
     observe(&y0);
@@ -77,7 +94,8 @@ pub fn force_balance_along(m: &Model, y0: [f64; 3], steps: usize) -> (f64, f64) 
         steps,
         |_, y| observe(y),
     );
-    (margin, n_max)
+    let jamming = least.and_then(|[theta, p, w]| m.jamming_point(theta, p, w));
+    (margin, n_max, jamming)
 }
 
 /// Restarts of the shooting continuation from the last orbit it reached: each restart's
@@ -101,16 +119,20 @@ struct OnTheWay {
     n_min: f64,
     margin: f64,
     n_max: f64,
+    /// The jamming condition at the orbit's state of least margin, where it holds.
+    jamming: Option<JammingPoint>,
 }
 
 impl OnTheWay {
     fn of(g: &Groups, orbit: &ShootingOrbit, eta: f64, steps: usize) -> Self {
-        let (margin, n_max) = force_balance_along(&Model::new(&g.with_eta(eta)), orbit.y0, steps);
+        let (margin, n_max, jamming) =
+            force_balance_with_jamming(&Model::new(&g.with_eta(eta)), orbit.y0, steps);
         OnTheWay {
             eta,
             n_min: orbit.n_min,
             margin,
             n_max,
+            jamming,
         }
     }
 }
@@ -142,12 +164,17 @@ fn boundary_ahead(
     };
     let to_contact_loss = ahead(last.n_min, before.map(|b| b.n_min));
     let to_singular = ahead(last.margin, before.map(|b| b.margin));
-    let singular = || SolveError::ForceBalanceSingular {
-        eta_reached: last.eta,
-        eta_target,
-        margin: last.margin,
-        n_max: last.n_max,
-        n_min: last.n_min,
+    let singular = || {
+        SolveError::jamming_or(
+            SolveError::ForceBalanceSingular {
+                eta_reached: last.eta,
+                eta_target,
+                margin: last.margin,
+                n_max: last.n_max,
+                n_min: last.n_min,
+            },
+            last.jamming,
+        )
     };
     let lost = |singular_as_near| SolveError::ContactLost {
         n_min: None,
@@ -451,9 +478,9 @@ fn decisive_end(g: &Groups, verdict: &ContactOrbitError, stalled: &ShootingStall
     match verdict {
         ContactOrbitError::Fold { .. } => true,
         ContactOrbitError::Solve(SolveError::ContactLost { .. }) => near_lost && !near_singular,
-        ContactOrbitError::Solve(SolveError::ForceBalanceSingular { .. }) => {
-            (near_singular && !near_lost) || here.n_min >= FAR_FROM_CONTACT_LOSS
-        }
+        ContactOrbitError::Solve(
+            SolveError::ForceBalanceSingular { .. } | SolveError::Jamming { .. },
+        ) => (near_singular && !near_lost) || here.n_min >= FAR_FROM_CONTACT_LOSS,
         ContactOrbitError::Solve(_) | ContactOrbitError::FineBudgetSpent { .. } => false,
     }
 }

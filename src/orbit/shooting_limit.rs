@@ -141,9 +141,9 @@ fn trial(g: &Groups, eta: f64) -> Trial {
         Err(ContactOrbitError::Solve(SolveError::ContactLost { .. })) => {
             Trial::Past(PastEnd::Boundary(ShootingBoundary::ContactLost))
         }
-        Err(ContactOrbitError::Solve(SolveError::ForceBalanceSingular { .. })) => {
-            Trial::Past(PastEnd::Boundary(ShootingBoundary::ForceBalanceSingular))
-        }
+        Err(ContactOrbitError::Solve(
+            SolveError::ForceBalanceSingular { .. } | SolveError::Jamming { .. },
+        )) => Trial::Past(PastEnd::Boundary(ShootingBoundary::ForceBalanceSingular)),
         Err(e) => Trial::Past(PastEnd::Failed(e)),
     }
 }

@@ -232,7 +232,7 @@ pub enum Integrated {
 /// `ok` with mean_w, mean velocity and n_min from the integration (`n_min_method`
 /// `shooting`, `residual` the periodicity defect, `harmonics` 0, the method in
 /// `message`); `contact_lost` (n_min <= 0 at the point, or the family of orbits in
-/// contact ending on the way) or `force_balance_singular`, each with its message; past a
+/// contact ending on the way), `force_balance_singular` or `jamming`, each with its message; past a
 /// fold of the family ([`ContactOrbitError::Fold`]) the hybrid model's motion from the
 /// family's end decides (see [`Integrated::LeftFamily`]). A point that the integration
 /// does not settle either stays `not_converged`, both reasons in its message. Returns None
@@ -260,7 +260,9 @@ pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Opti
             Some(Integrated::ContactLost(Some(found.orbit.y0)))
         }
         Err(ContactOrbitError::Solve(
-            e @ (SolveError::ContactLost { .. } | SolveError::ForceBalanceSingular { .. }),
+            e @ (SolveError::ContactLost { .. }
+            | SolveError::ForceBalanceSingular { .. }
+            | SolveError::Jamming { .. }),
         )) => {
             let lost = matches!(e, SolveError::ContactLost { .. });
             report.full = FullModel::from_result(&Err(e), scale);
@@ -348,6 +350,11 @@ fn leave_folded_family(
             // force balance; an integration that is no longer finite is not converged.
             report.full.status = match e {
                 HybridError::ForceBalanceSingular { .. } => FullStatus::ForceBalanceSingular,
+                HybridError::Jamming {
+                    at_touchdown: false,
+                    ..
+                } => FullStatus::Jamming,
+                HybridError::BristleReachesShaker { .. } => FullStatus::BristleReachesShaker,
                 HybridError::LeftDomain { .. } | HybridError::NoEquilibrium { .. } => {
                     FullStatus::NotConverged
                 }

@@ -94,6 +94,7 @@ pub fn status_of(error: &SolveError) -> FullStatus {
     match error {
         SolveError::ContactLost { .. } => FullStatus::ContactLost,
         SolveError::ForceBalanceSingular { .. } => FullStatus::ForceBalanceSingular,
+        SolveError::Jamming { .. } => FullStatus::Jamming,
         SolveError::Param(_) => FullStatus::Invalid,
         _ => FullStatus::NotConverged,
     }
@@ -487,6 +488,8 @@ pub fn crossings_sentence(outcomes: &[Outcome], (f_min_hz, f_max_hz): (f64, f64)
             let why = match status {
                 FullStatus::ContactLost => "loses contact",
                 FullStatus::ForceBalanceSingular => "reaches a singular force balance",
+                FullStatus::Jamming => "jams (the bristles wedge against the shaker)",
+                FullStatus::BristleReachesShaker => "has the body reach the shaker",
                 _ => "did not converge",
             };
             text.push_str(&format!(

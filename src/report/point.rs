@@ -11,8 +11,8 @@ use serde::Serialize;
 use std::fmt;
 
 /// What became of the full model at one point. Serialised (CLI JSON, CSV, the page's
-/// `data-state`) as `ok`, `contact_lost`, `force_balance_singular`, `not_converged` or
-/// `invalid`.
+/// `data-state`) as `ok`, `contact_lost`, `force_balance_singular`, `jamming`,
+/// `bristle_reaches_shaker`, `not_converged` or `invalid`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FullStatus {
@@ -24,6 +24,14 @@ pub enum FullStatus {
     /// S - xi u C of n reaches 0, the normal force grows without bound) on the way to
     /// these settings while the bot is still in contact: beyond the model's reach.
     ForceBalanceSingular,
+    /// With the friction limit mu_s, the force balance becomes singular where the jamming
+    /// condition mu_s >= tan(alpha + phi) holds on the orbit: the bristles wedge against
+    /// the shaker ([`SolveError::Jamming`]).
+    Jamming,
+    /// The orbit's bristle angle alpha + phi reaches 90 deg: the body would reach the
+    /// shaker, outside the model's geometry (which needs the attachment point above the
+    /// tips). Not a motion.
+    BristleReachesShaker,
     /// Newton's method did not converge.
     NotConverged,
     /// The inputs were invalid.
@@ -37,6 +45,8 @@ impl FullStatus {
             FullStatus::Ok => "ok",
             FullStatus::ContactLost => "contact_lost",
             FullStatus::ForceBalanceSingular => "force_balance_singular",
+            FullStatus::Jamming => "jamming",
+            FullStatus::BristleReachesShaker => "bristle_reaches_shaker",
             FullStatus::NotConverged => "not_converged",
             FullStatus::Invalid => "invalid",
         }
@@ -149,6 +159,7 @@ fn error_summary(e: &SolveError) -> (FullStatus, Option<f64>, usize, usize, Opti
         SolveError::ForceBalanceSingular { .. } => {
             (FullStatus::ForceBalanceSingular, None, 0, 0, None)
         }
+        SolveError::Jamming { .. } => (FullStatus::Jamming, None, 0, 0, None),
         SolveError::Param(_) => (FullStatus::Invalid, None, 0, 0, None),
         SolveError::IterationBudgetExhausted {
             iterations,

@@ -83,6 +83,18 @@ pub enum TrackingError {
         /// Shaker frequency (Hz).
         f_hz: f64,
     },
+    /// With the friction limit, the bristles jam (the force balance becomes singular where
+    /// mu_s >= tan(alpha + phi)): no motion in the model.
+    Jamming {
+        /// Shaker frequency (Hz).
+        f_hz: f64,
+    },
+    /// The orbit's bristle angle alpha + phi reaches 90 deg (the body would reach the
+    /// shaker): no motion in the model.
+    BristleReachesShaker {
+        /// Shaker frequency (Hz).
+        f_hz: f64,
+    },
     /// The full model's periodic orbit was not found (nothing is claimed about contact).
     NotConverged {
         /// Shaker frequency (Hz).
@@ -108,6 +120,16 @@ impl fmt::Display for TrackingError {
                 f,
                 "at {f_hz} Hz the force balance at the bristle tips is singular (the normal \
                  force grows without bound), beyond the model's reach: nothing to track"
+            ),
+            TrackingError::Jamming { f_hz } => write!(
+                f,
+                "at {f_hz} Hz the bristles jam against the shaker (the friction limit holds any \
+                 normal force there): nothing to track"
+            ),
+            TrackingError::BristleReachesShaker { f_hz } => write!(
+                f,
+                "at {f_hz} Hz the bristle angle reaches 90 deg (the body would reach the \
+                 shaker), outside the model's geometry: nothing to track"
             ),
             TrackingError::NotConverged { f_hz } => write!(
                 f,
@@ -291,6 +313,8 @@ fn lane(
         return Err(match input.status {
             FullStatus::ContactLost => TrackingError::ContactLost { f_hz },
             FullStatus::ForceBalanceSingular => TrackingError::ForceBalanceSingular { f_hz },
+            FullStatus::Jamming => TrackingError::Jamming { f_hz },
+            FullStatus::BristleReachesShaker => TrackingError::BristleReachesShaker { f_hz },
             _ => TrackingError::NotConverged { f_hz },
         });
     };

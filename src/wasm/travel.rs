@@ -68,7 +68,9 @@ fn standstill(point: &PointReport) -> Result<f64, Standstill> {
             crate::explorer::readouts::hopping_speed(point).ok_or(Standstill::ContactLost)
         }
         (FullStatus::Invalid, _) => Err(Standstill::OutOfRange),
-        (FullStatus::ForceBalanceSingular, _) => Err(Standstill::ForceBalanceSingular),
+        (FullStatus::ForceBalanceSingular | FullStatus::Jamming, _) => {
+            Err(Standstill::ForceBalanceSingular)
+        }
         _ => Err(Standstill::NotConverged),
     }
 }

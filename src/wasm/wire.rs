@@ -33,11 +33,13 @@ pub(super) const SIGN_CHANGE_LEN: usize = 4;
 pub(super) const OUTCOME_LEN: usize = 5;
 
 /// The status code of a design record (1 contact lost, 2 not converged, 3 force balance
-/// singular).
+/// singular, 4 jamming, 5 the bristle reaching the shaker).
 fn design_status_code(status: FullStatus) -> f64 {
     match status {
         FullStatus::ContactLost => 1.0,
         FullStatus::ForceBalanceSingular => 3.0,
+        FullStatus::Jamming => 4.0,
+        FullStatus::BristleReachesShaker => 5.0,
         _ => 2.0,
     }
 }
@@ -48,7 +50,9 @@ fn design_status_from(code: f64) -> Result<FullStatus, JsValue> {
         1.0 => Ok(FullStatus::ContactLost),
         2.0 => Ok(FullStatus::NotConverged),
         3.0 => Ok(FullStatus::ForceBalanceSingular),
-        c => Err(js_error(format!("status code {c} is not 1, 2 or 3"))),
+        4.0 => Ok(FullStatus::Jamming),
+        5.0 => Ok(FullStatus::BristleReachesShaker),
+        c => Err(js_error(format!("status code {c} is not 1 to 5"))),
     }
 }
 

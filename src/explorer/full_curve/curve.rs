@@ -469,7 +469,9 @@ fn sample_of(r: &PointReport, unit: f64) -> FullSample {
     match (r.full.status, r.full.mean_w) {
         (FullStatus::Ok, Some(w)) => FullSample::Value(w * unit),
         (FullStatus::ContactLost, _) => FullSample::ContactLost,
-        (FullStatus::ForceBalanceSingular, _) => FullSample::ForceBalanceSingular,
+        (FullStatus::ForceBalanceSingular | FullStatus::Jamming, _) => {
+            FullSample::ForceBalanceSingular
+        }
         _ => FullSample::Failed,
     }
 }

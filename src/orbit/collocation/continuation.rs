@@ -33,8 +33,9 @@ const MAX_UNRESOLVED_STEPS: usize = 2;
 
 /// The error for a continuation that cannot go on (`stopped`, with the last two orbits'
 /// force balances, `last` the more recent): [`SolveError::ForceBalanceSingular`] when the
-/// branch approaches the singular set of the force balance ([`SINGULAR_MARGIN`]), else
-/// `stopped` itself.
+/// branch approaches the singular set of the force balance ([`SINGULAR_MARGIN`]), or
+/// [`SolveError::Jamming`] where the friction limit is set and the jamming condition holds
+/// at the last orbit's point of least margin; else `stopped` itself.
 fn stopped_or_singular(
     stopped: SolveError,
     last: Option<(f64, ForceBalance)>,
@@ -45,13 +46,16 @@ fn stopped_or_singular(
         (Some((eta_reached, b)), Some((_, a)))
             if b.margin < SINGULAR_MARGIN && b.margin < a.margin && b.n_min > 0.0 =>
         {
-            SolveError::ForceBalanceSingular {
-                eta_reached,
-                eta_target,
-                margin: b.margin,
-                n_max: b.n_max,
-                n_min: b.n_min,
-            }
+            SolveError::jamming_or(
+                SolveError::ForceBalanceSingular {
+                    eta_reached,
+                    eta_target,
+                    margin: b.margin,
+                    n_max: b.n_max,
+                    n_min: b.n_min,
+                },
+                b.jamming,
+            )
         }
         _ => stopped,
     }

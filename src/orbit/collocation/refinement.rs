@@ -2,7 +2,7 @@
 
 use super::newton::{newton_with, Converged, NewtonFailure};
 use super::workspace::{Unknowns, Workspaces};
-use crate::error::SolveError;
+use crate::error::{JammingPoint, SolveError};
 use crate::model::groups::Groups;
 use crate::model::rhs::Model;
 use crate::numerics::fourier::Series;
@@ -91,6 +91,9 @@ pub(super) struct ForceBalance {
     pub(super) n_min: f64,
     /// Largest n on the grid.
     pub(super) n_max: f64,
+    /// With the friction limit, the jamming condition where the margin is least, when it
+    /// holds there ([`Model::jamming_point`]).
+    pub(super) jamming: Option<JammingPoint>,
 }
 
 /// The force balance of the unknowns `x` on their grid (NaN entries where n cannot be
@@ -108,13 +111,19 @@ pub(super) fn force_balance(
         margin: f64::INFINITY,
         n_min: f64::INFINITY,
         n_max: f64::NEG_INFINITY,
+        jamming: None,
     };
+    let mut least = None;
     for ((dtheta, p), w) in x.dtheta.iter().zip(&p).zip(&x.w) {
         let l = m.local(theta_e + dtheta, *p, *w);
-        balance.margin = balance.margin.min(l.den / l.s);
+        if l.den / l.s < balance.margin {
+            balance.margin = l.den / l.s;
+            least = Some((theta_e + dtheta, *p, *w));
+        }
         balance.n_min = balance.n_min.min(l.n);
         balance.n_max = balance.n_max.max(l.n);
     }
+    balance.jamming = least.and_then(|(theta, p, w)| m.jamming_point(theta, p, w));
     balance
 }
 
