@@ -315,6 +315,36 @@ impl SolveError {
         }
     }
 
+    /// [`SolveError::Jamming`]'s message: what happens, the values at the point and the
+    /// condition that holds there.
+    fn fmt_jamming(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let SolveError::Jamming {
+            angle_deg,
+            friction_limit,
+            tan_angle,
+            tanh_argument,
+            margin,
+            eta_reached,
+            eta_target,
+            n_min,
+        } = self
+        else {
+            return Ok(());
+        };
+        write!(
+            f,
+            "jamming: the bristles wedge against the shaker and the normal force grows \
+             without bound at these settings; the orbit at eta = {eta_reached:.6} (of \
+             {eta_target:.6} asked) is nearest to it where the bristle angle alpha + phi = \
+             {angle_deg:.2} deg, and there the friction limit mu_s = {} is at least \
+             tan(alpha + phi) = {tan_angle:.4}, the condition for jamming (the slip gives \
+             the friction mu_s tanh({tanh_argument:.3}), and the force balance is at {} of \
+             its value at rest, with n_min = {n_min:.4}, still in contact)",
+            num(*friction_limit),
+            num(*margin),
+        )
+    }
+
     /// [`SolveError::WorkBudgetExhausted`]'s reason, after "periodic orbit not converged: ".
     fn fmt_work_budget(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let SolveError::WorkBudgetExhausted {
@@ -468,27 +498,7 @@ impl fmt::Display for SolveError {
                 }
                 Ok(())
             }
-            SolveError::Jamming {
-                angle_deg,
-                friction_limit,
-                tan_angle,
-                tanh_argument,
-                margin,
-                eta_reached,
-                eta_target,
-                n_min,
-            } => write!(
-                f,
-                "jamming: the bristles wedge against the shaker and the normal force grows \
-                 without bound at these settings; the orbit at eta = {eta_reached:.6} (of \
-                 {eta_target:.6} asked) is nearest to it where the bristle angle alpha + phi = \
-                 {angle_deg:.2} deg, and there the friction limit mu_s = {} is at least \
-                 tan(alpha + phi) = {tan_angle:.4}, the condition for jamming (the slip gives \
-                 the friction mu_s tanh({tanh_argument:.3}), and the force balance is at {} of \
-                 its value at rest, with n_min = {n_min:.4}, still in contact)",
-                num(*friction_limit),
-                num(*margin),
-            ),
+            SolveError::Jamming { .. } => self.fmt_jamming(f),
             SolveError::ContactLimitNotBracketed {
                 eta_in_contact,
                 evaluations,

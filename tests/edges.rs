@@ -400,10 +400,15 @@ fn a_fold_of_the_family_in_eta_is_named_and_the_bot_leaves_it() {
     let (mut report, _) = evaluate_point(&bot, &drive, None).unwrap();
     complete_regime(&mut report, &bot, None);
     let message = report.full.message.clone().unwrap_or_default();
-    assert_eq!(report.full.status, FullStatus::ContactLost, "{message}");
-    assert!(message.contains("folds back"), "{message}");
     // The hybrid model's motion from the family's end bends the bristle past 90 deg
-    // (alpha = 60.4 deg): the body would reach the shaker, so it is named, not reported.
+    // (alpha = 60.4 deg): the body would reach the shaker, so it is named, not reported,
+    // and that is the point's status.
+    assert_eq!(
+        report.full.status,
+        FullStatus::BristleReachesShaker,
+        "{message}"
+    );
+    assert!(message.contains("folds back"), "{message}");
     let regime_message = report
         .full
         .hybrid

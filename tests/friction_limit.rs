@@ -354,3 +354,82 @@ fn contact_orbits_that_jam_are_named_jamming() {
     let message = v["full"]["message"].as_str().unwrap_or_default();
     assert!(message.contains("tan(alpha + phi)"), "{message}");
 }
+
+/// RK4 steps a period for the independent check of the bristle angle: the step is then
+/// 3e-4 in tau, and the largest theta of the samples is within (3e-4)² theta'' / 8 of the
+/// orbit's, far below the 0.1 deg compared.
+const ANGLE_STEPS: usize = 20_000;
+
+/// The largest bristle angle (deg) over one period of the RK4 orbit from `y0`, from the
+/// samples of a plain RK4 integration of the model's right-hand side.
+fn largest_angle_by_rk4(g: &Groups, y0: [f64; 3]) -> f64 {
+    let m = Model::new(g);
+    let h = std::f64::consts::TAU / ANGLE_STEPS as f64;
+    let (mut y, mut theta_max) = (y0, y0[0]);
+    for i in 0..ANGLE_STEPS {
+        let tau = i as f64 * h;
+        let add = |y: [f64; 3], k: [f64; 3], s: f64| [0, 1, 2].map(|j| y[j] + s * k[j]);
+        let k1 = m.rhs(tau, y);
+        let k2 = m.rhs(tau + h / 2.0, add(y, k1, h / 2.0));
+        let k3 = m.rhs(tau + h / 2.0, add(y, k2, h / 2.0));
+        let k4 = m.rhs(tau + h, add(y, k3, h));
+        y = [0, 1, 2].map(|j| y[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]));
+        theta_max = theta_max.max(y[0]);
+    }
+    (g.alpha + g.epsilon * theta_max).to_degrees()
+}
+
+/// Two points of the coverage sample (tests/common/coverage_sample.rs, indices 133 and
+/// 241, the paper's law) whose orbit in contact bends the bristle past 90 deg: the report
+/// names it `bristle_reaches_shaker` with no mean velocity and no orbit, and the angle it
+/// gives agrees to 0.1 deg with RK4 shooting of the same bot, whose own integration
+/// (written out here) passes 90 deg too. The CLI's `point` says the same.
+#[test]
+fn contact_orbits_whose_bristle_passes_90_degrees_are_not_motions() {
+    use bristlebot::orbit::shooting::periodic_orbit_shooting;
+    use bristlebot::report::point::{evaluate_point, FullStatus};
+    for index in [133, 241] {
+        let (bot, drive) = common::coverage_sample::sample_point(index);
+        let (report, orbit) = evaluate_point(&bot, &drive, None).unwrap();
+        let full = &report.full;
+        assert_eq!(full.status, FullStatus::BristleReachesShaker, "{index}");
+        assert!(orbit.is_none() && full.mean_w.is_none() && !full.contact);
+        assert!(full.hybrid.regime.is_none());
+        let message = full.message.clone().unwrap_or_default();
+        assert!(
+            message.contains("the body would reach the shaker"),
+            "{message}"
+        );
+        let reported: f64 = message
+            .split("reaches ")
+            .nth(1)
+            .and_then(|rest| rest.split(' ').next())
+            .and_then(|number| number.parse().ok())
+            .unwrap_or_else(|| panic!("no angle in {message}"));
+        let g = Groups::new(&bot, drive.freq_hz, report.eta);
+        let shot = periodic_orbit_shooting(&g, ANGLE_STEPS).expect("RK4 shooting converges");
+        let by_rk4 = largest_angle_by_rk4(&g, shot.y0);
+        println!("index {index}: reported {reported} deg, RK4 {by_rk4:.3} deg");
+        assert!(by_rk4 >= 90.0, "{by_rk4}");
+        assert!(
+            (by_rk4 - reported).abs() <= 0.1,
+            "{by_rk4} against {reported}"
+        );
+    }
+    let (bot, drive) = common::coverage_sample::sample_point(133);
+    let args: Vec<String> = [
+        ("--mass-g", bot.mass_kg * 1e3),
+        ("--length-mm", bot.length_m * 1e3),
+        ("--mu", bot.mu),
+        ("--stiffness-mnm", bot.stiffness_nm * 1e3),
+        ("--alpha-deg", bot.alpha_rad.to_degrees()),
+        ("--freq-hz", drive.freq_hz),
+        ("--eta", drive.eta(&bot).unwrap()),
+    ]
+    .iter()
+    .flat_map(|(flag, v)| [flag.to_string(), format!("{v:?}")])
+    .collect();
+    let v = common::json(&[vec!["point".to_string()], args].concat());
+    assert_eq!(v["full"]["status"], "bristle_reaches_shaker", "{v}");
+    assert!(v["full"]["mean_w"].is_null());
+}

@@ -164,6 +164,14 @@ proptest! {
                 let message = r.full.message.clone().unwrap_or_default();
                 prop_assert!(message.contains("grows without bound"), "{}", message);
             }
+            // An orbit in contact whose bristle angle reaches 90 deg: no value and no
+            // orbit, the message names it.
+            "bristle_reaches_shaker" => {
+                prop_assert!(!r.full.contact && r.full.mean_w.is_none() && orbit.is_none());
+                prop_assert!(r.full.n_min.is_some_and(|n| n > 0.0));
+                let message = r.full.message.clone().unwrap_or_default();
+                prop_assert!(message.contains("would reach the shaker"), "{}", message);
+            }
             other => {
                 prop_assert_eq!(other, "not_converged");
                 prop_assert!(!r.full.contact && r.full.mean_w.is_none());

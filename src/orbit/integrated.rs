@@ -98,6 +98,21 @@ pub fn force_balance_with_jamming(
     (margin, n_max, jamming)
 }
 
+/// The largest bristle angle alpha + phi = alpha + eps theta over one period of the orbit
+/// from `y0` (`steps` RK4 steps, rad), to check the model's geometry (below 90 deg).
+pub fn largest_bristle_angle_along(m: &Model, y0: [f64; 3], steps: usize) -> f64 {
+    let mut theta_max = y0[0];
+    rk4::integrate(
+        |tau, y: &[f64; 3]| m.rhs(tau, *y),
+        0.0,
+        y0,
+        TAU / steps as f64,
+        steps,
+        |_, y| theta_max = theta_max.max(y[0]),
+    );
+    m.alpha + m.epsilon * theta_max
+}
+
 /// Restarts of the shooting continuation from the last orbit it reached: each restart's
 /// smallest step is 1/64 of the way still left, so that the steps shrink geometrically
 /// where the branch sharpens (Newton on the period map has no line search).

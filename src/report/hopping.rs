@@ -11,11 +11,12 @@ use crate::orbit::hybrid::{
     hybrid_attractor_continued_within, HybridError, State, MAX_CONTINUATION_RK4_STEPS,
 };
 use crate::orbit::integrated::{
-    contact_orbit_by_shooting, force_balance_along, polished, ContactOrbitError, IntegratedOrbit,
-    FINE_STEPS,
+    contact_orbit_by_shooting, force_balance_along, largest_bristle_angle_along, polished,
+    ContactOrbitError, IntegratedOrbit, FINE_STEPS,
 };
 use crate::report::point::{
-    complete_contact_lost_n_min, evaluate_point, FullModel, FullStatus, NMinMethod, PointReport,
+    complete_contact_lost_n_min, evaluate_point, reaches_shaker, FullModel, FullStatus, NMinMethod,
+    PointReport,
 };
 pub use crate::report::regime::{HybridReport, Regime};
 
@@ -205,7 +206,7 @@ pub fn complete_regime(
             };
             hopping_from(report, bot, start, steps)
         }
-        Some(Integrated::InContact) => None,
+        Some(Integrated::InContact | Integrated::OutsideGeometry) => None,
         Some(Integrated::LeftFamily(state)) => state,
         None => complete_hopping_within(report, bot, previous, search),
     }
@@ -216,6 +217,9 @@ pub fn complete_regime(
 pub enum Integrated {
     /// An orbit in contact, now the report's (status `ok`).
     InContact,
+    /// An orbit in contact whose bristle angle reaches 90 deg (status
+    /// `bristle_reaches_shaker`): not a motion, and nothing to continue from.
+    OutsideGeometry,
     /// The branch of orbits in contact ends before the point (status `contact_lost`), with
     /// the contact model's orbit at the point when the integration found one (n_min <= 0).
     ContactLost(Option<State>),
@@ -224,6 +228,17 @@ pub enum Integrated {
     /// hybrid model finds no motion the status its reason gives): the hybrid model's
     /// regime is filled in already, with the motion's state at tau = 0 when it found one.
     LeftFamily(Option<State>),
+}
+
+impl Integrated {
+    /// What an orbit in contact found by integration made of the report (its `status`).
+    fn of_status(status: FullStatus) -> Self {
+        if status == FullStatus::BristleReachesShaker {
+            Integrated::OutsideGeometry
+        } else {
+            Integrated::InContact
+        }
+    }
 }
 
 /// Where collocation left `report` `not_converged` (typically an orbit that needs more
@@ -246,8 +261,8 @@ pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Opti
     let collocation = report.full.message.take().unwrap_or_default();
     match contact_orbit_by_shooting(&g) {
         Ok(found) if found.orbit.n_min > 0.0 => {
-            report.full = integrated_full_model(&found, scale, &collocation);
-            Some(Integrated::InContact)
+            report.full = integrated_full_model(&g, &found, scale, &collocation);
+            Some(Integrated::of_status(report.full.status))
         }
         Ok(found) => {
             let lost = SolveError::ContactLost {
@@ -325,8 +340,8 @@ fn leave_folded_family(
             iterations: orbit.iterations,
         };
         let why = format!("{fold}; the bot settles on a coexisting orbit; {collocation}");
-        report.full = integrated_full_model(&found, scale, &why);
-        return Integrated::InContact;
+        report.full = integrated_full_model(g, &found, scale, &why);
+        return Integrated::of_status(report.full.status);
     }
     let lost = SolveError::ContactLost {
         n_min: None,
@@ -374,9 +389,28 @@ fn leave_folded_family(
 }
 
 /// The report of an orbit in contact found by integration (`collocation`: why collocation
-/// did not resolve it).
-fn integrated_full_model(found: &IntegratedOrbit, scale: f64, collocation: &str) -> FullModel {
+/// did not resolve it); `bristle_reaches_shaker` where the orbit's bristle angle reaches 90
+/// deg ([`largest_bristle_angle_along`] at [`FINE_STEPS`]).
+fn integrated_full_model(
+    g: &Groups,
+    found: &IntegratedOrbit,
+    scale: f64,
+    collocation: &str,
+) -> FullModel {
     let o = &found.orbit;
+    let angle = largest_bristle_angle_along(&Model::new(g), o.y0, FINE_STEPS);
+    if reaches_shaker(angle) {
+        let how = format!("found by RK4 shooting ({collocation})");
+        return FullModel::reaching_shaker(
+            angle,
+            o.n_min,
+            o.residual,
+            found.iterations,
+            0,
+            NMinMethod::Shooting,
+            &how,
+        );
+    }
     FullModel {
         status: FullStatus::Ok,
         mean_w: Some(o.mean_w),

@@ -103,10 +103,65 @@ pub struct FullModel {
     pub hybrid: HybridReport,
 }
 
+/// Whether a bristle angle alpha + phi (rad) is outside the model's geometry: at 90 deg
+/// or more the attachment point is no longer above the tips (the body would reach the
+/// shaker).
+pub fn reaches_shaker(angle: f64) -> bool {
+    !(angle < std::f64::consts::FRAC_PI_2)
+}
+
+/// The message of a report whose orbit in contact reaches the shaker (`angle`, rad).
+pub fn reaches_shaker_message(angle: f64, how: &str) -> String {
+    format!(
+        "the bristle angle alpha + phi reaches {:.1} deg (at least 90) on the orbit in contact \
+         {how}: the body would reach the shaker, outside the model's geometry (it needs the \
+         attachment point above the tips), so this is not a motion",
+        angle.to_degrees()
+    )
+}
+
 impl FullModel {
-    /// Summarise a solver outcome; `velocity_scale` converts w to mm/s.
+    /// The report of an orbit in contact whose bristle angle reaches `angle` >= 90 deg
+    /// ([`reaches_shaker`]): status `bristle_reaches_shaker`, no mean velocity, the
+    /// orbit's n_min and solver figures kept, `how` (how it was found) in the message.
+    pub fn reaching_shaker(
+        angle: f64,
+        n_min: f64,
+        residual: f64,
+        iterations: usize,
+        harmonics: usize,
+        method: NMinMethod,
+        how: &str,
+    ) -> Self {
+        FullModel {
+            status: FullStatus::BristleReachesShaker,
+            mean_w: None,
+            mean_velocity_mm_s: None,
+            n_min: Some(n_min),
+            contact: false,
+            residual: Some(residual),
+            iterations,
+            harmonics,
+            n_min_method: Some(method),
+            message: Some(reaches_shaker_message(angle, how)),
+            hybrid: HybridReport::default(),
+        }
+    }
+
+    /// Summarise a solver outcome; `velocity_scale` converts w to mm/s. An orbit whose
+    /// bristle angle reaches 90 deg anywhere ([`PeriodicOrbit::largest_bristle_angle`]) is
+    /// `bristle_reaches_shaker`, not a motion.
     pub fn from_result(result: &Result<PeriodicOrbit, SolveError>, velocity_scale: f64) -> Self {
         match result {
+            Ok(o) if reaches_shaker(o.largest_bristle_angle()) => FullModel::reaching_shaker(
+                o.largest_bristle_angle(),
+                o.n_min,
+                o.residual,
+                o.iterations,
+                o.harmonics,
+                NMinMethod::Collocation,
+                "found by collocation",
+            ),
             Ok(o) => FullModel {
                 status: FullStatus::Ok,
                 mean_w: Some(o.mean_w),
@@ -320,7 +375,9 @@ pub fn evaluate_point_with_solver(
     let report = point_report(bot, summary, drive, |g, scale| {
         let result = solve(g);
         let full = FullModel::from_result(&result, scale);
-        orbit = result.ok();
+        // An orbit outside the geometry is no orbit in contact of the model: not returned
+        // (nor drawn, nor continued from).
+        orbit = result.ok().filter(|_| full.status == FullStatus::Ok);
         full
     })?;
     Ok((report, orbit))

@@ -83,6 +83,17 @@ pub struct PeriodicOrbit {
 }
 
 impl PeriodicOrbit {
+    /// The largest bristle angle alpha + phi = alpha + eps theta on the orbit (rad): the
+    /// maximum of theta's trigonometric interpolant (scanned at 4 points a grid cell, then
+    /// polished). The model's geometry needs it below 90 deg (the attachment point above
+    /// the tips).
+    pub fn largest_bristle_angle(&self) -> f64 {
+        let negative: Vec<f64> = self.theta.iter().map(|t| -t).collect();
+        let (_, least) = Series::from_samples(&negative).minimum(4);
+        let sampled = self.theta.iter().fold(f64::NEG_INFINITY, |a, &t| a.max(t));
+        self.groups.alpha + self.groups.epsilon * sampled.max(-least)
+    }
+
     /// Trigonometric series of theta, p, w and n, for evaluation at any tau.
     pub fn series(&self) -> [Series; 4] {
         [
