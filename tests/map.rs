@@ -19,7 +19,7 @@ fn map_cells(args: &[&str]) -> (String, Vec<CellRow>) {
         String::from_utf8_lossy(&out.stderr)
     );
     let text = String::from_utf8(out.stdout).expect("CSV is UTF-8");
-    let mut lines = text.lines();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     let header = lines.next().expect("a header").to_string();
     let cells = lines
         .map(|l| {
@@ -292,4 +292,65 @@ fn the_map_drawing_is_readable_from_320_to_1600_px() {
             }
         }
     }
+}
+
+/// The friction limit mapped against f (at the prototype, eta = 0.3): random cells agree
+/// with `point --friction-limit` at the same settings, and the CSV says the law before its
+/// header; a map with the limit held names its value, one without it has no such line (its
+/// CSV is as before the limit existed: the header first).
+#[test]
+fn the_friction_limit_maps_like_the_other_parameters() {
+    let seen = check_random_cells(
+        "friction-limit:0.1:2:8",
+        "freq-hz:5:30:8",
+        &["--eta", "0.3"],
+        26,
+        8,
+    );
+    assert!(seen.iter().filter(|s| *s == "ok").count() >= 4, "{seen:?}");
+    let first_line = |args: &[&str]| {
+        let out = run(args);
+        assert!(out.status.success());
+        let text = String::from_utf8(out.stdout).expect("CSV is UTF-8");
+        text.lines().next().unwrap_or_default().to_string()
+    };
+    let varied = first_line(&[
+        "map",
+        "--x",
+        "friction-limit:0.1:2:2",
+        "--y",
+        "freq-hz:5:30:2",
+        "--eta",
+        "0.3",
+    ]);
+    assert!(
+        varied.starts_with("# friction law: F = -mu_s N tanh"),
+        "{varied}"
+    );
+    assert!(varied.contains("varied"), "{varied}");
+    let held = first_line(&[
+        "map",
+        "--x",
+        "alpha-deg:20:40:2",
+        "--y",
+        "freq-hz:5:30:2",
+        "--eta",
+        "0.3",
+        "--friction-limit",
+        "0.4",
+    ]);
+    assert!(held.contains("mu_s = 0.4"), "{held}");
+    let paper = first_line(&[
+        "map",
+        "--x",
+        "alpha-deg:20:40:2",
+        "--y",
+        "freq-hz:5:30:2",
+        "--eta",
+        "0.3",
+    ]);
+    assert_eq!(
+        paper,
+        "alpha_deg,freq_hz,mean_w,mean_velocity_mm_s,n_min,status"
+    );
 }

@@ -334,7 +334,7 @@ fn messages_that_list_settings_list_them_from_the_registry() {
     let (_, warnings) = bristlebot::explorer::parse_x("x=q");
     assert_eq!(
         warnings,
-        vec!["x = 'q' is not one of f, k, alpha, L, M, mu, eta; using the axis f".to_string()]
+        vec!["x = 'q' is not one of f, k, alpha, L, M, mu, eta, mus; using the axis f".to_string()]
     );
     let (_, problems) = bristlebot::explorer::pins::parse_pins("z:1");
     assert_eq!(

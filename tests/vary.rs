@@ -87,6 +87,79 @@ fn an_angle_sweep_with_a_fixed_amplitude_equals_pointwise_runs() {
     );
 }
 
+/// The friction limit mu_s varied like the others (the prototype at 10 Hz and eta = 0.35,
+/// where mu_s = 0.4 saturates the friction: docs/MODEL.md, "Friction that saturates"):
+/// the rows equal `point --friction-limit` at each value, and a '# friction law:' line
+/// says that mu_s is varied.
+#[test]
+fn a_friction_limit_sweep_equals_pointwise_runs() {
+    agrees_with_point(
+        "friction-limit",
+        "friction_limit",
+        ["0.1", "2", "8"],
+        &["--freq-hz", "10", "--eta", "0.35"],
+        &[0, 2, 5, 7],
+    );
+    let csv = stdout(&[
+        "curve",
+        "--vary",
+        "friction-limit",
+        "--from",
+        "0.2",
+        "--to",
+        "1",
+        "--points",
+        "2",
+        "--freq-hz",
+        "10",
+        "--eta",
+        "0.35",
+    ]);
+    let first = csv.lines().next().unwrap_or_default();
+    assert!(
+        first.starts_with("# friction law: F = -mu_s N tanh"),
+        "{first}"
+    );
+    assert!(first.contains("varied"), "{first}");
+}
+
+/// A frequency curve names the friction law when the limit is given, and without it the
+/// CSV is as before the limit existed (the header its first line).
+#[test]
+fn a_curve_says_which_friction_law_it_used() {
+    let curve = |limit: &[&str]| {
+        let mut args = vec![
+            "curve",
+            "--f-min-hz",
+            "5",
+            "--f-max-hz",
+            "20",
+            "--points",
+            "2",
+            "--eta",
+            "0.3",
+        ];
+        args.extend_from_slice(limit);
+        stdout(&args)
+    };
+    let limited = curve(&["--friction-limit", "0.4"]);
+    let mut lines = limited.lines();
+    assert_eq!(
+        lines.next(),
+        Some(
+            "# friction law: F = -mu_s N tanh(mu dP/dt / mu_s), the friction limit mu_s = 0.4 \
+             (the paper's F = -mu N dP/dt without it)"
+        )
+    );
+    assert_eq!(lines.next(), Some(bristlebot::report::point::CSV_HEADER));
+    let paper = curve(&[]);
+    assert_eq!(
+        paper.lines().next(),
+        Some(bristlebot::report::point::CSV_HEADER)
+    );
+    assert_eq!(paper, curve(&["--friction-limit", "none"]));
+}
+
 #[test]
 fn the_header_has_the_varied_column_first_and_the_units() {
     let csv = stdout(&[

@@ -13,7 +13,7 @@ use bristlebot::orbit::collocation::PeriodicOrbit;
 use bristlebot::orbit::shooting::periodic_orbit_shooting;
 use bristlebot::report::hopping::cli_point_report;
 use bristlebot::report::orbits::all_orbits;
-use bristlebot::report::point::{PointReport, CSV_HEADER};
+use bristlebot::report::point::{FrictionLaw, PointReport, CSV_HEADER};
 use bristlebot::report::sweep::frequency_sweep_with_hopping;
 use bristlebot::{Amplitude, BotParams, Drive};
 use serde_json::{json, Value};
@@ -43,8 +43,9 @@ fn orbits_json(bot: &BotParams, drive: &Drive, known: Option<&PeriodicOrbit>) ->
     }
 }
 
-fn curve_csv(rows: &[PointReport]) -> String {
-    let mut out = format!("{CSV_HEADER}\n");
+fn curve_csv(rows: &[PointReport], bot: &BotParams) -> String {
+    let law = FrictionLaw::of(bot.friction_limit).csv_comment();
+    let mut out = format!("{law}{CSV_HEADER}\n");
     for r in rows {
         out.push_str(&r.csv_row());
         out.push('\n');
@@ -122,7 +123,7 @@ fn main() -> ExitCode {
             amplitude,
             frequencies,
         } => match frequency_sweep_with_hopping(&bot, amplitude, &frequencies) {
-            Ok(rows) => curve_csv(&rows),
+            Ok(rows) => curve_csv(&rows, &bot),
             Err(e) => return fail(&e.to_string()),
         },
     };

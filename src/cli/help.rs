@@ -33,7 +33,8 @@ const USAGE: &str = "bristlebot: mean drift of a bristle bot on a vertically vib
      point prints one JSON object: the dimensionless groups, both inversion frequencies, the\n\
      paper's w* and the loaded linearisation's w*_loaded at f, and the full nonlinear model's\n\
      periodic orbit under \"full\" (mean_w and mean_velocity_mm_s are null when contact is lost).\n\
-     curve prints CSV, one row per frequency, holding eta or A fixed as given.\n\
+     curve prints CSV, one row per frequency, holding eta or A fixed as given (with\n\
+     --friction-limit, a '# friction law:' line before the header names mu_s).\n\
      inversion prints JSON: crossings_hz, the full model's own zeros of <w>(f) in the range\n\
      (root-found on the full model), beside the closed forms f_inv_hz and f_inv_loaded_hz.\n\
      design prints JSON: the value of one parameter (in that flag's unit) that puts the full\n\
@@ -46,8 +47,12 @@ const USAGE: &str = "bristlebot: mean drift of a bristle bot on a vertically vib
      range, refined between the sweep's frequencies); a row out of range or collapsing the\n\
      bristles says so in its outcome.\n\
      map prints CSV, one row per cell of the grid NAME:FROM:TO:POINTS of --x by that of --y\n\
-     (names: freq-hz, stiffness-mnm, alpha-deg, length-mm, mass-g, mu, eta), columns the two\n\
-     parameters, mean_w, mean_velocity_mm_s, n_min, status; on every core.\n\
+     (names: freq-hz, stiffness-mnm, alpha-deg, length-mm, mass-g, mu, eta, friction-limit),\n\
+     columns the two parameters, mean_w, mean_velocity_mm_s, n_min, status (with a\n\
+     '# friction law:' line first where the friction limit is given or mapped); on every core.\n\
+     status is ok, contact_lost, force_balance_singular, jamming (with the friction limit: the\n\
+     bristles wedge against the shaker, mu_s >= tan(alpha + phi)), bristle_reaches_shaker\n\
+     (alpha + phi reaches 90 deg: no motion), not_converged or invalid.\n\
      mean_w is <w> in the paper's normalisation: mean_w / eta^2 -> w_star_loaded as eta -> 0.\n\
      \n\
      FLAGS (ranges inclusive; default = the paper's prototype):\n";

@@ -1,5 +1,5 @@
 //! `bristlebot curve --vary NAME --from X --to Y --points N`: the flags of the curve against
-//! any varied parameter (f, k, alpha, L, M, mu or eta) with the others fixed. Parsing only:
+//! any varied parameter (f, k, alpha, L, M, mu, eta or mu_s) with the others fixed. Parsing only:
 //! the parameter, its range and each point are checked and built by
 //! `jobs::axis::axis_points` (the page's `#x-axis` builds its points the same way), and the
 //! CSV is written by `jobs::axis::axis_csv`.
@@ -18,11 +18,13 @@ pub const TO_FLAG: &str = "--to";
 /// The help lines of `curve --vary`.
 pub const HELP: &str = "\
   curve --vary NAME --from X --to Y --points N [--freq-hz F] [BOT FLAGS] (--eta E | --amplitude-mm A)\n\
-  \x20 the same CSV against NAME (freq-hz, stiffness-mnm, alpha-deg, length-mm, mass-g, mu or\n\
-  \x20 eta; the others fixed), its column first (e.g. stiffness_mnm), a '# columns:' line with\n\
-  \x20 the units before the header; --freq-hz is required unless NAME is freq-hz, and no\n\
-  \x20 amplitude flag is given when NAME is eta. A value without a valid bot (collapsing\n\
-  \x20 bristles, eta out of range) is an error naming the parameter and the value.\n";
+  \x20 the same CSV against NAME (freq-hz, stiffness-mnm, alpha-deg, length-mm, mass-g, mu,\n\
+  \x20 eta or friction-limit; the others fixed), its column first (e.g. stiffness_mnm), a\n\
+  \x20 '# columns:' line with the units before the header (and a '# friction law:' line\n\
+  \x20 before it where --friction-limit is given or varied); --freq-hz is required unless NAME\n\
+  \x20 is freq-hz, and no amplitude flag is given when NAME is eta. A value without a valid\n\
+  \x20 bot (collapsing bristles, eta out of range) is an error naming the parameter and the\n\
+  \x20 value.\n";
 
 /// A `curve --vary` as given: every flag present and in its own range; the parameter's
 /// name, its range and the bot at each value are checked where the points are built.

@@ -5,7 +5,7 @@ use super::settings::Settings;
 use super::vary::{ParameterRange, VariedParameter, VaryError};
 use crate::error::ParamError;
 use crate::model::params::{Amplitude, BotParams, BotUi, Drive, FREQUENCY};
-use crate::report::point::PointReport;
+use crate::report::point::{FrictionLaw, PointReport};
 use crate::report::sweep::{SweepJob, SweepPoint};
 use std::fmt;
 
@@ -106,7 +106,7 @@ impl ParameterAxis {
 
     /// The numbers that name this axis (a curve's key against the parameter is made of
     /// them).
-    pub fn bits(&self) -> [u64; 11] {
+    pub fn bits(&self) -> [u64; 12] {
         let (tag, amplitude) = match self.amplitude {
             Amplitude::Eta(e) => (0, e),
             Amplitude::ShakerMm(a) => (1, a),
@@ -127,6 +127,7 @@ impl ParameterAxis {
             tag,
             amplitude.to_bits(),
             self.from.to_bits() ^ self.to.to_bits().rotate_left(17),
+            b.friction_limit.to_bits(),
         ]
     }
 }
@@ -246,13 +247,20 @@ pub fn axis_points(
 }
 
 /// The curve along `points` against `parameter` as CSV, as `bristlebot curve --vary`
-/// prints it: the units line, the header with the varied column first, one row per point
+/// prints it: the friction law's line where the friction limit is set or varied
+/// ([`FrictionLaw::csv_comment`]), the units line, the header with the varied column first, one row per point
 /// (each orbit continued from the previous ones, at the reference effort of `curve`).
 pub fn axis_csv(parameter: VariedParameter, points: &[SweepPoint]) -> Result<String, ParamError> {
     let mut job = SweepJob::along(points)?;
     while job.step() {}
+    let law = match (parameter, points.first()) {
+        (VariedParameter::FrictionLimit, _) => FrictionLaw::LimitVaried,
+        (_, Some(p)) => FrictionLaw::of(p.bot.friction_limit),
+        (_, None) => FrictionLaw::Paper,
+    };
     let mut out = format!(
-        "{}\n{}\n",
+        "{}{}\n{}\n",
+        law.csv_comment(),
         axis_csv_units(parameter),
         axis_csv_header(parameter)
     );

@@ -22,7 +22,7 @@ use crate::draw::map::{MapAxis, MapData, MapShade};
 use crate::error::ParamError;
 use crate::model::params::{Amplitude, BotUi};
 use crate::model::registry::{MapRange, SettingKey};
-use crate::report::point::{BotSummary, FullStatus, PointReport};
+use crate::report::point::{BotSummary, FrictionLaw, FullStatus, PointReport};
 use crate::report::sweep::{SweepJob, SweepPoint};
 use crate::report::Units;
 
@@ -285,6 +285,7 @@ pub fn cli_base(bot: &BotUi, amplitude: Amplitude, freq_hz: f64) -> Settings {
         (SettingKey::Stiffness, bot.stiffness_mnm),
         (SettingKey::Angle, bot.alpha_deg),
         (SettingKey::Gravity, bot.gravity),
+        (SettingKey::FrictionLimit, bot.friction_limit),
         (SettingKey::Frequency, freq_hz),
     ];
     for (key, value) in values {
@@ -605,9 +606,19 @@ impl MapGrid {
         self.cells.iter().flatten()
     }
 
-    /// The solved cells as CSV (header, then one row per cell in grid order).
+    /// The solved cells as CSV (the friction law's line where the friction limit is set or
+    /// varied, [`FrictionLaw::csv_comment`]; the header, then one row per cell in grid
+    /// order).
     pub fn to_csv(&self) -> String {
-        let mut out = self.spec.csv_header();
+        let varied = [self.spec.x.parameter, self.spec.y.parameter]
+            .contains(&VariedParameter::FrictionLimit);
+        let limit = self.spec.base.get(SettingKey::FrictionLimit);
+        let law = match varied {
+            true => FrictionLaw::LimitVaried,
+            false => FrictionLaw::of((limit != crate::model::registry::ABSENT).then_some(limit)),
+        };
+        let mut out = law.csv_comment();
+        out.push_str(&self.spec.csv_header());
         out.push('\n');
         for cell in self.solved_cells() {
             out.push_str(&cell.csv_row());

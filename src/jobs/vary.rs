@@ -29,11 +29,13 @@ pub enum VariedParameter {
     Friction,
     /// Dimensionless shaker acceleration eta.
     Eta,
+    /// Friction limit mu_s of the saturated law (1); varying it sets it at every point.
+    FrictionLimit,
 }
 
 impl VariedParameter {
     /// Every parameter that may be varied, in the order the page lists them.
-    pub const ALL: [VariedParameter; 7] = [
+    pub const ALL: [VariedParameter; 8] = [
         VariedParameter::Frequency,
         VariedParameter::Stiffness,
         VariedParameter::Angle,
@@ -41,6 +43,7 @@ impl VariedParameter {
         VariedParameter::Mass,
         VariedParameter::Friction,
         VariedParameter::Eta,
+        VariedParameter::FrictionLimit,
     ];
 
     /// The registry setting this parameter is.
@@ -53,6 +56,7 @@ impl VariedParameter {
             VariedParameter::Mass => SettingKey::Mass,
             VariedParameter::Friction => SettingKey::Friction,
             VariedParameter::Eta => SettingKey::Eta,
+            VariedParameter::FrictionLimit => SettingKey::FrictionLimit,
         }
     }
 
@@ -61,7 +65,7 @@ impl VariedParameter {
         Self::ALL.into_iter().find(|p| p.key() == key)
     }
 
-    /// The parameter with URL key `key` (`f`, `k`, `alpha`, `L`, `M`, `mu`, `eta`).
+    /// The parameter with URL key `key` (`f`, `k`, `alpha`, `L`, `M`, `mu`, `eta`, `mus`).
     pub fn from_url_key(key: &str) -> Option<VariedParameter> {
         SettingKey::from_url_key(key).and_then(Self::from_key)
     }

@@ -490,7 +490,7 @@ pub const SETTINGS: [Setting; 12] = [
         csv_column: "friction_limit",
         part: Part::Bot,
         optional: true,
-        map_range: None,
+        map_range: Some(MapRange::Between(0.1, 2.0)),
         label: "Friction limit μs (none: the paper's law)",
         url_key: "mus",
         dom_id: "friction-limit",

@@ -429,6 +429,41 @@ pub const CSV_HEADER: &str =
      w_star_velocity_mm_s,w_star_loaded_velocity_mm_s,n_min,contact,status,\
      regime,flight_fraction,period_multiple,regime_mean_w,regime_mean_velocity_mm_s";
 
+/// The friction law of a CSV's rows, as a comment line before its header.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FrictionLaw {
+    /// The paper's F = -mu N dP/dt: no comment line (the CSV is as it was before the
+    /// friction limit existed).
+    Paper,
+    /// The saturated law with the friction limit mu_s held at this value.
+    Limited(f64),
+    /// The saturated law with mu_s varied along the rows (the `friction_limit` column).
+    LimitVaried,
+}
+
+impl FrictionLaw {
+    /// The law of a bot whose friction limit is `friction_limit` (None: the paper's).
+    pub fn of(friction_limit: Option<f64>) -> Self {
+        friction_limit.map_or(FrictionLaw::Paper, FrictionLaw::Limited)
+    }
+
+    /// The comment line naming the law, with its newline; empty for the paper's law.
+    pub fn csv_comment(self) -> String {
+        let law = "F = -mu_s N tanh(mu dP/dt / mu_s), the friction limit mu_s";
+        match self {
+            FrictionLaw::Paper => String::new(),
+            FrictionLaw::Limited(mu_s) => format!(
+                "# friction law: {law} = {} (the paper's F = -mu N dP/dt without it)\n",
+                crate::format::plain(mu_s)
+            ),
+            FrictionLaw::LimitVaried => format!(
+                "# friction law: {law} varied (column friction_limit; the paper's F = -mu N \
+                 dP/dt without it)\n"
+            ),
+        }
+    }
+}
+
 impl PointReport {
     /// One CSV row in the order of [`CSV_HEADER`]; values without a number are empty.
     pub fn csv_row(&self) -> String {
