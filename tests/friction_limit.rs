@@ -2,6 +2,8 @@
 //! is the paper's law, its exact Jacobian agrees with differences, and its orbits found by
 //! collocation agree with RK4 shooting of the same law.
 
+mod common;
+
 use bristlebot::model::groups::Groups;
 use bristlebot::model::rhs::Model;
 use bristlebot::orbit::collocation::periodic_orbit;
@@ -222,4 +224,212 @@ fn a_motion_whose_bristle_passes_90_degrees_is_not_reported() {
             }
         }
     }
+}
+
+/// The stiff, strongly damped bot at a small angle of tests/edges.rs (alpha = 16.7 deg,
+/// tan(alpha) = 0.300), whose orbits in contact at 14.15 Hz run into the singular force
+/// balance near eta = 0.39 under the paper's law.
+fn small_angle_bot(mu_s: Option<f64>) -> BotParams {
+    BotParams {
+        stiffness_nm: 20e-3,
+        alpha_rad: 16.7_f64.to_radians(),
+        mass_kg: 30e-3,
+        length_m: 7e-3,
+        mu: 36.6,
+        friction_limit: mu_s,
+        ..BotParams::default()
+    }
+}
+
+/// Rounding of the margin written two ways at one state: (S - xi g(u) C) / S in the model
+/// and 1 - mu_s tanh(.) / tan(alpha + phi) here (a few operations on numbers of order 1).
+const IDENTITY: f64 = 1e-12;
+
+/// The least force-balance margin 1 - mu_s tanh(beta u / mu_s) / tan(alpha + phi) over
+/// the samples of `orbit` (beta = xi sin(alpha) / cos(alpha), u = w + p cos(alpha + phi) /
+/// cos(alpha), phi = eps theta: docs/MODEL.md, "Friction that saturates"), written out
+/// here from the orbit's own theta, p and w, with the angle (rad) where it is least.
+fn least_margin(orbit: &bristlebot::orbit::collocation::PeriodicOrbit, mu_s: f64) -> (f64, f64) {
+    let g = &orbit.groups;
+    let (sigma, chi) = g.alpha.sin_cos();
+    let beta = g.xi * sigma / chi;
+    (0..orbit.theta.len())
+        .map(|j| {
+            let angle = g.alpha + g.epsilon * orbit.theta[j];
+            let u = orbit.w[j] + orbit.p[j] * angle.cos() / chi;
+            (1.0 - mu_s * (beta * u / mu_s).tanh() / angle.tan(), angle)
+        })
+        .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a })
+}
+
+/// With a friction limit well above tan(alpha) (mu_s = 3) and strong shaking (eta = 1),
+/// the orbits in contact end where the bristles jam: the solver names it
+/// SolveError::Jamming, with values at the point that satisfy the jamming condition
+/// mu_s >= tan(alpha + phi) and the margin's closed form 1 - mu_s tanh(.) / tan(alpha +
+/// phi); the orbit at the eta reached, solved again, has its own least margin (computed
+/// here from its samples) below the solver's bound 0.1 at an angle where the condition
+/// holds. The paper's law at the same point keeps ForceBalanceSingular. The CLI reports
+/// the status `jamming` with the condition in its message.
+#[test]
+fn contact_orbits_that_jam_are_named_jamming() {
+    use bristlebot::SolveError;
+    let f = 14.15;
+    let paper = periodic_orbit(&Groups::new(&small_angle_bot(None), f, 1.0), None);
+    assert!(
+        matches!(paper, Err(SolveError::ForceBalanceSingular { .. })),
+        "{paper:?}"
+    );
+    let mu_s = 3.0;
+    let g = Groups::new(&small_angle_bot(Some(mu_s)), f, 1.0);
+    let e = periodic_orbit(&g, None).expect_err("no orbit at eta = 1");
+    let SolveError::Jamming {
+        angle_deg,
+        friction_limit,
+        tan_angle,
+        tanh_argument,
+        margin,
+        eta_reached,
+        eta_target,
+        n_min,
+    } = e
+    else {
+        panic!("not jamming: {e:?}");
+    };
+    println!("{e}");
+    assert_eq!(friction_limit, mu_s);
+    assert_eq!(eta_target, 1.0);
+    assert!(!e.is_not_converged());
+    assert!((angle_deg.to_radians().tan() - tan_angle).abs() <= IDENTITY);
+    assert!(
+        friction_limit >= tan_angle,
+        "{friction_limit} < {tan_angle}"
+    );
+    assert!((0.0..90.0).contains(&angle_deg));
+    let closed_form = 1.0 - mu_s * tanh_argument.tanh() / tan_angle;
+    assert!(
+        (closed_form - margin).abs() <= IDENTITY,
+        "{closed_form} against {margin}"
+    );
+    assert!(margin > 0.0 && margin < 0.1, "{margin}");
+    assert!(n_min > 0.0);
+    let message = e.to_string();
+    for words in [
+        "jamming",
+        "wedge against the shaker",
+        "tan(alpha + phi)",
+        "mu_s = 3",
+    ] {
+        assert!(message.contains(words), "{message}");
+    }
+
+    let reached = periodic_orbit(&g.with_eta(eta_reached), None).expect("the orbit reached");
+    let (least, angle) = least_margin(&reached, mu_s);
+    println!(
+        "orbit at eta {eta_reached}: least margin {least} at {} deg",
+        angle.to_degrees()
+    );
+    assert!(least > 0.0 && least < 0.1, "{least}");
+    assert!(mu_s >= angle.tan(), "{mu_s} < tan {}", angle.to_degrees());
+
+    let v = common::json(&[
+        "point",
+        "--stiffness-mnm",
+        "20",
+        "--alpha-deg",
+        "16.7",
+        "--mass-g",
+        "30",
+        "--length-mm",
+        "7",
+        "--mu",
+        "36.6",
+        "--freq-hz",
+        "14.15",
+        "--eta",
+        "1",
+        "--friction-limit",
+        "3",
+    ]);
+    assert_eq!(v["full"]["status"], "jamming", "{v}");
+    let message = v["full"]["message"].as_str().unwrap_or_default();
+    assert!(message.contains("tan(alpha + phi)"), "{message}");
+}
+
+/// RK4 steps a period for the independent check of the bristle angle: the step is then
+/// 3e-4 in tau, and the largest theta of the samples is within (3e-4)² theta'' / 8 of the
+/// orbit's, far below the 0.1 deg compared.
+const ANGLE_STEPS: usize = 20_000;
+
+/// The largest bristle angle (deg) over one period of the RK4 orbit from `y0`, from the
+/// samples of a plain RK4 integration of the model's right-hand side.
+fn largest_angle_by_rk4(g: &Groups, y0: [f64; 3]) -> f64 {
+    let m = Model::new(g);
+    let h = std::f64::consts::TAU / ANGLE_STEPS as f64;
+    let (mut y, mut theta_max) = (y0, y0[0]);
+    for i in 0..ANGLE_STEPS {
+        let tau = i as f64 * h;
+        let add = |y: [f64; 3], k: [f64; 3], s: f64| [0, 1, 2].map(|j| y[j] + s * k[j]);
+        let k1 = m.rhs(tau, y);
+        let k2 = m.rhs(tau + h / 2.0, add(y, k1, h / 2.0));
+        let k3 = m.rhs(tau + h / 2.0, add(y, k2, h / 2.0));
+        let k4 = m.rhs(tau + h, add(y, k3, h));
+        y = [0, 1, 2].map(|j| y[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]));
+        theta_max = theta_max.max(y[0]);
+    }
+    (g.alpha + g.epsilon * theta_max).to_degrees()
+}
+
+/// Two points of the coverage sample (tests/common/coverage_sample.rs, indices 133 and
+/// 241, the paper's law) whose orbit in contact bends the bristle past 90 deg: the report
+/// names it `bristle_reaches_shaker` with no mean velocity and no orbit, and the angle it
+/// gives agrees to 0.1 deg with RK4 shooting of the same bot, whose own integration
+/// (written out here) passes 90 deg too. The CLI's `point` says the same.
+#[test]
+fn contact_orbits_whose_bristle_passes_90_degrees_are_not_motions() {
+    use bristlebot::orbit::shooting::periodic_orbit_shooting;
+    use bristlebot::report::point::{evaluate_point, FullStatus};
+    for index in [133, 241] {
+        let (bot, drive) = common::coverage_sample::sample_point(index);
+        let (report, orbit) = evaluate_point(&bot, &drive, None).unwrap();
+        let full = &report.full;
+        assert_eq!(full.status, FullStatus::BristleReachesShaker, "{index}");
+        assert!(orbit.is_none() && full.mean_w.is_none() && !full.contact);
+        assert!(full.hybrid.regime.is_none());
+        let message = full.message.clone().unwrap_or_default();
+        assert!(
+            message.contains("the body would reach the shaker"),
+            "{message}"
+        );
+        let reported: f64 = message
+            .split("reaches ")
+            .nth(1)
+            .and_then(|rest| rest.split(' ').next())
+            .and_then(|number| number.parse().ok())
+            .unwrap_or_else(|| panic!("no angle in {message}"));
+        let g = Groups::new(&bot, drive.freq_hz, report.eta);
+        let shot = periodic_orbit_shooting(&g, ANGLE_STEPS).expect("RK4 shooting converges");
+        let by_rk4 = largest_angle_by_rk4(&g, shot.y0);
+        println!("index {index}: reported {reported} deg, RK4 {by_rk4:.3} deg");
+        assert!(by_rk4 >= 90.0, "{by_rk4}");
+        assert!(
+            (by_rk4 - reported).abs() <= 0.1,
+            "{by_rk4} against {reported}"
+        );
+    }
+    let (bot, drive) = common::coverage_sample::sample_point(133);
+    let args: Vec<String> = [
+        ("--mass-g", bot.mass_kg * 1e3),
+        ("--length-mm", bot.length_m * 1e3),
+        ("--mu", bot.mu),
+        ("--stiffness-mnm", bot.stiffness_nm * 1e3),
+        ("--alpha-deg", bot.alpha_rad.to_degrees()),
+        ("--freq-hz", drive.freq_hz),
+        ("--eta", drive.eta(&bot).unwrap()),
+    ]
+    .iter()
+    .flat_map(|(flag, v)| [flag.to_string(), format!("{v:?}")])
+    .collect();
+    let v = common::json(&[vec!["point".to_string()], args].concat());
+    assert_eq!(v["full"]["status"], "bristle_reaches_shaker", "{v}");
+    assert!(v["full"]["mean_w"].is_null());
 }

@@ -22,7 +22,7 @@ use crate::draw::map::{MapAxis, MapData, MapShade};
 use crate::error::ParamError;
 use crate::model::params::{Amplitude, BotUi};
 use crate::model::registry::{MapRange, SettingKey};
-use crate::report::point::{BotSummary, FullStatus, PointReport};
+use crate::report::point::{BotSummary, FrictionLaw, FullStatus, PointReport};
 use crate::report::sweep::{SweepJob, SweepPoint};
 use crate::report::Units;
 
@@ -285,6 +285,7 @@ pub fn cli_base(bot: &BotUi, amplitude: Amplitude, freq_hz: f64) -> Settings {
         (SettingKey::Stiffness, bot.stiffness_mnm),
         (SettingKey::Angle, bot.alpha_deg),
         (SettingKey::Gravity, bot.gravity),
+        (SettingKey::FrictionLimit, bot.friction_limit),
         (SettingKey::Frequency, freq_hz),
     ];
     for (key, value) in values {
@@ -304,7 +305,8 @@ pub fn cli_base(bot: &BotUi, amplitude: Amplitude, freq_hz: f64) -> Settings {
 }
 
 /// The status of a record's code (0 ok, 1 contact lost, 2 not converged, 3 invalid,
-/// 4 force balance singular: the full curve's records use the same codes).
+/// 4 force balance singular, 5 jamming, 6 the bristle reaching the shaker: the full
+/// curve's records use the same codes).
 fn status_from_code(code: f64) -> Option<FullStatus> {
     [
         FullStatus::Ok,
@@ -312,6 +314,8 @@ fn status_from_code(code: f64) -> Option<FullStatus> {
         FullStatus::NotConverged,
         FullStatus::Invalid,
         FullStatus::ForceBalanceSingular,
+        FullStatus::Jamming,
+        FullStatus::BristleReachesShaker,
     ]
     .into_iter()
     .find(|s| status_code(*s) == code)
@@ -325,6 +329,8 @@ fn status_code(status: FullStatus) -> f64 {
         FullStatus::NotConverged => 2.0,
         FullStatus::Invalid => 3.0,
         FullStatus::ForceBalanceSingular => 4.0,
+        FullStatus::Jamming => 5.0,
+        FullStatus::BristleReachesShaker => 6.0,
     }
 }
 
@@ -600,9 +606,19 @@ impl MapGrid {
         self.cells.iter().flatten()
     }
 
-    /// The solved cells as CSV (header, then one row per cell in grid order).
+    /// The solved cells as CSV (the friction law's line where the friction limit is set or
+    /// varied, [`FrictionLaw::csv_comment`]; the header, then one row per cell in grid
+    /// order).
     pub fn to_csv(&self) -> String {
-        let mut out = self.spec.csv_header();
+        let varied = [self.spec.x.parameter, self.spec.y.parameter]
+            .contains(&VariedParameter::FrictionLimit);
+        let limit = self.spec.base.get(SettingKey::FrictionLimit);
+        let law = match varied {
+            true => FrictionLaw::LimitVaried,
+            false => FrictionLaw::of((limit != crate::model::registry::ABSENT).then_some(limit)),
+        };
+        let mut out = law.csv_comment();
+        out.push_str(&self.spec.csv_header());
         out.push('\n');
         for cell in self.solved_cells() {
             out.push_str(&cell.csv_row());
@@ -641,7 +657,12 @@ impl MapGrid {
                     c.mean_w.map_or(MapShade::Pending, MapShade::Value)
                 }
                 (FullStatus::ContactLost, _) => MapShade::ContactLost,
-                (FullStatus::ForceBalanceSingular, _) => MapShade::ForceBalanceSingular,
+                // Jamming is the singular force balance under the friction limit; an
+                // orbit whose bristle reaches the shaker is no valid motion of the model.
+                (FullStatus::ForceBalanceSingular | FullStatus::Jamming, _) => {
+                    MapShade::ForceBalanceSingular
+                }
+                (FullStatus::BristleReachesShaker, _) => MapShade::Invalid,
                 (FullStatus::NotConverged, _) => MapShade::NotConverged,
                 (FullStatus::Invalid, _) => MapShade::Invalid,
             },
@@ -731,6 +752,15 @@ impl MapGrid {
                 ),
                 (FullStatus::ContactLost, ..) => "contact lost: the bot hops".to_string(),
                 (FullStatus::Invalid, ..) => "impossible: the bristles collapse".to_string(),
+                (FullStatus::ForceBalanceSingular, ..) => {
+                    "the force balance becomes singular: beyond the model's reach".to_string()
+                }
+                (FullStatus::Jamming, ..) => {
+                    "the bristles jam against the shaker: no motion".to_string()
+                }
+                (FullStatus::BristleReachesShaker, ..) => {
+                    "the body would reach the shaker: no motion".to_string()
+                }
                 _ => "the solver did not converge".to_string(),
             },
         };

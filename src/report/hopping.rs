@@ -11,11 +11,12 @@ use crate::orbit::hybrid::{
     hybrid_attractor_continued_within, HybridError, State, MAX_CONTINUATION_RK4_STEPS,
 };
 use crate::orbit::integrated::{
-    contact_orbit_by_shooting, force_balance_along, polished, ContactOrbitError, IntegratedOrbit,
-    FINE_STEPS,
+    contact_orbit_by_shooting, force_balance_along, largest_bristle_angle_along, polished,
+    ContactOrbitError, IntegratedOrbit, FINE_STEPS,
 };
 use crate::report::point::{
-    complete_contact_lost_n_min, evaluate_point, FullModel, FullStatus, NMinMethod, PointReport,
+    complete_contact_lost_n_min, evaluate_point, reaches_shaker, FullModel, FullStatus, NMinMethod,
+    PointReport,
 };
 pub use crate::report::regime::{HybridReport, Regime};
 
@@ -205,7 +206,7 @@ pub fn complete_regime(
             };
             hopping_from(report, bot, start, steps)
         }
-        Some(Integrated::InContact) => None,
+        Some(Integrated::InContact | Integrated::OutsideGeometry) => None,
         Some(Integrated::LeftFamily(state)) => state,
         None => complete_hopping_within(report, bot, previous, search),
     }
@@ -216,6 +217,9 @@ pub fn complete_regime(
 pub enum Integrated {
     /// An orbit in contact, now the report's (status `ok`).
     InContact,
+    /// An orbit in contact whose bristle angle reaches 90 deg (status
+    /// `bristle_reaches_shaker`): not a motion, and nothing to continue from.
+    OutsideGeometry,
     /// The branch of orbits in contact ends before the point (status `contact_lost`), with
     /// the contact model's orbit at the point when the integration found one (n_min <= 0).
     ContactLost(Option<State>),
@@ -226,13 +230,24 @@ pub enum Integrated {
     LeftFamily(Option<State>),
 }
 
+impl Integrated {
+    /// What an orbit in contact found by integration made of the report (its `status`).
+    fn of_status(status: FullStatus) -> Self {
+        if status == FullStatus::BristleReachesShaker {
+            Integrated::OutsideGeometry
+        } else {
+            Integrated::InContact
+        }
+    }
+}
+
 /// Where collocation left `report` `not_converged` (typically an orbit that needs more
 /// harmonics than the solve allows), find the contact model's orbit by RK4 shooting
 /// continued in eta ([`contact_orbit_by_shooting`]). The report then carries its verdict:
 /// `ok` with mean_w, mean velocity and n_min from the integration (`n_min_method`
 /// `shooting`, `residual` the periodicity defect, `harmonics` 0, the method in
 /// `message`); `contact_lost` (n_min <= 0 at the point, or the family of orbits in
-/// contact ending on the way) or `force_balance_singular`, each with its message; past a
+/// contact ending on the way), `force_balance_singular` or `jamming`, each with its message; past a
 /// fold of the family ([`ContactOrbitError::Fold`]) the hybrid model's motion from the
 /// family's end decides (see [`Integrated::LeftFamily`]). A point that the integration
 /// does not settle either stays `not_converged`, both reasons in its message. Returns None
@@ -246,8 +261,8 @@ pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Opti
     let collocation = report.full.message.take().unwrap_or_default();
     match contact_orbit_by_shooting(&g) {
         Ok(found) if found.orbit.n_min > 0.0 => {
-            report.full = integrated_full_model(&found, scale, &collocation);
-            Some(Integrated::InContact)
+            report.full = integrated_full_model(&g, &found, scale, &collocation);
+            Some(Integrated::of_status(report.full.status))
         }
         Ok(found) => {
             let lost = SolveError::ContactLost {
@@ -260,7 +275,9 @@ pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Opti
             Some(Integrated::ContactLost(Some(found.orbit.y0)))
         }
         Err(ContactOrbitError::Solve(
-            e @ (SolveError::ContactLost { .. } | SolveError::ForceBalanceSingular { .. }),
+            e @ (SolveError::ContactLost { .. }
+            | SolveError::ForceBalanceSingular { .. }
+            | SolveError::Jamming { .. }),
         )) => {
             let lost = matches!(e, SolveError::ContactLost { .. });
             report.full = FullModel::from_result(&Err(e), scale);
@@ -323,8 +340,8 @@ fn leave_folded_family(
             iterations: orbit.iterations,
         };
         let why = format!("{fold}; the bot settles on a coexisting orbit; {collocation}");
-        report.full = integrated_full_model(&found, scale, &why);
-        return Integrated::InContact;
+        report.full = integrated_full_model(g, &found, scale, &why);
+        return Integrated::of_status(report.full.status);
     }
     let lost = SolveError::ContactLost {
         n_min: None,
@@ -348,6 +365,11 @@ fn leave_folded_family(
             // force balance; an integration that is no longer finite is not converged.
             report.full.status = match e {
                 HybridError::ForceBalanceSingular { .. } => FullStatus::ForceBalanceSingular,
+                HybridError::Jamming {
+                    at_touchdown: false,
+                    ..
+                } => FullStatus::Jamming,
+                HybridError::BristleReachesShaker { .. } => FullStatus::BristleReachesShaker,
                 HybridError::LeftDomain { .. } | HybridError::NoEquilibrium { .. } => {
                     FullStatus::NotConverged
                 }
@@ -367,9 +389,28 @@ fn leave_folded_family(
 }
 
 /// The report of an orbit in contact found by integration (`collocation`: why collocation
-/// did not resolve it).
-fn integrated_full_model(found: &IntegratedOrbit, scale: f64, collocation: &str) -> FullModel {
+/// did not resolve it); `bristle_reaches_shaker` where the orbit's bristle angle reaches 90
+/// deg ([`largest_bristle_angle_along`] at [`FINE_STEPS`]).
+fn integrated_full_model(
+    g: &Groups,
+    found: &IntegratedOrbit,
+    scale: f64,
+    collocation: &str,
+) -> FullModel {
     let o = &found.orbit;
+    let angle = largest_bristle_angle_along(&Model::new(g), o.y0, FINE_STEPS);
+    if reaches_shaker(angle) {
+        let how = format!("found by RK4 shooting ({collocation})");
+        return FullModel::reaching_shaker(
+            angle,
+            o.n_min,
+            o.residual,
+            found.iterations,
+            0,
+            NMinMethod::Shooting,
+            &how,
+        );
+    }
     FullModel {
         status: FullStatus::Ok,
         mean_w: Some(o.mean_w),

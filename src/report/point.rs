@@ -11,8 +11,8 @@ use serde::Serialize;
 use std::fmt;
 
 /// What became of the full model at one point. Serialised (CLI JSON, CSV, the page's
-/// `data-state`) as `ok`, `contact_lost`, `force_balance_singular`, `not_converged` or
-/// `invalid`.
+/// `data-state`) as `ok`, `contact_lost`, `force_balance_singular`, `jamming`,
+/// `bristle_reaches_shaker`, `not_converged` or `invalid`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FullStatus {
@@ -24,6 +24,14 @@ pub enum FullStatus {
     /// S - xi u C of n reaches 0, the normal force grows without bound) on the way to
     /// these settings while the bot is still in contact: beyond the model's reach.
     ForceBalanceSingular,
+    /// With the friction limit mu_s, the force balance becomes singular where the jamming
+    /// condition mu_s >= tan(alpha + phi) holds on the orbit: the bristles wedge against
+    /// the shaker ([`SolveError::Jamming`]).
+    Jamming,
+    /// The orbit's bristle angle alpha + phi reaches 90 deg: the body would reach the
+    /// shaker, outside the model's geometry (which needs the attachment point above the
+    /// tips). Not a motion.
+    BristleReachesShaker,
     /// Newton's method did not converge.
     NotConverged,
     /// The inputs were invalid.
@@ -37,6 +45,8 @@ impl FullStatus {
             FullStatus::Ok => "ok",
             FullStatus::ContactLost => "contact_lost",
             FullStatus::ForceBalanceSingular => "force_balance_singular",
+            FullStatus::Jamming => "jamming",
+            FullStatus::BristleReachesShaker => "bristle_reaches_shaker",
             FullStatus::NotConverged => "not_converged",
             FullStatus::Invalid => "invalid",
         }
@@ -93,10 +103,65 @@ pub struct FullModel {
     pub hybrid: HybridReport,
 }
 
+/// Whether a bristle angle alpha + phi (rad) is outside the model's geometry: at 90 deg
+/// or more the attachment point is no longer above the tips (the body would reach the
+/// shaker).
+pub fn reaches_shaker(angle: f64) -> bool {
+    !(angle < std::f64::consts::FRAC_PI_2)
+}
+
+/// The message of a report whose orbit in contact reaches the shaker (`angle`, rad).
+pub fn reaches_shaker_message(angle: f64, how: &str) -> String {
+    format!(
+        "the bristle angle alpha + phi reaches {:.1} deg (at least 90) on the orbit in contact \
+         {how}: the body would reach the shaker, outside the model's geometry (it needs the \
+         attachment point above the tips), so this is not a motion",
+        angle.to_degrees()
+    )
+}
+
 impl FullModel {
-    /// Summarise a solver outcome; `velocity_scale` converts w to mm/s.
+    /// The report of an orbit in contact whose bristle angle reaches `angle` >= 90 deg
+    /// ([`reaches_shaker`]): status `bristle_reaches_shaker`, no mean velocity, the
+    /// orbit's n_min and solver figures kept, `how` (how it was found) in the message.
+    pub fn reaching_shaker(
+        angle: f64,
+        n_min: f64,
+        residual: f64,
+        iterations: usize,
+        harmonics: usize,
+        method: NMinMethod,
+        how: &str,
+    ) -> Self {
+        FullModel {
+            status: FullStatus::BristleReachesShaker,
+            mean_w: None,
+            mean_velocity_mm_s: None,
+            n_min: Some(n_min),
+            contact: false,
+            residual: Some(residual),
+            iterations,
+            harmonics,
+            n_min_method: Some(method),
+            message: Some(reaches_shaker_message(angle, how)),
+            hybrid: HybridReport::default(),
+        }
+    }
+
+    /// Summarise a solver outcome; `velocity_scale` converts w to mm/s. An orbit whose
+    /// bristle angle reaches 90 deg anywhere ([`PeriodicOrbit::largest_bristle_angle`]) is
+    /// `bristle_reaches_shaker`, not a motion.
     pub fn from_result(result: &Result<PeriodicOrbit, SolveError>, velocity_scale: f64) -> Self {
         match result {
+            Ok(o) if reaches_shaker(o.largest_bristle_angle()) => FullModel::reaching_shaker(
+                o.largest_bristle_angle(),
+                o.n_min,
+                o.residual,
+                o.iterations,
+                o.harmonics,
+                NMinMethod::Collocation,
+                "found by collocation",
+            ),
             Ok(o) => FullModel {
                 status: FullStatus::Ok,
                 mean_w: Some(o.mean_w),
@@ -149,6 +214,7 @@ fn error_summary(e: &SolveError) -> (FullStatus, Option<f64>, usize, usize, Opti
         SolveError::ForceBalanceSingular { .. } => {
             (FullStatus::ForceBalanceSingular, None, 0, 0, None)
         }
+        SolveError::Jamming { .. } => (FullStatus::Jamming, None, 0, 0, None),
         SolveError::Param(_) => (FullStatus::Invalid, None, 0, 0, None),
         SolveError::IterationBudgetExhausted {
             iterations,
@@ -309,7 +375,9 @@ pub fn evaluate_point_with_solver(
     let report = point_report(bot, summary, drive, |g, scale| {
         let result = solve(g);
         let full = FullModel::from_result(&result, scale);
-        orbit = result.ok();
+        // An orbit outside the geometry is no orbit in contact of the model: not returned
+        // (nor drawn, nor continued from).
+        orbit = result.ok().filter(|_| full.status == FullStatus::Ok);
         full
     })?;
     Ok((report, orbit))
@@ -360,6 +428,41 @@ pub const CSV_HEADER: &str =
     "f_hz,eta,amplitude_mm,w_star,w_star_loaded,mean_w,mean_velocity_mm_s,\
      w_star_velocity_mm_s,w_star_loaded_velocity_mm_s,n_min,contact,status,\
      regime,flight_fraction,period_multiple,regime_mean_w,regime_mean_velocity_mm_s";
+
+/// The friction law of a CSV's rows, as a comment line before its header.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FrictionLaw {
+    /// The paper's F = -mu N dP/dt: no comment line (the CSV is as it was before the
+    /// friction limit existed).
+    Paper,
+    /// The saturated law with the friction limit mu_s held at this value.
+    Limited(f64),
+    /// The saturated law with mu_s varied along the rows (the `friction_limit` column).
+    LimitVaried,
+}
+
+impl FrictionLaw {
+    /// The law of a bot whose friction limit is `friction_limit` (None: the paper's).
+    pub fn of(friction_limit: Option<f64>) -> Self {
+        friction_limit.map_or(FrictionLaw::Paper, FrictionLaw::Limited)
+    }
+
+    /// The comment line naming the law, with its newline; empty for the paper's law.
+    pub fn csv_comment(self) -> String {
+        let law = "F = -mu_s N tanh(mu dP/dt / mu_s), the friction limit mu_s";
+        match self {
+            FrictionLaw::Paper => String::new(),
+            FrictionLaw::Limited(mu_s) => format!(
+                "# friction law: {law} = {} (the paper's F = -mu N dP/dt without it)\n",
+                crate::format::plain(mu_s)
+            ),
+            FrictionLaw::LimitVaried => format!(
+                "# friction law: {law} varied (column friction_limit; the paper's F = -mu N \
+                 dP/dt without it)\n"
+            ),
+        }
+    }
+}
 
 impl PointReport {
     /// One CSV row in the order of [`CSV_HEADER`]; values without a number are empty.

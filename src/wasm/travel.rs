@@ -77,7 +77,9 @@ fn standstill(point: &PointReport, friction_limit: Option<f64>) -> Result<f64, S
             crate::explorer::readouts::hopping_speed(point).ok_or(Standstill::ContactLost)
         }
         (FullStatus::Invalid, _) => Err(Standstill::OutOfRange),
-        (FullStatus::ForceBalanceSingular, _) => Err(Standstill::ForceBalanceSingular),
+        (FullStatus::ForceBalanceSingular | FullStatus::Jamming, _) => {
+            Err(Standstill::ForceBalanceSingular)
+        }
         _ => Err(Standstill::NotConverged),
     }
 }
