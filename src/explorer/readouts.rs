@@ -167,6 +167,8 @@ impl LimitKind {
         };
         match point.full.status {
             FullStatus::ForceBalanceSingular => Some(singular),
+            FullStatus::Jamming => Some(LimitKind::Jamming),
+            FullStatus::BristleReachesShaker => Some(LimitKind::BristleReachesShaker),
             FullStatus::ContactLost if hopping_speed(point).is_none() => {
                 let why = point.full.hybrid.regime_message.as_deref()?;
                 match NoMotion::of_message(why) {
@@ -257,7 +259,9 @@ impl ModelLimit {
     pub fn of(point: &PointReport, friction_limit: Option<f64>) -> Option<Self> {
         let kind = LimitKind::of(point, friction_limit)?;
         let solver = match point.full.status {
-            FullStatus::ForceBalanceSingular => point.full.message.as_deref(),
+            FullStatus::ForceBalanceSingular
+            | FullStatus::Jamming
+            | FullStatus::BristleReachesShaker => point.full.message.as_deref(),
             _ => point.full.hybrid.regime_message.as_deref(),
         };
         let mut detail = kind.explanation().to_string();
