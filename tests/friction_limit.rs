@@ -433,3 +433,27 @@ fn contact_orbits_whose_bristle_passes_90_degrees_are_not_motions() {
     assert_eq!(v["full"]["status"], "bristle_reaches_shaker", "{v}");
     assert!(v["full"]["mean_w"].is_null());
 }
+
+/// A small random sample of the sliders' domain with mu_s = 0.4 (20 points of seed 12,
+/// tests/common/friction_coverage.rs; the figures over larger samples are in
+/// BENCHMARKS.md): every point is a motion, or jamming whose verdict's values satisfy
+/// mu_s >= tan(alpha + phi) at an angle between 0 and 90 deg, or the bristle reaching 90
+/// deg, or a bot whose bristles collapse; nothing not converged and nothing beyond the
+/// model's reach. The seed is one whose sample has both motions and jamming, so that both
+/// checks run.
+#[test]
+fn every_point_of_a_sample_with_the_friction_limit_is_a_motion_or_named() {
+    use common::friction_coverage::{outcome, sample, Outcome};
+    let (mut moving, mut jamming) = (0, 0);
+    for (i, (bot, drive)) in sample(12, 20).into_iter().enumerate() {
+        let o = outcome(&bot, &drive);
+        println!("point {i}: {o:?}");
+        assert!(o.is_accounted_for(), "point {i}: {bot:?} {drive:?}: {o:?}");
+        moving += usize::from(matches!(o, Outcome::Motion { .. }));
+        jamming += usize::from(matches!(o, Outcome::Jamming { .. }));
+    }
+    assert!(
+        moving > 0 && jamming > 0,
+        "{moving} motions, {jamming} jamming"
+    );
+}

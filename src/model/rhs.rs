@@ -151,12 +151,16 @@ impl Model {
     }
 
     /// The jamming condition checked at the state (theta, p, w) of an orbit: with the
-    /// friction limit set and mu_s >= tan(alpha + phi) there ([`Model::jamming`]), the
-    /// values at the point, with the tanh's argument mu dP/dt / mu_s = beta u / mu_s;
-    /// `None` for the paper's law, without friction (xi = 0) or below the condition.
+    /// friction limit set, alpha + phi between 0 and 90 deg and mu_s >= tan(alpha + phi)
+    /// there ([`Model::jamming`]), the values at the point, with the tanh's argument
+    /// mu dP/dt / mu_s = beta u / mu_s; `None` for the paper's law, without friction
+    /// (xi = 0), outside those angles or below the condition.
     pub fn jamming_point(&self, theta: f64, p: f64, w: f64) -> Option<JammingPoint> {
         let rate = self.friction_rate?;
         let (friction_limit, tan_angle, angle_deg) = self.jamming(theta)?;
+        if !(tan_angle > 0.0 && angle_deg < 90.0) {
+            return None;
+        }
         let u = self.local(theta, p, w).u;
         Some(JammingPoint {
             angle_deg,

@@ -136,18 +136,22 @@ struct OnTheWay {
     n_max: f64,
     /// The jamming condition at the orbit's state of least margin, where it holds.
     jamming: Option<JammingPoint>,
+    /// Whether the friction limit is set (then the margin reaches 0 only where the
+    /// jamming condition holds).
+    limited: bool,
 }
 
 impl OnTheWay {
     fn of(g: &Groups, orbit: &ShootingOrbit, eta: f64, steps: usize) -> Self {
-        let (margin, n_max, jamming) =
-            force_balance_with_jamming(&Model::new(&g.with_eta(eta)), orbit.y0, steps);
+        let m = Model::new(&g.with_eta(eta));
+        let (margin, n_max, jamming) = force_balance_with_jamming(&m, orbit.y0, steps);
         OnTheWay {
             eta,
             n_min: orbit.n_min,
             margin,
             n_max,
             jamming,
+            limited: m.friction_limit.is_some(),
         }
     }
 }
@@ -200,7 +204,10 @@ fn boundary_ahead(
     // continuation's smallest steps past the last orbit, where the steps failed.
     let reach = FOLD_WITHIN_STEPS * MIN_SHOOTING_STEP * (eta_target - last.eta).abs();
     let within_reach = extrapolated && last.margin < REACH_MARGIN && to_singular <= reach;
-    let near_singular = last.margin < SINGULAR_MARGIN || within_reach;
+    // With the friction limit the margin reaches 0 only where the jamming condition holds
+    // (elsewhere it has the floor 1 - mu_s / tan(alpha + phi) > 0).
+    let can_be_singular = !last.limited || last.jamming.is_some();
+    let near_singular = (last.margin < SINGULAR_MARGIN || within_reach) && can_be_singular;
     let near_lost = last.n_min < NEAR_CONTACT_LOSS;
     match (near_lost, near_singular) {
         // Both near: the nearer by extrapolation, its message saying the other is as near.

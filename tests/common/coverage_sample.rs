@@ -21,6 +21,11 @@ impl Xorshift {
         Xorshift(1)
     }
 
+    /// The generator from seed `seed` (0, which xorshift cannot leave, is taken as 1).
+    pub fn seeded(seed: u64) -> Self {
+        Xorshift(seed.max(1))
+    }
+
     /// The next number, uniform in [lo, hi).
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
         self.0 ^= self.0 << 13;

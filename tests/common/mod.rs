@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod coverage_sample;
+pub mod friction_coverage;
 
 use serde_json::Value;
 use std::ffi::OsStr;

@@ -35,7 +35,9 @@ const MAX_UNRESOLVED_STEPS: usize = 2;
 /// force balances, `last` the more recent): [`SolveError::ForceBalanceSingular`] when the
 /// branch approaches the singular set of the force balance ([`SINGULAR_MARGIN`]), or
 /// [`SolveError::Jamming`] where the friction limit is set and the jamming condition holds
-/// at the last orbit's point of least margin; else `stopped` itself.
+/// at the last orbit's point of least margin; else `stopped` itself (also with the limit
+/// where the condition fails there: the margin has a floor 1 - mu_s / tan(alpha + phi)
+/// above 0 at that point, so the branch does not end there).
 fn stopped_or_singular(
     stopped: SolveError,
     last: Option<(f64, ForceBalance)>,
@@ -44,7 +46,10 @@ fn stopped_or_singular(
 ) -> SolveError {
     match (last, before) {
         (Some((eta_reached, b)), Some((_, a)))
-            if b.margin < SINGULAR_MARGIN && b.margin < a.margin && b.n_min > 0.0 =>
+            if b.margin < SINGULAR_MARGIN
+                && b.margin < a.margin
+                && b.n_min > 0.0
+                && b.can_be_singular() =>
         {
             SolveError::jamming_or(
                 SolveError::ForceBalanceSingular {

@@ -94,6 +94,17 @@ pub(super) struct ForceBalance {
     /// With the friction limit, the jamming condition where the margin is least, when it
     /// holds there ([`Model::jamming_point`]).
     pub(super) jamming: Option<JammingPoint>,
+    /// Whether the friction limit is set: then the margin can fall to 0 only where the
+    /// jamming condition holds (elsewhere it stays above 1 - mu_s / tan(alpha + phi)).
+    pub(super) limited: bool,
+}
+
+impl ForceBalance {
+    /// Whether the margin can reach 0 where it is least: always for the paper's law, only
+    /// where the jamming condition holds there with the friction limit.
+    pub(super) fn can_be_singular(&self) -> bool {
+        !self.limited || self.jamming.is_some()
+    }
 }
 
 /// The force balance of the unknowns `x` on their grid (NaN entries where n cannot be
@@ -112,6 +123,7 @@ pub(super) fn force_balance(
         n_min: f64::INFINITY,
         n_max: f64::NEG_INFINITY,
         jamming: None,
+        limited: m.friction_limit.is_some(),
     };
     let mut least = None;
     for ((dtheta, p), w) in x.dtheta.iter().zip(&p).zip(&x.w) {

@@ -427,7 +427,16 @@ impl<'f, 'o> Motion<'f, 'o> {
         let s = &self.s;
         let l = self.flow.model.local(s[0], s[1], s[2]);
         if !s[..4].iter().all(|x| x.is_finite()) {
-            return Err(HybridError::LeftDomain { tau: self.tau });
+            // Where the bristle had passed 90 deg before, that is what ended the run.
+            let m = &self.flow.model;
+            let angle = m.alpha + m.epsilon * self.theta_max;
+            return Err(if angle >= std::f64::consts::FRAC_PI_2 {
+                HybridError::BristleReachesShaker {
+                    angle_deg: angle.to_degrees(),
+                }
+            } else {
+                HybridError::LeftDomain { tau: self.tau }
+            });
         }
         if !(l.den > 0.0) {
             return Err(self
@@ -516,9 +525,18 @@ impl<'f, 'o> Motion<'f, 'o> {
     }
 
     /// With the friction limit, a singular force balance at `theta` now is jamming
-    /// ([`HybridError::Jamming`]) when the condition mu_s >= tan(alpha + phi) holds there.
+    /// ([`HybridError::Jamming`]) when the condition mu_s >= tan(alpha + phi) holds there,
+    /// with alpha + phi below 90 deg; at 90 deg or more (either law) the bristle has
+    /// reached the shaker on the way ([`HybridError::BristleReachesShaker`]).
     fn jamming(&self, theta: f64, at_touchdown: bool) -> Option<HybridError> {
-        let (friction_limit, tan_angle, angle_deg) = self.flow.model.jamming(theta)?;
+        let m = &self.flow.model;
+        let angle = m.alpha + m.epsilon * theta;
+        if !(angle < std::f64::consts::FRAC_PI_2) {
+            return Some(HybridError::BristleReachesShaker {
+                angle_deg: angle.to_degrees(),
+            });
+        }
+        let (friction_limit, tan_angle, angle_deg) = m.jamming(theta)?;
         Some(HybridError::Jamming {
             tau: self.tau,
             at_touchdown,
