@@ -12,6 +12,9 @@ import { useBrowser, openPage, artifacts, afterFrames, layoutSettled, waitUntil 
 
 const env = useBrowser({ motion: true });
 
+/** The hybrid search at the current point can take seconds in a shared, loaded machine. */
+const HYBRID_TIMEOUT_MS = 90000;
+
 async function finish({ context, problems, foreign }) {
   assert.deepEqual(problems, [], "console or page errors");
   assert.deepEqual(foreign, [], "requests to other origins");
@@ -221,11 +224,14 @@ test("no valid orbit: the travel view says so and does not move", async () => {
   const { page } = ctx;
   await page.waitForSelector('#bot[data-view="travel"]');
   assert.equal(await page.getAttribute("#direction", "data-value"), "contact-lost");
+  // The hybrid model's verdict at this point (a singular touchdown under the paper's law)
+  // replaces the contact-lost label once it is in.
+  await page.waitForSelector('#model-limit[data-kind="unbounded-force"]', { state: "visible", timeout: HYBRID_TIMEOUT_MS });
   await afterFrames(page, 48); // no frame may move it
   assert.equal(await botData(page, "travelMm"), 0);
   assert.equal(await botData(page, "travelPx"), 0);
   const labels = JSON.parse(await page.getAttribute("#bot", "data-labels")).map((l) => l.text).join(" ");
-  assert.match(labels, /contact lost/);
+  assert.match(labels, /unbounded force here: the model has no answer, so the bot is not moved/);
   assert.deepEqual(await botLabelProblems(page), []);
   await finish(ctx);
 });
