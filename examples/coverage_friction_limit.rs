@@ -6,7 +6,7 @@
 //! or the bristle reaching 90 deg (tests/common/friction_coverage.rs). Exits with status 1
 //! when a point is neither, or when fewer than 90% of the valid points move.
 //!
-//! Run: `nice -n 19 cargo run --release --example coverage_friction_limit -- SEED [POINTS]`
+//! Run: `cargo run --release --example coverage_friction_limit -- SEED [POINTS]`
 //! (POINTS 150 by default; `--every` prints every point).
 
 #[allow(dead_code)]

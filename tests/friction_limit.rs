@@ -434,6 +434,28 @@ fn contact_orbits_whose_bristle_passes_90_degrees_are_not_motions() {
     assert!(v["full"]["mean_w"].is_null());
 }
 
+/// `point --all-orbits` lists no orbit past the model's geometry: at coverage index 133
+/// (above: its orbit in contact bends the bristle to about 94 deg) the RK4-shot orbit is
+/// not among the listed ones, and every listed orbit's bristle angle, integrated here over
+/// one period from its listed state, stays below 90 deg.
+#[test]
+fn the_list_of_coexisting_orbits_leaves_out_those_past_90_degrees() {
+    use bristlebot::report::orbits::all_orbits;
+    let (bot, drive) = common::coverage_sample::sample_point(133);
+    let eta = drive.eta(&bot).unwrap();
+    let g = Groups::new(&bot, drive.freq_hz, eta);
+    let shot = periodic_orbit_shooting(&g, ANGLE_STEPS).expect("RK4 shooting converges");
+    assert!(largest_angle_by_rk4(&g, shot.y0) >= 90.0);
+    let listed = all_orbits(&bot, &drive, None).unwrap();
+    for o in &listed.orbits {
+        let angle = largest_angle_by_rk4(&g, o.state);
+        assert!(angle < 90.0, "listed orbit {o:?} reaches {angle} deg");
+        let apart =
+            (0..3).all(|i| (o.state[i] - shot.y0[i]).abs() > 1e-6 * (1.0 + shot.y0[i].abs()));
+        assert!(apart, "the orbit past 90 deg is listed: {o:?}");
+    }
+}
+
 /// A small random sample of the sliders' domain with mu_s = 0.4 (20 points of seed 12,
 /// tests/common/friction_coverage.rs; the figures over larger samples are in
 /// BENCHMARKS.md): every point is a motion, or jamming whose verdict's values satisfy

@@ -5,14 +5,20 @@
 //! The orbits are found by pseudo-arclength continuation of the branch in f
 //! ([`crate::orbit::arclength`]) from a frequency [`WINDOW_FACTOR`] times lower and from
 //! one [`WINDOW_FACTOR`] times higher across the point, around any fold met on the way; each
-//! orbit's stability comes from its Floquet multipliers ([`crate::orbit::floquet`]).
+//! orbit's stability comes from its Floquet multipliers ([`crate::orbit::floquet`]). An
+//! orbit whose bristle angle alpha + phi reaches 90 deg is outside the model's geometry
+//! (the body would reach the shaker; docs/MODEL.md, "Geometric validity") and is not
+//! listed.
 
 use crate::error::ParamError;
 use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::params::{BotParams, Drive, FREQUENCY};
+use crate::model::rhs::Model;
 use crate::orbit::arclength::continue_branch;
 use crate::orbit::collocation::PeriodicOrbit;
 use crate::orbit::floquet::floquet;
+use crate::orbit::integrated::{largest_bristle_angle_along, FINE_STEPS};
+use crate::report::point::reaches_shaker;
 use serde::Serialize;
 
 /// The branches are continued from f / WINDOW_FACTOR and from f WINDOW_FACTOR (within
@@ -129,7 +135,8 @@ pub fn all_orbits(
 }
 
 /// The entry of the orbit through `state` at tau = 0 for the groups `g`, with its
-/// stability; `None` when its Floquet multipliers cannot be computed.
+/// stability; `None` when its Floquet multipliers cannot be computed or when its bristle
+/// angle reaches 90 deg along one period (RK4 at [`FINE_STEPS`] from `state`).
 fn entry(
     g: &Groups,
     state: [f64; 3],
@@ -137,6 +144,13 @@ fn entry(
     n_min: f64,
     scale: f64,
 ) -> Option<CoexistingOrbit> {
+    if reaches_shaker(largest_bristle_angle_along(
+        &Model::new(g),
+        state,
+        FINE_STEPS,
+    )) {
+        return None;
+    }
     let f = floquet(g, state).ok()?;
     Some(CoexistingOrbit {
         mean_w,
