@@ -18,7 +18,7 @@ use crate::draw::FullSample;
 use crate::error::ParamError;
 use crate::format::field_text;
 use crate::jobs::settings::{AmplitudeMode, Settings};
-use crate::model::registry::SettingKey;
+use crate::model::registry::{SettingKey, ABSENT_TEXT};
 use crate::report::Units;
 use std::fmt;
 
@@ -32,13 +32,14 @@ pub const DEFAULT_TOKEN: &str = "default";
 
 /// The settings a pin keeps from its design, in the order its token lists them: the bot,
 /// the held amplitude, the chart range (not f, which the curve does not depend on).
-const PIN_SETTINGS: [SettingKey; 10] = [
+const PIN_SETTINGS: [SettingKey; 11] = [
     SettingKey::Stiffness,
     SettingKey::Angle,
     SettingKey::Length,
     SettingKey::Mass,
     SettingKey::Friction,
     SettingKey::Gravity,
+    SettingKey::FrictionLimit,
     SettingKey::Eta,
     SettingKey::Amplitude,
     SettingKey::ChartMinFrequency,
@@ -47,7 +48,7 @@ const PIN_SETTINGS: [SettingKey; 10] = [
 
 /// The settings that name a pin in its legend entry (the curve's physics): all it keeps
 /// but the chart range.
-const NAMED_SETTINGS: &[SettingKey] = PIN_SETTINGS.split_at(8).0;
+const NAMED_SETTINGS: &[SettingKey] = PIN_SETTINGS.split_at(9).0;
 
 /// Why a pin cannot be added or used.
 #[derive(Debug, Clone, PartialEq)]
@@ -235,12 +236,28 @@ pub fn pin_token(settings: &Settings) -> String {
             SettingKey::Amplitude => true,
             _ => settings.get(key) != defaults.get(key),
         })
-        .map(|&key| format!("{}:{}", key.url_key(), settings.get(key)))
+        .map(|&key| {
+            format!(
+                "{}:{}",
+                key.url_key(),
+                pin_value(key, settings.get(key), |v| v.to_string())
+            )
+        })
         .collect();
     if items.is_empty() {
         DEFAULT_TOKEN.to_string()
     } else {
         items.join(",")
+    }
+}
+
+/// A kept setting's value as text: `none` for an absent optional setting (the paper's
+/// friction law), the number as `number` writes it otherwise.
+fn pin_value(key: SettingKey, value: f64, number: fn(f64) -> String) -> String {
+    if key.setting().is_absent(value) {
+        ABSENT_TEXT.to_string()
+    } else {
+        number(value)
     }
 }
 
@@ -259,7 +276,7 @@ pub fn differences(pinned: &Settings, current: &Settings) -> String {
         })
         .map(|&key| {
             let setting = key.setting();
-            let value = setting.with_unit(&field_text(pinned.get(key)));
+            let value = setting.with_unit(&pin_value(key, pinned.get(key), field_text));
             format!("{} {value}", setting.symbol)
         })
         .collect();
@@ -452,6 +469,24 @@ mod tests {
         assert_eq!(key(&designs[1]), key(&a));
         assert_eq!(designs[1].mode(), AmplitudeMode::ShakerMm);
         assert_eq!(parse_pins("default").0.len(), 1);
+    }
+
+    /// A pin keeps the friction law: the limit goes into its token and reads back into a
+    /// curve key of the same law; against a design without it the difference says `none`.
+    #[test]
+    fn a_pin_keeps_the_friction_limit() {
+        let mut s = Settings::default();
+        s.set(SettingKey::FrictionLimit, 0.4);
+        assert_eq!(pin_token(&s), "mus:0.4");
+        let (designs, problems) = parse_pins(&pin_token(&s));
+        assert!(problems.is_empty(), "{problems:?}");
+        assert_eq!(designs[0].get(SettingKey::FrictionLimit), 0.4);
+        let key = |s: &Settings| FullCurveKey::of(s, &s.validate().expect("valid"));
+        assert_eq!(key(&designs[0]), key(&s));
+        let paper = Settings::default();
+        assert_ne!(key(&paper), key(&s));
+        assert_eq!(differences(&s, &paper), "μs 0.4");
+        assert_eq!(differences(&paper, &s), "μs none");
     }
 
     #[test]

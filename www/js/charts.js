@@ -318,6 +318,14 @@ const LIMIT_WORDS = {
   mixed: "; one neighbour ends where contact is lost, the other where the force balance becomes singular",
 };
 
+/** The same, under a friction limit (URL key `mus`), where the singular force balance is jamming. */
+const LIMIT_WORDS_SATURATED = {
+  ...LIMIT_WORDS,
+  force_balance_singular:
+    "; there the bristles wedge against the shaker (jamming) before contact is lost, and past it the model has no orbit",
+  mixed: "; one neighbour ends where contact is lost, the other where the bristles jam",
+};
+
 /**
  * `#eta-max`: the full model's largest eta keeping contact at the current f, how it was
  * found and which boundary it is (`data-limit-kind`).
@@ -328,7 +336,9 @@ function showEtaMax(e) {
   el.dataset.how = e.how;
   el.dataset.limitKind = e.limit_kind ?? "";
   const between = e.from_hz !== null && e.to_hz !== null ? ` between the computed ${fmt(e.from_hz, 4)} and ${fmt(e.to_hz, 4)} Hz` : "";
-  const ends = LIMIT_WORDS[e.limit_kind] ?? "";
+  const limit = new URLSearchParams(location.search).get("mus");
+  const saturated = limit !== null && limit !== "none";
+  const ends = (saturated ? LIMIT_WORDS_SATURATED : LIMIT_WORDS)[e.limit_kind] ?? "";
   el.textContent = {
     computed: () => `${fmt(e.value, 3)} (computed at this f${ends})`,
     interpolated: () => `${fmt(e.value, 3)} (interpolated${between}${ends})`,
