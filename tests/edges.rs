@@ -319,8 +319,10 @@ fn variational_verdict_far_from_contact_loss_is_the_central_differences_one() {
 /// once and the variational stage's verdict is not decisive, the central differences
 /// get a budget of RK4 steps (`FINE_CENTRAL_DIFFERENCES_RK4_STEPS`); on the coverage
 /// sample's index 6930 (eta 1.50) it runs out (they needed about 1.9 s of CPU to name
-/// contact loss at eta 1.1809), and `point` says so: `not_converged`, its message naming
-/// the budget and what the variational stage found. About 1.2 s of CPU.
+/// contact loss at eta 1.1809). The point lies past the family's end either way, so
+/// `point` gives the hybrid model's motion from rest, its message naming the budget, what
+/// the variational stage found and the hybrid model's verdict: here a singular touchdown
+/// (status `contact_lost`, no regime, the reason in `regime_message`). About 1.2 s of CPU.
 #[test]
 fn central_differences_out_of_budget_are_named() {
     use bristlebot::orbit::integrated::{
@@ -352,8 +354,17 @@ fn central_differences_out_of_budget_are_named() {
     let (mut report, _) = evaluate_point(&bot, &drive, None).unwrap();
     complete_regime(&mut report, &bot, None);
     let message = report.full.message.clone().unwrap_or_default();
-    assert_eq!(report.full.status, FullStatus::NotConverged, "{message}");
+    assert_eq!(report.full.status, FullStatus::ContactLost, "{message}");
     assert!(message.contains("ran out of its budget"), "{message}");
+    assert!(message.contains("the bot's motion from rest"), "{message}");
+    let why = report
+        .full
+        .hybrid
+        .regime_message
+        .clone()
+        .unwrap_or_default();
+    assert!(report.full.hybrid.regime.is_none(), "{why}");
+    assert!(why.contains("singular at a touchdown"), "{why}");
 }
 
 /// The reference collocation's budget of LU work bounds a Newton solve too, not only the

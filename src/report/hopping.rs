@@ -4,6 +4,7 @@
 
 use crate::error::{ParamError, SolveError};
 use crate::model::groups::{velocity_scale_mm_s, Groups};
+use crate::model::loaded::loaded_equilibrium_groups;
 use crate::model::params::{BotParams, Drive};
 use crate::model::rhs::Model;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort, PeriodicOrbit};
@@ -292,9 +293,30 @@ pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Opti
             &g,
             scale,
             &fold,
-            state,
+            Departure::FromTheFold(state),
             &collocation,
         )),
+        // Near both boundaries at once the integration does not say which one ends the
+        // family, but the point lies past its end either way: the bot's motion there is
+        // the hybrid model's, from rest (an orbit in contact where that settles on one).
+        Err(spent @ ContactOrbitError::FineBudgetSpent { .. }) => {
+            match loaded_equilibrium_groups(g.alpha, g.epsilon) {
+                Some(e) => Some(leave_folded_family(
+                    report,
+                    &g,
+                    scale,
+                    &spent,
+                    Departure::FromRest([e.theta_e, 0.0, 0.0]),
+                    &collocation,
+                )),
+                None => {
+                    report.full.message = Some(format!(
+                        "{collocation}; RK4 shooting continued in eta: {spent}"
+                    ));
+                    None
+                }
+            }
+        }
         Err(e) => {
             report.full.message =
                 Some(format!("{collocation}; RK4 shooting continued in eta: {e}"));
@@ -303,9 +325,20 @@ pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Opti
     }
 }
 
-/// The report of a point past a fold of the family of orbits in contact (`fold`, its
-/// last orbit's state `state` below the fold): the bot leaves the family there, so its
-/// motion is the hybrid model's from that state. Where that motion never flies and its
+/// Where the hybrid model starts when the family of orbits in contact ends before the
+/// point.
+#[derive(Debug, Clone, Copy)]
+enum Departure {
+    /// From the last orbit's state below a fold of the family.
+    FromTheFold(State),
+    /// From rest (the loaded equilibrium), where the family's end is near both boundaries
+    /// at once and the integration ran out of its budget before naming one.
+    FromRest(State),
+}
+
+/// The report of a point past the end of the family of orbits in contact (`fold`: a fold,
+/// its last orbit's state below it the start; or the end near both boundaries, the start
+/// from rest, see [`Departure`]): the bot's motion is the hybrid model's from there. Where that motion never flies and its
 /// state is an orbit of the contact model (RK4 shooting at [`FINE_STEPS`] converges from
 /// it with n_min > 0), it is the point's orbit in contact (`ok`, a coexisting family);
 /// otherwise the status is `contact_lost` with the hybrid model's regime, or, where the
@@ -317,9 +350,13 @@ fn leave_folded_family(
     g: &Groups,
     scale: f64,
     fold: &ContactOrbitError,
-    state: State,
+    departure: Departure,
     collocation: &str,
 ) -> Integrated {
+    let (state, leaves) = match departure {
+        Departure::FromTheFold(state) => (state, "the bot leaves it, and its motion from there"),
+        Departure::FromRest(state) => (state, "the bot's motion from rest"),
+    };
     let motion =
         hybrid_attractor_continued_within(g, Some(state), PAST_FOLD_CONTINUATION_RK4_STEPS).0;
     let in_contact = motion
@@ -352,8 +389,8 @@ fn leave_folded_family(
     match motion {
         Ok(orbit) => {
             report.full.message = Some(format!(
-                "{fold}: the bot leaves it, and its motion from there is the hybrid model's \
-                 {} (flight fraction {:.3}); {collocation}",
+                "{fold}: {leaves} is the hybrid model's {} (flight fraction {:.3}); \
+                 {collocation}",
                 orbit.regime, orbit.flight_fraction
             ));
             report.full.hybrid = HybridReport::of_hybrid_orbit(&orbit, scale);
@@ -376,8 +413,7 @@ fn leave_folded_family(
                 _ => FullStatus::ContactLost,
             };
             report.full.message = Some(format!(
-                "{fold}: the bot leaves it, and its motion from there (the hybrid model's): \
-                 {e}; {collocation}"
+                "{fold}: {leaves} (the hybrid model's): {e}; {collocation}"
             ));
             report.full.hybrid = HybridReport {
                 regime_message: Some(e.to_string()),
