@@ -340,8 +340,8 @@ fn messages_that_list_settings_list_them_from_the_registry() {
     assert_eq!(
         problems.iter().map(|p| p.to_string()).collect::<Vec<_>>(),
         vec![
-            "pin: pin 1 has 'z:1', not a setting as key:value (k, alpha, L, M, mu, g, eta, A, \
-             fmin, fmax); that pin is left out"
+            "pin: pin 1 has 'z:1', not a setting as key:value (k, alpha, L, M, mu, g, mus, eta, \
+             A, fmin, fmax); that pin is left out"
                 .to_string()
         ]
     );
