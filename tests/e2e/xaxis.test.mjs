@@ -94,6 +94,44 @@ test("against k: data-x, a ready chart whose full model is the CLI's at the same
   await finish(ctx);
 });
 
+test("against the friction limit: a ready chart whose full model is the CLI's at the same mu_s", async () => {
+  const ctx = await env.open("?debug=1&f=10&eta=0.35");
+  const { page } = ctx;
+  await page.selectOption("#x-axis", "mus");
+  await chartAgainst(page, "mus");
+  const csv = await page.evaluate(() => window.bristlebotDebug.explorer().curvesCsv());
+  const { header, rows } = table(csv);
+  assert.equal(header[0], "friction_limit");
+  // The slider's range, 0.1-2; at 10 Hz and eta 0.35 the prototype stays in contact over it.
+  const limits = rows.map((r) => Number(r.friction_limit));
+  assert.ok(limits[0] === 0.1 && limits.at(-1) === 2, `${limits[0]} .. ${limits.at(-1)}`);
+  const ok = rows.filter((r) => r.status === "ok");
+  assert.ok(ok.length > 200, `${ok.length} points in contact`);
+  const scale = Math.max(...ok.map((r) => Math.abs(Number(r.mean_w))));
+  const close = (page, cli, what) =>
+    assert.ok(Math.abs(page - cli) <= INTERACTIVE * scale, `${what}: page ${page}, CLI ${cli}`);
+  const exe = join(root, "target", "release", "bristlebot");
+  const tail = rows.slice(-6);
+  const cli = table(execFileSync(exe, [
+    "curve", "--vary", "friction-limit", "--from", tail[0].friction_limit, "--to", tail.at(-1).friction_limit,
+    "--points", String(tail.length), "--freq-hz", "10", "--eta", "0.35",
+  ], { encoding: "utf8" })).rows;
+  tail.forEach((r, i) => {
+    assert.equal(cli[i].status, r.status);
+    close(Number(r.mean_w), Number(cli[i].mean_w), `mu_s = ${r.friction_limit}`);
+  });
+  for (const r of [ok[0], ok[60], ok.at(-1)]) {
+    const p = nativePoint(["--friction-limit", r.friction_limit, "--freq-hz", "10", "--eta", "0.35"]);
+    assert.equal(p.full.status, "ok");
+    close(Number(r.mean_w), p.full.mean_w, `mu_s = ${r.friction_limit}`);
+  }
+  // The law matters here: a low limit drifts otherwise than a high one.
+  assert.ok(Math.abs(Number(ok[0].mean_w) - Number(ok.at(-1).mean_w)) > 0.01 * scale);
+  assert.match(await page.textContent("#chart-title"), /against friction limit/);
+  await page.screenshot({ path: join(artifacts, "xaxis-mus-1280.png") });
+  await finish(ctx);
+});
+
 test("x round-trips through the URL, and back to f restores the frequency chart", async () => {
   const ctx = await env.open("?f=12&eta=0.1&x=alpha", { viewport: { width: 390, height: 844 } });
   const { page } = ctx;
