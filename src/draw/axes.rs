@@ -128,10 +128,15 @@ impl XQuantity {
     }
 
     /// A value with its unit as the chart's labels write it: "21.00 Hz" for f, else three
-    /// significant digits ("3.5 mN·m", "35.2°", "0.1").
+    /// significant digits ("3.5 mN·m", "35.2°", "0.1"); "none" for an optional setting that
+    /// is absent.
     pub fn value_text(&self, v: f64) -> String {
         if self.is_frequency() {
             return format!("{v:.2} Hz");
+        }
+        if v == crate::model::registry::ABSENT {
+            // An optional setting that is not there (the friction limit: the paper's law).
+            return crate::model::registry::ABSENT_TEXT.to_string();
         }
         let number = crate::format::chart_significant(v, 3, 6);
         crate::model::registry::with_unit_sign(&number, self.unit)

@@ -128,6 +128,8 @@ test("against the friction limit: a ready chart whose full model is the CLI's at
   // The law matters here: a low limit drifts otherwise than a high one.
   assert.ok(Math.abs(Number(ok[0].mean_w) - Number(ok.at(-1).mean_w)) > 0.01 * scale);
   assert.match(await page.textContent("#chart-title"), /against friction limit/);
+  // Without a limit set (the paper's law) the current value is named as absent.
+  assert.match(await page.textContent("#chart-notes"), /The current μs = none is outside the chart's 0\.1–2/);
   await page.screenshot({ path: join(artifacts, "xaxis-mus-1280.png") });
   await finish(ctx);
 });
