@@ -89,15 +89,13 @@ fn newton_converges_quadratically_to_the_resting_bot() {
     assert!(end.max_abs() < KNOWN_SOLUTION, "{}", end.max_abs());
 }
 
-/// From the orbit at eta = 0.1 perturbed by 1e-2 in two harmonics, Newton comes back to
-/// the same orbit, quadratically.
-#[test]
-fn newton_returns_to_the_orbit_from_a_perturbed_one() {
+/// Newton from the orbit at `g` perturbed by 1e-2 in theta's harmonic `harmonic` and in
+/// w's first comes back to the same orbit, quadratically.
+fn assert_newton_returns_quadratically(g: &Groups, harmonic: f64) {
     // Both end points are converged to rounding (Newton's last full step is below 1e-10,
     // so the error after it is ~1e-20); their samples agree to ~1e-15, 1e-12 leaves margin.
     const SAME_ORBIT: f64 = 1e-12;
-    let g = Groups::new(&BotParams::default(), 14.0, 0.1);
-    let o = periodic_orbit(&g, None).unwrap();
+    let o = periodic_orbit(g, None).unwrap();
     let exact = Unknowns {
         dtheta: o.theta.iter().map(|t| t - o.theta_e).collect(),
         w: o.w.clone(),
@@ -107,7 +105,7 @@ fn newton_returns_to_the_orbit_from_a_perturbed_one() {
             .dtheta
             .iter()
             .zip(&o.tau)
-            .map(|(d, t)| d + 1e-2 * (3.0 * t).cos())
+            .map(|(d, t)| d + 1e-2 * (harmonic * t).cos())
             .collect(),
         w: exact
             .w
@@ -116,7 +114,7 @@ fn newton_returns_to_the_orbit_from_a_perturbed_one() {
             .map(|(w, t)| w + 1e-2 * t.sin())
             .collect(),
     };
-    let (history, end) = newton_history(&g, perturbed);
+    let (history, end) = newton_history(g, perturbed);
     assert!(assert_quadratic(&history) >= 2, "{history:?}");
     assert!(
         distance(&end, &exact) < SAME_ORBIT,
@@ -125,44 +123,24 @@ fn newton_returns_to_the_orbit_from_a_perturbed_one() {
     );
 }
 
+/// From the orbit at eta = 0.1 perturbed by 1e-2 in two harmonics, Newton comes back to
+/// the same orbit, quadratically.
+#[test]
+fn newton_returns_to_the_orbit_from_a_perturbed_one() {
+    assert_newton_returns_quadratically(&Groups::new(&BotParams::default(), 14.0, 0.1), 3.0);
+}
+
 /// With the friction limit mu_s = 0.4 at the prototype's 10 Hz and eta = 0.35, where the
 /// slip saturates the friction (beta u up to 0.39, about mu_s), Newton from a perturbed
 /// orbit still converges quadratically: the collocation Jacobian is exact for the
 /// saturated law too (a Jacobian missing g'(u) would converge only linearly).
 #[test]
 fn newton_converges_quadratically_with_the_friction_limit() {
-    const SAME_ORBIT: f64 = 1e-12;
     let bot = BotParams {
         friction_limit: Some(0.4),
         ..BotParams::default()
     };
-    let g = Groups::new(&bot, 10.0, 0.35);
-    let o = periodic_orbit(&g, None).unwrap();
-    let exact = Unknowns {
-        dtheta: o.theta.iter().map(|t| t - o.theta_e).collect(),
-        w: o.w.clone(),
-    };
-    let perturbed = Unknowns {
-        dtheta: exact
-            .dtheta
-            .iter()
-            .zip(&o.tau)
-            .map(|(d, t)| d + 1e-2 * (2.0 * t).cos())
-            .collect(),
-        w: exact
-            .w
-            .iter()
-            .zip(&o.tau)
-            .map(|(w, t)| w + 1e-2 * t.sin())
-            .collect(),
-    };
-    let (history, end) = newton_history(&g, perturbed);
-    assert!(assert_quadratic(&history) >= 2, "{history:?}");
-    assert!(
-        distance(&end, &exact) < SAME_ORBIT,
-        "{:e}",
-        distance(&end, &exact)
-    );
+    assert_newton_returns_quadratically(&Groups::new(&bot, 10.0, 0.35), 2.0);
 }
 
 /// A starting point where the equations cannot be evaluated is a typed failure at
