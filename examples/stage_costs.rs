@@ -36,7 +36,7 @@ fn main() -> ExitCode {
 fn stage_costs(indices: &[usize]) {
     use bristlebot::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort};
     use bristlebot::orbit::hybrid::{
-        hybrid_attractor_continued_within, MAX_CONTINUATION_RK4_STEPS,
+        hybrid_attractor_continued_within, MAX_CONTINUATION_EVALUATIONS,
     };
     use bristlebot::orbit::integrated::contact_orbit_by_shooting;
     let listed: BTreeSet<usize> = indices.iter().copied().collect();
@@ -79,7 +79,7 @@ fn stage_costs(indices: &[usize]) {
         }
         if report.full.status != FullStatus::Ok {
             let ((h, spent), s) = cost_of(|| {
-                hybrid_attractor_continued_within(&g, start, MAX_CONTINUATION_RK4_STEPS)
+                hybrid_attractor_continued_within(&g, start, MAX_CONTINUATION_EVALUATIONS)
             });
             let verdict = match &h {
                 Ok(o) => o.regime.to_string(),

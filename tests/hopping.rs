@@ -1,12 +1,14 @@
 //! Hopping: the hybrid model's orbits with flight phases (docs/MODEL.md, "Hopping: the
 //! hybrid model") against an independent event-located integration, joining the contact
-//! branch at the contact limit, converging with the RK4 step, and in the CLI's output.
+//! branch at the contact limit, converging with the integrator's tolerance, and in the
+//! CLI's output.
 
 mod common;
 
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::periodic_orbit;
 use bristlebot::orbit::contact_limit::{contact_limit, ETA_TOLERANCE};
+use bristlebot::orbit::hybrid::flow::DEFAULT_TOLERANCE;
 use bristlebot::orbit::hybrid::{
     attractor_of, default_flow, hybrid_attractor, HybridError, HybridFlow, HybridOrbit, Phase,
     Regime,
@@ -24,16 +26,15 @@ use serde_json::Value;
 const SCIPY: &str = include_str!("reference/hopping_scipy.json");
 
 /// Agreement in mean_w, relative to max(|mean_w|, 1e-3), and in the flight fraction,
-/// absolute. The crate's RK4 at its default step has a global error near 1e-8 relative
-/// on most cases and up to 4e-7 on the fast landings (measured by refining the step
-/// fourfold; see also [`halving_the_rk4_step_changes_the_motion_by_rk4s_error`]) and
-/// SciPy's DOP853 at rtol 1e-12 far less; both locate the switches to rounding, so 1e-6 leaves two orders
-/// of margin over the typical RK4 error (2.5x over the worst) while still catching any modelling slip (a wrong
-/// saltation, a lost centripetal term, a touchdown velocity not carried over change
-/// these numbers at the 1e-2 level).
-const MEAN_W_TOLERANCE: f64 = 1e-6;
+/// absolute. The crate's DOP853 at its default tolerance is within 3e-11 relative of its
+/// own converged value (the tolerance study below) and agrees with SciPy's DOP853 at rtol
+/// 1e-12 to 3e-11 on every case (measured); both locate the switches to rounding, so 1e-9
+/// leaves thirty-fold margin while meeting the 1e-8 accuracy target and catching any
+/// modelling slip (a wrong saltation, a lost centripetal term, a touchdown velocity not
+/// carried over change these numbers at the 1e-2 level).
+const MEAN_W_TOLERANCE: f64 = 1e-9;
 /// See [`MEAN_W_TOLERANCE`].
-const FLIGHT_FRACTION_TOLERANCE: f64 = 1e-6;
+const FLIGHT_FRACTION_TOLERANCE: f64 = 1e-9;
 
 fn bot_of(args: &[Value]) -> (BotParams, f64, f64) {
     let a: Vec<f64> = args.iter().map(|v| v.as_f64().unwrap()).collect();
@@ -84,6 +85,10 @@ fn hopping_orbits_agree_with_an_event_located_scipy_integration() {
         assert_eq!(orbit.period_multiple, Some(want_m), "{name}");
         let (w, want_w) = (orbit.mean_w, case["mean_w"].as_f64().unwrap());
         let rel = (w - want_w).abs() / want_w.abs().max(1e-3);
+        println!(
+            "{name}: mean_w {rel:e} relative, flight fraction {:e}",
+            (orbit.flight_fraction - case["flight_fraction"].as_f64().unwrap()).abs()
+        );
         assert!(
             rel < MEAN_W_TOLERANCE,
             "{name}: mean_w {w} vs {want_w} ({rel:e})"
@@ -176,32 +181,59 @@ fn the_hopping_branch_joins_the_contact_branch_at_the_contact_limit() {
     }
 }
 
-/// The flow of the bot given in UI units (g, mm, s/m, mN·m, deg, m/s²) at `f_hz` and
-/// `eta`, and its motion from rest on the loaded equilibrium.
-fn from_rest(ui: [f64; 6], f_hz: f64, eta: f64) -> (HybridFlow, HybridOrbit) {
-    let bot = BotParams::from_ui(ui[0], ui[1], ui[2], ui[3], ui[4], ui[5]).unwrap();
-    let (flow, theta_e) = default_flow(&Groups::new(&bot, f_hz, eta)).unwrap();
-    let orbit = attractor_of(&flow, [theta_e, 0.0, 0.0]).unwrap();
-    (flow, orbit)
-}
+/// Agreement between the motion at the default tolerance and at one a hundred times
+/// tighter, relative in mean_w and absolute in the flight fraction: the tolerance study
+/// behind [`DEFAULT_TOLERANCE`] (docs/MODEL.md). DOP853's global error scales about
+/// linearly with the tolerance, so the difference measures the default's own error; the
+/// target is mean_w within 1e-8 of the converged value, and 1e-9 keeps a decade of margin.
+const TOLERANCE_STUDY: f64 = 1e-9;
 
-/// The motion at twice the default RK4 steps differs from the default's by RK4's error:
-/// mean_w by less than 1e-7 relative and the flight fraction by less than 1e-7, which is
-/// what bounds the reference comparison's tolerance.
+/// Tolerance study on every reference case: the motion from the reference's state at the
+/// default tolerance, at 100 times looser and at 100 times tighter. The tightest is the
+/// converged value: the default is within [`TOLERANCE_STUDY`] of it, and the looser one's
+/// difference is larger (the error falls with the tolerance).
 #[test]
-fn halving_the_rk4_step_changes_the_motion_by_rk4s_error() {
-    let (flow, coarse) = from_rest([10.5, 8.0, 1.0, 3.5, 35.2, 9.81], 15.0, 1.0);
-    let fine_flow = HybridFlow::new(flow.model, 2 * flow.steps_per_period);
-    let fine = attractor_of(&fine_flow, coarse.y0).unwrap();
-    assert_eq!(coarse.regime, Regime::Hopping);
-    assert_eq!(coarse.period_multiple, fine.period_multiple);
-    let rel = (coarse.mean_w - fine.mean_w).abs() / fine.mean_w.abs();
-    let dff = (coarse.flight_fraction - fine.flight_fraction).abs();
-    println!(
-        "steps {}: mean_w {rel:e} relative, flight fraction {dff:e}",
-        flow.steps_per_period
-    );
-    assert!(rel < 1e-7 && dff < 1e-7, "{rel:e} {dff:e}");
+fn the_motion_converges_as_the_tolerance_tightens() {
+    let cases: Value = serde_json::from_str(SCIPY).unwrap();
+    for (name, case) in cases.as_object().unwrap() {
+        let (bot, f_hz, eta) = bot_of(case["args"].as_array().unwrap());
+        let y0: Vec<f64> = case["y0"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        let (flow, _) = default_flow(&Groups::new(&bot, f_hz, eta)).unwrap();
+        let at = |tolerance: f64| {
+            attractor_of(
+                &HybridFlow::new(flow.model, tolerance),
+                [y0[0], y0[1], y0[2]],
+            )
+        };
+        let (Ok(loose), Ok(default), Ok(tight)) = (
+            at(1e4 * DEFAULT_TOLERANCE),
+            at(DEFAULT_TOLERANCE),
+            at(0.01 * DEFAULT_TOLERANCE),
+        ) else {
+            // Past the geometry: no motion at any tolerance (see the reference test).
+            continue;
+        };
+        assert_eq!(default.period_multiple, tight.period_multiple, "{name}");
+        let rel = |o: &HybridOrbit| (o.mean_w - tight.mean_w).abs() / tight.mean_w.abs();
+        let dff = (default.flight_fraction - tight.flight_fraction).abs();
+        println!(
+            "{name}: mean_w {:e} (loose {:e}) relative, flight fraction {dff:e}",
+            rel(&default),
+            rel(&loose)
+        );
+        assert!(
+            rel(&default) < TOLERANCE_STUDY && dff < TOLERANCE_STUDY,
+            "{name}"
+        );
+        // The looser tolerance is further off, unless both are at the level of Newton's
+        // tolerance on the fixed point (1e-10 of the state), which moves mean_w as much.
+        assert!(rel(&loose) > rel(&default) || rel(&loose) < 1e-10, "{name}");
+    }
 }
 
 /// The trajectory for drawing covers the period, starts and ends on the orbit's state,

@@ -107,18 +107,31 @@ fn the_workers_hopping_pass_gives_the_clis_curve_values() {
     }
 }
 
-/// The hopping pass solves every HOPPING_STRIDE-th contact-lost point first, then the rest;
-/// a point without motion (the singular force balance at touchdown, below 11 Hz here)
-/// crosses as such, and the page's curve takes each record's hopping part, keeps it in the
-/// report (CSV) and draws the points.
+/// The hopping pass solves every HOPPING_STRIDE-th contact-lost point first, then the rest,
+/// then tries again the points without motion next to one with a motion, from it (their
+/// second records, each now with a motion); a point without motion (the singular force
+/// balance at touchdown, below 11 Hz here) crosses as such, and the page's curve takes
+/// each record's hopping part, keeps it in the report (CSV) and draws the points.
 #[test]
 fn hopping_records_reach_the_page_curve_coarse_first() {
     let s = hopping_settings();
     let (key, indices) = share_indices(&s, 8.0, 14.0, 3);
     let mut share = SweepShare::new(&key, &indices).unwrap();
     let records = run(&mut share);
-    let hopping = &records[indices.len()..];
-    assert_eq!(hopping.len(), indices.len());
+    let (hopping, retried) = records[indices.len()..].split_at(indices.len());
+    for r in retried {
+        let first = hopping.iter().find(|h| h.index == r.index).unwrap();
+        assert!(matches!(first.hopping, Some(HoppingOutcome::NoMotion(_))));
+        assert!(matches!(r.hopping, Some(HoppingOutcome::Motion { .. })));
+    }
+    // The page's curve keeps the last record of each point.
+    fn last<'a>(retried: &'a [FullPointRecord], r: &'a FullPointRecord) -> &'a FullPointRecord {
+        retried
+            .iter()
+            .rev()
+            .find(|x| x.index == r.index)
+            .unwrap_or(r)
+    }
     let positions: Vec<usize> = hopping
         .iter()
         .map(|r| indices.iter().position(|&i| i == r.index).unwrap())
@@ -143,7 +156,7 @@ fn hopping_records_reach_the_page_curve_coarse_first() {
     assert_eq!(curve.hopping_progress(), (indices.len(), indices.len()));
     let samples = curve.hopping_samples(Units::Normalised);
     assert_eq!(samples.len(), indices.len());
-    for r in hopping {
+    for r in hopping.iter().map(|r| last(retried, r)) {
         let back = FullPointRecord::from_numbers(&r.to_numbers()).unwrap();
         assert_eq!(&back, r);
         let report = curve.reports().find(|p| p.f_hz == r.f_hz).unwrap();

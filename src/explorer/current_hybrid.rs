@@ -15,7 +15,7 @@ use crate::jobs::settings::Settings;
 use crate::model::groups::Groups;
 use crate::model::params::{BotParams, Drive};
 use crate::model::rhs::Model;
-use crate::orbit::hybrid::flow::{MAX_STEPS_PER_PERIOD, MIN_STEPS_PER_PERIOD};
+use crate::orbit::hybrid::flow::TOLERANCE_RANGE;
 use crate::orbit::hybrid::{HybridFlow, HybridOrbit, Regime, MAX_PERIOD_MULTIPLE};
 use crate::report::point::{BotSummary, FullStatus};
 use serde::{Deserialize, Serialize};
@@ -61,8 +61,8 @@ pub struct MotionNumbers {
     pub newton_iterations: usize,
     /// Shaker periods integrated.
     pub periods_integrated: usize,
-    /// The flow's RK4 steps per period in contact.
-    pub steps_per_period: usize,
+    /// The flow's error tolerance in contact.
+    pub tolerance: f64,
 }
 
 impl MotionNumbers {
@@ -80,7 +80,7 @@ impl MotionNumbers {
             residual: orbit.residual,
             newton_iterations: orbit.newton_iterations,
             periods_integrated: orbit.periods_integrated,
-            steps_per_period: orbit.flow.steps_per_period,
+            tolerance: orbit.flow.tolerance,
         }
     }
 
@@ -88,11 +88,12 @@ impl MotionNumbers {
     fn plausible(&self) -> bool {
         let finite = self.y0.iter().all(|v| v.is_finite()) && self.mean_w.is_finite();
         let fraction = (0.0..=1.0).contains(&self.flight_fraction);
-        let steps = (MIN_STEPS_PER_PERIOD..=MAX_STEPS_PER_PERIOD).contains(&self.steps_per_period);
+        let (tightest, loosest) = TOLERANCE_RANGE;
+        let tolerance = (tightest..=loosest).contains(&self.tolerance);
         let period = self
             .period_multiple
             .is_none_or(|m| (1..=MAX_PERIOD_MULTIPLE).contains(&m));
-        finite && fraction && steps && period && self.lift_offs_per_period >= 0.0
+        finite && fraction && tolerance && period && self.lift_offs_per_period >= 0.0
     }
 }
 
@@ -122,7 +123,7 @@ impl CurrentHybrid {
             residual: m.residual,
             newton_iterations: m.newton_iterations,
             periods_integrated: m.periods_integrated,
-            flow: HybridFlow::new(Model::new(&g), m.steps_per_period),
+            flow: HybridFlow::new(Model::new(&g), m.tolerance),
         })
     }
 }
@@ -164,7 +165,7 @@ mod tests {
 
     /// Periodicity defect allowed after one period of the rebuilt flow: ten times the
     /// hybrid Newton's convergence test (1e-10 of the state's size), for the rounding of a
-    /// fresh run of thousands of RK4 steps.
+    /// fresh run of hundreds of integrator steps.
     const PERIODICITY: f64 = 1e-9;
 
     /// The hopping bot of tests/e2e/hopping.test.mjs (mu 1 s/m, eta 1) at 20 Hz.
@@ -218,7 +219,7 @@ mod tests {
         let mut hop = current_hybrid_for(&hopping_settings()).expect("valid");
         let bot = hopping_settings().validate().expect("valid");
         if let Some(m) = hop.motion.as_mut() {
-            m.steps_per_period = 3;
+            m.tolerance = 3.0;
         }
         assert!(hop.orbit(&bot).is_none());
     }

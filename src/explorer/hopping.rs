@@ -7,9 +7,12 @@
 //! points), it finds the hybrid model's motion at each of its points that lose contact,
 //! with the CLI's own [`complete_hopping`], each started from the motion of its nearest
 //! neighbour already solved in the same run of contact-lost points (the CLI's `curve`
-//! starts each from the previous one). A hybrid solve costs tens to hundreds of ms (RK4
-//! with at least 2048 steps a period over more than 100 periods), so the pass takes every
-//! [`HOPPING_STRIDE`]-th of them first and then refines in between.
+//! starts each from the previous one). A hybrid solve from rest costs a few ms to tens of
+//! ms (over a hundred periods), one from a neighbour's motion a tenth of that, so the pass
+//! takes every [`HOPPING_STRIDE`]-th of them first and then refines in between. As in the
+//! CLI's sweep ([`crate::report::hopping::complete_sweep_regimes`]), a point next to one
+//! whose search found no motion gets the direct attempt only, and a point without motion
+//! next to one that has a motion is tried again from it.
 
 use crate::draw::time_series::TimeSeries;
 use crate::model::groups::{velocity_scale_mm_s, Groups};
@@ -17,7 +20,9 @@ use crate::model::params::BotParams;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort, PeriodicOrbit};
 use crate::orbit::hybrid::{hybrid_attractor_continued, HybridOrbit, Phase, Sample};
 use crate::orbit::hybrid::{Regime, State, MAX_PERIOD_MULTIPLE};
-use crate::report::hopping::{complete_hopping, HybridReport};
+use crate::report::hopping::{
+    complete_hopping, complete_hopping_directly, retry_from_neighbour, without_motion, HybridReport,
+};
 use crate::report::point::NMinMethod;
 use crate::report::point::{FullStatus, PointReport};
 use std::f64::consts::TAU;
@@ -312,6 +317,11 @@ pub struct HoppingPass {
     states: Vec<Option<State>>,
     /// How many of `order` are done.
     next: usize,
+    /// Points to try again from a neighbour's motion (index into `points`, the
+    /// neighbour's index), before the rest of `order`.
+    retries: Vec<(usize, usize)>,
+    /// Whether each point was tried again from a neighbour's motion already.
+    retried: Vec<bool>,
 }
 
 impl HoppingPass {
@@ -336,12 +346,50 @@ impl HoppingPass {
             states: vec![None; n],
             points,
             next: 0,
+            retries: Vec::new(),
+            retried: vec![false; n],
         }
     }
 
-    /// Points of the pass not solved yet.
+    /// Points of the pass not solved yet (and retries queued).
     pub fn remaining(&self) -> usize {
-        self.order.len() - self.next
+        self.order.len() - self.next + self.retries.len()
+    }
+
+    /// The neighbours of point `k` in the same run of consecutive positions (left, right).
+    fn run_neighbours(&self, k: usize) -> impl Iterator<Item = usize> + '_ {
+        let adjacent = move |j: usize| {
+            let (a, b) = (j.min(k), j.max(k));
+            self.points[b].0 - self.points[a].0 == 1
+        };
+        let left = k.checked_sub(1).filter(|&j| adjacent(j));
+        let right = Some(k + 1).filter(|&j| j < self.points.len() && adjacent(j));
+        left.into_iter().chain(right)
+    }
+
+    /// Whether point `k` was solved (in `order`) already.
+    fn solved(&self, k: usize) -> bool {
+        self.order[..self.next].contains(&k)
+    }
+
+    /// After point `k` got a motion: queue its solved neighbours without motion to be
+    /// tried again from it (a band of motions entered from its far side).
+    fn queue_retries(&mut self, k: usize) {
+        let queued: Vec<usize> = self
+            .run_neighbours(k)
+            .filter(|&j| !self.retried[j] && self.solved(j) && without_motion(&self.points[j].1))
+            .collect();
+        for j in queued {
+            self.retried[j] = true;
+            self.retries.push((j, k));
+        }
+    }
+
+    /// Whether a solved neighbour of `k` in its run searched in vain (no motion after its
+    /// search): `k` then gets the direct attempt only.
+    fn neighbour_searched_in_vain(&self, k: usize) -> bool {
+        self.run_neighbours(k)
+            .any(|j| self.solved(j) && without_motion(&self.points[j].1))
     }
 
     /// The nearest solved point's state in the same run of consecutive positions as
@@ -358,15 +406,47 @@ impl HoppingPass {
     }
 
     /// Solve the next point: its position in the share and its report with the hybrid
-    /// model's part filled in; None once all are done.
+    /// model's part filled in; once every point is solved, the next point without motion
+    /// that a neighbour's motion gives one when tried again from it (a second report for
+    /// the same position: the first said no motion); None once all are done.
     pub fn solve_next(&mut self) -> Option<(usize, &PointReport)> {
-        let k = *self.order.get(self.next)?;
-        self.next += 1;
+        let Some(&k) = self.order.get(self.next) else {
+            return self.retry_next();
+        };
         let start = self.neighbour_state(k);
-        let (position, report, bot) = &mut self.points[k];
-        self.states[k] = complete_hopping(report, bot, start);
+        let direct = start.is_none() && self.neighbour_searched_in_vain(k);
+        self.next += 1;
+        let (_, report, bot) = &mut self.points[k];
+        self.states[k] = if direct {
+            complete_hopping_directly(report, bot, start)
+        } else {
+            complete_hopping(report, bot, start)
+        };
         name_missing_motion(report);
+        if self.states[k].is_some() {
+            self.queue_retries(k);
+        }
+        let (position, report, _) = &self.points[k];
         Some((*position, report))
+    }
+
+    /// Once every point is solved: the points queued to be tried again from a neighbour's
+    /// motion, in turn, up to the first that gets a motion (its report); None when none
+    /// is left.
+    fn retry_next(&mut self) -> Option<(usize, &PointReport)> {
+        loop {
+            let (j, from) = self.retries.pop()?;
+            let Some(neighbour) = self.states[from] else {
+                continue;
+            };
+            let (_, report, bot) = &mut self.points[j];
+            self.states[j] = retry_from_neighbour(report, bot, neighbour);
+            if self.states[j].is_some() {
+                self.queue_retries(j);
+                let (position, report, _) = &self.points[j];
+                return Some((*position, report));
+            }
+        }
     }
 }
 

@@ -1,9 +1,10 @@
 //! Numerical building blocks, one method per file, private to the crate: Fourier grids and
-//! spectral differentiation, dense LU, complex arithmetic, classical RK4, the Illinois
+//! spectral differentiation, dense LU, complex arithmetic, classical RK4, adaptive DOP853, the Illinois
 //! variant of regula falsi; and the
 //! vectorisable dot products they share.
 
 pub(crate) mod complex;
+pub(crate) mod dop853;
 pub(crate) mod fourier;
 pub(crate) mod lu;
 pub(crate) mod regula_falsi;

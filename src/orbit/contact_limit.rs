@@ -203,6 +203,13 @@ pub fn linear_contact_limit(g: &Groups) -> Option<f64> {
 /// holds after the budget of orbit solves; [`ContactLimitError::NotResolved`] where
 /// shooting names no boundary either. The collocation's orbits share one [`Workspaces`].
 pub fn contact_limit(g: &Groups, tolerance: f64) -> Result<ContactLimit, ContactLimitError> {
+    crate::orbit::cost::timed(crate::orbit::cost::Stage::ContactLimit, || {
+        contact_limit_untimed(g, tolerance)
+    })
+}
+
+/// [`contact_limit`] without its cost measured.
+fn contact_limit_untimed(g: &Groups, tolerance: f64) -> Result<ContactLimit, ContactLimitError> {
     let found = bracketed_search(&mut Workspaces::new(), g, tolerance, f64::INFINITY)?;
     let Some((eta_failed, UpperEnd::NoOrbit(collocation))) = found.upper else {
         return Ok(found.limit);

@@ -8,7 +8,7 @@
 //! equations continue from theta = 0 with the vertical velocity carried over (the normal
 //! force is continuous, so no restitution law is needed).
 //!
-//! - [`flow`]: the hybrid flow (RK4 in contact, closed form in flight, event location,
+//! - [`flow`]: the hybrid flow (adaptive DOP853 in contact, closed form in flight, event location,
 //!   the Jacobian with the saltation terms at lift-off and touchdown);
 //! - [`hybrid_attractor`]: a long integration, then Newton's method on the stroboscopic
 //!   (one shaker period) map for period-1 orbits, on its m-th iterate (m up to
@@ -28,6 +28,7 @@ use crate::model::groups::Groups;
 use crate::model::loaded::loaded_equilibrium_groups;
 use crate::model::rhs::Model;
 use crate::numerics::lu::solve_in_place;
+use crate::orbit::cost::{timed, Stage};
 use serde::Serialize;
 use std::f64::consts::TAU;
 use std::fmt;
@@ -136,6 +137,15 @@ pub enum HybridError {
         /// tau where it happened.
         tau: f64,
     },
+    /// The contact phase needed more than [`flow::MAX_EVALUATIONS_PER_PERIOD`] derivative
+    /// evaluations a period: the step size control cannot follow the motion (a stiffness
+    /// the model does not resolve).
+    TooStiff {
+        /// tau where it stopped.
+        tau: f64,
+        /// The evaluations a period allowed.
+        evaluations_per_period: usize,
+    },
     /// More than [`flow::MAX_LIFT_OFFS_PER_PERIOD`] lift-offs per period.
     Chattering {
         /// tau of the last lift-off.
@@ -202,6 +212,16 @@ impl fmt::Display for HybridError {
                 "the hybrid integration left the model's domain after {:.2} periods",
                 tau / TAU
             ),
+            HybridError::TooStiff {
+                tau,
+                evaluations_per_period,
+            } => write!(
+                f,
+                "the hybrid integration needed more than {evaluations_per_period} steps' \
+                 evaluations a period after {:.2} periods: the motion is too stiff for it to \
+                 follow",
+                tau / TAU
+            ),
             HybridError::Chattering {
                 tau,
                 lift_offs,
@@ -249,13 +269,14 @@ pub struct HybridOrbit {
     pub newton_iterations: usize,
     /// Shaker periods integrated in all (the cost).
     pub periods_integrated: usize,
-    /// The flow (groups and RK4 resolution) it belongs to.
+    /// The flow (groups and error tolerance) it belongs to.
     pub flow: HybridFlow,
 }
 
 impl HybridOrbit {
     /// The orbit over its period (one period when irregular) from `y0`, sampled at every
-    /// RK4 step in contact and as finely in flight, with every lift-off and touchdown.
+    /// contact step (at most [`flow::OBSERVED_MAX_STEP`] apart) and as finely in flight,
+    /// with every lift-off and touchdown.
     pub fn trajectory(&self) -> Result<Vec<Sample>, HybridError> {
         let mut samples = Vec::new();
         let mut push = |s: Sample| samples.push(s);
@@ -279,16 +300,15 @@ pub fn attachment_height(m: &Model, y: &State) -> f64 {
     }
 }
 
-/// The flow of `g` at its default RK4 resolution ([`flow::steps_per_period`]) and the
-/// loaded equilibrium's theta_e.
+/// The flow of `g` at its default tolerance ([`flow::DEFAULT_TOLERANCE`]) and the loaded
+/// equilibrium's theta_e.
 pub fn default_flow(g: &Groups) -> Result<(HybridFlow, f64), HybridError> {
     let m = Model::new(g);
     let eq = loaded_equilibrium_groups(g.alpha, g.epsilon).ok_or(HybridError::NoEquilibrium {
         alpha: g.alpha,
         epsilon: g.epsilon,
     })?;
-    let steps = flow::steps_per_period(&m, eq.theta_e);
-    Ok((HybridFlow::new(m, steps), eq.theta_e))
+    Ok((HybridFlow::new(m, flow::DEFAULT_TOLERANCE), eq.theta_e))
 }
 
 /// The motion the hybrid model settles into from `start` (the state at tau = 0; the
@@ -315,29 +335,28 @@ pub fn hybrid_attractor_continued(
     continued(g, start, CONTINUATION_DEPTH)
 }
 
-/// Most RK4 steps (all attempts, at each flow's resolution) that
-/// [`hybrid_attractor_continued`] spends on the continuation below the direct attempt:
-/// about 0.5 s natively. Where the continuation would cost more, the direct attempt's
-/// error stands.
-pub const MAX_CONTINUATION_RK4_STEPS: usize = 4_000_000;
+/// Most derivative evaluations of the contact phases (all attempts;
+/// [`flow::thread_evaluations`]) that [`hybrid_attractor_continued`] spends on the
+/// continuation below the direct attempt: about 0.5 s natively. Where the continuation
+/// would cost more, the direct attempt's error stands.
+pub const MAX_CONTINUATION_EVALUATIONS: usize = 1_000_000;
 
 /// [`hybrid_attractor_continued`] with `depth` halvings left.
 fn continued(g: &Groups, start: Option<State>, depth: usize) -> Result<HybridOrbit, HybridError> {
-    continued_spending(g, start, depth, MAX_CONTINUATION_RK4_STEPS).0
+    continued_spending(g, start, depth, MAX_CONTINUATION_EVALUATIONS).0
 }
 
 /// As [`hybrid_attractor_continued`], the continuation below the direct attempt bounded
-/// by `max_continuation_steps` RK4 steps instead of [`MAX_CONTINUATION_RK4_STEPS`]; also
-/// returns the RK4 steps the continuation spent (0 where the direct attempt succeeded;
-/// as [`MAX_CONTINUATION_RK4_STEPS`] counts them: a failed search at its whole
-/// transient). With `max_continuation_steps` 0 there is no continuation: the direct
-/// attempt's result stands.
+/// by `max_continuation_evaluations` derivative evaluations instead of
+/// [`MAX_CONTINUATION_EVALUATIONS`]; also returns the evaluations the continuation spent
+/// (0 where the direct attempt succeeded). With `max_continuation_evaluations` 0 there is
+/// no continuation: the direct attempt's result stands.
 pub fn hybrid_attractor_continued_within(
     g: &Groups,
     start: Option<State>,
-    max_continuation_steps: usize,
+    max_continuation_evaluations: usize,
 ) -> (Result<HybridOrbit, HybridError>, usize) {
-    continued_spending(g, start, CONTINUATION_DEPTH, max_continuation_steps)
+    continued_spending(g, start, CONTINUATION_DEPTH, max_continuation_evaluations)
 }
 
 /// [`hybrid_attractor_continued_within`] with `depth` halvings left.
@@ -345,57 +364,58 @@ fn continued_spending(
     g: &Groups,
     start: Option<State>,
     depth: usize,
-    max_continuation_steps: usize,
+    max_continuation_evaluations: usize,
 ) -> (Result<HybridOrbit, HybridError>, usize) {
     let direct = hybrid_attractor(g, start);
     let Err(error) = direct else {
         return (direct, 0);
     };
-    if max_continuation_steps == 0 {
+    if max_continuation_evaluations == 0 {
         return (Err(error), 0);
     }
-    let mut budget = max_continuation_steps;
+    let mut budget = max_continuation_evaluations;
     let found = continued_within(g, depth, &mut budget).ok_or(error);
     // A search that overdrew the budget empties it: the spending is then the whole budget.
-    (found, max_continuation_steps.saturating_sub(budget))
+    (found, max_continuation_evaluations.saturating_sub(budget))
 }
 
-/// The RK4 steps an attractor search at `flow` costs: its periods when it succeeded, the
-/// transient's when it failed (it fails on the way).
-fn attractor_cost(flow: &HybridFlow, result: &Result<HybridOrbit, HybridError>) -> usize {
-    let periods = match result {
-        Ok(o) => o.periods_integrated,
-        Err(_) => TRANSIENT_PERIODS,
-    };
-    periods.saturating_mul(flow.steps_per_period)
+/// `search` from `start` at `flow` and the derivative evaluations it cost.
+fn costing<T>(search: impl FnOnce() -> Result<T, HybridError>) -> (Result<T, HybridError>, usize) {
+    let before = flow::thread_evaluations();
+    let result = search();
+    (result, flow::thread_evaluations().saturating_sub(before))
 }
 
 /// The motion at `g` by continuation from eta / 2 ([`hybrid_attractor_continued`]'s
-/// steps), `depth` halvings left, within `budget` RK4 steps (decreased by what is spent);
-/// None when it fails or the budget runs out.
+/// steps), `depth` halvings left, within `budget` derivative evaluations (decreased by
+/// what is spent); None when it fails or the budget runs out. The steps below eta only
+/// carry the state up ([`waypoint`]); the last one, at eta, is the motion.
 fn continued_within(g: &Groups, depth: usize, budget: &mut usize) -> Option<HybridOrbit> {
     if depth == 0 {
         return None;
     }
     let half = g.with_eta(0.5 * g.eta);
     let (flow, theta_e) = default_flow(&half).ok()?;
-    let direct = attractor_of(&flow, [theta_e, 0.0, 0.0]);
-    spend(budget, attractor_cost(&flow, &direct))?;
-    let mut orbit = match direct {
-        Ok(o) => o,
-        Err(_) => continued_within(&half, depth - 1, budget)?,
+    let (direct, cost) = costing(|| waypoint(&flow, [theta_e, 0.0, 0.0]));
+    spend(budget, cost)?;
+    let mut state = match direct {
+        Ok(y) => y,
+        Err(_) => continued_within(&half, depth - 1, budget)?.y0,
     };
-    for i in 1..=CONTINUATION_STEPS {
+    for i in 1..CONTINUATION_STEPS {
         let eta = g.eta * (0.5 + 0.5 * i as f64 / CONTINUATION_STEPS as f64);
         let (flow, _) = default_flow(&g.with_eta(eta)).ok()?;
-        let next = attractor_of(&flow, orbit.y0);
-        spend(budget, attractor_cost(&flow, &next))?;
-        orbit = next.ok()?;
+        let (next, cost) = costing(|| waypoint(&flow, state));
+        spend(budget, cost)?;
+        state = next.ok()?;
     }
-    Some(orbit)
+    let (flow, _) = default_flow(g).ok()?;
+    let (motion, cost) = costing(|| attractor_of(&flow, state));
+    spend(budget, cost)?;
+    motion.ok()
 }
 
-/// Takes `cost` RK4 steps from `budget`; None (and the budget emptied) where it does not
+/// Takes `cost` evaluations from `budget`; None (and the budget emptied) where it does not
 /// cover them.
 fn spend(budget: &mut usize, cost: usize) -> Option<()> {
     let left = budget.checked_sub(cost);
@@ -420,43 +440,124 @@ struct Effort {
     periods: usize,
 }
 
-/// As [`hybrid_attractor`], with the flow given: [`TRANSIENT_PERIODS`] periods from
-/// `start`, then Newton's method for m = 1, ..., [`MAX_PERIOD_MULTIPLE`] (an m > 1 only
-/// where the integration nearly returns after m periods); the first stable orbit whose
-/// least period is m wins; otherwise the long-time mean over [`BATCHES`] x
-/// [`PERIODS_PER_BATCH`] periods.
+/// As [`hybrid_attractor`], with the flow given. A start near a periodic motion (a
+/// neighbouring point's motion, the contact model's orbit, a continuation's last step)
+/// settles within a few periods: after [`SHORT_TRANSIENT_PERIODS`] periods from `start`,
+/// where the state nearly returns after m = 1 or 2 periods, Newton's method is tried for
+/// that m, and a stable orbit of least period m found there is the motion. Otherwise the
+/// transient goes on to [`TRANSIENT_PERIODS`] periods in all, then Newton's method for
+/// m = 1, ..., [`MAX_PERIOD_MULTIPLE`] (m = 1 and 2 always, a larger m only where the
+/// integration nearly returns after m periods); the first stable orbit whose least period
+/// is m wins; otherwise the long-time mean over [`BATCHES`] x [`PERIODS_PER_BATCH`]
+/// periods.
 pub fn attractor_of(flow: &HybridFlow, start: State) -> Result<HybridOrbit, HybridError> {
-    let settled = flow.run(0.0, start, TRANSIENT_PERIODS, false, None)?.end;
-    // The strobe states of the next MAX_PERIOD_MULTIPLE periods, to pick the multiples.
+    match settle(flow, start)? {
+        Settled::Periodic(orbit) => Ok(*orbit),
+        // Irregular: batch means of the long-time mean, after the strobe periods.
+        Settled::Unsettled { last, effort } => timed(Stage::HybridLongTimeMean, || {
+            long_time_mean(flow, last, effort)
+        }),
+    }
+}
+
+/// The state a continuation in eta carries to its next step from `start` at `flow`: the
+/// stable periodic orbit's state at tau = 0 where [`attractor_of`] finds one, else the
+/// state after its transient and strobe periods (no long-time mean: the step's motion is
+/// not reported).
+fn waypoint(flow: &HybridFlow, start: State) -> Result<State, HybridError> {
+    Ok(match settle(flow, start)? {
+        Settled::Periodic(orbit) => orbit.y0,
+        Settled::Unsettled { last, .. } => last,
+    })
+}
+
+/// What [`settle`] found.
+enum Settled {
+    /// A stable periodic orbit.
+    Periodic(Box<HybridOrbit>),
+    /// None: the state after the transient and the strobe periods, and the effort spent.
+    Unsettled { last: State, effort: Effort },
+}
+
+/// [`attractor_of`] up to its long-time mean: the short transient and Newton's method,
+/// then the whole transient and Newton's method again.
+fn settle(flow: &HybridFlow, start: State) -> Result<Settled, HybridError> {
+    let early = timed(Stage::HybridTransient, || {
+        strobe_states(flow, start, SHORT_TRANSIENT_PERIODS, 2)
+    })?;
+    let mut effort = Effort {
+        newton_iterations: 0,
+        periods: SHORT_TRANSIENT_PERIODS + 2,
+    };
+    let periodic = timed(Stage::HybridNewton, || {
+        stable_periodic_orbit(flow, &early, Returns::Required, &mut effort)
+    })?;
+    if let Some(orbit) = periodic {
+        return Ok(Settled::Periodic(Box::new(orbit)));
+    }
+    let rest = TRANSIENT_PERIODS - SHORT_TRANSIENT_PERIODS - 2;
+    let strobe = timed(Stage::HybridTransient, || {
+        strobe_states(flow, early[2], rest, MAX_PERIOD_MULTIPLE)
+    })?;
+    effort.periods += rest + MAX_PERIOD_MULTIPLE;
+    let periodic = timed(Stage::HybridNewton, || {
+        stable_periodic_orbit(flow, &strobe, Returns::FirstTwoAlways, &mut effort)
+    })?;
+    Ok(match periodic {
+        Some(orbit) => Settled::Periodic(Box::new(orbit)),
+        None => Settled::Unsettled {
+            last: strobe[MAX_PERIOD_MULTIPLE],
+            effort,
+        },
+    })
+}
+
+/// Periods of the short transient of [`attractor_of`] before Newton's method is first
+/// tried.
+pub const SHORT_TRANSIENT_PERIODS: usize = 6;
+
+/// The state after `periods` periods from `start`, then the states `multiples` periods
+/// after it one period apart: `[settled, P(settled), ..., P^multiples(settled)]`.
+fn strobe_states(
+    flow: &HybridFlow,
+    start: State,
+    periods: usize,
+    multiples: usize,
+) -> Result<Vec<State>, HybridError> {
+    let settled = flow.run(0.0, start, periods, false, None)?.end;
     let mut strobe = vec![settled];
-    for _ in 0..MAX_PERIOD_MULTIPLE {
+    for _ in 0..multiples {
         let last = strobe[strobe.len() - 1];
         strobe.push(flow.run(0.0, last, 1, false, None)?.end);
     }
-    let mut effort = Effort {
-        newton_iterations: 0,
-        periods: TRANSIENT_PERIODS + MAX_PERIOD_MULTIPLE,
-    };
-    if let Some(orbit) = stable_periodic_orbit(flow, &strobe, &mut effort)? {
-        return Ok(orbit);
-    }
-    // Irregular: batch means of the long-time mean, after the strobe periods above.
-    long_time_mean(flow, strobe[MAX_PERIOD_MULTIPLE], effort)
+    Ok(strobe)
 }
 
-/// The first stable periodic orbit of least period m = 1, ..., [`MAX_PERIOD_MULTIPLE`]
-/// found by Newton's method from the settled state `strobe[0]`, where `strobe[m]` (the
-/// state m periods later) nearly returns to it (m = 1 always tried); None when there is
-/// none. Adds the Newton iterations and periods spent to `effort`.
+/// Which period multiples [`stable_periodic_orbit`] tries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Returns {
+    /// Only those after which the state nearly returns ([`RETURN_FRACTION`]).
+    Required,
+    /// m = 1 and 2 always (a period-doubled orbit converging slowly may not have returned
+    /// yet), larger m where the state nearly returns.
+    FirstTwoAlways,
+}
+
+/// The first stable periodic orbit of least period m = 1, 2, ... (up to the strobe's
+/// length) found by Newton's method from the settled state `strobe[0]`, trying the
+/// multiples that `returns` says (`strobe[m]` is the state m periods later); None when
+/// there is none. Adds the Newton iterations and periods spent to `effort`.
 fn stable_periodic_orbit(
     flow: &HybridFlow,
     strobe: &[State],
+    returns: Returns,
     effort: &mut Effort,
 ) -> Result<Option<HybridOrbit>, HybridError> {
     let settled = strobe[0];
     let size = 1.0 + inf_norm(&settled);
     for (mult, returned) in strobe.iter().enumerate().skip(1) {
-        if mult > 1 && distance(returned, &settled) > RETURN_FRACTION * size {
+        let always = returns == Returns::FirstTwoAlways && mult <= 2;
+        if !always && distance(returned, &settled) > RETURN_FRACTION * size {
             continue;
         }
         let (found, iterations, cost) = newton(flow, settled, mult);

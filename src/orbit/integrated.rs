@@ -5,7 +5,7 @@
 //! harmonics a solve allows (`SolveError::HarmonicsExhausted`): the collocation grid runs
 //! out while the orbit itself is smooth enough for a time stepper. RK4 shooting does not
 //! care about the spectrum: it is continued in eta from the loaded equilibrium on a coarse
-//! step (the hybrid flow's, [`crate::orbit::hybrid::flow::steps_per_period`]), then
+//! step ([`coarse_steps_per_period`]), then
 //! polished at [`FINE_STEPS`] steps a period. The orbit is checked by its own residual,
 //! the periodicity defect |y(2 pi) - y(0)|, and its n_min and force-balance margin come
 //! from the integration. Where the continuation at the coarse step stalls short of any
@@ -25,7 +25,6 @@ use crate::model::loaded::loaded_equilibrium_groups;
 use crate::model::rhs::Model;
 use crate::numerics::rk4;
 use crate::orbit::floquet::{eigenvalues_3x3, monodromy, Multiplier};
-use crate::orbit::hybrid::flow::steps_per_period;
 use crate::orbit::shooting::{
     shoot_with, shooting_continued_charged, PeriodJacobian, Rk4Budget, ShootingOrbit,
     ShootingStalled, MAX_SHOOTING_ITERATIONS, MIN_SHOOTING_STEP,
@@ -218,8 +217,8 @@ fn boundary_ahead(
     }
 }
 
-/// Most RK4 steps a period of the coarse continuation (the hybrid flow's resolution,
-/// capped): it only has to stay on the branch; the orbit reported is polished at
+/// Most RK4 steps a period of the coarse continuation ([`coarse_steps_per_period`]): it
+/// only has to stay on the branch; the orbit reported is polished at
 /// [`FINE_STEPS`].
 pub const MAX_COARSE_STEPS: usize = 4096;
 
@@ -345,7 +344,9 @@ const FOLD_WITHIN_STEPS: f64 = 2.0;
 /// [`ContactOrbitError::Fold`] where the family folds back; otherwise the
 /// continuation's or the polish's error (a "not converged" kind).
 pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, ContactOrbitError> {
-    contact_orbit_by_shooting_with(g, FineStage::VariationalFirst)
+    crate::orbit::cost::timed(crate::orbit::cost::Stage::ShootingFallback, || {
+        contact_orbit_by_shooting_with(g, FineStage::VariationalFirst)
+    })
 }
 
 /// How the continuation at [`FINE_STEPS`] (where the coarse one stalls short of any
@@ -384,7 +385,7 @@ pub fn contact_orbit_by_shooting_with(
             epsilon: g.epsilon,
         })?
         .theta_e;
-    let coarse_steps = steps_per_period(&m, theta_e).min(MAX_COARSE_STEPS);
+    let coarse_steps = coarse_steps_per_period(&m, theta_e);
     let mut unbounded = Rk4Budget::UNBOUNDED;
     let coarse = match continued_with_restarts(
         g,
@@ -675,4 +676,41 @@ fn det3(a: &[[f64; 3]; 3]) -> f64 {
     a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
         - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
         + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+}
+
+/// The coarse RK4 step is chosen so that h times the fastest rate of the model linearised
+/// about the loaded equilibrium and about theta = 0 is at most this (and see
+/// [`MIN_COARSE_STEPS`]).
+pub const COARSE_STEP_RATE_PRODUCT: f64 = 0.05;
+/// Fewest RK4 steps per shaker period of the coarse continuation: the rates above miss the
+/// stiffness of orbits near the singular force balance, so the floor matters.
+pub const MIN_COARSE_STEPS: usize = 2048;
+
+/// RK4 steps per period of the coarse continuation for `m`: h times the fastest rate of the model
+/// linearised about the loaded equilibrium `theta_e` and about lift-off theta = 0 (the
+/// bristle's natural frequency 1 / (sqrt(gamma) S), the friction rate lambda and the
+/// bristle's friction damping xi C² / (gamma S²)) at most [`COARSE_STEP_RATE_PRODUCT`], rounded
+/// up to a multiple of 64 within [`MIN_COARSE_STEPS`]..=[`MAX_COARSE_STEPS`].
+pub fn coarse_steps_per_period(m: &Model, theta_e: f64) -> usize {
+    let rate = [theta_e, 0.0]
+        .into_iter()
+        .flat_map(|theta| {
+            let angle = m.alpha + m.epsilon * theta;
+            let s = angle.sin() / m.sigma;
+            let c = angle.cos() / m.chi;
+            [
+                1.0 / (m.gamma.sqrt() * s),
+                m.lambda,
+                m.xi * c * c / (m.gamma * s * s),
+            ]
+        })
+        .filter(|r| r.is_finite())
+        .fold(1.0_f64, f64::max);
+    let wanted = (TAU * rate / COARSE_STEP_RATE_PRODUCT).ceil();
+    let wanted = if wanted.is_finite() {
+        wanted.min(MAX_COARSE_STEPS as f64) as usize
+    } else {
+        MAX_COARSE_STEPS
+    };
+    (wanted.div_ceil(64) * 64).clamp(MIN_COARSE_STEPS, MAX_COARSE_STEPS)
 }

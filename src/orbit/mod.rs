@@ -1,10 +1,12 @@
 //! The full model's periodic orbit: Fourier collocation with Newton's method (the solver),
-//! RK4 shooting (the independent cross-check), the solver's effort budget, and the largest
-//! shaking amplitude that keeps contact.
+//! RK4 shooting (the independent cross-check), the solver's effort budget, the largest
+//! shaking amplitude that keeps contact, the hybrid model with flight phases, and the
+//! solver's cost by stage.
 
 pub mod arclength;
 pub mod collocation;
 pub mod contact_limit;
+pub mod cost;
 pub mod effort;
 pub mod floquet;
 pub mod hybrid;

@@ -9,7 +9,7 @@ use crate::model::params::{BotParams, Drive};
 use crate::model::rhs::Model;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort, PeriodicOrbit};
 use crate::orbit::hybrid::{
-    hybrid_attractor_continued_within, HybridError, State, MAX_CONTINUATION_RK4_STEPS,
+    hybrid_attractor_continued_within, HybridError, State, MAX_CONTINUATION_EVALUATIONS,
 };
 use crate::orbit::integrated::{
     contact_orbit_by_shooting, force_balance_along, largest_bristle_angle_along, polished,
@@ -23,29 +23,36 @@ pub use crate::report::regime::{HybridReport, Regime};
 
 /// How hard the hybrid model's search for a point's motion may try: the collocation
 /// orbit allowing contact loss it starts from (its LU work) and its continuation in eta
-/// (RK4 steps; see [`hybrid_attractor_continued_within`]).
+/// (derivative evaluations; see [`hybrid_attractor_continued_within`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct HybridSearch {
     /// The LU work of the collocation orbit allowing contact loss (the first start), in
     /// the units of [`Effort::max_work`].
     start_max_work: f64,
-    /// RK4 steps of the hybrid model's continuation in eta below the direct attempt.
-    continuation_steps: usize,
+    /// Derivative evaluations of the hybrid model's continuation in eta below the direct
+    /// attempt.
+    continuation_evaluations: usize,
 }
 
 impl HybridSearch {
-    /// The page's hopping pass ([`complete_hopping`]): the reference collocation and the
-    /// hybrid model's own budget.
+    /// [`complete_hopping`] (the page's current point and hopping pass): the reference
+    /// collocation and the hybrid model's own budget.
     const FULL: HybridSearch = HybridSearch {
         start_max_work: Effort::REFERENCE.max_work,
-        continuation_steps: MAX_CONTINUATION_RK4_STEPS,
+        continuation_evaluations: MAX_CONTINUATION_EVALUATIONS,
     };
     /// A point's regime after the reference collocation and the shooting
     /// ([`complete_regime`]), bounded so that a point's failure is decided within about
     /// 1 s of CPU (docs/MODEL.md, "Effort budgets").
     const BOUNDED: HybridSearch = HybridSearch {
         start_max_work: POINT_START_MAX_WORK,
-        continuation_steps: POINT_CONTINUATION_RK4_STEPS,
+        continuation_evaluations: POINT_CONTINUATION_EVALUATIONS,
+    };
+    /// The direct attempt only (no continuation in eta): a sweep's point next to one
+    /// whose search found no motion ([`complete_sweep_regimes`]).
+    const DIRECT: HybridSearch = HybridSearch {
+        start_max_work: POINT_START_MAX_WORK,
+        continuation_evaluations: 0,
     };
 }
 
@@ -56,31 +63,31 @@ impl HybridSearch {
 /// spent 0.2-0.7 s before failing.
 pub const POINT_START_MAX_WORK: f64 = 1.0;
 
-/// The RK4 steps that [`complete_regime`] gives the hybrid model's continuation in eta
-/// from rest or from the contact model's orbit (below the direct attempt;
-/// [`MAX_CONTINUATION_RK4_STEPS`] elsewhere, and past a fold): on the coverage sample
+/// The derivative evaluations that [`complete_regime`] gives the hybrid model's
+/// continuation in eta from rest or from the contact model's orbit (below the direct attempt;
+/// [`MAX_CONTINUATION_EVALUATIONS`] elsewhere, and past a fold): on the coverage sample
 /// (docs/MODEL.md, "Effort budgets") the continuations that found a motion spent 1.12-1.26
 /// million steps (two, irregular motions, 2.38 and 2.56 million), and the 93 that spent
 /// more than 3 million all ended at a singular touchdown.
-pub const POINT_CONTINUATION_RK4_STEPS: usize = 3_000_000;
+pub const POINT_CONTINUATION_EVALUATIONS: usize = 500_000;
 
-/// The RK4 steps that [`complete_regime`] gives the hybrid model's continuation in eta
-/// from rest where RK4 shooting continued in eta named contact loss before the point (the
+/// The derivative evaluations that [`complete_regime`] gives the hybrid model's
+/// continuation in eta from rest where RK4 shooting continued in eta named contact loss before the point (the
 /// family of orbits in contact ends there, [`Integrated::ContactLost`] without an orbit):
 /// none, the direct attempt's verdict stands. On the coverage sample (docs/MODEL.md,
 /// "Effort budgets") the continuation found a motion at none of the 223 such points
 /// among all the contact-lost points costlier than 0.05 s (each ended at a singular
 /// touchdown, after 0.1-0.9 s of CPU).
-pub const PAST_CONTACT_LOSS_CONTINUATION_RK4_STEPS: usize = 0;
+pub const PAST_CONTACT_LOSS_CONTINUATION_EVALUATIONS: usize = 0;
 
-/// The RK4 steps that the hybrid model's continuation in eta gets past a fold of the
+/// The derivative evaluations that the hybrid model's continuation in eta gets past a fold of the
 /// family of orbits in contact ([`complete_not_converged`], from the family's last orbit):
 /// none, the direct attempt's verdict stands. On the 10,000-point coverage sample
 /// (docs/MODEL.md, "Effort budgets") the family folds back at 4 points: at 2 the direct
 /// attempt finds the motion (hopping; no continuation step spent), at the other 2 the
 /// continuation (4 million steps, up to about 1 s of CPU) found none and ended with the
 /// direct attempt's reason (a singular touchdown, the singular force balance).
-pub const PAST_FOLD_CONTINUATION_RK4_STEPS: usize = 0;
+pub const PAST_FOLD_CONTINUATION_EVALUATIONS: usize = 0;
 
 /// The state (theta, p, w) at tau = 0 of the collocation orbit allowing contact loss,
 /// the hybrid model's first start (docs/MODEL.md, "Hopping: the hybrid model"), its LU
@@ -108,6 +115,33 @@ pub fn complete_hopping(
     complete_hopping_within(report, bot, previous, HybridSearch::FULL)
 }
 
+/// [`complete_hopping`] without the continuation in eta (the direct attempt only): the
+/// page's hopping pass next to a point whose search found no motion.
+pub fn complete_hopping_directly(
+    report: &mut PointReport,
+    bot: &BotParams,
+    previous: Option<State>,
+) -> Option<State> {
+    complete_hopping_within(report, bot, previous, HybridSearch::DIRECT)
+}
+
+/// The hybrid model's motion of a `contact_lost` report without motion so far, tried
+/// again from a neighbouring point's motion `neighbour` (direct attempt only): the report
+/// takes it only where a motion is found. Returns its state at tau = 0.
+pub fn retry_from_neighbour(
+    report: &mut PointReport,
+    bot: &BotParams,
+    neighbour: State,
+) -> Option<State> {
+    if !without_motion(report) {
+        return None;
+    }
+    let mut retried = report.clone();
+    let state = hopping_from(&mut retried, bot, Some(neighbour), 0)?;
+    *report = retried;
+    Some(state)
+}
+
 /// [`complete_hopping`] within the bounds `search`.
 fn complete_hopping_within(
     report: &mut PointReport,
@@ -120,11 +154,11 @@ fn complete_hopping_within(
     }
     let g = Groups::new(bot, report.f_hz, report.eta);
     let start = previous.or_else(|| contact_lost_start(&g, search.start_max_work));
-    hopping_from(report, bot, start, search.continuation_steps)
+    hopping_from(report, bot, start, search.continuation_evaluations)
 }
 
 /// The hybrid model's motion of a `contact_lost` report from `start` (rest when None),
-/// its continuation in eta within `continuation_steps` RK4 steps.
+/// its continuation in eta within `continuation_evaluations` derivative evaluations.
 /// Where the hybrid model finds none, `regime_message` says why: at a singular touchdown
 /// (`HybridError::SingularTouchdown`) "singular at a touchdown". The status stays
 /// `contact_lost`, the permanent-contact model's verdict, as in the page's records and
@@ -133,11 +167,11 @@ fn hopping_from(
     report: &mut PointReport,
     bot: &BotParams,
     start: Option<State>,
-    continuation_steps: usize,
+    continuation_evaluations: usize,
 ) -> Option<State> {
     let g = Groups::new(bot, report.f_hz, report.eta);
     let scale = velocity_scale_mm_s(bot, report.f_hz);
-    match hybrid_attractor_continued_within(&g, start, continuation_steps).0 {
+    match hybrid_attractor_continued_within(&g, start, continuation_evaluations).0 {
         Ok(orbit) => {
             report.full.hybrid = HybridReport::of_hybrid_orbit(&orbit, scale);
             Some(orbit.y0)
@@ -185,7 +219,7 @@ pub fn cli_point_report(bot: &BotParams, drive: &Drive) -> Result<CliPoint, Para
 /// `curve`): a `not_converged` point gets the orbit by integration
 /// ([`complete_not_converged`]), and a `contact_lost` point (also one that the integration
 /// finds to lose contact) the hybrid model's regime ([`complete_hopping`], its search
-/// bounded by [`POINT_START_MAX_WORK`] and [`POINT_CONTINUATION_RK4_STEPS`] so that a
+/// bounded by [`POINT_START_MAX_WORK`] and [`POINT_CONTINUATION_EVALUATIONS`] so that a
 /// failure is decided within a bounded cost). Returns the
 /// hybrid motion's state at tau = 0 (for the next point of a sweep), if there is one. Past
 /// a fold of the family of orbits in contact the hybrid model starts from the family's end
@@ -195,21 +229,69 @@ pub fn complete_regime(
     bot: &BotParams,
     previous: Option<State>,
 ) -> Option<State> {
-    let search = HybridSearch::BOUNDED;
+    complete_regime_within(report, bot, previous, HybridSearch::BOUNDED)
+}
+
+/// [`complete_regime`] within the bounds `search`.
+fn complete_regime_within(
+    report: &mut PointReport,
+    bot: &BotParams,
+    previous: Option<State>,
+    search: HybridSearch,
+) -> Option<State> {
     match complete_not_converged(report, bot) {
         Some(Integrated::ContactLost(start)) => {
             let start = previous.or(start);
             // From rest past the end of the family that the shooting named: the direct
-            // attempt only ([`PAST_CONTACT_LOSS_CONTINUATION_RK4_STEPS`]).
-            let steps = match start {
-                Some(_) => search.continuation_steps,
-                None => PAST_CONTACT_LOSS_CONTINUATION_RK4_STEPS,
+            // attempt only ([`PAST_CONTACT_LOSS_CONTINUATION_EVALUATIONS`]).
+            let evaluations = match start {
+                Some(_) => search.continuation_evaluations,
+                None => PAST_CONTACT_LOSS_CONTINUATION_EVALUATIONS,
             };
-            hopping_from(report, bot, start, steps)
+            hopping_from(report, bot, start, evaluations)
         }
         Some(Integrated::InContact | Integrated::OutsideGeometry) => None,
         Some(Integrated::LeftFamily(state)) => state,
         None => complete_hopping_within(report, bot, previous, search),
+    }
+}
+
+/// Whether `report` loses contact and the hybrid model found no motion there.
+pub fn without_motion(report: &PointReport) -> bool {
+    report.full.status == FullStatus::ContactLost && report.full.hybrid.regime.is_none()
+}
+
+/// [`complete_regime`] at every row of a sweep (`rows` in order of the swept value, all of
+/// `bot`; the CLI's `curve`), the hybrid model's search continued along the sweep: each
+/// point starts from the previous point's motion where it has one. The continuation in eta
+/// runs at the first point of a run of points without motion, not again at the next ones
+/// of the run (its neighbour's search found nothing at nearly the same settings; those
+/// get the direct attempt). Then, backwards, a point without motion whose next
+/// neighbour has one is tried again from that motion (a band of motions entered from
+/// its far side, where the continuation in eta from rest does not reach it). A point
+/// without motion so costs at most one direct attempt after the run's first, and the
+/// motions found do not depend on the sweep's direction.
+pub fn complete_sweep_regimes(rows: &mut [PointReport], bot: &BotParams) {
+    let mut states: Vec<Option<State>> = Vec::with_capacity(rows.len());
+    let mut previous = None;
+    let mut searched_in_vain = false;
+    for row in rows.iter_mut() {
+        let search = if searched_in_vain {
+            HybridSearch::DIRECT
+        } else {
+            HybridSearch::BOUNDED
+        };
+        let state = complete_regime_within(row, bot, previous, search);
+        searched_in_vain = without_motion(row);
+        states.push(state);
+        previous = state;
+    }
+    for i in (0..rows.len().saturating_sub(1)).rev() {
+        if let Some(next) = states[i + 1] {
+            if let Some(state) = retry_from_neighbour(&mut rows[i], bot, next) {
+                states[i] = Some(state);
+            }
+        }
     }
 }
 
@@ -358,7 +440,7 @@ fn leave_folded_family(
         Departure::FromRest(state) => (state, "the bot's motion from rest"),
     };
     let motion =
-        hybrid_attractor_continued_within(g, Some(state), PAST_FOLD_CONTINUATION_RK4_STEPS).0;
+        hybrid_attractor_continued_within(g, Some(state), PAST_FOLD_CONTINUATION_EVALUATIONS).0;
     let in_contact = motion
         .as_ref()
         .ok()

@@ -267,9 +267,9 @@ pub fn frequency_sweep(
 }
 
 /// As [`frequency_sweep`], with the hybrid model's regime filled in at every point that
-/// loses contact (the CLI's `curve`), each started from the previous such point's motion
-/// ([`crate::report::hopping::complete_hopping`]), and the orbit by integration at every
-/// point that collocation leaves not converged
+/// loses contact (the CLI's `curve`), its search continued along the sweep
+/// ([`crate::report::hopping::complete_sweep_regimes`]), and the orbit by integration at
+/// every point that collocation leaves not converged
 /// ([`crate::report::hopping::complete_not_converged`]).
 pub fn frequency_sweep_with_hopping(
     bot: &BotParams,
@@ -277,10 +277,7 @@ pub fn frequency_sweep_with_hopping(
     frequencies: &[f64],
 ) -> Result<Vec<PointReport>, ParamError> {
     let mut rows = frequency_sweep(bot, amplitude, frequencies)?;
-    let mut previous = None;
-    for row in &mut rows {
-        previous = crate::report::hopping::complete_regime(row, bot, previous);
-    }
+    crate::report::hopping::complete_sweep_regimes(&mut rows, bot);
     Ok(rows)
 }
 

@@ -24,6 +24,7 @@ use crate::model::groups::Groups;
 use crate::model::loaded::{loaded_equilibrium_groups, loaded_first_order};
 use crate::model::rhs::Model;
 use crate::numerics::fourier::{grid, Series};
+use crate::orbit::cost::{timed, Stage};
 use serde::Serialize;
 
 mod continuation;
@@ -514,6 +515,24 @@ fn iterations_of(result: &Result<PeriodicOrbit, SolveError>) -> usize {
 /// orbit the bot settles into from rest ([`settling::settle`]), then (for efforts that
 /// allow it, and not already `mirrored`) the half-period mirror.
 fn solve_inner(
+    workspaces: &mut Workspaces,
+    g: &Groups,
+    start: Start<'_>,
+    contact: Contact,
+    effort: Effort,
+    mirrored: bool,
+) -> Result<PeriodicOrbit, SolveError> {
+    let stage = match contact {
+        Contact::Required => Stage::Collocation,
+        Contact::MayBeLost => Stage::CollocationAllowingContactLoss,
+    };
+    timed(stage, || {
+        solve_untimed(workspaces, g, start, contact, effort, mirrored)
+    })
+}
+
+/// [`solve_inner`] without its cost measured.
+fn solve_untimed(
     workspaces: &mut Workspaces,
     g: &Groups,
     start: Start<'_>,

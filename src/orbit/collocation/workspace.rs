@@ -4,6 +4,7 @@ use super::PeriodicOrbit;
 use crate::model::rhs::{Local, Model};
 use crate::numerics::fourier::{derivative_kernels, grid, Circulant, Series};
 use crate::numerics::lu::{factor_in_place, solve_factored, LuError};
+use crate::orbit::cost::{timed, Stage};
 use std::fmt;
 
 /// The state Newton works on: deviations dtheta = theta - theta_e and w at the grid points.
@@ -205,7 +206,9 @@ impl Workspace {
         self.factorisations += 1;
         let work = self.factorisation_work();
         THREAD_LU_WORK.with(|total| total.set(total.get() + work));
-        let result = factor_in_place(&mut self.jacobian, &mut self.pivots, self.size);
+        let result = timed(Stage::DenseLu, || {
+            factor_in_place(&mut self.jacobian, &mut self.pivots, self.size)
+        });
         self.factored = result.is_ok();
         result
     }
@@ -216,7 +219,9 @@ impl Workspace {
         if !self.factored {
             return None;
         }
-        solve_factored(&self.jacobian, &self.pivots, rhs, self.size).ok()
+        timed(Stage::DenseLu, || {
+            solve_factored(&self.jacobian, &self.pivots, rhs, self.size).ok()
+        })
     }
 
     /// Evaluate the residuals (and, if asked, the Jacobian) at `x`. Returns the max-norm of

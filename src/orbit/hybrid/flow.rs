@@ -1,7 +1,7 @@
-//! The hybrid flow: contact phases by fixed-step RK4 with the lift-off located on the
-//! step, flight phases in closed form with the touchdown found by a root search on the
-//! height, and the Jacobian of the whole with the jump (saltation) terms at each switch
-//! (docs/MODEL.md, "Hopping: the hybrid model").
+//! The hybrid flow: contact phases by the adaptive eighth-order DOP853 method with the
+//! lift-off located within its step, flight phases in closed form with the touchdown found
+//! by a root search on the height, and the Jacobian of the whole with the jump (saltation)
+//! terms at each switch (docs/MODEL.md, "Hopping: the hybrid model").
 //!
 //! The state is one vector (q, v, w) in both phases, continuous across the switches:
 //!
@@ -16,7 +16,9 @@
 
 use super::HybridError;
 use crate::model::rhs::Model;
+use crate::numerics::dop853;
 use crate::orbit::variational::jacobian_of_local;
+use std::cell::Cell;
 use std::f64::consts::TAU;
 
 /// The unified state's components: (q, v, w).
@@ -27,22 +29,46 @@ pub type Matrix3 = [[f64; 3]; 3];
 /// The identity matrix.
 pub const IDENTITY: Matrix3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
-/// RK4 steps are chosen so that h times the fastest rate of the model linearised about
-/// the loaded equilibrium and about theta = 0 (lift-off) is at most this (and see
-/// [`MIN_STEPS_PER_PERIOD`]).
-pub const STEP_RATE_PRODUCT: f64 = 0.05;
-/// Fewest RK4 steps per shaker period of the contact phases. The rates above miss the
-/// stiffness of fast landings (n rises steeply after a touchdown at high speed), so the
-/// floor matters: with it mean_w is within 4e-7 relative of the converged value on the
-/// reference cases of tests/hopping.rs, 1e-8 on most (512 steps gave 8e-6).
-pub const MIN_STEPS_PER_PERIOD: usize = 2048;
-/// Most RK4 steps per shaker period of the contact phases.
-pub const MAX_STEPS_PER_PERIOD: usize = 16_384;
+/// The contact phases' relative and absolute error tolerance per step (on theta, p, w and
+/// the drift x): mean_w is then within 1e-10 of the converged value on the reference cases
+/// of tests/hopping.rs (docs/MODEL.md, "Hopping: the hybrid model", tolerance study).
+pub const DEFAULT_TOLERANCE: f64 = 1e-11;
+/// The loosest and tightest tolerances a flow accepts (a flow's numbers cross from a
+/// worker: [`crate::explorer::current_hybrid`]).
+pub const TOLERANCE_RANGE: (f64, f64) = (1e-14, 1e-4);
+/// Longest contact step: a lift-off and touchdown within one step are found by the cubic
+/// Hermite interpolant's dip below theta = 0, which needs the
+/// step short against the period.
+pub const MAX_STEP: f64 = TAU / 32.0;
+/// Longest contact step when the run is observed (drawn): samples at least this dense.
+pub const OBSERVED_MAX_STEP: f64 = TAU / 512.0;
+/// Shortest contact step: below it a step is taken whatever its error estimate (the
+/// force balance's checks then decide).
+pub const MIN_STEP: f64 = 1e-12;
+/// Most derivative evaluations per shaker period before the run is called too stiff to
+/// follow (a period normally costs 300 to 3,000).
+pub const MAX_EVALUATIONS_PER_PERIOD: usize = 50_000;
 /// Most lift-offs per shaker period before the run is called chattering and stopped.
 pub const MAX_LIFT_OFFS_PER_PERIOD: usize = 64;
 /// Longest single flight, in shaker periods: the mean relative acceleration in flight is
 /// -1/gamma, so every flight ends; one this long means the state left the model's range.
 pub const MAX_FLIGHT_PERIODS: f64 = 64.0;
+
+thread_local! {
+    /// Derivative evaluations of the contact phases on this thread, all flows together.
+    static THREAD_EVALUATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Derivative evaluations of the hybrid flow's contact phases spent on this thread so far
+/// (the cost measure of the hybrid model's budgets).
+pub fn thread_evaluations() -> usize {
+    THREAD_EVALUATIONS.with(Cell::get)
+}
+
+/// Count `n` more derivative evaluations.
+fn count_evaluations(n: usize) {
+    THREAD_EVALUATIONS.with(|c| c.set(c.get().saturating_add(n)));
+}
 
 /// The phase the state is in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -95,26 +121,29 @@ pub struct Sample {
     pub n: f64,
 }
 
-/// The hybrid flow of one set of groups at a fixed RK4 resolution.
+/// The hybrid flow of one set of groups at one error tolerance.
 #[derive(Debug, Clone, Copy)]
 pub struct HybridFlow {
     /// The contact right-hand side's constants.
     pub model: Model,
-    /// RK4 steps per shaker period in contact.
-    pub steps_per_period: usize,
+    /// The contact phases' relative and absolute error tolerance per step.
+    pub tolerance: f64,
 }
 
 /// The contact state with the drift and, optionally, the 3x3 Jacobian (row by row).
 type Augmented = [f64; 13];
 
 impl HybridFlow {
-    /// The flow with `steps_per_period` RK4 steps per period (clamped to
-    /// [`MIN_STEPS_PER_PERIOD`]..=[`MAX_STEPS_PER_PERIOD`] by [`steps_per_period`]'s
-    /// callers; any positive number works here).
-    pub fn new(model: Model, steps_per_period: usize) -> Self {
+    /// The flow at `tolerance` (clamped to [`TOLERANCE_RANGE`]).
+    pub fn new(model: Model, tolerance: f64) -> Self {
+        let (tightest, loosest) = TOLERANCE_RANGE;
         HybridFlow {
             model,
-            steps_per_period: steps_per_period.max(1),
+            tolerance: if tolerance.is_nan() {
+                DEFAULT_TOLERANCE
+            } else {
+                tolerance.clamp(tightest, loosest)
+            },
         }
     }
 
@@ -142,25 +171,25 @@ impl HybridFlow {
         out
     }
 
-    /// One classical RK4 step of length `h` from `tau` (the Jacobian part only when asked).
-    fn rk4_step(&self, tau: f64, s: &Augmented, h: f64, with_jacobian: bool) -> Augmented {
-        let dim = if with_jacobian { 13 } else { 4 };
-        let axpy = |a: f64, k: &Augmented| {
-            let mut out = *s;
-            for i in 0..dim {
-                out[i] += a * k[i];
-            }
-            out
-        };
-        let k1 = self.contact_rhs(tau, s, with_jacobian);
-        let k2 = self.contact_rhs(tau + 0.5 * h, &axpy(0.5 * h, &k1), with_jacobian);
-        let k3 = self.contact_rhs(tau + 0.5 * h, &axpy(0.5 * h, &k2), with_jacobian);
-        let k4 = self.contact_rhs(tau + h, &axpy(h, &k3), with_jacobian);
-        let mut out = *s;
-        for i in 0..dim {
-            out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-        out
+    /// One DOP853 step of length `h` from `tau` (the Jacobian part only when asked), `k1`
+    /// the derivative at the start; the error is measured on (q, v, w, x).
+    fn dop_step(
+        &self,
+        tau: f64,
+        s: &Augmented,
+        k1: &Augmented,
+        h: f64,
+        with_jacobian: bool,
+    ) -> dop853::Step<13> {
+        let mut f = |t: f64, y: &Augmented| self.contact_rhs(t, y, with_jacobian);
+        count_evaluations(dop853::STAGES - 1);
+        dop853::step(&mut f, tau, s, k1, h, 4, (self.tolerance, self.tolerance))
+    }
+
+    /// The derivative at (`tau`, `s`), counted.
+    fn derivative(&self, tau: f64, s: &Augmented, with_jacobian: bool) -> Augmented {
+        count_evaluations(1);
+        self.contact_rhs(tau, s, with_jacobian)
     }
 
     /// The flight from (q, v) at `tau0` after a time `s`, in closed form:
@@ -212,9 +241,10 @@ impl HybridFlow {
     }
 
     /// Run the hybrid flow from `y0` at `tau0` over `periods` shaker periods. The
-    /// Jacobian is propagated when `with_jacobian`; `observe` gets the state at every RK4
-    /// grid point and switch (for drawing). Errors: a singular force balance or a
-    /// non-finite state in contact, chattering, an endless flight.
+    /// Jacobian is propagated when `with_jacobian`; `observe` gets the state at every contact
+    /// step's end and switch (for drawing; the steps then at most [`OBSERVED_MAX_STEP`]).
+    /// Errors: a singular force balance or a non-finite state in contact, a motion too
+    /// stiff to follow, chattering, an endless flight.
     pub fn run(
         &self,
         tau0: f64,
@@ -233,10 +263,11 @@ impl HybridFlow {
         Ok(motion.finish())
     }
 
-    /// The length se in (0, hi] of the RK4 step from `s` at `tau` that ends on theta = 0,
-    /// by the Illinois variant of regula falsi (theta > 0 at 0, < 0 at `hi`).
-    fn locate_lift_off(&self, tau: f64, s: &Augmented, hi: f64) -> f64 {
-        let theta_at = |len: f64| self.rk4_step(tau, s, len, false)[0];
+    /// The length se in (0, hi] of the DOP853 step from `s` at `tau` (derivative `k1`)
+    /// that ends on theta = 0, by the Illinois variant of regula falsi (theta > 0 at 0, < 0
+    /// at `hi`).
+    fn locate_lift_off(&self, tau: f64, s: &Augmented, k1: &Augmented, hi: f64) -> f64 {
+        let theta_at = |len: f64| self.dop_step(tau, s, k1, len, false).end[0];
         let (mut a, mut fa) = (0.0, s[0]);
         let (mut b, mut fb) = (hi, theta_at(hi));
         if !(fb < 0.0) {
@@ -277,9 +308,9 @@ impl HybridFlow {
     }
 }
 
-/// A run of the hybrid flow in progress: the contact phases step by step on the RK4 grid
-/// (tau0 + k h) up to each lift-off, the flights whole up to each touchdown, the state
-/// (with the drift and the Jacobian) carried across the switches.
+/// A run of the hybrid flow in progress: the contact phases step by adaptive step up to
+/// each lift-off, the flights whole up to each touchdown, the state (with the drift and the
+/// Jacobian) carried across the switches.
 struct Motion<'f, 'o> {
     /// The flow being run.
     flow: &'f HybridFlow,
@@ -287,12 +318,17 @@ struct Motion<'f, 'o> {
     with_jacobian: bool,
     /// Where the samples go, when drawing.
     observe: Option<&'o mut dyn FnMut(Sample)>,
-    /// The start of the run.
-    tau0: f64,
-    /// The RK4 step of the contact phases.
+    /// The next contact step's length (the controller's proposal).
     h: f64,
-    /// RK4 grid steps in the whole run.
-    total_steps: usize,
+    /// The longest contact step.
+    max_step: f64,
+    /// Whether the last contact step tried was rejected.
+    rejected: bool,
+    /// The derivative at the current state, when known (the last step's end).
+    k1: Option<Augmented>,
+    /// Derivative evaluations of this run, and the most it may spend.
+    evaluations: usize,
+    max_evaluations: usize,
     /// The end of the run.
     tau_end: f64,
     /// Shaker periods of the run.
@@ -305,18 +341,20 @@ struct Motion<'f, 'o> {
     phase: Phase,
     /// The current time.
     tau: f64,
-    /// The index of the RK4 grid point the contact phase last reached (or, after a
-    /// touchdown, the one before it).
-    k: usize,
     /// Time in flight so far.
     flight_time: f64,
     /// Lift-offs so far.
     lift_offs: usize,
-    /// The smallest normal force met in contact so far.
+    /// The smallest normal force met at the contact steps' ends so far.
     n_min: f64,
-    /// The largest theta at a contact step's end so far.
+    /// The largest theta in contact so far (at the steps' ends and their interpolants'
+    /// maxima).
     theta_max: f64,
 }
+
+/// The first contact step's length, and the one after a touchdown (the controller adapts
+/// it within a few steps).
+const FIRST_STEP: f64 = TAU / 1024.0;
 
 impl<'f, 'o> Motion<'f, 'o> {
     /// The run from `y0` at `tau0` (the Jacobian the identity), its first sample emitted.
@@ -334,20 +372,27 @@ impl<'f, 'o> Motion<'f, 'o> {
             s[4 + 4 * i] = 1.0;
         }
         let phase = phase_of(&y0);
+        let max_step = if observe.is_some() {
+            OBSERVED_MAX_STEP
+        } else {
+            MAX_STEP
+        };
         let mut motion = Motion {
             flow,
             with_jacobian,
             observe,
-            tau0,
-            h: TAU / flow.steps_per_period as f64,
-            total_steps: flow.steps_per_period * periods,
+            h: FIRST_STEP,
+            max_step,
+            rejected: false,
+            k1: None,
+            evaluations: 0,
+            max_evaluations: MAX_EVALUATIONS_PER_PERIOD.saturating_mul(periods.max(1)),
             tau_end: tau0 + TAU * periods as f64,
             periods,
             max_lift_offs: MAX_LIFT_OFFS_PER_PERIOD * periods.max(1),
             s,
             phase,
             tau: tau0,
-            k: 0,
             flight_time: 0.0,
             lift_offs: 0,
             n_min: f64::INFINITY,
@@ -360,15 +405,6 @@ impl<'f, 'o> Motion<'f, 'o> {
         };
         motion.emit_here(n);
         motion
-    }
-
-    /// The time of RK4 grid point `k` (the run's end from the last one on).
-    fn grid(&self, k: usize) -> f64 {
-        if k >= self.total_steps {
-            self.tau_end
-        } else {
-            self.tau0 + self.h * k as f64
-        }
     }
 
     /// The unified state (q, v, w).
@@ -400,30 +436,65 @@ impl<'f, 'o> Motion<'f, 'o> {
         }
     }
 
-    /// One RK4 step of the contact phase to the next grid point, or up to the lift-off
-    /// where theta turns negative within it.
+    /// One accepted DOP853 step of the contact phase (rejected trials repeated shorter),
+    /// ending at the run's end or, where theta turns negative within it, at the lift-off.
     fn contact_step(&mut self) -> Result<(), HybridError> {
-        let t_next = self.grid(self.k + 1);
-        let step = t_next - self.tau;
-        if !(step > 0.0) {
-            self.k += 1;
-            return Ok(());
-        }
-        let full = self
-            .flow
-            .rk4_step(self.tau, &self.s, step, self.with_jacobian);
-        match lift_off_bracket(&self.s, &full, step) {
-            None => self.stay_in_contact(full, t_next),
-            Some(hi) => self.lift_off(hi),
+        let remaining = self.tau_end - self.tau;
+        let k1 = match self.k1 {
+            Some(k) => k,
+            None => self.flow.derivative(self.tau, &self.s, self.with_jacobian),
+        };
+        loop {
+            if self.evaluations > self.max_evaluations {
+                return Err(HybridError::TooStiff {
+                    tau: self.tau,
+                    evaluations_per_period: MAX_EVALUATIONS_PER_PERIOD,
+                });
+            }
+            let to_end = self.h.min(self.max_step) >= remaining;
+            let step = if to_end {
+                remaining
+            } else {
+                self.h.min(self.max_step)
+            };
+            let trial = self
+                .flow
+                .dop_step(self.tau, &self.s, &k1, step, self.with_jacobian);
+            self.evaluations += dop853::STAGES - 1;
+            let acceptable = trial.error <= 1.0;
+            if !acceptable && step > MIN_STEP {
+                self.h = dop853::next_step_length(step, trial.error, true).max(MIN_STEP);
+                self.rejected = true;
+                continue;
+            }
+            self.h = dop853::next_step_length(step, trial.error, self.rejected).max(MIN_STEP);
+            self.rejected = false;
+            let end = trial.end;
+            let k_end = self
+                .flow
+                .derivative(self.tau + step, &end, self.with_jacobian);
+            self.evaluations += 1;
+            return match lift_off_bracket(&self.s, &end, step) {
+                None => {
+                    self.theta_max = self.theta_max.max(hermite_maximum(&self.s, &end, step));
+                    let t_next = if to_end {
+                        self.tau_end
+                    } else {
+                        self.tau + step
+                    };
+                    self.k1 = Some(k_end);
+                    self.stay_in_contact(end, t_next)
+                }
+                Some(hi) => self.lift_off(&k1, hi),
+            };
         }
     }
 
-    /// Accept the contact step to `end` at grid time `t_next`, checking that the state is
-    /// finite and the force balance regular.
+    /// Accept the contact step to `end` at time `t_next`, checking that the state is finite
+    /// and the force balance regular.
     fn stay_in_contact(&mut self, end: Augmented, t_next: f64) -> Result<(), HybridError> {
         self.s = end;
         self.tau = t_next;
-        self.k += 1;
         let s = &self.s;
         let l = self.flow.model.local(s[0], s[1], s[2]);
         if !s[..4].iter().all(|x| x.is_finite()) {
@@ -451,12 +522,14 @@ impl<'f, 'o> Motion<'f, 'o> {
 
     /// The lift-off within (0, `hi`] of the current step: the step to theta = 0, the
     /// saltation, and the switch to flight.
-    fn lift_off(&mut self, hi: f64) -> Result<(), HybridError> {
-        let se = self.flow.locate_lift_off(self.tau, &self.s, hi);
+    fn lift_off(&mut self, k1: &Augmented, hi: f64) -> Result<(), HybridError> {
+        let se = self.flow.locate_lift_off(self.tau, &self.s, k1, hi);
         self.s = self
             .flow
-            .rk4_step(self.tau, &self.s, se, self.with_jacobian);
+            .dop_step(self.tau, &self.s, k1, se, self.with_jacobian)
+            .end;
         self.s[0] = 0.0;
+        self.k1 = None;
         self.tau += se;
         self.n_min = self.n_min.min(0.0);
         self.lift_offs += 1;
@@ -513,10 +586,10 @@ impl<'f, 'o> Motion<'f, 'o> {
         Ok(())
     }
 
-    /// Samples of the flight from (`q0`, `v0`) over `span`, on the RK4 grid's spacing,
+    /// Samples of the flight from (`q0`, `v0`) over `span`, [`OBSERVED_MAX_STEP`] apart,
     /// for drawing.
     fn emit_flight_samples(&mut self, q0: f64, v0: f64, span: f64) {
-        let pieces = (span / self.h).ceil().max(1.0) as usize;
+        let pieces = (span / OBSERVED_MAX_STEP).ceil().max(1.0) as usize;
         for i in 1..pieces {
             let t = span * i as f64 / pieces as f64;
             let (q, v) = self.flow.flight(self.tau, q0, v0, t);
@@ -546,8 +619,8 @@ impl<'f, 'o> Motion<'f, 'o> {
         })
     }
 
-    /// The touchdown at the current time: the saltation, the switch to contact and the
-    /// way back onto the RK4 grid. A landing whose force balance is singular at once
+    /// The touchdown at the current time: the saltation and the switch to contact, the
+    /// next contact step short again. A landing whose force balance is singular at once
     /// (den = S - xi u C <= 0 at theta = 0 with the landing's velocity) is
     /// [`HybridError::SingularTouchdown`].
     fn touchdown(&mut self) -> Result<(), HybridError> {
@@ -569,9 +642,8 @@ impl<'f, 'o> Motion<'f, 'o> {
             self.saltation(jump);
         }
         self.phase = Phase::Contact;
-        // Back onto the RK4 grid: the next step ends at the next grid point.
-        self.k =
-            (((self.tau - self.tau0) / self.h).floor().max(0.0) as usize).min(self.total_steps);
+        self.k1 = None;
+        self.h = self.h.min(FIRST_STEP);
         self.emit_here(0.0);
         Ok(())
     }
@@ -617,41 +689,31 @@ fn lift_off_bracket(a: &Augmented, b: &Augmented, step: f64) -> Option<f64> {
     const PROBES: usize = 8;
     (1..PROBES).find_map(|i| {
         let t = i as f64 / PROBES as f64;
-        let (h00, h10) = (
-            (1.0 + 2.0 * t) * (1.0 - t) * (1.0 - t),
-            t * (1.0 - t) * (1.0 - t),
-        );
-        let (h01, h11) = (t * t * (3.0 - 2.0 * t), t * t * (t - 1.0));
-        let theta = h00 * a[0] + h10 * step * a[1] + h01 * b[0] + h11 * step * b[1];
-        (theta < 0.0).then_some(t * step)
+        (hermite_theta(a, b, step, t) < 0.0).then_some(t * step)
     })
 }
 
-/// RK4 steps per period for the hybrid flow of `m`: h times the fastest rate of the model
-/// linearised about the loaded equilibrium `theta_e` and about lift-off theta = 0 (the
-/// bristle's natural frequency 1 / (sqrt(gamma) S), the friction rate lambda and the
-/// bristle's friction damping xi C² / (gamma S²)) at most [`STEP_RATE_PRODUCT`], rounded
-/// up to a multiple of 64 within [`MIN_STEPS_PER_PERIOD`]..=[`MAX_STEPS_PER_PERIOD`].
-pub fn steps_per_period(m: &Model, theta_e: f64) -> usize {
-    let rate = [theta_e, 0.0]
-        .into_iter()
-        .flat_map(|theta| {
-            let angle = m.alpha + m.epsilon * theta;
-            let s = angle.sin() / m.sigma;
-            let c = angle.cos() / m.chi;
-            [
-                1.0 / (m.gamma.sqrt() * s),
-                m.lambda,
-                m.xi * c * c / (m.gamma * s * s),
-            ]
-        })
-        .filter(|r| r.is_finite())
-        .fold(1.0_f64, f64::max);
-    let wanted = (TAU * rate / STEP_RATE_PRODUCT).ceil();
-    let wanted = if wanted.is_finite() {
-        wanted.min(MAX_STEPS_PER_PERIOD as f64) as usize
-    } else {
-        MAX_STEPS_PER_PERIOD
-    };
-    (wanted.div_ceil(64) * 64).clamp(MIN_STEPS_PER_PERIOD, MAX_STEPS_PER_PERIOD)
+/// The largest theta on the step from `a` to `b` (length `step`): the larger end, or the
+/// cubic Hermite interpolant's maximum through theta and p at both ends where p turns
+/// from positive to negative within the step (probed at eight points).
+fn hermite_maximum(a: &Augmented, b: &Augmented, step: f64) -> f64 {
+    let ends = a[0].max(b[0]);
+    if !(a[1] > 0.0 && b[1] < 0.0) {
+        return ends;
+    }
+    const PROBES: usize = 8;
+    (1..PROBES).fold(ends, |m, i| {
+        m.max(hermite_theta(a, b, step, i as f64 / PROBES as f64))
+    })
+}
+
+/// The cubic Hermite interpolant through theta and p = dtheta/dtau at both ends of a step
+/// from `a` to `b` of length `step`, at the fraction `t` of the step.
+fn hermite_theta(a: &Augmented, b: &Augmented, step: f64, t: f64) -> f64 {
+    let (h00, h10) = (
+        (1.0 + 2.0 * t) * (1.0 - t) * (1.0 - t),
+        t * (1.0 - t) * (1.0 - t),
+    );
+    let (h01, h11) = (t * t * (3.0 - 2.0 * t), t * t * (t - 1.0));
+    h00 * a[0] + h10 * step * a[1] + h01 * b[0] + h11 * step * b[1]
 }
