@@ -358,3 +358,52 @@ fn curve_csv_appends_the_regime_columns() {
         assert!(w.is_finite());
     }
 }
+
+/// `point --all-orbits` lists the hybrid model's coexisting stable motions as it lists
+/// orbits in contact: for the mu = 1 s/m bot at 10 Hz and eta 0.5 the point's own motion
+/// (mean_w 0.043) and a second period-1 orbit, the SciPy reference's (mean_w to
+/// [`MEAN_W_TOLERANCE`], its flight fraction and Floquet multiplier as in the reference
+/// test); at 15 Hz and eta 1.5 the period-2 orbit once, not once per phase.
+#[test]
+fn all_orbits_lists_the_coexisting_hopping_motions() {
+    let cases: Value = serde_json::from_str(SCIPY).unwrap();
+    let hopping = |args: &[&str]| -> Vec<Value> {
+        let mut full = vec!["point", "--mu", "1", "--all-orbits"];
+        full.extend_from_slice(args);
+        let json: Value = serde_json::from_str(&cli(&full)).unwrap();
+        (json["orbits"].as_array().unwrap().iter())
+            .filter(|o| o["regime"] == "hopping")
+            .cloned()
+            .collect()
+    };
+    let two = hopping(&["--freq-hz", "10", "--eta", "0.5"]);
+    assert_eq!(two.len(), 2, "{two:?}");
+    assert!(two
+        .iter()
+        .all(|o| o["stable"] == true && o["period_multiple"] == 1));
+    let reference = &cases["mu1_10hz_eta05"];
+    let want_w = reference["mean_w"].as_f64().unwrap();
+    let near = |o: &&Value| {
+        (o["mean_w"].as_f64().unwrap() - want_w).abs() < MEAN_W_TOLERANCE * want_w.abs()
+    };
+    let found = two.iter().find(near).expect("the reference's orbit");
+    let want_ff = reference["flight_fraction"].as_f64().unwrap();
+    assert!(
+        (found["flight_fraction"].as_f64().unwrap() - want_ff).abs() < FLIGHT_FRACTION_TOLERANCE
+    );
+    let other = two.iter().find(|o| !near(o)).expect("a second motion");
+    assert!(
+        (other["mean_w"].as_f64().unwrap() - want_w).abs() > 0.01,
+        "{other}"
+    );
+
+    let period_two = hopping(&["--freq-hz", "15", "--eta", "1.5"]);
+    assert_eq!(period_two.len(), 1, "{period_two:?}");
+    let want_w = cases["mu1_15hz_eta15_period2"]["mean_w"].as_f64().unwrap();
+    let w = period_two[0]["mean_w"].as_f64().unwrap();
+    assert_eq!(period_two[0]["period_multiple"], 2);
+    assert!(
+        (w - want_w).abs() < MEAN_W_TOLERANCE * want_w.abs(),
+        "{w} vs {want_w}"
+    );
+}

@@ -10,9 +10,10 @@ use bristlebot::jobs::map::{cli_base, solve_map, MapSpec};
 use bristlebot::jobs::{axis_csv, axis_points};
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::PeriodicOrbit;
+use bristlebot::orbit::hybrid::State;
 use bristlebot::orbit::shooting::periodic_orbit_shooting;
 use bristlebot::report::hopping::cli_point_report;
-use bristlebot::report::orbits::all_orbits;
+use bristlebot::report::orbits::all_motions;
 use bristlebot::report::point::{FrictionLaw, PointReport, CSV_HEADER};
 use bristlebot::report::sweep::frequency_sweep_with_hopping;
 use bristlebot::{Amplitude, BotParams, Drive};
@@ -36,8 +37,13 @@ fn orbit_json(orbit: &PeriodicOrbit) -> Value {
 }
 
 /// `point --all-orbits`: every orbit in contact at the point, or `{"error": ...}`.
-fn orbits_json(bot: &BotParams, drive: &Drive, known: Option<&PeriodicOrbit>) -> Value {
-    match all_orbits(bot, drive, known) {
+fn orbits_json(
+    bot: &BotParams,
+    drive: &Drive,
+    known: Option<&PeriodicOrbit>,
+    motion: Option<State>,
+) -> Value {
+    match all_motions(bot, drive, known, motion) {
         Ok(all) => serde_json::to_value(&all.orbits).unwrap_or(Value::Null),
         Err(e) => json!({ "error": e.to_string() }),
     }
@@ -74,8 +80,8 @@ fn main() -> ExitCode {
             all_orbits,
         } => {
             let drive = Drive { freq_hz, amplitude };
-            let (report, solved) = match cli_point_report(&bot, &drive) {
-                Ok(point) => (point.report, point.solved),
+            let (report, solved, motion) = match cli_point_report(&bot, &drive) {
+                Ok(point) => (point.report, point.solved, point.hybrid_start),
                 Err(e) => return fail(&e.to_string()),
             };
             let mut value = match serde_json::to_value(&report) {
@@ -103,7 +109,7 @@ fn main() -> ExitCode {
                 };
             }
             if all_orbits {
-                value["orbits"] = orbits_json(&bot, &drive, solved.as_ref());
+                value["orbits"] = orbits_json(&bot, &drive, solved.as_ref(), motion);
             }
             if check {
                 let g = Groups::new(&bot, freq_hz, report.eta);

@@ -99,7 +99,7 @@ pub fn help() -> String {
          \x20 {:<17} point only: also solve by RK4 shooting and report it under \"check\"\n\
          \x20 {:<17} point only: include the orbit samples (tau, theta, p, w, n) under \"orbit\"\n\
          \x20 {:<17} point only: also find the largest eta (and A) that keeps contact at this f\n\
-         \x20 {:<17} point only: list every orbit in contact at this f under \"orbits\" (mean_w, n_min, regime, stable, floquet_max)\n\
+         \x20 {:<17} point only: list every orbit in contact and every stable hopping motion at this f under \"orbits\" (mean_w, n_min, regime, period_multiple, flight_fraction, stable, floquet_max)\n\
          \x20 {:<17} design only: the target first crossing of the full model [Hz]; {} to {}\n\
          \x20 {:<17} design only: the parameter to set (stiffness-mnm, alpha-deg, length-mm, mass-g)\n\
          \n\

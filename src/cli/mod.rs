@@ -41,8 +41,9 @@ pub enum Command {
         orbit: bool,
         /// Also compute the largest eta that keeps contact at this frequency.
         contact_limit: bool,
-        /// Also list every orbit in contact at this frequency with its stability
-        /// (`--all-orbits`, [`crate::report::orbits::all_orbits`]).
+        /// Also list every orbit in contact and every stable hopping motion at this
+        /// frequency with its stability
+        /// (`--all-orbits`, [`crate::report::orbits::all_motions`]).
         all_orbits: bool,
     },
     /// A frequency sweep, as CSV.

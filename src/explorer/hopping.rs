@@ -351,9 +351,10 @@ impl HoppingPass {
         }
     }
 
-    /// Points of the pass not solved yet (and retries queued).
+    /// Points of the pass not solved yet (the points queued to be tried again from a
+    /// neighbour's motion are solved already: they may still give records, after these).
     pub fn remaining(&self) -> usize {
-        self.order.len() - self.next + self.retries.len()
+        self.order.len() - self.next
     }
 
     /// The neighbours of point `k` in the same run of consecutive positions (left, right).

@@ -17,12 +17,20 @@ pub const TAIL_TOLERANCE: f64 = 1e-10;
 pub const INTERACTIVE_TAIL_TOLERANCE: f64 = 1e-8;
 
 /// The reference solve's budget of LU work, in factorisations of the largest grid's
-/// Newton matrix: about 0.6 s natively. An orbit that converges on the largest grids from
-/// scratch spends 2 to 4 of them; past this the orbit is looked for by integration
-/// instead (`orbit::integrated`), which costs 0.1-0.5 s where collocation runs out of
-/// harmonics. A Newton solve begun within it ends at most
+/// Newton matrix: about 0.1 s natively. An orbit that needs the largest grids is sharp
+/// (near the singular force balance or contact loss): past this budget it is looked for by
+/// integration instead (`orbit::integrated`), which costs 0.03-0.1 s there and whose cost
+/// follows the orbit rather than the harmonic count (with 6 factorisations, a 256-point
+/// curve of such a bot took twice as long for the same verdicts and mean_w to 1e-11). A Newton solve begun within it ends at most
 /// [`crate::orbit::collocation::OVERSHOOT_WORK`] past it.
-pub const REFERENCE_MAX_WORK: f64 = 6.0;
+pub const REFERENCE_MAX_WORK: f64 = 1.0;
+
+/// The LU work (in the units of [`Effort::max_work`]) of a sweep's point right after one
+/// that collocation left not converged: its neighbour's orbit needed more than the
+/// budget, so this one most likely does too and goes to the fallback by integration
+/// (`orbit::integrated`), which decides it for a tenth of the cost; an ordinary orbit
+/// still converges within it from the sweep's prediction.
+pub const AFTER_NOT_CONVERGED_MAX_WORK: f64 = 0.1;
 
 /// How hard the solver may try: the spectral tail to reach, the most harmonics, and the
 /// most Newton iterations over all levels and continuation steps of one solve.
@@ -48,6 +56,20 @@ pub struct Effort {
 }
 
 impl Effort {
+    /// This effort at a sweep's point right after one left not converged: the LU work at
+    /// most [`AFTER_NOT_CONVERGED_MAX_WORK`] (an unbounded effort, the page's, stays so:
+    /// its not-converged points are solved again in a worker).
+    pub fn after_not_converged(self) -> Effort {
+        if self.max_work.is_finite() {
+            Effort {
+                max_work: self.max_work.min(AFTER_NOT_CONVERGED_MAX_WORK),
+                ..self
+            }
+        } else {
+            self
+        }
+    }
+
     /// CLI and tests: reference accuracy, up to 256 harmonics, practically unbounded.
     pub const REFERENCE: Effort = Effort {
         tail: TAIL_TOLERANCE,

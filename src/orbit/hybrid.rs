@@ -483,7 +483,7 @@ enum Settled {
 /// then the whole transient and Newton's method again.
 fn settle(flow: &HybridFlow, start: State) -> Result<Settled, HybridError> {
     let early = timed(Stage::HybridTransient, || {
-        strobe_states(flow, start, SHORT_TRANSIENT_PERIODS, 2)
+        strobe_states(&flow.for_transients(), start, SHORT_TRANSIENT_PERIODS, 2)
     })?;
     let mut effort = Effort {
         newton_iterations: 0,
@@ -497,7 +497,7 @@ fn settle(flow: &HybridFlow, start: State) -> Result<Settled, HybridError> {
     }
     let rest = TRANSIENT_PERIODS - SHORT_TRANSIENT_PERIODS - 2;
     let strobe = timed(Stage::HybridTransient, || {
-        strobe_states(flow, early[2], rest, MAX_PERIOD_MULTIPLE)
+        strobe_states(&flow.for_transients(), early[2], rest, MAX_PERIOD_MULTIPLE)
     })?;
     effort.periods += rest + MAX_PERIOD_MULTIPLE;
     let periodic = timed(Stage::HybridNewton, || {
@@ -632,8 +632,9 @@ fn long_time_mean(
 ) -> Result<HybridOrbit, HybridError> {
     let mut means = Vec::with_capacity(BATCHES);
     let (mut flight_time, mut lift_offs) = (0.0, 0usize);
+    let transients = flow.for_transients();
     for _ in 0..BATCHES {
-        let run = flow.run(0.0, y, PERIODS_PER_BATCH, false, None)?;
+        let run = transients.run(0.0, y, PERIODS_PER_BATCH, false, None)?;
         within_geometry(flow, run.theta_max)?;
         means.push(run.drift / (TAU * PERIODS_PER_BATCH as f64));
         flight_time += run.flight_time;

@@ -48,10 +48,11 @@ impl HybridSearch {
         start_max_work: POINT_START_MAX_WORK,
         continuation_evaluations: POINT_CONTINUATION_EVALUATIONS,
     };
-    /// The direct attempt only (no continuation in eta): a sweep's point next to one
-    /// whose search found no motion ([`complete_sweep_regimes`]).
+    /// The direct attempt only (no continuation in eta), its start found within a tenth of
+    /// the LU work: a sweep's point next to one whose search found no motion
+    /// ([`complete_sweep_regimes`]).
     const DIRECT: HybridSearch = HybridSearch {
-        start_max_work: POINT_START_MAX_WORK,
+        start_max_work: 0.1 * POINT_START_MAX_WORK,
         continuation_evaluations: 0,
     };
 }

@@ -9,6 +9,11 @@
 //! orbit whose bristle angle alpha + phi reaches 90 deg is outside the model's geometry
 //! (the body would reach the shaker; docs/MODEL.md, "Geometric validity") and is not
 //! listed.
+//!
+//! [`all_motions`] adds the hybrid model's stable periodic motions with flight phases
+//! (hopping): found from rest, from the point's own motion, and continued along f from both
+//! ends of the same window (each start the previous frequency's motion), so that motions
+//! which coexist at the point, each reached from one side, are all listed.
 
 use crate::error::ParamError;
 use crate::model::groups::{velocity_scale_mm_s, Groups};
@@ -17,6 +22,9 @@ use crate::model::rhs::Model;
 use crate::orbit::arclength::continue_branch;
 use crate::orbit::collocation::PeriodicOrbit;
 use crate::orbit::floquet::floquet;
+use crate::orbit::hybrid::{
+    hybrid_attractor, hybrid_attractor_continued, HybridOrbit, Regime, State,
+};
 use crate::orbit::integrated::{largest_bristle_angle_along, FINE_STEPS};
 use crate::report::point::reaches_shaker;
 use serde::Serialize;
@@ -30,13 +38,19 @@ pub const WINDOW_FACTOR: f64 = 1.5;
 /// points of the one-period map; the solvers agree to 1e-9 or better).
 const SAME_ORBIT: f64 = 1e-6;
 
-/// Which regime an orbit is in. Serialised as `contact`.
+/// Which regime an orbit is in. Serialised as `contact` or `hopping`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum OrbitRegime {
     /// The bristles stay on the shaker over the whole period (n > 0).
     Contact,
+    /// The hybrid model's periodic motion with flight phases.
+    Hopping,
 }
+
+/// Frequencies of each continuation of the hybrid model's motions along f from an end of
+/// the window to the point ([`all_motions`]).
+pub const MOTION_CONTINUATION_STEPS: usize = 16;
 
 /// One periodic orbit in contact at the point.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -47,8 +61,12 @@ pub struct CoexistingOrbit {
     pub mean_velocity_mm_s: f64,
     /// Smallest normal force n = N / (M g) over the period.
     pub n_min: f64,
-    /// Its regime (always contact here).
+    /// Its regime.
     pub regime: OrbitRegime,
+    /// Its period in shaker periods (1 for an orbit in contact).
+    pub period_multiple: usize,
+    /// The fraction of the time in flight (0 in contact).
+    pub flight_fraction: f64,
     /// Whether it is linearly stable (every Floquet multiplier inside the unit circle).
     pub stable: bool,
     /// The largest |Floquet multiplier|: above 1 the orbit is unstable.
@@ -68,6 +86,30 @@ pub struct AllOrbits {
 }
 
 impl AllOrbits {
+    /// Add the hybrid model's motion `orbit` (its `entry`) unless the same motion is
+    /// listed: an entry of the same period whose state is one of this motion's strobe
+    /// states (its state after 0, ..., m - 1 periods).
+    fn add_motion(&mut self, orbit: &HybridOrbit, entry: CoexistingOrbit) {
+        let mut strobe = vec![orbit.y0];
+        for _ in 1..entry.period_multiple {
+            let Some(&last) = strobe.last() else { break };
+            match orbit.flow.run(0.0, last, 1, false, None) {
+                Ok(run) => strobe.push(run.end),
+                Err(_) => return,
+            }
+        }
+        let same = |o: &CoexistingOrbit| {
+            o.regime == OrbitRegime::Hopping
+                && o.period_multiple == entry.period_multiple
+                && strobe.iter().any(|y| {
+                    (0..3).all(|i| (o.state[i] - y[i]).abs() <= SAME_ORBIT * (1.0 + y[i].abs()))
+                })
+        };
+        if !self.orbits.iter().any(same) {
+            self.orbits.push(entry);
+        }
+    }
+
     /// How many of the orbits are stable.
     pub fn stable_count(&self) -> usize {
         self.orbits.iter().filter(|o| o.stable).count()
@@ -84,6 +126,72 @@ impl AllOrbits {
             self.orbits.push(orbit);
         }
     }
+}
+
+/// Every orbit in contact at `drive` ([`all_orbits`]) and every stable periodic motion of
+/// the hybrid model with flight phases found there (see the module's description; `motion`
+/// the point's own, its state at tau = 0), by increasing `mean_w`. A motion is listed once
+/// whatever its phase: the states of a period-m motion at its m strobe times are one motion.
+pub fn all_motions(
+    bot: &BotParams,
+    drive: &Drive,
+    known: Option<&PeriodicOrbit>,
+    motion: Option<State>,
+) -> Result<AllOrbits, ParamError> {
+    let mut all = all_orbits(bot, drive, known)?;
+    let eta = drive.eta(bot)?;
+    let f_hz = drive.freq_hz;
+    let g = Groups::new(bot, f_hz, eta);
+    let scale = velocity_scale_mm_s(bot, f_hz);
+    let mut found: Vec<HybridOrbit> = Vec::new();
+    found.extend(hybrid_attractor_continued(&g, None).ok());
+    if let Some(start) = motion {
+        found.extend(hybrid_attractor(&g, Some(start)).ok());
+    }
+    let low = (f_hz / WINDOW_FACTOR).max(FREQUENCY.min);
+    let high = (f_hz * WINDOW_FACTOR).min(FREQUENCY.max);
+    for from in [low, high] {
+        let mut state = None;
+        let mut last = None;
+        for i in 0..=MOTION_CONTINUATION_STEPS {
+            let f = from + (f_hz - from) * i as f64 / MOTION_CONTINUATION_STEPS as f64;
+            let at = Drive {
+                freq_hz: f,
+                ..*drive
+            };
+            let Ok(eta_f) = at.eta(bot) else {
+                break;
+            };
+            last = hybrid_attractor(&Groups::new(bot, f, eta_f), state).ok();
+            state = last.as_ref().map(|o| o.y0);
+        }
+        found.extend(last);
+    }
+    for orbit in found {
+        if let Some(entry) = motion_entry(&orbit, scale) {
+            all.add_motion(&orbit, entry);
+        }
+    }
+    all.orbits.sort_by(|a, b| a.mean_w.total_cmp(&b.mean_w));
+    Ok(all)
+}
+
+/// The entry of a stable periodic motion of the hybrid model with flight phases (None for
+/// an irregular motion, or one that never flies: the orbits in contact are the contact
+/// model's).
+fn motion_entry(orbit: &HybridOrbit, scale: f64) -> Option<CoexistingOrbit> {
+    let m = orbit.period_multiple?;
+    (orbit.regime == Regime::Hopping).then_some(CoexistingOrbit {
+        mean_w: orbit.mean_w,
+        mean_velocity_mm_s: orbit.mean_w * scale,
+        n_min: 0.0,
+        regime: OrbitRegime::Hopping,
+        period_multiple: m,
+        flight_fraction: orbit.flight_fraction,
+        stable: orbit.floquet_max.is_some_and(|r| r < 1.0),
+        floquet_max: orbit.floquet_max.unwrap_or(f64::NAN),
+        state: orbit.y0,
+    })
 }
 
 /// Every periodic orbit in contact at `drive` (see the module's description), and the
@@ -157,6 +265,8 @@ fn entry(
         mean_velocity_mm_s: mean_w * scale,
         n_min,
         regime: OrbitRegime::Contact,
+        period_multiple: 1,
+        flight_fraction: 0.0,
         stable: f.stable,
         floquet_max: f.floquet_max,
         state,

@@ -6,7 +6,7 @@ use crate::model::params::{Amplitude, BotParams, Drive, FREQUENCY};
 use crate::orbit::collocation::{
     periodic_orbit_predicted_with, Effort, PeriodicOrbit, SweepPredictor, Workspaces,
 };
-use crate::report::point::{evaluate_point_with_solver, BotSummary, PointReport};
+use crate::report::point::{evaluate_point_with_solver, BotSummary, FullStatus, PointReport};
 
 /// Largest number of frequencies in one sweep.
 pub const MAX_SWEEP_POINTS: usize = 100_000;
@@ -53,7 +53,8 @@ pub fn linear_frequencies(
 /// spread it over several frames. Holds the amplitude (eta or A) fixed; the full model's
 /// orbits at the last two frequencies predict the next one (continuation in frequency
 /// with a secant predictor, [`periodic_orbit_predicted_with`]); after a point without an
-/// orbit in contact, the next starts afresh. The job owns the solver's [`Workspaces`]
+/// orbit in contact, the next starts afresh, and after one that collocation left not
+/// converged its LU work is bounded further ([`Effort::after_not_converged`]). The job owns the solver's [`Workspaces`]
 /// (with chord Newton steps) and reuses them, and their LU factorisations, at every
 /// frequency.
 #[derive(Debug, Clone)]
@@ -170,7 +171,16 @@ impl SweepJob {
             last_value,
             value,
         );
-        let (workspaces, effort) = (&mut self.workspaces, self.effort);
+        let after_not_converged = self
+            .reports
+            .last()
+            .is_some_and(|r| r.full.status == FullStatus::NotConverged);
+        let effort = if after_not_converged {
+            self.effort.after_not_converged()
+        } else {
+            self.effort
+        };
+        let workspaces = &mut self.workspaces;
         match evaluate_point_with_solver(bot, summary, drive, |g| {
             periodic_orbit_predicted_with(workspaces, g, predictor, effort)
         }) {

@@ -33,6 +33,12 @@ pub const IDENTITY: Matrix3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]
 /// the drift x): mean_w is then within 1e-10 of the converged value on the reference cases
 /// of tests/hopping.rs (docs/MODEL.md, "Hopping: the hybrid model", tolerance study).
 pub const DEFAULT_TOLERANCE: f64 = 1e-11;
+/// The tolerance of the runs whose end state only has to approach an attractor or whose
+/// mean is a statistical estimate (the transient before Newton's method, the long-time
+/// mean of an irregular motion, [`HybridFlow::for_transients`]): Newton's method then
+/// polishes the orbit at the flow's own tolerance, and an irregular motion's standard
+/// error is orders of magnitude above this tolerance's error.
+pub const TRANSIENT_TOLERANCE: f64 = 1e-8;
 /// The loosest and tightest tolerances a flow accepts (a flow's numbers cross from a
 /// worker: [`crate::explorer::current_hybrid`]).
 pub const TOLERANCE_RANGE: (f64, f64) = (1e-14, 1e-4);
@@ -147,6 +153,11 @@ impl HybridFlow {
         }
     }
 
+    /// The same flow at [`TRANSIENT_TOLERANCE`] (or its own, if looser), for transients.
+    pub fn for_transients(&self) -> HybridFlow {
+        HybridFlow::new(self.model, self.tolerance.max(TRANSIENT_TOLERANCE))
+    }
+
     /// The contact right-hand side for (q, v, w, x) and, when `with_jacobian`, the
     /// variational equations J' = A J (A the Jacobian of [`Model::rhs`]).
     fn contact_rhs(&self, tau: f64, s: &Augmented, with_jacobian: bool) -> Augmented {
@@ -172,7 +183,8 @@ impl HybridFlow {
     }
 
     /// One DOP853 step of length `h` from `tau` (the Jacobian part only when asked), `k1`
-    /// the derivative at the start; the error is measured on (q, v, w, x).
+    /// the derivative at the start; the error is measured on (q, v, w, x). Without the
+    /// Jacobian only those four components are integrated.
     fn dop_step(
         &self,
         tau: f64,
@@ -181,9 +193,26 @@ impl HybridFlow {
         h: f64,
         with_jacobian: bool,
     ) -> dop853::Step<13> {
-        let mut f = |t: f64, y: &Augmented| self.contact_rhs(t, y, with_jacobian);
         count_evaluations(dop853::STAGES - 1);
-        dop853::step(&mut f, tau, s, k1, h, 4, (self.tolerance, self.tolerance))
+        let tolerances = (self.tolerance, self.tolerance);
+        if with_jacobian {
+            let mut f = |t: f64, y: &Augmented| self.contact_rhs(t, y, true);
+            return dop853::step(&mut f, tau, s, k1, h, 4, tolerances);
+        }
+        let mut f = |t: f64, y: &[f64; 4]| {
+            let mut full = [0.0; 13];
+            full[..4].copy_from_slice(y);
+            let d = self.contact_rhs(t, &full, false);
+            [d[0], d[1], d[2], d[3]]
+        };
+        let four = |a: &Augmented| [a[0], a[1], a[2], a[3]];
+        let step = dop853::step(&mut f, tau, &four(s), &four(k1), h, 4, tolerances);
+        let mut end = *s;
+        end[..4].copy_from_slice(&step.end);
+        dop853::Step {
+            end,
+            error: step.error,
+        }
     }
 
     /// The derivative at (`tau`, `s`), counted.
