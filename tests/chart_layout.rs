@@ -583,3 +583,47 @@ fn the_lost_shading_is_whole_until_the_hopping_pass_is_done() {
         "one point without motion, one span"
     );
 }
+
+/// While the retry pass runs, the points it will solve again are drawn through: no "not
+/// converged" mark or legend entry, one note with their number. Where no retry pass runs
+/// they are marked and explained, and more than four ranges of them are summed up in one
+/// phrase instead of a list (the note stays short).
+#[test]
+fn points_to_be_solved_again_are_drawn_through_with_one_note() {
+    use bristlebot::draw::velocity::FullSample;
+    let mut data = session("f=21&eta=0.1").chart_data();
+    let n = data.full.len();
+    for i in (10..n - 10).step_by(20) {
+        data.full[i].1 = FullSample::Pending;
+    }
+    let pending = data
+        .full
+        .iter()
+        .filter(|s| s.1 == FullSample::Pending)
+        .count();
+    assert!(pending > 4, "{pending}");
+    let d = drawn_at(&data, SIZES[0]);
+    let texts: Vec<&str> = d.labels.iter().map(|l| l.text.as_str()).collect();
+    assert!(
+        !texts.iter().any(|t| t.contains("not converged")),
+        "{texts:?}"
+    );
+    let note = format!("Solving the full model again at {pending} of {n} frequencies");
+    assert!(
+        d.notes.iter().any(|s| s.starts_with(&note)),
+        "{:?}",
+        d.notes
+    );
+    assert!(!d.notes.iter().any(|s| s.contains("did not converge at")));
+
+    data.mark_pending_not_converged();
+    let d = drawn_at(&data, SIZES[0]);
+    let texts: Vec<&str> = d.labels.iter().map(|l| l.text.as_str()).collect();
+    assert!(
+        texts.iter().any(|t| t.contains("not converged")),
+        "{texts:?}"
+    );
+    let summed =
+        format!("did not converge at {pending} of {n} frequencies ({pending} ranges between");
+    assert!(d.notes.iter().any(|s| s.contains(&summed)), "{:?}", d.notes);
+}

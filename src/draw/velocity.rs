@@ -26,6 +26,10 @@ pub enum FullSample {
     ForceBalanceSingular,
     /// Newton's method did not converge.
     Failed,
+    /// Not converged at the interactive effort, and being solved again as the CLI solves
+    /// it (the workers' retry pass): the curve is drawn through it meanwhile, without a
+    /// mark.
+    Pending,
 }
 
 /// Everything the chart shows, in the chart's units. Against another parameter than f
@@ -86,6 +90,18 @@ const PAPER_SCALE_LIMIT: f64 = 2.0;
 
 /// The finite values of every curve shown but the paper's: the full model (with its
 /// hopping points and branches), the loaded linearisation, the pinned designs.
+impl ChartData {
+    /// The points still to be solved again ([`FullSample::Pending`]) as not converged:
+    /// where no retry pass runs.
+    pub fn mark_pending_not_converged(&mut self) {
+        for (_, s) in &mut self.full {
+            if *s == FullSample::Pending {
+                *s = FullSample::Failed;
+            }
+        }
+    }
+}
+
 fn values_without_paper<'a>(
     data: &'a ChartData,
     show: &'a ModelsShown,
@@ -1032,9 +1048,13 @@ fn velocity_titles(units: Units, e: AxisExponent) -> Vec<String> {
     }
 }
 
-/// Sentences on the gaps of the curves: where the full model did not converge or lost
-/// contact, and why; where the paper's curve leaves the velocity axis `y_range`; a current
-/// frequency outside the chart.
+/// Most ranges of not-converged points a note lists one by one (more are summed up as
+/// their number and the range they lie in).
+const MAX_SPANS_LISTED: usize = 4;
+
+/// Sentences on the gaps of the curves: where the full model is still being solved again,
+/// did not converge or lost contact, and why; where the paper's curve leaves the velocity
+/// axis `y_range`; a current frequency outside the chart.
 fn gap_notes(data: &ChartData, show: &ModelsShown, y_range: (f64, f64)) -> Vec<String> {
     let x = data.x;
     let format_span = |a: f64, b: f64| x.span_text(a, b);
@@ -1045,14 +1065,31 @@ fn gap_notes(data: &ChartData, show: &ModelsShown, y_range: (f64, f64)) -> Vec<S
     };
     let mut notes = axis_notes(data, show);
     if show.full {
+        let pending = (data.full.iter())
+            .filter(|(_, s)| *s == FullSample::Pending)
+            .count();
+        if pending > 0 {
+            notes.push(format!(
+                "Solving the full model again at {pending} of {} {points}, where the quick \
+                 first pass did not converge; the curve is drawn through them meanwhile.",
+                data.full.len()
+            ));
+        }
         let failed = failed_spans(&data.full);
         if !failed.is_empty() {
             let count: usize = failed.iter().map(|s| s.2).sum();
-            let wher = failed
-                .iter()
-                .map(|(a, b, _)| format_span(*a, *b))
-                .collect::<Vec<_>>()
-                .join(", ");
+            let wher = match (failed.first(), failed.last()) {
+                (Some(first), Some(last)) if failed.len() > MAX_SPANS_LISTED => format!(
+                    "{} ranges between {}",
+                    failed.len(),
+                    format_span(first.0, last.1)
+                ),
+                _ => failed
+                    .iter()
+                    .map(|(a, b, _)| format_span(*a, *b))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            };
             notes.push(format!(
                 "The full model did not converge at {count} of {} {points} ({at}{wher}, marked ×): \
                  Newton's method found no periodic orbit there within its effort budget, \
@@ -1484,6 +1521,8 @@ fn full_segments(full: &[(f64, FullSample)]) -> Vec<Vec<(f64, f64)>> {
                     seg.push((*f, *v));
                 }
             }
+            // Drawn through: its value is still to come.
+            FullSample::Pending => {}
             _ => {
                 if segments.last().is_some_and(|seg| !seg.is_empty()) {
                     segments.push(Vec::new());

@@ -409,7 +409,7 @@ impl Session {
             units: self.settings.units,
             paper: self.paper.clone(),
             loaded: self.loaded.clone(),
-            full: self.curve.samples(self.settings.units),
+            full: self.curve.progressive_samples(self.settings.units),
             full_total: self.curve.frequencies().len(),
             f_inv_hz: self.summary.f_inv_hz,
             f_inv_loaded_hz: self.summary.f_inv_loaded_hz,
@@ -433,7 +433,7 @@ impl Session {
     /// (the inversion frequencies, the experimental bands).
     fn axis_chart_data(&self, axis: &ParameterAxis) -> ChartData {
         let units = self.settings.units;
-        let full = self.curve.samples(units);
+        let full = self.curve.progressive_samples(units);
         let step = (axis.to - axis.from) / (FULL_CURVE_POINTS - 1) as f64;
         let widen = |a: f64, b: f64| {
             let (lo, hi) = (axis.from.min(axis.to), axis.from.max(axis.to));

@@ -151,6 +151,9 @@ impl Explorer {
     /// Everything the chart shows: the session's data and the full model's crossings.
     pub(super) fn chart_data(&self) -> ChartData {
         let mut data = self.session.chart_data();
+        if !self.retry_pass_runs {
+            data.mark_pending_not_converged();
+        }
         if self.session.x() != VariedParameter::Frequency {
             data.pins_hidden = self.pins_count();
             return data;

@@ -21,6 +21,7 @@ impl Explorer {
             full_crossings: Default::default(),
             pins: Default::default(),
             branches: Default::default(),
+            retry_pass_runs: true,
         })
     }
 

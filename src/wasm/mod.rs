@@ -151,6 +151,9 @@ pub struct Explorer {
     full_crossings: design::CrossingsShown,
     pins: pins::PinsShown,
     branches: branches::BranchesShown,
+    /// Whether the sweep workers' retry pass runs (false where the page sweeps on the main
+    /// thread): the chart then draws its curve through the points still to be retried.
+    retry_pass_runs: bool,
 }
 
 /// How the bot canvas is animated (see [`Explorer::set_animation_view`]).

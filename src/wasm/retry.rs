@@ -18,6 +18,14 @@ impl Explorer {
         let (done, total, not_converged) = self.session.full_curve().retry_progress();
         vec![done as f64, total as f64, not_converged as f64]
     }
+
+    /// Say whether the sweep workers' retry pass runs (not where the page sweeps on the
+    /// main thread): while it runs, the chart draws its curve through the points still to
+    /// be retried, with one note; otherwise they are marked not converged.
+    #[wasm_bindgen(js_name = setRetryPassRuns)]
+    pub fn set_retry_pass_runs(&mut self, runs: bool) {
+        self.retry_pass_runs = runs;
+    }
 }
 
 /// The current point of the settings in `query` (as produced by `Explorer.query()`) solved

@@ -130,15 +130,18 @@ test("ticks: nice steps, fewest digits, a true minus; the legend in the page's n
 // about 14 Hz; mu = 50 at eta = 0.7 was the not-converged case before the singular force
 // balance had a name of its own: its gap is that boundary, marked as such. The
 // sweep workers' retry pass then solves those points again as the CLI does, which leaves
-// none not converged (tests/e2e/sweep.test.mjs): the gap checked is the chart drawn when
-// the contact pass completed, before the retry (./contact-pass.mjs).
+// none not converged (tests/e2e/sweep.test.mjs): the chart checked is the one drawn when
+// the contact pass completed, before the retry (./contact-pass.mjs), which draws the curve
+// through the points to be solved again, unmarked, with one short note.
 const NOT_CONVERGED = "?k=41.49&alpha=21.9&M=18.8&L=8.2&mu=30.84&f=45.46&eta=0.97";
 
-test("gaps: not-converged and singular frequencies are marked and explained; a current f outside the range has an arrow", async () => {
+test("gaps: points solved again are drawn through with one note, singular frequencies are marked and explained; a current f outside the range has an arrow", async () => {
   const ctx = await env.open(NOT_CONVERGED, { viewport: { width: 1280, height: 900 } }, keepContactPassChart);
-  const { labels: texts, notes } = await contactPassChart(ctx.page);
-  assert.ok(texts.some((t) => t.includes("not converged")), texts.join(" | "));
-  assert.match(notes, /did not converge at \d+ of 256 frequencies .*Newton/);
+  const { labels: texts, notes, notConverged } = await contactPassChart(ctx.page);
+  assert.ok(notConverged > 0, `not converged after the contact pass: ${notConverged}`);
+  assert.ok(!texts.some((t) => t.includes("not converged")), texts.join(" | "));
+  assert.match(notes, /Solving the full model again at \d+ of 256 frequencies, where the quick first pass did not converge; the curve is drawn through them meanwhile\./);
+  assert.doesNotMatch(notes, /did not converge at \d+ of 256/);
   await ctx.context.close();
   const singular = await env.open("?mu=50&eta=0.7", { viewport: { width: 1280, height: 900 } });
   const ts = JSON.parse(await singular.page.getAttribute("#chart", "data-labels")).map((l) => l.text);

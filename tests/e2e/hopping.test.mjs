@@ -178,9 +178,9 @@ test("a new curve during the hopping pass starts at once on a standby worker, th
 });
 
 test("a sweep worker that traps in its hopping pass is replaced and the new one does the hopping points it left", async () => {
-  // 21.5-40 Hz: contact is lost up to about 22.6 Hz, some 15 of the 256 points, each a
-  // hopping point of 50-300 ms for the one sweep worker of this machine.
-  const ctx = await env.open("?debug=1&mu=1&eta=1&f=22&fmin=21.5&fmax=40&units=w", { viewport: { width: 1280, height: 800 } });
+  // 11.5-22.5 Hz: contact is lost everywhere, the bot hops at all 256 points, each a
+  // hopping point of a few ms (from a neighbour's motion) to tens of ms (from rest).
+  const ctx = await env.open("?debug=1&mu=1&eta=1&f=22&fmin=11.5&fmax=22.5&units=w", { viewport: { width: 1280, height: 800 } });
   const { page } = ctx;
   // Into the hopping pass, a point or more done: then worker 0 traps before its next point.
   await page.waitForFunction(() => {

@@ -108,7 +108,11 @@ function exposeAxis(canvas) {
   canvas.setAttribute("aria-label", `Chart of the mean velocity against ${against}${fixed} for the paper's formula, the loaded-equilibrium linearisation and the full nonlinear model`);
 }
 
-/** Draw the velocity chart (`#chart`, against f or the `#x-axis` parameter), its notes on gaps and its `data-labels`. */
+/**
+ * Draw the velocity chart (`#chart`, against f or the `#x-axis` parameter), its notes on
+ * gaps and its `data-labels`; `data-full-progress` is the share of the curve's points
+ * solved so far (0 to 1), beside `data-retry-state` and `data-hopping-state` below.
+ */
 export function drawChart() {
   const canvas = $("chart");
   plan.current = stagePlan();
@@ -116,6 +120,9 @@ export function drawChart() {
   else if (plan.current !== null) sizeCanvas(canvas, 0, plan.current.chartH, plan.current.chartH);
   else sizeCanvas(canvas, 0.55, 300, 560);
   exposeAxis(canvas);
+  // Without sweep workers no retry pass runs: the points it would solve again are marked.
+  state.explorer.setRetryPassRuns(!sweepOnMainThread());
+  canvas.dataset.fullProgress = String(Math.round(state.explorer.progress() * 1000) / 1000);
   const drawn = exposeLabels(canvas, state.explorer.drawChartWith(canvas, window.devicePixelRatio || 1, isDark(), isCompact(canvas), showList(), false));
   canvas.dataset.markerLines = JSON.stringify(drawn.marker_lines ?? []);
   exposeHopping(canvas);

@@ -346,6 +346,21 @@ impl FullCurve {
             .collect()
     }
 
+    /// As [`FullCurve::samples`], with the points still awaiting their retry record as
+    /// [`FullSample::Pending`] (the chart while the workers' retry pass runs).
+    pub fn progressive_samples(&self, units: Units) -> Vec<(f64, FullSample)> {
+        let pending = self.points.iter().filter_map(|p| match p {
+            PointState::Missing => None,
+            PointState::AwaitingRetry(_) => Some(true),
+            _ => Some(false),
+        });
+        self.samples(units)
+            .into_iter()
+            .zip(pending)
+            .map(|((x, s), pending)| (x, if pending { FullSample::Pending } else { s }))
+            .collect()
+    }
+
     /// Against another parameter: (value, sample) of each solved point, in `units` (mm/s
     /// scaled by each point's own bot).
     fn axis_samples(&self, units: Units) -> Vec<(f64, FullSample)> {
