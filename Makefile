@@ -1,7 +1,7 @@
 # bristlebot explorer. Each target installs what is missing first (scripts/setup.sh).
 PORT ?= 8000
 
-.PHONY: serve build test bench bench-web clean
+.PHONY: serve build test bench bench-web bench-domain clean
 
 ## Build the explorer and serve it on http://127.0.0.1:$(PORT)
 serve: build
@@ -27,6 +27,12 @@ bench-web:
 	bash scripts/setup.sh test
 	bash scripts/build-web.sh
 	node tests/bench/web.mjs
+
+## Browser benchmark of the whole chart for a seeded sample of bots across the domain
+bench-domain:
+	bash scripts/setup.sh test
+	bash scripts/build-web.sh
+	node tests/bench/domain_page.mjs
 
 clean:
 	cargo clean

@@ -2,7 +2,7 @@
 // www/js/jobs.js), with its own instance of the page's compiled module, so that the main
 // thread stays free during f drags:
 // - where the current setting loses contact, the motion the bot hops in (job kind
-//   JOB.HYBRID, the wasm hybridPointFor: 50-300 ms, up to about a second);
+//   JOB.HYBRID, the wasm hybridPointFor: a few to tens of ms, up to about a second);
 // - where the page's interactive effort leaves the current point not converged, the point
 //   solved again as the CLI's `point` solves it (job kind JOB.RETRY, the wasm
 //   retriedPointFor: 0.1 s to a few seconds).

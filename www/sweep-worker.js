@@ -12,7 +12,7 @@
 // After its contact points the share runs its retry pass (each point the contact pass left
 // not converged solved again as the CLI solves it: the reference effort, then RK4 shooting
 // and the hybrid model; every 4th first; 0.1 s to seconds a point), then its hopping pass
-// (the hybrid model at its contact-lost points, every 4th first; 50-300 ms a point), both
+// (the hybrid model at its contact-lost points, every 4th first; a few to tens of ms a point), both
 // `slowPassDelayMs` after the contact pass (www/js/jobs.js, SLOW_PASS_DELAY_MS: the page
 // is quiet by then) unless a newer job came meanwhile:
 // `solveNext` returns those records too, a retried point's record replacing its
@@ -59,7 +59,7 @@ async function solve({ generation, inputs: { query, indices, redo = null, slowPa
       if (record === undefined) break;
       batch.push(record);
       // The last contact point is posted at once, not after the first retry or hopping
-      // point (50 ms to seconds): the page's curve is complete with it.
+      // point (ms to seconds): the page's curve is complete with it.
       const contactEnds = !contactPosted && share.contactPassDone();
       if (contactEnds) contactPosted = true;
       if (contactEnds || performance.now() - since >= YIELD_MS) {

@@ -1057,7 +1057,6 @@ const MAX_SPANS_LISTED: usize = 4;
 /// axis `y_range`; a current frequency outside the chart.
 fn gap_notes(data: &ChartData, show: &ModelsShown, y_range: (f64, f64)) -> Vec<String> {
     let x = data.x;
-    let format_span = |a: f64, b: f64| x.span_text(a, b);
     let (points, at) = if x.is_frequency() {
         ("frequencies", String::new())
     } else {
@@ -1065,65 +1064,8 @@ fn gap_notes(data: &ChartData, show: &ModelsShown, y_range: (f64, f64)) -> Vec<S
     };
     let mut notes = axis_notes(data, show);
     if show.full {
-        let pending = (data.full.iter())
-            .filter(|(_, s)| *s == FullSample::Pending)
-            .count();
-        if pending > 0 {
-            notes.push(format!(
-                "Solving the full model again at {pending} of {} {points}, where the quick \
-                 first pass did not converge; the curve is drawn through them meanwhile.",
-                data.full.len()
-            ));
-        }
-        let failed = failed_spans(&data.full);
-        if !failed.is_empty() {
-            let count: usize = failed.iter().map(|s| s.2).sum();
-            let wher = match (failed.first(), failed.last()) {
-                (Some(first), Some(last)) if failed.len() > MAX_SPANS_LISTED => format!(
-                    "{} ranges between {}",
-                    failed.len(),
-                    format_span(first.0, last.1)
-                ),
-                _ => failed
-                    .iter()
-                    .map(|(a, b, _)| format_span(*a, *b))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            };
-            notes.push(format!(
-                "The full model did not converge at {count} of {} {points} ({at}{wher}, marked ×): \
-                 Newton's method found no periodic orbit there within its effort budget, \
-                 usually because the orbit is close to losing contact, so no value is shown.",
-                data.full.len()
-            ));
-        }
-        let spans_text = |spans: &[(f64, f64)]| {
-            spans
-                .iter()
-                .map(|(a, b)| format_span(*a, *b))
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
-        let lost = lost_spans(&data.full);
-        if !lost.is_empty() && super::hopping::moves_anywhere(&data.hopping) {
-            notes.push(super::hopping::lost_note(&at, &spans_text(&lost)));
-        } else if !lost.is_empty() {
-            let wher = spans_text(&lost);
-            notes.push(format!(
-                "The bot loses contact at {at}{wher} (shaded): the normal force would have to \
-                 become negative, so the permanent-contact model does not apply and no value \
-                 is shown."
-            ));
-        }
-        let singular = singular_spans(&data.full);
-        if !singular.is_empty() {
-            let wher = spans_text(&singular);
-            notes.push(format!(
-                "At {at}{wher} (shaded) the friction law asks for an unbounded force while the \
-                 bot is still in contact (its force balance at the bristle tips is singular): \
-                 the model has no answer there, so no value is shown."
-            ));
-        }
+        notes.extend(unsolved_notes(data, points, &at));
+        notes.extend(lost_and_singular_notes(data, &at));
     }
     notes.extend(paper_note(data, show, &at, y_range));
     let fc = data.f_current_hz;
@@ -1142,6 +1084,80 @@ fn gap_notes(data: &ChartData, show: &ModelsShown, y_range: (f64, f64)) -> Vec<S
                 x.span_text(data.f_min_hz, data.f_max_hz)
             },
             if fc > data.f_max_hz { "right" } else { "left" }
+        ));
+    }
+    notes
+}
+
+/// The notes on the full model's points still being solved again and those not converged
+/// (`points` names them: "frequencies" or "values"; `at` is "" or "k = " and the like).
+fn unsolved_notes(data: &ChartData, points: &str, at: &str) -> Vec<String> {
+    let format_span = |a: f64, b: f64| data.x.span_text(a, b);
+    let mut notes = Vec::new();
+    let pending = (data.full.iter())
+        .filter(|(_, s)| *s == FullSample::Pending)
+        .count();
+    if pending > 0 {
+        notes.push(format!(
+            "Solving the full model again at {pending} of {} {points}, where the quick \
+             first pass did not converge; the curve is drawn through them meanwhile.",
+            data.full.len()
+        ));
+    }
+    let failed = failed_spans(&data.full);
+    if !failed.is_empty() {
+        let count: usize = failed.iter().map(|s| s.2).sum();
+        let wher = match (failed.first(), failed.last()) {
+            (Some(first), Some(last)) if failed.len() > MAX_SPANS_LISTED => format!(
+                "{} ranges between {}",
+                failed.len(),
+                format_span(first.0, last.1)
+            ),
+            _ => failed
+                .iter()
+                .map(|(a, b, _)| format_span(*a, *b))
+                .collect::<Vec<_>>()
+                .join(", "),
+        };
+        notes.push(format!(
+            "The full model did not converge at {count} of {} {points} ({at}{wher}, marked ×): \
+             Newton's method found no periodic orbit there within its effort budget, \
+             usually because the orbit is close to losing contact, so no value is shown.",
+            data.full.len()
+        ));
+    }
+    notes
+}
+
+/// The notes on where the bot loses contact and where the force balance is singular (`at`
+/// is "" or "k = " and the like).
+fn lost_and_singular_notes(data: &ChartData, at: &str) -> Vec<String> {
+    let spans_text = |spans: &[(f64, f64)]| {
+        spans
+            .iter()
+            .map(|(a, b)| data.x.span_text(*a, *b))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut notes = Vec::new();
+    let lost = lost_spans(&data.full);
+    if !lost.is_empty() && super::hopping::moves_anywhere(&data.hopping) {
+        notes.push(super::hopping::lost_note(at, &spans_text(&lost)));
+    } else if !lost.is_empty() {
+        let wher = spans_text(&lost);
+        notes.push(format!(
+            "The bot loses contact at {at}{wher} (shaded): the normal force would have to \
+             become negative, so the permanent-contact model does not apply and no value \
+             is shown."
+        ));
+    }
+    let singular = singular_spans(&data.full);
+    if !singular.is_empty() {
+        let wher = spans_text(&singular);
+        notes.push(format!(
+            "At {at}{wher} (shaded) the friction law asks for an unbounded force while the \
+             bot is still in contact (its force balance at the bristle tips is singular): \
+             the model has no answer there, so no value is shown."
         ));
     }
     notes

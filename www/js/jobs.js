@@ -400,7 +400,7 @@ export class Pool {
       this.replace(slot);
       return;
     }
-    // A worker in its retry or hopping pass (of any job): one such point takes 50 ms to
+    // A worker in its retry or hopping pass (of any job): one such point takes ms to
     // seconds and is not interrupted, so a standby worker is made meanwhile and a new job
     // goes to it (`takeStandby`).
     if (m.type === MSG.SLOW_PASS) {

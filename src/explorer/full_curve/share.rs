@@ -242,8 +242,8 @@ impl SweepShare {
     }
 
     /// Whether points that are not interrupted follow the finished contact pass (the
-    /// retry pass, tenths of a second to seconds a point, or the hopping pass, tens to
-    /// hundreds of ms a point): the worker says so, and the page keeps a standby worker
+    /// retry pass, tenths of a second to seconds a point, or the hopping pass, a few
+    /// to tens of ms a point): the worker says so, and the page keeps a standby worker
     /// for the next curve meanwhile.
     pub fn slow_pass_ahead(&self) -> bool {
         self.retry_pass_ahead() || self.hopping_pass_ahead()
