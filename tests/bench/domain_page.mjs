@@ -11,7 +11,10 @@
 // until the whole chart is ready: `#chart` data-state "ready" with neither its retry nor its
 // hopping pass computing (the contact pass alone: `contact_ms`). Also the points left not
 // converged at the interactive effort when the contact pass completed and at the end
-// (`#chart[data-not-converged]`).
+// (`#chart[data-not-converged]`). Last, a repeat visit: the page loaded once (its service
+// worker installed and its cache filled), then loaded again offline, so that everything
+// comes from the service worker's cache: navigation to the first full chart
+// (`window.__firstFullChartMs`, REPEAT_VISITS times, median).
 import { loadavg } from "node:os";
 import { resolve } from "node:path";
 import { serve, launch, openPage, www } from "../e2e/harness.mjs";
@@ -26,6 +29,8 @@ const SEED = flag("--seed", 1);
 const BOTS = flag("--bots", 10);
 /** Longest wait for one bot's chart (ms): a bot past it is reported as such. */
 const TIMEOUT_MS = 60000;
+/** Offline reloads of the repeat-visit figure. */
+const REPEAT_VISITS = 5;
 
 /** The xorshift generator of tests/common/coverage_sample.rs (seed 0 taken as 1). */
 function xorshift(seed) {
@@ -65,7 +70,8 @@ const loadBefore = loadavg().map((v) => +v.toFixed(2));
 
 /** From the prototype page, type `bot`'s values; the times to the contact pass and to the whole chart. */
 async function measure(bot) {
-  const { page, context } = await openPage(browser, `${server.origin}/?f=20`, { viewport: { width: 1280, height: 900 } });
+  const { page, context } = await openPage(browser, server.origin, { viewport: { width: 1280, height: 900 } });
+  await page.goto(`${server.origin}/?f=20`);
   await page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
   let last = 0;
   for (const [key, selector] of FIELDS) {
@@ -98,6 +104,22 @@ for (const bot of sample(SEED, BOTS)) {
   for (const mus of [null, bot.mus]) results.push(await measure({ ...bot, mus }));
 }
 const prototype = await measure({ M: 10.5, L: 8, mu: 5, k: 3.5, alpha: 35.2, eta: 1.5, mus: null });
+
+// ---- a repeat visit, everything from the service worker's cache ----------------------------
+const { page: rp, context: rc } = await openPage(browser, server.origin, { viewport: { width: 1280, height: 900 } });
+await rp.goto(`${server.origin}/?debug=1`);
+await rp.waitForFunction(() => window.__firstFullChartMs !== undefined, null, { timeout: 30000 });
+await rp.evaluate(() => navigator.serviceWorker.ready);
+await rp.reload(); // the service worker now controls the page and has filled its cache
+await rp.waitForFunction(() => window.__firstFullChartMs !== undefined, null, { timeout: 30000 });
+await rc.setOffline(true);
+const repeat = [];
+for (let i = 0; i < REPEAT_VISITS; i++) {
+  await rp.reload();
+  await rp.waitForFunction(() => window.__firstFullChartMs !== undefined, null, { timeout: 30000 });
+  repeat.push(Math.round(await rp.evaluate(() => window.__firstFullChartMs)));
+}
+await rc.close();
 await browser.close();
 server.close();
 
@@ -111,6 +133,7 @@ console.log(JSON.stringify({
   not_converged_after_the_contact_pass: results.reduce((a, r) => a + (r.not_converged_after_contact ?? 0), 0),
   points: results.length * 256,
   prototype_eta_1_5: prototype,
+  repeat_visit_offline_first_full_chart_ms: { median: [...repeat].sort((a, b) => a - b)[Math.floor(repeat.length / 2)], runs: repeat },
   load_before: loadBefore,
   load_after: loadavg().map((v) => +v.toFixed(2)),
   curves: results,

@@ -195,7 +195,7 @@ test("a not-converged point never says contact lost: read-outs, chart, bot and p
   // eta 0.7 was this case before the singular force balance had a status of its own). The
   // sweep workers' retry pass then solves the curve's points again as the CLI does, which
   // leaves none not converged: the chart checked is the one drawn when the contact pass
-  // completed, before the retry (./contact-pass.mjs).
+  // completed, before the retry (./contact-pass.mjs), which draws the curve through them.
   const ctx = await open("?k=41.49&alpha=21.9&M=18.8&L=8.2&mu=30.84&f=45.46&eta=0.97", keepContactPassChart);
   const { page } = ctx;
   assert.equal(await page.getAttribute("#direction", "data-value"), "not-converged");
@@ -212,7 +212,10 @@ test("a not-converged point never says contact lost: read-outs, chart, bot and p
   assert.ok(!/contact lost/i.test(bot), bot);
   const tracking = (await texts(page, "tracking")).join(" ");
   assert.ok(tracking.includes("not found") && !/contact/i.test(tracking), tracking);
-  assert.ok((await contactPassChart(page)).labels.some((s) => s.includes("not converged")));
+  // The chart draws its curve through the points to be solved again, with one note.
+  const chart = await contactPassChart(page);
+  assert.ok(/Solving the full model again at \d+ of 256 frequencies/.test(chart.notes), chart.notes);
+  assert.ok(!chart.labels.some((s) => /contact lost/i.test(s)), chart.labels.join(" | "));
   assert.equal(await page.isDisabled("#start-from-rest"), true);
   await page.locator("#bot").screenshot({ path: join(artifacts, "tracking-not-converged-bot.png") });
   await finish(ctx);
