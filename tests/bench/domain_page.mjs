@@ -7,7 +7,8 @@
 // bristles collapse is drawn again), each under the paper's friction law and with its
 // friction limit mu_s (log-uniform 0.2-2), then the prototype at eta = 1.5. For each, on the
 // page idle at the prototype, the bot's values are typed into the number fields one after
-// another as a user would (each input restarts the curve); from the last input, the time
+// another as a user would (each input restarts the curve; the friction limit under
+// "More"); from the last input, the time
 // until the whole chart is ready: `#chart` data-state "ready" with neither its retry nor its
 // hopping pass computing (the contact pass alone: `contact_ms`). Also the points left not
 // converged at the interactive effort when the contact pass completed and at the end
@@ -73,10 +74,13 @@ async function measure(bot) {
   const { page, context } = await openPage(browser, server.origin, { viewport: { width: 1280, height: 900 } });
   await page.goto(`${server.origin}/?f=20`);
   await page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
+  // The friction limit is under "More" (the page starts with the paper's law).
+  if (bot.mus !== null) await page.click("details.more > summary");
   let last = 0;
   for (const [key, selector] of FIELDS) {
     const value = bot[key];
-    await page.fill(selector, value === null ? "" : String(+value.toFixed(4)));
+    if (value === null) continue;
+    await page.fill(selector, String(+value.toFixed(4)));
     last = await page.evaluate(() => performance.now());
   }
   const poll = (fn) => page.waitForFunction(fn, null, { timeout: TIMEOUT_MS, polling: 20 }).then(() => page.evaluate(() => performance.now()));

@@ -103,6 +103,27 @@ test("the preset 'A bot that loses contact' hops and drifts", async () => {
   await finish(ctx);
 });
 
+// A curve that differs from the last only in mu_s is a curve of its own: typed right after
+// another field, the friction limit starts its own sweep job, and the chart completes (its
+// id once left mu_s out, so the page kept the previous job and waited forever for points
+// that had gone to the previous curve).
+test("typing the friction limit right after another field completes the chart", async () => {
+  const ctx = await env.open("?debug=1&f=20", { viewport: { width: 1280, height: 800 } });
+  const { page } = ctx;
+  await page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
+  const before = await page.evaluate(() => window.bristlebotDebug.sweepStats().sweepsStarted);
+  await page.click("details.more > summary");
+  await page.fill("#eta-value", "0.369");
+  await page.fill("#friction-limit-value", "1.11");
+  await page.waitForFunction(() => {
+    const chart = document.getElementById("chart");
+    return chart.dataset.state === "ready" && window.bristlebotDebug.explorer().isComplete();
+  }, null, { timeout: 30000 });
+  assert.equal(await page.evaluate(() => window.bristlebotDebug.sweepsStarted()), before + 2);
+  assert.match(await page.evaluate(() => window.bristlebotDebug.explorer().query()), /mus=1\.11/);
+  await finish(ctx);
+});
+
 test("a friction limit above tan of the bristle angle jams the bristles, and a bristle past horizontal is named", async () => {
   const ctx = await env.open("?debug=1&f=12&eta=0.4&mus=1", { viewport: { width: 1280, height: 800 } });
   const { page } = ctx;

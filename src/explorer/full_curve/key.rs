@@ -85,6 +85,11 @@ impl FullCurveKey {
             Amplitude::Eta(e) => (0u8, e.to_bits()).hash(&mut h),
             Amplitude::ShakerMm(a) => (1u8, a.to_bits()).hash(&mut h),
         }
+        // The friction limit where it is set (the paper's law keeps the ids it had): a
+        // curve that differs from the last only in mu_s is another curve, its own job.
+        if let Some(mu_s) = b.friction_limit {
+            (2u8, mu_s.to_bits()).hash(&mut h);
+        }
         // Nothing more for the frequency sweep: its ids stay what they were.
         if let Some(axis) = &self.along {
             axis.bits().hash(&mut h);

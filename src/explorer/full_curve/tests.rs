@@ -234,6 +234,23 @@ fn the_key_ignores_f_and_units_but_not_the_held_amplitude() {
     }
 }
 
+/// The friction limit names another curve: with and without it, and at two values, the
+/// keys and their ids differ (the page starts a new sweep job only when the id changes),
+/// while the paper's law keeps the id it has without the friction limit's term.
+#[test]
+fn the_friction_limit_is_part_of_the_curve_id() {
+    let paper = Settings::default();
+    let mut limited = paper.clone();
+    limited.set(SettingKey::FrictionLimit, 1.11);
+    let mut other = paper.clone();
+    other.set(SettingKey::FrictionLimit, 0.4);
+    let ids = [&paper, &limited, &other].map(|s| key_of(s).id());
+    assert_ne!(ids[0], ids[1]);
+    assert_ne!(ids[1], ids[2]);
+    assert_ne!(ids[0], ids[2]);
+    assert_eq!(key_of(&paper.clone()).id(), ids[0]);
+}
+
 /// Against the stiffness, with a heavy bot whose soft end collapses: the invalid
 /// values are one gap with its reason, the current k is not in the key, and
 /// interleaved shares give the main thread's curve at interactive accuracy.
