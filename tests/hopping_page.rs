@@ -107,8 +107,8 @@ fn the_workers_hopping_pass_gives_the_clis_curve_values() {
     }
 }
 
-/// The hopping pass solves every HOPPING_STRIDE-th contact-lost point first, then the rest,
-/// then tries again the points without motion next to one with a motion, from it (their
+/// The hopping pass solves every HOPPING_STRIDE-th contact-lost point first (1: in order),
+/// then the rest, then tries again the points without motion next to one with a motion, from it (their
 /// second records, each now with a motion); a point without motion (the singular force
 /// balance at touchdown, below 11 Hz here) crosses as such, and the page's curve takes
 /// each record's hopping part, keeps it in the report (CSV) and draws the points.
@@ -136,9 +136,11 @@ fn hopping_records_reach_the_page_curve_coarse_first() {
         .iter()
         .map(|r| indices.iter().position(|&i| i == r.index).unwrap())
         .collect();
-    let coarse = indices.len().div_ceil(HOPPING_STRIDE);
-    assert!(positions[..coarse].iter().all(|p| p % HOPPING_STRIDE == 0));
-    assert!(positions[coarse..].iter().all(|p| p % HOPPING_STRIDE != 0));
+    // Every HOPPING_STRIDE-th position first, then the rest, each run in order.
+    let first: Vec<usize> = (0..indices.len()).step_by(HOPPING_STRIDE).collect();
+    let rest = (0..indices.len()).filter(|k| !first.contains(k));
+    let order: Vec<usize> = first.iter().copied().chain(rest).collect();
+    assert_eq!(positions, order);
     let outcomes: Vec<HoppingOutcome> = hopping.iter().filter_map(|r| r.hopping).collect();
     assert_eq!(outcomes.len(), hopping.len());
     assert!(outcomes.contains(&HoppingOutcome::NoMotion(NoMotion::ForceBalanceSingular)));
@@ -195,7 +197,12 @@ fn a_redone_hopping_pass_gives_the_records_the_first_gave() {
         curve.push(&r.to_numbers()).unwrap();
     }
     let waiting = curve.hopping_waiting();
-    assert_eq!(waiting.len(), hopping.len());
+    // One record per point, then the second records of points tried again from a
+    // neighbour's motion (after every point is solved).
+    let mut distinct: Vec<usize> = hopping.iter().map(|r| r.index).collect();
+    distinct.sort_unstable();
+    distinct.dedup();
+    assert_eq!(waiting.len(), distinct.len());
     let mut redo = SweepShare::new(&key, &indices).unwrap();
     redo.redo(&[], &curve.records_at(&waiting)).unwrap();
     assert!(redo.contact_pass_done() && redo.hopping_pass_ahead());
@@ -207,13 +214,13 @@ fn a_redone_hopping_pass_gives_the_records_the_first_gave() {
             .collect::<Vec<_>>()
     };
     assert_eq!(numbers(&again), numbers(hopping));
-    // After the first half of the hopping records arrived, the rest is left.
-    let half = hopping.len() / 2;
+    // After the first half of the points' first records arrived, the rest is left.
+    let half = waiting.len() / 2;
     for r in &hopping[..half] {
         curve.push(&r.to_numbers()).unwrap();
     }
     let left = curve.hopping_waiting();
-    assert_eq!(left.len(), hopping.len() - half);
+    assert_eq!(left.len(), waiting.len() - half);
     let mut rest = SweepShare::new(&key, &indices).unwrap();
     rest.redo(&[], &curve.records_at(&left)).unwrap();
     let rest_records = run(&mut rest);
@@ -221,6 +228,7 @@ fn a_redone_hopping_pass_gives_the_records_the_first_gave() {
     let mut want = left.clone();
     let mut got_sorted = got.clone();
     got_sorted.sort_unstable();
+    got_sorted.dedup();
     want.sort_unstable();
     assert_eq!(got_sorted, want);
     for r in &rest_records {

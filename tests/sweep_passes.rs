@@ -223,7 +223,17 @@ fn a_share_losing_contact_has_contact_then_hopping() {
         assert!(contact
             .iter()
             .all(|r| r.status == FullStatus::ContactLost && r.hopping.is_none()));
-        assert_eq!(at(&hopping), coarse_first(&indices, HOPPING_STRIDE));
+        // One record per point in the pass's order, then the second records of the points
+        // without motion tried again from a neighbour's motion (each now with a motion).
+        let (first_records, retried) = hopping.split_at(indices.len());
+        assert_eq!(at(first_records), coarse_first(&indices, HOPPING_STRIDE));
+        for r in retried {
+            assert!(
+                matches!(r.hopping, Some(HoppingOutcome::Motion { .. })),
+                "{} Hz",
+                r.f_hz
+            );
+        }
         for r in &hopping {
             assert!(r.hopping.is_some(), "{} Hz", r.f_hz);
             let first = contact.iter().find(|c| c.index == r.index).unwrap();
@@ -234,7 +244,7 @@ fn a_share_losing_contact_has_contact_then_hopping() {
             assert_eq!(bits(&[&without_hopping]), bits(&[first]));
         }
         for (k, step) in steps[indices.len()..].iter().enumerate() {
-            let left = indices.len() - k - 1;
+            let left = indices.len().saturating_sub(k + 1);
             assert_eq!(step.told, (true, false, left > 0, left > 0, left));
         }
         runs.push(bits(&steps.iter().map(|s| &s.record).collect::<Vec<_>>()));

@@ -12,7 +12,7 @@
 // After its contact points the share runs its retry pass (each point the contact pass left
 // not converged solved again as the CLI solves it: the reference effort, then RK4 shooting
 // and the hybrid model; every 4th first; 0.1 s to seconds a point), then its hopping pass
-// (the hybrid model at its contact-lost points, every 4th first; a few to tens of ms a point), both
+// (the hybrid model at its contact-lost points, in order; a few to tens of ms a point), both
 // `slowPassDelayMs` after the contact pass (www/js/jobs.js, SLOW_PASS_DELAY_MS: the page
 // is quiet by then) unless a newer job came meanwhile:
 // `solveNext` returns those records too, a retried point's record replacing its

@@ -58,8 +58,7 @@ pub fn lost_note(at: &str, spans: &str) -> String {
 }
 
 /// The legend entries of the hopping points: the curve, irregular points' bars, and while
-/// the hopping pass has reached fewer than all `lost` contact-lost points, that it
-/// computes every 4th point first and refines.
+/// the hopping pass has reached fewer than all `lost` contact-lost points, how far it is.
 pub fn legend_entries(
     pen: &Pen,
     hopping: &[HoppingSample],
@@ -94,7 +93,7 @@ pub fn legend_entries(
             Mark::Nothing,
             wording(
                 compact,
-                &format!("hopping: every 4th point first, refining… {pct}%"),
+                &format!("hopping: computing… {pct}%"),
                 &format!("hopping… {pct}%"),
             ),
         ));

@@ -8,8 +8,8 @@
 //! with the CLI's own [`complete_hopping`], each started from the motion of its nearest
 //! neighbour already solved in the same run of contact-lost points (the CLI's `curve`
 //! starts each from the previous one). A hybrid solve from rest costs a few ms to tens of
-//! ms (over a hundred periods), one from a neighbour's motion a tenth of that, so the pass
-//! takes every [`HOPPING_STRIDE`]-th of them first and then refines in between. As in the
+//! ms (over a hundred periods), one from the next point's motion a tenth of that, so the
+//! pass takes them in order ([`HOPPING_STRIDE`] 1), each from its neighbour's motion. As in the
 //! CLI's sweep ([`crate::report::hopping::complete_sweep_regimes`]), a point next to one
 //! whose search found no motion gets the direct attempt only, and a point without motion
 //! next to one that has a motion is tried again from it.
@@ -29,8 +29,11 @@ use std::f64::consts::TAU;
 use std::fmt;
 
 /// The hopping pass takes every this-many-th contact-lost point of a share first, then
-/// the rest (a hybrid solve costs more than 50 ms).
-pub const HOPPING_STRIDE: usize = 4;
+/// the rest: 1, in order. A search started from the next point's motion settles at once;
+/// one started from a motion four points away often does not (on the domain sample's
+/// seed-1 bot 0, examples/domain_costs.rs, a 256-point share took 3.7 s natively with
+/// every 4th point first and 0.15 s in order), and the curve fills in as calmly.
+pub const HOPPING_STRIDE: usize = 1;
 
 /// Why the hybrid model gave no motion, as it crosses from a worker (the solver's message
 /// stays there; this names its kind).
@@ -304,9 +307,9 @@ pub(crate) fn coarse_first(n: usize, stride: usize) -> Vec<usize> {
 }
 
 /// The hopping pass of one share: its contact-lost points (positions in the share, in
-/// order), solved every [`HOPPING_STRIDE`]-th first, then the rest, each started from the
-/// motion of its nearest solved neighbour in the same run of consecutive contact-lost
-/// positions.
+/// order), solved every [`HOPPING_STRIDE`]-th first, then the rest (in order), each
+/// started from the motion of its nearest solved neighbour in the same run of consecutive
+/// contact-lost positions.
 #[derive(Debug, Clone)]
 pub struct HoppingPass {
     /// (position in the share, its report, its bot) of each contact-lost point.
@@ -386,11 +389,19 @@ impl HoppingPass {
         }
     }
 
-    /// Whether a solved neighbour of `k` in its run searched in vain (no motion after its
-    /// search): `k` then gets the direct attempt only.
+    /// Whether the nearest solved point of `k`'s run searched in vain (no motion after its
+    /// search): `k` then gets the direct attempt only (as the CLI's sweep gives it to the
+    /// points after the first of a run without motion).
     fn neighbour_searched_in_vain(&self, k: usize) -> bool {
-        self.run_neighbours(k)
-            .any(|j| self.solved(j) && without_motion(&self.points[j].1))
+        let run = |a: usize, b: usize| self.points[b].0 - self.points[a].0 == b - a;
+        let left = (0..k).rev().take_while(|&j| run(j, k)).map(|j| (k - j, j));
+        let right = (k + 1..self.points.len())
+            .take_while(|&j| run(k, j))
+            .map(|j| (j - k, j));
+        left.chain(right)
+            .filter(|&(_, j)| self.solved(j))
+            .min_by_key(|&(d, _)| d)
+            .is_some_and(|(_, j)| without_motion(&self.points[j].1))
     }
 
     /// The nearest solved point's state in the same run of consecutive positions as

@@ -43,6 +43,11 @@ pub const BATCHES: usize = 16;
 pub const PERIODS_PER_BATCH: usize = 32;
 /// Newton iterations on the stroboscopic map before giving up at one period multiple.
 const MAX_NEWTON_ITERATIONS: usize = 15;
+/// Newton iterations on the stroboscopic map after which a residual still above
+/// [`STALLED_FRACTION`] of the first one ends the attempt (it wanders outside the basin).
+const STALLED_AFTER: usize = 4;
+/// See [`STALLED_AFTER`].
+const STALLED_FRACTION: f64 = 0.1;
 /// Converged when |P^m(y) - y|_inf is below this times (1 + |y|_inf).
 const NEWTON_TOLERANCE: f64 = 1e-10;
 /// A period multiple m is tried only when the long integration comes back within this
@@ -699,8 +704,14 @@ fn newton(flow: &HybridFlow, mut y: State, mult: usize) -> (Option<Fixed>, usize
         return (None, 0, mult);
     };
     cost += mult;
+    let first_residual = residual_of(&run, &y);
     for iteration in 1..=MAX_NEWTON_ITERATIONS {
         let res = residual_of(&run, &y);
+        // A start in Newton's basin has lost most of its residual by now (the rate is
+        // quadratic near the orbit); one that has not is wandering: not this orbit.
+        if iteration > STALLED_AFTER && res > STALLED_FRACTION * first_residual {
+            return (None, iteration, cost);
+        }
         if res <= NEWTON_TOLERANCE * (1.0 + inf_norm(&y)) {
             return (
                 Some(Fixed {

@@ -8,9 +8,7 @@ use crate::model::loaded::loaded_equilibrium_groups;
 use crate::model::params::{BotParams, Drive};
 use crate::model::rhs::Model;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort, PeriodicOrbit};
-use crate::orbit::hybrid::{
-    hybrid_attractor_continued_within, HybridError, State, MAX_CONTINUATION_EVALUATIONS,
-};
+use crate::orbit::hybrid::{hybrid_attractor_continued_within, HybridError, State};
 use crate::orbit::integrated::{
     contact_orbit_by_shooting, force_balance_along, largest_bristle_angle_along, polished,
     ContactOrbitError, IntegratedOrbit, FINE_STEPS,
@@ -35,24 +33,20 @@ struct HybridSearch {
 }
 
 impl HybridSearch {
-    /// [`complete_hopping`] (the page's current point and hopping pass): the reference
-    /// collocation and the hybrid model's own budget.
-    const FULL: HybridSearch = HybridSearch {
-        start_max_work: Effort::REFERENCE.max_work,
-        continuation_evaluations: MAX_CONTINUATION_EVALUATIONS,
-    };
     /// A point's regime after the reference collocation and the shooting
-    /// ([`complete_regime`]), bounded so that a point's failure is decided within about
-    /// 1 s of CPU (docs/MODEL.md, "Effort budgets").
+    /// ([`complete_regime`]) and the page's hopping pass ([`complete_hopping`]), bounded
+    /// so that a point without motion costs a few searches from rest (docs/MODEL.md,
+    /// "Effort budgets").
     const BOUNDED: HybridSearch = HybridSearch {
         start_max_work: POINT_START_MAX_WORK,
         continuation_evaluations: POINT_CONTINUATION_EVALUATIONS,
     };
-    /// The direct attempt only (no continuation in eta), its start found within a tenth of
-    /// the LU work: a sweep's point next to one whose search found no motion
+    /// The direct attempt only (no continuation in eta), from the neighbour's motion or
+    /// from rest (no collocation start: at a run of points without motion it costs more than
+    /// the attempt): a sweep's point next to one whose search found no motion
     /// ([`complete_sweep_regimes`]).
     const DIRECT: HybridSearch = HybridSearch {
-        start_max_work: 0.1 * POINT_START_MAX_WORK,
+        start_max_work: 0.0,
         continuation_evaluations: 0,
     };
 }
@@ -64,12 +58,12 @@ impl HybridSearch {
 /// spent 0.2-0.7 s before failing.
 pub const POINT_START_MAX_WORK: f64 = 1.0;
 
-/// The derivative evaluations that [`complete_regime`] gives the hybrid model's
-/// continuation in eta from rest or from the contact model's orbit (below the direct attempt;
-/// [`MAX_CONTINUATION_EVALUATIONS`] elsewhere, and past a fold): on the coverage sample
-/// (docs/MODEL.md, "Effort budgets") the continuations that found a motion spent 1.12-1.26
-/// million steps (two, irregular motions, 2.38 and 2.56 million), and the 93 that spent
-/// more than 3 million all ended at a singular touchdown.
+/// The derivative evaluations that [`complete_regime`] and [`complete_hopping`] give the
+/// hybrid model's continuation in eta from rest or from the contact model's orbit (below
+/// the direct attempt; [`crate::orbit::hybrid::MAX_CONTINUATION_EVALUATIONS`] for a single search, as the page's
+/// current point makes it): a search from rest costs about 100 000, and on the costliest
+/// bot of the domain sample (examples/domain_costs.rs, seed 1) the continuations that
+/// found a motion spent 140 000-310 000, those that found none up to 1.6 million.
 pub const POINT_CONTINUATION_EVALUATIONS: usize = 500_000;
 
 /// The derivative evaluations that [`complete_regime`] gives the hybrid model's
@@ -113,7 +107,7 @@ pub fn complete_hopping(
     bot: &BotParams,
     previous: Option<State>,
 ) -> Option<State> {
-    complete_hopping_within(report, bot, previous, HybridSearch::FULL)
+    complete_hopping_within(report, bot, previous, HybridSearch::BOUNDED)
 }
 
 /// [`complete_hopping`] without the continuation in eta (the direct attempt only): the
@@ -154,7 +148,11 @@ fn complete_hopping_within(
         return None;
     }
     let g = Groups::new(bot, report.f_hz, report.eta);
-    let start = previous.or_else(|| contact_lost_start(&g, search.start_max_work));
+    let start = previous.or_else(|| {
+        (search.start_max_work > 0.0)
+            .then(|| contact_lost_start(&g, search.start_max_work))
+            .flatten()
+    });
     hopping_from(report, bot, start, search.continuation_evaluations)
 }
 
