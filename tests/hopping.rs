@@ -36,6 +36,14 @@ const MEAN_W_TOLERANCE: f64 = 1e-9;
 /// See [`MEAN_W_TOLERANCE`].
 const FLIGHT_FRACTION_TOLERANCE: f64 = 1e-9;
 
+/// A reference case's state (theta, p, w) at tau = 0, each component through `each`.
+fn y0_of(case: &Value, each: impl Fn(f64) -> f64) -> [f64; 3] {
+    let y: Vec<f64> = (case["y0"].as_array().unwrap().iter())
+        .map(|v| each(v.as_f64().unwrap()))
+        .collect();
+    [y[0], y[1], y[2]]
+}
+
 fn bot_of(args: &[Value]) -> (BotParams, f64, f64) {
     let a: Vec<f64> = args.iter().map(|v| v.as_f64().unwrap()).collect();
     (
@@ -64,13 +72,8 @@ fn hopping_orbits_agree_with_an_event_located_scipy_integration() {
     for (name, case) in cases {
         let (bot, f_hz, eta) = bot_of(case["args"].as_array().unwrap());
         let g = Groups::new(&bot, f_hz, eta);
-        let y0: Vec<f64> = case["y0"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|v| round3(v.as_f64().unwrap()))
-            .collect();
-        let orbit = match hybrid_attractor(&g, Some([y0[0], y0[1], y0[2]])) {
+        let y0 = y0_of(case, round3);
+        let orbit = match hybrid_attractor(&g, Some(y0)) {
             // The reference integrates past the model's geometry (alpha + phi >= 90 deg,
             // the body at the shaker): no motion to compare, the crate names it.
             Err(HybridError::BristleReachesShaker { angle_deg }) => {
@@ -197,19 +200,9 @@ fn the_motion_converges_as_the_tolerance_tightens() {
     let cases: Value = serde_json::from_str(SCIPY).unwrap();
     for (name, case) in cases.as_object().unwrap() {
         let (bot, f_hz, eta) = bot_of(case["args"].as_array().unwrap());
-        let y0: Vec<f64> = case["y0"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|v| v.as_f64().unwrap())
-            .collect();
+        let y0 = y0_of(case, |v| v);
         let (flow, _) = default_flow(&Groups::new(&bot, f_hz, eta)).unwrap();
-        let at = |tolerance: f64| {
-            attractor_of(
-                &HybridFlow::new(flow.model, tolerance),
-                [y0[0], y0[1], y0[2]],
-            )
-        };
+        let at = |tolerance: f64| attractor_of(&HybridFlow::new(flow.model, tolerance), y0);
         let (Ok(loose), Ok(default), Ok(tight)) = (
             at(1e4 * DEFAULT_TOLERANCE),
             at(DEFAULT_TOLERANCE),

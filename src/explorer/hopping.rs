@@ -325,6 +325,8 @@ pub struct HoppingPass {
     retries: Vec<(usize, usize)>,
     /// Whether each point was tried again from a neighbour's motion already.
     retried: Vec<bool>,
+    /// Whether each point has been solved (its turn in `order` has come).
+    solved: Vec<bool>,
 }
 
 impl HoppingPass {
@@ -351,6 +353,7 @@ impl HoppingPass {
             next: 0,
             retries: Vec::new(),
             retried: vec![false; n],
+            solved: vec![false; n],
         }
     }
 
@@ -371,17 +374,12 @@ impl HoppingPass {
         left.into_iter().chain(right)
     }
 
-    /// Whether point `k` was solved (in `order`) already.
-    fn solved(&self, k: usize) -> bool {
-        self.order[..self.next].contains(&k)
-    }
-
     /// After point `k` got a motion: queue its solved neighbours without motion to be
     /// tried again from it (a band of motions entered from its far side).
     fn queue_retries(&mut self, k: usize) {
         let queued: Vec<usize> = self
             .run_neighbours(k)
-            .filter(|&j| !self.retried[j] && self.solved(j) && without_motion(&self.points[j].1))
+            .filter(|&j| !self.retried[j] && self.solved[j] && without_motion(&self.points[j].1))
             .collect();
         for j in queued {
             self.retried[j] = true;
@@ -393,25 +391,25 @@ impl HoppingPass {
     /// search): `k` then gets the direct attempt only (as the CLI's sweep gives it to the
     /// points after the first of a run without motion).
     fn neighbour_searched_in_vain(&self, k: usize) -> bool {
-        let run = |a: usize, b: usize| self.points[b].0 - self.points[a].0 == b - a;
-        let left = (0..k).rev().take_while(|&j| run(j, k)).map(|j| (k - j, j));
-        let right = (k + 1..self.points.len())
-            .take_while(|&j| run(k, j))
-            .map(|j| (j - k, j));
-        left.chain(right)
-            .filter(|&(_, j)| self.solved(j))
+        self.run_by_distance(k)
+            .filter(|&(_, j)| self.solved[j])
             .min_by_key(|&(d, _)| d)
             .is_some_and(|(_, j)| without_motion(&self.points[j].1))
+    }
+
+    /// (distance, index) of every other point of `k`'s run of consecutive positions.
+    fn run_by_distance(&self, k: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let run = move |a: usize, b: usize| self.points[b].0 - self.points[a].0 == b - a;
+        let left = (0..k).rev().take_while(move |&j| run(j, k));
+        let right = (k + 1..self.points.len()).take_while(move |&j| run(k, j));
+        left.map(move |j| (k - j, j))
+            .chain(right.map(move |j| (j - k, j)))
     }
 
     /// The nearest solved point's state in the same run of consecutive positions as
     /// point `k`.
     fn neighbour_state(&self, k: usize) -> Option<State> {
-        let run = |a: usize, b: usize| self.points[b].0 - self.points[a].0 == b - a;
-        let left = (0..k).rev().take_while(|&j| run(j, k));
-        let right = (k + 1..self.points.len()).take_while(|&j| run(k, j));
-        left.map(|j| (k - j, j))
-            .chain(right.map(|j| (j - k, j)))
+        self.run_by_distance(k)
             .filter_map(|(d, j)| self.states[j].map(|s| (d, s)))
             .min_by_key(|(d, _)| *d)
             .map(|(_, s)| s)
@@ -428,6 +426,7 @@ impl HoppingPass {
         let start = self.neighbour_state(k);
         let direct = start.is_none() && self.neighbour_searched_in_vain(k);
         self.next += 1;
+        self.solved[k] = true;
         let (_, report, bot) = &mut self.points[k];
         self.states[k] = if direct {
             complete_hopping_directly(report, bot, start)

@@ -222,7 +222,7 @@ impl fmt::Display for HybridError {
                 evaluations_per_period,
             } => write!(
                 f,
-                "the hybrid integration needed more than {evaluations_per_period} steps' \
+                "the hybrid integration needed more than {evaluations_per_period} derivative \
                  evaluations a period after {:.2} periods: the motion is too stiff for it to \
                  follow",
                 tau / TAU
@@ -384,7 +384,7 @@ fn continued_spending(
     (found, max_continuation_evaluations.saturating_sub(budget))
 }
 
-/// `search` from `start` at `flow` and the derivative evaluations it cost.
+/// The result of `search` and the derivative evaluations it cost.
 fn costing<T>(search: impl FnOnce() -> Result<T, HybridError>) -> (Result<T, HybridError>, usize) {
     let before = flow::thread_evaluations();
     let result = search();
@@ -487,34 +487,36 @@ enum Settled {
 /// [`attractor_of`] up to its long-time mean: the short transient and Newton's method,
 /// then the whole transient and Newton's method again.
 fn settle(flow: &HybridFlow, start: State) -> Result<Settled, HybridError> {
-    let early = timed(Stage::HybridTransient, || {
-        strobe_states(&flow.for_transients(), start, SHORT_TRANSIENT_PERIODS, 2)
-    })?;
+    let transients = flow.for_transients();
+    // (periods of transient, strobe periods after it, the multiples tried): the short
+    // transient, then the rest of the whole one.
+    let stages = [
+        (SHORT_TRANSIENT_PERIODS, 2, Returns::Required),
+        (
+            TRANSIENT_PERIODS - SHORT_TRANSIENT_PERIODS - 2,
+            MAX_PERIOD_MULTIPLE,
+            Returns::FirstTwoAlways,
+        ),
+    ];
     let mut effort = Effort {
         newton_iterations: 0,
-        periods: SHORT_TRANSIENT_PERIODS + 2,
+        periods: 0,
     };
-    let periodic = timed(Stage::HybridNewton, || {
-        stable_periodic_orbit(flow, &early, Returns::Required, &mut effort)
-    })?;
-    if let Some(orbit) = periodic {
-        return Ok(Settled::Periodic(Box::new(orbit)));
+    let mut last = start;
+    for (periods, multiples, returns) in stages {
+        let strobe = timed(Stage::HybridTransient, || {
+            strobe_states(&transients, last, periods, multiples)
+        })?;
+        effort.periods += periods + multiples;
+        let periodic = timed(Stage::HybridNewton, || {
+            stable_periodic_orbit(flow, &strobe, returns, &mut effort)
+        })?;
+        if let Some(orbit) = periodic {
+            return Ok(Settled::Periodic(Box::new(orbit)));
+        }
+        last = strobe[multiples];
     }
-    let rest = TRANSIENT_PERIODS - SHORT_TRANSIENT_PERIODS - 2;
-    let strobe = timed(Stage::HybridTransient, || {
-        strobe_states(&flow.for_transients(), early[2], rest, MAX_PERIOD_MULTIPLE)
-    })?;
-    effort.periods += rest + MAX_PERIOD_MULTIPLE;
-    let periodic = timed(Stage::HybridNewton, || {
-        stable_periodic_orbit(flow, &strobe, Returns::FirstTwoAlways, &mut effort)
-    })?;
-    Ok(match periodic {
-        Some(orbit) => Settled::Periodic(Box::new(orbit)),
-        None => Settled::Unsettled {
-            last: strobe[MAX_PERIOD_MULTIPLE],
-            effort,
-        },
-    })
+    Ok(Settled::Unsettled { last, effort })
 }
 
 /// Periods of the short transient of [`attractor_of`] before Newton's method is first

@@ -101,9 +101,7 @@ impl AllOrbits {
         let same = |o: &CoexistingOrbit| {
             o.regime == OrbitRegime::Hopping
                 && o.period_multiple == entry.period_multiple
-                && strobe.iter().any(|y| {
-                    (0..3).all(|i| (o.state[i] - y[i]).abs() <= SAME_ORBIT * (1.0 + y[i].abs()))
-                })
+                && strobe.iter().any(|y| same_state(&o.state, y))
         };
         if !self.orbits.iter().any(same) {
             self.orbits.push(entry);
@@ -117,15 +115,16 @@ impl AllOrbits {
 
     /// Add `orbit` unless an orbit with the same state is already listed.
     fn add(&mut self, orbit: CoexistingOrbit) {
-        let same = |o: &CoexistingOrbit| {
-            (0..3).all(|i| {
-                (o.state[i] - orbit.state[i]).abs() <= SAME_ORBIT * (1.0 + orbit.state[i].abs())
-            })
-        };
+        let same = |o: &CoexistingOrbit| same_state(&o.state, &orbit.state);
         if orbit.n_min > 0.0 && !self.orbits.iter().any(same) {
             self.orbits.push(orbit);
         }
     }
+}
+
+/// Whether the state `a` at tau = 0 is `b`'s, to [`SAME_ORBIT`] relative to 1 + |b_i|.
+fn same_state(a: &[f64; 3], b: &[f64; 3]) -> bool {
+    (0..3).all(|i| (a[i] - b[i]).abs() <= SAME_ORBIT * (1.0 + b[i].abs()))
 }
 
 /// Every orbit in contact at `drive` ([`all_orbits`]) and every stable periodic motion of

@@ -499,12 +499,13 @@ impl<'f, 'o> Motion<'f, 'o> {
             self.h = dop853::next_step_length(step, trial.error, self.rejected).max(MIN_STEP);
             self.rejected = false;
             let end = trial.end;
-            let k_end = self
-                .flow
-                .derivative(self.tau + step, &end, self.with_jacobian);
-            self.evaluations += 1;
             return match lift_off_bracket(&self.s, &end, step) {
                 None => {
+                    // The next step's first stage (a lift-off changes the state first).
+                    let k_end = self
+                        .flow
+                        .derivative(self.tau + step, &end, self.with_jacobian);
+                    self.evaluations += 1;
                     self.theta_max = self.theta_max.max(hermite_maximum(&self.s, &end, step));
                     let t_next = if to_end {
                         self.tau_end
@@ -715,26 +716,28 @@ fn lift_off_bracket(a: &Augmented, b: &Augmented, step: f64) -> Option<f64> {
     if !(a[1] < 0.0 && b[1] > 0.0) {
         return None;
     }
-    const PROBES: usize = 8;
-    (1..PROBES).find_map(|i| {
-        let t = i as f64 / PROBES as f64;
+    (1..HERMITE_PROBES).find_map(|i| {
+        let t = i as f64 / HERMITE_PROBES as f64;
         (hermite_theta(a, b, step, t) < 0.0).then_some(t * step)
     })
 }
 
 /// The largest theta on the step from `a` to `b` (length `step`): the larger end, or the
 /// cubic Hermite interpolant's maximum through theta and p at both ends where p turns
-/// from positive to negative within the step (probed at eight points).
+/// from positive to negative within the step (probed at [`HERMITE_PROBES`] points).
 fn hermite_maximum(a: &Augmented, b: &Augmented, step: f64) -> f64 {
     let ends = a[0].max(b[0]);
     if !(a[1] > 0.0 && b[1] < 0.0) {
         return ends;
     }
-    const PROBES: usize = 8;
-    (1..PROBES).fold(ends, |m, i| {
-        m.max(hermite_theta(a, b, step, i as f64 / PROBES as f64))
+    (1..HERMITE_PROBES).fold(ends, |m, i| {
+        m.max(hermite_theta(a, b, step, i as f64 / HERMITE_PROBES as f64))
     })
 }
+
+/// The fractions i / HERMITE_PROBES (0 < i < HERMITE_PROBES) of a contact step at which
+/// its cubic Hermite interpolant is probed for a dip below theta = 0 or a maximum.
+const HERMITE_PROBES: usize = 8;
 
 /// The cubic Hermite interpolant through theta and p = dtheta/dtau at both ends of a step
 /// from `a` to `b` of length `step`, at the fraction `t` of the step.
