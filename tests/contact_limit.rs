@@ -307,10 +307,12 @@ fn a_hard_bot_curve_is_bounded_in_cost_and_its_values_match_the_reference() {
 
 /// The hard bot (the default with mu = 50 s/m) above 25 Hz: the collocation's bracketing
 /// search ends where the orbit solver runs out of its 256 harmonics (eta 2.789 at
-/// 29.48 Hz), which names no boundary, so the limit is searched by RK4 shooting above it.
+/// 29.48 Hz), which names no boundary, so the limit is searched by shooting above it.
 /// At 29.48 Hz (one of the page's frequencies; 31.52 Hz, eta about 3.8, was checked the
-/// same way) the limit is shooting's, at the
-/// singular force balance (eta about 3.49, n_min still 0.03-0.04 there), and is
+/// same way) the limit is shooting's, at the singular force balance (eta about 3.59: at
+/// 3.58 the margin is down to 0.0036 with n_min 0.023, an orbit RK4 shooting at 20 000,
+/// 100 000 and 400 000 steps a period confirms to 1e-10 in `<w>`; the fixed-step
+/// continuation stalled at 3.49), and is
 /// checked independently by shooting either side of it: at eta_max (1 - 1e-3) the orbit
 /// keeps contact (n_min > 0, margin > 0), at eta_max (1 + 1e-3) shooting's continuation
 /// ends at the singular force balance. At 39.66 Hz shooting keeps contact up to eta = 5:

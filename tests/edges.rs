@@ -236,7 +236,7 @@ fn coverage_of_random_points() {
 #[test]
 fn fine_stage_with_variational_matrix_ends_the_family_as_central_differences() {
     use bristlebot::orbit::integrated::{
-        contact_orbit_by_shooting_with, ContactOrbitError, FineStage, SINGULAR_MARGIN,
+        contact_orbit_by_rk4_shooting_with, ContactOrbitError, FineStage, SINGULAR_MARGIN,
     };
     /// The largest relative difference allowed between the two last orbits' eta.
     const SAME_END: f64 = 1e-3;
@@ -259,7 +259,7 @@ fn fine_stage_with_variational_matrix_ends_the_family_as_central_differences() {
     for (index, kind) in [(4911, "singular"), (6809, "fold")] {
         let g = groups_at(index);
         let ends = [FineStage::Variational, FineStage::CentralDifferences].map(|fine| {
-            match contact_orbit_by_shooting_with(&g, fine) {
+            match contact_orbit_by_rk4_shooting_with(&g, fine) {
                 Ok(o) => panic!("index {index}, {fine:?}: an orbit {o:?}"),
                 Err(e) => end(&e),
             }
@@ -288,14 +288,14 @@ fn fine_stage_with_variational_matrix_ends_the_family_as_central_differences() {
 #[test]
 fn variational_verdict_far_from_contact_loss_is_the_central_differences_one() {
     use bristlebot::orbit::integrated::{
-        contact_orbit_by_shooting_with, ContactOrbitError, FineStage, FAR_FROM_CONTACT_LOSS,
+        contact_orbit_by_rk4_shooting_with, ContactOrbitError, FineStage, FAR_FROM_CONTACT_LOSS,
     };
     /// The largest relative difference allowed between the two last orbits' eta.
     const SAME_END: f64 = 1e-3;
     let (bot, drive) = sample_point(7853);
     let g = Groups::new(&bot, drive.freq_hz, drive.eta(&bot).unwrap());
     let ends = [FineStage::VariationalFirst, FineStage::CentralDifferences].map(|fine| {
-        match contact_orbit_by_shooting_with(&g, fine) {
+        match contact_orbit_by_rk4_shooting_with(&g, fine) {
             Err(ContactOrbitError::Solve(SolveError::ForceBalanceSingular {
                 eta_reached,
                 n_min,
@@ -315,22 +315,71 @@ fn variational_verdict_far_from_contact_loss_is_the_central_differences_one() {
     );
 }
 
-/// Where the family of orbits in contact ends near both boundaries at
-/// once and the variational stage's verdict is not decisive, the central differences
-/// get a budget of RK4 steps (`FINE_CENTRAL_DIFFERENCES_RK4_STEPS`); on the coverage
-/// sample's index 6930 (eta 1.50) it runs out (they needed about 1.9 s of CPU to name
-/// contact loss at eta 1.1809). The point lies past the family's end either way, so
-/// `point` gives the hybrid model's motion from rest, its message naming the budget, what
-/// the variational stage found and the hybrid model's verdict: here a singular touchdown
-/// (status `contact_lost`, no regime, the reason in `regime_message`). About 1.2 s of CPU.
+/// Where the orbit stiffens (the force balance nearing its singular set), the adaptive map
+/// follows it where a fixed step loses stability: on the coverage sample's index 7853 at
+/// eta 0.4515 (where the fixed-step continuation stalls) shooting on the adaptive map finds
+/// the orbit in contact, and RK4 shooting at 320 000 steps a period started from it (an
+/// independent, much finer fixed step) converges to the same orbit: `<w>` within
+/// `SAME_MEAN_W` (the adaptive map's tolerance 1e-12 per step, accumulated over a period,
+/// and RK4's h⁴ error at h = 2e-5, both far below it) and n_min within `SAME_N_MIN` (the
+/// Hermite probes' and RK4's parabola's interpolation). RK4 at 20 000 steps a period blows
+/// up along the same orbit (its n_min below 0 or not a number). About 0.2 s of CPU.
+#[test]
+fn adaptive_map_follows_an_orbit_where_the_fixed_step_loses_stability() {
+    use bristlebot::model::rhs::Model;
+    use bristlebot::orbit::integrated::contact_orbit_by_shooting;
+    use bristlebot::orbit::shooting::{one_period, shoot_with, PeriodJacobian};
+    const SAME_MEAN_W: f64 = 1e-9;
+    const SAME_N_MIN: f64 = 1e-5;
+    let (bot, drive) = sample_point(7853);
+    let g = Groups::new(&bot, drive.freq_hz, 0.4515);
+    let adaptive = contact_orbit_by_shooting(&g).unwrap_or_else(|e| panic!("{e}"));
+    assert!(adaptive.orbit.n_min > 0.5, "{adaptive:?}");
+    let fine = shoot_with(
+        &g,
+        320_000,
+        adaptive.orbit.y0,
+        8,
+        PeriodJacobian::Variational,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        (fine.mean_w - adaptive.orbit.mean_w).abs() <= SAME_MEAN_W,
+        "{} {}",
+        fine.mean_w,
+        adaptive.orbit.mean_w
+    );
+    assert!(
+        (fine.n_min - adaptive.orbit.n_min).abs() <= SAME_N_MIN,
+        "{} {}",
+        fine.n_min,
+        adaptive.orbit.n_min
+    );
+    let (_, _, coarse_n_min) = one_period(&Model::new(&g), adaptive.orbit.y0, 20_000);
+    assert!(
+        coarse_n_min <= 0.0 || coarse_n_min.is_nan(),
+        "{coarse_n_min}"
+    );
+}
+
+/// Where the family of orbits in contact ends near both boundaries at once, the fixed-step
+/// RK4 path's variational stage is not decisive and its central differences get a budget
+/// of RK4 steps (`FINE_CENTRAL_DIFFERENCES_RK4_STEPS`): on the coverage sample's index
+/// 6930 (eta 1.50) it runs out (they needed about 1.9 s of CPU to name contact loss at eta
+/// 1.1809). The adaptive map's continuation (the default) gets further, past the eta the
+/// RK4 stages reached, and names the singular force balance with contact loss as near
+/// (n_min below `NEAR_CONTACT_LOSS`, the margin below `SINGULAR_MARGIN`), as `point` then
+/// reports (status `force_balance_singular`, the message saying contact loss is about as
+/// near). About 1.2 s of CPU.
 #[test]
 fn central_differences_out_of_budget_are_named() {
     use bristlebot::orbit::integrated::{
-        contact_orbit_by_shooting, ContactOrbitError, FINE_CENTRAL_DIFFERENCES_RK4_STEPS,
+        contact_orbit_by_rk4_shooting_with, contact_orbit_by_shooting, ContactOrbitError,
+        FineStage, FINE_CENTRAL_DIFFERENCES_RK4_STEPS, NEAR_CONTACT_LOSS, SINGULAR_MARGIN,
     };
     let (bot, drive) = sample_point(6930);
     let g = Groups::new(&bot, drive.freq_hz, drive.eta(&bot).unwrap());
-    match contact_orbit_by_shooting(&g) {
+    let rk4_reached = match contact_orbit_by_rk4_shooting_with(&g, FineStage::VariationalFirst) {
         Err(ContactOrbitError::FineBudgetSpent {
             rk4_steps,
             max_rk4_steps,
@@ -348,23 +397,40 @@ fn central_differences_out_of_budget_are_named() {
                 ),
                 "{variational}"
             );
+            eta_reached
+        }
+        other => panic!("{other:?}"),
+    };
+    match contact_orbit_by_shooting(&g) {
+        Err(ContactOrbitError::Solve(SolveError::ForceBalanceSingular {
+            eta_reached,
+            margin,
+            n_min,
+            ..
+        })) => {
+            assert!(
+                eta_reached >= rk4_reached,
+                "{eta_reached} below {rk4_reached}"
+            );
+            assert!(
+                n_min < NEAR_CONTACT_LOSS && margin < SINGULAR_MARGIN,
+                "{n_min} {margin}"
+            );
         }
         other => panic!("{other:?}"),
     }
     let (mut report, _) = evaluate_point(&bot, &drive, None).unwrap();
     complete_regime(&mut report, &bot, None);
     let message = report.full.message.clone().unwrap_or_default();
-    assert_eq!(report.full.status, FullStatus::ContactLost, "{message}");
-    assert!(message.contains("ran out of its budget"), "{message}");
-    assert!(message.contains("the bot's motion from rest"), "{message}");
-    let why = report
-        .full
-        .hybrid
-        .regime_message
-        .clone()
-        .unwrap_or_default();
-    assert!(report.full.hybrid.regime.is_none(), "{why}");
-    assert!(why.contains("singular at a touchdown"), "{why}");
+    assert_eq!(
+        report.full.status,
+        FullStatus::ForceBalanceSingular,
+        "{message}"
+    );
+    assert!(
+        message.contains("contact loss is about as near"),
+        "{message}"
+    );
 }
 
 /// The reference collocation's budget of LU work bounds a Newton solve too, not only the

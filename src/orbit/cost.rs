@@ -48,7 +48,7 @@ impl Stage {
             Stage::Collocation => "collocation (ladder, continuation, residuals)",
             Stage::DenseLu => "collocation: dense LU of Newton's matrix",
             Stage::CollocationAllowingContactLoss => "collocation allowing contact loss",
-            Stage::ShootingFallback => "RK4 shooting fallback",
+            Stage::ShootingFallback => "shooting fallback",
             Stage::HybridTransient => "hybrid transient",
             Stage::HybridNewton => "hybrid Newton (stroboscopic map)",
             Stage::HybridLongTimeMean => "hybrid long-time mean",

@@ -24,6 +24,7 @@ use crate::model::groups::Groups;
 use crate::model::loaded::loaded_equilibrium_groups;
 use crate::model::rhs::Model;
 use crate::numerics::rk4;
+use crate::orbit::adaptive_map::{adaptive_period, MAP_TOLERANCE};
 use crate::orbit::floquet::{eigenvalues_3x3, monodromy, Multiplier};
 use crate::orbit::shooting::{
     shoot_with, shooting_continued_charged, PeriodJacobian, Rk4Budget, ShootingOrbit,
@@ -40,23 +41,50 @@ pub const FINE_STEPS: usize = 20_000;
 /// (the collocation's continuation uses the same bound).
 pub const SINGULAR_MARGIN: f64 = 0.1;
 
-/// A periodic orbit in contact found by RK4 shooting.
+/// A periodic orbit in contact found by shooting.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IntegratedOrbit {
-    /// The orbit at [`FINE_STEPS`] steps a period: its state at tau = 0, `<w>`, n_min and
-    /// periodicity defect (`residual`).
+    /// The orbit: its state at tau = 0, `<w>`, n_min and periodicity defect (`residual`),
+    /// by the integration `integration` names.
     pub orbit: ShootingOrbit,
-    /// RK4 steps a period of the coarse continuation that led to it.
-    pub coarse_steps: usize,
-    /// `<w>` of the coarse orbit at the target (an estimate of the integration error is
-    /// the difference from the fine one, divided by (fine / coarse)⁴ - 1).
-    pub coarse_mean_w: f64,
+    /// How it was integrated.
+    pub integration: Integration,
     /// The least (S - xi u C) / S over the period (1 without slip, 0 at the singular set).
     pub margin: f64,
     /// The largest normal force n over the period.
     pub n_max: f64,
-    /// Newton iterations of the polish at [`FINE_STEPS`].
+    /// The largest bristle angle alpha + eps theta over the period (rad).
+    pub largest_bristle_angle: f64,
+    /// Newton iterations of the last solve.
     pub iterations: usize,
+}
+
+/// The integration an [`IntegratedOrbit`] comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integration {
+    /// Adaptive DOP853 at [`MAP_TOLERANCE`] ([`PeriodJacobian::Adaptive`]; the default).
+    Adaptive,
+    /// RK4 at [`FINE_STEPS`] steps a period, continued at `coarse_steps` a period first
+    /// ([`contact_orbit_by_rk4_shooting_with`]).
+    Rk4 {
+        /// RK4 steps a period of the coarse continuation.
+        coarse_steps: usize,
+        /// `<w>` of the coarse orbit at the target (an estimate of the integration error
+        /// is the difference from the fine one, divided by (fine / coarse)⁴ - 1).
+        coarse_mean_w: f64,
+    },
+}
+
+impl fmt::Display for Integration {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Integration::Adaptive => write!(
+                f,
+                "shooting with an adaptive integrator (DOP853, tolerance {MAP_TOLERANCE:.0e})"
+            ),
+            Integration::Rk4 { .. } => write!(f, "RK4 shooting ({FINE_STEPS} steps a period)"),
+        }
+    }
 }
 
 /// The force balance over one period of the orbit from `y0` (`steps` RK4 steps): the least
@@ -141,9 +169,17 @@ struct OnTheWay {
 }
 
 impl OnTheWay {
-    fn of(g: &Groups, orbit: &ShootingOrbit, eta: f64, steps: usize) -> Self {
+    fn of(g: &Groups, orbit: &ShootingOrbit, eta: f64, resolution: Resolution) -> Self {
         let m = Model::new(&g.with_eta(eta));
-        let (margin, n_max, jamming) = force_balance_with_jamming(&m, orbit.y0, steps);
+        let (margin, n_max, jamming) = match resolution {
+            Resolution::Rk4(steps, _) => force_balance_with_jamming(&m, orbit.y0, steps),
+            Resolution::Adaptive => adaptive_period(&m, orbit.y0, true)
+                .and_then(|p| p.along)
+                .map_or((f64::NAN, f64::NAN, None), |a| {
+                    let [theta, p, w] = a.least_margin_state;
+                    (a.margin, a.n_max, m.jamming_point(theta, p, w))
+                }),
+        };
         OnTheWay {
             eta,
             n_min: orbit.n_min,
@@ -333,11 +369,12 @@ impl From<SolveError> for ContactOrbitError {
 /// past the last orbit (the failed steps were at least one smallest step long).
 const FOLD_WITHIN_STEPS: f64 = 2.0;
 
-/// The periodic orbit of the contact model at `g` by RK4 shooting continued in eta (see
-/// the module's documentation). Its n_min may be <= 0: the contact model's orbit then
-/// loses contact, and it is the hybrid model's start. Where the continuation at the coarse
-/// resolution stalls short of any boundary, it goes on from there at [`FINE_STEPS`]
-/// (near the singular set the orbits stiffen faster than the coarse step resolves).
+/// The periodic orbit of the contact model at `g` by shooting continued in eta on the
+/// adaptive period map ([`PeriodJacobian::Adaptive`], see the module's documentation). Its
+/// n_min may be <= 0: the contact model's orbit then loses contact, and it is the hybrid
+/// model's start. Where the continuation stalls short of any boundary, RK4 central
+/// differences at [`FINE_STEPS`] (a different Newton path) go on from its last orbit
+/// within [`FINE_CENTRAL_DIFFERENCES_RK4_STEPS`], as in [`FineStage::VariationalFirst`].
 /// Errors: no loaded equilibrium ([`SolveError::NoStartingGuess`]); where the continuation
 /// reaches the end of the family of orbits in contact, [`SolveError::ContactLost`] or
 /// [`SolveError::ForceBalanceSingular`] (whichever boundary is ahead), or
@@ -345,8 +382,92 @@ const FOLD_WITHIN_STEPS: f64 = 2.0;
 /// continuation's or the polish's error (a "not converged" kind).
 pub fn contact_orbit_by_shooting(g: &Groups) -> Result<IntegratedOrbit, ContactOrbitError> {
     crate::orbit::cost::timed(crate::orbit::cost::Stage::ShootingFallback, || {
-        contact_orbit_by_shooting_with(g, FineStage::VariationalFirst)
+        contact_orbit_by_adaptive_shooting(g)
     })
+}
+
+/// [`contact_orbit_by_shooting`] without the cost profile.
+fn contact_orbit_by_adaptive_shooting(g: &Groups) -> Result<IntegratedOrbit, ContactOrbitError> {
+    loaded_equilibrium_groups(g.alpha, g.epsilon).ok_or(SolveError::NoStartingGuess {
+        alpha: g.alpha,
+        epsilon: g.epsilon,
+    })?;
+    let adaptive = Resolution::Adaptive;
+    let mut unbounded = Rk4Budget::UNBOUNDED;
+    let orbit = match continued_with_restarts(g, adaptive, None, &mut unbounded) {
+        Ok(o) => o,
+        Err(stalled) => {
+            if let Some(named) = end_of_family(g, adaptive, &stalled) {
+                return Err(named);
+            }
+            let Some(last) = stalled.last else {
+                return Err(ContactOrbitError::Solve(stalled.error));
+            };
+            let first = (ContactOrbitError::Solve(stalled.error), Some(last));
+            let decided = central_differences_decide(g, last, first)?;
+            shoot_with(
+                g,
+                FINE_STEPS,
+                decided.y0,
+                MAX_SHOOTING_ITERATIONS,
+                PeriodJacobian::Adaptive,
+            )?
+        }
+    };
+    integrated_orbit(g, orbit).ok_or(ContactOrbitError::Solve(SolveError::LeftDomain {
+        iteration: orbit.iterations,
+    }))
+}
+
+/// The [`IntegratedOrbit`] of an orbit found on the adaptive map, its extremes from one
+/// more adaptive period; `None` where that period leaves the domain.
+fn integrated_orbit(g: &Groups, orbit: ShootingOrbit) -> Option<IntegratedOrbit> {
+    let m = Model::new(g);
+    let along = adaptive_period(&m, orbit.y0, true)?.along?;
+    Some(IntegratedOrbit {
+        orbit,
+        integration: Integration::Adaptive,
+        margin: along.margin,
+        n_max: along.n_max,
+        largest_bristle_angle: m.alpha + m.epsilon * along.theta_max,
+        iterations: orbit.iterations,
+    })
+}
+
+/// How the orbits of a continuation are integrated: by RK4 at a number of steps a period
+/// (with the variational Newton matrix), or by the adaptive map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Resolution {
+    /// RK4 at this many steps a period, the Newton matrix as given.
+    Rk4(usize, PeriodJacobian),
+    /// The adaptive map ([`PeriodJacobian::Adaptive`]).
+    Adaptive,
+}
+
+impl Resolution {
+    /// The steps a period passed to shooting (the adaptive map does not use them).
+    fn steps(self) -> usize {
+        match self {
+            Resolution::Rk4(steps, _) => steps,
+            Resolution::Adaptive => FINE_STEPS,
+        }
+    }
+
+    /// The Newton matrix of the continuation.
+    fn jacobian(self) -> PeriodJacobian {
+        match self {
+            Resolution::Rk4(_, jacobian) => jacobian,
+            Resolution::Adaptive => PeriodJacobian::Adaptive,
+        }
+    }
+
+    /// The Newton matrix of the neighbour solved at a stall: the variational one at RK4.
+    fn neighbour_jacobian(self) -> PeriodJacobian {
+        match self {
+            Resolution::Rk4(..) => PeriodJacobian::Variational,
+            Resolution::Adaptive => PeriodJacobian::Adaptive,
+        }
+    }
 }
 
 /// How the continuation at [`FINE_STEPS`] (where the coarse one stalls short of any
@@ -373,8 +494,12 @@ pub enum FineStage {
     Variational,
 }
 
-/// As [`contact_orbit_by_shooting`], the continuation at [`FINE_STEPS`] by `fine`.
-pub fn contact_orbit_by_shooting_with(
+/// The orbit as [`contact_orbit_by_shooting`] finds it, by fixed-step RK4 instead of the
+/// adaptive map: continued on a coarse step ([`coarse_steps_per_period`]), where that
+/// stalls short of any boundary at [`FINE_STEPS`] with the Newton matrix by `fine`, then
+/// polished at [`FINE_STEPS`] (the cross-check of the Newton matrices and of the adaptive
+/// map; a fixed step loses stability where the orbit stiffens).
+pub fn contact_orbit_by_rk4_shooting_with(
     g: &Groups,
     fine: FineStage,
 ) -> Result<IntegratedOrbit, ContactOrbitError> {
@@ -386,17 +511,12 @@ pub fn contact_orbit_by_shooting_with(
         })?
         .theta_e;
     let coarse_steps = coarse_steps_per_period(&m, theta_e);
+    let coarse_resolution = Resolution::Rk4(coarse_steps, PeriodJacobian::Variational);
     let mut unbounded = Rk4Budget::UNBOUNDED;
-    let coarse = match continued_with_restarts(
-        g,
-        coarse_steps,
-        None,
-        PeriodJacobian::Variational,
-        &mut unbounded,
-    ) {
+    let coarse = match continued_with_restarts(g, coarse_resolution, None, &mut unbounded) {
         Ok(o) => o,
         Err(stalled) => {
-            let verdict = end_of_family(g, coarse_steps, &stalled);
+            let verdict = end_of_family(g, coarse_resolution, &stalled);
             match (verdict, stalled.last) {
                 (Some(named), _) => return Err(named),
                 (None, Some(last)) if coarse_steps < FINE_STEPS => {
@@ -406,14 +526,23 @@ pub fn contact_orbit_by_shooting_with(
             }
         }
     };
-    let orbit = polished(g, coarse.y0)?;
+    let orbit = shoot_with(
+        g,
+        FINE_STEPS,
+        coarse.y0,
+        MAX_SHOOTING_ITERATIONS,
+        PeriodJacobian::Variational,
+    )?;
     let (margin, n_max) = force_balance_along(&m, orbit.y0, FINE_STEPS);
     Ok(IntegratedOrbit {
         orbit,
-        coarse_steps,
-        coarse_mean_w: coarse.mean_w,
+        integration: Integration::Rk4 {
+            coarse_steps,
+            coarse_mean_w: coarse.mean_w,
+        },
         margin,
         n_max,
+        largest_bristle_angle: largest_bristle_angle_along(&m, orbit.y0, FINE_STEPS),
         iterations: orbit.iterations,
     })
 }
@@ -426,41 +555,50 @@ fn fine_continuation(
     last: (ShootingOrbit, f64),
     fine: FineStage,
 ) -> Result<ShootingOrbit, ContactOrbitError> {
-    let continued = |jacobian, budget: &mut Rk4Budget| {
-        continued_with_restarts(g, FINE_STEPS, Some(last), jacobian, budget).map_err(|stalled| {
-            let verdict = end_of_family(g, FINE_STEPS, &stalled);
+    let continued = |jacobian| {
+        let resolution = Resolution::Rk4(FINE_STEPS, jacobian);
+        let mut unbounded = Rk4Budget::UNBOUNDED;
+        continued_with_restarts(g, resolution, Some(last), &mut unbounded).map_err(|stalled| {
+            let verdict = end_of_family(g, resolution, &stalled);
             (verdict, stalled)
         })
     };
     let named = |(verdict, stalled): (Option<ContactOrbitError>, Box<ShootingStalled>)| {
         verdict.unwrap_or(ContactOrbitError::Solve(stalled.error))
     };
-    let mut unbounded = Rk4Budget::UNBOUNDED;
-    let variational = match fine {
+    let variational = Resolution::Rk4(FINE_STEPS, PeriodJacobian::Variational);
+    let first = match fine {
         FineStage::CentralDifferences => {
-            return continued(PeriodJacobian::CentralDifferences, &mut unbounded).map_err(named)
+            return continued(PeriodJacobian::CentralDifferences).map_err(named)
         }
-        FineStage::Variational => {
-            return continued(PeriodJacobian::Variational, &mut unbounded).map_err(named)
-        }
-        FineStage::VariationalFirst => {
-            match continued(PeriodJacobian::Variational, &mut unbounded) {
-                Ok(o) => return Ok(o),
-                Err((Some(verdict), stalled)) if decisive_end(g, &verdict, &stalled) => {
-                    return Err(verdict)
-                }
-                Err(not_decisive) => (named(not_decisive.clone()), not_decisive.1.last),
+        FineStage::Variational => return continued(PeriodJacobian::Variational).map_err(named),
+        FineStage::VariationalFirst => match continued(PeriodJacobian::Variational) {
+            Ok(o) => return Ok(o),
+            Err((Some(verdict), stalled)) if decisive_end(g, &verdict, &stalled, variational) => {
+                return Err(verdict)
             }
-        }
+            Err(not_decisive) => (named(not_decisive.clone()), not_decisive.1.last),
+        },
     };
+    central_differences_decide(g, last, first)
+}
+
+/// The continuation at [`FINE_STEPS`] with RK4 central differences from `last`, within
+/// [`FINE_CENTRAL_DIFFERENCES_RK4_STEPS`], where the first stage's verdict (with its last
+/// orbit) `first` is not decisive: the orbit at the target, what ends the family, or
+/// [`ContactOrbitError::FineBudgetSpent`] naming the first stage's verdict.
+fn central_differences_decide(
+    g: &Groups,
+    last: (ShootingOrbit, f64),
+    first: (ContactOrbitError, Option<(ShootingOrbit, f64)>),
+) -> Result<ShootingOrbit, ContactOrbitError> {
+    let resolution = Resolution::Rk4(FINE_STEPS, PeriodJacobian::CentralDifferences);
     let mut budget = Rk4Budget::new(FINE_CENTRAL_DIFFERENCES_RK4_STEPS);
-    match continued(PeriodJacobian::CentralDifferences, &mut budget) {
-        Err((_, stalled)) if stalled.budget_spent => {
-            let (verdict, variational_last) = variational;
-            let eta_reached = stalled
-                .last
-                .or(variational_last)
-                .map_or(0.0, |(_, eta)| eta);
+    match continued_with_restarts(g, resolution, Some(last), &mut budget) {
+        Ok(o) => Ok(o),
+        Err(stalled) if stalled.budget_spent => {
+            let (verdict, first_last) = first;
+            let eta_reached = stalled.last.or(first_last).map_or(0.0, |(_, eta)| eta);
             Err(ContactOrbitError::FineBudgetSpent {
                 rk4_steps: budget.spent,
                 max_rk4_steps: budget.max,
@@ -469,7 +607,8 @@ fn fine_continuation(
                 variational: Box::new(verdict),
             })
         }
-        other => other.map_err(named),
+        Err(stalled) => Err(end_of_family(g, resolution, &stalled)
+            .unwrap_or(ContactOrbitError::Solve(stalled.error))),
     }
 }
 
@@ -489,11 +628,16 @@ pub const FINE_CENTRAL_DIFFERENCES_RK4_STEPS: usize = 12 * 7 * FINE_STEPS;
 /// least [`FAR_FROM_CONTACT_LOSS`]): only that boundary is ahead, so the label does not
 /// depend on where a Newton path stalls (on the coverage sample's index 7853, n_min 0.52
 /// and the margin 0.149 named by its extrapolation, both matrices stall at the same orbit).
-fn decisive_end(g: &Groups, verdict: &ContactOrbitError, stalled: &ShootingStalled) -> bool {
+fn decisive_end(
+    g: &Groups,
+    verdict: &ContactOrbitError,
+    stalled: &ShootingStalled,
+    resolution: Resolution,
+) -> bool {
     let Some((last, eta)) = stalled.last else {
         return false;
     };
-    let here = OnTheWay::of(g, &last, eta, FINE_STEPS);
+    let here = OnTheWay::of(g, &last, eta, resolution);
     let (near_lost, near_singular) = (
         here.n_min < NEAR_CONTACT_LOSS,
         here.margin < SINGULAR_MARGIN,
@@ -513,17 +657,20 @@ fn decisive_end(g: &Groups, verdict: &ContactOrbitError, stalled: &ShootingStall
 /// ahead (see [`FineStage::VariationalFirst`]).
 pub const FAR_FROM_CONTACT_LOSS: f64 = 5.0 * NEAR_CONTACT_LOSS;
 
-/// The orbit of `g` polished from `y0` by RK4 shooting at [`FINE_STEPS`] steps a period,
-/// its Newton matrix from the variational equations ([`PeriodJacobian::Variational`]:
-/// a third of the central differences' cost, the same orbit to the Newton tolerance).
-pub fn polished(g: &Groups, y0: [f64; 3]) -> Result<ShootingOrbit, SolveError> {
-    shoot_with(
+/// The orbit of `g` polished from `y0` by shooting on the adaptive map
+/// ([`PeriodJacobian::Adaptive`]), with its extremes ([`IntegratedOrbit`]); a trajectory
+/// that leaves the domain is [`SolveError::LeftDomain`].
+pub fn polished(g: &Groups, y0: [f64; 3]) -> Result<IntegratedOrbit, SolveError> {
+    let orbit = shoot_with(
         g,
         FINE_STEPS,
         y0,
         MAX_SHOOTING_ITERATIONS,
-        PeriodJacobian::Variational,
-    )
+        PeriodJacobian::Adaptive,
+    )?;
+    integrated_orbit(g, orbit).ok_or(SolveError::LeftDomain {
+        iteration: orbit.iterations,
+    })
 }
 
 /// RK4 shooting continued in eta to `g.eta` at `steps` a period, from `start` (an orbit
@@ -533,11 +680,11 @@ pub fn polished(g: &Groups, y0: [f64; 3]) -> Result<ShootingOrbit, SolveError> {
 /// the last stall, with the last orbit reached.
 fn continued_with_restarts(
     g: &Groups,
-    steps: usize,
+    resolution: Resolution,
     mut start: Option<(ShootingOrbit, f64)>,
-    jacobian: PeriodJacobian,
     budget: &mut Rk4Budget,
 ) -> Result<ShootingOrbit, Box<ShootingStalled>> {
+    let (steps, jacobian) = (resolution.steps(), resolution.jacobian());
     let mut reached: Option<f64> = None;
     // The amplitude the continuation heads for: g's, or nearer after a restart that made
     // no progress towards it.
@@ -590,26 +737,30 @@ fn continued_with_restarts(
 /// stalled: the boundary ahead ([`boundary_ahead`]: contact loss or the singular force
 /// balance) or a fold ([`fold_ahead`]), named from the last orbit and its neighbour just
 /// below; None where neither is near.
-fn end_of_family(g: &Groups, steps: usize, stalled: &ShootingStalled) -> Option<ContactOrbitError> {
+fn end_of_family(
+    g: &Groups,
+    resolution: Resolution,
+    stalled: &ShootingStalled,
+) -> Option<ContactOrbitError> {
     let (last, eta_reached) = stalled.last?;
-    let here = OnTheWay::of(g, &last, eta_reached, steps);
+    let here = OnTheWay::of(g, &last, eta_reached, resolution);
     // A neighbour just below, for the rates at which n_min, the margin and det(M - I) fall.
     let eta_below = eta_reached * (1.0 - NEIGHBOUR_STEP);
     let below = shoot_with(
         &g.with_eta(eta_below),
-        steps,
+        resolution.steps(),
         last.y0,
         STEP_ITERATIONS,
-        PeriodJacobian::Variational,
+        resolution.neighbour_jacobian(),
     )
     .ok();
-    let below_way = below.map(|o| OnTheWay::of(g, &o, eta_below, steps));
+    let below_way = below.map(|o| OnTheWay::of(g, &o, eta_below, resolution));
     if let Some(named) = boundary_ahead(here, below_way, g.eta, false) {
         return Some(named.into());
     }
     if let Some(fold) = below
         .as_ref()
-        .and_then(|b| fold_ahead(g, steps, (&last, eta_reached), (b, eta_below)))
+        .and_then(|b| fold_ahead(g, resolution, (&last, eta_reached), (b, eta_below)))
     {
         return Some(fold);
     }
@@ -623,12 +774,16 @@ fn end_of_family(g: &Groups, steps: usize, stalled: &ShootingStalled) -> Option<
 /// that multiplier is on its way to +1 there.
 fn fold_ahead(
     g: &Groups,
-    steps: usize,
+    resolution: Resolution,
     last: (&ShootingOrbit, f64),
     below: (&ShootingOrbit, f64),
 ) -> Option<ContactOrbitError> {
     let det_at = |(o, eta): (&ShootingOrbit, f64)| {
-        let (_, mono) = monodromy(&g.with_eta(eta), o.y0, steps).ok()?;
+        let g = g.with_eta(eta);
+        let mono = match resolution {
+            Resolution::Rk4(steps, _) => monodromy(&g, o.y0, steps).ok()?.1,
+            Resolution::Adaptive => adaptive_period(&Model::new(&g), o.y0, false)?.phi,
+        };
         let mut a = mono;
         for (i, row) in a.iter_mut().enumerate() {
             row[i] -= 1.0;

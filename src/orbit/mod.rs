@@ -3,6 +3,7 @@
 //! shaking amplitude that keeps contact, the hybrid model with flight phases, and the
 //! solver's cost by stage.
 
+pub mod adaptive_map;
 pub mod arclength;
 pub mod collocation;
 pub mod contact_limit;

@@ -13,6 +13,7 @@ use crate::numerics::lu::solve_in_place;
 use crate::numerics::rk4;
 /// The classical RK4 integrator the shooting method uses, for independent checks.
 pub use crate::numerics::rk4::integrate as rk4_integrate;
+use crate::orbit::adaptive_map::{adaptive_period, MAP_MAX_EVALUATIONS};
 use crate::orbit::variational::period_map_with_jacobian;
 use std::f64::consts::TAU;
 
@@ -352,17 +353,33 @@ pub enum PeriodJacobian {
     /// trajectory meets the singular set of the force balance (S - xi u C <= 0) has left
     /// the model's domain ([`SolveError::LeftDomain`]).
     Variational,
+    /// The one-period map of adaptive DOP853 and its variational matrix
+    /// ([`adaptive_period`]) instead of the RK4 map at `steps`: the step follows the
+    /// orbit's sharp features, so an iteration costs a few thousand evaluations where the
+    /// RK4 map at 20 000 steps costs 80 000, and it stays stable where the orbit stiffens.
+    /// Newton stops at a step below [`ADAPTIVE_NEWTON_TOLERANCE`] (the map is smooth only
+    /// to its tolerance); the orbit's `<w>`, n_min and residual are the adaptive map's too
+    /// (`steps` is not used).
+    Adaptive,
 }
 
+/// Newton on the adaptive map ([`PeriodJacobian::Adaptive`]) stops at a step below this
+/// (relative to 1 + |theta|): a hundred times the map's tolerance
+/// ([`crate::orbit::adaptive_map::MAP_TOLERANCE`]), whose changes of step sequence from
+/// one iterate to the next move the map by about that much.
+pub const ADAPTIVE_NEWTON_TOLERANCE: f64 = 1e-10;
+
 /// The residual y(2 pi) - y and the Newton matrix (row-major) of the one-period map of
-/// `m` at `y`, the matrix by `jacobian`.
+/// `m` at `y`, the matrix by `jacobian`, and the cost in RK4 steps (an RK4 step being four
+/// evaluations, for the adaptive map).
 fn residual_and_jacobian(
     m: &Model,
     y: [f64; 3],
     steps: usize,
     jacobian: PeriodJacobian,
-) -> ([f64; 3], [f64; 9]) {
+) -> ([f64; 3], [f64; 9], usize) {
     let mut jac = [0.0; 9];
+    let cost = iteration_steps(steps, jacobian);
     match jacobian {
         PeriodJacobian::CentralDifferences => {
             let map = |y: [f64; 3]| {
@@ -379,7 +396,7 @@ fn residual_and_jacobian(
                     jac[row * 3 + col] = (rp[row] - rm[row]) / (2.0 * delta);
                 }
             }
-            (map(y), jac)
+            (map(y), jac, cost)
         }
         PeriodJacobian::Variational => {
             // A trajectory through the singular set (den = S - xi u C <= 0, n unbounded)
@@ -394,10 +411,28 @@ fn residual_and_jacobian(
                 }
             }
             let r = [end[0] - y[0], end[1] - y[1], end[2] - y[2]];
-            (if singular { [f64::NAN; 3] } else { r }, jac)
+            (if singular { [f64::NAN; 3] } else { r }, jac, cost)
+        }
+        PeriodJacobian::Adaptive => {
+            // No map where the trajectory leaves the domain (as the variational RK4 map).
+            let Some(period) = adaptive_period(m, y, false) else {
+                return ([f64::NAN; 3], jac, ADAPTIVE_LEFT_DOMAIN_COST);
+            };
+            for (row, phi_row) in period.phi.iter().enumerate() {
+                for col in 0..3 {
+                    jac[row * 3 + col] = phi_row[col] - if row == col { 1.0 } else { 0.0 };
+                }
+            }
+            let end = period.end;
+            let r = [end[0] - y[0], end[1] - y[1], end[2] - y[2]];
+            (r, jac, period.evaluations.div_ceil(4))
         }
     }
 }
+
+/// The RK4 steps charged for an adaptive period that left the domain (its evaluations
+/// are not returned): the most it may have spent.
+const ADAPTIVE_LEFT_DOMAIN_COST: usize = MAP_MAX_EVALUATIONS / 4;
 
 /// As [`shoot_within`], the Newton matrix from `jacobian`.
 pub fn shoot_with(
@@ -412,11 +447,13 @@ pub fn shoot_with(
 }
 
 /// RK4 steps of one Newton iteration on the period map at `steps` a period with the
-/// matrix from `jacobian` (the residual's period included).
+/// matrix from `jacobian` (the residual's period included; 0 for the adaptive map, whose
+/// cost is known only after it).
 fn iteration_steps(steps: usize, jacobian: PeriodJacobian) -> usize {
     match jacobian {
         PeriodJacobian::CentralDifferences => 7 * steps,
         PeriodJacobian::Variational => steps,
+        PeriodJacobian::Adaptive => 0,
     }
 }
 
@@ -435,8 +472,8 @@ pub fn shoot_charged(
     let mut y = start;
     let mut res = f64::NAN;
     for iteration in 1..=max_iterations {
-        budget.charge(iteration_steps(steps, jacobian));
-        let (r, mut jac) = residual_and_jacobian(&m, y, steps, jacobian);
+        let (r, mut jac, cost) = residual_and_jacobian(&m, y, steps, jacobian);
+        budget.charge(cost);
         res = r.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         if !res.is_finite() {
             return Err(SolveError::LeftDomain {
@@ -457,9 +494,25 @@ pub fn shoot_charged(
             y[i] += dy[i];
         }
         let step = dy.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-        if step <= 1e-12 * (1.0 + y[0].abs()) {
-            budget.charge(steps);
-            let (end, mean_w, n_min) = one_period(&m, y, steps);
+        let tolerance = match jacobian {
+            PeriodJacobian::Adaptive => ADAPTIVE_NEWTON_TOLERANCE,
+            _ => 1e-12,
+        };
+        if step <= tolerance * (1.0 + y[0].abs()) {
+            let (end, mean_w, n_min) = match jacobian {
+                PeriodJacobian::Adaptive => {
+                    let Some(period) = adaptive_period(&m, y, true) else {
+                        return Err(SolveError::LeftDomain { iteration });
+                    };
+                    budget.charge(period.evaluations.div_ceil(4));
+                    let n_min = period.along.map_or(f64::NAN, |a| a.n_min);
+                    (period.end, period.mean_w, n_min)
+                }
+                _ => {
+                    budget.charge(steps);
+                    one_period(&m, y, steps)
+                }
+            };
             let residual = (0..3).fold(0.0_f64, |a, i| a.max((end[i] - y[i]).abs()));
             return Ok(ShootingOrbit {
                 y0: y,

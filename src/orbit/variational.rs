@@ -62,19 +62,7 @@ pub fn period_map_with_jacobian(
 ) -> ([f64; 3], [[f64; 3]; 3]) {
     let steps = steps.max(1);
     let h = TAU / steps as f64;
-    let variational = |tau: f64, z: &[f64; 12]| -> [f64; 12] {
-        let y = [z[0], z[1], z[2]];
-        let dy = m.rhs(tau, y);
-        let jac = rhs_jacobian(m, tau, y);
-        let mut out = [0.0; 12];
-        out[..3].copy_from_slice(&dy);
-        for i in 0..3 {
-            for j in 0..3 {
-                out[3 + 3 * i + j] = (0..3).map(|k| jac[i][k] * z[3 + 3 * k + j]).sum();
-            }
-        }
-        out
-    };
+    let variational = |tau: f64, z: &[f64; 12]| variational_rhs(m, tau, z);
     let mut start = [0.0; 12];
     start[..3].copy_from_slice(&y0);
     for i in 0..3 {
@@ -86,4 +74,30 @@ pub fn period_map_with_jacobian(
         row.copy_from_slice(&z[3 + 3 * i..6 + 3 * i]);
     }
     ([z[0], z[1], z[2]], phi)
+}
+
+/// The state's right-hand side and its variational equations together, for z = (y, Phi)
+/// with Phi row-major: (y', Phi') = ([`Model::rhs`], J(y) Phi), J = [`rhs_jacobian`]; the
+/// force balance [`Model::local`] and sin(tau) are evaluated once for both.
+pub fn variational_rhs(m: &Model, tau: f64, z: &[f64; 12]) -> [f64; 12] {
+    variational_rhs_and_den(m, tau, z).0
+}
+
+/// As [`variational_rhs`], with the force balance's denominator den = S - xi g(u) C at
+/// the state (the trajectory is in the model's domain while den > 0).
+pub fn variational_rhs_and_den(m: &Model, tau: f64, z: &[f64; 12]) -> ([f64; 12], f64) {
+    let (theta, p, w) = (z[0], z[1], z[2]);
+    let l = m.local(theta, p, w);
+    let force = l.n - 1.0 + m.eta * tau.sin() + m.kappa * p * p * l.c;
+    let jac = jacobian_of_local(m, &l, p, force);
+    let mut out = [0.0; 12];
+    out[0] = p;
+    out[1] = -force / (m.gamma * l.s);
+    out[2] = -m.lambda * l.n * l.friction;
+    for i in 0..3 {
+        for j in 0..3 {
+            out[3 + 3 * i + j] = (0..3).map(|k| jac[i][k] * z[3 + 3 * k + j]).sum();
+        }
+    }
+    (out, l.den)
 }

@@ -6,12 +6,10 @@ use crate::error::{ParamError, SolveError};
 use crate::model::groups::{velocity_scale_mm_s, Groups};
 use crate::model::loaded::loaded_equilibrium_groups;
 use crate::model::params::{BotParams, Drive};
-use crate::model::rhs::Model;
 use crate::orbit::collocation::{periodic_orbit_allowing_contact_loss, Effort, PeriodicOrbit};
 use crate::orbit::hybrid::{hybrid_attractor_continued_within, HybridError, State};
 use crate::orbit::integrated::{
-    contact_orbit_by_shooting, force_balance_along, largest_bristle_angle_along, polished,
-    ContactOrbitError, IntegratedOrbit, FINE_STEPS,
+    contact_orbit_by_shooting, polished, ContactOrbitError, IntegratedOrbit,
 };
 use crate::report::point::{
     complete_contact_lost_n_min, evaluate_point, reaches_shaker, FullModel, FullStatus, NMinMethod,
@@ -67,7 +65,7 @@ pub const POINT_START_MAX_WORK: f64 = 1.0;
 pub const POINT_CONTINUATION_EVALUATIONS: usize = 500_000;
 
 /// The derivative evaluations that [`complete_regime`] gives the hybrid model's
-/// continuation in eta from rest where RK4 shooting continued in eta named contact loss before the point (the
+/// continuation in eta from rest where shooting continued in eta named contact loss before the point (the
 /// family of orbits in contact ends there, [`Integrated::ContactLost`] without an orbit):
 /// none, the direct attempt's verdict stands. On the coverage sample (docs/MODEL.md,
 /// "Effort budgets") the continuation found a motion at none of the 223 such points
@@ -324,7 +322,7 @@ impl Integrated {
 }
 
 /// Where collocation left `report` `not_converged` (typically an orbit that needs more
-/// harmonics than the solve allows), find the contact model's orbit by RK4 shooting
+/// harmonics than the solve allows), find the contact model's orbit by shooting
 /// continued in eta ([`contact_orbit_by_shooting`]). The report then carries its verdict:
 /// `ok` with mean_w, mean velocity and n_min from the integration (`n_min_method`
 /// `shooting`, `residual` the periodicity defect, `harmonics` 0, the method in
@@ -343,7 +341,7 @@ pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Opti
     let collocation = report.full.message.take().unwrap_or_default();
     match contact_orbit_by_shooting(&g) {
         Ok(found) if found.orbit.n_min > 0.0 => {
-            report.full = integrated_full_model(&g, &found, scale, &collocation);
+            report.full = integrated_full_model(&found, scale, &collocation);
             Some(Integrated::of_status(report.full.status))
         }
         Ok(found) => {
@@ -363,10 +361,11 @@ pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Opti
         )) => {
             let lost = matches!(e, SolveError::ContactLost { .. });
             report.full = FullModel::from_result(&Err(e), scale);
-            report.full.message =
-                report.full.message.take().map(|m| {
-                    format!("{m} (found by RK4 shooting continued in eta; {collocation})")
-                });
+            report.full.message = report
+                .full
+                .message
+                .take()
+                .map(|m| format!("{m} (found by shooting continued in eta; {collocation})"));
             lost.then_some(Integrated::ContactLost(None))
         }
         Err(fold @ ContactOrbitError::Fold { state, .. }) => Some(leave_folded_family(
@@ -391,16 +390,14 @@ pub fn complete_not_converged(report: &mut PointReport, bot: &BotParams) -> Opti
                     &collocation,
                 )),
                 None => {
-                    report.full.message = Some(format!(
-                        "{collocation}; RK4 shooting continued in eta: {spent}"
-                    ));
+                    report.full.message =
+                        Some(format!("{collocation}; shooting continued in eta: {spent}"));
                     None
                 }
             }
         }
         Err(e) => {
-            report.full.message =
-                Some(format!("{collocation}; RK4 shooting continued in eta: {e}"));
+            report.full.message = Some(format!("{collocation}; shooting continued in eta: {e}"));
             None
         }
     }
@@ -420,8 +417,8 @@ enum Departure {
 /// The report of a point past the end of the family of orbits in contact (`fold`: a fold,
 /// its last orbit's state below it the start; or the end near both boundaries, the start
 /// from rest, see [`Departure`]): the bot's motion is the hybrid model's from there. Where that motion never flies and its
-/// state is an orbit of the contact model (RK4 shooting at [`FINE_STEPS`] converges from
-/// it with n_min > 0), it is the point's orbit in contact (`ok`, a coexisting family);
+/// state is an orbit of the contact model (shooting on the adaptive map converges from
+/// it with n_min > 0, [`polished`]), it is the point's orbit in contact (`ok`, a coexisting family);
 /// otherwise the status is `contact_lost` with the hybrid model's regime, or, where the
 /// hybrid model finds no motion, its reason: `contact_lost` past a lift-off (a singular
 /// touchdown), `force_balance_singular` in contact, `not_converged` where its integration
@@ -445,20 +442,10 @@ fn leave_folded_family(
         .ok()
         .filter(|h| h.regime == Regime::Contact)
         .and_then(|h| polished(g, h.y0).ok())
-        .filter(|o| o.n_min > 0.0);
-    if let Some(orbit) = in_contact {
-        let m = Model::new(g);
-        let (margin, n_max) = force_balance_along(&m, orbit.y0, FINE_STEPS);
-        let found = IntegratedOrbit {
-            orbit,
-            coarse_steps: FINE_STEPS,
-            coarse_mean_w: orbit.mean_w,
-            margin,
-            n_max,
-            iterations: orbit.iterations,
-        };
+        .filter(|o| o.orbit.n_min > 0.0);
+    if let Some(found) = in_contact {
         let why = format!("{fold}; the bot settles on a coexisting orbit; {collocation}");
-        report.full = integrated_full_model(g, &found, scale, &why);
+        report.full = integrated_full_model(&found, scale, &why);
         return Integrated::of_status(report.full.status);
     }
     let lost = SolveError::ContactLost {
@@ -507,17 +494,12 @@ fn leave_folded_family(
 
 /// The report of an orbit in contact found by integration (`collocation`: why collocation
 /// did not resolve it); `bristle_reaches_shaker` where the orbit's bristle angle reaches 90
-/// deg ([`largest_bristle_angle_along`] at [`FINE_STEPS`]).
-fn integrated_full_model(
-    g: &Groups,
-    found: &IntegratedOrbit,
-    scale: f64,
-    collocation: &str,
-) -> FullModel {
+/// deg along it ([`IntegratedOrbit::largest_bristle_angle`]).
+fn integrated_full_model(found: &IntegratedOrbit, scale: f64, collocation: &str) -> FullModel {
     let o = &found.orbit;
-    let angle = largest_bristle_angle_along(&Model::new(g), o.y0, FINE_STEPS);
+    let angle = found.largest_bristle_angle;
     if reaches_shaker(angle) {
-        let how = format!("found by RK4 shooting ({collocation})");
+        let how = format!("found by {} ({collocation})", found.integration);
         return FullModel::reaching_shaker(
             angle,
             o.n_min,
@@ -539,9 +521,9 @@ fn integrated_full_model(
         harmonics: 0,
         n_min_method: Some(NMinMethod::Shooting),
         message: Some(format!(
-            "orbit found by RK4 shooting ({FINE_STEPS} steps a period, periodicity defect \
-             {:.1e}, force-balance margin {:.3}): {collocation}",
-            o.residual, found.margin
+            "orbit found by {} (periodicity defect {:.1e}, force-balance margin {:.3}): \
+             {collocation}",
+            found.integration, o.residual, found.margin
         )),
         hybrid: HybridReport::of_contact_orbit(Some(o.mean_w), scale),
     }

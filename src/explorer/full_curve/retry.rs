@@ -6,7 +6,7 @@
 //! no shooting fallback), so that the chart is complete within about a second; where that
 //! does not converge, the share then solves the point at the reference effort from no
 //! guess ([`evaluate_point`]) and completes it with the CLI's fallbacks
-//! ([`complete_regime`]: RK4 shooting continued in eta, the hybrid model where contact is
+//! ([`complete_regime`]: shooting continued in eta, the hybrid model where contact is
 //! lost), exactly the CLI's code path, so that the page's curve ends with the CLI's status
 //! and number at that frequency. Such a point costs from about 0.1 s to a few seconds and
 //! is not interrupted; the pass takes every [`RETRY_STRIDE`]-th of them first, then the
@@ -89,7 +89,7 @@ impl RetryPass {
 
 /// The report of `point` as the CLI's `point` makes it: the full model at the reference
 /// effort from no guess, then, where that leaves it open, [`complete_regime`]'s fallbacks
-/// from no previous motion (the orbit by RK4 shooting continued in eta where collocation
+/// from no previous motion (the orbit by shooting continued in eta where collocation
 /// does not converge, the hybrid model's regime where contact is lost). None only for a
 /// point without a valid bot or drive (a share's points are validated before).
 pub fn retried_point(point: &SweepPoint) -> Option<PointReport> {
