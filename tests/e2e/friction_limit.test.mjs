@@ -145,8 +145,11 @@ test("a friction limit above tan of the bristle angle jams the bristles, and a b
   assert.doesNotMatch(await page.textContent("#chart-notes"), /continue with a friction limit/);
 
   // The prototype at 10 Hz, eta 1.5 with mu_s = 0.4: the bristle would tip to 143 degrees.
-  await page.evaluate(() => history.replaceState(null, "", "?debug=1&f=10&eta=1.5&mus=0.4"));
-  await page.reload();
+  // A navigation, not replaceState and reload: the page writes its own settings into the
+  // address as they settle, which may land between the two.
+  const tippedUrl = new URL(page.url());
+  tippedUrl.search = "?debug=1&f=10&eta=1.5&mus=0.4";
+  await page.goto(tippedUrl.href);
   const tipped = nativePoint(["--freq-hz", "10", "--eta", "1.5", "--friction-limit", "0.4"]).full;
   assert.match(tipped.regime_message, /would reach the shaker/);
   await page.waitForSelector('#model-limit[data-kind="bristle-reaches-shaker"]', { state: "visible", timeout: HYBRID_TIMEOUT_MS });

@@ -162,9 +162,17 @@ test("a new curve during the hopping pass starts at once on a standby worker, th
   // ms) is not interrupted, so a standby worker is made and instantiated meanwhile. The pass
   // starts a quarter second after the contact pass (before, a new curve finds the worker free).
   await page.waitForFunction(() => window.bristlebotDebug.sweepStats().standbyReady && window.bristlebotDebug.sweepStats().slowPass, null, { timeout: 30000 });
-  assert.equal(await page.getAttribute("#chart", "data-hopping-state"), "computing");
-  const before = await page.evaluate(() => window.bristlebotDebug.sweepStats());
-  await page.fill("#friction-value", "1.1");
+  // The check and the input in one task, so that the pass cannot end between them (on a
+  // fast machine it may end soon after the wait above).
+  const before = await page.evaluate(() => {
+    const hopping = document.getElementById("chart").dataset.hoppingState;
+    const stats = window.bristlebotDebug.sweepStats();
+    const field = document.getElementById("friction-value");
+    field.value = "1.1";
+    field.dispatchEvent(new Event("input", { bubbles: true }));
+    return { ...stats, hopping };
+  });
+  assert.equal(before.hopping, "computing");
   await page.waitForSelector('#chart[data-state="ready"]', { timeout: 30000 });
   const after = await page.evaluate(() => window.bristlebotDebug.sweepStats());
   assert.equal(after.workersRecycled, before.workersRecycled + 1, JSON.stringify(after));
