@@ -181,12 +181,22 @@ impl Model {
     /// gamma chi / sigma; all dimensionless.
     #[inline]
     pub fn rhs(&self, tau: f64, y: [f64; 3]) -> [f64; 3] {
+        self.rhs_and_local(tau, y).0
+    }
+
+    /// As [`Model::rhs`], with the force balance [`Model::local`] at the state and the
+    /// numerator F = n - 1 + eta sin(tau) + kappa p² C of dp/dtau it was computed from
+    /// (the variational equations need both).
+    #[inline]
+    pub fn rhs_and_local(&self, tau: f64, y: [f64; 3]) -> ([f64; 3], Local, f64) {
         let [theta, p, w] = y;
         let l = self.local(theta, p, w);
-        [
+        let force = l.n - 1.0 + self.eta * tau.sin() + self.kappa * p * p * l.c;
+        let dy = [
             p,
-            -(l.n - 1.0 + self.eta * tau.sin() + self.kappa * p * p * l.c) / (self.gamma * l.s),
+            -force / (self.gamma * l.s),
             -self.lambda * l.n * l.friction,
-        ]
+        ];
+        (dy, l, force)
     }
 }

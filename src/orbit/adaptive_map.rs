@@ -16,7 +16,7 @@
 
 use crate::model::rhs::Model;
 use crate::numerics::dop853;
-use crate::orbit::variational::variational_rhs_and_den;
+use crate::orbit::variational::contact_rhs_with_x;
 use std::f64::consts::TAU;
 
 /// Relative and absolute error tolerance of the state per step: a hundred times below the
@@ -47,7 +47,8 @@ pub const MAP_MAX_EVALUATIONS: usize = 200_000;
 /// largest), for the extreme between step ends.
 const HERMITE_PROBES: usize = 16;
 
-/// The state, x = integral of w, and Phi (row-major): 3 + 1 + 9 components.
+/// The state, x = integral of w, and Phi (row-major): 3 + 1 + 9 components (the layout of
+/// [`contact_rhs_with_x`]).
 type Augmented = [f64; 13];
 
 /// What one period of [`adaptive_period`] gives.
@@ -81,19 +82,6 @@ pub struct AlongOrbit {
     pub theta_max: f64,
 }
 
-/// The combined right-hand side of [`Augmented`] and den = S - xi g(u) C at the state.
-fn augmented_rhs(m: &Model, tau: f64, z: &Augmented) -> (Augmented, f64) {
-    let mut inner = [0.0; 12];
-    inner[..3].copy_from_slice(&z[..3]);
-    inner[3..].copy_from_slice(&z[4..]);
-    let (d, den) = variational_rhs_and_den(m, tau, &inner);
-    let mut out = [0.0; 13];
-    out[..3].copy_from_slice(&d[..3]);
-    out[3] = z[2];
-    out[4..].copy_from_slice(&d[3..]);
-    (out, den)
-}
-
 /// One period of `m` from `y0` at tau = 0 by adaptive DOP853 with the variational matrix
 /// alongside (see the module's documentation), with the orbit's extremes when `along`.
 /// `None` where the trajectory leaves the model's domain: a state or derivative not
@@ -110,8 +98,8 @@ pub fn adaptive_period(m: &Model, y0: [f64; 3], along: bool) -> Option<AdaptiveP
     // Whether a stage of the step being tried lay outside the domain (den <= 0).
     let left_domain = std::cell::Cell::new(false);
     let mut f = |tau: f64, z: &Augmented| {
-        let (out, den) = augmented_rhs(m, tau, z);
-        if !(den > 0.0) {
+        let (out, l) = contact_rhs_with_x(m, tau, z, true);
+        if !(l.den > 0.0) {
             left_domain.set(true);
         }
         out

@@ -173,12 +173,10 @@ impl OnTheWay {
         let m = Model::new(&g.with_eta(eta));
         let (margin, n_max, jamming) = match resolution {
             Resolution::Rk4(steps, _) => force_balance_with_jamming(&m, orbit.y0, steps),
-            Resolution::Adaptive => adaptive_period(&m, orbit.y0, true)
-                .and_then(|p| p.along)
-                .map_or((f64::NAN, f64::NAN, None), |a| {
-                    let [theta, p, w] = a.least_margin_state;
-                    (a.margin, a.n_max, m.jamming_point(theta, p, w))
-                }),
+            Resolution::Adaptive => orbit.along.map_or((f64::NAN, f64::NAN, None), |a| {
+                let [theta, p, w] = a.least_margin_state;
+                (a.margin, a.n_max, m.jamming_point(theta, p, w))
+            }),
         };
         OnTheWay {
             eta,
@@ -419,11 +417,11 @@ fn contact_orbit_by_adaptive_shooting(g: &Groups) -> Result<IntegratedOrbit, Con
     }))
 }
 
-/// The [`IntegratedOrbit`] of an orbit found on the adaptive map, its extremes from one
-/// more adaptive period; `None` where that period leaves the domain.
+/// The [`IntegratedOrbit`] of an orbit found on the adaptive map, with the extremes its
+/// last period gave; `None` without them.
 fn integrated_orbit(g: &Groups, orbit: ShootingOrbit) -> Option<IntegratedOrbit> {
     let m = Model::new(g);
-    let along = adaptive_period(&m, orbit.y0, true)?.along?;
+    let along = orbit.along?;
     Some(IntegratedOrbit {
         orbit,
         integration: Integration::Adaptive,

@@ -13,7 +13,7 @@ use crate::numerics::lu::solve_in_place;
 use crate::numerics::rk4;
 /// The classical RK4 integrator the shooting method uses, for independent checks.
 pub use crate::numerics::rk4::integrate as rk4_integrate;
-use crate::orbit::adaptive_map::{adaptive_period, MAP_MAX_EVALUATIONS};
+use crate::orbit::adaptive_map::{adaptive_period, AlongOrbit, MAP_MAX_EVALUATIONS};
 use crate::orbit::variational::period_map_with_jacobian;
 use std::f64::consts::TAU;
 
@@ -22,14 +22,18 @@ use std::f64::consts::TAU;
 pub struct ShootingOrbit {
     /// Periodic initial state (theta, p, w) at tau = 0.
     pub y0: [f64; 3],
-    /// Period mean `<w>` from the RK4 quadrature of w.
+    /// Period mean `<w>` from the integration's quadrature of w.
     pub mean_w: f64,
-    /// Smallest n over the steps, refined by a parabola through the three smallest samples.
+    /// Smallest n over the period: with RK4, refined by a parabola through the three
+    /// smallest samples; on the adaptive map, [`AlongOrbit::n_min`].
     pub n_min: f64,
     /// |y(2 pi) - y(0)|_inf at the returned state.
     pub residual: f64,
     /// Newton iterations spent.
     pub iterations: usize,
+    /// The orbit's extremes along the period, where it was found on the adaptive map
+    /// ([`PeriodJacobian::Adaptive`]; `None` with RK4).
+    pub along: Option<AlongOrbit>,
 }
 
 /// Fewest RK4 steps per period shooting accepts: n_min is refined by a parabola through
@@ -378,10 +382,10 @@ fn residual_and_jacobian(
     steps: usize,
     jacobian: PeriodJacobian,
 ) -> ([f64; 3], [f64; 9], usize) {
-    let mut jac = [0.0; 9];
     let cost = iteration_steps(steps, jacobian);
     match jacobian {
         PeriodJacobian::CentralDifferences => {
+            let mut jac = [0.0; 9];
             let map = |y: [f64; 3]| {
                 let (end, _, _) = one_period(m, y, steps);
                 [end[0] - y[0], end[1] - y[1], end[2] - y[2]]
@@ -405,29 +409,33 @@ fn residual_and_jacobian(
             let (end, phi) = period_map_with_jacobian(m, y, steps, |_, z| {
                 singular |= !(m.local(z[0], z[1], z[2]).den > 0.0);
             });
-            for (row, phi_row) in phi.iter().enumerate() {
-                for col in 0..3 {
-                    jac[row * 3 + col] = phi_row[col] - if row == col { 1.0 } else { 0.0 };
-                }
-            }
             let r = [end[0] - y[0], end[1] - y[1], end[2] - y[2]];
-            (if singular { [f64::NAN; 3] } else { r }, jac, cost)
+            let r = if singular { [f64::NAN; 3] } else { r };
+            (r, phi_minus_identity(&phi), cost)
         }
         PeriodJacobian::Adaptive => {
             // No map where the trajectory leaves the domain (as the variational RK4 map).
             let Some(period) = adaptive_period(m, y, false) else {
-                return ([f64::NAN; 3], jac, ADAPTIVE_LEFT_DOMAIN_COST);
+                return ([f64::NAN; 3], [f64::NAN; 9], ADAPTIVE_LEFT_DOMAIN_COST);
             };
-            for (row, phi_row) in period.phi.iter().enumerate() {
-                for col in 0..3 {
-                    jac[row * 3 + col] = phi_row[col] - if row == col { 1.0 } else { 0.0 };
-                }
-            }
             let end = period.end;
             let r = [end[0] - y[0], end[1] - y[1], end[2] - y[2]];
-            (r, jac, period.evaluations.div_ceil(4))
+            (
+                r,
+                phi_minus_identity(&period.phi),
+                period.evaluations.div_ceil(4),
+            )
         }
     }
+}
+
+/// The Newton matrix Phi - I (row-major) of y0 -> y(2 pi) - y0 from the period map's
+/// derivative Phi.
+fn phi_minus_identity(phi: &[[f64; 3]; 3]) -> [f64; 9] {
+    std::array::from_fn(|k| {
+        let (row, col) = (k / 3, k % 3);
+        phi[row][col] - if row == col { 1.0 } else { 0.0 }
+    })
 }
 
 /// The RK4 steps charged for an adaptive period that left the domain (its evaluations
@@ -499,18 +507,19 @@ pub fn shoot_charged(
             _ => 1e-12,
         };
         if step <= tolerance * (1.0 + y[0].abs()) {
-            let (end, mean_w, n_min) = match jacobian {
+            let (end, mean_w, n_min, along) = match jacobian {
                 PeriodJacobian::Adaptive => {
                     let Some(period) = adaptive_period(&m, y, true) else {
                         return Err(SolveError::LeftDomain { iteration });
                     };
                     budget.charge(period.evaluations.div_ceil(4));
                     let n_min = period.along.map_or(f64::NAN, |a| a.n_min);
-                    (period.end, period.mean_w, n_min)
+                    (period.end, period.mean_w, n_min, period.along)
                 }
                 _ => {
                     budget.charge(steps);
-                    one_period(&m, y, steps)
+                    let (end, mean_w, n_min) = one_period(&m, y, steps);
+                    (end, mean_w, n_min, None)
                 }
             };
             let residual = (0..3).fold(0.0_f64, |a, i| a.max((end[i] - y[i]).abs()));
@@ -520,6 +529,7 @@ pub fn shoot_charged(
                 n_min,
                 residual,
                 iterations: iteration,
+                along,
             });
         }
     }

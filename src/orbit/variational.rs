@@ -25,10 +25,8 @@ use std::f64::consts::TAU;
 /// [`Local::friction`]).
 /// F needs tau, so it is passed in through `tau`.
 pub fn rhs_jacobian(m: &Model, tau: f64, y: [f64; 3]) -> [[f64; 3]; 3] {
-    let [theta, p, w] = y;
-    let l = m.local(theta, p, w);
-    let force = l.n - 1.0 + m.eta * tau.sin() + m.kappa * p * p * l.c;
-    jacobian_of_local(m, &l, p, force)
+    let (_, l, force) = m.rhs_and_local(tau, y);
+    jacobian_of_local(m, &l, y[1], force)
 }
 
 /// [`rhs_jacobian`] from the force balance `l` already evaluated at the state, its p and
@@ -80,24 +78,41 @@ pub fn period_map_with_jacobian(
 /// with Phi row-major: (y', Phi') = ([`Model::rhs`], J(y) Phi), J = [`rhs_jacobian`]; the
 /// force balance [`Model::local`] and sin(tau) are evaluated once for both.
 pub fn variational_rhs(m: &Model, tau: f64, z: &[f64; 12]) -> [f64; 12] {
-    variational_rhs_and_den(m, tau, z).0
+    let (dy, l, force) = m.rhs_and_local(tau, [z[0], z[1], z[2]]);
+    let mut out = [0.0; 12];
+    out[..3].copy_from_slice(&dy);
+    let jac = jacobian_of_local(m, &l, z[1], force);
+    times_phi(&jac, &z[3..], &mut out[3..]);
+    out
 }
 
-/// As [`variational_rhs`], with the force balance's denominator den = S - xi g(u) C at
-/// the state (the trajectory is in the model's domain while den > 0).
-pub fn variational_rhs_and_den(m: &Model, tau: f64, z: &[f64; 12]) -> ([f64; 12], f64) {
-    let (theta, p, w) = (z[0], z[1], z[2]);
-    let l = m.local(theta, p, w);
-    let force = l.n - 1.0 + m.eta * tau.sin() + m.kappa * p * p * l.c;
-    let jac = jacobian_of_local(m, &l, p, force);
-    let mut out = [0.0; 12];
-    out[0] = p;
-    out[1] = -force / (m.gamma * l.s);
-    out[2] = -m.lambda * l.n * l.friction;
+/// The contact phase's right-hand side for s = (theta, p, w, x, Phi), x = the integral of
+/// w and Phi row-major (the hybrid flow's and the adaptive period map's layout): x' = w,
+/// and, when `with_jacobian`, Phi' = J(y) Phi as in [`variational_rhs`] (else Phi' = 0).
+/// Also returns the force balance at the state, whose den = S - xi g(u) C says whether
+/// it is in the model's domain (den > 0).
+pub fn contact_rhs_with_x(
+    m: &Model,
+    tau: f64,
+    s: &[f64; 13],
+    with_jacobian: bool,
+) -> ([f64; 13], Local) {
+    let (dy, l, force) = m.rhs_and_local(tau, [s[0], s[1], s[2]]);
+    let mut out = [0.0; 13];
+    out[..3].copy_from_slice(&dy);
+    out[3] = s[2];
+    if with_jacobian {
+        let jac = jacobian_of_local(m, &l, s[1], force);
+        times_phi(&jac, &s[4..], &mut out[4..]);
+    }
+    (out, l)
+}
+
+/// out = jac Phi for the row-major 3x3 `phi` (both slices of 9).
+fn times_phi(jac: &[[f64; 3]; 3], phi: &[f64], out: &mut [f64]) {
     for i in 0..3 {
         for j in 0..3 {
-            out[3 + 3 * i + j] = (0..3).map(|k| jac[i][k] * z[3 + 3 * k + j]).sum();
+            out[3 * i + j] = (0..3).map(|k| jac[i][k] * phi[3 * k + j]).sum();
         }
     }
-    (out, l.den)
 }

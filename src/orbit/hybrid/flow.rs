@@ -17,7 +17,7 @@
 use super::HybridError;
 use crate::model::rhs::Model;
 use crate::numerics::dop853;
-use crate::orbit::variational::jacobian_of_local;
+use crate::orbit::variational::contact_rhs_with_x;
 use std::cell::Cell;
 use std::f64::consts::TAU;
 
@@ -161,25 +161,7 @@ impl HybridFlow {
     /// The contact right-hand side for (q, v, w, x) and, when `with_jacobian`, the
     /// variational equations J' = A J (A the Jacobian of [`Model::rhs`]).
     fn contact_rhs(&self, tau: f64, s: &Augmented, with_jacobian: bool) -> Augmented {
-        let m = &self.model;
-        let (theta, p, w) = (s[0], s[1], s[2]);
-        let l = m.local(theta, p, w);
-        let den2 = m.gamma * l.s;
-        let num = l.n - 1.0 + m.eta * tau.sin() + m.kappa * p * p * l.c;
-        let mut out = [0.0; 13];
-        out[0] = p;
-        out[1] = -num / den2;
-        out[2] = -m.lambda * l.n * l.friction;
-        out[3] = w;
-        if with_jacobian {
-            let a = jacobian_of_local(m, &l, p, num);
-            for i in 0..3 {
-                for j in 0..3 {
-                    out[4 + 3 * i + j] = (0..3).map(|k| a[i][k] * s[4 + 3 * k + j]).sum();
-                }
-            }
-        }
-        out
+        contact_rhs_with_x(&self.model, tau, s, with_jacobian).0
     }
 
     /// One DOP853 step of length `h` from `tau` (the Jacobian part only when asked), `k1`
