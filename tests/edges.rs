@@ -569,3 +569,78 @@ fn a_boundary_named_with_the_other_as_near_says_both() {
         }
     }
 }
+
+/// A fold of the family in eta whose Floquet multiplier is still far from +1 at the last
+/// orbit the continuation reaches (a random bot of the domain sample: M 26.4 g, L 5.9 mm,
+/// mu 0.82 s/m, k 1.55 mN·m, alpha 20.3 deg at 7.94 Hz, eta 1.184; collocation runs out of
+/// harmonics there): near a fold det(M - I) and the multiplier's distance from +1 fall
+/// like the square root of the distance in eta, so within the continuation's smallest
+/// step the nearest multiplier is a complex pair about 0.79 ± 0.32i. The adaptive map
+/// names the fold. Checked by an independent integration: fixed-step RK4 at
+/// [`RK4_STEPS`] steps a period converges at the last orbit's eta and one thousandth below
+/// it, and det(M - I) of its monodromy matrices, extrapolated by the square-root law of a
+/// fold (det² linear in eta), reaches 0 past the last orbit, within [`FOLD_NEAR`] of it
+/// and no further than the fold named (the linear extrapolation, an upper bound).
+#[test]
+fn a_fold_with_its_multiplier_still_far_from_one_is_named() {
+    use bristlebot::orbit::floquet::monodromy;
+    use bristlebot::orbit::integrated::{contact_orbit_by_shooting, ContactOrbitError};
+    use bristlebot::orbit::shooting::{shoot_with, PeriodJacobian};
+    /// RK4 steps a period of the independent check (four times the fine stage's).
+    const RK4_STEPS: usize = 80_000;
+    /// The fold lies within this of the last orbit, relative to its eta: the continuation
+    /// stops within its smallest steps of it (at most 2e-4 in eta there).
+    const FOLD_NEAR: f64 = 5e-3;
+    /// The square-root extrapolation may pass the linear one by this, relative to eta
+    /// (RK4 at 80 000 steps and the adaptive map agree to about 1e-9 in state; det(M - I)
+    /// is about 0.1 there).
+    const EXTRAPOLATIONS_AGREE: f64 = 1e-6;
+    let bot = BotParams {
+        mass_kg: 26.4e-3,
+        length_m: 5.9e-3,
+        mu: 0.82,
+        stiffness_nm: 1.55e-3,
+        alpha_rad: 20.3_f64.to_radians(),
+        ..BotParams::default()
+    };
+    let g = Groups::new(&bot, 7.94, 1.184);
+    let found = contact_orbit_by_shooting(&g);
+    let Err(ContactOrbitError::Fold {
+        eta_fold,
+        eta_reached,
+        multiplier,
+        state,
+        ..
+    }) = found
+    else {
+        panic!("no fold named: {found:?}");
+    };
+    println!("fold at {eta_fold} past {eta_reached}, nearest multiplier {multiplier:?}");
+    let det_at = |eta: f64| {
+        let g = g.with_eta(eta);
+        let orbit = shoot_with(&g, RK4_STEPS, state, 20, PeriodJacobian::Variational)
+            .expect("RK4 converges below the fold");
+        let (_, mut a) = monodromy(&g, orbit.y0, RK4_STEPS).expect("monodromy");
+        for (i, row) in a.iter_mut().enumerate() {
+            row[i] -= 1.0;
+        }
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+    };
+    let eta_below = eta_reached * (1.0 - 1e-3);
+    let (det_last, det_below) = (det_at(eta_reached), det_at(eta_below));
+    let eta_square_root = eta_reached
+        + det_last.powi(2) * (eta_reached - eta_below) / (det_below.powi(2) - det_last.powi(2));
+    println!("det(M - I) {det_below:.4e} -> {det_last:.4e}; square-root law: {eta_square_root}");
+    assert!(det_last * det_below > 0.0 && det_last.abs() < det_below.abs());
+    assert!(eta_square_root > eta_reached, "{eta_square_root}");
+    assert!(
+        eta_square_root - eta_reached <= FOLD_NEAR * eta_reached,
+        "{eta_square_root}"
+    );
+    assert!(
+        eta_square_root <= eta_fold + EXTRAPOLATIONS_AGREE * eta_fold,
+        "{eta_square_root} past {eta_fold}"
+    );
+}

@@ -742,13 +742,16 @@ fn end_of_family(
 ) -> Option<ContactOrbitError> {
     let (last, eta_reached) = stalled.last?;
     let here = OnTheWay::of(g, &last, eta_reached, resolution);
-    // A neighbour just below, for the rates at which n_min, the margin and det(M - I) fall.
+    // A neighbour just below, for the rates at which n_min, the margin and det(M - I) fall;
+    // next to a fold Newton's matrix is nearly singular and its convergence linear (on a
+    // sample bot at 7.48 Hz, multiplier 0.9973 at the last orbit, 9 iterations), hence the
+    // full count of iterations.
     let eta_below = eta_reached * (1.0 - NEIGHBOUR_STEP);
     let below = shoot_with(
         &g.with_eta(eta_below),
         resolution.steps(),
         last.y0,
-        STEP_ITERATIONS,
+        MAX_SHOOTING_ITERATIONS,
         resolution.neighbour_jacobian(),
     )
     .ok();
@@ -768,8 +771,16 @@ fn end_of_family(
 /// A fold of the family just past the last orbit (`last`, at its eta), from det(M - I) of
 /// the monodromy matrices M of it and of its neighbour `below`: where det(M - I)
 /// extrapolated linearly in eta reaches 0 within [`FOLD_WITHIN_STEPS`] of the
-/// continuation's smallest steps and a multiplier is within [`FOLD_MULTIPLIER`] of +1,
-/// that multiplier is on its way to +1 there.
+/// continuation's smallest steps and the multiplier nearest +1 is on its way there. By
+/// RK4 that multiplier must be within [`FOLD_MULTIPLIER`] of +1 (a fixed step that no
+/// longer resolves the orbit also makes det(M - I) fall); on the adaptive map, which
+/// resolves it, it must be nearer +1 than at `below`: near a fold det(M - I) and the
+/// multiplier's distance from +1 fall like the square root of the distance in eta, so
+/// that within the continuation's smallest step the multiplier may still be far from +1
+/// (on a sample bot at 11.3 Hz 0.887 with det(M - I) -0.0236 at the last orbit and -0.100
+/// one thousandth below in eta, the fold about 3e-5 past it by the square-root law; at
+/// 7.94 Hz a complex pair 0.787 ± 0.321i, the fold 4e-4 past it, where Newton on the map
+/// stops converging).
 fn fold_ahead(
     g: &Groups,
     resolution: Resolution,
@@ -788,7 +799,7 @@ fn fold_ahead(
         }
         Some((det3(&a), eigenvalues_3x3(&mono)))
     };
-    let ((det_last, multipliers), (det_below, _)) = (det_at(last)?, det_at(below)?);
+    let ((det_last, multipliers), (det_below, multipliers_below)) = (det_at(last)?, det_at(below)?);
     let (eta_last, eta_below) = (last.1, below.1);
     // det(M - I) heading for 0: same sign, smaller in size at the larger eta.
     if !(det_last * det_below > 0.0 && det_last.abs() < det_below.abs()) {
@@ -800,10 +811,20 @@ fn fold_ahead(
         return None;
     }
     let to_one = |m: &Multiplier| (m.re - 1.0).hypot(m.im);
-    let multiplier = multipliers
-        .into_iter()
-        .min_by(|a, b| to_one(a).total_cmp(&to_one(b)))
-        .filter(|m| to_one(m) <= FOLD_MULTIPLIER)?;
+    let nearest = |ms: [Multiplier; 3]| {
+        ms.into_iter()
+            .min_by(|a, b| to_one(a).total_cmp(&to_one(b)))
+    };
+    let multiplier = nearest(multipliers)?;
+    let on_its_way = match resolution {
+        Resolution::Rk4(..) => to_one(&multiplier) <= FOLD_MULTIPLIER,
+        Resolution::Adaptive => {
+            nearest(multipliers_below).is_some_and(|b| to_one(&multiplier) < to_one(&b))
+        }
+    };
+    if !on_its_way {
+        return None;
+    }
     Some(ContactOrbitError::Fold {
         eta_fold,
         eta_reached: eta_last,
@@ -818,8 +839,8 @@ fn fold_ahead(
 /// margin's extrapolation ([`boundary_ahead`]).
 const REACH_MARGIN: f64 = 0.25;
 
-/// A fold is named only where the last orbit has a Floquet multiplier within this of +1
-/// (det(M - I) can also fall fast where the coarse step no longer resolves the orbit); it
+/// By RK4, a fold is named only where the last orbit has a Floquet multiplier within this
+/// of +1 (det(M - I) can also fall fast where the coarse step no longer resolves the orbit); it
 /// may still be one of a complex pair that meets on the real axis just before the fold
 /// (as on a sample bot at eta 0.0594, 0.942 ± 0.068i).
 const FOLD_MULTIPLIER: f64 = 0.1;

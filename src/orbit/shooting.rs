@@ -134,7 +134,9 @@ fn shoot_linear(
 }
 
 /// Shooting continued in eta: solves at a rising sequence of amplitudes up to g.eta, each
-/// from the previous orbit, halving the step on failure. For strongly nonlinear orbits (past
+/// from the previous orbit, halving the step on failure (a step's Newton method gives up
+/// as soon as its step grows: from the previous orbit it converges quadratically, so a
+/// growing step means the orbit is out of reach). For strongly nonlinear orbits (past
 /// contact loss) that Newton cannot reach from the linear guess. Errors as
 /// [`periodic_orbit_shooting`], and [`SolveError::ContinuationStalled`] when the step falls
 /// below 1/64 of the way.
@@ -289,7 +291,14 @@ pub fn shooting_continued_charged(
         let s = (reached + step).min(1.0);
         let gs = g.with_eta(eta_at(s));
         let attempt = match &last {
-            Some(o) => shoot_charged(&gs, steps, o.y0, max_iterations, jacobian, budget),
+            Some(o) => newton_on_period_map(
+                &gs,
+                (steps, jacobian),
+                o.y0,
+                max_iterations,
+                Divergence::GiveUp,
+                budget,
+            ),
             None => shoot_linear(&gs, steps, jacobian, budget),
         };
         match attempt {
@@ -475,10 +484,44 @@ pub fn shoot_charged(
     jacobian: PeriodJacobian,
     budget: &mut Rk4Budget,
 ) -> Result<ShootingOrbit, SolveError> {
+    newton_on_period_map(
+        g,
+        (steps, jacobian),
+        start,
+        max_iterations,
+        Divergence::Continue,
+        budget,
+    )
+}
+
+/// What Newton on the period map does when its step grows from one iteration to the next.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Divergence {
+    /// Go on (a single solve: Newton's step may grow before it converges).
+    Continue,
+    /// Give up at once ([`SolveError::NotConverged`]): a continuation's step, which starts
+    /// near the orbit and converges quadratically from there, so a growing step means the
+    /// orbit is out of reach and the step is better halved than iterated to its limit (on
+    /// the domain sample of `examples/domain_costs.rs` the Newton iterations of failed
+    /// steps fall from 18 900 to 10 300).
+    GiveUp,
+}
+
+/// Newton on y0 -> y(2 pi) - y0 from `start` at `steps` a period with the matrix from
+/// `jacobian`, [`shoot_charged`]'s method, a growing step handled as `divergence` says.
+fn newton_on_period_map(
+    g: &Groups,
+    (steps, jacobian): (usize, PeriodJacobian),
+    start: [f64; 3],
+    max_iterations: usize,
+    divergence: Divergence,
+    budget: &mut Rk4Budget,
+) -> Result<ShootingOrbit, SolveError> {
     check_steps(steps)?;
     let m = Model::new(g);
     let mut y = start;
     let mut res = f64::NAN;
+    let mut previous_step = f64::INFINITY;
     for iteration in 1..=max_iterations {
         let (r, mut jac, cost) = residual_and_jacobian(&m, y, steps, jacobian);
         budget.charge(cost);
@@ -502,6 +545,14 @@ pub fn shoot_charged(
             y[i] += dy[i];
         }
         let step = dy.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        if divergence == Divergence::GiveUp && step > previous_step {
+            return Err(SolveError::NotConverged {
+                residual: res,
+                iterations: iteration,
+                harmonics: 0,
+            });
+        }
+        previous_step = step;
         let tolerance = match jacobian {
             PeriodJacobian::Adaptive => ADAPTIVE_NEWTON_TOLERANCE,
             _ => 1e-12,

@@ -27,7 +27,7 @@ const flag = (name, fallback) => {
 };
 const dir = resolve(args.find((a, i) => !a.startsWith("--") && !args[i - 1]?.startsWith("--")) ?? www);
 const SEED = flag("--seed", 1);
-const BOTS = flag("--bots", 10);
+const BOTS = flag("--bots", 20);
 /** Longest wait for one bot's chart (ms): a bot past it is reported as such. */
 const TIMEOUT_MS = 60000;
 /** Offline reloads of the repeat-visit figure. */
