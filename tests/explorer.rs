@@ -179,3 +179,56 @@ fn animation_geometry_follows_the_orbit() {
         still.scene(2.3, e).body_centre.x
     );
 }
+
+/// The slow view's normal-force cue tells the drift's direction, as docs/MODEL.md ("Why the
+/// bot drifts") says: over an orbit of the paper's friction law the body's momentum comes
+/// back after a period, so the mean of n (w + theta' cos(alpha + eps theta) / chi) vanishes
+/// and `<w>` = -mean((n - 1) x sliding) exactly (the full model's form of the paper's
+/// eq. "meanv"); checked on the cue's own numbers to [`SAME_MEAN`], and the arrows are
+/// longer on average while the tips slide the way opposite to the drift (7 Hz forward,
+/// 21 Hz backward, either side of f_inv = 14.06 Hz).
+#[test]
+fn the_normal_force_cue_shows_why_the_bot_drifts() {
+    /// Phases sampled over one period: far more than twice the orbit's harmonics, so the
+    /// mean of the product of the two trigonometric interpolants is exact up to rounding.
+    const PHASES: usize = 4096;
+    /// The identity holds to the orbit's own accuracy (collocation residual about 1e-12;
+    /// `<w>` is about 1e-3 at eta 0.1).
+    const SAME_MEAN: f64 = 1e-9;
+    let session = Session::new(Settings::default()).unwrap();
+    let bot = *session.bot();
+    for (f, forward) in [(7.0, true), (21.0, false)] {
+        let orbit = periodic_orbit(&Groups::new(&bot, f, 0.1), None).unwrap();
+        let scale = velocity_scale_mm_s(&bot, f);
+        let motion = BotMotion::new(&bot, f, 1.0, Some(&orbit), scale);
+        let (mut product, mut when_back, mut when_fore) = (0.0, (0.0, 0), (0.0, 0));
+        for i in 0..PHASES {
+            let t = i as f64 / (PHASES as f64 * f);
+            let force = motion.scene(t, 1.0).tip_force.expect("an orbit in contact");
+            product += (force.normal_shown - 1.0) * force.sliding / PHASES as f64;
+            let side = if force.sliding < 0.0 {
+                &mut when_back
+            } else {
+                &mut when_fore
+            };
+            side.0 += force.normal_shown;
+            side.1 += 1;
+        }
+        assert!(
+            (-product - orbit.mean_w).abs() <= SAME_MEAN,
+            "{f} Hz: -mean((n - 1) sliding) {} vs <w> {}",
+            -product,
+            orbit.mean_w
+        );
+        assert_eq!(orbit.mean_w > 0.0, forward, "{f} Hz");
+        let (back, fore) = (
+            when_back.0 / when_back.1 as f64,
+            when_fore.0 / when_fore.1 as f64,
+        );
+        assert_eq!(
+            back > fore,
+            forward,
+            "{f} Hz: mean n {back} sliding back, {fore} forward"
+        );
+    }
+}

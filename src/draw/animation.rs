@@ -14,6 +14,7 @@ use super::layout::{
 };
 use super::{ChartError, ChartStyle, Pen};
 use crate::model::params::BotParams;
+use crate::model::rhs::Model;
 use crate::numerics::fourier::Series;
 use crate::orbit::collocation::PeriodicOrbit;
 use crate::orbit::hybrid::{attachment_height, HybridOrbit, Phase};
@@ -61,7 +62,60 @@ pub struct BotMotion {
     /// The hybrid model's motion (hopping), when the bot leaves the shaker
     /// ([`BotMotion::with_hybrid`]).
     hybrid: Option<HybridPath>,
+    /// The normal force n = N / (M g) and the tips' sliding speed over the orbit in contact
+    /// ([`TipForces`]).
+    tip_forces: Option<TipForces>,
 }
+
+/// What acts at the bristle tips over an orbit in contact, as functions of tau: the normal
+/// force n(tau) = N / (M g) and the tips' sliding speed relative to the shaker, the slip
+/// velocity u = w + p C of the force balance ([`crate::model::rhs::Local::u`], the paper's
+/// dP/dt = dX/dt + dphi/dt L cos(alpha + phi) in its units), negative while the tips slide
+/// backward (so friction pushes the body forward).
+#[derive(Debug, Clone, PartialEq)]
+struct TipForces {
+    /// n(tau).
+    normal: Series,
+    /// The tips' slip velocity u(tau).
+    sliding: Series,
+}
+
+impl TipForces {
+    /// From the collocation orbit's samples at tau_i of theta, p = theta', w and n.
+    fn of(orbit: &PeriodicOrbit) -> Self {
+        let m = Model::new(&orbit.groups);
+        let sliding: Vec<f64> = (0..orbit.w.len())
+            .map(|i| m.local(orbit.theta[i], orbit.p[i], orbit.w[i]).u)
+            .collect();
+        TipForces {
+            normal: Series::from_samples(&orbit.n),
+            sliding: Series::from_samples(&sliding),
+        }
+    }
+}
+
+/// The normal force as drawn under each bristle tip in the slow view ([`Scene::tip_force`]):
+/// an arrow [`NORMAL_ARROW_MM`] long per unit of n = N / (M g), its oscillation about 1
+/// multiplied by the view's exaggeration like every displacement (at small eta N varies by
+/// a few per cent), at most [`NORMAL_SHOWN_MAX`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TipForce {
+    /// The n drawn: 1 + exaggeration (n - 1), within 0 and [`NORMAL_SHOWN_MAX`].
+    pub normal_shown: f64,
+    /// The tips' normalised sliding speed (negative: sliding backward).
+    pub sliding: f64,
+}
+
+/// Millimetres of the normal-force arrow per unit of n = N / (M g): the arrow is drawn up
+/// through the platform (9 mm thick) and the shaker's base under it, pushing on the tip; a
+/// tick across it marks n = 1, the bot's weight.
+pub const NORMAL_ARROW_MM: f64 = 7.0;
+
+/// The narrowest canvas (CSS px) whose status line names the normal-force arrows.
+pub const TIP_FORCE_NOTE_MIN_PX: f64 = 640.0;
+
+/// The largest n an arrow shows (2.2 units: 15.4 mm, down into the shaker's base).
+pub const NORMAL_SHOWN_MAX: f64 = 2.2;
 
 /// The hybrid model's orbit sampled for drawing: over its whole period (m shaker periods),
 /// the bristle angle, the bristle tips' height above the shaker (0 in contact) and the
@@ -178,6 +232,9 @@ pub struct Scene {
     pub body_marker: DVec2,
     /// The shaker's tracking marker.
     pub shaker_marker: DVec2,
+    /// The normal force on the tips and their sliding, on an orbit in contact (None while
+    /// contact is lost or on the hybrid model's motion).
+    pub tip_force: Option<TipForce>,
 }
 
 impl BotMotion {
@@ -222,6 +279,7 @@ impl BotMotion {
             mean_w,
             mean_speed_mm_s: mean_w * velocity_scale_mm_s,
             hybrid: None,
+            tip_forces: orbit.map(TipForces::of),
         }
     }
 
@@ -242,6 +300,7 @@ impl BotMotion {
         self.mean_w = orbit.mean_w;
         self.mean_speed_mm_s = orbit.mean_w * velocity_scale_mm_s;
         self.hybrid = Some(path);
+        self.tip_forces = None;
         self
     }
 
@@ -353,7 +412,20 @@ impl BotMotion {
             phase,
             body_marker: body_centre + DVec2::new(0.0, 0.15 * BODY_HEIGHT_MM),
             shaker_marker: DVec2::new(0.12 * TRACK_MM, surface_y - 5.0),
+            tip_force: self.tip_force(phase, e),
         }
+    }
+
+    /// The normal force and the tips' sliding at phase `tau`, the force's oscillation
+    /// multiplied by `exaggeration` ([`TipForce`]); None without an orbit in contact (also
+    /// on the hybrid model's motion, [`BotMotion::with_hybrid`]).
+    fn tip_force(&self, tau: f64, exaggeration: f64) -> Option<TipForce> {
+        let forces = self.tip_forces.as_ref()?;
+        let n = forces.normal.eval(tau);
+        Some(TipForce {
+            normal_shown: (1.0 + exaggeration * (n - 1.0)).clamp(0.0, NORMAL_SHOWN_MAX),
+            sliding: forces.sliding.eval(tau),
+        })
     }
 }
 
@@ -419,11 +491,13 @@ pub fn draw_scene_labelled<DB: DrawingBackend>(
     for dx in [-TRACK_MM, 0.0, TRACK_MM] {
         let x = scene.body_centre.x + dx;
         if x + BODY_LENGTH_MM > 0.0 && x - BODY_LENGTH_MM < TRACK_MM {
-            draw_bot(area, &stage, &scene.bot_shifted(dx), body_colour)?;
+            let shifted = scene.bot_shifted(dx);
+            draw_bot(area, &stage, &shifted, body_colour)?;
+            draw_tip_forces(area, &stage, &shifted)?;
         }
     }
     let mut labels = Labels::new(area.dim_in_pixel(), &stage.pen);
-    let mut below = draw_status_line(area, &stage, scene.phase, overlay, &mut labels)?;
+    let mut below = draw_status_line(area, &stage, scene, overlay, &mut labels)?;
     if let Some(message) = &overlay.message {
         below = draw_message(area, &stage, message, below, &mut labels)?;
     }
@@ -588,21 +662,79 @@ pub(super) fn draw_bot<DB: DrawingBackend>(
     draw_marker(area, stage, scene.body_marker, stage.pen.pal.current)
 }
 
+/// The normal force under each bristle tip ([`Scene::tip_force`]): an arrow up through the
+/// shaker pushing on the tip, [`NORMAL_ARROW_MM`] per unit of the n shown (a tick at the
+/// weight, n = 1), in the
+/// forward colour while the tips slide backward (friction then pushes the body forward)
+/// and in the backward colour while they slide forward: the bot drifts the way of the
+/// colour that has the long arrows (docs/MODEL.md, "Why the bot drifts").
+fn draw_tip_forces<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    stage: &Stage,
+    scene: &Scene,
+) -> Result<(), ChartError> {
+    let Some(force) = scene.tip_force else {
+        return Ok(());
+    };
+    let pal = &stage.pen.pal;
+    let colour = if force.sliding < 0.0 {
+        pal.band_forward
+    } else {
+        pal.band_backward
+    };
+    let s = stage.pen.scale();
+    let head = stage.css(7.0).max(4);
+    let length = NORMAL_ARROW_MM * force.normal_shown;
+    let weight_tick = stage.css(6.0).max(3);
+    for (_, tip) in scene.bristles {
+        // Canvas rows grow downwards: the tail, under the tip, has the larger row.
+        let top = stage.to_px(DVec2::new(tip.x, scene.surface_y - 0.2));
+        let tail = stage.to_px(DVec2::new(tip.x, scene.surface_y - 0.2 - length));
+        if tail.1 - top.1 > head {
+            area.draw(&PathElement::new(
+                vec![tail, (top.0, top.1 + head)],
+                colour.stroke_width((3.0 * s).max(2.0) as u32),
+            ))?;
+        }
+        area.draw(&Polygon::new(
+            vec![
+                top,
+                (top.0 - head, top.1 + head),
+                (top.0 + head, top.1 + head),
+            ],
+            colour.filled(),
+        ))?;
+        let one = stage.to_px(DVec2::new(tip.x, scene.surface_y - 0.2 - NORMAL_ARROW_MM));
+        area.draw(&PathElement::new(
+            vec![(one.0 - weight_tick, one.1), (one.0 + weight_tick, one.1)],
+            stage.pen.pal.text.stroke_width(s.max(1.0) as u32),
+        ))?;
+    }
+    Ok(())
+}
+
 /// Top left: the slow-motion and exaggeration factors, the phase, and whether paused,
 /// wrapping at the canvas edge; returns the bottom of the text (device px).
 fn draw_status_line<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     stage: &Stage,
-    phase: f64,
+    scene: &Scene,
     overlay: &Overlay,
     labels: &mut Labels,
 ) -> Result<f64, ChartError> {
     let text = format!(
-        "time slowed {:.0}×  ·  motions exaggerated {:.0}×  ·  phase {:3.0}°{}",
+        "time slowed {:.0}×  ·  motions exaggerated {:.0}×  ·  phase {:3.0}°{}{}",
         overlay.slow_motion,
         overlay.exaggeration,
-        phase.to_degrees(),
-        if overlay.playing { "" } else { "  ·  paused" }
+        scene.phase.to_degrees(),
+        if overlay.playing { "" } else { "  ·  paused" },
+        // Where it fits on the status line's one row (a wrapped row pushes the drift arrow
+        // onto the body on a phone).
+        if scene.tip_force.is_some() && stage.width / stage.pen.scale() >= TIP_FORCE_NOTE_MIN_PX {
+            "  ·  arrows: the shaker's push N (tick: the weight)"
+        } else {
+            ""
+        }
     );
     let pen = &stage.pen;
     let pad = stage.css(8.0) as f64;

@@ -115,7 +115,7 @@ impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for Chart
 }
 
 /// The smallest chart text (CSS px), whatever the canvas size.
-pub const MIN_TEXT_PX: f64 = 12.0;
+pub const MIN_TEXT_PX: f64 = 14.0;
 
 /// Canvas width (CSS px) up to which chart text and lines keep their base size; wider
 /// canvases scale them up in proportion (up to [`MAX_ZOOM`] times).

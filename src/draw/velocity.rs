@@ -595,8 +595,12 @@ fn stack_rows_allowed<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, pen: &P
     ((h_css - 160.0) / 80.0).floor().clamp(0.0, 3.0) as usize
 }
 
-/// Draw the texts of `plan`: axes, legend, the key under the chart, the placed labels and
-/// the leader lines of the stacked ones.
+/// How opaque the halo behind a label placed in the plot is: the curves under it fade to
+/// a trace, an experimental band's tint still shows.
+const LABEL_HALO_OPACITY: f64 = 0.8;
+
+/// Draw the texts of `plan`: axes, legend, the key under the chart, the placed labels (on
+/// a halo) and the leader lines of the stacked ones.
 fn draw_plan_texts<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
@@ -605,7 +609,23 @@ fn draw_plan_texts<DB: DrawingBackend>(
     plan.axes.draw_texts(area, pen, &plan.axis_texts)?;
     draw_key(area, pen, &plan.legend, &mut plan.labels)?;
     draw_key(area, pen, &plan.bottom_key, &mut plan.labels)?;
+    // Each label placed in the plot on a halo of the background, so that no curve runs
+    // through its text (the curves are drawn before the texts).
+    let halo = pen.px_f(2.0);
     for (m, r) in &plan.placed {
+        area.draw(&Rectangle::new(
+            [
+                (
+                    (r.x0 - halo).round() as i32,
+                    (r.y0 - 0.5 * halo).round() as i32,
+                ),
+                (
+                    (r.x1 + halo).round() as i32,
+                    (r.y1 + 0.5 * halo).round() as i32,
+                ),
+            ],
+            pen.pal.background.mix(LABEL_HALO_OPACITY).filled(),
+        ))?;
         draw_measured(area, pen, m, r)?;
     }
     for (_, leader) in &plan.leaders {
@@ -709,7 +729,8 @@ fn caption_items<DB: DrawingBackend>(
 }
 
 /// The labels that need a place in the plot: the inversion frequencies, the current
-/// frequency (or an arrow to it at the edge), the experimental bands.
+/// frequency (or an arrow to it at the edge), the experimental bands; the full model's
+/// crossing too ([`inversion_marks`]).
 fn placeables<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
@@ -717,7 +738,6 @@ fn placeables<DB: DrawingBackend>(
 ) -> Result<Vec<Placeable>, ChartError> {
     let pal = &pen.pal;
     let (f0, f1) = (data.f_min_hz, data.f_max_hz);
-    let inside = |f: f64| f > f0 && f < f1;
     let mut out = Vec::new();
     let mut add = |text: RichText, colour: RGBColor, kind: PlaceKind, key_mark: Mark| {
         measure(area, pen, text, 13.0, colour).map(|text| {
@@ -728,22 +748,9 @@ fn placeables<DB: DrawingBackend>(
             })
         })
     };
-    // f with "inv" as a real subscript, as on the page; data-labels read "finv (paper) = …".
     let x = data.x;
-    for (f, colour, sub, after) in [
-        (data.f_inv_hz, pal.paper, "inv", " (paper)"),
-        (data.f_inv_loaded_hz, pal.loaded, "inv, loaded", ""),
-    ] {
-        if inside(f) {
-            add(
-                RichText::plain("f")
-                    .subscript(sub)
-                    .then(format!("{after} = {}", x.value_text(f))),
-                colour,
-                PlaceKind::BesideLine(f),
-                Mark::Dashed(colour),
-            )?;
-        }
+    for (text, colour, kind, mark) in inversion_marks(pen, data) {
+        add(text, colour, kind, mark)?;
     }
     let fc = data.f_current_hz;
     let label = format!("{} = {}", x.symbol, x.value_text(fc));
@@ -782,6 +789,50 @@ fn placeables<DB: DrawingBackend>(
         )?;
     }
     Ok(out)
+}
+
+/// The inversion frequencies' labels, each beside its line: the paper's and the loaded
+/// formula's f_inv, and the full model's own first crossing (its ring on the zero line,
+/// on a frequency axis), inside the range.
+fn inversion_marks(pen: &Pen, data: &ChartData) -> Vec<(RichText, RGBColor, PlaceKind, Mark)> {
+    let pal = &pen.pal;
+    let x = data.x;
+    let inside = |f: f64| f > data.f_min_hz && f < data.f_max_hz;
+    // f with "inv" as a real subscript, as on the page; data-labels read "finv (paper) = …".
+    let mut out: Vec<(RichText, RGBColor, PlaceKind, Mark)> = [
+        (data.f_inv_hz, pal.paper, "inv", " (paper)"),
+        (data.f_inv_loaded_hz, pal.loaded, "inv, loaded", ""),
+    ]
+    .into_iter()
+    .filter(|(f, ..)| inside(*f))
+    .map(|(f, colour, sub, after)| {
+        (
+            RichText::plain("f")
+                .subscript(sub)
+                .then(format!("{after} = {}", x.value_text(f))),
+            colour,
+            PlaceKind::BesideLine(f),
+            Mark::Dashed(colour),
+        )
+    })
+    .collect();
+    // The full model's crossing, named like the other two: the inversion frequency a user
+    // reads off the full model.
+    if let Some(&f) = data
+        .full_crossings_hz
+        .iter()
+        .find(|&&f| x.is_frequency() && inside(f))
+    {
+        out.push((
+            RichText::plain("f")
+                .subscript("inv")
+                .then(format!(" (full model) = {}", x.value_text(f))),
+            pal.full,
+            PlaceKind::BesideLine(f),
+            Mark::Nothing,
+        ));
+    }
+    out
 }
 
 /// The colour of an experimental band: forward or backward.

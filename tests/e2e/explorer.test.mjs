@@ -209,6 +209,36 @@ test("units toggle and hover read-out", async () => {
   await context.close();
 });
 
+test("a tap on the chart shows its read-out, which stays when the finger lifts", async () => {
+  const { page, problems, context } = await open();
+  await page.waitForFunction(() => document.getElementById("chart").dataset.state === "ready");
+  const box = await page.locator("#chart").boundingBox();
+  const at = { clientX: box.x + box.width * 0.4, clientY: box.y + box.height * 0.5, pointerType: "touch", isPrimary: true, bubbles: true };
+  // A touch's pointer events as a phone sends them: down, up, then the pointer leaves.
+  for (const type of ["pointerdown", "pointerup", "pointerleave"]) {
+    await page.dispatchEvent("#chart", type, at);
+  }
+  await page.waitForSelector("#hover-readout:not([hidden])");
+  assert.match(await page.textContent("#hover-readout"), /f = \d+\.\d\d Hz/);
+  await afterFrames(page, 3);
+  assert.equal(await page.locator("#hover-readout").isVisible(), true, "the read-out stays after the tap");
+  // The full model's own crossing is named on the chart like the two formulas' (14.72 Hz
+  // at the prototype's eta 0.1, the number #f-inv-full shows).
+  await page.waitForFunction(() => /\(full model\) = /.test(document.getElementById("chart").dataset.labels ?? ""), null, { timeout: 30000 });
+  const labels = JSON.parse(await page.getAttribute("#chart", "data-labels")).map((l) => l.text);
+  const full = labels.find((t) => t.includes("(full model) = "));
+  assert.match(full, /= 14\.7\d Hz/, labels.join(" | "));
+  await page.waitForFunction(() => document.getElementById("f-inv-full").dataset.value !== "");
+  const readout = Number(await page.getAttribute("#f-inv-full", "data-value"));
+  // The label rounds to 0.01 Hz what the read-out gives in full.
+  assert.ok(Math.abs(readout - Number(full.match(/14\.7\d/)[0])) <= 0.005, `${full} vs #f-inv-full ${readout}`);
+  // The check boxes are big enough to hit with a finger: their labels at least 24 px high.
+  const heights = await page.$$eval('label:has(> input[type="checkbox"])', (ls) => ls.filter((l) => l.offsetParent !== null).map((l) => l.getBoundingClientRect().height));
+  assert.ok(heights.length > 0 && heights.every((h) => h >= 24 - 0.5), JSON.stringify(heights));
+  assert.deepEqual(problems, []);
+  await context.close();
+});
+
 test("an invalid typed value shows an error naming the parameter and keeps the last valid state", async () => {
   const { page, problems, context } = await open();
   const speed = await value(page, "mean-velocity");

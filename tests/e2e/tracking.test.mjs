@@ -116,9 +116,15 @@ test("start from rest shows the transient and the time it takes to settle", asyn
   await trackingDrawn(page, "orbit");
   await page.click("#start-from-rest");
   await trackingDrawn(page, "from-rest");
+  assert.equal(await page.textContent("#from-rest-note"), "", "no note while the run is shown");
   await page.fill("#frequency-value", "19");
   await trackingDrawn(page, "orbit");
   assert.equal(await page.getAttribute("#settle-time", "data-value"), "");
+  // The change of settings ended the run: the page says so instead of falling back silently.
+  assert.match(await page.textContent("#from-rest-note"), /settings changed.*run from rest.*Start from rest/);
+  await page.click("#start-from-rest");
+  await trackingDrawn(page, "from-rest");
+  assert.equal(await page.textContent("#from-rest-note"), "", "a new run clears the note");
   await finish(ctx);
 });
 
@@ -174,6 +180,25 @@ test("the preset note says what changed as soon as a parameter leaves the preset
   await page.check("#units-w");
   await afterFrames(page, 3); // the frames that take the change
   assert.equal(await page.textContent("#preset-note"), note);
+  await finish(ctx);
+});
+
+test("the preset note follows the last preset, the two-lane one too", async () => {
+  const ctx = await open();
+  const { page } = ctx;
+  const filmed = page.locator(".preset", { hasText: "Filmed run, 21 Hz" });
+  const lanes = page.locator(".preset-lanes", { hasText: "Both directions at once" });
+  await filmed.click();
+  await page.waitForFunction(() => document.getElementById("preset-note").dataset.state === "preset");
+  assert.equal(await page.textContent("#preset-note"), await filmed.getAttribute("data-note"));
+  // The filmed runs' amplitudes are this explorer's choice, and the 21 Hz one hops below it.
+  assert.match(await page.textContent("#preset-note"), /η = 0.3, is chosen here.*hops between about 11.4 and 14.1 Hz/);
+  await lanes.click();
+  const note = await lanes.getAttribute("data-note");
+  await page.waitForFunction((note) => document.getElementById("preset-note").textContent === note, note);
+  await afterFrames(page, 3); // the frames that take the change keep the new preset's note
+  assert.equal(await page.textContent("#preset-note"), note);
+  assert.equal(await page.getAttribute("#preset-note", "data-state"), "preset");
   await finish(ctx);
 });
 

@@ -288,7 +288,7 @@ export function bindHover() {
   const canvas = $("chart");
   const line = $("hover-line");
   const box = $("hover-readout");
-  canvas.addEventListener("pointermove", guarded((e) => {
+  const show = guarded((/** @type {PointerEvent} */ e) => {
     const rect = canvas.getBoundingClientRect();
     const dpr = window.devicePixelRatio || 1;
     const v = JSON.parse(state.explorer.hover((e.clientX - rect.left) * dpr));
@@ -306,9 +306,13 @@ export function bindHover() {
     line.style.left = `${x}px`;
     box.style.left = `${Math.min(x + 12, rect.width - 170)}px`;
     line.hidden = box.hidden = false;
-  }));
-  canvas.addEventListener("pointerleave", () => {
-    line.hidden = box.hidden = true;
+  });
+  canvas.addEventListener("pointermove", show);
+  // A tap (touch, pen) shows the read-out where it lands; it stays until the next tap,
+  // since the pointer leaves the canvas as soon as the finger is lifted.
+  canvas.addEventListener("pointerdown", show);
+  canvas.addEventListener("pointerleave", (e) => {
+    if (e.pointerType === "mouse") line.hidden = box.hidden = true;
   });
 }
 

@@ -7,6 +7,10 @@ import { guarded } from "./solver.js";
 import { panelMayRedraw, sizeCanvas } from "./charts.js";
 import { download } from "./share.js";
 
+/** What `#from-rest-note` says when a change of settings ends a run from rest. */
+const FROM_REST_DROPPED =
+  "The settings changed, so the run from rest (made for the old ones) has ended: showing the steady motion again. Press “Start from rest” to run it for these settings.";
+
 /** Smallest phase step (rad) worth redrawing the time-series cursor for. */
 const CURSOR_STEP = 0.01;
 
@@ -43,6 +47,12 @@ function dropRun(instanceAlive) {
   state.dirty.tracking = true;
 }
 
+/** Forget the run from rest because the settings changed, saying so where one was shown. */
+function endRunForNewSettings(instanceAlive) {
+  if (view.fromRest !== null) $("from-rest-note").textContent = FROM_REST_DROPPED;
+  dropRun(instanceAlive);
+}
+
 /** Bind the buttons once: start from rest, the tracking CSV, the presets' notes. */
 function bind() {
   view.bound = true;
@@ -52,6 +62,7 @@ function bind() {
     }).observe($("timeseries"));
   }
   $("start-from-rest").addEventListener("click", guarded(() => {
+    $("from-rest-note").textContent = "";
     if (view.fromRest !== null) {
       dropRun(true);
       return;
@@ -67,7 +78,8 @@ function bind() {
     download("bristlebot-tracking.csv", new Blob([csv], { type: "text/csv" }));
   }));
   // Registered after controls.js's own listener, so the preset's settings are loaded.
-  for (const b of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll(".preset"))) {
+  // Both kinds of preset (the two-lane one too), so that the note follows the last one.
+  for (const b of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll(".preset, .preset-lanes"))) {
     b.addEventListener("click", guarded(() => {
       view.preset = { label: b.textContent.trim(), note: b.dataset.note, query: state.explorer.query() };
     }));
@@ -161,7 +173,7 @@ function drawTracking() {
 function takeSettingsChange() {
   view.settingsVersion = state.settingsVersion;
   if (view.explorer !== state.explorer) {
-    dropRun(false);
+    endRunForNewSettings(false);
     view.explorer = state.explorer;
     view.key = null;
   }
@@ -169,7 +181,7 @@ function takeSettingsChange() {
   // keeps the run.
   const key = `${state.explorer.query()}|${JSON.parse(state.explorer.viewOptions()).f2}`;
   if (key === view.key) return;
-  if (view.key !== null) dropRun(true);
+  if (view.key !== null) endRunForNewSettings(true);
   view.key = key;
   state.dirty.tracking = true;
   settingsChanged();
