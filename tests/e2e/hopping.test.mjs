@@ -190,12 +190,15 @@ test("a sweep worker that traps in its hopping pass is replaced and the new one 
   // hopping point of a few ms (from a neighbour's motion) to tens of ms (from rest).
   const ctx = await env.open("?debug=1&mu=1&eta=1&f=22&fmin=11.5&fmax=22.5&units=w", { viewport: { width: 1280, height: 800 } });
   const { page } = ctx;
-  // Into the hopping pass, a point or more done: then worker 0 traps before its next point.
-  await page.waitForFunction(() => {
+  // Into the hopping pass, a point or more done and most still to do: then a worker still
+  // in its hopping pass traps before its next point (one that has finished its share
+  // would never read the trap: it waits for its next job).
+  const slot = await page.waitForFunction(() => {
     const [done, total] = window.bristlebotDebug.explorer().hoppingProgress();
-    return window.bristlebotDebug.sweepStats().slowPass && done >= 1 && done < total - 2;
+    const busy = window.bristlebotDebug.sweepStats().slowPassSlots;
+    return busy.length > 0 && done >= 1 && done < total / 2 ? { index: busy[0] } : null;
   }, null, { timeout: 60000, polling: 10 });
-  await page.evaluate(() => window.bristlebotDebug.trapSweepWorker(0));
+  await page.evaluate((i) => window.bristlebotDebug.trapSweepWorker(i), (await slot.jsonValue()).index);
   await page.waitForFunction(() => window.bristlebotDebug.sweepStats().workersReplaced === 1, null, { timeout: 60000 });
   await page.waitForFunction(() => {
     const [done, total] = window.bristlebotDebug.explorer().hoppingProgress();

@@ -250,9 +250,13 @@ test("a sweep worker that traps in its retry pass is replaced and the new one do
   const ctx = await env.open(`?debug=1&${BOT}&f=14&fmin=13&fmax=14.1`, { viewport: { width: 1280, height: 800 } });
   const { page } = ctx;
   const first = Number(await page.getAttribute("#chart", "data-not-converged"));
-  // Into the retry pass, a few points retried: then worker 0 traps before its next point.
-  await page.waitForFunction((n) => window.bristlebotDebug.sweepStats().slowPass && Number(document.getElementById("chart").dataset.notConverged) < n - 3, first, { timeout: 60000 });
-  await page.evaluate(() => window.bristlebotDebug.trapSweepWorker(0));
+  // Into the retry pass, a few points retried: then a worker still in its retry pass traps
+  // before its next point (one that has finished its share would never read the trap).
+  const slot = await page.waitForFunction((n) => {
+    const busy = window.bristlebotDebug.sweepStats().slowPassSlots;
+    return busy.length > 0 && Number(document.getElementById("chart").dataset.notConverged) < n - 3 ? { index: busy[0] } : null;
+  }, first, { timeout: 60000 });
+  await page.evaluate((i) => window.bristlebotDebug.trapSweepWorker(i), (await slot.jsonValue()).index);
   await page.waitForFunction(() => window.bristlebotDebug.sweepStats().workersReplaced === 1, null, { timeout: 60000 });
   await page.waitForSelector('#chart[data-retry-state="ready"]', { timeout: 300000 });
   const stats = await page.evaluate(() => window.bristlebotDebug.sweepStats());

@@ -389,6 +389,11 @@ export class Pool {
     return this.slots.some((s) => s.busyWith === this.generation);
   }
 
+  /** The indices of the workers in the current job's pass they cannot interrupt. */
+  slowPassSlots() {
+    return this.slots.filter((s) => s.busyWith === this.generation).map((s) => s.index);
+  }
+
   /**
    * @param {Slot} slot
    * @param {WorkerHandle} from

@@ -257,7 +257,7 @@ export function trapSweepWorker(i = 0) {
 /**
  * The pool's counters and size, for `window.bristlebotDebug`; `slowPass`: a worker is in
  * the current curve's retry or hopping pass (which starts SLOW_PASS_DELAY_MS after its
- * contact pass, see sweep-worker.js).
+ * contact pass, see sweep-worker.js), `slowPassSlots` which ones.
  */
 export function sweepStats() {
   const pool = sweep.pool;
@@ -269,5 +269,6 @@ export function sweepStats() {
     generation: pool?.generation ?? 0,
     standbyReady: pool?.standby?.ready ?? false,
     slowPass: pool?.inSlowPass() ?? false,
+    slowPassSlots: pool?.slowPassSlots() ?? [],
   };
 }
