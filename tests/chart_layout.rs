@@ -6,8 +6,11 @@
 use bristlebot::draw::contact_limit::draw_contact_limit_labelled;
 use bristlebot::draw::layout::first_problem;
 use bristlebot::draw::time_series::draw_time_series_labelled;
+use bristlebot::draw::validity;
+use bristlebot::draw::velocity::outside_validity;
 use bristlebot::draw::{
-    draw_chart_with, ChartData, ChartDrawn, ChartOptions, ChartStyle, LabelBox, ModelsShown,
+    draw_chart_with, ChartData, ChartDrawn, ChartOptions, ChartStyle, FullSample, LabelBox,
+    ModelsShown, Palette,
 };
 use bristlebot::explorer::query::parse_query;
 use bristlebot::explorer::Session;
@@ -249,16 +252,24 @@ fn contact_and_time_series_text_never_overlaps() {
 
 /// The chart of `data` with every model, drawn into SVG on a `w` x `h` CSS px canvas at
 /// `scale` device px per CSS px, light.
-fn drawn_at(data: &ChartData, (w, h, scale): (u32, u32, f64)) -> ChartDrawn {
+fn drawn_at(data: &ChartData, size: (u32, u32, f64)) -> ChartDrawn {
+    drawn_with_svg(data, size).0
+}
+
+/// The chart as [`drawn_at`] draws it, and its SVG text.
+fn drawn_with_svg(data: &ChartData, (w, h, scale): (u32, u32, f64)) -> (ChartDrawn, String) {
     let mut svg = String::new();
     let device = ((w as f64 * scale) as u32, (h as f64 * scale) as u32);
-    let area = SVGBackend::with_string(&mut svg, device).into_drawing_area();
-    let style = ChartStyle {
-        scale,
-        dark: false,
-        compact: w < 560,
+    let drawn = {
+        let area = SVGBackend::with_string(&mut svg, device).into_drawing_area();
+        let style = ChartStyle {
+            scale,
+            dark: false,
+            compact: w < 560,
+        };
+        draw_chart_with(&area, data, &style, &ChartOptions::default()).unwrap()
     };
-    draw_chart_with(&area, data, &style, &ChartOptions::default()).unwrap()
+    (drawn, svg)
 }
 
 /// Three marker lines within 0.1 Hz (f_inv, the current f, f_inv,loaded) on a 12-17 Hz
@@ -500,14 +511,28 @@ fn extent(curve: &[(f64, f64)]) -> (f64, f64) {
         })
 }
 
-/// The paper's formula far outside its small-eta validity leaves the scale: for mu = 1 s/m
-/// at eta = 1 its eta² w* dips to about -177 mm/s near 20 Hz while the loaded linearisation
-/// stays within about ±28 mm/s and the full model within a few mm/s (the CLI's `curve --mu
-/// 1 --eta 1`); the axis then covers every other curve but not the paper's dip, and the
-/// notes say where it is clipped. At the paper's own small amplitude (the prototype at eta
-/// 0.1, where its span is about 1.3 times the others') the scale holds it whole, no note.
+/// The chart drawn into SVG as in [`drawn_at`], its text.
+fn svg_at(data: &ChartData, size: (u32, u32, f64)) -> String {
+    drawn_with_svg(data, size).1
+}
+
+/// The SVG colour of the paper's curve drawn faint (light palette).
+fn faint_paper_colour() -> String {
+    let pal = Palette::new(false);
+    let c = validity::dimmed(pal.paper, pal.background);
+    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
+}
+
+/// The paper's formula far outside its validity (eta >= 1, the paper assumes eta < 1):
+/// for mu = 1 s/m at eta = 1 its eta² w* dips to about -177 mm/s near 20 Hz and the loaded
+/// linearisation reaches about ±28 mm/s while the full model stays within a few mm/s (the
+/// CLI's `curve --mu 1 --eta 1`). Both are drawn faint everywhere, the scale follows the
+/// full model (with its hopping points) and the notes say why and how far they reach. At
+/// the paper's own small amplitude (the prototype at eta 0.1, in contact at every
+/// frequency: the CLI's `curve --eta 0.1`) nothing is faint, the scale holds the paper's
+/// curve whole and no note is added.
 #[test]
-fn a_paper_curve_far_beyond_the_others_is_clipped_and_said() {
+fn a_curve_far_outside_its_validity_is_faint_clipped_and_said() {
     let data = session("mu=1&eta=1&f=20").chart_data();
     let d = drawn_at(&data, SIZES[0]);
     let (y_min, y_max) = (d.geometry.y_min, d.geometry.y_max);
@@ -515,29 +540,84 @@ fn a_paper_curve_far_beyond_the_others_is_clipped_and_said() {
     let (loaded_lo, loaded_hi) = extent(&data.loaded);
     assert!(paper_lo < -100.0, "the paper's dip: {paper_lo} mm/s");
     assert!(
-        y_min > paper_lo / 2.0,
-        "the scale {y_min}..{y_max} follows the paper's dip"
+        loaded_hi - loaded_lo > 40.0,
+        "loaded {loaded_lo}..{loaded_hi}"
+    );
+    let full: Vec<f64> = (data.full.iter())
+        .filter_map(|(_, s)| match s {
+            FullSample::Value(v) => Some(*v),
+            _ => None,
+        })
+        .chain(data.hopping.iter().map(|h| h.value))
+        .collect();
+    assert!(!full.is_empty());
+    let (lo, hi) = full
+        .iter()
+        .fold((0.0_f64, 0.0_f64), |(a, b), v| (a.min(*v), b.max(*v)));
+    assert!(
+        y_min <= lo && hi <= y_max,
+        "full {lo}..{hi} on the scale {y_min}..{y_max}"
     );
     assert!(
-        y_min <= loaded_lo && loaded_hi <= y_max,
-        "loaded {loaded_lo}..{loaded_hi} off the scale {y_min}..{y_max}"
+        y_max - y_min < 0.5 * (loaded_hi - loaded_lo),
+        "the scale {y_min}..{y_max} follows the loaded linearisation {loaded_lo}..{loaded_hi}"
     );
+    let invalid = outside_validity(&data);
+    assert!(validity::runs(&data.paper, &invalid)
+        .iter()
+        .all(|(valid, _)| !valid));
     assert!(
-        d.notes
-            .iter()
-            .any(|n| n.contains("leaves the scale") && n.contains("clipped")),
+        d.notes.iter().any(|n| n.contains("drawn faint everywhere")
+            && n.contains("the scale follows the full model")
+            && n.contains("leave the scale")),
         "{:?}",
         d.notes
     );
+    assert!(svg_at(&data, SIZES[0]).contains(&faint_paper_colour()));
     let data = session("f=21&eta=0.1").chart_data();
     let d = drawn_at(&data, SIZES[0]);
     let (paper_lo, paper_hi) = extent(&data.paper);
     assert!(d.geometry.y_min <= paper_lo && paper_hi <= d.geometry.y_max);
+    assert!(outside_validity(&data).is_empty());
     assert!(
-        !d.notes.iter().any(|n| n.contains("leaves the scale")),
+        !d.notes
+            .iter()
+            .any(|n| n.contains("the scale") || n.contains("faint")),
         "{:?}",
         d.notes
     );
+    assert!(!svg_at(&data, SIZES[0]).contains(&faint_paper_colour()));
+}
+
+/// Below eta = 1 the small-shaking curves are faint only where the full model loses
+/// contact: the prototype at eta 0.5 loses it over part of 1-60 Hz (the CLI's `curve
+/// --eta 0.5`: 10 of 64 points contact_lost), and exactly the paper's grid points inside
+/// those spans are faint; the note names them.
+#[test]
+fn below_eta_one_the_curves_are_faint_only_where_contact_is_lost() {
+    let data = session("eta=0.5&f=10").chart_data();
+    assert!(data.strong_shaking.is_empty());
+    let lost = bristlebot::draw::lost_spans(&data.full);
+    assert!(
+        !lost.is_empty(),
+        "the prototype at eta 0.5 loses contact somewhere"
+    );
+    let invalid = outside_validity(&data);
+    for &(f, v) in data.paper.iter().filter(|p| p.1.is_finite()) {
+        let in_lost = lost.iter().any(|&(a, b)| f >= a && f <= b);
+        assert_eq!(validity::inside(&invalid, f), in_lost, "{f} Hz, {v}");
+    }
+    let runs = validity::runs(&data.paper, &invalid);
+    assert!(runs.iter().any(|r| r.0) && runs.iter().any(|r| !r.0));
+    let d = drawn_at(&data, SIZES[0]);
+    assert!(
+        d.notes
+            .iter()
+            .any(|n| n.contains("drawn faint where the bot leaves the ground")),
+        "{:?}",
+        d.notes
+    );
+    assert!(svg_at(&data, SIZES[0]).contains(&faint_paper_colour()));
 }
 
 /// The contact-lost shading while the hopping pass refines: with motions known at only some

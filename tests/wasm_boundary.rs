@@ -144,6 +144,21 @@ fn the_travel_view_moves_by_the_mean_speed_and_a_second_lane_runs_beside_it() {
     assert!(json.contains("\"view\":\"slow\""), "{json}");
     assert_eq!(
         explorer.view_options(),
-        r#"{"view":"slow","f2":null,"query":"&view=slow"}"#
+        r#"{"view":"slow","f2":null,"time_lapse":null,"query":"&view=slow"}"#
     );
+    // A time-lapse factor the user picks is kept and told; a bad one is named with the
+    // valid range and changes nothing.
+    let bad = explorer
+        .set_time_lapse("0.5")
+        .unwrap_err()
+        .as_string()
+        .unwrap();
+    assert!(
+        bad.contains("time-lapse = '0.5'") && bad.contains("from 1 to 10000"),
+        "{bad}"
+    );
+    explorer.set_time_lapse("50").unwrap();
+    assert!(explorer.view_options().contains(r#""time_lapse":50"#));
+    explorer.set_time_lapse("auto").unwrap();
+    assert!(explorer.view_options().contains(r#""time_lapse":null"#));
 }

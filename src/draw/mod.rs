@@ -16,6 +16,7 @@ pub mod ticks;
 pub mod time_series;
 pub mod tracking;
 pub mod travel;
+pub mod validity;
 pub mod velocity;
 
 pub use crate::report::Units;

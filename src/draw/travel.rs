@@ -97,30 +97,87 @@ pub struct Lane {
     /// "Start from rest": the run from the loaded equilibrium at rest whose positions the
     /// lane shows instead of n T `<v>` (None: the bot is on its periodic orbit).
     pub from_rest: Option<TrackingLane>,
+    /// Where the lane's odometer took over from the lane before it: zero at a restart of
+    /// the view; after a change of f or f2 alone the odometer runs on from there.
+    pub start: LaneStart,
+}
+
+/// The moment a lane took over its odometer: the clock's real time then (s), the time shown
+/// then (s) and the distance travelled until then (mm).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LaneStart {
+    /// The clock's real time when the lane started (s).
+    pub clock_s: f64,
+    /// The real time the view had shown until then (s).
+    pub shown_s: f64,
+    /// The distance travelled until then (mm).
+    pub distance_mm: f64,
 }
 
 impl Lane {
-    /// Whole shaker periods shown after `real_s` seconds of real time (the strobe's
-    /// flashes since the view started).
+    /// Whole shaker periods of this lane shown after `real_s` seconds of real time on the
+    /// clock (the strobe's flashes since the lane started).
     pub fn periods(&self, real_s: f64) -> f64 {
-        (real_s.max(0.0) * self.motion.freq_hz()).floor()
+        ((real_s - self.start.clock_s).max(0.0) * self.motion.freq_hz()).floor()
     }
 
-    /// Real time of the frame shown after `real_s` seconds: n T.
+    /// Real time of the frame shown after `real_s` seconds on the clock: the time shown
+    /// when the lane started, then n T.
     pub fn shown_time_s(&self, real_s: f64) -> f64 {
-        self.periods(real_s) / self.motion.freq_hz()
+        self.start.shown_s + self.periods(real_s) / self.motion.freq_hz()
     }
 
-    /// Signed distance travelled after `real_s` seconds of real time (mm): n T `<v>`, 0
-    /// when the lane has no valid orbit; from rest, the run's body position at n T (the
-    /// transient, then the periodic orbit it settled on).
+    /// Signed distance travelled after `real_s` seconds of real time on the clock (mm): the
+    /// distance when the lane started, then n T `<v>` (nothing more when the lane has no
+    /// valid orbit); from rest, the run's body position at n T (the transient, then the
+    /// periodic orbit it settled on).
     pub fn distance_mm(&self, real_s: f64) -> f64 {
-        let shown = self.shown_time_s(real_s);
-        match (&self.speed_mm_s, &self.from_rest) {
-            (Ok(_), Some(run)) => run.body_position_mm(shown).unwrap_or(0.0),
-            (Ok(v), None) => shown * v,
-            (Err(_), _) => 0.0,
+        let since = self.periods(real_s) / self.motion.freq_hz();
+        self.start.distance_mm
+            + match (&self.speed_mm_s, &self.from_rest) {
+                (Ok(_), Some(run)) => run.body_position_mm(since).unwrap_or(0.0),
+                (Ok(v), None) => since * v,
+                (Err(_), _) => 0.0,
+            }
+    }
+
+    /// The start a lane replacing this one takes at `real_s` on the clock: its odometer
+    /// and time shown there.
+    pub fn handover(&self, real_s: f64) -> LaneStart {
+        LaneStart {
+            clock_s: real_s,
+            shown_s: self.shown_time_s(real_s),
+            distance_mm: self.distance_mm(real_s),
         }
+    }
+}
+
+/// The slowest and fastest on-screen speed (CSS px per wall-clock second) at which a
+/// time-lapse factor kept from earlier settings still shows the faster body travel: below,
+/// it would seem to stand still; above, it would cross a phone's screen in a few seconds.
+/// Outside them the factor is chosen again ([`time_lapse_factor`]).
+pub const KEPT_SCREEN_SPEED_PX_S: (f64, f64) = (8.0, 160.0);
+
+/// The time-lapse factor to use for a body moving at `speed_mm_s` with `css_px_per_mm`,
+/// given the factor `kept` from before (None: none yet) and whether the user chose it:
+/// a chosen factor always stays; a kept one stays while its on-screen speed is within
+/// [`KEPT_SCREEN_SPEED_PX_S`] (or nothing moves); otherwise [`time_lapse_factor`].
+pub fn kept_time_lapse_factor(
+    speed_mm_s: f64,
+    css_px_per_mm: f64,
+    kept: Option<f64>,
+    chosen: bool,
+) -> f64 {
+    let screen = speed_mm_s.abs() * css_px_per_mm;
+    match kept {
+        Some(k) if chosen => k,
+        Some(k) if !(screen > 0.0) || !screen.is_finite() => k,
+        Some(k)
+            if (KEPT_SCREEN_SPEED_PX_S.0..=KEPT_SCREEN_SPEED_PX_S.1).contains(&(screen * k)) =>
+        {
+            k
+        }
+        _ => time_lapse_factor(speed_mm_s, css_px_per_mm),
     }
 }
 
@@ -199,6 +256,20 @@ pub struct TravelOverlay {
     pub speedup: f64,
     /// Whether the view runs (otherwise "paused" is shown).
     pub playing: bool,
+    /// How the factor came about, for the status line.
+    pub kept: TimeLapseKept,
+}
+
+/// How the travel view's time-lapse factor came about ([`kept_time_lapse_factor`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TimeLapseKept {
+    /// Chosen for the bots shown, and kept when the settings change.
+    Kept,
+    /// Chosen again for these settings: the factor before (it showed the faster body at
+    /// less than 8 CSS px a second when `true`, more than 160 when `false`).
+    ChangedFrom(f64, bool),
+    /// Chosen by the user: kept whatever the settings.
+    Chosen,
 }
 
 /// What a drawing of the travel view reports.
@@ -321,10 +392,22 @@ fn lay_out_lanes<DB: DrawingBackend>(
 
 /// The status line: the time-lapse factor, what the strobe shows, whether paused.
 fn status_text(overlay: &TravelOverlay) -> String {
-    let factor = if overlay.speedup >= 1.0 {
-        format!("time-lapse ×{}", format_factor(overlay.speedup))
-    } else {
-        format!("slowed ×{}", format_factor(1.0 / overlay.speedup))
+    let named = |v: f64| {
+        if v >= 1.0 {
+            format!("time-lapse ×{}", format_factor(v))
+        } else {
+            format!("slowed ×{}", format_factor(1.0 / v))
+        }
+    };
+    let factor = named(overlay.speedup);
+    let factor = match overlay.kept {
+        TimeLapseKept::Kept => format!("{factor}, kept when settings change"),
+        TimeLapseKept::Chosen => format!("{factor} (your choice)"),
+        TimeLapseKept::ChangedFrom(was, slow) => format!(
+            "{factor} (at {} this bot would {})",
+            named(was).replace("time-lapse ", ""),
+            if slow { "hardly move" } else { "race across" }
+        ),
     };
     format!(
         "{factor}  ·  one image per shaker period (strobe)  ·  ruler in mm{}",
@@ -587,8 +670,68 @@ mod tests {
             speed_mm_s: Ok(v),
             name: "f",
             from_rest: None,
+            start: LaneStart::default(),
         };
         (lane, v)
+    }
+
+    /// A lane that takes over at a change of f runs its odometer on: the distance and the
+    /// time shown are continuous at the handover (to the strobe's rounding, under one
+    /// period of either lane), then grow at the new lane's own `<v>`.
+    #[test]
+    fn a_lane_taking_over_runs_the_odometer_on_at_its_own_speed() {
+        let (slow, v7) = lane_at(7.0, 0.2);
+        let (mut fast, v21) = lane_at(21.0, 0.3);
+        let at = 12.34;
+        fast.start = slow.handover(at);
+        let period = (1.0 / 7.0_f64).max(1.0 / 21.0);
+        assert!((fast.shown_time_s(at) - slow.shown_time_s(at)).abs() <= period);
+        assert_eq!(fast.distance_mm(at), slow.distance_mm(at));
+        // Whole periods of the new lane later: exactly n T <v> more.
+        let n = 420.0;
+        let later = at + n / 21.0 + 1e-9;
+        let gained = fast.distance_mm(later) - fast.distance_mm(at);
+        assert!(
+            (gained - n / 21.0 * v21).abs() <= 1e-9 * v21.abs() * n,
+            "{gained} mm after {n} periods at <v> = {v21} mm/s"
+        );
+        assert!(v7 * v21 < 0.0, "the two lanes drive apart: {v7}, {v21}");
+    }
+
+    /// A kept factor stays while it shows the faster body at 8-160 CSS px a second, is
+    /// chosen again outside, and a factor the user chose stays whatever the speed.
+    #[test]
+    fn a_kept_time_lapse_factor_stays_while_the_body_visibly_travels() {
+        let px_per_mm = 5.0;
+        // 1 mm/s at x10: 50 px/s, kept.
+        assert_eq!(
+            kept_time_lapse_factor(1.0, px_per_mm, Some(10.0), false),
+            10.0
+        );
+        // 0.1 mm/s at x10: 5 px/s, too slow: chosen again (x100: 50 px/s).
+        assert_eq!(
+            kept_time_lapse_factor(0.1, px_per_mm, Some(10.0), false),
+            time_lapse_factor(0.1, px_per_mm)
+        );
+        // 10 mm/s at x10: 500 px/s, too fast: chosen again (slowed x2: 25 px/s).
+        assert_eq!(
+            kept_time_lapse_factor(10.0, px_per_mm, Some(10.0), false),
+            0.5
+        );
+        // Chosen by the user: kept.
+        assert_eq!(
+            kept_time_lapse_factor(10.0, px_per_mm, Some(10.0), true),
+            10.0
+        );
+        // Nothing moves: kept; none yet: chosen.
+        assert_eq!(
+            kept_time_lapse_factor(0.0, px_per_mm, Some(10.0), false),
+            10.0
+        );
+        assert_eq!(
+            kept_time_lapse_factor(1.0, px_per_mm, None, false),
+            time_lapse_factor(1.0, px_per_mm)
+        );
     }
 
     #[test]

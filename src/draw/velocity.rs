@@ -10,6 +10,7 @@ use super::layout::{
 use super::leaders::{Leader, LeaderLine, Stack};
 use super::legend::{legend_items, legend_strip, wording, LEGEND_TEXT_PX};
 use super::ticks::AxisExponent;
+use super::validity::valid_values;
 use super::{ChartError, ChartStyle, Pen, PlotGeometry, Units};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -49,6 +50,10 @@ pub struct ChartData {
     pub paper: Vec<(f64, f64)>,
     /// (f, eta² w*_loaded) on the same grid.
     pub loaded: Vec<(f64, f64)>,
+    /// Spans of the horizontal axis where the shaking is too strong for the paper's
+    /// formula and the loaded linearisation (eta >= [`super::validity::SMALL_SHAKING_ETA_LIMIT`]):
+    /// they are dimmed there ([`super::validity`]).
+    pub strong_shaking: Vec<(f64, f64)>,
     /// Full-model samples computed so far, in frequency order.
     pub full: Vec<(f64, FullSample)>,
     /// Number of full-model frequencies in the finished sweep.
@@ -105,11 +110,11 @@ impl ChartData {
 fn values_without_paper<'a>(
     data: &'a ChartData,
     show: &'a ModelsShown,
+    invalid: &'a [(f64, f64)],
 ) -> impl Iterator<Item = f64> + 'a {
     let none: &[(f64, f64)] = &[];
-    (if show.loaded { &data.loaded[..] } else { none })
-        .iter()
-        .map(|p| p.1)
+    let loaded = if show.loaded { &data.loaded[..] } else { none };
+    valid_values(loaded, invalid)
         .chain(data.full.iter().filter_map(|(_, s)| match s {
             FullSample::Value(v) if show.full => Some(*v),
             _ => None,
@@ -125,22 +130,52 @@ fn span_with_zero(values: impl Iterator<Item = f64>) -> (f64, f64) {
     values.fold((0.0_f64, 0.0_f64), |(lo, hi), v| (lo.min(v), hi.max(v)))
 }
 
-/// The paper's values when shown (finite ones).
-fn paper_values<'a>(data: &'a ChartData, show: &ModelsShown) -> impl Iterator<Item = f64> + 'a {
-    let shown = show.paper;
-    data.paper
-        .iter()
-        .map(|p| p.1)
-        .filter(move |v| shown && v.is_finite())
+/// The spans of the horizontal axis where the paper's formula and the loaded
+/// linearisation are outside their validity ([`super::validity`]): eta >= 1
+/// (`data.strong_shaking`), the full model's contact-lost spans (with or without a hopping
+/// motion) and its singular ones; sorted and merged.
+pub fn outside_validity(data: &ChartData) -> Vec<(f64, f64)> {
+    super::validity::merged(
+        (data.strong_shaking.iter().copied())
+            .chain(lost_spans(&data.full))
+            .chain(singular_spans(&data.full)),
+    )
+}
+
+/// The paper's values when shown, where it applies (finite ones outside `invalid`).
+fn paper_values<'a>(
+    data: &'a ChartData,
+    show: &ModelsShown,
+    invalid: &'a [(f64, f64)],
+) -> impl Iterator<Item = f64> + 'a {
+    let none: &[(f64, f64)] = &[];
+    valid_values(if show.paper { &data.paper[..] } else { none }, invalid)
+}
+
+/// Every finite value of the small-shaking curves shown, also where they do not apply.
+fn small_shaking_values<'a>(
+    data: &'a ChartData,
+    show: &ModelsShown,
+) -> impl Iterator<Item = f64> + 'a {
+    let none: &[(f64, f64)] = &[];
+    let paper = if show.paper { &data.paper[..] } else { none };
+    let loaded = if show.loaded { &data.loaded[..] } else { none };
+    valid_values(paper, none).chain(valid_values(loaded, none))
 }
 
 /// Y range covering every finite value of the models shown and zero, padded by 8%; the
-/// paper's curve left out when it would widen the span the other curves need (when they
-/// have one) by more than [`PAPER_SCALE_LIMIT`].
+/// small-shaking curves only where they apply ([`super::validity`]), and the paper's curve
+/// left out when it would widen the span the other curves need (when they have one) by
+/// more than [`PAPER_SCALE_LIMIT`]. With nothing else to follow (no other curve has a
+/// value yet) the small-shaking curves set the scale whole.
 fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
     let tiny = |(lo, hi): (f64, f64)| hi - lo <= f64::MIN_POSITIVE * 1e10;
-    let others = span_with_zero(values_without_paper(data, show));
-    let paper = span_with_zero(paper_values(data, show));
+    let invalid = outside_validity(data);
+    let others = span_with_zero(values_without_paper(data, show, &invalid));
+    let paper = span_with_zero(paper_values(data, show, &invalid));
+    if tiny(others) && tiny(paper) {
+        return pad(span_with_zero(small_shaking_values(data, show)));
+    }
     let with_paper = (others.0.min(paper.0), others.1.max(paper.1));
     let paper_beyond_scale =
         !tiny(others) && with_paper.1 - with_paper.0 > PAPER_SCALE_LIMIT * (others.1 - others.0);
@@ -149,22 +184,29 @@ fn y_range(data: &ChartData, show: &ModelsShown) -> (f64, f64) {
     } else {
         with_paper
     };
-    if tiny((lo, hi)) {
+    pad((lo, hi))
+}
+
+/// `(lo, hi)` padded by 8% on both sides; (-1, 1) when it has no width.
+fn pad((lo, hi): (f64, f64)) -> (f64, f64) {
+    if hi - lo <= f64::MIN_POSITIVE * 1e10 {
         return (-1.0, 1.0);
     }
     let pad = 0.08 * (hi - lo);
     (lo - pad, hi + pad)
 }
 
-/// Where the paper's curve leaves the velocity axis `y_range`: the runs of its frequency
-/// grid outside it, merged into (from, to) spans, and its farthest value; None when it
-/// stays on the scale.
+/// Where the paper's curve leaves the velocity axis `y_range` where it applies
+/// ([`super::validity`]): the runs of its frequency grid outside it, merged into (from, to)
+/// spans, and its farthest value; None when it stays on the scale.
 fn paper_off_scale(data: &ChartData, y_range: (f64, f64)) -> Option<(Vec<(f64, f64)>, f64)> {
     let outside = |v: f64| v < y_range.0 || v > y_range.1;
+    let invalid = outside_validity(data);
     let mut spans: Vec<(f64, f64)> = Vec::new();
     let mut farthest: Option<f64> = None;
     let mut previous_outside = false;
-    for &(f, v) in data.paper.iter().filter(|p| p.1.is_finite()) {
+    let applies = |p: &&(f64, f64)| p.1.is_finite() && !super::validity::inside(&invalid, p.0);
+    for &(f, v) in data.paper.iter().filter(applies) {
         let out = outside(v);
         if out {
             match spans.last_mut() {
@@ -1119,6 +1161,7 @@ fn gap_notes(data: &ChartData, show: &ModelsShown, y_range: (f64, f64)) -> Vec<S
         notes.extend(lost_and_singular_notes(data, &at));
     }
     notes.extend(paper_note(data, show, &at, y_range));
+    notes.extend(validity_note(data, show, &at, y_range));
     let fc = data.f_current_hz;
     if fc < data.f_min_hz || fc > data.f_max_hz {
         notes.push(format!(
@@ -1172,8 +1215,9 @@ fn unsolved_notes(data: &ChartData, points: &str, at: &str) -> Vec<String> {
         };
         notes.push(format!(
             "The full model did not converge at {count} of {} {points} ({at}{wher}, marked ×): \
-             Newton's method found no periodic orbit there within its effort budget, \
-             usually because the orbit is close to losing contact, so no value is shown.",
+             its search for the steady motion did not settle there, usually because the bot \
+             is close to hopping off, so no value is shown (details: Newton's method found \
+             no periodic orbit within its effort budget).",
             data.full.len()
         ));
     }
@@ -1197,9 +1241,9 @@ fn lost_and_singular_notes(data: &ChartData, at: &str) -> Vec<String> {
     } else if !lost.is_empty() {
         let wher = spans_text(&lost);
         notes.push(format!(
-            "The bot loses contact at {at}{wher} (shaded): the normal force would have to \
-             become negative, so the permanent-contact model does not apply and no value \
-             is shown."
+            "The bot loses contact at {at}{wher} (shaded): it would hop off the shaker (the \
+             ground would have to pull on the bristles to keep them down), so the contact \
+             model does not apply and no value is shown."
         ));
     }
     let singular = singular_spans(&data.full);
@@ -1207,8 +1251,8 @@ fn lost_and_singular_notes(data: &ChartData, at: &str) -> Vec<String> {
         let wher = spans_text(&singular);
         notes.push(format!(
             "At {at}{wher} (shaded) the friction law asks for an unbounded force while the \
-             bot is still in contact (its force balance at the bristle tips is singular): \
-             the model has no answer there, so no value is shown."
+             bot is still in contact (details: its force balance at the bristle tips is \
+             singular): the model has no answer there, so no value is shown."
         ));
     }
     notes
@@ -1238,6 +1282,107 @@ fn paper_note(
          the other curves.",
         crate::format::chart_significant(farthest, 3, 6),
         data.units.suffix()
+    ))
+}
+
+/// How far the faint parts of the small-shaking curves (`curves`: the paper's, the loaded
+/// one; empty when not shown) reach beyond the velocity axis `y_range`, as the end of
+/// [`validity_note`]'s sentence ("" when they stay on it); `leave` is "it leaves" or "they
+/// leave".
+fn off_scale_reach(
+    data: &ChartData,
+    y_range: (f64, f64),
+    invalid: &[(f64, f64)],
+    [paper, loaded]: [&[(f64, f64)]; 2],
+    leave: &str,
+) -> String {
+    let faint = |p: &&(f64, f64)| p.1.is_finite() && super::validity::inside(invalid, p.0);
+    let off = |c: &[(f64, f64)]| {
+        (c.iter().filter(faint))
+            .map(|p| p.1)
+            .filter(|v| *v < y_range.0 || *v > y_range.1)
+            .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+    };
+    match (off(paper), off(loaded)) {
+        (None, None) => String::new(),
+        (p, l) => {
+            let value = |v: f64| {
+                format!(
+                    "{}{}",
+                    crate::format::chart_significant(v, 3, 6),
+                    data.units.suffix()
+                )
+            };
+            let parts: Vec<String> = [(p, "the paper's formula"), (l, "the loaded one")]
+                .into_iter()
+                .filter_map(|(v, name)| v.map(|v| format!("{name} reaches {}", value(v))))
+                .collect();
+            format!("; cut where {leave} the scale ({})", parts.join(", "))
+        }
+    }
+}
+
+/// The note on the small-shaking curves where they do not apply (drawn faint,
+/// [`super::validity`]): why, where, and how far they reach off the scale; None when no
+/// point of a curve shown is outside its validity. `at` is "" or "k = " and the like.
+fn validity_note(
+    data: &ChartData,
+    show: &ModelsShown,
+    at: &str,
+    y_range: (f64, f64),
+) -> Option<String> {
+    let invalid = outside_validity(data);
+    let faint = |p: &&(f64, f64)| p.1.is_finite() && super::validity::inside(&invalid, p.0);
+    let none: &[(f64, f64)] = &[];
+    let paper = if show.paper { &data.paper[..] } else { none };
+    let loaded = if show.loaded { &data.loaded[..] } else { none };
+    let (paper_faint, loaded_faint) = (
+        paper.iter().any(|p| faint(&p)),
+        loaded.iter().any(|p| faint(&p)),
+    );
+    let (names, they, leave) = match (paper_faint, loaded_faint) {
+        (true, true) => (
+            "The paper's formula and the loaded linearisation assume",
+            "they are",
+            "they leave",
+        ),
+        (true, false) => ("The paper's formula assumes", "it is", "it leaves"),
+        (false, true) => ("The loaded linearisation assumes", "it is", "it leaves"),
+        (false, false) => return None,
+    };
+    let spans_text = |spans: &[(f64, f64)]| {
+        (spans.iter())
+            .map(|(a, b)| data.x.span_text(*a, *b))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let whole_axis = |spans: &[(f64, f64)]| {
+        let step = 1e-9 * (data.f_max_hz - data.f_min_hz).abs();
+        matches!(spans, [(a, b)] if *a <= data.f_min_hz + step && *b >= data.f_max_hz - step)
+    };
+    let mut wher = Vec::new();
+    if whole_axis(&data.strong_shaking) {
+        wher.push("everywhere here, the shaking being that strong (η ≥ 1)".to_string());
+    } else if !data.strong_shaking.is_empty() {
+        wher.push(format!(
+            "at {at}{} (η ≥ 1)",
+            spans_text(&data.strong_shaking)
+        ));
+    }
+    let lost: Vec<(f64, f64)> = (lost_spans(&data.full).into_iter())
+        .chain(singular_spans(&data.full))
+        .collect();
+    if !lost.is_empty() && !whole_axis(&data.strong_shaking) {
+        wher.push(format!(
+            "where the bot leaves the ground or the model has no answer ({at}{})",
+            spans_text(&lost)
+        ));
+    }
+    let reach = off_scale_reach(data, y_range, &invalid, [paper, loaded], leave);
+    Some(format!(
+        "{names} gentle shaking (η below 1) and bristles that stay on the ground, so \
+         {they} drawn faint {}, and the scale follows the full model{reach}.",
+        wher.join(" and ")
     ))
 }
 
@@ -1317,11 +1462,20 @@ impl Frame<'_> {
         self.inversion_lines(area, pen, data)?;
         let px = |f: f64, v: f64| self.px(f, v);
         super::pinned::draw_pinned(area, pen, &data.pinned, (self.f_min, self.f_max), &px)?;
-        if show.paper {
-            self.dashed_curve(area, pen, &data.paper, pen.pal.paper)?;
-        }
-        if show.loaded {
-            self.curve(area, pen, &data.loaded, pen.pal.loaded, 2.0)?;
+        let invalid = outside_validity(data);
+        let shown = [
+            (show.paper, &data.paper, pen.pal.paper, true),
+            (show.loaded, &data.loaded, pen.pal.loaded, false),
+        ];
+        for (_, points, colour, dashed) in shown.into_iter().filter(|c| c.0) {
+            for (valid, run) in super::validity::runs(points, &invalid) {
+                let colour = if valid {
+                    colour
+                } else {
+                    super::validity::dimmed(colour, pen.pal.background)
+                };
+                self.clipped_curve(area, pen, &run, colour, dashed)?;
+            }
         }
         if show.full {
             self.full_model(area, pen, &data.full)?;
@@ -1467,13 +1621,16 @@ impl Frame<'_> {
         Ok(())
     }
 
-    /// The paper's curve, dashed along its length (7 CSS px on, 4 off).
-    fn dashed_curve<DB: DrawingBackend>(
+    /// A small-shaking curve cut at the plot's top and bottom edges: dashed along its length
+    /// (7 CSS px on, 4 off) for the paper's formula, solid 2 CSS px for the loaded
+    /// linearisation.
+    fn clipped_curve<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
         pen: &Pen,
         points: &[(f64, f64)],
         colour: RGBColor,
+        dashed: bool,
     ) -> Result<(), ChartError> {
         let pts: Vec<(f64, f64)> = points
             .iter()
@@ -1481,11 +1638,16 @@ impl Frame<'_> {
             .map(|&(f, v)| (self.axes.x.px(f), self.axes.y.px(v)))
             .collect();
         let plot = self.axes.plot;
+        let style = colour.stroke_width(pen.stroke(2.0).max(1));
         for run in super::dashes::clip_to_rows(&pts, plot.y0.min(plot.y1), plot.y0.max(plot.y1)) {
             let run: Vec<(i32, i32)> = (run.iter())
                 .map(|&(x, y)| (x.round() as i32, y.round() as i32))
                 .collect();
-            dashed_polyline(area, pen, &run, colour, 7.0)?;
+            if dashed {
+                dashed_polyline(area, pen, &run, colour, 7.0)?;
+            } else if run.len() > 1 {
+                area.draw(&PathElement::new(run, style))?;
+            }
         }
         Ok(())
     }

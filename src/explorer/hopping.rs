@@ -110,6 +110,31 @@ impl NoMotion {
     }
 }
 
+impl NoMotion {
+    /// The reason in plain words, as the read-outs' sentence and the hover say it (the
+    /// [`fmt::Display`] text, which [`NoMotion::of_message`] reads back, goes in their
+    /// details).
+    pub fn plain(self) -> &'static str {
+        match self {
+            NoMotion::NoEquilibrium => "the bristles collapse under the body's weight",
+            NoMotion::ForceBalanceSingular => {
+                "shaken this hard, the paper's friction law asks for an unbounded force on \
+                 landing: the model has no answer here"
+            }
+            NoMotion::LeftDomain => "the motion leaves what the model can describe",
+            NoMotion::Chattering => {
+                "the bot bounces on the shaker faster than the model can follow"
+            }
+            NoMotion::EndlessFlight => "the bot would fly for longer than the model allows",
+            NoMotion::Other => "the model found no steady motion",
+            NoMotion::Jamming => "the bristles wedge against the shaker (jamming)",
+            NoMotion::BristleReachesShaker => {
+                "the bristle would tip past horizontal: the body would reach the shaker"
+            }
+        }
+    }
+}
+
 impl fmt::Display for NoMotion {
     /// The reason as the hover and the read-outs say it.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

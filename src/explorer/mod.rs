@@ -7,6 +7,7 @@ pub mod current_point;
 pub mod current_retry;
 pub mod full_curve;
 pub mod hopping;
+pub mod lanes;
 pub mod map_key;
 pub mod pins;
 pub mod presets;

@@ -144,6 +144,23 @@ pub fn read_compare_frequency(text: &str) -> Result<Option<f64>, String> {
     }
 }
 
+/// The largest time-lapse factor the travel view's control takes (real seconds per
+/// wall-clock second): a day in under 9 s.
+pub const MAX_TIME_LAPSE: f64 = 1e4;
+
+/// A time-lapse factor chosen by the user from its text: a number from 1 to
+/// [`MAX_TIME_LAPSE`], or an error naming the value and the range.
+pub fn read_time_lapse(text: &str) -> Result<f64, String> {
+    let text = text.trim();
+    match text.parse::<f64>() {
+        Ok(v) if (1.0..=MAX_TIME_LAPSE).contains(&v) => Ok(v),
+        _ => Err(format!(
+            "time-lapse = {} is not 'auto' or a factor from 1 to {MAX_TIME_LAPSE}",
+            quote(text)
+        )),
+    }
+}
+
 /// The view options as query pairs to append to [`to_query`]'s (each starting with '&'),
 /// only where they differ from the defaults (travel view, no f2).
 pub fn view_options_query(view: BotView, compare_hz: Option<f64>) -> String {

@@ -51,7 +51,7 @@ impl Direction {
             Direction::Backward => "backward",
             Direction::Hopping => "hopping",
             Direction::ContactLost => "contact lost",
-            Direction::ForceBalanceSingular => "force balance singular",
+            Direction::ForceBalanceSingular => "no motion in the model",
             Direction::NotConverged => "not converged",
         }
     }
@@ -124,6 +124,9 @@ pub struct Readouts {
     pub direction: Direction,
     /// A plain-language summary such as "At 21 Hz this bot moves backward at 0.13 mm/s."
     pub sentence: String,
+    /// The technical detail behind the sentence (the model used, the solver's own words
+    /// with its values), shown behind a "details" disclosure; None when there is none.
+    pub sentence_detail: Option<String>,
     /// What the screen-reader live region announces once the values settle.
     pub announcement: String,
     /// Every read-out element's value and text.
@@ -310,9 +313,11 @@ impl HoverStatus {
             HoverStatus::Ok => "ok",
             HoverStatus::Computing => "computing",
             HoverStatus::OutsideSweep => "outside the sweep",
-            HoverStatus::ContactLost => "contact lost",
-            HoverStatus::ForceBalanceSingular => "force balance singular",
-            HoverStatus::NotConverged => "not converged",
+            HoverStatus::ContactLost => "hops off (contact lost)",
+            HoverStatus::ForceBalanceSingular => {
+                "no answer, the force would be unbounded (force balance singular)"
+            }
+            HoverStatus::NotConverged => "no answer found (not converged)",
         }
     }
 }
@@ -374,65 +379,13 @@ impl Readouts {
     pub(crate) fn new(point: PointReport, friction_limit: Option<f64>) -> Self {
         let f = frequency_text(point.f_hz);
         let limit = ModelLimit::of(&point, friction_limit);
-        let (direction, sentence) = match (point.full.status, point.full.mean_velocity_mm_s) {
-            (FullStatus::Ok, Some(v)) => {
-                let dir = if v >= 0.0 {
-                    Direction::Forward
-                } else {
-                    Direction::Backward
-                };
-                (
-                    dir,
-                    format!("At {f} Hz this bot moves {dir} at {} mm/s.", speak_speed(v)),
-                )
-            }
-            (FullStatus::ContactLost, _) if hopping_speed(&point).is_some() => {
-                (Direction::Hopping, hopping_sentence(&point, &f))
-            }
-            (FullStatus::ContactLost, _) => (
-                Direction::ContactLost,
-                match &point.full.hybrid.regime_message {
-                    // The hybrid model's reason why the bot has no motion past contact loss.
-                    Some(why) => format!(
-                        "At {f} Hz and eta = {:.3} this bot loses contact with the shaker, and \
-                         the hybrid model finds no motion: {why}.",
-                        point.eta
-                    ),
-                    None => format!(
-                        "At {f} Hz and eta = {:.3} this bot loses contact with the shaker (it \
-                         would hop): the permanent-contact model does not apply.",
-                        point.eta
-                    ),
-                },
-            ),
-            (FullStatus::Jamming | FullStatus::BristleReachesShaker, _) => (
-                Direction::ForceBalanceSingular,
-                format!(
-                    "At {f} Hz and eta = {:.3} there is no motion in the model: {}.",
-                    point.eta,
-                    point
-                        .full
-                        .message
-                        .as_deref()
-                        .unwrap_or(point.full.status.as_str())
-                ),
-            ),
-            (FullStatus::ForceBalanceSingular, _) => (
-                Direction::ForceBalanceSingular,
-                format!(
-                    "At {f} Hz and eta = {:.3} the force balance at the bristle tips becomes \
-                     singular: the normal force would grow without bound while the bot is still \
-                     in contact, which is beyond the model's reach.",
-                    point.eta
-                ),
-            ),
-            _ => (
-                Direction::NotConverged,
-                format!("At {f} Hz the full model's periodic orbit was not found."),
-            ),
+        let (direction, sentence, detail) = plain_sentence(&point, &f);
+        // Where a limit of the model stops it, its plain sentence is the read-out's (its
+        // detail is the limit's own, under the bot, `#model-limit`).
+        let (sentence, sentence_detail) = match &limit {
+            Some(l) => (l.sentence.clone(), None),
+            None => (sentence, detail),
         };
-        // Where a limit of the model stops it, its plain sentence is the read-out's.
-        let sentence = limit.as_ref().map_or(sentence, |l| l.sentence.clone());
         let announcement = match &limit {
             Some(l) => format!("At {} hertz: {}", field_text(point.f_hz), l.sentence),
             None => announcement(&point, direction),
@@ -443,9 +396,108 @@ impl Readouts {
             point,
             direction,
             sentence,
+            sentence_detail,
             limit,
         }
     }
+}
+
+/// The read-outs' sentence at `point` (`f` its frequency as shown) in plain words, the
+/// direction it gives, and the technical detail behind it (the model used, eta, the
+/// solver's message), None when there is nothing to add.
+fn plain_sentence(point: &PointReport, f: &str) -> (Direction, String, Option<String>) {
+    let eta = significant(point.eta, 3);
+    let solver = |m: Option<&str>| m.map(|m| format!("The solver: {m}."));
+    match (point.full.status, point.full.mean_velocity_mm_s) {
+        (FullStatus::Ok, Some(v)) => {
+            let dir = if v >= 0.0 {
+                Direction::Forward
+            } else {
+                Direction::Backward
+            };
+            (
+                dir,
+                format!("At {f} Hz this bot moves {dir} at {} mm/s.", speak_speed(v)),
+                None,
+            )
+        }
+        (FullStatus::ContactLost, _) if hopping_speed(point).is_some() => (
+            Direction::Hopping,
+            hopping_sentence(point, f),
+            Some(format!(
+                "At η = {eta} the normal force of the steady motion in contact would turn \
+                 negative, so the bot leaves the shaker: this is the hybrid model (contact \
+                 and flight in turn), beyond the paper's assumption of permanent contact."
+            )),
+        ),
+        (FullStatus::ContactLost, _) => {
+            let (sentence, detail) = lost_sentence(point, f, &eta);
+            (Direction::ContactLost, sentence, Some(detail))
+        }
+        (FullStatus::Jamming | FullStatus::BristleReachesShaker, _) => (
+            Direction::ForceBalanceSingular,
+            format!("At {f} Hz there is no motion in the model."),
+            solver(Some(
+                point
+                    .full
+                    .message
+                    .as_deref()
+                    .unwrap_or(point.full.status.as_str()),
+            )),
+        ),
+        (FullStatus::ForceBalanceSingular, _) => (
+            Direction::ForceBalanceSingular,
+            format!(
+                "At {f} Hz the friction law asks for an unbounded force while the bot is \
+                 still on the ground: the model has no answer here."
+            ),
+            Some(format!(
+                "At η = {eta} the force balance at the bristle tips becomes singular: the \
+                 normal force would grow without bound."
+            )),
+        ),
+        _ => (
+            Direction::NotConverged,
+            format!("At {f} Hz the full model found no answer."),
+            Some(
+                "Newton's method found no periodic orbit within the page's effort budget."
+                    .to_string(),
+            ),
+        ),
+    }
+}
+
+/// The sentence where the bot loses contact and the hybrid model has no motion for it (or
+/// has not run yet), and its detail: why n turns negative, and the solver's message.
+fn lost_sentence(point: &PointReport, f: &str, eta: &str) -> (String, String) {
+    let sentence = match point.full.hybrid.regime_message.as_deref() {
+        Some(why) => format!(
+            "At {f} Hz this bot would hop off the shaker, and the model finds no steady \
+             motion: {}.",
+            NoMotion::of_message(why).plain()
+        ),
+        None => format!(
+            "At {f} Hz this bot would hop off the shaker: the model of a bot that stays \
+             on the ground does not apply."
+        ),
+    };
+    let detail = [
+        Some(format!(
+            "At η = {eta} the normal force n of the orbit in contact would turn negative \
+             (n_min < 0)."
+        )),
+        point
+            .full
+            .hybrid
+            .regime_message
+            .as_deref()
+            .map(|m| format!("The solver: {m}.")),
+    ]
+    .into_iter()
+    .flatten()
+    .collect::<Vec<_>>()
+    .join(" ");
+    (sentence, detail)
 }
 
 /// What `#mean-velocity` and `#direction` say while a point that the interactive effort
@@ -465,8 +517,13 @@ impl Readouts {
         }
         let f = frequency_text(self.point.f_hz);
         self.sentence = format!(
-            "At {f} Hz the page's quick solve found no periodic orbit: solving again as the \
+            "At {f} Hz the page's quick solve found no answer: solving again as the \
              command-line tool does…"
+        );
+        self.sentence_detail = Some(
+            "The quick solve's Newton method found no periodic orbit within the page's \
+             interactive effort; a worker solves the point again at the reference effort."
+                .to_string(),
         );
         self.announcement = format!(
             "At {} hertz the full model is being solved again.",
@@ -605,10 +662,13 @@ fn hopping_text(p: &PointReport) -> Option<String> {
 /// The sentence at a point where the bot hops.
 fn hopping_sentence(p: &PointReport, f: &str) -> String {
     let text = hopping_text(p).unwrap_or_default();
+    let way = match hopping_speed(p) {
+        Some(v) if v < 0.0 => "backward",
+        _ => "forward",
+    };
     format!(
-        "At {f} Hz and eta = {:.3} this bot loses contact and hops (the hybrid model, beyond \
-         the paper's assumption of permanent contact): {text}.",
-        p.eta
+        "At {f} Hz this bot hops (its bristles leave the shaker for part of each shake) and \
+         moves {way}; {text}."
     )
 }
 
@@ -627,6 +687,54 @@ mod tests {
         let mut session = Session::new(settings).expect("valid settings");
         CurrentHybrid::solve_here(&mut session).expect("valid settings");
         session.readouts().clone()
+    }
+
+    /// Words a student should not meet first: the solver's quantities and names.
+    const JARGON: [&str; 10] = [
+        "den",
+        "S - xi",
+        "S − ξ",
+        "eta =",
+        "p =",
+        "Newton",
+        "hybrid",
+        "periodic orbit",
+        "force balance",
+        "n_min",
+    ];
+
+    /// Plain words first: the read-outs' sentence in contact (21 Hz), at a hopping point
+    /// (mu 1, eta 1, 20 Hz: the hybrid model's motion) and past a limit of the model (12
+    /// Hz, eta 1.5: the paper's law at a singular touchdown) names none of [`JARGON`]; the
+    /// technical words are in its details (the hybrid model, eta) or, past a limit, in the
+    /// limit's own detail under the bot (den = S − ξ u C).
+    #[test]
+    fn the_sentence_is_plain_and_the_solvers_words_are_in_its_details() {
+        for query in ["?f=21", "?mu=1&eta=1&f=20", "?f=12&eta=1.5"] {
+            let r = settled(query);
+            for word in JARGON {
+                assert!(
+                    !r.sentence.contains(word),
+                    "{query}: {word} in {}",
+                    r.sentence
+                );
+            }
+        }
+        assert_eq!(settled("?f=21").sentence_detail, None);
+        let hopping = settled("?mu=1&eta=1&f=20");
+        assert_eq!(hopping.direction, Direction::Hopping);
+        let detail = hopping.sentence_detail.expect("details");
+        assert!(
+            detail.contains("hybrid model") && detail.contains("η = 1"),
+            "{detail}"
+        );
+        let limit = settled("?f=12&eta=1.5");
+        assert_eq!(
+            limit.sentence_detail, None,
+            "the limit's detail is under the bot"
+        );
+        let detail = &limit.limit.as_ref().expect("a limit").detail;
+        assert!(detail.contains("S − ξ u C"), "{detail}");
     }
 
     /// The prototype shaken hard meets a singular touchdown under the paper's law (the

@@ -15,6 +15,7 @@ use crate::draw::animation::BotMotion;
 use crate::draw::axes::XQuantity;
 use crate::draw::contact_limit::ContactLimitData;
 use crate::draw::time_series::TimeSeries;
+use crate::draw::validity::strong_shaking_spans;
 use crate::draw::{ChartData, FullSample};
 use crate::error::ParamError;
 use crate::format::significant;
@@ -73,8 +74,8 @@ pub struct Session {
     /// Frequencies where the worker's contact-limit search gave no limit (Hz): over its
     /// budget, or failed with a named reason.
     contact_not_computed: Vec<f64>,
-    paper: Vec<(f64, f64)>,
-    loaded: Vec<(f64, f64)>,
+    /// The paper's formula and the loaded linearisation over the chart's range.
+    closed: ClosedForms,
     /// The full-model curve (its key leaves out f and the units).
     curve: FullCurve,
     /// The parameter along the chart's horizontal axis.
@@ -156,7 +157,7 @@ impl Session {
         let key = FullCurveKey::of(&settings, &bot);
         let curve = FullCurve::new(key)?;
         let parts = PointParts::new(&settings, &bot, &summary, None)?;
-        let (paper, loaded) = closed_form_curves(&key, settings.units);
+        let closed = closed_form_curves(&key, settings.units);
         Ok(Session {
             continued: parts.continued,
             lost_orbit: parts.lost_orbit,
@@ -171,8 +172,7 @@ impl Session {
             summary,
             orbit: parts.orbit,
             motion: parts.motion,
-            paper,
-            loaded,
+            closed,
             curve,
             x: VariedParameter::Frequency,
         })
@@ -187,11 +187,9 @@ impl Session {
         }
         let key = FullCurveKey::against(&self.settings, &self.bot, x);
         let curve = FullCurve::new(key)?;
-        let (paper, loaded) = closed_form_curves(&key, self.settings.units);
+        self.closed = closed_form_curves(&key, self.settings.units);
         self.x = x;
         self.curve = curve;
-        self.paper = paper;
-        self.loaded = loaded;
         Ok(())
     }
 
@@ -238,9 +236,8 @@ impl Session {
         if let Some(curve) = new_curve {
             self.curve = curve;
         }
-        if let Some((paper, loaded)) = closed_forms {
-            self.paper = paper;
-            self.loaded = loaded;
+        if let Some(closed) = closed_forms {
+            self.closed = closed;
         }
         if contact_key(self) != old_contact {
             self.contact_samples.clear();
@@ -407,8 +404,9 @@ impl Session {
             f_min_hz: self.settings.f_min_hz,
             f_max_hz: self.settings.f_max_hz,
             units: self.settings.units,
-            paper: self.paper.clone(),
-            loaded: self.loaded.clone(),
+            paper: self.closed.paper.clone(),
+            loaded: self.closed.loaded.clone(),
+            strong_shaking: self.closed.strong_shaking.clone(),
             full: self.curve.progressive_samples(self.settings.units),
             full_total: self.curve.frequencies().len(),
             f_inv_hz: self.summary.f_inv_hz,
@@ -444,8 +442,9 @@ impl Session {
             f_min_hz: axis.from,
             f_max_hz: axis.to,
             units,
-            paper: self.paper.clone(),
-            loaded: self.loaded.clone(),
+            paper: self.closed.paper.clone(),
+            loaded: self.closed.loaded.clone(),
+            strong_shaking: self.closed.strong_shaking.clone(),
             full_crossings_hz: sign_changes(&full),
             full,
             full_total: self.curve.frequencies().len(),
@@ -756,7 +755,7 @@ fn hopping_hover_line(curve: &FullCurve, x: f64, units: Units) -> Option<String>
     let suffix = units.suffix();
     let h = &nearest.1.full.hybrid;
     if let HoppingOutcome::NoMotion(why) = HoppingOutcome::of_report(h)? {
-        return Some(format!("full: contact lost, no hopping motion: {why}"));
+        return Some(format!("full: hops off, no steady motion: {}", why.plain()));
     }
     let own = h.regime_mean_w? * unit(nearest.1);
     let value = match neighbours {
@@ -789,17 +788,28 @@ fn hopping_hover_line(curve: &FullCurve, x: f64, units: Units) -> Option<String>
 /// A curve: (frequency in Hz, value in the chart's units) pairs.
 type Curve = Vec<(f64, f64)>;
 
+/// The small-shaking curves of a chart: the paper's formula, the loaded linearisation, and
+/// where the shaking is too strong for both (`draw::validity`).
+#[derive(Debug, Clone)]
+struct ClosedForms {
+    paper: Curve,
+    loaded: Curve,
+    strong_shaking: Vec<(f64, f64)>,
+}
+
 /// The paper's and the loaded linearisation's curves (eta² w* and eta² w*_loaded) in
-/// `units`, over the grid of `key`.
-fn closed_form_curves(key: &FullCurveKey, units: Units) -> (Curve, Curve) {
+/// `units`, over the grid of `key`, and the spans of it where eta is too large for them.
+fn closed_form_curves(key: &FullCurveKey, units: Units) -> ClosedForms {
     if let Some(axis) = &key.along {
         return axis_closed_forms(axis, units);
     }
     let (bot, amplitude) = (&key.bot, key.amplitude);
     let mut paper = Vec::with_capacity(CLOSED_FORM_POINTS);
     let mut loaded = Vec::with_capacity(CLOSED_FORM_POINTS);
+    let mut etas = Vec::with_capacity(CLOSED_FORM_POINTS);
     for f in key.frequencies(CLOSED_FORM_POINTS) {
         let eta = amplitude.eta_at(f, bot.gravity).unwrap_or(0.0);
+        etas.push((f, eta));
         let g = Groups::new(bot, f, eta);
         let unit = Session::unit_factor(bot, f, units);
         paper.push((f, eta * eta * w_star(&g) * unit));
@@ -807,14 +817,19 @@ fn closed_form_curves(key: &FullCurveKey, units: Units) -> (Curve, Curve) {
             loaded.push((f, eta * eta * wl * unit));
         }
     }
-    (paper, loaded)
+    ClosedForms {
+        paper,
+        loaded,
+        strong_shaking: strong_shaking_spans(&etas),
+    }
 }
 
 /// The closed-form curves against another parameter, each point at its own bot and drive;
 /// values without a valid bot (or without a loaded equilibrium) break the curves (NaN).
-fn axis_closed_forms(axis: &ParameterAxis, units: Units) -> (Curve, Curve) {
+fn axis_closed_forms(axis: &ParameterAxis, units: Units) -> ClosedForms {
     let mut paper = Vec::with_capacity(CLOSED_FORM_POINTS);
     let mut loaded = Vec::with_capacity(CLOSED_FORM_POINTS);
+    let mut etas = Vec::with_capacity(CLOSED_FORM_POINTS);
     for v in axis.values(CLOSED_FORM_POINTS) {
         let Ok(p) = axis.point_at(v) else {
             paper.push((v, f64::NAN));
@@ -823,6 +838,7 @@ fn axis_closed_forms(axis: &ParameterAxis, units: Units) -> (Curve, Curve) {
         };
         let (bot, f) = (&p.bot, p.drive.freq_hz);
         let eta = p.drive.amplitude.eta_at(f, bot.gravity).unwrap_or(0.0);
+        etas.push((v, eta));
         let g = Groups::new(bot, f, eta);
         let unit = Session::unit_factor(bot, f, units);
         paper.push((v, eta * eta * w_star(&g) * unit));
@@ -831,7 +847,11 @@ fn axis_closed_forms(axis: &ParameterAxis, units: Units) -> (Curve, Curve) {
             w_star_loaded(&g).map_or(f64::NAN, |wl| eta * eta * wl * unit),
         ));
     }
-    (paper, loaded)
+    ClosedForms {
+        paper,
+        loaded,
+        strong_shaking: strong_shaking_spans(&etas),
+    }
 }
 
 /// Where the full model's samples change sign between two neighbouring values (the zero

@@ -195,6 +195,14 @@ impl Settings {
         }
     }
 
+    /// Whether `other` is these settings with another shaker frequency only (the held
+    /// amplitude held, everything else equal).
+    pub fn differs_only_in_frequency(&self, other: &Settings) -> bool {
+        let mut moved = self.clone();
+        moved.set(SettingKey::Frequency, other.freq_hz);
+        moved == *other
+    }
+
     /// Hold eta or A fixed from now on.
     pub fn set_mode(&mut self, mode: AmplitudeMode) {
         self.mode = mode;

@@ -4,18 +4,14 @@
 //! orbit) stays here; the page passes a number per frame and reads a short JSON.
 
 use super::{js_error, to_json, Explorer};
-use crate::draw::animation::BotMotion;
 use crate::draw::travel::{
-    draw_travel_labelled, time_lapse_factor, Lane, Standstill, TravelClock, TravelOverlay,
+    draw_travel_labelled, kept_time_lapse_factor, time_lapse_factor, Lane, LaneStart,
+    TimeLapseKept, TravelClock, TravelOverlay,
 };
 use crate::draw::{ChartError, ChartStyle, LabelBox};
+use crate::explorer::lanes::{compare_lane, main_lane};
 use crate::explorer::query::{read_compare_frequency, view_options_query, BotView, ViewOptions};
-use crate::explorer::readouts::LimitKind;
 use crate::explorer::{Session, Settings};
-use crate::model::groups::velocity_scale_mm_s;
-use crate::model::params::Drive;
-use crate::orbit::collocation::Effort;
-use crate::report::point::{evaluate_point_with_effort, FullStatus, PointReport};
 use crate::report::tracking::Tracking;
 use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingBackend};
@@ -39,6 +35,19 @@ pub(super) struct TravelState {
     clock: TravelClock,
     /// CSS px per mm of the last drawing.
     css_px_per_mm: f64,
+    /// Whether the last two drawings had the same scale: the layout has settled (no factor
+    /// is chosen or checked on a drawing made while the canvas is being laid out).
+    scale_known: bool,
+    /// Whether the lanes are to be rebuilt for the same settings (their answer arrived).
+    refresh: bool,
+    /// The time-lapse factor in use (None until a lane moves): kept across settings and
+    /// lanes ([`kept_time_lapse_factor`]).
+    time_lapse: Option<f64>,
+    /// Whether the user chose `time_lapse` (then it is never chosen again).
+    time_lapse_chosen: bool,
+    /// The factor before the last automatic change and whether it was too slow, told
+    /// until the lanes change again with the factor kept.
+    time_lapse_was: Option<(f64, bool)>,
 }
 
 impl TravelState {
@@ -57,95 +66,85 @@ impl Default for TravelState {
             key: None,
             clock: TravelClock::default(),
             css_px_per_mm: DEFAULT_CSS_PX_PER_MM,
+            scale_known: false,
+            refresh: false,
+            time_lapse: None,
+            time_lapse_chosen: false,
+            time_lapse_was: None,
         }
-    }
-}
-
-/// Why there is no speed, from a point's full-model status (solved with the friction
-/// limit `friction_limit`, None for the paper's law).
-fn standstill(point: &PointReport, friction_limit: Option<f64>) -> Result<f64, Standstill> {
-    if let Some(kind) = LimitKind::of(point, friction_limit) {
-        return Err(match kind {
-            LimitKind::UnboundedForce => Standstill::ForceBalanceSingular,
-            LimitKind::Jamming => Standstill::Jamming,
-            LimitKind::BristleReachesShaker => Standstill::BristleReachesShaker,
-        });
-    }
-    match (point.full.status, point.full.mean_velocity_mm_s) {
-        (FullStatus::Ok, Some(v)) if v.is_finite() => Ok(v),
-        (FullStatus::ContactLost, _) => {
-            crate::explorer::readouts::hopping_speed(point).ok_or(Standstill::ContactLost)
-        }
-        (FullStatus::Invalid, _) => Err(Standstill::OutOfRange),
-        (FullStatus::ForceBalanceSingular | FullStatus::Jamming, _) => {
-            Err(Standstill::ForceBalanceSingular)
-        }
-        _ => Err(Standstill::NotConverged),
-    }
-}
-
-/// The lane at f2 for the session's bot and held amplitude: one full-model point.
-fn compare_lane(session: &Session, f2: f64) -> Lane {
-    let bot = session.bot();
-    let drive = Drive {
-        freq_hz: f2,
-        amplitude: session.settings().amplitude(),
-    };
-    let evaluated = evaluate_point_with_effort(
-        bot,
-        session.summary(),
-        &drive,
-        None,
-        Effort::INTERACTIVE_REFERENCE,
-    );
-    let (motion, speed) = match evaluated {
-        Ok((point, orbit)) => (
-            BotMotion::new(
-                bot,
-                f2,
-                point.amplitude_mm,
-                orbit.as_ref(),
-                velocity_scale_mm_s(bot, f2),
-            ),
-            standstill(&point, bot.friction_limit),
-        ),
-        Err(_) => (
-            BotMotion::new(bot, f2, 0.0, None, velocity_scale_mm_s(bot, f2)),
-            Err(Standstill::OutOfRange),
-        ),
-    };
-    Lane {
-        motion,
-        speed_mm_s: speed,
-        name: "f₂",
-        from_rest: None,
     }
 }
 
 impl TravelState {
-    /// Rebuild the lanes (and restart the clock) when the settings or f2 changed.
+    /// Rebuild the lanes when the settings or f2 changed: after a change of f or f2 alone
+    /// (the same bot and amplitude, f2 still on or still off) each lane's odometer runs on
+    /// from where it was; after any other change the clock restarts. Then settle the
+    /// time-lapse factor.
     fn sync(&mut self, session: &Session) {
         let key = (session.settings().clone(), self.compare_hz);
-        if self.key.as_ref() == Some(&key) {
-            return;
+        let same = self.key.as_ref() == Some(&key);
+        if same && !self.refresh {
+            return self.settle_time_lapse();
         }
-        let main = Lane {
-            motion: session.motion().clone(),
-            speed_mm_s: standstill(&session.readouts().point, session.bot().friction_limit),
-            name: "f",
-            from_rest: None,
-        };
-        self.lanes = std::iter::once(main)
+        let real = self.clock.real_s();
+        let run_on = self.key.as_ref().is_some_and(|(old, f2)| {
+            old.differs_only_in_frequency(&key.0) && f2.is_some() == key.1.is_some()
+        });
+        let main = main_lane(session);
+        let mut lanes: Vec<Lane> = std::iter::once(main)
             .chain(self.compare_hz.map(|f2| compare_lane(session, f2)))
             .collect();
+        for (lane, old) in lanes.iter_mut().zip(&self.lanes) {
+            // The same settings (their answer arrived): the lane keeps its start.
+            lane.start = if same { old.start } else { old.handover(real) };
+        }
+        if !same && !run_on {
+            self.clock = TravelClock::default();
+            lanes
+                .iter_mut()
+                .for_each(|l| l.start = LaneStart::default());
+        }
+        self.lanes = lanes;
         self.key = Some(key);
-        self.clock = TravelClock::default();
+        self.refresh = false;
+        let before = self.time_lapse;
+        self.settle_time_lapse();
+        if self.time_lapse == before {
+            self.time_lapse_was = None;
+        }
+    }
+
+    /// Keep the time-lapse factor, or choose it again where it no longer shows the faster
+    /// body travel ([`kept_time_lapse_factor`]); nothing is kept while nothing moves or
+    /// while the canvas's scale is still settling.
+    fn settle_time_lapse(&mut self) {
+        let fastest = self.fastest_mm_s();
+        if !(fastest > 0.0) || !self.scale_known {
+            return;
+        }
+        let next = kept_time_lapse_factor(
+            fastest,
+            self.css_px_per_mm,
+            self.time_lapse,
+            self.time_lapse_chosen,
+        );
+        if let Some(was) = self.time_lapse.filter(|&k| k != next) {
+            self.time_lapse_was = Some((was, was < next));
+        }
+        self.time_lapse = Some(next);
+    }
+
+    /// The faster lane's mean speed (mm/s, absolute; 0 when no lane moves).
+    fn fastest_mm_s(&self) -> f64 {
+        (self.lanes.iter())
+            .filter_map(|l| l.speed_mm_s.ok())
+            .fold(0.0, |a: f64, v| a.max(v.abs()))
     }
 
     /// Rebuild the lanes at the next frame although the settings stay (the current
     /// point's hybrid motion arrived from its worker).
     pub(super) fn invalidate(&mut self) {
-        self.key = None;
+        self.refresh = true;
     }
 
     /// Show the runs from rest of `tracking` (lane i of the tracking plot in lane i) from
@@ -164,15 +163,11 @@ impl TravelState {
         self.clock = TravelClock::default();
     }
 
-    /// Real seconds per wall-clock second: the faster lane's body moves about 35 CSS px
-    /// per second.
+    /// Real seconds per wall-clock second: the factor kept ([`TravelState::sync`]), or
+    /// the one that puts the faster body at about 35 CSS px per second.
     fn speedup(&self) -> f64 {
-        let fastest = self
-            .lanes
-            .iter()
-            .filter_map(|l| l.speed_mm_s.ok())
-            .fold(0.0, |a: f64, v| a.max(v.abs()));
-        time_lapse_factor(fastest, self.css_px_per_mm)
+        self.time_lapse
+            .unwrap_or_else(|| time_lapse_factor(self.fastest_mm_s(), self.css_px_per_mm))
     }
 
     /// The numbers the page puts on `#bot` (see [`Explorer::draw_bot`]).
@@ -235,19 +230,40 @@ impl Explorer {
         Ok(())
     }
 
-    /// The bot canvas's options as JSON {view, f2 (null when off), query (the URL pairs
-    /// to append to `query()`, empty for the defaults)}.
+    /// Set the travel view's time-lapse factor from its control: "auto" (chosen for the
+    /// bots shown and kept while it shows them travel) or a factor of real seconds per
+    /// wall-clock second, kept whatever the settings. Anything else throws a message.
+    #[wasm_bindgen(js_name = setTimeLapse)]
+    pub fn set_time_lapse(&mut self, text: &str) -> Result<(), JsValue> {
+        let t = &mut self.travel;
+        if text.trim() == "auto" {
+            (t.time_lapse, t.time_lapse_chosen, t.time_lapse_was) = (None, false, None);
+            return Ok(());
+        }
+        let factor = crate::explorer::query::read_time_lapse(text).map_err(js_error)?;
+        (t.time_lapse, t.time_lapse_chosen, t.time_lapse_was) = (Some(factor), true, None);
+        Ok(())
+    }
+
+    /// The bot canvas's options as JSON {view, f2 (null when off), time_lapse (the factor
+    /// when the user chose it, else null), query (the URL pairs to append to `query()`,
+    /// empty for the defaults)}.
     #[wasm_bindgen(js_name = viewOptions)]
     pub fn view_options(&self) -> String {
         #[derive(serde::Serialize)]
         struct Out {
             view: &'static str,
             f2: Option<f64>,
+            time_lapse: Option<f64>,
             query: String,
         }
         to_json(&Out {
             view: self.travel.view.token(),
             f2: self.travel.compare_hz,
+            time_lapse: self
+                .travel
+                .time_lapse
+                .filter(|_| self.travel.time_lapse_chosen),
             query: view_options_query(self.travel.view, self.travel.compare_hz),
         })
     }
@@ -301,6 +317,11 @@ impl Explorer {
         let overlay = TravelOverlay {
             speedup: self.travel.speedup(),
             playing,
+            kept: match (self.travel.time_lapse_chosen, self.travel.time_lapse_was) {
+                (true, _) => TimeLapseKept::Chosen,
+                (false, Some((was, slow))) => TimeLapseKept::ChangedFrom(was, slow),
+                (false, None) => TimeLapseKept::Kept,
+            },
         };
         let drawn = draw_travel_labelled(
             area,
@@ -310,7 +331,9 @@ impl Explorer {
             style,
         )?;
         if !export {
-            self.travel.css_px_per_mm = drawn.css_px_per_mm;
+            let t = &mut self.travel;
+            t.scale_known = (drawn.css_px_per_mm - t.css_px_per_mm).abs() <= 1e-9 * t.css_px_per_mm;
+            t.css_px_per_mm = drawn.css_px_per_mm;
         }
         Ok(drawn.labels)
     }

@@ -292,7 +292,7 @@ test("embed: the chart's notes take one line until asked for, and the chart keep
   const lineHeight = await lineHeightOf(notes);
   const before = await notes.boundingBox();
   assert.ok(before.height <= 1.5 * lineHeight, `notes ${before.height} px high, a line is ${lineHeight} px`);
-  assert.match(await notes.textContent(), /leaves the scale/, "the whole text stays in the page (read by screen readers)");
+  assert.match(await notes.textContent(), /the scale follows the full model/, "the whole text stays in the page (read by screen readers)");
   const chartBefore = (await page.locator("#chart").boundingBox()).height;
   await notes.press("Enter");
   await page.waitForFunction(() => document.getElementById("chart-notes").getAttribute("aria-expanded") === "true");

@@ -87,6 +87,7 @@ test("default page: read-outs match the native solver and the sentence says it p
   const n = await checkAgainstNative(page, ["--freq-hz", "21", "--eta", "0.1"]);
   assert.equal(n.full.contact, true);
   assert.match(await page.textContent("#sentence"), /^At 21 Hz this bot moves backward at 0\.13 mm\/s\.$/);
+  assert.equal(await page.isVisible("#sentence-details"), false, "nothing technical to add");
   await page.screenshot({ path: join(artifacts, "explorer-default.png"), fullPage: true });
   assert.deepEqual(problems, []);
   assert.deepEqual(foreign, []);

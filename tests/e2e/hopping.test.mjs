@@ -60,7 +60,14 @@ test("at a hopping point the read-outs say so, the bot leaves the shaker and the
   await page.waitForSelector('#direction[data-hybrid="ready"]', { timeout: 30000 });
   assert.equal(await page.getAttribute("#direction", "data-value"), "hopping");
   assert.match(await page.textContent("#direction"), /hopping: -?[\d.]+ mm\/s \(period 1, in flight \d+%\)/);
-  assert.match(await page.textContent("#sentence"), /hops/);
+  // Plain words first; the model's name and eta behind "details".
+  const sentence = await page.textContent("#sentence");
+  assert.match(sentence, /hops/);
+  assert.doesNotMatch(sentence, /hybrid|eta|η/);
+  assert.equal(await page.isVisible("#sentence-details"), true);
+  assert.equal(await page.isVisible("#sentence-detail"), false, "closed until asked for");
+  await page.click("#sentence-details summary");
+  assert.match(await page.textContent("#sentence-detail"), /hybrid model .*beyond the paper's assumption of permanent contact/);
   const cli = nativePoint(["--mu", "1", "--eta", "1", "--freq-hz", "20"]).full;
   const state = await page.evaluate(() => JSON.parse(window.bristlebotDebug.explorer().stateJson()).readouts.full);
   assert.equal(state.regime, "hopping");

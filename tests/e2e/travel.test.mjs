@@ -172,6 +172,42 @@ test("both directions at once: the preset's two lanes drive apart at 7 and 21 Hz
   await finish(ctx);
 });
 
+/** The text of `#bot`'s status line (its first text box). */
+const botStatus = (page) => page.evaluate(() => JSON.parse(document.getElementById("bot").dataset.labels ?? "[]").map((l) => l.text).join(" "));
+
+test("one time-lapse factor across presets and lanes until the user picks another, said on the canvas", async () => {
+  const ctx = await env.open("?f=7&eta=0.2", { viewport: { width: 1280, height: 800 } });
+  const { page } = ctx;
+  await page.waitForSelector('#bot[data-view="travel"][data-travel-px]');
+  await afterFrames(page, 3);
+  const auto = await botData(page, "speedup");
+  assert.match(await botStatus(page), /time-lapse ×\d+, kept when settings change/);
+  // The 21 Hz bot moves at about two thirds of the 7 Hz one's speed: the factor stays.
+  for (const [preset, lanes] of [["Filmed run, 21 Hz", 1], ["Both directions at once", 2]]) {
+    await page.click(`text=${preset}`);
+    await page.waitForSelector('#chart[data-state="ready"]');
+    await page.waitForFunction((two) => ("travelPx-2" in document.getElementById("bot").dataset) === two, lanes === 2);
+    await afterFrames(page, 3);
+    assert.equal(await botData(page, "speedup"), auto, `after "${preset}"`);
+  }
+  // Picked by the user: kept whatever the settings, and said so.
+  await page.selectOption("#time-lapse", "50");
+  await afterFrames(page, 3);
+  assert.equal(await botData(page, "speedup"), 50);
+  assert.match(await botStatus(page), /time-lapse ×50 \(your choice\)/);
+  await page.click("text=Filmed run, 7 Hz");
+  await page.waitForSelector('#chart[data-state="ready"]');
+  await afterFrames(page, 3);
+  assert.equal(await botData(page, "speedup"), 50, "kept after a preset");
+  await page.selectOption("#time-lapse", "auto");
+  await afterFrames(page, 3);
+  assert.equal(await botData(page, "speedup"), auto, "auto again");
+  assert.equal(await page.isVisible("#time-lapse"), true);
+  await page.check("#view-slow");
+  assert.equal(await page.isVisible("#time-lapse"), false, "only in the travel view");
+  await finish(ctx);
+});
+
 test("two lanes from the URL at other window sizes: text boxes stay apart and inside", async () => {
   for (const viewport of [{ width: 1024, height: 768 }, { width: 390, height: 844 }, { width: 1920, height: 1080 }]) {
     const ctx = await env.open("?f=7&eta=0.2&f2=21", { viewport });
@@ -259,8 +295,17 @@ test("presentation mode at 1920x1080: chart and bot fill the screen, large text,
   assert.notEqual(await pressed(), before);
   await page.keyboard.press("Space");
   assert.equal(await pressed(), before);
+  // The arrows change f without restarting the clock: the odometer runs on from where it
+  // was, at the same time-lapse factor.
+  await waitUntil(page, () => Number(document.getElementById("bot").dataset.elapsedS) > 1);
+  const [elapsed0, speedup0] = await botNumbers(page, "elapsedS", "speedup");
   await page.keyboard.press("ArrowRight");
   assert.equal(await page.inputValue("#frequency-value"), "7.5");
+  await page.waitForFunction(() => /f=7\.5/.test(location.search));
+  await afterFrames(page, 3);
+  const [elapsed1, speedup1] = await botNumbers(page, "elapsedS", "speedup");
+  assert.ok(elapsed1 >= elapsed0, `the clock ran on: ${elapsed0} s -> ${elapsed1} s`);
+  assert.equal(speedup1, speedup0, "the same time-lapse factor");
   await page.keyboard.press("ArrowLeft");
   await page.keyboard.press("ArrowLeft");
   assert.equal(await page.inputValue("#frequency-value"), "6.5");

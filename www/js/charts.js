@@ -280,6 +280,15 @@ export function bindChartNotes() {
   });
 }
 
+/** The hover read-out's text size at the chart's base width (CSS px). */
+const HOVER_TEXT_PX = 14;
+/** The smallest text of the read-out (CSS px), as the chart's (src/draw/mod.rs MIN_TEXT_PX). */
+const HOVER_MIN_TEXT_PX = 14;
+/** Chart width up to which the read-out keeps its base size (src/draw/mod.rs BASE_WIDTH_PX). */
+const HOVER_BASE_WIDTH_PX = 900;
+/** The most the read-out's text grows on a wide chart (src/draw/mod.rs MAX_ZOOM). */
+const HOVER_MAX_ZOOM = 2.2;
+
 /**
  * The chart's read-out under the pointer: a vertical line and the three models' values
  * (the lines of text come from `Explorer.hover()`).
@@ -304,8 +313,13 @@ export function bindHover() {
     }
     const x = e.clientX - rect.left;
     line.style.left = `${x}px`;
-    box.style.left = `${Math.min(x + 12, rect.width - 170)}px`;
+    // The read-out's text grows with the chart's as the chart's own text does (Rust's
+    // Pen::sized: in proportion to the width past 900 CSS px, at most 2.2 times; never
+    // below 14 px), so that it stays readable when presented.
+    const zoom = Math.min(Math.max(rect.width / HOVER_BASE_WIDTH_PX, 1), HOVER_MAX_ZOOM);
+    box.style.fontSize = `${Math.max(HOVER_TEXT_PX * zoom, HOVER_MIN_TEXT_PX)}px`;
     line.hidden = box.hidden = false;
+    box.style.left = `${Math.max(0, Math.min(x + 12, rect.width - box.offsetWidth - 4))}px`;
   });
   canvas.addEventListener("pointermove", show);
   // A tap (touch, pen) shows the read-out where it lands; it stays until the next tap,

@@ -19,6 +19,9 @@ export function renderReadouts(json) {
     if (out.state !== null) el.dataset.state = out.state;
   }
   $("sentence").textContent = r.sentence;
+  // The technical words (the model used, the solver's own message) behind "details".
+  $("sentence-details").hidden = r.sentence_detail === null;
+  $("sentence-detail").textContent = r.sentence_detail ?? "";
   renderLimit(r.limit);
   announce(r.announcement);
   // Where two stable orbits coexist at f: `#coexistence` (and its job, if f needs one).

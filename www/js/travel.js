@@ -41,12 +41,14 @@ export function syncTravelControls() {
   $input("view-slow").checked = o.view === "slow";
   const field = $input("frequency-2");
   if (document.activeElement !== field) field.value = o.f2 === null ? "" : String(o.f2);
+  $("time-lapse", HTMLSelectElement).value = o.time_lapse === null ? "auto" : String(o.time_lapse);
   showViewControls(o.view);
 }
 
 /** Hide the slow-motion controls in the travel view and say what "Step" does. */
 function showViewControls(view) {
   for (const el of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll(".slow-only"))) el.hidden = view !== "slow";
+  for (const el of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll(".travel-only"))) el.hidden = view !== "travel";
   $("step").textContent = view === "slow" ? "Step ⅛ period" : "Step ¼ s";
   document.body.dataset.view = view;
 }
@@ -106,6 +108,12 @@ export function bindTravel(onChange) {
     state.settingsVersion += 1;
     viewChanged();
   }, (err) => compareError(err)));
+  // The factor stays for every setting until changed here ("auto": chosen for the bots
+  // shown, and kept while it shows them travel).
+  $("time-lapse").addEventListener("change", guarded((e) => {
+    state.explorer.setTimeLapse(e.target.value);
+    state.dirty.bot = true;
+  }));
   $("present").addEventListener("click", () => (travel.presenting ? leavePresent() : enterPresent(true)));
   document.addEventListener("keydown", presentKeys);
   document.addEventListener("fullscreenchange", () => {
