@@ -290,6 +290,22 @@ const HOVER_BASE_WIDTH_PX = 900;
 const HOVER_MAX_ZOOM = 2.2;
 
 /**
+ * The highest top (CSS px from the canvas's top, at least 8) at which a box `width` x
+ * `height` at `left` covers none of the chart's text boxes (`data-labels`): the legend and
+ * the labels stay readable under the read-out; 8 when no such place is inside the canvas.
+ * @param {HTMLElement} canvas @param {number} left @param {number} width @param {number} height
+ */
+function clearOfLabels(canvas, left, width, height) {
+  /** @type {{x: number, y: number, w: number, h: number}[]} */
+  const labels = JSON.parse(canvas.dataset.labels ?? "[]");
+  const beside = labels.filter((l) => l.x < left + width && l.x + l.w > left);
+  const hits = (top) => beside.some((l) => l.y < top + height && l.y + l.h > top);
+  const tops = [8, ...beside.map((l) => l.y + l.h + 2)].sort((a, b) => a - b);
+  const bottom = canvas.getBoundingClientRect().height;
+  return tops.find((top) => top + height <= bottom && !hits(top)) ?? 8;
+}
+
+/**
  * The chart's read-out under the pointer: a vertical line and the three models' values
  * (the lines of text come from `Explorer.hover()`).
  */
@@ -319,7 +335,9 @@ export function bindHover() {
     const zoom = Math.min(Math.max(rect.width / HOVER_BASE_WIDTH_PX, 1), HOVER_MAX_ZOOM);
     box.style.fontSize = `${Math.max(HOVER_TEXT_PX * zoom, HOVER_MIN_TEXT_PX)}px`;
     line.hidden = box.hidden = false;
-    box.style.left = `${Math.max(0, Math.min(x + 12, rect.width - box.offsetWidth - 4))}px`;
+    const left = Math.max(0, Math.min(x + 12, rect.width - box.offsetWidth - 4));
+    box.style.left = `${left}px`;
+    box.style.top = `${clearOfLabels(canvas, left, box.offsetWidth, box.offsetHeight)}px`;
   });
   canvas.addEventListener("pointermove", show);
   // A tap (touch, pen) shows the read-out where it lands; it stays until the next tap,
