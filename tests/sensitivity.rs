@@ -84,17 +84,27 @@ fn flag_static(flag: &str) -> &'static str {
 
 /// The largest mean velocity (mm/s) of a fine `curve` within `half_width` Hz of `f_hz`.
 fn fine_maximum(case: &Case, changed: Option<(&str, f64)>, f_hz: f64) -> f64 {
+    fine_extreme(case, changed, f_hz, 1.0)
+}
+
+/// The largest `sign` times the mean velocity (mm/s) of a fine `curve` within `half_width`
+/// Hz of `f_hz` (sign -1: the fastest backward drift, as a positive number).
+fn fine_extreme(case: &Case, changed: Option<(&str, f64)>, f_hz: f64, sign: f64) -> f64 {
     let half_width = 0.02;
     let mut args = case.args("curve", changed);
-    // the curve takes the drive but not the range of the sensitivities' case
+    // The curve takes the drive but not the range of the sensitivities' case; its window
+    // stays inside that range (1-60 Hz unless the case sets its top), where the peaks are
+    // sought: a peak at the range's end is its end value.
+    let mut f_max = 60.0;
     if let Some(i) = args.iter().position(|a| a == "--f-max-hz") {
+        f_max = args[i + 1].parse().expect("a number");
         args.drain(i..i + 2);
     }
     args.extend(strings(&["--points", "401"]));
     args.push("--f-min-hz".into());
-    args.push(format!("{}", f_hz - half_width));
+    args.push(format!("{}", (f_hz - half_width).max(1.0)));
     args.push("--f-max-hz".into());
-    args.push(format!("{}", f_hz + half_width));
+    args.push(format!("{}", (f_hz + half_width).min(f_max)));
     let out = run(&args);
     assert!(
         out.status.success(),
@@ -110,6 +120,7 @@ fn fine_maximum(case: &Case, changed: Option<(&str, f64)>, f_hz: f64) -> f64 {
         .expect("a mean_velocity_mm_s column");
     lines
         .filter_map(|l| l.split(',').nth(column)?.parse::<f64>().ok())
+        .map(|v| sign * v)
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
@@ -128,6 +139,10 @@ fn check(case: &Case) {
     let base_peak = number(&base["peak"]["speed_mm_s"]);
     let fine = fine_maximum(case, None, number(&base["peak"]["f_hz"]));
     check_peak(base_peak, fine, "the design");
+    // The backward peak likewise, against the fine sweep's most negative sample.
+    let back = number(&base["peak_backward"]["speed_mm_s"]);
+    let fine_back = fine_extreme(case, None, number(&base["peak_backward"]["f_hz"]), -1.0);
+    check_peak(-back, fine_back, "the design, backward");
     let rows = report["rows"].as_array().expect("rows");
     let keys: Vec<&str> = rows
         .iter()
@@ -203,6 +218,9 @@ fn check_row(case: &Case, row: &Value, base: &BaseValues) {
     let fine = fine_maximum(case, changed, number(&row["peak_f_hz"]));
     check_peak(peak, fine, flag);
     assert!((number(&p["change"]) - (peak - base_peak)).abs() <= 1e-12 * peak.abs());
+    let back = &row["peak_backward_speed_mm_s"];
+    assert!(number(&back["value"]) < 0.0, "{flag}: {back}");
+    assert!(row["peak_backward_f_hz"].as_f64().is_some(), "{flag}");
 }
 
 /// The refined peak is at least the fine sweep's largest sample (up to the sweep's own

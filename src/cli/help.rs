@@ -43,8 +43,9 @@ const USAGE: &str = "bristlebot: mean drift of a bristle bot on a vertically vib
      exit status 2 with the reachable interval when no value in the range does it.\n\
      sensitivities prints JSON: for +10% of each of k, alpha, L, M and mu (alpha in degrees)\n\
      the value, change and percent change of f_inv_loaded_hz, first_crossing_hz (as\n\
-     inversion finds it) and peak_speed_mm_s (the full model's fastest forward drift in the\n\
-     range, refined between the sweep's frequencies); a row out of range or collapsing the\n\
+     inversion finds it), peak_speed_mm_s and peak_backward_speed_mm_s (the full model's\n\
+     fastest forward and backward drift in the range, refined between the sweep's\n\
+     frequencies); a row out of range or collapsing the\n\
      bristles says so in its outcome.\n\
      map prints CSV, one row per cell of the grid NAME:FROM:TO:POINTS of --x by that of --y\n\
      (names: freq-hz, stiffness-mnm, alpha-deg, length-mm, mass-g, mu, eta, friction-limit),\n\

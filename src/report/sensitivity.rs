@@ -1,6 +1,7 @@
 //! Sensitivities of a design: how the loaded inversion frequency f_inv,loaded, the full
-//! model's first crossing and the peak forward speed change when one of k, alpha, L, M or
-//! mu is raised by 10% (alpha in degrees), the others and the held amplitude kept.
+//! model's first crossing and the peak forward and backward speeds change when one of k,
+//! alpha, L, M or mu is raised by 10% (alpha in degrees), the others and the held
+//! amplitude kept.
 //!
 //! For each bot (the design itself, then each perturbed one):
 //!
@@ -12,7 +13,8 @@
 //! - the peak forward speed is the largest mean velocity `<v>` (mm/s) of the full model over
 //!   the same range: the sweep's largest positive sample, refined beyond the grid by a
 //!   golden-section search for the maximum of f -> `<v>`(f) between the sample's two
-//!   neighbours, each evaluation an orbit solved at reference accuracy.
+//!   neighbours, each evaluation an orbit solved at reference accuracy; the peak
+//!   backward speed likewise, the most negative `<v>`.
 //!
 //! A row whose +10% leaves the parameter's range, or makes the bristles collapse under the
 //! body's weight, says so ([`RowOutcome`]) instead of giving numbers.
@@ -112,10 +114,11 @@ pub struct SensitivityRequest {
     pub f_max_hz: f64,
 }
 
-/// The fastest forward drift of the full model over the range.
+/// The fastest forward (or backward) drift of the full model over the range.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Peak {
-    /// The largest mean velocity `<v>` (mm/s, positive: forward).
+    /// The largest mean velocity `<v>` (mm/s, positive: forward), or for the backward peak
+    /// the most negative.
     pub speed_mm_s: f64,
     /// Where it is (Hz).
     pub f_hz: f64,
@@ -133,6 +136,9 @@ pub struct Quantities {
     pub first_crossing_hz: Option<f64>,
     /// The peak forward speed, if the bot moves forward anywhere in the range.
     pub peak: Option<Peak>,
+    /// The peak backward speed (its `speed_mm_s` negative), if the bot moves backward
+    /// anywhere in the range.
+    pub peak_backward: Option<Peak>,
 }
 
 /// One quantity at the perturbed bot against the design.
@@ -159,6 +165,8 @@ impl Change {
 }
 
 /// What became of one row.
+// Five rows a report: the computed variant's size (four changes) costs nothing worth a box.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "outcome", rename_all = "snake_case")]
 pub enum RowOutcome {
@@ -172,6 +180,10 @@ pub enum RowOutcome {
         peak_speed_mm_s: Change,
         /// Where the perturbed bot's peak is (Hz).
         peak_f_hz: Option<f64>,
+        /// The change of the peak backward speed (mm/s, negative values).
+        peak_backward_speed_mm_s: Change,
+        /// Where the perturbed bot's backward peak is (Hz).
+        peak_backward_f_hz: Option<f64>,
     },
     /// +10% leaves the registry's range of the parameter.
     OutOfRange {
@@ -274,25 +286,52 @@ pub fn quantities(
     let mut search = CrossingSearch::new(bot, amplitude)?;
     let outcomes = search.refine_all(&changes);
     let crossings = InversionReport::new(bot, outcomes, range, search.evaluations())?;
-    let peak = peak_speed(bot, job.reports(), &mut search);
+    let peak = peak_speed(bot, job.reports(), &mut search, Way::Forward);
+    let peak_backward = peak_speed(bot, job.reports(), &mut search, Way::Backward);
     Ok((
         Quantities {
             f_inv_loaded_hz: crossings.f_inv_loaded_hz,
             first_crossing_hz: crossings.first_crossing_hz,
             peak,
+            peak_backward,
         },
         search.evaluations(),
     ))
 }
 
-/// The peak forward speed from a sweep's `reports` (frequency order), refined on the
-/// full model by `search`; `None` when no sample moves forward.
+/// Which way a peak speed is sought.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Way {
+    /// The largest positive `<v>`.
+    Forward,
+    /// The most negative `<v>`.
+    Backward,
+}
+
+impl Way {
+    /// +1 forward, -1 backward: `<v>` times it is maximised.
+    fn sign(self) -> f64 {
+        match self {
+            Way::Forward => 1.0,
+            Way::Backward => -1.0,
+        }
+    }
+}
+
+/// The peak speed `way` from a sweep's `reports` (frequency order), refined on the full
+/// model by `search`; `None` when no sample moves that way.
 fn peak_speed(
     bot: &BotParams,
     reports: &[PointReport],
     search: &mut CrossingSearch,
+    way: Way,
 ) -> Option<Peak> {
-    let speed = |r: &PointReport| r.full.mean_velocity_mm_s.filter(|v| v.is_finite());
+    let sign = way.sign();
+    let speed = |r: &PointReport| {
+        (r.full.mean_velocity_mm_s)
+            .filter(|v| v.is_finite())
+            .map(|v| sign * v)
+    };
     let (i, grid_speed) = reports
         .iter()
         .enumerate()
@@ -309,18 +348,18 @@ fn peak_speed(
             .map_or(reports[i].f_hz, |r| r.f_hz)
     };
     let bracket = (f_at(i.checked_sub(1)), f_at(Some(i + 1)));
-    let mut v = |f: f64| search.mean_w_at(f).map(|w| w * velocity_scale_mm_s(bot, f));
+    let mut v = |f: f64| (search.mean_w_at(f)).map(|w| sign * w * velocity_scale_mm_s(bot, f));
     let f_mid = reports[i].f_hz;
     let Ok(v_mid) = v(f_mid) else {
         return Some(Peak {
-            speed_mm_s: grid_speed,
+            speed_mm_s: sign * grid_speed,
             f_hz: f_mid,
             at_contact_edge: false,
         });
     };
-    let (f_hz, speed_mm_s, at_contact_edge) = golden_max(bracket, (f_mid, v_mid), &mut v);
+    let (f_hz, speed, at_contact_edge) = golden_max(bracket, (f_mid, v_mid), &mut v);
     Some(Peak {
-        speed_mm_s,
+        speed_mm_s: sign * speed,
         f_hz,
         at_contact_edge,
     })
@@ -385,11 +424,14 @@ fn row(
             let range = (request.f_min_hz, request.f_max_hz);
             let (q, evaluations) = quantities(&bot, request.amplitude, range)?;
             let peak = |q: &Quantities| q.peak.map(|p| p.speed_mm_s);
+            let backward = |q: &Quantities| q.peak_backward.map(|p| p.speed_mm_s);
             let outcome = RowOutcome::Computed {
                 f_inv_loaded_hz: Change::of(Some(base.f_inv_loaded_hz), Some(q.f_inv_loaded_hz)),
                 first_crossing_hz: Change::of(base.first_crossing_hz, q.first_crossing_hz),
                 peak_speed_mm_s: Change::of(peak(base), peak(&q)),
                 peak_f_hz: q.peak.map(|p| p.f_hz),
+                peak_backward_speed_mm_s: Change::of(backward(base), backward(&q)),
+                peak_backward_f_hz: q.peak_backward.map(|p| p.f_hz),
             };
             (outcome, evaluations)
         }
@@ -514,6 +556,7 @@ mod tests {
             f_inv_loaded_hz: 1.0,
             first_crossing_hz: None,
             peak: None,
+            peak_backward: None,
         };
         let (r, _) = row(&request, SensitivityParameter::Angle, &base).expect("a row");
         assert!(matches!(r.outcome, RowOutcome::OutOfRange { max, .. } if max == 89.0));

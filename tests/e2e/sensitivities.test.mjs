@@ -35,11 +35,12 @@ function assertSame(table, cli) {
   close(table.base.cells.f_inv_loaded_hz, cli.base.f_inv_loaded_hz, "base f_inv,loaded");
   close(table.base.cells.first_crossing_hz, cli.base.first_crossing_hz, "base crossing");
   close(table.base.cells.peak_speed_mm_s, cli.base.peak?.speed_mm_s ?? null, "base peak");
+  close(table.base.cells.peak_backward_speed_mm_s, cli.base.peak_backward?.speed_mm_s ?? null, "base backward peak");
   for (const row of cli.rows) {
     const t = table[row.parameter];
     assert.equal(t.outcome, row.outcome, row.parameter);
     if (row.outcome !== "computed") continue;
-    for (const key of ["f_inv_loaded_hz", "first_crossing_hz", "peak_speed_mm_s"]) close(t.cells[key], row[key].value, `${row.parameter} ${key}`);
+    for (const key of ["f_inv_loaded_hz", "first_crossing_hz", "peak_speed_mm_s", "peak_backward_speed_mm_s"]) close(t.cells[key], row[key].value, `${row.parameter} ${key}`);
   }
 }
 

@@ -217,11 +217,13 @@ function showSensitivities(r) {
   th.scope = "row";
   th.textContent = "this design";
   const peak = r.base.peak;
+  const back = r.base.peak_backward;
   base.append(
     th,
     cell(`${fmt(r.base.f_inv_loaded_hz, 5)} Hz`, r.base.f_inv_loaded_hz, "f_inv_loaded_hz"),
     cell(r.base.first_crossing_hz === null ? "none" : `${fmt(r.base.first_crossing_hz, 5)} Hz`, r.base.first_crossing_hz, "first_crossing_hz"),
     cell(peak === null ? "no forward motion" : `${fmt(peak.speed_mm_s, 4)} mm/s at ${fmt(peak.f_hz, 4)} Hz`, peak?.speed_mm_s, "peak_speed_mm_s"),
+    cell(back === null ? "no backward motion" : `${fmt(back.speed_mm_s, 4)} mm/s at ${fmt(back.f_hz, 4)} Hz`, back?.speed_mm_s, "peak_backward_speed_mm_s"),
   );
   body.append(base);
   for (const row of r.rows) {
@@ -237,10 +239,11 @@ function showSensitivities(r) {
         cell(changeText(row.f_inv_loaded_hz, "Hz", 5), row.f_inv_loaded_hz.value, "f_inv_loaded_hz"),
         cell(changeText(row.first_crossing_hz, "Hz", 5), row.first_crossing_hz.value, "first_crossing_hz"),
         cell(changeText(row.peak_speed_mm_s, "mm/s", 4), row.peak_speed_mm_s.value, "peak_speed_mm_s"),
+        cell(changeText(row.peak_backward_speed_mm_s, "mm/s", 4), row.peak_backward_speed_mm_s.value, "peak_backward_speed_mm_s"),
       );
     } else {
       const td = cell(row.text, null, "reason");
-      td.colSpan = 3;
+      td.colSpan = 4;
       tr.append(td);
     }
     body.append(tr);
