@@ -215,6 +215,76 @@ fn design_round_trips_for_each_parameter() {
     }
 }
 
+/// Every solution: the prototype at eta 0.1 crosses zero at 50 Hz for two stiffnesses,
+/// a soft one whose bristles lie nearly flat under the weight (about 0.97 mN·m, alpha +
+/// phi about 83 deg) and a stiff one (about 44 mN·m). An independent scan of `<w>`(50 Hz)
+/// over the whole valid interval of k (200 values evenly in ln k, each orbit solved
+/// pointwise from no guess) changes sign exactly twice; the design lists one solution in
+/// each bracket of that scan, the soft one warned as degenerate, and answers the stiff
+/// one, which has no warning.
+#[test]
+fn design_lists_every_stiffness_that_crosses_at_the_target_with_its_caveats() {
+    let (target_hz, amplitude) = (50.0, Amplitude::Eta(0.1));
+    let request = DesignRequest {
+        bot: ui(BOTS[0]),
+        amplitude,
+        parameter: DesignParameter::Stiffness,
+        target_hz,
+        f_min_hz: 1.0,
+        f_max_hz: 60.0,
+    };
+    let design = solve_design(&request, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    let ((lo, hi), _) = DesignParameter::Stiffness
+        .valid_interval(&request.bot)
+        .expect("valid values");
+    // Next to the collapse limit the bristle tips past 90 deg: no orbit there (None).
+    let n = 200;
+    let scan: Vec<(f64, Option<f64>)> = (0..n)
+        .map(|i| {
+            let k = (lo.ln() + (hi.ln() - lo.ln()) * i as f64 / (n - 1) as f64).exp();
+            let bot = BotParams::from_ui_values(&DesignParameter::Stiffness.with(&request.bot, k));
+            let drive = Drive {
+                freq_hz: target_hz,
+                amplitude,
+            };
+            let w = bot
+                .ok()
+                .and_then(|bot| evaluate_point(&bot, &drive, None).ok());
+            (k, w.and_then(|(report, _)| report.full.mean_w))
+        })
+        .collect();
+    assert!(scan.iter().filter(|p| p.1.is_some()).count() > n / 2);
+    let brackets: Vec<(f64, f64)> = scan
+        .windows(2)
+        .filter_map(|w| match (w[0], w[1]) {
+            ((ka, Some(a)), (kb, Some(b))) if a.signum() != b.signum() => Some((ka, kb)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(brackets.len(), 2, "{brackets:?}");
+    assert_eq!(design.solutions.len(), 2, "{:?}", design.solutions);
+    assert!(design.rejected.is_empty(), "{:?}", design.rejected);
+    for (s, (a, b)) in design.solutions.iter().zip(&brackets) {
+        assert!(
+            s.value >= *a && s.value <= *b,
+            "{} not in {a}..{b}",
+            s.value
+        );
+        assert!((s.crossing_hz - target_hz).abs() <= TARGET_TOLERANCE_HZ);
+    }
+    let (soft, stiff) = (&design.solutions[0], &design.solutions[1]);
+    assert!(soft.loaded_angle_deg > 80.0, "{soft:?}");
+    assert!(
+        soft.warnings.iter().any(|w| w.contains("nearly flat")),
+        "{soft:?}"
+    );
+    assert!(stiff.warnings.is_empty(), "{stiff:?}");
+    assert_eq!(
+        design.value, stiff.value,
+        "the answer is the solution without warnings"
+    );
+}
+
 #[test]
 fn unreachable_targets_give_the_typed_error_with_the_reachable_interval() {
     // alpha is at least 0.5 deg, where the prototype's first crossing is at about 10 Hz

@@ -40,6 +40,10 @@ const USAGE: &str = "bristlebot: mean drift of a bristle bot on a vertically vib
      design prints JSON: the value of one parameter (in that flag's unit) that puts the full\n\
      model's first crossing at X Hz (to 1e-4 Hz), crossing_hz, and what the paper's and the\n\
      loaded formula would ask for (paper_value, loaded_value; null when out of reach);\n\
+     solutions lists every value in the parameter's range that does it, each with\n\
+     crossing_hz, loaded_angle_deg, epsilon, speed_mm_s at 0.8 and 1.2 times X, n_min and\n\
+     warnings (bristles nearly flat, hardly any motion, contact lost); value is one of them\n\
+     without warnings where there is one; rejected the zeros of <w>(X) that cross earlier;\n\
      exit status 2 with the reachable interval when no value in the range does it.\n\
      sensitivities prints JSON: for +10% of each of k, alpha, L, M and mu (alpha in degrees)\n\
      the value, change and percent change of f_inv_loaded_hz, first_crossing_hz (as\n\

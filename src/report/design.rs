@@ -21,6 +21,7 @@ use crate::report::inversion::{
     bracketing_grid, illinois, sign_changes, CrossingSearch, OrbitChain, Outcome, RootError,
     BRACKETING_POINTS,
 };
+use crate::report::point::FullStatus;
 use crate::report::sweep::SweepJob;
 use serde::Serialize;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -43,6 +44,21 @@ const COLLAPSE_SAFETY: f64 = 1e-6;
 const FIRST_STEP_LOG: f64 = 0.02;
 /// First step of the bracketing march for alpha (deg).
 const FIRST_STEP_DEG: f64 = 0.5;
+
+/// Points of the scan of `<w>`(f_T) across the parameter's whole valid interval (evenly
+/// in u) for every value that crosses at the target, besides the one the march from the
+/// loaded formula's answer finds.
+const SCAN_POINTS: usize = 33;
+
+/// Where each solution's speed is given: the target times 0.8 and 1.2 (f_T -/+ 20%).
+const SPEED_FACTORS: [f64; 2] = [0.8, 1.2];
+
+/// Loaded bristle angle alpha + phi (deg) beyond which the bristles lie nearly flat under
+/// the weight: a degenerate design.
+pub const FLAT_ANGLE_DEG: f64 = 75.0;
+
+/// Speed (mm/s) below which a design barely moves near its target: 1 um/s.
+pub const STANDSTILL_MM_S: f64 = 1e-3;
 
 /// The parameters the target solver can set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -247,7 +263,8 @@ pub struct Design {
     pub flag: &'static str,
     /// Its unit, e.g. "mN·m".
     pub unit: &'static str,
-    /// The value found (the flag's unit).
+    /// The value found (the flag's unit): of [`Design::solutions`], one without warnings
+    /// nearest the loaded formula's answer (else the current value).
     pub value: f64,
     /// The solved bot's full-model crossing next to the target (Hz), refined on its own.
     pub crossing_hz: f64,
@@ -259,6 +276,45 @@ pub struct Design {
     pub loaded_value: Option<f64>,
     /// Orbits solved in all.
     pub evaluations: usize,
+    /// Every value in the parameter's valid interval whose first crossing is at the target,
+    /// in increasing order, `value` among them, each with its caveats.
+    pub solutions: Vec<DesignSolution>,
+    /// Values where `<w>`(f_T) vanishes that are no solution (the bot crosses earlier, or
+    /// its crossing next to the target was not confirmed), with why.
+    pub rejected: Vec<RejectedValue>,
+}
+
+/// One value that puts the full model's first crossing at the target, and its caveats.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignSolution {
+    /// The value (the flag's unit).
+    pub value: f64,
+    /// Its full model's crossing next to the target (Hz).
+    pub crossing_hz: f64,
+    /// The loaded bristle angle alpha + phi under the weight (deg from vertical).
+    pub loaded_angle_deg: f64,
+    /// eps = M g L sin(alpha) / k of the solved bot.
+    pub epsilon: f64,
+    /// The full model's mean speed `<v>` (mm/s) at 0.8 f_T and 1.2 f_T (null where it has
+    /// none: contact lost, not converged, or out of the frequency range).
+    pub speed_mm_s: [Option<f64>; 2],
+    /// The frequencies of `speed_mm_s` (Hz).
+    pub speed_f_hz: [f64; 2],
+    /// The smallest normal force n_min over the orbit at the target.
+    pub n_min: Option<f64>,
+    /// What makes it a poor design: the bristles nearly flat (alpha + phi >
+    /// [`FLAT_ANGLE_DEG`]), hardly any motion near the target (|v| <
+    /// [`STANDSTILL_MM_S`]), contact lost next to it.
+    pub warnings: Vec<String>,
+}
+
+/// A value where `<w>`(f_T) vanishes that is no solution.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RejectedValue {
+    /// The value (the flag's unit).
+    pub value: f64,
+    /// Why it is no solution.
+    pub reason: String,
 }
 
 /// Why no value of the parameter does it.
@@ -567,6 +623,9 @@ pub fn solve_design(
     let value = p.value_at_u(u);
     search.phase = DesignPhase::Checking;
     let crossing_hz = check_design(&mut search, value)?;
+    let (solutions, rejected) = every_solution(&mut search, (u, crossing_hz), (u_lo, u_hi));
+    let aim = loaded_value.unwrap_or(p.value(&r.bot)).clamp(lo, hi);
+    let (value, crossing_hz) = answer(p, &solutions, aim).unwrap_or((value, crossing_hz));
     let spec = p.key().range();
     Ok(Design {
         parameter: p,
@@ -578,6 +637,140 @@ pub fn solve_design(
         paper_value: p.paper_value(&r.bot, r.target_hz),
         loaded_value,
         evaluations: search.chain.evaluations,
+        solutions,
+        rejected,
+    })
+}
+
+/// The answer among `solutions`: (value, crossing) of the one without warnings nearest
+/// `aim` in u (the loaded formula's answer, else the current value); None when every
+/// solution has warnings (the march's own answer is kept then).
+fn answer(p: DesignParameter, solutions: &[DesignSolution], aim: f64) -> Option<(f64, f64)> {
+    let distance = |s: &DesignSolution| (p.to_u(s.value) - p.to_u(aim)).abs();
+    (solutions.iter())
+        .filter(|s| s.warnings.is_empty())
+        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+        .map(|s| (s.value, s.crossing_hz))
+}
+
+/// Every value of the parameter over (u_lo, u_hi) that puts the first crossing at the
+/// target: `found` (u and its crossing), and each further sign change of `<w>`(f_T) on a
+/// scan of [`SCAN_POINTS`] in u refined and checked as `found` was; each with its caveats
+/// ([`caveats`]), in increasing order of the value. The sign changes that are no solution
+/// are returned apart, with why.
+fn every_solution(
+    search: &mut TargetSearch<'_>,
+    found: (f64, f64),
+    (u_lo, u_hi): (f64, f64),
+) -> (Vec<DesignSolution>, Vec<RejectedValue>) {
+    let p = search.request.parameter;
+    let mut roots = vec![(found.0, Ok(found.1))];
+    let samples: Vec<(f64, Result<f64, ()>)> = (0..SCAN_POINTS)
+        .map(|i| {
+            let u = u_lo + (u_hi - u_lo) * i as f64 / (SCAN_POINTS - 1) as f64;
+            (u, search.h(u))
+        })
+        .collect();
+    for pair in samples.windows(2) {
+        let ((ua, Ok(ha)), (ub, Ok(hb))) = (pair[0], pair[1]) else {
+            continue;
+        };
+        let holds_found = found.0 >= ua.min(ub) && found.0 <= ua.max(ub);
+        if holds_found || ha.signum() == hb.signum() || ha == 0.0 {
+            continue;
+        }
+        search.phase = DesignPhase::Refining;
+        let Ok(u) = illinois((ua, ha), (ub, hb), PARAMETER_TOLERANCE, 100, |u| {
+            search.h(u)
+        }) else {
+            continue;
+        };
+        search.phase = DesignPhase::Checking;
+        roots.push((u, check_design(search, p.value_at_u(u))));
+    }
+    let mut solutions = Vec::new();
+    let mut rejected = Vec::new();
+    for (u, checked) in roots {
+        let value = p.value_at_u(u);
+        match checked {
+            Ok(crossing_hz) => solutions.extend(caveats(search, value, crossing_hz)),
+            Err(e) => rejected.push(RejectedValue {
+                value,
+                reason: e.to_string(),
+            }),
+        }
+    }
+    solutions.sort_by(|a, b| a.value.total_cmp(&b.value));
+    rejected.sort_by(|a, b| a.value.total_cmp(&b.value));
+    (solutions, rejected)
+}
+
+/// The solution `value` (crossing at `crossing_hz`) with its caveats: the loaded bristle
+/// angle, eps, the full model's speed at f_T -/+ 20% and n_min at f_T, and the warnings
+/// they give; None when the bot is not valid (it was solved, so it is).
+fn caveats(search: &mut TargetSearch<'_>, value: f64, crossing_hz: f64) -> Option<DesignSolution> {
+    let r = search.request;
+    let bot = BotParams::from_ui_values(&r.parameter.with(&r.bot, value)).ok()?;
+    let loaded = crate::model::loaded::loaded_equilibrium(&bot).ok()?;
+    let eta = r.amplitude.eta_at(r.target_hz, bot.gravity).ok()?;
+    let epsilon = Groups::new(&bot, r.target_hz, eta).epsilon;
+    let mut point = |f: f64| {
+        search.chain.evaluations += 1;
+        let drive = crate::model::params::Drive {
+            freq_hz: f,
+            amplitude: r.amplitude,
+        };
+        crate::report::point::evaluate_point(&bot, &drive, None)
+            .ok()
+            .map(|(report, _)| report.full)
+    };
+    let speed_f_hz = SPEED_FACTORS.map(|k| k * r.target_hz);
+    let near = speed_f_hz.map(&mut point);
+    let speed_mm_s = near
+        .clone()
+        .map(|full| full.and_then(|full| full.mean_velocity_mm_s));
+    let n_min = point(r.target_hz).and_then(|full| full.n_min);
+    let loaded_angle_deg = loaded.alpha_e.to_degrees();
+    let mut warnings = Vec::new();
+    if loaded_angle_deg > FLAT_ANGLE_DEG {
+        warnings.push(format!(
+            "the bristles lie nearly flat under the weight (α + φ = {loaded_angle_deg:.1}°, \
+             over {FLAT_ANGLE_DEG}°): a degenerate design"
+        ));
+    }
+    if speed_mm_s
+        .iter()
+        .flatten()
+        .any(|v| v.abs() < STANDSTILL_MM_S)
+    {
+        warnings.push(format!(
+            "it barely moves near the target (|v| below {} µm/s at 0.8 or 1.2 times it)",
+            STANDSTILL_MM_S * 1e3
+        ));
+    }
+    let lost = (near.iter().zip(speed_f_hz))
+        .filter(|(full, _)| {
+            full.as_ref()
+                .is_some_and(|f| f.status == FullStatus::ContactLost)
+        })
+        .map(|(_, f)| f)
+        .chain(n_min.filter(|n| *n <= 0.0).map(|_| r.target_hz));
+    let lost: Vec<String> = lost.map(|f| format!("{f:.4} Hz")).collect();
+    if !lost.is_empty() {
+        warnings.push(format!(
+            "contact is lost next to the target (at {})",
+            lost.join(", ")
+        ));
+    }
+    Some(DesignSolution {
+        value,
+        crossing_hz,
+        loaded_angle_deg,
+        epsilon,
+        speed_mm_s,
+        speed_f_hz,
+        n_min,
+        warnings,
     })
 }
 

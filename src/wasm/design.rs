@@ -222,8 +222,10 @@ impl CrossingRefiner {
 /// Solve for a target in a Web Worker: the value of `parameter` (`k`, `alpha`, `L` or `M`)
 /// that puts the full model's first crossing at `target_hz` for the settings in `query`
 /// (the others kept, "first" within the chart's range). `progress` is called with a JSON
-/// {phase, evaluations} after every orbit. Returns JSON: {ok: true, key, value, text,
-/// crossing_hz, paper_value, loaded_value, evaluations} or {ok: false, reason, searched,
+/// {phase, evaluations} after every orbit. Returns JSON: {ok: true, key, unit, value, text,
+/// crossing_hz, paper_value, loaded_value, evaluations, solutions (every value crossing at
+/// the target, with its caveats: `report::design::DesignSolution`), rejected} or {ok:
+/// false, reason, searched,
 /// reachable_hz}; a bad query, parameter or target throws a message.
 #[wasm_bindgen(js_name = solveTarget)]
 pub fn solve_target(
@@ -250,10 +252,11 @@ pub fn solve_target(
     let result = solve_design(&request, &mut observe);
     Ok(match result {
         Ok(d) => to_json(&serde_json::json!({
-            "ok": true, "key": parameter.key().url_key(), "value": d.value,
+            "ok": true, "key": parameter.key().url_key(), "unit": d.unit, "value": d.value,
             "text": format!("{} = {:.6} {}: the full model crosses at {:.4} Hz", parameter.key().url_key(), d.value, d.unit, d.crossing_hz),
             "crossing_hz": d.crossing_hz, "paper_value": d.paper_value,
             "loaded_value": d.loaded_value, "evaluations": d.evaluations,
+            "solutions": d.solutions, "rejected": d.rejected,
         })),
         Err(DesignError::Param(e)) => return Err(js_error(e)),
         Err(e) => {

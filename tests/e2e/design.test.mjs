@@ -74,6 +74,32 @@ test("solve for a target: the stiffness that puts the first crossing at 18 Hz, c
   await finish(ctx);
 });
 
+test("every solution: two stiffnesses cross at 50 Hz, the degenerate one is warned, either can be applied", async () => {
+  const ctx = await env.open("?eta=0.1");
+  const { page } = ctx;
+  await page.fill("#target-f-inv", "50");
+  await page.selectOption("#target-param", "k");
+  await page.click("#solve-target");
+  await page.waitForSelector('#design-result[data-state="solved"]', { timeout: 60000 });
+  const cli = native(["design", "--target-f-inv-hz", "50", "--solve-for", "stiffness-mnm", "--eta", "0.1"]);
+  assert.equal(cli.solutions.length, 2, JSON.stringify(cli.solutions));
+  const items = page.locator("#design-solutions li");
+  assert.equal(await items.count(), 2);
+  const values = await items.evaluateAll((li) => li.map((l) => Number(l.dataset.value)));
+  cli.solutions.forEach((s, i) => assert.ok(relClose(values[i], s.value, 1e-9), `${values[i]} vs ${s.value}`));
+  // The soft one lies nearly flat: warned; the stiff one is the answer, applied.
+  assert.match(await items.nth(0).textContent(), /Caution: the bristles lie nearly flat/);
+  assert.doesNotMatch(await items.nth(1).textContent(), /Caution/);
+  assert.ok(relClose(Number(await page.inputValue("#stiffness-value")), cli.value, 1e-3));
+  assert.ok(relClose(cli.value, cli.solutions[1].value, 1e-12));
+  assert.match(await page.textContent("#design-result"), /2 values of k make the full model cross there/);
+  // Apply the other one.
+  await items.nth(0).locator("button").click();
+  assert.ok(relClose(Number(await page.inputValue("#stiffness-value")), cli.solutions[0].value, 1e-3));
+  assert.equal(await items.nth(0).locator("button").textContent(), "Applied");
+  await finish(ctx);
+});
+
 test("an unreachable target says why and gives the reachable interval", async () => {
   const ctx = await env.open("?eta=0.1");
   const { page } = ctx;

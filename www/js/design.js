@@ -256,9 +256,11 @@ function fmt(v, digits) {
   return Number.isFinite(v) ? String(Number(v.toPrecision(digits))) : "–";
 }
 
-/** Show the solver's result in `#design-result` and apply a solved value. */
+/** Show the solver's result in `#design-result` and apply its answer; list every solution. */
 function solved(result, key) {
   const out = $("design-result");
+  const list = $("design-solutions");
+  list.replaceChildren();
   if (!result.ok) {
     out.dataset.state = "unreachable";
     out.dataset.reachable = JSON.stringify(result.reachable_hz ?? null);
@@ -268,10 +270,53 @@ function solved(result, key) {
   out.dataset.state = "solved";
   out.dataset.value = String(result.value);
   out.dataset.crossing = String(result.crossing_hz);
-  const formula = (v) => (v === null ? "out of reach" : fmt(v, 5));
-  out.textContent = `${result.text}. The paper's formula would have asked for ${key} = ${formula(result.paper_value)}, the loaded formula for ${formula(result.loaded_value)}.`;
+  out.dataset.solutions = String(result.solutions.length);
+  const formula = (v, which) => (v === null ? `no ${key} puts ${which} there` : `${which} puts it there at ${key} = ${fmt(v, 5)}`);
+  const others = result.solutions.length > 1 ? ` ${result.solutions.length} values of ${key} make the full model cross there (below); this one is applied.` : "";
+  out.textContent = `${result.text}.${others} For comparison, ${formula(result.paper_value, "the paper's formula")}; ${formula(result.loaded_value, "the loaded formula")}.`;
+  if (result.solutions.length > 1) {
+    for (const s of result.solutions) list.append(solutionItem(s, result, key));
+  }
+  list.hidden = result.solutions.length <= 1;
   state.explorer.set(result.key, result.value);
   changed();
+}
+
+/**
+ * One solution of the target solver as a list item: its value, caveats and warnings, and
+ * a button that applies it.
+ */
+function solutionItem(s, result, key) {
+  const li = document.createElement("li");
+  li.dataset.value = String(s.value);
+  li.dataset.warnings = String(s.warnings.length);
+  const speed = (v, f) => `${v === null ? "no motion in contact" : `${fmt(v, 3)} mm/s`} at ${fmt(f, 4)} Hz`;
+  const text = document.createElement("span");
+  text.textContent = `${key} = ${fmt(s.value, 6)} ${result.unit}: bristles at ${fmt(s.loaded_angle_deg, 3)}° under the weight, ε = ${fmt(s.epsilon, 3)}, smallest normal force n_min = ${s.n_min === null ? "–" : fmt(s.n_min, 3)}; ${speed(s.speed_mm_s[0], s.speed_f_hz[0])}, ${speed(s.speed_mm_s[1], s.speed_f_hz[1])}`;
+  li.append(text);
+  for (const w of s.warnings) {
+    const warn = document.createElement("strong");
+    warn.className = "design-warning";
+    warn.textContent = ` Caution: ${w}.`;
+    li.append(warn);
+  }
+  const apply = document.createElement("button");
+  apply.type = "button";
+  apply.textContent = s.value === result.value ? "Applied" : "Apply";
+  apply.disabled = s.value === result.value;
+  apply.addEventListener("click", () => {
+    state.explorer.set(result.key, s.value);
+    for (const b of /** @type {NodeListOf<HTMLButtonElement>} */ ($("design-solutions").querySelectorAll("button"))) {
+      b.disabled = false;
+      b.textContent = "Apply";
+    }
+    apply.disabled = true;
+    apply.textContent = "Applied";
+    $("design-result").dataset.value = String(s.value);
+    changed();
+  });
+  li.append(" ", apply);
+  return li;
 }
 
 /** Run the target solver in a worker for the current settings. */
@@ -289,6 +334,8 @@ function solveTarget() {
   }
   out.dataset.state = "solving";
   out.textContent = "solving… (0 orbits)";
+  $("design-solutions").replaceChildren();
+  $("design-solutions").hidden = true;
   /** @type {HTMLButtonElement} */ ($("solve-target")).disabled = true;
 }
 
