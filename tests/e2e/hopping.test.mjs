@@ -195,17 +195,24 @@ test("a new curve during the hopping pass starts at once on a standby worker, th
 test("a sweep worker that traps in its hopping pass is replaced and the new one does the hopping points it left", async () => {
   // 11.5-22.5 Hz: contact is lost everywhere, the bot hops at all 256 points, each a
   // hopping point of a few ms (from a neighbour's motion) to tens of ms (from rest).
-  const ctx = await env.open("?debug=1&mu=1&eta=1&f=22&fmin=11.5&fmax=22.5&units=w", { viewport: { width: 1280, height: 800 } });
+  // The whole hopping pass takes about half a second here, and starts a quarter second
+  // after the contact pass: too quick to catch from outside. So the page traps worker 0
+  // the moment the contact pass is complete (the chart's `data-state` turns `ready`),
+  // while the worker waits for quiet before its slow passes: it reads the trap before its
+  // first hopping point, in its hopping pass.
+  const trapWhenReady = () => {
+    document.addEventListener("DOMContentLoaded", () => {
+      const chart = document.getElementById("chart");
+      const observer = new MutationObserver(() => {
+        if (chart.dataset.state !== "ready" || !window.bristlebotDebug) return;
+        observer.disconnect();
+        window.bristlebotDebug.trapSweepWorker(0);
+      });
+      observer.observe(chart, { attributes: true, attributeFilter: ["data-state"] });
+    });
+  };
+  const ctx = await env.open("?debug=1&mu=1&eta=1&f=22&fmin=11.5&fmax=22.5&units=w", { viewport: { width: 1280, height: 800 } }, ({ page }) => page.addInitScript(trapWhenReady));
   const { page } = ctx;
-  // Into the hopping pass, a point or more done and most still to do: then a worker still
-  // in its hopping pass traps before its next point (one that has finished its share
-  // would never read the trap: it waits for its next job).
-  const slot = await page.waitForFunction(() => {
-    const [done, total] = window.bristlebotDebug.explorer().hoppingProgress();
-    const busy = window.bristlebotDebug.sweepStats().slowPassSlots;
-    return busy.length > 0 && done >= 1 && done < total / 2 ? { index: busy[0] } : null;
-  }, null, { timeout: 60000, polling: 10 });
-  await page.evaluate((i) => window.bristlebotDebug.trapSweepWorker(i), (await slot.jsonValue()).index);
   await page.waitForFunction(() => window.bristlebotDebug.sweepStats().workersReplaced === 1, null, { timeout: 60000 });
   await page.waitForFunction(() => {
     const [done, total] = window.bristlebotDebug.explorer().hoppingProgress();

@@ -250,11 +250,12 @@ test("a sweep worker that traps in its retry pass is replaced and the new one do
   const ctx = await env.open(`?debug=1&${BOT}&f=14&fmin=13&fmax=14.1`, { viewport: { width: 1280, height: 800 } });
   const { page } = ctx;
   const first = Number(await page.getAttribute("#chart", "data-not-converged"));
-  // Into the retry pass, a few points retried: then a worker still in its retry pass traps
-  // before its next point (one that has finished its share would never read the trap).
+  // Into the retry pass, a few points retried: then a worker with retries of its share
+  // still to do traps before its next point (one that has finished its share would never
+  // read the trap).
   const slot = await page.waitForFunction((n) => {
-    const busy = window.bristlebotDebug.sweepStats().slowPassSlots;
-    return busy.length > 0 && Number(document.getElementById("chart").dataset.notConverged) < n - 3 ? { index: busy[0] } : null;
+    const busy = window.bristlebotDebug.sweepStats().slowPassLeft.filter((s) => s.left >= 3);
+    return busy.length > 0 && Number(document.getElementById("chart").dataset.notConverged) < n - 3 ? { index: busy[0].slot } : null;
   }, first, { timeout: 60000 });
   await page.evaluate((i) => window.bristlebotDebug.trapSweepWorker(i), (await slot.jsonValue()).index);
   await page.waitForFunction(() => window.bristlebotDebug.sweepStats().workersReplaced === 1, null, { timeout: 60000 });

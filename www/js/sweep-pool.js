@@ -257,7 +257,8 @@ export function trapSweepWorker(i = 0) {
 /**
  * The pool's counters and size, for `window.bristlebotDebug`; `slowPass`: a worker is in
  * the current curve's retry or hopping pass (which starts SLOW_PASS_DELAY_MS after its
- * contact pass, see sweep-worker.js), `slowPassSlots` which ones.
+ * contact pass, see sweep-worker.js), `slowPassSlots` which ones, `slowPassLeft` how many
+ * points each still has to do.
  */
 export function sweepStats() {
   const pool = sweep.pool;
@@ -270,5 +271,21 @@ export function sweepStats() {
     standbyReady: pool?.standby?.ready ?? false,
     slowPass: pool?.inSlowPass() ?? false,
     slowPassSlots: pool?.slowPassSlots() ?? [],
+    slowPassLeft: slowPassLeft(),
   };
+}
+
+/**
+ * For each worker in the current curve's slow pass, the retry and hopping points of its
+ * share still waiting (after the records received so far): {slot, left}.
+ * @returns {{slot: number, left: number}[]}
+ */
+function slowPassLeft() {
+  const pool = sweep.pool;
+  if (pool === null || sweep.job === null || sweep.explorer !== state.explorer) return [];
+  const waiting = [...sweep.explorer.fullCurveRetryWaiting(), ...sweep.explorer.fullCurveHoppingWaiting()];
+  return pool.slowPassSlots().map((slot) => {
+    const share = new Set(sweep.shares[slot].share);
+    return { slot, left: waiting.filter((i) => share.has(i)).length };
+  });
 }
