@@ -88,6 +88,17 @@ pub fn valid_values<'a>(
         .map(|p| p.1)
 }
 
+/// The values of `points` where the curve does not apply (finite, inside `spans`): the
+/// parts drawn faint.
+pub fn faint_values<'a>(
+    points: &'a [(f64, f64)],
+    spans: &'a [(f64, f64)],
+) -> impl Iterator<Item = f64> + 'a {
+    (points.iter())
+        .filter(move |p| p.1.is_finite() && inside(spans, p.0))
+        .map(|p| p.1)
+}
+
 /// The spans of `grid` (x and eta at each point, in order) where eta >=
 /// [`SMALL_SHAKING_ETA_LIMIT`], each widened by half a grid step on both sides (within the
 /// grid's ends).

@@ -1224,22 +1224,23 @@ fn unsolved_notes(data: &ChartData, points: &str, at: &str) -> Vec<String> {
     notes
 }
 
+/// `spans` of the horizontal axis as the notes write them: "7.131–16.386 Hz, 20–21 Hz".
+fn spans_text(data: &ChartData, spans: &[(f64, f64)]) -> String {
+    (spans.iter())
+        .map(|(a, b)| data.x.span_text(*a, *b))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// The notes on where the bot loses contact and where the force balance is singular (`at`
 /// is "" or "k = " and the like).
 fn lost_and_singular_notes(data: &ChartData, at: &str) -> Vec<String> {
-    let spans_text = |spans: &[(f64, f64)]| {
-        spans
-            .iter()
-            .map(|(a, b)| data.x.span_text(*a, *b))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
     let mut notes = Vec::new();
     let lost = lost_spans(&data.full);
     if !lost.is_empty() && super::hopping::moves_anywhere(&data.hopping) {
-        notes.push(super::hopping::lost_note(at, &spans_text(&lost)));
+        notes.push(super::hopping::lost_note(at, &spans_text(data, &lost)));
     } else if !lost.is_empty() {
-        let wher = spans_text(&lost);
+        let wher = spans_text(data, &lost);
         notes.push(format!(
             "The bot loses contact at {at}{wher} (shaded): it would hop off the shaker (the \
              ground would have to pull on the bristles to keep them down), so the contact \
@@ -1248,7 +1249,7 @@ fn lost_and_singular_notes(data: &ChartData, at: &str) -> Vec<String> {
     }
     let singular = singular_spans(&data.full);
     if !singular.is_empty() {
-        let wher = spans_text(&singular);
+        let wher = spans_text(data, &singular);
         notes.push(format!(
             "At {at}{wher} (shaded) the friction law asks for an unbounded force while the \
              bot is still in contact (details: its force balance at the bristle tips is \
@@ -1272,10 +1273,7 @@ fn paper_note(
         return None;
     }
     let (spans, farthest) = paper_off_scale(data, y_range)?;
-    let wher = (spans.iter())
-        .map(|(a, b)| data.x.span_text(*a, *b))
-        .collect::<Vec<_>>()
-        .join(", ");
+    let wher = spans_text(data, &spans);
     Some(format!(
         "The paper's asymptotic formula leaves the scale at {at}{wher} (clipped; it reaches \
          {}{}): at this amplitude it is far outside its small-η validity, so the scale follows \
@@ -1296,10 +1294,8 @@ fn off_scale_reach(
     [paper, loaded]: [&[(f64, f64)]; 2],
     leave: &str,
 ) -> String {
-    let faint = |p: &&(f64, f64)| p.1.is_finite() && super::validity::inside(invalid, p.0);
     let off = |c: &[(f64, f64)]| {
-        (c.iter().filter(faint))
-            .map(|p| p.1)
+        super::validity::faint_values(c, invalid)
             .filter(|v| *v < y_range.0 || *v > y_range.1)
             .max_by(|a, b| a.abs().total_cmp(&b.abs()))
     };
@@ -1332,14 +1328,11 @@ fn validity_note(
     y_range: (f64, f64),
 ) -> Option<String> {
     let invalid = outside_validity(data);
-    let faint = |p: &&(f64, f64)| p.1.is_finite() && super::validity::inside(&invalid, p.0);
     let none: &[(f64, f64)] = &[];
     let paper = if show.paper { &data.paper[..] } else { none };
     let loaded = if show.loaded { &data.loaded[..] } else { none };
-    let (paper_faint, loaded_faint) = (
-        paper.iter().any(|p| faint(&p)),
-        loaded.iter().any(|p| faint(&p)),
-    );
+    let faint = |c: &[(f64, f64)]| super::validity::faint_values(c, &invalid).next().is_some();
+    let (paper_faint, loaded_faint) = (faint(paper), faint(loaded));
     let (names, they, leave) = match (paper_faint, loaded_faint) {
         (true, true) => (
             "The paper's formula and the loaded linearisation assume",
@@ -1349,12 +1342,6 @@ fn validity_note(
         (true, false) => ("The paper's formula assumes", "it is", "it leaves"),
         (false, true) => ("The loaded linearisation assumes", "it is", "it leaves"),
         (false, false) => return None,
-    };
-    let spans_text = |spans: &[(f64, f64)]| {
-        (spans.iter())
-            .map(|(a, b)| data.x.span_text(*a, *b))
-            .collect::<Vec<_>>()
-            .join(", ")
     };
     let whole_axis = |spans: &[(f64, f64)]| {
         let step = 1e-9 * (data.f_max_hz - data.f_min_hz).abs();
@@ -1366,7 +1353,7 @@ fn validity_note(
     } else if !data.strong_shaking.is_empty() {
         wher.push(format!(
             "at {at}{} (η ≥ 1)",
-            spans_text(&data.strong_shaking)
+            spans_text(data, &data.strong_shaking)
         ));
     }
     let lost: Vec<(f64, f64)> = (lost_spans(&data.full).into_iter())
@@ -1375,7 +1362,7 @@ fn validity_note(
     if !lost.is_empty() && !whole_axis(&data.strong_shaking) {
         wher.push(format!(
             "where the bot leaves the ground or the model has no answer ({at}{})",
-            spans_text(&lost)
+            spans_text(data, &lost)
         ));
     }
     let reach = off_scale_reach(data, y_range, &invalid, [paper, loaded], leave);

@@ -5,8 +5,8 @@
 
 use super::{js_error, to_json, Explorer};
 use crate::draw::travel::{
-    draw_travel_labelled, kept_time_lapse_factor, time_lapse_factor, Lane, LaneStart,
-    TimeLapseKept, TravelClock, TravelOverlay,
+    draw_travel_labelled, kept_time_lapse_factor, time_lapse_factor, Lane, TimeLapseKept,
+    TravelClock, TravelOverlay,
 };
 use crate::draw::{ChartError, ChartStyle, LabelBox};
 use crate::explorer::lanes::{compare_lane, main_lane};
@@ -94,15 +94,14 @@ impl TravelState {
         let mut lanes: Vec<Lane> = std::iter::once(main)
             .chain(self.compare_hz.map(|f2| compare_lane(session, f2)))
             .collect();
-        for (lane, old) in lanes.iter_mut().zip(&self.lanes) {
-            // The same settings (their answer arrived): the lane keeps its start.
-            lane.start = if same { old.start } else { old.handover(real) };
-        }
-        if !same && !run_on {
+        if same || run_on {
+            for (lane, old) in lanes.iter_mut().zip(&self.lanes) {
+                // The same settings (their answer arrived): the lane keeps its start.
+                lane.start = if same { old.start } else { old.handover(real) };
+            }
+        } else {
+            // New lanes start at zero (`LaneStart::default`), the clock with them.
             self.clock = TravelClock::default();
-            lanes
-                .iter_mut()
-                .for_each(|l| l.start = LaneStart::default());
         }
         self.lanes = lanes;
         self.key = Some(key);

@@ -27,9 +27,17 @@ export function isCompact(canvas) {
   return canvas.clientWidth < 560;
 }
 
+/**
+ * Each canvas's text boxes of its last drawing (CSS px), kept parsed for the hover, which
+ * reads them on every pointer move.
+ * @type {WeakMap<HTMLElement, {x: number, y: number, w: number, h: number}[]>}
+ */
+const labelBoxes = new WeakMap();
+
 /** Expose what a drawing reports: its text boxes as `data-labels` on the canvas. */
 function exposeLabels(canvas, json) {
   const drawn = JSON.parse(json);
+  labelBoxes.set(canvas, drawn.labels ?? []);
   canvas.dataset.labels = JSON.stringify(drawn.labels ?? []);
   return drawn;
 }
@@ -296,8 +304,7 @@ const HOVER_MAX_ZOOM = 2.2;
  * @param {HTMLElement} canvas @param {number} left @param {number} width @param {number} height
  */
 function clearOfLabels(canvas, left, width, height) {
-  /** @type {{x: number, y: number, w: number, h: number}[]} */
-  const labels = JSON.parse(canvas.dataset.labels ?? "[]");
+  const labels = labelBoxes.get(canvas) ?? [];
   const beside = labels.filter((l) => l.x < left + width && l.x + l.w > left);
   const hits = (top) => beside.some((l) => l.y < top + height && l.y + l.h > top);
   const tops = [8, ...beside.map((l) => l.y + l.h + 2)].sort((a, b) => a - b);
