@@ -4,9 +4,10 @@
 
 use bristlebot::cli::{
     design_json, help, inversion_json, parse_invocation, sensitivities_json, Command,
-    DesignCommand, DesignOutcome, Invocation, MapCommand, VaryRequest,
+    DesignCommand, DesignOutcome, Invocation, MapCommand, OptimizeCommand, VaryRequest,
 };
 use bristlebot::jobs::map::{cli_base, solve_map, MapSpec};
+use bristlebot::jobs::optimize::{optimize, OptimizeProgress};
 use bristlebot::jobs::{axis_csv, axis_points};
 use bristlebot::model::groups::Groups;
 use bristlebot::orbit::collocation::PeriodicOrbit;
@@ -66,6 +67,7 @@ fn main() -> ExitCode {
         Ok(Invocation::Design(d)) => return run_design(d),
         Ok(Invocation::Vary(v)) => return run_vary(&v),
         Ok(Invocation::Map(m)) => return run_map(&m),
+        Ok(Invocation::Optimize(o)) => return run_optimize(&o),
         Err(e) => return fail(&e.to_string()),
     };
     let text = match command {
@@ -199,6 +201,43 @@ fn run_map(command: &MapCommand) -> ExitCode {
     };
     let grid = solve_map(&spec, threads, &progress);
     print(&grid.to_csv())
+}
+
+/// Run `optimize` and print its JSON: the request's objective and frequency, then the
+/// optimum ([`Optimum`]).
+fn run_optimize(command: &OptimizeCommand) -> ExitCode {
+    let request = match command.request() {
+        Ok(r) => r,
+        Err(e) => return fail(&e.to_string()),
+    };
+    let show = std::io::stderr().is_terminal();
+    let mut progress = |p: OptimizeProgress| {
+        if show {
+            eprint!(
+                "\rbristlebot optimize: {:?}, {} of {} scanned, {} orbits",
+                p.phase, p.scanned, p.scan_total, p.orbits_solved
+            );
+        }
+    };
+    let optimum = match optimize(&request, &mut progress) {
+        Ok(o) => o,
+        Err(e) => return fail(&e.to_string()),
+    };
+    if show {
+        eprintln!();
+    }
+    let mut value = match serde_json::to_value(&optimum) {
+        Ok(v) => v,
+        Err(e) => return fail(&format!("internal error: {e}")),
+    };
+    value["frequency"] = serde_json::to_value(request.frequency).unwrap_or(Value::Null);
+    value["constraints"] = serde_json::to_value(request.constraints).unwrap_or(Value::Null);
+    value["active_constraints_text"] = optimum
+        .active_constraints
+        .iter()
+        .map(|c| Value::from(c.text()))
+        .collect();
+    print(&format!("{value:#}\n"))
 }
 
 /// Write `text` to stdout.

@@ -7,7 +7,7 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq)]
 pub enum CliError {
     /// The first argument is not `point`, `curve`, `inversion`, `design`, `sensitivities`,
-    /// `map` or `--help`.
+    /// `map`, `optimize` or `--help`.
     UnknownCommand(String),
     /// A flag the command does not take.
     UnknownFlag {
@@ -36,6 +36,8 @@ pub enum CliError {
     },
     /// The shaker amplitude is given twice (as eta and A) or not at all.
     Amplitude(String),
+    /// The optimiser's request is unusable (its message names the flag).
+    Optimize(String),
     /// A flag names a parameter the command cannot take (`design --solve-for`).
     UnknownParameter {
         /// The flag.
@@ -50,7 +52,7 @@ impl fmt::Display for CliError {
         match self {
             CliError::UnknownCommand(c) => write!(
                 f,
-                "unknown command '{}': expected 'point', 'curve', 'inversion', 'design', 'sensitivities' or 'map' (see --help)",
+                "unknown command '{}': expected 'point', 'curve', 'inversion', 'design', 'sensitivities', 'map' or 'optimize' (see --help)",
                 one_line(c)
             ),
             CliError::UnknownFlag { command, flag } => write!(
@@ -64,7 +66,7 @@ impl fmt::Display for CliError {
             }
             CliError::Repeated(flag) => write!(f, "{flag} is given more than once"),
             CliError::Invalid { flag, error } => write!(f, "{flag}: {error}"),
-            CliError::Amplitude(msg) => write!(f, "{msg}"),
+            CliError::Amplitude(msg) | CliError::Optimize(msg) => write!(f, "{msg}"),
             CliError::UnknownParameter { flag, name } => write!(
                 f,
                 "{flag}: '{}' is not one of stiffness-mnm, alpha-deg, length-mm, mass-g",

@@ -28,6 +28,9 @@ const USAGE: &str = "bristlebot: mean drift of a bristle bot on a vertically vib
      \x20     [BOT FLAGS] (--eta E | --amplitude-mm A) [--f-min-hz 1 --f-max-hz 60]\n\
      \x20 bristlebot sensitivities [BOT FLAGS] (--eta E | --amplitude-mm A) [--f-min-hz 1 --f-max-hz 60]\n\
      \x20 bristlebot map --x freq-hz:1:60:64 --y alpha-deg:10:60:64 [BOT FLAGS] (--eta E | --amplitude-mm A)\n\
+     \x20 bristlebot optimize --objective max-backward-speed|max-forward-speed (--at-freq-hz F | --band-hz F1:F2)\n\
+     \x20     --vary stiffness-mnm,alpha-deg[:FROM:TO] [--min-n 0.05 | --allow-hopping]\n\
+     \x20     [--max-loaded-angle-deg 75] [BOT FLAGS] (--eta E | --amplitude-mm A)\n\
      \x20 bristlebot --help\n\
      \n\
      point prints one JSON object: the dimensionless groups, both inversion frequencies, the\n\
@@ -57,7 +60,15 @@ const USAGE: &str = "bristlebot: mean drift of a bristle bot on a vertically vib
      '# friction law:' line first where the friction limit is given or mapped); on every core.\n\
      status is ok, contact_lost, force_balance_singular, jamming (with the friction limit: the\n\
      bristles wedge against the shaker, mu_s >= tan(alpha + phi)), bristle_reaches_shaker\n\
-     (alpha + phi reaches 90 deg: no motion), not_converged or invalid.\n\
+     (alpha + phi reaches 90 deg: no motion), not_converged or invalid. A fifth part :log\n\
+     spaces an axis evenly in the logarithm (stiffness-mnm:0.5:50:64:log).\n\
+     optimize prints JSON: the fastest forward or backward drift at F (or the best slowest\n\
+     speed over the band, sampled at 5 frequencies) over one to three --vary parameters, each\n\
+     over its slider's range or FROM:TO (k, M and mu searched on a log scale), keeping contact\n\
+     with n_min >= --min-n (or allowing hopping) and the loaded bristle angle within the limit:\n\
+     values, speed_mm_s (solved again at reference accuracy), n_min, loaded_angle_deg,\n\
+     active_constraints (ranges' ends, the contact margin, ... that the optimum presses\n\
+     against), orbits_solved, the scan's best grid point and warnings.\n\
      mean_w is <w> in the paper's normalisation: mean_w / eta^2 -> w_star_loaded as eta -> 0.\n\
      \n\
      FLAGS (ranges inclusive; default = the paper's prototype):\n";

@@ -29,7 +29,7 @@ pub struct MapCommand {
 
 impl Given {
     /// Whether neither `--eta` nor `--amplitude-mm` was given.
-    fn no_amplitude_given(&self) -> bool {
+    pub(super) fn no_amplitude_given(&self) -> bool {
         [SettingKey::Eta, SettingKey::Amplitude]
             .iter()
             .all(|&key| self.get(ValueFlag::Setting(key)).is_none())

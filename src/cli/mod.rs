@@ -6,6 +6,7 @@ mod design;
 mod error;
 mod help;
 mod map;
+mod optimize;
 mod sensitivity;
 mod vary;
 
@@ -13,6 +14,7 @@ pub use design::{design_json, inversion_json, DesignOutcome};
 pub use error::CliError;
 pub use help::help;
 pub use map::{MapCommand, X_FLAG, Y_FLAG};
+pub use optimize::{OptimizeCommand, OptimizeFrequency};
 pub use sensitivity::sensitivities_json;
 pub use vary::{VaryRequest, FROM_FLAG, TO_FLAG, VARY_FLAG};
 
@@ -90,6 +92,8 @@ pub enum Invocation {
     Vary(VaryRequest),
     /// `map`: the full model over two parameters, as CSV.
     Map(MapCommand),
+    /// `optimize`: the fastest drift over one to three parameters, as JSON.
+    Optimize(OptimizeCommand),
 }
 
 /// The flag giving the target of `design` (Hz).
@@ -112,12 +116,13 @@ enum Kind {
     Design,
     Sensitivities,
     Map,
+    Optimize,
 }
 
 impl Kind {
     /// Whether the command takes the chart range flags (`--f-min-hz`, `--f-max-hz`).
     fn takes_range(self) -> bool {
-        !matches!(self, Kind::Point | Kind::Map)
+        !matches!(self, Kind::Point | Kind::Map | Kind::Optimize)
     }
 }
 
@@ -131,6 +136,12 @@ enum ValueFlag {
     From,
     /// `curve --vary`'s last value.
     To,
+    /// `optimize --at-freq-hz`.
+    AtFrequency,
+    /// `optimize --min-n`.
+    MinN,
+    /// `optimize --max-loaded-angle-deg`.
+    MaxLoadedAngle,
 }
 
 impl ValueFlag {
@@ -148,6 +159,14 @@ impl ValueFlag {
         }
         if kind == Kind::Design && name == TARGET_FLAG {
             return Some(ValueFlag::Target);
+        }
+        if kind == Kind::Optimize {
+            match name {
+                optimize::AT_FREQ_FLAG => return Some(ValueFlag::AtFrequency),
+                optimize::MIN_N_FLAG => return Some(ValueFlag::MinN),
+                optimize::MAX_ANGLE_FLAG => return Some(ValueFlag::MaxLoadedAngle),
+                _ => {}
+            }
         }
         let key = SettingKey::from_cli_flag(name)?;
         let chart_range = matches!(
@@ -170,6 +189,9 @@ impl ValueFlag {
             ValueFlag::Target => TARGET_FLAG,
             ValueFlag::From => FROM_FLAG,
             ValueFlag::To => TO_FLAG,
+            ValueFlag::AtFrequency => optimize::AT_FREQ_FLAG,
+            ValueFlag::MinN => optimize::MIN_N_FLAG,
+            ValueFlag::MaxLoadedAngle => optimize::MAX_ANGLE_FLAG,
         }
     }
 }
@@ -187,6 +209,12 @@ struct Given {
     vary: Option<String>,
     /// `map`'s `--x` and `--y` specs, as given.
     map_axes: (Option<String>, Option<String>),
+    /// `optimize --objective NAME`.
+    objective: Option<String>,
+    /// `optimize --band-hz FROM:TO`.
+    band: Option<String>,
+    /// `optimize --allow-hopping`.
+    allow_hopping: bool,
 }
 
 /// The name after `flag` (as `--solve-for NAME`) into `slot`: missing or repeated is an error.
@@ -225,13 +253,14 @@ fn invalid(flag: &str) -> impl FnOnce(ParamError) -> CliError + '_ {
 pub fn parse<S: AsRef<str>>(args: &[S]) -> Result<Command, CliError> {
     match parse_invocation(args)? {
         Invocation::Run(command) => Ok(command),
-        Invocation::Design(_) | Invocation::Vary(_) | Invocation::Map(_) => {
-            Err(CliError::UnknownCommand(
-                args.first()
-                    .map(|a| a.as_ref().to_string())
-                    .unwrap_or_default(),
-            ))
-        }
+        Invocation::Design(_)
+        | Invocation::Vary(_)
+        | Invocation::Map(_)
+        | Invocation::Optimize(_) => Err(CliError::UnknownCommand(
+            args.first()
+                .map(|a| a.as_ref().to_string())
+                .unwrap_or_default(),
+        )),
     }
 }
 
@@ -249,6 +278,7 @@ pub fn parse_invocation<S: AsRef<str>>(args: &[S]) -> Result<Invocation, CliErro
         "design" => Kind::Design,
         "sensitivities" => Kind::Sensitivities,
         "map" => Kind::Map,
+        "optimize" => Kind::Optimize,
         other => return Err(CliError::UnknownCommand(other.to_string())),
     };
     let Some(given) = Given::read(kind, command, &args[1..])? else {
@@ -256,6 +286,9 @@ pub fn parse_invocation<S: AsRef<str>>(args: &[S]) -> Result<Invocation, CliErro
     };
     if kind == Kind::Map {
         return given.map().map(Invocation::Map);
+    }
+    if kind == Kind::Optimize {
+        return given.optimize().map(Invocation::Optimize);
     }
     if kind == Kind::Design {
         // The bot may collapse as given: the solved parameter is what changes.
@@ -287,8 +320,17 @@ impl Given {
                 "--orbit" if kind == Kind::Point => given.orbit = true,
                 "--contact-limit" if kind == Kind::Point => given.contact_limit = true,
                 ALL_ORBITS_FLAG if kind == Kind::Point => given.all_orbits = true,
-                VARY_FLAG if kind == Kind::Curve => {
+                VARY_FLAG if matches!(kind, Kind::Curve | Kind::Optimize) => {
                     read_name(&mut rest, VARY_FLAG, &mut given.vary)?
+                }
+                optimize::OBJECTIVE_FLAG if kind == Kind::Optimize => {
+                    read_name(&mut rest, optimize::OBJECTIVE_FLAG, &mut given.objective)?
+                }
+                optimize::BAND_FLAG if kind == Kind::Optimize => {
+                    read_name(&mut rest, optimize::BAND_FLAG, &mut given.band)?
+                }
+                optimize::ALLOW_HOPPING_FLAG if kind == Kind::Optimize => {
+                    given.allow_hopping = true
                 }
                 X_FLAG if kind == Kind::Map => read_name(&mut rest, X_FLAG, &mut given.map_axes.0)?,
                 Y_FLAG if kind == Kind::Map => read_name(&mut rest, Y_FLAG, &mut given.map_axes.1)?,

@@ -104,6 +104,15 @@ impl VariedParameter {
         self.key().setting().label
     }
 
+    /// Whether it spans decades and is mapped, scanned and optimised on a log scale (k, M
+    /// and mu: their sliders run over two to three decades).
+    pub const fn logarithmic(self) -> bool {
+        matches!(
+            self,
+            VariedParameter::Stiffness | VariedParameter::Mass | VariedParameter::Friction
+        )
+    }
+
     /// The list of flag names, for error messages.
     fn flag_names() -> String {
         Self::ALL
@@ -139,6 +148,9 @@ pub struct ParameterRange {
     pub to: f64,
     /// Number of points, both ends included.
     pub points: usize,
+    /// Whether the points are spaced evenly in the logarithm (a geometric series), as the
+    /// map spaces k, M and mu ([`VariedParameter::logarithmic`]).
+    pub log: bool,
 }
 
 impl ParameterRange {
@@ -167,17 +179,33 @@ impl ParameterRange {
             from,
             to,
             points,
+            log: false,
         })
     }
 
-    /// Parse `NAME:FROM:TO:POINTS`, e.g. `freq-hz:1:60:64` (the map's `--x` and `--y`).
+    /// This range spaced evenly in the logarithm (`log`), or evenly (not `log`); a log
+    /// range needs two positive ends.
+    pub fn spaced(self, log: bool) -> Result<ParameterRange, VaryError> {
+        if log && !(self.from > 0.0 && self.to > 0.0) {
+            return Err(VaryError::LogRange {
+                parameter: self.parameter,
+                value: self.from.min(self.to),
+            });
+        }
+        Ok(ParameterRange { log, ..self })
+    }
+
+    /// Parse `NAME:FROM:TO:POINTS`, e.g. `freq-hz:1:60:64` (the map's `--x` and `--y`),
+    /// or `NAME:FROM:TO:POINTS:log` for points spaced evenly in the logarithm.
     pub fn parse(spec: &str) -> Result<ParameterRange, VaryError> {
         let parts: Vec<&str> = spec.split(':').collect();
         let malformed = || VaryError::Malformed {
             given: spec.to_string(),
         };
-        let [name, from, to, points] = parts[..] else {
-            return Err(malformed());
+        let (name, from, to, points, log) = match parts[..] {
+            [name, from, to, points] => (name, from, to, points, false),
+            [name, from, to, points, "log"] => (name, from, to, points, true),
+            _ => return Err(malformed()),
         };
         let parameter = VariedParameter::from_flag_name(name).ok_or(VaryError::Unknown {
             given: name.to_string(),
@@ -185,16 +213,18 @@ impl ParameterRange {
         let from: f64 = from.trim().parse().map_err(|_| malformed())?;
         let to: f64 = to.trim().parse().map_err(|_| malformed())?;
         let points: usize = points.trim().parse().map_err(|_| malformed())?;
-        ParameterRange::new(parameter, from, to, points)
+        ParameterRange::new(parameter, from, to, points)?.spaced(log)
     }
 
-    /// The values, evenly spaced from `from` to `to` (both included exactly).
+    /// The values from `from` to `to` (both included exactly), evenly spaced, or evenly
+    /// in the logarithm for a log range.
     pub fn values(&self) -> Vec<f64> {
         let last = (self.points - 1) as f64;
         (0..self.points)
             .map(|i| match i {
                 0 => self.from,
                 i if i + 1 == self.points => self.to,
+                i if self.log => self.from * (self.to / self.from).powf(i as f64 / last),
                 i => self.from + (self.to - self.from) * i as f64 / last,
             })
             .collect()
@@ -220,6 +250,11 @@ pub enum VaryError {
         parameter: VariedParameter,
         points: usize,
     },
+    /// A log range with an end at or below zero.
+    LogRange {
+        parameter: VariedParameter,
+        value: f64,
+    },
 }
 
 impl fmt::Display for VaryError {
@@ -240,6 +275,12 @@ impl fmt::Display for VaryError {
                 "{} runs from {} to {}: the two ends must differ",
                 parameter.flag_name(),
                 num(*value),
+                num(*value)
+            ),
+            VaryError::LogRange { parameter, value } => write!(
+                f,
+                "{} reaches {} on a log scale: both ends must be above 0",
+                parameter.flag_name(),
                 num(*value)
             ),
             VaryError::Points { parameter, points } => write!(
@@ -295,6 +336,12 @@ mod tests {
         assert!(matches!(
             ParameterRange::parse("freq-hz:1:60:1"),
             Err(VaryError::Points { .. })
+        ));
+        let log = ParameterRange::parse("stiffness-mnm:1:100:3:log").map(|r| r.values());
+        assert_eq!(log, Ok(vec![1.0, 10.0, 100.0]));
+        assert!(matches!(
+            ParameterRange::parse("eta:0:1:3:log"),
+            Err(VaryError::LogRange { .. })
         ));
     }
 

@@ -1,12 +1,13 @@
 //! Numerical building blocks, one method per file, private to the crate: Fourier grids and
 //! spectral differentiation, dense LU, complex arithmetic, classical RK4, adaptive DOP853, the Illinois
-//! variant of regula falsi; and the
+//! variant of regula falsi, Nelder–Mead's simplex; and the
 //! vectorisable dot products they share.
 
 pub(crate) mod complex;
 pub(crate) mod dop853;
 pub(crate) mod fourier;
 pub(crate) mod lu;
+pub(crate) mod nelder_mead;
 pub(crate) mod regula_falsi;
 pub(crate) mod rk4;
 
