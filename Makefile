@@ -1,7 +1,7 @@
 # bristlebot explorer. Each target installs what is missing first (scripts/setup.sh).
 PORT ?= 8000
 
-.PHONY: serve build test bench bench-web bench-domain clean
+.PHONY: serve build test bench bench-web bench-domain bench-optimize clean
 
 ## Build the explorer and serve it on http://127.0.0.1:$(PORT)
 serve: build
@@ -33,6 +33,12 @@ bench-domain:
 	bash scripts/setup.sh test
 	bash scripts/build-web.sh
 	node tests/bench/domain_page.mjs
+
+## The speed optimiser in the page and natively: prints one JSON document
+bench-optimize:
+	bash scripts/setup.sh test
+	bash scripts/build-web.sh
+	node tests/bench/optimize_page.mjs
 
 clean:
 	cargo clean

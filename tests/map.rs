@@ -240,17 +240,11 @@ fn the_map_drawing_is_readable_from_320_to_1600_px() {
     use bristlebot::draw::layout::first_problem;
     use bristlebot::draw::map::draw_map;
     use bristlebot::draw::{ChartStyle, Units};
-    use bristlebot::explorer::{Settings, VariedParameter};
+    use bristlebot::explorer::Settings;
     use bristlebot::jobs::map::{solve_map, MapGrid, MapSpec};
     use plotters::prelude::*;
 
-    let spec = MapSpec::page(
-        &Settings::default(),
-        VariedParameter::Frequency,
-        VariedParameter::Angle,
-        16,
-    )
-    .expect("a map of f and alpha");
+    let spec = MapSpec::page(&Settings::default(), "f", "alpha", 16).expect("a map of f and alpha");
     let complete = solve_map(&spec, 2, &|_| {});
     let mut partial = MapGrid::new(spec.clone());
     for cell in complete.solved_cells().take(100) {

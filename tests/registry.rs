@@ -312,19 +312,18 @@ fn the_page_specs_the_cli_help_the_map_and_the_csv_derive_from_the_registry() {
         assert!(axis_csv_header(p).starts_with(&format!("{},f_hz,", s.csv_column)));
         let range = page_range(p, &settings, 4);
         match s.map_range {
-            Some(MapRange::Between(from, to)) => assert_eq!((range.from, range.to), (from, to)),
+            Some(MapRange::Between(from, to)) => {
+                assert_eq!((range.from, range.to), (from, to));
+                // The map spans the slider.
+                assert_eq!(s.page_range(), (from, to));
+            }
             _ => assert_eq!(
                 (range.from, range.to),
                 (settings.f_min_hz, settings.f_max_hz)
             ),
         }
     }
-    let map = MapSpec::page(
-        &settings,
-        VariedParameter::Stiffness,
-        VariedParameter::Angle,
-        4,
-    );
+    let map = MapSpec::page(&settings, "k", "alpha", 4);
     let header = map.map(|m| m.csv_header()).unwrap_or_default();
     assert!(header.starts_with("stiffness_mnm,alpha_deg,"), "{header}");
 }

@@ -6,6 +6,8 @@
 //   crossing (solveTarget); answers `progress` {phase, evaluations}, then `result`;
 // - JOB.SENSITIVITIES {query}: the sensitivities table (sensitivities); answers `progress`
 //   {done, total}, then `result`;
+// - JOB.OPTIMIZE {query, request}: the fastest design (optimize); answers `progress`
+//   (OptimizeProgress) after every design tried, then `result`;
 // - JOB.PINS {jobs: [{id, query, points}]}: the curves of pinned designs read from a link
 //   (a SweepWorker over every index of each pin's grid); answers `pin-points`, then `done`.
 // A bad input or a trap answers `failed` (fatal for a trap: the worker stops). Each task
@@ -45,6 +47,12 @@ function crossings(generation, { query, changes }) {
 function target(generation, { query, parameter, targetHz }) {
   const report = (json) => self.postMessage(progress(generation, JSON.parse(json)));
   self.postMessage(result(generation, JSON.parse(worker.glue.solveTarget(query, parameter, targetHz, report))));
+}
+
+/** @param {number} generation @param {{query: string, request: string}} inputs */
+function fastest(generation, { query, request }) {
+  const report = (json) => self.postMessage(progress(generation, JSON.parse(json)));
+  self.postMessage(result(generation, JSON.parse(worker.glue.optimize(query, request, report))));
 }
 
 /** @param {number} generation @param {{query: string}} inputs */
@@ -88,6 +96,7 @@ function solve({ kind, generation, inputs }) {
     if (kind === JOB.CROSSINGS) crossings(generation, inputs);
     else if (kind === JOB.TARGET) target(generation, inputs);
     else if (kind === JOB.SENSITIVITIES) sensitivityTable(generation, inputs);
+    else if (kind === JOB.OPTIMIZE) fastest(generation, inputs);
     else if (kind === JOB.PINS) pinCurves(generation, inputs);
   } catch (err) {
     jobs.postFailure(generation, err);

@@ -2,7 +2,7 @@
 //! the canvas, axis titles that never touch the tick labels, grid lines.
 
 use super::layout::{draw_measured, draw_rotated, measure, Labels, Measured, Rect, RichText};
-use super::ticks::{nice_ticks, tick_labels, AxisExponent, Ticks};
+use super::ticks::{log_ticks, nice_ticks, tick_labels, AxisExponent, Ticks};
 use super::{ChartError, Pen};
 use crate::model::registry::SettingKey;
 use plotters::coord::Shift;
@@ -44,6 +44,9 @@ pub struct AxisSpec<'a> {
     pub titles: &'a dyn Fn(AxisExponent) -> Vec<String>,
     /// Whether tick labels and the title are drawn (the upper panels share the time axis).
     pub labelled: bool,
+    /// Whether the axis is logarithmic: `lo` and `hi` are then log10 of the quantity, and
+    /// the ticks are at 1, 2, 5 times its powers of ten ([`log_ticks`]).
+    pub log: bool,
 }
 
 impl<'a> AxisSpec<'a> {
@@ -54,7 +57,21 @@ impl<'a> AxisSpec<'a> {
             hi,
             titles,
             labelled: true,
+            log: false,
         }
+    }
+
+    /// This axis on a log scale (`lo`, `hi` in decades).
+    pub fn logarithmic(self, log: bool) -> Self {
+        AxisSpec { log, ..self }
+    }
+}
+
+/// Nice ticks of an axis, linear or logarithmic.
+fn axis_ticks(lo: f64, hi: f64, count: usize, log: bool) -> Ticks {
+    match log {
+        true => log_ticks(lo, hi, count),
+        false => nice_ticks(lo, hi, count),
     }
 }
 
@@ -285,12 +302,12 @@ fn plot_rect(
 
 /// Nice ticks on `lo..=hi` for a vertical axis `height` px high, about one per 2.2 lines
 /// (2 to 10), and at least two, so that the axis has a scale.
-fn vertical_ticks(lo: f64, hi: f64, height: f64, line: f64) -> Ticks {
+fn vertical_ticks(lo: f64, hi: f64, height: f64, line: f64, log: bool) -> Ticks {
     let mut count = (height / (line * 2.2)).floor().clamp(2.0, 10.0) as usize;
-    let mut ticks = nice_ticks(lo, hi, count);
+    let mut ticks = axis_ticks(lo, hi, count, log);
     while ticks.values.len() < 2 && count < 12 {
         count += 1;
-        ticks = nice_ticks(lo, hi, count);
+        ticks = axis_ticks(lo, hi, count, log);
     }
     ticks
 }
@@ -300,13 +317,13 @@ fn vertical_ticks(lo: f64, hi: f64, height: f64, line: f64) -> Ticks {
 fn horizontal_ticks<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
-    (lo, hi): (f64, f64),
+    (lo, hi, log): (f64, f64, bool),
     width: f64,
     (line, size): (f64, f64),
 ) -> Result<(Ticks, Vec<Measured>), ChartError> {
     let mut count = 10usize;
     loop {
-        let t = nice_ticks(lo, hi, count);
+        let t = axis_ticks(lo, hi, count, log);
         let e = AxisExponent::for_ticks(&t);
         let l = measured_ticks(area, pen, &t, e, size)?;
         let widest = l.iter().fold(0.0_f64, |m, l| m.max(l.w));
@@ -355,7 +372,7 @@ fn layout_pass<DB: DrawingBackend>(
     if plot.w() < pen.px_f(20.0) || plot.h() < pen.px_f(10.0) {
         return Err(ChartError::Layout);
     }
-    let y_ticks = vertical_ticks(req.y.lo, req.y.hi, plot.h(), s.line);
+    let y_ticks = vertical_ticks(req.y.lo, req.y.hi, plot.h(), s.line, req.y.log);
     let y_exp = AxisExponent::for_ticks(&y_ticks);
     let y_labels = measured_ticks(area, pen, &y_ticks, y_exp, req.size)?;
     let widest = y_labels.iter().fold(0.0_f64, |m, l| m.max(l.w));
@@ -368,7 +385,7 @@ fn layout_pass<DB: DrawingBackend>(
     let (x_ticks, x_labels) = horizontal_ticks(
         area,
         pen,
-        (req.x.lo, req.x.hi),
+        (req.x.lo, req.x.hi, req.x.log),
         plot.w(),
         (s.line, req.size),
     )?;

@@ -387,8 +387,24 @@ pub enum Mark {
     UpArrow(RGBColor),
     /// An open diamond (a computed point at another boundary than the filled dots').
     Diamond(RGBColor),
+    /// A filled five-pointed star (a design found by a search).
+    Star(RGBColor),
     /// No mark (a caption or a note).
     Nothing,
+}
+
+/// The vertices of a five-pointed star of outer radius `r` centred at `c` (device px).
+pub fn star_points(c: (f64, f64), r: f64) -> Vec<(i32, i32)> {
+    (0..10)
+        .map(|i| {
+            let radius = if i % 2 == 0 { r } else { 0.45 * r };
+            let a = std::f64::consts::PI * (i as f64 / 5.0 - 0.5);
+            (
+                (c.0 + radius * a.cos()).round() as i32,
+                (c.1 + radius * a.sin()).round() as i32,
+            )
+        })
+        .collect()
 }
 
 /// One entry of a key: its mark and its measured label.
@@ -499,6 +515,10 @@ pub fn draw_mark<DB: DrawingBackend>(
             area.draw(&PathElement::new(vec![(x0, cy), (x1, cy)], line(c, 1.5)))?;
             draw_diamond(area, pen, (0.5 * (r.x0 + r.x1), cy as f64), *c)?;
         }
+        Mark::Star(c) => area.draw(&Polygon::new(
+            star_points((0.5 * (r.x0 + r.x1), cy as f64), pen.px_f(7.0)),
+            c.filled(),
+        ))?,
         Mark::Nothing => {}
     }
     Ok(())

@@ -11,8 +11,11 @@
 //! legend listing what is drawn, and axes with the parameters' names and units.
 
 use super::axes::{Axes, AxisSpec};
-use super::layout::{draw_measured, draw_rotated, measure, Labels, Mark, Rect, RichText};
+use super::layout::{
+    draw_measured, draw_rotated, measure, star_points, Labels, Mark, Rect, RichText,
+};
 use super::legend::{legend_items, legend_strip, wording, LEGEND_TEXT_PX};
+use super::pinned::pin_colour;
 use super::ticks::{nice_ticks, tick_labels, AxisExponent};
 use super::{ChartError, ChartStyle, LabelBox, Pen, Units};
 use plotters::coord::Shift;
@@ -47,6 +50,38 @@ pub struct MapAxis {
     pub to: f64,
     /// Titles, longest first (the first that fits is used), e.g. "shaker frequency f (Hz)".
     pub titles: Vec<String>,
+    /// Whether the cells are spaced evenly in the logarithm (a log axis).
+    pub log: bool,
+}
+
+impl MapAxis {
+    /// A value's position along the axis: the value, or its log10 on a log axis.
+    fn position(&self, v: f64) -> f64 {
+        match self.log {
+            true => v.log10(),
+            false => v,
+        }
+    }
+}
+
+/// What a mark on the map is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MapMarkKind {
+    /// The speed optimiser's answer: a star.
+    Optimum,
+    /// Pinned design number `index` (0-based): a diamond in its colour.
+    Pin(usize),
+}
+
+/// A design marked on the map at (x, y).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MapMark {
+    /// What it is.
+    pub kind: MapMarkKind,
+    /// Its x parameter's value.
+    pub x: f64,
+    /// Its y parameter's value.
+    pub y: f64,
 }
 
 /// Everything the map drawing needs.
@@ -66,6 +101,8 @@ pub struct MapData {
     pub units: Units,
     /// The current design (x, y), marked when inside the map.
     pub current: Option<(f64, f64)>,
+    /// Other designs marked when inside the map: the optimiser's answer, the pins.
+    pub marks: Vec<MapMark>,
     /// Fraction of the cells computed (a note while below 1).
     pub progress: f64,
 }
@@ -127,6 +164,8 @@ pub struct MapDrawn {
     pub geometry: MapGeometry,
     /// The colour scale runs from -`scale_max` to `scale_max`.
     pub scale_max: f64,
+    /// The marks drawn inside the plot, by kind (`optimum`, `pin`).
+    pub marked: Vec<&'static str>,
 }
 
 /// The cells' colours of one scheme.
@@ -279,7 +318,7 @@ fn draw_map_painted<DB: DrawingBackend>(
         None => draw_cells(area, &pen, &colours, data, &axes, max)?,
     }
     draw_zero_contour(area, &pen, data, &axes)?;
-    draw_current(area, &pen, data, &axes)?;
+    let marked = draw_current(area, &pen, data, &axes)?;
     axes.draw_labels(area, &pen, &mut labels, &outer)?;
     bar.draw(area, &pen, &colours, &axes.plot, w as f64, &mut labels)?;
     let p = axes.plot;
@@ -291,6 +330,7 @@ fn draw_map_painted<DB: DrawingBackend>(
             cells: (data.nx, data.ny),
         },
         scale_max: max,
+        marked,
     })
 }
 
@@ -302,8 +342,9 @@ fn map_axes<DB: DrawingBackend>(
     outer: Rect,
 ) -> Result<Axes, ChartError> {
     let edges = |a: &MapAxis, n: usize| {
-        let half = 0.5 * (a.to - a.from) / (n.max(2) - 1) as f64;
-        (a.from - half, a.to + half)
+        let (from, to) = (a.position(a.from), a.position(a.to));
+        let half = 0.5 * (to - from) / (n.max(2) - 1) as f64;
+        (from - half, to + half)
     };
     let titled = |a: &MapAxis| {
         let titles = a.titles.clone();
@@ -319,8 +360,8 @@ fn map_axes<DB: DrawingBackend>(
     let (x_titles, y_titles) = (titled(&data.x), titled(&data.y));
     let (x0, x1) = edges(&data.x, data.nx);
     let (y0, y1) = edges(&data.y, data.ny);
-    let x = AxisSpec::labelled(x0, x1, &x_titles);
-    let y = AxisSpec::labelled(y0, y1, &y_titles);
+    let x = AxisSpec::labelled(x0, x1, &x_titles).logarithmic(data.x.log);
+    let y = AxisSpec::labelled(y0, y1, &y_titles).logarithmic(data.y.log);
     Axes::layout(area, pen, outer, &x, &y, LEGEND_TEXT_PX)
 }
 
@@ -362,6 +403,18 @@ fn legend_entries(
     }
     if data.current.is_some() {
         items.push((Mark::Cross(pen.pal.text), t("current design", "current")));
+    }
+    if data.marks.iter().any(|m| m.kind == MapMarkKind::Optimum) {
+        items.push((Mark::Star(pen.pal.text), t("fastest design", "fastest")));
+    }
+    if let Some(first) = data.marks.iter().find_map(|m| match m.kind {
+        MapMarkKind::Pin(i) => Some(i),
+        MapMarkKind::Optimum => None,
+    }) {
+        items.push((
+            Mark::Diamond(pin_colour(pen, first)),
+            t("pinned designs", "pinned"),
+        ));
     }
     if data.progress < 1.0 {
         let pct = (data.progress * 100.0).floor();
@@ -418,6 +471,8 @@ fn draw_legend<DB: DrawingBackend>(
                 ))?;
             }
             Mark::Cross(_) => draw_ring(area, pen, (0.5 * (mark.x0 + mark.x1), cy))?,
+            Mark::Star(_) => draw_star(area, pen, (0.5 * (mark.x0 + mark.x1), cy))?,
+            Mark::Diamond(c) => draw_pin_mark(area, pen, (0.5 * (mark.x0 + mark.x1), cy), c)?,
             _ => {}
         }
         draw_measured(area, pen, &item.label, label)?;
@@ -662,21 +717,72 @@ fn draw_ring<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The current design's ring, when it lies inside the map.
+/// The other designs' marks and the current design's ring, those inside the map; returns
+/// the kinds of the marks drawn.
 fn draw_current<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
     data: &MapData,
     axes: &Axes,
-) -> Result<(), ChartError> {
-    let Some((x, y)) = data.current else {
-        return Ok(());
+) -> Result<Vec<&'static str>, ChartError> {
+    let inside = |(x, y): (f64, f64)| {
+        let (px, py) = (axes.x.px(data.x.position(x)), axes.y.px(data.y.position(y)));
+        let p = axes.plot;
+        (px >= p.x0 && px <= p.x1 && py >= p.y0 && py <= p.y1).then_some((px, py))
     };
-    let (px, py) = (axes.x.px(x), axes.y.px(y));
-    let p = axes.plot;
-    if px >= p.x0 && px <= p.x1 && py >= p.y0 && py <= p.y1 {
-        draw_ring(area, pen, (px, py))?;
+    let mut marked = Vec::new();
+    for mark in &data.marks {
+        if let Some(at) = inside((mark.x, mark.y)) {
+            match mark.kind {
+                MapMarkKind::Optimum => draw_star(area, pen, at)?,
+                MapMarkKind::Pin(i) => draw_pin_mark(area, pen, at, pin_colour(pen, i))?,
+            }
+            marked.push(match mark.kind {
+                MapMarkKind::Optimum => "optimum",
+                MapMarkKind::Pin(_) => "pin",
+            });
+        }
     }
+    if let Some(at) = data.current.and_then(inside) {
+        draw_ring(area, pen, at)?;
+    }
+    Ok(marked)
+}
+
+/// The optimiser's answer: a star in the text colour on a halo, centred at `c`.
+fn draw_star<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    c: (f64, f64),
+) -> Result<(), ChartError> {
+    let r = pen.px_f(9.0);
+    let mut outline = star_points(c, r);
+    outline.push(outline[0]);
+    let halo = pen.pal.background.stroke_width(pen.stroke(4.0).max(2));
+    area.draw(&PathElement::new(outline, halo))?;
+    area.draw(&Polygon::new(star_points(c, r), pen.pal.text.filled()))?;
+    Ok(())
+}
+
+/// A pinned design: a diamond in its colour on a halo, centred at `c`.
+fn draw_pin_mark<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    c: (f64, f64),
+    colour: RGBColor,
+) -> Result<(), ChartError> {
+    let r = pen.px_f(6.0);
+    let diamond = |r: f64| {
+        [(0.0, -r), (r, 0.0), (0.0, r), (-r, 0.0)]
+            .iter()
+            .map(|(dx, dy)| ((c.0 + dx).round() as i32, (c.1 + dy).round() as i32))
+            .collect::<Vec<_>>()
+    };
+    area.draw(&Polygon::new(
+        diamond(r + pen.px_f(2.0)),
+        pen.pal.background.filled(),
+    ))?;
+    area.draw(&Polygon::new(diamond(r), colour.filled()))?;
     Ok(())
 }
 
@@ -798,17 +904,20 @@ mod tests {
                 from: 0.0,
                 to: 1.0,
                 titles: vec!["x".into()],
+                log: false,
             },
             y: MapAxis {
                 from: 0.0,
                 to: 1.0,
                 titles: vec!["y".into()],
+                log: false,
             },
             nx,
             ny,
             cells: values,
             units: Units::MmPerS,
             current: None,
+            marks: Vec::new(),
             progress: 1.0,
         }
     }

@@ -10,8 +10,12 @@ pub use crate::format::MINUS;
 pub struct Ticks {
     /// Tick values in ascending order, all within the axis range.
     pub values: Vec<f64>,
-    /// Distance between neighbouring ticks (1, 2 or 5 times a power of ten).
+    /// Distance between neighbouring ticks (1, 2 or 5 times a power of ten; on a log
+    /// axis, the smallest distance in decades).
     pub step: f64,
+    /// Whether the axis is logarithmic: the values are then log10 of the quantity, and
+    /// the labels show the quantity ([`log_ticks`]).
+    pub log: bool,
 }
 
 /// The smallest step of 1, 2 or 5 times a power of ten that cuts `span` into at most
@@ -53,7 +57,69 @@ pub fn nice_ticks(lo: f64, hi: f64, max_count: usize) -> Ticks {
             }
         })
         .collect();
-    Ticks { values, step }
+    Ticks {
+        values,
+        step,
+        log: false,
+    }
+}
+
+/// Ticks on a log axis from `10^lo` to `10^hi` (`lo`, `hi` in decades), at most about
+/// `max_count`: at 1, 2 and 5 times the powers of ten, else at 1 and 3 times them, else at
+/// the powers of ten alone (every other, every fifth, ... on long axes); the values are the
+/// ticks' log10. An axis shorter than two such ticks gets the linear axis's nice ticks of
+/// the quantity, placed at their log10.
+pub fn log_ticks(lo: f64, hi: f64, max_count: usize) -> Ticks {
+    let (lo, hi) = if hi > lo {
+        (lo, hi)
+    } else {
+        (lo - 1.0, lo + 1.0)
+    };
+    let in_range = |v: f64| v >= lo - 1e-9 && v <= hi + 1e-9;
+    let decades = (lo.floor() as i32)..=(hi.ceil() as i32);
+    let with = |mantissas: &[f64], every: i32| -> Vec<f64> {
+        decades
+            .clone()
+            .filter(|d| d.rem_euclid(every) == 0)
+            .flat_map(|d| mantissas.iter().map(move |m| (m * 10f64.powi(d)).log10()))
+            .filter(|&v| in_range(v))
+            .collect()
+    };
+    let max_count = max_count.max(2);
+    for mantissas in [&[1.0, 2.0, 5.0][..], &[1.0, 3.0][..]] {
+        let values = with(mantissas, 1);
+        if values.len() >= 2 && values.len() <= max_count {
+            return Ticks {
+                values,
+                step: 2f64.log10().min(3f64.log10()),
+                log: true,
+            };
+        }
+        if values.len() < 2 {
+            break;
+        }
+    }
+    for every in [1, 2, 5, 10, 20, 50] {
+        let values = with(&[1.0], every);
+        if values.len() >= 2 && values.len() <= max_count {
+            return Ticks {
+                values,
+                step: every as f64,
+                log: true,
+            };
+        }
+    }
+    let linear = nice_ticks(10f64.powf(lo), 10f64.powf(hi), max_count.min(4));
+    Ticks {
+        values: linear
+            .values
+            .iter()
+            .filter(|v| **v > 0.0)
+            .map(|v| v.log10())
+            .collect(),
+        step: 0.0,
+        log: true,
+    }
 }
 
 /// Decimal places that a step of `step` needs (0 for steps of 1 and more).
@@ -76,6 +142,9 @@ impl AxisExponent {
     /// The exponent (a multiple of 3) for ticks of `ticks`: none while the largest tick is
     /// between 0.01 and 9999 in size.
     pub fn for_ticks(ticks: &Ticks) -> Self {
+        if ticks.log {
+            return AxisExponent(0);
+        }
         let biggest = ticks.values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         if !(biggest > 0.0) || (0.01..10_000.0).contains(&biggest) {
             return AxisExponent(0);
@@ -121,6 +190,21 @@ pub fn superscript(n: i32) -> String {
 /// The tick labels of `ticks` after dividing by `exponent`'s factor: the fewest digits
 /// that tell them apart.
 pub fn tick_labels(ticks: &Ticks, exponent: AxisExponent) -> Vec<String> {
+    if ticks.log {
+        // Each label with the places its own value needs (0.5, 2, 50, 0.03).
+        return ticks
+            .values
+            .iter()
+            .map(|v| {
+                let q = 10f64.powf(*v);
+                let digits = crate::format::significant(q, 3);
+                let decimals = digits
+                    .split_once('.')
+                    .map_or(0, |(_, d)| d.trim_end_matches('0').len());
+                chart_number(q, decimals)
+            })
+            .collect();
+    }
     let factor = exponent.factor();
     let decimals = step_decimals(ticks.step / factor);
     ticks
@@ -133,6 +217,21 @@ pub fn tick_labels(ticks: &Ticks, exponent: AxisExponent) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn log_ticks_fall_on_one_two_five_and_label_the_quantity() {
+        let t = log_ticks(0.5f64.log10(), 50f64.log10(), 10);
+        let labels = tick_labels(&t, AxisExponent::for_ticks(&t));
+        assert_eq!(labels, ["0.5", "1", "2", "5", "10", "20", "50"]);
+        let t = log_ticks(0.5f64.log10(), 50f64.log10(), 4);
+        assert_eq!(tick_labels(&t, AxisExponent(0)), ["1", "3", "10", "30"]);
+        let t = log_ticks(0.5f64.log10(), 50f64.log10(), 3);
+        assert_eq!(tick_labels(&t, AxisExponent(0)), ["1", "10"]);
+        // Less than a decade: the quantity's own nice ticks, placed at their log10.
+        let t = log_ticks(2f64.log10(), 4f64.log10(), 5);
+        let labels = tick_labels(&t, AxisExponent(0));
+        assert!(labels.len() >= 2, "{labels:?}");
+    }
 
     fn labels(lo: f64, hi: f64, n: usize) -> Vec<String> {
         let t = nice_ticks(lo, hi, n);

@@ -334,12 +334,14 @@ fn panel_axes<DB: DrawingBackend>(
             hi: period_ms,
             titles: &x_titles,
             labelled: bottom,
+            log: false,
         },
         &AxisSpec {
             lo,
             hi,
             titles: &no_title,
             labelled: true,
+            log: false,
         },
         13.0,
     )?;

@@ -262,12 +262,14 @@ fn plot_axes<DB: DrawingBackend>(
             hi: duration,
             titles: &x_titles,
             labelled: true,
+            log: false,
         },
         &AxisSpec {
             lo,
             hi,
             titles: &y_titles,
             labelled: true,
+            log: false,
         },
         13.0,
     )

@@ -109,17 +109,12 @@ impl MapSpec {
         MapSpec::new(axis("--x", x)?, axis("--y", y)?, base)
     }
 
-    /// The page's map of `x` across and `y` up over `settings`, `points` by `points`, over
-    /// each parameter's [`page_range`].
-    pub fn page(
-        settings: &Settings,
-        x: VariedParameter,
-        y: VariedParameter,
-        points: usize,
-    ) -> Result<Self, MapError> {
+    /// The page's map of axis `x` across and `y` up over `settings`, `points` by
+    /// `points`: each a URL key (over its [`page_range`]) or `KEY:FROM:TO` ([`page_axis`]).
+    pub fn page(settings: &Settings, x: &str, y: &str, points: usize) -> Result<Self, MapError> {
         MapSpec::new(
-            page_range(x, settings, points),
-            page_range(y, settings, points),
+            page_axis(x, settings, points)?,
+            page_axis(y, settings, points)?,
             settings.clone(),
         )
     }
@@ -172,9 +167,27 @@ impl MapSpec {
         let mut neutral = self.settings_of(self.x.from, self.y.from);
         neutral.units = Units::MmPerS;
         let range = |r: &ParameterRange| {
-            format!("{}:{}:{}:{}", r.parameter.url_key(), r.from, r.to, r.points)
+            let scale = if r.log { ":log" } else { "" };
+            format!(
+                "{}:{}:{}:{}{scale}",
+                r.parameter.url_key(),
+                r.from,
+                r.to,
+                r.points
+            )
         };
         (neutral, format!("{}|{}", range(&self.x), range(&self.y)))
+    }
+
+    /// Whether `settings` is a design on this map: the same settings but for the two mapped
+    /// values (and the units), so that the map's cells are its neighbours (a pinned design
+    /// or an optimum with another mass is not on a map of k and alpha).
+    pub fn holds(&self, settings: &Settings) -> bool {
+        let other = MapSpec {
+            base: settings.clone(),
+            ..self.clone()
+        };
+        other.identity().0 == self.identity().0
     }
 
     /// The rows of `pass`, each with the cells of that pass in increasing x.
@@ -251,9 +264,8 @@ impl MapSpec {
 }
 
 /// The range the page maps a parameter over, `points` points: the registry's map range,
-/// that is the chart's frequency range for f; for the others a range around the paper's prototype that shows the inversion
-/// and the limits of the model (collapse at small k and large M or L, contact loss at
-/// large eta).
+/// which is the slider's range (the chart's frequency range for f), spaced evenly in the
+/// logarithm for k, M and mu ([`VariedParameter::logarithmic`]).
 pub fn page_range(
     parameter: VariedParameter,
     settings: &Settings,
@@ -266,12 +278,48 @@ pub fn page_range(
         None => setting.page_range(),
     };
     let points = points.clamp(2, super::vary::POINTS_RANGE.1);
-    ParameterRange::new(parameter, from, to, points).unwrap_or(ParameterRange {
-        parameter,
-        from: parameter.key().range().min.max(1.0),
-        to: parameter.key().range().min.max(1.0) * 10.0,
-        points,
-    })
+    let fallback = || {
+        let from = parameter.key().range().min.max(1.0);
+        ParameterRange {
+            parameter,
+            from,
+            to: from * 10.0,
+            points,
+            log: false,
+        }
+    };
+    ParameterRange::new(parameter, from, to, points)
+        .and_then(|r| r.spaced(parameter.logarithmic()))
+        .unwrap_or_else(|_| fallback())
+}
+
+/// The page's axis of text `axis`: a URL key (`k`: the parameter over its [`page_range`])
+/// or `KEY:FROM:TO` (that range, on a log scale for k, M and mu), `points` points.
+pub fn page_axis(
+    axis: &str,
+    settings: &Settings,
+    points: usize,
+) -> Result<ParameterRange, MapError> {
+    let unknown = || MapError::UnknownParameter {
+        given: axis.to_string(),
+    };
+    let parts: Vec<&str> = axis.split(':').collect();
+    let parameter = VariedParameter::from_url_key(parts[0]).ok_or_else(unknown)?;
+    if parts.len() == 1 {
+        return Ok(page_range(parameter, settings, points));
+    }
+    let [_, from, to] = parts[..] else {
+        return Err(unknown());
+    };
+    let number = |t: &str| t.trim().parse::<f64>().map_err(|_| unknown());
+    let (from, to) = (number(from)?, number(to)?);
+    let points = points.clamp(2, super::vary::POINTS_RANGE.1);
+    ParameterRange::new(parameter, from.min(to), from.max(to), points)
+        .and_then(|r| r.spaced(parameter.logarithmic()))
+        .map_err(|error| MapError::Axis {
+            flag: "mapx/mapy",
+            error,
+        })
 }
 
 /// The map of the CLI: the bot flags (ranges checked, collapse not: that is per cell),
@@ -680,6 +728,7 @@ impl MapGrid {
             from: r.from,
             to: r.to,
             titles: axis_titles(r.parameter),
+            log: r.log,
         };
         MapData {
             x: axis(&self.spec.x),
@@ -689,6 +738,7 @@ impl MapGrid {
             cells,
             units,
             current,
+            marks: Vec::new(),
             progress: self.progress(),
         }
     }
@@ -820,7 +870,7 @@ pub fn solve_map(spec: &MapSpec, threads: usize, progress: &(dyn Fn(usize) + Syn
 pub enum MapError {
     /// Both axes vary the same parameter.
     SameParameter(VariedParameter),
-    /// An axis's spec is unusable (`flag` is `--x` or `--y`).
+    /// An axis's spec is unusable (`flag` is `--x` or `--y`, or the page's `mapx/mapy`).
     Axis {
         /// The flag whose spec it is.
         flag: &'static str,

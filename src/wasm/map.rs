@@ -5,12 +5,12 @@
 
 use super::{canvas_area, install_panic_hook, js_error, to_json, wire};
 use crate::draw::layout::Rect;
-use crate::draw::map::{draw_map_with_image, MapGeometry};
+use crate::draw::map::{draw_map_with_image, MapGeometry, MapMark, MapMarkKind};
 use crate::draw::{ChartError, ChartStyle};
 use crate::explorer::map_key;
 use crate::explorer::query::parse_query;
-use crate::explorer::{Settings, VariedParameter};
-use crate::jobs::map::{MapError, MapGrid, MapPass, MapShareSolver, MapSpec};
+use crate::explorer::Settings;
+use crate::jobs::map::{MapGrid, MapPass, MapShareSolver, MapSpec};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::Clamped;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
@@ -24,19 +24,11 @@ fn settings_of(query: &str) -> Result<Settings, JsValue> {
     }
 }
 
-/// The parameter of URL key `key` (`f`, `k`, `alpha`, `L`, `M`, `mu`, `eta`).
-fn parameter(key: &str) -> Result<VariedParameter, JsValue> {
-    VariedParameter::from_url_key(key).ok_or_else(|| {
-        js_error(MapError::UnknownParameter {
-            given: key.to_string(),
-        })
-    })
-}
-
-/// The page's map of `mapx` across and `mapy` up over the settings of `query`.
+/// The page's map of `mapx` across and `mapy` up over the settings of `query`: each a URL
+/// key (`k`: over the slider's range) or `KEY:FROM:TO`.
 fn page_spec(query: &str, mapx: &str, mapy: &str, points: usize) -> Result<MapSpec, JsValue> {
     let settings = settings_of(query)?;
-    MapSpec::page(&settings, parameter(mapx)?, parameter(mapy)?, points).map_err(js_error)
+    MapSpec::page(&settings, mapx, mapy, points).map_err(js_error)
 }
 
 /// The key of the page's map of `mapx` x `mapy` (`points` a side) over the settings of
@@ -44,6 +36,43 @@ fn page_spec(query: &str, mapx: &str, mapy: &str, points: usize) -> Result<MapSp
 #[wasm_bindgen(js_name = mapKey)]
 pub fn map_key(query: &str, mapx: &str, mapy: &str, points: usize) -> Result<String, JsValue> {
     Ok(map_key::map_key(&page_spec(query, mapx, mapy, points)?))
+}
+
+/// A design to mark on the map, as the page names it.
+#[derive(serde::Deserialize)]
+struct MarkInput {
+    /// `optimum` or `pin`.
+    kind: String,
+    /// The pin's index (its colour), for a pin.
+    #[serde(default)]
+    index: usize,
+    /// The design's settings.
+    query: String,
+}
+
+/// The marks of `json` ([`MapView::draw`]) at their settings' values of the map's two
+/// parameters.
+/// Only the designs that are on the map ([`MapSpec::holds`]) are kept.
+fn map_marks(json: &str, spec: &MapSpec) -> Result<Vec<MapMark>, JsValue> {
+    let inputs: Vec<MarkInput> =
+        serde_json::from_str(json).map_err(|e| js_error(format!("bad map marks: {e}")))?;
+    let mut marks = Vec::new();
+    for m in &inputs {
+        let kind = match m.kind.as_str() {
+            "optimum" => MapMarkKind::Optimum,
+            "pin" => MapMarkKind::Pin(m.index),
+            other => return Err(js_error(format!("'{other}' is not a map mark"))),
+        };
+        let settings = settings_of(&m.query)?;
+        if spec.holds(&settings) {
+            let (x, y) = (
+                settings.get(spec.x.parameter.key()),
+                settings.get(spec.y.parameter.key()),
+            );
+            marks.push(MapMark { kind, x, y });
+        }
+    }
+    Ok(marks)
 }
 
 /// The 2D context of `canvas`.
@@ -173,14 +202,18 @@ impl MapView {
     }
 
     /// Draw the map onto `canvas` (device pixels; `scale` the device-pixel ratio), the
-    /// design of `query` marked and the values in its units. Returns JSON {labels,
-    /// geometry, scale_max}.
+    /// design of `query` marked and the values in its units, and the designs of `marks`
+    /// (JSON `[{kind: "optimum" | "pin", index, query}]`: the optimiser's answer, pin
+    /// `index`, each at its settings' values of the two parameters, drawn when its other
+    /// settings are the map's). Returns JSON {labels, geometry, scale_max, marked (the
+    /// kinds of the marks drawn inside the plot)}.
     pub fn draw(
         &mut self,
         canvas: HtmlCanvasElement,
         scale: f64,
         dark: bool,
         query: &str,
+        marks: &str,
     ) -> Result<String, JsValue> {
         let settings = settings_of(query)?;
         let spec = &self.grid.spec;
@@ -188,7 +221,8 @@ impl MapView {
             settings.get(spec.x.parameter.key()),
             settings.get(spec.y.parameter.key()),
         );
-        let data = self.grid.draw_data(settings.units, Some(current));
+        let mut data = self.grid.draw_data(settings.units, Some(current));
+        data.marks = map_marks(marks, spec)?;
         let context = context_2d(&canvas)?;
         let area = canvas_area(canvas, "map")?;
         let style = ChartStyle {

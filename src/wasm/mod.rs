@@ -35,6 +35,7 @@ mod explorer;
 mod hopping;
 mod map;
 mod measured_canvas;
+mod optimize;
 mod pins;
 mod retry;
 mod sweep;

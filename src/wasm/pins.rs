@@ -41,6 +41,8 @@ struct PinItem {
     done: usize,
     /// Frequencies in all.
     total: usize,
+    /// Its settings as a query (the design map marks it there).
+    query: String,
 }
 
 /// The list `#pins` shows.
@@ -101,6 +103,7 @@ impl Explorer {
                     complete: p.curve.is_complete(),
                     done,
                     total,
+                    query: to_query(&p.settings),
                 }
             })
             .collect();

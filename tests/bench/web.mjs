@@ -19,7 +19,7 @@
 //    FIRST_CHART_LOADS more fresh pages: every run and their median); the gzipped size of
 //    every file the page loads; the load average of the machine before and after (a busy machine makes
 //    every figure slower: read them together).
-// 5. Design map: the 64x64 prototype map (f 1-60 Hz x alpha 10-60 deg at eta 0.1) in the
+// 5. Design map: the 64x64 prototype map (f 1-60 Hz x alpha 5-75 deg at eta 0.1) in the
 //    page, from scrolling #map into view (the page otherwise idle) to data-state="ready",
 //    with the long tasks meanwhile (MAP_LOADS fresh pages, median); and the native CLI's
 //    `bristlebot map` for the same map on all cores and on one (taskset -c 0), wall time of
@@ -37,7 +37,7 @@ const DRAG_INPUTS = 60;
 const MAP_LOADS = 3;
 const FIRST_CHART_LOADS = 4;
 const MAP_NATIVE_RUNS = 5;
-const MAP_ARGS = ["map", "--x", "freq-hz:1:60:64", "--y", "alpha-deg:10:60:64", "--eta", "0.1"];
+const MAP_ARGS = ["map", "--x", "freq-hz:1:60:64", "--y", "alpha-deg:5:75:64", "--eta", "0.1"];
 
 const dir = resolve(process.argv[2] ?? www);
 const median = (v) => [...v].sort((a, b) => a - b)[Math.floor(v.length / 2)];

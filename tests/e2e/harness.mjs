@@ -152,6 +152,12 @@ export function useBrowser({ axe = false, motion = false } = {}) {
   };
 }
 
+/** Run the native CLI's command `args[0]` with the rest of `args`, and parse its JSON. */
+export function nativeCli(args) {
+  const exe = join(root, "target", "release", "bristlebot");
+  return JSON.parse(execFileSync(exe, args, { encoding: "utf8" }));
+}
+
 /** Run the native CLI and parse its JSON. */
 export function nativePoint(args) {
   const exe = join(root, "target", "release", "bristlebot");

@@ -90,7 +90,7 @@ test("the map is ready on every core, 8x8 first, and equals the CLI's map and it
   assert.equal(stats.poolSize, cores, "one map worker per logical core");
   assert.equal(stats.generations, 1);
   const csv = await mapCsv(page);
-  const cli = nativeMap(["--x", "freq-hz:1:60:64", "--y", "alpha-deg:10:60:64", "--eta", "0.1"]);
+  const cli = nativeMap(["--x", "freq-hz:1:60:64", "--y", "alpha-deg:5:75:64", "--eta", "0.1"]);
   assert.equal(csv.header, "freq_hz,alpha_deg,mean_w,mean_velocity_mm_s,n_min,status");
   assert.equal(csv.header, cli.header);
   assert.equal(csv.count, 4096);
@@ -126,8 +126,8 @@ test("a change of parameter mid-map cancels it: the final map is the new one's",
   const stats = await page.evaluate(() => window.bristlebotMap.stats());
   assert.equal(stats.generation, 2);
   const csv = await mapCsv(page);
-  const cli = nativeMap(["--x", "freq-hz:1:60:64", "--y", "alpha-deg:10:60:64", "--eta", "0.1", "--mass-g", "14"]);
-  const old = nativeMap(["--x", "freq-hz:1:60:64", "--y", "alpha-deg:10:60:64", "--eta", "0.1"]);
+  const cli = nativeMap(["--x", "freq-hz:1:60:64", "--y", "alpha-deg:5:75:64", "--eta", "0.1", "--mass-g", "14"]);
+  const old = nativeMap(["--x", "freq-hz:1:60:64", "--y", "alpha-deg:5:75:64", "--eta", "0.1"]);
   sameCells(csv, cli, someKeys(cli));
   // The new map is not the old one: at the first cells computed, the two bots differ.
   const key = someKeys(cli)[3];
@@ -216,4 +216,48 @@ test("screenshots of the map at 1280x800 and 390x844, light and dark", async () 
       await finish(ctx);
     }
   }
+});
+
+test("the map takes a range and a resolution of the user's, keeps them in the link, and spaces k by decades", async () => {
+  const ctx = await env.open("?eta=0.1&mapx=k&mapy=alpha&mapn=16", { viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+  const { page } = ctx;
+  await page.waitForFunction(() => document.getElementById("map-x-from").value !== "", null, { timeout: 60000 });
+  // By default each axis spans its slider: k from 0.5 to 50 mN·m, alpha from 5 to 75 deg.
+  assert.deepEqual(
+    await Promise.all(["#map-x-from", "#map-x-to", "#map-y-from", "#map-y-to"].map((s) => page.inputValue(s))),
+    ["0.5", "50", "5", "75"],
+  );
+  await mapReady(page);
+  await page.fill("#map-x-from", "2");
+  await page.press("#map-x-from", "Enter");
+  await page.fill("#map-x-to", "20");
+  await page.press("#map-x-to", "Enter");
+  await page.selectOption("#map-points", "32");
+  await page.waitForFunction(() => /mapx=k(%3A|:)2(%3A|:)20/.test(location.search) && /mapn=32/.test(location.search), null, { timeout: 20000 });
+  await page.waitForFunction(() => document.getElementById("map").dataset.state === "computing", null, { timeout: 20000 });
+  await mapReady(page);
+  // The cells are the CLI's over the same range, k spaced by the logarithm (2 to 20 in 31
+  // equal ratios), alpha evenly.
+  const csv = await mapCsv(page);
+  const cli = nativeMap(["--x", "stiffness-mnm:2:20:32:log", "--y", "alpha-deg:5:75:32", "--eta", "0.1", "--freq-hz", "21"]);
+  assert.equal(csv.count, 32 * 32);
+  assert.equal(csv.header, cli.header);
+  const ks = [...new Set([...cli.rows.values()].map((f) => Number(f[0])))];
+  assert.equal(ks.length, 32);
+  assert.ok(Math.abs(ks[1] / ks[0] - 10 ** (1 / 31)) < 1e-12, `k steps by a constant ratio: ${ks.slice(0, 3)}`);
+  // The page's k (wasm's powf) and the CLI's agree to the last bits, not to every printed
+  // digit: the cells are compared in grid order.
+  const [pageRows, cliRows] = [[...csv.rows.values()], [...cli.rows.values()]];
+  for (const i of [0, 33, 200, 517, 700, 1023]) {
+    const [a, b] = [pageRows[i], cliRows[i]];
+    assert.ok(Math.abs(Number(a[0]) / Number(b[0]) - 1) < 1e-12 && a[1] === b[1], `cell ${i}: ${a[0]},${a[1]} vs ${b[0]},${b[1]}`);
+    assert.equal(a[5], b[5], `status of cell ${i}`);
+    if (b[2] !== "") assert.ok(Math.abs(Number(a[2]) - Number(b[2])) <= SAME_MEAN_W * Math.abs(Number(b[2])), `<w> of cell ${i}: ${a[2]} vs ${b[2]}`);
+  }
+  // A reload keeps the range and the resolution.
+  await page.reload();
+  await page.waitForFunction(() => document.getElementById("map-x-from").value === "2", null, { timeout: 60000 });
+  assert.equal(await page.inputValue("#map-x-to"), "20");
+  assert.equal(await page.inputValue("#map-points"), "32");
+  await finish(ctx);
 });

@@ -112,7 +112,7 @@ export function scheduleUrl() {
   url.timer = setTimeout(() => {
     if (state.explorer === null) return; // restarting: the restart schedules it again
     const current = new URLSearchParams(location.search);
-    const extra = ["embed", "controls", "debug", "theme", "show", "present", "pin", "mapx", "mapy"].filter((k) => current.has(k)).map((k) => `&${k}=${encodeURIComponent(current.get(k))}`).join("");
+    const extra = ["embed", "controls", "debug", "theme", "show", "present", "pin", "mapx", "mapy", "mapn"].filter((k) => current.has(k)).map((k) => `&${k}=${encodeURIComponent(current.get(k))}`).join("");
     history.replaceState(null, "", `${location.pathname}?${state.explorer.query()}${viewQuery()}${extra}`);
   }, 250);
 }

@@ -64,6 +64,7 @@ export const KINDS = Object.freeze({
   [JOB.MAP]: { script: "map-worker.js", order: 2, start: "secondary", pausedWhileMainCurve: true, freshWorker: false, panel: "map.js (#map)" },
   [JOB.PINS]: { script: "design-worker.js", order: 2, start: "secondary", pausedWhileMainCurve: false, freshWorker: true, panel: "pins.js (#pins)" },
   [JOB.TARGET]: { script: "design-worker.js", order: 4, start: "on-demand", pausedWhileMainCurve: false, freshWorker: true, panel: "design.js (#design-result)" },
+  [JOB.OPTIMIZE]: { script: "design-worker.js", order: 4, start: "on-demand", pausedWhileMainCurve: false, freshWorker: true, panel: "optimizer.js (#optimizer-result)" },
 });
 
 /** The sweep job's passes, in the order each sweep worker runs them over its share. */

@@ -15,6 +15,7 @@ import { bindFullCurve, updateFullCurve } from "./full-curve.js";
 import { trackingFrame } from "./tracking.js";
 import { bindTravel, tickTravel, viewQuery } from "./travel.js";
 import { updateDesign } from "./design.js";
+import { updateOptimizer } from "./optimizer.js";
 
 /** Longest wall-clock step of the slow-motion animation per frame (s): a stalled tab does not jump. */
 const SLOW_STEP_MAX_S = 0.1;
@@ -105,6 +106,7 @@ function frame(now) {
     try {
       traced("frame:full-curve", updateFullCurve);
       traced("frame:design", updateDesign);
+      traced("frame:optimizer", updateOptimizer);
       updateContactLimits(frameStart);
       const chartDrawn = state.dirty.chart;
       if (state.dirty.chart) traced("frame:chart", drawChart);

@@ -27,8 +27,10 @@ import { Pool, mayStart } from "./jobs.js";
 import { download } from "./share.js";
 import { sizeCanvas } from "./charts.js";
 
-/** Cells along each axis of the page's map. */
+/** Cells along each axis of the page's map unless the URL (`mapn`) or #map-points says otherwise. */
 const POINTS = 64;
+/** The resolutions #map-points offers. */
+const POINT_CHOICES = [16, 32, 64, 128];
 /** The map when the URL names none. */
 const DEFAULT_AXES = { x: "f", y: "alpha" };
 /** Fewest milliseconds between two redraws while the map computes. */
@@ -65,11 +67,20 @@ const map = {
   /** Whether the URL should carry mapx and mapy (it named them, or the user chose). */
   inUrl: search.has("mapx") || search.has("mapy"),
   seenVersion: -1,
+  /** The axes of the current map: a URL key, or `KEY:FROM:TO` for a range of one's own. */
   axes: { x: "", y: "" },
+  /** The axes and cells a side the controls ask for (committed on their change events). */
+  chosen: { x: "", y: "", points: POINTS },
+  /** Cells a side of the current map. */
+  points: POINTS,
+  /** Whether the axes were read from the URL (once the registry is there). */
+  axesRead: false,
   lastDraw: 0,
   dirty: false,
   /** What the last drawing was of (size, scheme, query), to redraw on a change. */
   drawnFor: "",
+  /** The marks of the last drawing (JSON: the optimiser's answer, the pins). */
+  marks: "[]",
   stats: { generations: 0, staleDropped: 0, lastDrawMs: 0, longSteps: 0 },
 };
 
@@ -94,19 +105,60 @@ export function mapPoolSize() {
   return Math.max(1, navigator.hardwareConcurrency || 1);
 }
 
-/** The two selects' values (URL keys), from the URL at start. */
+/** The range an axis spans by default: its slider's (the registry's map range), the chart's for f. */
+function defaultRange(key) {
+  const s = state.registry.find((r) => r.url_key === key);
+  if (s?.map_range?.between) return s.map_range.between;
+  const q = new URLSearchParams(state.explorer?.query() ?? "");
+  return [Number(q.get("fmin") ?? 1), Number(q.get("fmax") ?? 60)];
+}
+
+/** Fill the range fields of axis `which` ("x" or "y") from `[from, to]`. */
+function showRange(which, [from, to]) {
+  $input(`map-${which}-from`).value = String(from);
+  $input(`map-${which}-to`).value = String(to);
+}
+
+/** The axis text the controls of `which` ask for: the key, with its range when not the default. */
+function axisText(which) {
+  const key = $(`map-${which}`, HTMLSelectElement).value;
+  const from = Number($input(`map-${which}-from`).value);
+  const to = Number($input(`map-${which}-to`).value);
+  const [a, b] = defaultRange(key);
+  const own = Number.isFinite(from) && Number.isFinite(to) && $input(`map-${which}-from`).value !== "" && (from !== a || to !== b);
+  return own ? `${key}:${from}:${to}` : key;
+}
+
+/** Commit the controls' choice (a new map follows in the next step if it differs). */
+function commit() {
+  map.chosen = { x: axisText("x"), y: axisText("y"), points: Number($("map-points", HTMLSelectElement).value) || POINTS };
+  map.inUrl = true;
+  map.wanted = true;
+}
+
+/** The two selects' values (URL keys), their ranges and the cells a side, from the URL at start. */
 function readAxes() {
   // #map-y offers the same parameters as #map-x (the markup lists them once).
   const mapX = $("map-x", HTMLSelectElement);
   const mapY = $("map-y", HTMLSelectElement);
   mapY.replaceChildren(...[...mapX.options].map((o) => o.cloneNode(true)));
   const valid = new Set([...mapX.options].map((o) => o.value));
-  const pick = (key, fallback) => (valid.has(search.get(key)) ? search.get(key) : fallback);
+  const pick = (key, fallback) => {
+    const given = (search.get(key) ?? "").split(":");
+    const numbers = given.slice(1).map(Number);
+    const ranged = given.length === 3 && numbers.every(Number.isFinite) && numbers[0] !== numbers[1];
+    return valid.has(given[0]) ? { key: given[0], range: ranged ? numbers : null } : { key: fallback, range: null };
+  };
   let x = pick("mapx", DEFAULT_AXES.x);
   let y = pick("mapy", DEFAULT_AXES.y);
-  if (x === y) [x, y] = [DEFAULT_AXES.x, DEFAULT_AXES.y];
-  mapX.value = x;
-  mapY.value = y;
+  if (x.key === y.key) [x, y] = [{ key: DEFAULT_AXES.x, range: null }, { key: DEFAULT_AXES.y, range: null }];
+  mapX.value = x.key;
+  mapY.value = y.key;
+  showRange("x", x.range ?? defaultRange(x.key));
+  showRange("y", y.range ?? defaultRange(y.key));
+  const n = Number(search.get("mapn"));
+  $("map-points", HTMLSelectElement).value = String(POINT_CHOICES.includes(n) ? n : POINTS);
+  map.chosen = { x: axisText("x"), y: axisText("y"), points: POINT_CHOICES.includes(n) ? n : POINTS };
 }
 
 /** An answer of the current map from one of the workers. @param {import("./protocol.js").FromWorker} m */
@@ -130,8 +182,8 @@ function restart(query, key) {
   map.key = key;
   map.pending = [];
   map.view?.free();
-  map.view = new map.glue.MapView(query, map.axes.x, map.axes.y, POINTS);
-  map.job = { query, mapx: map.axes.x, mapy: map.axes.y, points: POINTS };
+  map.view = new map.glue.MapView(query, map.axes.x, map.axes.y, map.points);
+  map.job = { query, mapx: map.axes.x, mapy: map.axes.y, points: map.points };
   const canvas = $("map");
   canvas.dataset.state = "computing";
   canvas.dataset.progress = "0";
@@ -165,11 +217,12 @@ function runWhenFree(mayRun) {
 /** After a change of settings or axes: a new map if its cells changed. */
 function schedule() {
   map.seenVersion = state.settingsVersion;
-  map.axes = { x: $("map-x", HTMLSelectElement).value, y: $("map-y", HTMLSelectElement).value };
+  map.axes = { x: map.chosen.x, y: map.chosen.y };
+  map.points = map.chosen.points;
   const query = state.explorer.query();
   let key;
   try {
-    key = map.glue.mapKey(query, map.axes.x, map.axes.y, POINTS);
+    key = map.glue.mapKey(query, map.axes.x, map.axes.y, map.points);
   } catch (err) {
     $("map-status").textContent = `no map for these settings: ${err}`;
     return;
@@ -203,16 +256,34 @@ function flush() {
   map.dirty = true;
 }
 
+/** The designs marked on the map (JSON for MapView.draw): the optimiser's answer and the pins. */
+function marks() {
+  const list = [];
+  if (state.optimum !== null) list.push({ kind: "optimum", index: 0, query: state.optimum.query });
+  try {
+    const pins = JSON.parse(state.explorer.pinsJson(isDark())).pins;
+    pins.forEach((/** @type {any} */ p, /** @type {number} */ index) => list.push({ kind: "pin", index, query: p.query }));
+  } catch {
+    // no pins to mark (the solver restarts)
+  }
+  return JSON.stringify(list);
+}
+
 function draw(now) {
   const canvas = $("map", HTMLCanvasElement);
   const query = state.explorer.query();
   sizeCanvas(canvas, ASPECT, MIN_H, MAX_H);
-  const drawnFor = `${canvas.width}x${canvas.height}@${window.devicePixelRatio}:${isDark()}|${query}`;
+  const marked = marks();
+  if (marked !== map.marks) map.dirty = true;
+  map.marks = marked;
+  const drawnFor = `${canvas.width}x${canvas.height}@${window.devicePixelRatio}:${isDark()}|${query}|${marked}`;
   const complete = map.view.isComplete();
   if (!map.dirty && drawnFor === map.drawnFor) return;
   if (map.dirty && !complete && now - map.lastDraw < REDRAW_MS && drawnFor === map.drawnFor) return;
   const t0 = performance.now();
-  const drawn = JSON.parse(map.view.draw(canvas, window.devicePixelRatio || 1, isDark(), query));
+  const drawn = JSON.parse(map.view.draw(canvas, window.devicePixelRatio || 1, isDark(), query, marked));
+  canvas.dataset.marks = marked;
+  canvas.dataset.marked = JSON.stringify(drawn.marked ?? []);
   map.stats.lastDrawMs = performance.now() - t0;
   canvas.dataset.labels = JSON.stringify(drawn.labels ?? []);
   map.drawnFor = drawnFor;
@@ -224,9 +295,12 @@ function draw(now) {
 function keepUrlKeys() {
   if (!map.inUrl) return;
   const q = new URLSearchParams(location.search);
-  if (q.get("mapx") === map.axes.x && q.get("mapy") === map.axes.y) return;
+  const points = String(map.points);
+  if (q.get("mapx") === map.axes.x && q.get("mapy") === map.axes.y && (q.get("mapn") ?? String(POINTS)) === points) return;
   q.set("mapx", map.axes.x);
   q.set("mapy", map.axes.y);
+  if (map.points === POINTS) q.delete("mapn");
+  else q.set("mapn", points);
   history.replaceState(history.state, "", `${location.pathname}?${q.toString()}`);
 }
 
@@ -258,8 +332,12 @@ function step() {
         if (map.wanted || !("requestIdleCallback" in window)) loadGlue();
         else requestIdleCallback(() => loadGlue(), { timeout: 3000 });
       }
+    } else if (state.explorer !== null && !map.axesRead) {
+      // The ranges' defaults come from the registry, there once the solver runs.
+      readAxes();
+      map.axesRead = true;
     } else if (state.explorer !== null && map.wanted) {
-      const axesChanged = map.axes.x !== $("map-x", HTMLSelectElement).value || map.axes.y !== $("map-y", HTMLSelectElement).value;
+      const axesChanged = map.axes.x !== map.chosen.x || map.axes.y !== map.chosen.y || map.points !== map.chosen.points;
       if (axesChanged || map.seenVersion !== state.settingsVersion) schedule();
       else if (map.pending.length > 0) flush();
       else if (map.view !== null) draw(now);
@@ -302,7 +380,6 @@ function setSetting(key, value) {
 }
 
 function bind() {
-  readAxes();
   const canvas = $("map");
   canvas.dataset.state = "idle";
   canvas.dataset.progress = "0";
@@ -312,12 +389,22 @@ function bind() {
   for (const id of ["map-x", "map-y"]) {
     const select = $(id, HTMLSelectElement);
     select.addEventListener("change", () => {
-      const other = $(id === "map-x" ? "map-y" : "map-x", HTMLSelectElement);
-      if (other.value === select.value) other.value = [...other.options].find((o) => o.value !== select.value).value;
-      map.inUrl = true;
-      map.wanted = true;
+      const otherId = id === "map-x" ? "map-y" : "map-x";
+      const other = $(otherId, HTMLSelectElement);
+      if (other.value === select.value) {
+        other.value = [...other.options].find((o) => o.value !== select.value).value;
+        showRange(otherId === "map-x" ? "x" : "y", defaultRange(other.value));
+      }
+      showRange(id === "map-x" ? "x" : "y", defaultRange(select.value));
+      commit();
     });
   }
+  for (const id of ["map-x-from", "map-x-to", "map-y-from", "map-y-to", "map-points"]) $(id).addEventListener("change", commit);
+  $("map-reset-ranges").addEventListener("click", () => {
+    showRange("x", defaultRange($("map-x", HTMLSelectElement).value));
+    showRange("y", defaultRange($("map-y", HTMLSelectElement).value));
+    commit();
+  });
   canvas.addEventListener("pointermove", (e) => {
     const v = under(e, "hover");
     $("map-readout").textContent = v ? v.text : "";
@@ -332,7 +419,7 @@ function bind() {
   });
   $("export-map-csv").addEventListener("click", () => {
     if (map.view === null) return;
-    download(`bristlebot-map-${map.axes.x}-${map.axes.y}.csv`, new Blob([map.view.csv()], { type: "text/csv" }));
+    download(`bristlebot-map-${map.axes.x.split(":")[0]}-${map.axes.y.split(":")[0]}.csv`, new Blob([map.view.csv()], { type: "text/csv" }));
   });
   requestAnimationFrame(frame);
 }

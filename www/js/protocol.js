@@ -58,6 +58,8 @@ export const JOB = Object.freeze({
   SENSITIVITIES: "sensitivities",
   /** One parameter solved for a target first crossing. */
   TARGET: "target",
+  /** The fastest design over one to three parameters (the speed optimiser). */
+  OPTIMIZE: "optimize",
   /** The orbit family around folds (branches of the complete curve). */
   BRANCHES: "branches",
   /** A worker's share of the design map's cells. */

@@ -80,6 +80,12 @@ export const state = {
    * a module that keeps results for the settings compares it with the count it last saw.
    */
   settingsVersion: 0,
+  /**
+   * The speed optimiser's last answer (optimizer.js), marked on the design map (map.js):
+   * its settings as a query and its values by URL key; null when there is none.
+   * @type {{query: string, values: Record<string, number>} | null}
+   */
+  optimum: null,
   /** Which canvases must be redrawn on the next frame. */
   dirty: { chart: true, bot: true, timeSeries: true, contactChart: true, tracking: true },
 };
