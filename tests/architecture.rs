@@ -579,3 +579,26 @@ fn no_boundary_file_longer_than_400_lines() {
         too_long.join(", ")
     );
 }
+
+#[test]
+fn the_service_worker_caches_every_script_of_the_page() {
+    // Offline, a module the service worker did not cache fails the page's imports: every
+    // script under www/ and www/js/ must be in its app shell.
+    let www = Path::new(env!("CARGO_MANIFEST_DIR")).join("www");
+    let sw = std::fs::read_to_string(www.join("sw.js")).expect("www/sw.js");
+    let shell = &sw[sw.find("const SHELL").expect("SHELL in sw.js")..];
+    let shell = &shell[..shell.find("];").expect("the end of SHELL")];
+    let mut missing = Vec::new();
+    for (dir, prefix) in [(www.clone(), ""), (www.join("js"), "js/")] {
+        for entry in std::fs::read_dir(&dir).expect("a www directory").flatten() {
+            let name = entry.file_name().to_string_lossy().to_string();
+            if name.ends_with(".js") && name != "sw.js" {
+                let listed = format!("\"{prefix}{name}\"");
+                if !shell.contains(&listed) {
+                    missing.push(listed);
+                }
+            }
+        }
+    }
+    assert!(missing.is_empty(), "not in sw.js's SHELL: {missing:?}");
+}

@@ -1,7 +1,7 @@
 // Service worker: keeps the explorer working offline once it has been loaded. Network
 // first (so a new build is picked up), the cached copy when the network is unavailable.
 // Only same-origin GET requests are handled; nothing is ever fetched from elsewhere.
-const CACHE = "bristlebot-v11";
+const CACHE = "bristlebot-v12";
 
 /** This script's global scope, typed as what it is (tsconfig.json checks it with the page). */
 const sw = /** @type {ServiceWorkerGlobalScope} */ (/** @type {unknown} */ (self));
@@ -17,7 +17,7 @@ const PKG = WebAssembly.validate(SIMD_PROBE) ? "pkg-simd" : "pkg";
 const SHELL = [
   "./", "index.html", "style.css", "contact-worker.js", "sweep-worker.js", "design-worker.js", "map-worker.js", "branches-worker.js", "hopping-worker.js", "worker-jobs.js",
   "js/main.js", "js/state.js", "js/protocol.js", "js/jobs.js", "js/solver.js", "js/sweep-pool.js", "js/controls.js", "js/readouts.js",
-  "js/charts.js", "js/share.js", "js/embed.js", "js/full-curve.js", "js/travel.js", "js/design.js", "js/pins.js", "js/tracking.js", "js/map.js", "js/branches.js", "js/hopping-point.js",
+  "js/charts.js", "js/share.js", "js/embed.js", "js/full-curve.js", "js/travel.js", "js/design.js", "js/pins.js", "js/tracking.js", "js/map.js", "js/branches.js", "js/hopping-point.js", "js/optimizer.js",
   // One glue for both builds; the workers instantiate the module the page compiled.
   "pkg/bristlebot.js", `${PKG}/bristlebot_bg.wasm`,
 ];
