@@ -1,7 +1,7 @@
 // Service worker: keeps the explorer working offline once it has been loaded. Network
 // first (so a new build is picked up), the cached copy when the network is unavailable.
 // Only same-origin GET requests are handled; nothing is ever fetched from elsewhere.
-const CACHE = "bristlebot-v12";
+const CACHE = "bristlebot-v13";
 
 /** This script's global scope, typed as what it is (tsconfig.json checks it with the page). */
 const sw = /** @type {ServiceWorkerGlobalScope} */ (/** @type {unknown} */ (self));
@@ -15,7 +15,7 @@ const SIMD_PROBE = new Uint8Array([
 const PKG = WebAssembly.validate(SIMD_PROBE) ? "pkg-simd" : "pkg";
 
 const SHELL = [
-  "./", "index.html", "style.css", "contact-worker.js", "sweep-worker.js", "design-worker.js", "map-worker.js", "branches-worker.js", "hopping-worker.js", "worker-jobs.js",
+  "./", "index.html", "style.css", "contact-worker.js", "sweep-worker.js", "design-worker.js", "map-worker.js", "branches-worker.js", "hopping-worker.js", "worker-jobs.js", "embed-host.js",
   "js/main.js", "js/state.js", "js/protocol.js", "js/jobs.js", "js/solver.js", "js/sweep-pool.js", "js/controls.js", "js/readouts.js",
   "js/charts.js", "js/share.js", "js/embed.js", "js/full-curve.js", "js/travel.js", "js/design.js", "js/pins.js", "js/tracking.js", "js/map.js", "js/branches.js", "js/hopping-point.js", "js/optimizer.js",
   // One glue for both builds; the workers instantiate the module the page compiled.

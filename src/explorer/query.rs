@@ -34,11 +34,18 @@ impl UrlKey {
 
 /// Keys that other parts of the page read (layout options, and the bot's view read by
 /// [`parse_view_options`]); accepted without a warning by [`parse_query`].
-pub const PAGE_KEYS: [&str; 10] = [
+pub const PAGE_KEYS: [&str; 15] = [
     "embed",
     "controls",
     "debug",
     "theme",
+    // The embed's height mode and the host's origin, read by the page's embed script.
+    "fit",
+    "origin",
+    // The design map's axes and cells a side, read by the page's map script.
+    "mapx",
+    "mapy",
+    "mapn",
     "show",
     "present",
     VIEW_KEY,

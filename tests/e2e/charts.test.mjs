@@ -322,9 +322,9 @@ test("theme=light|dark forces the scheme of the page and the charts", async () =
   }
 });
 
-test("an embedding page on another origin receives the content height", async () => {
+test("an embedding page on another origin that asks the frame to grow receives the content height", async () => {
   const host = await serve(undefined, {
-    page: `<!doctype html><title>host</title><script>window.heights = []; addEventListener("message", (e) => { if (e.data && e.data.type === "bristlebot:height") window.heights.push(e.data.height); });</script><iframe src="${env.origin}/?embed=1&controls=k,alpha,f,eta" width="640" height="480" title="bristlebot explorer"></iframe>`,
+    page: `<!doctype html><title>host</title><script>window.heights = []; addEventListener("message", (e) => { if (e.data && e.data.type === "bristlebot:ready") e.source.postMessage({ type: "bristlebot:grow" }, e.origin); if (e.data && e.data.type === "bristlebot:height") window.heights.push(e.data.height); });</script><iframe src="${env.origin}/?embed=1&controls=k,alpha,f,eta" width="640" height="480" title="bristlebot explorer"></iframe>`,
   });
   const h = await openPage(env.browser, host.origin, { viewport: { width: 900, height: 700 } });
   await h.page.goto(host.origin + "/");
@@ -332,7 +332,8 @@ test("an embedding page on another origin receives the content height", async ()
   await h.page.waitForFunction(() => window.heights.length > 0, null, { timeout: 10000 });
   const heights = await h.page.evaluate(() => window.heights);
   const last = heights[heights.length - 1];
-  assert.ok(last > 200 && last <= 480, `heights ${heights}`);
+  // Grown, the content takes what the frame's width asks for (this host does not resize).
+  assert.ok(last > 200 && last < 1200, `heights ${heights}`);
   await h.context.close();
   host.close();
 });

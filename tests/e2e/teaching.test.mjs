@@ -87,7 +87,9 @@ test("copy link and copy embed code give the current state", async () => {
   assert.match(link, /\?k=3\.5&alpha=35\.2&f=9&.*eta=0\.2/);
   await page.click("#copy-embed");
   const embed = await page.inputValue("#share-output");
-  assert.match(embed, /^<iframe src="http:\/\/127\.0\.0\.1:\d+\/\?k=3\.5.*&embed=1" width="640" height="480" title="bristlebot explorer"/);
+  // The frame with the chosen sliders, then the host script that sizes it to the content.
+  assert.match(embed, /^<iframe data-bristlebot src="http:\/\/127\.0\.0\.1:\d+\/\?k=3\.5.*&embed=1&controls=k,alpha,f" width="640" height="480" title="bristlebot explorer"/);
+  assert.match(embed, /\n<script src="http:\/\/127\.0\.0\.1:\d+\/embed-host\.js" defer><\/script>$/);
   await finish(ctx);
 });
 

@@ -112,7 +112,7 @@ export function scheduleUrl() {
   url.timer = setTimeout(() => {
     if (state.explorer === null) return; // restarting: the restart schedules it again
     const current = new URLSearchParams(location.search);
-    const extra = ["embed", "controls", "debug", "theme", "show", "present", "pin", "mapx", "mapy", "mapn"].filter((k) => current.has(k)).map((k) => `&${k}=${encodeURIComponent(current.get(k))}`).join("");
+    const extra = ["embed", "controls", "debug", "theme", "show", "present", "pin", "mapx", "mapy", "mapn", "fit", "origin"].filter((k) => current.has(k)).map((k) => `&${k}=${encodeURIComponent(current.get(k))}`).join("");
     history.replaceState(null, "", `${location.pathname}?${state.explorer.query()}${viewQuery()}${extra}`);
   }, 250);
 }
@@ -274,17 +274,32 @@ export function bindLimitOffer() {
   });
 }
 
-/** `?embed=1` and `?controls=...`: the compact layout and which sliders are shown. */
+/**
+ * `?embed=1` and `?controls=...`: the compact layout and which sliders are shown. Returns
+ * the mistakes among the layout options, each named for the messages area: a control
+ * name that is not one, a list that names none (every slider is then shown), a theme that
+ * is not light or dark.
+ */
 export function applyLayoutOptions() {
+  const mistakes = [];
+  const theme = new URLSearchParams(location.search).get("theme");
+  if (theme !== null && page.theme === null) mistakes.push(`theme = '${theme}' is not 'light' or 'dark'; following the system's scheme`);
   if (page.embed) document.body.classList.add("embed");
-  const wanted = page.controls ?? (page.embed ? "k,alpha,f" : null);
-  if (wanted === null) return;
-  const keys = new Set(wanted.split(",").map((k) => k.trim()));
-  for (const el of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll(".control[data-key]"))) {
-    el.hidden = !keys.has(el.dataset.key);
+  let wanted = page.controls ?? (page.embed ? "k,alpha,f" : null);
+  if (wanted === null) return mistakes;
+  const controls = /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll(".control[data-key]"));
+  const known = new Set([...[...controls].map((el) => el.dataset.key), "fmin", "fmax"]);
+  const names = wanted.split(",").map((k) => k.trim()).filter((k) => k !== "");
+  for (const name of names.filter((k) => !known.has(k))) mistakes.push(`controls: '${name}' is not a control (use ${[...known].join(", ")})`);
+  if (!names.some((k) => known.has(k))) {
+    mistakes.push(`controls = '${wanted}' names no control; showing every slider`);
+    wanted = [...known].join(",");
   }
+  const keys = new Set(wanted.split(",").map((k) => k.trim()));
+  for (const el of controls) el.hidden = !keys.has(el.dataset.key);
   const amplitude = /** @type {HTMLElement | null} */ (document.querySelector("fieldset.amplitude"));
   if (amplitude) amplitude.hidden = !keys.has("eta") && !keys.has("A");
   const more = /** @type {HTMLElement | null} */ (document.querySelector("details.more"));
   if (more) more.hidden = !keys.has("g") && !keys.has("fmin") && !keys.has("fmax");
+  return mistakes;
 }

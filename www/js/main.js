@@ -163,11 +163,11 @@ async function main() {
     showBanner(`The solver could not start: ${err}`);
     return;
   }
-  applyLayoutOptions();
+  const layoutMistakes = applyLayoutOptions();
   placePresets();
-  initEmbed();
+  initEmbed(changed);
   if (page.debug) window.bristlebotDebug = debugHooks();
-  guarded(() => showMessages(JSON.parse(state.explorer.loadQuery(location.search))))();
+  guarded(() => showMessages([...layoutMistakes, ...JSON.parse(state.explorer.loadQuery(location.search))]))();
   bindControls();
   bindTravel(() => {
     state.lastGoodQuery = state.explorer.query() + viewQuery();

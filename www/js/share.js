@@ -61,7 +61,9 @@ export function download(name, blob) {
 export function bindShare() {
   $("copy-link").addEventListener("click", guarded(() => copyText(shareUrl(false), "The link")));
   $("copy-embed").addEventListener("click", guarded(() => {
-    const code = `<iframe src="${shareUrl(true)}" width="640" height="480" title="bristlebot explorer" loading="lazy"></iframe>`;
+    const controls = `&controls=${encodeURIComponent(page.controls ?? "k,alpha,f").replace(/%2C/gi, ",")}`;
+    const script = new URL("embed-host.js", location.href.split("?")[0]).href;
+    const code = `<iframe data-bristlebot src="${shareUrl(true)}${controls}" width="640" height="480" title="bristlebot explorer" loading="lazy"></iframe>\n<script src="${script}" defer></script>`;
     copyText(code, "The embed code");
   }));
   $("export-csv").addEventListener("click", guarded(() => {
