@@ -13,7 +13,7 @@ use bristlebot::jobs::optimize::{
 };
 use bristlebot::jobs::{settings_at, ParameterRange, Settings, VariedParameter};
 use bristlebot::model::registry::SettingKey;
-use bristlebot::report::point::{evaluate_point, BotSummary, FullStatus};
+use bristlebot::report::point::{evaluate_point, BotSummary, FullModel, FullStatus};
 use bristlebot::Drive;
 
 /// Points along each axis of the comparison map (the page's map).
@@ -96,6 +96,17 @@ fn best_map_cell(r: &OptimizeRequest) -> (f64, f64, f64) {
     best.expect("a feasible cell")
 }
 
+/// The full model at `s`, solved afresh at reference accuracy (no guess, as `point`
+/// solves it); `None` for settings without a valid bot.
+fn fresh_full(s: &Settings) -> Option<FullModel> {
+    let bot = s.validate().ok()?;
+    let drive = Drive {
+        freq_hz: s.freq_hz(),
+        amplitude: s.amplitude(),
+    };
+    evaluate_point(&bot, &drive, None).ok().map(|(r, _)| r.full)
+}
+
 /// The optimum's settings solved afresh at reference accuracy (no guess): its speed.
 fn resolved_speed(r: &OptimizeRequest, optimum: &Optimum) -> (f64, f64) {
     let s = optimum
@@ -105,16 +116,11 @@ fn resolved_speed(r: &OptimizeRequest, optimum: &Optimum) -> (f64, f64) {
         .fold(r.base.clone(), |s, (v, range)| {
             settings_at(&s, range.parameter, v.value)
         });
-    let bot = s.validate().expect("the optimum is valid");
-    let drive = Drive {
-        freq_hz: s.freq_hz(),
-        amplitude: s.amplitude(),
-    };
-    let (report, _) = evaluate_point(&bot, &drive, None).expect("a report");
-    assert_eq!(report.full.status, FullStatus::Ok);
+    let full = fresh_full(&s).expect("the optimum is valid");
+    assert_eq!(full.status, FullStatus::Ok);
     (
-        report.full.mean_velocity_mm_s.expect("a speed"),
-        report.full.n_min.expect("n_min"),
+        full.mean_velocity_mm_s.expect("a speed"),
+        full.n_min.expect("n_min"),
     )
 }
 
@@ -183,15 +189,12 @@ fn another_bot_forward_over_mass_and_length_beats_every_cell_of_a_64_by_64_map()
 
 /// n_min of the prototype at `freq_hz` and `eta` (reference solve).
 fn n_min_at(freq_hz: f64, eta: f64) -> Option<f64> {
-    let s = settings(&[(SettingKey::Frequency, freq_hz), (SettingKey::Eta, eta)]);
-    let bot = s.validate().ok()?;
-    let drive = Drive {
-        freq_hz,
-        amplitude: s.amplitude(),
-    };
-    let (report, _) = evaluate_point(&bot, &drive, None).ok()?;
-    (report.full.status == FullStatus::Ok)
-        .then_some(report.full.n_min)
+    let full = fresh_full(&settings(&[
+        (SettingKey::Frequency, freq_hz),
+        (SettingKey::Eta, eta),
+    ]))?;
+    (full.status == FullStatus::Ok)
+        .then_some(full.n_min)
         .flatten()
 }
 

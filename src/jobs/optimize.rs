@@ -774,12 +774,7 @@ fn values_at(request: &OptimizeRequest, u: &[f64]) -> Vec<f64> {
 /// The grid index `k` (0..n^d) as coordinates, in a snake order: each axis runs back on
 /// every other pass of the axes above it, so consecutive indices are grid neighbours.
 fn snake(k: usize, n: usize, d: usize) -> Vec<usize> {
-    let mut digits = vec![0; d];
-    let mut rest = k;
-    for digit in digits.iter_mut() {
-        *digit = rest % n;
-        rest /= n;
-    }
+    let digits = grid_coords(k, n, d);
     // Reverse an axis when the sum of the digits of the axes above it is odd.
     let mut out = digits.clone();
     for i in 0..d {
@@ -838,7 +833,7 @@ fn local_maxima(cells: &[Option<Candidate>], n: usize, d: usize) -> Vec<Candidat
     let mut maxima: Vec<&Candidate> = Vec::new();
     for k in 0..cells.len() {
         let Some(c) = &cells[k] else { continue };
-        let coords = snake_free_coords(k, n, d);
+        let coords = grid_coords(k, n, d);
         let beaten = (0..d).any(|axis| {
             [-1i64, 1].iter().any(|&step| {
                 let j = coords[axis] as i64 + step;
@@ -861,7 +856,7 @@ fn local_maxima(cells: &[Option<Candidate>], n: usize, d: usize) -> Vec<Candidat
 }
 
 /// The grid coordinates of linear index `k` ([`index_of`]'s inverse).
-fn snake_free_coords(k: usize, n: usize, d: usize) -> Vec<usize> {
+fn grid_coords(k: usize, n: usize, d: usize) -> Vec<usize> {
     let mut rest = k;
     (0..d)
         .map(|_| {
@@ -1162,7 +1157,7 @@ mod tests {
                 let i = index_of(&c, n);
                 assert!(!seen[i]);
                 seen[i] = true;
-                assert_eq!(snake_free_coords(i, n, d), c);
+                assert_eq!(grid_coords(i, n, d), c);
                 if let Some(l) = &last {
                     let steps: usize = l.iter().zip(&c).map(|(a, b)| a.abs_diff(*b)).sum();
                     assert_eq!(steps, 1, "{l:?} -> {c:?}");

@@ -79,8 +79,9 @@ const map = {
   dirty: false,
   /** What the last drawing was of (size, scheme, query), to redraw on a change. */
   drawnFor: "",
-  /** The marks of the last drawing (JSON: the optimiser's answer, the pins). */
+  /** The marks of the last drawing (JSON: the optimiser's answer, the pins), and what they were made for. */
   marks: "[]",
+  marksFor: "",
   stats: { generations: 0, staleDropped: 0, lastDrawMs: 0, longSteps: 0 },
 };
 
@@ -256,8 +257,15 @@ function flush() {
   map.dirty = true;
 }
 
-/** The designs marked on the map (JSON for MapView.draw): the optimiser's answer and the pins. */
+/**
+ * The designs marked on the map (JSON for MapView.draw): the optimiser's answer and the
+ * pins. Asked of the Explorer only when the answer or the pins (the link's `pin`, which
+ * pins.js writes on every change) change, not on every step.
+ */
 function marks() {
+  const key = `${state.optimum?.query ?? ""}|${new URLSearchParams(location.search).get("pin") ?? ""}`;
+  if (key === map.marksFor) return map.marks;
+  map.marksFor = key;
   const list = [];
   if (state.optimum !== null) list.push({ kind: "optimum", index: 0, query: state.optimum.query });
   try {
@@ -273,8 +281,9 @@ function draw(now) {
   const canvas = $("map", HTMLCanvasElement);
   const query = state.explorer.query();
   sizeCanvas(canvas, ASPECT, MIN_H, MAX_H);
+  const before = map.marks;
   const marked = marks();
-  if (marked !== map.marks) map.dirty = true;
+  if (marked !== before) map.dirty = true;
   map.marks = marked;
   const drawnFor = `${canvas.width}x${canvas.height}@${window.devicePixelRatio}:${isDark()}|${query}|${marked}`;
   const complete = map.view.isComplete();

@@ -218,7 +218,7 @@ export function updateOptimizer() {
   if (state.explorer === null || opt.bound) return;
   opt.bound = true;
   buildRows();
-  $input("opt-freq").value = String(Number(state.explorer.query().match(/(?:^|&)f=([^&]*)/)?.[1] ?? 50));
+  $input("opt-freq").value = new URLSearchParams(state.explorer.query()).get("f") ?? "50";
   $("opt-band").addEventListener("change", () => ($input("opt-freq-to").disabled = !$input("opt-band").checked));
   $("opt-hopping").addEventListener("change", () => ($input("opt-margin").disabled = $input("opt-hopping").checked));
   $("opt-run").addEventListener("click", guarded(run));
