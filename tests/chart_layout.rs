@@ -39,15 +39,17 @@ const QUERIES: [&str; 17] = [
     "units=w&f=3&eta=1.2&fmin=0.5&fmax=30",
 ];
 
-/// Canvas sizes (CSS px) of the chart at 1280x900, 1024x768, 390x844, the 640x480 embed and
-/// a 1920 wide presentation, with the device-pixel scale.
-const SIZES: [(u32, u32, f64); 6] = [
+/// Canvas sizes (CSS px) of the chart at 1280x900, 1024x768, 390x844, the 640x480 embed, a
+/// 1920 wide presentation and a narrow embed crowded with sliders (too low for the key
+/// under the plot), with the device-pixel scale.
+const SIZES: [(u32, u32, f64); 7] = [
     (806, 442, 1.0),
     (918, 505, 1.0),
     (370, 300, 1.0),
     (370, 300, 3.0),
     (620, 140, 1.0),
     (1448, 560, 1.0),
+    (300, 120, 1.0),
 ];
 
 fn session(query: &str) -> Session {
@@ -132,7 +134,9 @@ fn velocity_chart_text_never_overlaps_on_any_parameter_set_or_size() {
             }
         }
     }
-    assert_eq!(checked, QUERIES.len() * (SIZES.len() * 4 - 2));
+    // Every size in both themes, with and without a caption (none on canvases under 250).
+    let low = SIZES.iter().filter(|s| s.1 < 250).count();
+    assert_eq!(checked, QUERIES.len() * (SIZES.len() * 4 - 2 * low));
 }
 
 #[test]

@@ -10,7 +10,9 @@
 //! the canvas has a second lane: the same bot at f2, at the same time-lapse factor.
 
 use super::animation::{draw_bot, BotMotion, Stage, BODY_HEIGHT_MM, BODY_LENGTH_MM};
-use super::layout::{draw_key, flow_key, measure, text_key_items, Key, LabelBox, Labels, Rect};
+use super::layout::{
+    draw_key, flow_key, measure, text_key_items, Key, KeyItem, LabelBox, Labels, Rect,
+};
 use super::layout::{draw_measured, RichText};
 use super::{ChartError, ChartStyle, Pen};
 use crate::format;
@@ -277,6 +279,9 @@ pub enum TimeLapseKept {
 pub struct TravelDrawn {
     /// Every text box (CSS px).
     pub labels: Vec<LabelBox>,
+    /// Each lane's body as drawn (text "body"; CSS px, within the canvas's width): where
+    /// the bot is, for checks that it is drawn clear of the text.
+    pub bodies: Vec<LabelBox>,
     /// CSS px per mm of the lanes (what the time-lapse factor is chosen for).
     pub css_px_per_mm: f64,
 }
@@ -293,7 +298,8 @@ struct LaneLayout {
 
 /// Draw the travel view filling `area`: the status line (time-lapse factor), then for each
 /// lane its odometer line, its shaker with a ruler in mm, the fading trail and the bot at
-/// the strobe phase (wrapped around at the canvas edge). `clock` gives the time shown.
+/// the strobe phase (wrapped around at the canvas edge). `clock` gives the time shown;
+/// returns the text boxes and where each lane's body was drawn.
 pub fn draw_travel_labelled<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     lanes: &[Lane],
@@ -308,6 +314,7 @@ pub fn draw_travel_labelled<DB: DrawingBackend>(
     draw_key(area, &pen, &layout.status, &mut labels)?;
     let width = area.dim_in_pixel().0 as f64;
     let scale = pen.scale();
+    let mut bodies = Vec::with_capacity(lanes.len());
     for (index, (lane, (header, rest_y, bottom))) in lanes.iter().zip(&layout.lanes).enumerate() {
         draw_key(area, &pen, header, &mut labels)?;
         let stage = Stage::lane(width, *rest_y, *bottom, layout.px_per_mm, style);
@@ -315,17 +322,18 @@ pub fn draw_travel_labelled<DB: DrawingBackend>(
         draw_platform(area, &stage, track_mm, &mut labels)?;
         let start = 0.5 * track_mm;
         draw_trail(area, &stage, lane, &clock.trail(index), start, track_mm)?;
-        draw_lane_bot(
+        bodies.push(draw_lane_bot(
             area,
             &stage,
             lane,
             start + lane.distance_mm(clock.real_s()),
             track_mm,
-        )?;
+        )?);
     }
     area.present()?;
     Ok(TravelDrawn {
         labels: labels.boxes(),
+        bodies,
         css_px_per_mm: layout.px_per_mm / scale,
     })
 }
@@ -343,7 +351,8 @@ fn lay_out_lanes<DB: DrawingBackend>(
     let (w, h) = (w as f64, h as f64);
     let pad = pen.px_f(8.0);
     let gap = pen.px_f(4.0);
-    let status_items = text_key_items(area, pen, &status_text(overlay), pen.pal.text)?;
+    let line = (pad, w - pad);
+    let status_items = one_line_items(area, pen, &status_texts(overlay), pen.pal.text, line)?;
     let status = flow_key(status_items, pad, w - pad, pad, pen);
     let mut headers = Vec::with_capacity(lanes.len());
     for lane in lanes {
@@ -351,7 +360,8 @@ fn lay_out_lanes<DB: DrawingBackend>(
             Ok(_) => pen.pal.text,
             Err(_) => pen.pal.lost,
         };
-        headers.push(text_key_items(area, pen, &lane_text(lane, clock), colour)?);
+        let texts = [lane_text(lane, clock, false), lane_text(lane, clock, true)];
+        headers.push(one_line_items(area, pen, &texts, colour, line)?);
     }
     let probes: Vec<f64> = headers
         .iter()
@@ -390,8 +400,31 @@ fn lay_out_lanes<DB: DrawingBackend>(
     })
 }
 
-/// The status line: the time-lapse factor, what the strobe shows, whether paused.
-fn status_text(overlay: &TravelOverlay) -> String {
+/// The words of the first of `wordings` (longest first) that keeps to one line between
+/// `x0` and `x1` (device px), as key items in `colour`, else of the last: on a phone or in a
+/// small embed the status and lane lines keep to one line each, leaving the bot its room.
+fn one_line_items<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pen: &Pen,
+    wordings: &[String],
+    colour: RGBColor,
+    (x0, x1): (f64, f64),
+) -> Result<Vec<KeyItem>, ChartError> {
+    let mut items = Vec::new();
+    for text in wordings {
+        items = text_key_items(area, pen, text, colour)?;
+        let key = flow_key(items.clone(), x0, x1, 0.0, pen);
+        if key.entries.iter().all(|(_, _, label)| label.y0 <= 0.5) {
+            break;
+        }
+    }
+    Ok(items)
+}
+
+/// The status line in three wordings, longest first: the time-lapse factor and how it
+/// came about, what the strobe shows, the ruler's unit, whether paused; then in short;
+/// then the factor alone (with "paused").
+fn status_texts(overlay: &TravelOverlay) -> [String; 3] {
     let named = |v: f64| {
         if v >= 1.0 {
             format!("time-lapse ×{}", format_factor(v))
@@ -400,19 +433,32 @@ fn status_text(overlay: &TravelOverlay) -> String {
         }
     };
     let factor = named(overlay.speedup);
-    let factor = match overlay.kept {
-        TimeLapseKept::Kept => format!("{factor}, kept when settings change"),
-        TimeLapseKept::Chosen => format!("{factor} (your choice)"),
-        TimeLapseKept::ChangedFrom(was, slow) => format!(
-            "{factor} (at {} this bot would {})",
-            named(was).replace("time-lapse ", ""),
-            if slow { "hardly move" } else { "race across" }
+    let (long, short) = match overlay.kept {
+        TimeLapseKept::Kept => (
+            format!("{factor}, kept when settings change"),
+            format!("{factor}, kept"),
         ),
+        TimeLapseKept::Chosen => (format!("{factor} (your choice)"), factor.clone()),
+        TimeLapseKept::ChangedFrom(was, slow) => {
+            let was = named(was).replace("time-lapse ", "");
+            (
+                format!(
+                    "{factor} (at {was} this bot would {})",
+                    if slow { "hardly move" } else { "race across" }
+                ),
+                format!(
+                    "{factor} ({was} {})",
+                    if slow { "hardly moved" } else { "raced" }
+                ),
+            )
+        }
     };
-    format!(
-        "{factor}  ·  one image per shaker period (strobe)  ·  ruler in mm{}",
-        if overlay.playing { "" } else { "  ·  paused" }
-    )
+    let paused = if overlay.playing { "" } else { "  ·  paused" };
+    [
+        format!("{long}  ·  one image per shaker period (strobe)  ·  ruler in mm{paused}"),
+        format!("{short}  ·  one image per period{paused}"),
+        format!("{short}{paused}"),
+    ]
 }
 
 /// A time-lapse factor as text: a whole number with thin spaces between thousands, or
@@ -432,8 +478,9 @@ fn format_factor(v: f64) -> String {
     out
 }
 
-/// A lane's header: its frequency, direction and speed, and the odometer.
-fn lane_text(lane: &Lane, clock: &TravelClock) -> String {
+/// A lane's header: its frequency, direction and speed, and the odometer (`narrow`: without
+/// "of real time").
+fn lane_text(lane: &Lane, clock: &TravelClock, narrow: bool) -> String {
     let f = format::chart_number(lane.motion.freq_hz(), 2);
     match lane.speed_mm_s {
         Ok(v) => {
@@ -444,11 +491,12 @@ fn lane_text(lane: &Lane, clock: &TravelClock) -> String {
             };
             let real = clock.real_s();
             format!(
-                "{} = {f} Hz:  {arrow} {word} {} mm/s  ·  {} in {} of real time",
+                "{} = {f} Hz:  {arrow} {word} {} mm/s  ·  {} in {}{}",
                 lane.name,
                 significant(v.abs(), 3),
                 distance_text(lane.distance_mm(real)),
                 duration_text(lane.shown_time_s(real)),
+                if narrow { "" } else { " of real time" },
             )
         }
         Err(why) => format!("{} = {f} Hz:  {}", lane.name, why.explanation()),
@@ -617,14 +665,14 @@ fn draw_trail<DB: DrawingBackend>(
 
 /// The lane's bot at the strobe phase with its body centred at `x_mm` along the track
 /// (wrapped, with its copy at the other edge while it crosses), true size; grey when the
-/// lane has no valid orbit.
+/// lane has no valid orbit. Returns the body's box as drawn: of the copy most on the canvas.
 fn draw_lane_bot<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     stage: &Stage,
     lane: &Lane,
     x_mm: f64,
     track_mm: f64,
-) -> Result<(), ChartError> {
+) -> Result<LabelBox, ChartError> {
     let scene = lane.motion.scene(0.0, 1.0);
     let x = x_mm.rem_euclid(track_mm);
     let colour = if lane.speed_mm_s.is_ok() {
@@ -632,14 +680,38 @@ fn draw_lane_bot<DB: DrawingBackend>(
     } else {
         stage.pen.pal.grid
     };
+    let mut body = body_box(stage, x, scene.body_centre.y);
     for copy in [-track_mm, 0.0, track_mm] {
         let centre = x + copy;
         if centre + BODY_LENGTH_MM > 0.0 && centre - BODY_LENGTH_MM < track_mm {
             let shifted = scene.bot_shifted(centre - scene.body_centre.x);
             draw_bot(area, stage, &shifted, colour)?;
+            let seen = body_box(stage, centre, scene.body_centre.y);
+            if seen.w > body.w {
+                body = seen;
+            }
         }
     }
-    Ok(())
+    Ok(body)
+}
+
+/// The box (CSS px, cut to the canvas's width) of a body centred at `x_mm` along the track
+/// and `y_mm` above the shaker at rest.
+fn body_box(stage: &Stage, x_mm: f64, y_mm: f64) -> LabelBox {
+    let half = DVec2::new(0.5 * BODY_LENGTH_MM, 0.5 * BODY_HEIGHT_MM);
+    let centre = DVec2::new(x_mm, y_mm);
+    let (x0, y0) = stage.to_px(centre - half);
+    let (x1, y1) = stage.to_px(centre + half);
+    let (scale, width) = (stage.pen.scale(), stage.width);
+    let left = (x0.min(x1) as f64).clamp(0.0, width);
+    let right = (x0.max(x1) as f64).clamp(0.0, width);
+    LabelBox {
+        text: "body".to_string(),
+        x: left / scale,
+        y: y0.min(y1) as f64 / scale,
+        w: (right - left) / scale,
+        h: (y0 - y1).abs() as f64 / scale,
+    }
 }
 
 #[cfg(test)]
@@ -673,6 +745,46 @@ mod tests {
             start: LaneStart::default(),
         };
         (lane, v)
+    }
+
+    /// On a canvas of a small embed (368x96 CSS px, the ruler's numbers 12 px) the status
+    /// and the lane's line each keep to one row, in their short wording, and the body is
+    /// drawn below them inside the canvas; on a wide one the long wording is kept.
+    #[test]
+    fn a_narrow_travel_view_keeps_its_lines_to_one_row_and_the_body_in_view() {
+        let (lane, _) = lane_at(21.0, 0.1);
+        let overlay = TravelOverlay {
+            speedup: 5000.0,
+            playing: true,
+            kept: TimeLapseKept::ChangedFrom(500.0, true),
+        };
+        let style = ChartStyle {
+            scale: 1.0,
+            dark: false,
+            compact: false,
+        };
+        let draw = |w: u32, h: u32| {
+            let mut svg = String::new();
+            let area = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+            let lanes = [lane.clone()];
+            draw_travel_labelled(&area, &lanes, &TravelClock::default(), &overlay, &style)
+                .expect("drawn")
+        };
+        let narrow = draw(368, 96);
+        let body = &narrow.bodies[0];
+        let above: Vec<&LabelBox> = narrow
+            .labels
+            .iter()
+            .filter(|l| l.y + l.h <= body.y)
+            .collect();
+        let mut rows: Vec<i64> = above.iter().map(|l| l.y.round() as i64).collect();
+        rows.dedup();
+        assert_eq!(rows.len(), 2, "status and lane rows: {above:?}");
+        let text: Vec<&str> = above.iter().map(|l| l.text.as_str()).collect();
+        assert!(!text.contains(&"(strobe)"), "the short status: {text:?}");
+        assert!(body.h >= 6.0 && body.y + body.h <= 96.0, "{body:?}");
+        let wide = draw(1200, 200);
+        assert!(wide.labels.iter().any(|l| l.text == "(strobe)"));
     }
 
     /// A lane that takes over at a change of f runs its odometer on: the distance and the

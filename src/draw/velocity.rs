@@ -594,7 +594,8 @@ pub fn draw_chart_with<DB: DrawingBackend>(
 /// placed goes to the key under the chart; each time the layout is repeated with the room
 /// of the stack and the key taken from the plot (six layouts at most). When the stack
 /// leaves no room for the plot its labels go to the key; on a canvas too small for the
-/// legend, the plot comes first.
+/// legend, the plot comes first, and on one too small for the key as well, the labels
+/// without a place in the plot are left out.
 fn settle_plan<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pen: &Pen,
@@ -618,7 +619,15 @@ fn settle_plan<DB: DrawingBackend>(
                 placement.unstack();
                 continue;
             }
-            Err(ChartError::Layout) => plan_chart(area, pen, &input(&[]), &placement)?,
+            Err(ChartError::Layout) => match plan_chart(area, pen, &input(&[]), &placement) {
+                Err(ChartError::Layout) if !placement.overflow.is_empty() => {
+                    // Too low even for the key under the plot: the labels that found no
+                    // place in the plot are left out (the read-outs give their numbers).
+                    plan = Some(plan_chart(area, pen, &input(&[]), &Placement::default())?);
+                    break;
+                }
+                other => other?,
+            },
             other => other?,
         };
         let moved = placement.demote(&p.missed, &texts.placeables, max_rows);

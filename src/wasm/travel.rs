@@ -35,6 +35,8 @@ pub(super) struct TravelState {
     clock: TravelClock,
     /// CSS px per mm of the last drawing.
     css_px_per_mm: f64,
+    /// Each lane's body in the last drawing (CSS px).
+    bodies: Vec<LabelBox>,
     /// Whether the last two drawings had the same scale: the layout has settled (no factor
     /// is chosen or checked on a drawing made while the canvas is being laid out).
     scale_known: bool,
@@ -66,6 +68,7 @@ impl Default for TravelState {
             key: None,
             clock: TravelClock::default(),
             css_px_per_mm: DEFAULT_CSS_PX_PER_MM,
+            bodies: Vec::new(),
             scale_known: false,
             refresh: false,
             time_lapse: None,
@@ -183,13 +186,14 @@ impl TravelState {
             travel_mm_2: lane(1),
             travel_px_2: px(lane(1)),
             moving: self.lanes.first().is_some_and(|l| l.speed_mm_s.is_ok()),
+            bodies: self.bodies.clone(),
         }
     }
 }
 
 /// What the page writes on `#bot` after a drawing: `data-view`, `data-speedup`,
 /// `data-travel-mm`, `data-travel-px`, `data-elapsed-s`, `data-travel-mm-2`,
-/// `data-travel-px-2` (the lane values null in the slow view or without f2).
+/// `data-travel-px-2` (the lane values null in the slow view or without f2), `data-bodies`.
 #[derive(Debug, Clone, serde::Serialize)]
 pub(super) struct TravelReadout {
     view: &'static str,
@@ -200,6 +204,8 @@ pub(super) struct TravelReadout {
     travel_mm_2: Option<f64>,
     travel_px_2: Option<f64>,
     moving: bool,
+    /// Each lane's body as last drawn (CSS px; none in the slow view).
+    bodies: Vec<LabelBox>,
 }
 
 /// A drawing of the bot canvas as JSON: its text boxes and the travel numbers.
@@ -333,6 +339,7 @@ impl Explorer {
             let t = &mut self.travel;
             t.scale_known = (drawn.css_px_per_mm - t.css_px_per_mm).abs() <= 1e-9 * t.css_px_per_mm;
             t.css_px_per_mm = drawn.css_px_per_mm;
+            t.bodies = drawn.bodies;
         }
         Ok(drawn.labels)
     }
@@ -350,6 +357,7 @@ impl Explorer {
                 travel_mm_2: None,
                 travel_px_2: None,
                 moving: false,
+                bodies: Vec::new(),
             };
         }
         to_json(&BotDrawn { labels, travel })

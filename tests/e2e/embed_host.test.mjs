@@ -9,8 +9,11 @@ import { nativePoint, openPage, serve, useBrowser } from "./harness.mjs";
 
 const env = useBrowser();
 
-/** A host page on its own origin with one explorer frame of `query`, recording every message. */
-async function host(query, { width = 640, height = 900 } = {}) {
+/**
+ * A host page on its own origin with one explorer frame of `query`, recording every
+ * message; with `script` false the host loads no embed-host.js (no host asks to grow).
+ */
+async function host(query, { width = 640, height = 900, script = true } = {}) {
   const server = await serve(undefined, {
     page: `<!doctype html><title>host</title>
 <script>
@@ -18,13 +21,14 @@ async function host(query, { width = 640, height = 900 } = {}) {
   addEventListener("message", (e) => window.received.push({ origin: e.origin, data: e.data }));
   window.send = (m) => document.querySelector("iframe").contentWindow.postMessage(m, "*");
 </script>
-<script src="${env.origin}/embed-host.js" defer></script>
+${script ? `<script src="${env.origin}/embed-host.js" defer></script>` : ""}
 <iframe data-bristlebot src="${env.origin}/${query}" width="${width}" height="${height}" title="bristlebot explorer"></iframe>`,
   });
   const ctx = await openPage(env.browser, server.origin, { viewport: { width: width + 40, height: height + 40 } });
   await ctx.page.goto(server.origin + "/");
   await ctx.page.frameLocator("iframe").locator('#chart[data-state="ready"]').waitFor({ timeout: 30000 });
-  return { ...ctx, server, frame: ctx.page.frameLocator("iframe") };
+  const inner = ctx.page.frames().find((f) => f !== ctx.page.mainFrame());
+  return { ...ctx, server, frame: ctx.page.frameLocator("iframe"), inner };
 }
 
 async function close(h, expected = /^$/) {
@@ -38,8 +42,16 @@ async function close(h, expected = /^$/) {
 /** The messages of `type` received so far. */
 const received = (page, type) => page.evaluate((type) => window.received.filter((m) => m.data && m.data.type === type), type);
 
-test("the host drives the frame: ready, set, state, get, and errors naming key, value and range", async () => {
-  const h = await host("?embed=1&controls=k,alpha,f");
+/** The frame sizes the API and the layout are checked at (CSS px). */
+const FRAMES = [[640, 900], [640, 480], [400, 600]];
+
+test("the host drives the frame: ready, set, state, get, and errors naming key, value and range", async (t) => {
+  for (const [width, height] of FRAMES) await t.test(`${width}x${height}`, () => drive(width, height));
+});
+
+/** The API test in one frame size. */
+async function drive(width, height) {
+  const h = await host("?embed=1&controls=k,alpha,f", { width, height });
   const { page } = h;
   await page.waitForFunction(() => window.received.some((m) => m.data.type === "bristlebot:ready"), null, { timeout: 10000 });
   const [ready] = await received(page, "bristlebot:ready");
@@ -72,7 +84,7 @@ test("the host drives the frame: ready, set, state, get, and errors naming key, 
   await page.evaluate(() => window.send({ type: "bristlebot:set", settings: [1, 2] }));
   await page.waitForFunction(() => window.received.filter((m) => m.data.type === "bristlebot:error").length === 2);
   await close(h);
-});
+}
 
 test("the frame grows to the content and stays there; with fit=frame it fits the frame and posts no height", async () => {
   const h = await host("?embed=1&controls=k,alpha,f", { width: 640, height: 900 });
@@ -118,4 +130,99 @@ test("layout mistakes are named and never hide every slider", async () => {
   assert.match(await none.page.textContent("#messages"), /controls = 'foo' names no control; showing every slider/);
   assert.ok(await none.page.isVisible('.control[data-key="k"]'), "the sliders stay");
   await none.context.close();
+});
+
+/** Smallest plot height of the embed's chart where the frame allows (www/js/embed.js, EMBED_PLOT_MIN). */
+const PLOT_MIN_PX = 120;
+/** Smallest text height taken as readable on the bot's canvas (CSS px, as the chart's text tests). */
+const READABLE_TEXT_PX = 12;
+
+/** Wait until the frame's chart and bot keep their heights for 600 ms (the layout settled). */
+async function settled(inner) {
+  await inner.waitForFunction(() => {
+    const now = ["chart", "bot"].map((id) => document.getElementById(id).clientHeight).join("x");
+    const w = /** @type {any} */ (window);
+    if (w.lastSizes !== now) {
+      w.lastSizes = now;
+      w.sizesSince = performance.now();
+      return false;
+    }
+    return performance.now() - w.sizesSince > 600;
+  }, null, { timeout: 15000, polling: 100 });
+}
+
+/** What the usability checks read in the frame. */
+function layoutFacts() {
+  const chart = document.getElementById("chart");
+  const bot = document.getElementById("bot");
+  const g = JSON.parse(window.bristlebotDebug.explorer().plotGeometry());
+  const shown = (e) => e.offsetParent !== null && getComputedStyle(e).visibility !== "hidden";
+  const cut = [...document.querySelectorAll(".control > label, .unit, #open-full, h1, .embed-actions button")]
+    .filter((e) => shown(e) && e.scrollWidth > e.clientWidth + 1)
+    .map((e) => e.innerText.trim());
+  return {
+    plot: (g.y_px[1] - g.y_px[0]) / devicePixelRatio,
+    chart: { w: chart.clientWidth, h: chart.clientHeight, labels: JSON.parse(chart.dataset.labels) },
+    bot: { w: bot.clientWidth, h: bot.clientHeight, labels: JSON.parse(bot.dataset.labels), bodies: JSON.parse(bot.dataset.bodies ?? "[]") },
+    cut,
+    shortened: [...document.querySelectorAll(".control > label.short")].filter(shown).map((e) => e.innerText.trim()),
+    scroll: document.documentElement.scrollHeight,
+    inner: innerHeight,
+  };
+}
+
+const overlaps = (a, b) => a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h;
+
+/** The usability checks of one frame: plot, whole labels, the bot drawn clear of readable text. */
+function assertUsable(f, where, { fits }) {
+  assert.ok(f.plot >= PLOT_MIN_PX, `${where}: the plot is ${f.plot} px high`);
+  assert.deepEqual(f.cut, [], `${where}: labels cut`);
+  for (const l of f.chart.labels) {
+    assert.ok(l.x >= -0.5 && l.y >= -0.5 && l.x + l.w <= f.chart.w + 0.5 && l.y + l.h <= f.chart.h + 0.5, `${where}: chart text ${JSON.stringify(l)} leaves the ${f.chart.w}x${f.chart.h} canvas`);
+  }
+  const [body] = f.bot.bodies;
+  assert.ok(body, `${where}: no body drawn`);
+  assert.ok(body.h >= 6 && body.w >= 10, `${where}: the body is ${body.w}x${body.h} px`);
+  assert.ok(body.y >= 0 && body.y + body.h <= f.bot.h, `${where}: the body ${JSON.stringify(body)} leaves the ${f.bot.h} px canvas`);
+  const over = f.bot.labels.filter((l) => overlaps(l, body)).map((l) => l.text);
+  assert.deepEqual(over, [], `${where}: text over the body`);
+  const above = f.bot.labels.filter((l) => l.y + l.h <= body.y);
+  const rows = new Set(above.map((l) => Math.round(l.y)));
+  assert.ok(rows.size <= 2, `${where}: the status and lane lines take ${rows.size} rows: ${above.map((l) => l.text).join(" ")}`);
+  for (const l of f.bot.labels) assert.ok(l.h >= READABLE_TEXT_PX, `${where}: ${l.text} is ${l.h} px high`);
+  if (fits) assert.ok(f.scroll <= f.inner + 1, `${where}: the content (${f.scroll} px) fits the ${f.inner} px frame`);
+}
+
+test("small frames are usable: the plot at least 120 px, labels whole, the bot drawn clear of readable text", async (t) => {
+  for (const [width, height] of FRAMES.slice(1)) {
+    for (const mode of ["fit=frame", "no host script", "grow"]) {
+      await t.test(`${width}x${height}, ${mode}`, async () => {
+        const query = `?embed=1&debug=1${mode === "fit=frame" ? "&fit=frame" : ""}`;
+        const h = await host(query, { width, height, script: mode === "grow" });
+        await settled(h.inner);
+        const where = `${width}x${height} ${mode}`;
+        assertUsable(await h.inner.evaluate(layoutFacts), where, { fits: mode !== "grow" });
+        if (mode === "grow") {
+          const frameHeight = await h.page.$eval("iframe", (f) => f.clientHeight);
+          const content = await h.inner.evaluate(() => Math.ceil(document.body.getBoundingClientRect().height));
+          assert.ok(Math.abs(frameHeight - content) <= 1, `${where}: frame ${frameHeight}, content ${content}`);
+        }
+        await close(h);
+      });
+    }
+  }
+});
+
+test("in a narrow frame with many sliders labels are shortened, not cut, and the chart still drawn", async () => {
+  const h = await host("?embed=1&debug=1&fit=frame&controls=k,alpha,f,eta,M,L,mu", { width: 340, height: 600, script: false });
+  await settled(h.inner);
+  const f = await h.inner.evaluate(layoutFacts);
+  assert.deepEqual(f.cut, [], "labels cut");
+  assert.ok(f.shortened.length > 0, "some labels are in their short wording");
+  for (const label of f.shortened) assert.doesNotMatch(label, /^(Bristle|Shaker|Body) /, label);
+  // Too low for the plot's minimum, the chart keeps a readable plot (the content scrolls).
+  assert.ok(f.plot >= 60, `the plot is ${f.plot} px high`);
+  assert.equal(await h.frame.locator("#chart").getAttribute("data-state"), "ready");
+  assert.equal(await h.frame.locator("#error-banner").isVisible(), false, "no error banner");
+  await close(h);
 });

@@ -2,7 +2,7 @@
 // time series, contact limit), and the chart's read-out under the pointer.
 import { $, $input, isDark, markAllDirty, page, state } from "./state.js";
 import { guarded } from "./solver.js";
-import { fitEmbed, updateFullLink } from "./embed.js";
+import { embedPlan, notePlot, updateFullLink } from "./embed.js";
 import { exposeTravel, isPresenting } from "./travel.js";
 import { sweepOnMainThread } from "./sweep-pool.js";
 
@@ -22,9 +22,9 @@ export function showList() {
   return chartView.show.size === MODELS.length ? "" : MODELS.filter((m) => chartView.show.has(m)).join(",");
 }
 
-/** Whether the chart uses its short legend (narrow canvases). */
+/** Whether the chart uses its short legend (narrow canvases, and the embed's small frame). */
 export function isCompact(canvas) {
-  return canvas.clientWidth < 560;
+  return page.embed || canvas.clientWidth < 560;
 }
 
 /**
@@ -70,11 +70,11 @@ const MIN_BOT_H = [150, 190];
 /**
  * The heights of the chart and the bot canvas (CSS px) that put both on the first screen
  * (two-column layout and presentation mode), or null for the width-based sizes (one
- * column, embed). The space is what the window leaves below the chart's top after the
+ * column); in the embed, embed.js's plan. The space is what the window leaves below the chart's top after the
  * toolbar between the canvases; the bot takes about a third (two lanes: 45%).
  */
 function stagePlan() {
-  if (page.embed) return null;
+  if (page.embed) return embedPlan($("bot").dataset.lanes === "2" ? 2 : 1);
   const presenting = isPresenting();
   if (!presenting && !matchMedia("(min-width: 901px)").matches) return null;
   const chart = $("chart");
@@ -124,8 +124,7 @@ function exposeAxis(canvas) {
 export function drawChart() {
   const canvas = $("chart");
   plan.current = stagePlan();
-  if (page.embed) fitEmbed(canvas, sizeCanvas);
-  else if (plan.current !== null) sizeCanvas(canvas, 0, plan.current.chartH, plan.current.chartH);
+  if (plan.current !== null) sizeCanvas(canvas, 0, plan.current.chartH, plan.current.chartH);
   else sizeCanvas(canvas, 0.55, 300, 560);
   exposeAxis(canvas);
   // Without sweep workers no retry pass runs: the points it would solve again are marked.
@@ -144,6 +143,19 @@ export function drawChart() {
   csv.title = state.fullCurveDone ? "" : "available once the full model is computed";
   updateFullLink();
   state.dirty.chart = false;
+  if (page.embed) settleEmbed(canvas);
+}
+
+/**
+ * In the embed: note how much of the chart's height the text around its plot took, and
+ * draw chart and bot again when that changes their plan (it settles: embed.js).
+ */
+function settleEmbed(canvas) {
+  notePlot(canvas, state.explorer.plotGeometry(), window.devicePixelRatio || 1);
+  const next = stagePlan();
+  if (next !== null && plan.current !== null && (next.chartH !== plan.current.chartH || next.botH !== plan.current.botH)) {
+    state.dirty.chart = state.dirty.bot = true;
+  }
 }
 
 /**
@@ -213,8 +225,8 @@ export function bindShowModels() {
 export function drawBot() {
   const canvas = $("bot");
   const lanes = canvas.dataset.lanes === "2" ? 2 : 1;
-  if (page.embed) sizeCanvas(canvas, lanes === 2 ? 0.26 : 0.18, 90, lanes === 2 ? 220 : 200);
-  else if (plan.current !== null) sizeCanvas(canvas, 0, plan.current.botH, plan.current.botH);
+  if (plan.current !== null) sizeCanvas(canvas, 0, plan.current.botH, plan.current.botH);
+  else if (page.embed) sizeCanvas(canvas, lanes === 2 ? 0.26 : 0.18, 96, lanes === 2 ? 240 : 200);
   else sizeCanvas(canvas, lanes === 2 ? 0.62 : 0.4, lanes === 2 ? 240 : 170, lanes === 2 ? 560 : 460);
   state.explorer.setAnimationView(Number($input("slowmo").value), Number($input("exaggeration").value), state.playing);
   const drawn = exposeLabels(canvas, state.explorer.drawBot(canvas, state.animationTime, window.devicePixelRatio || 1, isDark()));

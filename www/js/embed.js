@@ -20,9 +20,20 @@
 import { $, markAllDirty, page, state } from "./state.js";
 import { shareUrl } from "./share.js";
 
-/** Smallest and largest chart height in the embed (CSS px). */
+/** Smallest and largest chart height sized by the width alone (CSS px). */
 const EMBED_CHART_MIN = 140;
 const EMBED_CHART_MAX = 260;
+/**
+ * Plot height the embed's chart keeps at least where the frame allows (CSS px): the
+ * curves' shape, both crossings and the current frequency readable at 400x600 and 640x480.
+ */
+export const EMBED_PLOT_MIN = 120;
+/**
+ * Smallest and largest heights of the bot canvas, one and two lanes (CSS px): the status
+ * line, each lane's line, a bot about 40 px high on its shaker and the ruler.
+ */
+const EMBED_BOT_MIN = [96, 170];
+const EMBED_BOT_MAX = [200, 240];
 /** How often the page checks whether a settled change is to be told to the host (ms). */
 const STATE_POLL_MS = 150;
 
@@ -40,20 +51,68 @@ function contentHeight() {
 }
 
 /**
- * Size the embed's chart canvas: a height of 0.31 of its width within
- * EMBED_CHART_MIN..EMBED_CHART_MAX, and while the content fits the frame at most what the
- * other parts leave of the frame's height. `size(canvas, aspect, minH, maxH)` sizes a canvas.
+ * How much of the chart's height its drawings at this width gave to the text around the
+ * plot (legend, axes, the key under the plot; CSS px): the most seen since the width last
+ * changed, so that the heights it leads to settle instead of alternating (a taller chart
+ * may stack a label above its plot).
  */
-export function fitEmbed(canvas, size) {
-  const width = canvas.parentElement.clientWidth || 600;
-  const byWidth = Math.round(width * 0.31);
-  let h = Math.max(EMBED_CHART_MIN, Math.min(EMBED_CHART_MAX, byWidth));
-  if (!growing) {
-    const others = contentHeight() - canvas.clientHeight;
-    const room = window.innerHeight - others - 2;
-    h = Math.max(EMBED_CHART_MIN, Math.min(h, room));
-  }
-  size(canvas, h / width, h, h);
+const chartText = { width: 0, overhead: 0 };
+
+/** After each chart drawing: how much of its height went to text around the plot. */
+export function notePlot(canvas, geometryJson, dpr) {
+  const g = JSON.parse(geometryJson);
+  if (!g || !Array.isArray(g.y_px)) return;
+  const overhead = canvas.clientHeight - (g.y_px[1] - g.y_px[0]) / dpr;
+  const width = canvas.parentElement?.clientWidth ?? 0;
+  if (chartText.width !== width) chartText.overhead = 0;
+  chartText.width = width;
+  chartText.overhead = Math.max(chartText.overhead, overhead);
+}
+
+/**
+ * The chart's height (CSS px) whose plot is EMBED_PLOT_MIN high, from the last drawing at
+ * this width (its text around the plot wraps with the width), or 0 before one.
+ */
+function chartForPlotMin(width, plot = EMBED_PLOT_MIN) {
+  return chartText.width === width ? Math.ceil(chartText.overhead + plot) : 0;
+}
+
+/**
+ * The lowest plot (CSS px) the embed gives its chart even where the frame is too low for
+ * it (the content then scrolls): below it the curves cannot be read.
+ */
+const EMBED_PLOT_FLOOR = 60;
+
+/**
+ * The heights of the embed's chart and bot canvases (CSS px) for `lanes` lanes of the bot.
+ * Growing with the content: the chart by the width (0.31 of it within
+ * EMBED_CHART_MIN..EMBED_CHART_MAX) and at least what keeps the plot's minimum, the bot by
+ * the width; the frame's height plays no part, so a frame sized to the content stays.
+ * Fitting the frame: the chart and the bot share what the other parts leave of the frame's
+ * height: the bot its width's share, the chart the rest up to 0.62 of the width (or what
+ * keeps the plot's minimum, if more), the bot what the chart leaves (up to its maximum);
+ * where that is too little for the plot's minimum the bot gives up height down to its own,
+ * and the chart keeps a plot of EMBED_PLOT_FLOOR even if the content then scrolls.
+ */
+export function embedPlan(lanes) {
+  const chart = $("chart");
+  const bot = $("bot");
+  const width = chart.parentElement.clientWidth || 600;
+  const i = lanes === 2 ? 1 : 0;
+  const botByWidth = Math.round(Math.min(EMBED_BOT_MAX[i], Math.max(EMBED_BOT_MIN[i], width * (lanes === 2 ? 0.26 : 0.18))));
+  const chartByWidth = Math.max(EMBED_CHART_MIN, Math.min(EMBED_CHART_MAX, Math.round(width * 0.31)));
+  const need = chartForPlotMin(width);
+  if (growing) return { chartH: Math.max(chartByWidth, need), botH: botByWidth };
+  const chartBox = chart.getBoundingClientRect();
+  const botBox = bot.getBoundingClientRect();
+  const between = botBox.top - chartBox.bottom;
+  const below = contentHeight() - (botBox.bottom + window.scrollY);
+  const room = Math.floor(window.innerHeight - (chartBox.top + window.scrollY) - between - below - 2);
+  let chartH = Math.min(Math.max(Math.round(0.62 * width), need), room - botByWidth);
+  if (chartH < need) chartH = room - Math.max(EMBED_BOT_MIN[i], room - need);
+  chartH = Math.max(EMBED_CHART_MIN, chartForPlotMin(width, EMBED_PLOT_FLOOR), chartH);
+  const botH = Math.max(EMBED_BOT_MIN[i], Math.min(EMBED_BOT_MAX[i], room - chartH));
+  return { chartH, botH };
 }
 
 /** In the embed: point the "open in the full explorer" link at the current state. */
@@ -126,9 +185,44 @@ function fromHost(e) {
   else if (m.type === "bristlebot:grow" && !FIT_FRAME && !growing) grow();
 }
 
+/**
+ * In the embed: the bot's Pause and Step buttons beside the title (the line under the chart
+ * they sat on goes, its other controls are the full explorer's), wrapping under it in a
+ * narrow frame; their room goes to the chart and the bot.
+ */
+function placeAnimationButtons() {
+  const actions = document.createElement("div");
+  actions.className = "embed-actions";
+  actions.append($("play"), $("step"));
+  $("open-full").before(actions);
+}
+
+/**
+ * Each control's label in its short wording ("Stiffness k" for "Bristle stiffness k")
+ * where the long one does not fit the control's width, so that a label is shortened, not
+ * cut; the long one wherever it fits.
+ */
+function shortenCutLabels() {
+  for (const label of document.querySelectorAll(".control > label")) {
+    if (label.querySelector(".label-short") === null) continue;
+    label.classList.remove("short");
+    if (label.scrollWidth > label.clientWidth + 0.5) label.classList.add("short");
+  }
+}
+
+/**
+ * `fits-frame` on the body while the content fits the frame: the sentence under the bot is
+ * then heard, not shown (the bot's own line says the same in short), and the chart and the
+ * bot share the frame's height; growing with the content the sentence is shown whole.
+ */
+function markFitMode() {
+  document.body.classList.toggle("fits-frame", !growing);
+}
+
 /** Size the chart by the width from now on, and post the content's height whenever it changes. */
 function grow() {
   growing = true;
+  markFitMode();
   markAllDirty();
   let last = -1;
   const post = () => {
@@ -168,6 +262,15 @@ export function initEmbed(changed) {
   afterChange = changed;
   if (page.theme !== null) document.documentElement.dataset.theme = page.theme;
   $("open-full").hidden = !page.embed;
+  if (page.embed) {
+    placeAnimationButtons();
+    new ResizeObserver(shortenCutLabels).observe($("controls"));
+    markFitMode();
+    addEventListener("resize", () => {
+      markFitMode();
+      state.dirty.chart = state.dirty.bot = true; // their plan shares out the frame's height
+    });
+  }
   if (window.parent === window) return;
   addEventListener("message", fromHost);
   watchState();

@@ -64,7 +64,10 @@ export function stepTravel() {
   state.dirty.bot = true;
 }
 
-/** Put what a drawing of the bot reports on `#bot` as data attributes. */
+/**
+ * Put what a drawing of the bot reports on `#bot` as data attributes (`data-bodies`: each
+ * lane's body as drawn, CSS px boxes).
+ */
 export function exposeTravel(canvas, t) {
   const set = (name, v) => {
     if (v === null || v === undefined) delete canvas.dataset[name];
@@ -77,6 +80,8 @@ export function exposeTravel(canvas, t) {
   set("elapsedS", t.elapsed_s);
   set("travelMm-2", t.travel_mm_2);
   set("travelPx-2", t.travel_px_2);
+  const bodies = JSON.stringify(t.bodies ?? []);
+  if (canvas.dataset.bodies !== bodies) canvas.dataset.bodies = bodies;
 }
 
 /** The field error of `#frequency-2`. */
