@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test, in the order CI runs them: format, lints, docs, native tests, wasm build, browser
-# tests (wasm-bindgen-test in headless Chromium, then the end-to-end suite). Installs what
+# tests (wasm-bindgen-test in headless Chromium, the end-to-end suite, then the smoke suite
+# in Chromium, Firefox and WebKit). Installs what
 # is missing first. `make test` and `.ci/run` both run exactly this.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -36,7 +37,7 @@ trap 'kill $(jobs -p) 2>/dev/null || true' EXIT
 mkdir -p target
 bash scripts/setup.sh rust-test
 # On a fresh machine the slow installs run beside the native steps: the system packages
-# (Chromium, and Node.js if missing) then the npm tools, which wait on the network, and
+# (the three browsers and Xvfb, and Node.js if missing) then the npm tools, which wait on the network, and
 # wasm-bindgen-cli, which compiles; the wasm build waits for both. Logs: target/setup-*.log.
 (bash scripts/setup.sh browser && bash scripts/setup.sh npm) >target/setup-system.log 2>&1 &
 system_setup=$!
@@ -92,4 +93,9 @@ step "end-to-end tests (playwright-core, headless Chromium)"
 # beside it: they took the cores' idle share but the suite then took as much longer as
 # they took, and the main-thread timing checks failed beside them.
 node --test --test-concurrency=1 tests/e2e/
+
+step "smoke tests in Chromium, Firefox and WebKit (tests/smoke)"
+# One engine at a time, each through its own driver (tests/smoke/engines.mjs); WebKit's
+# MiniBrowser runs on its own Xvfb display.
+node --test --test-concurrency=1 tests/smoke/
 echo "check.sh: all passed in $SECONDS s"

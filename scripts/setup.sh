@@ -5,7 +5,7 @@
 #   setup.sh rust      the wasm32 target (and for tests clippy and rustfmt: `rust-test`)
 #   setup.sh bindgen   wasm-bindgen-cli at the version in Cargo.lock (a few minutes, once)
 #   setup.sh npm       the pinned npm tools (npm ci)
-#   setup.sh browser   Debian's chromium and chromium-driver
+#   setup.sh browser   Debian's chromium, chromium-driver, firefox-esr, webkit2gtk-driver, xvfb
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -60,7 +60,7 @@ setup_bindgen() {
 
 setup_npm() {
   if [ ! -x node_modules/.bin/wasm-opt ] || [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/axe-core ] ||
-    [ ! -d node_modules/typescript ]; then
+    [ ! -d node_modules/typescript ] || [ ! -d node_modules/puppeteer-core ] || [ ! -d node_modules/selenium-webdriver ]; then
     if ! command -v npm >/dev/null 2>&1; then
       say "installing Node.js and npm"
       $SUDO apt-get update -qq && $SUDO apt-get install -y -qq nodejs npm
@@ -70,11 +70,20 @@ setup_npm() {
   fi
 }
 
+# The three engines of the smoke suite (tests/smoke): Chromium with ChromeDriver (also the
+# end-to-end suite's and wasm-bindgen-test's), Firefox ESR, and WebKitGTK's WebDriver with
+# its MiniBrowser (from libwebkit2gtk) under Xvfb. One apt-get for whatever is missing.
 setup_browser() {
-  if ! command -v chromium >/dev/null 2>&1 || ! command -v chromedriver >/dev/null 2>&1; then
-    say "installing Chromium and ChromeDriver for the browser tests"
+  local missing=()
+  command -v chromium >/dev/null 2>&1 || missing+=(chromium)
+  command -v chromedriver >/dev/null 2>&1 || missing+=(chromium-driver)
+  command -v firefox-esr >/dev/null 2>&1 || missing+=(firefox-esr)
+  command -v WebKitWebDriver >/dev/null 2>&1 || missing+=(webkit2gtk-driver)
+  command -v xvfb-run >/dev/null 2>&1 || missing+=(xvfb xauth)
+  if [ "${#missing[@]}" -gt 0 ]; then
+    say "installing the browsers for the tests: ${missing[*]}"
     $SUDO apt-get update -qq
-    $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver
+    $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
   fi
 }
 

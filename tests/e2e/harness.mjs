@@ -31,10 +31,12 @@ const TYPES = {
 
 /**
  * Serve `dir` on 127.0.0.1 at a free port, under the URL path `prefix` (e.g. "/sub/path"),
- * or serve the HTML string `page` at "/" (for a host page on another origin). Records
- * every request path.
+ * or serve the HTML string `page` at "/" (for a host page on another origin). `extra`
+ * serves further files by path ({"/x.js": text}); `headScript`, a path, is loaded by a
+ * classic script first thing in every HTML page served from `dir` (the smoke suite's
+ * recorder). Records every request path.
  */
-export async function serve(dir = www, { prefix = "", page = null } = {}) {
+export async function serve(dir = www, { prefix = "", page = null, extra = {}, headScript = null } = {}) {
   const requests = [];
   const server = createServer(async (req, res) => {
     const url = new URL(req.url, "http://localhost");
@@ -42,6 +44,11 @@ export async function serve(dir = www, { prefix = "", page = null } = {}) {
     if (page !== null) {
       res.writeHead(200, { "content-type": "text/html; charset=utf-8" });
       res.end(page);
+      return;
+    }
+    if (Object.hasOwn(extra, url.pathname)) {
+      res.writeHead(200, { "content-type": TYPES[extname(url.pathname)] ?? "text/plain; charset=utf-8" });
+      res.end(extra[url.pathname]);
       return;
     }
     if (!url.pathname.startsWith(prefix + "/")) {
@@ -55,7 +62,10 @@ export async function serve(dir = www, { prefix = "", page = null } = {}) {
     }
     try {
       if ((await stat(path)).isDirectory()) path = join(path, "index.html");
-      const body = await readFile(path);
+      let body = await readFile(path);
+      if (headScript !== null && extname(path) === ".html") {
+        body = Buffer.from(body.toString("utf8").replace("<head>", `<head>\n  <script src="${headScript}"></script>`));
+      }
       res.writeHead(200, { "content-type": TYPES[extname(path)] ?? "application/octet-stream" });
       res.end(body);
     } catch {

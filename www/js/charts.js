@@ -82,7 +82,9 @@ function stagePlan() {
   const lanes = bot.dataset.lanes === "2" ? 2 : 1;
   const chartBox = chart.getBoundingClientRect();
   const between = bot.getBoundingClientRect().top - chartBox.bottom;
-  const below = presenting ? $("bot").nextElementSibling.getBoundingClientRect().height + 16 : 10;
+  // Presenting, the keys' line under the bot (its box with margins) and the body's padding.
+  const keys = document.querySelector(".present-keys");
+  const below = presenting && keys !== null ? keys.getBoundingClientRect().height + 24 : 10;
   const room = window.innerHeight - (chartBox.top + window.scrollY) - between - below;
   const width = chart.parentElement.clientWidth || 600;
   const botShare = presenting ? (lanes === 2 ? 0.42 : 0.34) : (lanes === 2 ? 0.45 : 0.36);

@@ -1,0 +1,151 @@
+// The smoke suite: the same steps in Chromium, Firefox and WebKit (tests/smoke/engines.mjs
+// drives each): the page loads without error, the chart gets ready, a slider input redraws
+// it, the bot travels the way #direction says, the map and the contact-limit panel get
+// ready, every export builds its file, the embed is usable at 640x480, presentation mode
+// comes and goes; one screenshot per engine in tests/e2e/artifacts/smoke-<engine>.png.
+//
+// Errors, downloads and failed requests are recorded in the page by a classic script the
+// server puts first in the page (the drivers differ in what they can catch): downloads are
+// taken where the page hands the file to the browser (an <a download> clicked with a blob
+// URL), so the test sees each file's name, type and size in every engine.
+//
+// `SMOKE_ENGINES=firefox node --test tests/smoke/` runs one engine alone.
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { join } from "node:path";
+import { artifacts, serve } from "../e2e/harness.mjs";
+import { ENGINES, launchEngine } from "./engines.mjs";
+
+/** The recorder the server loads first in every page (before the page's own modules). */
+const RECORDER = `"use strict";
+window.__smoke = { errors: [], downloads: [] };
+addEventListener("error", (e) => window.__smoke.errors.push("error: " + (e.message || (e.target && (e.target.src || e.target.href)) || e.type)), true);
+addEventListener("unhandledrejection", (e) => window.__smoke.errors.push("unhandled rejection: " + String(e.reason && e.reason.stack || e.reason)));
+for (const level of ["error", "warn"]) {
+  const original = console[level];
+  console[level] = (...args) => { window.__smoke.errors.push("console." + level + ": " + args.map(String).join(" ")); original.apply(console, args); };
+}
+const blobs = new Map();
+const createObjectURL = URL.createObjectURL;
+URL.createObjectURL = (blob) => { const url = createObjectURL.call(URL, blob); blobs.set(url, blob); return url; };
+const click = HTMLAnchorElement.prototype.click;
+HTMLAnchorElement.prototype.click = function () {
+  if (!this.download) return click.call(this);
+  const blob = blobs.get(this.href);
+  window.__smoke.downloads.push({ name: this.download, type: blob ? blob.type : "", size: blob ? blob.size : -1 });
+};
+`;
+
+/** How long the full-model chart, the map and the panels may take in any engine (ms). */
+const READY_MS = 90000;
+
+const chosen = (process.env.SMOKE_ENGINES ?? ENGINES.join(",")).split(",").map((s) => s.trim()).filter(Boolean);
+let server;
+before(async () => {
+  server = await serve(undefined, { extra: { "/__smoke.js": RECORDER }, headScript: "/__smoke.js" });
+});
+after(() => server?.close());
+
+/** The errors the page recorded so far. */
+const errorsOf = (page) => page.evaluate(() => window.__smoke.errors);
+
+for (const name of chosen) {
+  test(`smoke in ${name}`, async (t) => {
+    const engine = await launchEngine(name);
+    try {
+      await smoke(t, engine);
+    } finally {
+      await engine.close();
+    }
+  });
+}
+
+/** The smoke steps in one engine. */
+async function smoke(t, engine) {
+  const page = await engine.open(`${server.origin}/?debug=1`, { width: 1280, height: 800 });
+  await t.test("loads without error and the chart gets ready", async () => {
+    await page.waitFor(() => document.getElementById("chart").dataset.state === "ready", null, READY_MS);
+    assert.deepEqual(await errorsOf(page), []);
+  });
+  await t.test("a slider input redraws the chart to ready for the new value", async () => {
+    const before = await page.evaluate(() => document.getElementById("f-inv").dataset.value);
+    await page.evaluate(() => {
+      const slider = /** @type {HTMLInputElement} */ (document.getElementById("stiffness"));
+      slider.value = "5";
+      slider.dispatchEvent(new Event("input", { bubbles: true }));
+      slider.dispatchEvent(new Event("change", { bubbles: true }));
+    });
+    await page.waitFor(
+      (was) => document.getElementById("chart").dataset.state === "ready" && document.getElementById("f-inv").dataset.value !== was && /** @type {HTMLInputElement} */ (document.getElementById("stiffness-value")).value === "5",
+      before,
+      READY_MS,
+    );
+  });
+  await t.test("the bot travels the way #direction says", async () => {
+    const start = await page.evaluate(() => [document.getElementById("direction").dataset.value, Number(document.getElementById("bot").dataset.travelPx)]);
+    const sign = start[0] === "forward" ? 1 : -1;
+    assert.ok(["forward", "backward"].includes(start[0]), String(start[0]));
+    // About 35 CSS px a second is what the time-lapse aims at: 20 px within 10 s.
+    await page.waitFor(([s, px0]) => s * (Number(document.getElementById("bot").dataset.travelPx) - px0) >= 20, [sign, start[1]], 10000);
+  });
+  await t.test("the map and the contact-limit panel get ready", async () => {
+    // Each is computed once it scrolls into view.
+    await page.evaluate(() => document.getElementById("contact-chart").scrollIntoView());
+    await page.waitFor(() => document.getElementById("contact-chart").dataset.state === "ready", null, READY_MS);
+    await page.evaluate(() => document.getElementById("map").scrollIntoView());
+    await page.waitFor(() => document.getElementById("map").dataset.state === "ready", null, READY_MS);
+  });
+  await t.test("every export builds its file", async () => {
+    const exports = {
+      "export-csv": /\.csv$/,
+      "export-json": /\.json$/,
+      "export-chart-png": /\.png$/,
+      "export-chart-svg": /\.svg$/,
+      "export-bot-png": /\.png$/,
+      "export-bot-svg": /\.svg$/,
+      "export-timeseries-csv": /\.csv$/,
+      "export-contact-csv": /\.csv$/,
+      "export-map-csv": /\.csv$/,
+    };
+    await page.waitFor(() => !(/** @type {HTMLButtonElement} */ (document.getElementById("export-csv")).disabled), null, READY_MS);
+    for (const [id, name] of Object.entries(exports)) {
+      const count = await page.evaluate(() => window.__smoke.downloads.length);
+      await page.evaluate((id) => /** @type {HTMLButtonElement} */ (document.getElementById(id)).click(), id);
+      const file = await page.waitFor((n) => window.__smoke.downloads[n] ?? null, count, 20000).catch(async (e) => {
+        throw new Error(`${id} built no file (${e.message}); errors: ${JSON.stringify(await errorsOf(page))}`);
+      });
+      assert.match(file.name, name, `${id}: ${JSON.stringify(file)}`);
+      assert.ok(file.size > 100, `${id}: ${JSON.stringify(file)}`);
+    }
+    assert.deepEqual(await errorsOf(page), []);
+  });
+  await t.test("presentation mode comes and goes", async () => {
+    await page.evaluate(() => /** @type {HTMLButtonElement} */ (document.getElementById("present")).click());
+    await page.waitFor(() => document.body.classList.contains("present"), null, 5000);
+    const [chartH, botH, windowH] = await page.evaluate(() => [document.getElementById("chart").clientHeight, document.getElementById("bot").clientHeight, innerHeight]);
+    assert.ok(chartH + botH >= 0.6 * windowH, `chart ${chartH} and bot ${botH} px in a ${windowH} px window`);
+    const scroll = await page.evaluate(() => document.documentElement.scrollHeight);
+    assert.ok(scroll <= windowH + 1, `the presentation (${scroll} px) fits the ${windowH} px window, keys included`);
+    await page.screenshot(join(artifacts, `smoke-${engine.name}.png`));
+    await page.evaluate(() => /** @type {HTMLButtonElement} */ (document.getElementById("present")).click());
+    await page.waitFor(() => !document.body.classList.contains("present"), null, 5000);
+    assert.deepEqual(await errorsOf(page), []);
+  });
+  await page.close();
+  await t.test("the embed is usable at 640x480", async () => {
+    const embed = await engine.open(`${server.origin}/?embed=1&debug=1`, { width: 640, height: 480 });
+    await embed.waitFor(() => document.getElementById("chart").dataset.state === "ready", null, READY_MS);
+    const [w, h] = await embed.size();
+    assert.deepEqual([w, h], [640, 480], "the inner size");
+    // The layout settles within a few frames; the plot keeps 120 px (www/js/embed.js).
+    const facts = await embed.waitFor(() => {
+      const g = JSON.parse(window.bristlebotDebug.explorer().plotGeometry());
+      const plot = (g.y_px[1] - g.y_px[0]) / devicePixelRatio;
+      const body = JSON.parse(document.getElementById("bot").dataset.bodies ?? "[]")[0];
+      return plot >= 120 && body && body.h >= 6 ? { plot, body, scroll: document.documentElement.scrollHeight } : null;
+    }, null, 10000);
+    assert.ok(facts.scroll <= 481, `the content (${facts.scroll} px) fits the frame`);
+    assert.deepEqual(await errorsOf(embed), []);
+    await embed.close();
+  });
+}
