@@ -40,6 +40,20 @@ async function poll(ask, timeoutMs, what) {
   }
 }
 
+/**
+ * The suite's page over a playwright or puppeteer page (the two share `evaluate(fn, arg)`
+ * and `screenshot({path})`), closed by `close`.
+ */
+function pageOf(page, close) {
+  return {
+    evaluate: (fn, arg) => page.evaluate(fn, arg),
+    waitFor: (fn, arg, timeoutMs) => poll(() => page.evaluate(fn, arg), timeoutMs, fn.toString()),
+    screenshot: (path) => page.screenshot({ path }),
+    size: () => page.evaluate(() => [innerWidth, innerHeight]),
+    close,
+  };
+}
+
 /** Chromium through playwright-core: one context per page. */
 async function chromiumEngine() {
   const browser = await chromium.launch({ executablePath: BINARIES.chromium, args: CHROMIUM_ARGS });
@@ -49,13 +63,7 @@ async function chromiumEngine() {
       const context = await browser.newContext({ viewport: { width, height } });
       const page = await context.newPage();
       await page.goto(url);
-      return {
-        evaluate: (fn, arg) => page.evaluate(fn, arg),
-        waitFor: (fn, arg, timeoutMs) => poll(() => page.evaluate(fn, arg), timeoutMs, fn.toString()),
-        screenshot: (path) => page.screenshot({ path }),
-        size: () => page.evaluate(() => [innerWidth, innerHeight]),
-        close: () => context.close(),
-      };
+      return pageOf(page, () => context.close());
     },
     close: () => browser.close(),
   };
@@ -70,13 +78,7 @@ async function firefoxEngine() {
       const page = await browser.newPage();
       await page.setViewport({ width, height });
       await page.goto(url);
-      return {
-        evaluate: (fn, arg) => page.evaluate(fn, arg),
-        waitFor: (fn, arg, timeoutMs) => poll(() => page.evaluate(fn, arg), timeoutMs, fn.toString()),
-        screenshot: (path) => page.screenshot({ path }),
-        size: () => page.evaluate(() => [innerWidth, innerHeight]),
-        close: () => page.close(),
-      };
+      return pageOf(page, () => page.close());
     },
     close: () => browser.close(),
   };
