@@ -34,9 +34,10 @@ const TYPES = {
  * or serve the HTML string `page` at "/" (for a host page on another origin). `extra`
  * serves further files by path ({"/x.js": text}); `headScript`, a path, is loaded by a
  * classic script first thing in every HTML page served from `dir` (the smoke suite's
- * recorder). Records every request path.
+ * recorder); paths matching the RegExp `missing` are answered 404 (worker scripts that do
+ * not load). Records every request path.
  */
-export async function serve(dir = www, { prefix = "", page = null, extra = {}, headScript = null } = {}) {
+export async function serve(dir = www, { prefix = "", page = null, extra = {}, headScript = null, missing = null } = {}) {
   const requests = [];
   const server = createServer(async (req, res) => {
     const url = new URL(req.url, "http://localhost");
@@ -44,6 +45,10 @@ export async function serve(dir = www, { prefix = "", page = null, extra = {}, h
     if (page !== null) {
       res.writeHead(200, { "content-type": "text/html; charset=utf-8" });
       res.end(page);
+      return;
+    }
+    if (missing !== null && missing.test(url.pathname)) {
+      res.writeHead(404).end("not found");
       return;
     }
     if (Object.hasOwn(extra, url.pathname)) {

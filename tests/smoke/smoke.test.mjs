@@ -19,6 +19,9 @@ import { ENGINES, launchEngine } from "./engines.mjs";
 /** The recorder the server loads first in every page (before the page's own modules). */
 const RECORDER = `"use strict";
 window.__smoke = { errors: [], downloads: [] };
+if (location.hash === "#smoke-no-workers") {
+  window.Worker = function () { throw new Error("workers blocked by the test"); };
+}
 addEventListener("error", (e) => window.__smoke.errors.push("error: " + (e.message || (e.target && (e.target.src || e.target.href)) || e.type)), true);
 addEventListener("unhandledrejection", (e) => window.__smoke.errors.push("unhandled rejection: " + String(e.reason && e.reason.stack || e.reason)));
 for (const level of ["error", "warn"]) {
@@ -41,10 +44,17 @@ const READY_MS = 90000;
 
 const chosen = (process.env.SMOKE_ENGINES ?? ENGINES.join(",")).split(",").map((s) => s.trim()).filter(Boolean);
 let server;
+/** The same site with every worker script answered 404. */
+let noWorkerScripts;
 before(async () => {
-  server = await serve(undefined, { extra: { "/__smoke.js": RECORDER }, headScript: "/__smoke.js" });
+  const recorder = { extra: { "/__smoke.js": RECORDER }, headScript: "/__smoke.js" };
+  server = await serve(undefined, recorder);
+  noWorkerScripts = await serve(undefined, { ...recorder, missing: /-worker\.js$/ });
 });
-after(() => server?.close());
+after(() => {
+  server?.close();
+  noWorkerScripts?.close();
+});
 
 /** The errors the page recorded so far. */
 const errorsOf = (page) => page.evaluate(() => window.__smoke.errors);
@@ -92,8 +102,21 @@ async function smoke(t, engine) {
     // Each is computed once it scrolls into view.
     await page.evaluate(() => document.getElementById("contact-chart").scrollIntoView());
     await page.waitFor(() => document.getElementById("contact-chart").dataset.state === "ready", null, READY_MS);
-    await page.evaluate(() => document.getElementById("map").scrollIntoView());
+    // What the map's canvas shows when it turns ready: the complete map, drawn.
+    await page.evaluate(() => {
+      const map = document.getElementById("map");
+      window.__mapAtReady = null;
+      new MutationObserver(() => {
+        if (map.dataset.state === "ready" && window.__mapAtReady === null) {
+          window.__mapAtReady = { progress: map.dataset.progress, labels: map.dataset.labels ?? "" };
+        }
+      }).observe(map, { attributes: true });
+      map.scrollIntoView();
+    });
     await page.waitFor(() => document.getElementById("map").dataset.state === "ready", null, READY_MS);
+    const atReady = await page.evaluate(() => window.__mapAtReady);
+    assert.equal(Number(atReady.progress), 1, "the progress drawn when ready");
+    assert.doesNotMatch(atReady.labels, /computing/, "no 'computing' on the canvas when ready");
   });
   await t.test("every export builds its file", async () => {
     const exports = {
@@ -122,7 +145,13 @@ async function smoke(t, engine) {
   await t.test("presentation mode comes and goes", async () => {
     await page.evaluate(() => /** @type {HTMLButtonElement} */ (document.getElementById("present")).click());
     await page.waitFor(() => document.body.classList.contains("present"), null, 5000);
-    const [chartH, botH, windowH] = await page.evaluate(() => [document.getElementById("chart").clientHeight, document.getElementById("bot").clientHeight, innerHeight]);
+    // The canvases take their new sizes at the next frames.
+    const [chartH, botH, windowH] = await page
+      .waitFor(() => {
+        const sizes = [document.getElementById("chart").clientHeight, document.getElementById("bot").clientHeight, innerHeight];
+        return sizes[0] + sizes[1] >= 0.6 * sizes[2] ? sizes : null;
+      }, null, 5000)
+      .catch(async () => page.evaluate(() => [document.getElementById("chart").clientHeight, document.getElementById("bot").clientHeight, innerHeight]));
     assert.ok(chartH + botH >= 0.6 * windowH, `chart ${chartH} and bot ${botH} px in a ${windowH} px window`);
     const scroll = await page.evaluate(() => document.documentElement.scrollHeight);
     assert.ok(scroll <= windowH + 1, `the presentation (${scroll} px) fits the ${windowH} px window, keys included`);
@@ -132,6 +161,12 @@ async function smoke(t, engine) {
     assert.deepEqual(await errorsOf(page), []);
   });
   await page.close();
+  for (const [how, url] of [
+    ["a Worker that throws", `${server.origin}/#smoke-no-workers`],
+    ["worker scripts that answer 404", `${noWorkerScripts.origin}/`],
+  ]) {
+    await t.test(`without workers (${how}) the chart is computed and the map and contact limit say why not`, () => withoutWorkers(engine, url));
+  }
   await t.test("the embed is usable at 640x480", async () => {
     const embed = await engine.open(`${server.origin}/?embed=1&debug=1`, { width: 640, height: 480 });
     await embed.waitFor(() => document.getElementById("chart").dataset.state === "ready", null, READY_MS);
@@ -148,4 +183,22 @@ async function smoke(t, engine) {
     assert.deepEqual(await errorsOf(embed), []);
     await embed.close();
   });
+}
+
+/**
+ * The page where no worker runs: the chart computed on the main thread; the map and the
+ * contact-limit panel `unavailable` with a readable reason, not "computing" for ever.
+ */
+async function withoutWorkers(engine, url) {
+  const page = await engine.open(url, { width: 1280, height: 800 });
+  await page.waitFor(() => document.getElementById("chart").dataset.state === "ready", null, READY_MS);
+  await page.evaluate(() => document.getElementById("contact-chart").scrollIntoView());
+  await page.waitFor(() => document.getElementById("contact-chart").dataset.state === "unavailable", null, 20000);
+  await page.evaluate(() => document.getElementById("map").scrollIntoView());
+  await page.waitFor(() => document.getElementById("map").dataset.state === "unavailable", null, 20000);
+  const [mapStatus, contactStatus, text] = await page.evaluate(() => [document.getElementById("map-status").textContent, document.getElementById("contact-status").textContent, document.body.innerText]);
+  assert.match(mapStatus, /the map cannot be computed in this browser: \S/);
+  assert.match(contactStatus, /(cannot be computed in this browser|the background computation failed): \S/);
+  assert.doesNotMatch(text, /\[object /, "no '[object Event]' on the page");
+  await page.close();
 }

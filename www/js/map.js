@@ -77,6 +77,8 @@ const map = {
   axesRead: false,
   lastDraw: 0,
   dirty: false,
+  /** Whether the current map cannot be computed (`unavailable`): no worker runs it. */
+  unavailable: false,
   /** What the last drawing was of (size, scheme, query), to redraw on a change. */
   drawnFor: "",
   /** The marks of the last drawing (JSON: the optimiser's answer, the pins), and what they were made for. */
@@ -97,9 +99,20 @@ map.pool = new Pool(JOB.MAP, {
   onReplaced: (slot) => {
     if (map.job !== null && map.posted) post(slot);
   },
-  onExhausted: () => {},
-  onRefused: (reason) => ($("map-status").textContent = `the map cannot be computed here: ${reason}`),
+  onExhausted: () => unavailable("its workers kept failing"),
+  onRefused: (reason) => unavailable(reason),
 });
+
+/**
+ * The map cannot be computed: no worker starts here, or they keep failing (their scripts
+ * do not load, they die). `data-state="unavailable"` and the reason; the next change of
+ * settings or axes tries again.
+ */
+function unavailable(reason) {
+  map.unavailable = true;
+  $("map").dataset.state = "unavailable";
+  $("map-status").textContent = `the map cannot be computed in this browser: ${reason}`;
+}
 
 /** The pool's size: one worker per logical core. */
 export function mapPoolSize() {
@@ -192,6 +205,11 @@ function restart(query, key) {
   $("map-status").textContent = WAITS_TEXT;
   map.posted = false;
   map.dirty = true;
+  if (map.unavailable) {
+    // Workers that failed before may start now: a fresh pool.
+    map.unavailable = false;
+    map.pool.clear();
+  }
 }
 
 /**
@@ -206,7 +224,9 @@ function runWhenFree(mayRun) {
     map.posted = true;
     map.paused = false;
     if (map.pool.slots.length === 0) map.pool.fill();
-    for (const slot of map.pool.slots) post(slot);
+    const live = map.pool.slots.filter((s) => s.handle !== null);
+    if (live.length === 0) return; // refused: unavailable says why
+    for (const slot of live) post(slot);
     $("map-status").textContent = "computing… 0%";
     return;
   }
@@ -244,17 +264,23 @@ function flush() {
       $("map-status").textContent = `a map worker sent bad data: ${err}`;
     }
   }
+  map.dirty = true;
+}
+
+/**
+ * After a drawing of the map: its progress, and once complete "ready", both as drawn
+ * (`data-progress`, `data-state`, the status line, the CSV button).
+ */
+function showDrawn(progress, complete) {
   const canvas = $("map");
-  const progress = map.view.progress();
   canvas.dataset.progress = String(progress);
-  if (map.view.isComplete()) {
+  if (complete) {
     canvas.dataset.state = "ready";
     $("export-map-csv", HTMLButtonElement).disabled = false;
     $("map-status").textContent = "ready";
-  } else {
+  } else if (!map.unavailable) {
     $("map-status").textContent = `computing… ${Math.floor(progress * 100)}%`;
   }
-  map.dirty = true;
 }
 
 /**
@@ -290,7 +316,9 @@ function draw(now) {
   if (!map.dirty && drawnFor === map.drawnFor) return;
   if (map.dirty && !complete && now - map.lastDraw < REDRAW_MS && drawnFor === map.drawnFor) return;
   const t0 = performance.now();
+  const progress = map.view.progress();
   const drawn = JSON.parse(map.view.draw(canvas, window.devicePixelRatio || 1, isDark(), query, marked));
+  showDrawn(progress, complete);
   canvas.dataset.marks = marked;
   canvas.dataset.marked = JSON.stringify(drawn.marked ?? []);
   map.stats.lastDrawMs = performance.now() - t0;
@@ -347,8 +375,11 @@ function step() {
       map.axesRead = true;
     } else if (state.explorer !== null && map.wanted) {
       const axesChanged = map.axes.x !== map.chosen.x || map.axes.y !== map.chosen.y || map.points !== map.chosen.points;
+      // While cells stream in, a drawing is due every REDRAW_MS: the canvas (and with it the
+      // progress shown) keeps up with the cells taken.
+      const drawDue = map.view !== null && map.dirty && now - map.lastDraw >= REDRAW_MS;
       if (axesChanged || map.seenVersion !== state.settingsVersion) schedule();
-      else if (map.pending.length > 0) flush();
+      else if (map.pending.length > 0 && !drawDue) flush();
       else if (map.view !== null) draw(now);
       runWhenFree(mayStart(JOB.MAP, now));
       keepUrlKeys();

@@ -329,8 +329,10 @@ function startContactWorker() {
   const frequencies = JSON.parse(state.explorer.contactFrequencies());
   contact.total = frequencies.length;
   $("contact-status").textContent = progressText();
+  $("contact-chart").dataset.state = "computing";
   if (!contact.lane.run({ query: state.explorer.query(), frequencies })) {
-    $("contact-status").textContent = `not available: ${contact.lane.refused}`;
+    $("contact-status").textContent = `cannot be computed in this browser: ${contact.lane.refused}`;
+    $("contact-chart").dataset.state = "unavailable";
     contact.key = key;
     return;
   }
@@ -346,9 +348,12 @@ function receiveContact(m) {
     $("contact-chart").dataset.state = "ready";
   } else if (m.type === MSG.FAILED) {
     $("contact-status").textContent = `the background computation failed: ${m.error}`;
-    // The worker's own wasm instance failed and the worker stopped: the next change of
-    // settings starts a new worker.
-    if (m.fatal) contact.key = "";
+    // The worker's own wasm instance failed and the worker stopped (or its script did not
+    // load): the next change of settings starts a new worker.
+    if (m.fatal) {
+      contact.key = "";
+      $("contact-chart").dataset.state = "unavailable";
+    }
   } else if (m.type === MSG.CONTACT_LIMIT) {
     // No limit at this frequency (point.error: over the search's budget, or a named
     // failure) is a gap, counted as done (eta null); NaN means contact holds up to eta = 5.
