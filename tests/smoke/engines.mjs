@@ -84,6 +84,18 @@ async function firefoxEngine() {
   };
 }
 
+/** `promise`, or a failure naming `what` after `ms` (a driver call that never answers). */
+function withTimeout(promise, ms, what) {
+  let timer;
+  const late = new Promise((_, fail) => {
+    timer = setTimeout(() => fail(new Error(`${what}: no answer in ${ms} ms`)), ms);
+  });
+  return Promise.race([promise, late]).finally(() => clearTimeout(timer));
+}
+
+/** How long a WebKit session may take to start, and a page to load (ms). */
+const WEBKIT_START_MS = 30000;
+
 /** A free loopback port. */
 async function freePort() {
   const server = createServer();
@@ -110,13 +122,21 @@ async function webkitEngine() {
   return {
     name: "webkit",
     async open(url, { width, height }) {
-      const d = await new Builder()
-        .usingServer(server)
-        .withCapabilities({
-          browserName: "MiniBrowser",
-          "webkitgtk:browserOptions": { binary: BINARIES.webkit, args: ["--automation"] },
-        })
-        .build();
+      const session = () =>
+        withTimeout(
+          new Builder()
+            .usingServer(server)
+            .withCapabilities({
+              browserName: "MiniBrowser",
+              "webkitgtk:browserOptions": { binary: BINARIES.webkit, args: ["--automation"] },
+            })
+            .build(),
+          WEBKIT_START_MS,
+          "a WebKit session",
+        );
+      // A MiniBrowser that does not come up is the driver's trouble, not the page's: one
+      // more try before the step fails.
+      const d = await session().catch(() => session());
       sessions.add(d);
       const run = (fn, arg) =>
         d.executeAsyncScript(
@@ -128,12 +148,12 @@ async function webkitEngine() {
           if (r && r.error) throw new Error(r.error);
           return r.value;
         });
-      await d.manage().setTimeouts({ script: 60000 });
+      await d.manage().setTimeouts({ script: 60000, pageLoad: WEBKIT_START_MS });
       const inner = async () => d.executeScript("return [innerWidth, innerHeight]");
       await d.manage().window().setRect({ width, height });
       const [w, h] = await inner();
       await d.manage().window().setRect({ width: 2 * width - w, height: 2 * height - h });
-      await d.get(url);
+      await withTimeout(d.get(url), WEBKIT_START_MS + 5000, `WebKit loading ${url}`);
       return {
         evaluate: run,
         waitFor: (fn, arg, timeoutMs) => poll(() => run(fn, arg), timeoutMs, fn.toString()),
@@ -141,7 +161,7 @@ async function webkitEngine() {
         size: inner,
         close: async () => {
           sessions.delete(d);
-          await d.quit();
+          await withTimeout(d.quit(), 10000, "closing a WebKit session").catch(() => {});
         },
       };
     },

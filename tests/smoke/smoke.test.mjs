@@ -59,8 +59,11 @@ after(() => {
 /** The errors the page recorded so far. */
 const errorsOf = (page) => page.evaluate(() => window.__smoke.errors);
 
+/** The most one engine's steps may take (ms): a driver that hangs fails the run, not stalls it. */
+const ENGINE_MS = 300000;
+
 for (const name of chosen) {
-  test(`smoke in ${name}`, async (t) => {
+  test(`smoke in ${name}`, { timeout: ENGINE_MS }, async (t) => {
     const engine = await launchEngine(name);
     try {
       await smoke(t, engine);
@@ -187,7 +190,8 @@ async function smoke(t, engine) {
 
 /**
  * The page where no worker runs: the chart computed on the main thread; the map and the
- * contact-limit panel `unavailable` with a readable reason, not "computing" for ever.
+ * contact-limit panel `unavailable` with a readable reason, not "computing" for ever; with
+ * a Worker that throws, the full model's crossing and the sensitivities `unavailable` too.
  */
 async function withoutWorkers(engine, url) {
   const page = await engine.open(url, { width: 1280, height: 800 });
@@ -197,6 +201,10 @@ async function withoutWorkers(engine, url) {
   await page.evaluate(() => document.getElementById("map").scrollIntoView());
   await page.waitFor(() => document.getElementById("map").dataset.state === "unavailable", null, 20000);
   const [mapStatus, contactStatus, text] = await page.evaluate(() => [document.getElementById("map-status").textContent, document.getElementById("contact-status").textContent, document.body.innerText]);
+  // The design tools that wait for the crossings say why they will not come, not "waiting".
+  if (url.includes("#smoke-no-workers")) {
+    await page.waitFor(() => document.getElementById("f-inv-full").dataset.state === "unavailable" && document.getElementById("sensitivities").dataset.state === "unavailable", null, 20000);
+  }
   assert.match(mapStatus, /the map cannot be computed in this browser: \S/);
   assert.match(contactStatus, /(cannot be computed in this browser|the background computation failed): \S/);
   assert.doesNotMatch(text, /\[object /, "no '[object Event]' on the page");

@@ -271,7 +271,8 @@ export function drawPanels() {
   const c = $("contact-chart");
   sizeCanvas(c, 0.4, 260, 420);
   const drawn = exposeLabels(c, state.explorer.drawContactChart(c, window.devicePixelRatio || 1, isDark()));
-  c.dataset.state = drawn.state;
+  // "ready" once drawn complete; a panel without workers stays "unavailable" (solver.js).
+  if (c.dataset.state !== "unavailable") c.dataset.state = drawn.state;
   c.dataset.notComputed = drawn.not_computed_hz.join(",");
   showEtaMax(drawn.eta_max);
   state.dirty.contactChart = false;

@@ -51,7 +51,11 @@ const solver = {
 /** Whether `#solve-target` is bound (on the first frame with a solver). */
 let bound = false;
 
-/** Render `#f-inv-full` from the read-out JSON of `Explorer.setFullCrossings` or `fullCrossingsReadout`. */
+/**
+ * Render `#f-inv-full` from the read-out JSON of `Explorer.setFullCrossings` or
+ * `fullCrossingsReadout`; `data-state="unavailable"` is set only where no worker can refine
+ * the crossings (`startCrossings`).
+ */
 function showCrossings(json) {
   const r = JSON.parse(json);
   const el = $("f-inv-full");
@@ -59,6 +63,7 @@ function showCrossings(json) {
   el.dataset.all = JSON.stringify(r.all);
   el.dataset.revision = r.revision === null ? "" : String(r.revision);
   el.textContent = r.text;
+  delete el.dataset.state; // "unavailable" only while no worker refines the crossings
 }
 
 /**
@@ -73,7 +78,10 @@ function startCrossings(curveId, revision, sensitivitiesToo = true) {
   crossings.running = { explorer, curveId, revision, sensitivitiesToo };
   if (!crossings.lane.run({ query, changes })) {
     crossings.running = null;
-    $("f-inv-full").textContent = `not available: ${crossings.lane.refused}`;
+    $("f-inv-full").textContent = `cannot be computed in this browser: ${crossings.lane.refused}`;
+    $("f-inv-full").dataset.state = "unavailable";
+    // The sensitivities wait for the crossings, which will not come.
+    if (sensitivitiesToo) tableState("unavailable", `cannot be computed in this browser: ${crossings.lane.refused}`);
   }
 }
 
@@ -168,7 +176,7 @@ function stopSensitivities() {
 function startSensitivities(curveId) {
   const explorer = state.explorer;
   if (!sensitivity.lane.run({ query: explorer.query() })) {
-    tableState("failed", `not available: ${sensitivity.lane.refused}`);
+    tableState("unavailable", `cannot be computed in this browser: ${sensitivity.lane.refused}`);
     return;
   }
   sensitivity.curveId = curveId;

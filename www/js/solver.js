@@ -345,7 +345,8 @@ function receiveContact(m) {
     // Done: nothing is left to pause or resume.
     contact.lane.stop();
     $("contact-status").textContent = "ready";
-    $("contact-chart").dataset.state = "ready";
+    // The chart says "ready" itself once it is drawn complete (charts.js drawPanels).
+    state.dirty.contactChart = true;
   } else if (m.type === MSG.FAILED) {
     $("contact-status").textContent = `the background computation failed: ${m.error}`;
     // The worker's own wasm instance failed and the worker stopped (or its script did not
