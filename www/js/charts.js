@@ -227,8 +227,9 @@ export function bindShowModels() {
 export function drawBot() {
   const canvas = $("bot");
   const lanes = canvas.dataset.lanes === "2" ? 2 : 1;
-  if (plan.current !== null) sizeCanvas(canvas, 0, plan.current.botH, plan.current.botH);
-  else if (page.embed) sizeCanvas(canvas, lanes === 2 ? 0.26 : 0.18, 96, lanes === 2 ? 240 : 200);
+  // Before the first chart drawing the embed asks its plan (the chart's own comes with it).
+  const botPlan = plan.current ?? (page.embed ? embedPlan(lanes) : null);
+  if (botPlan !== null) sizeCanvas(canvas, 0, botPlan.botH, botPlan.botH);
   else sizeCanvas(canvas, lanes === 2 ? 0.62 : 0.4, lanes === 2 ? 240 : 170, lanes === 2 ? 560 : 460);
   state.explorer.setAnimationView(Number($input("slowmo").value), Number($input("exaggeration").value), state.playing);
   const drawn = exposeLabels(canvas, state.explorer.drawBot(canvas, state.animationTime, window.devicePixelRatio || 1, isDark()));

@@ -211,12 +211,12 @@ function shortenCutLabels() {
 }
 
 /**
- * `fits-frame` on the body while the content fits the frame: the sentence under the bot is
- * then heard, not shown (the bot's own line says the same in short), and the chart and the
- * bot share the frame's height; growing with the content the sentence is shown whole.
+ * While the content fits the frame the sentence under the bot is heard, not shown (the
+ * bot's own line says the same in short), so that chart and bot keep their room; growing
+ * with the content it is shown whole.
  */
 function markFitMode() {
-  document.body.classList.toggle("fits-frame", !growing);
+  $("sentence").classList.toggle("visually-hidden", !growing);
 }
 
 /** Size the chart by the width from now on, and post the content's height whenever it changes. */
@@ -266,10 +266,8 @@ export function initEmbed(changed) {
     placeAnimationButtons();
     new ResizeObserver(shortenCutLabels).observe($("controls"));
     markFitMode();
-    addEventListener("resize", () => {
-      markFitMode();
-      state.dirty.chart = state.dirty.bot = true; // their plan shares out the frame's height
-    });
+    // Chart and bot share out the frame's height.
+    addEventListener("resize", () => (state.dirty.chart = state.dirty.bot = true));
   }
   if (window.parent === window) return;
   addEventListener("message", fromHost);
